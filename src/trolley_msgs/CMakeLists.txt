@@ -1,0 +1,7 @@
+cmake_minimum_required(VERSION 3.10)
+project(trolley_msgs)
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs nav_msgs actionlib_msgs)
+add_message_files(FILES AssemblyState.msg Obstacle.msg ObstacleArray.msg Behavior.msg NmpcStatus.msg SimEvent.msg)
+add_action_files(FILES Transport.action)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs actionlib_msgs)
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs nav_msgs actionlib_msgs)
