@@ -1,0 +1,34 @@
+# Entry points of the workspace (see README.md):
+#   make demo    install what is missing, build, run the narrow-space transport, print the report
+#   make test    install what is missing, build, run every gtest and rostest, print a summary
+#   make bench   install what is missing, build, run every package's benchmark -> results/bench/
+# Variables: JOBS (parallel build jobs, default 2), SCENARIO (demo scenario), RVIZ=1 (demo with rviz).
+SHELL := /bin/bash
+JOBS ?= 2
+SCENARIO ?= narrow_space
+RVIZ ?= 0
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+CATKIN_MAKE := catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
+
+.PHONY: deps build test demo bench colcon clean
+
+deps:
+	@scripts/install-deps
+
+build: deps
+	$(CATKIN_MAKE) -j$(JOBS)
+
+test: build
+	@scripts/run-tests -j$(JOBS)
+
+demo: build
+	@scripts/demo $(SCENARIO) $(if $(filter 1,$(RVIZ)),--rviz,)
+
+bench: build
+	@scripts/bench
+
+colcon: deps
+	colcon build --base-paths src --cmake-args -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
+
+clean:
+	rm -rf build devel install log
