@@ -1,10 +1,16 @@
 cmake_minimum_required(VERSION 3.10)
 project(trolley_bringup)
 find_package(catkin REQUIRED)
+catkin_python_setup()
 catkin_package()
-catkin_install_python(PROGRAMS test/check_deps.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/metrics_recorder scripts/make_report test/check_deps.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   # Every package.xml dependency must be installed by scripts/install-deps.
   catkin_run_tests_target(check deps check_deps.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/check_deps.py --root ${PROJECT_SOURCE_DIR}/../.. --xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/check_deps.xml")
+endif()
+if(CATKIN_ENABLE_TESTING)
+  catkin_run_tests_target(pytest metrics pytest-metrics.xml
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/unit/test_metrics.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-metrics.xml")
 endif()

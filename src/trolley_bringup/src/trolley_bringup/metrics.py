@@ -1,0 +1,152 @@
+"""The paper's figures computed from a recorded run (no ROS in this module).
+
+A run is a set of time series: ground truth of both robots (from the simulator), the global path,
+NMPC statuses, behavior modes, pedestrians and simulator events. `compute()` turns them into the
+figures of the paper's tables (tracking error, e_p, bearings, time to goal, mean speed, yields,
+minimum distance to people, collisions, detachments, NMPC solve time).
+"""
+import math
+
+import numpy as np
+
+# trolley_msgs/Behavior modes
+NAVIGATION, LIMITED, DECELERATION, WAITING = 0, 1, 2, 3
+# trolley_msgs/SimEvent types
+COLLISION, DETACHED = 0, 1
+
+
+def densify_path(xy, step=0.01):
+    """Cubic interpolation of the waypoints (not-a-knot cubic spline in the chord-length
+    parameter, as scipy's interp1d(kind="cubic") the paper's evaluation uses) every `step` m."""
+    from scipy.interpolate import CubicSpline
+
+    xy = np.asarray(xy, dtype=float)
+    if len(xy) < 2:
+        return xy
+    keep = np.concatenate([[True], np.linalg.norm(np.diff(xy, axis=0), axis=1) > 1e-6])
+    xy = xy[keep]
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))])
+    dense_s = np.append(np.arange(0.0, s[-1], step), s[-1])
+    if len(xy) < 4:
+        return np.stack([np.interp(dense_s, s, xy[:, k]) for k in range(2)], axis=1)
+    spline = CubicSpline(s, xy, axis=0)
+    return spline(dense_s)
+
+
+def distance_to_polyline(points, poly):
+    """Distance of each point to the polyline (segments between consecutive vertices)."""
+    points = np.asarray(points, dtype=float)
+    poly = np.asarray(poly, dtype=float)
+    if len(poly) == 1:
+        return np.linalg.norm(points - poly[0], axis=1)
+    a = poly[:-1]
+    ab = poly[1:] - a
+    len2 = np.maximum((ab ** 2).sum(axis=1), 1e-12)
+    out = np.empty(len(points))
+    for i, p in enumerate(points):
+        t = np.clip(((p - a) * ab).sum(axis=1) / len2, 0.0, 1.0)
+        d = np.linalg.norm(a + t[:, None] * ab - p, axis=1)
+        out[i] = d.min()
+    return out
+
+
+def box_distance(px, py, cx, cy, yaw, half_len, half_wid):
+    """Distance of a point to an oriented rectangle (0 inside)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    lx = c * (px - cx) + s * (py - cy)
+    ly = -s * (px - cx) + c * (py - cy)
+    dx = max(abs(lx) - half_len, 0.0)
+    dy = max(abs(ly) - half_wid, 0.0)
+    return math.hypot(dx, dy)
+
+
+class Run:
+    """Time series of one run, filled by the recorder node (or a test)."""
+
+    def __init__(self, assembly):
+        self.assembly = assembly  # dict: l, stack_half_len, stack_half_wid, robot_half_len, robot_half_wid
+        self.truth = []       # (t, xL, yL, thL, xF, yF, thF, vL, vF, e_p, phiL, phiF)
+        self.path = []        # [(x, y, th)] latest global path
+        self.nmpc = []        # (t, solve_ms, fallback)
+        self.behavior = []    # (t, mode, reason)
+        self.people = []      # (t, [(id, x, y, radius)])
+        self.events = []      # (t, type, description)
+        self.min_person = (float("inf"), None)
+
+    def add_people(self, t, people):
+        self.people.append((t, people))
+        if not self.truth:
+            return
+        _, xL, yL, thL, xF, yF, thF = self.truth[-1][:7]
+        a = self.assembly
+        mx, my = 0.5 * (xL + xF), 0.5 * (yL + yF)
+        heading = math.atan2(yL - yF, xL - xF)
+        for pid, x, y, rad in people:
+            d = min(box_distance(x, y, mx, my, heading, a["stack_half_len"], a["stack_half_wid"]),
+                    box_distance(x, y, xL, yL, thL, a["robot_half_len"], a["robot_half_wid"]),
+                    box_distance(x, y, xF, yF, thF, a["robot_half_len"], a["robot_half_wid"])) - rad
+            if d < self.min_person[0]:
+                self.min_person = (d, pid)
+
+
+def compute(run, goal_xy, goal_tolerance=0.3, t_start=None, t_goal=None):
+    """The paper's figures as a dict (JSON-ready)."""
+    tr = np.asarray(run.truth, dtype=float)
+    out = {"samples": int(len(tr))}
+    if len(tr) == 0:
+        out["goal_reached"] = False
+        return out
+    t = tr[:, 0]
+    ref = 0.5 * (tr[:, [1, 2]] + tr[:, [4, 5]])
+    speed = 0.5 * (np.abs(tr[:, 7]) + np.abs(tr[:, 8]))
+    if t_start is None:
+        moving = np.nonzero(speed > 0.01)[0]
+        t_start = t[moving[0]] if len(moving) else t[0]
+    sel = (t >= t_start) & ((t <= t_goal) if t_goal is not None else True)
+    if run.path:
+        dense = densify_path([(p[0], p[1]) for p in run.path])
+        err = distance_to_polyline(ref[sel], dense) if sel.any() else np.zeros(0)
+        if len(err):
+            out.update(track_err_cm_mean=100 * float(err.mean()), track_err_cm_std=100 * float(err.std()),
+                       track_err_cm_max=100 * float(err.max()))
+        out["path_length_m"] = float(np.linalg.norm(np.diff(dense, axis=0), axis=1).sum()) if len(dense) > 1 else 0.0
+    e_p = tr[sel, 9]
+    if len(e_p):
+        out.update(e_p_cm_mean=100 * float(e_p.mean()), e_p_cm_std=100 * float(e_p.std()),
+                   e_p_cm_abs_max=100 * float(np.abs(e_p).max()))
+    for k, name in ((10, "phi_leader"), (11, "phi_follower")):
+        if sel.any():
+            out[name + "_deg_min"] = math.degrees(float(tr[sel, k].min()))
+            out[name + "_deg_max"] = math.degrees(float(tr[sel, k].max()))
+    final = ref[-1]
+    out["final_goal_distance_m"] = float(np.linalg.norm(final - np.asarray(goal_xy)))
+    out["goal_reached"] = bool(t_goal is not None)
+    if t_goal is not None:
+        out["time_to_goal_s"] = float(t_goal - t_start)
+        travelled = float(np.linalg.norm(np.diff(ref[sel], axis=0), axis=1).sum()) if sel.sum() > 1 else 0.0
+        out["distance_travelled_m"] = travelled
+        out["mean_speed_mps"] = travelled / max(t_goal - t_start, 1e-9)
+    # yields: entries into Deceleration/Waiting caused by an obstacle (not the goal, not stale data)
+    yields = []
+    prev, since = NAVIGATION, None
+    for tb, mode, reason in run.behavior:
+        stopping = mode in (DECELERATION, WAITING) and "goal" not in reason
+        if stopping and since is None:
+            since = tb
+        elif not stopping and since is not None:
+            yields.append(tb - since)
+            since = None
+        prev = mode
+    if since is not None and run.behavior:
+        yields.append(run.behavior[-1][0] - since)
+    out["yields"] = len(yields)
+    out["yield_durations_s"] = [round(y, 2) for y in yields]
+    out["min_person_distance_m"] = None if run.min_person[0] == float("inf") else float(run.min_person[0])
+    out["collisions"] = sum(1 for e in run.events if e[1] == COLLISION)
+    out["detachments"] = sum(1 for e in run.events if e[1] == DETACHED)
+    out["events"] = [e[2] for e in run.events][:20]
+    solve = np.asarray([n[1] for n in run.nmpc], dtype=float)
+    if len(solve):
+        out.update(nmpc_solve_ms_median=float(np.median(solve)), nmpc_solve_ms_p99=float(np.percentile(solve, 99)),
+                   nmpc_cycles=int(len(solve)), nmpc_fallbacks=int(sum(1 for n in run.nmpc if n[2])))
+    return out

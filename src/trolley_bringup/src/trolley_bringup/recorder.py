@@ -1,0 +1,159 @@
+"""ROS side of the metrics: subscribes to the simulator's truth and the stack's topics, decides
+when the run has ended (goal reached, or the time limit), and writes metrics.json + series.json.
+Used by the `metrics_recorder` node and by the end-to-end rostests."""
+import json
+import math
+import os
+
+import actionlib
+import rospy
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path
+from std_msgs.msg import String
+from trolley_msgs.msg import AssemblyState, Behavior, NmpcStatus, ObstacleArray, SimEvent
+from trolley_msgs.msg import TransportAction, TransportGoal
+
+from trolley_bringup import metrics
+
+
+def _yaw(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def assembly_from_params():
+    """Half sizes of the assembly's bodies from /trolley/assembly (config/assembly.yaml)."""
+    p = rospy.get_param("/trolley/assembly", {})
+    n = int(p.get("trolley_count", 3))
+    table = p.get("stack_length_table", [1.2063, 1.3996, 1.5929])
+    l = float(table[n - 1])
+    robot = p.get("robot", {})
+    return {"l": l, "trolley_count": n,
+            "stack_half_len": 0.5 * l + float(p.get("stack_overhang", 0.1)),
+            "stack_half_wid": 0.5 * float(p.get("trolley", {}).get("width", 0.56)),
+            "robot_half_len": 0.5 * float(robot.get("length", 0.6)),
+            "robot_half_wid": 0.5 * float(robot.get("width", 0.5))}
+
+
+class Recorder(object):
+    """Records one run; `finished` becomes true at the goal or after `timeout` sim seconds."""
+
+    def __init__(self):
+        self.scenario = rospy.get_param("~scenario", "run")
+        self.output_dir = rospy.get_param("~output_dir", "")
+        self.goal = (float(rospy.get_param("~goal_x", 0.0)), float(rospy.get_param("~goal_y", 0.0)),
+                     float(rospy.get_param("~goal_yaw", 0.0)))
+        self.tolerance = float(rospy.get_param("~goal_tolerance", 0.3))
+        self.timeout = float(rospy.get_param("~timeout", 120.0))
+        self.goal_from_path = bool(rospy.get_param("~goal_from_path", False))
+        self.send_goal = bool(rospy.get_param("~send_goal", True))
+        self.run = metrics.Run(assembly_from_params())
+        self.finished = False
+        self.result = None
+        self.t_first = None
+        self.t_goal = None
+        self.stopped_since = None
+        self.action_result = None
+        self.done_pub = rospy.Publisher("/trolley/experiment/done", String, queue_size=1, latch=True)
+        self.subs = [
+            rospy.Subscriber("/sim/ground_truth", AssemblyState, self.on_truth, queue_size=50),
+            rospy.Subscriber("/trolley/global_path", Path, self.on_path, queue_size=2),
+            rospy.Subscriber("/trolley/nmpc/status", NmpcStatus, self.on_nmpc, queue_size=50),
+            rospy.Subscriber("/trolley/behavior", Behavior, self.on_behavior, queue_size=50),
+            rospy.Subscriber("/sim/pedestrians", ObstacleArray, self.on_people, queue_size=10),
+            rospy.Subscriber("/sim/events", SimEvent, self.on_event, queue_size=50),
+        ]
+        self.client = None
+        if self.send_goal:
+            self.client = actionlib.SimpleActionClient("/trolley/transport", TransportAction)
+            self.goal_timer = rospy.Timer(rospy.Duration(0.5), self.try_send_goal)
+
+    def try_send_goal(self, _event):
+        if self.client is None or self.finished:
+            return
+        if not self.client.wait_for_server(rospy.Duration(0.01)):
+            rospy.loginfo_throttle(5.0, "metrics_recorder: waiting for /trolley/transport")
+            return
+        g = TransportGoal()
+        g.goal = PoseStamped()
+        g.goal.header.frame_id = "map"
+        g.goal.header.stamp = rospy.Time.now()
+        g.goal.pose.position.x, g.goal.pose.position.y = self.goal[0], self.goal[1]
+        g.goal.pose.orientation.z = math.sin(0.5 * self.goal[2])
+        g.goal.pose.orientation.w = math.cos(0.5 * self.goal[2])
+        g.position_tolerance = self.tolerance
+        self.client.send_goal(g, done_cb=self.on_action_done)
+        rospy.loginfo("metrics_recorder: goal (%.2f, %.2f, %.2f) sent to /trolley/transport", *self.goal)
+        self.goal_timer.shutdown()
+
+    def on_action_done(self, state, result):
+        self.action_result = (state, result.result_code if result else None, result.message if result else "")
+        rospy.loginfo("metrics_recorder: transport ended: state %d, %s", state, self.action_result[2])
+
+    def on_truth(self, m):
+        t = m.header.stamp.to_sec()
+        self.run.truth.append((t, m.leader.x, m.leader.y, m.leader.theta, m.follower.x, m.follower.y,
+                               m.follower.theta, m.v_leader, m.v_follower, m.e_p, m.phi_leader, m.phi_follower))
+        if self.finished:
+            return
+        if self.t_first is None:
+            self.t_first = t
+        ref = (0.5 * (m.leader.x + m.follower.x), 0.5 * (m.leader.y + m.follower.y))
+        near = math.hypot(ref[0] - self.goal[0], ref[1] - self.goal[1]) <= self.tolerance
+        still = abs(m.v_leader) < 0.05 and abs(m.v_follower) < 0.05
+        moved = any(abs(s[7]) > 0.05 for s in self.run.truth[-200:]) or self.t_goal is not None
+        if near and still and (moved or len(self.run.truth) > 1000):
+            if self.stopped_since is None:
+                self.stopped_since = t
+            if t - self.stopped_since >= 0.5:
+                self.t_goal = self.stopped_since
+                self.finish("goal reached")
+        else:
+            self.stopped_since = None
+        if t - self.t_first > self.timeout:
+            self.finish("time limit of %.0f s reached" % self.timeout)
+
+    def on_path(self, m):
+        if m.poses:
+            self.run.path = [(p.pose.position.x, p.pose.position.y, _yaw(p.pose.orientation)) for p in m.poses]
+            if self.goal_from_path:
+                self.goal = self.run.path[-1]
+
+    def on_nmpc(self, m):
+        self.run.nmpc.append((m.header.stamp.to_sec(), m.solve_ms, m.fallback))
+
+    def on_behavior(self, m):
+        self.run.behavior.append((m.header.stamp.to_sec(), m.mode, m.reason))
+
+    def on_people(self, m):
+        self.run.add_people(m.header.stamp.to_sec(),
+                            [(o.id, o.position.x, o.position.y, o.radius) for o in m.obstacles])
+
+    def on_event(self, m):
+        self.run.events.append((m.header.stamp.to_sec(), m.type, m.description))
+        if m.type in (metrics.COLLISION, metrics.DETACHED):
+            rospy.logwarn("metrics_recorder: sim event: %s", m.description)
+
+    def finish(self, why):
+        if self.finished:
+            return
+        self.finished = True
+        self.result = metrics.compute(self.run, self.goal[:2], self.tolerance, t_goal=self.t_goal)
+        self.result.update(scenario=self.scenario, end_reason=why,
+                           trolleys=self.run.assembly["trolley_count"], l_m=self.run.assembly["l"])
+        if self.action_result is not None:
+            self.result["transport_result"] = self.action_result[2]
+        rospy.loginfo("metrics_recorder: %s: %s", why, json.dumps(self.result, sort_keys=True))
+        if self.output_dir:
+            self.write(self.output_dir)
+        self.done_pub.publish(String(data=json.dumps(self.result)))
+
+    def write(self, directory):
+        os.makedirs(directory, exist_ok=True)
+        with open(os.path.join(directory, "metrics.json"), "w") as f:
+            json.dump(self.result, f, indent=2, sort_keys=True)
+        series = {"truth": self.run.truth, "path": self.run.path, "nmpc": self.run.nmpc,
+                  "behavior": self.run.behavior, "events": self.run.events,
+                  "people": self.run.people[::5], "assembly": self.run.assembly, "goal": self.goal}
+        with open(os.path.join(directory, "series.json"), "w") as f:
+            json.dump(series, f)
+        rospy.loginfo("metrics_recorder: wrote %s/metrics.json", directory)

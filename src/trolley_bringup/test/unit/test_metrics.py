@@ -1,0 +1,63 @@
+"""Unit tests of the metrics (no ROS)."""
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "src"))
+from trolley_bringup import metrics  # noqa: E402
+
+ASSEMBLY = {"l": 1.593, "trolley_count": 3, "stack_half_len": 0.9, "stack_half_wid": 0.28,
+            "robot_half_len": 0.3, "robot_half_wid": 0.25}
+
+
+def test_densified_circle_is_close_to_the_true_circle():
+    ang = np.linspace(0, math.pi / 2, 12)
+    xy = np.stack([5 * np.cos(ang), 5 * np.sin(ang)], axis=1)
+    dense = metrics.densify_path(xy, 0.01)
+    r = np.linalg.norm(dense, axis=1)
+    assert abs(r - 5).max() < 2e-3  # cubic interpolation, not chords (chord sag would be 1.3 cm)
+
+
+def test_distance_to_polyline():
+    poly = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
+    d = metrics.distance_to_polyline([[0.5, 0.2], [2.0, 0.5], [-1.0, 0.0]], poly)
+    assert np.allclose(d, [0.2, 1.0, 1.0])
+
+
+def _straight_run(offset, steps=200):
+    run = metrics.Run(ASSEMBLY)
+    l = ASSEMBLY["l"]
+    for k in range(steps):
+        x = 0.05 * k
+        v = 0.5 if k < steps - 1 else 0.0
+        run.truth.append((0.1 * k, x + l / 2, offset, 0.0, x - l / 2, offset, 0.0, v, v, 0.01, 0.0, 0.0))
+    run.path = [(0.2 * i, 0.0, 0.0) for i in range(60)]
+    return run
+
+
+def test_compute_tracking_error_and_time():
+    run = _straight_run(0.03)
+    out = metrics.compute(run, (9.95, 0.03), t_goal=19.9)
+    assert abs(out["track_err_cm_mean"] - 3.0) < 1e-6
+    assert abs(out["e_p_cm_mean"] - 1.0) < 1e-9
+    assert out["goal_reached"]
+    assert abs(out["time_to_goal_s"] - 19.9) < 1e-9
+    assert abs(out["mean_speed_mps"] - 0.5) < 0.01
+
+
+def test_yields_and_events_counted_and_person_distance():
+    run = _straight_run(0.0)
+    run.behavior = [(1.0, metrics.NAVIGATION, ""), (2.0, metrics.DECELERATION, "person 3 in front"),
+                    (3.0, metrics.WAITING, "person 3 in front"), (5.0, metrics.NAVIGATION, ""),
+                    (9.0, metrics.WAITING, "at goal")]
+    run.events = [(4.0, metrics.COLLISION, "leader hit wall")]
+    run.add_people(20.0, [(3, 9.95 + 1.0, 0.0, 0.25)])
+    out = metrics.compute(run, (9.95, 0.0), t_goal=19.9)
+    assert out["yields"] == 1
+    assert out["yield_durations_s"] == [3.0]
+    assert out["collisions"] == 1 and out["detachments"] == 0
+    # person 1.0 m ahead of the midpoint: inside the leader's chassis (centre at +l/2, half length
+    # 0.3), so its distance is 0 minus its radius
+    assert abs(out["min_person_distance_m"] - (-0.25)) < 1e-9

@@ -1,0 +1,159 @@
+#ifndef TROLLEY_FSA_BEHAVIOR_SELECTOR_H
+#define TROLLEY_FSA_BEHAVIOR_SELECTOR_H
+
+/// @file behavior_selector.h
+/// The paper's behavior selector (Sec. "Behavior Selector", Fig. "FSA"): a finite-state automaton
+/// with four modes that yields to pedestrians instead of swerving around them. Plain C++.
+///
+/// Region of interest (paper): O = {(rho, delta) : rho in [rho_min, rho_max], delta in [pi/3, 5pi/3]},
+/// polar coordinates of an obstacle about the LEADER's rotation centre, delta measured from the
+/// direction pointing from the leader back along the stack (toward the follower), so delta = pi is
+/// straight ahead of the assembly. Front O1 = delta in [2pi/3, 4pi/3]; sides O2 = O \ O1.
+///
+/// Additions to the paper (all configurable): per-obstacle hysteresis on every ROI border, a
+/// minimum dwell time before any transition that raises the speed, a clear time before Waiting
+/// resumes, a fail-safe that treats missing/stale obstacle or state data as "blocked in front",
+/// and the goal: once the planner reports the goal SUCCEEDED the automaton ends in Waiting.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace trolley_fsa
+{
+
+/// The four modes; values equal trolley_msgs/Behavior's constants.
+enum class Mode : std::uint8_t
+{
+  NAVIGATION = 0,
+  LIMITED_NAVIGATION = 1,
+  DECELERATION = 2,
+  WAITING = 3
+};
+
+/// Printable mode name ("Navigation", ...).
+const char* modeName(Mode m);
+
+/// Where an obstacle is with respect to the ROI (the paper's three obstacle types gamma).
+enum class Zone : std::uint8_t
+{
+  OUTSIDE = 0,  ///< gamma not in O
+  SIDE = 1,     ///< gamma in O2 = O \ O1
+  FRONT = 2     ///< gamma in O1
+};
+
+/// Parameters. Angles [rad], distances [m], times [s]. Defaults follow the paper where it gives
+/// numbers (the angles) and are engineering choices otherwise.
+struct SelectorParams
+{
+  double rho_min{ 0.5 };            ///< inner ROI radius, measured to the obstacle's edge [m]
+  double rho_max{ 4.0 };            ///< outer ROI radius [m]
+  double roi_delta_min{ 1.0471975511965976 };    ///< O spans [roi_delta_min, 2pi - roi_delta_min] (pi/3) [rad]
+  double front_delta_min{ 2.0943951023931953 };  ///< O1 spans [front_delta_min, 2pi - front_delta_min] (2pi/3) [rad]
+  double hysteresis_rho{ 0.2 };     ///< an obstacle inside O leaves it only beyond the border + this [m]
+  double hysteresis_delta{ 0.0873 };///< same on the angular borders (5 deg) [rad]
+  double min_dwell{ 1.0 };          ///< minimum time in a mode before a transition that raises speed [s]
+  double clear_time{ 2.0 };         ///< Waiting resumes only after the area was clear this long [s]
+  double obstacle_timeout{ 0.5 };   ///< obstacle data older than this = blocked (Deceleration) [s]
+  double state_timeout{ 0.5 };      ///< assembly state older than this = blocked [s]
+  double limited_speed_scale{ 0.5 };///< speed scale of Limited Navigation in (0, 1] [-]
+  double decel_ramp_time{ 1.0 };    ///< Deceleration ramps speed_scale to 0 over this time (0 = at once) [s]
+  double stop_speed{ 0.03 };        ///< |v| of both robots below this counts as stopped [m/s]
+  double stop_omega{ 0.05 };        ///< |omega| of both robots below this counts as stopped [rad/s]
+  bool ignore_static{ true };       ///< ignore obstacles classified CLASS_STATIC (the planner handles them)
+
+  /// Throws std::invalid_argument naming the first bad parameter.
+  void validate() const;
+};
+
+/// One obstacle in the map frame (from trolley_msgs/Obstacle).
+struct ObstacleInput
+{
+  int id{ -1 };                ///< track id
+  std::uint8_t classification{ 0 };  ///< trolley_msgs/Obstacle CLASS_* (0 unknown, 1 person, 2 static)
+  double x{ 0.0 };             ///< centre [m]
+  double y{ 0.0 };             ///< [m]
+  double radius{ 0.0 };        ///< [m]
+};
+
+/// Everything the automaton looks at in one step.
+struct SelectorInput
+{
+  double now{ 0.0 };                 ///< decision time [s] (ROS time)
+  bool have_obstacles{ false };      ///< an obstacle message has been received
+  double obstacles_stamp{ 0.0 };     ///< receive/stamp time of the latest obstacle message [s]
+  std::vector<ObstacleInput> obstacles;
+  bool have_state{ false };          ///< an assembly state has been received
+  bool state_valid{ false };         ///< its `valid` flag
+  std::string state_status;          ///< its `status` when not valid
+  double state_stamp{ 0.0 };         ///< [s]
+  double xl{ 0.0 }, yl{ 0.0 };       ///< leader rotation centre [m]
+  double xf{ 0.0 }, yf{ 0.0 };       ///< follower rotation centre [m]
+  double v_leader{ 0.0 }, omega_leader{ 0.0 };      ///< [m/s], [rad/s]
+  double v_follower{ 0.0 }, omega_follower{ 0.0 };  ///< [m/s], [rad/s]
+  bool at_goal{ false };             ///< the latest transport goal SUCCEEDED
+};
+
+/// The automaton's output (maps onto trolley_msgs/Behavior).
+struct Decision
+{
+  Mode mode{ Mode::DECELERATION };
+  double speed_scale{ 0.0 };  ///< [0, 1]
+  bool hold{ true };
+  int obstacle_id{ -1 };      ///< obstacle that caused the mode, -1 if none
+  std::string reason;
+  int transition{ 0 };        ///< number of the table row that fired in this step, 0 if none
+};
+
+/// Polar coordinates (rho, delta) of a point about the leader; delta in [0, 2pi) measured from the
+/// direction leader -> follower. rho here is the centre distance [m].
+void polar(double xl, double yl, double xf, double yf, double x, double y, double& rho, double& delta);
+
+/// The finite-state automaton. Call update() periodically (10 Hz); it is deterministic in `now`.
+class BehaviorSelector
+{
+public:
+  explicit BehaviorSelector(const SelectorParams& params = SelectorParams());
+
+  /// Replaces the parameters (validated first; throws std::invalid_argument and keeps the old ones).
+  void setParams(const SelectorParams& params);
+  const SelectorParams& params() const { return params_; }
+
+  /// Back to the initial state (Navigation, no memory).
+  void reset();
+
+  /// One step of the automaton at time in.now.
+  Decision update(const SelectorInput& in);
+
+  Mode mode() const { return mode_; }
+
+  /// Zone of an obstacle given its previous zone (hysteresis). rho is the edge distance [m].
+  Zone classify(double rho, double delta, Zone previous) const;
+
+private:
+  /// Conditions evaluated in one step (the table's events).
+  struct Events
+  {
+    bool at_goal{ false };
+    bool front{ false };      ///< something in O1, or data missing/stale (fail-safe)
+    bool side{ false };       ///< something in O2 and nothing in O1
+    bool clear{ false };      ///< nothing in O
+    bool stopped{ false };    ///< both robots' speeds near 0
+    double clear_for{ 0.0 };        ///< time O has been clear [s]
+    double front_clear_for{ 0.0 };  ///< time O1 has been clear [s]
+  };
+
+  SelectorParams params_;
+  Mode mode_{ Mode::NAVIGATION };
+  double mode_since_{ 0.0 };
+  bool started_{ false };
+  double last_front_{ 0.0 };  ///< last time something was in O1 (or data were missing)
+  double last_any_{ 0.0 };    ///< last time something was in O
+  double decel_start_scale_{ 1.0 };
+  std::map<int, Zone> zones_;  ///< previous zone per obstacle id (hysteresis memory)
+};
+
+}  // namespace trolley_fsa
+
+#endif  // TROLLEY_FSA_BEHAVIOR_SELECTOR_H

@@ -1,0 +1,89 @@
+#ifndef TROLLEY_HYBRID_ASTAR_PLANNER_PARAMS_H
+#define TROLLEY_HYBRID_ASTAR_PLANNER_PARAMS_H
+
+/// @file planner_params.h
+/// Parameters of the assembly Hybrid A* (config/planner.yaml), no ROS.
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace trolley_hybrid_astar
+{
+
+/// All tunables of the planner with their defaults. Angles in radians internally; the YAML
+/// gives degrees where noted and the nodelet converts once at the boundary.
+struct PlannerParams
+{
+  double xy_resolution{ 0.25 };          ///< search cell edge (DESIGN.md: 0.25 m) [m]
+  int heading_bins{ 24 };                ///< heading bins over 2 pi (DESIGN.md: 15 deg) [-]
+  double max_steer{ 0.6981 };            ///< |phiL|, |phiF| limit of the virtual vehicle (40 deg) [rad]
+  int steer_samples{ 3 };                ///< steer values per robot, uniform in [-max, max] (odd) [-]
+  bool allow_reverse{ false };           ///< reverse primitives + Reeds-Shepp instead of Dubins
+  double steer_penalty{ 0.05 };          ///< cost factor per unit normalised steer [-]
+  double steer_change_penalty{ 0.10 };   ///< cost factor per unit normalised steer change [-]
+  double crab_penalty{ 0.05 };           ///< extra cost factor for crab motion (|beta| normalised) [-]
+  double reverse_penalty{ 2.0 };         ///< cost multiplier for reverse motion [-]
+  double heuristic_weight{ 1.0 };        ///< weight of the heuristic (1 = plain A*) [-]
+  double analytic_max_length{ 12.0 };    ///< length cap of the Dubins/Reeds-Shepp shot [m]
+  double collision_step{ 0.05 };         ///< max motion of any footprint point between checks [m]
+  double waypoint_spacing{ 0.25 };       ///< output waypoint spacing [m]
+  bool smooth{ true };                   ///< shortcut the path with curvature-feasible curves
+  double smoothing_radius_factor{ 1.5 }; ///< preferred turning radius of shortcuts / minimum [-]
+  double smoothing_max_length{ 15.0 };   ///< longest shortcut tried [m]
+  int max_expansions{ 400000 };          ///< hard cap on node expansions [-]
+  double time_budget{ 2.0 };             ///< planning time budget [s]
+  int occupied_threshold{ 65 };          ///< occupancy value counted as obstacle [0..100]
+  bool unknown_is_occupied{ true };      ///< treat -1 cells as obstacles
+
+  /// Throws std::invalid_argument naming the first bad parameter.
+  void validate() const
+  {
+    auto positive = [](double v, const char* name) {
+      if (!std::isfinite(v) || v <= 0.0)
+        throw std::invalid_argument(std::string("planner parameter '") + name + "' must be > 0, got " +
+                                    std::to_string(v));
+    };
+    auto nonneg = [](double v, const char* name) {
+      if (!std::isfinite(v) || v < 0.0)
+        throw std::invalid_argument(std::string("planner parameter '") + name + "' must be >= 0, got " +
+                                    std::to_string(v));
+    };
+    positive(xy_resolution, "xy_resolution");
+    if (heading_bins < 4 || heading_bins > 360)
+      throw std::invalid_argument("planner parameter 'heading_bins' must be in [4, 360], got " +
+                                  std::to_string(heading_bins));
+    if (!std::isfinite(max_steer) || max_steer <= 0.0 || max_steer >= 1.4)
+      throw std::invalid_argument("planner parameter 'max_steer' must be in (0, 80 deg), got " +
+                                  std::to_string(max_steer) + " rad");
+    if (steer_samples < 3 || steer_samples > 11 || steer_samples % 2 == 0)
+      throw std::invalid_argument("planner parameter 'steer_samples' must be odd in [3, 11], got " +
+                                  std::to_string(steer_samples));
+    nonneg(steer_penalty, "steer_penalty");
+    nonneg(steer_change_penalty, "steer_change_penalty");
+    nonneg(crab_penalty, "crab_penalty");
+    if (!std::isfinite(reverse_penalty) || reverse_penalty < 1.0)
+      throw std::invalid_argument("planner parameter 'reverse_penalty' must be >= 1, got " +
+                                  std::to_string(reverse_penalty));
+    if (!std::isfinite(heuristic_weight) || heuristic_weight < 1.0 || heuristic_weight > 5.0)
+      throw std::invalid_argument("planner parameter 'heuristic_weight' must be in [1, 5], got " +
+                                  std::to_string(heuristic_weight));
+    nonneg(analytic_max_length, "analytic_max_length");
+    positive(collision_step, "collision_step");
+    positive(waypoint_spacing, "waypoint_spacing");
+    if (!std::isfinite(smoothing_radius_factor) || smoothing_radius_factor < 1.0)
+      throw std::invalid_argument("planner parameter 'smoothing_radius_factor' must be >= 1, got " +
+                                  std::to_string(smoothing_radius_factor));
+    nonneg(smoothing_max_length, "smoothing_max_length");
+    if (max_expansions < 1)
+      throw std::invalid_argument("planner parameter 'max_expansions' must be >= 1");
+    positive(time_budget, "time_budget");
+    if (occupied_threshold < 1 || occupied_threshold > 100)
+      throw std::invalid_argument("planner parameter 'occupied_threshold' must be in [1, 100], got " +
+                                  std::to_string(occupied_threshold));
+  }
+};
+
+}  // namespace trolley_hybrid_astar
+
+#endif  // TROLLEY_HYBRID_ASTAR_PLANNER_PARAMS_H

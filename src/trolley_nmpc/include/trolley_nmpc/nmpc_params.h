@@ -1,0 +1,72 @@
+#ifndef TROLLEY_NMPC_NMPC_PARAMS_H
+#define TROLLEY_NMPC_NMPC_PARAMS_H
+
+/// @file nmpc_params.h
+/// Parameters of the collaborative NMPC (one struct, defaults as member initialisers, one validate()).
+/// Limits are physical units; they are converted to per-step bounds once, in NmpcProblem.
+
+#include <string>
+
+namespace trolley_nmpc
+{
+
+/// Every tunable of the NMPC. Defaults reproduce the paper's tracking experiment (DESIGN.md).
+struct NmpcParams
+{
+  // Horizon (paper: T = 20, dt = 0.1 s).
+  int horizon{ 20 };              ///< T: number of control steps [-]
+  double dt{ 0.1 };               ///< sampling time of the prediction model [s]
+  double control_period{ 1.0 / 30.0 };  ///< time between two solves / applied commands [s]
+
+  // Admissible controls U.
+  double v_max_leader{ 0.6 };     ///< |v^L| <= v_max^L [m/s]
+  double v_max_follower{ 0.7 };   ///< |v^F| <= v_max^F [m/s]
+  double w_max_leader{ 1.5 };     ///< |omega^L| <= omega_max^L [rad/s]
+  double w_max_follower{ 1.5 };   ///< |omega^F| <= omega_max^F [rad/s]
+  double a_max_leader{ 0.6 };     ///< linear acceleration bound of the leader [m/s^2]
+  double a_max_follower{ 0.6 };   ///< linear acceleration bound of the follower [m/s^2]
+  double alpha_max_leader{ 2.0 }; ///< angular acceleration bound of the leader [rad/s^2]
+  double alpha_max_follower{ 2.0 };  ///< angular acceleration bound of the follower [rad/s^2]
+
+  // Cost weights.
+  double p_leader{ 20.0 };        ///< terminal weight P^L_T (times identity) [1/m^2]
+  double p_follower{ 20.0 };      ///< terminal weight P^F_T [1/m^2]
+  double q_leader{ 20.0 };        ///< per-stage tracking weight of the leader reference [1/m^2]
+  double q_follower{ 20.0 };      ///< per-stage tracking weight of the follower reference [1/m^2]
+  double lambda_r{ 20.0 };        ///< lambda^r on (r^2 - l^2)^2 [1/m^4]
+  double lambda_phi{ 0.2 };       ///< lambda^phi on (phi^F)^2 [1/rad^2]
+  double r_v{ 0.05 };             ///< R entry of both robots' v [s^2/m^2]
+  double r_w{ 0.02 };             ///< R entry of both robots' omega [s^2/rad^2]
+  double w_eps{ 1.0e4 };          ///< w on the distance slack eps^2 [1/m^2]
+  double w_workspace{ 1.0e4 };    ///< weight on the workspace slack squared [1/m^2]
+
+  // Reference generation along the path.
+  double reference_accel{ 0.5 };  ///< acceleration/deceleration of the reference speed profile [m/s^2]
+  double speed_margin{ 0.97 };    ///< reference speed as a fraction of the kinematic speed limit [-]
+  double goal_tolerance{ 0.05 };  ///< reference point within this of the goal: stop and report at goal [m]
+  double projection_window{ 1.0 };   ///< how far ahead of the last progress the path is searched [m]
+
+  // Workspace constraints X (corridor from the map around the path).
+  bool workspace_enabled{ true }; ///< build the corridor when a map is available
+  double corridor_search{ 2.0 };  ///< how far each side of the path the map is searched [m]
+  double clearance_margin{ 0.05 };   ///< added to the footprint half-widths in the corridor [m]
+
+  // Safety / failure handling.
+  int max_consecutive_failures{ 5 };  ///< after this many failed solves in a row: coordinated stop [-]
+  double max_stretch{ 0.5 };      ///< |r - l| beyond this: state inconsistent, coordinated stop [m]
+
+  // Ipopt.
+  double tol{ 1.0e-4 };           ///< Ipopt tol [-]
+  double acceptable_tol{ 1.0e-3 };   ///< Ipopt acceptable_tol [-]
+  int max_iter{ 50 };             ///< Ipopt max_iter [-]
+  double max_cpu_time{ 0.02 };    ///< Ipopt max_cpu_time [s]
+  std::string mu_strategy{ "adaptive" };  ///< Ipopt mu_strategy: "adaptive" or "monotone"
+  bool warm_start{ true };        ///< warm start from the shifted previous solution (primal + multipliers)
+
+  /// Throws std::invalid_argument naming the first bad parameter.
+  void validate() const;
+};
+
+}  // namespace trolley_nmpc
+
+#endif  // TROLLEY_NMPC_NMPC_PARAMS_H
