@@ -251,20 +251,22 @@ def tracking_area():
 
 
 NARROW = dict(
-    length=24.0,
+    length=28.0,
     width=4.4,
     wall=0.2,
     first_x=6.0,    # x of the first obstacle's centre [m]
-    pitch=3.5,      # distance between consecutive obstacles along x [m]
-    depth=1.85,     # how far each obstacle reaches across the passage [m]
+    pitch=3.2,      # distance between consecutive obstacles along x [m]
+    depth=1.75,     # how far each obstacle reaches across the passage [m]
     wall_gap=0.45,  # gap between an obstacle and its wall (people pass, the assembly does not) [m]
     thick=0.7,      # obstacle extent along x [m]
+    pass_shift=0.2, # the reference route passes each gap this far from its centre toward the
+                    # obstacle's tip (the tilted stack swings out toward the wall) [m]
 )
 
 
 def narrow_space():
-    """A 24 x 5 m cluttered passage with 6 static obstacles standing alternately near the south
-    and the north wall, so the assembly has to weave (serpentine) through 1.65 m wide gaps."""
+    """A 28 x 4.4 m cluttered passage with 6 static obstacles standing alternately near the south
+    and the north wall, so the assembly has to weave (serpentine) through 1.8 m wide gaps."""
     p = NARROW
     c = Canvas(p["length"], p["width"], 0.05, 0.0, 0.0)
     c.border(p["wall"])
@@ -275,11 +277,11 @@ def narrow_space():
         if i % 2 == 0:  # from the south wall: the gap is north of it
             y0 = y_lo + p["wall_gap"]
             y1 = y0 + p["depth"]
-            gap_y = 0.5 * (y1 + y_hi)
+            gap_y = 0.5 * (y1 + y_hi) - p["pass_shift"]
         else:
             y1 = y_hi - p["wall_gap"]
             y0 = y1 - p["depth"]
-            gap_y = 0.5 * (y_lo + y0)
+            gap_y = 0.5 * (y_lo + y0) + p["pass_shift"]
         centres.append((x, gap_y))
         if i in (1, 4):  # two round obstacles (e.g. a pillar-like column of bins), the rest crates
             r = 0.5 * p["thick"]
@@ -328,12 +330,12 @@ def populated_hall():
     for x in (4.0, 9.0, 21.0, 26.0):          # benches along the north and south walls
         c.box(x, 1.0, 2.0, 0.5)
         c.box(x, 19.0, 2.0, 0.5)
-    for x, y in ((3.0, 10.0), (27.0, 10.0), (11.25, 10.0), (18.75, 10.0)):  # planters
+    for x, y in ((3.0, 10.0), (27.0, 10.0), (7.5, 10.0), (22.5, 10.0)):  # planters
         c.circle(x, y, 0.45)
     # reference route: east along the south aisle, north between the pillar columns, east along
     # the north aisle to the goal
-    rt = route((3.0, 3.5, 0.0), [("L", 6.5), ("A", 1.75, math.pi / 2), ("L", 9.0),
-                                 ("A", 1.75, -math.pi / 2), ("L", 12.5)])
+    rt = route((3.0, 3.5, 0.0), [("L", 6.5), ("A", 2.5, math.pi / 2), ("L", 8.0),
+                                 ("A", 2.5, -math.pi / 2), ("L", 11.0)])
     return c, rt
 
 
@@ -359,13 +361,13 @@ def airport_terminal():
     # --- security line: wall at y in [30, 31] ---
     c.rect(0.4, 30.0, W - 0.4, 31.0)
     c.clear_rect(118.0, 29.5, 136.0, 31.5)    # scanner hall opening
-    for k in range(10):                       # scanner lanes: 1.0 m lanes between 0.8 m machines
+    for k in range(10):                       # scanner lanes: 0.6 m (one person) between 1.2 m machines
         x0 = 118.0 + 1.8 * k
-        c.rect(x0, 27.0, x0 + 0.8, 34.0)
+        c.rect(x0, 27.0, x0 + 1.2, 34.0)
     c.rect(136.0, 27.0, 136.8, 34.0)
     c.clear_rect(142.0, 29.5, 146.0, 31.5)    # 4 m wide assisted lane (the trolleys' way)
-    c.rect(141.6, 27.0, 142.0, 34.0)          # its guide walls
-    c.rect(146.0, 27.0, 146.4, 34.0)
+    c.rect(141.6, 28.0, 142.0, 33.0)          # its guide walls
+    c.rect(146.0, 28.0, 146.4, 33.0)
     # --- airside concourse: y in [31, 48] ---
     for x in np.arange(8.0, 112.0, 12.0):    # shops along the security wall
         c.rect(x, 31.0, x + 8.0, 35.0)
@@ -385,9 +387,9 @@ def airport_terminal():
         c.rect(x0 + 8.5, 61.0, x0 + 11.5, 62.0)
     # reference route: from the check-in hall east along the entrance aisle, north through the
     # assisted security lane, west along the concourse, north into gate lounge 6
-    rt = route((60.0, 3.5, 0.0), [("L", 80.0), ("A", 4.0, math.pi / 2), ("L", 30.0),
-                                  ("A", 4.0, math.pi / 2), ("L", 26.0), ("A", 3.0, -math.pi / 2),
-                                  ("L", 6.0)])
+    rt = route((60.0, 3.5, 0.0), [("L", 80.0), ("A", 4.0, math.pi / 2), ("L", 26.5),
+                                  ("A", 4.0, math.pi / 2), ("L", 27.0), ("A", 3.0, -math.pi / 2),
+                                  ("L", 13.0)])
     return c, rt
 
 
@@ -411,7 +413,7 @@ def main():
     c, rt, gaps = narrow_space()
     maps["narrow_space"] = c
     check_route("narrow_space", c, asm, rt, problems, counts=(5, 8))
-    print("  gap centres: " + ", ".join("({:.2f}, {:.2f})".format(*g) for g in gaps))
+    print("  route passes the gaps at: " + ", ".join("({:.2f}, {:.2f})".format(*g) for g in gaps))
     c, rt = populated_hall()
     maps["populated_hall"] = c
     check_route("populated_hall", c, asm, rt, problems, counts=(5, 8))

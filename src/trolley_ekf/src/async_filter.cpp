@@ -1,0 +1,502 @@
+#include "trolley_ekf/async_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "trolley_common/assembly.h"
+
+namespace trolley
+{
+namespace ekf
+{
+namespace
+{
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string format(const char* fmt, double a, double b = 0.0)
+{
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), fmt, a, b);
+  return buf;
+}
+
+void requireFinite(double v, const char* name, bool strictly_positive)
+{
+  if (!std::isfinite(v) || (strictly_positive ? v <= 0.0 : v < 0.0))
+    throw std::invalid_argument(std::string("ekf parameter '") + name + "' must be " +
+                                (strictly_positive ? "> 0" : ">= 0") + ", got " + std::to_string(v));
+}
+
+bool isDensePositiveDefinite3(const Eigen::Matrix3d& m)
+{
+  return Eigen::LLT<Eigen::Matrix3d>(m).info() == Eigen::Success && m.diagonal().minCoeff() > 0.0;
+}
+
+bool isDensePositiveDefinite2(const Eigen::Matrix2d& m)
+{
+  return Eigen::LLT<Eigen::Matrix2d>(m).info() == Eigen::Success && m.diagonal().minCoeff() > 0.0;
+}
+
+int robotIndex(Sensor s)
+{
+  return (s == Sensor::LeaderOdom || s == Sensor::LeaderPose) ? 0 : 1;
+}
+
+bool eventBefore(double stamp_a, Sensor a, double stamp_b, Sensor b)
+{
+  return stamp_a < stamp_b || (stamp_a == stamp_b && static_cast<int>(a) < static_cast<int>(b));
+}
+
+}  // namespace
+
+const char* sensorName(Sensor s)
+{
+  switch (s)
+  {
+    case Sensor::LeaderOdom:
+      return "leader odom";
+    case Sensor::FollowerOdom:
+      return "follower odom";
+    case Sensor::LeaderPose:
+      return "leader pose";
+    case Sensor::FollowerPose:
+      return "follower pose";
+    case Sensor::Marker:
+      return "marker";
+  }
+  return "unknown";
+}
+
+const char* outcomeName(Outcome o)
+{
+  switch (o)
+  {
+    case Outcome::Accepted:
+      return "accepted";
+    case Outcome::Initialized:
+      return "initialized";
+    case Outcome::Reset:
+      return "reset";
+    case Outcome::RejectedInvalid:
+      return "rejected (invalid)";
+    case Outcome::RejectedGate:
+      return "rejected (gate)";
+    case Outcome::RejectedTooOld:
+      return "rejected (too old)";
+    case Outcome::NotReady:
+      return "not ready";
+  }
+  return "unknown";
+}
+
+void EkfParams::validate() const
+{
+  requireFinite(process.position, "process_noise/position", false);
+  requireFinite(process.yaw, "process_noise/yaw", false);
+  requireFinite(process.linear, "process_noise/linear", false);
+  requireFinite(process.linear_per_speed2, "process_noise/linear_per_speed2", false);
+  requireFinite(process.angular, "process_noise/angular", false);
+  requireFinite(process.angular_per_rate2, "process_noise/angular_per_rate2", false);
+  requireFinite(process.angular_per_speed2, "process_noise/angular_per_speed2", false);
+  requireFinite(process.no_odometry, "process_noise/no_odometry", false);
+  requireFinite(max_prediction_step, "max_prediction_step", true);
+  requireFinite(history_length, "history_length", false);
+  if (max_history_events < 1)
+    throw std::invalid_argument("ekf parameter 'max_history_events' must be >= 1, got " +
+                                std::to_string(max_history_events));
+  requireFinite(pose_gate_chi2, "pose_gate_chi2", true);
+  requireFinite(marker_gate_chi2, "marker_gate_chi2", true);
+  requireFinite(jump_distance, "jump_distance", true);
+  requireFinite(jump_yaw, "jump_yaw", true);
+  if (jump_confirmations < 1)
+    throw std::invalid_argument("ekf parameter 'jump_confirmations' must be >= 1, got " +
+                                std::to_string(jump_confirmations));
+  if (stuck_rejections < jump_confirmations)
+    throw std::invalid_argument("ekf parameter 'stuck_rejections' must be >= jump_confirmations, got " +
+                                std::to_string(stuck_rejections));
+  requireFinite(pose_timeout, "pose_timeout", true);
+  requireFinite(odom_timeout, "odom_timeout", true);
+  requireFinite(marker_timeout, "marker_timeout", true);
+  requireFinite(max_position_stddev, "max_position_stddev", true);
+  requireFinite(default_pose_stddev_xy, "default_pose_stddev_xy", true);
+  requireFinite(default_pose_stddev_yaw, "default_pose_stddev_yaw", true);
+  requireFinite(default_marker_stddev, "default_marker_stddev", true);
+  requireFinite(min_pose_stddev_xy, "min_pose_stddev_xy", false);
+  requireFinite(min_pose_stddev_yaw, "min_pose_stddev_yaw", false);
+  requireFinite(min_marker_stddev, "min_marker_stddev", false);
+  requireFinite(max_speed, "max_speed", true);
+  requireFinite(max_yaw_rate, "max_yaw_rate", true);
+}
+
+AsyncFilter::AsyncFilter(const EkfParams& params) : params_(params)
+{
+  params_.validate();
+}
+
+void AsyncFilter::reset()
+{
+  base_ = State();
+  history_.clear();
+  stats_ = {};
+}
+
+double AsyncFilter::time() const { return current().t; }
+
+int AsyncFilter::resetCount(Robot r) const { return current().resets[static_cast<int>(r)]; }
+
+const ResetRecord& AsyncFilter::lastReset() const { return current().last_reset; }
+
+AddResult AsyncFilter::addOdometry(double stamp, Robot robot, double v, double omega)
+{
+  const Sensor sensor = robot == Robot::Leader ? Sensor::LeaderOdom : Sensor::FollowerOdom;
+  SensorStats& st = stats_[static_cast<int>(sensor)];
+  ++st.received;
+  AddResult res;
+  if (!std::isfinite(stamp) || !std::isfinite(v) || !std::isfinite(omega))
+    res.reason = "non-finite odometry";
+  else if (std::abs(v) > params_.max_speed || std::abs(omega) > params_.max_yaw_rate)
+    res.reason = format("odometry out of range (v %.3g m/s, omega %.3g rad/s)", v, omega);
+  if (!res.reason.empty())
+  {
+    res.outcome = Outcome::RejectedInvalid;
+    ++st.rejected_invalid;
+    return res;
+  }
+  Event e;
+  e.stamp = stamp;
+  e.sensor = sensor;
+  e.z = Eigen::Vector3d(v, omega, 0.0);
+  return add(e);
+}
+
+AddResult AsyncFilter::addPose(double stamp, Robot robot, const Eigen::Vector3d& z, const Eigen::Matrix3d& covariance)
+{
+  const Sensor sensor = robot == Robot::Leader ? Sensor::LeaderPose : Sensor::FollowerPose;
+  SensorStats& st = stats_[static_cast<int>(sensor)];
+  ++st.received;
+  if (!std::isfinite(stamp) || !z.allFinite() || !covariance.allFinite())
+  {
+    ++st.rejected_invalid;
+    AddResult res;
+    res.outcome = Outcome::RejectedInvalid;
+    res.reason = "non-finite pose or covariance";
+    return res;
+  }
+  Event e;
+  e.stamp = stamp;
+  e.sensor = sensor;
+  e.z = z;
+  e.z(2) = wrapAngle(z(2));
+  e.R = 0.5 * (covariance + covariance.transpose());
+  if (!isDensePositiveDefinite3(e.R))
+  {
+    const double sxy = params_.default_pose_stddev_xy, syaw = params_.default_pose_stddev_yaw;
+    e.R = Eigen::Vector3d(sxy * sxy, sxy * sxy, syaw * syaw).asDiagonal();
+  }
+  const double fxy = params_.min_pose_stddev_xy * params_.min_pose_stddev_xy;
+  const double fyaw = params_.min_pose_stddev_yaw * params_.min_pose_stddev_yaw;
+  e.R(0, 0) = std::max(e.R(0, 0), fxy);
+  e.R(1, 1) = std::max(e.R(1, 1), fxy);
+  e.R(2, 2) = std::max(e.R(2, 2), fyaw);
+  return add(e);
+}
+
+AddResult AsyncFilter::addMarker(double stamp, const Eigen::Vector2d& z, const Eigen::Matrix2d& covariance)
+{
+  SensorStats& st = stats_[static_cast<int>(Sensor::Marker)];
+  ++st.received;
+  if (!std::isfinite(stamp) || !z.allFinite() || !covariance.allFinite())
+  {
+    ++st.rejected_invalid;
+    AddResult res;
+    res.outcome = Outcome::RejectedInvalid;
+    res.reason = "non-finite marker or covariance";
+    return res;
+  }
+  Event e;
+  e.stamp = stamp;
+  e.sensor = Sensor::Marker;
+  e.z.head<2>() = z;
+  Eigen::Matrix2d R = 0.5 * (covariance + covariance.transpose());
+  if (!isDensePositiveDefinite2(R))
+    R = Eigen::Matrix2d::Identity() * (params_.default_marker_stddev * params_.default_marker_stddev);
+  const double f = params_.min_marker_stddev * params_.min_marker_stddev;
+  R(0, 0) = std::max(R(0, 0), f);
+  R(1, 1) = std::max(R(1, 1), f);
+  e.R.topLeftCorner<2, 2>() = R;
+  return add(e);
+}
+
+AddResult AsyncFilter::add(const Event& e)
+{
+  SensorStats& st = stats_[static_cast<int>(e.sensor)];
+  const double newest = current().t;
+  if (e.stamp < base_.t || e.stamp < newest - params_.history_length)
+  {
+    ++st.rejected_old;
+    AddResult res;
+    res.outcome = Outcome::RejectedTooOld;
+    res.reason = format("stamp %.3f s is %.3f s older than the newest event", e.stamp, newest - e.stamp);
+    return res;
+  }
+
+  // Insertion index: after every event that sorts before or equal to e.
+  std::size_t pos = history_.size();
+  while (pos > 0 && eventBefore(e.stamp, e.sensor, history_[pos - 1].event.stamp, history_[pos - 1].event.sensor))
+    --pos;
+
+  State s = pos == 0 ? base_ : history_[pos - 1].after;
+  AddResult res = apply(s, e);
+  history_.insert(history_.begin() + static_cast<std::ptrdiff_t>(pos), Entry{ e, s });
+  if (pos + 1 < history_.size())
+  {
+    res.replayed = true;
+    ++st.replays;
+    for (std::size_t i = pos + 1; i < history_.size(); ++i)
+    {
+      apply(s, history_[i].event);
+      history_[i].after = s;
+    }
+  }
+
+  switch (res.outcome)
+  {
+    case Outcome::Accepted:
+    case Outcome::Initialized:
+    case Outcome::Reset:
+    case Outcome::NotReady:
+      ++st.accepted;
+      break;
+    case Outcome::RejectedGate:
+      ++st.rejected_gate;
+      break;
+    case Outcome::RejectedInvalid:
+      ++st.rejected_invalid;
+      break;
+    case Outcome::RejectedTooOld:
+      ++st.rejected_old;
+      break;
+  }
+  if (res.outcome != Outcome::RejectedInvalid)
+    st.last_stamp = std::max(st.last_stamp, e.stamp);
+  st.last_mahalanobis2 = res.mahalanobis2;
+  prune();
+  return res;
+}
+
+void AsyncFilter::prune()
+{
+  const double newest = current().t;
+  while (!history_.empty() &&
+         (history_.front().event.stamp < newest - params_.history_length ||
+          history_.size() > static_cast<std::size_t>(params_.max_history_events)))
+  {
+    base_ = history_.front().after;
+    history_.pop_front();
+  }
+}
+
+void AsyncFilter::predictTo(State& s, double t) const
+{
+  if (!std::isfinite(s.t))
+  {
+    s.t = t;
+    return;
+  }
+  const double dt = t - s.t;
+  if (!(dt > 0.0))
+    return;
+  const int steps = std::max(1, static_cast<int>(std::ceil(dt / params_.max_prediction_step - 1e-9)));
+  const double h = dt / steps;
+  for (int k = 0; k < steps; ++k)
+  {
+    const double tau = s.t + k * h;
+    const bool ok[2] = { tau - s.u_stamp[0] <= params_.odom_timeout, tau - s.u_stamp[1] <= params_.odom_timeout };
+    predict(s.x, s.P, s.u, h, ok, params_.process);
+  }
+  s.t = t;
+}
+
+AddResult AsyncFilter::apply(State& s, const Event& e) const
+{
+  predictTo(s, e.stamp);
+  AddResult res;
+  switch (e.sensor)
+  {
+    case Sensor::LeaderOdom:
+    case Sensor::FollowerOdom:
+    {
+      const int i = robotIndex(e.sensor);
+      s.u(2 * i) = e.z(0);
+      s.u(2 * i + 1) = e.z(1);
+      s.u_stamp[i] = e.stamp;
+      return res;
+    }
+    case Sensor::LeaderPose:
+    case Sensor::FollowerPose:
+      return applyPose(s, e);
+    case Sensor::Marker:
+    {
+      if (!s.init[0] || !s.init[1])
+      {
+        res.outcome = Outcome::NotReady;
+        res.reason = "marker before both robot poses are initialised";
+        return res;
+      }
+      const UpdateOutcome u = updateMarker(s.x, s.P, e.z.head<2>(), e.R.topLeftCorner<2, 2>(), params_.marker_gate_chi2);
+      res.mahalanobis2 = u.mahalanobis2;
+      if (u.status == UpdateStatus::Gated)
+      {
+        res.outcome = Outcome::RejectedGate;
+        res.reason = format("marker gated: d2 %.1f > %.1f", u.mahalanobis2, params_.marker_gate_chi2);
+      }
+      else if (u.status != UpdateStatus::Accepted)
+      {
+        res.outcome = Outcome::RejectedInvalid;
+        res.reason = "marker update numerically invalid";
+      }
+      return res;
+    }
+  }
+  return res;
+}
+
+AddResult AsyncFilter::applyPose(State& s, const Event& e) const
+{
+  AddResult res;
+  const int i = robotIndex(e.sensor);
+  const int o = 3 * i, other = 3 - o;
+  auto initialise = [&]() {
+    s.x.segment<3>(o) = e.z;
+    s.P.block<3, 3>(o, o) = e.R;
+    s.P.block<3, 3>(o, other).setZero();
+    s.P.block<3, 3>(other, o).setZero();
+    s.init[i] = true;
+    s.rejection_streak[i] = 0;
+  };
+  if (!s.init[i])
+  {
+    initialise();
+    res.outcome = Outcome::Initialized;
+    return res;
+  }
+  const UpdateOutcome u = updatePose(s.x, s.P, i == 0 ? Robot::Leader : Robot::Follower, e.z, e.R,
+                                     params_.pose_gate_chi2);
+  res.mahalanobis2 = u.mahalanobis2;
+  if (u.status == UpdateStatus::Accepted)
+  {
+    s.rejection_streak[i] = 0;
+    return res;
+  }
+  if (u.status != UpdateStatus::Gated)
+  {
+    res.outcome = Outcome::RejectedInvalid;
+    res.reason = std::string(sensorName(e.sensor)) + " update numerically invalid";
+    return res;
+  }
+  const Eigen::Vector3d& nu = u.innovation;
+  const double dist = std::hypot(nu(0), nu(1));
+  const bool jumped = dist > params_.jump_distance || std::abs(nu(2)) > params_.jump_yaw;
+  const Eigen::Vector3d& prev = s.streak_innovation[i];
+  const bool agrees = s.rejection_streak[i] > 0 &&
+                      std::hypot(nu(0) - prev(0), nu(1) - prev(1)) <= 0.5 * params_.jump_distance &&
+                      std::abs(wrapAngle(nu(2) - prev(2))) <= 0.5 * params_.jump_yaw;
+  s.rejection_streak[i] = agrees ? s.rejection_streak[i] + 1 : 1;
+  s.streak_innovation[i] = nu;
+  if ((jumped && s.rejection_streak[i] >= params_.jump_confirmations) ||
+      s.rejection_streak[i] >= params_.stuck_rejections)
+  {
+    initialise();
+    ++s.resets[i];
+    s.last_reset.stamp = e.stamp;
+    s.last_reset.robot = i == 0 ? Robot::Leader : Robot::Follower;
+    s.last_reset.distance = dist;
+    s.last_reset.yaw = nu(2);
+    res.outcome = Outcome::Reset;
+    res.reason = std::string(sensorName(e.sensor)) +
+                 format(jumped ? " jumped %.2f m / %.2f rad: re-initialised" :
+                                 " gated repeatedly (%.2f m / %.2f rad): re-initialised",
+                        dist, nu(2));
+    return res;
+  }
+  res.outcome = Outcome::RejectedGate;
+  res.reason = std::string(sensorName(e.sensor)) +
+               format(" gated: d2 %.1f > %.1f", u.mahalanobis2, params_.pose_gate_chi2);
+  return res;
+}
+
+Estimate AsyncFilter::estimate(double stamp) const
+{
+  State s = current();
+  if (std::isfinite(s.t) && stamp > s.t)
+    predictTo(s, stamp);
+  Estimate est;
+  est.stamp = std::isfinite(s.t) ? s.t : stamp;
+  est.x = s.x;
+  est.P = s.P;
+  est.initialized = s.init[0] && s.init[1];
+  for (int i = 0; i < 2; ++i)
+  {
+    if (est.stamp - s.u_stamp[i] <= params_.odom_timeout)
+      est.u.segment<2>(2 * i) = s.u.segment<2>(2 * i);
+  }
+  return est;
+}
+
+Health AsyncFilter::health(double now) const
+{
+  Health h;
+  h.valid = true;
+  auto note = [&h](const std::string& msg, bool fatal) {
+    if (!h.status.empty())
+      h.status += "; ";
+    h.status += msg;
+    if (fatal)
+      h.valid = false;
+  };
+  const State& cur = current();
+  for (int k = 0; k < kSensorCount; ++k)
+  {
+    const Sensor sensor = static_cast<Sensor>(k);
+    const bool is_pose = sensor == Sensor::LeaderPose || sensor == Sensor::FollowerPose;
+    const bool is_odom = sensor == Sensor::LeaderOdom || sensor == Sensor::FollowerOdom;
+    const bool required = is_pose || (is_odom && params_.odom_required) ||
+                          (sensor == Sensor::Marker && params_.marker_required);
+    const double timeout = is_pose ? params_.pose_timeout : is_odom ? params_.odom_timeout : params_.marker_timeout;
+    const SensorStats& st = stats_[k];
+    if (!st.ever_received())
+    {
+      note(std::string(sensorName(sensor)) + " never received", required);
+      continue;
+    }
+    const double age = now - st.last_stamp;
+    if (age > timeout)
+      note(std::string(sensorName(sensor)) + format(" stale %.2f s", age), required);
+  }
+  for (int i = 0; i < 2; ++i)
+  {
+    if (!cur.init[i] && stats_[2 + i].ever_received())
+      note(std::string(i == 0 ? "leader" : "follower") + " pose not initialised", true);
+  }
+  if (h.valid)
+  {
+    const Estimate est = estimate(now);
+    if (!est.x.allFinite() || !est.P.allFinite())
+      note("estimate not finite", true);
+    for (int i = 0; i < 2 && h.valid; ++i)
+    {
+      const double sd = std::sqrt(std::max(est.P(3 * i, 3 * i), est.P(3 * i + 1, 3 * i + 1)));
+      if (!(sd <= params_.max_position_stddev))
+        note(std::string(i == 0 ? "leader" : "follower") +
+                 format(" position std-dev %.3f m > %.3f m", sd, params_.max_position_stddev),
+             true);
+    }
+  }
+  return h;
+}
+
+}  // namespace ekf
+}  // namespace trolley

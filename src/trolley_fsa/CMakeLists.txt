@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.10)
+project(trolley_fsa)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra -Werror)
+
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib dynamic_reconfigure diagnostic_updater
+  actionlib_msgs visualization_msgs geometry_msgs trolley_msgs)
+
+generate_dynamic_reconfigure_options(cfg/Fsa.cfg)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES trolley_fsa_core trolley_fsa_nodelet
+  CATKIN_DEPENDS roscpp nodelet pluginlib dynamic_reconfigure diagnostic_updater actionlib_msgs
+    visualization_msgs geometry_msgs trolley_msgs)
+
+# Core: plain C++, no ROS include path, no catkin library.
+add_library(trolley_fsa_core src/behavior_selector.cpp)
+target_include_directories(trolley_fsa_core PUBLIC include)
+
+# Nodelet: adapts messages, parameters and time.
+add_library(trolley_fsa_nodelet src/fsa_nodelet.cpp)
+target_include_directories(trolley_fsa_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(trolley_fsa_nodelet trolley_fsa_core ${catkin_LIBRARIES})
+add_dependencies(trolley_fsa_nodelet ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS trolley_fsa_core trolley_fsa_nodelet
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_behavior_selector test/unit/test_behavior_selector.cpp)
+  target_link_libraries(test_behavior_selector trolley_fsa_core GTest::gtest_main)
+
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_fsa_node test/fsa.test test/fsa_node_test.cpp)
+  target_include_directories(test_fsa_node PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_fsa_node ${catkin_LIBRARIES} GTest::gtest)
+  add_dependencies(test_fsa_node ${catkin_EXPORTED_TARGETS})
+endif()

@@ -1,0 +1,566 @@
+// Unit tests of the behavior selector: one test per (mode, obstacle type) pair of the paper's FSA,
+// plus the goal, the fail-safe timeout, the border hysteresis, the dwell time and two scripted
+// pedestrian walks. Time is simulated (no clock): every step advances `t` by kDt.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "trolley_fsa/behavior_selector.h"
+
+using trolley_fsa::BehaviorSelector;
+using trolley_fsa::Decision;
+using trolley_fsa::Mode;
+using trolley_fsa::ObstacleInput;
+using trolley_fsa::SelectorInput;
+using trolley_fsa::SelectorParams;
+using trolley_fsa::Zone;
+
+namespace
+{
+constexpr double kDt = 0.1;  // behavior rate 10 Hz [s]
+constexpr std::uint8_t kPerson = 1;
+
+// The assembly: leader at the origin, follower 1.6 m behind on -x, so "ahead" is +x.
+// Obstacle positions used throughout (all within rho_max = 4 m of the leader).
+constexpr double kFrontX = 2.0, kFrontY = 0.0;  // delta = pi: O1
+constexpr double kSideX = 0.0, kSideY = 2.0;    // delta = pi/2: O2
+constexpr double kFarX = 8.0, kFarY = 0.0;      // beyond rho_max: not in O
+
+class Harness
+{
+public:
+  explicit Harness(const SelectorParams& p = SelectorParams()) : fsa(p)
+  {
+    in.have_obstacles = true;
+    in.have_state = true;
+    in.state_valid = true;
+    in.xl = 0.0;
+    in.yl = 0.0;
+    in.xf = -1.6;
+    in.yf = 0.0;
+    moving();
+  }
+
+  void moving()
+  {
+    in.v_leader = in.v_follower = 0.4;
+  }
+  void stopped()
+  {
+    in.v_leader = in.v_follower = 0.0;
+    in.omega_leader = in.omega_follower = 0.0;
+  }
+  void clearObstacles() { in.obstacles.clear(); }
+  void person(int id, double x, double y, double radius = 0.0)
+  {
+    in.obstacles.clear();
+    add(id, x, y, radius);
+  }
+  void add(int id, double x, double y, double radius = 0.0)
+  {
+    ObstacleInput o;
+    o.id = id;
+    o.classification = kPerson;
+    o.x = x;
+    o.y = y;
+    o.radius = radius;
+    in.obstacles.push_back(o);
+  }
+
+  /// One step with fresh data (obstacle and state messages stamped now).
+  Decision step()
+  {
+    in.now = t;
+    in.obstacles_stamp = t;
+    in.state_stamp = t;
+    last = fsa.update(in);
+    t += kDt;
+    return last;
+  }
+  /// Steps for `seconds`; returns the last decision.
+  Decision run(double seconds)
+  {
+    const int n = static_cast<int>(std::lround(seconds / kDt));
+    for (int i = 0; i < n; ++i)
+      step();
+    return last;
+  }
+
+  /// Drives the automaton into `m` from Navigation through the paper's transitions.
+  void enter(Mode m)
+  {
+    if (m == Mode::LIMITED_NAVIGATION)
+    {
+      person(1, kSideX, kSideY);
+      step();
+    }
+    else if (m == Mode::DECELERATION || m == Mode::WAITING)
+    {
+      person(1, kFrontX, kFrontY);
+      step();
+      if (m == Mode::WAITING)
+      {
+        stopped();
+        step();
+      }
+    }
+    ASSERT_EQ(fsa.mode(), m);
+  }
+
+  BehaviorSelector fsa;
+  SelectorInput in;
+  Decision last;
+  double t{ 100.0 };
+};
+}  // namespace
+
+// ---- geometry --------------------------------------------------------------------------------
+
+TEST(Polar, DeltaIsPiStraightAheadAndMeasuredFromTheStack)
+{
+  double rho = 0.0, delta = 0.0;
+  trolley_fsa::polar(0.0, 0.0, -1.6, 0.0, 2.0, 0.0, rho, delta);
+  EXPECT_NEAR(rho, 2.0, 1e-12);
+  EXPECT_NEAR(delta, M_PI, 1e-12);
+  trolley_fsa::polar(0.0, 0.0, -1.6, 0.0, 0.0, 2.0, rho, delta);
+  EXPECT_NEAR(delta, M_PI / 2.0, 1e-12);
+  trolley_fsa::polar(0.0, 0.0, -1.6, 0.0, 0.0, -2.0, rho, delta);
+  EXPECT_NEAR(delta, 1.5 * M_PI, 1e-12);
+  // The assembly turned by 90 deg: leader at (1, 1), follower below it: ahead is +y.
+  trolley_fsa::polar(1.0, 1.0, 1.0, -0.6, 1.0, 3.0, rho, delta);
+  EXPECT_NEAR(delta, M_PI, 1e-12);
+}
+
+TEST(Classify, PaperRegions)
+{
+  BehaviorSelector fsa;
+  EXPECT_EQ(fsa.classify(2.0, M_PI, Zone::OUTSIDE), Zone::FRONT);
+  EXPECT_EQ(fsa.classify(2.0, 2.0 * M_PI / 3.0 + 0.01, Zone::OUTSIDE), Zone::FRONT);
+  EXPECT_EQ(fsa.classify(2.0, 2.0 * M_PI / 3.0 - 0.01, Zone::OUTSIDE), Zone::SIDE);
+  EXPECT_EQ(fsa.classify(2.0, M_PI / 3.0 + 0.01, Zone::OUTSIDE), Zone::SIDE);
+  EXPECT_EQ(fsa.classify(2.0, M_PI / 3.0 - 0.01, Zone::OUTSIDE), Zone::OUTSIDE);  // behind, beside the stack end
+  EXPECT_EQ(fsa.classify(2.0, 5.0 * M_PI / 3.0 - 0.01, Zone::OUTSIDE), Zone::SIDE);
+  EXPECT_EQ(fsa.classify(0.3, M_PI, Zone::OUTSIDE), Zone::OUTSIDE);  // inside rho_min
+  EXPECT_EQ(fsa.classify(4.1, M_PI, Zone::OUTSIDE), Zone::OUTSIDE);  // beyond rho_max
+}
+
+TEST(Classify, HysteresisOnEveryBorder)
+{
+  BehaviorSelector fsa;  // hysteresis 0.2 m, 0.0873 rad
+  // Outer radius: enters at 4.0, stays until 4.2.
+  EXPECT_EQ(fsa.classify(4.1, M_PI, Zone::OUTSIDE), Zone::OUTSIDE);
+  EXPECT_EQ(fsa.classify(4.1, M_PI, Zone::FRONT), Zone::FRONT);
+  EXPECT_EQ(fsa.classify(4.25, M_PI, Zone::FRONT), Zone::OUTSIDE);
+  // Front/side border at 2pi/3: a front obstacle stays front 5 deg beyond it.
+  const double border = 2.0 * M_PI / 3.0;
+  EXPECT_EQ(fsa.classify(2.0, border - 0.05, Zone::FRONT), Zone::FRONT);
+  EXPECT_EQ(fsa.classify(2.0, border - 0.05, Zone::SIDE), Zone::SIDE);
+  EXPECT_EQ(fsa.classify(2.0, border - 0.1, Zone::FRONT), Zone::SIDE);
+  // ROI angular border at pi/3.
+  EXPECT_EQ(fsa.classify(2.0, M_PI / 3.0 - 0.05, Zone::SIDE), Zone::SIDE);
+  EXPECT_EQ(fsa.classify(2.0, M_PI / 3.0 - 0.05, Zone::OUTSIDE), Zone::OUTSIDE);
+}
+
+TEST(Params, ValidateNamesTheParameter)
+{
+  SelectorParams p;
+  EXPECT_NO_THROW(p.validate());
+  p.rho_max = 0.2;
+  try
+  {
+    p.validate();
+    FAIL() << "expected std::invalid_argument";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("rho_max"), std::string::npos) << e.what();
+  }
+  p = SelectorParams();
+  p.limited_speed_scale = std::nan("");
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = SelectorParams();
+  p.front_delta_min = 0.5;  // front wider than the ROI
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  BehaviorSelector fsa;
+  p.obstacle_timeout = -1.0;
+  EXPECT_THROW(fsa.setParams(p), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(fsa.params().obstacle_timeout, SelectorParams().obstacle_timeout);  // old ones kept
+}
+
+// ---- (mode, obstacle type) pairs ------------------------------------------------------------
+
+TEST(Navigation, NothingInRoiStaysNavigationAtFullSpeed)
+{
+  Harness h;
+  h.person(1, kFarX, kFarY);
+  const Decision d = h.run(3.0);
+  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  EXPECT_DOUBLE_EQ(d.speed_scale, 1.0);
+  EXPECT_FALSE(d.hold);
+  EXPECT_EQ(d.obstacle_id, -1);
+}
+
+TEST(Navigation, SideObstacleGivesLimitedNavigation)
+{
+  Harness h;
+  h.step();
+  h.person(7, kSideX, kSideY);
+  const Decision d = h.step();
+  EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(d.transition, 4);
+  EXPECT_DOUBLE_EQ(d.speed_scale, 0.5);
+  EXPECT_FALSE(d.hold);
+  EXPECT_EQ(d.obstacle_id, 7);
+  EXPECT_NE(d.reason.find("person 7 beside"), std::string::npos) << d.reason;
+}
+
+TEST(Navigation, FrontObstacleGivesDecelerationAtOnce)
+{
+  Harness h;
+  h.step();
+  h.person(3, kFrontX, kFrontY);
+  const Decision d = h.step();
+  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.transition, 3);
+  EXPECT_TRUE(d.hold);
+  EXPECT_EQ(d.obstacle_id, 3);
+  EXPECT_NE(d.reason.find("person 3 in front at 2.0 m"), std::string::npos) << d.reason;
+}
+
+TEST(LimitedNavigation, ClearRoiReturnsToNavigationAfterDwell)
+{
+  Harness h;
+  h.enter(Mode::LIMITED_NAVIGATION);
+  h.person(1, kFarX, kFarY);
+  h.run(0.5);  // < min_dwell (1 s) since entering Limited
+  EXPECT_EQ(h.fsa.mode(), Mode::LIMITED_NAVIGATION);
+  const Decision d = h.run(0.7);
+  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  EXPECT_DOUBLE_EQ(d.speed_scale, 1.0);
+}
+
+TEST(LimitedNavigation, SideObstacleKeepsLimited)
+{
+  Harness h;
+  h.enter(Mode::LIMITED_NAVIGATION);
+  const Decision d = h.run(5.0);
+  EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION);
+  EXPECT_DOUBLE_EQ(d.speed_scale, 0.5);
+}
+
+TEST(LimitedNavigation, FrontObstacleGivesDeceleration)
+{
+  Harness h;
+  h.enter(Mode::LIMITED_NAVIGATION);
+  h.person(1, kFrontX, kFrontY);  // the same person steps in front
+  const Decision d = h.step();
+  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.transition, 5);
+  // The ramp starts from Limited's speed scale.
+  EXPECT_LE(d.speed_scale, 0.5);
+}
+
+TEST(Deceleration, ClearRoiBeforeTheStopReturnsToNavigationAfterDwell)
+{
+  Harness h;
+  h.enter(Mode::DECELERATION);
+  h.person(1, kFarX, kFarY);
+  h.run(0.5);
+  EXPECT_EQ(h.fsa.mode(), Mode::DECELERATION);
+  const Decision d = h.run(0.7);
+  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  EXPECT_EQ(d.transition, 8);
+}
+
+TEST(Deceleration, SideObstacleBeforeTheStopGivesLimitedAfterDwell)
+{
+  Harness h;
+  h.enter(Mode::DECELERATION);
+  h.person(1, kSideX, kSideY);
+  h.run(0.5);
+  EXPECT_EQ(h.fsa.mode(), Mode::DECELERATION);
+  const Decision d = h.run(0.7);
+  EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(d.transition, 9);
+}
+
+TEST(Deceleration, FrontObstacleRampsDownThenWaitsWhenStopped)
+{
+  Harness h;
+  h.enter(Mode::DECELERATION);
+  Decision d = h.run(0.5);
+  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_GT(d.speed_scale, 0.0);
+  EXPECT_LT(d.speed_scale, 1.0);
+  d = h.run(1.0);
+  EXPECT_EQ(d.mode, Mode::DECELERATION);  // still moving: stays
+  EXPECT_DOUBLE_EQ(d.speed_scale, 0.0);
+  EXPECT_TRUE(d.hold);
+  h.stopped();
+  d = h.step();
+  EXPECT_EQ(d.mode, Mode::WAITING);
+  EXPECT_EQ(d.transition, 7);
+  EXPECT_TRUE(d.hold);
+  EXPECT_DOUBLE_EQ(d.speed_scale, 0.0);
+}
+
+TEST(Waiting, ClearRoiResumesOnlyAfterClearTime)
+{
+  Harness h;
+  h.enter(Mode::WAITING);
+  h.run(3.0);
+  h.person(1, kFarX, kFarY);
+  h.run(1.5);  // < clear_time (2 s)
+  EXPECT_EQ(h.fsa.mode(), Mode::WAITING);
+  const Decision d = h.run(0.7);
+  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  EXPECT_EQ(d.transition, 10);
+}
+
+TEST(Waiting, SideObstacleResumesInLimitedAfterClearTime)
+{
+  Harness h;
+  h.enter(Mode::WAITING);
+  h.person(1, kSideX, kSideY);
+  h.run(1.5);
+  EXPECT_EQ(h.fsa.mode(), Mode::WAITING);
+  const Decision d = h.run(0.7);
+  EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(d.transition, 11);
+}
+
+TEST(Waiting, FrontObstacleKeepsWaiting)
+{
+  Harness h;
+  h.enter(Mode::WAITING);
+  const Decision d = h.run(10.0);
+  EXPECT_EQ(d.mode, Mode::WAITING);
+  EXPECT_TRUE(d.hold);
+  EXPECT_EQ(d.obstacle_id, 1);
+}
+
+// ---- goal -----------------------------------------------------------------------------------
+
+TEST(Goal, EveryModeEndsInWaitingAtTheGoal)
+{
+  for (Mode m : { Mode::NAVIGATION, Mode::LIMITED_NAVIGATION, Mode::DECELERATION, Mode::WAITING })
+  {
+    Harness h;
+    h.enter(m);
+    h.in.at_goal = true;
+    const Decision d = h.step();
+    EXPECT_EQ(d.mode, Mode::WAITING) << trolley_fsa::modeName(m);
+    EXPECT_TRUE(d.hold);
+    EXPECT_NE(d.reason.find("at goal"), std::string::npos) << d.reason;
+  }
+}
+
+TEST(Goal, StaysWaitingAtGoalAndLeavesOnANewGoal)
+{
+  Harness h;
+  h.clearObstacles();
+  h.in.at_goal = true;
+  h.run(5.0);
+  EXPECT_EQ(h.fsa.mode(), Mode::WAITING);  // a clear area does not resume at the goal
+  h.in.at_goal = false;                    // new ACTIVE goal
+  h.step();
+  EXPECT_EQ(h.fsa.mode(), Mode::NAVIGATION);  // the area has long been clear
+}
+
+// ---- fail-safe --------------------------------------------------------------------------------
+
+TEST(FailSafe, StaleObstacleDataIsTreatedAsBlocked)
+{
+  Harness h;
+  h.clearObstacles();
+  h.run(1.0);
+  ASSERT_EQ(h.fsa.mode(), Mode::NAVIGATION);
+  const double last_msg = h.t;
+  h.step();
+  // No new obstacle message: advance time without refreshing the stamp.
+  Decision d;
+  for (int i = 0; i < 4; ++i)  // 0.4 s < timeout 0.5 s
+  {
+    h.in.now = h.t;
+    h.in.state_stamp = h.t;
+    h.in.obstacles_stamp = last_msg;
+    d = h.fsa.update(h.in);
+    h.t += kDt;
+  }
+  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  for (int i = 0; i < 3; ++i)
+  {
+    h.in.now = h.t;
+    h.in.state_stamp = h.t;
+    h.in.obstacles_stamp = last_msg;
+    d = h.fsa.update(h.in);
+    h.t += kDt;
+  }
+  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_TRUE(d.hold);
+  EXPECT_NE(d.reason.find("stale"), std::string::npos) << d.reason;
+}
+
+TEST(FailSafe, NoDataOrInvalidStateIsBlocked)
+{
+  {
+    BehaviorSelector fsa;
+    SelectorInput in;  // nothing received yet
+    in.now = 1.0;
+    const Decision d = fsa.update(in);
+    EXPECT_EQ(d.mode, Mode::DECELERATION);
+    EXPECT_NE(d.reason.find("no obstacle data"), std::string::npos) << d.reason;
+  }
+  {
+    Harness h;
+    h.clearObstacles();
+    h.in.state_valid = false;
+    h.in.state_status = "leader pose stale 0.6 s";
+    const Decision d = h.step();
+    EXPECT_EQ(d.mode, Mode::DECELERATION);
+    EXPECT_NE(d.reason.find("leader pose stale"), std::string::npos) << d.reason;
+  }
+  {
+    Harness h;
+    h.clearObstacles();
+    h.in.xl = std::nan("");
+    EXPECT_EQ(h.step().mode, Mode::DECELERATION);
+  }
+}
+
+TEST(FailSafe, NonFiniteObstaclesAndStaticOnesAreIgnored)
+{
+  Harness h;
+  h.person(1, std::nan(""), 0.0);
+  h.add(2, kFrontX, kFrontY);
+  h.in.obstacles.back().classification = 2;  // CLASS_STATIC: the planner's business
+  const Decision d = h.run(1.0);
+  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+}
+
+TEST(Roi, ObstacleRadiusCountsTowardRho)
+{
+  Harness h;
+  h.person(1, 4.3, 0.0, 0.4);  // centre beyond rho_max, edge at 3.9 m inside
+  EXPECT_EQ(h.step().mode, Mode::DECELERATION);
+}
+
+// ---- hysteresis and dwell -------------------------------------------------------------------
+
+TEST(Hysteresis, PersonStandingOnTheOuterBorderDoesNotChatter)
+{
+  Harness h;
+  int changes = 0;
+  Mode prev = h.fsa.mode();
+  for (int i = 0; i < 100; ++i)  // 10 s, jitter of +-0.1 m around rho_max on the side
+  {
+    const double r = 4.0 + ((i % 2) ? 0.1 : -0.1);
+    h.person(5, 0.0, r);
+    const Decision d = h.step();
+    if (d.mode != prev)
+      ++changes;
+    prev = d.mode;
+  }
+  EXPECT_EQ(changes, 1);  // Navigation -> Limited once, then steady
+  EXPECT_EQ(prev, Mode::LIMITED_NAVIGATION);
+}
+
+TEST(Hysteresis, PersonOnTheFrontSideBorderDoesNotChatter)
+{
+  Harness h;
+  int changes = 0;
+  Mode prev = h.fsa.mode();
+  const double border = 2.0 * M_PI / 3.0;
+  for (int i = 0; i < 100; ++i)  // +-2 deg jitter around the front/side border
+  {
+    const double delta = border + ((i % 2) ? -0.035 : 0.035);
+    // delta measured from -x (toward the follower): point = 2 m at angle (pi + delta) in the map.
+    h.person(5, 2.0 * std::cos(M_PI + delta), 2.0 * std::sin(M_PI + delta));
+    const Decision d = h.step();
+    if (d.mode != prev)
+      ++changes;
+    prev = d.mode;
+  }
+  EXPECT_EQ(changes, 1);  // Navigation -> Deceleration once (first sample in front), then steady
+  EXPECT_EQ(prev, Mode::DECELERATION);
+}
+
+TEST(Dwell, FlickeringDetectionIsBoundedByDwellTime)
+{
+  SelectorParams p;
+  p.hysteresis_rho = 0.0;  // no hysteresis: only the dwell time protects
+  p.hysteresis_delta = 0.0;
+  Harness h(p);
+  int changes = 0;
+  Mode prev = h.fsa.mode();
+  for (int i = 0; i < 100; ++i)  // a side detection that flickers at 5 Hz for 10 s
+  {
+    if (i % 2)
+      h.person(5, kSideX, kSideY);
+    else
+      h.clearObstacles();
+    const Decision d = h.step();
+    if (d.mode != prev)
+      ++changes;
+    prev = d.mode;
+  }
+  // Without the dwell it would change 100 times; with min_dwell = 1 s at most 2 changes per ~1.1 s.
+  EXPECT_LE(changes, 20);
+  EXPECT_GE(changes, 2);
+}
+
+// ---- scripted pedestrians ---------------------------------------------------------------------
+
+TEST(Scenario, PedestrianCrossingInFront)
+{
+  // The assembly drives along +x at 0.4 m/s; a person crosses its path 3 m ahead from y = -5 to
+  // y = +5 at 1 m/s. Expected: Navigation -> Deceleration -> Waiting -> Navigation.
+  Harness h;
+  std::vector<Mode> seen{ h.fsa.mode() };
+  double speed = 0.4;
+  for (int i = 0; i < 200; ++i)
+  {
+    const double tt = i * kDt;
+    const double py = -5.0 + 1.0 * tt;
+    if (py < 6.0)
+      h.person(9, 3.0, py);
+    else
+      h.clearObstacles();
+    h.in.v_leader = h.in.v_follower = speed;
+    const Decision d = h.step();
+    // The robots follow the behavior: slow down with 0.4 m/s^2 while holding, resume otherwise.
+    speed = d.hold ? std::max(0.0, speed - 0.04) : std::min(0.4 * d.speed_scale, speed + 0.04);
+    if (d.mode != seen.back())
+      seen.push_back(d.mode);
+  }
+  // The line x = 3 m meets the ROI's outer circle (4 m) 41 deg off the heading: the person enters O1
+  // directly and leaves it the same way.
+  const std::vector<Mode> expected{ Mode::NAVIGATION, Mode::DECELERATION, Mode::WAITING, Mode::NAVIGATION };
+  std::string got;
+  for (Mode m : seen)
+    got += std::string(trolley_fsa::modeName(m)) + " ";
+  EXPECT_EQ(seen, expected) << got;
+}
+
+TEST(Scenario, PedestrianWalkingAlongTheSide)
+{
+  // A person walks past the assembly on its left, 1.5 m from the stack axis, from behind the
+  // follower to past the leader's side at 1 m/s: Navigation -> Limited -> Navigation, never a stop.
+  Harness h;
+  std::vector<Mode> seen{ h.fsa.mode() };
+  for (int i = 0; i < 120; ++i)
+  {
+    const double px = -6.0 + 1.0 * i * kDt;  // the person stays beside, x <= 0.8 m
+    if (px <= 0.8)
+      h.person(4, px, 1.5);
+    else  // then turns away to the left
+      h.person(4, 0.8, 1.5 + (px - 0.8));
+    const Decision d = h.step();
+    EXPECT_FALSE(d.hold) << "at step " << i << ": " << d.reason;
+    if (d.mode != seen.back())
+      seen.push_back(d.mode);
+  }
+  const std::vector<Mode> expected{ Mode::NAVIGATION, Mode::LIMITED_NAVIGATION, Mode::NAVIGATION };
+  EXPECT_EQ(seen, expected);
+}

@@ -1,0 +1,93 @@
+#ifndef TROLLEY_NMPC_NMPC_PROBLEM_H
+#define TROLLEY_NMPC_NMPC_PROBLEM_H
+
+/// @file nmpc_problem.h
+/// Data of one NMPC solve (paper eq. 5) and the layout of its multiple-shooting transcription.
+///
+/// Decision variables z (n = 11 T, or 12 T with workspace constraints):
+///   x_1 .. x_T   (6 each: xL yL thL xF yF thF)  -- x_0 = x_init is substituted (eq. 5c)
+///   u_0 .. u_{T-1} (4 each: vL wL vF wF)
+///   eps_1 .. eps_T  (distance slack, eps_k >= 0)
+///   s_1 .. s_T      (workspace slack, s_k >= 0; only with workspace constraints)
+/// Constraints g (m = 12 T, or 18 T):
+///   dynamics  x_{k+1} - x_k - dt G(x_k) u_k = 0,               k = 0..T-1   (eq. 5b, 1)
+///   distance  r_k - eps_k <= l,  r_k + eps_k >= l,               k = 1..T     (eq. 5d)
+///   rate      -du <= u_k - u_{k-1} <= du (u_{-1} = last applied), k = 0..T-1  (eq. 5f)
+///   workspace a_j . p_j(x_k) - s_k <= b_j, 6 half-planes per stage (leader, follower, stack
+///             midpoint; left and right side of the path corridor), k = 1..T  (eq. 5e)
+/// Objective: sum_{k=0}^{T-1} |u_k|^2_R
+///   + sum_{k=1}^{T} [ q^L |pL_k - pL_ref,k|^2 + q^F |pF_k - pF_ref,k|^2 + lambda_r (r_k^2 - l^2)^2
+///                     + lambda_phi (phi^F_k)^2 + w eps_k^2 + w_s s_k^2 ]
+///   + P^L |pL_T - pL_ref,T|^2 + P^F |pF_T - pF_ref,T|^2                  (eq. 6, 8 + per-stage terms)
+/// The stage terms of the paper at k = 0 depend on x_0 only and are constant, so they are dropped.
+
+#include <array>
+#include <vector>
+
+namespace trolley_nmpc
+{
+
+using State = std::array<double, 6>;  ///< [xL yL thL xF yF thF] [m, m, rad, m, m, rad]
+using Input = std::array<double, 4>;  ///< [vL wL vF wF] [m/s, rad/s, m/s, rad/s]
+
+/// Per-stage position references of both robots (eq. 7 applied to the stage's path point) [m].
+struct StageReference
+{
+  double xL{ 0.0 }, yL{ 0.0 }, xF{ 0.0 }, yF{ 0.0 };
+};
+
+/// Half-plane ax * x + ay * y <= b on one point (leader, follower or stack midpoint) [-, -, m].
+struct HalfPlane
+{
+  double ax{ 0.0 }, ay{ 0.0 }, b{ 1.0e3 };
+};
+
+/// Cost weights (see nmpc_params.h for units).
+struct Weights
+{
+  double p_leader{ 0.0 }, p_follower{ 0.0 }, q_leader{ 0.0 }, q_follower{ 0.0 };
+  double lambda_r{ 0.0 }, lambda_phi{ 0.0 }, r_v{ 0.0 }, r_w{ 0.0 }, w_eps{ 0.0 }, w_workspace{ 0.0 };
+};
+
+/// Everything one solve needs. Sizes: refs, v_max_*, halfplanes have `horizon` entries (stage k at k-1
+/// for refs/halfplanes, at k for the input bounds).
+struct NmpcProblem
+{
+  int horizon{ 20 };     ///< T [-]
+  double dt{ 0.1 };      ///< [s]
+  double l{ 1.5929 };    ///< nominal rotation-centre distance [m]
+  State x0{};            ///< x_init
+  Input u_prev{};        ///< last applied command
+  std::vector<double> v_max_leader;    ///< per-stage |vL| bound [m/s]
+  std::vector<double> v_max_follower;  ///< per-stage |vF| bound [m/s]
+  double w_max_leader{ 1.0 }, w_max_follower{ 1.0 };  ///< [rad/s]
+  Input du_first{};      ///< bound on |u_0 - u_prev| [m/s, rad/s, m/s, rad/s]
+  Input du{};            ///< bound on |u_k - u_{k-1}|, k >= 1
+  Weights weights;
+  std::vector<StageReference> refs;
+  bool workspace{ false };                        ///< include the workspace constraints (structure)
+  std::vector<std::array<HalfPlane, 6>> halfplanes;  ///< [k-1][point * 2 + side]
+
+  // Layout (see file comment). k is the stage index of the paper.
+  int numVariables() const { return (workspace ? 12 : 11) * horizon; }
+  int numConstraints() const { return (workspace ? 18 : 12) * horizon; }
+  int ix(int k, int j) const { return (k - 1) * 6 + j; }          ///< x_k[j], k = 1..T
+  int iu(int k, int j) const { return 6 * horizon + 4 * k + j; }  ///< u_k[j], k = 0..T-1
+  int ie(int k) const { return 10 * horizon + k - 1; }            ///< eps_k, k = 1..T
+  int is(int k) const { return 11 * horizon + k - 1; }            ///< s_k, k = 1..T
+  int cDyn(int k, int j) const { return 6 * k + j; }
+  int cDist(int k, int side) const { return 6 * horizon + 2 * (k - 1) + side; }
+  int cRate(int k, int j) const { return 8 * horizon + 4 * k + j; }
+  int cWork(int k, int p) const { return 12 * horizon + 6 * (k - 1) + p; }
+
+  /// True when sizes are consistent (refs, bounds, halfplanes) and every number is finite.
+  bool consistent() const;
+};
+
+/// Bearing of the follower to the stack axis phi^F = thF - atan2(yL - yF, xL - xF) (eq. 4), computed
+/// as atan2 of the rotated axis so that it is smooth for |phi^F| < pi [rad].
+double followerBearing(const double* x6);
+
+}  // namespace trolley_nmpc
+
+#endif  // TROLLEY_NMPC_NMPC_PROBLEM_H

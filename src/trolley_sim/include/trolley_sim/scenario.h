@@ -1,0 +1,98 @@
+#ifndef TROLLEY_SIM_SCENARIO_H
+#define TROLLEY_SIM_SCENARIO_H
+
+/// @file scenario.h
+/// A simulation scenario (config/scenarios/*.yaml): map, trolleys, start and goal of the
+/// assembly reference point, speed limits, people and injected faults (no ROS).
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "trolley_sim/world.h"
+
+namespace trolley_sim
+{
+
+/// Planar pose [m, m, rad].
+struct Pose2
+{
+  double x{ 0.0 };
+  double y{ 0.0 };
+  double yaw{ 0.0 };
+};
+
+/// People walking a route (cyclically: after the last waypoint back to the first).
+struct PersonGroup
+{
+  int count{ 1 };                ///< people on this route
+  std::vector<Vec2> route;       ///< waypoints in the map frame [m] (>= 2)
+  double speed{ 1.0 };           ///< desired walking speed [m/s]
+  double speed_sigma{ 0.1 };     ///< per-person spread of the desired speed [m/s]
+  double spacing{ 2.0 };         ///< distance between consecutive people along the route [m]
+  double start_offset{ 0.0 };    ///< arc length along the route where the first person starts [m]
+};
+
+/// A fault injected at a given sim time.
+struct Fault
+{
+  enum class Type
+  {
+    LocalizationJump,     ///< localization of `robot` offset by (dx, dy, dyaw) for `duration`
+    LocalizationDropout,  ///< no localization of `robot` for `duration`
+    LidarDropout,         ///< no LiDAR scans of `robot` for `duration`
+    SlipBurst             ///< slip noise of `robot` multiplied by `factor` for `duration`
+  };
+  Type type{ Type::LocalizationJump };
+  std::string robot{ "leader" };  ///< "leader" or "follower"
+  double time{ 0.0 };             ///< start, sim time since the scenario start [s]
+  double duration{ 1.0 };         ///< [s]; 0 = until the end
+  double dx{ 0.0 };               ///< [m]
+  double dy{ 0.0 };               ///< [m]
+  double dyaw{ 0.0 };             ///< [rad]
+  double factor{ 5.0 };           ///< slip multiplier [-]
+};
+
+/// Speed limits the scenario asks of the motion planner (the paper's per-experiment values).
+struct SpeedLimits
+{
+  double leader_v_max{ 0.6 };     ///< [m/s]
+  double follower_v_max{ 0.7 };   ///< [m/s]
+  double w_max{ 1.0 };            ///< [rad/s]
+  double a_max{ 0.5 };            ///< [m/s^2]
+  double alpha_max{ 1.0 };        ///< [rad/s^2]
+};
+
+struct Scenario
+{
+  std::string name{ "unnamed" };
+  std::string map;                ///< map YAML, relative to the workspace's maps/ [-]
+  int trolley_count{ 3 };         ///< must match /trolley/assembly/trolley_count
+  Pose2 start;                    ///< assembly reference point at t = 0 [m, m, rad]
+  Pose2 goal;                     ///< goal of the reference point [m, m, rad]
+  SpeedLimits limits;
+  unsigned int seed{ 1 };         ///< seeds every random process of the run
+  double duration{ 120.0 };       ///< suggested run length [s]
+  std::vector<PersonGroup> people;
+  std::vector<Fault> faults;
+
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+/// Error loading a scenario file; what() names the file and the field.
+class ScenarioError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parses a scenario YAML file (top-level key `scenario`). Throws ScenarioError.
+Scenario loadScenario(const std::string& path);
+
+/// Parses scenario YAML text; `source` names it in error messages. Throws ScenarioError.
+Scenario parseScenario(const std::string& yaml_text, const std::string& source = "<string>");
+
+}  // namespace trolley_sim
+
+#endif  // TROLLEY_SIM_SCENARIO_H

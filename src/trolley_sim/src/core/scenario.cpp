@@ -1,0 +1,209 @@
+#include "trolley_sim/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace trolley_sim
+{
+
+namespace
+{
+template <typename T>
+T get(const YAML::Node& n, const char* key, const T& fallback, const std::string& where)
+{
+  const YAML::Node v = n[key];
+  if (!v)
+    return fallback;
+  try
+  {
+    return v.as<T>();
+  }
+  catch (const YAML::Exception& e)
+  {
+    throw ScenarioError(where + ": field '" + key + "' has a bad value (" + e.what() + ")");
+  }
+}
+
+Pose2 getPose(const YAML::Node& n, const char* key, const std::string& where)
+{
+  const YAML::Node p = n[key];
+  if (!p || !p.IsMap())
+    throw ScenarioError(where + ": field '" + key + "' (a map {x, y, yaw}) is missing");
+  Pose2 out;
+  const std::string w = where + "/" + key;
+  out.x = get<double>(p, "x", 0.0, w);
+  out.y = get<double>(p, "y", 0.0, w);
+  out.yaw = get<double>(p, "yaw", 0.0, w);
+  return out;
+}
+
+Fault::Type faultType(const std::string& s, const std::string& where)
+{
+  if (s == "localization_jump")
+    return Fault::Type::LocalizationJump;
+  if (s == "localization_dropout")
+    return Fault::Type::LocalizationDropout;
+  if (s == "lidar_dropout")
+    return Fault::Type::LidarDropout;
+  if (s == "slip_burst")
+    return Fault::Type::SlipBurst;
+  throw ScenarioError(where + ": field 'type' = '" + s +
+                      "' is not one of localization_jump, localization_dropout, lidar_dropout, slip_burst");
+}
+}  // namespace
+
+void Scenario::validate() const
+{
+  auto finite = [](double v) { return std::isfinite(v); };
+  if (trolley_count < 1)
+    throw std::invalid_argument("scenario field 'trolley_count' must be >= 1");
+  for (double v : { start.x, start.y, start.yaw, goal.x, goal.y, goal.yaw })
+    if (!finite(v))
+      throw std::invalid_argument("scenario fields 'start'/'goal' must be finite");
+  for (double v : { limits.leader_v_max, limits.follower_v_max, limits.w_max, limits.a_max, limits.alpha_max })
+    if (!finite(v) || v <= 0.0)
+      throw std::invalid_argument("scenario field 'speed_limits' must hold positive values");
+  if (!finite(duration) || duration <= 0.0)
+    throw std::invalid_argument("scenario field 'duration' must be > 0");
+  for (std::size_t i = 0; i < people.size(); ++i)
+  {
+    const PersonGroup& g = people[i];
+    const std::string w = "scenario field 'people[" + std::to_string(i) + "]";
+    if (g.count < 0)
+      throw std::invalid_argument(w + ".count' must be >= 0");
+    if (g.count > 0 && g.route.size() < 2)
+      throw std::invalid_argument(w + ".route' needs at least 2 waypoints");
+    if (!finite(g.speed) || g.speed <= 0.0 || !finite(g.speed_sigma) || g.speed_sigma < 0.0)
+      throw std::invalid_argument(w + ".speed' must be > 0 (speed_sigma >= 0)");
+    if (!finite(g.spacing) || g.spacing < 0.0 || !finite(g.start_offset))
+      throw std::invalid_argument(w + ".spacing' must be >= 0");
+    for (const Vec2& p : g.route)
+      if (!finite(p.x) || !finite(p.y))
+        throw std::invalid_argument(w + ".route' has a non-finite waypoint");
+  }
+  for (std::size_t i = 0; i < faults.size(); ++i)
+  {
+    const Fault& f = faults[i];
+    const std::string w = "scenario field 'faults[" + std::to_string(i) + "]";
+    if (f.robot != "leader" && f.robot != "follower")
+      throw std::invalid_argument(w + ".robot' must be leader or follower, got '" + f.robot + "'");
+    if (!finite(f.time) || f.time < 0.0 || !finite(f.duration) || f.duration < 0.0)
+      throw std::invalid_argument(w + ".time/duration' must be >= 0");
+    if (!finite(f.dx) || !finite(f.dy) || !finite(f.dyaw) || !finite(f.factor) || f.factor < 0.0)
+      throw std::invalid_argument(w + "' has a non-finite offset or a negative factor");
+  }
+}
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& source)
+{
+  YAML::Node root;
+  try
+  {
+    root = YAML::Load(yaml_text);
+  }
+  catch (const YAML::Exception& e)
+  {
+    throw ScenarioError(source + ": not valid YAML (" + e.what() + ")");
+  }
+  const YAML::Node s = root["scenario"];
+  if (!s || !s.IsMap())
+    throw ScenarioError(source + ": top-level key 'scenario' is missing");
+  const std::string w = source + ": scenario";
+  Scenario out;
+  out.name = get<std::string>(s, "name", out.name, w);
+  out.map = get<std::string>(s, "map", "", w);
+  if (out.map.empty())
+    throw ScenarioError(w + ": field 'map' is missing");
+  out.trolley_count = get<int>(s, "trolley_count", out.trolley_count, w);
+  out.start = getPose(s, "start", w);
+  out.goal = getPose(s, "goal", w);
+  out.seed = get<unsigned int>(s, "seed", out.seed, w);
+  out.duration = get<double>(s, "duration", out.duration, w);
+  if (const YAML::Node l = s["speed_limits"])
+  {
+    const std::string wl = w + "/speed_limits";
+    out.limits.leader_v_max = get<double>(l, "leader_v_max", out.limits.leader_v_max, wl);
+    out.limits.follower_v_max = get<double>(l, "follower_v_max", out.limits.follower_v_max, wl);
+    out.limits.w_max = get<double>(l, "w_max", out.limits.w_max, wl);
+    out.limits.a_max = get<double>(l, "a_max", out.limits.a_max, wl);
+    out.limits.alpha_max = get<double>(l, "alpha_max", out.limits.alpha_max, wl);
+  }
+  if (const YAML::Node people = s["people"])
+  {
+    if (!people.IsSequence())
+      throw ScenarioError(w + ": field 'people' must be a list");
+    for (std::size_t i = 0; i < people.size(); ++i)
+    {
+      const YAML::Node g = people[i];
+      const std::string wg = w + "/people[" + std::to_string(i) + "]";
+      PersonGroup pg;
+      pg.count = get<int>(g, "count", pg.count, wg);
+      pg.speed = get<double>(g, "speed", pg.speed, wg);
+      pg.speed_sigma = get<double>(g, "speed_sigma", pg.speed_sigma, wg);
+      pg.spacing = get<double>(g, "spacing", pg.spacing, wg);
+      pg.start_offset = get<double>(g, "start_offset", pg.start_offset, wg);
+      const YAML::Node r = g["route"];
+      if (!r || !r.IsSequence())
+        throw ScenarioError(wg + ": field 'route' (a list of [x, y]) is missing");
+      for (std::size_t k = 0; k < r.size(); ++k)
+      {
+        std::vector<double> xy;
+        try
+        {
+          xy = r[k].as<std::vector<double>>();
+        }
+        catch (const YAML::Exception&)
+        {
+        }
+        if (xy.size() != 2)
+          throw ScenarioError(wg + ": field 'route[" + std::to_string(k) + "]' must be [x, y]");
+        pg.route.push_back({ xy[0], xy[1] });
+      }
+      out.people.push_back(pg);
+    }
+  }
+  if (const YAML::Node faults = s["faults"])
+  {
+    if (!faults.IsSequence())
+      throw ScenarioError(w + ": field 'faults' must be a list");
+    for (std::size_t i = 0; i < faults.size(); ++i)
+    {
+      const YAML::Node f = faults[i];
+      const std::string wf = w + "/faults[" + std::to_string(i) + "]";
+      Fault ft;
+      ft.type = faultType(get<std::string>(f, "type", "", wf), wf);
+      ft.robot = get<std::string>(f, "robot", ft.robot, wf);
+      ft.time = get<double>(f, "time", ft.time, wf);
+      ft.duration = get<double>(f, "duration", ft.duration, wf);
+      ft.dx = get<double>(f, "dx", ft.dx, wf);
+      ft.dy = get<double>(f, "dy", ft.dy, wf);
+      ft.dyaw = get<double>(f, "dyaw", ft.dyaw, wf);
+      ft.factor = get<double>(f, "factor", ft.factor, wf);
+      out.faults.push_back(ft);
+    }
+  }
+  try
+  {
+    out.validate();
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw ScenarioError(source + ": " + e.what());
+  }
+  return out;
+}
+
+Scenario loadScenario(const std::string& path)
+{
+  std::ifstream in(path);
+  if (!in)
+    throw ScenarioError(path + ": cannot open the scenario file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseScenario(ss.str(), path);
+}
+
+}  // namespace trolley_sim
