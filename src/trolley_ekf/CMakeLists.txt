@@ -18,7 +18,7 @@ catkin_package(
 
 # Core: Eigen + the header-only geometry of trolley_common (wrapAngle); no ROS, no catkin libraries.
 add_library(trolley_ekf_core src/tandem_model.cpp src/async_filter.cpp)
-target_include_directories(trolley_ekf_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${trolley_common_SOURCE_PREFIX}/include)
+target_include_directories(trolley_ekf_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
 target_include_directories(trolley_ekf_core PRIVATE ${trolley_common_INCLUDE_DIRS})
 
 # Nodelet: message, parameter and time conversion only.
