@@ -19,7 +19,7 @@ catkin_package(
 # Core: Eigen + the header-only geometry of trolley_common (wrapAngle); no ROS, no catkin libraries.
 add_library(trolley_ekf_core src/tandem_model.cpp src/async_filter.cpp)
 target_include_directories(trolley_ekf_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
-target_include_directories(trolley_ekf_core PRIVATE ${trolley_common_INCLUDE_DIRS})
+target_include_directories(trolley_ekf_core PUBLIC ${trolley_common_INCLUDE_DIRS})
 
 # Nodelet: message, parameter and time conversion only.
 add_library(trolley_ekf_nodelet src/ekf_nodelet.cpp)
@@ -28,6 +28,7 @@ target_link_libraries(trolley_ekf_nodelet trolley_ekf_core ${catkin_LIBRARIES})
 add_dependencies(trolley_ekf_nodelet ${catkin_EXPORTED_TARGETS})
 
 add_executable(ekf_bench bench/ekf_bench.cpp)
+target_include_directories(ekf_bench PRIVATE test/unit)
 target_link_libraries(ekf_bench trolley_ekf_core)
 
 install(TARGETS trolley_ekf_core trolley_ekf_nodelet ekf_bench
@@ -39,6 +40,7 @@ install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_D
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  include_directories(test/unit)
   catkin_add_gtest(test_tandem_model test/unit/test_tandem_model.cpp)
   target_link_libraries(test_tandem_model trolley_ekf_core GTest::gtest_main)
   catkin_add_gtest(test_async_filter test/unit/test_async_filter.cpp)

@@ -114,6 +114,9 @@ void EkfParams::validate() const
   if (jump_confirmations < 1)
     throw std::invalid_argument("ekf parameter 'jump_confirmations' must be >= 1, got " +
                                 std::to_string(jump_confirmations));
+  if (marker_rejection_warning < 1)
+    throw std::invalid_argument("ekf parameter 'marker_rejection_warning' must be >= 1, got " +
+                                std::to_string(marker_rejection_warning));
   if (stuck_rejections < jump_confirmations)
     throw std::invalid_argument("ekf parameter 'stuck_rejections' must be >= jump_confirmations, got " +
                                 std::to_string(stuck_rejections));
@@ -267,8 +270,9 @@ AddResult AsyncFilter::add(const Event& e)
     case Outcome::Accepted:
     case Outcome::Initialized:
     case Outcome::Reset:
-    case Outcome::NotReady:
       ++st.accepted;
+      break;
+    case Outcome::NotReady:
       break;
     case Outcome::RejectedGate:
       ++st.rejected_gate;
@@ -348,6 +352,7 @@ AddResult AsyncFilter::apply(State& s, const Event& e) const
       }
       const UpdateOutcome u = updateMarker(s.x, s.P, e.z.head<2>(), e.R.topLeftCorner<2, 2>(), params_.marker_gate_chi2);
       res.mahalanobis2 = u.mahalanobis2;
+      s.marker_rejection_streak = u.status == UpdateStatus::Gated ? s.marker_rejection_streak + 1 : 0;
       if (u.status == UpdateStatus::Gated)
       {
         res.outcome = Outcome::RejectedGate;
@@ -476,6 +481,8 @@ Health AsyncFilter::health(double now) const
     if (age > timeout)
       note(std::string(sensorName(sensor)) + format(" stale %.2f s", age), required);
   }
+  if (cur.marker_rejection_streak >= params_.marker_rejection_warning)
+    note("marker gated " + std::to_string(cur.marker_rejection_streak) + " times in a row", params_.marker_required);
   for (int i = 0; i < 2; ++i)
   {
     if (!cur.init[i] && stats_[2 + i].ever_received())

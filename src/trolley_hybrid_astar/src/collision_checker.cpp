@@ -110,6 +110,22 @@ GridCollisionChecker::GridCollisionChecker(const trolley::Grid& grid, const Asse
           static_cast<float>(d[x] == inf ? 1e9 : std::sqrt(d[x]) * res_);
   }
 
+  // Exact test pieces: the union of the parts as few rectangles. A robot box that reaches beyond
+  // the stack's end only adds its cap there when it lies within the stack's width elsewhere.
+  const trolley::Box stack = footprint_.parts().front().box;
+  exact_pieces_.push_back(stack);
+  for (std::size_t k = 1; k < footprint_.parts().size(); ++k)
+  {
+    const trolley::Box r = footprint_.parts()[k].box;
+    const bool within_width = r.y_min >= stack.y_min && r.y_max <= stack.y_max;
+    if (within_width && r.x_min >= stack.x_min && r.x_max > stack.x_max)
+      exact_pieces_.push_back({ stack.x_max, r.x_max, r.y_min, r.y_max });
+    else if (within_width && r.x_max <= stack.x_max && r.x_min < stack.x_min)
+      exact_pieces_.push_back({ r.x_min, stack.x_min, r.y_min, r.y_max });
+    else if (!(within_width && r.x_min >= stack.x_min && r.x_max <= stack.x_max))
+      exact_pieces_.push_back(r);
+  }
+
   const double half_diag = res_ * std::sqrt(0.5);
   free_radius_ = footprint_.circumscribedRadius() + 2.0 * half_diag;
   occupied_radius_ = footprint_.inscribedRadius() - half_diag;
@@ -201,61 +217,66 @@ bool GridCollisionChecker::rowFree(int cy, int x0, int x1) const
   return row[x1 + 1] == row[x0];
 }
 
-void GridCollisionChecker::rasterize(const std::array<Point2, 4>& p, std::vector<Span>& spans)
+namespace
 {
-  // p in cell units. Every cell whose closed square meets the convex polygon is listed.
-  double vmin = p[0].y, vmax = p[0].y;
-  for (const auto& q : p)
-  {
-    vmin = std::min(vmin, q.y);
-    vmax = std::max(vmax, q.y);
-  }
-  const int j0 = static_cast<int>(std::floor(vmin)), j1 = static_cast<int>(std::floor(vmax));
+/// Visits the row spans of every cell whose closed square meets the rectangle `p` (cell units,
+/// corners counter-clockwise): visit(row, first_col, last_col) returns false to stop early.
+/// The lowest corner starts the right chain (next corner) and the left chain (previous corner);
+/// the opposite corner is the highest. Returns false when a visit stopped.
+template <typename Visit>
+bool forEachSpan(const std::array<Point2, 4>& p, Visit&& visit)
+{
+  int ib = 0;
+  for (int k = 1; k < 4; ++k)
+    if (p[k].y < p[ib].y)
+      ib = k;
+  const Point2& b = p[ib];
+  const Point2& r = p[(ib + 1) % 4];
+  const Point2& t = p[(ib + 2) % 4];
+  const Point2& l = p[(ib + 3) % 4];
+  auto seg = [](const Point2& a, const Point2& c, double v, bool right) {
+    const double dy = c.y - a.y;
+    if (std::fabs(dy) < 1e-12)
+      return right ? std::max(a.x, c.x) : std::min(a.x, c.x);
+    return a.x + (v - a.y) * (c.x - a.x) / dy;
+  };
+  auto xr = [&](double v) { return v <= r.y ? seg(b, r, v, true) : seg(r, t, v, true); };
+  auto xl = [&](double v) { return v <= l.y ? seg(b, l, v, false) : seg(l, t, v, false); };
+  const int j0 = static_cast<int>(std::floor(b.y)), j1 = static_cast<int>(std::floor(t.y));
   for (int j = j0; j <= j1; ++j)
   {
-    const double lo = j, hi = j + 1.0;
-    double umin = std::numeric_limits<double>::infinity(), umax = -umin;
-    for (int e = 0; e < 4; ++e)
-    {
-      Point2 a = p[e], b = p[(e + 1) % 4];
-      if ((a.y < lo && b.y < lo) || (a.y > hi && b.y > hi))
-        continue;
-      // Clip the edge to lo <= v <= hi.
-      auto clip = [&](Point2 s, const Point2& o) {
-        if (s.y < lo || s.y > hi)
-        {
-          const double bound = s.y < lo ? lo : hi;
-          const double t = (bound - s.y) / (o.y - s.y);
-          s.x += t * (o.x - s.x);
-          s.y = bound;
-        }
-        return s;
-      };
-      const Point2 ca = clip(a, b), cb = clip(b, a);
-      umin = std::min({ umin, ca.x, cb.x });
-      umax = std::max({ umax, ca.x, cb.x });
-    }
-    if (umin <= umax)
-      spans.push_back({ j, static_cast<int>(std::floor(umin)), static_cast<int>(std::floor(umax)) });
+    const double lo = std::max(static_cast<double>(j), b.y), hi = std::min(j + 1.0, t.y);
+    double umax = std::max(xr(lo), xr(hi));
+    if (r.y >= lo && r.y <= hi)
+      umax = std::max(umax, r.x);
+    double umin = std::min(xl(lo), xl(hi));
+    if (l.y >= lo && l.y <= hi)
+      umin = std::min(umin, l.x);
+    if (!visit(j, static_cast<int>(std::floor(umin)), static_cast<int>(std::floor(umax))))
+      return false;
   }
+  return true;
+}
+}  // namespace
+
+void GridCollisionChecker::rasterize(const std::array<Point2, 4>& p, std::vector<Span>& spans)
+{
+  forEachSpan(p, [&](int j, int x0, int x1) {
+    spans.push_back({ j, x0, x1 });
+    return true;
+  });
 }
 
 bool GridCollisionChecker::polygonFree(const std::array<Point2, 4>& c) const
 {
-  thread_local std::vector<Span> spans;
-  spans.clear();
-  rasterize(c, spans);
-  for (const auto& s : spans)
-    if (!rowFree(s.dy, s.x0, s.x1))
-      return false;
-  return true;
+  return forEachSpan(c, [this](int j, int x0, int x1) { return rowFree(j, x0, x1); });
 }
 
 bool GridCollisionChecker::exactLocal(double lx, double ly, double lth) const
 {
-  for (const auto& part : footprint_.parts())
+  for (const auto& box : exact_pieces_)
   {
-    auto c = AssemblyFootprint::corners(part.box, lx, ly, lth);
+    auto c = AssemblyFootprint::corners(box, lx, ly, lth);
     for (auto& p : c)
     {
       p.x /= res_;

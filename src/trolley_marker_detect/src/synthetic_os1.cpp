@@ -281,8 +281,10 @@ Scenario makeScenario(const ScenarioOptions& o, uint32_t seed)
         const double rr = d + (uni(rng) < 0.5 ? -1.0 : 1.0) * U(0.9, 2.0), bb = U(-1.2, 1.2);
         x = std::max(0.6, rr) * std::cos(bb);
         y = std::max(0.6, rr) * std::sin(bb);
-        if (!clear_of_assembly(x, y, 0.1))
+        for (int k = 0; k < 100 && (!clear_of_assembly(x, y, 0.1) || std::fabs(std::hypot(x, y) - d) < 0.8); ++k)
           random_place(0.1, x, y);
+        if (std::fabs(std::hypot(x, y) - d) < 0.8)
+          break;  // no place out of the stack's reach in this room: leave this decoy out
         s.cylinders.push_back({ x, y, o.marker_radius, o.marker_z_min, o.marker_z_max, inten });
         break;
       }

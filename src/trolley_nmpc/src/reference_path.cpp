@@ -148,7 +148,7 @@ double ReferencePath::project(double x, double y, double s_min, double s_max) co
       best_s = samples_[i].s + t * (samples_[i + 1].s - samples_[i].s);
     }
   }
-  return best_s;
+  return std::clamp(best_s, std::max(0.0, s_min), std::max(std::max(0.0, s_min), std::min(length(), s_max)));
 }
 
 double ReferencePath::distance(double x, double y) const

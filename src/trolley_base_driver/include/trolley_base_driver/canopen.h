@@ -94,6 +94,8 @@ struct SdoRequest
   uint8_t size{ 4 };    ///< bytes for a download (1, 2 or 4)
   uint32_t value{ 0 };  ///< value to write
   std::string label;    ///< what this configures, for diagnostics ("profile acceleration")
+  uint32_t expect_mask{ 0 };  ///< upload only: fail unless (read & mask) == (expected & mask)
+  uint32_t expected{ 0 };
 };
 
 /// Encodes a client request (initiate expedited download / initiate upload).

@@ -17,7 +17,9 @@
 /// a localization jump (`jump_confirmations` consecutive gated poses of one robot whose
 /// innovations agree and exceed `jump_distance` or `jump_yaw`) or a filter stuck against its
 /// own gate (`stuck_rejections` consecutive gated poses) re-initialises that robot from the
-/// measurement and is counted as a reset. Health reports per-sensor staleness.
+/// measurement and is counted as a reset. Health reports per-sensor staleness and a marker that
+/// is gated persistently (its relative measurement contradicts the localization; the filter
+/// keeps trusting the localization, so this is worth a look).
 
 #include <array>
 #include <cmath>
@@ -60,6 +62,7 @@ struct EkfParams
   double jump_yaw{ 0.5 };                ///< yaw innovation that counts as a jump [rad]
   int jump_confirmations{ 3 };           ///< consecutive agreeing jumped poses before a reset [-]
   int stuck_rejections{ 20 };            ///< consecutive gated poses of one robot before a reset [-]
+  int marker_rejection_warning{ 5 };     ///< consecutive gated markers reported in the health status [-]
   double pose_timeout{ 0.5 };            ///< a pose stream older than this is stale [s]
   double odom_timeout{ 0.2 };            ///< odometry older than this is stale (input dropped) [s]
   double marker_timeout{ 0.5 };          ///< the marker older than this is stale [s]
@@ -164,6 +167,8 @@ public:
   const SensorStats& stats(Sensor s) const { return stats_[static_cast<int>(s)]; }
   /// Number of resets of each robot so far (in the current history's view).
   int resetCount(Robot r) const;
+  /// Consecutive gated marker measurements up to now (0 after an accepted one).
+  int markerRejectionStreak() const { return current().marker_rejection_streak; }
   /// The most recent reset, if any (resetCount() > 0).
   const ResetRecord& lastReset() const;
   /// Time of the newest processed event [s] (-inf before the first).
@@ -195,6 +200,7 @@ private:
     std::array<int, 2> rejection_streak{ { 0, 0 } };
     std::array<Eigen::Vector3d, 2> streak_innovation{ { Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero() } };
     std::array<int, 2> resets{ { 0, 0 } };
+    int marker_rejection_streak{ 0 };
     ResetRecord last_reset;
   };
 

@@ -74,7 +74,10 @@ public:
     in.now = t;
     in.obstacles_stamp = t;
     in.state_stamp = t;
+    const Mode before = fsa.mode();
     last = fsa.update(in);
+    if (last.mode != before)
+      fired = last.transition;  // table row of the latest mode change
     t += kDt;
     return last;
   }
@@ -111,6 +114,7 @@ public:
   BehaviorSelector fsa;
   SelectorInput in;
   Decision last;
+  int fired{ 0 };
   double t{ 100.0 };
 };
 }  // namespace
@@ -123,9 +127,10 @@ TEST(Polar, DeltaIsPiStraightAheadAndMeasuredFromTheStack)
   trolley_fsa::polar(0.0, 0.0, -1.6, 0.0, 2.0, 0.0, rho, delta);
   EXPECT_NEAR(rho, 2.0, 1e-12);
   EXPECT_NEAR(delta, M_PI, 1e-12);
-  trolley_fsa::polar(0.0, 0.0, -1.6, 0.0, 0.0, 2.0, rho, delta);
-  EXPECT_NEAR(delta, M_PI / 2.0, 1e-12);
+  // Counter-clockwise from the back direction: the right-hand side is pi/2, the left 3pi/2.
   trolley_fsa::polar(0.0, 0.0, -1.6, 0.0, 0.0, -2.0, rho, delta);
+  EXPECT_NEAR(delta, M_PI / 2.0, 1e-12);
+  trolley_fsa::polar(0.0, 0.0, -1.6, 0.0, 0.0, 2.0, rho, delta);
   EXPECT_NEAR(delta, 1.5 * M_PI, 1e-12);
   // The assembly turned by 90 deg: leader at (1, 1), follower below it: ahead is +y.
   trolley_fsa::polar(1.0, 1.0, 1.0, -0.6, 1.0, 3.0, rho, delta);
@@ -270,7 +275,7 @@ TEST(Deceleration, ClearRoiBeforeTheStopReturnsToNavigationAfterDwell)
   EXPECT_EQ(h.fsa.mode(), Mode::DECELERATION);
   const Decision d = h.run(0.7);
   EXPECT_EQ(d.mode, Mode::NAVIGATION);
-  EXPECT_EQ(d.transition, 8);
+  EXPECT_EQ(h.fired, 8);
 }
 
 TEST(Deceleration, SideObstacleBeforeTheStopGivesLimitedAfterDwell)
@@ -282,7 +287,7 @@ TEST(Deceleration, SideObstacleBeforeTheStopGivesLimitedAfterDwell)
   EXPECT_EQ(h.fsa.mode(), Mode::DECELERATION);
   const Decision d = h.run(0.7);
   EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION);
-  EXPECT_EQ(d.transition, 9);
+  EXPECT_EQ(h.fired, 9);
 }
 
 TEST(Deceleration, FrontObstacleRampsDownThenWaitsWhenStopped)
@@ -315,7 +320,7 @@ TEST(Waiting, ClearRoiResumesOnlyAfterClearTime)
   EXPECT_EQ(h.fsa.mode(), Mode::WAITING);
   const Decision d = h.run(0.7);
   EXPECT_EQ(d.mode, Mode::NAVIGATION);
-  EXPECT_EQ(d.transition, 10);
+  EXPECT_EQ(h.fired, 10);
 }
 
 TEST(Waiting, SideObstacleResumesInLimitedAfterClearTime)
@@ -327,7 +332,7 @@ TEST(Waiting, SideObstacleResumesInLimitedAfterClearTime)
   EXPECT_EQ(h.fsa.mode(), Mode::WAITING);
   const Decision d = h.run(0.7);
   EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION);
-  EXPECT_EQ(d.transition, 11);
+  EXPECT_EQ(h.fired, 11);
 }
 
 TEST(Waiting, FrontObstacleKeepsWaiting)

@@ -54,6 +54,13 @@ public:
   /// Distance from the map point's cell centre to the nearest obstacle cell centre [m]
   /// (0 outside the grid or on an obstacle).
   double obstacleDistance(double x, double y) const;
+  /// Distance transform of grid cell (cx, cy) [m] (0 outside the grid).
+  double cellDistance(int cx, int cy) const
+  {
+    if (cx < 0 || cy < 0 || cx >= width_ || cy >= height_)
+      return 0.0;
+    return dist_[static_cast<std::size_t>(cy) * width_ + cx];
+  }
   /// True when the grid cell is an obstacle (or outside).
   bool cellOccupied(int cx, int cy) const;
 
@@ -85,6 +92,7 @@ private:
   std::vector<int32_t> row_prefix_;  ///< per row: width + 1 cumulative obstacle counts
   std::vector<float> dist_;          ///< distance transform [m]
   int heading_bins_{ 24 };
+  std::vector<trolley::Box> exact_pieces_;     ///< union of the parts as (nearly) disjoint boxes
   std::vector<std::vector<Span>> bin_spans_;  ///< conservative footprint per heading bin
   double free_radius_{ 0.0 };                 ///< stage-1 free threshold [m]
   double occupied_radius_{ 0.0 };             ///< stage-1 collision threshold [m]

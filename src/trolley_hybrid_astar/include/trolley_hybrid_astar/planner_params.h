@@ -24,7 +24,7 @@ struct PlannerParams
   double steer_change_penalty{ 0.10 };   ///< cost factor per unit normalised steer change [-]
   double crab_penalty{ 0.05 };           ///< extra cost factor for crab motion (|beta| normalised) [-]
   double reverse_penalty{ 2.0 };         ///< cost multiplier for reverse motion [-]
-  double heuristic_weight{ 1.0 };        ///< weight of the heuristic (1 = plain A*) [-]
+  double heuristic_weight{ 1.5 };        ///< weight of the heuristic (1 = plain A*) [-]
   double analytic_max_length{ 12.0 };    ///< length cap of the Dubins/Reeds-Shepp shot [m]
   double collision_step{ 0.05 };         ///< max motion of any footprint point between checks [m]
   double waypoint_spacing{ 0.25 };       ///< output waypoint spacing [m]

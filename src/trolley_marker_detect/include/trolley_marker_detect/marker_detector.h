@@ -11,14 +11,23 @@
 ///     distance l +- range_margin from the rotation centre (l = kappa(N), the rigid stack), and
 ///     within the marker's height band widened by z_crop_margin;
 ///  2. intensity threshold (retroreflective returns only);
-///  3. Euclidean clustering (pcl::EuclideanClusterExtraction);
-///  4. per cluster: point count, height extent and band, silhouette width seen from the LiDAR,
-///     a fixed-radius circle fit in the xy plane (Gauss-Newton with Huber weights), its residual
-///     and a curvature test against a straight-line fit (rejects flat signs);
-///  5. the surviving candidate nearest the EKF's prediction (within prediction_gate), or without
+///  3. a linear-time pre-filter: connected components of an xy grid (cell = cluster_tolerance)
+///     whose silhouette is wider than the marker (vests, signs, walls with tape) are dropped;
+///  4. Euclidean clustering of the rest (pcl::EuclideanClusterExtraction);
+///  5. per cluster: point count, height extent and band, silhouette width seen from the LiDAR,
+///     a free-radius circle fit whose radius must match the marker's (rejects thick and thin
+///     cylinders, flat signs), then the fixed-radius fit that gives the centre;
+///  6. a cluster with an edge next to a closer return (in the neighbouring columns) may be the
+///     visible part of something larger (a sign behind a person): it is accepted only near a
+///     prediction; an unoccluded marker has free edges;
+///  7. the surviving candidate nearest the EKF's prediction (within prediction_gate), or without
 ///     a prediction the one whose range is closest to l.
-/// The covariance of the centre is s^2 (J^T W J)^-1 from the fit (s^2 = weighted residual
-/// variance), floored at min_position_std^2.
+/// Both fits are Gauss-Newton with Huber weights on the RANGE residual of each point along its
+/// own ray from the LiDAR (the OS1's noise is along the ray): rho_i - rho(c, R) with
+/// rho(c, R) = a - sqrt(R^2 - b^2), a = u_i.(c - s), b^2 = |c - s|^2 - a^2. Fitting the Euclidean
+/// distance |p_i - c| - R instead biases the centre toward the sensor by up to sigma^2 / 2R at
+/// grazing incidence (0.6 cm for sigma = 2.5 cm, R = 5 cm). The covariance of the centre is
+/// s^2 (J^T W J)^-1 (s^2 = weighted residual variance), floored at min_position_std^2.
 ///
 /// No ROS include; PCL is used only inside marker_detector.cpp.
 
@@ -52,16 +61,21 @@ struct MarkerDetectorParams
   int min_cluster_points{ 12 };       ///< [-]
   int max_cluster_points{ 20000 };    ///< [-]
   // candidate tests
-  double min_height_extent{ 0.10 };   ///< cluster must span at least this much height [m]
+  double min_height_extent{ 0.35 };   ///< cluster must span at least this much height [m]
   double height_tolerance{ 0.06 };    ///< cluster z range may exceed the band by this [m]
   double min_width_ratio{ 0.6 };      ///< silhouette width >= ratio * 2 R (thin decoys, heavy occlusion) [-]
   double width_tolerance{ 0.04 };     ///< silhouette width <= 2 R + this [m]
   double range_noise{ 0.025 };        ///< LiDAR range standard deviation [m] (Huber scale)
   double huber_k{ 1.5 };              ///< Huber threshold in range_noise units [-]
   double max_residual_rms{ 0.06 };    ///< accepted RMS of the fixed-radius fit [m]
-  double min_curvature_score{ 3.0 };  ///< (SSE_line - SSE_circle) / s^2 must exceed this [-]
-  int max_iterations{ 20 };           ///< Gauss-Newton iterations [-]
+  double radius_tolerance{ 0.02 };    ///< accepted |R_fit - R| of the free-radius fit [m], widened up to twice this to
+                                      ///< radius_sigmas * its standard deviation when larger
+  double radius_sigmas{ 3.0 };        ///< [-]
+  int max_iterations{ 50 };           ///< Gauss-Newton iterations [-]
   double min_position_std{ 0.002 };   ///< covariance floor (model error) [m]
+  // occlusion
+  double azimuth_resolution{ 0.0061359 };  ///< LiDAR column spacing [rad] (2 pi / 1024)
+  double occlusion_margin{ 0.15 };    ///< a return this much closer beside a cluster's edge occludes it [m]
   // selection
   double prediction_gate{ 0.30 };     ///< max distance of the chosen candidate from the prediction [m]
 
@@ -82,6 +96,17 @@ enum class DetectStatus
 /// Human-readable name of a status.
 const char* toString(DetectStatus status);
 
+/// Result of a circle fit (base_link xy).
+struct CircleFit
+{
+  Eigen::Vector2d centre{ Eigen::Vector2d::Zero() };      ///< [m]
+  double radius{ 0.05 };                                  ///< [m]
+  Eigen::Matrix2d covariance{ Eigen::Matrix2d::Zero() };  ///< of the centre [m^2]
+  double radius_std{ 0.0 };                               ///< standard deviation of the radius (free fit) [m]
+  double residual_rms{ 0.0 };                             ///< RMS range residual [m]
+  int iterations{ 0 };
+};
+
 /// One cluster and what the shape tests said about it (base_link, [m]).
 struct Candidate
 {
@@ -91,7 +116,8 @@ struct Candidate
   double height_extent{ 0.0 };   ///< [m]
   double width{ 0.0 };           ///< silhouette width seen from the LiDAR [m]
   double residual_rms{ 0.0 };    ///< [m]
-  double curvature_score{ 0.0 }; ///< [-]
+  double fitted_radius{ 0.0 };   ///< radius of the free-radius fit [m]
+  bool edge_occluded{ false };   ///< a closer return lies just beside its silhouette
   bool accepted{ false };
   std::string reject_reason;     ///< empty when accepted
 };
@@ -132,10 +158,14 @@ public:
   /// @param prediction the leader's predicted position in base_link [m] (e.g. from the EKF), if any
   DetectResult detect(const CloudView& cloud, const std::optional<Eigen::Vector2d>& prediction = std::nullopt) const;
 
-  /// Fixed-radius circle fit of 2D points (exposed for tests). Returns false when it does not
-  /// converge or has fewer than 3 points. `centre` holds the initial guess on entry.
-  bool fitCircle(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& sensor, Eigen::Vector2d& centre,
-                 Eigen::Matrix2d& covariance, double& residual_rms, double& curvature_score) const;
+  /// Circle fit in range space (see the class comment), exposed for tests.
+  /// @param points xy of the cluster's returns in base_link [m]
+  /// @param sensor xy of the LiDAR origin in base_link [m]
+  /// @param free_radius fit the radius too (else fixed at fit.radius)
+  /// @param fit on entry the initial centre and radius; on success the result
+  /// @return false with fewer than 3 points, no convergence, or a centre in front of the surface
+  bool fitCircle(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& sensor, bool free_radius,
+                 CircleFit& fit) const;
 
 private:
   MarkerDetectorParams params_;

@@ -61,7 +61,8 @@ struct NmpcParams
   int max_iter{ 50 };             ///< Ipopt max_iter [-]
   double max_cpu_time{ 0.02 };    ///< Ipopt max_cpu_time [s]
   std::string mu_strategy{ "adaptive" };  ///< Ipopt mu_strategy: "adaptive" or "monotone"
-  bool warm_start{ true };        ///< warm start from the shifted previous solution (primal + multipliers)
+  bool warm_start{ true };
+  double warm_start_mu_init{ 1.0e-3 };  ///< Ipopt mu_init of warm-started solves [-]        ///< warm start from the shifted previous solution (primal + multipliers)
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;

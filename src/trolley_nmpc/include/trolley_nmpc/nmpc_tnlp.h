@@ -9,6 +9,7 @@
 
 #include <IpTNLP.hpp>
 
+#include <chrono>
 #include <vector>
 
 #include "trolley_nmpc/nmpc_problem.h"
@@ -35,6 +36,11 @@ public:
   void setStart(std::vector<double> x, std::vector<double> z_l, std::vector<double> z_u,
                 std::vector<double> lambda, bool with_multipliers);
   const TnlpSolution& solution() const { return solution_; }
+  /// Wall-clock budget of the next solve, counted from this call [s]. Enforced in
+  /// intermediate_callback (Ipopt 3.11's own max_cpu_time is not reset by ReOptimizeTNLP).
+  void startClock(double budget_s);
+  /// True when the last solve was stopped by the time budget.
+  bool timedOut() const { return timed_out_; }
   void clearSolution() { solution_.available = false; }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
@@ -51,6 +57,11 @@ public:
   bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor, Ipopt::Index m,
               const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess, Ipopt::Index* iRow,
               Ipopt::Index* jCol, Ipopt::Number* values) override;
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj_value,
+                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number mu, Ipopt::Number d_norm,
+                             Ipopt::Number regularization_size, Ipopt::Number alpha_du, Ipopt::Number alpha_pr,
+                             Ipopt::Index ls_trials, const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override;
   void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
                          const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
                          const Ipopt::Number* g, const Ipopt::Number* lambda, Ipopt::Number obj_value,
@@ -68,6 +79,8 @@ private:
   std::vector<double> start_x_, start_zl_, start_zu_, start_lambda_;
   bool start_multipliers_{ false };
   TnlpSolution solution_;
+  std::chrono::steady_clock::time_point deadline_{};
+  bool timed_out_{ false };
 };
 
 }  // namespace trolley_nmpc

@@ -50,6 +50,9 @@ struct PeopleParams
   double robot_strength{ 4.0 };      ///< A of the robots and the stack [m/s^2]
   double robot_range{ 0.3 };         ///< B of the robots and the stack [m]
   double interaction_distance{ 2.0 };///< forces beyond this distance are ignored [m]
+  double anticipation_time{ 2.0 };   ///< people evade the predicted closest approach within [s]
+  double anisotropy{ 0.3 };          ///< lambda: weight of obstacles behind [0, 1]
+  double deflection{ 0.6 };          ///< tangential share of the people/body repulsion [-]
   double max_speed_factor{ 1.3 };    ///< speed cap relative to the desired speed [-]
   double waypoint_tolerance{ 0.4 };  ///< a waypoint counts as reached within this distance [m]
 };

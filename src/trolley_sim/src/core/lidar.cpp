@@ -1,5 +1,7 @@
 #include "trolley_sim/lidar.h"
 
+#include "trolley_common/assembly.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -150,16 +150,18 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
         throw ScenarioError(wg + ": field 'route' (a list of [x, y]) is missing");
       for (std::size_t k = 0; k < r.size(); ++k)
       {
+        const std::string wr = wg + ": field 'route[" + std::to_string(k) + "]' must be [x, y]";
+        if (!r[k].IsSequence() || r[k].size() != 2)
+          throw ScenarioError(wr);
         std::vector<double> xy;
         try
         {
           xy = r[k].as<std::vector<double>>();
         }
-        catch (const YAML::Exception&)
+        catch (const YAML::Exception& e)
         {
+          throw ScenarioError(wr + " (" + e.what() + ")");
         }
-        if (xy.size() != 2)
-          throw ScenarioError(wg + ": field 'route[" + std::to_string(k) + "]' must be [x, y]");
         pg.route.push_back({ xy[0], xy[1] });
       }
       out.people.push_back(pg);

@@ -1,0 +1,45 @@
+# LiDAR dynamic-obstacle detector (trolley_obstacle_detect/ObstacleDetectNodelet).
+# Units REP 103 (m, s). Checked at start-up by DetectorParams/TrackerParams::validate(); a bad
+# value names the parameter and the nodelet publishes nothing (the FSA then fails safe).
+# The assembly (robot and stack boxes, LiDAR mounts) comes from /trolley/assembly only.
+
+map_frame: map
+use_follower: true          # also use /follower/lidar/points (sees the stack's sides and rear)
+follower_max_age: 0.15      # the follower's latest cloud joins a leader frame if this close in time [s]
+primary_timeout: 0.5        # no leader cloud for this long: follower clouds are processed alone [s]
+state_timeout: 0.3          # /trolley/state must be this close to the cloud's stamp (else skip) [s]
+tf_tolerance: 0.1           # accept the latest tf map->lidar when this close to the cloud's stamp [s]
+
+# 1. point filters (map frame; the floor is z = 0)
+min_range: 0.4              # drop returns closer to the sensor (marker, mount) [m]
+max_range: 12.0             # drop returns farther away [m]
+ground_z_max: 0.15          # points below this height are ground [m]
+max_z: 2.3                  # points above are ignored (ceiling, signs) [m]
+map_tolerance: 0.2          # points within this distance of an occupied map cell are background [m]
+unknown_is_background: true # unknown cells and points outside the map count as background
+assembly_margin: 0.15       # robot and stack boxes grown by this (localisation error, e_p) [m]
+
+# 2. clustering (ground-plane cells, PCL Euclidean cluster extraction on the cell centroids)
+cell_size: 0.1              # [m]
+min_cell_points: 2          # cells with fewer points are noise [-]
+cluster_tolerance: 0.3      # [m]
+min_cluster_points: 10      # [-]
+max_obstacle_radius: 1.2    # bigger clusters (unmapped structure) are not reported [m]
+
+# 3. classification: CLASS_PERSON when footprint radius and top height fit a person
+person_min_radius: 0.08     # [m]
+person_max_radius: 0.6      # [m]
+person_min_top: 0.9         # [m]
+person_max_top: 2.3         # [m]
+
+# 4. tracking: constant-velocity Kalman filter per track, greedy nearest-neighbour association
+tracker:
+  gate: 0.8                 # association gate, detection to predicted position [m]
+  sigma_accel: 1.5          # process noise, white acceleration [m/s^2]
+  sigma_meas: 0.08          # cluster centroid noise [m]
+  initial_speed_sigma: 1.0  # initial velocity uncertainty [m/s]
+  confirm_hits: 2           # hits before a track is reported [-]
+  max_misses: 5             # a confirmed track dies after this many missed frames [-]
+  publish_max_misses: 2     # still reported (predicted) while missed at most this often [-]
+  max_dt: 1.0               # a longer gap between frames restarts tracking [s]
+  class_smoothing: 0.3      # EMA weight of the newest person vote [-]

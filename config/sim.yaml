@@ -1,0 +1,89 @@
+# trolley_sim/SimNodelet (launch/include/sim.launch). Units REP 103 (m, rad, s). The assembly's
+# dimensions (l, footprints, wheels, marker, LiDAR mounts) come from /trolley/assembly only.
+
+# --- run ---------------------------------------------------------------------------------------
+mode: direct                 # direct: /<robot>/cmd_vel in, /<robot>/odom + tf odom->base_link out
+                             # driver: /<robot>/wheels/command in, /<robot>/wheels/state out
+real_time_factor: 1.0        # sim seconds per wall second; 0 = as fast as possible
+start_time: 0.0              # /clock at the scenario start [s]
+dt: 0.01                     # physics step [s] (/clock is published every step)
+
+# --- output rates [Hz] (0 = off) ----------------------------------------------------------------
+odom_rate: 50.0              # direct mode odometry + tf
+wheel_state_rate: 100.0      # driver mode wheels/state
+ground_truth_rate: 50.0      # /sim/ground_truth and tf map->sim/stack
+pedestrians_rate: 10.0       # /sim/pedestrians
+markers_rate: 10.0           # /sim/markers (only with subscribers)
+transform_tolerance: 0.1     # map->odom is stamped this far ahead, as AMCL does [s]
+publish_map_odom_tf: true    # tf map-><robot>/odom from the localization, as AMCL would
+
+# --- world --------------------------------------------------------------------------------------
+wall_height: 2.0             # occupied map cells are walls this high [m]
+occupied_threshold: 65       # OccupancyGrid value from which a cell is a wall
+unknown_is_obstacle: true    # unknown cells are walls
+
+# --- robots (both) ------------------------------------------------------------------------------
+robot:
+  velocity_lag: 0.10         # first-order time constant of the wheel speeds [s]
+  max_accel: 1.0             # direct mode: |dv/dt| of the command [m/s^2]
+  max_angular_accel: 2.0     # direct mode: |domega/dt| [rad/s^2]
+  max_wheel_speed: 20.0      # wheel speed saturation [rad/s]
+  slip_sigma: 0.02           # relative longitudinal slip (OU process std-dev) [-]
+  yaw_slip_sigma: 0.03       # relative yaw-rate slip [-]
+  slip_time_constant: 0.5    # slip correlation time [s]
+  height: 0.40               # chassis height seen by the LiDARs [m]
+  command_timeout: 0.5       # older commands count as zero (the drives' watchdog) [s]
+
+# --- trolley stack: stiff spring-damper along its axis, robots dragged through their wheels ------
+stack:
+  enabled: true
+  stiffness: 20000.0         # [N/m]
+  damping: 2000.0            # [N s/m]
+  longitudinal_admittance: 1.0e-4  # drag along the heading per newton [m/(N s)]
+  lateral_admittance: 2.0e-5       # skid across the heading per newton [m/(N s)]
+  detach_distance: 0.10      # |r - l| beyond this: DETACHED event [m]
+  detach_bearing: 0.7854     # |phi_L|, |phi_F| beyond this: DETACHED event [rad]
+
+# --- people (social force, Helbing & Molnar) -----------------------------------------------------
+people:
+  radius: 0.25               # [m]
+  height: 1.75               # [m]
+  relaxation_time: 0.5       # [s]
+  person_strength: 2.0       # A [m/s^2]
+  person_range: 0.3          # B [m]
+  wall_strength: 5.0
+  wall_range: 0.2
+  robot_strength: 4.0        # repulsion of the robots and the stack
+  robot_range: 0.3
+  interaction_distance: 2.0  # [m]
+  anticipation_time: 2.0     # people evade the predicted closest approach within this time [s]
+  anisotropy: 0.3            # weight of what is behind a person [0, 1]
+  deflection: 0.6            # tangential share of the repulsion: walk around, pass on the right
+  max_speed_factor: 1.3      # speed cap relative to the desired speed
+  waypoint_tolerance: 0.4    # [m]
+
+# --- LiDAR (Ouster OS1-like, one per robot, mount from /trolley/assembly/lidar) -----------------
+lidar:
+  rings: 16                  # vertical channels (128 = OS1-128; slower)
+  columns: 1024
+  vertical_fov: 0.7854       # symmetric [rad] (45 deg)
+  min_range: 0.3             # [m]
+  max_range: 60.0            # [m]
+  range_sigma: 0.025         # [m]
+  rate: 10.0                 # [Hz]
+  ground_returns: true       # floor hits are returned, as by a real sensor
+  intensity_sigma: 0.05      # relative intensity noise
+  intensity:                 # by material (the marker is retro-reflective)
+    floor: 15.0
+    wall: 40.0
+    person: 25.0
+    robot: 60.0
+    stack: 80.0
+    marker: 3000.0
+
+# --- localization (AMCL-like, /<robot>/localization/pose) ----------------------------------------
+localization:
+  rate: 10.0                 # [Hz]
+  position_sigma: 0.02       # [m]
+  yaw_sigma: 0.01745         # [rad] (1 deg)
+  latency: 0.05              # published this long after the measurement time [s]

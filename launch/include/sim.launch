@@ -1,0 +1,28 @@
+<launch>
+  <!-- Headless simulator (trolley_sim/SimNodelet): publishes /clock, /sim/ground_truth,
+       /sim/pedestrians, /sim/events, /sim/markers, /<robot>/localization/pose,
+       /<robot>/lidar/points, tf map-><robot>/odom and, in direct mode, /<robot>/odom with tf
+       odom->base_link from /<robot>/cmd_vel; in driver mode /<robot>/wheels/state from
+       /<robot>/wheels/command. Parameters: config/sim.yaml; the scenario from
+       config/scenarios/<scenario>.yaml (its map from maps/). Set /use_sim_time true and load
+       /trolley/assembly with the scenario's trolley_count (assembly.launch trolleys:=...). -->
+  <arg name="manager" default="trolley_manager"/>
+  <arg name="standalone" default="false"/>
+  <arg name="config" default="$(dirname)/../../config/sim.yaml"/>
+  <arg name="scenario" default="tracking" doc="tracking | narrow_space | populated_hall | airport"/>
+  <arg name="scenario_file" default="$(dirname)/../../config/scenarios/$(arg scenario).yaml"/>
+  <arg name="maps_dir" default="$(dirname)/../../maps"/>
+  <arg name="mode" default="direct" doc="direct (cmd_vel) or driver (wheels/command from the drive emulator)"/>
+  <arg name="real_time_factor" default="1.0" doc="0 = as fast as possible"/>
+  <arg name="lidar_rings" default="16"/>
+
+  <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+  <node pkg="nodelet" type="nodelet" name="sim" args="load trolley_sim/SimNodelet $(arg manager)" output="screen">
+    <rosparam command="load" file="$(arg config)"/>
+    <param name="scenario_file" value="$(arg scenario_file)"/>
+    <param name="maps_dir" value="$(arg maps_dir)"/>
+    <param name="mode" value="$(arg mode)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="lidar/rings" value="$(arg lidar_rings)"/>
+  </node>
+</launch>

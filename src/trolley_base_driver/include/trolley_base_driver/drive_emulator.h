@@ -1,0 +1,152 @@
+#ifndef TROLLEY_BASE_DRIVER_DRIVE_EMULATOR_H
+#define TROLLEY_BASE_DRIVER_DRIVE_EMULATOR_H
+
+/// @file drive_emulator.h
+/// Emulated CiA 402 wheel drives (std only) so the real driver runs against every simulated
+/// transport: an object dictionary with expedited SDO server, NMT slave, heartbeat producer,
+/// mappable RPDO/TPDO (synchronous or event-timer), the power state machine of cia402.h,
+/// profile-velocity following with the configured acceleration/deceleration ramps, encoder
+/// counts (from the simulator's wheel state, or integrated), EMCY on injected faults, and
+/// dropouts (scheduled silence, random frame loss).
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "trolley_base_driver/canopen.h"
+#include "trolley_base_driver/cia402.h"
+#include "trolley_base_driver/transport.h"
+
+namespace trolley
+{
+namespace base_driver
+{
+
+/// One emulated drive.
+struct EmulatedDriveParams
+{
+  std::string name{ "left" };
+  int node_id{ 1 };
+  int polarity{ 1 };                ///< must match the mounting the driver is configured for
+  double counts_per_rev{ 4096.0 };  ///< [-]
+  double gear_ratio{ 1.0 };         ///< [-]
+  double wheel_state_timeout{ 0.5 };///< external wheel state older than this is ignored [s]
+};
+
+class EmulatedDrive
+{
+public:
+  explicit EmulatedDrive(const EmulatedDriveParams& p);
+  /// Power-on: dictionary defaults, NMT pre-operational, boot-up message.
+  void powerOn(double now, std::vector<can::Frame>& tx);
+  /// Processes one received frame.
+  void handle(const can::Frame& f, double now, std::vector<can::Frame>& tx);
+  /// Advances the drive by dt [s]: motion ramps, encoder, heartbeat, event TPDOs.
+  void step(double now, double dt, std::vector<can::Frame>& tx);
+
+  /// Simulated wheel (including slip) at `now`: angle [rad] and speed [rad/s], forward positive.
+  void setWheelState(double position, double velocity, double now);
+  /// Injects a drive fault: transition 13, EMCY with `code`. If `latched`, fault resets fail
+  /// until clearLatch().
+  void injectFault(uint16_t code, double now, std::vector<can::Frame>& tx, bool latched = false);
+  void clearLatch() { latched_ = false; }
+  /// Silences the drive (no reception, no transmission) until `until` [s]; reboot at the end
+  /// if `reboot` (power loss) else resume (cable glitch).
+  void dropout(double now, double duration, bool reboot);
+  bool silent(double now) const { return now < silent_until_; }
+
+  /// Commanded wheel speed after the drive's ramps [rad/s], forward positive.
+  double wheelVelocity() const;
+  /// Encoder-derived wheel angle [rad] (what the driver sees), forward positive.
+  double wheelPosition() const;
+  cia402::State state() const { return state_; }
+  canopen::NmtState nmt() const { return nmt_; }
+  int32_t targetVelocity() const;
+  /// Dictionary read (for tests); false if the entry does not exist.
+  bool read(uint16_t index, uint8_t sub, uint32_t& value) const;
+  const EmulatedDriveParams& params() const { return p_; }
+  /// Count of RPDOs applied (for tests).
+  std::size_t rpdoCount() const { return rpdo_count_; }
+
+private:
+  struct Entry
+  {
+    uint32_t value{ 0 };
+    uint8_t size{ 4 };  ///< bytes
+    bool writable{ true };
+    bool mappable{ false };
+  };
+  static uint32_t key(uint16_t index, uint8_t sub) { return (static_cast<uint32_t>(index) << 8) | sub; }
+  void defaults(bool communication_only);
+  void bootUp(double now, std::vector<can::Frame>& tx);
+  void handleNmt(const can::Frame& f, double now, std::vector<can::Frame>& tx);
+  void handleSdo(const can::Frame& f, std::vector<can::Frame>& tx);
+  void handleRpdo(const can::Frame& f, std::vector<can::Frame>& tx);
+  bool sendTpdo(uint16_t comm, std::vector<can::Frame>& tx);
+  uint32_t sdoWriteCheck(uint16_t index, uint8_t sub, uint8_t size, uint32_t value) const;
+  void applyControlword(double now, std::vector<can::Frame>& tx);
+  uint32_t od(uint16_t index, uint8_t sub = 0) const;
+  void setOd(uint16_t index, uint8_t sub, uint32_t v);
+  void emcy(uint16_t code, std::vector<can::Frame>& tx);
+
+  EmulatedDriveParams p_;
+  uint8_t node_;
+  std::map<uint32_t, Entry> od_;
+  canopen::NmtState nmt_{ canopen::NmtState::kUnknown };
+  cia402::State state_{ cia402::State::kNotReadyToSwitchOn };
+  uint16_t last_cw_{ 0 };
+  double velocity_{ 0.0 };   ///< motor velocity after ramps [increments/s]
+  double position_{ 0.0 };   ///< motor position [increments]
+  double ext_offset_{ 0.0 }; ///< increments at power-on (encoders count from 0 after boot)
+  bool ext_valid_{ false };
+  bool ext_offset_set_{ false };
+  double ext_position_{ 0.0 };
+  double ext_velocity_{ 0.0 };
+  double ext_time_{ -1e9 };
+  double next_heartbeat_{ 0.0 };
+  std::map<uint16_t, double> next_event_;
+  std::map<uint16_t, int> sync_count_;
+  double silent_until_{ -1e9 };
+  bool reboot_after_silence_{ false };
+  bool pending_reboot_{ false };
+  bool latched_{ false };
+  std::size_t rpdo_count_{ 0 };
+};
+
+/// Two drives behind one transport, as on the robot's bus.
+class DriveEmulator
+{
+public:
+  DriveEmulator(const EmulatedDriveParams& left, const EmulatedDriveParams& right,
+                std::shared_ptr<can::Transport> transport, double drop_probability = 0.0, unsigned seed = 1);
+  /// Drains the transport, steps the drives to `now` [s] and sends their frames. Opens (and
+  /// after an error reopens, every 0.5 s) the transport as needed.
+  void update(double now);
+  EmulatedDrive& drive(int i) { return *drives_[static_cast<std::size_t>(i)]; }
+  const EmulatedDrive& drive(int i) const { return *drives_[static_cast<std::size_t>(i)]; }
+  /// Frames injected by tests (faults) are sent at the next update().
+  std::vector<can::Frame>& pending() { return pending_; }
+  const std::string& lastError() const { return error_; }
+  bool transportOpen() const { return transport_->isOpen(); }
+  std::size_t framesDropped() const { return dropped_; }
+
+private:
+  std::vector<std::unique_ptr<EmulatedDrive>> drives_;
+  std::shared_ptr<can::Transport> transport_;
+  double drop_probability_;
+  std::mt19937 rng_;
+  bool powered_{ false };
+  double last_{ 0.0 };
+  double reopen_at_{ 0.0 };
+  std::vector<can::Frame> pending_;
+  std::string error_;
+  std::size_t dropped_{ 0 };
+};
+
+}  // namespace base_driver
+}  // namespace trolley
+
+#endif  // TROLLEY_BASE_DRIVER_DRIVE_EMULATOR_H

@@ -1,0 +1,173 @@
+/// @file drive_emulator_nodelet.cpp
+/// Adapter for DriveEmulator: the wheel interface between the simulator and the real driver.
+///   publishes  wheels/command (sensor_msgs/JointState): velocity [rad/s] commanded by the drives
+///              after their ramps, position [rad] = encoder angle reported to the driver;
+///   subscribes wheels/state (sensor_msgs/JointState): simulated wheel position [rad] and
+///              velocity [rad/s] (with slip) -> encoder counts; without it the drives integrate
+///              their own velocity;
+///   subscribes ~inject (std_msgs/String): "fault <left|right> <code>", "dropout <left|right> <s>",
+///              "powerloss <left|right> <s>" for fault-injection experiments.
+
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/String.h>
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+#include "ros_params.h"
+#include "trolley_base_driver/drive_emulator.h"
+
+namespace trolley
+{
+namespace base_driver
+{
+
+class DriveEmulatorNodelet : public nodelet::Nodelet
+{
+private:
+  void onInit() override
+  {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    pnh.param<std::string>("robot", robot_, "leader");
+    double rate = 100.0, drop = 0.0;
+    int seed = 1;
+    pnh.param("update_rate", rate, rate);
+    pnh.param("drop_probability", drop, drop);
+    pnh.param("seed", seed, seed);
+    joints_[0] = robot_ + "/left_wheel_joint";
+    joints_[1] = robot_ + "/right_wheel_joint";
+    try
+    {
+      if (!std::isfinite(rate) || rate <= 0.0)
+        throw std::invalid_argument("drive_emulator parameter 'update_rate' must be > 0");
+      if (!std::isfinite(drop) || drop < 0.0 || drop >= 1.0)
+        throw std::invalid_argument("drive_emulator parameter 'drop_probability' must be in [0, 1)");
+      EmulatedDriveParams left, right;
+      loadEmulatorParams(pnh, left, right);
+      transport_ = makeTransport(pnh, 20002, 20001);
+      emulator_ = std::make_unique<DriveEmulator>(left, right, transport_, drop, static_cast<unsigned>(seed));
+    }
+    catch (const std::exception& e)
+    {
+      NODELET_FATAL("%s drive emulator: %s; not starting", robot_.c_str(), e.what());
+      return;
+    }
+    cmd_pub_ = nh.advertise<sensor_msgs::JointState>("wheels/command", 20);
+    state_sub_ = nh.subscribe("wheels/state", 20, &DriveEmulatorNodelet::onWheelState, this,
+                              ros::TransportHints().tcpNoDelay());
+    inject_sub_ = pnh.subscribe("inject", 10, &DriveEmulatorNodelet::onInject, this);
+    timer_ = nh.createTimer(ros::Duration(1.0 / rate), &DriveEmulatorNodelet::onTimer, this);
+    NODELET_INFO("%s drive emulator on %s at %.0f Hz", robot_.c_str(), transport_->describe().c_str(), rate);
+  }
+
+  void onWheelState(const sensor_msgs::JointState::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double now = ros::Time::now().toSec();
+    if (msg->position.size() != msg->name.size() ||
+        (!msg->velocity.empty() && msg->velocity.size() != msg->name.size()))
+    {
+      NODELET_WARN_THROTTLE(2.0, "%s wheels/state: position/velocity sizes do not match names; ignored",
+                            robot_.c_str());
+      return;
+    }
+    for (std::size_t i = 0; i < msg->name.size(); ++i)
+      for (int w = 0; w < 2; ++w)
+        if (msg->name[i] == joints_[w])
+        {
+          const double vel = msg->velocity.empty() ? 0.0 : msg->velocity[i];
+          if (!std::isfinite(msg->position[i]) || !std::isfinite(vel))
+          {
+            NODELET_WARN_THROTTLE(2.0, "%s wheels/state: non-finite value for %s; ignored", robot_.c_str(),
+                                  joints_[w].c_str());
+            continue;
+          }
+          emulator_->drive(w).setWheelState(msg->position[i], vel, now);
+        }
+  }
+
+  void onInject(const std_msgs::String::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::istringstream in(msg->data);
+    std::string what, side;
+    in >> what >> side;
+    const int w = side == "left" ? 0 : side == "right" ? 1 : -1;
+    const double now = ros::Time::now().toSec();
+    if (w < 0)
+    {
+      NODELET_WARN("%s drive emulator: inject '%s': side must be left or right", robot_.c_str(), msg->data.c_str());
+      return;
+    }
+    if (what == "fault")
+    {
+      std::string code_text;
+      in >> code_text;
+      unsigned long code = 0;
+      try
+      {
+        code = std::stoul(code_text, nullptr, 0);
+      }
+      catch (const std::exception&)
+      {
+        code = 0x1000;
+      }
+      emulator_->drive(w).injectFault(static_cast<uint16_t>(code & 0xFFFF), now, emulator_->pending());
+    }
+    else if (what == "dropout" || what == "powerloss")
+    {
+      double s = 1.0;
+      in >> s;
+      if (!std::isfinite(s) || s < 0.0)
+        s = 1.0;
+      emulator_->drive(w).dropout(now, s, what == "powerloss");
+    }
+    else
+    {
+      NODELET_WARN("%s drive emulator: unknown inject command '%s'", robot_.c_str(), msg->data.c_str());
+      return;
+    }
+    NODELET_WARN("%s drive emulator: injected '%s'", robot_.c_str(), msg->data.c_str());
+  }
+
+  void onTimer(const ros::TimerEvent&)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::Time now = ros::Time::now();
+    if (now.isZero())
+      return;
+    emulator_->update(now.toSec());
+    if (!emulator_->transportOpen())
+      NODELET_WARN_THROTTLE(5.0, "%s drive emulator: transport down: %s", robot_.c_str(),
+                            emulator_->lastError().c_str());
+    sensor_msgs::JointState js;
+    js.header.stamp = now;
+    for (int w = 0; w < 2; ++w)
+    {
+      js.name.push_back(joints_[w]);
+      js.velocity.push_back(emulator_->drive(w).wheelVelocity());
+      js.position.push_back(emulator_->drive(w).wheelPosition());
+    }
+    cmd_pub_.publish(js);
+  }
+
+  std::mutex mutex_;
+  std::string robot_;
+  std::string joints_[2];
+  std::shared_ptr<can::Transport> transport_;
+  std::unique_ptr<DriveEmulator> emulator_;
+  ros::Publisher cmd_pub_;
+  ros::Subscriber state_sub_, inject_sub_;
+  ros::Timer timer_;
+};
+
+}  // namespace base_driver
+}  // namespace trolley
+
+PLUGINLIB_EXPORT_CLASS(trolley::base_driver::DriveEmulatorNodelet, nodelet::Nodelet)

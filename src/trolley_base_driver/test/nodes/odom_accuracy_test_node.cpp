@@ -1,0 +1,176 @@
+// rostest: the driver nodelet against the drive emulator nodelet over the UDP gateway transport
+// on loopback, in simulated time. This node owns /clock: it advances time in fixed steps,
+// plays the simulator's wheels (integrates /<robot>/wheels/command, publishes
+// /<robot>/wheels/state), sends cmd_vel at 20 Hz until the wheels have covered the target
+// distance, then stops sending. It checks that the odometry agrees with the distance the wheels
+// really rolled within 1 %, and that the watchdog brings the wheels to zero once cmd_vel stops.
+// Lock-step: after each clock step it waits (bounded) for the emulator's wheels/command of that
+// step, so the result does not depend on machine load.
+#include <geometry_msgs/Twist.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+
+#include <cmath>
+
+namespace
+{
+struct Harness
+{
+  ros::NodeHandle nh;
+  ros::Publisher clock_pub, cmd_pub, state_pub;
+  ros::Subscriber wheels_sub, odom_sub;
+  std::string robot{ "leader" };
+  double wheel_radius{ 0.085 };
+  double step{ 0.01 };
+  double t{ 1.0 };
+  double wheel_pos[2]{ 0.0, 0.0 };
+  double wheel_cmd[2]{ 0.0, 0.0 };
+  ros::Time last_cmd_stamp;
+  nav_msgs::Odometry odom;
+  int odom_count{ 0 };
+  int stalls{ 0 };
+
+  Harness()
+  {
+    ros::NodeHandle pnh("~");
+    pnh.param<std::string>("robot", robot, robot);
+    nh.param("/trolley/assembly/robot/wheel_radius", wheel_radius, wheel_radius);
+    clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    cmd_pub = nh.advertise<geometry_msgs::Twist>("/" + robot + "/cmd_vel", 10);
+    state_pub = nh.advertise<sensor_msgs::JointState>("/" + robot + "/wheels/state", 10);
+    wheels_sub = nh.subscribe("/" + robot + "/wheels/command", 50, &Harness::onWheels, this,
+                              ros::TransportHints().tcpNoDelay());
+    odom_sub = nh.subscribe("/" + robot + "/odom", 50, &Harness::onOdom, this, ros::TransportHints().tcpNoDelay());
+  }
+
+  void onWheels(const sensor_msgs::JointState::ConstPtr& m)
+  {
+    for (std::size_t i = 0; i < m->name.size() && i < m->velocity.size(); ++i)
+    {
+      if (m->name[i] == robot + "/left_wheel_joint")
+        wheel_cmd[0] = m->velocity[i];
+      if (m->name[i] == robot + "/right_wheel_joint")
+        wheel_cmd[1] = m->velocity[i];
+    }
+    last_cmd_stamp = m->header.stamp;
+  }
+
+  void onOdom(const nav_msgs::Odometry::ConstPtr& m)
+  {
+    odom = *m;
+    ++odom_count;
+  }
+
+  /// Spins until `done` or a wall-clock bound (a safety net only; normal steps take ~1 ms).
+  template <class F>
+  bool spinUntil(F done, double wall_limit)
+  {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wall_limit);
+    while (ros::ok() && !done())
+    {
+      if (ros::WallTime::now() > end)
+        return false;
+      ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.001));
+    }
+    return true;
+  }
+
+  double distance() const { return wheel_radius * 0.5 * (wheel_pos[0] + wheel_pos[1]); }
+
+  /// One clock step; `v` >= 0 sends cmd_vel on 50 ms boundaries.
+  void advance(double v, bool send_cmd)
+  {
+    for (int w = 0; w < 2; ++w)
+      wheel_pos[w] += wheel_cmd[w] * step;
+    t += step;
+    rosgraph_msgs::Clock c;
+    c.clock = ros::Time(t);
+    clock_pub.publish(c);
+    sensor_msgs::JointState js;
+    js.header.stamp = ros::Time(t);
+    js.name = { robot + "/left_wheel_joint", robot + "/right_wheel_joint" };
+    js.position = { wheel_pos[0], wheel_pos[1] };
+    js.velocity = { wheel_cmd[0], wheel_cmd[1] };
+    state_pub.publish(js);
+    const long k = std::lround(t / step);
+    if (send_cmd && k % 5 == 0)
+    {
+      geometry_msgs::Twist tw;
+      tw.linear.x = v;
+      cmd_pub.publish(tw);
+    }
+    const ros::Time want(t - 0.5 * step);
+    if (!spinUntil([&] { return last_cmd_stamp >= want; }, 0.5))
+      ++stalls;
+  }
+};
+}  // namespace
+
+TEST(DriverEmulatorUdp, OdometryWithinOnePercentOver10mAndWatchdogStops)
+{
+  Harness h;
+  ros::NodeHandle pnh("~");
+  double speed = 0.5, target = 10.0, tolerance = 0.01;
+  pnh.param("speed", speed, speed);
+  pnh.param("distance", target, target);
+  pnh.param("tolerance", tolerance, tolerance);
+
+  // wait for the graph (wall-bounded)
+  ASSERT_TRUE(h.spinUntil([&] {
+    return h.clock_pub.getNumSubscribers() >= 2 && h.cmd_pub.getNumSubscribers() >= 1 &&
+           h.state_pub.getNumSubscribers() >= 1 && h.wheels_sub.getNumPublishers() >= 1 &&
+           h.odom_sub.getNumPublishers() >= 1;
+  }, 30.0)) << "driver/emulator nodelets did not come up";
+
+  // 1. start-up: configuration over UDP with no command
+  for (int i = 0; i < 150; ++i)
+    h.advance(0.0, false);
+  EXPECT_EQ(h.wheel_cmd[0], 0.0);
+
+  // 2. drive straight until the wheels rolled the target distance
+  const double t_start = h.t;
+  while (h.distance() < target && h.t - t_start < 4.0 * target / speed)
+    h.advance(speed, true);
+  ASSERT_GE(h.distance(), target) << "robot did not move: check the driver's diagnostics";
+  EXPECT_NEAR(h.wheel_cmd[0] * h.wheel_radius, speed, 0.01 * speed);
+  EXPECT_NEAR(h.wheel_cmd[1] * h.wheel_radius, speed, 0.01 * speed);
+  const double t_last_cmd = std::floor(h.t / 0.05 + 1e-6) * 0.05;
+
+  // 3. cmd_vel stops: unchanged within the timeout, zero after timeout + ramp (+ one cycle and latency)
+  double t_zero = -1.0;
+  while (h.t - t_last_cmd < 2.0)
+  {
+    h.advance(0.0, false);
+    const double since = h.t - t_last_cmd;
+    if (since < 0.2)
+      EXPECT_NEAR(h.wheel_cmd[0] * h.wheel_radius, speed, 0.01 * speed) << "slowed before the watchdog timeout";
+    if (t_zero < 0.0 && h.wheel_cmd[0] == 0.0 && h.wheel_cmd[1] == 0.0)
+      t_zero = h.t;
+    if (t_zero > 0.0)
+      EXPECT_EQ(h.wheel_cmd[0], 0.0) << "wheels must stay stopped";
+  }
+  ASSERT_GT(t_zero, 0.0) << "watchdog did not stop the wheels";
+  EXPECT_GE(t_zero - t_last_cmd, 0.25);
+  EXPECT_LE(t_zero - t_last_cmd, 0.25 + 0.02 + speed / 1.5 + 0.15);
+
+  // 4. odometry against the distance the wheels rolled
+  ASSERT_GT(h.odom_count, 100);
+  EXPECT_EQ(h.odom.header.frame_id, h.robot + "/odom");
+  EXPECT_EQ(h.odom.child_frame_id, h.robot + "/base_link");
+  const double err = std::fabs(h.odom.pose.pose.position.x - h.distance());
+  EXPECT_LT(err, tolerance * h.distance()) << "odom x " << h.odom.pose.pose.position.x << " vs wheels "
+                                           << h.distance();
+  EXPECT_NEAR(h.odom.pose.pose.position.y, 0.0, 1e-3);
+  EXPECT_LT(h.stalls, 20) << "lock-step waits timed out " << h.stalls << " times";
+  RecordProperty("odom_error_m", std::to_string(err));
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "odom_accuracy_test");
+  return RUN_ALL_TESTS();
+}

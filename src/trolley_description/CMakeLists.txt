@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.10)
+project(trolley_description)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra -Werror)
+
+find_package(catkin REQUIRED COMPONENTS roscpp sensor_msgs trolley_msgs)
+catkin_package()
+
+add_executable(joint_state_bridge src/joint_state_bridge.cpp)
+target_include_directories(joint_state_bridge PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(joint_state_bridge ${catkin_LIBRARIES})
+add_dependencies(joint_state_bridge ${catkin_EXPORTED_TARGETS})
+install(TARGETS joint_state_bridge RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # The URDFs live at the workspace root (urdf/), checked against config/assembly.yaml.
+  find_package(urdfdom REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  catkin_add_gtest(test_urdf test/unit/test_urdf.cpp)
+  target_compile_definitions(test_urdf PRIVATE TROLLEY_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/../..")
+  target_include_directories(test_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})
+  target_link_libraries(test_urdf ${urdfdom_LIBRARIES} ${YAML_CPP_LIBRARIES} GTest::gtest_main)
+
+  find_package(rostest REQUIRED)
+  find_package(tf2_ros REQUIRED)
+  add_rostest_gtest(test_description_ros test/description.test test/description_ros_test.cpp)
+  target_include_directories(test_description_ros PRIVATE ${catkin_INCLUDE_DIRS} ${tf2_ros_INCLUDE_DIRS})
+  target_link_libraries(test_description_ros ${catkin_LIBRARIES} ${tf2_ros_LIBRARIES} GTest::gtest)
+  add_dependencies(test_description_ros ${catkin_EXPORTED_TARGETS})
+endif()

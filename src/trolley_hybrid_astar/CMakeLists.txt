@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.10)
+project(trolley_hybrid_astar)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra -Werror)
+
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib actionlib actionlib_msgs nav_msgs
+  geometry_msgs diagnostic_updater tf2 trolley_msgs trolley_common trolley_map_server)
+find_package(ompl REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
+  CATKIN_DEPENDS roscpp nodelet pluginlib actionlib actionlib_msgs nav_msgs geometry_msgs
+    diagnostic_updater tf2 trolley_msgs trolley_common)
+
+# trolley_common's core headers (assembly.h, grid.h) without any ROS include path.
+find_path(TROLLEY_COMMON_CORE_INCLUDE trolley_common/assembly.h
+  HINTS ${trolley_common_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include NO_DEFAULT_PATH)
+
+# ---- core library: no ROS include, no catkin library ----
+add_library(${PROJECT_NAME}_core
+  src/footprint.cpp
+  src/collision_checker.cpp
+  src/assembly_state_space.cpp
+  src/hybrid_astar.cpp
+  src/path_validator.cpp
+  src/planner_core.cpp)
+target_include_directories(${PROJECT_NAME}_core PUBLIC include ${TROLLEY_COMMON_CORE_INCLUDE})
+target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OMPL_LIBRARIES})
+
+# ---- benchmark ----
+add_executable(planner_bench src/planner_bench.cpp)
+target_compile_definitions(planner_bench PRIVATE
+  TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps"
+  TROLLEY_BENCH_CASES="${CMAKE_CURRENT_SOURCE_DIR}/config/bench_cases.yaml")
+target_include_directories(planner_bench PRIVATE ${trolley_map_server_INCLUDE_DIRS})
+target_link_libraries(planner_bench ${PROJECT_NAME}_core ${trolley_map_server_LIBRARIES} ${YAML_CPP_LIBRARIES})
+
+install(TARGETS ${PROJECT_NAME}_core planner_bench
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_state_space test/unit/test_state_space.cpp)
+  target_link_libraries(test_state_space ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_collision test/unit/test_collision.cpp)
+  target_link_libraries(test_collision ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_hybrid_astar test/unit/test_hybrid_astar.cpp)
+  target_link_libraries(test_hybrid_astar ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_maps_validator test/unit/test_maps_validator.cpp)
+  target_compile_definitions(test_maps_validator PRIVATE
+    TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps"
+    TROLLEY_BENCH_CASES="${CMAKE_CURRENT_SOURCE_DIR}/config/bench_cases.yaml")
+  target_include_directories(test_maps_validator PRIVATE ${trolley_map_server_INCLUDE_DIRS})
+  target_link_libraries(test_maps_validator ${PROJECT_NAME}_core ${trolley_map_server_LIBRARIES}
+    ${YAML_CPP_LIBRARIES} GTest::gtest_main)
+endif()

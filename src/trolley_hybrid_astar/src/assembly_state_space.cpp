@@ -1,0 +1,91 @@
+#include "trolley_hybrid_astar/assembly_state_space.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "trolley_common/assembly.h"
+
+namespace trolley_hybrid_astar
+{
+
+AssemblyKinematics::AssemblyKinematics(double l, double max_steer) : l_(l), max_steer_(max_steer)
+{
+  if (!std::isfinite(l) || l <= 0.0)
+    throw std::invalid_argument("stack length l must be > 0, got " + std::to_string(l));
+  if (!std::isfinite(max_steer) || max_steer <= 0.0 || max_steer >= 0.5 * M_PI)
+    throw std::invalid_argument("max_steer must be in (0, pi/2), got " + std::to_string(max_steer));
+}
+
+double AssemblyKinematics::slipAngle(double phi_leader, double phi_follower)
+{
+  return std::atan(0.5 * (std::tan(phi_leader) + std::tan(phi_follower)));
+}
+
+double AssemblyKinematics::curvature(double phi_leader, double phi_follower) const
+{
+  return std::cos(slipAngle(phi_leader, phi_follower)) * (std::tan(phi_leader) - std::tan(phi_follower)) / l_;
+}
+
+double AssemblyKinematics::minTurningRadius() const
+{
+  return l_ / (2.0 * std::tan(max_steer_));
+}
+
+Pose2 AssemblyKinematics::eulerStep(const Pose2& q, double phi_leader, double phi_follower, double v,
+                                    double dt) const
+{
+  const double beta = slipAngle(phi_leader, phi_follower);
+  Pose2 r;
+  r.x = q.x + v * dt * std::cos(q.theta + beta);
+  r.y = q.y + v * dt * std::sin(q.theta + beta);
+  r.theta = q.theta + v * std::cos(beta) / l_ * dt * (std::tan(phi_leader) - std::tan(phi_follower));
+  return r;
+}
+
+Pose2 AssemblyKinematics::propagate(const Pose2& q, double phi_leader, double phi_follower, double ds) const
+{
+  const double beta = slipAngle(phi_leader, phi_follower);
+  const double kappa = curvature(phi_leader, phi_follower);
+  const double a0 = q.theta + beta;
+  const double dth = kappa * ds;
+  Pose2 r;
+  if (std::fabs(dth) < 1e-9)
+  {
+    r.x = q.x + ds * std::cos(a0 + 0.5 * dth);
+    r.y = q.y + ds * std::sin(a0 + 0.5 * dth);
+  }
+  else
+  {
+    r.x = q.x + (std::sin(a0 + dth) - std::sin(a0)) / kappa;
+    r.y = q.y + (std::cos(a0) - std::cos(a0 + dth)) / kappa;
+  }
+  r.theta = trolley::wrapAngle(q.theta + dth);
+  return r;
+}
+
+AssemblyStateSpace::AssemblyStateSpace(const AssemblyKinematics& kinematics) : kinematics_(kinematics)
+{
+  setName("Assembly" + getName());
+}
+
+void AssemblyStateSpace::propagate(const ompl::base::State* from, double phi_leader, double phi_follower,
+                                   double ds, ompl::base::State* to) const
+{
+  fromPose(kinematics_.propagate(toPose(from), phi_leader, phi_follower, ds), to);
+}
+
+Pose2 AssemblyStateSpace::toPose(const ompl::base::State* s)
+{
+  const auto* se2 = s->as<ompl::base::SE2StateSpace::StateType>();
+  return { se2->getX(), se2->getY(), se2->getYaw() };
+}
+
+void AssemblyStateSpace::fromPose(const Pose2& p, ompl::base::State* s)
+{
+  auto* se2 = s->as<ompl::base::SE2StateSpace::StateType>();
+  se2->setXY(p.x, p.y);
+  se2->setYaw(p.theta);
+}
+
+}  // namespace trolley_hybrid_astar

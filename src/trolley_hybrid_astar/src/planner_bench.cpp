@@ -1,0 +1,317 @@
+// planner_bench: Hybrid A* against OMPL's RRT* (and BIT*) on the workspace maps.
+//
+// For every case of config/bench_cases.yaml (map, trolley count, start, goal): our planner is run
+// `--runs` times from a cold heuristic cache (median / p99 of the planning time), its path
+// checked by the independent validator; then the same problem (same bounds, same
+// StateValidityChecker, Dubins space of the same turning radius) goes through
+// ompl::tools::Benchmark with RRT* and BIT*, each with the cost threshold set to our path
+// length and at most --rrt-time seconds per run: the time to reach a path no longer than ours is
+// reported (null when never reached). The last stdout line is one JSON object, one key per case.
+//
+// Usage: planner_bench [--cases FILE] [--maps DIR] [--runs N] [--rrt-runs N] [--rrt-time S]
+//                      [--no-rrt] [--only NAME] [--param name=value ...]
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/DubinsStateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "trolley_hybrid_astar/path_validator.h"
+#include "trolley_hybrid_astar/planner_core.h"
+#include "trolley_map_server/map_loader.h"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using namespace trolley_hybrid_astar;
+
+namespace
+{
+struct Case
+{
+  std::string name, map;
+  int trolleys{ 0 };
+  Pose2 start, goal;
+};
+
+struct Options
+{
+  std::string cases{ TROLLEY_BENCH_CASES };
+  std::string maps{ TROLLEY_MAPS_DIR };
+  int runs{ 20 };
+  int rrt_runs{ 3 };
+  double rrt_time{ 10.0 };
+  bool rrt{ true };
+  std::string only;
+  std::vector<std::pair<std::string, double>> overrides;  ///< --param name=value
+};
+
+void applyOverride(PlannerParams& p, const std::string& name, double v)
+{
+  if (name == "heuristic_weight")
+    p.heuristic_weight = v;
+  else if (name == "steer_samples")
+    p.steer_samples = static_cast<int>(v);
+  else if (name == "steer_penalty")
+    p.steer_penalty = v;
+  else if (name == "steer_change_penalty")
+    p.steer_change_penalty = v;
+  else if (name == "crab_penalty")
+    p.crab_penalty = v;
+  else if (name == "analytic_max_length")
+    p.analytic_max_length = v;
+  else if (name == "xy_resolution")
+    p.xy_resolution = v;
+  else if (name == "heading_bins")
+    p.heading_bins = static_cast<int>(v);
+  else if (name == "max_steer_deg")
+    p.max_steer = v * M_PI / 180.0;
+  else if (name == "smooth")
+    p.smooth = v != 0.0;
+  else
+    throw std::invalid_argument("planner_bench: unknown --param " + name);
+}
+
+double percentile(std::vector<double> v, double q)
+{
+  if (v.empty())
+    return NAN;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos)), hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+std::string num(double v, int prec = 3)
+{
+  if (!std::isfinite(v))
+    return "null";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(prec);
+  s << v;
+  return s.str();
+}
+
+/// Median time [ms] over the runs in which `planner` reached an exact path no longer than
+/// `length`; NaN when no run did.
+double timeToLength(const ompl::tools::Benchmark::CompleteExperiment& exp, const std::string& planner,
+                    double length, int& reached)
+{
+  std::vector<double> times;
+  reached = 0;
+  for (const auto& p : exp.planners)
+  {
+    if (p.name.find(planner) == std::string::npos)
+      continue;
+    for (const auto& run : p.runs)
+    {
+      auto get = [&](const char* key) {
+        auto it = run.find(key);
+        return it == run.end() ? std::string() : it->second;
+      };
+      if (get("solved BOOLEAN") != "1" || get("approximate solution BOOLEAN") == "1")
+        continue;
+      const std::string len = get("solution length REAL");
+      if (len.empty() || std::stod(len) > length + 1e-6)
+        continue;
+      times.push_back(1000.0 * std::stod(get("time REAL")));
+      ++reached;
+    }
+  }
+  return times.empty() ? NAN : percentile(times, 0.5);
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  Options opt;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc)
+      {
+        std::cerr << "missing value after " << a << "\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--cases")
+      opt.cases = next();
+    else if (a == "--maps")
+      opt.maps = next();
+    else if (a == "--runs")
+      opt.runs = std::max(1, std::stoi(next()));
+    else if (a == "--rrt-runs")
+      opt.rrt_runs = std::max(1, std::stoi(next()));
+    else if (a == "--rrt-time")
+      opt.rrt_time = std::stod(next());
+    else if (a == "--no-rrt")
+      opt.rrt = false;
+    else if (a == "--only")
+      opt.only = next();
+    else if (a == "--param")
+    {
+      const std::string kv = next();
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos)
+      {
+        std::cerr << "--param expects name=value\n";
+        return 2;
+      }
+      opt.overrides.emplace_back(kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
+    }
+    else
+    {
+      std::cerr << "unknown argument " << a << "\n";
+      return 2;
+    }
+  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  ompl::RNG::setSeed(42);
+
+  std::vector<Case> cases;
+  try
+  {
+    const YAML::Node root = YAML::LoadFile(opt.cases);
+    for (const auto& c : root["cases"])
+    {
+      const auto s = c["start"].as<std::vector<double>>(), g = c["goal"].as<std::vector<double>>();
+      cases.push_back({ c["name"].as<std::string>(), c["map"].as<std::string>(), c["trolleys"].as<int>(),
+                        { s.at(0), s.at(1), s.at(2) }, { g.at(0), g.at(1), g.at(2) } });
+    }
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "planner_bench: cannot read cases " << opt.cases << ": " << e.what() << "\n";
+    return 1;
+  }
+
+  std::ostringstream json;
+  json << "{";
+  bool first = true;
+  for (const auto& c : cases)
+  {
+    if (!opt.only.empty() && c.name != opt.only)
+      continue;
+    trolley::Grid grid;
+    try
+    {
+      grid = trolley::loadMap(opt.maps + "/" + c.map + ".yaml");
+    }
+    catch (const std::exception& e)
+    {
+      std::cerr << "planner_bench: " << e.what() << "\n";
+      return 1;
+    }
+    trolley::AssemblyParams assembly;
+    assembly.trolley_count = c.trolleys;
+    PlannerParams params;
+    params.time_budget = 10.0;
+    try
+    {
+      for (const auto& o : opt.overrides)
+        applyOverride(params, o.first, o.second);
+      params.validate();
+    }
+    catch (const std::exception& e)
+    {
+      std::cerr << e.what() << "\n";
+      return 2;
+    }
+    PlannerCore core(assembly, params);
+    core.setMap(grid);
+
+    std::vector<double> times;
+    PlanResult result;
+    for (int r = 0; r < opt.runs; ++r)
+    {
+      core.planner()->clearHeuristicCache();
+      result = core.plan(c.start, c.goal);
+      times.push_back(result.plan_ms);
+      if (result.code != PlanCode::SUCCEEDED)
+        break;
+    }
+    const bool success = result.code == PlanCode::SUCCEEDED;
+    ValidationOptions vo;
+    vo.max_steer = params.max_steer;
+    vo.min_clearance = 0.5 * assembly.safety_margin;
+    const ValidationReport v = success ? validatePath(grid, assembly, result.path, vo) : ValidationReport();
+    const SearchStats& st = core.planner()->lastStats();
+    std::printf("%s: %s, %.1f m, %d expansions, median %.1f ms (last: search %.1f, post %.1f, smoothed %d), "
+                "valid %d (%s), clearance %.3f m, max steer %.1f deg\n",
+                c.name.c_str(), toString(result.code), result.length_m, result.expansions, percentile(times, 0.5),
+                st.search_ms, st.postprocess_ms, st.smoothed ? 1 : 0, v.valid ? 1 : 0, v.reason.c_str(),
+                v.min_clearance_m, v.max_steer_rad * 180.0 / M_PI);
+    std::fflush(stdout);
+
+    double rrt_ms = NAN, bit_ms = NAN;
+    int rrt_reached = 0, bit_reached = 0;
+    if (opt.rrt && success)
+    {
+      auto dubins = std::make_shared<ob::DubinsStateSpace>(core.planner()->turningRadius(), false);
+      dubins->setBounds(core.spaceInformation()->getStateSpace()->as<ob::SE2StateSpace>()->getBounds());
+      og::SimpleSetup ss(dubins);
+      ss.setStateValidityChecker(std::make_shared<AssemblyValidityChecker>(ss.getSpaceInformation(), core.checker()));
+      ss.getSpaceInformation()->setStateValidityCheckingResolution(
+          params.collision_step / (dubins->getMaximumExtent()));
+      ob::ScopedState<> s(dubins), g(dubins);
+      AssemblyStateSpace::fromPose(c.start, s.get());
+      AssemblyStateSpace::fromPose(c.goal, g.get());
+      ss.setStartAndGoalStates(s, g, 0.05);
+      auto obj = std::make_shared<ob::PathLengthOptimizationObjective>(ss.getSpaceInformation());
+      obj->setCostThreshold(ob::Cost(result.length_m));
+      ss.setOptimizationObjective(obj);
+      ss.setup();
+      for (const char* name : { "RRTstar", "BITstar" })
+      {
+        ompl::tools::Benchmark bench(ss, c.name);
+        if (std::string(name) == "RRTstar")
+          bench.addPlanner(std::make_shared<og::RRTstar>(ss.getSpaceInformation()));
+        else
+          bench.addPlanner(std::make_shared<og::BITstar>(ss.getSpaceInformation()));
+        ompl::tools::Benchmark::Request req(opt.rrt_time, 4096.0,
+                                            std::string(name) == "RRTstar" ? opt.rrt_runs : 1, 0.5, false, false,
+                                            false);
+        bench.benchmark(req);
+        if (std::string(name) == "RRTstar")
+          rrt_ms = timeToLength(bench.getRecordedExperimentData(), name, result.length_m, rrt_reached);
+        else
+          bit_ms = timeToLength(bench.getRecordedExperimentData(), name, result.length_m, bit_reached);
+      }
+      std::printf("  RRT*: %s ms to equal length (%d/%d runs), BIT*: %s ms (%d/1)\n", num(rrt_ms, 1).c_str(),
+                  rrt_reached, opt.rrt_runs, num(bit_ms, 1).c_str(), bit_reached);
+      std::fflush(stdout);
+    }
+
+    json << (first ? "" : ", ") << "\"" << c.name << "\": {"
+         << "\"plan_ms_median\": " << num(percentile(times, 0.5)) << ", \"plan_ms_p99\": " << num(percentile(times, 0.99))
+         << ", \"expansions\": " << result.expansions << ", \"path_length_m\": " << num(success ? result.length_m : NAN)
+         << ", \"min_clearance_m\": " << num(success ? v.min_clearance_m : NAN)
+         << ", \"max_steer_deg\": " << num(success ? v.max_steer_rad * 180.0 / M_PI : NAN, 2)
+         << ", \"success\": " << (success ? "true" : "false") << ", \"valid\": " << (v.valid ? "true" : "false")
+         << ", \"rrtstar_ms_to_equal_length\": " << num(rrt_ms, 1)
+         << ", \"rrtstar_runs\": " << (opt.rrt && success ? opt.rrt_runs : 0)
+         << ", \"bitstar_ms_to_equal_length\": " << num(bit_ms, 1)
+         << ", \"speedup_vs_rrtstar\": " << num(rrt_ms / percentile(times, 0.5), 1) << "}";
+    first = false;
+  }
+  json << "}";
+  std::cout << json.str() << std::endl;
+  return 0;
+}

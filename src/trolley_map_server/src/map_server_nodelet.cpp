@@ -1,0 +1,88 @@
+/// @file map_server_nodelet.cpp
+/// trolley_map_server/MapServerNodelet: loads a map_server-format map (trolley::loadMap()) once
+/// and publishes it latched on `map` (nav_msgs/OccupancyGrid) and `map_metadata`
+/// (nav_msgs/MapMetaData), and serves it on `static_map` (nav_msgs/GetMap), as map_server does.
+///
+/// Parameters (private): `map_file` (string, required): path of the map YAML; `frame_id`
+/// (string, default "map"). A bad file is reported with one error naming the file and the field;
+/// the nodelet then stays loaded and publishes nothing.
+
+#include <nav_msgs/GetMap.h>
+#include <nav_msgs/MapMetaData.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include <string>
+
+#include "trolley_common/ros_conversions.h"
+#include "trolley_map_server/map_loader.h"
+
+namespace trolley_map_server
+{
+
+class MapServerNodelet : public nodelet::Nodelet
+{
+public:
+  void onInit() override
+  {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::string map_file;
+    std::string frame_id;
+    pnh.param<std::string>("map_file", map_file, "");
+    pnh.param<std::string>("frame_id", frame_id, "map");
+    if (map_file.empty())
+    {
+      NODELET_ERROR("map server: parameter %s/map_file is not set; no map is published", pnh.getNamespace().c_str());
+      return;
+    }
+    if (frame_id.empty())
+    {
+      NODELET_ERROR("map server: parameter %s/frame_id is empty; no map is published", pnh.getNamespace().c_str());
+      return;
+    }
+
+    trolley::Grid grid;
+    try
+    {
+      grid = trolley::loadMap(map_file);
+    }
+    catch (const trolley::MapLoadError& e)
+    {
+      NODELET_ERROR("map server: cannot load map: %s; no map is published", e.what());
+      return;
+    }
+
+    map_.map = trolley::toMsg(grid);
+    map_.map.header.frame_id = frame_id;
+    map_.map.header.stamp = ros::Time::now();
+    map_.map.info.map_load_time = map_.map.header.stamp;
+
+    map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+    meta_pub_ = nh.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
+    service_ = nh.advertiseService("static_map", &MapServerNodelet::getMap, this);
+    map_pub_.publish(map_.map);
+    meta_pub_.publish(map_.map.info);
+    NODELET_INFO("map server: %s: %d x %d cells at %.3f m/cell, origin (%.3f, %.3f, %.3f), frame '%s'",
+                 map_file.c_str(), grid.width, grid.height, grid.resolution, grid.origin_x, grid.origin_y,
+                 grid.origin_yaw, frame_id.c_str());
+  }
+
+private:
+  bool getMap(nav_msgs::GetMap::Request& /*req*/, nav_msgs::GetMap::Response& res)
+  {
+    res = map_;
+    return true;
+  }
+
+  nav_msgs::GetMap::Response map_;
+  ros::Publisher map_pub_;
+  ros::Publisher meta_pub_;
+  ros::ServiceServer service_;
+};
+
+}  // namespace trolley_map_server
+
+PLUGINLIB_EXPORT_CLASS(trolley_map_server::MapServerNodelet, nodelet::Nodelet)

@@ -1,0 +1,8 @@
+# A deliberately bad map for test/map_server.test: unknown mode.
+image: ../../../../maps/tracking_area.pgm
+resolution: 0.05
+origin: [0.0, 0.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+mode: fancy

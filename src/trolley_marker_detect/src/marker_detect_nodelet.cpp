@@ -1,0 +1,314 @@
+/// @file marker_detect_nodelet.cpp
+/// Adapter of MarkerDetector: PointCloud2 -> CloudView (no copy, no PCL header here), tf or the
+/// assembly's LiDAR mount -> lidar_to_base, /trolley/state -> prediction, result ->
+/// PoseWithCovarianceStamped on /trolley/marker and diagnostics.
+///
+/// Topics (remap at launch): subscribes `lidar_points` (sensor_msgs/PointCloud2, default
+/// /follower/lidar/points) and `state` (trolley_msgs/AssemblyState, optional prediction);
+/// publishes `marker` (geometry_msgs/PoseWithCovarianceStamped in base_frame).
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <trolley_msgs/AssemblyState.h>
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "trolley_common/ros_conversions.h"
+#include "trolley_marker_detect/marker_detector.h"
+
+namespace trolley_marker_detect
+{
+
+class MarkerDetectNodelet : public nodelet::Nodelet
+{
+public:
+  void onInit() override;
+
+private:
+  /// Parameters: marker geometry from /trolley/assembly, overridable by ~radius, ~z_min, ~z_max.
+  MarkerDetectorParams loadParams(const ros::NodeHandle& pnh, const trolley::AssemblyParams& assembly);
+  void cloudCallback(const sensor_msgs::PointCloud2ConstPtr& msg);
+  void stateCallback(const trolley_msgs::AssemblyStateConstPtr& msg);
+  /// Pose of the cloud's frame in base_frame_: tf when available, else the assembly mount.
+  bool lidarToBase(const std::string& frame, const ros::Time& stamp, Eigen::Isometry3d& out);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  std::unique_ptr<MarkerDetector> detector_;
+  std::string base_frame_;
+  std::string lidar_frame_;
+  Eigen::Isometry3d mount_{ Eigen::Isometry3d::Identity() };
+  bool use_prediction_{ true };
+  double prediction_timeout_{ 0.5 };
+  double miss_warn_frames_{ 3 };
+  double cloud_timeout_{ 1.0 };
+
+  std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::shared_ptr<tf2_ros::TransformListener> tf_listener_;
+  ros::Subscriber cloud_sub_;
+  ros::Subscriber state_sub_;
+  ros::Publisher marker_pub_;
+  ros::Timer diag_timer_;
+  std::shared_ptr<diagnostic_updater::Updater> updater_;
+
+  std::mutex mutex_;  // guards everything below
+  trolley_msgs::AssemblyState last_state_;
+  bool have_state_{ false };
+  bool warned_mount_{ false };
+  unsigned long frames_{ 0 };
+  unsigned long detections_{ 0 };
+  unsigned long misses_{ 0 };
+  unsigned long consecutive_misses_{ 0 };
+  double last_residual_{ 0.0 };
+  int last_points_{ 0 };
+  std::string last_message_{ "no cloud received yet" };
+  ros::Time last_cloud_time_;
+};
+
+MarkerDetectorParams MarkerDetectNodelet::loadParams(const ros::NodeHandle& pnh,
+                                                     const trolley::AssemblyParams& assembly)
+{
+  MarkerDetectorParams p;
+  p.marker_radius = assembly.marker_radius;
+  p.marker_z_min = assembly.marker_z_min;
+  p.marker_z_max = assembly.marker_z_max;
+  p.expected_range = assembly.stackLength();
+  p.max_bearing = assembly.bearing_limit;
+  double bearing_margin = 0.17;
+  pnh.param("radius", p.marker_radius, p.marker_radius);
+  pnh.param("z_min", p.marker_z_min, p.marker_z_min);
+  pnh.param("z_max", p.marker_z_max, p.marker_z_max);
+  if (pnh.hasParam("radius") || pnh.hasParam("z_min") || pnh.hasParam("z_max"))
+    NODELET_WARN("marker geometry overridden by private parameters (assembly: radius %.3f, z %.2f..%.2f)",
+                 assembly.marker_radius, assembly.marker_z_min, assembly.marker_z_max);
+  pnh.param("range_margin", p.range_margin, p.range_margin);
+  pnh.param("bearing_margin", bearing_margin, bearing_margin);
+  p.max_bearing = std::min(M_PI, p.max_bearing + bearing_margin);
+  pnh.param("z_crop_margin", p.z_crop_margin, p.z_crop_margin);
+  pnh.param("intensity_min", p.intensity_min, p.intensity_min);
+  pnh.param("cluster_tolerance", p.cluster_tolerance, p.cluster_tolerance);
+  pnh.param("min_cluster_points", p.min_cluster_points, p.min_cluster_points);
+  pnh.param("max_cluster_points", p.max_cluster_points, p.max_cluster_points);
+  pnh.param("min_height_extent", p.min_height_extent, p.min_height_extent);
+  pnh.param("height_tolerance", p.height_tolerance, p.height_tolerance);
+  pnh.param("min_width_ratio", p.min_width_ratio, p.min_width_ratio);
+  pnh.param("width_tolerance", p.width_tolerance, p.width_tolerance);
+  pnh.param("range_noise", p.range_noise, p.range_noise);
+  pnh.param("huber_k", p.huber_k, p.huber_k);
+  pnh.param("max_residual_rms", p.max_residual_rms, p.max_residual_rms);
+  pnh.param("radius_tolerance", p.radius_tolerance, p.radius_tolerance);
+  pnh.param("radius_sigmas", p.radius_sigmas, p.radius_sigmas);
+  pnh.param("max_iterations", p.max_iterations, p.max_iterations);
+  pnh.param("min_position_std", p.min_position_std, p.min_position_std);
+  pnh.param("azimuth_resolution", p.azimuth_resolution, p.azimuth_resolution);
+  pnh.param("occlusion_margin", p.occlusion_margin, p.occlusion_margin);
+  pnh.param("prediction_gate", p.prediction_gate, p.prediction_gate);
+  p.validate();
+  return p;
+}
+
+void MarkerDetectNodelet::onInit()
+{
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  try
+  {
+    const trolley::AssemblyParams assembly = trolley::loadAssembly();
+    pnh.param<std::string>("base_frame", base_frame_, "follower/base_link");
+    pnh.param<std::string>("lidar_frame", lidar_frame_, "follower/lidar");
+    pnh.param("use_prediction", use_prediction_, use_prediction_);
+    pnh.param("prediction_timeout", prediction_timeout_, prediction_timeout_);
+    pnh.param("miss_warn_frames", miss_warn_frames_, miss_warn_frames_);
+    pnh.param("cloud_timeout", cloud_timeout_, cloud_timeout_);
+    if (!(prediction_timeout_ > 0.0) || !(cloud_timeout_ > 0.0) || !(miss_warn_frames_ >= 1.0))
+      throw std::invalid_argument("marker parameters 'prediction_timeout', 'cloud_timeout' must be > 0 and "
+                                  "'miss_warn_frames' >= 1");
+    mount_.translation() = Eigen::Vector3d(assembly.follower_lidar_x, 0.0, assembly.follower_lidar_z);
+    detector_ = std::make_unique<MarkerDetector>(loadParams(pnh, assembly), mount_);
+  }
+  catch (const std::exception& e)
+  {
+    NODELET_FATAL("marker detector not started: %s", e.what());
+    return;  // publishes nothing: the EKF runs on localization alone
+  }
+
+  tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
+  tf_listener_ = std::make_shared<tf2_ros::TransformListener>(*tf_buffer_, nh);
+  marker_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("marker", 5);
+  updater_ = std::make_shared<diagnostic_updater::Updater>(nh, pnh, getName());
+  updater_->setHardwareID(base_frame_);
+  updater_->add("marker detection", this, &MarkerDetectNodelet::diagnose);
+  diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
+  if (use_prediction_)
+    state_sub_ = nh.subscribe("state", 1, &MarkerDetectNodelet::stateCallback, this);
+  cloud_sub_ = nh.subscribe("lidar_points", 1, &MarkerDetectNodelet::cloudCallback, this);
+  const MarkerDetectorParams& p = detector_->params();
+  NODELET_INFO("marker detector: radius %.3f m, z %.2f..%.2f m, l %.3f +- %.2f m, bearing <= %.2f rad, "
+               "intensity >= %.0f, base frame %s",
+               p.marker_radius, p.marker_z_min, p.marker_z_max, p.expected_range, p.range_margin, p.max_bearing,
+               p.intensity_min, base_frame_.c_str());
+}
+
+void MarkerDetectNodelet::stateCallback(const trolley_msgs::AssemblyStateConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  last_state_ = *msg;
+  have_state_ = true;
+}
+
+bool MarkerDetectNodelet::lidarToBase(const std::string& frame, const ros::Time& stamp, Eigen::Isometry3d& out)
+{
+  if (frame == base_frame_)
+  {
+    out = Eigen::Isometry3d::Identity();
+    return true;
+  }
+  try
+  {
+    out = tf2::transformToEigen(tf_buffer_->lookupTransform(base_frame_, frame, stamp, ros::Duration(0.0)));
+    return true;
+  }
+  catch (const tf2::TransformException& e)
+  {
+    try
+    {
+      // The mount is static: the latest transform is as good as the stamped one.
+      out = tf2::transformToEigen(tf_buffer_->lookupTransform(base_frame_, frame, ros::Time(0)));
+      return true;
+    }
+    catch (const tf2::TransformException&)
+    {
+    }
+    if (frame != lidar_frame_)
+    {
+      NODELET_WARN_THROTTLE(5.0, "no transform %s -> %s (%s); dropping cloud", frame.c_str(), base_frame_.c_str(),
+                            e.what());
+      return false;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!warned_mount_)
+    {
+      NODELET_WARN("no tf %s -> %s yet; using the LiDAR mount of /trolley/assembly (x %.3f, z %.3f)",
+                   base_frame_.c_str(), frame.c_str(), mount_.translation().x(), mount_.translation().z());
+      warned_mount_ = true;
+    }
+    out = mount_;
+    return true;
+  }
+}
+
+void MarkerDetectNodelet::cloudCallback(const sensor_msgs::PointCloud2ConstPtr& msg)
+{
+  Eigen::Isometry3d lidar_to_base;
+  if (!lidarToBase(msg->header.frame_id, msg->header.stamp, lidar_to_base))
+    return;
+
+  std::optional<Eigen::Vector2d> prediction;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (have_state_ && last_state_.valid &&
+        std::fabs((msg->header.stamp - last_state_.header.stamp).toSec()) <= prediction_timeout_)
+    {
+      // Leader rotation centre in the follower frame: R(thF)^T (pL - pF).
+      const double c = std::cos(last_state_.follower.theta), s = std::sin(last_state_.follower.theta);
+      const double dx = last_state_.leader.x - last_state_.follower.x;
+      const double dy = last_state_.leader.y - last_state_.follower.y;
+      const Eigen::Vector2d p(c * dx + s * dy, -s * dx + c * dy);
+      if (p.allFinite())
+        prediction = p;
+    }
+  }
+
+  std::vector<FieldDesc> fields;
+  fields.reserve(msg->fields.size());
+  for (const sensor_msgs::PointField& f : msg->fields)
+    fields.push_back({ f.name, f.offset, f.datatype, f.count });
+  const CloudView view = makeCloudView(msg->data.data(), msg->data.size(), msg->width, msg->height,
+                                       msg->point_step, msg->row_step, msg->is_bigendian != 0, fields);
+
+  MarkerDetector detector = *detector_;  // cheap copy: parameters and mount only
+  detector.setLidarToBase(lidar_to_base);
+  const DetectResult res = detector.detect(view, prediction);
+
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++frames_;
+    last_cloud_time_ = msg->header.stamp;
+    if (res.detected())
+    {
+      ++detections_;
+      consecutive_misses_ = 0;
+      last_residual_ = res.residual_rms;
+      last_points_ = res.marker_points;
+      last_message_ = "detected";
+    }
+    else
+    {
+      ++misses_;
+      ++consecutive_misses_;
+      last_message_ = std::string(toString(res.status)) + ": " + res.message;
+    }
+  }
+  if (!res.detected())
+  {
+    if (res.status == DetectStatus::kBadCloud)
+      NODELET_WARN_THROTTLE(5.0, "malformed cloud: %s", res.message.c_str());
+    else
+      NODELET_DEBUG("no marker: %s", res.message.c_str());
+    return;
+  }
+
+  geometry_msgs::PoseWithCovarianceStamped out;
+  out.header.stamp = msg->header.stamp;
+  out.header.frame_id = base_frame_;
+  out.pose.pose.position.x = res.position.x();
+  out.pose.pose.position.y = res.position.y();
+  out.pose.pose.position.z = 0.0;
+  out.pose.pose.orientation.w = 1.0;
+  // Row-major 6x6 over (x, y, z, roll, pitch, yaw): xy from the fit; z is fixed (the floor
+  // plane); the orientation is not measured (large variance).
+  out.pose.covariance[0] = res.covariance(0, 0);
+  out.pose.covariance[1] = res.covariance(0, 1);
+  out.pose.covariance[6] = res.covariance(1, 0);
+  out.pose.covariance[7] = res.covariance(1, 1);
+  out.pose.covariance[14] = 1e-6;
+  out.pose.covariance[21] = 1e6;
+  out.pose.covariance[28] = 1e6;
+  out.pose.covariance[35] = 1e6;
+  marker_pub_.publish(out);
+}
+
+void MarkerDetectNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  stat.add("frames", frames_);
+  stat.add("detections", detections_);
+  stat.add("misses", misses_);
+  stat.add("consecutive misses", consecutive_misses_);
+  stat.add("last residual rms [m]", last_residual_);
+  stat.add("last marker points", last_points_);
+  stat.add("prediction", have_state_ && last_state_.valid ? "from /trolley/state" : "none");
+  const double age = frames_ > 0 ? (ros::Time::now() - last_cloud_time_).toSec() : -1.0;
+  if (frames_ == 0 || age > cloud_timeout_)
+    stat.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR, "no LiDAR cloud for %.1f s",
+                  frames_ == 0 ? cloud_timeout_ : age);
+  else if (static_cast<double>(consecutive_misses_) >= miss_warn_frames_)
+    stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "marker not seen in %lu frames (%s)", consecutive_misses_,
+                  last_message_.c_str());
+  else
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, last_message_);
+}
+
+}  // namespace trolley_marker_detect
+
+PLUGINLIB_EXPORT_CLASS(trolley_marker_detect::MarkerDetectNodelet, nodelet::Nodelet)

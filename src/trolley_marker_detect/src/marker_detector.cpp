@@ -1,0 +1,651 @@
+#include "trolley_marker_detect/marker_detector.h"
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+namespace trolley_marker_detect
+{
+namespace
+{
+void requirePositive(double v, const char* name)
+{
+  if (!std::isfinite(v) || v <= 0.0)
+    throw std::invalid_argument(std::string("marker parameter '") + name + "' must be > 0, got " + std::to_string(v));
+}
+
+void requireNonNegative(double v, const char* name)
+{
+  if (!std::isfinite(v) || v < 0.0)
+    throw std::invalid_argument(std::string("marker parameter '") + name + "' must be >= 0, got " +
+                                std::to_string(v));
+}
+
+double wrapPi(double a)
+{
+  return std::atan2(std::sin(a), std::cos(a));
+}
+
+template <typename T>
+float readAs(const uint8_t* p)
+{
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return static_cast<float>(v);
+}
+
+/// The crop of step 1-2: one loop over the raw points, no PCL object touched.
+struct CropBox
+{
+  Eigen::Matrix3f rot;
+  Eigen::Vector3f trans;
+  float z_lo, z_hi;
+  float rho2_lo, rho2_hi;
+  float tan_bearing;  ///< |y| <= tan_bearing * x (ahead); < 0: bearing up to pi allowed
+  float cos_bearing;  ///< used when the bearing exceeds pi/2
+  float intensity_min;
+  float sx, sy;             ///< sensor xy in base_link
+  float inv_az_res;         ///< 1 / azimuth bin width [1/rad]
+  std::vector<float>* min_range;  ///< per azimuth bin: closest return in the height band [m]
+};
+
+template <typename IntensityT>
+void cropPoints(const CloudView& v, const CropBox& box, pcl::PointCloud<pcl::PointXYZ>& out)
+{
+  const int ox = v.x.offset, oy = v.y.offset, oz = v.z.offset, oi = v.intensity.offset;
+  const float r00 = box.rot(0, 0), r01 = box.rot(0, 1), r02 = box.rot(0, 2);
+  const float r10 = box.rot(1, 0), r11 = box.rot(1, 1), r12 = box.rot(1, 2);
+  const float r20 = box.rot(2, 0), r21 = box.rot(2, 1), r22 = box.rot(2, 2);
+  const float tx = box.trans.x(), ty = box.trans.y(), tz = box.trans.z();
+  for (uint32_t row = 0; row < v.height; ++row)
+  {
+    const uint8_t* p = v.data + static_cast<std::size_t>(row) * v.row_step;
+    for (uint32_t col = 0; col < v.width; ++col, p += v.point_step)
+    {
+      float lx, ly, lz;
+      std::memcpy(&lx, p + ox, 4);
+      std::memcpy(&ly, p + oy, 4);
+      std::memcpy(&lz, p + oz, 4);
+      // Height first: it rejects most of a frame; NaN fails every comparison.
+      const float z = r20 * lx + r21 * ly + r22 * lz + tz;
+      if (!(z >= box.z_lo && z <= box.z_hi))
+        continue;
+      const float x = r00 * lx + r01 * ly + r02 * lz + tx;
+      const float y = r10 * lx + r11 * ly + r12 * lz + ty;
+      const float rho2 = x * x + y * y;
+      if (!(rho2 <= box.rho2_hi))
+        continue;
+      {
+        // Occlusion map: closest return of any intensity per azimuth, seen from the sensor.
+        const float dx = x - box.sx, dy = y - box.sy;
+        const int n_bins = static_cast<int>(box.min_range->size());
+        int bin = static_cast<int>((std::atan2(dy, dx) + static_cast<float>(M_PI)) * box.inv_az_res);
+        bin = std::clamp(bin, 0, n_bins - 1);
+        float& mr = (*box.min_range)[static_cast<std::size_t>(bin)];
+        mr = std::min(mr, std::sqrt(dx * dx + dy * dy));
+      }
+      if (!(rho2 >= box.rho2_lo))
+        continue;
+      if (box.tan_bearing >= 0.0f ? (x <= 0.0f || std::fabs(y) > box.tan_bearing * x)
+                                  : (x < box.cos_bearing * std::sqrt(rho2)))
+        continue;
+      if (!(readAs<IntensityT>(p + oi) >= box.intensity_min))
+        continue;
+      out.push_back(pcl::PointXYZ(x, y, z));
+    }
+  }
+}
+
+/// Connected components of the occupied cells of an xy grid (8-neighbourhood, cell edge `cell`)
+/// over the crop disc of radius `r_max`; removes the points of components whose silhouette seen
+/// from `sensor` is wider than `max_width` or that are taller than `max_height`. O(points + cells).
+/// Points in 8-adjacent cells are at most 2 sqrt(2) cell apart.
+void prefilterBlobs(pcl::PointCloud<pcl::PointXYZ>& pts, const Eigen::Vector2d& sensor, double r_max, double cell,
+                    double max_width, double max_height)
+{
+  const int n_side = static_cast<int>(std::ceil(2.0 * r_max / cell)) + 1;
+  if (pts.empty() || n_side > 2000)
+    return;  // a huge crop: leave it to the Euclidean clustering
+  const std::size_t n_cells = static_cast<std::size_t>(n_side) * n_side;
+  std::vector<int> cell_of(pts.size());
+  std::vector<int> label(n_cells, -1);  // -1 empty, -2 occupied unlabelled, >= 0 component
+  for (std::size_t i = 0; i < pts.size(); ++i)
+  {
+    const int cx = std::clamp(static_cast<int>((pts[i].x + r_max) / cell), 0, n_side - 1);
+    const int cy = std::clamp(static_cast<int>((pts[i].y + r_max) / cell), 0, n_side - 1);
+    cell_of[i] = cy * n_side + cx;
+    label[static_cast<std::size_t>(cell_of[i])] = -2;
+  }
+  int n_comp = 0;
+  std::vector<int> stack;
+  for (std::size_t start = 0; start < n_cells; ++start)
+  {
+    if (label[start] != -2)
+      continue;
+    label[start] = n_comp;
+    stack.assign(1, static_cast<int>(start));
+    while (!stack.empty())
+    {
+      const int c = stack.back();
+      stack.pop_back();
+      const int cx = c % n_side, cy = c / n_side;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+        {
+          const int nx = cx + dx, ny = cy + dy;
+          if (nx < 0 || ny < 0 || nx >= n_side || ny >= n_side)
+            continue;
+          const std::size_t nc = static_cast<std::size_t>(ny) * n_side + nx;
+          if (label[nc] == -2)
+          {
+            label[nc] = n_comp;
+            stack.push_back(static_cast<int>(nc));
+          }
+        }
+    }
+    ++n_comp;
+  }
+  // Angular extent of each component around its first point's ray.
+  std::vector<Eigen::Vector2d> ref(static_cast<std::size_t>(n_comp), Eigen::Vector2d::Zero());
+  std::vector<double> a_lo(static_cast<std::size_t>(n_comp), 0.0), a_hi(static_cast<std::size_t>(n_comp), 0.0),
+      range_sum(static_cast<std::size_t>(n_comp), 0.0);
+  std::vector<float> z_lo(static_cast<std::size_t>(n_comp), std::numeric_limits<float>::infinity()),
+      z_hi(static_cast<std::size_t>(n_comp), -std::numeric_limits<float>::infinity());
+  std::vector<int> count(static_cast<std::size_t>(n_comp), 0);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+  {
+    const std::size_t l = static_cast<std::size_t>(label[static_cast<std::size_t>(cell_of[i])]);
+    const Eigen::Vector2d d(pts[i].x - sensor.x(), pts[i].y - sensor.y());
+    const double dn = d.norm();
+    if (count[l] == 0)
+      ref[l] = d / std::max(dn, 1e-9);
+    const double a = std::atan2(ref[l].x() * d.y() - ref[l].y() * d.x(), ref[l].dot(d));
+    a_lo[l] = std::min(a_lo[l], a);
+    a_hi[l] = std::max(a_hi[l], a);
+    range_sum[l] += dn;
+    z_lo[l] = std::min(z_lo[l], pts[i].z);
+    z_hi[l] = std::max(z_hi[l], pts[i].z);
+    ++count[l];
+  }
+  std::vector<char> keep(static_cast<std::size_t>(n_comp));
+  for (std::size_t l = 0; l < keep.size(); ++l)
+    keep[l] = (a_hi[l] - a_lo[l]) * range_sum[l] / std::max(count[l], 1) <= max_width &&
+              z_hi[l] - z_lo[l] <= max_height;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (keep[static_cast<std::size_t>(label[static_cast<std::size_t>(cell_of[i])])])
+      pts[j++] = pts[i];
+  pts.resize(j);
+}
+}  // namespace
+
+void MarkerDetectorParams::validate() const
+{
+  requirePositive(marker_radius, "radius");
+  if (!std::isfinite(marker_z_min) || !std::isfinite(marker_z_max) || !(marker_z_max > marker_z_min))
+    throw std::invalid_argument("marker parameter 'z_max' must exceed 'z_min' (got " + std::to_string(marker_z_min) +
+                                ", " + std::to_string(marker_z_max) + ")");
+  requirePositive(expected_range, "expected_range");
+  requirePositive(range_margin, "range_margin");
+  if (!std::isfinite(max_bearing) || max_bearing <= 0.0 || max_bearing > M_PI)
+    throw std::invalid_argument("marker parameter 'max_bearing' must be in (0, pi], got " +
+                                std::to_string(max_bearing));
+  requireNonNegative(z_crop_margin, "z_crop_margin");
+  if (!std::isfinite(intensity_min))
+    throw std::invalid_argument("marker parameter 'intensity_min' must be finite");
+  requirePositive(cluster_tolerance, "cluster_tolerance");
+  if (min_cluster_points < 3)
+    throw std::invalid_argument("marker parameter 'min_cluster_points' must be >= 3, got " +
+                                std::to_string(min_cluster_points));
+  if (max_cluster_points < min_cluster_points)
+    throw std::invalid_argument("marker parameter 'max_cluster_points' must be >= min_cluster_points");
+  requireNonNegative(min_height_extent, "min_height_extent");
+  requireNonNegative(height_tolerance, "height_tolerance");
+  if (!std::isfinite(min_width_ratio) || min_width_ratio < 0.0 || min_width_ratio > 1.0)
+    throw std::invalid_argument("marker parameter 'min_width_ratio' must be in [0, 1], got " +
+                                std::to_string(min_width_ratio));
+  requireNonNegative(width_tolerance, "width_tolerance");
+  requirePositive(range_noise, "range_noise");
+  requirePositive(huber_k, "huber_k");
+  requirePositive(max_residual_rms, "max_residual_rms");
+  requirePositive(radius_tolerance, "radius_tolerance");
+  requireNonNegative(radius_sigmas, "radius_sigmas");
+  if (max_iterations < 1)
+    throw std::invalid_argument("marker parameter 'max_iterations' must be >= 1");
+  requireNonNegative(min_position_std, "min_position_std");
+  requirePositive(prediction_gate, "prediction_gate");
+  if (!std::isfinite(azimuth_resolution) || azimuth_resolution < 1e-4 || azimuth_resolution > 0.1)
+    throw std::invalid_argument("marker parameter 'azimuth_resolution' must be in [1e-4, 0.1] rad, got " +
+                                std::to_string(azimuth_resolution));
+  requireNonNegative(occlusion_margin, "occlusion_margin");
+  if (range_margin >= expected_range)
+    throw std::invalid_argument("marker parameter 'range_margin' must be smaller than the stack length l = " +
+                                std::to_string(expected_range));
+}
+
+const char* toString(DetectStatus status)
+{
+  switch (status)
+  {
+    case DetectStatus::kDetected:
+      return "detected";
+    case DetectStatus::kBadCloud:
+      return "bad cloud";
+    case DetectStatus::kNoPoints:
+      return "no reflective points";
+    case DetectStatus::kNoCandidate:
+      return "no marker-shaped cluster";
+    case DetectStatus::kOutsideGate:
+      return "no candidate near the prediction";
+  }
+  return "unknown";
+}
+
+MarkerDetector::MarkerDetector(const MarkerDetectorParams& params, const Eigen::Isometry3d& lidar_to_base)
+  : lidar_to_base_(lidar_to_base)
+{
+  setParams(params);
+}
+
+void MarkerDetector::setParams(const MarkerDetectorParams& params)
+{
+  params.validate();
+  params_ = params;
+}
+
+bool MarkerDetector::fitCircle(const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& sensor,
+                               bool free_radius, CircleFit& fit) const
+{
+  const std::size_t n = pts.size();
+  if (n < 3)
+    return false;
+  const double k = params_.huber_k * params_.range_noise;
+  // Measured rays: unit direction and range of each point from the sensor.
+  std::vector<Eigen::Vector2d> u(n);
+  std::vector<double> rho(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const Eigen::Vector2d d = pts[i] - sensor;
+    rho[i] = d.norm();
+    if (rho[i] < 1e-6)
+      return false;
+    u[i] = d / rho[i];
+  }
+  Eigen::Vector2d c = fit.centre;
+  double R = fit.radius;
+  const int m = free_radius ? 3 : 2;
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  double wsse = 0.0, wsum = 0.0, sse = 0.0;
+  bool converged = false;
+  // Residual of point i and its Jacobian row w.r.t. (cx, cy, R).
+  auto residual = [&](std::size_t i, Eigen::Vector3d& J) {
+    const Eigen::Vector2d d = c - sensor;
+    const double a = u[i].dot(d);
+    const double b2 = d.squaredNorm() - a * a;
+    const double h_min = 0.3 * R;
+    const double h2 = R * R - b2;
+    double h;
+    if (h2 > h_min * h_min)
+    {
+      h = std::sqrt(h2);
+      J.head<2>() = -(u[i] + (d - a * u[i]) / h);  // d(rho_i - rho_hat)/dc
+      J(2) = R / h;                                 // d(rho_i - rho_hat)/dR
+    }
+    else
+    {
+      // Grazing ray (or a miss of the current estimate): keep the residual continuous, drop the
+      // ill-conditioned part of the Jacobian.
+      h = h_min;
+      J.head<2>() = -u[i];
+      J(2) = 0.0;
+    }
+    return rho[i] - (a - h);
+  };
+  // Huber cost of a hypothesis (the objective the Gauss-Newton steps decrease).
+  auto cost = [&](const Eigen::Vector2d& cc, double rr) {
+    const Eigen::Vector2d c_keep = c;
+    const double r_keep = R;
+    c = cc;
+    R = rr;
+    double f = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      Eigen::Vector3d J;
+      const double r = std::fabs(residual(i, J));
+      f += r <= k ? 0.5 * r * r : k * (r - 0.5 * k);
+    }
+    c = c_keep;
+    R = r_keep;
+    return f;
+  };
+  double f = cost(c, R);
+  for (int it = 0; it < params_.max_iterations && !converged; ++it)
+  {
+    A.setZero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      Eigen::Vector3d J;
+      const double r = residual(i, J);
+      const double w = std::fabs(r) <= k ? 1.0 : k / std::fabs(r);  // Huber (IRLS)
+      A.noalias() += w * J * J.transpose();
+      g.noalias() += w * J * r;
+    }
+    Eigen::Vector3d step = Eigen::Vector3d::Zero();
+    if (free_radius)
+    {
+      if (std::fabs(A.determinant()) < 1e-24)
+        return false;
+      step = -(A.inverse() * g);
+    }
+    else
+    {
+      const Eigen::Matrix2d A2 = A.topLeftCorner<2, 2>();
+      if (std::fabs(A2.determinant()) < 1e-18)
+        return false;
+      step.head<2>() = -(A2.inverse() * g.head<2>());
+    }
+    if (!step.allFinite())
+      return false;
+    // Trust region: a poor initial guess must not jump to the far side of the sensor.
+    const double max_step = 0.5 * params_.marker_radius;
+    if (step.norm() > max_step)
+      step *= max_step / step.norm();
+    // Backtracking: accept the longest halved step that lowers the cost.
+    bool improved = false;
+    for (int half = 0; half < 12 && !improved; ++half, step *= 0.5)
+    {
+      const Eigen::Vector2d c_new = c + step.head<2>();
+      const double r_new = std::max(1e-3, R + step(2));
+      const double f_new = cost(c_new, r_new);
+      if (f_new <= f)
+      {
+        improved = true;
+        converged = step.norm() < 1e-5 || f - f_new <= 1e-12 * std::max(f, 1e-12);
+        c = c_new;
+        R = r_new;
+        f = f_new;
+      }
+    }
+    fit.iterations = it + 1;
+    if (!improved)
+      converged = true;  // no descent left along the Gauss-Newton direction: a minimum to 1e-5 m
+  }
+  if (!converged || !c.allFinite() || !std::isfinite(R))
+    return false;
+
+  // Statistics at the solution.
+  A.setZero();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    Eigen::Vector3d J;
+    const double r = residual(i, J);
+    const double w = std::fabs(r) <= k ? 1.0 : k / std::fabs(r);
+    A.noalias() += w * J * J.transpose();
+    sse += r * r;
+    wsse += w * r * r;
+    wsum += w;
+    mean += pts[i];
+  }
+  mean /= static_cast<double>(n);
+  if ((c - sensor).norm() <= (mean - sensor).norm())
+    return false;  // the centre must lie behind the surface the sensor sees
+  const double dof = std::max(1.0, static_cast<double>(n) - m);
+  const double s2 = std::max(wsse / std::max(wsum, 1.0) * static_cast<double>(n) / dof, 1e-12);
+  Eigen::Matrix2d cov;
+  fit.radius_std = 0.0;
+  if (free_radius)
+  {
+    const Eigen::Matrix3d full = s2 * A.inverse();
+    cov = full.topLeftCorner<2, 2>();
+    fit.radius_std = std::sqrt(std::max(0.0, full(2, 2)));
+  }
+  else
+    cov = s2 * A.topLeftCorner<2, 2>().inverse();
+  const double floor2 = params_.min_position_std * params_.min_position_std;
+  cov(0, 0) += floor2;
+  cov(1, 1) += floor2;
+  fit.covariance = 0.5 * (cov + cov.transpose());
+  fit.centre = c;
+  fit.radius = R;
+  fit.residual_rms = std::sqrt(sse / static_cast<double>(n));
+  return fit.covariance.allFinite();
+}
+
+DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<Eigen::Vector2d>& prediction) const
+{
+  DetectResult res;
+  res.input_points = cloud.size();
+  const std::string err = checkCloudView(cloud);
+  if (!err.empty())
+  {
+    res.status = DetectStatus::kBadCloud;
+    res.message = err;
+    return res;
+  }
+  const MarkerDetectorParams& P = params_;
+  if (prediction && !prediction->allFinite())
+  {
+    res.status = DetectStatus::kBadCloud;
+    res.message = "prediction is not finite";
+    return res;
+  }
+
+  // 1-2. Crop and intensity threshold over the raw buffer.
+  CropBox box;
+  box.rot = lidar_to_base_.rotation().cast<float>();
+  box.trans = lidar_to_base_.translation().cast<float>();
+  box.z_lo = static_cast<float>(P.marker_z_min - P.z_crop_margin);
+  box.z_hi = static_cast<float>(P.marker_z_max + P.z_crop_margin);
+  const double r_lo = std::max(0.0, P.expected_range - P.range_margin), r_hi = P.expected_range + P.range_margin;
+  box.rho2_lo = static_cast<float>(r_lo * r_lo);
+  box.rho2_hi = static_cast<float>(r_hi * r_hi);
+  box.tan_bearing = P.max_bearing < M_PI_2 - 1e-6 ? static_cast<float>(std::tan(P.max_bearing)) : -1.0f;
+  box.cos_bearing = static_cast<float>(std::cos(P.max_bearing));
+  box.intensity_min = static_cast<float>(P.intensity_min);
+
+  const int n_bins = std::max(8, static_cast<int>(std::ceil(2.0 * M_PI / P.azimuth_resolution)));
+  std::vector<float> min_range(static_cast<std::size_t>(n_bins), std::numeric_limits<float>::infinity());
+  box.sx = static_cast<float>(lidar_to_base_.translation().x());
+  box.sy = static_cast<float>(lidar_to_base_.translation().y());
+  box.inv_az_res = static_cast<float>(n_bins / (2.0 * M_PI));
+  box.min_range = &min_range;
+
+  pcl::PointCloud<pcl::PointXYZ>::Ptr pts(new pcl::PointCloud<pcl::PointXYZ>);
+  pts->reserve(4096);
+  switch (cloud.intensity.datatype)
+  {
+    case kInt8:
+      cropPoints<int8_t>(cloud, box, *pts);
+      break;
+    case kUint8:
+      cropPoints<uint8_t>(cloud, box, *pts);
+      break;
+    case kInt16:
+      cropPoints<int16_t>(cloud, box, *pts);
+      break;
+    case kUint16:
+      cropPoints<uint16_t>(cloud, box, *pts);
+      break;
+    case kInt32:
+      cropPoints<int32_t>(cloud, box, *pts);
+      break;
+    case kUint32:
+      cropPoints<uint32_t>(cloud, box, *pts);
+      break;
+    case kFloat32:
+      cropPoints<float>(cloud, box, *pts);
+      break;
+    default:
+      cropPoints<double>(cloud, box, *pts);
+      break;
+  }
+  res.cropped_points = pts->size();
+  if (pts->size() < static_cast<std::size_t>(P.min_cluster_points))
+  {
+    res.status = DetectStatus::kNoPoints;
+    res.message = std::to_string(pts->size()) + " retroreflective points where the marker can be (need " +
+                  std::to_string(P.min_cluster_points) + ")";
+    return res;
+  }
+
+  // 3. Pre-filter (linear time): drop xy-connected blobs wider or taller than the marker.
+  const Eigen::Vector2d sensor = lidar_to_base_.translation().head<2>();
+  prefilterBlobs(*pts, sensor, r_hi, 0.5 * P.cluster_tolerance, 2.0 * P.marker_radius + P.width_tolerance,
+                 P.marker_z_max - P.marker_z_min + 2.0 * P.height_tolerance);
+  res.cropped_points = pts->size();
+  if (pts->size() < static_cast<std::size_t>(P.min_cluster_points))
+  {
+    res.status = DetectStatus::kNoCandidate;
+    res.message = "only objects wider or taller than the marker among the retroreflective points";
+    return res;
+  }
+
+  // 4. Euclidean clustering.
+  pts->width = static_cast<uint32_t>(pts->size());
+  pts->height = 1;
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(pts);
+  std::vector<pcl::PointIndices> clusters;
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ece;
+  ece.setClusterTolerance(P.cluster_tolerance);
+  ece.setMinClusterSize(P.min_cluster_points);
+  ece.setMaxClusterSize(P.max_cluster_points);
+  ece.setSearchMethod(tree);
+  ece.setInputCloud(pts);
+  ece.extract(clusters);
+
+  // 5. Shape tests and the circle fits per cluster.
+  const double R = P.marker_radius;
+  std::vector<Eigen::Vector2d> xy;
+  for (const pcl::PointIndices& cl : clusters)
+  {
+    Candidate cand;
+    cand.points = static_cast<int>(cl.indices.size());
+    xy.clear();
+    double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (int i : cl.indices)
+    {
+      const pcl::PointXYZ& q = (*pts)[static_cast<std::size_t>(i)];
+      xy.emplace_back(q.x, q.y);
+      mean += xy.back();
+      z_lo = std::min(z_lo, static_cast<double>(q.z));
+      z_hi = std::max(z_hi, static_cast<double>(q.z));
+    }
+    mean /= static_cast<double>(xy.size());
+    cand.height_extent = z_hi - z_lo;
+    cand.centre = mean;
+
+    // Silhouette width seen from the LiDAR (angles are exact; noise is along the rays).
+    const Eigen::Vector2d ray = (mean - sensor).normalized();
+    double a_lo = std::numeric_limits<double>::infinity(), a_hi = -a_lo;
+    for (const Eigen::Vector2d& p : xy)
+    {
+      const Eigen::Vector2d d = p - sensor;
+      const double a = std::atan2(ray.x() * d.y() - ray.y() * d.x(), ray.dot(d));
+      a_lo = std::min(a_lo, a);
+      a_hi = std::max(a_hi, a);
+    }
+    const double mean_range = (mean - sensor).norm();
+    cand.width = (a_hi - a_lo) * (mean_range + R);
+    {
+      const double a_ray = std::atan2(ray.y(), ray.x());
+      auto bin_of = [&](double a) {
+        const int b = static_cast<int>(std::floor((wrapPi(a) + M_PI) * n_bins / (2.0 * M_PI)));
+        return ((b % n_bins) + n_bins) % n_bins;
+      };
+      const int b_lo = bin_of(a_ray + a_lo), b_hi = bin_of(a_ray + a_hi);
+      for (int k : { b_lo - 1, b_lo - 2, b_hi + 1, b_hi + 2 })
+        if (min_range[static_cast<std::size_t>(((k % n_bins) + n_bins) % n_bins)] <
+            mean_range - P.occlusion_margin)
+          cand.edge_occluded = true;
+    }
+
+    if (cand.height_extent < P.min_height_extent)
+      cand.reject_reason = "height extent " + std::to_string(cand.height_extent) + " m too small";
+    else if (z_lo < P.marker_z_min - P.height_tolerance || z_hi > P.marker_z_max + P.height_tolerance)
+      cand.reject_reason = "extends beyond the marker's height band";
+    else if (cand.width > 2.0 * R + P.width_tolerance)
+      cand.reject_reason = "too wide (" + std::to_string(cand.width) + " m)";
+    else if (cand.width < P.min_width_ratio * 2.0 * R)
+      cand.reject_reason = "too narrow (" + std::to_string(cand.width) + " m)";
+    else
+    {
+      CircleFit fixed_fit;
+      fixed_fit.centre = mean + 0.7 * R * ray;
+      fixed_fit.radius = R;
+      CircleFit free_fit;
+      if (!fitCircle(xy, sensor, false, fixed_fit))
+        cand.reject_reason = "fixed-radius circle fit failed";
+      else if ((free_fit = fixed_fit, !fitCircle(xy, sensor, true, free_fit)))
+        cand.reject_reason = "free-radius circle fit failed";
+      else if ((cand.fitted_radius = free_fit.radius,
+                std::fabs(free_fit.radius - R) >
+                    std::min(2.0 * P.radius_tolerance,
+                             std::max(P.radius_tolerance, P.radius_sigmas * free_fit.radius_std))))
+        cand.reject_reason = "radius " + std::to_string(free_fit.radius) + " m is not the marker's";
+      else
+      {
+        cand.centre = fixed_fit.centre;
+        cand.covariance = fixed_fit.covariance;
+        cand.residual_rms = fixed_fit.residual_rms;
+        if (cand.residual_rms > P.max_residual_rms)
+          cand.reject_reason = "fit residual " + std::to_string(cand.residual_rms) + " m too large";
+        else
+          cand.accepted = true;
+      }
+    }
+    res.candidates.push_back(cand);
+  }
+
+  // 6. Selection.
+  const Candidate* best = nullptr;
+  double best_cost = std::numeric_limits<double>::infinity();
+  int accepted = 0;
+  for (const Candidate& c : res.candidates)
+  {
+    if (!c.accepted)
+      continue;
+    if (c.edge_occluded && !prediction)
+      continue;  // possibly part of a larger object: only trusted near a prediction
+    ++accepted;
+    const double cost = prediction ? (c.centre - *prediction).norm() : std::fabs(c.centre.norm() - P.expected_range);
+    if (cost < best_cost)
+    {
+      best_cost = cost;
+      best = &c;
+    }
+  }
+  if (best == nullptr)
+  {
+    res.status = DetectStatus::kNoCandidate;
+    res.message = std::to_string(res.candidates.size()) + " cluster(s), none shaped like the marker";
+    for (const Candidate& c : res.candidates)
+      res.message += "; " + (c.accepted ? std::string("partially occluded, no prediction") : c.reject_reason);
+    return res;
+  }
+  if (prediction && best_cost > P.prediction_gate)
+  {
+    res.status = DetectStatus::kOutsideGate;
+    res.message = "nearest of " + std::to_string(accepted) + " candidate(s) is " + std::to_string(best_cost) +
+                  " m from the prediction (gate " + std::to_string(P.prediction_gate) + " m)";
+    return res;
+  }
+  res.status = DetectStatus::kDetected;
+  res.position = best->centre;
+  res.covariance = best->covariance;
+  res.residual_rms = best->residual_rms;
+  res.marker_points = best->points;
+  return res;
+}
+
+}  // namespace trolley_marker_detect

@@ -1,0 +1,169 @@
+/// rostest of the marker nodelet on sim time: this node drives /clock, publishes synthetic OS1-128
+/// frames on /follower/lidar/points and checks /trolley/marker (within 1 cm, right frame and
+/// stamp) and that a frame without the marker publishes nothing (counted through /diagnostics).
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "trolley_marker_detect/synthetic_os1.h"
+
+namespace tmd = trolley_marker_detect;
+
+namespace
+{
+constexpr double kPosTol = 0.01;       ///< [m]
+constexpr double kWallTimeout = 20.0;  ///< safety net only; every wait ends on a message [s]
+
+class MarkerNodeTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/follower/lidar/points", 2);
+    marker_sub_ = nh_.subscribe("/trolley/marker", 10, &MarkerNodeTest::onMarker, this);
+    diag_sub_ = nh_.subscribe("/diagnostics", 10, &MarkerNodeTest::onDiag, this);
+    setClock(100.0);
+    ASSERT_TRUE(waitFor([this] { return cloud_pub_.getNumSubscribers() > 0 && marker_sub_.getNumPublishers() > 0; }))
+        << "marker nodelet did not connect";
+  }
+
+  void setClock(double t)
+  {
+    now_ = t;
+    rosgraph_msgs::Clock c;
+    c.clock = ros::Time(t);
+    clock_pub_.publish(c);
+  }
+
+  template <typename Pred>
+  bool waitFor(Pred done, double clock_step = 0.0)
+  {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(kWallTimeout);
+    while (ros::ok() && ros::WallTime::now() < deadline)
+    {
+      if (done())
+        return true;
+      if (clock_step > 0.0)
+        setClock(now_ + clock_step);
+      else
+        setClock(now_);
+      ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.02));
+    }
+    return done();
+  }
+
+  void publishFrame(const tmd::Scenario& sc, uint32_t seed, double stamp)
+  {
+    std::mt19937 rng(seed);
+    const tmd::SyntheticFrame f = tmd::renderOs1(sc.scene, tmd::Os1Config(), rng);
+    sensor_msgs::PointCloud2 msg;
+    msg.header.stamp = ros::Time(stamp);
+    msg.header.frame_id = "follower/lidar";
+    msg.width = f.width;
+    msg.height = f.height;
+    msg.point_step = f.point_step;
+    msg.row_step = f.row_step;
+    msg.is_bigendian = false;
+    msg.is_dense = false;
+    for (const tmd::FieldDesc& fd : f.fields)
+    {
+      sensor_msgs::PointField pf;
+      pf.name = fd.name;
+      pf.offset = fd.offset;
+      pf.datatype = fd.datatype;
+      pf.count = fd.count;
+      msg.fields.push_back(pf);
+    }
+    msg.data = f.data;
+    setClock(stamp);
+    cloud_pub_.publish(msg);
+  }
+
+  void onMarker(const geometry_msgs::PoseWithCovarianceStamped& m) { markers_.push_back(m); }
+
+  void onDiag(const diagnostic_msgs::DiagnosticArray& a)
+  {
+    for (const auto& s : a.status)
+      if (s.name.find("marker detection") != std::string::npos)
+        for (const auto& kv : s.values)
+        {
+          if (kv.key == "frames")
+            frames_ = std::stoi(kv.value);
+          if (kv.key == "misses")
+            misses_ = std::stoi(kv.value);
+        }
+  }
+
+  static tmd::Scenario scenario(bool marker, double range, double bearing, uint32_t seed)
+  {
+    tmd::ScenarioOptions o;
+    o.marker = marker;
+    o.marker_range = range;
+    o.marker_bearing = bearing;
+    return tmd::makeScenario(o, seed);
+  }
+
+  ros::NodeHandle nh_;
+  ros::Publisher clock_pub_, cloud_pub_;
+  ros::Subscriber marker_sub_, diag_sub_;
+  std::vector<geometry_msgs::PoseWithCovarianceStamped> markers_;
+  int frames_{ -1 };
+  int misses_{ -1 };
+  double now_{ 0.0 };
+};
+
+TEST_F(MarkerNodeTest, PublishesMarkerAndNothingWithoutIt)
+{
+  // The assembly in the test has 3 trolleys: l = 1.5929 m.
+  const double l = 1.5929;
+
+  // 1. A frame with the marker.
+  const auto a = scenario(true, l + 0.01, 0.3, 11u);
+  publishFrame(a, 12u, 100.1);
+  ASSERT_TRUE(waitFor([this] { return markers_.size() >= 1; })) << "no /trolley/marker for a frame with the marker";
+  const auto& m = markers_[0];
+  EXPECT_EQ(m.header.frame_id, "follower/base_link");
+  EXPECT_NEAR(m.header.stamp.toSec(), 100.1, 1e-6);
+  EXPECT_NEAR(m.pose.pose.position.x, a.marker_x, kPosTol);
+  EXPECT_NEAR(m.pose.pose.position.y, a.marker_y, kPosTol);
+  EXPECT_DOUBLE_EQ(m.pose.pose.position.z, 0.0);
+  EXPECT_DOUBLE_EQ(m.pose.pose.orientation.w, 1.0);
+  EXPECT_GT(m.pose.covariance[0], 0.0);
+  EXPECT_GT(m.pose.covariance[7], 0.0);
+  EXPECT_LT(m.pose.covariance[0], 1e-3);
+
+  // 2. A frame with decoys but no marker: processed (diagnostics count it) and nothing published.
+  const auto b = scenario(false, l, 0.0, 21u);
+  publishFrame(b, 22u, 100.2);
+  ASSERT_TRUE(waitFor([this] { return frames_ >= 2; }, 0.1)) << "diagnostics never counted the second frame";
+  EXPECT_EQ(misses_, 1);
+  EXPECT_EQ(markers_.size(), 1u) << "a marker was published for a frame without it";
+
+  // 3. The marker again, elsewhere: the next message is for this frame.
+  const auto c = scenario(true, l - 0.01, -0.5, 31u);
+  const double t3 = now_ + 0.1;
+  publishFrame(c, 32u, t3);
+  ASSERT_TRUE(waitFor([this] { return markers_.size() >= 2; }));
+  EXPECT_NEAR(markers_[1].header.stamp.toSec(), t3, 1e-6);
+  EXPECT_NEAR(markers_[1].pose.pose.position.x, c.marker_x, kPosTol);
+  EXPECT_NEAR(markers_[1].pose.pose.position.y, c.marker_y, kPosTol);
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "marker_detect_node_test");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}

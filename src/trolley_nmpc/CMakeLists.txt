@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.10)
+project(trolley_nmpc)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra -Werror)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp nodelet pluginlib dynamic_reconfigure diagnostic_updater geometry_msgs nav_msgs
+  diagnostic_msgs tf2 trolley_msgs trolley_common)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+generate_dynamic_reconfigure_options(cfg/Nmpc.cfg)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES trolley_nmpc_core trolley_nmpc_nodelet
+  CATKIN_DEPENDS roscpp nodelet pluginlib dynamic_reconfigure diagnostic_updater geometry_msgs nav_msgs
+    diagnostic_msgs tf2 trolley_msgs trolley_common)
+
+# Core: plain C++ + Ipopt, no ROS include, no catkin library (trolley_common is header-only here).
+add_library(trolley_nmpc_core
+  src/nmpc_params.cpp
+  src/reference_path.cpp
+  src/nmpc_tnlp.cpp
+  src/nmpc_solver.cpp
+  src/corridor.cpp
+  src/nmpc_controller.cpp
+  src/closed_loop.cpp)
+target_include_directories(trolley_nmpc_core PUBLIC include ${trolley_common_INCLUDE_DIRS})
+target_link_libraries(trolley_nmpc_core PUBLIC PkgConfig::IPOPT)
+
+# Nodelets: adapt messages, parameters and time only.
+add_library(trolley_nmpc_nodelet src/nmpc_nodelet.cpp src/tracking_path_publisher_nodelet.cpp)
+target_include_directories(trolley_nmpc_nodelet PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(trolley_nmpc_nodelet trolley_nmpc_core ${catkin_LIBRARIES})
+add_dependencies(trolley_nmpc_nodelet ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+
+add_executable(nmpc_bench src/nmpc_bench.cpp)
+target_link_libraries(nmpc_bench trolley_nmpc_core)
+
+install(TARGETS trolley_nmpc_core trolley_nmpc_nodelet nmpc_bench
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  foreach(t test_reference_path test_derivatives test_derivative_checker test_closed_loop test_failures)
+    catkin_add_gtest(${t} test/unit/${t}.cpp)
+    target_link_libraries(${t} trolley_nmpc_core GTest::gtest_main)
+  endforeach()
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_nmpc_nodelet test/nmpc_nodelet.test test/nmpc_nodelet_test.cpp)
+  target_include_directories(test_nmpc_nodelet PRIVATE include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_nmpc_nodelet trolley_nmpc_core ${catkin_LIBRARIES} GTest::gtest)
+endif()

@@ -1,0 +1,128 @@
+#ifndef TROLLEY_NMPC_NMPC_CONTROLLER_H
+#define TROLLEY_NMPC_NMPC_CONTROLLER_H
+
+/// @file nmpc_controller.h
+/// One control cycle of the collaborative NMPC, without ROS: reference generation along the path,
+/// behavior hooks (speed scale, hold), the Ipopt solve, failure handling (fallback to the previous
+/// plan, then a coordinated stop) and output sanitising. The nodelet calls step() at `rate`.
+///
+/// Reference generation: the reference point (midpoint of the rotation centres) is projected on the
+/// densified path (arc length s_0); a speed profile v_k = min(v_{k-1} + a_ref dt, v_lim(s), sqrt(2 a_ref
+/// (s_stop - s))) starting at the current speed gives stage arc lengths s_k = s_{k-1} + v_k dt. v_lim is
+/// the largest reference-point speed at which both robots stay below speed_margin * v_max^i on a curve
+/// of curvature kappa (robot speed = v sqrt(1 + (kappa l / 2)^2)), times the behavior's speed scale;
+/// s_stop is the goal or the next cusp. Each stage's path pose q_k gives the robot references of eq. 7,
+/// used by the per-stage tracking terms and by the terminal (pure-pursuit) term at k = T.
+///
+/// Coordinated stop: every input of the last applied command is multiplied by a common factor that
+/// decreases as fast as the tightest acceleration bound allows, so both robots keep their speed
+/// ratios (the stack is neither stretched nor compressed) and every step respects the bounds.
+
+#include <trolley_common/assembly.h>
+#include <trolley_common/grid.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "trolley_nmpc/nmpc_params.h"
+#include "trolley_nmpc/nmpc_problem.h"
+#include "trolley_nmpc/nmpc_solver.h"
+#include "trolley_nmpc/reference_path.h"
+
+namespace trolley_nmpc
+{
+
+/// What the behavior selector asks for.
+struct BehaviorRequest
+{
+  double speed_scale{ 1.0 };  ///< factor on both velocity limits, in [0, 1] [-]
+  bool hold{ false };         ///< coordinated stop and stay
+};
+
+/// Result of one cycle.
+struct CycleOutput
+{
+  Input command{};              ///< [vL wL vF wF] to apply now (finite, within bounds)
+  std::vector<State> plan;      ///< predicted x_0 .. x_T (empty when none)
+  bool solved{ false };         ///< this cycle ran Ipopt successfully
+  bool fallback{ false };       ///< applied the next step of the previous plan
+  bool stopping{ false };       ///< coordinated stop in progress (or at rest after it)
+  bool at_goal{ false };        ///< the reference point reached the goal; stopping there
+  int consecutive_failures{ 0 };
+  int ipopt_status{ -100 };
+  std::string ipopt_status_text;
+  int iterations{ 0 };
+  double solve_ms{ 0.0 };       ///< [ms]
+  double cost{ 0.0 };
+  double max_slack{ 0.0 };      ///< [m]
+  double tracking_error{ 0.0 }; ///< distance of the reference point to the path [m]
+  double e_p{ 0.0 };            ///< r - l [m]
+  double speed_scale{ 1.0 };
+  double progress{ 0.0 };       ///< arc length of the reference point's projection [m]
+  std::string message;          ///< reason when not a normal cycle
+};
+
+class NmpcController
+{
+public:
+  /// Throws std::invalid_argument when params or assembly are invalid.
+  NmpcController(const NmpcParams& params, const trolley::AssemblyParams& assembly);
+
+  /// Replaces the parameters (validated first; throws std::invalid_argument and keeps the old ones).
+  void setParams(const NmpcParams& params);
+  const NmpcParams& params() const { return params_; }
+  double stackLength() const { return l_; }
+
+  /// New global path (reference-point waypoints); an empty vector clears it. Throws
+  /// std::invalid_argument on non-finite waypoints (path unchanged).
+  void setPath(const std::vector<Pose2>& waypoints);
+  bool hasPath() const { return !path_.empty(); }
+  const ReferencePath& path() const { return path_; }
+
+  /// Static map for the workspace corridor; an empty grid disables the corridor.
+  void setMap(const trolley::Grid& grid);
+
+  /// One cycle from the current state. A non-finite or inconsistent state, a hold request, the goal
+  /// or repeated solver failures lead to a coordinated stop; no path gives zero commands.
+  CycleOutput step(const State& x, const BehaviorRequest& behavior);
+
+  /// Forgets the command history and the solver's warm start (e.g. after stale state): the next
+  /// command ramps up from zero.
+  void resetCommand();
+  const Input& lastCommand() const { return last_command_; }
+
+  /// The solver (to set extra Ipopt options in tests and the benchmark).
+  NmpcSolver& solver() { return *solver_; }
+
+  /// Builds the NMPC problem for state x (exposed for tests and the benchmark).
+  NmpcProblem buildProblem(const State& x, double speed_scale);
+
+private:
+  void beginStop();
+  Input stopStep();
+  Input sanitize(const Input& u) const;
+  std::vector<State> rollout(const State& x, const std::vector<Input>& inputs, std::size_t first) const;
+  double referenceSpeedLimit(const PathSample& q, double scale) const;
+
+  NmpcParams params_;
+  trolley::AssemblyParams assembly_;
+  double l_;
+  std::unique_ptr<NmpcSolver> solver_;
+  ReferencePath path_;
+  trolley::Grid map_;
+  double progress_{ 0.0 };
+  bool at_goal_{ false };
+  Input last_command_{};
+  // Previous plan for the fallback: inputs and how many cycles ago it was computed.
+  std::vector<Input> plan_inputs_;
+  int plan_age_{ 0 };
+  int failures_{ 0 };
+  bool stopping_{ false };
+  Input stop_base_{};
+  double stop_factor_{ 0.0 };
+};
+
+}  // namespace trolley_nmpc
+
+#endif  // TROLLEY_NMPC_NMPC_CONTROLLER_H

@@ -1,0 +1,79 @@
+#ifndef TROLLEY_NMPC_NMPC_SOLVER_H
+#define TROLLEY_NMPC_NMPC_SOLVER_H
+
+/// @file nmpc_solver.h
+/// Solver wrapper: one Ipopt::IpoptApplication kept alive across solves (ReOptimizeTNLP while the
+/// sparsity is unchanged), silent, time-bounded (max_cpu_time), warm-started from the previous
+/// solution shifted by the elapsed control period (primal by roll-out, multipliers interpolated).
+
+#include <IpIpoptApplication.hpp>
+
+#include <string>
+#include <vector>
+
+#include "trolley_nmpc/nmpc_params.h"
+#include "trolley_nmpc/nmpc_problem.h"
+#include "trolley_nmpc/nmpc_tnlp.h"
+
+namespace trolley_nmpc
+{
+
+/// Typed result of one solve.
+struct SolveResult
+{
+  bool success{ false };     ///< Solve_Succeeded or Solved_To_Acceptable_Level, finite solution
+  int status{ -100 };        ///< Ipopt::ApplicationReturnStatus
+  std::string status_text;   ///< readable status
+  int iterations{ 0 };       ///< Ipopt iterations
+  double solve_ms{ 0.0 };    ///< wall-clock time of the Ipopt call [ms]
+  double cost{ 0.0 };        ///< objective value
+  double max_slack{ 0.0 };   ///< max over stages of eps_k and s_k [m]
+  std::vector<Input> inputs;   ///< u_0 .. u_{T-1}
+  std::vector<State> states;   ///< x_0 .. x_T
+};
+
+/// Readable form of an Ipopt::ApplicationReturnStatus.
+std::string statusText(int application_return_status);
+
+class NmpcSolver
+{
+public:
+  /// Applies the Ipopt options of `params` (tol, max_iter, max_cpu_time, mu_strategy).
+  explicit NmpcSolver(const NmpcParams& params);
+
+  /// Re-applies Ipopt options after a parameter change.
+  void configure(const NmpcParams& params);
+
+  /// Solves `problem`. Warm-starts from the previous solution shifted by `shift` stages
+  /// (control_period / dt) when available and the sparsity is unchanged; cold start otherwise.
+  SolveResult solve(const NmpcProblem& problem, double shift);
+
+  /// Forgets the previous solution (next solve is a cold start).
+  void reset();
+
+  /// Sets one Ipopt option (tests: derivative_test). Returns false when Ipopt rejects it.
+  bool setOption(const std::string& name, const std::string& value);
+  bool setOption(const std::string& name, double value);
+  bool setOption(const std::string& name, int value);
+
+private:
+  void coldStart(const NmpcProblem& problem, std::vector<double>& x) const;
+  void warmStart(const NmpcProblem& problem, double shift);
+
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  NmpcProblem problem_;  ///< copy read by the TNLP during a solve
+  Ipopt::SmartPtr<NmpcTnlp> tnlp_;
+  bool optimized_once_{ false };
+  int structure_n_{ -1 }, structure_m_{ -1 };
+  bool warm_start_enabled_{ true };
+  double time_budget_{ 0.02 };  ///< [s]
+  double warm_mu_init_{ 1e-3 };
+  bool have_previous_{ false };
+};
+
+/// Forward-Euler unicycle step of both robots (eq. 1): x + G(x) u dt.
+State predict(const State& x, const Input& u, double dt);
+
+}  // namespace trolley_nmpc
+
+#endif  // TROLLEY_NMPC_NMPC_SOLVER_H

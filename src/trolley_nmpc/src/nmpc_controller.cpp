@@ -1,0 +1,309 @@
+#include "trolley_nmpc/nmpc_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "trolley_nmpc/corridor.h"
+
+namespace trolley_nmpc
+{
+namespace
+{
+bool finiteState(const State& x)
+{
+  return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
+}
+}  // namespace
+
+NmpcController::NmpcController(const NmpcParams& params, const trolley::AssemblyParams& assembly)
+  : params_(params), assembly_(assembly)
+{
+  params_.validate();
+  assembly_.validate();
+  l_ = assembly_.stackLength();
+  solver_ = std::make_unique<NmpcSolver>(params_);
+}
+
+void NmpcController::setParams(const NmpcParams& params)
+{
+  params.validate();
+  const bool structure_change = params.horizon != params_.horizon || params.dt != params_.dt;
+  params_ = params;
+  solver_->configure(params_);
+  if (structure_change)
+    solver_->reset();
+}
+
+void NmpcController::setPath(const std::vector<Pose2>& waypoints)
+{
+  ReferencePath path(waypoints);  // throws on bad waypoints, leaving the old path
+  path_ = std::move(path);
+  progress_ = 0.0;
+  if (!path_.empty())
+  {
+    // Start from the global projection; later cycles search a window around the progress.
+    progress_ = -1.0;
+  }
+  at_goal_ = false;
+  failures_ = 0;
+  if (stopping_ && stop_factor_ <= 0.0)
+    stopping_ = false;
+}
+
+void NmpcController::setMap(const trolley::Grid& grid)
+{
+  map_ = grid;
+}
+
+void NmpcController::resetCommand()
+{
+  last_command_ = {};
+  plan_inputs_.clear();
+  stopping_ = false;
+  stop_factor_ = 0.0;
+  solver_->reset();
+}
+
+void NmpcController::beginStop()
+{
+  if (stopping_)
+    return;
+  stopping_ = true;
+  stop_base_ = last_command_;
+  stop_factor_ = 1.0;
+  solver_->reset();
+}
+
+Input NmpcController::stopStep()
+{
+  const double tc = params_.control_period;
+  const double lim[4] = { params_.a_max_leader, params_.alpha_max_leader, params_.a_max_follower,
+                          params_.alpha_max_follower };
+  double delta = 1.0;
+  for (int j = 0; j < 4; ++j)
+    if (std::abs(stop_base_[j]) > 1e-9)
+      delta = std::min(delta, lim[j] * tc / std::abs(stop_base_[j]));
+  stop_factor_ = std::max(0.0, stop_factor_ - delta);
+  Input u{};
+  for (int j = 0; j < 4; ++j)
+    u[j] = stop_factor_ * stop_base_[j];
+  return u;
+}
+
+Input NmpcController::sanitize(const Input& u) const
+{
+  const double tc = params_.control_period;
+  const double vmax[4] = { params_.v_max_leader, params_.w_max_leader, params_.v_max_follower, params_.w_max_follower };
+  const double amax[4] = { params_.a_max_leader, params_.alpha_max_leader, params_.a_max_follower,
+                           params_.alpha_max_follower };
+  Input out{};
+  for (int j = 0; j < 4; ++j)
+  {
+    double v = std::isfinite(u[j]) ? u[j] : 0.0;
+    v = std::clamp(v, last_command_[j] - amax[j] * tc, last_command_[j] + amax[j] * tc);
+    out[j] = std::clamp(v, -vmax[j], vmax[j]);
+  }
+  return out;
+}
+
+double NmpcController::referenceSpeedLimit(const PathSample& q, double scale) const
+{
+  const double f = std::sqrt(1.0 + std::pow(0.5 * q.kappa * l_, 2));
+  return scale * params_.speed_margin * std::min(params_.v_max_leader, params_.v_max_follower) / f;
+}
+
+NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
+{
+  const NmpcParams& prm = params_;
+  const int t = prm.horizon;
+  const double tc = prm.control_period, dt = prm.dt;
+  NmpcProblem p;
+  p.horizon = t;
+  p.dt = dt;
+  p.l = l_;
+  p.x0 = x;
+  // Last applied command, clamped to the hard limits (they may have been reconfigured lower).
+  p.u_prev = last_command_;
+  p.u_prev[0] = std::clamp(p.u_prev[0], -prm.v_max_leader, prm.v_max_leader);
+  p.u_prev[1] = std::clamp(p.u_prev[1], -prm.w_max_leader, prm.w_max_leader);
+  p.u_prev[2] = std::clamp(p.u_prev[2], -prm.v_max_follower, prm.v_max_follower);
+  p.u_prev[3] = std::clamp(p.u_prev[3], -prm.w_max_follower, prm.w_max_follower);
+  p.w_max_leader = prm.w_max_leader;
+  p.w_max_follower = prm.w_max_follower;
+  p.du_first = { prm.a_max_leader * tc, prm.alpha_max_leader * tc, prm.a_max_follower * tc, prm.alpha_max_follower * tc };
+  p.du = { prm.a_max_leader * dt, prm.alpha_max_leader * dt, prm.a_max_follower * dt, prm.alpha_max_follower * dt };
+  // Scaled speed limits; above the current speed they ramp down at the acceleration bound so the
+  // problem stays feasible when the behavior lowers the scale.
+  p.v_max_leader.resize(static_cast<std::size_t>(t));
+  p.v_max_follower.resize(static_cast<std::size_t>(t));
+  for (int k = 0; k < t; ++k)
+  {
+    const double elapsed = tc + k * dt;
+    p.v_max_leader[k] = std::min(prm.v_max_leader, std::max(speed_scale * prm.v_max_leader,
+                                                            std::abs(p.u_prev[0]) - prm.a_max_leader * elapsed));
+    p.v_max_follower[k] = std::min(prm.v_max_follower, std::max(speed_scale * prm.v_max_follower,
+                                                                std::abs(p.u_prev[2]) - prm.a_max_follower * elapsed));
+  }
+  p.weights = { prm.p_leader, prm.p_follower, prm.q_leader, prm.q_follower, prm.lambda_r,
+                prm.lambda_phi, prm.r_v, prm.r_w, prm.w_eps, prm.w_workspace };
+
+  // Reference along the path.
+  const double mx = 0.5 * (x[0] + x[3]), my = 0.5 * (x[1] + x[4]);
+  if (progress_ < 0.0)
+    progress_ = path_.project(mx, my);
+  else
+    progress_ = path_.project(mx, my, progress_ - 0.25, progress_ + prm.projection_window);
+  const double beta = std::atan2(x[1] - x[4], x[0] - x[3]);
+  double v = std::abs(0.5 * (p.u_prev[0] * std::cos(x[2] - beta) + p.u_prev[2] * std::cos(x[5] - beta)));
+  double s = progress_;
+  const double s_stop = path_.nextStop(progress_ + 0.05);
+  p.refs.resize(static_cast<std::size_t>(t));
+  p.workspace = prm.workspace_enabled && !map_.empty();
+  if (p.workspace)
+    p.halfplanes.resize(static_cast<std::size_t>(t));
+  const double c_end = std::max(std::hypot(0.5 * assembly_.robot_length, 0.5 * assembly_.robot_width),
+                                0.5 * assembly_.trolley_width) + prm.clearance_margin;
+  const double c_mid = 0.5 * assembly_.trolley_width + prm.clearance_margin;
+  for (int k = 1; k <= t; ++k)
+  {
+    const PathSample here = path_.sample(s);
+    const double v_stop = std::sqrt(2.0 * prm.reference_accel * std::max(0.0, s_stop - s));
+    v = std::min({ v + prm.reference_accel * dt, referenceSpeedLimit(here, speed_scale), v_stop });
+    s = std::min(s + v * dt, s_stop);
+    const PathSample q = path_.sample(s);
+    const double c = std::cos(q.theta), sn = std::sin(q.theta);
+    StageReference& ref = p.refs[k - 1];
+    ref.xL = q.x + 0.5 * l_ * c;
+    ref.yL = q.y + 0.5 * l_ * sn;
+    ref.xF = q.x - 0.5 * l_ * c;
+    ref.yF = q.y - 0.5 * l_ * sn;
+    if (p.workspace)
+    {
+      auto& hp = p.halfplanes[k - 1];
+      corridorHalfPlanes(map_, ref.xL, ref.yL, q.theta, c_end, prm.corridor_search, &hp[0]);
+      corridorHalfPlanes(map_, ref.xF, ref.yF, q.theta, c_end, prm.corridor_search, &hp[2]);
+      corridorHalfPlanes(map_, q.x, q.y, q.theta, c_mid, prm.corridor_search, &hp[4]);
+    }
+  }
+  return p;
+}
+
+std::vector<State> NmpcController::rollout(const State& x, const std::vector<Input>& inputs, std::size_t first) const
+{
+  std::vector<State> out{ x };
+  for (std::size_t k = first; k < inputs.size(); ++k)
+    out.push_back(predict(out.back(), inputs[k], params_.dt));
+  return out;
+}
+
+CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior)
+{
+  CycleOutput out;
+  const double scale = std::isfinite(behavior.speed_scale) ? std::clamp(behavior.speed_scale, 0.0, 1.0) : 0.0;
+  out.speed_scale = scale;
+  if (path_.empty())
+  {
+    resetCommand();
+    out.command = {};
+    out.message = "no path";
+    return out;
+  }
+  const bool finite = finiteState(x);
+  if (finite)
+  {
+    const double r = std::hypot(x[0] - x[3], x[1] - x[4]);
+    out.e_p = r - l_;
+    out.tracking_error = path_.distance(0.5 * (x[0] + x[3]), 0.5 * (x[1] + x[4]));
+  }
+  else
+  {
+    out.e_p = std::numeric_limits<double>::quiet_NaN();
+    out.tracking_error = std::numeric_limits<double>::quiet_NaN();
+  }
+
+  std::string stop_reason;
+  if (!finite)
+    stop_reason = "state not finite";
+  else if (std::abs(out.e_p) > params_.max_stretch)
+    stop_reason = "state inconsistent: |r - l| = " + std::to_string(std::abs(out.e_p)) + " m > max_stretch";
+  else if (behavior.hold || !std::isfinite(behavior.speed_scale))
+    stop_reason = behavior.hold ? "hold requested" : "speed scale not finite";
+  else
+  {
+    const Pose2 goal = path_.goal();
+    const double mx = 0.5 * (x[0] + x[3]), my = 0.5 * (x[1] + x[4]);
+    if (at_goal_ || (std::hypot(mx - goal.x, my - goal.y) < params_.goal_tolerance &&
+                     progress_ >= path_.length() - 2.0 * params_.goal_tolerance))
+    {
+      at_goal_ = true;
+      stop_reason = "at goal";
+    }
+  }
+  if (!finite || !stop_reason.empty())
+  {
+    if (!finite || stop_reason.rfind("state inconsistent", 0) == 0)
+      ++failures_;
+    beginStop();
+    out.command = sanitize(stopStep());
+    last_command_ = out.command;
+    out.stopping = true;
+    out.at_goal = at_goal_;
+    out.consecutive_failures = failures_;
+    out.message = stop_reason;
+    out.progress = progress_;
+    if (finite)
+      out.plan = rollout(x, std::vector<Input>(static_cast<std::size_t>(params_.horizon), out.command), 0);
+    return out;
+  }
+
+  NmpcProblem problem = buildProblem(x, scale);
+  out.progress = progress_;
+  const SolveResult res = solver_->solve(problem, params_.control_period / params_.dt);
+  out.ipopt_status = res.status;
+  out.ipopt_status_text = res.status_text;
+  out.iterations = res.iterations;
+  out.solve_ms = res.solve_ms;
+  if (res.success)
+  {
+    failures_ = 0;
+    stopping_ = false;
+    plan_inputs_ = res.inputs;
+    plan_age_ = 0;
+    out.solved = true;
+    out.cost = res.cost;
+    out.max_slack = res.max_slack;
+    out.command = sanitize(res.inputs.front());
+    out.plan = res.states;
+  }
+  else
+  {
+    ++failures_;
+    out.message = "solver failed: " + res.status_text;
+    // Next step of the previous plan: the stage that covers the time elapsed since it was computed.
+    ++plan_age_;
+    const std::size_t stage = static_cast<std::size_t>(std::floor(plan_age_ * params_.control_period / params_.dt + 1e-9));
+    if (failures_ >= params_.max_consecutive_failures || stopping_ || stage >= plan_inputs_.size())
+    {
+      beginStop();
+      out.command = sanitize(stopStep());
+      out.stopping = true;
+      out.message += failures_ >= params_.max_consecutive_failures ? "; coordinated stop after " +
+                                                                         std::to_string(failures_) + " failures" :
+                                                                     "; coordinated stop (no plan left)";
+      out.plan = rollout(x, std::vector<Input>(static_cast<std::size_t>(params_.horizon), out.command), 0);
+    }
+    else
+    {
+      out.fallback = true;
+      out.command = sanitize(plan_inputs_[stage]);
+      out.plan = rollout(x, plan_inputs_, stage);
+    }
+  }
+  out.consecutive_failures = failures_;
+  last_command_ = out.command;
+  return out;
+}
+
+}  // namespace trolley_nmpc

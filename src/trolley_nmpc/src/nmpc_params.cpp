@@ -1,0 +1,69 @@
+#include "trolley_nmpc/nmpc_params.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace trolley_nmpc
+{
+namespace
+{
+void positive(double v, const char* name)
+{
+  if (!std::isfinite(v) || v <= 0.0)
+    throw std::invalid_argument(std::string("nmpc parameter '") + name + "' must be > 0, got " + std::to_string(v));
+}
+void nonNegative(double v, const char* name)
+{
+  if (!std::isfinite(v) || v < 0.0)
+    throw std::invalid_argument(std::string("nmpc parameter '") + name + "' must be >= 0, got " + std::to_string(v));
+}
+}  // namespace
+
+void NmpcParams::validate() const
+{
+  if (horizon < 2 || horizon > 200)
+    throw std::invalid_argument("nmpc parameter 'horizon' must be in [2, 200], got " + std::to_string(horizon));
+  positive(dt, "dt");
+  positive(control_period, "control_period (1 / rate)");
+  if (control_period > dt + 1e-12)
+    throw std::invalid_argument("nmpc parameter 'rate' must be >= 1 / dt (control_period <= dt)");
+  positive(v_max_leader, "v_max_leader");
+  positive(v_max_follower, "v_max_follower");
+  positive(w_max_leader, "w_max_leader");
+  positive(w_max_follower, "w_max_follower");
+  positive(a_max_leader, "a_max_leader");
+  positive(a_max_follower, "a_max_follower");
+  positive(alpha_max_leader, "alpha_max_leader");
+  positive(alpha_max_follower, "alpha_max_follower");
+  positive(p_leader, "p_leader");
+  positive(p_follower, "p_follower");
+  nonNegative(q_leader, "q_leader");
+  nonNegative(q_follower, "q_follower");
+  positive(lambda_r, "lambda_r");
+  positive(lambda_phi, "lambda_phi");
+  positive(r_v, "r_v");
+  positive(r_w, "r_w");
+  positive(w_eps, "w_eps");
+  positive(w_workspace, "w_workspace");
+  positive(reference_accel, "reference_accel");
+  if (!(speed_margin > 0.0 && speed_margin <= 1.0))
+    throw std::invalid_argument("nmpc parameter 'speed_margin' must be in (0, 1]");
+  positive(goal_tolerance, "goal_tolerance");
+  positive(projection_window, "projection_window");
+  positive(corridor_search, "corridor_search");
+  nonNegative(clearance_margin, "clearance_margin");
+  if (max_consecutive_failures < 1)
+    throw std::invalid_argument("nmpc parameter 'max_consecutive_failures' must be >= 1");
+  positive(max_stretch, "max_stretch");
+  positive(tol, "tol");
+  positive(acceptable_tol, "acceptable_tol");
+  if (max_iter < 1)
+    throw std::invalid_argument("nmpc parameter 'max_iter' must be >= 1");
+  positive(max_cpu_time, "max_cpu_time");
+  positive(warm_start_mu_init, "warm_start_mu_init");
+  if (mu_strategy != "adaptive" && mu_strategy != "monotone")
+    throw std::invalid_argument("nmpc parameter 'mu_strategy' must be 'adaptive' or 'monotone', got '" +
+                                mu_strategy + "'");
+}
+
+}  // namespace trolley_nmpc

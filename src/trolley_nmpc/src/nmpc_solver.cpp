@@ -1,0 +1,285 @@
+#include "trolley_nmpc/nmpc_solver.h"
+
+#include <IpSolveStatistics.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace trolley_nmpc
+{
+
+std::string statusText(int s)
+{
+  switch (s)
+  {
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
+    default:
+      return "Unknown_Status_" + std::to_string(s);
+  }
+}
+
+State predict(const State& x, const Input& u, double dt)
+{
+  return { x[0] + dt * u[0] * std::cos(x[2]), x[1] + dt * u[0] * std::sin(x[2]), x[2] + dt * u[1],
+           x[3] + dt * u[2] * std::cos(x[5]), x[4] + dt * u[2] * std::sin(x[5]), x[5] + dt * u[3] };
+}
+
+NmpcSolver::NmpcSolver(const NmpcParams& params) : app_(IpoptApplicationFactory()), tnlp_(new NmpcTnlp(problem_))
+{
+  app_->Options()->SetIntegerValue("print_level", 0);
+  app_->Options()->SetStringValue("sb", "yes");
+  app_->Options()->SetStringValue("print_user_options", "no");
+  app_->Options()->SetStringValue("hessian_approximation", "exact");
+  app_->Options()->SetStringValue("linear_solver", "mumps");
+  app_->Options()->SetStringValue("fixed_variable_treatment", "relax_bounds");
+  app_->Initialize("");  // no options file
+  configure(params);
+}
+
+void NmpcSolver::configure(const NmpcParams& params)
+{
+  app_->Options()->SetNumericValue("tol", params.tol);
+  app_->Options()->SetNumericValue("acceptable_tol", params.acceptable_tol);
+  app_->Options()->SetIntegerValue("acceptable_iter", 3);
+  app_->Options()->SetNumericValue("constr_viol_tol", 1e-6);
+  app_->Options()->SetIntegerValue("max_iter", params.max_iter);
+  // Ipopt 3.11 does not reset its max_cpu_time clock in ReOptimizeTNLP (every later solve would stop
+  // at iteration 0), so the time bound is enforced by the TNLP's intermediate_callback instead.
+  app_->Options()->SetNumericValue("max_cpu_time", 1e6);
+  time_budget_ = params.max_cpu_time;
+  app_->Options()->SetStringValue("mu_strategy", params.mu_strategy);
+  warm_start_enabled_ = params.warm_start;
+  warm_mu_init_ = params.warm_start_mu_init;
+}
+
+bool NmpcSolver::setOption(const std::string& name, const std::string& value)
+{
+  return app_->Options()->SetStringValue(name, value);
+}
+bool NmpcSolver::setOption(const std::string& name, double value)
+{
+  return app_->Options()->SetNumericValue(name, value);
+}
+bool NmpcSolver::setOption(const std::string& name, int value)
+{
+  return app_->Options()->SetIntegerValue(name, value);
+}
+
+void NmpcSolver::reset()
+{
+  have_previous_ = false;
+  tnlp_->clearSolution();
+}
+
+void NmpcSolver::coldStart(const NmpcProblem& p, std::vector<double>& z) const
+{
+  z.assign(static_cast<std::size_t>(p.numVariables()), 0.0);
+  State x = p.x0;
+  for (int k = 0; k < p.horizon; ++k)
+  {
+    Input u = p.u_prev;
+    u[0] = std::clamp(u[0], -p.v_max_leader[k], p.v_max_leader[k]);
+    u[1] = std::clamp(u[1], -p.w_max_leader, p.w_max_leader);
+    u[2] = std::clamp(u[2], -p.v_max_follower[k], p.v_max_follower[k]);
+    u[3] = std::clamp(u[3], -p.w_max_follower, p.w_max_follower);
+    for (int j = 0; j < 4; ++j)
+      z[p.iu(k, j)] = u[j];
+    x = predict(x, u, p.dt);
+    for (int j = 0; j < 6; ++j)
+      z[p.ix(k + 1, j)] = x[j];
+    z[p.ie(k + 1)] = std::abs(std::hypot(x[0] - x[3], x[1] - x[4]) - p.l);
+  }
+}
+
+void NmpcSolver::warmStart(const NmpcProblem& p, double shift)
+{
+  const TnlpSolution& prev = tnlp_->solution();
+  const int t = p.horizon;
+  const double a = std::clamp(shift, 0.0, 1.0);
+  // Value at stage k + a of a stage-indexed quantity (held constant past the last stage).
+  auto lerp = [a](double now, double next) { return (1.0 - a) * now + a * next; };
+  std::vector<double> z(prev.x.size()), zl(prev.z_l.size()), zu(prev.z_u.size()), lam(prev.lambda.size());
+  // Inputs and their bound multipliers: interpolate; states: roll out from the new x_0.
+  for (int k = 0; k < t; ++k)
+  {
+    const int kn = std::min(k + 1, t - 1);
+    for (int j = 0; j < 4; ++j)
+    {
+      const int i = p.iu(k, j), in = p.iu(kn, j);
+      z[i] = lerp(prev.x[i], prev.x[in]);
+      zl[i] = lerp(prev.z_l[i], prev.z_l[in]);
+      zu[i] = lerp(prev.z_u[i], prev.z_u[in]);
+      const double lo = -(j == 0 ? p.v_max_leader[k] : j == 1 ? p.w_max_leader : j == 2 ? p.v_max_follower[k] : p.w_max_follower);
+      z[i] = std::clamp(z[i], lo, -lo);
+    }
+  }
+  State x = p.x0;
+  for (int k = 0; k < t; ++k)
+  {
+    Input u{ z[p.iu(k, 0)], z[p.iu(k, 1)], z[p.iu(k, 2)], z[p.iu(k, 3)] };
+    x = predict(x, u, p.dt);
+    for (int j = 0; j < 6; ++j)
+    {
+      const int i = p.ix(k + 1, j);
+      z[i] = x[j];
+      zl[i] = 0.0;
+      zu[i] = 0.0;
+    }
+    const int kk = k + 1, kn = std::min(kk + 1, t);
+    z[p.ie(kk)] = std::max(lerp(prev.x[p.ie(kk)], prev.x[p.ie(kn)]), std::abs(std::hypot(x[0] - x[3], x[1] - x[4]) - p.l));
+    zl[p.ie(kk)] = lerp(prev.z_l[p.ie(kk)], prev.z_l[p.ie(kn)]);
+    zu[p.ie(kk)] = 0.0;
+    if (p.workspace)
+    {
+      z[p.is(kk)] = lerp(prev.x[p.is(kk)], prev.x[p.is(kn)]);
+      zl[p.is(kk)] = lerp(prev.z_l[p.is(kk)], prev.z_l[p.is(kn)]);
+      zu[p.is(kk)] = 0.0;
+    }
+  }
+  // Constraint multipliers, per stage block.
+  for (int k = 0; k < t; ++k)
+  {
+    const int kn = std::min(k + 1, t - 1);
+    for (int j = 0; j < 6; ++j)
+      lam[p.cDyn(k, j)] = lerp(prev.lambda[p.cDyn(k, j)], prev.lambda[p.cDyn(kn, j)]);
+    for (int j = 0; j < 4; ++j)
+      lam[p.cRate(k, j)] = lerp(prev.lambda[p.cRate(k, j)], prev.lambda[p.cRate(kn, j)]);
+  }
+  for (int k = 1; k <= t; ++k)
+  {
+    const int kn = std::min(k + 1, t);
+    for (int side = 0; side < 2; ++side)
+      lam[p.cDist(k, side)] = lerp(prev.lambda[p.cDist(k, side)], prev.lambda[p.cDist(kn, side)]);
+    if (p.workspace)
+      for (int j = 0; j < 6; ++j)
+        lam[p.cWork(k, j)] = lerp(prev.lambda[p.cWork(k, j)], prev.lambda[p.cWork(kn, j)]);
+  }
+  tnlp_->setStart(std::move(z), std::move(zl), std::move(zu), std::move(lam), true);
+}
+
+SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
+{
+  SolveResult result;
+  if (!problem.consistent())
+  {
+    result.status = Ipopt::Invalid_Problem_Definition;
+    result.status_text = "problem data inconsistent or not finite";
+    return result;
+  }
+  problem_ = problem;
+  const int n = problem_.numVariables(), m = problem_.numConstraints();
+  const bool same_structure = optimized_once_ && n == structure_n_ && m == structure_m_;
+  const bool warm = warm_start_enabled_ && same_structure && have_previous_ && tnlp_->solution().available &&
+                    tnlp_->solution().x.size() == static_cast<std::size_t>(n);
+  if (warm)
+    warmStart(problem_, shift);
+  else
+  {
+    std::vector<double> z;
+    coldStart(problem_, z);
+    tnlp_->setStart(std::move(z), {}, {}, {}, false);
+  }
+  app_->Options()->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
+  if (warm)
+  {
+    app_->Options()->SetNumericValue("warm_start_bound_push", 1e-6);
+    app_->Options()->SetNumericValue("warm_start_bound_frac", 1e-6);
+    app_->Options()->SetNumericValue("warm_start_slack_bound_push", 1e-6);
+    app_->Options()->SetNumericValue("warm_start_slack_bound_frac", 1e-6);
+    app_->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-6);
+    app_->Options()->SetNumericValue("mu_init", warm_mu_init_);
+  }
+  else
+    app_->Options()->SetNumericValue("mu_init", 0.1);
+
+  tnlp_->clearSolution();
+  tnlp_->startClock(time_budget_);
+  const auto t0 = std::chrono::steady_clock::now();
+  Ipopt::ApplicationReturnStatus status;
+  if (same_structure)
+    status = app_->ReOptimizeTNLP(tnlp_);
+  else
+    status = app_->OptimizeTNLP(tnlp_);
+  const auto t1 = std::chrono::steady_clock::now();
+  optimized_once_ = true;
+  structure_n_ = n;
+  structure_m_ = m;
+  result.solve_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  result.status = static_cast<int>(status);
+  result.status_text = statusText(result.status);
+  if (tnlp_->timedOut())
+    result.status_text = "time budget exceeded (" + result.status_text + ")";
+  if (Ipopt::IsValid(app_->Statistics()))
+    result.iterations = app_->Statistics()->IterationCount();
+  const TnlpSolution& sol = tnlp_->solution();
+  const bool converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  if (!sol.available || !converged)
+  {
+    have_previous_ = false;
+    return result;
+  }
+  const std::vector<double>& z = sol.x;
+  if (!std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); }))
+  {
+    have_previous_ = false;
+    result.status_text += " (non-finite solution)";
+    return result;
+  }
+  const NmpcProblem& p = problem_;
+  result.success = true;
+  result.cost = sol.objective;
+  result.states.push_back(p.x0);
+  for (int k = 0; k < p.horizon; ++k)
+  {
+    result.inputs.push_back({ z[p.iu(k, 0)], z[p.iu(k, 1)], z[p.iu(k, 2)], z[p.iu(k, 3)] });
+    State x;
+    for (int j = 0; j < 6; ++j)
+      x[j] = z[p.ix(k + 1, j)];
+    result.states.push_back(x);
+    result.max_slack = std::max(result.max_slack, z[p.ie(k + 1)]);
+    if (p.workspace)
+      result.max_slack = std::max(result.max_slack, z[p.is(k + 1)]);
+  }
+  have_previous_ = true;
+  return result;
+}
+
+}  // namespace trolley_nmpc

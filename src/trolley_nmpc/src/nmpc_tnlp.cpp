@@ -1,0 +1,560 @@
+#include "trolley_nmpc/nmpc_tnlp.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace trolley_nmpc
+{
+namespace
+{
+constexpr double kInf = 2.0e19;  // beyond Ipopt's nlp_{lower,upper}_bound_inf (1e19)
+
+/// Writes (row, col, value) triplets in a fixed order; structure pass when values == nullptr.
+class TripletWriter
+{
+public:
+  TripletWriter(Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values)
+    : rows_(rows), cols_(cols), values_(values)
+  {
+  }
+  void add(int row, int col, double value)
+  {
+    if (values_ != nullptr)
+      values_[count_] = value;
+    else if (rows_ != nullptr)
+    {
+      rows_[count_] = row;
+      cols_[count_] = col;
+    }
+    ++count_;
+  }
+  int count() const { return count_; }
+
+private:
+  Ipopt::Index* rows_;
+  Ipopt::Index* cols_;
+  Ipopt::Number* values_;
+  int count_{ 0 };
+};
+
+/// Second derivatives of the formation terms of one stage over (dx, dy, thF), dx = xL - xF.
+struct PairHessian
+{
+  double xx{ 0.0 }, xy{ 0.0 }, yy{ 0.0 };  // d2/d(dx,dy)
+  double xt{ 0.0 }, yt{ 0.0 }, tt{ 0.0 };  // with thF
+};
+
+/// Formation terms' Hessian: lambda_r (r^2-l^2)^2 + lambda_phi phi^2, scaled by obj_factor, plus the
+/// distance constraints' multipliers times the Hessian of r.
+PairHessian pairHessian(const NmpcProblem& p, const double* xk, double obj_factor, double lambda_dist)
+{
+  const double dx = xk[0] - xk[3], dy = xk[1] - xk[4];
+  const double rho2 = std::max(dx * dx + dy * dy, 1e-12);
+  const double g = rho2 - p.l * p.l;
+  const double phi = followerBearing(xk);
+  PairHessian h;
+  // lambda_r: 2 lr (grad g grad g^T + g hess g), grad g = 2 (dx, dy), hess g = 2 I.
+  const double lr = obj_factor * p.weights.lambda_r;
+  h.xx += 2.0 * lr * (4.0 * dx * dx + 2.0 * g);
+  h.xy += 2.0 * lr * (4.0 * dx * dy);
+  h.yy += 2.0 * lr * (4.0 * dy * dy + 2.0 * g);
+  // lambda_phi: 2 lp (grad phi grad phi^T + phi hess phi); grad phi = (dy/rho2, -dx/rho2, 1),
+  // hess phi = -hess atan2(dy, dx) = -[2 dx dy, dy^2 - dx^2; ., -2 dx dy] / rho2^2.
+  const double lp = obj_factor * p.weights.lambda_phi;
+  const double px = dy / rho2, py = -dx / rho2;
+  const double rho4 = rho2 * rho2;
+  h.xx += 2.0 * lp * (px * px - phi * 2.0 * dx * dy / rho4);
+  h.xy += 2.0 * lp * (px * py - phi * (dy * dy - dx * dx) / rho4);
+  h.yy += 2.0 * lp * (py * py + phi * 2.0 * dx * dy / rho4);
+  h.xt += 2.0 * lp * px;
+  h.yt += 2.0 * lp * py;
+  h.tt += 2.0 * lp;
+  // Distance constraints: (lambda_a + lambda_b) hess r, hess r = (I - n n^T) / r.
+  const double r = std::sqrt(rho2);
+  const double nx = dx / r, ny = dy / r;
+  h.xx += lambda_dist * (1.0 - nx * nx) / r;
+  h.xy += lambda_dist * (-nx * ny) / r;
+  h.yy += lambda_dist * (1.0 - ny * ny) / r;
+  return h;
+}
+}  // namespace
+
+double followerBearing(const double* x6)
+{
+  const double dx = x6[0] - x6[3], dy = x6[1] - x6[4];
+  const double c = std::cos(x6[5]), s = std::sin(x6[5]);
+  return std::atan2(s * dx - c * dy, c * dx + s * dy);
+}
+
+bool NmpcProblem::consistent() const
+{
+  const std::size_t t = static_cast<std::size_t>(horizon);
+  if (horizon < 1 || refs.size() != t || v_max_leader.size() != t || v_max_follower.size() != t ||
+      (workspace && halfplanes.size() != t))
+    return false;
+  auto finite = [](double v) { return std::isfinite(v); };
+  if (!std::all_of(x0.begin(), x0.end(), finite) || !std::all_of(u_prev.begin(), u_prev.end(), finite) ||
+      !std::isfinite(dt) || !std::isfinite(l) || !(l > 0.0) || !(dt > 0.0))
+    return false;
+  for (std::size_t k = 0; k < t; ++k)
+  {
+    if (!finite(refs[k].xL) || !finite(refs[k].yL) || !finite(refs[k].xF) || !finite(refs[k].yF) ||
+        !finite(v_max_leader[k]) || !finite(v_max_follower[k]))
+      return false;
+    if (workspace)
+      for (const HalfPlane& h : halfplanes[k])
+        if (!finite(h.ax) || !finite(h.ay) || !finite(h.b))
+          return false;
+  }
+  return true;
+}
+
+void NmpcTnlp::setStart(std::vector<double> x, std::vector<double> z_l, std::vector<double> z_u,
+                        std::vector<double> lambda, bool with_multipliers)
+{
+  start_x_ = std::move(x);
+  start_zl_ = std::move(z_l);
+  start_zu_ = std::move(z_u);
+  start_lambda_ = std::move(lambda);
+  start_multipliers_ = with_multipliers;
+}
+
+int NmpcTnlp::jacobianNonzeros() const
+{
+  const int t = problem_.horizon;
+  // dynamics: 12 (k = 0) + 22 per later stage; distance 10 per stage; rate 4 + 8 per later stage;
+  // workspace 2 * (3 + 3 + 5) per stage.
+  return 12 + 22 * (t - 1) + 10 * t + 4 + 8 * (t - 1) + (problem_.workspace ? 22 * t : 0);
+}
+
+int NmpcTnlp::hessianNonzeros() const
+{
+  const int t = problem_.horizon;
+  return 21 * t + 2 * (t - 1) + 4 * t + t + (problem_.workspace ? t : 0);
+}
+
+bool NmpcTnlp::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
+                            IndexStyleEnum& index_style)
+{
+  n = problem_.numVariables();
+  m = problem_.numConstraints();
+  nnz_jac_g = jacobianNonzeros();
+  nnz_h_lag = hessianNonzeros();
+  index_style = C_STYLE;
+  return true;
+}
+
+bool NmpcTnlp::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
+                               Ipopt::Number* g_l, Ipopt::Number* g_u)
+{
+  const NmpcProblem& p = problem_;
+  const int t = p.horizon;
+  if (n != p.numVariables() || m != p.numConstraints())
+    return false;
+  std::fill(x_l, x_l + n, -kInf);
+  std::fill(x_u, x_u + n, kInf);
+  for (int k = 0; k < t; ++k)
+  {
+    const double bounds[4] = { p.v_max_leader[k], p.w_max_leader, p.v_max_follower[k], p.w_max_follower };
+    for (int j = 0; j < 4; ++j)
+    {
+      x_l[p.iu(k, j)] = -bounds[j];
+      x_u[p.iu(k, j)] = bounds[j];
+    }
+  }
+  for (int k = 1; k <= t; ++k)
+  {
+    x_l[p.ie(k)] = 0.0;
+    if (p.workspace)
+      x_l[p.is(k)] = 0.0;
+  }
+  for (int k = 0; k < t; ++k)
+    for (int j = 0; j < 6; ++j)
+      g_l[p.cDyn(k, j)] = g_u[p.cDyn(k, j)] = 0.0;
+  for (int k = 1; k <= t; ++k)
+  {
+    g_l[p.cDist(k, 0)] = -kInf;
+    g_u[p.cDist(k, 0)] = p.l;
+    g_l[p.cDist(k, 1)] = p.l;
+    g_u[p.cDist(k, 1)] = kInf;
+  }
+  for (int k = 0; k < t; ++k)
+    for (int j = 0; j < 4; ++j)
+    {
+      const double d = k == 0 ? p.du_first[j] : p.du[j];
+      g_l[p.cRate(k, j)] = -d;
+      g_u[p.cRate(k, j)] = d;
+    }
+  if (p.workspace)
+    for (int k = 1; k <= t; ++k)
+      for (int j = 0; j < 6; ++j)
+      {
+        g_l[p.cWork(k, j)] = -kInf;
+        g_u[p.cWork(k, j)] = p.halfplanes[k - 1][j].b;
+      }
+  return true;
+}
+
+bool NmpcTnlp::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
+                                  Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda)
+{
+  const std::size_t sn = static_cast<std::size_t>(n), sm = static_cast<std::size_t>(m);
+  if (init_x)
+  {
+    if (start_x_.size() != sn)
+      return false;
+    std::copy(start_x_.begin(), start_x_.end(), x);
+  }
+  if (init_z || init_lambda)
+  {
+    if (!start_multipliers_ || start_zl_.size() != sn || start_zu_.size() != sn || start_lambda_.size() != sm)
+      return false;
+    if (init_z)
+    {
+      std::copy(start_zl_.begin(), start_zl_.end(), z_L);
+      std::copy(start_zu_.begin(), start_zu_.end(), z_U);
+    }
+    if (init_lambda)
+      std::copy(start_lambda_.begin(), start_lambda_.end(), lambda);
+  }
+  return true;
+}
+
+bool NmpcTnlp::eval_f(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/, Ipopt::Number& obj_value)
+{
+  const NmpcProblem& p = problem_;
+  const Weights& w = p.weights;
+  const int t = p.horizon;
+  double f = 0.0;
+  for (int k = 0; k < t; ++k)
+  {
+    const double* u = z + p.iu(k, 0);
+    f += w.r_v * (u[0] * u[0] + u[2] * u[2]) + w.r_w * (u[1] * u[1] + u[3] * u[3]);
+  }
+  for (int k = 1; k <= t; ++k)
+  {
+    const double* xk = stateAt(z, k);
+    const StageReference& ref = p.refs[k - 1];
+    const double wl = w.q_leader + (k == t ? w.p_leader : 0.0);
+    const double wf = w.q_follower + (k == t ? w.p_follower : 0.0);
+    const double exl = xk[0] - ref.xL, eyl = xk[1] - ref.yL, exf = xk[3] - ref.xF, eyf = xk[4] - ref.yF;
+    f += wl * (exl * exl + eyl * eyl) + wf * (exf * exf + eyf * eyf);
+    const double dx = xk[0] - xk[3], dy = xk[1] - xk[4];
+    const double g = dx * dx + dy * dy - p.l * p.l;
+    const double phi = followerBearing(xk);
+    const double eps = z[p.ie(k)];
+    f += w.lambda_r * g * g + w.lambda_phi * phi * phi + w.w_eps * eps * eps;
+    if (p.workspace)
+      f += w.w_workspace * z[p.is(k)] * z[p.is(k)];
+  }
+  obj_value = f;
+  return std::isfinite(f);
+}
+
+bool NmpcTnlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* z, bool /*new_x*/, Ipopt::Number* grad)
+{
+  const NmpcProblem& p = problem_;
+  const Weights& w = p.weights;
+  const int t = p.horizon;
+  std::fill(grad, grad + n, 0.0);
+  for (int k = 0; k < t; ++k)
+  {
+    const double* u = z + p.iu(k, 0);
+    grad[p.iu(k, 0)] = 2.0 * w.r_v * u[0];
+    grad[p.iu(k, 1)] = 2.0 * w.r_w * u[1];
+    grad[p.iu(k, 2)] = 2.0 * w.r_v * u[2];
+    grad[p.iu(k, 3)] = 2.0 * w.r_w * u[3];
+  }
+  for (int k = 1; k <= t; ++k)
+  {
+    const double* xk = stateAt(z, k);
+    const StageReference& ref = p.refs[k - 1];
+    const double wl = w.q_leader + (k == t ? w.p_leader : 0.0);
+    const double wf = w.q_follower + (k == t ? w.p_follower : 0.0);
+    const double dx = xk[0] - xk[3], dy = xk[1] - xk[4];
+    const double rho2 = std::max(dx * dx + dy * dy, 1e-12);
+    const double g = rho2 - p.l * p.l;
+    const double phi = followerBearing(xk);
+    // d/d(dx), d/d(dy) of lambda_r g^2 + lambda_phi phi^2.
+    const double gdx = 4.0 * w.lambda_r * g * dx + 2.0 * w.lambda_phi * phi * dy / rho2;
+    const double gdy = 4.0 * w.lambda_r * g * dy - 2.0 * w.lambda_phi * phi * dx / rho2;
+    grad[p.ix(k, 0)] = 2.0 * wl * (xk[0] - ref.xL) + gdx;
+    grad[p.ix(k, 1)] = 2.0 * wl * (xk[1] - ref.yL) + gdy;
+    grad[p.ix(k, 2)] = 0.0;
+    grad[p.ix(k, 3)] = 2.0 * wf * (xk[3] - ref.xF) - gdx;
+    grad[p.ix(k, 4)] = 2.0 * wf * (xk[4] - ref.yF) - gdy;
+    grad[p.ix(k, 5)] = 2.0 * w.lambda_phi * phi;
+    grad[p.ie(k)] = 2.0 * w.w_eps * z[p.ie(k)];
+    if (p.workspace)
+      grad[p.is(k)] = 2.0 * w.w_workspace * z[p.is(k)];
+  }
+  return true;
+}
+
+bool NmpcTnlp::eval_g(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/, Ipopt::Index /*m*/,
+                      Ipopt::Number* g)
+{
+  const NmpcProblem& p = problem_;
+  const int t = p.horizon;
+  for (int k = 0; k < t; ++k)
+  {
+    const double* xk = stateAt(z, k);
+    const double* xn = z + p.ix(k + 1, 0);
+    const double* u = z + p.iu(k, 0);
+    g[p.cDyn(k, 0)] = xn[0] - xk[0] - p.dt * u[0] * std::cos(xk[2]);
+    g[p.cDyn(k, 1)] = xn[1] - xk[1] - p.dt * u[0] * std::sin(xk[2]);
+    g[p.cDyn(k, 2)] = xn[2] - xk[2] - p.dt * u[1];
+    g[p.cDyn(k, 3)] = xn[3] - xk[3] - p.dt * u[2] * std::cos(xk[5]);
+    g[p.cDyn(k, 4)] = xn[4] - xk[4] - p.dt * u[2] * std::sin(xk[5]);
+    g[p.cDyn(k, 5)] = xn[5] - xk[5] - p.dt * u[3];
+    for (int j = 0; j < 4; ++j)
+      g[p.cRate(k, j)] = u[j] - (k == 0 ? p.u_prev[j] : z[p.iu(k - 1, j)]);
+  }
+  for (int k = 1; k <= t; ++k)
+  {
+    const double* xk = stateAt(z, k);
+    const double r = std::hypot(xk[0] - xk[3], xk[1] - xk[4]);
+    const double eps = z[p.ie(k)];
+    g[p.cDist(k, 0)] = r - eps;
+    g[p.cDist(k, 1)] = r + eps;
+    if (p.workspace)
+    {
+      const double s = z[p.is(k)];
+      const double pts[3][2] = { { xk[0], xk[1] }, { xk[3], xk[4] }, { 0.5 * (xk[0] + xk[3]), 0.5 * (xk[1] + xk[4]) } };
+      for (int j = 0; j < 6; ++j)
+      {
+        const HalfPlane& h = p.halfplanes[k - 1][j];
+        g[p.cWork(k, j)] = h.ax * pts[j / 2][0] + h.ay * pts[j / 2][1] - s;
+      }
+    }
+  }
+  return true;
+}
+
+bool NmpcTnlp::eval_jac_g(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/, Ipopt::Index /*m*/,
+                          Ipopt::Index nele_jac, Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values)
+{
+  const NmpcProblem& p = problem_;
+  const int t = p.horizon;
+  if (values != nullptr && z == nullptr)
+    return false;
+  TripletWriter jac(iRow, jCol, values);
+  const bool vals = values != nullptr;
+  const double dt = p.dt;
+  for (int k = 0; k < t; ++k)
+  {
+    const double* xk = vals ? stateAt(z, k) : nullptr;
+    const double* u = vals ? z + p.iu(k, 0) : nullptr;
+    const double cl = vals ? std::cos(xk[2]) : 0.0, sl = vals ? std::sin(xk[2]) : 0.0;
+    const double cf = vals ? std::cos(xk[5]) : 0.0, sf = vals ? std::sin(xk[5]) : 0.0;
+    const double vl = vals ? u[0] : 0.0, vf = vals ? u[2] : 0.0;
+    for (int j = 0; j < 6; ++j)
+    {
+      const int row = p.cDyn(k, j);
+      jac.add(row, p.ix(k + 1, j), 1.0);
+      if (k >= 1)
+        jac.add(row, p.ix(k, j), -1.0);
+      switch (j)
+      {
+        case 0:
+          if (k >= 1)
+            jac.add(row, p.ix(k, 2), dt * vl * sl);
+          jac.add(row, p.iu(k, 0), -dt * cl);
+          break;
+        case 1:
+          if (k >= 1)
+            jac.add(row, p.ix(k, 2), -dt * vl * cl);
+          jac.add(row, p.iu(k, 0), -dt * sl);
+          break;
+        case 2:
+          jac.add(row, p.iu(k, 1), -dt);
+          break;
+        case 3:
+          if (k >= 1)
+            jac.add(row, p.ix(k, 5), dt * vf * sf);
+          jac.add(row, p.iu(k, 2), -dt * cf);
+          break;
+        case 4:
+          if (k >= 1)
+            jac.add(row, p.ix(k, 5), -dt * vf * cf);
+          jac.add(row, p.iu(k, 2), -dt * sf);
+          break;
+        default:
+          jac.add(row, p.iu(k, 3), -dt);
+          break;
+      }
+    }
+  }
+  for (int k = 1; k <= t; ++k)
+  {
+    double nx = 0.0, ny = 0.0;
+    if (vals)
+    {
+      const double* xk = stateAt(z, k);
+      const double dx = xk[0] - xk[3], dy = xk[1] - xk[4];
+      const double r = std::max(std::hypot(dx, dy), 1e-9);
+      nx = dx / r;
+      ny = dy / r;
+    }
+    for (int side = 0; side < 2; ++side)
+    {
+      const int row = p.cDist(k, side);
+      jac.add(row, p.ix(k, 0), nx);
+      jac.add(row, p.ix(k, 1), ny);
+      jac.add(row, p.ix(k, 3), -nx);
+      jac.add(row, p.ix(k, 4), -ny);
+      jac.add(row, p.ie(k), side == 0 ? -1.0 : 1.0);
+    }
+  }
+  for (int k = 0; k < t; ++k)
+    for (int j = 0; j < 4; ++j)
+    {
+      jac.add(p.cRate(k, j), p.iu(k, j), 1.0);
+      if (k >= 1)
+        jac.add(p.cRate(k, j), p.iu(k - 1, j), -1.0);
+    }
+  if (p.workspace)
+    for (int k = 1; k <= t; ++k)
+      for (int j = 0; j < 6; ++j)
+      {
+        const HalfPlane& h = p.halfplanes[k - 1][j];
+        const int row = p.cWork(k, j);
+        const int point = j / 2;
+        if (point == 0 || point == 2)
+        {
+          const double f = point == 2 ? 0.5 : 1.0;
+          jac.add(row, p.ix(k, 0), f * h.ax);
+          jac.add(row, p.ix(k, 1), f * h.ay);
+        }
+        if (point == 1 || point == 2)
+        {
+          const double f = point == 2 ? 0.5 : 1.0;
+          jac.add(row, p.ix(k, 3), f * h.ax);
+          jac.add(row, p.ix(k, 4), f * h.ay);
+        }
+        jac.add(row, p.is(k), -1.0);
+      }
+  return jac.count() == nele_jac;
+}
+
+bool NmpcTnlp::eval_h(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/, Ipopt::Number obj_factor,
+                      Ipopt::Index /*m*/, const Ipopt::Number* lambda, bool /*new_lambda*/, Ipopt::Index nele_hess,
+                      Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values)
+{
+  const NmpcProblem& p = problem_;
+  const Weights& w = p.weights;
+  const int t = p.horizon;
+  const bool vals = values != nullptr;
+  if (vals && (z == nullptr || lambda == nullptr))
+    return false;
+  TripletWriter hess(iRow, jCol, values);
+  const double dt = p.dt;
+  for (int k = 1; k <= t; ++k)
+  {
+    // Dense lower triangle of the 6x6 block of x_k, variable order xL yL thL xF yF thF.
+    double h[6][6] = {};
+    if (vals)
+    {
+      const double* xk = stateAt(z, k);
+      const PairHessian ph = pairHessian(p, xk, obj_factor, lambda[p.cDist(k, 0)] + lambda[p.cDist(k, 1)]);
+      // Map (dx, dy, thF) to (xL, yL, xF, yF, thF): dx = xL - xF, dy = yL - yF.
+      const int ix_[2] = { 0, 1 }, fx_[2] = { 3, 4 };
+      const double pxx[2][2] = { { ph.xx, ph.xy }, { ph.xy, ph.yy } };
+      const double pxt[2] = { ph.xt, ph.yt };
+      for (int a = 0; a < 2; ++a)
+      {
+        for (int b = 0; b < 2; ++b)
+        {
+          h[ix_[a]][ix_[b]] += pxx[a][b];
+          h[fx_[a]][fx_[b]] += pxx[a][b];
+          h[fx_[a]][ix_[b]] -= pxx[a][b];
+        }
+        h[5][ix_[a]] += pxt[a];
+        h[5][fx_[a]] -= pxt[a];
+      }
+      h[5][5] += ph.tt;
+      const double wl = w.q_leader + (k == t ? w.p_leader : 0.0);
+      const double wf = w.q_follower + (k == t ? w.p_follower : 0.0);
+      h[0][0] += 2.0 * obj_factor * wl;
+      h[1][1] += 2.0 * obj_factor * wl;
+      h[3][3] += 2.0 * obj_factor * wf;
+      h[4][4] += 2.0 * obj_factor * wf;
+      if (k < t)
+      {
+        // Dynamics of step k (x_{k+1} - x_k - dt G(x_k) u_k): second derivatives in theta.
+        const double* u = z + p.iu(k, 0);
+        const double* lam = lambda + p.cDyn(k, 0);
+        h[2][2] += dt * u[0] * (lam[0] * std::cos(xk[2]) + lam[1] * std::sin(xk[2]));
+        h[5][5] += dt * u[2] * (lam[3] * std::cos(xk[5]) + lam[4] * std::sin(xk[5]));
+      }
+    }
+    for (int a = 0; a < 6; ++a)
+      for (int b = 0; b <= a; ++b)
+        hess.add(p.ix(k, a), p.ix(k, b), h[a][b]);
+    if (k < t)
+    {
+      double hvl = 0.0, hvf = 0.0;
+      if (vals)
+      {
+        const double* xk = stateAt(z, k);
+        const double* lam = lambda + p.cDyn(k, 0);
+        hvl = dt * (lam[0] * std::sin(xk[2]) - lam[1] * std::cos(xk[2]));
+        hvf = dt * (lam[3] * std::sin(xk[5]) - lam[4] * std::cos(xk[5]));
+      }
+      hess.add(p.iu(k, 0), p.ix(k, 2), hvl);
+      hess.add(p.iu(k, 2), p.ix(k, 5), hvf);
+    }
+  }
+  for (int k = 0; k < t; ++k)
+  {
+    hess.add(p.iu(k, 0), p.iu(k, 0), 2.0 * obj_factor * w.r_v);
+    hess.add(p.iu(k, 1), p.iu(k, 1), 2.0 * obj_factor * w.r_w);
+    hess.add(p.iu(k, 2), p.iu(k, 2), 2.0 * obj_factor * w.r_v);
+    hess.add(p.iu(k, 3), p.iu(k, 3), 2.0 * obj_factor * w.r_w);
+  }
+  for (int k = 1; k <= t; ++k)
+    hess.add(p.ie(k), p.ie(k), 2.0 * obj_factor * w.w_eps);
+  if (p.workspace)
+    for (int k = 1; k <= t; ++k)
+      hess.add(p.is(k), p.is(k), 2.0 * obj_factor * w.w_workspace);
+  return hess.count() == nele_hess;
+}
+
+void NmpcTnlp::startClock(double budget_s)
+{
+  deadline_ = std::chrono::steady_clock::now() +
+              std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(budget_s));
+  timed_out_ = false;
+}
+
+bool NmpcTnlp::intermediate_callback(Ipopt::AlgorithmMode /*mode*/, Ipopt::Index /*iter*/, Ipopt::Number /*obj_value*/,
+                                     Ipopt::Number /*inf_pr*/, Ipopt::Number /*inf_du*/, Ipopt::Number /*mu*/,
+                                     Ipopt::Number /*d_norm*/, Ipopt::Number /*regularization_size*/,
+                                     Ipopt::Number /*alpha_du*/, Ipopt::Number /*alpha_pr*/, Ipopt::Index /*ls_trials*/,
+                                     const Ipopt::IpoptData* /*ip_data*/, Ipopt::IpoptCalculatedQuantities* /*ip_cq*/)
+{
+  if (std::chrono::steady_clock::now() > deadline_)
+  {
+    timed_out_ = true;
+    return false;  // Ipopt returns User_Requested_Stop
+  }
+  return true;
+}
+
+void NmpcTnlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
+                                 const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
+                                 const Ipopt::Number* /*g*/, const Ipopt::Number* lambda, Ipopt::Number obj_value,
+                                 const Ipopt::IpoptData* /*ip_data*/, Ipopt::IpoptCalculatedQuantities* /*ip_cq*/)
+{
+  solution_.available = x != nullptr;
+  solution_.status = static_cast<int>(status);
+  solution_.objective = obj_value;
+  if (x == nullptr)
+    return;
+  solution_.x.assign(x, x + n);
+  solution_.z_l.assign(z_L, z_L + n);
+  solution_.z_u.assign(z_U, z_U + n);
+  solution_.lambda.assign(lambda, lambda + m);
+}
+
+}  // namespace trolley_nmpc

@@ -1,0 +1,69 @@
+// Ipopt's own derivative checker (derivative_test second-order) on the NMPC TNLP: fails on any error.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "trolley_nmpc/closed_loop.h"
+
+using namespace trolley_nmpc;
+
+namespace
+{
+/// Runs one solve with the derivative checker and returns Ipopt's console output.
+std::string checkDerivatives(bool workspace)
+{
+  NmpcParams params;
+  params.max_cpu_time = 5.0;
+  params.horizon = 8;  // keeps the checker's n + n^2 evaluations quick
+  trolley::AssemblyParams assembly;
+  NmpcController controller(params, assembly);
+  const std::vector<Pose2> wp = trackingPath();
+  controller.setPath(wp);
+  if (workspace)
+  {
+    trolley::Grid g;
+    g.width = 160;
+    g.height = 160;
+    g.resolution = 0.05;
+    g.origin_x = -2.0;
+    g.origin_y = -2.0;
+    g.data.assign(static_cast<std::size_t>(g.width * g.height), 0);
+    controller.setMap(g);
+  }
+  // A state off the path, stretched and turned, so that every term is active and nonzero.
+  State x = assemblyAt(wp.front(), assembly.stackLength() + 0.03);
+  x[1] += 0.05;
+  x[2] += 0.2;
+  x[5] -= 0.15;
+  NmpcProblem problem = controller.buildProblem(x, 1.0);
+  problem.u_prev = { 0.2, 0.1, 0.25, -0.1 };
+  EXPECT_EQ(problem.workspace, workspace);
+  NmpcSolver solver(params);
+  EXPECT_TRUE(solver.setOption("derivative_test", std::string("second-order")));
+  EXPECT_TRUE(solver.setOption("derivative_test_tol", 1e-4));
+  // Forward differences: the slacks start at 0 where w eps^2 (w = 1e4) has curvature 2e4, so the
+  // default step 1e-8 alone gives an error of 1e-4; 1e-9 keeps truncation and roundoff below tol.
+  EXPECT_TRUE(solver.setOption("derivative_test_perturbation", 1e-9));
+  EXPECT_TRUE(solver.setOption("print_level", 5));
+  EXPECT_TRUE(solver.setOption("max_iter", 1));
+  // Check at the starting point itself: Ipopt's default random perturbation (radius 10) reaches
+  // points where the objective is ~1e7 and forward differences lose every digit.
+  EXPECT_TRUE(solver.setOption("point_perturbation_radius", 0.0));
+  testing::internal::CaptureStdout();
+  solver.solve(problem, 0.0);
+  return testing::internal::GetCapturedStdout();
+}
+}  // namespace
+
+TEST(IpoptDerivativeChecker, SecondOrderNoErrors)
+{
+  for (bool workspace : { false, true })
+  {
+    const std::string out = checkDerivatives(workspace);
+    ASSERT_NE(out.find("Starting derivative checker for second derivatives"), std::string::npos)
+        << "derivative checker did not run:\n" << out.substr(0, 2000);
+    EXPECT_EQ(out.find("Derivative checker detected"), std::string::npos)
+        << "errors reported (workspace " << workspace << "):\n" << out.substr(0, 6000);
+    EXPECT_NE(out.find("No errors detected by derivative checker"), std::string::npos) << out.substr(0, 2000);
+  }
+}

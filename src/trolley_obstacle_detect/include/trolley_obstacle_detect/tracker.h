@@ -1,0 +1,97 @@
+#ifndef TROLLEY_OBSTACLE_DETECT_TRACKER_H
+#define TROLLEY_OBSTACLE_DETECT_TRACKER_H
+
+/// @file tracker.h
+/// Multi-target tracker for ground-plane obstacles: one constant-velocity Kalman filter per track,
+/// greedy global-nearest-neighbour association inside a gate, and birth/death rules. Eigen only.
+///
+/// Model (per track), state s = [x y vx vy] in the map frame [m, m/s]:
+///   s_{k+1} = F s_k + w,  F = [I dt*I; 0 I],  w ~ N(0, Q), Q = white-acceleration noise with
+///   spectral density sigma_a^2 (Q = sigma_a^2 [dt^3/3 I, dt^2/2 I; dt^2/2 I, dt I]);
+///   z_k = H s_k + v,  H = [I 0],  v ~ N(0, sigma_z^2 I).
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace trolley_obstacle_detect
+{
+
+/// One clustered detection on the ground plane (map frame).
+struct Detection
+{
+  double x{ 0.0 };         ///< centroid [m]
+  double y{ 0.0 };         ///< [m]
+  double radius{ 0.0 };    ///< enclosing circle radius [m]
+  bool person_like{ false };  ///< the cluster's size and height fit a person
+};
+
+/// Tracker parameters (SI units).
+struct TrackerParams
+{
+  double gate{ 0.8 };            ///< max distance detection <-> predicted track for association [m]
+  double sigma_accel{ 1.5 };     ///< process noise: white acceleration [m/s^2]
+  double sigma_meas{ 0.08 };     ///< measurement noise of a cluster centroid [m]
+  double initial_speed_sigma{ 1.0 };  ///< initial velocity uncertainty of a new track [m/s]
+  int confirm_hits{ 2 };         ///< hits before a tentative track is confirmed (and published) [-]
+  int max_misses{ 5 };           ///< a confirmed track dies after this many consecutive misses [-]
+  int publish_max_misses{ 2 };   ///< confirmed tracks are reported while missed at most this often [-]
+  double max_dt{ 1.0 };          ///< a gap longer than this between frames restarts tracking [s]
+  double class_smoothing{ 0.3 }; ///< EMA weight of the newest person-like vote [-]
+
+  /// Throws std::invalid_argument naming the first bad parameter.
+  void validate() const;
+};
+
+/// A track as reported.
+struct Track
+{
+  std::uint32_t id{ 0 };
+  double x{ 0.0 }, y{ 0.0 };     ///< [m]
+  double vx{ 0.0 }, vy{ 0.0 };   ///< [m/s]
+  double radius{ 0.0 };          ///< smoothed radius [m]
+  double person_score{ 0.0 };    ///< EMA of person-like votes in [0, 1]
+  double confidence{ 0.0 };      ///< [0, 1]
+  int hits{ 0 };                 ///< total associated detections
+  int misses{ 0 };               ///< consecutive frames without a detection
+  bool confirmed{ false };
+};
+
+/// The tracker. update() once per LiDAR frame, in time order.
+class Tracker
+{
+public:
+  explicit Tracker(const TrackerParams& params = TrackerParams());
+
+  void setParams(const TrackerParams& params);  ///< validated; throws std::invalid_argument
+  const TrackerParams& params() const { return params_; }
+  void reset();
+
+  /// Predicts every track to `stamp` [s], associates `detections`, updates, spawns and kills tracks.
+  void update(double stamp, const std::vector<Detection>& detections);
+
+  /// Confirmed tracks missed at most publish_max_misses times in a row.
+  std::vector<Track> reported() const;
+  /// Every live track (tentative ones included).
+  std::vector<Track> all() const;
+
+private:
+  struct Filter
+  {
+    Track t;
+    Eigen::Vector4d s;
+    Eigen::Matrix4d P;
+  };
+  Track snapshot(const Filter& f) const;
+
+  TrackerParams params_;
+  std::vector<Filter> filters_;
+  std::uint32_t next_id_{ 1 };
+  double last_stamp_{ 0.0 };
+  bool have_stamp_{ false };
+};
+
+}  // namespace trolley_obstacle_detect
+
+#endif  // TROLLEY_OBSTACLE_DETECT_TRACKER_H

@@ -1,0 +1,334 @@
+/// @file obstacle_detect_nodelet.cpp
+/// Adapter of the LiDAR obstacle detector: PointCloud2 + tf -> pcl clouds in their sensor frames
+/// with map_T_sensor, /map -> trolley::Grid, /trolley/state -> assembly pose; runs one detector
+/// frame per leader cloud (with the follower's latest cloud when recent) and publishes
+/// /trolley/obstacles. No algorithm here.
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nodelet/nodelet.h>
+#include <pcl_conversions/pcl_conversions.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <trolley_msgs/AssemblyState.h>
+#include <trolley_msgs/ObstacleArray.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "trolley_common/ros_conversions.h"
+#include "trolley_obstacle_detect/detector.h"
+
+namespace trolley_obstacle_detect
+{
+
+class ObstacleDetectNodelet : public nodelet::Nodelet
+{
+private:
+  void onInit() override
+  {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    try
+    {
+      detector_.setParams(loadDetectorParams(pnh));
+      detector_.setTrackerParams(loadTrackerParams(pnh));
+      detector_.setAssembly(trolley::loadAssembly());
+      config_ok_ = true;
+    }
+    catch (const std::invalid_argument& e)
+    {
+      config_error_ = e.what();
+      NODELET_ERROR("trolley_obstacle_detect: %s; not publishing obstacles (the FSA fails safe)", e.what());
+    }
+    map_frame_ = pnh.param<std::string>("map_frame", "map");
+    follower_max_age_ = pnh.param("follower_max_age", 0.15);
+    primary_timeout_ = pnh.param("primary_timeout", 0.5);
+    state_timeout_ = pnh.param("state_timeout", 0.3);
+    tf_tolerance_ = pnh.param("tf_tolerance", 0.1);
+    const bool use_follower = pnh.param("use_follower", true);
+
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(10.0));
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+    obstacles_pub_ = nh.advertise<trolley_msgs::ObstacleArray>("/trolley/obstacles", 5);
+    map_sub_ = nh.subscribe("/map", 1, &ObstacleDetectNodelet::mapCb, this);
+    state_sub_ = nh.subscribe("/trolley/state", 5, &ObstacleDetectNodelet::stateCb, this);
+    leader_sub_ = nh.subscribe("/leader/lidar/points", 2, &ObstacleDetectNodelet::leaderCb, this);
+    if (use_follower)
+      follower_sub_ = nh.subscribe("/follower/lidar/points", 2, &ObstacleDetectNodelet::followerCb, this);
+
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
+    updater_->setHardwareID("trolley_obstacle_detect");
+    updater_->add("obstacle detector", this, &ObstacleDetectNodelet::diagnose);
+    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      updater_->update();
+    });
+  }
+
+  // ---- parameters ------------------------------------------------------------------------------
+
+  static DetectorParams loadDetectorParams(const ros::NodeHandle& pnh)
+  {
+    DetectorParams p;
+    pnh.param("min_range", p.min_range, p.min_range);
+    pnh.param("max_range", p.max_range, p.max_range);
+    pnh.param("ground_z_max", p.ground_z_max, p.ground_z_max);
+    pnh.param("max_z", p.max_z, p.max_z);
+    pnh.param("map_tolerance", p.map_tolerance, p.map_tolerance);
+    pnh.param("unknown_is_background", p.unknown_is_background, p.unknown_is_background);
+    pnh.param("assembly_margin", p.assembly_margin, p.assembly_margin);
+    pnh.param("cell_size", p.cell_size, p.cell_size);
+    pnh.param("min_cell_points", p.min_cell_points, p.min_cell_points);
+    pnh.param("cluster_tolerance", p.cluster_tolerance, p.cluster_tolerance);
+    pnh.param("min_cluster_points", p.min_cluster_points, p.min_cluster_points);
+    pnh.param("max_obstacle_radius", p.max_obstacle_radius, p.max_obstacle_radius);
+    pnh.param("person_min_radius", p.person_min_radius, p.person_min_radius);
+    pnh.param("person_max_radius", p.person_max_radius, p.person_max_radius);
+    pnh.param("person_min_top", p.person_min_top, p.person_min_top);
+    pnh.param("person_max_top", p.person_max_top, p.person_max_top);
+    return p;
+  }
+
+  static TrackerParams loadTrackerParams(const ros::NodeHandle& pnh)
+  {
+    TrackerParams p;
+    ros::NodeHandle t(pnh, "tracker");
+    t.param("gate", p.gate, p.gate);
+    t.param("sigma_accel", p.sigma_accel, p.sigma_accel);
+    t.param("sigma_meas", p.sigma_meas, p.sigma_meas);
+    t.param("initial_speed_sigma", p.initial_speed_sigma, p.initial_speed_sigma);
+    t.param("confirm_hits", p.confirm_hits, p.confirm_hits);
+    t.param("max_misses", p.max_misses, p.max_misses);
+    t.param("publish_max_misses", p.publish_max_misses, p.publish_max_misses);
+    t.param("max_dt", p.max_dt, p.max_dt);
+    t.param("class_smoothing", p.class_smoothing, p.class_smoothing);
+    return p;
+  }
+
+  // ---- inputs ----------------------------------------------------------------------------------
+
+  void mapCb(const nav_msgs::OccupancyGrid::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!msg->header.frame_id.empty() && msg->header.frame_id != map_frame_)
+      NODELET_WARN("trolley_obstacle_detect: /map in frame '%s', expected '%s'; using it as '%s'",
+                   msg->header.frame_id.c_str(), map_frame_.c_str(), map_frame_.c_str());
+    try
+    {
+      detector_.setMap(trolley::fromMsg(*msg));
+      map_error_.clear();
+      NODELET_INFO("trolley_obstacle_detect: map %ux%u at %.3f m", msg->info.width, msg->info.height,
+                   msg->info.resolution);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      map_error_ = e.what();
+      NODELET_ERROR("trolley_obstacle_detect: /map rejected: %s", e.what());
+    }
+  }
+
+  void stateCb(const trolley_msgs::AssemblyState::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_ = *msg;
+    have_state_ = true;
+  }
+
+  void followerCb(const sensor_msgs::PointCloud2::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    follower_cloud_ = msg;
+    // Without leader clouds, the follower's scans drive the frames on their own.
+    const bool leader_silent =
+        last_leader_.isZero() || (msg->header.stamp - last_leader_).toSec() > primary_timeout_;
+    if (leader_silent)
+    {
+      NODELET_WARN_THROTTLE(5.0, "trolley_obstacle_detect: no leader cloud for %.1f s; using the follower's alone",
+                            primary_timeout_);
+      process(msg, nullptr);
+      follower_cloud_.reset();
+    }
+  }
+
+  void leaderCb(const sensor_msgs::PointCloud2::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_leader_ = msg->header.stamp;
+    sensor_msgs::PointCloud2::ConstPtr follower;
+    if (follower_cloud_ && std::fabs((msg->header.stamp - follower_cloud_->header.stamp).toSec()) <= follower_max_age_)
+      follower = follower_cloud_;
+    process(msg, follower);
+  }
+
+  // ---- one frame ---------------------------------------------------------------------------------
+
+  /// map_T_sensor at the cloud's stamp (or the latest transform when within tf_tolerance).
+  bool sensorPose(const sensor_msgs::PointCloud2& cloud, Eigen::Isometry3d& T)
+  {
+    try
+    {
+      geometry_msgs::TransformStamped tf;
+      if (tf_buffer_->canTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp))
+        tf = tf_buffer_->lookupTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp);
+      else
+      {
+        tf = tf_buffer_->lookupTransform(map_frame_, cloud.header.frame_id, ros::Time(0));
+        const double gap = std::fabs((tf.header.stamp - cloud.header.stamp).toSec());
+        if (!tf.header.stamp.isZero() && gap > tf_tolerance_)  // stamp 0 = static transform
+        {
+          NODELET_WARN_THROTTLE(2.0, "trolley_obstacle_detect: tf %s -> %s is %.2f s away from the cloud; skipped",
+                                map_frame_.c_str(), cloud.header.frame_id.c_str(), gap);
+          return false;
+        }
+      }
+      T = tf2::transformToEigen(tf);
+      return T.matrix().allFinite();
+    }
+    catch (const tf2::TransformException& e)
+    {
+      NODELET_WARN_THROTTLE(2.0, "trolley_obstacle_detect: no tf %s -> %s: %s", map_frame_.c_str(),
+                            cloud.header.frame_id.c_str(), e.what());
+      return false;
+    }
+  }
+
+  bool addCloud(const sensor_msgs::PointCloud2& msg)
+  {
+    bool has_x = false, has_y = false, has_z = false, has_i = false;
+    for (const sensor_msgs::PointField& f : msg.fields)
+    {
+      has_x = has_x || f.name == "x";
+      has_y = has_y || f.name == "y";
+      has_z = has_z || f.name == "z";
+      has_i = has_i || f.name == "intensity";
+    }
+    if (!has_x || !has_y || !has_z || msg.data.size() < static_cast<std::size_t>(msg.row_step) * msg.height)
+    {
+      NODELET_WARN_THROTTLE(5.0, "trolley_obstacle_detect: malformed cloud in frame '%s' (needs x y z); skipped",
+                            msg.header.frame_id.c_str());
+      return false;
+    }
+    Eigen::Isometry3d T;
+    if (!sensorPose(msg, T))
+      return false;
+    if (has_i)
+      pcl::fromROSMsg(msg, cloud_);
+    else
+    {
+      pcl::PointCloud<pcl::PointXYZ> xyz;
+      pcl::fromROSMsg(msg, xyz);
+      pcl::copyPointCloud(xyz, cloud_);
+    }
+    detector_.addCloud(cloud_, T);
+    return true;
+  }
+
+  void process(const sensor_msgs::PointCloud2::ConstPtr& primary, const sensor_msgs::PointCloud2::ConstPtr& secondary)
+  {
+    if (!config_ok_)
+      return;
+    if (!detector_.hasMap())
+    {
+      NODELET_WARN_THROTTLE(5.0, "trolley_obstacle_detect: no valid /map yet%s; not publishing",
+                            map_error_.empty() ? "" : (" (" + map_error_ + ")").c_str());
+      return;
+    }
+    const double state_age = have_state_ ? (primary->header.stamp - state_.header.stamp).toSec() : 1e9;
+    if (!have_state_ || !state_.valid || std::fabs(state_age) > state_timeout_ || !std::isfinite(state_.leader.x) ||
+        !std::isfinite(state_.leader.y) || !std::isfinite(state_.follower.x) || !std::isfinite(state_.follower.y))
+    {
+      NODELET_WARN_THROTTLE(2.0, "trolley_obstacle_detect: no valid, recent /trolley/state (%s); not publishing",
+                            have_state_ ? (state_.valid ? "stale" : state_.status.c_str()) : "none yet");
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    detector_.setAssemblyPose({ state_.leader.x, state_.leader.y, state_.leader.theta },
+                              { state_.follower.x, state_.follower.y, state_.follower.theta });
+    detector_.beginFrame();
+    if (!addCloud(*primary))
+      return;
+    if (secondary)
+      addCloud(*secondary);
+    const std::vector<Track> tracks = detector_.endFrame(primary->header.stamp.toSec());
+
+    trolley_msgs::ObstacleArray out;
+    out.header.stamp = primary->header.stamp;
+    out.header.frame_id = map_frame_;
+    out.obstacles.reserve(tracks.size());
+    for (const Track& t : tracks)
+    {
+      trolley_msgs::Obstacle o;
+      o.id = t.id;
+      o.classification =
+          t.person_score >= 0.5 ? trolley_msgs::Obstacle::CLASS_PERSON : trolley_msgs::Obstacle::CLASS_UNKNOWN;
+      o.position.x = t.x;
+      o.position.y = t.y;
+      o.velocity.x = t.vx;
+      o.velocity.y = t.vy;
+      o.radius = t.radius;
+      o.confidence = t.confidence;
+      out.obstacles.push_back(o);
+    }
+    obstacles_pub_.publish(out);
+    last_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ++frames_;
+    last_count_ = out.obstacles.size();
+    updater_->update();
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
+  {
+    using diagnostic_msgs::DiagnosticStatus;
+    // Called from process() with mutex_ held, or from the updater's timer.
+    if (!config_ok_)
+      stat.summary(DiagnosticStatus::ERROR, "invalid configuration: " + config_error_);
+    else if (!detector_.hasMap())
+      stat.summary(DiagnosticStatus::WARN, "no map");
+    else if (frames_ == 0)
+      stat.summary(DiagnosticStatus::WARN, "no frame processed yet");
+    else
+      stat.summary(DiagnosticStatus::OK, std::to_string(last_count_) + " obstacles");
+    const FrameStats& s = detector_.stats();
+    stat.add("frames", frames_);
+    stat.add("last frame [ms]", last_ms_);
+    stat.add("points", s.points);
+    stat.add("ground/ceiling", s.ground);
+    stat.add("map background", s.map);
+    stat.add("assembly", s.assembly);
+    stat.add("foreground", s.foreground);
+    stat.add("clusters", s.clusters);
+    stat.add("large clusters dropped", s.large_clusters);
+  }
+
+  std::mutex mutex_;
+  Detector detector_;
+  bool config_ok_{ false };
+  std::string config_error_, map_error_;
+  std::string map_frame_;
+  double follower_max_age_{ 0.15 }, primary_timeout_{ 0.5 }, state_timeout_{ 0.3 }, tf_tolerance_{ 0.1 };
+  trolley_msgs::AssemblyState state_;
+  bool have_state_{ false };
+  sensor_msgs::PointCloud2::ConstPtr follower_cloud_;
+  ros::Time last_leader_;
+  pcl::PointCloud<pcl::PointXYZI> cloud_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  ros::Publisher obstacles_pub_;
+  ros::Subscriber map_sub_, state_sub_, leader_sub_, follower_sub_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::Timer diag_timer_;
+  double last_ms_{ 0.0 };
+  std::size_t frames_{ 0 }, last_count_{ 0 };
+};
+
+}  // namespace trolley_obstacle_detect
+
+PLUGINLIB_EXPORT_CLASS(trolley_obstacle_detect::ObstacleDetectNodelet, nodelet::Nodelet)

@@ -1,0 +1,186 @@
+#include "trolley_obstacle_detect/tracker.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+namespace trolley_obstacle_detect
+{
+
+void TrackerParams::validate() const
+{
+  auto positive = [](double v, const char* name) {
+    if (!std::isfinite(v) || v <= 0.0)
+      throw std::invalid_argument(std::string("tracker parameter '") + name + "' must be > 0, got " +
+                                  std::to_string(v));
+  };
+  positive(gate, "gate");
+  positive(sigma_accel, "sigma_accel");
+  positive(sigma_meas, "sigma_meas");
+  positive(initial_speed_sigma, "initial_speed_sigma");
+  positive(max_dt, "max_dt");
+  if (confirm_hits < 1)
+    throw std::invalid_argument("tracker parameter 'confirm_hits' must be >= 1, got " + std::to_string(confirm_hits));
+  if (max_misses < 0)
+    throw std::invalid_argument("tracker parameter 'max_misses' must be >= 0, got " + std::to_string(max_misses));
+  if (publish_max_misses < 0 || publish_max_misses > max_misses)
+    throw std::invalid_argument("tracker parameter 'publish_max_misses' must be in [0, max_misses], got " +
+                                std::to_string(publish_max_misses));
+  if (!std::isfinite(class_smoothing) || class_smoothing <= 0.0 || class_smoothing > 1.0)
+    throw std::invalid_argument("tracker parameter 'class_smoothing' must be in (0, 1], got " +
+                                std::to_string(class_smoothing));
+}
+
+Tracker::Tracker(const TrackerParams& params)
+{
+  setParams(params);
+}
+
+void Tracker::setParams(const TrackerParams& params)
+{
+  params.validate();
+  params_ = params;
+}
+
+void Tracker::reset()
+{
+  filters_.clear();
+  have_stamp_ = false;
+}
+
+void Tracker::update(double stamp, const std::vector<Detection>& detections)
+{
+  const TrackerParams& p = params_;
+  if (have_stamp_ && (stamp < last_stamp_ || stamp - last_stamp_ > p.max_dt))
+    filters_.clear();  // time went back (simulation restart) or a long gap: start over
+  const double dt = have_stamp_ && !filters_.empty() ? std::max(0.0, stamp - last_stamp_) : 0.0;
+  last_stamp_ = stamp;
+  have_stamp_ = true;
+
+  // ---- predict (constant velocity) ----
+  Eigen::Matrix4d F = Eigen::Matrix4d::Identity();
+  F(0, 2) = F(1, 3) = dt;
+  const double q = p.sigma_accel * p.sigma_accel;
+  Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();
+  Q(0, 0) = Q(1, 1) = q * dt * dt * dt / 3.0;
+  Q(0, 2) = Q(2, 0) = Q(1, 3) = Q(3, 1) = q * dt * dt / 2.0;
+  Q(2, 2) = Q(3, 3) = q * dt;
+  for (Filter& f : filters_)
+  {
+    f.s = F * f.s;
+    f.P = F * f.P * F.transpose() + Q;
+  }
+
+  // ---- associate: greedy global nearest neighbour inside the gate ----
+  std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;  // distance, track, detection
+  for (std::size_t i = 0; i < filters_.size(); ++i)
+    for (std::size_t j = 0; j < detections.size(); ++j)
+    {
+      const double d = std::hypot(detections[j].x - filters_[i].s(0), detections[j].y - filters_[i].s(1));
+      if (d <= p.gate)
+        pairs.emplace_back(d, i, j);
+    }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<int> track_of(detections.size(), -1);
+  std::vector<bool> matched(filters_.size(), false);
+  for (const auto& [d, i, j] : pairs)
+  {
+    (void)d;
+    if (matched[i] || track_of[j] >= 0)
+      continue;
+    matched[i] = true;
+    track_of[j] = static_cast<int>(i);
+  }
+
+  // ---- update matched tracks ----
+  const double r = p.sigma_meas * p.sigma_meas;
+  for (std::size_t j = 0; j < detections.size(); ++j)
+  {
+    if (track_of[j] < 0)
+      continue;
+    Filter& f = filters_[static_cast<std::size_t>(track_of[j])];
+    const Detection& z = detections[j];
+    const Eigen::Vector2d innovation(z.x - f.s(0), z.y - f.s(1));
+    const Eigen::Matrix2d S = f.P.topLeftCorner<2, 2>() + r * Eigen::Matrix2d::Identity();
+    const Eigen::Matrix<double, 4, 2> K = f.P.leftCols<2>() * S.inverse();
+    f.s += K * innovation;
+    f.P = (Eigen::Matrix4d::Identity() - K * Eigen::Matrix<double, 2, 4>::Identity()) * f.P;
+    f.P = 0.5 * (f.P + f.P.transpose());
+    f.t.hits += 1;
+    f.t.misses = 0;
+    f.t.radius += p.class_smoothing * (z.radius - f.t.radius);
+    f.t.person_score += p.class_smoothing * ((z.person_like ? 1.0 : 0.0) - f.t.person_score);
+    if (f.t.hits >= p.confirm_hits)
+      f.t.confirmed = true;
+  }
+
+  // ---- misses and deaths ----
+  for (std::size_t i = 0; i < filters_.size(); ++i)
+    if (!matched[i])
+      filters_[i].t.misses += 1;
+  filters_.erase(std::remove_if(filters_.begin(), filters_.end(),
+                                [&](const Filter& f) {
+                                  // tentative tracks die at the first miss, confirmed ones after max_misses
+                                  return f.t.misses > 0 && (!f.t.confirmed || f.t.misses > p.max_misses);
+                                }),
+                 filters_.end());
+
+  // ---- births ----
+  for (std::size_t j = 0; j < detections.size(); ++j)
+  {
+    if (track_of[j] >= 0)
+      continue;
+    const Detection& z = detections[j];
+    if (!std::isfinite(z.x) || !std::isfinite(z.y))
+      continue;
+    Filter f;
+    f.s << z.x, z.y, 0.0, 0.0;
+    f.P = Eigen::Matrix4d::Zero();
+    f.P(0, 0) = f.P(1, 1) = r;
+    f.P(2, 2) = f.P(3, 3) = p.initial_speed_sigma * p.initial_speed_sigma;
+    f.t.id = next_id_++;
+    if (next_id_ == 0)  // wrapped: 0 is never used
+      next_id_ = 1;
+    f.t.hits = 1;
+    f.t.radius = z.radius;
+    f.t.person_score = z.person_like ? 1.0 : 0.0;
+    f.t.confirmed = p.confirm_hits <= 1;
+    filters_.push_back(f);
+  }
+}
+
+Track Tracker::snapshot(const Filter& f) const
+{
+  Track t = f.t;
+  t.x = f.s(0);
+  t.y = f.s(1);
+  t.vx = f.s(2);
+  t.vy = f.s(3);
+  const double maturity = std::min(1.0, static_cast<double>(t.hits) / (params_.confirm_hits + 3));
+  t.confidence = maturity * (1.0 - static_cast<double>(t.misses) / (params_.max_misses + 1));
+  return t;
+}
+
+std::vector<Track> Tracker::reported() const
+{
+  std::vector<Track> out;
+  for (const Filter& f : filters_)
+    if (f.t.confirmed && f.t.misses <= params_.publish_max_misses)
+      out.push_back(snapshot(f));
+  return out;
+}
+
+std::vector<Track> Tracker::all() const
+{
+  std::vector<Track> out;
+  out.reserve(filters_.size());
+  for (const Filter& f : filters_)
+    out.push_back(snapshot(f));
+  return out;
+}
+
+}  // namespace trolley_obstacle_detect

@@ -1,0 +1,173 @@
+// rostest of the obstacle detector nodelet on sim time. This node publishes /clock, a latched /map
+// rasterised from the synthetic room, static tf map -> <robot>/lidar, /trolley/state and both
+// robots' synthetic OS1-128 clouds at 10 Hz; one person walks past the parked assembly.
+#include <gtest/gtest.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <pcl_conversions/pcl_conversions.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <trolley_msgs/AssemblyState.h>
+#include <trolley_msgs/ObstacleArray.h>
+
+#include <set>
+
+#include "trolley_common/ros_conversions.h"
+#include "trolley_obstacle_detect/synthetic_cloud.h"
+
+namespace tod = trolley_obstacle_detect;
+namespace syn = trolley_obstacle_detect::synthetic;
+
+namespace
+{
+class ObstacleNodeTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    assembly_ = trolley::loadAssembly();
+    follower_ = { leader_.x - assembly_.stackLength(), 0.0, 0.0 };
+    scene_ = syn::makeRoom(assembly_, leader_, follower_, 0, 1);
+    syn::Person p;
+    p.x = -4.0;
+    p.y = -1.6;
+    p.vx = 1.0;
+    scene_.people.push_back(p);
+
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("/map", 1, true);
+    state_pub_ = nh_.advertise<trolley_msgs::AssemblyState>("/trolley/state", 10);
+    leader_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/leader/lidar/points", 2);
+    follower_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/follower/lidar/points", 2);
+    obstacles_sub_ = nh_.subscribe("/trolley/obstacles", 50, &ObstacleNodeTest::obstaclesCb, this);
+
+    publishClock();
+    nav_msgs::OccupancyGrid map = trolley::toMsg(scene_.rasterize(-6.0, -5.0, 12.0, 10.0, 0.05, 0.1));
+    map.header.frame_id = "map";
+    map.header.stamp = ros::Time(t_);
+    map_pub_.publish(map);
+
+    auto tf = [&](const tod::Pose2& pose, double mx, double mz, const std::string& frame) {
+      geometry_msgs::TransformStamped ts = tf2::eigenToTransform(syn::lidarPose(pose, mx, mz));
+      ts.header.frame_id = "map";
+      ts.header.stamp = ros::Time(t_);
+      ts.child_frame_id = frame;
+      return ts;
+    };
+    static_tf_.sendTransform({ tf(leader_, assembly_.leader_lidar_x, assembly_.leader_lidar_z, "leader/lidar"),
+                               tf(follower_, assembly_.follower_lidar_x, assembly_.follower_lidar_z,
+                                  "follower/lidar") });
+
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20.0);
+    while (ros::ok() && ros::WallTime::now() < deadline &&
+           (obstacles_sub_.getNumPublishers() == 0 || leader_pub_.getNumSubscribers() == 0 ||
+            follower_pub_.getNumSubscribers() == 0 || state_pub_.getNumSubscribers() == 0 ||
+            map_pub_.getNumSubscribers() == 0))
+    {
+      ros::WallDuration(0.01).sleep();
+      ros::spinOnce();
+    }
+    ASSERT_GT(obstacles_sub_.getNumPublishers(), 0u) << "nodelet did not come up";
+  }
+
+  void obstaclesCb(const trolley_msgs::ObstacleArray::ConstPtr& msg) { received_.push_back(*msg); }
+
+  void publishClock()
+  {
+    rosgraph_msgs::Clock c;
+    c.clock = ros::Time(t_);
+    clock_pub_.publish(c);
+  }
+
+  sensor_msgs::PointCloud2 cloud(const tod::Pose2& pose, double mx, double mz, const std::string& frame)
+  {
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    const auto scan = scene_.scan(pose.x + mx * c, pose.y + mx * s, mz, pose.theta, model_, rng_);
+    sensor_msgs::PointCloud2 msg;
+    pcl::toROSMsg(syn::toCloud(scan, model_), msg);
+    msg.header.frame_id = frame;
+    msg.header.stamp = ros::Time(t_);
+    return msg;
+  }
+
+  /// One LiDAR period: clock, state, follower cloud, leader cloud; then waits (bounded) for the answer.
+  void frame()
+  {
+    t_ += 0.1;
+    publishClock();
+    trolley_msgs::AssemblyState st;
+    st.header.stamp = ros::Time(t_);
+    st.header.frame_id = "map";
+    st.leader.x = leader_.x;
+    st.follower.x = follower_.x;
+    st.valid = true;
+    state_pub_.publish(st);
+    follower_pub_.publish(cloud(follower_, assembly_.follower_lidar_x, assembly_.follower_lidar_z, "follower/lidar"));
+    const std::size_t before = received_.size();
+    ros::WallDuration(0.005).sleep();  // let the follower cloud arrive before the leader's
+    ros::spinOnce();
+    leader_pub_.publish(cloud(leader_, assembly_.leader_lidar_x, assembly_.leader_lidar_z, "leader/lidar"));
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(2.0);
+    while (ros::ok() && received_.size() == before && ros::WallTime::now() < deadline)
+    {
+      ros::WallDuration(0.002).sleep();
+      ros::spinOnce();
+    }
+    scene_.step(0.1);
+  }
+
+  ros::NodeHandle nh_;
+  ros::Publisher clock_pub_, map_pub_, state_pub_, leader_pub_, follower_pub_;
+  ros::Subscriber obstacles_sub_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+  trolley::AssemblyParams assembly_;
+  tod::Pose2 leader_{ 0.8, 0.0, 0.0 }, follower_;
+  syn::Scene scene_;
+  syn::LidarModel model_;
+  std::mt19937 rng_{ 5 };
+  std::vector<trolley_msgs::ObstacleArray> received_;
+  double t_{ 50.0 };
+};
+
+TEST_F(ObstacleNodeTest, TracksPersonWalkingPastWithStableId)
+{
+  // The person walks from x = -4 to x = 3.5 along y = -1.6 (1.6 m right of the stack axis).
+  std::set<uint32_t> ids;
+  int frames_with_person = 0, checked = 0;
+  for (int k = 0; k < 75; ++k)
+  {
+    const double px = scene_.people[0].x, py = scene_.people[0].y;
+    frame();
+    ASSERT_FALSE(received_.empty()) << "no /trolley/obstacles after frame " << k;
+    const trolley_msgs::ObstacleArray& a = received_.back();
+    EXPECT_EQ(a.header.frame_id, "map");
+    EXPECT_NEAR(a.header.stamp.toSec(), t_, 1e-6);  // stamped with the scan's time
+    if (k < 3)
+      continue;
+    ++checked;
+    for (const trolley_msgs::Obstacle& o : a.obstacles)
+    {
+      // Nothing on the walls or the stack: every obstacle is the person.
+      EXPECT_LT(std::hypot(o.position.x - px, o.position.y - py), 0.5) << "frame " << k;
+      EXPECT_EQ(o.classification, trolley_msgs::Obstacle::CLASS_PERSON);
+      EXPECT_NEAR(o.velocity.x, 1.0, 0.4);
+      ids.insert(o.id);
+    }
+    if (!a.obstacles.empty())
+      ++frames_with_person;
+  }
+  EXPECT_EQ(ids.size(), 1u);
+  EXPECT_GE(frames_with_person, static_cast<int>(0.95 * checked));
+  // One output per leader cloud (the LiDAR rate).
+  EXPECT_GE(received_.size(), 72u);
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "obstacle_node_test");
+  return RUN_ALL_TESTS();
+}

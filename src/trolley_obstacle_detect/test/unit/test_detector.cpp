@@ -1,0 +1,231 @@
+// Unit tests of the LiDAR obstacle detector on synthetic scenes: walls from a map, moving people,
+// the assembly; both robots' OS1-128-like scans. Deterministic (fixed seeds), no ROS.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "trolley_obstacle_detect/detector.h"
+#include "trolley_obstacle_detect/synthetic_cloud.h"
+
+namespace tod = trolley_obstacle_detect;
+namespace syn = trolley_obstacle_detect::synthetic;
+
+namespace
+{
+constexpr double kDt = 0.1;  // LiDAR period [s]
+
+/// Runs the detector on the scene for `frames` frames, both LiDARs, moving the people.
+struct SceneRun
+{
+  trolley::AssemblyParams assembly;
+  tod::Pose2 leader{ 0.8, 0.0, 0.0 };
+  tod::Pose2 follower;
+  syn::Scene scene;
+  syn::LidarModel model;
+  tod::Detector detector;
+  std::mt19937 rng{ 42 };
+  int eligible = 0, detected = 0, false_tracks = 0, frames = 0;
+
+  SceneRun()
+  {
+    follower = { leader.x - assembly.stackLength(), 0.0, 0.0 };
+  }
+  void setScene(const syn::Scene& s)
+  {
+    scene = s;
+    detector.setAssembly(assembly);
+    detector.setMap(scene.rasterize(-6.0, -5.0, 12.0, 10.0, 0.05, 0.1));
+  }
+  std::vector<tod::Track> frame(double t, int warmup = 2)
+  {
+    detector.setAssemblyPose(leader, follower);
+    detector.beginFrame();
+    std::vector<int> hits(scene.people.size(), 0);
+    const auto sl = scene.scan(leader.x + assembly.leader_lidar_x, leader.y, assembly.leader_lidar_z, leader.theta,
+                               model, rng);
+    const auto sf = scene.scan(follower.x + assembly.follower_lidar_x, follower.y, assembly.follower_lidar_z,
+                               follower.theta, model, rng);
+    syn::countHits(sl, hits);
+    syn::countHits(sf, hits);
+    detector.addCloud(syn::toCloud(sl, model), syn::lidarPose(leader, assembly.leader_lidar_x, assembly.leader_lidar_z));
+    detector.addCloud(syn::toCloud(sf, model),
+                      syn::lidarPose(follower, assembly.follower_lidar_x, assembly.follower_lidar_z));
+    const auto tracks = detector.endFrame(t);
+    if (frames >= warmup)  // the first frames confirm tracks
+    {
+      const syn::Score s = syn::score(scene, leader, tracks, hits);
+      eligible += s.eligible;
+      detected += s.detected;
+      false_tracks += s.false_tracks;
+    }
+    ++frames;
+    return tracks;
+  }
+};
+}  // namespace
+
+TEST(Background, MapMaskDilatesByTheTolerance)
+{
+  trolley::Grid g;
+  g.width = 20;
+  g.height = 20;
+  g.resolution = 0.1;
+  g.data.assign(400, 0);
+  g.data[10 * 20 + 10] = 100;  // cell (10, 10): centre (1.05, 1.05)
+  g.data[0] = -1;              // unknown
+  tod::StaticBackground bg;
+  bg.build(g, 0.2, 65, true);
+  EXPECT_TRUE(bg.explained(1.05, 1.05));
+  EXPECT_TRUE(bg.explained(1.25, 1.05));
+  EXPECT_FALSE(bg.explained(1.45, 1.05));
+  EXPECT_FALSE(bg.explained(0.5, 0.5));
+  EXPECT_TRUE(bg.explained(0.05, 0.05));  // unknown = background
+  EXPECT_TRUE(bg.explained(-3.0, 0.5));   // outside the map
+  EXPECT_TRUE(bg.explained(std::nan(""), 0.5));
+  tod::StaticBackground strict;
+  strict.build(g, 0.2, 65, false);
+  EXPECT_FALSE(strict.explained(0.05, 0.05));
+  EXPECT_FALSE(strict.explained(-3.0, 0.5));
+  trolley::Grid bad;
+  EXPECT_THROW(bg.build(bad, 0.2), std::invalid_argument);
+}
+
+TEST(Background, AssemblyFootprintCoversRobotsAndStack)
+{
+  trolley::AssemblyParams a;
+  tod::AssemblyFootprint fp;
+  fp.set(a, 0.1);
+  const double l = a.stackLength();
+  fp.setPose({ 0.0, 0.0, 0.3 }, { -l, 0.0, -0.2 });
+  EXPECT_TRUE(fp.contains(0.0, 0.0));
+  EXPECT_TRUE(fp.contains(-0.5 * l, 0.3));   // stack, within width/2 + margin = 0.38
+  EXPECT_FALSE(fp.contains(-0.5 * l, 0.45));
+  EXPECT_TRUE(fp.contains(-l, 0.0));
+  EXPECT_FALSE(fp.contains(1.0, 0.0));
+}
+
+TEST(Detector, ValidateNamesTheParameter)
+{
+  tod::DetectorParams p;
+  EXPECT_NO_THROW(p.validate());
+  p.cluster_tolerance = 0.01;  // < cell_size
+  try
+  {
+    p.validate();
+    FAIL() << "expected std::invalid_argument";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("cluster_tolerance"), std::string::npos) << e.what();
+  }
+  tod::Detector d;
+  p = tod::DetectorParams();
+  p.max_range = std::nan("");
+  EXPECT_THROW(d.setParams(p), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(d.params().max_range, tod::DetectorParams().max_range);
+}
+
+TEST(Detector, NoObstacleOnMapWallsOrOnTheStack)
+{
+  SceneRun run;
+  run.setScene(syn::makeRoom(run.assembly, run.leader, run.follower, 0, 1));
+  std::size_t total = 0;
+  for (int k = 0; k < 15; ++k)
+  {
+    total += run.frame(k * kDt).size();
+    EXPECT_EQ(run.detector.clusters().size(), 0u) << "frame " << k;
+  }
+  EXPECT_EQ(total, 0u);
+  const tod::FrameStats& s = run.detector.stats();
+  EXPECT_EQ(s.points, 2u * 1024u * 128u);
+  EXPECT_GT(s.map, 1000u);       // the walls were seen and explained by the map
+  EXPECT_GT(s.assembly, 1000u);  // the stack and the other robot were seen and removed
+  EXPECT_GT(s.ground, 50000u);
+}
+
+TEST(Detector, UnmappedBoxIsReportedButNotAsPerson)
+{
+  SceneRun run;
+  syn::Scene s = syn::makeRoom(run.assembly, run.leader, run.follower, 0, 1);
+  syn::Box3 crate;  // 0.6 m cube 3 m ahead, not in the map
+  crate.x = 3.5;
+  crate.half_length = crate.half_width = 0.3;
+  crate.z_max = 0.6;
+  s.boxes.push_back(crate);
+  run.setScene(s);
+  std::vector<tod::Track> tracks;
+  for (int k = 0; k < 5; ++k)
+    tracks = run.frame(k * kDt);
+  ASSERT_EQ(tracks.size(), 1u);
+  EXPECT_NEAR(tracks[0].x, 3.3, 0.25);  // the visible face is at x = 3.2
+  EXPECT_LT(tracks[0].person_score, 0.5);
+}
+
+TEST(Detector, RecallForPeopleWithinSixMetres)
+{
+  SceneRun run;
+  run.setScene(syn::makeRoom(run.assembly, run.leader, run.follower, 5, 7));
+  for (int k = 0; k < 40; ++k)
+  {
+    run.frame(k * kDt);
+    run.scene.step(kDt);
+  }
+  ASSERT_GT(run.eligible, 100);
+  const double recall = static_cast<double>(run.detected) / run.eligible;
+  const double false_per_frame = static_cast<double>(run.false_tracks) / (run.frames - 2);
+  EXPECT_GE(recall, 0.95) << run.detected << " / " << run.eligible;
+  EXPECT_LE(false_per_frame, 0.05) << run.false_tracks << " false tracks";
+}
+
+TEST(Detector, IdStableAndClassifiedPersonWhileWalkingPast)
+{
+  // One person walks along the assembly's left side, 1.5 m from the stack axis, at 1.2 m/s.
+  SceneRun run;
+  syn::Scene s = syn::makeRoom(run.assembly, run.leader, run.follower, 0, 1);
+  syn::Person p;
+  p.x = -4.0;
+  p.y = 1.5;
+  p.vx = 1.2;
+  s.people.push_back(p);
+  run.setScene(s);
+  std::set<std::uint32_t> ids;
+  int reported = 0;
+  for (int k = 0; k < 55; ++k)  // x from -4 to 2.6
+  {
+    const auto tracks = run.frame(k * kDt);
+    for (const tod::Track& t : tracks)
+    {
+      EXPECT_LT(std::hypot(t.x - run.scene.people[0].x, t.y - run.scene.people[0].y), 0.5) << "frame " << k;
+      if (k >= 3)
+      {
+        ids.insert(t.id);
+        EXPECT_GT(t.person_score, 0.5);
+        EXPECT_NEAR(t.vx, 1.2, 0.4) << "frame " << k;
+        EXPECT_NEAR(t.vy, 0.0, 0.4) << "frame " << k;
+      }
+      ++reported;
+    }
+    run.scene.step(kDt);
+  }
+  EXPECT_EQ(ids.size(), 1u);
+  EXPECT_GE(reported, 50);
+}
+
+TEST(Detector, BadCloudsDoNotCrash)
+{
+  tod::Detector d;
+  pcl::PointCloud<pcl::PointXYZI> empty;
+  d.beginFrame();
+  d.addCloud(empty, Eigen::Isometry3d::Identity());
+  EXPECT_TRUE(d.endFrame(0.0).empty());
+  pcl::PointCloud<pcl::PointXYZI> nan_cloud;
+  pcl::PointXYZI q;
+  q.x = q.y = q.z = std::numeric_limits<float>::quiet_NaN();
+  nan_cloud.push_back(q);
+  d.beginFrame();
+  d.addCloud(nan_cloud, Eigen::Isometry3d::Identity());
+  EXPECT_TRUE(d.endFrame(0.1).empty());
+  EXPECT_EQ(d.stats().invalid, 1u);
+}

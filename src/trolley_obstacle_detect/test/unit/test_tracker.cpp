@@ -1,0 +1,131 @@
+// Unit tests of the constant-velocity multi-target tracker (Eigen only, no PCL, no ROS).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "trolley_obstacle_detect/tracker.h"
+
+using trolley_obstacle_detect::Detection;
+using trolley_obstacle_detect::Track;
+using trolley_obstacle_detect::Tracker;
+using trolley_obstacle_detect::TrackerParams;
+
+namespace
+{
+constexpr double kDt = 0.1;  // LiDAR period [s]
+Detection det(double x, double y, bool person = true)
+{
+  Detection d;
+  d.x = x;
+  d.y = y;
+  d.radius = 0.25;
+  d.person_like = person;
+  return d;
+}
+}  // namespace
+
+TEST(Tracker, ConfirmsAfterTwoHitsAndEstimatesVelocity)
+{
+  Tracker tr;
+  tr.update(0.0, { det(0.0, 0.0) });
+  EXPECT_TRUE(tr.reported().empty());  // tentative
+  EXPECT_EQ(tr.all().size(), 1u);
+  std::uint32_t id = 0;
+  for (int k = 1; k <= 30; ++k)
+  {
+    tr.update(k * kDt, { det(1.0 * k * kDt, 0.5 * k * kDt) });  // (1.0, 0.5) m/s
+    const auto rep = tr.reported();
+    ASSERT_EQ(rep.size(), 1u) << "frame " << k;
+    if (k == 1)
+      id = rep[0].id;
+    EXPECT_EQ(rep[0].id, id);
+  }
+  const Track t = tr.reported()[0];
+  EXPECT_NEAR(t.vx, 1.0, 0.05);
+  EXPECT_NEAR(t.vy, 0.5, 0.05);
+  EXPECT_NEAR(t.x, 3.0, 0.05);
+  EXPECT_GT(t.person_score, 0.9);
+  EXPECT_GT(t.confidence, 0.9);
+}
+
+TEST(Tracker, CoastsThroughShortOcclusionsAndDiesAfterMaxMisses)
+{
+  TrackerParams p;  // max_misses 5, publish_max_misses 2
+  Tracker tr(p);
+  for (int k = 0; k < 10; ++k)
+    tr.update(k * kDt, { det(1.0 * k * kDt, 0.0) });
+  const std::uint32_t id = tr.reported().at(0).id;
+  // Occluded for 2 frames: still reported, at the predicted position.
+  tr.update(1.0, {});
+  tr.update(1.1, {});
+  ASSERT_EQ(tr.reported().size(), 1u);
+  EXPECT_NEAR(tr.reported()[0].x, 1.1, 0.1);
+  // Reappears: the same id.
+  tr.update(1.2, { det(1.2, 0.0) });
+  ASSERT_EQ(tr.reported().size(), 1u);
+  EXPECT_EQ(tr.reported()[0].id, id);
+  // Gone: not reported after 3 misses, deleted after 6.
+  for (int k = 1; k <= 3; ++k)
+    tr.update(1.2 + k * kDt, {});
+  EXPECT_TRUE(tr.reported().empty());
+  EXPECT_EQ(tr.all().size(), 1u);
+  for (int k = 4; k <= 6; ++k)
+    tr.update(1.2 + k * kDt, {});
+  EXPECT_TRUE(tr.all().empty());
+}
+
+TEST(Tracker, SingleFalseDetectionNeverReported)
+{
+  Tracker tr;
+  tr.update(0.0, { det(2.0, 2.0) });
+  tr.update(0.1, {});
+  EXPECT_TRUE(tr.reported().empty());
+  EXPECT_TRUE(tr.all().empty());  // tentative track died at its first miss
+}
+
+TEST(Tracker, TwoPeoplePassingKeepTheirIds)
+{
+  Tracker tr;
+  std::set<std::uint32_t> ids_a, ids_b;
+  for (int k = 0; k < 60; ++k)  // opposite directions, 0.9 m apart laterally, 1.2 m/s each
+  {
+    const double t = k * kDt;
+    const double xa = -3.0 + 1.2 * t, xb = 3.0 - 1.2 * t;
+    tr.update(t, { det(xa, 0.0), det(xb, 0.9) });
+    for (const Track& tk : tr.reported())
+      (std::fabs(tk.y) < 0.45 ? ids_a : ids_b).insert(tk.id);
+  }
+  EXPECT_EQ(ids_a.size(), 1u);
+  EXPECT_EQ(ids_b.size(), 1u);
+  EXPECT_NE(*ids_a.begin(), *ids_b.begin());
+}
+
+TEST(Tracker, TimeGoingBackRestartsAndNanIsIgnored)
+{
+  Tracker tr;
+  tr.update(5.0, { det(0.0, 0.0) });
+  tr.update(5.1, { det(0.0, 0.0) });
+  ASSERT_EQ(tr.reported().size(), 1u);
+  tr.update(1.0, { det(std::nan(""), 0.0) });  // simulation restarted; a NaN detection
+  EXPECT_TRUE(tr.all().empty());
+}
+
+TEST(Tracker, ValidateNamesTheParameter)
+{
+  TrackerParams p;
+  EXPECT_NO_THROW(p.validate());
+  p.publish_max_misses = 9;
+  try
+  {
+    p.validate();
+    FAIL() << "expected std::invalid_argument";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("publish_max_misses"), std::string::npos) << e.what();
+  }
+  p = TrackerParams();
+  p.gate = -1.0;
+  EXPECT_THROW(Tracker{ p }, std::invalid_argument);
+}

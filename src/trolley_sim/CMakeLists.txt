@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.10)
+project(trolley_sim)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra -Werror)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp nodelet pluginlib rosgraph_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs
+  tf2 tf2_ros tf2_geometry_msgs diagnostic_updater trolley_msgs trolley_common trolley_map_server)
+find_package(yaml-cpp REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES trolley_sim_core trolley_sim_nodelet
+  CATKIN_DEPENDS roscpp nodelet pluginlib rosgraph_msgs geometry_msgs nav_msgs sensor_msgs
+                 visualization_msgs tf2 tf2_ros tf2_geometry_msgs diagnostic_updater trolley_msgs
+                 trolley_common trolley_map_server)
+
+# Core: plain C++ (trolley_common's ROS-free headers + yaml-cpp), no ROS include paths.
+add_library(trolley_sim_core
+  src/core/world.cpp src/core/people.cpp src/core/lidar.cpp src/core/scenario.cpp src/core/simulator.cpp)
+target_include_directories(trolley_sim_core PUBLIC include ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include)
+target_link_libraries(trolley_sim_core yaml-cpp)
+
+# The map loader's core (no ROS) of trolley_map_server: its target in a single-project build,
+# else the exported library.
+if(TARGET trolley_map_server_core)
+  set(TROLLEY_SIM_MAP_LOADER trolley_map_server_core)
+else()
+  set(TROLLEY_SIM_MAP_LOADER ${trolley_map_server_LIBRARIES})
+endif()
+set(TROLLEY_SIM_MAP_LOADER_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_map_server/include ${trolley_map_server_INCLUDE_DIRS})
+
+# Nodelet: adapts the core to ROS.
+add_library(trolley_sim_nodelet src/nodelet/sim_nodelet.cpp)
+target_include_directories(trolley_sim_nodelet PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(trolley_sim_nodelet trolley_sim_core ${TROLLEY_SIM_MAP_LOADER} ${catkin_LIBRARIES})
+add_dependencies(trolley_sim_nodelet ${catkin_EXPORTED_TARGETS})
+
+# Benchmark (core only).
+add_executable(sim_bench src/bench/sim_bench.cpp)
+target_include_directories(sim_bench PRIVATE ${TROLLEY_SIM_MAP_LOADER_INCLUDE})
+target_link_libraries(sim_bench trolley_sim_core ${TROLLEY_SIM_MAP_LOADER})
+target_compile_definitions(sim_bench PRIVATE TROLLEY_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+install(TARGETS trolley_sim_core trolley_sim_nodelet sim_bench
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  foreach(t test_kinematics test_lidar test_people test_events test_scenario)
+    catkin_add_gtest(${t} test/unit/${t}.cpp)
+    target_link_libraries(${t} trolley_sim_core GTest::gtest_main)
+  endforeach()
+  target_compile_definitions(test_scenario PRIVATE
+    TROLLEY_SIM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/scenarios")
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_sim_direct test/sim_direct.test test/sim_direct_check.cpp)
+  add_rostest(test/sim_driver.test DEPENDENCIES test_sim_direct)
+  target_include_directories(test_sim_direct PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_sim_direct ${catkin_LIBRARIES} GTest::gtest)
+  add_dependencies(test_sim_direct ${catkin_EXPORTED_TARGETS})
+endif()

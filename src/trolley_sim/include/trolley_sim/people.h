@@ -1,0 +1,67 @@
+#ifndef TROLLEY_SIM_PEOPLE_H
+#define TROLLEY_SIM_PEOPLE_H
+
+/// @file people.h
+/// Social-force pedestrians (Helbing & Molnar 1995) walking cyclic routes (no ROS):
+///   dv/dt = (v0 e - v) / tau + sum_j A_p exp((2R - d_ij) / B_p) n_ij
+///         + A_w exp((R - d_w) / B_w) n_w + sum_b A_r exp((R - d_b) / B_r) n_b,
+/// where the people and body terms are weighted by the anisotropy lambda + (1 - lambda)(1 + cos phi)/2
+/// and get a tangential share `deflection` toward the walking side (the right when head-on),
+/// e toward the next waypoint, d_ij the separation at the predicted closest approach within the
+/// anticipation time t_ca (the term divided by 1 + t_ca), n unit vectors pointing away from other people, the nearest wall
+/// and each body of the assembly (boxes). Speeds are capped at max_speed_factor * v0 and a step
+/// that would put a person into a wall is cut back along the wall.
+
+#include <random>
+#include <vector>
+
+#include "trolley_sim/scenario.h"
+#include "trolley_sim/sim_params.h"
+#include "trolley_sim/world.h"
+
+namespace trolley_sim
+{
+
+struct Person
+{
+  int id{ 0 };
+  Vec2 position;                ///< [m]
+  Vec2 velocity;                ///< [m/s]
+  double desired_speed{ 1.0 };  ///< v0 [m/s]
+  std::vector<Vec2> route;
+  std::size_t next{ 0 };        ///< index of the waypoint walked to
+};
+
+class Crowd
+{
+public:
+  explicit Crowd(const PeopleParams& p = PeopleParams()) : p_(p) {}
+
+  const PeopleParams& params() const { return p_; }
+  std::vector<Person>& people() { return people_; }
+  const std::vector<Person>& people() const { return people_; }
+
+  /// Spawns the scenario's groups: person k of a group starts start_offset + k * spacing along
+  /// its (closed) route, with a speed drawn from N(speed, speed_sigma) clipped to [0.2, 2] v.
+  void spawn(const std::vector<PersonGroup>& groups, std::mt19937_64& rng);
+
+  /// Adds one person (ids assigned in order).
+  void add(const Vec2& position, const std::vector<Vec2>& route, double speed, std::size_t next = 0);
+
+  /// Advances every person by dt [s] among the walls and the given body boxes.
+  void step(double dt, const World& world, const std::vector<OrientedBox>& bodies);
+
+private:
+  /// Adds a repulsion of magnitude a [m/s^2] along n (away from the obstacle), weighted by
+  /// anisotropy and with a tangential deflection toward the side of the obstacle's centre the
+  /// person is on (from_centre: obstacle centre -> person).
+  void addRepulsion(Vec2& f, double a, const Vec2& n, const Vec2& from_centre, const Vec2& heading) const;
+
+  PeopleParams p_;
+  std::vector<Person> people_;
+  std::vector<Vec2> forces_;
+};
+
+}  // namespace trolley_sim
+
+#endif  // TROLLEY_SIM_PEOPLE_H

@@ -1,0 +1,187 @@
+#include "trolley_sim/people.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace trolley_sim
+{
+
+void Crowd::add(const Vec2& position, const std::vector<Vec2>& route, double speed, std::size_t next)
+{
+  Person p;
+  p.id = static_cast<int>(people_.size());
+  p.position = position;
+  p.desired_speed = speed;
+  p.route = route;
+  p.next = route.empty() ? 0 : next % route.size();
+  people_.push_back(p);
+}
+
+void Crowd::spawn(const std::vector<PersonGroup>& groups, std::mt19937_64& rng)
+{
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (const PersonGroup& g : groups)
+  {
+    if (g.route.size() < 2 || g.count <= 0)
+      continue;
+    // Closed route: segment i goes from route[i] to route[(i + 1) % n].
+    const std::size_t n = g.route.size();
+    std::vector<double> seg(n);
+    double total = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const Vec2 &a = g.route[i], &b = g.route[(i + 1) % n];
+      seg[i] = std::hypot(b.x - a.x, b.y - a.y);
+      total += seg[i];
+    }
+    for (int k = 0; k < g.count; ++k)
+    {
+      double s = total > 0.0 ? std::fmod(g.start_offset + k * g.spacing, total) : 0.0;
+      if (s < 0.0)
+        s += total;
+      std::size_t i = 0;
+      while (i + 1 < n && s > seg[i])
+        s -= seg[i++];
+      const Vec2 &a = g.route[i], &b = g.route[(i + 1) % n];
+      const double f = seg[i] > 0.0 ? std::min(1.0, s / seg[i]) : 0.0;
+      const Vec2 pos{ a.x + f * (b.x - a.x), a.y + f * (b.y - a.y) };
+      const double v = std::clamp(g.speed + g.speed_sigma * normal(rng), 0.2 * g.speed, 2.0 * g.speed);
+      add(pos, g.route, v, (i + 1) % n);
+    }
+  }
+}
+
+void Crowd::addRepulsion(Vec2& f, double a, const Vec2& n, const Vec2& from_centre, const Vec2& heading) const
+{
+  // Anisotropy: obstacles behind matter less (lambda + (1 - lambda)(1 + cos phi) / 2).
+  const double cos_phi = -(n.x * heading.x + n.y * heading.y);
+  const double w = p_.anisotropy + (1.0 - p_.anisotropy) * 0.5 * (1.0 + cos_phi);
+  // Deflection: a tangential share pushing the person further to the side of the obstacle it is
+  // already on (seen along its walking direction; the right when exactly head-on), so that people
+  // walk around obstacles instead of stalling in front of them.
+  const Vec2 t{ -n.y, n.x };
+  const Vec2 left{ -heading.y, heading.x };
+  double desired = from_centre.x * left.x + from_centre.y * left.y;  // > 0: left of the obstacle
+  if (std::fabs(desired) < 1e-6)
+    desired = -1.0;
+  const double sgn = (t.x * left.x + t.y * left.y) * desired >= 0.0 ? 1.0 : -1.0;
+  f.x += a * w * (n.x + p_.deflection * sgn * t.x);
+  f.y += a * w * (n.y + p_.deflection * sgn * t.y);
+}
+
+void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& bodies)
+{
+  const double R = p_.radius;
+  const double cut = p_.interaction_distance;
+  forces_.assign(people_.size(), Vec2{});
+  for (std::size_t i = 0; i < people_.size(); ++i)
+  {
+    Person& me = people_[i];
+    Vec2 f;
+    Vec2 heading;  // unit vector toward the next waypoint
+    // Driving force toward the next waypoint.
+    if (!me.route.empty())
+    {
+      Vec2 goal = me.route[me.next];
+      double dx = goal.x - me.position.x, dy = goal.y - me.position.y;
+      double d = std::hypot(dx, dy);
+      if (d < p_.waypoint_tolerance)
+      {
+        me.next = (me.next + 1) % me.route.size();
+        goal = me.route[me.next];
+        dx = goal.x - me.position.x;
+        dy = goal.y - me.position.y;
+        d = std::hypot(dx, dy);
+      }
+      const double ex = d > 1e-9 ? dx / d : 0.0, ey = d > 1e-9 ? dy / d : 0.0;
+      heading = { ex, ey };
+      f.x += (me.desired_speed * ex - me.velocity.x) / p_.relaxation_time;
+      f.y += (me.desired_speed * ey - me.velocity.y) / p_.relaxation_time;
+    }
+    else
+    {
+      f.x -= me.velocity.x / p_.relaxation_time;
+      f.y -= me.velocity.y / p_.relaxation_time;
+    }
+    // Other people.
+    for (std::size_t j = 0; j < people_.size(); ++j)
+    {
+      if (j == i)
+        continue;
+      double dx = me.position.x - people_[j].position.x, dy = me.position.y - people_[j].position.y;
+      const double d_now = std::hypot(dx, dy);
+      if (d_now > cut)
+        continue;
+      // Anticipation: the separation at the closest approach within anticipation_time, with
+      // both keeping their velocities (people start to evade before they are close).
+      const double rvx = me.velocity.x - people_[j].velocity.x, rvy = me.velocity.y - people_[j].velocity.y;
+      const double rv2 = rvx * rvx + rvy * rvy;
+      double t_ca = rv2 > 1e-9 ? -(dx * rvx + dy * rvy) / rv2 : 0.0;
+      t_ca = std::clamp(t_ca, 0.0, p_.anticipation_time);
+      dx += rvx * t_ca;
+      dy += rvy * t_ca;
+      const double d = std::hypot(dx, dy);
+      const double nx = d > 1e-9 ? dx / d : (i < j ? 1.0 : -1.0), ny = d > 1e-9 ? dy / d : 0.0;
+      const double a = p_.person_strength * std::exp((2.0 * R - d) / p_.person_range) / (1.0 + t_ca);
+      addRepulsion(f, a, { nx, ny }, { nx, ny }, heading);
+    }
+    // Nearest wall.
+    Vec2 away;
+    const double dw = world.wallDistance(me.position, &away);
+    if (dw < cut)
+    {
+      const double a = p_.wall_strength * std::exp((R - dw) / p_.wall_range);
+      f.x += a * away.x;
+      f.y += a * away.y;
+    }
+    // The assembly's bodies.
+    for (const OrientedBox& b : bodies)
+    {
+      const double d = distanceToBox(b, me.position, &away);
+      if (d > cut)
+        continue;
+      const double a = p_.robot_strength * std::exp((R - d) / p_.robot_range);
+      addRepulsion(f, a, away, { me.position.x - b.centre.x, me.position.y - b.centre.y }, heading);
+    }
+    forces_[i] = f;
+  }
+  // Integrate (semi-implicit Euler), cap the speed, keep out of walls.
+  for (std::size_t i = 0; i < people_.size(); ++i)
+  {
+    Person& me = people_[i];
+    me.velocity.x += forces_[i].x * dt;
+    me.velocity.y += forces_[i].y * dt;
+    const double vmax = p_.max_speed_factor * me.desired_speed;
+    const double v = std::hypot(me.velocity.x, me.velocity.y);
+    if (v > vmax && v > 0.0)
+    {
+      me.velocity.x *= vmax / v;
+      me.velocity.y *= vmax / v;
+    }
+    const Vec2 next{ me.position.x + me.velocity.x * dt, me.position.y + me.velocity.y * dt };
+    // A person spawned overlapping a wall may walk out of it.
+    if (!world.discHitsWall(next, R) || world.discHitsWall(me.position, R))
+    {
+      me.position = next;
+      continue;
+    }
+    // Slide along the wall: try each axis alone, else stop.
+    const Vec2 nx{ next.x, me.position.y }, ny{ me.position.x, next.y };
+    if (!world.discHitsWall(nx, R))
+    {
+      me.position = nx;
+      me.velocity.y = 0.0;
+    }
+    else if (!world.discHitsWall(ny, R))
+    {
+      me.position = ny;
+      me.velocity.x = 0.0;
+    }
+    else
+    {
+      me.velocity = Vec2{};
+    }
+  }
+}
+
+}  // namespace trolley_sim

@@ -1,0 +1,90 @@
+// Social-force people avoid walls, each other and the assembly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_helpers.h"
+
+using namespace trolley_sim;
+
+TEST(People, WalkTheirRouteAndKeepOffTheWalls)
+{
+  // Corridor 12 x 2.4 m; the route runs along it close to one wall.
+  trolley::Grid g = test::room(12, 2.4);
+  World world(g, 2.0);
+  world.buildDistanceField(2.0);
+  PeopleParams pp;
+  Crowd crowd(pp);
+  crowd.add({ 1.0, 0.45 }, { { 11.0, 0.45 }, { 1.0, 0.45 } }, 1.2);
+  double min_wall = 1e9, max_x = 0.0;
+  for (int i = 0; i < 1000; ++i)
+  {
+    crowd.step(0.01, world, {});
+    const Person& p = crowd.people()[0];
+    min_wall = std::min(min_wall, world.wallDistance(p.position));
+    max_x = std::max(max_x, p.position.x);
+    ASSERT_FALSE(world.discHitsWall(p.position, pp.radius)) << "step " << i;
+  }
+  EXPECT_GT(max_x, 9.5);                  // walked the corridor
+  EXPECT_GT(min_wall, pp.radius);          // never touched a wall
+}
+
+TEST(People, PassEachOtherWithoutContact)
+{
+  trolley::Grid g = test::room(14, 4);
+  World world(g, 2.0);
+  world.buildDistanceField(2.0);
+  PeopleParams pp;
+  Crowd crowd(pp);
+  crowd.add({ 1.0, 2.05 }, { { 13.0, 2.05 } }, 1.0);
+  crowd.add({ 13.0, 1.95 }, { { 1.0, 1.95 } }, 1.0);
+  double min_d = 1e9;
+  for (int i = 0; i < 1600; ++i)
+  {
+    crowd.step(0.01, world, {});
+    const auto& ps = crowd.people();
+    min_d = std::min(min_d, std::hypot(ps[0].position.x - ps[1].position.x, ps[0].position.y - ps[1].position.y));
+  }
+  EXPECT_GT(min_d, 2.0 * pp.radius);
+  EXPECT_GT(crowd.people()[0].position.x, 11.0);  // both got past
+  EXPECT_LT(crowd.people()[1].position.x, 3.0);
+}
+
+TEST(People, StepAroundAStandingRobot)
+{
+  trolley::Grid g = test::room(14, 6);
+  World world(g, 2.0);
+  world.buildDistanceField(2.0);
+  PeopleParams pp;
+  Crowd crowd(pp);
+  crowd.add({ 1.0, 3.05 }, { { 13.0, 3.05 } }, 1.0);
+  const OrientedBox robot{ { 7.0, 3.0 }, 0.0, 0.3, 0.25 };
+  double min_d = 1e9;
+  for (int i = 0; i < 2000; ++i)
+  {
+    crowd.step(0.01, world, { robot });
+    min_d = std::min(min_d, distanceToBox(robot, crowd.people()[0].position));
+  }
+  EXPECT_GT(min_d, pp.radius);
+  EXPECT_GT(crowd.people()[0].position.x, 11.0);
+}
+
+TEST(People, SpawnAlongTheRouteIsSeeded)
+{
+  PersonGroup g;
+  g.count = 4;
+  g.route = { { 0, 0 }, { 10, 0 } };
+  g.spacing = 3.0;
+  std::mt19937_64 r1(5), r2(5);
+  Crowd a, b;
+  a.spawn({ g }, r1);
+  b.spawn({ g }, r2);
+  ASSERT_EQ(a.people().size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i)
+  {
+    EXPECT_DOUBLE_EQ(a.people()[i].desired_speed, b.people()[i].desired_speed);
+    EXPECT_DOUBLE_EQ(a.people()[i].position.x, b.people()[i].position.x);
+  }
+  EXPECT_NEAR(a.people()[1].position.x, 3.0, 1e-9);
+  EXPECT_NEAR(a.people()[3].position.x, 9.0, 1e-9);
+}

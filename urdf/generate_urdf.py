@@ -1,0 +1,272 @@
+#!/usr/bin/python3
+"""Writes urdf/leader.urdf, urdf/follower.urdf and urdf/trolley.urdf from config/assembly.yaml.
+
+Usage: urdf/generate_urdf.py [--check]
+
+The URDFs are plain XML (there is no xacro in Debian); this script keeps the two robots
+consistent with each other and with config/assembly.yaml. Edit it (or the YAML), not the
+URDFs, then rerun it. `--check` exits 1 when a committed URDF differs from what it would write.
+trolley_description's gtest checks the URDFs against config/assembly.yaml independently.
+
+Conventions (REP 103/105): x forward, y left, z up; link names carry the robot prefix literally
+(leader/base_link, ...). <robot>/base_link lies on the floor under the rotation centre (the
+midpoint of the wheel axle), so every z below is a height above the floor.
+"""
+
+import math
+import os
+import sys
+
+import yaml
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+# Chassis body and fittings that config/assembly.yaml does not fix [m, kg]
+CHASSIS_CLEARANCE = 0.03   # floor to the chassis' underside
+CHASSIS_HEIGHT = 0.30      # chassis box height
+CHASSIS_MASS = 40.0
+WHEEL_WIDTH = 0.05
+WHEEL_MASS = 1.5
+CASTER_RADIUS = 0.04
+CASTER_X = 0.22            # casters at +-CASTER_X on the centre line
+MAST_SIZE = 0.04           # square LiDAR mast
+LIDAR_RADIUS = 0.043       # Ouster OS1-like housing
+LIDAR_LENGTH = 0.073
+LIDAR_MASS = 0.45
+GRIPPER_RADIUS = 0.08      # gripper turntable on top of the chassis
+GRIPPER_HEIGHT = 0.05
+TROLLEY_LENGTH = 0.95      # one trolley, basket included
+TROLLEY_MASS = 20.0
+
+
+def fmt(*values):
+    return " ".join(("%.6f" % v).rstrip("0").rstrip(".") if v != 0 else "0" for v in values)
+
+
+def inertial(mass, ixx, iyy, izz, xyz=(0.0, 0.0, 0.0)):
+    return (
+        '    <inertial>\n'
+        '      <origin xyz="{}" rpy="0 0 0"/>\n'
+        '      <mass value="{}"/>\n'
+        '      <inertia ixx="{}" ixy="0" ixz="0" iyy="{}" iyz="0" izz="{}"/>\n'
+        '    </inertial>\n'
+    ).format(fmt(*xyz), fmt(mass), fmt(ixx), fmt(iyy), fmt(izz))
+
+
+def box_inertial(mass, sx, sy, sz, xyz=(0.0, 0.0, 0.0)):
+    return inertial(mass, mass * (sy * sy + sz * sz) / 12, mass * (sx * sx + sz * sz) / 12,
+                    mass * (sx * sx + sy * sy) / 12, xyz)
+
+
+def cylinder_inertial(mass, r, h, xyz=(0.0, 0.0, 0.0), axis="z"):
+    side = mass * (3 * r * r + h * h) / 12
+    along = mass * r * r / 2
+    if axis == "y":
+        return inertial(mass, side, along, side, xyz)
+    return inertial(mass, side, side, along, xyz)
+
+
+def shape(kind, geometry, xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0), material=None):
+    mat = '      <material name="{}"/>\n'.format(material) if material and kind == "visual" else ""
+    return (
+        '    <{kind}>\n'
+        '      <origin xyz="{xyz}" rpy="{rpy}"/>\n'
+        '      <geometry>{geometry}</geometry>\n'
+        '{mat}'
+        '    </{kind}>\n'
+    ).format(kind=kind, xyz=fmt(*xyz), rpy=fmt(*rpy), geometry=geometry, mat=mat)
+
+
+def box(sx, sy, sz):
+    return '<box size="{}"/>'.format(fmt(sx, sy, sz))
+
+
+def cylinder(r, h):
+    return '<cylinder radius="{}" length="{}"/>'.format(fmt(r), fmt(h))
+
+
+def sphere(r):
+    return '<sphere radius="{}"/>'.format(fmt(r))
+
+
+def link(name, body):
+    return '  <link name="{}">\n{}  </link>\n'.format(name, body)
+
+
+def joint(name, kind, parent, child, xyz, rpy=(0.0, 0.0, 0.0), axis=None, limit=None, comment=None):
+    s = '  <!-- {} -->\n'.format(comment) if comment else ""
+    s += '  <joint name="{}" type="{}">\n'.format(name, kind)
+    s += '    <parent link="{}"/>\n    <child link="{}"/>\n'.format(parent, child)
+    s += '    <origin xyz="{}" rpy="{}"/>\n'.format(fmt(*xyz), fmt(*rpy))
+    if axis:
+        s += '    <axis xyz="{}"/>\n'.format(fmt(*axis))
+    if limit:
+        s += '    <limit lower="{}" upper="{}" effort="{}" velocity="{}"/>\n'.format(*(fmt(v) for v in limit))
+    if kind in ("revolute", "continuous"):
+        s += '    <dynamics damping="0.0" friction="0.0"/>\n'
+    s += '  </joint>\n'
+    return s
+
+
+MATERIALS = (
+    '  <material name="chassis"><color rgba="0.20 0.20 0.22 1"/></material>\n'
+    '  <material name="rubber"><color rgba="0.05 0.05 0.05 1"/></material>\n'
+    '  <material name="metal"><color rgba="0.60 0.60 0.62 1"/></material>\n'
+    '  <material name="lidar"><color rgba="0.10 0.30 0.60 1"/></material>\n'
+    '  <material name="reflective"><color rgba="0.95 0.95 0.20 1"/></material>\n'
+    '  <material name="trolley"><color rgba="0.70 0.72 0.75 0.6"/></material>\n'
+)
+
+
+def robot_urdf(name, asm):
+    r = asm["robot"]
+    lidar = asm["lidar"][name]
+    wr, sep = r["wheel_radius"], r["wheel_separation"]
+    length, width = r["length"], r["width"]
+    limit = asm["bearing_limit"]
+    top = CHASSIS_CLEARANCE + CHASSIS_HEIGHT
+    p = name + "/"
+    out = ['<?xml version="1.0"?>\n']
+    out.append(
+        '<!-- {name}.urdf: the {role} robot of the trolley assembly. Generated by urdf/generate_urdf.py\n'
+        '     from config/assembly.yaml; do not edit by hand.\n'
+        '     {p}base_link: on the floor under the rotation centre (wheel-axle midpoint), x forward.\n'
+        '     Differential drive: wheel radius {wr} m, separation {sep} m (left wheel at +y);\n'
+        '     v = r (wR + wL) / 2, omega = r (wR - wL) / separation; positive wheel speed drives forward.\n'
+        '     The gripper sits on a passive revolute joint about z at the rotation centre; its angle is\n'
+        '     the stack heading minus the robot heading (= -phi), limited to +-{lim:.4f} rad.\n'
+        '     LiDAR at x {lx} m, z {lz} m, above the {th} m high trolley stack. -->\n'.format(
+            name=name, role="leading (steering)" if name == "leader" else "following (pushing)", p=p, wr=wr,
+            sep=sep, lim=limit, lx=lidar["x"], lz=lidar["z"], th=asm["trolley"]["height"]))
+    out.append('<robot name="{}">\n'.format(name))
+    out.append(MATERIALS)
+
+    chassis_c = (0.0, 0.0, CHASSIS_CLEARANCE + 0.5 * CHASSIS_HEIGHT)
+    out.append(link(p + "base_link",
+                    shape("visual", box(length, width, CHASSIS_HEIGHT), chassis_c, material="chassis") +
+                    shape("collision", box(length, width, CHASSIS_HEIGHT), chassis_c) +
+                    box_inertial(CHASSIS_MASS, length, width, CHASSIS_HEIGHT, chassis_c)))
+
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        wheel_geom = cylinder(wr, WHEEL_WIDTH)
+        rot = (math.pi / 2, 0.0, 0.0)  # cylinder axis z -> the link's y axis
+        out.append(link(p + side + "_wheel",
+                        shape("visual", wheel_geom, rpy=rot, material="rubber") +
+                        shape("collision", wheel_geom, rpy=rot) +
+                        cylinder_inertial(WHEEL_MASS, wr, WHEEL_WIDTH, axis="y")))
+        out.append(joint(p + side + "_wheel_joint", "continuous", p + "base_link", p + side + "_wheel",
+                         (0.0, sign * 0.5 * sep, wr), axis=(0.0, 1.0, 0.0)))
+
+    for where, x in (("front", CASTER_X), ("rear", -CASTER_X)):
+        out.append(link(p + where + "_caster",
+                        shape("visual", sphere(CASTER_RADIUS), material="rubber") +
+                        shape("collision", sphere(CASTER_RADIUS)) +
+                        inertial(0.3, 2e-4, 2e-4, 2e-4)))
+        out.append(joint(p + where + "_caster_joint", "fixed", p + "base_link", p + where + "_caster",
+                         (x, 0.0, CASTER_RADIUS)))
+
+    # gripper: a turntable on top of the chassis, turning freely about the rotation centre
+    g_c = (0.0, 0.0, 0.5 * GRIPPER_HEIGHT)
+    out.append(link(p + "gripper",
+                    shape("visual", cylinder(GRIPPER_RADIUS, GRIPPER_HEIGHT), g_c, material="metal") +
+                    shape("collision", cylinder(GRIPPER_RADIUS, GRIPPER_HEIGHT), g_c) +
+                    cylinder_inertial(2.0, GRIPPER_RADIUS, GRIPPER_HEIGHT, g_c)))
+    out.append(joint(p + "gripper_joint", "revolute", p + "base_link", p + "gripper", (0.0, 0.0, top),
+                     axis=(0.0, 0.0, 1.0), limit=(-limit, limit, 0.0, 10.0),
+                     comment="passive: no actuator (effort 0); beyond the limit the stack detaches"))
+
+    # LiDAR mast from the chassis top to the sensor, and the sensor (frame = measurement origin)
+    mast_h = lidar["z"] - 0.5 * LIDAR_LENGTH - top
+    mast_c = (lidar["x"], 0.0, top + 0.5 * mast_h)
+    out.append(link(p + "lidar_mast",
+                    shape("visual", box(MAST_SIZE, MAST_SIZE, mast_h), mast_c, material="metal") +
+                    shape("collision", box(MAST_SIZE, MAST_SIZE, mast_h), mast_c) +
+                    box_inertial(1.0, MAST_SIZE, MAST_SIZE, mast_h, mast_c)))
+    out.append(joint(p + "lidar_mast_joint", "fixed", p + "base_link", p + "lidar_mast", (0.0, 0.0, 0.0)))
+    out.append(link(p + "lidar",
+                    shape("visual", cylinder(LIDAR_RADIUS, LIDAR_LENGTH), material="lidar") +
+                    shape("collision", cylinder(LIDAR_RADIUS, LIDAR_LENGTH)) +
+                    cylinder_inertial(LIDAR_MASS, LIDAR_RADIUS, LIDAR_LENGTH)))
+    out.append(joint(p + "lidar_joint", "fixed", p + "base_link", p + "lidar", (lidar["x"], 0.0, lidar["z"]),
+                     comment="config/assembly.yaml lidar/{}: x, z".format(name)))
+
+    if name == "leader":
+        m = asm["marker"]
+        h = m["z_max"] - m["z_min"]
+        post_h = m["z_min"] - top - GRIPPER_HEIGHT
+        post_c = (0.0, 0.0, -0.5 * h - 0.5 * post_h)
+        out.append(link(p + "marker",
+                        shape("visual", cylinder(m["radius"], h), material="reflective") +
+                        shape("collision", cylinder(m["radius"], h)) +
+                        shape("visual", cylinder(0.015, post_h), post_c, material="metal") +
+                        cylinder_inertial(0.5, m["radius"], h)))
+        out.append(joint(p + "marker_joint", "fixed", p + "base_link", p + "marker",
+                         (0.0, 0.0, 0.5 * (m["z_min"] + m["z_max"])),
+                         comment="reflective marker cylinder on the rotation centre, config/assembly.yaml "
+                                 "marker: radius {}, z {} .. {}".format(m["radius"], m["z_min"], m["z_max"])))
+    out.append("</robot>\n")
+    return "".join(out)
+
+
+def trolley_urdf(asm):
+    t = asm["trolley"]
+    w, h, pitch = t["width"], t["height"], t["nesting_pitch"]
+    out = ['<?xml version="1.0"?>\n']
+    out.append(
+        '<!-- trolley.urdf: one luggage trolley. Generated by urdf/generate_urdf.py from config/assembly.yaml;\n'
+        '     do not edit by hand. trolley/base_link: on the floor under the trolley\'s centre, x toward\n'
+        '     its front. Width {w} m, height {h} m, length {L} m.\n'
+        '     Nesting pitch: {pitch} m. Each further trolley nested into this one sits {pitch} m behind it,\n'
+        '     so a stack of N is {L} + (N - 1) {pitch} m long; frame trolley/nested marks where the next\n'
+        '     trolley\'s base_link goes. (Robot-to-robot distance l = kappa(N) = 1.013 + {pitch} N m,\n'
+        '     stack_length_table in config/assembly.yaml.) -->\n'.format(w=w, h=h, L=TROLLEY_LENGTH, pitch=pitch))
+    out.append('<robot name="trolley">\n')
+    out.append(MATERIALS)
+    basket_h = 0.55
+    basket_c = (0.0, 0.0, h - 0.5 * basket_h)
+    frame_c = (0.0, 0.0, 0.5 * (h - basket_h) + 0.1)
+    body = (shape("visual", box(TROLLEY_LENGTH, w, basket_h), basket_c, material="trolley") +
+            shape("collision", box(TROLLEY_LENGTH, w, basket_h), basket_c) +
+            shape("visual", box(TROLLEY_LENGTH, w, 0.04), (0.0, 0.0, 0.15), material="metal") +
+            shape("visual", box(0.04, w, h - basket_h - 0.15), (0.5 * TROLLEY_LENGTH - 0.02, 0.0, frame_c[2]),
+                  material="metal"))
+    for sx in (1.0, -1.0):
+        for sy in (1.0, -1.0):
+            body += shape("visual", cylinder(0.06, 0.04), (sx * (0.5 * TROLLEY_LENGTH - 0.08), sy * (0.5 * w - 0.05),
+                                                            0.06), (math.pi / 2, 0.0, 0.0), material="rubber")
+    body += box_inertial(TROLLEY_MASS, TROLLEY_LENGTH, w, h, (0.0, 0.0, 0.5 * h))
+    out.append(link("trolley/base_link", body))
+    out.append(link("trolley/nested", ""))
+    out.append(joint("trolley/nested_joint", "fixed", "trolley/base_link", "trolley/nested", (-pitch, 0.0, 0.0),
+                     comment="nesting pitch {} m: the next nested trolley's frame".format(pitch)))
+    out.append("</robot>\n")
+    return "".join(out)
+
+
+def main():
+    with open(os.path.join(ROOT, "config", "assembly.yaml")) as f:
+        asm = yaml.safe_load(f)
+    files = {
+        "leader.urdf": robot_urdf("leader", asm),
+        "follower.urdf": robot_urdf("follower", asm),
+        "trolley.urdf": trolley_urdf(asm),
+    }
+    stale = []
+    for name, text in files.items():
+        path = os.path.join(HERE, name)
+        if "--check" in sys.argv[1:]:
+            if not os.path.exists(path) or open(path).read() != text:
+                stale.append(name)
+        else:
+            with open(path, "w") as f:
+                f.write(text)
+    if stale:
+        print("out of date (run urdf/generate_urdf.py): " + ", ".join(stale))
+        return 1
+    print("urdf ok")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
