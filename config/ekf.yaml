@@ -66,17 +66,20 @@ marker_gate_chi2: 13.82
 # A localization jump = jump_confirmations consecutive gated poses of one robot whose innovations
 # agree (within half the thresholds) and exceed jump_distance [m] or jump_yaw [rad]. The robot
 # is then re-initialised from the measurement (cross-covariance dropped), counted in the
-# "filter" diagnostic and logged. Isolated outliers stay rejected.
+# "filter" diagnostic and logged. Isolated outliers stay rejected. No reset while the estimate
+# is corroborated, i.e. the other robot's pose and the marker are fresh and accepted: then the
+# jumped localization is the odd one out and stays rejected (the relative pose never follows
+# one robot's relocalisation); status reports "<robot> pose gated N times in a row".
 jump_distance: 0.3
 jump_yaw: 0.5
 jump_confirmations: 3
 # A filter stuck against its own gate (this many consecutive agreeing gated poses, whatever their
 # size) is re-initialised the same way. Must be >= jump_confirmations.
 stuck_rejections: 20
-# This many consecutive gated markers are reported in /trolley/state.status (and make it invalid
-# when marker_required): the follower's LiDAR contradicts the localization, e.g. after a jump of
-# only one robot's localization. The filter keeps following the localization.
-marker_rejection_warning: 5
+# This many consecutive gated poses of one robot or markers are reported in /trolley/state.status
+# (a gated marker makes it invalid when marker_required). A persistently gated marker means the
+# follower's LiDAR contradicts both localizations; the filter then follows the localizations.
+rejection_warning: 5
 
 # ---- Staleness and validity -------------------------------------------------------------------
 # A stream older than its timeout is stale [s]. Stale odometry is dropped from the prediction

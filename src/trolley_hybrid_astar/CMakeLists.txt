@@ -31,6 +31,12 @@ target_include_directories(${PROJECT_NAME}_core PUBLIC include ${TROLLEY_COMMON_
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OMPL_LIBRARIES})
 
+# ---- nodelet: adapts only ----
+add_library(${PROJECT_NAME}_nodelet src/planner_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
+
 # ---- benchmark ----
 add_executable(planner_bench src/planner_bench.cpp)
 target_compile_definitions(planner_bench PRIVATE
@@ -39,12 +45,13 @@ target_compile_definitions(planner_bench PRIVATE
 target_include_directories(planner_bench PRIVATE ${trolley_map_server_INCLUDE_DIRS})
 target_link_libraries(planner_bench ${PROJECT_NAME}_core ${trolley_map_server_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
-install(TARGETS ${PROJECT_NAME}_core planner_bench
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet planner_bench
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_state_space test/unit/test_state_space.cpp)

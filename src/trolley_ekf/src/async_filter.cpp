@@ -114,9 +114,9 @@ void EkfParams::validate() const
   if (jump_confirmations < 1)
     throw std::invalid_argument("ekf parameter 'jump_confirmations' must be >= 1, got " +
                                 std::to_string(jump_confirmations));
-  if (marker_rejection_warning < 1)
-    throw std::invalid_argument("ekf parameter 'marker_rejection_warning' must be >= 1, got " +
-                                std::to_string(marker_rejection_warning));
+  if (rejection_warning < 1)
+    throw std::invalid_argument("ekf parameter 'rejection_warning' must be >= 1, got " +
+                                std::to_string(rejection_warning));
   if (stuck_rejections < jump_confirmations)
     throw std::invalid_argument("ekf parameter 'stuck_rejections' must be >= jump_confirmations, got " +
                                 std::to_string(stuck_rejections));
@@ -352,7 +352,13 @@ AddResult AsyncFilter::apply(State& s, const Event& e) const
       }
       const UpdateOutcome u = updateMarker(s.x, s.P, e.z.head<2>(), e.R.topLeftCorner<2, 2>(), params_.marker_gate_chi2);
       res.mahalanobis2 = u.mahalanobis2;
-      s.marker_rejection_streak = u.status == UpdateStatus::Gated ? s.marker_rejection_streak + 1 : 0;
+      if (u.status == UpdateStatus::Gated)
+        ++s.marker_rejection_streak;
+      else if (u.status == UpdateStatus::Accepted)
+      {
+        s.marker_rejection_streak = 0;
+        s.marker_accept_stamp = e.stamp;
+      }
       if (u.status == UpdateStatus::Gated)
       {
         res.outcome = Outcome::RejectedGate;
@@ -381,6 +387,7 @@ AddResult AsyncFilter::applyPose(State& s, const Event& e) const
     s.P.block<3, 3>(other, o).setZero();
     s.init[i] = true;
     s.rejection_streak[i] = 0;
+    s.pose_accept_stamp[i] = e.stamp;
   };
   if (!s.init[i])
   {
@@ -394,6 +401,7 @@ AddResult AsyncFilter::applyPose(State& s, const Event& e) const
   if (u.status == UpdateStatus::Accepted)
   {
     s.rejection_streak[i] = 0;
+    s.pose_accept_stamp[i] = e.stamp;
     return res;
   }
   if (u.status != UpdateStatus::Gated)
@@ -411,8 +419,14 @@ AddResult AsyncFilter::applyPose(State& s, const Event& e) const
                       std::abs(wrapAngle(nu(2) - prev(2))) <= 0.5 * params_.jump_yaw;
   s.rejection_streak[i] = agrees ? s.rejection_streak[i] + 1 : 1;
   s.streak_innovation[i] = nu;
-  if ((jumped && s.rejection_streak[i] >= params_.jump_confirmations) ||
-      s.rejection_streak[i] >= params_.stuck_rejections)
+  // The other robot's pose and the marker agree with the estimate: this localization is the odd one out.
+  const int j = 1 - i;
+  const bool corroborated = s.init[j] && s.rejection_streak[j] == 0 &&
+                            e.stamp - s.pose_accept_stamp[j] <= params_.pose_timeout &&
+                            s.marker_rejection_streak == 0 &&
+                            e.stamp - s.marker_accept_stamp <= params_.marker_timeout;
+  if (!corroborated && ((jumped && s.rejection_streak[i] >= params_.jump_confirmations) ||
+                        s.rejection_streak[i] >= params_.stuck_rejections))
   {
     initialise();
     ++s.resets[i];
@@ -429,7 +443,9 @@ AddResult AsyncFilter::applyPose(State& s, const Event& e) const
   }
   res.outcome = Outcome::RejectedGate;
   res.reason = std::string(sensorName(e.sensor)) +
-               format(" gated: d2 %.1f > %.1f", u.mahalanobis2, params_.pose_gate_chi2);
+               format(" gated: d2 %.1f > %.1f", u.mahalanobis2, params_.pose_gate_chi2) +
+               (corroborated ? std::string(" (contradicts the ") + (j == 0 ? "leader" : "follower") + " pose and the marker)" :
+                               std::string());
   return res;
 }
 
@@ -481,8 +497,15 @@ Health AsyncFilter::health(double now) const
     if (age > timeout)
       note(std::string(sensorName(sensor)) + format(" stale %.2f s", age), required);
   }
-  if (cur.marker_rejection_streak >= params_.marker_rejection_warning)
+  if (cur.marker_rejection_streak >= params_.rejection_warning)
     note("marker gated " + std::to_string(cur.marker_rejection_streak) + " times in a row", params_.marker_required);
+  for (int i = 0; i < 2; ++i)
+  {
+    if (cur.rejection_streak[i] >= params_.rejection_warning)
+      note(std::string(i == 0 ? "leader" : "follower") + " pose gated " + std::to_string(cur.rejection_streak[i]) +
+               " times in a row",
+           false);
+  }
   for (int i = 0; i < 2; ++i)
   {
     if (!cur.init[i] && stats_[2 + i].ever_received())

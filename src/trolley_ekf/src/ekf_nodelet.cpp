@@ -80,7 +80,7 @@ EkfParams loadFilterParams(const ros::NodeHandle& pnh)
   pnh.param("jump_yaw", p.jump_yaw, p.jump_yaw);
   pnh.param("jump_confirmations", p.jump_confirmations, p.jump_confirmations);
   pnh.param("stuck_rejections", p.stuck_rejections, p.stuck_rejections);
-  pnh.param("marker_rejection_warning", p.marker_rejection_warning, p.marker_rejection_warning);
+  pnh.param("rejection_warning", p.rejection_warning, p.rejection_warning);
   pnh.param("pose_timeout", p.pose_timeout, p.pose_timeout);
   pnh.param("odom_timeout", p.odom_timeout, p.odom_timeout);
   pnh.param("marker_timeout", p.marker_timeout, p.marker_timeout);
@@ -349,6 +349,8 @@ private:
     stat.addf("leader position std-dev [m]", "%.4f", std::sqrt(std::max(est.P(0, 0), est.P(1, 1))));
     stat.addf("follower position std-dev [m]", "%.4f", std::sqrt(std::max(est.P(3, 3), est.P(4, 4))));
     stat.add("marker gated in a row", filter_->markerRejectionStreak());
+    stat.add("leader pose gated in a row", filter_->poseRejectionStreak(Robot::Leader));
+    stat.add("follower pose gated in a row", filter_->poseRejectionStreak(Robot::Follower));
     stat.add("history events", filter_->historySize());
   }
 

@@ -34,8 +34,9 @@ void corridorHalfPlanes(const trolley::Grid& grid, double x_ref, double y_ref, d
     up = mid;
     down = -mid;
   }
-  out[0] = { nx, ny, n_ref + up };
-  out[1] = { -nx, -ny, -n_ref + down };
+  // No obstacle within max_range on a side: that half-plane is unbounded (no barrier term in Ipopt).
+  out[0] = { nx, ny, d_left >= max_range ? kUnbounded : n_ref + up };
+  out[1] = { -nx, -ny, d_right >= max_range ? kUnbounded : -n_ref + down };
 }
 
 }  // namespace trolley_nmpc

@@ -81,11 +81,11 @@ int main(int argc, char** argv)
   std::printf("frames %d, people %d, points per frame %d, eligible person-frames %ld, foreground points per "
               "frame %.0f\n",
               frames, n_people, 2 * model.columns * model.rings, eligible, static_cast<double>(foreground) / frames);
-  std::printf("{\"ms_median\": %.3f, \"ms_p99\": %.3f, \"ms_median_per_cloud_filter\": %.3f, \"ms_median_cluster_track\": %.3f, "
-              "\"recall\": %.4f, "
+  std::printf("{\"ms_median\": %.3f, \"ms_p99\": %.3f, \"ms_median_leader_cloud\": %.3f, "
+              "\"ms_median_follower_cloud\": %.3f, \"ms_median_cluster_track\": %.3f, \"recall\": %.4f, "
               "\"false_per_frame\": %.4f, \"frames\": %d, \"clouds_per_frame\": 2, \"points_per_cloud\": %d}\n",
-              quantile(ms, 0.5), quantile(ms, 0.99), quantile(ms_cloud, 0.5), quantile(ms_second, 0.5), quantile(ms_cluster, 0.5),
-              eligible > 0 ? static_cast<double>(detected) / eligible : 0.0,
+              quantile(ms, 0.5), quantile(ms, 0.99), quantile(ms_cloud, 0.5), quantile(ms_second, 0.5),
+              quantile(ms_cluster, 0.5), eligible > 0 ? static_cast<double>(detected) / eligible : 0.0,
               scored > 0 ? static_cast<double>(false_tracks) / scored : 0.0, frames, model.columns * model.rings);
   return 0;
 }

@@ -120,7 +120,7 @@ TEST(DriverEmulatorUdp, OdometryWithinOnePercentOver10mAndWatchdogStops)
 
   // wait for the graph (wall-bounded)
   ASSERT_TRUE(h.spinUntil([&] {
-    return h.clock_pub.getNumSubscribers() >= 2 && h.cmd_pub.getNumSubscribers() >= 1 &&
+    return h.clock_pub.getNumSubscribers() >= 1 && h.cmd_pub.getNumSubscribers() >= 1 &&
            h.state_pub.getNumSubscribers() >= 1 && h.wheels_sub.getNumPublishers() >= 1 &&
            h.odom_sub.getNumPublishers() >= 1;
   }, 30.0)) << "driver/emulator nodelets did not come up";

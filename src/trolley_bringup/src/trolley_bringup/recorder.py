@@ -20,6 +20,16 @@ def _yaw(q):
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
+def load_scenario(path):
+    """The `scenario:` mapping of config/scenarios/<name>.yaml ({} without a file)."""
+    if not path:
+        return {}
+    import yaml
+    with open(path) as f:
+        data = yaml.safe_load(f) or {}
+    return data.get("scenario", data)
+
+
 def assembly_from_params():
     """Half sizes of the assembly's bodies from /trolley/assembly (config/assembly.yaml)."""
     p = rospy.get_param("/trolley/assembly", {})
@@ -38,12 +48,17 @@ class Recorder(object):
     """Records one run; `finished` becomes true at the goal or after `timeout` sim seconds."""
 
     def __init__(self):
-        self.scenario = rospy.get_param("~scenario", "run")
+        scenario = load_scenario(rospy.get_param("~scenario_file", ""))
+        self.scenario = rospy.get_param("~scenario", scenario.get("name", "run"))
         self.output_dir = rospy.get_param("~output_dir", "")
-        self.goal = (float(rospy.get_param("~goal_x", 0.0)), float(rospy.get_param("~goal_y", 0.0)),
-                     float(rospy.get_param("~goal_yaw", 0.0)))
+        self.map_file = rospy.get_param("~map_file", "")
+        goal = scenario.get("goal", {})
+        self.goal = (float(rospy.get_param("~goal_x", goal.get("x", 0.0))),
+                     float(rospy.get_param("~goal_y", goal.get("y", 0.0))),
+                     float(rospy.get_param("~goal_yaw", goal.get("yaw", 0.0))))
         self.tolerance = float(rospy.get_param("~goal_tolerance", 0.3))
-        self.timeout = float(rospy.get_param("~timeout", 120.0))
+        # the run fails when the goal is not reached within twice the scenario's duration
+        self.timeout = float(rospy.get_param("~timeout", 2.0 * float(scenario.get("duration", 120.0))))
         self.goal_from_path = bool(rospy.get_param("~goal_from_path", False))
         self.send_goal = bool(rospy.get_param("~send_goal", True))
         self.run = metrics.Run(assembly_from_params())
@@ -138,7 +153,7 @@ class Recorder(object):
             return
         self.finished = True
         self.result = metrics.compute(self.run, self.goal[:2], self.tolerance, t_goal=self.t_goal)
-        self.result.update(scenario=self.scenario, end_reason=why,
+        self.result.update(scenario=self.scenario, end_reason=why, map_file=self.map_file,
                            trolleys=self.run.assembly["trolley_count"], l_m=self.run.assembly["l"])
         if self.action_result is not None:
             self.result["transport_result"] = self.action_result[2]

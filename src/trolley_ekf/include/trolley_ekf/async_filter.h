@@ -13,13 +13,15 @@
 /// `odom_timeout`.
 ///
 /// Robustness: non-finite values are rejected; covariances that are not positive definite are
-/// replaced by the configured defaults; each update is gated on its Mahalanobis distance;
-/// a localization jump (`jump_confirmations` consecutive gated poses of one robot whose
+/// replaced by the configured defaults; each update is gated on its Mahalanobis distance.
+/// A localization jump (`jump_confirmations` consecutive gated poses of one robot whose
 /// innovations agree and exceed `jump_distance` or `jump_yaw`) or a filter stuck against its
-/// own gate (`stuck_rejections` consecutive gated poses) re-initialises that robot from the
-/// measurement and is counted as a reset. Health reports per-sensor staleness and a marker that
-/// is gated persistently (its relative measurement contradicts the localization; the filter
-/// keeps trusting the localization, so this is worth a look).
+/// own gate (`stuck_rejections` consecutive agreeing gated poses) re-initialises that robot from
+/// the measurement and is counted as a reset -- unless the estimate is corroborated: the other
+/// robot's pose and the marker are both fresh and accepted. Then the jumped localization is the
+/// odd one out (one AMCL relocalising wrongly) and stays rejected, so the relative pose the
+/// planners need never follows a single robot's jump. Health reports per-sensor staleness and
+/// poses or markers gated persistently (`rejection_warning`).
 
 #include <array>
 #include <cmath>
@@ -62,7 +64,7 @@ struct EkfParams
   double jump_yaw{ 0.5 };                ///< yaw innovation that counts as a jump [rad]
   int jump_confirmations{ 3 };           ///< consecutive agreeing jumped poses before a reset [-]
   int stuck_rejections{ 20 };            ///< consecutive gated poses of one robot before a reset [-]
-  int marker_rejection_warning{ 5 };     ///< consecutive gated markers reported in the health status [-]
+  int rejection_warning{ 5 };            ///< consecutive gated poses/markers reported in the health status [-]
   double pose_timeout{ 0.5 };            ///< a pose stream older than this is stale [s]
   double odom_timeout{ 0.2 };            ///< odometry older than this is stale (input dropped) [s]
   double marker_timeout{ 0.5 };          ///< the marker older than this is stale [s]
@@ -169,6 +171,8 @@ public:
   int resetCount(Robot r) const;
   /// Consecutive gated marker measurements up to now (0 after an accepted one).
   int markerRejectionStreak() const { return current().marker_rejection_streak; }
+  /// Consecutive gated poses of one robot up to now (0 after an accepted one).
+  int poseRejectionStreak(Robot r) const { return current().rejection_streak[static_cast<int>(r)]; }
   /// The most recent reset, if any (resetCount() > 0).
   const ResetRecord& lastReset() const;
   /// Time of the newest processed event [s] (-inf before the first).
@@ -201,6 +205,9 @@ private:
     std::array<Eigen::Vector3d, 2> streak_innovation{ { Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero() } };
     std::array<int, 2> resets{ { 0, 0 } };
     int marker_rejection_streak{ 0 };
+    std::array<double, 2> pose_accept_stamp{ { -std::numeric_limits<double>::infinity(),
+                                               -std::numeric_limits<double>::infinity() } };
+    double marker_accept_stamp{ -std::numeric_limits<double>::infinity() };
     ResetRecord last_reset;
   };
 

@@ -19,6 +19,9 @@
 namespace trolley_nmpc
 {
 
+/// Right-hand side of a half-plane without obstacle: beyond Ipopt's infinity (1e19).
+constexpr double kUnbounded = 2.0e19;
+
 /// Free distance from (x, y) along direction angle `dir` to the first blocked cell, capped at
 /// `max_range` [m]. Returns 0 when (x, y) itself is blocked or outside the grid.
 double freeDistance(const trolley::Grid& grid, double x, double y, double dir, double max_range);
@@ -26,6 +29,7 @@ double freeDistance(const trolley::Grid& grid, double x, double y, double dir, d
 /// Left/right half-planes for one point with reference position (x_ref, y_ref), path heading `theta`
 /// and clearance `clearance` [m]. out[0] = left side, out[1] = right side. When the free width is
 /// below 2 clearance both planes meet at the middle of the gap (the slack then carries the rest).
+/// A side with no blocked cell within max_range gets b = kUnbounded.
 void corridorHalfPlanes(const trolley::Grid& grid, double x_ref, double y_ref, double theta, double clearance,
                         double max_range, HalfPlane out[2]);
 

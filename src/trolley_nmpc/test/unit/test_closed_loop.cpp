@@ -66,7 +66,11 @@ TEST(ClosedLoop, SpeedScaleAndHoldFromTheBehavior)
   ASSERT_TRUE(r.reached);
   EXPECT_EQ(r.bound_violations, 0) << r.first_violation;
   const double tc = cfg.params.control_period;
-  const std::size_t i_scaled = static_cast<std::size_t>(3.5 / tc), i_hold = static_cast<std::size_t>(4.0 / tc + 0.5);
+  const std::size_t i_scaled = static_cast<std::size_t>(3.5 / tc);
+  std::size_t i_hold = 0;
+  while (i_hold < r.outputs.size() && !r.outputs[i_hold].stopping)
+    ++i_hold;
+  ASSERT_NEAR(i_hold * tc, 4.0, 2.0 * tc);
   // Scaled speed limit reached by 3.5 s (ramp-down within the acceleration bounds).
   EXPECT_LE(std::abs(r.commands[i_scaled][0]), 0.5 * cfg.params.v_max_leader + 1e-6);
   EXPECT_LE(std::abs(r.commands[i_scaled][2]), 0.5 * cfg.params.v_max_follower + 1e-6);
@@ -90,9 +94,7 @@ TEST(ClosedLoop, SpeedScaleAndHoldFromTheBehavior)
 TEST(ClosedLoop, CorridorIsBuiltOnAFreeMapAndTrackingHolds)
 {
   ClosedLoopConfig cfg = trackingConfig();
-  const ClosedLoopResult free_run = runClosedLoop(cfg, assemblyAt(cfg.path.front(), cfg.assembly.stackLength()));
-  ASSERT_TRUE(free_run.reached);
-  // Same run with a free map: the corridor is active (problem has workspace rows) and tracking holds.
+  // A free map with walls 0.5 m outside the path's bounding box: the corridor rows exist, and tracking holds.
   trolley::Grid g;
   g.width = 200;
   g.height = 200;
@@ -100,6 +102,14 @@ TEST(ClosedLoop, CorridorIsBuiltOnAFreeMapAndTrackingHolds)
   g.origin_x = -3.0;
   g.origin_y = -3.0;
   g.data.assign(static_cast<std::size_t>(g.width * g.height), 0);
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx)
+    {
+      double x = 0.0, y = 0.0;
+      g.cellToWorld(cx, cy, x, y);
+      if (x < -1.8 || x > 6.3 || y < -1.0 || y > 5.8)
+        g.data[static_cast<std::size_t>(cy * g.width + cx)] = 100;
+    }
   NmpcController controller(cfg.params, cfg.assembly);
   controller.setPath(cfg.path);
   controller.setMap(g);

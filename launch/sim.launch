@@ -1,0 +1,113 @@
+<!-- Everything on one machine with the simulator, on /use_sim_time:
+     simulator (+ drive emulators), both base drivers over CAN-over-UDP on loopback, map server,
+     robot descriptions, EKF, marker extractor, obstacle detector, behavior selector, planner, NMPC.
+     The per-experiment launch files (tracking, narrow_space, populated_hall, airport) set the
+     scenario's arguments; with this file alone keep map and trolleys consistent with the scenario.
+     Example: roslaunch launch/sim.launch scenario:=narrow_space map:=narrow_space trolleys:=5 rviz:=true -->
+<launch>
+  <arg name="scenario" default="narrow_space" doc="config/scenarios/<scenario>.yaml"/>
+  <arg name="map" default="narrow_space" doc="maps/<map>.yaml (the scenario's map)"/>
+  <arg name="trolleys" default="5" doc="number of trolleys N (the scenario's trolley_count)"/>
+  <arg name="real_time_factor" default="4.0" doc="simulated seconds per wall second (0 = as fast as possible)"/>
+  <arg name="actuation" default="driver" doc="driver: cmd_vel -> base driver -> CAN/UDP -> drive emulator -> wheels; direct: cmd_vel -> wheels"/>
+  <arg name="lidar_rings" default="16" doc="rings of the simulated OS1 LiDARs (128 works, slower)"/>
+  <arg name="planner" default="true" doc="false: no Hybrid A* (the tracking experiment publishes a fixed path)"/>
+  <arg name="tracking_path" default="false" doc="true: publish the paper's tracking reference path"/>
+  <arg name="leader_v_max" default="0.6" doc="leader speed limit [m/s]"/>
+  <arg name="follower_v_max" default="0.7" doc="follower speed limit [m/s]"/>
+  <arg name="rviz" default="false"/>
+  <arg name="metrics" default="false" doc="run the metrics recorder (writes output_dir/metrics.json, ends the launch when done)"/>
+  <arg name="metrics_required" default="true" doc="end the whole launch when the recorder is done"/>
+  <arg name="record" default="false" doc="record a rosbag into output_dir/run.bag"/>
+  <arg name="output_dir" default=""/>
+  <arg name="goal_tolerance" default="0.3" doc="[m] around the scenario's goal"/>
+  <arg name="base_port" default="15600" doc="UDP ports of the simulated CAN gateways (leader base_port, follower base_port+2)"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <include file="$(dirname)/include/assembly.launch">
+    <arg name="trolleys" value="$(arg trolleys)"/>
+  </include>
+
+  <node pkg="nodelet" type="nodelet" name="manager" ns="leader" args="manager" output="screen">
+    <param name="num_worker_threads" value="8"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="manager" ns="follower" args="manager" output="screen">
+    <param name="num_worker_threads" value="4"/>
+  </node>
+
+  <include file="$(dirname)/include/sim.launch">
+    <arg name="manager" value="/leader/manager"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="mode" value="$(arg actuation)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="lidar_rings" value="$(arg lidar_rings)"/>
+  </include>
+  <include file="$(dirname)/include/map_server.launch">
+    <arg name="manager" value="/leader/manager"/>
+    <arg name="map" value="$(arg map)"/>
+  </include>
+  <include file="$(dirname)/include/description.launch"/>
+
+  <group if="$(eval actuation == 'driver')">
+    <include file="$(dirname)/include/drive_emulator.launch">
+      <arg name="robot" value="leader"/>
+      <arg name="manager" value="/leader/manager"/>
+      <arg name="port" value="$(arg base_port)"/>
+    </include>
+    <include file="$(dirname)/include/drive_emulator.launch">
+      <arg name="robot" value="follower"/>
+      <arg name="manager" value="/follower/manager"/>
+      <arg name="port" value="$(eval int(base_port) + 2)"/>
+    </include>
+    <include file="$(dirname)/include/base_driver.launch">
+      <arg name="robot" value="leader"/>
+      <arg name="manager" value="/leader/manager"/>
+      <arg name="transport" value="udp"/>
+      <arg name="port" value="$(arg base_port)"/>
+    </include>
+    <include file="$(dirname)/include/base_driver.launch">
+      <arg name="robot" value="follower"/>
+      <arg name="manager" value="/follower/manager"/>
+      <arg name="transport" value="udp"/>
+      <arg name="port" value="$(eval int(base_port) + 2)"/>
+    </include>
+  </group>
+
+  <include file="$(dirname)/include/ekf.launch">
+    <arg name="manager" value="/leader/manager"/>
+  </include>
+  <include file="$(dirname)/include/marker.launch">
+    <arg name="manager" value="/follower/manager"/>
+  </include>
+  <include file="$(dirname)/include/obstacles.launch">
+    <arg name="manager" value="/leader/manager"/>
+  </include>
+  <include file="$(dirname)/include/fsa.launch">
+    <arg name="manager" value="/leader/manager"/>
+  </include>
+  <include if="$(arg planner)" file="$(dirname)/include/planner.launch">
+    <arg name="manager" value="/leader/manager"/>
+  </include>
+  <include file="$(dirname)/include/nmpc.launch">
+    <arg name="manager" value="/leader/manager"/>
+    <arg name="leader_v_max" value="$(arg leader_v_max)"/>
+    <arg name="follower_v_max" value="$(arg follower_v_max)"/>
+    <arg name="tracking_path" value="$(arg tracking_path)"/>
+  </include>
+
+  <include if="$(arg rviz)" file="$(dirname)/rviz.launch"/>
+
+  <node if="$(arg metrics)" pkg="trolley_bringup" type="metrics_recorder" name="metrics_recorder"
+        required="$(arg metrics_required)" output="screen">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="output_dir" value="$(arg output_dir)"/>
+    <param name="map_file" value="$(dirname)/../maps/$(arg map).yaml"/>
+    <param name="scenario_file" value="$(dirname)/../config/scenarios/$(arg scenario).yaml"/>
+    <param name="goal_tolerance" value="$(arg goal_tolerance)"/>
+    <param name="send_goal" value="$(arg planner)"/>
+    <param name="goal_from_path" value="$(arg tracking_path)"/>
+    <param name="shutdown_on_done" value="$(arg metrics_required)"/>
+  </node>
+  <node if="$(arg record)" pkg="rosbag" type="record" name="recorder"
+        args="-O $(arg output_dir)/run.bag /sim/ground_truth /sim/pedestrians /sim/events /trolley/state /trolley/behavior /trolley/global_path /trolley/nmpc/status /trolley/obstacles /trolley/marker /leader/cmd_vel /follower/cmd_vel /leader/odom /follower/odom /tf /tf_static /map /diagnostics"/>
+</launch>
