@@ -67,4 +67,10 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_maps_validator PRIVATE ${trolley_map_server_INCLUDE_DIRS})
   target_link_libraries(test_maps_validator ${PROJECT_NAME}_core ${trolley_map_server_LIBRARIES}
     ${YAML_CPP_LIBRARIES} GTest::gtest_main)
+
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_planner_ros test/planner.test test/planner_ros_test.cpp)
+  target_include_directories(test_planner_ros PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_planner_ros ${catkin_LIBRARIES} GTest::gtest)
+  add_dependencies(test_planner_ros ${catkin_EXPORTED_TARGETS})
 endif()

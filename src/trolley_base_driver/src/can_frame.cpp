@@ -50,7 +50,7 @@ std::string toCandump(const Frame& f)
     std::snprintf(buf, sizeof(buf), "%03X#", static_cast<unsigned>(f.id));
   std::string s(buf);
   if (f.rtr)
-    return s + "R";
+    return f.dlc ? s + "R" + std::to_string(f.dlc) : s + "R";  // can-utils: "123#R" or "123#R3"
   for (std::size_t i = 0; i < f.dlc && i < 8; ++i)
   {
     std::snprintf(buf, sizeof(buf), "%02X", f.data[i]);
@@ -110,9 +110,13 @@ bool parseCandump(const std::string& text, Frame& out, std::string* error)
     return fail(error, "candump frame '" + text + "': standard identifier exceeds 0x7FF");
   f.id = id;
   const std::string payload = text.substr(hash + 1);
-  if (payload == "R" || payload == "r")
+  if (!payload.empty() && (payload[0] == 'R' || payload[0] == 'r'))
   {
     f.rtr = true;
+    if (payload.size() == 2 && payload[1] >= '0' && payload[1] <= '8')
+      f.dlc = static_cast<uint8_t>(payload[1] - '0');
+    else if (payload.size() != 1)
+      return fail(error, "candump frame '" + text + "': remote frame length must be one digit 0..8");
     out = f;
     return true;
   }

@@ -1,6 +1,7 @@
 // rostest of the FSA nodelet on sim time: this node publishes /clock, /trolley/state,
 // /trolley/obstacles and /trolley/transport/status and checks /trolley/behavior and the markers.
 #include <actionlib_msgs/GoalStatusArray.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
@@ -183,6 +184,32 @@ TEST_F(FsaNodeTest, YieldsToPedestrianAndEndsAtGoal)
   goal(actionlib_msgs::GoalStatus::ACTIVE, 2.0);
   run(0.5);
   EXPECT_EQ(last_.mode, trolley_msgs::Behavior::NAVIGATION) << last_.reason;
+}
+/// dynamic_reconfigure shares validate() with start-up: an invalid set is rejected and reverted.
+TEST_F(FsaNodeTest, ReconfigureRejectsInvalidParameters)
+{
+  auto call = [](const std::string& name, double value, dynamic_reconfigure::Reconfigure& srv) {
+    srv.request.config.doubles.clear();
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = name;
+    p.value = value;
+    srv.request.config.doubles.push_back(p);
+    return ros::service::call("/fsa/set_parameters", srv);
+  };
+  auto get = [](const dynamic_reconfigure::Reconfigure& srv, const std::string& name) {
+    for (const auto& d : srv.response.config.doubles)
+      if (d.name == name)
+        return d.value;
+    return std::nan("");
+  };
+  ASSERT_TRUE(ros::service::waitForService("/fsa/set_parameters", ros::Duration(10.0)));
+  dynamic_reconfigure::Reconfigure srv;
+  ASSERT_TRUE(call("rho_max", 0.3, srv));  // below rho_min = 0.5: invalid
+  EXPECT_DOUBLE_EQ(get(srv, "rho_max"), 4.0);
+  ASSERT_TRUE(call("rho_max", 5.0, srv));  // valid: accepted
+  EXPECT_DOUBLE_EQ(get(srv, "rho_max"), 5.0);
+  ASSERT_TRUE(call("rho_max", 4.0, srv));
+  EXPECT_DOUBLE_EQ(get(srv, "rho_max"), 4.0);
 }
 }  // namespace
 

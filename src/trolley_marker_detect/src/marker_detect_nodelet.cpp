@@ -102,6 +102,7 @@ MarkerDetectorParams MarkerDetectNodelet::loadParams(const ros::NodeHandle& pnh,
   pnh.param("min_height_extent", p.min_height_extent, p.min_height_extent);
   pnh.param("height_tolerance", p.height_tolerance, p.height_tolerance);
   pnh.param("min_width_ratio", p.min_width_ratio, p.min_width_ratio);
+  pnh.param("min_width_ratio_occluded", p.min_width_ratio_occluded, p.min_width_ratio_occluded);
   pnh.param("width_tolerance", p.width_tolerance, p.width_tolerance);
   pnh.param("range_noise", p.range_noise, p.range_noise);
   pnh.param("huber_k", p.huber_k, p.huber_k);

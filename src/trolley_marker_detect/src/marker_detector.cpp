@@ -212,6 +212,10 @@ void MarkerDetectorParams::validate() const
     throw std::invalid_argument("marker parameter 'min_width_ratio' must be in [0, 1], got " +
                                 std::to_string(min_width_ratio));
   requireNonNegative(width_tolerance, "width_tolerance");
+  if (!std::isfinite(min_width_ratio_occluded) || min_width_ratio_occluded < 0.0 ||
+      min_width_ratio_occluded > min_width_ratio)
+    throw std::invalid_argument("marker parameter 'min_width_ratio_occluded' must be in [0, min_width_ratio], got " +
+                                std::to_string(min_width_ratio_occluded));
   requirePositive(range_noise, "range_noise");
   requirePositive(huber_k, "huber_k");
   requirePositive(max_residual_rms, "max_residual_rms");
@@ -291,22 +295,20 @@ bool MarkerDetector::fitCircle(const std::vector<Eigen::Vector2d>& pts, const Ei
     const double b2 = d.squaredNorm() - a * a;
     const double h_min = 0.3 * R;
     const double h2 = R * R - b2;
-    double h;
     if (h2 > h_min * h_min)
     {
-      h = std::sqrt(h2);
+      const double h = std::sqrt(h2);
       J.head<2>() = -(u[i] + (d - a * u[i]) / h);  // d(rho_i - rho_hat)/dc
       J(2) = R / h;                                 // d(rho_i - rho_hat)/dR
+      return rho[i] - (a - h);
     }
-    else
-    {
-      // Grazing ray (or a miss of the current estimate): keep the residual continuous, drop the
-      // ill-conditioned part of the Jacobian.
-      h = h_min;
-      J.head<2>() = -u[i];
-      J(2) = 0.0;
-    }
-    return rho[i] - (a - h);
+    // Grazing ray, or a ray that misses the current circle: the range model is ill-conditioned
+    // there; use the geometric distance |p_i - c| - R, which pulls the circle onto the point.
+    const Eigen::Vector2d e = pts[i] - c;
+    const double en = std::max(e.norm(), 1e-9);
+    J.head<2>() = -e / en;
+    J(2) = -1.0;
+    return en - R;
   };
   // Huber cost of a hypothesis (the objective the Gauss-Newton steps decrease).
   auto cost = [&](const Eigen::Vector2d& cc, double rr) {
@@ -576,7 +578,7 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
       cand.reject_reason = "extends beyond the marker's height band";
     else if (cand.width > 2.0 * R + P.width_tolerance)
       cand.reject_reason = "too wide (" + std::to_string(cand.width) + " m)";
-    else if (cand.width < P.min_width_ratio * 2.0 * R)
+    else if (cand.width < (cand.edge_occluded ? P.min_width_ratio_occluded : P.min_width_ratio) * 2.0 * R)
       cand.reject_reason = "too narrow (" + std::to_string(cand.width) + " m)";
     else
     {

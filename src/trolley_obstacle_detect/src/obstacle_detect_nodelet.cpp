@@ -146,9 +146,11 @@ private:
   {
     std::lock_guard<std::mutex> lock(mutex_);
     follower_cloud_ = msg;
-    // Without leader clouds, the follower's scans drive the frames on their own.
-    const bool leader_silent =
-        last_leader_.isZero() || (msg->header.stamp - last_leader_).toSec() > primary_timeout_;
+    if (first_follower_.isZero() || msg->header.stamp < first_follower_)
+      first_follower_ = msg->header.stamp;
+    // Without leader clouds for primary_timeout, the follower's scans drive the frames on their own.
+    const ros::Time since = last_leader_.isZero() ? first_follower_ : last_leader_;
+    const bool leader_silent = (msg->header.stamp - since).toSec() > primary_timeout_;
     if (leader_silent)
     {
       NODELET_WARN_THROTTLE(5.0, "trolley_obstacle_detect: no leader cloud for %.1f s; using the follower's alone",
@@ -242,11 +244,14 @@ private:
       return;
     }
     const double state_age = have_state_ ? (primary->header.stamp - state_.header.stamp).toSec() : 1e9;
-    if (!have_state_ || !state_.valid || std::fabs(state_age) > state_timeout_ || !std::isfinite(state_.leader.x) ||
-        !std::isfinite(state_.leader.y) || !std::isfinite(state_.follower.x) || !std::isfinite(state_.follower.y))
+    const bool finite_poses = std::isfinite(state_.leader.x) && std::isfinite(state_.leader.y) &&
+                              std::isfinite(state_.leader.theta) && std::isfinite(state_.follower.x) &&
+                              std::isfinite(state_.follower.y) && std::isfinite(state_.follower.theta);
+    if (!have_state_ || !state_.valid || std::fabs(state_age) > state_timeout_ || !finite_poses)
     {
       NODELET_WARN_THROTTLE(2.0, "trolley_obstacle_detect: no valid, recent /trolley/state (%s); not publishing",
-                            have_state_ ? (state_.valid ? "stale" : state_.status.c_str()) : "none yet");
+                            have_state_ ? (!state_.valid ? state_.status.c_str() : finite_poses ? "stale" : "non-finite pose")
+                                        : "none yet");
       return;
     }
     const auto t0 = std::chrono::steady_clock::now();
@@ -317,7 +322,7 @@ private:
   trolley_msgs::AssemblyState state_;
   bool have_state_{ false };
   sensor_msgs::PointCloud2::ConstPtr follower_cloud_;
-  ros::Time last_leader_;
+  ros::Time last_leader_, first_follower_;
   pcl::PointCloud<pcl::PointXYZI> cloud_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;

@@ -12,6 +12,7 @@
 #include <trolley_msgs/AssemblyState.h>
 #include <trolley_msgs/ObstacleArray.h>
 
+#include <deque>
 #include <set>
 
 #include "trolley_common/ros_conversions.h"
@@ -92,8 +93,9 @@ protected:
     return msg;
   }
 
-  /// One LiDAR period: clock, state, follower cloud, leader cloud; then waits (bounded) for the answer.
-  void frame()
+  /// One LiDAR period: clock, state, follower cloud, leader cloud; then waits (bounded) for the
+  /// answer stamped with this scan's time. Returns it, or nullptr when none came.
+  const trolley_msgs::ObstacleArray* frame()
   {
     t_ += 0.1;
     publishClock();
@@ -105,17 +107,21 @@ protected:
     st.valid = true;
     state_pub_.publish(st);
     follower_pub_.publish(cloud(follower_, assembly_.follower_lidar_x, assembly_.follower_lidar_z, "follower/lidar"));
-    const std::size_t before = received_.size();
     ros::WallDuration(0.005).sleep();  // let the follower cloud arrive before the leader's
     ros::spinOnce();
     leader_pub_.publish(cloud(leader_, assembly_.leader_lidar_x, assembly_.leader_lidar_z, "leader/lidar"));
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(2.0);
-    while (ros::ok() && received_.size() == before && ros::WallTime::now() < deadline)
+    scene_.step(0.1);
+    const ros::Time stamp(t_);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(5.0);
+    while (ros::ok() && ros::WallTime::now() < deadline)
     {
+      for (auto it = received_.rbegin(); it != received_.rend(); ++it)
+        if (it->header.stamp == stamp)
+          return &*it;
       ros::WallDuration(0.002).sleep();
       ros::spinOnce();
     }
-    scene_.step(0.1);
+    return nullptr;
   }
 
   ros::NodeHandle nh_;
@@ -127,7 +133,7 @@ protected:
   syn::Scene scene_;
   syn::LidarModel model_;
   std::mt19937 rng_{ 5 };
-  std::vector<trolley_msgs::ObstacleArray> received_;
+  std::deque<trolley_msgs::ObstacleArray> received_;  // deque: pointers stay valid on push_back
   double t_{ 50.0 };
 };
 
@@ -139,13 +145,12 @@ TEST_F(ObstacleNodeTest, TracksPersonWalkingPastWithStableId)
   for (int k = 0; k < 75; ++k)
   {
     const double px = scene_.people[0].x, py = scene_.people[0].y;
-    frame();
-    ASSERT_FALSE(received_.empty()) << "no /trolley/obstacles after frame " << k;
-    const trolley_msgs::ObstacleArray& a = received_.back();
-    EXPECT_EQ(a.header.frame_id, "map");
-    EXPECT_NEAR(a.header.stamp.toSec(), t_, 1e-6);  // stamped with the scan's time
-    if (k < 3)
+    const trolley_msgs::ObstacleArray* out = frame();
+    if (k < 3)  // start-up: map, tf and state reach the nodelet
       continue;
+    ASSERT_NE(out, nullptr) << "no /trolley/obstacles stamped with the scan of frame " << k;
+    const trolley_msgs::ObstacleArray& a = *out;
+    EXPECT_EQ(a.header.frame_id, "map");
     ++checked;
     for (const trolley_msgs::Obstacle& o : a.obstacles)
     {

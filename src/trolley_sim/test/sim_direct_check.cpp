@@ -101,6 +101,16 @@ TEST(SimNodelet, RunsTheScenarioOnSimTime)
   ASSERT_TRUE(ros::Time::waitForValid(ros::WallDuration(30.0))) << "no /clock";
   ASSERT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(in.m); return in.truth_count > 0; }, 5.0))
       << "no /sim/ground_truth";
+  // Wait until every stream is connected (the machine may be loaded; this is sim time).
+  ASSERT_TRUE(waitFor(
+      [&] {
+        std::lock_guard<std::mutex> l(in.m);
+        return in.cloud_count > 0 && in.loc_count > 0 && in.people_count > 0 &&
+               (direct ? in.odom_count > 0 : in.wheels_count > 0);
+      },
+      60.0))
+      << "missing streams: clouds " << in.cloud_count << ", localization " << in.loc_count << ", people "
+      << in.people_count << ", odom " << in.odom_count << ", wheels " << in.wheels_count;
   trolley_msgs::AssemblyState start;
   {
     std::lock_guard<std::mutex> l(in.m);

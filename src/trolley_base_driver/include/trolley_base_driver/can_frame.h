@@ -58,8 +58,8 @@ struct Frame
   bool operator!=(const Frame& o) const { return !(*this == o); }
 };
 
-/// candump compact format: "123#DEADBEEF", "12345678#00" (8 hex digits = extended), "123#R"
-/// (remote frame). Error frames print as "20000040#..." like candump.
+/// candump compact format: "123#DEADBEEF", "12345678#00" (8 hex digits = extended), "123#R" or
+/// "123#R3" (remote frame with DLC 3). Error frames print as "20000040#..." like candump.
 std::string toCandump(const Frame& f);
 
 /// Parses the candump compact format. Returns false (and fills `error`) on malformed text.

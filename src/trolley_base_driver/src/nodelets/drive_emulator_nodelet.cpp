@@ -48,10 +48,11 @@ private:
         throw std::invalid_argument("drive_emulator parameter 'update_rate' must be > 0");
       if (!std::isfinite(drop) || drop < 0.0 || drop >= 1.0)
         throw std::invalid_argument("drive_emulator parameter 'drop_probability' must be in [0, 1)");
-      EmulatedDriveParams left, right;
-      loadEmulatorParams(pnh, left, right);
+      loadEmulatorParams(pnh, left_, right_);
       transport_ = makeTransport(pnh, 20002, 20001);
-      emulator_ = std::make_unique<DriveEmulator>(left, right, transport_, drop, static_cast<unsigned>(seed));
+      drop_ = drop;
+      seed_ = static_cast<unsigned>(seed);
+      emulator_ = std::make_unique<DriveEmulator>(left_, right_, transport_, drop_, seed_);
     }
     catch (const std::exception& e)
     {
@@ -142,6 +143,13 @@ private:
     const ros::Time now = ros::Time::now();
     if (now.isZero())
       return;
+    if (!last_time_.isZero() && now + ros::Duration(1.0) < last_time_)
+    {
+      NODELET_WARN("%s drive emulator: time jumped back -> drives power-cycled", robot_.c_str());
+      transport_->close();
+      emulator_ = std::make_unique<DriveEmulator>(left_, right_, transport_, drop_, seed_);
+    }
+    last_time_ = now;
     emulator_->update(now.toSec());
     if (!emulator_->transportOpen())
       NODELET_WARN_THROTTLE(5.0, "%s drive emulator: transport down: %s", robot_.c_str(),
@@ -162,6 +170,10 @@ private:
   std::string joints_[2];
   std::shared_ptr<can::Transport> transport_;
   std::unique_ptr<DriveEmulator> emulator_;
+  EmulatedDriveParams left_, right_;
+  double drop_{ 0.0 };
+  unsigned seed_{ 1 };
+  ros::Time last_time_;
   ros::Publisher cmd_pub_;
   ros::Subscriber state_sub_, inject_sub_;
   ros::Timer timer_;

@@ -9,6 +9,7 @@
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
@@ -146,11 +147,15 @@ TEST(DriverEmulatorUdp, OdometryWithinOnePercentOver10mAndWatchdogStops)
     h.advance(0.0, false);
     const double since = h.t - t_last_cmd;
     if (since < 0.2)
+    {
       EXPECT_NEAR(h.wheel_cmd[0] * h.wheel_radius, speed, 0.01 * speed) << "slowed before the watchdog timeout";
+    }
     if (t_zero < 0.0 && h.wheel_cmd[0] == 0.0 && h.wheel_cmd[1] == 0.0)
       t_zero = h.t;
     if (t_zero > 0.0)
+    {
       EXPECT_EQ(h.wheel_cmd[0], 0.0) << "wheels must stay stopped";
+    }
   }
   ASSERT_GT(t_zero, 0.0) << "watchdog did not stop the wheels";
   EXPECT_GE(t_zero - t_last_cmd, 0.25);

@@ -54,9 +54,11 @@ struct SimConfig
   double outlier_distance{ 1.0 };  ///< pose outlier offset [m] (marker: 0.3 of it)
   double marker_off_from{ 1e9 };   ///< marker not published in [from, to) [s]
   double marker_off_to{ 1e9 };
-  Eigen::Vector2d jump{ 0.0, 0.0 };  ///< localization error before `jump_time` [m]; 0 after
-  double jump_time{ -1.0 };        ///< [s]
-  bool jump_follower{ true };      ///< false: only the leader's localization has the error
+  Eigen::Vector2d jump{ 0.0, 0.0 };  ///< localization error in [jump_from, jump_to) [m]; 0 outside
+  double jump_from{ 0.0 };         ///< [s]
+  double jump_to{ -1.0 };          ///< [s]
+  bool jump_leader{ true };        ///< the leader's localization has the error
+  bool jump_follower{ true };      ///< the follower's localization has the error
   ProcessNoise noise;              ///< truth process noise (same model as the filter)
 };
 
@@ -106,7 +108,7 @@ inline std::vector<SimEvent> simulate(const SimConfig& cfg, unsigned seed)
       events.push_back(e);
     }
     const int phase = k % 5;
-    const bool jumped = cfg.jump_time >= 0.0 && t < cfg.jump_time;
+    const bool jumped = t >= cfg.jump_from && t < cfg.jump_to;
     if (phase == 0 || phase == 2)
     {
       const int i = phase == 0 ? 0 : 1;
@@ -116,7 +118,7 @@ inline std::vector<SimEvent> simulate(const SimConfig& cfg, unsigned seed)
       e.robot = i == 0 ? Robot::Leader : Robot::Follower;
       e.R = Rp;
       e.z = x.segment<3>(3 * i) + sampleGaussian(Rp, rng);
-      if (jumped && (i == 0 || cfg.jump_follower))
+      if (jumped && (i == 0 ? cfg.jump_leader : cfg.jump_follower))
         e.z.head<2>() += cfg.jump;
       if (uni(rng) < cfg.outlier_probability)
       {

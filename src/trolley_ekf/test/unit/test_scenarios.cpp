@@ -6,8 +6,6 @@
 #include <Eigen/Cholesky>
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <vector>
 
 #include "tandem_sim.h"
@@ -134,7 +132,8 @@ TEST(Scenarios, LocalizationJumpOfHalfAMetreRecovers)
   sim::SimConfig cfg;
   cfg.duration = 16.0;
   cfg.jump = Eigen::Vector2d(0.5, 0.0);
-  cfg.jump_time = 8.0;
+  cfg.jump_to = 8.0;
+  const double jump_time = cfg.jump_to;
   const auto events = sim::simulate(cfg, 5u);
   AsyncFilter f;
   auto shifted = [](Vector6d x) {
@@ -150,13 +149,10 @@ TEST(Scenarios, LocalizationJumpOfHalfAMetreRecovers)
     ASSERT_TRUE(est.x.allFinite() && est.P.allFinite()) << "t = " << e.stamp;
     if (!est.initialized)
       continue;
-    if (std::getenv("EKF_TEST_TRACE") && e.kind != sim::SimEvent::Odom && e.stamp > 7.8 && e.stamp < 10.0)
-      std::printf("%.2f kind %d err %.3f sd %.3f resets %d %d\n", e.stamp, e.kind, positionError(e.stamp < cfg.jump_time ? shifted(e.truth) : e.truth, est.x),
-                  std::sqrt(est.P.diagonal().maxCoeff()), f.resetCount(Robot::Leader), f.resetCount(Robot::Follower));
     max_sd = std::max(max_sd, std::sqrt(est.P.diagonal().maxCoeff()));
-    if (e.stamp > 1.0 && e.stamp < cfg.jump_time)
+    if (e.stamp > 1.0 && e.stamp < jump_time)
       max_err_before = std::max(max_err_before, positionError(shifted(e.truth), est.x));
-    if (e.stamp > cfg.jump_time + kRecoveryTime)
+    if (e.stamp > jump_time + kRecoveryTime)
       max_err_after = std::max(max_err_after, positionError(e.truth, est.x));
   }
   EXPECT_LT(max_err_before, kTrackedPositionError);
@@ -164,8 +160,8 @@ TEST(Scenarios, LocalizationJumpOfHalfAMetreRecovers)
   EXPECT_LT(max_sd, 0.5);
   EXPECT_GE(f.resetCount(Robot::Leader) + f.resetCount(Robot::Follower), 1);
   EXPECT_NEAR(f.lastReset().distance, 0.5, 0.2);
-  EXPECT_GT(f.lastReset().stamp, cfg.jump_time);
-  EXPECT_LT(f.lastReset().stamp, cfg.jump_time + kRecoveryTime);
+  EXPECT_GT(f.lastReset().stamp, jump_time);
+  EXPECT_LT(f.lastReset().stamp, jump_time + kRecoveryTime);
   EXPECT_TRUE(f.health(events.back().stamp).valid) << f.health(events.back().stamp).status;
 }
 
@@ -177,8 +173,9 @@ TEST(Scenarios, JumpOfOneRobotIsResetAndTheContradictingMarkerReported)
   sim::SimConfig cfg;
   cfg.duration = 12.0;
   cfg.jump = Eigen::Vector2d(0.5, 0.0);
-  cfg.jump_time = 8.0;
+  cfg.jump_to = 8.0;
   cfg.jump_follower = false;
+  const double jump_time = cfg.jump_to;
   const auto events = sim::simulate(cfg, 6u);
   AsyncFilter f;
   double max_err_after = 0.0;
@@ -190,9 +187,9 @@ TEST(Scenarios, JumpOfOneRobotIsResetAndTheContradictingMarkerReported)
     ASSERT_TRUE(est.x.allFinite() && est.P.allFinite()) << "t = " << e.stamp;
     const auto h = f.health(e.stamp);
     const bool gated = h.status.find("marker gated") != std::string::npos;
-    if (e.stamp > 2.0 && e.stamp < cfg.jump_time)
+    if (e.stamp > 2.0 && e.stamp < jump_time)
       gated_reported += gated ? 1 : 0;
-    if (e.stamp > cfg.jump_time + kRecoveryTime)
+    if (e.stamp > jump_time + kRecoveryTime)
     {
       gated_after += gated ? 1 : 0;
       max_err_after = std::max(max_err_after, positionError(e.truth, est.x));
@@ -207,6 +204,42 @@ TEST(Scenarios, JumpOfOneRobotIsResetAndTheContradictingMarkerReported)
   EXPECT_EQ(f.resetCount(Robot::Leader), 1);
   EXPECT_EQ(f.resetCount(Robot::Follower), 0);
   EXPECT_LT(max_err_after, kTrackedPositionError);
+}
+
+TEST(Scenarios, SingleRobotJumpContradictedByMarkerIsRejected)
+{
+  // The follower's localization alone jumps by (0.4, -0.3) m for 2 s (the airport scenario's
+  // fault) while the leader's pose and the marker agree with the estimate: the jumped poses are
+  // rejected, nothing is reset and the estimate (above all the relative pose) stays on the truth.
+  sim::SimConfig cfg;
+  cfg.duration = 14.0;
+  cfg.jump = Eigen::Vector2d(0.4, -0.3);
+  cfg.jump_from = 8.0;
+  cfg.jump_to = 10.0;
+  cfg.jump_leader = false;
+  const auto events = sim::simulate(cfg, 8u);
+  AsyncFilter f;
+  double max_err = 0.0, max_rel_err = 0.0;
+  int reported = 0;
+  for (const auto& e : events)
+  {
+    sim::feed(f, e);
+    if (e.stamp < 1.0)
+      continue;
+    const auto est = f.estimate(e.stamp);
+    max_err = std::max(max_err, positionError(e.truth, est.x));
+    const Eigen::Vector2d rel_t = e.truth.head<2>() - e.truth.segment<2>(3);
+    const Eigen::Vector2d rel_e = est.x.head<2>() - est.x.segment<2>(3);
+    max_rel_err = std::max(max_rel_err, (rel_t - rel_e).norm());
+    const auto h = f.health(e.stamp);
+    EXPECT_TRUE(h.valid) << "t = " << e.stamp << ": " << h.status;
+    reported += h.status.find("follower pose gated") != std::string::npos ? 1 : 0;
+  }
+  EXPECT_EQ(f.resetCount(Robot::Leader) + f.resetCount(Robot::Follower), 0);
+  EXPECT_LT(max_err, kTrackedPositionError);
+  EXPECT_LT(max_rel_err, kTrackedPositionError);
+  EXPECT_GT(reported, 50);
+  EXPECT_EQ(f.stats(Sensor::FollowerPose).rejected_gate, 20u);
 }
 
 TEST(Scenarios, MarkerLostForTwoSecondsGrowsCovarianceAndStaysBounded)

@@ -64,6 +64,7 @@ struct MarkerDetectorParams
   double min_height_extent{ 0.35 };   ///< cluster must span at least this much height [m]
   double height_tolerance{ 0.06 };    ///< cluster z range may exceed the band by this [m]
   double min_width_ratio{ 0.6 };      ///< silhouette width >= ratio * 2 R (thin decoys, heavy occlusion) [-]
+  double min_width_ratio_occluded{ 0.3 };  ///< the same for a cluster with an occluded edge [-]
   double width_tolerance{ 0.04 };     ///< silhouette width <= 2 R + this [m]
   double range_noise{ 0.025 };        ///< LiDAR range standard deviation [m] (Huber scale)
   double huber_k{ 1.5 };              ///< Huber threshold in range_noise units [-]

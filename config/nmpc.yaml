@@ -1,0 +1,59 @@
+# Collaborative NMPC (src/trolley_nmpc), loaded into the nodelet's private namespace.
+# The assembly (N, l = kappa(N), dimensions) comes ONLY from /trolley/assembly (config/assembly.yaml).
+# Units REP 103. Paper defaults: T = 20, dt = 0.1 s, >= 30 Hz. Entries marked (dyn) are also
+# live-tunable through dynamic_reconfigure (cfg/Nmpc.cfg); the rest need a restart.
+
+# --- timing ---
+rate: 30.0                 # control rate: one solve and one command per period [Hz]
+horizon: 20                # T, number of prediction steps [-]
+dt: 0.1                    # prediction step [s]; must be >= 1 / rate
+state_timeout: 0.2         # /trolley/state older than this -> zero commands [s]
+behavior_timeout: 1.0      # /trolley/behavior older than this (once received) -> coordinated stop [s]
+require_behavior: false    # true: hold until the first /trolley/behavior arrives
+frame_id: map              # frame of /trolley/state, /trolley/global_path and the published plans
+
+# --- admissible controls U (dyn) --- (paper, narrow space: vmax^L 0.6, vmax^F 0.7 m/s)
+v_max_leader: 0.6          # |v^L| <= [m/s]
+v_max_follower: 0.7        # |v^F| <= [m/s]
+w_max_leader: 1.5          # |omega^L| <= [rad/s]
+w_max_follower: 1.5        # |omega^F| <= [rad/s]
+a_max_leader: 0.6          # |v_{k+1} - v_k| <= a_max dt (first step: a_max / rate from the last command) [m/s^2]
+a_max_follower: 0.6        # [m/s^2]
+alpha_max_leader: 2.0      # |omega_{k+1} - omega_k| <= alpha_max dt [rad/s^2]
+alpha_max_follower: 2.0    # [rad/s^2]
+
+# --- cost weights (dyn) ---
+p_leader: 20.0             # terminal weight P^L_T on |pL_T - pL_ref|^2 (pure pursuit) [1/m^2]
+p_follower: 20.0           # terminal weight P^F_T [1/m^2]
+q_leader: 20.0             # per-stage weight on |pL_k - pL_ref,k|^2 (references along the path at the planned speed) [1/m^2]
+q_follower: 20.0           # [1/m^2]
+lambda_r: 20.0             # lambda^r on (r_k^2 - l^2)^2 [1/m^4]
+lambda_phi: 0.2            # lambda^phi on (phi^F_k)^2 [1/rad^2]
+r_v: 0.05                  # R entries of both robots' v [s^2/m^2]
+r_w: 0.02                  # R entries of both robots' omega [s^2/rad^2]
+w_eps: 10000.0             # w on the distance slack eps_k^2 (|r_k - l| <= eps_k) [1/m^2]
+w_workspace: 10000.0       # weight on the workspace-corridor slack s_k^2 [1/m^2]
+
+# --- reference generation along the path (dyn, except projection_window) ---
+reference_accel: 0.5       # acceleration / deceleration of the reference speed profile [m/s^2]
+speed_margin: 0.97         # reference speed as a fraction of the kinematic limit on the current curvature [-]
+goal_tolerance: 0.05       # reference point this close to the goal (last pose) -> coordinated stop, at goal [m]
+projection_window: 1.0     # the path is searched this far ahead of the last progress [m]
+
+# --- workspace constraints X: corridor from /map around the path (dyn: enabled, margin) ---
+workspace_enabled: true    # false: no corridor even when /map is available
+corridor_search: 2.0       # how far the map is searched each side of the path [m]
+clearance_margin: 0.05     # added to the footprint half-widths (robot circumradius, stack half width) [m]
+
+# --- failure handling ---
+max_consecutive_failures: 5  # failed solves in a row before a coordinated stop (dyn) [-]
+max_stretch: 0.5           # |r - l| above this: state inconsistent, coordinated stop [m]
+
+# --- Ipopt ---
+tol: 1.0e-4                # Ipopt tol [-]
+acceptable_tol: 1.0e-3     # Ipopt acceptable_tol [-]
+max_iter: 50               # Ipopt max_iter (dyn) [-]
+max_cpu_time: 0.02         # wall-clock budget of one solve, enforced in the TNLP callback (dyn) [s]
+mu_strategy: adaptive      # Ipopt mu_strategy: adaptive | monotone
+warm_start: true           # warm start from the previous solution shifted by 1 / (rate dt) stages
+warm_start_mu_init: 0.001  # Ipopt mu_init of warm-started solves [-]

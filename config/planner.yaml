@@ -1,0 +1,44 @@
+# Global path planner (trolley_hybrid_astar/PlannerNodelet): Hybrid A* for the whole assembly as
+# one car-like virtual vehicle (reference point = midpoint of the robots' rotation centres,
+# leader steer phiL, follower steer phiF). The assembly itself (N, l = kappa(N), dimensions,
+# safety_margin, bearing_limit) comes from /trolley/assembly (config/assembly.yaml), never from here.
+# Units REP 103 (m, s), angles in degrees where the name says _deg.
+
+# --- search grid (DESIGN.md: 0.25 m x 0.25 m x 15 deg) ---
+xy_resolution: 0.25          # search cell edge [m]
+heading_bins: 24             # heading bins over 360 deg (24 = 15 deg)
+
+# --- virtual vehicle and motion primitives ---
+max_steer_deg: 40.0          # |phiL|, |phiF| limit [deg]; <= bearing_limit (45 deg), margin left for the NMPC
+steer_samples: 3             # steer values per robot, uniform in [-max, max] (odd, 3..11): 3 -> 9 steer pairs incl. crab
+allow_reverse: false         # reverse primitives + Reeds-Shepp shot instead of Dubins (paths are forward by contract)
+
+# --- costs (multiply the arc length) ---
+steer_penalty: 0.05          # per unit of mean |phi| / max_steer
+steer_change_penalty: 0.10   # per unit of mean |delta phi| / max_steer between consecutive primitives
+crab_penalty: 0.05           # per unit of |beta| / max_steer (sideways motion)
+reverse_penalty: 2.0         # multiplier for reverse arcs (only with allow_reverse)
+heuristic_weight: 1.5        # f = g + w h, h = max(Dubins distance, 2D Dijkstra distance); 1 = plain A*
+
+# --- analytic expansion, collision checking, output ---
+analytic_max_length: 12.0    # longest Dubins/Reeds-Shepp shot to the goal that is tried [m]
+collision_step: 0.05         # max motion of any footprint point between two collision checks [m]
+waypoint_spacing: 0.25       # spacing of the /trolley/global_path poses [m]
+smooth: true                 # shortcut the path with curvature-feasible, collision-checked curves
+smoothing_radius_factor: 1.5 # preferred turning radius of the shortcuts / minimum turning radius
+smoothing_max_length: 15.0   # longest shortcut tried [m]
+
+# --- budget ---
+max_expansions: 400000       # node expansions before giving up (result TIMEOUT)
+time_budget: 2.0             # planning time budget per request [s] (result TIMEOUT)
+
+# --- occupancy interpretation ---
+occupied_threshold: 65       # cells >= this (0..100) are obstacles
+unknown_is_occupied: true    # -1 cells are obstacles
+
+# --- action server (trolley/transport) ---
+position_tolerance: 0.3      # default goal tolerance of the reference point [m] (goal field 0 = this)
+stop_speed: 0.02             # both robots' |v| below this = stopped, needed for SUCCEEDED [m/s]
+state_timeout: 0.5           # /trolley/state older than this is stale (result NO_STATE) [s]
+monitor_rate: 5.0            # progress feedback, goal check, blocked-path check [Hz]
+frame_id: map                # planning frame of goals, /map and /trolley/global_path

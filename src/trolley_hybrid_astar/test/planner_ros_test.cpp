@@ -1,0 +1,235 @@
+// rostest of PlannerNodelet (test/planner.test): goals through the action and through
+// /trolley/goal, the published path, success at the goal, and the error results. The test drives
+// /clock (sim time) and /trolley/state itself.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <memory>
+
+#include <actionlib/client/simple_action_client.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <tf2/utils.h>
+
+#include "trolley_msgs/AssemblyState.h"
+#include "trolley_msgs/TransportAction.h"
+
+namespace
+{
+using Client = actionlib::SimpleActionClient<trolley_msgs::TransportAction>;
+using Result = trolley_msgs::TransportResult;
+
+constexpr double kStep = 0.02;          // sim time per pump step [s]
+constexpr double kGoalX = 25.5, kGoalY = 2.2;
+constexpr double kStartX = 2.5, kStartY = 2.2;
+
+class Harness
+{
+public:
+  Harness() : client_(nh_, "trolley/transport", false)
+  {
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 1);
+    state_pub_ = nh_.advertise<trolley_msgs::AssemblyState>("trolley/state", 10);
+    goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("trolley/goal", 1);
+    path_sub_ = nh_.subscribe<nav_msgs::Path>("trolley/global_path", 10, [this](const nav_msgs::Path::ConstPtr& m) {
+      path_ = *m;
+      ++paths_;
+    });
+    map_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>("map", 1, [this](const nav_msgs::OccupancyGrid::ConstPtr&) {
+      have_map_ = true;
+    });
+    setState(kStartX, kStartY, 0.0, true);
+  }
+
+  void setState(double x, double y, double th, bool valid, double v = 0.0)
+  {
+    state_.reference.x = x;
+    state_.reference.y = y;
+    state_.reference.theta = th;
+    state_.valid = valid;
+    state_.status = valid ? "" : "test: invalid";
+    state_.v_leader = state_.v_follower = v;
+    state_.l = 1.9795;
+    state_.r = state_.l;
+  }
+
+  /// Advances sim time by one step, publishes clock and state, handles callbacks.
+  void pump()
+  {
+    now_ += ros::Duration(kStep);
+    rosgraph_msgs::Clock c;
+    c.clock = now_;
+    clock_pub_.publish(c);
+    state_.header.stamp = now_;
+    state_.header.frame_id = "map";
+    state_pub_.publish(state_);
+    ros::WallDuration(0.002).sleep();  // pacing only: lets the other processes run
+    ros::spinOnce();
+  }
+
+  /// Pumps until pred() holds or `sim_seconds` of sim time passed.
+  bool waitFor(const std::function<bool()>& pred, double sim_seconds)
+  {
+    const int steps = static_cast<int>(sim_seconds / kStep);
+    for (int i = 0; i < steps && ros::ok(); ++i)
+    {
+      if (pred())
+        return true;
+      pump();
+    }
+    return pred();
+  }
+
+  trolley_msgs::TransportGoal goal(double x, double y, double th, const std::string& frame = "map")
+  {
+    trolley_msgs::TransportGoal g;
+    g.goal.header.frame_id = frame;
+    g.goal.pose.position.x = x;
+    g.goal.pose.position.y = y;
+    g.goal.pose.orientation.z = std::sin(0.5 * th);
+    g.goal.pose.orientation.w = std::cos(0.5 * th);
+    return g;
+  }
+
+  /// Sends a goal and waits for it to finish; returns the terminal state.
+  actionlib::SimpleClientGoalState run(const trolley_msgs::TransportGoal& g, double sim_seconds = 20.0)
+  {
+    client_.sendGoal(g, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                     [this](const trolley_msgs::TransportFeedbackConstPtr& f) { feedback_ = *f; ++feedbacks_; });
+    waitFor([this] { return client_.getState().isDone(); }, sim_seconds);
+    return client_.getState();
+  }
+
+  ros::NodeHandle nh_;
+  Client client_;
+  ros::Publisher clock_pub_, state_pub_, goal_pub_;
+  ros::Subscriber path_sub_, map_sub_;
+  ros::Time now_{ 100.0 };
+  trolley_msgs::AssemblyState state_;
+  nav_msgs::Path path_;
+  int paths_{ 0 };
+  bool have_map_{ false };
+  trolley_msgs::TransportFeedback feedback_;
+  int feedbacks_{ 0 };
+};
+
+std::unique_ptr<Harness> h;
+}  // namespace
+
+TEST(PlannerRos, ServerComesUp)
+{
+  ASSERT_TRUE(h->waitFor([] { return h->client_.isServerConnected() && h->have_map_; }, 30.0));
+  // Give the planner a moment (sim time) to receive the latched map as well.
+  h->waitFor([] { return false; }, 0.5);
+}
+
+TEST(PlannerRos, PlansThroughTheActionAndSucceedsAtTheGoal)
+{
+  h->setState(kStartX, kStartY, 0.0, true);
+  h->client_.sendGoal(h->goal(kGoalX, kGoalY, 0.0), Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                      [](const trolley_msgs::TransportFeedbackConstPtr& f) {
+                        h->feedback_ = *f;
+                        ++h->feedbacks_;
+                      });
+  ASSERT_TRUE(h->waitFor(
+      [] {
+        return !h->path_.poses.empty() &&
+               std::hypot(h->path_.poses.back().pose.position.x - kGoalX,
+                          h->path_.poses.back().pose.position.y - kGoalY) < 0.01;
+      },
+      10.0))
+      << "no path to the goal; action state " << h->client_.getState().toString();
+  const nav_msgs::Path path = h->path_;
+  EXPECT_EQ(path.header.frame_id, "map");
+  EXPECT_NEAR(path.poses.front().pose.position.x, kStartX, 1e-3);
+  EXPECT_NEAR(path.poses.front().pose.position.y, kStartY, 1e-3);
+  EXPECT_GT(path.poses.size(), 90u);
+  for (std::size_t k = 1; k < path.poses.size(); ++k)
+  {
+    const auto& a = path.poses[k - 1].pose.position;
+    const auto& b = path.poses[k].pose.position;
+    EXPECT_LE(std::hypot(b.x - a.x, b.y - a.y), 0.26) << k;
+    // Forward motion: displacement within 90 deg of the heading.
+    const double th = tf2::getYaw(path.poses[k - 1].pose.orientation);
+    EXPECT_GT((b.x - a.x) * std::cos(th) + (b.y - a.y) * std::sin(th), -1e-6) << k;
+  }
+  ASSERT_TRUE(h->waitFor([] { return h->feedbacks_ > 0; }, 5.0));
+  EXPECT_GT(h->feedback_.distance_remaining, 20.0);
+  EXPECT_EQ(h->client_.getState(), actionlib::SimpleClientGoalState::ACTIVE);
+
+  // Moving but at the goal: not yet succeeded.
+  h->setState(kGoalX - 0.1, kGoalY, 0.0, true, 0.2);
+  h->waitFor([] { return false; }, 1.0);
+  EXPECT_EQ(h->client_.getState(), actionlib::SimpleClientGoalState::ACTIVE);
+  // Stopped within the tolerance: succeeded.
+  h->setState(kGoalX - 0.1, kGoalY, 0.0, true, 0.0);
+  ASSERT_TRUE(h->waitFor([] { return h->client_.getState().isDone(); }, 5.0));
+  EXPECT_EQ(h->client_.getState(), actionlib::SimpleClientGoalState::SUCCEEDED);
+  EXPECT_EQ(h->client_.getResult()->result_code, Result::SUCCEEDED);
+  EXPECT_GT(h->client_.getResult()->path_length, 22.0);
+}
+
+TEST(PlannerRos, GoalInObstacle)
+{
+  h->setState(kStartX, kStartY, 0.0, true);
+  EXPECT_EQ(h->run(h->goal(6.0, 1.5, 0.0)), actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_EQ(h->client_.getResult()->result_code, Result::GOAL_IN_COLLISION) << h->client_.getResult()->message;
+  EXPECT_FALSE(h->client_.getResult()->message.empty());
+  EXPECT_TRUE(h->waitFor([] { return h->path_.poses.empty(); }, 2.0));
+}
+
+TEST(PlannerRos, GoalOutsideMap)
+{
+  EXPECT_EQ(h->run(h->goal(40.0, 2.2, 0.0)), actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_EQ(h->client_.getResult()->result_code, Result::GOAL_OUTSIDE_MAP) << h->client_.getResult()->message;
+}
+
+TEST(PlannerRos, StartInCollision)
+{
+  h->setState(6.0, 1.5, 0.0, true);
+  h->waitFor([] { return false; }, 0.2);
+  EXPECT_EQ(h->run(h->goal(kGoalX, kGoalY, 0.0)), actionlib::SimpleClientGoalState::ABORTED);
+  const auto r = h->client_.getResult();
+  EXPECT_EQ(r->result_code, Result::START_IN_COLLISION) << r->message;
+  EXPECT_NE(r->message.find("cell"), std::string::npos) << r->message;
+}
+
+TEST(PlannerRos, InvalidGoalFrameAndNoState)
+{
+  h->setState(kStartX, kStartY, 0.0, true);
+  h->waitFor([] { return false; }, 0.2);
+  EXPECT_EQ(h->run(h->goal(kGoalX, kGoalY, 0.0, "follower/odom")), actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_EQ(h->client_.getResult()->result_code, Result::INVALID_GOAL);
+  h->setState(kStartX, kStartY, 0.0, false);
+  h->waitFor([] { return false; }, 0.2);
+  EXPECT_EQ(h->run(h->goal(kGoalX, kGoalY, 0.0)), actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_EQ(h->client_.getResult()->result_code, Result::NO_STATE);
+}
+
+TEST(PlannerRos, GoalTopicIsForwardedToTheAction)
+{
+  h->setState(kStartX, kStartY, 0.0, true);
+  h->waitFor([] { return h->path_.poses.empty(); }, 1.0);
+  ASSERT_TRUE(h->path_.poses.empty());
+  geometry_msgs::PoseStamped g = h->goal(kGoalX, kGoalY, 0.0).goal;
+  h->goal_pub_.publish(g);
+  EXPECT_TRUE(h->waitFor(
+      [] {
+        return !h->path_.poses.empty() && std::fabs(h->path_.poses.back().pose.position.x - kGoalX) < 0.01;
+      },
+      10.0));
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "planner_ros_test");
+  h = std::make_unique<Harness>();
+  const int rc = RUN_ALL_TESTS();
+  h.reset();
+  return rc;
+}

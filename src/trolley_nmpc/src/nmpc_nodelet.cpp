@@ -1,0 +1,431 @@
+/// NmpcNodelet: adapts the core NmpcController to ROS. Parameters (config/nmpc.yaml, private
+/// namespace) and dynamic_reconfigure -> NmpcParams; /trolley/state, /trolley/global_path,
+/// /trolley/behavior, /map -> controller inputs; a timer at `rate` on ROS time runs one cycle and
+/// publishes both robots' cmd_vel, the predicted plans, trolley_msgs/NmpcStatus and diagnostics.
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2/utils.h>
+#include <trolley_common/ros_conversions.h>
+#include <trolley_msgs/AssemblyState.h>
+#include <trolley_msgs/Behavior.h>
+#include <trolley_msgs/NmpcStatus.h>
+#include <trolley_nmpc/NmpcConfig.h>
+
+#include <boost/thread/recursive_mutex.hpp>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "trolley_nmpc/nmpc_controller.h"
+
+namespace trolley_nmpc
+{
+
+/// ROS-side settings that are not part of the core.
+struct NodeSettings
+{
+  double rate{ 30.0 };             ///< control rate [Hz]
+  double state_timeout{ 0.2 };     ///< /trolley/state older than this is stale [s]
+  double behavior_timeout{ 1.0 };  ///< /trolley/behavior older than this (once received) -> hold [s]
+  bool require_behavior{ false };  ///< hold until the first /trolley/behavior arrives
+  std::string frame_id{ "map" };   ///< frame of the state, path and plans
+};
+
+class NmpcNodelet : public nodelet::Nodelet
+{
+public:
+  void onInit() override;
+
+private:
+  NmpcParams loadParams(ros::NodeHandle& pnh) const;
+  void reconfigure(NmpcConfig& config, uint32_t level);
+  void stateCallback(const trolley_msgs::AssemblyState::ConstPtr& msg);
+  void pathCallback(const nav_msgs::Path::ConstPtr& msg);
+  void behaviorCallback(const trolley_msgs::Behavior::ConstPtr& msg);
+  void mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg);
+  void onTimer(const ros::TimerEvent& event);
+  void publish(const CycleOutput& out, const ros::Time& stamp);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  std::mutex mutex_;
+  NodeSettings settings_;
+  std::unique_ptr<NmpcController> controller_;
+  trolley_msgs::AssemblyState::ConstPtr state_;
+  ros::Time state_received_;
+  trolley_msgs::Behavior::ConstPtr behavior_;
+  CycleOutput last_;
+  std::string last_problem_;
+
+  ros::Subscriber state_sub_, path_sub_, behavior_sub_, map_sub_;
+  ros::Publisher leader_cmd_pub_, follower_cmd_pub_, leader_plan_pub_, follower_plan_pub_, status_pub_;
+  ros::Timer timer_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<NmpcConfig>> reconfigure_server_;
+};
+
+NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
+{
+  NmpcParams p;
+  pnh.param("horizon", p.horizon, p.horizon);
+  pnh.param("dt", p.dt, p.dt);
+  p.control_period = 1.0 / settings_.rate;
+  pnh.param("v_max_leader", p.v_max_leader, p.v_max_leader);
+  pnh.param("v_max_follower", p.v_max_follower, p.v_max_follower);
+  pnh.param("w_max_leader", p.w_max_leader, p.w_max_leader);
+  pnh.param("w_max_follower", p.w_max_follower, p.w_max_follower);
+  pnh.param("a_max_leader", p.a_max_leader, p.a_max_leader);
+  pnh.param("a_max_follower", p.a_max_follower, p.a_max_follower);
+  pnh.param("alpha_max_leader", p.alpha_max_leader, p.alpha_max_leader);
+  pnh.param("alpha_max_follower", p.alpha_max_follower, p.alpha_max_follower);
+  pnh.param("p_leader", p.p_leader, p.p_leader);
+  pnh.param("p_follower", p.p_follower, p.p_follower);
+  pnh.param("q_leader", p.q_leader, p.q_leader);
+  pnh.param("q_follower", p.q_follower, p.q_follower);
+  pnh.param("lambda_r", p.lambda_r, p.lambda_r);
+  pnh.param("lambda_phi", p.lambda_phi, p.lambda_phi);
+  pnh.param("r_v", p.r_v, p.r_v);
+  pnh.param("r_w", p.r_w, p.r_w);
+  pnh.param("w_eps", p.w_eps, p.w_eps);
+  pnh.param("w_workspace", p.w_workspace, p.w_workspace);
+  pnh.param("reference_accel", p.reference_accel, p.reference_accel);
+  pnh.param("speed_margin", p.speed_margin, p.speed_margin);
+  pnh.param("goal_tolerance", p.goal_tolerance, p.goal_tolerance);
+  pnh.param("projection_window", p.projection_window, p.projection_window);
+  pnh.param("workspace_enabled", p.workspace_enabled, p.workspace_enabled);
+  pnh.param("corridor_search", p.corridor_search, p.corridor_search);
+  pnh.param("clearance_margin", p.clearance_margin, p.clearance_margin);
+  pnh.param("max_consecutive_failures", p.max_consecutive_failures, p.max_consecutive_failures);
+  pnh.param("max_stretch", p.max_stretch, p.max_stretch);
+  pnh.param("tol", p.tol, p.tol);
+  pnh.param("acceptable_tol", p.acceptable_tol, p.acceptable_tol);
+  pnh.param("max_iter", p.max_iter, p.max_iter);
+  pnh.param("max_cpu_time", p.max_cpu_time, p.max_cpu_time);
+  pnh.param("mu_strategy", p.mu_strategy, p.mu_strategy);
+  pnh.param("warm_start", p.warm_start, p.warm_start);
+  pnh.param("warm_start_mu_init", p.warm_start_mu_init, p.warm_start_mu_init);
+  return p;
+}
+
+void NmpcNodelet::onInit()
+{
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  pnh.param("rate", settings_.rate, settings_.rate);
+  pnh.param("state_timeout", settings_.state_timeout, settings_.state_timeout);
+  pnh.param("behavior_timeout", settings_.behavior_timeout, settings_.behavior_timeout);
+  pnh.param("require_behavior", settings_.require_behavior, settings_.require_behavior);
+  pnh.param("frame_id", settings_.frame_id, settings_.frame_id);
+  try
+  {
+    if (!(settings_.rate > 0.0) || !(settings_.state_timeout > 0.0) || !(settings_.behavior_timeout > 0.0))
+      throw std::invalid_argument("nmpc parameters 'rate', 'state_timeout' and 'behavior_timeout' must be > 0");
+    controller_ = std::make_unique<NmpcController>(loadParams(pnh), trolley::loadAssembly());
+  }
+  catch (const std::exception& e)
+  {
+    NODELET_FATAL("trolley_nmpc: invalid configuration, NMPC not started: %s", e.what());
+    return;
+  }
+  NODELET_INFO("trolley_nmpc: l = %.4f m, T = %d, dt = %.3f s, rate %.1f Hz", controller_->stackLength(),
+               controller_->params().horizon, controller_->params().dt, settings_.rate);
+
+  leader_cmd_pub_ = nh.advertise<geometry_msgs::Twist>("leader/cmd_vel", 1);
+  follower_cmd_pub_ = nh.advertise<geometry_msgs::Twist>("follower/cmd_vel", 1);
+  leader_plan_pub_ = nh.advertise<nav_msgs::Path>("trolley/nmpc/leader_plan", 1);
+  follower_plan_pub_ = nh.advertise<nav_msgs::Path>("trolley/nmpc/follower_plan", 1);
+  status_pub_ = nh.advertise<trolley_msgs::NmpcStatus>("trolley/nmpc/status", 10);
+
+  updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
+  updater_->setHardwareID("trolley_nmpc");
+  updater_->add("NMPC", this, &NmpcNodelet::diagnose);
+
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<NmpcConfig>>(reconfigure_mutex_, pnh);
+  reconfigure_server_->setCallback(
+      [this](NmpcConfig& config, uint32_t level) { reconfigure(config, level); });
+
+  state_sub_ = nh.subscribe("trolley/state", 5, &NmpcNodelet::stateCallback, this);
+  path_sub_ = nh.subscribe("trolley/global_path", 1, &NmpcNodelet::pathCallback, this);
+  behavior_sub_ = nh.subscribe("trolley/behavior", 5, &NmpcNodelet::behaviorCallback, this);
+  map_sub_ = nh.subscribe("map", 1, &NmpcNodelet::mapCallback, this);
+  timer_ = nh.createTimer(ros::Duration(1.0 / settings_.rate), &NmpcNodelet::onTimer, this);
+}
+
+void NmpcNodelet::reconfigure(NmpcConfig& config, uint32_t /*level*/)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!controller_)
+    return;
+  NmpcParams p = controller_->params();
+  p.v_max_leader = config.v_max_leader;
+  p.v_max_follower = config.v_max_follower;
+  p.w_max_leader = config.w_max_leader;
+  p.w_max_follower = config.w_max_follower;
+  p.a_max_leader = config.a_max_leader;
+  p.a_max_follower = config.a_max_follower;
+  p.alpha_max_leader = config.alpha_max_leader;
+  p.alpha_max_follower = config.alpha_max_follower;
+  p.p_leader = config.p_leader;
+  p.p_follower = config.p_follower;
+  p.q_leader = config.q_leader;
+  p.q_follower = config.q_follower;
+  p.lambda_r = config.lambda_r;
+  p.lambda_phi = config.lambda_phi;
+  p.r_v = config.r_v;
+  p.r_w = config.r_w;
+  p.w_eps = config.w_eps;
+  p.w_workspace = config.w_workspace;
+  p.reference_accel = config.reference_accel;
+  p.speed_margin = config.speed_margin;
+  p.goal_tolerance = config.goal_tolerance;
+  p.workspace_enabled = config.workspace_enabled;
+  p.clearance_margin = config.clearance_margin;
+  p.max_iter = config.max_iter;
+  p.max_cpu_time = config.max_cpu_time;
+  p.max_consecutive_failures = config.max_consecutive_failures;
+  try
+  {
+    controller_->setParams(p);  // validates first; keeps the old parameters on error
+  }
+  catch (const std::invalid_argument& e)
+  {
+    NODELET_ERROR("trolley_nmpc: reconfigure rejected: %s", e.what());
+    const NmpcParams& q = controller_->params();
+    config.v_max_leader = q.v_max_leader;
+    config.v_max_follower = q.v_max_follower;
+    config.w_max_leader = q.w_max_leader;
+    config.w_max_follower = q.w_max_follower;
+    config.a_max_leader = q.a_max_leader;
+    config.a_max_follower = q.a_max_follower;
+    config.alpha_max_leader = q.alpha_max_leader;
+    config.alpha_max_follower = q.alpha_max_follower;
+    config.p_leader = q.p_leader;
+    config.p_follower = q.p_follower;
+    config.q_leader = q.q_leader;
+    config.q_follower = q.q_follower;
+    config.lambda_r = q.lambda_r;
+    config.lambda_phi = q.lambda_phi;
+    config.r_v = q.r_v;
+    config.r_w = q.r_w;
+    config.w_eps = q.w_eps;
+    config.w_workspace = q.w_workspace;
+    config.reference_accel = q.reference_accel;
+    config.speed_margin = q.speed_margin;
+    config.goal_tolerance = q.goal_tolerance;
+    config.workspace_enabled = q.workspace_enabled;
+    config.clearance_margin = q.clearance_margin;
+    config.max_iter = q.max_iter;
+    config.max_cpu_time = q.max_cpu_time;
+    config.max_consecutive_failures = q.max_consecutive_failures;
+  }
+}
+
+void NmpcNodelet::stateCallback(const trolley_msgs::AssemblyState::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  state_ = msg;
+  state_received_ = ros::Time::now();
+}
+
+void NmpcNodelet::pathCallback(const nav_msgs::Path::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!controller_)
+    return;
+  if (!msg->poses.empty() && !msg->header.frame_id.empty() && msg->header.frame_id != settings_.frame_id)
+  {
+    NODELET_ERROR("trolley_nmpc: path in frame '%s' ignored (expected '%s')", msg->header.frame_id.c_str(),
+                  settings_.frame_id.c_str());
+    return;
+  }
+  std::vector<Pose2> waypoints;
+  waypoints.reserve(msg->poses.size());
+  for (const geometry_msgs::PoseStamped& p : msg->poses)
+  {
+    const geometry_msgs::Quaternion& q = p.pose.orientation;
+    const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    const double yaw = norm > 1e-9 && std::isfinite(norm) ? tf2::getYaw(p.pose.orientation) : std::nan("");
+    waypoints.push_back({ p.pose.position.x, p.pose.position.y, yaw });
+  }
+  try
+  {
+    controller_->setPath(waypoints);
+    NODELET_INFO("trolley_nmpc: new path with %zu poses, %.2f m", waypoints.size(), controller_->path().length());
+  }
+  catch (const std::invalid_argument& e)
+  {
+    NODELET_ERROR("trolley_nmpc: path rejected (%s); keeping the previous one", e.what());
+  }
+}
+
+void NmpcNodelet::behaviorCallback(const trolley_msgs::Behavior::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  behavior_ = msg;
+}
+
+void NmpcNodelet::mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!controller_)
+    return;
+  if (msg->info.width == 0 || msg->info.height == 0 || msg->data.size() != msg->info.width * msg->info.height ||
+      !(msg->info.resolution > 0.0f))
+  {
+    NODELET_ERROR("trolley_nmpc: malformed /map (%ux%u, %zu cells) ignored; workspace corridor disabled",
+                  msg->info.width, msg->info.height, msg->data.size());
+    controller_->setMap(trolley::Grid{});
+    return;
+  }
+  controller_->setMap(trolley::fromMsg(*msg));
+}
+
+void NmpcNodelet::onTimer(const ros::TimerEvent& /*event*/)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!controller_)
+    return;
+  const ros::Time now = ros::Time::now();
+  std::string problem;
+  if (!controller_->hasPath())
+    problem = "no path";
+  else if (!state_)
+    problem = "no /trolley/state received";
+  else
+  {
+    const ros::Time stamp = state_->header.stamp.isZero() ? state_received_ : state_->header.stamp;
+    const double age = (now - stamp).toSec();
+    if (!state_->valid)
+      problem = "state invalid: " + state_->status;
+    else if (age > settings_.state_timeout || age < -settings_.state_timeout)
+      problem = "state stale (" + std::to_string(age) + " s old)";
+  }
+  if (!problem.empty())
+  {
+    // Zero commands; the next valid cycle ramps up from rest.
+    NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s -> zero commands", problem.c_str());
+    controller_->resetCommand();
+    CycleOutput out;
+    out.message = problem;
+    out.stopping = true;
+    publish(out, now);
+    last_problem_ = problem;
+    return;
+  }
+  BehaviorRequest request;
+  if (behavior_)
+  {
+    const double age = (now - behavior_->header.stamp).toSec();
+    request.speed_scale = behavior_->speed_scale;
+    request.hold = behavior_->hold;
+    if (!behavior_->header.stamp.isZero() && age > settings_.behavior_timeout)
+    {
+      NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: /trolley/behavior stale (%.1f s) -> coordinated stop", age);
+      request.hold = true;
+    }
+  }
+  else if (settings_.require_behavior)
+  {
+    NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: waiting for /trolley/behavior -> holding");
+    request.hold = true;
+  }
+  const State x{ state_->leader.x, state_->leader.y, state_->leader.theta,
+                 state_->follower.x, state_->follower.y, state_->follower.theta };
+  const CycleOutput out = controller_->step(x, request);
+  if (!out.message.empty() && out.message != "hold requested" && out.message != "at goal")
+    NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s", out.message.c_str());
+  publish(out, state_->header.stamp.isZero() ? now : state_->header.stamp);
+  last_problem_.clear();
+}
+
+void NmpcNodelet::publish(const CycleOutput& out, const ros::Time& stamp)
+{
+  geometry_msgs::Twist leader, follower;
+  leader.linear.x = out.command[0];
+  leader.angular.z = out.command[1];
+  follower.linear.x = out.command[2];
+  follower.angular.z = out.command[3];
+  leader_cmd_pub_.publish(leader);
+  follower_cmd_pub_.publish(follower);
+
+  nav_msgs::Path lp, fp;
+  lp.header.stamp = fp.header.stamp = stamp;
+  lp.header.frame_id = fp.header.frame_id = settings_.frame_id;
+  for (const State& s : out.plan)
+  {
+    geometry_msgs::PoseStamped ps;
+    ps.header = lp.header;
+    tf2::Quaternion q;
+    ps.pose.position.x = s[0];
+    ps.pose.position.y = s[1];
+    q.setRPY(0.0, 0.0, s[2]);
+    ps.pose.orientation = tf2::toMsg(q);
+    lp.poses.push_back(ps);
+    ps.pose.position.x = s[3];
+    ps.pose.position.y = s[4];
+    q.setRPY(0.0, 0.0, s[5]);
+    ps.pose.orientation = tf2::toMsg(q);
+    fp.poses.push_back(ps);
+  }
+  leader_plan_pub_.publish(lp);
+  follower_plan_pub_.publish(fp);
+
+  trolley_msgs::NmpcStatus st;
+  st.header.stamp = stamp;
+  st.header.frame_id = settings_.frame_id;
+  st.solve_ms = out.solve_ms;
+  st.iterations = out.iterations;
+  st.ipopt_status = out.ipopt_status;
+  st.ipopt_status_text = out.ipopt_status_text;
+  st.cost = out.cost;
+  st.max_slack = out.max_slack;
+  st.fallback = out.fallback;
+  st.consecutive_failures = static_cast<uint32_t>(std::max(0, out.consecutive_failures));
+  st.stopping = out.stopping;
+  st.tracking_error = std::isfinite(out.tracking_error) ? out.tracking_error : -1.0;
+  st.e_p = std::isfinite(out.e_p) ? out.e_p : 0.0;
+  st.speed_scale = out.speed_scale;
+  st.message = out.message;
+  status_pub_.publish(st);
+  last_ = out;
+  last_.plan.clear();
+  updater_->update();
+}
+
+void NmpcNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
+{
+  // Called from updater_->update() inside publish(), i.e. with mutex_ held.
+  const CycleOutput& o = last_;
+  if (!controller_)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "not configured");
+  else if (o.consecutive_failures >= controller_->params().max_consecutive_failures)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, o.message);
+  else if (o.fallback || (!o.message.empty() && o.message != "at goal" && o.message != "hold requested"))
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, o.message);
+  else
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, o.at_goal ? "at goal" : (o.stopping ? "holding" : "tracking"));
+  stat.add("solve_ms", o.solve_ms);
+  stat.add("iterations", o.iterations);
+  stat.add("ipopt_status", o.ipopt_status_text);
+  stat.add("cost", o.cost);
+  stat.add("max_slack", o.max_slack);
+  stat.add("fallback", o.fallback);
+  stat.add("consecutive_failures", o.consecutive_failures);
+  stat.add("tracking_error", o.tracking_error);
+  stat.add("e_p", o.e_p);
+  stat.add("speed_scale", o.speed_scale);
+}
+
+}  // namespace trolley_nmpc
+
+PLUGINLIB_EXPORT_CLASS(trolley_nmpc::NmpcNodelet, nodelet::Nodelet)

@@ -1,0 +1,215 @@
+// rostest: the NMPC nodelet in closed loop with a unicycle plant on sim time.
+#include <geometry_msgs/Twist.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <trolley_msgs/AssemblyState.h>
+#include <trolley_msgs/NmpcStatus.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "trolley_nmpc/closed_loop.h"
+
+using trolley_nmpc::Input;
+using trolley_nmpc::State;
+
+namespace
+{
+constexpr double kTick = 0.01;             // sim-time step of the plant [s]
+constexpr double kVMaxLeader = 0.6;        // config/nmpc.yaml [m/s]
+constexpr double kVMaxFollower = 0.7;      // [m/s]
+constexpr double kAMax = 0.6;              // [m/s^2]
+constexpr double kRate = 30.0;             // [Hz]
+constexpr double kBoundTolerance = 1e-6;
+constexpr double kMaxTrackingError = 0.05; // [m]
+constexpr double kWallWait = 2.0;          // wall-clock timeout waiting for one cycle's output [s]
+
+class Harness
+{
+public:
+  Harness()
+  {
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    state_pub_ = nh_.advertise<trolley_msgs::AssemblyState>("/trolley/state", 10);
+    leader_sub_ = nh_.subscribe("/leader/cmd_vel", 10, &Harness::leader, this);
+    follower_sub_ = nh_.subscribe("/follower/cmd_vel", 10, &Harness::follower, this);
+    status_sub_ = nh_.subscribe("/trolley/nmpc/status", 10, &Harness::status, this);
+    path_sub_ = nh_.subscribe("/trolley/global_path", 1, &Harness::path, this);
+  }
+
+  /// Waits (wall clock, bounded) until the nodelet is connected and the path has arrived.
+  bool waitReady()
+  {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(20.0);
+    while (ros::WallTime::now() < end)
+    {
+      publishClock();
+      ros::spinOnce();
+      if (path_received_ && state_pub_.getNumSubscribers() > 0 && leader_sub_.getNumPublishers() > 0 &&
+          status_sub_.getNumPublishers() > 0)
+        return true;
+      ros::WallDuration(0.01).sleep();
+    }
+    return false;
+  }
+
+  /// Advances sim time by one tick; publishes the state (when `publish_state`) and, whenever a
+  /// controller period elapses, waits for that cycle's status so the loop runs in lock step.
+  void tick(bool publish_state)
+  {
+    x_ = trolley_nmpc::integrateUnicycles(x_, cmd_, kTick);
+    t_ += kTick;
+    publishClock();
+    if (publish_state)
+      publishState();
+    const long period = static_cast<long>(std::floor(t_ * kRate + 1e-9));
+    if (period != last_period_)
+    {
+      last_period_ = period;
+      const int before = statuses_;
+      const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(kWallWait);
+      while (statuses_ == before && ros::WallTime::now() < end)
+      {
+        ros::spinOnce();
+        ros::WallDuration(0.0005).sleep();
+      }
+      // Let the twists of that cycle arrive as well.
+      for (int i = 0; i < 5; ++i)
+      {
+        ros::spinOnce();
+        ros::WallDuration(0.0005).sleep();
+      }
+    }
+    else
+      ros::spinOnce();
+  }
+
+  void publishClock()
+  {
+    rosgraph_msgs::Clock c;
+    c.clock = ros::Time(1.0 + t_);
+    clock_pub_.publish(c);
+  }
+
+  void publishState()
+  {
+    trolley_msgs::AssemblyState s;
+    s.header.stamp = ros::Time(1.0 + t_);
+    s.header.frame_id = "map";
+    s.leader.x = x_[0];
+    s.leader.y = x_[1];
+    s.leader.theta = x_[2];
+    s.follower.x = x_[3];
+    s.follower.y = x_[4];
+    s.follower.theta = x_[5];
+    s.reference.x = 0.5 * (x_[0] + x_[3]);
+    s.reference.y = 0.5 * (x_[1] + x_[4]);
+    s.reference.theta = std::atan2(x_[1] - x_[4], x_[0] - x_[3]);
+    s.v_leader = cmd_[0];
+    s.omega_leader = cmd_[1];
+    s.v_follower = cmd_[2];
+    s.omega_follower = cmd_[3];
+    s.l = 1.5929;
+    s.r = std::hypot(x_[0] - x_[3], x_[1] - x_[4]);
+    s.e_p = s.r - s.l;
+    s.valid = true;
+    state_pub_.publish(s);
+  }
+
+  void leader(const geometry_msgs::Twist::ConstPtr& m)
+  {
+    checkCommand(m->linear.x, cmd_[0], kVMaxLeader);
+    cmd_[0] = m->linear.x;
+    cmd_[1] = m->angular.z;
+    ++commands_;
+  }
+  void follower(const geometry_msgs::Twist::ConstPtr& m)
+  {
+    checkCommand(m->linear.x, cmd_[2], kVMaxFollower);
+    cmd_[2] = m->linear.x;
+    cmd_[3] = m->angular.z;
+  }
+  void checkCommand(double v, double previous, double vmax)
+  {
+    if (!std::isfinite(v) || std::abs(v) > vmax + kBoundTolerance ||
+        (expect_smooth_ && std::abs(v - previous) > kAMax / kRate + kBoundTolerance))
+      ++violations_;
+  }
+  void status(const trolley_msgs::NmpcStatus::ConstPtr& m)
+  {
+    ++statuses_;
+    last_status_ = *m;
+    if (m->fallback)
+      ++fallbacks_;
+  }
+  void path(const nav_msgs::Path::ConstPtr& m)
+  {
+    path_received_ = !m->poses.empty();
+    std::vector<trolley_nmpc::Pose2> wp;
+    for (const auto& p : m->poses)
+      wp.push_back({ p.pose.position.x, p.pose.position.y,
+                     2.0 * std::atan2(p.pose.orientation.z, p.pose.orientation.w) });
+    reference_ = trolley_nmpc::ReferencePath(wp);
+  }
+
+  ros::NodeHandle nh_;
+  ros::Publisher clock_pub_, state_pub_;
+  ros::Subscriber leader_sub_, follower_sub_, status_sub_, path_sub_;
+  State x_{};
+  Input cmd_{};
+  double t_{ 0.0 };
+  long last_period_{ -1 };
+  int statuses_{ 0 }, commands_{ 0 }, violations_{ 0 }, fallbacks_{ 0 };
+  bool expect_smooth_{ true };
+  bool path_received_{ false };
+  trolley_msgs::NmpcStatus last_status_;
+  trolley_nmpc::ReferencePath reference_;
+};
+}  // namespace
+
+TEST(NmpcNodelet, TracksThePathAndStopsOnStaleState)
+{
+  Harness h;
+  ASSERT_TRUE(h.waitReady()) << "nodelet or path publisher not up";
+  const trolley_nmpc::Pose2 start = h.reference_.waypoints().front();
+  h.x_ = trolley_nmpc::assemblyAt(start, 1.5929);
+
+  // 1) No state yet: zero commands and a status saying why.
+  for (int i = 0; i < 30; ++i)
+    h.tick(false);
+  EXPECT_GT(h.statuses_, 5);
+  EXPECT_EQ(h.cmd_, Input{});
+  EXPECT_NE(h.last_status_.message.find("state"), std::string::npos) << h.last_status_.message;
+
+  // 2) Valid state on sim time: 6 s of tracking, commands within bounds, progress along the path.
+  double max_error = 0.0;
+  for (int i = 0; i < 600; ++i)
+  {
+    h.tick(true);
+    max_error = std::max(max_error, h.reference_.distance(0.5 * (h.x_[0] + h.x_[3]), 0.5 * (h.x_[1] + h.x_[4])));
+  }
+  EXPECT_EQ(h.violations_, 0);
+  EXPECT_EQ(h.fallbacks_, 0);
+  const double progress = h.reference_.project(0.5 * (h.x_[0] + h.x_[3]), 0.5 * (h.x_[1] + h.x_[4]));
+  EXPECT_GT(progress, 2.5) << "reference point only reached s = " << progress;
+  EXPECT_LT(max_error, kMaxTrackingError);
+  EXPECT_LT(std::abs(h.last_status_.e_p), 0.01);
+  EXPECT_GT(std::abs(h.cmd_[0]), 0.2);
+
+  // 3) State stops (stale after state_timeout = 0.2 s): zero commands within 0.3 s.
+  h.expect_smooth_ = false;  // the stale-state reaction is an immediate zero
+  for (int i = 0; i < 30; ++i)
+    h.tick(false);
+  EXPECT_EQ(h.cmd_, Input{});
+  EXPECT_NE(h.last_status_.message.find("stale"), std::string::npos) << h.last_status_.message;
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "nmpc_nodelet_test");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
