@@ -21,7 +21,6 @@
   <arg name="record" default="false" doc="record a rosbag into output_dir/run.bag"/>
   <arg name="output_dir" default=""/>
   <arg name="goal_tolerance" default="0.3" doc="[m] around the scenario's goal"/>
-  <arg name="base_port" default="15600" doc="UDP ports of the simulated CAN gateways (leader base_port, follower base_port+2)"/>
 
   <param name="/use_sim_time" value="true"/>
   <include file="$(dirname)/include/assembly.launch">
@@ -52,24 +51,20 @@
     <include file="$(dirname)/include/drive_emulator.launch">
       <arg name="robot" value="leader"/>
       <arg name="manager" value="/leader/manager"/>
-      <arg name="port" value="$(arg base_port)"/>
     </include>
     <include file="$(dirname)/include/drive_emulator.launch">
       <arg name="robot" value="follower"/>
       <arg name="manager" value="/follower/manager"/>
-      <arg name="port" value="$(eval int(base_port) + 2)"/>
     </include>
     <include file="$(dirname)/include/base_driver.launch">
       <arg name="robot" value="leader"/>
       <arg name="manager" value="/leader/manager"/>
       <arg name="transport" value="udp"/>
-      <arg name="port" value="$(arg base_port)"/>
     </include>
     <include file="$(dirname)/include/base_driver.launch">
       <arg name="robot" value="follower"/>
       <arg name="manager" value="/follower/manager"/>
       <arg name="transport" value="udp"/>
-      <arg name="port" value="$(eval int(base_port) + 2)"/>
     </include>
   </group>
 
@@ -90,10 +85,10 @@
   </include>
   <include file="$(dirname)/include/nmpc.launch">
     <arg name="manager" value="/leader/manager"/>
-    <arg name="leader_v_max" value="$(arg leader_v_max)"/>
-    <arg name="follower_v_max" value="$(arg follower_v_max)"/>
     <arg name="tracking_path" value="$(arg tracking_path)"/>
   </include>
+  <param name="/nmpc/v_max_leader" value="$(arg leader_v_max)"/>
+  <param name="/nmpc/v_max_follower" value="$(arg follower_v_max)"/>
 
   <include if="$(arg rviz)" file="$(dirname)/rviz.launch"/>
 

@@ -122,6 +122,7 @@ std::unique_ptr<Harness> h;
 
 TEST(PlannerRos, ServerComesUp)
 {
+  std::fprintf(stderr, "ros::ok %d shutting down %d\n", ros::ok() ? 1 : 0, ros::isShuttingDown() ? 1 : 0);
   ASSERT_TRUE(h->waitFor([] { return h->client_.isServerConnected() && h->have_map_; }, 30.0));
   // Give the planner a moment (sim time) to receive the latched map as well.
   h->waitFor([] { return false; }, 0.5);

@@ -1,0 +1,33 @@
+<!-- The follower robot (real hardware): its chassis driver, its robot description and the
+     reflective-marker extractor on its LiDAR (/follower/lidar/points -> /trolley/marker), in one
+     nodelet manager. Set ROS_MASTER_URI to the leader's master first (see README).
+     Example: roslaunch launch/follower.launch trolleys:=5 can_interface:=can0 -->
+<launch>
+  <arg name="trolleys" default="5" doc="number of nested trolleys N (same as the leader's)"/>
+  <arg name="transport" default="socketcan" doc="socketcan | udp (Ethernet-CAN gateway)"/>
+  <arg name="can_interface" default="can0"/>
+  <arg name="gateway_host" default="192.168.1.11" doc="udp: the gateway's address"/>
+  <arg name="driver_config" default="$(dirname)/../config/base_driver.yaml" doc="node ids, counts, gear, polarity"/>
+  <arg name="load_assembly" default="false" doc="true: also load config/assembly.yaml (normally the leader does)"/>
+
+  <include if="$(arg load_assembly)" file="$(dirname)/include/assembly.launch">
+    <arg name="trolleys" value="$(arg trolleys)"/>
+  </include>
+  <node pkg="nodelet" type="nodelet" name="manager" ns="follower" args="manager" output="screen">
+    <param name="num_worker_threads" value="4"/>
+  </node>
+  <include file="$(dirname)/include/base_driver.launch">
+    <arg name="robot" value="follower"/>
+    <arg name="manager" value="/follower/manager"/>
+    <arg name="transport" value="$(arg transport)"/>
+    <arg name="can_interface" value="$(arg can_interface)"/>
+    <arg name="gateway_host" value="$(arg gateway_host)"/>
+    <arg name="config" value="$(arg driver_config)"/>
+  </include>
+  <include file="$(dirname)/include/description.launch">
+    <arg name="leader" value="false"/>
+  </include>
+  <include file="$(dirname)/include/marker.launch">
+    <arg name="manager" value="/follower/manager"/>
+  </include>
+</launch>

@@ -1,0 +1,61 @@
+<!-- The leader robot (real hardware). Runs the ROS master's side of the system, as in the paper:
+     the leader's chassis driver, the map, the robot description, and the centralized components
+     (EKF, obstacle detector, behavior selector, Hybrid A* planner, NMPC) in one nodelet manager.
+     Localization (/leader/localization/pose, /follower/localization/pose in `map`) and the Ouster
+     driver (/leader/lidar/points, frame leader/lidar) come from the robot's own stack.
+     Example: roslaunch launch/leader.launch trolleys:=5 map:=narrow_space can_interface:=can0 -->
+<launch>
+  <arg name="trolleys" default="5" doc="number of nested trolleys N"/>
+  <arg name="map" default="narrow_space" doc="maps/<map>.yaml"/>
+  <arg name="map_file" default="$(dirname)/../maps/$(arg map).yaml" doc="any map_server YAML"/>
+  <arg name="transport" default="socketcan" doc="socketcan | udp (Ethernet-CAN gateway)"/>
+  <arg name="can_interface" default="can0"/>
+  <arg name="gateway_host" default="192.168.1.10" doc="udp: the gateway's address"/>
+  <arg name="driver_config" default="$(dirname)/../config/base_driver.yaml" doc="node ids, counts, gear, polarity"/>
+  <arg name="planners" default="true" doc="run the centralized planners here (false: on another computer)"/>
+  <arg name="leader_v_max" default="0.6" doc="[m/s]"/>
+  <arg name="follower_v_max" default="0.7" doc="[m/s]"/>
+
+  <include file="$(dirname)/include/assembly.launch">
+    <arg name="trolleys" value="$(arg trolleys)"/>
+  </include>
+  <node pkg="nodelet" type="nodelet" name="manager" ns="leader" args="manager" output="screen">
+    <param name="num_worker_threads" value="8"/>
+  </node>
+
+  <include file="$(dirname)/include/base_driver.launch">
+    <arg name="robot" value="leader"/>
+    <arg name="manager" value="/leader/manager"/>
+    <arg name="transport" value="$(arg transport)"/>
+    <arg name="can_interface" value="$(arg can_interface)"/>
+    <arg name="gateway_host" value="$(arg gateway_host)"/>
+    <arg name="config" value="$(arg driver_config)"/>
+  </include>
+  <include file="$(dirname)/include/description.launch">
+    <arg name="follower" value="false"/>
+  </include>
+
+  <group if="$(arg planners)">
+    <include file="$(dirname)/include/map_server.launch">
+      <arg name="manager" value="/leader/manager"/>
+      <arg name="map_file" value="$(arg map_file)"/>
+    </include>
+    <include file="$(dirname)/include/ekf.launch">
+      <arg name="manager" value="/leader/manager"/>
+    </include>
+    <include file="$(dirname)/include/obstacles.launch">
+      <arg name="manager" value="/leader/manager"/>
+    </include>
+    <include file="$(dirname)/include/fsa.launch">
+      <arg name="manager" value="/leader/manager"/>
+    </include>
+    <include file="$(dirname)/include/planner.launch">
+      <arg name="manager" value="/leader/manager"/>
+    </include>
+    <include file="$(dirname)/include/nmpc.launch">
+      <arg name="manager" value="/leader/manager"/>
+    </include>
+    <param name="/nmpc/v_max_leader" value="$(arg leader_v_max)"/>
+    <param name="/nmpc/v_max_follower" value="$(arg follower_v_max)"/>
+  </group>
+</launch>
