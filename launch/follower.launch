@@ -8,7 +8,7 @@
   <arg name="can_interface" default="can0"/>
   <arg name="gateway_host" default="192.168.1.11" doc="udp: the gateway's address"/>
   <arg name="driver_config" default="$(dirname)/../config/base_driver.yaml" doc="node ids, counts, gear, polarity"/>
-  <arg name="load_assembly" default="false" doc="true: also load config/assembly.yaml (normally the leader does)"/>
+  <arg name="load_assembly" default="true" doc="load config/assembly.yaml here too (same file and trolleys as the leader), so the driver has the wheel geometry whichever robot starts first"/>
 
   <include if="$(arg load_assembly)" file="$(dirname)/include/assembly.launch">
     <arg name="trolleys" value="$(arg trolleys)"/>
