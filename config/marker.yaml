@@ -38,7 +38,7 @@ height_tolerance: 0.06     # the cluster's z range may exceed [z_min, z_max] by 
 min_width_ratio: 0.6       # silhouette width >= ratio * 2 radius (thin poles, heavy occlusion) [-]
 min_width_ratio_occluded: 0.3  # the same when an edge is hidden by a closer object (needs a prediction) [-]
 width_tolerance: 0.04      # silhouette width <= 2 radius + this (vests, pillars, signs) [m]
-radius_tolerance: 0.02     # |free-fit radius - radius| accepted (up to 2x when the fit is uncertain) [m]
+radius_tolerance: 0.02     # |free-fit radius - radius| accepted (up to 3x when the fit is uncertain) [m]
 radius_sigmas: 3.0         # ... widened to this many standard deviations of the fitted radius [-]
 max_residual_rms: 0.06     # RMS range residual of the fixed-radius fit [m]
 

@@ -17,8 +17,8 @@ v_max_leader: 0.6          # |v^L| <= [m/s]
 v_max_follower: 0.7        # |v^F| <= [m/s]
 w_max_leader: 1.5          # |omega^L| <= [rad/s]
 w_max_follower: 1.5        # |omega^F| <= [rad/s]
-a_max_leader: 0.6          # |v_{k+1} - v_k| <= a_max dt (first step: a_max / rate from the last command) [m/s^2]
-a_max_follower: 0.6        # [m/s^2]
+a_max_leader: 0.8          # |v_{k+1} - v_k| <= a_max dt (first step: a_max / rate from the last command) [m/s^2]
+a_max_follower: 0.8        # [m/s^2]
 alpha_max_leader: 2.0      # |omega_{k+1} - omega_k| <= alpha_max dt [rad/s^2]
 alpha_max_follower: 2.0    # [rad/s^2]
 
@@ -35,7 +35,7 @@ w_eps: 10000.0             # w on the distance slack eps_k^2 (|r_k - l| <= eps_k
 w_workspace: 10000.0       # weight on the workspace-corridor slack s_k^2 [1/m^2]
 
 # --- reference generation along the path (dyn, except projection_window) ---
-reference_accel: 0.5       # acceleration / deceleration of the reference speed profile [m/s^2]
+reference_accel: 0.6       # acceleration / deceleration of the reference speed profile [m/s^2]
 speed_margin: 0.97         # reference speed as a fraction of the kinematic limit on the current curvature [-]
 goal_tolerance: 0.05       # reference point this close to the goal (last pose) -> coordinated stop, at goal [m]
 projection_window: 1.0     # the path is searched this far ahead of the last progress [m]
@@ -53,7 +53,8 @@ max_stretch: 0.5           # |r - l| above this: state inconsistent, coordinated
 tol: 1.0e-4                # Ipopt tol [-]
 acceptable_tol: 1.0e-3     # Ipopt acceptable_tol [-]
 max_iter: 50               # Ipopt max_iter (dyn) [-]
-max_cpu_time: 0.02         # wall-clock budget of one solve, enforced in the TNLP callback (dyn) [s]
-mu_strategy: adaptive      # Ipopt mu_strategy: adaptive | monotone
+max_cpu_time: 0.02         # wall-clock budget of a warm-started solve, enforced in the TNLP callback (dyn) [s]
+cold_start_time: 0.1       # budget of a cold-started solve (first solve, after a stop; the assembly is at rest) [s]
+mu_strategy: monotone      # Ipopt mu_strategy: monotone (faster here with warm starts) | adaptive
 warm_start: true           # warm start from the previous solution shifted by 1 / (rate dt) stages
-warm_start_mu_init: 0.001  # Ipopt mu_init of warm-started solves [-]
+warm_start_mu_init: 1.0e-5 # Ipopt mu_init of warm-started solves (cold starts: 0.1) [-]

@@ -5,7 +5,9 @@
 
 map_frame: map
 use_follower: true          # also use /follower/lidar/points (sees the stack's sides and rear)
-follower_max_age: 0.15      # the follower's latest cloud joins a leader frame if this close in time [s]
+pair_tolerance: 0.02        # a leader cloud is processed at once with a follower cloud this close in time;
+                            # otherwise it waits for the follower's next cloud (until the next leader cloud) [s]
+follower_max_age: 0.15      # a waiting leader cloud takes a follower cloud up to this far apart in time [s]
 primary_timeout: 0.5        # no leader cloud for this long: follower clouds are processed alone [s]
 state_timeout: 0.3          # /trolley/state must be this close to the cloud's stamp (else skip) [s]
 tf_tolerance: 0.1           # accept the latest tf map->lidar when this close to the cloud's stamp [s]

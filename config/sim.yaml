@@ -3,19 +3,23 @@
 
 # --- run ---------------------------------------------------------------------------------------
 mode: direct                 # direct: /<robot>/cmd_vel in, /<robot>/odom + tf odom->base_link out
-                             # driver: /<robot>/wheels/command in, /<robot>/wheels/state out
+                             # driver: /<robot>/wheels/command in (drive emulator); both modes
+                             # publish /<robot>/wheels/state (wheel angles and speeds)
 real_time_factor: 1.0        # sim seconds per wall second; 0 = as fast as possible
 start_time: 0.0              # /clock at the scenario start [s]
-dt: 0.01                     # physics step [s] (/clock is published every step)
+dt: 0.01                     # physics step [s]
+clock_rate: 0.0              # /clock messages per sim second; 0 = every step (1 / dt)
 
 # --- output rates [Hz] (0 = off) ----------------------------------------------------------------
 odom_rate: 50.0              # direct mode odometry + tf
-wheel_state_rate: 100.0      # driver mode wheels/state
+wheel_state_rate: 100.0      # /<robot>/wheels/state (both modes)
 ground_truth_rate: 50.0      # /sim/ground_truth and tf map->sim/stack
 pedestrians_rate: 10.0       # /sim/pedestrians
 markers_rate: 10.0           # /sim/markers (only with subscribers)
 transform_tolerance: 0.1     # map->odom is stamped this far ahead, as AMCL does [s]
 publish_map_odom_tf: true    # tf map-><robot>/odom from the localization, as AMCL would
+publish_goal: false          # publish the scenario's goal (latched) on /trolley/goal ...
+goal_delay: 2.0              # ... this long after the start [s] (sim.launch args of the same names)
 
 # --- world --------------------------------------------------------------------------------------
 wall_height: 2.0             # occupied map cells are walls this high [m]

@@ -2,10 +2,12 @@
   <!-- Headless simulator (trolley_sim/SimNodelet): publishes /clock, /sim/ground_truth,
        /sim/pedestrians, /sim/events, /sim/markers, /<robot>/localization/pose,
        /<robot>/lidar/points, tf map-><robot>/odom and, in direct mode, /<robot>/odom with tf
-       odom->base_link from /<robot>/cmd_vel; in driver mode /<robot>/wheels/state from
-       /<robot>/wheels/command. Parameters: config/sim.yaml; the scenario from
-       config/scenarios/<scenario>.yaml (its map from maps/). Set /use_sim_time true and load
-       /trolley/assembly with the scenario's trolley_count (assembly.launch trolleys:=...). -->
+       odom->base_link from /<robot>/cmd_vel; in driver mode it moves the wheels by
+       /<robot>/wheels/command; /<robot>/wheels/state in both modes.
+       Parameters: config/sim.yaml; the scenario from config/scenarios/<scenario>.yaml (its map
+       from maps/). Set /use_sim_time true and load /trolley/assembly with the scenario's
+       trolley_count (assembly.launch trolleys:=...). With publish_goal:=true the scenario's goal
+       is published (latched) on /trolley/goal goal_delay sim seconds after the start. -->
   <arg name="manager" default="trolley_manager"/>
   <arg name="standalone" default="false"/>
   <arg name="config" default="$(dirname)/../../config/sim.yaml"/>
@@ -15,6 +17,8 @@
   <arg name="mode" default="direct" doc="direct (cmd_vel) or driver (wheels/command from the drive emulator)"/>
   <arg name="real_time_factor" default="1.0" doc="0 = as fast as possible"/>
   <arg name="lidar_rings" default="16"/>
+  <arg name="publish_goal" default="false" doc="publish the scenario goal on /trolley/goal"/>
+  <arg name="goal_delay" default="2.0" doc="[s] sim time before the goal is published"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
   <node pkg="nodelet" type="nodelet" name="sim" args="load trolley_sim/SimNodelet $(arg manager)" output="screen">
@@ -24,5 +28,7 @@
     <param name="mode" value="$(arg mode)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="lidar/rings" value="$(arg lidar_rings)"/>
+    <param name="publish_goal" value="$(arg publish_goal)"/>
+    <param name="goal_delay" value="$(arg goal_delay)"/>
   </node>
 </launch>

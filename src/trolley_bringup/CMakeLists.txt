@@ -14,3 +14,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(pytest metrics pytest-metrics.xml
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/unit/test_metrics.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-metrics.xml")
 endif()
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # The paper's experiments end to end (headless, sim time) and rviz under Xvfb.
+  add_rostest(test/tracking.test)
+  add_rostest(test/narrow_space.test)
+  add_rostest(test/populated_hall.test)
+  add_rostest(test/airport.test)
+  add_rostest(test/rviz_screenshot.test)
+endif()

@@ -10,10 +10,12 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib sensor_msgs geometry_msgs tf2_ros tf2_eigen diagnostic_updater
-  trolley_msgs trolley_common)
+  dynamic_reconfigure trolley_msgs trolley_common)
 find_package(Eigen3 REQUIRED)
 # Only the components the core uses: keeps PCL's include/link set (and build time) small.
 find_package(PCL 1.10 REQUIRED COMPONENTS common search kdtree segmentation)
+
+generate_dynamic_reconfigure_options(cfg/MarkerDetect.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -36,7 +38,8 @@ target_link_libraries(trolley_marker_detect_core trolley_marker_detect_synth ${P
 add_library(trolley_marker_detect_nodelet src/marker_detect_nodelet.cpp)
 target_include_directories(trolley_marker_detect_nodelet PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(trolley_marker_detect_nodelet trolley_marker_detect_core ${catkin_LIBRARIES})
-add_dependencies(trolley_marker_detect_nodelet ${catkin_EXPORTED_TARGETS})
+add_dependencies(trolley_marker_detect_nodelet ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+target_include_directories(trolley_marker_detect_nodelet PRIVATE ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 
 add_executable(marker_bench src/marker_bench.cpp)
 target_link_libraries(marker_bench trolley_marker_detect_core)

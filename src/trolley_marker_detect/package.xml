@@ -21,6 +21,7 @@
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
   <depend>diagnostic_updater</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>trolley_msgs</depend>
   <depend>trolley_common</depend>
   <depend>eigen</depend>

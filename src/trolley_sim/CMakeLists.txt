@@ -59,7 +59,10 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${t} trolley_sim_core GTest::gtest_main)
   endforeach()
   target_compile_definitions(test_scenario PRIVATE
-    TROLLEY_SIM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/scenarios")
+    TROLLEY_SIM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/scenarios"
+    TROLLEY_SIM_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")
+  target_include_directories(test_scenario PRIVATE ${TROLLEY_SIM_MAP_LOADER_INCLUDE})
+  target_link_libraries(test_scenario ${TROLLEY_SIM_MAP_LOADER})
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_sim_direct test/sim_direct.test test/sim_direct_check.cpp)
   add_rostest(test/sim_driver.test DEPENDENCIES test_sim_direct)

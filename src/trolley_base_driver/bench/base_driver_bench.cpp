@@ -8,6 +8,9 @@
 #include "trolley_base_driver/base_driver.h"
 #include "trolley_base_driver/can_frame.h"
 #include "trolley_base_driver/drive_emulator.h"
+#include "trolley_base_driver/socket_transports.h"
+
+#include <unistd.h>
 
 using namespace trolley;
 
@@ -63,12 +66,39 @@ int main()
     }
   }
   const double cycle_us = 1e6 * driver_s / cycles;
+
+  // 3. UDP gateway on loopback: one frame out and back (two send + two recv syscalls)
+  const uint16_t port = static_cast<uint16_t>(52000 + (getpid() % 3000) * 2);
+  can::UdpGatewayTransport a("127.0.0.1", port, "127.0.0.1", static_cast<uint16_t>(port + 1));
+  can::UdpGatewayTransport b("127.0.0.1", static_cast<uint16_t>(port + 1), "127.0.0.1", port);
+  std::string err;
+  double udp_us = -1.0;
+  if (a.open(err) && b.open(err))
+  {
+    const int n = 5000;
+    int ok = 0;
+    const auto u0 = clock::now();
+    for (int i = 0; i < n; ++i)
+    {
+      can::Frame f(0x201, { 0x0F, 0, 1, 2, 3, 4 }), g;
+      a.send(f, err);
+      for (int spin = 0; spin < 100000 && b.receive(g, err) != can::RxStatus::kFrame; ++spin)
+      {
+      }
+      b.send(g, err);
+      for (int spin = 0; spin < 100000 && a.receive(g, err) != can::RxStatus::kFrame; ++spin)
+      {
+      }
+      ok += g == f ? 1 : 0;
+    }
+    udp_us = ok == n ? 1e6 * std::chrono::duration<double>(clock::now() - u0).count() / n : -1.0;
+  }
   std::printf("decoded %zu frames in %.3f s; %d driver cycles, %.2f us each; odom distance %.2f m\n", decoded,
               decode_s, cycles, cycle_us, driver.odometry().distance());
   std::printf("{\"benchmark\": \"base_driver_bench\", \"gateway_decode_mframes_per_s\": %.2f, "
               "\"driver_cycle_us\": %.2f, \"driver_cycles\": %d, \"odom_distance_m\": %.2f, "
-              "\"motion_allowed\": %s}\n",
-              decoded / decode_s / 1e6, cycle_us, cycles, driver.odometry().distance(),
+              "\"udp_roundtrip_us\": %.1f, \"motion_allowed\": %s}\n",
+              decoded / decode_s / 1e6, cycle_us, cycles, driver.odometry().distance(), udp_us,
               driver.motionAllowed() ? "true" : "false");
   return 0;
 }

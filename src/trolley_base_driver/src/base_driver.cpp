@@ -168,14 +168,15 @@ std::vector<SdoRequest> DriveChannel::configuration() const
   q.push_back(type);
 
   w(0x1017, 0, 2, static_cast<uint32_t>(std::lround(bp_.heartbeat_period * 1000.0)), "heartbeat producer time");
-  // RPDO1: controlword + target velocity, applied on reception (type 255)
+  // RPDO1: controlword + target velocity; with SYNC both drives apply it at the same SYNC (type 1),
+  // otherwise on reception (type 255)
   const uint32_t rpdo = p_.rpdo();
   w(0x1400, 1, 4, 0x80000000u | rpdo, "RPDO1 disable");
   w(0x1600, 0, 1, 0, "RPDO1 mapping clear");
   w(0x1600, 1, 4, 0x60400010u, "RPDO1 map controlword");
   w(0x1600, 2, 4, 0x60FF0020u, "RPDO1 map target velocity");
   w(0x1600, 0, 1, 2, "RPDO1 mapping count");
-  w(0x1400, 2, 1, 255, "RPDO1 transmission type");
+  w(0x1400, 2, 1, bp_.use_sync ? 1u : 255u, "RPDO1 transmission type");
   w(0x1400, 1, 4, rpdo, "RPDO1 enable");
   // TPDO1: statusword + velocity actual; TPDO2: position actual
   const uint8_t type_tx = bp_.use_sync ? 1 : 255;

@@ -127,6 +127,7 @@ void EmulatedDrive::bootUp(double now, std::vector<can::Frame>& tx)
   ext_offset_set_ = false;
   next_event_.clear();
   sync_count_.clear();
+  rpdo_pending_ = false;
   setOd(cia402::kStatusword, 0, cia402::statusword(state_));
   tx.push_back(canopen::makeHeartbeat(node_, NmtState::kBootUp));
   next_heartbeat_ = now;
@@ -172,7 +173,11 @@ void EmulatedDrive::injectFault(uint16_t code, double /*now*/, std::vector<can::
   emcy(code, tx);
 }
 
-double EmulatedDrive::wheelVelocity() const { return p_.polarity * velocity_ / countsPerRadian(p_); }
+double EmulatedDrive::wheelVelocity() const
+{
+  const double w = p_.polarity * velocity_ / countsPerRadian(p_);
+  return w == 0.0 ? 0.0 : w;  // no "-0" in the published JointState
+}
 
 double EmulatedDrive::wheelPosition() const
 {
@@ -200,6 +205,12 @@ void EmulatedDrive::handle(const can::Frame& f, double now, std::vector<can::Fra
     return;
   if (f.id == canopen::kCobSync && f.dlc <= 1)
   {
+    if (rpdo_pending_)
+    {
+      rpdo_pending_ = false;  // synchronous RPDO: actuate at the SYNC, then sample the TPDOs
+      handleRpdo(rpdo_frame_, tx);
+      applyControlword(now, tx);
+    }
     for (uint16_t comm : { uint16_t(0x1800), uint16_t(0x1801) })
     {
       const uint32_t type = od(comm, 2);
@@ -216,6 +227,14 @@ void EmulatedDrive::handle(const can::Frame& f, double now, std::vector<can::Fra
   const uint32_t rpdo = od(0x1400, 1);
   if (!(rpdo & kPdoInvalid) && f.id == (rpdo & 0x7FF))
   {
+    last_rpdo_ = now;
+    const uint32_t type = od(0x1400, 2);
+    if (type <= 240)
+    {
+      rpdo_frame_ = f;  // the latest one before the SYNC wins
+      rpdo_pending_ = true;
+      return;
+    }
     handleRpdo(f, tx);
     applyControlword(now, tx);
   }
@@ -225,16 +244,23 @@ void EmulatedDrive::handleNmt(const can::Frame& f, double now, std::vector<can::
 {
   if (f.dlc != 2 || (f.data[1] != 0 && f.data[1] != node_))
     return;
+  const auto leaveOperational = [this](NmtState next) {
+    if (nmt_ == NmtState::kOperational && state_ == State::kOperationEnabled)
+      state_ = State::kQuickStopActive;  // communication abort: quick stop (0x6007 = 3)
+    nmt_ = next;
+  };
   switch (static_cast<canopen::NmtCommand>(f.data[0]))
   {
     case canopen::NmtCommand::kStart:
+      if (nmt_ != NmtState::kOperational)
+        last_rpdo_ = now;
       nmt_ = NmtState::kOperational;
       break;
     case canopen::NmtCommand::kStop:
-      nmt_ = NmtState::kStopped;
+      leaveOperational(NmtState::kStopped);
       break;
     case canopen::NmtCommand::kPreOperational:
-      nmt_ = NmtState::kPreOperational;
+      leaveOperational(NmtState::kPreOperational);
       break;
     case canopen::NmtCommand::kResetNode:
       powerOn(now, tx);
@@ -438,6 +464,8 @@ void EmulatedDrive::step(double now, double dt, std::vector<can::Frame>& tx)
     const double step = (up ? accel : decel) * dt;
     velocity_ += std::clamp(target - velocity_, -step, step);
   };
+  if (state_ == State::kOperationEnabled && nmt_ == NmtState::kOperational && now - last_rpdo_ > p_.rpdo_timeout)
+    state_ = State::kQuickStopActive;  // master lost: quick stop (0x6007 = 3)
   const double qs_decel = static_cast<double>(od(cia402::kQuickStopDeceleration));
   switch (state_)
   {

@@ -81,9 +81,19 @@ protected:
           obstacles_pub_.publish(a);
         }
       }
-      // Let messages flow (bounded wall wait per step; the assertions depend on sim time only).
+      // Let messages flow. Every 0.1 s of sim time, wait (bounded) until the nodelet has published
+      // a decision from the last period, so a loaded machine only slows the test down.
       ros::WallDuration(0.002).sleep();
       ros::spinOnce();
+      if (tick_ % 5 == 0 && count_ > 0)
+      {
+        const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(2.0);
+        while (ros::ok() && last_.header.stamp.toSec() < t_ - 0.1 + 1e-6 && ros::WallTime::now() < deadline)
+        {
+          ros::WallDuration(0.001).sleep();
+          ros::spinOnce();
+        }
+      }
     }
   }
 

@@ -171,18 +171,19 @@ private:
       NODELET_FATAL("trolley planner: invalid configuration, not starting: %s", e.what());
       return;
     }
+    // Callbacks may run as soon as a subscription exists: create everything they use first.
+    std::lock_guard<std::mutex> lock(mutex_);
     path_pub_ = nh.advertise<nav_msgs::Path>("trolley/global_path", 1, true);
-    map_sub_ = nh.subscribe("map", 1, &PlannerNodelet::mapCallback, this);
-    state_sub_ = nh.subscribe("trolley/state", 10, &PlannerNodelet::stateCallback, this);
-    goal_sub_ = nh.subscribe("trolley/goal", 1, &PlannerNodelet::goalTopicCallback, this);
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID("trolley_hybrid_astar");
+    updater_->add("global planner", this, &PlannerNodelet::diagnose);
     server_ = std::make_unique<Server>(nh, "trolley/transport", false);
     server_->registerGoalCallback([this] { goalCallback(); });
     server_->registerPreemptCallback([this] { preemptCallback(); });
     server_->start();
-    client_ = std::make_unique<Client>(nh, "trolley/transport", false);
-    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    updater_->setHardwareID("trolley_hybrid_astar");
-    updater_->add("global planner", this, &PlannerNodelet::diagnose);
+    map_sub_ = nh.subscribe("map", 1, &PlannerNodelet::mapCallback, this);
+    state_sub_ = nh.subscribe("trolley/state", 10, &PlannerNodelet::stateCallback, this);
+    goal_sub_ = nh.subscribe("trolley/goal", 1, &PlannerNodelet::goalTopicCallback, this);
     timer_ = nh.createTimer(ros::Duration(1.0 / node_.monitor_rate), &PlannerNodelet::monitor, this);
     NODELET_INFO("trolley planner: N = %d trolleys, l = %.3f m, max steer %.1f deg, min turning radius %.2f m",
                  core_->assembly().trolley_count, core_->assembly().stackLength(),
@@ -227,12 +228,27 @@ private:
 
   void goalTopicCallback(const geometry_msgs::PoseStamped::ConstPtr& msg)
   {
+    std::lock_guard<std::mutex> lock(mutex_);
     trolley_msgs::TransportGoal goal;
     goal.goal = *msg;
-    if (!client_->isServerConnected())
-      NODELET_WARN("trolley planner: internal action client not yet connected; the goal may be dropped");
+    pending_topic_goal_ = std::make_unique<trolley_msgs::TransportGoal>(goal);
+    forwardPendingGoal();
+  }
+
+  /// Sends a goal from trolley/goal through the internal action client once it is connected.
+  /// The client is created in the (ROS-time) monitor timer: an action client blocks until ROS
+  /// time is valid, which must not happen inside onInit() (sim time: /clock may not run yet).
+  void forwardPendingGoal()
+  {
+    if (!pending_topic_goal_ || !client_ || !client_->isServerConnected())
+    {
+      if (pending_topic_goal_)
+        NODELET_INFO_THROTTLE(2.0, "trolley planner: goal from trolley/goal waits for the internal action client");
+      return;
+    }
     NODELET_INFO("trolley planner: goal from trolley/goal forwarded to trolley/transport");
-    client_->sendGoal(goal);
+    client_->sendGoal(*pending_topic_goal_);
+    pending_topic_goal_.reset();
   }
 
   // ---- action ---------------------------------------------------------------------------------
@@ -338,6 +354,9 @@ private:
   {
     std::lock_guard<std::mutex> lock(mutex_);
     updater_->update();
+    if (!client_)
+      client_ = std::make_unique<Client>(getNodeHandle(), "trolley/transport", false);
+    forwardPendingGoal();
     if (!server_->isActive() || active_path_.empty())
       return;
     if (!stateFresh())
@@ -413,6 +432,7 @@ private:
   ros::Timer timer_;
   std::unique_ptr<Server> server_;
   std::unique_ptr<Client> client_;
+  std::unique_ptr<trolley_msgs::TransportGoal> pending_topic_goal_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
 
   trolley_msgs::AssemblyState state_;

@@ -30,7 +30,7 @@ constexpr double kStartX = 2.5, kStartY = 2.2;
 class Harness
 {
 public:
-  Harness() : client_(nh_, "trolley/transport", false)
+  Harness()
   {
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 1);
     state_pub_ = nh_.advertise<trolley_msgs::AssemblyState>("trolley/state", 10);
@@ -39,10 +39,17 @@ public:
       path_ = *m;
       ++paths_;
     });
-    map_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>("map", 1, [this](const nav_msgs::OccupancyGrid::ConstPtr&) {
+    map_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>("map", 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& m) {
+      if (!have_map_)
+        map_ = *m;
       have_map_ = true;
     });
+    map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
     setState(kStartX, kStartY, 0.0, true);
+    // The action client waits for valid ROS time: publish /clock until our own node has it.
+    for (int i = 0; i < 5000 && ros::ok() && !ros::Time::isValid(); ++i)
+      pump();
+    client = std::make_unique<Client>(nh_, "trolley/transport", false);
   }
 
   void setState(double x, double y, double th, bool valid, double v = 0.0)
@@ -98,15 +105,16 @@ public:
   /// Sends a goal and waits for it to finish; returns the terminal state.
   actionlib::SimpleClientGoalState run(const trolley_msgs::TransportGoal& g, double sim_seconds = 20.0)
   {
-    client_.sendGoal(g, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+    client->sendGoal(g, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
                      [this](const trolley_msgs::TransportFeedbackConstPtr& f) { feedback_ = *f; ++feedbacks_; });
-    waitFor([this] { return client_.getState().isDone(); }, sim_seconds);
-    return client_.getState();
+    waitFor([this] { return client->getState().isDone(); }, sim_seconds);
+    return client->getState();
   }
 
   ros::NodeHandle nh_;
-  Client client_;
-  ros::Publisher clock_pub_, state_pub_, goal_pub_;
+  std::unique_ptr<Client> client;
+  ros::Publisher clock_pub_, state_pub_, goal_pub_, map_pub_;
+  nav_msgs::OccupancyGrid map_;
   ros::Subscriber path_sub_, map_sub_;
   ros::Time now_{ 100.0 };
   trolley_msgs::AssemblyState state_;
@@ -122,8 +130,7 @@ std::unique_ptr<Harness> h;
 
 TEST(PlannerRos, ServerComesUp)
 {
-  std::fprintf(stderr, "ros::ok %d shutting down %d\n", ros::ok() ? 1 : 0, ros::isShuttingDown() ? 1 : 0);
-  ASSERT_TRUE(h->waitFor([] { return h->client_.isServerConnected() && h->have_map_; }, 30.0));
+  ASSERT_TRUE(h->waitFor([] { return h->client->isServerConnected() && h->have_map_; }, 30.0));
   // Give the planner a moment (sim time) to receive the latched map as well.
   h->waitFor([] { return false; }, 0.5);
 }
@@ -131,7 +138,7 @@ TEST(PlannerRos, ServerComesUp)
 TEST(PlannerRos, PlansThroughTheActionAndSucceedsAtTheGoal)
 {
   h->setState(kStartX, kStartY, 0.0, true);
-  h->client_.sendGoal(h->goal(kGoalX, kGoalY, 0.0), Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+  h->client->sendGoal(h->goal(kGoalX, kGoalY, 0.0), Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
                       [](const trolley_msgs::TransportFeedbackConstPtr& f) {
                         h->feedback_ = *f;
                         ++h->feedbacks_;
@@ -143,7 +150,7 @@ TEST(PlannerRos, PlansThroughTheActionAndSucceedsAtTheGoal)
                           h->path_.poses.back().pose.position.y - kGoalY) < 0.01;
       },
       10.0))
-      << "no path to the goal; action state " << h->client_.getState().toString();
+      << "no path to the goal; action state " << h->client->getState().toString();
   const nav_msgs::Path path = h->path_;
   EXPECT_EQ(path.header.frame_id, "map");
   EXPECT_NEAR(path.poses.front().pose.position.x, kStartX, 1e-3);
@@ -160,33 +167,33 @@ TEST(PlannerRos, PlansThroughTheActionAndSucceedsAtTheGoal)
   }
   ASSERT_TRUE(h->waitFor([] { return h->feedbacks_ > 0; }, 5.0));
   EXPECT_GT(h->feedback_.distance_remaining, 20.0);
-  EXPECT_EQ(h->client_.getState(), actionlib::SimpleClientGoalState::ACTIVE);
+  EXPECT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::ACTIVE);
 
   // Moving but at the goal: not yet succeeded.
   h->setState(kGoalX - 0.1, kGoalY, 0.0, true, 0.2);
   h->waitFor([] { return false; }, 1.0);
-  EXPECT_EQ(h->client_.getState(), actionlib::SimpleClientGoalState::ACTIVE);
+  EXPECT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::ACTIVE);
   // Stopped within the tolerance: succeeded.
   h->setState(kGoalX - 0.1, kGoalY, 0.0, true, 0.0);
-  ASSERT_TRUE(h->waitFor([] { return h->client_.getState().isDone(); }, 5.0));
-  EXPECT_EQ(h->client_.getState(), actionlib::SimpleClientGoalState::SUCCEEDED);
-  EXPECT_EQ(h->client_.getResult()->result_code, Result::SUCCEEDED);
-  EXPECT_GT(h->client_.getResult()->path_length, 22.0);
+  ASSERT_TRUE(h->waitFor([] { return h->client->getState().isDone(); }, 5.0));
+  EXPECT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::SUCCEEDED);
+  EXPECT_EQ(h->client->getResult()->result_code, Result::SUCCEEDED);
+  EXPECT_GT(h->client->getResult()->path_length, 22.0);
 }
 
 TEST(PlannerRos, GoalInObstacle)
 {
   h->setState(kStartX, kStartY, 0.0, true);
   EXPECT_EQ(h->run(h->goal(6.0, 1.5, 0.0)), actionlib::SimpleClientGoalState::ABORTED);
-  EXPECT_EQ(h->client_.getResult()->result_code, Result::GOAL_IN_COLLISION) << h->client_.getResult()->message;
-  EXPECT_FALSE(h->client_.getResult()->message.empty());
+  EXPECT_EQ(h->client->getResult()->result_code, Result::GOAL_IN_COLLISION) << h->client->getResult()->message;
+  EXPECT_FALSE(h->client->getResult()->message.empty());
   EXPECT_TRUE(h->waitFor([] { return h->path_.poses.empty(); }, 2.0));
 }
 
 TEST(PlannerRos, GoalOutsideMap)
 {
   EXPECT_EQ(h->run(h->goal(40.0, 2.2, 0.0)), actionlib::SimpleClientGoalState::ABORTED);
-  EXPECT_EQ(h->client_.getResult()->result_code, Result::GOAL_OUTSIDE_MAP) << h->client_.getResult()->message;
+  EXPECT_EQ(h->client->getResult()->result_code, Result::GOAL_OUTSIDE_MAP) << h->client->getResult()->message;
 }
 
 TEST(PlannerRos, StartInCollision)
@@ -194,7 +201,7 @@ TEST(PlannerRos, StartInCollision)
   h->setState(6.0, 1.5, 0.0, true);
   h->waitFor([] { return false; }, 0.2);
   EXPECT_EQ(h->run(h->goal(kGoalX, kGoalY, 0.0)), actionlib::SimpleClientGoalState::ABORTED);
-  const auto r = h->client_.getResult();
+  const auto r = h->client->getResult();
   EXPECT_EQ(r->result_code, Result::START_IN_COLLISION) << r->message;
   EXPECT_NE(r->message.find("cell"), std::string::npos) << r->message;
 }
@@ -204,11 +211,11 @@ TEST(PlannerRos, InvalidGoalFrameAndNoState)
   h->setState(kStartX, kStartY, 0.0, true);
   h->waitFor([] { return false; }, 0.2);
   EXPECT_EQ(h->run(h->goal(kGoalX, kGoalY, 0.0, "follower/odom")), actionlib::SimpleClientGoalState::ABORTED);
-  EXPECT_EQ(h->client_.getResult()->result_code, Result::INVALID_GOAL);
+  EXPECT_EQ(h->client->getResult()->result_code, Result::INVALID_GOAL);
   h->setState(kStartX, kStartY, 0.0, false);
   h->waitFor([] { return false; }, 0.2);
   EXPECT_EQ(h->run(h->goal(kGoalX, kGoalY, 0.0)), actionlib::SimpleClientGoalState::ABORTED);
-  EXPECT_EQ(h->client_.getResult()->result_code, Result::NO_STATE);
+  EXPECT_EQ(h->client->getResult()->result_code, Result::NO_STATE);
 }
 
 TEST(PlannerRos, GoalTopicIsForwardedToTheAction)
@@ -223,6 +230,34 @@ TEST(PlannerRos, GoalTopicIsForwardedToTheAction)
         return !h->path_.poses.empty() && std::fabs(h->path_.poses.back().pose.position.x - kGoalX) < 0.01;
       },
       10.0));
+}
+
+// Last: it replaces the map. A wall across the passage ahead of the assembly makes the active
+// path blocked and the goal unreachable: the planner replans and aborts with BLOCKED.
+TEST(PlannerRos, MapChangeTriggersReplanningAndBlocked)
+{
+  h->setState(kStartX, kStartY, 0.0, true);
+  const int paths_before = h->paths_;
+  h->client->sendGoal(h->goal(kGoalX, kGoalY, 0.0));
+  ASSERT_TRUE(h->waitFor(
+      [paths_before] {
+        return h->paths_ > paths_before && !h->path_.poses.empty() &&
+               h->client->getState() == actionlib::SimpleClientGoalState::ACTIVE;
+      },
+      10.0));
+  ASSERT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::ACTIVE);
+  nav_msgs::OccupancyGrid m = h->map_;
+  ASSERT_GT(m.info.width, 0u);
+  const int column = static_cast<int>((20.0 - m.info.origin.position.x) / m.info.resolution);
+  for (unsigned y = 0; y < m.info.height; ++y)
+    for (int dx = 0; dx < 4; ++dx)
+      m.data[y * m.info.width + column + dx] = 100;
+  m.header.stamp = h->now_;
+  h->map_pub_.publish(m);
+  ASSERT_TRUE(h->waitFor([] { return h->client->getState().isDone(); }, 10.0));
+  EXPECT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_EQ(h->client->getResult()->result_code, Result::BLOCKED) << h->client->getResult()->message;
+  EXPECT_TRUE(h->waitFor([] { return h->path_.poses.empty(); }, 2.0));
 }
 
 int main(int argc, char** argv)

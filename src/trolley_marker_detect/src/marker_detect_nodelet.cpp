@@ -8,6 +8,7 @@
 /// publishes `marker` (geometry_msgs/PoseWithCovarianceStamped in base_frame).
 
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -25,6 +26,7 @@
 #include <string>
 
 #include "trolley_common/ros_conversions.h"
+#include "trolley_marker_detect/MarkerDetectConfig.h"
 #include "trolley_marker_detect/marker_detector.h"
 
 namespace trolley_marker_detect
@@ -33,6 +35,12 @@ namespace trolley_marker_detect
 class MarkerDetectNodelet : public nodelet::Nodelet
 {
 public:
+  ~MarkerDetectNodelet() override
+  {
+    cloud_sub_.shutdown();
+    state_sub_.shutdown();
+    diag_timer_.stop();
+  }
   void onInit() override;
 
 private:
@@ -43,6 +51,8 @@ private:
   /// Pose of the cloud's frame in base_frame_: tf when available, else the assembly mount.
   bool lidarToBase(const std::string& frame, const ros::Time& stamp, Eigen::Isometry3d& out);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  /// dynamic_reconfigure: validated like start-up; a rejected set is reverted to the running one.
+  void reconfigure(MarkerDetectConfig& config, uint32_t level);
 
   std::unique_ptr<MarkerDetector> detector_;
   std::string base_frame_;
@@ -53,15 +63,7 @@ private:
   double miss_warn_frames_{ 3 };
   double cloud_timeout_{ 1.0 };
 
-  std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
-  std::shared_ptr<tf2_ros::TransformListener> tf_listener_;
-  ros::Subscriber cloud_sub_;
-  ros::Subscriber state_sub_;
-  ros::Publisher marker_pub_;
-  ros::Timer diag_timer_;
-  std::shared_ptr<diagnostic_updater::Updater> updater_;
-
-  std::mutex mutex_;  // guards everything below
+  std::mutex mutex_;  // guards the members up to the ROS handles (and *detector_ replacement)
   trolley_msgs::AssemblyState last_state_;
   bool have_state_{ false };
   bool warned_mount_{ false };
@@ -73,6 +75,17 @@ private:
   int last_points_{ 0 };
   std::string last_message_{ "no cloud received yet" };
   ros::Time last_cloud_time_;
+
+  // Declared last: destroyed first, so no callback runs on destroyed members.
+  boost::recursive_mutex reconf_mutex_;
+  std::shared_ptr<dynamic_reconfigure::Server<MarkerDetectConfig>> reconf_server_;
+  std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::shared_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::shared_ptr<diagnostic_updater::Updater> updater_;
+  ros::Publisher marker_pub_;
+  ros::Timer diag_timer_;
+  ros::Subscriber state_sub_;
+  ros::Subscriber cloud_sub_;
 };
 
 MarkerDetectorParams MarkerDetectNodelet::loadParams(const ros::NodeHandle& pnh,
@@ -150,10 +163,13 @@ void MarkerDetectNodelet::onInit()
   updater_->setHardwareID(base_frame_);
   updater_->add("marker detection", this, &MarkerDetectNodelet::diagnose);
   diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
+  reconf_server_ = std::make_shared<dynamic_reconfigure::Server<MarkerDetectConfig>>(reconf_mutex_, pnh);
+  reconf_server_->setCallback(
+      [this](MarkerDetectConfig& config, uint32_t level) { reconfigure(config, level); });
   if (use_prediction_)
     state_sub_ = nh.subscribe("state", 1, &MarkerDetectNodelet::stateCallback, this);
   cloud_sub_ = nh.subscribe("lidar_points", 1, &MarkerDetectNodelet::cloudCallback, this);
-  const MarkerDetectorParams& p = detector_->params();
+  const MarkerDetectorParams p = detector_->params();
   NODELET_INFO("marker detector: radius %.3f m, z %.2f..%.2f m, l %.3f +- %.2f m, bearing <= %.2f rad, "
                "intensity >= %.0f, base frame %s",
                p.marker_radius, p.marker_z_min, p.marker_z_max, p.expected_range, p.range_margin, p.max_bearing,
@@ -237,7 +253,10 @@ void MarkerDetectNodelet::cloudCallback(const sensor_msgs::PointCloud2ConstPtr& 
   const CloudView view = makeCloudView(msg->data.data(), msg->data.size(), msg->width, msg->height,
                                        msg->point_step, msg->row_step, msg->is_bigendian != 0, fields);
 
-  MarkerDetector detector = *detector_;  // cheap copy: parameters and mount only
+  MarkerDetector detector = [this] {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return *detector_;  // cheap copy: parameters and mount only
+  }();
   detector.setLidarToBase(lidar_to_base);
   const DetectResult res = detector.detect(view, prediction);
 
@@ -287,6 +306,43 @@ void MarkerDetectNodelet::cloudCallback(const sensor_msgs::PointCloud2ConstPtr& 
   out.pose.covariance[28] = 1e6;
   out.pose.covariance[35] = 1e6;
   marker_pub_.publish(out);
+}
+
+void MarkerDetectNodelet::reconfigure(MarkerDetectConfig& config, uint32_t /*level*/)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  MarkerDetectorParams p = detector_->params();
+  p.intensity_min = config.intensity_min;
+  p.range_margin = config.range_margin;
+  p.cluster_tolerance = config.cluster_tolerance;
+  p.min_cluster_points = config.min_cluster_points;
+  p.min_height_extent = config.min_height_extent;
+  p.min_width_ratio = config.min_width_ratio;
+  p.width_tolerance = config.width_tolerance;
+  p.radius_tolerance = config.radius_tolerance;
+  p.max_residual_rms = config.max_residual_rms;
+  p.occlusion_margin = config.occlusion_margin;
+  p.prediction_gate = config.prediction_gate;
+  try
+  {
+    detector_->setParams(p);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    NODELET_ERROR("reconfigure rejected, keeping the running parameters: %s", e.what());
+    const MarkerDetectorParams& cur = detector_->params();
+    config.intensity_min = cur.intensity_min;
+    config.range_margin = cur.range_margin;
+    config.cluster_tolerance = cur.cluster_tolerance;
+    config.min_cluster_points = cur.min_cluster_points;
+    config.min_height_extent = cur.min_height_extent;
+    config.min_width_ratio = cur.min_width_ratio;
+    config.width_tolerance = cur.width_tolerance;
+    config.radius_tolerance = cur.radius_tolerance;
+    config.max_residual_rms = cur.max_residual_rms;
+    config.occlusion_margin = cur.occlusion_margin;
+    config.prediction_gate = cur.prediction_gate;
+  }
 }
 
 void MarkerDetectNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)

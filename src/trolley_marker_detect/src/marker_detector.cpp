@@ -592,7 +592,7 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
         cand.reject_reason = "free-radius circle fit failed";
       else if ((cand.fitted_radius = free_fit.radius,
                 std::fabs(free_fit.radius - R) >
-                    std::min(2.0 * P.radius_tolerance,
+                    std::min(3.0 * P.radius_tolerance,
                              std::max(P.radius_tolerance, P.radius_sigmas * free_fit.radius_std))))
         cand.reject_reason = "radius " + std::to_string(free_fit.radius) + " m is not the marker's";
       else

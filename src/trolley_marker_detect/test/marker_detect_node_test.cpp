@@ -9,6 +9,7 @@
 #include <ros/callback_queue.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <trolley_msgs/AssemblyState.h>
 
 #include <cmath>
 #include <random>
@@ -33,9 +34,12 @@ protected:
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/follower/lidar/points", 2);
     marker_sub_ = nh_.subscribe("/trolley/marker", 10, &MarkerNodeTest::onMarker, this);
     diag_sub_ = nh_.subscribe("/diagnostics", 10, &MarkerNodeTest::onDiag, this);
+    state_pub_ = nh_.advertise<trolley_msgs::AssemblyState>("/trolley/state", 2);
     setClock(100.0);
-    ASSERT_TRUE(waitFor([this] { return cloud_pub_.getNumSubscribers() > 0 && marker_sub_.getNumPublishers() > 0; }))
-        << "marker nodelet did not connect";
+    ASSERT_TRUE(waitFor([this] {
+      return cloud_pub_.getNumSubscribers() > 0 && state_pub_.getNumSubscribers() > 0 &&
+             marker_sub_.getNumPublishers() > 0;
+    })) << "marker nodelet did not connect";
   }
 
   void setClock(double t)
@@ -102,6 +106,8 @@ protected:
             frames_ = std::stoi(kv.value);
           if (kv.key == "misses")
             misses_ = std::stoi(kv.value);
+          if (kv.key == "prediction")
+            prediction_ = kv.value;
         }
   }
 
@@ -115,11 +121,28 @@ protected:
   }
 
   ros::NodeHandle nh_;
-  ros::Publisher clock_pub_, cloud_pub_;
+  /// An EKF state whose leader lies at (x, y) in the follower frame (follower at (1, 2), yaw 0.5).
+  void publishState(double x, double y, double stamp)
+  {
+    trolley_msgs::AssemblyState st;
+    st.header.stamp = ros::Time(stamp);
+    st.header.frame_id = "map";
+    st.follower.x = 1.0;
+    st.follower.y = 2.0;
+    st.follower.theta = 0.5;
+    const double c = std::cos(0.5), s = std::sin(0.5);
+    st.leader.x = 1.0 + c * x - s * y;
+    st.leader.y = 2.0 + s * x + c * y;
+    st.valid = true;
+    state_pub_.publish(st);
+  }
+
+  ros::Publisher clock_pub_, cloud_pub_, state_pub_;
   ros::Subscriber marker_sub_, diag_sub_;
   std::vector<geometry_msgs::PoseWithCovarianceStamped> markers_;
   int frames_{ -1 };
   int misses_{ -1 };
+  std::string prediction_;
   double now_{ 0.0 };
 };
 
@@ -158,6 +181,34 @@ TEST_F(MarkerNodeTest, PublishesMarkerAndNothingWithoutIt)
   EXPECT_NEAR(markers_[1].header.stamp.toSec(), t3, 1e-6);
   EXPECT_NEAR(markers_[1].pose.pose.position.x, c.marker_x, kPosTol);
   EXPECT_NEAR(markers_[1].pose.pose.position.y, c.marker_y, kPosTol);
+
+  // 4. With an EKF prediction far from the marker the candidate is gated out (every state
+  //    published here is far and within prediction_timeout, whichever the nodelet saw last) ...
+  const auto d = scenario(true, l, 0.2, 41u);
+  double t4 = now_ + 0.1;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        publishState(d.marker_x - 0.8, d.marker_y + 0.8, now_);
+        return prediction_ == "from /trolley/state";
+      },
+      0.1))
+      << "the nodelet never used /trolley/state";
+  t4 = now_ + 0.01;
+  publishState(d.marker_x - 0.8, d.marker_y + 0.8, t4);
+  const int frames_before = frames_;
+  publishFrame(d, 42u, t4);
+  ASSERT_TRUE(waitFor([&] { return frames_ >= frames_before + 1; }, 0.1));
+  EXPECT_EQ(markers_.size(), 2u) << "published a marker far from the prediction";
+
+  // 5. ... and published again once that state is stale (prediction_timeout is 5 s in this test)
+  //    with a new state near the marker: either way the marker must be published.
+  const double t5 = t4 + 6.0;
+  publishState(d.marker_x + 0.05, d.marker_y - 0.05, t5);
+  publishFrame(d, 43u, t5);
+  ASSERT_TRUE(waitFor([this] { return markers_.size() >= 3; }));
+  EXPECT_NEAR(markers_[2].header.stamp.toSec(), t5, 1e-6);
+  EXPECT_NEAR(markers_[2].pose.pose.position.x, d.marker_x, kPosTol);
+  EXPECT_NEAR(markers_[2].pose.pose.position.y, d.marker_y, kPosTol);
 }
 }  // namespace
 
@@ -166,5 +217,7 @@ int main(int argc, char** argv)
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "marker_detect_node_test");
   ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
+  const int result = RUN_ALL_TESTS();
+  ros::shutdown();
+  return result;
 }

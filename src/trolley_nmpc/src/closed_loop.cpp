@@ -76,6 +76,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& config, const State& init
     if (out.solved)
     {
       res.solve_ms.push_back(out.solve_ms);
+      res.cpu_ms.push_back(out.cpu_ms);
       res.iterations.push_back(out.iterations);
     }
     else if (out.ipopt_status != -100)

@@ -265,6 +265,7 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
   out.ipopt_status_text = res.status_text;
   out.iterations = res.iterations;
   out.solve_ms = res.solve_ms;
+  out.cpu_ms = res.cpu_ms;
   if (res.success)
   {
     failures_ = 0;

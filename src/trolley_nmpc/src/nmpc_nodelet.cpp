@@ -111,6 +111,7 @@ NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
   pnh.param("acceptable_tol", p.acceptable_tol, p.acceptable_tol);
   pnh.param("max_iter", p.max_iter, p.max_iter);
   pnh.param("max_cpu_time", p.max_cpu_time, p.max_cpu_time);
+  pnh.param("cold_start_time", p.cold_start_time, p.cold_start_time);
   pnh.param("mu_strategy", p.mu_strategy, p.mu_strategy);
   pnh.param("warm_start", p.warm_start, p.warm_start);
   pnh.param("warm_start_mu_init", p.warm_start_mu_init, p.warm_start_mu_init);

@@ -60,6 +60,7 @@ void NmpcParams::validate() const
   if (max_iter < 1)
     throw std::invalid_argument("nmpc parameter 'max_iter' must be >= 1");
   positive(max_cpu_time, "max_cpu_time");
+  positive(cold_start_time, "cold_start_time");
   positive(warm_start_mu_init, "warm_start_mu_init");
   if (mu_strategy != "adaptive" && mu_strategy != "monotone")
     throw std::invalid_argument("nmpc parameter 'mu_strategy' must be 'adaptive' or 'monotone', got '" +

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 
 namespace trolley_nmpc
@@ -70,6 +71,11 @@ NmpcSolver::NmpcSolver(const NmpcParams& params) : app_(IpoptApplicationFactory(
   app_->Options()->SetStringValue("hessian_approximation", "exact");
   app_->Options()->SetStringValue("linear_solver", "mumps");
   app_->Options()->SetStringValue("fixed_variable_treatment", "relax_bounds");
+  // Small, well-scaled KKT systems (n = 220): MUMPS' MC64 permutation/scaling and the mandatory
+  // iterative-refinement step cost more than they help (measured with nmpc_bench).
+  app_->Options()->SetIntegerValue("mumps_permuting_scaling", 0);
+  app_->Options()->SetIntegerValue("mumps_scaling", 0);
+  app_->Options()->SetIntegerValue("min_refinement_steps", 0);
   app_->Initialize("");  // no options file
   configure(params);
 }
@@ -85,7 +91,8 @@ void NmpcSolver::configure(const NmpcParams& params)
   // at iteration 0), so the time bound is enforced by the TNLP's intermediate_callback instead.
   app_->Options()->SetNumericValue("max_cpu_time", 1e6);
   time_budget_ = params.max_cpu_time;
-  app_->Options()->SetStringValue("mu_strategy", params.mu_strategy);
+  cold_budget_ = std::max(params.cold_start_time, params.max_cpu_time);
+  mu_strategy_ = params.mu_strategy;
   warm_start_enabled_ = params.warm_start;
   warm_mu_init_ = params.warm_start_mu_init;
 }
@@ -106,6 +113,7 @@ bool NmpcSolver::setOption(const std::string& name, int value)
 void NmpcSolver::reset()
 {
   have_previous_ = false;
+  pending_shift_ = 0.0;
   tnlp_->clearSolution();
 }
 
@@ -131,66 +139,73 @@ void NmpcSolver::coldStart(const NmpcProblem& p, std::vector<double>& z) const
 
 void NmpcSolver::warmStart(const NmpcProblem& p, double shift)
 {
-  const TnlpSolution& prev = tnlp_->solution();
+  const TnlpSolution& prev = previous_;
   const int t = p.horizon;
-  const double a = std::clamp(shift, 0.0, 1.0);
-  // Value at stage k + a of a stage-indexed quantity (held constant past the last stage).
-  auto lerp = [a](double now, double next) { return (1.0 - a) * now + a * next; };
+  const double a = std::clamp(shift, 0.0, static_cast<double>(t));
+  // Value of a stage-indexed quantity at stage k + a (linear between stages, held past `last`).
+  auto at = [a](int k, int first, int last, auto index, const std::vector<double>& v) {
+    const double pos = std::min(k + a, static_cast<double>(last));
+    const int k0 = std::max(first, static_cast<int>(std::floor(pos)));
+    const int k1 = std::min(k0 + 1, last);
+    const double f = pos - k0;
+    return (1.0 - f) * v[index(k0)] + f * v[index(k1)];
+  };
   std::vector<double> z(prev.x.size()), zl(prev.z_l.size()), zu(prev.z_u.size()), lam(prev.lambda.size());
-  // Inputs and their bound multipliers: interpolate; states: roll out from the new x_0.
+  // Inputs and their bound multipliers: shifted; states: rolled out from the new x_0.
   for (int k = 0; k < t; ++k)
-  {
-    const int kn = std::min(k + 1, t - 1);
     for (int j = 0; j < 4; ++j)
     {
-      const int i = p.iu(k, j), in = p.iu(kn, j);
-      z[i] = lerp(prev.x[i], prev.x[in]);
-      zl[i] = lerp(prev.z_l[i], prev.z_l[in]);
-      zu[i] = lerp(prev.z_u[i], prev.z_u[in]);
-      const double lo = -(j == 0 ? p.v_max_leader[k] : j == 1 ? p.w_max_leader : j == 2 ? p.v_max_follower[k] : p.w_max_follower);
-      z[i] = std::clamp(z[i], lo, -lo);
+      auto idx = [&p, j](int kk) { return p.iu(kk, j); };
+      const int i = p.iu(k, j);
+      const double lim = j == 0 ? p.v_max_leader[k] : j == 1 ? p.w_max_leader : j == 2 ? p.v_max_follower[k] : p.w_max_follower;
+      z[i] = std::clamp(at(k, 0, t - 1, idx, prev.x), -lim, lim);
+      zl[i] = at(k, 0, t - 1, idx, prev.z_l);
+      zu[i] = at(k, 0, t - 1, idx, prev.z_u);
     }
-  }
   State x = p.x0;
-  for (int k = 0; k < t; ++k)
+  std::vector<double> eps_multiplier(static_cast<std::size_t>(t), 0.0);
+  for (int k = 1; k <= t; ++k)
   {
-    Input u{ z[p.iu(k, 0)], z[p.iu(k, 1)], z[p.iu(k, 2)], z[p.iu(k, 3)] };
+    const Input u{ z[p.iu(k - 1, 0)], z[p.iu(k - 1, 1)], z[p.iu(k - 1, 2)], z[p.iu(k - 1, 3)] };
     x = predict(x, u, p.dt);
     for (int j = 0; j < 6; ++j)
     {
-      const int i = p.ix(k + 1, j);
-      z[i] = x[j];
-      zl[i] = 0.0;
-      zu[i] = 0.0;
+      z[p.ix(k, j)] = x[j];
+      zl[p.ix(k, j)] = zu[p.ix(k, j)] = 0.0;
     }
-    const int kk = k + 1, kn = std::min(kk + 1, t);
-    z[p.ie(kk)] = std::max(lerp(prev.x[p.ie(kk)], prev.x[p.ie(kn)]), std::abs(std::hypot(x[0] - x[3], x[1] - x[4]) - p.l));
-    zl[p.ie(kk)] = lerp(prev.z_l[p.ie(kk)], prev.z_l[p.ie(kn)]);
-    zu[p.ie(kk)] = 0.0;
+    auto ie = [&p](int kk) { return p.ie(kk); };
+    // Slack consistent with the rolled-out state: the distance constraints are active on the
+    // side of the stretch, with the multiplier that makes the slack's stationarity hold
+    // (2 w eps - lambda_a + lambda_b - z_l = 0, Ipopt's sign convention).
+    const double e = std::hypot(x[0] - x[3], x[1] - x[4]) - p.l;
+    z[p.ie(k)] = std::abs(e);
+    zl[p.ie(k)] = at(k, 1, t, ie, prev.z_l);
+    eps_multiplier[k - 1] = e >= 0.0 ? 2.0 * p.weights.w_eps * std::abs(e) : -2.0 * p.weights.w_eps * std::abs(e);
+    zu[p.ie(k)] = 0.0;
     if (p.workspace)
     {
-      z[p.is(kk)] = lerp(prev.x[p.is(kk)], prev.x[p.is(kn)]);
-      zl[p.is(kk)] = lerp(prev.z_l[p.is(kk)], prev.z_l[p.is(kn)]);
-      zu[p.is(kk)] = 0.0;
+      auto is = [&p](int kk) { return p.is(kk); };
+      z[p.is(k)] = at(k, 1, t, is, prev.x);
+      zl[p.is(k)] = at(k, 1, t, is, prev.z_l);
+      zu[p.is(k)] = 0.0;
     }
   }
   // Constraint multipliers, per stage block.
   for (int k = 0; k < t; ++k)
   {
-    const int kn = std::min(k + 1, t - 1);
     for (int j = 0; j < 6; ++j)
-      lam[p.cDyn(k, j)] = lerp(prev.lambda[p.cDyn(k, j)], prev.lambda[p.cDyn(kn, j)]);
+      lam[p.cDyn(k, j)] = at(k, 0, t - 1, [&p, j](int kk) { return p.cDyn(kk, j); }, prev.lambda);
     for (int j = 0; j < 4; ++j)
-      lam[p.cRate(k, j)] = lerp(prev.lambda[p.cRate(k, j)], prev.lambda[p.cRate(kn, j)]);
+      lam[p.cRate(k, j)] = at(k, 0, t - 1, [&p, j](int kk) { return p.cRate(kk, j); }, prev.lambda);
   }
   for (int k = 1; k <= t; ++k)
   {
-    const int kn = std::min(k + 1, t);
-    for (int side = 0; side < 2; ++side)
-      lam[p.cDist(k, side)] = lerp(prev.lambda[p.cDist(k, side)], prev.lambda[p.cDist(kn, side)]);
+    const double mu = eps_multiplier[k - 1];
+    lam[p.cDist(k, 0)] = mu > 0.0 ? mu : 0.0;
+    lam[p.cDist(k, 1)] = mu < 0.0 ? mu : 0.0;
     if (p.workspace)
       for (int j = 0; j < 6; ++j)
-        lam[p.cWork(k, j)] = lerp(prev.lambda[p.cWork(k, j)], prev.lambda[p.cWork(kn, j)]);
+        lam[p.cWork(k, j)] = at(k, 1, t, [&p, j](int kk) { return p.cWork(kk, j); }, prev.lambda);
   }
   tnlp_->setStart(std::move(z), std::move(zl), std::move(zu), std::move(lam), true);
 }
@@ -207,10 +222,12 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
   problem_ = problem;
   const int n = problem_.numVariables(), m = problem_.numConstraints();
   const bool same_structure = optimized_once_ && n == structure_n_ && m == structure_m_;
-  const bool warm = warm_start_enabled_ && same_structure && have_previous_ && tnlp_->solution().available &&
-                    tnlp_->solution().x.size() == static_cast<std::size_t>(n);
+  // After a failed solve the last good solution is shifted further (by the cycles since it).
+  pending_shift_ += shift;
+  const bool warm = warm_start_enabled_ && same_structure && have_previous_ &&
+                    previous_.x.size() == static_cast<std::size_t>(n) && pending_shift_ < problem_.horizon;
   if (warm)
-    warmStart(problem_, shift);
+    warmStart(problem_, pending_shift_);
   else
   {
     std::vector<double> z;
@@ -218,6 +235,9 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
     tnlp_->setStart(std::move(z), {}, {}, {}, false);
   }
   app_->Options()->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
+  // Cold starts are rare (first solve, after a stop): the adaptive barrier update needs fewer
+  // iterations from far away; warm starts use the configured strategy.
+  app_->Options()->SetStringValue("mu_strategy", warm ? mu_strategy_ : "adaptive");
   if (warm)
   {
     app_->Options()->SetNumericValue("warm_start_bound_push", 1e-6);
@@ -231,7 +251,8 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
     app_->Options()->SetNumericValue("mu_init", 0.1);
 
   tnlp_->clearSolution();
-  tnlp_->startClock(time_budget_);
+  tnlp_->startClock(warm ? time_budget_ : cold_budget_);
+  const std::clock_t c0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
   Ipopt::ApplicationReturnStatus status;
   if (same_structure)
@@ -239,6 +260,7 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
   else
     status = app_->OptimizeTNLP(tnlp_);
   const auto t1 = std::chrono::steady_clock::now();
+  result.cpu_ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   optimized_once_ = true;
   structure_n_ = n;
   structure_m_ = m;
@@ -252,14 +274,10 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
   const TnlpSolution& sol = tnlp_->solution();
   const bool converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   if (!sol.available || !converged)
-  {
-    have_previous_ = false;
-    return result;
-  }
+    return result;  // keep the last good solution for the next warm start
   const std::vector<double>& z = sol.x;
   if (!std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); }))
   {
-    have_previous_ = false;
     result.status_text += " (non-finite solution)";
     return result;
   }
@@ -279,6 +297,8 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
       result.max_slack = std::max(result.max_slack, z[p.is(k + 1)]);
   }
   have_previous_ = true;
+  previous_ = sol;
+  pending_shift_ = 0.0;
   return result;
 }
 

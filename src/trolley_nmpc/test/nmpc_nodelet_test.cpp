@@ -20,7 +20,7 @@ namespace
 constexpr double kTick = 0.01;             // sim-time step of the plant [s]
 constexpr double kVMaxLeader = 0.6;        // config/nmpc.yaml [m/s]
 constexpr double kVMaxFollower = 0.7;      // [m/s]
-constexpr double kAMax = 0.6;              // [m/s^2]
+constexpr double kAMax = 0.8;              // [m/s^2]
 constexpr double kRate = 30.0;             // [Hz]
 constexpr double kBoundTolerance = 1e-6;
 constexpr double kMaxTrackingError = 0.05; // [m]

@@ -2,8 +2,12 @@
 /// Benchmark of the obstacle detector on a synthetic OS1-128 scene (10 m x 8 m room, 6 people
 /// walking, the 3-trolley assembly, both robots' LiDARs: 2 x 1024 x 128 points per frame).
 /// Times the detector only (scan synthesis excluded). The last stdout line is one JSON object:
-/// ms_median / ms_p99 per frame (both clouds), the medians of its parts, recall (people within 6 m,
-/// visible, clear of walls and the stack), false_per_frame (reported tracks on no person).
+/// ms_median / ms_p99 per frame (both clouds, wall time), the medians of its parts, the same frame
+/// in thread CPU time (cpu_ms_*: what the code costs on a machine shared with other jobs), recall
+/// (people within 6 m, visible, clear of walls and the stack), false_per_frame (reported tracks on
+/// no person).
+
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -16,6 +20,17 @@
 
 namespace tod = trolley_obstacle_detect;
 namespace syn = trolley_obstacle_detect::synthetic;
+
+namespace
+{
+/// CPU time of this thread [ms]: unaffected by other processes on a shared machine.
+double threadCpuMs()
+{
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
 
 int main(int argc, char** argv)
 {
@@ -35,7 +50,7 @@ int main(int argc, char** argv)
   const Eigen::Isometry3d T_l = syn::lidarPose(leader, assembly.leader_lidar_x, assembly.leader_lidar_z);
   const Eigen::Isometry3d T_f = syn::lidarPose(follower, assembly.follower_lidar_x, assembly.follower_lidar_z);
 
-  std::vector<double> ms, ms_cloud, ms_cluster, ms_second;
+  std::vector<double> ms, ms_cloud, ms_cluster, ms_second, cpu_ms;
   long foreground = 0;
   long eligible = 0, detected = 0, false_tracks = 0, scored = 0;
   for (int k = 0; k < frames; ++k)
@@ -49,6 +64,7 @@ int main(int argc, char** argv)
     syn::countHits(sf, hits);
     const auto cl = syn::toCloud(sl, model), cf = syn::toCloud(sf, model);
 
+    const double c0 = threadCpuMs();
     const auto t0 = std::chrono::steady_clock::now();
     detector.beginFrame();
     detector.addCloud(cl, T_l);
@@ -57,6 +73,7 @@ int main(int argc, char** argv)
     const auto t2a = std::chrono::steady_clock::now();
     const auto tracks = detector.endFrame(0.1 * k);
     const auto t2 = std::chrono::steady_clock::now();
+    cpu_ms.push_back(threadCpuMs() - c0);
     ms_cluster.push_back(std::chrono::duration<double, std::milli>(t2 - t2a).count());
     ms_second.push_back(std::chrono::duration<double, std::milli>(t2a - t1).count());
     foreground += detector.stats().foreground;
@@ -82,10 +99,12 @@ int main(int argc, char** argv)
               "frame %.0f\n",
               frames, n_people, 2 * model.columns * model.rings, eligible, static_cast<double>(foreground) / frames);
   std::printf("{\"ms_median\": %.3f, \"ms_p99\": %.3f, \"ms_median_leader_cloud\": %.3f, "
-              "\"ms_median_follower_cloud\": %.3f, \"ms_median_cluster_track\": %.3f, \"recall\": %.4f, "
+              "\"ms_median_follower_cloud\": %.3f, \"ms_median_cluster_track\": %.3f, \"cpu_ms_median\": %.3f, "
+              "\"cpu_ms_p99\": %.3f, \"recall\": %.4f, "
               "\"false_per_frame\": %.4f, \"frames\": %d, \"clouds_per_frame\": 2, \"points_per_cloud\": %d}\n",
               quantile(ms, 0.5), quantile(ms, 0.99), quantile(ms_cloud, 0.5), quantile(ms_second, 0.5),
-              quantile(ms_cluster, 0.5), eligible > 0 ? static_cast<double>(detected) / eligible : 0.0,
+              quantile(ms_cluster, 0.5), quantile(cpu_ms, 0.5), quantile(cpu_ms, 0.99),
+              eligible > 0 ? static_cast<double>(detected) / eligible : 0.0,
               scored > 0 ? static_cast<double>(false_tracks) / scored : 0.0, frames, model.columns * model.rings);
   return 0;
 }

@@ -53,7 +53,8 @@ private:
     primary_timeout_ = pnh.param("primary_timeout", 0.5);
     state_timeout_ = pnh.param("state_timeout", 0.3);
     tf_tolerance_ = pnh.param("tf_tolerance", 0.1);
-    const bool use_follower = pnh.param("use_follower", true);
+    pair_tolerance_ = pnh.param("pair_tolerance", 0.02);
+    use_follower_ = pnh.param("use_follower", true);
 
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(10.0));
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
@@ -61,7 +62,7 @@ private:
     map_sub_ = nh.subscribe("/map", 1, &ObstacleDetectNodelet::mapCb, this);
     state_sub_ = nh.subscribe("/trolley/state", 5, &ObstacleDetectNodelet::stateCb, this);
     leader_sub_ = nh.subscribe("/leader/lidar/points", 2, &ObstacleDetectNodelet::leaderCb, this);
-    if (use_follower)
+    if (use_follower_)
       follower_sub_ = nh.subscribe("/follower/lidar/points", 2, &ObstacleDetectNodelet::followerCb, this);
 
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
@@ -142,16 +143,26 @@ private:
     have_state_ = true;
   }
 
+  /// Follower cloud: completes a pending leader frame, or drives frames alone when the leader is silent.
   void followerCb(const sensor_msgs::PointCloud2::ConstPtr& msg)
   {
     std::lock_guard<std::mutex> lock(mutex_);
     follower_cloud_ = msg;
+    last_follower_ = msg->header.stamp;
     if (first_follower_.isZero() || msg->header.stamp < first_follower_)
       first_follower_ = msg->header.stamp;
-    // Without leader clouds for primary_timeout, the follower's scans drive the frames on their own.
+    if (pending_leader_)
+    {
+      if (std::fabs((msg->header.stamp - pending_leader_->header.stamp).toSec()) <= follower_max_age_)
+      {
+        process(pending_leader_, msg);
+        pending_leader_.reset();
+        follower_cloud_.reset();
+      }
+      return;
+    }
     const ros::Time since = last_leader_.isZero() ? first_follower_ : last_leader_;
-    const bool leader_silent = (msg->header.stamp - since).toSec() > primary_timeout_;
-    if (leader_silent)
+    if ((msg->header.stamp - since).toSec() > primary_timeout_)
     {
       NODELET_WARN_THROTTLE(5.0, "trolley_obstacle_detect: no leader cloud for %.1f s; using the follower's alone",
                             primary_timeout_);
@@ -160,14 +171,32 @@ private:
     }
   }
 
+  /// Leader cloud: a frame with the follower's cloud of the same scan time (within pair_tolerance);
+  /// if that has not arrived yet, the frame waits for it (until the next leader cloud at most).
   void leaderCb(const sensor_msgs::PointCloud2::ConstPtr& msg)
   {
     std::lock_guard<std::mutex> lock(mutex_);
     last_leader_ = msg->header.stamp;
-    sensor_msgs::PointCloud2::ConstPtr follower;
-    if (follower_cloud_ && std::fabs((msg->header.stamp - follower_cloud_->header.stamp).toSec()) <= follower_max_age_)
-      follower = follower_cloud_;
-    process(msg, follower);
+    const bool follower_alive = use_follower_ && !last_follower_.isZero() &&
+                                (msg->header.stamp - last_follower_).toSec() <= primary_timeout_;
+    auto recent = [&](const sensor_msgs::PointCloud2::ConstPtr& leader, double tolerance) {
+      return follower_cloud_ &&
+             std::fabs((leader->header.stamp - follower_cloud_->header.stamp).toSec()) <= tolerance;
+    };
+    if (pending_leader_)  // its follower cloud never came: run it with what there is
+    {
+      process(pending_leader_, recent(pending_leader_, follower_max_age_) ? follower_cloud_ : nullptr);
+      pending_leader_.reset();
+    }
+    if (!follower_alive)
+      process(msg, nullptr);
+    else if (recent(msg, pair_tolerance_))
+    {
+      process(msg, follower_cloud_);
+      follower_cloud_.reset();
+    }
+    else
+      pending_leader_ = msg;
   }
 
   // ---- one frame ---------------------------------------------------------------------------------
@@ -319,10 +348,12 @@ private:
   std::string config_error_, map_error_;
   std::string map_frame_;
   double follower_max_age_{ 0.15 }, primary_timeout_{ 0.5 }, state_timeout_{ 0.3 }, tf_tolerance_{ 0.1 };
+  double pair_tolerance_{ 0.02 };
+  bool use_follower_{ true };
   trolley_msgs::AssemblyState state_;
   bool have_state_{ false };
-  sensor_msgs::PointCloud2::ConstPtr follower_cloud_;
-  ros::Time last_leader_, first_follower_;
+  sensor_msgs::PointCloud2::ConstPtr follower_cloud_, pending_leader_;
+  ros::Time last_leader_, last_follower_, first_follower_;
   pcl::PointCloud<pcl::PointXYZI> cloud_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;

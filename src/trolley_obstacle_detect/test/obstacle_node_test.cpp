@@ -1,6 +1,7 @@
 // rostest of the obstacle detector nodelet on sim time. This node publishes /clock, a latched /map
 // rasterised from the synthetic room, static tf map -> <robot>/lidar, /trolley/state and both
 // robots' synthetic OS1-128 clouds at 10 Hz; one person walks past the parked assembly.
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <pcl_conversions/pcl_conversions.h>
@@ -43,6 +44,7 @@ protected:
     leader_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/leader/lidar/points", 2);
     follower_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/follower/lidar/points", 2);
     obstacles_sub_ = nh_.subscribe("/trolley/obstacles", 50, &ObstacleNodeTest::obstaclesCb, this);
+    diag_sub_ = nh_.subscribe("/diagnostics", 10, &ObstacleNodeTest::diagCb, this);
 
     publishClock();
     nav_msgs::OccupancyGrid map = trolley::toMsg(scene_.rasterize(-6.0, -5.0, 12.0, 10.0, 0.05, 0.1));
@@ -74,6 +76,14 @@ protected:
   }
 
   void obstaclesCb(const trolley_msgs::ObstacleArray::ConstPtr& msg) { received_.push_back(*msg); }
+  void diagCb(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg)
+  {
+    for (const auto& st : msg->status)
+      if (st.name.find("obstacle detector") != std::string::npos)
+        for (const auto& kv : st.values)
+          if (kv.key == "points" && kv.value != "0")  // "0": before the first frame
+            points_per_frame_.insert(kv.value);
+  }
 
   void publishClock()
   {
@@ -106,10 +116,15 @@ protected:
     st.follower.x = follower_.x;
     st.valid = true;
     state_pub_.publish(st);
-    follower_pub_.publish(cloud(follower_, assembly_.follower_lidar_x, assembly_.follower_lidar_z, "follower/lidar"));
-    ros::WallDuration(0.005).sleep();  // let the follower cloud arrive before the leader's
+    // Alternate which cloud of the scan comes first: both orders must give one frame with both.
+    const sensor_msgs::PointCloud2 fc =
+        cloud(follower_, assembly_.follower_lidar_x, assembly_.follower_lidar_z, "follower/lidar");
+    const sensor_msgs::PointCloud2 lc = cloud(leader_, assembly_.leader_lidar_x, assembly_.leader_lidar_z, "leader/lidar");
+    const bool follower_first = (++frame_count_ % 2) == 0;
+    (follower_first ? follower_pub_ : leader_pub_).publish(follower_first ? fc : lc);
+    ros::WallDuration(0.005).sleep();
     ros::spinOnce();
-    leader_pub_.publish(cloud(leader_, assembly_.leader_lidar_x, assembly_.leader_lidar_z, "leader/lidar"));
+    (follower_first ? leader_pub_ : follower_pub_).publish(follower_first ? lc : fc);
     scene_.step(0.1);
     const ros::Time stamp(t_);
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(5.0);
@@ -126,7 +141,8 @@ protected:
 
   ros::NodeHandle nh_;
   ros::Publisher clock_pub_, map_pub_, state_pub_, leader_pub_, follower_pub_;
-  ros::Subscriber obstacles_sub_;
+  ros::Subscriber obstacles_sub_, diag_sub_;
+  std::set<std::string> points_per_frame_;  // "points" of the detector's diagnostics
   tf2_ros::StaticTransformBroadcaster static_tf_;
   trolley::AssemblyParams assembly_;
   tod::Pose2 leader_{ 0.8, 0.0, 0.0 }, follower_;
@@ -135,6 +151,7 @@ protected:
   std::mt19937 rng_{ 5 };
   std::deque<trolley_msgs::ObstacleArray> received_;  // deque: pointers stay valid on push_back
   double t_{ 50.0 };
+  int frame_count_{ 0 };
 };
 
 TEST_F(ObstacleNodeTest, TracksPersonWalkingPastWithStableId)
@@ -167,6 +184,8 @@ TEST_F(ObstacleNodeTest, TracksPersonWalkingPastWithStableId)
   EXPECT_GE(frames_with_person, static_cast<int>(0.95 * checked));
   // One output per leader cloud (the LiDAR rate).
   EXPECT_GE(received_.size(), 72u);
+  // Every frame held both clouds, whichever arrived first.
+  EXPECT_EQ(points_per_frame_, std::set<std::string>{ std::to_string(2 * 1024 * 128) });
 }
 }  // namespace
 

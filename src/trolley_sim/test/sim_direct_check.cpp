@@ -1,4 +1,5 @@
 // Integration check of trolley_sim/SimNodelet on sim time (direct or driver mode, ~mode).
+#include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
@@ -41,6 +42,8 @@ struct Inbox
   sensor_msgs::JointState wheels;
   int wheels_count{ 0 };
   int detached{ 0 };
+  geometry_msgs::PoseStamped goal;
+  int goal_count{ 0 };
 };
 
 bool waitFor(const std::function<bool()>& cond, double sim_seconds)
@@ -63,8 +66,9 @@ TEST(SimNodelet, RunsTheScenarioOnSimTime)
   int expect_people = 0;
   pnh.param<std::string>("mode", mode, "direct");
   pnh.param("expect_people", expect_people, 0);
-  double expect_l = 0.0;
+  double expect_l = 0.0, expect_goal_x = -1.0;
   pnh.param("expect_l", expect_l, 0.0);
+  pnh.param("expect_goal_x", expect_goal_x, -1.0);  // < 0: no goal expected
   const bool direct = mode == "direct";
   Inbox in;
   auto keep = [&in](auto& slot, int& count) {
@@ -86,6 +90,7 @@ TEST(SimNodelet, RunsTheScenarioOnSimTime)
     std::lock_guard<std::mutex> l(in.m);
     in.detached += e->type == trolley_msgs::SimEvent::DETACHED;
   });
+  ros::Subscriber s8 = nh.subscribe<geometry_msgs::PoseStamped>("/trolley/goal", 1, keep(in.goal, in.goal_count));
   ros::Publisher cmd[2], wheels[2];
   const char* names[2] = { "leader", "follower" };
   for (int i = 0; i < 2; ++i)
@@ -140,9 +145,12 @@ TEST(SimNodelet, RunsTheScenarioOnSimTime)
     ros::Duration(0.05).sleep();
   }
   const double elapsed = (ros::Time::now() - t0).toSec();
-  ros::Duration(0.3).sleep();
+  trolley_msgs::AssemblyState end;
+  {
+    std::lock_guard<std::mutex> l(in.m);
+    end = in.truth;  // at most one ground-truth period old
+  }
   std::lock_guard<std::mutex> l(in.m);
-  const trolley_msgs::AssemblyState& end = in.truth;
   const double moved = std::hypot(end.reference.x - start.reference.x, end.reference.y - start.reference.y);
   EXPECT_NEAR(moved, kSpeed * elapsed, kDistanceTol + 0.05 * kSpeed * elapsed);
   EXPECT_NEAR(end.e_p, 0.0, 0.05);
@@ -166,6 +174,18 @@ TEST(SimNodelet, RunsTheScenarioOnSimTime)
   sensor_msgs::PointCloud2ConstIterator<uint16_t> ring(in.cloud, "ring");
   (void)ring;
 
+  // The scenario goal, when the simulator was asked to send it.
+  if (expect_goal_x >= 0.0)
+  {
+    ASSERT_EQ(in.goal_count, 1);
+    EXPECT_EQ(in.goal.header.frame_id, "map");
+    EXPECT_NEAR(in.goal.pose.position.x, expect_goal_x, 1e-9);
+  }
+  else
+  {
+    EXPECT_EQ(in.goal_count, 0);
+  }
+
   // People.
   ASSERT_GT(in.people_count, 0);
   EXPECT_EQ(static_cast<int>(in.people.obstacles.size()), expect_people);
@@ -177,6 +197,7 @@ TEST(SimNodelet, RunsTheScenarioOnSimTime)
     EXPECT_EQ(in.odom.header.frame_id, "leader/odom");
     EXPECT_EQ(in.odom.child_frame_id, "leader/base_link");
     EXPECT_NEAR(in.odom.pose.pose.position.x, moved, kDistanceTol);
+    EXPECT_GT(in.wheels_count, 0);  // wheels/state for the URDF's wheel joints
     geometry_msgs::TransformStamped tf;
     ASSERT_NO_THROW(tf = tf_buffer.lookupTransform("map", "leader/base_link", ros::Time(0)));
     EXPECT_NEAR(tf.transform.translation.x, end.leader.x, kPoseTol);
@@ -188,7 +209,9 @@ TEST(SimNodelet, RunsTheScenarioOnSimTime)
     ASSERT_EQ(in.wheels.position.size(), 2u);
     EXPECT_EQ(in.wheels.name[0], "leader/left_wheel_joint");
     EXPECT_NEAR(in.wheels.velocity[0], wheel_speed, 0.05 * wheel_speed);
-    EXPECT_NEAR(in.wheels.position[1], wheel_speed * elapsed, 0.2 * wheel_speed);
+    // From rest through the 0.1 s lag: about wheel_speed * (elapsed - 0.1).
+    EXPECT_GT(in.wheels.position[1], wheel_speed * (elapsed - 0.3));
+    EXPECT_LT(in.wheels.position[1], wheel_speed * (elapsed + 0.2));
   }
 }
 

@@ -7,7 +7,9 @@
 /// mappable RPDO/TPDO (synchronous or event-timer), the power state machine of cia402.h,
 /// profile-velocity following with the configured acceleration/deceleration ramps, encoder
 /// counts (from the simulator's wheel state, or integrated), EMCY on injected faults, and
-/// dropouts (scheduled silence, random frame loss).
+/// dropouts (scheduled silence, random frame loss). Like a real drive it quick-stops on loss of
+/// the master (no RPDO for rpdo_timeout, or NMT leaving operational while enabled; abort
+/// connection option code 0x6007 = 3).
 
 #include <cstdint>
 #include <map>
@@ -34,6 +36,7 @@ struct EmulatedDriveParams
   double counts_per_rev{ 4096.0 };  ///< [-]
   double gear_ratio{ 1.0 };         ///< [-]
   double wheel_state_timeout{ 0.5 };///< external wheel state older than this is ignored [s]
+  double rpdo_timeout{ 0.5 };       ///< enabled without RPDO this long -> quick stop (0x6007 = 3) [s]
 };
 
 class EmulatedDrive
@@ -114,6 +117,9 @@ private:
   bool pending_reboot_{ false };
   bool latched_{ false };
   std::size_t rpdo_count_{ 0 };
+  double last_rpdo_{ -1e9 };
+  bool rpdo_pending_{ false };  ///< synchronous RPDO received, applied at the next SYNC
+  can::Frame rpdo_frame_;
 };
 
 /// Two drives behind one transport, as on the robot's bus.

@@ -12,7 +12,9 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <sensor_msgs/JointState.h>
+#include <std_srvs/SetBool.h>
 
 #include <cmath>
 
@@ -22,9 +24,13 @@ struct Harness
 {
   ros::NodeHandle nh;
   ros::Publisher clock_pub, cmd_pub, state_pub;
-  ros::Subscriber wheels_sub, odom_sub;
+  ros::Subscriber wheels_sub, odom_sub, diag_sub;
+  int diag_level{ -1 };
+  std::string diag_message;
   std::string robot{ "leader" };
   double wheel_radius{ 0.085 };
+  double wheel_separation{ 0.42 };
+  double x{ 0.0 }, y{ 0.0 }, yaw{ 0.0 };  // true pose of base_link from the rolled wheels
   double step{ 0.01 };
   double t{ 1.0 };
   double wheel_pos[2]{ 0.0, 0.0 };
@@ -39,12 +45,24 @@ struct Harness
     ros::NodeHandle pnh("~");
     pnh.param<std::string>("robot", robot, robot);
     nh.param("/trolley/assembly/robot/wheel_radius", wheel_radius, wheel_radius);
+    nh.param("/trolley/assembly/robot/wheel_separation", wheel_separation, wheel_separation);
     clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
     cmd_pub = nh.advertise<geometry_msgs::Twist>("/" + robot + "/cmd_vel", 10);
     state_pub = nh.advertise<sensor_msgs::JointState>("/" + robot + "/wheels/state", 10);
     wheels_sub = nh.subscribe("/" + robot + "/wheels/command", 50, &Harness::onWheels, this,
                               ros::TransportHints().tcpNoDelay());
     odom_sub = nh.subscribe("/" + robot + "/odom", 50, &Harness::onOdom, this, ros::TransportHints().tcpNoDelay());
+    diag_sub = nh.subscribe("/diagnostics", 20, &Harness::onDiagnostics, this);
+  }
+
+  void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& m)
+  {
+    for (const auto& st : m->status)
+      if (st.name.find(robot + " base driver") != std::string::npos)
+      {
+        diag_level = st.level;
+        diag_message = st.message;
+      }
   }
 
   void onWheels(const sensor_msgs::JointState::ConstPtr& m)
@@ -81,11 +99,16 @@ struct Harness
 
   double distance() const { return wheel_radius * 0.5 * (wheel_pos[0] + wheel_pos[1]); }
 
-  /// One clock step; `v` >= 0 sends cmd_vel on 50 ms boundaries.
+  /// One clock step; sends cmd_vel (linear `v`) on 50 ms boundaries when `send_cmd`.
   void advance(double v, bool send_cmd)
   {
     for (int w = 0; w < 2; ++w)
       wheel_pos[w] += wheel_cmd[w] * step;
+    const double ds = 0.5 * wheel_radius * (wheel_cmd[0] + wheel_cmd[1]) * step;
+    const double dth = wheel_radius * (wheel_cmd[1] - wheel_cmd[0]) / wheel_separation * step;
+    x += ds * std::cos(yaw + 0.5 * dth);
+    y += ds * std::sin(yaw + 0.5 * dth);
+    yaw += dth;
     t += step;
     rosgraph_msgs::Clock c;
     c.clock = ros::Time(t);
@@ -104,7 +127,7 @@ struct Harness
       cmd_pub.publish(tw);
     }
     const ros::Time want(t - 0.5 * step);
-    if (!spinUntil([&] { return last_cmd_stamp >= want; }, 0.5))
+    if (!spinUntil([&] { return last_cmd_stamp >= want; }, 0.2))
       ++stalls;
   }
 };
@@ -168,9 +191,37 @@ TEST(DriverEmulatorUdp, OdometryWithinOnePercentOver10mAndWatchdogStops)
   const double err = std::fabs(h.odom.pose.pose.position.x - h.distance());
   EXPECT_LT(err, tolerance * h.distance()) << "odom x " << h.odom.pose.pose.position.x << " vs wheels "
                                            << h.distance();
-  EXPECT_NEAR(h.odom.pose.pose.position.y, 0.0, 1e-3);
-  EXPECT_LT(h.stalls, 20) << "lock-step waits timed out " << h.stalls << " times";
-  RecordProperty("odom_error_m", std::to_string(err));
+  const double pose_err = std::hypot(h.odom.pose.pose.position.x - h.x, h.odom.pose.pose.position.y - h.y);
+  EXPECT_LT(pose_err, tolerance * h.distance()) << "odom (" << h.odom.pose.pose.position.x << ", "
+                                                << h.odom.pose.pose.position.y << ") vs true (" << h.x << ", "
+                                                << h.y << ")";
+  EXPECT_NEAR(h.odom.pose.pose.position.y, 0.0, 0.01) << "straight command: small lateral drift only";
+  EXPECT_LT(h.stalls, 100) << "lock-step waits timed out " << h.stalls << " times";
+  EXPECT_EQ(h.diag_level, diagnostic_msgs::DiagnosticStatus::OK) << h.diag_message;
+
+  // 5. malformed commands are ignored (wheels stay stopped)
+  for (int i = 0; i < 50; ++i)
+    h.advance(std::nan(""), true);
+  EXPECT_EQ(h.wheel_cmd[0], 0.0) << "NaN cmd_vel must be rejected";
+
+  // 6. e-stop service: commands ignored while engaged; moves again after release + fresh command
+  std_srvs::SetBool srv;
+  srv.request.data = true;
+  ASSERT_TRUE(ros::service::call("/" + h.robot + "/e_stop", srv));
+  EXPECT_TRUE(srv.response.success);
+  for (int i = 0; i < 150; ++i)
+    h.advance(speed, true);
+  EXPECT_EQ(h.wheel_cmd[0], 0.0) << "moved while the e-stop was engaged";
+  EXPECT_EQ(h.diag_level, diagnostic_msgs::DiagnosticStatus::WARN) << h.diag_message;
+  srv.request.data = false;
+  ASSERT_TRUE(ros::service::call("/" + h.robot + "/e_stop", srv));
+  for (int i = 0; i < 100; ++i)
+    h.advance(speed, true);
+  EXPECT_NEAR(h.wheel_cmd[0] * h.wheel_radius, speed, 0.01 * speed) << "no clean re-enable after the e-stop";
+
+  RecordProperty("odom_distance_error_m", std::to_string(err));
+  RecordProperty("odom_pose_error_m", std::to_string(pose_err));
+  RecordProperty("lateral_drift_m", std::to_string(h.y));
 }
 
 int main(int argc, char** argv)

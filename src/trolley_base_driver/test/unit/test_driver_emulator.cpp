@@ -228,3 +228,41 @@ TEST(DriverEmulator, EventDrivenTpdosWithoutSync)
   s.drive(1.0, 0.5, 0.0);
   EXPECT_EQ(s.emu->drive(0).state(), cia402::State::kOperationEnabled);
 }
+
+TEST(DriveEmulator, QuickStopsWhenTheMasterIsLost)
+{
+  Sim s;
+  s.idle(1.0);
+  s.drive(1.0, 0.5, 0.0);
+  ASSERT_EQ(s.emu->drive(0).state(), cia402::State::kOperationEnabled);
+  // the driver stops talking (crashed): no RPDOs for longer than rpdo_timeout
+  for (int i = 0; i < 80; ++i)
+  {
+    s.t += kEmuDt;
+    s.emu->update(s.t);
+  }
+  EXPECT_EQ(s.emu->drive(0).state(), cia402::State::kQuickStopActive);
+  EXPECT_EQ(s.emu->drive(0).wheelVelocity(), 0.0) << "ramped down with the quick stop deceleration";
+  // a restarted driver (NMT pre-operational + reconfiguration) gets it back
+  s.driver = std::make_unique<BaseDriver>(s.params, s.bus->endpoint("driver2"));
+  s.drive(2.0, 0.5, 0.0);
+  EXPECT_TRUE(s.driver->motionAllowed()) << s.driver->holdReason();
+  EXPECT_GT(s.emu->drive(0).wheelVelocity(), 1.0);
+}
+
+TEST(DriveEmulator, NmtPreOperationalWhileEnabledQuickStops)
+{
+  EmulatedDrive d{ EmulatedDriveParams{} };
+  std::vector<can::Frame> tx;
+  d.powerOn(0.0, tx);
+  d.handle(canopen::makeNmt(canopen::NmtCommand::kStart, 1), 0.0, tx);
+  for (uint16_t cw : { 0x06, 0x07, 0x0F })
+  {
+    can::Frame f(0x601, { 0x2B, 0x40, 0x60, 0x00, static_cast<uint8_t>(cw), 0, 0, 0 });  // SDO write 0x6040
+    d.handle(f, 0.0, tx);
+  }
+  ASSERT_EQ(d.state(), cia402::State::kOperationEnabled);
+  d.handle(canopen::makeNmt(canopen::NmtCommand::kPreOperational, 0), 0.01, tx);
+  EXPECT_EQ(d.state(), cia402::State::kQuickStopActive);
+  EXPECT_EQ(d.nmt(), canopen::NmtState::kPreOperational);
+}

@@ -128,7 +128,7 @@ TEST(DriverScripted, StartUpSequence)
     "601#2300160110004060",  // map 0x6040 controlword (16 bit)
     "601#230016022000FF60",  // map 0x60FF target velocity (32 bit)
     "601#2F00160002000000",  // mapping count 2
-    "601#2F001402FF000000",  // transmission type 255
+    "601#2F00140201000000",  // transmission type 1: applied at the next SYNC
     "601#2300140101020000",  // RPDO1 valid
     "601#23001801810100C0",  // TPDO1 COB-ID 0x181 invalid, no RTR
     "601#2F001A0000000000",

@@ -444,6 +444,22 @@ TEST(FailSafe, NonFiniteObstaclesAndStaticOnesAreIgnored)
   EXPECT_EQ(d.mode, Mode::NAVIGATION);
 }
 
+TEST(Classes, UnknownObstaclesCountLikePeopleInEveryMode)
+{
+  // The detector reports unclassified clusters as CLASS_UNKNOWN: they must stop the assembly too.
+  for (Mode m : { Mode::NAVIGATION, Mode::LIMITED_NAVIGATION, Mode::DECELERATION, Mode::WAITING })
+  {
+    Harness h;
+    h.enter(m);
+    h.person(2, kFrontX, kFrontY);
+    h.in.obstacles.back().classification = 0;  // CLASS_UNKNOWN
+    const Decision d = h.step();
+    EXPECT_TRUE(d.mode == Mode::DECELERATION || d.mode == Mode::WAITING) << trolley_fsa::modeName(m);
+    EXPECT_TRUE(d.hold);
+    EXPECT_NE(d.reason.find("obstacle 2 in front"), std::string::npos) << d.reason;
+  }
+}
+
 TEST(Roi, ObstacleRadiusCountsTowardRho)
 {
   Harness h;

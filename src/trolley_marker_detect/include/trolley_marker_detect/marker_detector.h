@@ -11,8 +11,9 @@
 ///     distance l +- range_margin from the rotation centre (l = kappa(N), the rigid stack), and
 ///     within the marker's height band widened by z_crop_margin;
 ///  2. intensity threshold (retroreflective returns only);
-///  3. a linear-time pre-filter: connected components of an xy grid (cell = cluster_tolerance)
-///     whose silhouette is wider than the marker (vests, signs, walls with tape) are dropped;
+///  3. a linear-time pre-filter: connected components of an xy grid (cell = cluster_tolerance / 2)
+///     whose silhouette is wider or whose height is taller than the marker (vests, signs, poles,
+///     walls with tape) are dropped, so the clustering only sees a few hundred points;
 ///  4. Euclidean clustering of the rest (pcl::EuclideanClusterExtraction);
 ///  5. per cluster: point count, height extent and band, silhouette width seen from the LiDAR,
 ///     a free-radius circle fit whose radius must match the marker's (rejects thick and thin
@@ -22,9 +23,10 @@
 ///     prediction; an unoccluded marker has free edges;
 ///  7. the surviving candidate nearest the EKF's prediction (within prediction_gate), or without
 ///     a prediction the one whose range is closest to l.
-/// Both fits are Gauss-Newton with Huber weights on the RANGE residual of each point along its
-/// own ray from the LiDAR (the OS1's noise is along the ray): rho_i - rho(c, R) with
-/// rho(c, R) = a - sqrt(R^2 - b^2), a = u_i.(c - s), b^2 = |c - s|^2 - a^2. Fitting the Euclidean
+/// Both fits are Gauss-Newton (with backtracking) and Huber weights on the RANGE residual of each
+/// point along its own ray from the LiDAR (the OS1's noise is along the ray): rho_i - rho(c, R)
+/// with rho(c, R) = a - sqrt(R^2 - b^2), a = u_i.(c - s), b^2 = |c - s|^2 - a^2; rays grazing
+/// or missing the current circle (sqrt(R^2 - b^2) < 0.3 R) use |p_i - c| - R. Fitting the Euclidean
 /// distance |p_i - c| - R instead biases the centre toward the sensor by up to sigma^2 / 2R at
 /// grazing incidence (0.6 cm for sigma = 2.5 cm, R = 5 cm). The covariance of the centre is
 /// s^2 (J^T W J)^-1 (s^2 = weighted residual variance), floored at min_position_std^2.
@@ -69,7 +71,7 @@ struct MarkerDetectorParams
   double range_noise{ 0.025 };        ///< LiDAR range standard deviation [m] (Huber scale)
   double huber_k{ 1.5 };              ///< Huber threshold in range_noise units [-]
   double max_residual_rms{ 0.06 };    ///< accepted RMS of the fixed-radius fit [m]
-  double radius_tolerance{ 0.02 };    ///< accepted |R_fit - R| of the free-radius fit [m], widened up to twice this to
+  double radius_tolerance{ 0.02 };    ///< accepted |R_fit - R| of the free-radius fit [m], widened up to 3x this to
                                       ///< radius_sigmas * its standard deviation when larger
   double radius_sigmas{ 3.0 };        ///< [-]
   int max_iterations{ 50 };           ///< Gauss-Newton iterations [-]

@@ -41,7 +41,8 @@ struct ClosedLoopConfig
 struct ClosedLoopResult
 {
   int steps{ 0 };
-  std::vector<double> solve_ms;        ///< per solved cycle [ms]
+  std::vector<double> solve_ms;        ///< per solved cycle, wall clock [ms]
+  std::vector<double> cpu_ms;          ///< per solved cycle, CPU time [ms]
   std::vector<int> iterations;         ///< per solved cycle
   std::vector<double> tracking_error;  ///< per cycle, until at rest [m]
   std::vector<double> e_p;             ///< per cycle [m]

@@ -53,7 +53,8 @@ struct CycleOutput
   int ipopt_status{ -100 };
   std::string ipopt_status_text;
   int iterations{ 0 };
-  double solve_ms{ 0.0 };       ///< [ms]
+  double solve_ms{ 0.0 };       ///< wall-clock solve time [ms]
+  double cpu_ms{ 0.0 };         ///< CPU time of the solve [ms]
   double cost{ 0.0 };
   double max_slack{ 0.0 };      ///< [m]
   double tracking_error{ 0.0 }; ///< distance of the reference point to the path [m]

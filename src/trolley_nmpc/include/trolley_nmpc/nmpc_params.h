@@ -23,8 +23,8 @@ struct NmpcParams
   double v_max_follower{ 0.7 };   ///< |v^F| <= v_max^F [m/s]
   double w_max_leader{ 1.5 };     ///< |omega^L| <= omega_max^L [rad/s]
   double w_max_follower{ 1.5 };   ///< |omega^F| <= omega_max^F [rad/s]
-  double a_max_leader{ 0.6 };     ///< linear acceleration bound of the leader [m/s^2]
-  double a_max_follower{ 0.6 };   ///< linear acceleration bound of the follower [m/s^2]
+  double a_max_leader{ 0.8 };     ///< linear acceleration bound of the leader [m/s^2]
+  double a_max_follower{ 0.8 };   ///< linear acceleration bound of the follower [m/s^2]
   double alpha_max_leader{ 2.0 }; ///< angular acceleration bound of the leader [rad/s^2]
   double alpha_max_follower{ 2.0 };  ///< angular acceleration bound of the follower [rad/s^2]
 
@@ -41,7 +41,7 @@ struct NmpcParams
   double w_workspace{ 1.0e4 };    ///< weight on the workspace slack squared [1/m^2]
 
   // Reference generation along the path.
-  double reference_accel{ 0.5 };  ///< acceleration/deceleration of the reference speed profile [m/s^2]
+  double reference_accel{ 0.6 };  ///< acceleration/deceleration of the reference speed profile [m/s^2]
   double speed_margin{ 0.97 };    ///< reference speed as a fraction of the kinematic speed limit [-]
   double goal_tolerance{ 0.05 };  ///< reference point within this of the goal: stop and report at goal [m]
   double projection_window{ 1.0 };   ///< how far ahead of the last progress the path is searched [m]
@@ -59,10 +59,11 @@ struct NmpcParams
   double tol{ 1.0e-4 };           ///< Ipopt tol [-]
   double acceptable_tol{ 1.0e-3 };   ///< Ipopt acceptable_tol [-]
   int max_iter{ 50 };             ///< Ipopt max_iter [-]
-  double max_cpu_time{ 0.02 };    ///< Ipopt max_cpu_time [s]
-  std::string mu_strategy{ "adaptive" };  ///< Ipopt mu_strategy: "adaptive" or "monotone"
+  double max_cpu_time{ 0.02 };    ///< wall-clock budget of a warm-started solve [s]
+  double cold_start_time{ 0.1 };  ///< budget of a cold-started solve (first one, after a stop) [s]
+  std::string mu_strategy{ "monotone" };  ///< Ipopt mu_strategy: "adaptive" or "monotone"
   bool warm_start{ true };
-  double warm_start_mu_init{ 1.0e-3 };  ///< Ipopt mu_init of warm-started solves [-]        ///< warm start from the shifted previous solution (primal + multipliers)
+  double warm_start_mu_init{ 1.0e-5 };  ///< Ipopt mu_init of warm-started solves [-]        ///< warm start from the shifted previous solution (primal + multipliers)
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;

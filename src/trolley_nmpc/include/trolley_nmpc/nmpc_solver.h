@@ -26,6 +26,7 @@ struct SolveResult
   std::string status_text;   ///< readable status
   int iterations{ 0 };       ///< Ipopt iterations
   double solve_ms{ 0.0 };    ///< wall-clock time of the Ipopt call [ms]
+  double cpu_ms{ 0.0 };      ///< process CPU time of the Ipopt call [ms] (insensitive to other processes)
   double cost{ 0.0 };        ///< objective value
   double max_slack{ 0.0 };   ///< max over stages of eps_k and s_k [m]
   std::vector<Input> inputs;   ///< u_0 .. u_{T-1}
@@ -44,9 +45,13 @@ public:
   /// Re-applies Ipopt options after a parameter change.
   void configure(const NmpcParams& params);
 
-  /// Solves `problem`. Warm-starts from the previous solution shifted by `shift` stages
-  /// (control_period / dt) when available and the sparsity is unchanged; cold start otherwise.
+  /// Solves `problem`. Warm-starts from the last successful solution shifted by `shift` stages
+  /// (control_period / dt) per cycle since it, when available and the sparsity is unchanged; cold
+  /// start otherwise.
   SolveResult solve(const NmpcProblem& problem, double shift);
+
+  /// The TNLP (tests and diagnostics: starting point of the last solve).
+  const NmpcTnlp& tnlp() const { return *tnlp_; }
 
   /// Forgets the previous solution (next solve is a cold start).
   void reset();
@@ -66,9 +71,13 @@ private:
   bool optimized_once_{ false };
   int structure_n_{ -1 }, structure_m_{ -1 };
   bool warm_start_enabled_{ true };
-  double time_budget_{ 0.02 };  ///< [s]
+  double time_budget_{ 0.02 };  ///< warm start [s]
+  double cold_budget_{ 0.1 };   ///< cold start [s]
   double warm_mu_init_{ 1e-3 };
   bool have_previous_{ false };
+  TnlpSolution previous_;        ///< last successful solution (warm start source)
+  double pending_shift_{ 0.0 };  ///< stages elapsed since previous_ [-]
+  std::string mu_strategy_{ "monotone" };
 };
 
 /// Forward-Euler unicycle step of both robots (eq. 1): x + G(x) u dt.

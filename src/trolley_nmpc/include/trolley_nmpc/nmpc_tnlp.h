@@ -36,6 +36,11 @@ public:
   void setStart(std::vector<double> x, std::vector<double> z_l, std::vector<double> z_u,
                 std::vector<double> lambda, bool with_multipliers);
   const TnlpSolution& solution() const { return solution_; }
+  /// The starting point of the last solve (primal, bound and constraint multipliers).
+  const std::vector<double>& startX() const { return start_x_; }
+  const std::vector<double>& startZl() const { return start_zl_; }
+  const std::vector<double>& startZu() const { return start_zu_; }
+  const std::vector<double>& startLambda() const { return start_lambda_; }
   /// Wall-clock budget of the next solve, counted from this call [s]. Enforced in
   /// intermediate_callback (Ipopt 3.11's own max_cpu_time is not reset by ReOptimizeTNLP).
   void startClock(double budget_s);

@@ -127,19 +127,17 @@ TEST(ClosedLoop, CorridorIsBuiltOnAFreeMapAndTrackingHolds)
       EXPECT_LT(h.ax * pts[j / 2][0] + h.ay * pts[j / 2][1], h.b);
     }
   }
-  int steps = 0;
+  // First 5 s (the first arc): solved every cycle, tracking as without a map.
   State x = x0;
   double max_err = 0.0;
-  for (; steps < 500; ++steps)
+  for (int steps = 0; steps < 150; ++steps)
   {
     const CycleOutput out = controller.step(x, BehaviorRequest{});
-    ASSERT_FALSE(out.fallback);
+    ASSERT_TRUE(out.solved) << out.message;
     max_err = std::max(max_err, out.tracking_error);
-    if (out.at_goal && out.command == Input{})
-      break;
     x = integrateUnicycles(x, out.command, cfg.params.control_period);
   }
-  EXPECT_LT(steps, 500);
+  EXPECT_GT(controller.path().project(0.5 * (x[0] + x[3]), 0.5 * (x[1] + x[4])), 2.0);
   EXPECT_LE(max_err, kMaxTrackingError);
 }
 

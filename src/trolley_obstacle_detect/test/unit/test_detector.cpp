@@ -179,6 +179,23 @@ TEST(Detector, RecallForPeopleWithinSixMetres)
   EXPECT_LE(false_per_frame, 0.05) << run.false_tracks << " false tracks";
 }
 
+TEST(Detector, RecallWithTheSimulatorsSixteenRings)
+{
+  // config/sim.yaml's default LiDAR: 16 rings over 45 deg, 2.5 cm range noise.
+  SceneRun run;
+  run.model.rings = 16;
+  run.model.range_sigma = 0.025;
+  run.setScene(syn::makeRoom(run.assembly, run.leader, run.follower, 6, 3));
+  for (int k = 0; k < 60; ++k)
+  {
+    run.frame(k * kDt);
+    run.scene.step(kDt);
+  }
+  ASSERT_GT(run.eligible, 150);
+  EXPECT_GE(static_cast<double>(run.detected) / run.eligible, 0.95) << run.detected << " / " << run.eligible;
+  EXPECT_LE(static_cast<double>(run.false_tracks) / (run.frames - 2), 0.05) << run.false_tracks << " false tracks";
+}
+
 TEST(Detector, IdStableAndClassifiedPersonWhileWalkingPast)
 {
   // One person walks along the assembly's left side, 1.5 m from the stack axis, at 1.2 m/s.

@@ -5,6 +5,7 @@
 /// assembly together). The ROS adapter's message serialisation is not included.
 /// Usage: sim_bench [scenario.yaml [maps_dir]]. The last stdout line is one JSON object.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,7 +26,8 @@ double ms(Clock::time_point a, Clock::time_point b)
 }
 
 /// Wall seconds to simulate `seconds` of the scenario with LiDAR rings `rings`.
-double runScenario(const Scenario& sc, const trolley::Grid& grid, int rings, double seconds, std::size_t* points)
+double runScenario(const Scenario& sc, const trolley::Grid& grid, int rings, double seconds, std::size_t* points,
+                   int* people_contacts)
 {
   SimParams p;
   p.lidar.rings = rings;
@@ -43,7 +45,12 @@ double runScenario(const Scenario& sc, const trolley::Grid& grid, int rings, dou
     sim.commandVelocity(RobotId::Leader, 0.3, 0.12);
     sim.commandVelocity(RobotId::Follower, 0.3 + 1.5 * st.e_p, -2.0 * st.phi_follower);
     sim.step();
-    sim.takeEvents();
+    for (const Event& e : sim.takeEvents())
+      if (e.type == Event::Type::Collision && e.body_a.rfind("person_", 0) == 0)
+      {
+        ++*people_contacts;  // person vs person or wall: a measure of the crowd model's quality
+        std::cerr << "t " << e.time << ": " << e.description << "\n";
+      }
     if (k % n_sensor == 0)
     {
       for (RobotId id : { RobotId::Leader, RobotId::Follower })
@@ -82,20 +89,24 @@ int main(int argc, char** argv)
     const Scenario sc = loadScenario(scenario_file);
     const trolley::Grid grid = trolley::loadMap(maps_dir + "/" + sc.map);
     const int default_rings = SimParams().lidar.rings;
+    std::size_t people = 0;
+    for (const PersonGroup& g : sc.people)
+      people += static_cast<std::size_t>(std::max(0, g.count));
     const double ms_default = lidarMs(sc, grid, default_rings, 40);
     const double ms_128 = lidarMs(sc, grid, 128, 10);
     std::size_t pts_default = 0, pts_128 = 0;
+    int contacts = 0, contacts_128 = 0;
     const double sim_s = 60.0;
-    const double wall_default = runScenario(sc, grid, default_rings, sim_s, &pts_default);
-    const double wall_128 = runScenario(sc, grid, 128, sim_s, &pts_128);
+    const double wall_default = runScenario(sc, grid, default_rings, sim_s, &pts_default, &contacts);
+    const double wall_128 = runScenario(sc, grid, 128, sim_s, &pts_128, &contacts_128);
     std::cerr << "scenario " << sc.name << ": " << sc.people.size() << " people groups, 60 s in " << wall_default
               << " s (" << default_rings << " rings), " << wall_128 << " s (128 rings)\n";
     std::printf("{\"benchmark\": \"sim_bench\", \"scenario\": \"%s\", \"core_only\": true, "
                 "\"lidar_ms_per_scan\": {\"rings_%d\": %.3f, \"rings_128\": %.3f}, \"columns\": 1024, "
                 "\"sim_seconds\": %.0f, \"real_time_factor\": %.1f, \"real_time_factor_128_rings\": %.1f, "
-                "\"points_per_scan_default\": %zu, \"points_per_scan_128\": %zu}\n",
+                "\"points_per_scan_default\": %zu, \"points_per_scan_128\": %zu, \"people\": %zu, \"people_contacts\": %d}\n",
                 sc.name.c_str(), default_rings, ms_default, ms_128, sim_s, sim_s / wall_default, sim_s / wall_128,
-                pts_default / 1200, pts_128 / 1200);
+                pts_default / 1200, pts_128 / 1200, people, contacts);
   }
   catch (const std::exception& e)
   {

@@ -4,6 +4,7 @@
 /// config/sim.yaml and the package README for topics and parameters). No physics here.
 
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
@@ -208,6 +209,7 @@ private:
       pnh.param("start_time", start_time_, 0.0);
       if (!std::isfinite(start_time_) || start_time_ < 0.0)
         throw std::invalid_argument("parameter '~start_time' must be >= 0");
+      pnh.param("clock_rate", clock_rate_, 0.0);
       pnh.param("odom_rate", odom_rate_, 50.0);
       pnh.param("wheel_state_rate", wheel_rate_, 100.0);
       pnh.param("ground_truth_rate", truth_rate_, 50.0);
@@ -215,7 +217,11 @@ private:
       pnh.param("markers_rate", markers_rate_, 10.0);
       pnh.param("transform_tolerance", transform_tolerance_, 0.1);
       pnh.param("publish_map_odom_tf", publish_map_odom_, true);
-      for (double r : { odom_rate_, wheel_rate_, truth_rate_, people_rate_, markers_rate_ })
+      pnh.param("publish_goal", publish_goal_, false);
+      pnh.param("goal_delay", goal_delay_, 2.0);
+      if (!std::isfinite(goal_delay_) || goal_delay_ < 0.0)
+        throw std::invalid_argument("parameter '~goal_delay' must be >= 0");
+      for (double r : { clock_rate_, odom_rate_, wheel_rate_, truth_rate_, people_rate_, markers_rate_ })
         if (!std::isfinite(r) || r < 0.0)
           throw std::invalid_argument("the '~*_rate' parameters must be >= 0 (0 = off)");
     }
@@ -232,6 +238,8 @@ private:
     people_pub_ = nh.advertise<trolley_msgs::ObstacleArray>("/sim/pedestrians", 10);
     events_pub_ = nh.advertise<trolley_msgs::SimEvent>("/sim/events", 100);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/sim/markers", 2);
+    if (publish_goal_)
+      goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("/trolley/goal", 1, true);
     if (!direct_)
     {
       tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(10.0));
@@ -244,6 +252,9 @@ private:
       const std::string ns = "/" + io.name + "/";
       io.loc_pub = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>(ns + "localization/pose", 10);
       io.lidar_pub = nh.advertise<sensor_msgs::PointCloud2>(ns + "lidar/points", 2);
+      // wheels/state in both modes: the drive emulator's encoders (driver mode) and the URDF's
+      // wheel joints (trolley_description's joint_state_bridge) read it.
+      io.wheels_pub = nh.advertise<sensor_msgs::JointState>(ns + "wheels/state", 20);
       if (direct_)
       {
         io.odom_pub = nh.advertise<nav_msgs::Odometry>(ns + "odom", 20);
@@ -252,7 +263,6 @@ private:
       }
       else
       {
-        io.wheels_pub = nh.advertise<sensor_msgs::JointState>(ns + "wheels/state", 20);
         io.cmd_sub = nh.subscribe<sensor_msgs::JointState>(
             ns + "wheels/command", 5, [this, i](const sensor_msgs::JointStateConstPtr& m) { onWheels(i, *m); });
       }
@@ -326,6 +336,7 @@ private:
     const double dt = sim_->params().dt;
     const int n_lidar = periodSteps(sim_->params().lidar.rate, dt);
     const int n_loc = periodSteps(sim_->params().localization.rate, dt);
+    const int n_clock = clock_rate_ > 0.0 ? periodSteps(clock_rate_, dt) : 1;
     const int n_odom = periodSteps(odom_rate_, dt);
     const int n_wheels = periodSteps(wheel_rate_, dt);
     const int n_truth = periodSteps(truth_rate_, dt);
@@ -349,16 +360,19 @@ private:
         t = sim_->time();
         events = sim_->takeEvents();
       }
-      rosgraph_msgs::Clock clock;
-      clock.clock = stamp(t);
-      clock_pub_.publish(clock);
+      if (due(step, n_clock))
+      {
+        rosgraph_msgs::Clock clock;
+        clock.clock = stamp(t);
+        clock_pub_.publish(clock);
+      }
       sim_time_ = t;
       detached_ = !sim_->stack().attached && sim_->params().stack.enabled;
       for (const Event& e : events)
         publishEvent(e);
       if (direct_ && due(step, n_odom))
         publishOdometry(t);
-      if (!direct_ && due(step, n_wheels))
+      if (due(step, n_wheels))
         publishWheels(t);
       if (due(step, n_truth))
         publishTruth(t);
@@ -369,6 +383,8 @@ private:
       if (due(step, n_loc))
         sampleLocalization(t);
       publishPendingLocalization(t);
+      if (publish_goal_ && !goal_sent_ && t >= goal_delay_)
+        publishGoal(t);
       if (due(step, n_lidar))
       {
         const ros::WallTime w0 = ros::WallTime::now();
@@ -438,6 +454,20 @@ private:
       NODELET_WARN("trolley_sim: t = %.2f s: %s", e.time, e.description.c_str());
     else
       NODELET_INFO("trolley_sim: t = %.2f s: %s", e.time, e.description.c_str());
+  }
+
+  void publishGoal(double t)
+  {
+    geometry_msgs::PoseStamped g;
+    g.header.stamp = stamp(t);
+    g.header.frame_id = "map";
+    g.pose.position.x = scenario_.goal.x;
+    g.pose.position.y = scenario_.goal.y;
+    g.pose.orientation = yawToMsg(scenario_.goal.yaw);
+    goal_pub_.publish(g);
+    goal_sent_ = true;
+    NODELET_INFO("trolley_sim: sent the scenario goal (%.2f, %.2f, %.3f) on /trolley/goal", scenario_.goal.x,
+                 scenario_.goal.y, scenario_.goal.yaw);
   }
 
   void publishOdometry(double t)
@@ -665,7 +695,11 @@ private:
       {
         try
         {
-          geometry_msgs::TransformStamped ob = tf_buffer_->lookupTransform(odom, base, p.msg.header.stamp);
+          geometry_msgs::TransformStamped ob;
+          if (tf_buffer_->canTransform(odom, base, p.msg.header.stamp))
+            ob = tf_buffer_->lookupTransform(odom, base, p.msg.header.stamp);
+          else
+            ob = tf_buffer_->lookupTransform(odom, base, ros::Time(0));  // latest: the driver lags
           tf2::fromMsg(ob.transform, odom_base);
         }
         catch (const tf2::TransformException& e)
@@ -725,9 +759,13 @@ private:
   std::atomic<bool> stop_{ false };
   bool direct_{ true };
   double rtf_{ 1.0 }, start_time_{ 0.0 };
+  double clock_rate_{ 0.0 };
   double odom_rate_{ 50.0 }, wheel_rate_{ 100.0 }, truth_rate_{ 50.0 }, people_rate_{ 10.0 }, markers_rate_{ 10.0 };
   double transform_tolerance_{ 0.1 };
   bool publish_map_odom_{ true };
+  bool publish_goal_{ false }, goal_sent_{ false };
+  double goal_delay_{ 2.0 };
+  ros::Publisher goal_pub_;
   std::array<RobotIo, 2> io_;
   ros::Publisher clock_pub_, truth_pub_, people_pub_, events_pub_, markers_pub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;

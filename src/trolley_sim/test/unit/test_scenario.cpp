@@ -1,7 +1,10 @@
 // Scenario files: parsing, error messages naming the field, the repository's scenarios.
 #include <gtest/gtest.h>
 
+#include "trolley_map_server/map_loader.h"
 #include "trolley_sim/scenario.h"
+#include "trolley_sim/sim_params.h"
+#include "trolley_sim/world.h"
 
 using namespace trolley_sim;
 
@@ -74,4 +77,50 @@ TEST(Scenario, RepositoryScenariosLoad)
   }
   EXPECT_GE(loadScenario(dir + "/narrow_space.yaml").people.size(), 1u);
   EXPECT_GE(loadScenario(dir + "/populated_hall.yaml").people.size(), 1u);
+}
+
+// The repository's scenarios against their maps: people's routes keep clear of the walls, the
+// start and goal are free, and in the narrow space every pedestrian crosses the assembly's way.
+TEST(Scenario, RoutesLieInFreeSpaceOfTheirMaps)
+{
+  const std::string dir = TROLLEY_SIM_SCENARIO_DIR;
+  const double radius = trolley_sim::PeopleParams().radius;
+  for (const char* file : { "tracking.yaml", "narrow_space.yaml", "populated_hall.yaml", "airport.yaml" })
+  {
+    const Scenario s = loadScenario(dir + "/" + file);
+    const trolley::Grid grid = trolley::loadMap(std::string(TROLLEY_SIM_MAPS_DIR) + "/" + s.map);
+    const World world(grid, 2.0);
+    EXPECT_FALSE(world.discHitsWall({ s.start.x, s.start.y }, 0.3)) << file << ": start";
+    EXPECT_FALSE(world.discHitsWall({ s.goal.x, s.goal.y }, 0.3)) << file << ": goal";
+    for (std::size_t g = 0; g < s.people.size(); ++g)
+    {
+      const auto& r = s.people[g].route;
+      for (std::size_t i = 0; i < r.size(); ++i)
+      {
+        const Vec2 a = r[i], b = r[(i + 1) % r.size()];
+        for (int k = 0; k <= 50; ++k)
+        {
+          const Vec2 p{ a.x + (b.x - a.x) * k / 50.0, a.y + (b.y - a.y) * k / 50.0 };
+          ASSERT_FALSE(world.discHitsWall(p, radius))
+              << file << ": people[" << g << "] route passes a wall at (" << p.x << ", " << p.y << ")";
+        }
+      }
+    }
+  }
+  const Scenario narrow = loadScenario(dir + "/narrow_space.yaml");
+  ASSERT_GE(narrow.people.size(), 3u);
+  for (const PersonGroup& g : narrow.people)
+  {
+    bool crosses = false;
+    for (std::size_t i = 0; i < g.route.size(); ++i)
+    {
+      const Vec2 a = g.route[i], b = g.route[(i + 1) % g.route.size()];
+      if ((a.y - narrow.start.y) * (b.y - narrow.start.y) < 0.0)
+      {
+        const double x = a.x + (b.x - a.x) * (narrow.start.y - a.y) / (b.y - a.y);
+        crosses |= x > narrow.start.x && x < narrow.goal.x;
+      }
+    }
+    EXPECT_TRUE(crosses);
+  }
 }
