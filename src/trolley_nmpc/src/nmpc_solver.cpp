@@ -163,7 +163,6 @@ void NmpcSolver::warmStart(const NmpcProblem& p, double shift)
       zu[i] = at(k, 0, t - 1, idx, prev.z_u);
     }
   State x = p.x0;
-  std::vector<double> eps_multiplier(static_cast<std::size_t>(t), 0.0);
   for (int k = 1; k <= t; ++k)
   {
     const Input u{ z[p.iu(k - 1, 0)], z[p.iu(k - 1, 1)], z[p.iu(k - 1, 2)], z[p.iu(k - 1, 3)] };
@@ -174,13 +173,8 @@ void NmpcSolver::warmStart(const NmpcProblem& p, double shift)
       zl[p.ix(k, j)] = zu[p.ix(k, j)] = 0.0;
     }
     auto ie = [&p](int kk) { return p.ie(kk); };
-    // Slack consistent with the rolled-out state: the distance constraints are active on the
-    // side of the stretch, with the multiplier that makes the slack's stationarity hold
-    // (2 w eps - lambda_a + lambda_b - z_l = 0, Ipopt's sign convention).
-    const double e = std::hypot(x[0] - x[3], x[1] - x[4]) - p.l;
-    z[p.ie(k)] = std::abs(e);
+    z[p.ie(k)] = std::max(at(k, 1, t, ie, prev.x), std::abs(std::hypot(x[0] - x[3], x[1] - x[4]) - p.l));
     zl[p.ie(k)] = at(k, 1, t, ie, prev.z_l);
-    eps_multiplier[k - 1] = e >= 0.0 ? 2.0 * p.weights.w_eps * std::abs(e) : -2.0 * p.weights.w_eps * std::abs(e);
     zu[p.ie(k)] = 0.0;
     if (p.workspace)
     {
@@ -200,9 +194,8 @@ void NmpcSolver::warmStart(const NmpcProblem& p, double shift)
   }
   for (int k = 1; k <= t; ++k)
   {
-    const double mu = eps_multiplier[k - 1];
-    lam[p.cDist(k, 0)] = mu > 0.0 ? mu : 0.0;
-    lam[p.cDist(k, 1)] = mu < 0.0 ? mu : 0.0;
+    for (int side = 0; side < 2; ++side)
+      lam[p.cDist(k, side)] = at(k, 1, t, [&p, side](int kk) { return p.cDist(kk, side); }, prev.lambda);
     if (p.workspace)
       for (int j = 0; j < 6; ++j)
         lam[p.cWork(k, j)] = at(k, 1, t, [&p, j](int kk) { return p.cWork(kk, j); }, prev.lambda);

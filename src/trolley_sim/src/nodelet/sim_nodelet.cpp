@@ -28,6 +28,9 @@
 #include <trolley_msgs/SimEvent.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <boost/make_shared.hpp>
+#include <boost/shared_ptr.hpp>
+
 #include <atomic>
 #include <cmath>
 #include <deque>
@@ -723,7 +726,9 @@ private:
 
   void publishCloud(std::size_t i, double t, const std::vector<LidarPoint>& pts)
   {
-    sensor_msgs::PointCloud2 cloud;
+    // Published as a shared pointer: zero-copy to nodelets in the same manager.
+    boost::shared_ptr<sensor_msgs::PointCloud2> msg = boost::make_shared<sensor_msgs::PointCloud2>();
+    sensor_msgs::PointCloud2& cloud = *msg;
     cloud.header.stamp = stamp(t);
     cloud.header.frame_id = io_[i].name + "/lidar";
     sensor_msgs::PointCloud2Modifier mod(cloud);
@@ -749,7 +754,7 @@ private:
       ++in;
       ++ring;
     }
-    io_[i].lidar_pub.publish(cloud);
+    io_[i].lidar_pub.publish(boost::shared_ptr<const sensor_msgs::PointCloud2>(msg));
   }
 
   std::unique_ptr<Simulator> sim_;
