@@ -29,7 +29,8 @@ target_include_directories(trolley_marker_detect_synth PUBLIC include)
 
 # Core: the detector; PCL (and its headers) only here, in one translation unit.
 add_library(trolley_marker_detect_core src/marker_detector.cpp)
-target_include_directories(trolley_marker_detect_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+target_include_directories(trolley_marker_detect_core PUBLIC include)
+target_include_directories(trolley_marker_detect_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS})
 target_include_directories(trolley_marker_detect_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(trolley_marker_detect_core PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(trolley_marker_detect_core trolley_marker_detect_synth ${PCL_LIBRARIES})
