@@ -55,14 +55,14 @@ install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_D
 
 if(CATKIN_ENABLE_TESTING)
   foreach(t test_kinematics test_lidar test_people test_events test_scenario)
-    catkin_add_gtest(${t} test/unit/${t}.cpp)
-    target_link_libraries(${t} trolley_sim_core GTest::gtest_main)
+    catkin_add_gtest(sim_${t} test/unit/${t}.cpp)
+    target_link_libraries(sim_${t} trolley_sim_core GTest::gtest_main)
   endforeach()
-  target_compile_definitions(test_scenario PRIVATE
+  target_compile_definitions(sim_test_scenario PRIVATE
     TROLLEY_SIM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/scenarios"
     TROLLEY_SIM_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")
-  target_include_directories(test_scenario PRIVATE ${TROLLEY_SIM_MAP_LOADER_INCLUDE})
-  target_link_libraries(test_scenario ${TROLLEY_SIM_MAP_LOADER})
+  target_include_directories(sim_test_scenario PRIVATE ${TROLLEY_SIM_MAP_LOADER_INCLUDE})
+  target_link_libraries(sim_test_scenario ${TROLLEY_SIM_MAP_LOADER})
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_sim_direct test/sim_direct.test test/sim_direct_check.cpp)
   add_rostest(test/sim_driver.test DEPENDENCIES test_sim_direct)
