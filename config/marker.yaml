@@ -29,17 +29,24 @@ intensity_min: 150.0
 
 # --- clustering -----------------------------------------------------------------------------
 cluster_tolerance: 0.08    # Euclidean clustering distance [m]
-min_cluster_points: 12     # [-]
+min_cluster_points: 6      # [-] (16 beams see the marker at 3 m with about 10 points)
 max_cluster_points: 20000  # [-]
 
 # --- shape tests per cluster ----------------------------------------------------------------
-min_height_extent: 0.35    # the unoccluded marker spans 0.40 m [m]
+# A cluster must span max(min_height_extent, (z_max - z_min) - 2 rho dEl - height_slack) in height,
+# rho its range, dEl = vertical_fov / (rings - 1) the beam spacing (rings from an organised cloud's
+# height or the ring field, else `rings`): 0.34 m for an OS1-128 at 2 m, 0.17 m for 16 beams.
+min_height_extent: 0.08    # absolute floor [m]
+height_slack: 0.02         # [m]
+vertical_fov: 0.7854       # LiDAR vertical field of view (OS1: 45 deg) [rad]
+rings: 128                 # beams when the cloud does not tell [-]
 height_tolerance: 0.06     # the cluster's z range may exceed [z_min, z_max] by this [m]
 min_width_ratio: 0.6       # silhouette width >= ratio * 2 radius (thin poles, heavy occlusion) [-]
 min_width_ratio_occluded: 0.3  # the same when an edge is hidden by a closer object (needs a prediction) [-]
 width_tolerance: 0.04      # silhouette width <= 2 radius + this (vests, pillars, signs) [m]
 radius_tolerance: 0.02     # |free-fit radius - radius| accepted (up to 3x when the fit is uncertain) [m]
 radius_sigmas: 3.0         # ... widened to this many standard deviations of the fitted radius [-]
+min_radius_test_points: 40 # fewer points (sparse beams, far marker): no radius test, width and height only [-]
 max_residual_rms: 0.06     # RMS range residual of the fixed-radius fit [m]
 
 # --- fit --------------------------------------------------------------------------------------

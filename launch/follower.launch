@@ -13,12 +13,12 @@
   <include if="$(arg load_assembly)" file="$(dirname)/include/assembly.launch">
     <arg name="trolleys" value="$(arg trolleys)"/>
   </include>
-  <node pkg="nodelet" type="nodelet" name="manager" ns="follower" args="manager" output="screen">
+  <node pkg="nodelet" type="nodelet" name="follower_manager" args="manager" output="screen">
     <param name="num_worker_threads" value="4"/>
   </node>
   <include file="$(dirname)/include/base_driver.launch">
     <arg name="robot" value="follower"/>
-    <arg name="manager" value="/follower/manager"/>
+    <arg name="manager" value="follower_manager"/>
     <arg name="transport" value="$(arg transport)"/>
     <arg name="can_interface" value="$(arg can_interface)"/>
     <arg name="gateway_host" value="$(arg gateway_host)"/>
@@ -28,6 +28,6 @@
     <arg name="leader" value="false"/>
   </include>
   <include file="$(dirname)/include/marker.launch">
-    <arg name="manager" value="/follower/manager"/>
+    <arg name="manager" value="follower_manager"/>
   </include>
 </launch>

@@ -6,7 +6,7 @@
      Example: roslaunch launch/leader.launch trolleys:=5 map:=narrow_space can_interface:=can0 -->
 <launch>
   <arg name="trolleys" default="5" doc="number of nested trolleys N"/>
-  <arg name="map" default="narrow_space" doc="maps/<map>.yaml"/>
+  <arg name="map" default="narrow_space" doc="maps/MAP.yaml"/>
   <arg name="map_file" default="$(dirname)/../maps/$(arg map).yaml" doc="any map_server YAML"/>
   <arg name="transport" default="socketcan" doc="socketcan | udp (Ethernet-CAN gateway)"/>
   <arg name="can_interface" default="can0"/>
@@ -19,13 +19,13 @@
   <include file="$(dirname)/include/assembly.launch">
     <arg name="trolleys" value="$(arg trolleys)"/>
   </include>
-  <node pkg="nodelet" type="nodelet" name="manager" ns="leader" args="manager" output="screen">
+  <node pkg="nodelet" type="nodelet" name="leader_manager" args="manager" output="screen">
     <param name="num_worker_threads" value="8"/>
   </node>
 
   <include file="$(dirname)/include/base_driver.launch">
     <arg name="robot" value="leader"/>
-    <arg name="manager" value="/leader/manager"/>
+    <arg name="manager" value="leader_manager"/>
     <arg name="transport" value="$(arg transport)"/>
     <arg name="can_interface" value="$(arg can_interface)"/>
     <arg name="gateway_host" value="$(arg gateway_host)"/>
@@ -37,23 +37,23 @@
 
   <group if="$(arg planners)">
     <include file="$(dirname)/include/map_server.launch">
-      <arg name="manager" value="/leader/manager"/>
+      <arg name="manager" value="leader_manager"/>
       <arg name="map_file" value="$(arg map_file)"/>
     </include>
     <include file="$(dirname)/include/ekf.launch">
-      <arg name="manager" value="/leader/manager"/>
+      <arg name="manager" value="leader_manager"/>
     </include>
     <include file="$(dirname)/include/obstacles.launch">
-      <arg name="manager" value="/leader/manager"/>
+      <arg name="manager" value="leader_manager"/>
     </include>
     <include file="$(dirname)/include/fsa.launch">
-      <arg name="manager" value="/leader/manager"/>
+      <arg name="manager" value="leader_manager"/>
     </include>
     <include file="$(dirname)/include/planner.launch">
-      <arg name="manager" value="/leader/manager"/>
+      <arg name="manager" value="leader_manager"/>
     </include>
     <include file="$(dirname)/include/nmpc.launch">
-      <arg name="manager" value="/leader/manager"/>
+      <arg name="manager" value="leader_manager"/>
     </include>
     <param name="/nmpc/v_max_leader" value="$(arg leader_v_max)"/>
     <param name="/nmpc/v_max_follower" value="$(arg follower_v_max)"/>

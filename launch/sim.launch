@@ -5,8 +5,8 @@
      scenario's arguments; with this file alone keep map and trolleys consistent with the scenario.
      Example: roslaunch launch/sim.launch scenario:=narrow_space map:=narrow_space trolleys:=5 rviz:=true -->
 <launch>
-  <arg name="scenario" default="narrow_space" doc="config/scenarios/<scenario>.yaml"/>
-  <arg name="map" default="narrow_space" doc="maps/<map>.yaml (the scenario's map)"/>
+  <arg name="scenario" default="narrow_space" doc="config/scenarios/SCENARIO.yaml"/>
+  <arg name="map" default="narrow_space" doc="maps/MAP.yaml (the scenario's map)"/>
   <arg name="trolleys" default="5" doc="number of trolleys N (the scenario's trolley_count)"/>
   <arg name="real_time_factor" default="4.0" doc="simulated seconds per wall second (0 = as fast as possible)"/>
   <arg name="actuation" default="driver" doc="driver: cmd_vel -> base driver -> CAN/UDP -> drive emulator -> wheels; direct: cmd_vel -> wheels"/>
@@ -27,22 +27,22 @@
     <arg name="trolleys" value="$(arg trolleys)"/>
   </include>
 
-  <node pkg="nodelet" type="nodelet" name="manager" ns="leader" args="manager" output="screen">
+  <node pkg="nodelet" type="nodelet" name="leader_manager" args="manager" output="screen">
     <param name="num_worker_threads" value="8"/>
   </node>
-  <node pkg="nodelet" type="nodelet" name="manager" ns="follower" args="manager" output="screen">
+  <node pkg="nodelet" type="nodelet" name="follower_manager" args="manager" output="screen">
     <param name="num_worker_threads" value="4"/>
   </node>
 
   <include file="$(dirname)/include/sim.launch">
-    <arg name="manager" value="/leader/manager"/>
+    <arg name="manager" value="leader_manager"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="mode" value="$(arg actuation)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="lidar_rings" value="$(arg lidar_rings)"/>
   </include>
   <include file="$(dirname)/include/map_server.launch">
-    <arg name="manager" value="/leader/manager"/>
+    <arg name="manager" value="leader_manager"/>
     <arg name="map" value="$(arg map)"/>
   </include>
   <include file="$(dirname)/include/description.launch"/>
@@ -50,41 +50,41 @@
   <group if="$(eval actuation == 'driver')">
     <include file="$(dirname)/include/drive_emulator.launch">
       <arg name="robot" value="leader"/>
-      <arg name="manager" value="/leader/manager"/>
+      <arg name="manager" value="leader_manager"/>
     </include>
     <include file="$(dirname)/include/drive_emulator.launch">
       <arg name="robot" value="follower"/>
-      <arg name="manager" value="/follower/manager"/>
+      <arg name="manager" value="follower_manager"/>
     </include>
     <include file="$(dirname)/include/base_driver.launch">
       <arg name="robot" value="leader"/>
-      <arg name="manager" value="/leader/manager"/>
+      <arg name="manager" value="leader_manager"/>
       <arg name="transport" value="udp"/>
     </include>
     <include file="$(dirname)/include/base_driver.launch">
       <arg name="robot" value="follower"/>
-      <arg name="manager" value="/follower/manager"/>
+      <arg name="manager" value="follower_manager"/>
       <arg name="transport" value="udp"/>
     </include>
   </group>
 
   <include file="$(dirname)/include/ekf.launch">
-    <arg name="manager" value="/leader/manager"/>
+    <arg name="manager" value="leader_manager"/>
   </include>
   <include file="$(dirname)/include/marker.launch">
-    <arg name="manager" value="/follower/manager"/>
+    <arg name="manager" value="follower_manager"/>
   </include>
   <include file="$(dirname)/include/obstacles.launch">
-    <arg name="manager" value="/leader/manager"/>
+    <arg name="manager" value="leader_manager"/>
   </include>
   <include file="$(dirname)/include/fsa.launch">
-    <arg name="manager" value="/leader/manager"/>
+    <arg name="manager" value="leader_manager"/>
   </include>
   <include if="$(arg planner)" file="$(dirname)/include/planner.launch">
-    <arg name="manager" value="/leader/manager"/>
+    <arg name="manager" value="leader_manager"/>
   </include>
   <include file="$(dirname)/include/nmpc.launch">
-    <arg name="manager" value="/leader/manager"/>
+    <arg name="manager" value="leader_manager"/>
     <arg name="tracking_path" value="$(arg tracking_path)"/>
   </include>
   <param name="/nmpc/v_max_leader" value="$(arg leader_v_max)"/>

@@ -13,7 +13,8 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
   CATKIN_DEPENDS roscpp nodelet pluginlib actionlib actionlib_msgs nav_msgs geometry_msgs
-    diagnostic_updater tf2 trolley_msgs trolley_common)
+    diagnostic_updater tf2 trolley_msgs trolley_common
+  DEPENDS OMPL)
 
 # trolley_common's core headers (assembly.h, grid.h) without any ROS include path.
 find_path(TROLLEY_COMMON_CORE_INCLUDE trolley_common/assembly.h

@@ -66,6 +66,92 @@ bool checkCurve(const Space& space, const ob::SpaceInformation& si, const ob::St
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
+namespace
+{
+bool nearMultipleOf2Pi(double x)
+{
+  constexpr double kMargin = 1e-5;
+  const double r = std::fmod(std::fabs(x), 2.0 * M_PI);
+  return r < kMargin || 2.0 * M_PI - r < kMargin;
+}
+
+bool dubinsOneWaySafe(const Pose2& a, const Pose2& b, double rho)
+{
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double d = std::sqrt(dx * dx + dy * dy) / rho;
+  const double th = std::atan2(dy, dx);
+  auto wrap2pi = [](double x) {
+    x = std::fmod(x, 2.0 * M_PI);
+    return x < 0.0 ? x + 2.0 * M_PI : x;
+  };
+  const double alpha = wrap2pi(a.theta - th), beta = wrap2pi(b.theta - th);
+  if (nearMultipleOf2Pi(alpha) || nearMultipleOf2Pi(beta))
+    return false;
+  const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
+  const double cab = ca * cb + sa * sb;
+  // Raw first and last segment angles of each word (the quantities OMPL reduces with mod2pi).
+  auto bad = [](double t, double q) { return nearMultipleOf2Pi(t) || nearMultipleOf2Pi(q); };
+  {  // LSL
+    const double th_w = std::atan2(cb - ca, d + sa - sb);
+    if (bad(-alpha + th_w, beta - th_w))
+      return false;
+  }
+  {  // RSR
+    const double th_w = std::atan2(ca - cb, d - sa + sb);
+    if (bad(alpha - th_w, -beta + th_w))
+      return false;
+  }
+  {  // RSL
+    const double tmp = d * d - 2.0 + 2.0 * (cab - d * (sa + sb));
+    if (tmp >= 0.0)
+    {
+      const double th_w = std::atan2(ca + cb, d - sa - sb) - std::atan2(2.0, std::sqrt(tmp));
+      if (bad(alpha - th_w, beta - th_w))
+        return false;
+    }
+  }
+  {  // LSR
+    const double tmp = -2.0 + d * d + 2.0 * (cab + d * (sa + sb));
+    if (tmp >= 0.0)
+    {
+      const double th_w = std::atan2(-ca - cb, d + sa + sb) - std::atan2(-2.0, std::sqrt(tmp));
+      if (bad(-alpha + th_w, -beta + th_w))
+        return false;
+    }
+  }
+  {  // RLR
+    const double tmp = 0.125 * (6.0 - d * d + 2.0 * (cab + d * (sa - sb)));
+    if (std::fabs(tmp) < 1.0)
+    {
+      const double p = std::acos(tmp);
+      const double t = wrap2pi(alpha - std::atan2(ca - cb, d - sa + sb) + 0.5 * p);
+      if (bad(t, alpha - beta - t + p))
+        return false;
+    }
+  }
+  {  // LRL
+    const double tmp = 0.125 * (6.0 - d * d + 2.0 * (cab - d * (sa - sb)));
+    if (std::fabs(tmp) < 1.0)
+    {
+      const double p = std::acos(tmp);
+      const double t = wrap2pi(-alpha + std::atan2(-ca + cb, d + sa - sb) + 0.5 * p);
+      if (bad(t, beta - alpha - t + p))
+        return false;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+bool dubinsNumericallySafe(const Pose2& a, const Pose2& b, double rho)
+{
+  for (double v : { a.x, a.y, a.theta, b.x, b.y, b.theta, rho })
+    if (!std::isfinite(v))
+      return false;
+  return rho > 0.0 && dubinsOneWaySafe(a, b, rho) && dubinsOneWaySafe(b, a, rho);
+}
+
+// ---------------------------------------------------------------------------------------------
 AssemblyValidityChecker::AssemblyValidityChecker(const ob::SpaceInformationPtr& si,
                                                  std::shared_ptr<const GridCollisionChecker> checker)
   : ob::StateValidityChecker(si), checker_(std::move(checker))
@@ -300,15 +386,32 @@ bool HybridAStar::motionValid(const Pose2& from, const Primitive& prim, ob::Stat
 
 double HybridAStar::heuristic(const Pose2& p, const ob::State* goal, ob::State* scratch)
 {
-  AssemblyStateSpace::fromPose(p, scratch);
-  const double curve = curve_->distance(scratch, goal);
+  double curve;
+  if (curveSafe(p, AssemblyStateSpace::toPose(goal), min_radius_))
+  {
+    AssemblyStateSpace::fromPose(p, scratch);
+    curve = curve_->distance(scratch, goal);
+  }
+  else
+  {
+    const Pose2 g = AssemblyStateSpace::toPose(goal);
+    curve = std::hypot(g.x - p.x, g.y - p.y);  // lower bound of the curve length
+  }
   const double grid = dijkstra_->cost(p.x, p.y);
   return params_.heuristic_weight * std::max(curve, grid);
+}
+
+bool HybridAStar::curveSafe(const Pose2& a, const Pose2& b, double radius) const
+{
+  // Reeds-Shepp has no such assertions; only the Dubins space needs the guard.
+  return params_.allow_reverse || dubinsNumericallySafe(a, b, radius);
 }
 
 bool HybridAStar::curveSamples(const ob::StateSpacePtr& curve, const Pose2& from, const Pose2& to, double radius,
                                std::vector<Pose2>& out, bool check) const
 {
+  if (!curveSafe(from, to, radius))
+    return false;
   ob::State* a = si_->allocState();
   ob::State* b = si_->allocState();
   ob::State* s = si_->allocState();
@@ -426,7 +529,8 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
       break;
     }
     // Analytic expansion.
-    const double shot = curve_->distance(scratch, goal);
+    const double shot = curveSafe(cur.pose, goal_pose, min_radius_) ? curve_->distance(scratch, goal) :
+                                                                      std::numeric_limits<double>::infinity();
     if (shot <= params_.analytic_max_length)
     {
       const int interval = std::max(1, static_cast<int>(shot / 2.0));
@@ -566,7 +670,7 @@ std::vector<Pose2> HybridAStar::smooth(const std::vector<Pose2>& dense) const
       const ob::StateSpacePtr* spaces[2] = { &smooth_curve_, &curve_ };
       for (int r = 0; r < 2 && !found; ++r)
       {
-        if ((*spaces[r])->distance(a, b) <= original + 1e-6)
+        if (curveSafe(dense[i], dense[j], radii[r]) && (*spaces[r])->distance(a, b) <= original + 1e-6)
           found = curveSamples(*spaces[r], dense[i], dense[j], radii[r], out, true);
       }
       if (!found)

@@ -3,13 +3,17 @@
 // For every case of config/bench_cases.yaml (map, trolley count, start, goal): our planner is run
 // `--runs` times from a cold heuristic cache (median / p99 of the planning time), its path
 // checked by the independent validator; then the same problem (same bounds, same
-// StateValidityChecker, Dubins space of the same turning radius) goes through
+// StateValidityChecker, Reeds-Shepp space of the same turning radius) goes through
 // ompl::tools::Benchmark with RRT* and BIT*, each with the cost threshold set to our path
 // length and at most --rrt-time seconds per run: the time to reach a path no longer than ours is
 // reported (null when never reached). The last stdout line is one JSON object, one key per case.
+// plan_ms_* are wall times; plan_cpu_ms_median is the planning thread's CPU time (shows how much
+// of the wall time is other processes' load on this shared machine).
 //
 // Usage: planner_bench [--cases FILE] [--maps DIR] [--runs N] [--rrt-runs N] [--rrt-time S]
 //                      [--no-rrt] [--only NAME] [--param name=value ...]
+
+#include <time.h>
 
 #include <algorithm>
 #include <cmath>
@@ -23,7 +27,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/base/spaces/DubinsStateSpace.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
@@ -108,7 +112,7 @@ std::string num(double v, int prec = 3)
 }
 
 /// Median time [ms] over the runs in which `planner` reached an exact path no longer than
-/// `length`; NaN when no run did.
+/// `length` (`reached` counts them); NaN when no run did.
 double timeToLength(const ompl::tools::Benchmark::CompleteExperiment& exp, const std::string& planner,
                     double length, int& reached)
 {
@@ -237,12 +241,16 @@ int main(int argc, char** argv)
     PlannerCore core(assembly, params);
     core.setMap(grid);
 
-    std::vector<double> times;
+    std::vector<double> times, cpu_times;
     PlanResult result;
     for (int r = 0; r < opt.runs; ++r)
     {
       core.planner()->clearHeuristicCache();
+      timespec c0, c1;
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
       result = core.plan(c.start, c.goal);
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+      cpu_times.push_back(1e3 * (c1.tv_sec - c0.tv_sec) + 1e-6 * (c1.tv_nsec - c0.tv_nsec));
       times.push_back(result.plan_ms);
       if (result.code != PlanCode::SUCCEEDED)
         break;
@@ -264,7 +272,10 @@ int main(int argc, char** argv)
     int rrt_reached = 0, bit_reached = 0;
     if (opt.rrt && success)
     {
-      auto dubins = std::make_shared<ob::DubinsStateSpace>(core.planner()->turningRadius(), false);
+      // Reeds-Shepp (reversing allowed, so RRT* may find shorter paths than our forward-only
+      // ones): OMPL 1.5's Dubins space aborts on rare inputs that RRT*'s millions of distance
+      // calls do reach, and RRT* wants a symmetric distance.
+      auto dubins = std::make_shared<ob::ReedsSheppStateSpace>(core.planner()->turningRadius());
       dubins->setBounds(core.spaceInformation()->getStateSpace()->as<ob::SE2StateSpace>()->getBounds());
       og::SimpleSetup ss(dubins);
       ss.setStateValidityChecker(std::make_shared<AssemblyValidityChecker>(ss.getSpaceInformation(), core.checker()));
@@ -301,12 +312,14 @@ int main(int argc, char** argv)
 
     json << (first ? "" : ", ") << "\"" << c.name << "\": {"
          << "\"plan_ms_median\": " << num(percentile(times, 0.5)) << ", \"plan_ms_p99\": " << num(percentile(times, 0.99))
+         << ", \"plan_cpu_ms_median\": " << num(percentile(cpu_times, 0.5))
          << ", \"expansions\": " << result.expansions << ", \"path_length_m\": " << num(success ? result.length_m : NAN)
          << ", \"min_clearance_m\": " << num(success ? v.min_clearance_m : NAN)
          << ", \"max_steer_deg\": " << num(success ? v.max_steer_rad * 180.0 / M_PI : NAN, 2)
          << ", \"success\": " << (success ? "true" : "false") << ", \"valid\": " << (v.valid ? "true" : "false")
          << ", \"rrtstar_ms_to_equal_length\": " << num(rrt_ms, 1)
          << ", \"rrtstar_runs\": " << (opt.rrt && success ? opt.rrt_runs : 0)
+         << ", \"rrtstar_runs_reached\": " << rrt_reached
          << ", \"bitstar_ms_to_equal_length\": " << num(bit_ms, 1)
          << ", \"speedup_vs_rrtstar\": " << num(rrt_ms / percentile(times, 0.5), 1) << "}";
     first = false;

@@ -290,8 +290,9 @@ private:
     server_->setPreempted(r, r.message);
   }
 
-  /// Plans from the current state to goal_. On failure aborts with `fail_code` for NO_PATH-like
-  /// results when replanning (BLOCKED), else with the planner's code.
+  /// Plans from the current state to goal_ and publishes the path. On failure aborts the goal
+  /// with the planner's code, except that a failed replan (`first` false) that found no path or
+  /// ran out of time aborts with BLOCKED.
   void plan(const char* why, bool first)
   {
     if (!core_->hasMap())

@@ -113,6 +113,9 @@ MarkerDetectorParams MarkerDetectNodelet::loadParams(const ros::NodeHandle& pnh,
   pnh.param("min_cluster_points", p.min_cluster_points, p.min_cluster_points);
   pnh.param("max_cluster_points", p.max_cluster_points, p.max_cluster_points);
   pnh.param("min_height_extent", p.min_height_extent, p.min_height_extent);
+  pnh.param("height_slack", p.height_slack, p.height_slack);
+  pnh.param("vertical_fov", p.vertical_fov, p.vertical_fov);
+  pnh.param("rings", p.rings, p.rings);
   pnh.param("height_tolerance", p.height_tolerance, p.height_tolerance);
   pnh.param("min_width_ratio", p.min_width_ratio, p.min_width_ratio);
   pnh.param("min_width_ratio_occluded", p.min_width_ratio_occluded, p.min_width_ratio_occluded);
@@ -122,6 +125,7 @@ MarkerDetectorParams MarkerDetectNodelet::loadParams(const ros::NodeHandle& pnh,
   pnh.param("max_residual_rms", p.max_residual_rms, p.max_residual_rms);
   pnh.param("radius_tolerance", p.radius_tolerance, p.radius_tolerance);
   pnh.param("radius_sigmas", p.radius_sigmas, p.radius_sigmas);
+  pnh.param("min_radius_test_points", p.min_radius_test_points, p.min_radius_test_points);
   pnh.param("max_iterations", p.max_iterations, p.max_iterations);
   pnh.param("min_position_std", p.min_position_std, p.min_position_std);
   pnh.param("azimuth_resolution", p.azimuth_resolution, p.azimuth_resolution);
@@ -317,6 +321,7 @@ void MarkerDetectNodelet::reconfigure(MarkerDetectConfig& config, uint32_t /*lev
   p.cluster_tolerance = config.cluster_tolerance;
   p.min_cluster_points = config.min_cluster_points;
   p.min_height_extent = config.min_height_extent;
+  p.height_slack = config.height_slack;
   p.min_width_ratio = config.min_width_ratio;
   p.width_tolerance = config.width_tolerance;
   p.radius_tolerance = config.radius_tolerance;
@@ -336,6 +341,7 @@ void MarkerDetectNodelet::reconfigure(MarkerDetectConfig& config, uint32_t /*lev
     config.cluster_tolerance = cur.cluster_tolerance;
     config.min_cluster_points = cur.min_cluster_points;
     config.min_height_extent = cur.min_height_extent;
+    config.height_slack = cur.height_slack;
     config.min_width_ratio = cur.min_width_ratio;
     config.width_tolerance = cur.width_tolerance;
     config.radius_tolerance = cur.radius_tolerance;

@@ -207,6 +207,12 @@ void MarkerDetectorParams::validate() const
   if (max_cluster_points < min_cluster_points)
     throw std::invalid_argument("marker parameter 'max_cluster_points' must be >= min_cluster_points");
   requireNonNegative(min_height_extent, "min_height_extent");
+  requireNonNegative(height_slack, "height_slack");
+  if (!std::isfinite(vertical_fov) || vertical_fov <= 0.0 || vertical_fov >= M_PI)
+    throw std::invalid_argument("marker parameter 'vertical_fov' must be in (0, pi), got " +
+                                std::to_string(vertical_fov));
+  if (rings < 2)
+    throw std::invalid_argument("marker parameter 'rings' must be >= 2, got " + std::to_string(rings));
   requireNonNegative(height_tolerance, "height_tolerance");
   if (!std::isfinite(min_width_ratio) || min_width_ratio < 0.0 || min_width_ratio > 1.0)
     throw std::invalid_argument("marker parameter 'min_width_ratio' must be in [0, 1], got " +
@@ -221,6 +227,8 @@ void MarkerDetectorParams::validate() const
   requirePositive(max_residual_rms, "max_residual_rms");
   requirePositive(radius_tolerance, "radius_tolerance");
   requireNonNegative(radius_sigmas, "radius_sigmas");
+  if (min_radius_test_points < 3)
+    throw std::invalid_argument("marker parameter 'min_radius_test_points' must be >= 3");
   if (max_iterations < 1)
     throw std::invalid_argument("marker parameter 'max_iterations' must be >= 1");
   requireNonNegative(min_position_std, "min_position_std");
@@ -511,6 +519,30 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
     return res;
   }
 
+  // Vertical ring spacing: organised clouds have one row per ring; otherwise the ring field.
+  int rings = P.rings;
+  if (cloud.height > 1)
+    rings = static_cast<int>(cloud.height);
+  else if (cloud.ring.present() && (cloud.ring.datatype == kUint16 || cloud.ring.datatype == kUint8))
+  {
+    int max_ring = -1;
+    const uint8_t* p = cloud.data + cloud.ring.offset;
+    for (uint32_t i = 0; i < cloud.width; ++i, p += cloud.point_step)
+      max_ring = std::max(max_ring, cloud.ring.datatype == kUint16 ? static_cast<int>(readAs<uint16_t>(p))
+                                                                    : static_cast<int>(*p));
+    if (max_ring >= 1)
+      rings = max_ring + 1;
+  }
+  const double d_el = P.vertical_fov / std::max(1, rings - 1);
+
+  // A sparse LiDAR's rings can lie further apart on the marker than cluster_tolerance: compress
+  // heights for the clustering so that neighbouring rings at the far end of the crop connect.
+  const double ring_gap = r_hi * d_el;
+  const float z_scale = static_cast<float>(std::min(1.0, 0.7 * P.cluster_tolerance / std::max(ring_gap, 1e-9)));
+  if (z_scale < 1.0f)
+    for (pcl::PointXYZ& q : *pts)
+      q.z *= z_scale;
+
   // 4. Euclidean clustering.
   pts->width = static_cast<uint32_t>(pts->size());
   pts->height = 1;
@@ -540,8 +572,8 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
       const pcl::PointXYZ& q = (*pts)[static_cast<std::size_t>(i)];
       xy.emplace_back(q.x, q.y);
       mean += xy.back();
-      z_lo = std::min(z_lo, static_cast<double>(q.z));
-      z_hi = std::max(z_hi, static_cast<double>(q.z));
+      z_lo = std::min(z_lo, static_cast<double>(q.z / z_scale));
+      z_hi = std::max(z_hi, static_cast<double>(q.z / z_scale));
     }
     mean /= static_cast<double>(xy.size());
     cand.height_extent = z_hi - z_lo;
@@ -572,8 +604,11 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
           cand.edge_occluded = true;
     }
 
-    if (cand.height_extent < P.min_height_extent)
-      cand.reject_reason = "height extent " + std::to_string(cand.height_extent) + " m too small";
+    cand.required_height = std::max(P.min_height_extent, (P.marker_z_max - P.marker_z_min) -
+                                                             2.0 * mean_range * d_el - P.height_slack);
+    if (cand.height_extent < cand.required_height)
+      cand.reject_reason = "height extent " + std::to_string(cand.height_extent) + " m < " +
+                           std::to_string(cand.required_height) + " m";
     else if (z_lo < P.marker_z_min - P.height_tolerance || z_hi > P.marker_z_max + P.height_tolerance)
       cand.reject_reason = "extends beyond the marker's height band";
     else if (cand.width > 2.0 * R + P.width_tolerance)
@@ -588,9 +623,11 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
       CircleFit free_fit;
       if (!fitCircle(xy, sensor, false, fixed_fit))
         cand.reject_reason = "fixed-radius circle fit failed";
-      else if ((free_fit = fixed_fit, !fitCircle(xy, sensor, true, free_fit)))
+      else if (cand.points >= P.min_radius_test_points &&
+               (free_fit = fixed_fit, !fitCircle(xy, sensor, true, free_fit)))
         cand.reject_reason = "free-radius circle fit failed";
-      else if ((cand.fitted_radius = free_fit.radius,
+      else if (cand.points >= P.min_radius_test_points &&
+               (cand.fitted_radius = free_fit.radius,
                 std::fabs(free_fit.radius - R) >
                     std::min(3.0 * P.radius_tolerance,
                              std::max(P.radius_tolerance, P.radius_sigmas * free_fit.radius_std))))

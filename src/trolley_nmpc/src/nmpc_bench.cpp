@@ -67,6 +67,12 @@ int main(int argc, char** argv)
     }
     else if (a == "--warm-mu-init")
       cfg.params.warm_start_mu_init = std::atof(next().c_str());
+    else if (a == "--w-eps")
+      cfg.params.w_eps = std::atof(next().c_str());
+    else if (a == "--lambda-r")
+      cfg.params.lambda_r = std::atof(next().c_str());
+    else if (a == "--real-time-iterations")
+      cfg.params.real_time_iterations = std::atoi(next().c_str());
     else if (a == "--no-warm-start")
       cfg.params.warm_start = false;
     else

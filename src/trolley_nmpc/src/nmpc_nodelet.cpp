@@ -328,7 +328,9 @@ void NmpcNodelet::onTimer(const ros::TimerEvent& /*event*/)
   {
     const double age = (now - behavior_->header.stamp).toSec();
     request.speed_scale = behavior_->speed_scale;
-    request.hold = behavior_->hold;
+    // Deceleration and Waiting both mean "coordinated stop and stay", whatever the hold flag says.
+    request.hold = behavior_->hold || behavior_->mode == trolley_msgs::Behavior::DECELERATION ||
+                   behavior_->mode == trolley_msgs::Behavior::WAITING;
     if (!behavior_->header.stamp.isZero() && age > settings_.behavior_timeout)
     {
       NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: /trolley/behavior stale (%.1f s) -> coordinated stop", age);

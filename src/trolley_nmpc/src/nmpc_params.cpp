@@ -59,6 +59,8 @@ void NmpcParams::validate() const
   positive(acceptable_tol, "acceptable_tol");
   if (max_iter < 1)
     throw std::invalid_argument("nmpc parameter 'max_iter' must be >= 1");
+  if (real_time_iterations < 0)
+    throw std::invalid_argument("nmpc parameter 'real_time_iterations' must be >= 0");
   positive(max_cpu_time, "max_cpu_time");
   positive(cold_start_time, "cold_start_time");
   positive(warm_start_mu_init, "warm_start_mu_init");

@@ -5,10 +5,15 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <limits>
 #include <cmath>
 
 namespace trolley_nmpc
 {
+namespace
+{
+constexpr double kRtiViolation = 1e-3;  // max constraint violation of a usable truncated iterate
+}  // namespace
 
 std::string statusText(int s)
 {
@@ -76,6 +81,10 @@ NmpcSolver::NmpcSolver(const NmpcParams& params) : app_(IpoptApplicationFactory(
   app_->Options()->SetIntegerValue("mumps_permuting_scaling", 0);
   app_->Options()->SetIntegerValue("mumps_scaling", 0);
   app_->Options()->SetIntegerValue("min_refinement_steps", 0);
+  // Warm starts: keep the shifted iterate (only used with warm_start_init_point yes).
+  for (const char* name : { "warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+                            "warm_start_slack_bound_frac", "warm_start_mult_bound_push" })
+    app_->Options()->SetNumericValue(name, 1e-6);
   app_->Initialize("");  // no options file
   configure(params);
 }
@@ -86,7 +95,8 @@ void NmpcSolver::configure(const NmpcParams& params)
   app_->Options()->SetNumericValue("acceptable_tol", params.acceptable_tol);
   app_->Options()->SetIntegerValue("acceptable_iter", 3);
   app_->Options()->SetNumericValue("constr_viol_tol", 1e-6);
-  app_->Options()->SetIntegerValue("max_iter", params.max_iter);
+  max_iter_ = params.max_iter;
+  rti_iterations_ = params.real_time_iterations;
   // Ipopt 3.11 does not reset its max_cpu_time clock in ReOptimizeTNLP (every later solve would stop
   // at iteration 0), so the time bound is enforced by the TNLP's intermediate_callback instead.
   app_->Options()->SetNumericValue("max_cpu_time", 1e6);
@@ -203,6 +213,21 @@ void NmpcSolver::warmStart(const NmpcProblem& p, double shift)
   tnlp_->setStart(std::move(z), std::move(zl), std::move(zu), std::move(lam), true);
 }
 
+double NmpcSolver::constraintViolation(const std::vector<double>& z)
+{
+  const int n = problem_.numVariables(), m = problem_.numConstraints();
+  std::vector<double> xl(n), xu(n), gl(m), gu(m), g(m);
+  if (!tnlp_->get_bounds_info(n, xl.data(), xu.data(), m, gl.data(), gu.data()) ||
+      !tnlp_->eval_g(n, z.data(), true, m, g.data()))
+    return std::numeric_limits<double>::infinity();
+  double v = 0.0;
+  for (int i = 0; i < n; ++i)
+    v = std::max({ v, xl[i] - z[i], z[i] - xu[i] });
+  for (int j = 0; j < m; ++j)
+    v = std::max({ v, gl[j] - g[j], g[j] - gu[j] });
+  return v;
+}
+
 SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
 {
   SolveResult result;
@@ -231,17 +256,10 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
   // Cold starts are rare (first solve, after a stop): the adaptive barrier update needs fewer
   // iterations from far away; warm starts use the configured strategy.
   app_->Options()->SetStringValue("mu_strategy", warm ? mu_strategy_ : "adaptive");
-  if (warm)
-  {
-    app_->Options()->SetNumericValue("warm_start_bound_push", 1e-6);
-    app_->Options()->SetNumericValue("warm_start_bound_frac", 1e-6);
-    app_->Options()->SetNumericValue("warm_start_slack_bound_push", 1e-6);
-    app_->Options()->SetNumericValue("warm_start_slack_bound_frac", 1e-6);
-    app_->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-6);
-    app_->Options()->SetNumericValue("mu_init", warm_mu_init_);
-  }
-  else
-    app_->Options()->SetNumericValue("mu_init", 0.1);
+  app_->Options()->SetNumericValue("mu_init", warm ? warm_mu_init_ : 0.1);
+  // Real-time iteration: warm-started solves stop after `real_time_iterations` iterations.
+  const bool rti = warm && rti_iterations_ > 0;
+  app_->Options()->SetIntegerValue("max_iter", rti ? rti_iterations_ : max_iter_);
 
   tnlp_->clearSolution();
   tnlp_->startClock(warm ? time_budget_ : cold_budget_);
@@ -265,7 +283,13 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
   if (Ipopt::IsValid(app_->Statistics()))
     result.iterations = app_->Statistics()->IterationCount();
   const TnlpSolution& sol = tnlp_->solution();
-  const bool converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  bool converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  if (rti && status == Ipopt::Maximum_Iterations_Exceeded && sol.available)
+  {
+    // A truncated iterate is used when it satisfies every constraint (dynamics to 1e-5).
+    converged = constraintViolation(sol.x) <= kRtiViolation;
+    result.status_text = converged ? "Real_Time_Iterate" : result.status_text + " (iterate infeasible)";
+  }
   if (!sol.available || !converged)
     return result;  // keep the last good solution for the next warm start
   const std::vector<double>& z = sol.x;

@@ -91,6 +91,7 @@ private:
                    (last_time_ - now).toSec());
       transport_->close();
       driver_ = std::make_unique<BaseDriver>(params_, transport_);
+      last_odom_stamp_ = ros::Time();
     }
     last_time_ = now;
     return !now.isZero();
@@ -152,8 +153,13 @@ private:
     if (was_allowed && !driver_->motionAllowed() && !driver_->holdReason().empty())
       NODELET_WARN_THROTTLE(1.0, "%s base driver holding: %s", robot_.c_str(), driver_->holdReason().c_str());
     double stamp = 0.0;
-    if (driver_->takeOdometry(stamp))
-      publishOdometry(ros::Time(stamp));
+    // On /clock the timer can fire twice within one clock tick: publish each odometry stamp once
+    // (tf2 rejects repeated stamps).
+    if (driver_->takeOdometry(stamp) && ros::Time(stamp) > last_odom_stamp_)
+    {
+      last_odom_stamp_ = ros::Time(stamp);
+      publishOdometry(last_odom_stamp_);
+    }
     updater_->update();
   }
 
@@ -219,6 +225,7 @@ private:
   tf2_ros::TransformBroadcaster tf_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::Time last_time_;
+  ros::Time last_odom_stamp_;  ///< stamp of the last published odometry
 };
 
 }  // namespace base_driver

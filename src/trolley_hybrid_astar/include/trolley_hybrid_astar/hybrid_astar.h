@@ -33,6 +33,15 @@
 namespace trolley_hybrid_astar
 {
 
+/// True when OMPL 1.5's DubinsStateSpace can evaluate the curve a -> b (turning radius rho [m])
+/// in both directions without tripping its internal consistency assertions. OMPL snaps
+/// angles within 5e-7 rad below a multiple of 2 pi to 0 (mod2pi) and then asserts the segment
+/// equations to 2e-6, which fails for long straight segments (about once in 10^7 random
+/// pairs, aborting the process with Debian's assert-enabled build). This recomputes the raw
+/// segment angles of the six Dubins words and rejects pairs where any lies within 1e-5 rad of a
+/// multiple of 2 pi; callers then fall back (Euclidean heuristic, skipped shot).
+bool dubinsNumericallySafe(const Pose2& a, const Pose2& b, double rho);
+
 /// StateValidityChecker backed by GridCollisionChecker (the footprint at the state).
 class AssemblyValidityChecker : public ompl::base::StateValidityChecker
 {
@@ -146,6 +155,8 @@ private:
   int binOf(const Pose2& p) const;
   bool motionValid(const Pose2& from, const Primitive& prim, ompl::base::State* scratch) const;
   double heuristic(const Pose2& p, const ompl::base::State* goal, ompl::base::State* scratch);
+  /// False when the Dubins space must not be evaluated for a -> b (see dubinsNumericallySafe).
+  bool curveSafe(const Pose2& a, const Pose2& b, double radius) const;
   bool curveSamples(const ompl::base::StateSpacePtr& curve, const Pose2& from, const Pose2& to, double radius,
                     std::vector<Pose2>& out, bool check) const;
   std::vector<Pose2> smooth(const std::vector<Pose2>& dense) const;

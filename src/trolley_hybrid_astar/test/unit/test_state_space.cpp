@@ -117,3 +117,68 @@ TEST(AssemblyKinematics, RejectsBadParameters)
   EXPECT_THROW(AssemblyKinematics(NAN, kSteer), std::invalid_argument);
   EXPECT_THROW(AssemblyKinematics(kL, 1.6), std::invalid_argument);
 }
+
+// OMPL 1.5's Dubins space aborts (assert) on rare inputs; the guard must flag them.
+#include <random>
+
+#include <ompl/base/spaces/DubinsStateSpace.h>
+
+#include "trolley_hybrid_astar/hybrid_astar.h"
+
+TEST(DubinsGuard, FlagsKnownAbortingPairAndKeepsOmplAlive)
+{
+  using trolley_hybrid_astar::dubinsNumericallySafe;
+  const double rho = 1.18;
+  // This pair trips OMPL 1.5.2's dubinsLSR assertion (found by fuzzing).
+  EXPECT_FALSE(dubinsNumericallySafe({ 14.93352703392687, 45.103890684906602, 1.5702873733578881 },
+                                     { 17.181011625662258, 88.493914707731065, -2.05361614414588 }, rho));
+  EXPECT_FALSE(dubinsNumericallySafe({ NAN, 0.0, 0.0 }, { 1.0, 0.0, 0.0 }, rho));
+
+  auto space = std::make_shared<ompl::base::DubinsStateSpace>(rho, false);
+  ompl::base::ScopedState<> a(space), b(space);
+  // Around the aborting pair: perturbed headings either are flagged or evaluate cleanly.
+  for (int k = -2000; k <= 2000; ++k)
+  {
+    const Pose2 p{ 14.93352703392687, 45.103890684906602, 1.5702873733578881 + k * 1e-8 };
+    const Pose2 q{ 17.181011625662258, 88.493914707731065, -2.05361614414588 };
+    if (!dubinsNumericallySafe(p, q, rho))
+      continue;
+    AssemblyStateSpace::fromPose(p, a.get());
+    AssemblyStateSpace::fromPose(q, b.get());
+    ASSERT_TRUE(std::isfinite(space->distance(a.get(), b.get())));
+  }
+  // Random pairs at map scale (8e6 of this sequence, which contains the pair above, were run
+  // once by hand; 1e6 keep the test short).
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(0.0, 160.0), ang(-M_PI, M_PI), near(-3.0, 3.0);
+  long unsafe = 0;
+  const long n = 1000000;
+  for (long k = 0; k < n; ++k)
+  {
+    Pose2 p{ u(rng), u(rng), ang(rng) }, q;
+    if (k % 2)
+    {
+      q.x = p.x + near(rng);
+      q.y = p.y + near(rng);
+    }
+    else
+    {
+      q.x = u(rng);
+      q.y = u(rng);
+    }
+    q.theta = ang(rng);
+    if (k % 7 == 0)
+      q.theta = p.theta;
+    if (k % 11 == 0)
+      q.theta = p.theta + 1e-9;
+    if (!dubinsNumericallySafe(p, q, rho))
+    {
+      ++unsafe;
+      continue;
+    }
+    AssemblyStateSpace::fromPose(p, a.get());
+    AssemblyStateSpace::fromPose(q, b.get());
+    ASSERT_TRUE(std::isfinite(space->distance(a.get(), b.get())));
+  }
+  EXPECT_LT(unsafe, n / 1000);
+}

@@ -14,8 +14,10 @@
 ///  3. a linear-time pre-filter: connected components of an xy grid (cell = cluster_tolerance / 2)
 ///     whose silhouette is wider or whose height is taller than the marker (vests, signs, poles,
 ///     walls with tape) are dropped, so the clustering only sees a few hundred points;
-///  4. Euclidean clustering of the rest (pcl::EuclideanClusterExtraction);
-///  5. per cluster: point count, height extent and band, silhouette width seen from the LiDAR,
+///  4. Euclidean clustering of the rest (pcl::EuclideanClusterExtraction; heights compressed when
+///     the beams are sparser than cluster_tolerance at the far end of the crop);
+///  5. per cluster: point count, height extent (against what the rings must see at its range)
+///     and band, silhouette width seen from the LiDAR,
 ///     a free-radius circle fit whose radius must match the marker's (rejects thick and thin
 ///     cylinders, flat signs), then the fixed-radius fit that gives the centre;
 ///  6. a cluster with an edge next to a closer return (in the neighbouring columns) may be the
@@ -60,10 +62,14 @@ struct MarkerDetectorParams
   double intensity_min{ 150.0 };      ///< retroreflective threshold (Ouster reflectivity > 100) [-]
   // clustering
   double cluster_tolerance{ 0.08 };   ///< Euclidean clustering distance [m]
-  int min_cluster_points{ 12 };       ///< [-]
+  int min_cluster_points{ 6 };        ///< [-] (a 16-beam LiDAR sees the marker at 3 m with ~10 points)
   int max_cluster_points{ 20000 };    ///< [-]
   // candidate tests
-  double min_height_extent{ 0.35 };   ///< cluster must span at least this much height [m]
+  double min_height_extent{ 0.08 };   ///< cluster must span at least this much height (absolute floor) [m]
+  double height_slack{ 0.02 };        ///< and at least the height the rings must see, minus this [m]:
+                                      ///< (z_max - z_min) - 2 rho dEl, dEl = vertical_fov / (rings - 1)
+  double vertical_fov{ 0.785398 };    ///< LiDAR vertical field of view (OS1: 45 deg) [rad]
+  int rings{ 128 };                   ///< beams, when neither an organised cloud nor a ring field tells [-]
   double height_tolerance{ 0.06 };    ///< cluster z range may exceed the band by this [m]
   double min_width_ratio{ 0.6 };      ///< silhouette width >= ratio * 2 R (thin decoys, heavy occlusion) [-]
   double min_width_ratio_occluded{ 0.3 };  ///< the same for a cluster with an occluded edge [-]
@@ -74,6 +80,7 @@ struct MarkerDetectorParams
   double radius_tolerance{ 0.02 };    ///< accepted |R_fit - R| of the free-radius fit [m], widened up to 3x this to
                                       ///< radius_sigmas * its standard deviation when larger
   double radius_sigmas{ 3.0 };        ///< [-]
+  int min_radius_test_points{ 40 };   ///< below this many points the free radius is too noisy to test [-]
   int max_iterations{ 50 };           ///< Gauss-Newton iterations [-]
   double min_position_std{ 0.002 };   ///< covariance floor (model error) [m]
   // occlusion
@@ -117,6 +124,7 @@ struct Candidate
   Eigen::Matrix2d covariance{ Eigen::Matrix2d::Zero() };  ///< [m^2]
   int points{ 0 };
   double height_extent{ 0.0 };   ///< [m]
+  double required_height{ 0.0 }; ///< minimum extent at its range for this LiDAR [m]
   double width{ 0.0 };           ///< silhouette width seen from the LiDAR [m]
   double residual_rms{ 0.0 };    ///< [m]
   double fitted_radius{ 0.0 };   ///< radius of the free-radius fit [m]

@@ -121,6 +121,35 @@ TEST(MarkerDetector, DetectsUnoccludedMarkerAt1p5To3m)
   EXPECT_LT(std::sqrt(se / n), 0.005);
 }
 
+TEST(MarkerDetector, DetectsWithSixteenBeamsUnorganised)
+{
+  // The simulator's default LiDAR: 16 beams over 45 deg (3 deg apart), unorganised with a ring
+  // field, so the ring spacing comes from the ring field.
+  tmd::Os1Config cfg;
+  cfg.rings = 16;
+  cfg.organised = false;
+  double se = 0.0;
+  int n = 0;
+  for (int i = 0; i < 16; ++i)
+  {
+    tmd::ScenarioOptions o;
+    o.marker_range = 1.5 + 0.1 * i;
+    o.marker_bearing = 0.7 - 0.09 * i;
+    o.people = 2;
+    o.decoys = 0;
+    const auto sc = tmd::makeScenario(o, 300u + static_cast<uint32_t>(i));
+    std::mt19937 rng(400u + static_cast<uint32_t>(i));
+    const auto frame = tmd::renderOs1(sc.scene, cfg, rng);
+    ASSERT_EQ(frame.height, 1u);
+    const auto res = makeDetector(o.marker_range).detect(frame.view());
+    ASSERT_TRUE(res.detected()) << "range " << o.marker_range << ": " << res.message;
+    EXPECT_LT(error(res, sc), 2.0 * kPosTol) << "range " << o.marker_range;
+    se += error(res, sc) * error(res, sc);
+    ++n;
+  }
+  EXPECT_LT(std::sqrt(se / n), kPosTol);
+}
+
 TEST(MarkerDetector, UnorganisedFrameGivesTheSameAnswer)
 {
   tmd::ScenarioOptions o;

@@ -59,6 +59,10 @@ struct NmpcParams
   double tol{ 1.0e-4 };           ///< Ipopt tol [-]
   double acceptable_tol{ 1.0e-3 };   ///< Ipopt acceptable_tol [-]
   int max_iter{ 50 };             ///< Ipopt max_iter [-]
+  /// 0: solve every cycle to tol. k > 0: real-time iterations: a warm-started solve stops after k
+  /// interior-point iterations and its iterate is applied when it satisfies every constraint
+  /// (violation <= 1e-5); the next cycle continues from it [-]
+  int real_time_iterations{ 0 };
   double max_cpu_time{ 0.02 };    ///< wall-clock budget of a warm-started solve [s]
   double cold_start_time{ 0.1 };  ///< budget of a cold-started solve (first one, after a stop) [s]
   std::string mu_strategy{ "monotone" };  ///< Ipopt mu_strategy: "adaptive" or "monotone"

@@ -64,6 +64,8 @@ public:
 private:
   void coldStart(const NmpcProblem& problem, std::vector<double>& x) const;
   void warmStart(const NmpcProblem& problem, double shift);
+  /// Largest violation of the variable and constraint bounds at z (problem_).
+  double constraintViolation(const std::vector<double>& z);
 
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   NmpcProblem problem_;  ///< copy read by the TNLP during a solve
@@ -78,6 +80,8 @@ private:
   TnlpSolution previous_;        ///< last successful solution (warm start source)
   double pending_shift_{ 0.0 };  ///< stages elapsed since previous_ [-]
   std::string mu_strategy_{ "monotone" };
+  int max_iter_{ 50 };
+  int rti_iterations_{ 0 };
 };
 
 /// Forward-Euler unicycle step of both robots (eq. 1): x + G(x) u dt.
