@@ -52,7 +52,11 @@ max_stretch: 0.5           # |r - l| above this: state inconsistent, coordinated
 # --- Ipopt ---
 tol: 1.0e-4                # Ipopt tol [-]
 acceptable_tol: 1.0e-3     # Ipopt acceptable_tol [-]
-max_iter: 50               # Ipopt max_iter (dyn) [-]
+max_iter: 50               # Ipopt max_iter of converged solves (dyn) [-]
+real_time_iterations: 0    # 0: solve to tol every cycle; k > 0: warm-started solves stop after k
+                           # interior-point iterations (real-time iteration), the iterate is applied
+                           # when no constraint is violated by more than real_time_max_violation
+real_time_max_violation: 0.001  # [m, rad, m/s, rad/s]; commands are clamped to the bounds anyway
 max_cpu_time: 0.02         # wall-clock budget of a warm-started solve, enforced in the TNLP callback (dyn) [s]
 cold_start_time: 0.1       # budget of a cold-started solve (first solve, after a stop; the assembly is at rest) [s]
 mu_strategy: monotone      # Ipopt mu_strategy: monotone (faster here with warm starts) | adaptive

@@ -119,8 +119,11 @@ std::string PlannerCore::describeCollision(const char* what, const Pose2& p) con
   return s;
 }
 
-PlanResult PlannerCore::plan(const Pose2& start, const Pose2& goal)
+PlanResult PlannerCore::plan(const Pose2& start_in, const Pose2& goal_in)
 {
+  // OMPL's SO2 distance expects yaw in [-pi, pi].
+  const Pose2 start{ start_in.x, start_in.y, trolley::wrapAngle(start_in.theta) };
+  const Pose2 goal{ goal_in.x, goal_in.y, trolley::wrapAngle(goal_in.theta) };
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   auto finish = [&](PlanCode code, const std::string& msg) {

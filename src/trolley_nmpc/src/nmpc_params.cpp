@@ -61,6 +61,7 @@ void NmpcParams::validate() const
     throw std::invalid_argument("nmpc parameter 'max_iter' must be >= 1");
   if (real_time_iterations < 0)
     throw std::invalid_argument("nmpc parameter 'real_time_iterations' must be >= 0");
+  positive(real_time_max_violation, "real_time_max_violation");
   positive(max_cpu_time, "max_cpu_time");
   positive(cold_start_time, "cold_start_time");
   positive(warm_start_mu_init, "warm_start_mu_init");

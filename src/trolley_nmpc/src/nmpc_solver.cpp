@@ -10,10 +10,6 @@
 
 namespace trolley_nmpc
 {
-namespace
-{
-constexpr double kRtiViolation = 1e-3;  // max constraint violation of a usable truncated iterate
-}  // namespace
 
 std::string statusText(int s)
 {
@@ -97,6 +93,7 @@ void NmpcSolver::configure(const NmpcParams& params)
   app_->Options()->SetNumericValue("constr_viol_tol", 1e-6);
   max_iter_ = params.max_iter;
   rti_iterations_ = params.real_time_iterations;
+  rti_max_violation_ = params.real_time_max_violation;
   // Ipopt 3.11 does not reset its max_cpu_time clock in ReOptimizeTNLP (every later solve would stop
   // at iteration 0), so the time bound is enforced by the TNLP's intermediate_callback instead.
   app_->Options()->SetNumericValue("max_cpu_time", 1e6);
@@ -286,8 +283,8 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
   bool converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   if (rti && status == Ipopt::Maximum_Iterations_Exceeded && sol.available)
   {
-    // A truncated iterate is used when it satisfies every constraint (dynamics to 1e-5).
-    converged = constraintViolation(sol.x) <= kRtiViolation;
+    // A truncated iterate is used when it satisfies every constraint to rti_max_violation.
+    converged = constraintViolation(sol.x) <= rti_max_violation_;
     result.status_text = converged ? "Real_Time_Iterate" : result.status_text + " (iterate infeasible)";
   }
   if (!sol.available || !converged)

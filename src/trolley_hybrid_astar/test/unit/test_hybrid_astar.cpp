@@ -62,6 +62,10 @@ TEST(PlannerCore, OpenHallPathIsValid)
   const PlanResult r = core.plan(s, goal);
   expectValidPath(g, a, p, r, s, goal);
   EXPECT_LT(r.length_m, 25.0);
+  // The same goal heading given as +2 pi plans the same path.
+  const PlanResult r2 = core.plan(s, { goal.x, goal.y, goal.theta + 2.0 * M_PI });
+  ASSERT_EQ(r2.code, PlanCode::SUCCEEDED) << r2.message;
+  EXPECT_NEAR(r2.length_m, r.length_m, 1e-6);
 }
 
 TEST(PlannerCore, SerpentineForBothStackSizes)

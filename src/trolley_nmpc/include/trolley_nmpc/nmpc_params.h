@@ -59,10 +59,12 @@ struct NmpcParams
   double tol{ 1.0e-4 };           ///< Ipopt tol [-]
   double acceptable_tol{ 1.0e-3 };   ///< Ipopt acceptable_tol [-]
   int max_iter{ 50 };             ///< Ipopt max_iter [-]
-  /// 0: solve every cycle to tol. k > 0: real-time iterations: a warm-started solve stops after k
-  /// interior-point iterations and its iterate is applied when it satisfies every constraint
-  /// (violation <= 1e-5); the next cycle continues from it [-]
+  /// 0: solve every cycle to tol. k > 0: real-time iterations (as in RTI schemes): a warm-started
+  /// solve stops after k interior-point iterations and its iterate is applied when it violates no
+  /// bound or constraint by more than real_time_max_violation; the next cycle continues from it.
+  /// Cold starts always run to tol [-]
   int real_time_iterations{ 0 };
+  double real_time_max_violation{ 1.0e-3 };  ///< [m, rad, m/s, rad/s]
   double max_cpu_time{ 0.02 };    ///< wall-clock budget of a warm-started solve [s]
   double cold_start_time{ 0.1 };  ///< budget of a cold-started solve (first one, after a stop) [s]
   std::string mu_strategy{ "monotone" };  ///< Ipopt mu_strategy: "adaptive" or "monotone"

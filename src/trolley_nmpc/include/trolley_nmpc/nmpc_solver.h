@@ -82,6 +82,7 @@ private:
   std::string mu_strategy_{ "monotone" };
   int max_iter_{ 50 };
   int rti_iterations_{ 0 };
+  double rti_max_violation_{ 1e-3 };
 };
 
 /// Forward-Euler unicycle step of both robots (eq. 1): x + G(x) u dt.

@@ -50,6 +50,21 @@ TEST(ClosedLoop, TracksThePaperPathWithinTargets)
   EXPECT_TRUE(std::all_of(r.commands.back().begin(), r.commands.back().end(), [](double v) { return v == 0.0; }));
 }
 
+TEST(ClosedLoop, RealTimeIterationsAlsoMeetTheTargets)
+{
+  ClosedLoopConfig cfg = trackingConfig();
+  cfg.params.real_time_iterations = 1;  // one interior-point iteration per warm-started cycle
+  const ClosedLoopResult r = runClosedLoop(cfg, assemblyAt(cfg.path.front(), cfg.assembly.stackLength()));
+  ASSERT_TRUE(r.reached);
+  EXPECT_EQ(r.bound_violations, 0) << r.first_violation;
+  EXPECT_EQ(r.failures, 0);
+  EXPECT_LE(r.time_to_goal, kPaperTimeToGoal);
+  EXPECT_LE(mean(r.tracking_error), kMeanTrackingError);
+  EXPECT_LE(*std::max_element(r.tracking_error.begin(), r.tracking_error.end()), kMaxTrackingError);
+  for (double e : r.e_p)
+    ASSERT_LE(std::abs(e), kMaxStretch);
+}
+
 TEST(ClosedLoop, SpeedScaleAndHoldFromTheBehavior)
 {
   ClosedLoopConfig cfg = trackingConfig();

@@ -124,7 +124,10 @@ TEST_F(Fixture, SolverFailuresUseThePreviousPlanThenStop)
 {
   const Input last = drive(3.0);
   // From now on Ipopt cannot converge (one iteration allowed, strict tolerance).
-  controller.solver().setOption("max_iter", 1);
+  NmpcParams p = controller.params();
+  p.max_iter = 1;
+  p.real_time_iterations = 0;
+  controller.setParams(p);
   controller.solver().setOption("tol", 1e-12);
   controller.solver().setOption("acceptable_iter", 0);
   Input prev = last;
