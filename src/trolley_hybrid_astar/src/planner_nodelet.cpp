@@ -265,7 +265,10 @@ private:
                                 p.orientation.z * p.orientation.z + p.orientation.w * p.orientation.w);
     if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(qn) || qn < 1e-6)
       return abort(Result::INVALID_GOAL, "goal pose is not finite or its quaternion is zero");
-    if (!goal->goal.header.frame_id.empty() && goal->goal.header.frame_id != node_.frame_id)
+    std::string frame = goal->goal.header.frame_id;
+    if (!frame.empty() && frame.front() == '/')
+      frame.erase(0, 1);  // tf2 frame ids carry no leading slash; accept the old style
+    if (!frame.empty() && frame != node_.frame_id)
       return abort(Result::INVALID_GOAL,
                    "goal frame '" + goal->goal.header.frame_id + "' is not the planning frame '" + node_.frame_id + "'");
     if (!std::isfinite(goal->position_tolerance) || goal->position_tolerance < 0.0)
