@@ -86,7 +86,7 @@ rejection_warning: 5
 # (zero input, process_noise/no_odometry added). /trolley/state.valid is false while a required
 # stream is stale or missing, and `status` names it (e.g. "follower pose stale 0.62 s").
 pose_timeout: 0.5
-odom_timeout: 0.2
+odom_timeout: 0.5  # 25 periods at 50 Hz: tolerates scheduling gaps of a loaded computer (and of /clock)
 marker_timeout: 0.5
 # Poses are always required; odometry and the marker as configured. Without the marker the
 # relative pose degrades to the localization accuracy, reported in `status` but still valid.

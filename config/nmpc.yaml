@@ -51,7 +51,10 @@ max_stretch: 0.5           # |r - l| above this: state inconsistent, coordinated
 
 # --- Ipopt ---
 tol: 1.0e-4                # Ipopt tol [-]
-acceptable_tol: 1.0e-3     # Ipopt acceptable_tol [-]
+acceptable_tol: 1.0e-2     # Ipopt acceptable_tol: scaled NLP error of an "acceptable" iterate [-]
+acceptable_iter: 1         # Ipopt acceptable_iter: the first acceptable iterate ends the solve (0: off);
+                           # warm-started solves then take 1 interior-point iteration (README, Benchmark)
+acceptable_constr_viol_tol: 1.0e-4  # an acceptable iterate meets every constraint to this [m, rad, m/s, rad/s]
 max_iter: 50               # Ipopt max_iter of converged solves (dyn) [-]
 real_time_iterations: 0    # 0: solve to tol every cycle; k > 0: warm-started solves stop after k
                            # interior-point iterations (real-time iteration), the iterate is applied

@@ -15,6 +15,7 @@
   <arg name="tracking_path" default="false" doc="true: publish the paper's tracking reference path"/>
   <arg name="leader_v_max" default="0.6" doc="leader speed limit [m/s]"/>
   <arg name="follower_v_max" default="0.7" doc="follower speed limit [m/s]"/>
+  <arg name="nmpc_state_topic" default="/trolley/state" doc="/sim/ground_truth: control from the true state (debugging the estimator)"/>
   <arg name="rviz" default="false"/>
   <arg name="metrics" default="false" doc="run the metrics recorder (writes output_dir/metrics.json, ends the launch when done)"/>
   <arg name="metrics_required" default="true" doc="end the whole launch when the recorder is done"/>
@@ -86,6 +87,7 @@
   <include file="$(dirname)/include/nmpc.launch">
     <arg name="manager" value="leader_manager"/>
     <arg name="tracking_path" value="$(arg tracking_path)"/>
+    <arg name="state_topic" value="$(arg nmpc_state_topic)"/>
   </include>
   <param name="/nmpc/v_max_leader" value="$(arg leader_v_max)"/>
   <param name="/nmpc/v_max_follower" value="$(arg follower_v_max)"/>

@@ -109,6 +109,8 @@ NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
   pnh.param("max_stretch", p.max_stretch, p.max_stretch);
   pnh.param("tol", p.tol, p.tol);
   pnh.param("acceptable_tol", p.acceptable_tol, p.acceptable_tol);
+  pnh.param("acceptable_iter", p.acceptable_iter, p.acceptable_iter);
+  pnh.param("acceptable_constr_viol_tol", p.acceptable_constr_viol_tol, p.acceptable_constr_viol_tol);
   pnh.param("max_iter", p.max_iter, p.max_iter);
   pnh.param("real_time_iterations", p.real_time_iterations, p.real_time_iterations);
   pnh.param("real_time_max_violation", p.real_time_max_violation, p.real_time_max_violation);

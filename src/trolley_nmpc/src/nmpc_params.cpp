@@ -57,6 +57,9 @@ void NmpcParams::validate() const
   positive(max_stretch, "max_stretch");
   positive(tol, "tol");
   positive(acceptable_tol, "acceptable_tol");
+  if (acceptable_iter < 0)
+    throw std::invalid_argument("nmpc parameter 'acceptable_iter' must be >= 0");
+  positive(acceptable_constr_viol_tol, "acceptable_constr_viol_tol");
   if (max_iter < 1)
     throw std::invalid_argument("nmpc parameter 'max_iter' must be >= 1");
   if (real_time_iterations < 0)

@@ -89,7 +89,8 @@ void NmpcSolver::configure(const NmpcParams& params)
 {
   app_->Options()->SetNumericValue("tol", params.tol);
   app_->Options()->SetNumericValue("acceptable_tol", params.acceptable_tol);
-  app_->Options()->SetIntegerValue("acceptable_iter", 3);
+  app_->Options()->SetIntegerValue("acceptable_iter", params.acceptable_iter);
+  app_->Options()->SetNumericValue("acceptable_constr_viol_tol", params.acceptable_constr_viol_tol);
   app_->Options()->SetNumericValue("constr_viol_tol", 1e-6);
   max_iter_ = params.max_iter;
   rti_iterations_ = params.real_time_iterations;
@@ -250,6 +251,8 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
     tnlp_->setStart(std::move(z), {}, {}, {}, false);
   }
   app_->Options()->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
+  // Same sparsity as the previous solve: keep MUMPS' symbolic analysis (ordering) across solves.
+  app_->Options()->SetStringValue("warm_start_same_structure", same_structure ? "yes" : "no");
   // Cold starts are rare (first solve, after a stop): the adaptive barrier update needs fewer
   // iterations from far away; warm starts use the configured strategy.
   app_->Options()->SetStringValue("mu_strategy", warm ? mu_strategy_ : "adaptive");

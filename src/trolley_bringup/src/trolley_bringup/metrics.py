@@ -89,8 +89,29 @@ class Run:
                 self.min_person = (d, pid)
 
 
-def compute(run, goal_xy, goal_tolerance=0.3, t_start=None, t_goal=None):
-    """The paper's figures as a dict (JSON-ready)."""
+def yield_intervals(behavior):
+    """(start, end) of every stop for an obstacle: Deceleration/Waiting entered because of an
+    obstacle (obstacle_id >= 0), not at the goal nor because data was stale."""
+    out, since = [], None
+    for b in behavior:
+        tb, mode, reason = b[0], b[1], b[2]
+        caused_by_obstacle = b[3] >= 0 if len(b) > 3 else "goal" not in reason
+        stopping = mode in (DECELERATION, WAITING) and caused_by_obstacle
+        if stopping and since is None:
+            since = tb
+        elif not stopping and since is not None:
+            out.append((since, tb))
+            since = None
+    if since is not None and behavior:
+        out.append((since, behavior[-1][0]))
+    return out
+
+
+def compute(run, goal_xy, goal_tolerance=0.3, t_start=None, t_goal=None, t_near=None):
+    """The paper's figures as a dict (JSON-ready).
+
+    t_goal: time the assembly came to rest at the goal (the run's end); t_near: first time the
+    reference point was within the goal tolerance (the paper's time-to-goal criterion)."""
     tr = np.asarray(run.truth, dtype=float)
     out = {"samples": int(len(tr))}
     if len(tr) == 0:
@@ -122,23 +143,17 @@ def compute(run, goal_xy, goal_tolerance=0.3, t_start=None, t_goal=None):
     out["final_goal_distance_m"] = float(np.linalg.norm(final - np.asarray(goal_xy)))
     out["goal_reached"] = bool(t_goal is not None)
     if t_goal is not None:
-        out["time_to_goal_s"] = float(t_goal - t_start)
+        t_arrive = t_near if t_near is not None and t_near <= t_goal else t_goal
+        out["time_to_goal_s"] = float(t_arrive - t_start)
+        out["time_to_rest_s"] = float(t_goal - t_start)
         travelled = float(np.linalg.norm(np.diff(ref[sel], axis=0), axis=1).sum()) if sel.sum() > 1 else 0.0
         out["distance_travelled_m"] = travelled
         out["mean_speed_mps"] = travelled / max(t_goal - t_start, 1e-9)
-    # yields: entries into Deceleration/Waiting caused by an obstacle (not the goal, not stale data)
-    yields = []
-    prev, since = NAVIGATION, None
-    for tb, mode, reason in run.behavior:
-        stopping = mode in (DECELERATION, WAITING) and "goal" not in reason
-        if stopping and since is None:
-            since = tb
-        elif not stopping and since is not None:
-            yields.append(tb - since)
-            since = None
-        prev = mode
-    if since is not None and run.behavior:
-        yields.append(run.behavior[-1][0] - since)
+        arrive = (t >= t_start) & (t <= t_arrive)
+        if arrive.sum() > 1:
+            out["mean_speed_to_goal_mps"] = float(np.linalg.norm(np.diff(ref[arrive], axis=0), axis=1).sum()) / max(
+                t_arrive - t_start, 1e-9)
+    yields = [b - a for a, b in yield_intervals(run.behavior)]
     out["yields"] = len(yields)
     out["yield_durations_s"] = [round(y, 2) for y in yields]
     out["min_person_distance_m"] = None if run.min_person[0] == float("inf") else float(run.min_person[0])

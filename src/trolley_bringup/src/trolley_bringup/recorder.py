@@ -66,6 +66,7 @@ class Recorder(object):
         self.result = None
         self.t_first = None
         self.t_goal = None
+        self.t_near = None
         self.stopped_since = None
         self.action_result = None
         self.done_pub = rospy.Publisher("/trolley/experiment/done", String, queue_size=1, latch=True)
@@ -114,6 +115,8 @@ class Recorder(object):
             self.t_first = t
         ref = (0.5 * (m.leader.x + m.follower.x), 0.5 * (m.leader.y + m.follower.y))
         near = math.hypot(ref[0] - self.goal[0], ref[1] - self.goal[1]) <= self.tolerance
+        if near and self.t_near is None and self.run.path:
+            self.t_near = t
         still = abs(m.v_leader) < 0.05 and abs(m.v_follower) < 0.05
         moved = any(abs(s[7]) > 0.05 for s in self.run.truth[-200:]) or self.t_goal is not None
         if near and still and (moved or len(self.run.truth) > 1000):
@@ -137,7 +140,7 @@ class Recorder(object):
         self.run.nmpc.append((m.header.stamp.to_sec(), m.solve_ms, m.fallback))
 
     def on_behavior(self, m):
-        self.run.behavior.append((m.header.stamp.to_sec(), m.mode, m.reason))
+        self.run.behavior.append((m.header.stamp.to_sec(), m.mode, m.reason, m.obstacle_id))
 
     def on_people(self, m):
         self.run.add_people(m.header.stamp.to_sec(),
@@ -152,7 +155,8 @@ class Recorder(object):
         if self.finished:
             return
         self.finished = True
-        self.result = metrics.compute(self.run, self.goal[:2], self.tolerance, t_goal=self.t_goal)
+        self.result = metrics.compute(self.run, self.goal[:2], self.tolerance, t_goal=self.t_goal,
+                                      t_near=self.t_near)
         self.result.update(scenario=self.scenario, end_reason=why, map_file=self.map_file,
                            trolleys=self.run.assembly["trolley_count"], l_m=self.run.assembly["l"])
         if self.action_result is not None:

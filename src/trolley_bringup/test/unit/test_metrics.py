@@ -49,9 +49,10 @@ def test_compute_tracking_error_and_time():
 
 def test_yields_and_events_counted_and_person_distance():
     run = _straight_run(0.0)
-    run.behavior = [(1.0, metrics.NAVIGATION, ""), (2.0, metrics.DECELERATION, "person 3 in front"),
-                    (3.0, metrics.WAITING, "person 3 in front"), (5.0, metrics.NAVIGATION, ""),
-                    (9.0, metrics.WAITING, "at goal")]
+    run.behavior = [(0.0, metrics.WAITING, "no obstacle data yet", -1), (1.0, metrics.NAVIGATION, "", -1),
+                    (2.0, metrics.DECELERATION, "person 3 in front", 3),
+                    (3.0, metrics.WAITING, "person 3 in front", 3), (5.0, metrics.NAVIGATION, "", -1),
+                    (9.0, metrics.WAITING, "at goal", -1)]
     run.events = [(4.0, metrics.COLLISION, "leader hit wall")]
     run.add_people(20.0, [(3, 9.95 + 1.0, 0.0, 0.25)])
     out = metrics.compute(run, (9.95, 0.0), t_goal=19.9)

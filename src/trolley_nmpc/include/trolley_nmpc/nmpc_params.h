@@ -57,7 +57,15 @@ struct NmpcParams
 
   // Ipopt.
   double tol{ 1.0e-4 };           ///< Ipopt tol [-]
-  double acceptable_tol{ 1.0e-3 };   ///< Ipopt acceptable_tol [-]
+  /// Ipopt acceptable_tol: a solve also ends successfully ("Solved_To_Acceptable_Level") after
+  /// `acceptable_iter` consecutive iterates whose scaled NLP error is below this [-]
+  double acceptable_tol{ 1.0e-2 };
+  /// Ipopt acceptable_iter: 1 = the first acceptable iterate ends the solve (a warm-started solve then
+  /// typically needs one interior-point iteration); 0 disables the acceptable test [-]
+  int acceptable_iter{ 1 };
+  /// Ipopt acceptable_constr_viol_tol: an acceptable iterate satisfies every constraint (dynamics,
+  /// distance, rate, workspace) to this absolute tolerance [m, rad, m/s, rad/s]
+  double acceptable_constr_viol_tol{ 1.0e-4 };
   int max_iter{ 50 };             ///< Ipopt max_iter [-]
   /// 0: solve every cycle to tol. k > 0: real-time iterations (as in RTI schemes): a warm-started
   /// solve stops after k interior-point iterations and its iterate is applied when it violates no
