@@ -8,7 +8,7 @@ JOBS ?= 2
 SCENARIO ?= narrow_space
 RVIZ ?= 0
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
-CATKIN_MAKE := catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
+CATKIN_MAKE := catkin_make --source . -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 
 .PHONY: deps build test demo bench colcon clean
 

@@ -62,6 +62,8 @@ real_time_iterations: 0    # 0: solve to tol every cycle; k > 0: warm-started so
 real_time_max_violation: 0.001  # [m, rad, m/s, rad/s]; commands are clamped to the bounds anyway
 max_cpu_time: 0.02         # wall-clock budget of a warm-started solve, enforced in the TNLP callback (dyn) [s]
 cold_start_time: 0.1       # budget of a cold-started solve (first solve, after a stop; the assembly is at rest) [s]
-mu_strategy: monotone      # Ipopt mu_strategy: monotone (faster here with warm starts) | adaptive
+mu_strategy: monotone      # Ipopt mu_strategy of every solve (cold and warm): monotone (one KKT back-solve per
+                           # iteration) | adaptive (two; ~30 % slower here)
 warm_start: true           # warm start from the previous solution shifted by 1 / (rate dt) stages
-warm_start_mu_init: 1.0e-5 # Ipopt mu_init of warm-started solves (cold starts: 0.1) [-]
+warm_start_mu_init: 3.0e-4 # Ipopt mu_init of warm-started solves (cold starts: 0.1); 3e-4: ~93 % of the
+                           # warm-started solves end after 1 iteration, none needs more than 2 [-]

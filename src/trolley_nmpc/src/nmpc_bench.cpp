@@ -1,6 +1,7 @@
 /// nmpc_bench: the closed loop of the tracking experiment (perfect-unicycle plant, no ROS).
 /// Usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy adaptive|monotone] [--max-cpu-time s]
-///        [--no-warm-start]
+///        [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]
+///        [--max-time s] [--no-warm-start] [--ipopt name value]...
 /// Prints a summary and, as its last line, one JSON object.
 
 #include <algorithm>
@@ -73,12 +74,19 @@ int main(int argc, char** argv)
       cfg.params.lambda_r = std::atof(next().c_str());
     else if (a == "--real-time-iterations")
       cfg.params.real_time_iterations = std::atoi(next().c_str());
+    else if (a == "--max-time")
+      cfg.max_time = std::atof(next().c_str());  // profiling (callgrind): a shorter run
+    else if (a == "--acceptable-iter")
+      cfg.params.acceptable_iter = std::atoi(next().c_str());
+    else if (a == "--acceptable-tol")
+      cfg.params.acceptable_tol = std::atof(next().c_str());
     else if (a == "--no-warm-start")
       cfg.params.warm_start = false;
     else
     {
       std::fprintf(stderr, "usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy S] [--max-cpu-time s] [--no-warm-start]\n"
-                           "       [--ipopt name value]...\n");
+                           "       [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]\n"
+                           "       [--max-time s] [--ipopt name value]...\n");
       return 2;
     }
   }

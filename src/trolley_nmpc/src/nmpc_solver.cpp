@@ -251,11 +251,11 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
     tnlp_->setStart(std::move(z), {}, {}, {}, false);
   }
   app_->Options()->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
-  // Same sparsity as the previous solve: keep MUMPS' symbolic analysis (ordering) across solves.
-  app_->Options()->SetStringValue("warm_start_same_structure", same_structure ? "yes" : "no");
-  // Cold starts are rare (first solve, after a stop): the adaptive barrier update needs fewer
-  // iterations from far away; warm starts use the configured strategy.
-  app_->Options()->SetStringValue("mu_strategy", warm ? mu_strategy_ : "adaptive");
+  // The barrier update strategy is part of the algorithm Ipopt 3.11 builds in the first
+  // OptimizeTNLP; ReOptimizeTNLP keeps it whatever mu_strategy says later, so cold and warm starts
+  // share it. Monotone: one KKT back-solve per iteration (adaptive: the quality-function oracle
+  // solves for an affine and a centering direction, two back-solves per iteration).
+  app_->Options()->SetStringValue("mu_strategy", mu_strategy_);
   app_->Options()->SetNumericValue("mu_init", warm ? warm_mu_init_ : 0.1);
   // Real-time iteration: warm-started solves stop after `real_time_iterations` iterations.
   const bool rti = warm && rti_iterations_ > 0;

@@ -78,13 +78,25 @@ class Recorder(object):
             rospy.Subscriber("/sim/pedestrians", ObstacleArray, self.on_people, queue_size=10),
             rospy.Subscriber("/sim/events", SimEvent, self.on_event, queue_size=50),
         ]
+        self.state_valid_since = None
+        self.subs.append(rospy.Subscriber("/trolley/state", AssemblyState, self.on_state, queue_size=5))
         self.client = None
         if self.send_goal:
             self.client = actionlib.SimpleActionClient("/trolley/transport", TransportAction)
             self.goal_timer = rospy.Timer(rospy.Duration(0.5), self.try_send_goal)
 
+    def on_state(self, m):
+        if not m.valid:
+            self.state_valid_since = None
+        elif self.state_valid_since is None:
+            self.state_valid_since = m.header.stamp.to_sec()
+
     def try_send_goal(self, _event):
         if self.client is None or self.finished:
+            return
+        # like an operator, send the goal once the estimate has been valid for a second
+        if self.state_valid_since is None or rospy.Time.now().to_sec() - self.state_valid_since < 1.0:
+            rospy.loginfo_throttle(5.0, "metrics_recorder: waiting for a valid /trolley/state")
             return
         if not self.client.wait_for_server(rospy.Duration(0.01)):
             rospy.loginfo_throttle(5.0, "metrics_recorder: waiting for /trolley/transport")

@@ -75,9 +75,13 @@ struct NmpcParams
   double real_time_max_violation{ 1.0e-3 };  ///< [m, rad, m/s, rad/s]
   double max_cpu_time{ 0.02 };    ///< wall-clock budget of a warm-started solve [s]
   double cold_start_time{ 0.1 };  ///< budget of a cold-started solve (first one, after a stop) [s]
-  std::string mu_strategy{ "monotone" };  ///< Ipopt mu_strategy: "adaptive" or "monotone"
-  bool warm_start{ true };
-  double warm_start_mu_init{ 1.0e-5 };  ///< Ipopt mu_init of warm-started solves [-]        ///< warm start from the shifted previous solution (primal + multipliers)
+  /// Ipopt mu_strategy of every solve, "monotone" or "adaptive" (Ipopt 3.11 fixes it at the first solve
+  /// of the IpoptApplication: ReOptimizeTNLP keeps the barrier update it was built with)
+  std::string mu_strategy{ "monotone" };
+  bool warm_start{ true };         ///< warm start from the shifted previous solution (primal + multipliers)
+  /// Ipopt mu_init of warm-started solves (cold starts: 0.1); 3e-4 lets nearly every warm-started
+  /// solve end after one iteration (see README, Benchmark) [-]
+  double warm_start_mu_init{ 3.0e-4 };
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;

@@ -48,6 +48,14 @@ TEST(ClosedLoop, TracksThePaperPathWithinTargets)
     ASSERT_LE(std::abs(e), kMaxStretch);
   // The assembly really moved: at rest at the goal with zero commands.
   EXPECT_TRUE(std::all_of(r.commands.back().begin(), r.commands.back().end(), [](double v) { return v == 0.0; }));
+  // Solve-time budget (issue: median <= 1.5 ms): warm-started solves end after one interior-point
+  // iteration (acceptable_iter 1, warm_start_mu_init 3e-4); more than 2 only for the rare cold start.
+  ASSERT_FALSE(r.iterations.empty());
+  std::vector<int> iters(r.iterations.begin(), r.iterations.end());
+  std::nth_element(iters.begin(), iters.begin() + iters.size() / 2, iters.end());
+  EXPECT_LE(iters[iters.size() / 2], 1);
+  const auto slow = std::count_if(r.iterations.begin(), r.iterations.end(), [](int it) { return it > 2; });
+  EXPECT_LE(static_cast<double>(slow), 0.02 * r.iterations.size()) << slow << " of " << r.iterations.size();
 }
 
 TEST(ClosedLoop, RealTimeIterationsAlsoMeetTheTargets)
