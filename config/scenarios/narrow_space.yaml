@@ -1,6 +1,6 @@
 # The paper's narrow-space experiment: 5 trolleys (l = 1.98 m) weave through the six obstacles
 # of maps/narrow_space; three pedestrians cross the passage in the gaps between obstacles, in
-# front of the assembly, again and again (the paper's robots yielded 3 times).
+# front of the assembly, once each (the paper's robots yielded 3 times).
 scenario:
   name: narrow_space
   map: narrow_space.yaml
@@ -11,8 +11,13 @@ scenario:
   goal: {x: 25.5, y: 2.2, yaw: 0.0}
   speed_limits: {leader_v_max: 0.6, follower_v_max: 0.7, w_max: 1.0, a_max: 0.5, alpha_max: 1.0}
   people:
-    # Each walks back and forth across the passage (south wall y 0.2, north wall y 4.2) in a gap.
-    - {count: 1, speed: 0.8, speed_sigma: 0.0, route: [[7.6, 0.7], [7.6, 3.7]], start_offset: 0.0}
-    - {count: 1, speed: 0.7, speed_sigma: 0.0, route: [[14.0, 3.7], [14.0, 0.7]], start_offset: 1.0}
-    - {count: 1, speed: 0.9, speed_sigma: 0.0, route: [[20.4, 0.7], [20.4, 3.7]], start_offset: 2.0}
+    # Three pedestrians, each hidden in the slit between an obstacle and a wall, cross the passage
+    # once in front of the assembly (one per gap it must take) and hide in the next slit; start
+    # times follow the assembly's expected progress (about 0.5 m/s with the yields).
+    - {count: 1, speed: 0.8, speed_sigma: 0.0, loop: false, start_time: 4.0,
+       route: [[9.2, 3.98], [7.6, 3.5], [7.6, 0.9], [6.0, 0.42]]}
+    - {count: 1, speed: 0.8, speed_sigma: 0.0, loop: false, start_time: 22.0,
+       route: [[15.6, 3.98], [14.0, 3.5], [14.0, 0.9], [12.4, 0.42]]}
+    - {count: 1, speed: 0.8, speed_sigma: 0.0, loop: false, start_time: 36.0,
+       route: [[22.0, 3.98], [20.4, 3.5], [20.4, 0.9], [18.8, 0.42]]}
   faults: []

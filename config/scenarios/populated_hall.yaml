@@ -11,13 +11,15 @@ scenario:
   goal: {x: 25.5, y: 16.5, yaw: 0.0}
   speed_limits: {leader_v_max: 0.5, follower_v_max: 0.58, w_max: 0.8, a_max: 0.3, alpha_max: 0.6}
   people:
-    # Crosses the first (eastward) leg in front of the assembly.
-    - {count: 1, speed: 0.9, route: [[10.5, 1.2], [10.5, 5.8]]}
-    # Cross the northward leg (x ~ 12).
-    - {count: 2, speed: 1.0, spacing: 6.0, route: [[9.0, 11.0], [14.0, 11.7]]}
-    # Cross the last (eastward) leg (y 16.5).
-    - {count: 2, speed: 1.1, spacing: 4.0, route: [[19.0, 17.9], [19.0, 14.8], [21.0, 14.8], [21.0, 17.9]]}
-    # Stroll around the hall, clockwise and counter-clockwise.
-    - {count: 3, speed: 1.2, spacing: 12.0, route: [[2.0, 8.5], [28.0, 8.5], [28.0, 12.0], [2.0, 12.0]]}
-    - {count: 2, speed: 0.8, spacing: 15.0, route: [[4.0, 5.0], [4.0, 15.0], [26.0, 15.0], [26.0, 5.0]]}
+    # Cross the assembly's route once each, in front of it, and walk on away from it.
+    - {count: 1, speed: 0.9, speed_sigma: 0.0, loop: false, start_time: 2.0,
+       route: [[7.5, 1.0], [7.5, 6.0], [5.0, 7.5]]}
+    - {count: 1, speed: 1.0, speed_sigma: 0.0, loop: false, start_time: 26.0,
+       route: [[8.0, 10.8], [16.0, 10.8], [17.0, 7.5]]}
+    - {count: 1, speed: 1.0, speed_sigma: 0.0, loop: false, start_time: 52.0,
+       route: [[19.0, 18.8], [19.0, 12.0]]}
+    # Stroll in parts of the hall beside the route (seen on the side: Limited Navigation).
+    - {count: 3, speed: 1.1, spacing: 10.0, route: [[16.0, 2.5], [27.0, 2.5], [27.0, 7.0], [16.0, 7.0]]}
+    - {count: 2, speed: 0.9, spacing: 12.0, route: [[2.5, 11.5], [8.0, 11.5], [8.0, 18.5], [2.5, 18.5]]}
+    - {count: 2, speed: 1.0, spacing: 9.0, route: [[17.0, 9.5], [27.0, 9.5], [27.0, 13.0], [17.0, 13.0]]}
   faults: []

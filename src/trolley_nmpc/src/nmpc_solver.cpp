@@ -141,7 +141,10 @@ void NmpcSolver::coldStart(const NmpcProblem& p, std::vector<double>& z) const
     x = predict(x, u, p.dt);
     for (int j = 0; j < 6; ++j)
       z[p.ix(k + 1, j)] = x[j];
-    z[p.ie(k + 1)] = std::abs(std::hypot(x[0] - x[3], x[1] - x[4]) - p.l);
+    // eps = |r - l|: a = eps - (r - l), b = eps + (r - l) (one of them 0).
+    const double e = std::hypot(x[0] - x[3], x[1] - x[4]) - p.l;
+    z[p.ie(k + 1, 0)] = std::abs(e) - e;
+    z[p.ie(k + 1, 1)] = std::abs(e) + e;
   }
 }
 
@@ -166,7 +169,13 @@ void NmpcSolver::warmStart(const NmpcProblem& p, double shift)
       auto idx = [&p, j](int kk) { return p.iu(kk, j); };
       const int i = p.iu(k, j);
       const double lim = j == 0 ? p.v_max_leader[k] : j == 1 ? p.w_max_leader : j == 2 ? p.v_max_follower[k] : p.w_max_follower;
-      z[i] = std::clamp(at(k, 0, t - 1, idx, prev.x), -lim, lim);
+      double lo = -lim, hi = lim;
+      if (k == 0)  // the first step's box from the last applied command (merged into u_0's bounds)
+      {
+        lo = std::max(lo, p.u_prev[j] - p.du_first[j]);
+        hi = std::min(hi, p.u_prev[j] + p.du_first[j]);
+      }
+      z[i] = lo <= hi ? std::clamp(at(k, 0, t - 1, idx, prev.x), lo, hi) : at(k, 0, t - 1, idx, prev.x);
       zl[i] = at(k, 0, t - 1, idx, prev.z_l);
       zu[i] = at(k, 0, t - 1, idx, prev.z_u);
     }
@@ -180,10 +189,17 @@ void NmpcSolver::warmStart(const NmpcProblem& p, double shift)
       z[p.ix(k, j)] = x[j];
       zl[p.ix(k, j)] = zu[p.ix(k, j)] = 0.0;
     }
-    auto ie = [&p](int kk) { return p.ie(kk); };
-    z[p.ie(k)] = std::max(at(k, 1, t, ie, prev.x), std::abs(std::hypot(x[0] - x[3], x[1] - x[4]) - p.l));
-    zl[p.ie(k)] = at(k, 1, t, ie, prev.z_l);
-    zu[p.ie(k)] = 0.0;
+    // Distance slack: eps shifted, at least |r - l| of the rolled-out states, split so that the distance
+    // row holds at the start (a = eps - (r - l), b = eps + (r - l)); bound multipliers shifted.
+    auto ea = [&p](int kk) { return p.ie(kk, 0); };
+    auto eb = [&p](int kk) { return p.ie(kk, 1); };
+    const double e = std::hypot(x[0] - x[3], x[1] - x[4]) - p.l;
+    const double eps = std::max(0.5 * (at(k, 1, t, ea, prev.x) + at(k, 1, t, eb, prev.x)), std::abs(e));
+    z[p.ie(k, 0)] = eps - e;
+    z[p.ie(k, 1)] = eps + e;
+    zl[p.ie(k, 0)] = at(k, 1, t, ea, prev.z_l);
+    zl[p.ie(k, 1)] = at(k, 1, t, eb, prev.z_l);
+    zu[p.ie(k, 0)] = zu[p.ie(k, 1)] = 0.0;
     if (p.workspace)
     {
       auto is = [&p](int kk) { return p.is(kk); };
@@ -197,13 +213,13 @@ void NmpcSolver::warmStart(const NmpcProblem& p, double shift)
   {
     for (int j = 0; j < 6; ++j)
       lam[p.cDyn(k, j)] = at(k, 0, t - 1, [&p, j](int kk) { return p.cDyn(kk, j); }, prev.lambda);
-    for (int j = 0; j < 4; ++j)
-      lam[p.cRate(k, j)] = at(k, 0, t - 1, [&p, j](int kk) { return p.cRate(kk, j); }, prev.lambda);
+    if (k >= 1)
+      for (int j = 0; j < 4; ++j)
+        lam[p.cRate(k, j)] = at(k, 1, t - 1, [&p, j](int kk) { return p.cRate(kk, j); }, prev.lambda);
   }
   for (int k = 1; k <= t; ++k)
   {
-    for (int side = 0; side < 2; ++side)
-      lam[p.cDist(k, side)] = at(k, 1, t, [&p, side](int kk) { return p.cDist(kk, side); }, prev.lambda);
+    lam[p.cDist(k)] = at(k, 1, t, [&p](int kk) { return p.cDist(kk); }, prev.lambda);
     if (p.workspace)
       for (int j = 0; j < 6; ++j)
         lam[p.cWork(k, j)] = at(k, 1, t, [&p, j](int kk) { return p.cWork(kk, j); }, prev.lambda);
@@ -309,7 +325,7 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
     for (int j = 0; j < 6; ++j)
       x[j] = z[p.ix(k + 1, j)];
     result.states.push_back(x);
-    result.max_slack = std::max(result.max_slack, z[p.ie(k + 1)]);
+    result.max_slack = std::max(result.max_slack, p.eps(z.data(), k + 1));
     if (p.workspace)
       result.max_slack = std::max(result.max_slack, z[p.is(k + 1)]);
   }

@@ -45,7 +45,7 @@ struct PairHessian
 };
 
 /// Formation terms' Hessian: lambda_r (r^2-l^2)^2 + lambda_phi phi^2, scaled by obj_factor, plus the
-/// distance constraints' multipliers times the Hessian of r.
+/// distance constraint's multiplier times the Hessian of r.
 PairHessian pairHessian(const NmpcProblem& p, const double* xk, double obj_factor, double lambda_dist)
 {
   const double dx = xk[0] - xk[3], dy = xk[1] - xk[4];
@@ -69,7 +69,7 @@ PairHessian pairHessian(const NmpcProblem& p, const double* xk, double obj_facto
   h.xt += 2.0 * lp * px;
   h.yt += 2.0 * lp * py;
   h.tt += 2.0 * lp;
-  // Distance constraints: (lambda_a + lambda_b) hess r, hess r = (I - n n^T) / r.
+  // Distance constraint: lambda hess r, hess r = (I - n n^T) / r.
   const double r = std::sqrt(rho2);
   const double nx = dx / r, ny = dy / r;
   h.xx += lambda_dist * (1.0 - nx * nx) / r;
@@ -122,15 +122,16 @@ void NmpcTnlp::setStart(std::vector<double> x, std::vector<double> z_l, std::vec
 int NmpcTnlp::jacobianNonzeros() const
 {
   const int t = problem_.horizon;
-  // dynamics: 12 (k = 0) + 22 per later stage; distance 10 per stage; rate 4 + 8 per later stage;
-  // workspace 2 * (3 + 3 + 5) per stage.
-  return 12 + 22 * (t - 1) + 10 * t + 4 + 8 * (t - 1) + (problem_.workspace ? 22 * t : 0);
+  // dynamics: 12 (k = 0) + 22 per later stage; distance 6 per stage (4 positions, a_k, b_k); rate 8 per
+  // stage k >= 1; workspace 2 * (3 + 3 + 5) per stage.
+  return 12 + 22 * (t - 1) + 6 * t + 8 * (t - 1) + (problem_.workspace ? 22 * t : 0);
 }
 
 int NmpcTnlp::hessianNonzeros() const
 {
   const int t = problem_.horizon;
-  return 21 * t + 2 * (t - 1) + 4 * t + t + (problem_.workspace ? t : 0);
+  // x_k blocks 21, (v, theta) couplings 2, u diagonal 4, (a_k, b_k) block 3, s_k diagonal 1.
+  return 21 * t + 2 * (t - 1) + 4 * t + 3 * t + (problem_.workspace ? t : 0);
 }
 
 bool NmpcTnlp::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
@@ -160,11 +161,18 @@ bool NmpcTnlp::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number
     {
       x_l[p.iu(k, j)] = -bounds[j];
       x_u[p.iu(k, j)] = bounds[j];
+      if (k == 0)
+      {
+        // First step from the last applied command (eq. 5f): a box on u_0, merged with the velocity bound.
+        x_l[p.iu(0, j)] = std::max(x_l[p.iu(0, j)], p.u_prev[j] - p.du_first[j]);
+        x_u[p.iu(0, j)] = std::min(x_u[p.iu(0, j)], p.u_prev[j] + p.du_first[j]);
+      }
     }
   }
   for (int k = 1; k <= t; ++k)
   {
-    x_l[p.ie(k)] = 0.0;
+    x_l[p.ie(k, 0)] = 0.0;  // a_k >= 0, b_k >= 0: |r_k - l| <= eps_k and eps_k >= 0
+    x_l[p.ie(k, 1)] = 0.0;
     if (p.workspace)
       x_l[p.is(k)] = 0.0;
   }
@@ -172,18 +180,12 @@ bool NmpcTnlp::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number
     for (int j = 0; j < 6; ++j)
       g_l[p.cDyn(k, j)] = g_u[p.cDyn(k, j)] = 0.0;
   for (int k = 1; k <= t; ++k)
-  {
-    g_l[p.cDist(k, 0)] = -kInf;
-    g_u[p.cDist(k, 0)] = p.l;
-    g_l[p.cDist(k, 1)] = p.l;
-    g_u[p.cDist(k, 1)] = kInf;
-  }
-  for (int k = 0; k < t; ++k)
+    g_l[p.cDist(k)] = g_u[p.cDist(k)] = p.l;
+  for (int k = 1; k < t; ++k)
     for (int j = 0; j < 4; ++j)
     {
-      const double d = k == 0 ? p.du_first[j] : p.du[j];
-      g_l[p.cRate(k, j)] = -d;
-      g_u[p.cRate(k, j)] = d;
+      g_l[p.cRate(k, j)] = -p.du[j];
+      g_u[p.cRate(k, j)] = p.du[j];
     }
   if (p.workspace)
     for (int k = 1; k <= t; ++k)
@@ -242,7 +244,7 @@ bool NmpcTnlp::eval_f(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
     const double dx = xk[0] - xk[3], dy = xk[1] - xk[4];
     const double g = dx * dx + dy * dy - p.l * p.l;
     const double phi = followerBearing(xk);
-    const double eps = z[p.ie(k)];
+    const double eps = p.eps(z, k);
     f += w.lambda_r * g * g + w.lambda_phi * phi * phi + w.w_eps * eps * eps;
     if (p.workspace)
       f += w.w_workspace * z[p.is(k)] * z[p.is(k)];
@@ -284,7 +286,8 @@ bool NmpcTnlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* z, bool /*new_x*
     grad[p.ix(k, 3)] = 2.0 * wf * (xk[3] - ref.xF) - gdx;
     grad[p.ix(k, 4)] = 2.0 * wf * (xk[4] - ref.yF) - gdy;
     grad[p.ix(k, 5)] = 2.0 * w.lambda_phi * phi;
-    grad[p.ie(k)] = 2.0 * w.w_eps * z[p.ie(k)];
+    // w eps^2 with eps = (a + b) / 2: d/da = d/db = w eps.
+    grad[p.ie(k, 0)] = grad[p.ie(k, 1)] = w.w_eps * p.eps(z, k);
     if (p.workspace)
       grad[p.is(k)] = 2.0 * w.w_workspace * z[p.is(k)];
   }
@@ -307,16 +310,15 @@ bool NmpcTnlp::eval_g(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
     g[p.cDyn(k, 3)] = xn[3] - xk[3] - p.dt * u[2] * std::cos(xk[5]);
     g[p.cDyn(k, 4)] = xn[4] - xk[4] - p.dt * u[2] * std::sin(xk[5]);
     g[p.cDyn(k, 5)] = xn[5] - xk[5] - p.dt * u[3];
-    for (int j = 0; j < 4; ++j)
-      g[p.cRate(k, j)] = u[j] - (k == 0 ? p.u_prev[j] : z[p.iu(k - 1, j)]);
+    if (k >= 1)
+      for (int j = 0; j < 4; ++j)
+        g[p.cRate(k, j)] = u[j] - z[p.iu(k - 1, j)];
   }
   for (int k = 1; k <= t; ++k)
   {
     const double* xk = stateAt(z, k);
     const double r = std::hypot(xk[0] - xk[3], xk[1] - xk[4]);
-    const double eps = z[p.ie(k)];
-    g[p.cDist(k, 0)] = r - eps;
-    g[p.cDist(k, 1)] = r + eps;
+    g[p.cDist(k)] = r + 0.5 * (z[p.ie(k, 0)] - z[p.ie(k, 1)]);
     if (p.workspace)
     {
       const double s = z[p.is(k)];
@@ -396,22 +398,19 @@ bool NmpcTnlp::eval_jac_g(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new
       nx = dx / r;
       ny = dy / r;
     }
-    for (int side = 0; side < 2; ++side)
-    {
-      const int row = p.cDist(k, side);
-      jac.add(row, p.ix(k, 0), nx);
-      jac.add(row, p.ix(k, 1), ny);
-      jac.add(row, p.ix(k, 3), -nx);
-      jac.add(row, p.ix(k, 4), -ny);
-      jac.add(row, p.ie(k), side == 0 ? -1.0 : 1.0);
-    }
+    const int row = p.cDist(k);
+    jac.add(row, p.ix(k, 0), nx);
+    jac.add(row, p.ix(k, 1), ny);
+    jac.add(row, p.ix(k, 3), -nx);
+    jac.add(row, p.ix(k, 4), -ny);
+    jac.add(row, p.ie(k, 0), 0.5);
+    jac.add(row, p.ie(k, 1), -0.5);
   }
-  for (int k = 0; k < t; ++k)
+  for (int k = 1; k < t; ++k)
     for (int j = 0; j < 4; ++j)
     {
       jac.add(p.cRate(k, j), p.iu(k, j), 1.0);
-      if (k >= 1)
-        jac.add(p.cRate(k, j), p.iu(k - 1, j), -1.0);
+      jac.add(p.cRate(k, j), p.iu(k - 1, j), -1.0);
     }
   if (p.workspace)
     for (int k = 1; k <= t; ++k)
@@ -456,7 +455,7 @@ bool NmpcTnlp::eval_h(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
     if (vals)
     {
       const double* xk = stateAt(z, k);
-      const PairHessian ph = pairHessian(p, xk, obj_factor, lambda[p.cDist(k, 0)] + lambda[p.cDist(k, 1)]);
+      const PairHessian ph = pairHessian(p, xk, obj_factor, lambda[p.cDist(k)]);
       // Map (dx, dy, thF) to (xL, yL, xF, yF, thF): dx = xL - xF, dy = yL - yF.
       const int ix_[2] = { 0, 1 }, fx_[2] = { 3, 4 };
       const double pxx[2][2] = { { ph.xx, ph.xy }, { ph.xy, ph.yy } };
@@ -512,8 +511,13 @@ bool NmpcTnlp::eval_h(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
     hess.add(p.iu(k, 2), p.iu(k, 2), 2.0 * obj_factor * w.r_v);
     hess.add(p.iu(k, 3), p.iu(k, 3), 2.0 * obj_factor * w.r_w);
   }
+  // w (a + b)^2 / 4: every second derivative in (a_k, b_k) is w / 2.
   for (int k = 1; k <= t; ++k)
-    hess.add(p.ie(k), p.ie(k), 2.0 * obj_factor * w.w_eps);
+  {
+    hess.add(p.ie(k, 0), p.ie(k, 0), 0.5 * obj_factor * w.w_eps);
+    hess.add(p.ie(k, 1), p.ie(k, 0), 0.5 * obj_factor * w.w_eps);
+    hess.add(p.ie(k, 1), p.ie(k, 1), 0.5 * obj_factor * w.w_eps);
+  }
   if (p.workspace)
     for (int k = 1; k <= t; ++k)
       hess.add(p.is(k), p.is(k), 2.0 * obj_factor * w.w_workspace);

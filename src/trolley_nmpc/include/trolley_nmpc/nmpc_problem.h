@@ -4,20 +4,26 @@
 /// @file nmpc_problem.h
 /// Data of one NMPC solve (paper eq. 5) and the layout of its multiple-shooting transcription.
 ///
-/// Decision variables z (n = 11 T, or 12 T with workspace constraints):
+/// Decision variables z (n = 12 T, or 13 T with workspace constraints):
 ///   x_1 .. x_T   (6 each: xL yL thL xF yF thF)  -- x_0 = x_init is substituted (eq. 5c)
 ///   u_0 .. u_{T-1} (4 each: vL wL vF wF)
-///   eps_1 .. eps_T  (distance slack, eps_k >= 0)
+///   a_1, b_1 .. a_T, b_T  (elastic split of the distance slack: a_k, b_k >= 0, eps_k = (a_k + b_k) / 2)
 ///   s_1 .. s_T      (workspace slack, s_k >= 0; only with workspace constraints)
-/// Constraints g (m = 12 T, or 18 T):
+/// Constraints g (m = 11 T - 4, or 17 T - 4):
 ///   dynamics  x_{k+1} - x_k - dt G(x_k) u_k = 0,               k = 0..T-1   (eq. 5b, 1)
-///   distance  r_k - eps_k <= l,  r_k + eps_k >= l,               k = 1..T     (eq. 5d)
-///   rate      -du <= u_k - u_{k-1} <= du (u_{-1} = last applied), k = 0..T-1  (eq. 5f)
+///   distance  r_k + (a_k - b_k) / 2 = l,                         k = 1..T     (eq. 5d)
+///             i.e. r_k - l = (b_k - a_k) / 2 with a_k, b_k >= 0, which is exactly |r_k - l| <= eps_k,
+///             eps_k >= 0 for eps_k = (a_k + b_k) / 2 (a_k = eps_k - (r_k - l), b_k = eps_k + (r_k - l)):
+///             one equality row and two bounds instead of two inequality rows and a bound (Ipopt adds a
+///             slack and a multiplier per inequality row: 3 instead of 5 KKT rows per stage)
+///   rate      -du <= u_k - u_{k-1} <= du,                          k = 1..T-1   (eq. 5f)
+///             (k = 0: |u_0 - u_last| <= du_first with the last applied command u_last is a box on u_0,
+///             so it is merged into u_0's variable bounds with the velocity bounds instead of 4 rows)
 ///   workspace a_j . p_j(x_k) - s_k <= b_j, 6 half-planes per stage (leader, follower, stack
 ///             midpoint; left and right side of the path corridor), k = 1..T  (eq. 5e)
 /// Objective: sum_{k=0}^{T-1} |u_k|^2_R
 ///   + sum_{k=1}^{T} [ q^L |pL_k - pL_ref,k|^2 + q^F |pF_k - pF_ref,k|^2 + lambda_r (r_k^2 - l^2)^2
-///                     + lambda_phi (phi^F_k)^2 + w eps_k^2 + w_s s_k^2 ]
+///                     + lambda_phi (phi^F_k)^2 + w eps_k^2 + w_s s_k^2 ]   (w eps_k^2 = w (a_k + b_k)^2 / 4)
 ///   + P^L |pL_T - pL_ref,T|^2 + P^F |pF_T - pF_ref,T|^2                  (eq. 6, 8 + per-stage terms)
 /// The stage terms of the paper at k = 0 depend on x_0 only and are constant, so they are dropped.
 
@@ -69,16 +75,18 @@ struct NmpcProblem
   std::vector<std::array<HalfPlane, 6>> halfplanes;  ///< [k-1][point * 2 + side]
 
   // Layout (see file comment). k is the stage index of the paper.
-  int numVariables() const { return (workspace ? 12 : 11) * horizon; }
-  int numConstraints() const { return (workspace ? 18 : 12) * horizon; }
+  int numVariables() const { return (workspace ? 13 : 12) * horizon; }
+  int numConstraints() const { return (workspace ? 17 : 11) * horizon - 4; }
   int ix(int k, int j) const { return (k - 1) * 6 + j; }          ///< x_k[j], k = 1..T
   int iu(int k, int j) const { return 6 * horizon + 4 * k + j; }  ///< u_k[j], k = 0..T-1
-  int ie(int k) const { return 10 * horizon + k - 1; }            ///< eps_k, k = 1..T
-  int is(int k) const { return 11 * horizon + k - 1; }            ///< s_k, k = 1..T
+  int ie(int k, int side) const { return 10 * horizon + 2 * (k - 1) + side; }  ///< a_k (side 0), b_k (side 1), k = 1..T
+  int is(int k) const { return 12 * horizon + k - 1; }            ///< s_k, k = 1..T
   int cDyn(int k, int j) const { return 6 * k + j; }
-  int cDist(int k, int side) const { return 6 * horizon + 2 * (k - 1) + side; }
-  int cRate(int k, int j) const { return 8 * horizon + 4 * k + j; }
-  int cWork(int k, int p) const { return 12 * horizon + 6 * (k - 1) + p; }
+  int cDist(int k) const { return 6 * horizon + k - 1; }
+  int cRate(int k, int j) const { return 7 * horizon + 4 * (k - 1) + j; }  ///< k = 1..T-1
+  int cWork(int k, int p) const { return 11 * horizon - 4 + 6 * (k - 1) + p; }
+  /// Distance slack eps_k = (a_k + b_k) / 2 of the variable vector z [m].
+  double eps(const double* z, int k) const { return 0.5 * (z[ie(k, 0)] + z[ie(k, 1)]); }
 
   /// True when sizes are consistent (refs, bounds, halfplanes) and every number is finite.
   bool consistent() const;

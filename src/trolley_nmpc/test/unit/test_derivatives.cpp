@@ -67,7 +67,8 @@ std::vector<double> randomPoint(std::mt19937& rng, const NmpcProblem& p)
     z[p.ix(k, 3)] = cx - 0.5 * r * std::cos(th);
     z[p.ix(k, 4)] = cy - 0.5 * r * std::sin(th);
     z[p.ix(k, 5)] = th + 0.5 * u(rng);  // |phi^F| < pi/2: away from the atan2 branch cut
-    z[p.ie(k)] = 0.1 * std::abs(u(rng));
+    z[p.ie(k, 0)] = 0.1 * std::abs(u(rng));
+    z[p.ie(k, 1)] = 0.1 * std::abs(u(rng));
     if (p.workspace)
       z[p.is(k)] = 0.1 * std::abs(u(rng));
   }

@@ -28,8 +28,10 @@ struct Person
   Vec2 position;                ///< [m]
   Vec2 velocity;                ///< [m/s]
   double desired_speed{ 1.0 };  ///< v0 [m/s]
-  std::vector<Vec2> route;
+  std::vector<Vec2> route;      ///< empty: stands (a one-way route that has been walked)
   std::size_t next{ 0 };        ///< index of the waypoint walked to
+  bool loop{ true };            ///< false: the route is walked once
+  double start_time{ 0.0 };     ///< stands still before this sim time [s]
 };
 
 class Crowd
@@ -46,7 +48,8 @@ public:
   void spawn(const std::vector<PersonGroup>& groups, std::mt19937_64& rng);
 
   /// Adds one person (ids assigned in order).
-  void add(const Vec2& position, const std::vector<Vec2>& route, double speed, std::size_t next = 0);
+  void add(const Vec2& position, const std::vector<Vec2>& route, double speed, std::size_t next = 0,
+           bool loop = true, double start_time = 0.0);
 
   /// Advances every person by dt [s] among the walls and the given body boxes.
   void step(double dt, const World& world, const std::vector<OrientedBox>& bodies);
@@ -58,6 +61,8 @@ private:
   void addRepulsion(Vec2& f, double a, const Vec2& n, const Vec2& from_centre, const Vec2& heading) const;
 
   PeopleParams p_;
+
+  double time_{ 0.0 };  ///< sim time of the crowd (sum of the steps) [s]
   std::vector<Person> people_;
   std::vector<Vec2> forces_;
 };

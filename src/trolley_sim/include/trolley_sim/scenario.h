@@ -22,7 +22,8 @@ struct Pose2
   double yaw{ 0.0 };
 };
 
-/// People walking a route (cyclically: after the last waypoint back to the first).
+/// People walking a route: cyclically (after the last waypoint back to the first), or once
+/// (`loop: false`: they stay at the last waypoint). They stand still until `start_time`.
 struct PersonGroup
 {
   int count{ 1 };                ///< people on this route
@@ -31,6 +32,8 @@ struct PersonGroup
   double speed_sigma{ 0.1 };     ///< per-person spread of the desired speed [m/s]
   double spacing{ 2.0 };         ///< distance between consecutive people along the route [m]
   double start_offset{ 0.0 };    ///< arc length along the route where the first person starts [m]
+  bool loop{ true };             ///< false: walk the route once and stay at its last waypoint
+  double start_time{ 0.0 };      ///< sim time when they start walking [s]
 };
 
 /// A fault injected at a given sim time.

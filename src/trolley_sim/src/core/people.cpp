@@ -6,7 +6,8 @@
 namespace trolley_sim
 {
 
-void Crowd::add(const Vec2& position, const std::vector<Vec2>& route, double speed, std::size_t next)
+void Crowd::add(const Vec2& position, const std::vector<Vec2>& route, double speed, std::size_t next, bool loop,
+                double start_time)
 {
   Person p;
   p.id = static_cast<int>(people_.size());
@@ -14,6 +15,8 @@ void Crowd::add(const Vec2& position, const std::vector<Vec2>& route, double spe
   p.desired_speed = speed;
   p.route = route;
   p.next = route.empty() ? 0 : next % route.size();
+  p.loop = loop;
+  p.start_time = start_time;
   people_.push_back(p);
 }
 
@@ -46,7 +49,7 @@ void Crowd::spawn(const std::vector<PersonGroup>& groups, std::mt19937_64& rng)
       const double f = seg[i] > 0.0 ? std::min(1.0, s / seg[i]) : 0.0;
       const Vec2 pos{ a.x + f * (b.x - a.x), a.y + f * (b.y - a.y) };
       const double v = std::clamp(g.speed + g.speed_sigma * normal(rng), 0.2 * g.speed, 2.0 * g.speed);
-      add(pos, g.route, v, (i + 1) % n);
+      add(pos, g.route, v, (i + 1) % n, g.loop, g.start_time);
     }
   }
 }
@@ -79,8 +82,11 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
     Person& me = people_[i];
     Vec2 f;
     Vec2 heading;  // unit vector toward the next waypoint
-    // Driving force toward the next waypoint.
-    if (!me.route.empty())
+    // Driving force toward the next waypoint (none before start_time, nor after a one-way route).
+    if (!me.route.empty() && !me.loop && me.next == 0 && time_ >= me.start_time &&
+        std::hypot(me.route.back().x - me.position.x, me.route.back().y - me.position.y) < p_.waypoint_tolerance)
+      me.route.clear();
+    if (!me.route.empty() && time_ >= me.start_time)
     {
       Vec2 goal = me.route[me.next];
       double dx = goal.x - me.position.x, dy = goal.y - me.position.y;
@@ -182,6 +188,7 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
       me.velocity = Vec2{};
     }
   }
+  time_ += dt;
 }
 
 }  // namespace trolley_sim

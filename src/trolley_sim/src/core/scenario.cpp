@@ -80,6 +80,8 @@ void Scenario::validate() const
       throw std::invalid_argument(w + ".speed' must be > 0 (speed_sigma >= 0)");
     if (!finite(g.spacing) || g.spacing < 0.0 || !finite(g.start_offset))
       throw std::invalid_argument(w + ".spacing' must be >= 0");
+    if (!finite(g.start_time) || g.start_time < 0.0)
+      throw std::invalid_argument(w + ".start_time' must be >= 0");
     for (const Vec2& p : g.route)
       if (!finite(p.x) || !finite(p.y))
         throw std::invalid_argument(w + ".route' has a non-finite waypoint");
@@ -145,6 +147,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
       pg.speed_sigma = get<double>(g, "speed_sigma", pg.speed_sigma, wg);
       pg.spacing = get<double>(g, "spacing", pg.spacing, wg);
       pg.start_offset = get<double>(g, "start_offset", pg.start_offset, wg);
+      pg.loop = get<bool>(g, "loop", pg.loop, wg);
+      pg.start_time = get<double>(g, "start_time", pg.start_time, wg);
       const YAML::Node r = g["route"];
       if (!r || !r.IsSequence())
         throw ScenarioError(wg + ": field 'route' (a list of [x, y]) is missing");

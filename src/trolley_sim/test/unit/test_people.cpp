@@ -88,3 +88,26 @@ TEST(People, SpawnAlongTheRouteIsSeeded)
   EXPECT_NEAR(a.people()[1].position.x, 3.0, 1e-9);
   EXPECT_NEAR(a.people()[3].position.x, 9.0, 1e-9);
 }
+
+TEST(People, OneWayRouteStartsLateAndEndsAtItsLastWaypoint)
+{
+  trolley::Grid g = test::room(12, 4);
+  World world(g, 2.0);
+  world.buildDistanceField(2.0);
+  PeopleParams pp;
+  Crowd crowd(pp);
+  // Stands at (2, 2) until t = 3 s, walks to (9, 2) once and stays there.
+  crowd.add({ 2.0, 2.0 }, { { 2.0, 2.0 }, { 9.0, 2.0 } }, 1.0, 1, /*loop=*/false, /*start_time=*/3.0);
+  for (int i = 0; i < 290; ++i)
+    crowd.step(0.01, world, {});
+  EXPECT_NEAR(crowd.people()[0].position.x, 2.0, 1e-9) << "moved before its start time";
+  for (int i = 0; i < 2000; ++i)
+    crowd.step(0.01, world, {});
+  const Person& p = crowd.people()[0];
+  EXPECT_NEAR(p.position.x, 9.0, 0.3);
+  EXPECT_TRUE(p.route.empty()) << "a one-way route is dropped once walked";
+  const Vec2 at_end = p.position;
+  for (int i = 0; i < 500; ++i)
+    crowd.step(0.01, world, {});
+  EXPECT_LT(std::hypot(crowd.people()[0].position.x - at_end.x, crowd.people()[0].position.y - at_end.y), 0.05);
+}
