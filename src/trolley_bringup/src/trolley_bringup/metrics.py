@@ -124,9 +124,14 @@ def compute(run, goal_xy, goal_tolerance=0.3, t_start=None, t_goal=None, t_near=
         moving = np.nonzero(speed > 0.01)[0]
         t_start = t[moving[0]] if len(moving) else t[0]
     sel = (t >= t_start) & ((t <= t_goal) if t_goal is not None else True)
+    # Tracking is evaluated along the path, as in the paper's experiment: from the start until the
+    # reference point reaches the goal region (goal_tolerance); how precisely the assembly then
+    # comes to rest is `final_goal_distance_m`.
+    t_arrive = t_near if (t_near is not None and (t_goal is None or t_near <= t_goal)) else t_goal
+    track = (t >= t_start) & ((t <= t_arrive) if t_arrive is not None else True)
     if run.path:
         dense = densify_path([(p[0], p[1]) for p in run.path])
-        err = distance_to_polyline(ref[sel], dense) if sel.any() else np.zeros(0)
+        err = distance_to_polyline(ref[track], dense) if track.any() else np.zeros(0)
         if len(err):
             out.update(track_err_cm_mean=100 * float(err.mean()), track_err_cm_std=100 * float(err.std()),
                        track_err_cm_max=100 * float(err.max()))
@@ -143,7 +148,6 @@ def compute(run, goal_xy, goal_tolerance=0.3, t_start=None, t_goal=None, t_near=
     out["final_goal_distance_m"] = float(np.linalg.norm(final - np.asarray(goal_xy)))
     out["goal_reached"] = bool(t_goal is not None)
     if t_goal is not None:
-        t_arrive = t_near if t_near is not None and t_near <= t_goal else t_goal
         out["time_to_goal_s"] = float(t_arrive - t_start)
         out["time_to_rest_s"] = float(t_goal - t_start)
         travelled = float(np.linalg.norm(np.diff(ref[sel], axis=0), axis=1).sum()) if sel.sum() > 1 else 0.0

@@ -62,3 +62,13 @@ def test_yields_and_events_counted_and_person_distance():
     # person 1.0 m ahead of the midpoint: inside the leader's chassis (centre at +l/2, half length
     # 0.3), so its distance is 0 minus its radius
     assert abs(out["min_person_distance_m"] - (-0.25)) < 1e-9
+
+
+def test_tracking_is_evaluated_until_arrival_and_the_stop_reported_apart():
+    run = _straight_run(0.0)
+    # the reference point ends 0.2 m beyond the path's end, sideways: not a tracking error
+    run.path = [(0.2 * i, 0.0, 0.0) for i in range(40)]  # ends at x = 7.8
+    out = metrics.compute(run, (7.8, 0.0), t_goal=19.9, t_near=15.1)
+    assert out["track_err_cm_max"] < 1e-6
+    assert abs(out["time_to_goal_s"] - 15.1) < 1e-9 and abs(out["time_to_rest_s"] - 19.9) < 1e-9
+    assert out["final_goal_distance_m"] > 2.0
