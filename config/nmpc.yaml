@@ -15,6 +15,7 @@ frame_id: map              # frame of /trolley/state, /trolley/global_path and t
 # --- admissible controls U (dyn) --- (paper, narrow space: vmax^L 0.6, vmax^F 0.7 m/s)
 v_max_leader: 0.6          # |v^L| <= [m/s]
 v_max_follower: 0.7        # |v^F| <= [m/s]
+max_reverse_speed: 0.0     # both robots' v >= -max_reverse_speed [m/s]; 0: forward only, like the planner's paths
 w_max_leader: 1.5          # |omega^L| <= [rad/s]
 w_max_follower: 1.5        # |omega^F| <= [rad/s]
 a_max_leader: 0.8          # |v_{k+1} - v_k| <= a_max dt (first step: a_max / rate from the last command) [m/s^2]

@@ -11,13 +11,10 @@ scenario:
   goal: {x: 25.5, y: 2.2, yaw: 0.0}
   speed_limits: {leader_v_max: 0.6, follower_v_max: 0.7, w_max: 1.0, a_max: 0.5, alpha_max: 1.0}
   people:
-    # Three pedestrians, each hidden in the slit between an obstacle and a wall, cross the passage
-    # once in front of the assembly (one per gap it must take) and hide in the next slit; start
+    # Three pedestrians step into the passage from doors in the walls, each crossing once in front
+    # of the assembly (one per gap it must take) and leaving through the opposite wall; start
     # times follow the assembly's expected progress (about 0.5 m/s with the yields).
-    - {count: 1, speed: 0.8, speed_sigma: 0.0, loop: false, start_time: 4.0,
-       route: [[9.2, 3.98], [7.6, 3.5], [7.6, 0.9], [6.0, 0.42]]}
-    - {count: 1, speed: 0.8, speed_sigma: 0.0, loop: false, start_time: 22.0,
-       route: [[15.6, 3.98], [14.0, 3.5], [14.0, 0.9], [12.4, 0.42]]}
-    - {count: 1, speed: 0.8, speed_sigma: 0.0, loop: false, start_time: 36.0,
-       route: [[22.0, 3.98], [20.4, 3.5], [20.4, 0.9], [18.8, 0.42]]}
+    - {count: 1, speed: 0.8, speed_sigma: 0.0, loop: false, start_time: 5.0, route: [[7.6, 3.75], [7.6, 0.65]]}
+    - {count: 1, speed: 0.8, speed_sigma: 0.0, loop: false, start_time: 22.0, route: [[14.0, 0.65], [14.0, 3.75]]}
+    - {count: 1, speed: 0.8, speed_sigma: 0.0, loop: false, start_time: 36.0, route: [[20.4, 3.75], [20.4, 0.65]]}
   faults: []

@@ -11,9 +11,9 @@ scenario:
   goal: {x: 25.5, y: 16.5, yaw: 0.0}
   speed_limits: {leader_v_max: 0.5, follower_v_max: 0.58, w_max: 0.8, a_max: 0.3, alpha_max: 0.6}
   people:
-    # Cross the assembly's route once each, in front of it, and walk on away from it.
+    # Cross the assembly's route once each, in front of it, and leave the hall (one-way routes).
     - {count: 1, speed: 0.9, speed_sigma: 0.0, loop: false, start_time: 2.0,
-       route: [[7.5, 1.0], [7.5, 6.0], [5.0, 7.5]]}
+       route: [[7.5, 0.8], [7.5, 6.0], [5.0, 7.5]]}
     - {count: 1, speed: 1.0, speed_sigma: 0.0, loop: false, start_time: 26.0,
        route: [[8.0, 10.8], [16.0, 10.8], [17.0, 7.5]]}
     - {count: 1, speed: 1.0, speed_sigma: 0.0, loop: false, start_time: 52.0,

@@ -126,9 +126,10 @@ NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
   p.x0 = x;
   // Last applied command, clamped to the hard limits (they may have been reconfigured lower).
   p.u_prev = last_command_;
-  p.u_prev[0] = std::clamp(p.u_prev[0], -prm.v_max_leader, prm.v_max_leader);
+  p.max_reverse_speed = prm.max_reverse_speed;
+  p.u_prev[0] = std::clamp(p.u_prev[0], -std::min(prm.v_max_leader, prm.max_reverse_speed), prm.v_max_leader);
   p.u_prev[1] = std::clamp(p.u_prev[1], -prm.w_max_leader, prm.w_max_leader);
-  p.u_prev[2] = std::clamp(p.u_prev[2], -prm.v_max_follower, prm.v_max_follower);
+  p.u_prev[2] = std::clamp(p.u_prev[2], -std::min(prm.v_max_follower, prm.max_reverse_speed), prm.v_max_follower);
   p.u_prev[3] = std::clamp(p.u_prev[3], -prm.w_max_follower, prm.w_max_follower);
   p.w_max_leader = prm.w_max_leader;
   p.w_max_follower = prm.w_max_follower;

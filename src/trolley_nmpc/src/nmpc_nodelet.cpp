@@ -82,6 +82,7 @@ NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
   p.control_period = 1.0 / settings_.rate;
   pnh.param("v_max_leader", p.v_max_leader, p.v_max_leader);
   pnh.param("v_max_follower", p.v_max_follower, p.v_max_follower);
+  pnh.param("max_reverse_speed", p.max_reverse_speed, p.max_reverse_speed);
   pnh.param("w_max_leader", p.w_max_leader, p.w_max_leader);
   pnh.param("w_max_follower", p.w_max_follower, p.w_max_follower);
   pnh.param("a_max_leader", p.a_max_leader, p.a_max_leader);

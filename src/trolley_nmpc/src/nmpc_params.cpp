@@ -29,6 +29,8 @@ void NmpcParams::validate() const
     throw std::invalid_argument("nmpc parameter 'rate' must be >= 1 / dt (control_period <= dt)");
   positive(v_max_leader, "v_max_leader");
   positive(v_max_follower, "v_max_follower");
+  if (!std::isfinite(max_reverse_speed) || max_reverse_speed < 0.0)
+    throw std::invalid_argument("nmpc parameter 'max_reverse_speed' must be >= 0");
   positive(w_max_leader, "w_max_leader");
   positive(w_max_follower, "w_max_follower");
   positive(a_max_leader, "a_max_leader");

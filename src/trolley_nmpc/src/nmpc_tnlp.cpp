@@ -159,7 +159,7 @@ bool NmpcTnlp::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number
     const double bounds[4] = { p.v_max_leader[k], p.w_max_leader, p.v_max_follower[k], p.w_max_follower };
     for (int j = 0; j < 4; ++j)
     {
-      x_l[p.iu(k, j)] = -bounds[j];
+      x_l[p.iu(k, j)] = (j == 0 || j == 2) ? -std::min(bounds[j], p.max_reverse_speed) : -bounds[j];
       x_u[p.iu(k, j)] = bounds[j];
       if (k == 0)
       {

@@ -13,6 +13,7 @@ import numpy as np
 NAVIGATION, LIMITED, DECELERATION, WAITING = 0, 1, 2, 3
 # trolley_msgs/SimEvent types
 COLLISION, DETACHED = 0, 1
+ASSEMBLY_BODIES = {"leader", "follower", "stack"}
 
 
 def densify_path(xy, step=0.01):
@@ -43,10 +44,12 @@ def distance_to_polyline(points, poly):
     ab = poly[1:] - a
     len2 = np.maximum((ab ** 2).sum(axis=1), 1e-12)
     out = np.empty(len(points))
-    for i, p in enumerate(points):
-        t = np.clip(((p - a) * ab).sum(axis=1) / len2, 0.0, 1.0)
-        d = np.linalg.norm(a + t[:, None] * ab - p, axis=1)
-        out[i] = d.min()
+    chunk = max(1, 2000000 // max(len(a), 1))  # bounded memory, vectorised
+    for s0 in range(0, len(points), chunk):
+        p = points[s0:s0 + chunk, None, :]
+        t = np.clip(((p - a[None]) * ab[None]).sum(axis=2) / len2[None], 0.0, 1.0)
+        d = np.linalg.norm(a[None] + t[:, :, None] * ab[None] - p, axis=2)
+        out[s0:s0 + chunk] = d.min(axis=1)
     return out
 
 
@@ -161,7 +164,10 @@ def compute(run, goal_xy, goal_tolerance=0.3, t_start=None, t_goal=None, t_near=
     out["yields"] = len(yields)
     out["yield_durations_s"] = [round(y, 2) for y in yields]
     out["min_person_distance_m"] = None if run.min_person[0] == float("inf") else float(run.min_person[0])
-    out["collisions"] = sum(1 for e in run.events if e[1] == COLLISION)
+    # collisions of the assembly (robots, stack); contacts among people and walls are counted apart
+    mine = [e for e in run.events if e[1] == COLLISION and (len(e) < 5 or set(e[3:5]) & ASSEMBLY_BODIES)]
+    out["collisions"] = len(mine)
+    out["other_contacts"] = sum(1 for e in run.events if e[1] == COLLISION) - len(mine)
     out["detachments"] = sum(1 for e in run.events if e[1] == DETACHED)
     out["events"] = [e[2] for e in run.events][:20]
     solve = np.asarray([n[1] for n in run.nmpc], dtype=float)

@@ -62,7 +62,8 @@ class Recorder(object):
         self.goal_from_path = bool(rospy.get_param("~goal_from_path", False))
         self.send_goal = bool(rospy.get_param("~send_goal", True))
         self.run = metrics.Run(assembly_from_params())
-        self.finished = False
+        self.finished = False  # the run has ended (no more goal checks)
+        self.done = False      # ... and its figures are computed and written
         self.result = None
         self.t_first = None
         self.t_goal = None
@@ -159,7 +160,7 @@ class Recorder(object):
                             [(o.id, o.position.x, o.position.y, o.radius) for o in m.obstacles])
 
     def on_event(self, m):
-        self.run.events.append((m.header.stamp.to_sec(), m.type, m.description))
+        self.run.events.append((m.header.stamp.to_sec(), m.type, m.description, m.body_a, m.body_b))
         if m.type in (metrics.COLLISION, metrics.DETACHED):
             rospy.logwarn("metrics_recorder: sim event: %s", m.description)
 
@@ -177,6 +178,7 @@ class Recorder(object):
         if self.output_dir:
             self.write(self.output_dir)
         self.done_pub.publish(String(data=json.dumps(self.result)))
+        self.done = True
 
     def write(self, directory):
         os.makedirs(directory, exist_ok=True)

@@ -53,12 +53,13 @@ def test_yields_and_events_counted_and_person_distance():
                     (2.0, metrics.DECELERATION, "person 3 in front", 3),
                     (3.0, metrics.WAITING, "person 3 in front", 3), (5.0, metrics.NAVIGATION, "", -1),
                     (9.0, metrics.WAITING, "at goal", -1)]
-    run.events = [(4.0, metrics.COLLISION, "leader hit wall")]
+    run.events = [(4.0, metrics.COLLISION, "leader hit wall", "leader", "wall"),
+                  (5.0, metrics.COLLISION, "person_1 touches wall", "person_1", "wall")]
     run.add_people(20.0, [(3, 9.95 + 1.0, 0.0, 0.25)])
     out = metrics.compute(run, (9.95, 0.0), t_goal=19.9)
     assert out["yields"] == 1
     assert out["yield_durations_s"] == [3.0]
-    assert out["collisions"] == 1 and out["detachments"] == 0
+    assert out["collisions"] == 1 and out["detachments"] == 0 and out["other_contacts"] == 1
     # person 1.0 m ahead of the midpoint: inside the leader's chassis (centre at +l/2, half length
     # 0.3), so its distance is 0 minus its radius
     assert abs(out["min_person_distance_m"] - (-0.25)) < 1e-9

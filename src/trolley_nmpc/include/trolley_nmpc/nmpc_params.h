@@ -21,6 +21,10 @@ struct NmpcParams
   // Admissible controls U.
   double v_max_leader{ 0.6 };     ///< |v^L| <= v_max^L [m/s]
   double v_max_follower{ 0.7 };   ///< |v^F| <= v_max^F [m/s]
+  /// Lower bound of both robots' v is -max_reverse_speed [m/s]. 0 (default): forward only, as the
+  /// planner's paths (reversing off); without it a solve from rest may pick a reversing,
+  /// counter-rotating local minimum that swings the bearings toward the joint limits.
+  double max_reverse_speed{ 0.0 };
   double w_max_leader{ 1.5 };     ///< |omega^L| <= omega_max^L [rad/s]
   double w_max_follower{ 1.5 };   ///< |omega^F| <= omega_max^F [rad/s]
   double a_max_leader{ 0.8 };     ///< linear acceleration bound of the leader [m/s^2]

@@ -66,6 +66,7 @@ struct NmpcProblem
   Input u_prev{};        ///< last applied command
   std::vector<double> v_max_leader;    ///< per-stage |vL| bound [m/s]
   std::vector<double> v_max_follower;  ///< per-stage |vF| bound [m/s]
+  double max_reverse_speed{ 1e9 };     ///< both robots' v >= -max_reverse_speed [m/s]
   double w_max_leader{ 1.0 }, w_max_follower{ 1.0 };  ///< [rad/s]
   Input du_first{};      ///< bound on |u_0 - u_prev| [m/s, rad/s, m/s, rad/s]
   Input du{};            ///< bound on |u_k - u_{k-1}|, k >= 1

@@ -31,7 +31,12 @@ struct Person
   std::vector<Vec2> route;      ///< empty: stands (a one-way route that has been walked)
   std::size_t next{ 0 };        ///< index of the waypoint walked to
   bool loop{ true };            ///< false: the route is walked once
-  double start_time{ 0.0 };     ///< stands still before this sim time [s]
+  double start_time{ 0.0 };     ///< one-way people enter the scene at this sim time [s]
+  /// One-way people are only in the scene from start_time until they reach their last
+  /// waypoint (they enter and leave through doors): while gone they are parked far outside the
+  /// map, so that nothing (LiDAR, collisions, forces) sees them.
+  bool gone{ false };
+  Vec2 home;                    ///< where they enter the scene [m]
 };
 
 class Crowd
@@ -48,6 +53,9 @@ public:
   void spawn(const std::vector<PersonGroup>& groups, std::mt19937_64& rng);
 
   /// Adds one person (ids assigned in order).
+  /// Takes a person out of the scene (see Person::gone).
+  static void park(Person& p);
+
   void add(const Vec2& position, const std::vector<Vec2>& route, double speed, std::size_t next = 0,
            bool loop = true, double start_time = 0.0);
 

@@ -17,7 +17,17 @@ void Crowd::add(const Vec2& position, const std::vector<Vec2>& route, double spe
   p.next = route.empty() ? 0 : next % route.size();
   p.loop = loop;
   p.start_time = start_time;
+  p.home = position;
+  if (!loop && start_time > 0.0)
+    park(p);
   people_.push_back(p);
+}
+
+void Crowd::park(Person& p)
+{
+  p.gone = true;
+  p.position = { -1.0e4 - 10.0 * p.id, -1.0e4 };
+  p.velocity = Vec2{};
 }
 
 void Crowd::spawn(const std::vector<PersonGroup>& groups, std::mt19937_64& rng)
@@ -82,10 +92,22 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
     Person& me = people_[i];
     Vec2 f;
     Vec2 heading;  // unit vector toward the next waypoint
-    // Driving force toward the next waypoint (none before start_time, nor after a one-way route).
-    if (!me.route.empty() && !me.loop && me.next == 0 && time_ >= me.start_time &&
+    if (me.gone)
+    {
+      if (me.route.empty() || time_ < me.start_time)
+        continue;
+      me.gone = false;  // enters the scene
+      me.position = me.home;
+    }
+    // A one-way route that has been walked: the person leaves the scene.
+    if (!me.route.empty() && !me.loop && me.next == 0 &&
         std::hypot(me.route.back().x - me.position.x, me.route.back().y - me.position.y) < p_.waypoint_tolerance)
+    {
       me.route.clear();
+      park(me);
+      continue;
+    }
+    // Driving force toward the next waypoint (none before start_time).
     if (!me.route.empty() && time_ >= me.start_time)
     {
       Vec2 goal = me.route[me.next];
@@ -155,6 +177,8 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
   for (std::size_t i = 0; i < people_.size(); ++i)
   {
     Person& me = people_[i];
+    if (me.gone)
+      continue;
     me.velocity.x += forces_[i].x * dt;
     me.velocity.y += forces_[i].y * dt;
     const double vmax = p_.max_speed_factor * me.desired_speed;

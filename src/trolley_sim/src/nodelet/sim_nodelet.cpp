@@ -575,6 +575,8 @@ private:
     std::lock_guard<std::mutex> lock(mutex_);
     for (const Person& p : sim_->people())
     {
+      if (p.gone)
+        continue;
       trolley_msgs::Obstacle o;
       o.id = static_cast<uint32_t>(p.id);
       o.classification = trolley_msgs::Obstacle::CLASS_PERSON;
@@ -612,6 +614,8 @@ private:
     for (const Person& p : sim_->people())
     {
       auto mk = base("people", id++, visualization_msgs::Marker::CYLINDER);
+      if (p.gone)
+        mk.action = visualization_msgs::Marker::DELETE;
       mk.pose.position.x = p.position.x;
       mk.pose.position.y = p.position.y;
       mk.pose.position.z = 0.5 * sim_->params().people.height;

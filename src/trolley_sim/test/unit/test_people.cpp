@@ -89,25 +89,35 @@ TEST(People, SpawnAlongTheRouteIsSeeded)
   EXPECT_NEAR(a.people()[3].position.x, 9.0, 1e-9);
 }
 
-TEST(People, OneWayRouteStartsLateAndEndsAtItsLastWaypoint)
+TEST(People, OneWayRouteEntersAtItsStartTimeAndLeavesAtItsLastWaypoint)
 {
   trolley::Grid g = test::room(12, 4);
   World world(g, 2.0);
   world.buildDistanceField(2.0);
   PeopleParams pp;
   Crowd crowd(pp);
-  // Stands at (2, 2) until t = 3 s, walks to (9, 2) once and stays there.
+  // Enters at (2, 2) at t = 3 s, walks to (9, 2) once and leaves the scene there.
   crowd.add({ 2.0, 2.0 }, { { 2.0, 2.0 }, { 9.0, 2.0 } }, 1.0, 1, /*loop=*/false, /*start_time=*/3.0);
+  EXPECT_TRUE(crowd.people()[0].gone);
+  EXPECT_FALSE(g.inside(static_cast<int>(crowd.people()[0].position.x), 0)) << "parked outside the map";
   for (int i = 0; i < 290; ++i)
     crowd.step(0.01, world, {});
-  EXPECT_NEAR(crowd.people()[0].position.x, 2.0, 1e-9) << "moved before its start time";
-  for (int i = 0; i < 2000; ++i)
+  EXPECT_TRUE(crowd.people()[0].gone) << "entered before its start time";
+  double max_x = 0.0;
+  bool entered = false, left = false;
+  for (int i = 0; i < 2000 && !left; ++i)
+  {
     crowd.step(0.01, world, {});
-  const Person& p = crowd.people()[0];
-  EXPECT_NEAR(p.position.x, 9.0, 0.3);
-  EXPECT_TRUE(p.route.empty()) << "a one-way route is dropped once walked";
-  const Vec2 at_end = p.position;
-  for (int i = 0; i < 500; ++i)
-    crowd.step(0.01, world, {});
-  EXPECT_LT(std::hypot(crowd.people()[0].position.x - at_end.x, crowd.people()[0].position.y - at_end.y), 0.05);
+    const Person& p = crowd.people()[0];
+    entered = entered || !p.gone;
+    left = entered && p.gone;
+    if (!p.gone)
+    {
+      max_x = std::max(max_x, p.position.x);
+      ASSERT_GE(p.position.x, 1.9) << "entered somewhere else than its first waypoint";
+    }
+  }
+  EXPECT_TRUE(left) << "did not leave at the end of its route";
+  EXPECT_GT(max_x, 8.5);
+  EXPECT_TRUE(crowd.people()[0].route.empty());
 }
