@@ -29,7 +29,8 @@ p_follower: 20.0           # terminal weight P^F_T [1/m^2]
 q_leader: 20.0             # per-stage weight on |pL_k - pL_ref,k|^2 (references along the path at the planned speed) [1/m^2]
 q_follower: 20.0           # [1/m^2]
 lambda_r: 20.0             # lambda^r on (r_k^2 - l^2)^2 [1/m^4]
-lambda_phi: 0.2            # lambda^phi on (phi^F_k)^2 [1/rad^2]
+lambda_phi: 1.0            # lambda^phi on (phi^F_k)^2 [1/rad^2]; 1.0 keeps the follower near the stack axis in the
+                           # narrow space (0.2 let the bearings overshoot the 45 deg joint limit in simulation)
 r_v: 0.05                  # R entries of both robots' v [s^2/m^2]
 r_w: 0.3                   # R entries of both robots' omega [s^2/rad^2]; 0.3 damps the steering against the
                            # chassis' velocity lag and estimation noise (0.02 oscillated in simulation)
@@ -62,7 +63,7 @@ real_time_iterations: 0    # 0: solve to tol every cycle; k > 0: warm-started so
                            # interior-point iterations (real-time iteration), the iterate is applied
                            # when no constraint is violated by more than real_time_max_violation
 real_time_max_violation: 0.001  # [m, rad, m/s, rad/s]; commands are clamped to the bounds anyway
-max_cpu_time: 0.03         # wall-clock budget of a warm-started solve, enforced in the TNLP callback (dyn) [s]
+max_cpu_time: 0.025        # wall-clock budget of a warm-started solve, enforced in the TNLP callback (dyn) [s]
 cold_start_time: 0.1       # budget of a cold-started solve (first solve, after a stop; the assembly is at rest) [s]
 mu_strategy: monotone      # Ipopt mu_strategy of every solve (cold and warm): monotone (one KKT back-solve per
                            # iteration) | adaptive (two; ~30 % slower here)
