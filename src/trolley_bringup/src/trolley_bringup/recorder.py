@@ -150,7 +150,8 @@ class Recorder(object):
                 self.goal = self.run.path[-1]
 
     def on_nmpc(self, m):
-        self.run.nmpc.append((m.header.stamp.to_sec(), m.solve_ms, m.fallback))
+        if m.iterations > 0 or m.solve_ms > 0.0:  # cycles that ran the solver (not holds or stops)
+            self.run.nmpc.append((m.header.stamp.to_sec(), m.solve_ms, m.fallback))
 
     def on_behavior(self, m):
         self.run.behavior.append((m.header.stamp.to_sec(), m.mode, m.reason, m.obstacle_id))

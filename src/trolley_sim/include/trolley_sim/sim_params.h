@@ -41,6 +41,7 @@ struct StackParams
 struct PeopleParams
 {
   double radius{ 0.25 };             ///< body radius [m]
+  double entry_clearance{ 1.0 };     ///< one-way people enter only this far from the assembly [m]
   double height{ 1.75 };             ///< [m]
   double relaxation_time{ 0.5 };     ///< tau of the driving force [s]
   double person_strength{ 2.0 };     ///< A between people [m/s^2]

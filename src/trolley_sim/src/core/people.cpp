@@ -96,7 +96,17 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
     {
       if (me.route.empty() || time_ < me.start_time)
         continue;
-      me.gone = false;  // enters the scene
+      // Enters the scene, through a door at `home`, once nobody and nothing stands in it.
+      bool blocked = false;
+      Vec2 unused;
+      for (const OrientedBox& b : bodies)
+        blocked = blocked || distanceToBox(b, me.home, &unused) < R + p_.entry_clearance;
+      for (const Person& other : people_)
+        blocked = blocked || (!other.gone && &other != &me &&
+                              std::hypot(other.position.x - me.home.x, other.position.y - me.home.y) < 2.0 * R);
+      if (blocked)
+        continue;
+      me.gone = false;
       me.position = me.home;
     }
     // A one-way route that has been walked: the person leaves the scene.
