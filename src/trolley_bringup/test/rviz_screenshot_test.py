@@ -31,6 +31,8 @@ COLOURS = {
 
 
 def count_colour(img, rgb, tol):
+    if img.ndim == 2:  # imagemagick writes a uniform (e.g. still black) screen as grey levels
+        img = np.stack([img] * 3, axis=2)
     diff = np.abs(img[:, :, :3].astype(int) - np.asarray(rgb)[None, None, :])
     return int((diff.max(axis=2) <= tol).sum())
 
