@@ -20,6 +20,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/tracking.test)
   add_rostest(test/narrow_space.test)
   add_rostest(test/populated_hall.test)
-  add_rostest(test/airport.test)
+  # The long airport run (about 5 minutes at 2x real time) is not in the default test set:
+  # catkin_make --source . -DTROLLEY_LONG_TESTS=ON run_tests
+  option(TROLLEY_LONG_TESTS "also run the long airport transport end to end" OFF)
+  if(TROLLEY_LONG_TESTS)
+    add_rostest(test/airport.test)
+  endif()
   add_rostest(test/rviz_screenshot.test)
 endif()
