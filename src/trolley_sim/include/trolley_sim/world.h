@@ -6,6 +6,7 @@
 /// geometric queries the simulator needs (no ROS).
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "trolley_common/grid.h"
@@ -74,6 +75,10 @@ public:
   void buildDistanceField(double max_range);
 
 private:
+  /// First wall cell within r of c (cells as boxes) for which `hits` is true; writes its centre.
+  bool firstWallCell(const Vec2& c, double r, const std::function<bool(const OrientedBox&)>& hits,
+                     Vec2* where) const;
+
   trolley::Grid grid_;
   double wall_height_{ 2.0 };
   std::vector<uint8_t> walls_;

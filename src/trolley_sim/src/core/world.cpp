@@ -1,5 +1,7 @@
 #include "trolley_sim/world.h"
 
+#include <functional>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -98,44 +100,11 @@ bool World::wallAt(double x, double y) const
   return wall(cx, cy);
 }
 
-bool World::boxHitsWall(const OrientedBox& b, Vec2* where) const
+bool World::firstWallCell(const Vec2& c, double r, const std::function<bool(const OrientedBox&)>& hits,
+                          Vec2* where) const
 {
   if (grid_.empty())
     return false;
-  // Test every cell whose centre lies in the box grown by half a cell diagonal, against the
-  // box grown by half a cell (conservative by at most half a cell at the corners).
-  const double r = std::hypot(b.half_length, b.half_width) + grid_.resolution;
-  int cx0, cy0, cx1, cy1;
-  grid_.worldToCell(b.centre.x - r, b.centre.y - r, cx0, cy0);
-  grid_.worldToCell(b.centre.x + r, b.centre.y + r, cx1, cy1);
-  if (cx0 > cx1)
-    std::swap(cx0, cx1);
-  if (cy0 > cy1)
-    std::swap(cy0, cy1);
-  const double half = 0.5 * grid_.resolution;
-  for (int cy = cy0; cy <= cy1; ++cy)
-    for (int cx = cx0; cx <= cx1; ++cx)
-    {
-      if (!wall(cx, cy))
-        continue;
-      Vec2 p;
-      grid_.cellToWorld(cx, cy, p.x, p.y);
-      OrientedBox cell{ p, grid_.origin_yaw, half, half };
-      if (boxesOverlap(b, cell))
-      {
-        if (where)
-          *where = p;
-        return true;
-      }
-    }
-  return false;
-}
-
-bool World::discHitsWall(const Vec2& c, double radius, Vec2* where) const
-{
-  if (grid_.empty())
-    return false;
-  const double r = radius + grid_.resolution;
   int cx0, cy0, cx1, cy1;
   grid_.worldToCell(c.x - r, c.y - r, cx0, cy0);
   grid_.worldToCell(c.x + r, c.y + r, cx1, cy1);
@@ -151,8 +120,7 @@ bool World::discHitsWall(const Vec2& c, double radius, Vec2* where) const
         continue;
       Vec2 p;
       grid_.cellToWorld(cx, cy, p.x, p.y);
-      OrientedBox cell{ p, grid_.origin_yaw, half, half };
-      if (distanceToBox(cell, c) < radius)
+      if (hits(OrientedBox{ p, grid_.origin_yaw, half, half }))
       {
         if (where)
           *where = p;
@@ -160,6 +128,19 @@ bool World::discHitsWall(const Vec2& c, double radius, Vec2* where) const
       }
     }
   return false;
+}
+
+bool World::boxHitsWall(const OrientedBox& b, Vec2* where) const
+{
+  // Every wall cell whose centre lies within the box's circumradius plus a cell, tested exactly.
+  const double r = std::hypot(b.half_length, b.half_width) + grid_.resolution;
+  return firstWallCell(b.centre, r, [&b](const OrientedBox& cell) { return boxesOverlap(b, cell); }, where);
+}
+
+bool World::discHitsWall(const Vec2& c, double radius, Vec2* where) const
+{
+  return firstWallCell(c, radius + grid_.resolution,
+                       [&c, radius](const OrientedBox& cell) { return distanceToBox(cell, c) < radius; }, where);
 }
 
 void World::buildDistanceField(double max_range)
