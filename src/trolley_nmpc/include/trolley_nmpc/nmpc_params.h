@@ -38,9 +38,9 @@ struct NmpcParams
   double q_leader{ 20.0 };        ///< per-stage tracking weight of the leader reference [1/m^2]
   double q_follower{ 20.0 };      ///< per-stage tracking weight of the follower reference [1/m^2]
   double lambda_r{ 20.0 };        ///< lambda^r on (r^2 - l^2)^2 [1/m^4]
-  double lambda_phi{ 0.2 };       ///< lambda^phi on (phi^F)^2 [1/rad^2]
+  double lambda_phi{ 1.0 };       ///< lambda^phi on (phi^F)^2 [1/rad^2]
   double r_v{ 0.05 };             ///< R entry of both robots' v [s^2/m^2]
-  double r_w{ 0.02 };             ///< R entry of both robots' omega [s^2/rad^2]
+  double r_w{ 0.3 };              ///< R entry of both robots' omega [s^2/rad^2]
   double w_eps{ 1.0e4 };          ///< w on the distance slack eps^2 [1/m^2]
   double w_workspace{ 1.0e4 };    ///< weight on the workspace slack squared [1/m^2]
 
@@ -77,7 +77,7 @@ struct NmpcParams
   /// Cold starts always run to tol [-]
   int real_time_iterations{ 0 };
   double real_time_max_violation{ 1.0e-3 };  ///< [m, rad, m/s, rad/s]
-  double max_cpu_time{ 0.02 };    ///< wall-clock budget of a warm-started solve [s]
+  double max_cpu_time{ 0.025 };   ///< wall-clock budget of a warm-started solve [s]
   double cold_start_time{ 0.1 };  ///< budget of a cold-started solve (first one, after a stop) [s]
   /// Ipopt mu_strategy of every solve, "monotone" or "adaptive" (Ipopt 3.11 fixes it at the first solve
   /// of the IpoptApplication: ReOptimizeTNLP keeps the barrier update it was built with)
