@@ -12,12 +12,11 @@ scenario:
   speed_limits: {leader_v_max: 0.6, follower_v_max: 0.7, w_max: 1.0, a_max: 0.5, alpha_max: 1.0}
   people:
     # Travellers crossing the entrance aisle toward the check-in islands, once, ahead of the assembly.
-    - {count: 2, speed: 1.2, spacing: 3.0, loop: false, start_time: 15.0, route: [[73.0, 0.9], [73.0, 9.5], [70.0, 12.0]]}
-    - {count: 2, speed: 1.0, spacing: 3.0, loop: false, start_time: 55.0, route: [[93.0, 9.5], [93.0, 1.0], [96.0, 0.9]]}
+    - {count: 2, speed: 1.2, spacing: 3.0, loop: false, start_time: 15.0, route: [[73.0, 0.9], [73.0, 9.5]]}
+    - {count: 2, speed: 1.0, spacing: 3.0, loop: false, start_time: 55.0, route: [[93.0, 9.5], [93.0, 1.0]]}
     # Walking the landside aisle north of the assembly's lane.
-    - {count: 4, speed: 1.3, spacing: 20.0, route: [[10.0, 8.8], [150.0, 8.8]]}
-    # Concourse traffic (y 31 - 48), beside the assembly's lane at y 38.
-    - {count: 4, speed: 1.2, spacing: 30.0, route: [[20.0, 33.0], [150.0, 33.0]]}
-    - {count: 3, speed: 1.1, spacing: 40.0, route: [[150.0, 45.0], [20.0, 45.0]]}
+    - {count: 4, speed: 1.3, spacing: 20.0, route: [[15.0, 7.5], [150.0, 7.5]]}
+    # Concourse traffic (y 31 - 48), both ways along the assembly's lane at y 38.
+    - {count: 6, speed: 1.2, spacing: 25.0, route: [[20.0, 37.0], [150.0, 37.0], [150.0, 39.0], [20.0, 39.0]]}
   faults:
     - {type: localization_jump, robot: follower, time: 60.0, duration: 2.0, dx: 0.4, dy: -0.3, dyaw: 0.05}

@@ -17,7 +17,7 @@ scenario:
     - {count: 1, speed: 1.0, speed_sigma: 0.0, loop: false, start_time: 38.0, route: [[16.8, 8.6], [23.5, 8.6]]}
     - {count: 1, speed: 1.0, speed_sigma: 0.0, loop: false, start_time: 58.0, route: [[23.4, 18.3], [23.4, 12.2]]}
     # Stroll in parts of the hall beside the path (seen on the side: Limited Navigation).
-    - {count: 3, speed: 1.1, spacing: 7.0, route: [[21.0, 1.5], [28.0, 1.5], [28.0, 5.0], [21.0, 5.0]]}
-    - {count: 2, speed: 0.9, spacing: 12.0, route: [[2.5, 11.0], [9.0, 11.0], [9.0, 18.5], [2.5, 18.5]]}
+    - {count: 3, speed: 1.1, spacing: 7.0, route: [[21.0, 2.3], [28.0, 2.3], [28.0, 5.0], [21.0, 5.0]]}
+    - {count: 2, speed: 0.9, spacing: 12.0, route: [[2.5, 11.0], [9.0, 11.0], [9.0, 17.0], [2.5, 17.0]]}
     - {count: 2, speed: 1.0, spacing: 8.0, route: [[24.5, 6.0], [28.5, 6.0], [28.5, 11.5], [24.5, 11.5]]}
   faults: []

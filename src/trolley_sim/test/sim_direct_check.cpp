@@ -186,9 +186,15 @@ TEST(SimNodelet, RunsTheScenarioOnSimTime)
     EXPECT_EQ(in.goal_count, 0);
   }
 
-  // People.
+  // People: those in the scene (one-way walkers enter at their start time and leave at the end).
   ASSERT_GT(in.people_count, 0);
-  EXPECT_EQ(static_cast<int>(in.people.obstacles.size()), expect_people);
+  EXPECT_LE(static_cast<int>(in.people.obstacles.size()), expect_people);
+  for (const auto& o : in.people.obstacles)
+  {
+    EXPECT_EQ(o.classification, trolley_msgs::Obstacle::CLASS_PERSON);
+    EXPECT_TRUE(std::isfinite(o.position.x) && std::isfinite(o.position.y));
+    EXPECT_GT(o.position.x, -1.0) << "a person outside the map was published";
+  }
 
   if (direct)
   {
