@@ -6,7 +6,7 @@
   <arg name="metrics_required" default="true"/>
   <arg name="record" default="false"/>
   <arg name="output_dir" default="$(dirname)/../results/populated_hall"/>
-  <arg name="real_time_factor" default="2.0"/>
+  <arg name="real_time_factor" default="1.0"/>
   <arg name="actuation" default="driver"/>
   <arg name="lidar_rings" default="16"/>
   <include file="$(dirname)/sim.launch">

@@ -8,7 +8,7 @@
   <arg name="scenario" default="narrow_space" doc="config/scenarios/SCENARIO.yaml"/>
   <arg name="map" default="narrow_space" doc="maps/MAP.yaml (the scenario's map)"/>
   <arg name="trolleys" default="5" doc="number of trolleys N (the scenario's trolley_count)"/>
-  <arg name="real_time_factor" default="2.0" doc="simulated seconds per wall second (0 = as fast as possible)"/>
+  <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second (0 = as fast as possible)"/>
   <arg name="actuation" default="driver" doc="driver: cmd_vel -> base driver -> CAN/UDP -> drive emulator -> wheels; direct: cmd_vel -> wheels"/>
   <arg name="lidar_rings" default="16" doc="rings of the simulated OS1 LiDARs (128 works, slower)"/>
   <arg name="planner" default="true" doc="false: no Hybrid A* (the tracking experiment publishes a fixed path)"/>
