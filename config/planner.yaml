@@ -10,6 +10,7 @@ heading_bins: 24             # heading bins over 360 deg (24 = 15 deg)
 
 # --- virtual vehicle and motion primitives ---
 max_steer_deg: 35.0          # |phiL|, |phiF| limit [deg]; <= bearing_limit (45 deg), margin left for the NMPC
+                             # (the core's default is 40; 35 keeps the end-to-end bearings within about 38 deg)
 steer_samples: 3             # steer values per robot, uniform in [-max, max] (odd, 3..11): 3 -> 9 steer pairs incl. crab
 allow_reverse: false         # reverse primitives + Reeds-Shepp shot instead of Dubins (paths are forward by contract)
 
