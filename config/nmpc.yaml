@@ -36,6 +36,10 @@ r_w: 0.3                   # R entries of both robots' omega [s^2/rad^2]; 0.3 da
                            # chassis' velocity lag and estimation noise (0.02 oscillated in simulation)
 w_eps: 10000.0             # w on the distance slack eps_k^2 (|r_k - l| <= eps_k) [1/m^2]
 w_workspace: 10000.0       # weight on the workspace-corridor slack s_k^2 [1/m^2]
+w_bearing: 1000.0          # w_b on d(phi)^2 for both bearings, d = the part beyond bearing_soft_limit [1/rad^2];
+                           # not in the paper: keeps the passive joints inside +-45 deg (e.g. a solve from rest
+                           # that would turn one robot in place under the stack); 0 turns it off
+bearing_soft_limit: 0.61   # phi_s, where the bearing penalty starts (35 deg; joint limit 45 deg) [rad]
 
 # --- reference generation along the path (dyn, except projection_window) ---
 reference_accel: 0.6       # acceleration / deceleration of the reference speed profile [m/s^2]

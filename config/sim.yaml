@@ -9,6 +9,12 @@ real_time_factor: 1.0        # sim seconds per wall second; 0 = as fast as possi
 start_time: 0.0              # /clock at the scenario start [s]
 dt: 0.01                     # physics step [s]
 clock_rate: 0.0              # /clock messages per sim second; 0 = every step (1 / dt)
+lockstep: false              # true: before sim time passes the controller's next cycle, wait (wall time) for
+                             # that cycle's message on lockstep_topic (trolley_msgs/NmpcStatus: cycle_time +
+                             # period), so the NMPC's solve takes no sim time and any real-time factor is as
+                             # valid as 1x; engaged from the first message (launch/sim.launch sets it true)
+lockstep_topic: /trolley/nmpc/status
+lockstep_timeout: 1.0        # [s] wall time without a cycle before the simulation runs free (warning)
 
 # --- output rates [Hz] (0 = off) ----------------------------------------------------------------
 odom_rate: 50.0              # direct mode odometry + tf

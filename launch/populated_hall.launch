@@ -7,6 +7,7 @@
   <arg name="record" default="false"/>
   <arg name="output_dir" default="$(dirname)/../results/populated_hall"/>
   <arg name="real_time_factor" default="1.0"/>
+  <arg name="lockstep" default="true"/>
   <arg name="actuation" default="driver"/>
   <arg name="lidar_rings" default="16"/>
   <include file="$(dirname)/sim.launch">
@@ -23,6 +24,7 @@
     <arg name="record" value="$(arg record)"/>
     <arg name="output_dir" value="$(arg output_dir)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="actuation" value="$(arg actuation)"/>
     <arg name="lidar_rings" value="$(arg lidar_rings)"/>
   </include>

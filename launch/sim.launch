@@ -9,6 +9,7 @@
   <arg name="map" default="narrow_space" doc="maps/MAP.yaml (the scenario's map)"/>
   <arg name="trolleys" default="5" doc="number of trolleys N (the scenario's trolley_count)"/>
   <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second (0 = as fast as possible)"/>
+  <arg name="lockstep" default="true" doc="sim time waits for each NMPC cycle, so the solver's wall-clock time is not sim time (true: factors above 2x hold)"/>
   <arg name="actuation" default="driver" doc="driver: cmd_vel -> base driver -> CAN/UDP -> drive emulator -> wheels; direct: cmd_vel -> wheels"/>
   <arg name="lidar_rings" default="16" doc="rings of the simulated OS1 LiDARs (128 works, slower)"/>
   <arg name="planner" default="true" doc="false: no Hybrid A* (the tracking experiment publishes a fixed path)"/>
@@ -40,6 +41,7 @@
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="mode" value="$(arg actuation)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="lidar_rings" value="$(arg lidar_rings)"/>
   </include>
   <include file="$(dirname)/include/map_server.launch">

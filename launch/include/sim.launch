@@ -16,6 +16,7 @@
   <arg name="maps_dir" default="$(dirname)/../../maps"/>
   <arg name="mode" default="direct" doc="direct (cmd_vel) or driver (wheels/command from the drive emulator)"/>
   <arg name="real_time_factor" default="1.0" doc="0 = as fast as possible"/>
+  <arg name="lockstep" default="false" doc="wait for each NMPC cycle (/trolley/nmpc/status) before sim time passes it"/>
   <arg name="lidar_rings" default="16"/>
   <arg name="publish_goal" default="false" doc="publish the scenario goal on /trolley/goal"/>
   <arg name="goal_delay" default="2.0" doc="[s] sim time before the goal is published"/>
@@ -27,6 +28,7 @@
     <param name="maps_dir" value="$(arg maps_dir)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
     <param name="lidar/rings" value="$(arg lidar_rings)"/>
     <param name="publish_goal" value="$(arg publish_goal)"/>
     <param name="goal_delay" value="$(arg goal_delay)"/>

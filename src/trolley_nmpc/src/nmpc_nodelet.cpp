@@ -54,7 +54,8 @@ private:
   void behaviorCallback(const trolley_msgs::Behavior::ConstPtr& msg);
   void mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onTimer(const ros::TimerEvent& event);
-  void publish(const CycleOutput& out, const ros::Time& stamp);
+  /// Commands, plans and status; `stamp`: the state's time, `cycle_time`: when this cycle started.
+  void publish(const CycleOutput& out, const ros::Time& stamp, const ros::Time& cycle_time);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   std::mutex mutex_;
@@ -99,6 +100,8 @@ NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
   pnh.param("r_w", p.r_w, p.r_w);
   pnh.param("w_eps", p.w_eps, p.w_eps);
   pnh.param("w_workspace", p.w_workspace, p.w_workspace);
+  pnh.param("w_bearing", p.w_bearing, p.w_bearing);
+  pnh.param("bearing_soft_limit", p.bearing_soft_limit, p.bearing_soft_limit);
   pnh.param("reference_accel", p.reference_accel, p.reference_accel);
   pnh.param("speed_margin", p.speed_margin, p.speed_margin);
   pnh.param("goal_tolerance", p.goal_tolerance, p.goal_tolerance);
@@ -191,6 +194,8 @@ void NmpcNodelet::reconfigure(NmpcConfig& config, uint32_t /*level*/)
   p.r_w = config.r_w;
   p.w_eps = config.w_eps;
   p.w_workspace = config.w_workspace;
+  p.w_bearing = config.w_bearing;
+  p.bearing_soft_limit = config.bearing_soft_limit;
   p.reference_accel = config.reference_accel;
   p.speed_margin = config.speed_margin;
   p.goal_tolerance = config.goal_tolerance;
@@ -225,6 +230,8 @@ void NmpcNodelet::reconfigure(NmpcConfig& config, uint32_t /*level*/)
     config.r_w = q.r_w;
     config.w_eps = q.w_eps;
     config.w_workspace = q.w_workspace;
+    config.w_bearing = q.w_bearing;
+    config.bearing_soft_limit = q.bearing_soft_limit;
     config.reference_accel = q.reference_accel;
     config.speed_margin = q.speed_margin;
     config.goal_tolerance = q.goal_tolerance;
@@ -324,7 +331,7 @@ void NmpcNodelet::onTimer(const ros::TimerEvent& /*event*/)
     CycleOutput out;
     out.message = problem;
     out.stopping = true;
-    publish(out, now);
+    publish(out, now, now);
     last_problem_ = problem;
     return;
   }
@@ -352,11 +359,11 @@ void NmpcNodelet::onTimer(const ros::TimerEvent& /*event*/)
   const CycleOutput out = controller_->step(x, request);
   if (!out.message.empty() && out.message != "hold requested" && out.message != "at goal")
     NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s", out.message.c_str());
-  publish(out, state_->header.stamp.isZero() ? now : state_->header.stamp);
+  publish(out, state_->header.stamp.isZero() ? now : state_->header.stamp, now);
   last_problem_.clear();
 }
 
-void NmpcNodelet::publish(const CycleOutput& out, const ros::Time& stamp)
+void NmpcNodelet::publish(const CycleOutput& out, const ros::Time& stamp, const ros::Time& cycle_time)
 {
   geometry_msgs::Twist leader, follower;
   leader.linear.x = out.command[0];
@@ -391,6 +398,8 @@ void NmpcNodelet::publish(const CycleOutput& out, const ros::Time& stamp)
   trolley_msgs::NmpcStatus st;
   st.header.stamp = stamp;
   st.header.frame_id = settings_.frame_id;
+  st.cycle_time = cycle_time;
+  st.period = 1.0 / settings_.rate;
   st.solve_ms = out.solve_ms;
   st.iterations = out.iterations;
   st.ipopt_status = out.ipopt_status;

@@ -47,6 +47,10 @@ void NmpcParams::validate() const
   positive(r_w, "r_w");
   positive(w_eps, "w_eps");
   positive(w_workspace, "w_workspace");
+  nonNegative(w_bearing, "w_bearing");
+  if (!(bearing_soft_limit > 0.0 && bearing_soft_limit < M_PI_2))
+    throw std::invalid_argument("nmpc parameter 'bearing_soft_limit' must be in (0, pi/2) rad, got " +
+                                std::to_string(bearing_soft_limit));
   positive(reference_accel, "reference_accel");
   if (!(speed_margin > 0.0 && speed_margin <= 1.0))
     throw std::invalid_argument("nmpc parameter 'speed_margin' must be in (0, 1]");

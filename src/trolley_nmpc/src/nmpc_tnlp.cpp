@@ -37,38 +37,61 @@ private:
   int count_{ 0 };
 };
 
-/// Second derivatives of the formation terms of one stage over (dx, dy, thF), dx = xL - xF.
+/// Second derivatives of the formation terms of one stage over (dx, dy, thL, thF), dx = xL - xF.
 struct PairHessian
 {
-  double xx{ 0.0 }, xy{ 0.0 }, yy{ 0.0 };  // d2/d(dx,dy)
-  double xt{ 0.0 }, yt{ 0.0 }, tt{ 0.0 };  // with thF
+  double xx{ 0.0 }, xy{ 0.0 }, yy{ 0.0 };     // d2/d(dx,dy)
+  double xt{ 0.0 }, yt{ 0.0 }, tt{ 0.0 };     // with thF
+  double xtl{ 0.0 }, ytl{ 0.0 }, ttl{ 0.0 };  // with thL
 };
 
-/// Formation terms' Hessian: lambda_r (r^2-l^2)^2 + lambda_phi phi^2, scaled by obj_factor, plus the
-/// distance constraint's multiplier times the Hessian of r.
+/// Part of a bearing beyond the soft limit: phi - clamp(phi, -phi_s, phi_s) [rad].
+double bearingExcess(double phi, double soft_limit)
+{
+  return phi - std::clamp(phi, -soft_limit, soft_limit);
+}
+
+/// First and second derivative of one stage's cost in a bearing: lambda phi^2 + w_b d(phi)^2.
+struct BearingCost
+{
+  double d1{ 0.0 }, d2{ 0.0 };
+};
+BearingCost bearingCost(const Weights& w, double phi, double lambda)
+{
+  const double e = bearingExcess(phi, w.bearing_soft_limit);
+  return { 2.0 * lambda * phi + 2.0 * w.w_bearing * e, 2.0 * lambda + (e != 0.0 ? 2.0 * w.w_bearing : 0.0) };
+}
+
+/// Formation terms' Hessian: lambda_r (r^2-l^2)^2 + lambda_phi phi^2 + the bearing limit, scaled by
+/// obj_factor, plus the distance constraint's multiplier times the Hessian of r.
 PairHessian pairHessian(const NmpcProblem& p, const double* xk, double obj_factor, double lambda_dist)
 {
   const double dx = xk[0] - xk[3], dy = xk[1] - xk[4];
   const double rho2 = std::max(dx * dx + dy * dy, 1e-12);
   const double g = rho2 - p.l * p.l;
-  const double phi = followerBearing(xk);
   PairHessian h;
   // lambda_r: 2 lr (grad g grad g^T + g hess g), grad g = 2 (dx, dy), hess g = 2 I.
   const double lr = obj_factor * p.weights.lambda_r;
   h.xx += 2.0 * lr * (4.0 * dx * dx + 2.0 * g);
   h.xy += 2.0 * lr * (4.0 * dx * dy);
   h.yy += 2.0 * lr * (4.0 * dy * dy + 2.0 * g);
-  // lambda_phi: 2 lp (grad phi grad phi^T + phi hess phi); grad phi = (dy/rho2, -dx/rho2, 1),
-  // hess phi = -hess atan2(dy, dx) = -[2 dx dy, dy^2 - dx^2; ., -2 dx dy] / rho2^2.
-  const double lp = obj_factor * p.weights.lambda_phi;
+  // A cost c(phi) of a bearing phi = th - atan2(dy, dx): c'' grad phi grad phi^T + c' hess phi, with
+  // grad phi = (dy/rho2, -dx/rho2, 1) and hess phi = -hess atan2(dy, dx) = -[2 dx dy, dy^2 - dx^2; .,
+  // -2 dx dy] / rho2^2 (zero in th). Follower: lambda_phi phi^2 + bearing limit; leader: bearing limit.
   const double px = dy / rho2, py = -dx / rho2;
   const double rho4 = rho2 * rho2;
-  h.xx += 2.0 * lp * (px * px - phi * 2.0 * dx * dy / rho4);
-  h.xy += 2.0 * lp * (px * py - phi * (dy * dy - dx * dx) / rho4);
-  h.yy += 2.0 * lp * (py * py + phi * 2.0 * dx * dy / rho4);
-  h.xt += 2.0 * lp * px;
-  h.yt += 2.0 * lp * py;
-  h.tt += 2.0 * lp;
+  const BearingCost cf = bearingCost(p.weights, followerBearing(xk), p.weights.lambda_phi);
+  const BearingCost cl = bearingCost(p.weights, leaderBearing(xk), 0.0);
+  const double c1 = obj_factor * (cf.d1 + cl.d1), c2 = obj_factor * (cf.d2 + cl.d2);
+  h.xx += c2 * px * px - c1 * 2.0 * dx * dy / rho4;
+  h.xy += c2 * px * py - c1 * (dy * dy - dx * dx) / rho4;
+  h.yy += c2 * py * py + c1 * 2.0 * dx * dy / rho4;
+  h.xt += obj_factor * cf.d2 * px;
+  h.yt += obj_factor * cf.d2 * py;
+  h.tt += obj_factor * cf.d2;
+  h.xtl += obj_factor * cl.d2 * px;
+  h.ytl += obj_factor * cl.d2 * py;
+  h.ttl += obj_factor * cl.d2;
   // Distance constraint: lambda hess r, hess r = (I - n n^T) / r.
   const double r = std::sqrt(rho2);
   const double nx = dx / r, ny = dy / r;
@@ -83,6 +106,13 @@ double followerBearing(const double* x6)
 {
   const double dx = x6[0] - x6[3], dy = x6[1] - x6[4];
   const double c = std::cos(x6[5]), s = std::sin(x6[5]);
+  return std::atan2(s * dx - c * dy, c * dx + s * dy);
+}
+
+double leaderBearing(const double* x6)
+{
+  const double dx = x6[0] - x6[3], dy = x6[1] - x6[4];
+  const double c = std::cos(x6[2]), s = std::sin(x6[2]);
   return std::atan2(s * dx - c * dy, c * dx + s * dy);
 }
 
@@ -245,7 +275,9 @@ bool NmpcTnlp::eval_f(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
     const double g = dx * dx + dy * dy - p.l * p.l;
     const double phi = followerBearing(xk);
     const double eps = p.eps(z, k);
-    f += w.lambda_r * g * g + w.lambda_phi * phi * phi + w.w_eps * eps * eps;
+    const double el = bearingExcess(leaderBearing(xk), w.bearing_soft_limit);
+    const double ef = bearingExcess(phi, w.bearing_soft_limit);
+    f += w.lambda_r * g * g + w.lambda_phi * phi * phi + w.w_eps * eps * eps + w.w_bearing * (el * el + ef * ef);
     if (p.workspace)
       f += w.w_workspace * z[p.is(k)] * z[p.is(k)];
   }
@@ -276,16 +308,18 @@ bool NmpcTnlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* z, bool /*new_x*
     const double dx = xk[0] - xk[3], dy = xk[1] - xk[4];
     const double rho2 = std::max(dx * dx + dy * dy, 1e-12);
     const double g = rho2 - p.l * p.l;
-    const double phi = followerBearing(xk);
-    // d/d(dx), d/d(dy) of lambda_r g^2 + lambda_phi phi^2.
-    const double gdx = 4.0 * w.lambda_r * g * dx + 2.0 * w.lambda_phi * phi * dy / rho2;
-    const double gdy = 4.0 * w.lambda_r * g * dy - 2.0 * w.lambda_phi * phi * dx / rho2;
+    // d/dphi of lambda_phi (phi^F)^2 + the bearing limit; d phi / d(dx, dy, th) = (dy/rho2, -dx/rho2, 1).
+    const double cf = bearingCost(w, followerBearing(xk), w.lambda_phi).d1;
+    const double cl = bearingCost(w, leaderBearing(xk), 0.0).d1;
+    // d/d(dx), d/d(dy) of lambda_r g^2 and the bearing terms.
+    const double gdx = 4.0 * w.lambda_r * g * dx + (cf + cl) * dy / rho2;
+    const double gdy = 4.0 * w.lambda_r * g * dy - (cf + cl) * dx / rho2;
     grad[p.ix(k, 0)] = 2.0 * wl * (xk[0] - ref.xL) + gdx;
     grad[p.ix(k, 1)] = 2.0 * wl * (xk[1] - ref.yL) + gdy;
-    grad[p.ix(k, 2)] = 0.0;
+    grad[p.ix(k, 2)] = cl;
     grad[p.ix(k, 3)] = 2.0 * wf * (xk[3] - ref.xF) - gdx;
     grad[p.ix(k, 4)] = 2.0 * wf * (xk[4] - ref.yF) - gdy;
-    grad[p.ix(k, 5)] = 2.0 * w.lambda_phi * phi;
+    grad[p.ix(k, 5)] = cf;
     // w eps^2 with eps = (a + b) / 2: d/da = d/db = w eps.
     grad[p.ie(k, 0)] = grad[p.ie(k, 1)] = w.w_eps * p.eps(z, k);
     if (p.workspace)
@@ -460,6 +494,7 @@ bool NmpcTnlp::eval_h(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
       const int ix_[2] = { 0, 1 }, fx_[2] = { 3, 4 };
       const double pxx[2][2] = { { ph.xx, ph.xy }, { ph.xy, ph.yy } };
       const double pxt[2] = { ph.xt, ph.yt };
+      const double pxtl[2] = { ph.xtl, ph.ytl };
       for (int a = 0; a < 2; ++a)
       {
         for (int b = 0; b < 2; ++b)
@@ -470,8 +505,11 @@ bool NmpcTnlp::eval_h(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
         }
         h[5][ix_[a]] += pxt[a];
         h[5][fx_[a]] -= pxt[a];
+        h[2][ix_[a]] += pxtl[a];
+        h[fx_[a]][2] -= pxtl[a];
       }
       h[5][5] += ph.tt;
+      h[2][2] += ph.ttl;
       const double wl = w.q_leader + (k == t ? w.p_leader : 0.0);
       const double wf = w.q_follower + (k == t ? w.p_follower : 0.0);
       h[0][0] += 2.0 * obj_factor * wl;

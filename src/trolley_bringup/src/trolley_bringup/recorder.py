@@ -4,6 +4,7 @@ Used by the `metrics_recorder` node and by the end-to-end rostests."""
 import json
 import math
 import os
+import time
 
 import actionlib
 import rospy
@@ -66,6 +67,7 @@ class Recorder(object):
         self.done = False      # ... and its figures are computed and written
         self.result = None
         self.t_first = None
+        self.wall_first = None  # time.monotonic() at the first truth sample (real-time factor)
         self.t_goal = None
         self.t_near = None
         self.stopped_since = None
@@ -126,6 +128,7 @@ class Recorder(object):
             return
         if self.t_first is None:
             self.t_first = t
+            self.wall_first = time.monotonic()
         ref = (0.5 * (m.leader.x + m.follower.x), 0.5 * (m.leader.y + m.follower.y))
         near = math.hypot(ref[0] - self.goal[0], ref[1] - self.goal[1]) <= self.tolerance
         if near and self.t_near is None and self.run.path:
@@ -173,6 +176,12 @@ class Recorder(object):
                                       t_near=self.t_near)
         self.result.update(scenario=self.scenario, end_reason=why, map_file=self.map_file,
                            trolleys=self.run.assembly["trolley_count"], l_m=self.run.assembly["l"])
+        if self.t_first is not None and self.run.truth:
+            # achieved real-time factor of the whole run: sim seconds over wall seconds
+            sim_s = self.run.truth[-1][0] - self.t_first
+            wall_s = time.monotonic() - self.wall_first
+            self.result.update(sim_duration_s=sim_s, wall_duration_s=wall_s,
+                               real_time_factor=sim_s / wall_s if wall_s > 0.0 else 0.0)
         if self.action_result is not None:
             self.result["transport_result"] = self.action_result[2]
         rospy.loginfo("metrics_recorder: %s: %s", why, json.dumps(self.result, sort_keys=True))

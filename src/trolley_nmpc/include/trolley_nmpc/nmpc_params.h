@@ -43,6 +43,11 @@ struct NmpcParams
   double r_w{ 0.3 };              ///< R entry of both robots' omega [s^2/rad^2]
   double w_eps{ 1.0e4 };          ///< w on the distance slack eps^2 [1/m^2]
   double w_workspace{ 1.0e4 };    ///< weight on the workspace slack squared [1/m^2]
+  /// Bearing limit (not in the paper): both bearings' excess beyond bearing_soft_limit, squared, is
+  /// weighted by w_bearing, so the plan keeps the passive joints inside their +-45 deg range even when
+  /// the tracking terms pull (e.g. a solve from rest that would turn one robot in place) [1/rad^2]
+  double w_bearing{ 1000.0 };
+  double bearing_soft_limit{ 0.61 };  ///< phi_s: where the bearing penalty starts, < the joint limit [rad]
 
   // Reference generation along the path.
   double reference_accel{ 0.6 };  ///< acceleration/deceleration of the reference speed profile [m/s^2]

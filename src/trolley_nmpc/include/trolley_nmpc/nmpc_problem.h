@@ -23,9 +23,14 @@
 ///             midpoint; left and right side of the path corridor), k = 1..T  (eq. 5e)
 /// Objective: sum_{k=0}^{T-1} |u_k|^2_R
 ///   + sum_{k=1}^{T} [ q^L |pL_k - pL_ref,k|^2 + q^F |pF_k - pF_ref,k|^2 + lambda_r (r_k^2 - l^2)^2
-///                     + lambda_phi (phi^F_k)^2 + w eps_k^2 + w_s s_k^2 ]   (w eps_k^2 = w (a_k + b_k)^2 / 4)
+///                     + lambda_phi (phi^F_k)^2 + w eps_k^2 + w_s s_k^2
+///                     + w_b (d(phi^L_k)^2 + d(phi^F_k)^2) ]   (w eps_k^2 = w (a_k + b_k)^2 / 4)
 ///   + P^L |pL_T - pL_ref,T|^2 + P^F |pF_T - pF_ref,T|^2                  (eq. 6, 8 + per-stage terms)
 /// The stage terms of the paper at k = 0 depend on x_0 only and are constant, so they are dropped.
+/// Bearing limit (not in the paper): d(phi) = phi - clamp(phi, -phi_s, phi_s) is the part of a bearing
+/// beyond the soft limit phi_s, so w_b d^2 is zero inside +-phi_s and a steep quadratic wall outside
+/// (C1, piecewise C2). It keeps both passive joints inside their range without rows that could make a
+/// solve infeasible when a bearing is already beyond phi_s.
 
 #include <array>
 #include <vector>
@@ -53,6 +58,8 @@ struct Weights
 {
   double p_leader{ 0.0 }, p_follower{ 0.0 }, q_leader{ 0.0 }, q_follower{ 0.0 };
   double lambda_r{ 0.0 }, lambda_phi{ 0.0 }, r_v{ 0.0 }, r_w{ 0.0 }, w_eps{ 0.0 }, w_workspace{ 0.0 };
+  double w_bearing{ 0.0 };             ///< w_b on both bearings' excess beyond the soft limit [1/rad^2]
+  double bearing_soft_limit{ 1.0e3 };  ///< phi_s [rad]
 };
 
 /// Everything one solve needs. Sizes: refs, v_max_*, halfplanes have `horizon` entries (stage k at k-1
@@ -96,6 +103,8 @@ struct NmpcProblem
 /// Bearing of the follower to the stack axis phi^F = thF - atan2(yL - yF, xL - xF) (eq. 4), computed
 /// as atan2 of the rotated axis so that it is smooth for |phi^F| < pi [rad].
 double followerBearing(const double* x6);
+/// Bearing of the leader to the stack axis phi^L = thL - atan2(yL - yF, xL - xF), same construction [rad].
+double leaderBearing(const double* x6);
 
 }  // namespace trolley_nmpc
 

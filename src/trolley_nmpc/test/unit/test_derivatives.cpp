@@ -35,6 +35,9 @@ NmpcProblem randomProblem(std::mt19937& rng, int horizon, bool workspace)
   p.du_first = { 0.02, 0.07, 0.02, 0.07 };
   p.du = { 0.06, 0.2, 0.06, 0.2 };
   p.weights = { 20.0 + u(rng), 15.0, 20.0, 18.0, 20.0, 0.2 + 0.1 * u(rng), 0.05, 0.02, 1e4, 1e4 };
+  // Soft limit inside the random points' bearing range (+-0.5 rad): stages on both sides of it.
+  p.weights.w_bearing = 800.0 + 100.0 * u(rng);
+  p.weights.bearing_soft_limit = 0.25;
   p.refs.resize(horizon);
   for (auto& r : p.refs)
     r = { 0.8 + u(rng), u(rng), -0.8 + u(rng), u(rng) };
@@ -187,6 +190,13 @@ TEST_P(Derivatives, MatchFiniteDifferences)
 }
 
 INSTANTIATE_TEST_SUITE_P(WithAndWithoutWorkspace, Derivatives, ::testing::Values(false, true));
+
+TEST(LeaderBearing, MatchesDefinition)
+{
+  const double x[6] = { 1.0, 2.0, 0.7, -0.2, 1.1, -0.3 };
+  const double expected = 0.7 - std::atan2(2.0 - 1.1, 1.0 + 0.2);
+  EXPECT_NEAR(trolley_nmpc::leaderBearing(x), expected, 1e-12);
+}
 
 TEST(FollowerBearing, MatchesDefinition)
 {

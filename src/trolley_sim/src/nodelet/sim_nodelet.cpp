@@ -24,6 +24,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 #include <trolley_msgs/AssemblyState.h>
+#include <trolley_msgs/NmpcStatus.h>
 #include <trolley_msgs/ObstacleArray.h>
 #include <trolley_msgs/SimEvent.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -32,7 +33,9 @@
 #include <boost/shared_ptr.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -160,6 +163,7 @@ public:
   ~SimNodelet() override
   {
     stop_ = true;
+    lockstep_cv_.notify_all();
     if (thread_.joinable())
       thread_.join();
   }
@@ -222,6 +226,11 @@ private:
       pnh.param("publish_map_odom_tf", publish_map_odom_, true);
       pnh.param("publish_goal", publish_goal_, false);
       pnh.param("goal_delay", goal_delay_, 2.0);
+      pnh.param("lockstep", lockstep_, false);
+      pnh.param<std::string>("lockstep_topic", lockstep_topic_, "/trolley/nmpc/status");
+      pnh.param("lockstep_timeout", lockstep_timeout_, 1.0);
+      if (!std::isfinite(lockstep_timeout_) || lockstep_timeout_ <= 0.0)
+        throw std::invalid_argument("parameter '~lockstep_timeout' must be > 0 [s of wall time]");
       if (!std::isfinite(goal_delay_) || goal_delay_ < 0.0)
         throw std::invalid_argument("parameter '~goal_delay' must be >= 0");
       for (double r : { clock_rate_, odom_rate_, wheel_rate_, truth_rate_, people_rate_, markers_rate_ })
@@ -243,6 +252,11 @@ private:
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/sim/markers", 2);
     if (publish_goal_)
       goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("/trolley/goal", 1, true);
+    if (lockstep_)
+      lockstep_sub_ = nh.subscribe<trolley_msgs::NmpcStatus>(lockstep_topic_, 10,
+                                                             [this](const trolley_msgs::NmpcStatusConstPtr& m) {
+                                                               onControllerCycle(*m);
+                                                             });
     if (!direct_)
     {
       tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(10.0));
@@ -273,10 +287,49 @@ private:
     diag_.setHardwareID("trolley_sim");
     diag_.add("simulator", this, &SimNodelet::diagnose);
     diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diag_.force_update(); });
-    NODELET_INFO("trolley_sim: scenario '%s', %s mode, real-time factor %g, dt %g s, %d LiDAR rings, %zu people",
+    NODELET_INFO("trolley_sim: scenario '%s', %s mode, real-time factor %g, dt %g s, %d LiDAR rings, %zu people%s",
                  scenario_.name.c_str(), direct_ ? "direct" : "driver", rtf_, sim_->params().dt,
-                 sim_->params().lidar.rings, sim_->people().size());
+                 sim_->params().lidar.rings, sim_->people().size(),
+                 lockstep_ ? (", lock-step with " + lockstep_topic_).c_str() : "");
     thread_ = std::thread([this] { run(); });
+  }
+
+  /// Lock-step: a controller cycle (NmpcStatus.cycle_time, period) has finished.
+  void onControllerCycle(const trolley_msgs::NmpcStatus& m)
+  {
+    if (!std::isfinite(m.period) || m.period <= 0.0 || m.cycle_time.isZero())
+    {
+      NODELET_WARN_THROTTLE(5.0, "trolley_sim: lock-step message on %s without cycle_time/period ignored",
+                            lockstep_topic_.c_str());
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(lockstep_mutex_);
+      // Sim-relative time until which the simulation may run before the controller's next cycle.
+      lockstep_until_ = std::max(lockstep_until_, m.cycle_time.toSec() - start_time_ + m.period);
+    }
+    lockstep_cv_.notify_all();
+  }
+
+  /// Lock-step: before stepping past sim time t, waits (wall time) until the controller has run the
+  /// cycle due at t, so that its solve time does not count as sim time and the real-time factor can
+  /// exceed what the controller's wall-clock budget allows. Engaged from the first cycle seen; when the
+  /// controller stays silent for lockstep_timeout, the simulation runs free (warning) until it reports.
+  void waitForController(double t)
+  {
+    std::unique_lock<std::mutex> lock(lockstep_mutex_);
+    if (lockstep_until_ < 0.0 || t < lockstep_until_ - 1e-9)
+      return;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(lockstep_timeout_);
+    while (t >= lockstep_until_ - 1e-9 && !stop_ && ros::ok())
+      if (lockstep_cv_.wait_until(lock, deadline) == std::cv_status::timeout)
+      {
+        NODELET_WARN("trolley_sim: lock-step: no controller cycle on %s for %.1f s (wall) at t = %.2f s; "
+                     "running free until it reports",
+                     lockstep_topic_.c_str(), lockstep_timeout_, t);
+        lockstep_until_ = -1.0;
+        return;
+      }
   }
 
   void onCmdVel(std::size_t i, const geometry_msgs::Twist& m)
@@ -351,11 +404,13 @@ private:
     double anchor_sim = 0.0;
     ros::WallTime rtf_wall = anchor_wall;
     double rtf_sim = 0.0;
+    double t = 0.0;
     while (!stop_ && ros::ok())
     {
+      if (lockstep_)
+        waitForController(t);
       std::vector<Event> events;
       uint64_t step;
-      double t;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         sim_->step();
@@ -775,6 +830,13 @@ private:
   bool publish_goal_{ false }, goal_sent_{ false };
   double goal_delay_{ 2.0 };
   ros::Publisher goal_pub_;
+  bool lockstep_{ false };
+  std::string lockstep_topic_;
+  double lockstep_timeout_{ 1.0 };
+  ros::Subscriber lockstep_sub_;
+  std::mutex lockstep_mutex_;
+  std::condition_variable lockstep_cv_;
+  double lockstep_until_{ -1.0 };  ///< sim time the controller has cleared; < 0: not engaged
   std::array<RobotIo, 2> io_;
   ros::Publisher clock_pub_, truth_pub_, people_pub_, events_pub_, markers_pub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
