@@ -16,8 +16,8 @@ frame_id: map              # frame of /trolley/state, /trolley/global_path and t
 v_max_leader: 0.6          # |v^L| <= [m/s]
 v_max_follower: 0.7        # |v^F| <= [m/s]
 max_reverse_speed: 0.0     # both robots' v >= -max_reverse_speed [m/s]; 0: forward only, like the planner's paths
-w_max_leader: 1.5          # |omega^L| <= [rad/s]
-w_max_follower: 1.5        # |omega^F| <= [rad/s]
+w_max_leader: 1.0          # |omega^L| <= [rad/s]
+w_max_follower: 1.0        # |omega^F| <= [rad/s]
 a_max_leader: 0.8          # |v_{k+1} - v_k| <= a_max dt (first step: a_max / rate from the last command) [m/s^2]
 a_max_follower: 0.8        # [m/s^2]
 alpha_max_leader: 2.0      # |omega_{k+1} - omega_k| <= alpha_max dt [rad/s^2]
@@ -36,14 +36,19 @@ r_w: 0.3                   # R entries of both robots' omega [s^2/rad^2]; 0.3 da
                            # chassis' velocity lag and estimation noise (0.02 oscillated in simulation)
 w_eps: 10000.0             # w on the distance slack eps_k^2 (|r_k - l| <= eps_k) [1/m^2]
 w_workspace: 10000.0       # weight on the workspace-corridor slack s_k^2 [1/m^2]
-w_bearing: 1000.0          # w_b on d(phi)^2 for both bearings, d = the part beyond bearing_soft_limit [1/rad^2];
+w_bearing: 3000.0          # w_b on d(phi)^2 for both bearings, d = the part beyond bearing_soft_limit [1/rad^2];
                            # not in the paper: keeps the passive joints inside +-45 deg (e.g. a solve from rest
                            # that would turn one robot in place under the stack); 0 turns it off
-bearing_soft_limit: 0.61   # phi_s, where the bearing penalty starts (35 deg; joint limit 45 deg) [rad]
+bearing_soft_limit: 0.61   # phi_s, where the bearing penalty starts (39 deg: above the planner's 35 deg steer limit,
+                           # below the 45 deg joint limit) [rad]
 
 # --- reference generation along the path (dyn, except projection_window) ---
 reference_accel: 0.6       # acceleration / deceleration of the reference speed profile [m/s^2]
 speed_margin: 0.97         # reference speed as a fraction of the kinematic limit on the current curvature [-]
+max_bearing_rate: 0.8      # not in the paper: the reference speed keeps the bearing rate of following the path's
+                           # curvature changes, v (l/2) |dkappa/ds| / (1 + (kappa l/2)^2), below this, so the assembly
+                           # slows into the S-bends of the planner's paths (curvature steps) [rad/s]; 0: off
+curvature_window: 0.3      # half-window over which kappa and dkappa/ds are taken for the reference speed [m]
 goal_tolerance: 0.05       # reference point this close to the goal (last pose) -> coordinated stop, at goal [m]
 projection_window: 1.0     # the path is searched this far ahead of the last progress [m]
 
@@ -65,8 +70,11 @@ acceptable_constr_viol_tol: 1.0e-4  # an acceptable iterate meets every constrai
 max_iter: 50               # Ipopt max_iter of converged solves (dyn) [-]
 real_time_iterations: 0    # 0: solve to tol every cycle; k > 0: warm-started solves stop after k
                            # interior-point iterations (real-time iteration), the iterate is applied
-                           # when no constraint is violated by more than real_time_max_violation
-real_time_max_violation: 0.001  # [m, rad, m/s, rad/s]; commands are clamped to the bounds anyway
+                           # when no constraint is violated by more than real_time_max_violation, else the
+                           # previous plan is, and the next cycle continues from the iterate. 1 (deployed):
+                           # the end-to-end loop's solves take 3-4 ms instead of 8-9 ms (3 iterations median
+                           # under state noise), with the same figures (README, real-time iterations)
+real_time_max_violation: 0.01   # [m, rad, m/s, rad/s]; commands are clamped to the bounds anyway
 max_cpu_time: 0.025        # wall-clock budget of a warm-started solve, enforced in the TNLP callback (dyn) [s]
 cold_start_time: 0.1       # budget of a cold-started solve (first solve, after a stop; the assembly is at rest) [s]
 mu_strategy: monotone      # Ipopt mu_strategy of every solve (cold and warm): monotone (one KKT back-solve per

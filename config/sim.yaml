@@ -12,9 +12,12 @@ clock_rate: 0.0              # /clock messages per sim second; 0 = every step (1
 lockstep: false              # true: before sim time passes the controller's next cycle, wait (wall time) for
                              # that cycle's message on lockstep_topic (trolley_msgs/NmpcStatus: cycle_time +
                              # period), so the NMPC's solve takes no sim time and any real-time factor is as
-                             # valid as 1x; engaged from the first message (launch/sim.launch sets it true)
+                             # valid as 1x; engaged from the first message (launch/sim.launch sets it true);
+                             # not engaged (before it, or after a silence) the clock runs at most at real time
 lockstep_topic: /trolley/nmpc/status
 lockstep_timeout: 1.0        # [s] wall time without a cycle before the simulation runs free (warning)
+lockstep_latency: 0.0        # [s] sim time the simulation may run past a cycle's due time while the controller
+                             # computes it (its command then takes effect up to this late, like a solve on a robot)
 
 # --- output rates [Hz] (0 = off) ----------------------------------------------------------------
 odom_rate: 50.0              # direct mode odometry + tf

@@ -1,6 +1,6 @@
 # Status of one NMPC cycle.
 Header header                  # stamp: time of the state the cycle solved from
-time cycle_time                # ros::Time::now() when the cycle started (sim time under /use_sim_time)
+time cycle_time                # when this cycle was due (its timer's expected time; sim time under /use_sim_time)
 float64 period                 # control period: the next cycle starts at cycle_time + period [s]
 float64 solve_ms               # wall-clock time spent in Ipopt [ms]
 int32 iterations               # Ipopt iterations

@@ -108,10 +108,18 @@ Input NmpcController::sanitize(const Input& u) const
   return out;
 }
 
-double NmpcController::referenceSpeedLimit(const PathSample& q, double scale) const
+double NmpcController::referenceSpeedLimit(double s, double scale) const
 {
-  const double f = std::sqrt(1.0 + std::pow(0.5 * q.kappa * l_, 2));
-  return scale * params_.speed_margin * std::min(params_.v_max_leader, params_.v_max_follower) / f;
+  const double h = params_.curvature_window;
+  const double k_back = path_.sample(s - h).kappa, k_here = path_.sample(s).kappa, k_ahead = path_.sample(s + h).kappa;
+  const double kappa = std::max({ std::abs(k_back), std::abs(k_here), std::abs(k_ahead) });
+  const double f = 1.0 + std::pow(0.5 * kappa * l_, 2);
+  double v = params_.speed_margin * std::min(params_.v_max_leader, params_.v_max_follower) / std::sqrt(f);
+  // Bearing rate of following the curvature change (see NmpcParams::max_bearing_rate).
+  const double dkappa = std::max(std::abs(k_ahead - k_here), std::abs(k_here - k_back)) / h;
+  if (params_.max_bearing_rate > 0.0 && dkappa > 1e-9)
+    v = std::min(v, params_.max_bearing_rate * f / (0.5 * l_ * dkappa));
+  return scale * v;
 }
 
 NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
@@ -169,9 +177,8 @@ NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
   const double c_mid = 0.5 * assembly_.trolley_width + prm.clearance_margin;
   for (int k = 1; k <= t; ++k)
   {
-    const PathSample here = path_.sample(s);
     const double v_stop = std::sqrt(2.0 * prm.reference_accel * std::max(0.0, s_stop - s));
-    v = std::min({ v + prm.reference_accel * dt, referenceSpeedLimit(here, speed_scale), v_stop });
+    v = std::min({ v + prm.reference_accel * dt, referenceSpeedLimit(s, speed_scale), v_stop });
     s = std::min(s + v * dt, s_stop);
     const PathSample q = path_.sample(s);
     const double c = std::cos(q.theta), sn = std::sin(q.theta);

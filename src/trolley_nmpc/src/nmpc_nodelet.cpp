@@ -54,7 +54,7 @@ private:
   void behaviorCallback(const trolley_msgs::Behavior::ConstPtr& msg);
   void mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onTimer(const ros::TimerEvent& event);
-  /// Commands, plans and status; `stamp`: the state's time, `cycle_time`: when this cycle started.
+  /// Commands, plans and status; `stamp`: the state's time, `cycle_time`: when this cycle was due.
   void publish(const CycleOutput& out, const ros::Time& stamp, const ros::Time& cycle_time);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
@@ -104,6 +104,8 @@ NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
   pnh.param("bearing_soft_limit", p.bearing_soft_limit, p.bearing_soft_limit);
   pnh.param("reference_accel", p.reference_accel, p.reference_accel);
   pnh.param("speed_margin", p.speed_margin, p.speed_margin);
+  pnh.param("max_bearing_rate", p.max_bearing_rate, p.max_bearing_rate);
+  pnh.param("curvature_window", p.curvature_window, p.curvature_window);
   pnh.param("goal_tolerance", p.goal_tolerance, p.goal_tolerance);
   pnh.param("projection_window", p.projection_window, p.projection_window);
   pnh.param("workspace_enabled", p.workspace_enabled, p.workspace_enabled);
@@ -303,7 +305,7 @@ void NmpcNodelet::mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg)
   controller_->setMap(trolley::fromMsg(*msg));
 }
 
-void NmpcNodelet::onTimer(const ros::TimerEvent& /*event*/)
+void NmpcNodelet::onTimer(const ros::TimerEvent& event)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!controller_)
@@ -331,7 +333,7 @@ void NmpcNodelet::onTimer(const ros::TimerEvent& /*event*/)
     CycleOutput out;
     out.message = problem;
     out.stopping = true;
-    publish(out, now, now);
+    publish(out, now, event.current_expected);
     last_problem_ = problem;
     return;
   }
@@ -359,7 +361,7 @@ void NmpcNodelet::onTimer(const ros::TimerEvent& /*event*/)
   const CycleOutput out = controller_->step(x, request);
   if (!out.message.empty() && out.message != "hold requested" && out.message != "at goal")
     NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s", out.message.c_str());
-  publish(out, state_->header.stamp.isZero() ? now : state_->header.stamp, now);
+  publish(out, state_->header.stamp.isZero() ? now : state_->header.stamp, event.current_expected);
   last_problem_.clear();
 }
 

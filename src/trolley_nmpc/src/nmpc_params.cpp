@@ -52,6 +52,8 @@ void NmpcParams::validate() const
     throw std::invalid_argument("nmpc parameter 'bearing_soft_limit' must be in (0, pi/2) rad, got " +
                                 std::to_string(bearing_soft_limit));
   positive(reference_accel, "reference_accel");
+  nonNegative(max_bearing_rate, "max_bearing_rate");
+  positive(curvature_window, "curvature_window");
   if (!(speed_margin > 0.0 && speed_margin <= 1.0))
     throw std::invalid_argument("nmpc parameter 'speed_margin' must be in (0, 1]");
   positive(goal_tolerance, "goal_tolerance");

@@ -129,13 +129,30 @@ void NmpcSolver::coldStart(const NmpcProblem& p, std::vector<double>& z) const
 {
   z.assign(static_cast<std::size_t>(p.numVariables()), 0.0);
   State x = p.x0;
+  // Feed-forward guess: both robots move like the references' stack (midpoint speed, axis turn rate),
+  // within the bounds and the rate limits from the last command. From rest, a guess of zero inputs
+  // lets the solver settle on turning the robots in place under the stack; this one starts it on
+  // the assembly driving along the path.
+  auto axis = [](double xl, double yl, double xf, double yf) { return std::atan2(yl - yf, xl - xf); };
+  double mx = 0.5 * (x[0] + x[3]), my = 0.5 * (x[1] + x[4]), th = axis(x[0], x[1], x[3], x[4]);
+  Input u = p.u_prev;
   for (int k = 0; k < p.horizon; ++k)
   {
-    Input u = p.u_prev;
-    u[0] = std::clamp(u[0], -p.v_max_leader[k], p.v_max_leader[k]);
-    u[1] = std::clamp(u[1], -p.w_max_leader, p.w_max_leader);
-    u[2] = std::clamp(u[2], -p.v_max_follower[k], p.v_max_follower[k]);
-    u[3] = std::clamp(u[3], -p.w_max_follower, p.w_max_follower);
+    const StageReference& r = p.refs[k];
+    const double rmx = 0.5 * (r.xL + r.xF), rmy = 0.5 * (r.yL + r.yF), rth = axis(r.xL, r.yL, r.xF, r.yF);
+    const double v_ff = std::hypot(rmx - mx, rmy - my) / p.dt;
+    const double w_ff = std::remainder(rth - th, 2.0 * M_PI) / p.dt;
+    mx = rmx;
+    my = rmy;
+    th = rth;
+    const Input& du = k == 0 ? p.du_first : p.du;
+    const double ff[4] = { v_ff, w_ff, v_ff, w_ff };
+    const double hi[4] = { p.v_max_leader[k], p.w_max_leader, p.v_max_follower[k], p.w_max_follower };
+    for (int j = 0; j < 4; ++j)
+    {
+      const double lo = (j == 0 || j == 2) ? -std::min(hi[j], p.max_reverse_speed) : -hi[j];
+      u[j] = std::clamp(std::clamp(ff[j], u[j] - du[j], u[j] + du[j]), lo, hi[j]);
+    }
     for (int j = 0; j < 4; ++j)
       z[p.iu(k, j)] = u[j];
     x = predict(x, u, p.dt);
@@ -305,6 +322,14 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
     // A truncated iterate is used when it satisfies every constraint to rti_max_violation.
     converged = constraintViolation(sol.x) <= rti_max_violation_;
     result.status_text = converged ? "Real_Time_Iterate" : result.status_text + " (iterate infeasible)";
+    if (!converged && std::all_of(sol.x.begin(), sol.x.end(), [](double v) { return std::isfinite(v); }))
+    {
+      // Not applied, but the next cycle continues the iterations from it (as real-time iteration
+      // schemes do) instead of restarting from the older solution, which would not get closer.
+      have_previous_ = true;
+      previous_ = sol;
+      pending_shift_ = 0.0;
+    }
   }
   if (!sol.available || !converged)
     return result;  // keep the last good solution for the next warm start

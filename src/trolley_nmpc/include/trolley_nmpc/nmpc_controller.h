@@ -104,7 +104,8 @@ private:
   Input stopStep();
   Input sanitize(const Input& u) const;
   std::vector<State> rollout(const State& x, const std::vector<Input>& inputs, std::size_t first) const;
-  double referenceSpeedLimit(const PathSample& q, double scale) const;
+  /// Reference speed at arc length s: kinematic limit on the curvature and the bearing-rate limit.
+  double referenceSpeedLimit(double s, double scale) const;
 
   NmpcParams params_;
   trolley::AssemblyParams assembly_;

@@ -52,6 +52,14 @@ struct NmpcParams
   // Reference generation along the path.
   double reference_accel{ 0.6 };  ///< acceleration/deceleration of the reference speed profile [m/s^2]
   double speed_margin{ 0.97 };    ///< reference speed as a fraction of the kinematic speed limit [-]
+  /// Reference speed limit from the path's curvature changes (not in the paper): with the stack axis
+  /// tangent to the path the bearings are +-atan(kappa l / 2), so following a curvature change
+  /// kappa' = d kappa / ds at speed v turns them at v (l/2) |kappa'| / (1 + (kappa l/2)^2); the
+  /// reference speed keeps that rate below max_bearing_rate, i.e. it slows down into the S-bends
+  /// and curve entries of the planner's paths (curvature steps) instead of swinging the robots.
+  /// 0 (default, the paper) disables it; config/nmpc.yaml deploys 0.8 [rad/s]
+  double max_bearing_rate{ 0.0 };
+  double curvature_window{ 0.3 };  ///< half-window over which kappa and kappa' are taken [m]
   double goal_tolerance{ 0.05 };  ///< reference point within this of the goal: stop and report at goal [m]
   double projection_window{ 1.0 };   ///< how far ahead of the last progress the path is searched [m]
 

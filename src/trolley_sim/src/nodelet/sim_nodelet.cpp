@@ -229,6 +229,9 @@ private:
       pnh.param("lockstep", lockstep_, false);
       pnh.param<std::string>("lockstep_topic", lockstep_topic_, "/trolley/nmpc/status");
       pnh.param("lockstep_timeout", lockstep_timeout_, 1.0);
+      pnh.param("lockstep_latency", lockstep_latency_, 0.0);
+      if (!std::isfinite(lockstep_latency_) || lockstep_latency_ < 0.0)
+        throw std::invalid_argument("parameter '~lockstep_latency' must be >= 0 [s]");
       if (!std::isfinite(lockstep_timeout_) || lockstep_timeout_ <= 0.0)
         throw std::invalid_argument("parameter '~lockstep_timeout' must be > 0 [s of wall time]");
       if (!std::isfinite(goal_delay_) || goal_delay_ < 0.0)
@@ -306,7 +309,7 @@ private:
     {
       std::lock_guard<std::mutex> lock(lockstep_mutex_);
       // Sim-relative time until which the simulation may run before the controller's next cycle.
-      lockstep_until_ = std::max(lockstep_until_, m.cycle_time.toSec() - start_time_ + m.period);
+      lockstep_until_ = std::max(lockstep_until_, m.cycle_time.toSec() - start_time_ + m.period + lockstep_latency_);
     }
     lockstep_cv_.notify_all();
   }
@@ -314,7 +317,8 @@ private:
   /// Lock-step: before stepping past sim time t, waits (wall time) until the controller has run the
   /// cycle due at t, so that its solve time does not count as sim time and the real-time factor can
   /// exceed what the controller's wall-clock budget allows. Engaged from the first cycle seen; when the
-  /// controller stays silent for lockstep_timeout, the simulation runs free (warning) until it reports.
+  /// controller stays silent for lockstep_timeout, the simulation runs free (warning, at most real
+  /// time) until it reports.
   void waitForController(double t)
   {
     std::unique_lock<std::mutex> lock(lockstep_mutex_);
@@ -330,6 +334,12 @@ private:
         lockstep_until_ = -1.0;
         return;
       }
+  }
+
+  bool lockstepEngaged()
+  {
+    std::lock_guard<std::mutex> lock(lockstep_mutex_);
+    return lockstep_until_ >= 0.0;
   }
 
   void onCmdVel(std::size_t i, const geometry_msgs::Twist& m)
@@ -466,9 +476,18 @@ private:
         rtf_wall = now;
         rtf_sim = t;
       }
-      if (rtf_ > 0.0)
+      // Lock-step not engaged (the controller is not up yet, or silent): at most real time, so that
+      // nodes starting up (nodelet loading, service calls with timeouts) are not outrun.
+      const double rtf = lockstep_ && !lockstepEngaged() ? (rtf_ > 0.0 ? std::min(rtf_, 1.0) : 1.0) : rtf_;
+      if (rtf != pace_rtf_)
       {
-        const ros::WallTime target = anchor_wall + ros::WallDuration((t - anchor_sim) / rtf_);
+        pace_rtf_ = rtf;
+        anchor_wall = now;
+        anchor_sim = t;
+      }
+      if (rtf > 0.0)
+      {
+        const ros::WallTime target = anchor_wall + ros::WallDuration((t - anchor_sim) / rtf);
         if (target > now)
           (target - now).sleep();
         else if ((now - target).toSec() > 0.5)
@@ -832,11 +851,12 @@ private:
   ros::Publisher goal_pub_;
   bool lockstep_{ false };
   std::string lockstep_topic_;
-  double lockstep_timeout_{ 1.0 };
+  double lockstep_timeout_{ 1.0 }, lockstep_latency_{ 0.0 };
   ros::Subscriber lockstep_sub_;
   std::mutex lockstep_mutex_;
   std::condition_variable lockstep_cv_;
   double lockstep_until_{ -1.0 };  ///< sim time the controller has cleared; < 0: not engaged
+  double pace_rtf_{ -1.0 };        ///< real-time factor the loop is pacing at
   std::array<RobotIo, 2> io_;
   ros::Publisher clock_pub_, truth_pub_, people_pub_, events_pub_, markers_pub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
