@@ -48,6 +48,9 @@ speed_margin: 0.97         # reference speed as a fraction of the kinematic limi
 max_bearing_rate: 0.8      # not in the paper: the reference speed keeps the bearing rate of following the path's
                            # curvature changes, v (l/2) |dkappa/ds| / (1 + (kappa l/2)^2), below this, so the assembly
                            # slows into the S-bends of the planner's paths (curvature steps) [rad/s]; 0: off
+bearing_guard: 0.70        # not in the paper: a command that would turn a bearing beyond this (40 deg) within one
+                           # period, away from the axis, gets that robot's omega reduced to hold it (also guards
+                           # the previous plan applied after a failed solve) [rad]; 0: off
 curvature_window: 0.3      # half-window over which kappa and dkappa/ds are taken for the reference speed [m]
 goal_tolerance: 0.05       # reference point this close to the goal (last pose) -> coordinated stop, at goal [m]
 projection_window: 1.0     # the path is searched this far ahead of the last progress [m]
@@ -68,7 +71,7 @@ acceptable_iter: 1         # Ipopt acceptable_iter: the first acceptable iterate
                            # warm-started solves then take 1 interior-point iteration (README, Benchmark)
 acceptable_constr_viol_tol: 1.0e-4  # an acceptable iterate meets every constraint to this [m, rad, m/s, rad/s]
 max_iter: 50               # Ipopt max_iter of converged solves (dyn) [-]
-real_time_iterations: 0    # 0: solve to tol every cycle; k > 0: warm-started solves stop after k
+real_time_iterations: 1    # 0: solve to tol every cycle; k > 0: warm-started solves stop after k
                            # interior-point iterations (real-time iteration), the iterate is applied
                            # when no constraint is violated by more than real_time_max_violation, else the
                            # previous plan is, and the next cycle continues from the iterate. 1 (deployed):

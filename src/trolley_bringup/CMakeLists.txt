@@ -3,7 +3,7 @@ project(trolley_bringup)
 find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
-catkin_install_python(PROGRAMS scripts/metrics_recorder scripts/make_report test/check_deps.py
+catkin_install_python(PROGRAMS scripts/metrics_recorder scripts/make_report scripts/stack_bench test/check_deps.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   # Every package.xml dependency must be installed by scripts/install-deps.
@@ -16,17 +16,11 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  # The paper's experiments end to end (headless, sim time) and rviz under Xvfb.
+  # The paper's experiments and the long airport run end to end (headless, sim time, lock-step at 3x),
+  # and rviz under Xvfb.
   add_rostest(test/tracking.test)
+  add_rostest(test/narrow_space.test)
   add_rostest(test/populated_hall.test)
-  # Not in the default set (catkin_make --source . -DTROLLEY_EXTRA_E2E=ON run_tests):
-  # - narrow_space: reaches the goal with its 3 yields, but after a restart from rest the NMPC's
-  #   cold-started solve can rotate a robot in place past the 45 deg joint limit (see the NMPC README);
-  # - airport: the long run (10 minutes at real time), same marginal bearing.
-  option(TROLLEY_EXTRA_E2E "also run the narrow-space and airport transports end to end" OFF)
-  if(TROLLEY_EXTRA_E2E)
-    add_rostest(test/narrow_space.test)
-    add_rostest(test/airport.test)
-  endif()
+  add_rostest(test/airport.test)
   add_rostest(test/rviz_screenshot.test)
 endif()

@@ -92,6 +92,23 @@ Input NmpcController::stopStep()
   return u;
 }
 
+Input guardBearings(const State& x, Input u, double g, double tc)
+{
+  if (!(g > 0.0))
+    return u;
+  const State x1 = predict(x, u, tc);
+  const double now[2] = { leaderBearing(x.data()), followerBearing(x.data()) };
+  const double next[2] = { leaderBearing(x1.data()), followerBearing(x1.data()) };
+  for (int i = 0; i < 2; ++i)
+    if (std::abs(next[i]) > g && std::abs(next[i]) > std::abs(now[i]))
+    {
+      // omega enters the bearing with gain 1: hold it at max(|now|, guard) on the side it is heading.
+      const double target = std::copysign(std::max(std::abs(now[i]), g), next[i]);
+      u[2 * i + 1] -= (next[i] - target) / tc;
+    }
+  return u;
+}
+
 Input NmpcController::sanitize(const Input& u) const
 {
   const double tc = params_.control_period;
@@ -117,8 +134,10 @@ double NmpcController::referenceSpeedLimit(double s, double scale) const
   double v = params_.speed_margin * std::min(params_.v_max_leader, params_.v_max_follower) / std::sqrt(f);
   // Bearing rate of following the curvature change (see NmpcParams::max_bearing_rate).
   const double dkappa = std::max(std::abs(k_ahead - k_here), std::abs(k_here - k_back)) / h;
+  // Not below a quarter of the kinematic limit: the assembly slows into a curvature step but does
+  // not come to rest in it (from rest the references would stop advancing).
   if (params_.max_bearing_rate > 0.0 && dkappa > 1e-9)
-    v = std::min(v, params_.max_bearing_rate * f / (0.5 * l_ * dkappa));
+    v = std::max(0.25 * v, std::min(v, params_.max_bearing_rate * f / (0.5 * l_ * dkappa)));
   return scale * v;
 }
 
@@ -283,7 +302,7 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
     out.solved = true;
     out.cost = res.cost;
     out.max_slack = res.max_slack;
-    out.command = sanitize(res.inputs.front());
+    out.command = sanitize(guardBearings(x, res.inputs.front(), params_.bearing_guard, params_.control_period));
     out.plan = res.states;
   }
   else
@@ -306,7 +325,7 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
     else
     {
       out.fallback = true;
-      out.command = sanitize(plan_inputs_[stage]);
+      out.command = sanitize(guardBearings(x, plan_inputs_[stage], params_.bearing_guard, params_.control_period));
       out.plan = rollout(x, plan_inputs_, stage);
     }
   }

@@ -106,6 +106,7 @@ NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
   pnh.param("speed_margin", p.speed_margin, p.speed_margin);
   pnh.param("max_bearing_rate", p.max_bearing_rate, p.max_bearing_rate);
   pnh.param("curvature_window", p.curvature_window, p.curvature_window);
+  pnh.param("bearing_guard", p.bearing_guard, p.bearing_guard);
   pnh.param("goal_tolerance", p.goal_tolerance, p.goal_tolerance);
   pnh.param("projection_window", p.projection_window, p.projection_window);
   pnh.param("workspace_enabled", p.workspace_enabled, p.workspace_enabled);

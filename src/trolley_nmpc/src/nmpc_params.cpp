@@ -54,6 +54,8 @@ void NmpcParams::validate() const
   positive(reference_accel, "reference_accel");
   nonNegative(max_bearing_rate, "max_bearing_rate");
   positive(curvature_window, "curvature_window");
+  if (!(bearing_guard >= 0.0 && bearing_guard < M_PI_2))
+    throw std::invalid_argument("nmpc parameter 'bearing_guard' must be in [0, pi/2) rad, got " + std::to_string(bearing_guard));
   if (!(speed_margin > 0.0 && speed_margin <= 1.0))
     throw std::invalid_argument("nmpc parameter 'speed_margin' must be in (0, 1]");
   positive(goal_tolerance, "goal_tolerance");

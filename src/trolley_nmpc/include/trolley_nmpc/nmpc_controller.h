@@ -64,6 +64,11 @@ struct CycleOutput
   std::string message;          ///< reason when not a normal cycle
 };
 
+/// The bearing guard (NmpcParams::bearing_guard): when command u applied for `period` from x would
+/// turn a robot's bearing beyond `guard`, further from the axis than it is now, that robot's omega is
+/// reduced so the bearing holds at max(|now|, guard). guard <= 0: u unchanged.
+Input guardBearings(const State& x, Input u, double guard, double period);
+
 class NmpcController
 {
 public:

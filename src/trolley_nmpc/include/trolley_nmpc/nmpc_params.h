@@ -60,6 +60,11 @@ struct NmpcParams
   /// 0 (default, the paper) disables it; config/nmpc.yaml deploys 0.8 [rad/s]
   double max_bearing_rate{ 0.0 };
   double curvature_window{ 0.3 };  ///< half-window over which kappa and kappa' are taken [m]
+  /// Bearing guard (not in the paper): a command (solved or the previous plan's, after a failure)
+  /// that would turn a robot's bearing beyond this within one control period, further away from the
+  /// axis than it is now, gets that robot's omega reduced to hold the bearing (then the usual
+  /// acceleration clamp). A last line behind the bearing limit for failed solves. 0 disables [rad]
+  double bearing_guard{ 0.0 };
   double goal_tolerance{ 0.05 };  ///< reference point within this of the goal: stop and report at goal [m]
   double projection_window{ 1.0 };   ///< how far ahead of the last progress the path is searched [m]
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "trolley_nmpc/nmpc_controller.h"
 #include "trolley_nmpc/nmpc_solver.h"
 
 using namespace trolley_nmpc;
@@ -68,4 +69,24 @@ TEST(BearingLimit, KeepsBothPlannedBearingsInsideTheJointLimit)
   ASSERT_TRUE(r.success) << r.status_text;
   EXPECT_LT(maxPlannedBearing(r), 0.7854 - 0.05);
   EXPECT_GT(maxPlannedBearing(r), 0.3);  // it still turns toward the references
+}
+
+TEST(BearingGuard, HoldsABearingThatWouldPassTheGuard)
+{
+  const double l = 1.98, tc = 1.0 / 30.0, guard = 0.70;
+  // Leader at bearing 0.69 rad, turning further at 1 rad/s; the follower turning back toward the axis.
+  const State x{ 0.5 * l, 0.0, 0.69, -0.5 * l, 0.0, -0.3 };
+  const Input u{ 0.2, 1.0, 0.2, 0.8 };
+  const Input g = guardBearings(x, u, guard, tc);
+  const State x1 = predict(x, g, tc);
+  EXPECT_NEAR(std::abs(leaderBearing(x1.data())), guard, 1e-3);
+  EXPECT_LT(g[1], u[1]);
+  EXPECT_DOUBLE_EQ(g[3], u[3]);  // toward the axis: untouched
+  EXPECT_DOUBLE_EQ(g[0], u[0]);
+  EXPECT_DOUBLE_EQ(g[2], u[2]);
+  // Inside the guard, and with the guard off: unchanged.
+  const Input slow{ 0.2, 0.1, 0.2, 0.0 };
+  const State inside{ 0.5 * l, 0.0, 0.3, -0.5 * l, 0.0, 0.0 };
+  EXPECT_EQ(guardBearings(inside, slow, guard, tc), slow);
+  EXPECT_EQ(guardBearings(x, u, 0.0, tc), u);
 }
