@@ -16,10 +16,7 @@ allow_reverse: false         # reverse primitives + Reeds-Shepp shot instead of 
 
 # --- costs (multiply the arc length) ---
 steer_penalty: 0.05          # per unit of mean |phi| / max_steer
-steer_change_penalty: 0.40   # per unit of mean |delta phi| / max_steer between consecutive primitives
-                             # (0.10 before: S-bends flipped from full left to full right steer in one node,
-                             # which the stack follows only by swinging the bearings; 0.40 puts straighter
-                             # primitives between opposite turns -- narrow space 5/5 end-to-end runs clean)
+steer_change_penalty: 0.10   # per unit of mean |delta phi| / max_steer between consecutive primitives
 crab_penalty: 0.05           # per unit of |beta| / max_steer (sideways motion)
 reverse_penalty: 2.0         # multiplier for reverse arcs (only with allow_reverse)
 heuristic_weight: 1.5        # f = g + w h, h = max(Dubins distance, 2D Dijkstra distance); 1 = plain A*
