@@ -48,9 +48,10 @@ speed_margin: 0.97         # reference speed as a fraction of the kinematic limi
 max_bearing_rate: 0.8      # not in the paper: the reference speed keeps the bearing rate of following the path's
                            # curvature changes, v (l/2) |dkappa/ds| / (1 + (kappa l/2)^2), below this, so the assembly
                            # slows into the S-bends of the planner's paths (curvature steps) [rad/s]; 0: off
-bearing_guard: 0.70        # not in the paper: a command that would turn a bearing beyond this (40 deg) within one
-                           # period, away from the axis, gets that robot's omega reduced to hold it (also guards
-                           # the previous plan applied after a failed solve) [rad]; 0: off
+bearing_guard: 0.0         # not in the paper: a command that would turn a bearing beyond this (e.g. 0.70 = 40 deg)
+                           # within one period, away from the axis, gets that robot's omega reduced to hold it
+                           # (also guards the previous plan applied after a failed solve) [rad]; 0: off. Off:
+                           # with 0.70 the narrow space at 5x failed 2 of 2 runs (stop-and-turn), off 3 of 3 passed
 curvature_window: 0.3      # half-window over which kappa and dkappa/ds are taken for the reference speed [m]
 goal_tolerance: 0.05       # reference point this close to the goal (last pose) -> coordinated stop, at goal [m]
 projection_window: 1.0     # the path is searched this far ahead of the last progress [m]
