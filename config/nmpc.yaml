@@ -41,6 +41,10 @@ w_bearing: 3000.0          # w_b on d(phi)^2 for both bearings, d = the part bey
                            # that would turn one robot in place under the stack); 0 turns it off
 bearing_soft_limit: 0.61   # phi_s, where the bearing penalty starts (39 deg: above the planner's 35 deg steer limit,
                            # below the 45 deg joint limit) [rad]
+w_turn: 20.0               # not in the paper: w_t e^2 per robot and step, e = max(0, |omega| - turn_rate_static -
+                           # turn_per_speed v): turning faster than the speed allows (in place) costs [s^2/rad^2]; 0: off
+turn_rate_static: 0.2      # omega_0, turn rate free of that cost at rest [rad/s]
+turn_per_speed: 1.5        # c, additional free turn rate per unit speed [rad/m]
 
 # --- reference generation along the path (dyn, except projection_window) ---
 reference_accel: 0.6       # acceleration / deceleration of the reference speed profile [m/s^2]

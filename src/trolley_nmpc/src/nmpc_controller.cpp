@@ -175,7 +175,8 @@ NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
                                                                 std::abs(p.u_prev[2]) - prm.a_max_follower * elapsed));
   }
   p.weights = { prm.p_leader, prm.p_follower, prm.q_leader, prm.q_follower, prm.lambda_r,
-                prm.lambda_phi, prm.r_v, prm.r_w, prm.w_eps, prm.w_workspace, prm.w_bearing, prm.bearing_soft_limit };
+                prm.lambda_phi, prm.r_v, prm.r_w, prm.w_eps, prm.w_workspace, prm.w_bearing, prm.bearing_soft_limit,
+                prm.w_turn, prm.turn_rate_static, prm.turn_per_speed };
 
   // Reference along the path.
   const double mx = 0.5 * (x[0] + x[3]), my = 0.5 * (x[1] + x[4]);

@@ -102,6 +102,9 @@ NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
   pnh.param("w_workspace", p.w_workspace, p.w_workspace);
   pnh.param("w_bearing", p.w_bearing, p.w_bearing);
   pnh.param("bearing_soft_limit", p.bearing_soft_limit, p.bearing_soft_limit);
+  pnh.param("w_turn", p.w_turn, p.w_turn);
+  pnh.param("turn_rate_static", p.turn_rate_static, p.turn_rate_static);
+  pnh.param("turn_per_speed", p.turn_per_speed, p.turn_per_speed);
   pnh.param("reference_accel", p.reference_accel, p.reference_accel);
   pnh.param("speed_margin", p.speed_margin, p.speed_margin);
   pnh.param("max_bearing_rate", p.max_bearing_rate, p.max_bearing_rate);

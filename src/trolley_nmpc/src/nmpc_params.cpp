@@ -48,6 +48,9 @@ void NmpcParams::validate() const
   positive(w_eps, "w_eps");
   positive(w_workspace, "w_workspace");
   nonNegative(w_bearing, "w_bearing");
+  nonNegative(w_turn, "w_turn");
+  nonNegative(turn_rate_static, "turn_rate_static");
+  nonNegative(turn_per_speed, "turn_per_speed");
   if (!(bearing_soft_limit > 0.0 && bearing_soft_limit < M_PI_2))
     throw std::invalid_argument("nmpc parameter 'bearing_soft_limit' must be in (0, pi/2) rad, got " +
                                 std::to_string(bearing_soft_limit));

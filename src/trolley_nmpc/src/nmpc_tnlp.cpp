@@ -45,6 +45,16 @@ struct PairHessian
   double xtl{ 0.0 }, ytl{ 0.0 }, ttl{ 0.0 };  // with thL
 };
 
+/// Turning-in-place excess of one robot's input: e = max(0, |omega| - omega_0 - c v), sign of omega.
+struct TurnExcess
+{
+  double e{ 0.0 }, sign{ 1.0 };
+};
+TurnExcess turnExcess(const Weights& w, double v, double omega)
+{
+  return { std::max(0.0, std::abs(omega) - w.turn_rate_static - w.turn_per_speed * v), omega < 0.0 ? -1.0 : 1.0 };
+}
+
 /// Part of a bearing beyond the soft limit: phi - clamp(phi, -phi_s, phi_s) [rad].
 double bearingExcess(double phi, double soft_limit)
 {
@@ -160,8 +170,8 @@ int NmpcTnlp::jacobianNonzeros() const
 int NmpcTnlp::hessianNonzeros() const
 {
   const int t = problem_.horizon;
-  // x_k blocks 21, (v, theta) couplings 2, u diagonal 4, (a_k, b_k) block 3, s_k diagonal 1.
-  return 21 * t + 2 * (t - 1) + 4 * t + 3 * t + (problem_.workspace ? t : 0);
+  // x_k blocks 21, (v, theta) couplings 2, u diagonal 4 + (v, omega) couplings 2, (a_k, b_k) block 3, s_k 1.
+  return 21 * t + 2 * (t - 1) + 6 * t + 3 * t + (problem_.workspace ? t : 0);
 }
 
 bool NmpcTnlp::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
@@ -262,6 +272,8 @@ bool NmpcTnlp::eval_f(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
   {
     const double* u = z + p.iu(k, 0);
     f += w.r_v * (u[0] * u[0] + u[2] * u[2]) + w.r_w * (u[1] * u[1] + u[3] * u[3]);
+    const double el = turnExcess(w, u[0], u[1]).e, ef = turnExcess(w, u[2], u[3]).e;
+    f += w.w_turn * (el * el + ef * ef);
   }
   for (int k = 1; k <= t; ++k)
   {
@@ -298,6 +310,12 @@ bool NmpcTnlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* z, bool /*new_x*
     grad[p.iu(k, 1)] = 2.0 * w.r_w * u[1];
     grad[p.iu(k, 2)] = 2.0 * w.r_v * u[2];
     grad[p.iu(k, 3)] = 2.0 * w.r_w * u[3];
+    for (int r = 0; r < 2; ++r)
+    {
+      const TurnExcess te = turnExcess(w, u[2 * r], u[2 * r + 1]);
+      grad[p.iu(k, 2 * r)] -= 2.0 * w.w_turn * te.e * w.turn_per_speed;
+      grad[p.iu(k, 2 * r + 1)] += 2.0 * w.w_turn * te.e * te.sign;
+    }
   }
   for (int k = 1; k <= t; ++k)
   {
@@ -544,10 +562,21 @@ bool NmpcTnlp::eval_h(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
   }
   for (int k = 0; k < t; ++k)
   {
-    hess.add(p.iu(k, 0), p.iu(k, 0), 2.0 * obj_factor * w.r_v);
-    hess.add(p.iu(k, 1), p.iu(k, 1), 2.0 * obj_factor * w.r_w);
-    hess.add(p.iu(k, 2), p.iu(k, 2), 2.0 * obj_factor * w.r_v);
-    hess.add(p.iu(k, 3), p.iu(k, 3), 2.0 * obj_factor * w.r_w);
+    // R, and the turning-in-place term where active: 2 w_t [c^2, -c s; -c s, 1] over (v, omega).
+    for (int r = 0; r < 2; ++r)
+    {
+      double act = 0.0, s = 1.0;
+      if (vals)
+      {
+        const TurnExcess te = turnExcess(w, z[p.iu(k, 2 * r)], z[p.iu(k, 2 * r + 1)]);
+        act = te.e > 0.0 ? 2.0 * obj_factor * w.w_turn : 0.0;
+        s = te.sign;
+      }
+      const double c = w.turn_per_speed;
+      hess.add(p.iu(k, 2 * r), p.iu(k, 2 * r), 2.0 * obj_factor * w.r_v + act * c * c);
+      hess.add(p.iu(k, 2 * r + 1), p.iu(k, 2 * r + 1), 2.0 * obj_factor * w.r_w + act);
+      hess.add(p.iu(k, 2 * r + 1), p.iu(k, 2 * r), -act * c * s);
+    }
   }
   // w (a + b)^2 / 4: every second derivative in (a_k, b_k) is w / 2.
   for (int k = 1; k <= t; ++k)

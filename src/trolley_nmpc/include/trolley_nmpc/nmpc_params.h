@@ -48,6 +48,12 @@ struct NmpcParams
   /// the tracking terms pull (e.g. a solve from rest that would turn one robot in place) [1/rad^2]
   double w_bearing{ 1000.0 };
   double bearing_soft_limit{ 0.61 };  ///< phi_s: where the bearing penalty starts, < the joint limit [rad]
+  /// Turning in place (not in the paper): w_turn e^2 per robot and step, e = max(0, |omega| -
+  /// turn_rate_static - turn_per_speed v): turning faster than the robot's speed allows is what the
+  /// stack cannot absorb. 0 (default) disables it [s^2/rad^2]
+  double w_turn{ 0.0 };
+  double turn_rate_static{ 0.2 };  ///< omega_0: turn rate allowed at rest [rad/s]
+  double turn_per_speed{ 1.5 };    ///< c: additional turn rate per unit speed [rad/m]
 
   // Reference generation along the path.
   double reference_accel{ 0.6 };  ///< acceleration/deceleration of the reference speed profile [m/s^2]

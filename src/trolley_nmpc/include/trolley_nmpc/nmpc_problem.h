@@ -60,6 +60,10 @@ struct Weights
   double lambda_r{ 0.0 }, lambda_phi{ 0.0 }, r_v{ 0.0 }, r_w{ 0.0 }, w_eps{ 0.0 }, w_workspace{ 0.0 };
   double w_bearing{ 0.0 };             ///< w_b on both bearings' excess beyond the soft limit [1/rad^2]
   double bearing_soft_limit{ 1.0e3 };  ///< phi_s [rad]
+  /// Turning in place: w_t e^2 per robot and step, e = max(0, |omega| - omega_0 - c v) [s^2/rad^2]
+  double w_turn{ 0.0 };
+  double turn_rate_static{ 0.2 };  ///< omega_0 [rad/s]
+  double turn_per_speed{ 1.5 };    ///< c [rad/m]
 };
 
 /// Everything one solve needs. Sizes: refs, v_max_*, halfplanes have `horizon` entries (stage k at k-1

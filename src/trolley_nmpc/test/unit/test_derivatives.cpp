@@ -38,6 +38,10 @@ NmpcProblem randomProblem(std::mt19937& rng, int horizon, bool workspace)
   // Soft limit inside the random points' bearing range (+-0.5 rad): stages on both sides of it.
   p.weights.w_bearing = 800.0 + 100.0 * u(rng);
   p.weights.bearing_soft_limit = 0.25;
+  // Turning-in-place term active on part of the random inputs (|omega| <= 0.5, v in +-0.5).
+  p.weights.w_turn = 50.0;
+  p.weights.turn_rate_static = 0.1;
+  p.weights.turn_per_speed = 0.8;
   p.refs.resize(horizon);
   for (auto& r : p.refs)
     r = { 0.8 + u(rng), u(rng), -0.8 + u(rng), u(rng) };
