@@ -20,8 +20,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/tracking.test)
   add_rostest(test/populated_hall.test)
   # Not in the default set (catkin_make --source . -DTROLLEY_EXTRA_E2E=ON run_tests): the narrow space
-  # passed 5 of 5 runs at 3x with the final settings (the turning-in-place cost), 1 of 5 failed before it,
-  # and at 5x requested one of two runs still detached; the airport passed 3 of 3 with earlier settings.
+  # passed 5 of 6 runs at 3x with the final settings (the turning-in-place cost), 4 of 5 before it,
+  # and at 5x requested 2 of 2 runs detached (one during a build); the airport passed 3 of 3 earlier.
   # Too few clean runs yet for a test that gates CI (see src/trolley_nmpc/README.md).
   option(TROLLEY_EXTRA_E2E "also run the narrow-space and airport transports end to end" OFF)
   if(TROLLEY_EXTRA_E2E)
