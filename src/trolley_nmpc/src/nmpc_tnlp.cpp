@@ -112,18 +112,26 @@ PairHessian pairHessian(const NmpcProblem& p, const double* xk, double obj_facto
 }
 }  // namespace
 
-double followerBearing(const double* x6)
+namespace
+{
+/// Bearing of a robot with heading x6[theta_index] to the stack axis (follower -> leader), as atan2 of
+/// the axis rotated into the robot frame: theta - atan2(dy, dx), smooth for |bearing| < pi [rad].
+double bearing(const double* x6, int theta_index)
 {
   const double dx = x6[0] - x6[3], dy = x6[1] - x6[4];
-  const double c = std::cos(x6[5]), s = std::sin(x6[5]);
+  const double c = std::cos(x6[theta_index]), s = std::sin(x6[theta_index]);
   return std::atan2(s * dx - c * dy, c * dx + s * dy);
+}
+}  // namespace
+
+double followerBearing(const double* x6)
+{
+  return bearing(x6, 5);
 }
 
 double leaderBearing(const double* x6)
 {
-  const double dx = x6[0] - x6[3], dy = x6[1] - x6[4];
-  const double c = std::cos(x6[2]), s = std::sin(x6[2]);
-  return std::atan2(s * dx - c * dy, c * dx + s * dy);
+  return bearing(x6, 2);
 }
 
 bool NmpcProblem::consistent() const

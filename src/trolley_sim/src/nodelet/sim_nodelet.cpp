@@ -319,11 +319,12 @@ private:
   /// exceed what the controller's wall-clock budget allows. Engaged from the first cycle seen; when the
   /// controller stays silent for lockstep_timeout, the simulation runs free (warning, at most real
   /// time) until it reports.
-  void waitForController(double t)
+  /// Returns whether lock-step is engaged (after the wait).
+  bool waitForController(double t)
   {
     std::unique_lock<std::mutex> lock(lockstep_mutex_);
     if (lockstep_until_ < 0.0 || t < lockstep_until_ - 1e-9)
-      return;
+      return lockstep_until_ >= 0.0;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(lockstep_timeout_);
     while (t >= lockstep_until_ - 1e-9 && !stop_ && ros::ok())
       if (lockstep_cv_.wait_until(lock, deadline) == std::cv_status::timeout)
@@ -332,14 +333,9 @@ private:
                      "running free until it reports",
                      lockstep_topic_.c_str(), lockstep_timeout_, t);
         lockstep_until_ = -1.0;
-        return;
+        return false;
       }
-  }
-
-  bool lockstepEngaged()
-  {
-    std::lock_guard<std::mutex> lock(lockstep_mutex_);
-    return lockstep_until_ >= 0.0;
+    return true;
   }
 
   void onCmdVel(std::size_t i, const geometry_msgs::Twist& m)
@@ -417,8 +413,7 @@ private:
     double t = 0.0;
     while (!stop_ && ros::ok())
     {
-      if (lockstep_)
-        waitForController(t);
+      const bool engaged = lockstep_ && waitForController(t);
       std::vector<Event> events;
       uint64_t step;
       {
@@ -478,7 +473,7 @@ private:
       }
       // Lock-step not engaged (the controller is not up yet, or silent): at most real time, so that
       // nodes starting up (nodelet loading, service calls with timeouts) are not outrun.
-      const double rtf = lockstep_ && !lockstepEngaged() ? (rtf_ > 0.0 ? std::min(rtf_, 1.0) : 1.0) : rtf_;
+      const double rtf = lockstep_ && !engaged ? (rtf_ > 0.0 ? std::min(rtf_, 1.0) : 1.0) : rtf_;
       if (rtf != pace_rtf_)
       {
         pace_rtf_ = rtf;
