@@ -26,6 +26,7 @@ add_library(${PROJECT_NAME}_core
   src/collision_checker.cpp
   src/assembly_state_space.cpp
   src/hybrid_astar.cpp
+  src/curvature_blend.cpp
   src/path_validator.cpp
   src/planner_core.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${TROLLEY_COMMON_CORE_INCLUDE})
@@ -59,6 +60,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_state_space ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_collision test/unit/test_collision.cpp)
   target_link_libraries(test_collision ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_curvature_blend test/unit/test_curvature_blend.cpp)
+  target_link_libraries(test_curvature_blend ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_hybrid_astar test/unit/test_hybrid_astar.cpp)
   target_link_libraries(test_hybrid_astar ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_maps_validator test/unit/test_maps_validator.cpp)

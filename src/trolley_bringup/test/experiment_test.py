@@ -62,7 +62,8 @@ class ExperimentTest(unittest.TestCase):
     def test_nmpc_solve_time(self):
         limit = float(self.param("max_nmpc_p99_ms") or 1000.0 / 30.0)
         self.assertIn("nmpc_solve_ms_p99", self.m, "no /trolley/nmpc/status received")
-        self.assertLess(self.m["nmpc_solve_ms_p99"], limit)
+        self.assertLess(self.m["nmpc_solve_ms_p99"], limit, "NMPC solve median %s ms, fallbacks %s, events %s"
+                        % (self.m.get("nmpc_solve_ms_median"), self.m.get("nmpc_fallbacks"), self.m.get("events")))
 
     def test_tracking_error(self):
         mean, mx = self.param("max_track_err_mean_cm"), self.param("max_track_err_max_cm")

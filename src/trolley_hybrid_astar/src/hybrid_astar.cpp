@@ -11,6 +11,8 @@
 #include <ompl/geometric/PathGeometric.h>
 
 #include "trolley_common/assembly.h"
+#include "trolley_hybrid_astar/curvature_blend.h"
+#include "trolley_hybrid_astar/path_validator.h"
 
 namespace trolley_hybrid_astar
 {
@@ -20,6 +22,10 @@ using Clock = std::chrono::steady_clock;
 
 namespace
 {
+/// Allowance on the steer limit for steers recovered from 0.25 m chords of a blended path (the
+/// smoothing overshoots a curvature step by a few per cent; the validator allows the same) [rad].
+constexpr double kSteerTolerance = 0.035;
+
 double msSince(Clock::time_point t0)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -618,16 +624,36 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
   dense.insert(dense.end(), tail.begin(), tail.end());
 
   std::vector<Pose2> out;
+  std::vector<Pose2> fine = dense;  // the densely sampled curve behind `out`
   if (params_.smooth && dense.size() > 2)
   {
-    out = resample(smooth(dense));
+    std::vector<Pose2> shortcut = smooth(dense);
+    out = resample(shortcut);
     stats_.smoothed = verifyLinear(out);
+    if (stats_.smoothed)
+      fine = std::move(shortcut);
   }
   if (!stats_.smoothed)
   {
     out = resample(dense);
     if (!verifyLinear(out))
       out = dense;  // every dense sample passed the checker during the search
+  }
+  if (params_.curvature_blend > 0.0 && out.size() > 2)
+  {
+    // Curvature steps -> ramps; a blended path that collides or needs more steer than the limit
+    // is replaced by a narrower window's (3/4, 1/2, 1/4), then by none (the path above stays).
+    for (double f : { 1.0, 0.75, 0.5, 0.25 })
+    {
+      const double w = f * params_.curvature_blend;
+      std::vector<Pose2> blended = resample(blendCurvature(fine, w));
+      if (steersWithinLimit(blended) && verifyLinear(blended))
+      {
+        out = std::move(blended);
+        stats_.blend_window = w;
+        break;
+      }
+    }
   }
   stats_.postprocess_ms = msSince(t1);
 
@@ -742,6 +768,19 @@ bool HybridAStar::verifyLinear(const std::vector<Pose2>& path) const
   }
   si_->freeState(s);
   return ok;
+}
+
+bool HybridAStar::steersWithinLimit(const std::vector<Pose2>& path) const
+{
+  const AssemblyKinematics& kin = space_->kinematics();
+  for (std::size_t k = 1; k < path.size(); ++k)
+  {
+    double pl = 0.0, pf = 0.0;
+    if (!recoverSteers(path[k - 1], path[k], kin.stackLength(), params_.allow_reverse, pl, pf) ||
+        std::max(std::fabs(pl), std::fabs(pf)) > kin.maxSteer() + kSteerTolerance)
+      return false;
+  }
+  return true;
 }
 
 void HybridAStar::getPlannerData(ob::PlannerData& data) const

@@ -86,6 +86,8 @@ void applyOverride(PlannerParams& p, const std::string& name, double v)
     p.max_steer = v * M_PI / 180.0;
   else if (name == "smooth")
     p.smooth = v != 0.0;
+  else if (name == "curvature_blend")
+    p.curvature_blend = v;
   else
     throw std::invalid_argument("planner_bench: unknown --param " + name);
 }

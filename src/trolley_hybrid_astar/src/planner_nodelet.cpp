@@ -76,6 +76,7 @@ PlannerParams loadPlannerParams(const ros::NodeHandle& pnh)
   pnh.param("smooth", p.smooth, p.smooth);
   pnh.param("smoothing_radius_factor", p.smoothing_radius_factor, p.smoothing_radius_factor);
   pnh.param("smoothing_max_length", p.smoothing_max_length, p.smoothing_max_length);
+  pnh.param("curvature_blend", p.curvature_blend, p.curvature_blend);
   pnh.param("max_expansions", p.max_expansions, p.max_expansions);
   pnh.param("time_budget", p.time_budget, p.time_budget);
   pnh.param("occupied_threshold", p.occupied_threshold, p.occupied_threshold);

@@ -106,6 +106,7 @@ struct SearchStats
   int analytic_attempts{ 0 };
   bool analytic_success{ false };
   bool smoothed{ false };
+  double blend_window{ 0.0 };  ///< window of the curvature blending applied [m]; 0: none
   double search_ms{ 0.0 };
   double postprocess_ms{ 0.0 };
   std::vector<Pose2> raw_path;  ///< densely sampled search result before smoothing
@@ -162,6 +163,8 @@ private:
   std::vector<Pose2> smooth(const std::vector<Pose2>& dense) const;
   std::vector<Pose2> resample(const std::vector<Pose2>& dense) const;
   bool verifyLinear(const std::vector<Pose2>& path) const;
+  /// Every motion between consecutive waypoints within the steer limit (recovered steers).
+  bool steersWithinLimit(const std::vector<Pose2>& path) const;
   void buildPrimitives();
 
   std::shared_ptr<const GridCollisionChecker> env_;

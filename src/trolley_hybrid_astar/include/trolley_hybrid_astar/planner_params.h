@@ -31,6 +31,8 @@ struct PlannerParams
   bool smooth{ true };                   ///< shortcut the path with curvature-feasible curves
   double smoothing_radius_factor{ 1.5 }; ///< preferred turning radius of shortcuts / minimum [-]
   double smoothing_max_length{ 15.0 };   ///< longest shortcut tried [m]
+  double curvature_blend{ 0.0 };         ///< window of the curvature blending (curvature_blend.h) [m];
+                                         ///< narrower ones (3/4, 1/2, 1/4) are tried when it collides; 0: off
   int max_expansions{ 400000 };          ///< hard cap on node expansions [-]
   double time_budget{ 2.0 };             ///< planning time budget [s]
   int occupied_threshold{ 65 };          ///< occupancy value counted as obstacle [0..100]
@@ -75,6 +77,7 @@ struct PlannerParams
       throw std::invalid_argument("planner parameter 'smoothing_radius_factor' must be >= 1, got " +
                                   std::to_string(smoothing_radius_factor));
     nonneg(smoothing_max_length, "smoothing_max_length");
+    nonneg(curvature_blend, "curvature_blend");
     if (max_expansions < 1)
       throw std::invalid_argument("planner parameter 'max_expansions' must be >= 1");
     positive(time_budget, "time_budget");

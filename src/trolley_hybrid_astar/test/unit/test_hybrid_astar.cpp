@@ -9,6 +9,7 @@
 #include <ompl/geometric/PathGeometric.h>
 
 #include "test_maps.h"
+#include "trolley_hybrid_astar/curvature_blend.h"
 #include "trolley_hybrid_astar/path_validator.h"
 #include "trolley_hybrid_astar/planner_core.h"
 
@@ -83,6 +84,31 @@ TEST(PlannerCore, SerpentineForBothStackSizes)
     expectValidPath(g, a, p, r, s, goal);
     EXPECT_GT(r.length_m, 16.0);
   }
+}
+
+TEST(PlannerCore, CurvatureBlendingRampsTheSerpentine)
+{
+  // The serpentine's S-bends: without blending the curvature steps between two waypoints; with
+  // it the path is still valid (validator: footprint, clearance, steer limit) and the steepest
+  // curvature change is several times smaller.
+  const trolley::Grid g = test_maps::serpentine();
+  const auto a = assembly(5);
+  const Pose2 s{ 3.0, 2.0, 0.0 }, goal{ 18.5, 7.0, 0.0 };
+  PlannerParams p;
+  PlannerCore plain(a, p);
+  plain.setMap(g);
+  const PlanResult r0 = plain.plan(s, goal);
+  ASSERT_EQ(r0.code, PlanCode::SUCCEEDED) << r0.message;
+  EXPECT_EQ(plain.planner()->lastStats().blend_window, 0.0);
+  p.curvature_blend = 1.0;
+  PlannerCore blended(a, p);
+  blended.setMap(g);
+  const PlanResult r1 = blended.plan(s, goal);
+  expectValidPath(g, a, p, r1, s, goal);
+  EXPECT_GT(blended.planner()->lastStats().blend_window, 0.0) << r1.message;
+  const double rate0 = maxCurvatureRate(r0.path), rate1 = maxCurvatureRate(r1.path);
+  EXPECT_LT(rate1, 0.5 * rate0) << "d kappa / d s: " << rate0 << " -> " << rate1 << " 1/m^2";
+  EXPECT_NEAR(r1.length_m, r0.length_m, 0.05 * r0.length_m);
 }
 
 TEST(PlannerCore, CrabMotionAllowsSidewaysShift)

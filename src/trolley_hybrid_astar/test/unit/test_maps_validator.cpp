@@ -45,6 +45,7 @@ TEST(MapsValidator, EveryCasePlansAValidPath)
     a.trolley_count = c.trolleys;
     PlannerParams p;
     p.time_budget = 5.0;
+    p.curvature_blend = 1.0;  // as deployed (config/planner.yaml)
     PlannerCore core(a, p);
     core.setMap(grid);
     const PlanResult r = core.plan(c.start, c.goal);
@@ -55,7 +56,8 @@ TEST(MapsValidator, EveryCasePlansAValidPath)
     const ValidationReport v = validatePath(grid, a, r.path, o);
     EXPECT_TRUE(v.valid) << v.reason;
     EXPECT_LE(v.max_steer_rad, p.max_steer + o.steer_tolerance);
-    std::printf("%s: %.1f m, %d expansions, %.1f ms, clearance %.3f m, max steer %.1f deg\n", c.name.c_str(),
-                r.length_m, r.expansions, r.plan_ms, v.min_clearance_m, v.max_steer_rad * 180.0 / M_PI);
+    std::printf("%s: %.1f m, %d expansions, %.1f ms, clearance %.3f m, max steer %.1f deg, %s\n", c.name.c_str(),
+                r.length_m, r.expansions, r.plan_ms, v.min_clearance_m, v.max_steer_rad * 180.0 / M_PI,
+                r.message.c_str());
   }
 }
