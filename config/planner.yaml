@@ -28,10 +28,11 @@ waypoint_spacing: 0.25       # spacing of the /trolley/global_path poses [m]
 smooth: true                 # shortcut the path with curvature-feasible, collision-checked curves
 smoothing_radius_factor: 1.5 # preferred turning radius of the shortcuts / minimum turning radius
 smoothing_max_length: 15.0   # longest shortcut tried [m]
-curvature_blend: 1.0         # not in the paper: poses averaged over this window of arc length, so the curvature
+curvature_blend: 0.0         # not in the paper: poses averaged over this window of arc length, so the curvature
                              # ramps instead of stepping where arcs meet (an S-bend's full-left/full-right flip asks
                              # both robots to turn in place under the stack); collision- and steer-checked, 3/4, 1/2,
-                             # 1/4 of it tried next, else the path stays unblended [m]; 0: off
+                             # 1/4 of it tried next, else the path stays unblended [m]; 0: off. Off: with 1.0 the
+                             # narrow space passed 6 of 10 end-to-end runs at 2-3x (5 of 6 without), populated hall 3 of 3
 
 # --- budget ---
 max_expansions: 400000       # node expansions before giving up (result TIMEOUT)

@@ -45,7 +45,7 @@ TEST(MapsValidator, EveryCasePlansAValidPath)
     a.trolley_count = c.trolleys;
     PlannerParams p;
     p.time_budget = 5.0;
-    p.curvature_blend = 1.0;  // as deployed (config/planner.yaml)
+    p.curvature_blend = 1.0;  // the blended paths are valid on every map too (off in config/planner.yaml)
     PlannerCore core(a, p);
     core.setMap(grid);
     const PlanResult r = core.plan(c.start, c.goal);
