@@ -124,6 +124,7 @@ NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
   pnh.param("max_iter", p.max_iter, p.max_iter);
   pnh.param("real_time_iterations", p.real_time_iterations, p.real_time_iterations);
   pnh.param("real_time_max_violation", p.real_time_max_violation, p.real_time_max_violation);
+  pnh.param("real_time_recovery", p.real_time_recovery, p.real_time_recovery);
   pnh.param("max_cpu_time", p.max_cpu_time, p.max_cpu_time);
   pnh.param("cold_start_time", p.cold_start_time, p.cold_start_time);
   pnh.param("mu_strategy", p.mu_strategy, p.mu_strategy);

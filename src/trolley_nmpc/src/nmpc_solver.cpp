@@ -95,6 +95,7 @@ void NmpcSolver::configure(const NmpcParams& params)
   max_iter_ = params.max_iter;
   rti_iterations_ = params.real_time_iterations;
   rti_max_violation_ = params.real_time_max_violation;
+  rti_recovery_ = params.real_time_recovery;
   // Ipopt 3.11 does not reset its max_cpu_time clock in ReOptimizeTNLP (every later solve would stop
   // at iteration 0), so the time bound is enforced by the TNLP's intermediate_callback instead.
   app_->Options()->SetNumericValue("max_cpu_time", 1e6);
@@ -315,14 +316,55 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
     result.status_text = "time budget exceeded (" + result.status_text + ")";
   if (Ipopt::IsValid(app_->Statistics()))
     result.iterations = app_->Statistics()->IterationCount();
-  const TnlpSolution& sol = tnlp_->solution();
   bool converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
-  if (rti && status == Ipopt::Maximum_Iterations_Exceeded && sol.available)
+  bool truncated = false;  // a real-time iterate was not applied
+  if (rti && status == Ipopt::Maximum_Iterations_Exceeded && tnlp_->solution().available)
   {
+    truncated = true;
     // A truncated iterate is used when it satisfies every constraint to rti_max_violation.
-    converged = constraintViolation(sol.x) <= rti_max_violation_;
-    result.status_text = converged ? "Real_Time_Iterate" : result.status_text + " (iterate infeasible)";
-    if (!converged && std::all_of(sol.x.begin(), sol.x.end(), [](double v) { return std::isfinite(v); }))
+    const TnlpSolution& it = tnlp_->solution();
+    const bool finite = std::all_of(it.x.begin(), it.x.end(), [](double v) { return std::isfinite(v); });
+    converged = constraintViolation(it.x) <= rti_max_violation_;
+    const double left_s = time_budget_ - 1e-3 * result.solve_ms;
+    if (!converged && finite && rti_recovery_ && left_s > 0.0)
+    {
+      // Recovery: iterate on from the iterate (inputs kept, states rolled out from x_0) to
+      // convergence, within what is left of this cycle's budget.
+      previous_ = it;
+      have_previous_ = true;
+      pending_shift_ = 0.0;
+      warmStart(problem_, 0.0);
+      app_->Options()->SetIntegerValue("max_iter", max_iter_);
+      tnlp_->clearSolution();
+      tnlp_->startClock(left_s);
+      const auto r0 = std::chrono::steady_clock::now();
+      status = app_->ReOptimizeTNLP(tnlp_);
+      const auto r1 = std::chrono::steady_clock::now();
+      result.solve_ms += std::chrono::duration<double, std::milli>(r1 - r0).count();
+      result.cpu_ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+      if (Ipopt::IsValid(app_->Statistics()))
+        result.iterations += app_->Statistics()->IterationCount();
+      result.status = static_cast<int>(status);
+      converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+      result.status_text = std::string("real-time iterate infeasible, recovered: ") +
+                           (tnlp_->timedOut() ? "time budget exceeded (" + statusText(result.status) + ")"
+                                              : statusText(result.status));
+      if (!converged && tnlp_->solution().available)
+      {
+        // Not converged either: the recovered iterate is applied if feasible, else kept as the
+        // next start (below).
+        const TnlpSolution& r = tnlp_->solution();
+        converged = std::all_of(r.x.begin(), r.x.end(), [](double v) { return std::isfinite(v); }) &&
+                    constraintViolation(r.x) <= rti_max_violation_;
+      }
+    }
+    else
+      result.status_text = converged ? "Real_Time_Iterate" : result.status_text + " (iterate infeasible)";
+  }
+  const TnlpSolution& sol = tnlp_->solution();
+  if (truncated && !converged && sol.available)
+  {
+    if (std::all_of(sol.x.begin(), sol.x.end(), [](double v) { return std::isfinite(v); }))
     {
       // Not applied, but the next cycle continues the iterations from it (as real-time iteration
       // schemes do) instead of restarting from the older solution, which would not get closer.

@@ -101,6 +101,10 @@ struct NmpcParams
   /// Cold starts always run to tol [-]
   int real_time_iterations{ 0 };
   double real_time_max_violation{ 1.0e-3 };  ///< [m, rad, m/s, rad/s]
+  /// Real-time iterations only: when the truncated iterate violates a constraint by more than
+  /// real_time_max_violation, the same cycle goes on iterating from it (states rolled out from x_0,
+  /// up to max_iter, within what is left of max_cpu_time) instead of applying the previous plan [-]
+  bool real_time_recovery{ false };
   double max_cpu_time{ 0.025 };   ///< wall-clock budget of a warm-started solve [s]
   double cold_start_time{ 0.1 };  ///< budget of a cold-started solve (first one, after a stop) [s]
   /// Ipopt mu_strategy of every solve, "monotone" or "adaptive" (Ipopt 3.11 fixes it at the first solve

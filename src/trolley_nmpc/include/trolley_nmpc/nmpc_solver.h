@@ -83,6 +83,7 @@ private:
   int max_iter_{ 50 };
   int rti_iterations_{ 0 };
   double rti_max_violation_{ 1e-3 };
+  bool rti_recovery_{ false };
 };
 
 /// Forward-Euler unicycle step of both robots (eq. 1): x + G(x) u dt.

@@ -73,6 +73,27 @@ TEST(ClosedLoop, RealTimeIterationsAlsoMeetTheTargets)
     ASSERT_LE(std::abs(e), kMaxStretch);
 }
 
+TEST(ClosedLoop, RealTimeRecoveryReplacesThePreviousPlan)
+{
+  // A strict acceptance (1e-7) rejects most one-iteration iterates: without recovery those cycles
+  // fail and apply the previous plan; with it the same cycle iterates on and none fails.
+  ClosedLoopConfig cfg = trackingConfig();
+  cfg.params.real_time_iterations = 1;
+  cfg.params.real_time_max_violation = 1e-7;
+  cfg.max_time = 8.0;
+  const State start = assemblyAt(cfg.path.front(), cfg.assembly.stackLength());
+  const ClosedLoopResult off = runClosedLoop(cfg, start);
+  EXPECT_GT(off.failures, 10);
+  cfg.params.real_time_recovery = true;
+  const ClosedLoopResult on = runClosedLoop(cfg, start);
+  EXPECT_EQ(on.failures, 0);
+  EXPECT_EQ(on.bound_violations, 0) << on.first_violation;
+  // Recovered cycles take more than one iteration.
+  EXPECT_GT(*std::max_element(on.iterations.begin(), on.iterations.end()), 1);
+  ASSERT_FALSE(on.tracking_error.empty());
+  EXPECT_LE(mean(on.tracking_error), kMeanTrackingError);
+}
+
 TEST(ClosedLoop, SpeedScaleAndHoldFromTheBehavior)
 {
   ClosedLoopConfig cfg = trackingConfig();
