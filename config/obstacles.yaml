@@ -10,7 +10,8 @@ pair_tolerance: 0.02        # a leader cloud is processed at once with a followe
 follower_max_age: 0.15      # a waiting leader cloud takes a follower cloud up to this far apart in time [s]
 primary_timeout: 0.5        # no leader cloud for this long: follower clouds are processed alone [s]
 state_timeout: 0.3          # /trolley/state must be this close to the cloud's stamp (else skip) [s]
-tf_tolerance: 0.1           # accept the latest tf map->lidar when this close to the cloud's stamp [s]
+tf_wait: 0.05               # wait this long (ROS time) for tf map->lidar at the cloud's stamp [s]
+tf_tolerance: 0.1           # then accept the latest tf map->lidar when this close to the cloud's stamp [s]
 
 # 1. point filters (map frame; the floor is z = 0)
 min_range: 0.4              # drop returns closer to the sensor (marker, mount) [m]
@@ -18,6 +19,9 @@ max_range: 12.0             # drop returns farther away [m]
 ground_z_max: 0.15          # points below this height are ground [m]
 max_z: 2.3                  # points above are ignored (ceiling, signs) [m]
 map_tolerance: 0.2          # points within this distance of an occupied map cell are background [m]
+map_tolerance_per_m: 0.035  # ... plus this per metre of the point's range [m/m]: the localisation's heading error
+                            # (sim: 1 deg sigma) moves a wall at 5 m by ~0.1-0.25 m; with 0 those wall points made
+                            # 2-5 phantom obstacles (and stops) per narrow-space run. 0.035: 2 deg, 0.62 m at 12 m
 unknown_is_background: true # unknown cells and points outside the map count as background
 assembly_margin: 0.15       # robot and stack boxes grown by this (localisation error, e_p) [m]
 

@@ -1,13 +1,15 @@
 #include "trolley_obstacle_detect/background.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace trolley_obstacle_detect
 {
 
 void StaticBackground::build(const trolley::Grid& grid, double tolerance, int occupied_threshold,
-                             bool unknown_is_background)
+                             bool unknown_is_background, double max_tolerance)
 {
   if (grid.empty() || static_cast<std::size_t>(grid.width) * grid.height != grid.data.size())
     throw std::invalid_argument("static map is empty or its data size does not match width x height");
@@ -22,16 +24,28 @@ void StaticBackground::build(const trolley::Grid& grid, double tolerance, int oc
   sin_ = std::sin(grid.origin_yaw);
   rotated_ = grid.origin_yaw != 0.0;
   outside_is_background_ = unknown_is_background;
+  tolerance_ = std::max(0.0, tolerance);
+  max_tolerance_ = std::max(tolerance_, std::isfinite(max_tolerance) ? max_tolerance : 0.0);
+  half_cell_ = 0.5 * grid.resolution;
 
-  // Disk of cell offsets within the tolerance (cell centres), then dilate every blocked cell.
-  const int r = static_cast<int>(std::ceil(std::max(0.0, tolerance) / grid.resolution));
-  std::vector<std::pair<int, int>> disk;
+  // Disk of cell offsets within the largest tolerance (cell centres), with their distances; every
+  // blocked cell with a free neighbour stamps it (minimum distance).
+  const double reach = max_tolerance_ + half_cell_;
+  const int r = static_cast<int>(std::ceil(max_tolerance_ / grid.resolution));
+  struct Offset
+  {
+    int dx, dy;
+    float d;
+  };
+  std::vector<Offset> disk;
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx)
-      if ((dx * dx + dy * dy) * grid.resolution * grid.resolution <= (tolerance + 0.5 * grid.resolution) *
-                                                                        (tolerance + 0.5 * grid.resolution))
-        disk.emplace_back(dx, dy);
-  mask_.assign(grid.data.size(), 0);
+    {
+      const double d = std::hypot(dx, dy) * grid.resolution;
+      if (d <= reach)
+        disk.push_back({ dx, dy, static_cast<float>(d) });
+    }
+  dist_.assign(grid.data.size(), std::numeric_limits<float>::infinity());
   for (int cy = 0; cy < height_; ++cy)
     for (int cx = 0; cx < width_; ++cx)
     {
@@ -47,26 +61,29 @@ void StaticBackground::build(const trolley::Grid& grid, double tolerance, int oc
         const int8_t nv = grid.at(nx, ny);
         boundary = !(nv < 0 ? unknown_is_background : nv >= occupied_threshold);
       }
-      mask_[static_cast<std::size_t>(cy) * width_ + cx] = 1;
+      dist_[static_cast<std::size_t>(cy) * width_ + cx] = 0.0f;
       if (!boundary)
         continue;
-      for (const auto& [dx, dy] : disk)
+      for (const Offset& o : disk)
       {
-        const int nx = cx + dx, ny = cy + dy;
+        const int nx = cx + o.dx, ny = cy + o.dy;
         if (nx >= 0 && ny >= 0 && nx < width_ && ny < height_)
-          mask_[static_cast<std::size_t>(ny) * width_ + nx] = 1;
+        {
+          float& d = dist_[static_cast<std::size_t>(ny) * width_ + nx];
+          d = std::min(d, o.d);
+        }
       }
     }
 }
 
 double StaticBackground::coverage() const
 {
-  if (mask_.empty())
+  if (dist_.empty())
     return 0.0;
   std::size_t n = 0;
-  for (std::uint8_t m : mask_)
-    n += m;
-  return static_cast<double>(n) / mask_.size();
+  for (float d : dist_)
+    n += d <= tolerance_ + half_cell_ ? 1 : 0;
+  return static_cast<double>(n) / dist_.size();
 }
 
 void AssemblyFootprint::set(const trolley::AssemblyParams& assembly, double margin)

@@ -32,6 +32,7 @@ void DetectorParams::validate() const
   if (!std::isfinite(max_z) || max_z <= ground_z_max)
     fail("max_z", "must exceed ground_z_max", max_z);
   nonneg(map_tolerance, "map_tolerance");
+  nonneg(map_tolerance_per_m, "map_tolerance_per_m");
   nonneg(assembly_margin, "assembly_margin");
   positive(cell_size, "cell_size");
   if (min_cell_points < 1)
@@ -58,11 +59,13 @@ void Detector::setParams(const DetectorParams& params)
 {
   params.validate();
   const bool rebuild = have_map_grid_ && (params.map_tolerance != params_.map_tolerance ||
+                                          params.map_tolerance_per_m != params_.map_tolerance_per_m ||
+                                          params.max_range != params_.max_range ||
                                           params.unknown_is_background != params_.unknown_is_background);
   params_ = params;
   sizeWindow();
   if (rebuild)
-    background_.build(map_, params_.map_tolerance, 65, params_.unknown_is_background);
+    background_.build(map_, params_.map_tolerance, 65, params_.unknown_is_background, maxMapTolerance());
   footprint_.set(assembly_, params_.assembly_margin);
 }
 
@@ -74,7 +77,7 @@ void Detector::setTrackerParams(const TrackerParams& params)
 void Detector::setMap(const trolley::Grid& grid)
 {
   StaticBackground bg;
-  bg.build(grid, params_.map_tolerance, 65, params_.unknown_is_background);  // throws on a bad grid
+  bg.build(grid, params_.map_tolerance, 65, params_.unknown_is_background, maxMapTolerance());  // throws on a bad grid
   background_ = std::move(bg);
   map_ = grid;
   have_map_grid_ = true;
@@ -154,7 +157,7 @@ void Detector::addCloud(const pcl::PointCloud<pcl::PointXYZI>& cloud, const Eige
       ++stats_.assembly;
       continue;
     }
-    if (background_.explained(x, y))
+    if (background_.explained(x, y, p.map_tolerance + p.map_tolerance_per_m * std::sqrt(r2)))
     {
       ++stats_.map;
       continue;

@@ -53,6 +53,7 @@ private:
     primary_timeout_ = pnh.param("primary_timeout", 0.5);
     state_timeout_ = pnh.param("state_timeout", 0.3);
     tf_tolerance_ = pnh.param("tf_tolerance", 0.1);
+    tf_wait_ = pnh.param("tf_wait", 0.05);
     pair_tolerance_ = pnh.param("pair_tolerance", 0.02);
     use_follower_ = pnh.param("use_follower", true);
 
@@ -84,6 +85,7 @@ private:
     pnh.param("ground_z_max", p.ground_z_max, p.ground_z_max);
     pnh.param("max_z", p.max_z, p.max_z);
     pnh.param("map_tolerance", p.map_tolerance, p.map_tolerance);
+    pnh.param("map_tolerance_per_m", p.map_tolerance_per_m, p.map_tolerance_per_m);
     pnh.param("unknown_is_background", p.unknown_is_background, p.unknown_is_background);
     pnh.param("assembly_margin", p.assembly_margin, p.assembly_margin);
     pnh.param("cell_size", p.cell_size, p.cell_size);
@@ -201,13 +203,17 @@ private:
 
   // ---- one frame ---------------------------------------------------------------------------------
 
-  /// map_T_sensor at the cloud's stamp (or the latest transform when within tf_tolerance).
+  /// map_T_sensor at the cloud's stamp (waiting up to tf_wait for it), else the latest transform
+  /// when within tf_tolerance.
   bool sensorPose(const sensor_msgs::PointCloud2& cloud, Eigen::Isometry3d& T)
   {
     try
     {
       geometry_msgs::TransformStamped tf;
-      if (tf_buffer_->canTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp))
+      // The pose at the scan time: the odometry behind it comes over CAN a few ms after the scan,
+      // so wait for it (tf_wait) before taking an older one, which during a turn in place puts the
+      // walls 0.2-0.3 m off the map and makes phantom obstacles.
+      if (tf_buffer_->canTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp, ros::Duration(tf_wait_)))
         tf = tf_buffer_->lookupTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp);
       else
       {
@@ -347,7 +353,7 @@ private:
   bool config_ok_{ false };
   std::string config_error_, map_error_;
   std::string map_frame_;
-  double follower_max_age_{ 0.15 }, primary_timeout_{ 0.5 }, state_timeout_{ 0.3 }, tf_tolerance_{ 0.1 };
+  double follower_max_age_{ 0.15 }, primary_timeout_{ 0.5 }, state_timeout_{ 0.3 }, tf_tolerance_{ 0.1 }, tf_wait_{ 0.05 };
   double pair_tolerance_{ 0.02 };
   bool use_follower_{ true };
   trolley_msgs::AssemblyState state_;

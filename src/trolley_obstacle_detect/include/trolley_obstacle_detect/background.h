@@ -16,19 +16,25 @@ namespace trolley_obstacle_detect
 {
 
 /// Occupied map cells dilated by a tolerance: a point within `tolerance` of an occupied cell is
-/// background. Built once per map.
+/// background. Built once per map; keeps the distance to the nearest occupied cell up to
+/// `max_tolerance`, so that the tolerance may grow per point (with its range).
 class StaticBackground
 {
 public:
   /// @param occupied_threshold  cells >= this are occupied (map_server: 65) [-]
-  /// @param tolerance           dilation radius [m]
+  /// @param tolerance           dilation radius of explained(x, y) [m]
   /// @param unknown_is_background  unknown cells (-1) and points outside the map count as background
-  void build(const trolley::Grid& grid, double tolerance, int occupied_threshold = 65, bool unknown_is_background = true);
+  /// @param max_tolerance       largest tolerance explained(x, y, tolerance) honours (>= tolerance) [m]
+  void build(const trolley::Grid& grid, double tolerance, int occupied_threshold = 65, bool unknown_is_background = true,
+             double max_tolerance = 0.0);
 
-  bool ready() const { return !mask_.empty(); }
+  bool ready() const { return !dist_.empty(); }
 
-  /// True if (x, y) [m, map frame] is explained by the map.
-  bool explained(double x, double y) const
+  /// True if (x, y) [m, map frame] is explained by the map (within the build tolerance).
+  bool explained(double x, double y) const { return explained(x, y, tolerance_); }
+
+  /// True if (x, y) lies within `tolerance` [m] (capped at the build's max_tolerance) of an occupied cell.
+  bool explained(double x, double y, double tolerance) const
   {
     double dx = x - origin_x_, dy = y - origin_y_;
     if (rotated_)
@@ -40,14 +46,17 @@ public:
     const double fx = dx * inv_res_, fy = dy * inv_res_;
     if (!(fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_))  // also false for NaN
       return outside_is_background_;
-    return mask_[static_cast<std::size_t>(static_cast<int>(fy)) * width_ + static_cast<int>(fx)] != 0;
+    // Cell-centre distance; a cell counts when its centre is within tolerance + half a cell.
+    return dist_[static_cast<std::size_t>(static_cast<int>(fy)) * width_ + static_cast<int>(fx)] <=
+           std::min(tolerance, max_tolerance_) + half_cell_;
   }
 
   /// Fraction of cells marked as background (for diagnostics) [-].
   double coverage() const;
 
 private:
-  std::vector<std::uint8_t> mask_;
+  std::vector<float> dist_;  ///< centre distance to the nearest occupied cell [m], capped (beyond: +inf)
+  double tolerance_{ 0.0 }, max_tolerance_{ 0.0 }, half_cell_{ 0.0 };
   int width_{ 0 }, height_{ 0 };
   double origin_x_{ 0.0 }, origin_y_{ 0.0 }, inv_res_{ 1.0 };
   double cos_{ 1.0 }, sin_{ 0.0 };

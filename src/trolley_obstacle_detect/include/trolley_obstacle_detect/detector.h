@@ -34,6 +34,9 @@ struct DetectorParams
   double ground_z_max{ 0.15 };      ///< points below this height above the floor are ground [m]
   double max_z{ 2.3 };              ///< points above this height are ignored (ceiling, signs) [m]
   double map_tolerance{ 0.2 };      ///< points within this of an occupied map cell are background [m]
+  /// Growth of map_tolerance per metre of the point's range: a heading error of the localisation
+  /// moves a wall at range r by r * error (1 deg: 0.017 m/m) [m/m]; 0: a constant tolerance
+  double map_tolerance_per_m{ 0.0 };
   bool unknown_is_background{ true };  ///< unknown map cells / outside the map count as background
   double assembly_margin{ 0.15 };   ///< growth of the robot and stack boxes [m]
   double cell_size{ 0.1 };          ///< ground-plane bin of the foreground [m]
@@ -108,6 +111,8 @@ private:
   };
   void cluster();
   void sizeWindow();
+  /// Largest per-point map tolerance: at max_range [m].
+  double maxMapTolerance() const { return params_.map_tolerance + params_.map_tolerance_per_m * params_.max_range; }
 
   DetectorParams params_;
   StaticBackground background_;

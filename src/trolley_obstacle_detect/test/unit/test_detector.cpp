@@ -27,6 +27,7 @@ struct SceneRun
   tod::Detector detector;
   std::mt19937 rng{ 42 };
   int eligible = 0, detected = 0, false_tracks = 0, frames = 0;
+  double yaw_error = 0.0;  ///< heading error of the poses given to the detector (localisation) [rad]
 
   SceneRun()
   {
@@ -49,9 +50,12 @@ struct SceneRun
                                follower.theta, model, rng);
     syn::countHits(sl, hits);
     syn::countHits(sf, hits);
-    detector.addCloud(syn::toCloud(sl, model), syn::lidarPose(leader, assembly.leader_lidar_x, assembly.leader_lidar_z));
+    const tod::Pose2 leader_est{ leader.x, leader.y, leader.theta + yaw_error };
+    const tod::Pose2 follower_est{ follower.x, follower.y, follower.theta + yaw_error };
+    detector.addCloud(syn::toCloud(sl, model),
+                      syn::lidarPose(leader_est, assembly.leader_lidar_x, assembly.leader_lidar_z));
     detector.addCloud(syn::toCloud(sf, model),
-                      syn::lidarPose(follower, assembly.follower_lidar_x, assembly.follower_lidar_z));
+                      syn::lidarPose(follower_est, assembly.follower_lidar_x, assembly.follower_lidar_z));
     const auto tracks = detector.endFrame(t);
     if (frames >= warmup)  // the first frames confirm tracks
     {
@@ -90,6 +94,14 @@ TEST(Background, MapMaskDilatesByTheTolerance)
   EXPECT_FALSE(strict.explained(-3.0, 0.5));
   trolley::Grid bad;
   EXPECT_THROW(bg.build(bad, 0.2), std::invalid_argument);
+  // Per-point tolerances up to the build's maximum (0.6 m).
+  tod::StaticBackground wide;
+  wide.build(g, 0.2, 65, true, 0.6);
+  EXPECT_FALSE(wide.explained(1.45, 1.05));       // the default tolerance stays 0.2 m
+  EXPECT_TRUE(wide.explained(1.45, 1.05, 0.4));
+  EXPECT_FALSE(wide.explained(1.55, 1.05, 0.4));
+  EXPECT_TRUE(wide.explained(1.55, 1.05, 10.0));  // capped at 0.6 m (+ half a cell)
+  EXPECT_FALSE(wide.explained(1.85, 1.05, 10.0));
 }
 
 TEST(Background, AssemblyFootprintCoversRobotsAndStack)
@@ -145,6 +157,37 @@ TEST(Detector, NoObstacleOnMapWallsOrOnTheStack)
   EXPECT_GT(s.ground, 50000u);
 }
 
+TEST(Detector, HeadingErrorOfTheLocalisationMakesNoWallObstacle)
+{
+  // Both scans posed 3 deg off: the walls 4-6 m away land 0.2-0.3 m beside the map. A constant
+  // tolerance of 0.2 m reports them as obstacles; growing it with the range does not.
+  for (double per_m : { 0.0, 0.035 })
+  {
+    SceneRun run;
+    tod::DetectorParams p;
+    p.map_tolerance_per_m = per_m;
+    run.detector.setParams(p);
+    run.yaw_error = 3.0 * M_PI / 180.0;
+    run.setScene(syn::makeRoom(run.assembly, run.leader, run.follower, 0, 1));
+    std::size_t tracks = 0, clusters = 0;
+    for (int k = 0; k < 10; ++k)
+    {
+      tracks += run.frame(k * kDt).size();
+      clusters += run.detector.clusters().size();
+    }
+    SCOPED_TRACE(per_m);
+    if (per_m == 0.0)
+    {
+      EXPECT_GT(clusters, 0u) << "the test must provoke phantom walls without the range term";
+    }
+    else
+    {
+      EXPECT_EQ(clusters, 0u);
+      EXPECT_EQ(tracks, 0u);
+    }
+  }
+}
+
 TEST(Detector, UnmappedBoxIsReportedButNotAsPerson)
 {
   SceneRun run;
@@ -165,18 +208,25 @@ TEST(Detector, UnmappedBoxIsReportedButNotAsPerson)
 
 TEST(Detector, RecallForPeopleWithinSixMetres)
 {
-  SceneRun run;
-  run.setScene(syn::makeRoom(run.assembly, run.leader, run.follower, 5, 7));
-  for (int k = 0; k < 40; ++k)
+  for (double per_m : { 0.0, 0.035 })  // constant map tolerance, and growing with range as deployed
   {
-    run.frame(k * kDt);
-    run.scene.step(kDt);
+    SCOPED_TRACE(per_m);
+    SceneRun run;
+    tod::DetectorParams p;
+    p.map_tolerance_per_m = per_m;
+    run.detector.setParams(p);
+    run.setScene(syn::makeRoom(run.assembly, run.leader, run.follower, 5, 7));
+    for (int k = 0; k < 40; ++k)
+    {
+      run.frame(k * kDt);
+      run.scene.step(kDt);
+    }
+    ASSERT_GT(run.eligible, 100);
+    const double recall = static_cast<double>(run.detected) / run.eligible;
+    const double false_per_frame = static_cast<double>(run.false_tracks) / (run.frames - 2);
+    EXPECT_GE(recall, 0.95) << run.detected << " / " << run.eligible;
+    EXPECT_LE(false_per_frame, 0.05) << run.false_tracks << " false tracks";
   }
-  ASSERT_GT(run.eligible, 100);
-  const double recall = static_cast<double>(run.detected) / run.eligible;
-  const double false_per_frame = static_cast<double>(run.false_tracks) / (run.frames - 2);
-  EXPECT_GE(recall, 0.95) << run.detected << " / " << run.eligible;
-  EXPECT_LE(false_per_frame, 0.05) << run.false_tracks << " false tracks";
 }
 
 TEST(Detector, RecallWithTheSimulatorsSixteenRings)
