@@ -623,22 +623,17 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
   }
   dense.insert(dense.end(), tail.begin(), tail.end());
 
+  // Every sample of `dense` (the search) and of its shortcut version passed the checker; the
+  // published waypoints are resampled from them, with the dense samples kept on the few segments
+  // whose straight chord does not pass (e.g. an arc grazing the safety margin).
   std::vector<Pose2> out;
   std::vector<Pose2> fine = dense;  // the densely sampled curve behind `out`
   if (params_.smooth && dense.size() > 2)
   {
-    std::vector<Pose2> shortcut = smooth(dense);
-    out = resample(shortcut);
-    stats_.smoothed = verifyLinear(out);
-    if (stats_.smoothed)
-      fine = std::move(shortcut);
+    fine = smooth(dense);
+    stats_.smoothed = true;
   }
-  if (!stats_.smoothed)
-  {
-    out = resample(dense);
-    if (!verifyLinear(out))
-      out = dense;  // every dense sample passed the checker during the search
-  }
+  out = resampleVerified(fine);
   if (params_.curvature_blend > 0.0 && out.size() > 2)
   {
     // Curvature steps -> ramps; a blended path that collides or needs more steer than the limit
@@ -746,6 +741,35 @@ std::vector<Pose2> HybridAStar::resample(const std::vector<Pose2>& dense) const
     out.back() = dense.back();
   else
     out.push_back(dense.back());
+  return out;
+}
+
+std::vector<Pose2> HybridAStar::resampleVerified(const std::vector<Pose2>& dense)
+{
+  // Waypoints every waypoint_spacing of arc (as resample()), each remembering its dense index.
+  std::vector<double> s(dense.size(), 0.0);
+  for (std::size_t k = 1; k < dense.size(); ++k)
+    s[k] = s[k - 1] + std::hypot(dense[k].x - dense[k - 1].x, dense[k].y - dense[k - 1].y);
+  const std::vector<Pose2> coarse = resample(dense);
+  std::vector<Pose2> out{ coarse.front() };
+  std::size_t j = 0;  // dense samples before the current waypoint
+  double s_prev = 0.0;
+  for (std::size_t k = 1; k < coarse.size(); ++k)
+  {
+    const double s_k = k + 1 == coarse.size() ? s.back() : std::min(s.back(), k * params_.waypoint_spacing);
+    if (!verifyLinear({ out.back(), coarse[k] }))
+    {
+      // Keep the search's own samples on this piece.
+      for (; j < dense.size() && s[j] < s_k - 1e-9; ++j)
+        if (s[j] > s_prev + 1e-9)
+          out.push_back(dense[j]);
+      ++stats_.refined_segments;
+    }
+    out.push_back(coarse[k]);
+    s_prev = s_k;
+    while (j < dense.size() && s[j] <= s_k + 1e-9)
+      ++j;
+  }
   return out;
 }
 

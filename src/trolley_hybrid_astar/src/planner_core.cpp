@@ -164,6 +164,9 @@ PlanResult PlannerCore::plan(const Pose2& start_in, const Pose2& goal_in)
     return finish(PlanCode::SUCCEEDED, fmt("path of %.2f m, %.0f waypoints", r.length_m, r.path.size()) +
                                            fmt(", %.0f expansions", st.expansions, 0.0) +
                                            (st.smoothed ? ", smoothed" : "") +
+                                           (st.refined_segments > 0
+                                                ? fmt(", %.0f chords kept dense", st.refined_segments, 0.0)
+                                                : "") +
                                            (st.blend_window > 0.0 ? fmt(", curvature blended over %.2f m", st.blend_window, 0.0) : ""));
   }
   switch (static_cast<ompl::base::PlannerStatus::StatusType>(status))

@@ -349,14 +349,9 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
       result.status_text = std::string("real-time iterate infeasible, recovered: ") +
                            (tnlp_->timedOut() ? "time budget exceeded (" + statusText(result.status) + ")"
                                               : statusText(result.status));
-      if (!converged && tnlp_->solution().available)
-      {
-        // Not converged either: the recovered iterate is applied if feasible, else kept as the
-        // next start (below).
-        const TnlpSolution& r = tnlp_->solution();
-        converged = std::all_of(r.x.begin(), r.x.end(), [](double v) { return std::isfinite(v); }) &&
-                    constraintViolation(r.x) <= rti_max_violation_;
-      }
+      // Not converged within the budget: a failure (the previous plan is applied); the iterate is
+      // kept as the next start (below). An iterate cut mid-way is not applied: far from the
+      // optimum it can command a hard turn.
     }
     else
       result.status_text = converged ? "Real_Time_Iterate" : result.status_text + " (iterate infeasible)";

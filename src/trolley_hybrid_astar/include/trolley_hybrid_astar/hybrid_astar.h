@@ -107,6 +107,7 @@ struct SearchStats
   bool analytic_success{ false };
   bool smoothed{ false };
   double blend_window{ 0.0 };  ///< window of the curvature blending applied [m]; 0: none
+  int refined_segments{ 0 };   ///< waypoint chords that kept the dense samples (chord not valid)
   double search_ms{ 0.0 };
   double postprocess_ms{ 0.0 };
   std::vector<Pose2> raw_path;  ///< densely sampled search result before smoothing
@@ -162,6 +163,8 @@ private:
                     std::vector<Pose2>& out, bool check) const;
   std::vector<Pose2> smooth(const std::vector<Pose2>& dense) const;
   std::vector<Pose2> resample(const std::vector<Pose2>& dense) const;
+  /// resample(), with the dense samples kept between two waypoints whose chord is not valid.
+  std::vector<Pose2> resampleVerified(const std::vector<Pose2>& dense);
   bool verifyLinear(const std::vector<Pose2>& path) const;
   /// Every motion between consecutive waypoints within the steer limit (recovered steers).
   bool steersWithinLimit(const std::vector<Pose2>& path) const;

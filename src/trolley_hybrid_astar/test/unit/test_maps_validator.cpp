@@ -61,3 +61,40 @@ TEST(MapsValidator, EveryCasePlansAValidPath)
                 r.message.c_str());
   }
 }
+
+TEST(MapsValidator, AirportStartPosesGiveSmoothedSparsePaths)
+{
+  // The airport experiment's start, perturbed as the localisation perturbs it: every plan is the
+  // smoothed path at waypoint spacing (a chord that misses the check keeps only its own piece
+  // dense), never the search's dense samples throughout (thousands of 4 cm waypoints that the
+  // controller crawled along).
+  const trolley::Grid grid = trolley::loadMap(std::string(TROLLEY_MAPS_DIR) + "/airport_terminal.yaml");
+  trolley::AssemblyParams a;
+  a.trolley_count = 5;
+  PlannerParams p;
+  p.max_steer = 35.0 * M_PI / 180.0;  // config/planner.yaml
+  p.time_budget = 5.0;
+  PlannerCore core(a, p);
+  core.setMap(grid);
+  ValidationOptions o;
+  o.max_steer = p.max_steer;
+  o.min_clearance = 0.5 * a.safety_margin;
+  // The nominal start and three perturbed ones whose resampled path has chords that miss the
+  // check (found by sampling the localisation noise; before, each gave the dense fallback).
+  int refined = 0;
+  for (const Pose2& start : { Pose2{ 60.0, 3.5, 0.0 }, Pose2{ 59.973902775513949, 3.4923884995155423, -0.012641659215723897 },
+                              Pose2{ 59.997749556966063, 3.4853494767699242, 0.011454828296823476 },
+                              Pose2{ 60.023564449386065, 3.481864309757555, 0.029168184885012979 } })
+  {
+    SCOPED_TRACE(testing::Message() << "start " << start.x << " " << start.y << " " << start.theta);
+    const PlanResult r = core.plan(start, { 110.0, 54.0, 1.5708 });
+    ASSERT_EQ(r.code, PlanCode::SUCCEEDED) << r.message;
+    EXPECT_TRUE(core.planner()->lastStats().smoothed) << r.message;
+    EXPECT_LT(r.path.size(), 1.2 * r.length_m / p.waypoint_spacing + 50) << r.message;
+    const ValidationReport v = validatePath(grid, a, r.path, o);
+    EXPECT_TRUE(v.valid) << v.reason;
+    refined += core.planner()->lastStats().refined_segments;
+    std::printf("airport start (%.4f, %.4f, %.4f): %s\n", start.x, start.y, start.theta, r.message.c_str());
+  }
+  EXPECT_GT(refined, 0) << "the cases no longer exercise the refinement";
+}
