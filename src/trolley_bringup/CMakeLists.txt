@@ -16,13 +16,13 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  # The paper's experiments end to end (headless, sim time, lock-step at 3x) and rviz under Xvfb.
+  # The paper's experiments end to end (headless, sim time, lock-step at 2x) and rviz under Xvfb.
   add_rostest(test/tracking.test)
   add_rostest(test/populated_hall.test)
   # Not in the default set (catkin_make --source . -DTROLLEY_EXTRA_E2E=ON run_tests): the narrow space
-  # passed 5 of 6 runs at 3x with the final settings (the turning-in-place cost), 4 of 5 before it,
-  # and at 5x requested 2 of 2 runs detached (one during a build); the airport passed 3 of 3 earlier.
-  # Too few clean runs yet for a test that gates CI (see src/trolley_nmpc/README.md).
+  # passed 6 of 8 runs at 2x (the failures: a stop-and-turn at the S-bend x = 14-15 m that ends at the
+  # wall), the airport 2 of 2 with a smoothed path -- not yet reliable enough to gate CI on
+  # (see src/trolley_nmpc/README.md, "Tuning from the end-to-end simulation").
   option(TROLLEY_EXTRA_E2E "also run the narrow-space and airport transports end to end" OFF)
   if(TROLLEY_EXTRA_E2E)
     add_rostest(test/narrow_space.test)
