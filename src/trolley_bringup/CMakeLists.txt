@@ -21,7 +21,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/populated_hall.test)
   # Not in the default set (catkin_make --source . -DTROLLEY_EXTRA_E2E=ON run_tests): the narrow space
   # passed 6 of 8 runs at 2x (the failures: a stop-and-turn at the S-bend x = 14-15 m that ends at the
-  # wall), the airport 2 of 2 with a smoothed path -- not yet reliable enough to gate CI on
+  # wall), the airport 3 of 3 since the planner's output fix -- not yet reliable enough to gate CI on
   # (see src/trolley_nmpc/README.md, "Tuning from the end-to-end simulation").
   option(TROLLEY_EXTRA_E2E "also run the narrow-space and airport transports end to end" OFF)
   if(TROLLEY_EXTRA_E2E)
