@@ -717,58 +717,60 @@ std::vector<Pose2> HybridAStar::smooth(const std::vector<Pose2>& dense) const
   return out;
 }
 
-std::vector<Pose2> HybridAStar::resample(const std::vector<Pose2>& dense) const
+std::vector<Pose2> HybridAStar::resample(const std::vector<Pose2>& dense, std::vector<std::size_t>* segment) const
 {
+  // segment[k]: the dense segment (dense[i], dense[i + 1]] waypoint k lies on (the first: 0, the last: n - 2).
   std::vector<Pose2> out{ dense.front() };
+  std::vector<std::size_t> seg{ 0 };
   double carried = 0.0;  // arc length since the last emitted waypoint
   for (std::size_t k = 1; k < dense.size(); ++k)
   {
     const Pose2& a = dense[k - 1];
     const Pose2& b = dense[k];
-    const double seg = std::hypot(b.x - a.x, b.y - a.y);
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
     double pos = params_.waypoint_spacing - carried;
-    while (pos < seg - 1e-9)
+    while (pos < len - 1e-9)
     {
-      out.push_back(lerp(a, b, pos / seg));
+      out.push_back(lerp(a, b, pos / len));
+      seg.push_back(k - 1);
       pos += params_.waypoint_spacing;
     }
-    carried = seg - (pos - params_.waypoint_spacing);
+    carried = len - (pos - params_.waypoint_spacing);
     if (carried < 0.0)
       carried = 0.0;
   }
   // End exactly at the goal.
+  const std::size_t last = dense.size() >= 2 ? dense.size() - 2 : 0;
   if (out.size() > 1 && std::hypot(out.back().x - dense.back().x, out.back().y - dense.back().y) < 1e-3)
+  {
     out.back() = dense.back();
+    seg.back() = last;
+  }
   else
+  {
     out.push_back(dense.back());
+    seg.push_back(last);
+  }
+  if (segment)
+    *segment = std::move(seg);
   return out;
 }
 
 std::vector<Pose2> HybridAStar::resampleVerified(const std::vector<Pose2>& dense)
 {
-  // Waypoints every waypoint_spacing of arc (as resample()), each remembering its dense index.
-  std::vector<double> s(dense.size(), 0.0);
-  for (std::size_t k = 1; k < dense.size(); ++k)
-    s[k] = s[k - 1] + std::hypot(dense[k].x - dense[k - 1].x, dense[k].y - dense[k - 1].y);
-  const std::vector<Pose2> coarse = resample(dense);
+  std::vector<std::size_t> seg;
+  const std::vector<Pose2> coarse = resample(dense, &seg);
   std::vector<Pose2> out{ coarse.front() };
-  std::size_t j = 0;  // dense samples before the current waypoint
-  double s_prev = 0.0;
   for (std::size_t k = 1; k < coarse.size(); ++k)
   {
-    const double s_k = k + 1 == coarse.size() ? s.back() : std::min(s.back(), k * params_.waypoint_spacing);
     if (!verifyLinear({ out.back(), coarse[k] }))
     {
-      // Keep the search's own samples on this piece.
-      for (; j < dense.size() && s[j] < s_k - 1e-9; ++j)
-        if (s[j] > s_prev + 1e-9)
-          out.push_back(dense[j]);
+      // Keep the search's own samples between the two waypoints.
+      out.insert(out.end(), dense.begin() + static_cast<std::ptrdiff_t>(seg[k - 1] + 1),
+                 dense.begin() + static_cast<std::ptrdiff_t>(seg[k] + 1));
       ++stats_.refined_segments;
     }
     out.push_back(coarse[k]);
-    s_prev = s_k;
-    while (j < dense.size() && s[j] <= s_k + 1e-9)
-      ++j;
   }
   return out;
 }

@@ -161,13 +161,13 @@ PlanResult PlannerCore::plan(const Pose2& start_in, const Pose2& goal_in)
     for (std::size_t k = 0; k < path->getStateCount(); ++k)
       r.path.push_back(AssemblyStateSpace::toPose(path->getState(k)));
     r.length_m = pathLength(r.path);
-    return finish(PlanCode::SUCCEEDED, fmt("path of %.2f m, %.0f waypoints", r.length_m, r.path.size()) +
-                                           fmt(", %.0f expansions", st.expansions, 0.0) +
-                                           (st.smoothed ? ", smoothed" : "") +
-                                           (st.refined_segments > 0
-                                                ? fmt(", %.0f chords kept dense", st.refined_segments, 0.0)
-                                                : "") +
-                                           (st.blend_window > 0.0 ? fmt(", curvature blended over %.2f m", st.blend_window, 0.0) : ""));
+    std::string msg = fmt("path of %.2f m, %.0f waypoints", r.length_m, r.path.size()) +
+                      fmt(", %.0f expansions", st.expansions, 0.0) + (st.smoothed ? ", smoothed" : "");
+    if (st.refined_segments > 0)
+      msg += fmt(", %.0f chords kept dense", st.refined_segments, 0.0);
+    if (st.blend_window > 0.0)
+      msg += fmt(", curvature blended over %.2f m", st.blend_window, 0.0);
+    return finish(PlanCode::SUCCEEDED, msg);
   }
   switch (static_cast<ompl::base::PlannerStatus::StatusType>(status))
   {

@@ -10,6 +10,13 @@
 
 namespace trolley_nmpc
 {
+namespace
+{
+bool allFinite(const std::vector<double>& z)
+{
+  return std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); });
+}
+}  // namespace
 
 std::string statusText(int s)
 {
@@ -260,6 +267,25 @@ double NmpcSolver::constraintViolation(const std::vector<double>& z)
   return v;
 }
 
+Ipopt::ApplicationReturnStatus NmpcSolver::runIpopt(double budget_s, bool reoptimize, SolveResult& result)
+{
+  // Times, iterations and CPU accumulate over the calls of one solve (the recovery is a second call).
+  tnlp_->clearSolution();
+  tnlp_->startClock(budget_s);
+  const std::clock_t c0 = std::clock();
+  const auto t0 = std::chrono::steady_clock::now();
+  const Ipopt::ApplicationReturnStatus status = reoptimize ? app_->ReOptimizeTNLP(tnlp_) : app_->OptimizeTNLP(tnlp_);
+  result.solve_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  result.cpu_ms += 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  if (Ipopt::IsValid(app_->Statistics()))
+    result.iterations += app_->Statistics()->IterationCount();
+  result.status = static_cast<int>(status);
+  result.status_text = statusText(result.status);
+  if (tnlp_->timedOut())
+    result.status_text = "time budget exceeded (" + result.status_text + ")";
+  return status;
+}
+
 SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
 {
   SolveResult result;
@@ -295,83 +321,49 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, double shift)
   const bool rti = warm && rti_iterations_ > 0;
   app_->Options()->SetIntegerValue("max_iter", rti ? rti_iterations_ : max_iter_);
 
-  tnlp_->clearSolution();
-  tnlp_->startClock(warm ? time_budget_ : cold_budget_);
-  const std::clock_t c0 = std::clock();
-  const auto t0 = std::chrono::steady_clock::now();
-  Ipopt::ApplicationReturnStatus status;
-  if (same_structure)
-    status = app_->ReOptimizeTNLP(tnlp_);
-  else
-    status = app_->OptimizeTNLP(tnlp_);
-  const auto t1 = std::chrono::steady_clock::now();
-  result.cpu_ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  Ipopt::ApplicationReturnStatus status = runIpopt(warm ? time_budget_ : cold_budget_, same_structure, result);
   optimized_once_ = true;
   structure_n_ = n;
   structure_m_ = m;
-  result.solve_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  result.status = static_cast<int>(status);
-  result.status_text = statusText(result.status);
-  if (tnlp_->timedOut())
-    result.status_text = "time budget exceeded (" + result.status_text + ")";
-  if (Ipopt::IsValid(app_->Statistics()))
-    result.iterations = app_->Statistics()->IterationCount();
   bool converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   bool truncated = false;  // a real-time iterate was not applied
   if (rti && status == Ipopt::Maximum_Iterations_Exceeded && tnlp_->solution().available)
   {
     truncated = true;
     // A truncated iterate is used when it satisfies every constraint to rti_max_violation.
-    const TnlpSolution& it = tnlp_->solution();
-    const bool finite = std::all_of(it.x.begin(), it.x.end(), [](double v) { return std::isfinite(v); });
-    converged = constraintViolation(it.x) <= rti_max_violation_;
+    converged = constraintViolation(tnlp_->solution().x) <= rti_max_violation_;
     const double left_s = time_budget_ - 1e-3 * result.solve_ms;
-    if (!converged && finite && rti_recovery_ && left_s > 0.0)
+    if (!converged && rti_recovery_ && left_s > 0.0 && allFinite(tnlp_->solution().x))
     {
       // Recovery: iterate on from the iterate (inputs kept, states rolled out from x_0) to
-      // convergence, within what is left of this cycle's budget.
-      previous_ = it;
+      // convergence, within what is left of this cycle's budget. Not converged within it: a
+      // failure (the previous plan is applied) and the iterate is the next start (below); an
+      // iterate cut mid-way is not applied: far from the optimum it can command a hard turn.
+      previous_ = tnlp_->solution();
       have_previous_ = true;
       pending_shift_ = 0.0;
       warmStart(problem_, 0.0);
       app_->Options()->SetIntegerValue("max_iter", max_iter_);
-      tnlp_->clearSolution();
-      tnlp_->startClock(left_s);
-      const auto r0 = std::chrono::steady_clock::now();
-      status = app_->ReOptimizeTNLP(tnlp_);
-      const auto r1 = std::chrono::steady_clock::now();
-      result.solve_ms += std::chrono::duration<double, std::milli>(r1 - r0).count();
-      result.cpu_ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-      if (Ipopt::IsValid(app_->Statistics()))
-        result.iterations += app_->Statistics()->IterationCount();
-      result.status = static_cast<int>(status);
+      status = runIpopt(left_s, true, result);
       converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
-      result.status_text = std::string("real-time iterate infeasible, recovered: ") +
-                           (tnlp_->timedOut() ? "time budget exceeded (" + statusText(result.status) + ")"
-                                              : statusText(result.status));
-      // Not converged within the budget: a failure (the previous plan is applied); the iterate is
-      // kept as the next start (below). An iterate cut mid-way is not applied: far from the
-      // optimum it can command a hard turn.
+      result.status_text = "real-time iterate infeasible, recovered: " + result.status_text;
     }
     else
       result.status_text = converged ? "Real_Time_Iterate" : result.status_text + " (iterate infeasible)";
   }
   const TnlpSolution& sol = tnlp_->solution();
-  if (truncated && !converged && sol.available)
+  if (truncated && !converged && sol.available && allFinite(sol.x))
   {
-    if (std::all_of(sol.x.begin(), sol.x.end(), [](double v) { return std::isfinite(v); }))
-    {
-      // Not applied, but the next cycle continues the iterations from it (as real-time iteration
-      // schemes do) instead of restarting from the older solution, which would not get closer.
-      have_previous_ = true;
-      previous_ = sol;
-      pending_shift_ = 0.0;
-    }
+    // Not applied, but the next cycle continues the iterations from it (as real-time iteration
+    // schemes do) instead of restarting from the older solution, which would not get closer.
+    have_previous_ = true;
+    previous_ = sol;
+    pending_shift_ = 0.0;
   }
   if (!sol.available || !converged)
     return result;  // keep the last good solution for the next warm start
   const std::vector<double>& z = sol.x;
-  if (!std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); }))
+  if (!allFinite(z))
   {
     result.status_text += " (non-finite solution)";
     return result;

@@ -145,9 +145,20 @@ private:
     have_state_ = true;
   }
 
+  /// Waits up to tf_wait (ROS time) for tf map -> sensor at the cloud's stamp, outside the lock (the
+  /// buffer is thread-safe): the odometry behind it comes over CAN a few ms after the scan, and the
+  /// older pose that sensorPose() falls back to puts the walls 0.2-0.3 m off the map during a turn
+  /// in place (phantom obstacles).
+  void waitForPose(const sensor_msgs::PointCloud2& cloud) const
+  {
+    if (tf_wait_ > 0.0 && !cloud.header.frame_id.empty())
+      tf_buffer_->canTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp, ros::Duration(tf_wait_));
+  }
+
   /// Follower cloud: completes a pending leader frame, or drives frames alone when the leader is silent.
   void followerCb(const sensor_msgs::PointCloud2::ConstPtr& msg)
   {
+    waitForPose(*msg);
     std::lock_guard<std::mutex> lock(mutex_);
     follower_cloud_ = msg;
     last_follower_ = msg->header.stamp;
@@ -177,6 +188,7 @@ private:
   /// if that has not arrived yet, the frame waits for it (until the next leader cloud at most).
   void leaderCb(const sensor_msgs::PointCloud2::ConstPtr& msg)
   {
+    waitForPose(*msg);
     std::lock_guard<std::mutex> lock(mutex_);
     last_leader_ = msg->header.stamp;
     const bool follower_alive = use_follower_ && !last_follower_.isZero() &&
@@ -203,17 +215,14 @@ private:
 
   // ---- one frame ---------------------------------------------------------------------------------
 
-  /// map_T_sensor at the cloud's stamp (waiting up to tf_wait for it), else the latest transform
-  /// when within tf_tolerance.
+  /// map_T_sensor at the cloud's stamp (see waitForPose), else the latest transform when within
+  /// tf_tolerance.
   bool sensorPose(const sensor_msgs::PointCloud2& cloud, Eigen::Isometry3d& T)
   {
     try
     {
       geometry_msgs::TransformStamped tf;
-      // The pose at the scan time: the odometry behind it comes over CAN a few ms after the scan,
-      // so wait for it (tf_wait) before taking an older one, which during a turn in place puts the
-      // walls 0.2-0.3 m off the map and makes phantom obstacles.
-      if (tf_buffer_->canTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp, ros::Duration(tf_wait_)))
+      if (tf_buffer_->canTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp))
         tf = tf_buffer_->lookupTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp);
       else
       {

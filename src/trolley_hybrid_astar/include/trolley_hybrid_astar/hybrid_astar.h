@@ -162,7 +162,9 @@ private:
   bool curveSamples(const ompl::base::StateSpacePtr& curve, const Pose2& from, const Pose2& to, double radius,
                     std::vector<Pose2>& out, bool check) const;
   std::vector<Pose2> smooth(const std::vector<Pose2>& dense) const;
-  std::vector<Pose2> resample(const std::vector<Pose2>& dense) const;
+  /// Waypoints every waypoint_spacing of arc, last = dense.back(); `segment` (optional): for each
+  /// waypoint the index i of the dense segment (dense[i], dense[i + 1]] it lies on.
+  std::vector<Pose2> resample(const std::vector<Pose2>& dense, std::vector<std::size_t>* segment = nullptr) const;
   /// resample(), with the dense samples kept between two waypoints whose chord is not valid.
   std::vector<Pose2> resampleVerified(const std::vector<Pose2>& dense);
   bool verifyLinear(const std::vector<Pose2>& path) const;

@@ -66,6 +66,9 @@ private:
   void warmStart(const NmpcProblem& problem, double shift);
   /// Largest violation of the variable and constraint bounds at z (problem_).
   double constraintViolation(const std::vector<double>& z);
+  /// One Ipopt call from the start already set, stopped after budget_s; adds its wall and CPU time
+  /// and iterations to `result` and sets its status and status text.
+  Ipopt::ApplicationReturnStatus runIpopt(double budget_s, bool reoptimize, SolveResult& result);
 
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   NmpcProblem problem_;  ///< copy read by the TNLP during a solve
