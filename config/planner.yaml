@@ -17,7 +17,10 @@ allow_reverse: false         # reverse primitives + Reeds-Shepp shot instead of 
 # --- costs (multiply the arc length) ---
 steer_penalty: 0.05          # per unit of mean |phi| / max_steer
 steer_change_penalty: 0.10   # per unit of mean |delta phi| / max_steer between consecutive primitives
-crab_penalty: 0.05           # per unit of |beta| / max_steer (sideways motion)
+crab_penalty: 5.0            # per unit of |beta| / max_steer (sideways motion). 5: the search crabs only where it
+                             # must; with 0.05 two thirds of the narrow-space plans (start perturbed by the
+                             # localisation noise) crabbed 15-34 deg through an S-bend -- both bearings near the
+                             # steer limit at once, which the NMPC could not follow (end-to-end run stuck at x = 14.8 m)
 reverse_penalty: 2.0         # multiplier for reverse arcs (only with allow_reverse)
 heuristic_weight: 1.5        # f = g + w h, h = max(Dubins distance, 2D Dijkstra distance); 1 = plain A*
 

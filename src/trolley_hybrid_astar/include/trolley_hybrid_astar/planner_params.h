@@ -22,7 +22,7 @@ struct PlannerParams
   bool allow_reverse{ false };           ///< reverse primitives + Reeds-Shepp instead of Dubins
   double steer_penalty{ 0.05 };          ///< cost factor per unit normalised steer [-]
   double steer_change_penalty{ 0.10 };   ///< cost factor per unit normalised steer change [-]
-  double crab_penalty{ 0.05 };           ///< extra cost factor for crab motion (|beta| normalised) [-]
+  double crab_penalty{ 5.0 };            ///< extra cost factor for crab motion (|beta| normalised) [-]
   double reverse_penalty{ 2.0 };         ///< cost multiplier for reverse motion [-]
   double heuristic_weight{ 1.5 };        ///< weight of the heuristic (1 = plain A*) [-]
   double analytic_max_length{ 12.0 };    ///< length cap of the Dubins/Reeds-Shepp shot [m]

@@ -90,7 +90,8 @@ TEST(PlannerCore, CurvatureBlendingRampsTheSerpentine)
 {
   // The serpentine's S-bends: without blending the curvature steps between two waypoints; with
   // it the path is still valid (validator: footprint, clearance, steer limit) and the steepest
-  // curvature change is several times smaller.
+  // curvature change is smaller by a third or more (3.1 -> 1.9 1/m^2; half with the crabbing
+  // paths of crab_penalty 0.05, whose steps were steeper).
   const trolley::Grid g = test_maps::serpentine();
   const auto a = assembly(5);
   const Pose2 s{ 3.0, 2.0, 0.0 }, goal{ 18.5, 7.0, 0.0 };
@@ -107,7 +108,7 @@ TEST(PlannerCore, CurvatureBlendingRampsTheSerpentine)
   expectValidPath(g, a, p, r1, s, goal);
   EXPECT_GT(blended.planner()->lastStats().blend_window, 0.0) << r1.message;
   const double rate0 = maxCurvatureRate(r0.path), rate1 = maxCurvatureRate(r1.path);
-  EXPECT_LT(rate1, 0.5 * rate0) << "d kappa / d s: " << rate0 << " -> " << rate1 << " 1/m^2";
+  EXPECT_LT(rate1, 0.67 * rate0) << "d kappa / d s: " << rate0 << " -> " << rate1 << " 1/m^2";
   EXPECT_NEAR(r1.length_m, r0.length_m, 0.05 * r0.length_m);
 }
 

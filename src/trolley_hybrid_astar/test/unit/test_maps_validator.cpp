@@ -2,6 +2,11 @@
 // path confirmed by the independent validator (exact footprint, steer limits).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <trolley_common/assembly.h>
+
 #include <yaml-cpp/yaml.h>
 
 #include "trolley_hybrid_astar/path_validator.h"
@@ -71,30 +76,105 @@ TEST(MapsValidator, AirportStartPosesGiveSmoothedSparsePaths)
   const trolley::Grid grid = trolley::loadMap(std::string(TROLLEY_MAPS_DIR) + "/airport_terminal.yaml");
   trolley::AssemblyParams a;
   a.trolley_count = 5;
+  // The nominal start and three perturbed ones whose resampled path has chords that miss the
+  // check (found by sampling the localisation noise with crab_penalty 0.05, the value of that time;
+  // before, each gave the dense fallback): planned with that value and with the default.
+  int refined = 0;
+  for (double crab_penalty : { 0.05, PlannerParams().crab_penalty })
+  {
+    PlannerParams p;
+    p.max_steer = 35.0 * M_PI / 180.0;  // config/planner.yaml
+    p.time_budget = 5.0;
+    p.crab_penalty = crab_penalty;
+    PlannerCore core(a, p);
+    core.setMap(grid);
+    ValidationOptions o;
+    o.max_steer = p.max_steer;
+    o.min_clearance = 0.5 * a.safety_margin;
+    for (const Pose2& start : { Pose2{ 60.0, 3.5, 0.0 }, Pose2{ 59.973902775513949, 3.4923884995155423, -0.012641659215723897 },
+                                Pose2{ 59.997749556966063, 3.4853494767699242, 0.011454828296823476 },
+                                Pose2{ 60.023564449386065, 3.481864309757555, 0.029168184885012979 } })
+    {
+      SCOPED_TRACE(testing::Message() << "start " << start.x << " " << start.y << " " << start.theta);
+      const PlanResult r = core.plan(start, { 110.0, 54.0, 1.5708 });
+      ASSERT_EQ(r.code, PlanCode::SUCCEEDED) << r.message;
+      EXPECT_TRUE(core.planner()->lastStats().smoothed) << r.message;
+      EXPECT_LT(r.path.size(), 1.2 * r.length_m / p.waypoint_spacing + 50) << r.message;
+      const ValidationReport v = validatePath(grid, a, r.path, o);
+      EXPECT_TRUE(v.valid) << v.reason;
+      refined += core.planner()->lastStats().refined_segments;
+      std::printf("airport start (%.4f, %.4f, %.4f), crab_penalty %.2f: %s\n", start.x, start.y, start.theta, crab_penalty,
+                  r.message.c_str());
+    }
+  }
+  EXPECT_GT(refined, 0) << "the cases no longer exercise the refinement";
+}
+
+namespace
+{
+/// Largest angle between a path's direction of travel and its heading (the crab angle beta) [rad].
+double maxCrab(const std::vector<Pose2>& path)
+{
+  double worst = 0.0;
+  for (std::size_t k = 1; k < path.size(); ++k)
+  {
+    const double travel = std::atan2(path[k].y - path[k - 1].y, path[k].x - path[k - 1].x);
+    const double heading = path[k - 1].theta + 0.5 * trolley::wrapAngle(path[k].theta - path[k - 1].theta);
+    worst = std::max(worst, std::fabs(trolley::wrapAngle(travel - heading)));
+  }
+  return worst;
+}
+
+/// Crab angles of the narrow-space plans from the experiment's start, perturbed as the localisation
+/// perturbs it (2 cm, 1 deg): the first start is the one of an end-to-end run whose path crabbed
+/// 32 deg through the S-bend at x = 14 m, where the NMPC ended standing still.
+std::vector<double> narrowSpaceCrabs(double crab_penalty, std::size_t validate)
+{
+  const trolley::Grid grid = trolley::loadMap(std::string(TROLLEY_MAPS_DIR) + "/narrow_space.yaml");
+  trolley::AssemblyParams a;
+  a.trolley_count = 5;
   PlannerParams p;
   p.max_steer = 35.0 * M_PI / 180.0;  // config/planner.yaml
   p.time_budget = 5.0;
+  p.crab_penalty = crab_penalty;
   PlannerCore core(a, p);
   core.setMap(grid);
+  std::vector<Pose2> starts{ { 2.5003696599081144, 2.1978169907537444, -0.0008500174024845819 } };
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (int i = 0; i < 30; ++i)
+    starts.push_back({ 2.5 + 0.02 * noise(rng), 2.2 + 0.02 * noise(rng), 0.0175 * noise(rng) });
   ValidationOptions o;
   o.max_steer = p.max_steer;
   o.min_clearance = 0.5 * a.safety_margin;
-  // The nominal start and three perturbed ones whose resampled path has chords that miss the
-  // check (found by sampling the localisation noise; before, each gave the dense fallback).
-  int refined = 0;
-  for (const Pose2& start : { Pose2{ 60.0, 3.5, 0.0 }, Pose2{ 59.973902775513949, 3.4923884995155423, -0.012641659215723897 },
-                              Pose2{ 59.997749556966063, 3.4853494767699242, 0.011454828296823476 },
-                              Pose2{ 60.023564449386065, 3.481864309757555, 0.029168184885012979 } })
+  std::vector<double> out;
+  for (const Pose2& s : starts)
   {
-    SCOPED_TRACE(testing::Message() << "start " << start.x << " " << start.y << " " << start.theta);
-    const PlanResult r = core.plan(start, { 110.0, 54.0, 1.5708 });
-    ASSERT_EQ(r.code, PlanCode::SUCCEEDED) << r.message;
-    EXPECT_TRUE(core.planner()->lastStats().smoothed) << r.message;
-    EXPECT_LT(r.path.size(), 1.2 * r.length_m / p.waypoint_spacing + 50) << r.message;
-    const ValidationReport v = validatePath(grid, a, r.path, o);
-    EXPECT_TRUE(v.valid) << v.reason;
-    refined += core.planner()->lastStats().refined_segments;
-    std::printf("airport start (%.4f, %.4f, %.4f): %s\n", start.x, start.y, start.theta, r.message.c_str());
+    const PlanResult r = core.plan(s, { 25.5, 2.2, 0.0 });
+    EXPECT_EQ(r.code, PlanCode::SUCCEEDED) << r.message;
+    if (r.code != PlanCode::SUCCEEDED)
+      continue;
+    if (out.size() < validate)  // the exact footprint check takes ~0.5 s a path
+    {
+      const ValidationReport v = validatePath(grid, a, r.path, o);
+      EXPECT_TRUE(v.valid) << v.reason;
+    }
+    out.push_back(maxCrab(r.path));
   }
-  EXPECT_GT(refined, 0) << "the cases no longer exercise the refinement";
+  return out;
+}
+}  // namespace
+
+TEST(MapsValidator, NarrowSpacePlansDoNotCrabThroughTheBends)
+{
+  const double limit = 10.0 * M_PI / 180.0;
+  const PlannerParams defaults;
+  const std::vector<double> crabs = narrowSpaceCrabs(defaults.crab_penalty, 5);
+  ASSERT_EQ(crabs.size(), 31u);
+  for (std::size_t i = 0; i < crabs.size(); ++i)
+    EXPECT_LT(crabs[i], limit) << "start " << i << " crabs " << crabs[i] * 180.0 / M_PI << " deg";
+  // The old penalty (0.05) crabbed on most of these starts: the case still provokes it.
+  const std::vector<double> old = narrowSpaceCrabs(0.05, 0);
+  EXPECT_GT(old.front(), 25.0 * M_PI / 180.0);
+  EXPECT_GT(std::count_if(old.begin(), old.end(), [&](double c) { return c > limit; }), 10);
 }
