@@ -59,8 +59,12 @@ public:
   void add(const Vec2& position, const std::vector<Vec2>& route, double speed, std::size_t next = 0,
            bool loop = true, double start_time = 0.0);
 
-  /// Advances every person by dt [s] among the walls and the given body boxes.
-  void step(double dt, const World& world, const std::vector<OrientedBox>& bodies);
+  /// Advances every person by dt [s] among the walls and the given body boxes. `velocities` (empty, or
+  /// one per body [m/s]) are the bodies' velocities: people evade a moving body at the predicted
+  /// closest approach within anticipation_time, as they evade each other (a pedestrian overtaking
+  /// the assembly does not cut in at the leader).
+  void step(double dt, const World& world, const std::vector<OrientedBox>& bodies,
+            const std::vector<Vec2>& velocities = {});
 
 private:
   /// Adds a repulsion of magnitude a [m/s^2] along n (away from the obstacle), weighted by

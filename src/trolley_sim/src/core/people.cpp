@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace trolley_sim
 {
@@ -82,8 +84,11 @@ void Crowd::addRepulsion(Vec2& f, double a, const Vec2& n, const Vec2& from_cent
   f.y += a * w * (n.y + p_.deflection * sgn * t.y);
 }
 
-void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& bodies)
+void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& bodies, const std::vector<Vec2>& velocities)
 {
+  if (!velocities.empty() && velocities.size() != bodies.size())
+    throw std::invalid_argument("Crowd::step: " + std::to_string(velocities.size()) + " velocities for " +
+                                std::to_string(bodies.size()) + " bodies");
   const double R = p_.radius;
   const double cut = p_.interaction_distance;
   forces_.assign(people_.size(), Vec2{});
@@ -172,13 +177,33 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
       f.x += a * away.x;
       f.y += a * away.y;
     }
-    // The assembly's bodies.
-    for (const OrientedBox& b : bodies)
+    // The assembly's bodies, at the predicted closest approach (relative to the body's centre, both
+    // keeping their velocities) within anticipation_time, or now when the person is in contact
+    // range or moving away.
+    for (std::size_t k = 0; k < bodies.size(); ++k)
     {
-      const double d = distanceToBox(b, me.position, &away);
-      if (d > cut)
+      const OrientedBox& b = bodies[k];
+      const double d_now = distanceToBox(b, me.position, &away);
+      if (d_now > cut)
         continue;
-      const double a = p_.robot_strength * std::exp((R - d) / p_.robot_range);
+      Vec2 seen = me.position;
+      double t_ca = 0.0;
+      if (!velocities.empty() && d_now > 0.0)
+      {
+        const double rvx = me.velocity.x - velocities[k].x, rvy = me.velocity.y - velocities[k].y;
+        const double rv2 = rvx * rvx + rvy * rvy;
+        const double cx = me.position.x - b.centre.x, cy = me.position.y - b.centre.y;
+        t_ca = rv2 > 1e-9 ? std::clamp(-(cx * rvx + cy * rvy) / rv2, 0.0, p_.anticipation_time) : 0.0;
+        seen = { me.position.x + rvx * t_ca, me.position.y + rvy * t_ca };
+      }
+      Vec2 away_seen;
+      const double d_seen = t_ca > 0.0 ? distanceToBox(b, seen, &away_seen) : d_now;
+      if (t_ca > 0.0 && d_seen < d_now)
+      {
+        const double a = p_.robot_strength * std::exp((R - d_seen) / p_.robot_range) / (1.0 + t_ca);
+        addRepulsion(f, a, away_seen, { seen.x - b.centre.x, seen.y - b.centre.y }, heading);
+      }
+      const double a = p_.robot_strength * std::exp((R - d_now) / p_.robot_range);
       addRepulsion(f, a, away, { me.position.x - b.centre.x, me.position.y - b.centre.y }, heading);
     }
     forces_[i] = f;

@@ -332,9 +332,15 @@ void Simulator::step()
 
   // People.
   std::vector<OrientedBox> bodies{ robotBody(RobotId::Leader), robotBody(RobotId::Follower) };
+  std::vector<Vec2> velocities;
+  for (const RobotState& r : robots_)
+    velocities.push_back({ r.v * std::cos(r.pose.yaw), r.v * std::sin(r.pose.yaw) });
   if (p_.stack.enabled)
+  {
     bodies.push_back(stack_.body);
-  crowd_.step(dt, world_, bodies);
+    velocities.push_back({ 0.5 * (velocities[0].x + velocities[1].x), 0.5 * (velocities[0].y + velocities[1].y) });
+  }
+  crowd_.step(dt, world_, bodies, velocities);
 
   time_ += dt;
   ++steps_;

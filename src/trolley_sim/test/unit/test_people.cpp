@@ -121,3 +121,48 @@ TEST(People, OneWayRouteEntersAtItsStartTimeAndLeavesAtItsLastWaypoint)
   EXPECT_GT(max_x, 8.5);
   EXPECT_TRUE(crowd.people()[0].route.empty());
 }
+
+namespace
+{
+/// A person overtakes the moving assembly (leader box ahead of the stack box, both at `v` along +x)
+/// from behind on its left (starting at y = start_y, the assembly's axis at y = 6) and walks on to a
+/// waypoint ahead at y = cross_y. Returns the smallest clearance between the person's disc and
+/// either body [m].
+double overtakingClearance(bool tell_velocities, double start_y, double cross_y)
+{
+  trolley::Grid g = test::room(40, 12);
+  World world(g, 2.0);
+  world.buildDistanceField(2.0);
+  PeopleParams pp;
+  Crowd crowd(pp);
+  const double v = 0.6;
+  OrientedBox stack{ { 6.0, 6.0 }, 0.0, 0.99, 0.3 };
+  OrientedBox leader{ { 7.25, 6.0 }, 0.0, 0.3, 0.25 };
+  crowd.add({ 4.5, start_y }, { { 14.2, cross_y } }, 1.33);
+  double clearance = 1e9;
+  for (int i = 0; i < 1200; ++i)
+  {
+    std::vector<Vec2> vel;
+    if (tell_velocities)
+      vel = { { v, 0.0 }, { v, 0.0 } };
+    crowd.step(0.01, world, { stack, leader }, vel);
+    stack.centre.x += v * 0.01;
+    leader.centre.x += v * 0.01;
+    const Vec2 p = crowd.people()[0].position;
+    clearance = std::min({ clearance, distanceToBox(stack, p) - pp.radius, distanceToBox(leader, p) - pp.radius });
+  }
+  return clearance;
+}
+}  // namespace
+
+TEST(People, OvertakingPedestrianAnticipatesTheMovingAssembly)
+{
+  // An airport run's collision: a pedestrian overtook the assembly on its left at 1.3 m/s on a line
+  // converging with the assembly's by 14 deg and walked into the stack beside the leader. Knowing
+  // the bodies' velocities, the person evades the predicted closest approach and keeps clear;
+  // without them (reacting to the current distance only) it comes within 5 cm.
+  EXPECT_GT(overtakingClearance(true, 7.0, 5.5), 0.15);
+  EXPECT_LT(overtakingClearance(false, 7.0, 5.5), 0.10);
+  for (double cross_y : { 5.0, 4.5, 4.0 })
+    EXPECT_GT(overtakingClearance(true, 7.64, cross_y), 0.15) << cross_y;
+}
