@@ -83,7 +83,7 @@ real_time_iterations: 1    # 0: solve to tol every cycle; k > 0: warm-started so
                            # the end-to-end loop's solves take 3-4 ms instead of 8-9 ms (3 iterations median
                            # under state noise), with the same figures (README, real-time iterations)
 real_time_max_violation: 0.01   # [m, rad, m/s, rad/s]; commands are clamped to the bounds anyway
-real_time_recovery: true   # not in the paper: a truncated iterate beyond real_time_max_violation is iterated on in
+real_time_recovery: true   # (dyn) not in the paper: a truncated iterate beyond real_time_max_violation is iterated on in
                            # the same cycle (to tol, within what is left of max_cpu_time) instead of applying the
                            # previous plan open loop (in the narrow space's S-bend the fallbacks came in runs)
 max_cpu_time: 0.025        # wall-clock budget of a warm-started solve, enforced in the TNLP callback (dyn) [s]

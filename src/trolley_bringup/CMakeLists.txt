@@ -19,13 +19,13 @@ if(CATKIN_ENABLE_TESTING)
   # The paper's experiments end to end (headless, sim time, lock-step at 2x) and rviz under Xvfb.
   add_rostest(test/tracking.test)
   add_rostest(test/populated_hall.test)
-  # Not in the default set (catkin_make --source . -DTROLLEY_EXTRA_E2E=ON run_tests): the narrow space
-  # passed 6 of 8 runs at 2x (the failures: a stop-and-turn at the S-bend x = 14-15 m that ends at the
-  # wall), the airport 3 of 3 since the planner's output fix -- not yet reliable enough to gate CI on
-  # (see src/trolley_nmpc/README.md, "Tuning from the end-to-end simulation").
-  option(TROLLEY_EXTRA_E2E "also run the narrow-space and airport transports end to end" OFF)
+  add_rostest(test/narrow_space.test)
+  # Not in the default set (catkin_make --source . -DTROLLEY_EXTRA_E2E=ON run_tests): the long airport
+  # run passed 3 of the last 5 runs; the failures were a simulated pedestrian who overtook the assembly
+  # where the path runs 0.6 m beside the pedestrian lane (x = 69-80 m) and touched the leader -- a
+  # scenario/pedestrian-model problem (src/trolley_sim/README.md), but it would fail CI too often.
+  option(TROLLEY_EXTRA_E2E "also run the long airport transport end to end" OFF)
   if(TROLLEY_EXTRA_E2E)
-    add_rostest(test/narrow_space.test)
     add_rostest(test/airport.test)
   endif()
   add_rostest(test/rviz_screenshot.test)

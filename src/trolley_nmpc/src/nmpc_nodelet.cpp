@@ -203,6 +203,13 @@ void NmpcNodelet::reconfigure(NmpcConfig& config, uint32_t /*level*/)
   p.w_workspace = config.w_workspace;
   p.w_bearing = config.w_bearing;
   p.bearing_soft_limit = config.bearing_soft_limit;
+  p.w_turn = config.w_turn;
+  p.turn_rate_static = config.turn_rate_static;
+  p.turn_per_speed = config.turn_per_speed;
+  p.max_bearing_rate = config.max_bearing_rate;
+  p.curvature_window = config.curvature_window;
+  p.bearing_guard = config.bearing_guard;
+  p.real_time_recovery = config.real_time_recovery;
   p.reference_accel = config.reference_accel;
   p.speed_margin = config.speed_margin;
   p.goal_tolerance = config.goal_tolerance;
@@ -239,6 +246,13 @@ void NmpcNodelet::reconfigure(NmpcConfig& config, uint32_t /*level*/)
     config.w_workspace = q.w_workspace;
     config.w_bearing = q.w_bearing;
     config.bearing_soft_limit = q.bearing_soft_limit;
+    config.w_turn = q.w_turn;
+    config.turn_rate_static = q.turn_rate_static;
+    config.turn_per_speed = q.turn_per_speed;
+    config.max_bearing_rate = q.max_bearing_rate;
+    config.curvature_window = q.curvature_window;
+    config.bearing_guard = q.bearing_guard;
+    config.real_time_recovery = q.real_time_recovery;
     config.reference_accel = q.reference_accel;
     config.speed_margin = q.speed_margin;
     config.goal_tolerance = q.goal_tolerance;

@@ -124,30 +124,36 @@ TEST(People, OneWayRouteEntersAtItsStartTimeAndLeavesAtItsLastWaypoint)
 
 namespace
 {
-/// A person overtakes the moving assembly (leader box ahead of the stack box, both at `v` along +x)
-/// from behind on its left (starting at y = start_y, the assembly's axis at y = 6) and walks on to a
-/// waypoint ahead at y = cross_y. Returns the smallest clearance between the person's disc and
-/// either body [m].
-double overtakingClearance(bool tell_velocities, double start_y, double cross_y)
+/// An airport run's collision, rebuilt: the assembly (stack 1.98 m and the leader ahead of it)
+/// drives at 0.58 m/s on a heading `axis` across a pedestrian lane (along +x) while a person walks
+/// the lane at 1.33 m/s and overtakes it, starting at (-2.56, 2.80) m from the stack's centre in
+/// the assembly's frame (left, behind). Returns the smallest clearance between the person's disc
+/// and either body over 8 s [m].
+double overtakingClearance(bool tell_velocities, double axis)
 {
-  trolley::Grid g = test::room(40, 12);
+  trolley::Grid g = test::room(40, 20);
   World world(g, 2.0);
   world.buildDistanceField(2.0);
   PeopleParams pp;
   Crowd crowd(pp);
-  const double v = 0.6;
-  OrientedBox stack{ { 6.0, 6.0 }, 0.0, 0.99, 0.3 };
-  OrientedBox leader{ { 7.25, 6.0 }, 0.0, 0.3, 0.25 };
-  crowd.add({ 4.5, start_y }, { { 14.2, cross_y } }, 1.33);
+  const double v = 0.58, c = std::cos(axis), s = std::sin(axis);
+  const Vec2 centre{ 10.0, 8.0 };
+  OrientedBox stack{ centre, axis, 0.99, 0.3 };
+  OrientedBox leader{ { centre.x + 1.25 * c, centre.y + 1.25 * s }, axis, 0.3, 0.25 };
+  const Vec2 start{ centre.x - 2.56 * c - 2.80 * s, centre.y - 2.56 * s + 2.80 * c };
+  crowd.add(start, { { 38.0, start.y } }, 1.33);
   double clearance = 1e9;
-  for (int i = 0; i < 1200; ++i)
+  for (int i = 0; i < 800; ++i)
   {
     std::vector<Vec2> vel;
     if (tell_velocities)
-      vel = { { v, 0.0 }, { v, 0.0 } };
+      vel = { { v * c, v * s }, { v * c, v * s } };
     crowd.step(0.01, world, { stack, leader }, vel);
-    stack.centre.x += v * 0.01;
-    leader.centre.x += v * 0.01;
+    for (OrientedBox* b : { &stack, &leader })
+    {
+      b->centre.x += v * c * 0.01;
+      b->centre.y += v * s * 0.01;
+    }
     const Vec2 p = crowd.people()[0].position;
     clearance = std::min({ clearance, distanceToBox(stack, p) - pp.radius, distanceToBox(leader, p) - pp.radius });
   }
@@ -157,12 +163,11 @@ double overtakingClearance(bool tell_velocities, double start_y, double cross_y)
 
 TEST(People, OvertakingPedestrianAnticipatesTheMovingAssembly)
 {
-  // An airport run's collision: a pedestrian overtook the assembly on its left at 1.3 m/s on a line
-  // converging with the assembly's by 14 deg and walked into the stack beside the leader. Knowing
-  // the bodies' velocities, the person evades the predicted closest approach and keeps clear;
-  // without them (reacting to the current distance only) it comes within 5 cm.
-  EXPECT_GT(overtakingClearance(true, 7.0, 5.5), 0.15);
-  EXPECT_LT(overtakingClearance(false, 7.0, 5.5), 0.10);
-  for (double cross_y : { 5.0, 4.5, 4.0 })
-    EXPECT_GT(overtakingClearance(true, 7.64, cross_y), 0.15) << cross_y;
+  // Knowing the bodies' velocities, the overtaking person evades the predicted closest approach
+  // and keeps about twice the clearance (0.50 instead of 0.23 m at the airport run's 28 deg).
+  const double axis = 28.0 * M_PI / 180.0;
+  EXPECT_GT(overtakingClearance(true, axis), 0.4);
+  EXPECT_LT(overtakingClearance(false, axis), 0.3);
+  for (double deg : { 10.0, 20.0, 35.0, 45.0 })
+    EXPECT_GE(overtakingClearance(true, deg * M_PI / 180.0), overtakingClearance(false, deg * M_PI / 180.0)) << deg;
 }
