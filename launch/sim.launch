@@ -12,6 +12,7 @@
   <arg name="lockstep" default="true" doc="sim time waits for each NMPC cycle, so the solver's wall-clock time is not sim time (true: factors above 2x hold)"/>
   <arg name="actuation" default="driver" doc="driver: cmd_vel -> base driver -> CAN/UDP -> drive emulator -> wheels; direct: cmd_vel -> wheels"/>
   <arg name="lidar_rings" default="16" doc="rings of the simulated OS1 LiDARs (128 works, slower)"/>
+  <arg name="joint_states" default="true" doc="false: no wheel and gripper joint states (rviz draws the wheels without transforms); headless benchmarks"/>
   <arg name="planner" default="true" doc="false: no Hybrid A* (the tracking experiment publishes a fixed path)"/>
   <arg name="tracking_path" default="false" doc="true: publish the paper's tracking reference path"/>
   <arg name="leader_v_max" default="0.6" doc="leader speed limit [m/s]"/>
@@ -48,7 +49,9 @@
     <arg name="manager" value="leader_manager"/>
     <arg name="map" value="$(arg map)"/>
   </include>
-  <include file="$(dirname)/include/description.launch"/>
+  <include file="$(dirname)/include/description.launch">
+    <arg name="joint_states" value="$(arg joint_states)"/>
+  </include>
 
   <group if="$(eval actuation == 'driver')">
     <include file="$(dirname)/include/drive_emulator.launch">

@@ -10,6 +10,7 @@
   <arg name="lockstep" default="true"/>
   <arg name="actuation" default="driver"/>
   <arg name="lidar_rings" default="16"/>
+  <arg name="joint_states" default="true" doc="false: headless, no wheel/gripper joint states for rviz (launch/sim.launch)"/>
   <include file="$(dirname)/sim.launch">
     <arg name="scenario" value="tracking"/>
     <arg name="map" value="tracking_area"/>
@@ -27,5 +28,6 @@
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="actuation" value="$(arg actuation)"/>
     <arg name="lidar_rings" value="$(arg lidar_rings)"/>
+    <arg name="joint_states" value="$(arg joint_states)"/>
   </include>
 </launch>
