@@ -14,8 +14,8 @@
   <arg name="_mgr" value="$(eval robot + '_base_driver_manager' if standalone else manager)"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg _mgr)" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="$(arg robot)_base_driver" output="screen"
-        args="load trolley_base_driver/BaseDriverNodelet $(arg _mgr)">
+  <node pkg="trolley_common" type="spawn_nodelet" name="$(arg robot)_base_driver" output="screen"
+        args="trolley_base_driver/BaseDriverNodelet $(arg _mgr)">
     <rosparam command="load" file="$(arg config)"/>
     <param name="robot" value="$(arg robot)"/>
     <param name="transport" value="$(arg transport)"/>

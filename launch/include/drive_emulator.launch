@@ -15,8 +15,8 @@
   <arg name="_mgr" value="$(eval robot + '_drive_emulator_manager' if standalone else manager)"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg _mgr)" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="$(arg robot)_drive_emulator" output="screen"
-        args="load trolley_base_driver/DriveEmulatorNodelet $(arg _mgr)">
+  <node pkg="trolley_common" type="spawn_nodelet" name="$(arg robot)_drive_emulator" output="screen"
+        args="trolley_base_driver/DriveEmulatorNodelet $(arg _mgr)">
     <rosparam command="load" file="$(arg config)"/>
     <param name="robot" value="$(arg robot)"/>
     <param name="transport" value="$(arg transport)"/>

@@ -12,7 +12,7 @@
   <arg name="publish_tf" default="true"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="trolley_ekf" args="load trolley_ekf/EkfNodelet $(arg manager)"
+  <node pkg="trolley_common" type="spawn_nodelet" name="trolley_ekf" args="trolley_ekf/EkfNodelet $(arg manager)"
         output="screen">
     <rosparam command="load" file="$(arg config)"/>
     <param name="rate" value="$(arg rate)"/>

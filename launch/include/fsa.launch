@@ -7,7 +7,7 @@
   <arg name="config" default="$(dirname)/../../config/fsa.yaml"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="fsa" args="load trolley_fsa/FsaNodelet $(arg manager)" output="screen">
+  <node pkg="trolley_common" type="spawn_nodelet" name="fsa" args="trolley_fsa/FsaNodelet $(arg manager)" output="screen">
     <rosparam command="load" file="$(arg config)"/>
   </node>
 </launch>

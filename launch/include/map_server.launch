@@ -9,7 +9,7 @@
   <arg name="frame_id" default="map"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="map_server" args="load trolley_map_server/MapServerNodelet $(arg manager)"
+  <node pkg="trolley_common" type="spawn_nodelet" name="map_server" args="trolley_map_server/MapServerNodelet $(arg manager)"
         output="screen">
     <param name="map_file" value="$(arg map_file)"/>
     <param name="frame_id" value="$(arg frame_id)"/>

@@ -10,8 +10,8 @@
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
 
-  <node pkg="nodelet" type="nodelet" name="marker_detect"
-        args="load trolley_marker_detect/MarkerDetectNodelet $(arg manager)" output="screen">
+  <node pkg="trolley_common" type="spawn_nodelet" name="marker_detect"
+        args="trolley_marker_detect/MarkerDetectNodelet $(arg manager)" output="screen">
     <rosparam command="load" file="$(arg config)"/>
     <remap from="lidar_points" to="$(arg points)"/>
     <remap from="marker" to="$(arg marker)"/>

@@ -11,14 +11,14 @@
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
 
-  <node pkg="nodelet" type="nodelet" name="nmpc" args="load trolley_nmpc/NmpcNodelet $(arg manager)" output="screen">
+  <node pkg="trolley_common" type="spawn_nodelet" name="nmpc" args="trolley_nmpc/NmpcNodelet $(arg manager)" output="screen">
     <rosparam command="load" file="$(arg config)"/>
     <remap from="trolley/state" to="$(arg state_topic)"/>
     <remap from="trolley/global_path" to="$(arg path_topic)"/>
   </node>
 
-  <node if="$(arg tracking_path)" pkg="nodelet" type="nodelet" name="tracking_path_publisher"
-        args="load trolley_nmpc/TrackingPathPublisherNodelet $(arg manager)" output="screen">
+  <node if="$(arg tracking_path)" pkg="trolley_common" type="spawn_nodelet" name="tracking_path_publisher"
+        args="trolley_nmpc/TrackingPathPublisherNodelet $(arg manager)" output="screen">
     <remap from="trolley/global_path" to="$(arg path_topic)"/>
   </node>
 </launch>

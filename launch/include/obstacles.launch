@@ -8,8 +8,8 @@
   <arg name="config" default="$(dirname)/../../config/obstacles.yaml"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="obstacle_detect"
-        args="load trolley_obstacle_detect/ObstacleDetectNodelet $(arg manager)" output="screen">
+  <node pkg="trolley_common" type="spawn_nodelet" name="obstacle_detect"
+        args="trolley_obstacle_detect/ObstacleDetectNodelet $(arg manager)" output="screen">
     <rosparam command="load" file="$(arg config)"/>
   </node>
 </launch>

@@ -10,8 +10,8 @@
   <arg name="position_tolerance" default="0.3" doc="default goal tolerance [m]"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="hybrid_astar" output="screen"
-        args="load trolley_hybrid_astar/PlannerNodelet $(arg manager)">
+  <node pkg="trolley_common" type="spawn_nodelet" name="hybrid_astar" output="screen"
+        args="trolley_hybrid_astar/PlannerNodelet $(arg manager)">
     <rosparam command="load" file="$(arg config)"/>
     <param name="time_budget" value="$(arg time_budget)"/>
     <param name="position_tolerance" value="$(arg position_tolerance)"/>

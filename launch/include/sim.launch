@@ -22,7 +22,7 @@
   <arg name="goal_delay" default="2.0" doc="[s] sim time before the goal is published"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="sim" args="load trolley_sim/SimNodelet $(arg manager)" output="screen">
+  <node pkg="trolley_common" type="spawn_nodelet" name="sim" args="trolley_sim/SimNodelet $(arg manager)" output="screen">
     <rosparam command="load" file="$(arg config)"/>
     <param name="scenario_file" value="$(arg scenario_file)"/>
     <param name="maps_dir" value="$(arg maps_dir)"/>

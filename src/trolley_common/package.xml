@@ -8,6 +8,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
   <depend>nav_msgs</depend>
+  <depend>nodelet</depend>
   <depend>tf2</depend>
   <depend>tf2_geometry_msgs</depend>
   <test_depend>gtest</test_depend>
