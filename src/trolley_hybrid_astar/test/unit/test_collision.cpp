@@ -5,21 +5,14 @@
 #include <random>
 
 #include "test_maps.h"
+#include "test_planning.h"
 #include "trolley_hybrid_astar/collision_checker.h"
 #include "trolley_hybrid_astar/footprint.h"
 #include "trolley_hybrid_astar/path_validator.h"
 
 using namespace trolley_hybrid_astar;
 
-namespace
-{
-trolley::AssemblyParams assembly(int n)
-{
-  trolley::AssemblyParams a;
-  a.trolley_count = n;
-  return a;
-}
-}  // namespace
+using test_planning::assembly;
 
 TEST(Footprint, PartsFromAssembly)
 {

@@ -9,29 +9,17 @@
 #include <ompl/geometric/PathGeometric.h>
 
 #include "test_maps.h"
+#include "test_planning.h"
 #include "trolley_hybrid_astar/curvature_blend.h"
 #include "trolley_hybrid_astar/path_validator.h"
 #include "trolley_hybrid_astar/planner_core.h"
 
 using namespace trolley_hybrid_astar;
+using test_planning::assembly;
+using test_planning::validation;
 
 namespace
 {
-trolley::AssemblyParams assembly(int n)
-{
-  trolley::AssemblyParams a;
-  a.trolley_count = n;
-  return a;
-}
-
-ValidationOptions validation(const PlannerParams& p, const trolley::AssemblyParams& a)
-{
-  ValidationOptions o;
-  o.max_steer = p.max_steer;
-  o.min_clearance = 0.5 * a.safety_margin;
-  return o;
-}
-
 void expectValidPath(const trolley::Grid& g, const trolley::AssemblyParams& a, const PlannerParams& p,
                      const PlanResult& r, const Pose2& start, const Pose2& goal)
 {

@@ -5,10 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
-#include <trolley_common/assembly.h>
-
 #include <yaml-cpp/yaml.h>
 
+#include "test_planning.h"
 #include "trolley_hybrid_astar/path_validator.h"
 #include "trolley_hybrid_astar/planner_core.h"
 #include "trolley_map_server/map_loader.h"
@@ -17,6 +16,16 @@ using namespace trolley_hybrid_astar;
 
 namespace
 {
+/// config/planner.yaml's steer limit, a generous time budget, the given crab penalty.
+PlannerParams deployedParams(double crab_penalty = PlannerParams().crab_penalty)
+{
+  PlannerParams p;
+  p.max_steer = 35.0 * M_PI / 180.0;
+  p.time_budget = 5.0;
+  p.crab_penalty = crab_penalty;
+  return p;
+}
+
 struct Case
 {
   std::string name, map;
@@ -46,8 +55,7 @@ TEST(MapsValidator, EveryCasePlansAValidPath)
   {
     SCOPED_TRACE(c.name);
     const trolley::Grid grid = trolley::loadMap(std::string(TROLLEY_MAPS_DIR) + "/" + c.map + ".yaml");
-    trolley::AssemblyParams a;
-    a.trolley_count = c.trolleys;
+    const trolley::AssemblyParams a = test_planning::assembly(c.trolleys);
     PlannerParams p;
     p.time_budget = 5.0;
     p.curvature_blend = 1.0;  // the blended paths are valid on every map too (off in config/planner.yaml)
@@ -55,9 +63,7 @@ TEST(MapsValidator, EveryCasePlansAValidPath)
     core.setMap(grid);
     const PlanResult r = core.plan(c.start, c.goal);
     ASSERT_EQ(r.code, PlanCode::SUCCEEDED) << r.message;
-    ValidationOptions o;
-    o.max_steer = p.max_steer;
-    o.min_clearance = 0.5 * a.safety_margin;
+    const ValidationOptions o = test_planning::validation(p, a);
     const ValidationReport v = validatePath(grid, a, r.path, o);
     EXPECT_TRUE(v.valid) << v.reason;
     EXPECT_LE(v.max_steer_rad, p.max_steer + o.steer_tolerance);
@@ -74,23 +80,17 @@ TEST(MapsValidator, AirportStartPosesGiveSmoothedSparsePaths)
   // dense), never the search's dense samples throughout (thousands of 4 cm waypoints that the
   // controller crawled along).
   const trolley::Grid grid = trolley::loadMap(std::string(TROLLEY_MAPS_DIR) + "/airport_terminal.yaml");
-  trolley::AssemblyParams a;
-  a.trolley_count = 5;
+  const trolley::AssemblyParams a = test_planning::assembly(5);
   // The nominal start and three perturbed ones whose resampled path has chords that miss the
   // check (found by sampling the localisation noise with crab_penalty 0.05, the value of that time;
   // before, each gave the dense fallback): planned with that value and with the default.
   int refined = 0;
-  for (double crab_penalty : { 0.05, PlannerParams().crab_penalty })
+  for (double crab_penalty : { 0.05, deployedParams().crab_penalty })
   {
-    PlannerParams p;
-    p.max_steer = 35.0 * M_PI / 180.0;  // config/planner.yaml
-    p.time_budget = 5.0;
-    p.crab_penalty = crab_penalty;
+    const PlannerParams p = deployedParams(crab_penalty);
     PlannerCore core(a, p);
     core.setMap(grid);
-    ValidationOptions o;
-    o.max_steer = p.max_steer;
-    o.min_clearance = 0.5 * a.safety_margin;
+    const ValidationOptions o = test_planning::validation(p, a);
     for (const Pose2& start : { Pose2{ 60.0, 3.5, 0.0 }, Pose2{ 59.973902775513949, 3.4923884995155423, -0.012641659215723897 },
                                 Pose2{ 59.997749556966063, 3.4853494767699242, 0.011454828296823476 },
                                 Pose2{ 60.023564449386065, 3.481864309757555, 0.029168184885012979 } })
@@ -131,12 +131,8 @@ double maxCrab(const std::vector<Pose2>& path)
 std::vector<double> narrowSpaceCrabs(double crab_penalty, std::size_t validate)
 {
   const trolley::Grid grid = trolley::loadMap(std::string(TROLLEY_MAPS_DIR) + "/narrow_space.yaml");
-  trolley::AssemblyParams a;
-  a.trolley_count = 5;
-  PlannerParams p;
-  p.max_steer = 35.0 * M_PI / 180.0;  // config/planner.yaml
-  p.time_budget = 5.0;
-  p.crab_penalty = crab_penalty;
+  const trolley::AssemblyParams a = test_planning::assembly(5);
+  const PlannerParams p = deployedParams(crab_penalty);
   PlannerCore core(a, p);
   core.setMap(grid);
   std::vector<Pose2> starts{ { 2.5003696599081144, 2.1978169907537444, -0.0008500174024845819 } };
@@ -144,9 +140,7 @@ std::vector<double> narrowSpaceCrabs(double crab_penalty, std::size_t validate)
   std::normal_distribution<double> noise(0.0, 1.0);
   for (int i = 0; i < 30; ++i)
     starts.push_back({ 2.5 + 0.02 * noise(rng), 2.2 + 0.02 * noise(rng), 0.0175 * noise(rng) });
-  ValidationOptions o;
-  o.max_steer = p.max_steer;
-  o.min_clearance = 0.5 * a.safety_margin;
+  const ValidationOptions o = test_planning::validation(p, a);
   std::vector<double> out;
   for (const Pose2& s : starts)
   {
@@ -168,8 +162,7 @@ std::vector<double> narrowSpaceCrabs(double crab_penalty, std::size_t validate)
 TEST(MapsValidator, NarrowSpacePlansDoNotCrabThroughTheBends)
 {
   const double limit = 10.0 * M_PI / 180.0;
-  const PlannerParams defaults;
-  const std::vector<double> crabs = narrowSpaceCrabs(defaults.crab_penalty, 5);
+  const std::vector<double> crabs = narrowSpaceCrabs(PlannerParams().crab_penalty, 5);
   ASSERT_EQ(crabs.size(), 31u);
   for (std::size_t i = 0; i < crabs.size(); ++i)
     EXPECT_LT(crabs[i], limit) << "start " << i << " crabs " << crabs[i] * 180.0 / M_PI << " deg";

@@ -8,6 +8,18 @@
 namespace trolley_sim
 {
 
+namespace
+{
+/// Time of the closest approach of two bodies at relative position d and relative velocity rv
+/// (both keeping their velocities), clamped to [0, horizon]; 0 when they do not move relative to
+/// each other [s].
+double closestApproachTime(const Vec2& d, const Vec2& rv, double horizon)
+{
+  const double rv2 = rv.x * rv.x + rv.y * rv.y;
+  return rv2 > 1e-9 ? std::clamp(-(d.x * rv.x + d.y * rv.y) / rv2, 0.0, horizon) : 0.0;
+}
+}  // namespace
+
 void Crowd::add(const Vec2& position, const std::vector<Vec2>& route, double speed, std::size_t next, bool loop,
                 double start_time)
 {
@@ -158,9 +170,7 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
       // Anticipation: the separation at the closest approach within anticipation_time, with
       // both keeping their velocities (people start to evade before they are close).
       const double rvx = me.velocity.x - people_[j].velocity.x, rvy = me.velocity.y - people_[j].velocity.y;
-      const double rv2 = rvx * rvx + rvy * rvy;
-      double t_ca = rv2 > 1e-9 ? -(dx * rvx + dy * rvy) / rv2 : 0.0;
-      t_ca = std::clamp(t_ca, 0.0, p_.anticipation_time);
+      const double t_ca = closestApproachTime({ dx, dy }, { rvx, rvy }, p_.anticipation_time);
       dx += rvx * t_ca;
       dy += rvy * t_ca;
       const double d = std::hypot(dx, dy);
@@ -191,9 +201,8 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
       if (!velocities.empty() && d_now > 0.0)
       {
         const double rvx = me.velocity.x - velocities[k].x, rvy = me.velocity.y - velocities[k].y;
-        const double rv2 = rvx * rvx + rvy * rvy;
-        const double cx = me.position.x - b.centre.x, cy = me.position.y - b.centre.y;
-        t_ca = rv2 > 1e-9 ? std::clamp(-(cx * rvx + cy * rvy) / rv2, 0.0, p_.anticipation_time) : 0.0;
+        t_ca = closestApproachTime({ me.position.x - b.centre.x, me.position.y - b.centre.y }, { rvx, rvy },
+                                   p_.anticipation_time);
         seen = { me.position.x + rvx * t_ca, me.position.y + rvy * t_ca };
       }
       Vec2 away_seen;
