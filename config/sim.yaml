@@ -74,6 +74,12 @@ people:
   deflection: 0.6            # tangential share of the repulsion: walk around, pass on the right
   max_speed_factor: 1.3      # speed cap relative to the desired speed
   waypoint_tolerance: 0.4    # [m]
+  # Queueing: people overtake a body ahead of them only where the walls leave room beside it (now
+  # and where it will be when they draw level), otherwise they walk behind it at its speed.
+  follow_lookahead: 4.0      # bodies up to this gap ahead are considered [m]
+  follow_gap: 0.6            # gap kept behind a body that cannot be passed [m]
+  follow_time: 1.0           # time constant of closing that gap [s]
+  pass_clearance: 0.15       # lateral clearance wanted beside the body and beside the wall [m]
 
 # --- LiDAR (Ouster OS1-like, one per robot, mount from /trolley/assembly/lidar) -----------------
 lidar:

@@ -58,11 +58,14 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(sim_${t} test/unit/${t}.cpp)
     target_link_libraries(sim_${t} trolley_sim_core GTest::gtest_main)
   endforeach()
-  target_compile_definitions(sim_test_scenario PRIVATE
-    TROLLEY_SIM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/scenarios"
-    TROLLEY_SIM_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")
-  target_include_directories(sim_test_scenario PRIVATE ${TROLLEY_SIM_MAP_LOADER_INCLUDE})
-  target_link_libraries(sim_test_scenario ${TROLLEY_SIM_MAP_LOADER})
+  foreach(t sim_test_scenario sim_test_people)  # these load the project's maps
+    target_compile_definitions(${t} PRIVATE
+      TROLLEY_SIM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/scenarios"
+      TROLLEY_SIM_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps"
+      TROLLEY_SIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+    target_include_directories(${t} PRIVATE ${TROLLEY_SIM_MAP_LOADER_INCLUDE})
+    target_link_libraries(${t} ${TROLLEY_SIM_MAP_LOADER})
+  endforeach()
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_sim_direct test/sim_direct.test test/sim_direct_check.cpp)
   add_rostest(test/sim_driver.test DEPENDENCIES test_sim_direct)

@@ -10,7 +10,8 @@
 /// e toward the next waypoint, d_ij the separation at the predicted closest approach within the
 /// anticipation time t_ca (the term divided by 1 + t_ca), n unit vectors pointing away from other people, the nearest wall
 /// and each body of the assembly (boxes). Speeds are capped at max_speed_factor * v0 and a step
-/// that would put a person into a wall is cut back along the wall.
+/// that would put a person into a wall is cut back along the wall. People queue behind a body they
+/// cannot pass (no room between it and the walls): v0 drops to the body's speed, closing to a gap.
 
 #include <random>
 #include <vector>
@@ -67,16 +68,25 @@ public:
             const std::vector<Vec2>& velocities = {});
 
 private:
+  /// The person's desired speed [m/s] after queueing (PeopleParams::follow_lookahead): below
+  /// desired_speed behind a body in their way that does not come toward them and that the walls
+  /// leave no room to pass beside (checked now, half-way and when they would draw level). Marks
+  /// those bodies in queued_ (their repulsion then has no sideways deflection).
+  double queueSpeed(const Person& me, const Vec2& heading, const World& world, const std::vector<OrientedBox>& bodies,
+                    const std::vector<Vec2>& velocities);
+
   /// Adds a repulsion of magnitude a [m/s^2] along n (away from the obstacle), weighted by
   /// anisotropy and with a tangential deflection toward the side of the obstacle's centre the
   /// person is on (from_centre: obstacle centre -> person).
-  void addRepulsion(Vec2& f, double a, const Vec2& n, const Vec2& from_centre, const Vec2& heading) const;
+  void addRepulsion(Vec2& f, double a, const Vec2& n, const Vec2& from_centre, const Vec2& heading,
+                    double deflection) const;
 
   PeopleParams p_;
 
   double time_{ 0.0 };  ///< sim time of the crowd (sum of the steps) [s]
   std::vector<Person> people_;
   std::vector<Vec2> forces_;
+  std::vector<char> queued_;  ///< per body: the person being stepped queues behind it
 };
 
 }  // namespace trolley_sim

@@ -56,6 +56,13 @@ struct PeopleParams
   double deflection{ 0.6 };          ///< tangential share of the people/body repulsion [-]
   double max_speed_factor{ 1.3 };    ///< speed cap relative to the desired speed [-]
   double waypoint_tolerance{ 0.4 };  ///< a waypoint counts as reached within this distance [m]
+  /// Queueing behind the assembly: a person walking up behind a body that is in their way and not
+  /// coming toward them overtakes it only where a wall leaves room to pass beside it (now and where
+  /// the body will be when they draw level); otherwise they walk behind it at its speed.
+  double follow_lookahead{ 4.0 };    ///< bodies this far ahead (gap along the walk) are considered [m]
+  double follow_gap{ 0.6 };          ///< gap kept behind a body that cannot be passed [m]
+  double follow_time{ 1.0 };         ///< time constant of closing that gap [s]
+  double pass_clearance{ 0.15 };     ///< lateral clearance wanted beside the body and the wall [m]
 };
 
 /// Ouster OS1-like LiDAR.

@@ -18,6 +18,13 @@ double closestApproachTime(const Vec2& d, const Vec2& rv, double horizon)
   const double rv2 = rv.x * rv.x + rv.y * rv.y;
   return rv2 > 1e-9 ? std::clamp(-(d.x * rv.x + d.y * rv.y) / rv2, 0.0, horizon) : 0.0;
 }
+
+/// Half extent of a box along the unit direction u (its support function) [m].
+double halfExtent(const OrientedBox& b, const Vec2& u)
+{
+  const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+  return std::fabs(u.x * c + u.y * s) * b.half_length + std::fabs(-u.x * s + u.y * c) * b.half_width;
+}
 }  // namespace
 
 void Crowd::add(const Vec2& position, const std::vector<Vec2>& route, double speed, std::size_t next, bool loop,
@@ -78,7 +85,8 @@ void Crowd::spawn(const std::vector<PersonGroup>& groups, std::mt19937_64& rng)
   }
 }
 
-void Crowd::addRepulsion(Vec2& f, double a, const Vec2& n, const Vec2& from_centre, const Vec2& heading) const
+void Crowd::addRepulsion(Vec2& f, double a, const Vec2& n, const Vec2& from_centre, const Vec2& heading,
+                         double deflection) const
 {
   // Anisotropy: obstacles behind matter less (lambda + (1 - lambda)(1 + cos phi) / 2).
   const double cos_phi = -(n.x * heading.x + n.y * heading.y);
@@ -92,8 +100,49 @@ void Crowd::addRepulsion(Vec2& f, double a, const Vec2& n, const Vec2& from_cent
   if (std::fabs(desired) < 1e-6)
     desired = -1.0;
   const double sgn = (t.x * left.x + t.y * left.y) * desired >= 0.0 ? 1.0 : -1.0;
-  f.x += a * w * (n.x + p_.deflection * sgn * t.x);
-  f.y += a * w * (n.y + p_.deflection * sgn * t.y);
+  f.x += a * w * (n.x + deflection * sgn * t.x);
+  f.y += a * w * (n.y + deflection * sgn * t.y);
+}
+
+double Crowd::queueSpeed(const Person& me, const Vec2& heading, const World& world,
+                         const std::vector<OrientedBox>& bodies, const std::vector<Vec2>& velocities)
+{
+  const double R = p_.radius;
+  const Vec2 lateral{ -heading.y, heading.x };
+  double speed = me.desired_speed;
+  for (std::size_t k = 0; k < bodies.size(); ++k)
+  {
+    queued_[k] = 0;
+    const OrientedBox& b = bodies[k];
+    const Vec2 vb = velocities.empty() ? Vec2{} : velocities[k];
+    const double v_along = vb.x * heading.x + vb.y * heading.y;
+    if (v_along < -0.05)
+      continue;  // coming toward the person: the repulsion handles it
+    const Vec2 d{ b.centre.x - me.position.x, b.centre.y - me.position.y };
+    const double ahead = d.x * heading.x + d.y * heading.y;
+    const double gap = ahead - halfExtent(b, heading) - R;  // person's front to the body's back
+    const double lat = d.x * lateral.x + d.y * lateral.y;
+    const double h_lat = halfExtent(b, lateral);
+    if (ahead <= 0.0 || gap > p_.follow_lookahead || std::fabs(lat) >= h_lat + R + p_.pass_clearance)
+      continue;  // behind the person, far ahead, or beside their way
+    // Room to pass on the person's side of the body: now, half-way and when drawing level.
+    const Vec2 side{ lat > 0.0 ? -lateral.x : lateral.x, lat > 0.0 ? -lateral.y : lateral.y };
+    const double closing = std::max(me.desired_speed - v_along, 0.1);
+    const double t_level = std::min(std::max(ahead, 0.0) / closing, 2.0 * p_.follow_lookahead / closing);
+    const double offset = h_lat + R + p_.pass_clearance;
+    bool room = true;
+    for (double f : { 0.0, 0.5, 1.0 })
+    {
+      const Vec2 q{ b.centre.x + vb.x * f * t_level + side.x * offset, b.centre.y + vb.y * f * t_level + side.y * offset };
+      room = room && !world.discHitsWall(q, R + p_.pass_clearance);
+    }
+    if (!room)
+    {
+      queued_[k] = 1;
+      speed = std::min(speed, std::max(0.0, std::max(v_along, 0.0) + (gap - p_.follow_gap) / p_.follow_time));
+    }
+  }
+  return speed;
 }
 
 void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& bodies, const std::vector<Vec2>& velocities)
@@ -109,6 +158,7 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
     Person& me = people_[i];
     Vec2 f;
     Vec2 heading;  // unit vector toward the next waypoint
+    queued_.assign(bodies.size(), 0);
     if (me.gone)
     {
       if (me.route.empty() || time_ < me.start_time)
@@ -150,8 +200,9 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
       }
       const double ex = d > 1e-9 ? dx / d : 0.0, ey = d > 1e-9 ? dy / d : 0.0;
       heading = { ex, ey };
-      f.x += (me.desired_speed * ex - me.velocity.x) / p_.relaxation_time;
-      f.y += (me.desired_speed * ey - me.velocity.y) / p_.relaxation_time;
+      const double v0 = queueSpeed(me, heading, world, bodies, velocities);
+      f.x += (v0 * ex - me.velocity.x) / p_.relaxation_time;
+      f.y += (v0 * ey - me.velocity.y) / p_.relaxation_time;
     }
     else
     {
@@ -176,7 +227,7 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
       const double d = std::hypot(dx, dy);
       const double nx = d > 1e-9 ? dx / d : (i < j ? 1.0 : -1.0), ny = d > 1e-9 ? dy / d : 0.0;
       const double a = p_.person_strength * std::exp((2.0 * R - d) / p_.person_range) / (1.0 + t_ca);
-      addRepulsion(f, a, { nx, ny }, { nx, ny }, heading);
+      addRepulsion(f, a, { nx, ny }, { nx, ny }, heading, p_.deflection);
     }
     // Nearest wall.
     Vec2 away;
@@ -196,6 +247,8 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
       const double d_now = distanceToBox(b, me.position, &away);
       if (d_now > cut)
         continue;
+      // Queued behind it: no sideways push into the gap that is too narrow.
+      const double deflection = queued_[k] ? 0.0 : p_.deflection;
       Vec2 seen = me.position;
       double t_ca = 0.0;
       if (!velocities.empty() && d_now > 0.0)
@@ -210,10 +263,10 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
       if (t_ca > 0.0 && d_seen < d_now)
       {
         const double a = p_.robot_strength * std::exp((R - d_seen) / p_.robot_range) / (1.0 + t_ca);
-        addRepulsion(f, a, away_seen, { seen.x - b.centre.x, seen.y - b.centre.y }, heading);
+        addRepulsion(f, a, away_seen, { seen.x - b.centre.x, seen.y - b.centre.y }, heading, deflection);
       }
       const double a = p_.robot_strength * std::exp((R - d_now) / p_.robot_range);
-      addRepulsion(f, a, away, { me.position.x - b.centre.x, me.position.y - b.centre.y }, heading);
+      addRepulsion(f, a, away, { me.position.x - b.centre.x, me.position.y - b.centre.y }, heading, deflection);
     }
     forces_[i] = f;
   }

@@ -87,6 +87,10 @@ void SimParams::validate() const
   nonneg(people.anticipation_time, "people/anticipation_time");
   pos(people.max_speed_factor, "people/max_speed_factor");
   pos(people.waypoint_tolerance, "people/waypoint_tolerance");
+  nonneg(people.follow_lookahead, "people/follow_lookahead");
+  nonneg(people.follow_gap, "people/follow_gap");
+  pos(people.follow_time, "people/follow_time");
+  nonneg(people.pass_clearance, "people/pass_clearance");
   if (lidar.rings < 1 || lidar.rings > 256)
     throw std::invalid_argument("sim parameter 'lidar/rings' must be in [1, 256], got " + std::to_string(lidar.rings));
   if (lidar.columns < 16 || lidar.columns > 4096)

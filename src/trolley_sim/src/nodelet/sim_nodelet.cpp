@@ -92,6 +92,10 @@ SimParams loadParams(const ros::NodeHandle& nh)
   nh.param("people/deflection", h.deflection, h.deflection);
   nh.param("people/max_speed_factor", h.max_speed_factor, h.max_speed_factor);
   nh.param("people/waypoint_tolerance", h.waypoint_tolerance, h.waypoint_tolerance);
+  nh.param("people/follow_lookahead", h.follow_lookahead, h.follow_lookahead);
+  nh.param("people/follow_gap", h.follow_gap, h.follow_gap);
+  nh.param("people/follow_time", h.follow_time, h.follow_time);
+  nh.param("people/pass_clearance", h.pass_clearance, h.pass_clearance);
   LidarParams& l = p.lidar;
   nh.param("lidar/rings", l.rings, l.rings);
   nh.param("lidar/columns", l.columns, l.columns);

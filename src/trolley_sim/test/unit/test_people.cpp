@@ -1,9 +1,14 @@
 // Social-force people avoid walls, each other and the assembly.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
 
 #include "test_helpers.h"
+#include "trolley_map_server/map_loader.h"
 
 using namespace trolley_sim;
 
@@ -170,4 +175,109 @@ TEST(People, OvertakingPedestrianAnticipatesTheMovingAssembly)
   EXPECT_LT(overtakingClearance(false, axis), 0.3);
   for (double deg : { 10.0, 20.0, 35.0, 45.0 })
     EXPECT_GE(overtakingClearance(true, deg * M_PI / 180.0), overtakingClearance(false, deg * M_PI / 180.0)) << deg;
+}
+
+namespace
+{
+/// The smallest clearance between the person's disc and the assembly's bodies [m], and when the
+/// person's back passed the leader's front (-1: never) [s].
+struct Overtaking
+{
+  double clearance{ 1e9 };
+  double passed_at{ -1.0 };
+};
+
+/// The assembly of an airport run (5 trolleys) at leader pose L and follower pose F {x, y, yaw}:
+/// leader, follower and stack boxes as the simulator builds them.
+std::vector<OrientedBox> assemblyBodies(const double* L, const double* F)
+{
+  const double hl = 0.3, hw = 0.25;  // robot half extents [m]
+  return { { { L[0], L[1] }, L[2], hl, hw },
+           { { F[0], F[1] }, F[2], hl, hw },
+           { { 0.5 * (L[0] + F[0]), 0.5 * (L[1] + F[1]) }, std::atan2(L[1] - F[1], L[0] - F[0]), 1.08975, 0.28 } };
+}
+
+/// An airport run's collision (scenario airport, seed 4), replayed on the real map from the
+/// robots' true poses and speeds (test/data/airport_squeeze.csv, 50 Hz, 17-29 s): the assembly
+/// crossed the landside pedestrian lane (y = 7.5 m) toward the gap between a check-in island
+/// (y >= 9 m) and a pillar; the traveller walking the lane at 1.33 m/s caught up and squeezed
+/// between the leader and the island (contact at t = 26.2 s).
+Overtaking replayAirportSqueeze(const PeopleParams& pp)
+{
+  std::ifstream in(std::string(TROLLEY_SIM_TEST_DATA_DIR) + "/airport_squeeze.csv");
+  std::vector<std::array<double, 9>> truth;  // t, xL, yL, thL, vL, xF, yF, thF, vF
+  for (std::string line; std::getline(in, line);)
+  {
+    std::array<double, 9> r{};
+    if (!line.empty() && line[0] != '#' &&
+        std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &r[0], &r[1], &r[2], &r[3], &r[4], &r[5],
+                    &r[6], &r[7], &r[8]) == 9)
+      truth.push_back(r);
+  }
+  EXPECT_GT(truth.size(), 500u) << "test/data/airport_squeeze.csv";
+  World world(trolley::loadMap(std::string(TROLLEY_SIM_MAPS_DIR) + "/airport_terminal.yaml"), 2.0);
+  world.buildDistanceField(2.0);
+  Crowd crowd(pp);
+  crowd.add({ 56.84, 7.862 }, { { 150.0, 7.5 } }, 1.33);
+  crowd.people()[0].velocity = { 1.33, 0.0 };
+  Overtaking r;
+  for (std::size_t k = 0; k + 1 < truth.size(); ++k)
+  {
+    const std::array<double, 9>& s = truth[k];
+    const double L[3] = { s[1], s[2], s[3] }, F[3] = { s[5], s[6], s[7] };
+    const Vec2 vL{ s[4] * std::cos(s[3]), s[4] * std::sin(s[3]) }, vF{ s[8] * std::cos(s[7]), s[8] * std::sin(s[7]) };
+    const std::vector<OrientedBox> bodies = assemblyBodies(L, F);
+    for (int i = 0; i < 2; ++i)  // the simulator's 100 Hz between the 50 Hz samples
+      crowd.step(0.01, world, bodies, { vL, vF, { 0.5 * (vL.x + vF.x), 0.5 * (vL.y + vF.y) } });
+    const Vec2 p = crowd.people()[0].position;
+    for (const OrientedBox& b : bodies)
+      r.clearance = std::min(r.clearance, distanceToBox(b, p) - pp.radius);
+  }
+  return r;
+}
+
+/// An open hall: the assembly (stack 1.98 m, the leader ahead) drives along +x at 0.58 m/s and a
+/// person walking 1.33 m/s on a lane 0.15 m left of its centre line overtakes it. Runs 20 s.
+Overtaking overtakeInTheOpen(const PeopleParams& pp)
+{
+  trolley::Grid g = test::room(40, 20);
+  World world(g, 2.0);
+  world.buildDistanceField(2.0);
+  Crowd crowd(pp);
+  const double v = 0.58;
+  OrientedBox stack{ { 10.0, 8.3 }, 0.0, 0.99, 0.3 };
+  OrientedBox leader{ { 11.25, 8.3 }, 0.0, 0.3, 0.25 };
+  crowd.add({ 5.0, 8.45 }, { { 39.0, 8.45 } }, 1.33);
+  Overtaking r;
+  for (int i = 0; i < 2000; ++i)
+  {
+    crowd.step(0.01, world, { stack, leader }, { { v, 0.0 }, { v, 0.0 } });
+    stack.centre.x += v * 0.01;
+    leader.centre.x += v * 0.01;
+    const Vec2 p = crowd.people()[0].position;
+    r.clearance = std::min({ r.clearance, distanceToBox(stack, p) - pp.radius, distanceToBox(leader, p) - pp.radius });
+    if (r.passed_at < 0.0 && p.x - pp.radius > leader.centre.x + leader.half_length)
+      r.passed_at = (i + 1) * 0.01;
+  }
+  return r;
+}
+}  // namespace
+
+TEST(People, QueueBehindTheAssemblyWhereTheWallsLeaveNoRoomToPass)
+{
+  PeopleParams pp;
+  PeopleParams no_queue = pp;
+  no_queue.follow_lookahead = 0.0;
+  // The airport run: the person walks behind the stack at its speed instead of drawing level with
+  // the leader 0.45 m below the island; without queueing the same replay comes within 0.3 m
+  // (the run itself: contact).
+  const double queued = replayAirportSqueeze(pp).clearance, squeezing = replayAirportSqueeze(no_queue).clearance;
+  EXPECT_GT(queued, 0.5);
+  EXPECT_LT(squeezing, 0.35);
+  // In the open the person overtakes as before, without waiting behind the stack.
+  const Overtaking open = overtakeInTheOpen(pp), before = overtakeInTheOpen(no_queue);
+  ASSERT_GT(before.passed_at, 0.0);
+  EXPECT_GT(open.passed_at, 0.0) << "never overtook in the open";
+  EXPECT_LT(open.passed_at, before.passed_at + 1.0);
+  EXPECT_GT(open.clearance, 0.1);
 }
