@@ -16,8 +16,10 @@ lockstep: false              # true: before sim time passes the controller's nex
                              # not engaged (before it, or after a silence) the clock runs at most at real time
 lockstep_topic: /trolley/nmpc/status
 lockstep_timeout: 1.0        # [s] wall time without a cycle before the simulation runs free (warning)
-lockstep_latency: 0.0        # [s] sim time the simulation may run past a cycle's due time while the controller
-                             # computes it (its command then takes effect up to this late, like a solve on a robot)
+lockstep_latency: 0.01       # [s] sim time the simulation may run past a cycle's due time while the controller
+                             # computes it (its command then takes effect up to this late, like a solve on a robot:
+                             # 2-6 ms of Ipopt plus the CAN round trip; the drivers' 50 Hz cycle adds up to 20 ms
+                             # anyway). 0 serialises simulation and solve: 4.0-4.9x at 5x requested instead of 5.0x
 
 # --- output rates [Hz] (0 = off) ----------------------------------------------------------------
 odom_rate: 50.0              # direct mode odometry + tf

@@ -68,6 +68,7 @@ class Recorder(object):
         self.result = None
         self.t_first = None
         self.wall_first = None  # time.monotonic() at the first truth sample (real-time factor)
+        self.goal_sent = None   # (sim time, time.monotonic()) when the goal was sent
         self.t_goal = None
         self.t_near = None
         self.stopped_since = None
@@ -113,6 +114,7 @@ class Recorder(object):
         g.goal.pose.orientation.w = math.cos(0.5 * self.goal[2])
         g.position_tolerance = self.tolerance
         self.client.send_goal(g, done_cb=self.on_action_done)
+        self.goal_sent = (rospy.Time.now().to_sec(), time.monotonic())
         rospy.loginfo("metrics_recorder: goal (%.2f, %.2f, %.2f) sent to /trolley/transport", *self.goal)
         self.goal_timer.shutdown()
 
@@ -172,6 +174,8 @@ class Recorder(object):
         if self.finished:
             return
         self.finished = True
+        # the run's wall time ends here, before the metrics are computed (seconds of numpy work)
+        wall_end = time.monotonic()
         self.result = metrics.compute(self.run, self.goal[:2], self.tolerance, t_goal=self.t_goal,
                                       t_near=self.t_near)
         self.result.update(scenario=self.scenario, end_reason=why, map_file=self.map_file,
@@ -179,9 +183,14 @@ class Recorder(object):
         if self.t_first is not None and self.run.truth:
             # achieved real-time factor of the whole run: sim seconds over wall seconds
             sim_s = self.run.truth[-1][0] - self.t_first
-            wall_s = time.monotonic() - self.wall_first
+            wall_s = wall_end - self.wall_first
             self.result.update(sim_duration_s=sim_s, wall_duration_s=wall_s,
                                real_time_factor=sim_s / wall_s if wall_s > 0.0 else 0.0)
+            if self.goal_sent is not None:
+                # the transport alone: from the goal to the end (without the start-up at real time)
+                sim_t = self.run.truth[-1][0] - self.goal_sent[0]
+                wall_t = wall_end - self.goal_sent[1]
+                self.result["real_time_factor_transport"] = sim_t / wall_t if wall_t > 0.0 else 0.0
         if self.action_result is not None:
             self.result["transport_result"] = self.action_result[2]
         rospy.loginfo("metrics_recorder: %s: %s", why, json.dumps(self.result, sort_keys=True))

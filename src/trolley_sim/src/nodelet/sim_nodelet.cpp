@@ -298,6 +298,7 @@ private:
                  scenario_.name.c_str(), direct_ ? "direct" : "driver", rtf_, sim_->params().dt,
                  sim_->params().lidar.rings, sim_->people().size(),
                  lockstep_ ? (", lock-step with " + lockstep_topic_).c_str() : "");
+    wall_start_ = ros::WallTime::now();
     thread_ = std::thread([this] { run(); });
   }
 
@@ -312,6 +313,9 @@ private:
     }
     {
       std::lock_guard<std::mutex> lock(lockstep_mutex_);
+      if (lockstep_until_ < 0.0)
+        NODELET_INFO("trolley_sim: lock-step engaged at t = %.2f s (%.2f s of wall time since the start)",
+                     sim_time_.load(), (ros::WallTime::now() - wall_start_).toSec());
       // Sim-relative time until which the simulation may run before the controller's next cycle.
       lockstep_until_ = std::max(lockstep_until_, m.cycle_time.toSec() - start_time_ + m.period + lockstep_latency_);
     }
@@ -392,6 +396,9 @@ private:
     stat.add("requested real-time factor", rtf_);
     stat.add("achieved real-time factor", achieved);
     stat.add("lidar ms per scan", lidar_ms_.load());
+    // Lock-step: share of wall time the simulation waited for the controller's cycles (see
+    // lockstep_latency in config/sim.yaml: the larger, the more the two overlap).
+    stat.add("controller wait [% of wall time]", 100.0 * controller_wait_share_.load());
   }
 
   ros::Time stamp(double t) const { return ros::Time(start_time_ + t); }
@@ -415,9 +422,12 @@ private:
     ros::WallTime rtf_wall = anchor_wall;
     double rtf_sim = 0.0;
     double t = 0.0;
+    double waited = 0.0;  // wall time spent waiting for the controller in the current 1 s window [s]
     while (!stop_ && ros::ok())
     {
+      const ros::WallTime wait_start = ros::WallTime::now();
       const bool engaged = lockstep_ && waitForController(t);
+      waited += (ros::WallTime::now() - wait_start).toSec();
       std::vector<Event> events;
       uint64_t step;
       {
@@ -472,6 +482,8 @@ private:
       if ((now - rtf_wall).toSec() >= 1.0)
       {
         achieved_rtf_ = (t - rtf_sim) / (now - rtf_wall).toSec();
+        controller_wait_share_ = waited / (now - rtf_wall).toSec();
+        waited = 0.0;
         rtf_wall = now;
         rtf_sim = t;
       }
@@ -864,7 +876,8 @@ private:
   std::deque<PendingPose> pending_;
   diagnostic_updater::Updater diag_;
   ros::WallTimer diag_timer_;
-  std::atomic<double> achieved_rtf_{ 0.0 }, sim_time_{ 0.0 }, lidar_ms_{ 0.0 };
+  std::atomic<double> achieved_rtf_{ 0.0 }, sim_time_{ 0.0 }, lidar_ms_{ 0.0 }, controller_wait_share_{ 0.0 };
+  ros::WallTime wall_start_;  ///< when the simulation thread started
   std::atomic<bool> detached_{ false };
 };
 
