@@ -2,6 +2,9 @@
 # Units REP 103 (m, s). Checked at start-up by DetectorParams/TrackerParams::validate(); a bad
 # value names the parameter and the nodelet publishes nothing (the FSA then fails safe).
 # The assembly (robot and stack boxes, LiDAR mounts) comes from /trolley/assembly only.
+# Live-tunable (rqt_reconfigure, cfg/Detector.cfg): the filters from ground_z_max on, clustering except
+# cell_size, classification, and tf_wait/tf_tolerance/pair_tolerance/follower_max_age/state_timeout; a set
+# that fails validation is rejected whole (logged) and the previous values stay.
 
 map_frame: map
 use_follower: true          # also use /follower/lidar/points (sees the stack's sides and rear)

@@ -5,15 +5,17 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib sensor_msgs nav_msgs tf2 tf2_ros tf2_eigen
-  diagnostic_updater pcl_conversions trolley_msgs trolley_common)
+  diagnostic_updater dynamic_reconfigure pcl_conversions trolley_msgs trolley_common)
 find_package(Eigen3 REQUIRED)
 find_package(PCL 1.10 REQUIRED COMPONENTS common search kdtree segmentation)
+
+generate_dynamic_reconfigure_options(cfg/Detector.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES trolley_obstacle_detect_core trolley_obstacle_detect_nodelet
   CATKIN_DEPENDS roscpp nodelet pluginlib sensor_msgs nav_msgs tf2 tf2_ros tf2_eigen diagnostic_updater
-    pcl_conversions trolley_msgs trolley_common
+    dynamic_reconfigure pcl_conversions trolley_msgs trolley_common
   DEPENDS EIGEN3 PCL)
 
 # Core (PCL + Eigen, no ROS): background subtraction, clustering, tracking.
@@ -31,7 +33,7 @@ target_link_libraries(trolley_obstacle_detect_synthetic trolley_obstacle_detect_
 add_library(trolley_obstacle_detect_nodelet src/obstacle_detect_nodelet.cpp)
 target_include_directories(trolley_obstacle_detect_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(trolley_obstacle_detect_nodelet trolley_obstacle_detect_core ${catkin_LIBRARIES})
-add_dependencies(trolley_obstacle_detect_nodelet ${catkin_EXPORTED_TARGETS})
+add_dependencies(trolley_obstacle_detect_nodelet ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 # Benchmark: `rosrun trolley_obstacle_detect obstacle_bench` prints one JSON line.
 add_executable(obstacle_bench src/obstacle_bench.cpp)

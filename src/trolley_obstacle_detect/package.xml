@@ -17,6 +17,7 @@
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
   <depend>diagnostic_updater</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>pcl_conversions</depend>
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>

@@ -4,7 +4,9 @@
 /// frame per leader cloud (with the follower's latest cloud when recent) and publishes
 /// /trolley/obstacles. No algorithm here.
 
+#include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
 #include <pcl_conversions/pcl_conversions.h>
@@ -16,7 +18,9 @@
 #include <tf2_ros/transform_listener.h>
 #include <trolley_msgs/AssemblyState.h>
 #include <trolley_msgs/ObstacleArray.h>
+#include <trolley_obstacle_detect/DetectorConfig.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -65,6 +69,13 @@ private:
     leader_sub_ = nh.subscribe("/leader/lidar/points", 2, &ObstacleDetectNodelet::leaderCb, this);
     if (use_follower_)
       follower_sub_ = nh.subscribe("/follower/lidar/points", 2, &ObstacleDetectNodelet::followerCb, this);
+
+    // Live tuning (rqt_reconfigure): starts from the values loaded above.
+    if (config_ok_)
+    {
+      reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<DetectorConfig>>(reconfigure_mutex_, pnh);
+      reconfigure_server_->setCallback([this](DetectorConfig& c, uint32_t) { reconfigure(c); });
+    }
 
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
     updater_->setHardwareID("trolley_obstacle_detect");
@@ -116,6 +127,53 @@ private:
     return p;
   }
 
+  /// dynamic_reconfigure: a rejected set (DetectorParams::validate) keeps the previous parameters.
+  void reconfigure(DetectorConfig& c)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    DetectorParams p = detector_.params();
+    p.ground_z_max = c.ground_z_max;
+    p.max_z = c.max_z;
+    p.map_tolerance = c.map_tolerance;
+    p.map_tolerance_per_m = c.map_tolerance_per_m;
+    p.assembly_margin = c.assembly_margin;
+    p.min_cell_points = c.min_cell_points;
+    p.cluster_tolerance = c.cluster_tolerance;
+    p.min_cluster_points = c.min_cluster_points;
+    p.max_obstacle_radius = c.max_obstacle_radius;
+    p.person_min_radius = c.person_min_radius;
+    p.person_max_radius = c.person_max_radius;
+    p.person_min_top = c.person_min_top;
+    p.person_max_top = c.person_max_top;
+    try
+    {
+      detector_.setParams(p);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      NODELET_ERROR("trolley_obstacle_detect: reconfigure rejected: %s", e.what());
+      const DetectorParams& old = detector_.params();
+      c.ground_z_max = old.ground_z_max;
+      c.max_z = old.max_z;
+      c.map_tolerance = old.map_tolerance;
+      c.map_tolerance_per_m = old.map_tolerance_per_m;
+      c.assembly_margin = old.assembly_margin;
+      c.min_cell_points = old.min_cell_points;
+      c.cluster_tolerance = old.cluster_tolerance;
+      c.min_cluster_points = old.min_cluster_points;
+      c.max_obstacle_radius = old.max_obstacle_radius;
+      c.person_min_radius = old.person_min_radius;
+      c.person_max_radius = old.person_max_radius;
+      c.person_min_top = old.person_min_top;
+      c.person_max_top = old.person_max_top;
+    }
+    tf_wait_ = c.tf_wait;
+    tf_tolerance_ = c.tf_tolerance;
+    pair_tolerance_ = c.pair_tolerance;
+    follower_max_age_ = c.follower_max_age;
+    state_timeout_ = c.state_timeout;
+  }
+
   // ---- inputs ----------------------------------------------------------------------------------
 
   void mapCb(const nav_msgs::OccupancyGrid::ConstPtr& msg)
@@ -151,8 +209,9 @@ private:
   /// in place (phantom obstacles).
   void waitForPose(const sensor_msgs::PointCloud2& cloud) const
   {
-    if (tf_wait_ > 0.0 && !cloud.header.frame_id.empty())
-      tf_buffer_->canTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp, ros::Duration(tf_wait_));
+    const double wait = tf_wait_.load();
+    if (wait > 0.0 && !cloud.header.frame_id.empty())
+      tf_buffer_->canTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp, ros::Duration(wait));
   }
 
   /// Follower cloud: completes a pending leader frame, or drives frames alone when the leader is silent.
@@ -362,8 +421,11 @@ private:
   bool config_ok_{ false };
   std::string config_error_, map_error_;
   std::string map_frame_;
-  double follower_max_age_{ 0.15 }, primary_timeout_{ 0.5 }, state_timeout_{ 0.3 }, tf_tolerance_{ 0.1 }, tf_wait_{ 0.05 };
+  double follower_max_age_{ 0.15 }, primary_timeout_{ 0.5 }, state_timeout_{ 0.3 }, tf_tolerance_{ 0.1 };
+  std::atomic<double> tf_wait_{ 0.05 };  ///< read outside the lock (waitForPose)
   double pair_tolerance_{ 0.02 };
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<DetectorConfig>> reconfigure_server_;
   bool use_follower_{ true };
   trolley_msgs::AssemblyState state_;
   bool have_state_{ false };

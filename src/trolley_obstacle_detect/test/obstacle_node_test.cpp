@@ -2,6 +2,7 @@
 // rasterised from the synthetic room, static tf map -> <robot>/lidar, /trolley/state and both
 // robots' synthetic OS1-128 clouds at 10 Hz; one person walks past the parked assembly.
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <pcl_conversions/pcl_conversions.h>
@@ -27,6 +28,8 @@ namespace
 class ObstacleNodeTest : public ::testing::Test
 {
 protected:
+  void TearDown() override { next_t_ = t_ + 5.0; }
+
   void SetUp() override
   {
     assembly_ = trolley::loadAssembly();
@@ -150,7 +153,8 @@ protected:
   syn::LidarModel model_;
   std::mt19937 rng_{ 5 };
   std::deque<trolley_msgs::ObstacleArray> received_;  // deque: pointers stay valid on push_back
-  double t_{ 50.0 };
+  double t_{ next_t_ };
+  static inline double next_t_ = 50.0;  ///< sim time keeps running across the tests (no jump back)
   int frame_count_{ 0 };
 };
 
@@ -186,6 +190,65 @@ TEST_F(ObstacleNodeTest, TracksPersonWalkingPastWithStableId)
   EXPECT_GE(received_.size(), 72u);
   // Every frame held both clouds, whichever arrived first.
   EXPECT_EQ(points_per_frame_, std::set<std::string>{ std::to_string(2 * 1024 * 128) });
+}
+
+/// Sets parameters through the detector's dynamic_reconfigure service; returns the config it reports.
+dynamic_reconfigure::Config reconfigure(const std::vector<std::pair<std::string, int>>& ints,
+                                        const std::vector<std::pair<std::string, double>>& doubles)
+{
+  dynamic_reconfigure::Reconfigure srv;
+  for (const auto& [name, value] : ints)
+  {
+    dynamic_reconfigure::IntParameter p;
+    p.name = name;
+    p.value = value;
+    srv.request.config.ints.push_back(p);
+  }
+  for (const auto& [name, value] : doubles)
+  {
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = name;
+    p.value = value;
+    srv.request.config.doubles.push_back(p);
+  }
+  EXPECT_TRUE(ros::service::waitForService("/obstacle_detect/set_parameters", ros::Duration(10.0)));
+  EXPECT_TRUE(ros::service::call("/obstacle_detect/set_parameters", srv));
+  return srv.response.config;
+}
+
+double doubleOf(const dynamic_reconfigure::Config& c, const std::string& name)
+{
+  for (const dynamic_reconfigure::DoubleParameter& p : c.doubles)
+    if (p.name == name)
+      return p.value;
+  return std::nan("");
+}
+
+TEST_F(ObstacleNodeTest, ReconfigureTakesEffectAndRejectsAnInconsistentSet)
+{
+  // Counts the frames (of n) that report an obstacle.
+  auto seen = [this](int n) {
+    int with = 0;
+    for (int k = 0; k < n; ++k)
+    {
+      const trolley_msgs::ObstacleArray* out = frame();
+      with += out && !out->obstacles.empty() ? 1 : 0;
+    }
+    return with;
+  };
+  seen(3);  // start-up
+  EXPECT_GE(seen(8), 6) << "the walking person is not detected with the configured parameters";
+  // Larger clusters than any person: nothing is reported once the track has run out.
+  reconfigure({ { "min_cluster_points", 10000 } }, {});
+  seen(3);
+  EXPECT_EQ(seen(5), 0) << "min_cluster_points 10000 did not take effect";
+  // An inconsistent set (person_min_radius above person_max_radius) keeps the previous values.
+  const dynamic_reconfigure::Config c = reconfigure({ { "min_cluster_points", 10 } }, { { "person_min_radius", 0.7 } });
+  EXPECT_NEAR(doubleOf(c, "person_min_radius"), 0.08, 1e-9) << "the rejected value was reported as set";
+  EXPECT_EQ(seen(5), 0) << "the rejected set was partly applied";
+  reconfigure({ { "min_cluster_points", 10 } }, {});
+  seen(2);
+  EXPECT_GE(seen(5), 4) << "detection did not come back";
 }
 }  // namespace
 
