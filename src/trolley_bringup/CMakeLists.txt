@@ -20,13 +20,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/tracking.test)
   add_rostest(test/populated_hall.test)
   add_rostest(test/narrow_space.test)
-  # Not in the default set (catkin_make --source . -DTROLLEY_EXTRA_E2E=ON run_tests): the long airport
-  # run passed 5 of the last 7 runs; the failures were a simulated pedestrian who overtook the assembly
-  # where the path runs 0.6 m beside the pedestrian lane (x = 69-80 m) and touched the leader -- a
-  # scenario/pedestrian-model problem (src/trolley_sim/README.md), but it would fail CI too often.
-  option(TROLLEY_EXTRA_E2E "also run the long airport transport end to end" OFF)
-  if(TROLLEY_EXTRA_E2E)
-    add_rostest(test/airport.test)
-  endif()
+  # The long airport transport (about 3 min of wall time at 2x): in the default set since the simulated
+  # people queue behind the assembly where they cannot pass it (7 of 7 runs; before, 2 of 7 ended with
+  # a pedestrian who squeezed between the leader and a check-in island).
+  add_rostest(test/airport.test)
   add_rostest(test/rviz_screenshot.test)
 endif()

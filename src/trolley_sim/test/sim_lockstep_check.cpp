@@ -62,13 +62,15 @@ TEST(SimLockstep, StopsAtTheNextCycleAndRunsFreeWithoutController)
   ASSERT_TRUE(waitWall([] { return clockNow() > 1.0; }, 20.0)) << "no /clock";
   ASSERT_TRUE(waitWall([&] { return status_pub.getNumSubscribers() > 0; }, 5.0)) << "the simulator does not subscribe";
 
-  // A cycle at t0: the simulation stops at the first step at or after t0 + period.
+  // A cycle at t0: the simulation stops at the first step at or after t0 + period + lockstep_latency
+  // (config/sim.yaml: the sim may run this far past a cycle's due time while the controller solves).
+  const double latency = ros::param::param("/sim/lockstep_latency", 0.0);
   const double t0 = clockNow();
   status_pub.publish(cycle(t0, kPeriod));
   ros::WallDuration(0.3).sleep();  // a free-running simulator would pass several sim seconds
   const double held = clockNow();
-  EXPECT_GE(held, t0 + kPeriod - 1e-6);
-  EXPECT_LE(held, t0 + kPeriod + 2.0 * kDt + 1e-6);
+  EXPECT_GE(held, t0 + kPeriod + latency - 1e-6);
+  EXPECT_LE(held, t0 + kPeriod + latency + 2.0 * kDt + 1e-6);
   ros::WallDuration(0.2).sleep();
   EXPECT_DOUBLE_EQ(clockNow(), held) << "sim time passed a cycle the controller has not run";
 
@@ -81,7 +83,7 @@ TEST(SimLockstep, StopsAtTheNextCycleAndRunsFreeWithoutController)
   double t = held;
   for (int i = 0; i < 10; ++i)
   {
-    status_pub.publish(cycle(t, kPeriod));
+    status_pub.publish(cycle(t - latency, kPeriod));  // the cycle due at t - latency, held since t
     ASSERT_TRUE(waitWall([&] { return clockNow() >= t + kPeriod - 1e-6; }, 2.0)) << "cycle " << i;
     ros::WallDuration(0.05).sleep();
     EXPECT_LE(clockNow(), t + kPeriod + 2.0 * kDt + 1e-6) << "cycle " << i;
