@@ -3,6 +3,7 @@
 #include "trolley_common/assembly.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -12,6 +13,57 @@ namespace trolley_sim
 namespace
 {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Standard normal samples for the per-point noise, five per 64-bit draw of the engine: 12-bit
+/// indices into the inverse normal CDF at (i + 0.5) / 4096 (|x| <= 3.5). A scan needs two samples per
+/// point (32 k per 16-ring scan); std::normal_distribution took two engine draws, a log and a sqrt
+/// per pair, about 4 % of a simulated run's CPU.
+class TableNormal
+{
+public:
+  explicit TableNormal(std::mt19937_64& rng) : rng_(rng) {}
+
+  double operator()()
+  {
+    if (left_ == 0)
+    {
+      bits_ = rng_();
+      left_ = 5;
+    }
+    const double x = table()[bits_ & (kSize - 1)];
+    bits_ >>= 12;
+    --left_;
+    return x;
+  }
+
+private:
+  static constexpr std::size_t kSize = 4096;
+
+  static const std::array<double, kSize>& table()
+  {
+    static const std::array<double, kSize> t = [] {
+      std::array<double, kSize> q{};
+      for (std::size_t i = 0; i < kSize; ++i)
+      {
+        // Phi(x) = p by bisection on Phi(x) = erfc(-x / sqrt 2) / 2.
+        const double p = (static_cast<double>(i) + 0.5) / kSize;
+        double lo = -10.0, hi = 10.0;
+        for (int k = 0; k < 80; ++k)
+        {
+          const double mid = 0.5 * (lo + hi);
+          (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+        }
+        q[i] = 0.5 * (lo + hi);
+      }
+      return q;
+    }();
+    return t;
+  }
+
+  std::mt19937_64& rng_;
+  uint64_t bits_{ 0 };
+  int left_{ 0 };
+};
 
 /// Horizontal ray (origin o, unit direction d) against a circle: entry/exit distances [m].
 bool rayCircle(double ox, double oy, double dx, double dy, const Vec2& c, double r, double& t_in, double& t_out)
@@ -139,7 +191,7 @@ void LidarCaster::scan(const World& world, const LidarPose& pose, const std::vec
   const double z0 = pose.z;
   const double wall_h = world.wallHeight();
   const double max_h = p_.max_range;  // horizontal walk limit (3D range checked per point)
-  std::normal_distribution<double> noise(0.0, 1.0);
+  TableNormal noise(rng);
 
   // Bin objects by the columns their angular extent covers.
   for (auto& b : bins_)
@@ -290,7 +342,7 @@ void LidarCaster::scan(const World& world, const LidarPose& pose, const std::vec
         continue;
       if (best_mat_[k] == Material::Floor && !p_.ground_returns)
         continue;
-      const double r = best_[k] / cos_e_[k] + p_.range_sigma * noise(rng);
+      const double r = best_[k] / cos_e_[k] + p_.range_sigma * noise();
       if (r < p_.min_range || r > p_.max_range)
         continue;
       const double rh = r * cos_e_[k];
@@ -299,7 +351,7 @@ void LidarCaster::scan(const World& world, const LidarPose& pose, const std::vec
       pt.y = static_cast<float>(rh * col_sin_[col]);
       pt.z = static_cast<float>(r * sin_e_[k]);
       pt.intensity =
-          static_cast<float>(std::max(0.0, intensity(best_mat_[k]) * (1.0 + p_.intensity_sigma * noise(rng))));
+          static_cast<float>(std::max(0.0, intensity(best_mat_[k]) * (1.0 + p_.intensity_sigma * noise())));
       pt.ring = static_cast<uint16_t>(k);
       pt.material = best_mat_[k];
       out.push_back(pt);

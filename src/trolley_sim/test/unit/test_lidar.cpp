@@ -187,3 +187,53 @@ TEST(Lidar, SimulatorFollowerSeesTheLeaderMarkerOverTheStack)
   EXPECT_NEAR(sx / marker, a.stackLength() - a.follower_lidar_x - 0.6 * a.marker_radius, 0.03);
   EXPECT_NEAR(sy / marker, 0.0, 0.01);
 }
+
+TEST(Lidar, RangeAndIntensityNoiseHaveTheConfiguredSpread)
+{
+  // Horizontal ring of a 17-ring sensor in the middle of a square room: every return's noise-free
+  // range is known (distance to the wall face along the column), so the residuals are the noise.
+  LidarParams lp = idealLidar(17);
+  lp.range_sigma = 0.025;
+  lp.intensity_sigma = 0.05;
+  LidarCaster caster(lp);
+  World world(test::room(10, 10), 2.0);
+  std::mt19937_64 rng(7);
+  std::vector<LidarPoint> pts;
+  double sum = 0.0, sum2 = 0.0, isum = 0.0, isum2 = 0.0, worst = 0.0;
+  int n = 0;
+  for (int scan = 0; scan < 20; ++scan)
+  {
+    caster.scan(world, { 5.0, 5.0, 1.3, 0.0 }, {}, rng, pts);
+    for (const LidarPoint& p : pts)
+    {
+      if (p.ring != 8)
+        continue;
+      const double az = std::atan2(p.y, p.x);
+      const double truth = 4.95 / std::max(std::fabs(std::cos(az)), std::fabs(std::sin(az)));
+      const double e = std::hypot(p.x, p.y) - truth, ei = p.intensity / lp.intensity_wall - 1.0;
+      sum += e;
+      sum2 += e * e;
+      isum += ei;
+      isum2 += ei * ei;
+      worst = std::max(worst, std::fabs(e));
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 20000);
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 0.001);
+  EXPECT_NEAR(sd, lp.range_sigma, 0.05 * lp.range_sigma);
+  EXPECT_LT(worst, 4.0 * lp.range_sigma);  // tails of a normal, no outliers
+  EXPECT_GT(worst, 2.5 * lp.range_sigma);  // ... but tails
+  const double imean = isum / n;
+  EXPECT_NEAR(imean, 0.0, 0.002);
+  EXPECT_NEAR(std::sqrt(isum2 / n - imean * imean), lp.intensity_sigma, 0.05 * lp.intensity_sigma);
+  // Same seed, same scan.
+  std::mt19937_64 a(3), b(3);
+  std::vector<LidarPoint> pa, pb;
+  caster.scan(world, { 5.0, 5.0, 1.3, 0.0 }, {}, a, pa);
+  caster.scan(world, { 5.0, 5.0, 1.3, 0.0 }, {}, b, pb);
+  ASSERT_EQ(pa.size(), pb.size());
+  for (std::size_t i = 0; i < pa.size(); ++i)
+    ASSERT_EQ(pa[i].x, pb[i].x) << i;
+}
