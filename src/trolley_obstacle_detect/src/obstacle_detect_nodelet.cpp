@@ -127,24 +127,32 @@ private:
     return p;
   }
 
-  /// dynamic_reconfigure: a rejected set (DetectorParams::validate) keeps the previous parameters.
+  /// Calls f(&DetectorParams::x, &DetectorConfig::x) for every live-tunable detector parameter.
+  template <class F>
+  static void forEachTunable(F f)
+  {
+    f(&DetectorParams::ground_z_max, &DetectorConfig::ground_z_max);
+    f(&DetectorParams::max_z, &DetectorConfig::max_z);
+    f(&DetectorParams::map_tolerance, &DetectorConfig::map_tolerance);
+    f(&DetectorParams::map_tolerance_per_m, &DetectorConfig::map_tolerance_per_m);
+    f(&DetectorParams::assembly_margin, &DetectorConfig::assembly_margin);
+    f(&DetectorParams::min_cell_points, &DetectorConfig::min_cell_points);
+    f(&DetectorParams::cluster_tolerance, &DetectorConfig::cluster_tolerance);
+    f(&DetectorParams::min_cluster_points, &DetectorConfig::min_cluster_points);
+    f(&DetectorParams::max_obstacle_radius, &DetectorConfig::max_obstacle_radius);
+    f(&DetectorParams::person_min_radius, &DetectorConfig::person_min_radius);
+    f(&DetectorParams::person_max_radius, &DetectorConfig::person_max_radius);
+    f(&DetectorParams::person_min_top, &DetectorConfig::person_min_top);
+    f(&DetectorParams::person_max_top, &DetectorConfig::person_max_top);
+  }
+
+  /// dynamic_reconfigure: a rejected set (DetectorParams::validate) keeps the previous parameters
+  /// and reports them back.
   void reconfigure(DetectorConfig& c)
   {
     std::lock_guard<std::mutex> lock(mutex_);
     DetectorParams p = detector_.params();
-    p.ground_z_max = c.ground_z_max;
-    p.max_z = c.max_z;
-    p.map_tolerance = c.map_tolerance;
-    p.map_tolerance_per_m = c.map_tolerance_per_m;
-    p.assembly_margin = c.assembly_margin;
-    p.min_cell_points = c.min_cell_points;
-    p.cluster_tolerance = c.cluster_tolerance;
-    p.min_cluster_points = c.min_cluster_points;
-    p.max_obstacle_radius = c.max_obstacle_radius;
-    p.person_min_radius = c.person_min_radius;
-    p.person_max_radius = c.person_max_radius;
-    p.person_min_top = c.person_min_top;
-    p.person_max_top = c.person_max_top;
+    forEachTunable([&](auto param, auto field) { p.*param = c.*field; });
     try
     {
       detector_.setParams(p);
@@ -153,19 +161,7 @@ private:
     {
       NODELET_ERROR("trolley_obstacle_detect: reconfigure rejected: %s", e.what());
       const DetectorParams& old = detector_.params();
-      c.ground_z_max = old.ground_z_max;
-      c.max_z = old.max_z;
-      c.map_tolerance = old.map_tolerance;
-      c.map_tolerance_per_m = old.map_tolerance_per_m;
-      c.assembly_margin = old.assembly_margin;
-      c.min_cell_points = old.min_cell_points;
-      c.cluster_tolerance = old.cluster_tolerance;
-      c.min_cluster_points = old.min_cluster_points;
-      c.max_obstacle_radius = old.max_obstacle_radius;
-      c.person_min_radius = old.person_min_radius;
-      c.person_max_radius = old.person_max_radius;
-      c.person_min_top = old.person_min_top;
-      c.person_max_top = old.person_max_top;
+      forEachTunable([&](auto param, auto field) { c.*field = old.*param; });
     }
     tf_wait_ = c.tf_wait;
     tf_tolerance_ = c.tf_tolerance;
