@@ -112,7 +112,6 @@ double Crowd::queueSpeed(const Person& me, const Vec2& heading, const World& wor
   double speed = me.desired_speed;
   for (std::size_t k = 0; k < bodies.size(); ++k)
   {
-    queued_[k] = 0;
     const OrientedBox& b = bodies[k];
     const Vec2 vb = velocities.empty() ? Vec2{} : velocities[k];
     const double v_along = vb.x * heading.x + vb.y * heading.y;
@@ -128,12 +127,13 @@ double Crowd::queueSpeed(const Person& me, const Vec2& heading, const World& wor
     // Room to pass on the person's side of the body: now, half-way and when drawing level.
     const Vec2 side{ lat > 0.0 ? -lateral.x : lateral.x, lat > 0.0 ? -lateral.y : lateral.y };
     const double closing = std::max(me.desired_speed - v_along, 0.1);
-    const double t_level = std::min(std::max(ahead, 0.0) / closing, 2.0 * p_.follow_lookahead / closing);
+    const double t_level = std::min(ahead, 2.0 * p_.follow_lookahead) / closing;
     const double offset = h_lat + R + p_.pass_clearance;
     bool room = true;
     for (double f : { 0.0, 0.5, 1.0 })
     {
-      const Vec2 q{ b.centre.x + vb.x * f * t_level + side.x * offset, b.centre.y + vb.y * f * t_level + side.y * offset };
+      const Vec2 q{ b.centre.x + vb.x * f * t_level + side.x * offset,
+                    b.centre.y + vb.y * f * t_level + side.y * offset };
       room = room && !world.discHitsWall(q, R + p_.pass_clearance);
     }
     if (!room)
