@@ -167,8 +167,11 @@ class Recorder(object):
 
     def on_event(self, m):
         self.run.events.append((m.header.stamp.to_sec(), m.type, m.description, m.body_a, m.body_b))
-        if m.type in (metrics.COLLISION, metrics.DETACHED):
+        if m.type == metrics.DETACHED or (m.type == metrics.COLLISION and
+                                          metrics.ASSEMBLY_BODIES & {m.body_a, m.body_b}):
             rospy.logwarn("metrics_recorder: sim event: %s", m.description)
+        elif m.type == metrics.COLLISION:  # between people, or a person and a wall: not the robots'
+            rospy.loginfo("metrics_recorder: sim event (not the assembly): %s", m.description)
 
     def finish(self, why):
         if self.finished:

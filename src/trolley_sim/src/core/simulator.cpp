@@ -432,6 +432,8 @@ void Simulator::checkCollisions()
   for (std::size_t k = 0; k < people.size(); ++k)
   {
     const Person& pk = people[k];
+    if (pk.gone)
+      continue;  // not in the scene (parked outside the map before entering / after leaving)
     const std::string name = "person_" + std::to_string(pk.id);
     for (int i = 0; i < nbodies; ++i)
       if (distanceToBox(bodies[i], pk.position) < R)
@@ -442,7 +444,7 @@ void Simulator::checkCollisions()
     for (std::size_t j = k + 1; j < people.size(); ++j)
     {
       const Person& pj = people[j];
-      if (std::hypot(pk.position.x - pj.position.x, pk.position.y - pj.position.y) < 2.0 * R)
+      if (!pj.gone && std::hypot(pk.position.x - pj.position.x, pk.position.y - pj.position.y) < 2.0 * R)
         contact(name, "person_" + std::to_string(pj.id),
                 { 0.5 * (pk.position.x + pj.position.x), 0.5 * (pk.position.y + pj.position.y) }, now);
     }

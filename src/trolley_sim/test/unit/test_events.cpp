@@ -109,6 +109,34 @@ TEST(Events, APersonRunningIntoTheRobotCollides)
   EXPECT_TRUE(hit);
 }
 
+TEST(Events, PeopleOutsideTheSceneCollideWithNothing)
+{
+  // A one-way traveller is parked outside the map until their start time and after their last
+  // waypoint (they enter and leave through doors): no contact events then, only the walk between.
+  Scenario s = test::scenarioAt(5, 10, 0);
+  PersonGroup g;
+  g.route = { { 14, 4 }, { 14, 16 } };
+  g.loop = false;
+  g.start_time = 1.0;
+  g.speed_sigma = 0.0;
+  s.people.push_back(g);
+  Simulator sim(test::idealParams(), trolley::AssemblyParams(), s, World(test::room(20, 20), 2.0));
+  bool entered = false, left = false;
+  for (int i = 0; i < 2000 && !left; ++i)
+  {
+    sim.step();
+    const Person& p = sim.people()[0];
+    entered = entered || !p.gone;
+    left = entered && p.gone;
+    for (const Event& e : sim.takeEvents())
+      ADD_FAILURE() << "t = " << sim.time() << " s: " << e.description;
+  }
+  EXPECT_TRUE(left) << "the traveller did not walk the route";
+  for (int i = 0; i < 100; ++i)
+    sim.step();
+  EXPECT_TRUE(sim.takeEvents().empty());
+}
+
 namespace
 {
 Scenario busyScenario(unsigned int seed)
