@@ -21,7 +21,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/populated_hall.test)
   add_rostest(test/narrow_space.test)
   # The long airport transport (about 3 min of wall time at 2x): in the default set since the simulated
-  # people queue behind the assembly where they cannot pass it (7 of 7 runs; before, 2 of 7 ended with
+  # people queue behind the assembly where they cannot pass it (8 of 8 runs; before, 2 of 7 ended with
   # a pedestrian who squeezed between the leader and a check-in island).
   add_rostest(test/airport.test)
   add_rostest(test/rviz_screenshot.test)
