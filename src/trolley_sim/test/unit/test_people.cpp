@@ -187,14 +187,13 @@ struct Overtaking
   double passed_at{ -1.0 };
 };
 
-/// The assembly of an airport run (5 trolleys) at leader pose L and follower pose F {x, y, yaw}:
-/// leader, follower and stack boxes as the simulator builds them.
-std::vector<OrientedBox> assemblyBodies(const double* L, const double* F)
+/// The assembly's bodies (leader, follower, stack) as the simulator builds them, with the robots
+/// placed at L and F {x, y, yaw}.
+std::vector<OrientedBox> assemblyBodies(Simulator& sim, const double* L, const double* F)
 {
-  const double hl = 0.3, hw = 0.25;  // robot half extents [m]
-  return { { { L[0], L[1] }, L[2], hl, hw },
-           { { F[0], F[1] }, F[2], hl, hw },
-           { { 0.5 * (L[0] + F[0]), 0.5 * (L[1] + F[1]) }, std::atan2(L[1] - F[1], L[0] - F[0]), 1.08975, 0.28 } };
+  sim.placeRobot(RobotId::Leader, { L[0], L[1], L[2] });
+  sim.placeRobot(RobotId::Follower, { F[0], F[1], F[2] });
+  return { sim.robotBody(RobotId::Leader), sim.robotBody(RobotId::Follower), sim.stack().body };
 }
 
 /// An airport run's collision (scenario airport, seed 4), replayed on the real map from the
@@ -215,8 +214,13 @@ Overtaking replayAirportSqueeze(const PeopleParams& pp)
       truth.push_back(r);
   }
   EXPECT_GT(truth.size(), 500u) << "test/data/airport_squeeze.csv";
+  if (truth.empty())
+    return {};
   World world(trolley::loadMap(std::string(TROLLEY_SIM_MAPS_DIR) + "/airport_terminal.yaml"), 2.0);
   world.buildDistanceField(2.0);
+  trolley::AssemblyParams airport;  // the scenario's 5 trolleys
+  airport.trolley_count = 5;
+  Simulator geometry(test::idealParams(), airport, test::scenarioAt(truth[0][1], truth[0][2], truth[0][3]), world);
   Crowd crowd(pp);
   crowd.add({ 56.84, 7.862 }, { { 150.0, 7.5 } }, 1.33);
   crowd.people()[0].velocity = { 1.33, 0.0 };
@@ -226,7 +230,7 @@ Overtaking replayAirportSqueeze(const PeopleParams& pp)
     const std::array<double, 9>& s = truth[k];
     const double L[3] = { s[1], s[2], s[3] }, F[3] = { s[5], s[6], s[7] };
     const Vec2 vL{ s[4] * std::cos(s[3]), s[4] * std::sin(s[3]) }, vF{ s[8] * std::cos(s[7]), s[8] * std::sin(s[7]) };
-    const std::vector<OrientedBox> bodies = assemblyBodies(L, F);
+    const std::vector<OrientedBox> bodies = assemblyBodies(geometry, L, F);
     for (int i = 0; i < 2; ++i)  // the simulator's 100 Hz between the 50 Hz samples
       crowd.step(0.01, world, bodies, { vL, vF, { 0.5 * (vL.x + vF.x), 0.5 * (vL.y + vF.y) } });
     const Vec2 p = crowd.people()[0].position;
