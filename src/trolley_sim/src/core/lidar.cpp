@@ -21,7 +21,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 class TableNormal
 {
 public:
-  explicit TableNormal(std::mt19937_64& rng) : rng_(rng) {}
+  explicit TableNormal(std::mt19937_64& rng) : rng_(rng), table_(table()) {}
 
   double operator()()
   {
@@ -30,7 +30,7 @@ public:
       bits_ = rng_();
       left_ = 5;
     }
-    const double x = table()[bits_ & (kSize - 1)];
+    const double x = table_[bits_ & (kSize - 1)];
     bits_ >>= 12;
     --left_;
     return x;
@@ -61,6 +61,7 @@ private:
   }
 
   std::mt19937_64& rng_;
+  const std::array<double, kSize>& table_;  // looked up once per scan, not per sample
   uint64_t bits_{ 0 };
   int left_{ 0 };
 };
