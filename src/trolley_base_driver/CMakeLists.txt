@@ -30,7 +30,8 @@ add_library(trolley_base_driver_core
   src/cia402.cpp
   src/kinematics.cpp
   src/base_driver.cpp
-  src/drive_emulator.cpp)
+  src/drive_emulator.cpp
+  src/fault_injection.cpp)
 target_include_directories(trolley_base_driver_core PUBLIC include)
 set_target_properties(trolley_base_driver_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(Threads REQUIRED)
@@ -79,7 +80,8 @@ endif()
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  set(unit_tests can_frame transports canopen cia402 kinematics driver_scripted driver_emulator socketcan fuzz_corpus)
+  set(unit_tests can_frame transports canopen cia402 kinematics driver_scripted driver_emulator socketcan fuzz_corpus
+                 master_supervision fault_injection)
   foreach(t ${unit_tests})
     catkin_add_gtest(test_${t} test/unit/test_${t}.cpp)
     target_link_libraries(test_${t} trolley_base_driver_core GTest::gtest_main)

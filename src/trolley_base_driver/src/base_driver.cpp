@@ -114,6 +114,34 @@ void BaseDriverParams::validate() const
   requirePositive(config_retry_backoff, "config_retry_backoff");
   if (!use_sync && (tpdo_event_period_ms < 1 || tpdo_event_period_ms > 65535))
     throw std::invalid_argument("base_driver parameter 'tpdo_event_period_ms' must be in 1..65535");
+  if (!canopen::validNodeId(master_node_id))
+    throw std::invalid_argument("base_driver parameter 'master_node_id' must be in 1..127, got " +
+                                std::to_string(master_node_id));
+  if (master_node_id == left.node_id || master_node_id == right.node_id)
+    throw std::invalid_argument("base_driver parameter 'master_node_id' must differ from the drives' node ids");
+  requirePositive(master_heartbeat_period, "master_heartbeat_period");
+  if (master_heartbeat_period < control_period - 1e-9)
+    throw std::invalid_argument("base_driver parameter 'master_heartbeat_period' must be >= 1 / control_rate "
+                                "(the heartbeat is sent from the control cycle)");
+  requirePositive(master_heartbeat_timeout, "master_heartbeat_timeout");
+  if (master_heartbeat_timeout > 65.535)
+    throw std::invalid_argument("base_driver parameter 'master_heartbeat_timeout' must be <= 65.535 s (0x1016 is in ms)");
+  if (master_heartbeat_timeout < master_heartbeat_period + 2.0 * control_period)
+    throw std::invalid_argument("base_driver parameter 'master_heartbeat_timeout' must be >= "
+                                "master_heartbeat_period + 2 control periods");
+  requirePositive(rpdo_deadline, "rpdo_deadline");
+  if (rpdo_deadline > 65.535)
+    throw std::invalid_argument("base_driver parameter 'rpdo_deadline' must be <= 65.535 s (0x1400:5 is in ms)");
+  if (rpdo_deadline < 3.0 * control_period)
+    throw std::invalid_argument("base_driver parameter 'rpdo_deadline' must be >= 3 control periods");
+  if (abort_connection_option_code < cia402::kAbortFaultSignal || abort_connection_option_code > cia402::kAbortQuickStop)
+    throw std::invalid_argument("base_driver parameter 'abort_connection_option_code' must be 1 (fault), "
+                                "2 (disable voltage) or 3 (quick stop); 0 would leave the wheels driving "
+                                "when the driver dies, got " + std::to_string(abort_connection_option_code));
+  if (!std::isfinite(drive_stop_hold) || drive_stop_hold < 0.0)
+    throw std::invalid_argument("base_driver parameter 'drive_stop_hold' must be finite and >= 0");
+  if (!std::isfinite(log_throttle) || log_throttle < 0.0)
+    throw std::invalid_argument("base_driver parameter 'log_throttle' must be finite and >= 0");
 }
 
 double BaseDriverParams::countsPerRadian() const { return counts_per_rev * gear_ratio / (2.0 * M_PI); }
@@ -167,7 +195,14 @@ std::vector<SdoRequest> DriveChannel::configuration() const
   type.expected = 402;
   q.push_back(type);
 
-  w(0x1017, 0, 2, static_cast<uint32_t>(std::lround(bp_.heartbeat_period * 1000.0)), "heartbeat producer time");
+  const auto ms = [](double s) { return static_cast<uint32_t>(std::lround(s * 1000.0)); };
+  w(0x1017, 0, 2, ms(bp_.heartbeat_period), "heartbeat producer time");
+  // the drive supervises us: no heartbeat of the master within this time -> EMCY 0x8130 and the
+  // abort connection action (0x6007)
+  w(0x1016, 1, 4,
+    canopen::heartbeatConsumerEntry(static_cast<uint8_t>(bp_.master_node_id),
+                                    static_cast<uint16_t>(ms(bp_.master_heartbeat_timeout))),
+    "consumer heartbeat time (master node " + std::to_string(bp_.master_node_id) + ")");
   // RPDO1: controlword + target velocity; with SYNC both drives apply it at the same SYNC (type 1),
   // otherwise on reception (type 255)
   const uint32_t rpdo = p_.rpdo();
@@ -177,6 +212,7 @@ std::vector<SdoRequest> DriveChannel::configuration() const
   w(0x1600, 2, 4, 0x60FF0020u, "RPDO1 map target velocity");
   w(0x1600, 0, 1, 2, "RPDO1 mapping count");
   w(0x1400, 2, 1, bp_.use_sync ? 1u : 255u, "RPDO1 transmission type");
+  w(0x1400, 5, 2, ms(bp_.rpdo_deadline), "RPDO1 deadline (event timer)");  // -> EMCY 0x8250 + 0x6007 action
   w(0x1400, 1, 4, rpdo, "RPDO1 enable");
   // TPDO1: statusword + velocity actual; TPDO2: position actual
   const uint8_t type_tx = bp_.use_sync ? 1 : 255;
@@ -210,6 +246,8 @@ std::vector<SdoRequest> DriveChannel::configuration() const
   w(cia402::kProfileDeceleration, 0, 4, accel(bp_.drive_deceleration), "profile deceleration");
   w(cia402::kQuickStopDeceleration, 0, 4, accel(bp_.quick_stop_deceleration), "quick stop deceleration");
   w(cia402::kQuickStopOptionCode, 0, 2, static_cast<uint16_t>(bp_.quick_stop_option_code), "quick stop option code");
+  w(cia402::kAbortConnectionOptionCode, 0, 2, static_cast<uint16_t>(bp_.abort_connection_option_code),
+    "abort connection option code");
   w(cia402::kTargetVelocity, 0, 4, 0, "target velocity = 0");
   SdoRequest mode;
   mode.write = false;
@@ -229,6 +267,7 @@ void DriveChannel::beginConfiguration(double now, std::vector<can::Frame>& tx)
   position_new_ = false;
   hop_started = -1.0;
   enabled_since = -1.0;
+  enabled_by_us = false;
   hb_.takeBootUp();
   tx.push_back(canopen::makeNmt(canopen::NmtCommand::kPreOperational, static_cast<uint8_t>(p_.node_id)));
   sdo_.start(configuration());
@@ -242,6 +281,7 @@ void DriveChannel::goOffline()
   hb_.reset();
   state_ = State::kUnknown;
   position_new_ = false;
+  enabled_by_us = false;
 }
 
 bool DriveChannel::heartbeatLost(double now) const { return phase_ != Phase::kOffline && hb_.lost(now); }
@@ -281,6 +321,7 @@ bool DriveChannel::handle(const can::Frame& f, double now)
     {
       last_emcy_ = e.describe();
       emcy_active_ = e.code != 0;
+      emcy_rx_.push_back(e);
     }
     return true;
   }
@@ -371,6 +412,88 @@ BaseDriver::BaseDriver(const BaseDriverParams& params, std::shared_ptr<can::Tran
   drives_[0] = std::make_unique<DriveChannel>(p_.left, p_);
   drives_[1] = std::make_unique<DriveChannel>(p_.right, p_);
   reopen_backoff_ = p_.reopen_backoff;
+  malformed_seen_ = malformed_reported_ = transport_->malformedCount();
+}
+
+void BaseDriver::emit(DriverStatus::Level level, const std::string& key, const std::string& text, double now)
+{
+  Throttle& t = throttle_[key];
+  if (now - t.last < p_.log_throttle)
+  {
+    ++t.suppressed;
+    return;
+  }
+  DriverEvent e;
+  e.level = level;
+  e.text = text;
+  if (t.suppressed > 0)
+    e.text += " (" + std::to_string(t.suppressed) + " more like it in the last " +
+              std::to_string(static_cast<int>(std::ceil(now - t.last))) + " s)";
+  t.last = now;
+  t.suppressed = 0;
+  events_.push_back(std::move(e));
+}
+
+void BaseDriver::recordFault(DriveChannel& d, const std::string& text)
+{
+  constexpr std::size_t kMaxLatched = 8;
+  ++d.faults_total;
+  ++d.faults_unreported;
+  d.unreported_faults.push_back(text);
+  if (d.unreported_faults.size() > kMaxLatched)
+    d.unreported_faults.erase(d.unreported_faults.begin());
+}
+
+void BaseDriver::superviseFaults(double now)
+{
+  for (auto& dp : drives_)
+  {
+    DriveChannel& d = *dp;
+    const std::string n = d.params().name + " drive (node " + std::to_string(d.params().node_id) + ")";
+    for (const canopen::Emcy& e : d.takeEmcy())
+    {
+      if (e.code != canopen::kEmcyNoError)
+      {
+        recordFault(d, "EMCY " + e.describe());
+        d.fault_episode = true;
+        emit(DriverStatus::kError, n + " EMCY " + hex(e.code, 4), n + " EMCY " + e.describe(), now);
+      }
+      else
+      {
+        emit(DriverStatus::kOk, n + " EMCY reset", n + " EMCY " + e.describe() + ": the drive cleared its errors", now);
+      }
+    }
+    const bool in_fault = d.state() == State::kFault || d.state() == State::kFaultReactionActive;
+    if (in_fault && !d.fault_episode)
+    {
+      const std::string text = std::string("fault state (") + cia402::toString(d.state()) + ", statusword " +
+                               hex(d.statusword(), 4) + ") without EMCY";
+      recordFault(d, text);
+      d.fault_episode = true;
+      emit(DriverStatus::kError, n + " fault state", n + " " + text, now);
+    }
+    if (!in_fault && !d.emcyActive())
+      d.fault_episode = false;
+  }
+  const std::size_t m = transport_->malformedCount();
+  if (m > malformed_seen_)
+  {
+    emit(DriverStatus::kWarn, "malformed",
+         std::to_string(m - malformed_seen_) + " malformed datagram(s) from " + transport_->describe() +
+             " dropped (" + std::to_string(m) + " in total); last: " + transport_->lastMalformed(),
+         now);
+    malformed_seen_ = m;
+  }
+}
+
+void BaseDriver::acknowledgeReport()
+{
+  for (auto& d : drives_)
+  {
+    d->faults_unreported = 0;
+    d->unreported_faults.clear();
+  }
+  malformed_reported_ = transport_->malformedCount();
 }
 
 CommandResult BaseDriver::setCommand(double v, double omega, double now)
@@ -420,10 +543,14 @@ void BaseDriver::tryOpen(double now)
   if (now < reopen_at_)
     return;
   std::string err;
-  if (transport_->open(err))
+  // an already open transport (the adapter opened it at start-up to fail early on a port
+  // conflict) is adopted; otherwise opened here
+  if (transport_->isOpen() || transport_->open(err))
   {
+    link_up_ = true;
     ++opens_;
     bus_error_.clear();
+    next_master_hb_ = now;
     std::vector<can::Frame> tx;
     for (auto& d : drives_)
       d->beginConfiguration(now, tx);
@@ -432,6 +559,7 @@ void BaseDriver::tryOpen(double now)
   else
   {
     bus_error_ = "cannot open " + transport_->describe() + ": " + err;
+    emit(DriverStatus::kError, "open failed", bus_error_ + "; retrying in " + std::to_string(reopen_backoff_) + " s", now);
     reopen_at_ = now + reopen_backoff_;
     reopen_backoff_ = std::min(2.0 * reopen_backoff_, p_.reopen_backoff_max);
   }
@@ -440,8 +568,12 @@ void BaseDriver::tryOpen(double now)
 void BaseDriver::busFailure(const std::string& why, double now)
 {
   transport_->close();
+  link_up_ = false;
   bus_error_ = transport_->describe() + ": " + why;
   ++bus_failures_;
+  emit(DriverStatus::kError, "bus failure", "transport failed, both drives stop on their own (master silent): " +
+                                                bus_error_ + "; reopening in " + std::to_string(reopen_backoff_) + " s",
+       now);
   for (auto& d : drives_)
     d->goOffline();
   reopen_at_ = now + reopen_backoff_;
@@ -541,10 +673,11 @@ uint16_t BaseDriver::powerCommand(DriveChannel& d, bool want_enabled, double now
 void BaseDriver::update(double now)
 {
   odom_new_ = false;
-  if (!transport_->isOpen())
+  if (!link_up_ || !transport_->isOpen())
   {
+    link_up_ = false;
     tryOpen(now);
-    if (!transport_->isOpen())
+    if (!link_up_)
     {
       motion_allowed_ = false;
       v_out_ = w_out_ = 0.0;
@@ -579,6 +712,7 @@ void BaseDriver::update(double now)
     }
     dispatch(f, now);
   }
+  superviseFaults(now);
 
   // 2. link management per drive
   std::vector<can::Frame> tx;
@@ -629,13 +763,20 @@ void BaseDriver::update(double now)
     got_counts_ = { { false, false } };
   }
 
-  // 4. safety: why must the robot stand still?
+  // 4. safety: why must the robot stand still? (`hard_error`: a failure, logged as ERROR)
   std::string hard;
+  bool hard_error = false;
   for (auto& d : drives_)
   {
     const std::string n = d->params().name + " drive (node " + std::to_string(d->params().node_id) + ")";
+    hard_error = true;
     if (d->phase() != DriveChannel::Phase::kRunning)
+    {
       hard = n + " " + phaseText(d->phase());
+      hard_error = d->phase() == DriveChannel::Phase::kConfigFailed;
+      if (hard_error)
+        hard += ": " + d->error();
+    }
     else if (d->heartbeatLost(now))
       hard = n + " heartbeat lost";
     else if (d->feedbackLost(now))
@@ -644,9 +785,39 @@ void BaseDriver::update(double now)
       hard = n + " in fault: " + (d->lastEmcy().empty() ? std::string("no EMCY received") : d->lastEmcy());
     if (!hard.empty())
       break;
+    hard_error = false;
+  }
+  // A drive that left Operation enabled although we told it to stay there stopped on its own:
+  // it lost us (consumer heartbeat 0x1016 or RPDO deadline 0x1400:5 -> 0x6007 action). Hold both,
+  // so the robot does not turn on one wheel, then re-enable on a fresh command.
+  for (auto& d : drives_)
+  {
+    const State st = d->state();
+    if (d->enabled_by_us && d->phase() == DriveChannel::Phase::kRunning && st != State::kOperationEnabled &&
+        st != State::kFault && st != State::kFaultReactionActive && st != State::kUnknown)
+    {
+      const std::string n = d->params().name + " drive (node " + std::to_string(d->params().node_id) + ")";
+      drive_stop_until_ = now + p_.drive_stop_hold;
+      drive_stop_reason_ = n + " stopped on its own (" + cia402::toString(st) + ", last EMCY " +
+                           (d->lastEmcy().empty() ? std::string("none") : d->lastEmcy()) +
+                           "): it lost the master (heartbeat or RPDO deadline)";
+    }
+  }
+  if (hard.empty() && now < drive_stop_until_)
+  {
+    hard = drive_stop_reason_;
+    hard_error = true;
   }
   if (estop_)
+  {
     hard = "e-stop engaged";
+    hard_error = false;
+  }
+  if (hard_error && hard != last_hard_)
+    emit(DriverStatus::kError, "hold " + hard, "holding both drives (quick stop): " + hard, now);
+  else if (hard.empty() && !last_hard_.empty())
+    emit(DriverStatus::kOk, "recovered", "drives available again after: " + last_hard_, now);
+  last_hard_ = hard_error ? hard : std::string();
   const bool cmd_fresh = have_cmd_ && now - last_cmd_ <= p_.cmd_timeout;
   if (have_cmd_ && !cmd_fresh && !watchdog_fired_)
   {
@@ -661,7 +832,10 @@ void BaseDriver::update(double now)
   {
     cw[i] = powerCommand(*drives_[i], want_enabled, now);
     both_enabled = both_enabled && drives_[i]->state() == State::kOperationEnabled;
+    drives_[i]->enabled_by_us = drives_[i]->state() == State::kOperationEnabled &&
+                                cw[i] == cia402::controlword(Command::kEnableOperation);
   }
+  const bool was_allowed = motion_allowed_;
   motion_allowed_ = want_enabled && both_enabled;
 
   if (motion_allowed_)
@@ -691,6 +865,8 @@ void BaseDriver::update(double now)
     else
       hold_reason_ = "enabling drives";
   }
+  if (was_allowed && !motion_allowed_ && !hard_error && !hold_reason_.empty())
+    emit(DriverStatus::kWarn, "holding", "holding: " + hold_reason_, now);
   if (!cmd_fresh && v_out_ == 0.0 && w_out_ == 0.0)
     ramped_to_zero_ = true;  // the watchdog ramp is done: quick stop from the next cycle
   wheel_cmd_ = motion_allowed_ ? kin_.inverse(v_out_, w_out_) : WheelSpeeds();
@@ -715,6 +891,15 @@ void BaseDriver::update(double now)
   {
     tx.push_back(canopen::makeSync());
     sync_time_ = now;
+  }
+  // 6. our heartbeat (NMT master, operational): the drives' consumers (0x1016) watch it
+  if (now >= next_master_hb_)
+  {
+    tx.push_back(canopen::makeHeartbeat(static_cast<uint8_t>(p_.master_node_id), canopen::NmtState::kOperational));
+    ++master_heartbeats_;
+    next_master_hb_ += p_.master_heartbeat_period;
+    if (next_master_hb_ <= now)
+      next_master_hb_ = now + p_.master_heartbeat_period;
   }
   send(tx, now);
 }
@@ -752,6 +937,11 @@ DriverStatus BaseDriver::status(double now) const
       raise(DriverStatus::kError, n + " PDO feedback lost");
     if (d->state() == State::kFault || d->state() == State::kFaultReactionActive)
       raise(DriverStatus::kError, n + " fault: " + d->lastEmcy());
+    if (d->faults_unreported > 0)
+      raise(DriverStatus::kError, n + " fault since the last report: " + d->unreported_faults.back() +
+                                      (d->faults_unreported > 1
+                                           ? " (and " + std::to_string(d->faults_unreported - 1) + " more)"
+                                           : std::string()));
     if (!d->hop_error.empty())
       raise(DriverStatus::kWarn, n + ": " + d->hop_error);
     s.values.emplace_back(pre + "node id", std::to_string(d->params().node_id));
@@ -761,10 +951,26 @@ DriverStatus BaseDriver::status(double now) const
     s.values.emplace_back(pre + "statusword", hex(d->statusword(), 4));
     s.values.emplace_back(pre + "last EMCY", d->lastEmcy().empty() ? "none" : d->lastEmcy());
     s.values.emplace_back(pre + "fault resets", std::to_string(d->fault_resets));
+    s.values.emplace_back(pre + "faults (total)", std::to_string(d->faults_total));
+    s.values.emplace_back(pre + "faults since last report", std::to_string(d->faults_unreported));
+    if (!d->unreported_faults.empty())
+    {
+      std::string list;
+      for (auto it = d->unreported_faults.rbegin(); it != d->unreported_faults.rend(); ++it)
+        list += (list.empty() ? "" : " | ") + *it;
+      s.values.emplace_back(pre + "faults since last report (latest first)", list);
+    }
     s.values.emplace_back(pre + "configurations", std::to_string(d->configAttempts()));
     if (!d->error().empty())
       s.values.emplace_back(pre + "last error", d->error());
   }
+  if (now < drive_stop_until_)
+    raise(DriverStatus::kError, drive_stop_reason_);
+  const std::size_t malformed = transport_->malformedCount();
+  if (malformed > malformed_reported_)
+    raise(DriverStatus::kWarn, std::to_string(malformed - malformed_reported_) +
+                                   " malformed datagram(s) dropped since the last report; last: " +
+                                   transport_->lastMalformed());
   if (estop_)
     raise(DriverStatus::kWarn, "e-stop engaged");
   if (s.message.empty())
@@ -773,6 +979,15 @@ DriverStatus BaseDriver::status(double now) const
   s.values.emplace_back("transport opens", std::to_string(opens_));
   s.values.emplace_back("bus failures", std::to_string(bus_failures_));
   s.values.emplace_back("error frames", std::to_string(error_frames_));
+  s.values.emplace_back("malformed datagrams", std::to_string(malformed));
+  if (malformed > 0)
+    s.values.emplace_back("last malformed", transport_->lastMalformed());
+  s.values.emplace_back("master node id", std::to_string(p_.master_node_id));
+  s.values.emplace_back("master heartbeats sent", std::to_string(master_heartbeats_));
+  s.values.emplace_back("drive supervision", "consumer heartbeat " + std::to_string(std::lround(p_.master_heartbeat_timeout * 1000.0)) +
+                                                 " ms, RPDO deadline " + std::to_string(std::lround(p_.rpdo_deadline * 1000.0)) +
+                                                 " ms, abort connection option " +
+                                                 std::to_string(p_.abort_connection_option_code));
   if (!bus_error_.empty())
     s.values.emplace_back("last bus error", bus_error_);
   s.values.emplace_back("hold reason", hold_reason_.empty() ? "none" : hold_reason_);

@@ -342,6 +342,7 @@ std::string describeEmcyCode(uint16_t code)
     { 0x8130, 0xFFFF, "life guard or heartbeat error" },
     { 0x8140, 0xFFFF, "recovered from bus off" },
     { 0x8210, 0xFFFF, "PDO not processed due to length error" },
+    { 0x8250, 0xFFFF, "RPDO timeout (deadline 0x1400:5 missed)" },
     { 0x8611, 0xFFFF, "following error (velocity/position deviation)" },
     { 0x1000, 0xFF00, "generic error" },
     { 0x2000, 0xF000, "current error" },

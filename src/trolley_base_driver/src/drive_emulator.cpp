@@ -43,10 +43,13 @@ void EmulatedDrive::defaults(bool communication_only)
   // communication profile area (reset by NMT reset communication)
   add(0x1000, 0, 4, 0x00020192u, false, false);  // device type: CiA 402, servo drive
   add(0x1001, 0, 1, 0, false, false);            // error register
+  add(0x1016, 0, 1, 1, false, false);            // consumer heartbeat time: one entry
+  add(0x1016, 1, 4, 0, true, false);             // (node id << 16) | time [ms]; 0 = off
   add(0x1017, 0, 2, 0, true, false);             // heartbeat producer time [ms]
-  add(0x1400, 0, 1, 2, false, false);
+  add(0x1400, 0, 1, 5, false, false);
   add(0x1400, 1, 4, 0x200u + node_, true, false);
   add(0x1400, 2, 1, 255, true, false);
+  add(0x1400, 5, 2, 0, true, false);             // RPDO deadline (event timer) [ms]; 0 = off
   add(0x1600, 0, 1, 2, true, false);
   add(0x1600, 1, 4, 0x60400010u, true, false);
   add(0x1600, 2, 4, 0x60FF0020u, true, false);
@@ -72,6 +75,7 @@ void EmulatedDrive::defaults(bool communication_only)
     return;
   // device profile area
   add(cia402::kErrorCode, 0, 2, 0, false, false);
+  add(cia402::kAbortConnectionOptionCode, 0, 2, static_cast<uint16_t>(cia402::kAbortQuickStop), true, false);
   add(cia402::kControlword, 0, 2, 0, true, true);
   add(cia402::kStatusword, 0, 2, 0, false, true);
   add(cia402::kQuickStopOptionCode, 0, 2, 2, true, false);
@@ -115,6 +119,51 @@ void EmulatedDrive::emcy(uint16_t code, std::vector<can::Frame>& tx)
   e.code = code;
   e.register_ = static_cast<uint8_t>(od(0x1001));
   tx.push_back(canopen::encodeEmcy(node_, e));
+  emcy_log_.push_back(code);
+}
+
+void EmulatedDrive::commError(uint8_t bit, uint16_t code, std::vector<can::Frame>& tx)
+{
+  comm_errors_ |= bit;
+  setOd(0x1001, 0, od(0x1001) | 0x10u);  // error register bit 4: communication error
+  emcy(code, tx);
+  abortConnection(code);
+}
+
+void EmulatedDrive::commRestored(uint8_t bit, std::vector<can::Frame>& tx)
+{
+  if (!(comm_errors_ & bit))
+    return;
+  comm_errors_ = static_cast<uint8_t>(comm_errors_ & ~bit);
+  if (comm_errors_ != 0)
+    return;
+  setOd(0x1001, 0, od(0x1001) & ~0x10u);
+  if (od(0x1001) == 0)
+    emcy(canopen::kEmcyNoError, tx);  // no error left
+}
+
+void EmulatedDrive::abortConnection(uint16_t code)
+{
+  if (state_ != State::kOperationEnabled)
+    return;  // the abort connection option acts in Operation enabled only
+  ++aborts_;
+  switch (asSigned(od(cia402::kAbortConnectionOptionCode), 2))
+  {
+    case cia402::kAbortFaultSignal:
+      state_ = State::kFaultReactionActive;  // transition 13
+      setOd(cia402::kErrorCode, 0, code);
+      setOd(0x1001, 0, od(0x1001) | 0x01u);
+      break;
+    case cia402::kAbortDisableVoltage:
+      state_ = State::kSwitchOnDisabled;  // transition 9: power stage off
+      break;
+    case cia402::kAbortQuickStop:
+      state_ = State::kQuickStopActive;  // transition 11
+      break;
+    default:
+      break;  // 0 = no action (the wheels keep their last target)
+  }
+  setOd(cia402::kStatusword, 0, cia402::statusword(state_));
 }
 
 void EmulatedDrive::bootUp(double now, std::vector<can::Frame>& tx)
@@ -128,6 +177,9 @@ void EmulatedDrive::bootUp(double now, std::vector<can::Frame>& tx)
   next_event_.clear();
   sync_count_.clear();
   rpdo_pending_ = false;
+  rpdo_deadline_armed_ = false;
+  master_hb_armed_ = false;
+  comm_errors_ = 0;
   setOd(cia402::kStatusword, 0, cia402::statusword(state_));
   tx.push_back(canopen::makeHeartbeat(node_, NmtState::kBootUp));
   next_heartbeat_ = now;
@@ -137,6 +189,7 @@ void EmulatedDrive::powerOn(double now, std::vector<can::Frame>& tx)
 {
   defaults(false);
   latched_ = false;
+  unlatch_at_ = -1.0;
   bootUp(now, tx);
 }
 
@@ -166,6 +219,7 @@ void EmulatedDrive::setWheelState(double position, double velocity, double now)
 void EmulatedDrive::injectFault(uint16_t code, double /*now*/, std::vector<can::Frame>& tx, bool latched)
 {
   latched_ = latched;
+  unlatch_at_ = -1.0;
   state_ = State::kFaultReactionActive;  // transition 13
   setOd(cia402::kErrorCode, 0, code);
   setOd(0x1001, 0, od(0x1001) | 0x01u);
@@ -191,6 +245,18 @@ void EmulatedDrive::handle(const can::Frame& f, double now, std::vector<can::Fra
   if (f.id == canopen::kCobNmt)
   {
     handleNmt(f, now, tx);
+    return;
+  }
+  const uint32_t consumer = od(0x1016, 1);
+  const uint32_t master = (consumer >> 16) & 0xFF;
+  if (master != 0 && f.id == canopen::kCobHeartbeat + master)
+  {
+    if (f.dlc >= 1)
+    {
+      master_hb_last_ = now;
+      master_hb_armed_ = true;  // consumer heartbeat monitoring starts with the first heartbeat
+      commRestored(kCommHeartbeat, tx);
+    }
     return;
   }
   if (nmt_ == NmtState::kStopped)
@@ -228,6 +294,8 @@ void EmulatedDrive::handle(const can::Frame& f, double now, std::vector<can::Fra
   if (!(rpdo & kPdoInvalid) && f.id == (rpdo & 0x7FF))
   {
     last_rpdo_ = now;
+    rpdo_deadline_armed_ = true;  // deadline monitoring starts with the first RPDO
+    commRestored(kCommRpdo, tx);
     const uint32_t type = od(0x1400, 2);
     if (type <= 240)
     {
@@ -245,8 +313,8 @@ void EmulatedDrive::handleNmt(const can::Frame& f, double now, std::vector<can::
   if (f.dlc != 2 || (f.data[1] != 0 && f.data[1] != node_))
     return;
   const auto leaveOperational = [this](NmtState next) {
-    if (nmt_ == NmtState::kOperational && state_ == State::kOperationEnabled)
-      state_ = State::kQuickStopActive;  // communication abort: quick stop (0x6007 = 3)
+    if (nmt_ == NmtState::kOperational)
+      abortConnection(0x8100);  // communication abort: the 0x6007 action
     nmt_ = next;
   };
   switch (static_cast<canopen::NmtCommand>(f.data[0]))
@@ -325,6 +393,10 @@ uint32_t EmulatedDrive::sdoWriteCheck(uint16_t index, uint8_t sub, uint8_t size,
     return canopen::kAbortValueRange;  // this drive supports profile velocity only
   if (index == cia402::kQuickStopOptionCode && (asSigned(value, 2) < 0 || asSigned(value, 2) > 8))
     return canopen::kAbortValueRange;
+  if (index == cia402::kAbortConnectionOptionCode && (asSigned(value, 2) < 0 || asSigned(value, 2) > 3))
+    return canopen::kAbortValueRange;  // manufacturer-specific (negative) actions not supported
+  if (index == 0x1016 && sub == 1 && ((value >> 24) != 0 || ((value >> 16) & 0xFF) > 127))
+    return canopen::kAbortValueRange;  // reserved bits set or node id beyond 127
   return 0;
 }
 
@@ -344,6 +416,16 @@ void EmulatedDrive::handleSdo(const can::Frame& f, std::vector<can::Frame>& tx)
       setOd(m.index, m.subindex, m.value);
       if (m.index == cia402::kModesOfOperation)
         setOd(cia402::kModesOfOperationDisplay, 0, m.value);
+      if (m.index == 0x1016)
+      {
+        master_hb_armed_ = false;  // new consumer entry: armed by the next heartbeat
+        comm_errors_ = static_cast<uint8_t>(comm_errors_ & ~kCommHeartbeat);
+      }
+      if (m.index == 0x1400 && m.subindex == 5)
+      {
+        rpdo_deadline_armed_ = false;  // armed by the next RPDO
+        comm_errors_ = static_cast<uint8_t>(comm_errors_ & ~kCommRpdo);
+      }
       tx.push_back(canopen::encodeSdoDownloadResponse(node_, m.index, m.subindex));
       return;
     }
@@ -435,6 +517,10 @@ void EmulatedDrive::applyControlword(double /*now*/, std::vector<can::Frame>& tx
     // "switch on + enable operation" from ready to switch on runs 3 now and 4 on the next command
     if (t == nullptr && c == Command::kEnableOperation && state_ == State::kReadyToSwitchOn)
       t = cia402::findTransition(state_, Command::kSwitchOn);
+    // while the master is lost (comm error active) nothing re-enables the power stage, not even
+    // a stale "enable operation" still arriving in RPDOs after the heartbeat stopped
+    if (t != nullptr && t->to == State::kOperationEnabled && comm_errors_ != 0)
+      t = nullptr;
     if (t != nullptr)
     {
       const int option = asSigned(od(cia402::kQuickStopOptionCode), 2);
@@ -449,7 +535,13 @@ void EmulatedDrive::applyControlword(double /*now*/, std::vector<can::Frame>& tx
 void EmulatedDrive::step(double now, double dt, std::vector<can::Frame>& tx)
 {
   if (silent(now))
+  {
+    if (nmt_ == NmtState::kUnknown)
+      return;  // powered off
+    std::vector<can::Frame> lost;  // cable glitch: the drive runs on, nothing reaches the bus
+    stepAlive(now, dt, lost);
     return;
+  }
   if (pending_reboot_)
   {
     pending_reboot_ = false;
@@ -458,14 +550,37 @@ void EmulatedDrive::step(double now, double dt, std::vector<can::Frame>& tx)
   }
   if (nmt_ == NmtState::kUnknown)
     return;
+  stepAlive(now, dt, tx);
+}
+
+void EmulatedDrive::stepAlive(double now, double dt, std::vector<can::Frame>& tx)
+{
   dt = std::clamp(dt, 0.0, 0.1);
+  if (latched_ && unlatch_at_ >= 0.0 && now >= unlatch_at_)
+  {
+    latched_ = false;
+    unlatch_at_ = -1.0;
+  }
+  // supervision of the master (CiA 301 consumer heartbeat, RPDO deadline) -> EMCY + 0x6007 action
+  const uint32_t consumer = od(0x1016, 1);
+  const double consumer_time = (consumer & 0xFFFF) / 1000.0;
+  if (master_hb_armed_ && consumer_time > 0.0 && ((consumer >> 16) & 0xFF) != 0 &&
+      now - master_hb_last_ > consumer_time)
+  {
+    master_hb_armed_ = false;  // one event per loss; re-armed by the next heartbeat
+    commError(kCommHeartbeat, canopen::kEmcyHeartbeat, tx);
+  }
+  const double deadline = od(0x1400, 5) / 1000.0;
+  if (rpdo_deadline_armed_ && deadline > 0.0 && nmt_ == NmtState::kOperational && now - last_rpdo_ > deadline)
+  {
+    rpdo_deadline_armed_ = false;  // re-armed by the next RPDO
+    commError(kCommRpdo, canopen::kEmcyRpdoTimeout, tx);
+  }
   const auto ramp = [&](double target, double accel, double decel) {
     const bool up = std::fabs(target) > std::fabs(velocity_) && target * velocity_ >= 0.0;
     const double step = (up ? accel : decel) * dt;
     velocity_ += std::clamp(target - velocity_, -step, step);
   };
-  if (state_ == State::kOperationEnabled && nmt_ == NmtState::kOperational && now - last_rpdo_ > p_.rpdo_timeout)
-    state_ = State::kQuickStopActive;  // master lost: quick stop (0x6007 = 3)
   const double qs_decel = static_cast<double>(od(cia402::kQuickStopDeceleration));
   switch (state_)
   {
@@ -527,7 +642,8 @@ void EmulatedDrive::step(double now, double dt, std::vector<can::Frame>& tx)
   const double hb = od(0x1017) / 1000.0;
   if (hb > 0.0 && now >= next_heartbeat_)
   {
-    tx.push_back(canopen::makeHeartbeat(node_, nmt_));
+    if (now >= hb_mute_until_)  // heartbeat_loss fault: muted, everything else goes on
+      tx.push_back(canopen::makeHeartbeat(node_, nmt_));
     next_heartbeat_ = std::max(next_heartbeat_ + hb, now - hb + 1e-9);
     if (next_heartbeat_ <= now)
       next_heartbeat_ = now + hb;
@@ -592,9 +708,22 @@ void DriveEmulator::update(double now)
     {
       error_ = err;
       transport_->close();
+      rx_hold_.clear();
+      tx_hold_.clear();
       reopen_at_ = now + 0.5;
       return;
     }
+    if (lose(now, false))
+    {
+      ++dropped_;
+      continue;
+    }
+    hold(rx_hold_, f, now);
+  }
+  while (!rx_hold_.empty() && rx_hold_.front().release <= now)
+  {
+    const can::Frame f = rx_hold_.front().frame;
+    rx_hold_.pop_front();
     for (auto& d : drives_)
       d->handle(f, now, tx);
   }
@@ -602,22 +731,84 @@ void DriveEmulator::update(double now)
   last_ = now;
   for (auto& d : drives_)
     d->step(now, dt, tx);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   for (const auto& f : tx)
   {
-    if (drop_probability_ > 0.0 && u(rng_) < drop_probability_)
+    if (lose(now, true))
     {
       ++dropped_;
       continue;
     }
+    hold(tx_hold_, f, now);
+  }
+  while (!tx_hold_.empty() && tx_hold_.front().release <= now)
+  {
     std::string err;
-    if (!transport_->send(f, err))
+    if (!transport_->send(tx_hold_.front().frame, err))
     {
       error_ = err;
       transport_->close();
+      rx_hold_.clear();
+      tx_hold_.clear();
       reopen_at_ = now + 0.5;
       return;
     }
+    tx_hold_.pop_front();
+  }
+}
+
+bool DriveEmulator::lose(double now, bool transmitted)
+{
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  if (now < loss_until_ && u(rng_) < loss_fraction_)
+    return true;
+  return transmitted && drop_probability_ > 0.0 && u(rng_) < drop_probability_;
+}
+
+void DriveEmulator::hold(std::deque<Timed>& q, const can::Frame& f, double now)
+{
+  const double extra = now < delay_until_ ? delay_ : 0.0;
+  double release = now + extra;
+  if (!q.empty())
+    release = std::max(release, q.back().release);  // a gateway does not reorder
+  if (release > now)
+    ++delayed_;
+  q.push_back(Timed{ release, f });
+}
+
+void DriveEmulator::inject(const FaultRequest& r, double now)
+{
+  std::vector<EmulatedDrive*> targets;
+  if (r.drive < 0)
+    targets = { drives_[0].get(), drives_[1].get() };
+  else
+    targets = { drives_[static_cast<std::size_t>(std::min(r.drive, 1))].get() };
+  switch (r.kind)
+  {
+    case FaultRequest::Kind::kCanLoss:
+      loss_fraction_ = std::clamp(r.fraction, 0.0, 1.0);
+      loss_until_ = now + r.duration;
+      break;
+    case FaultRequest::Kind::kLatency:
+      delay_ = std::max(0.0, r.delay);
+      delay_until_ = now + r.duration;
+      break;
+    case FaultRequest::Kind::kEmcy:
+      for (EmulatedDrive* d : targets)
+      {
+        d->injectFault(r.code, now, pending_, r.duration > 0.0);
+        if (r.duration > 0.0)
+          d->unlatchAt(now + r.duration);
+      }
+      break;
+    case FaultRequest::Kind::kHeartbeatLoss:
+      for (EmulatedDrive* d : targets)
+        d->muteHeartbeat(now, r.duration);
+      break;
+    case FaultRequest::Kind::kDropout:
+    case FaultRequest::Kind::kPowerLoss:
+      for (EmulatedDrive* d : targets)
+        d->dropout(now, r.duration, r.kind == FaultRequest::Kind::kPowerLoss);
+      break;
   }
 }
 

@@ -119,7 +119,9 @@ RxStatus SocketCanTransport::receive(Frame& out, std::string& error)
   }
   if (n != static_cast<ssize_t>(sizeof(cf)) || cf.can_dlc > 8)
   {
-    error = "socketcan: short or malformed frame";
+    ++malformed_;
+    last_malformed_ = "short or malformed frame (" + std::to_string(n) + " bytes, dlc " +
+                      std::to_string(n >= 5 ? cf.can_dlc : 0) + ")";
     return RxStatus::kEmpty;
   }
   Frame f;
@@ -143,8 +145,8 @@ bool UdpGatewayTransport::open(std::string& error)
     error = errnoText("udp gateway: socket");
     return false;
   }
-  const int one = 1;
-  ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
+  // No SO_REUSEADDR: with it a second driver instance could bind the same port and take part of
+  // the gateway's traffic without a word. Without it the second bind fails with EADDRINUSE.
   struct sockaddr_in local;
   std::memset(&local, 0, sizeof(local));
   local.sin_family = AF_INET;
@@ -157,7 +159,11 @@ bool UdpGatewayTransport::open(std::string& error)
   }
   if (::bind(fd, reinterpret_cast<struct sockaddr*>(&local), sizeof(local)) < 0)
   {
+    const bool in_use = errno == EADDRINUSE;
     error = errnoText("udp gateway: bind " + local_host_ + ":" + std::to_string(local_port_));
+    if (in_use)
+      error += " (another process, e.g. a second driver instance, already owns UDP port " +
+               std::to_string(local_port_) + ")";
     ::close(fd);
     return false;
   }

@@ -9,12 +9,18 @@
 ///  - cmd watchdog: no command for cmd_timeout -> ramp to zero at the deceleration limits, then
 ///    quick stop; a fresh command re-enables (transition 16, or 2-3-4 with option code 2);
 ///  - heartbeat loss or missing TPDO feedback of either drive -> quick stop both, ERROR;
+///  - the driver is the bus master and produces its own heartbeat (0x700 + master_node_id); each
+///    drive is configured to supervise it (consumer heartbeat 0x1016:1, RPDO deadline 0x1400:5)
+///    and to quick-stop on its loss (abort connection option 0x6007 = 3), so the wheels stop by
+///    themselves when the driver dies; a drive that stopped on its own holds both for
+///    drive_stop_hold, ERROR;
 ///  - drive fault -> both stop, fault reset with exponential back-off, EMCY text reported;
 ///  - transport error or bus-off -> close and reopen with back-off (no respawn needed);
 ///  - e-stop -> quick stop; after release the drives re-enable on the next fresh command only.
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -86,6 +92,15 @@ struct BaseDriverParams
   double config_retry_backoff{ 1.0 };      ///< retry a failed SDO configuration after this
   bool use_sync{ true };                   ///< send SYNC each cycle; TPDOs synchronous (type 1)
   int tpdo_event_period_ms{ 20 };          ///< TPDO event timer when use_sync is false [ms]
+  // the drives' supervision of this master (CiA 301 heartbeat consumer and RPDO deadline, CiA 402
+  // abort connection option): the wheels stop by themselves when the driver goes silent
+  int master_node_id{ 127 };               ///< our node id: heartbeat COB-ID 0x700 + id, 1..127
+  double master_heartbeat_period{ 0.05 };  ///< heartbeat we produce [s] (>= control_period)
+  double master_heartbeat_timeout{ 0.25 }; ///< drives' consumer heartbeat time 0x1016:1 [s]
+  double rpdo_deadline{ 0.2 };             ///< RPDO1 deadline, event timer 0x1400:5 [s]
+  int abort_connection_option_code{ 3 };   ///< 0x6007: 1 fault, 2 disable voltage, 3 quick stop
+  double drive_stop_hold{ 0.5 };           ///< a drive stopped on its own: both held this long [s]
+  double log_throttle{ 1.0 };              ///< one event of a kind per this period at most [s]
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
@@ -105,6 +120,13 @@ struct DriverStatus
   Level level{ kOk };
   std::string message;
   std::vector<std::pair<std::string, std::string>> values;
+};
+
+/// Something the adapter must log (one line each; already throttled per kind on ROS time).
+struct DriverEvent
+{
+  DriverStatus::Level level{ DriverStatus::kOk };  ///< kOk = info
+  std::string text;
 };
 
 /// What happened to a command.
@@ -151,6 +173,13 @@ public:
   int32_t velocityActual() const { return velocity_actual_; }
   const std::string& lastEmcy() const { return last_emcy_; }
   bool emcyActive() const { return emcy_active_; }
+  /// EMCY messages received since the last call, in order.
+  std::vector<canopen::Emcy> takeEmcy()
+  {
+    std::vector<canopen::Emcy> e;
+    e.swap(emcy_rx_);
+    return e;
+  }
   const std::string& error() const { return error_; }
   int configAttempts() const { return config_attempts_; }
 
@@ -163,6 +192,12 @@ public:
   int fault_resets{ 0 };
   bool fault_seen{ false };
   std::string hop_error;  ///< last CiA 402 transition that missed its deadline
+  // fault latch for /diagnostics: every fault since the last report is reported once as ERROR
+  std::size_t faults_total{ 0 };               ///< faults seen (EMCY != 0, or fault state without EMCY)
+  std::size_t faults_unreported{ 0 };          ///< of them since acknowledgeReport()
+  std::vector<std::string> unreported_faults;  ///< their texts (the latest kMaxLatched)
+  bool fault_episode{ false };                 ///< a fault is active (EMCY or state) and recorded
+  bool enabled_by_us{ false };                 ///< last cycle: Operation enabled under our enable command
 
 private:
   std::vector<canopen::SdoRequest> configuration() const;
@@ -183,6 +218,7 @@ private:
   int config_attempts_{ 0 };
   std::string last_emcy_;
   bool emcy_active_{ false };
+  std::vector<canopen::Emcy> emcy_rx_;
   std::string error_;
 };
 
@@ -216,7 +252,20 @@ public:
   bool motionAllowed() const { return motion_allowed_; }
   /// Why the robot is held at zero ("" when moving or allowed to move).
   const std::string& holdReason() const { return hold_reason_; }
+  /// Health for /diagnostics, including faults latched since the last acknowledgeReport().
   DriverStatus status(double now) const;
+  /// The status was published: clears the fault latch and the malformed-datagram mark.
+  void acknowledgeReport();
+  /// Log lines produced since the last call (EMCY of any drive whatever the motion state,
+  /// safety holds, malformed datagrams, transport failures).
+  std::vector<DriverEvent> takeEvents()
+  {
+    std::vector<DriverEvent> e;
+    e.swap(events_);
+    return e;
+  }
+  /// Master heartbeats sent so far.
+  std::size_t masterHeartbeats() const { return master_heartbeats_; }
   const DriveChannel& drive(int i) const { return *drives_[static_cast<std::size_t>(i)]; }
   bool transportOpen() const { return transport_->isOpen(); }
   int transportOpens() const { return opens_; }
@@ -228,6 +277,10 @@ private:
   void dispatch(const can::Frame& f, double now);
   uint16_t powerCommand(DriveChannel& d, bool want_enabled, double now);
   void send(std::vector<can::Frame>& tx, double now);
+  /// Queues an event unless one with the same `key` was queued less than log_throttle ago.
+  void emit(DriverStatus::Level level, const std::string& key, const std::string& text, double now);
+  void recordFault(DriveChannel& d, const std::string& text);
+  void superviseFaults(double now);
 
   BaseDriverParams p_;
   std::shared_ptr<can::Transport> transport_;
@@ -244,6 +297,23 @@ private:
   int opens_{ 0 };
   int bus_failures_{ 0 };
   std::size_t error_frames_{ 0 };
+  bool link_up_{ false };             ///< opened by us and configured since
+  double next_master_hb_{ 0.0 };
+  std::size_t master_heartbeats_{ 0 };
+  std::size_t malformed_seen_{ 0 };     ///< transport's malformed count at the last update
+  std::size_t malformed_reported_{ 0 }; ///< ... at the last acknowledgeReport()
+
+  // events and their throttle (key -> last time queued, occurrences suppressed since)
+  struct Throttle
+  {
+    double last{ -1e9 };
+    std::size_t suppressed{ 0 };
+  };
+  std::vector<DriverEvent> events_;
+  std::map<std::string, Throttle> throttle_;
+  std::string last_hard_;             ///< hold reason of the previous cycle (error holds only)
+  double drive_stop_until_{ -1.0 };   ///< a drive stopped on its own: hold both until then
+  std::string drive_stop_reason_;
 
   // command & safety
   double cmd_v_{ 0.0 };

@@ -187,6 +187,17 @@ can::Frame encodeEmcy(uint8_t node, const Emcy& e);
 /// Readable text of an emergency error code (CiA 301 table 21 and CiA 402 additions).
 std::string describeEmcyCode(uint16_t code);
 
+/// Emergency error codes the drives raise when they lose their master (CiA 301 table 21).
+constexpr uint16_t kEmcyHeartbeat = 0x8130;     ///< life guard or heartbeat error (consumer 0x1016 expired)
+constexpr uint16_t kEmcyRpdoTimeout = 0x8250;   ///< RPDO timeout (deadline 0x1400:5 expired)
+constexpr uint16_t kEmcyNoError = 0x0000;       ///< error reset / no error
+
+/// Heartbeat consumer entry 0x1016:n (CiA 301 7.5.2.33): bits 16..23 node id, bits 0..15 time [ms].
+inline uint32_t heartbeatConsumerEntry(uint8_t node, uint16_t time_ms)
+{
+  return (static_cast<uint32_t>(node) << 16) | time_ms;
+}
+
 /// Heartbeat consumer for one producer node: tracks its NMT state and declares it lost when no
 /// heartbeat arrived within `timeout` [s].
 class HeartbeatConsumer

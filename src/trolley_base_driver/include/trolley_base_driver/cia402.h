@@ -16,6 +16,7 @@ namespace cia402
 {
 
 // Object dictionary indices used by the profile velocity mode.
+constexpr uint16_t kAbortConnectionOptionCode = 0x6007;  ///< INTEGER16: action on loss of the master
 constexpr uint16_t kControlword = 0x6040;
 constexpr uint16_t kStatusword = 0x6041;
 constexpr uint16_t kQuickStopOptionCode = 0x605A;
@@ -29,6 +30,14 @@ constexpr uint16_t kQuickStopDeceleration = 0x6085;
 constexpr uint16_t kTargetVelocity = 0x60FF;
 constexpr uint16_t kErrorCode = 0x603F;
 constexpr int8_t kModeProfileVelocity = 3;
+
+/// Abort connection option codes (0x6007, CiA 402-2 6.2.1): what a drive does in Operation
+/// enabled when it loses its master (heartbeat consumer 0x1016 or RPDO deadline 0x1400:5 expired,
+/// bus-off, NMT leaving operational).
+constexpr int16_t kAbortNoAction = 0;
+constexpr int16_t kAbortFaultSignal = 1;     ///< transition 13: fault reaction, then Fault
+constexpr int16_t kAbortDisableVoltage = 2;  ///< transition 9: power stage off (the wheel coasts)
+constexpr int16_t kAbortQuickStop = 3;       ///< transition 11: ramp down with 0x6085, Quick stop active
 
 /// Power states (CiA 402 figure "state machine").
 enum class State : uint8_t

@@ -7,11 +7,25 @@
 /// mappable RPDO/TPDO (synchronous or event-timer), the power state machine of cia402.h,
 /// profile-velocity following with the configured acceleration/deceleration ramps, encoder
 /// counts (from the simulator's wheel state, or integrated), EMCY on injected faults, and
-/// dropouts (scheduled silence, random frame loss). Like a real drive it quick-stops on loss of
-/// the master (no RPDO for rpdo_timeout, or NMT leaving operational while enabled; abort
-/// connection option code 0x6007 = 3).
+/// injected faults (fault_injection.h: frame loss bursts, latency, EMCY, heartbeat loss,
+/// dropouts, power loss).
+///
+/// Supervision of the master as CiA 301/402 define it, configured by the master (all off after
+/// power-on, as on a real drive):
+///  - consumer heartbeat 0x1016:1 = (master node id << 16) | time [ms]: armed by the first
+///    heartbeat of that node; none within the time -> EMCY 0x8130 and the 0x6007 action;
+///  - RPDO deadline 0x1400:5 [ms]: armed by the first RPDO; none within it -> EMCY 0x8250 and
+///    the 0x6007 action;
+///  - NMT leaving operational while enabled -> the 0x6007 action;
+///  - abort connection option 0x6007 (in Operation enabled): 1 fault (13), 2 disable voltage (9),
+///    3 quick stop (11: ramp to 0 with 0x6085, then Quick stop active); default 3.
+/// While such a communication error is active no command re-enables the drive; when the master
+/// is heard again (heartbeat, RPDO) the error is cleared (EMCY 0x0000) and the drive stays
+/// stopped until the master enables it again.
 
+#include <algorithm>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <random>
@@ -20,6 +34,7 @@
 
 #include "trolley_base_driver/canopen.h"
 #include "trolley_base_driver/cia402.h"
+#include "trolley_base_driver/fault_injection.h"
 #include "trolley_base_driver/transport.h"
 
 namespace trolley
@@ -36,7 +51,6 @@ struct EmulatedDriveParams
   double counts_per_rev{ 4096.0 };  ///< [-]
   double gear_ratio{ 1.0 };         ///< [-]
   double wheel_state_timeout{ 0.5 };///< external wheel state older than this is ignored [s]
-  double rpdo_timeout{ 0.5 };       ///< enabled without RPDO this long -> quick stop (0x6007 = 3) [s]
 };
 
 class EmulatedDrive
@@ -60,6 +74,10 @@ public:
   /// if `reboot` (power loss) else resume (cable glitch).
   void dropout(double now, double duration, bool reboot);
   bool silent(double now) const { return now < silent_until_; }
+  /// Stops producing the heartbeat (everything else continues) until `now + duration` [s].
+  void muteHeartbeat(double now, double duration) { hb_mute_until_ = now + std::max(0.0, duration); }
+  /// Latched faults (injectFault(..., true)) can be reset from `until` [s] on.
+  void unlatchAt(double until) { unlatch_at_ = until; }
 
   /// Commanded wheel speed after the drive's ramps [rad/s], forward positive.
   double wheelVelocity() const;
@@ -73,6 +91,10 @@ public:
   const EmulatedDriveParams& params() const { return p_; }
   /// Count of RPDOs applied (for tests).
   std::size_t rpdoCount() const { return rpdo_count_; }
+  /// EMCY codes sent so far, in order (for tests).
+  const std::vector<uint16_t>& emcyLog() const { return emcy_log_; }
+  /// Times the abort connection action (0x6007) was taken (for tests).
+  std::size_t connectionAborts() const { return aborts_; }
 
 private:
   struct Entry
@@ -94,6 +116,17 @@ private:
   uint32_t od(uint16_t index, uint8_t sub = 0) const;
   void setOd(uint16_t index, uint8_t sub, uint32_t v);
   void emcy(uint16_t code, std::vector<can::Frame>& tx);
+  /// The master was lost (`bit`: kCommHeartbeat | kCommRpdo): EMCY `code`, 0x6007 action.
+  void commError(uint8_t bit, uint16_t code, std::vector<can::Frame>& tx);
+  /// The master was heard again: clears `bit`, EMCY 0x0000 when no error is left.
+  void commRestored(uint8_t bit, std::vector<can::Frame>& tx);
+  /// The abort connection action of 0x6007, taken in Operation enabled only (`code` goes to
+  /// 0x603F when the action is a fault).
+  void abortConnection(uint16_t code);
+  /// Motion, encoder, supervision, heartbeat and event TPDOs (frames appended to tx).
+  void stepAlive(double now, double dt, std::vector<can::Frame>& tx);
+  static constexpr uint8_t kCommHeartbeat = 0x01;
+  static constexpr uint8_t kCommRpdo = 0x02;
 
   EmulatedDriveParams p_;
   uint8_t node_;
@@ -118,6 +151,14 @@ private:
   bool latched_{ false };
   std::size_t rpdo_count_{ 0 };
   double last_rpdo_{ -1e9 };
+  bool rpdo_deadline_armed_{ false };  ///< an RPDO arrived since 0x1400:5 was set / the last expiry
+  double master_hb_last_{ -1e9 };
+  bool master_hb_armed_{ false };      ///< a heartbeat of the 0x1016:1 node arrived since set / expiry
+  uint8_t comm_errors_{ 0 };           ///< kCommHeartbeat | kCommRpdo
+  double hb_mute_until_{ -1e9 };
+  double unlatch_at_{ -1.0 };
+  std::vector<uint16_t> emcy_log_;
+  std::size_t aborts_{ 0 };
   bool rpdo_pending_{ false };  ///< synchronous RPDO received, applied at the next SYNC
   can::Frame rpdo_frame_;
 };
@@ -137,9 +178,28 @@ public:
   std::vector<can::Frame>& pending() { return pending_; }
   const std::string& lastError() const { return error_; }
   bool transportOpen() const { return transport_->isOpen(); }
+  /// Frames lost to drop_probability and can_loss bursts (both directions).
   std::size_t framesDropped() const { return dropped_; }
+  /// Frames that went through a latency spike.
+  std::size_t framesDelayed() const { return delayed_; }
+
+  /// Applies a fault request at `now` [s] (fault_injection.h); its effects run on the same clock
+  /// as update().
+  void inject(const FaultRequest& r, double now);
+  bool canLossActive(double now) const { return now < loss_until_; }
+  bool latencyActive(double now) const { return now < delay_until_; }
 
 private:
+  struct Timed
+  {
+    double release;  ///< [s]
+    can::Frame frame;
+  };
+  /// Frame loss of the current can_loss burst, plus drop_probability for `transmitted` frames.
+  bool lose(double now, bool transmitted);
+  /// Queues `f` behind the frames already held, released after the current extra delay.
+  void hold(std::deque<Timed>& q, const can::Frame& f, double now);
+
   std::vector<std::unique_ptr<EmulatedDrive>> drives_;
   std::shared_ptr<can::Transport> transport_;
   double drop_probability_;
@@ -150,6 +210,13 @@ private:
   std::vector<can::Frame> pending_;
   std::string error_;
   std::size_t dropped_{ 0 };
+  std::size_t delayed_{ 0 };
+  double loss_fraction_{ 0.0 };
+  double loss_until_{ -1e9 };
+  double delay_{ 0.0 };
+  double delay_until_{ -1e9 };
+  std::deque<Timed> rx_hold_;
+  std::deque<Timed> tx_hold_;
 };
 
 }  // namespace base_driver

@@ -29,14 +29,20 @@ public:
   bool send(const Frame& f, std::string& error) override;
   RxStatus receive(Frame& out, std::string& error) override;
   std::string describe() const override { return "socketcan " + interface_; }
+  std::size_t malformedCount() const override { return malformed_; }
+  std::string lastMalformed() const override { return last_malformed_; }
 
 private:
   std::string interface_;
   int fd_{ -1 };
+  std::size_t malformed_{ 0 };
+  std::string last_malformed_;
 };
 
 /// UDP Ethernet-CAN gateway (USR-CANET / ZLG style): each datagram carries one or more 13-byte
-/// frames. Binds `local_port` on `local_host` and sends to `remote_host:remote_port`.
+/// frames. Binds `local_port` on `local_host` (exclusively: no SO_REUSEADDR, so a second
+/// instance on the same port fails to open with "address already in use" instead of silently
+/// sharing the traffic) and sends to `remote_host:remote_port`.
 /// Malformed datagrams are dropped and counted (see malformedCount()), never fatal.
 class UdpGatewayTransport : public Transport
 {
@@ -56,9 +62,9 @@ public:
   RxStatus receive(Frame& out, std::string& error) override;
   std::string describe() const override;
   /// Datagrams dropped because they did not decode.
-  std::size_t malformedCount() const { return malformed_; }
+  std::size_t malformedCount() const override { return malformed_; }
   /// The last decode error of a dropped datagram.
-  const std::string& lastMalformed() const { return last_malformed_; }
+  std::string lastMalformed() const override { return last_malformed_; }
 
 private:
   std::string local_host_;

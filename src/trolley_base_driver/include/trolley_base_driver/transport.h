@@ -42,6 +42,10 @@ public:
   virtual RxStatus receive(Frame& out, std::string& error) = 0;
   /// Human-readable description ("udp 127.0.0.1:20002", "socketcan can0").
   virtual std::string describe() const = 0;
+  /// Received datagrams/frames dropped because they did not decode (since construction).
+  virtual std::size_t malformedCount() const { return 0; }
+  /// Why the last of them was dropped ("" if none).
+  virtual std::string lastMalformed() const { return std::string(); }
 };
 
 class LoopbackEndpoint;
