@@ -77,19 +77,19 @@ void BaseDriverParams::validate() const
   requirePositive(quick_stop_deceleration, "quick_stop_deceleration");
   if (quick_stop_option_code < 0 || quick_stop_option_code > 8)
     throw std::invalid_argument("base_driver parameter 'quick_stop_option_code' must be in 0..8");
-  requirePositive(max_linear_velocity, "max_linear_velocity");
-  requirePositive(max_linear_acceleration, "max_linear_acceleration");
-  requirePositive(max_linear_deceleration, "max_linear_deceleration");
-  requirePositive(max_angular_velocity, "max_angular_velocity");
-  requirePositive(max_angular_acceleration, "max_angular_acceleration");
-  requirePositive(max_angular_deceleration, "max_angular_deceleration");
+  requirePositive(max_linear_velocity, "linear/max_velocity");
+  requirePositive(max_linear_acceleration, "linear/max_acceleration");
+  requirePositive(max_linear_deceleration, "linear/max_deceleration");
+  requirePositive(max_angular_velocity, "angular/max_velocity");
+  requirePositive(max_angular_acceleration, "angular/max_acceleration");
+  requirePositive(max_angular_deceleration, "angular/max_deceleration");
   requirePositive(max_wheel_velocity, "max_wheel_velocity");
-  requirePositive(reject_linear_velocity, "reject_linear_velocity");
-  requirePositive(reject_angular_velocity, "reject_angular_velocity");
+  requirePositive(reject_linear_velocity, "linear/reject_velocity");
+  requirePositive(reject_angular_velocity, "angular/reject_velocity");
   if (reject_linear_velocity < max_linear_velocity)
-    throw std::invalid_argument("base_driver parameter 'reject_linear_velocity' must be >= max_linear_velocity");
+    throw std::invalid_argument("base_driver parameter 'linear/reject_velocity' must be >= linear/max_velocity");
   if (reject_angular_velocity < max_angular_velocity)
-    throw std::invalid_argument("base_driver parameter 'reject_angular_velocity' must be >= max_angular_velocity");
+    throw std::invalid_argument("base_driver parameter 'angular/reject_velocity' must be >= angular/max_velocity");
   requirePositive(control_period, "control_period");
   requirePositive(cmd_timeout, "cmd_timeout");
   requirePositive(heartbeat_period, "heartbeat_period");

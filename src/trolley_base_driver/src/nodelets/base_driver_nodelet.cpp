@@ -33,22 +33,28 @@ private:
   {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    pnh.param<std::string>("robot", robot_, "leader");
-    pnh.param<std::string>("odom_frame_id", odom_frame_, robot_ + "/odom");
-    pnh.param<std::string>("base_frame_id", base_frame_, robot_ + "/base_link");
-    pnh.param("publish_tf", publish_tf_, true);
-    loadCovariance(pnh, "pose_covariance_diagonal", pose_cov_);
-    loadCovariance(pnh, "twist_covariance_diagonal", twist_cov_);
+    // Bad configuration: FATAL naming the key, then throw out of onInit() so that the manager's
+    // load_nodelet fails and the spawner exits non-zero (a driver that half-starts is worse).
     try
     {
+      robot_ = "leader";
+      readText(pnh, "robot", robot_);
+      odom_frame_ = robot_ + "/odom";
+      base_frame_ = robot_ + "/base_link";
+      readText(pnh, "odom_frame_id", odom_frame_);
+      readText(pnh, "base_frame_id", base_frame_);
+      readBool(pnh, "publish_tf", publish_tf_);
+      readDiagonal(pnh, "pose_covariance_diagonal", pose_cov_);
+      readDiagonal(pnh, "twist_covariance_diagonal", twist_cov_);
       params_ = loadDriverParams(pnh);
       transport_ = makeTransport(pnh, 20001, 20002);
+      openUdpOrThrow(pnh, *transport_);  // a second instance on our port fails here, clearly
       driver_ = std::make_unique<BaseDriver>(params_, transport_);
     }
     catch (const std::exception& e)
     {
       NODELET_FATAL("%s base driver: %s; not starting", robot_.c_str(), e.what());
-      return;
+      throw std::runtime_error(robot_ + " base driver: " + e.what());
     }
     odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 20);
     cmd_sub_ = nh.subscribe("cmd_vel", 10, &BaseDriverNodelet::onCmd, this, ros::TransportHints().tcpNoDelay());
@@ -58,28 +64,32 @@ private:
     updater_->setHardwareID(robot_ + " chassis (" + transport_->describe() + ")");
     updater_->add(robot_ + " base driver", this, &BaseDriverNodelet::diagnose);
     timer_ = nh.createTimer(ros::Duration(params_.control_period), &BaseDriverNodelet::onTimer, this);
-    NODELET_INFO("%s base driver on %s: nodes %d/%d, %.0f Hz, watchdog %.2f s", robot_.c_str(),
-                 transport_->describe().c_str(), params_.left.node_id, params_.right.node_id,
-                 1.0 / params_.control_period, params_.cmd_timeout);
+    NODELET_INFO("%s base driver on %s: nodes %d/%d, %.0f Hz, watchdog %.2f s; master node %d, heartbeat "
+                 "%.0f ms, drives quick-stop after %.0f ms without it or %.0f ms without RPDO",
+                 robot_.c_str(), transport_->describe().c_str(), params_.left.node_id, params_.right.node_id,
+                 1.0 / params_.control_period, params_.cmd_timeout, params_.master_node_id,
+                 params_.master_heartbeat_period * 1000.0, params_.master_heartbeat_timeout * 1000.0,
+                 params_.rpdo_deadline * 1000.0);
   }
 
-  void loadCovariance(ros::NodeHandle& pnh, const std::string& name, std::array<double, 6>& out)
+  /// One log line per core event (the core throttles repeats on ROS time).
+  void logEvents()
   {
-    std::vector<double> v;
-    if (!pnh.getParam(name, v))
-      return;
-    if (v.size() != 6)
+    for (const DriverEvent& e : driver_->takeEvents())
     {
-      NODELET_WARN("parameter '%s' needs 6 values, got %zu; keeping defaults", name.c_str(), v.size());
-      return;
-    }
-    for (std::size_t i = 0; i < 6; ++i)
-      if (!std::isfinite(v[i]) || v[i] < 0.0)
+      switch (e.level)
       {
-        NODELET_WARN("parameter '%s' must be finite and >= 0; keeping defaults", name.c_str());
-        return;
+        case DriverStatus::kError:
+          NODELET_ERROR("%s base driver: %s", robot_.c_str(), e.text.c_str());
+          break;
+        case DriverStatus::kWarn:
+          NODELET_WARN("%s base driver: %s", robot_.c_str(), e.text.c_str());
+          break;
+        default:
+          NODELET_INFO("%s base driver: %s", robot_.c_str(), e.text.c_str());
+          break;
       }
-    std::copy(v.begin(), v.end(), out.begin());
+    }
   }
 
   /// Restarts the core if ROS time jumped backwards (simulation reset).
@@ -89,6 +99,7 @@ private:
     {
       NODELET_WARN("%s base driver: time jumped back %.3f s -> restarting the driver core", robot_.c_str(),
                    (last_time_ - now).toSec());
+      logEvents();
       transport_->close();
       driver_ = std::make_unique<BaseDriver>(params_, transport_);
       last_odom_stamp_ = ros::Time();
@@ -148,10 +159,8 @@ private:
     const ros::Time now = ros::Time::now();
     if (!checkTime(now))
       return;
-    const bool was_allowed = driver_->motionAllowed();
     driver_->update(now.toSec());
-    if (was_allowed && !driver_->motionAllowed() && !driver_->holdReason().empty())
-      NODELET_WARN_THROTTLE(1.0, "%s base driver holding: %s", robot_.c_str(), driver_->holdReason().c_str());
+    logEvents();
     double stamp = 0.0;
     // On /clock the timer can fire twice within one clock tick: publish each odometry stamp once
     // (tf2 rejects repeated stamps).
@@ -198,6 +207,7 @@ private:
   {
     // called from updater_->update() inside onTimer (mutex held)
     const DriverStatus s = driver_->status(ros::Time::now().toSec());
+    driver_->acknowledgeReport();  // every latched fault goes out once with this report
     const uint8_t level = s.level == DriverStatus::kError ? diagnostic_msgs::DiagnosticStatus::ERROR :
                           s.level == DriverStatus::kWarn  ? diagnostic_msgs::DiagnosticStatus::WARN :
                                                             diagnostic_msgs::DiagnosticStatus::OK;

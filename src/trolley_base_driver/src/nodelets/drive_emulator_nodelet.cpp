@@ -5,8 +5,14 @@
 ///   subscribes wheels/state (sensor_msgs/JointState): simulated wheel position [rad] and
 ///              velocity [rad/s] (with slip) -> encoder counts; without it the drives integrate
 ///              their own velocity;
-///   subscribes ~inject (std_msgs/String): "fault <left|right> <code>", "dropout <left|right> <s>",
-///              "powerloss <left|right> <s>" for fault-injection experiments.
+///   subscribes ~inject_fault (std_msgs/String): fault requests of the reliability campaign, on
+///              ROS (sim) time, grammar in fault_injection.h and the package README:
+///              "can_loss fraction=0.3 duration=2.0", "latency delay=0.05 duration=2.0",
+///              "emcy code=0x2310 [drive=left|right|both] [duration=S]",
+///              "heartbeat_loss duration=1.5 [drive=...]", "dropout ...", "powerloss ...";
+///              a malformed request is rejected with an ERROR naming the problem;
+///   subscribes ~inject (std_msgs/String): the legacy forms "fault <left|right> <code>",
+///              "dropout <left|right> <s>", "powerloss <left|right> <s>" (same parser).
 
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -17,7 +23,6 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
-#include <sstream>
 
 #include "ros_params.h"
 #include "trolley_base_driver/drive_emulator.h"
@@ -34,22 +39,22 @@ private:
   {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    pnh.param<std::string>("robot", robot_, "leader");
     double rate = 100.0, drop = 0.0;
     int seed = 1;
-    pnh.param("update_rate", rate, rate);
-    pnh.param("drop_probability", drop, drop);
-    pnh.param("seed", seed, seed);
-    joints_[0] = robot_ + "/left_wheel_joint";
-    joints_[1] = robot_ + "/right_wheel_joint";
     try
     {
-      if (!std::isfinite(rate) || rate <= 0.0)
+      robot_ = "leader";
+      readText(pnh, "robot", robot_);
+      readNumber(pnh, "update_rate", rate);
+      readNumber(pnh, "drop_probability", drop);
+      readInteger(pnh, "seed", seed);
+      if (rate <= 0.0)
         throw std::invalid_argument("drive_emulator parameter 'update_rate' must be > 0");
       if (!std::isfinite(drop) || drop < 0.0 || drop >= 1.0)
         throw std::invalid_argument("drive_emulator parameter 'drop_probability' must be in [0, 1)");
       loadEmulatorParams(pnh, left_, right_);
       transport_ = makeTransport(pnh, 20002, 20001);
+      openUdpOrThrow(pnh, *transport_);
       drop_ = drop;
       seed_ = static_cast<unsigned>(seed);
       emulator_ = std::make_unique<DriveEmulator>(left_, right_, transport_, drop_, seed_);
@@ -57,12 +62,15 @@ private:
     catch (const std::exception& e)
     {
       NODELET_FATAL("%s drive emulator: %s; not starting", robot_.c_str(), e.what());
-      return;
+      throw std::runtime_error(robot_ + " drive emulator: " + e.what());
     }
+    joints_[0] = robot_ + "/left_wheel_joint";
+    joints_[1] = robot_ + "/right_wheel_joint";
     cmd_pub_ = nh.advertise<sensor_msgs::JointState>("wheels/command", 20);
     state_sub_ = nh.subscribe("wheels/state", 20, &DriveEmulatorNodelet::onWheelState, this,
                               ros::TransportHints().tcpNoDelay());
     inject_sub_ = pnh.subscribe("inject", 10, &DriveEmulatorNodelet::onInject, this);
+    inject_fault_sub_ = pnh.subscribe("inject_fault", 10, &DriveEmulatorNodelet::onInject, this);
     timer_ = nh.createTimer(ros::Duration(1.0 / rate), &DriveEmulatorNodelet::onTimer, this);
     NODELET_INFO("%s drive emulator on %s at %.0f Hz", robot_.c_str(), transport_->describe().c_str(), rate);
   }
@@ -96,45 +104,16 @@ private:
   void onInject(const std_msgs::String::ConstPtr& msg)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::istringstream in(msg->data);
-    std::string what, side;
-    in >> what >> side;
-    const int w = side == "left" ? 0 : side == "right" ? 1 : -1;
+    FaultRequest r;
+    std::string err;
+    if (!parseFaultRequest(msg->data, r, err))
+    {
+      NODELET_ERROR("%s drive emulator: rejected %s", robot_.c_str(), err.c_str());
+      return;
+    }
     const double now = ros::Time::now().toSec();
-    if (w < 0)
-    {
-      NODELET_WARN("%s drive emulator: inject '%s': side must be left or right", robot_.c_str(), msg->data.c_str());
-      return;
-    }
-    if (what == "fault")
-    {
-      std::string code_text;
-      in >> code_text;
-      unsigned long code = 0;
-      try
-      {
-        code = std::stoul(code_text, nullptr, 0);
-      }
-      catch (const std::exception&)
-      {
-        code = 0x1000;
-      }
-      emulator_->drive(w).injectFault(static_cast<uint16_t>(code & 0xFFFF), now, emulator_->pending());
-    }
-    else if (what == "dropout" || what == "powerloss")
-    {
-      double s = 1.0;
-      in >> s;
-      if (!std::isfinite(s) || s < 0.0)
-        s = 1.0;
-      emulator_->drive(w).dropout(now, s, what == "powerloss");
-    }
-    else
-    {
-      NODELET_WARN("%s drive emulator: unknown inject command '%s'", robot_.c_str(), msg->data.c_str());
-      return;
-    }
-    NODELET_WARN("%s drive emulator: injected '%s'", robot_.c_str(), msg->data.c_str());
+    emulator_->inject(r, now);
+    NODELET_WARN("%s drive emulator: injected fault '%s' at t = %.3f s", robot_.c_str(), describe(r).c_str(), now);
   }
 
   void onTimer(const ros::TimerEvent&)
@@ -175,7 +154,7 @@ private:
   unsigned seed_{ 1 };
   ros::Time last_time_;
   ros::Publisher cmd_pub_;
-  ros::Subscriber state_sub_, inject_sub_;
+  ros::Subscriber state_sub_, inject_sub_, inject_fault_sub_;
   ros::Timer timer_;
 };
 

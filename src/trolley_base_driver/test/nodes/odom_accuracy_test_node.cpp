@@ -4,11 +4,13 @@
 // /<robot>/wheels/state), sends cmd_vel at 20 Hz until the wheels have covered the target
 // distance, then stops sending. It checks that the odometry agrees with the distance the wheels
 // really rolled within 1 %, and that the watchdog brings the wheels to zero once cmd_vel stops.
+// Last, the driver nodelet is unloaded mid-motion: the drives must stop by themselves within 0.5 s.
 // Lock-step: after each clock step it waits (bounded) for the emulator's wheels/command of that
 // step, so the result does not depend on machine load.
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
+#include <nodelet/NodeletUnload.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
@@ -218,6 +220,31 @@ TEST(DriverEmulatorUdp, OdometryWithinOnePercentOver10mAndWatchdogStops)
   for (int i = 0; i < 100; ++i)
     h.advance(speed, true);
   EXPECT_NEAR(h.wheel_cmd[0] * h.wheel_radius, speed, 0.01 * speed) << "no clean re-enable after the e-stop";
+
+  // 7. the driver dies mid-motion (unloaded from its manager: no goodbye frame, its socket closes):
+  // the drives miss its heartbeat and RPDOs and quick-stop by themselves within 0.5 s (issue 17)
+  std::string manager = "/base_test_manager", driver = "/" + h.robot + "_base_driver";
+  pnh.param("manager", manager, manager);
+  pnh.param("driver_nodelet", driver, driver);
+  ASSERT_GT(h.wheel_cmd[0] * h.wheel_radius, 0.4 * speed) << "moving before the kill";
+  nodelet::NodeletUnload unload;
+  unload.request.name = driver;
+  ASSERT_TRUE(ros::service::call(manager + "/unload_nodelet", unload)) << "cannot unload " << driver;
+  const double t_kill = h.t;
+  double t_stop = -1.0;
+  while (h.t - t_kill < 2.0)
+  {
+    h.advance(speed, true);  // commands keep coming: nobody listens any more
+    if (t_stop < 0.0 && h.wheel_cmd[0] == 0.0 && h.wheel_cmd[1] == 0.0)
+      t_stop = h.t;
+    if (t_stop > 0.0)
+    {
+      EXPECT_EQ(h.wheel_cmd[0], 0.0) << "wheels must stay stopped without a driver";
+    }
+  }
+  ASSERT_GT(t_stop, 0.0) << "the wheels kept driving after the driver died";
+  EXPECT_LE(t_stop - t_kill, 0.5) << "stopped " << t_stop - t_kill << " s after the driver died";
+  RecordProperty("stop_after_driver_unloaded_s", std::to_string(t_stop - t_kill));
 
   RecordProperty("odom_distance_error_m", std::to_string(err));
   RecordProperty("odom_pose_error_m", std::to_string(pose_err));

@@ -127,3 +127,27 @@ TEST(UdpGateway, BadAddressFailsToOpen)
   EXPECT_FALSE(a.open(err));
   EXPECT_NE(err.find("bad local address"), std::string::npos);
 }
+
+TEST(UdpGateway, SecondInstanceOnTheSamePortFailsWithAClearError)
+{
+  // Issue 17: with SO_REUSEADDR a second driver bound the same port silently and took part of
+  // the traffic. The second bind must fail, naming the address and the port.
+  const uint16_t base = static_cast<uint16_t>(37000 + (getpid() % 4000) * 2);
+  UdpGatewayTransport first("127.0.0.1", base, "127.0.0.1", static_cast<uint16_t>(base + 1));
+  UdpGatewayTransport second("127.0.0.1", base, "127.0.0.1", static_cast<uint16_t>(base + 1));
+  std::string err;
+  ASSERT_TRUE(first.open(err)) << err;
+  err.clear();
+  EXPECT_FALSE(second.open(err));
+  EXPECT_FALSE(second.isOpen());
+  EXPECT_NE(err.find("bind 127.0.0.1:" + std::to_string(base)), std::string::npos) << err;
+  EXPECT_NE(err.find("already in use"), std::string::npos) << err;
+  // the wildcard address conflicts as well (the launch files bind 0.0.0.0)
+  UdpGatewayTransport wildcard("0.0.0.0", base, "127.0.0.1", static_cast<uint16_t>(base + 1));
+  err.clear();
+  EXPECT_FALSE(wildcard.open(err));
+  EXPECT_NE(err.find("0.0.0.0:" + std::to_string(base)), std::string::npos) << err;
+  // once the first instance is gone the port is free again (UDP has no TIME_WAIT)
+  first.close();
+  EXPECT_TRUE(second.open(err)) << err;
+}
