@@ -60,6 +60,17 @@ reopen_backoff_max: 5.0         # [s]
 use_sync: true              # send SYNC after the RPDOs each cycle; TPDOs synchronous (type 1)
 tpdo_event_period_ms: 20    # TPDO event timer when use_sync is false [ms]
 
+# --- the drives supervise the driver (CiA 301 heartbeat consumer + RPDO deadline, CiA 402 abort
+# connection option): if the driver dies or goes silent the wheels quick-stop by themselves.
+# Budget at full wheel speed (15 rad/s): deadline 0.2 + one cycle 0.02 + ramp 15 / 60 = 0.47 s < 0.5 s.
+master_node_id: 127             # our own node id: heartbeat COB-ID 0x700 + id (must differ from the drives)
+master_heartbeat_period: 0.05   # heartbeat we produce [s] (>= 1 / control_rate)
+master_heartbeat_timeout: 0.25  # written to each drive's consumer heartbeat time 0x1016:1 [s]
+rpdo_deadline: 0.2              # written to each drive's RPDO1 event timer 0x1400:5 (deadline) [s]
+abort_connection_option_code: 3 # 0x6007: 1 fault, 2 disable voltage, 3 quick stop (0x6085 ramp)
+drive_stop_hold: 0.5            # a drive stopped on its own: both held this long, then a fresh cmd_vel re-enables [s]
+log_throttle: 1.0               # repeated log lines of one kind (same drive and EMCY code, ...) at most this often [s]
+
 # --- odometry output (nav_msgs/Odometry, frame <robot>/odom, child <robot>/base_link)
 publish_tf: true
 # diagonal of the 6x6 covariances (x, y, z, roll, pitch, yaw); large values = not measured
@@ -70,4 +81,4 @@ twist_covariance_diagonal: [0.001, 0.001, 1000000.0, 1000000.0, 1000000.0, 0.01]
 update_rate: 100.0          # emulator step rate [Hz]
 wheel_state_timeout: 0.5    # /<robot>/wheels/state older than this -> drives integrate themselves [s]
 drop_probability: 0.0       # random loss of each transmitted frame (dropout experiments) [0, 1)
-seed: 1                     # RNG seed of the frame loss
+seed: 1                     # RNG seed of the frame loss (and of can_loss bursts on ~inject_fault)

@@ -1,7 +1,9 @@
 <launch>
   <!-- Chassis driver of one robot: /<robot>/cmd_vel in; /<robot>/odom, tf <robot>/odom -> <robot>/base_link,
        /diagnostics out; e-stop topic and service /<robot>/e_stop. Transport: udp (Ethernet-CAN gateway or
-       the drive emulator) or socketcan. -->
+       the drive emulator) or socketcan. The driver is the bus master: it sends its heartbeat and has the
+       drives quick-stop on their own when it goes silent. Any bad parameter (string, NaN, wrong type) or a
+       UDP port already taken by another instance: FATAL naming it, and the nodelet does not load. -->
   <arg name="robot" default="leader"/>                  <!-- leader | follower: frame prefix and topic namespace -->
   <arg name="manager" default="trolley_manager"/>       <!-- nodelet manager to load into -->
   <arg name="standalone" default="false"/>              <!-- true: start an own manager -->

@@ -1,8 +1,12 @@
 <launch>
   <!-- Two emulated CiA 402 wheel drives of one robot behind the UDP gateway transport: the simulator
        drives its wheels through them (/<robot>/wheels/command out, /<robot>/wheels/state in), and the
-       real base driver talks CANopen to them. Fault injection: /<robot>_drive_emulator/inject
-       (std_msgs/String "fault left 0x2310", "dropout right 1.0", "powerloss left 0.5"). -->
+       real base driver talks CANopen to them. The drives supervise the driver as configured by it
+       (consumer heartbeat 0x1016, RPDO deadline 0x1400:5, 0x6007 quick stop): without it they stop.
+       Fault injection on sim time: /<robot>_drive_emulator/inject_fault (std_msgs/String), e.g.
+       "can_loss fraction=0.3 duration=2.0", "latency delay=0.05 duration=2.0", "emcy code=0x2310",
+       "heartbeat_loss duration=1.5" (grammar and expected outcomes: src/trolley_base_driver/README.md);
+       legacy /<robot>_drive_emulator/inject: "fault left 0x2310", "dropout right 1.0", "powerloss left 0.5". -->
   <arg name="robot" default="leader"/>
   <arg name="manager" default="trolley_manager"/>
   <arg name="standalone" default="false"/>
