@@ -17,6 +17,7 @@
 #include "trolley_base_driver/canopen.h"
 #include "trolley_base_driver/cia402.h"
 #include "trolley_base_driver/drive_emulator.h"
+#include "trolley_base_driver/fault_injection.h"
 
 namespace trolley
 {
@@ -58,6 +59,20 @@ inline void fuzzDecoders(const uint8_t* data, std::size_t size)
     check(parseCandump(toCandump(t), u));
     check(t == u);
     frames.push_back(t);
+  }
+  // the emulator's fault request grammar: whatever parses describes itself canonically
+  {
+    base_driver::FaultRequest r, again;
+    std::string why;
+    if (base_driver::parseFaultRequest(text, r, why))
+    {
+      check(base_driver::parseFaultRequest(base_driver::describe(r), again, why));
+      check(base_driver::describe(again) == base_driver::describe(r));
+    }
+    else
+    {
+      check(!why.empty());
+    }
   }
   // protocol decoders and both state machines on whatever decoded
   base_driver::EmulatedDrive drive(base_driver::EmulatedDriveParams{});

@@ -13,7 +13,8 @@ command -v "$CXX" >/dev/null 2>&1 || { echo "run_fuzz.sh: $CXX not found (Debian
 mkdir -p "$WORK/corpus"
 cp -n "$PKG"/test/fuzz/corpus/* "$WORK/corpus/" 2>/dev/null || true
 SRCS="$PKG/src/can_frame.cpp $PKG/src/loopback_transport.cpp $PKG/src/socket_transports.cpp $PKG/src/canopen.cpp \
-      $PKG/src/cia402.cpp $PKG/src/kinematics.cpp $PKG/src/base_driver.cpp $PKG/src/drive_emulator.cpp"
+      $PKG/src/cia402.cpp $PKG/src/kinematics.cpp $PKG/src/base_driver.cpp $PKG/src/drive_emulator.cpp \
+      $PKG/src/fault_injection.cpp"
 FLAGS="-std=c++17 -O1 -g -Wall -Wextra -Werror -I$PKG/include"
 if echo 'extern "C" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long) { return 0; }' |
    "$CXX" -x c++ -fsanitize=fuzzer - -o "$WORK/probe" >/dev/null 2>&1; then
