@@ -426,6 +426,8 @@ void EmulatedDrive::handleSdo(const can::Frame& f, std::vector<can::Frame>& tx)
         rpdo_deadline_armed_ = false;  // armed by the next RPDO
         comm_errors_ = static_cast<uint8_t>(comm_errors_ & ~kCommRpdo);
       }
+      if ((m.index == 0x1016 || m.index == 0x1400) && comm_errors_ == 0)
+        setOd(0x1001, 0, od(0x1001) & ~0x10u);  // reconfigured by a (new) master: no communication error left
       tx.push_back(canopen::encodeSdoDownloadResponse(node_, m.index, m.subindex));
       return;
     }

@@ -16,6 +16,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <sensor_msgs/JointState.h>
+#include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
 
 #include <cmath>
@@ -220,6 +221,37 @@ TEST(DriverEmulatorUdp, OdometryWithinOnePercentOver10mAndWatchdogStops)
   for (int i = 0; i < 100; ++i)
     h.advance(speed, true);
   EXPECT_NEAR(h.wheel_cmd[0] * h.wheel_radius, speed, 0.01 * speed) << "no clean re-enable after the e-stop";
+
+  // 6b. fault injection through the emulator's ~inject_fault topic (sim time): a malformed request
+  // changes nothing; an over-current EMCY stops both wheels with an ERROR naming it, then the
+  // driver resets the fault and drives on
+  std::string emulator = "/" + h.robot + "_drive_emulator";
+  pnh.param("emulator_nodelet", emulator, emulator);
+  ros::Publisher inject = h.nh.advertise<std_msgs::String>(emulator + "/inject_fault", 5);
+  ASSERT_TRUE(h.spinUntil([&] { return inject.getNumSubscribers() >= 1; }, 10.0)) << "no " << emulator << "/inject_fault";
+  std_msgs::String req;
+  req.data = "emcy code=zz";
+  inject.publish(req);
+  for (int i = 0; i < 50; ++i)
+    h.advance(speed, true);
+  EXPECT_NEAR(h.wheel_cmd[0] * h.wheel_radius, speed, 0.01 * speed) << "a malformed request must be rejected";
+  req.data = "emcy code=0x2310";
+  inject.publish(req);
+  double t_fault = -1.0;
+  std::string fault_diag;
+  for (int i = 0; i < 150; ++i)  // 1.5 s: diagnostics come at 1 Hz
+  {
+    h.advance(speed, true);
+    if (t_fault < 0.0 && h.wheel_cmd[0] == 0.0 && h.wheel_cmd[1] == 0.0)
+      t_fault = h.t;
+    if (h.diag_level == diagnostic_msgs::DiagnosticStatus::ERROR && h.diag_message.find("0x2310") != std::string::npos)
+      fault_diag = h.diag_message;
+  }
+  EXPECT_GT(t_fault, 0.0) << "the EMCY fault did not stop the wheels";
+  EXPECT_FALSE(fault_diag.empty()) << "no ERROR naming 0x2310 in /diagnostics (last: " << h.diag_message << ")";
+  for (int i = 0; i < 200; ++i)
+    h.advance(speed, true);
+  EXPECT_NEAR(h.wheel_cmd[0] * h.wheel_radius, speed, 0.01 * speed) << "no recovery after the fault reset";
 
   // 7. the driver dies mid-motion (unloaded from its manager: no goodbye frame, its socket closes):
   // the drives miss its heartbeat and RPDOs and quick-stop by themselves within 0.5 s (issue 17)
