@@ -797,6 +797,8 @@ void DriveEmulator::inject(const FaultRequest& r, double now)
     case FaultRequest::Kind::kEmcy:
       for (EmulatedDrive* d : targets)
       {
+        if (d->silent(now))
+          continue;  // off or cut off: its EMCY would not reach the bus
         d->injectFault(r.code, now, pending_, r.duration > 0.0);
         if (r.duration > 0.0)
           d->unlatchAt(now + r.duration);

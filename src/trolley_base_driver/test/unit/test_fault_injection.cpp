@@ -307,3 +307,18 @@ TEST(FaultOutcome, HeartbeatLossStopsBothWithErrorThenRecovers)
   EXPECT_TRUE(s.moving()) << s.driver->holdReason() << "\n" << s.dump();
   EXPECT_TRUE(s.logged(DriverStatus::kOk, "drives available again")) << s.dump();
 }
+
+TEST(FaultOutcome, CutOffDriveStopsItselfAndTheDriverHoldsTheOther)
+{
+  Sim s;
+  const double t0 = s.t;
+  s.inject("dropout duration=1.0 drive=left");  // cable glitch: the drive runs on, deaf and mute
+  s.run(0.5, 0.5);
+  EXPECT_EQ(s.emu->drive(0).wheelVelocity(), 0.0) << "the cut-off drive misses the driver and quick-stops";
+  EXPECT_EQ(s.emu->drive(0).state(), cia402::State::kQuickStopActive);
+  EXPECT_EQ(s.emu->drive(1).wheelVelocity(), 0.0) << "the driver holds the other one";
+  EXPECT_LE(s.wheel_stopped - t0, 0.5);
+  EXPECT_TRUE(s.logged(DriverStatus::kError, "left drive (node 1)")) << s.dump();
+  s.run(2.5, 0.5);
+  EXPECT_TRUE(s.moving()) << s.driver->holdReason() << "\n" << s.dump();
+}
