@@ -29,6 +29,7 @@ pedestrians_rate: 10.0       # /sim/pedestrians
 markers_rate: 10.0           # /sim/markers (only with subscribers)
 transform_tolerance: 0.1     # map->odom is stamped this far ahead, as AMCL does [s]
 publish_map_odom_tf: true    # tf map-><robot>/odom from the localization, as AMCL would
+check_map: true              # compare /map (the map server's) with the scenario's map: ERROR if they differ
 publish_goal: false          # publish the scenario's goal (latched) on /trolley/goal ...
 goal_delay: 2.0              # ... this long after the start [s] (sim.launch args of the same names)
 
@@ -47,7 +48,11 @@ robot:
   yaw_slip_sigma: 0.03       # relative yaw-rate slip [-]
   slip_time_constant: 0.5    # slip correlation time [s]
   height: 0.40               # chassis height seen by the LiDARs [m]
-  command_timeout: 0.5       # older commands count as zero (the drives' watchdog) [s]
+  command_timeout: 0.5       # the drives' watchdog [s]: direct mode, an older command counts as zero;
+                             # driver mode, without a wheel command for this long (the drive emulator's
+                             # manager was killed) each drive quick-stops by itself (DRIVE_STOPPED event)
+  quick_stop_deceleration: 60.0  # driver mode: that quick stop's deceleration [rad/s^2 of the wheel]
+                             # (as quick_stop_deceleration, 0x6085, in config/base_driver.yaml)
 
 # --- trolley stack: stiff spring-damper along its axis, robots dragged through their wheels ------
 stack:
@@ -62,6 +67,7 @@ stack:
 # --- people (social force, Helbing & Molnar) -----------------------------------------------------
 people:
   radius: 0.25               # [m]
+  entry_clearance: 1.0       # one-way people enter the scene only this far from the assembly [m]
   height: 1.75               # [m]
   relaxation_time: 0.5       # [s]
   person_strength: 2.0       # A [m/s^2]
@@ -108,3 +114,14 @@ localization:
   position_sigma: 0.02       # [m]
   yaw_sigma: 0.01745         # [rad] (1 deg)
   latency: 0.05              # published this long after the measurement time [s]
+
+# --- runaway detection (SimEvent RUNAWAY: "no robot moving without a controller") ---------------
+# A robot has no controller while its newest /<robot>/cmd_vel -- in driver mode also its base driver's
+# newest /<robot>/odom -- is older than controller_timeout; moving = true |v| > speed or |omega| >
+# yaw_rate. Moving without a controller for longer than `time` raises one RUNAWAY event (and an
+# ERROR); its end (stopped, or the controller back) is an INFO event.
+runaway:
+  speed: 0.05                # [m/s]
+  yaw_rate: 0.1              # [rad/s]
+  controller_timeout: 0.5    # [s]
+  time: 1.0                  # [s] of sim time

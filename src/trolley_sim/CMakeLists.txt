@@ -19,12 +19,6 @@ catkin_package(
                  visualization_msgs tf2 tf2_ros tf2_geometry_msgs diagnostic_updater trolley_msgs
                  trolley_common trolley_map_server)
 
-# Core: plain C++ (trolley_common's ROS-free headers + yaml-cpp), no ROS include paths.
-add_library(trolley_sim_core
-  src/core/world.cpp src/core/people.cpp src/core/lidar.cpp src/core/scenario.cpp src/core/simulator.cpp)
-target_include_directories(trolley_sim_core PUBLIC include ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include)
-target_link_libraries(trolley_sim_core yaml-cpp)
-
 # The map loader's core (no ROS) of trolley_map_server: its target in a single-project build,
 # else the exported library.
 if(TARGET trolley_map_server_core)
@@ -33,6 +27,15 @@ else()
   set(TROLLEY_SIM_MAP_LOADER ${trolley_map_server_LIBRARIES})
 endif()
 set(TROLLEY_SIM_MAP_LOADER_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_map_server/include ${trolley_map_server_INCLUDE_DIRS})
+
+# Core: plain C++ (trolley_common's ROS-free headers, yaml-cpp and the map loader's core), no ROS
+# include paths.
+add_library(trolley_sim_core
+  src/core/world.cpp src/core/people.cpp src/core/lidar.cpp src/core/scenario.cpp src/core/simulator.cpp
+  src/core/setup.cpp)
+target_include_directories(trolley_sim_core PUBLIC include ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include)
+target_include_directories(trolley_sim_core PRIVATE ${TROLLEY_SIM_MAP_LOADER_INCLUDE})
+target_link_libraries(trolley_sim_core yaml-cpp ${TROLLEY_SIM_MAP_LOADER})
 
 # Nodelet: adapts the core to ROS.
 add_library(trolley_sim_nodelet src/nodelet/sim_nodelet.cpp)
@@ -54,15 +57,16 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t test_kinematics test_lidar test_people test_events test_scenario)
+  foreach(t test_kinematics test_lidar test_people test_events test_scenario test_faults test_watchdogs test_setup)
     catkin_add_gtest(sim_${t} test/unit/${t}.cpp)
     target_link_libraries(sim_${t} trolley_sim_core GTest::gtest_main)
   endforeach()
-  foreach(t sim_test_scenario sim_test_people)  # these load the project's maps
+  foreach(t sim_test_scenario sim_test_people sim_test_setup)  # these load the project's files
     target_compile_definitions(${t} PRIVATE
       TROLLEY_SIM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/scenarios"
       TROLLEY_SIM_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps"
-      TROLLEY_SIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+      TROLLEY_SIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
+      TROLLEY_SIM_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config")
     target_include_directories(${t} PRIVATE ${TROLLEY_SIM_MAP_LOADER_INCLUDE})
     target_link_libraries(${t} ${TROLLEY_SIM_MAP_LOADER})
   endforeach()

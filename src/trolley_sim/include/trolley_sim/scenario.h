@@ -36,18 +36,21 @@ struct PersonGroup
   double start_time{ 0.0 };      ///< sim time when they start walking [s]
 };
 
-/// A fault injected at a given sim time.
+/// A fault injected at a given sim time (the fault campaign of issue 17, see the README's table).
+/// Each raises a FAULT_INJECTED event when it starts and, if it has a duration, when it ends.
 struct Fault
 {
   enum class Type
   {
-    LocalizationJump,     ///< localization of `robot` offset by (dx, dy, dyaw) for `duration`
+    LocalizationJump,     ///< localization of `robot` offset by (dx, dy, dyaw) (map frame) for `duration`
     LocalizationDropout,  ///< no localization of `robot` for `duration`
     LidarDropout,         ///< no LiDAR scans of `robot` for `duration`
-    SlipBurst             ///< slip noise of `robot` multiplied by `factor` for `duration`
+    SlipBurst,            ///< slip noise of `robot` multiplied by `factor` for `duration`
+    MarkerOcclusion       ///< the follower's LiDAR does not see the leader's marker for `duration`
+                          ///< (`robot` is the observer and must be the follower, its default)
   };
   Type type{ Type::LocalizationJump };
-  std::string robot{ "leader" };  ///< "leader" or "follower"
+  std::string robot{ "leader" };  ///< "leader" or "follower" (marker_occlusion: "follower")
   double time{ 0.0 };             ///< start, sim time since the scenario start [s]
   double duration{ 1.0 };         ///< [s]; 0 = until the end
   double dx{ 0.0 };               ///< [m]
@@ -55,6 +58,12 @@ struct Fault
   double dyaw{ 0.0 };             ///< [rad]
   double factor{ 5.0 };           ///< slip multiplier [-]
 };
+
+/// The scenario name of a fault type ("localization_jump", ..., "marker_occlusion").
+const char* faultTypeName(Fault::Type type);
+
+/// Parses a fault type name; false for anything else.
+bool parseFaultType(const std::string& name, Fault::Type& type);
 
 /// Speed limits the scenario asks of the motion planner (the paper's per-experiment values).
 struct SpeedLimits

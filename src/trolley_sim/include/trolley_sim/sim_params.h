@@ -21,7 +21,14 @@ struct RobotParams
   double yaw_slip_sigma{ 0.03 };    ///< std-dev of the relative yaw-rate slip [-]
   double slip_time_constant{ 0.5 }; ///< correlation time of the slip (Ornstein-Uhlenbeck) [s]
   double height{ 0.40 };            ///< chassis height seen by the LiDARs [m]
-  double command_timeout{ 0.5 };    ///< a command older than this is replaced by zero [s]
+  /// The drives' watchdog [s]. Direct mode: an older (v, omega) command counts as zero (ramped at
+  /// max_accel). Driver mode: an older wheel command (the drive emulator, e.g. its nodelet manager,
+  /// is gone) makes each drive quick-stop by itself at quick_stop_deceleration, as a CiA 402 drive
+  /// does on an RPDO timeout.
+  double command_timeout{ 0.5 };
+  /// Driver mode: each wheel's deceleration in the drive's own quick stop [rad/s^2 of the wheel]
+  /// (as quick_stop_deceleration, 0x6085, in config/base_driver.yaml).
+  double quick_stop_deceleration{ 60.0 };
 };
 
 /// The trolley stack: a stiff spring-damper along the axis between the rotation centres,
@@ -94,6 +101,19 @@ struct LocalizationParams
   double latency{ 0.05 };            ///< publication delay after the measurement time [s]
 };
 
+/// Runaway detection (the campaign's "no robot moving without a controller"). A robot has no
+/// controller while its newest /<robot>/cmd_vel -- and in driver mode also its base driver's newest
+/// /<robot>/odom -- is older than `controller_timeout`. It moves while its true |v| > `speed` or
+/// |omega| > `yaw_rate`. Moving without a controller for longer than `time` (continuously) raises
+/// one RUNAWAY event; the episode ends (INFO event) when it stops or its controller is back.
+struct RunawayParams
+{
+  double speed{ 0.05 };               ///< |v| above this is moving [m/s]
+  double yaw_rate{ 0.1 };             ///< |omega| above this is moving [rad/s]
+  double controller_timeout{ 0.5 };   ///< older cmd_vel (driver mode: or odom) = no controller [s]
+  double time{ 1.0 };                 ///< moving without a controller this long -> RUNAWAY [s]
+};
+
 /// Everything the core needs.
 struct SimParams
 {
@@ -106,10 +126,89 @@ struct SimParams
   PeopleParams people;
   LidarParams lidar;
   LocalizationParams localization;
+  RunawayParams runaway;
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
 };
+
+/// The parameter table: calls `visit(key, field)` for every SimParams field, with its key as in
+/// config/sim.yaml (nested keys joined by '/'); fields are double, int or bool. The nodelet reads
+/// each key from its private namespace with a type check (a wrong type fails naming the key).
+template <typename Visitor>
+void visitParams(SimParams& p, Visitor&& visit)
+{
+  visit("dt", p.dt);
+  visit("wall_height", p.wall_height);
+  visit("occupied_threshold", p.occupied_threshold);
+  visit("unknown_is_obstacle", p.unknown_is_obstacle);
+  RobotParams& r = p.robot;
+  visit("robot/velocity_lag", r.velocity_lag);
+  visit("robot/max_accel", r.max_accel);
+  visit("robot/max_angular_accel", r.max_angular_accel);
+  visit("robot/max_wheel_speed", r.max_wheel_speed);
+  visit("robot/slip_sigma", r.slip_sigma);
+  visit("robot/yaw_slip_sigma", r.yaw_slip_sigma);
+  visit("robot/slip_time_constant", r.slip_time_constant);
+  visit("robot/height", r.height);
+  visit("robot/command_timeout", r.command_timeout);
+  visit("robot/quick_stop_deceleration", r.quick_stop_deceleration);
+  StackParams& s = p.stack;
+  visit("stack/enabled", s.enabled);
+  visit("stack/stiffness", s.stiffness);
+  visit("stack/damping", s.damping);
+  visit("stack/longitudinal_admittance", s.longitudinal_admittance);
+  visit("stack/lateral_admittance", s.lateral_admittance);
+  visit("stack/detach_distance", s.detach_distance);
+  visit("stack/detach_bearing", s.detach_bearing);
+  PeopleParams& h = p.people;
+  visit("people/radius", h.radius);
+  visit("people/entry_clearance", h.entry_clearance);
+  visit("people/height", h.height);
+  visit("people/relaxation_time", h.relaxation_time);
+  visit("people/person_strength", h.person_strength);
+  visit("people/person_range", h.person_range);
+  visit("people/wall_strength", h.wall_strength);
+  visit("people/wall_range", h.wall_range);
+  visit("people/robot_strength", h.robot_strength);
+  visit("people/robot_range", h.robot_range);
+  visit("people/interaction_distance", h.interaction_distance);
+  visit("people/anticipation_time", h.anticipation_time);
+  visit("people/anisotropy", h.anisotropy);
+  visit("people/deflection", h.deflection);
+  visit("people/max_speed_factor", h.max_speed_factor);
+  visit("people/waypoint_tolerance", h.waypoint_tolerance);
+  visit("people/follow_lookahead", h.follow_lookahead);
+  visit("people/follow_gap", h.follow_gap);
+  visit("people/follow_time", h.follow_time);
+  visit("people/pass_clearance", h.pass_clearance);
+  LidarParams& l = p.lidar;
+  visit("lidar/rings", l.rings);
+  visit("lidar/columns", l.columns);
+  visit("lidar/vertical_fov", l.vertical_fov);
+  visit("lidar/min_range", l.min_range);
+  visit("lidar/max_range", l.max_range);
+  visit("lidar/range_sigma", l.range_sigma);
+  visit("lidar/rate", l.rate);
+  visit("lidar/ground_returns", l.ground_returns);
+  visit("lidar/intensity_sigma", l.intensity_sigma);
+  visit("lidar/intensity/floor", l.intensity_floor);
+  visit("lidar/intensity/wall", l.intensity_wall);
+  visit("lidar/intensity/person", l.intensity_person);
+  visit("lidar/intensity/robot", l.intensity_robot);
+  visit("lidar/intensity/stack", l.intensity_stack);
+  visit("lidar/intensity/marker", l.intensity_marker);
+  LocalizationParams& z = p.localization;
+  visit("localization/rate", z.rate);
+  visit("localization/position_sigma", z.position_sigma);
+  visit("localization/yaw_sigma", z.yaw_sigma);
+  visit("localization/latency", z.latency);
+  RunawayParams& w = p.runaway;
+  visit("runaway/speed", w.speed);
+  visit("runaway/yaw_rate", w.yaw_rate);
+  visit("runaway/controller_timeout", w.controller_timeout);
+  visit("runaway/time", w.time);
+}
 
 }  // namespace trolley_sim
 

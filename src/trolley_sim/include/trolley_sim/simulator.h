@@ -63,6 +63,16 @@ struct RobotState
   Pose2 odom;                          ///< wheel odometry from the start (odom frame)
   double odom_v{ 0.0 };                ///< [m/s]
   double odom_omega{ 0.0 };            ///< [rad/s]
+  bool quick_stop{ false };            ///< driver mode: the drives quick-stop by themselves (their wheel
+                                       ///< commands stopped; false before the first command)
+  bool runaway{ false };               ///< moving without a controller for longer than runaway/time
+};
+
+/// What tells the simulator that a robot still has a controller (see RunawayParams).
+enum class ControllerLink
+{
+  CmdVel,     ///< a /<robot>/cmd_vel message (the motion planner is alive)
+  DriverOdom  ///< driver mode: a /<robot>/odom message (the base driver is alive)
 };
 
 /// Geometry of the stack relative to the robots.
@@ -78,15 +88,18 @@ struct StackState
   OrientedBox body;           ///< the stack's footprint (map)
 };
 
-/// A simulator event (collision, detachment, fault injection).
+/// A simulator event (collision, detachment, fault injection, drive stop, runaway).
 struct Event
 {
   enum class Type
   {
-    Collision,
-    Detached,
-    FaultInjected,
-    Info
+    Collision,      ///< body_a touches body_b
+    Detached,       ///< the stack detached (body_b: the robot whose bearing exceeded, or "")
+    FaultInjected,  ///< a scenario fault starts or ends (body_a: robot, body_b: fault type, value: duration)
+    Info,           ///< anything else (a runaway or a quick stop ended, ...)
+    DriveStopped,   ///< driver mode: no wheel command for command_timeout, the drives quick-stop
+                    ///< (body_a: robot, value: the faster wheel's speed then [rad/s])
+    Runaway         ///< a robot moves without a controller (body_a: robot, value: |v| [m/s])
   };
   double time{ 0.0 };
   Type type{ Type::Info };
@@ -110,6 +123,8 @@ public:
   bool commandVelocity(RobotId id, double v, double omega);
   /// Driver mode command: wheel speeds [rad/s], stamped now. False (ignored) if non-finite.
   bool commandWheels(RobotId id, double left, double right);
+  /// A sign of life of a robot's controller, now (direct mode: commandVelocity counts as CmdVel).
+  void heardController(RobotId id, ControllerLink link);
 
   /// Advances the world by one dt.
   void step();
@@ -153,9 +168,26 @@ private:
     std::array<double, 2> wheel_cmd{};
     double wheel_cmd_time{ -1e9 };
     double slip_v{ 0.0 }, slip_omega{ 0.0 };
+    bool stopping{ false };              ///< driver mode: no fresh wheel command, ramping to zero
+    std::array<double, 2> quick_stop_target{};  ///< wheel speeds ramping to zero [rad/s]
+    double cmd_vel_heard{ -1e9 }, odom_heard{ -1e9 };  ///< controller links, sim time [s]
+    double uncontrolled_since{ -1.0 };   ///< start of moving without a controller; < 0: not
   };
 
+  enum class FaultPhase
+  {
+    Pending,
+    Active,
+    Ended
+  };
+
+  /// Sim time has reached t [s] (within 1 us: time_ sums dt, so 300 steps of 0.01 s end just below 3 s).
+  bool reached(double t) const { return time_ >= t - 1e-6; }
   bool faultActive(Fault::Type type, RobotId id, const Fault** which = nullptr) const;
+  void announceFaults();
+  /// Wheel speed targets of driver mode, with the drives' own quick stop [rad/s].
+  std::array<double, 2> driverTargets(std::size_t i);
+  void checkRunaway();
   void updateStackGeometry();
   void checkDetachment();
   void checkCollisions();
@@ -176,7 +208,7 @@ private:
   std::mt19937_64 rng_physics_, rng_people_, rng_localization_, rng_lidar_;
   std::vector<Event> events_;
   std::set<std::string> contacts_;
-  std::vector<bool> fault_announced_;
+  std::vector<FaultPhase> fault_phase_;
 };
 
 }  // namespace trolley_sim

@@ -40,26 +40,61 @@ Pose2 getPose(const YAML::Node& n, const char* key, const std::string& where)
   return out;
 }
 
+/// Fault types and their scenario names, in the order of Fault::Type.
+struct FaultTypeName
+{
+  Fault::Type type;
+  const char* name;
+};
+constexpr FaultTypeName kFaultTypes[] = {
+  { Fault::Type::LocalizationJump, "localization_jump" },
+  { Fault::Type::LocalizationDropout, "localization_dropout" },
+  { Fault::Type::LidarDropout, "lidar_dropout" },
+  { Fault::Type::SlipBurst, "slip_burst" },
+  { Fault::Type::MarkerOcclusion, "marker_occlusion" },
+};
+
+std::string faultTypeList()
+{
+  std::string out;
+  for (const FaultTypeName& f : kFaultTypes)
+    out += (out.empty() ? "" : ", ") + std::string(f.name);
+  return out;
+}
+
 Fault::Type faultType(const std::string& s, const std::string& where)
 {
-  if (s == "localization_jump")
-    return Fault::Type::LocalizationJump;
-  if (s == "localization_dropout")
-    return Fault::Type::LocalizationDropout;
-  if (s == "lidar_dropout")
-    return Fault::Type::LidarDropout;
-  if (s == "slip_burst")
-    return Fault::Type::SlipBurst;
-  throw ScenarioError(where + ": field 'type' = '" + s +
-                      "' is not one of localization_jump, localization_dropout, lidar_dropout, slip_burst");
+  Fault::Type t;
+  if (!parseFaultType(s, t))
+    throw ScenarioError(where + ": field 'type' = '" + s + "' is not one of " + faultTypeList());
+  return t;
 }
 }  // namespace
+
+const char* faultTypeName(Fault::Type type)
+{
+  for (const FaultTypeName& f : kFaultTypes)
+    if (f.type == type)
+      return f.name;
+  return "unknown_fault";
+}
+
+bool parseFaultType(const std::string& name, Fault::Type& type)
+{
+  for (const FaultTypeName& f : kFaultTypes)
+    if (name == f.name)
+    {
+      type = f.type;
+      return true;
+    }
+  return false;
+}
 
 void Scenario::validate() const
 {
   auto finite = [](double v) { return std::isfinite(v); };
   if (trolley_count < 1)
-    throw std::invalid_argument("scenario field 'trolley_count' must be >= 1");
+    throw std::invalid_argument("scenario field 'trolley_count' must be >= 1, got " + std::to_string(trolley_count));
   for (double v : { start.x, start.y, start.yaw, goal.x, goal.y, goal.yaw })
     if (!finite(v))
       throw std::invalid_argument("scenario fields 'start'/'goal' must be finite");
@@ -92,6 +127,9 @@ void Scenario::validate() const
     const std::string w = "scenario field 'faults[" + std::to_string(i) + "]";
     if (f.robot != "leader" && f.robot != "follower")
       throw std::invalid_argument(w + ".robot' must be leader or follower, got '" + f.robot + "'");
+    if (f.type == Fault::Type::MarkerOcclusion && f.robot != "follower")
+      throw std::invalid_argument(w + ".robot' of a marker_occlusion must be follower (the robot whose LiDAR "
+                                  "loses the leader's marker), got '" + f.robot + "'");
     if (!finite(f.time) || f.time < 0.0 || !finite(f.duration) || f.duration < 0.0)
       throw std::invalid_argument(w + ".time/duration' must be >= 0");
     if (!finite(f.dx) || !finite(f.dy) || !finite(f.dyaw) || !finite(f.factor) || f.factor < 0.0)
@@ -181,6 +219,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
       const std::string wf = w + "/faults[" + std::to_string(i) + "]";
       Fault ft;
       ft.type = faultType(get<std::string>(f, "type", "", wf), wf);
+      if (ft.type == Fault::Type::MarkerOcclusion)
+        ft.robot = "follower";  // the observer: only the follower's LiDAR sees the leader's marker
       ft.robot = get<std::string>(f, "robot", ft.robot, wf);
       ft.time = get<double>(f, "time", ft.time, wf);
       ft.duration = get<double>(f, "duration", ft.duration, wf);

@@ -65,6 +65,7 @@ void SimParams::validate() const
   pos(robot.slip_time_constant, "robot/slip_time_constant");
   pos(robot.height, "robot/height");
   pos(robot.command_timeout, "robot/command_timeout");
+  pos(robot.quick_stop_deceleration, "robot/quick_stop_deceleration");
   pos(stack.stiffness, "stack/stiffness");
   nonneg(stack.damping, "stack/damping");
   nonneg(stack.longitudinal_admittance, "stack/longitudinal_admittance");
@@ -72,6 +73,7 @@ void SimParams::validate() const
   pos(stack.detach_distance, "stack/detach_distance");
   pos(stack.detach_bearing, "stack/detach_bearing");
   pos(people.radius, "people/radius");
+  nonneg(people.entry_clearance, "people/entry_clearance");
   pos(people.height, "people/height");
   pos(people.relaxation_time, "people/relaxation_time");
   nonneg(people.person_strength, "people/person_strength");
@@ -113,6 +115,10 @@ void SimParams::validate() const
   nonneg(localization.position_sigma, "localization/position_sigma");
   nonneg(localization.yaw_sigma, "localization/yaw_sigma");
   nonneg(localization.latency, "localization/latency");
+  pos(runaway.speed, "runaway/speed");
+  pos(runaway.yaw_rate, "runaway/yaw_rate");
+  pos(runaway.controller_timeout, "runaway/controller_timeout");
+  pos(runaway.time, "runaway/time");
 }
 
 Simulator::Simulator(const SimParams& params, const trolley::AssemblyParams& assembly, const Scenario& scenario,
@@ -135,7 +141,7 @@ Simulator::Simulator(const SimParams& params, const trolley::AssemblyParams& ass
   stack_.l = a_.stackLength();
   placeAssembly(scenario_.start);
   crowd_.spawn(scenario_.people, rng_people_);
-  fault_announced_.assign(scenario_.faults.size(), false);
+  fault_phase_.assign(scenario_.faults.size(), FaultPhase::Pending);
 }
 
 void Simulator::placeAssembly(const Pose2& q)
@@ -168,7 +174,14 @@ bool Simulator::commandVelocity(RobotId id, double v, double omega)
   d.cmd_v = v;
   d.cmd_omega = omega;
   d.cmd_time = time_;
+  d.cmd_vel_heard = time_;
   return true;
+}
+
+void Simulator::heardController(RobotId id, ControllerLink link)
+{
+  Drive& d = drives_[static_cast<std::size_t>(id)];
+  (link == ControllerLink::CmdVel ? d.cmd_vel_heard : d.odom_heard) = time_;
 }
 
 bool Simulator::commandWheels(RobotId id, double left, double right)
@@ -214,7 +227,7 @@ bool Simulator::faultActive(Fault::Type type, RobotId id, const Fault** which) c
   {
     if (f.type != type || f.robot != robotName(id))
       continue;
-    if (time_ >= f.time && (f.duration <= 0.0 || time_ < f.time + f.duration))
+    if (reached(f.time) && (f.duration <= 0.0 || !reached(f.time + f.duration)))
     {
       if (which)
         *which = &f;
@@ -231,28 +244,7 @@ void Simulator::step()
   const double lag = p_.robot.velocity_lag > 0.0 ? 1.0 - std::exp(-dt / p_.robot.velocity_lag) : 1.0;
   std::normal_distribution<double> normal(0.0, 1.0);
 
-  // Announce faults as they start.
-  for (std::size_t i = 0; i < scenario_.faults.size(); ++i)
-  {
-    const Fault& f = scenario_.faults[i];
-    if (!fault_announced_[i] && time_ >= f.time)
-    {
-      fault_announced_[i] = true;
-      static const char* names[] = { "localization_jump", "localization_dropout", "lidar_dropout", "slip_burst" };
-      Event e;
-      e.time = time_;
-      e.type = Event::Type::FaultInjected;
-      e.body_a = f.robot;
-      e.where = { robots_[f.robot == "leader" ? 0 : 1].pose.x, robots_[f.robot == "leader" ? 0 : 1].pose.y };
-      e.value = f.duration;
-      std::ostringstream os;
-      os << names[static_cast<int>(f.type)] << " on " << f.robot << " for " << f.duration << " s";
-      if (f.type == Fault::Type::LocalizationJump)
-        os << " (dx " << f.dx << " m, dy " << f.dy << " m, dyaw " << f.dyaw << " rad)";
-      e.description = os.str();
-      events_.push_back(e);
-    }
-  }
+  announceFaults();
 
   // Wheels and ground velocities.
   std::array<double, 2> vg{}, wg{};
@@ -270,9 +262,9 @@ void Simulator::step()
       d.ramp_omega += std::clamp(tw - d.ramp_omega, -dw, dw);
       target = { (d.ramp_v - 0.5 * sep * d.ramp_omega) / r, (d.ramp_v + 0.5 * sep * d.ramp_omega) / r };
     }
-    else if (time_ - d.wheel_cmd_time <= p_.robot.command_timeout)
+    else
     {
-      target = d.wheel_cmd;
+      target = driverTargets(i);
     }
     for (std::size_t k = 0; k < 2; ++k)
     {
@@ -350,6 +342,161 @@ void Simulator::step()
   ++steps_;
   checkDetachment();
   checkCollisions();
+  checkRunaway();
+}
+
+void Simulator::announceFaults()
+{
+  for (std::size_t i = 0; i < scenario_.faults.size(); ++i)
+  {
+    const Fault& f = scenario_.faults[i];
+    FaultPhase& phase = fault_phase_[i];
+    const bool start = phase == FaultPhase::Pending && reached(f.time);
+    const bool end = phase != FaultPhase::Ended && f.duration > 0.0 && reached(f.time + f.duration);
+    if (!start && !end)
+      continue;
+    const RobotState& r = robots_[f.robot == "leader" ? 0 : 1];
+    Event e;
+    e.time = time_;
+    e.type = Event::Type::FaultInjected;
+    e.body_a = f.robot;
+    e.body_b = faultTypeName(f.type);
+    e.where = { r.pose.x, r.pose.y };
+    e.value = f.duration;
+    std::ostringstream os;
+    if (start)
+    {
+      os << "fault start: " << faultTypeName(f.type) << " on " << f.robot << " for ";
+      if (f.duration > 0.0)
+        os << f.duration << " s";
+      else
+        os << "the rest of the run";
+      if (f.type == Fault::Type::LocalizationJump)
+        os << " (dx " << f.dx << " m, dy " << f.dy << " m, dyaw " << f.dyaw << " rad)";
+      else if (f.type == Fault::Type::SlipBurst)
+        os << " (slip x " << f.factor << ")";
+      e.description = os.str();
+      events_.push_back(e);
+      phase = FaultPhase::Active;
+    }
+    if (end)  // (a fault of a duration shorter than dt starts and ends in the same step)
+    {
+      os.str("");
+      os << "fault end: " << faultTypeName(f.type) << " on " << f.robot << " after " << f.duration << " s";
+      e.description = os.str();
+      events_.push_back(e);
+      phase = FaultPhase::Ended;
+    }
+  }
+}
+
+std::array<double, 2> Simulator::driverTargets(std::size_t i)
+{
+  Drive& d = drives_[i];
+  RobotState& s = robots_[i];
+  const bool commanded = d.wheel_cmd_time > -1e8;  // (before the first command the wheels stand)
+  if (commanded && time_ - d.wheel_cmd_time <= p_.robot.command_timeout)
+  {
+    if (s.quick_stop)
+    {
+      Event e;
+      e.time = time_;
+      e.type = Event::Type::Info;
+      e.body_a = robotName(static_cast<RobotId>(i));
+      e.where = { s.pose.x, s.pose.y };
+      e.description = std::string("drive quick stop of the ") + e.body_a + " ended: wheel commands are back";
+      events_.push_back(e);
+    }
+    s.quick_stop = false;
+    d.stopping = false;
+    return d.wheel_cmd;
+  }
+  // No fresh wheel command: each drive ramps its own speed to zero at the quick-stop deceleration
+  // (CiA 402 quick stop on an RPDO/heartbeat timeout), from the speed it had.
+  if (!d.stopping)
+  {
+    d.stopping = true;
+    d.quick_stop_target = s.wheel_vel;
+    if (commanded)
+    {
+      s.quick_stop = true;
+      Event e;
+      e.time = time_;
+      e.type = Event::Type::DriveStopped;
+      e.body_a = robotName(static_cast<RobotId>(i));
+      e.where = { s.pose.x, s.pose.y };
+      e.value = std::max(std::fabs(s.wheel_vel[0]), std::fabs(s.wheel_vel[1]));
+      std::ostringstream os;
+      os << "drive quick stop of the " << e.body_a << ": no wheel command for " << p_.robot.command_timeout
+         << " s (the drive emulator is gone); wheels at " << e.value << " rad/s decelerate at "
+         << p_.robot.quick_stop_deceleration << " rad/s^2";
+      e.description = os.str();
+      events_.push_back(e);
+    }
+  }
+  const double dw = p_.robot.quick_stop_deceleration * p_.dt;
+  for (double& w : d.quick_stop_target)
+    w -= std::clamp(w, -dw, dw);
+  return d.quick_stop_target;
+}
+
+void Simulator::checkRunaway()
+{
+  const RunawayParams& q = p_.runaway;
+  for (std::size_t i = 0; i < 2; ++i)
+  {
+    RobotState& s = robots_[i];
+    Drive& d = drives_[i];
+    const double cmd_age = time_ - d.cmd_vel_heard, odom_age = time_ - d.odom_heard;
+    const bool no_planner = cmd_age > q.controller_timeout;
+    const bool no_driver = mode_ == ActuationMode::Driver && odom_age > q.controller_timeout;
+    const bool moving = std::fabs(s.v) > q.speed || std::fabs(s.omega) > q.yaw_rate;
+    const std::string name = robotName(static_cast<RobotId>(i));
+    if (moving && (no_planner || no_driver))
+    {
+      if (d.uncontrolled_since < 0.0)
+        d.uncontrolled_since = time_;
+      if (!s.runaway && time_ - d.uncontrolled_since >= q.time - 1e-9)
+      {
+        s.runaway = true;
+        Event e;
+        e.time = time_;
+        e.type = Event::Type::Runaway;
+        e.body_a = name;
+        e.where = { s.pose.x, s.pose.y };
+        e.value = std::fabs(s.v);
+        std::ostringstream os;
+        os << "runaway: the " << name << " moves (v " << s.v << " m/s, omega " << s.omega << " rad/s) for "
+           << time_ - d.uncontrolled_since << " s without a controller (";
+        if (no_planner)
+          os << (d.cmd_vel_heard < -1e8 ? std::string("no cmd_vel ever")
+                                        : "last cmd_vel " + std::to_string(cmd_age) + " s ago");
+        if (no_planner && no_driver)
+          os << ", ";
+        if (no_driver)
+          os << (d.odom_heard < -1e8 ? std::string("no base driver odom ever")
+                                     : "last base driver odom " + std::to_string(odom_age) + " s ago");
+        os << ")";
+        e.description = os.str();
+        events_.push_back(e);
+      }
+      continue;
+    }
+    if (s.runaway)
+    {
+      Event e;
+      e.time = time_;
+      e.type = Event::Type::Info;
+      e.body_a = name;
+      e.where = { s.pose.x, s.pose.y };
+      e.value = time_ - d.uncontrolled_since;
+      e.description = "runaway of the " + name + " ended after " + std::to_string(e.value) + " s (" +
+                      (moving ? "its controller is back" : "it stopped") + ")";
+      events_.push_back(e);
+    }
+    s.runaway = false;
+    d.uncontrolled_since = -1.0;
+  }
 }
 
 void Simulator::checkDetachment()
@@ -510,14 +657,17 @@ bool Simulator::scan(RobotId id, std::vector<LidarPoint>& out)
     o.material = Material::Stack;
     objects.push_back(o);
   }
-  LidarObject m;
-  m.is_circle = true;
-  m.centre = { robot(RobotId::Leader).pose.x, robot(RobotId::Leader).pose.y };
-  m.radius = a_.marker_radius;
-  m.z_min = a_.marker_z_min;
-  m.z_max = a_.marker_z_max;
-  m.material = Material::Marker;
-  objects.push_back(m);
+  if (!faultActive(Fault::Type::MarkerOcclusion, id))  // occluded: the marker returns nothing
+  {
+    LidarObject m;
+    m.is_circle = true;
+    m.centre = { robot(RobotId::Leader).pose.x, robot(RobotId::Leader).pose.y };
+    m.radius = a_.marker_radius;
+    m.z_min = a_.marker_z_min;
+    m.z_max = a_.marker_z_max;
+    m.material = Material::Marker;
+    objects.push_back(m);
+  }
   for (const Person& p : crowd_.people())
   {
     LidarObject c;

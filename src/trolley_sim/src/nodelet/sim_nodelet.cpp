@@ -42,7 +42,7 @@
 #include <thread>
 
 #include "trolley_common/ros_conversions.h"
-#include "trolley_map_server/map_loader.h"
+#include "trolley_sim/setup.h"
 #include "trolley_sim/simulator.h"
 
 namespace trolley_sim
@@ -50,73 +50,95 @@ namespace trolley_sim
 
 namespace
 {
-/// Reads every SimParams field from the private namespace (keys as in config/sim.yaml).
+/// Typed reads of private parameters: a key set with the wrong type, or a non-finite number, throws
+/// std::invalid_argument naming the key (ros::NodeHandle::param would silently keep the default);
+/// a key that is not set keeps the value given.
+class ParamReader
+{
+public:
+  explicit ParamReader(const ros::NodeHandle& nh) : nh_(nh) {}
+
+  void operator()(const std::string& key, double& v) const
+  {
+    XmlRpc::XmlRpcValue x;
+    if (!nh_.getParam(key, x))
+      return;
+    if (x.getType() == XmlRpc::XmlRpcValue::TypeDouble)
+      v = static_cast<double>(x);
+    else if (x.getType() == XmlRpc::XmlRpcValue::TypeInt)
+      v = static_cast<int>(x);
+    else
+      bad(key, "a number", x);
+    if (!std::isfinite(v))
+      bad(key, "a finite number", x);
+  }
+  void operator()(const std::string& key, int& v) const
+  {
+    XmlRpc::XmlRpcValue x;
+    if (!nh_.getParam(key, x))
+      return;
+    if (x.getType() != XmlRpc::XmlRpcValue::TypeInt)
+      bad(key, "an integer", x);
+    v = static_cast<int>(x);
+  }
+  void operator()(const std::string& key, bool& v) const
+  {
+    XmlRpc::XmlRpcValue x;
+    if (!nh_.getParam(key, x))
+      return;
+    if (x.getType() != XmlRpc::XmlRpcValue::TypeBoolean)
+      bad(key, "true or false", x);
+    v = static_cast<bool>(x);
+  }
+  void operator()(const std::string& key, std::string& v) const
+  {
+    XmlRpc::XmlRpcValue x;
+    if (!nh_.getParam(key, x))
+      return;
+    if (x.getType() != XmlRpc::XmlRpcValue::TypeString)
+      bad(key, "a string", x);
+    v = static_cast<std::string>(x);
+  }
+
+private:
+  [[noreturn]] void bad(const std::string& key, const char* want, XmlRpc::XmlRpcValue& x) const
+  {
+    std::string got;
+    switch (x.getType())
+    {
+      case XmlRpc::XmlRpcValue::TypeString:
+        got = "'" + static_cast<std::string>(x) + "'";
+        break;
+      case XmlRpc::XmlRpcValue::TypeDouble:
+        got = std::to_string(static_cast<double>(x));
+        break;
+      case XmlRpc::XmlRpcValue::TypeInt:
+        got = std::to_string(static_cast<int>(x));
+        break;
+      case XmlRpc::XmlRpcValue::TypeBoolean:
+        got = static_cast<bool>(x) ? "true" : "false";
+        break;
+      case XmlRpc::XmlRpcValue::TypeArray:
+        got = "a list";
+        break;
+      case XmlRpc::XmlRpcValue::TypeStruct:
+        got = "a mapping";
+        break;
+      default:
+        got = "a value of another type";
+    }
+    throw std::invalid_argument("parameter '" + nh_.resolveName(key) + "' must be " + want + ", got " + got);
+  }
+
+  const ros::NodeHandle& nh_;
+};
+
+/// Reads every SimParams field (the table of sim_params.h, keys as in config/sim.yaml) and validates.
 SimParams loadParams(const ros::NodeHandle& nh)
 {
   SimParams p;
-  nh.param("dt", p.dt, p.dt);
-  nh.param("wall_height", p.wall_height, p.wall_height);
-  nh.param("occupied_threshold", p.occupied_threshold, p.occupied_threshold);
-  nh.param("unknown_is_obstacle", p.unknown_is_obstacle, p.unknown_is_obstacle);
-  RobotParams& r = p.robot;
-  nh.param("robot/velocity_lag", r.velocity_lag, r.velocity_lag);
-  nh.param("robot/max_accel", r.max_accel, r.max_accel);
-  nh.param("robot/max_angular_accel", r.max_angular_accel, r.max_angular_accel);
-  nh.param("robot/max_wheel_speed", r.max_wheel_speed, r.max_wheel_speed);
-  nh.param("robot/slip_sigma", r.slip_sigma, r.slip_sigma);
-  nh.param("robot/yaw_slip_sigma", r.yaw_slip_sigma, r.yaw_slip_sigma);
-  nh.param("robot/slip_time_constant", r.slip_time_constant, r.slip_time_constant);
-  nh.param("robot/height", r.height, r.height);
-  nh.param("robot/command_timeout", r.command_timeout, r.command_timeout);
-  StackParams& s = p.stack;
-  nh.param("stack/enabled", s.enabled, s.enabled);
-  nh.param("stack/stiffness", s.stiffness, s.stiffness);
-  nh.param("stack/damping", s.damping, s.damping);
-  nh.param("stack/longitudinal_admittance", s.longitudinal_admittance, s.longitudinal_admittance);
-  nh.param("stack/lateral_admittance", s.lateral_admittance, s.lateral_admittance);
-  nh.param("stack/detach_distance", s.detach_distance, s.detach_distance);
-  nh.param("stack/detach_bearing", s.detach_bearing, s.detach_bearing);
-  PeopleParams& h = p.people;
-  nh.param("people/radius", h.radius, h.radius);
-  nh.param("people/height", h.height, h.height);
-  nh.param("people/relaxation_time", h.relaxation_time, h.relaxation_time);
-  nh.param("people/person_strength", h.person_strength, h.person_strength);
-  nh.param("people/person_range", h.person_range, h.person_range);
-  nh.param("people/wall_strength", h.wall_strength, h.wall_strength);
-  nh.param("people/wall_range", h.wall_range, h.wall_range);
-  nh.param("people/robot_strength", h.robot_strength, h.robot_strength);
-  nh.param("people/robot_range", h.robot_range, h.robot_range);
-  nh.param("people/interaction_distance", h.interaction_distance, h.interaction_distance);
-  nh.param("people/anticipation_time", h.anticipation_time, h.anticipation_time);
-  nh.param("people/anisotropy", h.anisotropy, h.anisotropy);
-  nh.param("people/deflection", h.deflection, h.deflection);
-  nh.param("people/max_speed_factor", h.max_speed_factor, h.max_speed_factor);
-  nh.param("people/waypoint_tolerance", h.waypoint_tolerance, h.waypoint_tolerance);
-  nh.param("people/follow_lookahead", h.follow_lookahead, h.follow_lookahead);
-  nh.param("people/follow_gap", h.follow_gap, h.follow_gap);
-  nh.param("people/follow_time", h.follow_time, h.follow_time);
-  nh.param("people/pass_clearance", h.pass_clearance, h.pass_clearance);
-  LidarParams& l = p.lidar;
-  nh.param("lidar/rings", l.rings, l.rings);
-  nh.param("lidar/columns", l.columns, l.columns);
-  nh.param("lidar/vertical_fov", l.vertical_fov, l.vertical_fov);
-  nh.param("lidar/min_range", l.min_range, l.min_range);
-  nh.param("lidar/max_range", l.max_range, l.max_range);
-  nh.param("lidar/range_sigma", l.range_sigma, l.range_sigma);
-  nh.param("lidar/rate", l.rate, l.rate);
-  nh.param("lidar/ground_returns", l.ground_returns, l.ground_returns);
-  nh.param("lidar/intensity/floor", l.intensity_floor, l.intensity_floor);
-  nh.param("lidar/intensity/wall", l.intensity_wall, l.intensity_wall);
-  nh.param("lidar/intensity/person", l.intensity_person, l.intensity_person);
-  nh.param("lidar/intensity/robot", l.intensity_robot, l.intensity_robot);
-  nh.param("lidar/intensity/stack", l.intensity_stack, l.intensity_stack);
-  nh.param("lidar/intensity/marker", l.intensity_marker, l.intensity_marker);
-  nh.param("lidar/intensity_sigma", l.intensity_sigma, l.intensity_sigma);
-  LocalizationParams& z = p.localization;
-  nh.param("localization/rate", z.rate, z.rate);
-  nh.param("localization/position_sigma", z.position_sigma, z.position_sigma);
-  nh.param("localization/yaw_sigma", z.yaw_sigma, z.yaw_sigma);
-  nh.param("localization/latency", z.latency, z.latency);
+  const ParamReader read(nh);
+  visitParams(p, read);
   p.validate();
   return p;
 }
@@ -177,6 +199,7 @@ private:
   {
     std::string name;
     ros::Subscriber cmd_sub;
+    ros::Subscriber cmd_vel_sub, odom_sub;  ///< driver mode: the controller's signs of life (runaway)
     ros::Publisher odom_pub, wheels_pub, loc_pub, lidar_pub;
   };
 
@@ -185,69 +208,72 @@ private:
     ros::NodeHandle& nh = getMTNodeHandle();
     ros::NodeHandle& pnh = getMTPrivateNodeHandle();
     std::unique_ptr<Simulator> sim;
+    // Any invalid configuration is fatal: FATAL naming the file or key, then the exception leaves
+    // onInit, the manager's load_nodelet fails and the spawner exits non-zero (no /clock is ever
+    // published, so nothing would run anyway).
     try
     {
+      const ParamReader read(pnh);
       const SimParams params = loadParams(pnh);
       const trolley::AssemblyParams assembly = trolley::loadAssembly();
-      std::string scenario_file, maps_dir;
-      pnh.param<std::string>("scenario_file", scenario_file, "");
-      pnh.param<std::string>("maps_dir", maps_dir, "");
-      if (scenario_file.empty())
-        throw std::invalid_argument("parameter '~scenario_file' is not set");
-      scenario_ = loadScenario(scenario_file);
+      std::string scenario_file, maps_dir, mode = "direct";
+      read("scenario_file", scenario_file);
+      read("maps_dir", maps_dir);
+      SimSetup setup = loadSetup(scenario_file, maps_dir);
+      scenario_ = setup.scenario;
+      map_path_ = setup.map_path;
       if (scenario_.trolley_count != assembly.trolley_count)
         NODELET_WARN("scenario '%s' asks for %d trolleys but /trolley/assembly/trolley_count is %d: simulating %d "
                      "(set the assembly from the scenario at launch)",
                      scenario_.name.c_str(), scenario_.trolley_count, assembly.trolley_count,
                      assembly.trolley_count);
-      const std::string map_path =
-          (!scenario_.map.empty() && scenario_.map[0] == '/') ? scenario_.map : maps_dir + "/" + scenario_.map;
-      const trolley::Grid grid = trolley::loadMap(map_path);
-      sim = std::make_unique<Simulator>(params, assembly, scenario_, World(grid, params.wall_height,
+      sim = std::make_unique<Simulator>(params, assembly, scenario_, World(setup.grid, params.wall_height,
                                                                             params.occupied_threshold,
                                                                             params.unknown_is_obstacle));
-      std::string mode;
-      pnh.param<std::string>("mode", mode, "direct");
+      read("mode", mode);
       if (mode == "direct")
         sim->setActuation(ActuationMode::Direct);
       else if (mode == "driver")
         sim->setActuation(ActuationMode::Driver);
       else
         throw std::invalid_argument("parameter '~mode' must be 'direct' or 'driver', got '" + mode + "'");
-      pnh.param("real_time_factor", rtf_, 1.0);
-      if (!std::isfinite(rtf_) || rtf_ < 0.0)
+      read("real_time_factor", rtf_);
+      if (rtf_ < 0.0)
         throw std::invalid_argument("parameter '~real_time_factor' must be >= 0 (0 = as fast as possible)");
-      pnh.param("start_time", start_time_, 0.0);
-      if (!std::isfinite(start_time_) || start_time_ < 0.0)
+      read("start_time", start_time_);
+      if (start_time_ < 0.0)
         throw std::invalid_argument("parameter '~start_time' must be >= 0");
-      pnh.param("clock_rate", clock_rate_, 0.0);
-      pnh.param("odom_rate", odom_rate_, 50.0);
-      pnh.param("wheel_state_rate", wheel_rate_, 100.0);
-      pnh.param("ground_truth_rate", truth_rate_, 50.0);
-      pnh.param("pedestrians_rate", people_rate_, 10.0);
-      pnh.param("markers_rate", markers_rate_, 10.0);
-      pnh.param("transform_tolerance", transform_tolerance_, 0.1);
-      pnh.param("publish_map_odom_tf", publish_map_odom_, true);
-      pnh.param("publish_goal", publish_goal_, false);
-      pnh.param("goal_delay", goal_delay_, 2.0);
-      pnh.param("lockstep", lockstep_, false);
-      pnh.param<std::string>("lockstep_topic", lockstep_topic_, "/trolley/nmpc/status");
-      pnh.param("lockstep_timeout", lockstep_timeout_, 1.0);
-      pnh.param("lockstep_latency", lockstep_latency_, 0.0);
-      if (!std::isfinite(lockstep_latency_) || lockstep_latency_ < 0.0)
+      read("clock_rate", clock_rate_);
+      read("odom_rate", odom_rate_);
+      read("wheel_state_rate", wheel_rate_);
+      read("ground_truth_rate", truth_rate_);
+      read("pedestrians_rate", people_rate_);
+      read("markers_rate", markers_rate_);
+      read("transform_tolerance", transform_tolerance_);
+      read("publish_map_odom_tf", publish_map_odom_);
+      read("publish_goal", publish_goal_);
+      read("goal_delay", goal_delay_);
+      read("lockstep", lockstep_);
+      read("lockstep_topic", lockstep_topic_);
+      read("lockstep_timeout", lockstep_timeout_);
+      read("lockstep_latency", lockstep_latency_);
+      read("check_map", check_map_);
+      if (lockstep_latency_ < 0.0)
         throw std::invalid_argument("parameter '~lockstep_latency' must be >= 0 [s]");
-      if (!std::isfinite(lockstep_timeout_) || lockstep_timeout_ <= 0.0)
+      if (lockstep_timeout_ <= 0.0)
         throw std::invalid_argument("parameter '~lockstep_timeout' must be > 0 [s of wall time]");
-      if (!std::isfinite(goal_delay_) || goal_delay_ < 0.0)
+      if (goal_delay_ < 0.0)
         throw std::invalid_argument("parameter '~goal_delay' must be >= 0");
+      if (transform_tolerance_ < 0.0)
+        throw std::invalid_argument("parameter '~transform_tolerance' must be >= 0 [s]");
       for (double r : { clock_rate_, odom_rate_, wheel_rate_, truth_rate_, people_rate_, markers_rate_ })
-        if (!std::isfinite(r) || r < 0.0)
+        if (r < 0.0)
           throw std::invalid_argument("the '~*_rate' parameters must be >= 0 (0 = off)");
     }
     catch (const std::exception& e)
     {
       NODELET_FATAL("trolley_sim: not starting: %s", e.what());
-      return;
+      throw std::runtime_error(std::string("trolley_sim: invalid configuration: ") + e.what());
     }
     sim_ = std::move(sim);
     direct_ = sim_->actuation() == ActuationMode::Direct;
@@ -289,8 +315,18 @@ private:
       {
         io.cmd_sub = nh.subscribe<sensor_msgs::JointState>(
             ns + "wheels/command", 5, [this, i](const sensor_msgs::JointStateConstPtr& m) { onWheels(i, *m); });
+        // Runaway detection: the motion planner's commands and the base driver's odometry show
+        // that the robot still has a controller (the wheels are moved by the drive emulator).
+        io.cmd_vel_sub = nh.subscribe<geometry_msgs::Twist>(
+            ns + "cmd_vel", 5, [this, i](const geometry_msgs::TwistConstPtr&) { heard(i, ControllerLink::CmdVel); });
+        io.odom_sub = nh.subscribe<nav_msgs::Odometry>(
+            ns + "odom", 5, [this, i](const nav_msgs::OdometryConstPtr&) { heard(i, ControllerLink::DriverOdom); });
       }
     }
+    if (check_map_)
+      map_sub_ = nh.subscribe<nav_msgs::OccupancyGrid>("/map", 1, [this](const nav_msgs::OccupancyGridConstPtr& m) {
+        onMap(*m);
+      });
     diag_.setHardwareID("trolley_sim");
     diag_.add("simulator", this, &SimNodelet::diagnose);
     diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diag_.force_update(); });
@@ -346,6 +382,41 @@ private:
     return true;
   }
 
+  void heard(std::size_t i, ControllerLink link)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sim_->heardController(static_cast<RobotId>(i), link);
+  }
+
+  /// The map server's /map must be the scenario's map the simulator simulates: else the planner,
+  /// the obstacle detector and the localizers see other walls than the simulated LiDARs and bodies.
+  void onMap(const nav_msgs::OccupancyGrid& m)
+  {
+    // The simulator's grid is immutable after construction: no lock needed.
+    const MapComparison c = compareMaps(sim_->world().grid(), trolley::fromMsg(m));
+    {
+      std::lock_guard<std::mutex> lock(map_mutex_);
+      map_status_ = c.matches() ? "matches " + map_path_ : "differs from " + map_path_ + ": " + c.message;
+    }
+    map_mismatch_ = !c.matches();
+    if (c.matches())
+    {
+      NODELET_INFO("trolley_sim: /map matches the scenario's map %s", map_path_.c_str());
+      return;
+    }
+    NODELET_ERROR("trolley_sim: /map (from the map server) is not the scenario's map %s: %s. The simulated walls "
+                  "differ from what the planner, detectors and localizers see: start the map server with the "
+                  "scenario's map (sim.launch map:=...)",
+                  map_path_.c_str(), c.message.c_str());
+    trolley_msgs::SimEvent e;
+    e.header.stamp = ros::Time(start_time_ + sim_time_.load());
+    e.header.frame_id = "map";
+    e.type = trolley_msgs::SimEvent::INFO;
+    e.body_a = "map";
+    e.description = "map mismatch: /map differs from the scenario's map " + map_path_ + ": " + c.message;
+    events_pub_.publish(e);
+  }
+
   void onCmdVel(std::size_t i, const geometry_msgs::Twist& m)
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -384,14 +455,38 @@ private:
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   {
     const double achieved = achieved_rtf_.load();
-    if (detached_.load())
+    std::string runaway, quick_stop;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (std::size_t i = 0; i < 2; ++i)
+      {
+        const RobotState& r = sim_->robot(static_cast<RobotId>(i));
+        if (r.runaway)
+          runaway += (runaway.empty() ? "" : ", ") + io_[i].name;
+        if (r.quick_stop && !direct_)
+          quick_stop += (quick_stop.empty() ? "" : ", ") + io_[i].name;
+      }
+    }
+    std::string map_status;
+    {
+      std::lock_guard<std::mutex> lock(map_mutex_);
+      map_status = map_status_;
+    }
+    if (map_mismatch_.load())
+      stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "/map is not the scenario's map");
+    else if (!runaway.empty())
+      stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "runaway: " + runaway + " moving without a controller");
+    else if (detached_.load())
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "the trolley stack detached");
     else if (rtf_ > 0.0 && achieved < 0.8 * rtf_)
       stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "running at %.2fx, below the requested %.2fx", achieved,
                     rtf_);
+    else if (!quick_stop.empty())
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "drive quick stop (no wheel commands): " + quick_stop);
     else
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
     stat.add("scenario", scenario_.name);
+    stat.add("map", map_status);
     stat.add("sim time [s]", sim_time_.load());
     stat.add("requested real-time factor", rtf_);
     stat.add("achieved real-time factor", achieved);
@@ -530,6 +625,12 @@ private:
       case Event::Type::Info:
         m.type = trolley_msgs::SimEvent::INFO;
         break;
+      case Event::Type::DriveStopped:
+        m.type = trolley_msgs::SimEvent::DRIVE_STOPPED;
+        break;
+      case Event::Type::Runaway:
+        m.type = trolley_msgs::SimEvent::RUNAWAY;
+        break;
     }
     m.body_a = e.body_a;
     m.body_b = e.body_b;
@@ -538,7 +639,10 @@ private:
     m.value = e.value;
     m.description = e.description;
     events_pub_.publish(m);
-    if (e.type == Event::Type::Collision || e.type == Event::Type::Detached)
+    if (e.type == Event::Type::Runaway)
+      NODELET_ERROR("trolley_sim: t = %.2f s: %s", e.time, e.description.c_str());
+    else if (e.type == Event::Type::Collision || e.type == Event::Type::Detached ||
+             e.type == Event::Type::DriveStopped)
       NODELET_WARN("trolley_sim: t = %.2f s: %s", e.time, e.description.c_str());
     else
       NODELET_INFO("trolley_sim: t = %.2f s: %s", e.time, e.description.c_str());
@@ -861,7 +965,7 @@ private:
   double goal_delay_{ 2.0 };
   ros::Publisher goal_pub_;
   bool lockstep_{ false };
-  std::string lockstep_topic_;
+  std::string lockstep_topic_{ "/trolley/nmpc/status" };
   double lockstep_timeout_{ 1.0 }, lockstep_latency_{ 0.0 };
   ros::Subscriber lockstep_sub_;
   std::mutex lockstep_mutex_;
@@ -879,6 +983,12 @@ private:
   std::atomic<double> achieved_rtf_{ 0.0 }, sim_time_{ 0.0 }, lidar_ms_{ 0.0 }, controller_wait_share_{ 0.0 };
   ros::WallTime wall_start_;  ///< when the simulation thread started
   std::atomic<bool> detached_{ false };
+  bool check_map_{ true };          ///< compare /map with the scenario's map
+  std::string map_path_;            ///< the scenario's map YAML
+  ros::Subscriber map_sub_;
+  std::mutex map_mutex_;
+  std::string map_status_{ "no /map received" };
+  std::atomic<bool> map_mismatch_{ false };
 };
 
 }  // namespace trolley_sim
