@@ -295,3 +295,14 @@ TEST(MapCheck, TheRepositorysMapsDifferFromEachOther)
     for (std::size_t j = 0; j < grids.size(); ++j)
       EXPECT_EQ(compareMaps(grids[i], grids[j]).matches(), i == j) << i << " vs " << j;
 }
+
+TEST(Setup, TheFaultTemplateScenarioLoadsWithEveryFaultType)
+{
+  const SimSetup s =
+      loadSetup(std::string(TROLLEY_SIM_SCENARIO_DIR) + "/faults/narrow_space_faults.yaml", TROLLEY_SIM_MAPS_DIR);
+  std::set<std::string> types;
+  for (const Fault& f : s.scenario.faults)
+    types.insert(faultTypeName(f.type));
+  EXPECT_EQ(types, (std::set<std::string>{ "localization_jump", "localization_dropout", "lidar_dropout",
+                                           "slip_burst", "marker_occlusion" }));
+}
