@@ -3,7 +3,10 @@
        /sim/pedestrians, /sim/events, /sim/markers, /<robot>/localization/pose,
        /<robot>/lidar/points, tf map-><robot>/odom and, in direct mode, /<robot>/odom with tf
        odom->base_link from /<robot>/cmd_vel; in driver mode it moves the wheels by
-       /<robot>/wheels/command; /<robot>/wheels/state in both modes.
+       /<robot>/wheels/command (its drives quick-stop when those stop) and reads /<robot>/cmd_vel and
+       /<robot>/odom only to detect a robot moving without a controller (SimEvent RUNAWAY);
+       /<robot>/wheels/state in both modes. It compares /map with the scenario's map (ERROR if they
+       differ). An invalid scenario, map or parameter fails the load: this spawner exits non-zero.
        Parameters: config/sim.yaml; the scenario from config/scenarios/<scenario>.yaml (its map
        from maps/). Set /use_sim_time true and load /trolley/assembly with the scenario's
        trolley_count (assembly.launch trolleys:=...). With publish_goal:=true the scenario's goal
