@@ -64,6 +64,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_curvature_blend ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_hybrid_astar test/unit/test_hybrid_astar.cpp)
   target_link_libraries(test_hybrid_astar ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_headings test/unit/test_headings.cpp)
+  target_link_libraries(test_headings ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_maps_validator test/unit/test_maps_validator.cpp)
   target_compile_definitions(test_maps_validator PRIVATE
     TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps"

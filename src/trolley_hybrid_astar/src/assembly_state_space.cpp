@@ -1,10 +1,11 @@
 #include "trolley_hybrid_astar/assembly_state_space.h"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
-#include "trolley_common/assembly.h"
+#include "trolley_hybrid_astar/angles.h"
 
 namespace trolley_hybrid_astar
 {
@@ -60,7 +61,7 @@ Pose2 AssemblyKinematics::propagate(const Pose2& q, double phi_leader, double ph
     r.x = q.x + (std::sin(a0 + dth) - std::sin(a0)) / kappa;
     r.y = q.y + (std::cos(a0) - std::cos(a0 + dth)) / kappa;
   }
-  r.theta = trolley::wrapAngle(q.theta + dth);
+  r.theta = normalizeYaw(q.theta + dth);
   return r;
 }
 
@@ -85,7 +86,35 @@ void AssemblyStateSpace::fromPose(const Pose2& p, ompl::base::State* s)
 {
   auto* se2 = s->as<ompl::base::SE2StateSpace::StateType>();
   se2->setXY(p.x, p.y);
-  se2->setYaw(p.theta);
+  se2->setYaw(normalizeYaw(p.theta));
+}
+
+std::string AssemblyStateSpace::boundsViolation(const ompl::base::State* s) const
+{
+  // OMPL's RealVector check lets NaN pass (its comparisons are false); test the values directly as
+  // well, so that NaN is outside every bound and the verdict is never laxer than OMPL's.
+  const auto* compound = s->as<ompl::base::CompoundState>();
+  const auto* se2 = s->as<ompl::base::SE2StateSpace::StateType>();
+  const ompl::base::RealVectorBounds& b = getBounds();
+  const double v[2] = { se2->getX(), se2->getY() };
+  const char* name[2] = { "x", "y" };
+  char buf[200];
+  for (int i = 0; i < 2; ++i)
+    if (!(v[i] >= b.low[i] && v[i] <= b.high[i]))
+    {
+      std::snprintf(buf, sizeof(buf), "%s = %.17g m is outside the bounds [%.3f, %.3f] m of the state space (the map)",
+                    name[i], v[i], b.low[i], b.high[i]);
+      return buf;
+    }
+  if (!getSubspace(0)->satisfiesBounds(compound->components[0]))
+    return "(x, y) outside the bounds of the state space";
+  const double yaw = se2->getYaw();
+  if (!getSubspace(1)->satisfiesBounds(compound->components[1]) || !(yaw >= -M_PI && yaw < M_PI))
+  {
+    std::snprintf(buf, sizeof(buf), "yaw = %.17g rad is outside the SO2 bounds [-pi, pi)", yaw);
+    return buf;
+  }
+  return "";
 }
 
 }  // namespace trolley_hybrid_astar

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "trolley_common/assembly.h"
+#include "trolley_hybrid_astar/angles.h"
 
 namespace trolley_hybrid_astar
 {
@@ -89,9 +89,9 @@ void blendRun(const std::vector<Pose2>& run, double window, double step, bool wi
     }
   }
   for (Pose2& q : m)
-    q.theta = trolley::wrapAngle(q.theta);
-  m.front() = { run.front().x, run.front().y, trolley::wrapAngle(run.front().theta) };
-  m.back() = { run.back().x, run.back().y, trolley::wrapAngle(run.back().theta) };
+    q.theta = normalizeYaw(q.theta);
+  m.front() = { run.front().x, run.front().y, normalizeYaw(run.front().theta) };
+  m.back() = { run.back().x, run.back().y, normalizeYaw(run.back().theta) };
   out.insert(out.end(), m.begin() + (with_first ? 0 : 1), m.end());
 }
 }  // namespace
@@ -120,7 +120,7 @@ std::vector<Pose2> blendCurvature(const std::vector<Pose2>& path, double window,
       if (k > begin + 1 && direction(p[k - 1], p[k]) != dir)
         break;
       Pose2 q = p[k];
-      q.theta = run.back().theta + trolley::wrapAngle(q.theta - run.back().theta);  // unwrapped
+      q.theta = run.back().theta + normalizeYaw(q.theta - run.back().theta);  // unwrapped
       run.push_back(q);
     }
     blendRun(run, window, step, out.empty(), out);
@@ -139,7 +139,7 @@ double maxCurvatureRate(const std::vector<Pose2>& path)
     const double len = std::hypot(path[k].x - path[k - 1].x, path[k].y - path[k - 1].y);
     if (len < 1e-9)
       continue;
-    const double kappa = trolley::wrapAngle(path[k].theta - path[k - 1].theta) / len;
+    const double kappa = normalizeYaw(path[k].theta - path[k - 1].theta) / len;
     if (have)
       worst = std::max(worst, std::fabs(kappa - prev_kappa) / (0.5 * (len + prev_len)));
     prev_kappa = kappa;

@@ -10,7 +10,7 @@
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 
-#include "trolley_common/assembly.h"
+#include "trolley_hybrid_astar/angles.h"
 #include "trolley_hybrid_astar/curvature_blend.h"
 #include "trolley_hybrid_astar/path_validator.h"
 
@@ -34,12 +34,12 @@ double msSince(Clock::time_point t0)
 Pose2 compose(const Pose2& p, const Pose2& local)
 {
   const double c = std::cos(p.theta), s = std::sin(p.theta);
-  return { p.x + c * local.x - s * local.y, p.y + s * local.x + c * local.y, trolley::wrapAngle(p.theta + local.theta) };
+  return { p.x + c * local.x - s * local.y, p.y + s * local.x + c * local.y, normalizeYaw(p.theta + local.theta) };
 }
 
 Pose2 lerp(const Pose2& a, const Pose2& b, double t)
 {
-  return { a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), trolley::wrapAngle(a.theta + t * trolley::wrapAngle(b.theta - a.theta)) };
+  return { a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), normalizeYaw(a.theta + t * normalizeYaw(b.theta - a.theta)) };
 }
 
 /// Checks (coarse to fine: every 8th sample first) and collects the n samples of a Dubins or
@@ -86,11 +86,9 @@ bool dubinsOneWaySafe(const Pose2& a, const Pose2& b, double rho)
   const double dx = b.x - a.x, dy = b.y - a.y;
   const double d = std::sqrt(dx * dx + dy * dy) / rho;
   const double th = std::atan2(dy, dx);
-  auto wrap2pi = [](double x) {
-    x = std::fmod(x, 2.0 * M_PI);
-    return x < 0.0 ? x + 2.0 * M_PI : x;
-  };
-  const double alpha = wrap2pi(a.theta - th), beta = wrap2pi(b.theta - th);
+  // OMPL reduces these angles to [0, 2 pi) with its own mod2pi; nearMultipleOf2Pi() is
+  // 2 pi-periodic, so the planner's one normalisation ([-pi, pi)) gives the same verdicts.
+  const double alpha = normalizeYaw(a.theta - th), beta = normalizeYaw(b.theta - th);
   if (nearMultipleOf2Pi(alpha) || nearMultipleOf2Pi(beta))
     return false;
   const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
@@ -130,7 +128,7 @@ bool dubinsOneWaySafe(const Pose2& a, const Pose2& b, double rho)
     if (std::fabs(tmp) < 1.0)
     {
       const double p = std::acos(tmp);
-      const double t = wrap2pi(alpha - std::atan2(ca - cb, d - sa + sb) + 0.5 * p);
+      const double t = normalizeYaw(alpha - std::atan2(ca - cb, d - sa + sb) + 0.5 * p);
       if (bad(t, alpha - beta - t + p))
         return false;
     }
@@ -140,7 +138,7 @@ bool dubinsOneWaySafe(const Pose2& a, const Pose2& b, double rho)
     if (std::fabs(tmp) < 1.0)
     {
       const double p = std::acos(tmp);
-      const double t = wrap2pi(-alpha + std::atan2(-ca + cb, d + sa - sb) + 0.5 * p);
+      const double t = normalizeYaw(-alpha + std::atan2(-ca + cb, d + sa - sb) + 0.5 * p);
       if (bad(t, beta - alpha - t + p))
         return false;
     }
@@ -372,7 +370,7 @@ int HybridAStar::binOf(const Pose2& p) const
   if (cx >= cw_ || cy >= ch_)
     return -1;
   const double bw = 2.0 * M_PI / params_.heading_bins;
-  int b = static_cast<int>(std::floor(trolley::wrapAngle(lth) / bw + 0.5)) % params_.heading_bins;
+  int b = static_cast<int>(std::floor(normalizeYaw(lth) / bw + 0.5)) % params_.heading_bins;
   if (b < 0)
     b += params_.heading_bins;
   return (cy * cw_ + cx) * params_.heading_bins + b;
@@ -460,8 +458,14 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
   const ob::State* start = pis_.nextStart();
   if (!start)
   {
+    // Say why: a state outside the space's bounds is not a collision.
     stats_.failure = SearchFailure::INVALID_START;
     stats_.message = "no valid start state";
+    if (pdef_->getStartStateCount() > 0)
+    {
+      const std::string bounds = space_->boundsViolation(pdef_->getStartState(0));
+      stats_.message = bounds.empty() ? "start state in collision" : "start state: " + bounds;
+    }
     return ob::PlannerStatus::INVALID_START;
   }
   auto* goal_state = dynamic_cast<ob::GoalState*>(pdef_->getGoal().get());
@@ -472,10 +476,11 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
     return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
   }
   const ob::State* goal = goal_state->getState();
-  if (!si_->isValid(goal) || !si_->satisfiesBounds(goal))
+  const std::string goal_bounds = space_->boundsViolation(goal);
+  if (!goal_bounds.empty() || !si_->isValid(goal))
   {
     stats_.failure = SearchFailure::INVALID_GOAL;
-    stats_.message = "goal state is in collision or outside the bounds";
+    stats_.message = goal_bounds.empty() ? "goal state in collision" : "goal state: " + goal_bounds;
     return ob::PlannerStatus::INVALID_GOAL;
   }
   const Pose2 start_pose = AssemblyStateSpace::toPose(start);
@@ -784,7 +789,7 @@ bool HybridAStar::verifyLinear(const std::vector<Pose2>& path) const
   {
     const Pose2& a = path[k - 1];
     const Pose2& b = path[k];
-    const double move = std::hypot(b.x - a.x, b.y - a.y) + reach * std::fabs(trolley::wrapAngle(b.theta - a.theta));
+    const double move = std::hypot(b.x - a.x, b.y - a.y) + reach * std::fabs(normalizeYaw(b.theta - a.theta));
     const int n = std::max(1, static_cast<int>(std::ceil(move / params_.collision_step)));
     for (int i = (k == 1 ? 0 : 1); i <= n && ok; ++i)
     {

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "trolley_hybrid_astar/angles.h"
+
 namespace trolley_hybrid_astar
 {
 
@@ -98,18 +100,18 @@ bool recoverSteers(const Pose2& a, const Pose2& b, double l, bool allow_reverse,
                    double& phi_follower)
 {
   const double chord = std::hypot(b.x - a.x, b.y - a.y);
-  const double dth = trolley::wrapAngle(b.theta - a.theta);
+  const double dth = normalizeYaw(b.theta - a.theta);
   phi_leader = phi_follower = 0.0;
   if (chord < 1e-9)
     return std::fabs(dth) < 1e-9;  // turning on the spot is impossible for the virtual vehicle
   const double mid = a.theta + 0.5 * dth;
-  double beta = trolley::wrapAngle(std::atan2(b.y - a.y, b.x - a.x) - mid);
+  double beta = normalizeYaw(std::atan2(b.y - a.y, b.x - a.x) - mid);
   double sign = 1.0;
   if (std::fabs(beta) > 0.5 * M_PI)
   {
     if (!allow_reverse)
       return false;
-    beta = trolley::wrapAngle(beta + M_PI);
+    beta = normalizeYaw(beta + M_PI);
     sign = -1.0;
   }
   if (std::fabs(beta) >= 0.5 * M_PI - 1e-9)
@@ -245,7 +247,7 @@ ValidationReport validatePath(const trolley::Grid& grid, const trolley::Assembly
                        std::max(std::fabs(pl), std::fabs(pf)) * 180.0 / M_PI, a.x, a.y);
       return rep;
     }
-    const double dth = trolley::wrapAngle(b.theta - a.theta);
+    const double dth = normalizeYaw(b.theta - a.theta);
     const double move = std::hypot(b.x - a.x, b.y - a.y) + reach * std::fabs(dth);
     const int n = std::max(1, static_cast<int>(std::ceil(move / o.sample_step)));
     for (int i = 1; i <= n; ++i)

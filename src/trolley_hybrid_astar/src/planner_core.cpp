@@ -7,8 +7,11 @@
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
+
+#include "trolley_hybrid_astar/angles.h"
 
 namespace trolley_hybrid_astar
 {
@@ -69,7 +72,9 @@ PlannerCore::PlannerCore(const trolley::AssemblyParams& assembly, const PlannerP
 {
   params_.validate();
   if (params_.max_steer > assembly_.bearing_limit)
-    throw std::invalid_argument("planner parameter 'max_steer' exceeds the assembly bearing_limit");
+    throw std::invalid_argument("planner parameter 'max_steer_deg' (" + std::to_string(params_.max_steer * 180.0 / M_PI) +
+                                ") exceeds the assembly's bearing_limit (" +
+                                std::to_string(assembly_.bearing_limit * 180.0 / M_PI) + " deg)");
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 }
 
@@ -119,11 +124,81 @@ std::string PlannerCore::describeCollision(const char* what, const Pose2& p) con
   return s;
 }
 
+PoseCheck PlannerCore::checkPose(const char* what, const Pose2& p) const
+{
+  PoseCheck c;
+  c.pose = { p.x, p.y, normalizeYaw(p.theta) };
+  if (!hasMap())
+  {
+    c.message = "no map received yet";
+    return c;
+  }
+  const char* names[3] = { "x", "y", "yaw" };
+  const double values[3] = { p.x, p.y, p.theta };
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(values[i]))
+    {
+      c.code = PlanCode::INVALID_INPUT;
+      c.message = std::string(what) + " " + names[i] + " is " + (std::isnan(values[i]) ? "NaN" : "infinite") +
+                  ", not a finite number";
+      return c;
+    }
+  c.code = PlanCode::SUCCEEDED;
+  return c;
+}
+
+std::string PlannerCore::boundsViolation(const Pose2& p) const
+{
+  ob::ScopedState<> s(si_);
+  AssemblyStateSpace::fromPose(p, s.get());
+  return si_->getStateSpace()->as<AssemblyStateSpace>()->boundsViolation(s.get());
+}
+
+PoseCheck PlannerCore::checkGoal(const Pose2& goal) const
+{
+  PoseCheck c = checkPose("goal", goal);
+  if (!c.ok())
+    return c;
+  const Pose2& g = c.pose;
+  auto fail = [&c](PlanCode code, const std::string& msg) {
+    c.code = code;
+    c.message = msg;
+    return c;
+  };
+  const std::string bounds = boundsViolation(g);
+  if (!checker_->insideMap(g.x, g.y))
+    return fail(PlanCode::GOAL_OUTSIDE_MAP, fmt("goal (%.2f, %.2f) is outside the map", g.x, g.y) +
+                                                (bounds.empty() ? "" : ": " + bounds));
+  if (!bounds.empty())
+    return fail(PlanCode::INVALID_INPUT, "goal " + bounds);
+  if (!checker_->isFree(g.x, g.y, g.theta))
+    return fail(PlanCode::GOAL_IN_COLLISION, describeCollision("goal", g));
+  return c;
+}
+
+PoseCheck PlannerCore::checkStart(const Pose2& start) const
+{
+  PoseCheck c = checkPose("start", start);
+  if (!c.ok())
+    return c;
+  const Pose2& s = c.pose;
+  auto fail = [&c](PlanCode code, const std::string& msg) {
+    c.code = code;
+    c.message = msg;
+    return c;
+  };
+  const std::string bounds = boundsViolation(s);
+  if (!bounds.empty())
+    return fail(PlanCode::INVALID_INPUT, "start " + bounds);
+  if (!checker_->insideMap(s.x, s.y))
+    return fail(PlanCode::START_IN_COLLISION, fmt("start (%.2f, %.2f) is outside the map", s.x, s.y));
+  if (!checker_->isFree(s.x, s.y, s.theta))
+    return fail(PlanCode::START_IN_COLLISION, describeCollision("start", s));
+  return c;
+}
+
 PlanResult PlannerCore::plan(const Pose2& start_in, const Pose2& goal_in)
 {
-  // OMPL's SO2 distance expects yaw in [-pi, pi].
-  const Pose2 start{ start_in.x, start_in.y, trolley::wrapAngle(start_in.theta) };
-  const Pose2 goal{ goal_in.x, goal_in.y, trolley::wrapAngle(goal_in.theta) };
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   auto finish = [&](PlanCode code, const std::string& msg) {
@@ -132,19 +207,21 @@ PlanResult PlannerCore::plan(const Pose2& start_in, const Pose2& goal_in)
     r.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return r;
   };
-  if (!hasMap())
-    return finish(PlanCode::NO_MAP, "no map received yet");
-  for (double v : { start.x, start.y, start.theta, goal.x, goal.y, goal.theta })
-    if (!std::isfinite(v))
-      return finish(PlanCode::INVALID_INPUT, "start or goal has a non-finite coordinate");
-  if (!checker_->insideMap(goal.x, goal.y))
-    return finish(PlanCode::GOAL_OUTSIDE_MAP, fmt("goal (%.2f, %.2f) is outside the map", goal.x, goal.y));
-  if (!checker_->isFree(goal.x, goal.y, goal.theta))
-    return finish(PlanCode::GOAL_IN_COLLISION, describeCollision("goal", goal));
-  if (!checker_->insideMap(start.x, start.y))
-    return finish(PlanCode::START_IN_COLLISION, fmt("start (%.2f, %.2f) is outside the map", start.x, start.y));
-  if (!checker_->isFree(start.x, start.y, start.theta))
-    return finish(PlanCode::START_IN_COLLISION, describeCollision("start", start));
+  const PoseCheck goal_check = checkGoal(goal_in);
+  if (!goal_check.ok())
+  {
+    r.input = goal_check.code == PlanCode::NO_MAP ? PlanInput::NONE : PlanInput::GOAL;
+    return finish(goal_check.code, goal_check.message);
+  }
+  const PoseCheck start_check = checkStart(start_in);
+  if (!start_check.ok())
+  {
+    r.input = PlanInput::START;
+    return finish(start_check.code, start_check.message);
+  }
+  // Headings normalised to OMPL's SO2 range [-pi, pi) (fromPose does it again for every state).
+  const Pose2& start = start_check.pose;
+  const Pose2& goal = goal_check.pose;
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si_);
   ob::ScopedState<> s(si_), g(si_);
@@ -173,9 +250,16 @@ PlanResult PlannerCore::plan(const Pose2& start_in, const Pose2& goal_in)
   {
     case ob::PlannerStatus::TIMEOUT:
       return finish(PlanCode::TIMEOUT, st.message);
+    // Not reached after checkGoal/checkStart; a state outside the bounds is still INVALID_INPUT.
     case ob::PlannerStatus::INVALID_START:
+      r.input = PlanInput::START;
+      if (!boundsViolation(start).empty())
+        return finish(PlanCode::INVALID_INPUT, "start " + boundsViolation(start));
       return finish(PlanCode::START_IN_COLLISION, describeCollision("start", start));
     case ob::PlannerStatus::INVALID_GOAL:
+      r.input = PlanInput::GOAL;
+      if (!boundsViolation(goal).empty())
+        return finish(PlanCode::INVALID_INPUT, "goal " + boundsViolation(goal));
       return finish(PlanCode::GOAL_IN_COLLISION, describeCollision("goal", goal));
     default:
       return finish(PlanCode::NO_PATH, st.message.empty() ? "no path" : st.message);
@@ -195,7 +279,7 @@ int PlannerCore::firstBlocked(const std::vector<Pose2>& path, std::size_t from) 
     {
       const Pose2& a = path[k];
       const Pose2& b = path[k + 1];
-      const double dth = trolley::wrapAngle(b.theta - a.theta);
+      const double dth = normalizeYaw(b.theta - a.theta);
       const double move = std::hypot(b.x - a.x, b.y - a.y) + reach * std::fabs(dth);
       const int n = std::max(1, static_cast<int>(std::ceil(move / params_.collision_step)));
       for (int i = 1; i < n; ++i)

@@ -15,6 +15,7 @@
 /// kappa = cos(beta) (tan phiL - tan phiF) / l [1/m] with direction theta + beta; equal steers
 /// give a crab motion (kappa = 0, beta = phi).
 
+#include <string>
 #include <vector>
 
 #include <ompl/base/spaces/SE2StateSpace.h>
@@ -69,7 +70,12 @@ public:
   void propagate(const ompl::base::State* from, double phi_leader, double phi_follower, double ds,
                  ompl::base::State* to) const;
   static Pose2 toPose(const ompl::base::State* s);
+  /// Writes `p` into the SE2 state `s`, its heading normalised to SO2's [-pi, pi) (normalizeYaw).
   static void fromPose(const Pose2& p, ompl::base::State* s);
+  /// Empty when `s` satisfies the space's bounds (the subspaces' own satisfiesBounds()); otherwise
+  /// which value is outside which bound, e.g. "yaw = 3.14159265358979 rad is outside the SO2 bounds
+  /// [-pi, pi)". NaN is outside every bound.
+  std::string boundsViolation(const ompl::base::State* s) const;
 
 private:
   AssemblyKinematics kinematics_;

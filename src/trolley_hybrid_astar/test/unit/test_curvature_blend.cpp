@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "trolley_common/assembly.h"
+#include "trolley_hybrid_astar/angles.h"
 #include "trolley_hybrid_astar/curvature_blend.h"
 
 using namespace trolley_hybrid_astar;
@@ -65,7 +65,7 @@ TEST(CurvatureBlend, SBendCurvatureStepBecomesRamp)
   EXPECT_DOUBLE_EQ(blended.front().x, raw.front().x);
   EXPECT_DOUBLE_EQ(blended.back().x, raw.back().x);
   EXPECT_DOUBLE_EQ(blended.back().y, raw.back().y);
-  EXPECT_NEAR(trolley::wrapAngle(blended.back().theta - raw.back().theta), 0.0, 1e-12);
+  EXPECT_NEAR(normalizeYaw(blended.back().theta - raw.back().theta), 0.0, 1e-12);
   double worst = 0.0;
   for (const Pose2& q : blended)
     worst = std::max(worst, distanceToPolyline(q, raw));
@@ -76,7 +76,7 @@ TEST(CurvatureBlend, SBendCurvatureStepBecomesRamp)
   for (std::size_t k = 1; k + 1 < wp.size(); ++k)
   {
     const double tangent = std::atan2(wp[k + 1].y - wp[k - 1].y, wp[k + 1].x - wp[k - 1].x);
-    EXPECT_NEAR(trolley::wrapAngle(wp[k].theta - tangent), 0.0, 0.03) << k;
+    EXPECT_NEAR(normalizeYaw(wp[k].theta - tangent), 0.0, 0.03) << k;
   }
 }
 
@@ -104,7 +104,7 @@ TEST(CurvatureBlend, KeepsCuspsAndHeadingWrap)
   for (int k = 1; k <= 8; ++k)
   {
     const double th = M_PI + 0.1 * k;
-    p.push_back({ -2.0 + 0.25 * k * std::cos(0.05 * k), 0.25 * k * std::sin(0.05 * k), trolley::wrapAngle(th) });
+    p.push_back({ -2.0 + 0.25 * k * std::cos(0.05 * k), 0.25 * k * std::sin(0.05 * k), normalizeYaw(th) });
   }
   const std::vector<Pose2> b = blendCurvature(p, 1.0, 0.05);
   bool found = false;

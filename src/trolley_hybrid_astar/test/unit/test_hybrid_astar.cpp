@@ -10,6 +10,7 @@
 
 #include "test_maps.h"
 #include "test_planning.h"
+#include "trolley_hybrid_astar/angles.h"
 #include "trolley_hybrid_astar/curvature_blend.h"
 #include "trolley_hybrid_astar/path_validator.h"
 #include "trolley_hybrid_astar/planner_core.h"
@@ -28,7 +29,7 @@ void expectValidPath(const trolley::Grid& g, const trolley::AssemblyParams& a, c
   EXPECT_NEAR(r.path.front().x, start.x, 1e-6);
   EXPECT_NEAR(r.path.front().y, start.y, 1e-6);
   EXPECT_LT(std::hypot(r.path.back().x - goal.x, r.path.back().y - goal.y), 0.06);
-  EXPECT_LT(std::fabs(trolley::wrapAngle(r.path.back().theta - goal.theta)), 0.06);
+  EXPECT_LT(std::fabs(normalizeYaw(r.path.back().theta - goal.theta)), 0.06);
   for (std::size_t k = 1; k < r.path.size(); ++k)
   {
     const double d = std::hypot(r.path[k].x - r.path[k - 1].x, r.path[k].y - r.path[k - 1].y);

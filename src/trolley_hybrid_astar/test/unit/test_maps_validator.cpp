@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "test_planning.h"
+#include "trolley_hybrid_astar/angles.h"
 #include "trolley_hybrid_astar/path_validator.h"
 #include "trolley_hybrid_astar/planner_core.h"
 #include "trolley_map_server/map_loader.h"
@@ -119,8 +120,8 @@ double maxCrab(const std::vector<Pose2>& path)
   for (std::size_t k = 1; k < path.size(); ++k)
   {
     const double travel = std::atan2(path[k].y - path[k - 1].y, path[k].x - path[k - 1].x);
-    const double heading = path[k - 1].theta + 0.5 * trolley::wrapAngle(path[k].theta - path[k - 1].theta);
-    worst = std::max(worst, std::fabs(trolley::wrapAngle(travel - heading)));
+    const double heading = path[k - 1].theta + 0.5 * normalizeYaw(path[k].theta - path[k - 1].theta);
+    worst = std::max(worst, std::fabs(normalizeYaw(travel - heading)));
   }
   return worst;
 }

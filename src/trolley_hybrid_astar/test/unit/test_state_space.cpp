@@ -8,7 +8,7 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 
-#include "trolley_common/assembly.h"
+#include "trolley_hybrid_astar/angles.h"
 #include "trolley_hybrid_astar/assembly_state_space.h"
 
 using trolley_hybrid_astar::AssemblyKinematics;
@@ -75,7 +75,7 @@ TEST(AssemblyKinematics, PropagateIsLimitOfEulerSteps)
     const Pose2 p = k.propagate({ 0.5, 0.2, -1.0 }, s[0], s[1], length);
     EXPECT_NEAR(p.x, e.x, 1e-3) << s[0] << " " << s[1];
     EXPECT_NEAR(p.y, e.y, 1e-3);
-    EXPECT_NEAR(trolley::wrapAngle(p.theta - e.theta), 0.0, 1e-3);
+    EXPECT_NEAR(trolley_hybrid_astar::normalizeYaw(p.theta - e.theta), 0.0, 1e-3);
   }
 }
 
@@ -108,7 +108,7 @@ TEST(AssemblyKinematics, ReverseUndoesForward)
   const Pose2 b = k.propagate(k.propagate(a, 0.4, -0.2, 1.3), 0.4, -0.2, -1.3);
   EXPECT_NEAR(b.x, a.x, 1e-9);
   EXPECT_NEAR(b.y, a.y, 1e-9);
-  EXPECT_NEAR(trolley::wrapAngle(b.theta - a.theta), 0.0, 1e-9);
+  EXPECT_NEAR(trolley_hybrid_astar::normalizeYaw(b.theta - a.theta), 0.0, 1e-9);
 }
 
 TEST(AssemblyKinematics, RejectsBadParameters)
