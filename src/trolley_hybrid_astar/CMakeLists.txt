@@ -28,7 +28,9 @@ add_library(${PROJECT_NAME}_core
   src/hybrid_astar.cpp
   src/curvature_blend.cpp
   src/path_validator.cpp
-  src/planner_core.cpp)
+  src/planner_core.cpp
+  src/transport_goal.cpp
+  src/param_table.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${TROLLEY_COMMON_CORE_INCLUDE})
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OMPL_LIBRARIES})
@@ -66,6 +68,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_hybrid_astar ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_headings test/unit/test_headings.cpp)
   target_link_libraries(test_headings ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_goal_validation test/unit/test_goal_validation.cpp)
+  target_link_libraries(test_goal_validation ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_param_table test/unit/test_param_table.cpp)
+  target_compile_definitions(test_param_table PRIVATE
+    TROLLEY_PLANNER_YAML="${CMAKE_CURRENT_SOURCE_DIR}/../../config/planner.yaml")
+  target_link_libraries(test_param_table ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES} GTest::gtest_main)
   catkin_add_gtest(test_maps_validator test/unit/test_maps_validator.cpp)
   target_compile_definitions(test_maps_validator PRIVATE
     TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps"

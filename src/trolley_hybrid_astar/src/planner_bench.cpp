@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -35,6 +36,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "trolley_hybrid_astar/param_table.h"
 #include "trolley_hybrid_astar/path_validator.h"
 #include "trolley_hybrid_astar/planner_core.h"
 #include "trolley_map_server/map_loader.h"
@@ -61,35 +63,25 @@ struct Options
   double rrt_time{ 10.0 };
   bool rrt{ true };
   std::string only;
-  std::vector<std::pair<std::string, double>> overrides;  ///< --param name=value
+  std::vector<std::pair<std::string, std::string>> overrides;  ///< --param name=value
 };
 
-void applyOverride(PlannerParams& p, const std::string& name, double v)
+/// --param name=value through the nodelet's parameter table (the same keys, types and units as
+/// config/planner.yaml): "true"/"false" are bools, integers ints, other numbers doubles.
+void applyOverride(PlannerParams& p, const std::string& name, const std::string& text)
 {
-  if (name == "heuristic_weight")
-    p.heuristic_weight = v;
-  else if (name == "steer_samples")
-    p.steer_samples = static_cast<int>(v);
-  else if (name == "steer_penalty")
-    p.steer_penalty = v;
-  else if (name == "steer_change_penalty")
-    p.steer_change_penalty = v;
-  else if (name == "crab_penalty")
-    p.crab_penalty = v;
-  else if (name == "analytic_max_length")
-    p.analytic_max_length = v;
-  else if (name == "xy_resolution")
-    p.xy_resolution = v;
-  else if (name == "heading_bins")
-    p.heading_bins = static_cast<int>(v);
-  else if (name == "max_steer_deg")
-    p.max_steer = v * M_PI / 180.0;
-  else if (name == "smooth")
-    p.smooth = v != 0.0;
-  else if (name == "curvature_blend")
-    p.curvature_blend = v;
-  else
-    throw std::invalid_argument("planner_bench: unknown --param " + name);
+  PlannerConfig config;
+  config.planner = p;
+  ParamValue v = ParamValue::ofString(text);
+  char* end = nullptr;
+  if (text == "true" || text == "false")
+    v = ParamValue::ofBool(text == "true");
+  else if (const long i = std::strtol(text.c_str(), &end, 10); !text.empty() && *end == '\0')
+    v = ParamValue::ofInt(static_cast<int>(i));
+  else if (const double d = std::strtod(text.c_str(), &end); !text.empty() && *end == '\0')
+    v = ParamValue::ofDouble(d);
+  setPlannerParam(config, name, v);
+  p = config.planner;
 }
 
 double percentile(std::vector<double> v, double q)
@@ -180,7 +172,7 @@ int main(int argc, char** argv)
         std::cerr << "--param expects name=value\n";
         return 2;
       }
-      opt.overrides.emplace_back(kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
+      opt.overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
     }
     else
     {

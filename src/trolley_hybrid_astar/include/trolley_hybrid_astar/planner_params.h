@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace trolley_hybrid_astar
 {
@@ -56,8 +57,8 @@ struct PlannerParams
       throw std::invalid_argument("planner parameter 'heading_bins' must be in [4, 360], got " +
                                   std::to_string(heading_bins));
     if (!std::isfinite(max_steer) || max_steer <= 0.0 || max_steer >= 1.4)
-      throw std::invalid_argument("planner parameter 'max_steer' must be in (0, 80 deg), got " +
-                                  std::to_string(max_steer) + " rad");
+      throw std::invalid_argument("planner parameter 'max_steer_deg' must be in (0, 80) deg, got " +
+                                  std::to_string(max_steer * 180.0 / M_PI));
     if (steer_samples < 3 || steer_samples > 11 || steer_samples % 2 == 0)
       throw std::invalid_argument("planner parameter 'steer_samples' must be odd in [3, 11], got " +
                                   std::to_string(steer_samples));
@@ -79,11 +80,37 @@ struct PlannerParams
     nonneg(smoothing_max_length, "smoothing_max_length");
     nonneg(curvature_blend, "curvature_blend");
     if (max_expansions < 1)
-      throw std::invalid_argument("planner parameter 'max_expansions' must be >= 1");
+      throw std::invalid_argument("planner parameter 'max_expansions' must be >= 1, got " +
+                                  std::to_string(max_expansions));
     positive(time_budget, "time_budget");
     if (occupied_threshold < 1 || occupied_threshold > 100)
       throw std::invalid_argument("planner parameter 'occupied_threshold' must be in [1, 100], got " +
                                   std::to_string(occupied_threshold));
+  }
+};
+
+/// Parameters of the transport action server (config/planner.yaml, "action server" section).
+struct ServerParams
+{
+  double position_tolerance{ 0.3 };  ///< default goal tolerance of the reference point [m]
+  double stop_speed{ 0.02 };         ///< both |v| below this = stopped, needed for SUCCEEDED [m/s]
+  double state_timeout{ 0.5 };       ///< /trolley/state older than this is stale [s]
+  double monitor_rate{ 5.0 };        ///< progress feedback, goal and blocked-path checks [Hz]
+  std::string frame_id{ "map" };     ///< planning frame of goals, /map and /trolley/global_path
+
+  /// Throws std::invalid_argument naming the first bad parameter.
+  void validate() const
+  {
+    const std::pair<const char*, double> positive[] = { { "position_tolerance", position_tolerance },
+                                                        { "stop_speed", stop_speed },
+                                                        { "state_timeout", state_timeout },
+                                                        { "monitor_rate", monitor_rate } };
+    for (const auto& p : positive)
+      if (!std::isfinite(p.second) || p.second <= 0.0)
+        throw std::invalid_argument(std::string("planner parameter '") + p.first + "' must be > 0, got " +
+                                    std::to_string(p.second));
+    if (frame_id.empty())
+      throw std::invalid_argument("planner parameter 'frame_id' must not be empty");
   }
 };
 

@@ -1,0 +1,63 @@
+#ifndef TROLLEY_HYBRID_ASTAR_PARAM_TABLE_H
+#define TROLLEY_HYBRID_ASTAR_PARAM_TABLE_H
+
+/// @file param_table.h
+/// The planner nodelet's parameters as one table (no ROS): every key of config/planner.yaml, its
+/// type, its unit conversion (max_steer_deg: degrees -> radians, once, here) and the member it
+/// sets. The nodelet only converts each parameter-server value into a ParamValue; a wrong type
+/// (`xy_resolution: abc`) is an error naming the key here, and validate() rejects NaN and values
+/// out of range, naming the key. Nothing falls back to a default silently.
+
+#include <string>
+#include <vector>
+
+#include "trolley_hybrid_astar/planner_params.h"
+
+namespace trolley_hybrid_astar
+{
+
+/// A value as read from the parameter server.
+struct ParamValue
+{
+  enum class Type
+  {
+    INT,
+    DOUBLE,
+    BOOL,
+    STRING,
+    OTHER  ///< list, struct, ...: `text` names the type
+  };
+  Type type{ Type::OTHER };
+  double number{ 0.0 };  ///< INT and DOUBLE
+  bool boolean{ false }; ///< BOOL
+  std::string text;      ///< STRING: the value; OTHER: the type's name
+
+  static ParamValue ofInt(int v);
+  static ParamValue ofDouble(double v);
+  static ParamValue ofBool(bool v);
+  static ParamValue ofString(const std::string& v);
+  static ParamValue other(const std::string& type_name);
+  /// "double 0.25", "string 'abc'", ... for messages.
+  std::string describe() const;
+};
+
+/// Everything the planner nodelet reads from its private namespace.
+struct PlannerConfig
+{
+  PlannerParams planner;
+  ServerParams server;
+  /// Both validate(): throws std::invalid_argument naming the first bad key.
+  void validate() const;
+};
+
+/// The keys of the table (config/planner.yaml), in the file's order.
+std::vector<std::string> plannerParamKeys();
+
+/// Sets `key` of `config` from `value`. Throws std::invalid_argument naming the key when it is not
+/// in the table or the type does not fit: a double key takes an int or a double, an int key only
+/// an int, a bool key only a bool, a string key only a string. Ranges are validate()'s.
+void setPlannerParam(PlannerConfig& config, const std::string& key, const ParamValue& value);
+
+}  // namespace trolley_hybrid_astar
+
+#endif  // TROLLEY_HYBRID_ASTAR_PARAM_TABLE_H
