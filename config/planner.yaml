@@ -2,7 +2,10 @@
 # one car-like virtual vehicle (reference point = midpoint of the robots' rotation centres,
 # leader steer phiL, follower steer phiF). The assembly itself (N, l = kappa(N), dimensions,
 # safety_margin, bearing_limit) comes from /trolley/assembly (config/assembly.yaml), never from here.
-# Units REP 103 (m, s), angles in degrees where the name says _deg.
+# Units REP 103 (m, s), angles in degrees where the name says _deg. Every key is read through one
+# table (trolley_hybrid_astar/param_table.h) with its type: a wrong type (a string or a list for a
+# number, 24.5 for an integer, 1 for true/false), NaN or a value out of range is a FATAL naming the
+# key and the planner does not start.
 
 # --- search grid (DESIGN.md: 0.25 m x 0.25 m x 15 deg) ---
 xy_resolution: 0.25          # search cell edge [m]
@@ -46,6 +49,8 @@ occupied_threshold: 65       # cells >= this (0..100) are obstacles
 unknown_is_occupied: true    # -1 cells are obstacles
 
 # --- action server (trolley/transport) ---
+# A new goal is validated before it is accepted (frame, finite, inside the map, footprint free):
+# an invalid one is REJECTED with its code and the running transport goes on; a valid one preempts it.
 position_tolerance: 0.3      # default goal tolerance of the reference point [m] (goal field 0 = this)
 stop_speed: 0.02             # both robots' |v| below this = stopped, needed for SUCCEEDED [m/s]
 state_timeout: 0.5           # /trolley/state older than this is stale (result NO_STATE) [s]

@@ -4,16 +4,21 @@
 // Subscribes  map (nav_msgs/OccupancyGrid, latched), trolley/state (trolley_msgs/AssemblyState:
 //             start = reference pose; speeds for "stopped"), trolley/goal (geometry_msgs/PoseStamped,
 //             forwarded to the action server through an internal action client).
-// Action      trolley/transport (trolley_msgs/TransportAction).
+// Action      trolley/transport (trolley_msgs/TransportAction), an actionlib::ActionServer with
+//             explicit goal handles: a new goal is validated (validateGoal) BEFORE it is accepted;
+//             an invalid one is REJECTED with its code and the active transport goes on untouched;
+//             a valid one preempts the active goal and is planned.
 // Publishes   trolley/global_path (nav_msgs/Path, latched; empty = stop), /diagnostics.
 
 #include <memory>
 #include <mutex>
+#include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <actionlib/client/simple_action_client.h>
-#include <actionlib/server/simple_action_server.h>
+#include <actionlib/server/action_server.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -22,10 +27,11 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <tf2/LinearMath/Quaternion.h>
-#include <tf2/utils.h>
 
 #include "trolley_common/ros_conversions.h"
+#include "trolley_hybrid_astar/param_table.h"
 #include "trolley_hybrid_astar/planner_core.h"
+#include "trolley_hybrid_astar/transport_goal.h"
 #include "trolley_msgs/AssemblyState.h"
 #include "trolley_msgs/TransportAction.h"
 
@@ -36,65 +42,63 @@ namespace
 {
 using Result = trolley_msgs::TransportResult;
 
-/// Node-level parameters (the planner's own are in PlannerParams).
-struct NodeParams
+ParamValue toParamValue(XmlRpc::XmlRpcValue& v)
 {
-  double position_tolerance{ 0.3 };  ///< default goal tolerance of the reference point [m]
-  double stop_speed{ 0.02 };         ///< both |v| below this = stopped [m/s]
-  double state_timeout{ 0.5 };       ///< /trolley/state older than this is stale [s]
-  double monitor_rate{ 5.0 };        ///< feedback, goal and blocked-path checks [Hz]
-  std::string frame_id{ "map" };     ///< planning frame
-
-  void validate() const
+  switch (v.getType())
   {
-    if (!(position_tolerance > 0.0) || !(stop_speed > 0.0) || !(state_timeout > 0.0) || !(monitor_rate > 0.0))
-      throw std::invalid_argument(
-          "planner parameters 'position_tolerance', 'stop_speed', 'state_timeout' and 'monitor_rate' must be > 0");
-    if (frame_id.empty())
-      throw std::invalid_argument("planner parameter 'frame_id' must not be empty");
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return ParamValue::ofInt(static_cast<int>(v));
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      return ParamValue::ofDouble(static_cast<double>(v));
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return ParamValue::ofBool(static_cast<bool>(v));
+    case XmlRpc::XmlRpcValue::TypeString:
+      return ParamValue::ofString(static_cast<std::string>(v));
+    case XmlRpc::XmlRpcValue::TypeArray:
+      return ParamValue::other("a list");
+    case XmlRpc::XmlRpcValue::TypeStruct:
+      return ParamValue::other("a dictionary");
+    default:
+      return ParamValue::other("a value of another type");
   }
-};
-
-PlannerParams loadPlannerParams(const ros::NodeHandle& pnh)
-{
-  PlannerParams p;
-  double max_steer_deg = p.max_steer * 180.0 / M_PI;
-  pnh.param("xy_resolution", p.xy_resolution, p.xy_resolution);
-  pnh.param("heading_bins", p.heading_bins, p.heading_bins);
-  pnh.param("max_steer_deg", max_steer_deg, max_steer_deg);
-  p.max_steer = max_steer_deg * M_PI / 180.0;
-  pnh.param("steer_samples", p.steer_samples, p.steer_samples);
-  pnh.param("allow_reverse", p.allow_reverse, p.allow_reverse);
-  pnh.param("steer_penalty", p.steer_penalty, p.steer_penalty);
-  pnh.param("steer_change_penalty", p.steer_change_penalty, p.steer_change_penalty);
-  pnh.param("crab_penalty", p.crab_penalty, p.crab_penalty);
-  pnh.param("reverse_penalty", p.reverse_penalty, p.reverse_penalty);
-  pnh.param("heuristic_weight", p.heuristic_weight, p.heuristic_weight);
-  pnh.param("analytic_max_length", p.analytic_max_length, p.analytic_max_length);
-  pnh.param("collision_step", p.collision_step, p.collision_step);
-  pnh.param("waypoint_spacing", p.waypoint_spacing, p.waypoint_spacing);
-  pnh.param("smooth", p.smooth, p.smooth);
-  pnh.param("smoothing_radius_factor", p.smoothing_radius_factor, p.smoothing_radius_factor);
-  pnh.param("smoothing_max_length", p.smoothing_max_length, p.smoothing_max_length);
-  pnh.param("curvature_blend", p.curvature_blend, p.curvature_blend);
-  pnh.param("max_expansions", p.max_expansions, p.max_expansions);
-  pnh.param("time_budget", p.time_budget, p.time_budget);
-  pnh.param("occupied_threshold", p.occupied_threshold, p.occupied_threshold);
-  pnh.param("unknown_is_occupied", p.unknown_is_occupied, p.unknown_is_occupied);
-  p.validate();
-  return p;
 }
 
-NodeParams loadNodeParams(const ros::NodeHandle& pnh)
+/// Reads every key of the parameter table from the private namespace (param_table.h): a wrong type
+/// or an out-of-range value throws std::invalid_argument naming the key.
+PlannerConfig loadConfig(const ros::NodeHandle& pnh)
 {
-  NodeParams n;
-  pnh.param("position_tolerance", n.position_tolerance, n.position_tolerance);
-  pnh.param("stop_speed", n.stop_speed, n.stop_speed);
-  pnh.param("state_timeout", n.state_timeout, n.state_timeout);
-  pnh.param("monitor_rate", n.monitor_rate, n.monitor_rate);
-  pnh.param("frame_id", n.frame_id, n.frame_id);
-  n.validate();
-  return n;
+  PlannerConfig config;
+  std::vector<std::string> missing;
+  for (const std::string& key : plannerParamKeys())
+  {
+    XmlRpc::XmlRpcValue v;
+    if (!pnh.getParam(key, v))
+    {
+      missing.push_back(key);
+      continue;
+    }
+    setPlannerParam(config, key, toParamValue(v));
+  }
+  config.validate();
+  if (!missing.empty())
+  {
+    std::string list;
+    for (const std::string& key : missing)
+      list += (list.empty() ? "" : ", ") + key;
+    ROS_WARN("trolley planner: %zu parameters not set under %s (is config/planner.yaml loaded?), using their "
+             "defaults: %s",
+             missing.size(), pnh.getNamespace().c_str(), list.c_str());
+  }
+  // A key we do not know is most likely a typo of one we do: say so.
+  const std::vector<std::string> keys = plannerParamKeys();
+  const std::set<std::string> known(keys.begin(), keys.end());
+  std::vector<std::string> names;
+  ros::param::getParamNames(names);
+  const std::string prefix = pnh.getNamespace() + "/";
+  for (const std::string& name : names)
+    if (name.compare(0, prefix.size(), prefix) == 0 && !known.count(name.substr(prefix.size())))
+      ROS_WARN("trolley planner: unknown parameter '%s' ignored", name.c_str());
+  return config;
 }
 
 uint8_t toResultCode(PlanCode c)
@@ -145,17 +149,38 @@ nav_msgs::Path toPathMsg(const std::vector<Pose2>& path, const std::string& fram
 }
 }  // namespace
 
+/// A goal of the action as the core's ROS-free request.
+GoalRequest toRequest(const trolley_msgs::TransportGoal& g)
+{
+  GoalRequest r;
+  r.frame_id = g.goal.header.frame_id;
+  r.x = g.goal.pose.position.x;
+  r.y = g.goal.pose.position.y;
+  r.qx = g.goal.pose.orientation.x;
+  r.qy = g.goal.pose.orientation.y;
+  r.qz = g.goal.pose.orientation.z;
+  r.qw = g.goal.pose.orientation.w;
+  r.position_tolerance = g.position_tolerance;
+  return r;
+}
+
 class PlannerNodelet : public nodelet::Nodelet
 {
 public:
   ~PlannerNodelet() override
   {
-    if (server_)
-      server_->shutdown();
+    // Stop every callback source before the members they use go away.
+    timer_.stop();
+    map_sub_.shutdown();
+    state_sub_.shutdown();
+    goal_sub_.shutdown();
+    client_.reset();
+    server_.reset();
   }
 
 private:
-  using Server = actionlib::SimpleActionServer<trolley_msgs::TransportAction>;
+  using Server = actionlib::ActionServer<trolley_msgs::TransportAction>;
+  using GoalHandle = Server::GoalHandle;
   using Client = actionlib::SimpleActionClient<trolley_msgs::TransportAction>;
 
   void onInit() override
@@ -164,13 +189,14 @@ private:
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try
     {
-      node_ = loadNodeParams(pnh);
-      core_ = std::make_unique<PlannerCore>(trolley::loadAssembly(), loadPlannerParams(pnh));
+      config_ = loadConfig(pnh);
+      core_ = std::make_unique<PlannerCore>(trolley::loadAssembly(), config_.planner);
     }
     catch (const std::exception& e)
     {
+      // The nodelet loader catches this: load_nodelet fails and the spawner exits non-zero.
       NODELET_FATAL("trolley planner: invalid configuration, not starting: %s", e.what());
-      return;
+      throw std::runtime_error(std::string("trolley planner: invalid configuration: ") + e.what());
     }
     // Callbacks may run as soon as a subscription exists: create everything they use first.
     std::lock_guard<std::mutex> lock(mutex_);
@@ -178,14 +204,14 @@ private:
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
     updater_->setHardwareID("trolley_hybrid_astar");
     updater_->add("global planner", this, &PlannerNodelet::diagnose);
-    server_ = std::make_unique<Server>(nh, "trolley/transport", false);
-    server_->registerGoalCallback([this] { goalCallback(); });
-    server_->registerPreemptCallback([this] { preemptCallback(); });
+    server_ = std::make_unique<Server>(
+        nh, "trolley/transport", [this](GoalHandle gh) { goalCallback(gh); },
+        [this](GoalHandle gh) { cancelCallback(gh); }, false);
     server_->start();
     map_sub_ = nh.subscribe("map", 1, &PlannerNodelet::mapCallback, this);
     state_sub_ = nh.subscribe("trolley/state", 10, &PlannerNodelet::stateCallback, this);
     goal_sub_ = nh.subscribe("trolley/goal", 1, &PlannerNodelet::goalTopicCallback, this);
-    timer_ = nh.createTimer(ros::Duration(1.0 / node_.monitor_rate), &PlannerNodelet::monitor, this);
+    timer_ = nh.createTimer(ros::Duration(1.0 / config_.server.monitor_rate), &PlannerNodelet::monitor, this);
     NODELET_INFO("trolley planner: N = %d trolleys, l = %.3f m, max steer %.1f deg, min turning radius %.2f m",
                  core_->assembly().trolley_count, core_->assembly().stackLength(),
                  core_->params().max_steer * 180.0 / M_PI, core_->kinematics().minTurningRadius());
@@ -197,18 +223,21 @@ private:
     std::lock_guard<std::mutex> lock(mutex_);
     try
     {
-      if (!msg->header.frame_id.empty() && msg->header.frame_id != node_.frame_id)
-        throw std::invalid_argument("map frame '" + msg->header.frame_id + "' is not '" + node_.frame_id + "'");
+      if (!msg->header.frame_id.empty() && msg->header.frame_id != config_.server.frame_id)
+        throw std::invalid_argument("map frame '" + msg->header.frame_id + "' is not '" + config_.server.frame_id + "'");
       core_->setMap(trolley::fromMsg(*msg));
     }
     catch (const std::exception& e)
     {
-      NODELET_ERROR("trolley planner: rejected /map (%s); keeping the previous map", e.what());
+      map_error_ = e.what();
+      NODELET_ERROR("trolley planner: rejected /map (%s); %s", e.what(),
+                    core_->hasMap() ? "keeping the previous map" : "no map to plan on");
       return;
     }
+    map_error_.clear();
     NODELET_INFO("trolley planner: map %u x %u cells at %.3f m", msg->info.width, msg->info.height,
                  msg->info.resolution);
-    if (server_->isActive())
+    if (active_)
       map_changed_ = true;
   }
 
@@ -236,7 +265,8 @@ private:
     forwardPendingGoal();
   }
 
-  /// Sends a goal from trolley/goal through the internal action client once it is connected.
+  /// Sends a goal from trolley/goal through the internal action client once it is connected; the
+  /// server validates it like any other goal (an invalid one is rejected, the active one goes on).
   /// The client is created in the (ROS-time) monitor timer: an action client blocks until ROS
   /// time is valid, which must not happen inside onInit() (sim time: /clock may not run yet).
   void forwardPendingGoal()
@@ -253,45 +283,65 @@ private:
   }
 
   // ---- action ---------------------------------------------------------------------------------
-  void goalCallback()
+  /// A new goal: validated first; rejected (the active goal untouched) or accepted, preempting
+  /// the active goal, and planned.
+  void goalCallback(GoalHandle gh)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto goal = server_->acceptNewGoal();
+    const GoalVerdict v = validateGoal(*core_, toRequest(*gh.getGoal()), config_.server);
+    if (!v.accepted())
+    {
+      Result r;
+      r.result_code = toResultCode(v.code);
+      r.message = std::string("goal rejected: ") + toString(v.code) + ": " + v.message;
+      if (v.code == PlanCode::NO_MAP && !map_error_.empty())
+        r.message += " (the last /map was rejected: " + map_error_ + ")";
+      last_message_ = r.message;
+      NODELET_ERROR("trolley planner: %s (code %u)%s", r.message.c_str(), r.result_code,
+                    active_ ? "; the active transport goes on" : "");
+      gh.setRejected(r, r.message);
+      return;
+    }
+    if (active_)
+    {
+      NODELET_INFO("trolley planner: active goal preempted by a new goal");
+      current_.setCanceled(endResult(Result::PREEMPTED, "preempted by a new goal"), "preempted by a new goal");
+      active_ = false;  // its path stays published until the new goal's plan replaces or clears it
+    }
+    gh.setAccepted("goal accepted");
+    current_ = gh;
+    active_ = true;
     goal_start_ = ros::Time::now();
     active_path_.clear();
     progress_ = 0;
     map_changed_ = false;
-    const auto& p = goal->goal.pose;
-    const double qn = std::sqrt(p.orientation.x * p.orientation.x + p.orientation.y * p.orientation.y +
-                                p.orientation.z * p.orientation.z + p.orientation.w * p.orientation.w);
-    if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(qn) || qn < 1e-6)
-      return abort(Result::INVALID_GOAL, "goal pose is not finite or its quaternion is zero");
-    std::string frame = goal->goal.header.frame_id;
-    if (!frame.empty() && frame.front() == '/')
-      frame.erase(0, 1);  // tf2 frame ids carry no leading slash; accept the old style
-    if (!frame.empty() && frame != node_.frame_id)
-      return abort(Result::INVALID_GOAL,
-                   "goal frame '" + goal->goal.header.frame_id + "' is not the planning frame '" + node_.frame_id + "'");
-    if (!std::isfinite(goal->position_tolerance) || goal->position_tolerance < 0.0)
-      return abort(Result::INVALID_GOAL, "position_tolerance must be >= 0");
-    tf2::Quaternion q(p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w);
-    goal_ = { p.position.x, p.position.y, tf2::getYaw(q.normalized()) };
-    tolerance_ = goal->position_tolerance > 0.0 ? goal->position_tolerance : node_.position_tolerance;
+    goal_ = v.goal;
+    tolerance_ = v.tolerance;
     plan("new goal", true);
   }
 
-  void preemptCallback()
+  void cancelCallback(GoalHandle gh)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    Result r;
-    r.result_code = Result::PREEMPTED;
-    r.message = "preempted";
-    r.path_length = core_ ? pathLength(active_path_) : 0.0;
-    r.elapsed = (ros::Time::now() - goal_start_).toSec();
+    if (!active_ || !(gh == current_))
+      return;  // not ours to end: already terminal (every goal is accepted or rejected at once)
+    const Result r = endResult(Result::PREEMPTED, "preempted");
+    active_ = false;
     active_path_.clear();
     publishPath();
     NODELET_INFO("trolley planner: goal preempted");
-    server_->setPreempted(r, r.message);
+    current_.setCanceled(r, r.message);
+  }
+
+  /// Result of the active goal, path length and elapsed time filled in.
+  Result endResult(uint8_t code, const std::string& message) const
+  {
+    Result r;
+    r.result_code = code;
+    r.message = message;
+    r.path_length = pathLength(active_path_);
+    r.elapsed = (ros::Time::now() - goal_start_).toSec();
+    return r;
   }
 
   /// Plans from the current state to goal_ and publishes the path. On failure aborts the goal
@@ -310,9 +360,11 @@ private:
     last_message_ = r.message;
     if (r.code != PlanCode::SUCCEEDED)
     {
-      const uint8_t code = (!first && (r.code == PlanCode::NO_PATH || r.code == PlanCode::TIMEOUT)) ?
-                               static_cast<uint8_t>(Result::BLOCKED) :
-                               toResultCode(r.code);
+      uint8_t code = toResultCode(r.code);
+      if (!first && (r.code == PlanCode::NO_PATH || r.code == PlanCode::TIMEOUT))
+        code = Result::BLOCKED;
+      else if (r.code == PlanCode::INVALID_INPUT && r.input == PlanInput::START)
+        code = Result::NO_STATE;  // the start (the state estimate) is not a state of the planning space
       return abort(code, std::string(why) + ": " + toString(r.code) + ": " + r.message);
     }
     active_path_ = r.path;
@@ -326,32 +378,31 @@ private:
     trolley_msgs::TransportFeedback fb;
     fb.phase = trolley_msgs::TransportFeedback::EXECUTING;
     fb.distance_remaining = r.length_m;
-    server_->publishFeedback(fb);
+    current_.publishFeedback(fb);
   }
 
+  /// Ends the active goal with `code` (ABORTED) and clears the path.
   void abort(uint8_t code, const std::string& message)
   {
-    Result r;
-    r.result_code = code;
-    r.message = message;
-    r.path_length = pathLength(active_path_);
-    r.elapsed = (ros::Time::now() - goal_start_).toSec();
+    const Result r = endResult(code, message);
     active_path_.clear();
     publishPath();
     last_message_ = message;
     NODELET_ERROR("trolley planner: goal aborted (code %u): %s", code, message.c_str());
-    if (server_->isActive())
-      server_->setAborted(r, message);
+    if (active_)
+      current_.setAborted(r, message);
+    active_ = false;
   }
 
   bool stateFresh() const
   {
-    return have_state_ && state_.valid && (ros::Time::now() - state_received_).toSec() <= node_.state_timeout;
+    return have_state_ && state_.valid &&
+           (ros::Time::now() - state_received_).toSec() <= config_.server.state_timeout;
   }
 
   void publishPath()
   {
-    path_pub_.publish(toPathMsg(active_path_, node_.frame_id, ros::Time::now()));
+    path_pub_.publish(toPathMsg(active_path_, config_.server.frame_id, ros::Time::now()));
   }
 
   // ---- monitor ------------------------------------------------------------------------------
@@ -362,7 +413,7 @@ private:
     if (!client_)
       client_ = std::make_unique<Client>(getNodeHandle(), "trolley/transport", false);
     forwardPendingGoal();
-    if (!server_->isActive() || active_path_.empty())
+    if (!active_ || active_path_.empty())
       return;
     if (!stateFresh())
     {
@@ -387,19 +438,17 @@ private:
     trolley_msgs::TransportFeedback fb;
     fb.phase = trolley_msgs::TransportFeedback::EXECUTING;
     fb.distance_remaining = cumulative_.back() - cumulative_[progress_] + best;
-    server_->publishFeedback(fb);
+    current_.publishFeedback(fb);
 
     const double to_goal = std::hypot(goal_.x - ref.x, goal_.y - ref.y);
-    if (to_goal <= tolerance_ && std::fabs(state_.v_leader) < node_.stop_speed &&
-        std::fabs(state_.v_follower) < node_.stop_speed)
+    if (to_goal <= tolerance_ && std::fabs(state_.v_leader) < config_.server.stop_speed &&
+        std::fabs(state_.v_follower) < config_.server.stop_speed)
     {
-      Result r;
-      r.result_code = Result::SUCCEEDED;
-      r.message = "reached the goal within " + std::to_string(to_goal) + " m";
+      Result r = endResult(Result::SUCCEEDED, "reached the goal within " + std::to_string(to_goal) + " m");
       r.path_length = cumulative_.back();
-      r.elapsed = (ros::Time::now() - goal_start_).toSec();
       NODELET_INFO("trolley planner: %s", r.message.c_str());
-      server_->setSucceeded(r, r.message);
+      active_ = false;
+      current_.setSucceeded(r, r.message);
       return;
     }
     if (map_changed_)
@@ -423,19 +472,21 @@ private:
     else if (!stateFresh())
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no fresh /trolley/state");
     else
-      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, server_->isActive() ? "executing" : "idle");
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, active_ ? "executing" : "idle");
     stat.add("last planning time [ms]", last_plan_ms_);
     stat.add("last message", last_message_);
     stat.add("active path waypoints", active_path_.size());
   }
 
   std::mutex mutex_;
-  NodeParams node_;
+  PlannerConfig config_;
   std::unique_ptr<PlannerCore> core_;
   ros::Publisher path_pub_;
   ros::Subscriber map_sub_, state_sub_, goal_sub_;
   ros::Timer timer_;
   std::unique_ptr<Server> server_;
+  GoalHandle current_;   ///< the accepted goal being executed (valid while active_)
+  bool active_{ false };
   std::unique_ptr<Client> client_;
   std::unique_ptr<trolley_msgs::TransportGoal> pending_topic_goal_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
@@ -452,6 +503,7 @@ private:
   bool map_changed_{ false };
   double last_plan_ms_{ 0.0 };
   std::string last_message_;
+  std::string map_error_;  ///< why the last /map was rejected (empty: accepted)
 };
 
 }  // namespace trolley_hybrid_astar

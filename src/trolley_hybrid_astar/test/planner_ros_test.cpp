@@ -1,22 +1,28 @@
 // rostest of PlannerNodelet (test/planner.test): goals through the action and through
-// /trolley/goal, the published path, success at the goal, and the error results. The test drives
-// /clock (sim time) and /trolley/state itself.
+// /trolley/goal, the published path, success at the goal, the error results, invalid goals
+// rejected without touching the active transport, and invalid parameters failing the nodelet's
+// load. The test drives /clock (sim time) and /trolley/state itself.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <actionlib/client/simple_action_client.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
+#include <nodelet/NodeletLoad.h>
+#include <nodelet/NodeletUnload.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <tf2/utils.h>
 
 #include "trolley_msgs/AssemblyState.h"
 #include "trolley_msgs/TransportAction.h"
+#include "trolley_msgs/TransportActionResult.h"
 
 namespace
 {
@@ -45,6 +51,10 @@ public:
       have_map_ = true;
     });
     map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+    result_sub_ = nh_.subscribe<trolley_msgs::TransportActionResult>(
+        "trolley/transport/result", 20, [this](const trolley_msgs::TransportActionResult::ConstPtr& m) {
+          results_.push_back(*m);
+        });
     setState(kStartX, kStartY, 0.0, true);
     // The action client waits for valid ROS time: publish /clock until our own node has it.
     for (int i = 0; i < 5000 && ros::ok() && !ros::Time::isValid(); ++i)
@@ -115,7 +125,8 @@ public:
   std::unique_ptr<Client> client;
   ros::Publisher clock_pub_, state_pub_, goal_pub_, map_pub_;
   nav_msgs::OccupancyGrid map_;
-  ros::Subscriber path_sub_, map_sub_;
+  ros::Subscriber path_sub_, map_sub_, result_sub_;
+  std::vector<trolley_msgs::TransportActionResult> results_;  ///< every result of the action server
   ros::Time now_{ 100.0 };
   trolley_msgs::AssemblyState state_;
   nav_msgs::Path path_;
@@ -181,19 +192,46 @@ TEST(PlannerRos, PlansThroughTheActionAndSucceedsAtTheGoal)
   EXPECT_GT(h->client->getResult()->path_length, 22.0);
 }
 
+// Invalid goals are validated before they are accepted: REJECTED with the code (they were
+// accepted, preempting the active goal, and then aborted).
 TEST(PlannerRos, GoalInObstacle)
 {
   h->setState(kStartX, kStartY, 0.0, true);
-  EXPECT_EQ(h->run(h->goal(6.0, 1.5, 0.0)), actionlib::SimpleClientGoalState::ABORTED);
+  const int paths_before = h->paths_;
+  EXPECT_EQ(h->run(h->goal(6.0, 1.5, 0.0)), actionlib::SimpleClientGoalState::REJECTED);
   EXPECT_EQ(h->client->getResult()->result_code, Result::GOAL_IN_COLLISION) << h->client->getResult()->message;
-  EXPECT_FALSE(h->client->getResult()->message.empty());
-  EXPECT_TRUE(h->waitFor([] { return h->path_.poses.empty(); }, 2.0));
+  EXPECT_NE(h->client->getResult()->message.find("cell"), std::string::npos) << h->client->getResult()->message;
+  h->waitFor([] { return false; }, 0.2);
+  EXPECT_EQ(h->paths_, paths_before) << "a rejected goal publishes no path";
 }
 
 TEST(PlannerRos, GoalOutsideMap)
 {
-  EXPECT_EQ(h->run(h->goal(40.0, 2.2, 0.0)), actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_EQ(h->run(h->goal(40.0, 2.2, 0.0)), actionlib::SimpleClientGoalState::REJECTED);
   EXPECT_EQ(h->client->getResult()->result_code, Result::GOAL_OUTSIDE_MAP) << h->client->getResult()->message;
+}
+
+TEST(PlannerRos, GoalFacingWestPlans)
+{
+  // Regression: a start or goal facing -x (yaw +-pi, quaternion z = 1) was
+  // START/GOAL_IN_COLLISION "footprint free". The narrow space the other way round.
+  h->setState(kGoalX, kGoalY, M_PI, true);
+  h->waitFor([] { return false; }, 0.2);
+  trolley_msgs::TransportGoal g = h->goal(kStartX, kStartY, 0.0);
+  g.goal.pose.orientation.z = 1.0;
+  g.goal.pose.orientation.w = 0.0;
+  const int paths_before = h->paths_;
+  h->client->sendGoal(g);
+  ASSERT_TRUE(h->waitFor(
+      [paths_before] { return h->paths_ > paths_before || h->client->getState().isDone(); }, 10.0));
+  ASSERT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::ACTIVE)
+      << (h->client->getResult() ? h->client->getResult()->message : "");
+  ASSERT_FALSE(h->path_.poses.empty());
+  EXPECT_NEAR(std::fabs(tf2::getYaw(h->path_.poses.back().pose.orientation)), M_PI, 1e-6);
+  h->client->cancelGoal();
+  ASSERT_TRUE(h->waitFor([] { return h->client->getState().isDone(); }, 5.0));
+  EXPECT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::PREEMPTED);
+  EXPECT_TRUE(h->waitFor([] { return h->path_.poses.empty(); }, 2.0));
 }
 
 TEST(PlannerRos, StartInCollision)
@@ -210,7 +248,7 @@ TEST(PlannerRos, InvalidGoalFrameAndNoState)
 {
   h->setState(kStartX, kStartY, 0.0, true);
   h->waitFor([] { return false; }, 0.2);
-  EXPECT_EQ(h->run(h->goal(kGoalX, kGoalY, 0.0, "follower/odom")), actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_EQ(h->run(h->goal(kGoalX, kGoalY, 0.0, "follower/odom")), actionlib::SimpleClientGoalState::REJECTED);
   EXPECT_EQ(h->client->getResult()->result_code, Result::INVALID_GOAL);
   h->setState(kStartX, kStartY, 0.0, false);
   h->waitFor([] { return false; }, 0.2);
@@ -230,6 +268,136 @@ TEST(PlannerRos, GoalTopicIsForwardedToTheAction)
         return !h->path_.poses.empty() && std::fabs(h->path_.poses.back().pose.position.x - kGoalX) < 0.01;
       },
       10.0));
+}
+
+// An invalid new goal (in an obstacle, outside the map, NaN; through the action or /trolley/goal)
+// is rejected with its code while the active transport goes on, unpreempted, on its path; a
+// valid new goal preempts it as before.
+TEST(PlannerRos, InvalidGoalDoesNotPreemptTheActiveTransport)
+{
+  h->setState(kStartX, kStartY, 0.0, true);
+  const int paths_before = h->paths_;
+  h->client->sendGoal(h->goal(kGoalX, kGoalY, 0.0));
+  ASSERT_TRUE(h->waitFor(
+      [paths_before] {
+        return h->paths_ > paths_before && !h->path_.poses.empty() &&
+               h->client->getState() == actionlib::SimpleClientGoalState::ACTIVE;
+      },
+      10.0));
+  const nav_msgs::Path path = h->path_;
+  const int paths_active = h->paths_;
+
+  Client other(h->nh_, "trolley/transport", false);
+  ASSERT_TRUE(h->waitFor([&other] { return other.isServerConnected(); }, 10.0));
+  struct Bad
+  {
+    const char* name;
+    trolley_msgs::TransportGoal goal;
+    uint8_t code;
+  };
+  const Bad bad[] = {
+    { "in an obstacle", h->goal(6.0, 1.5, 0.0), Result::GOAL_IN_COLLISION },
+    { "outside the map", h->goal(40.0, 2.2, 0.0), Result::GOAL_OUTSIDE_MAP },
+    { "NaN", h->goal(NAN, kGoalY, 0.0), Result::INVALID_GOAL },
+    { "NaN heading", h->goal(kGoalX, kGoalY, NAN), Result::INVALID_GOAL },
+    { "wrong frame", h->goal(kGoalX, kGoalY, 0.0, "follower/odom"), Result::INVALID_GOAL },
+  };
+  for (const Bad& b : bad)
+  {
+    SCOPED_TRACE(b.name);
+    other.sendGoal(b.goal);
+    ASSERT_TRUE(h->waitFor([&other] { return other.getState().isDone(); }, 5.0));
+    EXPECT_EQ(other.getState(), actionlib::SimpleClientGoalState::REJECTED);
+    ASSERT_TRUE(other.getResult());
+    EXPECT_EQ(other.getResult()->result_code, b.code) << other.getResult()->message;
+    EXPECT_NE(other.getResult()->message.find("rejected"), std::string::npos) << other.getResult()->message;
+    h->waitFor([] { return false; }, 0.3);  // a monitor period or so: the transport goes on
+    EXPECT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::ACTIVE);
+    EXPECT_EQ(h->paths_, paths_active) << "the active path was republished or cleared";
+  }
+  // The same through /trolley/goal (forwarded by the nodelet's own action client).
+  const std::size_t results_before = h->results_.size();
+  geometry_msgs::PoseStamped g = h->goal(6.0, 1.5, 0.0).goal;
+  h->goal_pub_.publish(g);
+  ASSERT_TRUE(h->waitFor(
+      [results_before] {
+        for (std::size_t k = results_before; k < h->results_.size(); ++k)
+          if (h->results_[k].status.status == actionlib_msgs::GoalStatus::REJECTED &&
+              h->results_[k].result.result_code == Result::GOAL_IN_COLLISION)
+            return true;
+        return false;
+      },
+      10.0))
+      << "the topic goal was not rejected";
+  h->waitFor([] { return false; }, 0.3);
+  EXPECT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::ACTIVE);
+  EXPECT_EQ(h->paths_, paths_active);
+  ASSERT_EQ(h->path_.poses.size(), path.poses.size());
+  EXPECT_EQ(h->path_.poses.back().pose.position.x, path.poses.back().pose.position.x);
+
+  // A valid new goal preempts the active one and is planned: a pose of the active path.
+  const auto& mid = path.poses[2 * path.poses.size() / 3].pose;
+  const double new_x = mid.position.x;
+  other.sendGoal(h->goal(new_x, mid.position.y, tf2::getYaw(mid.orientation)));
+  ASSERT_TRUE(h->waitFor([] { return h->client->getState().isDone(); }, 10.0));
+  EXPECT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::PREEMPTED);
+  EXPECT_EQ(h->client->getResult()->result_code, Result::PREEMPTED);
+  ASSERT_TRUE(h->waitFor(
+      [&other, new_x] {
+        return other.getState() == actionlib::SimpleClientGoalState::ACTIVE && !h->path_.poses.empty() &&
+               std::fabs(h->path_.poses.back().pose.position.x - new_x) < 0.01;
+      },
+      10.0))
+      << other.getState().toString();
+  other.cancelGoal();
+  ASSERT_TRUE(h->waitFor([&other] { return other.getState().isDone(); }, 5.0));
+  EXPECT_EQ(other.getState(), actionlib::SimpleClientGoalState::PREEMPTED);
+  EXPECT_TRUE(h->waitFor([] { return h->path_.poses.empty(); }, 2.0));
+}
+
+// Invalid parameters: the nodelet logs a FATAL naming the key and throws out of onInit(), so the
+// manager's load_nodelet fails (and trolley_common/spawn_nodelet exits non-zero). The control: the
+// same load with valid parameters (and every topic remapped away from the running planner) works.
+TEST(PlannerRos, InvalidParametersFailTheLoad)
+{
+  ros::ServiceClient load = h->nh_.serviceClient<nodelet::NodeletLoad>("/planner_test_manager/load_nodelet");
+  ros::ServiceClient unload = h->nh_.serviceClient<nodelet::NodeletUnload>("/planner_test_manager/unload_nodelet");
+  ASSERT_TRUE(load.waitForExistence(ros::Duration(10.0)));
+  int n = 0;
+  // Loads a planner nodelet with `key: value` (none when key is empty); true when it loaded.
+  auto tryLoad = [&](const std::string& key, const XmlRpc::XmlRpcValue& value) {
+    const std::string name = "/bad_planner_" + std::to_string(n++);
+    if (!key.empty())
+      ros::param::set(name + "/" + key, value);
+    nodelet::NodeletLoad srv;
+    srv.request.name = name;
+    srv.request.type = "trolley_hybrid_astar/PlannerNodelet";
+    for (const char* topic : { "/map", "/trolley/state", "/trolley/goal", "/trolley/global_path",
+                               "/trolley/transport/goal", "/trolley/transport/cancel", "/trolley/transport/status",
+                               "/trolley/transport/feedback", "/trolley/transport/result", "/diagnostics" })
+    {
+      srv.request.remap_source_args.push_back(topic);
+      srv.request.remap_target_args.push_back("/param_test" + std::string(topic));
+    }
+    const bool loaded = load.call(srv) && srv.response.success;  // a failed load fails the call
+    if (loaded)
+    {
+      nodelet::NodeletUnload u;
+      u.request.name = name;
+      EXPECT_TRUE(unload.call(u) && u.response.success);
+    }
+    ros::param::del(name);
+    return loaded;
+  };
+  EXPECT_TRUE(tryLoad("", XmlRpc::XmlRpcValue())) << "control: defaults load";
+  EXPECT_TRUE(tryLoad("time_budget", XmlRpc::XmlRpcValue(3))) << "control: an int for a double";
+  EXPECT_FALSE(tryLoad("xy_resolution", XmlRpc::XmlRpcValue("abc")));
+  EXPECT_FALSE(tryLoad("time_budget", XmlRpc::XmlRpcValue(std::nan(""))));
+  EXPECT_FALSE(tryLoad("time_budget", XmlRpc::XmlRpcValue(-1.0)));
+  EXPECT_FALSE(tryLoad("heading_bins", XmlRpc::XmlRpcValue(24.5)));
+  EXPECT_FALSE(tryLoad("max_steer_deg", XmlRpc::XmlRpcValue(60.0)));  // beyond the 45 deg bearing limit
+  EXPECT_FALSE(tryLoad("smooth", XmlRpc::XmlRpcValue("yes")));
+  EXPECT_FALSE(tryLoad("frame_id", XmlRpc::XmlRpcValue(3)));
 }
 
 // Last: it replaces the map. A wall across the passage ahead of the assembly makes the active
