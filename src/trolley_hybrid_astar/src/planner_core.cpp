@@ -130,7 +130,7 @@ PoseCheck PlannerCore::checkPose(const char* what, const Pose2& p) const
   c.pose = { p.x, p.y, normalizeYaw(p.theta) };
   if (!hasMap())
   {
-    c.message = "no map received yet";
+    c.message = "no map yet";
     return c;
   }
   const char* names[3] = { "x", "y", "yaw" };

@@ -428,6 +428,73 @@ TEST(PlannerRos, MapChangeTriggersReplanningAndBlocked)
   EXPECT_TRUE(h->waitFor([] { return h->path_.poses.empty(); }, 2.0));
 }
 
+// ---- test/planner_nomap.test: no map server ------------------------------------------------
+namespace
+{
+nav_msgs::OccupancyGrid freeMap(double width_m, double height_m)
+{
+  nav_msgs::OccupancyGrid m;
+  m.header.frame_id = "map";
+  m.info.resolution = 0.05;
+  m.info.width = static_cast<unsigned>(std::lround(width_m / 0.05));
+  m.info.height = static_cast<unsigned>(std::lround(height_m / 0.05));
+  m.info.origin.orientation.w = 1.0;
+  m.data.assign(static_cast<std::size_t>(m.info.width) * m.info.height, 0);
+  for (unsigned x = 0; x < m.info.width; ++x)
+    m.data[x] = m.data[(m.info.height - 1) * m.info.width + x] = 100;
+  for (unsigned y = 0; y < m.info.height; ++y)
+    m.data[y * m.info.width] = m.data[y * m.info.width + m.info.width - 1] = 100;
+  return m;
+}
+}  // namespace
+
+TEST(PlannerNoMap, GoalBeforeTheMapIsRejectedWithNoMap)
+{
+  ASSERT_TRUE(h->waitFor([] { return h->client->isServerConnected(); }, 30.0));
+  h->setState(4.0, 5.0, 0.0, true);
+  EXPECT_EQ(h->run(h->goal(14.0, 5.0, 0.0)), actionlib::SimpleClientGoalState::REJECTED);
+  ASSERT_TRUE(h->client->getResult());
+  EXPECT_EQ(h->client->getResult()->result_code, Result::NO_MAP) << h->client->getResult()->message;
+  EXPECT_NE(h->client->getResult()->message.find("no map"), std::string::npos) << h->client->getResult()->message;
+}
+
+TEST(PlannerNoMap, MalformedMapsAreRefusedAndNamed)
+{
+  // An empty map, then one whose data does not match width x height: refused, still no map, and
+  // the rejection says why.
+  nav_msgs::OccupancyGrid empty = freeMap(20.0, 10.0);
+  empty.info.width = empty.info.height = 0;
+  empty.data.clear();
+  nav_msgs::OccupancyGrid short_data = freeMap(20.0, 10.0);
+  short_data.data.resize(10);
+  for (const nav_msgs::OccupancyGrid* m : { &empty, &short_data })
+  {
+    h->map_pub_.publish(*m);
+    h->waitFor([] { return false; }, 0.5);
+    EXPECT_EQ(h->run(h->goal(14.0, 5.0, 0.0)), actionlib::SimpleClientGoalState::REJECTED);
+    ASSERT_TRUE(h->client->getResult());
+    EXPECT_EQ(h->client->getResult()->result_code, Result::NO_MAP);
+    EXPECT_NE(h->client->getResult()->message.find("the last /map was rejected: occupancy grid is empty"),
+              std::string::npos)
+        << h->client->getResult()->message;
+  }
+}
+
+TEST(PlannerNoMap, AValidMapThenPlans)
+{
+  h->map_pub_.publish(freeMap(20.0, 10.0));
+  h->waitFor([] { return false; }, 0.5);
+  h->setState(4.0, 5.0, 0.0, true);
+  const int paths_before = h->paths_;
+  h->client->sendGoal(h->goal(14.0, 5.0, M_PI));  // facing west, too
+  ASSERT_TRUE(h->waitFor([paths_before] { return h->paths_ > paths_before || h->client->getState().isDone(); }, 10.0));
+  EXPECT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::ACTIVE)
+      << (h->client->getResult() ? h->client->getResult()->message : "");
+  EXPECT_FALSE(h->path_.poses.empty());
+  h->client->cancelGoal();
+  EXPECT_TRUE(h->waitFor([] { return h->client->getState().isDone(); }, 5.0));
+}
+
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
