@@ -147,7 +147,6 @@ nav_msgs::Path toPathMsg(const std::vector<Pose2>& path, const std::string& fram
   }
   return msg;
 }
-}  // namespace
 
 /// A goal of the action as the core's ROS-free request.
 GoalRequest toRequest(const trolley_msgs::TransportGoal& g)
@@ -163,6 +162,8 @@ GoalRequest toRequest(const trolley_msgs::TransportGoal& g)
   r.position_tolerance = g.position_tolerance;
   return r;
 }
+
+}  // namespace
 
 class PlannerNodelet : public nodelet::Nodelet
 {
