@@ -28,7 +28,9 @@ add_library(${PROJECT_NAME}_core
   src/hybrid_astar.cpp
   src/curvature_blend.cpp
   src/path_validator.cpp
-  src/planner_core.cpp)
+  src/planner_core.cpp
+  src/transport_goal.cpp
+  src/param_table.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${TROLLEY_COMMON_CORE_INCLUDE})
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OMPL_LIBRARIES})
@@ -64,6 +66,14 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_curvature_blend ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_hybrid_astar test/unit/test_hybrid_astar.cpp)
   target_link_libraries(test_hybrid_astar ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_headings test/unit/test_headings.cpp)
+  target_link_libraries(test_headings ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_goal_validation test/unit/test_goal_validation.cpp)
+  target_link_libraries(test_goal_validation ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_param_table test/unit/test_param_table.cpp)
+  target_compile_definitions(test_param_table PRIVATE
+    TROLLEY_PLANNER_YAML="${CMAKE_CURRENT_SOURCE_DIR}/../../config/planner.yaml")
+  target_link_libraries(test_param_table ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES} GTest::gtest_main)
   catkin_add_gtest(test_maps_validator test/unit/test_maps_validator.cpp)
   target_compile_definitions(test_maps_validator PRIVATE
     TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps"
@@ -77,4 +87,5 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_planner_ros PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_planner_ros ${catkin_LIBRARIES} GTest::gtest)
   add_dependencies(test_planner_ros ${catkin_EXPORTED_TARGETS})
+  add_rostest(test/planner_nomap.test DEPENDENCIES test_planner_ros)
 endif()
