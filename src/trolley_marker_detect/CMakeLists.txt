@@ -25,7 +25,7 @@ catkin_package(
 
 # Plain C++: cloud view and the synthetic OS1-128 generator (no ROS, no PCL).
 add_library(trolley_marker_detect_synth src/cloud_view.cpp src/synthetic_os1.cpp)
-target_include_directories(trolley_marker_detect_synth PUBLIC include)
+target_include_directories(trolley_marker_detect_synth PUBLIC include ${trolley_common_INCLUDE_DIRS})
 
 # Core: the detector; PCL (and its headers) only here, in one translation unit.
 add_library(trolley_marker_detect_core src/marker_detector.cpp)

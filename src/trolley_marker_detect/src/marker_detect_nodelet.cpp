@@ -25,7 +25,9 @@
 #include <optional>
 #include <string>
 
+#include "trolley_common/cloud_layout.h"
 #include "trolley_common/ros_conversions.h"
+#include "trolley_common/ros_params.h"
 #include "trolley_marker_detect/MarkerDetectConfig.h"
 #include "trolley_marker_detect/marker_detector.h"
 
@@ -55,12 +57,12 @@ private:
   void reconfigure(MarkerDetectConfig& config, uint32_t level);
 
   std::unique_ptr<MarkerDetector> detector_;
-  std::string base_frame_;
-  std::string lidar_frame_;
+  std::string base_frame_{ "follower/base_link" };
+  std::string lidar_frame_{ "follower/lidar" };
   Eigen::Isometry3d mount_{ Eigen::Isometry3d::Identity() };
   bool use_prediction_{ true };
   double prediction_timeout_{ 0.5 };
-  double miss_warn_frames_{ 3 };
+  int miss_warn_frames_{ 3 };
   double cloud_timeout_{ 1.0 };
 
   std::mutex mutex_;  // guards the members up to the ROS handles (and *detector_ replacement)
@@ -73,6 +75,10 @@ private:
   unsigned long consecutive_misses_{ 0 };
   double last_residual_{ 0.0 };
   int last_points_{ 0 };
+  std::size_t last_returns_{ 0 };
+  unsigned long bad_clouds_{ 0 };     ///< malformed clouds dropped
+  unsigned long sparse_clouds_{ 0 };  ///< clouds with too few valid returns dropped
+  std::string last_cloud_fault_;      ///< why the last cloud was dropped; empty when it was used
   std::string last_message_{ "no cloud received yet" };
   ros::Time last_cloud_time_;
 
@@ -88,6 +94,41 @@ private:
   ros::Subscriber cloud_sub_;
 };
 
+/// Calls f(key, member) for every parameter of MarkerDetectorParams read from the private namespace
+/// (config/marker.yaml); the marker geometry, l and the bearing limit come from /trolley/assembly.
+template <class F>
+void forEachParam(MarkerDetectorParams& p, F f)
+{
+  f("range_margin", p.range_margin);
+  f("z_crop_margin", p.z_crop_margin);
+  f("intensity_min", p.intensity_min);
+  f("cluster_tolerance", p.cluster_tolerance);
+  f("min_cluster_points", p.min_cluster_points);
+  f("max_cluster_points", p.max_cluster_points);
+  f("min_height_extent", p.min_height_extent);
+  f("height_slack", p.height_slack);
+  f("vertical_fov", p.vertical_fov);
+  f("rings", p.rings);
+  f("height_tolerance", p.height_tolerance);
+  f("min_width_ratio", p.min_width_ratio);
+  f("min_width_ratio_occluded", p.min_width_ratio_occluded);
+  f("width_tolerance", p.width_tolerance);
+  f("range_noise", p.range_noise);
+  f("huber_k", p.huber_k);
+  f("max_residual_rms", p.max_residual_rms);
+  f("radius_tolerance", p.radius_tolerance);
+  f("radius_sigmas", p.radius_sigmas);
+  f("min_radius_test_points", p.min_radius_test_points);
+  f("max_iterations", p.max_iterations);
+  f("min_position_std", p.min_position_std);
+  f("azimuth_resolution", p.azimuth_resolution);
+  f("occlusion_margin", p.occlusion_margin);
+  f("prediction_gate", p.prediction_gate);
+  f("min_valid_points", p.coverage.min_valid_points);
+  f("min_valid_fraction", p.coverage.min_valid_fraction);
+  f("min_return_range", p.coverage.min_return_range);
+}
+
 MarkerDetectorParams MarkerDetectNodelet::loadParams(const ros::NodeHandle& pnh,
                                                      const trolley::AssemblyParams& assembly)
 {
@@ -97,40 +138,18 @@ MarkerDetectorParams MarkerDetectNodelet::loadParams(const ros::NodeHandle& pnh,
   p.marker_z_max = assembly.marker_z_max;
   p.expected_range = assembly.stackLength();
   p.max_bearing = assembly.bearing_limit;
-  double bearing_margin = 0.17;
-  pnh.param("radius", p.marker_radius, p.marker_radius);
-  pnh.param("z_min", p.marker_z_min, p.marker_z_min);
-  pnh.param("z_max", p.marker_z_max, p.marker_z_max);
-  if (pnh.hasParam("radius") || pnh.hasParam("z_min") || pnh.hasParam("z_max"))
+  bool overridden = trolley::readParam(pnh, "radius", p.marker_radius);
+  overridden = trolley::readParam(pnh, "z_min", p.marker_z_min) || overridden;
+  overridden = trolley::readParam(pnh, "z_max", p.marker_z_max) || overridden;
+  if (overridden)
     NODELET_WARN("marker geometry overridden by private parameters (assembly: radius %.3f, z %.2f..%.2f)",
                  assembly.marker_radius, assembly.marker_z_min, assembly.marker_z_max);
-  pnh.param("range_margin", p.range_margin, p.range_margin);
-  pnh.param("bearing_margin", bearing_margin, bearing_margin);
+  double bearing_margin = 0.17;
+  trolley::readParam(pnh, "bearing_margin", bearing_margin);
+  if (bearing_margin < 0.0)
+    throw std::invalid_argument("marker parameter 'bearing_margin' must be >= 0, got " + std::to_string(bearing_margin));
   p.max_bearing = std::min(M_PI, p.max_bearing + bearing_margin);
-  pnh.param("z_crop_margin", p.z_crop_margin, p.z_crop_margin);
-  pnh.param("intensity_min", p.intensity_min, p.intensity_min);
-  pnh.param("cluster_tolerance", p.cluster_tolerance, p.cluster_tolerance);
-  pnh.param("min_cluster_points", p.min_cluster_points, p.min_cluster_points);
-  pnh.param("max_cluster_points", p.max_cluster_points, p.max_cluster_points);
-  pnh.param("min_height_extent", p.min_height_extent, p.min_height_extent);
-  pnh.param("height_slack", p.height_slack, p.height_slack);
-  pnh.param("vertical_fov", p.vertical_fov, p.vertical_fov);
-  pnh.param("rings", p.rings, p.rings);
-  pnh.param("height_tolerance", p.height_tolerance, p.height_tolerance);
-  pnh.param("min_width_ratio", p.min_width_ratio, p.min_width_ratio);
-  pnh.param("min_width_ratio_occluded", p.min_width_ratio_occluded, p.min_width_ratio_occluded);
-  pnh.param("width_tolerance", p.width_tolerance, p.width_tolerance);
-  pnh.param("range_noise", p.range_noise, p.range_noise);
-  pnh.param("huber_k", p.huber_k, p.huber_k);
-  pnh.param("max_residual_rms", p.max_residual_rms, p.max_residual_rms);
-  pnh.param("radius_tolerance", p.radius_tolerance, p.radius_tolerance);
-  pnh.param("radius_sigmas", p.radius_sigmas, p.radius_sigmas);
-  pnh.param("min_radius_test_points", p.min_radius_test_points, p.min_radius_test_points);
-  pnh.param("max_iterations", p.max_iterations, p.max_iterations);
-  pnh.param("min_position_std", p.min_position_std, p.min_position_std);
-  pnh.param("azimuth_resolution", p.azimuth_resolution, p.azimuth_resolution);
-  pnh.param("occlusion_margin", p.occlusion_margin, p.occlusion_margin);
-  pnh.param("prediction_gate", p.prediction_gate, p.prediction_gate);
+  forEachParam(p, [&pnh](const char* key, auto& value) { trolley::readParam(pnh, key, value); });
   p.validate();
   return p;
 }
@@ -142,22 +161,32 @@ void MarkerDetectNodelet::onInit()
   try
   {
     const trolley::AssemblyParams assembly = trolley::loadAssembly();
-    pnh.param<std::string>("base_frame", base_frame_, "follower/base_link");
-    pnh.param<std::string>("lidar_frame", lidar_frame_, "follower/lidar");
-    pnh.param("use_prediction", use_prediction_, use_prediction_);
-    pnh.param("prediction_timeout", prediction_timeout_, prediction_timeout_);
-    pnh.param("miss_warn_frames", miss_warn_frames_, miss_warn_frames_);
-    pnh.param("cloud_timeout", cloud_timeout_, cloud_timeout_);
-    if (!(prediction_timeout_ > 0.0) || !(cloud_timeout_ > 0.0) || !(miss_warn_frames_ >= 1.0))
-      throw std::invalid_argument("marker parameters 'prediction_timeout', 'cloud_timeout' must be > 0 and "
-                                  "'miss_warn_frames' >= 1");
+    trolley::readParam(pnh, "base_frame", base_frame_);
+    trolley::readParam(pnh, "lidar_frame", lidar_frame_);
+    trolley::readParam(pnh, "use_prediction", use_prediction_);
+    trolley::readParam(pnh, "prediction_timeout", prediction_timeout_);
+    trolley::readParam(pnh, "miss_warn_frames", miss_warn_frames_);
+    trolley::readParam(pnh, "cloud_timeout", cloud_timeout_);
+    if (base_frame_.empty() || lidar_frame_.empty())
+      throw std::invalid_argument("marker parameters 'base_frame' and 'lidar_frame' must not be empty");
+    if (!(prediction_timeout_ > 0.0))
+      throw std::invalid_argument("marker parameter 'prediction_timeout' must be > 0, got " +
+                                  std::to_string(prediction_timeout_));
+    if (!(cloud_timeout_ > 0.0))
+      throw std::invalid_argument("marker parameter 'cloud_timeout' must be > 0, got " + std::to_string(cloud_timeout_));
+    if (miss_warn_frames_ < 1)
+      throw std::invalid_argument("marker parameter 'miss_warn_frames' must be >= 1, got " +
+                                  std::to_string(miss_warn_frames_));
     mount_.translation() = Eigen::Vector3d(assembly.follower_lidar_x, 0.0, assembly.follower_lidar_z);
+    if (!mount_.matrix().allFinite())
+      throw std::invalid_argument("/trolley/assembly lidar/follower mount is not finite");
     detector_ = std::make_unique<MarkerDetector>(loadParams(pnh, assembly), mount_);
   }
   catch (const std::exception& e)
   {
-    NODELET_FATAL("marker detector not started: %s", e.what());
-    return;  // publishes nothing: the EKF runs on localization alone
+    // Thrown on: nodelet's loader fails the load, the spawner exits non-zero.
+    NODELET_FATAL("marker detector: invalid configuration, not starting: %s", e.what());
+    throw;
   }
 
   tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
@@ -250,12 +279,9 @@ void MarkerDetectNodelet::cloudCallback(const sensor_msgs::PointCloud2ConstPtr& 
     }
   }
 
-  std::vector<FieldDesc> fields;
-  fields.reserve(msg->fields.size());
-  for (const sensor_msgs::PointField& f : msg->fields)
-    fields.push_back({ f.name, f.offset, f.datatype, f.count });
-  const CloudView view = makeCloudView(msg->data.data(), msg->data.size(), msg->width, msg->height,
-                                       msg->point_step, msg->row_step, msg->is_bigendian != 0, fields);
+  CloudView view;
+  view.data = msg->data.data();
+  view.layout = trolley::layoutOf(*msg);
 
   MarkerDetector detector = [this] {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -268,6 +294,13 @@ void MarkerDetectNodelet::cloudCallback(const sensor_msgs::PointCloud2ConstPtr& 
     std::lock_guard<std::mutex> lock(mutex_);
     ++frames_;
     last_cloud_time_ = msg->header.stamp;
+    last_returns_ = res.valid_returns;
+    last_cloud_fault_.clear();
+    if (res.status == DetectStatus::kBadCloud || res.status == DetectStatus::kSparseCloud)
+    {
+      ++(res.status == DetectStatus::kBadCloud ? bad_clouds_ : sparse_clouds_);
+      last_cloud_fault_ = res.message;
+    }
     if (res.detected())
     {
       ++detections_;
@@ -285,8 +318,10 @@ void MarkerDetectNodelet::cloudCallback(const sensor_msgs::PointCloud2ConstPtr& 
   }
   if (!res.detected())
   {
-    if (res.status == DetectStatus::kBadCloud)
-      NODELET_WARN_THROTTLE(5.0, "malformed cloud: %s", res.message.c_str());
+    // A blind or unreadable LiDAR: no measurement (the EKF treats the marker as stale), an ERROR.
+    if (res.status == DetectStatus::kBadCloud || res.status == DetectStatus::kSparseCloud)
+      NODELET_ERROR_THROTTLE(2.0, "marker detector: cloud in frame '%s' dropped: %s", msg->header.frame_id.c_str(),
+                             res.message.c_str());
     else
       NODELET_DEBUG("no marker: %s", res.message.c_str());
     return;
@@ -361,11 +396,16 @@ void MarkerDetectNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& 
   stat.add("last residual rms [m]", last_residual_);
   stat.add("last marker points", last_points_);
   stat.add("prediction", have_state_ && last_state_.valid ? "from /trolley/state" : "none");
+  stat.add("last valid returns", last_returns_);
+  stat.add("malformed clouds", bad_clouds_);
+  stat.add("sparse clouds", sparse_clouds_);
   const double age = frames_ > 0 ? (ros::Time::now() - last_cloud_time_).toSec() : -1.0;
   if (frames_ == 0 || age > cloud_timeout_)
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR, "no LiDAR cloud for %.1f s",
                   frames_ == 0 ? cloud_timeout_ : age);
-  else if (static_cast<double>(consecutive_misses_) >= miss_warn_frames_)
+  else if (!last_cloud_fault_.empty())
+    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "last cloud dropped: " + last_cloud_fault_);
+  else if (consecutive_misses_ >= static_cast<unsigned long>(miss_warn_frames_))
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "marker not seen in %lu frames (%s)", consecutive_misses_,
                   last_message_.c_str());
   else

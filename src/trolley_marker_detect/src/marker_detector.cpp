@@ -51,22 +51,24 @@ struct CropBox
   float tan_bearing;  ///< |y| <= tan_bearing * x (ahead); < 0: bearing up to pi allowed
   float cos_bearing;  ///< used when the bearing exceeds pi/2
   float intensity_min;
+  float min_return2;        ///< squared coverage.min_return_range: closer points are no returns (Ouster's zeros)
   float sx, sy;             ///< sensor xy in base_link
   float inv_az_res;         ///< 1 / azimuth bin width [1/rad]
   std::vector<float>* min_range;  ///< per azimuth bin: closest return in the height band [m]
 };
 
 template <typename IntensityT>
-void cropPoints(const CloudView& v, const CropBox& box, pcl::PointCloud<pcl::PointXYZ>& out)
+void cropPoints(const CloudView& cloud, const CloudFields& f, const CropBox& box, pcl::PointCloud<pcl::PointXYZ>& out)
 {
-  const int ox = v.x.offset, oy = v.y.offset, oz = v.z.offset, oi = v.intensity.offset;
+  const uint32_t ox = f.x.offset, oy = f.y.offset, oz = f.z.offset, oi = f.intensity.offset;
+  const trolley::CloudLayout& v = cloud.layout;
   const float r00 = box.rot(0, 0), r01 = box.rot(0, 1), r02 = box.rot(0, 2);
   const float r10 = box.rot(1, 0), r11 = box.rot(1, 1), r12 = box.rot(1, 2);
   const float r20 = box.rot(2, 0), r21 = box.rot(2, 1), r22 = box.rot(2, 2);
   const float tx = box.trans.x(), ty = box.trans.y(), tz = box.trans.z();
   for (uint32_t row = 0; row < v.height; ++row)
   {
-    const uint8_t* p = v.data + static_cast<std::size_t>(row) * v.row_step;
+    const uint8_t* p = cloud.data + static_cast<std::size_t>(row) * v.row_step;
     for (uint32_t col = 0; col < v.width; ++col, p += v.point_step)
     {
       float lx, ly, lz;
@@ -75,7 +77,7 @@ void cropPoints(const CloudView& v, const CropBox& box, pcl::PointCloud<pcl::Poi
       std::memcpy(&lz, p + oz, 4);
       // Height first: it rejects most of a frame; NaN fails every comparison.
       const float z = r20 * lx + r21 * ly + r22 * lz + tz;
-      if (!(z >= box.z_lo && z <= box.z_hi))
+      if (!(z >= box.z_lo && z <= box.z_hi) || lx * lx + ly * ly + lz * lz < box.min_return2)
         continue;
       const float x = r00 * lx + r01 * ly + r02 * lz + tx;
       const float y = r10 * lx + r11 * ly + r12 * lz + ty;
@@ -237,6 +239,7 @@ void MarkerDetectorParams::validate() const
     throw std::invalid_argument("marker parameter 'azimuth_resolution' must be in [1e-4, 0.1] rad, got " +
                                 std::to_string(azimuth_resolution));
   requireNonNegative(occlusion_margin, "occlusion_margin");
+  coverage.validate();
   if (range_margin >= expected_range)
     throw std::invalid_argument("marker parameter 'range_margin' must be smaller than the stack length l = " +
                                 std::to_string(expected_range));
@@ -250,6 +253,8 @@ const char* toString(DetectStatus status)
       return "detected";
     case DetectStatus::kBadCloud:
       return "bad cloud";
+    case DetectStatus::kSparseCloud:
+      return "too few LiDAR returns";
     case DetectStatus::kNoPoints:
       return "no reflective points";
     case DetectStatus::kNoCandidate:
@@ -434,14 +439,16 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
 {
   DetectResult res;
   res.input_points = cloud.size();
-  const std::string err = checkCloudView(cloud);
-  if (!err.empty())
+  const MarkerDetectorParams& P = params_;
+  CloudFields fields;
+  const trolley::ScanCheck scan = checkCloudView(cloud, P.coverage, fields);
+  res.valid_returns = scan.coverage.returns;
+  if (!scan.ok())
   {
-    res.status = DetectStatus::kBadCloud;
-    res.message = err;
+    res.status = scan.status == trolley::ScanStatus::kMalformed ? DetectStatus::kBadCloud : DetectStatus::kSparseCloud;
+    res.message = scan.message;
     return res;
   }
-  const MarkerDetectorParams& P = params_;
   if (prediction && !prediction->allFinite())
   {
     res.status = DetectStatus::kBadCloud;
@@ -461,6 +468,7 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
   box.tan_bearing = P.max_bearing < M_PI_2 - 1e-6 ? static_cast<float>(std::tan(P.max_bearing)) : -1.0f;
   box.cos_bearing = static_cast<float>(std::cos(P.max_bearing));
   box.intensity_min = static_cast<float>(P.intensity_min);
+  box.min_return2 = static_cast<float>(P.coverage.min_return_range * P.coverage.min_return_range);
 
   const int n_bins = std::max(8, static_cast<int>(std::ceil(2.0 * M_PI / P.azimuth_resolution)));
   std::vector<float> min_range(static_cast<std::size_t>(n_bins), std::numeric_limits<float>::infinity());
@@ -471,31 +479,31 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
 
   pcl::PointCloud<pcl::PointXYZ>::Ptr pts(new pcl::PointCloud<pcl::PointXYZ>);
   pts->reserve(4096);
-  switch (cloud.intensity.datatype)
+  switch (fields.intensity.datatype)
   {
-    case kInt8:
-      cropPoints<int8_t>(cloud, box, *pts);
+    case trolley::kInt8:
+      cropPoints<int8_t>(cloud, fields, box, *pts);
       break;
-    case kUint8:
-      cropPoints<uint8_t>(cloud, box, *pts);
+    case trolley::kUint8:
+      cropPoints<uint8_t>(cloud, fields, box, *pts);
       break;
-    case kInt16:
-      cropPoints<int16_t>(cloud, box, *pts);
+    case trolley::kInt16:
+      cropPoints<int16_t>(cloud, fields, box, *pts);
       break;
-    case kUint16:
-      cropPoints<uint16_t>(cloud, box, *pts);
+    case trolley::kUint16:
+      cropPoints<uint16_t>(cloud, fields, box, *pts);
       break;
-    case kInt32:
-      cropPoints<int32_t>(cloud, box, *pts);
+    case trolley::kInt32:
+      cropPoints<int32_t>(cloud, fields, box, *pts);
       break;
-    case kUint32:
-      cropPoints<uint32_t>(cloud, box, *pts);
+    case trolley::kUint32:
+      cropPoints<uint32_t>(cloud, fields, box, *pts);
       break;
-    case kFloat32:
-      cropPoints<float>(cloud, box, *pts);
+    case trolley::kFloat32:
+      cropPoints<float>(cloud, fields, box, *pts);
       break;
     default:
-      cropPoints<double>(cloud, box, *pts);
+      cropPoints<double>(cloud, fields, box, *pts);
       break;
   }
   res.cropped_points = pts->size();
@@ -521,14 +529,15 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
 
   // Vertical ring spacing: organised clouds have one row per ring; otherwise the ring field.
   int rings = P.rings;
-  if (cloud.height > 1)
-    rings = static_cast<int>(cloud.height);
-  else if (cloud.ring.present() && (cloud.ring.datatype == kUint16 || cloud.ring.datatype == kUint8))
+  const FieldRef& ring = fields.ring;
+  if (cloud.layout.height > 1)
+    rings = static_cast<int>(cloud.layout.height);
+  else if (ring.present && (ring.datatype == trolley::kUint16 || ring.datatype == trolley::kUint8))
   {
     int max_ring = -1;
-    const uint8_t* p = cloud.data + cloud.ring.offset;
-    for (uint32_t i = 0; i < cloud.width; ++i, p += cloud.point_step)
-      max_ring = std::max(max_ring, cloud.ring.datatype == kUint16 ? static_cast<int>(readAs<uint16_t>(p))
+    const uint8_t* p = cloud.data + ring.offset;
+    for (uint32_t i = 0; i < cloud.layout.width; ++i, p += cloud.layout.point_step)
+      max_ring = std::max(max_ring, ring.datatype == trolley::kUint16 ? static_cast<int>(readAs<uint16_t>(p))
                                                                     : static_cast<int>(*p));
     if (max_ring >= 1)
       rings = max_ring + 1;

@@ -53,11 +53,11 @@ SyntheticFrame renderOs1(const Scene& scene, const Os1Config& cfg, std::mt19937&
 {
   SyntheticFrame frame;
   frame.point_step = 32;
-  frame.fields = { { "x", 0, kFloat32, 1 },
-                   { "y", 4, kFloat32, 1 },
-                   { "z", 8, kFloat32, 1 },
-                   { "intensity", 16, kFloat32, 1 },
-                   { "ring", 20, kUint16, 1 } };
+  frame.fields = { { "x", 0, trolley::kFloat32, 1 },
+                   { "y", 4, trolley::kFloat32, 1 },
+                   { "z", 8, trolley::kFloat32, 1 },
+                   { "intensity", 16, trolley::kFloat32, 1 },
+                   { "ring", 20, trolley::kUint16, 1 } };
   const int cols = std::max(1, cfg.columns), rings = std::max(1, cfg.rings);
   std::normal_distribution<double> noise(0.0, 1.0);
 

@@ -80,7 +80,7 @@ protected:
     msg.row_step = f.row_step;
     msg.is_bigendian = false;
     msg.is_dense = false;
-    for (const tmd::FieldDesc& fd : f.fields)
+    for (const trolley::CloudField& fd : f.fields)
     {
       sensor_msgs::PointField pf;
       pf.name = fd.name;

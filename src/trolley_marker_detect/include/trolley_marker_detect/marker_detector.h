@@ -6,6 +6,8 @@
 /// in one frame of the follower's LiDAR and measures its position in follower/base_link.
 ///
 /// Pipeline (one pass over the raw frame, then PCL on the few hundred survivors):
+///  0. checks (trolley::checkScan): a layout that cannot be read safely is kBadCloud, a frame
+///     with too few valid returns (a blind LiDAR) kSparseCloud; neither gives a measurement;
 ///  1. crop: transform each point to base_link and keep it when it lies where the leader can be:
 ///     ahead within +-max_bearing (the passive joints keep |phi^F| <= 45 deg), at a horizontal
 ///     distance l +- range_margin from the rotation centre (l = kappa(N), the rigid stack), and
@@ -88,6 +90,8 @@ struct MarkerDetectorParams
   double occlusion_margin{ 0.15 };    ///< a return this much closer beside a cluster's edge occludes it [m]
   // selection
   double prediction_gate{ 0.30 };     ///< max distance of the chosen candidate from the prediction [m]
+  // coverage: a frame with fewer valid returns is a blind LiDAR (kSparseCloud), not a frame without the marker
+  trolley::CloudCoverageParams coverage;  ///< min_valid_points, min_valid_fraction, min_return_range
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
@@ -98,6 +102,7 @@ enum class DetectStatus
 {
   kDetected,      ///< detection filled in
   kBadCloud,      ///< malformed cloud (message says why)
+  kSparseCloud,   ///< well formed, but too few valid returns: the LiDAR is blind (message: "LiDAR returned N of M points ...")
   kNoPoints,      ///< no retroreflective point where the marker can be
   kNoCandidate,   ///< clusters found, none shaped like the marker
   kOutsideGate    ///< candidates found, none within prediction_gate of the prediction
@@ -142,7 +147,8 @@ struct DetectResult
   Eigen::Matrix2d covariance{ Eigen::Matrix2d::Zero() };  ///< of position [m^2]
   double residual_rms{ 0.0 };                ///< of the chosen fit [m]
   int marker_points{ 0 };                    ///< points of the chosen cluster
-  std::size_t input_points{ 0 };             ///< points in the frame
+  std::size_t input_points{ 0 };             ///< points in the frame (width * height)
+  std::size_t valid_returns{ 0 };            ///< finite returns beyond coverage.min_return_range (0 for a bad cloud)
   std::size_t cropped_points{ 0 };           ///< retroreflective points in the crop
   std::vector<Candidate> candidates;         ///< every cluster, accepted or not
 

@@ -76,7 +76,7 @@ struct SyntheticFrame
   uint32_t height{ 0 };
   uint32_t point_step{ 32 };
   uint32_t row_step{ 0 };
-  std::vector<FieldDesc> fields;
+  std::vector<trolley::CloudField> fields;
 
   CloudView view() const;
 };

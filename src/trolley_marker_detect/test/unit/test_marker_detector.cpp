@@ -306,8 +306,8 @@ TEST(MarkerDetector, ReadsOtherIntensityTypes)
     const uint16_t u = static_cast<uint16_t>(std::min(65535.0f, std::max(0.0f, v)));
     std::memcpy(&frame.data[i + 24], &u, 2);
   }
-  frame.fields = { { "x", 0, tmd::kFloat32, 1 }, { "y", 4, tmd::kFloat32, 1 }, { "z", 8, tmd::kFloat32, 1 },
-                   { "reflectivity", 24, tmd::kUint16, 1 } };
+  frame.fields = { { "x", 0, trolley::kFloat32, 1 }, { "y", 4, trolley::kFloat32, 1 }, { "z", 8, trolley::kFloat32, 1 },
+                   { "reflectivity", 24, trolley::kUint16, 1 } };
   const auto res = makeDetector(o.marker_range).detect(frame.view());
   ASSERT_TRUE(res.detected()) << res.message;
   EXPECT_LT(error(res, sc), kPosTol);
@@ -318,30 +318,90 @@ TEST(MarkerDetector, MalformedAndEmptyClouds)
   const auto d = makeDetector(2.0);
   const auto sc = tmd::makeScenario(tmd::ScenarioOptions(), 71u);
   const auto frame = render(sc.scene, 72u);
+  auto expectBad = [&](const tmd::CloudView& v, const std::string& text) {
+    const tmd::DetectResult r = d.detect(v);
+    EXPECT_EQ(r.status, tmd::DetectStatus::kBadCloud) << r.message;
+    EXPECT_NE(r.message.find(text), std::string::npos) << r.message;
+  };
   tmd::CloudView v = frame.view();
-  v.data_size = v.data_size / 2;  // truncated data
-  EXPECT_EQ(d.detect(v).status, tmd::DetectStatus::kBadCloud);
+  v.layout.data_size = v.layout.data_size / 2;  // truncated data
+  expectBad(v, "data has");
   v = frame.view();
-  v.intensity = tmd::FieldRef();  // no intensity
-  EXPECT_EQ(d.detect(v).status, tmd::DetectStatus::kBadCloud);
+  v.layout.width = 1000000;  // a huge width with the buffer of one frame (crashed the obstacle detector)
+  expectBad(v, "row_step");
   v = frame.view();
-  v.x.datatype = tmd::kFloat64;  // unsupported xyz type
-  EXPECT_EQ(d.detect(v).status, tmd::DetectStatus::kBadCloud);
+  v.layout.fields.erase(v.layout.fields.begin() + 3);  // no intensity
+  expectBad(v, "no field 'intensity', 'reflectivity' or 'signal'");
   v = frame.view();
-  v.row_step = 4;  // inconsistent layout
-  EXPECT_EQ(d.detect(v).status, tmd::DetectStatus::kBadCloud);
+  v.layout.fields[0].datatype = trolley::kFloat64;  // unsupported xyz type
+  expectBad(v, "field 'x' is FLOAT64");
+  v = frame.view();
+  v.layout.fields[3].offset = 30;  // intensity beyond point_step 32
+  expectBad(v, "outside point_step");
+  v = frame.view();
+  v.layout.row_step = 4;  // inconsistent layout
+  expectBad(v, "row_step 4");
+  v = frame.view();
+  v.layout.is_bigendian = !trolley::hostIsBigEndian();
+  expectBad(v, "endian");
   v = frame.view();
   v.data = nullptr;
-  EXPECT_EQ(d.detect(v).status, tmd::DetectStatus::kBadCloud);
-  // Well formed but empty, and all-NaN: no points, no crash.
+  expectBad(v, "null");
+  // Well formed but empty, and all-NaN: a blind LiDAR, reported as such (no crash, no measurement).
   tmd::CloudView empty = frame.view();
-  empty.width = 0;
-  empty.height = 0;
-  EXPECT_EQ(d.detect(empty).status, tmd::DetectStatus::kNoPoints);
+  empty.layout.width = 0;
+  empty.layout.height = 0;
+  tmd::DetectResult r = d.detect(empty);
+  EXPECT_EQ(r.status, tmd::DetectStatus::kSparseCloud);
+  EXPECT_EQ(r.message, "LiDAR returned 0 of 0 points (at least 1000 valid returns needed)");
   tmd::SyntheticFrame nan_frame = frame;
   const float nan = std::nanf("");
   for (std::size_t i = 0; i < nan_frame.data.size(); i += nan_frame.point_step)
     for (int k = 0; k < 3; ++k)
       std::memcpy(&nan_frame.data[i + 4 * k], &nan, 4);
-  EXPECT_EQ(d.detect(nan_frame.view()).status, tmd::DetectStatus::kNoPoints);
+  r = d.detect(nan_frame.view());
+  EXPECT_EQ(r.status, tmd::DetectStatus::kSparseCloud);
+  EXPECT_EQ(r.valid_returns, 0u);
+  EXPECT_NE(r.message.find("LiDAR returned 0 of 131072 points"), std::string::npos) << r.message;
+}
+
+TEST(MarkerDetector, SparseFrameGivesNoMeasurementEvenWithTheMarkerInIt)
+{
+  // A frame whose LiDAR lost most returns, the marker's included: only the rows that see the
+  // marker survive. The marker could still be found, but a LiDAR that blind is a fault, not a view.
+  const auto sc = tmd::makeScenario(tmd::ScenarioOptions(), 81u);
+  tmd::SyntheticFrame frame = render(sc.scene, 82u);
+  tmd::MarkerDetector d = makeDetector(2.0);
+  ASSERT_TRUE(d.detect(frame.view()).detected());
+  const tmd::DetectResult full = d.detect(frame.view());
+  EXPECT_GT(full.valid_returns, 26215u);  // more than 20 % of 131072
+  const float zero = 0.0f;
+  std::size_t kept = 0;
+  for (uint32_t row = 0; row < frame.height; ++row)
+    for (uint32_t col = 0; col < frame.width; ++col)
+    {
+      uint8_t* p = &frame.data[row * frame.row_step + col * frame.point_step];
+      float x, y, z;
+      std::memcpy(&x, p, 4);
+      std::memcpy(&y, p + 4, 4);
+      std::memcpy(&z, p + 8, 4);
+      const bool on_marker = std::hypot(x - (sc.marker_x - 0.2), y - sc.marker_y) < 0.3;
+      if (on_marker)
+      {
+        ++kept;
+        continue;
+      }
+      for (int k = 0; k < 3; ++k)  // Ouster's "no return"
+        std::memcpy(p + 4 * k, &zero, 4);
+    }
+  ASSERT_GT(kept, 0u);
+  const tmd::DetectResult r = d.detect(frame.view());
+  EXPECT_EQ(r.status, tmd::DetectStatus::kSparseCloud) << r.message;
+  EXPECT_FALSE(r.detected());
+  // With the check off (min_valid_points 0, min_valid_fraction 0) the same frame would be measured.
+  tmd::MarkerDetectorParams p = d.params();
+  p.coverage.min_valid_points = 0;
+  p.coverage.min_valid_fraction = 0.0;
+  d.setParams(p);
+  EXPECT_TRUE(d.detect(frame.view()).detected()) << d.detect(frame.view()).message;
 }

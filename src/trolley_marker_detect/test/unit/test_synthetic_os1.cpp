@@ -30,8 +30,11 @@ TEST(SyntheticOs1, OrganisedFrameHasOs1Size)
   EXPECT_EQ(f.data.size(), 131072u * 32u);
   const auto v = f.view();
   EXPECT_EQ(v.size(), 131072u);
-  EXPECT_TRUE(v.ring.present());
-  EXPECT_TRUE(tmd::checkCloudView(v).empty());
+  tmd::CloudFields fields;
+  const trolley::ScanCheck check = tmd::checkCloudView(v, trolley::CloudCoverageParams(), fields);
+  EXPECT_TRUE(check.ok()) << check.message;
+  EXPECT_TRUE(fields.ring.present);
+  EXPECT_EQ(fields.intensity.offset, 16u);
 }
 
 TEST(SyntheticOs1, DeterministicForFixedSeeds)
