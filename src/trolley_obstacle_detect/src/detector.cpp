@@ -47,6 +47,7 @@ void DetectorParams::validate() const
     fail("person_max_radius", "must exceed person_min_radius", person_max_radius);
   if (!std::isfinite(person_max_top) || !std::isfinite(person_min_top) || person_max_top <= person_min_top)
     fail("person_max_top", "must exceed person_min_top", person_max_top);
+  coverage.validate();
 }
 
 Detector::Detector(const DetectorParams& params, const TrackerParams& tracker) : tracker_(tracker)

@@ -27,7 +27,9 @@
 #include <mutex>
 #include <string>
 
+#include "trolley_common/cloud_layout.h"
 #include "trolley_common/ros_conversions.h"
+#include "trolley_common/ros_params.h"
 #include "trolley_obstacle_detect/detector.h"
 
 namespace trolley_obstacle_detect
@@ -45,22 +47,14 @@ private:
       detector_.setParams(loadDetectorParams(pnh));
       detector_.setTrackerParams(loadTrackerParams(pnh));
       detector_.setAssembly(trolley::loadAssembly());
-      config_ok_ = true;
+      loadFrameParams(pnh);
     }
-    catch (const std::invalid_argument& e)
+    catch (const std::exception& e)
     {
-      config_error_ = e.what();
-      NODELET_ERROR("trolley_obstacle_detect: %s; not publishing obstacles (the FSA fails safe)", e.what());
+      // Thrown on: nodelet's loader fails the load, the spawner exits non-zero.
+      NODELET_FATAL("trolley_obstacle_detect: invalid configuration, not starting: %s", e.what());
+      throw;
     }
-    map_frame_ = pnh.param<std::string>("map_frame", "map");
-    follower_max_age_ = pnh.param("follower_max_age", 0.15);
-    primary_timeout_ = pnh.param("primary_timeout", 0.5);
-    state_timeout_ = pnh.param("state_timeout", 0.3);
-    tf_tolerance_ = pnh.param("tf_tolerance", 0.1);
-    tf_wait_ = pnh.param("tf_wait", 0.05);
-    pair_tolerance_ = pnh.param("pair_tolerance", 0.02);
-    use_follower_ = pnh.param("use_follower", true);
-
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(10.0));
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     obstacles_pub_ = nh.advertise<trolley_msgs::ObstacleArray>("/trolley/obstacles", 5);
@@ -71,11 +65,8 @@ private:
       follower_sub_ = nh.subscribe("/follower/lidar/points", 2, &ObstacleDetectNodelet::followerCb, this);
 
     // Live tuning (rqt_reconfigure): starts from the values loaded above.
-    if (config_ok_)
-    {
-      reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<DetectorConfig>>(reconfigure_mutex_, pnh);
-      reconfigure_server_->setCallback([this](DetectorConfig& c, uint32_t) { reconfigure(c); });
-    }
+    reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<DetectorConfig>>(reconfigure_mutex_, pnh);
+    reconfigure_server_->setCallback([this](DetectorConfig& c, uint32_t) { reconfigure(c); });
 
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
     updater_->setHardwareID("trolley_obstacle_detect");
@@ -88,43 +79,88 @@ private:
 
   // ---- parameters ------------------------------------------------------------------------------
 
+  /// Calls f(key, member) for every detector parameter (config/obstacles.yaml).
+  template <class F>
+  static void forEachParam(DetectorParams& p, F f)
+  {
+    f("min_range", p.min_range);
+    f("max_range", p.max_range);
+    f("ground_z_max", p.ground_z_max);
+    f("max_z", p.max_z);
+    f("map_tolerance", p.map_tolerance);
+    f("map_tolerance_per_m", p.map_tolerance_per_m);
+    f("unknown_is_background", p.unknown_is_background);
+    f("assembly_margin", p.assembly_margin);
+    f("cell_size", p.cell_size);
+    f("min_cell_points", p.min_cell_points);
+    f("cluster_tolerance", p.cluster_tolerance);
+    f("min_cluster_points", p.min_cluster_points);
+    f("max_obstacle_radius", p.max_obstacle_radius);
+    f("person_min_radius", p.person_min_radius);
+    f("person_max_radius", p.person_max_radius);
+    f("person_min_top", p.person_min_top);
+    f("person_max_top", p.person_max_top);
+    f("min_valid_points", p.coverage.min_valid_points);
+    f("min_valid_fraction", p.coverage.min_valid_fraction);
+    f("min_return_range", p.coverage.min_return_range);
+  }
+
+  /// The same for the tracker (config/obstacles.yaml tracker/).
+  template <class F>
+  static void forEachParam(TrackerParams& p, F f)
+  {
+    f("gate", p.gate);
+    f("sigma_accel", p.sigma_accel);
+    f("sigma_meas", p.sigma_meas);
+    f("initial_speed_sigma", p.initial_speed_sigma);
+    f("confirm_hits", p.confirm_hits);
+    f("max_misses", p.max_misses);
+    f("publish_max_misses", p.publish_max_misses);
+    f("max_dt", p.max_dt);
+    f("class_smoothing", p.class_smoothing);
+  }
+
+  /// Typed reads (a wrong type or NaN throws naming the key); validated by setParams().
   static DetectorParams loadDetectorParams(const ros::NodeHandle& pnh)
   {
     DetectorParams p;
-    pnh.param("min_range", p.min_range, p.min_range);
-    pnh.param("max_range", p.max_range, p.max_range);
-    pnh.param("ground_z_max", p.ground_z_max, p.ground_z_max);
-    pnh.param("max_z", p.max_z, p.max_z);
-    pnh.param("map_tolerance", p.map_tolerance, p.map_tolerance);
-    pnh.param("map_tolerance_per_m", p.map_tolerance_per_m, p.map_tolerance_per_m);
-    pnh.param("unknown_is_background", p.unknown_is_background, p.unknown_is_background);
-    pnh.param("assembly_margin", p.assembly_margin, p.assembly_margin);
-    pnh.param("cell_size", p.cell_size, p.cell_size);
-    pnh.param("min_cell_points", p.min_cell_points, p.min_cell_points);
-    pnh.param("cluster_tolerance", p.cluster_tolerance, p.cluster_tolerance);
-    pnh.param("min_cluster_points", p.min_cluster_points, p.min_cluster_points);
-    pnh.param("max_obstacle_radius", p.max_obstacle_radius, p.max_obstacle_radius);
-    pnh.param("person_min_radius", p.person_min_radius, p.person_min_radius);
-    pnh.param("person_max_radius", p.person_max_radius, p.person_max_radius);
-    pnh.param("person_min_top", p.person_min_top, p.person_min_top);
-    pnh.param("person_max_top", p.person_max_top, p.person_max_top);
+    forEachParam(p, [&pnh](const char* key, auto& value) { trolley::readParam(pnh, key, value); });
     return p;
   }
 
   static TrackerParams loadTrackerParams(const ros::NodeHandle& pnh)
   {
     TrackerParams p;
-    ros::NodeHandle t(pnh, "tracker");
-    t.param("gate", p.gate, p.gate);
-    t.param("sigma_accel", p.sigma_accel, p.sigma_accel);
-    t.param("sigma_meas", p.sigma_meas, p.sigma_meas);
-    t.param("initial_speed_sigma", p.initial_speed_sigma, p.initial_speed_sigma);
-    t.param("confirm_hits", p.confirm_hits, p.confirm_hits);
-    t.param("max_misses", p.max_misses, p.max_misses);
-    t.param("publish_max_misses", p.publish_max_misses, p.publish_max_misses);
-    t.param("max_dt", p.max_dt, p.max_dt);
-    t.param("class_smoothing", p.class_smoothing, p.class_smoothing);
+    const ros::NodeHandle t(pnh, "tracker");
+    forEachParam(p, [&t](const char* key, auto& value) { trolley::readParam(t, key, value); });
     return p;
+  }
+
+  /// Frame pairing, state and tf timing of the adapter. Throws std::invalid_argument naming the key.
+  void loadFrameParams(const ros::NodeHandle& pnh)
+  {
+    trolley::readParam(pnh, "map_frame", map_frame_);
+    trolley::readParam(pnh, "use_follower", use_follower_);
+    double tf_wait = tf_wait_;
+    struct Time
+    {
+      const char* key;
+      double* value;
+      bool positive;  ///< > 0, else >= 0
+    };
+    const Time times[] = { { "follower_max_age", &follower_max_age_, false }, { "primary_timeout", &primary_timeout_, true },
+                           { "state_timeout", &state_timeout_, true },        { "tf_tolerance", &tf_tolerance_, false },
+                           { "tf_wait", &tf_wait, false },                    { "pair_tolerance", &pair_tolerance_, false } };
+    for (const Time& t : times)
+    {
+      trolley::readParam(pnh, t.key, *t.value);
+      if (t.positive ? !(*t.value > 0.0) : !(*t.value >= 0.0))
+        throw std::invalid_argument("parameter '" + pnh.resolveName(t.key) + "' must be " + (t.positive ? "> 0" : ">= 0") +
+                                    " [s], got " + std::to_string(*t.value));
+    }
+    tf_wait_ = tf_wait;
+    if (map_frame_.empty())
+      throw std::invalid_argument("parameter '" + pnh.resolveName("map_frame") + "' must not be empty");
   }
 
   /// Calls f(&DetectorParams::x, &DetectorConfig::x) for every live-tunable detector parameter.
@@ -301,26 +337,33 @@ private:
     }
   }
 
+  /// The shared layout and coverage checks (trolley::checkScan) before anything reads the cloud:
+  /// a malformed cloud (it crashed the manager in pcl::fromROSMsg) or a blind LiDAR (too few
+  /// returns: "0 obstacles" would read as a clear scene) is logged, counted and drops the frame.
+  bool usableCloud(const sensor_msgs::PointCloud2& msg)
+  {
+    const trolley::ScanCheck check =
+        trolley::checkScan(msg.data.data(), trolley::layoutOf(msg), detector_.params().coverage);
+    last_returns_ = check.coverage.returns;
+    if (check.ok())
+      return true;
+    ++(check.status == trolley::ScanStatus::kMalformed ? malformed_clouds_ : sparse_clouds_);
+    last_cloud_fault_ = "'" + msg.header.frame_id + "': " + check.message;
+    NODELET_ERROR_THROTTLE(2.0, "trolley_obstacle_detect: cloud %s; not publishing obstacles for this scan",
+                           last_cloud_fault_.c_str());
+    return false;
+  }
+
+  /// Adds a cloud that passed usableCloud(); false without its sensor pose.
   bool addCloud(const sensor_msgs::PointCloud2& msg)
   {
-    bool has_x = false, has_y = false, has_z = false, has_i = false;
-    for (const sensor_msgs::PointField& f : msg.fields)
-    {
-      has_x = has_x || f.name == "x";
-      has_y = has_y || f.name == "y";
-      has_z = has_z || f.name == "z";
-      has_i = has_i || f.name == "intensity";
-    }
-    if (!has_x || !has_y || !has_z || msg.data.size() < static_cast<std::size_t>(msg.row_step) * msg.height)
-    {
-      NODELET_WARN_THROTTLE(5.0, "trolley_obstacle_detect: malformed cloud in frame '%s' (needs x y z); skipped",
-                            msg.header.frame_id.c_str());
-      return false;
-    }
     Eigen::Isometry3d T;
     if (!sensorPose(msg, T))
       return false;
-    if (has_i)
+    bool has_float_intensity = false;
+    for (const sensor_msgs::PointField& f : msg.fields)
+      has_float_intensity = has_float_intensity || (f.name == "intensity" && f.datatype == sensor_msgs::PointField::FLOAT32);
+    if (has_float_intensity)
       pcl::fromROSMsg(msg, cloud_);
     else
     {
@@ -334,8 +377,13 @@ private:
 
   void process(const sensor_msgs::PointCloud2::ConstPtr& primary, const sensor_msgs::PointCloud2::ConstPtr& secondary)
   {
-    if (!config_ok_)
+    // Either LiDAR malformed or blind: no ObstacleArray for this scan.
+    if (!usableCloud(*primary) || (secondary && !usableCloud(*secondary)))
+    {
+      updater_->update();
       return;
+    }
+    last_cloud_fault_.clear();
     if (!detector_.hasMap())
     {
       NODELET_WARN_THROTTLE(5.0, "trolley_obstacle_detect: no valid /map yet%s; not publishing",
@@ -392,8 +440,8 @@ private:
   {
     using diagnostic_msgs::DiagnosticStatus;
     // Called from process() with mutex_ held, or from the updater's timer.
-    if (!config_ok_)
-      stat.summary(DiagnosticStatus::ERROR, "invalid configuration: " + config_error_);
+    if (!last_cloud_fault_.empty())
+      stat.summary(DiagnosticStatus::ERROR, "not publishing: cloud " + last_cloud_fault_);
     else if (!detector_.hasMap())
       stat.summary(DiagnosticStatus::WARN, "no map");
     else if (frames_ == 0)
@@ -410,13 +458,15 @@ private:
     stat.add("foreground", s.foreground);
     stat.add("clusters", s.clusters);
     stat.add("large clusters dropped", s.large_clusters);
+    stat.add("last valid returns", last_returns_);
+    stat.add("malformed clouds", malformed_clouds_);
+    stat.add("sparse clouds", sparse_clouds_);
   }
 
   std::mutex mutex_;
   Detector detector_;
-  bool config_ok_{ false };
-  std::string config_error_, map_error_;
-  std::string map_frame_;
+  std::string map_error_;
+  std::string map_frame_{ "map" };
   double follower_max_age_{ 0.15 }, primary_timeout_{ 0.5 }, state_timeout_{ 0.3 }, tf_tolerance_{ 0.1 };
   std::atomic<double> tf_wait_{ 0.05 };  ///< read outside the lock (waitForPose)
   double pair_tolerance_{ 0.02 };
@@ -436,6 +486,9 @@ private:
   ros::Timer diag_timer_;
   double last_ms_{ 0.0 };
   std::size_t frames_{ 0 }, last_count_{ 0 };
+  std::size_t last_returns_{ 0 };                       ///< valid returns of the last cloud checked
+  std::size_t malformed_clouds_{ 0 }, sparse_clouds_{ 0 };  ///< clouds that dropped their scan
+  std::string last_cloud_fault_;  ///< why the last scan was dropped ("'<frame>': ..."); empty once one is used
 };
 
 }  // namespace trolley_obstacle_detect

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "trolley_common/cloud_layout.h"
 #include "trolley_obstacle_detect/background.h"
 #include "trolley_obstacle_detect/tracker.h"
 
@@ -48,6 +49,9 @@ struct DetectorParams
   double person_max_radius{ 0.6 };  ///< [m]
   double person_min_top{ 0.9 };     ///< a person-like cluster reaches at least this high [m]
   double person_max_top{ 2.3 };     ///< [m]
+  /// A cloud with fewer valid returns is a blind LiDAR: its scan gives no ObstacleArray (the FSA
+  /// stops on stale obstacles), never "0 obstacles" (min_valid_points, min_valid_fraction, min_return_range).
+  trolley::CloudCoverageParams coverage;
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;

@@ -1,6 +1,7 @@
 // Unit tests of the LiDAR obstacle detector on synthetic scenes: walls from a map, moving people,
 // the assembly; both robots' OS1-128-like scans. Deterministic (fixed seeds), no ROS.
 #include <gtest/gtest.h>
+#include <pcl/conversions.h>
 
 #include <cmath>
 #include <map>
@@ -295,4 +296,86 @@ TEST(Detector, BadCloudsDoNotCrash)
   d.addCloud(nan_cloud, Eigen::Isometry3d::Identity());
   EXPECT_TRUE(d.endFrame(0.1).empty());
   EXPECT_EQ(d.stats().invalid, 1u);
+}
+
+namespace
+{
+/// The serialised form the nodelet receives (same members as sensor_msgs/PointCloud2).
+pcl::PCLPointCloud2 serialise(const pcl::PointCloud<pcl::PointXYZI>& cloud)
+{
+  pcl::PCLPointCloud2 msg;
+  pcl::toPCLPointCloud2(cloud, msg);
+  return msg;
+}
+
+trolley::ScanCheck checkScan(const pcl::PCLPointCloud2& msg, const tod::DetectorParams& p = tod::DetectorParams())
+{
+  return trolley::checkScan(msg.data.data(), trolley::layoutOf(msg), p.coverage);
+}
+}  // namespace
+
+TEST(Detector, DefaultCoverageAcceptsHealthyScansAndRejectsBlindOnes)
+{
+  // The room of the recall tests, seen by the simulator's 16 rings and by an OS1-128.
+  for (int rings : { 16, 128 })
+  {
+    SCOPED_TRACE(rings);
+    SceneRun run;
+    run.model.rings = rings;
+    run.setScene(syn::makeRoom(run.assembly, run.leader, run.follower, 6, 3));
+    const auto scan = run.scene.scan(run.leader.x + run.assembly.leader_lidar_x, run.leader.y,
+                                     run.assembly.leader_lidar_z, run.leader.theta, run.model, run.rng);
+    pcl::PointCloud<pcl::PointXYZI> cloud = syn::toCloud(scan, run.model);
+    trolley::ScanCheck c = checkScan(serialise(cloud));
+    ASSERT_TRUE(c.ok()) << c.message;
+    // Healthy scans have several times the returns required (no false stops).
+    EXPECT_GE(c.coverage.returns, 2 * c.coverage.required) << c.coverage.describe();
+    // A LiDAR that lost its returns: the well-formed empty cloud ...
+    c = checkScan(serialise(pcl::PointCloud<pcl::PointXYZI>()));
+    EXPECT_EQ(c.status, trolley::ScanStatus::kTooFewReturns);
+    EXPECT_EQ(c.message, "LiDAR returned 0 of 0 points (at least 1000 valid returns needed)");
+    // ... and the organised scan with 7 of 8 returns gone (NaN, as the Ouster driver may give).
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+    {
+      if (i % 8 != 0)
+        cloud[i].x = cloud[i].y = cloud[i].z = std::numeric_limits<float>::quiet_NaN();
+      else
+        kept += std::isfinite(cloud[i].x) ? 1 : 0;
+    }
+    c = checkScan(serialise(cloud));
+    EXPECT_EQ(c.status, trolley::ScanStatus::kTooFewReturns) << c.coverage.describe();
+    EXPECT_LE(c.coverage.returns, kept);
+    EXPECT_NE(c.message.find("LiDAR returned " + std::to_string(c.coverage.returns) + " of " +
+                             std::to_string(cloud.size()) + " points"),
+              std::string::npos)
+        << c.message;
+  }
+}
+
+TEST(Detector, MalformedSerialisedCloudsAreRejectedBeforeConversion)
+{
+  SceneRun run;
+  run.model.rings = 16;
+  run.setScene(syn::makeRoom(run.assembly, run.leader, run.follower, 0, 3));
+  const auto scan = run.scene.scan(run.leader.x + run.assembly.leader_lidar_x, run.leader.y,
+                                   run.assembly.leader_lidar_z, run.leader.theta, run.model, run.rng);
+  const pcl::PCLPointCloud2 good = serialise(syn::toCloud(scan, run.model));
+  ASSERT_TRUE(checkScan(good).ok());
+  // The trial's cloud: a huge width over a short buffer, row_step and data still consistent
+  // with each other (data.size() >= row_step * height, all the old check asked).
+  pcl::PCLPointCloud2 bad = good;
+  bad.height = 1;
+  bad.row_step = static_cast<uint32_t>(bad.data.size());
+  bad.width = 50000000;
+  ASSERT_GE(bad.data.size(), static_cast<std::size_t>(bad.row_step) * bad.height);
+  trolley::ScanCheck c = checkScan(bad);
+  EXPECT_EQ(c.status, trolley::ScanStatus::kMalformed);
+  EXPECT_NE(c.message.find("row_step"), std::string::npos) << c.message;
+  bad = good;
+  bad.fields.pop_back();  // intensity: optional for the detector
+  EXPECT_TRUE(checkScan(bad).ok());
+  bad = good;
+  bad.fields.erase(bad.fields.begin() + 2);  // no z
+  EXPECT_NE(checkScan(bad).message.find("no field 'z'"), std::string::npos);
 }
