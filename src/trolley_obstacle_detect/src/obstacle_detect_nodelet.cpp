@@ -377,10 +377,10 @@ private:
 
   void process(const sensor_msgs::PointCloud2::ConstPtr& primary, const sensor_msgs::PointCloud2::ConstPtr& secondary)
   {
-    // Either LiDAR malformed or blind: no ObstacleArray for this scan.
+    // Either LiDAR malformed or blind: no ObstacleArray for this scan, and the diagnostics say so at once.
     if (!usableCloud(*primary) || (secondary && !usableCloud(*secondary)))
     {
-      updater_->update();
+      updater_->force_update();
       return;
     }
     last_cloud_fault_.clear();

@@ -1,10 +1,14 @@
 // rostest of the obstacle detector nodelet on sim time. This node publishes /clock, a latched /map
 // rasterised from the synthetic room, static tf map -> <robot>/lidar, /trolley/state and both
-// robots' synthetic OS1-128 clouds at 10 Hz; one person walks past the parked assembly.
+// robots' synthetic OS1-128 clouds at 10 Hz; one person walks past the parked assembly. Also:
+// malformed clouds (the manager must survive them), blind (empty) LiDARs (no output, ERROR) and
+// bad parameters (the load fails).
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <nodelet/NodeletLoad.h>
+#include <nodelet/NodeletUnload.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
@@ -14,7 +18,10 @@
 #include <trolley_msgs/AssemblyState.h>
 #include <trolley_msgs/ObstacleArray.h>
 
+#include <cstring>
 #include <deque>
+#include <functional>
+#include <limits>
 #include <set>
 
 #include "trolley_common/ros_conversions.h"
@@ -25,6 +32,9 @@ namespace syn = trolley_obstacle_detect::synthetic;
 
 namespace
 {
+/// Changes the leader's (or the follower's) cloud of a scan before it is published.
+using Tamper = std::function<void(sensor_msgs::PointCloud2&)>;
+
 class ObstacleNodeTest : public ::testing::Test
 {
 protected:
@@ -83,9 +93,41 @@ protected:
   {
     for (const auto& st : msg->status)
       if (st.name.find("obstacle detector") != std::string::npos)
+      {
+        diag_level_ = st.level;
+        diag_message_ = st.message;
+        if (st.level == diagnostic_msgs::DiagnosticStatus::ERROR)
+          error_messages_.push_back(st.message);
         for (const auto& kv : st.values)
+        {
           if (kv.key == "points" && kv.value != "0")  // "0": before the first frame
             points_per_frame_.insert(kv.value);
+          if (kv.key == "malformed clouds")
+            malformed_clouds_ = std::stoi(kv.value);
+          if (kv.key == "sparse clouds")
+            sparse_clouds_ = std::stoi(kv.value);
+        }
+      }
+  }
+
+  /// Spins (bounded) until `done`; the clock stands still (every wait ends on a message).
+  bool waitFor(const std::function<bool()>& done)
+  {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10.0);
+    while (ros::ok() && ros::WallTime::now() < deadline && !done())
+    {
+      ros::WallDuration(0.002).sleep();
+      ros::spinOnce();
+    }
+    return done();
+  }
+
+  bool receivedAt(double t) const
+  {
+    for (const trolley_msgs::ObstacleArray& a : received_)
+      if (a.header.stamp == ros::Time(t))
+        return true;
+    return false;
   }
 
   void publishClock()
@@ -107,8 +149,9 @@ protected:
   }
 
   /// One LiDAR period: clock, state, follower cloud, leader cloud; then waits (bounded) for the
-  /// answer stamped with this scan's time. Returns it, or nullptr when none came.
-  const trolley_msgs::ObstacleArray* frame()
+  /// answer stamped with this scan's time. Returns it, or nullptr when none came. With a tamper
+  /// function for one cloud the scan is published but not waited for.
+  const trolley_msgs::ObstacleArray* frame(const Tamper& leader_tamper = nullptr, const Tamper& follower_tamper = nullptr)
   {
     t_ += 0.1;
     publishClock();
@@ -120,15 +163,20 @@ protected:
     st.valid = true;
     state_pub_.publish(st);
     // Alternate which cloud of the scan comes first: both orders must give one frame with both.
-    const sensor_msgs::PointCloud2 fc =
-        cloud(follower_, assembly_.follower_lidar_x, assembly_.follower_lidar_z, "follower/lidar");
-    const sensor_msgs::PointCloud2 lc = cloud(leader_, assembly_.leader_lidar_x, assembly_.leader_lidar_z, "leader/lidar");
+    sensor_msgs::PointCloud2 fc = cloud(follower_, assembly_.follower_lidar_x, assembly_.follower_lidar_z, "follower/lidar");
+    sensor_msgs::PointCloud2 lc = cloud(leader_, assembly_.leader_lidar_x, assembly_.leader_lidar_z, "leader/lidar");
+    if (leader_tamper)
+      leader_tamper(lc);
+    if (follower_tamper)
+      follower_tamper(fc);
     const bool follower_first = (++frame_count_ % 2) == 0;
     (follower_first ? follower_pub_ : leader_pub_).publish(follower_first ? fc : lc);
     ros::WallDuration(0.005).sleep();
     ros::spinOnce();
     (follower_first ? leader_pub_ : follower_pub_).publish(follower_first ? lc : fc);
     scene_.step(0.1);
+    if (leader_tamper || follower_tamper)
+      return nullptr;
     const ros::Time stamp(t_);
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(5.0);
     while (ros::ok() && ros::WallTime::now() < deadline)
@@ -146,6 +194,10 @@ protected:
   ros::Publisher clock_pub_, map_pub_, state_pub_, leader_pub_, follower_pub_;
   ros::Subscriber obstacles_sub_, diag_sub_;
   std::set<std::string> points_per_frame_;  // "points" of the detector's diagnostics
+  int diag_level_{ -1 };
+  std::string diag_message_;
+  std::vector<std::string> error_messages_;  // messages of every ERROR status
+  int malformed_clouds_{ 0 }, sparse_clouds_{ 0 };
   tf2_ros::StaticTransformBroadcaster static_tf_;
   trolley::AssemblyParams assembly_;
   tod::Pose2 leader_{ 0.8, 0.0, 0.0 }, follower_;
@@ -249,6 +301,144 @@ TEST_F(ObstacleNodeTest, ReconfigureTakesEffectAndRejectsAnInconsistentSet)
   reconfigure({ { "min_cluster_points", 10 } }, {});
   seen(2);
   EXPECT_GE(seen(5), 4) << "detection did not come back";
+}
+/// The malformed clouds of the trials (each from a good one). The old check (data.size() >=
+/// row_step * height) passed the first two and pcl::fromROSMsg then read far past the data.
+std::vector<std::pair<std::string, Tamper>> malformedClouds()
+{
+  using C = sensor_msgs::PointCloud2;
+  return {
+    { "huge width, short buffer",
+      [](C& c) {
+        c.height = 1;
+        c.row_step = static_cast<uint32_t>(c.data.size());
+        c.width = 50000000;
+      } },
+    { "width x point_step wrapping 32 bits",
+      [](C& c) {
+        c.height = 1;
+        c.width = (1u << 27) + 1u;         // x 32 bytes = 2^32 + 32
+        c.row_step = c.width * c.point_step;  // wraps to 32
+      } },
+    { "width x height beyond 32 bits",
+      [](C& c) {
+        c.width = 65536;
+        c.height = 65536;
+      } },
+    { "field outside point_step", [](C& c) { c.fields[0].offset = c.point_step; } },
+    { "big-endian", [](C& c) { c.is_bigendian = true; } },
+    { "no z", [](C& c) { c.fields.erase(c.fields.begin() + 2); } },
+  };
+}
+
+TEST_F(ObstacleNodeTest, MalformedCloudsAreDroppedAndTheNodeletKeepsWorking)
+{
+  for (int k = 0; k < 3; ++k)  // start-up
+    frame();
+  ASSERT_NE(frame(), nullptr) << "no output for a good scan";
+  int expected = 0;
+  for (const bool on_leader : { true, false })
+    for (const auto& [name, tamper] : malformedClouds())
+    {
+      SCOPED_TRACE(name + (on_leader ? " (leader)" : " (follower)"));
+      const double bad_t = t_ + 0.1;
+      on_leader ? frame(tamper) : frame(nullptr, tamper);
+      ++expected;
+      // The next good scan is answered: the manager survived and the bad scan was handled first
+      // (one subscription's callbacks run in order).
+      ASSERT_NE(frame(), nullptr) << "no output after the malformed cloud: did the manager die?";
+      EXPECT_FALSE(receivedAt(bad_t)) << "published obstacles for a scan with a malformed cloud";
+    }
+  // Counted in the diagnostics (published at once for each dropped scan), with an ERROR naming the problem.
+  EXPECT_TRUE(waitFor([&] { return malformed_clouds_ >= expected; }))
+      << "diagnostics counted " << malformed_clouds_ << " malformed clouds of " << expected;
+  bool named = false;
+  for (const std::string& m : error_messages_)
+    named = named || m.find("malformed cloud: ") != std::string::npos;
+  EXPECT_TRUE(named) << "no diagnostics ERROR naming the malformed cloud";
+  // And still detecting the person.
+  int with = 0;
+  for (int k = 0; k < 5; ++k)
+  {
+    const trolley_msgs::ObstacleArray* out = frame();
+    with += out && !out->obstacles.empty() ? 1 : 0;
+  }
+  EXPECT_GE(with, 4);
+}
+
+TEST_F(ObstacleNodeTest, EmptyCloudsStopTheOutputWithAnErrorUntilGoodCloudsReturn)
+{
+  for (int k = 0; k < 3; ++k)  // start-up
+    frame();
+  ASSERT_NE(frame(), nullptr);
+  auto empty = [](sensor_msgs::PointCloud2& c) {  // well formed, no returns
+    c.width = 0;
+    c.height = 1;
+    c.row_step = 0;
+    c.data.clear();
+  };
+  auto nan = [](sensor_msgs::PointCloud2& c) {  // organised, every return lost (NaN)
+    const float q = std::numeric_limits<float>::quiet_NaN();
+    for (std::size_t i = 0; i + 12 <= c.data.size(); i += c.point_step)
+      for (int k = 0; k < 3; ++k)
+        std::memcpy(&c.data[i + 4 * k], &q, 4);
+  };
+  // 1.5 s of blind leader scans, then of blind follower scans. Each dropped scan publishes the
+  // diagnostics at once: the test waits for them, scan by scan.
+  std::vector<double> blind;
+  int expected = 0;
+  for (int k = 0; k < 30; ++k)
+  {
+    blind.push_back(t_ + 0.1);
+    if (k < 15)
+      frame(k % 2 ? Tamper(empty) : Tamper(nan));
+    else
+      frame(nullptr, k % 2 ? Tamper(empty) : Tamper(nan));
+    ++expected;
+    ASSERT_TRUE(waitFor([&] { return sparse_clouds_ >= expected; })) << "scan " << k << " not reported as sparse";
+    EXPECT_EQ(diag_level_, diagnostic_msgs::DiagnosticStatus::ERROR) << diag_message_;
+    EXPECT_NE(diag_message_.find("LiDAR returned 0 of "), std::string::npos) << diag_message_;
+    EXPECT_NE(diag_message_.find(k < 15 ? "'leader/lidar'" : "'follower/lidar'"), std::string::npos) << diag_message_;
+  }
+  // Good scans again: output resumes and the diagnostics recover (at their 1 s period).
+  for (int k = 0; k < 3; ++k)
+    ASSERT_NE(frame(), nullptr) << "output did not resume";
+  for (int k = 0; k < 30 && diag_level_ == diagnostic_msgs::DiagnosticStatus::ERROR; ++k)
+    frame();
+  EXPECT_NE(diag_level_, diagnostic_msgs::DiagnosticStatus::ERROR) << diag_message_;
+  for (double t : blind)
+    EXPECT_FALSE(receivedAt(t)) << "an ObstacleArray for a blind scan at " << t;
+}
+
+/// Loads a second detector into the manager with `params` in its namespace; returns whether it loaded.
+bool loadWith(const std::string& name, const std::vector<std::pair<std::string, XmlRpc::XmlRpcValue>>& params)
+{
+  for (auto [key, value] : params)
+    ros::param::set("/" + name + "/" + key, value);
+  nodelet::NodeletLoad srv;
+  srv.request.name = "/" + name;
+  srv.request.type = "trolley_obstacle_detect/ObstacleDetectNodelet";
+  EXPECT_TRUE(ros::service::waitForService("/trolley_manager/load_nodelet", ros::Duration(10.0)));
+  // A failed onInit fails the call (or answers success = false).
+  return ros::service::call("/trolley_manager/load_nodelet", srv) && srv.response.success;
+}
+
+TEST_F(ObstacleNodeTest, BadParametersFailTheLoad)
+{
+  // Non-numeric and NaN values, a wrong type, and a value validate() rejects: each fails onInit.
+  EXPECT_FALSE(loadWith("bad_detect_text", { { "min_range", XmlRpc::XmlRpcValue("abc") } }));
+  EXPECT_FALSE(loadWith("bad_detect_nan", { { "min_valid_fraction", XmlRpc::XmlRpcValue(std::nan("")) } }));
+  EXPECT_FALSE(loadWith("bad_detect_tracker", { { "tracker/confirm_hits", XmlRpc::XmlRpcValue(2.5) } }));
+  EXPECT_FALSE(loadWith("bad_detect_timing", { { "primary_timeout", XmlRpc::XmlRpcValue(0.0) } }));
+  EXPECT_FALSE(loadWith("bad_detect_bool", { { "use_follower", XmlRpc::XmlRpcValue(1) } }));
+  // The same load with good values succeeds (it is unloaded again).
+  ASSERT_TRUE(loadWith("good_detect", { { "min_range", XmlRpc::XmlRpcValue(0.4) } }));
+  nodelet::NodeletUnload unload;
+  unload.request.name = "/good_detect";
+  EXPECT_TRUE(ros::service::call("/trolley_manager/unload_nodelet", unload) && unload.response.success);
+  // The running detector is untouched.
+  frame();
+  EXPECT_NE(frame(), nullptr);
 }
 }  // namespace
 
