@@ -318,10 +318,14 @@ void MarkerDetectNodelet::cloudCallback(const sensor_msgs::PointCloud2ConstPtr& 
   }
   if (!res.detected())
   {
-    // A blind or unreadable LiDAR: no measurement (the EKF treats the marker as stale), an ERROR.
+    // A blind or unreadable LiDAR: no measurement (the EKF treats the marker as stale), an ERROR
+    // in the log and at once in the diagnostics.
     if (res.status == DetectStatus::kBadCloud || res.status == DetectStatus::kSparseCloud)
+    {
       NODELET_ERROR_THROTTLE(2.0, "marker detector: cloud in frame '%s' dropped: %s", msg->header.frame_id.c_str(),
                              res.message.c_str());
+      updater_->force_update();
+    }
     else
       NODELET_DEBUG("no marker: %s", res.message.c_str());
     return;

@@ -5,6 +5,8 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <gtest/gtest.h>
+#include <nodelet/NodeletLoad.h>
+#include <nodelet/NodeletUnload.h>
 #include <ros/ros.h>
 #include <ros/callback_queue.h>
 #include <rosgraph_msgs/Clock.h>
@@ -12,6 +14,9 @@
 #include <trolley_msgs/AssemblyState.h>
 
 #include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -35,12 +40,14 @@ protected:
     marker_sub_ = nh_.subscribe("/trolley/marker", 10, &MarkerNodeTest::onMarker, this);
     diag_sub_ = nh_.subscribe("/diagnostics", 10, &MarkerNodeTest::onDiag, this);
     state_pub_ = nh_.advertise<trolley_msgs::AssemblyState>("/trolley/state", 2);
-    setClock(100.0);
+    setClock(next_t_);
     ASSERT_TRUE(waitFor([this] {
       return cloud_pub_.getNumSubscribers() > 0 && state_pub_.getNumSubscribers() > 0 &&
              marker_sub_.getNumPublishers() > 0;
     })) << "marker nodelet did not connect";
   }
+
+  void TearDown() override { next_t_ = now_ + 10.0; }
 
   void setClock(double t)
   {
@@ -67,7 +74,8 @@ protected:
     return done();
   }
 
-  void publishFrame(const tmd::Scenario& sc, uint32_t seed, double stamp)
+  void publishFrame(const tmd::Scenario& sc, uint32_t seed, double stamp,
+                    const std::function<void(sensor_msgs::PointCloud2&)>& tamper = nullptr)
   {
     std::mt19937 rng(seed);
     const tmd::SyntheticFrame f = tmd::renderOs1(sc.scene, tmd::Os1Config(), rng);
@@ -90,6 +98,8 @@ protected:
       msg.fields.push_back(pf);
     }
     msg.data = f.data;
+    if (tamper)
+      tamper(msg);
     setClock(stamp);
     cloud_pub_.publish(msg);
   }
@@ -100,8 +110,15 @@ protected:
   {
     for (const auto& s : a.status)
       if (s.name.find("marker detection") != std::string::npos)
+      {
+        level_ = s.level;
+        message_ = s.message;
         for (const auto& kv : s.values)
         {
+          if (kv.key == "malformed clouds")
+            malformed_ = std::stoi(kv.value);
+          if (kv.key == "sparse clouds")
+            sparse_ = std::stoi(kv.value);
           if (kv.key == "frames")
             frames_ = std::stoi(kv.value);
           if (kv.key == "misses")
@@ -109,6 +126,7 @@ protected:
           if (kv.key == "prediction")
             prediction_ = kv.value;
         }
+      }
   }
 
   static tmd::Scenario scenario(bool marker, double range, double bearing, uint32_t seed)
@@ -143,7 +161,11 @@ protected:
   int frames_{ -1 };
   int misses_{ -1 };
   std::string prediction_;
+  int level_{ -1 };
+  std::string message_;
+  int malformed_{ -1 }, sparse_{ -1 };
   double now_{ 0.0 };
+  static inline double next_t_ = 100.0;  ///< sim time keeps running across the tests (no jump back)
 };
 
 TEST_F(MarkerNodeTest, PublishesMarkerAndNothingWithoutIt)
@@ -209,6 +231,86 @@ TEST_F(MarkerNodeTest, PublishesMarkerAndNothingWithoutIt)
   EXPECT_NEAR(markers_[2].header.stamp.toSec(), t5, 1e-6);
   EXPECT_NEAR(markers_[2].pose.pose.position.x, d.marker_x, kPosTol);
   EXPECT_NEAR(markers_[2].pose.pose.position.y, d.marker_y, kPosTol);
+}
+TEST_F(MarkerNodeTest, BlindAndMalformedCloudsGiveNoMarkerAndAnError)
+{
+  const double l = 1.5929;
+  const auto a = scenario(true, l, 0.1, 51u);
+  // A good frame first (and the counters' baseline).
+  publishFrame(a, 52u, now_ + 0.1);
+  ASSERT_TRUE(waitFor([this] { return markers_.size() >= 1; }));
+  ASSERT_TRUE(waitFor([this] { return sparse_ >= 0 && malformed_ >= 0; }, 0.1)) << "no diagnostics";
+  const int sparse0 = sparse_, malformed0 = malformed_;
+  const std::size_t markers0 = markers_.size();
+
+  // The follower's LiDAR lost its returns: an empty, well-formed cloud, then an all-NaN frame
+  // with the marker in view of the rays that are gone. No marker, ERROR at once.
+  publishFrame(a, 53u, now_ + 0.1, [](sensor_msgs::PointCloud2& c) {
+    c.width = 0;
+    c.height = 1;
+    c.row_step = 0;
+    c.data.clear();
+  });
+  ASSERT_TRUE(waitFor([&] { return sparse_ >= sparse0 + 1; })) << "the empty cloud was not reported";
+  EXPECT_EQ(level_, diagnostic_msgs::DiagnosticStatus::ERROR) << message_;
+  EXPECT_NE(message_.find("LiDAR returned 0 of 0 points"), std::string::npos) << message_;
+  publishFrame(a, 54u, now_ + 0.1, [](sensor_msgs::PointCloud2& c) {
+    const float q = std::numeric_limits<float>::quiet_NaN();
+    for (std::size_t i = 0; i + 12 <= c.data.size(); i += c.point_step)
+      for (int k = 0; k < 3; ++k)
+        std::memcpy(&c.data[i + 4 * k], &q, 4);
+  });
+  ASSERT_TRUE(waitFor([&] { return sparse_ >= sparse0 + 2; })) << "the all-NaN cloud was not reported";
+  EXPECT_EQ(level_, diagnostic_msgs::DiagnosticStatus::ERROR) << message_;
+  EXPECT_NE(message_.find("LiDAR returned 0 of 131072 points"), std::string::npos) << message_;
+
+  // A malformed cloud (huge width over the buffer of one frame): dropped, counted, ERROR.
+  publishFrame(a, 55u, now_ + 0.1, [](sensor_msgs::PointCloud2& c) { c.width = 1000000; });
+  ASSERT_TRUE(waitFor([&] { return malformed_ >= malformed0 + 1; })) << "the malformed cloud was not reported";
+  EXPECT_EQ(level_, diagnostic_msgs::DiagnosticStatus::ERROR) << message_;
+  EXPECT_NE(message_.find("malformed cloud: row_step"), std::string::npos) << message_;
+  EXPECT_EQ(markers_.size(), markers0) << "a marker was published for a blind or malformed cloud";
+
+  // Good frames again: the marker is measured and the diagnostics recover.
+  const double t = now_ + 0.1;
+  publishFrame(a, 56u, t);
+  ASSERT_TRUE(waitFor([&] { return markers_.size() >= markers0 + 1; })) << "no marker after good clouds returned";
+  EXPECT_NEAR(markers_.back().header.stamp.toSec(), t, 1e-6);
+  EXPECT_NEAR(markers_.back().pose.pose.position.x, a.marker_x, kPosTol);
+  // (a LiDAR at 10 Hz until the 1 s diagnostics report OK)
+  for (uint32_t k = 0; k < 30 && level_ != diagnostic_msgs::DiagnosticStatus::OK; ++k)
+  {
+    const std::size_t n = markers_.size();
+    publishFrame(a, 57u + k, now_ + 0.1);
+    ASSERT_TRUE(waitFor([&] { return markers_.size() > n; }));
+  }
+  EXPECT_EQ(level_, diagnostic_msgs::DiagnosticStatus::OK) << message_;
+}
+
+/// Loads a second marker detector with `params` in its namespace; returns whether it loaded.
+bool loadWith(const std::string& name, const std::vector<std::pair<std::string, XmlRpc::XmlRpcValue>>& params)
+{
+  for (auto [key, value] : params)
+    ros::param::set("/" + name + "/" + key, value);
+  nodelet::NodeletLoad srv;
+  srv.request.name = "/" + name;
+  srv.request.type = "trolley_marker_detect/MarkerDetectNodelet";
+  EXPECT_TRUE(ros::service::waitForService("/marker_test_manager/load_nodelet", ros::Duration(10.0)));
+  return ros::service::call("/marker_test_manager/load_nodelet", srv) && srv.response.success;
+}
+
+TEST_F(MarkerNodeTest, BadParametersFailTheLoad)
+{
+  EXPECT_FALSE(loadWith("bad_marker_text", { { "cluster_tolerance", XmlRpc::XmlRpcValue("abc") } }));
+  EXPECT_FALSE(loadWith("bad_marker_nan", { { "prediction_timeout", XmlRpc::XmlRpcValue(std::nan("")) } }));
+  EXPECT_FALSE(loadWith("bad_marker_radius", { { "radius", XmlRpc::XmlRpcValue(std::nan("")) } }));
+  EXPECT_FALSE(loadWith("bad_marker_int", { { "min_valid_points", XmlRpc::XmlRpcValue(10.5) } }));
+  EXPECT_FALSE(loadWith("bad_marker_fraction", { { "min_valid_fraction", XmlRpc::XmlRpcValue(2.0) } }));
+  // The same load with good values succeeds (it is unloaded again).
+  ASSERT_TRUE(loadWith("good_marker", { { "cluster_tolerance", XmlRpc::XmlRpcValue(0.08) } }));
+  nodelet::NodeletUnload unload;
+  unload.request.name = "/good_marker";
+  EXPECT_TRUE(ros::service::call("/marker_test_manager/unload_nodelet", unload) && unload.response.success);
 }
 }  // namespace
 
