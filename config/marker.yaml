@@ -1,6 +1,7 @@
 # trolley_marker_detect: the leader's retroreflective marker in the follower's LiDAR.
 # Loaded into the nodelet's private namespace by launch/include/marker.launch.
-# Units REP 103 (metres, radians, seconds). Frames REP 105.
+# Units REP 103 (metres, radians, seconds). Frames REP 105. A value of the wrong type (text, 2.5 for
+# an integer), NaN or out of range is a FATAL naming the key, and the nodelet does not load.
 #
 # The marker's geometry (radius, height band), the stack length l = kappa(N), the bearing limit and
 # the LiDAR mount come from /trolley/assembly (config/assembly.yaml, urdf/leader.urdf). To override
@@ -63,6 +64,15 @@ occlusion_margin: 0.15     # a return this much closer right beside a cluster's 
 prediction_gate: 0.30
 use_prediction: true
 prediction_timeout: 0.5    # a state older (or newer) than this w.r.t. the cloud is ignored [s]
+
+# --- a blind LiDAR ---------------------------------------------------------------------------
+# The layout of each cloud is checked (trolley_common/cloud_layout.h), then a frame needs at least
+# max(min_valid_points, min_valid_fraction x width x height) valid returns (finite, at least
+# min_return_range from the sensor). A malformed or blind frame gives no marker (the EKF sees the
+# marker go stale), a throttled ERROR ("LiDAR returned N of M points ...") and diagnostics ERROR.
+min_valid_points: 1000     # [-] 0: no floor
+min_valid_fraction: 0.2    # of width x height (organised clouds with missing returns as NaN/0) [-]
+min_return_range: 0.1      # closer points are no returns (Ouster's zeros, a covered window) [m]
 
 # --- diagnostics ---------------------------------------------------------------------------
 miss_warn_frames: 3        # WARN after this many frames without the marker [-]

@@ -1,6 +1,7 @@
 # LiDAR dynamic-obstacle detector (trolley_obstacle_detect/ObstacleDetectNodelet).
-# Units REP 103 (m, s). Checked at start-up by DetectorParams/TrackerParams::validate(); a bad
-# value names the parameter and the nodelet publishes nothing (the FSA then fails safe).
+# Units REP 103 (m, s). Checked at start-up by DetectorParams/TrackerParams::validate(): a value of the
+# wrong type (text, a list, 2.5 for an integer, 1 for true/false), NaN or out of range is a FATAL naming
+# the key, and the nodelet does not load (its spawner exits non-zero).
 # The assembly (robot and stack boxes, LiDAR mounts) comes from /trolley/assembly only.
 # Live-tunable (rqt_reconfigure, cfg/Detector.cfg): the filters from ground_z_max on, clustering except
 # cell_size, classification, and tf_wait/tf_tolerance/pair_tolerance/follower_max_age/state_timeout; a set
@@ -27,6 +28,17 @@ map_tolerance_per_m: 0.035  # ... plus this per metre of the point's range [m/m]
                             # 2-5 phantom obstacles (and stops) per narrow-space run. 0.035: 2 deg, 0.62 m at 12 m
 unknown_is_background: true # unknown cells and points outside the map count as background
 assembly_margin: 0.15       # robot and stack boxes grown by this (localisation error, e_p) [m]
+
+# 1b. a blind LiDAR (every cloud, both robots). Each cloud's layout is checked first (fields, sizes,
+# byte order: trolley_common/cloud_layout.h); then a scan needs at least max(min_valid_points,
+# min_valid_fraction x width x height) valid returns (finite, >= min_return_range from the sensor).
+# A malformed or blind cloud gives NO /trolley/obstacles for its scan (the FSA stops on stale
+# obstacles), a throttled ERROR "LiDAR returned N of M points ..." and diagnostics ERROR; never
+# "0 obstacles". Healthy scans of the test room: 16 rings (the simulator) ~15000 returns, OS1-128
+# ~124000 of 131072 (the simulator's cloud is unorganised, so min_valid_points decides there).
+min_valid_points: 1000      # [-] 0: no floor
+min_valid_fraction: 0.2     # of width x height, for organised clouds with missing returns as NaN/0 [-]
+min_return_range: 0.1       # closer points are no returns (Ouster's zeros, a covered window) [m]
 
 # 2. clustering (ground-plane cells, PCL Euclidean cluster extraction on the cell centroids)
 cell_size: 0.1              # [m]
