@@ -19,6 +19,8 @@
 /// 2. Coverage. A well-formed scan with (almost) no returns is a blind LiDAR, not a clear scene:
 ///    assessCoverage() compares the valid returns (finite, at least min_return_range from the
 ///    sensor) with max(min_valid_points, min_valid_fraction * width * height).
+/// A consumer calls checkScan(msg.data.data(), layoutOf(msg), params[, its extra fields]) and uses
+/// the cloud only when it is ok(); otherwise it drops the scan, logs the message and reports it.
 
 #include <algorithm>
 #include <cmath>
