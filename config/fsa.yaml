@@ -1,6 +1,7 @@
 # Behavior selector (trolley_fsa/FsaNodelet), the paper's finite-state automaton.
 # Units REP 103 (m, rad, s). Every value is also exposed through dynamic_reconfigure and checked by
-# trolley_fsa::SelectorParams::validate() (a bad value names the parameter and is rejected).
+# trolley_fsa::SelectorParams::validate() (a bad value names the parameter and is rejected; at start-up a
+# non-numeric, NaN or inconsistent value is a FATAL naming the key and the nodelet does not load).
 #
 # Region of interest (paper): O = {(rho, delta) : rho in [rho_min, rho_max], delta in
 # [roi_delta_min, 2pi - roi_delta_min]}, polar coordinates of an obstacle about the leader's
@@ -30,3 +31,21 @@ decel_ramp_time: 1.0        # Deceleration ramps speed_scale from the previous m
 stop_speed: 0.03            # both robots |v| below this = stopped -> Waiting [m/s]
 stop_omega: 0.05            # both robots |omega| below this = stopped [rad/s]
 ignore_static: true         # ignore CLASS_STATIC obstacles (static ones are the planner's)
+
+# Protective fields around the WHOLE assembly (ISO 3691-4 style warning/protective fields; not in the
+# paper, added on top of its ROI, which looks ahead of the leader only). The bodies are both chassis and
+# the stack between the rotation centres (geometry from /trolley/assembly), grown along the area they
+# sweep in the next sweep_horizon seconds: the NMPC's predicted plans (/trolley/nmpc/*_plan) when fresh,
+# else the current velocities of /trolley/state. d = distance of an obstacle's edge to the nearest swept body:
+#   d < protective_distance                -> Deceleration (coordinated stop), then Waiting
+#   protective <= d < warning_distance     -> Limited Navigation, speed_scale from warning_min_speed_scale
+#                                             (at the protective border) up to 1 (at the warning border)
+# The ROI and the fields are evaluated together; the more restrictive output wins.
+protective_distance: 0.4    # [m]; > the 0.3 m minimum person distance the soak requires
+warning_distance: 1.0       # [m]; must exceed protective_distance + field_hysteresis
+field_hysteresis: 0.1       # an obstacle in a field leaves it only this far beyond the border [m]
+warning_min_speed_scale: 0.3  # speed scale at the protective border [-]
+sweep_horizon: 1.0          # the fields cover the motion of the next this many seconds [s]
+plan_timeout: 0.3           # NMPC plans older than this are ignored (velocities extrapolated instead) [s]
+plan_dt: 0.1                # time between plan poses when they carry no per-pose stamps: the NMPC's dt [s]
+sweep_resolution: 0.05      # largest gap between sweep samples at a body's edge [m]

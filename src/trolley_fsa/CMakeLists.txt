@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib dynamic_reconfigure diagnostic_updater
-  actionlib_msgs visualization_msgs geometry_msgs trolley_msgs)
+  actionlib_msgs visualization_msgs geometry_msgs nav_msgs trolley_msgs trolley_common)
 
 generate_dynamic_reconfigure_options(cfg/Fsa.cfg)
 
@@ -13,11 +13,11 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES trolley_fsa_core trolley_fsa_nodelet
   CATKIN_DEPENDS roscpp nodelet pluginlib dynamic_reconfigure diagnostic_updater actionlib_msgs
-    visualization_msgs geometry_msgs trolley_msgs)
+    visualization_msgs geometry_msgs nav_msgs trolley_msgs trolley_common)
 
-# Core: plain C++, no ROS include path, no catkin library.
-add_library(trolley_fsa_core src/behavior_selector.cpp)
-target_include_directories(trolley_fsa_core PUBLIC include)
+# Core: plain C++ plus trolley_common's header-only assembly geometry; no ROS include path, no catkin library.
+add_library(trolley_fsa_core src/behavior_selector.cpp src/protective_fields.cpp)
+target_include_directories(trolley_fsa_core PUBLIC include ${trolley_common_INCLUDE_DIRS})
 
 # Nodelet: adapts messages, parameters and time.
 add_library(trolley_fsa_nodelet src/fsa_nodelet.cpp)
@@ -34,10 +34,15 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_behavior_selector test/unit/test_behavior_selector.cpp)
   target_link_libraries(test_behavior_selector trolley_fsa_core GTest::gtest_main)
+  catkin_add_gtest(test_protective_fields test/unit/test_protective_fields.cpp)
+  target_link_libraries(test_protective_fields trolley_fsa_core GTest::gtest_main)
 
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_fsa_node test/fsa.test test/fsa_node_test.cpp)
   target_include_directories(test_fsa_node PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_fsa_node ${catkin_LIBRARIES} GTest::gtest)
   add_dependencies(test_fsa_node ${catkin_EXPORTED_TARGETS})
+  add_rostest_gtest(test_fsa_bad_params test/fsa_bad_params.test test/fsa_bad_params_test.cpp)
+  target_include_directories(test_fsa_bad_params PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_fsa_bad_params ${catkin_LIBRARIES} GTest::gtest)
 endif()

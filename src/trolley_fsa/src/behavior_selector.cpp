@@ -21,7 +21,10 @@ enum class Condition
   CLEAR,             ///< no gamma in O
   STOPPED,           ///< both robots' speeds in a neighbourhood of 0
   AREA_CLEAR_LONG,   ///< no gamma in O for clear_time
-  FRONT_CLEAR_LONG,  ///< no gamma in O1 for clear_time, something in O2
+  FRONT_CLEAR_LONG,  ///< no gamma in O1 nor in a protective field for clear_time, something in O2
+  PROTECTIVE,        ///< something in a protective field around a swept body
+  WARNING,           ///< something in a warning field, nothing in O1 nor in a protective field
+  PROTECTIVE_CLEAR_LONG,  ///< no gamma in O1 nor in a protective field for clear_time, something in a warning field
 };
 
 /// Guard on top of the condition.
@@ -43,7 +46,10 @@ struct Transition
 
 /// The automaton as data. Rows are tried in order; the first one that matches the current mode
 /// and whose condition and guard hold fires. "paper" marks the transitions of the paper's FSA
-/// figure; the others close the gaps it leaves (obstacle gone before the stop, etc.).
+/// figure; the others close the gaps it leaves (obstacle gone before the stop, etc.); "field" rows
+/// are the protective/warning fields around the whole assembly (ISO 3691-4 style, not in the paper).
+/// A row of the ROI comes before the field row of the same kind, so the ROI's row is reported when
+/// both hold (they lead to the same mode; the output takes the more restrictive speed).
 // clang-format off
 const Transition kTable[] = {
   //  #  any    from                      condition                    guard         to
@@ -58,6 +64,11 @@ const Transition kTable[] = {
   {  9, false, Mode::DECELERATION,        Condition::SIDE,             Guard::DWELL, Mode::LIMITED_NAVIGATION },  // moved aside before the stop
   { 10, false, Mode::WAITING,             Condition::AREA_CLEAR_LONG,  Guard::DWELL, Mode::NAVIGATION },          // paper: resume when clear
   { 11, false, Mode::WAITING,             Condition::FRONT_CLEAR_LONG, Guard::DWELL, Mode::LIMITED_NAVIGATION },  // resume slowly past a bystander
+  { 12, false, Mode::NAVIGATION,          Condition::PROTECTIVE,       Guard::NONE,  Mode::DECELERATION },        // field: protective -> stop
+  { 13, false, Mode::LIMITED_NAVIGATION,  Condition::PROTECTIVE,       Guard::NONE,  Mode::DECELERATION },        // field: protective -> stop
+  { 14, false, Mode::NAVIGATION,          Condition::WARNING,          Guard::NONE,  Mode::LIMITED_NAVIGATION },  // field: warning -> slower
+  { 15, false, Mode::DECELERATION,        Condition::WARNING,          Guard::DWELL, Mode::LIMITED_NAVIGATION },  // field: left the protective field before the stop
+  { 16, false, Mode::WAITING,             Condition::PROTECTIVE_CLEAR_LONG, Guard::DWELL, Mode::LIMITED_NAVIGATION },  // field: resume slowly, someone in the warning field
 };
 // clang-format on
 
@@ -74,10 +85,10 @@ const char* className(std::uint8_t c)
   }
 }
 
-std::string format(const char* fmt, double a, double b = 0.0)
+std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0)
 {
-  char buf[128];
-  std::snprintf(buf, sizeof(buf), fmt, a, b);
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), fmt, a, b, c);
   return buf;
 }
 
@@ -132,6 +143,24 @@ void SelectorParams::validate() const
     fail("stop_speed", "must be > 0", stop_speed);
   if (!finite(stop_omega) || stop_omega <= 0.0)
     fail("stop_omega", "must be > 0", stop_omega);
+  nonneg(protective_distance, "protective_distance");
+  if (!finite(warning_distance) || warning_distance <= protective_distance)
+    fail("warning_distance", "must exceed protective_distance (" + std::to_string(protective_distance) + ")",
+         warning_distance);
+  if (!finite(field_hysteresis) || field_hysteresis < 0.0 ||
+      protective_distance + field_hysteresis >= warning_distance)
+    fail("field_hysteresis", "must be >= 0 and keep protective_distance + field_hysteresis below warning_distance",
+         field_hysteresis);
+  if (!finite(warning_min_speed_scale) || warning_min_speed_scale <= 0.0 || warning_min_speed_scale > 1.0)
+    fail("warning_min_speed_scale", "must be in (0, 1]", warning_min_speed_scale);
+  if (!finite(sweep_horizon) || sweep_horizon < 0.0 || sweep_horizon > 10.0)
+    fail("sweep_horizon", "must be in [0, 10] s", sweep_horizon);
+  if (!finite(plan_timeout) || plan_timeout <= 0.0)
+    fail("plan_timeout", "must be > 0", plan_timeout);
+  if (!finite(plan_dt) || plan_dt <= 0.0)
+    fail("plan_dt", "must be > 0", plan_dt);
+  if (!finite(sweep_resolution) || sweep_resolution < 0.005 || sweep_resolution > 0.5)
+    fail("sweep_resolution", "must be in [0.005, 0.5] m", sweep_resolution);
 }
 
 void polar(double xl, double yl, double xf, double yf, double x, double y, double& rho, double& delta)
@@ -143,9 +172,54 @@ void polar(double xl, double yl, double xf, double yf, double x, double y, doubl
     delta += kTwoPi;
 }
 
-BehaviorSelector::BehaviorSelector(const SelectorParams& params)
+BehaviorSelector::BehaviorSelector(const SelectorParams& params, const BodyGeometry& geometry)
 {
   setParams(params);
+  setGeometry(geometry);
+}
+
+void BehaviorSelector::setGeometry(const BodyGeometry& geometry)
+{
+  geometry.validate();
+  geometry_ = geometry;
+}
+
+std::vector<AssemblySample> BehaviorSelector::sweep(const SelectorInput& in, bool& from_plan) const
+{
+  const SelectorParams& p = params_;
+  const AssemblySample current{ 0.0, { in.xl, in.yl, in.theta_leader }, { in.xf, in.yf, in.theta_follower } };
+  // Heading step: a chassis corner (the farthest point from its rotation centre) moves by at most
+  // sweep_resolution between samples.
+  const trolley::Box& b = geometry_.robot;
+  const double reach = std::hypot(std::max(std::fabs(b.x_min), std::fabs(b.x_max)),
+                                  std::max(std::fabs(b.y_min), std::fabs(b.y_max)));
+  const double max_turn = p.sweep_resolution / std::max(reach, 1e-3);
+  from_plan = false;
+  const std::size_t n = in.leader_plan.size();
+  bool usable = in.have_plan && n >= 2 && in.follower_plan.size() == n &&
+                (in.plan_times.empty() || in.plan_times.size() == n) && finite(in.plan_stamp);
+  const double age = in.now - in.plan_stamp;
+  usable = usable && age <= p.plan_timeout && age >= -p.plan_timeout;
+  std::vector<double> times = in.plan_times;
+  if (usable && times.empty())
+    for (std::size_t k = 0; k < n; ++k)
+      times.push_back(static_cast<double>(k) * p.plan_dt);
+  for (std::size_t k = 0; usable && k < n; ++k)
+  {
+    const Pose2& l = in.leader_plan[k];
+    const Pose2& f = in.follower_plan[k];
+    usable = finite(times[k]) && (k == 0 || times[k] > times[k - 1]) && finite(l.x) && finite(l.y) &&
+             finite(l.theta) && finite(f.x) && finite(f.y) && finite(f.theta);
+  }
+  // A plan that ends before the horizon (the NMPC's T dt is shorter) leaves the rest to its end pose.
+  if (usable)
+  {
+    from_plan = true;
+    return sweepFromPlan(current, in.leader_plan, in.follower_plan, times, std::max(0.0, age), p.sweep_horizon,
+                         p.sweep_resolution, max_turn);
+  }
+  return sweepFromVelocity(current, in.v_leader, in.omega_leader, in.v_follower, in.omega_follower, p.sweep_horizon,
+                           p.sweep_resolution, max_turn);
 }
 
 void BehaviorSelector::setParams(const SelectorParams& params)
@@ -162,7 +236,9 @@ void BehaviorSelector::reset()
   last_front_ = 0.0;
   last_any_ = 0.0;
   decel_start_scale_ = 1.0;
+  limited_scale_ = 1.0;
   zones_.clear();
+  fields_.clear();
 }
 
 Zone BehaviorSelector::classify(double rho, double delta, Zone previous) const
@@ -250,10 +326,54 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   {
     zones_.clear();
   }
+
+  // Protective and warning fields around the swept bodies.
+  const FieldLimits limits = p.fieldLimits();
+  const ObstacleInput* nearest_protective = nullptr;
+  const ObstacleInput* nearest_warning = nullptr;
+  BodyDistance bd_protective, bd_warning;
+  double nearest_body = std::numeric_limits<double>::infinity();
+  bool swept_plan = false;
+  if (blocked.empty())
+  {
+    const std::vector<AssemblySample> swept = sweep(in, swept_plan);
+    std::map<int, Field> fields;
+    for (const ObstacleInput& o : in.obstacles)
+    {
+      if (!finite(o.x) || !finite(o.y) || (p.ignore_static && o.classification == 2))
+        continue;
+      const BodyDistance bd = distanceToSweep(geometry_, swept, o.x, o.y, o.radius);
+      if (!bd.valid)
+        continue;
+      nearest_body = std::min(nearest_body, bd.distance);
+      const auto prev = fields_.find(o.id);
+      const Field f = classifyField(bd.distance, prev == fields_.end() ? Field::NONE : prev->second, limits);
+      fields[o.id] = f;
+      if (f == Field::PROTECTIVE && (!nearest_protective || bd.distance < bd_protective.distance))
+      {
+        nearest_protective = &o;
+        bd_protective = bd;
+      }
+      else if (f == Field::WARNING && (!nearest_warning || bd.distance < bd_warning.distance))
+      {
+        nearest_warning = &o;
+        bd_warning = bd;
+      }
+    }
+    fields_.swap(fields);
+  }
+  else
+  {
+    fields_.clear();
+  }
+
   ev.front = !blocked.empty() || nearest_front != nullptr;
-  ev.side = !ev.front && nearest_side != nullptr;
-  ev.clear = !ev.front && !ev.side;
-  if (ev.front)
+  ev.protective = nearest_protective != nullptr;
+  const bool stop = ev.front || ev.protective;
+  ev.side = !stop && nearest_side != nullptr;
+  ev.warning = !stop && nearest_warning != nullptr;
+  ev.clear = !stop && !ev.side && !ev.warning;
+  if (stop)
     last_front_ = now;
   if (!ev.clear)
     last_any_ = now;
@@ -280,6 +400,12 @@ Decision BehaviorSelector::update(const SelectorInput& in)
         return ev.clear && ev.clear_for >= p.clear_time;
       case Condition::FRONT_CLEAR_LONG:
         return ev.side && ev.front_clear_for >= p.clear_time;
+      case Condition::PROTECTIVE:
+        return ev.protective;
+      case Condition::WARNING:
+        return ev.warning;
+      case Condition::PROTECTIVE_CLEAR_LONG:
+        return ev.warning && ev.front_clear_for >= p.clear_time;
     }
     return false;
   };
@@ -294,7 +420,7 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     if (t.to != mode_)
     {
       if (t.to == Mode::DECELERATION)
-        decel_start_scale_ = mode_ == Mode::LIMITED_NAVIGATION ? p.limited_speed_scale : 1.0;
+        decel_start_scale_ = mode_ == Mode::LIMITED_NAVIGATION ? limited_scale_ : 1.0;
       mode_ = t.to;
       mode_since_ = now;
     }
@@ -310,9 +436,20 @@ Decision BehaviorSelector::update(const SelectorInput& in)
       d.hold = false;
       break;
     case Mode::LIMITED_NAVIGATION:
-      d.speed_scale = p.limited_speed_scale;
+    {
+      // The more restrictive of the ROI's side limit and the warning field's scale; with neither
+      // (the area cleared, waiting for min_dwell) the last value holds.
+      double scale = std::numeric_limits<double>::infinity();
+      if (nearest_side && !stop)
+        scale = p.limited_speed_scale;
+      if (nearest_warning && !stop)
+        scale = std::min(scale, warningSpeedScale(bd_warning.distance, limits));
+      if (std::isfinite(scale))
+        limited_scale_ = scale;
+      d.speed_scale = limited_scale_;
       d.hold = false;
       break;
+    }
     case Mode::DECELERATION:
       d.speed_scale =
           p.decel_ramp_time > 0.0 ? decel_start_scale_ * std::max(0.0, 1.0 - (now - mode_since_) / p.decel_ramp_time) : 0.0;
@@ -323,28 +460,50 @@ Decision BehaviorSelector::update(const SelectorInput& in)
       d.hold = true;
       break;
   }
+  d.field = nearest_protective ? Field::PROTECTIVE : (nearest_warning ? Field::WARNING : Field::NONE);
+  d.body_distance = std::isfinite(nearest_body) ? nearest_body : -1.0;
+  d.swept_plan = swept_plan;
+  // "person 7 at 0.19 m from the follower's side (in 0.6 s): protective field"
+  auto field_cause = [&](const ObstacleInput& o, const BodyDistance& bd, Field f) {
+    std::string s = std::string(className(o.classification)) + " " + std::to_string(o.id) +
+                    format(" at %.2f m from ", bd.distance) + bodyPartName(bd.body, bd.part);
+    if (bd.t > 0.05)
+      s += format(" (in %.1f s)", bd.t);
+    s += std::string(": ") + fieldName(f);
+    if (f == Field::WARNING)
+      s += format(", speed %.2f", warningSpeedScale(bd.distance, limits));
+    return s;
+  };
+  auto roi_cause = [&](const ObstacleInput& o, const char* where, double rho) {
+    return std::string(className(o.classification)) + " " + std::to_string(o.id) + format(where, rho);
+  };
+  auto join = [](const std::string& a, const std::string& b) { return a.empty() ? b : (b.empty() ? a : a + "; " + b); };
   std::string cause;
   if (mode_ == Mode::WAITING && ev.at_goal)
     cause = "at goal";
   else if (!blocked.empty())
     cause = blocked;
-  else if (nearest_front)
+  else if (stop)
   {
-    d.obstacle_id = nearest_front->id;
-    cause = std::string(className(nearest_front->classification)) + " " + std::to_string(nearest_front->id) +
-            format(" in front at %.1f m", rho_front);
+    // Everything that asks for the stop: the ROI's front and the protective field.
+    const ObstacleInput* first = nearest_front ? nearest_front : nearest_protective;
+    d.obstacle_id = first->id;
+    cause = join(nearest_front ? roi_cause(*nearest_front, " in front at %.1f m", rho_front) : std::string(),
+                 nearest_protective ? field_cause(*nearest_protective, bd_protective, Field::PROTECTIVE)
+                                    : std::string());
   }
-  else if (nearest_side)
+  else if (nearest_side || nearest_warning)
   {
-    d.obstacle_id = nearest_side->id;
-    cause = std::string(className(nearest_side->classification)) + " " + std::to_string(nearest_side->id) +
-            format(" beside the stack at %.1f m", rho_side);
+    const ObstacleInput* first = nearest_side ? nearest_side : nearest_warning;
+    d.obstacle_id = first->id;
+    cause = join(nearest_side ? roi_cause(*nearest_side, " beside the stack at %.1f m", rho_side) : std::string(),
+                 nearest_warning ? field_cause(*nearest_warning, bd_warning, Field::WARNING) : std::string());
   }
   else if (mode_ == Mode::WAITING || mode_ == Mode::DECELERATION)
     cause = format("region clear for %.1f s (resume after %.1f s)", ev.clear_for,
                    mode_ == Mode::WAITING ? p.clear_time : p.min_dwell);
   else
-    cause = "region of interest clear";
+    cause = "region of interest and fields clear";
   d.reason = std::string(modeName(mode_)) + ": " + cause;
   return d;
 }

@@ -1,11 +1,14 @@
 /// @file fsa_nodelet.cpp
-/// Adapter of the behavior selector: converts /trolley/obstacles, /trolley/state and the planner's
-/// goal status into a SelectorInput, runs the automaton at `rate` (ROS time) and publishes
-/// /trolley/behavior plus the ROI sectors on /trolley/fsa/roi_markers. No algorithm here.
+/// Adapter of the behavior selector: converts /trolley/obstacles, /trolley/state, the NMPC's predicted
+/// plans and the planner's goal status into a SelectorInput, runs the automaton at `rate` (ROS time)
+/// and publishes /trolley/behavior plus the ROI sectors on /trolley/fsa/roi_markers. No algorithm here.
+/// Bad parameters (a key of the wrong type, NaN, inconsistent values) or a bad /trolley/assembly at
+/// start-up: NODELET_FATAL naming the key, then onInit() throws (the loader reports the failure).
 
 #include <actionlib_msgs/GoalStatusArray.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
+#include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
@@ -17,13 +20,113 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 
+#include "trolley_common/ros_conversions.h"
 #include "trolley_fsa/FsaConfig.h"
 #include "trolley_fsa/behavior_selector.h"
 
 namespace trolley_fsa
 {
+namespace
+{
+/// One numeric parameter: its key (in fsa.yaml, Fsa.cfg and SelectorParams alike) and its two homes.
+struct DoubleParam
+{
+  const char* key;
+  double SelectorParams::*field;
+  double FsaConfig::*config;
+};
+struct BoolParam
+{
+  const char* key;
+  bool SelectorParams::*field;
+  bool FsaConfig::*config;
+};
+
+// clang-format off
+const DoubleParam kDoubleParams[] = {
+  { "rho_min", &SelectorParams::rho_min, &FsaConfig::rho_min },
+  { "rho_max", &SelectorParams::rho_max, &FsaConfig::rho_max },
+  { "roi_delta_min", &SelectorParams::roi_delta_min, &FsaConfig::roi_delta_min },
+  { "front_delta_min", &SelectorParams::front_delta_min, &FsaConfig::front_delta_min },
+  { "hysteresis_rho", &SelectorParams::hysteresis_rho, &FsaConfig::hysteresis_rho },
+  { "hysteresis_delta", &SelectorParams::hysteresis_delta, &FsaConfig::hysteresis_delta },
+  { "min_dwell", &SelectorParams::min_dwell, &FsaConfig::min_dwell },
+  { "clear_time", &SelectorParams::clear_time, &FsaConfig::clear_time },
+  { "obstacle_timeout", &SelectorParams::obstacle_timeout, &FsaConfig::obstacle_timeout },
+  { "state_timeout", &SelectorParams::state_timeout, &FsaConfig::state_timeout },
+  { "limited_speed_scale", &SelectorParams::limited_speed_scale, &FsaConfig::limited_speed_scale },
+  { "decel_ramp_time", &SelectorParams::decel_ramp_time, &FsaConfig::decel_ramp_time },
+  { "stop_speed", &SelectorParams::stop_speed, &FsaConfig::stop_speed },
+  { "stop_omega", &SelectorParams::stop_omega, &FsaConfig::stop_omega },
+  { "protective_distance", &SelectorParams::protective_distance, &FsaConfig::protective_distance },
+  { "warning_distance", &SelectorParams::warning_distance, &FsaConfig::warning_distance },
+  { "field_hysteresis", &SelectorParams::field_hysteresis, &FsaConfig::field_hysteresis },
+  { "warning_min_speed_scale", &SelectorParams::warning_min_speed_scale, &FsaConfig::warning_min_speed_scale },
+  { "sweep_horizon", &SelectorParams::sweep_horizon, &FsaConfig::sweep_horizon },
+  { "plan_timeout", &SelectorParams::plan_timeout, &FsaConfig::plan_timeout },
+  { "plan_dt", &SelectorParams::plan_dt, &FsaConfig::plan_dt },
+  { "sweep_resolution", &SelectorParams::sweep_resolution, &FsaConfig::sweep_resolution },
+};
+const BoolParam kBoolParams[] = {
+  { "ignore_static", &SelectorParams::ignore_static, &FsaConfig::ignore_static },
+};
+// clang-format on
+
+const char* typeName(const XmlRpc::XmlRpcValue& v)
+{
+  switch (v.getType())
+  {
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return "a boolean";
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return "an integer";
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      return "a number";
+    case XmlRpc::XmlRpcValue::TypeString:
+      return "a string";
+    case XmlRpc::XmlRpcValue::TypeArray:
+      return "a list";
+    case XmlRpc::XmlRpcValue::TypeStruct:
+      return "a dictionary";
+    default:
+      return "an unsupported value";
+  }
+}
+
+/// A number from the parameter server (int or double), `fallback` when the key is absent. Throws
+/// std::invalid_argument naming the key for any other type (pnh.param would silently keep the default).
+double readNumber(const ros::NodeHandle& pnh, const std::string& key, double fallback)
+{
+  XmlRpc::XmlRpcValue v;
+  if (!pnh.getParam(key, v))
+    return fallback;
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble)
+    return static_cast<double>(v);
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
+    return static_cast<int>(v);
+  std::string shown = v.getType() == XmlRpc::XmlRpcValue::TypeString ? " '" + static_cast<std::string>(v) + "'" : "";
+  throw std::invalid_argument("fsa parameter '" + key + "' must be a number, got " + typeName(v) + shown);
+}
+
+bool readBool(const ros::NodeHandle& pnh, const std::string& key, bool fallback)
+{
+  XmlRpc::XmlRpcValue v;
+  if (!pnh.getParam(key, v))
+    return fallback;
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeBoolean)
+    return static_cast<bool>(v);
+  throw std::invalid_argument("fsa parameter '" + key + "' must be true or false, got " + std::string(typeName(v)));
+}
+
+/// geometry_msgs/Pose -> Pose2 (yaw of the quaternion).
+Pose2 toPose2(const geometry_msgs::Pose& p)
+{
+  return { p.position.x, p.position.y, tf2::getYaw(p.orientation) };
+}
+}  // namespace
 
 class FsaNodelet : public nodelet::Nodelet
 {
@@ -35,32 +138,38 @@ private:
   {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    const SelectorParams params = loadParams(pnh);
+    SelectorParams params;
+    double rate = 10.0;
     try
     {
-      selector_.setParams(params);
-      params_ok_ = true;
+      // Refuse to start with bad parameters (common rule): FATAL naming the key, then throw.
+      params = loadParams(pnh);
+      selector_.setParams(params);  // SelectorParams::validate(), shared with dynamic_reconfigure
+      selector_.setGeometry(BodyGeometry::fromAssembly(trolley::loadAssembly()));
+      rate = readNumber(pnh, "rate", rate);
+      if (!std::isfinite(rate) || rate <= 0.0)
+        throw std::invalid_argument("fsa parameter 'rate' must be finite and > 0, got " + std::to_string(rate));
+      XmlRpc::XmlRpcValue frame;
+      if (pnh.getParam("marker_frame", frame) && frame.getType() != XmlRpc::XmlRpcValue::TypeString)
+        throw std::invalid_argument("fsa parameter 'marker_frame' must be a string, got " +
+                                    std::string(typeName(frame)));
+      marker_frame_ = pnh.param<std::string>("marker_frame", "map");
     }
-    catch (const std::invalid_argument& e)
+    catch (const std::exception& e)
     {
-      // Refuse to run with bad parameters: the output stays "Deceleration, hold" until fixed.
-      params_error_ = e.what();
-      NODELET_ERROR("trolley_fsa: %s; publishing Deceleration (hold) until fixed via dynamic_reconfigure",
-                    e.what());
+      NODELET_FATAL("trolley_fsa: invalid configuration: %s", e.what());
+      throw std::invalid_argument(std::string("trolley_fsa: ") + e.what());
     }
-    double rate = pnh.param("rate", 10.0);
-    if (!std::isfinite(rate) || rate <= 0.0)
-    {
-      NODELET_ERROR("trolley_fsa: parameter 'rate' must be > 0, got %f; using 10 Hz", rate);
-      rate = 10.0;
-    }
-    marker_frame_ = pnh.param<std::string>("marker_frame", "map");
 
     behavior_pub_ = nh.advertise<trolley_msgs::Behavior>("/trolley/behavior", 10);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/trolley/fsa/roi_markers", 1);
     obstacles_sub_ = nh.subscribe("/trolley/obstacles", 5, &FsaNodelet::obstaclesCb, this);
     state_sub_ = nh.subscribe("/trolley/state", 5, &FsaNodelet::stateCb, this);
     status_sub_ = nh.subscribe("/trolley/transport/status", 5, &FsaNodelet::statusCb, this);
+    leader_plan_sub_ = nh.subscribe<nav_msgs::Path>(
+        "/trolley/nmpc/leader_plan", 2, [this](const nav_msgs::Path::ConstPtr& m) { planCb(m, leader_plan_); });
+    follower_plan_sub_ = nh.subscribe<nav_msgs::Path>(
+        "/trolley/nmpc/follower_plan", 2, [this](const nav_msgs::Path::ConstPtr& m) { planCb(m, follower_plan_); });
 
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
     updater_->setHardwareID("trolley_fsa");
@@ -76,66 +185,35 @@ private:
 
   // ---- parameters ------------------------------------------------------------------------------
 
+  /// Every key of the parameter table; absent keys keep SelectorParams' defaults, a key of the
+  /// wrong type throws std::invalid_argument naming it (validate() then checks the values).
   static SelectorParams loadParams(const ros::NodeHandle& pnh)
   {
     SelectorParams p;
-    pnh.param("rho_min", p.rho_min, p.rho_min);
-    pnh.param("rho_max", p.rho_max, p.rho_max);
-    pnh.param("roi_delta_min", p.roi_delta_min, p.roi_delta_min);
-    pnh.param("front_delta_min", p.front_delta_min, p.front_delta_min);
-    pnh.param("hysteresis_rho", p.hysteresis_rho, p.hysteresis_rho);
-    pnh.param("hysteresis_delta", p.hysteresis_delta, p.hysteresis_delta);
-    pnh.param("min_dwell", p.min_dwell, p.min_dwell);
-    pnh.param("clear_time", p.clear_time, p.clear_time);
-    pnh.param("obstacle_timeout", p.obstacle_timeout, p.obstacle_timeout);
-    pnh.param("state_timeout", p.state_timeout, p.state_timeout);
-    pnh.param("limited_speed_scale", p.limited_speed_scale, p.limited_speed_scale);
-    pnh.param("decel_ramp_time", p.decel_ramp_time, p.decel_ramp_time);
-    pnh.param("stop_speed", p.stop_speed, p.stop_speed);
-    pnh.param("stop_omega", p.stop_omega, p.stop_omega);
-    pnh.param("ignore_static", p.ignore_static, p.ignore_static);
+    for (const DoubleParam& d : kDoubleParams)
+      p.*d.field = readNumber(pnh, d.key, p.*d.field);
+    for (const BoolParam& b : kBoolParams)
+      p.*b.field = readBool(pnh, b.key, p.*b.field);
     return p;
   }
 
   static FsaConfig toConfig(const SelectorParams& p)
   {
     FsaConfig c;
-    c.rho_min = p.rho_min;
-    c.rho_max = p.rho_max;
-    c.roi_delta_min = p.roi_delta_min;
-    c.front_delta_min = p.front_delta_min;
-    c.hysteresis_rho = p.hysteresis_rho;
-    c.hysteresis_delta = p.hysteresis_delta;
-    c.min_dwell = p.min_dwell;
-    c.clear_time = p.clear_time;
-    c.obstacle_timeout = p.obstacle_timeout;
-    c.state_timeout = p.state_timeout;
-    c.limited_speed_scale = p.limited_speed_scale;
-    c.decel_ramp_time = p.decel_ramp_time;
-    c.stop_speed = p.stop_speed;
-    c.stop_omega = p.stop_omega;
-    c.ignore_static = p.ignore_static;
+    for (const DoubleParam& d : kDoubleParams)
+      c.*d.config = p.*d.field;
+    for (const BoolParam& b : kBoolParams)
+      c.*b.config = p.*b.field;
     return c;
   }
 
   static SelectorParams fromConfig(const FsaConfig& c)
   {
     SelectorParams p;
-    p.rho_min = c.rho_min;
-    p.rho_max = c.rho_max;
-    p.roi_delta_min = c.roi_delta_min;
-    p.front_delta_min = c.front_delta_min;
-    p.hysteresis_rho = c.hysteresis_rho;
-    p.hysteresis_delta = c.hysteresis_delta;
-    p.min_dwell = c.min_dwell;
-    p.clear_time = c.clear_time;
-    p.obstacle_timeout = c.obstacle_timeout;
-    p.state_timeout = c.state_timeout;
-    p.limited_speed_scale = c.limited_speed_scale;
-    p.decel_ramp_time = c.decel_ramp_time;
-    p.stop_speed = c.stop_speed;
-    p.stop_omega = c.stop_omega;
-    p.ignore_static = c.ignore_static;
+    for (const DoubleParam& d : kDoubleParams)
+      p.*d.field = c.*d.config;
+    for (const BoolParam& b : kBoolParams)
+      p.*b.field = c.*b.config;
     return p;
   }
 
@@ -146,8 +224,6 @@ private:
     {
       selector_.setParams(fromConfig(config));  // same validate() as at start-up
       last_good_ = config;
-      params_ok_ = true;
-      params_error_.clear();
     }
     catch (const std::invalid_argument& e)
     {
@@ -199,6 +275,8 @@ private:
     input_.yl = msg->leader.y;
     input_.xf = msg->follower.x;
     input_.yf = msg->follower.y;
+    input_.theta_leader = msg->leader.theta;
+    input_.theta_follower = msg->follower.theta;
     input_.v_leader = msg->v_leader;
     input_.omega_leader = msg->omega_leader;
     input_.v_follower = msg->v_follower;
@@ -220,6 +298,55 @@ private:
     input_.at_goal = latest->status == actionlib_msgs::GoalStatus::SUCCEEDED;
   }
 
+  /// One robot's predicted plan (nav_msgs/Path in map): kept until the other robot's plan of the same
+  /// stamp arrives (the NMPC publishes both per cycle).
+  struct PlanMsg
+  {
+    double stamp{ 0.0 };
+    std::vector<Pose2> poses;
+    std::vector<double> times;  ///< per-pose stamps after the header's, if the publisher sets them
+  };
+
+  void planCb(const nav_msgs::Path::ConstPtr& msg, PlanMsg& plan)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!msg->header.frame_id.empty() && msg->header.frame_id != "map")
+    {
+      NODELET_WARN_THROTTLE(5.0, "trolley_fsa: NMPC plan in frame '%s', expected 'map'; ignored",
+                            msg->header.frame_id.c_str());
+      plan.poses.clear();
+      return;
+    }
+    plan.stamp = msg->header.stamp.toSec();
+    plan.poses.clear();
+    plan.times.clear();
+    bool stamped = msg->poses.size() >= 2;
+    for (std::size_t k = 0; k < msg->poses.size(); ++k)
+    {
+      const geometry_msgs::PoseStamped& ps = msg->poses[k];
+      plan.poses.push_back(toPose2(ps.pose));
+      const double t = ps.header.stamp.toSec() - plan.stamp;
+      stamped = stamped && (k == 0 ? std::fabs(t) < 1e-6 : t > plan.times.back());
+      plan.times.push_back(t);
+    }
+    if (!stamped)
+      plan.times.clear();  // all poses share the header's stamp: the selector spaces them by plan_dt
+  }
+
+  /// Hands the latest pair of plans (same stamp) to the selector.
+  void takePlans()
+  {
+    input_.have_plan = !leader_plan_.poses.empty() && leader_plan_.stamp == follower_plan_.stamp &&
+                       leader_plan_.poses.size() == follower_plan_.poses.size();
+    if (!input_.have_plan)
+      return;
+    input_.plan_stamp = leader_plan_.stamp;
+    input_.leader_plan = leader_plan_.poses;
+    input_.follower_plan = follower_plan_.poses;
+    input_.plan_times = leader_plan_.times.size() == follower_plan_.times.size() ? leader_plan_.times
+                                                                                  : std::vector<double>();
+  }
+
   // ---- output ----------------------------------------------------------------------------------
 
   void timerCb(const ros::TimerEvent&)
@@ -227,11 +354,8 @@ private:
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time now = ros::Time::now();
     input_.now = now.toSec();
-    Decision d;
-    if (params_ok_)
-      d = selector_.update(input_);
-    else
-      d.reason = "Deceleration: invalid parameters: " + params_error_;  // Decision's default: stop, hold
+    takePlans();
+    const Decision d = selector_.update(input_);
     last_ = d;
 
     trolley_msgs::Behavior b;
@@ -335,9 +459,7 @@ private:
   {
     // Called from timerCb with mutex_ held.
     using diagnostic_msgs::DiagnosticStatus;
-    if (!params_ok_)
-      stat.summary(DiagnosticStatus::ERROR, "invalid parameters: " + params_error_);
-    else if (last_.reason.find("stale") != std::string::npos || last_.reason.find("no ") != std::string::npos ||
+    if (last_.reason.find("stale") != std::string::npos || last_.reason.find("no ") != std::string::npos ||
              last_.reason.find("invalid") != std::string::npos)
       stat.summary(DiagnosticStatus::WARN, last_.reason);
     else
@@ -346,6 +468,9 @@ private:
     stat.add("speed_scale", last_.speed_scale);
     stat.add("hold", last_.hold);
     stat.add("obstacle_id", last_.obstacle_id);
+    stat.add("field", fieldName(last_.field));
+    stat.add("nearest obstacle to a swept body [m]", last_.body_distance);
+    stat.add("sweep from", last_.swept_plan ? "NMPC plan" : "velocities");
     stat.add("obstacle age [s]", input_.have_obstacles ? input_.now - input_.obstacles_stamp : -1.0);
     stat.add("state age [s]", input_.have_state ? input_.now - input_.state_stamp : -1.0);
   }
@@ -354,13 +479,12 @@ private:
   BehaviorSelector selector_;
   SelectorInput input_;
   Decision last_;
-  bool params_ok_{ false };
-  std::string params_error_;
   Mode published_mode_{ static_cast<Mode>(255) };
   std::string marker_frame_;
   FsaConfig last_good_;
   ros::Publisher behavior_pub_, marker_pub_;
-  ros::Subscriber obstacles_sub_, state_sub_, status_sub_;
+  ros::Subscriber obstacles_sub_, state_sub_, status_sub_, leader_plan_sub_, follower_plan_sub_;
+  PlanMsg leader_plan_, follower_plan_;
   ros::Timer timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   boost::recursive_mutex reconfigure_mutex_;

@@ -3,6 +3,7 @@
 #include <actionlib_msgs/GoalStatusArray.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <trolley_msgs/AssemblyState.h>
@@ -10,7 +11,10 @@
 #include <trolley_msgs/ObstacleArray.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
+#include <string>
 
 namespace
 {
@@ -25,6 +29,8 @@ protected:
     state_pub_ = nh_.advertise<trolley_msgs::AssemblyState>("/trolley/state", 10);
     obstacles_pub_ = nh_.advertise<trolley_msgs::ObstacleArray>("/trolley/obstacles", 10);
     status_pub_ = nh_.advertise<actionlib_msgs::GoalStatusArray>("/trolley/transport/status", 10);
+    leader_plan_pub_ = nh_.advertise<nav_msgs::Path>("/trolley/nmpc/leader_plan", 10);
+    follower_plan_pub_ = nh_.advertise<nav_msgs::Path>("/trolley/nmpc/follower_plan", 10);
     behavior_sub_ = nh_.subscribe("/trolley/behavior", 50, &FsaNodeTest::behaviorCb, this);
     marker_sub_ = nh_.subscribe("/trolley/fsa/roi_markers", 5, &FsaNodeTest::markerCb, this);
     // Wait (wall time, bounded) for the nodelet to connect to every topic.
@@ -32,6 +38,7 @@ protected:
     while (ros::ok() && ros::WallTime::now() < deadline &&
            (behavior_sub_.getNumPublishers() == 0 || state_pub_.getNumSubscribers() == 0 ||
             obstacles_pub_.getNumSubscribers() == 0 || status_pub_.getNumSubscribers() == 0 ||
+            leader_plan_pub_.getNumSubscribers() == 0 || follower_plan_pub_.getNumSubscribers() == 0 ||
             clock_pub_.getNumSubscribers() == 0))
     {
       ros::WallDuration(0.01).sleep();
@@ -63,6 +70,8 @@ protected:
         s.v_leader = s.v_follower = speed_;
         s.valid = true;
         state_pub_.publish(s);
+        if (plan_)
+          publishPlans(s.header.stamp);
         if (obstacles)
         {
           trolley_msgs::ObstacleArray a;
@@ -75,7 +84,7 @@ protected:
             o.classification = trolley_msgs::Obstacle::CLASS_PERSON;
             o.position.x = px_;
             o.position.y = py_;
-            o.radius = 0.25;
+            o.radius = radius_;
             a.obstacles.push_back(o);
           }
           obstacles_pub_.publish(a);
@@ -97,6 +106,29 @@ protected:
     }
   }
 
+  /// The NMPC's plans as nav_msgs/Path (21 poses 0.1 s apart, all stamped with the state's time, as
+  /// trolley_nmpc publishes them): the leader goes on along +x at speed_, the follower too while
+  /// swinging 0.5 m to the left within the first second.
+  void publishPlans(const ros::Time& stamp)
+  {
+    nav_msgs::Path lp, fp;
+    lp.header.stamp = fp.header.stamp = stamp;
+    lp.header.frame_id = fp.header.frame_id = "map";
+    for (int k = 0; k <= 20; ++k)
+    {
+      geometry_msgs::PoseStamped ps;
+      ps.header = lp.header;
+      ps.pose.orientation.w = 1.0;
+      ps.pose.position.x = speed_ * 0.1 * k;
+      lp.poses.push_back(ps);
+      ps.pose.position.x = -1.6 + speed_ * 0.1 * k;
+      ps.pose.position.y = std::min(0.05 * k, 0.5);
+      fp.poses.push_back(ps);
+    }
+    leader_plan_pub_.publish(lp);
+    follower_plan_pub_.publish(fp);
+  }
+
   void goal(uint8_t status, double stamp)
   {
     actionlib_msgs::GoalStatusArray a;
@@ -110,16 +142,18 @@ protected:
   }
 
   ros::NodeHandle nh_;
-  ros::Publisher clock_pub_, state_pub_, obstacles_pub_, status_pub_;
+  ros::Publisher clock_pub_, state_pub_, obstacles_pub_, status_pub_, leader_plan_pub_, follower_plan_pub_;
   ros::Subscriber behavior_sub_, marker_sub_;
   trolley_msgs::Behavior last_;
   visualization_msgs::MarkerArray markers_;
   int count_{ 0 };
   int tick_{ 0 };
-  double t_{ 10.0 };
+  static inline double t_{ 10.0 };  // sim time goes on across the tests (the nodelet keeps running)
   double speed_{ 0.4 };
   bool person_{ false };
+  bool plan_{ false };
   double px_{ 0.0 }, py_{ 0.0 };
+  double radius_{ 0.25 };
 };
 
 TEST_F(FsaNodeTest, YieldsToPedestrianAndEndsAtGoal)
@@ -220,6 +254,57 @@ TEST_F(FsaNodeTest, ReconfigureRejectsInvalidParameters)
   EXPECT_DOUBLE_EQ(get(srv, "rho_max"), 5.0);
   ASSERT_TRUE(call("rho_max", 4.0, srv));
   EXPECT_DOUBLE_EQ(get(srv, "rho_max"), 4.0);
+}
+
+/// Issue 17: the sides of the assembly are watched. A person beside the follower (outside the paper's
+/// ROI, which looks ahead of the leader) stops the assembly; the NMPC's plan grows the fields along
+/// the motion of the next second.
+TEST_F(FsaNodeTest, PersonBesideTheFollowerIsNotNavigation)
+{
+  speed_ = 0.4;
+  run(2.5);
+  ASSERT_EQ(last_.mode, trolley_msgs::Behavior::NAVIGATION) << last_.reason;
+
+  // 0.19 m from the follower's right side, behind the stack's end (so the follower is the nearest body).
+  person_ = true;
+  radius_ = 0.25;
+  px_ = -1.89;
+  py_ = -(0.25 + 0.19 + 0.25);
+  run(0.5);
+  EXPECT_NE(last_.mode, trolley_msgs::Behavior::NAVIGATION) << last_.reason;
+  EXPECT_EQ(last_.mode, trolley_msgs::Behavior::DECELERATION) << last_.reason;
+  EXPECT_TRUE(last_.hold);
+  EXPECT_EQ(last_.obstacle_id, 12);
+  EXPECT_NE(last_.reason.find("person 12 at 0.19 m from the follower's side: protective field"), std::string::npos)
+      << last_.reason;
+  speed_ = 0.0;
+  run(0.5);
+  EXPECT_EQ(last_.mode, trolley_msgs::Behavior::WAITING) << last_.reason;
+
+  // Gone: Navigation after clear_time.
+  person_ = false;
+  speed_ = 0.4;
+  run(2.6);
+  ASSERT_EQ(last_.mode, trolley_msgs::Behavior::NAVIGATION) << last_.reason;
+
+  // 0.77 m left of the stack now: the warning field, speed reduced.
+  person_ = true;
+  radius_ = 0.0;
+  px_ = -1.35;
+  py_ = 0.25 + 0.8;
+  run(0.5);
+  EXPECT_EQ(last_.mode, trolley_msgs::Behavior::LIMITED_NAVIGATION) << last_.reason;
+  EXPECT_LT(last_.speed_scale, 1.0);
+  EXPECT_NE(last_.reason.find("from the stack's side: warning field"), std::string::npos) << last_.reason;
+  // The NMPC's plan swings the follower toward that person within the next second: protective.
+  plan_ = true;
+  run(0.5);
+  EXPECT_EQ(last_.mode, trolley_msgs::Behavior::DECELERATION) << last_.reason;
+  EXPECT_NE(last_.reason.find(" s): protective field"), std::string::npos) << last_.reason;  // "(in 0.9 s)"
+  plan_ = false;
+  person_ = false;
+  run(3.0);
+  EXPECT_EQ(last_.mode, trolley_msgs::Behavior::NAVIGATION) << last_.reason;
 }
 }  // namespace
 

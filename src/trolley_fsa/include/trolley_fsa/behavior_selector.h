@@ -14,11 +14,21 @@
 /// minimum dwell time before any transition that raises the speed, a clear time before Waiting
 /// resumes, a fail-safe that treats missing/stale obstacle or state data as "blocked in front",
 /// and the goal: once the planner reports the goal SUCCEEDED the automaton ends in Waiting.
+///
+/// Protective fields (not in the paper, ISO 3691-4 style; protective_fields.h): the ROI looks ahead
+/// of the leader only, while the follower and the stack sweep sideways in every bend. So on top of the
+/// ROI, every obstacle is also measured by its distance to the nearest body of the assembly (both
+/// chassis and the stack) over the area they sweep in the next `sweep_horizon` seconds; inside the
+/// protective field the automaton stops (Deceleration, then Waiting) as for an obstacle in front,
+/// inside the warning field it drives in Limited Navigation with a speed scale that falls with the
+/// distance. Both sources are evaluated every step and the more restrictive one wins.
 
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "trolley_fsa/protective_fields.h"
 
 namespace trolley_fsa
 {
@@ -63,6 +73,22 @@ struct SelectorParams
   double stop_omega{ 0.05 };        ///< |omega| of both robots below this counts as stopped [rad/s]
   bool ignore_static{ true };       ///< ignore obstacles classified CLASS_STATIC (the planner handles them)
 
+  // Protective fields around the whole assembly (protective_fields.h).
+  double protective_distance{ 0.4 };     ///< protective field: an obstacle's edge closer to a swept body -> stop [m]
+  double warning_distance{ 1.0 };        ///< warning field: closer than this -> Limited, speed scaled [m]
+  double field_hysteresis{ 0.1 };        ///< an obstacle in a field leaves it only this far beyond its border [m]
+  double warning_min_speed_scale{ 0.3 }; ///< speed scale at the protective border, rising to 1 at warning [-]
+  double sweep_horizon{ 1.0 };           ///< the fields grow along the motion of the next this many seconds [s]
+  double plan_timeout{ 0.3 };            ///< NMPC plans older than this are not used (velocities instead) [s]
+  double plan_dt{ 0.1 };                 ///< time between plan poses when they carry no stamps (NMPC dt) [s]
+  double sweep_resolution{ 0.05 };       ///< largest gap between sweep samples at a body's edge [m]
+
+  /// The field distances as the geometry core takes them.
+  FieldLimits fieldLimits() const
+  {
+    return { protective_distance, warning_distance, field_hysteresis, warning_min_speed_scale };
+  }
+
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
 };
@@ -90,9 +116,18 @@ struct SelectorInput
   double state_stamp{ 0.0 };         ///< [s]
   double xl{ 0.0 }, yl{ 0.0 };       ///< leader rotation centre [m]
   double xf{ 0.0 }, yf{ 0.0 };       ///< follower rotation centre [m]
+  double theta_leader{ 0.0 }, theta_follower{ 0.0 };  ///< chassis headings [rad]
   double v_leader{ 0.0 }, omega_leader{ 0.0 };      ///< [m/s], [rad/s]
   double v_follower{ 0.0 }, omega_follower{ 0.0 };  ///< [m/s], [rad/s]
   bool at_goal{ false };             ///< the latest transport goal SUCCEEDED
+
+  /// The NMPC's predicted plans (/trolley/nmpc/leader_plan, follower_plan): pose k at
+  /// plan_stamp + plan_times[k] (plan_times empty: k * plan_dt). Used when have_plan, both have the
+  /// same length >= 2, every value is finite and the plan is at most plan_timeout old.
+  bool have_plan{ false };
+  double plan_stamp{ 0.0 };          ///< [s]
+  std::vector<Pose2> leader_plan, follower_plan;
+  std::vector<double> plan_times;    ///< [s] after plan_stamp, increasing (optional)
 };
 
 /// The automaton's output (maps onto trolley_msgs/Behavior).
@@ -104,6 +139,9 @@ struct Decision
   int obstacle_id{ -1 };      ///< obstacle that caused the mode, -1 if none
   std::string reason;
   int transition{ 0 };        ///< number of the table row that fired in this step, 0 if none
+  Field field{ Field::NONE }; ///< the most severe field occupied in this step
+  double body_distance{ -1.0 };  ///< nearest obstacle edge to any swept body [m], -1 if none
+  bool swept_plan{ false };   ///< the sweep came from the NMPC's plan (else from the velocities)
 };
 
 /// Polar coordinates (rho, delta) of a point about the leader; delta in [0, 2pi) measured from the
@@ -114,11 +152,20 @@ void polar(double xl, double yl, double xf, double yf, double x, double y, doubl
 class BehaviorSelector
 {
 public:
-  explicit BehaviorSelector(const SelectorParams& params = SelectorParams());
+  explicit BehaviorSelector(const SelectorParams& params = SelectorParams(),
+                            const BodyGeometry& geometry = BodyGeometry());
 
   /// Replaces the parameters (validated first; throws std::invalid_argument and keeps the old ones).
   void setParams(const SelectorParams& params);
   const SelectorParams& params() const { return params_; }
+
+  /// Replaces the assembly's bodies (validated first; throws std::invalid_argument and keeps the old ones).
+  void setGeometry(const BodyGeometry& geometry);
+  const BodyGeometry& geometry() const { return geometry_; }
+
+  /// The area the assembly sweeps in the next sweep_horizon seconds for this input: from the plan
+  /// when it is usable and fresh (`from_plan` true), else from the velocities in the state.
+  std::vector<AssemblySample> sweep(const SelectorInput& in, bool& from_plan) const;
 
   /// Back to the initial state (Navigation, no memory).
   void reset();
@@ -137,21 +184,26 @@ private:
   {
     bool at_goal{ false };
     bool front{ false };      ///< something in O1, or data missing/stale (fail-safe)
-    bool side{ false };       ///< something in O2 and nothing in O1
-    bool clear{ false };      ///< nothing in O
+    bool side{ false };       ///< something in O2 and nothing in O1 nor in a protective field
+    bool protective{ false }; ///< something in a protective field (whatever the ROI says)
+    bool warning{ false };    ///< something in a warning field, nothing in O1 nor a protective field
+    bool clear{ false };      ///< nothing in O and nothing in any field
     bool stopped{ false };    ///< both robots' speeds near 0
     double clear_for{ 0.0 };        ///< time O has been clear [s]
-    double front_clear_for{ 0.0 };  ///< time O1 has been clear [s]
+    double front_clear_for{ 0.0 };  ///< time O1 and the protective fields have been clear [s]
   };
 
   SelectorParams params_;
+  BodyGeometry geometry_;
   Mode mode_{ Mode::NAVIGATION };
   double mode_since_{ 0.0 };
   bool started_{ false };
   double last_front_{ 0.0 };  ///< last time something was in O1 (or data were missing)
   double last_any_{ 0.0 };    ///< last time something was in O
   double decel_start_scale_{ 1.0 };
-  std::map<int, Zone> zones_;  ///< previous zone per obstacle id (hysteresis memory)
+  double limited_scale_{ 1.0 };  ///< last speed scale of Limited Navigation (held while it dwells)
+  std::map<int, Zone> zones_;    ///< previous zone per obstacle id (hysteresis memory)
+  std::map<int, Field> fields_;  ///< previous field per obstacle id (hysteresis memory)
 };
 
 }  // namespace trolley_fsa

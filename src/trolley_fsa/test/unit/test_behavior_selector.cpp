@@ -68,12 +68,16 @@ public:
     in.obstacles.push_back(o);
   }
 
-  /// One step with fresh data (obstacle and state messages stamped now).
+  /// One step with fresh data (obstacle and state messages stamped now, unless the detector is
+  /// `silent`; the plan too while `plan_fresh`).
   Decision step()
   {
     in.now = t;
-    in.obstacles_stamp = t;
+    if (!silent)
+      in.obstacles_stamp = t;
     in.state_stamp = t;
+    if (plan_fresh)
+      in.plan_stamp = t;
     const Mode before = fsa.mode();
     last = fsa.update(in);
     if (last.mode != before)
@@ -116,6 +120,8 @@ public:
   Decision last;
   int fired{ 0 };
   double t{ 100.0 };
+  bool silent{ false };      ///< the obstacle detector publishes nothing
+  bool plan_fresh{ false };  ///< restamp the NMPC plan every step
 };
 }  // namespace
 
@@ -584,4 +590,346 @@ TEST(Scenario, PedestrianWalkingAlongTheSide)
   }
   const std::vector<Mode> expected{ Mode::NAVIGATION, Mode::LIMITED_NAVIGATION, Mode::NAVIGATION };
   EXPECT_EQ(seen, expected);
+}
+
+// ---- protective fields around the whole assembly (issue 17) -------------------------------------
+
+namespace
+{
+constexpr double kPersonRadius = 0.25;
+
+/// The assembly in a left bend at 0.5 m/s (issue 17): stack axis along +x, the leader turned 0.4 rad,
+/// the follower 0.3 rad (its rear swings out to the right), both turning at 0.3 rad/s.
+void bend(Harness& h)
+{
+  h.in.theta_leader = 0.4;
+  h.in.theta_follower = 0.3;
+  h.in.v_leader = h.in.v_follower = 0.5;
+  h.in.omega_leader = h.in.omega_follower = 0.3;
+}
+
+/// Map position of a point given in the follower's frame.
+void followerPoint(const Harness& h, double lx, double ly, double& x, double& y)
+{
+  const double c = std::cos(h.in.theta_follower), s = std::sin(h.in.theta_follower);
+  x = h.in.xf + c * lx - s * ly;
+  y = h.in.yf + s * lx + c * ly;
+}
+
+/// The zone the paper's ROI alone gives an obstacle (no memory).
+Zone roiZone(const Harness& h, double x, double y, double radius)
+{
+  double rho = 0.0, delta = 0.0;
+  trolley_fsa::polar(h.in.xl, h.in.yl, h.in.xf, h.in.yf, x, y, rho, delta);
+  return h.fsa.classify(rho - radius, delta, Zone::OUTSIDE);
+}
+
+bool has(const Decision& d, const std::string& what) { return d.reason.find(what) != std::string::npos; }
+}  // namespace
+
+TEST(Fields, PersonBesideTheFollowerInABendStopsTheAssembly)
+{
+  // The case of issue 17: a person 0.19 m from the follower's side while both robots move at
+  // 0.5 m/s in a bend, nothing ahead of the leader. The ROI alone reported "clear" throughout.
+  Harness h;
+  bend(h);
+  h.clearObstacles();
+  ASSERT_EQ(h.step().mode, Mode::NAVIGATION);
+  double x = 0.0, y = 0.0;
+  followerPoint(h, -0.28, -(0.25 + 0.19 + kPersonRadius), x, y);  // beside its right side, near the rear
+  ASSERT_EQ(roiZone(h, x, y, kPersonRadius), Zone::OUTSIDE) << "the ROI alone sees nothing";
+  h.person(7, x, y, kPersonRadius);
+  Decision d = h.step();
+  EXPECT_EQ(d.mode, Mode::DECELERATION) << d.reason;
+  EXPECT_EQ(d.transition, 12);
+  EXPECT_TRUE(d.hold);
+  EXPECT_EQ(d.obstacle_id, 7);
+  EXPECT_EQ(d.field, trolley_fsa::Field::PROTECTIVE);
+  // Turning left, the follower's rear swings out to the right: the sweep comes nearer than 0.19 m.
+  EXPECT_LE(d.body_distance, 0.19 + 1e-9);
+  EXPECT_GT(d.body_distance, 0.15);
+  EXPECT_TRUE(has(d, "person 7 at 0.1")) << d.reason;
+  EXPECT_TRUE(has(d, "m from the follower's side")) << d.reason;
+  EXPECT_TRUE(has(d, "protective field")) << d.reason;
+  EXPECT_FALSE(has(d, "clear")) << d.reason;
+  // A coordinated stop: the scale ramps to 0 while the robots still move, Waiting once they stand.
+  d = h.run(1.5);
+  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_DOUBLE_EQ(d.speed_scale, 0.0);
+  h.stopped();
+  d = h.step();
+  EXPECT_EQ(d.mode, Mode::WAITING);
+  EXPECT_EQ(d.transition, 7);
+  // It waits as long as the person stays there.
+  d = h.run(10.0);
+  EXPECT_EQ(d.mode, Mode::WAITING);
+  EXPECT_TRUE(d.hold);
+}
+
+TEST(Fields, PersonBesideTheStackSlowsThenStops)
+{
+  Harness h;  // straight along +x at 0.4 m/s
+  h.step();
+  h.person(5, -0.8, -(0.28 + 0.6));  // 0.6 m from the stack's side, behind the ROI's border
+  ASSERT_EQ(roiZone(h, -0.8, -0.88, 0.0), Zone::OUTSIDE);
+  Decision d = h.step();
+  EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION) << d.reason;
+  EXPECT_EQ(d.transition, 14);
+  EXPECT_FALSE(d.hold);
+  EXPECT_NEAR(d.speed_scale, 0.3 + 0.7 * (0.6 - 0.4) / 0.6, 1e-9);  // falls with the distance
+  EXPECT_TRUE(has(d, "person 5 at 0.60 m from the stack's side: warning field")) << d.reason;
+  EXPECT_EQ(d.field, trolley_fsa::Field::WARNING);
+  const double limited = d.speed_scale;
+  h.person(5, -0.8, -(0.28 + 0.3));  // closer: protective
+  d = h.step();
+  EXPECT_EQ(d.mode, Mode::DECELERATION) << d.reason;
+  EXPECT_EQ(d.transition, 13);
+  EXPECT_LE(d.speed_scale, limited);  // the ramp starts from the scale Limited had
+  EXPECT_TRUE(has(d, "from the stack's side: protective field")) << d.reason;
+}
+
+TEST(Fields, PersonAheadIsStillTheRois)
+{
+  Harness h;
+  h.step();
+  h.person(3, kFrontX, kFrontY);  // 1.3 m from the leader's swept front: outside the fields
+  const Decision d = h.step();
+  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.transition, 3);
+  EXPECT_EQ(d.field, trolley_fsa::Field::NONE);
+  EXPECT_NEAR(d.body_distance, 2.0 - 0.3 - 0.4, 0.03);
+  EXPECT_TRUE(has(d, "person 3 in front at 2.0 m")) << d.reason;
+  EXPECT_FALSE(has(d, "field")) << d.reason;
+}
+
+TEST(Fields, PersonTooCloseForTheRoiIsStopped)
+{
+  // The ROI starts at rho_min = 0.5 m from the leader's centre: closer is outside it. The fields
+  // close that gap.
+  Harness h;
+  h.step();
+  h.person(4, 0.45, 0.0);
+  ASSERT_EQ(roiZone(h, 0.45, 0.0, 0.0), Zone::OUTSIDE);
+  const Decision d = h.step();
+  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.transition, 12);
+  EXPECT_TRUE(has(d, "from the leader's front")) << d.reason;
+}
+
+TEST(Fields, PeopleFarAwayLeaveFullSpeed)
+{
+  Harness h;
+  bend(h);
+  h.person(1, kFarX, kFarY);
+  h.add(2, -0.8, 4.0);
+  h.add(3, -6.0, 0.0);
+  const Decision d = h.run(3.0);
+  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  EXPECT_DOUBLE_EQ(d.speed_scale, 1.0);
+  EXPECT_EQ(d.field, trolley_fsa::Field::NONE);
+  EXPECT_GT(d.body_distance, 1.0);
+  EXPECT_TRUE(has(d, "clear")) << d.reason;
+}
+
+TEST(Fields, PlanSweepCatchesWhatTheFootprintDoesNot)
+{
+  // The NMPC's plan swings the follower 0.5 m to the left within the next second.
+  auto setPlan = [](Harness& h) {
+    h.in.have_plan = true;
+    h.in.leader_plan.clear();
+    h.in.follower_plan.clear();
+    for (int k = 0; k <= 20; ++k)
+    {
+      h.in.leader_plan.push_back({ 0.05 * k, 0.0, 0.0 });
+      h.in.follower_plan.push_back({ -1.6 + 0.05 * k, std::min(0.05 * k, 0.5), 0.0 });
+    }
+  };
+  const double px = -1.35, py = 0.25 + 0.8;  // 0.77 m from the stack's side now, outside the ROI
+  {
+    Harness h;
+    setPlan(h);
+    h.plan_fresh = true;
+    h.step();
+    ASSERT_EQ(roiZone(h, px, py, 0.0), Zone::OUTSIDE);
+    h.person(8, px, py);
+    const Decision d = h.step();
+    EXPECT_EQ(d.mode, Mode::DECELERATION) << d.reason;
+    EXPECT_EQ(d.transition, 12);
+    EXPECT_TRUE(d.swept_plan);
+    EXPECT_TRUE(has(d, "from the follower's side (in ")) << d.reason;
+  }
+  {
+    // The same with the current footprint only: the warning field at the stack's side.
+    SelectorParams p;
+    p.sweep_horizon = 0.0;
+    Harness h(p);
+    setPlan(h);
+    h.plan_fresh = true;
+    h.step();
+    h.person(8, px, py);
+    const Decision d = h.step();
+    EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION) << d.reason;
+    EXPECT_EQ(d.transition, 14);
+    EXPECT_TRUE(has(d, "0.77 m from the stack's side")) << d.reason;
+  }
+  {
+    // A stale plan is not used: the velocities (straight on at 0.4 m/s) say warning only.
+    Harness h;
+    setPlan(h);
+    h.in.plan_stamp = h.t - 1.0;
+    h.step();
+    h.person(8, px, py);
+    const Decision d = h.step();
+    EXPECT_FALSE(d.swept_plan);
+    EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION) << d.reason;
+  }
+  {
+    // A plan with a NaN is not used either.
+    Harness h;
+    setPlan(h);
+    h.plan_fresh = true;
+    h.in.follower_plan[3].y = std::nan("");
+    h.person(8, px, py);
+    const Decision d = h.step();
+    EXPECT_FALSE(d.swept_plan);
+  }
+}
+
+TEST(Fields, TheMoreRestrictiveOfRoiAndFieldsWins)
+{
+  Harness h;
+  h.step();
+  h.person(1, kSideX, kSideY);  // ROI side alone: limited_speed_scale 0.5
+  EXPECT_DOUBLE_EQ(h.step().speed_scale, 0.5);
+  h.add(2, -0.8, -(0.28 + 0.45));  // and someone 0.45 m from the stack's other side
+  Decision d = h.step();
+  EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION);
+  EXPECT_NEAR(d.speed_scale, 0.3 + 0.7 * 0.05 / 0.6, 1e-9);
+  EXPECT_TRUE(has(d, "person 1 beside the stack")) << d.reason;
+  EXPECT_TRUE(has(d, "person 2 at 0.45 m from the stack's side: warning field")) << d.reason;
+  h.in.obstacles.back().y = -(0.28 + 0.9);  // the field's scale 0.88 is now the milder one
+  EXPECT_DOUBLE_EQ(h.step().speed_scale, 0.5);
+  h.in.obstacles.back().y = -(0.28 + 0.2);  // protective beats the ROI's side
+  d = h.step();
+  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.transition, 13);
+  EXPECT_EQ(d.obstacle_id, 2);
+}
+
+TEST(Fields, LeavingTheProtectiveFieldBeforeTheStopGivesLimitedAfterDwell)
+{
+  Harness h;
+  h.step();
+  h.person(6, -0.8, -(0.28 + 0.2));
+  ASSERT_EQ(h.step().mode, Mode::DECELERATION);
+  h.person(6, -0.8, -(0.28 + 0.45));  // within the hysteresis (0.4 + 0.1): still protective
+  EXPECT_EQ(h.run(1.5).mode, Mode::DECELERATION);
+  h.person(6, -0.8, -(0.28 + 0.7));  // warning field only
+  h.run(0.5);
+  EXPECT_EQ(h.fsa.mode(), Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(h.fired, 15);
+  EXPECT_NEAR(h.last.speed_scale, 0.65, 1e-9);
+  h.person(6, -0.8, -8.0);  // gone: Navigation after the dwell
+  h.run(1.2);
+  EXPECT_EQ(h.fsa.mode(), Mode::NAVIGATION);
+  EXPECT_EQ(h.fired, 6);
+}
+
+TEST(Fields, WaitingResumesInLimitedWhenOnlyTheWarningFieldIsOccupied)
+{
+  Harness h;
+  h.step();
+  h.person(6, -0.8, -(0.28 + 0.2));
+  h.step();
+  h.stopped();
+  h.step();
+  ASSERT_EQ(h.fsa.mode(), Mode::WAITING);
+  h.person(6, -0.8, -(0.28 + 0.8));  // steps back into the warning field
+  h.run(1.5);                          // < clear_time
+  EXPECT_EQ(h.fsa.mode(), Mode::WAITING);
+  h.run(0.7);
+  EXPECT_EQ(h.fsa.mode(), Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(h.fired, 16);
+  EXPECT_FALSE(h.last.hold);
+}
+
+TEST(Fields, StaticObstaclesAreLeftToThePlanner)
+{
+  Harness h;
+  h.person(1, -0.8, -(0.28 + 0.1));
+  h.in.obstacles.back().classification = 2;  // CLASS_STATIC
+  EXPECT_EQ(h.run(1.5).mode, Mode::NAVIGATION);
+  h.in.obstacles.back().classification = 0;  // CLASS_UNKNOWN counts like a person
+  EXPECT_EQ(h.step().mode, Mode::DECELERATION);
+  EXPECT_TRUE(has(h.last, "obstacle 1 at 0.10 m from the stack's side")) << h.last.reason;
+}
+
+TEST(Fields, ParametersAreValidatedByName)
+{
+  auto rejects = [](SelectorParams p, const char* key) {
+    try
+    {
+      p.validate();
+    }
+    catch (const std::invalid_argument& e)
+    {
+      return std::string(e.what()).find(key) != std::string::npos;
+    }
+    return false;
+  };
+  SelectorParams p;
+  p.protective_distance = 1.2;  // beyond warning_distance 1.0
+  EXPECT_TRUE(rejects(p, "warning_distance"));
+  p = SelectorParams();
+  p.protective_distance = std::nan("");
+  EXPECT_TRUE(rejects(p, "protective_distance"));
+  p = SelectorParams();
+  p.field_hysteresis = 0.7;  // 0.4 + 0.7 >= 1.0
+  EXPECT_TRUE(rejects(p, "field_hysteresis"));
+  p = SelectorParams();
+  p.warning_min_speed_scale = 0.0;
+  EXPECT_TRUE(rejects(p, "warning_min_speed_scale"));
+  p = SelectorParams();
+  p.sweep_horizon = -1.0;
+  EXPECT_TRUE(rejects(p, "sweep_horizon"));
+  p = SelectorParams();
+  p.plan_timeout = std::nan("");
+  EXPECT_TRUE(rejects(p, "plan_timeout"));
+  p = SelectorParams();
+  p.plan_dt = 0.0;
+  EXPECT_TRUE(rejects(p, "plan_dt"));
+  p = SelectorParams();
+  p.sweep_resolution = 0.0;
+  EXPECT_TRUE(rejects(p, "sweep_resolution"));
+}
+
+// ---- the detector goes silent (LiDAR missing or without returns) ----------------------------------
+
+TEST(FailSafe, SilentDetectorStopsFromEveryModeAndWaitsUntilItSpeaksAgain)
+{
+  // The obstacle detector stops publishing when the LiDAR is missing or returns far fewer points than
+  // it should: the selector must bring the assembly to a coordinated stop and keep it there.
+  for (Mode m : { Mode::NAVIGATION, Mode::LIMITED_NAVIGATION, Mode::DECELERATION, Mode::WAITING })
+  {
+    Harness h;
+    h.enter(m);
+    h.silent = true;
+    h.moving();
+    Decision d = h.run(0.7);  // > obstacle_timeout 0.5 s
+    EXPECT_EQ(d.mode, m == Mode::WAITING ? Mode::WAITING : Mode::DECELERATION) << trolley_fsa::modeName(m);
+    EXPECT_TRUE(d.hold);
+    EXPECT_TRUE(has(d, "obstacle data stale")) << d.reason;
+    h.stopped();
+    d = h.run(10.0);
+    EXPECT_EQ(d.mode, Mode::WAITING) << trolley_fsa::modeName(m);
+    EXPECT_TRUE(d.hold);
+    EXPECT_DOUBLE_EQ(d.speed_scale, 0.0);
+    // Data again, the area clear: resumes only after clear_time.
+    h.silent = false;
+    h.clearObstacles();
+    h.run(1.5);
+    EXPECT_EQ(h.fsa.mode(), Mode::WAITING);
+    h.run(0.7);
+    EXPECT_EQ(h.fsa.mode(), Mode::NAVIGATION);
+  }
 }
