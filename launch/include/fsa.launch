@@ -1,7 +1,9 @@
 <launch>
   <!-- Behavior selector (trolley_fsa/FsaNodelet):
-       /trolley/obstacles, /trolley/state, /trolley/transport/status -> /trolley/behavior (10 Hz),
-       /trolley/fsa/roi_markers. Parameters: config/fsa.yaml (also dynamic_reconfigure). -->
+       /trolley/obstacles, /trolley/state, /trolley/nmpc/{leader,follower}_plan, /trolley/transport/status
+       -> /trolley/behavior (10 Hz), /trolley/fsa/roi_markers. Parameters: config/fsa.yaml (also
+       dynamic_reconfigure); the bodies of its protective fields from /trolley/assembly (load it first).
+       A bad parameter is a FATAL naming the key and the spawner exits non-zero. -->
   <arg name="manager" default="trolley_manager"/>
   <arg name="standalone" default="false"/>
   <arg name="config" default="$(dirname)/../../config/fsa.yaml"/>

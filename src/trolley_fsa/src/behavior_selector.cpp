@@ -284,6 +284,9 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   else if (!finite(in.xl) || !finite(in.yl) || !finite(in.xf) || !finite(in.yf) ||
            std::hypot(in.xl - in.xf, in.yl - in.yf) < 1e-6)
     state_problem = "assembly state has no usable leader/follower positions";
+  else if (!finite(in.theta_leader) || !finite(in.theta_follower) || !finite(in.v_leader) ||
+           !finite(in.omega_leader) || !finite(in.v_follower) || !finite(in.omega_follower))
+    state_problem = "assembly state has non-finite headings or velocities (the fields cannot be swept)";
   std::string blocked;
   const double obstacle_age = now - in.obstacles_stamp;
   if (!in.have_obstacles)

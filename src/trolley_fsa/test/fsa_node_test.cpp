@@ -254,6 +254,13 @@ TEST_F(FsaNodeTest, ReconfigureRejectsInvalidParameters)
   EXPECT_DOUBLE_EQ(get(srv, "rho_max"), 5.0);
   ASSERT_TRUE(call("rho_max", 4.0, srv));
   EXPECT_DOUBLE_EQ(get(srv, "rho_max"), 4.0);
+  // The fields: the same validate() rejects a protective field beyond the warning field.
+  ASSERT_TRUE(call("protective_distance", 1.5, srv));
+  EXPECT_DOUBLE_EQ(get(srv, "protective_distance"), 0.4);
+  ASSERT_TRUE(call("warning_distance", 1.2, srv));  // valid: accepted
+  EXPECT_DOUBLE_EQ(get(srv, "warning_distance"), 1.2);
+  ASSERT_TRUE(call("warning_distance", 1.0, srv));
+  EXPECT_DOUBLE_EQ(get(srv, "warning_distance"), 1.0);
 }
 
 /// Issue 17: the sides of the assembly are watched. A person beside the follower (outside the paper's

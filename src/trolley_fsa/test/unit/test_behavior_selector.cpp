@@ -438,6 +438,19 @@ TEST(FailSafe, NoDataOrInvalidStateIsBlocked)
     h.in.xl = std::nan("");
     EXPECT_EQ(h.step().mode, Mode::DECELERATION);
   }
+  {
+    // Without headings or velocities the fields cannot be swept: blocked, not "clear".
+    Harness h;
+    h.clearObstacles();
+    h.in.theta_follower = std::nan("");
+    const Decision d = h.step();
+    EXPECT_EQ(d.mode, Mode::DECELERATION);
+    EXPECT_NE(d.reason.find("non-finite headings"), std::string::npos) << d.reason;
+    Harness h2;
+    h2.clearObstacles();
+    h2.in.omega_leader = std::nan("");
+    EXPECT_EQ(h2.step().mode, Mode::DECELERATION);
+  }
 }
 
 TEST(FailSafe, NonFiniteObstaclesAndStaticOnesAreIgnored)
