@@ -49,3 +49,6 @@ sweep_horizon: 1.0          # the fields cover the motion of the next this many 
 plan_timeout: 0.3           # NMPC plans older than this are ignored (velocities extrapolated instead) [s]
 plan_dt: 0.1                # time between plan poses when they carry no per-pose stamps: the NMPC's dt [s]
 sweep_resolution: 0.05      # largest gap between sweep samples at a body's edge [m]
+ignore_behind_tail: true    # fields ignore obstacles behind the follower's rear (the assembly's tail) that the
+                            # next second's motion does not approach: the assembly never reverses, and a person
+                            # queueing behind a stopped assembly would otherwise hold it in Waiting for ever

@@ -349,6 +349,8 @@ Decision BehaviorSelector::update(const SelectorInput& in)
       if (!bd.valid)
         continue;
       nearest_body = std::min(nearest_body, bd.distance);
+      if (p.ignore_behind_tail && behindTheTail(bd))
+        continue;  // behind the tail and not approached: the assembly drives away from it
       const auto prev = fields_.find(o.id);
       const Field f = classifyField(bd.distance, prev == fields_.end() ? Field::NONE : prev->second, limits);
       fields[o.id] = f;

@@ -72,6 +72,7 @@ const DoubleParam kDoubleParams[] = {
 };
 const BoolParam kBoolParams[] = {
   { "ignore_static", &SelectorParams::ignore_static, &FsaConfig::ignore_static },
+  { "ignore_behind_tail", &SelectorParams::ignore_behind_tail, &FsaConfig::ignore_behind_tail },
 };
 // clang-format on
 

@@ -218,6 +218,11 @@ BodyDistance distanceToSweep(const BodyGeometry& g, const std::vector<AssemblySa
   return best;
 }
 
+bool behindTheTail(const BodyDistance& d)
+{
+  return d.valid && d.t <= 0.0 && d.part == Part::REAR && (d.body == Body::FOLLOWER || d.body == Body::STACK);
+}
+
 const char* fieldName(Field f)
 {
   switch (f)

@@ -82,6 +82,7 @@ struct SelectorParams
   double plan_timeout{ 0.3 };            ///< NMPC plans older than this are not used (velocities instead) [s]
   double plan_dt{ 0.1 };                 ///< time between plan poses when they carry no stamps (NMPC dt) [s]
   double sweep_resolution{ 0.05 };       ///< largest gap between sweep samples at a body's edge [m]
+  bool ignore_behind_tail{ true };       ///< fields ignore obstacles behind the follower the motion does not approach
 
   /// The field distances as the geometry core takes them.
   FieldLimits fieldLimits() const

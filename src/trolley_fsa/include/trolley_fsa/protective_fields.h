@@ -113,6 +113,12 @@ std::vector<AssemblySample> sweepFromVelocity(const AssemblySample& current, dou
 BodyDistance distanceToSweep(const BodyGeometry& geometry, const std::vector<AssemblySample>& sweep, double px,
                              double py, double radius);
 
+/// True when the disc is behind the assembly's tail (nearest to the follower's rear or the stack's
+/// follower end) and the sweep does not bring the assembly any nearer (the distance is smallest on
+/// the current footprint, t = 0). The assembly never reverses, so such an obstacle can only be hit by
+/// walking into it; counting it would let a person queueing behind a stopped assembly hold it forever.
+bool behindTheTail(const BodyDistance& d);
+
 /// Field occupancy of one obstacle.
 enum class Field : unsigned char
 {

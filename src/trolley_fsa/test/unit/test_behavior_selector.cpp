@@ -946,3 +946,65 @@ TEST(FailSafe, SilentDetectorStopsFromEveryModeAndWaitsUntilItSpeaksAgain)
     EXPECT_EQ(h.fsa.mode(), Mode::NAVIGATION);
   }
 }
+
+TEST(Fields, PersonQueueingBehindTheTailDoesNotHoldTheAssembly)
+{
+  // Seen in the airport run: a traveller queued behind the stopped follower ("0.00 m from the
+  // follower's rear") and held the assembly in Waiting. The assembly never reverses: behind its tail,
+  // and not approached by the sweep, nobody is in its way.
+  const double behind_x = -1.6 - 0.3 - 0.2;  // 0.2 m behind the follower's rear edge
+  {
+    Harness h;
+    h.step();
+    h.person(9, behind_x, 0.0);
+    Decision d = h.run(2.0);
+    EXPECT_EQ(d.mode, Mode::NAVIGATION) << d.reason;
+    // Stopped for someone in front, with the person still queued behind: resumes once the front clears.
+    h.add(3, kFrontX, kFrontY);
+    h.step();
+    h.stopped();
+    h.step();
+    ASSERT_EQ(h.fsa.mode(), Mode::WAITING);
+    h.person(9, behind_x, 0.0);
+    d = h.run(2.2);
+    EXPECT_EQ(d.mode, Mode::NAVIGATION) << d.reason;
+    EXPECT_EQ(h.fired, 10);
+  }
+  {
+    SelectorParams p;
+    p.ignore_behind_tail = false;  // the plain rule: the nearest body, whichever side
+    Harness h(p);
+    h.step();
+    h.person(9, behind_x, 0.0);
+    const Decision d = h.step();
+    EXPECT_EQ(d.mode, Mode::DECELERATION);
+    EXPECT_EQ(d.transition, 12);
+    EXPECT_TRUE(has(d, "from the follower's rear")) << d.reason;
+  }
+}
+
+TEST(Fields, TailSwingingTowardSomeoneBehindCounts)
+{
+  // Both robots turn on the spot; a person 0.15 m behind the follower's rear edge, near its right corner.
+  // Clockwise the corner swings toward them (the sweep comes nearer: counted); counter-clockwise away.
+  double x = 0.0, y = 0.0;
+  for (double omega : { -0.8, 0.8 })
+  {
+    Harness h;
+    h.in.v_leader = h.in.v_follower = 0.0;
+    h.in.omega_leader = h.in.omega_follower = omega;
+    h.step();
+    followerPoint(h, -0.45, -0.2, x, y);
+    h.person(9, x, y);
+    const Decision d = h.step();
+    if (omega < 0.0)
+    {
+      EXPECT_EQ(d.mode, Mode::DECELERATION) << d.reason;
+      EXPECT_LT(d.body_distance, 0.15);
+    }
+    else
+    {
+      EXPECT_EQ(d.mode, Mode::NAVIGATION) << d.reason;
+    }
+  }
+}

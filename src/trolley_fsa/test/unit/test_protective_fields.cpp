@@ -244,3 +244,18 @@ TEST(Fields, WarningSpeedScaleRisesWithDistance)
     prev = s;
   }
 }
+
+TEST(Fields, BehindTheTailOnlyWhenNotApproached)
+{
+  const std::vector<AssemblySample> now{ straight() };
+  BodyDistance d = trolley_fsa::distanceToSweep(kGeometry, now, -2.1, 0.0, 0.0);  // 0.2 m behind the follower
+  EXPECT_EQ(d.body, Body::FOLLOWER);
+  EXPECT_EQ(d.part, Part::REAR);
+  EXPECT_TRUE(trolley_fsa::behindTheTail(d));
+  d.t = 0.4;  // the sweep came nearer later: it is approached
+  EXPECT_FALSE(trolley_fsa::behindTheTail(d));
+  d = trolley_fsa::distanceToSweep(kGeometry, now, 0.5, 0.0, 0.0);  // ahead of the leader
+  EXPECT_FALSE(trolley_fsa::behindTheTail(d));
+  d = trolley_fsa::distanceToSweep(kGeometry, now, -1.6, -0.5, 0.0);  // beside the follower
+  EXPECT_FALSE(trolley_fsa::behindTheTail(d));
+}
