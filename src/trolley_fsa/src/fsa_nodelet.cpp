@@ -291,8 +291,11 @@ private:
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const actionlib_msgs::GoalStatus* latest = nullptr;
+    // A goal the planner rejected (invalid) or recalled never ran: it says nothing about where the
+    // assembly stands, so a rejected goal after a SUCCEEDED transport keeps at_goal.
     for (const actionlib_msgs::GoalStatus& s : msg->status_list)
-      if (!latest || s.goal_id.stamp >= latest->goal_id.stamp)
+      if (s.status != actionlib_msgs::GoalStatus::REJECTED && s.status != actionlib_msgs::GoalStatus::RECALLED &&
+          (!latest || s.goal_id.stamp >= latest->goal_id.stamp))
         latest = &s;
     if (!latest)
       return;
