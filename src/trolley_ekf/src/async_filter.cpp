@@ -152,7 +152,7 @@ int AsyncFilter::resetCount(Robot r) const { return current().resets[static_cast
 
 const ResetRecord& AsyncFilter::lastReset() const { return current().last_reset; }
 
-AddResult AsyncFilter::addOdometry(double stamp, Robot robot, double v, double omega)
+AddResult AsyncFilter::addOdometry(double stamp, Robot robot, double v, double omega, const ClockReading& arrival)
 {
   const Sensor sensor = robot == Robot::Leader ? Sensor::LeaderOdom : Sensor::FollowerOdom;
   SensorStats& st = stats_[static_cast<int>(sensor)];
@@ -172,10 +172,11 @@ AddResult AsyncFilter::addOdometry(double stamp, Robot robot, double v, double o
   e.stamp = stamp;
   e.sensor = sensor;
   e.z = Eigen::Vector3d(v, omega, 0.0);
-  return add(e);
+  return add(e, arrival);
 }
 
-AddResult AsyncFilter::addPose(double stamp, Robot robot, const Eigen::Vector3d& z, const Eigen::Matrix3d& covariance)
+AddResult AsyncFilter::addPose(double stamp, Robot robot, const Eigen::Vector3d& z, const Eigen::Matrix3d& covariance,
+                               const ClockReading& arrival)
 {
   const Sensor sensor = robot == Robot::Leader ? Sensor::LeaderPose : Sensor::FollowerPose;
   SensorStats& st = stats_[static_cast<int>(sensor)];
@@ -204,10 +205,11 @@ AddResult AsyncFilter::addPose(double stamp, Robot robot, const Eigen::Vector3d&
   e.R(0, 0) = std::max(e.R(0, 0), fxy);
   e.R(1, 1) = std::max(e.R(1, 1), fxy);
   e.R(2, 2) = std::max(e.R(2, 2), fyaw);
-  return add(e);
+  return add(e, arrival);
 }
 
-AddResult AsyncFilter::addMarker(double stamp, const Eigen::Vector2d& z, const Eigen::Matrix2d& covariance)
+AddResult AsyncFilter::addMarker(double stamp, const Eigen::Vector2d& z, const Eigen::Matrix2d& covariance,
+                                 const ClockReading& arrival)
 {
   SensorStats& st = stats_[static_cast<int>(Sensor::Marker)];
   ++st.received;
@@ -230,10 +232,10 @@ AddResult AsyncFilter::addMarker(double stamp, const Eigen::Vector2d& z, const E
   R(0, 0) = std::max(R(0, 0), f);
   R(1, 1) = std::max(R(1, 1), f);
   e.R.topLeftCorner<2, 2>() = R;
-  return add(e);
+  return add(e, arrival);
 }
 
-AddResult AsyncFilter::add(const Event& e)
+AddResult AsyncFilter::add(const Event& e, const ClockReading& arrival)
 {
   SensorStats& st = stats_[static_cast<int>(e.sensor)];
   const double newest = current().t;
@@ -284,8 +286,11 @@ AddResult AsyncFilter::add(const Event& e)
       ++st.rejected_old;
       break;
   }
-  if (res.outcome != Outcome::RejectedInvalid)
-    st.last_stamp = std::max(st.last_stamp, e.stamp);
+  if (res.outcome != Outcome::RejectedInvalid && e.stamp >= st.last_stamp)
+  {
+    st.last_stamp = e.stamp;
+    st.last_arrival = arrival;
+  }
   st.last_mahalanobis2 = res.mahalanobis2;
   prune();
   return res;
@@ -467,8 +472,34 @@ Estimate AsyncFilter::estimate(double stamp) const
   return est;
 }
 
-Health AsyncFilter::health(double now) const
+double AsyncFilter::timeout(Sensor s) const
 {
+  switch (s)
+  {
+    case Sensor::LeaderPose:
+    case Sensor::FollowerPose:
+      return params_.pose_timeout;
+    case Sensor::LeaderOdom:
+    case Sensor::FollowerOdom:
+      return params_.odom_timeout;
+    case Sensor::Marker:
+      return params_.marker_timeout;
+  }
+  return params_.pose_timeout;
+}
+
+Age AsyncFilter::age(Sensor s, const ClockReading& now) const
+{
+  const SensorStats& st = stats_[static_cast<int>(s)];
+  Arrival a;
+  a.stamp = st.last_stamp;
+  a.at = st.last_arrival;
+  return checkAge(a, now, timeout(s));
+}
+
+Health AsyncFilter::health(const ClockReading& clocks) const
+{
+  const double now = clocks.ros;
   Health h;
   h.valid = true;
   auto note = [&h](const std::string& msg, bool fatal) {
@@ -486,16 +517,15 @@ Health AsyncFilter::health(double now) const
     const bool is_odom = sensor == Sensor::LeaderOdom || sensor == Sensor::FollowerOdom;
     const bool required = is_pose || (is_odom && params_.odom_required) ||
                           (sensor == Sensor::Marker && params_.marker_required);
-    const double timeout = is_pose ? params_.pose_timeout : is_odom ? params_.odom_timeout : params_.marker_timeout;
     const SensorStats& st = stats_[k];
     if (!st.ever_received())
     {
       note(std::string(sensorName(sensor)) + " never received", required);
       continue;
     }
-    const double age = now - st.last_stamp;
-    if (age > timeout)
-      note(std::string(sensorName(sensor)) + format(" stale %.2f s", age), required);
+    const Age a = age(sensor, clocks);
+    if (a.freshness == Freshness::Stale)
+      note(std::string(sensorName(sensor)) + format(" stale %.2f s (wall %.2f s)", a.ros, a.wall), required);
   }
   if (cur.marker_rejection_streak >= params_.rejection_warning)
     note("marker gated " + std::to_string(cur.marker_rejection_streak) + " times in a row", params_.marker_required);

@@ -22,6 +22,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "param_table.h"
 #include "trolley_common/ros_conversions.h"
 #include "trolley_ekf/async_filter.h"
 
@@ -29,6 +30,7 @@ namespace trolley_ekf
 {
 
 using trolley::ekf::AddResult;
+using trolley::ekf::ClockReading;
 using trolley::ekf::AsyncFilter;
 using trolley::ekf::EkfParams;
 using trolley::ekf::Outcome;
@@ -63,38 +65,40 @@ EkfParams loadFilterParams(const ros::NodeHandle& pnh)
 {
   EkfParams p;
   auto& q = p.process;
-  pnh.param("process_noise/position", q.position, q.position);
-  pnh.param("process_noise/yaw", q.yaw, q.yaw);
-  pnh.param("process_noise/linear", q.linear, q.linear);
-  pnh.param("process_noise/linear_per_speed2", q.linear_per_speed2, q.linear_per_speed2);
-  pnh.param("process_noise/angular", q.angular, q.angular);
-  pnh.param("process_noise/angular_per_rate2", q.angular_per_rate2, q.angular_per_rate2);
-  pnh.param("process_noise/angular_per_speed2", q.angular_per_speed2, q.angular_per_speed2);
-  pnh.param("process_noise/no_odometry", q.no_odometry, q.no_odometry);
-  pnh.param("max_prediction_step", p.max_prediction_step, p.max_prediction_step);
-  pnh.param("history_length", p.history_length, p.history_length);
-  pnh.param("max_history_events", p.max_history_events, p.max_history_events);
-  pnh.param("pose_gate_chi2", p.pose_gate_chi2, p.pose_gate_chi2);
-  pnh.param("marker_gate_chi2", p.marker_gate_chi2, p.marker_gate_chi2);
-  pnh.param("jump_distance", p.jump_distance, p.jump_distance);
-  pnh.param("jump_yaw", p.jump_yaw, p.jump_yaw);
-  pnh.param("jump_confirmations", p.jump_confirmations, p.jump_confirmations);
-  pnh.param("stuck_rejections", p.stuck_rejections, p.stuck_rejections);
-  pnh.param("rejection_warning", p.rejection_warning, p.rejection_warning);
-  pnh.param("pose_timeout", p.pose_timeout, p.pose_timeout);
-  pnh.param("odom_timeout", p.odom_timeout, p.odom_timeout);
-  pnh.param("marker_timeout", p.marker_timeout, p.marker_timeout);
-  pnh.param("odom_required", p.odom_required, p.odom_required);
-  pnh.param("marker_required", p.marker_required, p.marker_required);
-  pnh.param("max_position_stddev", p.max_position_stddev, p.max_position_stddev);
-  pnh.param("default_pose_stddev_xy", p.default_pose_stddev_xy, p.default_pose_stddev_xy);
-  pnh.param("default_pose_stddev_yaw", p.default_pose_stddev_yaw, p.default_pose_stddev_yaw);
-  pnh.param("default_marker_stddev", p.default_marker_stddev, p.default_marker_stddev);
-  pnh.param("min_pose_stddev_xy", p.min_pose_stddev_xy, p.min_pose_stddev_xy);
-  pnh.param("min_pose_stddev_yaw", p.min_pose_stddev_yaw, p.min_pose_stddev_yaw);
-  pnh.param("min_marker_stddev", p.min_marker_stddev, p.min_marker_stddev);
-  pnh.param("max_speed", p.max_speed, p.max_speed);
-  pnh.param("max_yaw_rate", p.max_yaw_rate, p.max_yaw_rate);
+  ParamTable()
+      .add("process_noise/position", q.position)
+      .add("process_noise/yaw", q.yaw)
+      .add("process_noise/linear", q.linear)
+      .add("process_noise/linear_per_speed2", q.linear_per_speed2)
+      .add("process_noise/angular", q.angular)
+      .add("process_noise/angular_per_rate2", q.angular_per_rate2)
+      .add("process_noise/angular_per_speed2", q.angular_per_speed2)
+      .add("process_noise/no_odometry", q.no_odometry)
+      .add("max_prediction_step", p.max_prediction_step)
+      .add("history_length", p.history_length)
+      .add("max_history_events", p.max_history_events)
+      .add("pose_gate_chi2", p.pose_gate_chi2)
+      .add("marker_gate_chi2", p.marker_gate_chi2)
+      .add("jump_distance", p.jump_distance)
+      .add("jump_yaw", p.jump_yaw)
+      .add("jump_confirmations", p.jump_confirmations)
+      .add("stuck_rejections", p.stuck_rejections)
+      .add("rejection_warning", p.rejection_warning)
+      .add("pose_timeout", p.pose_timeout)
+      .add("odom_timeout", p.odom_timeout)
+      .add("marker_timeout", p.marker_timeout)
+      .add("odom_required", p.odom_required)
+      .add("marker_required", p.marker_required)
+      .add("max_position_stddev", p.max_position_stddev)
+      .add("default_pose_stddev_xy", p.default_pose_stddev_xy)
+      .add("default_pose_stddev_yaw", p.default_pose_stddev_yaw)
+      .add("default_marker_stddev", p.default_marker_stddev)
+      .add("min_pose_stddev_xy", p.min_pose_stddev_xy)
+      .add("min_pose_stddev_yaw", p.min_pose_stddev_yaw)
+      .add("min_marker_stddev", p.min_marker_stddev)
+      .add("max_speed", p.max_speed)
+      .add("max_yaw_rate", p.max_yaw_rate)
+      .load(pnh);
   p.validate();
   return p;
 }
@@ -102,14 +106,22 @@ EkfParams loadFilterParams(const ros::NodeHandle& pnh)
 NodeSettings loadSettings(const ros::NodeHandle& pnh)
 {
   NodeSettings s;
-  pnh.param("rate", s.rate, s.rate);
-  pnh.param("map_frame", s.map_frame, s.map_frame);
-  pnh.param("assembly_frame", s.assembly_frame, s.assembly_frame);
-  pnh.param("follower_base_frame", s.follower_base_frame, s.follower_base_frame);
-  pnh.param("publish_tf", s.publish_tf, s.publish_tf);
-  pnh.param("future_tolerance", s.future_tolerance, s.future_tolerance);
+  ParamTable()
+      .add("rate", s.rate)
+      .add("map_frame", s.map_frame)
+      .add("assembly_frame", s.assembly_frame)
+      .add("follower_base_frame", s.follower_base_frame)
+      .add("publish_tf", s.publish_tf)
+      .add("future_tolerance", s.future_tolerance)
+      .load(pnh);
   s.validate();
   return s;
+}
+
+/// Both clocks now: ROS time (sim time in simulation) and the steady wall clock (staleness.h).
+ClockReading clocksNow()
+{
+  return ClockReading{ ros::Time::now().toSec(), ros::SteadyTime::now().toSec() };
 }
 
 /// x, y, yaw block of a ROS 6x6 pose covariance (x y z roll pitch yaw).
@@ -159,7 +171,7 @@ private:
     catch (const std::exception& e)
     {
       NODELET_FATAL("trolley_ekf: invalid configuration, not starting: %s", e.what());
-      return;
+      throw;
     }
 
     state_pub_ = nh.advertise<trolley_msgs::AssemblyState>("trolley/state", 10);
@@ -238,7 +250,7 @@ private:
     const double yaw = tf2::getYaw(m.pose.pose.orientation);
     const Eigen::Vector3d z(m.pose.pose.position.x, m.pose.pose.position.y, yaw);
     std::lock_guard<std::mutex> lock(mutex_);
-    report(filter_->addPose(m.header.stamp.toSec(), robot, z, poseCovariance(m.pose.covariance)), what);
+    report(filter_->addPose(m.header.stamp.toSec(), robot, z, poseCovariance(m.pose.covariance), clocksNow()), what);
   }
 
   void onOdom(const nav_msgs::Odometry& m, Robot robot)
@@ -247,7 +259,9 @@ private:
     if (!acceptStamp(m.header.stamp, what))
       return;
     std::lock_guard<std::mutex> lock(mutex_);
-    report(filter_->addOdometry(m.header.stamp.toSec(), robot, m.twist.twist.linear.x, m.twist.twist.angular.z), what);
+    report(filter_->addOdometry(m.header.stamp.toSec(), robot, m.twist.twist.linear.x, m.twist.twist.angular.z,
+                                clocksNow()),
+           what);
   }
 
   void onMarker(const geometry_msgs::PoseWithCovarianceStamped& m)
@@ -264,12 +278,13 @@ private:
     Eigen::Matrix2d R;
     R << m.pose.covariance[0], m.pose.covariance[1], m.pose.covariance[6], m.pose.covariance[7];
     std::lock_guard<std::mutex> lock(mutex_);
-    report(filter_->addMarker(m.header.stamp.toSec(), z, R), "marker");
+    report(filter_->addMarker(m.header.stamp.toSec(), z, R, clocksNow()), "marker");
   }
 
   void onTimer(const ros::TimerEvent&)
   {
-    const ros::Time now = ros::Time::now();
+    const ClockReading clocks = clocksNow();
+    const ros::Time now(clocks.ros);
     trolley_msgs::AssemblyState msg;
     trolley::ekf::Estimate est;
     trolley::ekf::Health health;
@@ -282,7 +297,7 @@ private:
       }
       last_now_ = now;
       est = filter_->estimate(now.toSec());
-      health = filter_->health(now.toSec());
+      health = filter_->health(clocks);
     }
     const auto g = trolley::ekf::geometry(est.x);
     msg.header.stamp = now;
@@ -373,13 +388,13 @@ private:
     const bool is_pose = s == Sensor::LeaderPose || s == Sensor::FollowerPose;
     const bool is_odom = s == Sensor::LeaderOdom || s == Sensor::FollowerOdom;
     const bool required = is_pose || (is_odom && p.odom_required) || (s == Sensor::Marker && p.marker_required);
-    const double timeout = is_pose ? p.pose_timeout : is_odom ? p.odom_timeout : p.marker_timeout;
-    const double age = st.ever_received() ? now.toSec() - st.last_stamp : -1.0;
+    const trolley::ekf::Age a = filter_->age(s, ClockReading{ now.toSec(), ros::SteadyTime::now().toSec() });
+    const double age = st.ever_received() ? a.ros : -1.0;
     const auto bad = required ? diagnostic_msgs::DiagnosticStatus::ERROR : diagnostic_msgs::DiagnosticStatus::WARN;
     if (!st.ever_received())
       stat.summary(bad, "never received");
-    else if (age > timeout)
-      stat.summaryf(bad, "stale %.2f s", age);
+    else if (a.freshness == trolley::ekf::Freshness::Stale)
+      stat.summaryf(bad, "stale %.2f s (wall %.2f s)", a.ros, a.wall);
     else if (rejected_recent > 0)
       stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "%llu rejected since last report",
                     static_cast<unsigned long long>(rejected_recent));
@@ -387,6 +402,7 @@ private:
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
     stat.addf("rate [Hz]", "%.1f", rate);
     stat.addf("age [s]", "%.3f", age);
+    stat.addf("wall age [s]", "%.3f", st.ever_received() ? a.wall : -1.0);
     stat.add("received", st.received);
     stat.add("accepted", st.accepted);
     stat.add("rejected by gate", st.rejected_gate);

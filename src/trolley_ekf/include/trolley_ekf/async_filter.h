@@ -30,6 +30,7 @@
 #include <limits>
 #include <string>
 
+#include "trolley_ekf/staleness.h"
 #include "trolley_ekf/tandem_model.h"
 
 namespace trolley
@@ -65,6 +66,8 @@ struct EkfParams
   int jump_confirmations{ 3 };           ///< consecutive agreeing jumped poses before a reset [-]
   int stuck_rejections{ 20 };            ///< consecutive gated poses of one robot before a reset [-]
   int rejection_warning{ 5 };            ///< consecutive gated poses/markers reported in the health status [-]
+  /// A stream is stale (health(), diagnostics) when older than its timeout on both clocks
+  /// (staleness.h); the prediction drops odometry older than odom_timeout in stamp time.
   double pose_timeout{ 0.5 };            ///< a pose stream older than this is stale [s]
   double odom_timeout{ 0.2 };            ///< odometry older than this is stale (input dropped) [s]
   double marker_timeout{ 0.5 };          ///< the marker older than this is stale [s]
@@ -117,6 +120,7 @@ struct SensorStats
   std::uint64_t rejected_old{ 0 };
   std::uint64_t replays{ 0 };
   double last_stamp{ -std::numeric_limits<double>::infinity() };  ///< newest valid stamp [s]
+  ClockReading last_arrival;  ///< both clocks when the message with last_stamp arrived (NaN: not given)
   double last_mahalanobis2{ 0.0 };
   bool ever_received() const { return std::isfinite(last_stamp); }
 };
@@ -155,16 +159,27 @@ public:
   explicit AsyncFilter(const EkfParams& params = EkfParams());
 
   /// Odometry of one robot: forward speed v [m/s] and yaw rate omega [rad/s] in its base_link.
-  AddResult addOdometry(double stamp, Robot robot, double v, double omega);
+  /// `arrival`: both clocks when the message arrived (for the two-clock staleness rule; default:
+  /// unknown, staleness then in ROS time only). The same for the other inputs.
+  AddResult addOdometry(double stamp, Robot robot, double v, double omega, const ClockReading& arrival = {});
   /// Localization pose of one robot in map: [x y yaw] ([m], [rad]) with its 3x3 covariance.
-  AddResult addPose(double stamp, Robot robot, const Eigen::Vector3d& z, const Eigen::Matrix3d& covariance);
+  AddResult addPose(double stamp, Robot robot, const Eigen::Vector3d& z, const Eigen::Matrix3d& covariance,
+                    const ClockReading& arrival = {});
   /// Marker: leader rotation centre in follower/base_link [m] with its 2x2 covariance.
-  AddResult addMarker(double stamp, const Eigen::Vector2d& z, const Eigen::Matrix2d& covariance);
+  AddResult addMarker(double stamp, const Eigen::Vector2d& z, const Eigen::Matrix2d& covariance,
+                      const ClockReading& arrival = {});
 
   /// The estimate predicted to `stamp` (or the newest event's time when `stamp` is earlier).
   Estimate estimate(double stamp) const;
-  /// Validity at `now` [s]: initialisation, staleness of required sensors, covariance size.
-  Health health(double now) const;
+  /// Validity at `now`: initialisation, staleness of required sensors (two-clock rule,
+  /// staleness.h), covariance size.
+  Health health(const ClockReading& now) const;
+  /// The same with ROS time only [s].
+  Health health(double now) const { return health(ClockReading{ now, std::numeric_limits<double>::quiet_NaN() }); }
+  /// Age of one input stream at `now` against its timeout (meaningless before ever_received()).
+  Age age(Sensor s, const ClockReading& now) const;
+  /// The timeout of one input stream [s].
+  double timeout(Sensor s) const;
 
   const SensorStats& stats(Sensor s) const { return stats_[static_cast<int>(s)]; }
   /// Number of resets of each robot so far (in the current history's view).
@@ -217,7 +232,7 @@ private:
     State after;
   };
 
-  AddResult add(const Event& e);
+  AddResult add(const Event& e, const ClockReading& arrival);
   void predictTo(State& s, double t) const;
   AddResult apply(State& s, const Event& e) const;
   AddResult applyPose(State& s, const Event& e) const;

@@ -210,3 +210,77 @@ TEST(AsyncFilter, EstimateIsPredictedToTheQueryTime)
   EXPECT_DOUBLE_EQ(late.u(0), 0.0);
   EXPECT_NEAR(f.time(), 0.0, 1e-12);  // the query did not modify the filter
 }
+
+namespace
+{
+/// Sim time [s] -> wall clock [s] of a simulation at `rtf` times real time.
+double wallAt(double t, double rtf) { return 1000.0 + t / rtf; }
+
+/// Both robots' odometry at 50 Hz and poses at 10 Hz for the 20 ms steps k0..k1 of sim time, each
+/// arriving at its stamp (both clocks). `follower` false: the follower's streams are silent (its
+/// process starved).
+void feed(AsyncFilter& f, int k0, int k1, double rtf, bool follower)
+{
+  for (int k = k0; k <= k1; ++k)
+  {
+    const double t = 0.02 * k;
+    const trolley::ekf::ClockReading at{ t, wallAt(t, rtf) };
+    f.addOdometry(t, Robot::Leader, 0.0, 0.0, at);
+    if (follower)
+      f.addOdometry(t, Robot::Follower, 0.0, 0.0, at);
+    if (k % 5 == 0)
+    {
+      f.addPose(t, Robot::Leader, Eigen::Vector3d(1.6, 0.0, 0.0), poseCov(), at);
+      if (follower)
+        f.addPose(t, Robot::Follower, Eigen::Vector3d(0.0, 0.0, 0.0), poseCov(), at);
+    }
+  }
+}
+}  // namespace
+
+// Issue 17: at 5x real time a 120 ms scheduling hiccup of the follower's process is 0.6 s of sim
+// time; with the sim-time-only rule its odometry and pose went stale and /trolley/state invalid.
+TEST(AsyncFilter, StalenessNeedsBothClocks)
+{
+  AsyncFilter f;
+  initialise(f);
+  const double rtf = 5.0;
+  feed(f, 1, 50, rtf, true);    // all streams until 1.0 s
+  feed(f, 51, 80, rtf, false);  // follower silent from 1.0 to 1.6 s of sim time = 0.12 s of wall time
+  const trolley::ekf::ClockReading hiccup{ 1.6, wallAt(1.6, rtf) };
+  const auto h = f.health(hiccup);
+  EXPECT_TRUE(h.valid) << h.status;
+  const auto a = f.age(Sensor::FollowerOdom, hiccup);
+  EXPECT_EQ(a.freshness, trolley::ekf::Freshness::Fresh);
+  EXPECT_NEAR(a.ros, 0.6, 1e-9);
+  EXPECT_NEAR(a.wall, 0.12, 1e-9);
+  // The sim-time-only rule (no wall clock): stale, as in the failed runs.
+  EXPECT_FALSE(f.health(1.6).valid);
+  EXPECT_NE(f.health(1.6).status.find("follower odom stale 0.60 s"), std::string::npos) << f.health(1.6).status;
+  // Really gone: stale once the timeout has passed on the wall clock as well (0.5 s wall = 2.5 s sim).
+  feed(f, 81, 180, rtf, false);
+  const trolley::ekf::ClockReading gone{ 3.6, wallAt(3.6, rtf) };
+  const auto g = f.health(gone);
+  EXPECT_FALSE(g.valid);
+  EXPECT_NE(g.status.find("follower odom stale 2.60 s (wall 0.52 s)"), std::string::npos) << g.status;
+  EXPECT_NE(g.status.find("follower pose stale"), std::string::npos) << g.status;
+  EXPECT_EQ(g.status.find("leader"), std::string::npos) << g.status;
+}
+
+TEST(AsyncFilter, StalenessUnchangedWhenTheClocksAgree)
+{
+  // On a robot ROS time is the wall clock: the two-clock rule gives exactly the old age check.
+  AsyncFilter f;
+  initialise(f);
+  feed(f, 1, 50, 1.0, true);
+  feed(f, 51, 100, 1.0, false);
+  const double last = f.stats(Sensor::FollowerOdom).last_stamp;
+  for (int i = 0; i <= 100; ++i)
+  {
+    const double now = last + 0.01 * i;
+    const trolley::ekf::ClockReading clocks{ now, wallAt(now, 1.0) };
+    const bool old_rule = now - last > f.params().odom_timeout;
+    EXPECT_EQ(f.age(Sensor::FollowerOdom, clocks).freshness == trolley::ekf::Freshness::Stale, old_rule) << now;
+    EXPECT_EQ(f.health(clocks).valid, f.health(now).valid) << now;
+  }
+}
