@@ -6,7 +6,8 @@ robots' odometry (50 Hz), their localization poses (10 Hz) and the marker (10 Hz
 drive on a circle, then waits (lock-step) for the EKF's /trolley/state of that instant. It checks
 that the state is valid and close to the truth, that bad inputs (NaN, wrong frame, an outlier)
 do no harm, that tf map->assembly is published, and that stopping the follower's pose stream
-makes the state invalid with a status and a diagnostic naming that sensor.
+makes the state invalid with a status and a diagnostic naming that sensor once it is older than
+its timeout on both clocks (sim time and wall time since its last message: the two-clock rule).
 """
 
 import math
@@ -29,6 +30,8 @@ DT = 0.02  # odometry / clock step [s]
 T0 = 1.0  # first sim time [s]
 POSE_STOP = 4.0  # follower pose stream stops here [s]
 T_END = 6.0
+T_MAX = 60.0  # [s] sim time bound of the wait for the stale follower pose
+STALE_WAIT_WALL = 10.0  # [s] wall-clock bound of that wait (failure guard only)
 RADIUS = 5.0  # circle of the drive [m]
 OMEGA = 0.08  # angular speed on the circle [rad/s] -> v = 0.4 m/s
 POSE_SIGMA = 0.01  # [m]
@@ -166,8 +169,19 @@ class EkfNodeletTest(unittest.TestCase):
         invalid_early = []
         max_err = 0.0
         stale_seen = None
-        for k in range(steps + 1):
+        pose_stop_wall = None
+        k = -1
+        while True:
+            k += 1
             t = T0 + k * DT
+            # Until T_END, and on until the follower pose is stale on both clocks (the EKF's rule:
+            # its timeout in sim time AND on the wall clock; this loop runs faster than real time)
+            # and its diagnostic has been seen, bounded by STALE_WAIT_WALL.
+            if k > steps and ((stale_seen is not None and self.diag_follower_error is not None)
+                              or time.monotonic() - pose_stop_wall > STALE_WAIT_WALL or t > T_MAX):
+                break
+            if t >= POSE_STOP and pose_stop_wall is None:
+                pose_stop_wall = time.monotonic()
             leader, follower = self.truth(t)
             self.publish_clock(t)
             for robot in ("leader", "follower"):
