@@ -7,9 +7,20 @@
 rate: 30.0                 # control rate: one solve and one command per period [Hz]
 horizon: 20                # T, number of prediction steps [-]
 dt: 0.1                    # prediction step [s]; must be >= 1 / rate
-state_timeout: 0.2         # /trolley/state older than this -> zero commands [s]
-behavior_timeout: 1.0      # /trolley/behavior older than this (once received) -> coordinated stop [s]
+# Staleness: a message is stale only when it is older than its timeout on BOTH clocks, ROS time
+# (sim time) and the wall clock since it arrived (plus its latency then); on a robot the two agree and
+# this is the plain age check, in a simulation running k times faster than real time a scheduling
+# hiccup of a process outside the lock-step no longer stops the robots (README, "Coordinated stop").
+state_timeout: 0.2         # /trolley/state invalid, or older than this -> coordinated stop, no state needed [s]
+behavior_timeout: 1.0      # /trolley/behavior older than this (once received, stamped) -> coordinated stop [s]
 require_behavior: false    # true: hold until the first /trolley/behavior arrives
+# Namespaces of the base drivers' parameters (config/base_driver.yaml, loaded by launch/include/base_driver.launch):
+# their linear/angular max_acceleration and max_deceleration are read at start-up; a_max_* and alpha_max_*
+# must not exceed them (the driver would clip the planned commands and that robot would lag the other), and
+# the coordinated stop stays within them. Absent (driver not launched yet, direct actuation): a warning, and
+# only a_max / alpha_max bound the stop.
+leader_driver: /leader_base_driver
+follower_driver: /follower_base_driver
 frame_id: map              # frame of /trolley/state, /trolley/global_path and the published plans
 
 # --- admissible controls U (dyn) --- (paper, narrow space: vmax^L 0.6, vmax^F 0.7 m/s)
@@ -18,7 +29,8 @@ v_max_follower: 0.7        # |v^F| <= [m/s]
 max_reverse_speed: 0.0     # both robots' v >= -max_reverse_speed [m/s]; 0: forward only, like the planner's paths
 w_max_leader: 1.0          # |omega^L| <= [rad/s]
 w_max_follower: 1.0        # |omega^F| <= [rad/s]
-a_max_leader: 0.8          # |v_{k+1} - v_k| <= a_max dt (first step: a_max / rate from the last command) [m/s^2]
+a_max_leader: 0.8          # |v_{k+1} - v_k| <= a_max dt (first step: a_max / rate from the last command); also the
+                           # coordinated stop's deceleration bound; <= both of the leader driver's linear limits [m/s^2]
 a_max_follower: 0.8        # [m/s^2]
 alpha_max_leader: 2.0      # |omega_{k+1} - omega_k| <= alpha_max dt [rad/s^2]
 alpha_max_follower: 2.0    # [rad/s^2]
@@ -67,6 +79,9 @@ clearance_margin: 0.05     # added to the footprint half-widths (robot circumrad
 
 # --- failure handling ---
 max_consecutive_failures: 5  # failed solves in a row before a coordinated stop (dyn) [-]
+# Every stop (hold, goal, state invalid/stale/inconsistent/NaN, behavior stale, solver failures, path
+# withdrawn) is the same coordinated stop: each input of the last applied command times one common factor
+# that ramps to 0 as fast as the tightest of a_max / alpha_max and the drivers' decelerations allows.
 max_stretch: 0.5           # |r - l| above this: state inconsistent, coordinated stop [m]
 
 # --- Ipopt ---

@@ -17,6 +17,32 @@ bool finiteState(const State& x)
 }
 }  // namespace
 
+const char* stopCauseName(StopCause c)
+{
+  switch (c)
+  {
+    case StopCause::None:
+      return "none";
+    case StopCause::NoPath:
+      return "no path";
+    case StopCause::Hold:
+      return "hold requested";
+    case StopCause::BehaviorStale:
+      return "behavior stale";
+    case StopCause::AtGoal:
+      return "at goal";
+    case StopCause::StateUnavailable:
+      return "state unavailable";
+    case StopCause::StateNotFinite:
+      return "state not finite";
+    case StopCause::StateInconsistent:
+      return "state inconsistent";
+    case StopCause::SolverFailures:
+      return "solver failures";
+  }
+  return "unknown";
+}
+
 NmpcController::NmpcController(const NmpcParams& params, const trolley::AssemblyParams& assembly)
   : params_(params), assembly_(assembly)
 {
@@ -78,9 +104,17 @@ void NmpcController::beginStop()
 
 Input NmpcController::stopStep()
 {
+  // Per input the tightest of the NMPC's bound and that robot's driver deceleration (validate()
+  // already keeps a_max within the drivers' limits; the min keeps the stop inside them regardless).
   const double tc = params_.control_period;
-  const double lim[4] = { params_.a_max_leader, params_.alpha_max_leader, params_.a_max_follower,
-                          params_.alpha_max_follower };
+  const DriveLimits& dl = params_.leader_driver;
+  const DriveLimits& df = params_.follower_driver;
+  const double lim[4] = { std::min(params_.a_max_leader, dl.max_deceleration),
+                          std::min(params_.alpha_max_leader, dl.max_angular_deceleration),
+                          std::min(params_.a_max_follower, df.max_deceleration),
+                          std::min(params_.alpha_max_follower, df.max_angular_deceleration) };
+  // One common decrement of the factor: the input that needs the longest ramp sets it, so every
+  // input stays within its limit and all reach zero in the same cycle.
   double delta = 1.0;
   for (int j = 0; j < 4; ++j)
     if (std::abs(stop_base_[j]) > 1e-9)
@@ -90,6 +124,29 @@ Input NmpcController::stopStep()
   for (int j = 0; j < 4; ++j)
     u[j] = stop_factor_ * stop_base_[j];
   return u;
+}
+
+CycleOutput NmpcController::stopCycle(StopCause cause, const std::string& reason, const State* x)
+{
+  CycleOutput out;
+  beginStop();
+  out.command = sanitize(stopStep());
+  last_command_ = out.command;
+  out.stopping = true;
+  out.stop_cause = cause;
+  out.stop_factor = stop_factor_;
+  out.at_goal = at_goal_;
+  out.consecutive_failures = failures_;
+  out.message = reason;
+  out.progress = progress_;
+  if (x != nullptr)
+    out.plan = rollout(*x, std::vector<Input>(static_cast<std::size_t>(params_.horizon), out.command), 0);
+  return out;
+}
+
+CycleOutput NmpcController::stop(StopCause cause, const std::string& reason)
+{
+  return stopCycle(cause, reason, nullptr);
 }
 
 Input guardBearings(const State& x, Input u, double g, double tc)
@@ -233,9 +290,10 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
   out.speed_scale = scale;
   if (path_.empty())
   {
-    resetCommand();
-    out.command = {};
-    out.message = "no path";
+    // Never had a path: the last command is zero and so is the stop. Path withdrawn while moving:
+    // the same coordinated ramp as every other stop.
+    out = stopCycle(StopCause::NoPath, "no path", nullptr);
+    out.speed_scale = scale;
     return out;
   }
   const bool finite = finiteState(x);
@@ -252,12 +310,22 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
   }
 
   std::string stop_reason;
+  StopCause cause = StopCause::None;
   if (!finite)
+  {
+    cause = StopCause::StateNotFinite;
     stop_reason = "state not finite";
+  }
   else if (std::abs(out.e_p) > params_.max_stretch)
+  {
+    cause = StopCause::StateInconsistent;
     stop_reason = "state inconsistent: |r - l| = " + std::to_string(std::abs(out.e_p)) + " m > max_stretch";
+  }
   else if (behavior.hold || !std::isfinite(behavior.speed_scale))
+  {
+    cause = StopCause::Hold;
     stop_reason = behavior.hold ? "hold requested" : "speed scale not finite";
+  }
   else
   {
     const Pose2 goal = path_.goal();
@@ -266,23 +334,19 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
                      progress_ >= path_.length() - 2.0 * params_.goal_tolerance))
     {
       at_goal_ = true;
+      cause = StopCause::AtGoal;
       stop_reason = "at goal";
     }
   }
-  if (!finite || !stop_reason.empty())
+  if (cause != StopCause::None)
   {
-    if (!finite || stop_reason.rfind("state inconsistent", 0) == 0)
+    if (cause == StopCause::StateNotFinite || cause == StopCause::StateInconsistent)
       ++failures_;
-    beginStop();
-    out.command = sanitize(stopStep());
-    last_command_ = out.command;
-    out.stopping = true;
-    out.at_goal = at_goal_;
-    out.consecutive_failures = failures_;
-    out.message = stop_reason;
-    out.progress = progress_;
-    if (finite)
-      out.plan = rollout(x, std::vector<Input>(static_cast<std::size_t>(params_.horizon), out.command), 0);
+    const double e_p = out.e_p, tracking_error = out.tracking_error;
+    out = stopCycle(cause, stop_reason, finite ? &x : nullptr);
+    out.speed_scale = scale;
+    out.e_p = e_p;
+    out.tracking_error = tracking_error;
     return out;
   }
 
@@ -318,6 +382,8 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
       beginStop();
       out.command = sanitize(stopStep());
       out.stopping = true;
+      out.stop_cause = StopCause::SolverFailures;
+      out.stop_factor = stop_factor_;
       out.message += failures_ >= params_.max_consecutive_failures ? "; coordinated stop after " +
                                                                          std::to_string(failures_) + " failures" :
                                                                      "; coordinated stop (no plan left)";

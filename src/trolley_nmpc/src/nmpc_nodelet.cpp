@@ -20,12 +20,15 @@
 #include <trolley_nmpc/NmpcConfig.h>
 
 #include <boost/thread/recursive_mutex.hpp>
+#include <cmath>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "param_table.h"
+#include "trolley_nmpc/cycle_supervisor.h"
 #include "trolley_nmpc/nmpc_controller.h"
 
 namespace trolley_nmpc
@@ -35,11 +38,16 @@ namespace trolley_nmpc
 struct NodeSettings
 {
   double rate{ 30.0 };             ///< control rate [Hz]
-  double state_timeout{ 0.2 };     ///< /trolley/state older than this is stale [s]
-  double behavior_timeout{ 1.0 };  ///< /trolley/behavior older than this (once received) -> hold [s]
-  bool require_behavior{ false };  ///< hold until the first /trolley/behavior arrives
   std::string frame_id{ "map" };   ///< frame of the state, path and plans
+  std::string leader_driver{ "/leader_base_driver" };      ///< namespace of the leader driver's parameters
+  std::string follower_driver{ "/follower_base_driver" };  ///< namespace of the follower driver's parameters
 };
+
+/// Both clocks now: ROS time (sim time in simulation) and the steady wall clock (staleness.h).
+ClockReading clocksNow()
+{
+  return ClockReading{ ros::Time::now().toSec(), ros::SteadyTime::now().toSec() };
+}
 
 class NmpcNodelet : public nodelet::Nodelet
 {
@@ -48,6 +56,7 @@ public:
 
 private:
   NmpcParams loadParams(ros::NodeHandle& pnh) const;
+  DriveLimits loadDriveLimits(const std::string& ns) const;
   void reconfigure(NmpcConfig& config, uint32_t level);
   void stateCallback(const trolley_msgs::AssemblyState::ConstPtr& msg);
   void pathCallback(const nav_msgs::Path::ConstPtr& msg);
@@ -61,11 +70,8 @@ private:
   std::mutex mutex_;
   NodeSettings settings_;
   std::unique_ptr<NmpcController> controller_;
-  trolley_msgs::AssemblyState::ConstPtr state_;
-  ros::Time state_received_;
-  trolley_msgs::Behavior::ConstPtr behavior_;
+  std::unique_ptr<CycleSupervisor> supervisor_;
   CycleOutput last_;
-  std::string last_problem_;
 
   ros::Subscriber state_sub_, path_sub_, behavior_sub_, map_sub_;
   ros::Publisher leader_cmd_pub_, follower_cmd_pub_, leader_plan_pub_, follower_plan_pub_, status_pub_;
@@ -78,80 +84,114 @@ private:
 NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
 {
   NmpcParams p;
-  pnh.param("horizon", p.horizon, p.horizon);
-  pnh.param("dt", p.dt, p.dt);
   p.control_period = 1.0 / settings_.rate;
-  pnh.param("v_max_leader", p.v_max_leader, p.v_max_leader);
-  pnh.param("v_max_follower", p.v_max_follower, p.v_max_follower);
-  pnh.param("max_reverse_speed", p.max_reverse_speed, p.max_reverse_speed);
-  pnh.param("w_max_leader", p.w_max_leader, p.w_max_leader);
-  pnh.param("w_max_follower", p.w_max_follower, p.w_max_follower);
-  pnh.param("a_max_leader", p.a_max_leader, p.a_max_leader);
-  pnh.param("a_max_follower", p.a_max_follower, p.a_max_follower);
-  pnh.param("alpha_max_leader", p.alpha_max_leader, p.alpha_max_leader);
-  pnh.param("alpha_max_follower", p.alpha_max_follower, p.alpha_max_follower);
-  pnh.param("p_leader", p.p_leader, p.p_leader);
-  pnh.param("p_follower", p.p_follower, p.p_follower);
-  pnh.param("q_leader", p.q_leader, p.q_leader);
-  pnh.param("q_follower", p.q_follower, p.q_follower);
-  pnh.param("lambda_r", p.lambda_r, p.lambda_r);
-  pnh.param("lambda_phi", p.lambda_phi, p.lambda_phi);
-  pnh.param("r_v", p.r_v, p.r_v);
-  pnh.param("r_w", p.r_w, p.r_w);
-  pnh.param("w_eps", p.w_eps, p.w_eps);
-  pnh.param("w_workspace", p.w_workspace, p.w_workspace);
-  pnh.param("w_bearing", p.w_bearing, p.w_bearing);
-  pnh.param("bearing_soft_limit", p.bearing_soft_limit, p.bearing_soft_limit);
-  pnh.param("w_turn", p.w_turn, p.w_turn);
-  pnh.param("turn_rate_static", p.turn_rate_static, p.turn_rate_static);
-  pnh.param("turn_per_speed", p.turn_per_speed, p.turn_per_speed);
-  pnh.param("reference_accel", p.reference_accel, p.reference_accel);
-  pnh.param("speed_margin", p.speed_margin, p.speed_margin);
-  pnh.param("max_bearing_rate", p.max_bearing_rate, p.max_bearing_rate);
-  pnh.param("curvature_window", p.curvature_window, p.curvature_window);
-  pnh.param("bearing_guard", p.bearing_guard, p.bearing_guard);
-  pnh.param("goal_tolerance", p.goal_tolerance, p.goal_tolerance);
-  pnh.param("projection_window", p.projection_window, p.projection_window);
-  pnh.param("workspace_enabled", p.workspace_enabled, p.workspace_enabled);
-  pnh.param("corridor_search", p.corridor_search, p.corridor_search);
-  pnh.param("clearance_margin", p.clearance_margin, p.clearance_margin);
-  pnh.param("max_consecutive_failures", p.max_consecutive_failures, p.max_consecutive_failures);
-  pnh.param("max_stretch", p.max_stretch, p.max_stretch);
-  pnh.param("tol", p.tol, p.tol);
-  pnh.param("acceptable_tol", p.acceptable_tol, p.acceptable_tol);
-  pnh.param("acceptable_iter", p.acceptable_iter, p.acceptable_iter);
-  pnh.param("acceptable_constr_viol_tol", p.acceptable_constr_viol_tol, p.acceptable_constr_viol_tol);
-  pnh.param("max_iter", p.max_iter, p.max_iter);
-  pnh.param("real_time_iterations", p.real_time_iterations, p.real_time_iterations);
-  pnh.param("real_time_max_violation", p.real_time_max_violation, p.real_time_max_violation);
-  pnh.param("real_time_recovery", p.real_time_recovery, p.real_time_recovery);
-  pnh.param("max_cpu_time", p.max_cpu_time, p.max_cpu_time);
-  pnh.param("cold_start_time", p.cold_start_time, p.cold_start_time);
-  pnh.param("mu_strategy", p.mu_strategy, p.mu_strategy);
-  pnh.param("warm_start", p.warm_start, p.warm_start);
-  pnh.param("warm_start_mu_init", p.warm_start_mu_init, p.warm_start_mu_init);
+  ParamTable()
+      .add("horizon", p.horizon)
+      .add("dt", p.dt)
+      .add("v_max_leader", p.v_max_leader)
+      .add("v_max_follower", p.v_max_follower)
+      .add("max_reverse_speed", p.max_reverse_speed)
+      .add("w_max_leader", p.w_max_leader)
+      .add("w_max_follower", p.w_max_follower)
+      .add("a_max_leader", p.a_max_leader)
+      .add("a_max_follower", p.a_max_follower)
+      .add("alpha_max_leader", p.alpha_max_leader)
+      .add("alpha_max_follower", p.alpha_max_follower)
+      .add("p_leader", p.p_leader)
+      .add("p_follower", p.p_follower)
+      .add("q_leader", p.q_leader)
+      .add("q_follower", p.q_follower)
+      .add("lambda_r", p.lambda_r)
+      .add("lambda_phi", p.lambda_phi)
+      .add("r_v", p.r_v)
+      .add("r_w", p.r_w)
+      .add("w_eps", p.w_eps)
+      .add("w_workspace", p.w_workspace)
+      .add("w_bearing", p.w_bearing)
+      .add("bearing_soft_limit", p.bearing_soft_limit)
+      .add("w_turn", p.w_turn)
+      .add("turn_rate_static", p.turn_rate_static)
+      .add("turn_per_speed", p.turn_per_speed)
+      .add("reference_accel", p.reference_accel)
+      .add("speed_margin", p.speed_margin)
+      .add("max_bearing_rate", p.max_bearing_rate)
+      .add("curvature_window", p.curvature_window)
+      .add("bearing_guard", p.bearing_guard)
+      .add("goal_tolerance", p.goal_tolerance)
+      .add("projection_window", p.projection_window)
+      .add("workspace_enabled", p.workspace_enabled)
+      .add("corridor_search", p.corridor_search)
+      .add("clearance_margin", p.clearance_margin)
+      .add("max_consecutive_failures", p.max_consecutive_failures)
+      .add("max_stretch", p.max_stretch)
+      .add("tol", p.tol)
+      .add("acceptable_tol", p.acceptable_tol)
+      .add("acceptable_iter", p.acceptable_iter)
+      .add("acceptable_constr_viol_tol", p.acceptable_constr_viol_tol)
+      .add("max_iter", p.max_iter)
+      .add("real_time_iterations", p.real_time_iterations)
+      .add("real_time_max_violation", p.real_time_max_violation)
+      .add("real_time_recovery", p.real_time_recovery)
+      .add("max_cpu_time", p.max_cpu_time)
+      .add("cold_start_time", p.cold_start_time)
+      .add("mu_strategy", p.mu_strategy)
+      .add("warm_start", p.warm_start)
+      .add("warm_start_mu_init", p.warm_start_mu_init)
+      .load(pnh);
+  p.leader_driver = loadDriveLimits(settings_.leader_driver);
+  p.follower_driver = loadDriveLimits(settings_.follower_driver);
   return p;
+}
+
+DriveLimits NmpcNodelet::loadDriveLimits(const std::string& ns) const
+{
+  DriveLimits d;
+  if (ns.empty())
+    return d;
+  const int found = ParamTable()
+                        .add("linear/max_acceleration", d.max_acceleration)
+                        .add("linear/max_deceleration", d.max_deceleration)
+                        .add("angular/max_acceleration", d.max_angular_acceleration)
+                        .add("angular/max_deceleration", d.max_angular_deceleration)
+                        .load(ros::NodeHandle(ns));
+  if (found == 0)
+    NODELET_WARN("trolley_nmpc: no base driver limits under '%s' (driver not launched yet, or direct actuation): "
+                 "the coordinated stop is bounded by a_max / alpha_max only",
+                 ns.c_str());
+  else if (found < 4)
+    NODELET_WARN("trolley_nmpc: only %d of the 4 base driver limits under '%s'; the others are taken as unbounded",
+                 found, ns.c_str());
+  return d;
 }
 
 void NmpcNodelet::onInit()
 {
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
-  pnh.param("rate", settings_.rate, settings_.rate);
-  pnh.param("state_timeout", settings_.state_timeout, settings_.state_timeout);
-  pnh.param("behavior_timeout", settings_.behavior_timeout, settings_.behavior_timeout);
-  pnh.param("require_behavior", settings_.require_behavior, settings_.require_behavior);
-  pnh.param("frame_id", settings_.frame_id, settings_.frame_id);
+  SupervisorSettings supervision;
   try
   {
-    if (!(settings_.rate > 0.0) || !(settings_.state_timeout > 0.0) || !(settings_.behavior_timeout > 0.0))
-      throw std::invalid_argument("nmpc parameters 'rate', 'state_timeout' and 'behavior_timeout' must be > 0");
+    ParamTable()
+        .add("rate", settings_.rate)
+        .add("frame_id", settings_.frame_id)
+        .add("leader_driver", settings_.leader_driver)
+        .add("follower_driver", settings_.follower_driver)
+        .add("state_timeout", supervision.state_timeout)
+        .add("behavior_timeout", supervision.behavior_timeout)
+        .add("require_behavior", supervision.require_behavior)
+        .load(pnh);
+    if (!(std::isfinite(settings_.rate) && settings_.rate > 0.0))
+      throw std::invalid_argument("nmpc parameter 'rate' must be > 0, got " + std::to_string(settings_.rate));
+    if (settings_.frame_id.empty())
+      throw std::invalid_argument("nmpc parameter 'frame_id' must not be empty");
+    supervision.validate();
     controller_ = std::make_unique<NmpcController>(loadParams(pnh), trolley::loadAssembly());
+    supervisor_ = std::make_unique<CycleSupervisor>(supervision, *controller_);
   }
   catch (const std::exception& e)
   {
     NODELET_FATAL("trolley_nmpc: invalid configuration, NMPC not started: %s", e.what());
-    return;
+    throw;
   }
   NODELET_INFO("trolley_nmpc: l = %.4f m, T = %d, dt = %.3f s, rate %.1f Hz", controller_->stackLength(),
                controller_->params().horizon, controller_->params().dt, settings_.rate);
@@ -266,9 +306,15 @@ void NmpcNodelet::reconfigure(NmpcConfig& config, uint32_t /*level*/)
 
 void NmpcNodelet::stateCallback(const trolley_msgs::AssemblyState::ConstPtr& msg)
 {
+  StateInput in;
+  in.x = { msg->leader.x, msg->leader.y, msg->leader.theta, msg->follower.x, msg->follower.y, msg->follower.theta };
+  in.valid = msg->valid;
+  in.status = msg->status;
+  in.arrival.at = clocksNow();
+  in.arrival.stamp = msg->header.stamp.isZero() ? in.arrival.at.ros : msg->header.stamp.toSec();
   std::lock_guard<std::mutex> lock(mutex_);
-  state_ = msg;
-  state_received_ = ros::Time::now();
+  if (supervisor_)
+    supervisor_->setState(in);
 }
 
 void NmpcNodelet::pathCallback(const nav_msgs::Path::ConstPtr& msg)
@@ -304,8 +350,17 @@ void NmpcNodelet::pathCallback(const nav_msgs::Path::ConstPtr& msg)
 
 void NmpcNodelet::behaviorCallback(const trolley_msgs::Behavior::ConstPtr& msg)
 {
+  BehaviorInput in;
+  in.request.speed_scale = msg->speed_scale;
+  // Deceleration and Waiting both mean "coordinated stop and stay", whatever the hold flag says.
+  in.request.hold = msg->hold || msg->mode == trolley_msgs::Behavior::DECELERATION ||
+                    msg->mode == trolley_msgs::Behavior::WAITING;
+  in.arrival.at = clocksNow();
+  in.stamped = !msg->header.stamp.isZero();
+  in.arrival.stamp = in.stamped ? msg->header.stamp.toSec() : in.arrival.at.ros;
   std::lock_guard<std::mutex> lock(mutex_);
-  behavior_ = msg;
+  if (supervisor_)
+    supervisor_->setBehavior(in);
 }
 
 void NmpcNodelet::mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg)
@@ -327,61 +382,16 @@ void NmpcNodelet::mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg)
 void NmpcNodelet::onTimer(const ros::TimerEvent& event)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!controller_)
+  if (!supervisor_)
     return;
-  const ros::Time now = ros::Time::now();
-  std::string problem;
-  if (!controller_->hasPath())
-    problem = "no path";
-  else if (!state_)
-    problem = "no /trolley/state received";
-  else
-  {
-    const ros::Time stamp = state_->header.stamp.isZero() ? state_received_ : state_->header.stamp;
-    const double age = (now - stamp).toSec();
-    if (!state_->valid)
-      problem = "state invalid: " + state_->status;
-    else if (age > settings_.state_timeout || age < -settings_.state_timeout)
-      problem = "state stale (" + std::to_string(age) + " s old)";
-  }
-  if (!problem.empty())
-  {
-    // Zero commands; the next valid cycle ramps up from rest.
-    NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s -> zero commands", problem.c_str());
-    controller_->resetCommand();
-    CycleOutput out;
-    out.message = problem;
-    out.stopping = true;
-    publish(out, now, event.current_expected);
-    last_problem_ = problem;
-    return;
-  }
-  BehaviorRequest request;
-  if (behavior_)
-  {
-    const double age = (now - behavior_->header.stamp).toSec();
-    request.speed_scale = behavior_->speed_scale;
-    // Deceleration and Waiting both mean "coordinated stop and stay", whatever the hold flag says.
-    request.hold = behavior_->hold || behavior_->mode == trolley_msgs::Behavior::DECELERATION ||
-                   behavior_->mode == trolley_msgs::Behavior::WAITING;
-    if (!behavior_->header.stamp.isZero() && age > settings_.behavior_timeout)
-    {
-      NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: /trolley/behavior stale (%.1f s) -> coordinated stop", age);
-      request.hold = true;
-    }
-  }
-  else if (settings_.require_behavior)
-  {
-    NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: waiting for /trolley/behavior -> holding");
-    request.hold = true;
-  }
-  const State x{ state_->leader.x, state_->leader.y, state_->leader.theta,
-                 state_->follower.x, state_->follower.y, state_->follower.theta };
-  const CycleOutput out = controller_->step(x, request);
-  if (!out.message.empty() && out.message != "hold requested" && out.message != "at goal")
-    NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s", out.message.c_str());
-  publish(out, state_->header.stamp.isZero() ? now : state_->header.stamp, event.current_expected);
-  last_problem_.clear();
+  const SupervisedCycle c = supervisor_->cycle(clocksNow());
+  const StopCause cause = c.out.stop_cause;
+  if (cause == StopCause::StateUnavailable || cause == StopCause::BehaviorStale)
+    NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s -> coordinated stop (factor %.2f)", c.out.message.c_str(),
+                          c.out.stop_factor);
+  else if (!c.out.message.empty() && cause != StopCause::Hold && cause != StopCause::AtGoal)
+    NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s", c.out.message.c_str());
+  publish(c.out, ros::Time(c.state_stamp), event.current_expected);
 }
 
 void NmpcNodelet::publish(const CycleOutput& out, const ros::Time& stamp, const ros::Time& cycle_time)
@@ -448,7 +458,7 @@ void NmpcNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "not configured");
   else if (o.consecutive_failures >= controller_->params().max_consecutive_failures)
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, o.message);
-  else if (o.fallback || (!o.message.empty() && o.message != "at goal" && o.message != "hold requested"))
+  else if (o.fallback || (!o.message.empty() && o.stop_cause != StopCause::AtGoal && o.stop_cause != StopCause::Hold))
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, o.message);
   else
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, o.at_goal ? "at goal" : (o.stopping ? "holding" : "tracking"));
@@ -462,6 +472,8 @@ void NmpcNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("tracking_error", o.tracking_error);
   stat.add("e_p", o.e_p);
   stat.add("speed_scale", o.speed_scale);
+  stat.add("stop_cause", stopCauseName(o.stop_cause));
+  stat.add("stop_factor", o.stop_factor);
 }
 
 }  // namespace trolley_nmpc

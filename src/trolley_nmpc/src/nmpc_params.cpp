@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace trolley_nmpc
 {
@@ -16,6 +17,25 @@ void nonNegative(double v, const char* name)
 {
   if (!std::isfinite(v) || v < 0.0)
     throw std::invalid_argument(std::string("nmpc parameter '") + name + "' must be >= 0, got " + std::to_string(v));
+}
+/// A driver limit must be > 0 (infinity: unknown) and at least the NMPC's own bound `bound`.
+void driverLimit(double limit, double bound, const std::string& robot, const char* key, const char* bound_name)
+{
+  if (std::isnan(limit) || limit <= 0.0)
+    throw std::invalid_argument("nmpc: " + robot + " base driver parameter '" + key + "' must be > 0, got " +
+                                std::to_string(limit));
+  if (bound > limit)
+    throw std::invalid_argument("nmpc parameter '" + std::string(bound_name) + "' (" + std::to_string(bound) +
+                                ") exceeds the " + robot + " base driver's '" + key + "' (" + std::to_string(limit) +
+                                "): the driver would clip the planned commands and the robots would desynchronise");
+}
+void driverLimits(const DriveLimits& d, double a_max, double alpha_max, const std::string& robot)
+{
+  const std::string a = "a_max_" + robot, alpha = "alpha_max_" + robot;
+  driverLimit(d.max_acceleration, a_max, robot, "linear/max_acceleration", a.c_str());
+  driverLimit(d.max_deceleration, a_max, robot, "linear/max_deceleration", a.c_str());
+  driverLimit(d.max_angular_acceleration, alpha_max, robot, "angular/max_acceleration", alpha.c_str());
+  driverLimit(d.max_angular_deceleration, alpha_max, robot, "angular/max_deceleration", alpha.c_str());
 }
 }  // namespace
 
@@ -37,6 +57,8 @@ void NmpcParams::validate() const
   positive(a_max_follower, "a_max_follower");
   positive(alpha_max_leader, "alpha_max_leader");
   positive(alpha_max_follower, "alpha_max_follower");
+  driverLimits(leader_driver, a_max_leader, alpha_max_leader, "leader");
+  driverLimits(follower_driver, a_max_follower, alpha_max_follower, "follower");
   positive(p_leader, "p_leader");
   positive(p_follower, "p_follower");
   nonNegative(q_leader, "q_leader");

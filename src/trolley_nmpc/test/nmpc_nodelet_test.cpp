@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "trolley_nmpc/closed_loop.h"
 
@@ -81,6 +82,8 @@ public:
         ros::spinOnce();
         ros::WallDuration(0.0005).sleep();
       }
+      cycle_commands_.push_back(cmd_);
+      cycle_stopping_.push_back(last_status_.stopping);
     }
     else
       ros::spinOnce();
@@ -114,7 +117,8 @@ public:
     s.l = 1.5929;
     s.r = std::hypot(x_[0] - x_[3], x_[1] - x_[4]);
     s.e_p = s.r - s.l;
-    s.valid = true;
+    s.valid = valid_;
+    s.status = valid_ ? "" : "follower odom stale 0.62 s";
     state_pub_.publish(s);
   }
 
@@ -163,6 +167,9 @@ public:
   long last_period_{ -1 };
   int statuses_{ 0 }, commands_{ 0 }, violations_{ 0 }, fallbacks_{ 0 };
   bool expect_smooth_{ true };
+  bool valid_{ true };
+  std::vector<Input> cycle_commands_;  ///< the command after each controller cycle
+  std::vector<bool> cycle_stopping_;   ///< that cycle's status said "stopping"
   bool path_received_{ false };
   trolley_msgs::NmpcStatus last_status_;
   trolley_nmpc::ReferencePath reference_;
@@ -198,12 +205,52 @@ TEST(NmpcNodelet, TracksThePathAndStopsOnStaleState)
   EXPECT_LT(std::abs(h.last_status_.e_p), 0.01);
   EXPECT_GT(std::abs(h.cmd_[0]), 0.2);
 
-  // 3) State stops (stale after state_timeout = 0.2 s): zero commands within 0.3 s.
-  h.expect_smooth_ = false;  // the stale-state reaction is an immediate zero
-  for (int i = 0; i < 30; ++i)
-    h.tick(false);
+  // 3) The estimator marks the state invalid mid-motion: a coordinated stop, every cycle's command
+  //    the one before the stop times one common factor (the follower never pushes into a stopped
+  //    leader), within the acceleration bounds, at rest within v / a_max.
+  Input base = h.cmd_;
+  h.valid_ = false;
+  h.cycle_commands_.clear();
+  h.cycle_stopping_.clear();
+  for (int i = 0; i < 150 && !(h.cycle_commands_.size() > 1 && h.cmd_ == Input{}); ++i)
+    h.tick(true);
   EXPECT_EQ(h.cmd_, Input{});
-  EXPECT_NE(h.last_status_.message.find("stale"), std::string::npos) << h.last_status_.message;
+  EXPECT_EQ(h.violations_, 0);
+  EXPECT_NE(h.last_status_.message.find("state invalid"), std::string::npos) << h.last_status_.message;
+  // The stop starts with the first cycle that saw the invalid state (one may still have had the last valid one).
+  std::size_t first = 0;
+  while (first < h.cycle_stopping_.size() && !h.cycle_stopping_[first])
+    base = h.cycle_commands_[first++];
+  ASSERT_LE(first, 2u);
+  ASSERT_GT(std::abs(base[0]), 0.2);
+  EXPECT_LE((h.cycle_commands_.size() - first) / kRate, std::abs(base[0]) / kAMax + 2.0 / kRate);
+  for (std::size_t k = first; k < h.cycle_commands_.size(); ++k)
+  {
+    const Input& u = h.cycle_commands_[k];
+    const double f = u[0] / base[0];
+    EXPECT_NEAR(u[1], f * base[1], 1e-6) << "cycle " << k;
+    EXPECT_NEAR(u[2], f * base[2], 1e-6) << "cycle " << k;
+    EXPECT_NEAR(u[3], f * base[3], 1e-6) << "cycle " << k;
+  }
+
+  // 4) Valid again: the controller ramps up from rest (within the bounds) and tracks on.
+  h.valid_ = true;
+  for (int i = 0; i < 200; ++i)
+    h.tick(true);
+  EXPECT_EQ(h.violations_, 0);
+  EXPECT_GT(std::abs(h.cmd_[0]), 0.2);
+
+  // 5) The state stops: stale once it is older than state_timeout (0.2 s) in sim time AND on the wall
+  //    clock (this loop runs faster than real time), then the same coordinated stop down to zero.
+  bool stale_seen = false;
+  for (int i = 0; i < 20000 && !(stale_seen && h.cmd_ == Input{}); ++i)
+  {
+    h.tick(false);
+    stale_seen = stale_seen || h.last_status_.message.find("stale") != std::string::npos;
+  }
+  EXPECT_TRUE(stale_seen) << h.last_status_.message;
+  EXPECT_EQ(h.cmd_, Input{});
+  EXPECT_EQ(h.violations_, 0);
 }
 
 int main(int argc, char** argv)

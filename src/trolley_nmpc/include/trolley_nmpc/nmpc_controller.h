@@ -16,7 +16,12 @@
 ///
 /// Coordinated stop: every input of the last applied command is multiplied by a common factor that
 /// decreases as fast as the tightest acceleration bound allows, so both robots keep their speed
-/// ratios (the stack is neither stretched nor compressed) and every step respects the bounds.
+/// ratios (the stack is neither stretched nor compressed), both reach zero in the same cycle (the
+/// follower never pushes into a stopped leader) and every step respects the bounds. The bounds are
+/// the NMPC's a_max / alpha_max and each robot's driver deceleration (NmpcParams::leader_driver,
+/// follower_driver), so neither driver clips its ramp. Every reason to stop ends this way: a hold,
+/// the goal, a non-finite or inconsistent state, repeated solver failures, the path withdrawn, and
+/// the state unavailable (invalid or stale; stop(), which needs no state).
 
 #include <trolley_common/assembly.h>
 #include <trolley_common/grid.h>
@@ -40,6 +45,23 @@ struct BehaviorRequest
   bool hold{ false };         ///< coordinated stop and stay
 };
 
+/// Why a cycle stops the assembly (CycleOutput::stop_cause).
+enum class StopCause
+{
+  None,               ///< tracking
+  NoPath,             ///< no path (never had one, or it was withdrawn)
+  Hold,               ///< the behavior asks for a stop (Deceleration, Waiting, hold)
+  BehaviorStale,      ///< the behavior stopped arriving (CycleSupervisor)
+  AtGoal,             ///< the reference point reached the goal
+  StateUnavailable,   ///< no usable state: never received, invalid or stale (CycleSupervisor)
+  StateNotFinite,     ///< the state has NaN/inf
+  StateInconsistent,  ///< |r - l| > max_stretch
+  SolverFailures      ///< max_consecutive_failures failed solves, or no previous plan left
+};
+
+/// "no path", "hold", "state unavailable", ... (logs, diagnostics).
+const char* stopCauseName(StopCause c);
+
 /// Result of one cycle.
 struct CycleOutput
 {
@@ -49,6 +71,8 @@ struct CycleOutput
   bool fallback{ false };       ///< applied the next step of the previous plan
   bool stopping{ false };       ///< coordinated stop in progress (or at rest after it)
   bool at_goal{ false };        ///< the reference point reached the goal; stopping there
+  StopCause stop_cause{ StopCause::None };  ///< why this cycle stops (None: not stopping)
+  double stop_factor{ 1.0 };    ///< common factor on the command the stop started from (1: not stopping) [-]
   int consecutive_failures{ 0 };
   int ipopt_status{ -100 };
   std::string ipopt_status_text;
@@ -89,12 +113,18 @@ public:
   /// Static map for the workspace corridor; an empty grid disables the corridor.
   void setMap(const trolley::Grid& grid);
 
-  /// One cycle from the current state. A non-finite or inconsistent state, a hold request, the goal
-  /// or repeated solver failures lead to a coordinated stop; no path gives zero commands.
+  /// One cycle from the current state. A non-finite or inconsistent state, a hold request, the goal,
+  /// repeated solver failures or no path lead to a coordinated stop.
   CycleOutput step(const State& x, const BehaviorRequest& behavior);
 
-  /// Forgets the command history and the solver's warm start (e.g. after stale state): the next
-  /// command ramps up from zero.
+  /// One cycle of a coordinated stop for a reason found outside the controller (the state is
+  /// unavailable, the path was withdrawn): needs no state, ramps the last applied command down with
+  /// the common factor (zero once at rest). When the state returns, step() solves again from the
+  /// last applied command (from rest once the stop is complete: a cold start).
+  CycleOutput stop(StopCause cause, const std::string& reason);
+
+  /// Forgets the command history and the solver's warm start: the next command ramps up from zero.
+  /// (An immediate zero: the robots are NOT ramped down; use stop() while they may be moving.)
   void resetCommand();
   const Input& lastCommand() const { return last_command_; }
 
@@ -107,6 +137,8 @@ public:
 private:
   void beginStop();
   Input stopStep();
+  /// One coordinated-stop cycle: the output for `cause`, with the plan rolled out from x when given.
+  CycleOutput stopCycle(StopCause cause, const std::string& reason, const State* x);
   Input sanitize(const Input& u) const;
   std::vector<State> rollout(const State& x, const std::vector<Input>& inputs, std::size_t first) const;
   /// Reference speed at arc length s: kinematic limit on the curvature and the bearing-rate limit.

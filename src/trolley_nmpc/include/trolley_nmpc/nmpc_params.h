@@ -5,10 +5,25 @@
 /// Parameters of the collaborative NMPC (one struct, defaults as member initialisers, one validate()).
 /// Limits are physical units; they are converted to per-step bounds once, in NmpcProblem.
 
+#include <limits>
 #include <string>
 
 namespace trolley_nmpc
 {
+
+/// Acceleration limits one robot's base driver applies to its cmd_vel (config/base_driver.yaml
+/// `linear/max_acceleration`, `linear/max_deceleration`, `angular/...`; the nodelet reads them from
+/// the driver's namespace). A command the NMPC plans within a_max / alpha_max must never be clipped
+/// by the driver, or that robot would lag the other; validate() therefore requires a_max <= both
+/// linear limits and alpha_max <= both angular limits of that robot's driver. Infinity: not known
+/// (no driver, e.g. direct actuation), only the NMPC's own bounds apply.
+struct DriveLimits
+{
+  double max_acceleration{ std::numeric_limits<double>::infinity() };          ///< [m/s^2]
+  double max_deceleration{ std::numeric_limits<double>::infinity() };          ///< [m/s^2]
+  double max_angular_acceleration{ std::numeric_limits<double>::infinity() };  ///< [rad/s^2]
+  double max_angular_deceleration{ std::numeric_limits<double>::infinity() };  ///< [rad/s^2]
+};
 
 /// Every tunable of the NMPC. Defaults reproduce the paper's tracking experiment (DESIGN.md).
 struct NmpcParams
@@ -31,6 +46,8 @@ struct NmpcParams
   double a_max_follower{ 0.8 };   ///< linear acceleration bound of the follower [m/s^2]
   double alpha_max_leader{ 2.0 }; ///< angular acceleration bound of the leader [rad/s^2]
   double alpha_max_follower{ 2.0 };  ///< angular acceleration bound of the follower [rad/s^2]
+  DriveLimits leader_driver;      ///< the leader's base driver (see DriveLimits)
+  DriveLimits follower_driver;    ///< the follower's base driver
 
   // Cost weights.
   double p_leader{ 20.0 };        ///< terminal weight P^L_T (times identity) [1/m^2]

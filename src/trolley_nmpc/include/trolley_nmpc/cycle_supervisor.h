@@ -1,0 +1,105 @@
+#ifndef TROLLEY_NMPC_CYCLE_SUPERVISOR_H
+#define TROLLEY_NMPC_CYCLE_SUPERVISOR_H
+
+/// @file cycle_supervisor.h
+/// What the NMPC may use this cycle (no ROS): the latest /trolley/state and /trolley/behavior with
+/// their arrival times go in, the supervisor decides whether the state is usable (received, valid,
+/// not stale by the two-clock rule of staleness.h) and whether the behavior is stale, and runs one
+/// controller cycle: NmpcController::step() with a usable state, otherwise a coordinated stop
+/// (NmpcController::stop(), from the last applied command, no state needed). The nodelet only
+/// converts messages and reads the clocks.
+///
+/// Decision table (first matching row):
+/// | condition                                   | cycle                                  |
+/// |---------------------------------------------|----------------------------------------|
+/// | no path                                     | stop(NoPath)                           |
+/// | no state received                           | stop(StateUnavailable) "no state"      |
+/// | state.valid false                           | stop(StateUnavailable) "state invalid" |
+/// | state stamped > state_timeout in the future | stop(StateUnavailable)                 |
+/// | state stale (both clocks, > state_timeout)  | stop(StateUnavailable) "state stale"   |
+/// | behavior stale (stamped, > behavior_timeout)| step() with hold -> BehaviorStale      |
+/// | no behavior yet and require_behavior        | step() with hold                       |
+/// | otherwise                                   | step() with the behavior's request     |
+
+#include <string>
+
+#include "trolley_nmpc/nmpc_controller.h"
+#include "trolley_nmpc/staleness.h"
+
+namespace trolley_nmpc
+{
+
+/// Timeouts of the supervisor (config/nmpc.yaml).
+struct SupervisorSettings
+{
+  double state_timeout{ 0.2 };     ///< /trolley/state older than this (both clocks) is stale [s]
+  double behavior_timeout{ 1.0 };  ///< /trolley/behavior older than this (both clocks) -> hold [s]
+  bool require_behavior{ false };  ///< hold until the first behavior arrives
+
+  /// Throws std::invalid_argument naming the bad parameter.
+  void validate() const;
+};
+
+/// Why the state cannot be used this cycle.
+enum class StateProblem
+{
+  None,
+  NeverReceived,
+  Invalid,     ///< the estimator marks it invalid (its status says why)
+  Stale,       ///< older than state_timeout on both clocks
+  FromFuture   ///< stamped more than state_timeout ahead of ROS time
+};
+
+const char* stateProblemName(StateProblem p);
+
+/// The latest /trolley/state.
+struct StateInput
+{
+  State x{};
+  bool valid{ false };
+  std::string status;  ///< the estimator's reason when invalid
+  Arrival arrival;     ///< stamp (its arrival ROS time when the header stamp is zero) and arrival clocks
+};
+
+/// The latest /trolley/behavior.
+struct BehaviorInput
+{
+  BehaviorRequest request;
+  Arrival arrival;
+  bool stamped{ true };  ///< false (zero header stamp): never stale
+};
+
+/// Result of one supervised cycle.
+struct SupervisedCycle
+{
+  CycleOutput out;
+  StateProblem state_problem{ StateProblem::None };
+  bool behavior_stale{ false };
+  double state_stamp{ 0.0 };  ///< stamp of the state used; now (ROS) when none was [s]
+};
+
+class CycleSupervisor
+{
+public:
+  /// Throws std::invalid_argument when the settings are invalid. `controller` must outlive this.
+  CycleSupervisor(const SupervisorSettings& settings, NmpcController& controller);
+
+  void setState(const StateInput& state);
+  void setBehavior(const BehaviorInput& behavior);
+  /// One control cycle at `now`.
+  SupervisedCycle cycle(const ClockReading& now);
+
+  const SupervisorSettings& settings() const { return settings_; }
+
+private:
+  SupervisorSettings settings_;
+  NmpcController& controller_;
+  bool have_state_{ false };
+  StateInput state_;
+  bool have_behavior_{ false };
+  BehaviorInput behavior_;
+};
+
+}  // namespace trolley_nmpc
+
+#endif  // TROLLEY_NMPC_CYCLE_SUPERVISOR_H
