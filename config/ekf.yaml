@@ -82,15 +82,17 @@ stuck_rejections: 20
 rejection_warning: 5
 
 # ---- Staleness and validity -------------------------------------------------------------------
-# A stream is stale when it is older than its timeout on BOTH clocks [s]: in ROS time (sim time)
-# and on the wall clock since its last message arrived (plus that message's latency). On a robot
-# the clocks agree and this is the plain age check; in a simulation running k times faster than
-# real time, a scheduling hiccup of the follower's process (100 ms at 5x = 0.5 s of sim time) no
-# longer invalidates the state, while a stream that is really gone is stale after `timeout` of wall
-# time (k * timeout of sim time). /trolley/state.valid is false while a required stream is stale or
-# missing, and `status` names it (e.g. "follower pose stale 0.62 s (wall 0.62 s)"). The prediction
-# drops odometry older than odom_timeout in stamp time (zero input, process_noise/no_odometry added):
-# that is the motion model, replayed identically for late measurements.
+# A stream is stale when older than its timeout in ROS time (sim time: the clock of the simulated
+# robots and of their watchdogs) [s]; status and diagnostics give its wall-clock age as well (since
+# its last message arrived, plus that message's latency), so a producer starved by a simulation
+# running faster than real time (wall age much smaller) is told apart from a dead one.
+# /trolley/state.valid is false while a required stream is stale or missing, and `status` names it
+# (e.g. "follower pose stale 0.62 s (wall 0.12 s)"). Stale odometry is dropped from the prediction
+# (zero input, process_noise/no_odometry added), in stamp time: that is the motion model, replayed
+# identically for late measurements.
+# true: stale only when also older than the timeout on the wall clock (see trolley_ekf/staleness.h;
+# measured harmful at 5x while the simulator's and the drivers' watchdogs run on sim time).
+stale_on_both_clocks: false
 pose_timeout: 0.5
 odom_timeout: 0.5  # 25 periods at 50 Hz: tolerates scheduling gaps of a loaded computer (and of /clock)
 marker_timeout: 0.5

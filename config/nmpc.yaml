@@ -7,13 +7,17 @@
 rate: 30.0                 # control rate: one solve and one command per period [Hz]
 horizon: 20                # T, number of prediction steps [-]
 dt: 0.1                    # prediction step [s]; must be >= 1 / rate
-# Staleness: a message is stale only when it is older than its timeout on BOTH clocks, ROS time
-# (sim time) and the wall clock since it arrived (plus its latency then); on a robot the two agree and
-# this is the plain age check, in a simulation running k times faster than real time a scheduling
-# hiccup of a process outside the lock-step no longer stops the robots (README, "Coordinated stop").
-state_timeout: 0.2         # /trolley/state invalid, or older than this -> coordinated stop, no state needed [s]
+# Staleness (src/trolley_nmpc/include/trolley_nmpc/staleness.h): a message is stale when older than its
+# timeout in ROS time (sim time), the clock of the simulated robots and of every watchdog downstream; the
+# warning gives its wall-clock age too (much smaller: its producer was starved, not dead).
+state_timeout: 0.2         # /trolley/state invalid, or older than this -> coordinated stop without a state, at
+                           # the drivers' max_deceleration [s]
 behavior_timeout: 1.0      # /trolley/behavior older than this (once received, stamped) -> coordinated stop [s]
 require_behavior: false    # true: hold until the first /trolley/behavior arrives
+stale_on_both_clocks: false  # true: stale only when also older than the timeout on the wall clock since it arrived
+                           # (a producer starved by a faster-than-real-time simulation is not blamed). Off: at 5x
+                           # the leader then drove on while the simulator's command timeout stopped a starved
+                           # follower (e_p 61 cm, detached; README "Coordinated stop")
 # Namespaces of the base drivers' parameters (config/base_driver.yaml, loaded by launch/include/base_driver.launch):
 # their linear/angular max_acceleration and max_deceleration are read at start-up; a_max_* and alpha_max_*
 # must not exceed them (the driver would clip the planned commands and that robot would lag the other), and
@@ -81,7 +85,8 @@ clearance_margin: 0.05     # added to the footprint half-widths (robot circumrad
 max_consecutive_failures: 5  # failed solves in a row before a coordinated stop (dyn) [-]
 # Every stop (hold, goal, state invalid/stale/inconsistent/NaN, behavior stale, solver failures, path
 # withdrawn) is the same coordinated stop: each input of the last applied command times one common factor
-# that ramps to 0 as fast as the tightest of a_max / alpha_max and the drivers' decelerations allows.
+# that ramps to 0 as fast as the tightest per-input limit allows: a_max / alpha_max with a state, the drivers'
+# linear/angular max_deceleration without one (state invalid or stale: the ramp of the drivers' own watchdog).
 max_stretch: 0.5           # |r - l| above this: state inconsistent, coordinated stop [m]
 
 # --- Ipopt ---

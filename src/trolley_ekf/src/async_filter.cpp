@@ -494,7 +494,7 @@ Age AsyncFilter::age(Sensor s, const ClockReading& now) const
   Arrival a;
   a.stamp = st.last_stamp;
   a.at = st.last_arrival;
-  return checkAge(a, now, timeout(s));
+  return checkAge(a, now, timeout(s), params_.stale_on_both_clocks);
 }
 
 Health AsyncFilter::health(const ClockReading& clocks) const

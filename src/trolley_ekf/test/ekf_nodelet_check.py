@@ -6,8 +6,7 @@ robots' odometry (50 Hz), their localization poses (10 Hz) and the marker (10 Hz
 drive on a circle, then waits (lock-step) for the EKF's /trolley/state of that instant. It checks
 that the state is valid and close to the truth, that bad inputs (NaN, wrong frame, an outlier)
 do no harm, that tf map->assembly is published, and that stopping the follower's pose stream
-makes the state invalid with a status and a diagnostic naming that sensor once it is older than
-its timeout on both clocks (sim time and wall time since its last message: the two-clock rule).
+makes the state invalid with a status and a diagnostic naming that sensor.
 """
 
 import math
@@ -174,9 +173,9 @@ class EkfNodeletTest(unittest.TestCase):
         while True:
             k += 1
             t = T0 + k * DT
-            # Until T_END, and on until the follower pose is stale on both clocks (the EKF's rule:
-            # its timeout in sim time AND on the wall clock; this loop runs faster than real time)
-            # and its diagnostic has been seen, bounded by STALE_WAIT_WALL.
+            # Until T_END, and on until the stale follower pose and its diagnostic have been seen
+            # (with stale_on_both_clocks the EKF also waits for the wall clock, and this loop runs
+            # faster than real time), bounded by STALE_WAIT_WALL.
             if k > steps and ((stale_seen is not None and self.diag_follower_error is not None)
                               or time.monotonic() - pose_stop_wall > STALE_WAIT_WALL or t > T_MAX):
                 break

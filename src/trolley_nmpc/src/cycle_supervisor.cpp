@@ -84,7 +84,7 @@ SupervisedCycle CycleSupervisor::cycle(const ClockReading& now)
   }
   else
   {
-    const Age age = checkAge(state_.arrival, now, settings_.state_timeout);
+    const Age age = checkAge(state_.arrival, now, settings_.state_timeout, settings_.stale_on_both_clocks);
     if (age.freshness == Freshness::Stale)
     {
       c.state_problem = StateProblem::Stale;
@@ -110,7 +110,7 @@ SupervisedCycle CycleSupervisor::cycle(const ClockReading& now)
     request = behavior_.request;
     if (behavior_.stamped)
     {
-      const Age age = checkAge(behavior_.arrival, now, settings_.behavior_timeout);
+      const Age age = checkAge(behavior_.arrival, now, settings_.behavior_timeout, settings_.stale_on_both_clocks);
       if (age.freshness != Freshness::Fresh)
       {
         c.behavior_stale = true;

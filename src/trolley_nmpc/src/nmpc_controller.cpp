@@ -97,6 +97,7 @@ void NmpcController::beginStop()
   if (stopping_)
     return;
   stopping_ = true;
+  blind_stop_ = false;
   stop_base_ = last_command_;
   stop_factor_ = 1.0;
   solver_->reset();
@@ -104,15 +105,22 @@ void NmpcController::beginStop()
 
 Input NmpcController::stopStep()
 {
-  // Per input the tightest of the NMPC's bound and that robot's driver deceleration (validate()
-  // already keeps a_max within the drivers' limits; the min keeps the stop inside them regardless).
+  // Per input: a stop with a state (hold, goal, failures, ...) ramps at the NMPC's a_max / alpha_max
+  // (validate() keeps them within the drivers' limits; the min keeps the stop inside them anyway).
+  // A blind stop (no usable state) ramps at the drivers' max_deceleration: the fastest ramp neither
+  // driver clips, and the very ramp a driver's own cmd_vel watchdog applies, so a follower whose
+  // process falls behind (and whose watchdog fires) decelerates like the leader. Unknown driver
+  // limits: a_max / alpha_max.
   const double tc = params_.control_period;
   const DriveLimits& dl = params_.leader_driver;
   const DriveLimits& df = params_.follower_driver;
-  const double lim[4] = { std::min(params_.a_max_leader, dl.max_deceleration),
-                          std::min(params_.alpha_max_leader, dl.max_angular_deceleration),
-                          std::min(params_.a_max_follower, df.max_deceleration),
-                          std::min(params_.alpha_max_follower, df.max_angular_deceleration) };
+  const double amax[4] = { params_.a_max_leader, params_.alpha_max_leader, params_.a_max_follower,
+                           params_.alpha_max_follower };
+  const double decel[4] = { dl.max_deceleration, dl.max_angular_deceleration, df.max_deceleration,
+                            df.max_angular_deceleration };
+  double lim[4];
+  for (int j = 0; j < 4; ++j)
+    lim[j] = blind_stop_ && std::isfinite(decel[j]) ? decel[j] : std::min(amax[j], decel[j]);
   // One common decrement of the factor: the input that needs the longest ramp sets it, so every
   // input stays within its limit and all reach zero in the same cycle.
   double delta = 1.0;
@@ -126,11 +134,23 @@ Input NmpcController::stopStep()
   return u;
 }
 
+Input NmpcController::sanitizeStop(const Input& u) const
+{
+  // The ramp respects its own rate limits by construction; only finiteness and the velocity bounds.
+  const double vmax[4] = { params_.v_max_leader, params_.w_max_leader, params_.v_max_follower, params_.w_max_follower };
+  Input out{};
+  for (int j = 0; j < 4; ++j)
+    out[j] = std::clamp(std::isfinite(u[j]) ? u[j] : 0.0, -vmax[j], vmax[j]);
+  return out;
+}
+
 CycleOutput NmpcController::stopCycle(StopCause cause, const std::string& reason, const State* x)
 {
   CycleOutput out;
   beginStop();
-  out.command = sanitize(stopStep());
+  if (cause == StopCause::StateUnavailable)
+    blind_stop_ = true;
+  out.command = sanitizeStop(stopStep());
   last_command_ = out.command;
   out.stopping = true;
   out.stop_cause = cause;
@@ -380,7 +400,7 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
     if (failures_ >= params_.max_consecutive_failures || stopping_ || stage >= plan_inputs_.size())
     {
       beginStop();
-      out.command = sanitize(stopStep());
+      out.command = sanitizeStop(stopStep());
       out.stopping = true;
       out.stop_cause = StopCause::SolverFailures;
       out.stop_factor = stop_factor_;

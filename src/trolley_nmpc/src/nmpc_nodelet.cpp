@@ -179,6 +179,7 @@ void NmpcNodelet::onInit()
         .add("state_timeout", supervision.state_timeout)
         .add("behavior_timeout", supervision.behavior_timeout)
         .add("require_behavior", supervision.require_behavior)
+        .add("stale_on_both_clocks", supervision.stale_on_both_clocks)
         .load(pnh);
     if (!(std::isfinite(settings_.rate) && settings_.rate > 0.0))
       throw std::invalid_argument("nmpc parameter 'rate' must be > 0, got " + std::to_string(settings_.rate));

@@ -240,8 +240,8 @@ TEST(NmpcNodelet, TracksThePathAndStopsOnStaleState)
   EXPECT_EQ(h.violations_, 0);
   EXPECT_GT(std::abs(h.cmd_[0]), 0.2);
 
-  // 5) The state stops: stale once it is older than state_timeout (0.2 s) in sim time AND on the wall
-  //    clock (this loop runs faster than real time), then the same coordinated stop down to zero.
+  // 5) The state stops: stale once it is older than state_timeout (0.2 s), then the same coordinated
+  //    stop down to zero.
   bool stale_seen = false;
   for (int i = 0; i < 20000 && !(stale_seen && h.cmd_ == Input{}); ++i)
   {

@@ -66,11 +66,13 @@ struct EkfParams
   int jump_confirmations{ 3 };           ///< consecutive agreeing jumped poses before a reset [-]
   int stuck_rejections{ 20 };            ///< consecutive gated poses of one robot before a reset [-]
   int rejection_warning{ 5 };            ///< consecutive gated poses/markers reported in the health status [-]
-  /// A stream is stale (health(), diagnostics) when older than its timeout on both clocks
-  /// (staleness.h); the prediction drops odometry older than odom_timeout in stamp time.
+  /// A stream is stale (health(), diagnostics) when older than its timeout (staleness.h: ROS time,
+  /// or with stale_on_both_clocks also the wall clock); the prediction drops odometry older than
+  /// odom_timeout in stamp time.
   double pose_timeout{ 0.5 };            ///< a pose stream older than this is stale [s]
   double odom_timeout{ 0.2 };            ///< odometry older than this is stale (input dropped) [s]
   double marker_timeout{ 0.5 };          ///< the marker older than this is stale [s]
+  bool stale_on_both_clocks{ false };    ///< staleness.h: also require the wall-clock age beyond the timeout
   bool odom_required{ true };            ///< stale odometry makes the estimate invalid
   bool marker_required{ false };         ///< stale marker makes the estimate invalid
   double max_position_stddev{ 0.25 };    ///< larger position std-dev of either robot -> invalid [m]

@@ -239,10 +239,27 @@ void feed(AsyncFilter& f, int k0, int k1, double rtf, bool follower)
 }  // namespace
 
 // Issue 17: at 5x real time a 120 ms scheduling hiccup of the follower's process is 0.6 s of sim
-// time; with the sim-time-only rule its odometry and pose went stale and /trolley/state invalid.
-TEST(AsyncFilter, StalenessNeedsBothClocks)
+// time. By default (ROS time, the clock of the simulated robots and their watchdogs) that is stale,
+// and the status tells it from a dead stream by the wall age; with stale_on_both_clocks it is not.
+TEST(AsyncFilter, StalenessByDefaultInRosTimeReportsTheWallAge)
 {
   AsyncFilter f;
+  initialise(f);
+  const double rtf = 5.0;
+  feed(f, 1, 50, rtf, true);
+  feed(f, 51, 80, rtf, false);
+  const trolley::ekf::ClockReading hiccup{ 1.6, wallAt(1.6, rtf) };
+  const auto h = f.health(hiccup);
+  EXPECT_FALSE(h.valid);
+  EXPECT_NE(h.status.find("follower odom stale 0.60 s (wall 0.12 s)"), std::string::npos) << h.status;
+  EXPECT_EQ(h.status.find("leader"), std::string::npos) << h.status;
+}
+
+TEST(AsyncFilter, StalenessOnBothClocksOption)
+{
+  EkfParams p;
+  p.stale_on_both_clocks = true;
+  AsyncFilter f(p);
   initialise(f);
   const double rtf = 5.0;
   feed(f, 1, 50, rtf, true);    // all streams until 1.0 s
@@ -254,7 +271,7 @@ TEST(AsyncFilter, StalenessNeedsBothClocks)
   EXPECT_EQ(a.freshness, trolley::ekf::Freshness::Fresh);
   EXPECT_NEAR(a.ros, 0.6, 1e-9);
   EXPECT_NEAR(a.wall, 0.12, 1e-9);
-  // The sim-time-only rule (no wall clock): stale, as in the failed runs.
+  // Without a wall clock: ROS time only, stale.
   EXPECT_FALSE(f.health(1.6).valid);
   EXPECT_NE(f.health(1.6).status.find("follower odom stale 0.60 s"), std::string::npos) << f.health(1.6).status;
   // Really gone: stale once the timeout has passed on the wall clock as well (0.5 s wall = 2.5 s sim).

@@ -16,7 +16,7 @@
 /// | no state received                           | stop(StateUnavailable) "no state"      |
 /// | state.valid false                           | stop(StateUnavailable) "state invalid" |
 /// | state stamped > state_timeout in the future | stop(StateUnavailable)                 |
-/// | state stale (both clocks, > state_timeout)  | stop(StateUnavailable) "state stale"   |
+/// | state stale (> state_timeout, staleness.h)  | stop(StateUnavailable) "state stale"   |
 /// | behavior stale (stamped, > behavior_timeout)| step() with hold -> BehaviorStale      |
 /// | no behavior yet and require_behavior        | step() with hold                       |
 /// | otherwise                                   | step() with the behavior's request     |
@@ -32,9 +32,12 @@ namespace trolley_nmpc
 /// Timeouts of the supervisor (config/nmpc.yaml).
 struct SupervisorSettings
 {
-  double state_timeout{ 0.2 };     ///< /trolley/state older than this (both clocks) is stale [s]
-  double behavior_timeout{ 1.0 };  ///< /trolley/behavior older than this (both clocks) -> hold [s]
+  double state_timeout{ 0.2 };     ///< /trolley/state older than this is stale [s]
+  double behavior_timeout{ 1.0 };  ///< /trolley/behavior older than this -> hold [s]
   bool require_behavior{ false };  ///< hold until the first behavior arrives
+  /// staleness.h: false (default) stale when older than the timeout in ROS time; true only when
+  /// also older on the wall clock
+  bool stale_on_both_clocks{ false };
 
   /// Throws std::invalid_argument naming the bad parameter.
   void validate() const;
@@ -46,7 +49,7 @@ enum class StateProblem
   None,
   NeverReceived,
   Invalid,     ///< the estimator marks it invalid (its status says why)
-  Stale,       ///< older than state_timeout on both clocks
+  Stale,       ///< older than state_timeout (staleness.h)
   FromFuture   ///< stamped more than state_timeout ahead of ROS time
 };
 

@@ -21,7 +21,9 @@
 /// the NMPC's a_max / alpha_max and each robot's driver deceleration (NmpcParams::leader_driver,
 /// follower_driver), so neither driver clips its ramp. Every reason to stop ends this way: a hold,
 /// the goal, a non-finite or inconsistent state, repeated solver failures, the path withdrawn, and
-/// the state unavailable (invalid or stale; stop(), which needs no state).
+/// the state unavailable (invalid or stale; stop(), which needs no state). The last one, a blind
+/// stop, ramps at the drivers' max_deceleration (the fastest both follow unclipped, and the ramp of
+/// a driver's own cmd_vel watchdog) to shorten the distance driven without a state.
 
 #include <trolley_common/assembly.h>
 #include <trolley_common/grid.h>
@@ -140,6 +142,8 @@ private:
   /// One coordinated-stop cycle: the output for `cause`, with the plan rolled out from x when given.
   CycleOutput stopCycle(StopCause cause, const std::string& reason, const State* x);
   Input sanitize(const Input& u) const;
+  /// Stop cycles: finite and within the velocity bounds (the ramp keeps its own rate limits).
+  Input sanitizeStop(const Input& u) const;
   std::vector<State> rollout(const State& x, const std::vector<Input>& inputs, std::size_t first) const;
   /// Reference speed at arc length s: kinematic limit on the curvature and the bearing-rate limit.
   double referenceSpeedLimit(double s, double scale) const;
@@ -158,6 +162,7 @@ private:
   int plan_age_{ 0 };
   int failures_{ 0 };
   bool stopping_{ false };
+  bool blind_stop_{ false };  ///< the stop runs without a state: at the drivers' decelerations
   Input stop_base_{};
   double stop_factor_{ 0.0 };
 };

@@ -99,10 +99,16 @@ struct Loop : public ::testing::Test
                              double factor0 = 1.0, const Input* last0 = nullptr)
   {
     const NmpcParams& p = controller.params();
-    const double lim[4] = { std::min(p.a_max_leader, p.leader_driver.max_deceleration),
-                            std::min(p.alpha_max_leader, p.leader_driver.max_angular_deceleration),
-                            std::min(p.a_max_follower, p.follower_driver.max_deceleration),
-                            std::min(p.alpha_max_follower, p.follower_driver.max_angular_deceleration) };
+    // A stop with a state ramps within a_max / alpha_max; a blind one (no state) at the drivers'
+    // max_deceleration, the fastest neither driver clips.
+    const bool blind = cause == StopCause::StateUnavailable;
+    const double lim[4] = { blind ? p.leader_driver.max_deceleration : std::min(p.a_max_leader, p.leader_driver.max_deceleration),
+                            blind ? p.leader_driver.max_angular_deceleration :
+                                    std::min(p.alpha_max_leader, p.leader_driver.max_angular_deceleration),
+                            blind ? p.follower_driver.max_deceleration :
+                                    std::min(p.a_max_follower, p.follower_driver.max_deceleration),
+                            blind ? p.follower_driver.max_angular_deceleration :
+                                    std::min(p.alpha_max_follower, p.follower_driver.max_angular_deceleration) };
     double stop_time = 0.0;
     for (int j = 0; j < 4; ++j)
       stop_time = std::max(stop_time, std::abs(base[j]) / lim[j]);
@@ -139,6 +145,8 @@ struct Loop : public ::testing::Test
     }
     ASSERT_LT(cycles, kMaxStopCycles) << "never came to rest";
     EXPECT_LE(cycles * period(), stop_time + period() + kTol);
+    // The ramp uses its limits: it is not slower than one period beyond the stop time.
+    EXPECT_GE(cycles * period(), stop_time - period() - kTol);
   }
 
   NmpcController controller;
@@ -166,31 +174,36 @@ TEST(Staleness, OnARobotTheRuleIsThePlainAgeCheck)
         continue;  // cannot check before it arrived
       const Age r = checkAge(a, now, timeout);
       EXPECT_NEAR(r.wall, r.ros, 1e-12);
-      // The old rule: now - stamp > timeout, in ROS time.
+      // The old rule: now - stamp > timeout, in ROS time; the two-clock rule gives the same.
       EXPECT_EQ(r.freshness == Freshness::Stale, now.ros - a.stamp > timeout) << "age " << age << " latency " << latency;
+      EXPECT_EQ(checkAge(a, now, timeout, true).freshness, r.freshness) << "age " << age << " latency " << latency;
     }
 }
 
-TEST(Staleness, SimFasterThanWallNeedsBothClocks)
+TEST(Staleness, SimFasterThanWall)
 {
   const double timeout = 0.2;
   Arrival a;
   a.stamp = 10.0;
   a.at = { 10.0, 500.0 };
-  // 5x: a 100 ms wall hiccup is 0.5 s of sim time. Old in sim time only: fresh.
-  EXPECT_EQ(checkAge(a, { 10.5, 500.1 }, timeout).freshness, Freshness::Fresh);
-  // Gone for 0.25 s of wall time (1.25 s of sim time): stale.
-  const Age r = checkAge(a, { 11.25, 500.25 }, timeout);
-  EXPECT_EQ(r.freshness, Freshness::Stale);
-  EXPECT_NEAR(r.ros, 1.25, 1e-12);
-  EXPECT_NEAR(r.wall, 0.25, 1e-12);
-  // Sim slower than wall (paused /clock, lock-step waiting): sim time decides.
+  // 5x: a 100 ms wall hiccup is 0.5 s of sim time. Both ages are reported either way.
+  const Age h = checkAge(a, { 10.5, 500.1 }, timeout);
+  EXPECT_NEAR(h.ros, 0.5, 1e-12);
+  EXPECT_NEAR(h.wall, 0.1, 1e-12);
+  // Default rule: ROS time (the clock of the physics and of every watchdog downstream): stale.
+  EXPECT_EQ(h.freshness, Freshness::Stale);
+  // Both clocks: old in sim time only -> fresh; gone for 0.25 s of wall time (1.25 s sim) -> stale.
+  EXPECT_EQ(checkAge(a, { 10.5, 500.1 }, timeout, true).freshness, Freshness::Fresh);
+  EXPECT_EQ(checkAge(a, { 11.25, 500.25 }, timeout, true).freshness, Freshness::Stale);
+  // Sim slower than wall (paused /clock, lock-step waiting): sim time decides under both rules.
   EXPECT_EQ(checkAge(a, { 10.1, 503.0 }, timeout).freshness, Freshness::Fresh);
+  EXPECT_EQ(checkAge(a, { 10.1, 503.0 }, timeout, true).freshness, Freshness::Fresh);
   // The transport latency at arrival counts on the wall clock too.
   a.at = { 10.15, 500.0 };
-  EXPECT_EQ(checkAge(a, { 10.5, 500.06 }, timeout).freshness, Freshness::Stale);
+  EXPECT_EQ(checkAge(a, { 10.5, 500.06 }, timeout, true).freshness, Freshness::Stale);
   // No wall clock: ROS time only.
-  EXPECT_EQ(checkAge(a, { 10.5, std::numeric_limits<double>::quiet_NaN() }, timeout).freshness, Freshness::Stale);
+  EXPECT_EQ(checkAge(a, { 10.5, std::numeric_limits<double>::quiet_NaN() }, timeout, true).freshness,
+            Freshness::Stale);
   // From the future.
   EXPECT_EQ(checkAge(a, { 9.7, 500.0 }, timeout).freshness, Freshness::FromFuture);
 }
@@ -249,31 +262,60 @@ TEST_F(Loop, StateReturningMidStopResumesFromTheReducedCommand)
   EXPECT_LE(std::abs(c.out.command[2] - last[2]), p.a_max_follower * period() + kTol);
 }
 
-TEST_F(Loop, StaleStateStopsOnlyWhenOldOnBothClocks)
+TEST_F(Loop, StaleStateByDefaultInRosTimeAlsoAt5x)
 {
   wall_per_cycle = period() / 5.0;  // sim time at 5x the wall clock
   drive(3.0);
-  // The estimator's messages stop. For 0.2 s of wall time (1 s of sim time) the state is old in
-  // sim time only: a scheduling hiccup, not a dead estimator; the controller keeps solving.
   publishState();
+  const double stamp = now.ros;
+  SupervisedCycle c;
+  double age = 0.0;
+  for (int i = 0; i < 100; ++i)
+  {
+    age = now.ros - stamp;
+    c = cycle();
+    if (c.state_problem != StateProblem::None)
+      break;
+  }
+  EXPECT_EQ(c.state_problem, StateProblem::Stale);
+  EXPECT_GT(age, supervisor.settings().state_timeout);
+  EXPECT_LE(age, supervisor.settings().state_timeout + period() + kTol);
+  // The message tells a starved producer from a dead one: both ages.
+  EXPECT_NE(c.out.message.find("in wall time"), std::string::npos) << c.out.message;
+}
+
+TEST_F(Loop, StaleStateOnBothClocksOption)
+{
+  SupervisorSettings s;
+  s.stale_on_both_clocks = true;
+  CycleSupervisor both(s, controller);
+  wall_per_cycle = period() / 5.0;  // sim time at 5x the wall clock
+  drive(3.0);
+  StateInput in;
+  in.x = x;
+  in.valid = true;
+  in.arrival.stamp = now.ros;
+  in.arrival.at = now;
+  both.setState(in);
   int cycles = 0;
   SupervisedCycle c;
   for (;; ++cycles)
   {
-    c = cycle();
+    c = both.cycle(now);
+    x = integrateUnicycles(x, c.out.command, period());
+    now.ros += period();
+    now.wall += wall_per_cycle;
     if (c.state_problem != StateProblem::None || cycles > 200)
       break;
     EXPECT_TRUE(c.out.solved) << c.out.message;
   }
   EXPECT_EQ(c.state_problem, StateProblem::Stale);
-  EXPECT_NE(c.out.message.find("stale"), std::string::npos) << c.out.message;
   EXPECT_EQ(c.out.stop_cause, StopCause::StateUnavailable);
-  // Stale once state_timeout has passed on the wall clock: 0.2 s wall = 30 cycles at 5x (1 s of sim
-  // time), where the old sim-time rule stopped after 6 cycles.
+  // Stale once state_timeout has passed on the wall clock too: 0.2 s wall = 30 cycles at 5x (1 s of
+  // sim time), where the ROS-time rule stops after 7.
   const double wall = cycles * wall_per_cycle;
-  EXPECT_GE(wall, supervisor.settings().state_timeout - wall_per_cycle - kTol);
-  EXPECT_LE(wall, supervisor.settings().state_timeout + wall_per_cycle + kTol);
-  EXPECT_GT(cycles, 6);
+  EXPECT_GE(wall, s.state_timeout - wall_per_cycle - kTol);
+  EXPECT_LE(wall, s.state_timeout + wall_per_cycle + kTol);
 }
 
 TEST_F(Loop, StaleStateOnARobotStopsAfterTheTimeout)
