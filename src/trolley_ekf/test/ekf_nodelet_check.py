@@ -29,6 +29,8 @@ DT = 0.02  # odometry / clock step [s]
 T0 = 1.0  # first sim time [s]
 POSE_STOP = 4.0  # follower pose stream stops here [s]
 T_END = 6.0
+T_MAX = 60.0  # [s] sim time bound of the wait for the stale follower pose
+STALE_WAIT_WALL = 10.0  # [s] wall-clock bound of that wait (failure guard only)
 RADIUS = 5.0  # circle of the drive [m]
 OMEGA = 0.08  # angular speed on the circle [rad/s] -> v = 0.4 m/s
 POSE_SIGMA = 0.01  # [m]
@@ -166,8 +168,19 @@ class EkfNodeletTest(unittest.TestCase):
         invalid_early = []
         max_err = 0.0
         stale_seen = None
-        for k in range(steps + 1):
+        pose_stop_wall = None
+        k = -1
+        while True:
+            k += 1
             t = T0 + k * DT
+            # Until T_END, and on until the stale follower pose and its diagnostic have been seen
+            # (with stale_on_both_clocks the EKF also waits for the wall clock, and this loop runs
+            # faster than real time), bounded by STALE_WAIT_WALL.
+            if k > steps and ((stale_seen is not None and self.diag_follower_error is not None)
+                              or time.monotonic() - pose_stop_wall > STALE_WAIT_WALL or t > T_MAX):
+                break
+            if t >= POSE_STOP and pose_stop_wall is None:
+                pose_stop_wall = time.monotonic()
             leader, follower = self.truth(t)
             self.publish_clock(t)
             for robot in ("leader", "follower"):
