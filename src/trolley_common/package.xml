@@ -9,6 +9,7 @@
   <depend>roscpp</depend>
   <depend>nav_msgs</depend>
   <depend>nodelet</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_geometry_msgs</depend>
   <test_depend>gtest</test_depend>

@@ -5,12 +5,158 @@
 ///
 /// Why: with /use_sim_time every ROS process receives /clock (100 Hz of sim time), and a loader per
 /// nodelet that does nothing else cost 14 % of the CPU of a simulated run on 2 cores (ten loaders).
-/// Exit status 0 when the manager loaded the nodelet, 1 otherwise (the reason in the log).
+///
+/// Exit status 0 when the manager loaded the nodelet, 1 otherwise. A nodelet signals a start-up
+/// failure by throwing from onInit() (nodelet's Loader catches it, logs "Failed to initialize nodelet
+/// <name>: <what>" and load_nodelet answers success=false). Then, so that a component that cannot
+/// start never leaves a launch waiting forever:
+/// - the reason is taken from the manager's log line (on /rosout_agg) and printed as
+///   "spawn_nodelet: <name> (<type>) failed to start: <reason>; ending the launch";
+/// - the reason is stored on the parameter server as /trolley/startup/failures<name> (the metrics
+///   recorder ends the run with it; a later successful load of the same name deletes it);
+/// - with ~end_launch_on_failure (bool, default true) and when the parent process is roslaunch
+///   (checked by its command line), SIGINT is sent to it: roslaunch then shuts everything down as on
+///   Ctrl-C. roslaunch's required="true" does not fit a one-shot loader (it exits 0 right after
+///   loading, which would end the launch); rostest is never signalled (its tests report the failure).
+/// Other private parameters: ~spawn_timeout [s of wall time] for the manager to come up (default 60).
 #include <nodelet/NodeletLoad.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 
+#include <errno.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <mutex>
+#include <sstream>
 #include <string>
 #include <vector>
+
+namespace
+{
+
+/// The manager's own log lines about this nodelet (nodelet::Loader's ROS_ERRORs), from /rosout_agg.
+class ManagerLog
+{
+public:
+  ManagerLog(ros::NodeHandle& nh, const std::string& manager, const std::string& nodelet)
+    : manager_(ros::names::resolve(manager)), nodelet_(nodelet)
+  {
+    sub_ = nh.subscribe("/rosout_agg", 100, &ManagerLog::onLog, this);
+  }
+
+  /// Waits (wall time) until the log is connected, so that no line emitted during the load is lost.
+  void waitConnected(double timeout)
+  {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+    while (sub_.getNumPublishers() == 0 && ros::WallTime::now() < end && ros::ok())
+      ros::WallDuration(0.01).sleep();
+  }
+
+  /// The loader's reason ("Failed to initialize nodelet /x: <what>"), waiting up to `timeout` wall
+  /// seconds for the line to arrive; empty when none came.
+  std::string reason(double timeout)
+  {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+    while (ros::ok())
+    {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!reason_.empty())
+          return reason_;
+      }
+      if (ros::WallTime::now() >= end)
+        break;
+      ros::WallDuration(0.02).sleep();
+    }
+    return "";
+  }
+
+private:
+  void onLog(const rosgraph_msgs::Log& m)
+  {
+    if (ros::names::resolve(m.name) != manager_)
+      return;
+    // nodelet::Loader::load(): "Failed to initialize nodelet %s: %s" (onInit threw) and
+    // "Failed to load nodelet [%s] of type [%s]...: %s" (plugin not found / library error).
+    const std::string init = "Failed to initialize nodelet " + nodelet_ + ": ";
+    const std::string load = "Failed to load nodelet [" + nodelet_ + "]";
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (m.msg.compare(0, init.size(), init) == 0)
+      reason_ = m.msg.substr(init.size());
+    else if (m.msg.compare(0, load.size(), load) == 0 && reason_.empty())
+      reason_ = m.msg;
+  }
+
+  std::string manager_, nodelet_;
+  ros::Subscriber sub_;
+  std::mutex mutex_;
+  std::string reason_;
+};
+
+/// The command line of a process, arguments separated by spaces ("" when unreadable).
+std::vector<std::string> commandLine(pid_t pid)
+{
+  std::ifstream in("/proc/" + std::to_string(pid) + "/cmdline", std::ios::binary);
+  const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::string> args;
+  std::string cur;
+  for (char c : raw)
+  {
+    if (c == '\0')
+    {
+      args.push_back(cur);
+      cur.clear();
+    }
+    else
+      cur += c;
+  }
+  if (!cur.empty())
+    args.push_back(cur);
+  return args;
+}
+
+std::string baseName(const std::string& path)
+{
+  const std::size_t slash = path.rfind('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+/// True when the process is roslaunch itself (`roslaunch ...` or `python3 /usr/bin/roslaunch ...`),
+/// not rostest nor a shell.
+bool isRoslaunch(pid_t pid)
+{
+  const std::vector<std::string> args = commandLine(pid);
+  for (std::size_t i = 0; i < args.size() && i < 2; ++i)
+    if (baseName(args[i]) == "roslaunch")
+      return true;
+  return false;
+}
+
+/// Reports the failure, records it and (when allowed) ends the launch. Returns the exit status.
+int fail(const std::string& name, const std::string& type, const std::string& reason, bool end_launch)
+{
+  ros::param::set("/trolley/startup/failures" + name, name + " (" + type + ") failed to start: " + reason);
+  const pid_t parent = getppid();
+  const bool signal_parent = end_launch && parent > 1 && isRoslaunch(parent);
+  ROS_FATAL("spawn_nodelet: %s (%s) failed to start: %s; %s", name.c_str(), type.c_str(), reason.c_str(),
+            signal_parent ? "ending the launch" :
+                            (end_launch ? "not started by roslaunch, so the launch is left to its owner" :
+                                          "~end_launch_on_failure is false, so the launch goes on"));
+  if (signal_parent)
+  {
+    ros::WallDuration(0.2).sleep();  // let the FATAL line reach /rosout before the shutdown
+    if (kill(parent, SIGINT) != 0)
+      ROS_ERROR("spawn_nodelet: could not signal roslaunch (pid %d): %s", static_cast<int>(parent),
+                std::strerror(errno));
+  }
+  return 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv)
 {
@@ -35,19 +181,32 @@ int main(int argc, char** argv)
   }
   double timeout = 60.0;  // [s] wall time for the manager to come up
   ros::param::get("~spawn_timeout", timeout);
+  bool end_launch = true;
+  ros::param::get("~end_launch_on_failure", end_launch);
+  const std::string& name = srv.request.name;
+
+  ros::AsyncSpinner spinner(1);  // the manager's log arrives while the service call blocks
+  spinner.start();
+  ManagerLog log(nh, manager, name);
   ros::ServiceClient client = nh.serviceClient<nodelet::NodeletLoad>(manager + "/load_nodelet");
   if (!client.waitForExistence(ros::Duration(timeout)))
   {
-    ROS_FATAL("spawn_nodelet: no manager '%s' (service %s/load_nodelet) within %.0f s; %s of type %s not loaded",
-              manager.c_str(), manager.c_str(), timeout, srv.request.name.c_str(), type.c_str());
-    return 1;
+    std::ostringstream why;
+    why << "no manager '" << manager << "' (service " << manager << "/load_nodelet) within " << timeout << " s";
+    return fail(name, type, why.str(), end_launch);
   }
-  if (!client.call(srv) || !srv.response.success)
+  log.waitConnected(1.0);
+  if (!client.call(srv))
+    return fail(name, type, "the call of " + manager + "/load_nodelet failed (did the manager die?)", end_launch);
+  if (!srv.response.success)
   {
-    ROS_FATAL("spawn_nodelet: manager '%s' failed to load %s of type %s (see the manager's log)", manager.c_str(),
-              srv.request.name.c_str(), type.c_str());
-    return 1;
+    std::string reason = log.reason(2.0);
+    if (reason.empty())
+      reason = "manager '" + manager + "' answered success=false (the reason is in the manager's log)";
+    return fail(name, type, reason, end_launch);
   }
-  ROS_INFO("spawn_nodelet: %s (%s) loaded into %s", srv.request.name.c_str(), type.c_str(), manager.c_str());
+  if (ros::param::has("/trolley/startup/failures" + name))
+    ros::param::del("/trolley/startup/failures" + name);
+  ROS_INFO("spawn_nodelet: %s (%s) loaded into %s", name.c_str(), type.c_str(), manager.c_str());
   return 0;
 }

@@ -4,8 +4,11 @@
 /// (nav_msgs/MapMetaData), and serves it on `static_map` (nav_msgs/GetMap), as map_server does.
 ///
 /// Parameters (private): `map_file` (string, required): path of the map YAML; `frame_id`
-/// (string, default "map"). A bad file is reported with one error naming the file and the field;
-/// the nodelet then stays loaded and publishes nothing.
+/// (string, default "map", not empty). A bad file (missing, malformed YAML, truncated or short
+/// image, a map without a single free cell) or a bad parameter is reported with one FATAL naming
+/// the file and the field (or the parameter), and onInit() throws: the manager's load_nodelet then
+/// fails, so spawn_nodelet exits non-zero and ends the launch (no launch waits on a map that never
+/// comes).
 
 #include <nav_msgs/GetMap.h>
 #include <nav_msgs/MapMetaData.h>
@@ -14,6 +17,8 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 
+#include <algorithm>
+#include <stdexcept>
 #include <string>
 
 #include "trolley_common/ros_conversions.h"
@@ -31,28 +36,23 @@ public:
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     std::string map_file;
     std::string frame_id;
-    pnh.param<std::string>("map_file", map_file, "");
-    pnh.param<std::string>("frame_id", frame_id, "map");
-    if (map_file.empty())
-    {
-      NODELET_ERROR("map server: parameter %s/map_file is not set; no map is published", pnh.getNamespace().c_str());
-      return;
-    }
-    if (frame_id.empty())
-    {
-      NODELET_ERROR("map server: parameter %s/frame_id is empty; no map is published", pnh.getNamespace().c_str());
-      return;
-    }
-
     trolley::Grid grid;
     try
     {
+      const trolley::ParamReader params = trolley::paramReader(pnh);
+      map_file = params.requireString("map_file");
+      frame_id = params.string("frame_id", "map", /*allow_empty=*/false);
       grid = trolley::loadMap(map_file);
+      if (std::none_of(grid.data.begin(), grid.data.end(), [](int8_t c) { return c == 0; }))
+        throw trolley::MapLoadError(map_file, "image",
+                                    "the map has no free cell (" + std::to_string(grid.width) + " x " +
+                                        std::to_string(grid.height) +
+                                        " cells, all occupied or unknown): nothing can be planned on it");
     }
-    catch (const trolley::MapLoadError& e)
+    catch (const std::exception& e)  // MapLoadError, ParamError
     {
-      NODELET_ERROR("map server: cannot load map: %s; no map is published", e.what());
-      return;
+      NODELET_FATAL("map server: cannot start: %s", e.what());
+      throw std::runtime_error(std::string("map server: ") + e.what());
     }
 
     map_.map = trolley::toMsg(grid);

@@ -1,5 +1,5 @@
 // rostest: the published /map, /map_metadata and /static_map match trolley::loadMap() of the
-// same file; a second map server on a bad file stays loaded and publishes nothing.
+// same file; a second map server on a bad file fails to load (spawn_nodelet records the reason).
 
 #include <gtest/gtest.h>
 #include <nav_msgs/GetMap.h>
@@ -82,27 +82,26 @@ TEST(MapServer, StaticMapService)
   EXPECT_TRUE(srv.response.map.data == g.data);
 }
 
-TEST(MapServer, BadFileLeavesNodeletLoadedAndSilent)
+TEST(MapServer, BadFileFailsTheLoadWithTheReason)
 {
   ros::NodeHandle pnh("~");
   std::string manager;
   pnh.param<std::string>("manager", manager, "/map_test_manager");
-  const std::string list = manager + "/list";
-  ASSERT_TRUE(ros::service::waitForService(list, kWait));
-  // Poll the manager until both nodelets are loaded (bounded by the rostest time limit).
-  bool both = false;
-  for (int attempt = 0; attempt < 300 && !both && ros::ok(); ++attempt)
-  {
-    nodelet::NodeletList srv;
-    ASSERT_TRUE(ros::service::call(list, srv));
-    const auto& n = srv.response.nodelets;
-    both = std::find(n.begin(), n.end(), "/bad/bad_map_server") != n.end() &&
-           std::find(n.begin(), n.end(), "/map_server") != n.end();
-    if (!both)
-      ros::WallDuration(0.1).sleep();
-  }
-  ASSERT_TRUE(both) << "the map server nodelets are not both loaded in " << manager;
-  // The good one has published; the bad one has advertised nothing.
+  // spawn_nodelet records the manager's reason when load_nodelet fails (bounded by the time limit)
+  const std::string key = "/trolley/startup/failures/bad/bad_map_server";
+  std::string reason;
+  for (int attempt = 0; attempt < 300 && !ros::param::get(key, reason) && ros::ok(); ++attempt)
+    ros::WallDuration(0.1).sleep();
+  ASSERT_FALSE(reason.empty()) << "no " << key << ": the bad map server was loaded (or its spawner hung)";
+  EXPECT_NE(reason.find("failed to start"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("bad_mode.yaml"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("'mode'"), std::string::npos) << reason;
+  // not in the manager, nothing advertised; the good one is unaffected
+  nodelet::NodeletList srv;
+  ASSERT_TRUE(ros::service::waitForService(manager + "/list", kWait));
+  ASSERT_TRUE(ros::service::call(manager + "/list", srv));
+  const auto& n = srv.response.nodelets;
+  EXPECT_TRUE(std::find(n.begin(), n.end(), "/bad/bad_map_server") == n.end());
   ASSERT_TRUE(ros::topic::waitForMessage<nav_msgs::OccupancyGrid>("/map", kWait) != nullptr);
   ros::master::V_TopicInfo topics;
   ASSERT_TRUE(ros::master::getTopics(topics));

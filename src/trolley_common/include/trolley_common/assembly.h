@@ -4,7 +4,8 @@
 /// @file assembly.h
 /// Geometry of the two-robot trolley assembly, shared by every package (no ROS).
 /// The values come from config/assembly.yaml, loaded under /trolley/assembly/ (see
-/// trolley_common/ros_assembly.h for the ROS loader).
+/// trolley_common/assembly_reader.h for the strict reading of a parameter tree and
+/// trolley_common/ros_conversions.h for the ROS loader, trolley::loadAssembly()).
 
 #include <cmath>
 #include <stdexcept>
@@ -83,8 +84,23 @@ struct AssemblyParams
     positive(robot_width, "robot.width");
     positive(wheel_radius, "robot.wheel_radius");
     positive(wheel_separation, "robot.wheel_separation");
+    positive(nesting_pitch, "trolley.nesting_pitch");
     positive(marker_radius, "marker.radius");
     positive(bearing_limit, "bearing_limit");
+    if (!(bearing_limit <= 0.5 * M_PI))
+      throw std::invalid_argument("assembly parameter 'bearing_limit' must be <= pi/2 [rad], got " +
+                                  std::to_string(bearing_limit));
+    auto finite = [](double v, const char* name) {
+      if (!std::isfinite(v))
+        throw std::invalid_argument(std::string("assembly parameter '") + name + "' must be a finite number, got " +
+                                    std::to_string(v));
+    };
+    finite(marker_z_min, "marker.z_min");
+    finite(marker_z_max, "marker.z_max");
+    finite(leader_lidar_x, "lidar.leader.x");
+    finite(follower_lidar_x, "lidar.follower.x");
+    positive(leader_lidar_z, "lidar.leader.z");
+    positive(follower_lidar_z, "lidar.follower.z");
     if (!(marker_z_max > marker_z_min))
       throw std::invalid_argument("assembly parameter 'marker.z_max' must exceed 'marker.z_min'");
     if (!std::isfinite(safety_margin) || safety_margin < 0.0 || !std::isfinite(stack_overhang) || stack_overhang < 0.0)

@@ -2,7 +2,8 @@
 #define TROLLEY_COMMON_ROS_CONVERSIONS_H
 
 /// @file ros_conversions.h
-/// The ROS side of trolley_common: load AssemblyParams from /trolley/assembly and convert grids.
+/// The ROS side of trolley_common: strict parameter trees (paramReader()), load AssemblyParams from
+/// /trolley/assembly and convert grids.
 /// Only nodelets include this header; core libraries use assembly.h and grid.h.
 
 #include <nav_msgs/OccupancyGrid.h>
@@ -13,40 +14,44 @@
 #include <string>
 
 #include "trolley_common/assembly.h"
+#include "trolley_common/assembly_reader.h"
+#include "trolley_common/params.h"
 #include "trolley_common/grid.h"
 
 namespace trolley
 {
 
-/// Reads the assembly from `ns` (default /trolley/assembly), keeping defaults for missing keys,
-/// and validates it. Throws std::invalid_argument naming the bad parameter.
+/// The parameter tree under a namespace (e.g. a nodelet's private node handle, or
+/// "/trolley/assembly"), for strict reading with ParamReader (params.h). An unset namespace gives an
+/// empty reader (every key missing).
+inline ParamReader paramReader(const std::string& ns)
+{
+  XmlRpc::XmlRpcValue root;
+  if (!ros::param::get(ns, root))
+    root = XmlRpc::XmlRpcValue();
+  return ParamReader(root, ns);
+}
+
+/// As above, for the node handle's namespace (pnh: the nodelet's private parameters).
+inline ParamReader paramReader(const ros::NodeHandle& nh)
+{
+  return paramReader(nh.getNamespace());
+}
+
+/// Reads the assembly from `ns` (default /trolley/assembly) strictly (readAssembly(),
+/// assembly_reader.h): missing keys keep their defaults (one warning when the whole assembly is
+/// missing), keys that are set must be valid. Unknown keys (typos such as `wheel_raduis`) are warned
+/// about by name. Throws std::invalid_argument (ParamError) whose message starts with the full key,
+/// e.g. "/trolley/assembly/robot/wheel_radius: expected a number, got string 'abc'".
 inline AssemblyParams loadAssembly(const std::string& ns = "/trolley/assembly")
 {
-  ros::NodeHandle nh(ns);
-  AssemblyParams p;
-  nh.param("trolley_count", p.trolley_count, p.trolley_count);
-  nh.param("stack_length_table", p.stack_length_table, p.stack_length_table);
-  nh.param("trolley/width", p.trolley_width, p.trolley_width);
-  nh.param("trolley/height", p.trolley_height, p.trolley_height);
-  nh.param("trolley/nesting_pitch", p.nesting_pitch, p.nesting_pitch);
-  nh.param("stack_overhang", p.stack_overhang, p.stack_overhang);
-  nh.param("robot/length", p.robot_length, p.robot_length);
-  nh.param("robot/width", p.robot_width, p.robot_width);
-  nh.param("robot/wheel_radius", p.wheel_radius, p.wheel_radius);
-  nh.param("robot/wheel_separation", p.wheel_separation, p.wheel_separation);
-  nh.param("marker/radius", p.marker_radius, p.marker_radius);
-  nh.param("marker/z_min", p.marker_z_min, p.marker_z_min);
-  nh.param("marker/z_max", p.marker_z_max, p.marker_z_max);
-  nh.param("lidar/leader/x", p.leader_lidar_x, p.leader_lidar_x);
-  nh.param("lidar/leader/z", p.leader_lidar_z, p.leader_lidar_z);
-  nh.param("lidar/follower/x", p.follower_lidar_x, p.follower_lidar_x);
-  nh.param("lidar/follower/z", p.follower_lidar_z, p.follower_lidar_z);
-  nh.param("bearing_limit", p.bearing_limit, p.bearing_limit);
-  nh.param("safety_margin", p.safety_margin, p.safety_margin);
-  if (!nh.hasParam("trolley_count"))
+  const ParamReader r = paramReader(ns);
+  if (!r.has("trolley_count"))
     ROS_WARN("trolley_common: %s/trolley_count not set (is config/assembly.yaml loaded?); using defaults",
              ns.c_str());
-  p.validate();
+  AssemblyParams p = readAssembly(r);
+  for (const std::string& key : r.unreadKeys())
+    ROS_WARN("trolley_common: %s is not an assembly parameter (a typo?); it is ignored", r.fullName(key).c_str());
   return p;
 }
 
