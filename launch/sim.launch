@@ -3,11 +3,20 @@
      robot descriptions, EKF, marker extractor, obstacle detector, behavior selector, planner, NMPC.
      The per-experiment launch files (tracking, narrow_space, populated_hall, airport) set the
      scenario's arguments; with this file alone keep map and trolleys consistent with the scenario.
-     Example: roslaunch launch/sim.launch scenario:=narrow_space map:=narrow_space trolleys:=5 rviz:=true -->
+     Example: roslaunch launch/sim.launch scenario:=narrow_space map:=narrow_space trolleys:=5 rviz:=true
+     A generated scenario: roslaunch launch/sim.launch scenario:=NAME scenario_file:=/tmp/x.yaml map:=MAP trolleys:=N
+       metrics:=true output_dir:=DIR
+     Start-up errors end the launch: a nodelet that cannot start (onInit throws) makes its spawner
+     (trolley_common/spawn_nodelet) print "<name> (<type>) failed to start: <reason>" and SIGINT
+     roslaunch; the recorder writes metrics.json with outcome "aborted" and the reason. The recorder
+     also aborts on its wall-clock limit and when /clock stops (src/trolley_bringup/README.md). -->
 <launch>
-  <arg name="scenario" default="narrow_space" doc="config/scenarios/SCENARIO.yaml"/>
+  <arg name="scenario" default="narrow_space" doc="config/scenarios/SCENARIO.yaml (and the run's name)"/>
+  <arg name="scenario_file" default="$(dirname)/../config/scenarios/$(arg scenario).yaml" doc="any scenario YAML (e.g. a generated one); its map: must be the map below"/>
   <arg name="map" default="narrow_space" doc="maps/MAP.yaml (the scenario's map)"/>
+  <arg name="map_file" default="$(dirname)/../maps/$(arg map).yaml" doc="any map_server YAML served on /map (the recorder aborts the run when it is not the scenario's map)"/>
   <arg name="trolleys" default="5" doc="number of trolleys N (the scenario's trolley_count)"/>
+  <arg name="assembly_file" default="$(dirname)/../config/assembly.yaml" doc="the assembly's dimensions (loaded under /trolley/assembly)"/>
   <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second (0 = as fast as possible)"/>
   <arg name="lockstep" default="true" doc="sim time waits for each NMPC cycle, so the solver's wall-clock time is not sim time (true: factors above 2x hold)"/>
   <arg name="actuation" default="driver" doc="driver: cmd_vel -> base driver -> CAN/UDP -> drive emulator -> wheels; direct: cmd_vel -> wheels"/>
@@ -24,10 +33,13 @@
   <arg name="record" default="false" doc="record a rosbag into output_dir/run.bag"/>
   <arg name="output_dir" default=""/>
   <arg name="goal_tolerance" default="0.3" doc="[m] around the scenario's goal"/>
+  <arg name="wall_time_limit" default="0" doc="[s] of wall time after which the recorder aborts the run (0: 3 x the scenario's duration / real_time_factor + 120 s)"/>
+  <arg name="clock_stall_timeout" default="20" doc="[s] of wall time without /clock advancing after which the recorder aborts the run (simulator dead)"/>
 
   <param name="/use_sim_time" value="true"/>
   <include file="$(dirname)/include/assembly.launch">
     <arg name="trolleys" value="$(arg trolleys)"/>
+    <arg name="assembly_file" value="$(arg assembly_file)"/>
   </include>
 
   <node pkg="nodelet" type="nodelet" name="leader_manager" args="manager" output="screen">
@@ -40,6 +52,7 @@
   <include file="$(dirname)/include/sim.launch">
     <arg name="manager" value="leader_manager"/>
     <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="scenario_file" value="$(arg scenario_file)"/>
     <arg name="mode" value="$(arg actuation)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
@@ -47,7 +60,7 @@
   </include>
   <include file="$(dirname)/include/map_server.launch">
     <arg name="manager" value="leader_manager"/>
-    <arg name="map" value="$(arg map)"/>
+    <arg name="map_file" value="$(arg map_file)"/>
   </include>
   <include file="$(dirname)/include/description.launch">
     <arg name="joint_states" value="$(arg joint_states)"/>
@@ -103,8 +116,12 @@
         required="$(arg metrics_required)" output="screen">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="output_dir" value="$(arg output_dir)"/>
-    <param name="map_file" value="$(dirname)/../maps/$(arg map).yaml"/>
-    <param name="scenario_file" value="$(dirname)/../config/scenarios/$(arg scenario).yaml"/>
+    <param name="map_file" value="$(arg map_file)"/>
+    <param name="maps_dir" value="$(dirname)/../maps"/>
+    <param name="scenario_file" value="$(arg scenario_file)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="wall_time_limit" value="$(arg wall_time_limit)"/>
+    <param name="clock_stall_timeout" value="$(arg clock_stall_timeout)"/>
     <param name="goal_tolerance" value="$(arg goal_tolerance)"/>
     <param name="send_goal" value="$(arg planner)"/>
     <param name="goal_from_path" value="$(arg tracking_path)"/>

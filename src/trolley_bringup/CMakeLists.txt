@@ -13,6 +13,14 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(pytest metrics pytest-metrics.xml
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/unit/test_metrics.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-metrics.xml")
+  # The recorder's checks without ROS (assembly input, map check, start-up failures, watchdog) and
+  # the person distance to every body.
+  catkin_run_tests_target(pytest recorder pytest-recorder.xml
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/unit/test_recorder.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-recorder.xml")
+  # Start-up errors end the launch: sim.launch with a truncated map, trolleys:=0 / -3, a NaN stack
+  # length, each run by roslaunch as a subprocess with its own master and a hard timeout (~2-3 min).
+  catkin_run_tests_target(pytest startup_failure pytest-startup_failure.xml
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/startup_failure_test.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-startup_failure.xml")
 endif()
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -42,8 +42,9 @@ class ExperimentTest(unittest.TestCase):
         return rospy.get_param("~" + name, None)
 
     def test_goal_reached(self):
-        self.assertTrue(self.m.get("goal_reached"), "goal not reached: %s (final distance %.2f m)"
-                        % (self.m.get("end_reason"), self.m.get("final_goal_distance_m", math.nan)))
+        self.assertTrue(self.m.get("goal_reached"), "goal not reached: %s: %s (final distance %.2f m)"
+                        % (self.m.get("outcome"), self.m.get("failure_reason") or self.m.get("end_reason"),
+                           self.m.get("final_goal_distance_m", math.nan)))
         limit = self.param("max_time_to_goal_s")
         if limit is not None:
             self.assertLessEqual(self.m["time_to_goal_s"], limit)

@@ -63,6 +63,67 @@ def box_distance(px, py, cx, cy, yaw, half_len, half_wid):
     return math.hypot(dx, dy)
 
 
+BODIES = ("leader", "follower", "stack")
+
+
+def box_distances(px, py, cx, cy, yaw, half_len, half_wid):
+    """Vectorised box_distance: arrays of points and of box poses (broadcast)."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    lx = c * (px - cx) + s * (py - cy)
+    ly = -s * (px - cx) + c * (py - cy)
+    return np.hypot(np.maximum(np.abs(lx) - half_len, 0.0), np.maximum(np.abs(ly) - half_wid, 0.0))
+
+
+def person_distances(run, t_end=None, max_dt=0.1):
+    """Clearance between every person and each body of the assembly, as the simulator models them
+    (trolley_sim's robotBody / stack body: each robot's chassis box centred on its base_link and
+    aligned with it; the stack box centred on the midpoint of the rotation centres, along the axis
+    from the follower to the leader, l/2 + overhang long each way, trolley width wide): the distance
+    from the person's disc (radius) to the box, negative when they overlap.
+
+    Each people sample is paired with the truth sample nearest in time (within max_dt [s]; others are
+    skipped), up to t_end. Returns {body: (distance [m], person id, t [s])} for the bodies that had
+    any person near in time, plus "any": the minimum over the bodies."""
+    if not run.truth or not run.people:
+        return {}
+    tr = np.asarray([s[:7] for s in run.truth], dtype=float)
+    order = np.argsort(tr[:, 0], kind="stable")
+    tr = tr[order]
+    t_truth = tr[:, 0]
+    rows = []  # (t, id, x, y, radius, truth index)
+    for tp, people in run.people:
+        if t_end is not None and tp > t_end:
+            continue
+        k = int(np.searchsorted(t_truth, tp))
+        cand = [i for i in (k - 1, k) if 0 <= i < len(t_truth)]
+        if not cand:
+            continue
+        i = min(cand, key=lambda j: abs(t_truth[j] - tp))
+        if abs(t_truth[i] - tp) > max_dt:
+            continue
+        for pid, x, y, rad in people:
+            rows.append((tp, pid, x, y, rad, i))
+    if not rows:
+        return {}
+    arr = np.asarray([(r[0], r[2], r[3], r[4], r[5]) for r in rows], dtype=float)
+    ids = [r[1] for r in rows]
+    px, py, rad, idx = arr[:, 1], arr[:, 2], arr[:, 3], arr[:, 4].astype(int)
+    xL, yL, thL, xF, yF, thF = (tr[idx, k] for k in range(1, 7))
+    a = run.assembly
+    d = {
+        "leader": box_distances(px, py, xL, yL, thL, a["robot_half_len"], a["robot_half_wid"]) - rad,
+        "follower": box_distances(px, py, xF, yF, thF, a["robot_half_len"], a["robot_half_wid"]) - rad,
+        "stack": box_distances(px, py, 0.5 * (xL + xF), 0.5 * (yL + yF), np.arctan2(yL - yF, xL - xF),
+                               a["stack_half_len"], a["stack_half_wid"]) - rad,
+    }
+    out = {}
+    for body in BODIES:
+        j = int(np.argmin(d[body]))
+        out[body] = (float(d[body][j]), ids[j], float(arr[j, 0]))
+    out["any"] = min((out[b] for b in BODIES), key=lambda v: v[0])
+    return out
+
+
 class Run:
     """Time series of one run, filled by the recorder node (or a test)."""
 
@@ -74,22 +135,9 @@ class Run:
         self.behavior = []    # (t, mode, reason)
         self.people = []      # (t, [(id, x, y, radius)])
         self.events = []      # (t, type, description)
-        self.min_person = (float("inf"), None)
 
     def add_people(self, t, people):
         self.people.append((t, people))
-        if not self.truth:
-            return
-        _, xL, yL, thL, xF, yF, thF = self.truth[-1][:7]
-        a = self.assembly
-        mx, my = 0.5 * (xL + xF), 0.5 * (yL + yF)
-        heading = math.atan2(yL - yF, xL - xF)
-        for pid, x, y, rad in people:
-            d = min(box_distance(x, y, mx, my, heading, a["stack_half_len"], a["stack_half_wid"]),
-                    box_distance(x, y, xL, yL, thL, a["robot_half_len"], a["robot_half_wid"]),
-                    box_distance(x, y, xF, yF, thF, a["robot_half_len"], a["robot_half_wid"])) - rad
-            if d < self.min_person[0]:
-                self.min_person = (d, pid)
 
 
 def yield_intervals(behavior):
@@ -163,7 +211,14 @@ def compute(run, goal_xy, goal_tolerance=0.3, t_start=None, t_goal=None, t_near=
     yields = [b - a for a, b in yield_intervals(run.behavior)]
     out["yields"] = len(yields)
     out["yield_durations_s"] = [round(y, 2) for y in yields]
-    out["min_person_distance_m"] = None if run.min_person[0] == float("inf") else float(run.min_person[0])
+    # clearance of the people to ANY body of the assembly (leader, follower, stack), and per body
+    near = person_distances(run)
+    out["min_person_distance_m"] = near["any"][0] if near else None
+    out["min_person_distance_by_body_m"] = {b: near[b][0] for b in BODIES if b in near}
+    if near:
+        out["min_person_distance_body"] = next(b for b in BODIES if near[b] == near["any"])
+        out["min_person_distance_person_id"] = near["any"][1]
+        out["min_person_distance_t_s"] = near["any"][2]
     # collisions of the assembly (robots, stack); contacts among people and walls are counted apart
     mine = [e for e in run.events if e[1] == COLLISION and (len(e) < 5 or set(e[3:5]) & ASSEMBLY_BODIES)]
     out["collisions"] = len(mine)

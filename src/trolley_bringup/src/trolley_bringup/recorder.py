@@ -1,9 +1,21 @@
 """ROS side of the metrics: subscribes to the simulator's truth and the stack's topics, decides
-when the run has ended (goal reached, or the time limit), and writes metrics.json + series.json.
-Used by the `metrics_recorder` node and by the end-to-end rostests."""
+when the run has ended (goal reached, the sim-time limit, or an abort), and writes metrics.json +
+series.json. Used by the `metrics_recorder` node and by the end-to-end rostests.
+
+Every run ends, with an explicit outcome in metrics.json (`outcome`, `failure_reason`, `exit_code`;
+the node exits with `exit_code`):
+- "goal_reached" (0): at rest within the goal tolerance;
+- "goal_not_reached" (1): the sim-time limit (twice the scenario's duration) passed first;
+- "aborted" (2): the run could not go on: a component failed to start (spawn_nodelet records the
+  reason under /trolley/startup/failures), /clock never came or stopped advancing (the simulator, or
+  the manager hosting it, died), the wall-clock limit passed, the configuration is invalid, or the
+  launch was shut down before the run ended.
+The pure pieces (assembly_from_dict, check_map, Watchdog, startup_failures) are in run_checks.py
+(no ROS), unit-tested in test/unit/test_recorder.py."""
 import json
 import math
 import os
+import threading
 import time
 
 import actionlib
@@ -15,57 +27,70 @@ from trolley_msgs.msg import AssemblyState, Behavior, NmpcStatus, ObstacleArray,
 from trolley_msgs.msg import TransportAction, TransportGoal
 
 from trolley_bringup import metrics
+from trolley_bringup.run_checks import (ABORTED, EXIT_CODES, GOAL_NOT_REACHED, GOAL_REACHED,  # noqa: F401
+                                        STARTUP_FAILURES, ConfigError, Watchdog, _number, assembly_from_dict,
+                                        check_map, default_wall_limit, failure_result, load_scenario,
+                                        startup_failures, write_metrics)
+
+
+def assembly_from_params():
+    """assembly_from_dict() of the parameter server's /trolley/assembly."""
+    return assembly_from_dict(rospy.get_param("/trolley/assembly", {}))
 
 
 def _yaw(q):
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
-def load_scenario(path):
-    """The `scenario:` mapping of config/scenarios/<name>.yaml ({} without a file)."""
-    if not path:
-        return {}
-    import yaml
-    with open(path) as f:
-        data = yaml.safe_load(f) or {}
-    return data.get("scenario", data)
-
-
-def assembly_from_params():
-    """Half sizes of the assembly's bodies from /trolley/assembly (config/assembly.yaml)."""
-    p = rospy.get_param("/trolley/assembly", {})
-    n = int(p.get("trolley_count", 3))
-    table = p.get("stack_length_table", [1.2063, 1.3996, 1.5929])
-    l = float(table[n - 1])
-    robot = p.get("robot", {})
-    return {"l": l, "trolley_count": n,
-            "stack_half_len": 0.5 * l + float(p.get("stack_overhang", 0.1)),
-            "stack_half_wid": 0.5 * float(p.get("trolley", {}).get("width", 0.56)),
-            "robot_half_len": 0.5 * float(robot.get("length", 0.6)),
-            "robot_half_wid": 0.5 * float(robot.get("width", 0.5))}
-
-
 class Recorder(object):
-    """Records one run; `finished` becomes true at the goal or after `timeout` sim seconds."""
+    """Records one run; `finished` becomes true at the goal, after `timeout` sim seconds, or on an
+    abort (poll()). Raises ConfigError for an invalid assembly, scenario or map."""
 
     def __init__(self):
-        scenario = load_scenario(rospy.get_param("~scenario_file", ""))
-        self.scenario = rospy.get_param("~scenario", scenario.get("name", "run"))
+        self.scenario = rospy.get_param("~scenario", "run")
         self.output_dir = rospy.get_param("~output_dir", "")
         self.map_file = rospy.get_param("~map_file", "")
+        scenario = load_scenario(rospy.get_param("~scenario_file", ""))
+        self.scenario = rospy.get_param("~scenario", scenario.get("name", "run"))
         goal = scenario.get("goal", {})
         self.goal = (float(rospy.get_param("~goal_x", goal.get("x", 0.0))),
                      float(rospy.get_param("~goal_y", goal.get("y", 0.0))),
                      float(rospy.get_param("~goal_yaw", goal.get("yaw", 0.0))))
-        self.tolerance = float(rospy.get_param("~goal_tolerance", 0.3))
+        self.tolerance = _number(rospy.get_param("~goal_tolerance", 0.3), "~goal_tolerance", positive=True)
+        duration = float(scenario.get("duration", 120.0))
         # the run fails when the goal is not reached within twice the scenario's duration
-        self.timeout = float(rospy.get_param("~timeout", 2.0 * float(scenario.get("duration", 120.0))))
+        self.timeout = _number(rospy.get_param("~timeout", 2.0 * duration), "~timeout", positive=True)
         self.goal_from_path = bool(rospy.get_param("~goal_from_path", False))
         self.send_goal = bool(rospy.get_param("~send_goal", True))
         self.run = metrics.Run(assembly_from_params())
+        self.warnings = []
+        if scenario.get("trolley_count") is not None and scenario.get("trolley_count") != self.run.assembly["trolley_count"]:
+            self.warnings.append("the scenario asks for %s trolleys but /trolley/assembly/trolley_count is %d"
+                                 % (scenario.get("trolley_count"), self.run.assembly["trolley_count"]))
+        mismatch = check_map(scenario.get("map", ""), self.map_file, rospy.get_param("~maps_dir", ""))
+        if mismatch:
+            raise ConfigError(mismatch)
+        for w in self.warnings:
+            rospy.logwarn("metrics_recorder: %s", w)
+        # wall-clock guards (the run itself advances on sim time)
+        rtf = _number(rospy.get_param("~real_time_factor", 1.0), "~real_time_factor", non_negative=True)
+        wall_limit = _number(rospy.get_param("~wall_time_limit", 0.0), "~wall_time_limit", non_negative=True)
+        if wall_limit == 0.0:
+            wall_limit = default_wall_limit(duration, rtf)
+        self.watchdog = Watchdog(time.monotonic(), wall_limit,
+                                 _number(rospy.get_param("~clock_stall_timeout", 20.0), "~clock_stall_timeout",
+                                         positive=True),
+                                 _number(rospy.get_param("~clock_start_timeout", 60.0), "~clock_start_timeout",
+                                         positive=True))
+        rospy.loginfo("metrics_recorder: run %s ends at the goal, after %.0f s of sim time, after %.0f s of wall "
+                      "time, or when /clock stops for %.0f s", self.scenario, self.timeout, wall_limit,
+                      self.watchdog.clock_stall_timeout)
+        self.launch_pid = os.getppid()
+        self.lock = threading.Lock()
         self.finished = False  # the run has ended (no more goal checks)
         self.done = False      # ... and its figures are computed and written
         self.result = None
+        self.outcome = None
         self.t_first = None
         self.wall_first = None  # time.monotonic() at the first truth sample (real-time factor)
         self.goal_sent = None   # (sim time, time.monotonic()) when the goal was sent
@@ -142,11 +167,48 @@ class Recorder(object):
                 self.stopped_since = t
             if t - self.stopped_since >= 0.5:
                 self.t_goal = self.stopped_since
-                self.finish("goal reached")
+                self.finish("goal reached", GOAL_REACHED)
         else:
             self.stopped_since = None
         if t - self.t_first > self.timeout:
-            self.finish("time limit of %.0f s reached" % self.timeout)
+            self.finish("time limit of %.0f s reached" % self.timeout, GOAL_NOT_REACHED)
+
+    def poll(self, wall_now=None):
+        """Wall-clock checks, called by the node's loop (which runs on wall time, so it goes on when
+        /clock never comes): start-up failures of this launch, the watchdog. Aborts the run."""
+        if self.finished:
+            return
+        try:
+            failed = startup_failures(rospy.get_param(STARTUP_FAILURES, {}), self.launch_pid)
+        except Exception:  # the master is gone: the watchdog below still ends the run
+            failed = []
+        if failed:
+            self.finish("start-up failed: " + "; ".join(failed), ABORTED)
+            return
+        try:
+            sim_now = rospy.get_rostime().to_sec()
+        except Exception:
+            sim_now = 0.0
+        why = self.watchdog.check(time.monotonic() if wall_now is None else wall_now, sim_now)
+        if why:
+            self.finish(why, ABORTED)
+
+    def on_shutdown(self):
+        """rospy shutdown hook: a launch ended (Ctrl-C, a spawner's failure, another required node)
+        before the run did still writes metrics.json, with the start-up failures if there are any."""
+        if self.finished:
+            return
+        try:
+            failed = startup_failures(rospy.get_param(STARTUP_FAILURES, {}), self.launch_pid)
+        except Exception:
+            failed = []
+        why = "the launch was shut down before the run ended"
+        if failed:
+            why = "start-up failed: " + "; ".join(failed)
+        self.finish(why, ABORTED)
+
+    def exit_code(self):
+        return EXIT_CODES.get(self.outcome, EXIT_CODES[ABORTED])
 
     def on_path(self, m):
         if m.poses:
@@ -173,16 +235,22 @@ class Recorder(object):
         elif m.type == metrics.COLLISION:  # between people, or a person and a wall: not the robots'
             rospy.loginfo("metrics_recorder: sim event (not the assembly): %s", m.description)
 
-    def finish(self, why):
-        if self.finished:
-            return
-        self.finished = True
+    def finish(self, why, outcome):
+        with self.lock:  # from the truth callback, the node's loop or the shutdown hook
+            if self.finished:
+                return
+            self.finished = True
+            self.outcome = outcome
         # the run's wall time ends here, before the metrics are computed (seconds of numpy work)
         wall_end = time.monotonic()
         self.result = metrics.compute(self.run, self.goal[:2], self.tolerance, t_goal=self.t_goal,
                                       t_near=self.t_near)
         self.result.update(scenario=self.scenario, end_reason=why, map_file=self.map_file,
-                           trolleys=self.run.assembly["trolley_count"], l_m=self.run.assembly["l"])
+                           trolleys=self.run.assembly["trolley_count"], l_m=self.run.assembly["l"],
+                           outcome=outcome, exit_code=EXIT_CODES[outcome],
+                           failure_reason=None if outcome == GOAL_REACHED else why)
+        if self.warnings:
+            self.result["warnings"] = list(self.warnings)
         if self.t_first is not None and self.run.truth:
             # achieved real-time factor of the whole run: sim seconds over wall seconds
             sim_s = self.run.truth[-1][0] - self.t_first
@@ -196,16 +264,19 @@ class Recorder(object):
                 self.result["real_time_factor_transport"] = sim_t / wall_t if wall_t > 0.0 else 0.0
         if self.action_result is not None:
             self.result["transport_result"] = self.action_result[2]
-        rospy.loginfo("metrics_recorder: %s: %s", why, json.dumps(self.result, sort_keys=True))
+        log = rospy.loginfo if outcome == GOAL_REACHED else (rospy.logwarn if outcome == GOAL_NOT_REACHED
+                                                             else rospy.logerr)
+        log("metrics_recorder: %s: %s: %s", outcome, why, json.dumps(self.result, sort_keys=True))
         if self.output_dir:
             self.write(self.output_dir)
-        self.done_pub.publish(String(data=json.dumps(self.result)))
+        try:
+            self.done_pub.publish(String(data=json.dumps(self.result)))
+        except Exception:  # shutting down
+            pass
         self.done = True
 
     def write(self, directory):
-        os.makedirs(directory, exist_ok=True)
-        with open(os.path.join(directory, "metrics.json"), "w") as f:
-            json.dump(self.result, f, indent=2, sort_keys=True)
+        write_metrics(directory, self.result)
         series = {"truth": self.run.truth, "path": self.run.path, "nmpc": self.run.nmpc,
                   "behavior": self.run.behavior, "events": self.run.events,
                   "people": self.run.people[::5], "assembly": self.run.assembly, "goal": self.goal}
