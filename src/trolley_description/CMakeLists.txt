@@ -4,7 +4,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
-find_package(catkin REQUIRED COMPONENTS roscpp sensor_msgs trolley_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp sensor_msgs trolley_msgs trolley_common)
 catkin_package()
 
 add_executable(joint_state_bridge src/joint_state_bridge.cpp)

@@ -9,6 +9,7 @@
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
   <depend>trolley_msgs</depend>
+  <depend>trolley_common</depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>

@@ -32,27 +32,62 @@ def free_port():
         return s.getsockname()[1]
 
 
-def run_launch(tmp, *args):
-    """Runs sim.launch with args; returns (exit status, wall seconds, output). Kills it at LIMIT_S."""
+def run_launch(tmp, *args, during=None):
+    """Runs sim.launch with args; returns (exit status, wall seconds, output). Kills it at LIMIT_S.
+    during(master_uri): called while the launch runs (e.g. to kill a process of it)."""
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOME=os.path.join(tmp, "ros"),
                ROS_LOG_DIR=os.path.join(tmp, "ros", "log"), PYTHONUNBUFFERED="1")
     env["PATH"] = "/usr/bin:" + env.get("PATH", "")
     cmd = ["roslaunch", "-p", str(port), "--no-summary", SIM_LAUNCH, "joint_states:=false", "lidar_rings:=8"] + list(args)
     t0 = time.monotonic()
-    p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
-    try:
-        out, _ = p.communicate(timeout=LIMIT_S)
-        status = p.returncode
-    except subprocess.TimeoutExpired:
+    log_path = os.path.join(tmp, "launch.out")
+    log = open(log_path, "wb")
+    p = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+
+    def stop():
         os.killpg(p.pid, signal.SIGINT)
         try:
-            out, _ = p.communicate(timeout=30)
+            p.wait(timeout=30)
         except subprocess.TimeoutExpired:
             os.killpg(p.pid, signal.SIGKILL)
-            out, _ = p.communicate()
+            p.wait()
+
+    try:
+        if during is not None:
+            during(env["ROS_MASTER_URI"], t0 + LIMIT_S)
+        p.wait(timeout=max(1.0, LIMIT_S - (time.monotonic() - t0)))
+        status = p.returncode
+    except subprocess.TimeoutExpired:
+        stop()
         status = None
+    except BaseException:
+        stop()
+        raise
+    finally:
+        log.close()
+    with open(log_path, "rb") as f:
+        out = f.read()
     return status, time.monotonic() - t0, out.decode("utf-8", "replace")
+
+
+def kill_leader_manager_once_clock_runs(master_uri, deadline):
+    """Waits until the simulator (in /leader_manager) publishes /clock, then kills that manager."""
+    import xmlrpc.client
+    master = xmlrpc.client.ServerProxy(master_uri)
+    while time.monotonic() < deadline - 60.0:
+        try:
+            code, _, state = master.getSystemState("/startup_failure_test")
+            pubs = dict((t, n) for t, n in state[0]) if code == 1 else {}
+            if "/leader_manager" in pubs.get("/clock", []):
+                code, _, uri = master.lookupNode("/startup_failure_test", "/leader_manager")
+                code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/startup_failure_test")
+                os.kill(pid, signal.SIGKILL)
+                return
+        except (OSError, xmlrpc.client.Error):
+            pass  # the master is not up yet
+        time.sleep(0.5)
+    raise AssertionError("the simulator never published /clock")
 
 
 def write_truncated_map(tmp):
@@ -120,6 +155,18 @@ class StartupFailureTest(unittest.TestCase):
         tail = self.assertEnded(status, wall, out)
         self.assertIn("failed to start", out, tail)
         self.assertIn("/trolley/assembly/trolley_count: must be >= 1, got integer -3", out, tail)
+
+    def test_killed_simulator_manager_ends_the_run(self):
+        # the leader's manager hosts the simulator: killed, /clock stops and nothing else ends the run
+        out_dir = os.path.join(self.tmp, "out")
+        status, wall, out = run_launch(self.tmp, "scenario:=tracking", "map:=tracking_area", "trolleys:=3",
+                                       "metrics:=true", "output_dir:=" + out_dir, "clock_stall_timeout:=5",
+                                       during=kill_leader_manager_once_clock_runs)
+        tail = self.assertEnded(status, wall, out)
+        m = self.metrics(out_dir, out)
+        self.assertEqual(m["outcome"], "aborted", m)
+        self.assertEqual(m["exit_code"], 2)
+        self.assertIn("no /clock", m["failure_reason"], tail)
 
     def test_nan_stack_length_ends_the_launch(self):
         with open(os.path.join(ROOT, "config", "assembly.yaml")) as f:

@@ -12,6 +12,8 @@
 #include <sensor_msgs/JointState.h>
 #include <trolley_msgs/AssemblyState.h>
 
+#include "trolley_common/ros_conversions.h"
+
 #include <cmath>
 #include <string>
 
@@ -92,16 +94,22 @@ int main(int argc, char** argv)
   ros::NodeHandle pnh("~");
   std::string robot;
   double rate = 10.0;
-  pnh.param<std::string>("robot", robot, "");
-  pnh.param("rate", rate, rate);
-  if (robot != "leader" && robot != "follower")
+  try
   {
-    ROS_FATAL("joint_state_bridge: parameter ~robot must be 'leader' or 'follower', got '%s'", robot.c_str());
+    // strict: `rate: abc` or `.nan` is an error naming the key, not the default without a word
+    const trolley::ParamReader params = trolley::paramReader(pnh);
+    robot = params.requireString("robot");
+    rate = params.number("rate", rate, trolley::Bounds{ 0.0, 1000.0, true, false });
+  }
+  catch (const trolley::ParamError& e)
+  {
+    ROS_FATAL("joint_state_bridge: %s", e.what());
     return 1;
   }
-  if (!std::isfinite(rate) || rate <= 0.0 || rate > 1000.0)
+  if (robot != "leader" && robot != "follower")
   {
-    ROS_FATAL("joint_state_bridge: parameter ~rate must be in (0, 1000] Hz, got %g", rate);
+    ROS_FATAL("joint_state_bridge: parameter %s/robot must be 'leader' or 'follower', got '%s'",
+              pnh.getNamespace().c_str(), robot.c_str());
     return 1;
   }
   JointStateBridge bridge(nh, pnh, robot, rate);
