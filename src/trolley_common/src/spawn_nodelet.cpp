@@ -7,13 +7,16 @@
 /// nodelet that does nothing else cost 14 % of the CPU of a simulated run on 2 cores (ten loaders).
 ///
 /// Exit status 0 when the manager loaded the nodelet, 1 otherwise. A nodelet signals a start-up
-/// failure by throwing from onInit() (nodelet's Loader catches it, logs "Failed to initialize nodelet
-/// <name>: <what>" and load_nodelet answers success=false). Then, so that a component that cannot
-/// start never leaves a launch waiting forever:
-/// - the reason is taken from the manager's log line (on /rosout_agg) and printed as
+/// failure by throwing from onInit() after a NODELET_FATAL naming the key. nodelet's Loader catches
+/// it; nodelet 1.10 (Debian 12) drops the text and load_nodelet's call just fails, newer versions log
+/// "Failed to initialize nodelet <name>: <what>" and answer success=false. Either way, so that a
+/// component that cannot start never leaves a launch waiting forever:
+/// - the reason (the manager's log line: the Loader's, else the nodelet's FATAL from onInit(), taken
+///   from /rosout_agg during the call) is printed as
 ///   "spawn_nodelet: <name> (<type>) failed to start: <reason>; ending the launch";
-/// - the reason is stored on the parameter server as /trolley/startup/failures<name> (the metrics
-///   recorder ends the run with it; a later successful load of the same name deletes it);
+/// - the reason is stored on the parameter server as /trolley/startup/failures<name>/reason, with
+///   .../launch_pid = this process's parent (the metrics recorder ends the run of the same launch with
+///   it; a later successful load of the same name deletes the entry);
 /// - with ~end_launch_on_failure (bool, default true) and when the parent process is roslaunch
 ///   (checked by its command line), SIGINT is sent to it: roslaunch then shuts everything down as on
 ///   Ctrl-C. roslaunch's required="true" does not fit a one-shot loader (it exits 0 right after
@@ -38,7 +41,12 @@
 namespace
 {
 
-/// The manager's own log lines about this nodelet (nodelet::Loader's ROS_ERRORs), from /rosout_agg.
+/// The manager's ERROR/FATAL log lines during the load, from /rosout_agg: the nodelet's own FATAL
+/// before it throws (nodelet 1.10, Debian 12, drops the exception's text: load_nodelet just fails),
+/// or, with newer nodelet versions, the Loader's "Failed to initialize nodelet <name>: <what>".
+/// Loads into one manager are serialized (nodelet's Loader holds a lock), so lines logged by that
+/// manager while our call runs are about our nodelet (unless another nodelet of it logs an error at
+/// the same moment: then the FATAL from an onInit() is preferred).
 class ManagerLog
 {
 public:
@@ -56,45 +64,71 @@ public:
       ros::WallDuration(0.01).sleep();
   }
 
-  /// The loader's reason ("Failed to initialize nodelet /x: <what>"), waiting up to `timeout` wall
-  /// seconds for the line to arrive; empty when none came.
+  /// From now on, lines count.
+  void arm()
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    armed_ = true;
+  }
+
+  /// The best reason, waiting up to `timeout` wall seconds for a first line (then 0.3 s for more);
+  /// empty when none came.
   std::string reason(double timeout)
   {
     const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
-    while (ros::ok())
+    bool seen = false;
+    ros::WallTime settle;
+    while (ros::ok() && ros::WallTime::now() < end)
     {
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (!reason_.empty())
-          return reason_;
+        if (!loader_.empty())
+          return loader_;
+        if (!seen && !(fatal_init_.empty() && fatal_.empty() && error_.empty()))
+        {
+          seen = true;
+          settle = ros::WallTime::now() + ros::WallDuration(0.3);
+        }
       }
-      if (ros::WallTime::now() >= end)
+      if (seen && ros::WallTime::now() >= settle)
         break;
       ros::WallDuration(0.02).sleep();
     }
-    return "";
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!loader_.empty())
+      return loader_;
+    if (!fatal_init_.empty())
+      return fatal_init_;
+    return fatal_.empty() ? error_ : fatal_;
   }
 
 private:
   void onLog(const rosgraph_msgs::Log& m)
   {
-    if (ros::names::resolve(m.name) != manager_)
+    if (ros::names::resolve(m.name) != manager_ || m.level < rosgraph_msgs::Log::ERROR)
       return;
-    // nodelet::Loader::load(): "Failed to initialize nodelet %s: %s" (onInit threw) and
-    // "Failed to load nodelet [%s] of type [%s]...: %s" (plugin not found / library error).
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!armed_)
+      return;
     const std::string init = "Failed to initialize nodelet " + nodelet_ + ": ";
     const std::string load = "Failed to load nodelet [" + nodelet_ + "]";
-    std::lock_guard<std::mutex> lock(mutex_);
     if (m.msg.compare(0, init.size(), init) == 0)
-      reason_ = m.msg.substr(init.size());
-    else if (m.msg.compare(0, load.size(), load) == 0 && reason_.empty())
-      reason_ = m.msg;
+      loader_ = m.msg.substr(init.size());
+    else if (m.msg.compare(0, load.size(), load) == 0)
+      loader_ = m.msg;
+    else if (m.level >= rosgraph_msgs::Log::FATAL && m.function.find("onInit") != std::string::npos)
+      fatal_init_ = m.msg;
+    else if (m.level >= rosgraph_msgs::Log::FATAL)
+      fatal_ = m.msg;
+    else
+      error_ = m.msg;
   }
 
   std::string manager_, nodelet_;
   ros::Subscriber sub_;
   std::mutex mutex_;
-  std::string reason_;
+  bool armed_{ false };
+  std::string loader_, fatal_init_, fatal_, error_;
 };
 
 /// The command line of a process, arguments separated by spaces ("" when unreadable).
@@ -139,8 +173,13 @@ bool isRoslaunch(pid_t pid)
 /// Reports the failure, records it and (when allowed) ends the launch. Returns the exit status.
 int fail(const std::string& name, const std::string& type, const std::string& reason, bool end_launch)
 {
-  ros::param::set("/trolley/startup/failures" + name, name + " (" + type + ") failed to start: " + reason);
   const pid_t parent = getppid();
+  // {reason, launch_pid}: the recorder only counts failures of its own launch (same parent process),
+  // not ones left on a long-running master by an earlier launch
+  XmlRpc::XmlRpcValue entry;
+  entry["reason"] = name + " (" + type + ") failed to start: " + reason;
+  entry["launch_pid"] = static_cast<int>(parent);
+  ros::param::set("/trolley/startup/failures" + name, entry);
   const bool signal_parent = end_launch && parent > 1 && isRoslaunch(parent);
   ROS_FATAL("spawn_nodelet: %s (%s) failed to start: %s; %s", name.c_str(), type.c_str(), reason.c_str(),
             signal_parent ? "ending the launch" :
@@ -196,13 +235,16 @@ int main(int argc, char** argv)
     return fail(name, type, why.str(), end_launch);
   }
   log.waitConnected(1.0);
-  if (!client.call(srv))
-    return fail(name, type, "the call of " + manager + "/load_nodelet failed (did the manager die?)", end_launch);
-  if (!srv.response.success)
+  log.arm();
+  const bool called = client.call(srv);
+  if (!called || !srv.response.success)
   {
+    // nodelet 1.10 answers a throwing onInit() with a failed call, newer versions with success=false
     std::string reason = log.reason(2.0);
     if (reason.empty())
-      reason = "manager '" + manager + "' answered success=false (the reason is in the manager's log)";
+      reason = called ? "manager '" + manager + "' answered success=false (the reason is in the manager's log)" :
+                        "the call of " + manager + "/load_nodelet failed (the reason is in the manager's log; "
+                        "did the manager die?)";
     return fail(name, type, reason, end_launch);
   }
   if (ros::param::has("/trolley/startup/failures" + name))
