@@ -41,7 +41,8 @@
 namespace
 {
 
-/// The manager's ERROR/FATAL log lines during the load, from /rosout_agg: the nodelet's own FATAL
+/// The manager's ERROR/FATAL log lines during the load, from /rosout_agg (or /rosout without a
+/// rosout node, as under rostest): the nodelet's own FATAL
 /// before it throws (nodelet 1.10, Debian 12, drops the exception's text: load_nodelet just fails),
 /// or, with newer nodelet versions, the Loader's "Failed to initialize nodelet <name>: <what>".
 /// Loads into one manager are serialized (nodelet's Loader holds a lock), so lines logged by that
@@ -53,7 +54,15 @@ public:
   ManagerLog(ros::NodeHandle& nh, const std::string& manager, const std::string& nodelet)
     : manager_(ros::names::resolve(manager)), nodelet_(nodelet)
   {
-    sub_ = nh.subscribe("/rosout_agg", 100, &ManagerLog::onLog, this);
+    // rosout's aggregate when the rosout node runs (roslaunch); rostest starts none, so then every
+    // node's own /rosout (the manager's among them)
+    ros::master::V_TopicInfo topics;
+    direct_ = true;
+    if (ros::master::getTopics(topics))
+      for (const auto& t : topics)
+        if (t.name == "/rosout_agg")
+          direct_ = false;
+    sub_ = nh.subscribe(direct_ ? "/rosout" : "/rosout_agg", 100, &ManagerLog::onLog, this);
   }
 
   /// Waits (wall time) until the log is connected, so that no line emitted during the load is lost.
@@ -62,6 +71,8 @@ public:
     const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
     while (sub_.getNumPublishers() == 0 && ros::WallTime::now() < end && ros::ok())
       ros::WallDuration(0.01).sleep();
+    if (direct_)  // many publishers, connected one by one: give the others a moment
+      ros::WallDuration(0.3).sleep();
   }
 
   /// From now on, lines count.
@@ -128,6 +139,7 @@ private:
   ros::Subscriber sub_;
   std::mutex mutex_;
   bool armed_{ false };
+  bool direct_{ true };  ///< subscribed to /rosout itself (no rosout node)
   std::string loader_, fatal_init_, fatal_, error_;
 };
 
