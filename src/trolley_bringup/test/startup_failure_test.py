@@ -34,7 +34,7 @@ def free_port():
 
 def run_launch(tmp, *args, during=None):
     """Runs sim.launch with args; returns (exit status, wall seconds, output). Kills it at LIMIT_S.
-    during(master_uri): called while the launch runs (e.g. to kill a process of it)."""
+    during(master_uri, deadline, log_path): called while the launch runs (e.g. to kill a process)."""
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOME=os.path.join(tmp, "ros"),
                ROS_LOG_DIR=os.path.join(tmp, "ros", "log"), PYTHONUNBUFFERED="1")
@@ -55,7 +55,7 @@ def run_launch(tmp, *args, during=None):
 
     try:
         if during is not None:
-            during(env["ROS_MASTER_URI"], t0 + LIMIT_S)
+            during(env["ROS_MASTER_URI"], t0 + LIMIT_S, log_path)
         p.wait(timeout=max(1.0, LIMIT_S - (time.monotonic() - t0)))
         status = p.returncode
     except subprocess.TimeoutExpired:
@@ -71,23 +71,21 @@ def run_launch(tmp, *args, during=None):
     return status, time.monotonic() - t0, out.decode("utf-8", "replace")
 
 
-def kill_leader_manager_once_clock_runs(master_uri, deadline):
-    """Waits until the simulator (in /leader_manager) publishes /clock, then kills that manager."""
+def kill_leader_manager_once_running(master_uri, deadline, log_path):
+    """Waits until the run is under way (every component loaded, the recorder has sent the goal),
+    then kills /leader_manager (which hosts the simulator)."""
     import xmlrpc.client
-    master = xmlrpc.client.ServerProxy(master_uri)
     while time.monotonic() < deadline - 60.0:
-        try:
-            code, _, state = master.getSystemState("/startup_failure_test")
-            pubs = dict((t, n) for t, n in state[0]) if code == 1 else {}
-            if "/leader_manager" in pubs.get("/clock", []):
-                code, _, uri = master.lookupNode("/startup_failure_test", "/leader_manager")
-                code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/startup_failure_test")
-                os.kill(pid, signal.SIGKILL)
-                return
-        except (OSError, xmlrpc.client.Error):
-            pass  # the master is not up yet
+        with open(log_path, "rb") as f:
+            if b"sent to /trolley/transport" in f.read():
+                break
         time.sleep(0.5)
-    raise AssertionError("the simulator never published /clock")
+    else:
+        raise AssertionError("the run never started (no goal sent)")
+    master = xmlrpc.client.ServerProxy(master_uri)
+    _, _, uri = master.lookupNode("/startup_failure_test", "/leader_manager")
+    _, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/startup_failure_test")
+    os.kill(pid, signal.SIGKILL)
 
 
 def write_truncated_map(tmp):
@@ -150,18 +148,23 @@ class StartupFailureTest(unittest.TestCase):
         self.assertEqual(m["exit_code"], 2)
         self.assertIn("/trolley/assembly/trolley_count", m["failure_reason"])
 
-    def test_negative_trolleys_without_recorder_ends_through_the_spawners(self):
-        status, wall, out = run_launch(self.tmp, "trolleys:=-3", "metrics:=false")
+    def test_negative_trolleys_ends_the_launch_naming_the_key(self):
+        # (with metrics:=false this launch ends too once every nodelet throws from onInit() on a bad
+        # assembly, as the map server does; here the recorder's own check ends it in any case)
+        out_dir = os.path.join(self.tmp, "out")
+        status, wall, out = run_launch(self.tmp, "trolleys:=-3", "metrics:=true", "output_dir:=" + out_dir)
         tail = self.assertEnded(status, wall, out)
-        self.assertIn("failed to start", out, tail)
         self.assertIn("/trolley/assembly/trolley_count: must be >= 1, got integer -3", out, tail)
+        m = self.metrics(out_dir, out)
+        self.assertEqual(m["outcome"], "aborted", m)
+        self.assertIn("/trolley/assembly/trolley_count: is -3", m["failure_reason"])
 
     def test_killed_simulator_manager_ends_the_run(self):
         # the leader's manager hosts the simulator: killed, /clock stops and nothing else ends the run
         out_dir = os.path.join(self.tmp, "out")
         status, wall, out = run_launch(self.tmp, "scenario:=tracking", "map:=tracking_area", "trolleys:=3",
                                        "metrics:=true", "output_dir:=" + out_dir, "clock_stall_timeout:=5",
-                                       during=kill_leader_manager_once_clock_runs)
+                                       during=kill_leader_manager_once_running)
         tail = self.assertEnded(status, wall, out)
         m = self.metrics(out_dir, out)
         self.assertEqual(m["outcome"], "aborted", m)
@@ -174,10 +177,13 @@ class StartupFailureTest(unittest.TestCase):
         bad = os.path.join(self.tmp, "assembly.yaml")
         with open(bad, "w") as f:  # N = 5: the fifth entry of the table
             f.write(text.replace("1.7862, 1.9795,", "1.7862, .nan,"))
-        status, wall, out = run_launch(self.tmp, "assembly_file:=" + bad, "metrics:=false")
+        out_dir = os.path.join(self.tmp, "out")
+        status, wall, out = run_launch(self.tmp, "assembly_file:=" + bad, "metrics:=true", "output_dir:=" + out_dir)
         tail = self.assertEnded(status, wall, out)
         self.assertIn("/trolley/assembly/stack_length_table[4]: expected a finite number", out, tail)
-        self.assertIn("failed to start", out, tail)
+        m = self.metrics(out_dir, out)
+        self.assertEqual(m["outcome"], "aborted", m)
+        self.assertIn("/trolley/assembly/stack_length_table[4]: expected a finite number", m["failure_reason"])
 
 
 if __name__ == "__main__":

@@ -67,7 +67,8 @@ class Recorder(object):
         if scenario.get("trolley_count") is not None and scenario.get("trolley_count") != self.run.assembly["trolley_count"]:
             self.warnings.append("the scenario asks for %s trolleys but /trolley/assembly/trolley_count is %d"
                                  % (scenario.get("trolley_count"), self.run.assembly["trolley_count"]))
-        mismatch = check_map(scenario.get("map", ""), self.map_file, rospy.get_param("~maps_dir", ""))
+        mismatch = check_map(scenario.get("map", ""), self.map_file,
+                             rospy.get_param("~maps_dir", os.path.dirname(self.map_file)))
         if mismatch:
             raise ConfigError(mismatch)
         for w in self.warnings:
