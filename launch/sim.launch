@@ -42,6 +42,24 @@
     <arg name="assembly_file" value="$(arg assembly_file)"/>
   </include>
 
+  <!-- first, so that it runs (and writes metrics.json with the reason) even when a component's
+       failure ends the launch while roslaunch is still starting the rest -->
+  <node if="$(arg metrics)" pkg="trolley_bringup" type="metrics_recorder" name="metrics_recorder"
+        required="$(arg metrics_required)" output="screen">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="output_dir" value="$(arg output_dir)"/>
+    <param name="map_file" value="$(arg map_file)"/>
+    <param name="maps_dir" value="$(dirname)/../maps"/>
+    <param name="scenario_file" value="$(arg scenario_file)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="wall_time_limit" value="$(arg wall_time_limit)"/>
+    <param name="clock_stall_timeout" value="$(arg clock_stall_timeout)"/>
+    <param name="goal_tolerance" value="$(arg goal_tolerance)"/>
+    <param name="send_goal" value="$(arg planner)"/>
+    <param name="goal_from_path" value="$(arg tracking_path)"/>
+    <param name="shutdown_on_done" value="$(arg metrics_required)"/>
+  </node>
+
   <node pkg="nodelet" type="nodelet" name="leader_manager" args="manager" output="screen">
     <param name="num_worker_threads" value="8"/>
   </node>
@@ -112,21 +130,6 @@
 
   <include if="$(arg rviz)" file="$(dirname)/rviz.launch"/>
 
-  <node if="$(arg metrics)" pkg="trolley_bringup" type="metrics_recorder" name="metrics_recorder"
-        required="$(arg metrics_required)" output="screen">
-    <param name="scenario" value="$(arg scenario)"/>
-    <param name="output_dir" value="$(arg output_dir)"/>
-    <param name="map_file" value="$(arg map_file)"/>
-    <param name="maps_dir" value="$(dirname)/../maps"/>
-    <param name="scenario_file" value="$(arg scenario_file)"/>
-    <param name="real_time_factor" value="$(arg real_time_factor)"/>
-    <param name="wall_time_limit" value="$(arg wall_time_limit)"/>
-    <param name="clock_stall_timeout" value="$(arg clock_stall_timeout)"/>
-    <param name="goal_tolerance" value="$(arg goal_tolerance)"/>
-    <param name="send_goal" value="$(arg planner)"/>
-    <param name="goal_from_path" value="$(arg tracking_path)"/>
-    <param name="shutdown_on_done" value="$(arg metrics_required)"/>
-  </node>
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder"
         args="-O $(arg output_dir)/run.bag /sim/ground_truth /sim/pedestrians /sim/events /trolley/state /trolley/behavior /trolley/global_path /trolley/nmpc/status /trolley/obstacles /trolley/marker /leader/cmd_vel /follower/cmd_vel /leader/odom /follower/odom /tf /tf_static /map /diagnostics"/>
 </launch>
