@@ -88,7 +88,7 @@ TEST(MapServer, BadFileFailsTheLoadWithTheReason)
   std::string manager;
   pnh.param<std::string>("manager", manager, "/map_test_manager");
   // spawn_nodelet records the manager's reason when load_nodelet fails (bounded by the time limit)
-  const std::string key = "/trolley/startup/failures/bad/bad_map_server";
+  const std::string key = "/trolley/startup/failures/bad/bad_map_server/reason";
   std::string reason;
   for (int attempt = 0; attempt < 300 && !ros::param::get(key, reason) && ros::ok(); ++attempt)
     ros::WallDuration(0.1).sleep();
