@@ -8,7 +8,7 @@ catkin_package(INCLUDE_DIRS include CATKIN_DEPENDS roscpp nav_msgs tf2 tf2_geome
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 # One-shot nodelet loader for launch files (see src/spawn_nodelet.cpp).
 add_executable(spawn_nodelet src/spawn_nodelet.cpp)
-target_include_directories(spawn_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
+target_include_directories(spawn_nodelet PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(spawn_nodelet ${catkin_LIBRARIES})
 install(TARGETS spawn_nodelet RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 if(CATKIN_ENABLE_TESTING)

@@ -26,6 +26,8 @@
 #include <ros/ros.h>
 #include <rosgraph_msgs/Log.h>
 
+#include "trolley_common/ros_conversions.h"
+
 #include <errno.h>
 #include <signal.h>
 #include <unistd.h>
@@ -230,11 +232,19 @@ int main(int argc, char** argv)
     srv.request.remap_source_args.push_back(remap.first);
     srv.request.remap_target_args.push_back(remap.second);
   }
-  double timeout = 60.0;  // [s] wall time for the manager to come up
-  ros::param::get("~spawn_timeout", timeout);
-  bool end_launch = true;
-  ros::param::get("~end_launch_on_failure", end_launch);
   const std::string& name = srv.request.name;
+  double timeout = 60.0;  // [s] wall time for the manager to come up
+  bool end_launch = true;
+  try
+  {
+    const trolley::ParamReader own = trolley::paramReader(ros::NodeHandle("~"));
+    timeout = own.number("spawn_timeout", timeout, trolley::Bounds::positive());
+    end_launch = own.boolean("end_launch_on_failure", end_launch);
+  }
+  catch (const trolley::ParamError& e)
+  {
+    return fail(name, type, e.what(), end_launch);
+  }
 
   ros::AsyncSpinner spinner(1);  // the manager's log arrives while the service call blocks
   spinner.start();
