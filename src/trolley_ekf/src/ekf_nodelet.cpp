@@ -22,7 +22,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "param_table.h"
+#include "trolley_common/param_table.h"
 #include "trolley_common/ros_conversions.h"
 #include "trolley_ekf/async_filter.h"
 
@@ -30,7 +30,7 @@ namespace trolley_ekf
 {
 
 using trolley::ekf::AddResult;
-using trolley::ekf::ClockReading;
+using trolley::ClockReading;
 using trolley::ekf::AsyncFilter;
 using trolley::ekf::EkfParams;
 using trolley::ekf::Outcome;
@@ -65,7 +65,7 @@ EkfParams loadFilterParams(const ros::NodeHandle& pnh)
 {
   EkfParams p;
   auto& q = p.process;
-  ParamTable()
+  trolley::ParamTable()
       .add("process_noise/position", q.position)
       .add("process_noise/yaw", q.yaw)
       .add("process_noise/linear", q.linear)
@@ -107,7 +107,7 @@ EkfParams loadFilterParams(const ros::NodeHandle& pnh)
 NodeSettings loadSettings(const ros::NodeHandle& pnh)
 {
   NodeSettings s;
-  ParamTable()
+  trolley::ParamTable()
       .add("rate", s.rate)
       .add("map_frame", s.map_frame)
       .add("assembly_frame", s.assembly_frame)
@@ -389,12 +389,12 @@ private:
     const bool is_pose = s == Sensor::LeaderPose || s == Sensor::FollowerPose;
     const bool is_odom = s == Sensor::LeaderOdom || s == Sensor::FollowerOdom;
     const bool required = is_pose || (is_odom && p.odom_required) || (s == Sensor::Marker && p.marker_required);
-    const trolley::ekf::Age a = filter_->age(s, ClockReading{ now.toSec(), ros::SteadyTime::now().toSec() });
+    const trolley::Age a = filter_->age(s, ClockReading{ now.toSec(), ros::SteadyTime::now().toSec() });
     const double age = st.ever_received() ? a.ros : -1.0;
     const auto bad = required ? diagnostic_msgs::DiagnosticStatus::ERROR : diagnostic_msgs::DiagnosticStatus::WARN;
     if (!st.ever_received())
       stat.summary(bad, "never received");
-    else if (a.freshness == trolley::ekf::Freshness::Stale)
+    else if (a.freshness == trolley::Freshness::Stale)
       stat.summaryf(bad, "stale %.2f s (wall %.2f s)", a.ros, a.wall);
     else if (rejected_recent > 0)
       stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "%llu rejected since last report",

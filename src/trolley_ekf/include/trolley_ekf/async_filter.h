@@ -30,7 +30,7 @@
 #include <limits>
 #include <string>
 
-#include "trolley_ekf/staleness.h"
+#include "trolley_common/staleness.h"
 #include "trolley_ekf/tandem_model.h"
 
 namespace trolley

@@ -224,7 +224,7 @@ void feed(AsyncFilter& f, int k0, int k1, double rtf, bool follower)
   for (int k = k0; k <= k1; ++k)
   {
     const double t = 0.02 * k;
-    const trolley::ekf::ClockReading at{ t, wallAt(t, rtf) };
+    const trolley::ClockReading at{ t, wallAt(t, rtf) };
     f.addOdometry(t, Robot::Leader, 0.0, 0.0, at);
     if (follower)
       f.addOdometry(t, Robot::Follower, 0.0, 0.0, at);
@@ -248,7 +248,7 @@ TEST(AsyncFilter, StalenessByDefaultInRosTimeReportsTheWallAge)
   const double rtf = 5.0;
   feed(f, 1, 50, rtf, true);
   feed(f, 51, 80, rtf, false);
-  const trolley::ekf::ClockReading hiccup{ 1.6, wallAt(1.6, rtf) };
+  const trolley::ClockReading hiccup{ 1.6, wallAt(1.6, rtf) };
   const auto h = f.health(hiccup);
   EXPECT_FALSE(h.valid);
   EXPECT_NE(h.status.find("follower odom stale 0.60 s (wall 0.12 s)"), std::string::npos) << h.status;
@@ -264,11 +264,11 @@ TEST(AsyncFilter, StalenessOnBothClocksOption)
   const double rtf = 5.0;
   feed(f, 1, 50, rtf, true);    // all streams until 1.0 s
   feed(f, 51, 80, rtf, false);  // follower silent from 1.0 to 1.6 s of sim time = 0.12 s of wall time
-  const trolley::ekf::ClockReading hiccup{ 1.6, wallAt(1.6, rtf) };
+  const trolley::ClockReading hiccup{ 1.6, wallAt(1.6, rtf) };
   const auto h = f.health(hiccup);
   EXPECT_TRUE(h.valid) << h.status;
   const auto a = f.age(Sensor::FollowerOdom, hiccup);
-  EXPECT_EQ(a.freshness, trolley::ekf::Freshness::Fresh);
+  EXPECT_EQ(a.freshness, trolley::Freshness::Fresh);
   EXPECT_NEAR(a.ros, 0.6, 1e-9);
   EXPECT_NEAR(a.wall, 0.12, 1e-9);
   // Without a wall clock: ROS time only, stale.
@@ -276,7 +276,7 @@ TEST(AsyncFilter, StalenessOnBothClocksOption)
   EXPECT_NE(f.health(1.6).status.find("follower odom stale 0.60 s"), std::string::npos) << f.health(1.6).status;
   // Really gone: stale once the timeout has passed on the wall clock as well (0.5 s wall = 2.5 s sim).
   feed(f, 81, 180, rtf, false);
-  const trolley::ekf::ClockReading gone{ 3.6, wallAt(3.6, rtf) };
+  const trolley::ClockReading gone{ 3.6, wallAt(3.6, rtf) };
   const auto g = f.health(gone);
   EXPECT_FALSE(g.valid);
   EXPECT_NE(g.status.find("follower odom stale 2.60 s (wall 0.52 s)"), std::string::npos) << g.status;
@@ -295,9 +295,9 @@ TEST(AsyncFilter, StalenessUnchangedWhenTheClocksAgree)
   for (int i = 0; i <= 100; ++i)
   {
     const double now = last + 0.01 * i;
-    const trolley::ekf::ClockReading clocks{ now, wallAt(now, 1.0) };
+    const trolley::ClockReading clocks{ now, wallAt(now, 1.0) };
     const bool old_rule = now - last > f.params().odom_timeout;
-    EXPECT_EQ(f.age(Sensor::FollowerOdom, clocks).freshness == trolley::ekf::Freshness::Stale, old_rule) << now;
+    EXPECT_EQ(f.age(Sensor::FollowerOdom, clocks).freshness == trolley::Freshness::Stale, old_rule) << now;
     EXPECT_EQ(f.health(clocks).valid, f.health(now).valid) << now;
   }
 }

@@ -24,10 +24,16 @@
 #include <string>
 
 #include "trolley_nmpc/nmpc_controller.h"
-#include "trolley_nmpc/staleness.h"
+#include "trolley_common/staleness.h"
 
 namespace trolley_nmpc
 {
+// The two-clock staleness rule is shared with the EKF (trolley_common/staleness.h).
+using trolley::Age;
+using trolley::Arrival;
+using trolley::checkAge;
+using trolley::ClockReading;
+using trolley::Freshness;
 
 /// Timeouts of the supervisor (config/nmpc.yaml).
 struct SupervisorSettings

@@ -10,7 +10,7 @@
 
 #include "trolley_nmpc/closed_loop.h"
 #include "trolley_nmpc/cycle_supervisor.h"
-#include "trolley_nmpc/staleness.h"
+#include "trolley_common/staleness.h"
 
 using namespace trolley_nmpc;
 

@@ -1,8 +1,9 @@
-#ifndef TROLLEY_NMPC_STALENESS_H
-#define TROLLEY_NMPC_STALENESS_H
+#ifndef TROLLEY_COMMON_STALENESS_H
+#define TROLLEY_COMMON_STALENESS_H
 
 /// @file staleness.h
-/// When is an input stale? The rule of the NMPC's state and behavior timeouts (no ROS).
+/// When is an input stale? The rule of the EKF's pose, odometry and marker timeouts and of the NMPC's
+/// state and behavior timeouts (no ROS).
 ///
 /// Two clocks are read for every message: ROS time (sim time under /use_sim_time) and a steady
 /// wall clock, and two ages computed:
@@ -32,7 +33,7 @@
 #include <cmath>
 #include <limits>
 
-namespace trolley_nmpc
+namespace trolley
 {
 
 /// One instant on both clocks [s]: ROS time (sim time in simulation) and a steady wall clock.
@@ -78,6 +79,6 @@ inline Age checkAge(const Arrival& arrival, const ClockReading& now, double time
   return a;
 }
 
-}  // namespace trolley_nmpc
+}  // namespace trolley
 
-#endif  // TROLLEY_NMPC_STALENESS_H
+#endif  // TROLLEY_COMMON_STALENESS_H
