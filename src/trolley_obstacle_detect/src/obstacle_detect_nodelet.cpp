@@ -55,6 +55,10 @@ private:
       NODELET_FATAL("trolley_obstacle_detect: invalid configuration, not starting: %s", e.what());
       throw;
     }
+    // The updater first: every callback below (clouds, reconfigure) may report through it.
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
+    updater_->setHardwareID("trolley_obstacle_detect");
+    updater_->add("obstacle detector", this, &ObstacleDetectNodelet::diagnose);
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(10.0));
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     obstacles_pub_ = nh.advertise<trolley_msgs::ObstacleArray>("/trolley/obstacles", 5);
@@ -68,9 +72,6 @@ private:
     reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<DetectorConfig>>(reconfigure_mutex_, pnh);
     reconfigure_server_->setCallback([this](DetectorConfig& c, uint32_t) { reconfigure(c); });
 
-    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
-    updater_->setHardwareID("trolley_obstacle_detect");
-    updater_->add("obstacle detector", this, &ObstacleDetectNodelet::diagnose);
     diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) {
       std::lock_guard<std::mutex> lock(mutex_);
       updater_->update();
