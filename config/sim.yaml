@@ -20,6 +20,13 @@ lockstep_latency: 0.01       # [s] sim time the simulation may run past a cycle'
                              # computes it (its command then takes effect up to this late, like a solve on a robot:
                              # 2-6 ms of Ipopt plus the CAN round trip; the drivers' 50 Hz cycle adds up to 20 ms
                              # anyway). 0 serialises simulation and solve: 4.0-4.9x at 5x requested instead of 5.0x
+drive_lockstep: true         # with lockstep, in driver mode: sim time also waits (wall time) for each base
+                             # driver's odometry, so it never runs more than drive_lockstep_lag past a live driver:
+                             # a starved driver process (2x-5x on a loaded machine) is not taken for a dead master
+                             # by the drives' sim-time supervision (0x1016 heartbeat, 0x1400:5 RPDO deadline)
+drive_lockstep_lag: 0.06     # [s] of sim time (the drivers publish odometry at 50 Hz)
+drive_lockstep_timeout: 0.5  # [s] wall time without odometry before a driver is not waited for (killed: the
+                             # drives' own supervision acts); waited for again once it catches up
 
 # --- output rates [Hz] (0 = off) ----------------------------------------------------------------
 odom_rate: 50.0              # direct mode odometry + tf

@@ -57,7 +57,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t test_kinematics test_lidar test_people test_events test_scenario test_faults test_watchdogs test_setup)
+  foreach(t test_kinematics test_lidar test_people test_events test_scenario test_faults test_watchdogs test_setup test_drive_lockstep)
     catkin_add_gtest(sim_${t} test/unit/${t}.cpp)
     target_link_libraries(sim_${t} trolley_sim_core GTest::gtest_main)
   endforeach()

@@ -42,6 +42,7 @@
 #include <thread>
 
 #include "trolley_common/ros_conversions.h"
+#include "trolley_sim/drive_lockstep.h"
 #include "trolley_sim/setup.h"
 #include "trolley_sim/simulator.h"
 
@@ -257,6 +258,15 @@ private:
       read("lockstep_topic", lockstep_topic_);
       read("lockstep_timeout", lockstep_timeout_);
       read("lockstep_latency", lockstep_latency_);
+      read("drive_lockstep", drive_lockstep_on_);
+      DriveLockstep::Params dl;
+      read("drive_lockstep_lag", dl.lag);
+      read("drive_lockstep_timeout", dl.timeout);
+      if (!(dl.lag > 0.0))
+        throw std::invalid_argument("parameter '~drive_lockstep_lag' must be > 0 [s]");
+      if (!(dl.timeout > 0.0))
+        throw std::invalid_argument("parameter '~drive_lockstep_timeout' must be > 0 [s of wall time]");
+      drive_lockstep_ = DriveLockstep(dl);
       read("check_map", check_map_);
       if (lockstep_latency_ < 0.0)
         throw std::invalid_argument("parameter '~lockstep_latency' must be >= 0 [s]");
@@ -319,8 +329,10 @@ private:
         // that the robot still has a controller (the wheels are moved by the drive emulator).
         io.cmd_vel_sub = nh.subscribe<geometry_msgs::Twist>(
             ns + "cmd_vel", 5, [this, i](const geometry_msgs::TwistConstPtr&) { heard(i, ControllerLink::CmdVel); });
-        io.odom_sub = nh.subscribe<nav_msgs::Odometry>(
-            ns + "odom", 5, [this, i](const nav_msgs::OdometryConstPtr&) { heard(i, ControllerLink::DriverOdom); });
+        io.odom_sub = nh.subscribe<nav_msgs::Odometry>(ns + "odom", 5, [this, i](const nav_msgs::OdometryConstPtr& m) {
+          heard(i, ControllerLink::DriverOdom);
+          onDriverOdometry(i, m->header.stamp);
+        });
       }
     }
     if (check_map_)
@@ -380,6 +392,41 @@ private:
         return false;
       }
     return true;
+  }
+
+  /// Drive lock-step (drive_lockstep.h): a base driver's odometry is its sign of progress in sim time.
+  void onDriverOdometry(std::size_t i, const ros::Time& stamp)
+  {
+    {
+      std::lock_guard<std::mutex> lock(lockstep_mutex_);
+      drive_lockstep_.heard(i, stamp.toSec() - start_time_);
+    }
+    lockstep_cv_.notify_all();
+  }
+
+  /// Drive lock-step: before stepping past sim time t, waits (wall time, at most
+  /// drive_lockstep_timeout per driver) until each live base driver's odometry is within
+  /// drive_lockstep_lag of t, so that a starved driver process is not taken for a dead one by the
+  /// drives' sim-time supervision. A driver that stays silent is given up on (warning) until it catches up.
+  void waitForDrivers(double t)
+  {
+    std::unique_lock<std::mutex> lock(lockstep_mutex_);
+    for (std::size_t i = 0; i < 2; ++i)
+    {
+      if (!drive_lockstep_.mustWait(i, t))
+        continue;
+      const auto deadline =
+          std::chrono::steady_clock::now() + std::chrono::duration<double>(drive_lockstep_.params().timeout);
+      while (drive_lockstep_.mustWait(i, t) && !stop_ && ros::ok())
+        if (lockstep_cv_.wait_until(lock, deadline) == std::cv_status::timeout)
+        {
+          NODELET_WARN("trolley_sim: drive lock-step: no odometry from the %s base driver for %.2f s (wall) at "
+                       "t = %.2f s; not waiting for it until it catches up",
+                       io_[i].name.c_str(), drive_lockstep_.params().timeout, t);
+          drive_lockstep_.giveUp(i);
+          break;
+        }
+    }
   }
 
   void heard(std::size_t i, ControllerLink link)
@@ -522,6 +569,8 @@ private:
     {
       const ros::WallTime wait_start = ros::WallTime::now();
       const bool engaged = lockstep_ && waitForController(t);
+      if (lockstep_ && drive_lockstep_on_ && !direct_)
+        waitForDrivers(t);
       waited += (ros::WallTime::now() - wait_start).toSec();
       std::vector<Event> events;
       uint64_t step;
@@ -970,6 +1019,8 @@ private:
   ros::Subscriber lockstep_sub_;
   std::mutex lockstep_mutex_;
   std::condition_variable lockstep_cv_;
+  bool drive_lockstep_on_{ true };  ///< driver mode with lockstep: also wait for the base drivers' odometry
+  DriveLockstep drive_lockstep_;    ///< guarded by lockstep_mutex_
   double lockstep_until_{ -1.0 };  ///< sim time the controller has cleared; < 0: not engaged
   double pace_rtf_{ -1.0 };        ///< real-time factor the loop is pacing at
   std::array<RobotIo, 2> io_;

@@ -240,7 +240,8 @@ TEST(Setup, ConfigSimYamlHoldsEveryTableParameterAtItsDefault)
   });
   // The nodelet's own keys (run, rates, lock-step; read in sim_nodelet.cpp).
   const std::set<std::string> nodelet = { "mode", "real_time_factor", "start_time", "clock_rate", "lockstep",
-                                          "lockstep_topic", "lockstep_timeout", "lockstep_latency", "odom_rate",
+                                          "lockstep_topic", "lockstep_timeout", "lockstep_latency", "drive_lockstep",
+                                          "drive_lockstep_lag", "drive_lockstep_timeout", "odom_rate",
                                           "wheel_state_rate", "ground_truth_rate", "pedestrians_rate",
                                           "markers_rate", "transform_tolerance", "publish_map_odom_tf",
                                           "publish_goal", "goal_delay", "check_map" };
