@@ -46,4 +46,4 @@ class BadParamsTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("trolley_nmpc", "bad_params_check", BadParamsTest, sys.argv)
+    rostest.rosrun("trolley_common", "bad_params_check", BadParamsTest, sys.argv)
