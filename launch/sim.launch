@@ -6,6 +6,7 @@
      Example: roslaunch launch/sim.launch scenario:=narrow_space map:=narrow_space trolleys:=5 rviz:=true -->
 <launch>
   <arg name="scenario" default="narrow_space" doc="config/scenarios/SCENARIO.yaml"/>
+  <arg name="scenario_file" default="$(dirname)/../config/scenarios/$(arg scenario).yaml" doc="the scenario YAML (default: config/scenarios/SCENARIO.yaml)"/>
   <arg name="map" default="narrow_space" doc="maps/MAP.yaml (the scenario's map)"/>
   <arg name="trolleys" default="5" doc="number of trolleys N (the scenario's trolley_count)"/>
   <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second (0 = as fast as possible)"/>
@@ -40,6 +41,7 @@
   <include file="$(dirname)/include/sim.launch">
     <arg name="manager" value="leader_manager"/>
     <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="scenario_file" value="$(arg scenario_file)"/>
     <arg name="mode" value="$(arg actuation)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
@@ -104,7 +106,7 @@
     <param name="scenario" value="$(arg scenario)"/>
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="map_file" value="$(dirname)/../maps/$(arg map).yaml"/>
-    <param name="scenario_file" value="$(dirname)/../config/scenarios/$(arg scenario).yaml"/>
+    <param name="scenario_file" value="$(arg scenario_file)"/>
     <param name="goal_tolerance" value="$(arg goal_tolerance)"/>
     <param name="send_goal" value="$(arg planner)"/>
     <param name="goal_from_path" value="$(arg tracking_path)"/>
