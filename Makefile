@@ -32,3 +32,11 @@ colcon: deps
 
 clean:
 	rm -rf build devel install log
+
+# make soak: the randomized soak and fault campaign (scripts/soak, config/soak.yaml) -> results/soak/summary.json.
+# SOAK_RUNS (default: about 30 min here; SOAK_RUNS=200 for the full campaign), SOAK_SEED (master seed).
+SOAK_RUNS ?= 20
+SOAK_SEED ?= 1
+.PHONY: soak
+soak: build
+	@scripts/soak --runs $(SOAK_RUNS) --seed $(SOAK_SEED)

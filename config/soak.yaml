@@ -8,16 +8,19 @@ run:
   real_time_factor: 2.0        # as the end-to-end rostests (src/trolley_bringup/test/*.test): lock-step at 2x
   lockstep: true
   actuation: driver            # cmd_vel -> base driver -> CAN/UDP -> drive emulator (the drive faults need it)
-  master_port_base: 11411      # run k uses ROS master port master_port_base + k % master_port_span
+  isolate_network: true        # each run in its own network namespace (unshare --net; needs root): its master,
+                               # nodes and fixed UDP CAN ports cannot meet another launch on this machine
+  master_port_base: 23411      # run k uses ROS master port master_port_base + k % master_port_span
   master_port_span: 400
   startup_wall_s: 120.0        # no /clock within this wall time: the run failed to start ("no_clock")
   wall_per_sim_s: 1.0          # per-run wall limit = startup_wall_s + wall_per_sim_s x the recorder's limit
   wall_timeout_margin_s: 120.0 # (2 x the scenario's duration) + this; beyond it the whole process group
                                # is killed (SIGINT, then SIGKILL) and the run counts as "hung"
+  stall_wall_s: 30.0           # sim time frozen this long (the simulator died): the run ends as "hung" at once
   shutdown_wall_s: 20.0        # SIGINT to the launch's process group, SIGKILL after this long
   settle_s: 3.0                # after a terminal transport result, watch this long before ending the run
   udp_ports: [20001, 20002, 20011, 20012]  # the drivers' and emulators' fixed ports (launch/include/*.launch)
-  udp_wait_wall_s: 60.0        # wait this long for another launch to release them before starting a run
+  udp_wait_wall_s: 60.0        # without isolate_network: wait this long for another launch to release them
   keep_logs: failures          # failures | all | none: keep each run's launch.log
 
 # --- the randomized scenarios -------------------------------------------------------------------
@@ -33,7 +36,10 @@ generate:
   speed_profiles:              # drawn uniformly: the paper's two settings
     narrow_space: {leader_v_max: 0.6, follower_v_max: 0.7, w_max: 1.0, a_max: 0.5, alpha_max: 1.0}
     populated_hall: {leader_v_max: 0.5, follower_v_max: 0.58, w_max: 1.0, a_max: 0.4, alpha_max: 0.8}
-  expected_speed: 0.25         # [m/s]: scenario duration = 15 s + geodesic length / this (the recorder's limit is twice it)
+  expected_speed: 0.25         # [m/s]: scenario duration = base_duration + (geodesic length + turn_length x
+  base_duration: 30.0          # |heading change|) / expected_speed + wait_per_person x people/max [s]
+  turn_length: 3.0             # [m/rad]                        (the recorder's time limit is twice the duration)
+  wait_per_person: 1.0         # [s]
   sample_attempts: 4000        # pose samples per start or goal
   pair_attempts: 60            # start/goal pairs tried per run before a new map is drawn
   person:
@@ -60,6 +66,9 @@ checks:
   runaway_grace_s: 1.5         # ... or this long after its driver / manager was killed (drives stop in 0.5 s)
   stop_within_s: 3.0           # expected "stop": both robots at rest this soon after the fault
   hold_s: 8.0                  # ... and still at rest this long later (then the run ends)
+  wait_for_motion_s: 20.0      # a drive or process fault is injected once the assembly moves after its time (at
+                               # most this much later): the robots often wait for people, and a fault at rest
+                               # tells little; the simulator injects the scenario's faults at their exact time
   log_window_s: 5.0            # the clear log line / diagnostics status must come within fault end + this
 
 # --- the faults (issue 17 section 3) ---------------------------------------------------------------
@@ -85,7 +94,7 @@ faults:
     fraction: [0.1, 0.4]
     duration: [1.0, 3.0]
     expected: continue         # the drives' 0.5 s deadlines ride through random loss of 40 % of 50 Hz frames
-    log: "can|frame|lost|loss|timeout"
+    log: "can frame|frames? lost|loss|timeout|missed"
     diagnostics: WARN
   latency:
     kind: drive
@@ -117,7 +126,7 @@ faults:
     duration: [0.0, 0.0]
     expected: stop             # the drives quick-stop on their own within 0.5 s (CiA 301 consumer heartbeat,
                                # RPDO deadline); the other robot stops with it (coordinated)
-    log: "odom|stale|driver|timeout|heartbeat"
+    log: "stale|timeout|heartbeat|lost|silent|not received"
     diagnostics: ERROR
   follower_manager_killed:
     kind: process
@@ -125,22 +134,22 @@ faults:
     robots: [follower]
     duration: [0.0, 0.0]
     expected: stop
-    log: "follower|odom|marker|stale|timeout"
+    log: "stale|timeout|heartbeat|lost|silent|not received"
     diagnostics: ERROR
   nmpc_starved:
     kind: process
     action: cpu_hog            # busy processes at the NMPC's priority for `duration` wall seconds
-    processes: 2
+    processes: 2               # on this 2-core machine: both cores contended
     robots: [leader]
     duration: [3.0, 8.0]
     expected: continue         # lock-step keeps sim time meaningful; overrun solves fall back safely
-    log: "nmpc|solve|overrun|budget|fallback|late|stale"
-    diagnostics: null
+    log: null                  # none required: with lock-step the solves (p99 ~15 ms) rarely overrun the
+    diagnostics: null          # 33 ms budget, and a run without an overrun has nothing to report
   localization_dropout:
     kind: scenario
     duration: [2.0, 2.0]
     expected: continue         # the EKF coasts on odometry and the relative marker measurement
-    log: "localization|pose|stale"
+    log: "(localization|pose).*(stale|lost|missing|silent|timeout)|stale"
     diagnostics: WARN
   localization_jump:
     kind: scenario
@@ -148,20 +157,20 @@ faults:
     jump: 0.5                  # |(dx, dy)| [m], random direction
     dyaw: [-0.05, 0.05]        # [rad]
     expected: continue         # rejected as an outlier or absorbed without a detachment
-    log: "localization|jump|outlier|reject|innovation"
+    log: "jump|outlier|reject|gated|innovation"
     diagnostics: WARN
   marker_occlusion:
     kind: scenario
     robots: [follower]         # the follower's LiDAR sees the marker
     duration: [3.0, 3.0]
     expected: continue         # the EKF keeps both poses; the relative measurement returns
-    log: "marker"
+    log: "marker.*(stale|lost|missing|occlu|not seen|timeout)"
     diagnostics: WARN
   lidar_dropout:
     kind: scenario
     duration: [1.0, 1.0]
     expected: continue         # obstacle data stale: stop (coordinated), then continue when the scans return
-    log: "lidar|cloud|points|scan|stale"
+    log: "(lidar|cloud|points|scan).*(stale|lost|missing|empty|timeout|silent)|stale"
     diagnostics: WARN
   slip_burst:
     kind: scenario

@@ -26,3 +26,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/airport.test)
   add_rostest(test/rviz_screenshot.test)
 endif()
+if(CATKIN_ENABLE_TESTING)
+  # The soak (issue 17): its pure-Python parts without ROS, and a small fixed-seed campaign
+  # (scripts/soak --profile quick: a few short runs, under 8 min) asserting its summary.json.
+  catkin_run_tests_target(pytest soak_unit pytest-soak_unit.xml
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/soak_unit_test.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-soak_unit.xml")
+  catkin_run_tests_target(pytest soak_fixed pytest-soak_fixed.xml
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/soak_fixed_test.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-soak_fixed.xml")
+endif()

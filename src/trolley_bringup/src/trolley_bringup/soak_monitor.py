@@ -18,9 +18,7 @@
 """
 import argparse
 import json
-import math
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -197,13 +195,14 @@ class Monitor(object):
                     pub.publish(String(data=f["command"]))
                     rec.update(injected=True, detail="%s <- '%s'" % (topic, f["command"]))
             elif f["action"] == "unload_driver":
-                from nodelet.srv import NodeletUnload
+                # nodelet's CLI calls <manager>/unload_nodelet (nodelet has no Python service module)
                 manager = self.cfg["driver_manager"].format(robot=robot)
                 name = self.cfg["driver_nodelet"].format(robot=robot)
-                srv = rospy.ServiceProxy(manager + "/unload_nodelet", NodeletUnload)
-                srv.wait_for_service(2.0)
-                ok = srv(name=name).success
-                rec.update(injected=bool(ok), detail="%s/unload_nodelet %s: %s" % (manager, name, ok))
+                p = subprocess.run(["rosrun", "nodelet", "nodelet", "unload", name, manager], stdout=subprocess.PIPE,
+                                   stderr=subprocess.STDOUT, timeout=15, universal_newlines=True)
+                ok = p.returncode == 0
+                rec.update(injected=ok, detail="%s/unload_nodelet %s: exit %d %s" % (manager, name, p.returncode,
+                                                                                    p.stdout.strip()[-200:]))
                 if ok:
                     self.killed_at[robot] = t
             elif f["action"] == "kill_manager":
@@ -220,9 +219,11 @@ class Monitor(object):
                 else:
                     rec["detail"] = "no pid for %s" % manager
             elif f["action"] == "cpu_hog":
+                # each ends by itself after the duration too (even if this monitor is killed)
+                busy = "import time\nend = time.monotonic() + %f\nwhile time.monotonic() < end: pass" % float(
+                    f["duration"])
                 for _ in range(int(f.get("processes", 1))):
-                    self.hogs.append(subprocess.Popen([sys.executable, "-c", "while True: pass"],
-                                                      start_new_session=True))
+                    self.hogs.append(subprocess.Popen([sys.executable, "-c", busy], start_new_session=True))
                 self.hog_until = time.monotonic() + float(f["duration"])
                 rec.update(injected=True, detail="%d busy processes for %.1f s (wall)" % (len(self.hogs),
                                                                                          float(f["duration"])))
@@ -282,6 +283,9 @@ class Monitor(object):
         last_write = 0.0
         settle = float(run_cfg.get("settle_s", 3.0))
         hold = float(self.checks["hold_s"])
+        stall = float(run_cfg.get("stall_wall_s", 30.0))
+        wait_motion = float(self.checks.get("wait_for_motion_s", 0.0))
+        last_t, last_t_wall = None, time.monotonic()
         while not rospy.is_shutdown() and self.data["end"] is None:
             time.sleep(0.05)
             wall = time.monotonic()
@@ -292,9 +296,19 @@ class Monitor(object):
                 continue
             if self.data["first_clock_wall_s"] is None:
                 self.data["first_clock_wall_s"] = round(wall - self.started_wall, 2)
+            if t != last_t:
+                last_t, last_t_wall = t, wall
+            elif wall - last_t_wall > stall:
+                self.end("clock_stalled")  # the simulator (or its manager) died: the launch would hang
+                continue
             if self.fault and not self.fault_done and self.fault["kind"] != "scenario" and t >= float(self.fault["time"]):
-                self.fault_done = True
-                self.inject(t)
+                # a runner-side fault waits (up to checks/wait_for_motion_s) until the assembly moves: a driver
+                # killed at rest tells nothing about the drives stopping by themselves
+                with self.lock:
+                    moving = self.rest_since is None and self.last_truth_t is not None
+                if moving or t >= float(self.fault["time"]) + wait_motion:
+                    self.fault_done = True
+                    self.inject(t)
             if self.fault and self.fault["kind"] == "scenario" and not self.fault_done and t >= float(self.fault["time"]):
                 self.fault_done = True
                 with self.lock:
@@ -305,8 +319,8 @@ class Monitor(object):
                 self.stop_hogs()
             with self.lock:
                 f = self.data["fault"]
-                if f is not None and f["t_rest"] is None and self.rest_since is not None and self.rest_since >= f["t"] - 0.5:
-                    f["t_rest"] = round(max(self.rest_since, f["t"]), 2)
+                if f is not None and f["t_rest"] is None and self.rest_since is not None:
+                    f["t_rest"] = round(max(self.rest_since, f["t"]), 2)  # at rest at or after the fault
                 tr = self.data["transport"]
             if tr is not None and tr["code"] != SUCCEEDED and t - self.transport_end_t >= settle:
                 self.end("transport_ended")

@@ -14,7 +14,6 @@ import signal
 import socket
 import subprocess
 import sys
-import tempfile
 import time
 
 from trolley_bringup import soak_scenario, soak_summary
@@ -34,6 +33,20 @@ def udp_ports_in_use(ports):
         except (OSError, StopIteration, ValueError, IndexError):
             continue
     return busy
+
+
+def netns_available():
+    """True when this user may run a command in a new network namespace (unshare --net, as root)."""
+    try:
+        return subprocess.run(["unshare", "--net", "--", "sh", "-c", "ip link set lo up"], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, timeout=10).returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+
+
+# Runs the command in a new network namespace with only the loopback up: the run's master, its UDP CAN
+# gateways (fixed ports) and every node are invisible to other launches on this machine, and theirs to it.
+NETNS_PREFIX = ["unshare", "--net", "--", "sh", "-c", 'ip link set lo up && exec "$@"', "soak-netns"]
 
 
 def tcp_port_free(port):
@@ -128,6 +141,11 @@ def kill_group(proc, grace):
 class Runner(object):
     def __init__(self, root, cfg, config_path, profile, out):
         self.root, self.cfg, self.config_path, self.profile, self.out = root, cfg, config_path, profile, out
+        want = self.cfg["run"].get("isolate_network", True)
+        self.netns = bool(want) and netns_available()
+        if want and not self.netns:
+            print("soak: cannot create network namespaces (unshare --net needs root): runs share the machine's "
+                  "network; another launch on the same ports would interfere", file=sys.stderr)
 
     def launch_args(self, run, scenario_file, out_dir):
         s, rc = run["soak"], self.cfg["run"]
@@ -155,8 +173,8 @@ class Runner(object):
         os.makedirs(run_dir)
         scenario_file = os.path.join(run_dir, "scenario.yaml")
         soak_scenario.save_run(run, scenario_file)
-        # the drivers' UDP ports are fixed: wait until no other launch holds them
-        ports = set(int(p) for p in rc.get("udp_ports", []))
+        # the drivers' UDP ports are fixed: without a network namespace, wait until no other launch holds them
+        ports = set() if self.netns else set(int(p) for p in rc.get("udp_ports", []))
         deadline = time.monotonic() + float(rc.get("udp_wait_wall_s", 60.0))
         busy = udp_ports_in_use(ports)
         while busy and time.monotonic() < deadline:
@@ -164,7 +182,7 @@ class Runner(object):
             busy = udp_ports_in_use(ports)
         port = self.pick_port(int(run["soak"].get("index", 0)))
         env = dict(os.environ)
-        log_dir = tempfile.mkdtemp(prefix="soak_ros_")
+        log_dir = os.path.join(run_dir, "ros_log")  # the nodes' own logs, kept with a failing run
         env.update(ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_LOG_DIR=log_dir,
                    ROS_HOME=os.path.join(log_dir, "home"), PYTHONUNBUFFERED="1")
         env.pop("ROS_IP", None)
@@ -180,13 +198,16 @@ class Runner(object):
                 log.write("soak: UDP ports %s still in use after %.0f s; running anyway\n" % (sorted(busy),
                                                                                            rc.get("udp_wait_wall_s")))
                 log.flush()
-            launch = subprocess.Popen(["roslaunch", "-p", str(port)] + self.launch_args(run, scenario_file, run_dir),
+            prefix = NETNS_PREFIX if self.netns else []
+            launch = subprocess.Popen(prefix + ["roslaunch", "-p", str(port)] + self.launch_args(run, scenario_file, run_dir),
                                       cwd=self.root, env=env, stdout=log, stderr=subprocess.STDOUT,
                                       start_new_session=True)
             mon_cmd = [sys.executable, "-m", "trolley_bringup.soak_monitor", scenario_file, monitor_json,
                        "--config", self.config_path, "--root", self.root]
             if self.profile:
                 mon_cmd += ["--profile", self.profile]
+            if self.netns:  # into the launch's namespace (unshare execs roslaunch in the same process)
+                mon_cmd = ["nsenter", "--net=/proc/%d/ns/net" % launch.pid, "--"] + mon_cmd
             monitor = subprocess.Popen(mon_cmd, cwd=self.root, env=env, stdout=log, stderr=subprocess.STDOUT,
                                        start_new_session=True)
             hung = False
@@ -213,7 +234,7 @@ class Runner(object):
                 except (OSError, subprocess.TimeoutExpired):
                     pass
             kill_group(monitor, 2.0)
-        shutil.rmtree(log_dir, ignore_errors=True)
+        shutil.rmtree(os.path.join(log_dir, "home"), ignore_errors=True)
         metrics = read_json(os.path.join(run_dir, "metrics.json"))
         mon = read_json(monitor_json)
         runner = {"wall_s": round(wall, 1), "hung": hung, "limit_s": limit, "rc": launch.returncode,
@@ -229,6 +250,7 @@ class Runner(object):
         keep = rc.get("keep_logs", "failures")
         if keep == "none" or (keep == "failures" and verdict["ok"]):
             os.remove(log_path)
+            shutil.rmtree(log_dir, ignore_errors=True)
         if verdict["ok"] and os.path.exists(os.path.join(run_dir, "series.json")):
             os.remove(os.path.join(run_dir, "series.json"))  # the bulky time series only of failures
         return verdict

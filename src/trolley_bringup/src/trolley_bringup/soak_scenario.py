@@ -443,7 +443,11 @@ def generate(root, cfg, master_seed, index, faults_share=None, maps_cache=None):
     geo = float(grid.geodesic(start[:2], disc)(goal[0], goal[1]))
     straight = math.hypot(goal[0] - start[0], goal[1] - start[1])
     length = geo if math.isfinite(geo) else 1.5 * straight
-    duration = round(15.0 + length / float(g["expected_speed"]), 0)
+    # a U-turn costs a loop of a few metres; people ahead make the assembly wait
+    turn = abs(math.atan2(math.sin(goal[2] - start[2]), math.cos(goal[2] - start[2])))
+    n_people_max = g["people"][1]
+    duration = round(float(g["base_duration"]) + (length + float(g["turn_length"]) * turn) / float(g["expected_speed"])
+                     + float(g["wait_per_person"]) * n_people_max, 0)
     profile_name = rng.choice(sorted(g["speed_profiles"]))
     limits = dict(g["speed_profiles"][profile_name])
     avoid = [transform(fp, start), transform(fp, goal)]

@@ -95,6 +95,9 @@ def evaluate(run, metrics, monitor, runner, cfg):
     failures = []
     if runner.get("hung"):
         failures.append("hung: no end within the wall-clock limit of %.0f s (process group killed)" % runner["limit_s"])
+    if monitor.get("end") == "clock_stalled":
+        failures.append("hung: sim time stopped advancing (the simulator or its manager died; see launch.log)")
+        v["end"] = "hung"
     if monitor.get("end") in ("no_clock", "no_master"):
         failures.append("%s: the simulation did not start (see launch.log)" % monitor["end"])
     # safety: the worse of the monitor and the recorder
