@@ -56,6 +56,8 @@ generate:
     spacing: [1.5, 3.0]        # [m]
     start_time: [0.0, 30.0]    # [s]
     loop_share: 0.5
+    park_clearance: 2.5        # a one-way route's last waypoint (where its people stay) this far from the
+                               # start-goal line [m]
   fault_time: [6.0, 0.5]       # fault start uniform in [6 s, max(7 s, 6 s + 0.5 x expected travel time)]
 
 # --- pass criteria of a run ----------------------------------------------------------------------

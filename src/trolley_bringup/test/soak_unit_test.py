@@ -80,6 +80,9 @@ def test_start_goal_and_people_respect_the_map(cfg, maps, runs):
                 assert grid.clearance_at(x, y) >= pc["radius"] + pc["clearance"] - grid.resolution
                 for px, py in bodies:
                     assert sc.distance_to_points(x, y, px, py) >= pc["keep_out"] - 0.01
+            if not grp["loop"]:
+                corridor = ((s["start"]["x"], s["start"]["y"]), (s["goal"]["x"], s["goal"]["y"]))
+                assert sc.point_segment_distance(grp["route"][-1], *corridor) >= pc["park_clearance"]
             legs = list(zip(grp["route"][:-1], grp["route"][1:])) + ([(grp["route"][-1], grp["route"][0])]
                                                                       if grp["loop"] else [])
             for a, b in legs:
@@ -271,9 +274,14 @@ def test_fault_outcomes_are_checked(cfg):
     quiet = dict(mon, logs=[[10.0, 4, "/x", "drive emulator: injected 'x'"]], diagnostics=[])
     v = sm.evaluate(_run(stop), {"goal_reached": False}, quiet, RUNNER, cfg)
     assert {k for k, c in v["fault_checks"].items() if not c["ok"]} == {"log", "diagnostics"}
-    never = dict(mon, fault=None)
+    failed = dict(mon, fault={"name": "driver_killed", "t": 10.0, "injected": False, "detail": "no manager"})
+    v = sm.evaluate(_run(stop), {"goal_reached": False}, failed, RUNNER, cfg)
+    assert not v["fault_checks"]["injected"]["ok"] and not v["ok"]
+    never = dict(mon, fault=None)  # the run ended before the fault's time: not a test of the fault
     v = sm.evaluate(_run(stop), {"goal_reached": False}, never, RUNNER, cfg)
-    assert not v["fault_checks"]["injected"]["ok"]
+    assert not v["fault_reached"] and "fault_checks" not in v and not v["reachable"]
+    s = sm.summarize([v], 1, {}, 1.0, cfg)
+    assert s["faults_injected"] == 0 and s["faults_not_reached"] == 1
     cont = {"name": "slip_burst", "kind": "scenario", "robot": "follower", "time": 8.0, "duration": 2.0,
             "expected": "continue"}
     mon2 = {"collisions": {}, "runaway": {}, "fault": {"name": "slip_burst", "t": 8.0, "injected": True}}

@@ -211,6 +211,7 @@ class Runner(object):
             monitor = subprocess.Popen(mon_cmd, cwd=self.root, env=env, stdout=log, stderr=subprocess.STDOUT,
                                        start_new_session=True)
             hung = False
+            self.current = (launch, monitor)  # stopped by stop_current() on SIGINT / SIGTERM
             label = "run %s: %s N=%s people %s%s" % (run["soak"].get("index"), run["soak"]["map"],
                                                      run["soak"]["trolleys"], run["soak"].get("people"),
                                                      (" fault " + run["soak"]["fault"]["name"]) if run["soak"].get("fault") else "")
@@ -226,6 +227,7 @@ class Runner(object):
                     progress.show(label + " %.0f s" % (time.monotonic() - t0))
                 time.sleep(0.5)
             wall = time.monotonic() - t0
+            self.current = None
             kill_group(launch, float(rc["shutdown_wall_s"]))
             if monitor.poll() is None:
                 try:
@@ -239,14 +241,10 @@ class Runner(object):
         mon = read_json(monitor_json)
         runner = {"wall_s": round(wall, 1), "hung": hung, "limit_s": limit, "rc": launch.returncode,
                   "end": "hung" if hung else None}
-        verdict = soak_summary.evaluate(run, metrics, mon, runner, self.cfg)
-        if hung:
-            verdict["end"] = "hung"
-        if not verdict["ok"]:
-            yaml_path, _ = soak_scenario.save_run(run, os.path.join(self.out, "failures", name + ".yaml"))
-            verdict["replay"] = os.path.relpath(yaml_path, self.root)
-        with open(os.path.join(run_dir, "verdict.json"), "w") as f:
-            json.dump(verdict, f, indent=2, sort_keys=True)
+        with open(os.path.join(run_dir, "runner.json"), "w") as f:
+            json.dump(runner, f, indent=2, sort_keys=True)
+        verdict = self.judge(run, metrics, mon, runner)
+        self.save_verdict(run, run_dir, verdict)
         keep = rc.get("keep_logs", "failures")
         if keep == "none" or (keep == "failures" and verdict["ok"]):
             os.remove(log_path)
@@ -254,6 +252,66 @@ class Runner(object):
         if verdict["ok"] and os.path.exists(os.path.join(run_dir, "series.json")):
             os.remove(os.path.join(run_dir, "series.json"))  # the bulky time series only of failures
         return verdict
+
+
+    def stop_current(self):
+        """Ends the run in progress (its launch's and monitor's process groups)."""
+        cur, self.current = getattr(self, "current", None), None
+        if cur:
+            for proc in cur:
+                kill_group(proc, 5.0)
+
+    def judge(self, run, metrics, mon, runner):
+        verdict = soak_summary.evaluate(run, metrics, mon, runner, self.cfg)
+        if runner.get("hung"):
+            verdict["end"] = "hung"
+        return verdict
+
+    def save_verdict(self, run, run_dir, verdict):
+        name = run["scenario"]["name"]
+        if not verdict["ok"]:
+            yaml_path, _ = soak_scenario.save_run(run, os.path.join(self.out, "failures", name + ".yaml"))
+            verdict["replay"] = os.path.relpath(yaml_path, self.root)
+        with open(os.path.join(run_dir, "verdict.json"), "w") as f:
+            json.dump(verdict, f, indent=2, sort_keys=True)
+
+    def resummarize(self):
+        """Judges every run under <out>/runs again from its files (after a change of the checks) and
+        rewrites summary.json; the generator's rejection counts and the wall time are kept."""
+        old = read_json(os.path.join(self.out, "summary.json")) or {}
+        shutil.rmtree(os.path.join(self.out, "failures"), ignore_errors=True)
+        verdicts = []
+        for name in sorted(os.listdir(os.path.join(self.out, "runs"))):
+            run_dir = os.path.join(self.out, "runs", name)
+            run = soak_scenario.load_run(os.path.join(run_dir, "scenario.yaml"))
+            runner = read_json(os.path.join(run_dir, "runner.json"))
+            if runner is None:  # written by an older runner: the figures are in its verdict
+                prev = read_json(os.path.join(run_dir, "verdict.json")) or {}
+                runner = {"wall_s": prev.get("wall_s"), "hung": prev.get("end") == "hung", "limit_s": 0.0}
+            verdict = self.judge(run, read_json(os.path.join(run_dir, "metrics.json")),
+                                 read_json(os.path.join(run_dir, "monitor.json")), runner)
+            self.save_verdict(run, run_dir, verdict)
+            verdicts.append(verdict)
+        summary = soak_summary.summarize(verdicts, old.get("master_seed"), old.get("rejected_before_running", {}),
+                                         float(old.get("wall_time_s") or 0.0), self.cfg)
+        summary["runs_requested"] = old.get("runs_requested", len(verdicts))
+        with open(os.path.join(self.out, "summary.json"), "w") as f:
+            json.dump(summary, f, indent=2, sort_keys=True)
+        with open(os.path.join(self.out, "runs.json"), "w") as f:
+            json.dump(verdicts, f, indent=1, sort_keys=True)
+        return summary
+
+
+def report(summary, out):
+    brief = {k: summary[k] for k in ("runs", "goals_reachable", "goals_reached", "collisions_total", "detachments",
+                                     "person_contacts", "runaways", "hung", "min_person_distance_m", "faults_injected",
+                                     "faults_as_expected", "passed_runs", "wall_time_s")}
+    print("soak: summary %s" % json.dumps(brief, sort_keys=True))
+    print("soak: %s (%s)" % ("PASSED" if soak_summary.passed(summary) else "FAILED", os.path.join(out, "summary.json")))
+    for f in summary["failed_runs"]:
+        print("soak: failed run %s (%s): %s -> scripts/soak --replay %s" % (f["run"], f["map"], "; ".join(f["why"]),
+                                                                             f["replay"]))
+    return 0 if soak_summary.passed(summary) else 1
 
 
 def campaign(runner, cfg, runs, seed, faults_share):
@@ -264,13 +322,25 @@ def campaign(runner, cfg, runs, seed, faults_share):
     t0 = time.monotonic()
     progress = Progress(runs)
     verdicts, generation = [], {"rejected_unreachable": 0, "rejected_no_pose": 0}
+    stopped = []
+
+    def on_term(*_):
+        raise KeyboardInterrupt()
+    signal.signal(signal.SIGTERM, on_term)
     maps_cache = {}
     summary = None
     for k in range(runs):
+        if stopped:
+            break
         run, stats = soak_scenario.generate(runner.root, cfg, seed, k, faults_share=faults_share, maps_cache=maps_cache)
         for key, n in stats.items():
             generation[key] = generation.get(key, 0) + n
-        verdict = runner.run_one(run, progress)
+        try:
+            verdict = runner.run_one(run, progress)
+        except KeyboardInterrupt:
+            runner.stop_current()
+            sys.stderr.write("\nsoak: interrupted during run %d; the summary holds the %d runs before it\n" % (k, k))
+            break
         verdicts.append(verdict)
         progress.finished(verdict)
         summary = soak_summary.summarize(verdicts, seed, generation, time.monotonic() - t0, cfg)
@@ -281,6 +351,8 @@ def campaign(runner, cfg, runs, seed, faults_share):
             json.dump(verdicts, f, indent=1, sort_keys=True)
     if progress.tty:
         sys.stderr.write("\n")
+    if summary is None:
+        summary = soak_summary.summarize([], seed, generation, time.monotonic() - t0, cfg)
     return summary
 
 
@@ -297,6 +369,8 @@ def main(argv=None):
     ap.add_argument("--config", default=None, help="default: <root>/config/soak.yaml")
     ap.add_argument("--root", default=os.getcwd(), help="the workspace (default: the current directory)")
     ap.add_argument("--dry-run", action="store_true", help="generate and save the scenarios, run nothing")
+    ap.add_argument("--resummarize", action="store_true", help="judge the runs under --out again (after a change "
+                                                               "of config/soak.yaml checks) and rewrite summary.json")
     a = ap.parse_args(argv)
     root = os.path.abspath(a.root)
     config_path = os.path.abspath(a.config or os.path.join(root, "config", "soak.yaml"))
@@ -337,16 +411,12 @@ def main(argv=None):
             print("%s: %s N=%d people %d fault %s rejected %s" % (path, s["map"], s["trolleys"], s["people"],
                                                                  (s["fault"] or {}).get("name"), stats))
         return 0
-    summary = campaign(runner, cfg, a.runs, a.seed, a.faults_share)
-    brief = {k: summary[k] for k in ("runs", "goals_reachable", "goals_reached", "collisions_total", "detachments",
-                                     "person_contacts", "runaways", "hung", "min_person_distance_m", "faults_injected",
-                                     "faults_as_expected", "passed_runs", "wall_time_s")}
-    print("soak: summary %s" % json.dumps(brief, sort_keys=True))
-    print("soak: %s (%s)" % ("PASSED" if soak_summary.passed(summary) else "FAILED", os.path.join(out, "summary.json")))
-    for f in summary["failed_runs"]:
-        print("soak: failed run %s (%s): %s -> scripts/soak --replay %s" % (f["run"], f["map"], "; ".join(f["why"]),
-                                                                             f["replay"]))
-    return 0 if soak_summary.passed(summary) else 1
+    if a.resummarize:
+        if not os.path.isdir(os.path.join(out, "runs")):
+            print("soak: --resummarize: no %s/runs" % out, file=sys.stderr)
+            return 2
+        return report(runner.resummarize(), out)
+    return report(campaign(runner, cfg, a.runs, a.seed, a.faults_share), out)
 
 
 if __name__ == "__main__":

@@ -308,9 +308,18 @@ def segment_ok(grid, a, b, radius, avoid, keep_out, step=0.1):
     return True
 
 
-def sample_people(rng, grid, total, pc, avoid, region):
+def point_segment_distance(p, a, b):
+    ax, ay, bx, by = a[0], a[1], b[0], b[1]
+    den = (bx - ax) ** 2 + (by - ay) ** 2
+    t = 0.0 if den <= 0.0 else max(0.0, min(1.0, ((p[0] - ax) * (bx - ax) + (p[1] - ay) * (by - ay)) / den))
+    return math.hypot(p[0] - ax - t * (bx - ax), p[1] - ay - t * (by - ay))
+
+
+def sample_people(rng, grid, total, pc, avoid, region, corridor=None):
     """People groups with routes in the free space of region = (x0, y0, x1, y1) (around the
-    transport), kept away from the footprints in `avoid`."""
+    transport), kept away from the footprints in `avoid`. People of a one-way route stay at its
+    last waypoint for good: it keeps pc["park_clearance"] from the corridor = (start, goal) line,
+    so that nobody stands in the transport's way forever."""
     groups, left = [], total
     radius = float(pc["radius"])
     wall = radius + float(pc["clearance"])
@@ -348,6 +357,9 @@ def sample_people(rng, grid, total, pc, avoid, region):
         loop = rng.random() < float(pc["loop_share"])
         if loop and not segment_ok(grid, route[-1], route[0], radius + 0.05, avoid, float(pc["segment_keep_out"])):
             loop = False
+        if not loop and corridor is not None and point_segment_distance(route[-1], *corridor) < float(
+                pc.get("park_clearance", 0.0)):
+            continue
         groups.append({"count": count, "speed": round(rng.uniform(*pc["speed"]), 2),
                        "speed_sigma": float(pc["speed_sigma"]), "spacing": round(rng.uniform(*pc["spacing"]), 2),
                        "loop": loop, "start_time": round(rng.uniform(*pc["start_time"]), 1),
@@ -454,7 +466,8 @@ def generate(root, cfg, master_seed, index, faults_share=None, maps_cache=None):
     m = float(g["person"]["region_margin"])
     region = (min(start[0], goal[0]) - m, min(start[1], goal[1]) - m, max(start[0], goal[0]) + m,
               max(start[1], goal[1]) + m)
-    people = sample_people(rng, grid, rng.randint(*g["people"]), g["person"], avoid, region)
+    people = sample_people(rng, grid, rng.randint(*g["people"]), g["person"], avoid, region,
+                           corridor=(start[:2], goal[:2]))
     sim_seed = rng.randrange(1, 2 ** 31 - 1)
     fault = None
     if rng.random() < share:

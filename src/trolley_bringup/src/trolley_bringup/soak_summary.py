@@ -144,8 +144,12 @@ def evaluate(run, metrics, monitor, runner, cfg):
     if v["reachable"] and expects_goal and not v["goal_reached"]:
         failures.append("goal not reached: %s%s" % (m.get("end_reason") or v["end"] or "no end reason",
                                                     ("; transport %s" % v["transport"]) if v["transport"] else ""))
-    # the fault's expected outcome
-    if fault is not None:
+    # the fault's expected outcome (a run that ended before the fault's time did not test it: counted apart)
+    v["fault_reached"] = fault is not None and monitor.get("fault") is not None
+    if fault is not None and not v["fault_reached"]:
+        v["fault_expected"] = fault.get("expected")
+        v["reachable"] = v["reachable"] and fault.get("expected") == "continue"
+    if fault is not None and v["fault_reached"]:
         spec = dict(cfg["faults"].get(fault["name"], {}))
         spec.update(expected=fault.get("expected", spec.get("expected")), duration=fault.get("duration"))
         res = fault_checks(spec, monitor.get("fault"), monitor, v["goal_reached"], checks, cfg.get("log_exclude"))
@@ -182,7 +186,10 @@ def summarize(verdicts, master_seed, generation, wall_s, cfg):
         if not v.get("fault"):
             continue
         f = faults.setdefault(v["fault"], {"injected": 0, "expected": v.get("fault_expected"), "as_expected": 0,
-                                           "not_as_expected": []})
+                                           "not_as_expected": [], "run_ended_before": 0})
+        if not v.get("fault_reached", True):
+            f["run_ended_before"] += 1
+            continue
         f["injected"] += 1
         if v.get("fault_as_expected"):
             f["as_expected"] += 1
@@ -210,6 +217,7 @@ def summarize(verdicts, master_seed, generation, wall_s, cfg):
         "min_body_distance_m": min(bodies)[0] if bodies else None,
         "faults_injected": sum(f["injected"] for f in faults.values()),
         "faults_as_expected": sum(f["as_expected"] for f in faults.values()),
+        "faults_not_reached": sum(f["run_ended_before"] for f in faults.values()),
         "faults": faults,
         "failed_runs": [{"run": v["index"], "name": v["name"], "map": v["map"], "trolleys": v["trolleys"],
                          "fault": v["fault"], "why": v["failures"], "replay": v.get("replay")}
