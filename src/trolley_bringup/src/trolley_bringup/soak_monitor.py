@@ -96,8 +96,10 @@ class Monitor(object):
             if m.type == metrics.COLLISION:
                 kinds = {body_kind(m.body_a), body_kind(m.body_b)}
                 if "assembly" in kinds:
-                    other = sorted(kinds - {"assembly"}) or ["assembly"]
-                    d["collisions"][other[0]] = d["collisions"].get(other[0], 0) + 1
+                    other = (sorted(kinds - {"assembly"}) or ["assembly"])[0]
+                    if other == "person" and self.rest_since is not None:
+                        other = "person_into_stopped_assembly"  # the people model walked into it
+                    d["collisions"][other] = d["collisions"].get(other, 0) + 1
             elif m.type == metrics.DETACHED:
                 d["detachments"] += 1
             elif hasattr(m, "RUNAWAY") and m.type == getattr(m, "RUNAWAY"):

@@ -49,6 +49,21 @@ def netns_available():
 NETNS_PREFIX = ["unshare", "--net", "--", "sh", "-c", 'ip link set lo up && exec "$@"', "soak-netns"]
 
 
+def wait_netns(pid, timeout=10.0):
+    """Waits until process pid has left this process's network namespace (unshare done): joining
+    it earlier would join ours. True when it has."""
+    mine = os.readlink("/proc/self/ns/net")
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            if os.readlink("/proc/%d/ns/net" % pid) != mine:
+                return True
+        except OSError:
+            return False
+        time.sleep(0.01)
+    return False
+
+
 def tcp_port_free(port):
     s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
     try:
@@ -207,6 +222,7 @@ class Runner(object):
             if self.profile:
                 mon_cmd += ["--profile", self.profile]
             if self.netns:  # into the launch's namespace (unshare execs roslaunch in the same process)
+                wait_netns(launch.pid)
                 mon_cmd = ["nsenter", "--net=/proc/%d/ns/net" % launch.pid, "--"] + mon_cmd
             monitor = subprocess.Popen(mon_cmd, cwd=self.root, env=env, stdout=log, stderr=subprocess.STDOUT,
                                        start_new_session=True)

@@ -108,7 +108,7 @@ def evaluate(run, metrics, monitor, runner, cfg):
         coll["unclassified"] = coll.get("unclassified", 0) + int(total_rec - total_mon)
     v["collisions"] = coll
     v["collisions_total"] = sum(coll.values())
-    v["person_contacts"] = coll.get("person", 0)
+    v["person_contacts"] = coll.get("person", 0) + coll.get("person_into_stopped_assembly", 0)
     v["detachments"] = max(int(monitor.get("detachments") or 0), int(_num(m.get("detachments")) or 0))
     if v["collisions_total"]:
         failures.append("collision: %s" % ", ".join("%s %d" % kv for kv in sorted(coll.items())))
@@ -208,7 +208,7 @@ def summarize(verdicts, master_seed, generation, wall_s, cfg):
         "goals_reachable": n_reach, "goals_reached": len(reached),
         "goal_rate": round(len(reached) / n_reach, 4) if n_reach else None,
         "collisions": coll, "collisions_total": sum(coll.values()),
-        "person_contacts": coll.get("person", 0),
+        "person_contacts": coll.get("person", 0) + coll.get("person_into_stopped_assembly", 0),
         "detachments": sum(v["detachments"] for v in verdicts),
         "runaways": sum(1 for v in verdicts if v["runaway"]),
         "hung": sum(1 for v in verdicts if v["end"] == "hung"),
