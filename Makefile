@@ -34,8 +34,8 @@ clean:
 	rm -rf build devel install log
 
 # make soak: the randomized soak and fault campaign (scripts/soak, config/soak.yaml) -> results/soak/summary.json.
-# SOAK_RUNS (default: about 30 min here; SOAK_RUNS=200 for the full campaign), SOAK_SEED (master seed).
-SOAK_RUNS ?= 20
+# SOAK_RUNS (default 25: about 30 min here, 58 s per run measured; SOAK_RUNS=200 for the full campaign), SOAK_SEED (master seed).
+SOAK_RUNS ?= 25
 SOAK_SEED ?= 1
 .PHONY: soak
 soak: build

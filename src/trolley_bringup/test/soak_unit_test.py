@@ -296,6 +296,9 @@ def test_summary_aggregates_the_runs(cfg):
                       RUNNER, cfg),
           sm.evaluate(_run(index=2), {"goal_reached": True, "min_person_distance_m": 0.4},
                       dict(clean, collisions={"person": 1}), RUNNER, cfg)]
+    walked_in = sm.evaluate(_run(index=3), {"goal_reached": True},
+                            dict(clean, collisions={"person_into_stopped_assembly": 2}), RUNNER, cfg)
+    assert walked_in["person_contacts"] == 2 and not walked_in["ok"]  # still a collision, labelled apart
     s = sm.summarize(vs, 1, {"rejected_unreachable": 3, "rejected_no_pose": 0}, 100.0, cfg)
     assert s["runs"] == 3 and s["unreachable_by_planner"] == 1
     assert s["goals_reachable"] == 2 and s["goals_reached"] == 2 and s["goal_rate"] == 1.0
