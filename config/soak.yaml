@@ -190,5 +190,8 @@ profiles:
       trolleys: [3, 6]
       people: [0, 6]
       goal_distance: [3.0, 6.0]
+      person:
+        loop_share: 0.0        # one-way crossings only: a person pacing in front blocks the transport for good
+                               # (the behaviour selector waits, nothing gives up), which is not what this checks
     faults_share: 0.5
     fault_types: [localization_dropout, slip_burst, localization_jump]
