@@ -339,11 +339,11 @@ class Monitor(object):
         self.write()
 
 
-def wait_for_master(timeout):
+def wait_for_master(timeout, stop=()):
     import rosgraph
     master = rosgraph.Master("/soak_monitor")
     deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
+    while time.monotonic() < deadline and not stop:
         try:
             if master.is_online() and master.hasParam("/use_sim_time"):
                 return True
@@ -366,8 +366,9 @@ def main(argv=None):
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     signal.signal(signal.SIGINT, lambda *_: stop.append(1))
-    if not wait_for_master(float(cfg["run"]["startup_wall_s"])):
-        mon.end("no_master")
+    mon.write()  # a run that ends before the master is seen still leaves its monitor.json
+    if not wait_for_master(float(cfg["run"]["startup_wall_s"]), stop):
+        mon.end("no_master" if not stop else None)
         mon.write()
         return 0
     import rospy
