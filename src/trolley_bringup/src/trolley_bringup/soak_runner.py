@@ -396,9 +396,9 @@ def main(argv=None):
         print("soak: %s" % e, file=sys.stderr)
         return 2
     if a.jobs != 1:
-        print("soak: --jobs %d: only 1 is supported (launch/include/base_driver.launch and drive_emulator.launch "
-              "bind fixed UDP ports 20001/20002/20011/20012, so parallel runs would share their CAN traffic)" % a.jobs,
-              file=sys.stderr)
+        print("soak: --jobs %d: only 1 is supported (runs one after the other: a run's pace and its NMPC budget "
+              "assume the machine; without network namespaces, parallel runs would also share the drivers' fixed "
+              "UDP ports 20001/20002/20011/20012)" % a.jobs, file=sys.stderr)
         return 2
     if a.runs < 1 and not a.replay:
         print("soak: --runs must be >= 1", file=sys.stderr)
