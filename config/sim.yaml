@@ -24,7 +24,9 @@ drive_lockstep: true         # with lockstep, in driver mode: sim time also wait
                              # driver's odometry, so it never runs more than drive_lockstep_lag past a live driver:
                              # a starved driver process (2x-5x on a loaded machine) is not taken for a dead master
                              # by the drives' sim-time supervision (0x1016 heartbeat, 0x1400:5 RPDO deadline)
-drive_lockstep_lag: 0.06     # [s] of sim time (the drivers publish odometry at 50 Hz)
+drive_lockstep_lag: 0.1      # [s] of sim time: the drivers' 50 Hz odometry is stamped with the SYNC of a
+                             # cycle or two before (0.06 stalled the clock once a minute); well inside the drives'
+                             # 0.2-0.25 s supervision
 drive_lockstep_timeout: 0.5  # [s] wall time without odometry before a driver is not waited for (killed: the
                              # drives' own supervision acts); waited for again once it catches up
 

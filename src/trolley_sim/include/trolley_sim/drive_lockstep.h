@@ -31,7 +31,7 @@ class DriveLockstep
 public:
   struct Params
   {
-    double lag{ 0.06 };     ///< sim time may run this far past a live driver's newest odometry [s]
+    double lag{ 0.1 };      ///< sim time may run this far past a live driver's newest odometry [s]
     double timeout{ 0.5 };  ///< wall time without it before a driver is not waited for [s]
   };
 
