@@ -2,6 +2,8 @@
 #   make demo    install what is missing, build, run the narrow-space transport, print the report
 #   make test    install what is missing, build, run every gtest and rostest, print a summary
 #   make bench   install what is missing, build, run every package's benchmark -> results/bench/
+#   make soak    install what is missing, build, run the randomized soak and fault campaign -> results/soak/
+#                (SOAK_RUNS, default 25, about 30 min; SOAK_SEED, default 1)
 # Variables: JOBS (parallel build jobs, default 2), SCENARIO (demo scenario), RVIZ=1 (demo with rviz).
 SHELL := /bin/bash
 JOBS ?= 2
