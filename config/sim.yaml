@@ -97,6 +97,8 @@ people:
   follow_gap: 0.6            # gap kept behind a body that cannot be passed [m]
   follow_time: 1.0           # time constant of closing that gap [s]
   pass_clearance: 0.15       # lateral clearance wanted beside the body and beside the wall [m]
+  queue_patience: 5.0        # [s] waiting behind a body that stands still and cannot be passed, then
+                             # the person turns round (walks the route back; one-way walkers leave by their door)
 
 # --- LiDAR (Ouster OS1-like, one per robot, mount from /trolley/assembly/lidar) -----------------
 lidar:

@@ -38,6 +38,7 @@ struct Person
   /// map, so that nothing (LiDAR, collisions, forces) sees them.
   bool gone{ false };
   Vec2 home;                    ///< where they enter the scene [m]
+  double stuck_for{ 0.0 };      ///< how long they have queued behind a body standing still [s]
 };
 
 class Crowd
@@ -86,7 +87,12 @@ private:
   double time_{ 0.0 };  ///< sim time of the crowd (sum of the steps) [s]
   std::vector<Person> people_;
   std::vector<Vec2> forces_;
+  /// Turns `me` round after queue_patience: the route walked backwards from the waypoint before the
+  /// one they were heading for (a one-way route then ends at their door, `home`, where they leave).
+  static void turnRound(Person& me);
+
   std::vector<char> queued_;  ///< per body: the person being stepped queues behind it
+  bool queued_at_still_{ false };  ///< the person being stepped queues behind a body standing still
 };
 
 }  // namespace trolley_sim

@@ -70,6 +70,10 @@ struct PeopleParams
   double follow_gap{ 0.6 };          ///< gap kept behind a body that cannot be passed [m]
   double follow_time{ 1.0 };         ///< time constant of closing that gap [s]
   double pass_clearance{ 0.15 };     ///< lateral clearance wanted beside the body and the wall [m]
+  /// A person who has waited this long behind a body that stands still and cannot be passed turns
+  /// round and walks their route back (a one-way walker leaves through the door they came in by):
+  /// people do not wait forever for an assembly that itself waits for them [s].
+  double queue_patience{ 5.0 };
 };
 
 /// Ouster OS1-like LiDAR.
@@ -182,6 +186,7 @@ void visitParams(SimParams& p, Visitor&& visit)
   visit("people/follow_gap", h.follow_gap);
   visit("people/follow_time", h.follow_time);
   visit("people/pass_clearance", h.pass_clearance);
+  visit("people/queue_patience", h.queue_patience);
   LidarParams& l = p.lidar;
   visit("lidar/rings", l.rings);
   visit("lidar/columns", l.columns);

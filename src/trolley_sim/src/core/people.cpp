@@ -104,6 +104,28 @@ void Crowd::addRepulsion(Vec2& f, double a, const Vec2& n, const Vec2& from_cent
   f.y += a * w * (n.y + deflection * sgn * t.y);
 }
 
+void Crowd::turnRound(Person& me)
+{
+  const std::size_t n = me.route.size();
+  if (n < 2 && me.loop)
+    return;
+  if (me.loop)
+  {
+    // Heading for route[j] from route[j-1]: the reversed loop heads for that previous waypoint.
+    const std::size_t j = me.next;
+    std::reverse(me.route.begin(), me.route.end());
+    me.next = (n - j) % n;
+    return;
+  }
+  // One way: back over the waypoints already passed, then out through the door they came in by.
+  std::vector<Vec2> back;
+  for (std::size_t i = me.next; i-- > 0;)
+    back.push_back(me.route[i]);
+  back.push_back(me.home);
+  me.route = back;
+  me.next = 0;
+}
+
 double Crowd::queueSpeed(const Person& me, const Vec2& heading, const World& world,
                          const std::vector<OrientedBox>& bodies, const std::vector<Vec2>& velocities)
 {
@@ -139,6 +161,7 @@ double Crowd::queueSpeed(const Person& me, const Vec2& heading, const World& wor
     if (!room)
     {
       queued_[k] = 1;
+      queued_at_still_ = queued_at_still_ || std::hypot(vb.x, vb.y) < 0.05;
       speed = std::min(speed, std::max(0.0, std::max(v_along, 0.0) + (gap - p_.follow_gap) / p_.follow_time));
     }
   }
@@ -159,6 +182,7 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
     Vec2 f;
     Vec2 heading;  // unit vector toward the next waypoint
     queued_.assign(bodies.size(), 0);
+    queued_at_still_ = false;
     if (me.gone)
     {
       if (me.route.empty() || time_ < me.start_time)
@@ -201,6 +225,14 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
       const double ex = d > 1e-9 ? dx / d : 0.0, ey = d > 1e-9 ? dy / d : 0.0;
       heading = { ex, ey };
       const double v0 = queueSpeed(me, heading, world, bodies, velocities);
+      // Waiting behind a body that stands still and leaves no room: a person gives up after
+      // queue_patience and walks back (the assembly may itself be waiting for them to go).
+      me.stuck_for = queued_at_still_ ? me.stuck_for + dt : 0.0;
+      if (me.stuck_for > p_.queue_patience)
+      {
+        turnRound(me);
+        me.stuck_for = 0.0;
+      }
       f.x += (v0 * ex - me.velocity.x) / p_.relaxation_time;
       f.y += (v0 * ey - me.velocity.y) / p_.relaxation_time;
     }

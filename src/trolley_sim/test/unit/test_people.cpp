@@ -285,3 +285,53 @@ TEST(People, QueueBehindTheAssemblyWhereTheWallsLeaveNoRoomToPass)
   EXPECT_LT(open.passed_at, before.passed_at + 1.0);
   EXPECT_GT(open.clearance, 0.1);
 }
+
+// The soak's deadlock (soak_3_000, populated hall): a walker came up to the front of the assembly,
+// which had stopped for them, found no room to pass beside it and queued -- both waited until the
+// run's time limit. A person queued behind a body that stands still turns round after
+// queue_patience and leaves by their door; a moving body is still queued behind as before.
+TEST(People, GiveUpQueueingBehindABodyThatStandsStill)
+{
+  // Corridor 14 x 1.8 m; a stopped robot across most of it at x = 8.
+  trolley::Grid g = test::room(14, 1.8);
+  World world(g, 2.0);
+  world.buildDistanceField(2.0);
+  const OrientedBox robot{ { 8.0, 0.9 }, 0.0, 0.4, 0.35 };
+  auto run = [&](double patience, double seconds, double& min_x_after_queue, bool& left) {
+    PeopleParams pp;
+    pp.queue_patience = patience;
+    Crowd crowd(pp);
+    // Enters at (2, 0.9) at t = 0.5 s, one way to (13, 0.9).
+    crowd.add({ 2.0, 0.9 }, { { 2.0, 0.9 }, { 13.0, 0.9 } }, 1.0, 1, /*loop=*/false, /*start_time=*/0.5);
+    double closest = 1e9;
+    min_x_after_queue = 1e9;
+    left = false;
+    bool entered = false;
+    for (int i = 0; i < static_cast<int>(seconds / 0.01); ++i)
+    {
+      crowd.step(0.01, world, { robot });
+      const Person& p = crowd.people()[0];
+      entered = entered || !p.gone;
+      left = left || (entered && p.gone);
+      if (!p.gone)
+      {
+        closest = std::min(closest, distanceToBox(robot, p.position));
+        if (i > 800)  // well after they reached the robot (6 m at 1 m/s)
+          min_x_after_queue = std::min(min_x_after_queue, p.position.x);
+      }
+    }
+    return closest;
+  };
+  double min_x = 0.0;
+  bool left = false;
+  // Patient forever: stands in front of the robot (the old behaviour, the deadlock).
+  const double c_forever = run(1e9, 30.0, min_x, left);
+  EXPECT_FALSE(left);
+  EXPECT_GT(min_x, 6.0) << "waited in front of the robot";
+  EXPECT_GT(c_forever, 0.2);
+  // Default patience: queues, then turns round and leaves by the door it came in by (x = 2).
+  const double c_default = run(PeopleParams{}.queue_patience, 30.0, min_x, left);
+  EXPECT_TRUE(left) << "never gave up waiting";
+  EXPECT_LT(min_x, 3.0);
+  EXPECT_GT(c_default, 0.2);  // and never touched the robot
+}
