@@ -70,7 +70,8 @@ struct PeopleParams
   double follow_gap{ 0.6 };          ///< gap kept behind a body that cannot be passed [m]
   double follow_time{ 1.0 };         ///< time constant of closing that gap [s]
   double pass_clearance{ 0.15 };     ///< lateral clearance wanted beside the body and the wall [m]
-  /// A person who has waited this long behind a body that stands still and cannot be passed turns
+  /// A person who has waited this long behind a body that stands still and cannot be passed (or been
+  /// held in place within 1 m of it, walking at under a fifth of their speed) turns
   /// round and walks their route back (a one-way walker leaves through the door they came in by):
   /// people do not wait forever for an assembly that itself waits for them [s].
   double queue_patience{ 5.0 };

@@ -227,7 +227,16 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
       const double v0 = queueSpeed(me, heading, world, bodies, velocities);
       // Waiting behind a body that stands still and leaves no room: a person gives up after
       // queue_patience and walks back (the assembly may itself be waiting for them to go).
-      me.stuck_for = queued_at_still_ ? me.stuck_for + dt : 0.0;
+      // Stuck: queued behind it, or held in place before it by the forces (walking speed below a
+      // fifth of their own within 1 m of a body standing still).
+      bool held = false;
+      if (std::hypot(me.velocity.x, me.velocity.y) < 0.2 * me.desired_speed)
+        for (std::size_t k = 0; k < bodies.size() && !held; ++k)
+        {
+          const Vec2 vb = velocities.empty() ? Vec2{} : velocities[k];
+          held = std::hypot(vb.x, vb.y) < 0.05 && distanceToBox(bodies[k], me.position) < 1.0;
+        }
+      me.stuck_for = queued_at_still_ || held ? me.stuck_for + dt : 0.0;
       if (me.stuck_for > p_.queue_patience)
       {
         turnRound(me);
