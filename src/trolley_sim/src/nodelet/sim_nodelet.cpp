@@ -42,6 +42,7 @@
 #include <thread>
 
 #include "trolley_common/ros_conversions.h"
+#include "trolley_common/ros_params.h"
 #include "trolley_sim/drive_lockstep.h"
 #include "trolley_sim/setup.h"
 #include "trolley_sim/simulator.h"
@@ -59,78 +60,14 @@ class ParamReader
 public:
   explicit ParamReader(const ros::NodeHandle& nh) : nh_(nh) {}
 
-  void operator()(const std::string& key, double& v) const
+  /// trolley::readParam (trolley_common/ros_params.h) for double, int, bool and std::string.
+  template <typename T>
+  void operator()(const std::string& key, T& v) const
   {
-    XmlRpc::XmlRpcValue x;
-    if (!nh_.getParam(key, x))
-      return;
-    if (x.getType() == XmlRpc::XmlRpcValue::TypeDouble)
-      v = static_cast<double>(x);
-    else if (x.getType() == XmlRpc::XmlRpcValue::TypeInt)
-      v = static_cast<int>(x);
-    else
-      bad(key, "a number", x);
-    if (!std::isfinite(v))
-      bad(key, "a finite number", x);
-  }
-  void operator()(const std::string& key, int& v) const
-  {
-    XmlRpc::XmlRpcValue x;
-    if (!nh_.getParam(key, x))
-      return;
-    if (x.getType() != XmlRpc::XmlRpcValue::TypeInt)
-      bad(key, "an integer", x);
-    v = static_cast<int>(x);
-  }
-  void operator()(const std::string& key, bool& v) const
-  {
-    XmlRpc::XmlRpcValue x;
-    if (!nh_.getParam(key, x))
-      return;
-    if (x.getType() != XmlRpc::XmlRpcValue::TypeBoolean)
-      bad(key, "true or false", x);
-    v = static_cast<bool>(x);
-  }
-  void operator()(const std::string& key, std::string& v) const
-  {
-    XmlRpc::XmlRpcValue x;
-    if (!nh_.getParam(key, x))
-      return;
-    if (x.getType() != XmlRpc::XmlRpcValue::TypeString)
-      bad(key, "a string", x);
-    v = static_cast<std::string>(x);
+    trolley::readParam(nh_, key, v);
   }
 
 private:
-  [[noreturn]] void bad(const std::string& key, const char* want, XmlRpc::XmlRpcValue& x) const
-  {
-    std::string got;
-    switch (x.getType())
-    {
-      case XmlRpc::XmlRpcValue::TypeString:
-        got = "'" + static_cast<std::string>(x) + "'";
-        break;
-      case XmlRpc::XmlRpcValue::TypeDouble:
-        got = std::to_string(static_cast<double>(x));
-        break;
-      case XmlRpc::XmlRpcValue::TypeInt:
-        got = std::to_string(static_cast<int>(x));
-        break;
-      case XmlRpc::XmlRpcValue::TypeBoolean:
-        got = static_cast<bool>(x) ? "true" : "false";
-        break;
-      case XmlRpc::XmlRpcValue::TypeArray:
-        got = "a list";
-        break;
-      case XmlRpc::XmlRpcValue::TypeStruct:
-        got = "a mapping";
-        break;
-      default:
-        got = "a value of another type";
-    }
-    throw std::invalid_argument("parameter '" + nh_.resolveName(key) + "' must be " + want + ", got " + got);
-  }
-
   const ros::NodeHandle& nh_;
 };
 
