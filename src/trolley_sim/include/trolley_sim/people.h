@@ -12,6 +12,9 @@
 /// and each body of the assembly (boxes). Speeds are capped at max_speed_factor * v0 and a step
 /// that would put a person into a wall is cut back along the wall. People queue behind a body they
 /// cannot pass (no room between it and the walls): v0 drops to the body's speed, closing to a gap.
+/// Nobody walks into a body standing still (slower than 0.05 m/s): the velocity component that
+/// would bring a disc closer than R to it is removed (they stop or slide along it), however hard
+/// the crowd behind pushes; only a moving body can come into contact with a person.
 
 #include <random>
 #include <vector>

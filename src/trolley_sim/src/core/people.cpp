@@ -10,6 +10,9 @@ namespace trolley_sim
 
 namespace
 {
+/// A body slower than this is standing still for the people [m/s].
+constexpr double kStillBodySpeed = 0.05;
+
 /// Time of the closest approach of two bodies at relative position d and relative velocity rv
 /// (both keeping their velocities), clamped to [0, horizon]; 0 when they do not move relative to
 /// each other [s].
@@ -161,7 +164,7 @@ double Crowd::queueSpeed(const Person& me, const Vec2& heading, const World& wor
     if (!room)
     {
       queued_[k] = 1;
-      queued_at_still_ = queued_at_still_ || std::hypot(vb.x, vb.y) < 0.05;
+      queued_at_still_ = queued_at_still_ || std::hypot(vb.x, vb.y) < kStillBodySpeed;
       speed = std::min(speed, std::max(0.0, std::max(v_along, 0.0) + (gap - p_.follow_gap) / p_.follow_time));
     }
   }
@@ -234,7 +237,7 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
         for (std::size_t k = 0; k < bodies.size() && !held; ++k)
         {
           const Vec2 vb = velocities.empty() ? Vec2{} : velocities[k];
-          held = std::hypot(vb.x, vb.y) < 0.05 && distanceToBox(bodies[k], me.position) < 1.0;
+          held = std::hypot(vb.x, vb.y) < kStillBodySpeed && distanceToBox(bodies[k], me.position) < 1.0;
         }
       me.stuck_for = queued_at_still_ || held ? me.stuck_for + dt : 0.0;
       if (me.stuck_for > p_.queue_patience)
@@ -325,6 +328,31 @@ void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& 
     {
       me.velocity.x *= vmax / v;
       me.velocity.y *= vmax / v;
+    }
+    // Nobody walks into a body standing still: the part of the velocity that would bring the
+    // person's disc into contact with it (closer than R) is taken away, so they stop at it or
+    // slide along it. (A moving body can still run into a person: that is the assembly's doing.)
+    for (std::size_t k = 0; k < bodies.size(); ++k)
+    {
+      const Vec2 vb = velocities.empty() ? Vec2{} : velocities[k];
+      if (std::hypot(vb.x, vb.y) >= kStillBodySpeed)
+        continue;
+      const Vec2 ahead{ me.position.x + me.velocity.x * dt, me.position.y + me.velocity.y * dt };
+      Vec2 n;
+      const double d_next = distanceToBox(bodies[k], ahead, &n);
+      if (d_next >= R || d_next >= distanceToBox(bodies[k], me.position))
+        continue;
+      const double toward = me.velocity.x * n.x + me.velocity.y * n.y;  // < 0: into the body
+      if (toward < 0.0)
+      {
+        me.velocity.x -= toward * n.x;
+        me.velocity.y -= toward * n.y;
+      }
+      // At a corner sliding along the side still cuts in: stop there.
+      const Vec2 slid{ me.position.x + me.velocity.x * dt, me.position.y + me.velocity.y * dt };
+      const double d_slid = distanceToBox(bodies[k], slid);
+      if (d_slid < R && d_slid < distanceToBox(bodies[k], me.position))
+        me.velocity = Vec2{};
     }
     const Vec2 next{ me.position.x + me.velocity.x * dt, me.position.y + me.velocity.y * dt };
     // A person spawned overlapping a wall may walk out of it.

@@ -335,3 +335,33 @@ TEST(People, GiveUpQueueingBehindABodyThatStandsStill)
   EXPECT_LT(min_x, 3.0);
   EXPECT_GT(c_default, 0.2);  // and never touched the robot
 }
+
+// The soak's "person into stopped assembly" contacts (seed 1: 18 in 14 runs): a column of people
+// walking at a body that stands still pressed the front ones into it (the repulsion is soft and the
+// people behind push). People stop at a body standing still or slide along it, never into it.
+TEST(People, ACrowdDoesNotPressIntoABodyStandingStill)
+{
+  // A 12 x 12 m hall; a stopped stack in the middle; people walk routes that cross it from all
+  // sides, so those behind and beside push the ones at the stack.
+  trolley::Grid g = test::room(12, 12);
+  World world(g, 2.0);
+  world.buildDistanceField(2.0);
+  const OrientedBox stack{ { 6.0, 6.0 }, 0.3, 1.5, 0.4 };
+  PeopleParams pp;
+  pp.queue_patience = 1e9;  // they keep pushing
+  Crowd crowd(pp);
+  for (int k = 0; k < 16; ++k)
+  {
+    const double a = 2.0 * M_PI * k / 16.0, r0 = 4.5 + 0.3 * (k % 2);
+    const Vec2 from{ 6.0 + r0 * std::cos(a), 6.0 + r0 * std::sin(a) }, to{ 6.0 - 4.5 * std::cos(a), 6.0 - 4.5 * std::sin(a) };
+    crowd.add(from, { to, from }, 1.3 + 0.1 * (k % 3));
+  }
+  double closest = 1e9;
+  for (int i = 0; i < 3000; ++i)
+  {
+    crowd.step(0.01, world, { stack }, { Vec2{} });
+    for (const Person& p : crowd.people())
+      closest = std::min(closest, distanceToBox(stack, p.position));
+  }
+  EXPECT_GE(closest, pp.radius) << "a person's disc entered the stack";
+}
