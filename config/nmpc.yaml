@@ -72,6 +72,11 @@ bearing_guard: 0.0         # not in the paper: a command that would turn a beari
                            # within one period, away from the axis, gets that robot's omega reduced to hold it
                            # (also guards the previous plan applied after a failed solve) [rad]; 0: off. Off:
                            # with 0.70 the narrow space at 5x failed 2 of 2 runs (stop-and-turn), off 3 of 3 passed
+latency_compensation: 0.1  # not in the paper: each solve starts from the state predicted this far ahead under the
+                           # command being executed, since a command acts only after the CAN/driver transport and the
+                           # chassis' velocity lag (0.1 s here) [s]; 0: off (a perfect plant). Off, soak_3_002's tight
+                           # bend overshot the passive joints to 45 deg and detached (a closed loop with 0.1 s lag and
+                           # 0.1 s delay: 47 deg; with 0.1: 40 deg; test_latency_compensation); restart to change
 curvature_window: 0.3      # half-window over which kappa and dkappa/ds are taken for the reference speed [m]
 goal_tolerance: 0.05       # reference point this close to the goal (last pose) -> coordinated stop, at goal [m]
 projection_window: 1.0     # the path is searched this far ahead of the last progress [m]

@@ -48,7 +48,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t test_reference_path test_derivatives test_derivative_checker test_closed_loop test_failures test_bearing_limit
+  foreach(t test_latency_compensation test_reference_path test_derivatives test_derivative_checker test_closed_loop test_failures test_bearing_limit
            test_supervisor)
     catkin_add_gtest(${t} test/unit/${t}.cpp)
     target_link_libraries(${t} trolley_nmpc_core GTest::gtest_main)

@@ -370,7 +370,10 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
     return out;
   }
 
-  NmpcProblem problem = buildProblem(x, scale);
+  // The command computed now acts after the actuation latency: solve from where the assembly will be
+  // by then under the command it is executing (NmpcParams::latency_compensation).
+  const State x0 = params_.latency_compensation > 0.0 ? predict(x, last_command_, params_.latency_compensation) : x;
+  NmpcProblem problem = buildProblem(x0, scale);
   out.progress = progress_;
   const SolveResult res = solver_->solve(problem, params_.control_period / params_.dt);
   out.ipopt_status = res.status;
@@ -387,7 +390,7 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
     out.solved = true;
     out.cost = res.cost;
     out.max_slack = res.max_slack;
-    out.command = sanitize(guardBearings(x, res.inputs.front(), params_.bearing_guard, params_.control_period));
+    out.command = sanitize(guardBearings(x0, res.inputs.front(), params_.bearing_guard, params_.control_period));
     out.plan = res.states;
   }
   else
@@ -407,13 +410,13 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
       out.message += failures_ >= params_.max_consecutive_failures ? "; coordinated stop after " +
                                                                          std::to_string(failures_) + " failures" :
                                                                      "; coordinated stop (no plan left)";
-      out.plan = rollout(x, std::vector<Input>(static_cast<std::size_t>(params_.horizon), out.command), 0);
+      out.plan = rollout(x0, std::vector<Input>(static_cast<std::size_t>(params_.horizon), out.command), 0);
     }
     else
     {
       out.fallback = true;
-      out.command = sanitize(guardBearings(x, plan_inputs_[stage], params_.bearing_guard, params_.control_period));
-      out.plan = rollout(x, plan_inputs_, stage);
+      out.command = sanitize(guardBearings(x0, plan_inputs_[stage], params_.bearing_guard, params_.control_period));
+      out.plan = rollout(x0, plan_inputs_, stage);
     }
   }
   out.consecutive_failures = failures_;

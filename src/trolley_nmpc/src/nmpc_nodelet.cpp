@@ -117,6 +117,7 @@ NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
       .add("max_bearing_rate", p.max_bearing_rate)
       .add("curvature_window", p.curvature_window)
       .add("bearing_guard", p.bearing_guard)
+      .add("latency_compensation", p.latency_compensation)
       .add("goal_tolerance", p.goal_tolerance)
       .add("projection_window", p.projection_window)
       .add("workspace_enabled", p.workspace_enabled)

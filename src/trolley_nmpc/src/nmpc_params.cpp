@@ -81,6 +81,9 @@ void NmpcParams::validate() const
   positive(curvature_window, "curvature_window");
   if (!(bearing_guard >= 0.0 && bearing_guard < M_PI_2))
     throw std::invalid_argument("nmpc parameter 'bearing_guard' must be in [0, pi/2) rad, got " + std::to_string(bearing_guard));
+  if (!(latency_compensation >= 0.0 && latency_compensation <= 0.5))
+    throw std::invalid_argument("nmpc parameter 'latency_compensation' must be in [0, 0.5] s, got " +
+                                std::to_string(latency_compensation));
   if (!(speed_margin > 0.0 && speed_margin <= 1.0))
     throw std::invalid_argument("nmpc parameter 'speed_margin' must be in (0, 1]");
   positive(goal_tolerance, "goal_tolerance");

@@ -88,6 +88,12 @@ struct NmpcParams
   /// axis than it is now, gets that robot's omega reduced to hold the bearing (then the usual
   /// acceleration clamp). A last line behind the bearing limit for failed solves. 0 disables [rad]
   double bearing_guard{ 0.0 };
+  /// Not in the paper: actuation latency compensation. Each solve starts from the state predicted
+  /// this far ahead under the command being executed (command transport, the chassis' velocity lag
+  /// and the state estimate's age), since the command computed now only acts after it. Without it the
+  /// plan assumes instant actuation and the passive joints overshoot in tight bends (the soak's
+  /// soak_3_002 detached at 45 deg). 0: off, the right value for a perfect plant [s]
+  double latency_compensation{ 0.0 };
   double goal_tolerance{ 0.05 };  ///< reference point within this of the goal: stop and report at goal [m]
   double projection_window{ 1.0 };   ///< how far ahead of the last progress the path is searched [m]
 
