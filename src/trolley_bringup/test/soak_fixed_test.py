@@ -3,7 +3,7 @@
 no detachment, no runaway robot, no hung run, every reachable goal reached, every injected fault in
 its expected outcome. Each failing run's replay file is named in the assertion message.
 
-Environment: SOAK_TEST_RUNS (default 4), SOAK_TEST_SEED (default 3)."""
+Environment: SOAK_TEST_RUNS (default 3), SOAK_TEST_SEED (default 3)."""
 import json
 import os
 import subprocess
@@ -13,10 +13,10 @@ import pytest
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
 OUT = os.path.join(ROOT, "results", "soak_test")
-# Runs 0-1 of seed 3. Run 2 (soak_3_002, tracking area, localization dropout) detached in 2 of 4
-# attempts: an open failure (leader bearing past 45 deg after a rejected real-time iterate), kept out
-# of the gate until fixed; `SOAK_TEST_RUNS=4` runs it.
-RUNS = int(os.environ.get("SOAK_TEST_RUNS", "2"))
+# Runs 0-2 of seed 3. Run 2 (soak_3_002, tracking area, localization dropout) detached in 2 of 4
+# attempts before the NMPC's actuation latency compensation (leader bearing past 45 deg in a tight
+# bend; src/trolley_nmpc/README.md): it is the regression run for that.
+RUNS = int(os.environ.get("SOAK_TEST_RUNS", "3"))
 SEED = int(os.environ.get("SOAK_TEST_SEED", "3"))
 
 
