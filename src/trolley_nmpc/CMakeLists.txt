@@ -24,12 +24,13 @@ add_library(trolley_nmpc_core
   src/reference_path.cpp
   src/nmpc_tnlp.cpp
   src/nmpc_solver.cpp
+  src/mumps_analysis_cache.cpp
   src/corridor.cpp
   src/nmpc_controller.cpp
   src/cycle_supervisor.cpp
   src/closed_loop.cpp)
 target_include_directories(trolley_nmpc_core PUBLIC include ${trolley_common_INCLUDE_DIRS})
-target_link_libraries(trolley_nmpc_core PUBLIC PkgConfig::IPOPT)
+target_link_libraries(trolley_nmpc_core PUBLIC PkgConfig::IPOPT PRIVATE ${CMAKE_DL_LIBS})
 
 # Nodelets: adapt messages, parameters and time only.
 add_library(trolley_nmpc_nodelet src/nmpc_nodelet.cpp src/tracking_path_publisher_nodelet.cpp)

@@ -1,8 +1,16 @@
 /// nmpc_bench: the closed loop of the tracking experiment (perfect-unicycle plant, no ROS).
 /// Usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy adaptive|monotone] [--max-cpu-time s]
 ///        [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]
-///        [--max-time s] [--no-warm-start] [--ipopt name value]...
+///        [--max-time s] [--no-warm-start] [--no-analysis-cache] [--no-share-pass] [--load [N]]
+///        [--ipopt name value]...
+/// Runs the closed loop (1) as measured (no timer around the linear solver), (2) again with every
+/// MUMPS call timed, for the share of the solve time spent in MUMPS (skipped by --no-share-pass),
+/// (3) with --load, once more beside N busy child processes (default 1; each spins on a core).
 /// Prints a summary and, as its last line, one JSON object.
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +23,7 @@
 #include <vector>
 
 #include "trolley_nmpc/closed_loop.h"
+#include "trolley_nmpc/linear_solver_stats.h"
 
 namespace
 {
@@ -37,14 +46,89 @@ void meanStd(const std::vector<double>& v, double& mean, double& sd)
     acc += (e - mean) * (e - mean);
   sd = v.size() > 1 ? std::sqrt(acc / (v.size() - 1)) : 0.0;
 }
+
+/// Busy child processes (the competing load of --load); killed by the destructor.
+class BusyProcesses
+{
+public:
+  explicit BusyProcesses(int count)
+  {
+    for (int i = 0; i < count; ++i)
+    {
+      const pid_t pid = fork();
+      if (pid == 0)
+      {
+        volatile unsigned long spin = 0;
+        for (;;)
+          spin = spin + 1;
+      }
+      if (pid > 0)
+        pids_.push_back(pid);
+      else
+        std::fprintf(stderr, "nmpc_bench: fork failed, %zu of %d busy processes\n", pids_.size(), count);
+    }
+  }
+  ~BusyProcesses()
+  {
+    for (pid_t pid : pids_)
+    {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+  BusyProcesses(const BusyProcesses&) = delete;
+  BusyProcesses& operator=(const BusyProcesses&) = delete;
+  int count() const { return static_cast<int>(pids_.size()); }
+
+private:
+  std::vector<pid_t> pids_;
+};
+
+/// One closed-loop run and the linear solver's counters over it.
+struct Pass
+{
+  trolley_nmpc::ClosedLoopResult loop;
+  trolley_nmpc::LinearSolverCounters mumps;  ///< difference over the run
+};
+
+Pass runPass(const trolley_nmpc::ClosedLoopConfig& cfg, bool timing)
+{
+  trolley_nmpc::setLinearSolverTiming(timing);
+  const trolley_nmpc::LinearSolverCounters c0 = trolley_nmpc::linearSolverCounters();
+  Pass p;
+  p.loop = runClosedLoop(cfg, trolley_nmpc::assemblyAt(cfg.path.front(), cfg.assembly.stackLength()));
+  const trolley_nmpc::LinearSolverCounters c1 = trolley_nmpc::linearSolverCounters();
+  trolley_nmpc::setLinearSolverTiming(false);
+  p.mumps.calls = c1.calls - c0.calls;
+  p.mumps.analyses = c1.analyses - c0.analyses;
+  p.mumps.analyses_reused = c1.analyses_reused - c0.analyses_reused;
+  p.mumps.factorizations = c1.factorizations - c0.factorizations;
+  p.mumps.solves = c1.solves - c0.solves;
+  p.mumps.seconds = c1.seconds - c0.seconds;
+  return p;
+}
 }  // namespace
 
 int main(int argc, char** argv)
 {
   trolley_nmpc::ClosedLoopConfig cfg;
+  bool share_pass = true;
+  int load = 0;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
+    if (a == "--load")
+    {
+      load = 1;
+      if (i + 1 < argc && argv[i + 1][0] != '-')
+        load = std::max(1, std::atoi(argv[++i]));
+      continue;
+    }
+    if (a == "--no-share-pass")
+    {
+      share_pass = false;
+      continue;
+    }
     auto next = [&]() -> std::string {
       if (i + 1 >= argc)
       {
@@ -80,13 +164,16 @@ int main(int argc, char** argv)
       cfg.params.acceptable_iter = std::atoi(next().c_str());
     else if (a == "--acceptable-tol")
       cfg.params.acceptable_tol = std::atof(next().c_str());
+    else if (a == "--no-analysis-cache")
+      trolley_nmpc::setAnalysisCache(false);
     else if (a == "--no-warm-start")
       cfg.params.warm_start = false;
     else
     {
       std::fprintf(stderr, "usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy S] [--max-cpu-time s] [--no-warm-start]\n"
                            "       [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]\n"
-                           "       [--max-time s] [--ipopt name value]...\n");
+                           "       [--max-time s] [--no-analysis-cache] [--no-share-pass] [--load [N]]\n"
+                           "       [--ipopt name value]...\n");
       return 2;
     }
   }
@@ -102,12 +189,32 @@ int main(int argc, char** argv)
   }
   cfg.path = trolley_nmpc::trackingPath();
   const double l = cfg.assembly.stackLength();
-  const trolley_nmpc::ClosedLoopResult r = runClosedLoop(cfg, trolley_nmpc::assemblyAt(cfg.path.front(), l));
+  const Pass measured = runPass(cfg, false);
+  const trolley_nmpc::ClosedLoopResult& r = measured.loop;
+  const double solves = std::max<double>(1.0, static_cast<double>(r.solve_ms.size()));
+  // Share of the solve time inside MUMPS: from a second, identical run with every MUMPS call timed.
+  double share = -1.0, timed_median = -1.0;
+  if (share_pass)
+  {
+    const Pass timed = runPass(cfg, true);
+    const double total_ms = std::accumulate(timed.loop.solve_ms.begin(), timed.loop.solve_ms.end(), 0.0);
+    share = total_ms > 0.0 ? 1000.0 * timed.mumps.seconds / total_ms : 0.0;
+    timed_median = percentile(timed.loop.solve_ms, 0.5);
+  }
+  Pass loaded;
+  int load_count = 0;
+  if (load > 0)
+  {
+    BusyProcesses busy(load);
+    load_count = busy.count();
+    loaded = runPass(cfg, false);
+  }
 
   std::vector<double> iters(r.iterations.begin(), r.iterations.end());
-  double te_mean = 0.0, te_sd = 0.0, ep_mean = 0.0, ep_sd = 0.0;
+  double te_mean = 0.0, te_sd = 0.0, ep_mean = 0.0, ep_sd = 0.0, it_mean = 0.0, it_sd = 0.0;
   meanStd(r.tracking_error, te_mean, te_sd);
   meanStd(r.e_p, ep_mean, ep_sd);
+  meanStd(iters, it_mean, it_sd);
   double ep_max = 0.0;
   for (double e : r.e_p)
     ep_max = std::max(ep_max, std::abs(e));
@@ -118,10 +225,27 @@ int main(int argc, char** argv)
               r.bound_violations, r.first_violation.c_str());
   std::printf("reached %s, time within %.1f m of goal %.2f s, at rest %.2f s, final distance %.3f m\n",
               r.reached ? "yes" : "no", cfg.goal_radius, r.time_to_goal, r.time_to_rest, r.final_goal_distance);
-  std::printf("{\"solve_ms_median\": %.4f, \"solve_ms_p99\": %.4f, \"solve_ms_max\": %.4f, \"cpu_ms_median\": %.4f, \"cpu_ms_p99\": %.4f, \"iters_median\": %.1f, "
+  std::printf("MUMPS per solve: %.2f factorizations, %.2f back-solves, %.3f symbolic analyses (%.3f kept), "
+              "%lld calls in all; time share %.3f (timed pass median %.4f ms)%s\n",
+              measured.mumps.factorizations / solves, measured.mumps.solves / solves, measured.mumps.analyses / solves,
+              measured.mumps.analyses_reused / solves, static_cast<long long>(measured.mumps.calls), share, timed_median,
+              measured.mumps.calls == 0 ? " -- WARNING: dmumps_c not intercepted, counters empty" : "");
+  if (load_count > 0)
+    std::printf("under load (%d busy processes): median %.4f ms, p99 %.4f ms, CPU median %.4f ms, %d failures\n",
+                load_count, percentile(loaded.loop.solve_ms, 0.5), percentile(loaded.loop.solve_ms, 0.99),
+                percentile(loaded.loop.cpu_ms, 0.5), loaded.loop.failures);
+  std::printf("{\"median_ms\": %.4f, \"p99_ms\": %.4f, \"linear_solver_share\": %.3f, \"kkt_factorizations_per_solve\": %.3f, "
+              "\"symbolic_analyses_per_solve\": %.3f, \"iterations\": %.3f, "
+              "\"load_processes\": %d, \"load_median_ms\": %.4f, \"load_p99_ms\": %.4f, \"load_cpu_ms_median\": %.4f, \"load_failures\": %d, "
+              "\"solve_ms_median\": %.4f, \"solve_ms_p99\": %.4f, \"solve_ms_max\": %.4f, \"cpu_ms_median\": %.4f, \"cpu_ms_p99\": %.4f, \"iters_median\": %.1f, "
               "\"steps\": %d, \"time_to_goal_s\": %.3f, \"time_to_rest_s\": %.3f, \"track_err_cm_mean\": %.3f, "
               "\"track_err_cm_std\": %.3f, \"track_err_cm_max\": %.3f, \"e_p_cm_mean\": %.3f, \"e_p_cm_std\": %.3f, "
               "\"e_p_cm_absmax\": %.3f, \"failures\": %d, \"bound_violations\": %d, \"reached\": %s}\n",
+              percentile(r.solve_ms, 0.5), percentile(r.solve_ms, 0.99), share, measured.mumps.factorizations / solves,
+              measured.mumps.analyses / solves, it_mean, load_count,
+              load_count > 0 ? percentile(loaded.loop.solve_ms, 0.5) : -1.0,
+              load_count > 0 ? percentile(loaded.loop.solve_ms, 0.99) : -1.0,
+              load_count > 0 ? percentile(loaded.loop.cpu_ms, 0.5) : -1.0, load_count > 0 ? loaded.loop.failures : 0,
               percentile(r.solve_ms, 0.5), percentile(r.solve_ms, 0.99),
               r.solve_ms.empty() ? 0.0 : *std::max_element(r.solve_ms.begin(), r.solve_ms.end()),
               percentile(r.cpu_ms, 0.5), percentile(r.cpu_ms, 0.99), percentile(iters, 0.5), r.steps, r.time_to_goal, r.time_to_rest, 100.0 * te_mean, 100.0 * te_sd,

@@ -2,6 +2,8 @@
 
 #include <IpSolveStatistics.hpp>
 
+#include "trolley_nmpc/linear_solver_stats.h"
+
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -272,11 +274,15 @@ Ipopt::ApplicationReturnStatus NmpcSolver::runIpopt(double budget_s, bool reopti
   // Times, iterations and CPU accumulate over the calls of one solve (the recovery is a second call).
   tnlp_->clearSolution();
   tnlp_->startClock(budget_s);
+  const LinearSolverCounters l0 = linearSolverCounters();
   const std::clock_t c0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
   const Ipopt::ApplicationReturnStatus status = reoptimize ? app_->ReOptimizeTNLP(tnlp_) : app_->OptimizeTNLP(tnlp_);
   result.solve_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   result.cpu_ms += 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  const LinearSolverCounters l1 = linearSolverCounters();
+  result.kkt_factorizations += static_cast<int>(l1.factorizations - l0.factorizations);
+  result.symbolic_analyses += static_cast<int>(l1.analyses - l0.analyses);
   if (Ipopt::IsValid(app_->Statistics()))
     result.iterations += app_->Statistics()->IterationCount();
   result.status = static_cast<int>(status);

@@ -27,6 +27,8 @@ struct SolveResult
   int iterations{ 0 };       ///< Ipopt iterations
   double solve_ms{ 0.0 };    ///< wall-clock time of the Ipopt call [ms]
   double cpu_ms{ 0.0 };      ///< process CPU time of the Ipopt call [ms] (insensitive to other processes)
+  int kkt_factorizations{ 0 };  ///< MUMPS numerical factorizations of the KKT matrix in this solve
+  int symbolic_analyses{ 0 };   ///< MUMPS symbolic analyses performed (0 when the previous one was kept)
   double cost{ 0.0 };        ///< objective value
   double max_slack{ 0.0 };   ///< max over stages of eps_k and s_k [m]
   std::vector<Input> inputs;   ///< u_0 .. u_{T-1}

@@ -1,0 +1,49 @@
+#ifndef TROLLEY_NMPC_LINEAR_SOLVER_STATS_H
+#define TROLLEY_NMPC_LINEAR_SOLVER_STATS_H
+
+/// @file linear_solver_stats.h
+/// Ipopt's linear solver MUMPS seen from this process: counters of the KKT factorizations, back-solves
+/// and symbolic analyses, the time spent in MUMPS (optional), and the cache of the symbolic analysis.
+///
+/// Ipopt 3.11's MUMPS interface redoes MUMPS' symbolic analysis (JOB = 1: ordering, elimination tree,
+/// memory estimate) in every ReOptimizeTNLP, although the KKT structure of the NMPC never changes
+/// between cycles (~22 % of a warm-started solve). trolley_nmpc_core therefore defines `dmumps_c`
+/// itself (src/mumps_analysis_cache.cpp): libipopt's call binds to it (the core library precedes
+/// libdmumps in the lookup order), it forwards every call to MUMPS' own `dmumps_c` and skips a
+/// JOB = 1 whose input is identical to the last analysis of the same MUMPS instance (same n, nz,
+/// row and column indices, control parameters). The analysis depends only on those inputs (no value-
+/// dependent permutation: `mumps_permuting_scaling` 0, `mumps_scaling` 0), so the factorization that
+/// follows is the same, bit for bit (tested). A different structure or control parameter is
+/// analysed anew; JOB = -1 / -2 (instance created / destroyed) forget the instance.
+
+#include <cstdint>
+
+namespace trolley_nmpc
+{
+
+/// Process-wide counts since start (every MUMPS instance of the process).
+struct LinearSolverCounters
+{
+  std::int64_t calls{ 0 };              ///< every dmumps_c call that went through this library
+  std::int64_t analyses{ 0 };           ///< JOB = 1 performed by MUMPS
+  std::int64_t analyses_reused{ 0 };    ///< JOB = 1 skipped (identical input, analysis kept)
+  std::int64_t factorizations{ 0 };     ///< JOB = 2 (numerical LDL^T factorization of the KKT matrix)
+  std::int64_t solves{ 0 };             ///< JOB = 3 (back-solves)
+  double seconds{ 0.0 };                ///< wall time inside MUMPS, only while timing is on [s]
+};
+
+/// Snapshot of the counters (thread-safe).
+LinearSolverCounters linearSolverCounters();
+
+/// Keeps the symbolic analysis across solves (default true). False: every JOB = 1 is performed
+/// (Ipopt's own behaviour; A/B comparison and tests).
+void setAnalysisCache(bool enabled);
+bool analysisCacheEnabled();
+
+/// Times every MUMPS call with the steady clock (default false: two clock reads per call, kept out
+/// of the measured path of nmpc_bench, which reports the share from a separate pass).
+void setLinearSolverTiming(bool enabled);
+
+}  // namespace trolley_nmpc
+
+#endif  // TROLLEY_NMPC_LINEAR_SOLVER_STATS_H
