@@ -59,11 +59,77 @@ bool structureOnlyAnalysis(const DMUMPS_STRUC_C* id)
          id->irn != nullptr && id->jcn != nullptr && entries(id) > 0;
 }
 
+/// Reverse Cuthill-McKee order of the symmetric pattern (irn, jcn; 1-based, either triangle):
+/// perm[i] = 1-based pivot position of variable i (MUMPS' PERM_IN with ICNTL(7) = 1).
+std::vector<MUMPS_INT> reverseCuthillMcKee(MUMPS_INT n, const MUMPS_INT* irn, const MUMPS_INT* jcn, std::int64_t nz)
+{
+  std::vector<std::vector<MUMPS_INT>> adj(static_cast<std::size_t>(n));
+  for (std::int64_t e = 0; e < nz; ++e)
+  {
+    const MUMPS_INT i = irn[e] - 1, j = jcn[e] - 1;
+    if (i == j || i < 0 || j < 0 || i >= n || j >= n)
+      continue;
+    adj[i].push_back(j);
+    adj[j].push_back(i);
+  }
+  for (auto& a : adj)
+  {
+    std::sort(a.begin(), a.end());
+    a.erase(std::unique(a.begin(), a.end()), a.end());
+  }
+  std::vector<MUMPS_INT> order;
+  order.reserve(static_cast<std::size_t>(n));
+  std::vector<char> seen(static_cast<std::size_t>(n), 0);
+  auto degree = [&adj](MUMPS_INT v) { return adj[v].size(); };
+  // Breadth-first levels from `root`; returns the last vertex reached (a far one).
+  auto bfs = [&](MUMPS_INT root, std::vector<MUMPS_INT>* out) {
+    std::vector<char> mark(static_cast<std::size_t>(n), 0);
+    std::vector<MUMPS_INT> queue{ root };
+    mark[root] = 1;
+    for (std::size_t q = 0; q < queue.size(); ++q)
+    {
+      std::vector<MUMPS_INT> next;
+      for (MUMPS_INT w : adj[queue[q]])
+        if (!mark[w] && !seen[w])
+        {
+          mark[w] = 1;
+          next.push_back(w);
+        }
+      std::sort(next.begin(), next.end(), [&](MUMPS_INT a, MUMPS_INT b) { return degree(a) < degree(b); });
+      queue.insert(queue.end(), next.begin(), next.end());
+    }
+    if (out != nullptr)
+      *out = queue;
+    return queue.back();
+  };
+  for (MUMPS_INT start = 0; start < n; ++start)
+  {
+    if (seen[start])
+      continue;
+    // Pseudo-peripheral root of this component: two sweeps from the lowest-degree unseen vertex.
+    MUMPS_INT root = start;
+    for (MUMPS_INT v = start; v < n; ++v)
+      if (!seen[v] && degree(v) < degree(root))
+        root = v;
+    root = bfs(bfs(root, nullptr), nullptr);
+    std::vector<MUMPS_INT> component;
+    bfs(root, &component);
+    for (MUMPS_INT v : component)
+      seen[v] = 1;
+    order.insert(order.end(), component.begin(), component.end());
+  }
+  std::vector<MUMPS_INT> perm(static_cast<std::size_t>(n));
+  for (std::size_t pos = 0; pos < order.size(); ++pos)
+    perm[order[order.size() - 1 - pos]] = static_cast<MUMPS_INT>(pos + 1);
+  return perm;
+}
+
 struct Shim
 {
   std::mutex mutex;
   std::map<const DMUMPS_STRUC_C*, AnalysisKey> analysed;
-  std::atomic<bool> cache{ true }, timing{ false };
+  std::atomic<bool> cache{ true }, timing{ false }, band{ false };
+  std::vector<MUMPS_INT> perm_in;  ///< user pivot order of the analysis in progress
   std::atomic<std::int64_t> calls{ 0 }, analyses{ 0 }, reused{ 0 }, factorizations{ 0 }, solves{ 0 };
   std::atomic<std::int64_t> nanoseconds{ 0 };
   DmumpsFn real{ nullptr };
@@ -127,6 +193,11 @@ void setAnalysisCache(bool enabled)
 bool analysisCacheEnabled()
 {
   return shim().cache.load();
+}
+
+void setBandOrdering(bool enabled)
+{
+  shim().band = enabled;
 }
 
 void setLinearSolverTiming(bool enabled)
@@ -198,7 +269,20 @@ extern "C" void dmumps_c(DMUMPS_STRUC_C* id)
     k.jcn.assign(id->jcn, id->jcn + nz);
   }
   ++s.analyses;
+  const bool band = s.band.load() && id->irn != nullptr && id->jcn != nullptr && entries(id) > 0;
+  MUMPS_INT* const perm_in = id->perm_in;
+  if (band)
+  {
+    s.perm_in = reverseCuthillMcKee(id->n, id->irn, id->jcn, entries(id));
+    id->perm_in = s.perm_in.data();
+    id->icntl[6] = 1;
+  }
   forward(id);
+  if (band)
+  {
+    id->icntl[6] = k.icntl[6];
+    id->perm_in = perm_in;
+  }
   std::lock_guard<std::mutex> lock(s.mutex);
   if (cacheable && id->info[0] >= 0)
   {

@@ -84,6 +84,49 @@ private:
   std::vector<pid_t> pids_;
 };
 
+void writeArray(std::FILE* f, const char* name, const double* v, std::size_t n, bool comma = true)
+{
+  std::fprintf(f, "\"%s\": [", name);
+  for (std::size_t i = 0; i < n; ++i)
+    std::fprintf(f, "%s%.17g", i ? ", " : "", v[i]);
+  std::fprintf(f, "]%s", comma ? ", " : "");
+}
+
+/// One JSON line per solve: the problem data (scripts/casadi_reference.py solves the same problems) and
+/// this solve's figures.
+void dumpProblem(std::FILE* f, const trolley_nmpc::NmpcProblem& p, const trolley_nmpc::SolveResult& r, double shift)
+{
+  const trolley_nmpc::Weights& w = p.weights;
+  std::fprintf(f, "{\"horizon\": %d, \"dt\": %.17g, \"l\": %.17g, \"shift\": %.17g, ", p.horizon, p.dt, p.l, shift);
+  writeArray(f, "x0", p.x0.data(), 6);
+  writeArray(f, "u_prev", p.u_prev.data(), 4);
+  writeArray(f, "v_max_leader", p.v_max_leader.data(), p.v_max_leader.size());
+  writeArray(f, "v_max_follower", p.v_max_follower.data(), p.v_max_follower.size());
+  std::fprintf(f, "\"max_reverse_speed\": %.17g, \"w_max_leader\": %.17g, \"w_max_follower\": %.17g, ", p.max_reverse_speed,
+               p.w_max_leader, p.w_max_follower);
+  writeArray(f, "du_first", p.du_first.data(), 4);
+  writeArray(f, "du", p.du.data(), 4);
+  const double weights[] = { w.p_leader, w.p_follower, w.q_leader, w.q_follower, w.lambda_r, w.lambda_phi, w.r_v, w.r_w,
+                             w.w_eps, w.w_workspace, w.w_bearing, w.bearing_soft_limit, w.w_turn, w.turn_rate_static,
+                             w.turn_per_speed };
+  std::fprintf(f, "\"weight_names\": \"p_leader p_follower q_leader q_follower lambda_r lambda_phi r_v r_w w_eps "
+                  "w_workspace w_bearing bearing_soft_limit w_turn turn_rate_static turn_per_speed\", ");
+  writeArray(f, "weights", weights, sizeof weights / sizeof weights[0]);
+  std::vector<double> refs;
+  for (const trolley_nmpc::StageReference& s : p.refs)
+    refs.insert(refs.end(), { s.xL, s.yL, s.xF, s.yF });
+  writeArray(f, "refs", refs.data(), refs.size());
+  std::vector<double> planes;
+  if (p.workspace)
+    for (const auto& stage : p.halfplanes)
+      for (const trolley_nmpc::HalfPlane& h : stage)
+        planes.insert(planes.end(), { h.ax, h.ay, h.b });
+  std::fprintf(f, "\"workspace\": %s, ", p.workspace ? "true" : "false");
+  writeArray(f, "halfplanes", planes.data(), planes.size());
+  std::fprintf(f, "\"warm_start\": %s, \"success\": %s, \"status\": \"%s\", \"iterations\": %d, \"solve_ms\": %.4f, \"cost\": %.17g}\n",
+               r.warm_start ? "true" : "false", r.success ? "true" : "false", r.status_text.c_str(), r.iterations, r.solve_ms, r.cost);
+}
+
 /// One closed-loop run and the linear solver's counters over it.
 struct Pass
 {
@@ -114,6 +157,7 @@ int main(int argc, char** argv)
   trolley_nmpc::ClosedLoopConfig cfg;
   bool share_pass = true;
   int load = 0;
+  std::string dump_path;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -122,6 +166,11 @@ int main(int argc, char** argv)
       load = 1;
       if (i + 1 < argc && argv[i + 1][0] != '-')
         load = std::max(1, std::atoi(argv[++i]));
+      continue;
+    }
+    if (a == "--dump-problems" && i + 1 < argc)
+    {
+      dump_path = argv[++i];
       continue;
     }
     if (a == "--no-share-pass")
@@ -164,6 +213,10 @@ int main(int argc, char** argv)
       cfg.params.acceptable_iter = std::atoi(next().c_str());
     else if (a == "--acceptable-tol")
       cfg.params.acceptable_tol = std::atof(next().c_str());
+    else if (a == "--ipopt-getrusage")
+      trolley_nmpc::setIpoptCpuClock(true);
+    else if (a == "--band-ordering")
+      trolley_nmpc::setBandOrdering(true);
     else if (a == "--no-analysis-cache")
       trolley_nmpc::setAnalysisCache(false);
     else if (a == "--no-warm-start")
@@ -173,6 +226,7 @@ int main(int argc, char** argv)
       std::fprintf(stderr, "usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy S] [--max-cpu-time s] [--no-warm-start]\n"
                            "       [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]\n"
                            "       [--max-time s] [--no-analysis-cache] [--no-share-pass] [--load [N]]\n"
+                           "       [--dump-problems file.jsonl]\n"
                            "       [--ipopt name value]...\n");
       return 2;
     }
@@ -189,7 +243,26 @@ int main(int argc, char** argv)
   }
   cfg.path = trolley_nmpc::trackingPath();
   const double l = cfg.assembly.stackLength();
+  std::FILE* dump = nullptr;
+  if (!dump_path.empty())
+  {
+    dump = std::fopen(dump_path.c_str(), "w");
+    if (dump == nullptr)
+    {
+      std::fprintf(stderr, "nmpc_bench: cannot write --dump-problems %s\n", dump_path.c_str());
+      return 2;
+    }
+    const double shift = cfg.params.control_period / cfg.params.dt;
+    trolley_nmpc::setSolveObserver([dump, shift](const trolley_nmpc::NmpcProblem& p, const trolley_nmpc::SolveResult& r) {
+      dumpProblem(dump, p, r, shift);
+    });
+  }
   const Pass measured = runPass(cfg, false);
+  if (dump != nullptr)
+  {
+    trolley_nmpc::setSolveObserver(nullptr);
+    std::fclose(dump);
+  }
   const trolley_nmpc::ClosedLoopResult& r = measured.loop;
   const double solves = std::max<double>(1.0, static_cast<double>(r.solve_ms.size()));
   // Share of the solve time inside MUMPS: from a second, identical run with every MUMPS call timed.

@@ -40,9 +40,24 @@ LinearSolverCounters linearSolverCounters();
 void setAnalysisCache(bool enabled);
 bool analysisCacheEnabled();
 
+/// Analyses with a reverse Cuthill-McKee (band) pivot order given to MUMPS (ICNTL(7) = 1) instead of
+/// the ordering Ipopt selects (default false; experiment of the README's performance section).
+void setBandOrdering(bool enabled);
+
 /// Times every MUMPS call with the steady clock (default false: two clock reads per call, kept out
 /// of the measured path of nmpc_bench, which reports the share from a separate pass).
 void setLinearSolverTiming(bool enabled);
+
+/// Ipopt 3.11 reads the process CPU time with getrusage (a system call, ~1 us on this machine) at
+/// every start and end of its internal timed tasks and in some debug-print arguments that are
+/// evaluated even when nothing is printed: ~140 calls per warm-started solve of the NMPC, ~12 % of
+/// it, with no option to turn them off (Ipopt >= 3.13 has `timing_statistics`). trolley_nmpc_core
+/// defines Ipopt::CpuTime() and Ipopt::SysTime() (IpUtils.hpp; libipopt calls them through its PLT,
+/// so the definition of the core library is the one bound): CpuTime returns the steady clock, SysTime 0.
+/// Ipopt uses them only for its timing statistics (never printed here) and its own max_cpu_time test,
+/// which NmpcSolver disables (the budget is enforced on the wall clock by NmpcTnlp). True: forward to
+/// libipopt's getrusage clocks (A/B comparison).
+void setIpoptCpuClock(bool enabled);
 
 }  // namespace trolley_nmpc
 

@@ -8,6 +8,7 @@
 
 #include <IpIpoptApplication.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@ struct SolveResult
   int iterations{ 0 };       ///< Ipopt iterations
   double solve_ms{ 0.0 };    ///< wall-clock time of the Ipopt call [ms]
   double cpu_ms{ 0.0 };      ///< process CPU time of the Ipopt call [ms] (insensitive to other processes)
+  bool warm_start{ false };  ///< started from the shifted previous solution (else the feed-forward cold start)
   int kkt_factorizations{ 0 };  ///< MUMPS numerical factorizations of the KKT matrix in this solve
   int symbolic_analyses{ 0 };   ///< MUMPS symbolic analyses performed (0 when the previous one was kept)
   double cost{ 0.0 };        ///< objective value
@@ -37,6 +39,12 @@ struct SolveResult
 
 /// Readable form of an Ipopt::ApplicationReturnStatus.
 std::string statusText(int application_return_status);
+
+/// Observer of every solve of every NmpcSolver in the process: the problem as solved and its result
+/// (nmpc_bench --dump-problems: the same problems for the CasADi comparison). Empty: none (default).
+/// Set it before solving, from the solving thread.
+using SolveObserver = std::function<void(const NmpcProblem&, const SolveResult&)>;
+void setSolveObserver(SolveObserver observer);
 
 class NmpcSolver
 {
@@ -64,6 +72,7 @@ public:
   bool setOption(const std::string& name, int value);
 
 private:
+  SolveResult solveOnce(const NmpcProblem& problem, double shift);
   void coldStart(const NmpcProblem& problem, std::vector<double>& x) const;
   void warmStart(const NmpcProblem& problem, double shift);
   /// Largest violation of the variable and constraint bounds at z (problem_).
