@@ -51,7 +51,7 @@ install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_D
 
 if(CATKIN_ENABLE_TESTING)
   foreach(t test_reference_path test_derivatives test_derivative_checker test_closed_loop test_failures test_bearing_limit
-           test_supervisor)
+           test_supervisor test_linear_solver)
     catkin_add_gtest(${t} test/unit/${t}.cpp)
     target_link_libraries(${t} trolley_nmpc_core GTest::gtest_main)
   endforeach()

@@ -22,13 +22,19 @@ Needs `pip install casadi` (the wheels bundle IPOPT with MUMPS).
 
 import argparse
 import json
+import os
 import math
 import statistics
 import sys
 import time
 
-import casadi as ca
-import numpy as np
+# One thread for MUMPS / BLAS inside the CasADi wheel (as libipopt here): threads only add
+# synchronisation on a 2-core machine for a KKT system of ~500 rows.
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import casadi as ca  # noqa: E402
+import numpy as np  # noqa: E402
 
 
 def layout(t, workspace):
@@ -253,7 +259,8 @@ def run(problems, mu_strategy):
     first = problems[0]
     cold_solver, L = build(first, ipopt_options(mu_strategy, False))
     warm_solver, _ = build(first, ipopt_options(mu_strategy, True))
-    wall, ipopt_ms, iters, failures, prev = [], [], [], 0, None
+    wall, cpu, ipopt_ms, iters, failures, prev = [], [], [], [], 0, None
+    cost_diff = []  # |f_casadi - f_cpp| / max(1, |f_cpp|) on the problems both solved
     for prob in problems:
         lbx, ubx, lbg, ubg = bounds(prob, L)
         p = np.concatenate([prob["x0"], prob["refs"], [prob["l"]],
@@ -266,20 +273,25 @@ def run(problems, mu_strategy):
         else:
             args = dict(x0=cold_start(prob, L))
             solver = cold_solver
+        c0 = time.process_time()
         t0 = time.perf_counter()
         sol = solver(p=p, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, **args)
         t1 = time.perf_counter()
+        c1 = time.process_time()
         st = solver.stats()
         ok = st["success"] or st["return_status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
         if warm:  # the C++ figure is dominated by warm solves as well; cold ones are reported apart
             wall.append(1e3 * (t1 - t0))
+            cpu.append(1e3 * (c1 - c0))
             ipopt_ms.append(1e3 * st.get("t_wall_total", t1 - t0))
             iters.append(st["iter_count"])
+        if ok and prob["success"]:
+            cost_diff.append(abs(float(sol["f"]) - prob["cost"]) / max(1.0, abs(prob["cost"])))
         if ok:
             prev = (np.array(sol["x"]).ravel(), np.array(sol["lam_x"]).ravel(), np.array(sol["lam_g"]).ravel())
         else:
             failures += 1
-    return wall, ipopt_ms, iters, failures
+    return wall, cpu, ipopt_ms, iters, failures, cost_diff
 
 
 def pct(v, q):
@@ -299,20 +311,29 @@ def main():
     problems = [json.loads(line) for line in open(args.problems) if line.strip()]
     cpp_warm = [p["solve_ms"] for p in problems if p["warm_start"]]
     out = {"casadi": ca.__version__, "solves": len(problems), "cpp_warm_median_ms": statistics.median(cpp_warm)}
-    best = None
+    best = best_cpu = None
+    cpp_cpu = [p["cpu_ms"] for p in problems if p["warm_start"] and "cpu_ms" in p]
+    if cpp_cpu:
+        out["cpp_warm_cpu_median_ms"] = statistics.median(cpp_cpu)
     for mu in (["adaptive", "monotone"] if args.mu == "both" else [args.mu]):
         for rep in range(args.repeat):
-            wall, ipopt_ms, iters, failures = run(problems, mu)
+            wall, cpu, ipopt_ms, iters, failures, cost_diff = run(problems, mu)
             key = "%s_%d" % (mu, rep)
             res = {"wall_median_ms": statistics.median(wall), "wall_p99_ms": pct(wall, 0.99),
+                   "cpu_median_ms": statistics.median(cpu),
                    "ipopt_median_ms": statistics.median(ipopt_ms), "ipopt_p99_ms": pct(ipopt_ms, 0.99),
-                   "iters_median": statistics.median(iters), "iters_mean": statistics.mean(iters), "failures": failures}
+                   "iters_median": statistics.median(iters), "iters_mean": statistics.mean(iters), "failures": failures,
+                   "cost_rel_diff_median": statistics.median(cost_diff), "cost_rel_diff_max": max(cost_diff)}
             out[key] = res
             print(key, json.dumps(res), file=sys.stderr)
             m = min(res["wall_median_ms"], res["ipopt_median_ms"])
             best = m if best is None else min(best, m)
+            best_cpu = res["cpu_median_ms"] if best_cpu is None else min(best_cpu, res["cpu_median_ms"])
     out["casadi_tuned_median_ms"] = best
+    out["casadi_tuned_cpu_median_ms"] = best_cpu
     out["ratio_vs_cpp_dump_run"] = best / out["cpp_warm_median_ms"]
+    if cpp_cpu:
+        out["cpu_ratio_vs_cpp_dump_run"] = best_cpu / out["cpp_warm_cpu_median_ms"]
     print(json.dumps(out))
 
 

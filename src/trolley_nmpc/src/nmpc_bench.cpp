@@ -123,8 +123,8 @@ void dumpProblem(std::FILE* f, const trolley_nmpc::NmpcProblem& p, const trolley
         planes.insert(planes.end(), { h.ax, h.ay, h.b });
   std::fprintf(f, "\"workspace\": %s, ", p.workspace ? "true" : "false");
   writeArray(f, "halfplanes", planes.data(), planes.size());
-  std::fprintf(f, "\"warm_start\": %s, \"success\": %s, \"status\": \"%s\", \"iterations\": %d, \"solve_ms\": %.4f, \"cost\": %.17g}\n",
-               r.warm_start ? "true" : "false", r.success ? "true" : "false", r.status_text.c_str(), r.iterations, r.solve_ms, r.cost);
+  std::fprintf(f, "\"warm_start\": %s, \"success\": %s, \"status\": \"%s\", \"iterations\": %d, \"solve_ms\": %.4f, \"cpu_ms\": %.4f, \"cost\": %.17g}\n",
+               r.warm_start ? "true" : "false", r.success ? "true" : "false", r.status_text.c_str(), r.iterations, r.solve_ms, r.cpu_ms, r.cost);
 }
 
 /// One closed-loop run and the linear solver's counters over it.
