@@ -16,7 +16,7 @@ and IPOPT's t_wall_total as CasADi reports it (solver only); the ratio uses the 
 
 Usage:
   rosrun trolley_nmpc nmpc_bench --dump-problems /tmp/problems.jsonl
-  python3 casadi_reference.py /tmp/problems.jsonl [--repeat 3] [--mu adaptive|monotone|both] [--json]
+  python3 casadi_reference.py /tmp/problems.jsonl [--repeat 3] [--mu adaptive|monotone|both] [--limit N]
 Needs `pip install casadi` (the wheels bundle IPOPT with MUMPS).
 """
 
@@ -307,8 +307,11 @@ def main():
     ap.add_argument("problems")
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--mu", default="both", choices=["adaptive", "monotone", "both"])
+    ap.add_argument("--limit", type=int, default=0, help="solve only the first N problems (profiling)")
     args = ap.parse_args()
     problems = [json.loads(line) for line in open(args.problems) if line.strip()]
+    if args.limit > 0:
+        problems = problems[:args.limit]
     cpp_warm = [p["solve_ms"] for p in problems if p["warm_start"]]
     out = {"casadi": ca.__version__, "solves": len(problems), "cpp_warm_median_ms": statistics.median(cpp_warm)}
     best = best_cpu = None
