@@ -9,6 +9,7 @@
 /// Prints a summary and, as its last line, one JSON object.
 
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -58,6 +59,10 @@ public:
       const pid_t pid = fork();
       if (pid == 0)
       {
+        // Dies with the benchmark even if it ends without running the destructor (abort, signal).
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() == 1)
+          _exit(0);
         volatile unsigned long spin = 0;
         for (;;)
           spin = spin + 1;
