@@ -11,11 +11,15 @@
   <arg name="transport" default="socketcan" doc="socketcan | udp (Ethernet-CAN gateway)"/>
   <arg name="can_interface" default="can0"/>
   <arg name="gateway_host" default="192.168.1.10" doc="udp: the gateway's address"/>
+  <arg name="gateway_port" default="20002" doc="udp: the gateway's UDP port"/>
+  <arg name="driver_port" default="20001" doc="udp: the driver's own UDP port (where the gateway sends)"/>
+  <arg name="use_sim_time" default="false" doc="true: run on /clock (the simulator: scripts/two-machine, launch/sim_world.launch)"/>
   <arg name="driver_config" default="$(dirname)/../config/base_driver.yaml" doc="node ids, counts, gear, polarity"/>
   <arg name="planners" default="true" doc="run the centralized planners here (false: on another computer)"/>
   <arg name="leader_v_max" default="0.6" doc="[m/s]"/>
   <arg name="follower_v_max" default="0.7" doc="[m/s]"/>
 
+  <param if="$(arg use_sim_time)" name="/use_sim_time" value="true"/>
   <include file="$(dirname)/include/assembly.launch">
     <arg name="trolleys" value="$(arg trolleys)"/>
   </include>
@@ -29,6 +33,8 @@
     <arg name="transport" value="$(arg transport)"/>
     <arg name="can_interface" value="$(arg can_interface)"/>
     <arg name="gateway_host" value="$(arg gateway_host)"/>
+    <arg name="emulator_port" value="$(arg gateway_port)"/>
+    <arg name="driver_port" value="$(arg driver_port)"/>
     <arg name="config" value="$(arg driver_config)"/>
   </include>
   <include file="$(dirname)/include/description.launch">

@@ -12,6 +12,7 @@
   <arg name="standalone" default="false"/>
   <arg name="transport" default="udp"/>                 <!-- udp | socketcan (e.g. on vcan0) -->
   <arg name="can_interface" default="vcan0"/>
+  <arg name="local_host" default="0.0.0.0"/>           <!-- the gateway's own address (bind) -->
   <arg name="driver_host" default="127.0.0.1"/>         <!-- where the base driver listens -->
   <arg name="driver_port" default="$(eval 20001 if robot == 'leader' else 20011)"/>
   <arg name="emulator_port" default="$(eval 20002 if robot == 'leader' else 20012)"/>
@@ -25,7 +26,7 @@
     <param name="robot" value="$(arg robot)"/>
     <param name="transport" value="$(arg transport)"/>
     <param name="socketcan/interface" value="$(arg can_interface)"/>
-    <param name="udp/local_host" value="0.0.0.0"/>
+    <param name="udp/local_host" value="$(arg local_host)"/>
     <param name="udp/local_port" value="$(arg emulator_port)"/>
     <param name="udp/remote_host" value="$(arg driver_host)"/>
     <param name="udp/remote_port" value="$(arg driver_port)"/>

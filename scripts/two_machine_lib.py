@@ -1,0 +1,163 @@
+"""The figures and targets of scripts/two-machine (issue 21), without ROS: from a run's metrics.json
+(trolley_bringup's metrics recorder) and monitor.json (scripts/two_machine_monitor.py).
+
+Per fault: stop time (from the drop to both robots' true speeds < STOP_SPEED), each robot's own
+stop time, peak |e_p| and bearings from the drop to one second after the transport resumed (or to
+FAULT_TAIL s after the link's return when it did not), resume time (from the link's return, or the
+follower's restart, to both robots faster than RESUME_SPEED), and the goal."""
+import json
+import math
+import os
+import re
+import shutil
+
+STOP_SPEED = 0.02     # [m/s] "stopped" (issue 21)
+RESUME_SPEED = 0.05   # [m/s] both robots faster than this after the return: the transport resumed
+FAULT_TAIL = 5.0      # [s] after the return: the fault window's end when the transport did not resume
+BEARING_LIMIT = 45.0  # [deg] the passive joints' limit
+# targets (issue 21): a drop of about 1 s
+SHORT_DROP = (0.5, 2.0)   # [s] drops in this range get the 1 s targets
+STOP_WITHIN = 0.6     # [s] both robots stopped within this of the drop
+E_P_PEAK = 0.05       # [m] peak |e_p| during the fault
+RESUME_WITHIN = 2.0   # [s] transport resumed within this of the link's return
+
+
+def parse_fault(name):
+    """'none' -> ('none', 0); 'link_1' / 'link_0.3' -> ('link', seconds); 'reboot' -> ('reboot', 0)."""
+    if name in ("none", "reboot"):
+        return name, 0.0
+    m = re.match(r"^link_([0-9]+(\.[0-9]+)?)$", name)
+    if not m or not 0.0 < float(m.group(1)) <= 600.0:
+        raise ValueError("fault %r: expected none, reboot or link_<seconds> (0 < seconds <= 600), e.g. link_1" % name)
+    return "link", float(m.group(1))
+
+
+def _load(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def fault_figures(mon):
+    """Stop, peak and resume figures of one fault from the monitor's record (see module doc)."""
+    events = mon.get("events", [])
+    drop = next((e for e in events if e[2].startswith("drop")), None)
+    ret = next((e for e in events if e[2].startswith("return")), None)
+    out = dict(injected=drop is not None and ret is not None, notes=[e[2] for e in events])
+    if not out["injected"]:
+        return out
+    t_drop, t_ret = drop[0], ret[0]
+    truth = [s for s in mon.get("truth", []) if s[0] >= t_drop]
+    out.update(t_drop_s=t_drop, t_return_s=t_ret, drop_sim_s=t_ret - t_drop, drop_wall_s=ret[1] - drop[1])
+
+    def first(pred, since):
+        return next((s[0] for s in truth if s[0] >= since and pred(s)), None)
+
+    t_stop = first(lambda s: abs(s[1]) < STOP_SPEED and abs(s[2]) < STOP_SPEED, t_drop)
+    t_stop_l = first(lambda s: abs(s[1]) < STOP_SPEED, t_drop)
+    t_stop_f = first(lambda s: abs(s[2]) < STOP_SPEED, t_drop)
+    out.update(stop_s=None if t_stop is None else t_stop - t_drop,
+               leader_stop_s=None if t_stop_l is None else t_stop_l - t_drop,
+               follower_stop_s=None if t_stop_f is None else t_stop_f - t_drop,
+               stopped_while_down=t_stop is not None and t_stop <= t_ret)
+    t_resume = None
+    if t_stop is not None:
+        t_resume = first(lambda s: abs(s[1]) > RESUME_SPEED and abs(s[2]) > RESUME_SPEED, max(t_stop, t_ret))
+    out.update(resume_s=None if t_resume is None else t_resume - t_ret)
+    end = (t_resume + 1.0) if t_resume is not None else (t_ret + FAULT_TAIL if t_stop is not None else t_ret + 2.0)
+    win = [s for s in truth if s[0] <= end]
+    if win:
+        out.update(e_p_peak_cm=100.0 * max(abs(s[3]) for s in win),
+                   phi_leader_peak_deg=math.degrees(max(abs(s[4]) for s in win)),
+                   phi_follower_peak_deg=math.degrees(max(abs(s[5]) for s in win)), window_s=[t_drop, end])
+    inval = [v for v in mon.get("validity", []) if t_drop <= v[0] <= end and not v[1]]
+    if inval:
+        out.update(state_invalid_after_s=inval[0][0] - t_drop, state_invalid_reason=inval[0][2])
+    stops = [n for n in mon.get("nmpc", []) if t_drop <= n[0] <= end and n[1].startswith("stopping")]
+    if stops:
+        out.update(nmpc_stop_after_s=stops[0][0] - t_drop, nmpc_stop_reason=stops[0][1])
+    tcp = mon.get("tcp", {})
+    if "before" in tcp and "after_3s" in tcp:
+        before, after = set(tcp["before"]), set(tcp["after_3s"])
+        out.update(tcp_robot_links_before=len(before), tcp_robot_links_after=len(after),
+                   tcp_links_survived=len(before & after), tcp_links_new=len(after - before))
+    return out
+
+
+def evaluate(fault, run_dir, error, wall_s, scenario, rtf, drop_side):
+    """One result line: the run's figures, the fault's figures and the targets that failed."""
+    kind, duration = parse_fault(fault)
+    res = dict(fault=fault, scenario=scenario, rtf_requested=rtf, wall_s=round(wall_s, 1), error=error,
+               load_average_1min=os.getloadavg()[0])
+    if kind == "link":
+        res["drop_side"] = drop_side
+    failed = []
+    if error:
+        failed.append("run error: " + error)
+    m = _load(os.path.join(run_dir, "metrics.json"))
+    if m is None:
+        failed.append("no metrics.json from the recorder (%s)" % run_dir)
+        m = {}
+    for key in ("outcome", "goal_reached", "failure_reason", "collisions", "detachments", "e_p_cm_mean", "e_p_cm_std",
+                "e_p_cm_abs_max", "phi_leader_deg_min", "phi_leader_deg_max", "phi_follower_deg_min",
+                "phi_follower_deg_max", "time_to_goal_s", "track_err_cm_mean", "yields", "real_time_factor",
+                "transport_result", "nmpc_solve_ms_median"):
+        if key in m:
+            res[key] = m[key]
+    if m:
+        if m.get("collisions", 1) != 0:
+            failed.append("collisions: %s" % m.get("collisions"))
+        if m.get("detachments", 1) != 0:
+            failed.append("detachments: %s" % m.get("detachments"))
+        phi = max(abs(m.get(k, 0.0)) for k in ("phi_leader_deg_min", "phi_leader_deg_max", "phi_follower_deg_min",
+                                               "phi_follower_deg_max"))
+        if phi > BEARING_LIMIT:
+            failed.append("bearing %.1f deg beyond %.0f" % (phi, BEARING_LIMIT))
+    mon = _load(os.path.join(run_dir, "monitor.json"))
+    if kind != "none":
+        if mon is None:
+            failed.append("no monitor.json")
+            mon = {}
+        f = fault_figures(mon)
+        res.update(f)
+        aborts = [r for r in mon.get("results", []) if r[1] != 3]  # actionlib: 3 = SUCCEEDED
+        if aborts:
+            res["action_result"] = dict(status=aborts[0][1], result_code=aborts[0][2], message=aborts[0][3])
+        if not f["injected"]:
+            failed.append("fault not injected: " + "; ".join(f["notes"]))
+        elif kind == "link" and SHORT_DROP[0] <= duration <= SHORT_DROP[1]:
+            if f["stop_s"] is None or f["stop_s"] > STOP_WITHIN:
+                failed.append("stop time %s s > %.1f s (leader %s s, follower %s s)" % (
+                    _r(f["stop_s"]), STOP_WITHIN, _r(f["leader_stop_s"]), _r(f["follower_stop_s"])))
+            if f.get("e_p_peak_cm", 1e9) > 100.0 * E_P_PEAK:
+                failed.append("peak |e_p| %.1f cm > %.0f cm" % (f.get("e_p_peak_cm", float("nan")), 100 * E_P_PEAK))
+            if f["resume_s"] is None or f["resume_s"] > RESUME_WITHIN:
+                failed.append("resume %s s after the return > %.1f s" % (_r(f["resume_s"]), RESUME_WITHIN))
+        elif kind == "reboot" or (kind == "link" and duration > SHORT_DROP[1]):
+            if not f["stopped_while_down"]:
+                failed.append("no stop while the follower was cut off (stop %s s)" % _r(f["stop_s"]))
+            if f["resume_s"] is None and "action_result" not in res:
+                failed.append("neither resumed nor a clear abort")
+        for key in ("phi_leader_peak_deg", "phi_follower_peak_deg"):
+            if f.get(key, 0.0) > BEARING_LIMIT:
+                failed.append("%s %.1f > %.0f" % (key, f[key], BEARING_LIMIT))
+    goal_needed = kind == "none" or (kind == "link" and duration <= SHORT_DROP[1])
+    if m and goal_needed and not m.get("goal_reached", False):
+        failed.append("goal not reached: %s" % m.get("failure_reason"))
+    if m and not goal_needed and not m.get("goal_reached", False) and "action_result" not in res:
+        failed.append("goal not reached and no clear abort: %s" % m.get("failure_reason"))
+    res["failed_targets"] = failed
+    return res
+
+
+def _r(x):
+    return None if x is None else round(x, 3)
+
+
+def prune_logs(run_dir):
+    """Keeps metrics.json, monitor.json and the launches' logs of a passing run; drops the ROS homes."""
+    for name in os.listdir(run_dir):
+        if name.startswith("ros_home_"):
+            shutil.rmtree(os.path.join(run_dir, name), ignore_errors=True)
