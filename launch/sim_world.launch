@@ -8,8 +8,8 @@
      scripts/two-machine runs it in the "world" network namespace of its two-machine test bed.
      Example (the world's machine; ROS_MASTER_URI = the leader's master):
        roslaunch launch/sim_world.launch scenario:=narrow_space map:=narrow_space trolleys:=5 \
-         leader_gateway:=10.77.1.2 leader_driver_host:=10.77.0.1 follower_gateway:=10.77.2.2 \
-         follower_driver_host:=10.77.0.2 metrics:=true output_dir:=/tmp/run -->
+         leader_gateway:=10.77.1.2 leader_driver_host:=10.77.1.1 follower_gateway:=10.77.2.2 \
+         follower_driver_host:=10.77.2.1 metrics:=true output_dir:=/tmp/run -->
 <launch>
   <arg name="scenario" default="narrow_space" doc="config/scenarios/SCENARIO.yaml (and the run's name)"/>
   <arg name="scenario_file" default="$(dirname)/../config/scenarios/$(arg scenario).yaml"/>

@@ -1,0 +1,60 @@
+"""scripts/two_machine_lib.py without ROS: fault names, the stop / resume / peak figures of a fault
+and the targets, on synthetic records."""
+import os
+import sys
+
+import pytest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import two_machine_lib as tml  # noqa: E402
+
+
+def test_parse_fault():
+    assert tml.parse_fault("none") == ("none", 0.0)
+    assert tml.parse_fault("reboot") == ("reboot", 0.0)
+    assert tml.parse_fault("link_0.3") == ("link", 0.3)
+    assert tml.parse_fault("link_5") == ("link", 5.0)
+    for bad in ("link", "link_", "link_-1", "link_0", "link_abc", "drop_1", "link_1000"):
+        with pytest.raises(ValueError, match="link_<seconds>"):
+            tml.parse_fault(bad)
+
+
+def record(v_of_t, e_p_of_t=lambda t: 0.0, t_drop=10.0, t_ret=11.0, dt=0.02, t_end=20.0):
+    truth, t = [], 0.0
+    while t <= t_end:
+        vl, vf = v_of_t(t)
+        truth.append((t, vl, vf, e_p_of_t(t), 0.1, -0.1))
+        t += dt
+    return dict(truth=truth, events=[(t_drop, 100.0, "drop: wifi0 down"), (t_ret, 101.0, "return: wifi0 up")],
+                validity=[(10.5, False, "follower odom stale 0.5 s")], nmpc=[], results=[], tcp={})
+
+
+def test_stop_resume_and_peak():
+    # both at 0.5 m/s, stop linearly over 0.3 s from t = 10.2, still until 11.5, moving again from 11.5
+    def v(t):
+        if t < 10.2:
+            return 0.5, 0.5
+        if t < 10.5:
+            return 0.5 * (10.5 - t) / 0.3, 0.5 * (10.5 - t) / 0.3
+        if t < 11.5:
+            return 0.0, 0.0
+        return 0.3, 0.3
+    f = tml.fault_figures(record(v, e_p_of_t=lambda t: 0.03 if 10.0 <= t <= 10.6 else 0.0))
+    assert f["injected"]
+    assert f["stop_s"] == pytest.approx(0.5, abs=0.03)
+    assert f["stopped_while_down"]
+    assert f["resume_s"] == pytest.approx(0.5, abs=0.03)
+    assert f["e_p_peak_cm"] == pytest.approx(3.0)
+    assert f["state_invalid_after_s"] == pytest.approx(0.5)
+    assert f["drop_sim_s"] == pytest.approx(1.0)
+
+
+def test_no_stop_no_resume():
+    f = tml.fault_figures(record(lambda t: (0.5, 0.5)))
+    assert f["stop_s"] is None and f["resume_s"] is None and not f["stopped_while_down"]
+
+
+def test_not_injected():
+    f = tml.fault_figures(dict(events=[(1.0, 1.0, "fault not injected: the run ended")]))
+    assert not f["injected"]
