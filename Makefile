@@ -42,3 +42,11 @@ SOAK_SEED ?= 1
 .PHONY: soak
 soak: build
 	@scripts/soak --runs $(SOAK_RUNS) --seed $(SOAK_SEED)
+
+# make two-machine: the two-machine test bed (scripts/two-machine, needs root): leader, follower and the simulated
+# world in network namespaces; the transport over the robots' link, then the link down 0.3 / 1 / 5 s and a follower
+# reboot mid-transport -> results/two_machine/<fault>.json, summary.json. TWO_MACHINE_FAULTS picks the runs.
+TWO_MACHINE_FAULTS ?= none,link_0.3,link_1,link_5,reboot
+.PHONY: two-machine
+two-machine: build
+	@scripts/two-machine --faults $(TWO_MACHINE_FAULTS)

@@ -13,6 +13,7 @@
   <arg name="gateway_host" default="192.168.1.10" doc="udp: the gateway's address"/>
   <arg name="gateway_port" default="20002" doc="udp: the gateway's UDP port"/>
   <arg name="driver_port" default="20001" doc="udp: the driver's own UDP port (where the gateway sends)"/>
+  <arg name="odom_timeout" default="0.2" doc="[s] the EKF's odometry timeout here (config/ekf.yaml: 0.5): the follower's odometry crosses the robots' link, and the leader must notice a dead link about when the follower's cmd_vel watchdog (config/base_driver.yaml cmd_timeout 0.25 s) stops the follower (README, deployment)"/>
   <arg name="use_sim_time" default="false" doc="true: run on /clock (the simulator: scripts/two-machine, launch/sim_world.launch)"/>
   <arg name="driver_config" default="$(dirname)/../config/base_driver.yaml" doc="node ids, counts, gear, polarity"/>
   <arg name="planners" default="true" doc="run the centralized planners here (false: on another computer)"/>
@@ -49,6 +50,7 @@
     <include file="$(dirname)/include/ekf.launch">
       <arg name="manager" value="leader_manager"/>
     </include>
+    <param name="/trolley_ekf/odom_timeout" value="$(arg odom_timeout)"/>
     <include file="$(dirname)/include/obstacles.launch">
       <arg name="manager" value="leader_manager"/>
     </include>

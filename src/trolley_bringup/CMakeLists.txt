@@ -42,3 +42,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(pytest soak_fixed pytest-soak_fixed.xml
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/soak_fixed_test.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-soak_fixed.xml")
 endif()
+if(CATKIN_ENABLE_TESTING)
+  # The two-machine test bed (issue 21): its figures without ROS, and one run of scripts/two-machine
+  # (leader, follower and world in network namespaces; the robots' link down for 1 s mid-transport;
+  # about 2-3 min). Skipped, with the reason, where network namespaces cannot be created (not root).
+  catkin_run_tests_target(pytest two_machine_lib pytest-two_machine_lib.xml
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/two_machine/test_two_machine_lib.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-two_machine_lib.xml")
+  catkin_run_tests_target(pytest two_machine pytest-two_machine.xml
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/two_machine/two_machine_test.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-two_machine.xml")
+endif()
