@@ -32,6 +32,7 @@
   <arg name="follower_gateway_port" default="20012"/>
   <arg name="follower_driver_host" default="127.0.0.1" doc="the follower computer's address"/>
   <arg name="follower_driver_port" default="20011"/>
+  <arg name="follower_sensors" default="" doc="prefix of the follower's simulated cloud and localization (e.g. /world: /world/follower/lidar/points), for a relay on the follower's computer, so that they reach the leader over the robots' link as on the robots (scripts/two-machine)"/>
   <arg name="rviz" default="false"/>
   <arg name="metrics" default="false" doc="run the metrics recorder (writes output_dir/metrics.json, ends the launch when done)"/>
   <arg name="output_dir" default=""/>
@@ -72,6 +73,8 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="lidar_rings" value="$(arg lidar_rings)"/>
+    <arg name="follower_points_topic" value="$(arg follower_sensors)/follower/lidar/points"/>
+    <arg name="follower_pose_topic" value="$(arg follower_sensors)/follower/localization/pose"/>
   </include>
   <include file="$(dirname)/include/drive_emulator.launch">
     <arg name="robot" value="leader"/>

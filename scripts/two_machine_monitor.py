@@ -38,7 +38,7 @@ class Monitor:
         self.tcp = {}
         self.cruise_since = None
         self.done = threading.Event()
-        self.follower_proc = None
+        self.follower_procs = []
         rospy.Subscriber("/sim/ground_truth", AssemblyState, self.on_truth, queue_size=100)
         rospy.Subscriber("/trolley/state", AssemblyState, self.on_state, queue_size=100)
         rospy.Subscriber("/trolley/nmpc/status", NmpcStatus, self.on_nmpc, queue_size=100)
@@ -108,9 +108,11 @@ class Monitor:
         return len(out)
 
     def restart_follower(self):
-        log = open(self.cfg["follower_log"], "w")
-        self.follower_proc = subprocess.Popen(self.cfg["follower_argv"], env=self.cfg["follower_env"], stdout=log,
-                                              stderr=subprocess.STDOUT, start_new_session=True)
+        self.follower_procs = []
+        for log_path, argv in self.cfg["follower_boot"]:
+            log = open(log_path, "w")
+            self.follower_procs.append(subprocess.Popen(argv, env=self.cfg["follower_env"], stdout=log,
+                                                        stderr=subprocess.STDOUT, start_new_session=True))
 
     def inject(self):
         if self.kind == "none":
@@ -138,7 +140,7 @@ class Monitor:
             self.mark("drop: follower computer killed (%d processes, SIGKILL)" % n)
             self.wait_sim(self.events[-1][0] + self.cfg["reboot_downtime"])
             self.restart_follower()
-            self.mark("return: follower.launch restarted")
+            self.mark("return: follower.launch (and its relays) restarted")
         t_ret = self.events[-1][0]
         self.wait_sim(t_ret + 3.0)
         self.tcp["after_3s"] = self.connections()

@@ -23,6 +23,8 @@
   <arg name="lidar_rings" default="16"/>
   <arg name="publish_goal" default="false" doc="publish the scenario goal on /trolley/goal"/>
   <arg name="goal_delay" default="2.0" doc="[s] sim time before the goal is published"/>
+  <arg name="follower_points_topic" default="/follower/lidar/points" doc="where the follower's simulated cloud is published (launch/sim_world.launch: relayed by the follower's computer)"/>
+  <arg name="follower_pose_topic" default="/follower/localization/pose" doc="where the follower's simulated localization is published"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
   <node pkg="trolley_common" type="spawn_nodelet" name="sim" args="trolley_sim/SimNodelet $(arg manager)" output="screen">
@@ -35,5 +37,7 @@
     <param name="lidar/rings" value="$(arg lidar_rings)"/>
     <param name="publish_goal" value="$(arg publish_goal)"/>
     <param name="goal_delay" value="$(arg goal_delay)"/>
+    <remap from="/follower/lidar/points" to="$(arg follower_points_topic)"/>
+    <remap from="/follower/localization/pose" to="$(arg follower_pose_topic)"/>
   </node>
 </launch>
