@@ -3,7 +3,8 @@
 
 Per fault: stop time (from the drop to both robots' true speeds < STOP_SPEED), each robot's own
 stop time, peak |e_p| and bearings from the drop to one second after the transport resumed (or to
-FAULT_TAIL s after the link's return when it did not), resume time (from the link's return, or the
+FAULT_TAIL s after the link's return when it did not; also split at the return: the stop phase and
+the resume phase), resume time (from the link's return, or the
 follower's restart, to both robots faster than RESUME_SPEED), and the goal."""
 import json
 import math
@@ -72,6 +73,12 @@ def fault_figures(mon):
         out.update(e_p_peak_cm=100.0 * max(abs(s[3]) for s in win),
                    phi_leader_peak_deg=math.degrees(max(abs(s[4]) for s in win)),
                    phi_follower_peak_deg=math.degrees(max(abs(s[5]) for s in win)), window_s=[t_drop, end])
+    stop_phase = [s for s in win if s[0] <= t_ret]
+    resume_phase = [s for s in win if s[0] > t_ret]
+    if stop_phase:
+        out["e_p_peak_stop_cm"] = 100.0 * max(abs(s[3]) for s in stop_phase)
+    if resume_phase:
+        out["e_p_peak_resume_cm"] = 100.0 * max(abs(s[3]) for s in resume_phase)
     inval = [v for v in mon.get("validity", []) if t_drop <= v[0] <= end and not v[1]]
     if inval:
         out.update(state_invalid_after_s=inval[0][0] - t_drop, state_invalid_reason=inval[0][2])
@@ -138,6 +145,12 @@ def evaluate(fault, run_dir, error, wall_s, scenario, rtf, drop_side):
         elif kind == "reboot" or (kind == "link" and duration > SHORT_DROP[1]):
             if not f["stopped_while_down"]:
                 failed.append("no stop while the follower was cut off (stop %s s)" % _r(f["stop_s"]))
+            if f.get("e_p_peak_stop_cm", 1e9) > 100.0 * E_P_PEAK:
+                failed.append("stop not coordinated: peak |e_p| %.1f cm > %.0f cm while cut off" % (
+                    f.get("e_p_peak_stop_cm", float("nan")), 100 * E_P_PEAK))
+            if f.get("e_p_peak_resume_cm", 0.0) > 100.0 * E_P_PEAK:
+                failed.append("resume not coordinated: peak |e_p| %.1f cm > %.0f cm after the return" % (
+                    f["e_p_peak_resume_cm"], 100 * E_P_PEAK))
             if f["resume_s"] is None and "action_result" not in res:
                 failed.append("neither resumed nor a clear abort")
         for key in ("phi_leader_peak_deg", "phi_follower_peak_deg"):
