@@ -50,21 +50,21 @@ def test_transport_over_the_link(run):
     r = run["result"]
     assert r.get("error") is None, r.get("error")
     assert r.get("goal_reached") is True, "goal not reached: %s" % r.get("failure_reason")
-    assert r["collisions"] == 0, r
-    assert r["detachments"] == 0, r
+    assert r.get("collisions") == 0, r
+    assert r.get("detachments") == 0, r
 
 
 def test_bearings_within_limits(run):
     r = run["result"]
     for key in ("phi_leader_deg_min", "phi_leader_deg_max", "phi_follower_deg_min", "phi_follower_deg_max",
                 "phi_leader_peak_deg", "phi_follower_peak_deg"):
-        assert abs(r[key]) <= 45.0, "%s = %.1f deg" % (key, r[key])
+        assert r.get(key) is not None and abs(r.get(key)) <= 45.0, "%s = %s deg" % (key, r.get(key))
 
 
 def test_fault_injected(run):
     r = run["result"]
-    assert r["injected"], r.get("notes")
-    assert 0.9 <= r["drop_sim_s"] <= 1.2, "the link was down %.2f s of sim time" % r["drop_sim_s"]
+    assert r.get("injected"), r.get("notes")
+    assert 0.9 <= r.get("drop_sim_s") <= 1.2, "the link was down %s s of sim time" % r.get("drop_sim_s")
 
 
 # The stop budget of config/base_driver.yaml: the follower's cmd_vel watchdog (cmd_timeout 0.25 s), then its
@@ -75,43 +75,44 @@ STOP_BUDGET_S = 1.0
 
 def test_both_robots_stop_within_the_watchdog_budget(run):
     r = run["result"]
-    assert r["stop_s"] is not None and r["stop_s"] <= STOP_BUDGET_S, \
+    assert r.get("stop_s") is not None and r.get("stop_s") <= STOP_BUDGET_S, \
         "stop %s s (leader %s s, follower %s s; state invalid after %s s: %s)" % (
-            r["stop_s"], r["leader_stop_s"], r["follower_stop_s"], r.get("state_invalid_after_s"),
+            r.get("stop_s"), r.get("leader_stop_s"), r.get("follower_stop_s"), r.get("state_invalid_after_s"),
             r.get("state_invalid_reason"))
 
 
 def test_stop_is_coordinated(run):
     r = run["result"]
-    assert abs(r["leader_stop_s"] - r["follower_stop_s"]) <= 0.2, \
-        "leader stopped after %.2f s, follower after %.2f s" % (r["leader_stop_s"], r["follower_stop_s"])
+    assert r.get("leader_stop_s") is not None and r.get("follower_stop_s") is not None and \
+        abs(r.get("leader_stop_s") - r.get("follower_stop_s")) <= 0.2, \
+        "leader stopped after %s s, follower after %s s" % (r.get("leader_stop_s"), r.get("follower_stop_s"))
 
 
 @pytest.mark.xfail(strict=False, reason="issue 21 target 0.6 s, open: the watchdog budget of config/base_driver.yaml "
                    "(cmd_timeout 0.25 s + 0.6 m/s at max_deceleration 1.5 m/s^2 + wheel lag) is 0.8 s")
 def test_both_robots_stop_within_0_6_s(run):
     r = run["result"]
-    assert r["stop_s"] is not None and r["stop_s"] <= 0.6, \
+    assert r.get("stop_s") is not None and r.get("stop_s") <= 0.6, \
         "stop %s s (leader %s s, follower %s s; state invalid after %s s: %s)" % (
-            r["stop_s"], r["leader_stop_s"], r["follower_stop_s"], r.get("state_invalid_after_s"),
+            r.get("stop_s"), r.get("leader_stop_s"), r.get("follower_stop_s"), r.get("state_invalid_after_s"),
             r.get("state_invalid_reason"))
 
 
 def test_peak_stretch_during_the_drop(run):
     r = run["result"]
-    assert r["e_p_peak_cm"] <= 5.0, "peak |e_p| %.2f cm" % r["e_p_peak_cm"]
+    assert r.get("e_p_peak_cm") is not None and r.get("e_p_peak_cm") <= 5.0, "peak |e_p| %s cm" % r.get("e_p_peak_cm")
 
 
 def test_resumes_by_itself(run):
     r = run["result"]
-    assert r["resume_s"] is not None and r["resume_s"] <= 3.0, "resume %s s after the link's return" % r["resume_s"]
+    assert r.get("resume_s") is not None and r.get("resume_s") <= 3.0, "resume %s s after the link's return" % r.get("resume_s")
 
 
 @pytest.mark.xfail(strict=False, reason="issue 21 target 2 s, open: the behavior selector waits clear_time (2 s) "
                    "after an invalid state as after a person in front (trolley_fsa behavior_selector.cpp)")
 def test_resumes_within_2_s_of_the_return(run):
     r = run["result"]
-    assert r["resume_s"] is not None and r["resume_s"] <= 2.0, "resume %s s after the link's return" % r["resume_s"]
+    assert r.get("resume_s") is not None and r.get("resume_s") <= 2.0, "resume %s s after the link's return" % r.get("resume_s")
 
 
 def test_namespaces_removed(run):
