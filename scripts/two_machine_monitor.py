@@ -17,6 +17,8 @@ import time
 
 import rospy
 from std_msgs.msg import String
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
 from trolley_msgs.msg import AssemblyState, NmpcStatus, TransportActionResult
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
@@ -43,6 +45,12 @@ class Monitor:
         rospy.Subscriber("/trolley/state", AssemblyState, self.on_state, queue_size=100)
         rospy.Subscriber("/trolley/nmpc/status", NmpcStatus, self.on_nmpc, queue_size=100)
         rospy.Subscriber("/trolley/transport/result", TransportActionResult, self.on_result, queue_size=10)
+        # the commands as the world sees them (over its LAN from the leader) and the follower driver's odometry
+        self.cmd = {"leader": [], "follower": []}
+        self.odom = []
+        for robot in ("leader", "follower"):
+            rospy.Subscriber("/%s/cmd_vel" % robot, Twist, self.on_cmd, callback_args=robot, queue_size=50)
+        rospy.Subscriber("/follower/odom", Odometry, self.on_odom, queue_size=100)
         rospy.Subscriber("/trolley/experiment/done", String, lambda m: self.done.set(), queue_size=1)
 
     def on_truth(self, m):
@@ -54,6 +62,15 @@ class Monitor:
                     self.cruise_since = t
             else:
                 self.cruise_since = None
+
+    def on_cmd(self, m, robot):
+        rows = self.cmd[robot]
+        if len(rows) < 20000:
+            rows.append((self.now(), m.linear.x, m.angular.z))
+
+    def on_odom(self, m):
+        if len(self.odom) < 20000:
+            self.odom.append((m.header.stamp.to_sec(), self.now(), m.twist.twist.linear.x))
 
     def on_state(self, m):
         if not self.validity or self.validity[-1][1] != m.valid or (not m.valid and self.validity[-1][2] != m.status
@@ -149,7 +166,7 @@ class Monitor:
         with self.lock:
             data = dict(fault=self.cfg["fault"], kind=self.kind, duration=self.duration, events=self.events,
                         truth=self.truth, validity=self.validity, nmpc=self.nmpc, results=self.results,
-                        tcp=self.tcp)
+                        tcp=self.tcp, cmd=self.cmd, follower_odom=self.odom)
         tmp = self.cfg["out"] + ".tmp"
         with open(tmp, "w") as f:
             json.dump(data, f)
