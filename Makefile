@@ -4,6 +4,8 @@
 #   make bench   install what is missing, build, run every package's benchmark -> results/bench/
 #   make soak    install what is missing, build, run the randomized soak and fault campaign -> results/soak/
 #                (SOAK_RUNS, default 25, about 30 min; SOAK_SEED, default 1)
+#   make two-machine  (root) leader, follower and world computers in network namespaces: link drops and a
+#                follower reboot -> results/two_machine/ (TWO_MACHINE_FAULTS, default all five)
 # Variables: JOBS (parallel build jobs, default 2), SCENARIO (demo scenario), RVIZ=1 (demo with rviz).
 SHELL := /bin/bash
 JOBS ?= 2
