@@ -26,6 +26,9 @@ add_library(${PROJECT_NAME}_core
   src/collision_checker.cpp
   src/assembly_state_space.cpp
   src/hybrid_astar.cpp
+  src/dubins_guard.cpp
+  src/dijkstra_heuristic.cpp
+  src/path_postprocess.cpp
   src/curvature_blend.cpp
   src/path_validator.cpp
   src/planner_core.cpp

@@ -19,7 +19,6 @@
 #include <chrono>
 #include <limits>
 #include <memory>
-#include <queue>
 #include <string>
 #include <vector>
 
@@ -28,19 +27,12 @@
 
 #include "trolley_hybrid_astar/assembly_state_space.h"
 #include "trolley_hybrid_astar/collision_checker.h"
+#include "trolley_hybrid_astar/dijkstra_heuristic.h"
+#include "trolley_hybrid_astar/dubins_guard.h"
 #include "trolley_hybrid_astar/planner_params.h"
 
 namespace trolley_hybrid_astar
 {
-
-/// True when OMPL 1.5's DubinsStateSpace can evaluate the curve a -> b (turning radius rho [m])
-/// in both directions without tripping its internal consistency assertions. OMPL snaps
-/// angles within 5e-7 rad below a multiple of 2 pi to 0 (mod2pi) and then asserts the segment
-/// equations to 2e-6, which fails for long straight segments (about once in 10^7 random
-/// pairs, aborting the process with Debian's assert-enabled build). This recomputes the raw
-/// segment angles of the six Dubins words and rejects pairs where any lies within 1e-5 rad of a
-/// multiple of 2 pi; callers then fall back (Euclidean heuristic, skipped shot).
-bool dubinsNumericallySafe(const Pose2& a, const Pose2& b, double rho);
 
 /// StateValidityChecker backed by GridCollisionChecker (the footprint at the state).
 class AssemblyValidityChecker : public ompl::base::StateValidityChecker
@@ -54,34 +46,6 @@ public:
 
 private:
   std::shared_ptr<const GridCollisionChecker> checker_;
-};
-
-/// Lazy 2D Dijkstra from the goal over the search grid. A cell is blocked only when no reference
-/// point in it can be collision-free (its obstacle distance is below the inscribed radius minus
-/// the cell's half diagonal), so an infinite cost proves the goal unreachable.
-class DijkstraHeuristic
-{
-public:
-  DijkstraHeuristic(std::shared_ptr<const GridCollisionChecker> env, double cell_size);
-  /// Sets the goal (map frame); keeps the cached field when the goal cell is unchanged.
-  void setGoal(double x, double y);
-  /// Shortest 8-connected distance from the point's cell to the goal cell [m]; infinity when
-  /// unreachable or outside the grid.
-  double cost(double x, double y);
-  int settledCells() const { return settled_count_; }
-
-private:
-  int cellIndex(double x, double y) const;
-  std::shared_ptr<const GridCollisionChecker> env_;
-  double cell_;
-  int cw_{ 0 }, ch_{ 0 };
-  int goal_cell_{ -1 };
-  std::vector<uint8_t> blocked_;
-  std::vector<float> dist_;
-  std::vector<uint8_t> settled_;
-  int settled_count_{ 0 };
-  using Entry = std::pair<float, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap_;
 };
 
 /// Why the last solve() did not return a path.
