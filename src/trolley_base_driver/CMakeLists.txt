@@ -29,7 +29,13 @@ add_library(trolley_base_driver_core
   src/canopen.cpp
   src/cia402.cpp
   src/kinematics.cpp
+  src/bus_link.cpp
+  src/power_supervisor.cpp
+  src/base_driver_params.cpp
+  src/drive_channel.cpp
   src/base_driver.cpp
+  src/emulated_drive_od.cpp
+  src/emulated_drive.cpp
   src/drive_emulator.cpp
   src/fault_injection.cpp)
 target_include_directories(trolley_base_driver_core PUBLIC include)
@@ -81,7 +87,7 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   set(unit_tests can_frame transports canopen cia402 kinematics driver_scripted driver_emulator socketcan fuzz_corpus
-                 master_supervision fault_injection)
+                 master_supervision fault_injection power_supervisor bus_link)
   foreach(t ${unit_tests})
     catkin_add_gtest(test_${t} test/unit/test_${t}.cpp)
     target_link_libraries(test_${t} trolley_base_driver_core GTest::gtest_main)

@@ -16,28 +16,6 @@ using cia402::State;
 
 namespace
 {
-void requirePositive(double v, const char* name)
-{
-  if (!std::isfinite(v) || v <= 0.0)
-    throw std::invalid_argument(std::string("base_driver parameter '") + name + "' must be finite and > 0, got " +
-                                std::to_string(v));
-}
-
-void checkDrive(const DriveParams& d)
-{
-  const std::string n = d.name;
-  if (!canopen::validNodeId(d.node_id))
-    throw std::invalid_argument("base_driver parameter '" + n + "/node_id' must be in 1..127, got " +
-                                std::to_string(d.node_id));
-  if (d.polarity != 1 && d.polarity != -1)
-    throw std::invalid_argument("base_driver parameter '" + n + "/polarity' must be +1 or -1, got " +
-                                std::to_string(d.polarity));
-  for (uint32_t id : { d.rpdo_cob_id, d.tpdo1_cob_id, d.tpdo2_cob_id })
-    if (id != 0 && (id < 0x181 || id > 0x57F))
-      throw std::invalid_argument("base_driver parameter '" + n +
-                                  "/*_cob_id' must be 0 (predefined set) or a PDO COB-ID in 0x181..0x57F");
-}
-
 std::string hex(uint32_t v, int digits)
 {
   char buf[16];
@@ -62,342 +40,6 @@ const char* phaseText(DriveChannel::Phase p)
 }
 }  // namespace
 
-void BaseDriverParams::validate() const
-{
-  requirePositive(wheel_radius, "wheel_radius");
-  requirePositive(wheel_separation, "wheel_separation");
-  checkDrive(left);
-  checkDrive(right);
-  if (left.node_id == right.node_id)
-    throw std::invalid_argument("base_driver parameters 'left/node_id' and 'right/node_id' must differ");
-  requirePositive(counts_per_rev, "counts_per_rev");
-  requirePositive(gear_ratio, "gear_ratio");
-  requirePositive(drive_acceleration, "drive_acceleration");
-  requirePositive(drive_deceleration, "drive_deceleration");
-  requirePositive(quick_stop_deceleration, "quick_stop_deceleration");
-  if (quick_stop_option_code < 0 || quick_stop_option_code > 8)
-    throw std::invalid_argument("base_driver parameter 'quick_stop_option_code' must be in 0..8");
-  requirePositive(max_linear_velocity, "linear/max_velocity");
-  requirePositive(max_linear_acceleration, "linear/max_acceleration");
-  requirePositive(max_linear_deceleration, "linear/max_deceleration");
-  requirePositive(max_angular_velocity, "angular/max_velocity");
-  requirePositive(max_angular_acceleration, "angular/max_acceleration");
-  requirePositive(max_angular_deceleration, "angular/max_deceleration");
-  requirePositive(max_wheel_velocity, "max_wheel_velocity");
-  requirePositive(reject_linear_velocity, "linear/reject_velocity");
-  requirePositive(reject_angular_velocity, "angular/reject_velocity");
-  if (reject_linear_velocity < max_linear_velocity)
-    throw std::invalid_argument("base_driver parameter 'linear/reject_velocity' must be >= linear/max_velocity");
-  if (reject_angular_velocity < max_angular_velocity)
-    throw std::invalid_argument("base_driver parameter 'angular/reject_velocity' must be >= angular/max_velocity");
-  requirePositive(control_period, "control_period");
-  requirePositive(cmd_timeout, "cmd_timeout");
-  requirePositive(heartbeat_period, "heartbeat_period");
-  if (heartbeat_period > 65.535)
-    throw std::invalid_argument("base_driver parameter 'heartbeat_period' must be <= 65.535 s (0x1017 is in ms)");
-  requirePositive(heartbeat_timeout, "heartbeat_timeout");
-  if (heartbeat_timeout <= heartbeat_period)
-    throw std::invalid_argument("base_driver parameter 'heartbeat_timeout' must exceed 'heartbeat_period'");
-  requirePositive(feedback_timeout, "feedback_timeout");
-  if (feedback_timeout < 2.0 * control_period)
-    throw std::invalid_argument("base_driver parameter 'feedback_timeout' must be >= 2 control periods");
-  requirePositive(sdo_timeout, "sdo_timeout");
-  if (sdo_retries < 0)
-    throw std::invalid_argument("base_driver parameter 'sdo_retries' must be >= 0");
-  requirePositive(state_transition_timeout, "state_transition_timeout");
-  requirePositive(fault_reset_backoff, "fault_reset_backoff");
-  if (!(fault_reset_backoff_max >= fault_reset_backoff))
-    throw std::invalid_argument("base_driver parameter 'fault_reset_backoff_max' must be >= fault_reset_backoff");
-  requirePositive(reopen_backoff, "reopen_backoff");
-  if (!(reopen_backoff_max >= reopen_backoff))
-    throw std::invalid_argument("base_driver parameter 'reopen_backoff_max' must be >= reopen_backoff");
-  requirePositive(config_retry_backoff, "config_retry_backoff");
-  if (!use_sync && (tpdo_event_period_ms < 1 || tpdo_event_period_ms > 65535))
-    throw std::invalid_argument("base_driver parameter 'tpdo_event_period_ms' must be in 1..65535");
-  if (!canopen::validNodeId(master_node_id))
-    throw std::invalid_argument("base_driver parameter 'master_node_id' must be in 1..127, got " +
-                                std::to_string(master_node_id));
-  if (master_node_id == left.node_id || master_node_id == right.node_id)
-    throw std::invalid_argument("base_driver parameter 'master_node_id' must differ from the drives' node ids");
-  requirePositive(master_heartbeat_period, "master_heartbeat_period");
-  if (master_heartbeat_period < control_period - 1e-9)
-    throw std::invalid_argument("base_driver parameter 'master_heartbeat_period' must be >= 1 / control_rate "
-                                "(the heartbeat is sent from the control cycle)");
-  requirePositive(master_heartbeat_timeout, "master_heartbeat_timeout");
-  if (master_heartbeat_timeout > 65.535)
-    throw std::invalid_argument("base_driver parameter 'master_heartbeat_timeout' must be <= 65.535 s (0x1016 is in ms)");
-  if (master_heartbeat_timeout < master_heartbeat_period + 2.0 * control_period)
-    throw std::invalid_argument("base_driver parameter 'master_heartbeat_timeout' must be >= "
-                                "master_heartbeat_period + 2 control periods");
-  requirePositive(rpdo_deadline, "rpdo_deadline");
-  if (rpdo_deadline > 65.535)
-    throw std::invalid_argument("base_driver parameter 'rpdo_deadline' must be <= 65.535 s (0x1400:5 is in ms)");
-  if (rpdo_deadline < 3.0 * control_period)
-    throw std::invalid_argument("base_driver parameter 'rpdo_deadline' must be >= 3 control periods");
-  if (abort_connection_option_code < cia402::kAbortFaultSignal || abort_connection_option_code > cia402::kAbortQuickStop)
-    throw std::invalid_argument("base_driver parameter 'abort_connection_option_code' must be 1 (fault), "
-                                "2 (disable voltage) or 3 (quick stop); 0 would leave the wheels driving "
-                                "when the driver dies, got " + std::to_string(abort_connection_option_code));
-  if (!std::isfinite(drive_stop_hold) || drive_stop_hold < 0.0)
-    throw std::invalid_argument("base_driver parameter 'drive_stop_hold' must be finite and >= 0");
-  if (!std::isfinite(log_throttle) || log_throttle < 0.0)
-    throw std::invalid_argument("base_driver parameter 'log_throttle' must be finite and >= 0");
-}
-
-double BaseDriverParams::countsPerRadian() const { return counts_per_rev * gear_ratio / (2.0 * M_PI); }
-
-const char* toString(CommandResult r)
-{
-  switch (r)
-  {
-    case CommandResult::kAccepted:
-      return "accepted";
-    case CommandResult::kClamped:
-      return "clamped to the velocity limits";
-    case CommandResult::kRejectedNonFinite:
-      return "rejected: non-finite value";
-    case CommandResult::kRejectedRange:
-      return "rejected: out of range";
-    case CommandResult::kIgnoredEStop:
-      return "ignored: e-stop engaged";
-  }
-  return "?";
-}
-
-// =============================================================================================
-DriveChannel::DriveChannel(const DriveParams& p, const BaseDriverParams& bp)
-  : p_(p)
-  , bp_(bp)
-  , sdo_(static_cast<uint8_t>(p.node_id), bp.sdo_timeout, bp.sdo_retries)
-  , hb_(static_cast<uint8_t>(p.node_id), bp.heartbeat_timeout)
-{
-  fault_backoff = bp.fault_reset_backoff;
-}
-
-std::vector<SdoRequest> DriveChannel::configuration() const
-{
-  std::vector<SdoRequest> q;
-  auto w = [&q](uint16_t index, uint8_t sub, uint8_t size, uint32_t value, const std::string& label) {
-    SdoRequest r;
-    r.write = true;
-    r.index = index;
-    r.subindex = sub;
-    r.size = size;
-    r.value = value;
-    r.label = label;
-    q.push_back(r);
-  };
-  SdoRequest type;
-  type.write = false;
-  type.index = 0x1000;
-  type.label = "device type (CiA 402 drive)";
-  type.expect_mask = 0xFFFF;
-  type.expected = 402;
-  q.push_back(type);
-
-  const auto ms = [](double s) { return static_cast<uint32_t>(std::lround(s * 1000.0)); };
-  w(0x1017, 0, 2, ms(bp_.heartbeat_period), "heartbeat producer time");
-  // the drive supervises us: no heartbeat of the master within this time -> EMCY 0x8130 and the
-  // abort connection action (0x6007)
-  w(0x1016, 1, 4,
-    canopen::heartbeatConsumerEntry(static_cast<uint8_t>(bp_.master_node_id),
-                                    static_cast<uint16_t>(ms(bp_.master_heartbeat_timeout))),
-    "consumer heartbeat time (master node " + std::to_string(bp_.master_node_id) + ")");
-  // RPDO1: controlword + target velocity; with SYNC both drives apply it at the same SYNC (type 1),
-  // otherwise on reception (type 255)
-  const uint32_t rpdo = p_.rpdo();
-  w(0x1400, 1, 4, 0x80000000u | rpdo, "RPDO1 disable");
-  w(0x1600, 0, 1, 0, "RPDO1 mapping clear");
-  w(0x1600, 1, 4, 0x60400010u, "RPDO1 map controlword");
-  w(0x1600, 2, 4, 0x60FF0020u, "RPDO1 map target velocity");
-  w(0x1600, 0, 1, 2, "RPDO1 mapping count");
-  w(0x1400, 2, 1, bp_.use_sync ? 1u : 255u, "RPDO1 transmission type");
-  w(0x1400, 5, 2, ms(bp_.rpdo_deadline), "RPDO1 deadline (event timer)");  // -> EMCY 0x8250 + 0x6007 action
-  w(0x1400, 1, 4, rpdo, "RPDO1 enable");
-  // TPDO1: statusword + velocity actual; TPDO2: position actual
-  const uint8_t type_tx = bp_.use_sync ? 1 : 255;
-  const uint32_t event = bp_.use_sync ? 0u : static_cast<uint32_t>(bp_.tpdo_event_period_ms);
-  struct Tpdo
-  {
-    uint16_t comm;
-    uint32_t cob;
-    std::vector<uint32_t> map;
-    const char* name;
-  };
-  const Tpdo tpdos[] = { { 0x1800, p_.tpdo1(), { 0x60410010u, 0x606C0020u }, "TPDO1" },
-                         { 0x1801, p_.tpdo2(), { 0x60640020u }, "TPDO2" } };
-  for (const auto& t : tpdos)
-  {
-    const std::string n = t.name;
-    const uint16_t map = static_cast<uint16_t>(t.comm + 0x200);
-    w(t.comm, 1, 4, 0xC0000000u | t.cob, n + " disable");
-    w(map, 0, 1, 0, n + " mapping clear");
-    for (std::size_t i = 0; i < t.map.size(); ++i)
-      w(map, static_cast<uint8_t>(i + 1), 4, t.map[i], n + " map entry " + std::to_string(i + 1));
-    w(map, 0, 1, static_cast<uint32_t>(t.map.size()), n + " mapping count");
-    w(t.comm, 2, 1, type_tx, n + " transmission type");
-    w(t.comm, 5, 2, event, n + " event timer");
-    w(t.comm, 1, 4, 0x40000000u | t.cob, n + " enable");
-  }
-  const double cpr = bp_.countsPerRadian();
-  auto accel = [cpr](double rad_s2) { return static_cast<uint32_t>(std::lround(rad_s2 * cpr)); };
-  w(cia402::kModesOfOperation, 0, 1, static_cast<uint8_t>(cia402::kModeProfileVelocity), "mode of operation = profile velocity");
-  w(cia402::kProfileAcceleration, 0, 4, accel(bp_.drive_acceleration), "profile acceleration");
-  w(cia402::kProfileDeceleration, 0, 4, accel(bp_.drive_deceleration), "profile deceleration");
-  w(cia402::kQuickStopDeceleration, 0, 4, accel(bp_.quick_stop_deceleration), "quick stop deceleration");
-  w(cia402::kQuickStopOptionCode, 0, 2, static_cast<uint16_t>(bp_.quick_stop_option_code), "quick stop option code");
-  w(cia402::kAbortConnectionOptionCode, 0, 2, static_cast<uint16_t>(bp_.abort_connection_option_code),
-    "abort connection option code");
-  w(cia402::kTargetVelocity, 0, 4, 0, "target velocity = 0");
-  SdoRequest mode;
-  mode.write = false;
-  mode.index = cia402::kModesOfOperationDisplay;
-  mode.label = "mode of operation display";
-  mode.expect_mask = 0xFF;
-  mode.expected = static_cast<uint32_t>(cia402::kModeProfileVelocity);
-  q.push_back(mode);
-  return q;
-}
-
-void DriveChannel::beginConfiguration(double now, std::vector<can::Frame>& tx)
-{
-  phase_ = Phase::kConfiguring;
-  ++config_attempts_;
-  state_ = State::kUnknown;
-  position_new_ = false;
-  hop_started = -1.0;
-  enabled_since = -1.0;
-  enabled_by_us = false;
-  hb_.takeBootUp();
-  tx.push_back(canopen::makeNmt(canopen::NmtCommand::kPreOperational, static_cast<uint8_t>(p_.node_id)));
-  sdo_.start(configuration());
-  sdo_.update(now, tx);
-}
-
-void DriveChannel::goOffline()
-{
-  phase_ = Phase::kOffline;
-  sdo_.reset();
-  hb_.reset();
-  state_ = State::kUnknown;
-  position_new_ = false;
-  enabled_by_us = false;
-}
-
-bool DriveChannel::heartbeatLost(double now) const { return phase_ != Phase::kOffline && hb_.lost(now); }
-
-bool DriveChannel::feedbackLost(double now) const
-{
-  if (phase_ != Phase::kRunning || hb_.state() != canopen::NmtState::kOperational)
-    return false;
-  const double since_start = now - started_at_;
-  if (since_start < bp_.feedback_timeout + bp_.heartbeat_period)
-    return false;  // grace period after NMT start
-  return now - last_tpdo1_ > bp_.feedback_timeout || now - last_tpdo2_ > bp_.feedback_timeout;
-}
-
-bool DriveChannel::takePosition(int32_t& counts)
-{
-  if (!position_new_)
-    return false;
-  position_new_ = false;
-  counts = position_;
-  return true;
-}
-
-bool DriveChannel::handle(const can::Frame& f, double now)
-{
-  if (f.error || f.extended)
-    return false;
-  if (sdo_.handle(f))
-    return true;
-  if (hb_.handle(f, now))
-    return true;
-  if (f.id == canopen::kCobEmcy + static_cast<uint32_t>(p_.node_id))
-  {
-    uint8_t node = 0;
-    canopen::Emcy e;
-    if (canopen::decodeEmcy(f, node, e))
-    {
-      last_emcy_ = e.describe();
-      emcy_active_ = e.code != 0;
-      emcy_rx_.push_back(e);
-    }
-    return true;
-  }
-  if (phase_ != Phase::kRunning || f.rtr)
-    return false;
-  if (f.id == p_.tpdo1() && f.dlc >= 6)
-  {
-    statusword_ = can::getU16(&f.data[0]);
-    state_ = cia402::decodeStatusword(statusword_);
-    velocity_actual_ = static_cast<int32_t>(can::getU32(&f.data[2]));
-    last_tpdo1_ = now;
-    return true;
-  }
-  if (f.id == p_.tpdo2() && f.dlc >= 4)
-  {
-    position_ = static_cast<int32_t>(can::getU32(&f.data[0]));
-    position_new_ = true;
-    last_tpdo2_ = now;
-    return true;
-  }
-  return false;
-}
-
-void DriveChannel::update(double now, std::vector<can::Frame>& tx)
-{
-  const uint8_t node = static_cast<uint8_t>(p_.node_id);
-  switch (phase_)
-  {
-    case Phase::kOffline:
-      return;
-    case Phase::kConfiguring:
-      if (hb_.takeBootUp())
-      {
-        // rebooted while we configured it: its dictionary is back to defaults, start over
-        --config_attempts_;
-        beginConfiguration(now, tx);
-        return;
-      }
-      sdo_.update(now, tx);
-      if (sdo_.status() == canopen::SdoClient::Status::kIdle)
-      {
-        tx.push_back(canopen::makeNmt(canopen::NmtCommand::kStart, node));
-        phase_ = Phase::kRunning;
-        started_at_ = now;
-        last_tpdo1_ = last_tpdo2_ = now;
-        error_.clear();
-      }
-      else if (sdo_.status() == canopen::SdoClient::Status::kFailed)
-      {
-        error_ = sdo_.error();
-        phase_ = Phase::kConfigFailed;
-        retry_at_ = now + bp_.config_retry_backoff;
-      }
-      return;
-    case Phase::kConfigFailed:
-      if (now >= retry_at_)
-        beginConfiguration(now, tx);
-      return;
-    case Phase::kRunning:
-      if (hb_.takeBootUp())
-      {
-        error_ = "drive rebooted (boot-up message): reconfiguring";
-        beginConfiguration(now, tx);
-        return;
-      }
-      if ((hb_.state() == canopen::NmtState::kPreOperational || hb_.state() == canopen::NmtState::kStopped) &&
-          now - started_at_ > bp_.heartbeat_timeout)
-      {
-        // someone else (or a drive-side reset) left it out of operational: start it again
-        tx.push_back(canopen::makeNmt(canopen::NmtCommand::kStart, node));
-        started_at_ = now;
-      }
-      return;
-  }
-}
-
 // =============================================================================================
 BaseDriver::BaseDriver(const BaseDriverParams& params, std::shared_ptr<can::Transport> transport)
   : p_(params), transport_(std::move(transport))
@@ -405,13 +47,14 @@ BaseDriver::BaseDriver(const BaseDriverParams& params, std::shared_ptr<can::Tran
   p_.validate();
   if (!transport_)
     throw std::invalid_argument("base_driver: transport must not be null");
+  link_ = std::make_unique<BusLink>(transport_, p_.reopen_backoff, p_.reopen_backoff_max,
+                                    BusLink::ErrorFrames::kSupervise);
   kin_ = DiffDriveKinematics(p_.wheel_radius, p_.wheel_separation);
   lim_v_ = SpeedLimiter(p_.max_linear_velocity, p_.max_linear_acceleration, p_.max_linear_deceleration);
   lim_w_ = SpeedLimiter(p_.max_angular_velocity, p_.max_angular_acceleration, p_.max_angular_deceleration);
   odom_.setKinematics(kin_);
   drives_[0] = std::make_unique<DriveChannel>(p_.left, p_);
   drives_[1] = std::make_unique<DriveChannel>(p_.right, p_);
-  reopen_backoff_ = p_.reopen_backoff;
   malformed_seen_ = malformed_reported_ = transport_->malformedCount();
 }
 
@@ -538,46 +181,26 @@ bool BaseDriver::takeOdometry(double& stamp)
   return true;
 }
 
-void BaseDriver::tryOpen(double now)
+void BaseDriver::startSession(double now)
 {
-  if (now < reopen_at_)
-    return;
-  std::string err;
-  // an already open transport (the adapter opened it at start-up to fail early on a port
-  // conflict) is adopted; otherwise opened here
-  if (transport_->isOpen() || transport_->open(err))
-  {
-    link_up_ = true;
-    ++opens_;
-    bus_error_.clear();
-    next_master_hb_ = now;
-    std::vector<can::Frame> tx;
-    for (auto& d : drives_)
-      d->beginConfiguration(now, tx);
-    send(tx, now);
-  }
-  else
-  {
-    bus_error_ = "cannot open " + transport_->describe() + ": " + err;
-    emit(DriverStatus::kError, "open failed", bus_error_ + "; retrying in " + std::to_string(reopen_backoff_) + " s", now);
-    reopen_at_ = now + reopen_backoff_;
-    reopen_backoff_ = std::min(2.0 * reopen_backoff_, p_.reopen_backoff_max);
-  }
+  bus_error_.clear();
+  next_master_hb_ = now;
+  std::vector<can::Frame> tx;
+  for (auto& d : drives_)
+    d->beginConfiguration(now, tx);
+  send(tx, now);
 }
 
 void BaseDriver::busFailure(const std::string& why, double now)
 {
-  transport_->close();
-  link_up_ = false;
+  // the link has closed the transport and scheduled the reopen
   bus_error_ = transport_->describe() + ": " + why;
-  ++bus_failures_;
   emit(DriverStatus::kError, "bus failure", "transport failed, both drives stop on their own (master silent): " +
-                                                bus_error_ + "; reopening in " + std::to_string(reopen_backoff_) + " s",
+                                                bus_error_ + "; reopening in " + std::to_string(link_->retryDelay()) +
+                                                " s",
        now);
   for (auto& d : drives_)
     d->goOffline();
-  reopen_at_ = now + reopen_backoff_;
-  reopen_backoff_ = std::min(2.0 * reopen_backoff_, p_.reopen_backoff_max);
   motion_allowed_ = false;
   v_out_ = w_out_ = 0.0;
   wheel_cmd_ = WheelSpeeds();
@@ -589,14 +212,11 @@ void BaseDriver::busFailure(const std::string& why, double now)
 void BaseDriver::send(std::vector<can::Frame>& tx, double now)
 {
   for (const auto& f : tx)
-  {
-    std::string err;
-    if (!transport_->send(f, err))
+    if (!link_->send(f, now))
     {
-      busFailure("send failed: " + err, now);
+      busFailure("send failed: " + link_->error(), now);
       break;
     }
-  }
   tx.clear();
 }
 
@@ -609,108 +229,48 @@ void BaseDriver::dispatch(const can::Frame& f, double now)
 
 uint16_t BaseDriver::powerCommand(DriveChannel& d, bool want_enabled, double now)
 {
-  const State s = d.state();
-  if (s == State::kFault || s == State::kFaultReactionActive)
-  {
-    d.enabled_since = -1.0;
-    d.hop_started = -1.0;
-    if (!d.fault_seen)
-    {
-      d.fault_seen = true;
-      d.fault_next_reset = now + d.fault_backoff;
-    }
-    if (s == State::kFault && now >= d.fault_next_reset)
-    {
-      d.fault_backoff = std::min(2.0 * d.fault_backoff, p_.fault_reset_backoff_max);
-      d.fault_next_reset = now + d.fault_backoff;
-      ++d.fault_resets;
-      return cia402::controlword(Command::kFaultReset);  // transition 15 on the rising edge of bit 7
-    }
-    return cia402::controlword(Command::kDisableVoltage);  // bit 7 low: the next reset is an edge
-  }
-  d.fault_seen = false;
-  if (s == State::kOperationEnabled)
-  {
-    if (d.enabled_since < 0.0)
-      d.enabled_since = now;
-    if (now - d.enabled_since > p_.fault_reset_backoff_max)
-      d.fault_backoff = p_.fault_reset_backoff;  // stable again: forget earlier faults
-  }
-  else
-  {
-    d.enabled_since = -1.0;
-  }
-  if (!want_enabled)
-  {
-    d.hop_started = -1.0;
-    // Operation enabled -> quick stop active (11); elsewhere quick stop keeps the drive disabled.
-    return cia402::controlword(Command::kQuickStop);
-  }
-  if (s == State::kOperationEnabled)
-  {
-    d.hop_started = -1.0;
-    return cia402::controlword(Command::kEnableOperation);
-  }
-  const cia402::Transition* t = cia402::planNext(s, State::kOperationEnabled);
-  if (t == nullptr)
-    return cia402::controlword(Command::kDisableVoltage);  // not ready / unknown: wait
-  if (d.hop_started < 0.0 || d.hop_from != s)
-  {
-    d.hop_from = s;
-    d.hop_started = now;
-  }
-  else if (now - d.hop_started > p_.state_transition_timeout)
-  {
-    d.hop_error = "transition " + std::to_string(t->number) + " (" + cia402::toString(t->from) + " -> " +
-                  cia402::toString(t->to) + ") did not complete within " +
+  const PowerOutcome o = d.power.step(d.state(), want_enabled, now);
+  if (o.action == PowerAction::kFaultReset)
+    ++d.fault_resets;
+  else if (o.action == PowerAction::kRestartHop)
+    d.hop_error = "transition " + std::to_string(o.hop->number) + " (" + cia402::toString(o.hop->from) + " -> " +
+                  cia402::toString(o.hop->to) + ") did not complete within " +
                   std::to_string(p_.state_transition_timeout) + " s";
-    d.hop_started = now;
-    return cia402::controlword(Command::kDisableVoltage);  // restart the sequence from a defined state
-  }
-  return cia402::controlword(t->command);
+  return o.controlword;
 }
 
 void BaseDriver::update(double now)
 {
   odom_new_ = false;
-  if (!link_up_ || !transport_->isOpen())
+  const BusLink::LinkState link = link_->poll(now);
+  if (link == BusLink::LinkState::kOpenFailed)
   {
-    link_up_ = false;
-    tryOpen(now);
-    if (!link_up_)
-    {
-      motion_allowed_ = false;
-      v_out_ = w_out_ = 0.0;
-      wheel_cmd_ = WheelSpeeds();
-      hold_reason_ = "transport down: " + bus_error_;
-      return;
-    }
+    bus_error_ = "cannot open " + transport_->describe() + ": " + link_->openError();
+    emit(DriverStatus::kError, "open failed",
+         bus_error_ + "; retrying in " + std::to_string(link_->retryDelay()) + " s", now);
+  }
+  else if (link == BusLink::LinkState::kOpened)
+    startSession(now);
+  if (!link_->up())
+  {
+    motion_allowed_ = false;
+    v_out_ = w_out_ = 0.0;
+    wheel_cmd_ = WheelSpeeds();
+    hold_reason_ = "transport down: " + bus_error_;
+    return;
   }
 
   // 1. drain the bus
-  for (int n = 0; n < 4096; ++n)
+  switch (link_->drain(now, [this, now](const can::Frame& f) { dispatch(f, now); }))
   {
-    can::Frame f;
-    std::string err;
-    const can::RxStatus st = transport_->receive(f, err);
-    if (st == can::RxStatus::kEmpty)
+    case BusLink::DrainResult::kDrained:
       break;
-    if (st == can::RxStatus::kError)
-    {
-      busFailure("receive failed: " + err, now);
+    case BusLink::DrainResult::kReceiveFailed:
+      busFailure("receive failed: " + link_->error(), now);
       return;
-    }
-    if (f.error)
-    {
-      ++error_frames_;
-      if (f.isBusOff())
-      {
-        busFailure("bus-off reported by the CAN controller", now);
-        return;
-      }
-      continue;
-    }
-    dispatch(f, now);
+    case BusLink::DrainResult::kBusOff:
+      busFailure("bus-off reported by the CAN controller", now);
+      return;
   }
   superviseFaults(now);
 
@@ -723,7 +283,7 @@ void BaseDriver::update(double now)
     all_running = all_running && d->phase() == DriveChannel::Phase::kRunning;
   }
   if (all_running)
-    reopen_backoff_ = p_.reopen_backoff;
+    link_->resetBackoff();
 
   // 3. odometry from synchronous encoder samples of both wheels
   if (!all_running)
@@ -976,9 +536,9 @@ DriverStatus BaseDriver::status(double now) const
   if (s.message.empty())
     s.message = motion_allowed_ ? "running" : "idle: " + hold_reason_;
   s.values.emplace_back("transport", transport_->describe());
-  s.values.emplace_back("transport opens", std::to_string(opens_));
-  s.values.emplace_back("bus failures", std::to_string(bus_failures_));
-  s.values.emplace_back("error frames", std::to_string(error_frames_));
+  s.values.emplace_back("transport opens", std::to_string(link_->opens()));
+  s.values.emplace_back("bus failures", std::to_string(link_->failures()));
+  s.values.emplace_back("error frames", std::to_string(link_->errorFrames()));
   s.values.emplace_back("malformed datagrams", std::to_string(malformed));
   if (malformed > 0)
     s.values.emplace_back("last malformed", transport_->lastMalformed());

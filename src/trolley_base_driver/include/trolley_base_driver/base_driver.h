@@ -26,9 +26,11 @@
 #include <utility>
 #include <vector>
 
+#include "trolley_base_driver/bus_link.h"
 #include "trolley_base_driver/canopen.h"
 #include "trolley_base_driver/cia402.h"
 #include "trolley_base_driver/kinematics.h"
+#include "trolley_base_driver/power_supervisor.h"
 #include "trolley_base_driver/transport.h"
 
 namespace trolley
@@ -183,14 +185,8 @@ public:
   const std::string& error() const { return error_; }
   int configAttempts() const { return config_attempts_; }
 
-  // power state machine bookkeeping used by BaseDriver
-  double fault_next_reset{ 0.0 };
-  double fault_backoff{ 0.0 };
-  double enabled_since{ -1.0 };
-  double hop_started{ -1.0 };
-  cia402::State hop_from{ cia402::State::kUnknown };
-  int fault_resets{ 0 };
-  bool fault_seen{ false };
+  // power supervision used by BaseDriver (power_supervisor.h) and what it did
+  int fault_resets{ 0 };  ///< fault resets (transition 15) sent
   std::string hop_error;  ///< last CiA 402 transition that missed its deadline
   // fault latch for /diagnostics: every fault since the last report is reported once as ERROR
   std::size_t faults_total{ 0 };               ///< faults seen (EMCY != 0, or fault state without EMCY)
@@ -220,6 +216,9 @@ private:
   bool emcy_active_{ false };
   std::vector<canopen::Emcy> emcy_rx_;
   std::string error_;
+
+public:
+  PowerSupervisor power;  ///< the drive's power supervisor (stepped by BaseDriver every cycle)
 };
 
 /// The driver. Not thread-safe: call everything from one thread (the nodelet's timer).
@@ -268,11 +267,12 @@ public:
   std::size_t masterHeartbeats() const { return master_heartbeats_; }
   const DriveChannel& drive(int i) const { return *drives_[static_cast<std::size_t>(i)]; }
   bool transportOpen() const { return transport_->isOpen(); }
-  int transportOpens() const { return opens_; }
+  int transportOpens() const { return link_->opens(); }
   const BaseDriverParams& params() const { return p_; }
 
 private:
-  void tryOpen(double now);
+  /// A link session started (transport opened or adopted): configure both drives.
+  void startSession(double now);
   void busFailure(const std::string& why, double now);
   void dispatch(const can::Frame& f, double now);
   uint16_t powerCommand(DriveChannel& d, bool want_enabled, double now);
@@ -291,13 +291,8 @@ private:
   std::array<std::unique_ptr<DriveChannel>, 2> drives_;
 
   // transport
-  double reopen_at_{ 0.0 };
-  double reopen_backoff_{ 0.0 };
+  std::unique_ptr<BusLink> link_;     ///< open / drain / send / reopen with back-off (bus_link.h)
   std::string bus_error_;
-  int opens_{ 0 };
-  int bus_failures_{ 0 };
-  std::size_t error_frames_{ 0 };
-  bool link_up_{ false };             ///< opened by us and configured since
   double next_master_hb_{ 0.0 };
   std::size_t master_heartbeats_{ 0 };
   std::size_t malformed_seen_{ 0 };     ///< transport's malformed count at the last update

@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "trolley_base_driver/bus_link.h"
 #include "trolley_base_driver/canopen.h"
 #include "trolley_base_driver/cia402.h"
 #include "trolley_base_driver/fault_injection.h"
@@ -199,14 +200,19 @@ private:
   bool lose(double now, bool transmitted);
   /// Queues `f` behind the frames already held, released after the current extra delay.
   void hold(std::deque<Timed>& q, const can::Frame& f, double now);
+  /// The link failed (closed, reopen scheduled): frames held in either direction are lost.
+  void linkFailed();
+
+  /// A closed or failed transport is reopened after this [s] (no back-off growth).
+  static constexpr double kReopenPeriod = 0.5;
 
   std::vector<std::unique_ptr<EmulatedDrive>> drives_;
   std::shared_ptr<can::Transport> transport_;
+  BusLink link_;  ///< open / drain / send / reopen, shared with the driver (bus_link.h)
   double drop_probability_;
   std::mt19937 rng_;
   bool powered_{ false };
   double last_{ 0.0 };
-  double reopen_at_{ 0.0 };
   std::vector<can::Frame> pending_;
   std::string error_;
   std::size_t dropped_{ 0 };
