@@ -33,6 +33,7 @@ add_library(${PROJECT_NAME}_core
   src/path_validator.cpp
   src/planner_core.cpp
   src/transport_goal.cpp
+  src/transport_monitor.cpp
   src/param_table.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${TROLLEY_COMMON_CORE_INCLUDE})
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
@@ -73,6 +74,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_headings ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_goal_validation test/unit/test_goal_validation.cpp)
   target_link_libraries(test_goal_validation ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_transport_monitor test/unit/test_transport_monitor.cpp)
+  target_link_libraries(test_transport_monitor ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_param_table test/unit/test_param_table.cpp)
   target_compile_definitions(test_param_table PRIVATE
     TROLLEY_PLANNER_YAML="${CMAKE_CURRENT_SOURCE_DIR}/../../config/planner.yaml")

@@ -32,6 +32,7 @@
 #include "trolley_hybrid_astar/param_table.h"
 #include "trolley_hybrid_astar/planner_core.h"
 #include "trolley_hybrid_astar/transport_goal.h"
+#include "trolley_hybrid_astar/transport_monitor.h"
 #include "trolley_msgs/AssemblyState.h"
 #include "trolley_msgs/TransportAction.h"
 
@@ -239,7 +240,7 @@ private:
     NODELET_INFO("trolley planner: map %u x %u cells at %.3f m", msg->info.width, msg->info.height,
                  msg->info.resolution);
     if (active_)
-      map_changed_ = true;
+      monitor_.mapChanged();
   }
 
   void stateCallback(const trolley_msgs::AssemblyState::ConstPtr& msg)
@@ -313,11 +314,7 @@ private:
     current_ = gh;
     active_ = true;
     goal_start_ = ros::Time::now();
-    active_path_.clear();
-    progress_ = 0;
-    map_changed_ = false;
-    goal_ = v.goal;
-    tolerance_ = v.tolerance;
+    monitor_.start(v.goal, v.tolerance);
     plan("new goal", true);
   }
 
@@ -328,7 +325,7 @@ private:
       return;  // not ours to end: already terminal (every goal is accepted or rejected at once)
     const Result r = endResult(Result::PREEMPTED, "preempted");
     active_ = false;
-    active_path_.clear();
+    monitor_.clearPath();
     publishPath();
     NODELET_INFO("trolley planner: goal preempted");
     current_.setCanceled(r, r.message);
@@ -340,12 +337,12 @@ private:
     Result r;
     r.result_code = code;
     r.message = message;
-    r.path_length = pathLength(active_path_);
+    r.path_length = pathLength(monitor_.path());
     r.elapsed = (ros::Time::now() - goal_start_).toSec();
     return r;
   }
 
-  /// Plans from the current state to goal_ and publishes the path. On failure aborts the goal
+  /// Plans from the current state to the monitor's goal and publishes the path. On failure aborts the goal
   /// with the planner's code, except that a failed replan (`first` false) that found no path or
   /// ran out of time aborts with BLOCKED.
   void plan(const char* why, bool first)
@@ -356,7 +353,7 @@ private:
       return abort(Result::NO_STATE, have_state_ ? "/trolley/state is stale or not valid: " + state_.status
                                                  : "no /trolley/state received");
     const Pose2 start{ state_.reference.x, state_.reference.y, state_.reference.theta };
-    const PlanResult r = core_->plan(start, goal_);
+    const PlanResult r = core_->plan(start, monitor_.goal());
     last_plan_ms_ = r.plan_ms;
     last_message_ = r.message;
     if (r.code != PlanCode::SUCCEEDED)
@@ -368,12 +365,7 @@ private:
         code = Result::NO_STATE;  // the start (the state estimate) is not a state of the planning space
       return abort(code, std::string(why) + ": " + toString(r.code) + ": " + r.message);
     }
-    active_path_ = r.path;
-    progress_ = 0;
-    cumulative_.assign(active_path_.size(), 0.0);
-    for (std::size_t k = 1; k < active_path_.size(); ++k)
-      cumulative_[k] = cumulative_[k - 1] + std::hypot(active_path_[k].x - active_path_[k - 1].x,
-                                                       active_path_[k].y - active_path_[k - 1].y);
+    monitor_.setPath(r.path);
     publishPath();
     NODELET_INFO("trolley planner: %s: %s (%.1f ms)", why, r.message.c_str(), r.plan_ms);
     trolley_msgs::TransportFeedback fb;
@@ -386,7 +378,7 @@ private:
   void abort(uint8_t code, const std::string& message)
   {
     const Result r = endResult(code, message);
-    active_path_.clear();
+    monitor_.clearPath();
     publishPath();
     last_message_ = message;
     NODELET_ERROR("trolley planner: goal aborted (code %u): %s", code, message.c_str());
@@ -403,7 +395,7 @@ private:
 
   void publishPath()
   {
-    path_pub_.publish(toPathMsg(active_path_, config_.server.frame_id, ros::Time::now()));
+    path_pub_.publish(toPathMsg(monitor_.path(), config_.server.frame_id, ros::Time::now()));
   }
 
   // ---- monitor ------------------------------------------------------------------------------
@@ -414,7 +406,7 @@ private:
     if (!client_)
       client_ = std::make_unique<Client>(getNodeHandle(), "trolley/transport", false);
     forwardPendingGoal();
-    if (!active_ || active_path_.empty())
+    if (!active_ || monitor_.path().empty())
       return;
     if (!stateFresh())
     {
@@ -422,47 +414,33 @@ private:
       return;
     }
     const Pose2 ref{ state_.reference.x, state_.reference.y, state_.reference.theta };
-    // Progress: nearest waypoint in a window ahead of the last one (paths may pass a place twice).
-    const std::size_t window = 40;
-    double best = std::numeric_limits<double>::infinity();
-    std::size_t best_k = progress_;
-    for (std::size_t k = progress_; k < active_path_.size() && k < progress_ + window; ++k)
-    {
-      const double d = std::hypot(active_path_[k].x - ref.x, active_path_[k].y - ref.y);
-      if (d < best)
-      {
-        best = d;
-        best_k = k;
-      }
-    }
-    progress_ = best_k;
+    const TransportMonitor::Check c =
+        monitor_.check(ref, state_.v_leader, state_.v_follower, config_.server.stop_speed,
+                       [this](const std::vector<Pose2>& path, std::size_t from) { return core_->firstBlocked(path, from); });
     trolley_msgs::TransportFeedback fb;
     fb.phase = trolley_msgs::TransportFeedback::EXECUTING;
-    fb.distance_remaining = cumulative_.back() - cumulative_[progress_] + best;
+    fb.distance_remaining = c.distance_remaining;
     current_.publishFeedback(fb);
-
-    const double to_goal = std::hypot(goal_.x - ref.x, goal_.y - ref.y);
-    if (to_goal <= tolerance_ && std::fabs(state_.v_leader) < config_.server.stop_speed &&
-        std::fabs(state_.v_follower) < config_.server.stop_speed)
+    switch (c.verdict)
     {
-      Result r = endResult(Result::SUCCEEDED, "reached the goal within " + std::to_string(to_goal) + " m");
-      r.path_length = cumulative_.back();
-      NODELET_INFO("trolley planner: %s", r.message.c_str());
-      active_ = false;
-      current_.setSucceeded(r, r.message);
-      return;
-    }
-    if (map_changed_)
-    {
-      map_changed_ = false;
-      return plan("replanning after a map change", false);
-    }
-    const int blocked = core_->firstBlocked(active_path_, progress_);
-    if (blocked >= 0)
-    {
-      NODELET_WARN("trolley planner: path blocked at waypoint %d (%.2f, %.2f); replanning", blocked,
-                   active_path_[blocked].x, active_path_[blocked].y);
-      plan("replanning around a blocked path", false);
+      case TransportMonitor::Verdict::kReached:
+      {
+        Result r = endResult(Result::SUCCEEDED, "reached the goal within " + std::to_string(c.to_goal) + " m");
+        r.path_length = monitor_.pathLength();
+        NODELET_INFO("trolley planner: %s", r.message.c_str());
+        active_ = false;
+        current_.setSucceeded(r, r.message);
+        return;
+      }
+      case TransportMonitor::Verdict::kReplanMapped:
+        return plan("replanning after a map change", false);
+      case TransportMonitor::Verdict::kReplanBlocked:
+        NODELET_WARN("trolley planner: path blocked at waypoint %d (%.2f, %.2f); replanning", c.blocked,
+                     monitor_.path()[c.blocked].x, monitor_.path()[c.blocked].y);
+        return plan("replanning around a blocked path", false);
+      case TransportMonitor::Verdict::kIdle:
+      case TransportMonitor::Verdict::kOnTrack:
+        return;
     }
   }
 
@@ -476,7 +454,7 @@ private:
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK, active_ ? "executing" : "idle");
     stat.add("last planning time [ms]", last_plan_ms_);
     stat.add("last message", last_message_);
-    stat.add("active path waypoints", active_path_.size());
+    stat.add("active path waypoints", monitor_.path().size());
   }
 
   std::mutex mutex_;
@@ -495,13 +473,8 @@ private:
   trolley_msgs::AssemblyState state_;
   ros::Time state_received_;
   bool have_state_{ false };
-  Pose2 goal_;
-  double tolerance_{ 0.3 };
   ros::Time goal_start_;
-  std::vector<Pose2> active_path_;
-  std::vector<double> cumulative_;
-  std::size_t progress_{ 0 };
-  bool map_changed_{ false };
+  TransportMonitor monitor_;  ///< goal, active path, progress, replan triggers (transport_monitor.h)
   double last_plan_ms_{ 0.0 };
   std::string last_message_;
   std::string map_error_;  ///< why the last /map was rejected (empty: accepted)
