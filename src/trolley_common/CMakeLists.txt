@@ -22,6 +22,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_params test/unit/test_params.cpp)
   target_include_directories(test_params PRIVATE include ${xmlrpcpp_INCLUDE_DIRS})
   target_link_libraries(test_params ${xmlrpcpp_LIBRARIES} GTest::gtest_main)
+  # The parameter table, generic reconfigure, validation helpers, angle wrapping: no ROS include path.
+  find_package(yaml-cpp REQUIRED)
+  catkin_add_gtest(test_param_table test/unit/test_param_table.cpp)
+  target_include_directories(test_param_table PRIVATE include ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_param_table ${YAML_CPP_LIBRARIES} GTest::gtest_main)
 endif()
 # Cloud layout and coverage checks (include/trolley_common/cloud_layout.h: header only, no ROS, no PCL).
 if(CATKIN_ENABLE_TESTING)

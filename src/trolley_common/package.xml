@@ -13,4 +13,5 @@
   <depend>tf2</depend>
   <depend>tf2_geometry_msgs</depend>
   <test_depend>gtest</test_depend>
+  <test_depend>yaml-cpp</test_depend>
 </package>

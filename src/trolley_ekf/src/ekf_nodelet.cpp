@@ -22,7 +22,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "trolley_common/param_table.h"
+#include "trolley_common/legacy_param_list.h"
 #include "trolley_common/ros_conversions.h"
 #include "trolley_ekf/async_filter.h"
 
@@ -65,7 +65,7 @@ EkfParams loadFilterParams(const ros::NodeHandle& pnh)
 {
   EkfParams p;
   auto& q = p.process;
-  trolley::ParamTable()
+  trolley::LegacyParamList()
       .add("process_noise/position", q.position)
       .add("process_noise/yaw", q.yaw)
       .add("process_noise/linear", q.linear)
@@ -107,7 +107,7 @@ EkfParams loadFilterParams(const ros::NodeHandle& pnh)
 NodeSettings loadSettings(const ros::NodeHandle& pnh)
 {
   NodeSettings s;
-  trolley::ParamTable()
+  trolley::LegacyParamList()
       .add("rate", s.rate)
       .add("map_frame", s.map_frame)
       .add("assembly_frame", s.assembly_frame)

@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "trolley_common/param_table.h"
+#include "trolley_common/legacy_param_list.h"
 #include "trolley_nmpc/cycle_supervisor.h"
 #include "trolley_nmpc/nmpc_controller.h"
 
@@ -85,7 +85,7 @@ NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
 {
   NmpcParams p;
   p.control_period = 1.0 / settings_.rate;
-  trolley::ParamTable()
+  trolley::LegacyParamList()
       .add("horizon", p.horizon)
       .add("dt", p.dt)
       .add("v_max_leader", p.v_max_leader)
@@ -148,7 +148,7 @@ DriveLimits NmpcNodelet::loadDriveLimits(const std::string& ns) const
   DriveLimits d;
   if (ns.empty())
     return d;
-  const int found = trolley::ParamTable()
+  const int found = trolley::LegacyParamList()
                         .add("linear/max_acceleration", d.max_acceleration)
                         .add("linear/max_deceleration", d.max_deceleration)
                         .add("angular/max_acceleration", d.max_angular_acceleration)
@@ -171,7 +171,7 @@ void NmpcNodelet::onInit()
   SupervisorSettings supervision;
   try
   {
-    trolley::ParamTable()
+    trolley::LegacyParamList()
         .add("rate", settings_.rate)
         .add("frame_id", settings_.frame_id)
         .add("leader_driver", settings_.leader_driver)

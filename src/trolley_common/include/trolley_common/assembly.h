@@ -12,17 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "trolley_common/angles.h"  // wrapAngle(), here since every package got it from this header
+
 namespace trolley
 {
-
-/// Wraps an angle to (-pi, pi] [rad].
-inline double wrapAngle(double a)
-{
-  a = std::fmod(a + M_PI, 2.0 * M_PI);
-  if (a <= 0.0)
-    a += 2.0 * M_PI;
-  return a - M_PI;
-}
 
 /// A rectangle in a body frame: x in [x_min, x_max], y in [y_min, y_max] [m].
 struct Box

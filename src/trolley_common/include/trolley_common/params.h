@@ -22,6 +22,8 @@
 
 #include <xmlrpcpp/XmlRpcValue.h>
 
+#include "trolley_common/validation.h"  // ParamError, Bounds
+
 #include <cmath>
 #include <limits>
 #include <set>
@@ -32,58 +34,6 @@
 
 namespace trolley
 {
-
-/// A bad parameter; what() = "<full key>: <reason>".
-class ParamError : public std::invalid_argument
-{
-public:
-  ParamError(const std::string& key, const std::string& reason)
-    : std::invalid_argument(key + ": " + reason), key_(key), reason_(reason)
-  {
-  }
-  const std::string& key() const { return key_; }        ///< full parameter name
-  const std::string& reason() const { return reason_; }  ///< what is wrong with it
-
-private:
-  std::string key_;
-  std::string reason_;
-};
-
-/// Allowed range of a number; both ends optional, open or closed.
-struct Bounds
-{
-  double lo{ -std::numeric_limits<double>::infinity() };
-  double hi{ std::numeric_limits<double>::infinity() };
-  bool lo_open{ false };  ///< true: value > lo; false: value >= lo
-  bool hi_open{ false };  ///< true: value < hi; false: value <= hi
-
-  static Bounds any() { return {}; }
-  static Bounds positive() { return { 0.0, std::numeric_limits<double>::infinity(), true, false }; }
-  static Bounds nonNegative() { return { 0.0, std::numeric_limits<double>::infinity(), false, false }; }
-  static Bounds atLeast(double lo) { return { lo, std::numeric_limits<double>::infinity(), false, false }; }
-  static Bounds between(double lo, double hi) { return { lo, hi, false, false }; }
-
-  bool contains(double v) const
-  {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
-
-  /// "> 0", ">= 1", "in [0, 1]", ...
-  std::string describe() const
-  {
-    std::ostringstream os;
-    const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
-    if (has_lo && has_hi)
-      os << "in " << (lo_open ? "(" : "[") << lo << ", " << hi << (hi_open ? ")" : "]");
-    else if (has_lo)
-      os << (lo_open ? "> " : ">= ") << lo;
-    else if (has_hi)
-      os << (hi_open ? "< " : "<= ") << hi;
-    else
-      os << "finite";
-    return os.str();
-  }
-};
 
 /// Reads typed values out of a parameter (sub)tree, e.g. the dictionary under /trolley/assembly.
 /// Keys are relative, '/'-separated ("robot/wheel_radius"); errors name `ns` + "/" + key.

@@ -34,10 +34,12 @@ TEST(Assembly, ValidateNamesBadParameter)
   EXPECT_NO_THROW(p.validate());
 }
 
+// Issue 18: one wrapping, to [-pi, pi) as OMPL's SO2 bounds require (was (-pi, pi]): 3 pi and -pi now
+// wrap to -pi (the full test of the convention is test_param_table's WrapAngle.HalfOpenAtPiAsOmplSo2).
 TEST(Angles, WrapIntoHalfOpenInterval)
 {
-  EXPECT_NEAR(trolley::wrapAngle(3.0 * M_PI), M_PI, 1e-12);
-  EXPECT_NEAR(trolley::wrapAngle(-M_PI), M_PI, 1e-12);
+  EXPECT_NEAR(trolley::wrapAngle(3.0 * M_PI), -M_PI, 1e-12);
+  EXPECT_NEAR(trolley::wrapAngle(-M_PI), -M_PI, 1e-12);
   EXPECT_NEAR(trolley::wrapAngle(0.5), 0.5, 1e-12);
   EXPECT_NEAR(trolley::wrapAngle(-7.0), -7.0 + 2.0 * M_PI, 1e-12);
 }
