@@ -38,7 +38,7 @@ add_library(trolley_base_driver_core
   src/emulated_drive.cpp
   src/drive_emulator.cpp
   src/fault_injection.cpp)
-target_include_directories(trolley_base_driver_core PUBLIC include)
+target_include_directories(trolley_base_driver_core PUBLIC include ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include)
 set_target_properties(trolley_base_driver_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(Threads REQUIRED)
 target_link_libraries(trolley_base_driver_core Threads::Threads)

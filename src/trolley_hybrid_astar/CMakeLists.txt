@@ -76,10 +76,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_goal_validation ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_transport_monitor test/unit/test_transport_monitor.cpp)
   target_link_libraries(test_transport_monitor ${PROJECT_NAME}_core GTest::gtest_main)
-  catkin_add_gtest(test_param_table test/unit/test_param_table.cpp)
-  target_compile_definitions(test_param_table PRIVATE
+  # target named after the package: trolley_common has a test_param_table of its own
+  catkin_add_gtest(test_planner_param_table test/unit/test_param_table.cpp)
+  target_compile_definitions(test_planner_param_table PRIVATE
     TROLLEY_PLANNER_YAML="${CMAKE_CURRENT_SOURCE_DIR}/../../config/planner.yaml")
-  target_link_libraries(test_param_table ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES} GTest::gtest_main)
+  target_link_libraries(test_planner_param_table ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES} GTest::gtest_main)
   catkin_add_gtest(test_maps_validator test/unit/test_maps_validator.cpp)
   target_compile_definitions(test_maps_validator PRIVATE
     TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps"

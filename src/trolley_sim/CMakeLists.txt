@@ -32,7 +32,7 @@ set(TROLLEY_SIM_MAP_LOADER_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_map_se
 # include paths.
 add_library(trolley_sim_core
   src/core/world.cpp src/core/people.cpp src/core/lidar.cpp src/core/scenario.cpp src/core/simulator.cpp
-  src/core/setup.cpp src/core/pacing.cpp src/core/simulator_checks.cpp)
+  src/core/setup.cpp src/core/pacing.cpp src/core/simulator_checks.cpp src/core/sim_params.cpp)
 target_include_directories(trolley_sim_core PUBLIC include ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include)
 target_include_directories(trolley_sim_core PRIVATE ${TROLLEY_SIM_MAP_LOADER_INCLUDE})
 target_link_libraries(trolley_sim_core yaml-cpp ${TROLLEY_SIM_MAP_LOADER})

@@ -32,6 +32,7 @@
 #include "trolley_base_driver/kinematics.h"
 #include "trolley_base_driver/power_supervisor.h"
 #include "trolley_base_driver/transport.h"
+#include "trolley_common/param_table.h"
 
 namespace trolley
 {
@@ -109,6 +110,11 @@ struct BaseDriverParams
   /// Wheel [rad/s] -> drive velocity [increments/s] (sign per polarity not applied).
   double countsPerRadian() const;
 };
+
+/// The table of every BaseDriverParams key of config/base_driver.yaml (trolley_common/param_table.h):
+/// read by both nodelets (the emulator takes node ids, polarity and encoder resolution from it).
+/// wheel_radius / wheel_separation come from /trolley/assembly, control_period from control_rate.
+const trolley::ParamTable<BaseDriverParams>& baseDriverParamTable();
 
 /// Health of the driver for /diagnostics.
 struct DriverStatus

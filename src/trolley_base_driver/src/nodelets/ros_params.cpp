@@ -6,6 +6,7 @@
 
 #include "trolley_base_driver/socket_transports.h"
 #include "trolley_common/ros_conversions.h"
+#include "trolley_common/ros_param_table.h"
 
 namespace trolley
 {
@@ -163,63 +164,9 @@ bool readDiagonal(const ros::NodeHandle& pnh, const std::string& key, std::array
 
 namespace
 {
-// The driver's parameters as tables: YAML key -> field (one place, no per-field param() list).
-struct NumberKey
+/// The PDO COB-IDs of one drive (unsigned: not table entries); 0 = the predefined connection set.
+void loadCobIds(const ros::NodeHandle& pnh, const std::string& side, DriveParams& d)
 {
-  const char* key;
-  double BaseDriverParams::*field;
-};
-struct IntegerKey
-{
-  const char* key;
-  int BaseDriverParams::*field;
-};
-
-const NumberKey kNumbers[] = {
-  { "counts_per_rev", &BaseDriverParams::counts_per_rev },
-  { "gear_ratio", &BaseDriverParams::gear_ratio },
-  { "drive_acceleration", &BaseDriverParams::drive_acceleration },
-  { "drive_deceleration", &BaseDriverParams::drive_deceleration },
-  { "quick_stop_deceleration", &BaseDriverParams::quick_stop_deceleration },
-  { "linear/max_velocity", &BaseDriverParams::max_linear_velocity },
-  { "linear/max_acceleration", &BaseDriverParams::max_linear_acceleration },
-  { "linear/max_deceleration", &BaseDriverParams::max_linear_deceleration },
-  { "linear/reject_velocity", &BaseDriverParams::reject_linear_velocity },
-  { "angular/max_velocity", &BaseDriverParams::max_angular_velocity },
-  { "angular/max_acceleration", &BaseDriverParams::max_angular_acceleration },
-  { "angular/max_deceleration", &BaseDriverParams::max_angular_deceleration },
-  { "angular/reject_velocity", &BaseDriverParams::reject_angular_velocity },
-  { "max_wheel_velocity", &BaseDriverParams::max_wheel_velocity },
-  { "cmd_timeout", &BaseDriverParams::cmd_timeout },
-  { "heartbeat_period", &BaseDriverParams::heartbeat_period },
-  { "heartbeat_timeout", &BaseDriverParams::heartbeat_timeout },
-  { "feedback_timeout", &BaseDriverParams::feedback_timeout },
-  { "sdo_timeout", &BaseDriverParams::sdo_timeout },
-  { "state_transition_timeout", &BaseDriverParams::state_transition_timeout },
-  { "fault_reset_backoff", &BaseDriverParams::fault_reset_backoff },
-  { "fault_reset_backoff_max", &BaseDriverParams::fault_reset_backoff_max },
-  { "reopen_backoff", &BaseDriverParams::reopen_backoff },
-  { "reopen_backoff_max", &BaseDriverParams::reopen_backoff_max },
-  { "config_retry_backoff", &BaseDriverParams::config_retry_backoff },
-  { "master_heartbeat_period", &BaseDriverParams::master_heartbeat_period },
-  { "master_heartbeat_timeout", &BaseDriverParams::master_heartbeat_timeout },
-  { "rpdo_deadline", &BaseDriverParams::rpdo_deadline },
-  { "drive_stop_hold", &BaseDriverParams::drive_stop_hold },
-  { "log_throttle", &BaseDriverParams::log_throttle },
-};
-const IntegerKey kIntegers[] = {
-  { "quick_stop_option_code", &BaseDriverParams::quick_stop_option_code },
-  { "sdo_retries", &BaseDriverParams::sdo_retries },
-  { "tpdo_event_period_ms", &BaseDriverParams::tpdo_event_period_ms },
-  { "master_node_id", &BaseDriverParams::master_node_id },
-  { "abort_connection_option_code", &BaseDriverParams::abort_connection_option_code },
-};
-
-void loadDrive(const ros::NodeHandle& pnh, const std::string& side, DriveParams& d)
-{
-  d.name = side;
-  readInteger(pnh, side + "/node_id", d.node_id);
-  readInteger(pnh, side + "/polarity", d.polarity);
   const std::pair<const char*, uint32_t DriveParams::*> cobs[] = { { "/rpdo_cob_id", &DriveParams::rpdo_cob_id },
                                                                      { "/tpdo1_cob_id", &DriveParams::tpdo1_cob_id },
                                                                      { "/tpdo2_cob_id", &DriveParams::tpdo2_cob_id } };
@@ -240,13 +187,9 @@ BaseDriverParams loadDriverParams(const ros::NodeHandle& pnh)
   const AssemblyParams a = loadAssembly();
   p.wheel_radius = a.wheel_radius;
   p.wheel_separation = a.wheel_separation;
-  loadDrive(pnh, "left", p.left);
-  loadDrive(pnh, "right", p.right);
-  for (const auto& k : kNumbers)
-    readNumber(pnh, k.key, p.*k.field);
-  for (const auto& k : kIntegers)
-    readInteger(pnh, k.key, p.*k.field);
-  readBool(pnh, "use_sync", p.use_sync);
+  trolley::loadParams(pnh, baseDriverParamTable(), p);
+  loadCobIds(pnh, "left", p.left);
+  loadCobIds(pnh, "right", p.right);
   double rate = 1.0 / p.control_period;
   readNumber(pnh, "control_rate", rate);
   if (rate <= 0.0)
@@ -258,26 +201,20 @@ BaseDriverParams loadDriverParams(const ros::NodeHandle& pnh)
 
 void loadEmulatorParams(const ros::NodeHandle& pnh, EmulatedDriveParams& left, EmulatedDriveParams& right)
 {
-  BaseDriverParams defaults;
-  DriveParams l = defaults.left, r = defaults.right;
-  loadDrive(pnh, "left", l);
-  loadDrive(pnh, "right", r);
-  double counts = defaults.counts_per_rev, gear = defaults.gear_ratio, state_timeout = left.wheel_state_timeout;
-  readNumber(pnh, "counts_per_rev", counts);
-  readNumber(pnh, "gear_ratio", gear);
+  // the driver's keys (config/base_driver.yaml): node ids, polarity and encoder resolution agree
+  const BaseDriverParams p = trolley::loadParams(pnh, baseDriverParamTable());
+  double state_timeout = left.wheel_state_timeout;
   readNumber(pnh, "wheel_state_timeout", state_timeout);
-  if (!(counts > 0.0) || !(gear > 0.0))
-    throw std::invalid_argument("drive_emulator parameters 'counts_per_rev' and 'gear_ratio' must be > 0");
   if (!(state_timeout > 0.0))
     throw std::invalid_argument("drive_emulator parameter 'wheel_state_timeout' must be > 0");
   for (auto* e : { &left, &right })
   {
-    const DriveParams& d = e == &left ? l : r;
+    const DriveParams& d = e == &left ? p.left : p.right;
     e->name = d.name;
     e->node_id = d.node_id;
     e->polarity = d.polarity;
-    e->counts_per_rev = counts;
-    e->gear_ratio = gear;
+    e->counts_per_rev = p.counts_per_rev;
+    e->gear_ratio = p.gear_ratio;
     e->wheel_state_timeout = state_timeout;
     if (!canopen::validNodeId(e->node_id))
       throw std::invalid_argument("drive_emulator parameter '" + d.name + "/node_id' must be in 1..127");

@@ -7,6 +7,8 @@
 
 #include <string>
 
+#include "trolley_common/param_table.h"
+
 namespace trolley_sim
 {
 
@@ -137,83 +139,44 @@ struct SimParams
   void validate() const;
 };
 
-/// The parameter table: calls `visit(key, field)` for every SimParams field, with its key as in
-/// config/sim.yaml (nested keys joined by '/'); fields are double, int or bool. The nodelet reads
-/// each key from its private namespace with a type check (a wrong type fails naming the key).
+/// The parameter table of SimParams (trolley_common/param_table.h): every field with its key as in
+/// config/sim.yaml (nested keys joined by '/'), each documented in sim_params.h above and in
+/// config/sim.yaml. The nodelet reads it from its private namespace (a wrong type fails naming the
+/// key); the ranges are validate()'s.
+const trolley::ParamTable<SimParams>& simParamTable();
+
+/// Calls `visit(key, field)` for every entry of simParamTable() (fields are double, int or bool);
+/// a value the visitor changes is stored back.
 template <typename Visitor>
 void visitParams(SimParams& p, Visitor&& visit)
 {
-  visit("dt", p.dt);
-  visit("wall_height", p.wall_height);
-  visit("occupied_threshold", p.occupied_threshold);
-  visit("unknown_is_obstacle", p.unknown_is_obstacle);
-  RobotParams& r = p.robot;
-  visit("robot/velocity_lag", r.velocity_lag);
-  visit("robot/max_accel", r.max_accel);
-  visit("robot/max_angular_accel", r.max_angular_accel);
-  visit("robot/max_wheel_speed", r.max_wheel_speed);
-  visit("robot/slip_sigma", r.slip_sigma);
-  visit("robot/yaw_slip_sigma", r.yaw_slip_sigma);
-  visit("robot/slip_time_constant", r.slip_time_constant);
-  visit("robot/height", r.height);
-  visit("robot/command_timeout", r.command_timeout);
-  visit("robot/quick_stop_deceleration", r.quick_stop_deceleration);
-  StackParams& s = p.stack;
-  visit("stack/enabled", s.enabled);
-  visit("stack/stiffness", s.stiffness);
-  visit("stack/damping", s.damping);
-  visit("stack/longitudinal_admittance", s.longitudinal_admittance);
-  visit("stack/lateral_admittance", s.lateral_admittance);
-  visit("stack/detach_distance", s.detach_distance);
-  visit("stack/detach_bearing", s.detach_bearing);
-  PeopleParams& h = p.people;
-  visit("people/radius", h.radius);
-  visit("people/entry_clearance", h.entry_clearance);
-  visit("people/height", h.height);
-  visit("people/relaxation_time", h.relaxation_time);
-  visit("people/person_strength", h.person_strength);
-  visit("people/person_range", h.person_range);
-  visit("people/wall_strength", h.wall_strength);
-  visit("people/wall_range", h.wall_range);
-  visit("people/robot_strength", h.robot_strength);
-  visit("people/robot_range", h.robot_range);
-  visit("people/interaction_distance", h.interaction_distance);
-  visit("people/anticipation_time", h.anticipation_time);
-  visit("people/anisotropy", h.anisotropy);
-  visit("people/deflection", h.deflection);
-  visit("people/max_speed_factor", h.max_speed_factor);
-  visit("people/waypoint_tolerance", h.waypoint_tolerance);
-  visit("people/follow_lookahead", h.follow_lookahead);
-  visit("people/follow_gap", h.follow_gap);
-  visit("people/follow_time", h.follow_time);
-  visit("people/pass_clearance", h.pass_clearance);
-  visit("people/queue_patience", h.queue_patience);
-  LidarParams& l = p.lidar;
-  visit("lidar/rings", l.rings);
-  visit("lidar/columns", l.columns);
-  visit("lidar/vertical_fov", l.vertical_fov);
-  visit("lidar/min_range", l.min_range);
-  visit("lidar/max_range", l.max_range);
-  visit("lidar/range_sigma", l.range_sigma);
-  visit("lidar/rate", l.rate);
-  visit("lidar/ground_returns", l.ground_returns);
-  visit("lidar/intensity_sigma", l.intensity_sigma);
-  visit("lidar/intensity/floor", l.intensity_floor);
-  visit("lidar/intensity/wall", l.intensity_wall);
-  visit("lidar/intensity/person", l.intensity_person);
-  visit("lidar/intensity/robot", l.intensity_robot);
-  visit("lidar/intensity/stack", l.intensity_stack);
-  visit("lidar/intensity/marker", l.intensity_marker);
-  LocalizationParams& z = p.localization;
-  visit("localization/rate", z.rate);
-  visit("localization/position_sigma", z.position_sigma);
-  visit("localization/yaw_sigma", z.yaw_sigma);
-  visit("localization/latency", z.latency);
-  RunawayParams& w = p.runaway;
-  visit("runaway/speed", w.speed);
-  visit("runaway/yaw_rate", w.yaw_rate);
-  visit("runaway/controller_timeout", w.controller_timeout);
-  visit("runaway/time", w.time);
+  for (const auto& e : simParamTable().entries())
+    switch (e.type)
+    {
+      case trolley::ParamType::kDouble:
+      {
+        double v = std::get<double>(e.get(p));
+        visit(e.name, v);
+        e.put(p, trolley::ParamValue(v));
+        break;
+      }
+      case trolley::ParamType::kInt:
+      {
+        int v = std::get<int>(e.get(p));
+        visit(e.name, v);
+        e.put(p, trolley::ParamValue(v));
+        break;
+      }
+      case trolley::ParamType::kBool:
+      {
+        bool v = std::get<bool>(e.get(p));
+        visit(e.name, v);
+        e.put(p, trolley::ParamValue(v));
+        break;
+      }
+      default:
+        break;
+    }
 }
 
 }  // namespace trolley_sim

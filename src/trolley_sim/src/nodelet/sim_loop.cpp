@@ -12,22 +12,22 @@ void SimNodelet::run()
   const double dt = sim_->params().dt;
   const int n_lidar = periodSteps(sim_->params().lidar.rate, dt);
   const int n_loc = periodSteps(sim_->params().localization.rate, dt);
-  const int n_clock = clock_rate_ > 0.0 ? periodSteps(clock_rate_, dt) : 1;
-  const int n_odom = periodSteps(odom_rate_, dt);
-  const int n_wheels = periodSteps(wheel_rate_, dt);
-  const int n_truth = periodSteps(truth_rate_, dt);
-  const int n_people = periodSteps(people_rate_, dt);
-  const int n_markers = periodSteps(markers_rate_, dt);
+  const int n_clock = node_.clock_rate > 0.0 ? periodSteps(node_.clock_rate, dt) : 1;
+  const int n_odom = periodSteps(node_.odom_rate, dt);
+  const int n_wheels = periodSteps(node_.wheel_state_rate, dt);
+  const int n_truth = periodSteps(node_.ground_truth_rate, dt);
+  const int n_people = periodSteps(node_.pedestrians_rate, dt);
+  const int n_markers = periodSteps(node_.markers_rate, dt);
   auto due = [](uint64_t step, int n) { return n > 0 && step % static_cast<uint64_t>(n) == 0; };
   std::vector<LidarPoint> points;
-  Pacer pacer(rtf_);
+  Pacer pacer(node_.real_time_factor);
   pacer.start(wallSeconds());
   double t = 0.0;
   while (!stop_ && ros::ok())
   {
     const ros::WallTime wait_start = ros::WallTime::now();
-    const bool engaged = lockstep_ && waitForController(t);
-    if (lockstep_ && drive_lockstep_on_ && !direct_)
+    const bool engaged = node_.lockstep && waitForController(t);
+    if (node_.lockstep && node_.drive_lockstep && !direct_)
       waitForDrivers(t);
     pacer.waited((ros::WallTime::now() - wait_start).toSec());
     std::vector<Event> events;
@@ -62,7 +62,7 @@ void SimNodelet::run()
     if (due(step, n_loc))
       sampleLocalization(t);
     publishPendingLocalization(t);
-    if (publish_goal_ && !goal_sent_ && t >= goal_delay_)
+    if (node_.publish_goal && !goal_sent_ && t >= node_.goal_delay)
       publishGoal(t);
     if (due(step, n_lidar))
     {
@@ -87,7 +87,7 @@ void SimNodelet::run()
       achieved_rtf_ = w.achieved_rtf;
       controller_wait_share_ = w.wait_share;
     }
-    const Pacer::Decision d = pacer.pace(now, t, lockstep_, engaged);
+    const Pacer::Decision d = pacer.pace(now, t, node_.lockstep, engaged);
     if (d.action == Pacer::Action::kSleep)
       ros::WallDuration(d.sleep).sleep();
   }
@@ -186,7 +186,7 @@ void SimNodelet::publishMarkers(double t)
   if (markers_pub_.getNumSubscribers() == 0)
     return;
   std::lock_guard<std::mutex> lock(mutex_);
-  markers_pub_.publish(toMarkers(*sim_, stamp(t), 3.0 / std::max(markers_rate_, 1e-3)));
+  markers_pub_.publish(toMarkers(*sim_, stamp(t), 3.0 / std::max(node_.markers_rate, 1e-3)));
 }
 
 void SimNodelet::sampleLocalization(double t)
@@ -217,7 +217,7 @@ void SimNodelet::publishPendingLocalization(double t)
   {
     const geometry_msgs::PoseWithCovarianceStamped msg = toLocalization(p, lp, stamp(p.stamp));
     io_[p.robot].loc_pub.publish(msg);
-    if (!publish_map_odom_)
+    if (!node_.publish_map_odom_tf)
       continue;
     // As AMCL: map -> odom = (map -> base_link estimate) * (odom -> base_link at that time)^-1.
     const std::string odom = io_[p.robot].name + "/odom", base = io_[p.robot].name + "/base_link";
@@ -244,7 +244,7 @@ void SimNodelet::publishPendingLocalization(double t)
     tf2::fromMsg(msg.pose.pose, map_base);
     const tf2::Transform map_odom = map_base * odom_base.inverse();
     geometry_msgs::TransformStamped tf;
-    tf.header.stamp = stamp(t + transform_tolerance_);
+    tf.header.stamp = stamp(t + node_.transform_tolerance);
     tf.header.frame_id = "map";
     tf.child_frame_id = odom;
     tf.transform = tf2::toMsg(map_odom);

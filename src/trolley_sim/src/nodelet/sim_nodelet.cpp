@@ -5,6 +5,8 @@
 
 #include "sim_nodelet.h"
 
+#include "trolley_common/ros_param_table.h"
+
 #include <pluginlib/class_list_macros.hpp>
 
 namespace trolley_sim
@@ -12,33 +14,45 @@ namespace trolley_sim
 
 namespace
 {
-/// Typed reads of private parameters: a key set with the wrong type, or a non-finite number, throws
-/// std::invalid_argument naming the key (ros::NodeHandle::param would silently keep the default);
-/// a key that is not set keeps the value given.
-class ParamReader
+/// The nodelet's own keys (config/sim.yaml, beside the SimParams table of sim_params.h).
+const trolley::ParamTable<SimNodeParams>& nodeParamTable()
 {
-public:
-  explicit ParamReader(const ros::NodeHandle& nh) : nh_(nh) {}
-
-  /// trolley::readParam (trolley_common/ros_params.h) for double, int, bool and std::string.
-  template <typename T>
-  void operator()(const std::string& key, T& v) const
-  {
-    trolley::readParam(nh_, key, v);
-  }
-
-private:
-  const ros::NodeHandle& nh_;
-};
-
-/// Reads every SimParams field (the table of sim_params.h, keys as in config/sim.yaml) and validates.
-SimParams loadParams(const ros::NodeHandle& nh)
-{
-  SimParams p;
-  const ParamReader read(nh);
-  visitParams(p, read);
-  p.validate();
-  return p;
+  using N = SimNodeParams;
+  using L = DriveLockstep::Params;
+  using trolley::Bounds;
+  static const auto t =
+      trolley::ParamTable<N>()
+          .add("scenario_file", &N::scenario_file, "scenario YAML")
+          .add("maps_dir", &N::maps_dir, "where the scenario's map is looked up")
+          .add("mode", &N::mode, "direct: cmd_vel moves the robots; driver: the drive emulators' wheel commands",
+               trolley::oneOf({ "direct", "driver" }))
+          .add("real_time_factor", &N::real_time_factor, "-", "sim time per wall time, 0 = as fast as possible",
+               Bounds::nonNegative())
+          .add("start_time", &N::start_time, "s", "ROS time of the scenario start", Bounds::nonNegative())
+          .add("clock_rate", &N::clock_rate, "Hz", "/clock rate, 0 = every step", Bounds::nonNegative())
+          .add("odom_rate", &N::odom_rate, "Hz", "direct mode odometry, 0 = off", Bounds::nonNegative())
+          .add("wheel_state_rate", &N::wheel_state_rate, "Hz", "wheels/state, 0 = off", Bounds::nonNegative())
+          .add("ground_truth_rate", &N::ground_truth_rate, "Hz", "/sim/ground_truth, 0 = off", Bounds::nonNegative())
+          .add("pedestrians_rate", &N::pedestrians_rate, "Hz", "/sim/pedestrians, 0 = off", Bounds::nonNegative())
+          .add("markers_rate", &N::markers_rate, "Hz", "/sim/markers, 0 = off", Bounds::nonNegative())
+          .add("transform_tolerance", &N::transform_tolerance, "s", "map -> odom stamped this far ahead",
+               Bounds::nonNegative())
+          .add("publish_map_odom_tf", &N::publish_map_odom_tf, "publish map -> <robot>/odom")
+          .add("publish_goal", &N::publish_goal, "send the scenario's goal on /trolley/goal")
+          .add("goal_delay", &N::goal_delay, "s", "sim time before the goal is sent", Bounds::nonNegative())
+          .add("lockstep", &N::lockstep, "lock-step with the controller's cycles")
+          .add("lockstep_topic", &N::lockstep_topic, "the controller's cycle messages (NmpcStatus)")
+          .add("lockstep_timeout", &N::lockstep_timeout, "s", "wall time without a cycle before running free",
+               Bounds::positive())
+          .add("lockstep_latency", &N::lockstep_latency, "s", "sim time allowed past the controller's next cycle",
+               Bounds::nonNegative())
+          .add("drive_lockstep", &N::drive_lockstep, "driver mode with lockstep: also wait for the base drivers")
+          .add("drive_lockstep_lag", &N::drive, &L::lag, "s", "sim time allowed past a live driver's odometry",
+               Bounds::positive())
+          .add("drive_lockstep_timeout", &N::drive, &L::timeout, "s", "wall time before a silent driver is given up",
+               Bounds::positive())
+          .add("check_map", &N::check_map, "compare /map with the scenario's map");
+  return t;
 }
 
 }  // namespace
@@ -53,13 +67,11 @@ void SimNodelet::onInit()
   // published, so nothing would run anyway).
   try
   {
-    const ParamReader read(pnh);
-    const SimParams params = loadParams(pnh);
+    SimParams params = trolley::loadParams(pnh, simParamTable());
+    params.validate();
+    node_ = trolley::loadParams(pnh, nodeParamTable());
     const trolley::AssemblyParams assembly = trolley::loadAssembly();
-    std::string scenario_file, maps_dir, mode = "direct";
-    read("scenario_file", scenario_file);
-    read("maps_dir", maps_dir);
-    SimSetup setup = loadSetup(scenario_file, maps_dir);
+    SimSetup setup = loadSetup(node_.scenario_file, node_.maps_dir);
     scenario_ = setup.scenario;
     map_path_ = setup.map_path;
     if (scenario_.trolley_count != assembly.trolley_count)
@@ -70,55 +82,9 @@ void SimNodelet::onInit()
     sim = std::make_unique<Simulator>(params, assembly, scenario_, World(setup.grid, params.wall_height,
                                                                           params.occupied_threshold,
                                                                           params.unknown_is_obstacle));
-    read("mode", mode);
-    if (mode == "direct")
-      sim->setActuation(ActuationMode::Direct);
-    else if (mode == "driver")
-      sim->setActuation(ActuationMode::Driver);
-    else
-      throw std::invalid_argument("parameter '~mode' must be 'direct' or 'driver', got '" + mode + "'");
-    read("real_time_factor", rtf_);
-    if (rtf_ < 0.0)
-      throw std::invalid_argument("parameter '~real_time_factor' must be >= 0 (0 = as fast as possible)");
-    read("start_time", start_time_);
-    if (start_time_ < 0.0)
-      throw std::invalid_argument("parameter '~start_time' must be >= 0");
-    read("clock_rate", clock_rate_);
-    read("odom_rate", odom_rate_);
-    read("wheel_state_rate", wheel_rate_);
-    read("ground_truth_rate", truth_rate_);
-    read("pedestrians_rate", people_rate_);
-    read("markers_rate", markers_rate_);
-    read("transform_tolerance", transform_tolerance_);
-    read("publish_map_odom_tf", publish_map_odom_);
-    read("publish_goal", publish_goal_);
-    read("goal_delay", goal_delay_);
-    read("lockstep", lockstep_);
-    read("lockstep_topic", lockstep_topic_);
-    read("lockstep_timeout", lockstep_timeout_);
-    read("lockstep_latency", lockstep_latency_);
-    read("drive_lockstep", drive_lockstep_on_);
-    DriveLockstep::Params dl;
-    read("drive_lockstep_lag", dl.lag);
-    read("drive_lockstep_timeout", dl.timeout);
-    if (!(dl.lag > 0.0))
-      throw std::invalid_argument("parameter '~drive_lockstep_lag' must be > 0 [s]");
-    if (!(dl.timeout > 0.0))
-      throw std::invalid_argument("parameter '~drive_lockstep_timeout' must be > 0 [s of wall time]");
-    drive_lockstep_ = DriveLockstep(dl);
-    read("check_map", check_map_);
-    if (lockstep_latency_ < 0.0)
-      throw std::invalid_argument("parameter '~lockstep_latency' must be >= 0 [s]");
-    controller_lockstep_ = ControllerLockstep(lockstep_latency_);
-    if (lockstep_timeout_ <= 0.0)
-      throw std::invalid_argument("parameter '~lockstep_timeout' must be > 0 [s of wall time]");
-    if (goal_delay_ < 0.0)
-      throw std::invalid_argument("parameter '~goal_delay' must be >= 0");
-    if (transform_tolerance_ < 0.0)
-      throw std::invalid_argument("parameter '~transform_tolerance' must be >= 0 [s]");
-    for (double r : { clock_rate_, odom_rate_, wheel_rate_, truth_rate_, people_rate_, markers_rate_ })
-      if (r < 0.0)
-        throw std::invalid_argument("the '~*_rate' parameters must be >= 0 (0 = off)");
+    sim->setActuation(node_.mode == "driver" ? ActuationMode::Driver : ActuationMode::Direct);
+    drive_lockstep_ = DriveLockstep(node_.drive);
+    controller_lockstep_ = ControllerLockstep(node_.lockstep_latency);
   }
   catch (const std::exception& e)
   {
@@ -133,10 +99,10 @@ void SimNodelet::onInit()
   people_pub_ = nh.advertise<trolley_msgs::ObstacleArray>("/sim/pedestrians", 10);
   events_pub_ = nh.advertise<trolley_msgs::SimEvent>("/sim/events", 100);
   markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/sim/markers", 2);
-  if (publish_goal_)
+  if (node_.publish_goal)
     goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("/trolley/goal", 1, true);
-  if (lockstep_)
-    lockstep_sub_ = nh.subscribe<trolley_msgs::NmpcStatus>(lockstep_topic_, 10,
+  if (node_.lockstep)
+    lockstep_sub_ = nh.subscribe<trolley_msgs::NmpcStatus>(node_.lockstep_topic, 10,
                                                            [this](const trolley_msgs::NmpcStatusConstPtr& m) {
                                                              onControllerCycle(*m);
                                                            });
@@ -175,7 +141,7 @@ void SimNodelet::onInit()
       });
     }
   }
-  if (check_map_)
+  if (node_.check_map)
     map_sub_ = nh.subscribe<nav_msgs::OccupancyGrid>("/map", 1, [this](const nav_msgs::OccupancyGridConstPtr& m) {
       onMap(*m);
     });
@@ -183,9 +149,9 @@ void SimNodelet::onInit()
   diag_.add("simulator", this, &SimNodelet::diagnose);
   diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diag_.force_update(); });
   NODELET_INFO("trolley_sim: scenario '%s', %s mode, real-time factor %g, dt %g s, %d LiDAR rings, %zu people%s",
-               scenario_.name.c_str(), direct_ ? "direct" : "driver", rtf_, sim_->params().dt,
+               scenario_.name.c_str(), direct_ ? "direct" : "driver", node_.real_time_factor, sim_->params().dt,
                sim_->params().lidar.rings, sim_->people().size(),
-               lockstep_ ? (", lock-step with " + lockstep_topic_).c_str() : "");
+               node_.lockstep ? (", lock-step with " + node_.lockstep_topic).c_str() : "");
   wall_start_ = ros::WallTime::now();
   thread_ = std::thread([this] { run(); });
 }
@@ -195,13 +161,13 @@ void SimNodelet::onControllerCycle(const trolley_msgs::NmpcStatus& m)
   ControllerLockstep::Cycle c;
   {
     std::lock_guard<std::mutex> lock(lockstep_mutex_);
-    c = controller_lockstep_.onCycle(!m.cycle_time.isZero(), m.cycle_time.toSec() - start_time_, m.period);
+    c = controller_lockstep_.onCycle(!m.cycle_time.isZero(), m.cycle_time.toSec() - node_.start_time, m.period);
   }
   switch (c)
   {
     case ControllerLockstep::Cycle::kIgnored:
       NODELET_WARN_THROTTLE(5.0, "trolley_sim: lock-step message on %s without cycle_time/period ignored",
-                            lockstep_topic_.c_str());
+                            node_.lockstep_topic.c_str());
       return;
     case ControllerLockstep::Cycle::kEngaged:
       NODELET_INFO("trolley_sim: lock-step engaged at t = %.2f s (%.2f s of wall time since the start)",
@@ -219,13 +185,13 @@ bool SimNodelet::waitForController(double t)
   const ControllerLockstep::Gate g = controller_lockstep_.gate(t);
   if (g != ControllerLockstep::Gate::kWait)
     return g == ControllerLockstep::Gate::kClear;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(lockstep_timeout_);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(node_.lockstep_timeout);
   while (controller_lockstep_.gate(t) == ControllerLockstep::Gate::kWait && !stop_ && ros::ok())
     if (lockstep_cv_.wait_until(lock, deadline) == std::cv_status::timeout)
     {
       NODELET_WARN("trolley_sim: lock-step: no controller cycle on %s for %.1f s (wall) at t = %.2f s; "
                    "running free until it reports",
-                   lockstep_topic_.c_str(), lockstep_timeout_, t);
+                   node_.lockstep_topic.c_str(), node_.lockstep_timeout, t);
       controller_lockstep_.giveUp();
       return false;
     }
@@ -236,7 +202,7 @@ void SimNodelet::onDriverOdometry(std::size_t i, const ros::Time& stamp)
 {
   {
     std::lock_guard<std::mutex> lock(lockstep_mutex_);
-    drive_lockstep_.heard(i, stamp.toSec() - start_time_);
+    drive_lockstep_.heard(i, stamp.toSec() - node_.start_time);
   }
   lockstep_cv_.notify_all();
 }
@@ -287,7 +253,7 @@ void SimNodelet::onMap(const nav_msgs::OccupancyGrid& m)
                 "scenario's map (sim.launch map:=...)",
                 map_path_.c_str(), c.message.c_str());
   trolley_msgs::SimEvent e;
-  e.header.stamp = ros::Time(start_time_ + sim_time_.load());
+  e.header.stamp = ros::Time(node_.start_time + sim_time_.load());
   e.header.frame_id = "map";
   e.type = trolley_msgs::SimEvent::INFO;
   e.body_a = "map";
@@ -356,9 +322,9 @@ void SimNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "runaway: " + runaway + " moving without a controller");
   else if (detached_.load())
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "the trolley stack detached");
-  else if (rtf_ > 0.0 && achieved < 0.8 * rtf_)
+  else if (node_.real_time_factor > 0.0 && achieved < 0.8 * node_.real_time_factor)
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "running at %.2fx, below the requested %.2fx", achieved,
-                  rtf_);
+                  node_.real_time_factor);
   else if (!quick_stop.empty())
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "drive quick stop (no wheel commands): " + quick_stop);
   else
@@ -366,7 +332,7 @@ void SimNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("scenario", scenario_.name);
   stat.add("map", map_status);
   stat.add("sim time [s]", sim_time_.load());
-  stat.add("requested real-time factor", rtf_);
+  stat.add("requested real-time factor", node_.real_time_factor);
   stat.add("achieved real-time factor", achieved);
   stat.add("lidar ms per scan", lidar_ms_.load());
   // Lock-step: share of wall time the simulation waited for the controller's cycles (see

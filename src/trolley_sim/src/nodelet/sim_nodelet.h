@@ -44,7 +44,6 @@
 #include <thread>
 
 #include "trolley_common/ros_conversions.h"
-#include "trolley_common/ros_params.h"
 #include "sim_conversions.h"
 #include "trolley_sim/drive_lockstep.h"
 #include "trolley_sim/pacing.h"
@@ -53,6 +52,34 @@
 
 namespace trolley_sim
 {
+
+/// The nodelet's own parameters (run, rates, lock-step), defaults as in config/sim.yaml; read
+/// through nodeParamTable() (sim_nodelet.cpp) with the ranges there.
+struct SimNodeParams
+{
+  std::string scenario_file;          ///< scenario YAML (config/scenarios)
+  std::string maps_dir;               ///< where the scenario's map is looked up
+  std::string mode{ "direct" };       ///< "direct" (cmd_vel moves the robots) or "driver" (wheel commands)
+  double real_time_factor{ 1.0 };     ///< sim time per wall time [-]; 0 = as fast as possible
+  double start_time{ 0.0 };           ///< ROS time of the scenario start [s]
+  double clock_rate{ 0.0 };           ///< /clock rate [Hz]; 0 = every step
+  double odom_rate{ 50.0 };           ///< direct mode odometry [Hz]; 0 = off
+  double wheel_state_rate{ 100.0 };   ///< [Hz]
+  double ground_truth_rate{ 50.0 };   ///< [Hz]
+  double pedestrians_rate{ 10.0 };    ///< [Hz]
+  double markers_rate{ 10.0 };        ///< [Hz]
+  double transform_tolerance{ 0.1 };  ///< map -> odom stamped this far ahead [s]
+  bool publish_map_odom_tf{ true };
+  bool publish_goal{ false };         ///< send the scenario's goal on /trolley/goal
+  double goal_delay{ 2.0 };           ///< ... after this much sim time [s]
+  bool lockstep{ false };             ///< lock-step with the controller's cycles
+  std::string lockstep_topic{ "/trolley/nmpc/status" };
+  double lockstep_timeout{ 1.0 };     ///< wall time without a cycle before running free [s]
+  double lockstep_latency{ 0.0 };     ///< sim time allowed past the controller's next cycle [s]
+  bool drive_lockstep{ true };        ///< driver mode with lockstep: also wait for the base drivers
+  DriveLockstep::Params drive;        ///< drive_lockstep_lag, drive_lockstep_timeout
+  bool check_map{ true };             ///< compare /map with the scenario's map
+};
 
 class SimNodelet : public nodelet::Nodelet
 {
@@ -108,7 +135,7 @@ private:
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
-  ros::Time stamp(double t) const { return ros::Time(start_time_ + t); }
+  ros::Time stamp(double t) const { return ros::Time(node_.start_time + t); }
 
   /// The simulation loop (its own thread): step, publish, pace.
   void run();
@@ -142,21 +169,12 @@ private:
   std::thread thread_;
   std::atomic<bool> stop_{ false };
   bool direct_{ true };
-  double rtf_{ 1.0 }, start_time_{ 0.0 };
-  double clock_rate_{ 0.0 };
-  double odom_rate_{ 50.0 }, wheel_rate_{ 100.0 }, truth_rate_{ 50.0 }, people_rate_{ 10.0 }, markers_rate_{ 10.0 };
-  double transform_tolerance_{ 0.1 };
-  bool publish_map_odom_{ true };
-  bool publish_goal_{ false }, goal_sent_{ false };
-  double goal_delay_{ 2.0 };
+  SimNodeParams node_;  ///< the nodelet's own parameters
+  bool goal_sent_{ false };
   ros::Publisher goal_pub_;
-  bool lockstep_{ false };
-  std::string lockstep_topic_{ "/trolley/nmpc/status" };
-  double lockstep_timeout_{ 1.0 }, lockstep_latency_{ 0.0 };
   ros::Subscriber lockstep_sub_;
   std::mutex lockstep_mutex_;
   std::condition_variable lockstep_cv_;
-  bool drive_lockstep_on_{ true };  ///< driver mode with lockstep: also wait for the base drivers' odometry
   DriveLockstep drive_lockstep_;    ///< guarded by lockstep_mutex_
   ControllerLockstep controller_lockstep_;  ///< the controller's cleared sim time (pacing.h); guarded by lockstep_mutex_
   std::array<RobotIo, 2> io_;
@@ -170,7 +188,6 @@ private:
   std::atomic<double> achieved_rtf_{ 0.0 }, sim_time_{ 0.0 }, lidar_ms_{ 0.0 }, controller_wait_share_{ 0.0 };
   ros::WallTime wall_start_;  ///< when the simulation thread started
   std::atomic<bool> detached_{ false };
-  bool check_map_{ true };          ///< compare /map with the scenario's map
   std::string map_path_;            ///< the scenario's map YAML
   ros::Subscriber map_sub_;
   std::mutex map_mutex_;
