@@ -1,22 +1,17 @@
 /// @file emulated_drive_od.cpp
 /// The emulated drive's object dictionary (defaults, access) and expedited SDO server.
 
-#include <algorithm>
-#include <cmath>
-
 #include "emulated_drive_detail.h"
-#include "trolley_base_driver/drive_emulator.h"
+
+#include <cstdint>
+#include <map>
 
 namespace trolley
 {
 namespace base_driver
 {
 
-using canopen::NmtState;
-using cia402::Command;
-using cia402::State;
 using detail::asSigned;
-using detail::countsPerRadian;
 using detail::kPdoInvalid;
 using detail::sizeOfBits;
 

@@ -25,12 +25,37 @@
 #include <mutex>
 
 #include "ros_params.h"
+#include "trolley_common/ros_param_table.h"
 #include "trolley_base_driver/drive_emulator.h"
 
 namespace trolley
 {
 namespace base_driver
 {
+
+namespace
+{
+/// The emulator nodelet's own keys (its drives' keys are the driver's table, ros_params.h).
+struct EmulatorNodeParams
+{
+  std::string robot{ "leader" };
+  double update_rate{ 100.0 };     ///< [Hz]
+  double drop_probability{ 0.0 };  ///< frames lost at random [-]
+  int seed{ 1 };                   ///< of the loss
+};
+
+const trolley::ParamTable<EmulatorNodeParams>& emulatorNodeParamTable()
+{
+  using E = EmulatorNodeParams;
+  static const auto t = trolley::ParamTable<E>()
+                            .add("robot", &E::robot, "robot name (leader, follower)", trolley::nonEmpty())
+                            .add("update_rate", &E::update_rate, "Hz", "emulation step rate", trolley::Bounds::positive())
+                            .add("drop_probability", &E::drop_probability, "-", "frames lost at random",
+                                 trolley::Bounds{ 0.0, 1.0, false, true })
+                            .add("seed", &E::seed, "-", "seed of the random loss");
+  return t;
+}
+}  // namespace
 
 class DriveEmulatorNodelet : public nodelet::Nodelet
 {
@@ -39,24 +64,17 @@ private:
   {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    double rate = 100.0, drop = 0.0;
-    int seed = 1;
+    EmulatorNodeParams n;
+    robot_ = n.robot;  // named in the FATAL below even when its own key is bad
     try
     {
-      robot_ = "leader";
-      readText(pnh, "robot", robot_);
-      readNumber(pnh, "update_rate", rate);
-      readNumber(pnh, "drop_probability", drop);
-      readInteger(pnh, "seed", seed);
-      if (rate <= 0.0)
-        throw std::invalid_argument("drive_emulator parameter 'update_rate' must be > 0");
-      if (!std::isfinite(drop) || drop < 0.0 || drop >= 1.0)
-        throw std::invalid_argument("drive_emulator parameter 'drop_probability' must be in [0, 1)");
+      trolley::loadParams(pnh, emulatorNodeParamTable(), n);
+      robot_ = n.robot;
       loadEmulatorParams(pnh, left_, right_);
       transport_ = makeTransport(pnh, 20002, 20001);
       openUdpOrThrow(pnh, *transport_);
-      drop_ = drop;
-      seed_ = static_cast<unsigned>(seed);
+      drop_ = n.drop_probability;
+      seed_ = static_cast<unsigned>(n.seed);
       emulator_ = std::make_unique<DriveEmulator>(left_, right_, transport_, drop_, seed_);
     }
     catch (const std::exception& e)
@@ -71,8 +89,8 @@ private:
                               ros::TransportHints().tcpNoDelay());
     inject_sub_ = pnh.subscribe("inject", 10, &DriveEmulatorNodelet::onInject, this);
     inject_fault_sub_ = pnh.subscribe("inject_fault", 10, &DriveEmulatorNodelet::onInject, this);
-    timer_ = nh.createTimer(ros::Duration(1.0 / rate), &DriveEmulatorNodelet::onTimer, this);
-    NODELET_INFO("%s drive emulator on %s at %.0f Hz", robot_.c_str(), transport_->describe().c_str(), rate);
+    timer_ = nh.createTimer(ros::Duration(1.0 / n.update_rate), &DriveEmulatorNodelet::onTimer, this);
+    NODELET_INFO("%s drive emulator on %s at %.0f Hz", robot_.c_str(), transport_->describe().c_str(), n.update_rate);
   }
 
   void onWheelState(const sensor_msgs::JointState::ConstPtr& msg)

@@ -103,45 +103,25 @@ bool fetch(const ros::NodeHandle& pnh, const std::string& key, XmlRpcValue& v, s
 }
 }  // namespace
 
-bool readNumber(const ros::NodeHandle& pnh, const std::string& key, double& out)
+namespace
+{
+/// Reads `key` through `convert(value, resolved name)`; false (out unchanged) when absent.
+template <typename T, typename Convert>
+bool readAs(const ros::NodeHandle& pnh, const std::string& key, T& out, Convert convert)
 {
   XmlRpcValue v;
   std::string name;
   if (!fetch(pnh, key, v, name))
     return false;
-  out = toNumber(v, name);
+  out = convert(v, name);
   return true;
 }
+}  // namespace
 
-bool readInteger(const ros::NodeHandle& pnh, const std::string& key, int& out)
-{
-  XmlRpcValue v;
-  std::string name;
-  if (!fetch(pnh, key, v, name))
-    return false;
-  out = toInteger(v, name);
-  return true;
-}
-
-bool readBool(const ros::NodeHandle& pnh, const std::string& key, bool& out)
-{
-  XmlRpcValue v;
-  std::string name;
-  if (!fetch(pnh, key, v, name))
-    return false;
-  out = toBool(v, name);
-  return true;
-}
-
-bool readText(const ros::NodeHandle& pnh, const std::string& key, std::string& out)
-{
-  XmlRpcValue v;
-  std::string name;
-  if (!fetch(pnh, key, v, name))
-    return false;
-  out = toText(v, name);
-  return true;
-}
+bool readNumber(const ros::NodeHandle& pnh, const std::string& key, double& out) { return readAs(pnh, key, out, toNumber); }
+bool readInteger(const ros::NodeHandle& pnh, const std::string& key, int& out) { return readAs(pnh, key, out, toInteger); }
+bool readBool(const ros::NodeHandle& pnh, const std::string& key, bool& out) { return readAs(pnh, key, out, toBool); }
+bool readText(const ros::NodeHandle& pnh, const std::string& key, std::string& out) { return readAs(pnh, key, out, toText); }
 
 bool readDiagonal(const ros::NodeHandle& pnh, const std::string& key, std::array<double, 6>& out)
 {
