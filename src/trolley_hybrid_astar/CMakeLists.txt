@@ -26,10 +26,14 @@ add_library(${PROJECT_NAME}_core
   src/collision_checker.cpp
   src/assembly_state_space.cpp
   src/hybrid_astar.cpp
+  src/dubins_guard.cpp
+  src/dijkstra_heuristic.cpp
+  src/path_postprocess.cpp
   src/curvature_blend.cpp
   src/path_validator.cpp
   src/planner_core.cpp
   src/transport_goal.cpp
+  src/transport_monitor.cpp
   src/param_table.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${TROLLEY_COMMON_CORE_INCLUDE})
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
@@ -70,10 +74,13 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_headings ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_goal_validation test/unit/test_goal_validation.cpp)
   target_link_libraries(test_goal_validation ${PROJECT_NAME}_core GTest::gtest_main)
-  catkin_add_gtest(test_param_table test/unit/test_param_table.cpp)
-  target_compile_definitions(test_param_table PRIVATE
+  catkin_add_gtest(test_transport_monitor test/unit/test_transport_monitor.cpp)
+  target_link_libraries(test_transport_monitor ${PROJECT_NAME}_core GTest::gtest_main)
+  # target named after the package: trolley_common has a test_param_table of its own
+  catkin_add_gtest(test_planner_param_table test/unit/test_param_table.cpp)
+  target_compile_definitions(test_planner_param_table PRIVATE
     TROLLEY_PLANNER_YAML="${CMAKE_CURRENT_SOURCE_DIR}/../../config/planner.yaml")
-  target_link_libraries(test_param_table ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES} GTest::gtest_main)
+  target_link_libraries(test_planner_param_table ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES} GTest::gtest_main)
   catkin_add_gtest(test_maps_validator test/unit/test_maps_validator.cpp)
   target_compile_definitions(test_maps_validator PRIVATE
     TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps"
