@@ -41,6 +41,13 @@ std::vector<SdoRequest> DriveChannel::configuration() const
   type.expected = 402;
   q.push_back(type);
 
+  // First of all, before the drive hears this master's heartbeat configuration: a master that
+  // restarts (its process or computer died) finds the drive as the last one left it -- its target
+  // velocity and an "enable operation" controlword. Zero the target and command quick stop (valid in
+  // every state: Operation enabled ramps down, the others go to Switch on disabled), so nothing the
+  // dead master left can move the wheels; the power supervisor enables the drive again later.
+  w(cia402::kTargetVelocity, 0, 4, 0, "target velocity = 0 (not the last master's)");
+  w(cia402::kControlword, 0, 2, 0x0002, "controlword = quick stop");
   const auto ms = [](double s) { return static_cast<uint32_t>(std::lround(s * 1000.0)); };
   w(0x1017, 0, 2, ms(bp_.heartbeat_period), "heartbeat producer time");
   // the drive supervises us: no heartbeat of the master within this time -> EMCY 0x8130 and the

@@ -175,8 +175,13 @@ void EmulatedDrive::handle(const can::Frame& f, double now, std::vector<can::Fra
     return;
   if (f.id == canopen::kCobSdoRx + node_)
   {
+    // The state machine acts on a received controlword only (an SDO to 0x6040 or an RPDO), as a
+    // drive does: re-evaluating the stored one on every SDO let a restarted master's first
+    // configuration writes re-enable the drive on the dead master's controlword and target velocity.
+    controlword_written_ = false;
     handleSdo(f, tx);
-    applyControlword(now, tx);
+    if (controlword_written_)
+      applyControlword(now, tx);
     return;
   }
   if (nmt_ != NmtState::kOperational)

@@ -164,6 +164,8 @@ void EmulatedDrive::handleSdo(const can::Frame& f, std::vector<can::Frame>& tx)
         return;
       }
       setOd(m.index, m.subindex, m.value);
+      if (m.index == cia402::kControlword)
+        controlword_written_ = true;
       if (m.index == cia402::kModesOfOperation)
         setOd(cia402::kModesOfOperationDisplay, 0, m.value);
       if (m.index == 0x1016)

@@ -135,6 +135,7 @@ private:
   canopen::NmtState nmt_{ canopen::NmtState::kUnknown };
   cia402::State state_{ cia402::State::kNotReadyToSwitchOn };
   uint16_t last_cw_{ 0 };
+  bool controlword_written_{ false };  ///< the SDO being handled wrote 0x6040
   double velocity_{ 0.0 };   ///< motor velocity after ramps [increments/s]
   double position_{ 0.0 };   ///< motor position [increments]
   double ext_offset_{ 0.0 }; ///< increments at power-on (encoders count from 0 after boot)

@@ -133,6 +133,8 @@ TEST(DriverScripted, StartUpSequence)
   r.startUp();
   // the configuration of node 1, in this order (CiA 301 PDO mapping procedure)
   const std::vector<std::string> order = {
+    "601#23FF600000000000",  // target velocity 0 first: never the last master's
+    "601#2B40600002000000",  // controlword 0x0002 = quick stop
     "601#2B17100064000000",  // heartbeat producer time 100 ms
     "601#23161001FA007F00",  // consumer heartbeat time: master node 0x7F, 250 ms
     "601#2300140101020080",  // RPDO1 COB-ID 0x201, invalid while mapping

@@ -361,3 +361,30 @@ TEST(DriverKilled, ARestartedDriverGetsTheWheelsBack)
   EXPECT_TRUE(r.driver->motionAllowed()) << r.driver->holdReason();
   EXPECT_GT(r.emu->drive(0).wheelVelocity(), 5.0);
 }
+
+// The two-machine test bed's follower reboot (issue 21): the follower's driver was killed at speed
+// and restarted with every cmd_vel 0, and its wheels then ran at about 0.5 m/s for half a second.
+// A restarted driver must never move the wheels before it is commanded to.
+TEST(DriverKilled, ARestartedDriverDoesNotMoveTheWheelsUntilCommanded)
+{
+  for (const bool commanded_zero : { false, true })
+  {
+    auto bus = can::LoopbackBus::create();
+    Rig r(bus->endpoint("driver"), bus->endpoint("drives"));
+    r.killMidMotion();
+    r.run(1.0, false);  // down for a while, as a rebooting computer is
+    r.driver = std::make_unique<BaseDriver>(r.params, bus->endpoint("driver2"));
+    double peak = 0.0;
+    for (long i = 0, n = std::lround(3.0 / kStep); i < n; ++i)
+    {
+      r.step(commanded_zero, 0.0);
+      peak = std::max({ peak, std::fabs(r.emu->drive(0).wheelVelocity()), std::fabs(r.emu->drive(1).wheelVelocity()) });
+    }
+    EXPECT_EQ(peak, 0.0) << (commanded_zero ? "cmd_vel 0" : "no cmd_vel") << ": the wheels turned at up to " << peak
+                         << " rad/s after the restart";
+    if (commanded_zero)
+    {
+      EXPECT_TRUE(r.driver->motionAllowed()) << r.driver->holdReason();
+    }
+  }
+}
