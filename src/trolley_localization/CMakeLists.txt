@@ -18,7 +18,8 @@ catkin_package(
 
 # Core: plain C++ + Eigen + trolley_common's ROS-free headers; no ROS include paths.
 # The scan matcher (scan2d, distance_field, scan_matcher) is shared with trolley_mapping.
-add_library(trolley_localization_core src/scan2d.cpp src/distance_field.cpp src/scan_matcher.cpp)
+add_library(trolley_localization_core src/scan2d.cpp src/distance_field.cpp src/scan_matcher.cpp
+  src/motion_model.cpp src/particle_filter.cpp src/localizer.cpp)
 target_include_directories(trolley_localization_core PUBLIC include ${EIGEN3_INCLUDE_DIRS}
   ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include)
 
@@ -34,4 +35,21 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(loc_test_${t} PRIVATE test/unit)
     target_link_libraries(loc_test_${t} trolley_localization_core GTest::gtest_main)
   endforeach()
+endif()
+
+# Benchmark (cores only): the localizer on the simulator's ROS-free core.
+# trolley_sim's core: its target in a single-project build, else the exported library.
+if(TARGET trolley_sim_core)
+  set(TROLLEY_LOC_SIM_CORE trolley_sim_core)
+else()
+  find_package(trolley_sim REQUIRED)
+  set(TROLLEY_LOC_SIM_CORE ${trolley_sim_LIBRARIES})
+  set(TROLLEY_LOC_SIM_INCLUDE ${trolley_sim_INCLUDE_DIRS})
+endif()
+if(TROLLEY_LOC_SIM_CORE)
+  add_executable(loc_bench bench/loc_bench.cpp)
+  target_include_directories(loc_bench PRIVATE ${TROLLEY_LOC_SIM_INCLUDE})
+  target_link_libraries(loc_bench trolley_localization_core ${TROLLEY_LOC_SIM_CORE})
+  target_compile_definitions(loc_bench PRIVATE TROLLEY_LOC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  install(TARGETS loc_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

@@ -11,5 +11,6 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>eigen</depend>
   <depend>trolley_common</depend>
+  <build_depend>trolley_sim</build_depend>  <!-- loc_bench runs on the simulator's core -->
   <test_depend>gtest</test_depend>
 </package>

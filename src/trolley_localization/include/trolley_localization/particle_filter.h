@@ -1,0 +1,177 @@
+#ifndef TROLLEY_LOCALIZATION_PARTICLE_FILTER_H
+#define TROLLEY_LOCALIZATION_PARTICLE_FILTER_H
+
+/// @file particle_filter.h
+/// Monte Carlo localization on a 2D map (no ROS): KLD-sampling, the likelihood-field sensor model,
+/// the odometry motion model (motion_model.h), resampling only when the effective sample size
+/// drops, and augmented MCL with sensor resetting for kidnap recovery.
+///
+/// Sensor model (likelihood field, Probabilistic Robotics table 6.3): for a beam endpoint at
+/// distance d from the nearest wall surface, p = z_hit exp(-d^2 / (2 sigma_hit^2)) + z_rand.
+/// Beams without a return (max range) are not in the scan (the builders drop them) and carry no
+/// information, as in AMCL's likelihood field; endpoints off the map get d = max_distance. The
+/// scan's beams are not independent (neighbours see the same wall, people hide several), so the
+/// log-likelihood sum is scaled to `independent_beams` beams: log w = (independent_beams / n)
+/// sum_i log p_i. This keeps the weights from collapsing on one particle.
+///
+/// KLD-sampling (Fox, "Adapting the sample size in particle filters through KLD-sampling", IJRR
+/// 2003): after resampling, the particle count is the smallest n >= min_particles with
+///   n >= (k - 1) / (2 eps) (1 - 2 / (9 (k - 1)) + sqrt(2 / (9 (k - 1))) z)^3,
+/// k the number of histogram bins (bin_xy x bin_xy x bin_yaw) the first n samples occupy, capped
+/// at max_particles. The samples come from a low-variance (systematic) draw of max_particles,
+/// shuffled, so that any prefix is an unbiased sample.
+///
+/// Augmented MCL (Probabilistic Robotics table 8.3): w_avg = sum_j w_j m_j, with m_j = exp(mean_i
+/// log p_i) the per-beam likelihood of particle j; w_slow += alpha_slow (w_avg - w_slow), w_fast
+/// += alpha_fast (w_avg - w_fast); on resampling, a share max(0, 1 - w_fast / w_slow) of the
+/// particles (when above injection_threshold) is replaced by poses drawn from the free space. A
+/// uniform draw would almost never land near the truth in a 10 000 m^2 terminal, so the injected
+/// poses come from the current scan (sensor resetting, Lenser and Veloso 2000): candidate
+/// positions drawn over the free space (candidate_density per m^2, at most max_candidates), each
+/// with candidate_yaws headings, are scored by the truncated squared distance of
+/// candidate_beams beam endpoints; the best `polish` are refined by the scan matcher
+/// (scan_matcher.h) and the injected particles are drawn around the best refined poses.
+/// Global localization starts from the same draw.
+
+#include <Eigen/Core>
+#include <random>
+#include <vector>
+
+#include "trolley_localization/distance_field.h"
+#include "trolley_localization/motion_model.h"
+#include "trolley_localization/pose2.h"
+#include "trolley_localization/scan2d.h"
+#include "trolley_localization/scan_matcher.h"
+
+namespace trolley
+{
+namespace localization
+{
+
+struct LikelihoodFieldParams
+{
+  double z_hit{ 0.8 };          ///< weight of the Gaussian around the wall [-]
+  double z_rand{ 0.2 };         ///< weight of unexplained returns (people, the stack) [-]
+  double sigma_hit{ 0.08 };     ///< [m]
+  int max_beams{ 60 };          ///< beams evaluated per particle, evenly taken from the scan [-]
+  double independent_beams{ 10.0 };  ///< the scan's log-likelihood counts as this many beams [-]
+
+  void validate() const;
+};
+
+struct ParticleFilterParams
+{
+  int min_particles{ 200 };     ///< [-]
+  int max_particles{ 3000 };    ///< [-]
+  double kld_err{ 0.01 };       ///< eps: bound on the KL divergence [-]
+  double kld_z{ 2.33 };         ///< upper standard normal quantile of 1 - delta (2.33: 99 %) [-]
+  double bin_xy{ 0.5 };         ///< KLD histogram bin [m]
+  double bin_yaw{ 0.1745 };     ///< [rad] (10 deg)
+  double resample_ess_ratio{ 0.5 };  ///< resample when ESS < this x particles [-]
+  double alpha_slow{ 0.001 };   ///< augmented MCL long-term average rate [-]
+  double alpha_fast{ 0.1 };     ///< short-term average rate [-]
+  double injection_threshold{ 0.1 };  ///< inject only when 1 - w_fast / w_slow exceeds this [-]
+  double candidate_density{ 1.0 };  ///< candidate positions per m^2 of free space [1/m^2]
+  int max_candidates{ 20000 };  ///< cap on candidate positions [-]
+  int candidate_yaws{ 36 };     ///< headings tried per candidate position [-]
+  int candidate_beams{ 24 };    ///< beams per candidate score [-]
+  int polish{ 100 };            ///< best candidates refined by the scan matcher [-]
+  double free_clearance{ 0.2 }; ///< free-space poses keep this distance from walls [m]
+  double cluster_radius{ 1.0 }; ///< the estimate is the mean of the best bin's neighbourhood [m]
+  double converged_std_xy{ 0.3 };    ///< converged: cluster std-dev below this ... [m]
+  double converged_std_yaw{ 0.15 };  ///< ... and this [rad]
+  double converged_weight{ 0.8 };    ///< ... holding this share of the weight [-]
+  uint64_t seed{ 1 };           ///< random generator seed (deterministic runs) [-]
+  MotionModelParams motion;
+  LikelihoodFieldParams sensor;
+
+  void validate() const;
+};
+
+struct Particle
+{
+  Pose2 pose;
+  double weight{ 0.0 };  ///< normalised [-]
+};
+
+/// The filter's estimate.
+struct ParticleEstimate
+{
+  Pose2 pose;
+  Eigen::Matrix3d covariance{ Eigen::Matrix3d::Identity() };  ///< of the cluster [m^2, rad^2]
+  double cluster_weight{ 0.0 };  ///< weight of the cluster around the best bin [-]
+  bool converged{ false };
+};
+
+/// What an update did.
+struct ParticleUpdate
+{
+  bool resampled{ false };
+  int injected{ 0 };          ///< particles replaced by free-space poses [-]
+  double ess{ 0.0 };          ///< effective sample size before resampling [-]
+  double w_avg{ 0.0 };        ///< mean per-beam likelihood (match quality) [-]
+  double w_slow{ 0.0 };
+  double w_fast{ 0.0 };
+  int beams{ 0 };             ///< beams evaluated [-]
+};
+
+/// KLD-sampling's required sample count for k occupied bins.
+int kldBound(int k, double err, double z);
+
+class ParticleFilter
+{
+public:
+  /// Throws std::invalid_argument when params are bad.
+  explicit ParticleFilter(const ParticleFilterParams& params = ParticleFilterParams());
+
+  const ParticleFilterParams& params() const { return p_; }
+
+  /// Sets the map (and its free space); the particles are kept.
+  void setMap(const DistanceField* field);
+  /// Free-space cells usable for global localization [-].
+  std::size_t freeCells() const { return free_.size(); }
+
+  /// Gaussian cloud of max(min_particles, ...) particles around `pose` with covariance `cov`.
+  void initialise(const Pose2& pose, const Eigen::Matrix3d& cov);
+  /// Global localization: max_particles poses uniform over the free space, or, with a scan, drawn
+  /// around the best candidate poses (sensor resetting). Returns false without a map or free space.
+  bool initialiseGlobal(const Scan2D* scan);
+
+  /// Applies the odometry step u0 -> u1 (odometry frame) to every particle.
+  void predict(const Pose2& u0, const Pose2& u1);
+  /// Weights by the scan, updates w_slow/w_fast, resamples when the ESS drops (KLD-sampling and
+  /// injection). Without a map or usable beams, nothing changes.
+  ParticleUpdate update(const Scan2D& scan);
+  /// Moves every particle by the same correction (the refinement's), in the map frame.
+  void shift(const Pose2& from, const Pose2& to);
+
+  ParticleEstimate estimate() const;
+  const std::vector<Particle>& particles() const { return particles_; }
+  bool initialised() const { return !particles_.empty(); }
+
+  /// Mean per-beam likelihood of one pose (exp of the mean log p over the beams) [-].
+  double beamLikelihood(const Pose2& pose, const std::vector<Point2>& beams) const;
+
+private:
+  void selectBeams(const Scan2D& scan, int max_beams, std::vector<Point2>& out) const;
+  Pose2 randomFreePose();
+  /// The candidate poses of the file comment, refined and sorted (best first); empty without a map.
+  std::vector<Pose2> bestCandidates(const Scan2D& scan);
+  /// `count` poses drawn around the best candidates (or uniform when there are none).
+  std::vector<Pose2> resetPoses(const Scan2D* scan, int count);
+  void resample(int inject, const Scan2D& scan);
+
+  ParticleFilterParams p_;
+  const DistanceField* field_{ nullptr };
+  std::vector<int> free_;  ///< indices of free cells with clearance
+  std::vector<Particle> particles_;
+  double w_slow_{ 0.0 }, w_fast_{ 0.0 };
+  std::mt19937_64 rng_;
+  ScanMatcher polisher_;
+  std::vector<Point2> beams_;  ///< scratch
+};
+
+}  // namespace localization
+}  // namespace trolley
+
+#endif  // TROLLEY_LOCALIZATION_PARTICLE_FILTER_H
