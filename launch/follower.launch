@@ -8,6 +8,7 @@
   <arg name="can_interface" default="can0"/>
   <arg name="gateway_host" default="192.168.1.11" doc="udp: the gateway's address"/>
   <arg name="driver_config" default="$(dirname)/../config/base_driver.yaml" doc="node ids, counts, gear, polarity"/>
+  <arg name="localization" default="lidar" doc="lidar: trolley_localization on the follower's OS1 (/follower/localization/pose, tf map->follower/odom; /map from the leader); none: bring your own localizer"/>
   <arg name="load_assembly" default="true" doc="load config/assembly.yaml here too (same file and trolleys as the leader), so the driver has the wheel geometry whichever robot starts first"/>
 
   <include if="$(arg load_assembly)" file="$(dirname)/include/assembly.launch">
@@ -28,6 +29,10 @@
     <arg name="leader" value="false"/>
   </include>
   <include file="$(dirname)/include/marker.launch">
+    <arg name="manager" value="follower_manager"/>
+  </include>
+  <include if="$(eval localization == 'lidar')" file="$(dirname)/include/localization.launch">
+    <arg name="robot" value="follower"/>
     <arg name="manager" value="follower_manager"/>
   </include>
 </launch>

@@ -15,6 +15,7 @@
   <arg name="planners" default="true" doc="run the centralized planners here (false: on another computer)"/>
   <arg name="leader_v_max" default="0.6" doc="[m/s]"/>
   <arg name="follower_v_max" default="0.7" doc="[m/s]"/>
+  <arg name="localization" default="lidar" doc="lidar: trolley_localization on the leader's OS1 (/leader/localization/pose, tf map->leader/odom); none: bring your own localizer"/>
 
   <include file="$(dirname)/include/assembly.launch">
     <arg name="trolleys" value="$(arg trolleys)"/>
@@ -33,6 +34,10 @@
   </include>
   <include file="$(dirname)/include/description.launch">
     <arg name="follower" value="false"/>
+  </include>
+  <include if="$(eval localization == 'lidar')" file="$(dirname)/include/localization.launch">
+    <arg name="robot" value="leader"/>
+    <arg name="manager" value="leader_manager"/>
   </include>
 
   <group if="$(arg planners)">

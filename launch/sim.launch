@@ -27,6 +27,7 @@
   <arg name="leader_v_max" default="0.6" doc="leader speed limit [m/s]"/>
   <arg name="follower_v_max" default="0.7" doc="follower speed limit [m/s]"/>
   <arg name="nmpc_state_topic" default="/trolley/state" doc="/sim/ground_truth: control from the true state (debugging the estimator)"/>
+  <arg name="localization" default="lidar" doc="lidar: trolley_localization on both robots' LiDARs; truth: the simulator's truth + noise (debugging)"/>
   <arg name="rviz" default="false"/>
   <arg name="metrics" default="false" doc="run the metrics recorder (writes output_dir/metrics.json, ends the launch when done)"/>
   <arg name="metrics_required" default="true" doc="end the whole launch when the recorder is done"/>
@@ -75,7 +76,20 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="lidar_rings" value="$(arg lidar_rings)"/>
+    <arg name="localization" value="$(arg localization)"/>
   </include>
+  <group if="$(eval localization == 'lidar')">
+    <include file="$(dirname)/include/localization.launch">
+      <arg name="robot" value="leader"/>
+      <arg name="manager" value="leader_manager"/>
+      <arg name="initial_pose_topic" value="/leader/localization/sim_pose"/>
+    </include>
+    <include file="$(dirname)/include/localization.launch">
+      <arg name="robot" value="follower"/>
+      <arg name="manager" value="follower_manager"/>
+      <arg name="initial_pose_topic" value="/follower/localization/sim_pose"/>
+    </include>
+  </group>
   <include file="$(dirname)/include/map_server.launch">
     <arg name="manager" value="leader_manager"/>
     <arg name="map_file" value="$(arg map_file)"/>

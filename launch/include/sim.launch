@@ -23,6 +23,7 @@
   <arg name="lidar_rings" default="16"/>
   <arg name="publish_goal" default="false" doc="publish the scenario goal on /trolley/goal"/>
   <arg name="goal_delay" default="2.0" doc="[s] sim time before the goal is published"/>
+  <arg name="localization" default="truth" doc="truth: the simulator publishes /<robot>/localization/pose (truth + noise) and tf map-><robot>/odom; lidar: our localizer does, the simulator's pose goes to /<robot>/localization/sim_pose"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
   <node pkg="trolley_common" type="spawn_nodelet" name="sim" args="trolley_sim/SimNodelet $(arg manager)" output="screen">
@@ -35,5 +36,8 @@
     <param name="lidar/rings" value="$(arg lidar_rings)"/>
     <param name="publish_goal" value="$(arg publish_goal)"/>
     <param name="goal_delay" value="$(arg goal_delay)"/>
+    <param if="$(eval localization == 'lidar')" name="publish_map_odom_tf" value="false"/>
+    <remap if="$(eval localization == 'lidar')" from="/leader/localization/pose" to="/leader/localization/sim_pose"/>
+    <remap if="$(eval localization == 'lidar')" from="/follower/localization/pose" to="/follower/localization/sim_pose"/>
   </node>
 </launch>

@@ -7,13 +7,16 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS trolley_common)
+find_package(catkin REQUIRED COMPONENTS
+  roscpp nodelet pluginlib tf2 tf2_ros geometry_msgs nav_msgs sensor_msgs std_srvs diagnostic_updater
+  diagnostic_msgs trolley_common)
 find_package(Eigen3 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES trolley_localization_core
-  CATKIN_DEPENDS trolley_common
+  LIBRARIES trolley_localization_core trolley_localization_nodelet
+  CATKIN_DEPENDS roscpp nodelet pluginlib tf2 tf2_ros geometry_msgs nav_msgs sensor_msgs std_srvs
+                 diagnostic_updater diagnostic_msgs trolley_common
   DEPENDS EIGEN3)
 
 # Core: plain C++ + Eigen + trolley_common's ROS-free headers; no ROS include paths.
@@ -23,14 +26,21 @@ add_library(trolley_localization_core src/scan2d.cpp src/distance_field.cpp src/
 target_include_directories(trolley_localization_core PUBLIC include ${EIGEN3_INCLUDE_DIRS}
   ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include)
 
-install(TARGETS trolley_localization_core
+# Nodelet: message, parameter and time conversion only.
+add_library(trolley_localization_nodelet src/nodelet/localization_nodelet.cpp)
+target_include_directories(trolley_localization_nodelet PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(trolley_localization_nodelet trolley_localization_core ${catkin_LIBRARIES})
+add_dependencies(trolley_localization_nodelet ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS trolley_localization_core trolley_localization_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t scan2d distance_field scan_matcher)
+  foreach(t scan2d distance_field scan_matcher particle_filter)
     catkin_add_gtest(loc_test_${t} test/unit/test_${t}.cpp)
     target_include_directories(loc_test_${t} PRIVATE test/unit)
     target_link_libraries(loc_test_${t} trolley_localization_core GTest::gtest_main)

@@ -135,9 +135,42 @@ class Run:
         self.behavior = []    # (t, mode, reason)
         self.people = []      # (t, [(id, x, y, radius)])
         self.events = []      # (t, type, description)
+        self.loc = {"leader": [], "follower": []}  # (t, x, y, th): /<robot>/localization/pose
 
     def add_people(self, t, people):
         self.people.append((t, people))
+
+
+def localization_errors(run):
+    """Localization error per robot: each /<robot>/localization/pose against /sim/ground_truth
+    interpolated at its stamp (samples outside the truth's time span are skipped). Returns
+    {"loc_<robot>_pos_err_cm_rms", "_pos_err_cm_max", "_yaw_err_deg_rms", "_yaw_err_deg_max",
+    "_samples"} for the robots that published poses."""
+    out = {}
+    tr = np.asarray(run.truth, dtype=float)
+    loc = getattr(run, "loc", {}) or {}
+    if len(tr) < 2:
+        return out
+    for robot, cols in (("leader", (1, 2, 3)), ("follower", (4, 5, 6))):
+        est = np.asarray(loc.get(robot) or [], dtype=float)
+        if len(est) == 0:
+            continue
+        est = est[(est[:, 0] >= tr[0, 0]) & (est[:, 0] <= tr[-1, 0])]
+        if len(est) == 0:
+            continue
+        x = np.interp(est[:, 0], tr[:, 0], tr[:, cols[0]])
+        y = np.interp(est[:, 0], tr[:, 0], tr[:, cols[1]])
+        th = np.unwrap(tr[:, cols[2]])
+        yaw = np.interp(est[:, 0], tr[:, 0], th)
+        ep = np.hypot(est[:, 1] - x, est[:, 2] - y)
+        ey = np.abs(np.arctan2(np.sin(est[:, 3] - yaw), np.cos(est[:, 3] - yaw)))
+        key = "loc_%s_" % robot
+        out[key + "pos_err_cm_rms"] = 100 * float(np.sqrt(np.mean(ep ** 2)))
+        out[key + "pos_err_cm_max"] = 100 * float(ep.max())
+        out[key + "yaw_err_deg_rms"] = math.degrees(float(np.sqrt(np.mean(ey ** 2))))
+        out[key + "yaw_err_deg_max"] = math.degrees(float(ey.max()))
+        out[key + "samples"] = int(len(ep))
+    return out
 
 
 def yield_intervals(behavior):
@@ -225,6 +258,7 @@ def compute(run, goal_xy, goal_tolerance=0.3, t_start=None, t_goal=None, t_near=
     out["other_contacts"] = sum(1 for e in run.events if e[1] == COLLISION) - len(mine)
     out["detachments"] = sum(1 for e in run.events if e[1] == DETACHED)
     out["events"] = [e[2] for e in run.events][:20]
+    out.update(localization_errors(run))
     solve = np.asarray([n[1] for n in run.nmpc], dtype=float)
     if len(solve):
         out.update(nmpc_solve_ms_median=float(np.median(solve)), nmpc_solve_ms_p99=float(np.percentile(solve, 99)),

@@ -20,7 +20,7 @@ import time
 
 import actionlib
 import rospy
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
 from nav_msgs.msg import Path
 from std_msgs.msg import String
 from trolley_msgs.msg import AssemblyState, Behavior, NmpcStatus, ObstacleArray, SimEvent
@@ -108,6 +108,9 @@ class Recorder(object):
             rospy.Subscriber("/sim/pedestrians", ObstacleArray, self.on_people, queue_size=10),
             rospy.Subscriber("/sim/events", SimEvent, self.on_event, queue_size=50),
         ]
+        for robot in ("leader", "follower"):  # localization error (metrics.localization_errors)
+            self.subs.append(rospy.Subscriber("/%s/localization/pose" % robot, PoseWithCovarianceStamped,
+                                              self.on_localization, callback_args=robot, queue_size=20))
         self.state_valid_since = None
         self.subs.append(rospy.Subscriber("/trolley/state", AssemblyState, self.on_state, queue_size=5))
         self.client = None
@@ -228,6 +231,10 @@ class Recorder(object):
         self.run.add_people(m.header.stamp.to_sec(),
                             [(o.id, o.position.x, o.position.y, o.radius) for o in m.obstacles])
 
+    def on_localization(self, m, robot):
+        p = m.pose.pose
+        self.run.loc[robot].append((m.header.stamp.to_sec(), p.position.x, p.position.y, _yaw(p.orientation)))
+
     def on_event(self, m):
         self.run.events.append((m.header.stamp.to_sec(), m.type, m.description, m.body_a, m.body_b))
         if m.type == metrics.DETACHED or (m.type == metrics.COLLISION and
@@ -280,7 +287,8 @@ class Recorder(object):
         write_metrics(directory, self.result)
         series = {"truth": self.run.truth, "path": self.run.path, "nmpc": self.run.nmpc,
                   "behavior": self.run.behavior, "events": self.run.events,
-                  "people": self.run.people[::5], "assembly": self.run.assembly, "goal": self.goal}
+                  "people": self.run.people[::5], "assembly": self.run.assembly, "goal": self.goal,
+                  "localization": self.run.loc}
         with open(os.path.join(directory, "series.json"), "w") as f:
             json.dump(series, f)
         rospy.loginfo("metrics_recorder: wrote %s/metrics.json", directory)

@@ -73,3 +73,19 @@ def test_tracking_is_evaluated_until_arrival_and_the_stop_reported_apart():
     assert out["track_err_cm_max"] < 1e-6
     assert abs(out["time_to_goal_s"] - 15.1) < 1e-9 and abs(out["time_to_rest_s"] - 19.9) < 1e-9
     assert out["final_goal_distance_m"] > 2.0
+
+
+def test_localization_error_against_interpolated_truth():
+    run = _straight_run(0.0)
+    l = ASSEMBLY["l"]
+    # leader estimates 2 cm to the side and 1 deg off, stamped between truth samples
+    for k in range(0, 190, 3):
+        t = 0.1 * k + 0.05
+        run.loc["leader"].append((t, 0.05 * (k + 0.5) + l / 2, 0.02, math.radians(1.0)))
+    run.loc["follower"].append((-5.0, 0.0, 0.0, 0.0))  # before the truth: skipped
+    out = metrics.compute(run, (9.95, 0.0))
+    assert abs(out["loc_leader_pos_err_cm_rms"] - 2.0) < 1e-6
+    assert abs(out["loc_leader_pos_err_cm_max"] - 2.0) < 1e-6
+    assert abs(out["loc_leader_yaw_err_deg_rms"] - 1.0) < 1e-6
+    assert out["loc_leader_samples"] == 64
+    assert "loc_follower_pos_err_cm_rms" not in out
