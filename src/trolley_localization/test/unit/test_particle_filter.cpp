@@ -92,20 +92,27 @@ TEST(ParticleFilter, KldShrinksAConvergedCloud)
   p.max_particles = 2000;
   ParticleFilter pf(p);
   pf.setMap(&field);
-  const Pose2 truth{ 4.0, 5.0, 0.3 };
+  Pose2 truth{ 4.0, 5.0, 0.3 };
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   cov.diagonal() << 0.3 * 0.3, 0.3 * 0.3, 0.2 * 0.2;
   pf.initialise(truth, cov);
+  const std::size_t initial = pf.particles().size();
   std::mt19937_64 rng(3);
-  bool resampled = false;
-  for (int k = 0; k < 10; ++k)
-    resampled = pf.update(test::simulateScan(g, truth, 360, 20.0, 0.02, rng)).resampled || resampled;
-  EXPECT_TRUE(resampled);
+  int resampled = 0;
+  for (int k = 0; k < 30; ++k)
+  {  // drive 5 cm per update
+    const Pose2 next = compose(truth, { 0.05, 0.0, 0.0 });
+    pf.predict(truth, next);
+    truth = next;
+    resampled += pf.update(test::simulateScan(g, truth, 360, 20.0, 0.02, rng)).resampled ? 1 : 0;
+  }
+  EXPECT_GE(resampled, 2);
   const ParticleEstimate e = pf.estimate();
   EXPECT_TRUE(e.converged);
   EXPECT_NEAR(e.pose.x, truth.x, 0.1);
   EXPECT_NEAR(e.pose.y, truth.y, 0.1);
   // a tight cloud occupies few bins: KLD keeps about the minimum
+  EXPECT_LT(pf.particles().size(), initial);
   EXPECT_LT(pf.particles().size(), 400u);
   EXPECT_GE(pf.particles().size(), 100u);
 }
@@ -130,6 +137,7 @@ TEST(ParticleFilter, DeterministicWithASeed)
 /// Drives a robot along a loop in the synthetic map through the Localizer; returns the error at the end.
 struct Drive
 {
+  Drive(const Grid& grid, Localizer& localizer) : g(grid), loc(localizer) {}
   const Grid& g;
   Localizer& loc;
   std::mt19937_64 rng{ 17 };
@@ -156,7 +164,7 @@ TEST(Localizer, TracksGloballyLocalisesAndRecoversFromAKidnap)
   LocalizerParams p;
   Localizer loc(p);
   loc.setMap(g);
-  Drive d{ g, loc };
+  Drive d(g, loc);
   // global localization from nothing
   ASSERT_TRUE(loc.startGlobal());
   for (int k = 0; k < 100 && !(d.out.state == LocalizerState::kTracking && d.error() < 0.05); ++k)
@@ -189,7 +197,7 @@ TEST(Localizer, BadInputKeepsThePoseWithAGrowingCovariance)
   EXPECT_THROW(loc.setMap(Grid()), std::invalid_argument);
   EXPECT_FALSE(loc.hasMap());
   loc.setMap(g);
-  Drive d{ g, loc };
+  Drive d(g, loc);
   loc.setPose(d.truth, Eigen::Matrix3d(Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal()));
   for (int k = 0; k < 20; ++k)
     d.step();
