@@ -71,6 +71,8 @@ filter:
   converged_std_xy: 0.3      # converged when the cluster's std-dev is below this ... [m]
   converged_std_yaw: 0.15    # ... and this [rad]
   converged_weight: 0.8      # ... and it holds this share of the weight
+  mode_weight: 0.3           # or, after a good pose, a tight cluster of this weight nearest to it (symmetric maps)
+  max_modes: 5               # clusters considered
   seed: 1                    # random generator seed (deterministic given the same inputs)
 motion:                      # odometry motion model [odom_alpha1..4], variances per unit^2
   alpha1: 0.05               # rotation from rotation

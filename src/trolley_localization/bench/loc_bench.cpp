@@ -244,8 +244,8 @@ RunResult run(const trolley_sim::SimSetup& setup, const std::vector<Pose2>& path
     const double ep = std::hypot(out.pose.x - truth.x, out.pose.y - truth.y);
     const double ey = std::fabs(wrapAngle(out.pose.yaw - truth.yaw));
     if (std::getenv("LOC_BENCH_TRACE"))
-      std::fprintf(stderr, "mode %d rings %d t %.1f out %s state %s has %d err %.3f %.2f n %d inj %d ess %.0f w %.3f %.3f %.3f ref %d inl %.2f\n",
-                   cfg.mode, cfg.rings, t, toString(out.outcome), toString(out.state), out.has_pose, ep, ey * 57.3,
+      std::fprintf(stderr, "refine %d mode %d rings %d t %.1f out %s state %s has %d err %.3f %.2f n %d inj %d ess %.0f w %.3f %.3f %.3f ref %d inl %.2f\n",
+                   cfg.refine, cfg.mode, cfg.rings, t, toString(out.outcome), toString(out.state), out.has_pose, ep, ey * 57.3,
                    out.particles, out.filter.injected, out.filter.ess, out.filter.w_avg, out.filter.w_slow,
                    out.filter.w_fast, out.refined, out.match.inlier_ratio);
     const bool good = out.has_pose && out.state == LocalizerState::kTracking && ep < 0.1;
@@ -285,6 +285,8 @@ std::string variant(const trolley_sim::SimSetup& setup, const std::vector<Pose2>
   o << "{";
   for (int rings : { 16, 128 })
   {
+    if (std::getenv("LOC_BENCH_ONLY"))
+      break;
     RunConfig cfg;
     cfg.rings = rings;
     cfg.refine = refine;
@@ -305,6 +307,12 @@ std::string variant(const trolley_sim::SimSetup& setup, const std::vector<Pose2>
   }
   RunConfig g;
   g.refine = refine;
+  if (std::getenv("LOC_BENCH_ONLY"))
+  {
+    g.mode = std::string(std::getenv("LOC_BENCH_ONLY")) == "global" ? RunConfig::kGlobal : RunConfig::kKidnap;
+    g.duration = 40.0;
+    return "{\"only\": " + num(run(setup, path, g).recover_s, 1) + "}";
+  }
   g.mode = RunConfig::kGlobal;
   g.duration = 40.0;
   RunConfig k = g;

@@ -110,6 +110,7 @@ bool Localizer::startGlobal()
   if (!field_)
     return false;
   pending_ = Pending::kGlobal;
+  use_reference_ = false;  // the user says the last pose is wrong
   return true;
 }
 
@@ -121,6 +122,7 @@ void Localizer::applyPending(const Pose2& odom)
     map_to_odom_ = compose(pending_pose_, inverse(odom));
     good_cov_ = pending_cov_;
     has_pose_ = true;
+    use_reference_ = true;
     state_ = LocalizerState::kSearching;
   }
   pending_ = Pending::kNone;
@@ -207,7 +209,8 @@ LocalizerOutput Localizer::process(double stamp, const Pose2& odom, const Scan2D
   update_stamp_ = stamp;
   LocalizerOutput o;
   o.filter = filter_.update(scan);
-  const ParticleEstimate e = filter_.estimate();
+  const Pose2 reference = compose(map_to_odom_, odom);  // the last good pose carried by odometry
+  const ParticleEstimate e = filter_.estimate(has_pose_ && use_reference_ ? &reference : nullptr);
   Pose2 pose = e.pose;
   Eigen::Matrix3d cov = e.covariance;
   bool refined = false;
@@ -237,6 +240,7 @@ LocalizerOutput Localizer::process(double stamp, const Pose2& odom, const Scan2D
     good_cov_ = cov;
     good_stamp_ = stamp;
     has_pose_ = true;
+    use_reference_ = true;
   }
   const LocalizerOutput c = carried(stamp, UpdateOutcome::kUpdated);
   o.outcome = UpdateOutcome::kUpdated;

@@ -68,6 +68,9 @@ void ParticleFilterParams::validate() const
   require(finitePositive(converged_std_yaw), "converged_std_yaw", "must be > 0");
   require(std::isfinite(converged_weight) && converged_weight > 0.0 && converged_weight <= 1.0, "converged_weight",
           "must be in (0, 1]");
+  require(std::isfinite(mode_weight) && mode_weight > 0.0 && mode_weight <= converged_weight, "mode_weight",
+          "must be in (0, converged_weight]");
+  require(max_modes >= 1, "max_modes", "must be >= 1");
   motion.validate();
   sensor.validate();
 }
@@ -373,12 +376,12 @@ void ParticleFilter::resample(int inject, const Scan2D& scan)
   particles_.swap(next);
 }
 
-ParticleEstimate ParticleFilter::estimate() const
+ParticleEstimate ParticleFilter::estimate(const Pose2* reference) const
 {
-  ParticleEstimate e;
+  ParticleEstimate best;
   if (particles_.empty())
-    return e;
-  // the heaviest KLD bin, then the weighted mean of the particles near it
+    return best;
+  // KLD bins by weight, heaviest first
   std::unordered_map<uint64_t, std::pair<double, std::size_t>> bins;
   bins.reserve(particles_.size());
   for (std::size_t j = 0; j < particles_.size(); ++j)
@@ -388,39 +391,80 @@ ParticleEstimate ParticleFilter::estimate() const
       b.second = j;
     b.first += particles_[j].weight;
   }
-  auto best = bins.begin();
-  for (auto it = bins.begin(); it != bins.end(); ++it)
-    if (it->second.first > best->second.first)
-      best = it;
-  const Pose2 seed = particles_[best->second.second].pose;
-  double w = 0.0, mx = 0.0, my = 0.0, sc = 0.0, ss = 0.0;
+  std::vector<std::pair<double, std::size_t>> order;
+  order.reserve(bins.size());
+  for (const auto& kv : bins)
+    order.push_back(kv.second);
+  std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<uint8_t> taken(particles_.size(), 0);
   const double r2 = p_.cluster_radius * p_.cluster_radius;
-  auto near = [&](const Pose2& q) {
-    return (q.x - seed.x) * (q.x - seed.x) + (q.y - seed.y) * (q.y - seed.y) <= r2 &&
-           std::fabs(wrapAngle(q.yaw - seed.yaw)) < 0.5;
+  std::vector<ParticleEstimate> modes;
+  for (const auto& bin : order)
+  {
+    if (static_cast<int>(modes.size()) >= p_.max_modes)
+      break;
+    if (taken[bin.second])
+      continue;
+    const Pose2 seed = particles_[bin.second].pose;
+    double w = 0.0, mx = 0.0, my = 0.0, sc = 0.0, ss = 0.0;
+    std::vector<std::size_t> members;
+    for (std::size_t j = 0; j < particles_.size(); ++j)
+    {
+      const Pose2& q = particles_[j].pose;
+      if (taken[j] || (q.x - seed.x) * (q.x - seed.x) + (q.y - seed.y) * (q.y - seed.y) > r2 ||
+          std::fabs(wrapAngle(q.yaw - seed.yaw)) >= 0.5)
+        continue;
+      taken[j] = 1;
+      members.push_back(j);
+      const double qw = particles_[j].weight;
+      w += qw;
+      mx += qw * q.x;
+      my += qw * q.y;
+      sc += qw * std::cos(q.yaw);
+      ss += qw * std::sin(q.yaw);
+    }
+    if (w <= 0.0)
+      continue;
+    ParticleEstimate e;
+    e.pose = { mx / w, my / w, std::atan2(ss, sc) };
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t j : members)
+    {
+      const Pose2& q = particles_[j].pose;
+      const Eigen::Vector3d d(q.x - e.pose.x, q.y - e.pose.y, wrapAngle(q.yaw - e.pose.yaw));
+      cov.noalias() += (particles_[j].weight / w) * d * d.transpose();
+    }
+    e.covariance = cov;
+    e.cluster_weight = w;
+    modes.push_back(e);
+  }
+  auto tight = [&](const ParticleEstimate& e) {
+    return std::sqrt(e.covariance(0, 0)) < p_.converged_std_xy && std::sqrt(e.covariance(1, 1)) < p_.converged_std_xy &&
+           std::sqrt(e.covariance(2, 2)) < p_.converged_std_yaw;
   };
-  for (const Particle& q : particles_)
-    if (near(q.pose))
+  best = *std::max_element(modes.begin(), modes.end(),
+                           [](const auto& a, const auto& b) { return a.cluster_weight < b.cluster_weight; });
+  int strong = 0;
+  for (const ParticleEstimate& e : modes)
+    strong += e.cluster_weight >= p_.mode_weight ? 1 : 0;
+  best.converged = best.cluster_weight >= p_.converged_weight && tight(best);
+  if (reference)
+  {
+    double dmin = 1e300;
+    for (const ParticleEstimate& e : modes)
     {
-      w += q.weight;
-      mx += q.weight * q.pose.x;
-      my += q.weight * q.pose.y;
-      sc += q.weight * std::cos(q.pose.yaw);
-      ss += q.weight * std::sin(q.pose.yaw);
+      const double d = std::hypot(e.pose.x - reference->x, e.pose.y - reference->y) +
+                       std::fabs(wrapAngle(e.pose.yaw - reference->yaw));  // 1 rad counts as 1 m
+      if (e.cluster_weight >= p_.mode_weight && tight(e) && d < dmin)
+      {
+        dmin = d;
+        best = e;
+        best.converged = true;
+      }
     }
-  e.pose = { mx / w, my / w, std::atan2(ss, sc) };
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Particle& q : particles_)
-    if (near(q.pose))
-    {
-      const Eigen::Vector3d d(q.pose.x - e.pose.x, q.pose.y - e.pose.y, wrapAngle(q.pose.yaw - e.pose.yaw));
-      cov.noalias() += (q.weight / w) * d * d.transpose();
-    }
-  e.covariance = cov;
-  e.cluster_weight = w;
-  e.converged = w >= p_.converged_weight && std::sqrt(cov(0, 0)) < p_.converged_std_xy &&
-                std::sqrt(cov(1, 1)) < p_.converged_std_xy && std::sqrt(cov(2, 2)) < p_.converged_std_yaw;
-  return e;
+  }
+  best.modes = strong;
+  return best;
 }
 
 }  // namespace localization

@@ -140,6 +140,7 @@ private:
   Pose2 update_odom_;        ///< odometry at the last update
   double update_stamp_{ -1e300 };
   bool has_pose_{ false };
+  bool use_reference_{ false };  ///< the last good pose may pick among ambiguous clusters
   Pose2 map_to_odom_;        ///< from the last good update
   Pose2 good_odom_;          ///< odometry of the last good update
   Eigen::Matrix3d good_cov_{ Eigen::Matrix3d::Identity() };

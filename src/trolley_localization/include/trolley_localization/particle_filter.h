@@ -81,6 +81,8 @@ struct ParticleFilterParams
   double converged_std_xy{ 0.3 };    ///< converged: cluster std-dev below this ... [m]
   double converged_std_yaw{ 0.15 };  ///< ... and this [rad]
   double converged_weight{ 0.8 };    ///< ... holding this share of the weight [-]
+  double mode_weight{ 0.3 };    ///< with a reference pose: a cluster of this weight nearest to it also counts [-]
+  int max_modes{ 5 };           ///< clusters considered by estimate() [-]
   uint64_t seed{ 1 };           ///< random generator seed (deterministic runs) [-]
   MotionModelParams motion;
   LikelihoodFieldParams sensor;
@@ -99,7 +101,8 @@ struct ParticleEstimate
 {
   Pose2 pose;
   Eigen::Matrix3d covariance{ Eigen::Matrix3d::Identity() };  ///< of the cluster [m^2, rad^2]
-  double cluster_weight{ 0.0 };  ///< weight of the cluster around the best bin [-]
+  double cluster_weight{ 0.0 };  ///< weight of the chosen cluster [-]
+  int modes{ 0 };                ///< clusters holding at least mode_weight [-]
   bool converged{ false };
 };
 
@@ -145,7 +148,13 @@ public:
   /// Moves every particle by the same correction (the refinement's), in the map frame.
   void shift(const Pose2& from, const Pose2& to);
 
-  ParticleEstimate estimate() const;
+  /// The estimate: particles are grouped into up to max_modes clusters (cluster_radius, 0.5 rad)
+  /// around the heaviest KLD bins. Without `reference`, the heaviest cluster, converged when it is
+  /// tight (converged_std_*) and holds converged_weight. With a reference (the last good pose
+  /// carried by odometry), among the tight clusters holding at least mode_weight the one nearest
+  /// to it (1 rad counting as 1 m), converged (else as without a reference): in a symmetric hall a kidnapped robot's true pose and its mirror image
+  /// explain the scan equally well, and continuity picks the nearer.
+  ParticleEstimate estimate(const Pose2* reference = nullptr) const;
   const std::vector<Particle>& particles() const { return particles_; }
   bool initialised() const { return !particles_.empty(); }
 
