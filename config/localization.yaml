@@ -62,6 +62,7 @@ filter:
   alpha_fast: 0.1            # [recovery_alpha_fast]
   injection_threshold: 0.1   # inject free-space poses only when 1 - w_fast/w_slow exceeds this
   candidate_density: 1.0     # sensor resetting: candidate positions per m^2 of free space
+  min_candidates: 3000       # ... at least (small maps)
   max_candidates: 20000      # ... at most
   candidate_yaws: 36         # headings per candidate position
   candidate_beams: 24        # beams of the coarse candidate score

@@ -45,6 +45,8 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(loc_test_${t} PRIVATE test/unit)
     target_link_libraries(loc_test_${t} trolley_localization_core GTest::gtest_main)
   endforeach()
+  find_package(rostest REQUIRED)
+  add_rostest(test/localization_nodelet.test DEPENDENCIES trolley_localization_nodelet)
 endif()
 
 # Benchmark (cores only): the localizer on the simulator's ROS-free core.

@@ -58,7 +58,8 @@ void ParticleFilterParams::validate() const
   require(std::isfinite(injection_threshold) && injection_threshold >= 0.0 && injection_threshold < 1.0,
           "injection_threshold", "must be in [0, 1)");
   require(finitePositive(candidate_density), "candidate_density", "must be > 0");
-  require(max_candidates >= 1, "max_candidates", "must be >= 1");
+  require(min_candidates >= 1, "min_candidates", "must be >= 1");
+  require(max_candidates >= min_candidates, "max_candidates", "must be >= min_candidates");
   require(candidate_yaws >= 1, "candidate_yaws", "must be >= 1");
   require(candidate_beams >= 3, "candidate_beams", "must be >= 3");
   require(polish >= 1, "polish", "must be >= 1");
@@ -187,7 +188,7 @@ std::vector<Pose2> ParticleFilter::bestCandidates(const Scan2D& scan)
   const Grid& g = field_->grid();
   const double area = static_cast<double>(free_.size()) * g.resolution * g.resolution;
   const int positions =
-      std::max(1, std::min(p_.max_candidates, static_cast<int>(std::ceil(area * p_.candidate_density))));
+      std::clamp(static_cast<int>(std::ceil(area * p_.candidate_density)), p_.min_candidates, p_.max_candidates);
   const double trunc2 = 0.25 * 0.25;
   struct Cand
   {

@@ -27,7 +27,7 @@
 /// particles (when above injection_threshold) is replaced by poses drawn from the free space. A
 /// uniform draw would almost never land near the truth in a 10 000 m^2 terminal, so the injected
 /// poses come from the current scan (sensor resetting, Lenser and Veloso 2000): candidate
-/// positions drawn over the free space (candidate_density per m^2, at most max_candidates), each
+/// positions drawn over the free space (candidate_density per m^2, within [min_candidates, max_candidates]), each
 /// with candidate_yaws headings, are scored by the truncated squared distance of
 /// candidate_beams beam endpoints; the best `polish` are refined by the scan matcher
 /// (scan_matcher.h) and the injected particles are drawn around the best refined poses.
@@ -72,6 +72,7 @@ struct ParticleFilterParams
   double alpha_fast{ 0.1 };     ///< short-term average rate [-]
   double injection_threshold{ 0.1 };  ///< inject only when 1 - w_fast / w_slow exceeds this [-]
   double candidate_density{ 1.0 };  ///< candidate positions per m^2 of free space [1/m^2]
+  int min_candidates{ 3000 };   ///< candidate positions at least (small maps) [-]
   int max_candidates{ 20000 };  ///< cap on candidate positions [-]
   int candidate_yaws{ 36 };     ///< headings tried per candidate position [-]
   int candidate_beams{ 24 };    ///< beams per candidate score [-]

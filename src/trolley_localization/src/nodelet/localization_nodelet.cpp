@@ -21,6 +21,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -327,6 +328,7 @@ private:
   void badScan(const ros::Time& stamp, const std::string& why, const Pose2* odom = nullptr)
   {
     scan_error_ = why;
+    drop_reason_ = why;
     NODELET_ERROR_THROTTLE(2.0, "trolley_localization: %s: scan dropped: %s", s_.robot.c_str(), why.c_str());
     Pose2 o;
     if (!odom && lookup(mount_frame_.empty() ? s_.base_frame : mount_frame_, stamp, o))
@@ -339,6 +341,7 @@ private:
     const LocalizerOutput out = loc_->process(stamp.toSec(), odom, scan_);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     scan_error_.clear();
+    drop_reason_.clear();
     last_scan_wall_ = ros::WallTime::now();
     last_scan_stamp_ = stamp;
     if (out.outcome == UpdateOutcome::kUpdated)
@@ -347,6 +350,19 @@ private:
       while (!update_times_.empty() && update_times_.front() < stamp.toSec() - 5.0)
         update_times_.pop_front();
       update_ms_ = ms;
+      window_ms_.push_back(ms);
+      if (window_start_.isZero())
+        window_start_ = stamp;
+      if ((stamp - window_start_).toSec() >= 30.0 && !window_ms_.empty())
+      {  // the CPU cost in the log, one line per 30 s of ROS time
+        std::sort(window_ms_.begin(), window_ms_.end());
+        NODELET_INFO("trolley_localization: %s: %zu updates in %.0f s, update median %.2f ms, p99 %.2f ms, max %.2f ms, "
+                     "%d particles, %s", s_.robot.c_str(), window_ms_.size(), (stamp - window_start_).toSec(),
+                     window_ms_[window_ms_.size() / 2], window_ms_[window_ms_.size() * 99 / 100], window_ms_.back(),
+                     out.particles, trolley::localization::toString(out.state));
+        window_ms_.clear();
+        window_start_ = stamp;
+      }
       if (out.match.usable())
         score_ = out.match.score, inliers_ = out.match.inlier_ratio;
     }
@@ -361,8 +377,11 @@ private:
   {
     last_ = out;
     have_last_ = true;
+    // converged, or the last good pose carried through bad input (its covariance growing)
+    const bool carried_through = out.outcome == UpdateOutcome::kBadInput || out.outcome == UpdateOutcome::kNoMap ||
+                                 out.outcome == UpdateOutcome::kOdometryJump;
     const bool publishable = out.has_pose && (out.state == LocalizerState::kTracking || s_.publish_unconverged ||
-                                              out.outcome != UpdateOutcome::kUpdated);
+                                              (carried_through && loc_->state() != LocalizerState::kSearching));
     if (out.has_pose && publishable)
     {
       geometry_msgs::PoseWithCovarianceStamped m;
@@ -416,7 +435,8 @@ private:
     const ros::Time now = ros::Time::now();
     if (have_last_ && (now - last_scan_stamp_).toSec() > s_.scan_timeout && !now.isZero())
     {
-      scan_error_ = "no usable scan for " + std::to_string((now - last_scan_stamp_).toSec()) + " s";
+      scan_error_ = "no usable scan for " + std::to_string((now - last_scan_stamp_).toSec()) + " s" +
+                    (drop_reason_.empty() ? std::string() : " (last dropped: " + drop_reason_ + ")");
       NODELET_ERROR_THROTTLE(5.0, "trolley_localization: %s: %s", s_.robot.c_str(), scan_error_.c_str());
       Pose2 odom;
       const bool ok = lookup(mount_frame_.empty() ? s_.base_frame : mount_frame_, ros::Time(0), odom);
@@ -485,13 +505,14 @@ private:
   Scan2D scan_;
   std::vector<float> copy_;
   std::vector<uint16_t> rings_;
-  std::string mount_frame_, map_error_, odom_error_, scan_error_, initialised_by_;
+  std::string mount_frame_, drop_reason_, map_error_, odom_error_, scan_error_, initialised_by_;
   int maps_{ 0 }, scans_in_{ 0 };
   std::deque<double> update_times_;
   double update_ms_{ 0.0 }, score_{ 0.0 }, inliers_{ 0.0 };
   LocalizerOutput last_;
   bool have_last_{ false };
-  ros::Time last_scan_stamp_, last_particles_;
+  ros::Time last_scan_stamp_, last_particles_, window_start_;
+  std::vector<double> window_ms_;
   ros::WallTime last_scan_wall_;
 };
 

@@ -123,6 +123,7 @@ inline void loadParams(const ros::NodeHandle& pnh, NodeSettings& s, trolley::loc
       .add("filter/alpha_slow", p.filter.alpha_slow).add("filter/alpha_fast", p.filter.alpha_fast)
       .add("filter/injection_threshold", p.filter.injection_threshold)
       .add("filter/candidate_density", p.filter.candidate_density)
+      .add("filter/min_candidates", p.filter.min_candidates)
       .add("filter/max_candidates", p.filter.max_candidates).add("filter/candidate_yaws", p.filter.candidate_yaws)
       .add("filter/candidate_beams", p.filter.candidate_beams).add("filter/polish", p.filter.polish)
       .add("filter/free_clearance", p.filter.free_clearance).add("filter/cluster_radius", p.filter.cluster_radius)
