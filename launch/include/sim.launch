@@ -23,7 +23,7 @@
   <arg name="lidar_rings" default="16"/>
   <arg name="publish_goal" default="false" doc="publish the scenario goal on /trolley/goal"/>
   <arg name="goal_delay" default="2.0" doc="[s] sim time before the goal is published"/>
-  <arg name="localization" default="truth" doc="truth: the simulator publishes /<robot>/localization/pose (truth + noise) and tf map-><robot>/odom; lidar: our localizer does, the simulator's pose goes to /<robot>/localization/sim_pose"/>
+  <arg name="localization" default="truth" doc="truth: the simulator publishes /ROBOT/localization/pose (truth + noise) and tf map-&gt;ROBOT/odom; lidar: our localizer does, the simulator pose goes to /ROBOT/localization/sim_pose"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
   <node pkg="trolley_common" type="spawn_nodelet" name="sim" args="trolley_sim/SimNodelet $(arg manager)" output="screen">

@@ -8,14 +8,14 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp nodelet pluginlib tf2 tf2_ros geometry_msgs nav_msgs sensor_msgs std_srvs diagnostic_updater
-  diagnostic_msgs trolley_common)
+  roscpp nodelet pluginlib tf2 tf2_ros message_filters geometry_msgs nav_msgs sensor_msgs std_srvs
+  diagnostic_updater diagnostic_msgs trolley_common)
 find_package(Eigen3 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES trolley_localization_core trolley_localization_nodelet
-  CATKIN_DEPENDS roscpp nodelet pluginlib tf2 tf2_ros geometry_msgs nav_msgs sensor_msgs std_srvs
+  CATKIN_DEPENDS roscpp nodelet pluginlib tf2 tf2_ros message_filters geometry_msgs nav_msgs sensor_msgs std_srvs
                  diagnostic_updater diagnostic_msgs trolley_common
   DEPENDS EIGEN3)
 

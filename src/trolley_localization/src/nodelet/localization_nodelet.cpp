@@ -17,7 +17,9 @@
 #include <std_srvs/Empty.h>
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2/utils.h>
+#include <message_filters/subscriber.h>
 #include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -102,10 +104,24 @@ public:
     if (!s_.initial_pose_topic.empty() && !s_.set_initial_pose)
       once_sub_ = nh.subscribe(s_.initial_pose_topic, 1, &LocalizationNodelet::onFirstPose, this);
     global_srv_ = nh.advertiseService(ns + "global_localization", &LocalizationNodelet::onGlobal, this);
+    // scans wait (as in AMCL) until the odometry at their stamp is there: the drivers' odometry
+    // lags the LiDAR by a cycle or two
     if (s_.input == "cloud")
-      cloud_sub_ = nh.subscribe(s_.cloud_topic, 2, &LocalizationNodelet::onCloud, this);
+    {
+      cloud_sub_.subscribe(nh, s_.cloud_topic, 2);
+      cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(cloud_sub_, *tf_buffer_,
+                                                                                          s_.odom_frame, 5, nh);
+      cloud_filter_->registerCallback(&LocalizationNodelet::onCloud, this);
+      cloud_filter_->registerFailureCallback(
+          [this](const sensor_msgs::PointCloud2::ConstPtr& m, tf2_ros::FilterFailureReason r) { onCloudDropped(m, r); });
+    }
     else
-      laser_sub_ = nh.subscribe(s_.scan_topic, 2, &LocalizationNodelet::onLaser, this);
+    {
+      laser_sub_.subscribe(nh, s_.scan_topic, 2);
+      laser_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(laser_sub_, *tf_buffer_,
+                                                                                        s_.odom_frame, 5, nh);
+      laser_filter_->registerCallback(&LocalizationNodelet::onLaser, this);
+    }
     watchdog_ = nh.createTimer(ros::Duration(1.0 / s_.publish_rate), &LocalizationNodelet::onWatchdog, this);
     NODELET_INFO("trolley_localization: %s from %s, odometry %s -> %s, map %s%s", s_.robot.c_str(),
                  s_.input == "cloud" ? s_.cloud_topic.c_str() : s_.scan_topic.c_str(), s_.odom_frame.c_str(),
@@ -214,6 +230,16 @@ private:
       NODELET_ERROR_THROTTLE(2.0, "trolley_localization: %s: %s", s_.robot.c_str(), odom_error_.c_str());
       return false;
     }
+  }
+
+  void onCloudDropped(const sensor_msgs::PointCloud2::ConstPtr& msg, tf2_ros::FilterFailureReason reason)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++scans_in_;
+    odom_error_ = std::string("scan dropped: no odometry tf ") + s_.odom_frame + " -> " + msg->header.frame_id +
+                  " at its stamp (" + (reason == tf2_ros::filter_failure_reasons::OutTheBack ? "too old" : "missing") +
+                  ")";
+    NODELET_ERROR_THROTTLE(2.0, "trolley_localization: %s: %s", s_.robot.c_str(), odom_error_.c_str());
   }
 
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
@@ -498,7 +524,11 @@ private:
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   ros::Publisher pose_pub_, particles_pub_;
-  ros::Subscriber map_sub_, initial_sub_, once_sub_, cloud_sub_, laser_sub_;
+  ros::Subscriber map_sub_, initial_sub_, once_sub_;
+  message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
+  message_filters::Subscriber<sensor_msgs::LaserScan> laser_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> laser_filter_;
   ros::ServiceServer global_srv_;
   ros::Timer watchdog_;
   std::mutex mutex_;
