@@ -209,12 +209,16 @@ LocalizerOutput Localizer::process(double stamp, const Pose2& odom, const Scan2D
   update_stamp_ = stamp;
   LocalizerOutput o;
   o.filter = filter_.update(scan);
+  // after a collapse (kidnap), no refinement until the filter has re-converged by itself: the
+  // refinement's feedback would hold the particles on the old, locally fitting pose
+  if (o.filter.recovering)
+    recovering_ = true;
   const Pose2 reference = compose(map_to_odom_, odom);  // the last good pose carried by odometry
   const ParticleEstimate e = filter_.estimate(has_pose_ && use_reference_ ? &reference : nullptr);
   Pose2 pose = e.pose;
   Eigen::Matrix3d cov = e.covariance;
   bool refined = false;
-  if (e.converged && p_.refine)
+  if (e.converged && p_.refine && !o.filter.recovering && !recovering_)
   {
     Eigen::Matrix3d prior_cov = e.covariance;
     prior_cov(0, 0) = std::max(prior_cov(0, 0), p_.prior_min_std_xy * p_.prior_min_std_xy);
@@ -233,6 +237,8 @@ LocalizerOutput Localizer::process(double stamp, const Pose2& odom, const Scan2D
         filter_.shift(e.pose, pose);
     }
   }
+  if (recovering_ && e.converged && !o.filter.recovering && e.modes <= 1)
+    recovering_ = false;
   state_ = e.converged ? LocalizerState::kTracking : LocalizerState::kSearching;
   if (e.converged)
   {

@@ -324,6 +324,7 @@ ParticleUpdate ParticleFilter::update(const Scan2D& scan)
   u.w_fast = w_fast_;
   const double p_inject = std::max(0.0, 1.0 - w_fast_ / w_slow_);
   const bool inject = p_inject > p_.injection_threshold;
+  u.recovering = inject;
   if (u.ess < p_.resample_ess_ratio * particles_.size() || inject)
   {
     const int n_inject = inject ? static_cast<int>(std::lround(p_inject * p_.max_particles)) : 0;

@@ -16,7 +16,9 @@
 ///    prior (std-devs floored at prior_min_std_*). The refinement is accepted when it is usable, has
 ///    inlier ratio >= refine_min_inlier_ratio and moves less than refine_max_correction[_yaw];
 ///    then it is the output (its covariance) and, with refine_feedback, the particle cloud is
-///    shifted by the correction. Otherwise the output is the cluster mean and covariance.
+///    shifted by the correction. Otherwise the output is the cluster mean and covariance. After the
+///    match collapsed (augmented MCL injecting), the refinement stays off until the particles have
+///    re-converged into one mode: its feedback would otherwise hold them on the old pose.
 /// 4. Between updates, and after an update that could not run (bad scan, no map), the output is
 ///    the last good pose carried by odometry, its covariance grown by covariance_growth_xy^2 and
 ///    covariance_growth_yaw^2 per second since the last good update (the pose is never dropped,
@@ -140,7 +142,8 @@ private:
   Pose2 update_odom_;        ///< odometry at the last update
   double update_stamp_{ -1e300 };
   bool has_pose_{ false };
-  bool use_reference_{ false };  ///< the last good pose may pick among ambiguous clusters
+  bool use_reference_{ false };
+  bool recovering_{ false };     ///< a collapse was seen: refinement off until MCL re-converges  ///< the last good pose may pick among ambiguous clusters
   Pose2 map_to_odom_;        ///< from the last good update
   Pose2 good_odom_;          ///< odometry of the last good update
   Eigen::Matrix3d good_cov_{ Eigen::Matrix3d::Identity() };

@@ -117,6 +117,7 @@ struct ParticleUpdate
   double w_slow{ 0.0 };
   double w_fast{ 0.0 };
   int beams{ 0 };             ///< beams evaluated [-]
+  bool recovering{ false };   ///< 1 - w_fast / w_slow above injection_threshold: the match collapsed
 };
 
 /// KLD-sampling's required sample count for k occupied bins.
