@@ -47,6 +47,7 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   find_package(rostest REQUIRED)
   add_rostest(test/localization_nodelet.test DEPENDENCIES trolley_localization_nodelet)
+  add_rostest(test/bad_params.test DEPENDENCIES trolley_localization_nodelet)
 endif()
 
 # Benchmark (cores only): the localizer on the simulator's ROS-free core.
