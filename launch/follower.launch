@@ -11,6 +11,7 @@
   <arg name="driver_port" default="20011" doc="udp: the driver's own UDP port (where the gateway sends)"/>
   <arg name="use_sim_time" default="false" doc="true: run on /clock (the simulator: scripts/two-machine, launch/sim_world.launch)"/>
   <arg name="driver_config" default="$(dirname)/../config/base_driver.yaml" doc="node ids, counts, gear, polarity"/>
+  <arg name="localization" default="lidar" doc="lidar: trolley_localization on the follower's OS1 (/follower/localization/pose, tf map->follower/odom; /map from the leader); none: bring your own localizer"/>
   <arg name="load_assembly" default="true" doc="load config/assembly.yaml here too (same file and trolleys as the leader), so the driver has the wheel geometry whichever robot starts first"/>
 
   <param if="$(arg use_sim_time)" name="/use_sim_time" value="true"/>
@@ -34,6 +35,10 @@
     <arg name="leader" value="false"/>
   </include>
   <include file="$(dirname)/include/marker.launch">
+    <arg name="manager" value="follower_manager"/>
+  </include>
+  <include if="$(eval localization == 'lidar')" file="$(dirname)/include/localization.launch">
+    <arg name="robot" value="follower"/>
     <arg name="manager" value="follower_manager"/>
   </include>
 </launch>

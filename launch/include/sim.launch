@@ -24,7 +24,8 @@
   <arg name="publish_goal" default="false" doc="publish the scenario goal on /trolley/goal"/>
   <arg name="goal_delay" default="2.0" doc="[s] sim time before the goal is published"/>
   <arg name="follower_points_topic" default="/follower/lidar/points" doc="where the follower's simulated cloud is published (launch/sim_world.launch: relayed by the follower's computer)"/>
-  <arg name="follower_pose_topic" default="/follower/localization/pose" doc="where the follower's simulated localization is published"/>
+  <arg name="follower_pose_topic" default="/follower/localization/pose" doc="where the follower's simulated localization is published (localization:=truth)"/>
+  <arg name="localization" default="truth" doc="truth: the simulator publishes /ROBOT/localization/pose (truth + noise) and tf map-&gt;ROBOT/odom; lidar: our localizer does, the simulator pose goes to /ROBOT/localization/sim_pose"/>
 
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
   <node pkg="trolley_common" type="spawn_nodelet" name="sim" args="trolley_sim/SimNodelet $(arg manager)" output="screen">
@@ -38,6 +39,9 @@
     <param name="publish_goal" value="$(arg publish_goal)"/>
     <param name="goal_delay" value="$(arg goal_delay)"/>
     <remap from="/follower/lidar/points" to="$(arg follower_points_topic)"/>
-    <remap from="/follower/localization/pose" to="$(arg follower_pose_topic)"/>
+    <param if="$(eval localization == 'lidar')" name="publish_map_odom_tf" value="false"/>
+    <remap if="$(eval localization == 'lidar')" from="/leader/localization/pose" to="/leader/localization/sim_pose"/>
+    <remap if="$(eval localization == 'lidar')" from="/follower/localization/pose" to="/follower/localization/sim_pose"/>
+    <remap unless="$(eval localization == 'lidar')" from="/follower/localization/pose" to="$(arg follower_pose_topic)"/>
   </node>
 </launch>
