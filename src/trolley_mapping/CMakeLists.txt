@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.10)
+project(trolley_mapping)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra -Werror)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp nodelet pluginlib nav_msgs sensor_msgs geometry_msgs tf2 tf2_ros tf2_msgs tf2_geometry_msgs std_srvs
+  rosbag_storage trolley_common trolley_map_server trolley_sim)
+find_package(Eigen3 REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+catkin_package(INCLUDE_DIRS include LIBRARIES trolley_mapping_core
+               CATKIN_DEPENDS trolley_common trolley_map_server)
+
+# Sibling cores (no ROS): their targets in a single-project build, else the exported libraries.
+if(TARGET trolley_map_server_core)
+  set(MAPPING_MAP_LOADER trolley_map_server_core)
+else()
+  set(MAPPING_MAP_LOADER ${trolley_map_server_LIBRARIES})
+endif()
+if(TARGET trolley_sim_core)
+  set(MAPPING_SIM_CORE trolley_sim_core)
+else()
+  set(MAPPING_SIM_CORE ${trolley_sim_LIBRARIES})
+endif()
+set(MAPPING_SIBLING_INCLUDE
+  ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include
+  ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_map_server/include
+  ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_sim/include)
+
+# Core: Eigen, Ceres and the ROS-free headers of trolley_common; no ROS include path.
+add_library(trolley_mapping_core
+  src/core/log_odds_grid.cpp src/core/map_writer.cpp src/core/correlative_matcher.cpp
+  src/core/pose_graph.cpp src/core/mapper.cpp)
+target_include_directories(trolley_mapping_core PUBLIC include ${MAPPING_SIBLING_INCLUDE} ${EIGEN3_INCLUDE_DIR})
+target_link_libraries(trolley_mapping_core Ceres::ceres)
+set_target_properties(trolley_mapping_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+install(TARGETS trolley_mapping_core
+        ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+        LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+        RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  foreach(t test_log_odds_grid test_correlative_matcher test_pose_graph test_mapper)
+    catkin_add_gtest(mapping_${t} test/unit/${t}.cpp WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(mapping_${t} trolley_mapping_core ${MAPPING_MAP_LOADER} GTest::gtest_main)
+    target_compile_definitions(mapping_${t} PRIVATE TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")
+  endforeach()
+endif()

@@ -1,0 +1,172 @@
+#ifndef TROLLEY_MAPPING_MAPPER_H
+#define TROLLEY_MAPPING_MAPPER_H
+
+/// @file mapper.h
+/// 2D LiDAR SLAM from scans and wheel odometry (no ROS): the core of build_map and the online
+/// mapping nodelet.
+///
+/// 1. Key scans: a scan becomes a key scan (a graph node) once the odometry has moved key_distance
+///    or turned key_angle since the last one; the others are counted and dropped.
+/// 2. Front end: the key scan is matched against the submap of the last submap_scans key scans
+///    (their points at their current estimates, as a likelihood field), starting from the odometry
+///    prior (last pose * odometry increment): a correlative branch-and-bound search in a small
+///    window. A match edge links it to the previous node; when the match fails (score below
+///    front_min_score) an odometry edge does, with the odometry's uncertainty.
+/// 3. Loop closure: every loop_every key scans, the nearest older node (at least loop_min_gap nodes
+///    and loop_min_travel metres of driving back, within loop_search_radius by the current
+///    estimates) gives a submap of its neighbours; the key scan is searched in a wide window. The
+///    match is accepted only when it is unambiguous: score >= loop_min_score and the best score
+///    elsewhere in the window (outside loop_exclusion_radius) at most loop_max_ambiguity of it.
+///    An accepted closure adds a loop edge (Huber loss) and the graph is optimized with Ceres.
+/// 4. The map: every key scan ray-cast into a log-odds grid at its optimized pose (render()).
+
+#include <string>
+#include <vector>
+
+#include "trolley_common/grid.h"
+#include "trolley_mapping/correlative_matcher.h"
+#include "trolley_mapping/log_odds_grid.h"
+#include "trolley_mapping/pose2.h"
+#include "trolley_mapping/pose_graph.h"
+
+namespace trolley_mapping
+{
+
+/// Parameters. Defaults match config/mapping.yaml, which explains each one.
+struct MapperParams
+{
+  double resolution{ 0.05 };          ///< output map cell [m] (0.05 .. 0.1)
+  Pose2 initial_pose;                 ///< pose of the first key scan in the map frame [m, m, rad]
+  // key scans
+  double key_distance{ 0.20 };        ///< odometry distance between key scans [m]
+  double key_angle{ 0.17 };           ///< odometry rotation between key scans [rad]
+  double scan_voxel{ 0.025 };         ///< key scans are thinned to one point per voxel [m]
+  double min_scan_points{ 30 };       ///< fewer points (after thinning): the scan is empty [-]
+  // matching
+  double match_voxel{ 0.10 };         ///< the points searched are thinned to this voxel [m]
+  double match_max_range{ 20.0 };     ///< farther points are not searched [m]
+  double match_resolution{ 0.025 };   ///< likelihood grid of the submaps [m]
+  double match_sigma{ 0.05 };         ///< width of the likelihood of a submap point [m]
+  int submap_scans{ 15 };             ///< key scans in the front end's submap [-]
+  double front_linear_window{ 0.25 }; ///< front-end search window, half width [m]
+  double front_angular_window{ 0.12 };///< [rad]
+  double front_min_score{ 0.35 };     ///< below: the match failed, odometry edge [0, 1]
+  double match_sigma_xy{ 0.02 };      ///< std-dev of a match edge [m]
+  double match_sigma_yaw{ 0.005 };    ///< [rad]
+  double odom_sigma_xy_per_m{ 0.05 }; ///< std-dev of an odometry edge per metre driven [m/m]
+  double odom_sigma_yaw_per_rad{ 0.05 };///< per radian turned [rad/rad]
+  double odom_sigma_yaw_per_m{ 0.02 };///< per metre driven [rad/m]
+  // loop closure
+  int loop_every{ 3 };                ///< try a closure every this many key scans [-]
+  int loop_min_gap{ 40 };             ///< nodes between the key scan and its candidate, at least [-]
+  double loop_min_travel{ 8.0 };      ///< driving between them, at least [m]
+  double loop_search_radius{ 4.0 };   ///< candidates within this distance (current estimates) [m]
+  int loop_submap_half{ 10 };         ///< the candidate's submap: nodes within this many of it [-]
+  double loop_linear_window{ 1.5 };   ///< search window, half width [m]
+  double loop_angular_window{ 0.35 }; ///< [rad]
+  int loop_depth{ 6 };                ///< branch-and-bound levels [-]
+  double loop_min_score{ 0.50 };      ///< accept at or above [0, 1]
+  double loop_max_ambiguity{ 0.85 };  ///< accept when second best / best is at most this [0, 1]
+  double loop_exclusion_radius{ 0.5 };///< the second best lies at least this far from the best [m]
+  double loop_sigma_xy{ 0.03 };       ///< std-dev of a loop edge [m]
+  double loop_sigma_yaw{ 0.01 };      ///< [rad]
+  PoseGraphParams graph;
+  LogOddsParams grid;
+
+  /// Throws std::invalid_argument naming the first bad parameter (its key in config/mapping.yaml).
+  void validate() const;
+};
+
+/// What addScan() did with a scan.
+enum class ScanOutcome
+{
+  kFirstKeyScan,    ///< the first key scan: the map frame's anchor
+  kKeyScanMatched,  ///< a key scan, placed by the front end's match
+  kKeyScanOdometry, ///< a key scan placed by odometry alone (the match failed)
+  kNotKey,          ///< the robot has not moved enough since the last key scan
+  kEmpty,           ///< too few points
+  kBadOdometry      ///< the odometry pose is not finite
+};
+
+const char* toString(ScanOutcome o);
+
+/// One key scan (graph node).
+struct KeyScan
+{
+  double time{ 0.0 };              ///< [s]
+  Pose2 odom;                      ///< odometry pose of the robot at the scan [m, m, rad]
+  Points2 points;                  ///< returns in the robot frame, thinned [m]
+  Points2 match_points;            ///< the subset searched [m]
+  Eigen::Vector2d sensor{ 0, 0 };  ///< LiDAR position in the robot frame (beams start there) [m]
+  double travelled{ 0.0 };         ///< odometry path length from the first key scan [m]
+};
+
+/// Counters and the latest optimization.
+struct MapperStats
+{
+  long scans{ 0 };             ///< addScan() calls
+  long key_scans{ 0 };
+  long empty_scans{ 0 };
+  long bad_odometry{ 0 };
+  long match_failures{ 0 };    ///< key scans placed by odometry
+  long loop_attempts{ 0 };
+  long loop_closures{ 0 };     ///< accepted
+  long loop_low_score{ 0 };    ///< rejected: score below loop_min_score
+  long loop_ambiguous{ 0 };    ///< rejected: second best too close to the best
+  long optimizations{ 0 };
+  OptimizationSummary last_optimization;
+};
+
+/// A loop closure attempt, for logs and tests.
+struct LoopAttempt
+{
+  int from{ -1 };            ///< the older node
+  int to{ -1 };              ///< the new key scan
+  CorrelativeResult result;  ///< pose = `to` in `from`'s frame
+  bool accepted{ false };
+};
+
+class Mapper
+{
+public:
+  /// Throws std::invalid_argument when a parameter is bad.
+  explicit Mapper(const MapperParams& params);
+
+  const MapperParams& params() const { return params_; }
+
+  /// Adds a scan: `odom` the robot's odometry pose at the scan's time, `points` the returns in the
+  /// robot frame [m] (non-finite points are dropped), `sensor` the LiDAR's position in that frame.
+  ScanOutcome addScan(double time, const Pose2& odom, const Points2& points,
+                      const Eigen::Vector2d& sensor = Eigen::Vector2d::Zero());
+
+  /// Optimizes the graph once more (at the end of a run).
+  OptimizationSummary optimize();
+
+  /// The occupancy grid of every key scan at its current estimate (trinary 100 / 0 / -1).
+  trolley::Grid render() const;
+
+  const std::vector<KeyScan>& keyScans() const { return keys_; }
+  const PoseGraph& graph() const { return graph_; }
+  const MapperStats& stats() const { return stats_; }
+  const std::vector<LoopAttempt>& loopAttempts() const { return loops_; }
+  /// Latest key scan's pose in the map frame, and the robot's at `odom` (latest key * odometry since).
+  Pose2 pose(const Pose2& odom) const;
+
+  /// The poses the odometry alone would give the key scans (initial_pose * odometry increments).
+  std::vector<Pose2> odometryTrajectory() const;
+
+private:
+  Points2 thin(const Points2& points, double voxel, double max_range) const;
+  void tryLoopClosure(int node);
+  Eigen::Matrix3d odometryInformation(const Pose2& delta) const;
+
+  MapperParams params_;
+  PoseGraph graph_;
+  std::vector<KeyScan> keys_;
+  std::vector<LoopAttempt> loops_;
+  MapperStats stats_;
+};
+
+}  // namespace trolley_mapping
+
+#endif  // TROLLEY_MAPPING_MAPPER_H

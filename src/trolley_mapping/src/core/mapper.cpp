@@ -1,0 +1,333 @@
+#include "trolley_mapping/mapper.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <unordered_set>
+
+namespace trolley_mapping
+{
+namespace
+{
+void positive(double v, const char* key)
+{
+  if (!std::isfinite(v) || v <= 0.0)
+    throw std::invalid_argument(std::string("mapping parameter '") + key + "' must be > 0, got " + std::to_string(v));
+}
+void inUnit(double v, const char* key)
+{
+  if (!std::isfinite(v) || v < 0.0 || v > 1.0)
+    throw std::invalid_argument(std::string("mapping parameter '") + key + "' must be in [0, 1], got " +
+                                std::to_string(v));
+}
+void atLeast(int v, int lo, const char* key)
+{
+  if (v < lo)
+    throw std::invalid_argument(std::string("mapping parameter '") + key + "' must be >= " + std::to_string(lo) +
+                                ", got " + std::to_string(v));
+}
+Eigen::Matrix3d diagInformation(double sxy, double syaw)
+{
+  return Eigen::Vector3d(1.0 / (sxy * sxy), 1.0 / (sxy * sxy), 1.0 / (syaw * syaw)).asDiagonal();
+}
+}  // namespace
+
+const char* toString(ScanOutcome o)
+{
+  switch (o)
+  {
+    case ScanOutcome::kFirstKeyScan:
+      return "first key scan";
+    case ScanOutcome::kKeyScanMatched:
+      return "key scan (matched)";
+    case ScanOutcome::kKeyScanOdometry:
+      return "key scan (odometry only)";
+    case ScanOutcome::kNotKey:
+      return "not a key scan";
+    case ScanOutcome::kEmpty:
+      return "empty scan";
+    case ScanOutcome::kBadOdometry:
+      return "bad odometry";
+  }
+  return "?";
+}
+
+void MapperParams::validate() const
+{
+  if (!std::isfinite(resolution) || resolution < 0.02 || resolution > 0.2)
+    throw std::invalid_argument("mapping parameter 'resolution' must be in [0.02, 0.2] m, got " +
+                                std::to_string(resolution));
+  if (!initial_pose.finite())
+    throw std::invalid_argument("mapping parameter 'initial_pose' is not finite");
+  positive(key_distance, "key_distance");
+  positive(key_angle, "key_angle");
+  positive(scan_voxel, "scan_voxel");
+  positive(min_scan_points, "min_scan_points");
+  positive(match_voxel, "match_voxel");
+  positive(match_max_range, "match_max_range");
+  positive(match_resolution, "match_resolution");
+  positive(match_sigma, "match_sigma");
+  atLeast(submap_scans, 1, "submap_scans");
+  positive(front_linear_window, "front_linear_window");
+  positive(front_angular_window, "front_angular_window");
+  inUnit(front_min_score, "front_min_score");
+  positive(match_sigma_xy, "match_sigma_xy");
+  positive(match_sigma_yaw, "match_sigma_yaw");
+  positive(odom_sigma_xy_per_m, "odom_sigma_xy_per_m");
+  positive(odom_sigma_yaw_per_rad, "odom_sigma_yaw_per_rad");
+  positive(odom_sigma_yaw_per_m, "odom_sigma_yaw_per_m");
+  atLeast(loop_every, 1, "loop_every");
+  atLeast(loop_min_gap, 1, "loop_min_gap");
+  if (!std::isfinite(loop_min_travel) || loop_min_travel < 0.0)
+    throw std::invalid_argument("mapping parameter 'loop_min_travel' must be >= 0, got " +
+                                std::to_string(loop_min_travel));
+  positive(loop_search_radius, "loop_search_radius");
+  atLeast(loop_submap_half, 1, "loop_submap_half");
+  positive(loop_linear_window, "loop_linear_window");
+  positive(loop_angular_window, "loop_angular_window");
+  atLeast(loop_depth, 1, "loop_depth");
+  if (loop_depth > 10)
+    throw std::invalid_argument("mapping parameter 'loop_depth' must be <= 10, got " + std::to_string(loop_depth));
+  inUnit(loop_min_score, "loop_min_score");
+  inUnit(loop_max_ambiguity, "loop_max_ambiguity");
+  positive(loop_exclusion_radius, "loop_exclusion_radius");
+  positive(loop_sigma_xy, "loop_sigma_xy");
+  positive(loop_sigma_yaw, "loop_sigma_yaw");
+  graph.validate();
+  grid.validate();
+}
+
+Mapper::Mapper(const MapperParams& params) : params_(params), graph_(params.graph) { params_.validate(); }
+
+Points2 Mapper::thin(const Points2& points, double voxel, double max_range) const
+{
+  Points2 out;
+  std::unordered_set<long long> seen;
+  seen.reserve(points.size());
+  for (const Eigen::Vector2d& p : points)
+  {
+    if (!p.allFinite() || p.norm() > max_range)
+      continue;
+    const long long ix = static_cast<long long>(std::floor(p.x() / voxel)) + (1LL << 30);
+    const long long iy = static_cast<long long>(std::floor(p.y() / voxel)) + (1LL << 30);
+    if (seen.insert((ix << 31) ^ iy).second)
+      out.push_back(p);
+  }
+  return out;
+}
+
+Eigen::Matrix3d Mapper::odometryInformation(const Pose2& d) const
+{
+  const double dist = std::hypot(d.x, d.y), turn = std::fabs(d.yaw);
+  const double sxy = std::max(0.005, params_.odom_sigma_xy_per_m * dist);
+  const double syaw = std::max(0.002, params_.odom_sigma_yaw_per_rad * turn + params_.odom_sigma_yaw_per_m * dist);
+  return diagInformation(sxy, syaw);
+}
+
+ScanOutcome Mapper::addScan(double time, const Pose2& odom, const Points2& points, const Eigen::Vector2d& sensor)
+{
+  ++stats_.scans;
+  if (!odom.finite() || !std::isfinite(time))
+  {
+    ++stats_.bad_odometry;
+    return ScanOutcome::kBadOdometry;
+  }
+  const double max_range = params_.grid.max_range;
+  if (!keys_.empty())
+  {
+    const Pose2 d = between(keys_.back().odom, odom);
+    if (std::hypot(d.x, d.y) < params_.key_distance && std::fabs(d.yaw) < params_.key_angle)
+      return ScanOutcome::kNotKey;
+  }
+  KeyScan key;
+  key.time = time;
+  key.odom = odom;
+  key.sensor = sensor;
+  key.points = thin(points, params_.scan_voxel, max_range);
+  if (static_cast<double>(key.points.size()) < params_.min_scan_points)
+  {
+    ++stats_.empty_scans;
+    return ScanOutcome::kEmpty;
+  }
+  key.match_points = thin(key.points, params_.match_voxel, params_.match_max_range);
+
+  if (keys_.empty())
+  {
+    graph_.addNode(params_.initial_pose);
+    keys_.push_back(std::move(key));
+    ++stats_.key_scans;
+    return ScanOutcome::kFirstKeyScan;
+  }
+
+  const int prev = graph_.size() - 1;
+  const KeyScan& last = keys_.back();
+  const Pose2 delta = between(last.odom, odom);
+  key.travelled = last.travelled + std::hypot(delta.x, delta.y);
+  const Pose2 prior = graph_.node(prev) * delta;
+
+  // Front end: the submap of the last key scans, in the map frame.
+  Points2 submap;
+  for (int i = std::max(0, prev - params_.submap_scans + 1); i <= prev; ++i)
+  {
+    const Pose2& p = graph_.node(i);
+    for (const Eigen::Vector2d& q : keys_[static_cast<std::size_t>(i)].points)
+      if ((p.apply(q) - prior.translation()).norm() <= params_.match_max_range + params_.front_linear_window)
+        submap.push_back(p.apply(q));
+  }
+  ScanOutcome outcome = ScanOutcome::kKeyScanOdometry;
+  Pose2 estimate = prior;
+  PoseEdge edge;
+  edge.from = prev;
+  edge.to = prev + 1;
+  if (!submap.empty())
+  {
+    const CorrelativeMatcher matcher(
+        LikelihoodGrid::fromPoints(submap, params_.match_resolution, params_.match_sigma, params_.front_linear_window + 0.5),
+        3);
+    CorrelativeSearch search;
+    search.linear_window = params_.front_linear_window;
+    search.angular_window = params_.front_angular_window;
+    search.find_second = false;
+    const CorrelativeResult r = matcher.match(key.match_points, prior, search);
+    if (r.found && r.score >= params_.front_min_score)
+    {
+      estimate = r.pose;
+      outcome = ScanOutcome::kKeyScanMatched;
+    }
+  }
+  graph_.addNode(estimate);
+  if (outcome == ScanOutcome::kKeyScanMatched)
+  {
+    edge.type = EdgeType::kMatch;
+    edge.measurement = between(graph_.node(prev), estimate);
+    edge.information = diagInformation(params_.match_sigma_xy, params_.match_sigma_yaw);
+  }
+  else
+  {
+    ++stats_.match_failures;
+    edge.type = EdgeType::kOdometry;
+    edge.measurement = delta;
+    edge.information = odometryInformation(delta);
+  }
+  graph_.addEdge(edge);
+  keys_.push_back(std::move(key));
+  ++stats_.key_scans;
+  const int node = graph_.size() - 1;
+  if (node % params_.loop_every == 0)
+    tryLoopClosure(node);
+  return outcome;
+}
+
+void Mapper::tryLoopClosure(int node)
+{
+  const KeyScan& key = keys_[static_cast<std::size_t>(node)];
+  const Pose2& here = graph_.node(node);
+  int best = -1;
+  double best_d = params_.loop_search_radius;
+  for (int i = 0; i + params_.loop_min_gap <= node; ++i)
+  {
+    if (key.travelled - keys_[static_cast<std::size_t>(i)].travelled < params_.loop_min_travel)
+      continue;
+    const double d = distance(graph_.node(i), here);
+    if (d <= best_d)
+    {
+      best_d = d;
+      best = i;
+    }
+  }
+  if (best < 0)
+    return;
+  ++stats_.loop_attempts;
+  // The candidate's submap, in its frame: its neighbours that are old enough.
+  const Pose2 anchor_inv = graph_.node(best).inverse();
+  Points2 submap;
+  const int last = std::min(node - params_.loop_min_gap, best + params_.loop_submap_half);
+  for (int i = std::max(0, best - params_.loop_submap_half); i <= last; ++i)
+  {
+    const Pose2 rel = anchor_inv * graph_.node(i);
+    for (const Eigen::Vector2d& q : keys_[static_cast<std::size_t>(i)].points)
+      submap.push_back(rel.apply(q));
+  }
+  LoopAttempt attempt;
+  attempt.from = best;
+  attempt.to = node;
+  if (!submap.empty())
+  {
+    const CorrelativeMatcher matcher(LikelihoodGrid::fromPoints(submap, params_.resolution, params_.match_sigma,
+                                                                params_.loop_linear_window + 1.0),
+                                     params_.loop_depth);
+    CorrelativeSearch search;
+    search.linear_window = params_.loop_linear_window;
+    search.angular_window = params_.loop_angular_window;
+    search.exclusion_radius = params_.loop_exclusion_radius;
+    search.exclusion_angle = 0.5 * params_.loop_angular_window;
+    search.find_second = true;
+    attempt.result = matcher.match(key.match_points, between(graph_.node(best), here), search);
+  }
+  const CorrelativeResult& r = attempt.result;
+  if (!r.found || r.score < params_.loop_min_score)
+    ++stats_.loop_low_score;
+  else if (r.ambiguity() > params_.loop_max_ambiguity)
+    ++stats_.loop_ambiguous;
+  else
+    attempt.accepted = true;
+  loops_.push_back(attempt);
+  if (!attempt.accepted)
+    return;
+  PoseEdge edge;
+  edge.from = best;
+  edge.to = node;
+  edge.type = EdgeType::kLoop;
+  edge.measurement = r.pose;
+  edge.information = diagInformation(params_.loop_sigma_xy, params_.loop_sigma_yaw);
+  graph_.addEdge(edge);
+  ++stats_.loop_closures;
+  optimize();
+}
+
+OptimizationSummary Mapper::optimize()
+{
+  stats_.last_optimization = graph_.optimize();
+  ++stats_.optimizations;
+  return stats_.last_optimization;
+}
+
+Pose2 Mapper::pose(const Pose2& odom) const
+{
+  if (keys_.empty())
+    return params_.initial_pose;
+  return graph_.nodes().back() * between(keys_.back().odom, odom);
+}
+
+std::vector<Pose2> Mapper::odometryTrajectory() const
+{
+  std::vector<Pose2> out;
+  out.reserve(keys_.size());
+  for (const KeyScan& k : keys_)
+    out.push_back(params_.initial_pose * between(keys_.front().odom, k.odom));
+  return out;
+}
+
+trolley::Grid Mapper::render() const
+{
+  if (keys_.empty())
+    return trolley::Grid();
+  Eigen::Vector2d lo = graph_.node(0).translation(), hi = lo;
+  std::vector<Points2> world(keys_.size());
+  for (std::size_t i = 0; i < keys_.size(); ++i)
+  {
+    world[i] = transformPoints(graph_.node(static_cast<int>(i)), keys_[i].points);
+    for (const Eigen::Vector2d& p : world[i])
+    {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  LogOddsGrid grid = LogOddsGrid::covering(lo, hi, 2.0 * params_.resolution, params_.resolution, params_.grid);
+  for (std::size_t i = 0; i < keys_.size(); ++i)
+    grid.insertScan(graph_.node(static_cast<int>(i)).apply(keys_[i].sensor), world[i]);
+  return grid.toGrid();
+}
+
+}  // namespace trolley_mapping
