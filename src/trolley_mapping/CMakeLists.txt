@@ -9,19 +9,24 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib nav_msgs sensor_msgs geometry_msgs tf2 tf2_ros tf2_msgs tf2_geometry_msgs std_srvs
-  rosbag_storage trolley_common trolley_map_server trolley_sim)
+  rosbag_storage trolley_common trolley_map_server trolley_sim trolley_localization)
 find_package(Eigen3 REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(INCLUDE_DIRS include LIBRARIES trolley_mapping_core
-               CATKIN_DEPENDS trolley_common trolley_map_server)
+               CATKIN_DEPENDS trolley_common trolley_map_server trolley_localization)
 
 # Sibling cores (no ROS): their targets in a single-project build, else the exported libraries.
 if(TARGET trolley_map_server_core)
   set(MAPPING_MAP_LOADER trolley_map_server_core)
 else()
   set(MAPPING_MAP_LOADER ${trolley_map_server_LIBRARIES})
+endif()
+if(TARGET trolley_localization_core)
+  set(MAPPING_LOC_CORE trolley_localization_core)
+else()
+  set(MAPPING_LOC_CORE ${trolley_localization_LIBRARIES})
 endif()
 if(TARGET trolley_sim_core)
   set(MAPPING_SIM_CORE trolley_sim_core)
@@ -31,14 +36,15 @@ endif()
 set(MAPPING_SIBLING_INCLUDE
   ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include
   ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_map_server/include
+  ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_localization/include
   ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_sim/include)
 
 # Core: Eigen, Ceres and the ROS-free headers of trolley_common; no ROS include path.
 add_library(trolley_mapping_core
   src/core/log_odds_grid.cpp src/core/map_writer.cpp src/core/correlative_matcher.cpp
-  src/core/pose_graph.cpp src/core/mapper.cpp)
+  src/core/pose_graph.cpp src/core/refine.cpp src/core/mapper.cpp)
 target_include_directories(trolley_mapping_core PUBLIC include ${MAPPING_SIBLING_INCLUDE} ${EIGEN3_INCLUDE_DIR})
-target_link_libraries(trolley_mapping_core Ceres::ceres)
+target_link_libraries(trolley_mapping_core ${MAPPING_LOC_CORE} Ceres::ceres)
 set_target_properties(trolley_mapping_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 install(TARGETS trolley_mapping_core

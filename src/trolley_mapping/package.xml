@@ -9,6 +9,7 @@
   <depend>trolley_common</depend>
   <depend>trolley_map_server</depend>
   <depend>trolley_sim</depend>
+  <depend>trolley_localization</depend>
   <depend>roscpp</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>

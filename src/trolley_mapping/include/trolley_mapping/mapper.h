@@ -8,16 +8,20 @@
 /// 1. Key scans: a scan becomes a key scan (a graph node) once the odometry has moved key_distance
 ///    or turned key_angle since the last one; the others are counted and dropped.
 /// 2. Front end: the key scan is matched against the submap of the last submap_scans key scans
-///    (their points at their current estimates, as a likelihood field), starting from the odometry
-///    prior (last pose * odometry increment): a correlative branch-and-bound search in a small
-///    window. A match edge links it to the previous node; when the match fails (score below
-///    front_min_score) an odometry edge does, with the odometry's uncertainty.
+///    (their points at their current estimates, rasterized, as a signed distance field) by the
+///    shared Levenberg-Marquardt matcher (trolley_localization/scan_matcher.h), starting from the
+///    odometry prior (last pose * odometry increment) and holding it with the odometry's
+///    information (a featureless corridor keeps the odometry's position along it). When fewer than
+///    front_min_inliers of the points fit, a correlative branch-and-bound search in a small window
+///    finds a new start and the matcher runs again. A match edge (covariance from the matcher's
+///    Hessian) links the key scan to the previous node; when both fail, an odometry edge does.
 /// 3. Loop closure: every loop_every key scans, the nearest older node (at least loop_min_gap nodes
 ///    and loop_min_travel metres of driving back, within loop_search_radius by the current
 ///    estimates) gives a submap of its neighbours; the key scan is searched in a wide window. The
 ///    match is accepted only when it is unambiguous: score >= loop_min_score and the best score
-///    elsewhere in the window (outside loop_exclusion_radius) at most loop_max_ambiguity of it.
-///    An accepted closure adds a loop edge (Huber loss) and the graph is optimized with Ceres.
+///    elsewhere in the window (outside loop_exclusion_radius) at most loop_max_ambiguity of it;
+///    then the distance-field matcher refines it and it must fit (loop_min_inliers) with a
+///    covariance within loop_max_sigma_xy / loop_max_sigma_yaw. An accepted closure adds a loop edge (Huber loss) and the graph is optimized with Ceres.
 /// 4. The map: every key scan ray-cast into a log-odds grid at its optimized pose (render()).
 
 #include <string>
@@ -28,6 +32,7 @@
 #include "trolley_mapping/log_odds_grid.h"
 #include "trolley_mapping/pose2.h"
 #include "trolley_mapping/pose_graph.h"
+#include "trolley_mapping/refine.h"
 
 namespace trolley_mapping
 {
@@ -48,16 +53,24 @@ struct MapperParams
   double match_resolution{ 0.025 };   ///< likelihood grid of the submaps [m]
   double match_sigma{ 0.05 };         ///< width of the likelihood of a submap point [m]
   int submap_scans{ 15 };             ///< key scans in the front end's submap [-]
+  int submap_rebuild_every{ 3 };      ///< the submap is rebuilt every this many key scans (and after a loop closure) [-]
   double front_linear_window{ 0.25 }; ///< front-end search window, half width [m]
   double front_angular_window{ 0.12 };///< [rad]
-  double front_min_score{ 0.35 };     ///< below: the match failed, odometry edge [0, 1]
-  double match_sigma_xy{ 0.02 };      ///< std-dev of a match edge [m]
-  double match_sigma_yaw{ 0.005 };    ///< [rad]
+  double field_max_distance{ 0.5 };   ///< distance fields of the submaps are clamped here [m]
+  /// Std-dev of a point's distance to its wall [m]: the matcher's cost sums unscaled squared
+  /// distances, so the odometry prior's information is multiplied by point_sigma^2 to weigh it
+  /// against the points.
+  double point_sigma{ 0.03 };
+  double front_min_inliers{ 0.5 };    ///< share of points within inlier_distance for a good match [0, 1]
+  double front_min_score{ 0.35 };     ///< the fallback search's result is used at or above [0, 1]
+  double match_sigma_xy{ 0.01 };      ///< added to the matcher's standard deviation of a match edge [m]
+  double match_sigma_yaw{ 0.002 };    ///< [rad]
   double odom_sigma_xy_per_m{ 0.05 }; ///< std-dev of an odometry edge per metre driven [m/m]
   double odom_sigma_yaw_per_rad{ 0.05 };///< per radian turned [rad/rad]
   double odom_sigma_yaw_per_m{ 0.02 };///< per metre driven [rad/m]
   // loop closure
   int loop_every{ 3 };                ///< try a closure every this many key scans [-]
+  int loop_cooldown{ 10 };            ///< after an accepted closure, none for this many key scans [-]
   int loop_min_gap{ 40 };             ///< nodes between the key scan and its candidate, at least [-]
   double loop_min_travel{ 8.0 };      ///< driving between them, at least [m]
   double loop_search_radius{ 4.0 };   ///< candidates within this distance (current estimates) [m]
@@ -68,8 +81,12 @@ struct MapperParams
   double loop_min_score{ 0.50 };      ///< accept at or above [0, 1]
   double loop_max_ambiguity{ 0.85 };  ///< accept when second best / best is at most this [0, 1]
   double loop_exclusion_radius{ 0.5 };///< the second best lies at least this far from the best [m]
-  double loop_sigma_xy{ 0.03 };       ///< std-dev of a loop edge [m]
-  double loop_sigma_yaw{ 0.01 };      ///< [rad]
+  double loop_min_inliers{ 0.6 };     ///< refined closure: share of points that fit, at least [0, 1]
+  double loop_max_sigma_xy{ 0.05 };   ///< refined closure: position std-dev (largest axis) at most [m]
+  double loop_max_sigma_yaw{ 0.02 };  ///< refined closure: heading std-dev at most [rad]
+  double loop_sigma_xy{ 0.02 };       ///< added to the matcher's standard deviation of a loop edge [m]
+  double loop_sigma_yaw{ 0.005 };     ///< [rad]
+  trolley::localization::ScanMatcherParams matcher;  ///< the shared distance-field matcher
   PoseGraphParams graph;
   LogOddsParams grid;
 
@@ -109,10 +126,12 @@ struct MapperStats
   long empty_scans{ 0 };
   long bad_odometry{ 0 };
   long match_failures{ 0 };    ///< key scans placed by odometry
+  long front_fallbacks{ 0 };   ///< key scans that needed the correlative search
   long loop_attempts{ 0 };
   long loop_closures{ 0 };     ///< accepted
   long loop_low_score{ 0 };    ///< rejected: score below loop_min_score
   long loop_ambiguous{ 0 };    ///< rejected: second best too close to the best
+  long loop_uncertain{ 0 };    ///< rejected: the refined match fits badly or its covariance is too large
   long optimizations{ 0 };
   OptimizationSummary last_optimization;
 };
@@ -122,7 +141,10 @@ struct LoopAttempt
 {
   int from{ -1 };            ///< the older node
   int to{ -1 };              ///< the new key scan
-  CorrelativeResult result;  ///< pose = `to` in `from`'s frame
+  CorrelativeResult result;  ///< the search's best: `to` in `from`'s frame
+  Pose2 refined;             ///< after the distance-field matcher
+  Eigen::Matrix3d covariance{ Eigen::Matrix3d::Identity() };  ///< of `refined` [m^2, rad^2]
+  double inlier_ratio{ 0.0 };
   bool accepted{ false };
 };
 
@@ -159,9 +181,18 @@ private:
   Points2 thin(const Points2& points, double voxel, double max_range) const;
   void tryLoopClosure(int node);
   Eigen::Matrix3d odometryInformation(const Pose2& delta) const;
+  /// Front end: the key scan's pose from the prior, or false (match failed).
+  bool matchToSubmap(const KeyScan& key, int prev, const Pose2& prior, const Eigen::Matrix3d& prior_info,
+                     Pose2& estimate, Eigen::Matrix3d& covariance);
+
 
   MapperParams params_;
   PoseGraph graph_;
+  trolley::localization::ScanMatcher matcher_;
+  Points2 front_points_;     ///< the front end's submap points (map frame)
+  Submap front_submap_;      ///< ... and their distance field
+  int front_built_at_{ -1 }; ///< node the submap was built after (-1: rebuild)
+  int last_closure_{ -1000000 }; ///< node of the last accepted loop closure
   std::vector<KeyScan> keys_;
   std::vector<LoopAttempt> loops_;
   MapperStats stats_;

@@ -6,6 +6,9 @@
 #include <string>
 #include <unordered_set>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
 namespace trolley_mapping
 {
 namespace
@@ -30,6 +33,13 @@ void atLeast(int v, int lo, const char* key)
 Eigen::Matrix3d diagInformation(double sxy, double syaw)
 {
   return Eigen::Vector3d(1.0 / (sxy * sxy), 1.0 / (sxy * sxy), 1.0 / (syaw * syaw)).asDiagonal();
+}
+/// Information of a covariance plus an independent floor (sxy, syaw).
+Eigen::Matrix3d withFloor(const Eigen::Matrix3d& cov, double sxy, double syaw)
+{
+  Eigen::Matrix3d c = 0.5 * (cov + cov.transpose());
+  c += Eigen::Vector3d(sxy * sxy, sxy * sxy, syaw * syaw).asDiagonal();
+  return c.inverse();
 }
 }  // namespace
 
@@ -69,6 +79,10 @@ void MapperParams::validate() const
   positive(match_resolution, "match_resolution");
   positive(match_sigma, "match_sigma");
   atLeast(submap_scans, 1, "submap_scans");
+  atLeast(submap_rebuild_every, 1, "submap_rebuild_every");
+  positive(field_max_distance, "field_max_distance");
+  positive(point_sigma, "point_sigma");
+  inUnit(front_min_inliers, "front_min_inliers");
   positive(front_linear_window, "front_linear_window");
   positive(front_angular_window, "front_angular_window");
   inUnit(front_min_score, "front_min_score");
@@ -78,6 +92,7 @@ void MapperParams::validate() const
   positive(odom_sigma_yaw_per_rad, "odom_sigma_yaw_per_rad");
   positive(odom_sigma_yaw_per_m, "odom_sigma_yaw_per_m");
   atLeast(loop_every, 1, "loop_every");
+  atLeast(loop_cooldown, 0, "loop_cooldown");
   atLeast(loop_min_gap, 1, "loop_min_gap");
   if (!std::isfinite(loop_min_travel) || loop_min_travel < 0.0)
     throw std::invalid_argument("mapping parameter 'loop_min_travel' must be >= 0, got " +
@@ -92,13 +107,20 @@ void MapperParams::validate() const
   inUnit(loop_min_score, "loop_min_score");
   inUnit(loop_max_ambiguity, "loop_max_ambiguity");
   positive(loop_exclusion_radius, "loop_exclusion_radius");
+  inUnit(loop_min_inliers, "loop_min_inliers");
+  positive(loop_max_sigma_xy, "loop_max_sigma_xy");
+  positive(loop_max_sigma_yaw, "loop_max_sigma_yaw");
   positive(loop_sigma_xy, "loop_sigma_xy");
   positive(loop_sigma_yaw, "loop_sigma_yaw");
+  matcher.validate();
   graph.validate();
   grid.validate();
 }
 
-Mapper::Mapper(const MapperParams& params) : params_(params), graph_(params.graph) { params_.validate(); }
+Mapper::Mapper(const MapperParams& params) : params_(params), graph_(params.graph), matcher_(params.matcher)
+{
+  params_.validate();
+}
 
 Points2 Mapper::thin(const Points2& points, double voxel, double max_range) const
 {
@@ -166,42 +188,23 @@ ScanOutcome Mapper::addScan(double time, const Pose2& odom, const Points2& point
   key.travelled = last.travelled + std::hypot(delta.x, delta.y);
   const Pose2 prior = graph_.node(prev) * delta;
 
-  // Front end: the submap of the last key scans, in the map frame.
-  Points2 submap;
-  for (int i = std::max(0, prev - params_.submap_scans + 1); i <= prev; ++i)
-  {
-    const Pose2& p = graph_.node(i);
-    for (const Eigen::Vector2d& q : keys_[static_cast<std::size_t>(i)].points)
-      if ((p.apply(q) - prior.translation()).norm() <= params_.match_max_range + params_.front_linear_window)
-        submap.push_back(p.apply(q));
-  }
-  ScanOutcome outcome = ScanOutcome::kKeyScanOdometry;
-  Pose2 estimate = prior;
   PoseEdge edge;
   edge.from = prev;
   edge.to = prev + 1;
-  if (!submap.empty())
-  {
-    const CorrelativeMatcher matcher(
-        LikelihoodGrid::fromPoints(submap, params_.match_resolution, params_.match_sigma, params_.front_linear_window + 0.5),
-        3);
-    CorrelativeSearch search;
-    search.linear_window = params_.front_linear_window;
-    search.angular_window = params_.front_angular_window;
-    search.find_second = false;
-    const CorrelativeResult r = matcher.match(key.match_points, prior, search);
-    if (r.found && r.score >= params_.front_min_score)
-    {
-      estimate = r.pose;
-      outcome = ScanOutcome::kKeyScanMatched;
-    }
-  }
+  Pose2 estimate = prior;
+  Eigen::Matrix3d covariance;
+  const bool matched = matchToSubmap(key, prev, prior, odometryInformation(delta), estimate, covariance);
   graph_.addNode(estimate);
-  if (outcome == ScanOutcome::kKeyScanMatched)
+  const ScanOutcome outcome = matched ? ScanOutcome::kKeyScanMatched : ScanOutcome::kKeyScanOdometry;
+  if (matched)
   {
+    // The matcher's covariance is of the map-frame pose; the edge is in the previous node's frame.
     edge.type = EdgeType::kMatch;
     edge.measurement = between(graph_.node(prev), estimate);
-    edge.information = diagInformation(params_.match_sigma_xy, params_.match_sigma_yaw);
+    Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
+    const double c = std::cos(graph_.node(prev).yaw), s = std::sin(graph_.node(prev).yaw);
+    rot.topLeftCorner<2, 2>() << c, s, -s, c;
+    edge.information = withFloor(rot * covariance * rot.transpose(), params_.match_sigma_xy, params_.match_sigma_yaw);
   }
   else
   {
@@ -214,9 +217,60 @@ ScanOutcome Mapper::addScan(double time, const Pose2& odom, const Points2& point
   keys_.push_back(std::move(key));
   ++stats_.key_scans;
   const int node = graph_.size() - 1;
-  if (node % params_.loop_every == 0)
+  if (node % params_.loop_every == 0 && node - last_closure_ > params_.loop_cooldown)
     tryLoopClosure(node);
   return outcome;
+}
+
+bool Mapper::matchToSubmap(const KeyScan& key, int prev, const Pose2& prior, const Eigen::Matrix3d& prior_info,
+                           Pose2& estimate, Eigen::Matrix3d& covariance)
+{
+  // The submap: the last key scans' points near the prior, in the map frame (kept for a few key
+  // scans: building the distance field is the front end's main cost).
+  if (front_built_at_ < 0 || prev - front_built_at_ >= params_.submap_rebuild_every)
+  {
+    front_points_.clear();
+    const double reach = params_.match_max_range + params_.submap_rebuild_every * params_.key_distance + 1.0;
+    for (int i = std::max(0, prev - params_.submap_scans + 1); i <= prev; ++i)
+    {
+      const KeyScan& k = keys_[static_cast<std::size_t>(i)];
+      for (const Eigen::Vector2d& w : surfacePoints(graph_.node(i), k.points, k.sensor, 0.5 * params_.resolution))
+        if ((w - prior.translation()).norm() <= reach)
+          front_points_.push_back(w);
+    }
+    front_submap_ = makeSubmap(front_points_, params_.resolution, params_.field_max_distance);
+    front_built_at_ = prev;
+  }
+  if (front_submap_.empty())
+    return false;
+  const Points2& submap = front_points_;
+  const Submap& field = front_submap_;
+  const loc::Scan2D scan = toScan2D(key.match_points);
+  const auto good = [&](const loc::MatchResult& r) {
+    return r.usable() && r.inlier_ratio >= params_.front_min_inliers && r.pose.finite();
+  };
+  const Eigen::Matrix3d weighted_prior = prior_info * (params_.point_sigma * params_.point_sigma);
+  loc::MatchResult r = matcher_.match(*field.field, scan, toLoc(prior), &weighted_prior);
+  if (!good(r))
+  {
+    // The odometry prior is too far off (slip, a bump): search a window for a new start.
+    ++stats_.front_fallbacks;
+    const CorrelativeMatcher csm(
+        LikelihoodGrid::fromPoints(submap, params_.resolution, params_.match_sigma, params_.front_linear_window + 0.5), 4);
+    CorrelativeSearch search;
+    search.linear_window = params_.front_linear_window;
+    search.angular_window = params_.front_angular_window;
+    search.find_second = false;
+    const CorrelativeResult c = csm.match(key.match_points, prior, search);
+    if (!c.found || c.score < params_.front_min_score)
+      return false;
+    r = matcher_.match(*field.field, scan, toLoc(c.pose), nullptr);
+    if (!good(r))
+      return false;
+  }
+  estimate = fromLoc(r.pose);
+  covariance = r.covariance;
+  return true;
 }
 
 void Mapper::tryLoopClosure(int node)
@@ -245,9 +299,9 @@ void Mapper::tryLoopClosure(int node)
   const int last = std::min(node - params_.loop_min_gap, best + params_.loop_submap_half);
   for (int i = std::max(0, best - params_.loop_submap_half); i <= last; ++i)
   {
-    const Pose2 rel = anchor_inv * graph_.node(i);
-    for (const Eigen::Vector2d& q : keys_[static_cast<std::size_t>(i)].points)
-      submap.push_back(rel.apply(q));
+    const KeyScan& k = keys_[static_cast<std::size_t>(i)];
+    const Points2 pts = surfacePoints(anchor_inv * graph_.node(i), k.points, k.sensor, 0.5 * params_.resolution);
+    submap.insert(submap.end(), pts.begin(), pts.end());
   }
   LoopAttempt attempt;
   attempt.from = best;
@@ -271,7 +325,22 @@ void Mapper::tryLoopClosure(int node)
   else if (r.ambiguity() > params_.loop_max_ambiguity)
     ++stats_.loop_ambiguous;
   else
-    attempt.accepted = true;
+  {
+    const Submap field = makeSubmap(submap, params_.resolution, params_.field_max_distance);
+    const loc::MatchResult m = matcher_.match(*field.field, toScan2D(key.match_points), toLoc(r.pose), nullptr);
+    attempt.refined = fromLoc(m.pose);
+    attempt.covariance = m.covariance;
+    attempt.inlier_ratio = m.inlier_ratio;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(m.covariance.topLeftCorner<2, 2>());
+    const double sigma_xy = std::sqrt(std::max(0.0, eig.eigenvalues().maxCoeff()));
+    const double sigma_yaw = std::sqrt(std::max(0.0, m.covariance(2, 2)));
+    if (m.usable() && m.pose.finite() && m.inlier_ratio >= params_.loop_min_inliers &&
+        sigma_xy <= params_.loop_max_sigma_xy && sigma_yaw <= params_.loop_max_sigma_yaw &&
+        distance(attempt.refined, r.pose) <= 2.0 * params_.resolution)
+      attempt.accepted = true;
+    else
+      ++stats_.loop_uncertain;
+  }
   loops_.push_back(attempt);
   if (!attempt.accepted)
     return;
@@ -279,11 +348,13 @@ void Mapper::tryLoopClosure(int node)
   edge.from = best;
   edge.to = node;
   edge.type = EdgeType::kLoop;
-  edge.measurement = r.pose;
-  edge.information = diagInformation(params_.loop_sigma_xy, params_.loop_sigma_yaw);
+  edge.measurement = attempt.refined;
+  edge.information = withFloor(attempt.covariance, params_.loop_sigma_xy, params_.loop_sigma_yaw);
   graph_.addEdge(edge);
   ++stats_.loop_closures;
   optimize();
+  front_built_at_ = -1;  // the submap's poses moved
+  last_closure_ = node;
 }
 
 OptimizationSummary Mapper::optimize()
