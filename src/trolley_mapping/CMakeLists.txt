@@ -42,12 +42,28 @@ set(MAPPING_SIBLING_INCLUDE
 # Core: Eigen, Ceres and the ROS-free headers of trolley_common; no ROS include path.
 add_library(trolley_mapping_core
   src/core/log_odds_grid.cpp src/core/map_writer.cpp src/core/correlative_matcher.cpp
-  src/core/pose_graph.cpp src/core/refine.cpp src/core/mapper.cpp)
+  src/core/pose_graph.cpp src/core/refine.cpp src/core/mapper.cpp src/core/evaluation.cpp
+  src/core/odometry_buffer.cpp src/core/yaml_params.cpp)
 target_include_directories(trolley_mapping_core PUBLIC include ${MAPPING_SIBLING_INCLUDE} ${EIGEN3_INCLUDE_DIR})
-target_link_libraries(trolley_mapping_core ${MAPPING_LOC_CORE} Ceres::ceres)
+target_link_libraries(trolley_mapping_core ${MAPPING_LOC_CORE} Ceres::ceres yaml-cpp)
 set_target_properties(trolley_mapping_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-install(TARGETS trolley_mapping_core
+# The simulated mapping drive (no ROS): trolley_sim's world, people and LiDAR.
+add_library(trolley_mapping_drive src/core/mapping_drive.cpp)
+target_link_libraries(trolley_mapping_drive trolley_mapping_core ${MAPPING_SIM_CORE} ${MAPPING_MAP_LOADER} yaml-cpp)
+
+# Tools: rosbag in and out, ROS message types; the algorithm is the core's.
+add_executable(build_map src/tools/build_map.cpp src/tools/bag_input.cpp)
+target_include_directories(build_map PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(build_map trolley_mapping_core ${MAPPING_MAP_LOADER} ${catkin_LIBRARIES})
+add_dependencies(build_map ${catkin_EXPORTED_TARGETS})
+
+add_executable(sim_mapping_drive src/tools/sim_mapping_drive.cpp)
+target_include_directories(sim_mapping_drive PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(sim_mapping_drive trolley_mapping_drive ${catkin_LIBRARIES})
+target_compile_definitions(sim_mapping_drive PRIVATE TROLLEY_MAPPING_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")
+
+install(TARGETS trolley_mapping_core trolley_mapping_drive build_map sim_mapping_drive
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

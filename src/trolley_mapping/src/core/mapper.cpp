@@ -173,6 +173,7 @@ ScanOutcome Mapper::addScan(double time, const Pose2& odom, const Points2& point
     return ScanOutcome::kEmpty;
   }
   key.match_points = thin(key.points, params_.match_voxel, params_.match_max_range);
+  key.normals = surfaceNormals(key.points, sensor, 0.15);
 
   if (keys_.empty())
   {
@@ -231,14 +232,47 @@ bool Mapper::matchToSubmap(const KeyScan& key, int prev, const Pose2& prior, con
   {
     front_points_.clear();
     const double reach = params_.match_max_range + params_.submap_rebuild_every * params_.key_distance + 1.0;
+    std::vector<std::pair<Eigen::Vector2d, Points2>> scans;
     for (int i = std::max(0, prev - params_.submap_scans + 1); i <= prev; ++i)
     {
       const KeyScan& k = keys_[static_cast<std::size_t>(i)];
-      for (const Eigen::Vector2d& w : surfacePoints(graph_.node(i), k.points, k.sensor, 0.5 * params_.resolution))
-        if ((w - prior.translation()).norm() <= reach)
-          front_points_.push_back(w);
+      const Pose2& pose = graph_.node(i);
+      Points2 w;
+      for (const Eigen::Vector2d& q : k.points)
+        if ((pose.apply(q) - prior.translation()).norm() <= reach)
+          w.push_back(pose.apply(q));
+      front_points_.insert(front_points_.end(), w.begin(), w.end());
+      scans.emplace_back(pose.apply(k.sensor), std::move(w));
     }
-    front_submap_ = makeSubmap(front_points_, params_.resolution, params_.field_max_distance);
+    front_submap_ = Submap();
+    if (!front_points_.empty())
+    {
+      // The submap as an occupancy grid (log odds, beams clear what they cross): the walls' cells
+      // are where the returns are on balance, not the union of their noise, which would put the
+      // field's surface at the front of the noise and let every key scan creep away from it.
+      Eigen::Vector2d lo = front_points_.front(), hi = lo;
+      for (const Eigen::Vector2d& q : front_points_)
+      {
+        lo = lo.cwiseMin(q);
+        hi = hi.cwiseMax(q);
+      }
+      for (const auto& s : scans)
+      {
+        lo = lo.cwiseMin(s.first);
+        hi = hi.cwiseMax(s.first);
+      }
+      LogOddsParams lp = params_.grid;
+      lp.hit_probability = 0.6;
+      lp.miss_probability = 0.4;
+      lp.occupied_probability = 0.55;
+      lp.free_probability = 0.45;
+      LogOddsGrid grid = LogOddsGrid::covering(lo, hi, params_.field_max_distance + 0.1, params_.match_resolution, lp);
+      for (const auto& s : scans)
+        grid.insertScan(s.first, s.second);
+      loc::DistanceFieldParams dp;
+      dp.max_distance = params_.field_max_distance;
+      front_submap_.field = std::make_unique<loc::DistanceField>(grid.toGrid(), dp);
+    }
     front_built_at_ = prev;
   }
   if (front_submap_.empty())
@@ -300,7 +334,7 @@ void Mapper::tryLoopClosure(int node)
   for (int i = std::max(0, best - params_.loop_submap_half); i <= last; ++i)
   {
     const KeyScan& k = keys_[static_cast<std::size_t>(i)];
-    const Points2 pts = surfacePoints(anchor_inv * graph_.node(i), k.points, k.sensor, 0.5 * params_.resolution);
+    const Points2 pts = surfacePoints(anchor_inv * graph_.node(i), k.points, k.normals, 0.5 * params_.resolution, 3);
     submap.insert(submap.end(), pts.begin(), pts.end());
   }
   LoopAttempt attempt;
