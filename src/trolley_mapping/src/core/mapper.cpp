@@ -232,7 +232,7 @@ bool Mapper::matchToSubmap(const KeyScan& key, int prev, const Pose2& prior, con
   {
     front_points_.clear();
     const double reach = params_.match_max_range + params_.submap_rebuild_every * params_.key_distance + 1.0;
-    std::vector<std::pair<Eigen::Vector2d, Points2>> scans;
+    std::vector<SubmapScan> scans;
     for (int i = std::max(0, prev - params_.submap_scans + 1); i <= prev; ++i)
     {
       const KeyScan& k = keys_[static_cast<std::size_t>(i)];
@@ -244,35 +244,8 @@ bool Mapper::matchToSubmap(const KeyScan& key, int prev, const Pose2& prior, con
       front_points_.insert(front_points_.end(), w.begin(), w.end());
       scans.emplace_back(pose.apply(k.sensor), std::move(w));
     }
-    front_submap_ = Submap();
-    if (!front_points_.empty())
-    {
-      // The submap as an occupancy grid (log odds, beams clear what they cross): the walls' cells
-      // are where the returns are on balance, not the union of their noise, which would put the
-      // field's surface at the front of the noise and let every key scan creep away from it.
-      Eigen::Vector2d lo = front_points_.front(), hi = lo;
-      for (const Eigen::Vector2d& q : front_points_)
-      {
-        lo = lo.cwiseMin(q);
-        hi = hi.cwiseMax(q);
-      }
-      for (const auto& s : scans)
-      {
-        lo = lo.cwiseMin(s.first);
-        hi = hi.cwiseMax(s.first);
-      }
-      LogOddsParams lp = params_.grid;
-      lp.hit_probability = 0.6;
-      lp.miss_probability = 0.4;
-      lp.occupied_probability = 0.55;
-      lp.free_probability = 0.45;
-      LogOddsGrid grid = LogOddsGrid::covering(lo, hi, params_.field_max_distance + 0.1, params_.match_resolution, lp);
-      for (const auto& s : scans)
-        grid.insertScan(s.first, s.second);
-      loc::DistanceFieldParams dp;
-      dp.max_distance = params_.field_max_distance;
-      front_submap_.field = std::make_unique<loc::DistanceField>(grid.toGrid(), dp);
-    }
+    // The submap as an occupancy grid (makeOccupancySubmap: no creep).
+    front_submap_ = makeOccupancySubmap(scans, params_.match_resolution, params_.field_max_distance);
     front_built_at_ = prev;
   }
   if (front_submap_.empty())
@@ -330,12 +303,15 @@ void Mapper::tryLoopClosure(int node)
   // The candidate's submap, in its frame: its neighbours that are old enough.
   const Pose2 anchor_inv = graph_.node(best).inverse();
   Points2 submap;
+  std::vector<SubmapScan> scans;
   const int last = std::min(node - params_.loop_min_gap, best + params_.loop_submap_half);
   for (int i = std::max(0, best - params_.loop_submap_half); i <= last; ++i)
   {
     const KeyScan& k = keys_[static_cast<std::size_t>(i)];
-    const Points2 pts = surfacePoints(anchor_inv * graph_.node(i), k.points, k.normals, 0.5 * params_.resolution, 3);
+    const Pose2 rel = anchor_inv * graph_.node(i);
+    Points2 pts = transformPoints(rel, k.points);
     submap.insert(submap.end(), pts.begin(), pts.end());
+    scans.emplace_back(rel.apply(k.sensor), std::move(pts));
   }
   LoopAttempt attempt;
   attempt.from = best;
@@ -360,7 +336,7 @@ void Mapper::tryLoopClosure(int node)
     ++stats_.loop_ambiguous;
   else
   {
-    const Submap field = makeSubmap(submap, params_.resolution, params_.field_max_distance);
+    const Submap field = makeOccupancySubmap(scans, params_.match_resolution, params_.field_max_distance);
     const loc::MatchResult m = matcher_.match(*field.field, toScan2D(key.match_points), toLoc(r.pose), nullptr);
     attempt.refined = fromLoc(m.pose);
     attempt.covariance = m.covariance;

@@ -129,4 +129,40 @@ Submap makeSubmap(const Points2& points, double resolution, double max_distance)
   return s;
 }
 
+Submap makeOccupancySubmap(const std::vector<SubmapScan>& scans, double resolution, double max_distance)
+{
+  Submap out;
+  bool any = false;
+  Eigen::Vector2d lo(0, 0), hi(0, 0);
+  for (const SubmapScan& s : scans)
+    for (const Eigen::Vector2d& q : s.second)
+    {
+      if (!any)
+        lo = hi = q;
+      any = true;
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+  if (!any)
+    return out;
+  for (const SubmapScan& s : scans)
+  {
+    lo = lo.cwiseMin(s.first);
+    hi = hi.cwiseMax(s.first);
+  }
+  LogOddsParams lp;
+  lp.hit_probability = 0.6;
+  lp.miss_probability = 0.4;
+  lp.occupied_probability = 0.55;
+  lp.free_probability = 0.45;
+  lp.max_range = 1e3;
+  LogOddsGrid grid = LogOddsGrid::covering(lo, hi, max_distance + 0.1, resolution, lp);
+  for (const SubmapScan& s : scans)
+    grid.insertScan(s.first, s.second);
+  loc::DistanceFieldParams dp;
+  dp.max_distance = max_distance;
+  out.field = std::make_unique<loc::DistanceField>(grid.toGrid(), dp);
+  return out;
+}
+
 }  // namespace trolley_mapping
