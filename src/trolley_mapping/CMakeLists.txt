@@ -75,4 +75,16 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(mapping_${t} trolley_mapping_core ${MAPPING_MAP_LOADER} GTest::gtest_main)
     target_compile_definitions(mapping_${t} PRIVATE TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")
   endforeach()
+  # The mapping scenario (short populated-hall drive) through the core, against the true map (~1 min).
+  catkin_add_gtest(mapping_test_mapping_scenario test/unit/test_mapping_scenario.cpp TIMEOUT 600)
+  target_link_libraries(mapping_test_mapping_scenario trolley_mapping_drive ${MAPPING_MAP_LOADER} GTest::gtest_main)
+  target_compile_definitions(mapping_test_mapping_scenario PRIVATE
+    TROLLEY_MAPPING_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps"
+    TROLLEY_MAPPING_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/scenarios")
+  # build_map on bad bags (runs the tool).
+  catkin_add_gtest(mapping_test_build_map_input test/tools/test_build_map_input.cpp)
+  target_include_directories(mapping_test_build_map_input PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(mapping_test_build_map_input ${catkin_LIBRARIES} GTest::gtest_main)
+  target_compile_definitions(mapping_test_build_map_input PRIVATE BUILD_MAP_BIN="$<TARGET_FILE:build_map>")
+  add_dependencies(mapping_test_build_map_input build_map)
 endif()
