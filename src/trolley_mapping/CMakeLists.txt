@@ -58,16 +58,24 @@ target_include_directories(build_map PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(build_map trolley_mapping_core ${MAPPING_MAP_LOADER} ${catkin_LIBRARIES})
 add_dependencies(build_map ${catkin_EXPORTED_TARGETS})
 
+# Online mapping nodelet: adapts only.
+add_library(trolley_mapping_nodelet src/nodelet/mapping_nodelet.cpp)
+target_include_directories(trolley_mapping_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(trolley_mapping_nodelet trolley_mapping_core ${catkin_LIBRARIES})
+add_dependencies(trolley_mapping_nodelet ${catkin_EXPORTED_TARGETS})
+
 add_executable(sim_mapping_drive src/tools/sim_mapping_drive.cpp)
 target_include_directories(sim_mapping_drive PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(sim_mapping_drive trolley_mapping_drive ${catkin_LIBRARIES})
 target_compile_definitions(sim_mapping_drive PRIVATE TROLLEY_MAPPING_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")
 
-install(TARGETS trolley_mapping_core trolley_mapping_drive build_map sim_mapping_drive
+install(TARGETS trolley_mapping_core trolley_mapping_drive trolley_mapping_nodelet build_map sim_mapping_drive
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml README.md DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   foreach(t test_log_odds_grid test_correlative_matcher test_pose_graph test_mapper)
