@@ -50,8 +50,10 @@ public:
                               double resolution, const LogOddsParams& params = LogOddsParams());
 
   /// Integrates one scan: `sensor` is the sensor's position in the map frame [m], `points` the
-  /// returns in the map frame [m]. Non-finite points are ignored.
-  void insertScan(const Eigen::Vector2d& sensor, const Points2& points);
+  /// returns in the map frame [m]. Non-finite points are ignored. `clear_length` > 0 [m]: each beam
+  /// clears only its last clear_length before the return (a submap needs free space only near its
+  /// walls; the full beams cost ~20x more).
+  void insertScan(const Eigen::Vector2d& sensor, const Points2& points, double clear_length = 0.0);
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -78,7 +78,7 @@ void LogOddsGrid::update(std::size_t i, float delta)
                          static_cast<float>(params_.max_log_odds));
 }
 
-void LogOddsGrid::insertScan(const Eigen::Vector2d& sensor, const Points2& points)
+void LogOddsGrid::insertScan(const Eigen::Vector2d& sensor, const Points2& points, double clear_length)
 {
   ++scan_;
   if (scan_ == 0)  // wrapped after 4e9 scans: restart the stamps
@@ -112,6 +112,12 @@ void LogOddsGrid::insertScan(const Eigen::Vector2d& sensor, const Points2& point
     const int ex = static_cast<int>(std::floor((end.x() - origin_x_) / resolution_));
     const int ey = static_cast<int>(std::floor((end.y() - origin_y_) / resolution_));
     int x = sx, y = sy;
+    if (clear_length > 0.0 && r > clear_length && r <= max_r)
+    {
+      const Eigen::Vector2d start = p - (p - sensor) * (clear_length / r);
+      if (!cellOf(start.x(), start.y(), x, y))
+        continue;
+    }
     const int dx = std::abs(ex - x), dy = -std::abs(ey - y);
     const int step_x = x < ex ? 1 : -1, step_y = y < ey ? 1 : -1;
     int err = dx + dy;

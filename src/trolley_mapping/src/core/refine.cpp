@@ -158,7 +158,7 @@ Submap makeOccupancySubmap(const std::vector<SubmapScan>& scans, double resoluti
   lp.max_range = 1e3;
   LogOddsGrid grid = LogOddsGrid::covering(lo, hi, max_distance + 0.1, resolution, lp);
   for (const SubmapScan& s : scans)
-    grid.insertScan(s.first, s.second);
+    grid.insertScan(s.first, s.second, max_distance + 0.5);
   loc::DistanceFieldParams dp;
   dp.max_distance = max_distance;
   out.field = std::make_unique<loc::DistanceField>(grid.toGrid(), dp);
