@@ -114,7 +114,6 @@ struct KeyScan
   Pose2 odom;                      ///< odometry pose of the robot at the scan [m, m, rad]
   Points2 points;                  ///< returns in the robot frame, thinned [m]
   Points2 match_points;            ///< the subset searched [m]
-  Points2 normals;                 ///< unit surface normals of `points`, facing the sensor [-]
   Eigen::Vector2d sensor{ 0, 0 };  ///< LiDAR position in the robot frame (beams start there) [m]
   double travelled{ 0.0 };         ///< odometry path length from the first key scan [m]
 };

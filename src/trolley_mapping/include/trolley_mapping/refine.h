@@ -29,22 +29,6 @@ loc::Scan2D toScan2D(const Points2& points);
 /// An occupancy grid (100 where a point falls, 0 elsewhere) covering the points plus `margin` [m].
 trolley::Grid rasterize(const Points2& points, double resolution, double margin);
 
-/// Unit surface normals of a scan's points (robot frame), facing the sensor: the smallest principal
-/// axis of the points within `radius` [m]; a point with fewer than 3 neighbours or no dominant
-/// direction (a person's legs, a corner) gets its beam direction reversed.
-Points2 surfaceNormals(const Points2& points, const Eigen::Vector2d& sensor, double radius);
-
-/// The points of a scan in the map frame at `pose`, each moved `shift` [m] into its wall (against
-/// its normal). Why: the distance field puts a wall's surface on the free-side boundary of its
-/// occupied cell (right for a map whose walls lie on cell boundaries), so a submap rasterized from
-/// the points themselves has its surfaces on average half a cell in front of them, and each key
-/// scan matched to it would creep toward the robot. Moved half a cell into the wall, a point's cell
-/// has its near boundary on average at the point. `fill` more points follow each, `shift` apart
-/// deeper into the wall: a wall rasterized one cell thick has a second surface behind it that
-/// pulls the returns lying behind the cell centre (range noise) backwards; filled, the wall has
-/// only its front surface within reach of the returns.
-Points2 surfacePoints(const Pose2& pose, const Points2& points, const Points2& normals, double shift, int fill = 0);
-
 /// A submap ready for the matcher: the distance field of its points.
 struct Submap
 {

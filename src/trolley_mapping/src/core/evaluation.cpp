@@ -72,24 +72,16 @@ MapComparison compareMaps(const trolley::Grid& built, const trolley::Grid& truth
         continue;
       bool surface = false;
       const int nb[4][2] = { { 1, 0 }, { -1, 0 }, { 0, 1 }, { 0, -1 } };
-      double sx = 0.0, sy = 0.0;
       for (const auto& d : nb)
         if (truth.inside(cx + d[0], cy + d[1]) && truth.at(cx + d[0], cy + d[1]) == 0)
         {
           double fx, fy;
           truth.cellToWorld(cx + d[0], cy + d[1], fx, fy);
           // seen: the built map knows the free cell in front of the surface
-          if (freeNear(built, fx, fy, 0.5 * truth.resolution))
-          {
-            surface = true;
-            sx = fx;
-            sy = fy;
-          }
+          surface = surface || freeNear(built, fx, fy, 0.5 * truth.resolution);
         }
       if (!surface)
         continue;
-      (void)sx;
-      (void)sy;
       ++c.true_seen;
       double x, y;
       truth.cellToWorld(cx, cy, x, y);

@@ -173,7 +173,6 @@ ScanOutcome Mapper::addScan(double time, const Pose2& odom, const Points2& point
     return ScanOutcome::kEmpty;
   }
   key.match_points = thin(key.points, params_.match_voxel, params_.match_max_range);
-  key.normals = surfaceNormals(key.points, sensor, 0.15);
 
   if (keys_.empty())
   {

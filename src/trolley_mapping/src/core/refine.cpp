@@ -1,10 +1,8 @@
 #include "trolley_mapping/refine.h"
 
 #include <cmath>
-#include <unordered_map>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 
 namespace trolley_mapping
 {
@@ -17,79 +15,6 @@ loc::Scan2D toScan2D(const Points2& points)
   for (const Eigen::Vector2d& p : points)
     s.push(static_cast<float>(p.x()), static_cast<float>(p.y()), p.allFinite());
   return s;
-}
-
-Points2 surfaceNormals(const Points2& points, const Eigen::Vector2d& sensor, double radius)
-{
-  std::unordered_map<long long, std::vector<int>> cells;
-  const auto key = [&](int ix, int iy) { return (static_cast<long long>(ix) << 32) ^ static_cast<unsigned int>(iy); };
-  const auto cellOf = [&](const Eigen::Vector2d& p, int& ix, int& iy) {
-    ix = static_cast<int>(std::floor(p.x() / radius));
-    iy = static_cast<int>(std::floor(p.y() / radius));
-  };
-  for (std::size_t i = 0; i < points.size(); ++i)
-  {
-    int ix, iy;
-    cellOf(points[i], ix, iy);
-    cells[key(ix, iy)].push_back(static_cast<int>(i));
-  }
-  Points2 normals(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i)
-  {
-    const Eigen::Vector2d& p = points[i];
-    Eigen::Vector2d toward = sensor - p;
-    toward /= std::max(1e-9, toward.norm());
-    int ix, iy;
-    cellOf(p, ix, iy);
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    int n = 0;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-      {
-        const auto it = cells.find(key(ix + dx, iy + dy));
-        if (it == cells.end())
-          continue;
-        for (int j : it->second)
-          if ((points[static_cast<std::size_t>(j)] - p).squaredNorm() <= radius * radius)
-          {
-            mean += points[static_cast<std::size_t>(j)];
-            cov += points[static_cast<std::size_t>(j)] * points[static_cast<std::size_t>(j)].transpose();
-            ++n;
-          }
-      }
-    normals[i] = toward;
-    if (n < 3)
-      continue;
-    mean /= n;
-    cov = cov / n - mean * mean.transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-    const Eigen::Vector2d ev = eig.eigenvalues();
-    if (!(ev(1) > 0.0) || ev(0) > 0.1 * ev(1))
-      continue;  // no dominant direction
-    Eigen::Vector2d nrm = eig.eigenvectors().col(0);
-    if (nrm.dot(toward) < 0.0)
-      nrm = -nrm;
-    normals[i] = nrm;
-  }
-  return normals;
-}
-
-Points2 surfacePoints(const Pose2& pose, const Points2& points, const Points2& normals, double shift, int fill)
-{
-  Points2 out;
-  out.reserve(points.size() * static_cast<std::size_t>(1 + std::max(0, fill)));
-  for (std::size_t i = 0; i < points.size(); ++i)
-  {
-    if (i >= normals.size())
-    {
-      out.push_back(pose.apply(points[i]));
-      continue;
-    }
-    for (int k = 0; k <= std::max(0, fill); ++k)
-      out.push_back(pose.apply(Eigen::Vector2d(points[i] - (k + 1) * shift * normals[i])));
-  }
-  return out;
 }
 
 trolley::Grid rasterize(const Points2& points, double resolution, double margin)
