@@ -16,4 +16,6 @@
   <test_depend>urdfdom</test_depend>
   <test_depend>yaml-cpp</test_depend>
   <test_depend>tf2_ros</test_depend>
+  <test_depend>tf2</test_depend>
+  <test_depend>geometry_msgs</test_depend>
 </package>

@@ -7,8 +7,9 @@ add_compile_options(-Wall -Wextra -Werror)
 find_package(catkin REQUIRED COMPONENTS trolley_common roscpp nodelet pluginlib nav_msgs)
 find_package(yaml-cpp REQUIRED)
 
-# Only the core library is exported: consumers' core libraries link it without ROS.
-catkin_package(INCLUDE_DIRS include LIBRARIES trolley_map_server_core)
+# Only the core library is exported: consumers' core libraries link it without ROS. Its header
+# (map_loader.h) includes trolley_common/grid.h, so trolley_common is exported with it.
+catkin_package(INCLUDE_DIRS include LIBRARIES trolley_map_server_core CATKIN_DEPENDS trolley_common)
 
 # Core: yaml-cpp + std, no ROS include path and no catkin library.
 add_library(trolley_map_server_core src/map_loader.cpp)
@@ -32,7 +33,7 @@ install(TARGETS trolley_map_server_core trolley_map_server_nodelet map_loader_be
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_map_loader test/unit/test_map_loader.cpp

@@ -20,7 +20,8 @@ generate_dynamic_reconfigure_options(cfg/MarkerDetect.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES trolley_marker_detect_core trolley_marker_detect_synth
-  CATKIN_DEPENDS roscpp nodelet sensor_msgs geometry_msgs trolley_msgs
+  CATKIN_DEPENDS roscpp nodelet pluginlib sensor_msgs geometry_msgs tf2_ros tf2_eigen diagnostic_updater
+    dynamic_reconfigure trolley_msgs trolley_common
   DEPENDS EIGEN3)
 
 # Plain C++: cloud view and the synthetic OS1-128 generator (no ROS, no PCL).

@@ -6,17 +6,20 @@ add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib dynamic_reconfigure diagnostic_updater geometry_msgs nav_msgs
-  diagnostic_msgs tf2 trolley_msgs trolley_common)
+  diagnostic_msgs tf2 tf2_geometry_msgs trolley_msgs trolley_common)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 generate_dynamic_reconfigure_options(cfg/Nmpc.cfg)
 
+# The core's headers include Ipopt's (nmpc_tnlp.h, nmpc_solver.h): DEPENDS IPOPT exports its include
+# directory and library (pkg_check_modules sets IPOPT_INCLUDE_DIRS, IPOPT_LIBRARIES) to every consumer.
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES trolley_nmpc_core trolley_nmpc_nodelet
   CATKIN_DEPENDS roscpp nodelet pluginlib dynamic_reconfigure diagnostic_updater geometry_msgs nav_msgs
-    diagnostic_msgs tf2 trolley_msgs trolley_common)
+    diagnostic_msgs tf2 tf2_geometry_msgs trolley_msgs trolley_common
+  DEPENDS IPOPT)
 
 # Core: plain C++ + Ipopt, no ROS include, no catkin library (trolley_common is header-only here).
 add_library(trolley_nmpc_core

@@ -16,6 +16,8 @@
   <depend>nav_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>tf2</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>boost</depend>
   <depend>trolley_msgs</depend>
   <depend>trolley_common</depend>
   <depend>ipopt</depend>

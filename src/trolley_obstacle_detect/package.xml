@@ -21,11 +21,13 @@
   <depend>pcl_conversions</depend>
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
+  <depend>boost</depend>
   <depend>trolley_msgs</depend>
   <depend>trolley_common</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>

@@ -24,8 +24,10 @@
   <depend>trolley_msgs</depend>
   <depend>trolley_common</depend>
   <depend>yaml-cpp</depend>
+  <depend>boost</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>
