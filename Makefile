@@ -4,6 +4,8 @@
 #   make bench   install what is missing, build, run every package's benchmark -> results/bench/
 #   make soak    install what is missing, build, run the randomized soak and fault campaign -> results/soak/
 #                (SOAK_RUNS, default 25, about 30 min; SOAK_SEED, default 1)
+#   make colcon  the same packages built by colcon into build_colcon/ and install_colcon/
+#   make format-check  C++ files against .clang-format (FORMAT_BASE=REV: only lines changed since REV)
 # Variables: JOBS (parallel build jobs, default 2), SCENARIO (demo scenario), RVIZ=1 (demo with rviz).
 SHELL := /bin/bash
 JOBS ?= 2
@@ -29,11 +31,23 @@ demo: build
 bench: build
 	@scripts/bench
 
+# colcon has its own build and install bases, so that it and catkin_make (build/, devel/) coexist;
+# source install_colcon/setup.bash to use its install space. One package at a time, JOBS compilers.
+COLCON_BUILD ?= build_colcon
+COLCON_INSTALL ?= install_colcon
 colcon: deps
-	colcon build --base-paths src --cmake-args -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
+	MAKEFLAGS=-j$(JOBS) colcon build --base-paths src --build-base $(COLCON_BUILD) --install-base $(COLCON_INSTALL) \
+	  --parallel-workers 1 --cmake-args -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 
 clean:
-	rm -rf build devel install log
+	rm -rf build devel install log $(COLCON_BUILD) $(COLCON_INSTALL)
+
+# make format-check: every C++ file under src/ against .clang-format (not in make test: most existing
+# files differ in whitespace); FORMAT_BASE=REV checks only the lines changed since REV (e.g. main).
+FORMAT_BASE ?=
+.PHONY: format-check
+format-check:
+	@scripts/check-format $(if $(FORMAT_BASE),--base $(FORMAT_BASE),)
 
 # make soak: the randomized soak and fault campaign (scripts/soak, config/soak.yaml) -> results/soak/summary.json.
 # SOAK_RUNS (default 25: about 30 min here, 58 s per run measured; SOAK_RUNS=200 for the full campaign), SOAK_SEED (master seed).

@@ -5,10 +5,41 @@ catkin_python_setup()
 catkin_package()
 catkin_install_python(PROGRAMS scripts/metrics_recorder scripts/make_report scripts/stack_bench test/check_deps.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The install space (README.md, "Installing"). launch/, config/, maps/ and urdf/ stay at the workspace
+# root; this package owns them: src/trolley_bringup/{launch,config,maps,urdf} are symlinks to them
+# (so `$(find trolley_bringup)/launch/...` and `roslaunch trolley_bringup leader.launch` work in the
+# devel space) and they are installed, with the same layout, into this package's share folder, where
+# the launch files' `$(dirname)/../config/...` resolve as they do at the workspace root.
+# REALPATH: the directories the symlinks point to, so that their files are installed, not the links.
+foreach(dir launch config maps urdf)
+  get_filename_component(trolley_dir "${CMAKE_CURRENT_SOURCE_DIR}/${dir}" REALPATH)
+  if(NOT IS_DIRECTORY "${trolley_dir}")
+    message(FATAL_ERROR "trolley_bringup: ${CMAKE_CURRENT_SOURCE_DIR}/${dir} must be a symlink to the workspace's ${dir}/")
+  endif()
+  install(DIRECTORY "${trolley_dir}/" DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/${dir} USE_SOURCE_PERMISSIONS
+    PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)
+endforeach()
+install(DIRECTORY rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The end-to-end rostests and their checkers, so that an install space can check itself
+# (`rostest trolley_bringup tracking.test`; scripts/test-install runs it in CI).
+install(FILES test/tracking.test test/narrow_space.test test/populated_hall.test test/airport.test
+  test/rviz_screenshot.test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
+catkin_install_python(PROGRAMS test/experiment_test.py test/rviz_screenshot_test.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   # Every package.xml dependency must be installed by scripts/install-deps.
   catkin_run_tests_target(check deps check_deps.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/check_deps.py --root ${PROJECT_SOURCE_DIR}/../.. --xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/check_deps.xml")
+endif()
+if(CATKIN_ENABLE_TESTING)
+  # Source checks (scripts/check-sources): no core source includes a ROS header, every included package
+  # is declared in package.xml and exported by catkin_package(); one JUnit case per package and check.
+  catkin_run_tests_target(check sources check_sources.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/../../scripts/check-sources --root ${PROJECT_SOURCE_DIR}/../.. --quiet --xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/check_sources.xml")
+  # ... and its rules on a fake workspace (each fails on what it names)
+  catkin_run_tests_target(pytest check_sources pytest-check_sources.xml
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/unit/test_check_sources.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-check_sources.xml")
 endif()
 if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(pytest metrics pytest-metrics.xml
