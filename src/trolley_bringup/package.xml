@@ -33,6 +33,8 @@
   <exec_depend>trolley_nmpc</exec_depend>
   <exec_depend>trolley_obstacle_detect</exec_depend>
   <exec_depend>trolley_sim</exec_depend>
+  <exec_depend>trolley_localization</exec_depend>
+  <exec_depend>trolley_mapping</exec_depend>
   <exec_depend>nodelet</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <test_depend>rostest</test_depend>
