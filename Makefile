@@ -6,6 +6,7 @@
 #                (SOAK_RUNS, default 25, about 30 min; SOAK_SEED, default 1)
 #   make two-machine  (root) leader, follower and world computers in network namespaces: link drops and a
 #                follower reboot -> results/two_machine/ (TWO_MACHINE_FAULTS, default all five)
+#   make map-from-sim  mapping drives in the simulator, maps built and compared with the true maps (~10 min)
 #   make colcon  the same packages built by colcon into build_colcon/ and install_colcon/
 #   make format-check  C++ files against .clang-format (FORMAT_BASE=REV: only lines changed since REV)
 # Variables: JOBS (parallel build jobs, default 2), SCENARIO (demo scenario), RVIZ=1 (demo with rviz).
@@ -66,3 +67,9 @@ TWO_MACHINE_FAULTS ?= none,link_0.3,link_1,link_5,reboot
 .PHONY: two-machine
 two-machine: build
 	@scripts/two-machine --faults $(TWO_MACHINE_FAULTS)
+
+# make map-from-sim: the long mapping check (scripts/map-from-sim): simulated mapping drives with people in the
+# populated hall and the airport terminal, maps built and compared with the true maps (about 10 min).
+.PHONY: map-from-sim
+map-from-sim: build
+	@scripts/map-from-sim populated_hall && scripts/map-from-sim airport_terminal
