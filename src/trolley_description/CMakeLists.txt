@@ -8,7 +8,7 @@ find_package(catkin REQUIRED COMPONENTS roscpp sensor_msgs trolley_msgs trolley_
 catkin_package()
 
 add_executable(joint_state_bridge src/joint_state_bridge.cpp)
-target_include_directories(joint_state_bridge PRIVATE ${catkin_INCLUDE_DIRS})
+target_include_directories(joint_state_bridge PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(joint_state_bridge ${catkin_LIBRARIES})
 add_dependencies(joint_state_bridge ${catkin_EXPORTED_TARGETS})
 install(TARGETS joint_state_bridge RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -17,6 +17,9 @@ if(CATKIN_ENABLE_TESTING)
   # The URDFs live at the workspace root (urdf/), checked against config/assembly.yaml.
   find_package(urdfdom REQUIRED)
   find_package(yaml-cpp REQUIRED)
+  catkin_add_gtest(test_bridge_settings test/unit/test_bridge_settings.cpp)
+  target_include_directories(test_bridge_settings PRIVATE include ${trolley_common_INCLUDE_DIRS})
+  target_link_libraries(test_bridge_settings GTest::gtest_main)
   catkin_add_gtest(test_urdf test/unit/test_urdf.cpp)
   target_compile_definitions(test_urdf PRIVATE TROLLEY_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/../..")
   target_include_directories(test_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})

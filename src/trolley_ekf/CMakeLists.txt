@@ -17,7 +17,7 @@ catkin_package(
   DEPENDS EIGEN3)
 
 # Core: Eigen + the header-only geometry of trolley_common (wrapAngle); no ROS, no catkin libraries.
-add_library(trolley_ekf_core src/tandem_model.cpp src/async_filter.cpp)
+add_library(trolley_ekf_core src/tandem_model.cpp src/async_filter.cpp src/ekf_params.cpp src/sensor_health.cpp)
 target_include_directories(trolley_ekf_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
 target_include_directories(trolley_ekf_core PUBLIC ${trolley_common_INCLUDE_DIRS})
 
@@ -47,6 +47,14 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_async_filter trolley_ekf_core GTest::gtest_main)
   catkin_add_gtest(test_scenarios test/unit/test_scenarios.cpp)
   target_link_libraries(test_scenarios trolley_ekf_core GTest::gtest_main)
+  catkin_add_gtest(test_sensor_health test/unit/test_sensor_health.cpp)
+  target_link_libraries(test_sensor_health trolley_ekf_core GTest::gtest_main)
+  # Tables vs config/ekf.yaml (yaml-cpp; no ROS).
+  find_package(yaml-cpp REQUIRED)
+  catkin_add_gtest(test_ekf_param_drift test/unit/test_param_drift.cpp)
+  target_include_directories(test_ekf_param_drift PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_compile_definitions(test_ekf_param_drift PRIVATE TROLLEY_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config")
+  target_link_libraries(test_ekf_param_drift trolley_ekf_core ${YAML_CPP_LIBRARIES} GTest::gtest_main)
   add_rostest(test/ekf_nodelet.test)
   add_rostest(test/bad_params.test)
 endif()

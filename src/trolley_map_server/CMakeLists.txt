@@ -41,6 +41,8 @@ if(CATKIN_ENABLE_TESTING)
                              TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")
   target_link_libraries(test_map_loader trolley_map_server_core GTest::gtest_main)
 
+  catkin_add_gtest(test_map_server_settings test/unit/test_map_server_settings.cpp)
+  target_link_libraries(test_map_server_settings trolley_map_server_core GTest::gtest_main)
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_map_server_ros test/map_server.test test/map_server_ros_test.cpp)
   target_include_directories(test_map_server_ros PRIVATE include ${catkin_INCLUDE_DIRS})

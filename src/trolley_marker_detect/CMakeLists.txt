@@ -28,7 +28,7 @@ add_library(trolley_marker_detect_synth src/cloud_view.cpp src/synthetic_os1.cpp
 target_include_directories(trolley_marker_detect_synth PUBLIC include ${trolley_common_INCLUDE_DIRS})
 
 # Core: the detector; PCL (and its headers) only here, in one translation unit.
-add_library(trolley_marker_detect_core src/marker_detector.cpp)
+add_library(trolley_marker_detect_core src/marker_detector.cpp src/marker_params.cpp)
 target_include_directories(trolley_marker_detect_core PUBLIC include)
 target_include_directories(trolley_marker_detect_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS})
 target_include_directories(trolley_marker_detect_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
@@ -56,6 +56,15 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(rosgraph_msgs REQUIRED)
   find_package(diagnostic_msgs REQUIRED)
+  # Tables vs cfg/MarkerDetect.cfg (the generated MarkerDetectConfig) and config/marker.yaml.
+  find_package(yaml-cpp REQUIRED)
+  catkin_add_gtest(test_marker_param_drift test/unit/test_param_drift.cpp)
+  target_include_directories(test_marker_param_drift PRIVATE include ${catkin_INCLUDE_DIRS}
+                             ${CATKIN_DEVEL_PREFIX}/include ${YAML_CPP_INCLUDE_DIR})
+  target_compile_definitions(test_marker_param_drift PRIVATE TROLLEY_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config")
+  target_link_libraries(test_marker_param_drift trolley_marker_detect_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES}
+                        GTest::gtest_main)
+  add_dependencies(test_marker_param_drift ${PROJECT_NAME}_gencfg)
   catkin_add_gtest(test_marker_detector test/unit/test_marker_detector.cpp)
   target_link_libraries(test_marker_detector trolley_marker_detect_core GTest::gtest_main)
   catkin_add_gtest(test_synthetic_os1 test/unit/test_synthetic_os1.cpp)

@@ -28,6 +28,7 @@
   <depend>libpcl-all-dev</depend>
 
   <test_depend>gtest</test_depend>
+  <test_depend>yaml-cpp</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
   <test_depend>diagnostic_msgs</test_depend>

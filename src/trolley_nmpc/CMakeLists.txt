@@ -21,6 +21,7 @@ catkin_package(
 # Core: plain C++ + Ipopt, no ROS include, no catkin library (trolley_common is header-only here).
 add_library(trolley_nmpc_core
   src/nmpc_params.cpp
+  src/nmpc_param_table.cpp
   src/reference_path.cpp
   src/nmpc_tnlp.cpp
   src/nmpc_solver.cpp
@@ -49,10 +50,18 @@ install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_D
 
 if(CATKIN_ENABLE_TESTING)
   foreach(t test_reference_path test_derivatives test_derivative_checker test_closed_loop test_failures test_bearing_limit
-           test_supervisor)
+           test_supervisor test_cycle_report)
     catkin_add_gtest(${t} test/unit/${t}.cpp)
     target_link_libraries(${t} trolley_nmpc_core GTest::gtest_main)
   endforeach()
+  # Tables vs cfg/Nmpc.cfg (the generated NmpcConfig) and config/nmpc.yaml.
+  find_package(yaml-cpp REQUIRED)
+  catkin_add_gtest(test_nmpc_param_drift test/unit/test_param_drift.cpp)
+  target_include_directories(test_nmpc_param_drift PRIVATE include ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include
+                             ${YAML_CPP_INCLUDE_DIR})
+  target_compile_definitions(test_nmpc_param_drift PRIVATE TROLLEY_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config")
+  target_link_libraries(test_nmpc_param_drift trolley_nmpc_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES} GTest::gtest_main)
+  add_dependencies(test_nmpc_param_drift ${PROJECT_NAME}_gencfg)
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_nmpc_nodelet test/nmpc_nodelet.test test/nmpc_nodelet_test.cpp)
   target_include_directories(test_nmpc_nodelet PRIVATE include ${catkin_INCLUDE_DIRS})

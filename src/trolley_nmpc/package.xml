@@ -21,6 +21,7 @@
   <depend>ipopt</depend>
   <depend>eigen</depend>
   <test_depend>gtest</test_depend>
+  <test_depend>yaml-cpp</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
   <export>

@@ -19,7 +19,7 @@ catkin_package(
   DEPENDS EIGEN3 PCL)
 
 # Core (PCL + Eigen, no ROS): background subtraction, clustering, tracking.
-add_library(trolley_obstacle_detect_core src/background.cpp src/tracker.cpp src/detector.cpp)
+add_library(trolley_obstacle_detect_core src/background.cpp src/tracker.cpp src/detector.cpp src/detector_params.cpp)
 target_include_directories(trolley_obstacle_detect_core PUBLIC include ${trolley_common_INCLUDE_DIRS})
 target_include_directories(trolley_obstacle_detect_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 target_compile_definitions(trolley_obstacle_detect_core PUBLIC ${PCL_DEFINITIONS})
@@ -52,6 +52,15 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_detector test/unit/test_detector.cpp)
   target_link_libraries(test_detector trolley_obstacle_detect_synthetic trolley_obstacle_detect_core GTest::gtest_main)
 
+  # Tables vs cfg/Detector.cfg (the generated DetectorConfig) and config/obstacles.yaml.
+  find_package(yaml-cpp REQUIRED)
+  catkin_add_gtest(test_obstacle_param_drift test/unit/test_param_drift.cpp)
+  target_include_directories(test_obstacle_param_drift PRIVATE include ${catkin_INCLUDE_DIRS}
+                             ${CATKIN_DEVEL_PREFIX}/include ${YAML_CPP_INCLUDE_DIR})
+  target_compile_definitions(test_obstacle_param_drift PRIVATE TROLLEY_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config")
+  target_link_libraries(test_obstacle_param_drift trolley_obstacle_detect_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES}
+                        GTest::gtest_main)
+  add_dependencies(test_obstacle_param_drift ${PROJECT_NAME}_gencfg)
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_obstacle_node test/obstacles.test test/obstacle_node_test.cpp)
   target_include_directories(test_obstacle_node PRIVATE ${catkin_INCLUDE_DIRS})

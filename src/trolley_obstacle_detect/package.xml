@@ -24,6 +24,7 @@
   <depend>trolley_msgs</depend>
   <depend>trolley_common</depend>
   <test_depend>gtest</test_depend>
+  <test_depend>yaml-cpp</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
   <export>

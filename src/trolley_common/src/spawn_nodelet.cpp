@@ -27,6 +27,7 @@
 #include <rosgraph_msgs/Log.h>
 
 #include "trolley_common/ros_conversions.h"
+#include "trolley_common/ros_param_table.h"
 
 #include <errno.h>
 #include <signal.h>
@@ -211,6 +212,23 @@ int fail(const std::string& name, const std::string& type, const std::string& re
 
 }  // namespace
 
+/// The spawner's own private parameters.
+struct SpawnSettings
+{
+  double spawn_timeout{ 60.0 };       ///< wall time for the manager to come up [s]
+  bool end_launch_on_failure{ true };  ///< SIGINT to a parent roslaunch when the load fails
+};
+
+const trolley::ParamTable<SpawnSettings>& spawnSettingsTable()
+{
+  using S = SpawnSettings;
+  static const auto t =
+      trolley::ParamTable<S>()
+          .add("spawn_timeout", &S::spawn_timeout, "s", "wall time for the manager to come up", trolley::Bounds::positive())
+          .add("end_launch_on_failure", &S::end_launch_on_failure, "end a parent roslaunch when the load fails");
+  return t;
+}
+
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "spawn_nodelet");
@@ -233,18 +251,17 @@ int main(int argc, char** argv)
     srv.request.remap_target_args.push_back(remap.second);
   }
   const std::string& name = srv.request.name;
-  double timeout = 60.0;  // [s] wall time for the manager to come up
-  bool end_launch = true;
+  SpawnSettings own;
   try
   {
-    const trolley::ParamReader own = trolley::paramReader(ros::NodeHandle("~"));
-    timeout = own.number("spawn_timeout", timeout, trolley::Bounds::positive());
-    end_launch = own.boolean("end_launch_on_failure", end_launch);
+    own = trolley::loadParams(ros::NodeHandle("~"), spawnSettingsTable());
   }
   catch (const trolley::ParamError& e)
   {
-    return fail(name, type, e.what(), end_launch);
+    return fail(name, type, e.what(), own.end_launch_on_failure);
   }
+  const double timeout = own.spawn_timeout;
+  const bool end_launch = own.end_launch_on_failure;
 
   ros::AsyncSpinner spinner(1);  // the manager's log arrives while the service call blocks
   spinner.start();

@@ -12,7 +12,8 @@
 #include <sensor_msgs/JointState.h>
 #include <trolley_msgs/AssemblyState.h>
 
-#include "trolley_common/ros_conversions.h"
+#include "trolley_common/ros_param_table.h"
+#include "trolley_description/bridge_settings.h"
 
 #include <cmath>
 #include <string>
@@ -92,27 +93,18 @@ int main(int argc, char** argv)
   ros::init(argc, argv, "joint_state_bridge");
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
-  std::string robot;
-  double rate = 10.0;
+  trolley_description::BridgeSettings settings;
   try
   {
-    // strict: `rate: abc` or `.nan` is an error naming the key, not the default without a word
-    const trolley::ParamReader params = trolley::paramReader(pnh);
-    robot = params.requireString("robot");
-    rate = params.number("rate", rate, trolley::Bounds{ 0.0, 1000.0, true, false });
+    // strict: `rate: abc`, `.nan` or `robot: middle` is an error naming the key, not the default without a word
+    settings = trolley::loadParams(pnh, trolley_description::bridgeSettingsTable());
   }
   catch (const trolley::ParamError& e)
   {
     ROS_FATAL("joint_state_bridge: %s", e.what());
     return 1;
   }
-  if (robot != "leader" && robot != "follower")
-  {
-    ROS_FATAL("joint_state_bridge: parameter %s/robot must be 'leader' or 'follower', got '%s'",
-              pnh.getNamespace().c_str(), robot.c_str());
-    return 1;
-  }
-  JointStateBridge bridge(nh, pnh, robot, rate);
+  JointStateBridge bridge(nh, pnh, settings.robot, settings.rate);
   ros::spin();
   return 0;
 }

@@ -17,7 +17,7 @@
 #include "tandem_sim.h"
 #include "trolley_ekf/async_filter.h"
 
-namespace sim = trolley::ekf::test;
+namespace sim = trolley_ekf::test;
 
 namespace
 {
@@ -44,7 +44,7 @@ int main(int argc, char** argv)
   double checksum = 0.0;
   for (int rep = 0; rep < 3; ++rep)
   {
-    trolley::ekf::AsyncFilter f;
+    trolley_ekf::AsyncFilter f;
     const auto t0 = std::chrono::steady_clock::now();
     for (const auto& e : events)
       sim::feed(f, e);
@@ -60,7 +60,7 @@ int main(int argc, char** argv)
   for (std::size_t i = 0; i < events.size(); ++i)
     arrival.emplace_back(events[i].stamp + (uni(rng) < 0.3 ? 0.1 * uni(rng) : 0.0), i);
   std::sort(arrival.begin(), arrival.end());
-  trolley::ekf::AsyncFilter late_filter;
+  trolley_ekf::AsyncFilter late_filter;
   std::size_t replays = 0;
   const auto t1 = std::chrono::steady_clock::now();
   for (const auto& a : arrival)

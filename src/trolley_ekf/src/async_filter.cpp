@@ -7,9 +7,7 @@
 
 #include "trolley_common/assembly.h"
 
-namespace trolley
-{
-namespace ekf
+namespace trolley_ekf
 {
 namespace
 {
@@ -21,13 +19,6 @@ std::string format(const char* fmt, double a, double b = 0.0)
   char buf[160];
   std::snprintf(buf, sizeof(buf), fmt, a, b);
   return buf;
-}
-
-void requireFinite(double v, const char* name, bool strictly_positive)
-{
-  if (!std::isfinite(v) || (strictly_positive ? v <= 0.0 : v < 0.0))
-    throw std::invalid_argument(std::string("ekf parameter '") + name + "' must be " +
-                                (strictly_positive ? "> 0" : ">= 0") + ", got " + std::to_string(v));
 }
 
 bool isDensePositiveDefinite3(const Eigen::Matrix3d& m)
@@ -42,7 +33,7 @@ bool isDensePositiveDefinite2(const Eigen::Matrix2d& m)
 
 int robotIndex(Sensor s)
 {
-  return (s == Sensor::LeaderOdom || s == Sensor::LeaderPose) ? 0 : 1;
+  return (s == Sensor::kLeaderOdom || s == Sensor::kLeaderPose) ? 0 : 1;
 }
 
 bool eventBefore(double stamp_a, Sensor a, double stamp_b, Sensor b)
@@ -56,15 +47,15 @@ const char* sensorName(Sensor s)
 {
   switch (s)
   {
-    case Sensor::LeaderOdom:
+    case Sensor::kLeaderOdom:
       return "leader odom";
-    case Sensor::FollowerOdom:
+    case Sensor::kFollowerOdom:
       return "follower odom";
-    case Sensor::LeaderPose:
+    case Sensor::kLeaderPose:
       return "leader pose";
-    case Sensor::FollowerPose:
+    case Sensor::kFollowerPose:
       return "follower pose";
-    case Sensor::Marker:
+    case Sensor::kMarker:
       return "marker";
   }
   return "unknown";
@@ -74,64 +65,22 @@ const char* outcomeName(Outcome o)
 {
   switch (o)
   {
-    case Outcome::Accepted:
+    case Outcome::kAccepted:
       return "accepted";
-    case Outcome::Initialized:
+    case Outcome::kInitialized:
       return "initialized";
-    case Outcome::Reset:
+    case Outcome::kReset:
       return "reset";
-    case Outcome::RejectedInvalid:
+    case Outcome::kRejectedInvalid:
       return "rejected (invalid)";
-    case Outcome::RejectedGate:
+    case Outcome::kRejectedGate:
       return "rejected (gate)";
-    case Outcome::RejectedTooOld:
+    case Outcome::kRejectedTooOld:
       return "rejected (too old)";
-    case Outcome::NotReady:
+    case Outcome::kNotReady:
       return "not ready";
   }
   return "unknown";
-}
-
-void EkfParams::validate() const
-{
-  requireFinite(process.position, "process_noise/position", false);
-  requireFinite(process.yaw, "process_noise/yaw", false);
-  requireFinite(process.linear, "process_noise/linear", false);
-  requireFinite(process.linear_per_speed2, "process_noise/linear_per_speed2", false);
-  requireFinite(process.angular, "process_noise/angular", false);
-  requireFinite(process.angular_per_rate2, "process_noise/angular_per_rate2", false);
-  requireFinite(process.angular_per_speed2, "process_noise/angular_per_speed2", false);
-  requireFinite(process.no_odometry, "process_noise/no_odometry", false);
-  requireFinite(max_prediction_step, "max_prediction_step", true);
-  requireFinite(history_length, "history_length", false);
-  if (max_history_events < 1)
-    throw std::invalid_argument("ekf parameter 'max_history_events' must be >= 1, got " +
-                                std::to_string(max_history_events));
-  requireFinite(pose_gate_chi2, "pose_gate_chi2", true);
-  requireFinite(marker_gate_chi2, "marker_gate_chi2", true);
-  requireFinite(jump_distance, "jump_distance", true);
-  requireFinite(jump_yaw, "jump_yaw", true);
-  if (jump_confirmations < 1)
-    throw std::invalid_argument("ekf parameter 'jump_confirmations' must be >= 1, got " +
-                                std::to_string(jump_confirmations));
-  if (rejection_warning < 1)
-    throw std::invalid_argument("ekf parameter 'rejection_warning' must be >= 1, got " +
-                                std::to_string(rejection_warning));
-  if (stuck_rejections < jump_confirmations)
-    throw std::invalid_argument("ekf parameter 'stuck_rejections' must be >= jump_confirmations, got " +
-                                std::to_string(stuck_rejections));
-  requireFinite(pose_timeout, "pose_timeout", true);
-  requireFinite(odom_timeout, "odom_timeout", true);
-  requireFinite(marker_timeout, "marker_timeout", true);
-  requireFinite(max_position_stddev, "max_position_stddev", true);
-  requireFinite(default_pose_stddev_xy, "default_pose_stddev_xy", true);
-  requireFinite(default_pose_stddev_yaw, "default_pose_stddev_yaw", true);
-  requireFinite(default_marker_stddev, "default_marker_stddev", true);
-  requireFinite(min_pose_stddev_xy, "min_pose_stddev_xy", false);
-  requireFinite(min_pose_stddev_yaw, "min_pose_stddev_yaw", false);
-  requireFinite(min_marker_stddev, "min_marker_stddev", false);
-  requireFinite(max_speed, "max_speed", true);
-  requireFinite(max_yaw_rate, "max_yaw_rate", true);
 }
 
 AsyncFilter::AsyncFilter(const EkfParams& params) : params_(params)
@@ -154,7 +103,7 @@ const ResetRecord& AsyncFilter::lastReset() const { return current().last_reset;
 
 AddResult AsyncFilter::addOdometry(double stamp, Robot robot, double v, double omega, const ClockReading& arrival)
 {
-  const Sensor sensor = robot == Robot::Leader ? Sensor::LeaderOdom : Sensor::FollowerOdom;
+  const Sensor sensor = robot == Robot::kLeader ? Sensor::kLeaderOdom : Sensor::kFollowerOdom;
   SensorStats& st = stats_[static_cast<int>(sensor)];
   ++st.received;
   AddResult res;
@@ -164,7 +113,7 @@ AddResult AsyncFilter::addOdometry(double stamp, Robot robot, double v, double o
     res.reason = format("odometry out of range (v %.3g m/s, omega %.3g rad/s)", v, omega);
   if (!res.reason.empty())
   {
-    res.outcome = Outcome::RejectedInvalid;
+    res.outcome = Outcome::kRejectedInvalid;
     ++st.rejected_invalid;
     return res;
   }
@@ -178,14 +127,14 @@ AddResult AsyncFilter::addOdometry(double stamp, Robot robot, double v, double o
 AddResult AsyncFilter::addPose(double stamp, Robot robot, const Eigen::Vector3d& z, const Eigen::Matrix3d& covariance,
                                const ClockReading& arrival)
 {
-  const Sensor sensor = robot == Robot::Leader ? Sensor::LeaderPose : Sensor::FollowerPose;
+  const Sensor sensor = robot == Robot::kLeader ? Sensor::kLeaderPose : Sensor::kFollowerPose;
   SensorStats& st = stats_[static_cast<int>(sensor)];
   ++st.received;
   if (!std::isfinite(stamp) || !z.allFinite() || !covariance.allFinite())
   {
     ++st.rejected_invalid;
     AddResult res;
-    res.outcome = Outcome::RejectedInvalid;
+    res.outcome = Outcome::kRejectedInvalid;
     res.reason = "non-finite pose or covariance";
     return res;
   }
@@ -211,19 +160,19 @@ AddResult AsyncFilter::addPose(double stamp, Robot robot, const Eigen::Vector3d&
 AddResult AsyncFilter::addMarker(double stamp, const Eigen::Vector2d& z, const Eigen::Matrix2d& covariance,
                                  const ClockReading& arrival)
 {
-  SensorStats& st = stats_[static_cast<int>(Sensor::Marker)];
+  SensorStats& st = stats_[static_cast<int>(Sensor::kMarker)];
   ++st.received;
   if (!std::isfinite(stamp) || !z.allFinite() || !covariance.allFinite())
   {
     ++st.rejected_invalid;
     AddResult res;
-    res.outcome = Outcome::RejectedInvalid;
+    res.outcome = Outcome::kRejectedInvalid;
     res.reason = "non-finite marker or covariance";
     return res;
   }
   Event e;
   e.stamp = stamp;
-  e.sensor = Sensor::Marker;
+  e.sensor = Sensor::kMarker;
   e.z.head<2>() = z;
   Eigen::Matrix2d R = 0.5 * (covariance + covariance.transpose());
   if (!isDensePositiveDefinite2(R))
@@ -243,7 +192,7 @@ AddResult AsyncFilter::add(const Event& e, const ClockReading& arrival)
   {
     ++st.rejected_old;
     AddResult res;
-    res.outcome = Outcome::RejectedTooOld;
+    res.outcome = Outcome::kRejectedTooOld;
     res.reason = format("stamp %.3f s is %.3f s older than the newest event", e.stamp, newest - e.stamp);
     return res;
   }
@@ -269,24 +218,24 @@ AddResult AsyncFilter::add(const Event& e, const ClockReading& arrival)
 
   switch (res.outcome)
   {
-    case Outcome::Accepted:
-    case Outcome::Initialized:
-    case Outcome::Reset:
+    case Outcome::kAccepted:
+    case Outcome::kInitialized:
+    case Outcome::kReset:
       ++st.accepted;
       break;
-    case Outcome::NotReady:
+    case Outcome::kNotReady:
       break;
-    case Outcome::RejectedGate:
+    case Outcome::kRejectedGate:
       ++st.rejected_gate;
       break;
-    case Outcome::RejectedInvalid:
+    case Outcome::kRejectedInvalid:
       ++st.rejected_invalid;
       break;
-    case Outcome::RejectedTooOld:
+    case Outcome::kRejectedTooOld:
       ++st.rejected_old;
       break;
   }
-  if (res.outcome != Outcome::RejectedInvalid && e.stamp >= st.last_stamp)
+  if (res.outcome != Outcome::kRejectedInvalid && e.stamp >= st.last_stamp)
   {
     st.last_stamp = e.stamp;
     st.last_arrival = arrival;
@@ -335,8 +284,8 @@ AddResult AsyncFilter::apply(State& s, const Event& e) const
   AddResult res;
   switch (e.sensor)
   {
-    case Sensor::LeaderOdom:
-    case Sensor::FollowerOdom:
+    case Sensor::kLeaderOdom:
+    case Sensor::kFollowerOdom:
     {
       const int i = robotIndex(e.sensor);
       s.u(2 * i) = e.z(0);
@@ -344,34 +293,34 @@ AddResult AsyncFilter::apply(State& s, const Event& e) const
       s.u_stamp[i] = e.stamp;
       return res;
     }
-    case Sensor::LeaderPose:
-    case Sensor::FollowerPose:
+    case Sensor::kLeaderPose:
+    case Sensor::kFollowerPose:
       return applyPose(s, e);
-    case Sensor::Marker:
+    case Sensor::kMarker:
     {
       if (!s.init[0] || !s.init[1])
       {
-        res.outcome = Outcome::NotReady;
+        res.outcome = Outcome::kNotReady;
         res.reason = "marker before both robot poses are initialised";
         return res;
       }
       const UpdateOutcome u = updateMarker(s.x, s.P, e.z.head<2>(), e.R.topLeftCorner<2, 2>(), params_.marker_gate_chi2);
       res.mahalanobis2 = u.mahalanobis2;
-      if (u.status == UpdateStatus::Gated)
+      if (u.status == UpdateStatus::kGated)
         ++s.marker_rejection_streak;
-      else if (u.status == UpdateStatus::Accepted)
+      else if (u.status == UpdateStatus::kAccepted)
       {
         s.marker_rejection_streak = 0;
         s.marker_accept_stamp = e.stamp;
       }
-      if (u.status == UpdateStatus::Gated)
+      if (u.status == UpdateStatus::kGated)
       {
-        res.outcome = Outcome::RejectedGate;
+        res.outcome = Outcome::kRejectedGate;
         res.reason = format("marker gated: d2 %.1f > %.1f", u.mahalanobis2, params_.marker_gate_chi2);
       }
-      else if (u.status != UpdateStatus::Accepted)
+      else if (u.status != UpdateStatus::kAccepted)
       {
-        res.outcome = Outcome::RejectedInvalid;
+        res.outcome = Outcome::kRejectedInvalid;
         res.reason = "marker update numerically invalid";
       }
       return res;
@@ -397,21 +346,21 @@ AddResult AsyncFilter::applyPose(State& s, const Event& e) const
   if (!s.init[i])
   {
     initialise();
-    res.outcome = Outcome::Initialized;
+    res.outcome = Outcome::kInitialized;
     return res;
   }
-  const UpdateOutcome u = updatePose(s.x, s.P, i == 0 ? Robot::Leader : Robot::Follower, e.z, e.R,
+  const UpdateOutcome u = updatePose(s.x, s.P, i == 0 ? Robot::kLeader : Robot::kFollower, e.z, e.R,
                                      params_.pose_gate_chi2);
   res.mahalanobis2 = u.mahalanobis2;
-  if (u.status == UpdateStatus::Accepted)
+  if (u.status == UpdateStatus::kAccepted)
   {
     s.rejection_streak[i] = 0;
     s.pose_accept_stamp[i] = e.stamp;
     return res;
   }
-  if (u.status != UpdateStatus::Gated)
+  if (u.status != UpdateStatus::kGated)
   {
-    res.outcome = Outcome::RejectedInvalid;
+    res.outcome = Outcome::kRejectedInvalid;
     res.reason = std::string(sensorName(e.sensor)) + " update numerically invalid";
     return res;
   }
@@ -436,17 +385,17 @@ AddResult AsyncFilter::applyPose(State& s, const Event& e) const
     initialise();
     ++s.resets[i];
     s.last_reset.stamp = e.stamp;
-    s.last_reset.robot = i == 0 ? Robot::Leader : Robot::Follower;
+    s.last_reset.robot = i == 0 ? Robot::kLeader : Robot::kFollower;
     s.last_reset.distance = dist;
     s.last_reset.yaw = nu(2);
-    res.outcome = Outcome::Reset;
+    res.outcome = Outcome::kReset;
     res.reason = std::string(sensorName(e.sensor)) +
                  format(jumped ? " jumped %.2f m / %.2f rad: re-initialised" :
                                  " gated repeatedly (%.2f m / %.2f rad): re-initialised",
                         dist, nu(2));
     return res;
   }
-  res.outcome = Outcome::RejectedGate;
+  res.outcome = Outcome::kRejectedGate;
   res.reason = std::string(sensorName(e.sensor)) +
                format(" gated: d2 %.1f > %.1f", u.mahalanobis2, params_.pose_gate_chi2) +
                (corroborated ? std::string(" (contradicts the ") + (j == 0 ? "leader" : "follower") + " pose and the marker)" :
@@ -476,13 +425,13 @@ double AsyncFilter::timeout(Sensor s) const
 {
   switch (s)
   {
-    case Sensor::LeaderPose:
-    case Sensor::FollowerPose:
+    case Sensor::kLeaderPose:
+    case Sensor::kFollowerPose:
       return params_.pose_timeout;
-    case Sensor::LeaderOdom:
-    case Sensor::FollowerOdom:
+    case Sensor::kLeaderOdom:
+    case Sensor::kFollowerOdom:
       return params_.odom_timeout;
-    case Sensor::Marker:
+    case Sensor::kMarker:
       return params_.marker_timeout;
   }
   return params_.pose_timeout;
@@ -513,10 +462,10 @@ Health AsyncFilter::health(const ClockReading& clocks) const
   for (int k = 0; k < kSensorCount; ++k)
   {
     const Sensor sensor = static_cast<Sensor>(k);
-    const bool is_pose = sensor == Sensor::LeaderPose || sensor == Sensor::FollowerPose;
-    const bool is_odom = sensor == Sensor::LeaderOdom || sensor == Sensor::FollowerOdom;
+    const bool is_pose = sensor == Sensor::kLeaderPose || sensor == Sensor::kFollowerPose;
+    const bool is_odom = sensor == Sensor::kLeaderOdom || sensor == Sensor::kFollowerOdom;
     const bool required = is_pose || (is_odom && params_.odom_required) ||
-                          (sensor == Sensor::Marker && params_.marker_required);
+                          (sensor == Sensor::kMarker && params_.marker_required);
     const SensorStats& st = stats_[k];
     if (!st.ever_received())
     {
@@ -558,5 +507,4 @@ Health AsyncFilter::health(const ClockReading& clocks) const
   return h;
 }
 
-}  // namespace ekf
-}  // namespace trolley
+}  // namespace trolley_ekf

@@ -4,9 +4,7 @@
 
 #include "trolley_common/assembly.h"
 
-namespace trolley
-{
-namespace ekf
+namespace trolley_ekf
 {
 namespace
 {
@@ -24,18 +22,18 @@ UpdateOutcome kalmanUpdate(Vector6d& x, Matrix6d& P, const Eigen::Matrix<double,
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   if (llt.info() != Eigen::Success)
   {
-    out.status = UpdateStatus::Singular;
+    out.status = UpdateStatus::kSingular;
     return out;
   }
   out.mahalanobis2 = nu.dot(llt.solve(nu));
   if (!std::isfinite(out.mahalanobis2))
   {
-    out.status = UpdateStatus::NonFinite;
+    out.status = UpdateStatus::kNonFinite;
     return out;
   }
   if (!(out.mahalanobis2 <= gate_chi2))
   {
-    out.status = UpdateStatus::Gated;
+    out.status = UpdateStatus::kGated;
     return out;
   }
   // K = P H^T S^-1 (S symmetric: K^T = S^-1 H P).
@@ -46,7 +44,7 @@ UpdateOutcome kalmanUpdate(Vector6d& x, Matrix6d& P, const Eigen::Matrix<double,
   P_new = 0.5 * (P_new + P_new.transpose()).eval();
   if (!x_new.allFinite() || !P_new.allFinite())
   {
-    out.status = UpdateStatus::NonFinite;
+    out.status = UpdateStatus::kNonFinite;
     return out;
   }
   x = x_new;
@@ -169,5 +167,4 @@ Geometry geometry(const Vector6d& x)
   return g;
 }
 
-}  // namespace ekf
-}  // namespace trolley
+}  // namespace trolley_ekf

@@ -66,7 +66,7 @@ class EkfNodeletTest(unittest.TestCase):
                          for r in ("leader", "follower")}
         self.odom_pub = {r: rospy.Publisher("/%s/odom" % r, Odometry, queue_size=10) for r in ("leader", "follower")}
         self.marker_pub = rospy.Publisher("/trolley/marker", PoseWithCovarianceStamped, queue_size=10)
-        rospy.Subscriber("/trolley/state", AssemblyState, self.on_state, queue_size=50)
+        self.state_sub = rospy.Subscriber("/trolley/state", AssemblyState, self.on_state, queue_size=50)
         rospy.Subscriber("/tf", TFMessage, self.on_tf, queue_size=50)
         rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diag, queue_size=50)
         self.rng = random.Random(4)
@@ -141,10 +141,12 @@ class EkfNodeletTest(unittest.TestCase):
         return m
 
     def wait_connections(self):
+        """Start-up handshake: every input connected to the EKF and /trolley/state connected to us
+        (else the first states could be lost before our subscriber is connected)."""
         pubs = [self.clock_pub, self.marker_pub] + list(self.pose_pub.values()) + list(self.odom_pub.values())
         deadline = time.monotonic() + 20.0
         while time.monotonic() < deadline and not rospy.is_shutdown():
-            if all(p.get_num_connections() > 0 for p in pubs):
+            if all(p.get_num_connections() > 0 for p in pubs) and self.state_sub.get_num_connections() > 0:
                 return True
             self.publish_clock(T0)
             time.sleep(0.05)  # start-up only: waiting for the nodelet to subscribe
@@ -197,6 +199,13 @@ class EkfNodeletTest(unittest.TestCase):
             if k == 70:
                 self.pose_pub["follower"].publish(self.pose_msg(t, follower, frame="odom"))
 
+            if k == 0:
+                # Step 0 publishes the clock the start-up handshake already published (T0): no time
+                # passes, so no timer event of the EKF is due. Its timer was started at T0 when
+                # /clock had arrived before onInit (first event at T0 + 1/rate), or at 0 when not
+                # (first event at T0): waiting for a state here made the test depend on that race
+                # ("no /trolley/state for t = 1.00 s"). Lock-step starts with the first advance.
+                continue
             st = self.wait_state(t)
             self.assertIsNotNone(st, "no /trolley/state for t = %.2f s" % t)
             if t < T0 + 0.5:

@@ -15,23 +15,23 @@ constexpr double kTwoPi = 2.0 * M_PI;
 /// What a table row waits for.
 enum class Condition
 {
-  AT_GOAL,           ///< the latest goal SUCCEEDED
-  FRONT,             ///< exists gamma in O1 (or data missing: fail-safe)
-  SIDE,              ///< exists gamma in O2 and no gamma in O1
-  CLEAR,             ///< no gamma in O
-  STOPPED,           ///< both robots' speeds in a neighbourhood of 0
-  AREA_CLEAR_LONG,   ///< no gamma in O for clear_time
-  FRONT_CLEAR_LONG,  ///< no gamma in O1 nor in a protective field for clear_time, something in O2
-  PROTECTIVE,        ///< something in a protective field around a swept body
-  WARNING,           ///< something in a warning field, nothing in O1 nor in a protective field
-  PROTECTIVE_CLEAR_LONG,  ///< no gamma in O1 nor in a protective field for clear_time, something in a warning field
+  kAtGoal,           ///< the latest goal SUCCEEDED
+  kFront,             ///< exists gamma in O1 (or data missing: fail-safe)
+  kSide,              ///< exists gamma in O2 and no gamma in O1
+  kClear,             ///< no gamma in O
+  kStopped,           ///< both robots' speeds in a neighbourhood of 0
+  kAreaClearLong,   ///< no gamma in O for clear_time
+  kFrontClearLong,  ///< no gamma in O1 nor in a protective field for clear_time, something in O2
+  kProtective,        ///< something in a protective field around a swept body
+  kWarning,           ///< something in a warning field, nothing in O1 nor in a protective field
+  kProtectiveClearLong,  ///< no gamma in O1 nor in a protective field for clear_time, something in a warning field
 };
 
 /// Guard on top of the condition.
 enum class Guard
 {
-  NONE,   ///< fire at once (transitions that lower the speed)
-  DWELL,  ///< only after min_dwell in the current mode (transitions that raise it)
+  kNone,   ///< fire at once (transitions that lower the speed)
+  kDwell,  ///< only after min_dwell in the current mode (transitions that raise it)
 };
 
 struct Transition
@@ -53,22 +53,22 @@ struct Transition
 // clang-format off
 const Transition kTable[] = {
   //  #  any    from                      condition                    guard         to
-  {  1, true,  Mode::NAVIGATION,          Condition::AT_GOAL,          Guard::NONE,  Mode::WAITING },             // paper: ends in Waiting
-  {  2, false, Mode::WAITING,             Condition::AT_GOAL,          Guard::NONE,  Mode::WAITING },             // stay at the goal
-  {  3, false, Mode::NAVIGATION,          Condition::FRONT,            Guard::NONE,  Mode::DECELERATION },        // paper
-  {  4, false, Mode::NAVIGATION,          Condition::SIDE,             Guard::NONE,  Mode::LIMITED_NAVIGATION },  // paper
-  {  5, false, Mode::LIMITED_NAVIGATION,  Condition::FRONT,            Guard::NONE,  Mode::DECELERATION },        // paper
-  {  6, false, Mode::LIMITED_NAVIGATION,  Condition::CLEAR,            Guard::DWELL, Mode::NAVIGATION },          // paper
-  {  7, false, Mode::DECELERATION,        Condition::STOPPED,          Guard::NONE,  Mode::WAITING },             // paper
-  {  8, false, Mode::DECELERATION,        Condition::CLEAR,            Guard::DWELL, Mode::NAVIGATION },          // front cleared before the stop
-  {  9, false, Mode::DECELERATION,        Condition::SIDE,             Guard::DWELL, Mode::LIMITED_NAVIGATION },  // moved aside before the stop
-  { 10, false, Mode::WAITING,             Condition::AREA_CLEAR_LONG,  Guard::DWELL, Mode::NAVIGATION },          // paper: resume when clear
-  { 11, false, Mode::WAITING,             Condition::FRONT_CLEAR_LONG, Guard::DWELL, Mode::LIMITED_NAVIGATION },  // resume slowly past a bystander
-  { 12, false, Mode::NAVIGATION,          Condition::PROTECTIVE,       Guard::NONE,  Mode::DECELERATION },        // field: protective -> stop
-  { 13, false, Mode::LIMITED_NAVIGATION,  Condition::PROTECTIVE,       Guard::NONE,  Mode::DECELERATION },        // field: protective -> stop
-  { 14, false, Mode::NAVIGATION,          Condition::WARNING,          Guard::NONE,  Mode::LIMITED_NAVIGATION },  // field: warning -> slower
-  { 15, false, Mode::DECELERATION,        Condition::WARNING,          Guard::DWELL, Mode::LIMITED_NAVIGATION },  // field: left the protective field before the stop
-  { 16, false, Mode::WAITING,             Condition::PROTECTIVE_CLEAR_LONG, Guard::DWELL, Mode::LIMITED_NAVIGATION },  // field: resume slowly, someone in the warning field
+  {  1, true,  Mode::kNavigation,          Condition::kAtGoal,          Guard::kNone,  Mode::kWaiting },             // paper: ends in Waiting
+  {  2, false, Mode::kWaiting,             Condition::kAtGoal,          Guard::kNone,  Mode::kWaiting },             // stay at the goal
+  {  3, false, Mode::kNavigation,          Condition::kFront,            Guard::kNone,  Mode::kDeceleration },        // paper
+  {  4, false, Mode::kNavigation,          Condition::kSide,             Guard::kNone,  Mode::kLimitedNavigation },  // paper
+  {  5, false, Mode::kLimitedNavigation,  Condition::kFront,            Guard::kNone,  Mode::kDeceleration },        // paper
+  {  6, false, Mode::kLimitedNavigation,  Condition::kClear,            Guard::kDwell, Mode::kNavigation },          // paper
+  {  7, false, Mode::kDeceleration,        Condition::kStopped,          Guard::kNone,  Mode::kWaiting },             // paper
+  {  8, false, Mode::kDeceleration,        Condition::kClear,            Guard::kDwell, Mode::kNavigation },          // front cleared before the stop
+  {  9, false, Mode::kDeceleration,        Condition::kSide,             Guard::kDwell, Mode::kLimitedNavigation },  // moved aside before the stop
+  { 10, false, Mode::kWaiting,             Condition::kAreaClearLong,  Guard::kDwell, Mode::kNavigation },          // paper: resume when clear
+  { 11, false, Mode::kWaiting,             Condition::kFrontClearLong, Guard::kDwell, Mode::kLimitedNavigation },  // resume slowly past a bystander
+  { 12, false, Mode::kNavigation,          Condition::kProtective,       Guard::kNone,  Mode::kDeceleration },        // field: protective -> stop
+  { 13, false, Mode::kLimitedNavigation,  Condition::kProtective,       Guard::kNone,  Mode::kDeceleration },        // field: protective -> stop
+  { 14, false, Mode::kNavigation,          Condition::kWarning,          Guard::kNone,  Mode::kLimitedNavigation },  // field: warning -> slower
+  { 15, false, Mode::kDeceleration,        Condition::kWarning,          Guard::kDwell, Mode::kLimitedNavigation },  // field: left the protective field before the stop
+  { 16, false, Mode::kWaiting,             Condition::kProtectiveClearLong, Guard::kDwell, Mode::kLimitedNavigation },  // field: resume slowly, someone in the warning field
 };
 // clang-format on
 
@@ -95,72 +95,42 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0)
 bool finite(double v) { return std::isfinite(v); }
 }  // namespace
 
-const char* modeName(Mode m)
+const char* inputProblemName(InputProblem p)
 {
-  switch (m)
+  switch (p)
   {
-    case Mode::NAVIGATION:
-      return "Navigation";
-    case Mode::LIMITED_NAVIGATION:
-      return "Limited Navigation";
-    case Mode::DECELERATION:
-      return "Deceleration";
-    case Mode::WAITING:
-      return "Waiting";
+    case InputProblem::kNone:
+      return "none";
+    case InputProblem::kNoObstacles:
+      return "no obstacle data";
+    case InputProblem::kObstaclesStale:
+      return "obstacle data stale";
+    case InputProblem::kNoState:
+      return "no assembly state";
+    case InputProblem::kStateInvalid:
+      return "assembly state invalid";
+    case InputProblem::kStateStale:
+      return "assembly state stale";
+    case InputProblem::kStateUnusable:
+      return "assembly state unusable";
   }
   return "?";
 }
 
-void SelectorParams::validate() const
+const char* modeName(Mode m)
 {
-  auto fail = [](const char* name, const std::string& why, double v) {
-    throw std::invalid_argument(std::string("fsa parameter '") + name + "' " + why + ", got " + std::to_string(v));
-  };
-  auto nonneg = [&](double v, const char* name) {
-    if (!finite(v) || v < 0.0)
-      fail(name, "must be finite and >= 0", v);
-  };
-  nonneg(rho_min, "rho_min");
-  if (!finite(rho_max) || rho_max <= rho_min)
-    fail("rho_max", "must exceed rho_min", rho_max);
-  if (!finite(roi_delta_min) || roi_delta_min < 0.0 || roi_delta_min >= M_PI)
-    fail("roi_delta_min", "must be in [0, pi)", roi_delta_min);
-  if (!finite(front_delta_min) || front_delta_min < roi_delta_min || front_delta_min >= M_PI)
-    fail("front_delta_min", "must be in [roi_delta_min, pi)", front_delta_min);
-  nonneg(hysteresis_rho, "hysteresis_rho");
-  if (!finite(hysteresis_delta) || hysteresis_delta < 0.0 || hysteresis_delta > 0.5)
-    fail("hysteresis_delta", "must be in [0, 0.5] rad", hysteresis_delta);
-  nonneg(min_dwell, "min_dwell");
-  nonneg(clear_time, "clear_time");
-  if (!finite(obstacle_timeout) || obstacle_timeout <= 0.0)
-    fail("obstacle_timeout", "must be > 0", obstacle_timeout);
-  if (!finite(state_timeout) || state_timeout <= 0.0)
-    fail("state_timeout", "must be > 0", state_timeout);
-  if (!finite(limited_speed_scale) || limited_speed_scale <= 0.0 || limited_speed_scale > 1.0)
-    fail("limited_speed_scale", "must be in (0, 1]", limited_speed_scale);
-  nonneg(decel_ramp_time, "decel_ramp_time");
-  if (!finite(stop_speed) || stop_speed <= 0.0)
-    fail("stop_speed", "must be > 0", stop_speed);
-  if (!finite(stop_omega) || stop_omega <= 0.0)
-    fail("stop_omega", "must be > 0", stop_omega);
-  nonneg(protective_distance, "protective_distance");
-  if (!finite(warning_distance) || warning_distance <= protective_distance)
-    fail("warning_distance", "must exceed protective_distance (" + std::to_string(protective_distance) + ")",
-         warning_distance);
-  if (!finite(field_hysteresis) || field_hysteresis < 0.0 ||
-      protective_distance + field_hysteresis >= warning_distance)
-    fail("field_hysteresis", "must be >= 0 and keep protective_distance + field_hysteresis below warning_distance",
-         field_hysteresis);
-  if (!finite(warning_min_speed_scale) || warning_min_speed_scale <= 0.0 || warning_min_speed_scale > 1.0)
-    fail("warning_min_speed_scale", "must be in (0, 1]", warning_min_speed_scale);
-  if (!finite(sweep_horizon) || sweep_horizon < 0.0 || sweep_horizon > 10.0)
-    fail("sweep_horizon", "must be in [0, 10] s", sweep_horizon);
-  if (!finite(plan_timeout) || plan_timeout <= 0.0)
-    fail("plan_timeout", "must be > 0", plan_timeout);
-  if (!finite(plan_dt) || plan_dt <= 0.0)
-    fail("plan_dt", "must be > 0", plan_dt);
-  if (!finite(sweep_resolution) || sweep_resolution < 0.005 || sweep_resolution > 0.5)
-    fail("sweep_resolution", "must be in [0.005, 0.5] m", sweep_resolution);
+  switch (m)
+  {
+    case Mode::kNavigation:
+      return "Navigation";
+    case Mode::kLimitedNavigation:
+      return "Limited Navigation";
+    case Mode::kDeceleration:
+      return "Deceleration";
+    case Mode::kWaiting:
+      return "Waiting";
+  }
+  return "?";
 }
 
 void polar(double xl, double yl, double xf, double yf, double x, double y, double& rho, double& delta)
@@ -230,7 +200,7 @@ void BehaviorSelector::setParams(const SelectorParams& params)
 
 void BehaviorSelector::reset()
 {
-  mode_ = Mode::NAVIGATION;
+  mode_ = Mode::kNavigation;
   mode_since_ = 0.0;
   started_ = false;
   last_front_ = 0.0;
@@ -245,16 +215,16 @@ Zone BehaviorSelector::classify(double rho, double delta, Zone previous) const
 {
   const SelectorParams& p = params_;
   // Inside O: strict borders to enter, borders widened by the hysteresis to stay.
-  const double h_rho = previous != Zone::OUTSIDE ? p.hysteresis_rho : 0.0;
-  const double h_roi = previous != Zone::OUTSIDE ? p.hysteresis_delta : 0.0;
+  const double h_rho = previous != Zone::kOutside ? p.hysteresis_rho : 0.0;
+  const double h_roi = previous != Zone::kOutside ? p.hysteresis_delta : 0.0;
   const bool in_roi = rho >= p.rho_min - h_rho && rho <= p.rho_max + h_rho && delta >= p.roi_delta_min - h_roi &&
                       delta <= kTwoPi - p.roi_delta_min + h_roi;
   if (!in_roi)
-    return Zone::OUTSIDE;
+    return Zone::kOutside;
   // Inside O1: same rule on the front/side borders.
-  const double h_front = previous == Zone::FRONT ? p.hysteresis_delta : 0.0;
+  const double h_front = previous == Zone::kFront ? p.hysteresis_delta : 0.0;
   const bool in_front = delta >= p.front_delta_min - h_front && delta <= kTwoPi - p.front_delta_min + h_front;
-  return in_front ? Zone::FRONT : Zone::SIDE;
+  return in_front ? Zone::kFront : Zone::kSide;
 }
 
 Decision BehaviorSelector::update(const SelectorInput& in)
@@ -274,27 +244,53 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   Events ev;
   ev.at_goal = in.at_goal;
   std::string state_problem;  // fail-safe reasons: data missing or stale
+  InputProblem state_kind = InputProblem::kNone;
   const double state_age = now - in.state_stamp;
   if (!in.have_state)
+  {
+    state_kind = InputProblem::kNoState;
     state_problem = "no assembly state yet";
+  }
   else if (!in.state_valid)
+  {
+    state_kind = InputProblem::kStateInvalid;
     state_problem = "assembly state invalid" + (in.state_status.empty() ? std::string() : ": " + in.state_status);
+  }
   else if (state_age > p.state_timeout)
+  {
+    state_kind = InputProblem::kStateStale;
     state_problem = format("assembly state stale (%.2f s old)", state_age);
+  }
   else if (!finite(in.xl) || !finite(in.yl) || !finite(in.xf) || !finite(in.yf) ||
            std::hypot(in.xl - in.xf, in.yl - in.yf) < 1e-6)
+  {
+    state_kind = InputProblem::kStateUnusable;
     state_problem = "assembly state has no usable leader/follower positions";
+  }
   else if (!finite(in.theta_leader) || !finite(in.theta_follower) || !finite(in.v_leader) ||
            !finite(in.omega_leader) || !finite(in.v_follower) || !finite(in.omega_follower))
+  {
+    state_kind = InputProblem::kStateUnusable;
     state_problem = "assembly state has non-finite headings or velocities (the fields cannot be swept)";
+  }
   std::string blocked;
+  InputProblem blocked_kind = InputProblem::kNone;
   const double obstacle_age = now - in.obstacles_stamp;
   if (!in.have_obstacles)
+  {
+    blocked_kind = InputProblem::kNoObstacles;
     blocked = "no obstacle data yet";
+  }
   else if (obstacle_age > p.obstacle_timeout)
+  {
+    blocked_kind = InputProblem::kObstaclesStale;
     blocked = format("obstacle data stale (%.2f s old)", obstacle_age);
+  }
   else
+  {
+    blocked_kind = state_kind;
     blocked = state_problem;
+  }
 
   const ObstacleInput* nearest_front = nullptr;
   const ObstacleInput* nearest_side = nullptr;
@@ -310,14 +306,14 @@ Decision BehaviorSelector::update(const SelectorInput& in)
       polar(in.xl, in.yl, in.xf, in.yf, o.x, o.y, rho, delta);
       rho = std::max(0.0, rho - (finite(o.radius) ? std::max(0.0, o.radius) : 0.0));
       const auto prev = zones_.find(o.id);
-      const Zone z = classify(rho, delta, prev == zones_.end() ? Zone::OUTSIDE : prev->second);
+      const Zone z = classify(rho, delta, prev == zones_.end() ? Zone::kOutside : prev->second);
       zones[o.id] = z;
-      if (z == Zone::FRONT && rho < rho_front)
+      if (z == Zone::kFront && rho < rho_front)
       {
         rho_front = rho;
         nearest_front = &o;
       }
-      else if (z == Zone::SIDE && rho < rho_side)
+      else if (z == Zone::kSide && rho < rho_side)
       {
         rho_side = rho;
         nearest_side = &o;
@@ -352,14 +348,14 @@ Decision BehaviorSelector::update(const SelectorInput& in)
       if (p.ignore_behind_tail && behindTheTail(bd))
         continue;  // behind the tail and not approached: the assembly drives away from it
       const auto prev = fields_.find(o.id);
-      const Field f = classifyField(bd.distance, prev == fields_.end() ? Field::NONE : prev->second, limits);
+      const Field f = classifyField(bd.distance, prev == fields_.end() ? Field::kNone : prev->second, limits);
       fields[o.id] = f;
-      if (f == Field::PROTECTIVE && (!nearest_protective || bd.distance < bd_protective.distance))
+      if (f == Field::kProtective && (!nearest_protective || bd.distance < bd_protective.distance))
       {
         nearest_protective = &o;
         bd_protective = bd;
       }
-      else if (f == Field::WARNING && (!nearest_warning || bd.distance < bd_warning.distance))
+      else if (f == Field::kWarning && (!nearest_warning || bd.distance < bd_warning.distance))
       {
         nearest_warning = &o;
         bd_warning = bd;
@@ -391,25 +387,25 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   auto holds = [&](Condition c) {
     switch (c)
     {
-      case Condition::AT_GOAL:
+      case Condition::kAtGoal:
         return ev.at_goal;
-      case Condition::FRONT:
+      case Condition::kFront:
         return ev.front;
-      case Condition::SIDE:
+      case Condition::kSide:
         return ev.side;
-      case Condition::CLEAR:
+      case Condition::kClear:
         return ev.clear;
-      case Condition::STOPPED:
+      case Condition::kStopped:
         return ev.stopped;
-      case Condition::AREA_CLEAR_LONG:
+      case Condition::kAreaClearLong:
         return ev.clear && ev.clear_for >= p.clear_time;
-      case Condition::FRONT_CLEAR_LONG:
+      case Condition::kFrontClearLong:
         return ev.side && ev.front_clear_for >= p.clear_time;
-      case Condition::PROTECTIVE:
+      case Condition::kProtective:
         return ev.protective;
-      case Condition::WARNING:
+      case Condition::kWarning:
         return ev.warning;
-      case Condition::PROTECTIVE_CLEAR_LONG:
+      case Condition::kProtectiveClearLong:
         return ev.warning && ev.front_clear_for >= p.clear_time;
     }
     return false;
@@ -419,13 +415,13 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   for (const Transition& t : kTable)
   {
     const bool applies = t.any_from ? mode_ != t.to : mode_ == t.from;
-    if (!applies || !holds(t.when) || (t.guard == Guard::DWELL && dwell < p.min_dwell))
+    if (!applies || !holds(t.when) || (t.guard == Guard::kDwell && dwell < p.min_dwell))
       continue;
     d.transition = t.number;
     if (t.to != mode_)
     {
-      if (t.to == Mode::DECELERATION)
-        decel_start_scale_ = mode_ == Mode::LIMITED_NAVIGATION ? limited_scale_ : 1.0;
+      if (t.to == Mode::kDeceleration)
+        decel_start_scale_ = mode_ == Mode::kLimitedNavigation ? limited_scale_ : 1.0;
       mode_ = t.to;
       mode_since_ = now;
     }
@@ -436,11 +432,11 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   d.mode = mode_;
   switch (mode_)
   {
-    case Mode::NAVIGATION:
+    case Mode::kNavigation:
       d.speed_scale = 1.0;
       d.hold = false;
       break;
-    case Mode::LIMITED_NAVIGATION:
+    case Mode::kLimitedNavigation:
     {
       // The more restrictive of the ROI's side limit and the warning field's scale; with neither
       // (the area cleared, waiting for min_dwell) the last value holds.
@@ -455,17 +451,17 @@ Decision BehaviorSelector::update(const SelectorInput& in)
       d.hold = false;
       break;
     }
-    case Mode::DECELERATION:
+    case Mode::kDeceleration:
       d.speed_scale =
           p.decel_ramp_time > 0.0 ? decel_start_scale_ * std::max(0.0, 1.0 - (now - mode_since_) / p.decel_ramp_time) : 0.0;
       d.hold = true;
       break;
-    case Mode::WAITING:
+    case Mode::kWaiting:
       d.speed_scale = 0.0;
       d.hold = true;
       break;
   }
-  d.field = nearest_protective ? Field::PROTECTIVE : (nearest_warning ? Field::WARNING : Field::NONE);
+  d.field = nearest_protective ? Field::kProtective : (nearest_warning ? Field::kWarning : Field::kNone);
   d.body_distance = std::isfinite(nearest_body) ? nearest_body : -1.0;
   d.swept_plan = swept_plan;
   // "person 7 at 0.19 m from the follower's side (in 0.6 s): protective field"
@@ -475,7 +471,7 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     if (bd.t > 0.05)
       s += format(" (in %.1f s)", bd.t);
     s += std::string(": ") + fieldName(f);
-    if (f == Field::WARNING)
+    if (f == Field::kWarning)
       s += format(", speed %.2f", warningSpeedScale(bd.distance, limits));
     return s;
   };
@@ -484,17 +480,20 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   };
   auto join = [](const std::string& a, const std::string& b) { return a.empty() ? b : (b.empty() ? a : a + "; " + b); };
   std::string cause;
-  if (mode_ == Mode::WAITING && ev.at_goal)
+  if (mode_ == Mode::kWaiting && ev.at_goal)
     cause = "at goal";
   else if (!blocked.empty())
+  {
     cause = blocked;
+    d.input_problem = blocked_kind;
+  }
   else if (stop)
   {
     // Everything that asks for the stop: the ROI's front and the protective field.
     const ObstacleInput* first = nearest_front ? nearest_front : nearest_protective;
     d.obstacle_id = first->id;
     cause = join(nearest_front ? roi_cause(*nearest_front, " in front at %.1f m", rho_front) : std::string(),
-                 nearest_protective ? field_cause(*nearest_protective, bd_protective, Field::PROTECTIVE)
+                 nearest_protective ? field_cause(*nearest_protective, bd_protective, Field::kProtective)
                                     : std::string());
   }
   else if (nearest_side || nearest_warning)
@@ -502,11 +501,11 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     const ObstacleInput* first = nearest_side ? nearest_side : nearest_warning;
     d.obstacle_id = first->id;
     cause = join(nearest_side ? roi_cause(*nearest_side, " beside the stack at %.1f m", rho_side) : std::string(),
-                 nearest_warning ? field_cause(*nearest_warning, bd_warning, Field::WARNING) : std::string());
+                 nearest_warning ? field_cause(*nearest_warning, bd_warning, Field::kWarning) : std::string());
   }
-  else if (mode_ == Mode::WAITING || mode_ == Mode::DECELERATION)
+  else if (mode_ == Mode::kWaiting || mode_ == Mode::kDeceleration)
     cause = format("region clear for %.1f s (resume after %.1f s)", ev.clear_for,
-                   mode_ == Mode::WAITING ? p.clear_time : p.min_dwell);
+                   mode_ == Mode::kWaiting ? p.clear_time : p.min_dwell);
   else
     cause = "region of interest and fields clear";
   d.reason = std::string(modeName(mode_)) + ": " + cause;

@@ -24,6 +24,7 @@
 #include <string>
 
 #include "trolley_common/ros_conversions.h"
+#include "trolley_common/ros_param_table.h"
 #include "trolley_fsa/FsaConfig.h"
 #include "trolley_fsa/behavior_selector.h"
 
@@ -31,97 +32,6 @@ namespace trolley_fsa
 {
 namespace
 {
-/// One numeric parameter: its key (in fsa.yaml, Fsa.cfg and SelectorParams alike) and its two homes.
-struct DoubleParam
-{
-  const char* key;
-  double SelectorParams::*field;
-  double FsaConfig::*config;
-};
-struct BoolParam
-{
-  const char* key;
-  bool SelectorParams::*field;
-  bool FsaConfig::*config;
-};
-
-// clang-format off
-const DoubleParam kDoubleParams[] = {
-  { "rho_min", &SelectorParams::rho_min, &FsaConfig::rho_min },
-  { "rho_max", &SelectorParams::rho_max, &FsaConfig::rho_max },
-  { "roi_delta_min", &SelectorParams::roi_delta_min, &FsaConfig::roi_delta_min },
-  { "front_delta_min", &SelectorParams::front_delta_min, &FsaConfig::front_delta_min },
-  { "hysteresis_rho", &SelectorParams::hysteresis_rho, &FsaConfig::hysteresis_rho },
-  { "hysteresis_delta", &SelectorParams::hysteresis_delta, &FsaConfig::hysteresis_delta },
-  { "min_dwell", &SelectorParams::min_dwell, &FsaConfig::min_dwell },
-  { "clear_time", &SelectorParams::clear_time, &FsaConfig::clear_time },
-  { "obstacle_timeout", &SelectorParams::obstacle_timeout, &FsaConfig::obstacle_timeout },
-  { "state_timeout", &SelectorParams::state_timeout, &FsaConfig::state_timeout },
-  { "limited_speed_scale", &SelectorParams::limited_speed_scale, &FsaConfig::limited_speed_scale },
-  { "decel_ramp_time", &SelectorParams::decel_ramp_time, &FsaConfig::decel_ramp_time },
-  { "stop_speed", &SelectorParams::stop_speed, &FsaConfig::stop_speed },
-  { "stop_omega", &SelectorParams::stop_omega, &FsaConfig::stop_omega },
-  { "protective_distance", &SelectorParams::protective_distance, &FsaConfig::protective_distance },
-  { "warning_distance", &SelectorParams::warning_distance, &FsaConfig::warning_distance },
-  { "field_hysteresis", &SelectorParams::field_hysteresis, &FsaConfig::field_hysteresis },
-  { "warning_min_speed_scale", &SelectorParams::warning_min_speed_scale, &FsaConfig::warning_min_speed_scale },
-  { "sweep_horizon", &SelectorParams::sweep_horizon, &FsaConfig::sweep_horizon },
-  { "plan_timeout", &SelectorParams::plan_timeout, &FsaConfig::plan_timeout },
-  { "plan_dt", &SelectorParams::plan_dt, &FsaConfig::plan_dt },
-  { "sweep_resolution", &SelectorParams::sweep_resolution, &FsaConfig::sweep_resolution },
-};
-const BoolParam kBoolParams[] = {
-  { "ignore_static", &SelectorParams::ignore_static, &FsaConfig::ignore_static },
-  { "ignore_behind_tail", &SelectorParams::ignore_behind_tail, &FsaConfig::ignore_behind_tail },
-};
-// clang-format on
-
-const char* typeName(const XmlRpc::XmlRpcValue& v)
-{
-  switch (v.getType())
-  {
-    case XmlRpc::XmlRpcValue::TypeBoolean:
-      return "a boolean";
-    case XmlRpc::XmlRpcValue::TypeInt:
-      return "an integer";
-    case XmlRpc::XmlRpcValue::TypeDouble:
-      return "a number";
-    case XmlRpc::XmlRpcValue::TypeString:
-      return "a string";
-    case XmlRpc::XmlRpcValue::TypeArray:
-      return "a list";
-    case XmlRpc::XmlRpcValue::TypeStruct:
-      return "a dictionary";
-    default:
-      return "an unsupported value";
-  }
-}
-
-/// A number from the parameter server (int or double), `fallback` when the key is absent. Throws
-/// std::invalid_argument naming the key for any other type (pnh.param would silently keep the default).
-double readNumber(const ros::NodeHandle& pnh, const std::string& key, double fallback)
-{
-  XmlRpc::XmlRpcValue v;
-  if (!pnh.getParam(key, v))
-    return fallback;
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble)
-    return static_cast<double>(v);
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
-    return static_cast<int>(v);
-  std::string shown = v.getType() == XmlRpc::XmlRpcValue::TypeString ? " '" + static_cast<std::string>(v) + "'" : "";
-  throw std::invalid_argument("fsa parameter '" + key + "' must be a number, got " + typeName(v) + shown);
-}
-
-bool readBool(const ros::NodeHandle& pnh, const std::string& key, bool fallback)
-{
-  XmlRpc::XmlRpcValue v;
-  if (!pnh.getParam(key, v))
-    return fallback;
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeBoolean)
-    return static_cast<bool>(v);
-  throw std::invalid_argument("fsa parameter '" + key + "' must be true or false, got " + std::string(typeName(v)));
-}
-
 /// geometry_msgs/Pose -> Pose2 (yaw of the quaternion).
 Pose2 toPose2(const geometry_msgs::Pose& p)
 {
@@ -140,21 +50,17 @@ private:
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     SelectorParams params;
-    double rate = 10.0;
+    NodeSettings settings;
     try
     {
-      // Refuse to start with bad parameters (common rule): FATAL naming the key, then throw.
-      params = loadParams(pnh);
-      selector_.setParams(params);  // SelectorParams::validate(), shared with dynamic_reconfigure
+      // Refuse to start with bad parameters (common rule): FATAL naming the key, then throw. The tables
+      // check each key's type and bounds; SelectorParams::validate() (shared with dynamic_reconfigure)
+      // the rest.
+      params = trolley::loadParams(pnh, selectorParamTable());
+      selector_.setParams(params);
       selector_.setGeometry(BodyGeometry::fromAssembly(trolley::loadAssembly()));
-      rate = readNumber(pnh, "rate", rate);
-      if (!std::isfinite(rate) || rate <= 0.0)
-        throw std::invalid_argument("fsa parameter 'rate' must be finite and > 0, got " + std::to_string(rate));
-      XmlRpc::XmlRpcValue frame;
-      if (pnh.getParam("marker_frame", frame) && frame.getType() != XmlRpc::XmlRpcValue::TypeString)
-        throw std::invalid_argument("fsa parameter 'marker_frame' must be a string, got " +
-                                    std::string(typeName(frame)));
-      marker_frame_ = pnh.param<std::string>("marker_frame", "map");
+      settings = trolley::loadParams(pnh, nodeSettingsTable());
+      marker_frame_ = settings.marker_frame;
     }
     catch (const std::exception& e)
     {
@@ -177,60 +83,27 @@ private:
     updater_->add("behavior selector", this, &FsaNodelet::diagnose);
 
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<FsaConfig>>(reconfigure_mutex_, pnh);
-    last_good_ = toConfig(params);
-    reconfigure_->updateConfig(last_good_);
+    FsaConfig initial = FsaConfig::__getDefault__();
+    trolley::toConfig(selectorParamTable(), params, initial);  // start from the values loaded above
+    reconfigure_->updateConfig(initial);
     reconfigure_->setCallback([this](FsaConfig& config, uint32_t level) { reconfigureCb(config, level); });
 
-    timer_ = nh.createTimer(ros::Duration(1.0 / rate), &FsaNodelet::timerCb, this);
+    timer_ = nh.createTimer(ros::Duration(1.0 / settings.rate), &FsaNodelet::timerCb, this);
   }
 
   // ---- parameters ------------------------------------------------------------------------------
 
-  /// Every key of the parameter table; absent keys keep SelectorParams' defaults, a key of the
-  /// wrong type throws std::invalid_argument naming it (validate() then checks the values).
-  static SelectorParams loadParams(const ros::NodeHandle& pnh)
-  {
-    SelectorParams p;
-    for (const DoubleParam& d : kDoubleParams)
-      p.*d.field = readNumber(pnh, d.key, p.*d.field);
-    for (const BoolParam& b : kBoolParams)
-      p.*b.field = readBool(pnh, b.key, p.*b.field);
-    return p;
-  }
-
-  static FsaConfig toConfig(const SelectorParams& p)
-  {
-    FsaConfig c;
-    for (const DoubleParam& d : kDoubleParams)
-      c.*d.config = p.*d.field;
-    for (const BoolParam& b : kBoolParams)
-      c.*b.config = p.*b.field;
-    return c;
-  }
-
-  static SelectorParams fromConfig(const FsaConfig& c)
-  {
-    SelectorParams p;
-    for (const DoubleParam& d : kDoubleParams)
-      p.*d.field = c.*d.config;
-    for (const BoolParam& b : kBoolParams)
-      p.*b.field = c.*b.config;
-    return p;
-  }
-
+  /// Every key of cfg/Fsa.cfg is an entry of selectorParamTable(): the changed ones are applied, each
+  /// checked as at start-up, then SelectorParams::validate() (BehaviorSelector::setParams); a refused
+  /// key keeps its value (WARN, reported back).
   void reconfigureCb(FsaConfig& config, uint32_t /*level*/)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    try
-    {
-      selector_.setParams(fromConfig(config));  // same validate() as at start-up
-      last_good_ = config;
-    }
-    catch (const std::invalid_argument& e)
-    {
-      NODELET_ERROR("trolley_fsa: reconfigure rejected: %s; keeping the previous parameters", e.what());
-      config = last_good_;  // the server publishes what we leave here
-    }
+    SelectorParams p = selector_.params();
+    const trolley::ReconfigureResult r = trolley::reconfigure(
+        selectorParamTable(), config, p, [](const SelectorParams& q) { q.validate(); }, "trolley_fsa");
+    if (!r.applied.empty())
+      selector_.setParams(p);  // validated above
   }
 
   // ---- inputs ----------------------------------------------------------------------------------
@@ -428,8 +301,8 @@ private:
     // Colour by mode: Navigation green, Limited yellow, Deceleration orange, Waiting red.
     static const double kColour[4][3] = { { 0.1, 0.8, 0.1 }, { 0.9, 0.8, 0.1 }, { 1.0, 0.45, 0.0 }, { 0.9, 0.1, 0.1 } };
     const double* c = kColour[static_cast<int>(d.mode)];
-    const bool front_active = d.mode == Mode::DECELERATION || d.mode == Mode::WAITING;
-    const bool side_active = d.mode == Mode::LIMITED_NAVIGATION;
+    const bool front_active = d.mode == Mode::kDeceleration || d.mode == Mode::kWaiting;
+    const bool side_active = d.mode == Mode::kLimitedNavigation;
     const SelectorParams& p = selector_.params();
     visualization_msgs::MarkerArray arr;
     arr.markers.push_back(sector(now, 0, p.front_delta_min, 2.0 * M_PI - p.front_delta_min, c[0], c[1], c[2],
@@ -463,8 +336,7 @@ private:
   {
     // Called from timerCb with mutex_ held.
     using diagnostic_msgs::DiagnosticStatus;
-    if (last_.reason.find("stale") != std::string::npos || last_.reason.find("no ") != std::string::npos ||
-             last_.reason.find("invalid") != std::string::npos)
+    if (last_.input_problem != InputProblem::kNone)  // failing safe on missing, stale or unusable inputs
       stat.summary(DiagnosticStatus::WARN, last_.reason);
     else
       stat.summary(DiagnosticStatus::OK, last_.reason);
@@ -485,7 +357,6 @@ private:
   Decision last_;
   Mode published_mode_{ static_cast<Mode>(255) };
   std::string marker_frame_;
-  FsaConfig last_good_;
   ros::Publisher behavior_pub_, marker_pub_;
   ros::Subscriber obstacles_sub_, state_sub_, status_sub_, leader_plan_sub_, follower_plan_sub_;
   PlanMsg leader_plan_, follower_plan_;

@@ -58,26 +58,26 @@ void BodyGeometry::validate() const
 
 std::string bodyPartName(Body body, Part part)
 {
-  if (body == Body::STACK)
+  if (body == Body::kStack)
   {
     switch (part)
     {
-      case Part::FRONT:
+      case Part::kFront:
         return "the stack's leader end";
-      case Part::REAR:
+      case Part::kRear:
         return "the stack's follower end";
-      case Part::SIDE:
+      case Part::kSide:
         return "the stack's side";
     }
   }
-  const std::string who = body == Body::LEADER ? "the leader's " : "the follower's ";
+  const std::string who = body == Body::kLeader ? "the leader's " : "the follower's ";
   switch (part)
   {
-    case Part::FRONT:
+    case Part::kFront:
       return who + "front";
-    case Part::REAR:
+    case Part::kRear:
       return who + "rear";
-    case Part::SIDE:
+    case Part::kSide:
       return who + "side";
   }
   return who + "body";
@@ -95,11 +95,11 @@ double boxDistance(const trolley::Box& box, const Pose2& pose, double px, double
     // Inside: the part is the nearest edge.
     const double to_front = box.x_max - lx, to_rear = lx - box.x_min;
     const double to_side = std::min(box.y_max - ly, ly - box.y_min);
-    part = to_side <= std::min(to_front, to_rear) ? Part::SIDE : (to_front <= to_rear ? Part::FRONT : Part::REAR);
+    part = to_side <= std::min(to_front, to_rear) ? Part::kSide : (to_front <= to_rear ? Part::kFront : Part::kRear);
     return 0.0;
   }
   // Outside: the edge the point lies beyond (at a corner, the larger excess).
-  part = ey >= ex ? Part::SIDE : (lx > box.x_max ? Part::FRONT : Part::REAR);
+  part = ey >= ex ? Part::kSide : (lx > box.x_max ? Part::kFront : Part::kRear);
   return std::hypot(ex, ey);
 }
 
@@ -192,7 +192,7 @@ BodyDistance distanceToSweep(const BodyGeometry& g, const std::vector<AssemblySa
   {
     if (!finitePose(s.leader) || !finitePose(s.follower))
       continue;
-    Part part = Part::SIDE;
+    Part part = Part::kSide;
     auto consider = [&](double d, Body body) {
       d = std::max(0.0, d - r);
       if (d < best.distance)
@@ -204,8 +204,8 @@ BodyDistance distanceToSweep(const BodyGeometry& g, const std::vector<AssemblySa
         best.valid = true;
       }
     };
-    consider(boxDistance(g.robot, s.leader, px, py, part), Body::LEADER);
-    consider(boxDistance(g.robot, s.follower, px, py, part), Body::FOLLOWER);
+    consider(boxDistance(g.robot, s.leader, px, py, part), Body::kLeader);
+    consider(boxDistance(g.robot, s.follower, px, py, part), Body::kFollower);
     // The stack: a rigid body between the two rotation centres, x toward the leader.
     const double dx = s.leader.x - s.follower.x, dy = s.leader.y - s.follower.y;
     const double len = std::hypot(dx, dy);
@@ -213,25 +213,25 @@ BodyDistance distanceToSweep(const BodyGeometry& g, const std::vector<AssemblySa
                      len > 1e-9 ? std::atan2(dy, dx) : s.leader.theta };
     const double half = 0.5 * len + g.stack_overhang;
     const trolley::Box stack{ -half, half, -g.stack_half_width, g.stack_half_width };
-    consider(boxDistance(stack, mid, px, py, part), Body::STACK);
+    consider(boxDistance(stack, mid, px, py, part), Body::kStack);
   }
   return best;
 }
 
 bool behindTheTail(const BodyDistance& d)
 {
-  return d.valid && d.t <= 0.0 && d.part == Part::REAR && (d.body == Body::FOLLOWER || d.body == Body::STACK);
+  return d.valid && d.t <= 0.0 && d.part == Part::kRear && (d.body == Body::kFollower || d.body == Body::kStack);
 }
 
 const char* fieldName(Field f)
 {
   switch (f)
   {
-    case Field::NONE:
+    case Field::kNone:
       return "no field";
-    case Field::WARNING:
+    case Field::kWarning:
       return "warning field";
-    case Field::PROTECTIVE:
+    case Field::kProtective:
       return "protective field";
   }
   return "?";
@@ -240,12 +240,12 @@ const char* fieldName(Field f)
 Field classifyField(double d, Field previous, const FieldLimits& limits)
 {
   if (!std::isfinite(d))
-    return Field::NONE;
-  const double h_protective = previous == Field::PROTECTIVE ? limits.hysteresis : 0.0;
+    return Field::kNone;
+  const double h_protective = previous == Field::kProtective ? limits.hysteresis : 0.0;
   if (d < limits.protective + h_protective)
-    return Field::PROTECTIVE;
-  const double h_warning = previous != Field::NONE ? limits.hysteresis : 0.0;
-  return d < limits.warning + h_warning ? Field::WARNING : Field::NONE;
+    return Field::kProtective;
+  const double h_warning = previous != Field::kNone ? limits.hysteresis : 0.0;
+  return d < limits.warning + h_warning ? Field::kWarning : Field::kNone;
 }
 
 double warningSpeedScale(double d, const FieldLimits& limits)

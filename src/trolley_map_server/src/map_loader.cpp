@@ -123,11 +123,11 @@ MapLoadError::MapLoadError(const std::string& file, const std::string& field, co
 bool parseMapMode(const std::string& name, MapMode& mode)
 {
   if (name == "trinary")
-    mode = MapMode::TRINARY;
+    mode = MapMode::kTrinary;
   else if (name == "scale")
-    mode = MapMode::SCALE;
+    mode = MapMode::kScale;
   else if (name == "raw")
-    mode = MapMode::RAW;
+    mode = MapMode::kRaw;
   else
     return false;
   return true;
@@ -321,7 +321,7 @@ Grid imageToGrid(const GrayImage& image, const MapMetadata& meta)
       if (meta.negate)
         gray = 255.0 - gray;
       int8_t value = -1;
-      if (meta.mode == MapMode::RAW)
+      if (meta.mode == MapMode::kRaw)
       {
         // map_server stores the raw byte in the int8 cell (values above 127 wrap around).
         value = static_cast<int8_t>(static_cast<uint8_t>(static_cast<int>(gray)));
@@ -333,7 +333,7 @@ Grid imageToGrid(const GrayImage& image, const MapMetadata& meta)
           value = 100;
         else if (occ < meta.free_thresh)
           value = 0;
-        else if (meta.mode == MapMode::TRINARY)
+        else if (meta.mode == MapMode::kTrinary)
           value = -1;
         else
         {

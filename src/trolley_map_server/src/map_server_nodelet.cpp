@@ -22,7 +22,9 @@
 #include <string>
 
 #include "trolley_common/ros_conversions.h"
+#include "trolley_common/ros_param_table.h"
 #include "trolley_map_server/map_loader.h"
+#include "trolley_map_server/map_server_settings.h"
 
 namespace trolley_map_server
 {
@@ -34,17 +36,14 @@ public:
   {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string map_file;
-    std::string frame_id;
+    MapServerSettings settings;
     trolley::Grid grid;
     try
     {
-      const trolley::ParamReader params = trolley::paramReader(pnh);
-      map_file = params.requireString("map_file");
-      frame_id = params.string("frame_id", "map", /*allow_empty=*/false);
-      grid = trolley::loadMap(map_file);
+      settings = trolley::loadParams(pnh, mapServerSettingsTable());
+      grid = trolley::loadMap(settings.map_file);
       if (std::none_of(grid.data.begin(), grid.data.end(), [](int8_t c) { return c == 0; }))
-        throw trolley::MapLoadError(map_file, "image",
+        throw trolley::MapLoadError(settings.map_file, "image",
                                     "the map has no free cell (" + std::to_string(grid.width) + " x " +
                                         std::to_string(grid.height) +
                                         " cells, all occupied or unknown): nothing can be planned on it");
@@ -56,7 +55,7 @@ public:
     }
 
     map_.map = trolley::toMsg(grid);
-    map_.map.header.frame_id = frame_id;
+    map_.map.header.frame_id = settings.frame_id;
     map_.map.header.stamp = ros::Time::now();
     map_.map.info.map_load_time = map_.map.header.stamp;
 
@@ -66,8 +65,8 @@ public:
     map_pub_.publish(map_.map);
     meta_pub_.publish(map_.map.info);
     NODELET_INFO("map server: %s: %d x %d cells at %.3f m/cell, origin (%.3f, %.3f, %.3f), frame '%s'",
-                 map_file.c_str(), grid.width, grid.height, grid.resolution, grid.origin_x, grid.origin_y,
-                 grid.origin_yaw, frame_id.c_str());
+                 settings.map_file.c_str(), grid.width, grid.height, grid.resolution, grid.origin_x, grid.origin_y,
+                 grid.origin_yaw, settings.frame_id.c_str());
   }
 
 private:

@@ -27,7 +27,7 @@
 
 #include "trolley_common/cloud_layout.h"
 #include "trolley_common/ros_conversions.h"
-#include "trolley_common/ros_params.h"
+#include "trolley_common/ros_param_table.h"
 #include "trolley_marker_detect/MarkerDetectConfig.h"
 #include "trolley_marker_detect/marker_detector.h"
 
@@ -50,20 +50,15 @@ private:
   MarkerDetectorParams loadParams(const ros::NodeHandle& pnh, const trolley::AssemblyParams& assembly);
   void cloudCallback(const sensor_msgs::PointCloud2ConstPtr& msg);
   void stateCallback(const trolley_msgs::AssemblyStateConstPtr& msg);
-  /// Pose of the cloud's frame in base_frame_: tf when available, else the assembly mount.
+  /// Pose of the cloud's frame in settings_.base_frame: tf when available, else the assembly mount.
   bool lidarToBase(const std::string& frame, const ros::Time& stamp, Eigen::Isometry3d& out);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   /// dynamic_reconfigure: validated like start-up; a rejected set is reverted to the running one.
   void reconfigure(MarkerDetectConfig& config, uint32_t level);
 
   std::unique_ptr<MarkerDetector> detector_;
-  std::string base_frame_{ "follower/base_link" };
-  std::string lidar_frame_{ "follower/lidar" };
+  NodeSettings settings_;  ///< frames, prediction and timeouts (config/marker.yaml)
   Eigen::Isometry3d mount_{ Eigen::Isometry3d::Identity() };
-  bool use_prediction_{ true };
-  double prediction_timeout_{ 0.5 };
-  int miss_warn_frames_{ 3 };
-  double cloud_timeout_{ 1.0 };
 
   std::mutex mutex_;  // guards the members up to the ROS handles (and *detector_ replacement)
   trolley_msgs::AssemblyState last_state_;
@@ -94,41 +89,6 @@ private:
   ros::Subscriber cloud_sub_;
 };
 
-/// Calls f(key, member) for every parameter of MarkerDetectorParams read from the private namespace
-/// (config/marker.yaml); the marker geometry, l and the bearing limit come from /trolley/assembly.
-template <class F>
-void forEachParam(MarkerDetectorParams& p, F f)
-{
-  f("range_margin", p.range_margin);
-  f("z_crop_margin", p.z_crop_margin);
-  f("intensity_min", p.intensity_min);
-  f("cluster_tolerance", p.cluster_tolerance);
-  f("min_cluster_points", p.min_cluster_points);
-  f("max_cluster_points", p.max_cluster_points);
-  f("min_height_extent", p.min_height_extent);
-  f("height_slack", p.height_slack);
-  f("vertical_fov", p.vertical_fov);
-  f("rings", p.rings);
-  f("height_tolerance", p.height_tolerance);
-  f("min_width_ratio", p.min_width_ratio);
-  f("min_width_ratio_occluded", p.min_width_ratio_occluded);
-  f("width_tolerance", p.width_tolerance);
-  f("range_noise", p.range_noise);
-  f("huber_k", p.huber_k);
-  f("max_residual_rms", p.max_residual_rms);
-  f("radius_tolerance", p.radius_tolerance);
-  f("radius_sigmas", p.radius_sigmas);
-  f("min_radius_test_points", p.min_radius_test_points);
-  f("max_iterations", p.max_iterations);
-  f("min_position_std", p.min_position_std);
-  f("azimuth_resolution", p.azimuth_resolution);
-  f("occlusion_margin", p.occlusion_margin);
-  f("prediction_gate", p.prediction_gate);
-  f("min_valid_points", p.coverage.min_valid_points);
-  f("min_valid_fraction", p.coverage.min_valid_fraction);
-  f("min_return_range", p.coverage.min_return_range);
-}
-
 MarkerDetectorParams MarkerDetectNodelet::loadParams(const ros::NodeHandle& pnh,
                                                      const trolley::AssemblyParams& assembly)
 {
@@ -137,19 +97,11 @@ MarkerDetectorParams MarkerDetectNodelet::loadParams(const ros::NodeHandle& pnh,
   p.marker_z_min = assembly.marker_z_min;
   p.marker_z_max = assembly.marker_z_max;
   p.expected_range = assembly.stackLength();
-  p.max_bearing = assembly.bearing_limit;
-  bool overridden = trolley::readParam(pnh, "radius", p.marker_radius);
-  overridden = trolley::readParam(pnh, "z_min", p.marker_z_min) || overridden;
-  overridden = trolley::readParam(pnh, "z_max", p.marker_z_max) || overridden;
-  if (overridden)
+  p.max_bearing = std::min(M_PI, assembly.bearing_limit + settings_.bearing_margin);
+  if (trolley::loadParams(pnh, markerGeometryTable(), p) > 0)
     NODELET_WARN("marker geometry overridden by private parameters (assembly: radius %.3f, z %.2f..%.2f)",
                  assembly.marker_radius, assembly.marker_z_min, assembly.marker_z_max);
-  double bearing_margin = 0.17;
-  trolley::readParam(pnh, "bearing_margin", bearing_margin);
-  if (bearing_margin < 0.0)
-    throw std::invalid_argument("marker parameter 'bearing_margin' must be >= 0, got " + std::to_string(bearing_margin));
-  p.max_bearing = std::min(M_PI, p.max_bearing + bearing_margin);
-  forEachParam(p, [&pnh](const char* key, auto& value) { trolley::readParam(pnh, key, value); });
+  trolley::loadParams(pnh, markerParamTable(), p);
   p.validate();
   return p;
 }
@@ -161,22 +113,7 @@ void MarkerDetectNodelet::onInit()
   try
   {
     const trolley::AssemblyParams assembly = trolley::loadAssembly();
-    trolley::readParam(pnh, "base_frame", base_frame_);
-    trolley::readParam(pnh, "lidar_frame", lidar_frame_);
-    trolley::readParam(pnh, "use_prediction", use_prediction_);
-    trolley::readParam(pnh, "prediction_timeout", prediction_timeout_);
-    trolley::readParam(pnh, "miss_warn_frames", miss_warn_frames_);
-    trolley::readParam(pnh, "cloud_timeout", cloud_timeout_);
-    if (base_frame_.empty() || lidar_frame_.empty())
-      throw std::invalid_argument("marker parameters 'base_frame' and 'lidar_frame' must not be empty");
-    if (!(prediction_timeout_ > 0.0))
-      throw std::invalid_argument("marker parameter 'prediction_timeout' must be > 0, got " +
-                                  std::to_string(prediction_timeout_));
-    if (!(cloud_timeout_ > 0.0))
-      throw std::invalid_argument("marker parameter 'cloud_timeout' must be > 0, got " + std::to_string(cloud_timeout_));
-    if (miss_warn_frames_ < 1)
-      throw std::invalid_argument("marker parameter 'miss_warn_frames' must be >= 1, got " +
-                                  std::to_string(miss_warn_frames_));
+    settings_ = trolley::loadParams(pnh, nodeSettingsTable());  // typed, bounded, frames non-empty
     mount_.translation() = Eigen::Vector3d(assembly.follower_lidar_x, 0.0, assembly.follower_lidar_z);
     if (!mount_.matrix().allFinite())
       throw std::invalid_argument("/trolley/assembly lidar/follower mount is not finite");
@@ -193,20 +130,20 @@ void MarkerDetectNodelet::onInit()
   tf_listener_ = std::make_shared<tf2_ros::TransformListener>(*tf_buffer_, nh);
   marker_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("marker", 5);
   updater_ = std::make_shared<diagnostic_updater::Updater>(nh, pnh, getName());
-  updater_->setHardwareID(base_frame_);
+  updater_->setHardwareID(settings_.base_frame);
   updater_->add("marker detection", this, &MarkerDetectNodelet::diagnose);
   diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
   reconf_server_ = std::make_shared<dynamic_reconfigure::Server<MarkerDetectConfig>>(reconf_mutex_, pnh);
   reconf_server_->setCallback(
       [this](MarkerDetectConfig& config, uint32_t level) { reconfigure(config, level); });
-  if (use_prediction_)
+  if (settings_.use_prediction)
     state_sub_ = nh.subscribe("state", 1, &MarkerDetectNodelet::stateCallback, this);
   cloud_sub_ = nh.subscribe("lidar_points", 1, &MarkerDetectNodelet::cloudCallback, this);
   const MarkerDetectorParams p = detector_->params();
   NODELET_INFO("marker detector: radius %.3f m, z %.2f..%.2f m, l %.3f +- %.2f m, bearing <= %.2f rad, "
                "intensity >= %.0f, base frame %s",
                p.marker_radius, p.marker_z_min, p.marker_z_max, p.expected_range, p.range_margin, p.max_bearing,
-               p.intensity_min, base_frame_.c_str());
+               p.intensity_min, settings_.base_frame.c_str());
 }
 
 void MarkerDetectNodelet::stateCallback(const trolley_msgs::AssemblyStateConstPtr& msg)
@@ -218,14 +155,14 @@ void MarkerDetectNodelet::stateCallback(const trolley_msgs::AssemblyStateConstPt
 
 bool MarkerDetectNodelet::lidarToBase(const std::string& frame, const ros::Time& stamp, Eigen::Isometry3d& out)
 {
-  if (frame == base_frame_)
+  if (frame == settings_.base_frame)
   {
     out = Eigen::Isometry3d::Identity();
     return true;
   }
   try
   {
-    out = tf2::transformToEigen(tf_buffer_->lookupTransform(base_frame_, frame, stamp, ros::Duration(0.0)));
+    out = tf2::transformToEigen(tf_buffer_->lookupTransform(settings_.base_frame, frame, stamp, ros::Duration(0.0)));
     return true;
   }
   catch (const tf2::TransformException& e)
@@ -233,15 +170,15 @@ bool MarkerDetectNodelet::lidarToBase(const std::string& frame, const ros::Time&
     try
     {
       // The mount is static: the latest transform is as good as the stamped one.
-      out = tf2::transformToEigen(tf_buffer_->lookupTransform(base_frame_, frame, ros::Time(0)));
+      out = tf2::transformToEigen(tf_buffer_->lookupTransform(settings_.base_frame, frame, ros::Time(0)));
       return true;
     }
     catch (const tf2::TransformException&)
     {
     }
-    if (frame != lidar_frame_)
+    if (frame != settings_.lidar_frame)
     {
-      NODELET_WARN_THROTTLE(5.0, "no transform %s -> %s (%s); dropping cloud", frame.c_str(), base_frame_.c_str(),
+      NODELET_WARN_THROTTLE(5.0, "no transform %s -> %s (%s); dropping cloud", frame.c_str(), settings_.base_frame.c_str(),
                             e.what());
       return false;
     }
@@ -249,7 +186,7 @@ bool MarkerDetectNodelet::lidarToBase(const std::string& frame, const ros::Time&
     if (!warned_mount_)
     {
       NODELET_WARN("no tf %s -> %s yet; using the LiDAR mount of /trolley/assembly (x %.3f, z %.3f)",
-                   base_frame_.c_str(), frame.c_str(), mount_.translation().x(), mount_.translation().z());
+                   settings_.base_frame.c_str(), frame.c_str(), mount_.translation().x(), mount_.translation().z());
       warned_mount_ = true;
     }
     out = mount_;
@@ -267,7 +204,7 @@ void MarkerDetectNodelet::cloudCallback(const sensor_msgs::PointCloud2ConstPtr& 
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (have_state_ && last_state_.valid &&
-        std::fabs((msg->header.stamp - last_state_.header.stamp).toSec()) <= prediction_timeout_)
+        std::fabs((msg->header.stamp - last_state_.header.stamp).toSec()) <= settings_.prediction_timeout)
     {
       // Leader rotation centre in the follower frame: R(thF)^T (pL - pF).
       const double c = std::cos(last_state_.follower.theta), s = std::sin(last_state_.follower.theta);
@@ -333,7 +270,7 @@ void MarkerDetectNodelet::cloudCallback(const sensor_msgs::PointCloud2ConstPtr& 
 
   geometry_msgs::PoseWithCovarianceStamped out;
   out.header.stamp = msg->header.stamp;
-  out.header.frame_id = base_frame_;
+  out.header.frame_id = settings_.base_frame;
   out.pose.pose.position.x = res.position.x();
   out.pose.pose.position.y = res.position.y();
   out.pose.pose.position.z = 0.0;
@@ -355,39 +292,10 @@ void MarkerDetectNodelet::reconfigure(MarkerDetectConfig& config, uint32_t /*lev
 {
   std::lock_guard<std::mutex> lock(mutex_);
   MarkerDetectorParams p = detector_->params();
-  p.intensity_min = config.intensity_min;
-  p.range_margin = config.range_margin;
-  p.cluster_tolerance = config.cluster_tolerance;
-  p.min_cluster_points = config.min_cluster_points;
-  p.min_height_extent = config.min_height_extent;
-  p.height_slack = config.height_slack;
-  p.min_width_ratio = config.min_width_ratio;
-  p.width_tolerance = config.width_tolerance;
-  p.radius_tolerance = config.radius_tolerance;
-  p.max_residual_rms = config.max_residual_rms;
-  p.occlusion_margin = config.occlusion_margin;
-  p.prediction_gate = config.prediction_gate;
-  try
-  {
-    detector_->setParams(p);
-  }
-  catch (const std::invalid_argument& e)
-  {
-    NODELET_ERROR("reconfigure rejected, keeping the running parameters: %s", e.what());
-    const MarkerDetectorParams& cur = detector_->params();
-    config.intensity_min = cur.intensity_min;
-    config.range_margin = cur.range_margin;
-    config.cluster_tolerance = cur.cluster_tolerance;
-    config.min_cluster_points = cur.min_cluster_points;
-    config.min_height_extent = cur.min_height_extent;
-    config.height_slack = cur.height_slack;
-    config.min_width_ratio = cur.min_width_ratio;
-    config.width_tolerance = cur.width_tolerance;
-    config.radius_tolerance = cur.radius_tolerance;
-    config.max_residual_rms = cur.max_residual_rms;
-    config.occlusion_margin = cur.occlusion_margin;
-    config.prediction_gate = cur.prediction_gate;
-  }
+  const trolley::ReconfigureResult r = trolley::reconfigure(
+      markerParamTable(), config, p, [](const MarkerDetectorParams& q) { q.validate(); }, "marker detector");
+  if (!r.applied.empty())
+    detector_->setParams(p);  // validated above
 }
 
 void MarkerDetectNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
@@ -404,12 +312,12 @@ void MarkerDetectNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& 
   stat.add("malformed clouds", bad_clouds_);
   stat.add("sparse clouds", sparse_clouds_);
   const double age = frames_ > 0 ? (ros::Time::now() - last_cloud_time_).toSec() : -1.0;
-  if (frames_ == 0 || age > cloud_timeout_)
+  if (frames_ == 0 || age > settings_.cloud_timeout)
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR, "no LiDAR cloud for %.1f s",
-                  frames_ == 0 ? cloud_timeout_ : age);
+                  frames_ == 0 ? settings_.cloud_timeout : age);
   else if (!last_cloud_fault_.empty())
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "last cloud dropped: " + last_cloud_fault_);
-  else if (consecutive_misses_ >= static_cast<unsigned long>(miss_warn_frames_))
+  else if (consecutive_misses_ >= static_cast<unsigned long>(settings_.miss_warn_frames))
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "marker not seen in %lu frames (%s)", consecutive_misses_,
                   last_message_.c_str());
   else

@@ -11,28 +11,12 @@
 #include <limits>
 #include <stdexcept>
 
+#include "trolley_common/angles.h"
+
 namespace trolley_marker_detect
 {
 namespace
 {
-void requirePositive(double v, const char* name)
-{
-  if (!std::isfinite(v) || v <= 0.0)
-    throw std::invalid_argument(std::string("marker parameter '") + name + "' must be > 0, got " + std::to_string(v));
-}
-
-void requireNonNegative(double v, const char* name)
-{
-  if (!std::isfinite(v) || v < 0.0)
-    throw std::invalid_argument(std::string("marker parameter '") + name + "' must be >= 0, got " +
-                                std::to_string(v));
-}
-
-double wrapPi(double a)
-{
-  return std::atan2(std::sin(a), std::cos(a));
-}
-
 template <typename T>
 float readAs(const uint8_t* p)
 {
@@ -188,62 +172,6 @@ void prefilterBlobs(pcl::PointCloud<pcl::PointXYZ>& pts, const Eigen::Vector2d& 
 }
 }  // namespace
 
-void MarkerDetectorParams::validate() const
-{
-  requirePositive(marker_radius, "radius");
-  if (!std::isfinite(marker_z_min) || !std::isfinite(marker_z_max) || !(marker_z_max > marker_z_min))
-    throw std::invalid_argument("marker parameter 'z_max' must exceed 'z_min' (got " + std::to_string(marker_z_min) +
-                                ", " + std::to_string(marker_z_max) + ")");
-  requirePositive(expected_range, "expected_range");
-  requirePositive(range_margin, "range_margin");
-  if (!std::isfinite(max_bearing) || max_bearing <= 0.0 || max_bearing > M_PI)
-    throw std::invalid_argument("marker parameter 'max_bearing' must be in (0, pi], got " +
-                                std::to_string(max_bearing));
-  requireNonNegative(z_crop_margin, "z_crop_margin");
-  if (!std::isfinite(intensity_min))
-    throw std::invalid_argument("marker parameter 'intensity_min' must be finite");
-  requirePositive(cluster_tolerance, "cluster_tolerance");
-  if (min_cluster_points < 3)
-    throw std::invalid_argument("marker parameter 'min_cluster_points' must be >= 3, got " +
-                                std::to_string(min_cluster_points));
-  if (max_cluster_points < min_cluster_points)
-    throw std::invalid_argument("marker parameter 'max_cluster_points' must be >= min_cluster_points");
-  requireNonNegative(min_height_extent, "min_height_extent");
-  requireNonNegative(height_slack, "height_slack");
-  if (!std::isfinite(vertical_fov) || vertical_fov <= 0.0 || vertical_fov >= M_PI)
-    throw std::invalid_argument("marker parameter 'vertical_fov' must be in (0, pi), got " +
-                                std::to_string(vertical_fov));
-  if (rings < 2)
-    throw std::invalid_argument("marker parameter 'rings' must be >= 2, got " + std::to_string(rings));
-  requireNonNegative(height_tolerance, "height_tolerance");
-  if (!std::isfinite(min_width_ratio) || min_width_ratio < 0.0 || min_width_ratio > 1.0)
-    throw std::invalid_argument("marker parameter 'min_width_ratio' must be in [0, 1], got " +
-                                std::to_string(min_width_ratio));
-  requireNonNegative(width_tolerance, "width_tolerance");
-  if (!std::isfinite(min_width_ratio_occluded) || min_width_ratio_occluded < 0.0 ||
-      min_width_ratio_occluded > min_width_ratio)
-    throw std::invalid_argument("marker parameter 'min_width_ratio_occluded' must be in [0, min_width_ratio], got " +
-                                std::to_string(min_width_ratio_occluded));
-  requirePositive(range_noise, "range_noise");
-  requirePositive(huber_k, "huber_k");
-  requirePositive(max_residual_rms, "max_residual_rms");
-  requirePositive(radius_tolerance, "radius_tolerance");
-  requireNonNegative(radius_sigmas, "radius_sigmas");
-  if (min_radius_test_points < 3)
-    throw std::invalid_argument("marker parameter 'min_radius_test_points' must be >= 3");
-  if (max_iterations < 1)
-    throw std::invalid_argument("marker parameter 'max_iterations' must be >= 1");
-  requireNonNegative(min_position_std, "min_position_std");
-  requirePositive(prediction_gate, "prediction_gate");
-  if (!std::isfinite(azimuth_resolution) || azimuth_resolution < 1e-4 || azimuth_resolution > 0.1)
-    throw std::invalid_argument("marker parameter 'azimuth_resolution' must be in [1e-4, 0.1] rad, got " +
-                                std::to_string(azimuth_resolution));
-  requireNonNegative(occlusion_margin, "occlusion_margin");
-  coverage.validate();
-  if (range_margin >= expected_range)
-    throw std::invalid_argument("marker parameter 'range_margin' must be smaller than the stack length l = " +
-                                std::to_string(expected_range));
-}
 
 const char* toString(DetectStatus status)
 {
@@ -603,7 +531,7 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
     {
       const double a_ray = std::atan2(ray.y(), ray.x());
       auto bin_of = [&](double a) {
-        const int b = static_cast<int>(std::floor((wrapPi(a) + M_PI) * n_bins / (2.0 * M_PI)));
+        const int b = static_cast<int>(std::floor((trolley::wrapAngle(a) + M_PI) * n_bins / (2.0 * M_PI)));
         return ((b % n_bins) + n_bins) % n_bins;
       };
       const int b_lo = bin_of(a_ray + a_lo), b_hi = bin_of(a_ray + a_hi);

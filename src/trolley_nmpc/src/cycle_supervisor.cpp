@@ -1,5 +1,7 @@
 #include "trolley_nmpc/cycle_supervisor.h"
 
+#include "trolley_nmpc/nmpc_param_table.h"
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -18,26 +20,62 @@ std::string ages(const Age& a)
 
 void SupervisorSettings::validate() const
 {
-  if (!std::isfinite(state_timeout) || state_timeout <= 0.0)
-    throw std::invalid_argument("nmpc parameter 'state_timeout' must be > 0, got " + std::to_string(state_timeout));
-  if (!std::isfinite(behavior_timeout) || behavior_timeout <= 0.0)
-    throw std::invalid_argument("nmpc parameter 'behavior_timeout' must be > 0, got " +
-                                std::to_string(behavior_timeout));
+  supervisorSettingsTable().check(*this, "nmpc parameter ");
+}
+
+BehaviorRequest behaviorRequest(std::uint8_t mode, bool hold, double speed_scale)
+{
+  BehaviorRequest r;
+  r.speed_scale = speed_scale;
+  const auto m = static_cast<BehaviorMode>(mode);
+  r.hold = hold || m == BehaviorMode::kDeceleration || m == BehaviorMode::kWaiting;
+  return r;
+}
+
+namespace
+{
+/// A stop the behavior asked for or the goal: expected, not worth a warning.
+bool plannedStop(StopCause c) { return c == StopCause::kHold || c == StopCause::kAtGoal; }
+}  // namespace
+
+CycleLog cycleLog(const CycleOutput& out)
+{
+  if (out.stop_cause == StopCause::kStateUnavailable || out.stop_cause == StopCause::kBehaviorStale)
+    return CycleLog::kStopWarning;
+  if (!out.message.empty() && !plannedStop(out.stop_cause))
+    return CycleLog::kWarning;
+  return CycleLog::kNone;
+}
+
+CycleHealth cycleHealth(const CycleOutput& out, int max_consecutive_failures)
+{
+  if (out.consecutive_failures >= max_consecutive_failures)
+    return CycleHealth::kError;
+  if (out.fallback || (!out.message.empty() && !plannedStop(out.stop_cause)))
+    return CycleHealth::kWarn;
+  return CycleHealth::kOk;
+}
+
+std::string cycleSummary(const CycleOutput& out, int max_consecutive_failures)
+{
+  if (cycleHealth(out, max_consecutive_failures) != CycleHealth::kOk)
+    return out.message;
+  return out.at_goal ? "at goal" : (out.stopping ? "holding" : "tracking");
 }
 
 const char* stateProblemName(StateProblem p)
 {
   switch (p)
   {
-    case StateProblem::None:
+    case StateProblem::kNone:
       return "none";
-    case StateProblem::NeverReceived:
+    case StateProblem::kNeverReceived:
       return "no state received";
-    case StateProblem::Invalid:
+    case StateProblem::kInvalid:
       return "state invalid";
-    case StateProblem::Stale:
+    case StateProblem::kStale:
       return "state stale";
-    case StateProblem::FromFuture:
+    case StateProblem::kFromFuture:
       return "state from the future";
   }
   return "unknown";
@@ -67,19 +105,19 @@ SupervisedCycle CycleSupervisor::cycle(const ClockReading& now)
   c.state_stamp = now.ros;
   if (!controller_.hasPath())
   {
-    c.out = controller_.stop(StopCause::NoPath, "no path");
+    c.out = controller_.stop(StopCause::kNoPath, "no path");
     return c;
   }
 
   std::string problem;
   if (!have_state_)
   {
-    c.state_problem = StateProblem::NeverReceived;
+    c.state_problem = StateProblem::kNeverReceived;
     problem = "no /trolley/state received";
   }
   else if (!state_.valid)
   {
-    c.state_problem = StateProblem::Invalid;
+    c.state_problem = StateProblem::kInvalid;
     problem = "state invalid: " + state_.status;
   }
   else
@@ -87,18 +125,18 @@ SupervisedCycle CycleSupervisor::cycle(const ClockReading& now)
     const Age age = checkAge(state_.arrival, now, settings_.state_timeout, settings_.stale_on_both_clocks);
     if (age.freshness == Freshness::Stale)
     {
-      c.state_problem = StateProblem::Stale;
+      c.state_problem = StateProblem::kStale;
       problem = "state stale (" + ages(age) + ")";
     }
     else if (age.freshness == Freshness::FromFuture)
     {
-      c.state_problem = StateProblem::FromFuture;
+      c.state_problem = StateProblem::kFromFuture;
       problem = "state stamped " + std::to_string(-age.ros) + " s in the future";
     }
   }
-  if (c.state_problem != StateProblem::None)
+  if (c.state_problem != StateProblem::kNone)
   {
-    c.out = controller_.stop(StopCause::StateUnavailable, problem);
+    c.out = controller_.stop(StopCause::kStateUnavailable, problem);
     return c;
   }
   c.state_stamp = state_.arrival.stamp;
@@ -123,12 +161,12 @@ SupervisedCycle CycleSupervisor::cycle(const ClockReading& now)
     request.hold = true;
 
   c.out = controller_.step(state_.x, request);
-  if (c.behavior_stale && c.out.stop_cause == StopCause::Hold)
+  if (c.behavior_stale && c.out.stop_cause == StopCause::kHold)
   {
-    c.out.stop_cause = StopCause::BehaviorStale;
+    c.out.stop_cause = StopCause::kBehaviorStale;
     c.out.message = behavior_problem;
   }
-  else if (!have_behavior_ && settings_.require_behavior && c.out.stop_cause == StopCause::Hold)
+  else if (!have_behavior_ && settings_.require_behavior && c.out.stop_cause == StopCause::kHold)
     c.out.message = "waiting for /trolley/behavior -> holding";
   return c;
 }

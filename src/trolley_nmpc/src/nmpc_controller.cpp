@@ -21,23 +21,23 @@ const char* stopCauseName(StopCause c)
 {
   switch (c)
   {
-    case StopCause::None:
+    case StopCause::kNone:
       return "none";
-    case StopCause::NoPath:
+    case StopCause::kNoPath:
       return "no path";
-    case StopCause::Hold:
+    case StopCause::kHold:
       return "hold requested";
-    case StopCause::BehaviorStale:
+    case StopCause::kBehaviorStale:
       return "behavior stale";
-    case StopCause::AtGoal:
+    case StopCause::kAtGoal:
       return "at goal";
-    case StopCause::StateUnavailable:
+    case StopCause::kStateUnavailable:
       return "state unavailable";
-    case StopCause::StateNotFinite:
+    case StopCause::kStateNotFinite:
       return "state not finite";
-    case StopCause::StateInconsistent:
+    case StopCause::kStateInconsistent:
       return "state inconsistent";
-    case StopCause::SolverFailures:
+    case StopCause::kSolverFailures:
       return "solver failures";
   }
   return "unknown";
@@ -148,7 +148,7 @@ CycleOutput NmpcController::stopCycle(StopCause cause, const std::string& reason
 {
   CycleOutput out;
   beginStop();
-  if (cause == StopCause::StateUnavailable)
+  if (cause == StopCause::kStateUnavailable)
     blind_stop_ = true;
   out.command = sanitizeStop(stopStep());
   last_command_ = out.command;
@@ -312,7 +312,7 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
   {
     // Never had a path: the last command is zero and so is the stop. Path withdrawn while moving:
     // the same coordinated ramp as every other stop.
-    out = stopCycle(StopCause::NoPath, "no path", nullptr);
+    out = stopCycle(StopCause::kNoPath, "no path", nullptr);
     out.speed_scale = scale;
     return out;
   }
@@ -330,20 +330,20 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
   }
 
   std::string stop_reason;
-  StopCause cause = StopCause::None;
+  StopCause cause = StopCause::kNone;
   if (!finite)
   {
-    cause = StopCause::StateNotFinite;
+    cause = StopCause::kStateNotFinite;
     stop_reason = "state not finite";
   }
   else if (std::abs(out.e_p) > params_.max_stretch)
   {
-    cause = StopCause::StateInconsistent;
+    cause = StopCause::kStateInconsistent;
     stop_reason = "state inconsistent: |r - l| = " + std::to_string(std::abs(out.e_p)) + " m > max_stretch";
   }
   else if (behavior.hold || !std::isfinite(behavior.speed_scale))
   {
-    cause = StopCause::Hold;
+    cause = StopCause::kHold;
     stop_reason = behavior.hold ? "hold requested" : "speed scale not finite";
   }
   else
@@ -354,13 +354,13 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
                      progress_ >= path_.length() - 2.0 * params_.goal_tolerance))
     {
       at_goal_ = true;
-      cause = StopCause::AtGoal;
+      cause = StopCause::kAtGoal;
       stop_reason = "at goal";
     }
   }
-  if (cause != StopCause::None)
+  if (cause != StopCause::kNone)
   {
-    if (cause == StopCause::StateNotFinite || cause == StopCause::StateInconsistent)
+    if (cause == StopCause::kStateNotFinite || cause == StopCause::kStateInconsistent)
       ++failures_;
     const double e_p = out.e_p, tracking_error = out.tracking_error;
     out = stopCycle(cause, stop_reason, finite ? &x : nullptr);
@@ -402,7 +402,7 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
       beginStop();
       out.command = sanitizeStop(stopStep());
       out.stopping = true;
-      out.stop_cause = StopCause::SolverFailures;
+      out.stop_cause = StopCause::kSolverFailures;
       out.stop_factor = stop_factor_;
       out.message += failures_ >= params_.max_consecutive_failures ? "; coordinated stop after " +
                                                                          std::to_string(failures_) + " failures" :

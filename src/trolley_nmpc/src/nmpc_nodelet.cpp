@@ -11,8 +11,6 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
-#include <tf2/LinearMath/Quaternion.h>
-#include <tf2/utils.h>
 #include <trolley_common/ros_conversions.h>
 #include <trolley_msgs/AssemblyState.h>
 #include <trolley_msgs/Behavior.h>
@@ -27,21 +25,13 @@
 #include <string>
 #include <vector>
 
-#include "trolley_common/legacy_param_list.h"
+#include "trolley_common/ros_param_table.h"
 #include "trolley_nmpc/cycle_supervisor.h"
 #include "trolley_nmpc/nmpc_controller.h"
+#include "trolley_nmpc/nmpc_param_table.h"
 
 namespace trolley_nmpc
 {
-
-/// ROS-side settings that are not part of the core.
-struct NodeSettings
-{
-  double rate{ 30.0 };             ///< control rate [Hz]
-  std::string frame_id{ "map" };   ///< frame of the state, path and plans
-  std::string leader_driver{ "/leader_base_driver" };      ///< namespace of the leader driver's parameters
-  std::string follower_driver{ "/follower_base_driver" };  ///< namespace of the follower driver's parameters
-};
 
 /// Both clocks now: ROS time (sim time in simulation) and the steady wall clock (staleness.h).
 ClockReading clocksNow()
@@ -85,59 +75,7 @@ NmpcParams NmpcNodelet::loadParams(ros::NodeHandle& pnh) const
 {
   NmpcParams p;
   p.control_period = 1.0 / settings_.rate;
-  trolley::LegacyParamList()
-      .add("horizon", p.horizon)
-      .add("dt", p.dt)
-      .add("v_max_leader", p.v_max_leader)
-      .add("v_max_follower", p.v_max_follower)
-      .add("max_reverse_speed", p.max_reverse_speed)
-      .add("w_max_leader", p.w_max_leader)
-      .add("w_max_follower", p.w_max_follower)
-      .add("a_max_leader", p.a_max_leader)
-      .add("a_max_follower", p.a_max_follower)
-      .add("alpha_max_leader", p.alpha_max_leader)
-      .add("alpha_max_follower", p.alpha_max_follower)
-      .add("p_leader", p.p_leader)
-      .add("p_follower", p.p_follower)
-      .add("q_leader", p.q_leader)
-      .add("q_follower", p.q_follower)
-      .add("lambda_r", p.lambda_r)
-      .add("lambda_phi", p.lambda_phi)
-      .add("r_v", p.r_v)
-      .add("r_w", p.r_w)
-      .add("w_eps", p.w_eps)
-      .add("w_workspace", p.w_workspace)
-      .add("w_bearing", p.w_bearing)
-      .add("bearing_soft_limit", p.bearing_soft_limit)
-      .add("w_turn", p.w_turn)
-      .add("turn_rate_static", p.turn_rate_static)
-      .add("turn_per_speed", p.turn_per_speed)
-      .add("reference_accel", p.reference_accel)
-      .add("speed_margin", p.speed_margin)
-      .add("max_bearing_rate", p.max_bearing_rate)
-      .add("curvature_window", p.curvature_window)
-      .add("bearing_guard", p.bearing_guard)
-      .add("goal_tolerance", p.goal_tolerance)
-      .add("projection_window", p.projection_window)
-      .add("workspace_enabled", p.workspace_enabled)
-      .add("corridor_search", p.corridor_search)
-      .add("clearance_margin", p.clearance_margin)
-      .add("max_consecutive_failures", p.max_consecutive_failures)
-      .add("max_stretch", p.max_stretch)
-      .add("tol", p.tol)
-      .add("acceptable_tol", p.acceptable_tol)
-      .add("acceptable_iter", p.acceptable_iter)
-      .add("acceptable_constr_viol_tol", p.acceptable_constr_viol_tol)
-      .add("max_iter", p.max_iter)
-      .add("real_time_iterations", p.real_time_iterations)
-      .add("real_time_max_violation", p.real_time_max_violation)
-      .add("real_time_recovery", p.real_time_recovery)
-      .add("max_cpu_time", p.max_cpu_time)
-      .add("cold_start_time", p.cold_start_time)
-      .add("mu_strategy", p.mu_strategy)
-      .add("warm_start", p.warm_start)
-      .add("warm_start_mu_init", p.warm_start_mu_init)
-      .load(pnh);
+  trolley::loadParams(pnh, nmpcParamTable(), p);
   p.leader_driver = loadDriveLimits(settings_.leader_driver);
   p.follower_driver = loadDriveLimits(settings_.follower_driver);
   return p;
@@ -148,12 +86,7 @@ DriveLimits NmpcNodelet::loadDriveLimits(const std::string& ns) const
   DriveLimits d;
   if (ns.empty())
     return d;
-  const int found = trolley::LegacyParamList()
-                        .add("linear/max_acceleration", d.max_acceleration)
-                        .add("linear/max_deceleration", d.max_deceleration)
-                        .add("angular/max_acceleration", d.max_angular_acceleration)
-                        .add("angular/max_deceleration", d.max_angular_deceleration)
-                        .load(ros::NodeHandle(ns));
+  const int found = trolley::loadParams(ros::NodeHandle(ns), driveLimitsTable(), d);
   if (found == 0)
     NODELET_WARN("trolley_nmpc: no base driver limits under '%s' (driver not launched yet, or direct actuation): "
                  "the coordinated stop is bounded by a_max / alpha_max only",
@@ -168,26 +101,12 @@ void NmpcNodelet::onInit()
 {
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
-  SupervisorSettings supervision;
   try
   {
-    trolley::LegacyParamList()
-        .add("rate", settings_.rate)
-        .add("frame_id", settings_.frame_id)
-        .add("leader_driver", settings_.leader_driver)
-        .add("follower_driver", settings_.follower_driver)
-        .add("state_timeout", supervision.state_timeout)
-        .add("behavior_timeout", supervision.behavior_timeout)
-        .add("require_behavior", supervision.require_behavior)
-        .add("stale_on_both_clocks", supervision.stale_on_both_clocks)
-        .load(pnh);
-    if (!(std::isfinite(settings_.rate) && settings_.rate > 0.0))
-      throw std::invalid_argument("nmpc parameter 'rate' must be > 0, got " + std::to_string(settings_.rate));
-    if (settings_.frame_id.empty())
-      throw std::invalid_argument("nmpc parameter 'frame_id' must not be empty");
-    supervision.validate();
+    settings_ = trolley::loadParams(pnh, nodeSettingsTable());
+    settings_.validate();
     controller_ = std::make_unique<NmpcController>(loadParams(pnh), trolley::loadAssembly());
-    supervisor_ = std::make_unique<CycleSupervisor>(supervision, *controller_);
+    supervisor_ = std::make_unique<CycleSupervisor>(settings_.supervision, *controller_);
   }
   catch (const std::exception& e)
   {
@@ -218,91 +137,18 @@ void NmpcNodelet::onInit()
   timer_ = nh.createTimer(ros::Duration(1.0 / settings_.rate), &NmpcNodelet::onTimer, this);
 }
 
+/// Every key of cfg/Nmpc.cfg is an entry of nmpcParamTable(): the changed ones are applied, each checked
+/// as at start-up, then NmpcParams::validate(); a refused key keeps its value (WARN, reported back).
 void NmpcNodelet::reconfigure(NmpcConfig& config, uint32_t /*level*/)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!controller_)
     return;
   NmpcParams p = controller_->params();
-  p.v_max_leader = config.v_max_leader;
-  p.v_max_follower = config.v_max_follower;
-  p.w_max_leader = config.w_max_leader;
-  p.w_max_follower = config.w_max_follower;
-  p.a_max_leader = config.a_max_leader;
-  p.a_max_follower = config.a_max_follower;
-  p.alpha_max_leader = config.alpha_max_leader;
-  p.alpha_max_follower = config.alpha_max_follower;
-  p.p_leader = config.p_leader;
-  p.p_follower = config.p_follower;
-  p.q_leader = config.q_leader;
-  p.q_follower = config.q_follower;
-  p.lambda_r = config.lambda_r;
-  p.lambda_phi = config.lambda_phi;
-  p.r_v = config.r_v;
-  p.r_w = config.r_w;
-  p.w_eps = config.w_eps;
-  p.w_workspace = config.w_workspace;
-  p.w_bearing = config.w_bearing;
-  p.bearing_soft_limit = config.bearing_soft_limit;
-  p.w_turn = config.w_turn;
-  p.turn_rate_static = config.turn_rate_static;
-  p.turn_per_speed = config.turn_per_speed;
-  p.max_bearing_rate = config.max_bearing_rate;
-  p.curvature_window = config.curvature_window;
-  p.bearing_guard = config.bearing_guard;
-  p.real_time_recovery = config.real_time_recovery;
-  p.reference_accel = config.reference_accel;
-  p.speed_margin = config.speed_margin;
-  p.goal_tolerance = config.goal_tolerance;
-  p.workspace_enabled = config.workspace_enabled;
-  p.clearance_margin = config.clearance_margin;
-  p.max_iter = config.max_iter;
-  p.max_cpu_time = config.max_cpu_time;
-  p.max_consecutive_failures = config.max_consecutive_failures;
-  try
-  {
-    controller_->setParams(p);  // validates first; keeps the old parameters on error
-  }
-  catch (const std::invalid_argument& e)
-  {
-    NODELET_ERROR("trolley_nmpc: reconfigure rejected: %s", e.what());
-    const NmpcParams& q = controller_->params();
-    config.v_max_leader = q.v_max_leader;
-    config.v_max_follower = q.v_max_follower;
-    config.w_max_leader = q.w_max_leader;
-    config.w_max_follower = q.w_max_follower;
-    config.a_max_leader = q.a_max_leader;
-    config.a_max_follower = q.a_max_follower;
-    config.alpha_max_leader = q.alpha_max_leader;
-    config.alpha_max_follower = q.alpha_max_follower;
-    config.p_leader = q.p_leader;
-    config.p_follower = q.p_follower;
-    config.q_leader = q.q_leader;
-    config.q_follower = q.q_follower;
-    config.lambda_r = q.lambda_r;
-    config.lambda_phi = q.lambda_phi;
-    config.r_v = q.r_v;
-    config.r_w = q.r_w;
-    config.w_eps = q.w_eps;
-    config.w_workspace = q.w_workspace;
-    config.w_bearing = q.w_bearing;
-    config.bearing_soft_limit = q.bearing_soft_limit;
-    config.w_turn = q.w_turn;
-    config.turn_rate_static = q.turn_rate_static;
-    config.turn_per_speed = q.turn_per_speed;
-    config.max_bearing_rate = q.max_bearing_rate;
-    config.curvature_window = q.curvature_window;
-    config.bearing_guard = q.bearing_guard;
-    config.real_time_recovery = q.real_time_recovery;
-    config.reference_accel = q.reference_accel;
-    config.speed_margin = q.speed_margin;
-    config.goal_tolerance = q.goal_tolerance;
-    config.workspace_enabled = q.workspace_enabled;
-    config.clearance_margin = q.clearance_margin;
-    config.max_iter = q.max_iter;
-    config.max_cpu_time = q.max_cpu_time;
-    config.max_consecutive_failures = q.max_consecutive_failures;
-  }
+  const trolley::ReconfigureResult r =
+      trolley::reconfigure(nmpcParamTable(), config, p, [](const NmpcParams& q) { q.validate(); }, "trolley_nmpc");
+  if (!r.applied.empty())
+    controller_->setParams(p);  // validated above
 }
 
 void NmpcNodelet::stateCallback(const trolley_msgs::AssemblyState::ConstPtr& msg)
@@ -333,10 +179,8 @@ void NmpcNodelet::pathCallback(const nav_msgs::Path::ConstPtr& msg)
   waypoints.reserve(msg->poses.size());
   for (const geometry_msgs::PoseStamped& p : msg->poses)
   {
-    const geometry_msgs::Quaternion& q = p.pose.orientation;
-    const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
-    const double yaw = norm > 1e-9 && std::isfinite(norm) ? tf2::getYaw(p.pose.orientation) : std::nan("");
-    waypoints.push_back({ p.pose.position.x, p.pose.position.y, yaw });
+    // NaN for a zero or non-finite quaternion: setPath() rejects the path.
+    waypoints.push_back({ p.pose.position.x, p.pose.position.y, trolley::quaternionToYaw(p.pose.orientation) });
   }
   try
   {
@@ -352,10 +196,7 @@ void NmpcNodelet::pathCallback(const nav_msgs::Path::ConstPtr& msg)
 void NmpcNodelet::behaviorCallback(const trolley_msgs::Behavior::ConstPtr& msg)
 {
   BehaviorInput in;
-  in.request.speed_scale = msg->speed_scale;
-  // Deceleration and Waiting both mean "coordinated stop and stay", whatever the hold flag says.
-  in.request.hold = msg->hold || msg->mode == trolley_msgs::Behavior::DECELERATION ||
-                    msg->mode == trolley_msgs::Behavior::WAITING;
+  in.request = behaviorRequest(msg->mode, msg->hold, msg->speed_scale);  // the hold rule (cycle_supervisor.h)
   in.arrival.at = clocksNow();
   in.stamped = !msg->header.stamp.isZero();
   in.arrival.stamp = in.stamped ? msg->header.stamp.toSec() : in.arrival.at.ros;
@@ -386,12 +227,18 @@ void NmpcNodelet::onTimer(const ros::TimerEvent& event)
   if (!supervisor_)
     return;
   const SupervisedCycle c = supervisor_->cycle(clocksNow());
-  const StopCause cause = c.out.stop_cause;
-  if (cause == StopCause::StateUnavailable || cause == StopCause::BehaviorStale)
-    NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s -> coordinated stop (factor %.2f)", c.out.message.c_str(),
-                          c.out.stop_factor);
-  else if (!c.out.message.empty() && cause != StopCause::Hold && cause != StopCause::AtGoal)
-    NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s", c.out.message.c_str());
+  switch (cycleLog(c.out))
+  {
+    case CycleLog::kStopWarning:
+      NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s -> coordinated stop (factor %.2f)", c.out.message.c_str(),
+                            c.out.stop_factor);
+      break;
+    case CycleLog::kWarning:
+      NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s", c.out.message.c_str());
+      break;
+    case CycleLog::kNone:
+      break;
+  }
   publish(c.out, ros::Time(c.state_stamp), event.current_expected);
 }
 
@@ -405,27 +252,16 @@ void NmpcNodelet::publish(const CycleOutput& out, const ros::Time& stamp, const 
   leader_cmd_pub_.publish(leader);
   follower_cmd_pub_.publish(follower);
 
-  nav_msgs::Path lp, fp;
-  lp.header.stamp = fp.header.stamp = stamp;
-  lp.header.frame_id = fp.header.frame_id = settings_.frame_id;
-  for (const State& s : out.plan)
-  {
-    geometry_msgs::PoseStamped ps;
-    ps.header = lp.header;
-    tf2::Quaternion q;
-    ps.pose.position.x = s[0];
-    ps.pose.position.y = s[1];
-    q.setRPY(0.0, 0.0, s[2]);
-    ps.pose.orientation = tf2::toMsg(q);
-    lp.poses.push_back(ps);
-    ps.pose.position.x = s[3];
-    ps.pose.position.y = s[4];
-    q.setRPY(0.0, 0.0, s[5]);
-    ps.pose.orientation = tf2::toMsg(q);
-    fp.poses.push_back(ps);
-  }
-  leader_plan_pub_.publish(lp);
-  follower_plan_pub_.publish(fp);
+  std_msgs::Header header;
+  header.stamp = stamp;
+  header.frame_id = settings_.frame_id;
+  const auto& plan = out.plan;
+  leader_plan_pub_.publish(trolley::toPathMsg(header, plan.size(), [&plan](std::size_t k) {
+    return trolley::toPoseMsg(plan[k][0], plan[k][1], plan[k][2]);
+  }));
+  follower_plan_pub_.publish(trolley::toPathMsg(header, plan.size(), [&plan](std::size_t k) {
+    return trolley::toPoseMsg(plan[k][3], plan[k][4], plan[k][5]);
+  }));
 
   trolley_msgs::NmpcStatus st;
   st.header.stamp = stamp;
@@ -456,13 +292,24 @@ void NmpcNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   // Called from updater_->update() inside publish(), i.e. with mutex_ held.
   const CycleOutput& o = last_;
   if (!controller_)
+  {
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "not configured");
-  else if (o.consecutive_failures >= controller_->params().max_consecutive_failures)
-    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, o.message);
-  else if (o.fallback || (!o.message.empty() && o.stop_cause != StopCause::AtGoal && o.stop_cause != StopCause::Hold))
-    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, o.message);
-  else
-    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, o.at_goal ? "at goal" : (o.stopping ? "holding" : "tracking"));
+    return;
+  }
+  const int max_failures = controller_->params().max_consecutive_failures;
+  const std::string summary = cycleSummary(o, max_failures);
+  switch (cycleHealth(o, max_failures))
+  {
+    case CycleHealth::kOk:
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, summary);
+      break;
+    case CycleHealth::kWarn:
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, summary);
+      break;
+    case CycleHealth::kError:
+      stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, summary);
+      break;
+  }
   stat.add("solve_ms", o.solve_ms);
   stat.add("iterations", o.iterations);
   stat.add("ipopt_status", o.ipopt_status_text);

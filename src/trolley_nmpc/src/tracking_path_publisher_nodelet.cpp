@@ -6,13 +6,15 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
-#include <tf2/LinearMath/Quaternion.h>
-#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "trolley_common/ros_conversions.h"
+#include "trolley_common/ros_param_table.h"
+#include "trolley_nmpc/nmpc_param_table.h"
 #include "trolley_nmpc/reference_path.h"
 
 namespace trolley_nmpc
@@ -25,46 +27,29 @@ public:
   {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string frame_id = "map";
-    double x = 0.0, y = 0.0, heading_deg = 0.41, curvature = 0.44, sweep_deg = 85.24;
-    int waypoints = 30;
-    pnh.param("frame_id", frame_id, frame_id);
-    pnh.param("start_x", x, x);
-    pnh.param("start_y", y, y);
-    pnh.param("start_heading_deg", heading_deg, heading_deg);
-    pnh.param("curvature", curvature, curvature);
-    pnh.param("sweep_deg", sweep_deg, sweep_deg);
-    pnh.param("waypoints", waypoints, waypoints);
+    TrackingPathSettings cfg;
     std::vector<Pose2> wp;
     try
     {
-      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(heading_deg))
-        throw std::invalid_argument("start_x, start_y and start_heading_deg must be finite");
-      wp = trackingPath({ x, y, heading_deg * M_PI / 180.0 }, curvature, sweep_deg * M_PI / 180.0, waypoints);
+      cfg = trolley::loadParams(pnh, trackingPathTable());  // finite numbers of the right type, or it throws
+      wp = trackingPath({ cfg.start_x, cfg.start_y, cfg.start_heading_deg * M_PI / 180.0 }, cfg.curvature,
+                        cfg.sweep_deg * M_PI / 180.0, cfg.waypoints);
     }
     catch (const std::invalid_argument& e)
     {
       NODELET_FATAL("tracking_path_publisher: %s; nothing published", e.what());
-      return;
+      throw;
     }
-    nav_msgs::Path path;
-    path.header.frame_id = frame_id;
-    path.header.stamp = ros::Time::now();
-    for (const Pose2& p : wp)
-    {
-      geometry_msgs::PoseStamped ps;
-      ps.header = path.header;
-      ps.pose.position.x = p.x;
-      ps.pose.position.y = p.y;
-      tf2::Quaternion q;
-      q.setRPY(0.0, 0.0, p.theta);
-      ps.pose.orientation = tf2::toMsg(q);
-      path.poses.push_back(ps);
-    }
+    std_msgs::Header header;
+    header.frame_id = cfg.frame_id;
+    header.stamp = ros::Time::now();
+    const nav_msgs::Path path = trolley::toPathMsg(header, wp.size(), [&wp](std::size_t k) {
+      return trolley::toPoseMsg(wp[k].x, wp[k].y, wp[k].theta);
+    });
     pub_ = nh.advertise<nav_msgs::Path>("trolley/global_path", 1, true);
     pub_.publish(path);
     NODELET_INFO("tracking_path_publisher: %zu waypoints from (%.2f, %.2f) to (%.3f, %.3f) in '%s'", wp.size(),
-                 wp.front().x, wp.front().y, wp.back().x, wp.back().y, frame_id.c_str());
+                 wp.front().x, wp.front().y, wp.back().x, wp.back().y, cfg.frame_id.c_str());
   }
 
 private:

@@ -10,46 +10,6 @@
 
 namespace trolley_obstacle_detect
 {
-void DetectorParams::validate() const
-{
-  auto fail = [](const char* name, const char* why, double v) {
-    throw std::invalid_argument(std::string("detector parameter '") + name + "' " + why + ", got " +
-                                std::to_string(v));
-  };
-  auto positive = [&](double v, const char* name) {
-    if (!std::isfinite(v) || v <= 0.0)
-      fail(name, "must be > 0", v);
-  };
-  auto nonneg = [&](double v, const char* name) {
-    if (!std::isfinite(v) || v < 0.0)
-      fail(name, "must be >= 0", v);
-  };
-  nonneg(min_range, "min_range");
-  if (!std::isfinite(max_range) || max_range <= min_range)
-    fail("max_range", "must exceed min_range", max_range);
-  if (!std::isfinite(ground_z_max))
-    fail("ground_z_max", "must be finite", ground_z_max);
-  if (!std::isfinite(max_z) || max_z <= ground_z_max)
-    fail("max_z", "must exceed ground_z_max", max_z);
-  nonneg(map_tolerance, "map_tolerance");
-  nonneg(map_tolerance_per_m, "map_tolerance_per_m");
-  nonneg(assembly_margin, "assembly_margin");
-  positive(cell_size, "cell_size");
-  if (min_cell_points < 1)
-    fail("min_cell_points", "must be >= 1", min_cell_points);
-  if (!std::isfinite(cluster_tolerance) || cluster_tolerance < cell_size)
-    fail("cluster_tolerance", "must be >= cell_size", cluster_tolerance);
-  if (min_cluster_points < 1)
-    fail("min_cluster_points", "must be >= 1", min_cluster_points);
-  positive(max_obstacle_radius, "max_obstacle_radius");
-  nonneg(person_min_radius, "person_min_radius");
-  if (!std::isfinite(person_max_radius) || person_max_radius <= person_min_radius)
-    fail("person_max_radius", "must exceed person_min_radius", person_max_radius);
-  if (!std::isfinite(person_max_top) || !std::isfinite(person_min_top) || person_max_top <= person_min_top)
-    fail("person_max_top", "must exceed person_min_top", person_max_top);
-  coverage.validate();
-}
-
 Detector::Detector(const DetectorParams& params, const TrackerParams& tracker) : tracker_(tracker)
 {
   setParams(params);

@@ -29,7 +29,7 @@
 
 #include "trolley_common/cloud_layout.h"
 #include "trolley_common/ros_conversions.h"
-#include "trolley_common/ros_params.h"
+#include "trolley_common/ros_param_table.h"
 #include "trolley_obstacle_detect/detector.h"
 
 namespace trolley_obstacle_detect
@@ -44,10 +44,8 @@ private:
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try
     {
-      detector_.setParams(loadDetectorParams(pnh));
-      detector_.setTrackerParams(loadTrackerParams(pnh));
+      loadParams(pnh);
       detector_.setAssembly(trolley::loadAssembly());
-      loadFrameParams(pnh);
     }
     catch (const std::exception& e)
     {
@@ -65,7 +63,7 @@ private:
     map_sub_ = nh.subscribe("/map", 1, &ObstacleDetectNodelet::mapCb, this);
     state_sub_ = nh.subscribe("/trolley/state", 5, &ObstacleDetectNodelet::stateCb, this);
     leader_sub_ = nh.subscribe("/leader/lidar/points", 2, &ObstacleDetectNodelet::leaderCb, this);
-    if (use_follower_)
+    if (settings_.use_follower)
       follower_sub_ = nh.subscribe("/follower/lidar/points", 2, &ObstacleDetectNodelet::followerCb, this);
 
     // Live tuning (rqt_reconfigure): starts from the values loaded above.
@@ -80,131 +78,29 @@ private:
 
   // ---- parameters ------------------------------------------------------------------------------
 
-  /// Calls f(key, member) for every detector parameter (config/obstacles.yaml).
-  template <class F>
-  static void forEachParam(DetectorParams& p, F f)
+  /// Typed reads through the tables (a wrong type, NaN or out of bounds throws naming the key).
+  void loadParams(const ros::NodeHandle& pnh)
   {
-    f("min_range", p.min_range);
-    f("max_range", p.max_range);
-    f("ground_z_max", p.ground_z_max);
-    f("max_z", p.max_z);
-    f("map_tolerance", p.map_tolerance);
-    f("map_tolerance_per_m", p.map_tolerance_per_m);
-    f("unknown_is_background", p.unknown_is_background);
-    f("assembly_margin", p.assembly_margin);
-    f("cell_size", p.cell_size);
-    f("min_cell_points", p.min_cell_points);
-    f("cluster_tolerance", p.cluster_tolerance);
-    f("min_cluster_points", p.min_cluster_points);
-    f("max_obstacle_radius", p.max_obstacle_radius);
-    f("person_min_radius", p.person_min_radius);
-    f("person_max_radius", p.person_max_radius);
-    f("person_min_top", p.person_min_top);
-    f("person_max_top", p.person_max_top);
-    f("min_valid_points", p.coverage.min_valid_points);
-    f("min_valid_fraction", p.coverage.min_valid_fraction);
-    f("min_return_range", p.coverage.min_return_range);
+    detector_.setParams(trolley::loadParams(pnh, detectorParamTable()));  // validated by setParams()
+    const TrackerParams tracker = trolley::loadParams(ros::NodeHandle(pnh, "tracker"), trackerParamTable());
+    detector_.setTrackerParams(tracker);
+    settings_ = trolley::loadParams(pnh, nodeSettingsTable());
+    tf_wait_ = settings_.tf_wait;
   }
 
-  /// The same for the tracker (config/obstacles.yaml tracker/).
-  template <class F>
-  static void forEachParam(TrackerParams& p, F f)
-  {
-    f("gate", p.gate);
-    f("sigma_accel", p.sigma_accel);
-    f("sigma_meas", p.sigma_meas);
-    f("initial_speed_sigma", p.initial_speed_sigma);
-    f("confirm_hits", p.confirm_hits);
-    f("max_misses", p.max_misses);
-    f("publish_max_misses", p.publish_max_misses);
-    f("max_dt", p.max_dt);
-    f("class_smoothing", p.class_smoothing);
-  }
-
-  /// Typed reads (a wrong type or NaN throws naming the key); validated by setParams().
-  static DetectorParams loadDetectorParams(const ros::NodeHandle& pnh)
-  {
-    DetectorParams p;
-    forEachParam(p, [&pnh](const char* key, auto& value) { trolley::readParam(pnh, key, value); });
-    return p;
-  }
-
-  static TrackerParams loadTrackerParams(const ros::NodeHandle& pnh)
-  {
-    TrackerParams p;
-    const ros::NodeHandle t(pnh, "tracker");
-    forEachParam(p, [&t](const char* key, auto& value) { trolley::readParam(t, key, value); });
-    return p;
-  }
-
-  /// Frame pairing, state and tf timing of the adapter. Throws std::invalid_argument naming the key.
-  void loadFrameParams(const ros::NodeHandle& pnh)
-  {
-    trolley::readParam(pnh, "map_frame", map_frame_);
-    trolley::readParam(pnh, "use_follower", use_follower_);
-    double tf_wait = tf_wait_;
-    struct Time
-    {
-      const char* key;
-      double* value;
-      bool positive;  ///< > 0, else >= 0
-    };
-    const Time times[] = { { "follower_max_age", &follower_max_age_, false }, { "primary_timeout", &primary_timeout_, true },
-                           { "state_timeout", &state_timeout_, true },        { "tf_tolerance", &tf_tolerance_, false },
-                           { "tf_wait", &tf_wait, false },                    { "pair_tolerance", &pair_tolerance_, false } };
-    for (const Time& t : times)
-    {
-      trolley::readParam(pnh, t.key, *t.value);
-      if (t.positive ? !(*t.value > 0.0) : !(*t.value >= 0.0))
-        throw std::invalid_argument("parameter '" + pnh.resolveName(t.key) + "' must be " + (t.positive ? "> 0" : ">= 0") +
-                                    " [s], got " + std::to_string(*t.value));
-    }
-    tf_wait_ = tf_wait;
-    if (map_frame_.empty())
-      throw std::invalid_argument("parameter '" + pnh.resolveName("map_frame") + "' must not be empty");
-  }
-
-  /// Calls f(&DetectorParams::x, &DetectorConfig::x) for every live-tunable detector parameter.
-  template <class F>
-  static void forEachTunable(F f)
-  {
-    f(&DetectorParams::ground_z_max, &DetectorConfig::ground_z_max);
-    f(&DetectorParams::max_z, &DetectorConfig::max_z);
-    f(&DetectorParams::map_tolerance, &DetectorConfig::map_tolerance);
-    f(&DetectorParams::map_tolerance_per_m, &DetectorConfig::map_tolerance_per_m);
-    f(&DetectorParams::assembly_margin, &DetectorConfig::assembly_margin);
-    f(&DetectorParams::min_cell_points, &DetectorConfig::min_cell_points);
-    f(&DetectorParams::cluster_tolerance, &DetectorConfig::cluster_tolerance);
-    f(&DetectorParams::min_cluster_points, &DetectorConfig::min_cluster_points);
-    f(&DetectorParams::max_obstacle_radius, &DetectorConfig::max_obstacle_radius);
-    f(&DetectorParams::person_min_radius, &DetectorConfig::person_min_radius);
-    f(&DetectorParams::person_max_radius, &DetectorConfig::person_max_radius);
-    f(&DetectorParams::person_min_top, &DetectorConfig::person_min_top);
-    f(&DetectorParams::person_max_top, &DetectorConfig::person_max_top);
-  }
-
-  /// dynamic_reconfigure: a rejected set (DetectorParams::validate) keeps the previous parameters
-  /// and reports them back.
+  /// dynamic_reconfigure: cfg/Detector.cfg's keys are entries of detectorParamTable() (filters,
+  /// clustering, classification) or nodeSettingsTable() (timing); changed keys are applied, each
+  /// checked as at start-up, a refused key keeps its value (WARN, reported back).
   void reconfigure(DetectorConfig& c)
   {
     std::lock_guard<std::mutex> lock(mutex_);
     DetectorParams p = detector_.params();
-    forEachTunable([&](auto param, auto field) { p.*param = c.*field; });
-    try
-    {
-      detector_.setParams(p);
-    }
-    catch (const std::invalid_argument& e)
-    {
-      NODELET_ERROR("trolley_obstacle_detect: reconfigure rejected: %s", e.what());
-      const DetectorParams& old = detector_.params();
-      forEachTunable([&](auto param, auto field) { c.*field = old.*param; });
-    }
-    tf_wait_ = c.tf_wait;
-    tf_tolerance_ = c.tf_tolerance;
-    pair_tolerance_ = c.pair_tolerance;
-    follower_max_age_ = c.follower_max_age;
-    state_timeout_ = c.state_timeout;
+    const trolley::ReconfigureResult r = trolley::reconfigure(
+        detectorParamTable(), c, p, [](const DetectorParams& q) { q.validate(); }, "trolley_obstacle_detect");
+    if (!r.applied.empty())
+      detector_.setParams(p);  // validated above
+    trolley::reconfigure(nodeSettingsTable(), c, settings_, {}, "trolley_obstacle_detect");
+    tf_wait_ = settings_.tf_wait;
   }
 
   // ---- inputs ----------------------------------------------------------------------------------
@@ -212,9 +108,9 @@ private:
   void mapCb(const nav_msgs::OccupancyGrid::ConstPtr& msg)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!msg->header.frame_id.empty() && msg->header.frame_id != map_frame_)
+    if (!msg->header.frame_id.empty() && msg->header.frame_id != settings_.map_frame)
       NODELET_WARN("trolley_obstacle_detect: /map in frame '%s', expected '%s'; using it as '%s'",
-                   msg->header.frame_id.c_str(), map_frame_.c_str(), map_frame_.c_str());
+                   msg->header.frame_id.c_str(), settings_.map_frame.c_str(), settings_.map_frame.c_str());
     try
     {
       detector_.setMap(trolley::fromMsg(*msg));
@@ -244,7 +140,7 @@ private:
   {
     const double wait = tf_wait_.load();
     if (wait > 0.0 && !cloud.header.frame_id.empty())
-      tf_buffer_->canTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp, ros::Duration(wait));
+      tf_buffer_->canTransform(settings_.map_frame, cloud.header.frame_id, cloud.header.stamp, ros::Duration(wait));
   }
 
   /// Follower cloud: completes a pending leader frame, or drives frames alone when the leader is silent.
@@ -258,7 +154,7 @@ private:
       first_follower_ = msg->header.stamp;
     if (pending_leader_)
     {
-      if (std::fabs((msg->header.stamp - pending_leader_->header.stamp).toSec()) <= follower_max_age_)
+      if (std::fabs((msg->header.stamp - pending_leader_->header.stamp).toSec()) <= settings_.follower_max_age)
       {
         process(pending_leader_, msg);
         pending_leader_.reset();
@@ -267,10 +163,10 @@ private:
       return;
     }
     const ros::Time since = last_leader_.isZero() ? first_follower_ : last_leader_;
-    if ((msg->header.stamp - since).toSec() > primary_timeout_)
+    if ((msg->header.stamp - since).toSec() > settings_.primary_timeout)
     {
       NODELET_WARN_THROTTLE(5.0, "trolley_obstacle_detect: no leader cloud for %.1f s; using the follower's alone",
-                            primary_timeout_);
+                            settings_.primary_timeout);
       process(msg, nullptr);
       follower_cloud_.reset();
     }
@@ -283,20 +179,20 @@ private:
     waitForPose(*msg);
     std::lock_guard<std::mutex> lock(mutex_);
     last_leader_ = msg->header.stamp;
-    const bool follower_alive = use_follower_ && !last_follower_.isZero() &&
-                                (msg->header.stamp - last_follower_).toSec() <= primary_timeout_;
+    const bool follower_alive = settings_.use_follower && !last_follower_.isZero() &&
+                                (msg->header.stamp - last_follower_).toSec() <= settings_.primary_timeout;
     auto recent = [&](const sensor_msgs::PointCloud2::ConstPtr& leader, double tolerance) {
       return follower_cloud_ &&
              std::fabs((leader->header.stamp - follower_cloud_->header.stamp).toSec()) <= tolerance;
     };
     if (pending_leader_)  // its follower cloud never came: run it with what there is
     {
-      process(pending_leader_, recent(pending_leader_, follower_max_age_) ? follower_cloud_ : nullptr);
+      process(pending_leader_, recent(pending_leader_, settings_.follower_max_age) ? follower_cloud_ : nullptr);
       pending_leader_.reset();
     }
     if (!follower_alive)
       process(msg, nullptr);
-    else if (recent(msg, pair_tolerance_))
+    else if (recent(msg, settings_.pair_tolerance))
     {
       process(msg, follower_cloud_);
       follower_cloud_.reset();
@@ -314,16 +210,16 @@ private:
     try
     {
       geometry_msgs::TransformStamped tf;
-      if (tf_buffer_->canTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp))
-        tf = tf_buffer_->lookupTransform(map_frame_, cloud.header.frame_id, cloud.header.stamp);
+      if (tf_buffer_->canTransform(settings_.map_frame, cloud.header.frame_id, cloud.header.stamp))
+        tf = tf_buffer_->lookupTransform(settings_.map_frame, cloud.header.frame_id, cloud.header.stamp);
       else
       {
-        tf = tf_buffer_->lookupTransform(map_frame_, cloud.header.frame_id, ros::Time(0));
+        tf = tf_buffer_->lookupTransform(settings_.map_frame, cloud.header.frame_id, ros::Time(0));
         const double gap = std::fabs((tf.header.stamp - cloud.header.stamp).toSec());
-        if (!tf.header.stamp.isZero() && gap > tf_tolerance_)  // stamp 0 = static transform
+        if (!tf.header.stamp.isZero() && gap > settings_.tf_tolerance)  // stamp 0 = static transform
         {
           NODELET_WARN_THROTTLE(2.0, "trolley_obstacle_detect: tf %s -> %s is %.2f s away from the cloud; skipped",
-                                map_frame_.c_str(), cloud.header.frame_id.c_str(), gap);
+                                settings_.map_frame.c_str(), cloud.header.frame_id.c_str(), gap);
           return false;
         }
       }
@@ -332,7 +228,7 @@ private:
     }
     catch (const tf2::TransformException& e)
     {
-      NODELET_WARN_THROTTLE(2.0, "trolley_obstacle_detect: no tf %s -> %s: %s", map_frame_.c_str(),
+      NODELET_WARN_THROTTLE(2.0, "trolley_obstacle_detect: no tf %s -> %s: %s", settings_.map_frame.c_str(),
                             cloud.header.frame_id.c_str(), e.what());
       return false;
     }
@@ -395,7 +291,7 @@ private:
     const bool finite_poses = std::isfinite(state_.leader.x) && std::isfinite(state_.leader.y) &&
                               std::isfinite(state_.leader.theta) && std::isfinite(state_.follower.x) &&
                               std::isfinite(state_.follower.y) && std::isfinite(state_.follower.theta);
-    if (!have_state_ || !state_.valid || std::fabs(state_age) > state_timeout_ || !finite_poses)
+    if (!have_state_ || !state_.valid || std::fabs(state_age) > settings_.state_timeout || !finite_poses)
     {
       NODELET_WARN_THROTTLE(2.0, "trolley_obstacle_detect: no valid, recent /trolley/state (%s); not publishing",
                             have_state_ ? (!state_.valid ? state_.status.c_str() : finite_poses ? "stale" : "non-finite pose")
@@ -414,7 +310,7 @@ private:
 
     trolley_msgs::ObstacleArray out;
     out.header.stamp = primary->header.stamp;
-    out.header.frame_id = map_frame_;
+    out.header.frame_id = settings_.map_frame;
     out.obstacles.reserve(tracks.size());
     for (const Track& t : tracks)
     {
@@ -467,13 +363,10 @@ private:
   std::mutex mutex_;
   Detector detector_;
   std::string map_error_;
-  std::string map_frame_{ "map" };
-  double follower_max_age_{ 0.15 }, primary_timeout_{ 0.5 }, state_timeout_{ 0.3 }, tf_tolerance_{ 0.1 };
-  std::atomic<double> tf_wait_{ 0.05 };  ///< read outside the lock (waitForPose)
-  double pair_tolerance_{ 0.02 };
+  NodeSettings settings_;  ///< frames and timing (config/obstacles.yaml, cfg/Detector.cfg timing)
+  std::atomic<double> tf_wait_{ 0.05 };  ///< settings_.tf_wait, read outside the lock (waitForPose)
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<DetectorConfig>> reconfigure_server_;
-  bool use_follower_{ true };
   trolley_msgs::AssemblyState state_;
   bool have_state_{ false };
   sensor_msgs::PointCloud2::ConstPtr follower_cloud_, pending_leader_;

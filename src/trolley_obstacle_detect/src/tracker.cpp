@@ -11,30 +11,6 @@
 namespace trolley_obstacle_detect
 {
 
-void TrackerParams::validate() const
-{
-  auto positive = [](double v, const char* name) {
-    if (!std::isfinite(v) || v <= 0.0)
-      throw std::invalid_argument(std::string("tracker parameter '") + name + "' must be > 0, got " +
-                                  std::to_string(v));
-  };
-  positive(gate, "gate");
-  positive(sigma_accel, "sigma_accel");
-  positive(sigma_meas, "sigma_meas");
-  positive(initial_speed_sigma, "initial_speed_sigma");
-  positive(max_dt, "max_dt");
-  if (confirm_hits < 1)
-    throw std::invalid_argument("tracker parameter 'confirm_hits' must be >= 1, got " + std::to_string(confirm_hits));
-  if (max_misses < 0)
-    throw std::invalid_argument("tracker parameter 'max_misses' must be >= 0, got " + std::to_string(max_misses));
-  if (publish_max_misses < 0 || publish_max_misses > max_misses)
-    throw std::invalid_argument("tracker parameter 'publish_max_misses' must be in [0, max_misses], got " +
-                                std::to_string(publish_max_misses));
-  if (!std::isfinite(class_smoothing) || class_smoothing <= 0.0 || class_smoothing > 1.0)
-    throw std::invalid_argument("tracker parameter 'class_smoothing' must be in (0, 1], got " +
-                                std::to_string(class_smoothing));
-}
-
 Tracker::Tracker(const TrackerParams& params)
 {
   setParams(params);

@@ -233,6 +233,8 @@ template <class S>
 class ParamTable
 {
 public:
+  using Struct = S;  ///< the params struct of this table
+
   /// One parameter.
   struct Entry : ParamSpec
   {
@@ -240,6 +242,7 @@ public:
     std::string unit;  ///< "m/s", "Hz", "-" ("" for bools and strings)
     std::string doc;   ///< one line
     double scale{ 1.0 };  ///< doubles: member = YAML value * scale (e.g. deg -> rad)
+    bool required{ false };  ///< loadParams(): an unset key is an error (no default)
     std::function<ParamValue(const S&)> get;       ///< the member's value, in the YAML unit
     std::function<void(S&, const ParamValue&)> put;  ///< stores a checked value (applies scale)
   };
@@ -308,6 +311,15 @@ public:
     return *this;
   }
 
+  /// Marks the entry added last as required: loadParams() fails when it is not set.
+  ParamTable& required()
+  {
+    if (entries_.empty())
+      throw std::logic_error("parameter table: required() before any add()");
+    entries_.back().required = true;
+    return *this;
+  }
+
   // ---- using ---------------------------------------------------------------------------------
 
   const std::vector<Entry>& entries() const { return entries_; }
@@ -346,11 +358,12 @@ public:
   }
 
   /// Checks every entry's value in s (bounds, size, validator): the per-key part of a struct's
-  /// validate(). Throws ParamError naming the first bad key ("prefix" + name).
+  /// validate(). Throws ParamError naming the first bad key as `prefix'name'`, e.g. check(p, "ekf
+  /// parameter ") -> "ekf parameter 'jump_yaw': must be > 0, got 0 (a double)".
   void check(const S& s, const std::string& prefix = "") const
   {
     for (const Entry& e : entries_)
-      checkParamValue(e, e.get(s), prefix + e.name);
+      checkParamValue(e, e.get(s), prefix + "'" + e.name + "'");
   }
 
   /// The documented YAML template of s (default: the struct's defaults): per entry
@@ -454,6 +467,7 @@ private:
     e.min_size = in.min_size;
     e.scale = in.scale;
     e.validator = in.validator;
+    e.required = in.required;
     const auto get = in.get;
     const auto put = in.put;
     e.get = [ref, get](const S& s) { return get(ref(const_cast<S&>(s))); };

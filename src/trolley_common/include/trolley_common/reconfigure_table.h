@@ -135,6 +135,16 @@ ReconfigureResult applyReconfigure(const ParamTable<S>& table, Config& config, S
   return result;
 }
 
+/// Writes the values of `s` into every key of `config` that is an entry of `table` (e.g. to start
+/// the reconfigure server from the values loaded at start-up: server.updateConfig(config)).
+template <class Config, class S>
+void toConfig(const ParamTable<S>& table, const S& s, Config& config)
+{
+  for (const auto& d : Config::__getParamDescriptions__())
+    if (const auto* e = table.find(d->name))
+      detail::writeConfig(*d, config, e->get(s));
+}
+
 /// The Config's defaults (the .cfg file's), by key: for the drift gtests (a struct default that
 /// differs from its .cfg default fails them).
 template <class Config>

@@ -63,9 +63,17 @@ inline ParamValue toParamValue(const XmlRpc::XmlRpcValue& value, const std::stri
   }
 }
 
+/// How a key under `nh` is named in errors: "parameter 'rate' of /ekf" (the key as in the YAML file,
+/// and the namespace it was read from).
+inline std::string paramName(const ros::NodeHandle& nh, const std::string& key)
+{
+  return "parameter '" + key + "' of " + nh.getNamespace();
+}
+
 /// Sets every entry of `table` that is set under `nh` (a key not set keeps the value in `s`, i.e.
-/// the struct default). Throws ParamError naming the resolved key ("/ekf/rate: must be > 0, got
-/// integer 0") on the first bad value. Returns how many keys were set.
+/// the struct default; a required() entry that is not set is an error). Throws ParamError naming
+/// the key ("parameter 'rate' of /ekf: must be > 0, got 0 (an integer)") on the first bad value.
+/// Returns how many keys were set.
 template <class S>
 int loadParams(const ros::NodeHandle& nh, const ParamTable<S>& table, S& s)
 {
@@ -74,8 +82,12 @@ int loadParams(const ros::NodeHandle& nh, const ParamTable<S>& table, S& s)
   {
     XmlRpc::XmlRpcValue v;
     if (!nh.getParam(e.name, v))
+    {
+      if (e.required)
+        throw ParamError(paramName(nh, e.name), "is required but not set");
       continue;
-    const std::string name = nh.resolveName(e.name);
+    }
+    const std::string name = paramName(nh, e.name);
     table.set(s, e, toParamValue(v, name), name);
     ++found;
   }

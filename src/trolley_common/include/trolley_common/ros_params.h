@@ -6,7 +6,7 @@
 /// once, a value computed from others). They go through the same check as the parameter tables
 /// (checkParamValue(), param_table.h): a value of the wrong type (`wheel_radius: abc`, a list,
 /// `true` for a number) or a non-finite number (`.nan`, `.inf`) throws ParamError naming the
-/// resolved key. A params struct uses a ParamTable (ros_param_table.h: loadParams()) instead.
+/// key ("parameter 'rate' of /ekf: ..."). A params struct uses a ParamTable (ros_param_table.h: loadParams()) instead.
 /// Only nodelets include this header.
 
 #include <ros/ros.h>
@@ -25,7 +25,7 @@ bool readOne(const ros::NodeHandle& nh, const std::string& key, T& value, ParamT
   XmlRpc::XmlRpcValue v;
   if (!nh.getParam(key, v))
     return false;
-  const std::string name = nh.resolveName(key);
+  const std::string name = paramName(nh, key);
   ParamSpec spec;
   spec.type = type;
   spec.bounds = bounds;

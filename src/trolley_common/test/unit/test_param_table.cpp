@@ -132,7 +132,7 @@ TEST(ParamTable, CheckNamesTheFirstBadMember)
   Params p;
   EXPECT_NO_THROW(table().check(p));
   p.count = 0;
-  EXPECT_EQ(errorOf([&] { table().check(p, "ekf parameter "); }), "ekf parameter count: must be in [1, 10], got 0 (an integer)");
+  EXPECT_EQ(errorOf([&] { table().check(p, "ekf parameter "); }), "ekf parameter 'count': must be in [1, 10], got 0 (an integer)");
 }
 
 TEST(ParamTable, IncludePrefixesAnotherTable)

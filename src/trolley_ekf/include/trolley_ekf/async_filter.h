@@ -30,22 +30,28 @@
 #include <limits>
 #include <string>
 
+#include "trolley_common/param_table.h"
 #include "trolley_common/staleness.h"
 #include "trolley_ekf/tandem_model.h"
 
-namespace trolley
+namespace trolley_ekf
 {
-namespace ekf
-{
+
+// The two-clock staleness rule is shared with the NMPC (trolley_common/staleness.h).
+using trolley::Age;
+using trolley::Arrival;
+using trolley::checkAge;
+using trolley::ClockReading;
+using trolley::Freshness;
 
 /// The five input streams, in the order events with equal stamps are processed.
 enum class Sensor : int
 {
-  LeaderOdom = 0,
-  FollowerOdom = 1,
-  LeaderPose = 2,
-  FollowerPose = 3,
-  Marker = 4
+  kLeaderOdom = 0,
+  kFollowerOdom = 1,
+  kLeaderPose = 2,
+  kFollowerPose = 3,
+  kMarker = 4
 };
 constexpr int kSensorCount = 5;
 
@@ -85,20 +91,24 @@ struct EkfParams
   double max_speed{ 3.0 };               ///< odometry |v| beyond this is rejected [m/s]
   double max_yaw_rate{ 6.0 };            ///< odometry |w| beyond this is rejected [rad/s]
 
-  /// Throws std::invalid_argument naming the first bad parameter.
+  /// Throws std::invalid_argument (trolley::ParamError) naming the first bad parameter:
+  /// ekfParamTable().check() plus the cross-field rules.
   void validate() const;
 };
+
+/// The table of EkfParams (key, member, unit, doc, bounds; keys of config/ekf.yaml), src/ekf_params.cpp.
+const trolley::ParamTable<EkfParams>& ekfParamTable();
 
 /// What happened to one event.
 enum class Outcome
 {
-  Accepted,        ///< fused (or odometry input taken)
-  Initialized,     ///< first pose of a robot: its block set from the measurement
-  Reset,           ///< jump or stuck filter: robot re-initialised from the measurement
-  RejectedInvalid, ///< NaN/inf, out-of-range value or unusable numbers
-  RejectedGate,    ///< Mahalanobis gate
-  RejectedTooOld,  ///< older than the history
-  NotReady         ///< marker before both robots are initialised (kept for replay)
+  kAccepted,        ///< fused (or odometry input taken)
+  kInitialized,     ///< first pose of a robot: its block set from the measurement
+  kReset,           ///< jump or stuck filter: robot re-initialised from the measurement
+  kRejectedInvalid, ///< NaN/inf, out-of-range value or unusable numbers
+  kRejectedGate,    ///< Mahalanobis gate
+  kRejectedTooOld,  ///< older than the history
+  kNotReady         ///< marker before both robots are initialised (kept for replay)
 };
 
 const char* outcomeName(Outcome o);
@@ -106,7 +116,7 @@ const char* outcomeName(Outcome o);
 /// Result of adding one measurement.
 struct AddResult
 {
-  Outcome outcome{ Outcome::Accepted };
+  Outcome outcome{ Outcome::kAccepted };
   double mahalanobis2{ 0.0 };  ///< d2 of the update (0 when none) [-]
   bool replayed{ false };      ///< arrived late: later events were replayed
   std::string reason;          ///< human-readable detail for rejections and resets
@@ -148,7 +158,7 @@ struct Health
 struct ResetRecord
 {
   double stamp{ 0.0 };          ///< [s]
-  Robot robot{ Robot::Leader };
+  Robot robot{ Robot::kLeader };
   double distance{ 0.0 };       ///< position innovation at the reset [m]
   double yaw{ 0.0 };            ///< yaw innovation [rad]
 };
@@ -204,7 +214,7 @@ private:
   struct Event
   {
     double stamp{ 0.0 };
-    Sensor sensor{ Sensor::LeaderOdom };
+    Sensor sensor{ Sensor::kLeaderOdom };
     Eigen::Vector3d z{ Eigen::Vector3d::Zero() };
     Eigen::Matrix3d R{ Eigen::Matrix3d::Zero() };
   };
@@ -247,7 +257,6 @@ private:
   std::array<SensorStats, kSensorCount> stats_;
 };
 
-}  // namespace ekf
-}  // namespace trolley
+}  // namespace trolley_ekf
 
 #endif  // TROLLEY_EKF_ASYNC_FILTER_H

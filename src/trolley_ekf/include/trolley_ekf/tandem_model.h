@@ -21,10 +21,12 @@
 #include <Eigen/Core>
 #include <Eigen/Cholesky>
 
-namespace trolley
+#include "trolley_common/angles.h"
+
+namespace trolley_ekf
 {
-namespace ekf
-{
+
+using trolley::wrapAngle;  // trolley_common/angles.h: [-pi, pi)
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
@@ -33,8 +35,8 @@ using MarkerJacobian = Eigen::Matrix<double, 2, 6>;
 /// Which robot a measurement or input belongs to; also the index of its 3-state block.
 enum class Robot : int
 {
-  Leader = 0,
-  Follower = 1
+  kLeader = 0,
+  kFollower = 1
 };
 
 /// Index of a robot's first state in x.
@@ -56,16 +58,16 @@ struct ProcessNoise
 /// Result of one Kalman update.
 enum class UpdateStatus
 {
-  Accepted,       ///< applied
-  Gated,          ///< Mahalanobis distance beyond the gate: not applied
-  Singular,       ///< innovation covariance not positive definite: not applied
-  NonFinite       ///< the update would produce NaN/inf: not applied
+  kAccepted,       ///< applied
+  kGated,          ///< Mahalanobis distance beyond the gate: not applied
+  kSingular,       ///< innovation covariance not positive definite: not applied
+  kNonFinite       ///< the update would produce NaN/inf: not applied
 };
 
 /// A Kalman update's outcome and its Mahalanobis distance squared d2 = nu^T S^-1 nu [-].
 struct UpdateOutcome
 {
-  UpdateStatus status{ UpdateStatus::Accepted };
+  UpdateStatus status{ UpdateStatus::kAccepted };
   double mahalanobis2{ 0.0 };
   Eigen::Vector3d innovation{ Eigen::Vector3d::Zero() };  ///< nu (marker: first 2 entries)
 };
@@ -106,7 +108,6 @@ struct Geometry
 
 Geometry geometry(const Vector6d& x);
 
-}  // namespace ekf
-}  // namespace trolley
+}  // namespace trolley_ekf
 
 #endif  // TROLLEY_EKF_TANDEM_MODEL_H

@@ -17,9 +17,7 @@
 #include "trolley_common/assembly.h"
 #include "trolley_ekf/tandem_model.h"
 
-namespace trolley
-{
-namespace ekf
+namespace trolley_ekf
 {
 namespace test
 {
@@ -35,7 +33,7 @@ struct SimEvent
   };
   Kind kind{ Odom };
   double stamp{ 0.0 };      ///< [s]
-  Robot robot{ Robot::Leader };
+  Robot robot{ Robot::kLeader };
   Eigen::Vector3d z{ Eigen::Vector3d::Zero() };  ///< odom (v, w, 0); pose (x, y, yaw); marker (x, y, 0)
   Eigen::Matrix3d R{ Eigen::Matrix3d::Zero() };  ///< covariance (marker: top-left 2x2)
   bool outlier{ false };    ///< injected outlier
@@ -102,7 +100,7 @@ inline std::vector<SimEvent> simulate(const SimConfig& cfg, unsigned seed)
       SimEvent e;
       e.kind = SimEvent::Odom;
       e.stamp = t;
-      e.robot = i == 0 ? Robot::Leader : Robot::Follower;
+      e.robot = i == 0 ? Robot::kLeader : Robot::kFollower;
       e.z = Eigen::Vector3d(u(2 * i), u(2 * i + 1), 0.0);
       e.truth = x;
       events.push_back(e);
@@ -115,7 +113,7 @@ inline std::vector<SimEvent> simulate(const SimConfig& cfg, unsigned seed)
       SimEvent e;
       e.kind = SimEvent::Pose;
       e.stamp = t;
-      e.robot = i == 0 ? Robot::Leader : Robot::Follower;
+      e.robot = i == 0 ? Robot::kLeader : Robot::kFollower;
       e.R = Rp;
       e.z = x.segment<3>(3 * i) + sampleGaussian(Rp, rng);
       if (jumped && (i == 0 ? cfg.jump_leader : cfg.jump_follower))
@@ -195,7 +193,6 @@ inline double chi2Quantile(double z, double k)
 }
 
 }  // namespace test
-}  // namespace ekf
-}  // namespace trolley
+}  // namespace trolley_ekf
 
 #endif  // TROLLEY_EKF_TEST_TANDEM_SIM_H

@@ -11,12 +11,12 @@
 #include "tandem_sim.h"
 #include "trolley_ekf/async_filter.h"
 
-using trolley::ekf::AsyncFilter;
-using trolley::ekf::EkfParams;
-using trolley::ekf::Outcome;
-using trolley::ekf::Robot;
-using trolley::ekf::Sensor;
-namespace sim = trolley::ekf::test;
+using trolley_ekf::AsyncFilter;
+using trolley_ekf::EkfParams;
+using trolley_ekf::Outcome;
+using trolley_ekf::Robot;
+using trolley_ekf::Sensor;
+namespace sim = trolley_ekf::test;
 
 namespace
 {
@@ -28,10 +28,10 @@ Eigen::Matrix3d poseCov() { return Eigen::Vector3d(0.0025, 0.0025, 0.001).asDiag
 /// Both poses, both odometries, at t = 0.
 void initialise(AsyncFilter& f)
 {
-  f.addOdometry(0.0, Robot::Leader, 0.0, 0.0);
-  f.addOdometry(0.0, Robot::Follower, 0.0, 0.0);
-  f.addPose(0.0, Robot::Leader, Eigen::Vector3d(1.6, 0.0, 0.0), poseCov());
-  f.addPose(0.0, Robot::Follower, Eigen::Vector3d(0.0, 0.0, 0.0), poseCov());
+  f.addOdometry(0.0, Robot::kLeader, 0.0, 0.0);
+  f.addOdometry(0.0, Robot::kFollower, 0.0, 0.0);
+  f.addPose(0.0, Robot::kLeader, Eigen::Vector3d(1.6, 0.0, 0.0), poseCov());
+  f.addPose(0.0, Robot::kFollower, Eigen::Vector3d(0.0, 0.0, 0.0), poseCov());
 }
 }  // namespace
 
@@ -64,9 +64,9 @@ TEST(AsyncFilter, InitialisesFromFirstPosesAndReportsMissingSensors)
   auto h = f.health(0.0);
   EXPECT_FALSE(h.valid);
   EXPECT_NE(h.status.find("leader pose never received"), std::string::npos) << h.status;
-  EXPECT_EQ(f.addPose(0.0, Robot::Leader, Eigen::Vector3d(1.6, 0.0, 0.1), poseCov()).outcome, Outcome::Initialized);
+  EXPECT_EQ(f.addPose(0.0, Robot::kLeader, Eigen::Vector3d(1.6, 0.0, 0.1), poseCov()).outcome, Outcome::kInitialized);
   EXPECT_EQ(f.addMarker(0.01, Eigen::Vector2d(1.6, 0.0), Eigen::Matrix2d::Identity() * 1e-4).outcome,
-            Outcome::NotReady);
+            Outcome::kNotReady);
   h = f.health(0.02);
   EXPECT_FALSE(h.valid);
   EXPECT_NE(h.status.find("follower pose never received"), std::string::npos) << h.status;
@@ -81,19 +81,19 @@ TEST(AsyncFilter, RejectsNonFiniteAndOutOfRangeInputWithoutTouchingState)
   AsyncFilter f;
   initialise(f);
   const auto before = f.estimate(0.0);
-  EXPECT_EQ(f.addPose(0.1, Robot::Leader, Eigen::Vector3d(kNaN, 0.0, 0.0), poseCov()).outcome,
-            Outcome::RejectedInvalid);
+  EXPECT_EQ(f.addPose(0.1, Robot::kLeader, Eigen::Vector3d(kNaN, 0.0, 0.0), poseCov()).outcome,
+            Outcome::kRejectedInvalid);
   Eigen::Matrix3d bad = poseCov();
   bad(1, 1) = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(f.addPose(0.1, Robot::Follower, Eigen::Vector3d::Zero(), bad).outcome, Outcome::RejectedInvalid);
-  EXPECT_EQ(f.addOdometry(0.1, Robot::Leader, kNaN, 0.0).outcome, Outcome::RejectedInvalid);
-  EXPECT_EQ(f.addOdometry(0.1, Robot::Leader, 50.0, 0.0).outcome, Outcome::RejectedInvalid);
-  EXPECT_EQ(f.addOdometry(kNaN, Robot::Leader, 0.1, 0.0).outcome, Outcome::RejectedInvalid);
+  EXPECT_EQ(f.addPose(0.1, Robot::kFollower, Eigen::Vector3d::Zero(), bad).outcome, Outcome::kRejectedInvalid);
+  EXPECT_EQ(f.addOdometry(0.1, Robot::kLeader, kNaN, 0.0).outcome, Outcome::kRejectedInvalid);
+  EXPECT_EQ(f.addOdometry(0.1, Robot::kLeader, 50.0, 0.0).outcome, Outcome::kRejectedInvalid);
+  EXPECT_EQ(f.addOdometry(kNaN, Robot::kLeader, 0.1, 0.0).outcome, Outcome::kRejectedInvalid);
   EXPECT_EQ(f.addMarker(0.1, Eigen::Vector2d(kNaN, 0.0), Eigen::Matrix2d::Identity()).outcome,
-            Outcome::RejectedInvalid);
-  EXPECT_EQ(f.stats(Sensor::LeaderOdom).rejected_invalid, 3u);
-  EXPECT_EQ(f.stats(Sensor::LeaderPose).rejected_invalid, 1u);
-  EXPECT_EQ(f.stats(Sensor::Marker).rejected_invalid, 1u);
+            Outcome::kRejectedInvalid);
+  EXPECT_EQ(f.stats(Sensor::kLeaderOdom).rejected_invalid, 3u);
+  EXPECT_EQ(f.stats(Sensor::kLeaderPose).rejected_invalid, 1u);
+  EXPECT_EQ(f.stats(Sensor::kMarker).rejected_invalid, 1u);
   const auto after = f.estimate(0.0);
   EXPECT_EQ(before.x, after.x);
   EXPECT_EQ(before.P, after.P);
@@ -106,8 +106,8 @@ TEST(AsyncFilter, UnusableCovarianceFallsBackToDefault)
   AsyncFilter f(p);
   initialise(f);
   // An all-zero covariance (common from drivers) must not make the filter infinitely confident.
-  const auto r = f.addPose(0.1, Robot::Leader, Eigen::Vector3d(1.62, 0.0, 0.0), Eigen::Matrix3d::Zero());
-  EXPECT_EQ(r.outcome, Outcome::Accepted);
+  const auto r = f.addPose(0.1, Robot::kLeader, Eigen::Vector3d(1.62, 0.0, 0.0), Eigen::Matrix3d::Zero());
+  EXPECT_EQ(r.outcome, Outcome::kAccepted);
   const auto est = f.estimate(0.1);
   EXPECT_GT(est.P(0, 0), 0.5 * p.default_pose_stddev_xy * p.default_pose_stddev_xy * 0.5);
   EXPECT_LT(std::abs(est.x(0) - 1.61), 0.01);
@@ -135,7 +135,7 @@ TEST(AsyncFilter, LateMeasurementsReplayToTheInOrderEstimate)
   for (const auto& a : arrival)
   {
     const auto r = sim::feed(shuffled, events[a.second]);
-    EXPECT_NE(r.outcome, Outcome::RejectedTooOld);
+    EXPECT_NE(r.outcome, Outcome::kRejectedTooOld);
     late += r.replayed ? 1 : 0;
   }
   EXPECT_GT(late, 100);
@@ -146,7 +146,7 @@ TEST(AsyncFilter, LateMeasurementsReplayToTheInOrderEstimate)
   for (int i = 0; i < 6; ++i)
     EXPECT_NEAR(a.x(i), b.x(i), kReplayTol) << "state " << i;
   EXPECT_LT((a.P - b.P).cwiseAbs().maxCoeff(), kReplayTol);
-  for (int s = 0; s < trolley::ekf::kSensorCount; ++s)
+  for (int s = 0; s < trolley_ekf::kSensorCount; ++s)
     EXPECT_EQ(in_order.stats(static_cast<Sensor>(s)).received, shuffled.stats(static_cast<Sensor>(s)).received);
 }
 
@@ -158,15 +158,15 @@ TEST(AsyncFilter, MeasurementsOlderThanTheHistoryAreRejected)
   initialise(f);
   for (int k = 1; k <= 50; ++k)
   {
-    f.addOdometry(0.02 * k, Robot::Leader, 0.0, 0.0);
-    f.addOdometry(0.02 * k, Robot::Follower, 0.0, 0.0);
+    f.addOdometry(0.02 * k, Robot::kLeader, 0.0, 0.0);
+    f.addOdometry(0.02 * k, Robot::kFollower, 0.0, 0.0);
   }
-  const auto r = f.addPose(0.3, Robot::Leader, Eigen::Vector3d(1.6, 0.0, 0.0), poseCov());
-  EXPECT_EQ(r.outcome, Outcome::RejectedTooOld);
+  const auto r = f.addPose(0.3, Robot::kLeader, Eigen::Vector3d(1.6, 0.0, 0.0), poseCov());
+  EXPECT_EQ(r.outcome, Outcome::kRejectedTooOld);
   EXPECT_NE(r.reason.find("older"), std::string::npos);
-  EXPECT_EQ(f.stats(Sensor::LeaderPose).rejected_old, 1u);
+  EXPECT_EQ(f.stats(Sensor::kLeaderPose).rejected_old, 1u);
   EXPECT_LE(f.historySize(), 2u * 26u + 1u);
-  EXPECT_EQ(f.addPose(0.8, Robot::Leader, Eigen::Vector3d(1.6, 0.0, 0.0), poseCov()).outcome, Outcome::Accepted);
+  EXPECT_EQ(f.addPose(0.8, Robot::kLeader, Eigen::Vector3d(1.6, 0.0, 0.0), poseCov()).outcome, Outcome::kAccepted);
 }
 
 TEST(AsyncFilter, StalePoseStreamInvalidatesAndNamesTheSensor)
@@ -176,13 +176,13 @@ TEST(AsyncFilter, StalePoseStreamInvalidatesAndNamesTheSensor)
   for (int k = 1; k <= 100; ++k)
   {
     const double t = 0.02 * k;
-    f.addOdometry(t, Robot::Leader, 0.0, 0.0);
-    f.addOdometry(t, Robot::Follower, 0.0, 0.0);
+    f.addOdometry(t, Robot::kLeader, 0.0, 0.0);
+    f.addOdometry(t, Robot::kFollower, 0.0, 0.0);
     if (k % 5 == 0)
     {
-      f.addPose(t, Robot::Leader, Eigen::Vector3d(1.6, 0.0, 0.0), poseCov());
+      f.addPose(t, Robot::kLeader, Eigen::Vector3d(1.6, 0.0, 0.0), poseCov());
       if (t <= 1.0)
-        f.addPose(t, Robot::Follower, Eigen::Vector3d(0.0, 0.0, 0.0), poseCov());
+        f.addPose(t, Robot::kFollower, Eigen::Vector3d(0.0, 0.0, 0.0), poseCov());
     }
   }
   EXPECT_TRUE(f.health(1.2).valid) << f.health(1.2).status;
@@ -201,7 +201,7 @@ TEST(AsyncFilter, EstimateIsPredictedToTheQueryTime)
 {
   AsyncFilter f;
   initialise(f);
-  f.addOdometry(0.0, Robot::Leader, 0.5, 0.0);
+  f.addOdometry(0.0, Robot::kLeader, 0.5, 0.0);
   const auto e = f.estimate(0.1);
   EXPECT_NEAR(e.stamp, 0.1, 1e-12);
   EXPECT_NEAR(e.x(0), 1.65, 1e-9);
@@ -225,14 +225,14 @@ void feed(AsyncFilter& f, int k0, int k1, double rtf, bool follower)
   {
     const double t = 0.02 * k;
     const trolley::ClockReading at{ t, wallAt(t, rtf) };
-    f.addOdometry(t, Robot::Leader, 0.0, 0.0, at);
+    f.addOdometry(t, Robot::kLeader, 0.0, 0.0, at);
     if (follower)
-      f.addOdometry(t, Robot::Follower, 0.0, 0.0, at);
+      f.addOdometry(t, Robot::kFollower, 0.0, 0.0, at);
     if (k % 5 == 0)
     {
-      f.addPose(t, Robot::Leader, Eigen::Vector3d(1.6, 0.0, 0.0), poseCov(), at);
+      f.addPose(t, Robot::kLeader, Eigen::Vector3d(1.6, 0.0, 0.0), poseCov(), at);
       if (follower)
-        f.addPose(t, Robot::Follower, Eigen::Vector3d(0.0, 0.0, 0.0), poseCov(), at);
+        f.addPose(t, Robot::kFollower, Eigen::Vector3d(0.0, 0.0, 0.0), poseCov(), at);
     }
   }
 }
@@ -267,7 +267,7 @@ TEST(AsyncFilter, StalenessOnBothClocksOption)
   const trolley::ClockReading hiccup{ 1.6, wallAt(1.6, rtf) };
   const auto h = f.health(hiccup);
   EXPECT_TRUE(h.valid) << h.status;
-  const auto a = f.age(Sensor::FollowerOdom, hiccup);
+  const auto a = f.age(Sensor::kFollowerOdom, hiccup);
   EXPECT_EQ(a.freshness, trolley::Freshness::Fresh);
   EXPECT_NEAR(a.ros, 0.6, 1e-9);
   EXPECT_NEAR(a.wall, 0.12, 1e-9);
@@ -291,13 +291,13 @@ TEST(AsyncFilter, StalenessUnchangedWhenTheClocksAgree)
   initialise(f);
   feed(f, 1, 50, 1.0, true);
   feed(f, 51, 100, 1.0, false);
-  const double last = f.stats(Sensor::FollowerOdom).last_stamp;
+  const double last = f.stats(Sensor::kFollowerOdom).last_stamp;
   for (int i = 0; i <= 100; ++i)
   {
     const double now = last + 0.01 * i;
     const trolley::ClockReading clocks{ now, wallAt(now, 1.0) };
     const bool old_rule = now - last > f.params().odom_timeout;
-    EXPECT_EQ(f.age(Sensor::FollowerOdom, clocks).freshness == trolley::Freshness::Stale, old_rule) << now;
+    EXPECT_EQ(f.age(Sensor::kFollowerOdom, clocks).freshness == trolley::Freshness::Stale, old_rule) << now;
     EXPECT_EQ(f.health(clocks).valid, f.health(now).valid) << now;
   }
 }

@@ -11,13 +11,13 @@
 #include "tandem_sim.h"
 #include "trolley_ekf/async_filter.h"
 
-using trolley::ekf::AsyncFilter;
-using trolley::ekf::EkfParams;
-using trolley::ekf::Outcome;
-using trolley::ekf::Robot;
-using trolley::ekf::Sensor;
-using trolley::ekf::Vector6d;
-namespace sim = trolley::ekf::test;
+using trolley_ekf::AsyncFilter;
+using trolley_ekf::EkfParams;
+using trolley_ekf::Outcome;
+using trolley_ekf::Robot;
+using trolley_ekf::Sensor;
+using trolley_ekf::Vector6d;
+namespace sim = trolley_ekf::test;
 
 namespace
 {
@@ -33,7 +33,7 @@ double positionError(const Vector6d& truth, const Vector6d& est)
 }
 
 /// Relative-position covariance of pL - pF (2x2).
-Eigen::Matrix2d relativeCovariance(const trolley::ekf::Matrix6d& P)
+Eigen::Matrix2d relativeCovariance(const trolley_ekf::Matrix6d& P)
 {
   return P.block<2, 2>(0, 0) + P.block<2, 2>(3, 3) - P.block<2, 2>(0, 3) - P.block<2, 2>(3, 0);
 }
@@ -57,7 +57,7 @@ TEST(Scenarios, MonteCarloNeesWithinChiSquareBounds)
       const auto est = f.estimate(e.stamp);
       ASSERT_TRUE(est.initialized);
       const Vector6d err = sim::stateError(e.truth, est.x);
-      const double nees = err.dot(Eigen::LLT<trolley::ekf::Matrix6d>(est.P).solve(err));
+      const double nees = err.dot(Eigen::LLT<trolley_ekf::Matrix6d>(est.P).solve(err));
       if (nees_sum.size() <= k)
         nees_sum.push_back(0.0);
       nees_sum[k++] += nees;
@@ -101,7 +101,7 @@ TEST(Scenarios, GateRejectsOutliersAndKeepsTracking)
     const auto r = sim::feed(f, e);
     if (e.kind == sim::SimEvent::Odom)
       continue;
-    const bool rejected = r.outcome == Outcome::RejectedGate;
+    const bool rejected = r.outcome == Outcome::kRejectedGate;
     if (e.outlier)
     {
       ++outliers;
@@ -112,7 +112,7 @@ TEST(Scenarios, GateRejectsOutliersAndKeepsTracking)
       ++inliers;
       inliers_rejected += rejected ? 1 : 0;
     }
-    EXPECT_NE(r.outcome, Outcome::Reset) << "isolated outliers must not look like a jump, t = " << e.stamp;
+    EXPECT_NE(r.outcome, Outcome::kReset) << "isolated outliers must not look like a jump, t = " << e.stamp;
     if (e.stamp > 1.0)
       max_err = std::max(max_err, positionError(e.truth, f.estimate(e.stamp).x));
   }
@@ -120,8 +120,8 @@ TEST(Scenarios, GateRejectsOutliersAndKeepsTracking)
   EXPECT_EQ(outliers_rejected, outliers);
   EXPECT_LE(inliers_rejected, inliers / 100);
   EXPECT_LT(max_err, kTrackedPositionError * 2.0);
-  EXPECT_EQ(f.stats(Sensor::LeaderPose).rejected_gate + f.stats(Sensor::FollowerPose).rejected_gate +
-                f.stats(Sensor::Marker).rejected_gate,
+  EXPECT_EQ(f.stats(Sensor::kLeaderPose).rejected_gate + f.stats(Sensor::kFollowerPose).rejected_gate +
+                f.stats(Sensor::kMarker).rejected_gate,
             static_cast<std::uint64_t>(outliers_rejected + inliers_rejected));
 }
 
@@ -158,7 +158,7 @@ TEST(Scenarios, LocalizationJumpOfHalfAMetreRecovers)
   EXPECT_LT(max_err_before, kTrackedPositionError);
   EXPECT_LT(max_err_after, kTrackedPositionError);
   EXPECT_LT(max_sd, 0.5);
-  EXPECT_GE(f.resetCount(Robot::Leader) + f.resetCount(Robot::Follower), 1);
+  EXPECT_GE(f.resetCount(Robot::kLeader) + f.resetCount(Robot::kFollower), 1);
   EXPECT_NEAR(f.lastReset().distance, 0.5, 0.2);
   EXPECT_GT(f.lastReset().stamp, jump_time);
   EXPECT_LT(f.lastReset().stamp, jump_time + kRecoveryTime);
@@ -201,8 +201,8 @@ TEST(Scenarios, JumpOfOneRobotIsResetAndTheContradictingMarkerReported)
   }
   EXPECT_GT(gated_reported, 100);
   EXPECT_EQ(gated_after, 0);
-  EXPECT_EQ(f.resetCount(Robot::Leader), 1);
-  EXPECT_EQ(f.resetCount(Robot::Follower), 0);
+  EXPECT_EQ(f.resetCount(Robot::kLeader), 1);
+  EXPECT_EQ(f.resetCount(Robot::kFollower), 0);
   EXPECT_LT(max_err_after, kTrackedPositionError);
 }
 
@@ -235,11 +235,11 @@ TEST(Scenarios, SingleRobotJumpContradictedByMarkerIsRejected)
     EXPECT_TRUE(h.valid) << "t = " << e.stamp << ": " << h.status;
     reported += h.status.find("follower pose gated") != std::string::npos ? 1 : 0;
   }
-  EXPECT_EQ(f.resetCount(Robot::Leader) + f.resetCount(Robot::Follower), 0);
+  EXPECT_EQ(f.resetCount(Robot::kLeader) + f.resetCount(Robot::kFollower), 0);
   EXPECT_LT(max_err, kTrackedPositionError);
   EXPECT_LT(max_rel_err, kTrackedPositionError);
   EXPECT_GT(reported, 50);
-  EXPECT_EQ(f.stats(Sensor::FollowerPose).rejected_gate, 20u);
+  EXPECT_EQ(f.stats(Sensor::kFollowerPose).rejected_gate, 20u);
 }
 
 TEST(Scenarios, MarkerLostForTwoSecondsGrowsCovarianceAndStaysBounded)
@@ -263,7 +263,7 @@ TEST(Scenarios, MarkerLostForTwoSecondsGrowsCovarianceAndStaysBounded)
     if (e.stamp >= 8.0 && e.stamp < 10.0)
     {
       // Pose updates shrink it now and then, but over a pose period it grows: compare at 0.5 s.
-      if (e.kind == sim::SimEvent::Odom && e.robot == Robot::Leader && std::fmod(e.stamp - 8.0 + 1e-9, 0.5) < 0.01)
+      if (e.kind == sim::SimEvent::Odom && e.robot == Robot::kLeader && std::fmod(e.stamp - 8.0 + 1e-9, 0.5) < 0.01)
       {
         if (tr + 1e-12 < prev_trace)
           monotone = false;

@@ -6,11 +6,11 @@
 
 #include "trolley_ekf/tandem_model.h"
 
-using trolley::ekf::Matrix6d;
-using trolley::ekf::MarkerJacobian;
-using trolley::ekf::Robot;
-using trolley::ekf::UpdateStatus;
-using trolley::ekf::Vector6d;
+using trolley_ekf::Matrix6d;
+using trolley_ekf::MarkerJacobian;
+using trolley_ekf::Robot;
+using trolley_ekf::UpdateStatus;
+using trolley_ekf::Vector6d;
 
 namespace
 {
@@ -29,7 +29,7 @@ TEST(TandemModel, MarkerJacobianMatchesFiniteDifferences)
 {
   const Vector6d x = sampleState();
   MarkerJacobian H;
-  trolley::ekf::markerModel(x, &H);
+  trolley_ekf::markerModel(x, &H);
   const double h = 1e-6;
   for (int j = 0; j < 6; ++j)
   {
@@ -37,7 +37,7 @@ TEST(TandemModel, MarkerJacobianMatchesFiniteDifferences)
     xp(j) += h;
     xm(j) -= h;
     const Eigen::Vector2d d =
-        (trolley::ekf::markerModel(xp, nullptr) - trolley::ekf::markerModel(xm, nullptr)) / (2.0 * h);
+        (trolley_ekf::markerModel(xp, nullptr) - trolley_ekf::markerModel(xm, nullptr)) / (2.0 * h);
     EXPECT_NEAR(d(0), H(0, j), kJacobianTol) << "column " << j;
     EXPECT_NEAR(d(1), H(1, j), kJacobianTol) << "column " << j;
   }
@@ -47,7 +47,7 @@ TEST(TandemModel, MarkerIsLeaderInFollowerFrame)
 {
   Vector6d x;
   x << 1.0, 1.0, 0.0, 0.0, 0.0, M_PI / 2.0;  // follower looks along +y; leader at (1, 1)
-  const Eigen::Vector2d z = trolley::ekf::markerModel(x, nullptr);
+  const Eigen::Vector2d z = trolley_ekf::markerModel(x, nullptr);
   EXPECT_NEAR(z(0), 1.0, 1e-12);   // 1 m ahead
   EXPECT_NEAR(z(1), -1.0, 1e-12);  // 1 m to the right
 }
@@ -58,9 +58,9 @@ TEST(TandemModel, PredictionIsExactOnArcsAndGrowsNoiseWithSpeed)
   Vector6d x = Vector6d::Zero();
   Matrix6d P = Matrix6d::Identity() * 1e-4;
   const Eigen::Vector4d u(0.5, 0.5, 0.0, 0.0);
-  trolley::ekf::ProcessNoise q;
+  trolley_ekf::ProcessNoise q;
   for (int k = 0; k < 100; ++k)
-    trolley::ekf::predict(x, P, u, 0.02, kOdomOk, q);
+    trolley_ekf::predict(x, P, u, 0.02, kOdomOk, q);
   const double t = 2.0, R = 1.0;
   EXPECT_NEAR(x(0), R * std::sin(0.5 * t), 1e-4);
   EXPECT_NEAR(x(1), R * (1.0 - std::cos(0.5 * t)), 1e-4);
@@ -77,7 +77,7 @@ TEST(TandemModel, PredictionIsExactOnArcsAndGrowsNoiseWithSpeed)
   Vector6d y = Vector6d::Zero();
   Matrix6d Py = Matrix6d::Identity() * 1e-4;
   const bool stale[2] = { false, true };
-  trolley::ekf::predict(y, Py, u, 0.1, stale, q);
+  trolley_ekf::predict(y, Py, u, 0.1, stale, q);
   EXPECT_DOUBLE_EQ(y(0), 0.0);
   EXPECT_GT(Py(0, 0), 1e-4 + 0.1 * q.no_odometry * 0.99);
 }
@@ -89,8 +89,8 @@ TEST(TandemModel, PoseUpdateWrapsYawAndShrinksCovariance)
   Matrix6d P = Matrix6d::Identity() * 0.01;
   const Eigen::Matrix3d R = Eigen::Matrix3d::Identity() * 0.01;
   const Eigen::Vector3d z(0.0, 0.0, -M_PI + 0.01);  // 0.02 rad away across the cut
-  const auto out = trolley::ekf::updatePose(x, P, Robot::Follower, z, R, 16.27);
-  ASSERT_EQ(out.status, UpdateStatus::Accepted);
+  const auto out = trolley_ekf::updatePose(x, P, Robot::kFollower, z, R, 16.27);
+  ASSERT_EQ(out.status, UpdateStatus::kAccepted);
   EXPECT_NEAR(out.innovation(2), 0.02, 1e-12);
   EXPECT_GT(std::abs(x(5)), M_PI - 0.001);  // moved half-way across the cut, still wrapped
   EXPECT_LE(x(5), M_PI);
@@ -104,16 +104,16 @@ TEST(TandemModel, GateRejectsOutliersWithoutTouchingState)
   Matrix6d P = Matrix6d::Identity() * 1e-4;
   const Vector6d x0 = x;
   const Matrix6d P0 = P;
-  const auto out = trolley::ekf::updatePose(x, P, Robot::Leader, Eigen::Vector3d(2.6, -0.4, 0.7),
+  const auto out = trolley_ekf::updatePose(x, P, Robot::kLeader, Eigen::Vector3d(2.6, -0.4, 0.7),
                                             Eigen::Matrix3d::Identity() * 1e-4, 16.27);
-  EXPECT_EQ(out.status, UpdateStatus::Gated);
+  EXPECT_EQ(out.status, UpdateStatus::kGated);
   EXPECT_NEAR(out.mahalanobis2, 0.25 / 2e-4, 1e-6);
   EXPECT_EQ(x, x0);
   EXPECT_EQ(P, P0);
 
-  const auto m = trolley::ekf::updateMarker(x, P, Eigen::Vector2d(10.0, 0.0), Eigen::Matrix2d::Identity() * 1e-4,
+  const auto m = trolley_ekf::updateMarker(x, P, Eigen::Vector2d(10.0, 0.0), Eigen::Matrix2d::Identity() * 1e-4,
                                             13.82);
-  EXPECT_EQ(m.status, UpdateStatus::Gated);
+  EXPECT_EQ(m.status, UpdateStatus::kGated);
   EXPECT_EQ(x, x0);
 }
 
@@ -121,30 +121,30 @@ TEST(TandemModel, MarkerUpdateCorrelatesRobots)
 {
   Vector6d x = sampleState();
   Matrix6d P = Matrix6d::Identity() * 1e-2;
-  const Eigen::Vector2d z = trolley::ekf::markerModel(x, nullptr) + Eigen::Vector2d(0.01, -0.01);
-  const auto out = trolley::ekf::updateMarker(x, P, z, Eigen::Matrix2d::Identity() * 1e-4, 13.82);
-  ASSERT_EQ(out.status, UpdateStatus::Accepted);
+  const Eigen::Vector2d z = trolley_ekf::markerModel(x, nullptr) + Eigen::Vector2d(0.01, -0.01);
+  const auto out = trolley_ekf::updateMarker(x, P, z, Eigen::Matrix2d::Identity() * 1e-4, 13.82);
+  ASSERT_EQ(out.status, UpdateStatus::kAccepted);
   EXPECT_GT(std::abs(P(0, 3)), 1e-4);
   EXPECT_TRUE(P.isApprox(P.transpose(), 0.0));
   EXPECT_EQ(Eigen::LLT<Matrix6d>(P).info(), Eigen::Success);  // positive definite
   // The residual shrank.
-  EXPECT_LT((z - trolley::ekf::markerModel(x, nullptr)).norm(), 0.01);
+  EXPECT_LT((z - trolley_ekf::markerModel(x, nullptr)).norm(), 0.01);
 }
 
 TEST(TandemModel, SingularInnovationIsReported)
 {
   Vector6d x = Vector6d::Zero();
   Matrix6d P = Matrix6d::Zero();
-  const auto out = trolley::ekf::updatePose(x, P, Robot::Leader, Eigen::Vector3d(0.1, 0.0, 0.0),
+  const auto out = trolley_ekf::updatePose(x, P, Robot::kLeader, Eigen::Vector3d(0.1, 0.0, 0.0),
                                             Eigen::Matrix3d::Zero(), 16.27);
-  EXPECT_EQ(out.status, UpdateStatus::Singular);
+  EXPECT_EQ(out.status, UpdateStatus::kSingular);
 }
 
 TEST(TandemModel, GeometryMatchesDesignDefinitions)
 {
   Vector6d x;
   x << 2.0, 1.0, 0.2, 0.0, 1.0, -0.3;
-  const auto g = trolley::ekf::geometry(x);
+  const auto g = trolley_ekf::geometry(x);
   EXPECT_NEAR(g.r, 2.0, 1e-12);
   EXPECT_NEAR(g.ref_theta, 0.0, 1e-12);
   EXPECT_NEAR(g.phi_leader, 0.2, 1e-12);

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "trolley_common/param_table.h"
 #include "trolley_fsa/protective_fields.h"
 
 namespace trolley_fsa
@@ -36,10 +37,10 @@ namespace trolley_fsa
 /// The four modes; values equal trolley_msgs/Behavior's constants.
 enum class Mode : std::uint8_t
 {
-  NAVIGATION = 0,
-  LIMITED_NAVIGATION = 1,
-  DECELERATION = 2,
-  WAITING = 3
+  kNavigation = 0,
+  kLimitedNavigation = 1,
+  kDeceleration = 2,
+  kWaiting = 3
 };
 
 /// Printable mode name ("Navigation", ...).
@@ -48,9 +49,9 @@ const char* modeName(Mode m);
 /// Where an obstacle is with respect to the ROI (the paper's three obstacle types gamma).
 enum class Zone : std::uint8_t
 {
-  OUTSIDE = 0,  ///< gamma not in O
-  SIDE = 1,     ///< gamma in O2 = O \ O1
-  FRONT = 2     ///< gamma in O1
+  kOutside = 0,  ///< gamma not in O
+  kSide = 1,     ///< gamma in O2 = O \ O1
+  kFront = 2     ///< gamma in O1
 };
 
 /// Parameters. Angles [rad], distances [m], times [s]. Defaults follow the paper where it gives
@@ -90,9 +91,21 @@ struct SelectorParams
     return { protective_distance, warning_distance, field_hysteresis, warning_min_speed_scale };
   }
 
-  /// Throws std::invalid_argument naming the first bad parameter.
+  /// Throws std::invalid_argument naming the first bad parameter: selectorParamTable().check()
+  /// plus the cross-field rules.
   void validate() const;
 };
+
+/// The table of SelectorParams (config/fsa.yaml, cfg/Fsa.cfg), src/selector_params.cpp.
+const trolley::ParamTable<SelectorParams>& selectorParamTable();
+
+/// The nodelet's own settings (config/fsa.yaml).
+struct NodeSettings
+{
+  double rate{ 10.0 };                ///< /trolley/behavior publishing rate, ROS time [Hz]
+  std::string marker_frame{ "map" };  ///< frame of /trolley/fsa/roi_markers
+};
+const trolley::ParamTable<NodeSettings>& nodeSettingsTable();
 
 /// One obstacle in the map frame (from trolley_msgs/Obstacle).
 struct ObstacleInput
@@ -132,15 +145,29 @@ struct SelectorInput
 };
 
 /// The automaton's output (maps onto trolley_msgs/Behavior).
+/// Why the selector fails safe (Deceleration) on its inputs, typed (Decision::input_problem).
+enum class InputProblem : std::uint8_t
+{
+  kNone,            ///< inputs usable (or at the goal)
+  kNoObstacles,     ///< no /trolley/obstacles yet
+  kObstaclesStale,  ///< older than obstacle_timeout
+  kNoState,         ///< no /trolley/state yet
+  kStateInvalid,    ///< the estimator marks it invalid
+  kStateStale,      ///< older than state_timeout
+  kStateUnusable,   ///< non-finite or coincident positions, non-finite headings or velocities
+};
+const char* inputProblemName(InputProblem p);
+
 struct Decision
 {
-  Mode mode{ Mode::DECELERATION };
+  Mode mode{ Mode::kDeceleration };
   double speed_scale{ 0.0 };  ///< [0, 1]
   bool hold{ true };
   int obstacle_id{ -1 };      ///< obstacle that caused the mode, -1 if none
   std::string reason;
+  InputProblem input_problem{ InputProblem::kNone };  ///< the fail-safe cause of this decision, if any
   int transition{ 0 };        ///< number of the table row that fired in this step, 0 if none
-  Field field{ Field::NONE }; ///< the most severe field occupied in this step
+  Field field{ Field::kNone }; ///< the most severe field occupied in this step
   double body_distance{ -1.0 };  ///< nearest obstacle edge to any swept body [m], -1 if none
   bool swept_plan{ false };   ///< the sweep came from the NMPC's plan (else from the velocities)
 };
@@ -196,7 +223,7 @@ private:
 
   SelectorParams params_;
   BodyGeometry geometry_;
-  Mode mode_{ Mode::NAVIGATION };
+  Mode mode_{ Mode::kNavigation };
   double mode_since_{ 0.0 };
   bool started_{ false };
   double last_front_{ 0.0 };  ///< last time something was in O1 (or data were missing)

@@ -61,15 +61,15 @@ struct AssemblySample
 /// Which body, and which part of it, is nearest to a disc.
 enum class Body : unsigned char
 {
-  LEADER = 0,
-  FOLLOWER = 1,
-  STACK = 2
+  kLeader = 0,
+  kFollower = 1,
+  kStack = 2
 };
 enum class Part : unsigned char
 {
-  FRONT = 0,  ///< the edge ahead (for the stack: its leader end)
-  REAR = 1,   ///< the edge behind (for the stack: its follower end)
-  SIDE = 2    ///< a lateral edge
+  kFront = 0,  ///< the edge ahead (for the stack: its leader end)
+  kRear = 1,   ///< the edge behind (for the stack: its follower end)
+  kSide = 2    ///< a lateral edge
 };
 
 /// "the follower's side", "the leader's front", "the stack's side", "the stack's leader end", ...
@@ -79,8 +79,8 @@ std::string bodyPartName(Body body, Part part);
 struct BodyDistance
 {
   double distance{ 0.0 };  ///< edge-to-edge distance, 0 when touching or overlapping [m]
-  Body body{ Body::LEADER };
-  Part part{ Part::SIDE };
+  Body body{ Body::kLeader };
+  Part part{ Part::kSide };
   double t{ 0.0 };         ///< time of the sweep sample where it is smallest (0 = current footprint) [s]
   bool valid{ false };     ///< false when the sweep is empty or the disc is not finite
 };
@@ -122,9 +122,9 @@ bool behindTheTail(const BodyDistance& d);
 /// Field occupancy of one obstacle.
 enum class Field : unsigned char
 {
-  NONE = 0,
-  WARNING = 1,
-  PROTECTIVE = 2
+  kNone = 0,
+  kWarning = 1,
+  kProtective = 2
 };
 
 /// "no field", "warning field", "protective field".

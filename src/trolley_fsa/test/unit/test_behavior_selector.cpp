@@ -97,16 +97,16 @@ public:
   /// Drives the automaton into `m` from Navigation through the paper's transitions.
   void enter(Mode m)
   {
-    if (m == Mode::LIMITED_NAVIGATION)
+    if (m == Mode::kLimitedNavigation)
     {
       person(1, kSideX, kSideY);
       step();
     }
-    else if (m == Mode::DECELERATION || m == Mode::WAITING)
+    else if (m == Mode::kDeceleration || m == Mode::kWaiting)
     {
       person(1, kFrontX, kFrontY);
       step();
-      if (m == Mode::WAITING)
+      if (m == Mode::kWaiting)
       {
         stopped();
         step();
@@ -146,31 +146,31 @@ TEST(Polar, DeltaIsPiStraightAheadAndMeasuredFromTheStack)
 TEST(Classify, PaperRegions)
 {
   BehaviorSelector fsa;
-  EXPECT_EQ(fsa.classify(2.0, M_PI, Zone::OUTSIDE), Zone::FRONT);
-  EXPECT_EQ(fsa.classify(2.0, 2.0 * M_PI / 3.0 + 0.01, Zone::OUTSIDE), Zone::FRONT);
-  EXPECT_EQ(fsa.classify(2.0, 2.0 * M_PI / 3.0 - 0.01, Zone::OUTSIDE), Zone::SIDE);
-  EXPECT_EQ(fsa.classify(2.0, M_PI / 3.0 + 0.01, Zone::OUTSIDE), Zone::SIDE);
-  EXPECT_EQ(fsa.classify(2.0, M_PI / 3.0 - 0.01, Zone::OUTSIDE), Zone::OUTSIDE);  // behind, beside the stack end
-  EXPECT_EQ(fsa.classify(2.0, 5.0 * M_PI / 3.0 - 0.01, Zone::OUTSIDE), Zone::SIDE);
-  EXPECT_EQ(fsa.classify(0.3, M_PI, Zone::OUTSIDE), Zone::OUTSIDE);  // inside rho_min
-  EXPECT_EQ(fsa.classify(4.1, M_PI, Zone::OUTSIDE), Zone::OUTSIDE);  // beyond rho_max
+  EXPECT_EQ(fsa.classify(2.0, M_PI, Zone::kOutside), Zone::kFront);
+  EXPECT_EQ(fsa.classify(2.0, 2.0 * M_PI / 3.0 + 0.01, Zone::kOutside), Zone::kFront);
+  EXPECT_EQ(fsa.classify(2.0, 2.0 * M_PI / 3.0 - 0.01, Zone::kOutside), Zone::kSide);
+  EXPECT_EQ(fsa.classify(2.0, M_PI / 3.0 + 0.01, Zone::kOutside), Zone::kSide);
+  EXPECT_EQ(fsa.classify(2.0, M_PI / 3.0 - 0.01, Zone::kOutside), Zone::kOutside);  // behind, beside the stack end
+  EXPECT_EQ(fsa.classify(2.0, 5.0 * M_PI / 3.0 - 0.01, Zone::kOutside), Zone::kSide);
+  EXPECT_EQ(fsa.classify(0.3, M_PI, Zone::kOutside), Zone::kOutside);  // inside rho_min
+  EXPECT_EQ(fsa.classify(4.1, M_PI, Zone::kOutside), Zone::kOutside);  // beyond rho_max
 }
 
 TEST(Classify, HysteresisOnEveryBorder)
 {
   BehaviorSelector fsa;  // hysteresis 0.2 m, 0.0873 rad
   // Outer radius: enters at 4.0, stays until 4.2.
-  EXPECT_EQ(fsa.classify(4.1, M_PI, Zone::OUTSIDE), Zone::OUTSIDE);
-  EXPECT_EQ(fsa.classify(4.1, M_PI, Zone::FRONT), Zone::FRONT);
-  EXPECT_EQ(fsa.classify(4.25, M_PI, Zone::FRONT), Zone::OUTSIDE);
+  EXPECT_EQ(fsa.classify(4.1, M_PI, Zone::kOutside), Zone::kOutside);
+  EXPECT_EQ(fsa.classify(4.1, M_PI, Zone::kFront), Zone::kFront);
+  EXPECT_EQ(fsa.classify(4.25, M_PI, Zone::kFront), Zone::kOutside);
   // Front/side border at 2pi/3: a front obstacle stays front 5 deg beyond it.
   const double border = 2.0 * M_PI / 3.0;
-  EXPECT_EQ(fsa.classify(2.0, border - 0.05, Zone::FRONT), Zone::FRONT);
-  EXPECT_EQ(fsa.classify(2.0, border - 0.05, Zone::SIDE), Zone::SIDE);
-  EXPECT_EQ(fsa.classify(2.0, border - 0.1, Zone::FRONT), Zone::SIDE);
+  EXPECT_EQ(fsa.classify(2.0, border - 0.05, Zone::kFront), Zone::kFront);
+  EXPECT_EQ(fsa.classify(2.0, border - 0.05, Zone::kSide), Zone::kSide);
+  EXPECT_EQ(fsa.classify(2.0, border - 0.1, Zone::kFront), Zone::kSide);
   // ROI angular border at pi/3.
-  EXPECT_EQ(fsa.classify(2.0, M_PI / 3.0 - 0.05, Zone::SIDE), Zone::SIDE);
-  EXPECT_EQ(fsa.classify(2.0, M_PI / 3.0 - 0.05, Zone::OUTSIDE), Zone::OUTSIDE);
+  EXPECT_EQ(fsa.classify(2.0, M_PI / 3.0 - 0.05, Zone::kSide), Zone::kSide);
+  EXPECT_EQ(fsa.classify(2.0, M_PI / 3.0 - 0.05, Zone::kOutside), Zone::kOutside);
 }
 
 TEST(Params, ValidateNamesTheParameter)
@@ -206,7 +206,7 @@ TEST(Navigation, NothingInRoiStaysNavigationAtFullSpeed)
   Harness h;
   h.person(1, kFarX, kFarY);
   const Decision d = h.run(3.0);
-  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  EXPECT_EQ(d.mode, Mode::kNavigation);
   EXPECT_DOUBLE_EQ(d.speed_scale, 1.0);
   EXPECT_FALSE(d.hold);
   EXPECT_EQ(d.obstacle_id, -1);
@@ -218,7 +218,7 @@ TEST(Navigation, SideObstacleGivesLimitedNavigation)
   h.step();
   h.person(7, kSideX, kSideY);
   const Decision d = h.step();
-  EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(d.mode, Mode::kLimitedNavigation);
   EXPECT_EQ(d.transition, 4);
   EXPECT_DOUBLE_EQ(d.speed_scale, 0.5);
   EXPECT_FALSE(d.hold);
@@ -232,7 +232,7 @@ TEST(Navigation, FrontObstacleGivesDecelerationAtOnce)
   h.step();
   h.person(3, kFrontX, kFrontY);
   const Decision d = h.step();
-  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.mode, Mode::kDeceleration);
   EXPECT_EQ(d.transition, 3);
   EXPECT_TRUE(d.hold);
   EXPECT_EQ(d.obstacle_id, 3);
@@ -242,31 +242,31 @@ TEST(Navigation, FrontObstacleGivesDecelerationAtOnce)
 TEST(LimitedNavigation, ClearRoiReturnsToNavigationAfterDwell)
 {
   Harness h;
-  h.enter(Mode::LIMITED_NAVIGATION);
+  h.enter(Mode::kLimitedNavigation);
   h.person(1, kFarX, kFarY);
   h.run(0.5);  // < min_dwell (1 s) since entering Limited
-  EXPECT_EQ(h.fsa.mode(), Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(h.fsa.mode(), Mode::kLimitedNavigation);
   const Decision d = h.run(0.7);
-  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  EXPECT_EQ(d.mode, Mode::kNavigation);
   EXPECT_DOUBLE_EQ(d.speed_scale, 1.0);
 }
 
 TEST(LimitedNavigation, SideObstacleKeepsLimited)
 {
   Harness h;
-  h.enter(Mode::LIMITED_NAVIGATION);
+  h.enter(Mode::kLimitedNavigation);
   const Decision d = h.run(5.0);
-  EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(d.mode, Mode::kLimitedNavigation);
   EXPECT_DOUBLE_EQ(d.speed_scale, 0.5);
 }
 
 TEST(LimitedNavigation, FrontObstacleGivesDeceleration)
 {
   Harness h;
-  h.enter(Mode::LIMITED_NAVIGATION);
+  h.enter(Mode::kLimitedNavigation);
   h.person(1, kFrontX, kFrontY);  // the same person steps in front
   const Decision d = h.step();
-  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.mode, Mode::kDeceleration);
   EXPECT_EQ(d.transition, 5);
   // The ramp starts from Limited's speed scale.
   EXPECT_LE(d.speed_scale, 0.5);
@@ -275,42 +275,42 @@ TEST(LimitedNavigation, FrontObstacleGivesDeceleration)
 TEST(Deceleration, ClearRoiBeforeTheStopReturnsToNavigationAfterDwell)
 {
   Harness h;
-  h.enter(Mode::DECELERATION);
+  h.enter(Mode::kDeceleration);
   h.person(1, kFarX, kFarY);
   h.run(0.5);
-  EXPECT_EQ(h.fsa.mode(), Mode::DECELERATION);
+  EXPECT_EQ(h.fsa.mode(), Mode::kDeceleration);
   const Decision d = h.run(0.7);
-  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  EXPECT_EQ(d.mode, Mode::kNavigation);
   EXPECT_EQ(h.fired, 8);
 }
 
 TEST(Deceleration, SideObstacleBeforeTheStopGivesLimitedAfterDwell)
 {
   Harness h;
-  h.enter(Mode::DECELERATION);
+  h.enter(Mode::kDeceleration);
   h.person(1, kSideX, kSideY);
   h.run(0.5);
-  EXPECT_EQ(h.fsa.mode(), Mode::DECELERATION);
+  EXPECT_EQ(h.fsa.mode(), Mode::kDeceleration);
   const Decision d = h.run(0.7);
-  EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(d.mode, Mode::kLimitedNavigation);
   EXPECT_EQ(h.fired, 9);
 }
 
 TEST(Deceleration, FrontObstacleRampsDownThenWaitsWhenStopped)
 {
   Harness h;
-  h.enter(Mode::DECELERATION);
+  h.enter(Mode::kDeceleration);
   Decision d = h.run(0.5);
-  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.mode, Mode::kDeceleration);
   EXPECT_GT(d.speed_scale, 0.0);
   EXPECT_LT(d.speed_scale, 1.0);
   d = h.run(1.0);
-  EXPECT_EQ(d.mode, Mode::DECELERATION);  // still moving: stays
+  EXPECT_EQ(d.mode, Mode::kDeceleration);  // still moving: stays
   EXPECT_DOUBLE_EQ(d.speed_scale, 0.0);
   EXPECT_TRUE(d.hold);
   h.stopped();
   d = h.step();
-  EXPECT_EQ(d.mode, Mode::WAITING);
+  EXPECT_EQ(d.mode, Mode::kWaiting);
   EXPECT_EQ(d.transition, 7);
   EXPECT_TRUE(d.hold);
   EXPECT_DOUBLE_EQ(d.speed_scale, 0.0);
@@ -319,34 +319,34 @@ TEST(Deceleration, FrontObstacleRampsDownThenWaitsWhenStopped)
 TEST(Waiting, ClearRoiResumesOnlyAfterClearTime)
 {
   Harness h;
-  h.enter(Mode::WAITING);
+  h.enter(Mode::kWaiting);
   h.run(3.0);
   h.person(1, kFarX, kFarY);
   h.run(1.5);  // < clear_time (2 s)
-  EXPECT_EQ(h.fsa.mode(), Mode::WAITING);
+  EXPECT_EQ(h.fsa.mode(), Mode::kWaiting);
   const Decision d = h.run(0.7);
-  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  EXPECT_EQ(d.mode, Mode::kNavigation);
   EXPECT_EQ(h.fired, 10);
 }
 
 TEST(Waiting, SideObstacleResumesInLimitedAfterClearTime)
 {
   Harness h;
-  h.enter(Mode::WAITING);
+  h.enter(Mode::kWaiting);
   h.person(1, kSideX, kSideY);
   h.run(1.5);
-  EXPECT_EQ(h.fsa.mode(), Mode::WAITING);
+  EXPECT_EQ(h.fsa.mode(), Mode::kWaiting);
   const Decision d = h.run(0.7);
-  EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(d.mode, Mode::kLimitedNavigation);
   EXPECT_EQ(h.fired, 11);
 }
 
 TEST(Waiting, FrontObstacleKeepsWaiting)
 {
   Harness h;
-  h.enter(Mode::WAITING);
+  h.enter(Mode::kWaiting);
   const Decision d = h.run(10.0);
-  EXPECT_EQ(d.mode, Mode::WAITING);
+  EXPECT_EQ(d.mode, Mode::kWaiting);
   EXPECT_TRUE(d.hold);
   EXPECT_EQ(d.obstacle_id, 1);
 }
@@ -355,13 +355,13 @@ TEST(Waiting, FrontObstacleKeepsWaiting)
 
 TEST(Goal, EveryModeEndsInWaitingAtTheGoal)
 {
-  for (Mode m : { Mode::NAVIGATION, Mode::LIMITED_NAVIGATION, Mode::DECELERATION, Mode::WAITING })
+  for (Mode m : { Mode::kNavigation, Mode::kLimitedNavigation, Mode::kDeceleration, Mode::kWaiting })
   {
     Harness h;
     h.enter(m);
     h.in.at_goal = true;
     const Decision d = h.step();
-    EXPECT_EQ(d.mode, Mode::WAITING) << trolley_fsa::modeName(m);
+    EXPECT_EQ(d.mode, Mode::kWaiting) << trolley_fsa::modeName(m);
     EXPECT_TRUE(d.hold);
     EXPECT_NE(d.reason.find("at goal"), std::string::npos) << d.reason;
   }
@@ -373,10 +373,10 @@ TEST(Goal, StaysWaitingAtGoalAndLeavesOnANewGoal)
   h.clearObstacles();
   h.in.at_goal = true;
   h.run(5.0);
-  EXPECT_EQ(h.fsa.mode(), Mode::WAITING);  // a clear area does not resume at the goal
+  EXPECT_EQ(h.fsa.mode(), Mode::kWaiting);  // a clear area does not resume at the goal
   h.in.at_goal = false;                    // new ACTIVE goal
   h.step();
-  EXPECT_EQ(h.fsa.mode(), Mode::NAVIGATION);  // the area has long been clear
+  EXPECT_EQ(h.fsa.mode(), Mode::kNavigation);  // the area has long been clear
 }
 
 // ---- fail-safe --------------------------------------------------------------------------------
@@ -386,7 +386,7 @@ TEST(FailSafe, StaleObstacleDataIsTreatedAsBlocked)
   Harness h;
   h.clearObstacles();
   h.run(1.0);
-  ASSERT_EQ(h.fsa.mode(), Mode::NAVIGATION);
+  ASSERT_EQ(h.fsa.mode(), Mode::kNavigation);
   const double last_msg = h.t;
   h.step();
   // No new obstacle message: advance time without refreshing the stamp.
@@ -399,7 +399,7 @@ TEST(FailSafe, StaleObstacleDataIsTreatedAsBlocked)
     d = h.fsa.update(h.in);
     h.t += kDt;
   }
-  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  EXPECT_EQ(d.mode, Mode::kNavigation);
   for (int i = 0; i < 3; ++i)
   {
     h.in.now = h.t;
@@ -408,7 +408,7 @@ TEST(FailSafe, StaleObstacleDataIsTreatedAsBlocked)
     d = h.fsa.update(h.in);
     h.t += kDt;
   }
-  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.mode, Mode::kDeceleration);
   EXPECT_TRUE(d.hold);
   EXPECT_NE(d.reason.find("stale"), std::string::npos) << d.reason;
 }
@@ -420,7 +420,7 @@ TEST(FailSafe, NoDataOrInvalidStateIsBlocked)
     SelectorInput in;  // nothing received yet
     in.now = 1.0;
     const Decision d = fsa.update(in);
-    EXPECT_EQ(d.mode, Mode::DECELERATION);
+    EXPECT_EQ(d.mode, Mode::kDeceleration);
     EXPECT_NE(d.reason.find("no obstacle data"), std::string::npos) << d.reason;
   }
   {
@@ -429,14 +429,14 @@ TEST(FailSafe, NoDataOrInvalidStateIsBlocked)
     h.in.state_valid = false;
     h.in.state_status = "leader pose stale 0.6 s";
     const Decision d = h.step();
-    EXPECT_EQ(d.mode, Mode::DECELERATION);
+    EXPECT_EQ(d.mode, Mode::kDeceleration);
     EXPECT_NE(d.reason.find("leader pose stale"), std::string::npos) << d.reason;
   }
   {
     Harness h;
     h.clearObstacles();
     h.in.xl = std::nan("");
-    EXPECT_EQ(h.step().mode, Mode::DECELERATION);
+    EXPECT_EQ(h.step().mode, Mode::kDeceleration);
   }
   {
     // Without headings or velocities the fields cannot be swept: blocked, not "clear".
@@ -444,12 +444,12 @@ TEST(FailSafe, NoDataOrInvalidStateIsBlocked)
     h.clearObstacles();
     h.in.theta_follower = std::nan("");
     const Decision d = h.step();
-    EXPECT_EQ(d.mode, Mode::DECELERATION);
+    EXPECT_EQ(d.mode, Mode::kDeceleration);
     EXPECT_NE(d.reason.find("non-finite headings"), std::string::npos) << d.reason;
     Harness h2;
     h2.clearObstacles();
     h2.in.omega_leader = std::nan("");
-    EXPECT_EQ(h2.step().mode, Mode::DECELERATION);
+    EXPECT_EQ(h2.step().mode, Mode::kDeceleration);
   }
 }
 
@@ -460,20 +460,20 @@ TEST(FailSafe, NonFiniteObstaclesAndStaticOnesAreIgnored)
   h.add(2, kFrontX, kFrontY);
   h.in.obstacles.back().classification = 2;  // CLASS_STATIC: the planner's business
   const Decision d = h.run(1.0);
-  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  EXPECT_EQ(d.mode, Mode::kNavigation);
 }
 
 TEST(Classes, UnknownObstaclesCountLikePeopleInEveryMode)
 {
   // The detector reports unclassified clusters as CLASS_UNKNOWN: they must stop the assembly too.
-  for (Mode m : { Mode::NAVIGATION, Mode::LIMITED_NAVIGATION, Mode::DECELERATION, Mode::WAITING })
+  for (Mode m : { Mode::kNavigation, Mode::kLimitedNavigation, Mode::kDeceleration, Mode::kWaiting })
   {
     Harness h;
     h.enter(m);
     h.person(2, kFrontX, kFrontY);
     h.in.obstacles.back().classification = 0;  // CLASS_UNKNOWN
     const Decision d = h.step();
-    EXPECT_TRUE(d.mode == Mode::DECELERATION || d.mode == Mode::WAITING) << trolley_fsa::modeName(m);
+    EXPECT_TRUE(d.mode == Mode::kDeceleration || d.mode == Mode::kWaiting) << trolley_fsa::modeName(m);
     EXPECT_TRUE(d.hold);
     EXPECT_NE(d.reason.find("obstacle 2 in front"), std::string::npos) << d.reason;
   }
@@ -483,7 +483,7 @@ TEST(Roi, ObstacleRadiusCountsTowardRho)
 {
   Harness h;
   h.person(1, 4.3, 0.0, 0.4);  // centre beyond rho_max, edge at 3.9 m inside
-  EXPECT_EQ(h.step().mode, Mode::DECELERATION);
+  EXPECT_EQ(h.step().mode, Mode::kDeceleration);
 }
 
 // ---- hysteresis and dwell -------------------------------------------------------------------
@@ -503,7 +503,7 @@ TEST(Hysteresis, PersonStandingOnTheOuterBorderDoesNotChatter)
     prev = d.mode;
   }
   EXPECT_EQ(changes, 1);  // Navigation -> Limited once, then steady
-  EXPECT_EQ(prev, Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(prev, Mode::kLimitedNavigation);
 }
 
 TEST(Hysteresis, PersonOnTheFrontSideBorderDoesNotChatter)
@@ -523,7 +523,7 @@ TEST(Hysteresis, PersonOnTheFrontSideBorderDoesNotChatter)
     prev = d.mode;
   }
   EXPECT_EQ(changes, 1);  // Navigation -> Deceleration once (first sample in front), then steady
-  EXPECT_EQ(prev, Mode::DECELERATION);
+  EXPECT_EQ(prev, Mode::kDeceleration);
 }
 
 TEST(Dwell, FlickeringDetectionIsBoundedByDwellTime)
@@ -576,7 +576,7 @@ TEST(Scenario, PedestrianCrossingInFront)
   }
   // The line x = 3 m meets the ROI's outer circle (4 m) 41 deg off the heading: the person enters O1
   // directly and leaves it the same way.
-  const std::vector<Mode> expected{ Mode::NAVIGATION, Mode::DECELERATION, Mode::WAITING, Mode::NAVIGATION };
+  const std::vector<Mode> expected{ Mode::kNavigation, Mode::kDeceleration, Mode::kWaiting, Mode::kNavigation };
   std::string got;
   for (Mode m : seen)
     got += std::string(trolley_fsa::modeName(m)) + " ";
@@ -601,7 +601,7 @@ TEST(Scenario, PedestrianWalkingAlongTheSide)
     if (d.mode != seen.back())
       seen.push_back(d.mode);
   }
-  const std::vector<Mode> expected{ Mode::NAVIGATION, Mode::LIMITED_NAVIGATION, Mode::NAVIGATION };
+  const std::vector<Mode> expected{ Mode::kNavigation, Mode::kLimitedNavigation, Mode::kNavigation };
   EXPECT_EQ(seen, expected);
 }
 
@@ -634,7 +634,7 @@ Zone roiZone(const Harness& h, double x, double y, double radius)
 {
   double rho = 0.0, delta = 0.0;
   trolley_fsa::polar(h.in.xl, h.in.yl, h.in.xf, h.in.yf, x, y, rho, delta);
-  return h.fsa.classify(rho - radius, delta, Zone::OUTSIDE);
+  return h.fsa.classify(rho - radius, delta, Zone::kOutside);
 }
 
 bool has(const Decision& d, const std::string& what) { return d.reason.find(what) != std::string::npos; }
@@ -647,17 +647,17 @@ TEST(Fields, PersonBesideTheFollowerInABendStopsTheAssembly)
   Harness h;
   bend(h);
   h.clearObstacles();
-  ASSERT_EQ(h.step().mode, Mode::NAVIGATION);
+  ASSERT_EQ(h.step().mode, Mode::kNavigation);
   double x = 0.0, y = 0.0;
   followerPoint(h, -0.28, -(0.25 + 0.19 + kPersonRadius), x, y);  // beside its right side, near the rear
-  ASSERT_EQ(roiZone(h, x, y, kPersonRadius), Zone::OUTSIDE) << "the ROI alone sees nothing";
+  ASSERT_EQ(roiZone(h, x, y, kPersonRadius), Zone::kOutside) << "the ROI alone sees nothing";
   h.person(7, x, y, kPersonRadius);
   Decision d = h.step();
-  EXPECT_EQ(d.mode, Mode::DECELERATION) << d.reason;
+  EXPECT_EQ(d.mode, Mode::kDeceleration) << d.reason;
   EXPECT_EQ(d.transition, 12);
   EXPECT_TRUE(d.hold);
   EXPECT_EQ(d.obstacle_id, 7);
-  EXPECT_EQ(d.field, trolley_fsa::Field::PROTECTIVE);
+  EXPECT_EQ(d.field, trolley_fsa::Field::kProtective);
   // Turning left, the follower's rear swings out to the right: the sweep comes nearer than 0.19 m.
   EXPECT_LE(d.body_distance, 0.19 + 1e-9);
   EXPECT_GT(d.body_distance, 0.15);
@@ -667,15 +667,15 @@ TEST(Fields, PersonBesideTheFollowerInABendStopsTheAssembly)
   EXPECT_FALSE(has(d, "clear")) << d.reason;
   // A coordinated stop: the scale ramps to 0 while the robots still move, Waiting once they stand.
   d = h.run(1.5);
-  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.mode, Mode::kDeceleration);
   EXPECT_DOUBLE_EQ(d.speed_scale, 0.0);
   h.stopped();
   d = h.step();
-  EXPECT_EQ(d.mode, Mode::WAITING);
+  EXPECT_EQ(d.mode, Mode::kWaiting);
   EXPECT_EQ(d.transition, 7);
   // It waits as long as the person stays there.
   d = h.run(10.0);
-  EXPECT_EQ(d.mode, Mode::WAITING);
+  EXPECT_EQ(d.mode, Mode::kWaiting);
   EXPECT_TRUE(d.hold);
 }
 
@@ -684,18 +684,18 @@ TEST(Fields, PersonBesideTheStackSlowsThenStops)
   Harness h;  // straight along +x at 0.4 m/s
   h.step();
   h.person(5, -0.8, -(0.28 + 0.6));  // 0.6 m from the stack's side, behind the ROI's border
-  ASSERT_EQ(roiZone(h, -0.8, -0.88, 0.0), Zone::OUTSIDE);
+  ASSERT_EQ(roiZone(h, -0.8, -0.88, 0.0), Zone::kOutside);
   Decision d = h.step();
-  EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION) << d.reason;
+  EXPECT_EQ(d.mode, Mode::kLimitedNavigation) << d.reason;
   EXPECT_EQ(d.transition, 14);
   EXPECT_FALSE(d.hold);
   EXPECT_NEAR(d.speed_scale, 0.3 + 0.7 * (0.6 - 0.4) / 0.6, 1e-9);  // falls with the distance
   EXPECT_TRUE(has(d, "person 5 at 0.60 m from the stack's side: warning field")) << d.reason;
-  EXPECT_EQ(d.field, trolley_fsa::Field::WARNING);
+  EXPECT_EQ(d.field, trolley_fsa::Field::kWarning);
   const double limited = d.speed_scale;
   h.person(5, -0.8, -(0.28 + 0.3));  // closer: protective
   d = h.step();
-  EXPECT_EQ(d.mode, Mode::DECELERATION) << d.reason;
+  EXPECT_EQ(d.mode, Mode::kDeceleration) << d.reason;
   EXPECT_EQ(d.transition, 13);
   EXPECT_LE(d.speed_scale, limited);  // the ramp starts from the scale Limited had
   EXPECT_TRUE(has(d, "from the stack's side: protective field")) << d.reason;
@@ -707,9 +707,9 @@ TEST(Fields, PersonAheadIsStillTheRois)
   h.step();
   h.person(3, kFrontX, kFrontY);  // 1.3 m from the leader's swept front: outside the fields
   const Decision d = h.step();
-  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.mode, Mode::kDeceleration);
   EXPECT_EQ(d.transition, 3);
-  EXPECT_EQ(d.field, trolley_fsa::Field::NONE);
+  EXPECT_EQ(d.field, trolley_fsa::Field::kNone);
   EXPECT_NEAR(d.body_distance, 2.0 - 0.3 - 0.4, 0.03);
   EXPECT_TRUE(has(d, "person 3 in front at 2.0 m")) << d.reason;
   EXPECT_FALSE(has(d, "field")) << d.reason;
@@ -722,9 +722,9 @@ TEST(Fields, PersonTooCloseForTheRoiIsStopped)
   Harness h;
   h.step();
   h.person(4, 0.45, 0.0);
-  ASSERT_EQ(roiZone(h, 0.45, 0.0, 0.0), Zone::OUTSIDE);
+  ASSERT_EQ(roiZone(h, 0.45, 0.0, 0.0), Zone::kOutside);
   const Decision d = h.step();
-  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.mode, Mode::kDeceleration);
   EXPECT_EQ(d.transition, 12);
   EXPECT_TRUE(has(d, "from the leader's front")) << d.reason;
 }
@@ -737,9 +737,9 @@ TEST(Fields, PeopleFarAwayLeaveFullSpeed)
   h.add(2, -0.8, 4.0);
   h.add(3, -6.0, 0.0);
   const Decision d = h.run(3.0);
-  EXPECT_EQ(d.mode, Mode::NAVIGATION);
+  EXPECT_EQ(d.mode, Mode::kNavigation);
   EXPECT_DOUBLE_EQ(d.speed_scale, 1.0);
-  EXPECT_EQ(d.field, trolley_fsa::Field::NONE);
+  EXPECT_EQ(d.field, trolley_fsa::Field::kNone);
   EXPECT_GT(d.body_distance, 1.0);
   EXPECT_TRUE(has(d, "clear")) << d.reason;
 }
@@ -763,10 +763,10 @@ TEST(Fields, PlanSweepCatchesWhatTheFootprintDoesNot)
     setPlan(h);
     h.plan_fresh = true;
     h.step();
-    ASSERT_EQ(roiZone(h, px, py, 0.0), Zone::OUTSIDE);
+    ASSERT_EQ(roiZone(h, px, py, 0.0), Zone::kOutside);
     h.person(8, px, py);
     const Decision d = h.step();
-    EXPECT_EQ(d.mode, Mode::DECELERATION) << d.reason;
+    EXPECT_EQ(d.mode, Mode::kDeceleration) << d.reason;
     EXPECT_EQ(d.transition, 12);
     EXPECT_TRUE(d.swept_plan);
     EXPECT_TRUE(has(d, "from the follower's side (in ")) << d.reason;
@@ -781,7 +781,7 @@ TEST(Fields, PlanSweepCatchesWhatTheFootprintDoesNot)
     h.step();
     h.person(8, px, py);
     const Decision d = h.step();
-    EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION) << d.reason;
+    EXPECT_EQ(d.mode, Mode::kLimitedNavigation) << d.reason;
     EXPECT_EQ(d.transition, 14);
     EXPECT_TRUE(has(d, "0.77 m from the stack's side")) << d.reason;
   }
@@ -794,7 +794,7 @@ TEST(Fields, PlanSweepCatchesWhatTheFootprintDoesNot)
     h.person(8, px, py);
     const Decision d = h.step();
     EXPECT_FALSE(d.swept_plan);
-    EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION) << d.reason;
+    EXPECT_EQ(d.mode, Mode::kLimitedNavigation) << d.reason;
   }
   {
     // A plan with a NaN is not used either.
@@ -816,7 +816,7 @@ TEST(Fields, TheMoreRestrictiveOfRoiAndFieldsWins)
   EXPECT_DOUBLE_EQ(h.step().speed_scale, 0.5);
   h.add(2, -0.8, -(0.28 + 0.45));  // and someone 0.45 m from the stack's other side
   Decision d = h.step();
-  EXPECT_EQ(d.mode, Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(d.mode, Mode::kLimitedNavigation);
   EXPECT_NEAR(d.speed_scale, 0.3 + 0.7 * 0.05 / 0.6, 1e-9);
   EXPECT_TRUE(has(d, "person 1 beside the stack")) << d.reason;
   EXPECT_TRUE(has(d, "person 2 at 0.45 m from the stack's side: warning field")) << d.reason;
@@ -824,7 +824,7 @@ TEST(Fields, TheMoreRestrictiveOfRoiAndFieldsWins)
   EXPECT_DOUBLE_EQ(h.step().speed_scale, 0.5);
   h.in.obstacles.back().y = -(0.28 + 0.2);  // protective beats the ROI's side
   d = h.step();
-  EXPECT_EQ(d.mode, Mode::DECELERATION);
+  EXPECT_EQ(d.mode, Mode::kDeceleration);
   EXPECT_EQ(d.transition, 13);
   EXPECT_EQ(d.obstacle_id, 2);
 }
@@ -834,17 +834,17 @@ TEST(Fields, LeavingTheProtectiveFieldBeforeTheStopGivesLimitedAfterDwell)
   Harness h;
   h.step();
   h.person(6, -0.8, -(0.28 + 0.2));
-  ASSERT_EQ(h.step().mode, Mode::DECELERATION);
+  ASSERT_EQ(h.step().mode, Mode::kDeceleration);
   h.person(6, -0.8, -(0.28 + 0.45));  // within the hysteresis (0.4 + 0.1): still protective
-  EXPECT_EQ(h.run(1.5).mode, Mode::DECELERATION);
+  EXPECT_EQ(h.run(1.5).mode, Mode::kDeceleration);
   h.person(6, -0.8, -(0.28 + 0.7));  // warning field only
   h.run(0.5);
-  EXPECT_EQ(h.fsa.mode(), Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(h.fsa.mode(), Mode::kLimitedNavigation);
   EXPECT_EQ(h.fired, 15);
   EXPECT_NEAR(h.last.speed_scale, 0.65, 1e-9);
   h.person(6, -0.8, -8.0);  // gone: Navigation after the dwell
   h.run(1.2);
-  EXPECT_EQ(h.fsa.mode(), Mode::NAVIGATION);
+  EXPECT_EQ(h.fsa.mode(), Mode::kNavigation);
   EXPECT_EQ(h.fired, 6);
 }
 
@@ -856,12 +856,12 @@ TEST(Fields, WaitingResumesInLimitedWhenOnlyTheWarningFieldIsOccupied)
   h.step();
   h.stopped();
   h.step();
-  ASSERT_EQ(h.fsa.mode(), Mode::WAITING);
+  ASSERT_EQ(h.fsa.mode(), Mode::kWaiting);
   h.person(6, -0.8, -(0.28 + 0.8));  // steps back into the warning field
   h.run(1.5);                          // < clear_time
-  EXPECT_EQ(h.fsa.mode(), Mode::WAITING);
+  EXPECT_EQ(h.fsa.mode(), Mode::kWaiting);
   h.run(0.7);
-  EXPECT_EQ(h.fsa.mode(), Mode::LIMITED_NAVIGATION);
+  EXPECT_EQ(h.fsa.mode(), Mode::kLimitedNavigation);
   EXPECT_EQ(h.fired, 16);
   EXPECT_FALSE(h.last.hold);
 }
@@ -871,9 +871,9 @@ TEST(Fields, StaticObstaclesAreLeftToThePlanner)
   Harness h;
   h.person(1, -0.8, -(0.28 + 0.1));
   h.in.obstacles.back().classification = 2;  // CLASS_STATIC
-  EXPECT_EQ(h.run(1.5).mode, Mode::NAVIGATION);
+  EXPECT_EQ(h.run(1.5).mode, Mode::kNavigation);
   h.in.obstacles.back().classification = 0;  // CLASS_UNKNOWN counts like a person
-  EXPECT_EQ(h.step().mode, Mode::DECELERATION);
+  EXPECT_EQ(h.step().mode, Mode::kDeceleration);
   EXPECT_TRUE(has(h.last, "obstacle 1 at 0.10 m from the stack's side")) << h.last.reason;
 }
 
@@ -922,28 +922,28 @@ TEST(FailSafe, SilentDetectorStopsFromEveryModeAndWaitsUntilItSpeaksAgain)
 {
   // The obstacle detector stops publishing when the LiDAR is missing or returns far fewer points than
   // it should: the selector must bring the assembly to a coordinated stop and keep it there.
-  for (Mode m : { Mode::NAVIGATION, Mode::LIMITED_NAVIGATION, Mode::DECELERATION, Mode::WAITING })
+  for (Mode m : { Mode::kNavigation, Mode::kLimitedNavigation, Mode::kDeceleration, Mode::kWaiting })
   {
     Harness h;
     h.enter(m);
     h.silent = true;
     h.moving();
     Decision d = h.run(0.7);  // > obstacle_timeout 0.5 s
-    EXPECT_EQ(d.mode, m == Mode::WAITING ? Mode::WAITING : Mode::DECELERATION) << trolley_fsa::modeName(m);
+    EXPECT_EQ(d.mode, m == Mode::kWaiting ? Mode::kWaiting : Mode::kDeceleration) << trolley_fsa::modeName(m);
     EXPECT_TRUE(d.hold);
     EXPECT_TRUE(has(d, "obstacle data stale")) << d.reason;
     h.stopped();
     d = h.run(10.0);
-    EXPECT_EQ(d.mode, Mode::WAITING) << trolley_fsa::modeName(m);
+    EXPECT_EQ(d.mode, Mode::kWaiting) << trolley_fsa::modeName(m);
     EXPECT_TRUE(d.hold);
     EXPECT_DOUBLE_EQ(d.speed_scale, 0.0);
     // Data again, the area clear: resumes only after clear_time.
     h.silent = false;
     h.clearObstacles();
     h.run(1.5);
-    EXPECT_EQ(h.fsa.mode(), Mode::WAITING);
+    EXPECT_EQ(h.fsa.mode(), Mode::kWaiting);
     h.run(0.7);
-    EXPECT_EQ(h.fsa.mode(), Mode::NAVIGATION);
+    EXPECT_EQ(h.fsa.mode(), Mode::kNavigation);
   }
 }
 
@@ -958,16 +958,16 @@ TEST(Fields, PersonQueueingBehindTheTailDoesNotHoldTheAssembly)
     h.step();
     h.person(9, behind_x, 0.0);
     Decision d = h.run(2.0);
-    EXPECT_EQ(d.mode, Mode::NAVIGATION) << d.reason;
+    EXPECT_EQ(d.mode, Mode::kNavigation) << d.reason;
     // Stopped for someone in front, with the person still queued behind: resumes once the front clears.
     h.add(3, kFrontX, kFrontY);
     h.step();
     h.stopped();
     h.step();
-    ASSERT_EQ(h.fsa.mode(), Mode::WAITING);
+    ASSERT_EQ(h.fsa.mode(), Mode::kWaiting);
     h.person(9, behind_x, 0.0);
     d = h.run(2.2);
-    EXPECT_EQ(d.mode, Mode::NAVIGATION) << d.reason;
+    EXPECT_EQ(d.mode, Mode::kNavigation) << d.reason;
     EXPECT_EQ(h.fired, 10);
   }
   {
@@ -977,7 +977,7 @@ TEST(Fields, PersonQueueingBehindTheTailDoesNotHoldTheAssembly)
     h.step();
     h.person(9, behind_x, 0.0);
     const Decision d = h.step();
-    EXPECT_EQ(d.mode, Mode::DECELERATION);
+    EXPECT_EQ(d.mode, Mode::kDeceleration);
     EXPECT_EQ(d.transition, 12);
     EXPECT_TRUE(has(d, "from the follower's rear")) << d.reason;
   }
@@ -999,12 +999,12 @@ TEST(Fields, TailSwingingTowardSomeoneBehindCounts)
     const Decision d = h.step();
     if (omega < 0.0)
     {
-      EXPECT_EQ(d.mode, Mode::DECELERATION) << d.reason;
+      EXPECT_EQ(d.mode, Mode::kDeceleration) << d.reason;
       EXPECT_LT(d.body_distance, 0.15);
     }
     else
     {
-      EXPECT_EQ(d.mode, Mode::NAVIGATION) << d.reason;
+      EXPECT_EQ(d.mode, Mode::kNavigation) << d.reason;
     }
   }
 }

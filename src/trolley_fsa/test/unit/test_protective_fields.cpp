@@ -56,28 +56,28 @@ TEST(Geometry, FromAssemblyTakesTheSharedDimensions)
 TEST(BoxDistance, EdgesCornersAndInside)
 {
   const trolley::Box box{ -0.3, 0.3, -0.25, 0.25 };
-  Part part = Part::FRONT;
+  Part part = Part::kFront;
   EXPECT_NEAR(trolley_fsa::boxDistance(box, { 0.0, 0.0, 0.0 }, 1.0, 0.0, part), 0.7, kTol);
-  EXPECT_EQ(part, Part::FRONT);
+  EXPECT_EQ(part, Part::kFront);
   EXPECT_NEAR(trolley_fsa::boxDistance(box, { 0.0, 0.0, 0.0 }, -1.0, 0.1, part), 0.7, kTol);
-  EXPECT_EQ(part, Part::REAR);
+  EXPECT_EQ(part, Part::kRear);
   EXPECT_NEAR(trolley_fsa::boxDistance(box, { 0.0, 0.0, 0.0 }, 0.1, -0.75, part), 0.5, kTol);
-  EXPECT_EQ(part, Part::SIDE);
+  EXPECT_EQ(part, Part::kSide);
   EXPECT_NEAR(trolley_fsa::boxDistance(box, { 0.0, 0.0, 0.0 }, 0.6, 0.65, part), 0.5, kTol);  // corner (0.3, 0.4)
-  EXPECT_EQ(part, Part::SIDE);
+  EXPECT_EQ(part, Part::kSide);
   EXPECT_DOUBLE_EQ(trolley_fsa::boxDistance(box, { 0.0, 0.0, 0.0 }, 0.25, 0.0, part), 0.0);  // inside, near the front
-  EXPECT_EQ(part, Part::FRONT);
+  EXPECT_EQ(part, Part::kFront);
   // Rotated by 90 deg about (1, 1): its front faces +y.
   EXPECT_NEAR(trolley_fsa::boxDistance(box, { 1.0, 1.0, M_PI / 2.0 }, 1.0, 2.0, part), 0.7, kTol);
-  EXPECT_EQ(part, Part::FRONT);
+  EXPECT_EQ(part, Part::kFront);
 }
 
 TEST(BodyNames, NameBodyAndPart)
 {
-  EXPECT_EQ(trolley_fsa::bodyPartName(Body::FOLLOWER, Part::SIDE), "the follower's side");
-  EXPECT_EQ(trolley_fsa::bodyPartName(Body::LEADER, Part::FRONT), "the leader's front");
-  EXPECT_EQ(trolley_fsa::bodyPartName(Body::STACK, Part::SIDE), "the stack's side");
-  EXPECT_EQ(trolley_fsa::bodyPartName(Body::STACK, Part::REAR), "the stack's follower end");
+  EXPECT_EQ(trolley_fsa::bodyPartName(Body::kFollower, Part::kSide), "the follower's side");
+  EXPECT_EQ(trolley_fsa::bodyPartName(Body::kLeader, Part::kFront), "the leader's front");
+  EXPECT_EQ(trolley_fsa::bodyPartName(Body::kStack, Part::kSide), "the stack's side");
+  EXPECT_EQ(trolley_fsa::bodyPartName(Body::kStack, Part::kRear), "the stack's follower end");
 }
 
 TEST(DistanceToSweep, NearestBodyOfTheCurrentFootprint)
@@ -88,19 +88,19 @@ TEST(DistanceToSweep, NearestBodyOfTheCurrentFootprint)
   BodyDistance d = trolley_fsa::distanceToSweep(kGeometry, now, -1.89, -0.25 - 0.19 - 0.25, 0.25);
   ASSERT_TRUE(d.valid);
   EXPECT_NEAR(d.distance, 0.19, kTol);
-  EXPECT_EQ(d.body, Body::FOLLOWER);
-  EXPECT_EQ(d.part, Part::SIDE);
+  EXPECT_EQ(d.body, Body::kFollower);
+  EXPECT_EQ(d.part, Part::kSide);
   EXPECT_DOUBLE_EQ(d.t, 0.0);
   // Beside the stack's middle (its side at y = 0.28): the stack is nearer than either chassis.
   d = trolley_fsa::distanceToSweep(kGeometry, now, -0.8, 0.28 + 0.5, 0.0);
   EXPECT_NEAR(d.distance, 0.5, kTol);
-  EXPECT_EQ(d.body, Body::STACK);
-  EXPECT_EQ(d.part, Part::SIDE);
+  EXPECT_EQ(d.body, Body::kStack);
+  EXPECT_EQ(d.part, Part::kSide);
   // Ahead of the leader.
   d = trolley_fsa::distanceToSweep(kGeometry, now, 2.0, 0.0, 0.2);
   EXPECT_NEAR(d.distance, 1.5, kTol);
-  EXPECT_EQ(d.body, Body::LEADER);
-  EXPECT_EQ(d.part, Part::FRONT);
+  EXPECT_EQ(d.body, Body::kLeader);
+  EXPECT_EQ(d.part, Part::kFront);
   // Overlapping: 0; negative or NaN radius taken as 0; a NaN position is not measured.
   EXPECT_DOUBLE_EQ(trolley_fsa::distanceToSweep(kGeometry, now, -0.8, 0.0, 0.3).distance, 0.0);
   EXPECT_NEAR(trolley_fsa::distanceToSweep(kGeometry, now, 2.0, 0.0, -1.0).distance, 1.7, kTol);
@@ -119,7 +119,7 @@ TEST(DistanceToSweep, StackFollowsTheRotationCentresInABend)
   toMap(mid, 0.0, -(0.28 + 0.3), x, y);  // 0.3 m right of the stack's middle
   const BodyDistance d = trolley_fsa::distanceToSweep(kGeometry, { bend }, x, y, 0.0);
   EXPECT_NEAR(d.distance, 0.3, kTol);
-  EXPECT_EQ(d.body, Body::STACK);
+  EXPECT_EQ(d.body, Body::kStack);
 }
 
 TEST(Sweep, FromVelocityIsAnExactUnicycleArcWithBoundedGaps)
@@ -203,29 +203,29 @@ TEST(Sweep, CatchesWhatOnlyTheNextSecondReaches)
   const BodyDistance swept = trolley_fsa::distanceToSweep(
       kGeometry, trolley_fsa::sweepFromPlan(straight(), lp, fp, times, 0.0, 1.0, 0.05, 0.1), px, py, 0.0);
   EXPECT_NEAR(now.distance, 1.05 - 0.28, kTol);
-  EXPECT_EQ(now.body, Body::STACK);
+  EXPECT_EQ(now.body, Body::kStack);
   EXPECT_NEAR(swept.distance, 0.3, kSampleTol);
-  EXPECT_EQ(swept.body, Body::FOLLOWER);
-  EXPECT_EQ(swept.part, Part::SIDE);
+  EXPECT_EQ(swept.body, Body::kFollower);
+  EXPECT_EQ(swept.part, Part::kSide);
   EXPECT_NEAR(swept.t, 1.0, 0.1);
   const FieldLimits limits;
-  EXPECT_EQ(trolley_fsa::classifyField(now.distance, Field::NONE, limits), Field::WARNING);
-  EXPECT_EQ(trolley_fsa::classifyField(swept.distance, Field::NONE, limits), Field::PROTECTIVE);
+  EXPECT_EQ(trolley_fsa::classifyField(now.distance, Field::kNone, limits), Field::kWarning);
+  EXPECT_EQ(trolley_fsa::classifyField(swept.distance, Field::kNone, limits), Field::kProtective);
 }
 
 TEST(Fields, MembershipWithHysteresis)
 {
   const FieldLimits f;  // protective 0.4, warning 1.0, hysteresis 0.1
-  EXPECT_EQ(trolley_fsa::classifyField(0.0, Field::NONE, f), Field::PROTECTIVE);
-  EXPECT_EQ(trolley_fsa::classifyField(0.39, Field::NONE, f), Field::PROTECTIVE);
-  EXPECT_EQ(trolley_fsa::classifyField(0.45, Field::NONE, f), Field::WARNING);
-  EXPECT_EQ(trolley_fsa::classifyField(0.45, Field::PROTECTIVE, f), Field::PROTECTIVE);  // stays 0.1 beyond
-  EXPECT_EQ(trolley_fsa::classifyField(0.55, Field::PROTECTIVE, f), Field::WARNING);
-  EXPECT_EQ(trolley_fsa::classifyField(1.05, Field::NONE, f), Field::NONE);
-  EXPECT_EQ(trolley_fsa::classifyField(1.05, Field::WARNING, f), Field::WARNING);
-  EXPECT_EQ(trolley_fsa::classifyField(1.05, Field::PROTECTIVE, f), Field::WARNING);
-  EXPECT_EQ(trolley_fsa::classifyField(1.15, Field::WARNING, f), Field::NONE);
-  EXPECT_EQ(trolley_fsa::classifyField(std::nan(""), Field::PROTECTIVE, f), Field::NONE);
+  EXPECT_EQ(trolley_fsa::classifyField(0.0, Field::kNone, f), Field::kProtective);
+  EXPECT_EQ(trolley_fsa::classifyField(0.39, Field::kNone, f), Field::kProtective);
+  EXPECT_EQ(trolley_fsa::classifyField(0.45, Field::kNone, f), Field::kWarning);
+  EXPECT_EQ(trolley_fsa::classifyField(0.45, Field::kProtective, f), Field::kProtective);  // stays 0.1 beyond
+  EXPECT_EQ(trolley_fsa::classifyField(0.55, Field::kProtective, f), Field::kWarning);
+  EXPECT_EQ(trolley_fsa::classifyField(1.05, Field::kNone, f), Field::kNone);
+  EXPECT_EQ(trolley_fsa::classifyField(1.05, Field::kWarning, f), Field::kWarning);
+  EXPECT_EQ(trolley_fsa::classifyField(1.05, Field::kProtective, f), Field::kWarning);
+  EXPECT_EQ(trolley_fsa::classifyField(1.15, Field::kWarning, f), Field::kNone);
+  EXPECT_EQ(trolley_fsa::classifyField(std::nan(""), Field::kProtective, f), Field::kNone);
 }
 
 TEST(Fields, WarningSpeedScaleRisesWithDistance)
@@ -249,8 +249,8 @@ TEST(Fields, BehindTheTailOnlyWhenNotApproached)
 {
   const std::vector<AssemblySample> now{ straight() };
   BodyDistance d = trolley_fsa::distanceToSweep(kGeometry, now, -2.1, 0.0, 0.0);  // 0.2 m behind the follower
-  EXPECT_EQ(d.body, Body::FOLLOWER);
-  EXPECT_EQ(d.part, Part::REAR);
+  EXPECT_EQ(d.body, Body::kFollower);
+  EXPECT_EQ(d.part, Part::kRear);
   EXPECT_TRUE(trolley_fsa::behindTheTail(d));
   d.t = 0.4;  // the sweep came nearer later: it is approached
   EXPECT_FALSE(trolley_fsa::behindTheTail(d));

@@ -53,9 +53,9 @@ private:
 /// How pixel values become cell values (map_server's `mode`).
 enum class MapMode
 {
-  TRINARY,  ///< free 0, occupied 100, unknown -1
-  SCALE,    ///< free 0, occupied 100, 1..99 between the thresholds
-  RAW       ///< the gray value itself
+  kTrinary,  ///< free 0, occupied 100, unknown -1
+  kScale,    ///< free 0, occupied 100, 1..99 between the thresholds
+  kRaw       ///< the gray value itself
 };
 
 /// The contents of a map YAML file, validated.
@@ -69,7 +69,7 @@ struct MapMetadata
   bool negate{ false };            ///< white = occupied when true
   double occupied_thresh{ 0.65 };  ///< [0, 1]
   double free_thresh{ 0.196 };     ///< [0, 1]
-  MapMode mode{ MapMode::TRINARY };
+  MapMode mode{ MapMode::kTrinary };
 
   /// Throws MapLoadError (with `file` as its file) naming the first bad field.
   void validate(const std::string& file) const;

@@ -44,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "trolley_common/param_table.h"
 #include "trolley_marker_detect/cloud_view.h"
 
 namespace trolley_marker_detect
@@ -93,9 +94,30 @@ struct MarkerDetectorParams
   // coverage: a frame with fewer valid returns is a blind LiDAR (kSparseCloud), not a frame without the marker
   trolley::CloudCoverageParams coverage;  ///< min_valid_points, min_valid_fraction, min_return_range
 
-  /// Throws std::invalid_argument naming the first bad parameter.
+  /// Throws std::invalid_argument naming the first bad parameter: markerParamTable().check() plus
+  /// the cross-field rules (src/marker_params.cpp).
   void validate() const;
 };
+
+/// The table of the MarkerDetectorParams read from the private namespace (config/marker.yaml; every
+/// key of cfg/MarkerDetect.cfg). The marker geometry, l and the bearing limit come from
+/// /trolley/assembly: markerGeometryTable() holds the private overrides of the geometry.
+const trolley::ParamTable<MarkerDetectorParams>& markerParamTable();
+/// `radius`, `z_min`, `z_max`: private overrides of the assembly's marker geometry.
+const trolley::ParamTable<MarkerDetectorParams>& markerGeometryTable();
+
+/// The nodelet's own settings (config/marker.yaml).
+struct NodeSettings
+{
+  std::string base_frame{ "follower/base_link" };  ///< frame of the published marker
+  std::string lidar_frame{ "follower/lidar" };     ///< the LiDAR's frame (mount fallback)
+  bool use_prediction{ true };     ///< gate candidates with the EKF's prediction
+  double prediction_timeout{ 0.5 };  ///< a state further from the cloud's stamp is ignored [s]
+  int miss_warn_frames{ 3 };       ///< WARN after this many frames without the marker [-]
+  double cloud_timeout{ 1.0 };     ///< ERROR when no cloud arrived for this long [s]
+  double bearing_margin{ 0.17 };   ///< accepted bearing = the assembly's bearing limit + this [rad]
+};
+const trolley::ParamTable<NodeSettings>& nodeSettingsTable();
 
 /// Why a frame gave no detection.
 enum class DetectStatus

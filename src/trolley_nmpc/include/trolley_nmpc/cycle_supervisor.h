@@ -21,6 +21,7 @@
 /// | no behavior yet and require_behavior        | step() with hold                       |
 /// | otherwise                                   | step() with the behavior's request     |
 
+#include <cstdint>
 #include <string>
 
 #include "trolley_nmpc/nmpc_controller.h"
@@ -52,11 +53,11 @@ struct SupervisorSettings
 /// Why the state cannot be used this cycle.
 enum class StateProblem
 {
-  None,
-  NeverReceived,
-  Invalid,     ///< the estimator marks it invalid (its status says why)
-  Stale,       ///< older than state_timeout (staleness.h)
-  FromFuture   ///< stamped more than state_timeout ahead of ROS time
+  kNone,
+  kNeverReceived,
+  kInvalid,     ///< the estimator marks it invalid (its status says why)
+  kStale,       ///< older than state_timeout (staleness.h)
+  kFromFuture   ///< stamped more than state_timeout ahead of ROS time
 };
 
 const char* stateProblemName(StateProblem p);
@@ -78,11 +79,45 @@ struct BehaviorInput
   bool stamped{ true };  ///< false (zero header stamp): never stale
 };
 
+/// trolley_msgs/Behavior's modes (same values; the core does not include the message).
+enum class BehaviorMode : std::uint8_t
+{
+  kNavigation = 0,
+  kLimitedNavigation = 1,
+  kDeceleration = 2,
+  kWaiting = 3,
+};
+
+/// The behavior-to-hold rule: Deceleration and Waiting both mean "coordinated stop and stay",
+/// whatever the message's hold flag says; any other mode holds only with the flag. `mode` is the
+/// message's raw value (an unknown value does not hold by itself).
+BehaviorRequest behaviorRequest(std::uint8_t mode, bool hold, double speed_scale);
+
+/// How a cycle is logged by the nodelet (throttled WARN).
+enum class CycleLog
+{
+  kNone,          ///< a normal cycle, a hold or the goal: nothing to say
+  kStopWarning,   ///< the state is unavailable or the behavior stale: "<message> -> coordinated stop (factor f)"
+  kWarning,       ///< anything else with a message (fallback, solver failures, inconsistent state, ...)
+};
+CycleLog cycleLog(const CycleOutput& out);
+
+/// The cycle's diagnostic level (diagnostic_msgs OK / WARN / ERROR) and its summary.
+enum class CycleHealth
+{
+  kOk,     ///< tracking, holding or at the goal: summary "tracking" / "holding" / "at goal"
+  kWarn,   ///< a fallback, or a stop for another reason than a hold or the goal: summary = message
+  kError,  ///< max_consecutive_failures failed solves in a row: summary = message
+};
+CycleHealth cycleHealth(const CycleOutput& out, int max_consecutive_failures);
+/// "tracking", "holding", "at goal" for kOk; the cycle's message otherwise.
+std::string cycleSummary(const CycleOutput& out, int max_consecutive_failures);
+
 /// Result of one supervised cycle.
 struct SupervisedCycle
 {
   CycleOutput out;
-  StateProblem state_problem{ StateProblem::None };
+  StateProblem state_problem{ StateProblem::kNone };
   bool behavior_stale{ false };
   double state_stamp{ 0.0 };  ///< stamp of the state used; now (ROS) when none was [s]
 };

@@ -50,15 +50,15 @@ struct BehaviorRequest
 /// Why a cycle stops the assembly (CycleOutput::stop_cause).
 enum class StopCause
 {
-  None,               ///< tracking
-  NoPath,             ///< no path (never had one, or it was withdrawn)
-  Hold,               ///< the behavior asks for a stop (Deceleration, Waiting, hold)
-  BehaviorStale,      ///< the behavior stopped arriving (CycleSupervisor)
-  AtGoal,             ///< the reference point reached the goal
-  StateUnavailable,   ///< no usable state: never received, invalid or stale (CycleSupervisor)
-  StateNotFinite,     ///< the state has NaN/inf
-  StateInconsistent,  ///< |r - l| > max_stretch
-  SolverFailures      ///< max_consecutive_failures failed solves, or no previous plan left
+  kNone,               ///< tracking
+  kNoPath,             ///< no path (never had one, or it was withdrawn)
+  kHold,               ///< the behavior asks for a stop (Deceleration, Waiting, hold)
+  kBehaviorStale,      ///< the behavior stopped arriving (CycleSupervisor)
+  kAtGoal,             ///< the reference point reached the goal
+  kStateUnavailable,   ///< no usable state: never received, invalid or stale (CycleSupervisor)
+  kStateNotFinite,     ///< the state has NaN/inf
+  kStateInconsistent,  ///< |r - l| > max_stretch
+  kSolverFailures      ///< max_consecutive_failures failed solves, or no previous plan left
 };
 
 /// "no path", "hold", "state unavailable", ... (logs, diagnostics).
@@ -73,7 +73,7 @@ struct CycleOutput
   bool fallback{ false };       ///< applied the next step of the previous plan
   bool stopping{ false };       ///< coordinated stop in progress (or at rest after it)
   bool at_goal{ false };        ///< the reference point reached the goal; stopping there
-  StopCause stop_cause{ StopCause::None };  ///< why this cycle stops (None: not stopping)
+  StopCause stop_cause{ StopCause::kNone };  ///< why this cycle stops (None: not stopping)
   double stop_factor{ 1.0 };    ///< common factor on the command the stop started from (1: not stopping) [-]
   int consecutive_failures{ 0 };
   int ipopt_status{ -100 };

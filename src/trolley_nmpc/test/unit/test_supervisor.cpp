@@ -84,7 +84,7 @@ struct Loop : public ::testing::Test
       publishState();
       const SupervisedCycle c = cycle();
       EXPECT_TRUE(c.out.solved) << c.out.message;
-      EXPECT_EQ(c.state_problem, StateProblem::None);
+      EXPECT_EQ(c.state_problem, StateProblem::kNone);
       last = c.out.command;
     }
     return last;
@@ -101,7 +101,7 @@ struct Loop : public ::testing::Test
     const NmpcParams& p = controller.params();
     // A stop with a state ramps within a_max / alpha_max; a blind one (no state) at the drivers'
     // max_deceleration, the fastest neither driver clips.
-    const bool blind = cause == StopCause::StateUnavailable;
+    const bool blind = cause == StopCause::kStateUnavailable;
     const double lim[4] = { blind ? p.leader_driver.max_deceleration : std::min(p.a_max_leader, p.leader_driver.max_deceleration),
                             blind ? p.leader_driver.max_angular_deceleration :
                                     std::min(p.alpha_max_leader, p.leader_driver.max_angular_deceleration),
@@ -216,13 +216,13 @@ TEST_F(Loop, InvalidStateMidMotionGivesCoordinatedStopThenRampsUpFromRest)
   ASSERT_GT(std::abs(base[0]), 0.3);
   ASSERT_GT(std::abs(base[2]), 0.3);
   // The estimator marks the state invalid (e.g. "follower odom stale"): no state for the controller.
-  expectCoordinatedStop(base, StopCause::StateUnavailable, [this] { publishState(false, "follower odom stale 0.62 s"); });
+  expectCoordinatedStop(base, StopCause::kStateUnavailable, [this] { publishState(false, "follower odom stale 0.62 s"); });
   // Stays at rest while the state is invalid.
   for (int i = 0; i < 10; ++i)
   {
     publishState(false, "follower odom stale");
     const SupervisedCycle c = cycle();
-    EXPECT_EQ(c.state_problem, StateProblem::Invalid);
+    EXPECT_EQ(c.state_problem, StateProblem::kInvalid);
     EXPECT_NE(c.out.message.find("follower odom stale"), std::string::npos) << c.out.message;
     EXPECT_TRUE(isZero(c.out.command));
   }
@@ -235,7 +235,7 @@ TEST_F(Loop, InvalidStateMidMotionGivesCoordinatedStopThenRampsUpFromRest)
     publishState();
     const SupervisedCycle c = cycle();
     EXPECT_TRUE(c.out.solved) << c.out.message;
-    EXPECT_EQ(c.out.stop_cause, StopCause::None);
+    EXPECT_EQ(c.out.stop_cause, StopCause::kNone);
     for (int j = 0; j < 4; ++j)
       EXPECT_LE(std::abs(c.out.command[j] - last[j]), amax[j] * period() + kTol) << "input " << j << " cycle " << i;
     last = c.out.command;
@@ -274,10 +274,10 @@ TEST_F(Loop, StaleStateByDefaultInRosTimeAlsoAt5x)
   {
     age = now.ros - stamp;
     c = cycle();
-    if (c.state_problem != StateProblem::None)
+    if (c.state_problem != StateProblem::kNone)
       break;
   }
-  EXPECT_EQ(c.state_problem, StateProblem::Stale);
+  EXPECT_EQ(c.state_problem, StateProblem::kStale);
   EXPECT_GT(age, supervisor.settings().state_timeout);
   EXPECT_LE(age, supervisor.settings().state_timeout + period() + kTol);
   // The message tells a starved producer from a dead one: both ages.
@@ -305,12 +305,12 @@ TEST_F(Loop, StaleStateOnBothClocksOption)
     x = integrateUnicycles(x, c.out.command, period());
     now.ros += period();
     now.wall += wall_per_cycle;
-    if (c.state_problem != StateProblem::None || cycles > 200)
+    if (c.state_problem != StateProblem::kNone || cycles > 200)
       break;
     EXPECT_TRUE(c.out.solved) << c.out.message;
   }
-  EXPECT_EQ(c.state_problem, StateProblem::Stale);
-  EXPECT_EQ(c.out.stop_cause, StopCause::StateUnavailable);
+  EXPECT_EQ(c.state_problem, StateProblem::kStale);
+  EXPECT_EQ(c.out.stop_cause, StopCause::kStateUnavailable);
   // Stale once state_timeout has passed on the wall clock too: 0.2 s wall = 30 cycles at 5x (1 s of
   // sim time), where the ROS-time rule stops after 7.
   const double wall = cycles * wall_per_cycle;
@@ -329,10 +329,10 @@ TEST_F(Loop, StaleStateOnARobotStopsAfterTheTimeout)
   {
     age = now.ros - stamp;
     c = cycle();
-    if (c.state_problem != StateProblem::None)
+    if (c.state_problem != StateProblem::kNone)
       break;
   }
-  EXPECT_EQ(c.state_problem, StateProblem::Stale);
+  EXPECT_EQ(c.state_problem, StateProblem::kStale);
   // The first cycle with the state older than state_timeout, as with the sim-time-only rule.
   EXPECT_GT(age, supervisor.settings().state_timeout);
   EXPECT_LE(age, supervisor.settings().state_timeout + period() + kTol);
@@ -348,16 +348,16 @@ TEST_F(Loop, StaleStateMidMotionGivesCoordinatedStop)
   for (int i = 0; i < 100; ++i)
   {
     c = cycle();
-    if (c.state_problem != StateProblem::None)
+    if (c.state_problem != StateProblem::kNone)
       break;
     base = c.out.command;
   }
-  ASSERT_EQ(c.out.stop_cause, StopCause::StateUnavailable);
+  ASSERT_EQ(c.out.stop_cause, StopCause::kStateUnavailable);
   ASSERT_GT(base[0], 0.3);
   // That cycle was the first step of the stop from the command before.
   for (int j = 0; j < 4; ++j)
     EXPECT_NEAR(c.out.command[j], c.out.stop_factor * base[j], 1e-9);
-  expectCoordinatedStop(base, StopCause::StateUnavailable, [] {}, c.out.stop_factor, &c.out.command);
+  expectCoordinatedStop(base, StopCause::kStateUnavailable, [] {}, c.out.stop_factor, &c.out.command);
 }
 
 TEST_F(Loop, NeverReceivedStateGivesZero)
@@ -365,7 +365,7 @@ TEST_F(Loop, NeverReceivedStateGivesZero)
   for (int i = 0; i < 5; ++i)
   {
     const SupervisedCycle c = cycle();
-    EXPECT_EQ(c.state_problem, StateProblem::NeverReceived);
+    EXPECT_EQ(c.state_problem, StateProblem::kNeverReceived);
     EXPECT_TRUE(isZero(c.out.command));
     EXPECT_NE(c.out.message.find("state"), std::string::npos);
   }
@@ -389,19 +389,19 @@ TEST_F(Loop, StaleBehaviorGivesCoordinatedStop)
     base = c.out.command;
   }
   ASSERT_TRUE(c.behavior_stale);
-  EXPECT_EQ(c.out.stop_cause, StopCause::BehaviorStale);
+  EXPECT_EQ(c.out.stop_cause, StopCause::kBehaviorStale);
   EXPECT_NE(c.out.message.find("behavior stale"), std::string::npos) << c.out.message;
   ASSERT_GT(base[0], 0.1);
   for (int j = 0; j < 4; ++j)
     EXPECT_NEAR(c.out.command[j], c.out.stop_factor * base[j], 1e-9);
-  expectCoordinatedStop(base, StopCause::BehaviorStale, [this] { publishState(); }, c.out.stop_factor, &c.out.command);
+  expectCoordinatedStop(base, StopCause::kBehaviorStale, [this] { publishState(); }, c.out.stop_factor, &c.out.command);
 }
 
 TEST_F(Loop, PathWithdrawnMidMotionGivesCoordinatedStop)
 {
   const Input base = drive(3.0);
   controller.setPath({});
-  expectCoordinatedStop(base, StopCause::NoPath, [this] { publishState(); });
+  expectCoordinatedStop(base, StopCause::kNoPath, [this] { publishState(); });
 }
 
 TEST_F(Loop, SolverFailuresGiveTheSameCoordinatedStop)
@@ -415,7 +415,7 @@ TEST_F(Loop, SolverFailuresGiveTheSameCoordinatedStop)
   controller.solver().setOption("tol", 1e-12);
   controller.solver().setOption("acceptable_iter", 0);
   const Input base = controller.lastCommand();
-  expectCoordinatedStop(base, StopCause::SolverFailures, [this] { publishState(); });
+  expectCoordinatedStop(base, StopCause::kSolverFailures, [this] { publishState(); });
 }
 
 // ---- the drivers' limits -------------------------------------------------------------------

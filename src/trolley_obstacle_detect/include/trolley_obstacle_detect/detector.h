@@ -18,9 +18,11 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "trolley_common/cloud_layout.h"
+#include "trolley_common/param_table.h"
 #include "trolley_obstacle_detect/background.h"
 #include "trolley_obstacle_detect/tracker.h"
 
@@ -53,9 +55,28 @@ struct DetectorParams
   /// stops on stale obstacles), never "0 obstacles" (min_valid_points, min_valid_fraction, min_return_range).
   trolley::CloudCoverageParams coverage;
 
-  /// Throws std::invalid_argument naming the first bad parameter.
+  /// Throws std::invalid_argument naming the first bad parameter: detectorParamTable().check() plus
+  /// the cross-field rules (src/detector_params.cpp).
   void validate() const;
 };
+
+/// The table of DetectorParams (config/obstacles.yaml top level; cfg/Detector.cfg's filters,
+/// clustering and classification keys).
+const trolley::ParamTable<DetectorParams>& detectorParamTable();
+
+/// The nodelet's frame pairing, state and tf timing (config/obstacles.yaml; cfg/Detector.cfg's timing).
+struct NodeSettings
+{
+  std::string map_frame{ "map" };  ///< frame of /map, the obstacles and the tf lookups
+  bool use_follower{ true };       ///< also use /follower/lidar/points
+  double pair_tolerance{ 0.02 };   ///< leader and follower clouds this close in time are paired at once [s]
+  double follower_max_age{ 0.15 }; ///< a waiting leader cloud takes a follower cloud up to this far apart [s]
+  double primary_timeout{ 0.5 };   ///< no leader cloud for this long: follower clouds alone [s]
+  double state_timeout{ 0.3 };     ///< /trolley/state must be this close to the cloud's stamp [s]
+  double tf_wait{ 0.05 };          ///< wait this long (ROS time) for tf map->lidar at the cloud's stamp [s]
+  double tf_tolerance{ 0.1 };      ///< then accept the latest tf this close to the cloud's stamp [s]
+};
+const trolley::ParamTable<NodeSettings>& nodeSettingsTable();
 
 /// Counters of one frame (diagnostics and tests).
 struct FrameStats

@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "trolley_common/param_table.h"
+
 namespace trolley_obstacle_detect
 {
 
@@ -40,9 +42,13 @@ struct TrackerParams
   double max_dt{ 1.0 };          ///< a gap longer than this between frames restarts tracking [s]
   double class_smoothing{ 0.3 }; ///< EMA weight of the newest person-like vote [-]
 
-  /// Throws std::invalid_argument naming the first bad parameter.
+  /// Throws std::invalid_argument naming the first bad parameter (trackerParamTable().check() plus
+  /// publish_max_misses <= max_misses).
   void validate() const;
 };
+
+/// The table of TrackerParams (config/obstacles.yaml `tracker/`, without the prefix).
+const trolley::ParamTable<TrackerParams>& trackerParamTable();
 
 /// A track as reported.
 struct Track

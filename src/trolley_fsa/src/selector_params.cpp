@@ -1,0 +1,89 @@
+/// @file selector_params.cpp
+/// The parameter tables of the behavior selector (config/fsa.yaml; the live-tunable keys are
+/// cfg/Fsa.cfg, all of SelectorParams) and SelectorParams::validate(). No ROS.
+
+#include <cmath>
+#include <string>
+
+#include "trolley_common/validation.h"
+#include "trolley_fsa/behavior_selector.h"
+
+namespace trolley_fsa
+{
+
+using trolley::Bounds;
+
+const trolley::ParamTable<SelectorParams>& selectorParamTable()
+{
+  using P = SelectorParams;
+  const Bounds pos = Bounds::positive(), nonneg = Bounds::nonNegative();
+  const Bounds below_pi{ 0.0, M_PI, false, true }, fraction{ 0.0, 1.0, true, false };
+  static const auto t =
+      trolley::ParamTable<P>()
+          .add("rho_min", &P::rho_min, "m", "inner ROI radius, to the obstacle's edge", nonneg)
+          .add("rho_max", &P::rho_max, "m", "outer ROI radius (> rho_min)", pos)
+          .add("roi_delta_min", &P::roi_delta_min, "rad", "ROI spans [roi_delta_min, 2pi - roi_delta_min] (paper pi/3)",
+               below_pi)
+          .add("front_delta_min", &P::front_delta_min, "rad",
+               "front O1 spans [front_delta_min, 2pi - front_delta_min] (paper 2pi/3; >= roi_delta_min)", below_pi)
+          .add("hysteresis_rho", &P::hysteresis_rho, "m", "radial hysteresis of the ROI borders", nonneg)
+          .add("hysteresis_delta", &P::hysteresis_delta, "rad", "angular hysteresis of the borders",
+               Bounds::between(0.0, 0.5))
+          .add("min_dwell", &P::min_dwell, "s", "minimum time in a mode before a transition that raises speed", nonneg)
+          .add("clear_time", &P::clear_time, "s", "Waiting resumes after the region was clear this long", nonneg)
+          .add("obstacle_timeout", &P::obstacle_timeout, "s", "older obstacle data = blocked", pos)
+          .add("state_timeout", &P::state_timeout, "s", "older assembly state = blocked", pos)
+          .add("limited_speed_scale", &P::limited_speed_scale, "-", "speed scale in Limited Navigation", fraction)
+          .add("decel_ramp_time", &P::decel_ramp_time, "s", "Deceleration ramps the speed scale to 0 over this time",
+               nonneg)
+          .add("stop_speed", &P::stop_speed, "m/s", "|v| below this counts as stopped", pos)
+          .add("stop_omega", &P::stop_omega, "rad/s", "|omega| below this counts as stopped", pos)
+          .add("ignore_static", &P::ignore_static, "ignore CLASS_STATIC obstacles")
+          .add("protective_distance", &P::protective_distance, "m",
+               "protective field: obstacle edge closer than this to a swept body -> stop", nonneg)
+          .add("warning_distance", &P::warning_distance, "m",
+               "warning field: closer than this -> Limited Navigation (> protective_distance + field_hysteresis)", pos)
+          .add("field_hysteresis", &P::field_hysteresis, "m", "an obstacle in a field leaves it only this far beyond",
+               nonneg)
+          .add("warning_min_speed_scale", &P::warning_min_speed_scale, "-",
+               "speed scale at the protective border, rising to 1 at the warning border", fraction)
+          .add("sweep_horizon", &P::sweep_horizon, "s", "the fields grow along the motion of the next this many seconds",
+               Bounds::between(0.0, 10.0))
+          .add("plan_timeout", &P::plan_timeout, "s", "NMPC plans older than this are not used", pos)
+          .add("plan_dt", &P::plan_dt, "s", "time between NMPC plan poses without per-pose stamps", pos)
+          .add("sweep_resolution", &P::sweep_resolution, "m", "largest gap between sweep samples at a body's edge",
+               Bounds::between(0.005, 0.5))
+          .add("ignore_behind_tail", &P::ignore_behind_tail,
+               "fields ignore obstacles behind the follower's rear that the motion does not approach");
+  return t;
+}
+
+const trolley::ParamTable<NodeSettings>& nodeSettingsTable()
+{
+  using S = NodeSettings;
+  static const auto t =
+      trolley::ParamTable<S>()
+          .add("rate", &S::rate, "Hz", "/trolley/behavior publishing rate, ROS time", Bounds::positive())
+          .add("marker_frame", &S::marker_frame, "frame of /trolley/fsa/roi_markers");
+  return t;
+}
+
+void SelectorParams::validate() const
+{
+  selectorParamTable().check(*this, "fsa parameter ");
+  if (!(rho_max > rho_min))
+    throw trolley::ParamError("fsa parameter 'rho_max'", "must exceed rho_min, got " + trolley::formatNumber(rho_max));
+  if (!(front_delta_min >= roi_delta_min))
+    throw trolley::ParamError("fsa parameter 'front_delta_min'",
+                              "must be in [roi_delta_min, pi), got " + trolley::formatNumber(front_delta_min));
+  if (!(warning_distance > protective_distance))
+    throw trolley::ParamError("fsa parameter 'warning_distance'", "must exceed protective_distance (" +
+                                                                  trolley::formatNumber(protective_distance) + "), got " +
+                                                                  trolley::formatNumber(warning_distance));
+  if (!(protective_distance + field_hysteresis < warning_distance))
+    throw trolley::ParamError("fsa parameter 'field_hysteresis'",
+                              "must keep protective_distance + field_hysteresis below warning_distance, got " +
+                                  trolley::formatNumber(field_hysteresis));
+}
+
+}  // namespace trolley_fsa
