@@ -6,18 +6,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "trolley_common/angles.h"
+
 namespace trolley_nmpc
 {
 namespace
 {
-double wrap(double a)
-{
-  a = std::fmod(a + M_PI, 2.0 * M_PI);
-  if (a <= 0.0)
-    a += 2.0 * M_PI;
-  return a - M_PI;
-}
-
 /// Squared distance from p to segment [a, b] and the segment parameter of the closest point.
 double segmentDistance2(double px, double py, const PathSample& a, const PathSample& b, double& t)
 {
@@ -87,7 +81,7 @@ ReferencePath::ReferencePath(const std::vector<Pose2>& waypoints, double spacing
     const PathSample& b = samples_[i + 1 < n ? i + 1 : n - 1];
     double th = std::atan2(b.y - a.y, b.x - a.x);
     if (samples_[i].direction < 0)
-      th = wrap(th + M_PI);
+      th = trolley::wrapAngle(th + M_PI);
     samples_[i].theta = th;
   }
   samples_.front().theta = waypoints_.front().theta;
@@ -97,7 +91,7 @@ ReferencePath::ReferencePath(const std::vector<Pose2>& waypoints, double spacing
     const PathSample& a = samples_[i == 0 ? 0 : i - 1];
     const PathSample& b = samples_[i + 1 < n ? i + 1 : n - 1];
     const double ds = b.s - a.s;
-    samples_[i].kappa = ds > 1e-9 ? samples_[i].direction * wrap(b.theta - a.theta) / ds : 0.0;
+    samples_[i].kappa = ds > 1e-9 ? samples_[i].direction * trolley::wrapAngle(b.theta - a.theta) / ds : 0.0;
   }
 }
 
@@ -125,7 +119,7 @@ PathSample ReferencePath::sample(double s) const
   PathSample p = a;
   p.x = a.x + t * (b.x - a.x);
   p.y = a.y + t * (b.y - a.y);
-  p.theta = wrap(a.theta + t * wrap(b.theta - a.theta));
+  p.theta = trolley::wrapAngle(a.theta + t * trolley::wrapAngle(b.theta - a.theta));
   p.kappa = a.kappa + t * (b.kappa - a.kappa);
   p.s = s;
   return p;
