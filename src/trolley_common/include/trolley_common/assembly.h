@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "trolley_common/angles.h"  // wrapAngle(), here since every package got it from this header
+#include "trolley_common/validation.h"
 
 namespace trolley
 {
@@ -60,10 +61,8 @@ struct AssemblyParams
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const
   {
-    auto positive = [](double v, const char* name) {
-      if (!std::isfinite(v) || v <= 0.0)
-        throw std::invalid_argument(std::string("assembly parameter '") + name + "' must be > 0, got " +
-                                    std::to_string(v));
+    const auto positive = [](double v, const char* name) {
+      requirePositive(v, std::string("assembly parameter '") + name + "'");
     };
     if (trolley_count < 1 || static_cast<std::size_t>(trolley_count) > stack_length_table.size())
       throw std::invalid_argument("assembly parameter 'trolley_count' = " + std::to_string(trolley_count) +
@@ -83,10 +82,8 @@ struct AssemblyParams
     if (!(bearing_limit <= 0.5 * M_PI))
       throw std::invalid_argument("assembly parameter 'bearing_limit' must be <= pi/2 [rad], got " +
                                   std::to_string(bearing_limit));
-    auto finite = [](double v, const char* name) {
-      if (!std::isfinite(v))
-        throw std::invalid_argument(std::string("assembly parameter '") + name + "' must be a finite number, got " +
-                                    std::to_string(v));
+    const auto finite = [](double v, const char* name) {
+      requireFinite(v, std::string("assembly parameter '") + name + "'");
     };
     finite(marker_z_min, "marker.z_min");
     finite(marker_z_max, "marker.z_max");
@@ -96,8 +93,8 @@ struct AssemblyParams
     positive(follower_lidar_z, "lidar.follower.z");
     if (!(marker_z_max > marker_z_min))
       throw std::invalid_argument("assembly parameter 'marker.z_max' must exceed 'marker.z_min'");
-    if (!std::isfinite(safety_margin) || safety_margin < 0.0 || !std::isfinite(stack_overhang) || stack_overhang < 0.0)
-      throw std::invalid_argument("assembly parameters 'safety_margin' and 'stack_overhang' must be >= 0");
+    requireNonNegative(safety_margin, "assembly parameter 'safety_margin'");
+    requireNonNegative(stack_overhang, "assembly parameter 'stack_overhang'");
   }
 
   /// Stack body in the assembly frame (origin at the midpoint, x toward the leader) [m].

@@ -31,6 +31,8 @@
 #include <string>
 #include <vector>
 
+#include "trolley_common/validation.h"
+
 namespace trolley
 {
 
@@ -334,15 +336,9 @@ struct CloudCoverageParams
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const
   {
-    if (min_valid_points < 0)
-      throw std::invalid_argument("cloud parameter 'min_valid_points' must be >= 0, got " +
-                                  std::to_string(min_valid_points));
-    if (!std::isfinite(min_valid_fraction) || min_valid_fraction < 0.0 || min_valid_fraction > 1.0)
-      throw std::invalid_argument("cloud parameter 'min_valid_fraction' must be in [0, 1], got " +
-                                  std::to_string(min_valid_fraction));
-    if (!std::isfinite(min_return_range) || min_return_range < 0.0)
-      throw std::invalid_argument("cloud parameter 'min_return_range' must be >= 0, got " +
-                                  std::to_string(min_return_range));
+    requireAtLeast(min_valid_points, 0, "cloud parameter 'min_valid_points'");
+    requireInRange(min_valid_fraction, 0.0, 1.0, "cloud parameter 'min_valid_fraction'");
+    requireNonNegative(min_return_range, "cloud parameter 'min_return_range'");
   }
 };
 
