@@ -39,7 +39,9 @@ MARKER_SIGMA = 0.005  # [m]
 POS_TOL = 0.05  # position error of each robot [m]
 EP_TOL = 0.03  # stack stretch error [m]
 PHI_TOL = 0.05  # bearing error [rad]
-WAIT_WALL = 2.0  # lock-step wait for one state message (failure guard only) [s]
+WAIT_WALL = 10.0  # lock-step wait for one state message (failure guard only; a loaded machine can stall
+                  # the manager for seconds, and sim time waits for it) [s]
+MANAGER = "ekf_test_manager"  # the nodelet manager of test/ekf_nodelet.test
 
 
 def stamp(t):
@@ -140,13 +142,24 @@ class EkfNodeletTest(unittest.TestCase):
         m.pose.covariance = cov
         return m
 
+    def clock_reaches_manager(self):
+        """True once the EKF's manager is subscribed to OUR /clock publisher. get_num_connections() > 0
+        alone was also satisfied by this node's own /clock subscription: the first clock steps could then
+        be lost by the manager, whose time did not advance ("no /trolley/state for t = ...")."""
+        conns = getattr(self.clock_pub.impl, "connections", [])
+        return any(MANAGER in (getattr(c, "endpoint_id", "") or "") for c in conns)
+
     def wait_connections(self):
         """Start-up handshake: every input connected to the EKF and /trolley/state connected to us
         (else the first states could be lost before our subscriber is connected)."""
         pubs = [self.clock_pub, self.marker_pub] + list(self.pose_pub.values()) + list(self.odom_pub.values())
         deadline = time.monotonic() + 20.0
         while time.monotonic() < deadline and not rospy.is_shutdown():
-            if all(p.get_num_connections() > 0 for p in pubs) and self.state_sub.get_num_connections() > 0:
+            if (all(p.get_num_connections() > 0 for p in pubs) and self.state_sub.get_num_connections() > 0
+                    and self.clock_reaches_manager()):
+                for _ in range(3):  # the manager now holds T0
+                    self.publish_clock(T0)
+                    time.sleep(0.05)
                 return True
             self.publish_clock(T0)
             time.sleep(0.05)  # start-up only: waiting for the nodelet to subscribe
