@@ -99,16 +99,22 @@ private:
     }
 
     state_pub_ = nh.advertise<trolley_msgs::AssemblyState>("trolley/state", 10);
+    // No Nagle on the 50 Hz odometry and the marker: on the robots they cross the link between the two
+    // computers, where a delayed ACK would hold a message up to 40 ms (README, two computers).
+    const ros::TransportHints fast = ros::TransportHints().tcpNoDelay();
     subs_.push_back(nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
-        "leader/localization/pose", 20, [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { onPose(*m, Robot::kLeader); }));
+        "leader/localization/pose", 20, [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { onPose(*m, Robot::kLeader); },
+        ros::VoidConstPtr(), fast));
     subs_.push_back(nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
-        "follower/localization/pose", 20, [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { onPose(*m, Robot::kFollower); }));
-    subs_.push_back(nh.subscribe<nav_msgs::Odometry>("leader/odom", 50,
-                                                     [this](const nav_msgs::Odometry::ConstPtr& m) { onOdom(*m, Robot::kLeader); }));
-    subs_.push_back(nh.subscribe<nav_msgs::Odometry>("follower/odom", 50,
-                                                     [this](const nav_msgs::Odometry::ConstPtr& m) { onOdom(*m, Robot::kFollower); }));
+        "follower/localization/pose", 20, [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { onPose(*m, Robot::kFollower); },
+        ros::VoidConstPtr(), fast));
+    subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
+        "leader/odom", 50, [this](const nav_msgs::Odometry::ConstPtr& m) { onOdom(*m, Robot::kLeader); }, ros::VoidConstPtr(), fast));
+    subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
+        "follower/odom", 50, [this](const nav_msgs::Odometry::ConstPtr& m) { onOdom(*m, Robot::kFollower); }, ros::VoidConstPtr(), fast));
     subs_.push_back(nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
-        "trolley/marker", 20, [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { onMarker(*m); }));
+        "trolley/marker", 20, [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { onMarker(*m); },
+        ros::VoidConstPtr(), fast));
 
     diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
     diagnostics_->setHardwareID("trolley_ekf");

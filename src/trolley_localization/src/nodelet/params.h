@@ -11,10 +11,12 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "trolley_common/cloud_layout.h"
-#include "trolley_common/param_table.h"
+#include "trolley_common/ros_params.h"
 #include "trolley_localization/localizer.h"
 
 namespace trolley_localization
@@ -89,11 +91,37 @@ inline void readIntList(const ros::NodeHandle& nh, const std::string& key, std::
   }
 }
 
+/// Keys bound to the fields they fill, each read with trolley::readParam's strict type check (a set key
+/// of the wrong type or NaN throws naming it; an unset key keeps the field's default). (Still to move to
+/// a trolley::ParamTable<S> with units, docs and bounds, issue 18.)
+class KeyList
+{
+public:
+  using Field = std::variant<double*, int*, bool*, std::string*>;
+  KeyList& add(const std::string& key, double& f) { return push(key, &f); }
+  KeyList& add(const std::string& key, int& f) { return push(key, &f); }
+  KeyList& add(const std::string& key, bool& f) { return push(key, &f); }
+  KeyList& add(const std::string& key, std::string& f) { return push(key, &f); }
+  void load(const ros::NodeHandle& nh) const
+  {
+    for (const auto& [key, field] : entries_)
+      std::visit([&](auto* f) { trolley::readParam(nh, key, *f); }, field);
+  }
+
+private:
+  KeyList& push(const std::string& key, Field f)
+  {
+    entries_.emplace_back(key, f);
+    return *this;
+  }
+  std::vector<std::pair<std::string, Field>> entries_;
+};
+
 /// Loads and validates everything under the nodelet's private namespace.
 inline void loadParams(const ros::NodeHandle& pnh, NodeSettings& s, trolley::localization::LocalizerParams& p)
 {
   using trolley::localization::RobustLoss;
-  trolley::ParamTable t;
+  KeyList t;
   int seed = static_cast<int>(p.filter.seed);
   std::string loss = p.matcher.loss == RobustLoss::kCauchy ? "cauchy" : "huber";
   t.add("robot", s.robot).add("input", s.input).add("cloud_topic", s.cloud_topic).add("scan_topic", s.scan_topic)
