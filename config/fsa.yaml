@@ -22,6 +22,10 @@ hysteresis_delta: 0.0873    # same on the angular borders, incl. front/side (5 d
 min_dwell: 1.0              # minimum time in a mode before a transition that RAISES the speed [s]
                             # (transitions that lower it, e.g. to Deceleration, fire at once)
 clear_time: 2.0             # Waiting resumes only after the region has been clear this long [s]
+data_clear_time: 0.5        # after missing, stale or invalid data (LiDAR silent, the robots' link dropped, state
+                            # invalid): fresh data showing the region clear this long suffice, with clear_time
+                            # since the last detection; the two-machine 1 s link drop resumed 2.3 s after the
+                            # link's return when every block needed clear_time [s]
 
 obstacle_timeout: 0.5       # /trolley/obstacles older than this (or none yet) = blocked -> Deceleration [s]
 state_timeout: 0.5          # /trolley/state older than this (or not valid) = blocked [s]

@@ -205,6 +205,7 @@ void BehaviorSelector::reset()
   started_ = false;
   last_front_ = 0.0;
   last_any_ = 0.0;
+  last_blocked_ = -1e9;
   decel_start_scale_ = 1.0;
   limited_scale_ = 1.0;
   zones_.clear();
@@ -374,12 +375,22 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   ev.side = !stop && nearest_side != nullptr;
   ev.warning = !stop && nearest_warning != nullptr;
   ev.clear = !stop && !ev.side && !ev.warning;
-  if (stop)
-    last_front_ = now;
-  if (!ev.clear)
-    last_any_ = now;
-  ev.clear_for = now - last_any_;
-  ev.front_clear_for = now - last_front_;
+  // Detections and data blocks are timed apart: a person must have been out of the region for
+  // clear_time, but after a blind spell (LiDAR silent, link dropped, state invalid) fresh data showing it
+  // clear for data_clear_time are enough. min(a, b + clear_time - data_clear_time) >= clear_time holds
+  // exactly when a >= clear_time and b >= data_clear_time.
+  if (!blocked.empty())
+    last_blocked_ = now;
+  else
+  {
+    if (stop)
+      last_front_ = now;
+    if (!ev.clear)
+      last_any_ = now;
+  }
+  const double data_credit = now - last_blocked_ + p.clear_time - p.data_clear_time;
+  ev.clear_for = std::min(now - last_any_, data_credit);
+  ev.front_clear_for = std::min(now - last_front_, data_credit);
   ev.stopped = state_problem.empty() && std::fabs(in.v_leader) < p.stop_speed && std::fabs(in.v_follower) < p.stop_speed &&
                std::fabs(in.omega_leader) < p.stop_omega && std::fabs(in.omega_follower) < p.stop_omega;
 

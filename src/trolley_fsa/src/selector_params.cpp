@@ -31,6 +31,9 @@ const trolley::ParamTable<SelectorParams>& selectorParamTable()
                Bounds::between(0.0, 0.5))
           .add("min_dwell", &P::min_dwell, "s", "minimum time in a mode before a transition that raises speed", nonneg)
           .add("clear_time", &P::clear_time, "s", "Waiting resumes after the region was clear this long", nonneg)
+          .add("data_clear_time", &P::data_clear_time, "s",
+               "after missing/stale/invalid data: fresh data showing the region clear this long (and clear_time since the last detection)",
+               nonneg)
           .add("obstacle_timeout", &P::obstacle_timeout, "s", "older obstacle data = blocked", pos)
           .add("state_timeout", &P::state_timeout, "s", "older assembly state = blocked", pos)
           .add("limited_speed_scale", &P::limited_speed_scale, "-", "speed scale in Limited Navigation", fraction)

@@ -66,6 +66,10 @@ struct SelectorParams
   double hysteresis_delta{ 0.0873 };///< same on the angular borders (5 deg) [rad]
   double min_dwell{ 1.0 };          ///< minimum time in a mode before a transition that raises speed [s]
   double clear_time{ 2.0 };         ///< Waiting resumes only after the area was clear this long [s]
+  /// After the data were missing, stale or invalid (a blind LiDAR, a dropped link, an invalid state), Waiting
+  /// resumes once fresh data have shown the area clear this long, and clear_time has passed since the
+  /// last detection [s]
+  double data_clear_time{ 0.5 };
   double obstacle_timeout{ 0.5 };   ///< obstacle data older than this = blocked (Deceleration) [s]
   double state_timeout{ 0.5 };      ///< assembly state older than this = blocked [s]
   double limited_speed_scale{ 0.5 };///< speed scale of Limited Navigation in (0, 1] [-]
@@ -226,8 +230,9 @@ private:
   Mode mode_{ Mode::kNavigation };
   double mode_since_{ 0.0 };
   bool started_{ false };
-  double last_front_{ 0.0 };  ///< last time something was in O1 (or data were missing)
+  double last_front_{ 0.0 };  ///< last time something was in O1 or a protective field
   double last_any_{ 0.0 };    ///< last time something was in O
+  double last_blocked_{ -1e9 };  ///< last time the data were missing, stale or invalid
   double decel_start_scale_{ 1.0 };
   double limited_scale_{ 1.0 };  ///< last speed scale of Limited Navigation (held while it dwells)
   std::map<int, Zone> zones_;    ///< previous zone per obstacle id (hysteresis memory)

@@ -937,13 +937,54 @@ TEST(FailSafe, SilentDetectorStopsFromEveryModeAndWaitsUntilItSpeaksAgain)
     EXPECT_EQ(d.mode, Mode::kWaiting) << trolley_fsa::modeName(m);
     EXPECT_TRUE(d.hold);
     EXPECT_DOUBLE_EQ(d.speed_scale, 0.0);
-    // Data again, the area clear: resumes only after clear_time.
+    // Data again, the area clear: resumes after data_clear_time (0.5 s) of fresh clear data, not before.
     h.silent = false;
     h.clearObstacles();
-    h.run(1.5);
+    h.run(0.3);
     EXPECT_EQ(h.fsa.mode(), Mode::kWaiting);
-    h.run(0.7);
+    h.run(0.4);
     EXPECT_EQ(h.fsa.mode(), Mode::kNavigation);
+  }
+}
+
+// The two-machine test bed (issue 21): after a 1 s link drop the state was valid again 0.03 s after the
+// link's return, but the selector counted the invalid state as "something in front" and held Waiting
+// for clear_time (2 s). A blind spell needs data_clear_time of fresh clear data; a person seen before it
+// still needs clear_time since they were last seen.
+TEST(FailSafe, AfterABlindSpellFreshClearDataResumeSoonButAPersonSeenBeforeStillCounts)
+{
+  {
+    Harness h;  // the link drops while the area is clear
+    h.clearObstacles();
+    h.run(3.0);
+    h.in.state_valid = false;
+    h.in.state_status = "follower odom stale 0.22 s";
+    h.run(0.5);
+    h.stopped();
+    h.run(0.5);
+    ASSERT_EQ(h.fsa.mode(), Mode::kDeceleration);  // no valid state: not known to be stopped
+    ASSERT_TRUE(h.last.hold);
+    h.in.state_valid = true;  // the link is back: stopped -> Waiting
+    h.run(0.3);
+    EXPECT_EQ(h.fsa.mode(), Mode::kWaiting) << "before data_clear_time";
+    h.run(0.9);  // min_dwell (1 s) in Waiting, 1.2 s of fresh clear data: was clear_time (2 s)
+    EXPECT_EQ(h.fsa.mode(), Mode::kNavigation) << h.last.reason;
+  }
+  {
+    Harness h;  // a person in front, then the data go stale for 0.4 s, then the area is clear
+    h.person(1, kFrontX, kFrontY);
+    h.run(1.0);
+    h.stopped();
+    h.run(1.0);
+    ASSERT_EQ(h.fsa.mode(), Mode::kWaiting);
+    h.clearObstacles();
+    h.silent = true;
+    h.run(0.7);
+    h.silent = false;
+    h.run(0.8);  // 1.5 s since the person was last seen, 0.8 s of fresh clear data
+    EXPECT_EQ(h.fsa.mode(), Mode::kWaiting) << "clear_time since the person was seen has not passed";
+    h.run(0.7);
+    EXPECT_EQ(h.fsa.mode(), Mode::kNavigation) << h.last.reason;
   }
 }
 
