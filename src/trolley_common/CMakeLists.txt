@@ -3,9 +3,10 @@ project(trolley_common)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
-find_package(catkin REQUIRED COMPONENTS roscpp nav_msgs nodelet rosgraph_msgs tf2 tf2_geometry_msgs)
-catkin_package(INCLUDE_DIRS include CATKIN_DEPENDS roscpp nav_msgs tf2 tf2_geometry_msgs)
-install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+find_package(catkin REQUIRED COMPONENTS roscpp nav_msgs geometry_msgs nodelet rosgraph_msgs tf2 tf2_geometry_msgs)
+catkin_package(INCLUDE_DIRS include CATKIN_DEPENDS roscpp nav_msgs geometry_msgs tf2 tf2_geometry_msgs)
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+        PATTERN "param_drift.h" EXCLUDE)  # test support (yaml-cpp), used by the drift tests only
 # One-shot nodelet loader for launch files (see src/spawn_nodelet.cpp).
 add_executable(spawn_nodelet src/spawn_nodelet.cpp)
 target_include_directories(spawn_nodelet PRIVATE include ${catkin_INCLUDE_DIRS})

@@ -8,6 +8,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
   <depend>nav_msgs</depend>
+  <depend>geometry_msgs</depend>
   <depend>nodelet</depend>
   <depend>rosgraph_msgs</depend>
   <depend>tf2</depend>

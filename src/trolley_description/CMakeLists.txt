@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED COMPONENTS roscpp sensor_msgs trolley_msgs trolley_common)
-catkin_package()
+catkin_package(CATKIN_DEPENDS trolley_common)
 
 add_executable(joint_state_bridge src/joint_state_bridge.cpp)
 target_include_directories(joint_state_bridge PRIVATE include ${catkin_INCLUDE_DIRS})

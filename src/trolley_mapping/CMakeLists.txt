@@ -15,7 +15,8 @@ find_package(Ceres REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(INCLUDE_DIRS include LIBRARIES trolley_mapping_core
-               CATKIN_DEPENDS trolley_common trolley_map_server trolley_localization)
+               CATKIN_DEPENDS trolley_common trolley_map_server trolley_localization trolley_sim
+               DEPENDS EIGEN3)
 
 # Sibling cores (no ROS): their targets in a single-project build, else the exported libraries.
 if(TARGET trolley_map_server_core)

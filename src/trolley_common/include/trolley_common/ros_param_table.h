@@ -63,16 +63,16 @@ inline ParamValue toParamValue(const XmlRpc::XmlRpcValue& value, const std::stri
   }
 }
 
-/// How a key under `nh` is named in errors: "parameter 'rate' of /ekf" (the key as in the YAML file,
-/// and the namespace it was read from).
+/// How a key under `nh` is named in errors: "parameter 'rate' (/ekf/rate)" (the key as in the YAML
+/// file, and the full name it was read from, as `rosparam get` takes it).
 inline std::string paramName(const ros::NodeHandle& nh, const std::string& key)
 {
-  return "parameter '" + key + "' of " + nh.getNamespace();
+  return "parameter '" + key + "' (" + nh.resolveName(key) + ")";
 }
 
 /// Sets every entry of `table` that is set under `nh` (a key not set keeps the value in `s`, i.e.
 /// the struct default; a required() entry that is not set is an error). Throws ParamError naming
-/// the key ("parameter 'rate' of /ekf: must be > 0, got 0 (an integer)") on the first bad value.
+/// the key ("parameter 'rate' (/ekf/rate): must be > 0, got 0 (an integer)") on the first bad value.
 /// Returns how many keys were set.
 template <class S>
 int loadParams(const ros::NodeHandle& nh, const ParamTable<S>& table, S& s)

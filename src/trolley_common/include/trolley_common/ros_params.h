@@ -6,7 +6,7 @@
 /// once, a value computed from others). They go through the same check as the parameter tables
 /// (checkParamValue(), param_table.h): a value of the wrong type (`wheel_radius: abc`, a list,
 /// `true` for a number) or a non-finite number (`.nan`, `.inf`) throws ParamError naming the
-/// key ("parameter 'rate' of /ekf: ..."). A params struct uses a ParamTable (ros_param_table.h: loadParams()) instead.
+/// key ("parameter 'rate' (/ekf/rate): ..."). A params struct uses a ParamTable (ros_param_table.h: loadParams()) instead.
 /// Only nodelets include this header.
 
 #include <ros/ros.h>

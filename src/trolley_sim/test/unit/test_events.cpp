@@ -94,14 +94,18 @@ TEST(Events, DrivingIntoAWallCollides)
 
 TEST(Events, APersonRunningIntoTheRobotCollides)
 {
+  // A careless person (no repulsion from the bodies) walking head-on into the moving assembly. (Nobody
+  // walks into a body standing still: see People.ACrowdDoesNotPressIntoABodyStandingStill.)
   SimParams p = test::idealParams();
-  p.people.robot_strength = 0.0;  // a careless person
+  p.people.robot_strength = 0.0;
   Simulator sim(p, trolley::AssemblyParams(), test::scenarioAt(5, 10, 0), World(test::room(20, 20), 2.0));
   const Pose2 L = sim.robot(RobotId::Leader).pose;
-  sim.addPerson({ L.x, L.y + 3.0 }, { { L.x, L.y - 3.0 } }, 1.0);
+  sim.addPerson({ L.x + 4.0, L.y }, { { L.x - 4.0, L.y } }, 1.0);
   bool hit = false;
   for (int i = 0; i < 500 && !hit; ++i)
   {
+    sim.commandVelocity(RobotId::Leader, 0.3, 0.0);
+    sim.commandVelocity(RobotId::Follower, 0.3, 0.0);
     sim.step();
     for (const Event& e : sim.takeEvents())
       hit |= e.type == Event::Type::Collision && e.body_b == "person_0";
