@@ -149,12 +149,15 @@ faults:
     diagnostics: null          # 33 ms budget, and a run without an overrun has nothing to report
   localization_dropout:
     kind: scenario
+    localization: truth        # the fault drops the simulator's pose stream, which feeds the EKF only with
+                               # localization:=truth (with our localizer it seeds the first pose only)
     duration: [2.0, 2.0]
     expected: continue         # the EKF coasts on odometry and the relative marker measurement
     log: "(localization|pose).*(stale|lost|missing|silent|timeout)|stale"
     diagnostics: WARN
   localization_jump:
     kind: scenario
+    localization: truth        # as localization_dropout
     duration: [2.0, 2.0]
     jump: 0.5                  # |(dx, dy)| [m], random direction
     dyaw: [-0.05, 0.05]        # [rad]

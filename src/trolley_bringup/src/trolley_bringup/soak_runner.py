@@ -164,7 +164,11 @@ class Runner(object):
 
     def launch_args(self, run, scenario_file, out_dir):
         s, rc = run["soak"], self.cfg["run"]
-        return ["launch/sim.launch", "scenario:=%s" % run["scenario"]["name"], "scenario_file:=%s" % scenario_file,
+        # A fault of the localization's output (the simulator's pose stream dropped or jumped) needs the
+        # simulator's localization in the loop: with our localizer that stream only seeds its first pose.
+        fault = s.get("fault") or {}
+        loc = (self.cfg["faults"].get(fault.get("name"), {}) or {}).get("localization", "lidar") if fault else "lidar"
+        return ["launch/sim.launch", "localization:=%s" % loc, "scenario:=%s" % run["scenario"]["name"], "scenario_file:=%s" % scenario_file,
                 "map:=%s" % s["map"], "trolleys:=%d" % int(s["trolleys"]), "metrics:=true", "output_dir:=%s" % out_dir,
                 "real_time_factor:=%s" % rc["real_time_factor"], "lockstep:=%s" % str(rc["lockstep"]).lower(),
                 "joint_states:=false", "actuation:=%s" % rc.get("actuation", "driver"),

@@ -85,6 +85,8 @@ def validate_config(cfg, source="config"):
             need(name in SIM_FAULT_TYPES, "faults/" + name, "is not a simulator fault type %s" % (SIM_FAULT_TYPES,))
         if f["kind"] == "drive":
             need(isinstance(f.get("command"), str), "faults/%s/command" % name, "must be a string")
+        need(f.get("localization", "lidar") in ("lidar", "truth"), "faults/%s/localization" % name,
+             "must be lidar or truth")
         if f["kind"] == "process":
             need(f.get("action") in ("unload_driver", "kill_manager", "cpu_hog"), "faults/%s/action" % name,
                  "must be unload_driver, kill_manager or cpu_hog")
