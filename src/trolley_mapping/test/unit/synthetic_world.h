@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "trolley_common/grid.h"
 #include "trolley_mapping/pose2.h"
 
 namespace trolley_mapping
@@ -139,6 +140,15 @@ inline std::vector<Pose2> driftingOdometry(const std::vector<Pose2>& truth, doub
     out.push_back(out.back() * d);
   }
   return out;
+}
+
+/// Value of the grid cell at world (x, y): 100 occupied, 0 free, -1 unknown; -2 outside the grid.
+inline int cellValue(const trolley::Grid& g, double x, double y)
+{
+  int cx, cy;
+  if (!g.worldToCell(x, y, cx, cy))
+    return -2;
+  return g.at(cx, cy);
 }
 
 }  // namespace test

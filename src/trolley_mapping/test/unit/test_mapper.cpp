@@ -9,16 +9,7 @@
 
 using namespace trolley_mapping;
 
-namespace
-{
-int cellValue(const trolley::Grid& g, double x, double y)
-{
-  int cx, cy;
-  if (!g.worldToCell(x, y, cx, cy))
-    return -2;
-  return g.at(cx, cy);
-}
-}  // namespace
+using test::cellValue;
 
 TEST(Mapper, TwoLapsWithDriftCloseTheLoop)
 {
