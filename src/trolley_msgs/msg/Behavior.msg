@@ -3,6 +3,7 @@ uint8 NAVIGATION=0             # nothing in the region of interest: full speed
 uint8 LIMITED_NAVIGATION=1     # something beside the stack (O2): lower speed limit
 uint8 DECELERATION=2           # something in front (O1) or obstacle data stale: smooth stop
 uint8 WAITING=3                # stopped, waiting until the region has been clear long enough (or at the goal)
+uint8 PASSING=4                # a person ahead is passed at the social distance (the NMPC keeps it); speed limited
 
 Header header                  # stamp: decision time
 uint8 mode                     # one of the constants above
