@@ -86,7 +86,7 @@ endif()
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  set(unit_tests can_frame transports canopen cia402 kinematics driver_scripted driver_emulator socketcan fuzz_corpus
+  set(unit_tests can_frame transports canopen cia402 kinematics driver_scripted driver_supervision driver_emulator socketcan fuzz_corpus
                  master_supervision fault_injection power_supervisor bus_link)
   foreach(t ${unit_tests})
     catkin_add_gtest(test_${t} test/unit/test_${t}.cpp)
