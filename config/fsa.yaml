@@ -56,3 +56,25 @@ sweep_resolution: 0.05      # largest gap between sweep samples at a body's edge
 ignore_behind_tail: true    # fields ignore obstacles behind the follower's rear (the assembly's tail) that the
                             # next second's motion does not approach: the assembly never reverses, and a person
                             # queueing behind a stopped assembly would otherwise hold it in Waiting for ever
+
+# Passing people where there is room (issue 19; not in the paper). A PERSON in the front O1 is passed
+# (mode PASSING=4: speed_scale = passing_speed_scale, no hold; the NMPC keeps the social distance from
+# its predicted people) instead of waited for, when on one side of it, over pass_check_length before
+# and after it along the path ahead (the NMPC's leader plan, else the ray ahead of the leader):
+#   free distance to the map's first occupied/unknown cell (from /map, latched)
+#     >= person radius (+ its lateral motion over pass_time_horizon) + social_distance
+#        + assembly width + pass_wall_margin   (+ pass_hysteresis to START passing)
+# and, while the path has still to move aside by `shift` to keep the social distance, the time to
+# meet the person t >= pass_min_time and shift (+ pass_hysteresis to start) <= pass_lateral_speed t.
+# Otherwise (the 1.8 m gaps of narrow_space, a head-on walker close ahead, no map, anything that is
+# not a person) the automaton yields exactly as before; the protective field still stops the assembly.
+pass_people: true           # false: the paper's automaton (yield to everything in front)
+social_distance: 0.8        # person's edge to the assembly's edge while passing [m]; > protective_distance
+                            # + field_hysteresis
+passing_speed_scale: 0.5    # speed scale while passing [-]
+pass_wall_margin: 0.15      # kept between the passing assembly and the map's obstacles [m]
+pass_check_length: 1.5      # the room must exist this far before and after the person along the path [m]
+pass_time_horizon: 3.0      # the person's lateral (crossing) motion is predicted over this time [s]
+pass_min_time: 1.5          # a person met sooner than this while the path is not yet aside: yield [s]
+pass_lateral_speed: 0.3     # assumed speed at which the NMPC moves the assembly aside [m/s]
+pass_hysteresis: 0.2        # starting to pass needs this much more room and shift margin than going on [m]

@@ -16,7 +16,8 @@ catkin_package(
     visualization_msgs geometry_msgs nav_msgs trolley_msgs trolley_common)
 
 # Core: plain C++ plus trolley_common's header-only assembly geometry; no ROS include path, no catkin library.
-add_library(trolley_fsa_core src/behavior_selector.cpp src/protective_fields.cpp src/selector_params.cpp)
+add_library(trolley_fsa_core src/behavior_selector.cpp src/passing.cpp src/protective_fields.cpp src/selector_params.cpp
+  src/selector_support.cpp)
 target_include_directories(trolley_fsa_core PUBLIC include ${trolley_common_INCLUDE_DIRS})
 
 # Nodelet: adapts messages, parameters and time.

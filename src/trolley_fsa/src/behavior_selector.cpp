@@ -25,6 +25,8 @@ enum class Condition
   kProtective,        ///< something in a protective field around a swept body
   kWarning,           ///< something in a warning field, nothing in O1 nor in a protective field
   kProtectiveClearLong,  ///< no gamma in O1 nor in a protective field for clear_time, something in a warning field
+  kPass,              ///< a passable person in O1, nothing else in O1 nor in a protective field
+  kPassClearLong,     ///< kPass, and nothing else in O1 nor in a protective field for clear_time
 };
 
 /// Guard on top of the condition.
@@ -69,6 +71,15 @@ const Transition kTable[] = {
   { 14, false, Mode::kNavigation,          Condition::kWarning,          Guard::kNone,  Mode::kLimitedNavigation },  // field: warning -> slower
   { 15, false, Mode::kDeceleration,        Condition::kWarning,          Guard::kDwell, Mode::kLimitedNavigation },  // field: left the protective field before the stop
   { 16, false, Mode::kWaiting,             Condition::kProtectiveClearLong, Guard::kDwell, Mode::kLimitedNavigation },  // field: resume slowly, someone in the warning field
+  { 17, false, Mode::kNavigation,          Condition::kPass,             Guard::kNone,  Mode::kPassing },            // pass: a passable person ahead
+  { 18, false, Mode::kLimitedNavigation,  Condition::kPass,             Guard::kNone,  Mode::kPassing },            // pass
+  { 19, false, Mode::kPassing,             Condition::kFront,            Guard::kNone,  Mode::kDeceleration },        // pass: no longer passable, or something else in front
+  { 20, false, Mode::kPassing,             Condition::kProtective,       Guard::kNone,  Mode::kDeceleration },        // pass: protective field -> stop
+  { 21, false, Mode::kPassing,             Condition::kClear,            Guard::kDwell, Mode::kNavigation },          // pass: passed, all clear
+  { 22, false, Mode::kPassing,             Condition::kSide,             Guard::kDwell, Mode::kLimitedNavigation },  // pass: the person is beside now
+  { 23, false, Mode::kPassing,             Condition::kWarning,          Guard::kDwell, Mode::kLimitedNavigation },  // pass: the person is in the warning field beside
+  { 24, false, Mode::kDeceleration,        Condition::kPass,             Guard::kDwell, Mode::kPassing },            // pass: became passable before the stop
+  { 25, false, Mode::kWaiting,             Condition::kPassClearLong,    Guard::kDwell, Mode::kPassing },            // pass: resume by passing a passable person
 };
 // clang-format on
 
@@ -95,53 +106,6 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0)
 bool finite(double v) { return std::isfinite(v); }
 }  // namespace
 
-const char* inputProblemName(InputProblem p)
-{
-  switch (p)
-  {
-    case InputProblem::kNone:
-      return "none";
-    case InputProblem::kNoObstacles:
-      return "no obstacle data";
-    case InputProblem::kObstaclesStale:
-      return "obstacle data stale";
-    case InputProblem::kNoState:
-      return "no assembly state";
-    case InputProblem::kStateInvalid:
-      return "assembly state invalid";
-    case InputProblem::kStateStale:
-      return "assembly state stale";
-    case InputProblem::kStateUnusable:
-      return "assembly state unusable";
-  }
-  return "?";
-}
-
-const char* modeName(Mode m)
-{
-  switch (m)
-  {
-    case Mode::kNavigation:
-      return "Navigation";
-    case Mode::kLimitedNavigation:
-      return "Limited Navigation";
-    case Mode::kDeceleration:
-      return "Deceleration";
-    case Mode::kWaiting:
-      return "Waiting";
-  }
-  return "?";
-}
-
-void polar(double xl, double yl, double xf, double yf, double x, double y, double& rho, double& delta)
-{
-  const double back = std::atan2(yf - yl, xf - xl);  // leader -> follower: along the stack
-  rho = std::hypot(x - xl, y - yl);
-  delta = std::fmod(std::atan2(y - yl, x - xl) - back, kTwoPi);
-  if (delta < 0.0)
-    delta += kTwoPi;
-}
-
 BehaviorSelector::BehaviorSelector(const SelectorParams& params, const BodyGeometry& geometry)
 {
   setParams(params);
@@ -152,44 +116,6 @@ void BehaviorSelector::setGeometry(const BodyGeometry& geometry)
 {
   geometry.validate();
   geometry_ = geometry;
-}
-
-std::vector<AssemblySample> BehaviorSelector::sweep(const SelectorInput& in, bool& from_plan) const
-{
-  const SelectorParams& p = params_;
-  const AssemblySample current{ 0.0, { in.xl, in.yl, in.theta_leader }, { in.xf, in.yf, in.theta_follower } };
-  // Heading step: a chassis corner (the farthest point from its rotation centre) moves by at most
-  // sweep_resolution between samples.
-  const trolley::Box& b = geometry_.robot;
-  const double reach = std::hypot(std::max(std::fabs(b.x_min), std::fabs(b.x_max)),
-                                  std::max(std::fabs(b.y_min), std::fabs(b.y_max)));
-  const double max_turn = p.sweep_resolution / std::max(reach, 1e-3);
-  from_plan = false;
-  const std::size_t n = in.leader_plan.size();
-  bool usable = in.have_plan && n >= 2 && in.follower_plan.size() == n &&
-                (in.plan_times.empty() || in.plan_times.size() == n) && finite(in.plan_stamp);
-  const double age = in.now - in.plan_stamp;
-  usable = usable && age <= p.plan_timeout && age >= -p.plan_timeout;
-  std::vector<double> times = in.plan_times;
-  if (usable && times.empty())
-    for (std::size_t k = 0; k < n; ++k)
-      times.push_back(static_cast<double>(k) * p.plan_dt);
-  for (std::size_t k = 0; usable && k < n; ++k)
-  {
-    const Pose2& l = in.leader_plan[k];
-    const Pose2& f = in.follower_plan[k];
-    usable = finite(times[k]) && (k == 0 || times[k] > times[k - 1]) && finite(l.x) && finite(l.y) &&
-             finite(l.theta) && finite(f.x) && finite(f.y) && finite(f.theta);
-  }
-  // A plan that ends before the horizon (the NMPC's T dt is shorter) leaves the rest to its end pose.
-  if (usable)
-  {
-    from_plan = true;
-    return sweepFromPlan(current, in.leader_plan, in.follower_plan, times, std::max(0.0, age), p.sweep_horizon,
-                         p.sweep_resolution, max_turn);
-  }
-  return sweepFromVelocity(current, in.v_leader, in.omega_leader, in.v_follower, in.omega_follower, p.sweep_horizon,
-                           p.sweep_resolution, max_turn);
 }
 
 void BehaviorSelector::setParams(const SelectorParams& params)
@@ -208,8 +134,10 @@ void BehaviorSelector::reset()
   last_blocked_ = -1e9;
   decel_start_scale_ = 1.0;
   limited_scale_ = 1.0;
+  passing_scale_ = 1.0;
   zones_.clear();
   fields_.clear();
+  passes_.clear();
 }
 
 Zone BehaviorSelector::classify(double rho, double delta, Zone previous) const
@@ -295,9 +223,15 @@ Decision BehaviorSelector::update(const SelectorInput& in)
 
   const ObstacleInput* nearest_front = nullptr;
   const ObstacleInput* nearest_side = nullptr;
-  double rho_front = std::numeric_limits<double>::infinity(), rho_side = rho_front;
+  const ObstacleInput* nearest_pass = nullptr;  // the nearest passable person in O1
+  double rho_front = std::numeric_limits<double>::infinity(), rho_side = rho_front, rho_pass = rho_front;
+  PassAssessment pass;        // of nearest_pass
+  std::string front_not_passed;  // why nearest_front is not passed (a person, passing on)
+  const bool passing = p.pass_people && in.map && !in.map->empty();
+  std::map<int, int> passes;
   if (blocked.empty())
   {
+    const std::vector<PathPoint> path = passing ? pathAhead(in) : std::vector<PathPoint>();
     std::map<int, Zone> zones;
     for (const ObstacleInput& o : in.obstacles)
     {
@@ -309,10 +243,27 @@ Decision BehaviorSelector::update(const SelectorInput& in)
       const auto prev = zones_.find(o.id);
       const Zone z = classify(rho, delta, prev == zones_.end() ? Zone::kOutside : prev->second);
       zones[o.id] = z;
+      PassAssessment pa;
+      if (z == Zone::kFront && passing)
+      {
+        pa = assessObstacle(in, o, rho, path);
+        if (pa.passable)
+        {
+          passes[o.id] = pa.side;
+          if (rho < rho_pass)
+          {
+            rho_pass = rho;
+            nearest_pass = &o;
+            pass = pa;
+          }
+          continue;
+        }
+      }
       if (z == Zone::kFront && rho < rho_front)
       {
         rho_front = rho;
         nearest_front = &o;
+        front_not_passed = pa.why_not;
       }
       else if (z == Zone::kSide && rho < rho_side)
       {
@@ -326,6 +277,7 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   {
     zones_.clear();
   }
+  passes_.swap(passes);
 
   // Protective and warning fields around the swept bodies.
   const FieldLimits limits = p.fieldLimits();
@@ -372,9 +324,10 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   ev.front = !blocked.empty() || nearest_front != nullptr;
   ev.protective = nearest_protective != nullptr;
   const bool stop = ev.front || ev.protective;
-  ev.side = !stop && nearest_side != nullptr;
-  ev.warning = !stop && nearest_warning != nullptr;
-  ev.clear = !stop && !ev.side && !ev.warning;
+  ev.pass = !stop && nearest_pass != nullptr;
+  ev.side = !stop && !ev.pass && nearest_side != nullptr;
+  ev.warning = !stop && !ev.pass && nearest_warning != nullptr;
+  ev.clear = !stop && !ev.pass && !ev.side && !ev.warning;
   // Detections and data blocks are timed apart: a person must have been out of the region for
   // clear_time, but after a blind spell (LiDAR silent, link dropped, state invalid) fresh data showing it
   // clear for data_clear_time are enough. min(a, b + clear_time - data_clear_time) >= clear_time holds
@@ -418,6 +371,10 @@ Decision BehaviorSelector::update(const SelectorInput& in)
         return ev.warning;
       case Condition::kProtectiveClearLong:
         return ev.warning && ev.front_clear_for >= p.clear_time;
+      case Condition::kPass:
+        return ev.pass;
+      case Condition::kPassClearLong:
+        return ev.pass && ev.front_clear_for >= p.clear_time;
     }
     return false;
   };
@@ -432,7 +389,9 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     if (t.to != mode_)
     {
       if (t.to == Mode::kDeceleration)
-        decel_start_scale_ = mode_ == Mode::kLimitedNavigation ? limited_scale_ : 1.0;
+        decel_start_scale_ = mode_ == Mode::kLimitedNavigation ? limited_scale_
+                             : mode_ == Mode::kPassing           ? passing_scale_
+                                                                 : 1.0;
       mode_ = t.to;
       mode_since_ = now;
     }
@@ -471,6 +430,24 @@ Decision BehaviorSelector::update(const SelectorInput& in)
       d.speed_scale = 0.0;
       d.hold = true;
       break;
+    case Mode::kPassing:
+    {
+      // The passing scale, lowered further by someone beside the stack or in a warning field.
+      double scale = p.passing_speed_scale;
+      if (nearest_side && !stop)
+        scale = std::min(scale, p.limited_speed_scale);
+      if (nearest_warning && !stop)
+        scale = std::min(scale, warningSpeedScale(bd_warning.distance, limits));
+      passing_scale_ = scale;
+      d.speed_scale = scale;
+      d.hold = false;
+      break;
+    }
+  }
+  if (ev.pass)
+  {
+    d.pass_side = pass.side;
+    d.pass_room = pass.room;
   }
   d.field = nearest_protective ? Field::kProtective : (nearest_warning ? Field::kWarning : Field::kNone);
   d.body_distance = std::isfinite(nearest_body) ? nearest_body : -1.0;
@@ -503,9 +480,23 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     // Everything that asks for the stop: the ROI's front and the protective field.
     const ObstacleInput* first = nearest_front ? nearest_front : nearest_protective;
     d.obstacle_id = first->id;
-    cause = join(nearest_front ? roi_cause(*nearest_front, " in front at %.1f m", rho_front) : std::string(),
+    std::string front = nearest_front ? roi_cause(*nearest_front, " in front at %.1f m", rho_front) : std::string();
+    if (!front_not_passed.empty())
+      front += " (not passed: " + front_not_passed + ")";
+    cause = join(front,
                  nearest_protective ? field_cause(*nearest_protective, bd_protective, Field::kProtective)
                                     : std::string());
+  }
+  else if (nearest_pass)
+  {
+    // "passing person 7 on the left at 2.1 m (room 1.35 m)": left = the assembly goes left of the person.
+    d.obstacle_id = nearest_pass->id;
+    const std::string how =
+        std::string(pass.side > 0 ? "on the left" : "on the right") + format(" at %.1f m (room %.2f m)", rho_pass, pass.room);
+    cause = mode_ == Mode::kPassing ? "passing " + roi_cause(*nearest_pass, "", 0.0) + " " + how
+                                    : roi_cause(*nearest_pass, " in front, passable ", 0.0) + how;
+    cause = join(cause, join(nearest_side ? roi_cause(*nearest_side, " beside the stack at %.1f m", rho_side) : std::string(),
+                             nearest_warning ? field_cause(*nearest_warning, bd_warning, Field::kWarning) : std::string()));
   }
   else if (nearest_side || nearest_warning)
   {

@@ -1,6 +1,7 @@
 /// @file fsa_nodelet.cpp
 /// Adapter of the behavior selector: converts /trolley/obstacles, /trolley/state, the NMPC's predicted
-/// plans and the planner's goal status into a SelectorInput, runs the automaton at `rate` (ROS time)
+/// plans, the planner's goal status and the static map (/map, latched; for passing people) into a
+/// SelectorInput, runs the automaton at `rate` (ROS time)
 /// and publishes /trolley/behavior plus the ROI sectors on /trolley/fsa/roi_markers. No algorithm here.
 /// Bad parameters (a key of the wrong type, NaN, inconsistent values) or a bad /trolley/assembly at
 /// start-up: NODELET_FATAL naming the key, then onInit() throws (the loader reports the failure).
@@ -8,6 +9,7 @@
 #include <actionlib_msgs/GoalStatusArray.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -17,6 +19,7 @@
 #include <trolley_msgs/ObstacleArray.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -73,6 +76,7 @@ private:
     obstacles_sub_ = nh.subscribe("/trolley/obstacles", 5, &FsaNodelet::obstaclesCb, this);
     state_sub_ = nh.subscribe("/trolley/state", 5, &FsaNodelet::stateCb, this);
     status_sub_ = nh.subscribe("/trolley/transport/status", 5, &FsaNodelet::statusCb, this);
+    map_sub_ = nh.subscribe("/map", 1, &FsaNodelet::mapCb, this);  // latched by the map server
     leader_plan_sub_ = nh.subscribe<nav_msgs::Path>(
         "/trolley/nmpc/leader_plan", 2, [this](const nav_msgs::Path::ConstPtr& m) { planCb(m, leader_plan_); });
     follower_plan_sub_ = nh.subscribe<nav_msgs::Path>(
@@ -132,8 +136,28 @@ private:
       oi.x = o.position.x;
       oi.y = o.position.y;
       oi.radius = o.radius;
+      oi.vx = o.velocity.x;
+      oi.vy = o.velocity.y;
       input_.obstacles.push_back(oi);
     }
+  }
+
+  /// The static map for the room beside the path when passing a person (none yet: never pass).
+  void mapCb(const nav_msgs::OccupancyGrid::ConstPtr& msg)
+  {
+    auto grid = std::make_shared<trolley::Grid>(trolley::fromMsg(*msg));
+    std::lock_guard<std::mutex> lock(mutex_);
+    if ((!msg->header.frame_id.empty() && msg->header.frame_id != "map") || grid->empty() ||
+        grid->data.size() != static_cast<std::size_t>(grid->width) * grid->height || !(grid->resolution > 0.0))
+    {
+      NODELET_WARN("trolley_fsa: /map in frame '%s' (%d x %d cells, %zu values) is unusable; people are not passed",
+                   msg->header.frame_id.c_str(), grid->width, grid->height, grid->data.size());
+      input_.map.reset();
+      return;
+    }
+    input_.map = grid;
+    NODELET_INFO("trolley_fsa: map %d x %d cells at %.3f m for passing people", grid->width, grid->height,
+                 grid->resolution);
   }
 
   void stateCb(const trolley_msgs::AssemblyState::ConstPtr& msg)
@@ -298,10 +322,12 @@ private:
     if (!input_.have_state || !std::isfinite(input_.xl) || !std::isfinite(input_.yl) || !std::isfinite(input_.xf) ||
         !std::isfinite(input_.yf))
       return;
-    // Colour by mode: Navigation green, Limited yellow, Deceleration orange, Waiting red.
-    static const double kColour[4][3] = { { 0.1, 0.8, 0.1 }, { 0.9, 0.8, 0.1 }, { 1.0, 0.45, 0.0 }, { 0.9, 0.1, 0.1 } };
-    const double* c = kColour[static_cast<int>(d.mode)];
-    const bool front_active = d.mode == Mode::kDeceleration || d.mode == Mode::kWaiting;
+    // Colour by mode: Navigation green, Limited yellow, Deceleration orange, Waiting red, Passing blue.
+    static const double kColour[5][3] = {
+      { 0.1, 0.8, 0.1 }, { 0.9, 0.8, 0.1 }, { 1.0, 0.45, 0.0 }, { 0.9, 0.1, 0.1 }, { 0.1, 0.5, 1.0 }
+    };
+    const double* c = kColour[std::min(static_cast<int>(d.mode), 4)];
+    const bool front_active = d.mode == Mode::kDeceleration || d.mode == Mode::kWaiting || d.mode == Mode::kPassing;
     const bool side_active = d.mode == Mode::kLimitedNavigation;
     const SelectorParams& p = selector_.params();
     visualization_msgs::MarkerArray arr;
@@ -328,6 +354,8 @@ private:
     text.color.b = static_cast<float>(c[2]);
     text.color.a = 1.0f;
     text.text = modeName(d.mode);
+    if (d.mode == Mode::kPassing && d.obstacle_id >= 0)
+      text.text += std::string(d.pass_side > 0 ? " (left of " : " (right of ") + std::to_string(d.obstacle_id) + ")";
     arr.markers.push_back(text);
     marker_pub_.publish(arr);
   }
@@ -347,6 +375,10 @@ private:
     stat.add("field", fieldName(last_.field));
     stat.add("nearest obstacle to a swept body [m]", last_.body_distance);
     stat.add("sweep from", last_.swept_plan ? "NMPC plan" : "velocities");
+    stat.add("passing side", last_.pass_side > 0 ? "left of the person" : (last_.pass_side < 0 ? "right of the person" : "-"));
+    stat.add("passing room [m]", last_.pass_room);
+    stat.add("map for passing", input_.map ? std::to_string(input_.map->width) + " x " + std::to_string(input_.map->height)
+                                           : std::string("none (people are not passed)"));
     stat.add("obstacle age [s]", input_.have_obstacles ? input_.now - input_.obstacles_stamp : -1.0);
     stat.add("state age [s]", input_.have_state ? input_.now - input_.state_stamp : -1.0);
   }
@@ -358,7 +390,7 @@ private:
   Mode published_mode_{ static_cast<Mode>(255) };
   std::string marker_frame_;
   ros::Publisher behavior_pub_, marker_pub_;
-  ros::Subscriber obstacles_sub_, state_sub_, status_sub_, leader_plan_sub_, follower_plan_sub_;
+  ros::Subscriber obstacles_sub_, state_sub_, status_sub_, leader_plan_sub_, follower_plan_sub_, map_sub_;
   PlanMsg leader_plan_, follower_plan_;
   ros::Timer timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -22,25 +22,36 @@
 /// protective field the automaton stops (Deceleration, then Waiting) as for an obstacle in front,
 /// inside the warning field it drives in Limited Navigation with a speed scale that falls with the
 /// distance. Both sources are evaluated every step and the more restrictive one wins.
+///
+/// Passing (issue 19, not in the paper; passing.h): a PERSON in the front O1 who can be passed at the
+/// social distance, judged from the map (free room beside the path at the person), the assembly's
+/// width, the person's velocity and the time left to move aside, is passed in the mode Passing
+/// (speed limited, no hold; the NMPC keeps the social distance) instead of being waited for. Anything
+/// else in O1, a protective field, a person head-on with too little time, no map or stale data
+/// still decelerate and stop as before; pass_people false is exactly the paper's automaton.
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "trolley_common/grid.h"
 #include "trolley_common/param_table.h"
+#include "trolley_fsa/passing.h"
 #include "trolley_fsa/protective_fields.h"
 
 namespace trolley_fsa
 {
 
-/// The four modes; values equal trolley_msgs/Behavior's constants.
+/// The modes; values equal trolley_msgs/Behavior's constants.
 enum class Mode : std::uint8_t
 {
   kNavigation = 0,
   kLimitedNavigation = 1,
   kDeceleration = 2,
-  kWaiting = 3
+  kWaiting = 3,
+  kPassing = 4  ///< a person ahead is passed at the social distance, speed limited (issue 19)
 };
 
 /// Printable mode name ("Navigation", ...).
@@ -89,10 +100,27 @@ struct SelectorParams
   double sweep_resolution{ 0.05 };       ///< largest gap between sweep samples at a body's edge [m]
   bool ignore_behind_tail{ true };       ///< fields ignore obstacles behind the follower the motion does not approach
 
+  // Passing people where there is room (passing.h).
+  bool pass_people{ true };           ///< pass a passable person in front (false: yield as the paper's automaton)
+  double social_distance{ 0.8 };      ///< person's edge to the assembly's edge while passing [m]
+  double passing_speed_scale{ 0.5 };  ///< speed scale while passing in (0, 1] [-]
+  double pass_wall_margin{ 0.15 };    ///< room kept to the map's obstacles beside the passing assembly [m]
+  double pass_check_length{ 1.5 };    ///< the room must exist this far before and after the person [m]
+  double pass_time_horizon{ 3.0 };    ///< the person's lateral motion is predicted over this time [s]
+  double pass_min_time{ 1.5 };        ///< met sooner than this with the path not yet aside: yield [s]
+  double pass_lateral_speed{ 0.3 };   ///< assumed speed of moving the assembly aside [m/s]
+  double pass_hysteresis{ 0.2 };      ///< starting to pass needs this much more room and shift margin [m]
+
   /// The field distances as the geometry core takes them.
   FieldLimits fieldLimits() const
   {
     return { protective_distance, warning_distance, field_hysteresis, warning_min_speed_scale };
+  }
+  /// The passing limits as passing.h takes them.
+  PassLimits passLimits() const
+  {
+    return { social_distance, pass_wall_margin, pass_check_length, pass_time_horizon,
+             pass_min_time, pass_lateral_speed, pass_hysteresis };
   }
 
   /// Throws std::invalid_argument naming the first bad parameter: selectorParamTable().check()
@@ -119,6 +147,7 @@ struct ObstacleInput
   double x{ 0.0 };             ///< centre [m]
   double y{ 0.0 };             ///< [m]
   double radius{ 0.0 };        ///< [m]
+  double vx{ 0.0 }, vy{ 0.0 }; ///< velocity [m/s]
 };
 
 /// Everything the automaton looks at in one step.
@@ -146,6 +175,9 @@ struct SelectorInput
   double plan_stamp{ 0.0 };          ///< [s]
   std::vector<Pose2> leader_plan, follower_plan;
   std::vector<double> plan_times;    ///< [s] after plan_stamp, increasing (optional)
+
+  /// The static map (/map) for the room beside the path when passing; null or empty: never pass.
+  std::shared_ptr<const trolley::Grid> map;
 };
 
 /// The automaton's output (maps onto trolley_msgs/Behavior).
@@ -174,6 +206,8 @@ struct Decision
   Field field{ Field::kNone }; ///< the most severe field occupied in this step
   double body_distance{ -1.0 };  ///< nearest obstacle edge to any swept body [m], -1 if none
   bool swept_plan{ false };   ///< the sweep came from the NMPC's plan (else from the velocities)
+  int pass_side{ 0 };         ///< Passing: +1 the assembly goes left of the person, -1 right, else 0
+  double pass_room{ 0.0 };    ///< Passing: spare room beside the person on that side [m]
 };
 
 /// Polar coordinates (rho, delta) of a point about the leader; delta in [0, 2pi) measured from the
@@ -210,7 +244,16 @@ public:
   /// Zone of an obstacle given its previous zone (hysteresis). rho is the edge distance [m].
   Zone classify(double rho, double delta, Zone previous) const;
 
+  /// The path ahead of the leader for the pass assessment: the NMPC's leader plan when usable,
+  /// else the ray ahead (follower -> leader), extended straight beyond rho_max.
+  std::vector<PathPoint> pathAhead(const SelectorInput& in) const;
+
 private:
+  /// The pass assessment of obstacle `o` in O1 at edge distance rho (passing.h); not passable
+  /// with an empty why_not when `o` is no person.
+  PassAssessment assessObstacle(const SelectorInput& in, const ObstacleInput& o, double rho,
+                                const std::vector<PathPoint>& path) const;
+
   /// Conditions evaluated in one step (the table's events).
   struct Events
   {
@@ -219,6 +262,7 @@ private:
     bool side{ false };       ///< something in O2 and nothing in O1 nor in a protective field
     bool protective{ false }; ///< something in a protective field (whatever the ROI says)
     bool warning{ false };    ///< something in a warning field, nothing in O1 nor a protective field
+    bool pass{ false };       ///< a passable person in O1, nothing else in O1 nor in a protective field
     bool clear{ false };      ///< nothing in O and nothing in any field
     bool stopped{ false };    ///< both robots' speeds near 0
     double clear_for{ 0.0 };        ///< time O has been clear [s]
@@ -237,6 +281,8 @@ private:
   double limited_scale_{ 1.0 };  ///< last speed scale of Limited Navigation (held while it dwells)
   std::map<int, Zone> zones_;    ///< previous zone per obstacle id (hysteresis memory)
   std::map<int, Field> fields_;  ///< previous field per obstacle id (hysteresis memory)
+  std::map<int, int> passes_;    ///< side each person was passable on in the last step (hysteresis memory)
+  double passing_scale_{ 1.0 };  ///< last speed scale of Passing
 };
 
 }  // namespace trolley_fsa

@@ -1,0 +1,147 @@
+/// @file selector_support.cpp
+/// The behavior selector's names, polar coordinates, the sweep of the protective fields and its side
+/// of passing people (issue 19): the path ahead and the per-obstacle assessment (the geometry is
+/// passing.cpp). No ROS.
+
+#include <algorithm>
+#include <cmath>
+
+#include "trolley_fsa/behavior_selector.h"
+
+namespace trolley_fsa
+{
+namespace
+{
+constexpr double kTwoPi = 2.0 * M_PI;
+bool finite(double v) { return std::isfinite(v); }
+}  // namespace
+
+const char* inputProblemName(InputProblem p)
+{
+  switch (p)
+  {
+    case InputProblem::kNone:
+      return "none";
+    case InputProblem::kNoObstacles:
+      return "no obstacle data";
+    case InputProblem::kObstaclesStale:
+      return "obstacle data stale";
+    case InputProblem::kNoState:
+      return "no assembly state";
+    case InputProblem::kStateInvalid:
+      return "assembly state invalid";
+    case InputProblem::kStateStale:
+      return "assembly state stale";
+    case InputProblem::kStateUnusable:
+      return "assembly state unusable";
+  }
+  return "?";
+}
+
+const char* modeName(Mode m)
+{
+  switch (m)
+  {
+    case Mode::kNavigation:
+      return "Navigation";
+    case Mode::kLimitedNavigation:
+      return "Limited Navigation";
+    case Mode::kDeceleration:
+      return "Deceleration";
+    case Mode::kWaiting:
+      return "Waiting";
+    case Mode::kPassing:
+      return "Passing";
+  }
+  return "?";
+}
+
+void polar(double xl, double yl, double xf, double yf, double x, double y, double& rho, double& delta)
+{
+  const double back = std::atan2(yf - yl, xf - xl);  // leader -> follower: along the stack
+  rho = std::hypot(x - xl, y - yl);
+  delta = std::fmod(std::atan2(y - yl, x - xl) - back, kTwoPi);
+  if (delta < 0.0)
+    delta += kTwoPi;
+}
+
+std::vector<AssemblySample> BehaviorSelector::sweep(const SelectorInput& in, bool& from_plan) const
+{
+  const SelectorParams& p = params_;
+  const AssemblySample current{ 0.0, { in.xl, in.yl, in.theta_leader }, { in.xf, in.yf, in.theta_follower } };
+  // Heading step: a chassis corner (the farthest point from its rotation centre) moves by at most
+  // sweep_resolution between samples.
+  const trolley::Box& b = geometry_.robot;
+  const double reach = std::hypot(std::max(std::fabs(b.x_min), std::fabs(b.x_max)),
+                                  std::max(std::fabs(b.y_min), std::fabs(b.y_max)));
+  const double max_turn = p.sweep_resolution / std::max(reach, 1e-3);
+  from_plan = false;
+  const std::size_t n = in.leader_plan.size();
+  bool usable = in.have_plan && n >= 2 && in.follower_plan.size() == n &&
+                (in.plan_times.empty() || in.plan_times.size() == n) && finite(in.plan_stamp);
+  const double age = in.now - in.plan_stamp;
+  usable = usable && age <= p.plan_timeout && age >= -p.plan_timeout;
+  std::vector<double> times = in.plan_times;
+  if (usable && times.empty())
+    for (std::size_t k = 0; k < n; ++k)
+      times.push_back(static_cast<double>(k) * p.plan_dt);
+  for (std::size_t k = 0; usable && k < n; ++k)
+  {
+    const Pose2& l = in.leader_plan[k];
+    const Pose2& f = in.follower_plan[k];
+    usable = finite(times[k]) && (k == 0 || times[k] > times[k - 1]) && finite(l.x) && finite(l.y) &&
+             finite(l.theta) && finite(f.x) && finite(f.y) && finite(f.theta);
+  }
+  // A plan that ends before the horizon (the NMPC's T dt is shorter) leaves the rest to its end pose.
+  if (usable)
+  {
+    from_plan = true;
+    return sweepFromPlan(current, in.leader_plan, in.follower_plan, times, std::max(0.0, age), p.sweep_horizon,
+                         p.sweep_resolution, max_turn);
+  }
+  return sweepFromVelocity(current, in.v_leader, in.omega_leader, in.v_follower, in.omega_follower, p.sweep_horizon,
+                           p.sweep_resolution, max_turn);
+}
+
+std::vector<PathPoint> BehaviorSelector::pathAhead(const SelectorInput& in) const
+{
+  const SelectorParams& p = params_;
+  std::vector<PathPoint> path{ { in.xl, in.yl } };
+  const double age = in.now - in.plan_stamp;
+  bool usable = in.have_plan && in.leader_plan.size() >= 2 && std::isfinite(in.plan_stamp) &&
+                age <= p.plan_timeout && age >= -p.plan_timeout;
+  for (const Pose2& q : in.leader_plan)
+    usable = usable && std::isfinite(q.x) && std::isfinite(q.y);
+  if (usable)
+    for (const Pose2& q : in.leader_plan)
+      if (std::hypot(q.x - path.back().x, q.y - path.back().y) > 1e-3)
+        path.push_back({ q.x, q.y });
+  // Straight on beyond the plan (or from the leader along the stack's direction without one).
+  double dx = in.xl - in.xf, dy = in.yl - in.yf;
+  if (path.size() >= 2)
+  {
+    dx = path.back().x - path[path.size() - 2].x;
+    dy = path.back().y - path[path.size() - 2].y;
+  }
+  const double len = std::hypot(dx, dy);
+  if (!(len > 1e-9))
+    return {};
+  const double reach = p.rho_max + p.hysteresis_rho + p.pass_check_length + 1.0;
+  path.push_back({ path.back().x + reach * dx / len, path.back().y + reach * dy / len });
+  return path;
+}
+
+PassAssessment BehaviorSelector::assessObstacle(const SelectorInput& in, const ObstacleInput& o, double rho,
+                                                const std::vector<PathPoint>& path) const
+{
+  if (o.classification != 1)  // people only: an unknown object may be anything
+    return PassAssessment();
+  const trolley::Box& b = geometry_.robot;
+  const double width = std::max(b.y_max - b.y_min, 2.0 * geometry_.stack_half_width);
+  const double gap = rho - std::max(0.0, b.x_max);  // leader's front to the person's edge
+  const auto prev = passes_.find(o.id);
+  return assessPass(*in.map, path, { o.x, o.y, o.radius, o.vx, o.vy }, width, gap, std::max(0.0, in.v_leader),
+                    prev == passes_.end() ? 0 : prev->second, params_.passLimits());
+}
+
+}  // namespace trolley_fsa
