@@ -38,6 +38,19 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_protective_fields test/unit/test_protective_fields.cpp)
   target_link_libraries(test_protective_fields trolley_fsa_core GTest::gtest_main)
 
+  catkin_add_gtest(test_passing test/unit/test_passing.cpp)
+  target_compile_definitions(test_passing PRIVATE TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")
+  target_link_libraries(test_passing trolley_fsa_core GTest::gtest_main)
+  # Tables vs cfg/Fsa.cfg (the generated FsaConfig) and config/fsa.yaml (issue 18).
+  find_package(yaml-cpp REQUIRED)
+  catkin_add_gtest(test_fsa_param_drift test/unit/test_param_drift.cpp)
+  target_include_directories(test_fsa_param_drift PRIVATE include ${catkin_INCLUDE_DIRS}
+                             ${CATKIN_DEVEL_PREFIX}/include ${YAML_CPP_INCLUDE_DIR})
+  target_compile_definitions(test_fsa_param_drift PRIVATE TROLLEY_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config")
+  target_link_libraries(test_fsa_param_drift trolley_fsa_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES}
+                        GTest::gtest_main)
+  add_dependencies(test_fsa_param_drift ${PROJECT_NAME}_gencfg)
+
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_fsa_node test/fsa.test test/fsa_node_test.cpp)
   target_include_directories(test_fsa_node PRIVATE ${catkin_INCLUDE_DIRS})
