@@ -147,8 +147,10 @@ PassAssessment assessPass(const trolley::Grid& grid, const std::vector<PathPoint
     pick = keep;
   if (!pick)
   {
-    // Report the more promising side: the one with more room.
-    const Side& s = sides[0].room >= sides[1].room ? sides[0] : sides[1];
+    // Report the more promising side: the one with more room, on a tie the smaller shift.
+    const bool first = sides[0].room > sides[1].room + 1e-9 ||
+                       (std::fabs(sides[0].room - sides[1].room) <= 1e-9 && sides[0].shift <= sides[1].shift);
+    const Side& s = first ? sides[0] : sides[1];
     a.room = s.room;
     a.shift = s.shift;
     a.why_not = s.why_not;

@@ -3,6 +3,7 @@
 #include <actionlib_msgs/GoalStatusArray.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
@@ -85,6 +86,7 @@ protected:
             o.position.x = px_;
             o.position.y = py_;
             o.radius = radius_;
+            o.velocity.x = pvx_;
             a.obstacles.push_back(o);
           }
           obstacles_pub_.publish(a);
@@ -152,7 +154,7 @@ protected:
   double speed_{ 0.4 };
   bool person_{ false };
   bool plan_{ false };
-  double px_{ 0.0 }, py_{ 0.0 };
+  double px_{ 0.0 }, py_{ 0.0 }, pvx_{ 0.0 };
   double radius_{ 0.25 };
 };
 
@@ -312,6 +314,77 @@ TEST_F(FsaNodeTest, PersonBesideTheFollowerIsNotNavigation)
   person_ = false;
   run(3.0);
   EXPECT_EQ(last_.mode, trolley_msgs::Behavior::NAVIGATION) << last_.reason;
+}
+
+/// Issue 19: with the map (latched /map) a person standing ahead in an open hall is passed (PASSING,
+/// speed limited, no hold, the reason names the side); one walking head-on close ahead is yielded to;
+/// pass_people false (dynamic_reconfigure) yields to the standing one as before. Last: /map stays latched.
+TEST_F(FsaNodeTest, PassesAPersonInAnOpenHall)
+{
+  ros::Publisher map_pub = nh_.advertise<nav_msgs::OccupancyGrid>("/map", 1, true);
+  nav_msgs::OccupancyGrid m;
+  m.header.frame_id = "map";
+  m.info.resolution = 0.05;
+  m.info.width = 400;  // 20 x 10 m, free inside a one-cell wall
+  m.info.height = 200;
+  m.info.origin.position.x = -6.0;
+  m.info.origin.position.y = -5.0;
+  m.info.origin.orientation.w = 1.0;
+  m.data.assign(m.info.width * m.info.height, 0);
+  for (unsigned y = 0; y < m.info.height; ++y)
+    for (unsigned x = 0; x < m.info.width; ++x)
+      if (x == 0 || y == 0 || x + 1 == m.info.width || y + 1 == m.info.height)
+        m.data[y * m.info.width + x] = 100;
+  map_pub.publish(m);
+  speed_ = 0.4;
+  person_ = false;
+  plan_ = false;
+  run(2.5);
+  ASSERT_EQ(last_.mode, trolley_msgs::Behavior::NAVIGATION) << last_.reason;
+
+  person_ = true;
+  radius_ = 0.25;
+  px_ = 3.2;
+  py_ = 0.3;
+  pvx_ = 0.0;
+  run(0.5);
+  EXPECT_EQ(last_.mode, trolley_msgs::Behavior::PASSING) << last_.reason;
+  EXPECT_FALSE(last_.hold);
+  EXPECT_DOUBLE_EQ(last_.speed_scale, 0.5);
+  EXPECT_EQ(last_.obstacle_id, 12);
+  EXPECT_NE(last_.reason.find("Passing: passing person 12 on the right at 3.0 m"), std::string::npos) << last_.reason;
+  ASSERT_EQ(markers_.markers.size(), 4u);
+  EXPECT_EQ(markers_.markers[3].text, "Passing (right of 12)");
+
+  // Turns and walks head-on at the assembly, close: Deceleration.
+  px_ = 1.8;
+  pvx_ = -1.0;
+  run(0.3);
+  EXPECT_EQ(last_.mode, trolley_msgs::Behavior::DECELERATION) << last_.reason;
+  EXPECT_NE(last_.reason.find("not passed: met in"), std::string::npos) << last_.reason;
+  person_ = false;
+  pvx_ = 0.0;
+  run(2.5);
+  ASSERT_EQ(last_.mode, trolley_msgs::Behavior::NAVIGATION) << last_.reason;
+
+  // pass_people false: the standing person is yielded to as before.
+  ASSERT_TRUE(ros::service::waitForService("/fsa/set_parameters", ros::Duration(10.0)));
+  auto passPeople = [](bool on) {
+    dynamic_reconfigure::Reconfigure srv;
+    dynamic_reconfigure::BoolParameter b;
+    b.name = "pass_people";
+    b.value = on;
+    srv.request.config.bools.push_back(b);
+    return ros::service::call("/fsa/set_parameters", srv);
+  };
+  ASSERT_TRUE(passPeople(false));
+  person_ = true;
+  px_ = 3.2;
+  run(0.5);
+  EXPECT_EQ(last_.mode, trolley_msgs::Behavior::DECELERATION) << last_.reason;
+  EXPECT_TRUE(last_.hold);
+  EXPECT_TRUE(passPeople(true));
+  person_ = false;
 }
 }  // namespace
 
