@@ -232,6 +232,14 @@ TEST(Passing, SamePersonInTheNarrowSpaceCorridorIsYieldedToAsToday)
   EXPECT_EQ(h.last.mode, Mode::kWaiting);
   EXPECT_NE(h.last.reason.find("person 7 in front at 2.6 m (not passed: no room beside"), std::string::npos)
       << h.last.reason;
+  // Between two crates (x 6.0 and 9.2, 2.5 m apart) the corridor is 4 m wide, but within the check
+  // length before and after the person the crates leave no room on either side, wherever it stands.
+  const std::vector<PathPoint> path{ { 4.4, 2.2 }, { 12.0, 2.2 } };
+  for (double y : { 1.0, 1.6, 2.2, 2.8, 3.4 })
+  {
+    const PassAssessment a = assessPass(*map, path, { 7.6, y, kRadius, 0.0, 0.0 }, 0.56, 2.5, 0.0, 0, PassLimits());
+    EXPECT_FALSE(a.passable) << "y " << y << ": room " << a.room;
+  }
   // The hall, same relative placement: passed.
   PassHarness open(hall());
   open.walker(7, 2.8, 0.2);
