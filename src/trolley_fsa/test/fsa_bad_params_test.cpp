@@ -97,6 +97,17 @@ TEST_F(FsaBadParamsTest, ProtectiveBeyondWarningIsFatal)
   EXPECT_TRUE(fatalSays({ "'warning_distance'", "must exceed protective_distance" }));
 }
 
+/// Issue 19: a social distance inside the protective field would stop every pass; pass_people is a bool.
+TEST_F(FsaBadParamsTest, SocialDistanceInsideTheProtectiveFieldIsFatal)
+{
+  ros::param::set("/fsa_social/social_distance", 0.45);  // <= protective 0.4 + hysteresis 0.1
+  EXPECT_FALSE(load("/fsa_social"));
+  EXPECT_TRUE(fatalSays({ "'social_distance'", "must exceed protective_distance + field_hysteresis" }));
+  ros::param::set("/fsa_pass/pass_people", std::string("yes"));
+  EXPECT_FALSE(load("/fsa_pass"));
+  EXPECT_TRUE(fatalSays({ "'pass_people'" }));
+}
+
 TEST_F(FsaBadParamsTest, WrongTypeOfBooleanAndRateAreFatal)
 {
   ros::param::set("/fsa_bool/ignore_static", 3);
