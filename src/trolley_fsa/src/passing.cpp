@@ -33,7 +33,7 @@ double freeDistance(const trolley::Grid& grid, double x, double y, double ux, do
 {
   if (grid.empty() || !(grid.resolution > 0.0))
     return 0.0;
-  const double step = 0.5 * grid.resolution;
+  const double step = std::min(grid.resolution, 0.05);
   for (double s = 0.0; s < limit; s += step)
   {
     int cx = 0, cy = 0;
@@ -96,7 +96,7 @@ PassAssessment assessPass(const trolley::Grid& grid, const std::vector<PathPoint
   const double closing = speed - v_t;
   a.time_to_meet = closing > 0.05 ? std::max(0.0, gap) / closing : std::numeric_limits<double>::infinity();
 
-  const double step = std::max(grid.resolution, 0.1);
+  const double step = std::max(grid.resolution, 0.15);  // finer than any obstacle worth a look-up
   const int k_max = static_cast<int>(std::ceil(lim.check_length / step));
   Side sides[2];
   for (int i = 0; i < 2; ++i)
@@ -111,7 +111,7 @@ PassAssessment assessPass(const trolley::Grid& grid, const std::vector<PathPoint
     for (int k = -k_max; k <= k_max && wall > 0.0; ++k)
     {
       const double qx = person.x + k * step * tx, qy = person.y + k * step * ty;
-      wall = std::min(wall, freeDistance(grid, qx, qy, sd.sigma * nx, sd.sigma * ny, limit));
+      wall = std::min(wall, freeDistance(grid, qx, qy, sd.sigma * nx, sd.sigma * ny, wall));
     }
     sd.room = wall - needed;
     // Centre of the assembly needed at sigma * (d + sigma (e + social + width / 2)) >= 0 from the path.

@@ -10,7 +10,8 @@
 /// across (v_n). For each side (the assembly going LEFT of the person, sigma = +1, or RIGHT, -1):
 ///   extent  e     = r + max(0, sigma v_n T)   the person's reach toward that side over T = time_horizon
 ///   wall    W     = the free distance from the person's centre along sigma n to the first occupied,
-///                   unknown or off-map cell, smallest over stations s +- check_length (the map)
+///                   unknown or off-map cell, smallest over stations s +- check_length, every
+///                   max(resolution, 0.15 m) (the map)
 ///   room          = W - e - social_distance - wall_margin - width        (>= 0: the assembly fits)
 ///   shift         = how far the path must move aside so the assembly keeps social_distance from e
 /// A side is usable when room >= 0 (>= hysteresis to start passing) and, while the path still has to
@@ -71,7 +72,8 @@ struct PassAssessment
 };
 
 /// Free distance [m] from (x, y) along the unit direction (ux, uy) to the first blocked cell (occupied,
-/// unknown or off the grid), marched in half-cell steps; `limit` when none is met before it.
+/// unknown or off the grid), marched in steps of one cell (at most 5 cm); `limit` when none is met
+/// before it.
 double freeDistance(const trolley::Grid& grid, double x, double y, double ux, double uy, double limit);
 
 /// Assesses passing one person. `path` has >= 2 points (fewer: not passable), `width` is the
