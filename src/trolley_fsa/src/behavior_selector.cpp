@@ -15,18 +15,18 @@ constexpr double kTwoPi = 2.0 * M_PI;
 /// What a table row waits for.
 enum class Condition
 {
-  kAtGoal,           ///< the latest goal SUCCEEDED
-  kFront,             ///< exists gamma in O1 (or data missing: fail-safe)
-  kSide,              ///< exists gamma in O2 and no gamma in O1
-  kClear,             ///< no gamma in O
-  kStopped,           ///< both robots' speeds in a neighbourhood of 0
-  kAreaClearLong,   ///< no gamma in O for clear_time
-  kFrontClearLong,  ///< no gamma in O1 nor in a protective field for clear_time, something in O2
-  kProtective,        ///< something in a protective field around a swept body
-  kWarning,           ///< something in a warning field, nothing in O1 nor in a protective field
+  kAtGoal,               ///< the latest goal SUCCEEDED
+  kFront,                ///< exists gamma in O1 (or data missing: fail-safe)
+  kSide,                 ///< exists gamma in O2 and no gamma in O1
+  kClear,                ///< no gamma in O
+  kStopped,              ///< both robots' speeds in a neighbourhood of 0
+  kAreaClearLong,        ///< no gamma in O for clear_time
+  kFrontClearLong,       ///< no gamma in O1 nor in a protective field for clear_time, something in O2
+  kProtective,           ///< something in a protective field around a swept body
+  kWarning,              ///< something in a warning field, nothing in O1 nor in a protective field
   kProtectiveClearLong,  ///< no gamma in O1 nor in a protective field for clear_time, something in a warning field
-  kPass,              ///< a passable person in O1, nothing else in O1 nor in a protective field
-  kPassClearLong,     ///< kPass, and nothing else in O1 nor in a protective field for clear_time
+  kPass,                 ///< a passable person in O1, nothing else in O1 nor in a protective field
+  kPassClearLong,        ///< kPass, and nothing else in O1 nor in a protective field for clear_time
 };
 
 /// Guard on top of the condition.
@@ -225,7 +225,7 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   const ObstacleInput* nearest_side = nullptr;
   const ObstacleInput* nearest_pass = nullptr;  // the nearest passable person in O1
   double rho_front = std::numeric_limits<double>::infinity(), rho_side = rho_front, rho_pass = rho_front;
-  PassAssessment pass;        // of nearest_pass
+  PassAssessment pass;           // of nearest_pass
   std::string front_not_passed;  // why nearest_front is not passed (a person, passing on)
   const bool passing = p.pass_people && in.map && !in.map->empty();
   std::map<int, int> passes;
@@ -390,8 +390,8 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     {
       if (t.to == Mode::kDeceleration)
         decel_start_scale_ = mode_ == Mode::kLimitedNavigation ? limited_scale_
-                             : mode_ == Mode::kPassing           ? passing_scale_
-                                                                 : 1.0;
+                             : mode_ == Mode::kPassing         ? passing_scale_
+                                                               : 1.0;
       mode_ = t.to;
       mode_since_ = now;
     }
@@ -483,20 +483,20 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     std::string front = nearest_front ? roi_cause(*nearest_front, " in front at %.1f m", rho_front) : std::string();
     if (!front_not_passed.empty())
       front += " (not passed: " + front_not_passed + ")";
-    cause = join(front,
-                 nearest_protective ? field_cause(*nearest_protective, bd_protective, Field::kProtective)
-                                    : std::string());
+    cause = join(front, nearest_protective ? field_cause(*nearest_protective, bd_protective, Field::kProtective)
+                                           : std::string());
   }
   else if (nearest_pass)
   {
     // "passing person 7 on the left at 2.1 m (room 1.35 m)": left = the assembly goes left of the person.
     d.obstacle_id = nearest_pass->id;
-    const std::string how =
-        std::string(pass.side > 0 ? "on the left" : "on the right") + format(" at %.1f m (room %.2f m)", rho_pass, pass.room);
+    const std::string how = std::string(pass.side > 0 ? "on the left" : "on the right") +
+                            format(" at %.1f m (room %.2f m)", rho_pass, pass.room);
     cause = mode_ == Mode::kPassing ? "passing " + roi_cause(*nearest_pass, "", 0.0) + " " + how
                                     : roi_cause(*nearest_pass, " in front, passable ", 0.0) + how;
-    cause = join(cause, join(nearest_side ? roi_cause(*nearest_side, " beside the stack at %.1f m", rho_side) : std::string(),
-                             nearest_warning ? field_cause(*nearest_warning, bd_warning, Field::kWarning) : std::string()));
+    cause = join(cause,
+                 join(nearest_side ? roi_cause(*nearest_side, " beside the stack at %.1f m", rho_side) : std::string(),
+                      nearest_warning ? field_cause(*nearest_warning, bd_warning, Field::kWarning) : std::string()));
   }
   else if (nearest_side || nearest_warning)
   {

@@ -375,10 +375,12 @@ private:
     stat.add("field", fieldName(last_.field));
     stat.add("nearest obstacle to a swept body [m]", last_.body_distance);
     stat.add("sweep from", last_.swept_plan ? "NMPC plan" : "velocities");
-    stat.add("passing side", last_.pass_side > 0 ? "left of the person" : (last_.pass_side < 0 ? "right of the person" : "-"));
+    stat.add("passing side",
+             last_.pass_side > 0 ? "left of the person" : (last_.pass_side < 0 ? "right of the person" : "-"));
     stat.add("passing room [m]", last_.pass_room);
-    stat.add("map for passing", input_.map ? std::to_string(input_.map->width) + " x " + std::to_string(input_.map->height)
-                                           : std::string("none (people are not passed)"));
+    stat.add("map for passing", input_.map
+                                    ? std::to_string(input_.map->width) + " x " + std::to_string(input_.map->height)
+                                    : std::string("none (people are not passed)"));
     stat.add("obstacle age [s]", input_.have_obstacles ? input_.now - input_.obstacles_stamp : -1.0);
     stat.add("state age [s]", input_.have_state ? input_.now - input_.state_stamp : -1.0);
   }

@@ -32,7 +32,8 @@ const trolley::ParamTable<SelectorParams>& selectorParamTable()
           .add("min_dwell", &P::min_dwell, "s", "minimum time in a mode before a transition that raises speed", nonneg)
           .add("clear_time", &P::clear_time, "s", "Waiting resumes after the region was clear this long", nonneg)
           .add("data_clear_time", &P::data_clear_time, "s",
-               "after missing/stale/invalid data: fresh data showing the region clear this long (and clear_time since the last detection)",
+               "after missing/stale/invalid data: fresh data showing the region clear this long (and clear_time since "
+               "the last detection)",
                nonneg)
           .add("obstacle_timeout", &P::obstacle_timeout, "s", "older obstacle data = blocked", pos)
           .add("state_timeout", &P::state_timeout, "s", "older assembly state = blocked", pos)
@@ -50,29 +51,30 @@ const trolley::ParamTable<SelectorParams>& selectorParamTable()
                nonneg)
           .add("warning_min_speed_scale", &P::warning_min_speed_scale, "-",
                "speed scale at the protective border, rising to 1 at the warning border", fraction)
-          .add("sweep_horizon", &P::sweep_horizon, "s", "the fields grow along the motion of the next this many seconds",
-               Bounds::between(0.0, 10.0))
+          .add("sweep_horizon", &P::sweep_horizon, "s",
+               "the fields grow along the motion of the next this many seconds", Bounds::between(0.0, 10.0))
           .add("plan_timeout", &P::plan_timeout, "s", "NMPC plans older than this are not used", pos)
           .add("plan_dt", &P::plan_dt, "s", "time between NMPC plan poses without per-pose stamps", pos)
           .add("sweep_resolution", &P::sweep_resolution, "m", "largest gap between sweep samples at a body's edge",
                Bounds::between(0.005, 0.5))
           .add("ignore_behind_tail", &P::ignore_behind_tail,
                "fields ignore obstacles behind the follower's rear that the motion does not approach")
-          .add("pass_people", &P::pass_people, "pass a passable person in front instead of waiting (false: the paper's yield)")
+          .add("pass_people", &P::pass_people,
+               "pass a passable person in front instead of waiting (false: the paper's yield)")
           .add("social_distance", &P::social_distance, "m",
                "person's edge to the assembly's edge while passing (> protective_distance + field_hysteresis)", pos)
           .add("passing_speed_scale", &P::passing_speed_scale, "-", "speed scale while passing", fraction)
-          .add("pass_wall_margin", &P::pass_wall_margin, "m", "room kept to the map's obstacles beside the passing assembly",
-               nonneg)
+          .add("pass_wall_margin", &P::pass_wall_margin, "m",
+               "room kept to the map's obstacles beside the passing assembly", nonneg)
           .add("pass_check_length", &P::pass_check_length, "m",
                "the room must exist this far before and after the person along the path", Bounds::between(0.0, 10.0))
-          .add("pass_time_horizon", &P::pass_time_horizon, "s", "the person's lateral motion is predicted over this time",
-               Bounds::between(0.0, 20.0))
+          .add("pass_time_horizon", &P::pass_time_horizon, "s",
+               "the person's lateral motion is predicted over this time", Bounds::between(0.0, 20.0))
           .add("pass_min_time", &P::pass_min_time, "s",
                "a person met sooner than this while the path is not yet aside is not passed", nonneg)
           .add("pass_lateral_speed", &P::pass_lateral_speed, "m/s", "assumed speed of moving the assembly aside", pos)
-          .add("pass_hysteresis", &P::pass_hysteresis, "m", "starting to pass needs this much more room and shift margin",
-               nonneg);
+          .add("pass_hysteresis", &P::pass_hysteresis, "m",
+               "starting to pass needs this much more room and shift margin", nonneg);
   return t;
 }
 
@@ -105,7 +107,8 @@ void SelectorParams::validate() const
   if (!(social_distance > protective_distance + field_hysteresis))
     throw trolley::ParamError("fsa parameter 'social_distance'",
                               "must exceed protective_distance + field_hysteresis (a passed person would stop the "
-                              "assembly), got " + trolley::formatNumber(social_distance));
+                              "assembly), got " +
+                                  trolley::formatNumber(social_distance));
 }
 
 }  // namespace trolley_fsa

@@ -13,7 +13,10 @@ namespace trolley_fsa
 namespace
 {
 constexpr double kTwoPi = 2.0 * M_PI;
-bool finite(double v) { return std::isfinite(v); }
+bool finite(double v)
+{
+  return std::isfinite(v);
+}
 }  // namespace
 
 const char* inputProblemName(InputProblem p)
@@ -89,8 +92,8 @@ std::vector<AssemblySample> BehaviorSelector::sweep(const SelectorInput& in, boo
   {
     const Pose2& l = in.leader_plan[k];
     const Pose2& f = in.follower_plan[k];
-    usable = finite(times[k]) && (k == 0 || times[k] > times[k - 1]) && finite(l.x) && finite(l.y) &&
-             finite(l.theta) && finite(f.x) && finite(f.y) && finite(f.theta);
+    usable = finite(times[k]) && (k == 0 || times[k] > times[k - 1]) && finite(l.x) && finite(l.y) && finite(l.theta) &&
+             finite(f.x) && finite(f.y) && finite(f.theta);
   }
   // A plan that ends before the horizon (the NMPC's T dt is shorter) leaves the rest to its end pose.
   if (usable)
@@ -108,8 +111,8 @@ std::vector<PathPoint> BehaviorSelector::pathAhead(const SelectorInput& in) cons
   const SelectorParams& p = params_;
   std::vector<PathPoint> path{ { in.xl, in.yl } };
   const double age = in.now - in.plan_stamp;
-  bool usable = in.have_plan && in.leader_plan.size() >= 2 && std::isfinite(in.plan_stamp) &&
-                age <= p.plan_timeout && age >= -p.plan_timeout;
+  bool usable = in.have_plan && in.leader_plan.size() >= 2 && std::isfinite(in.plan_stamp) && age <= p.plan_timeout &&
+                age >= -p.plan_timeout;
   for (const Pose2& q : in.leader_plan)
     usable = usable && std::isfinite(q.x) && std::isfinite(q.y);
   if (usable)

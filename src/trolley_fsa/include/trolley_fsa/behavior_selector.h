@@ -119,8 +119,8 @@ struct SelectorParams
   /// The passing limits as passing.h takes them.
   PassLimits passLimits() const
   {
-    return { social_distance, pass_wall_margin, pass_check_length, pass_time_horizon,
-             pass_min_time, pass_lateral_speed, pass_hysteresis };
+    return { social_distance, pass_wall_margin,   pass_check_length, pass_time_horizon,
+             pass_min_time,   pass_lateral_speed, pass_hysteresis };
   }
 
   /// Throws std::invalid_argument naming the first bad parameter: selectorParamTable().check()
@@ -147,7 +147,7 @@ struct ObstacleInput
   double x{ 0.0 };             ///< centre [m]
   double y{ 0.0 };             ///< [m]
   double radius{ 0.0 };        ///< [m]
-  double vx{ 0.0 }, vy{ 0.0 }; ///< velocity [m/s]
+  double vx{ 0.0 }, vy{ 0.0 };  ///< velocity [m/s]
 };
 
 /// Everything the automaton looks at in one step.

@@ -61,14 +61,14 @@ struct PassPerson
 struct PassAssessment
 {
   bool passable{ false };
-  int side{ 0 };              ///< +1: the assembly passes LEFT of the person (person on its right), -1: right, 0: none
-  double room{ 0.0 };         ///< spare room on that side (or the best side when not passable), at most
-                              ///< hysteresis + 0.5 m (the look-up stops there) [m]
-  double shift{ 0.0 };        ///< how far the path must still move aside on that side [m]
-  double station{ 0.0 };      ///< along the path [m]
-  double lateral{ 0.0 };      ///< signed offset of the person from the path, left positive [m]
+  int side{ 0 };          ///< +1: the assembly passes LEFT of the person (person on its right), -1: right, 0: none
+  double room{ 0.0 };     ///< spare room on that side (or the best side when not passable), at most
+                          ///< hysteresis + 0.5 m (the look-up stops there) [m]
+  double shift{ 0.0 };    ///< how far the path must still move aside on that side [m]
+  double station{ 0.0 };  ///< along the path [m]
+  double lateral{ 0.0 };  ///< signed offset of the person from the path, left positive [m]
   double time_to_meet{ std::numeric_limits<double>::infinity() };  ///< [s], inf when not closing
-  std::string why_not;        ///< why it is not passable ("no room beside (0.31 m short)", ...)
+  std::string why_not;  ///< why it is not passable ("no room beside (0.31 m short)", ...)
 };
 
 /// Free distance [m] from (x, y) along the unit direction (ux, uy) to the first blocked cell (occupied,

@@ -42,10 +42,7 @@ public:
     moving();
   }
 
-  void moving()
-  {
-    in.v_leader = in.v_follower = 0.4;
-  }
+  void moving() { in.v_leader = in.v_follower = 0.4; }
   void stopped()
   {
     in.v_leader = in.v_follower = 0.0;

@@ -113,8 +113,8 @@ TEST(FreeDistance, StopsAtTheFirstBlockedCell)
   const auto g = hall(1.0);
   EXPECT_NEAR(freeDistance(*g, 0.0, 0.0, 0.0, 1.0, 5.0), 1.0, 0.02);
   EXPECT_NEAR(freeDistance(*g, 0.0, 0.3, 0.0, -1.0, 5.0), 1.3, 0.02);
-  EXPECT_DOUBLE_EQ(freeDistance(*g, 0.0, 0.0, 1.0, 0.0, 2.5), 2.5);      // nothing within the limit
-  EXPECT_NEAR(freeDistance(*g, 0.0, 0.0, 1.0, 0.0, 50.0), 14.0, 0.03);   // the hall's east border
+  EXPECT_DOUBLE_EQ(freeDistance(*g, 0.0, 0.0, 1.0, 0.0, 2.5), 2.5);               // nothing within the limit
+  EXPECT_NEAR(freeDistance(*g, 0.0, 0.0, 1.0, 0.0, 50.0), 14.0, 0.03);            // the hall's east border
   EXPECT_DOUBLE_EQ(freeDistance(trolley::Grid(), 0.0, 0.0, 1.0, 0.0, 5.0), 0.0);  // no map: no room
 }
 
@@ -189,8 +189,8 @@ TEST(Passing, ThePassedPersonBesideThenGoneEndsInNavigation)
   h.walker(7, 3.2, 0.3);
   h.step();
   ASSERT_EQ(h.fsa.mode(), Mode::kPassing);
-  h.run(1.0);                    // dwell
-  h.walker(7, -0.2, -2.0);       // beside the stack now (O2): Limited Navigation
+  h.run(1.0);               // dwell
+  h.walker(7, -0.2, -2.0);  // beside the stack now (O2): Limited Navigation
   EXPECT_EQ(h.step().mode, Mode::kLimitedNavigation) << h.last.reason;
   EXPECT_EQ(h.fired, 22);
   h.clearObstacles();
