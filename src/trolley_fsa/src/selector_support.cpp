@@ -139,6 +139,12 @@ PassAssessment BehaviorSelector::assessObstacle(const SelectorInput& in, const O
 {
   if (o.classification != 1)  // people only: an unknown object may be anything
     return PassAssessment();
+  if (in.v_leader < -params_.stop_speed)  // reversing (a cusp manoeuvre): the path ahead is not ahead
+  {
+    PassAssessment a;
+    a.why_not = "reversing";
+    return a;
+  }
   const trolley::Box& b = geometry_.robot;
   const double width = std::max(b.y_max - b.y_min, 2.0 * geometry_.stack_half_width);
   const double gap = rho - std::max(0.0, b.x_max);  // leader's front to the person's edge

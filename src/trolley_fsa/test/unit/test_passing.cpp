@@ -350,8 +350,14 @@ TEST(Passing, WaitingResumesByPassingAStandingPerson)
   EXPECT_FALSE(h.last.hold);
 }
 
-TEST(Passing, OnlyPeopleArePassed)
+TEST(Passing, OnlyPeopleArePassedAndNotWhileReversing)
 {
+  PassHarness r(hall());
+  r.walker(7, 3.2, 0.3);
+  r.in.v_leader = r.in.v_follower = -0.2;
+  EXPECT_EQ(r.step().mode, Mode::kDeceleration);
+  EXPECT_NE(r.last.reason.find("not passed: reversing"), std::string::npos) << r.last.reason;
+
   PassHarness h(hall());
   h.walker(7, 3.2, 0.3);
   h.in.obstacles.back().classification = 0;  // unknown object: may be anything
