@@ -73,3 +73,7 @@ scan:
   range_max: 30.0            # [m]
   voxel: 0.025               # [m]
   max_points: 4000
+  column_merge: true         # merge the returns of each column on one surface into their mean (column_scan.h):
+                             # n rings on a wall divide the 2.5 cm range noise by sqrt(n); a person in front stays apart
+  columns: 1024              # the LiDAR's columns per revolution (OS1: 512, 1024 or 2048) [-]
+  merge_gap: 0.10            # returns of a column farther apart in range are separate surfaces [m]

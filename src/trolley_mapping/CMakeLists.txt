@@ -44,7 +44,7 @@ set(MAPPING_SIBLING_INCLUDE
 add_library(trolley_mapping_core
   src/core/log_odds_grid.cpp src/core/map_writer.cpp src/core/correlative_matcher.cpp
   src/core/pose_graph.cpp src/core/refine.cpp src/core/mapper.cpp src/core/evaluation.cpp
-  src/core/odometry_buffer.cpp src/core/yaml_params.cpp)
+  src/core/odometry_buffer.cpp src/core/yaml_params.cpp src/core/column_scan.cpp)
 target_include_directories(trolley_mapping_core PUBLIC include ${MAPPING_SIBLING_INCLUDE} ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(trolley_mapping_core ${MAPPING_LOC_CORE} Ceres::ceres yaml-cpp)
 set_target_properties(trolley_mapping_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -79,7 +79,7 @@ install(FILES nodelet_plugins.xml README.md DESTINATION ${CATKIN_PACKAGE_SHARE_D
 install(DIRECTORY launch doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t test_log_odds_grid test_correlative_matcher test_pose_graph test_mapper)
+  foreach(t test_log_odds_grid test_correlative_matcher test_pose_graph test_mapper test_column_scan)
     catkin_add_gtest(mapping_${t} test/unit/${t}.cpp WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(mapping_${t} trolley_mapping_core ${MAPPING_MAP_LOADER} GTest::gtest_main)
     target_compile_definitions(mapping_${t} PRIVATE TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")

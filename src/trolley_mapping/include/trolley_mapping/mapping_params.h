@@ -6,6 +6,7 @@
 /// by build_map from the YAML file and by the nodelet from its private namespace (no ROS here).
 
 #include "trolley_localization/scan2d.h"
+#include "trolley_mapping/column_scan.h"
 #include "trolley_mapping/mapper.h"
 
 namespace trolley_mapping
@@ -24,6 +25,11 @@ struct ScanInputParams
   double range_max{ 30.0 };  ///< [m]
   double voxel{ 0.025 };     ///< decimation of the 2D scan [m]
   int max_points{ 4000 };    ///< [-]
+  bool column_merge{ true }; ///< merge each column's returns of one surface (column_scan.h)
+  int columns{ 1024 };       ///< the LiDAR's columns per revolution (azimuth bins of the merge) [-]
+  double merge_gap{ 0.10 };  ///< returns of a column farther apart in range are separate surfaces [m]
+
+  ColumnMergeParams merge() const { return { column_merge, columns, merge_gap }; }
 
   /// The scan2d filter for a mount (x, y, yaw, z) [m, m, rad, m].
   trolley::localization::ScanFilterParams filter(double x, double y, double yaw, double z) const
@@ -111,6 +117,9 @@ void visitMappingParams(MapperParams& p, ScanInputParams& in, Visitor&& visit)
   visit("scan/range_max", in.range_max);
   visit("scan/voxel", in.voxel);
   visit("scan/max_points", in.max_points);
+  visit("scan/column_merge", in.column_merge);
+  visit("scan/columns", in.columns);
+  visit("scan/merge_gap", in.merge_gap);
 }
 
 }  // namespace trolley_mapping

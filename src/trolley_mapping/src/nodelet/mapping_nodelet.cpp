@@ -40,6 +40,7 @@ class MappingNodelet : public nodelet::Nodelet
       trolley::readParam(pnh, "publish_period", publish_period_);
       params_.validate();
       input_.filter(input_.lidar_x, input_.lidar_y, input_.lidar_yaw, input_.lidar_z).validate();
+      input_.merge().validate();
       if (!(publish_period_ > 0.0))
         throw std::invalid_argument("mapping parameter 'publish_period' must be > 0");
       if (save_path_.empty())
@@ -90,6 +91,11 @@ class MappingNodelet : public nodelet::Nodelet
     for (std::size_t i = 0; i < scan.size(); ++i)
       if (scan.valid[i])
         pts.emplace_back(scan.points[i].x, scan.points[i].y);
+    add(stamp, odom, pts, mount);
+  }
+
+  void add(const ros::Time& stamp, const Pose2& odom, const Points2& pts, const double mount[4])
+  {
     std::lock_guard<std::mutex> lock(mutex_);
     const ScanOutcome o = mapper_->addScan(stamp.toSec(), odom, pts, Eigen::Vector2d(mount[0], mount[1]));
     if (o == ScanOutcome::kEmpty || o == ScanOutcome::kBadOdometry)
@@ -128,9 +134,9 @@ class MappingNodelet : public nodelet::Nodelet
       view.ring = reinterpret_cast<const uint16_t*>(msg->data.data() + off(3));
       view.ring_stride = msg->point_step;
     }
-    loc::Scan2D scan;
-    if (loc::scanFromCloud(view, input_.filter(mount[0], mount[1], mount[3], mount[2]), scan).ok())
-      add(msg->header.stamp, odom, scan, mount);
+    Points2 pts;
+    if (mergedScanFromCloud(view, input_.filter(mount[0], mount[1], mount[3], mount[2]), input_.merge(), pts).ok())
+      add(msg->header.stamp, odom, pts, mount);
   }
 
   void laser(const sensor_msgs::LaserScan::ConstPtr& msg)

@@ -181,6 +181,7 @@ ScanCounts readScans(rosbag::Bag& bag, const BagTopics& t, const ScanInputParams
       progress(c.messages, total);
     double stamp = 0.0;
     scan.clear();
+    Points2 pts;
     bool ok = false;
     if (cloud)
     {
@@ -225,7 +226,7 @@ ScanCounts readScans(rosbag::Bag& bag, const BagTopics& t, const ScanInputParams
         view.ring = reinterpret_cast<const uint16_t*>(data + off(3));
         view.ring_stride = msg->point_step;
       }
-      ok = loc::scanFromCloud(view, filter, scan).ok();
+      ok = mergedScanFromCloud(view, filter, in.merge(), pts).ok();
     }
     else
     {
@@ -243,6 +244,9 @@ ScanCounts readScans(rosbag::Bag& bag, const BagTopics& t, const ScanInputParams
       ok = loc::scanFromRanges(msg->ranges, msg->angle_min, msg->angle_increment, msg->range_min, msg->range_max,
                                filter, scan)
                .ok();
+      for (std::size_t i = 0; ok && i < scan.size(); ++i)
+        if (scan.valid[i])
+          pts.emplace_back(scan.points[i].x, scan.points[i].y);
     }
     if (stamp < last)
       throw InputError("topic " + topic_used + ": time goes backwards (" + std::to_string(stamp) + " s after " +
@@ -259,11 +263,6 @@ ScanCounts readScans(rosbag::Bag& bag, const BagTopics& t, const ScanInputParams
       ++c.no_odometry;
       continue;
     }
-    Points2 pts;
-    pts.reserve(scan.size());
-    for (std::size_t i = 0; i < scan.size(); ++i)
-      if (scan.valid[i])
-        pts.emplace_back(scan.points[i].x, scan.points[i].y);
     ++c.used;
     scan_cb(stamp, pose, pts);
   }

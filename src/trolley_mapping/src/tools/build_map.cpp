@@ -22,11 +22,12 @@ namespace
 const char* kUsage =
     "usage: build_map RUN.bag --out maps/NAME [--robot leader] [--config config/mapping.yaml]\n"
     "       [--resolution 0.05] [--initial-pose X,Y,YAW] [--cloud-topic T] [--scan-topic T] [--odom-topic T]\n"
-    "       [--truth-map maps/TRUE.yaml] [--truth-topic /leader/ground_truth] [--no-progress]\n";
+    "       [--truth-map maps/TRUE.yaml] [--truth-topic /leader/ground_truth] [--poses FILE] [--no-progress]\n"
+    "  --poses FILE: one line per key scan: time, x, y, yaw (optimized), then the truth's when the bag has it\n";
 
 struct Args
 {
-  std::string bag, out, config, truth_map;
+  std::string bag, out, config, truth_map, poses;
   BagTopics topics;
   double resolution{ 0.0 };
   bool has_pose{ false };
@@ -74,6 +75,8 @@ bool parse(int argc, char** argv, Args& a, std::string& err)
         a.truth_map = next();
       else if (s == "--truth-topic")
         a.topics.truth = next();
+      else if (s == "--poses")
+        a.poses = next();
       else if (s == "--no-progress")
         a.progress = false;
       else if (s == "-h" || s == "--help")
@@ -145,6 +148,7 @@ int main(int argc, char** argv)
       params.initial_pose = args.pose;
     params.validate();
     input.filter(input.lidar_x, input.lidar_y, input.lidar_yaw, input.lidar_z).validate();
+    input.merge().validate();
   }
   catch (const std::exception& e)
   {
@@ -217,9 +221,11 @@ int main(int argc, char** argv)
     std::printf("  time       %.1f s for %.1f s of recording (%.1fx faster than real time)\n", wall, duration,
                 duration / std::max(1e-6, wall));
     std::string eval;
+    trolley::Grid truth_grid;
     if (!args.truth_map.empty())
     {
-      const trolley::Grid truth = trolley::loadMap(args.truth_map);
+      truth_grid = trolley::loadMap(args.truth_map);
+      const trolley::Grid& truth = truth_grid;
       const double tol = std::max(truth.resolution, grid.resolution);
       const MapComparison mc = compareMaps(grid, truth, tol);
       Points2 wall_pts;
@@ -241,7 +247,8 @@ int main(int argc, char** argv)
                   tol, mc.precision, mc.recall, mc.iou, 100.0 * we.rms);
     }
     std::vector<double> tt;
-    std::vector<Pose2> tp;
+    std::vector<Pose2> tp, truth_at_key;
+    std::vector<char> has_truth;
     readTruth(bag, args.topics, tt, tp);
     if (!tt.empty())
     {
@@ -249,6 +256,8 @@ int main(int argc, char** argv)
       for (std::size_t i = 0; i < tt.size(); ++i)
         truth.add(tt[i], tp[i]);
       std::vector<Pose2> est, odo, tru;
+      truth_at_key.resize(mapper.keyScans().size());
+      has_truth.assign(mapper.keyScans().size(), 0);
       const std::vector<Pose2> odom_traj = mapper.odometryTrajectory();
       for (std::size_t i = 0; i < mapper.keyScans().size(); ++i)
       {
@@ -257,9 +266,26 @@ int main(int argc, char** argv)
           continue;
         tru.push_back(g);
         est.push_back(mapper.graph().node(static_cast<int>(i)));
+        truth_at_key[i] = g;
+        has_truth[i] = 1;
         odo.push_back(odom_traj[i]);
       }
       const TrajectoryError e = trajectoryError(est, tru), eo = trajectoryError(odo, tru);
+      // The same returns at the true poses: the sensor's share of the wall error (range noise).
+      WallError wt;
+      if (!truth_grid.empty())
+      {
+        Points2 pts;
+        for (std::size_t i = 0; i < mapper.keyScans().size(); ++i)
+        {
+          Pose2 g;
+          if (!truth.at(mapper.keyScans()[i].time, g))
+            continue;
+          const Points2 w = transformPoints(g, mapper.keyScans()[i].points);
+          pts.insert(pts.end(), w.begin(), w.end());
+        }
+        wt = wallError(pts, truth_grid, 0.3);
+      }
       // Loop closures at the revisits: error of the relative pose of each closure's two nodes.
       double loop_max = 0.0, loop_odom_max = 0.0;
       for (const LoopAttempt& l : mapper.loopAttempts())
@@ -279,14 +305,32 @@ int main(int argc, char** argv)
       char buf[512];
       std::snprintf(buf, sizeof buf,
                     ", \"traj_rms_cm\": %.2f, \"traj_max_cm\": %.2f, \"yaw_rms_deg\": %.3f, \"odom_traj_rms_cm\": %.1f, "
-                    "\"odom_traj_max_cm\": %.1f, \"loop_error_max_cm\": %.2f, \"loop_error_odom_max_cm\": %.1f",
+                    "\"odom_traj_max_cm\": %.1f, \"loop_error_max_cm\": %.2f, \"loop_error_odom_max_cm\": %.1f, "
+                    "\"wall_rms_true_poses_cm\": %.2f",
                     100.0 * e.rms, 100.0 * e.max, e.yaw_rms * 180.0 / M_PI, 100.0 * eo.rms, 100.0 * eo.max,
-                    100.0 * loop_max, 100.0 * loop_odom_max);
+                    100.0 * loop_max, 100.0 * loop_odom_max, 100.0 * wt.rms);
       eval += buf;
       std::printf("  trajectory %.1f cm RMS, %.1f cm max (odometry alone %.1f cm RMS, %.1f cm max); at the loop "
                   "closures %.1f cm max (odometry alone %.1f cm)\n",
                   100.0 * e.rms, 100.0 * e.max, 100.0 * eo.rms, 100.0 * eo.max, 100.0 * loop_max,
                   100.0 * loop_odom_max);
+      if (wt.points > 0)
+        std::printf("  wall error at the true poses %.1f cm RMS (the scans' own noise)\n", 100.0 * wt.rms);
+    }
+    if (!args.poses.empty())
+    {
+      FILE* f = std::fopen(args.poses.c_str(), "w");
+      if (!f)
+        throw std::runtime_error("cannot write " + args.poses);
+      for (std::size_t i = 0; i < mapper.keyScans().size(); ++i)
+      {
+        const Pose2& p = mapper.graph().node(static_cast<int>(i));
+        std::fprintf(f, "%.3f %.4f %.4f %.5f", mapper.keyScans()[i].time, p.x, p.y, p.yaw);
+        if (i < has_truth.size() && has_truth[i])
+          std::fprintf(f, " %.4f %.4f %.5f", truth_at_key[i].x, truth_at_key[i].y, truth_at_key[i].yaw);
+        std::fprintf(f, "\n");
+      }
+      std::fclose(f);
     }
     std::printf("{\"map\": \"%s\", \"scans\": %ld, \"key_scans\": %ld, \"loop_closures\": %ld, \"loop_attempts\": %ld, "
                 "\"match_failures\": %ld, \"malformed\": %ld, \"odometry_jumps\": %d, \"recording_s\": %.1f, "

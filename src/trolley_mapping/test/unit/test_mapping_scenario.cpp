@@ -38,12 +38,9 @@ TEST(MappingScenario, ShortPopulatedHallDriveMatchesTheTrueMap)
     view.stride = sizeof(trolley_sim::LidarPoint);
     view.ring = &pts[0].ring;
     view.ring_stride = sizeof(trolley_sim::LidarPoint);
-    loc::Scan2D scan;
-    if (!loc::scanFromCloud(view, filter, scan).ok())
-      return;
     Points2 p;
-    for (std::size_t i = 0; i < scan.size(); ++i)
-      p.emplace_back(scan.points[i].x, scan.points[i].y);
+    if (!mergedScanFromCloud(view, filter, input.merge(), p).ok())
+      return;
     const ScanOutcome o = mapper.addScan(t, odom, p, Eigen::Vector2d(drive.lidar_x, 0.0));
     if (o == ScanOutcome::kFirstKeyScan || o == ScanOutcome::kKeyScanMatched || o == ScanOutcome::kKeyScanOdometry)
       truth_at_key.push_back(truth);
