@@ -8,7 +8,7 @@ key_angle: 0.17              # ... or turned this much [rad]
 scan_voxel: 0.025            # key scans thinned to one point per voxel [m]
 min_scan_points: 30          # fewer points: the scan is empty, skipped and counted
 # --- matching (front end: scan-to-submap on the shared distance-field matcher) ----------------------
-match_voxel: 0.10            # the points matched are thinned to this voxel [m]
+match_voxel: 0.05            # the points matched are thinned to this voxel [m] (0.10: airport wall RMS 3.8 cm, 0.05: 2.7)
 match_max_range: 20.0        # farther points are not matched [m]
 match_resolution: 0.025      # submap occupancy grid cell [m]
 match_sigma: 0.05            # likelihood width of a submap point in the window search [m]

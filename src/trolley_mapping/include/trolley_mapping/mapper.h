@@ -48,7 +48,7 @@ struct MapperParams
   double scan_voxel{ 0.025 };         ///< key scans are thinned to one point per voxel [m]
   double min_scan_points{ 30 };       ///< fewer points (after thinning): the scan is empty [-]
   // matching
-  double match_voxel{ 0.10 };         ///< the points searched are thinned to this voxel [m]
+  double match_voxel{ 0.05 };         ///< the points searched are thinned to this voxel [m]
   double match_max_range{ 20.0 };     ///< farther points are not searched [m]
   double match_resolution{ 0.025 };   ///< likelihood grid of the submaps [m]
   double match_sigma{ 0.05 };         ///< width of the likelihood of a submap point [m]
@@ -160,6 +160,10 @@ public:
   /// robot frame [m] (non-finite points are dropped), `sensor` the LiDAR's position in that frame.
   ScanOutcome addScan(double time, const Pose2& odom, const Points2& points,
                       const Eigen::Vector2d& sensor = Eigen::Vector2d::Zero());
+
+  /// False when addScan(time, odom, ...) would return kNotKey (the robot has not moved enough since
+  /// the last key scan): a caller may skip converting that scan.
+  bool wouldBeKey(const Pose2& odom) const;
 
   /// Optimizes the graph once more (at the end of a run).
   OptimizationSummary optimize();

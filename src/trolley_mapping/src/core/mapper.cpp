@@ -156,12 +156,8 @@ ScanOutcome Mapper::addScan(double time, const Pose2& odom, const Points2& point
     return ScanOutcome::kBadOdometry;
   }
   const double max_range = params_.grid.max_range;
-  if (!keys_.empty())
-  {
-    const Pose2 d = between(keys_.back().odom, odom);
-    if (std::hypot(d.x, d.y) < params_.key_distance && std::fabs(d.yaw) < params_.key_angle)
-      return ScanOutcome::kNotKey;
-  }
+  if (!wouldBeKey(odom))
+    return ScanOutcome::kNotKey;
   KeyScan key;
   key.time = time;
   key.odom = odom;
@@ -220,6 +216,14 @@ ScanOutcome Mapper::addScan(double time, const Pose2& odom, const Points2& point
   if (node % params_.loop_every == 0 && node - last_closure_ > params_.loop_cooldown)
     tryLoopClosure(node);
   return outcome;
+}
+
+bool Mapper::wouldBeKey(const Pose2& odom) const
+{
+  if (keys_.empty())
+    return true;
+  const Pose2 d = between(keys_.back().odom, odom);
+  return std::hypot(d.x, d.y) >= params_.key_distance || std::fabs(d.yaw) >= params_.key_angle;
 }
 
 bool Mapper::matchToSubmap(const KeyScan& key, int prev, const Pose2& prior, const Eigen::Matrix3d& prior_info,

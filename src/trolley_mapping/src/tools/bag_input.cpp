@@ -156,7 +156,8 @@ void lidarMount(rosbag::Bag& bag, const BagTopics& t, const ScanInputParams& in,
 ScanCounts readScans(rosbag::Bag& bag, const BagTopics& t, const ScanInputParams& in, const double mount[4],
                      const OdometryBuffer& odom,
                      const std::function<void(double, const Pose2&, const Points2&)>& scan_cb,
-                     const std::function<void(long, long)>& progress, std::string& topic_used)
+                     const std::function<void(long, long)>& progress, std::string& topic_used,
+                     const std::function<bool(double, const Pose2&)>& want)
 {
   ScanCounts c;
   const bool cloud = hasTopic(bag, t.cloud);
@@ -182,13 +183,34 @@ ScanCounts readScans(rosbag::Bag& bag, const BagTopics& t, const ScanInputParams
     double stamp = 0.0;
     scan.clear();
     Points2 pts;
+    Pose2 pose;
     bool ok = false;
+    // Time order, odometry and `want` before the conversion.
+    const auto skip = [&]() {
+      if (stamp < last)
+        throw InputError("topic " + topic_used + ": time goes backwards (" + std::to_string(stamp) + " s after " +
+                         std::to_string(last) + " s); no map written");
+      last = stamp;
+      if (!odom.at(stamp, pose))
+      {
+        ++c.no_odometry;
+        return true;
+      }
+      if (want && !want(stamp, pose))
+      {
+        ++c.not_key;
+        return true;
+      }
+      return false;
+    };
     if (cloud)
     {
       const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
       if (!msg)
         throw InputError("topic " + topic_used + " is not sensor_msgs/PointCloud2 (it is " + m.getDataType() + ")");
       stamp = msg->header.stamp.toSec();
+      if (skip())
+        continue;
       const trolley::CloudLayout layout = trolley::layoutOf(*msg);
       const trolley::ScanCheck check = trolley::checkScan(msg->data.data(), layout, coverage,
                                                           { { { "ring" }, { trolley::kUint16 }, false } });
@@ -234,6 +256,8 @@ ScanCounts readScans(rosbag::Bag& bag, const BagTopics& t, const ScanInputParams
       if (!msg)
         throw InputError("topic " + topic_used + " is not sensor_msgs/LaserScan (it is " + m.getDataType() + ")");
       stamp = msg->header.stamp.toSec();
+      if (skip())
+        continue;
       if (!std::isfinite(msg->angle_min) || !std::isfinite(msg->angle_increment) || msg->ranges.empty())
       {
         ++c.malformed;
@@ -248,19 +272,9 @@ ScanCounts readScans(rosbag::Bag& bag, const BagTopics& t, const ScanInputParams
         if (scan.valid[i])
           pts.emplace_back(scan.points[i].x, scan.points[i].y);
     }
-    if (stamp < last)
-      throw InputError("topic " + topic_used + ": time goes backwards (" + std::to_string(stamp) + " s after " +
-                       std::to_string(last) + " s); no map written");
-    last = stamp;
     if (!ok)
     {
       ++c.too_few;
-      continue;
-    }
-    Pose2 pose;
-    if (!odom.at(stamp, pose))
-    {
-      ++c.no_odometry;
       continue;
     }
     ++c.used;

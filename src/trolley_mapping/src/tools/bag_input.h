@@ -42,6 +42,7 @@ struct ScanCounts
   long malformed{ 0 };      ///< the cloud's layout cannot be read
   long too_few{ 0 };        ///< blind LiDAR (cloud_layout coverage) or nothing in the height band
   long no_odometry{ 0 };    ///< outside the odometry's time span
+  long not_key{ 0 };        ///< not read: `want` said the mapper would drop it (not a key scan)
   long used{ 0 };           ///< handed to the mapper
   std::string first_error;  ///< the first malformed cloud's message
 };
@@ -58,12 +59,15 @@ void readTruth(rosbag::Bag& bag, const BagTopics& t, std::vector<double>& times,
 void lidarMount(rosbag::Bag& bag, const BagTopics& t, const ScanInputParams& in, double mount[4], std::string& source);
 
 /// Pass 2: every LiDAR message as a 2D scan in the base frame with its odometry pose.
-/// `scan_cb(time, odom, points)`; `progress(done, total)`. Throws InputError when the bag has
-/// neither the cloud nor the scan topic, or when scan time goes backwards.
+/// `scan_cb(time, odom, points)`; `progress(done, total)`; `want(time, odom)` (may be empty): false
+/// skips the message before its cloud is converted (the mapper would drop it: with 128 rings the
+/// conversion is most of the cost). Throws InputError when the bag has neither the cloud nor the
+/// scan topic, or when scan time goes backwards.
 ScanCounts readScans(rosbag::Bag& bag, const BagTopics& t, const ScanInputParams& in, const double mount[4],
                      const OdometryBuffer& odom,
                      const std::function<void(double, const Pose2&, const Points2&)>& scan_cb,
-                     const std::function<void(long, long)>& progress, std::string& topic_used);
+                     const std::function<void(long, long)>& progress, std::string& topic_used,
+                     const std::function<bool(double, const Pose2&)>& want = {});
 
 }  // namespace trolley_mapping
 

@@ -1,6 +1,7 @@
 // build_map RUN.bag --robot leader --out maps/NAME [options]: offline 2D SLAM of a recorded drive
 // (trolley_mapping's core), writing NAME.yaml + NAME.pgm in map_server format. See the README.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -184,7 +185,7 @@ int main(int argc, char** argv)
           if (args.progress)
             bar(done, total, mapper.stats(), tty);
         },
-        lidar_topic);
+        lidar_topic, [&](double, const Pose2& o) { return mapper.wouldBeKey(o); });
     if (counts.used == 0)
       throw InputError("no usable scan on " + lidar_topic + " (" + std::to_string(counts.messages) + " messages: " +
                        std::to_string(counts.malformed) + " malformed" +
@@ -200,13 +201,14 @@ int main(int argc, char** argv)
              "built by trolley_mapping build_map from " + args.bag + "\n" + std::to_string(mapper.keyScans().size()) +
                  " key scans, " + std::to_string(mapper.stats().loop_closures) + " loop closures");
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const double cpu = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;  // this process, all threads
     const double duration = odom.end() - odom.begin();
     const MapperStats& s = mapper.stats();
     std::printf("build_map: %s -> %s.yaml + %s.pgm (%d x %d cells, %.3f m)\n", args.bag.c_str(), args.out.c_str(),
                 args.out.c_str(), grid.width, grid.height, grid.resolution);
-    std::printf("  input      %s: %ld scans (%ld used, %ld malformed, %ld empty, %ld without odometry); odometry %s "
+    std::printf("  input      %s: %ld scans (%ld used, %ld not key scans, %ld malformed, %ld empty, %ld without odometry); odometry %s "
                 "(%zu samples, %d jumps ignored); LiDAR mount from %s\n",
-                lidar_topic.c_str(), counts.messages, counts.used, counts.malformed, counts.too_few,
+                lidar_topic.c_str(), counts.messages, counts.used, counts.not_key, counts.malformed, counts.too_few,
                 counts.no_odometry, odom_source.c_str(), odom.size(), odom.jumps(), mount_source.c_str());
     if (!counts.first_error.empty())
       std::printf("  first malformed scan: %s\n", counts.first_error.c_str());
@@ -218,8 +220,8 @@ int main(int argc, char** argv)
                 "cost %.3g -> %.3g\n",
                 opt.match.translation_rms, opt.match.yaw_rms, opt.loop.translation_rms, opt.loop.yaw_rms,
                 opt.odometry.translation_rms, opt.odometry.count, opt.initial_cost, opt.final_cost);
-    std::printf("  time       %.1f s for %.1f s of recording (%.1fx faster than real time)\n", wall, duration,
-                duration / std::max(1e-6, wall));
+    std::printf("  time       %.1f s for %.1f s of recording (%.1fx faster than real time; CPU %.1f s: %.1fx)\n", wall,
+                duration, duration / std::max(1e-6, wall), cpu, duration / std::max(1e-6, cpu));
     std::string eval;
     trolley::Grid truth_grid;
     if (!args.truth_map.empty())
@@ -334,9 +336,10 @@ int main(int argc, char** argv)
     }
     std::printf("{\"map\": \"%s\", \"scans\": %ld, \"key_scans\": %ld, \"loop_closures\": %ld, \"loop_attempts\": %ld, "
                 "\"match_failures\": %ld, \"malformed\": %ld, \"odometry_jumps\": %d, \"recording_s\": %.1f, "
-                "\"wall_s\": %.2f, \"speed_factor\": %.1f%s}\n",
+                "\"wall_s\": %.2f, \"speed_factor\": %.1f, \"cpu_s\": %.2f, \"cpu_speed_factor\": %.1f%s}\n",
                 args.out.c_str(), counts.messages, s.key_scans, s.loop_closures, s.loop_attempts, s.match_failures,
-                counts.malformed, odom.jumps(), duration, wall, duration / std::max(1e-6, wall), eval.c_str());
+                counts.malformed, odom.jumps(), duration, wall, duration / std::max(1e-6, wall), cpu,
+                duration / std::max(1e-6, cpu), eval.c_str());
     return 0;
   }
   catch (const InputError& e)
