@@ -44,7 +44,8 @@ set(MAPPING_SIBLING_INCLUDE
 add_library(trolley_mapping_core
   src/core/log_odds_grid.cpp src/core/map_writer.cpp src/core/correlative_matcher.cpp
   src/core/pose_graph.cpp src/core/refine.cpp src/core/mapper.cpp src/core/evaluation.cpp
-  src/core/odometry_buffer.cpp src/core/yaml_params.cpp src/core/column_scan.cpp)
+  src/core/odometry_buffer.cpp src/core/yaml_params.cpp src/core/column_scan.cpp
+  src/core/mapping_params.cpp)
 target_include_directories(trolley_mapping_core PUBLIC include ${MAPPING_SIBLING_INCLUDE} ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(trolley_mapping_core ${MAPPING_LOC_CORE} Ceres::ceres yaml-cpp)
 set_target_properties(trolley_mapping_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -84,6 +85,9 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(mapping_${t} trolley_mapping_core ${MAPPING_MAP_LOADER} GTest::gtest_main)
     target_compile_definitions(mapping_${t} PRIVATE TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")
   endforeach()
+  catkin_add_gtest(mapping_test_param_drift test/unit/test_param_drift.cpp)
+  target_link_libraries(mapping_test_param_drift trolley_mapping_core GTest::gtest_main)
+  target_compile_definitions(mapping_test_param_drift PRIVATE TROLLEY_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config")
   # The mapping scenario (short populated-hall drive) through the core, against the true map (~1 min).
   catkin_add_gtest(mapping_test_mapping_scenario test/unit/test_mapping_scenario.cpp TIMEOUT 600)
   target_link_libraries(mapping_test_mapping_scenario trolley_mapping_drive ${MAPPING_MAP_LOADER} GTest::gtest_main)

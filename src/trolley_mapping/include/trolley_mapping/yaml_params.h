@@ -3,7 +3,7 @@
 
 /// @file yaml_params.h
 /// config/mapping.yaml -> MapperParams + ScanInputParams through the parameter table
-/// (mapping_params.h), with a type check per key (no ROS).
+/// (mapping_params.h, trolley::ParamTable), with a type and bounds check per key (no ROS).
 
 #include <string>
 
@@ -12,9 +12,10 @@
 namespace trolley_mapping
 {
 
-/// Reads every key of the table present in the YAML file (nested maps, keys joined by '/');
-/// a value of the wrong type throws std::runtime_error naming the file and the key. Returns the
-/// number of keys read. Validation is the caller's (MapperParams::validate()).
+/// Reads every key of the YAML file (nested maps, keys joined by '/'; under `mapping:` when the
+/// file has it) through mappingParamTable(): an unknown key, a value of the wrong type or out of
+/// its bounds throws std::runtime_error naming the file and the key. Returns the number of keys
+/// read. The cross checks are MapperParams::validate()'s (the caller's).
 int loadMappingYaml(const std::string& path, MapperParams& p, ScanInputParams& in);
 
 }  // namespace trolley_mapping

@@ -1,70 +1,42 @@
 #include "trolley_mapping/yaml_params.h"
 
-#include <cmath>
-#include <sstream>
 #include <stdexcept>
 
-#include <yaml-cpp/yaml.h>
+#include "trolley_common/param_drift.h"
 
 namespace trolley_mapping
 {
-namespace
-{
-YAML::Node lookup(const YAML::Node& root, const std::string& key)
-{
-  YAML::Node n;
-  n.reset(root);  // (operator= would assign through the node: yaml-cpp's aliasing)
-  std::stringstream ss(key);
-  std::string part;
-  while (std::getline(ss, part, '/'))
-  {
-    if (!n.IsMap())
-      return YAML::Node(YAML::NodeType::Undefined);
-    const YAML::Node child = n[part];
-    if (!child)
-      return YAML::Node(YAML::NodeType::Undefined);
-    n.reset(child);
-  }
-  return n;
-}
-}  // namespace
 
 int loadMappingYaml(const std::string& path, MapperParams& p, ScanInputParams& in)
 {
-  YAML::Node root;
+  std::vector<std::pair<std::string, trolley::ParamValue>> values;
   try
   {
-    root = YAML::LoadFile(path);
+    const YAML::Node root = YAML::LoadFile(path);
+    values = trolley::yamlValues(path, root.IsMap() && root["mapping"] ? "mapping" : "");
   }
-  catch (const std::exception& e)
+  catch (const YAML::Exception& e)
   {
     throw std::runtime_error(path + ": " + e.what());
   }
-  if (root.IsMap() && root["mapping"])
-    root.reset(root["mapping"]);
-  int n = 0;
-  const auto fail = [&](const std::string& key, const char* type) {
-    throw std::runtime_error(path + ": key '" + key + "' must be " + type);
-  };
-  visitMappingParams(p, in, [&](const std::string& key, auto& field) {
-    const YAML::Node v = lookup(root, key);
-    if (!v)
-      return;
-    using T = std::decay_t<decltype(field)>;
+  MappingConfig cfg{ p, in };
+  const auto& table = mappingParamTable();
+  for (const auto& [key, value] : values)
+  {
+    if (!table.find(key))
+      throw std::runtime_error(path + ": key '" + key + "' is not a mapping parameter (config/mapping.yaml lists them)");
     try
     {
-      field = v.as<T>();
+      table.set(cfg, key, value, "'" + key + "'");
     }
-    catch (const std::exception&)
+    catch (const std::exception& e)
     {
-      fail(key, std::is_same<T, bool>::value ? "true or false" : (std::is_same<T, int>::value ? "an integer" : "a number"));
+      throw std::runtime_error(path + ": key " + e.what());
     }
-    if constexpr (std::is_same<T, double>::value)
-      if (!std::isfinite(field))
-        fail(key, "finite");
-    ++n;
-  });
-  return n;
+  }
+  p = cfg.mapper;
+  in = cfg.scan;
+  return static_cast<int>(values.size());
 }
 
 }  // namespace trolley_mapping

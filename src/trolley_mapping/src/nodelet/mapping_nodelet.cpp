@@ -17,6 +17,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "trolley_common/cloud_layout.h"
+#include "trolley_common/ros_param_table.h"
 #include "trolley_common/ros_params.h"
 #include "trolley_mapping/map_writer.h"
 #include "trolley_mapping/mapper.h"
@@ -34,7 +35,10 @@ class MappingNodelet : public nodelet::Nodelet
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try
     {
-      visitMappingParams(params_, input_, [&](const std::string& key, auto& field) { trolley::readParam(pnh, key, field); });
+      MappingConfig cfg{ params_, input_ };
+      trolley::loadParams(pnh, mappingParamTable(), cfg);
+      params_ = cfg.mapper;
+      input_ = cfg.scan;
       trolley::readParam(pnh, "robot", robot_);
       trolley::readParam(pnh, "save_path", save_path_);
       trolley::readParam(pnh, "publish_period", publish_period_);

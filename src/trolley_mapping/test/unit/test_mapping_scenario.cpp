@@ -53,14 +53,23 @@ TEST(MappingScenario, ShortPopulatedHallDriveMatchesTheTrueMap)
   ASSERT_EQ(truth_at_key.size(), mapper.keyScans().size());
   const TrajectoryError e = trajectoryError(mapper.graph().nodes(), truth_at_key);
   const TrajectoryError eo = trajectoryError(mapper.odometryTrajectory(), truth_at_key);
-  EXPECT_LT(e.rms, 0.08) << "trajectory RMS [m]";
+  EXPECT_LT(e.rms, 0.05) << "trajectory RMS [m]";
   EXPECT_GT(eo.rms, 4.0 * e.rms) << "the odometry alone drifts (" << eo.rms << " m RMS)";
   const trolley::Grid truth_map = trolley::loadMap(std::string(TROLLEY_MAPPING_MAPS_DIR) + "/populated_hall.yaml");
   const MapComparison c = compareMaps(mapper.render(), truth_map, truth_map.resolution);
-  EXPECT_GT(c.precision, 0.85);
-  EXPECT_GT(c.recall, 0.85);
-  EXPECT_GT(c.iou, 0.80);
+  EXPECT_GT(c.precision, 0.90);
+  EXPECT_GT(c.recall, 0.90);
+  EXPECT_GT(c.iou, 0.90);  // the target (0.90 before the column merge)
+  // Wall error of the returns at the optimized poses (the target: 3 cm; 4.5 cm before the merge).
+  Points2 wall;
+  for (std::size_t i = 0; i < mapper.keyScans().size(); ++i)
+  {
+    const Points2 w = transformPoints(mapper.graph().node(static_cast<int>(i)), mapper.keyScans()[i].points);
+    wall.insert(wall.end(), w.begin(), w.end());
+  }
+  const WallError we = wallError(wall, truth_map, 0.3);
+  EXPECT_LT(we.rms, 0.03) << "wall error RMS [m]";
   std::printf("{\"test\": \"mapping_populated_hall_short\", \"iou\": %.3f, \"precision\": %.3f, \"recall\": %.3f, "
-              "\"traj_rms_cm\": %.2f, \"odom_rms_cm\": %.1f, \"loop_closures\": %ld, \"key_scans\": %ld}\n",
-              c.iou, c.precision, c.recall, 100 * e.rms, 100 * eo.rms, st.loop_closures, st.key_scans);
+              "\"traj_rms_cm\": %.2f, \"odom_rms_cm\": %.1f, \"loop_closures\": %ld, \"key_scans\": %ld, \"wall_rms_cm\": %.2f}\n",
+              c.iou, c.precision, c.recall, 100 * e.rms, 100 * eo.rms, st.loop_closures, st.key_scans, 100 * we.rms);
 }
