@@ -1,6 +1,7 @@
 // build_map RUN.bag --robot leader --out maps/NAME [options]: offline 2D SLAM of a recorded drive
 // (trolley_mapping's core), writing NAME.yaml + NAME.pgm in map_server format. See the README.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -22,11 +23,12 @@ namespace
 const char* kUsage =
     "usage: build_map RUN.bag --out maps/NAME [--robot leader] [--config config/mapping.yaml]\n"
     "       [--resolution 0.05] [--initial-pose X,Y,YAW] [--cloud-topic T] [--scan-topic T] [--odom-topic T]\n"
-    "       [--truth-map maps/TRUE.yaml] [--truth-topic /leader/ground_truth] [--no-progress]\n";
+    "       [--truth-map maps/TRUE.yaml] [--truth-topic /leader/ground_truth] [--poses FILE] [--no-progress]\n"
+    "  --poses FILE: one line per key scan: time, x, y, yaw (optimized), then the truth's when the bag has it\n";
 
 struct Args
 {
-  std::string bag, out, config, truth_map;
+  std::string bag, out, config, truth_map, poses;
   BagTopics topics;
   double resolution{ 0.0 };
   bool has_pose{ false };
@@ -74,6 +76,8 @@ bool parse(int argc, char** argv, Args& a, std::string& err)
         a.truth_map = next();
       else if (s == "--truth-topic")
         a.topics.truth = next();
+      else if (s == "--poses")
+        a.poses = next();
       else if (s == "--no-progress")
         a.progress = false;
       else if (s == "-h" || s == "--help")
@@ -145,6 +149,7 @@ int main(int argc, char** argv)
       params.initial_pose = args.pose;
     params.validate();
     input.filter(input.lidar_x, input.lidar_y, input.lidar_yaw, input.lidar_z).validate();
+    input.merge().validate();
   }
   catch (const std::exception& e)
   {
@@ -180,7 +185,7 @@ int main(int argc, char** argv)
           if (args.progress)
             bar(done, total, mapper.stats(), tty);
         },
-        lidar_topic);
+        lidar_topic, [&](double, const Pose2& o) { return mapper.wouldBeKey(o); });
     if (counts.used == 0)
       throw InputError("no usable scan on " + lidar_topic + " (" + std::to_string(counts.messages) + " messages: " +
                        std::to_string(counts.malformed) + " malformed" +
@@ -196,13 +201,14 @@ int main(int argc, char** argv)
              "built by trolley_mapping build_map from " + args.bag + "\n" + std::to_string(mapper.keyScans().size()) +
                  " key scans, " + std::to_string(mapper.stats().loop_closures) + " loop closures");
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const double cpu = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;  // this process, all threads
     const double duration = odom.end() - odom.begin();
     const MapperStats& s = mapper.stats();
     std::printf("build_map: %s -> %s.yaml + %s.pgm (%d x %d cells, %.3f m)\n", args.bag.c_str(), args.out.c_str(),
                 args.out.c_str(), grid.width, grid.height, grid.resolution);
-    std::printf("  input      %s: %ld scans (%ld used, %ld malformed, %ld empty, %ld without odometry); odometry %s "
+    std::printf("  input      %s: %ld scans (%ld used, %ld not key scans, %ld malformed, %ld empty, %ld without odometry); odometry %s "
                 "(%zu samples, %d jumps ignored); LiDAR mount from %s\n",
-                lidar_topic.c_str(), counts.messages, counts.used, counts.malformed, counts.too_few,
+                lidar_topic.c_str(), counts.messages, counts.used, counts.not_key, counts.malformed, counts.too_few,
                 counts.no_odometry, odom_source.c_str(), odom.size(), odom.jumps(), mount_source.c_str());
     if (!counts.first_error.empty())
       std::printf("  first malformed scan: %s\n", counts.first_error.c_str());
@@ -214,12 +220,14 @@ int main(int argc, char** argv)
                 "cost %.3g -> %.3g\n",
                 opt.match.translation_rms, opt.match.yaw_rms, opt.loop.translation_rms, opt.loop.yaw_rms,
                 opt.odometry.translation_rms, opt.odometry.count, opt.initial_cost, opt.final_cost);
-    std::printf("  time       %.1f s for %.1f s of recording (%.1fx faster than real time)\n", wall, duration,
-                duration / std::max(1e-6, wall));
+    std::printf("  time       %.1f s for %.1f s of recording (%.1fx faster than real time; CPU %.1f s: %.1fx)\n", wall,
+                duration, duration / std::max(1e-6, wall), cpu, duration / std::max(1e-6, cpu));
     std::string eval;
+    trolley::Grid truth_grid;
     if (!args.truth_map.empty())
     {
-      const trolley::Grid truth = trolley::loadMap(args.truth_map);
+      truth_grid = trolley::loadMap(args.truth_map);
+      const trolley::Grid& truth = truth_grid;
       const double tol = std::max(truth.resolution, grid.resolution);
       const MapComparison mc = compareMaps(grid, truth, tol);
       Points2 wall_pts;
@@ -241,7 +249,8 @@ int main(int argc, char** argv)
                   tol, mc.precision, mc.recall, mc.iou, 100.0 * we.rms);
     }
     std::vector<double> tt;
-    std::vector<Pose2> tp;
+    std::vector<Pose2> tp, truth_at_key;
+    std::vector<char> has_truth;
     readTruth(bag, args.topics, tt, tp);
     if (!tt.empty())
     {
@@ -249,6 +258,8 @@ int main(int argc, char** argv)
       for (std::size_t i = 0; i < tt.size(); ++i)
         truth.add(tt[i], tp[i]);
       std::vector<Pose2> est, odo, tru;
+      truth_at_key.resize(mapper.keyScans().size());
+      has_truth.assign(mapper.keyScans().size(), 0);
       const std::vector<Pose2> odom_traj = mapper.odometryTrajectory();
       for (std::size_t i = 0; i < mapper.keyScans().size(); ++i)
       {
@@ -257,9 +268,26 @@ int main(int argc, char** argv)
           continue;
         tru.push_back(g);
         est.push_back(mapper.graph().node(static_cast<int>(i)));
+        truth_at_key[i] = g;
+        has_truth[i] = 1;
         odo.push_back(odom_traj[i]);
       }
       const TrajectoryError e = trajectoryError(est, tru), eo = trajectoryError(odo, tru);
+      // The same returns at the true poses: the sensor's share of the wall error (range noise).
+      WallError wt;
+      if (!truth_grid.empty())
+      {
+        Points2 pts;
+        for (std::size_t i = 0; i < mapper.keyScans().size(); ++i)
+        {
+          Pose2 g;
+          if (!truth.at(mapper.keyScans()[i].time, g))
+            continue;
+          const Points2 w = transformPoints(g, mapper.keyScans()[i].points);
+          pts.insert(pts.end(), w.begin(), w.end());
+        }
+        wt = wallError(pts, truth_grid, 0.3);
+      }
       // Loop closures at the revisits: error of the relative pose of each closure's two nodes.
       double loop_max = 0.0, loop_odom_max = 0.0;
       for (const LoopAttempt& l : mapper.loopAttempts())
@@ -279,20 +307,39 @@ int main(int argc, char** argv)
       char buf[512];
       std::snprintf(buf, sizeof buf,
                     ", \"traj_rms_cm\": %.2f, \"traj_max_cm\": %.2f, \"yaw_rms_deg\": %.3f, \"odom_traj_rms_cm\": %.1f, "
-                    "\"odom_traj_max_cm\": %.1f, \"loop_error_max_cm\": %.2f, \"loop_error_odom_max_cm\": %.1f",
+                    "\"odom_traj_max_cm\": %.1f, \"loop_error_max_cm\": %.2f, \"loop_error_odom_max_cm\": %.1f, "
+                    "\"wall_rms_true_poses_cm\": %.2f",
                     100.0 * e.rms, 100.0 * e.max, e.yaw_rms * 180.0 / M_PI, 100.0 * eo.rms, 100.0 * eo.max,
-                    100.0 * loop_max, 100.0 * loop_odom_max);
+                    100.0 * loop_max, 100.0 * loop_odom_max, 100.0 * wt.rms);
       eval += buf;
       std::printf("  trajectory %.1f cm RMS, %.1f cm max (odometry alone %.1f cm RMS, %.1f cm max); at the loop "
                   "closures %.1f cm max (odometry alone %.1f cm)\n",
                   100.0 * e.rms, 100.0 * e.max, 100.0 * eo.rms, 100.0 * eo.max, 100.0 * loop_max,
                   100.0 * loop_odom_max);
+      if (wt.points > 0)
+        std::printf("  wall error at the true poses %.1f cm RMS (the scans' own noise)\n", 100.0 * wt.rms);
+    }
+    if (!args.poses.empty())
+    {
+      FILE* f = std::fopen(args.poses.c_str(), "w");
+      if (!f)
+        throw std::runtime_error("cannot write " + args.poses);
+      for (std::size_t i = 0; i < mapper.keyScans().size(); ++i)
+      {
+        const Pose2& p = mapper.graph().node(static_cast<int>(i));
+        std::fprintf(f, "%.3f %.4f %.4f %.5f", mapper.keyScans()[i].time, p.x, p.y, p.yaw);
+        if (i < has_truth.size() && has_truth[i])
+          std::fprintf(f, " %.4f %.4f %.5f", truth_at_key[i].x, truth_at_key[i].y, truth_at_key[i].yaw);
+        std::fprintf(f, "\n");
+      }
+      std::fclose(f);
     }
     std::printf("{\"map\": \"%s\", \"scans\": %ld, \"key_scans\": %ld, \"loop_closures\": %ld, \"loop_attempts\": %ld, "
                 "\"match_failures\": %ld, \"malformed\": %ld, \"odometry_jumps\": %d, \"recording_s\": %.1f, "
-                "\"wall_s\": %.2f, \"speed_factor\": %.1f%s}\n",
+                "\"wall_s\": %.2f, \"speed_factor\": %.1f, \"cpu_s\": %.2f, \"cpu_speed_factor\": %.1f%s}\n",
                 args.out.c_str(), counts.messages, s.key_scans, s.loop_closures, s.loop_attempts, s.match_failures,
-                counts.malformed, odom.jumps(), duration, wall, duration / std::max(1e-6, wall), eval.c_str());
+                counts.malformed, odom.jumps(), duration, wall, duration / std::max(1e-6, wall), cpu,
+                duration / std::max(1e-6, cpu), eval.c_str());
     return 0;
   }
   catch (const InputError& e)
