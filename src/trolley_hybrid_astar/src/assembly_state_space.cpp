@@ -10,6 +10,15 @@
 namespace trolley_hybrid_astar
 {
 
+std::vector<std::size_t> cuspIndices(const std::vector<Pose2>& path)
+{
+  std::vector<std::size_t> out;
+  for (std::size_t k = 1; k + 1 < path.size(); ++k)
+    if (travelDirection(path[k - 1], path[k]) != travelDirection(path[k], path[k + 1]))
+      out.push_back(k);
+  return out;
+}
+
 AssemblyKinematics::AssemblyKinematics(double l, double max_steer) : l_(l), max_steer_(max_steer)
 {
   if (!std::isfinite(l) || l <= 0.0)

@@ -10,12 +10,6 @@ namespace trolley_hybrid_astar
 {
 namespace
 {
-/// +1 when the motion a -> b goes along a's heading, -1 against it.
-int direction(const Pose2& a, const Pose2& b)
-{
-  return ((b.x - a.x) * std::cos(a.theta) + (b.y - a.y) * std::sin(a.theta)) >= 0.0 ? 1 : -1;
-}
-
 /// Appends the blended poses of one run without direction change (`run` has >= 2 poses). The
 /// run's first pose is appended only when `with_first`.
 void blendRun(const std::vector<Pose2>& run, double window, double step, bool with_first, std::vector<Pose2>& out)
@@ -112,12 +106,12 @@ std::vector<Pose2> blendCurvature(const std::vector<Pose2>& path, double window,
   while (begin + 1 < p.size())
   {
     // One run: consecutive motions of the same direction.
-    const int dir = direction(p[begin], p[begin + 1]);
+    const int dir = travelDirection(p[begin], p[begin + 1]);
     std::vector<Pose2> run{ p[begin] };
     std::size_t k = begin + 1;
     for (; k < p.size(); ++k)
     {
-      if (k > begin + 1 && direction(p[k - 1], p[k]) != dir)
+      if (k > begin + 1 && travelDirection(p[k - 1], p[k]) != dir)
         break;
       Pose2 q = p[k];
       q.theta = run.back().theta + normalizeYaw(q.theta - run.back().theta);  // unwrapped

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_set>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
@@ -20,6 +21,11 @@ namespace trolley_hybrid_astar
 
 namespace ob = ompl::base;
 using Clock = std::chrono::steady_clock;
+
+/// Poses of the backward flood from the goal (enclosedGoalPoses) before the search starts: a goal
+/// with fewer predecessors than this is enclosed. A dead-end bay has a few dozen; the flood of an
+/// open goal stops here, costing about as much as this many expansions.
+constexpr int kEnclosedCap = 400;
 
 namespace
 {
@@ -142,7 +148,10 @@ void HybridAStar::buildPrimitives()
         const double dth = std::fabs(kin.curvature(p.phi_leader, p.phi_follower) * length);
         const int steps = std::max(1, static_cast<int>(std::ceil((length + reach * dth) / params_.collision_step)));
         for (int k = 1; k <= steps; ++k)
+        {
           p.samples.push_back(kin.propagate(Pose2{}, p.phi_leader, p.phi_follower, ds * k / steps));
+          p.back.push_back(kin.propagate(Pose2{}, p.phi_leader, p.phi_follower, -ds * k / steps));
+        }
         primitives_.push_back(std::move(p));
       }
 }
@@ -161,6 +170,41 @@ int HybridAStar::binOf(const Pose2& p) const
   if (b < 0)
     b += params_.heading_bins;
   return (cy * cw_ + cx) * params_.heading_bins + b;
+}
+
+int HybridAStar::enclosedGoalPoses(const Pose2& goal, int start_bin, int cap, ob::State* scratch) const
+{
+  // Breadth first over (cell, heading bin), the same lattice as the search: a predecessor of a pose
+  // is where a primitive ending at it starts (the arc driven with -ds), its motion checked.
+  std::unordered_set<int> seen;
+  std::vector<Pose2> queue{ goal };
+  seen.insert(binOf(goal));
+  if (seen.count(start_bin))
+    return -1;
+  for (std::size_t head = 0; head < queue.size(); ++head)
+  {
+    const Pose2 cur = queue[head];
+    for (const Primitive& prim : primitives_)
+    {
+      const Pose2 prev = compose(cur, prim.back.back());
+      const int bin = binOf(prev);
+      if (bin < 0 || seen.count(bin))
+        continue;
+      bool ok = true;
+      for (std::size_t k = prim.back.size(); k-- > 0 && ok;)
+      {
+        AssemblyStateSpace::fromPose(compose(cur, prim.back[k]), scratch);
+        ok = si_->isValid(scratch);
+      }
+      if (!ok)
+        continue;
+      seen.insert(bin);
+      queue.push_back(prev);
+      if (bin == start_bin || static_cast<int>(queue.size()) > cap)
+        return -1;
+    }
+  }
+  return static_cast<int>(queue.size());
 }
 
 bool HybridAStar::motionValid(const Pose2& from, const Primitive& prim, ob::State* scratch) const
@@ -249,6 +293,18 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
   {
     stats_.failure = SearchFailure::UNREACHABLE;
     stats_.message = "goal unreachable: no obstacle-free corridor connects start and goal";
+    stats_.search_ms = msSince(t0);
+    return ob::PlannerStatus::ABORT;
+  }
+
+  // A goal that only a handful of lattice poses lead into (a forward-only assembly facing out of a
+  // dead end it would have to back into) is unreachable: say so now, not after the whole budget.
+  const int enclosed = enclosedGoalPoses(goal_pose, binOf(start_pose), kEnclosedCap, scratch);
+  if (enclosed >= 0)
+  {
+    stats_.failure = SearchFailure::UNREACHABLE;
+    stats_.message = "goal unreachable: only " + std::to_string(enclosed) + " search poses lead into it" +
+                     (params_.allow_reverse ? "" : " driving forward (it needs reversing; allow_reverse is false)");
     stats_.search_ms = msSince(t0);
     return ob::PlannerStatus::ABORT;
   }

@@ -30,29 +30,69 @@ Pose2 lerp(const Pose2& a, const Pose2& b, double t)
   return { a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), normalizeYaw(a.theta + t * normalizeYaw(b.theta - a.theta)) };
 }
 
-/// Checks (coarse to fine: every 8th sample first) and collects the n samples of a Dubins or
-/// Reeds-Shepp curve, the curve computed once. Returns false at the first invalid sample.
+/// Curve parameters t in (0, 1] of n uniform samples, merged with `extra` (sorted, in (0, 1)).
+std::vector<double> sampleFractions(int n, const std::vector<double>& extra)
+{
+  std::vector<double> ts;
+  ts.reserve(static_cast<std::size_t>(n) + extra.size());
+  std::size_t e = 0;
+  for (int k = 1; k <= n; ++k)
+  {
+    const double t = static_cast<double>(k) / n;
+    for (; e < extra.size() && extra[e] <= t; ++e)
+      if (std::fabs(extra[e] - t) * n > 1e-6 && (ts.empty() || std::fabs(extra[e] - ts.back()) * n > 1e-6))
+        ts.push_back(extra[e]);
+    ts.push_back(t);
+  }
+  return ts;
+}
+
+/// Fractions of the curve length at which a Reeds-Shepp path changes its direction (cusps).
+std::vector<double> cuspFractions(const ob::ReedsSheppStateSpace::ReedsSheppPath& path)
+{
+  std::vector<double> out;
+  const double total = path.length();
+  if (!(total > 0.0))
+    return out;
+  double acc = 0.0;
+  int last_sign = 0;
+  for (double len : path.length_)
+  {
+    if (std::fabs(len) < 1e-9)
+      continue;
+    const int sign = len > 0.0 ? 1 : -1;
+    if (last_sign != 0 && sign != last_sign)
+      out.push_back(acc / total);
+    last_sign = sign;
+    acc += std::fabs(len);
+  }
+  return out;
+}
+
+/// Checks (coarse to fine: every 8th sample first) and collects the samples at the curve
+/// parameters `ts` of a Dubins or Reeds-Shepp curve whose path is `path` (computed once). Returns
+/// false at the first invalid sample.
 template <typename Space, typename CurvePath>
 bool checkCurve(const Space& space, const ob::SpaceInformation& si, const ob::State* from, const ob::State* to,
-                int n, bool check, ob::State* scratch, std::vector<Pose2>& out)
+                const std::vector<double>& ts, bool check, CurvePath& path, ob::State* scratch,
+                std::vector<Pose2>& out)
 {
-  bool first = true;
-  CurvePath path;
+  bool first = false;
   if (check)
   {
     for (int stride : { 8, 1 })
-      for (int k = 1; k <= n; k += stride)
+      for (std::size_t k = 0; k < ts.size(); k += stride)
       {
-        if (stride == 1 && (k - 1) % 8 == 0)
+        if (stride == 1 && k % 8 == 0)
           continue;
-        space.interpolate(from, to, static_cast<double>(k) / n, first, path, scratch);
+        space.interpolate(from, to, ts[k], first, path, scratch);
         if (!si.isValid(scratch))
           return false;
       }
   }
-  for (int k = 1; k <= n; ++k)
+  for (double t : ts)
   {
-    space.interpolate(from, to, static_cast<double>(k) / n, first, path, scratch);
+    space.interpolate(from, to, t, first, path, scratch);
     out.push_back(AssemblyStateSpace::toPose(scratch));
   }
   return true;
@@ -76,14 +116,21 @@ bool HybridAStar::curveSamples(const ob::StateSpacePtr& curve, const Pose2& from
   const double reach = env_->footprint().circumscribedRadius();
   const int n = std::max(1, static_cast<int>(std::ceil(len * (1.0 + reach / radius) / params_.collision_step)));
   std::vector<Pose2> samples;
-  samples.reserve(n);
   bool ok;
   if (params_.allow_reverse)
-    ok = checkCurve<ob::ReedsSheppStateSpace, ob::ReedsSheppStateSpace::ReedsSheppPath>(
-        static_cast<const ob::ReedsSheppStateSpace&>(*curve), *si_, a, b, n, check, s, samples);
+  {
+    // The cusps of the curve are samples of their own: the resampling and the steer recovery
+    // must never take a chord across a direction change.
+    const auto& rs = static_cast<const ob::ReedsSheppStateSpace&>(*curve);
+    ob::ReedsSheppStateSpace::ReedsSheppPath path = rs.reedsShepp(a, b);
+    ok = checkCurve(rs, *si_, a, b, sampleFractions(n, cuspFractions(path)), check, path, s, samples);
+  }
   else
-    ok = checkCurve<ob::DubinsStateSpace, ob::DubinsStateSpace::DubinsPath>(
-        static_cast<const ob::DubinsStateSpace&>(*curve), *si_, a, b, n, check, s, samples);
+  {
+    const auto& dubins = static_cast<const ob::DubinsStateSpace&>(*curve);
+    ob::DubinsStateSpace::DubinsPath path = dubins.dubins(a, b);
+    ok = checkCurve(dubins, *si_, a, b, sampleFractions(n, {}), check, path, s, samples);
+  }
   if (ok)
   {
     samples.back() = to;
@@ -149,8 +196,12 @@ std::vector<Pose2> HybridAStar::smooth(const std::vector<Pose2>& dense) const
 std::vector<Pose2> HybridAStar::resample(const std::vector<Pose2>& dense, std::vector<std::size_t>* segment) const
 {
   // segment[k]: the dense segment (dense[i], dense[i + 1]] waypoint k lies on (the first: 0, the last: n - 2).
+  // Every direction change (cusp) of `dense` is a waypoint of its own, and the spacing restarts
+  // there: no chord spans a cusp (the steers recovered from it would be meaningless).
   std::vector<Pose2> out{ dense.front() };
   std::vector<std::size_t> seg{ 0 };
+  const std::vector<std::size_t> cusps = cuspIndices(dense);
+  std::size_t next_cusp = 0;
   double carried = 0.0;  // arc length since the last emitted waypoint
   for (std::size_t k = 1; k < dense.size(); ++k)
   {
@@ -167,6 +218,18 @@ std::vector<Pose2> HybridAStar::resample(const std::vector<Pose2>& dense, std::v
     carried = len - (pos - params_.waypoint_spacing);
     if (carried < 0.0)
       carried = 0.0;
+    if (next_cusp < cusps.size() && cusps[next_cusp] == k)
+    {
+      ++next_cusp;
+      if (std::hypot(out.back().x - b.x, out.back().y - b.y) < 1e-6)
+        out.back() = b;
+      else
+      {
+        out.push_back(b);
+        seg.push_back(k - 1);
+      }
+      carried = 0.0;
+    }
   }
   // End exactly at the goal.
   const std::size_t last = dense.size() >= 2 ? dense.size() - 2 : 0;

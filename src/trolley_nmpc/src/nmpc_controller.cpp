@@ -11,6 +11,11 @@ namespace trolley_nmpc
 {
 namespace
 {
+/// Cusps (reverse manoeuvres): the reference point within this of the cusp [m] and both robots'
+/// |v| below kCuspStopSpeed [m/s] = at rest at the cusp; the next direction segment begins.
+constexpr double kCuspReach = 0.10;
+constexpr double kCuspStopSpeed = 0.02;
+
 bool finiteState(const State& x)
 {
   return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
@@ -65,6 +70,10 @@ void NmpcController::setParams(const NmpcParams& params)
 void NmpcController::setPath(const std::vector<Pose2>& waypoints)
 {
   ReferencePath path(waypoints);  // throws on bad waypoints, leaving the old path
+  if (!path.cusps().empty() && !(params_.max_reverse_speed > 0.0))
+    throw std::invalid_argument("path with " + std::to_string(path.cusps().size()) +
+                                " direction changes (reverse segments) but nmpc parameter 'max_reverse_speed' is 0 "
+                                "(forward only)");
   path_ = std::move(path);
   progress_ = 0.0;
   if (!path_.empty())
@@ -215,6 +224,9 @@ double NmpcController::referenceSpeedLimit(double s, double scale) const
   // not come to rest in it (from rest the references would stop advancing).
   if (params_.max_bearing_rate > 0.0 && dkappa > 1e-9)
     v = std::max(0.25 * v, std::min(v, params_.max_bearing_rate * f / (0.5 * l_ * dkappa)));
+  // Reverse segments (cusps): at most max_reverse_speed.
+  if (path_.directionAt(s) < 0)
+    v = std::min(v, params_.speed_margin * params_.max_reverse_speed);
   return scale * v;
 }
 
@@ -257,14 +269,28 @@ NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
 
   // Reference along the path.
   const double mx = 0.5 * (x[0] + x[3]), my = 0.5 * (x[1] + x[4]);
+  // --- cusps (reverse manoeuvres) ---------------------------------------------------------------
+  // The projection stays inside the current direction segment (at a cusp the path folds back on
+  // itself, and the other side is as near). The references stop at the next cusp; only when the
+  // reference point is there and both robots stand still does the progress move onto the cusp,
+  // and the next segment (the other direction) begins.
+  const double seg_begin = progress_ < 0.0 ? 0.0 : path_.previousStop(progress_);
+  const double seg_end = path_.nextStop(std::max(0.0, progress_) + 1e-6);
   if (progress_ < 0.0)
-    progress_ = path_.project(mx, my);
+    progress_ = path_.project(mx, my, 0.0, seg_end);
   else
-    progress_ = path_.project(mx, my, progress_ - 0.25, progress_ + prm.projection_window);
+    progress_ = path_.project(mx, my, std::max(seg_begin, progress_ - 0.25),
+                              std::min(seg_end, progress_ + prm.projection_window));
+  if (seg_end < path_.length() && progress_ >= seg_end - kCuspReach &&
+      std::max(std::abs(last_command_[0]), std::abs(last_command_[2])) < kCuspStopSpeed)
+    progress_ = seg_end;
+  if (path_.directionAt(progress_) < 0)
+    p.weights.turn_per_speed = -p.weights.turn_per_speed;  // the allowed turn rate grows with |v| (v < 0)
+  // -------------------------------------------------------------------------------------------------
   const double beta = std::atan2(x[1] - x[4], x[0] - x[3]);
   double v = std::abs(0.5 * (p.u_prev[0] * std::cos(x[2] - beta) + p.u_prev[2] * std::cos(x[5] - beta)));
   double s = progress_;
-  const double s_stop = path_.nextStop(progress_ + 0.05);
+  const double s_stop = path_.nextStop(progress_ + 1e-6);
   p.refs.resize(static_cast<std::size_t>(t));
   p.workspace = prm.workspace_enabled && !map_.empty();
   if (p.workspace)

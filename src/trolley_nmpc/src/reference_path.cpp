@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "trolley_common/angles.h"
 
@@ -46,6 +47,7 @@ ReferencePath::ReferencePath(const std::vector<Pose2>& waypoints, double spacing
   // Cubic Hermite per segment; tangent at each waypoint = its heading (times travel direction),
   // scaled by the chord length.
   samples_.push_back({ waypoints_[0].x, waypoints_[0].y, waypoints_[0].theta, 0.0, 0.0, 1 });
+  std::vector<std::pair<std::size_t, double>> cusp_samples;  // (sample index, waypoint heading)
   for (std::size_t i = 0; i + 1 < waypoints_.size(); ++i)
   {
     const Pose2& a = waypoints_[i];
@@ -54,7 +56,10 @@ ReferencePath::ReferencePath(const std::vector<Pose2>& waypoints, double spacing
     const double h = std::hypot(cx, cy);
     const int dir = (cx * std::cos(a.theta) + cy * std::sin(a.theta)) >= 0.0 ? 1 : -1;
     if (i > 0 && dir != samples_.back().direction)
+    {
       cusps_.push_back(samples_.back().s);
+      cusp_samples.emplace_back(samples_.size() - 1, a.theta);
+    }
     samples_.back().direction = dir;
     const double m0x = dir * h * std::cos(a.theta), m0y = dir * h * std::sin(a.theta);
     const double m1x = dir * h * std::cos(b.theta), m1y = dir * h * std::sin(b.theta);
@@ -86,6 +91,9 @@ ReferencePath::ReferencePath(const std::vector<Pose2>& waypoints, double spacing
   }
   samples_.front().theta = waypoints_.front().theta;
   samples_.back().theta = waypoints_.back().theta;
+  // At a cusp the neighbours lie on both sides of the turning point: keep the waypoint's heading.
+  for (const auto& c : cusp_samples)
+    samples_[c.first].theta = c.second;
   for (std::size_t i = 0; i < n; ++i)
   {
     const PathSample& a = samples_[i == 0 ? 0 : i - 1];
@@ -161,6 +169,26 @@ double ReferencePath::nextStop(double s) const
     if (c > s + 1e-6)
       return c;
   return length();
+}
+
+double ReferencePath::previousStop(double s) const
+{
+  double out = 0.0;
+  for (double c : cusps_)
+    if (c <= s + 1e-9)
+      out = c;
+  return out;
+}
+
+int ReferencePath::directionAt(double s) const
+{
+  if (samples_.empty())
+    return 1;
+  if (s >= length())
+    return samples_.back().direction;
+  // The sample that starts the dense segment containing s (a cusp sample carries the direction of
+  // the motion leaving it).
+  return samples_[std::min(indexAt(std::max(0.0, s) + 1e-9), samples_.size() - 1)].direction;
 }
 
 std::vector<Pose2> trackingPath(Pose2 start, double kappa, double sweep, int count)

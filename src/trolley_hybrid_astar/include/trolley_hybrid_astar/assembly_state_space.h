@@ -15,6 +15,7 @@
 /// kappa = cos(beta) (tan phiL - tan phiF) / l [1/m] with direction theta + beta; equal steers
 /// give a crab motion (kappa = 0, beta = phi).
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,16 @@ struct Pose2
   double y{ 0.0 };
   double theta{ 0.0 };
 };
+
+/// +1 when the motion a -> b goes along a's heading (forward), -1 against it (reverse). The
+/// direction changes of a path (cusps) are where this changes sign.
+inline int travelDirection(const Pose2& a, const Pose2& b)
+{
+  return ((b.x - a.x) * std::cos(a.theta) + (b.y - a.y) * std::sin(a.theta)) >= 0.0 ? 1 : -1;
+}
+
+/// Indices k (0 < k < size - 1) of the poses at which `path` changes its travel direction.
+std::vector<std::size_t> cuspIndices(const std::vector<Pose2>& path);
 
 /// Kinematics of the virtual vehicle.
 class AssemblyKinematics

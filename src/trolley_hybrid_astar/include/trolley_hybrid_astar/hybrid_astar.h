@@ -107,6 +107,7 @@ private:
     double length;                ///< [m]
     double cost;                  ///< base cost without steer change [-]
     std::vector<Pose2> samples;   ///< local displacements along the arc, last = end
+    std::vector<Pose2> back;      ///< the same arc driven backwards in time (the predecessor's side)
   };
   struct Node
   {
@@ -135,6 +136,11 @@ private:
   /// Every motion between consecutive waypoints within the steer limit (recovered steers).
   bool steersWithinLimit(const std::vector<Pose2>& path) const;
   void buildPrimitives();
+  /// Backward flood from `goal` over the search lattice (the primitives driven backwards in time):
+  /// the number of lattice poses from which the goal can be reached when the flood runs out within
+  /// `cap` poses (the goal is enclosed: no search can reach it), -1 when it does not or when it
+  /// reaches the bin `start_bin` of the start.
+  int enclosedGoalPoses(const Pose2& goal, int start_bin, int cap, ompl::base::State* scratch) const;
 
   std::shared_ptr<const GridCollisionChecker> env_;
   PlannerParams params_;

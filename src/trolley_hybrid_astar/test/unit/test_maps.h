@@ -53,6 +53,29 @@ inline trolley::Grid serpentine()
   return g;
 }
 
+/// 14 x 10 m hall whose east half is solid but for a dead-end corridor 1.4 m wide (y 4.3 .. 5.7,
+/// x 7 .. 14, closed by the east wall): too narrow for the assembly to turn in (minimum turning
+/// radius 1.4 m with 5 trolleys and 35 deg), so an assembly facing into it can only back out, and
+/// a goal facing out of it can only be reached by backing in.
+inline trolley::Grid deadEnd()
+{
+  trolley::Grid g = walled(14.0, 10.0);
+  fill(g, 7.0, 0.0, 14.0, 4.3);
+  fill(g, 7.0, 5.7, 14.0, 10.0);
+  return g;
+}
+
+/// 24 x 6 m: a corridor 1.5 m wide (y 2.0 .. 3.5) with a bay 3 m wide and 2.5 m deep on its north
+/// side (x 10.5 .. 13.5): the assembly turns around only with a three-point turn using the bay.
+inline trolley::Grid turnAround()
+{
+  trolley::Grid g = walled(24.0, 6.0);
+  fill(g, 0.0, 0.0, 24.0, 2.0);
+  fill(g, 0.0, 3.5, 10.5, 6.0);
+  fill(g, 13.5, 3.5, 24.0, 6.0);
+  return g;
+}
+
 }  // namespace test_maps
 
 #endif  // TROLLEY_HYBRID_ASTAR_TEST_MAPS_H

@@ -61,6 +61,14 @@ public:
 
   /// Arc length of the first direction change (cusp) after s, or length() if none [m].
   double nextStop(double s) const;
+  /// Arc length of the last cusp at or before s, or 0 if none [m]: where the direction segment
+  /// containing s starts.
+  double previousStop(double s) const;
+  /// Arc lengths of the cusps, ascending [m]. Between two of them the travel direction is constant:
+  /// a tracker stops both robots at each, then follows the next segment in the other direction.
+  const std::vector<double>& cusps() const { return cusps_; }
+  /// Travel direction at arc length s (+1 forward, -1 reverse); at a cusp, the segment after it.
+  int directionAt(double s) const;
 
 private:
   std::size_t indexAt(double s) const;
