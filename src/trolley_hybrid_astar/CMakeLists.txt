@@ -49,7 +49,8 @@ add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
 add_executable(planner_bench src/planner_bench.cpp)
 target_compile_definitions(planner_bench PRIVATE
   TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps"
-  TROLLEY_BENCH_CASES="${CMAKE_CURRENT_SOURCE_DIR}/config/bench_cases.yaml")
+  TROLLEY_BENCH_CASES="${CMAKE_CURRENT_SOURCE_DIR}/config/bench_cases.yaml"
+  TROLLEY_BENCH_REVERSE_CASES="${CMAKE_CURRENT_SOURCE_DIR}/config/bench_cases_reverse.yaml")
 target_include_directories(planner_bench PRIVATE ${trolley_map_server_INCLUDE_DIRS})
 target_link_libraries(planner_bench ${PROJECT_NAME}_core ${trolley_map_server_LIBRARIES} ${YAML_CPP_LIBRARIES})
 

@@ -22,10 +22,15 @@ namespace trolley_hybrid_astar
 namespace ob = ompl::base;
 using Clock = std::chrono::steady_clock;
 
-/// Poses of the backward flood from the goal (enclosedGoalPoses) before the search starts: a goal
-/// with fewer predecessors than this is enclosed. A dead-end bay has a few dozen; the flood of an
-/// open goal stops here, costing about as much as this many expansions.
+/// Poses of the backward flood from the goal (enclosedGoalPoses): a goal with fewer predecessors
+/// than this is enclosed. A dead-end bay has a few dozen; the flood of an open goal stops here,
+/// costing about as much as this many expansions (~10-30 ms).
 constexpr int kEnclosedCap = 400;
+/// The flood runs once, when the search has made this many expansions (easy plans end before).
+constexpr int kFloodAfter = 300;
+/// With reverse, analytic (Reeds-Shepp) shots at most every this many expansions: a short shot
+/// that collides (a turn-around in a bay) would otherwise be sampled at every expansion.
+constexpr int kReverseShotEvery = 3;
 
 namespace
 {
@@ -297,18 +302,6 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
     return ob::PlannerStatus::ABORT;
   }
 
-  // A goal that only a handful of lattice poses lead into (a forward-only assembly facing out of a
-  // dead end it would have to back into) is unreachable: say so now, not after the whole budget.
-  const int enclosed = enclosedGoalPoses(goal_pose, binOf(start_pose), kEnclosedCap, scratch);
-  if (enclosed >= 0)
-  {
-    stats_.failure = SearchFailure::UNREACHABLE;
-    stats_.message = "goal unreachable: only " + std::to_string(enclosed) + " search poses lead into it" +
-                     (params_.allow_reverse ? "" : " driving forward (it needs reversing; allow_reverse is false)");
-    stats_.search_ms = msSince(t0);
-    return ob::PlannerStatus::ABORT;
-  }
-
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   const int start_bin = binOf(start_pose);
@@ -320,6 +313,7 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
   const double m = space_->kinematics().maxSteer();
   int goal_node = -1;
   std::vector<Pose2> tail;
+  bool flooded = false;
   stats_.failure = SearchFailure::EXHAUSTED;
   while (!open.empty())
   {
@@ -332,6 +326,20 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
     {
       stats_.failure = SearchFailure::EXPANSION_LIMIT;
       break;
+    }
+    if (stats_.expansions == kFloodAfter && !flooded)
+    {
+      flooded = true;
+      // A goal that only a handful of lattice poses lead into (a forward-only assembly facing out of
+      // a dead end it would have to back into) is unreachable: say so now, not after the budget.
+      const int enclosed = enclosedGoalPoses(goal_pose, start_bin, kEnclosedCap, scratch2);
+      if (enclosed >= 0)
+      {
+        stats_.failure = SearchFailure::UNREACHABLE;
+        stats_.message = "goal unreachable: only " + std::to_string(enclosed) + " search poses lead into it" +
+                         (params_.allow_reverse ? "" : " driving forward (it needs reversing; allow_reverse is false)");
+        break;
+      }
     }
     const int idx = open.top().second;
     open.pop();
@@ -354,7 +362,7 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
                                                                       std::numeric_limits<double>::infinity();
     if (shot <= params_.analytic_max_length)
     {
-      const int interval = std::max(1, static_cast<int>(shot / 2.0));
+      const int interval = std::max(params_.allow_reverse ? kReverseShotEvery : 1, static_cast<int>(shot / 2.0));
       if (stats_.expansions % interval == 0 || idx == 0)
       {
         ++stats_.analytic_attempts;
@@ -410,6 +418,8 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
       case SearchFailure::EXPANSION_LIMIT:
         stats_.message = "no path within max_expansions = " + std::to_string(params_.max_expansions);
         return ob::PlannerStatus::TIMEOUT;
+      case SearchFailure::UNREACHABLE:
+        return ob::PlannerStatus::ABORT;
       default:
         stats_.message = "search exhausted after " + std::to_string(stats_.expansions) +
                          " expansions: goal unreachable for the assembly";

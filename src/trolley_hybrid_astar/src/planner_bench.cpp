@@ -41,6 +41,8 @@
 #include "trolley_hybrid_astar/planner_core.h"
 #include "trolley_map_server/map_loader.h"
 
+#include "../test/unit/test_maps.h"  // the unit tests' synthetic maps ("synthetic:<name>" cases)
+
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 using namespace trolley_hybrid_astar;
@@ -52,11 +54,14 @@ struct Case
   std::string name, map;
   int trolleys{ 0 };
   Pose2 start, goal;
+  bool rrt{ true };                                          ///< compare with RRT* / BIT*
+  std::vector<std::pair<std::string, std::string>> params;  ///< overrides, as --param
 };
 
 struct Options
 {
-  std::string cases{ TROLLEY_BENCH_CASES };
+  std::vector<std::string> cases{ TROLLEY_BENCH_CASES, TROLLEY_BENCH_REVERSE_CASES };
+  bool default_cases{ true };
   std::string maps{ TROLLEY_MAPS_DIR };
   int runs{ 20 };
   int rrt_runs{ 3 };
@@ -150,7 +155,12 @@ int main(int argc, char** argv)
       return argv[++i];
     };
     if (a == "--cases")
-      opt.cases = next();
+    {
+      if (opt.default_cases)
+        opt.cases.clear();
+      opt.default_cases = false;
+      opt.cases.push_back(next());
+    }
     else if (a == "--maps")
       opt.maps = next();
     else if (a == "--runs")
@@ -184,21 +194,30 @@ int main(int argc, char** argv)
   ompl::RNG::setSeed(42);
 
   std::vector<Case> cases;
-  try
-  {
-    const YAML::Node root = YAML::LoadFile(opt.cases);
-    for (const auto& c : root["cases"])
+  for (const std::string& file : opt.cases)
+    try
     {
-      const auto s = c["start"].as<std::vector<double>>(), g = c["goal"].as<std::vector<double>>();
-      cases.push_back({ c["name"].as<std::string>(), c["map"].as<std::string>(), c["trolleys"].as<int>(),
-                        { s.at(0), s.at(1), s.at(2) }, { g.at(0), g.at(1), g.at(2) } });
+      const YAML::Node root = YAML::LoadFile(file);
+      for (const auto& c : root["cases"])
+      {
+        const auto s = c["start"].as<std::vector<double>>(), g = c["goal"].as<std::vector<double>>();
+        Case k;
+        k.name = c["name"].as<std::string>();
+        k.map = c["map"].as<std::string>();
+        k.trolleys = c["trolleys"].as<int>();
+        k.start = { s.at(0), s.at(1), s.at(2) };
+        k.goal = { g.at(0), g.at(1), g.at(2) };
+        k.rrt = !c["rrt"] || c["rrt"].as<bool>();
+        for (const auto& kv : c["params"])
+          k.params.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
+        cases.push_back(k);
+      }
     }
-  }
-  catch (const std::exception& e)
-  {
-    std::cerr << "planner_bench: cannot read cases " << opt.cases << ": " << e.what() << "\n";
-    return 1;
-  }
+    catch (const std::exception& e)
+    {
+      std::cerr << "planner_bench: cannot read cases " << file << ": " << e.what() << "\n";
+      return 1;
+    }
 
   std::ostringstream json;
   json << "{";
@@ -210,7 +229,12 @@ int main(int argc, char** argv)
     trolley::Grid grid;
     try
     {
-      grid = trolley::loadMap(opt.maps + "/" + c.map + ".yaml");
+      if (c.map == "synthetic:dead_end")
+        grid = test_maps::deadEnd();
+      else if (c.map == "synthetic:turn_around")
+        grid = test_maps::turnAround();
+      else
+        grid = trolley::loadMap(opt.maps + "/" + c.map + ".yaml");
     }
     catch (const std::exception& e)
     {
@@ -223,6 +247,8 @@ int main(int argc, char** argv)
     params.time_budget = 10.0;
     try
     {
+      for (const auto& o : c.params)
+        applyOverride(params, o.first, o.second);
       for (const auto& o : opt.overrides)
         applyOverride(params, o.first, o.second);
       params.validate();
@@ -246,12 +272,13 @@ int main(int argc, char** argv)
       clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
       cpu_times.push_back(1e3 * (c1.tv_sec - c0.tv_sec) + 1e-6 * (c1.tv_nsec - c0.tv_nsec));
       times.push_back(result.plan_ms);
-      if (result.code != PlanCode::SUCCEEDED)
-        break;
+      if (result.code == PlanCode::TIMEOUT)
+        break;  // (a NO_PATH is timed over all runs: how fast the planner says so)
     }
     const bool success = result.code == PlanCode::SUCCEEDED;
     ValidationOptions vo;
     vo.max_steer = params.max_steer;
+    vo.allow_reverse = params.allow_reverse;
     vo.min_clearance = 0.5 * assembly.safety_margin;
     const ValidationReport v = success ? validatePath(grid, assembly, result.path, vo) : ValidationReport();
     const SearchStats& st = core.planner()->lastStats();
@@ -264,7 +291,7 @@ int main(int argc, char** argv)
 
     double rrt_ms = NAN, bit_ms = NAN;
     int rrt_reached = 0, bit_reached = 0;
-    if (opt.rrt && success)
+    if (opt.rrt && c.rrt && success)
     {
       // Reeds-Shepp (reversing allowed, so RRT* may find shorter paths than our forward-only
       // ones): OMPL 1.5's Dubins space aborts on rare inputs that RRT*'s millions of distance
@@ -310,9 +337,10 @@ int main(int argc, char** argv)
          << ", \"expansions\": " << result.expansions << ", \"path_length_m\": " << num(success ? result.length_m : NAN)
          << ", \"min_clearance_m\": " << num(success ? v.min_clearance_m : NAN)
          << ", \"max_steer_deg\": " << num(success ? v.max_steer_rad * 180.0 / M_PI : NAN, 2)
-         << ", \"success\": " << (success ? "true" : "false") << ", \"valid\": " << (v.valid ? "true" : "false")
+         << ", \"success\": " << (success ? "true" : "false") << ", \"code\": \"" << toString(result.code) << "\""
+         << ", \"cusps\": " << (success ? cuspIndices(result.path).size() : 0) << ", \"valid\": " << (v.valid ? "true" : "false")
          << ", \"rrtstar_ms_to_equal_length\": " << num(rrt_ms, 1)
-         << ", \"rrtstar_runs\": " << (opt.rrt && success ? opt.rrt_runs : 0)
+         << ", \"rrtstar_runs\": " << (opt.rrt && c.rrt && success ? opt.rrt_runs : 0)
          << ", \"rrtstar_runs_reached\": " << rrt_reached
          << ", \"bitstar_ms_to_equal_length\": " << num(bit_ms, 1)
          << ", \"speedup_vs_rrtstar\": " << num(rrt_ms / percentile(times, 0.5), 1) << "}";
