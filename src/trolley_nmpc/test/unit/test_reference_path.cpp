@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "trolley_common/angles.h"
+#include "trolley_nmpc/closed_loop.h"
 #include "trolley_nmpc/corridor.h"
 #include "trolley_nmpc/reference_path.h"
 
@@ -13,7 +15,34 @@ using trolley_nmpc::ReferencePath;
 namespace
 {
 constexpr double kPathTolerance = 1e-3;  // [m]
+
+/// What the planner emits for a three-point-turn-like manoeuvre (trolley_hybrid_astar with
+/// allow_reverse): waypoints every 0.25 m of the reference point on constant-curvature arcs, the
+/// cusp a waypoint of its own. Forward `fwd` m on curvature +kappa, then reverse `rev` m on -kappa.
+std::vector<Pose2> cuspPath(double fwd, double rev, double kappa, Pose2* cusp)
+{
+  std::vector<Pose2> out{ { 0.0, 0.0, 0.0 } };
+  auto run = [&](double length, double k, double dir) {
+    const int n = static_cast<int>(std::ceil(length / 0.25 - 1e-9));
+    const Pose2 a = out.back();
+    for (int i = 1; i <= n; ++i)
+    {
+      const double ds = dir * length * i / n;  // signed arc length from a
+      const double th = a.theta + k * ds;
+      Pose2 p;
+      if (std::abs(k) < 1e-9)
+        p = { a.x + ds * std::cos(a.theta), a.y + ds * std::sin(a.theta), a.theta };
+      else
+        p = { a.x + (std::sin(th) - std::sin(a.theta)) / k, a.y - (std::cos(th) - std::cos(a.theta)) / k, th };
+      out.push_back(p);
+    }
+  };
+  run(fwd, kappa, 1.0);
+  *cusp = out.back();
+  run(rev, -kappa, -1.0);
+  return out;
 }
+}  // namespace
 
 TEST(TrackingPath, MatchesThePaperNumbers)
 {
@@ -105,4 +134,86 @@ TEST(Corridor, HalfPlanesFollowTheFreeSpace)
   trolley_nmpc::corridorHalfPlanes(g, 5.0, 1.0, 0.0, 2.0, 3.0, hp);
   EXPECT_NEAR(hp[0].b, -hp[1].b, 1e-9);
   EXPECT_NEAR(hp[0].b, 2.0, 0.03);
+}
+
+TEST(ReferencePath, DirectionSegmentsAroundTheCusp)
+{
+  Pose2 cusp;
+  const ReferencePath path(cuspPath(2.0, 2.0, 0.4, &cusp));
+  ASSERT_EQ(path.cusps().size(), 1u);
+  const double c = path.cusps().front();
+  EXPECT_NEAR(c, 2.0, 0.02);
+  EXPECT_EQ(path.directionAt(0.5 * c), 1);
+  EXPECT_EQ(path.directionAt(c), -1);  // at the cusp: the segment after it
+  EXPECT_EQ(path.directionAt(0.5 * (c + path.length())), -1);
+  EXPECT_DOUBLE_EQ(path.previousStop(0.5 * c), 0.0);
+  EXPECT_DOUBLE_EQ(path.previousStop(c + 0.1), c);
+  EXPECT_DOUBLE_EQ(path.nextStop(0.5 * c), c);
+  EXPECT_DOUBLE_EQ(path.nextStop(c), path.length());
+  // The heading at the cusp is the waypoint's (its neighbours lie on both sides of the turning point).
+  EXPECT_NEAR(trolley::wrapAngle(path.sample(c).theta - cusp.theta), 0.0, 1e-9);
+  // Reverse travel keeps the heading (leader ahead): the dense heading next to the cusp is continuous.
+  EXPECT_NEAR(trolley::wrapAngle(path.sample(c + 0.05).theta - cusp.theta), 0.0, 0.05);
+}
+
+TEST(CuspClosedLoop, StopsAtTheCuspThenReversesToTheGoal)
+{
+  // The NMPC drives a path with a cusp (perfect unicycles): both robots come to rest at the cusp,
+  // then the assembly backs along the reverse segment with negative speeds to the goal; the
+  // bearings stay within the passive joint limit throughout.
+  trolley_nmpc::ClosedLoopConfig cfg;
+  Pose2 cusp;
+  cfg.path = cuspPath(2.5, 2.5, 0.35, &cusp);
+  cfg.params.max_reverse_speed = 0.3;  // config/nmpc.yaml
+  cfg.params.max_cpu_time = 2.0;       // deterministic: never cut by wall time in the test
+  cfg.max_time = 40.0;
+  std::vector<trolley_nmpc::State> states;
+  cfg.disturb = [&](double, trolley_nmpc::State& x, trolley_nmpc::BehaviorRequest&) { states.push_back(x); };
+  const trolley_nmpc::ClosedLoopResult r =
+      trolley_nmpc::runClosedLoop(cfg, trolley_nmpc::assemblyAt(cfg.path.front(), cfg.assembly.stackLength()));
+  ASSERT_TRUE(r.reached) << "final distance " << r.final_goal_distance;
+  EXPECT_EQ(r.bound_violations, 0) << r.first_violation;
+  EXPECT_LT(r.final_goal_distance, 0.06);
+  ASSERT_EQ(states.size(), r.commands.size());
+  // First cycle with a reverse command of either robot; before it, a cycle at rest at the cusp.
+  std::size_t first_reverse = r.commands.size();
+  for (std::size_t k = 0; k < r.commands.size() && first_reverse == r.commands.size(); ++k)
+    if (r.commands[k][0] < -0.02 || r.commands[k][2] < -0.02)
+      first_reverse = k;
+  ASSERT_LT(first_reverse, r.commands.size()) << "never reversed";
+  bool rested_at_cusp = false;
+  for (std::size_t k = 0; k < first_reverse; ++k)
+  {
+    const auto& x = states[k];
+    const double d = std::hypot(0.5 * (x[0] + x[3]) - cusp.x, 0.5 * (x[1] + x[4]) - cusp.y);
+    if (d < 0.12 && std::abs(r.commands[k][0]) < 0.02 && std::abs(r.commands[k][2]) < 0.02)
+      rested_at_cusp = true;
+  }
+  EXPECT_TRUE(rested_at_cusp) << "both robots stop at the cusp before reversing";
+  // Forward before the cusp, reverse after: no robot drives forward once reversing has begun
+  // (beyond the settling at the goal).
+  for (std::size_t k = first_reverse; k + 5 < r.commands.size(); ++k)
+    EXPECT_LT(std::max(r.commands[k][0], r.commands[k][2]), 0.05) << k;
+  const double limit = cfg.assembly.bearing_limit;
+  double worst = 0.0;
+  for (const auto& x : states)
+  {
+    const double stack = std::atan2(x[1] - x[4], x[0] - x[3]);
+    worst = std::max({ worst, std::abs(trolley::wrapAngle(x[2] - stack)), std::abs(trolley::wrapAngle(x[5] - stack)) });
+  }
+  EXPECT_LE(worst, limit) << "largest bearing " << worst * 180.0 / M_PI << " deg";
+  double max_error = 0.0;
+  for (double e : r.tracking_error)
+    max_error = std::max(max_error, e);
+  EXPECT_LT(max_error, 0.10);
+}
+
+TEST(CuspClosedLoop, ForwardOnlyControllerRefusesAReversingPath)
+{
+  trolley_nmpc::NmpcParams p;
+  p.max_reverse_speed = 0.0;
+  trolley_nmpc::NmpcController c(p, trolley::AssemblyParams());
+  Pose2 cusp;
+  EXPECT_THROW(c.setPath(cuspPath(2.0, 2.0, 0.4, &cusp)), std::invalid_argument);
+  EXPECT_FALSE(c.hasPath());
 }
