@@ -100,7 +100,7 @@ bool checkCurve(const Space& space, const ob::SpaceInformation& si, const ob::St
 }  // namespace
 
 bool HybridAStar::curveSamples(const ob::StateSpacePtr& curve, const Pose2& from, const Pose2& to, double radius,
-                               std::vector<Pose2>& out, bool check) const
+                               std::vector<Pose2>& out, bool check, int max_cusps) const
 {
   if (!curveSafe(from, to, radius))
     return false;
@@ -123,7 +123,10 @@ bool HybridAStar::curveSamples(const ob::StateSpacePtr& curve, const Pose2& from
     // must never take a chord across a direction change.
     const auto& rs = static_cast<const ob::ReedsSheppStateSpace&>(*curve);
     ob::ReedsSheppStateSpace::ReedsSheppPath path = rs.reedsShepp(a, b);
-    ok = checkCurve(rs, *si_, a, b, sampleFractions(n, cuspFractions(path)), check, path, s, samples);
+    const std::vector<double> cusps = cuspFractions(path);
+    if (max_cusps >= 0 && static_cast<int>(cusps.size()) > max_cusps)
+      return false;
+    ok = checkCurve(rs, *si_, a, b, sampleFractions(n, cusps), check, path, s, samples);
   }
   else
   {
@@ -147,6 +150,12 @@ std::vector<Pose2> HybridAStar::smooth(const std::vector<Pose2>& dense) const
   std::vector<double> s(dense.size(), 0.0);
   for (std::size_t k = 1; k < dense.size(); ++k)
     s[k] = s[k - 1] + std::hypot(dense[k].x - dense[k - 1].x, dense[k].y - dense[k - 1].y);
+  // A shortcut never adds direction changes: it may have at most the cusps of the piece it replaces
+  // (a Reeds-Shepp curve a little shorter than a forward piece often backs up on the way).
+  const std::vector<std::size_t> cusps = cuspIndices(dense);
+  auto cuspsWithin = [&](std::size_t i, std::size_t j) {
+    return static_cast<int>(std::count_if(cusps.begin(), cusps.end(), [&](std::size_t c) { return c > i && c < j; }));
+  };
   std::vector<Pose2> out{ dense.front() };
   ob::ScopedState<> a_owner(si_);
   ob::State* a = a_owner.get();
@@ -170,7 +179,7 @@ std::vector<Pose2> HybridAStar::smooth(const std::vector<Pose2>& dense) const
       for (int r = 0; r < 2 && !found; ++r)
       {
         if (curveSafe(dense[i], dense[j], radii[r]) && (*spaces[r])->distance(a, b) <= original + 1e-6)
-          found = curveSamples(*spaces[r], dense[i], dense[j], radii[r], out, true);
+          found = curveSamples(*spaces[r], dense[i], dense[j], radii[r], out, true, cuspsWithin(i, j));
       }
       if (!found)
       {

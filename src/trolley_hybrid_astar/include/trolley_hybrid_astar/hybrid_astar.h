@@ -124,8 +124,10 @@ private:
   double heuristic(const Pose2& p, const ompl::base::State* goal, ompl::base::State* scratch);
   /// False when the Dubins space must not be evaluated for a -> b (see dubinsNumericallySafe).
   bool curveSafe(const Pose2& a, const Pose2& b, double radius) const;
+  /// Samples (collision-checked when `check`) of the curve from -> to appended to `out`; false when
+  /// a sample collides or the (Reeds-Shepp) curve has more than `max_cusps` direction changes (-1: any).
   bool curveSamples(const ompl::base::StateSpacePtr& curve, const Pose2& from, const Pose2& to, double radius,
-                    std::vector<Pose2>& out, bool check) const;
+                    std::vector<Pose2>& out, bool check, int max_cusps = -1) const;
   std::vector<Pose2> smooth(const std::vector<Pose2>& dense) const;
   /// Waypoints every waypoint_spacing of arc, last = dense.back(); `segment` (optional): for each
   /// waypoint the index i of the dense segment (dense[i], dense[i + 1]] it lies on.
