@@ -30,7 +30,9 @@ frame_id: map              # frame of /trolley/state, /trolley/global_path and t
 # --- admissible controls U (dyn) --- (paper, narrow space: vmax^L 0.6, vmax^F 0.7 m/s)
 v_max_leader: 0.6          # |v^L| <= [m/s]
 v_max_follower: 0.7        # |v^F| <= [m/s]
-max_reverse_speed: 0.0     # both robots' v >= -max_reverse_speed [m/s]; 0: forward only, like the planner's paths
+max_reverse_speed: 0.3     # both robots' v >= -max_reverse_speed on the reverse segments of a path (after a cusp;
+                           # the planner's allow_reverse) [m/s]; forward segments keep v >= 0. 0: forward only, a path
+                           # with cusps is refused. 0.3: half of v_max, the follower leads when backing
 w_max_leader: 1.0          # |omega^L| <= [rad/s]
 w_max_follower: 1.0        # |omega^F| <= [rad/s]
 a_max_leader: 0.8          # |v_{k+1} - v_k| <= a_max dt (first step: a_max / rate from the last command); also the

@@ -286,6 +286,8 @@ NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
     progress_ = seg_end;
   if (path_.directionAt(progress_) < 0)
     p.weights.turn_per_speed = -p.weights.turn_per_speed;  // the allowed turn rate grows with |v| (v < 0)
+  else
+    p.max_reverse_speed = 0.0;  // forward segments: v >= 0 as on a forward-only path
   // -------------------------------------------------------------------------------------------------
   const double beta = std::atan2(x[1] - x[4], x[0] - x[3]);
   double v = std::abs(0.5 * (p.u_prev[0] * std::cos(x[2] - beta) + p.u_prev[2] * std::cos(x[5] - beta)));
