@@ -15,7 +15,11 @@ heading_bins: 24             # heading bins over 360 deg (24 = 15 deg)
 max_steer_deg: 35.0          # |phiL|, |phiF| limit [deg]; <= bearing_limit (45 deg), margin left for the NMPC
                              # (the core's default is 40; 35 keeps the end-to-end bearings within about 38 deg)
 steer_samples: 3             # steer values per robot, uniform in [-max, max] (odd, 3..11): 3 -> 9 steer pairs incl. crab
-allow_reverse: false         # reverse primitives + Reeds-Shepp shot instead of Dubins (paths are forward by contract)
+allow_reverse: true          # reverse primitives + Reeds-Shepp heuristic, shot and shortcuts instead of Dubins. Cusps are
+                             # waypoints, every chord beside one within max_steer (both robots stop there; the NMPC needs
+                             # max_reverse_speed > 0 in nmpc.yaml). true: goals facing into / out of a dead end or a tight
+                             # turn-around plan in 1-75 ms (forward only: NO_PATH); the workspace cases keep their forward
+                             # paths (0 cusps, same length) at 1.1-2x the CPU time (airport 32 vs 29 ms) -- README.md
 
 # --- costs (multiply the arc length) ---
 steer_penalty: 0.05          # per unit of mean |phi| / max_steer
