@@ -5,9 +5,7 @@
 /// Parameters of the assembly Hybrid A* (config/planner.yaml), no ROS.
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
-#include <utility>
 
 namespace trolley_hybrid_astar
 {
@@ -39,54 +37,10 @@ struct PlannerParams
   int occupied_threshold{ 65 };          ///< occupancy value counted as obstacle [0..100]
   bool unknown_is_occupied{ true };      ///< treat -1 cells as obstacles
 
-  /// Throws std::invalid_argument naming the first bad parameter.
-  void validate() const
-  {
-    auto positive = [](double v, const char* name) {
-      if (!std::isfinite(v) || v <= 0.0)
-        throw std::invalid_argument(std::string("planner parameter '") + name + "' must be > 0, got " +
-                                    std::to_string(v));
-    };
-    auto nonneg = [](double v, const char* name) {
-      if (!std::isfinite(v) || v < 0.0)
-        throw std::invalid_argument(std::string("planner parameter '") + name + "' must be >= 0, got " +
-                                    std::to_string(v));
-    };
-    positive(xy_resolution, "xy_resolution");
-    if (heading_bins < 4 || heading_bins > 360)
-      throw std::invalid_argument("planner parameter 'heading_bins' must be in [4, 360], got " +
-                                  std::to_string(heading_bins));
-    if (!std::isfinite(max_steer) || max_steer <= 0.0 || max_steer >= 1.4)
-      throw std::invalid_argument("planner parameter 'max_steer_deg' must be in (0, 80) deg, got " +
-                                  std::to_string(max_steer * 180.0 / M_PI));
-    if (steer_samples < 3 || steer_samples > 11 || steer_samples % 2 == 0)
-      throw std::invalid_argument("planner parameter 'steer_samples' must be odd in [3, 11], got " +
-                                  std::to_string(steer_samples));
-    nonneg(steer_penalty, "steer_penalty");
-    nonneg(steer_change_penalty, "steer_change_penalty");
-    nonneg(crab_penalty, "crab_penalty");
-    if (!std::isfinite(reverse_penalty) || reverse_penalty < 1.0)
-      throw std::invalid_argument("planner parameter 'reverse_penalty' must be >= 1, got " +
-                                  std::to_string(reverse_penalty));
-    if (!std::isfinite(heuristic_weight) || heuristic_weight < 1.0 || heuristic_weight > 5.0)
-      throw std::invalid_argument("planner parameter 'heuristic_weight' must be in [1, 5], got " +
-                                  std::to_string(heuristic_weight));
-    nonneg(analytic_max_length, "analytic_max_length");
-    positive(collision_step, "collision_step");
-    positive(waypoint_spacing, "waypoint_spacing");
-    if (!std::isfinite(smoothing_radius_factor) || smoothing_radius_factor < 1.0)
-      throw std::invalid_argument("planner parameter 'smoothing_radius_factor' must be >= 1, got " +
-                                  std::to_string(smoothing_radius_factor));
-    nonneg(smoothing_max_length, "smoothing_max_length");
-    nonneg(curvature_blend, "curvature_blend");
-    if (max_expansions < 1)
-      throw std::invalid_argument("planner parameter 'max_expansions' must be >= 1, got " +
-                                  std::to_string(max_expansions));
-    positive(time_budget, "time_budget");
-    if (occupied_threshold < 1 || occupied_threshold > 100)
-      throw std::invalid_argument("planner parameter 'occupied_threshold' must be in [1, 100], got " +
-                                  std::to_string(occupied_threshold));
-  }
+  /// Throws trolley::ParamError (std::invalid_argument) naming the first bad parameter by its YAML
+  /// key: "parameter 'heading_bins': must be in [4, 360], got 2 (an integer)" (the checks are the
+  /// table's, param_table.h: plannerParamsTable()).
+  void validate() const;
 };
 
 /// Parameters of the transport action server (config/planner.yaml, "action server" section).
@@ -98,20 +52,8 @@ struct ServerParams
   double monitor_rate{ 5.0 };        ///< progress feedback, goal and blocked-path checks [Hz]
   std::string frame_id{ "map" };     ///< planning frame of goals, /map and /trolley/global_path
 
-  /// Throws std::invalid_argument naming the first bad parameter.
-  void validate() const
-  {
-    const std::pair<const char*, double> positive[] = { { "position_tolerance", position_tolerance },
-                                                        { "stop_speed", stop_speed },
-                                                        { "state_timeout", state_timeout },
-                                                        { "monitor_rate", monitor_rate } };
-    for (const auto& p : positive)
-      if (!std::isfinite(p.second) || p.second <= 0.0)
-        throw std::invalid_argument(std::string("planner parameter '") + p.first + "' must be > 0, got " +
-                                    std::to_string(p.second));
-    if (frame_id.empty())
-      throw std::invalid_argument("planner parameter 'frame_id' must not be empty");
-  }
+  /// Throws trolley::ParamError naming the first bad parameter (serverParamsTable()).
+  void validate() const;
 };
 
 }  // namespace trolley_hybrid_astar

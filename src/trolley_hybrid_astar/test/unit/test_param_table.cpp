@@ -75,27 +75,30 @@ TEST(ParamTable, BadValuesNameTheKey)
     ParamValue value;
     const char* part;
   } cases[] = {
-    { "xy_resolution", ParamValue::ofString("abc"), "'xy_resolution' must be a number, got string 'abc'" },
-    { "xy_resolution", ParamValue::ofDouble(NAN), "'xy_resolution' must be > 0" },
-    { "xy_resolution", ParamValue::ofBool(true), "'xy_resolution' must be a number, got bool true" },
-    { "xy_resolution", ParamValue::other("a list"), "'xy_resolution' must be a number, got a list" },
-    { "time_budget", ParamValue::ofDouble(-1.0), "'time_budget' must be > 0" },
-    { "time_budget", ParamValue::ofDouble(NAN), "'time_budget'" },
-    { "max_steer_deg", ParamValue::ofDouble(NAN), "'max_steer_deg'" },
-    { "max_steer_deg", ParamValue::ofDouble(95.0), "'max_steer_deg' must be in (0, 80) deg, got 95" },
-    { "heading_bins", ParamValue::ofDouble(24.5), "'heading_bins' must be an integer, got double 24.5" },
-    { "heading_bins", ParamValue::ofInt(2), "'heading_bins' must be in [4, 360]" },
-    { "steer_samples", ParamValue::ofString("3"), "'steer_samples' must be an integer" },
-    { "smooth", ParamValue::ofInt(1), "'smooth' must be true or false, got int 1" },
-    { "occupied_threshold", ParamValue::ofInt(101), "'occupied_threshold'" },
-    { "heuristic_weight", ParamValue::ofDouble(0.5), "'heuristic_weight'" },
-    { "position_tolerance", ParamValue::ofDouble(NAN), "'position_tolerance' must be > 0" },
-    { "stop_speed", ParamValue::ofDouble(0.0), "'stop_speed' must be > 0" },
-    { "state_timeout", ParamValue::ofString(".nan"), "'state_timeout' must be a number" },
-    { "monitor_rate", ParamValue::ofDouble(-5.0), "'monitor_rate' must be > 0" },
-    { "frame_id", ParamValue::ofInt(3), "'frame_id' must be a string" },
-    { "frame_id", ParamValue::ofString(""), "'frame_id' must not be empty" },
-    { "xy_resolutoin", ParamValue::ofDouble(0.25), "unknown planner parameter 'xy_resolutoin'" },
+    { "xy_resolution", ParamValue::ofString("abc"), "parameter 'xy_resolution': must be a number, got 'abc' (a string)" },
+    { "xy_resolution", ParamValue::ofDouble(NAN), "parameter 'xy_resolution': must be a finite number, got nan" },
+    { "xy_resolution", ParamValue::ofDouble(0.0), "parameter 'xy_resolution': must be > 0, got 0 (a double)" },
+    { "xy_resolution", ParamValue::ofBool(true), "parameter 'xy_resolution': must be a number, got true (a boolean)" },
+    { "xy_resolution", ParamValue::other("a list"), "parameter 'xy_resolution': must be a number, got a list" },
+    { "time_budget", ParamValue::ofDouble(-1.0), "parameter 'time_budget': must be > 0, got -1" },
+    { "time_budget", ParamValue::ofDouble(NAN), "parameter 'time_budget': must be a finite number" },
+    { "max_steer_deg", ParamValue::ofDouble(NAN), "parameter 'max_steer_deg': must be a finite number" },
+    { "max_steer_deg", ParamValue::ofDouble(95.0), "parameter 'max_steer_deg': must be in (0, 80), got 95 (a double)" },
+    { "heading_bins", ParamValue::ofDouble(24.5), "parameter 'heading_bins': must be an integer, got 24.5 (a double)" },
+    { "heading_bins", ParamValue::ofInt(2), "parameter 'heading_bins': must be in [4, 360], got 2 (an integer)" },
+    { "steer_samples", ParamValue::ofString("3"), "parameter 'steer_samples': must be an integer" },
+    { "steer_samples", ParamValue::ofInt(4), "parameter 'steer_samples': must be odd" },
+    { "smooth", ParamValue::ofInt(1), "parameter 'smooth': must be true or false, got 1 (an integer)" },
+    { "occupied_threshold", ParamValue::ofInt(101), "parameter 'occupied_threshold': must be in [1, 100]" },
+    { "heuristic_weight", ParamValue::ofDouble(0.5), "parameter 'heuristic_weight': must be in [1, 5]" },
+    { "reverse_penalty", ParamValue::ofDouble(0.5), "parameter 'reverse_penalty': must be >= 1" },
+    { "position_tolerance", ParamValue::ofDouble(NAN), "parameter 'position_tolerance': must be a finite number" },
+    { "stop_speed", ParamValue::ofDouble(0.0), "parameter 'stop_speed': must be > 0" },
+    { "state_timeout", ParamValue::ofString(".nan"), "parameter 'state_timeout': must be a number" },
+    { "monitor_rate", ParamValue::ofDouble(-5.0), "parameter 'monitor_rate': must be > 0" },
+    { "frame_id", ParamValue::ofInt(3), "parameter 'frame_id': must be a string, got 3 (an integer)" },
+    { "frame_id", ParamValue::ofString(""), "parameter 'frame_id': must not be empty" },
+    { "xy_resolutoin", ParamValue::ofDouble(0.25), "parameter 'xy_resolutoin': is not a planner parameter" },
   };
   for (const auto& c : cases)
   {
@@ -109,4 +112,39 @@ TEST(ParamTable, BadValuesNameTheKey)
   PlannerConfig c;
   setPlannerParam(c, "time_budget", ParamValue::ofInt(2));
   EXPECT_DOUBLE_EQ(c.planner.time_budget, 2.0);
+  // A rejected value leaves the config unchanged.
+  EXPECT_THROW(setPlannerParam(c, "time_budget", ParamValue::ofDouble(-1.0)), trolley::ParamError);
+  EXPECT_DOUBLE_EQ(c.planner.time_budget, 2.0);
+}
+
+TEST(ParamTable, FullNameAndStructChecksUseTheTable)
+{
+  // The nodelet passes trolley::paramName(pnh, key): the project-wide "parameter 'key' (/ns/key): ...".
+  PlannerConfig c;
+  try
+  {
+    setPlannerParam(c, "xy_resolution", ParamValue::ofDouble(-1.0), "parameter 'xy_resolution' (/planner/xy_resolution)");
+    FAIL();
+  }
+  catch (const trolley::ParamError& e)
+  {
+    EXPECT_EQ(std::string(e.what()), "parameter 'xy_resolution' (/planner/xy_resolution): must be > 0, got -1 (a double)");
+  }
+  // PlannerParams::validate() is the table's check, in the YAML unit (degrees).
+  PlannerParams p;
+  p.max_steer = 85.0 * M_PI / 180.0;
+  try
+  {
+    p.validate();
+    FAIL();
+  }
+  catch (const trolley::ParamError& e)
+  {
+    EXPECT_TRUE(contains(e.what(), "parameter 'max_steer_deg': must be in (0, 80), got 85")) << e.what();
+  }
+  // Every key is documented with its unit in the template.
+  const std::string yaml = plannerConfigTable().yamlTemplate();
+  for (const std::string& key : plannerParamKeys())
+    EXPECT_TRUE(contains(yaml, key + ": ")) << key;
+  EXPECT_TRUE(contains(yaml, "max_steer_deg: 39.99")) << "degrees (0.6981 rad)";
 }
