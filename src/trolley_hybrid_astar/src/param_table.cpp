@@ -193,7 +193,8 @@ void setPlannerParam(PlannerConfig& config, const std::string& key, const ParamV
       break;
     case ParamValue::Type::OTHER:
     {
-      static const char* const kWanted[] = { "true or false", "an integer", "a number", "a string", "a list of numbers" };
+      static const char* const kWanted[] = { "true or false", "an integer", "a number", "a string",
+                                             "a list of numbers" };
       throw trolley::ParamError(full, std::string("must be ") + kWanted[static_cast<int>(e->type)] + ", got " +
                                           value.describe());
     }

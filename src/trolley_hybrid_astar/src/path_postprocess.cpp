@@ -74,8 +74,7 @@ std::vector<double> cuspFractions(const ob::ReedsSheppStateSpace::ReedsSheppPath
 /// false at the first invalid sample.
 template <typename Space, typename CurvePath>
 bool checkCurve(const Space& space, const ob::SpaceInformation& si, const ob::State* from, const ob::State* to,
-                const std::vector<double>& ts, bool check, CurvePath& path, ob::State* scratch,
-                std::vector<Pose2>& out)
+                const std::vector<double>& ts, bool check, CurvePath& path, ob::State* scratch, std::vector<Pose2>& out)
 {
   bool first = false;
   if (check)

@@ -8,7 +8,10 @@
 // length and at most --rrt-time seconds per run: the time to reach a path no longer than ours is
 // reported (null when never reached). The last stdout line is one JSON object, one key per case.
 // plan_ms_* are wall times; plan_cpu_ms_median is the planning thread's CPU time (shows how much
-// of the wall time is other processes' load on this shared machine).
+// of the wall time is other processes' load on this shared machine). The reverse cases of
+// config/bench_cases_reverse.yaml (dead end, turn-around; the unit tests' synthetic maps, per-case
+// params, no RRT*) are read as well unless --cases is given (repeatable); code and cusps are
+// reported for every case, and a NO_PATH is timed over all runs.
 //
 // Usage: planner_bench [--cases FILE] [--maps DIR] [--runs N] [--rrt-runs N] [--rrt-time S]
 //                      [--no-rrt] [--only NAME] [--param name=value ...]
@@ -54,7 +57,7 @@ struct Case
   std::string name, map;
   int trolleys{ 0 };
   Pose2 start, goal;
-  bool rrt{ true };                                          ///< compare with RRT* / BIT*
+  bool rrt{ true };                                         ///< compare with RRT* / BIT*
   std::vector<std::pair<std::string, std::string>> params;  ///< overrides, as --param
 };
 
@@ -332,17 +335,17 @@ int main(int argc, char** argv)
     }
 
     json << (first ? "" : ", ") << "\"" << c.name << "\": {"
-         << "\"plan_ms_median\": " << num(percentile(times, 0.5)) << ", \"plan_ms_p99\": " << num(percentile(times, 0.99))
-         << ", \"plan_cpu_ms_median\": " << num(percentile(cpu_times, 0.5))
-         << ", \"expansions\": " << result.expansions << ", \"path_length_m\": " << num(success ? result.length_m : NAN)
+         << "\"plan_ms_median\": " << num(percentile(times, 0.5))
+         << ", \"plan_ms_p99\": " << num(percentile(times, 0.99))
+         << ", \"plan_cpu_ms_median\": " << num(percentile(cpu_times, 0.5)) << ", \"expansions\": " << result.expansions
+         << ", \"path_length_m\": " << num(success ? result.length_m : NAN)
          << ", \"min_clearance_m\": " << num(success ? v.min_clearance_m : NAN)
          << ", \"max_steer_deg\": " << num(success ? v.max_steer_rad * 180.0 / M_PI : NAN, 2)
          << ", \"success\": " << (success ? "true" : "false") << ", \"code\": \"" << toString(result.code) << "\""
-         << ", \"cusps\": " << (success ? cuspIndices(result.path).size() : 0) << ", \"valid\": " << (v.valid ? "true" : "false")
-         << ", \"rrtstar_ms_to_equal_length\": " << num(rrt_ms, 1)
+         << ", \"cusps\": " << (success ? cuspIndices(result.path).size() : 0)
+         << ", \"valid\": " << (v.valid ? "true" : "false") << ", \"rrtstar_ms_to_equal_length\": " << num(rrt_ms, 1)
          << ", \"rrtstar_runs\": " << (opt.rrt && c.rrt && success ? opt.rrt_runs : 0)
-         << ", \"rrtstar_runs_reached\": " << rrt_reached
-         << ", \"bitstar_ms_to_equal_length\": " << num(bit_ms, 1)
+         << ", \"rrtstar_runs_reached\": " << rrt_reached << ", \"bitstar_ms_to_equal_length\": " << num(bit_ms, 1)
          << ", \"speedup_vs_rrtstar\": " << num(rrt_ms / percentile(times, 0.5), 1) << "}";
     first = false;
   }

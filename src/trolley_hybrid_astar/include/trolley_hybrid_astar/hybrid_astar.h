@@ -14,7 +14,8 @@
 /// Analytic expansion: a Dubins (forward only, the default) or Reeds-Shepp curve of turning radius
 /// l / (2 tan max_steer) to the goal, tried when shorter than analytic_max_length. The result is
 /// shortcut with curvature-feasible curves (smoothing), resampled every waypoint_spacing and
-/// re-verified; every state the planner emits passed the StateValidityChecker.
+/// re-verified; every state the planner emits passed the StateValidityChecker. With reverse, every
+/// direction change (cusp) is a waypoint and no chord spans one (README "Reverse manoeuvres").
 
 #include <chrono>
 #include <limits>

@@ -75,7 +75,8 @@ TEST(ParamTable, BadValuesNameTheKey)
     ParamValue value;
     const char* part;
   } cases[] = {
-    { "xy_resolution", ParamValue::ofString("abc"), "parameter 'xy_resolution': must be a number, got 'abc' (a string)" },
+    { "xy_resolution", ParamValue::ofString("abc"),
+      "parameter 'xy_resolution': must be a number, got 'abc' (a string)" },
     { "xy_resolution", ParamValue::ofDouble(NAN), "parameter 'xy_resolution': must be a finite number, got nan" },
     { "xy_resolution", ParamValue::ofDouble(0.0), "parameter 'xy_resolution': must be > 0, got 0 (a double)" },
     { "xy_resolution", ParamValue::ofBool(true), "parameter 'xy_resolution': must be a number, got true (a boolean)" },
@@ -123,12 +124,14 @@ TEST(ParamTable, FullNameAndStructChecksUseTheTable)
   PlannerConfig c;
   try
   {
-    setPlannerParam(c, "xy_resolution", ParamValue::ofDouble(-1.0), "parameter 'xy_resolution' (/planner/xy_resolution)");
+    setPlannerParam(c, "xy_resolution", ParamValue::ofDouble(-1.0),
+                    "parameter 'xy_resolution' (/planner/xy_resolution)");
     FAIL();
   }
   catch (const trolley::ParamError& e)
   {
-    EXPECT_EQ(std::string(e.what()), "parameter 'xy_resolution' (/planner/xy_resolution): must be > 0, got -1 (a double)");
+    EXPECT_EQ(std::string(e.what()),
+              "parameter 'xy_resolution' (/planner/xy_resolution): must be > 0, got -1 (a double)");
   }
   // PlannerParams::validate() is the table's check, in the YAML unit (degrees).
   PlannerParams p;

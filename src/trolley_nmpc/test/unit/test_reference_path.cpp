@@ -169,8 +169,8 @@ TEST(CuspClosedLoop, StopsAtTheCuspThenReversesToTheGoal)
   cfg.max_time = 40.0;
   std::vector<trolley_nmpc::State> states;
   cfg.disturb = [&](double, trolley_nmpc::State& x, trolley_nmpc::BehaviorRequest&) { states.push_back(x); };
-  const trolley_nmpc::ClosedLoopResult r =
-      trolley_nmpc::runClosedLoop(cfg, trolley_nmpc::assemblyAt(cfg.path.front(), cfg.assembly.stackLength()));
+  const trolley_nmpc::ClosedLoopResult r = trolley_nmpc::runClosedLoop(
+      cfg, trolley_nmpc::assemblyAt(cfg.path.front(), cfg.assembly.stackLength()));
   ASSERT_TRUE(r.reached) << "final distance " << r.final_goal_distance;
   EXPECT_EQ(r.bound_violations, 0) << r.first_violation;
   EXPECT_LT(r.final_goal_distance, 0.06);
