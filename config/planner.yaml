@@ -18,8 +18,8 @@ steer_samples: 3             # steer values per robot, uniform in [-max, max] (o
 allow_reverse: true          # reverse primitives + Reeds-Shepp heuristic, shot and shortcuts instead of Dubins. Cusps are
                              # waypoints, every chord beside one within max_steer (both robots stop there; the NMPC needs
                              # max_reverse_speed > 0 in nmpc.yaml). true: goals facing into / out of a dead end or a tight
-                             # turn-around plan in 1-75 ms (forward only: NO_PATH); the workspace cases keep their forward
-                             # paths (0 cusps, same length) at 1.1-2x the CPU time (airport 32 vs 29 ms) -- README.md
+                             # turn-around plan in 1-25 ms (forward only: NO_PATH); the workspace cases keep their forward
+                             # paths (0 cusps, same length) at 1.0-1.7x the time (airport 30 vs 20 ms) -- README.md
 
 # --- costs (multiply the arc length) ---
 steer_penalty: 0.05          # per unit of mean |phi| / max_steer
