@@ -49,7 +49,8 @@ add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
 add_executable(planner_bench src/planner_bench.cpp)
 target_compile_definitions(planner_bench PRIVATE
   TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps"
-  TROLLEY_BENCH_CASES="${CMAKE_CURRENT_SOURCE_DIR}/config/bench_cases.yaml")
+  TROLLEY_BENCH_CASES="${CMAKE_CURRENT_SOURCE_DIR}/config/bench_cases.yaml"
+  TROLLEY_BENCH_REVERSE_CASES="${CMAKE_CURRENT_SOURCE_DIR}/config/bench_cases_reverse.yaml")
 target_include_directories(planner_bench PRIVATE ${trolley_map_server_INCLUDE_DIRS})
 target_link_libraries(planner_bench ${PROJECT_NAME}_core ${trolley_map_server_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
@@ -70,6 +71,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_curvature_blend ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_hybrid_astar test/unit/test_hybrid_astar.cpp)
   target_link_libraries(test_hybrid_astar ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_reverse test/unit/test_reverse.cpp)
+  target_link_libraries(test_reverse ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_headings test/unit/test_headings.cpp)
   target_link_libraries(test_headings ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_goal_validation test/unit/test_goal_validation.cpp)

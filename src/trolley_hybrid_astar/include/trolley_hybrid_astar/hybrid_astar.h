@@ -14,7 +14,8 @@
 /// Analytic expansion: a Dubins (forward only, the default) or Reeds-Shepp curve of turning radius
 /// l / (2 tan max_steer) to the goal, tried when shorter than analytic_max_length. The result is
 /// shortcut with curvature-feasible curves (smoothing), resampled every waypoint_spacing and
-/// re-verified; every state the planner emits passed the StateValidityChecker.
+/// re-verified; every state the planner emits passed the StateValidityChecker. With reverse, every
+/// direction change (cusp) is a waypoint and no chord spans one (README "Reverse manoeuvres").
 
 #include <chrono>
 #include <limits>
@@ -107,6 +108,7 @@ private:
     double length;                ///< [m]
     double cost;                  ///< base cost without steer change [-]
     std::vector<Pose2> samples;   ///< local displacements along the arc, last = end
+    std::vector<Pose2> back;      ///< the same arc driven backwards in time (the predecessor's side)
   };
   struct Node
   {
@@ -123,8 +125,10 @@ private:
   double heuristic(const Pose2& p, const ompl::base::State* goal, ompl::base::State* scratch);
   /// False when the Dubins space must not be evaluated for a -> b (see dubinsNumericallySafe).
   bool curveSafe(const Pose2& a, const Pose2& b, double radius) const;
+  /// Samples (collision-checked when `check`) of the curve from -> to appended to `out`; false when
+  /// a sample collides or the (Reeds-Shepp) curve has more than `max_cusps` direction changes (-1: any).
   bool curveSamples(const ompl::base::StateSpacePtr& curve, const Pose2& from, const Pose2& to, double radius,
-                    std::vector<Pose2>& out, bool check) const;
+                    std::vector<Pose2>& out, bool check, int max_cusps = -1) const;
   std::vector<Pose2> smooth(const std::vector<Pose2>& dense) const;
   /// Waypoints every waypoint_spacing of arc, last = dense.back(); `segment` (optional): for each
   /// waypoint the index i of the dense segment (dense[i], dense[i + 1]] it lies on.
@@ -135,6 +139,11 @@ private:
   /// Every motion between consecutive waypoints within the steer limit (recovered steers).
   bool steersWithinLimit(const std::vector<Pose2>& path) const;
   void buildPrimitives();
+  /// Backward flood from `goal` over the search lattice (the primitives driven backwards in time):
+  /// the number of lattice poses from which the goal can be reached when the flood runs out within
+  /// `cap` poses (the goal is enclosed: no search can reach it), -1 when it does not or when it
+  /// reaches the bin `start_bin` of the start.
+  int enclosedGoalPoses(const Pose2& goal, int start_bin, int cap, ompl::base::State* scratch) const;
 
   std::shared_ptr<const GridCollisionChecker> env_;
   PlannerParams params_;
