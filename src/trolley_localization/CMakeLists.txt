@@ -22,7 +22,7 @@ catkin_package(
 # Core: plain C++ + Eigen + trolley_common's ROS-free headers; no ROS include paths.
 # The scan matcher (scan2d, distance_field, scan_matcher) is shared with trolley_mapping.
 add_library(trolley_localization_core src/scan2d.cpp src/distance_field.cpp src/scan_matcher.cpp
-  src/motion_model.cpp src/particle_filter.cpp src/localizer.cpp)
+  src/motion_model.cpp src/particle_filter.cpp src/localizer.cpp src/localizer_params.cpp)
 target_include_directories(trolley_localization_core PUBLIC include ${EIGEN3_INCLUDE_DIRS}
   ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include)
 
@@ -45,6 +45,12 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(loc_test_${t} PRIVATE test/unit)
     target_link_libraries(loc_test_${t} trolley_localization_core GTest::gtest_main)
   endforeach()
+  # Tables vs config/localization.yaml (yaml-cpp; no ROS).
+  find_package(yaml-cpp REQUIRED)
+  catkin_add_gtest(loc_test_param_drift test/unit/test_param_drift.cpp)
+  target_include_directories(loc_test_param_drift PRIVATE src/nodelet ${YAML_CPP_INCLUDE_DIR})
+  target_compile_definitions(loc_test_param_drift PRIVATE TROLLEY_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config")
+  target_link_libraries(loc_test_param_drift trolley_localization_core ${YAML_CPP_LIBRARIES} GTest::gtest_main)
   find_package(rostest REQUIRED)
   add_rostest(test/localization_nodelet.test DEPENDENCIES trolley_localization_nodelet)
   add_rostest(test/bad_params.test DEPENDENCIES trolley_localization_nodelet)

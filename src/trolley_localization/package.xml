@@ -25,6 +25,7 @@
   <depend>trolley_common</depend>
   <build_depend>trolley_sim</build_depend>  <!-- loc_bench runs on the simulator's core -->
   <test_depend>gtest</test_depend>
+  <test_depend>yaml-cpp</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>trolley_map_server</test_depend>

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "trolley_localization/localizer.h"
+#include "trolley_localization/localizer_params.h"
 #include "trolley_sim/lidar.h"
 #include "trolley_sim/people.h"
 #include "trolley_sim/setup.h"
@@ -97,6 +98,34 @@ std::vector<Pose2> planPath(const DistanceField& f, double sx, double sy, double
   return {};
 }
 
+/// The map's exact rigid symmetries besides the identity: rotations by 90, 180, 270 deg about the
+/// grid's centre that map every cell's occupancy onto itself (the tracking area: 3, the narrow
+/// space and the hall: 1 (180 deg), the airport: none). A scan cannot tell a pose from its images.
+std::vector<Pose2> mapSymmetries(const trolley::Grid& g)
+{
+  std::vector<Pose2> out;
+  const double cx = g.origin_x + 0.5 * g.width * g.resolution, cy = g.origin_y + 0.5 * g.height * g.resolution;
+  for (int k = 1; k <= 3; ++k)
+  {
+    if (k != 2 && g.width != g.height)
+      continue;
+    bool same = true;
+    for (int y = 0; y < g.height && same; ++y)
+      for (int x = 0; x < g.width && same; ++x)
+      {
+        // cell (x, y) rotated by k * 90 deg about the centre
+        const int rx = k == 1 ? g.height - 1 - y : (k == 2 ? g.width - 1 - x : y);
+        const int ry = k == 1 ? x : (k == 2 ? g.height - 1 - y : g.width - 1 - x);
+        same = (g.at(x, y) >= 65) == (g.at(rx, ry) >= 65);
+      }
+    if (!same)
+      continue;
+    const double a = k * M_PI / 2.0, c = std::cos(a), sn = std::sin(a);
+    out.push_back({ cx - (c * cx - sn * cy), cy - (sn * cx + c * cy), a });  // p -> R (p - c) + c
+  }
+  return out;
+}
+
 struct RunConfig
 {
   int rings{ 16 };
@@ -108,7 +137,26 @@ struct RunConfig
 struct RunResult
 {
   std::vector<double> pos_err, yaw_err, update_ms;
-  double recover_s{ -1.0 };
+  double recover_s{ -1.0 };      ///< within 10 cm of the truth for 1 s
+  double recover_sym_s{ -1.0 };  ///< within 10 cm of the truth or one of its images under the map's symmetries
+};
+
+/// Time tracking of "good for 1 s" from t_event.
+struct GoodFor
+{
+  double since{ -1.0 };
+  /// Returns true (and sets out) the first time `good` has held for 1 s.
+  void step(bool good, double t, double t_event, double& out)
+  {
+    if (out >= 0.0)
+      return;
+    if (!good)
+      since = -1.0;
+    else if (since < 0.0)
+      since = t;
+    if (since >= 0.0 && t - since >= 1.0 - 1e-9)
+      out = since - t_event;
+  }
 };
 
 double percentile(std::vector<double> v, double q)
@@ -122,7 +170,26 @@ double percentile(std::vector<double> v, double q)
 RunResult run(const trolley_sim::SimSetup& setup, const std::vector<Pose2>& path, const RunConfig& cfg)
 {
   RunResult res;
+  const std::vector<Pose2> symmetries = mapSymmetries(setup.grid);
   LocalizerParams lp;
+  if (const char* set = std::getenv("LOC_BENCH_SET"))  // "key=value,key=value": overrides of the defaults (tuning)
+  {
+    std::stringstream ss(set);
+    std::string kv;
+    while (std::getline(ss, kv, ','))
+    {
+      const std::size_t eq = kv.find('=');
+      const std::string key = kv.substr(0, eq), value = eq == std::string::npos ? "" : kv.substr(eq + 1);
+      trolley::ParamValue v;
+      if (value == "true" || value == "false")
+        v = value == "true";
+      else if (value.find_first_of(".eE") == std::string::npos)
+        v = std::stoi(value);
+      else
+        v = std::stod(value);
+      localizerParamTable().set(lp, key, v);
+    }
+  }
   lp.refine = cfg.refine;
   Localizer loc(lp);
   loc.setMap(setup.grid);
@@ -162,7 +229,7 @@ RunResult run(const trolley_sim::SimSetup& setup, const std::vector<Pose2>& path
   std::size_t target = 0;
   const double dt = 0.1, t_kidnap = 8.0;
   double t_event = cfg.mode == RunConfig::kGlobal ? 0.0 : (cfg.mode == RunConfig::kKidnap ? t_kidnap : -1.0);
-  double good_since = -1.0;
+  GoodFor good_truth, good_sym;
   bool kidnapped = false;
   std::vector<trolley_sim::LidarPoint> pts;
   std::vector<trolley_sim::LidarObject> objects;
@@ -247,22 +314,33 @@ RunResult run(const trolley_sim::SimSetup& setup, const std::vector<Pose2>& path
       std::fprintf(stderr, "refine %d mode %d rings %d t %.1f out %s state %s has %d err %.3f %.2f n %d inj %d ess %.0f w %.3f %.3f %.3f ref %d inl %.2f\n",
                    cfg.refine, cfg.mode, cfg.rings, t, toString(out.outcome), toString(out.state), out.has_pose, ep, ey * 57.3,
                    out.particles, out.filter.injected, out.filter.ess, out.filter.w_avg, out.filter.w_slow,
-                   out.filter.w_fast, out.refined, out.match.inlier_ratio);
+                   out.filter.w_fast, out.refined, out.match.inlier_ratio),
+      std::fprintf(stderr, "    lik truth %.4f est %.4f nearest %.3f\n", loc.filter().beamLikelihood(truth, scan.points),
+                   loc.filter().beamLikelihood(out.pose, scan.points), [&] {
+                     double m = 1e9;
+                     for (const Particle& q : loc.filter().particles())
+                       m = std::min(m, std::hypot(q.pose.x - truth.x, q.pose.y - truth.y) +
+                                           std::fabs(wrapAngle(q.pose.yaw - truth.yaw)));
+                     return m;
+                   }());
     const bool good = out.has_pose && out.state == LocalizerState::kTracking && ep < 0.1;
+    bool good_image = good;
+    for (const Pose2& sym : symmetries)
+    {
+      const Pose2 image = compose(sym, truth);
+      good_image = good_image || (out.has_pose && out.state == LocalizerState::kTracking &&
+                                  std::hypot(out.pose.x - image.x, out.pose.y - image.y) < 0.1);
+    }
     if (cfg.mode == RunConfig::kTrack && t >= 1.0)
     {
       res.pos_err.push_back(out.has_pose ? ep : 1e3);
       res.yaw_err.push_back(out.has_pose ? ey : M_PI);
     }
-    if (t_event >= 0.0 && t >= t_event && res.recover_s < 0.0 && (cfg.mode != RunConfig::kKidnap || kidnapped))
+    if (t_event >= 0.0 && t >= t_event && (cfg.mode != RunConfig::kKidnap || kidnapped))
     {
-      if (!good)
-        good_since = -1.0;
-      else if (good_since < 0.0)
-        good_since = t;
-      if (good_since >= 0.0 && t - good_since >= 1.0 - 1e-9)
-        res.recover_s = good_since - t_event;
-      if (t - t_event > 30.0)
+      good_truth.step(good, t, t_event, res.recover_s);
+      good_sym.step(good_image, t, t_event, res.recover_sym_s);
+      if (t - t_event > 30.0 || res.recover_s >= 0.0)
         break;
     }
   }
@@ -311,14 +389,17 @@ std::string variant(const trolley_sim::SimSetup& setup, const std::vector<Pose2>
   {
     g.mode = std::string(std::getenv("LOC_BENCH_ONLY")) == "global" ? RunConfig::kGlobal : RunConfig::kKidnap;
     g.duration = 40.0;
-    return "{\"only\": " + num(run(setup, path, g).recover_s, 1) + "}";
+    const RunResult r = run(setup, path, g);
+    return "{\"only\": " + num(r.recover_s, 1) + ", \"only_sym\": " + num(r.recover_sym_s, 1) + "}";
   }
   g.mode = RunConfig::kGlobal;
   g.duration = 40.0;
   RunConfig k = g;
   k.mode = RunConfig::kKidnap;
-  o << "\"global_converge_s\": " << num(run(setup, path, g).recover_s, 1)
-    << ", \"kidnap_recover_s\": " << num(run(setup, path, k).recover_s, 1) << "}";
+  const RunResult rg = run(setup, path, g), rk = run(setup, path, k);
+  o << "\"global_converge_s\": " << num(rg.recover_s, 1) << ", \"global_converge_sym_s\": " << num(rg.recover_sym_s, 1)
+    << ", \"kidnap_recover_s\": " << num(rk.recover_s, 1) << ", \"kidnap_recover_sym_s\": " << num(rk.recover_sym_s, 1)
+    << "}";
   return o.str();
 }
 }  // namespace
@@ -372,7 +453,8 @@ int main(int argc, char** argv)
       else
         path.insert(path.end(), leg.begin() + 1, leg.end());
     }
-    const std::string line = "{\"map\": \"" + sc.map + "\", \"refined\": " + variant(setup, path, true, dur) +
+    const std::string line = "{\"map\": \"" + sc.map + "\", \"map_symmetries\": " +
+                             std::to_string(mapSymmetries(setup.grid).size()) + ", \"refined\": " + variant(setup, path, true, dur) +
                              ", \"mcl_only\": " + variant(setup, path, false, dur) + "}";
     std::printf("%s\n", line.c_str());
     std::fflush(stdout);

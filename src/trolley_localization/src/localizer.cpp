@@ -208,13 +208,17 @@ LocalizerOutput Localizer::process(double stamp, const Pose2& odom, const Scan2D
   update_odom_ = odom;
   update_stamp_ = stamp;
   LocalizerOutput o;
+  const Pose2 reference = compose(map_to_odom_, odom);  // the last good pose carried by odometry
+  filter_.setSearchCentre(has_pose_ ? &reference : nullptr);
   o.filter = filter_.update(scan);
   // after a collapse (kidnap), no refinement until the filter has re-converged by itself: the
   // refinement's feedback would hold the particles on the old, locally fitting pose
   if (o.filter.recovering)
     recovering_ = true;
-  const Pose2 reference = compose(map_to_odom_, odom);  // the last good pose carried by odometry
-  const ParticleEstimate e = filter_.estimate(has_pose_ && use_reference_ ? &reference : nullptr);
+  ParticleEstimate e = filter_.estimate(has_pose_ && use_reference_ ? &reference : nullptr);
+  const bool injected = o.filter.injected > 0;
+  if (injected)
+    e.converged = false;  // the injected particles carry no weight yet: the next update decides
   Pose2 pose = e.pose;
   Eigen::Matrix3d cov = e.covariance;
   bool refined = false;
@@ -239,7 +243,10 @@ LocalizerOutput Localizer::process(double stamp, const Pose2& odom, const Scan2D
   }
   if (recovering_ && e.converged && !o.filter.recovering && e.modes <= 1)
     recovering_ = false;
-  state_ = e.converged ? LocalizerState::kTracking : LocalizerState::kSearching;
+  if (e.converged && state_ != LocalizerState::kTracking)
+    filter_.resetAverages();  // w_slow from the tracked likelihood, not from the spread-out start
+  if (!injected)
+    state_ = e.converged ? LocalizerState::kTracking : LocalizerState::kSearching;
   if (e.converged)
   {
     map_to_odom_ = compose(pose, inverse(odom));

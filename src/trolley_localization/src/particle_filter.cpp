@@ -63,6 +63,10 @@ void ParticleFilterParams::validate() const
   require(candidate_yaws >= 1, "candidate_yaws", "must be >= 1");
   require(candidate_beams >= 3, "candidate_beams", "must be >= 3");
   require(polish >= 1, "polish", "must be >= 1");
+  require(finitePositive(candidate_truncation), "candidate_truncation", "must be > 0");
+  require(reset_modes >= 1, "reset_modes", "must be >= 1");
+  require(std::isfinite(local_radius) && local_radius >= 0.0, "local_radius", "must be >= 0");
+  require(finitePositive(local_step), "local_step", "must be > 0");
   require(std::isfinite(free_clearance) && free_clearance >= 0.0, "free_clearance", "must be >= 0");
   require(finitePositive(cluster_radius), "cluster_radius", "must be > 0");
   require(finitePositive(converged_std_xy), "converged_std_xy", "must be > 0");
@@ -72,6 +76,7 @@ void ParticleFilterParams::validate() const
   require(std::isfinite(mode_weight) && mode_weight > 0.0 && mode_weight <= converged_weight, "mode_weight",
           "must be in (0, converged_weight]");
   require(max_modes >= 1, "max_modes", "must be >= 1");
+  require(seed >= 0, "seed", "must be >= 0");
   motion.validate();
   sensor.validate();
 }
@@ -85,7 +90,7 @@ int kldBound(int k, double err, double z)
   return static_cast<int>(std::ceil((k - 1) / (2.0 * err) * b * b * b));
 }
 
-ParticleFilter::ParticleFilter(const ParticleFilterParams& params) : p_(params), rng_(params.seed)
+ParticleFilter::ParticleFilter(const ParticleFilterParams& params) : p_(params), rng_(static_cast<uint64_t>(params.seed))
 {
   p_.validate();
   ScanMatcherParams mp;
@@ -98,6 +103,7 @@ void ParticleFilter::setMap(const DistanceField* field)
 {
   field_ = field;
   free_.clear();
+  blocks_.clear();
   if (!field_ || field_->empty())
     return;
   const Grid& g = field_->grid();
@@ -108,6 +114,24 @@ void ParticleFilter::setMap(const DistanceField* field)
       if (v >= 0 && v < 20 && field_->cell(cx, cy) >= p_.free_clearance)
         free_.push_back(cy * g.width + cx);
     }
+  // the global candidates' lattice: blocks of side h with h^2 = free area / positions
+  const double area = static_cast<double>(free_.size()) * g.resolution * g.resolution;
+  const int positions =
+      std::clamp(static_cast<int>(std::ceil(area * p_.candidate_density)), p_.min_candidates, p_.max_candidates);
+  const int hc = std::max(1, static_cast<int>(std::lround(std::sqrt(area / positions) / g.resolution)));
+  std::unordered_map<int64_t, std::size_t> block_of;
+  blocks_.clear();
+  for (int idx : free_)
+  {
+    const int64_t key = static_cast<int64_t>((idx / g.width) / hc) * (g.width / hc + 1) + (idx % g.width) / hc;
+    auto it = block_of.find(key);
+    if (it == block_of.end())
+    {
+      it = block_of.emplace(key, blocks_.size()).first;
+      blocks_.emplace_back();
+    }
+    blocks_[it->second].push_back(idx);
+  }
 }
 
 void ParticleFilter::initialise(const Pose2& pose, const Eigen::Matrix3d& cov)
@@ -176,7 +200,7 @@ double ParticleFilter::beamLikelihood(const Pose2& pose, const std::vector<Point
   return std::exp(sum / beams.size());
 }
 
-std::vector<Pose2> ParticleFilter::bestCandidates(const Scan2D& scan)
+std::vector<Pose2> ParticleFilter::bestCandidates(const Scan2D& scan, const Pose2* around)
 {
   std::vector<Pose2> out;
   if (!field_ || free_.empty())
@@ -186,62 +210,104 @@ std::vector<Pose2> ParticleFilter::bestCandidates(const Scan2D& scan)
   if (beams.size() < 3)
     return out;
   const Grid& g = field_->grid();
-  const double area = static_cast<double>(free_.size()) * g.resolution * g.resolution;
-  const int positions =
-      std::clamp(static_cast<int>(std::ceil(area * p_.candidate_density)), p_.min_candidates, p_.max_candidates);
-  const double trunc2 = 0.25 * 0.25;
+  const double trunc2 = p_.candidate_truncation * p_.candidate_truncation;
+  const std::size_t keep = static_cast<std::size_t>(p_.polish);
   struct Cand
   {
     double cost;
     Pose2 pose;
+    bool operator<(const Cand& o) const { return cost < o.cost; }
   };
-  std::vector<Cand> cands;
-  cands.reserve(static_cast<std::size_t>(positions) * p_.candidate_yaws);
-  std::vector<double> cy(p_.candidate_yaws), sy(p_.candidate_yaws);
-  for (int i = 0; i < positions; ++i)
-  {
-    const Pose2 base = randomFreePose();
+  std::vector<Cand> heap;  // max-heap of the best `keep` (exact pruning: a cost only grows with beams)
+  heap.reserve(keep + 1);
+  std::vector<double> cs(p_.candidate_yaws), sn(p_.candidate_yaws);
+  auto tryPosition = [&](double x, double y, double yaw0) {
     for (int k = 0; k < p_.candidate_yaws; ++k)
     {
-      const double yaw = wrapAngle(base.yaw + 2.0 * M_PI * k / p_.candidate_yaws);
+      const double yaw = wrapAngle(yaw0 + 2.0 * M_PI * k / p_.candidate_yaws);
       const double c = std::cos(yaw), s = std::sin(yaw);
+      const double bound = heap.size() >= keep ? heap.front().cost : 1e300;
       double cost = 0.0;
       for (const Point2& b : beams)
       {
-        const double d = field_->nearestDistance(base.x + c * b.x - s * b.y, base.y + s * b.x + c * b.y);
+        const double d = field_->nearestDistance(x + c * b.x - s * b.y, y + s * b.x + c * b.y);
         cost += std::min(d * d, trunc2);
+        if (cost >= bound)
+          break;
       }
-      cands.push_back({ cost, { base.x, base.y, yaw } });
+      if (cost >= bound)
+        continue;
+      heap.push_back({ cost, { x, y, yaw } });
+      std::push_heap(heap.begin(), heap.end());
+      if (heap.size() > keep)
+      {
+        std::pop_heap(heap.begin(), heap.end());
+        heap.pop_back();
+      }
     }
+  };
+  // global: one random free cell per block of the lattice (stratified over the free space)
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (const std::vector<int>& block : blocks_)
+  {
+    const int idx = block[static_cast<std::size_t>(u01(rng_) * block.size()) % block.size()];
+    double x, y;
+    g.cellToWorld(idx % g.width, idx / g.width, x, y);
+    tryPosition(x, y, 2.0 * M_PI * u01(rng_));
   }
-  const std::size_t keep = std::min<std::size_t>(static_cast<std::size_t>(p_.polish), cands.size());
-  std::partial_sort(cands.begin(), cands.begin() + keep, cands.end(),
-                    [](const Cand& a, const Cand& b) { return a.cost < b.cost; });
+  // local: a dense lattice around the last pose (a kidnapped robot is usually near it)
+  if (around && around->finite() && p_.local_radius > 0.0)
+  {
+    const int n = static_cast<int>(std::floor(p_.local_radius / p_.local_step));
+    for (int i = -n; i <= n; ++i)
+      for (int j = -n; j <= n; ++j)
+      {
+        if (std::hypot(i, j) * p_.local_step > p_.local_radius)
+          continue;
+        const double x = around->x + i * p_.local_step, y = around->y + j * p_.local_step;
+        int cx, cy;
+        if (!g.worldToCell(x, y, cx, cy) || g.at(cx, cy) < 0 || g.at(cx, cy) >= 20 ||
+            field_->cell(cx, cy) < p_.free_clearance)
+          continue;
+        tryPosition(x, y, around->yaw);
+      }
+  }
+  std::sort(heap.begin(), heap.end());
   Scan2D sub;  // more beams for the refinement than for the coarse score
   selectBeams(scan, 120, beams);
   for (const Point2& b : beams)
     sub.push(b.x, b.y);
   std::vector<Cand> polished;
-  for (std::size_t i = 0; i < keep; ++i)
+  for (const Cand& c : heap)
   {
-    const MatchResult r = polisher_.match(*field_, sub, cands[i].pose);
+    const MatchResult r = polisher_.match(*field_, sub, c.pose);
     if (r.usable())
       polished.push_back({ -r.score, r.pose });
   }
-  std::sort(polished.begin(), polished.end(), [](const Cand& a, const Cand& b) { return a.cost < b.cost; });
+  std::sort(polished.begin(), polished.end());
+  // distinct modes, best first
   for (const Cand& c : polished)
-    out.push_back(c.pose);
+  {
+    bool dup = false;
+    for (const Pose2& o : out)
+      dup = dup || (std::hypot(o.x - c.pose.x, o.y - c.pose.y) < p_.cluster_radius &&
+                    std::fabs(wrapAngle(o.yaw - c.pose.yaw)) < 0.5);  // as estimate() clusters
+    if (!dup)
+      out.push_back(c.pose);
+    if (static_cast<int>(out.size()) >= p_.reset_modes)
+      break;
+  }
   return out;
 }
 
-std::vector<Pose2> ParticleFilter::resetPoses(const Scan2D* scan, int count)
+std::vector<Pose2> ParticleFilter::resetPoses(const Scan2D* scan, int count, const Pose2* around)
 {
   std::vector<Pose2> out;
   if (!field_ || free_.empty() || count <= 0)
     return out;
-  std::vector<Pose2> best = scan ? bestCandidates(*scan) : std::vector<Pose2>();
+  std::vector<Pose2> best = scan ? bestCandidates(*scan, around) : std::vector<Pose2>();
   std::normal_distribution<double> nxy(0.0, 0.1), nyaw(0.0, 0.03);
-  const std::size_t modes = std::min<std::size_t>(best.size(), 10);
+  const std::size_t modes = best.size();
   for (int i = 0; i < count; ++i)
   {
     if (modes == 0)
@@ -355,7 +421,7 @@ void ParticleFilter::resample(int inject, const Scan2D& scan)
     draw.push_back(particles_[i].pose);
   }
   std::shuffle(draw.begin(), draw.end(), rng_);
-  std::vector<Pose2> injected = resetPoses(&scan, std::min(inject, nmax));
+  std::vector<Pose2> injected = resetPoses(&scan, std::min(inject, nmax), has_centre_ ? &centre_ : nullptr);
   std::vector<Particle> next;
   next.reserve(static_cast<std::size_t>(nmax));
   std::unordered_map<uint64_t, int> bins;
@@ -452,12 +518,13 @@ ParticleEstimate ParticleFilter::estimate(const Pose2* reference) const
   best.converged = best.cluster_weight >= p_.converged_weight && tight(best);
   if (reference)
   {
+    const double heaviest = best.cluster_weight;
     double dmin = 1e300;
     for (const ParticleEstimate& e : modes)
     {
       const double d = std::hypot(e.pose.x - reference->x, e.pose.y - reference->y) +
                        std::fabs(wrapAngle(e.pose.yaw - reference->yaw));  // 1 rad counts as 1 m
-      if (e.cluster_weight >= p_.mode_weight && tight(e) && d < dmin)
+      if (e.cluster_weight >= p_.mode_weight * heaviest && tight(e) && d < dmin)
       {
         dmin = d;
         best = e;

@@ -36,12 +36,22 @@ namespace trolley
 namespace localization
 {
 
+/// The localizer's scan filter defaults (config/localization.yaml): the walls of the simulator
+/// are 2 m high, the cap keeps the refinement's cost bounded.
+inline ScanFilterParams localizerScanDefaults()
+{
+  ScanFilterParams s;
+  s.z_max = 1.95;
+  s.max_points = 1500;
+  return s;
+}
+
 struct LocalizerParams
 {
   DistanceFieldParams field;
   ParticleFilterParams filter;
   ScanMatcherParams matcher;
-  ScanFilterParams scan;         ///< how the nodelet / bench build the scan (not used by the core itself)
+  ScanFilterParams scan{ localizerScanDefaults() };  ///< how the nodelet / bench build the scan (not used by the core itself)
   double update_min_d{ 0.05 };   ///< [m]
   double update_min_a{ 0.05 };   ///< [rad]
   double update_min_rate{ 2.0 }; ///< updates per second while still; 0: motion only [Hz]

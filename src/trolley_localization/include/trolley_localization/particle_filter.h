@@ -77,14 +77,18 @@ struct ParticleFilterParams
   int candidate_yaws{ 36 };     ///< headings tried per candidate position [-]
   int candidate_beams{ 24 };    ///< beams per candidate score [-]
   int polish{ 100 };            ///< best candidates refined by the scan matcher [-]
+  double candidate_truncation{ 0.25 };  ///< coarse score: per-beam distance truncated here [m]
+  int reset_modes{ 10 };        ///< distinct refined candidates the reset particles are drawn around [-]
+  double local_radius{ 0.0 };   ///< injection: also a dense lattice within this of the search centre (0: off) [m]
+  double local_step{ 0.2 };     ///< its spacing [m]
   double free_clearance{ 0.2 }; ///< free-space poses keep this distance from walls [m]
   double cluster_radius{ 1.0 }; ///< the estimate is the mean of the best bin's neighbourhood [m]
   double converged_std_xy{ 0.3 };    ///< converged: cluster std-dev below this ... [m]
   double converged_std_yaw{ 0.15 };  ///< ... and this [rad]
   double converged_weight{ 0.8 };    ///< ... holding this share of the weight [-]
-  double mode_weight{ 0.3 };    ///< with a reference pose: a cluster of this weight nearest to it also counts [-]
+  double mode_weight{ 0.3 };    ///< with a reference pose: a tight cluster holding this share of the heaviest one's weight, nearest to it, is the estimate [-]
   int max_modes{ 5 };           ///< clusters considered by estimate() [-]
-  uint64_t seed{ 1 };           ///< random generator seed (deterministic runs) [-]
+  int seed{ 1 };                ///< random generator seed (deterministic runs), >= 0 [-]
   MotionModelParams motion;
   LikelihoodFieldParams sensor;
 
@@ -147,13 +151,26 @@ public:
   /// Weights by the scan, updates w_slow/w_fast, resamples when the ESS drops (KLD-sampling and
   /// injection). Without a map or usable beams, nothing changes.
   ParticleUpdate update(const Scan2D& scan);
+  /// Where the injection's local lattice is centred (the last good pose carried by odometry);
+  /// nullptr: no local search.
+  void setSearchCentre(const Pose2* centre)
+  {
+    has_centre_ = centre != nullptr;
+    if (centre)
+      centre_ = *centre;
+  }
+  /// Forgets w_slow and w_fast: the next update starts both from its w_avg. The localizer calls it
+  /// when the particles first converge: averages that began on a spread-out cloud (global
+  /// localization, a wide initial pose) sit far below the likelihood of a tracked pose, and with
+  /// alpha_slow ~ 0.001 they would take minutes to rise, hiding a kidnap from the injection.
+  void resetAverages() { w_slow_ = w_fast_ = 0.0; }
   /// Moves every particle by the same correction (the refinement's), in the map frame.
   void shift(const Pose2& from, const Pose2& to);
 
   /// The estimate: particles are grouped into up to max_modes clusters (cluster_radius, 0.5 rad)
   /// around the heaviest KLD bins. Without `reference`, the heaviest cluster, converged when it is
   /// tight (converged_std_*) and holds converged_weight. With a reference (the last good pose
-  /// carried by odometry), among the tight clusters holding at least mode_weight the one nearest
+  /// carried by odometry), among the tight clusters holding at least mode_weight x the heaviest cluster's weight the one nearest
   /// to it (1 rad counting as 1 m), converged (else as without a reference): in a symmetric hall a kidnapped robot's true pose and its mirror image
   /// explain the scan equally well, and continuity picks the nearer.
   ParticleEstimate estimate(const Pose2* reference = nullptr) const;
@@ -167,14 +184,17 @@ private:
   void selectBeams(const Scan2D& scan, int max_beams, std::vector<Point2>& out) const;
   Pose2 randomFreePose();
   /// The candidate poses of the file comment, refined and sorted (best first); empty without a map.
-  std::vector<Pose2> bestCandidates(const Scan2D& scan);
+  std::vector<Pose2> bestCandidates(const Scan2D& scan, const Pose2* around);
   /// `count` poses drawn around the best candidates (or uniform when there are none).
-  std::vector<Pose2> resetPoses(const Scan2D* scan, int count);
+  std::vector<Pose2> resetPoses(const Scan2D* scan, int count, const Pose2* around = nullptr);
   void resample(int inject, const Scan2D& scan);
 
   ParticleFilterParams p_;
   const DistanceField* field_{ nullptr };
   std::vector<int> free_;  ///< indices of free cells with clearance
+  std::vector<std::vector<int>> blocks_;  ///< free_ grouped by the global candidates' lattice blocks
+  bool has_centre_{ false };
+  Pose2 centre_;  ///< the local search's centre (setSearchCentre)
   std::vector<Particle> particles_;
   double w_slow_{ 0.0 }, w_fast_{ 0.0 };
   std::mt19937_64 rng_;
