@@ -10,6 +10,8 @@ input: cloud                 # cloud: sensor_msgs/PointCloud2 on cloud_topic (x 
                              # scan: sensor_msgs/LaserScan on scan_topic
 # cloud_topic: /leader/lidar/points   # default /<robot>/lidar/points
 # scan_topic: /leader/scan            # default /<robot>/scan
+# odom_frame: leader/odom             # default <robot>/odom
+# base_frame: leader/base_link        # default <robot>/base_link
 map_topic: /map              # nav_msgs/OccupancyGrid (latched); a new map rebuilds the distance field, the pose is kept
 map_frame: map
 publish_tf: true             # tf map -> <robot>/odom (the simulator's is off when the localizer runs)
@@ -61,18 +63,24 @@ filter:
   alpha_slow: 0.001          # [recovery_alpha_slow]
   alpha_fast: 0.1            # [recovery_alpha_fast]
   injection_threshold: 0.1   # inject free-space poses only when 1 - w_fast/w_slow exceeds this
-  candidate_density: 1.0     # sensor resetting: candidate positions per m^2 of free space
+  candidate_density: 4.0     # sensor resetting / global localization: candidate positions per m^2 of free space (a stratified lattice)
   min_candidates: 3000       # ... at least (small maps)
-  max_candidates: 20000      # ... at most
-  candidate_yaws: 36         # headings per candidate position
+  max_candidates: 40000      # ... at most
+  candidate_yaws: 72         # headings per candidate position
   candidate_beams: 24        # beams of the coarse candidate score
-  polish: 100                # best candidates refined by the scan matcher
+  polish: 200                # best candidates (coarse score, exact pruning) refined by the scan matcher
+  candidate_truncation: 0.4  # coarse score: sum of per-beam squared distances truncated at this [m]
+  reset_modes: 30            # distinct refined candidates (cluster_radius apart) the particles are drawn around
+  local_radius: 4.0          # an injection also searches a dense lattice within this of the last pose (0: off) [m]
+  local_step: 0.2            # its spacing [m]
+  local_yaw: 0.6             # ... headings within this of the last pose's [rad]
+  local_share: 0.5           # share of the injected particles drawn around the 3 best local modes
   free_clearance: 0.2        # free-space poses keep this far from walls [m]
   cluster_radius: 1.0        # estimate = weighted mean around the heaviest bin [m]
   converged_std_xy: 0.3      # converged when the cluster's std-dev is below this ... [m]
   converged_std_yaw: 0.15    # ... and this [rad]
   converged_weight: 0.8      # ... and it holds this share of the weight
-  mode_weight: 0.3           # or, after a good pose, a tight cluster of this weight nearest to it (symmetric maps)
+  mode_weight: 0.3           # or, after a good pose, the tight cluster nearest to it holding this share of the heaviest's weight (symmetric maps)
   max_modes: 5               # clusters considered
   seed: 1                    # random generator seed (deterministic given the same inputs)
 motion:                      # odometry motion model [odom_alpha1..4], variances per unit^2

@@ -87,6 +87,9 @@ const ParamTable<ParticleFilterParams>& filterTable()
       .add("filter/local_radius", &S::local_radius, "m", "injection: also a dense lattice within this of the last pose",
            kNonNeg)
       .add("filter/local_step", &S::local_step, "m", "spacing of that lattice", kPos)
+      .add("filter/local_yaw", &S::local_yaw, "rad", "... and its headings within this of the last pose's", kNonNeg)
+      .add("filter/local_share", &S::local_share, "-", "share of the injected particles around the local modes",
+           Bounds::between(0.0, 1.0))
       .add("filter/free_clearance", &S::free_clearance, "m", "free-space poses keep this far from walls", kNonNeg)
       .add("filter/cluster_radius", &S::cluster_radius, "m", "estimate = weighted mean around the heaviest bin", kPos)
       .add("filter/converged_std_xy", &S::converged_std_xy, "m", "converged when the cluster's std-dev is below this", kPos)

@@ -67,6 +67,8 @@ void ParticleFilterParams::validate() const
   require(reset_modes >= 1, "reset_modes", "must be >= 1");
   require(std::isfinite(local_radius) && local_radius >= 0.0, "local_radius", "must be >= 0");
   require(finitePositive(local_step), "local_step", "must be > 0");
+  require(std::isfinite(local_yaw) && local_yaw >= 0.0, "local_yaw", "must be >= 0");
+  require(std::isfinite(local_share) && local_share >= 0.0 && local_share <= 1.0, "local_share", "must be in [0, 1]");
   require(std::isfinite(free_clearance) && free_clearance >= 0.0, "free_clearance", "must be >= 0");
   require(finitePositive(cluster_radius), "cluster_radius", "must be > 0");
   require(finitePositive(converged_std_xy), "converged_std_xy", "must be > 0");
@@ -200,9 +202,19 @@ double ParticleFilter::beamLikelihood(const Pose2& pose, const std::vector<Point
   return std::exp(sum / beams.size());
 }
 
-std::vector<Pose2> ParticleFilter::bestCandidates(const Scan2D& scan, const Pose2* around)
+namespace
 {
-  std::vector<Pose2> out;
+struct Cand
+{
+  double cost;
+  Pose2 pose;
+  bool operator<(const Cand& o) const { return cost < o.cost; }
+};
+}  // namespace
+
+ParticleFilter::Candidates ParticleFilter::bestCandidates(const Scan2D& scan, const Pose2* around)
+{
+  Candidates out;
   if (!field_ || free_.empty())
     return out;
   std::vector<Point2> beams;
@@ -212,17 +224,10 @@ std::vector<Pose2> ParticleFilter::bestCandidates(const Scan2D& scan, const Pose
   const Grid& g = field_->grid();
   const double trunc2 = p_.candidate_truncation * p_.candidate_truncation;
   const std::size_t keep = static_cast<std::size_t>(p_.polish);
-  struct Cand
-  {
-    double cost;
-    Pose2 pose;
-    bool operator<(const Cand& o) const { return cost < o.cost; }
-  };
-  std::vector<Cand> heap;  // max-heap of the best `keep` (exact pruning: a cost only grows with beams)
-  heap.reserve(keep + 1);
-  std::vector<double> cs(p_.candidate_yaws), sn(p_.candidate_yaws);
-  auto tryPosition = [&](double x, double y, double yaw0) {
-    for (int k = 0; k < p_.candidate_yaws; ++k)
+  // max-heaps of the best `keep` (exact pruning: a cost only grows with the beams)
+  // headings yaw0 + k 2 pi / candidate_yaws for k in [k0, k1]
+  auto tryPosition = [&](std::vector<Cand>& heap, double x, double y, double yaw0, int k0, int k1) {
+    for (int k = k0; k <= k1; ++k)
     {
       const double yaw = wrapAngle(yaw0 + 2.0 * M_PI * k / p_.candidate_yaws);
       const double c = std::cos(yaw), s = std::sin(yaw);
@@ -247,18 +252,20 @@ std::vector<Pose2> ParticleFilter::bestCandidates(const Scan2D& scan, const Pose
     }
   };
   // global: one random free cell per block of the lattice (stratified over the free space)
+  std::vector<Cand> global, local;
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   for (const std::vector<int>& block : blocks_)
   {
     const int idx = block[static_cast<std::size_t>(u01(rng_) * block.size()) % block.size()];
     double x, y;
     g.cellToWorld(idx % g.width, idx / g.width, x, y);
-    tryPosition(x, y, 2.0 * M_PI * u01(rng_));
+    tryPosition(global, x, y, 2.0 * M_PI * u01(rng_), 0, p_.candidate_yaws - 1);
   }
   // local: a dense lattice around the last pose (a kidnapped robot is usually near it)
   if (around && around->finite() && p_.local_radius > 0.0)
   {
     const int n = static_cast<int>(std::floor(p_.local_radius / p_.local_step));
+    const int ky = std::min(p_.candidate_yaws / 2, static_cast<int>(std::floor(p_.local_yaw * p_.candidate_yaws / (2.0 * M_PI))));
     for (int i = -n; i <= n; ++i)
       for (int j = -n; j <= n; ++j)
       {
@@ -269,34 +276,39 @@ std::vector<Pose2> ParticleFilter::bestCandidates(const Scan2D& scan, const Pose
         if (!g.worldToCell(x, y, cx, cy) || g.at(cx, cy) < 0 || g.at(cx, cy) >= 20 ||
             field_->cell(cx, cy) < p_.free_clearance)
           continue;
-        tryPosition(x, y, around->yaw);
+        tryPosition(local, x, y, around->yaw, -ky, ky);
       }
   }
-  std::sort(heap.begin(), heap.end());
   Scan2D sub;  // more beams for the refinement than for the coarse score
   selectBeams(scan, 120, beams);
   for (const Point2& b : beams)
     sub.push(b.x, b.y);
-  std::vector<Cand> polished;
-  for (const Cand& c : heap)
-  {
-    const MatchResult r = polisher_.match(*field_, sub, c.pose);
-    if (r.usable())
-      polished.push_back({ -r.score, r.pose });
-  }
-  std::sort(polished.begin(), polished.end());
-  // distinct modes, best first
-  for (const Cand& c : polished)
-  {
-    bool dup = false;
-    for (const Pose2& o : out)
-      dup = dup || (std::hypot(o.x - c.pose.x, o.y - c.pose.y) < p_.cluster_radius &&
-                    std::fabs(wrapAngle(o.yaw - c.pose.yaw)) < 0.5);  // as estimate() clusters
-    if (!dup)
-      out.push_back(c.pose);
-    if (static_cast<int>(out.size()) >= p_.reset_modes)
-      break;
-  }
+  // refined, distinct (as estimate() clusters), best first
+  auto modes = [&](std::vector<Cand>& heap, std::vector<Pose2>& poses, int max_modes) {
+    std::vector<Cand> polished;
+    for (const Cand& c : heap)
+    {
+      const MatchResult r = polisher_.match(*field_, sub, c.pose);
+      if (r.usable())
+        polished.push_back({ -r.score, r.pose });
+    }
+    std::sort(polished.begin(), polished.end());
+    for (const Cand& c : polished)
+    {
+      bool dup = false;
+      for (const Pose2& o : poses)
+        dup = dup || (std::hypot(o.x - c.pose.x, o.y - c.pose.y) < p_.cluster_radius &&
+                      std::fabs(wrapAngle(o.yaw - c.pose.yaw)) < 0.5);
+      if (!dup)
+        poses.push_back(c.pose);
+      if (static_cast<int>(poses.size()) >= max_modes)
+        break;
+    }
+  };
+  modes(global, out.global, p_.reset_modes);
+  // the local share goes to the few best local modes: the true pose near the last one must
+  // outweigh its images among the global modes, not be one of many local look-alikes
+  modes(local, out.local, 3);
   return out;
 }
 
@@ -305,17 +317,20 @@ std::vector<Pose2> ParticleFilter::resetPoses(const Scan2D* scan, int count, con
   std::vector<Pose2> out;
   if (!field_ || free_.empty() || count <= 0)
     return out;
-  std::vector<Pose2> best = scan ? bestCandidates(*scan, around) : std::vector<Pose2>();
+  const Candidates best = scan ? bestCandidates(*scan, around) : Candidates();
   std::normal_distribution<double> nxy(0.0, 0.1), nyaw(0.0, 0.03);
-  const std::size_t modes = best.size();
+  // a share local_share around the local modes (continuity: in a symmetric map the images of
+  // the true pose fit as well, the local search finds the one near the last pose), the rest global
+  const int n_local = best.local.empty() ? 0 : static_cast<int>(std::lround(p_.local_share * count));
   for (int i = 0; i < count; ++i)
   {
-    if (modes == 0)
+    const std::vector<Pose2>& from = i < n_local ? best.local : best.global;
+    if (from.empty())
     {
       out.push_back(randomFreePose());
       continue;
     }
-    const Pose2& m = best[static_cast<std::size_t>(i) % modes];
+    const Pose2& m = from[static_cast<std::size_t>(i) % from.size()];
     out.push_back({ m.x + nxy(rng_), m.y + nxy(rng_), wrapAngle(m.yaw + nyaw(rng_)) });
   }
   return out;

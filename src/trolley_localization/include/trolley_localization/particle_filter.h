@@ -71,16 +71,18 @@ struct ParticleFilterParams
   double alpha_slow{ 0.001 };   ///< augmented MCL long-term average rate [-]
   double alpha_fast{ 0.1 };     ///< short-term average rate [-]
   double injection_threshold{ 0.1 };  ///< inject only when 1 - w_fast / w_slow exceeds this [-]
-  double candidate_density{ 1.0 };  ///< candidate positions per m^2 of free space [1/m^2]
+  double candidate_density{ 4.0 };  ///< candidate positions per m^2 of free space [1/m^2]
   int min_candidates{ 3000 };   ///< candidate positions at least (small maps) [-]
-  int max_candidates{ 20000 };  ///< cap on candidate positions [-]
-  int candidate_yaws{ 36 };     ///< headings tried per candidate position [-]
+  int max_candidates{ 40000 };  ///< cap on candidate positions [-]
+  int candidate_yaws{ 72 };     ///< headings tried per candidate position [-]
   int candidate_beams{ 24 };    ///< beams per candidate score [-]
-  int polish{ 100 };            ///< best candidates refined by the scan matcher [-]
-  double candidate_truncation{ 0.25 };  ///< coarse score: per-beam distance truncated here [m]
-  int reset_modes{ 10 };        ///< distinct refined candidates the reset particles are drawn around [-]
-  double local_radius{ 0.0 };   ///< injection: also a dense lattice within this of the search centre (0: off) [m]
+  int polish{ 200 };            ///< best candidates refined by the scan matcher [-]
+  double candidate_truncation{ 0.4 };  ///< coarse score: per-beam distance truncated here [m]
+  int reset_modes{ 30 };        ///< distinct refined candidates the reset particles are drawn around [-]
+  double local_radius{ 4.0 };   ///< injection: also a dense lattice within this of the search centre (0: off) [m]
   double local_step{ 0.2 };     ///< its spacing [m]
+  double local_yaw{ 0.6 };      ///< ... and headings within this of the centre's [rad]
+  double local_share{ 0.5 };    ///< share of the injected particles drawn around the local modes [-]
   double free_clearance{ 0.2 }; ///< free-space poses keep this distance from walls [m]
   double cluster_radius{ 1.0 }; ///< the estimate is the mean of the best bin's neighbourhood [m]
   double converged_std_xy{ 0.3 };    ///< converged: cluster std-dev below this ... [m]
@@ -184,7 +186,11 @@ private:
   void selectBeams(const Scan2D& scan, int max_beams, std::vector<Point2>& out) const;
   Pose2 randomFreePose();
   /// The candidate poses of the file comment, refined and sorted (best first); empty without a map.
-  std::vector<Pose2> bestCandidates(const Scan2D& scan, const Pose2* around);
+  struct Candidates
+  {
+    std::vector<Pose2> global, local;  ///< distinct refined modes of each search, best first
+  };
+  Candidates bestCandidates(const Scan2D& scan, const Pose2* around);
   /// `count` poses drawn around the best candidates (or uniform when there are none).
   std::vector<Pose2> resetPoses(const Scan2D* scan, int count, const Pose2* around = nullptr);
   void resample(int inject, const Scan2D& scan);
