@@ -22,7 +22,7 @@ catkin_package(
 # Core: plain C++ + Eigen + trolley_common's ROS-free headers; no ROS include paths.
 # The scan matcher (scan2d, distance_field, scan_matcher) is shared with trolley_mapping.
 add_library(trolley_localization_core src/scan2d.cpp src/distance_field.cpp src/scan_matcher.cpp
-  src/motion_model.cpp src/particle_filter.cpp src/localizer.cpp src/localizer_params.cpp)
+  src/motion_model.cpp src/particle_filter.cpp src/particle_reset.cpp src/localizer.cpp src/localizer_params.cpp)
 target_include_directories(trolley_localization_core PUBLIC include ${EIGEN3_INCLUDE_DIRS}
   ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include)
 

@@ -27,10 +27,18 @@
 /// particles (when above injection_threshold) is replaced by poses drawn from the free space. A
 /// uniform draw would almost never land near the truth in a 10 000 m^2 terminal, so the injected
 /// poses come from the current scan (sensor resetting, Lenser and Veloso 2000): candidate
-/// positions drawn over the free space (candidate_density per m^2, within [min_candidates, max_candidates]), each
-/// with candidate_yaws headings, are scored by the truncated squared distance of
-/// candidate_beams beam endpoints; the best `polish` are refined by the scan matcher
-/// (scan_matcher.h) and the injected particles are drawn around the best refined poses.
+/// positions, one random free cell per block of a lattice over the free space (candidate_density
+/// per m^2, within [min_candidates, max_candidates]), each with candidate_yaws headings, are scored
+/// by the squared distances of candidate_beams beam endpoints truncated at candidate_truncation;
+/// the best `polish` (exact pruning: a candidate stops as soon as its partial cost exceeds the
+/// worst kept) are refined by the scan matcher (scan_matcher.h) and the particles are drawn around
+/// the best reset_modes distinct refined poses. On an injection with a search centre (the last
+/// good pose carried by odometry, setSearchCentre()) a dense lattice within local_radius and
+/// local_yaw of it is searched too and local_share of the injected particles goes to its 3 best
+/// modes: a kidnapped robot is usually near its last pose, and in a symmetric map the true pose
+/// must outweigh its images, which the global search finds as well.
+/// The averages w_slow/w_fast restart when the filter first converges (resetAverages()): begun on
+/// a spread-out cloud they would sit below a tracked pose's likelihood for minutes and hide a kidnap.
 /// Global localization starts from the same draw.
 
 #include <Eigen/Core>
