@@ -311,10 +311,10 @@ RunResult run(const trolley_sim::SimSetup& setup, const std::vector<Pose2>& path
     const double ep = std::hypot(out.pose.x - truth.x, out.pose.y - truth.y);
     const double ey = std::fabs(wrapAngle(out.pose.yaw - truth.yaw));
     if (std::getenv("LOC_BENCH_TRACE"))
-      std::fprintf(stderr, "refine %d mode %d rings %d t %.1f out %s state %s has %d err %.3f %.2f n %d inj %d ess %.0f w %.3f %.3f %.3f ref %d inl %.2f\n",
+      std::fprintf(stderr, "refine %d mode %d rings %d t %.1f out %s state %s has %d err %.3f %.2f n %d inj %d ess %.0f w %.3f %.3f %.3f ref %d inl %.2f ms %.1f\n",
                    cfg.refine, cfg.mode, cfg.rings, t, toString(out.outcome), toString(out.state), out.has_pose, ep, ey * 57.3,
                    out.particles, out.filter.injected, out.filter.ess, out.filter.w_avg, out.filter.w_slow,
-                   out.filter.w_fast, out.refined, out.match.inlier_ratio),
+                   out.filter.w_fast, out.refined, out.match.inlier_ratio, res.update_ms.back()),
       std::fprintf(stderr, "    lik truth %.4f est %.4f nearest %.3f\n", loc.filter().beamLikelihood(truth, scan.points),
                    loc.filter().beamLikelihood(out.pose, scan.points), [&] {
                      double m = 1e9;
