@@ -75,6 +75,7 @@ filter:
   local_step: 0.2            # its spacing [m]
   local_yaw: 0.6             # ... headings within this of the last pose's [rad]
   local_share: 0.5           # share of the injected particles drawn around the 3 best local modes
+  injection_global_share: 0.25  # an injection with a local search scores this random share of the global lattice (CPU while tracking)
   free_clearance: 0.2        # free-space poses keep this far from walls [m]
   cluster_radius: 1.0        # estimate = weighted mean around the heaviest bin [m]
   converged_std_xy: 0.3      # converged when the cluster's std-dev is below this ... [m]

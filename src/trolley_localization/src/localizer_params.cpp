@@ -88,6 +88,8 @@ const ParamTable<ParticleFilterParams>& filterTable()
            kNonNeg)
       .add("filter/local_step", &S::local_step, "m", "spacing of that lattice", kPos)
       .add("filter/local_yaw", &S::local_yaw, "rad", "... and its headings within this of the last pose's", kNonNeg)
+      .add("filter/injection_global_share", &S::injection_global_share, "-",
+           "an injection with a local search scores this share of the global lattice", Bounds::between(0.0, 1.0))
       .add("filter/local_share", &S::local_share, "-", "share of the injected particles around the local modes",
            Bounds::between(0.0, 1.0))
       .add("filter/free_clearance", &S::free_clearance, "m", "free-space poses keep this far from walls", kNonNeg)

@@ -68,6 +68,8 @@ void ParticleFilterParams::validate() const
   require(std::isfinite(local_radius) && local_radius >= 0.0, "local_radius", "must be >= 0");
   require(finitePositive(local_step), "local_step", "must be > 0");
   require(std::isfinite(local_yaw) && local_yaw >= 0.0, "local_yaw", "must be >= 0");
+  require(std::isfinite(injection_global_share) && injection_global_share >= 0.0 && injection_global_share <= 1.0,
+          "injection_global_share", "must be in [0, 1]");
   require(std::isfinite(local_share) && local_share >= 0.0 && local_share <= 1.0, "local_share", "must be in [0, 1]");
   require(std::isfinite(free_clearance) && free_clearance >= 0.0, "free_clearance", "must be >= 0");
   require(finitePositive(cluster_radius), "cluster_radius", "must be > 0");

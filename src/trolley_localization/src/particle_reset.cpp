@@ -66,15 +66,21 @@ ParticleFilter::Candidates ParticleFilter::bestCandidates(const Scan2D& scan, co
   // global: one random free cell per block of the lattice (stratified over the free space)
   std::vector<Cand> global, local;
   std::uniform_real_distribution<double> u01(0.0, 1.0);
+  // (with a local search, an injection covers a random share of the blocks: it is paid while
+  // tracking, the local search finds the usual kidnap, the share a far one over a few injections)
+  const bool with_local = around && around->finite() && p_.local_radius > 0.0;
+  const double share = with_local ? p_.injection_global_share : 1.0;
   for (const std::vector<int>& block : blocks_)
   {
+    if (share < 1.0 && u01(rng_) >= share)
+      continue;
     const int idx = block[static_cast<std::size_t>(u01(rng_) * block.size()) % block.size()];
     double x, y;
     g.cellToWorld(idx % g.width, idx / g.width, x, y);
     tryPosition(global, x, y, 2.0 * M_PI * u01(rng_), 0, p_.candidate_yaws - 1);
   }
   // local: a dense lattice around the last pose (a kidnapped robot is usually near it)
-  if (around && around->finite() && p_.local_radius > 0.0)
+  if (with_local)
   {
     const int n = static_cast<int>(std::floor(p_.local_radius / p_.local_step));
     const int ky = std::min(p_.candidate_yaws / 2, static_cast<int>(std::floor(p_.local_yaw * p_.candidate_yaws / (2.0 * M_PI))));

@@ -91,6 +91,7 @@ struct ParticleFilterParams
   double local_step{ 0.2 };     ///< its spacing [m]
   double local_yaw{ 0.6 };      ///< ... and headings within this of the centre's [rad]
   double local_share{ 0.5 };    ///< share of the injected particles drawn around the local modes [-]
+  double injection_global_share{ 0.25 };  ///< an injection with a local search scores this share of the global lattice [-]
   double free_clearance{ 0.2 }; ///< free-space poses keep this distance from walls [m]
   double cluster_radius{ 1.0 }; ///< the estimate is the mean of the best bin's neighbourhood [m]
   double converged_std_xy{ 0.3 };    ///< converged: cluster std-dev below this ... [m]
