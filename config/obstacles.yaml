@@ -64,3 +64,12 @@ tracker:
   publish_max_misses: 2     # still reported (predicted) while missed at most this often [-]
   max_dt: 1.0               # a longer gap between frames restarts tracking [s]
   class_smoothing: 0.3      # EMA weight of the newest person vote [-]
+  # static objects (issue 19): a track that is not person-like and stays still for longer than
+  # static_time is reported CLASS_STATIC (the map background is removed before clustering, so it is
+  # an unmapped object: a parked trolley, a cart); the planner puts it into its local layer and
+  # replans around it. Person-like tracks stay CLASS_PERSON however long they stand (the behaviour
+  # selector yields to them). still_time in every Obstacle says how long the track has been still.
+  static_time: 3.0          # [s]
+  still_speed: 0.5          # still: filtered speed at most this [m/s] (centroid jitter of 3 cm sigma gives
+                            # Kalman speeds up to ~0.36 m/s on a parked object)
+  still_radius: 0.25        # ... and within this of where it came to rest (centroid jitter ~0.05 m) [m]

@@ -56,3 +56,28 @@ stop_speed: 0.02             # both robots' |v| below this = stopped, needed for
 state_timeout: 0.5           # /trolley/state older than this is stale (result NO_STATE) [s]
 monitor_rate: 5.0            # progress feedback, goal check, blocked-path check [Hz]
 frame_id: map                # planning frame of goals, /map and /trolley/global_path
+
+# --- replanning around unmapped static objects (issue 19; ReplanParams, replan.h, own table) ---
+# The obstacle detector reports an object that is not person-like and stays still for longer than
+# its tracker/static_time (config/obstacles.yaml, 3 s) as CLASS_STATIC. Those objects are stamped as
+# discs (radius + inflation) over /map (the local layer); the monitor (monitor_rate) then finds the
+# rest of the path blocked and the planner replans from the predicted pose (the current path
+# propagated over lookahead_time at the current speed; the current pose when standing) to the goal;
+# the new path keeps the part being driven, so the assembly does not jerk. Feedback: phase
+# REPLANNING, then EXECUTING with `replans` and `status`. No way around: the published path stops
+# stop_distance before the blockage (the assembly stands still), feedback BLOCKED_WAITING, a replan
+# every retry_period; if the object leaves (it is cleared clear_time after it was last reported
+# static) the transport continues; after `patience` the goal ends with result BLOCKED and a message
+# naming the object. People are never in the layer (the behaviour selector yields to them).
+# New goals are validated against /map + the layer (a goal on a parked cart: GOAL_IN_COLLISION).
+replanning:
+  enabled: true              # subscribe /trolley/obstacles and use its CLASS_STATIC objects
+  inflation: 0.15            # added to an object's radius (track noise; the footprint has its own
+                             # safety_margin) [m]
+  clear_time: 1.5            # an object not reported as static for this long leaves the layer [s]
+  move_tolerance: 0.2        # a layer object that moved more than this is stamped anew (map rebuilt) [m]
+  max_obstacles: 50          # static objects in the layer at most (further new ones are ignored) [-]
+  lookahead_time: 1.0        # a replan while moving starts this far ahead on the current path [s]
+  stop_distance: 0.5         # the truncated path ends this far (arc length) before the blockage [m]
+  retry_period: 1.0          # while blocked, replan this often [s]
+  patience: 30.0             # blocked for this long: the transport ends with result BLOCKED [s]

@@ -34,13 +34,15 @@ add_library(${PROJECT_NAME}_core
   src/planner_core.cpp
   src/transport_goal.cpp
   src/transport_monitor.cpp
+  src/replan.cpp
+  src/replan_supervisor.cpp
   src/param_table.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${TROLLEY_COMMON_CORE_INCLUDE})
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OMPL_LIBRARIES})
 
 # ---- nodelet: adapts only ----
-add_library(${PROJECT_NAME}_nodelet src/planner_nodelet.cpp)
+add_library(${PROJECT_NAME}_nodelet src/planner_nodelet.cpp src/planner_ros.cpp)
 target_include_directories(${PROJECT_NAME}_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
@@ -76,6 +78,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_goal_validation ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_transport_monitor test/unit/test_transport_monitor.cpp)
   target_link_libraries(test_transport_monitor ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_replan test/unit/test_replan.cpp)
+  target_compile_definitions(test_replan PRIVATE
+    TROLLEY_PLANNER_YAML="${CMAKE_CURRENT_SOURCE_DIR}/../../config/planner.yaml")
+  target_link_libraries(test_replan ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES} GTest::gtest_main)
   # target named after the package: trolley_common has a test_param_table of its own
   catkin_add_gtest(test_planner_param_table test/unit/test_param_table.cpp)
   target_compile_definitions(test_planner_param_table PRIVATE
@@ -95,4 +101,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_planner_ros ${catkin_LIBRARIES} GTest::gtest)
   add_dependencies(test_planner_ros ${catkin_EXPORTED_TARGETS})
   add_rostest(test/planner_nomap.test DEPENDENCIES test_planner_ros)
+  add_rostest_gtest(test_planner_replan test/planner_replan.test test/planner_replan_test.cpp)
+  target_include_directories(test_planner_replan PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_planner_replan ${catkin_LIBRARIES} GTest::gtest)
+  add_dependencies(test_planner_replan ${catkin_EXPORTED_TARGETS})
 endif()

@@ -3,7 +3,10 @@
 //
 // Subscribes  map (nav_msgs/OccupancyGrid, latched), trolley/state (trolley_msgs/AssemblyState:
 //             start = reference pose; speeds for "stopped"), trolley/goal (geometry_msgs/PoseStamped,
-//             forwarded to the action server through an internal action client).
+//             forwarded to the action server through an internal action client), /trolley/obstacles
+//             (trolley_msgs/ObstacleArray: CLASS_STATIC objects enter the local layer, issue 19;
+//             blocked path -> replan, or stop before it and wait, BLOCKED after the patience:
+//             ReplanSupervisor, replan_supervisor.h).
 // Action      trolley/transport (trolley_msgs/TransportAction), an actionlib::ActionServer with
 //             explicit goal handles: a new goal is validated (validateGoal) BEFORE it is accepted;
 //             an invalid one is REJECTED with its code and the active transport goes on untouched;
@@ -12,7 +15,6 @@
 
 #include <memory>
 #include <mutex>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -29,142 +31,20 @@
 #include <tf2/LinearMath/Quaternion.h>
 
 #include "trolley_common/ros_conversions.h"
+#include "trolley_common/ros_param_table.h"
 #include "trolley_hybrid_astar/param_table.h"
 #include "trolley_hybrid_astar/planner_core.h"
+#include "trolley_hybrid_astar/replan_supervisor.h"
 #include "trolley_hybrid_astar/transport_goal.h"
 #include "trolley_hybrid_astar/transport_monitor.h"
 #include "trolley_msgs/AssemblyState.h"
+#include "trolley_msgs/ObstacleArray.h"
 #include "trolley_msgs/TransportAction.h"
+
+#include "planner_ros.h"
 
 namespace trolley_hybrid_astar
 {
-
-namespace
-{
-using Result = trolley_msgs::TransportResult;
-
-ParamValue toParamValue(XmlRpc::XmlRpcValue& v)
-{
-  switch (v.getType())
-  {
-    case XmlRpc::XmlRpcValue::TypeInt:
-      return ParamValue::ofInt(static_cast<int>(v));
-    case XmlRpc::XmlRpcValue::TypeDouble:
-      return ParamValue::ofDouble(static_cast<double>(v));
-    case XmlRpc::XmlRpcValue::TypeBoolean:
-      return ParamValue::ofBool(static_cast<bool>(v));
-    case XmlRpc::XmlRpcValue::TypeString:
-      return ParamValue::ofString(static_cast<std::string>(v));
-    case XmlRpc::XmlRpcValue::TypeArray:
-      return ParamValue::other("a list");
-    case XmlRpc::XmlRpcValue::TypeStruct:
-      return ParamValue::other("a dictionary");
-    default:
-      return ParamValue::other("a value of another type");
-  }
-}
-
-/// Reads every key of the parameter table from the private namespace (param_table.h): a wrong type
-/// or an out-of-range value throws std::invalid_argument naming the key.
-PlannerConfig loadConfig(const ros::NodeHandle& pnh)
-{
-  PlannerConfig config;
-  std::vector<std::string> missing;
-  for (const std::string& key : plannerParamKeys())
-  {
-    XmlRpc::XmlRpcValue v;
-    if (!pnh.getParam(key, v))
-    {
-      missing.push_back(key);
-      continue;
-    }
-    setPlannerParam(config, key, toParamValue(v));
-  }
-  config.validate();
-  if (!missing.empty())
-  {
-    std::string list;
-    for (const std::string& key : missing)
-      list += (list.empty() ? "" : ", ") + key;
-    ROS_WARN("trolley planner: %zu parameters not set under %s (is config/planner.yaml loaded?), using their "
-             "defaults: %s",
-             missing.size(), pnh.getNamespace().c_str(), list.c_str());
-  }
-  // A key we do not know is most likely a typo of one we do: say so.
-  const std::vector<std::string> keys = plannerParamKeys();
-  const std::set<std::string> known(keys.begin(), keys.end());
-  std::vector<std::string> names;
-  ros::param::getParamNames(names);
-  const std::string prefix = pnh.getNamespace() + "/";
-  for (const std::string& name : names)
-    if (name.compare(0, prefix.size(), prefix) == 0 && !known.count(name.substr(prefix.size())))
-      ROS_WARN("trolley planner: unknown parameter '%s' ignored", name.c_str());
-  return config;
-}
-
-uint8_t toResultCode(PlanCode c)
-{
-  switch (c)
-  {
-    case PlanCode::SUCCEEDED:
-      return Result::SUCCEEDED;
-    case PlanCode::GOAL_IN_COLLISION:
-      return Result::GOAL_IN_COLLISION;
-    case PlanCode::GOAL_OUTSIDE_MAP:
-      return Result::GOAL_OUTSIDE_MAP;
-    case PlanCode::START_IN_COLLISION:
-      return Result::START_IN_COLLISION;
-    case PlanCode::NO_PATH:
-      return Result::NO_PATH;
-    case PlanCode::TIMEOUT:
-      return Result::TIMEOUT;
-    case PlanCode::NO_MAP:
-      return Result::NO_MAP;
-    case PlanCode::INVALID_INPUT:
-      return Result::INVALID_GOAL;
-  }
-  return Result::NO_PATH;
-}
-
-nav_msgs::Path toPathMsg(const std::vector<Pose2>& path, const std::string& frame, const ros::Time& stamp)
-{
-  nav_msgs::Path msg;
-  msg.header.frame_id = frame;
-  msg.header.stamp = stamp;
-  msg.poses.reserve(path.size());
-  for (const auto& p : path)
-  {
-    geometry_msgs::PoseStamped ps;
-    ps.header = msg.header;
-    ps.pose.position.x = p.x;
-    ps.pose.position.y = p.y;
-    tf2::Quaternion q;
-    q.setRPY(0.0, 0.0, p.theta);
-    ps.pose.orientation.x = q.x();
-    ps.pose.orientation.y = q.y();
-    ps.pose.orientation.z = q.z();
-    ps.pose.orientation.w = q.w();
-    msg.poses.push_back(ps);
-  }
-  return msg;
-}
-
-/// A goal of the action as the core's ROS-free request.
-GoalRequest toRequest(const trolley_msgs::TransportGoal& g)
-{
-  GoalRequest r;
-  r.frame_id = g.goal.header.frame_id;
-  r.x = g.goal.pose.position.x;
-  r.y = g.goal.pose.position.y;
-  r.qx = g.goal.pose.orientation.x;
-  r.qy = g.goal.pose.orientation.y;
-  r.qz = g.goal.pose.orientation.z;
-  r.qw = g.goal.pose.orientation.w;
-  r.position_tolerance = g.position_tolerance;
-  return r;
-}
-
-}  // namespace
 
 class PlannerNodelet : public nodelet::Nodelet
 {
@@ -176,6 +56,7 @@ public:
     map_sub_.shutdown();
     state_sub_.shutdown();
     goal_sub_.shutdown();
+    obstacles_sub_.shutdown();
     client_.reset();
     server_.reset();
   }
@@ -193,6 +74,10 @@ private:
     {
       config_ = loadConfig(pnh);
       core_ = std::make_unique<PlannerCore>(trolley::loadAssembly(), config_.planner);
+      const ros::NodeHandle rnh(pnh, "replanning");
+      const ReplanParams replan = trolley::loadParams(rnh, replanParamTable());
+      replan.validate();
+      replan_ = std::make_unique<ReplanSupervisor>(*core_, monitor_, replan);
     }
     catch (const std::exception& e)
     {
@@ -213,6 +98,8 @@ private:
     map_sub_ = nh.subscribe("map", 1, &PlannerNodelet::mapCallback, this);
     state_sub_ = nh.subscribe("trolley/state", 10, &PlannerNodelet::stateCallback, this);
     goal_sub_ = nh.subscribe("trolley/goal", 1, &PlannerNodelet::goalTopicCallback, this);
+    if (replan_->params().enabled)
+      obstacles_sub_ = nh.subscribe("/trolley/obstacles", 5, &PlannerNodelet::obstaclesCallback, this);
     timer_ = nh.createTimer(ros::Duration(1.0 / config_.server.monitor_rate), &PlannerNodelet::monitor, this);
     NODELET_INFO("trolley planner: N = %d trolleys, l = %.3f m, max steer %.1f deg, min turning radius %.2f m",
                  core_->assembly().trolley_count, core_->assembly().stackLength(),
@@ -227,7 +114,7 @@ private:
     {
       if (!msg->header.frame_id.empty() && msg->header.frame_id != config_.server.frame_id)
         throw std::invalid_argument("map frame '" + msg->header.frame_id + "' is not '" + config_.server.frame_id + "'");
-      core_->setMap(trolley::fromMsg(*msg));
+      replan_->setStaticMap(trolley::fromMsg(*msg));  // the planner's map: /map + the local layer
     }
     catch (const std::exception& e)
     {
@@ -256,6 +143,24 @@ private:
     state_ = *msg;
     state_received_ = ros::Time::now();
     have_state_ = true;
+  }
+
+  /// CLASS_STATIC objects enter (or refresh) the local layer; the monitor applies it.
+  void obstaclesCallback(const trolley_msgs::ObstacleArray::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!msg->header.frame_id.empty() && msg->header.frame_id != config_.server.frame_id)
+    {
+      NODELET_WARN_THROTTLE(5.0, "trolley planner: /trolley/obstacles in frame '%s', not '%s'; ignored",
+                            msg->header.frame_id.c_str(), config_.server.frame_id.c_str());
+      return;
+    }
+    std::vector<ObservedObstacle> obs;
+    obs.reserve(msg->obstacles.size());
+    for (const trolley_msgs::Obstacle& o : msg->obstacles)
+      obs.push_back({ o.id, o.classification == trolley_msgs::Obstacle::CLASS_STATIC, o.position.x, o.position.y,
+                      o.radius });
+    replan_->observe(obs, (msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp).toSec());
   }
 
   void goalTopicCallback(const geometry_msgs::PoseStamped::ConstPtr& msg)
@@ -314,6 +219,8 @@ private:
     current_ = gh;
     active_ = true;
     goal_start_ = ros::Time::now();
+    replan_->reset();
+    status_.clear();
     monitor_.start(v.goal, v.tolerance);
     plan("new goal", true);
   }
@@ -325,6 +232,7 @@ private:
       return;  // not ours to end: already terminal (every goal is accepted or rejected at once)
     const Result r = endResult(Result::PREEMPTED, "preempted");
     active_ = false;
+    replan_->reset();
     monitor_.clearPath();
     publishPath();
     NODELET_INFO("trolley planner: goal preempted");
@@ -366,12 +274,53 @@ private:
       return abort(code, std::string(why) + ": " + toString(r.code) + ": " + r.message);
     }
     monitor_.setPath(r.path);
+    replan_->resolved();
     publishPath();
     NODELET_INFO("trolley planner: %s: %s (%.1f ms)", why, r.message.c_str(), r.plan_ms);
+    publishFeedback(trolley_msgs::TransportFeedback::EXECUTING, r.length_m);
+  }
+
+  void publishFeedback(uint8_t phase, double distance_remaining)
+  {
     trolley_msgs::TransportFeedback fb;
-    fb.phase = trolley_msgs::TransportFeedback::EXECUTING;
-    fb.distance_remaining = r.length_m;
+    fb.phase = phase;
+    fb.distance_remaining = distance_remaining;
+    fb.replans = replan_->replans();
+    fb.status = status_;
     current_.publishFeedback(fb);
+  }
+
+  /// A ReplanSupervisor verdict: publish the new (or truncated) path, say so, or end with BLOCKED.
+  void apply(const ReplanSupervisor::Result& r)
+  {
+    using Outcome = ReplanSupervisor::Outcome;
+    if (!r.status.empty())
+      status_ = r.status;
+    if (r.plan.plan_ms > 0.0)
+      last_plan_ms_ = r.plan.plan_ms;
+    switch (r.outcome)
+    {
+      case Outcome::kBlocked:
+        return abort(Result::BLOCKED, r.status);
+      case Outcome::kReplanned:
+      case Outcome::kWaiting:
+      {
+        publishPath();
+        last_message_ = r.status;
+        if (r.outcome == Outcome::kReplanned)
+          NODELET_WARN("trolley planner: %s (replan %u)", r.status.c_str(), replan_->replans());
+        else
+          NODELET_WARN("trolley planner: %s", r.status.c_str());
+        publishFeedback(r.outcome == Outcome::kReplanned ? trolley_msgs::TransportFeedback::EXECUTING
+                                                         : trolley_msgs::TransportFeedback::BLOCKED_WAITING,
+                        monitor_.pathLength());
+        return;
+      }
+      case Outcome::kNone:
+        if (!r.status.empty())
+          NODELET_INFO_THROTTLE(5.0, "trolley planner: %s", r.status.c_str());
+        return;
+    }
   }
 
   /// Ends the active goal with `code` (ABORTED) and clears the path.
@@ -406,7 +355,10 @@ private:
     if (!client_)
       client_ = std::make_unique<Client>(getNodeHandle(), "trolley/transport", false);
     forwardPendingGoal();
-    if (!active_ || monitor_.path().empty())
+    const ros::Time now = ros::Time::now();
+    if (replan_->sync(now.toSec()))
+      NODELET_INFO("trolley planner: local layer now %zu static objects", replan_->layer().obstacles().size());
+    if (!active_ || (monitor_.path().empty() && !replan_->waiting()))
       return;
     if (!stateFresh())
     {
@@ -414,13 +366,19 @@ private:
       return;
     }
     const Pose2 ref{ state_.reference.x, state_.reference.y, state_.reference.theta };
-    const TransportMonitor::Check c =
-        monitor_.check(ref, state_.v_leader, state_.v_follower, config_.server.stop_speed,
-                       [this](const std::vector<Pose2>& path, std::size_t from) { return core_->firstBlocked(path, from); });
-    trolley_msgs::TransportFeedback fb;
-    fb.phase = trolley_msgs::TransportFeedback::EXECUTING;
-    fb.distance_remaining = c.distance_remaining;
-    current_.publishFeedback(fb);
+    const double vl = state_.v_leader, vf = state_.v_follower, stop = config_.server.stop_speed;
+    const TransportMonitor::Check c = monitor_.check(ref, vl, vf, stop, [this](const std::vector<Pose2>& path, std::size_t from) {
+      return core_->firstBlocked(path, from);
+    });
+    if (replan_->waiting() && c.verdict != TransportMonitor::Verdict::kReplanBlocked &&
+        c.verdict != TransportMonitor::Verdict::kReached)
+    {
+      apply(replan_->whileWaiting(ref, vl, vf, stop, now.toSec()));
+      if (active_ && replan_->waiting())
+        publishFeedback(trolley_msgs::TransportFeedback::BLOCKED_WAITING, c.distance_remaining);
+      return;
+    }
+    publishFeedback(trolley_msgs::TransportFeedback::EXECUTING, c.distance_remaining);
     switch (c.verdict)
     {
       case TransportMonitor::Verdict::kReached:
@@ -437,7 +395,8 @@ private:
       case TransportMonitor::Verdict::kReplanBlocked:
         NODELET_WARN("trolley planner: path blocked at waypoint %d (%.2f, %.2f); replanning", c.blocked,
                      monitor_.path()[c.blocked].x, monitor_.path()[c.blocked].y);
-        return plan("replanning around a blocked path", false);
+        publishFeedback(trolley_msgs::TransportFeedback::REPLANNING, c.distance_remaining);
+        return apply(replan_->onBlocked(c, ref, vl, vf, stop, now.toSec()));
       case TransportMonitor::Verdict::kIdle:
       case TransportMonitor::Verdict::kOnTrack:
         return;
@@ -455,13 +414,16 @@ private:
     stat.add("last planning time [ms]", last_plan_ms_);
     stat.add("last message", last_message_);
     stat.add("active path waypoints", monitor_.path().size());
+    stat.add("local layer static objects", replan_->layer().obstacles().size());
+    stat.add("replans (this goal)", replan_->replans());
+    stat.add("blocked, waiting", replan_->waiting());
   }
 
   std::mutex mutex_;
   PlannerConfig config_;
   std::unique_ptr<PlannerCore> core_;
   ros::Publisher path_pub_;
-  ros::Subscriber map_sub_, state_sub_, goal_sub_;
+  ros::Subscriber map_sub_, state_sub_, goal_sub_, obstacles_sub_;
   ros::Timer timer_;
   std::unique_ptr<Server> server_;
   GoalHandle current_;   ///< the accepted goal being executed (valid while active_)
@@ -475,6 +437,8 @@ private:
   bool have_state_{ false };
   ros::Time goal_start_;
   TransportMonitor monitor_;  ///< goal, active path, progress, replan triggers (transport_monitor.h)
+  std::unique_ptr<ReplanSupervisor> replan_;  ///< static map + local layer, blocked-path replans, patience
+  std::string status_;        ///< feedback status of the last replan event (empty: none this goal)
   double last_plan_ms_{ 0.0 };
   std::string last_message_;
   std::string map_error_;  ///< why the last /map was rejected (empty: accepted)

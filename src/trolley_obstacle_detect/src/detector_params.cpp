@@ -65,7 +65,10 @@ const trolley::ParamTable<TrackerParams>& trackerParamTable()
                "still reported (predicted) while missed at most this often (<= max_misses)", Bounds::atLeast(0))
           .add("max_dt", &P::max_dt, "s", "a longer gap between frames restarts tracking", pos)
           .add("class_smoothing", &P::class_smoothing, "-", "EMA weight of the newest person vote",
-               Bounds{ 0.0, 1.0, true, false });
+               Bounds{ 0.0, 1.0, true, false })
+          .add("static_time", &P::static_time, "s", "a non-person track still for longer is CLASS_STATIC", pos)
+          .add("still_speed", &P::still_speed, "m/s", "still: filtered speed at most this", pos)
+          .add("still_radius", &P::still_radius, "m", "... and within this of where it came to rest", pos);
   return t;
 }
 

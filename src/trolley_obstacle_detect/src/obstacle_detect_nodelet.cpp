@@ -35,6 +35,11 @@
 namespace trolley_obstacle_detect
 {
 
+static_assert(static_cast<uint8_t>(TrackClass::kPerson) == trolley_msgs::Obstacle::CLASS_PERSON &&
+                  static_cast<uint8_t>(TrackClass::kStatic) == trolley_msgs::Obstacle::CLASS_STATIC &&
+                  static_cast<uint8_t>(TrackClass::kUnknown) == trolley_msgs::Obstacle::CLASS_UNKNOWN,
+              "TrackClass must mirror trolley_msgs/Obstacle CLASS_*");
+
 class ObstacleDetectNodelet : public nodelet::Nodelet
 {
 private:
@@ -316,14 +321,19 @@ private:
     {
       trolley_msgs::Obstacle o;
       o.id = t.id;
-      o.classification =
-          t.person_score >= 0.5 ? trolley_msgs::Obstacle::CLASS_PERSON : trolley_msgs::Obstacle::CLASS_UNKNOWN;
+      o.classification = static_cast<uint8_t>(classify(t));  // TrackClass values are the CLASS_* codes
       o.position.x = t.x;
       o.position.y = t.y;
       o.velocity.x = t.vx;
       o.velocity.y = t.vy;
       o.radius = t.radius;
       o.confidence = t.confidence;
+      for (int k = 0; k < 4; ++k)
+      {
+        o.position_covariance[k] = t.position_covariance[k];
+        o.velocity_covariance[k] = t.velocity_covariance[k];
+      }
+      o.still_time = t.still_time;
       out.obstacles.push_back(o);
     }
     obstacles_pub_.publish(out);

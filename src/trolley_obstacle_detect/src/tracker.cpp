@@ -92,6 +92,13 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
     f.t.person_score += p.class_smoothing * ((z.person_like ? 1.0 : 0.0) - f.t.person_score);
     if (f.t.hits >= p.confirm_hits)
       f.t.confirmed = true;
+    const bool slow = std::hypot(f.s(2), f.s(3)) <= p.still_speed;
+    if (!slow || std::hypot(f.s(0) - f.rest_x, f.s(1) - f.rest_y) > p.still_radius)
+    {
+      f.rest_x = slow ? f.s(0) : z.x;
+      f.rest_y = slow ? f.s(1) : z.y;
+      f.still_since = stamp;
+    }
   }
 
   // ---- misses and deaths ----
@@ -125,6 +132,9 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
     f.t.radius = z.radius;
     f.t.person_score = z.person_like ? 1.0 : 0.0;
     f.t.confirmed = p.confirm_hits <= 1;
+    f.rest_x = z.x;
+    f.rest_y = z.y;
+    f.still_since = stamp;
     filters_.push_back(f);
   }
 }
@@ -138,7 +148,22 @@ Track Tracker::snapshot(const Filter& f) const
   t.vy = f.s(3);
   const double maturity = std::min(1.0, static_cast<double>(t.hits) / (params_.confirm_hits + 3));
   t.confidence = maturity * (1.0 - static_cast<double>(t.misses) / (params_.max_misses + 1));
+  t.still_time = std::max(0.0, last_stamp_ - f.still_since);
+  t.is_static = t.person_score < 0.5 && t.still_time > params_.static_time;
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 2; ++c)
+    {
+      t.position_covariance[2 * r + c] = f.P(r, c);
+      t.velocity_covariance[2 * r + c] = f.P(2 + r, 2 + c);
+    }
   return t;
+}
+
+TrackClass classify(const Track& t)
+{
+  if (t.person_score >= 0.5)
+    return TrackClass::kPerson;
+  return t.is_static ? TrackClass::kStatic : TrackClass::kUnknown;
 }
 
 std::vector<Track> Tracker::reported() const

@@ -56,6 +56,8 @@ TEST(ParamTable, KeysAreThoseOfPlannerYamlAndItLoads)
   for (const auto& kv : yaml)
   {
     const std::string key = kv.first.as<std::string>();
+    if (key == "replanning")
+      continue;  // its own table (replan.h), checked in test_replan
     file_keys.insert(key);
     EXPECT_NO_THROW(setPlannerParam(config, key, fromYaml(kv.second))) << key;
   }

@@ -9,6 +9,9 @@
 ///   s_{k+1} = F s_k + w,  F = [I dt*I; 0 I],  w ~ N(0, Q), Q = white-acceleration noise with
 ///   spectral density sigma_a^2 (Q = sigma_a^2 [dt^3/3 I, dt^2/2 I; dt^2/2 I, dt I]);
 ///   z_k = H s_k + v,  H = [I 0],  v ~ N(0, sigma_z^2 I).
+/// Still / static: a track is still while its filtered speed is <= still_speed and it stays within
+/// still_radius of where it came to rest; a non-person track still for longer than static_time is
+/// static (an unmapped object: the map background is removed before clustering).
 
 #include <Eigen/Core>
 
@@ -41,6 +44,9 @@ struct TrackerParams
   int publish_max_misses{ 2 };   ///< confirmed tracks are reported while missed at most this often [-]
   double max_dt{ 1.0 };          ///< a gap longer than this between frames restarts tracking [s]
   double class_smoothing{ 0.3 }; ///< EMA weight of the newest person-like vote [-]
+  double static_time{ 3.0 };     ///< a non-person track still for longer than this is static [s]
+  double still_speed{ 0.5 };     ///< "still": filtered speed at most this [m/s] ...
+  double still_radius{ 0.25 };   ///< ... and within this of where it came to rest [m]
 
   /// Throws std::invalid_argument naming the first bad parameter (trackerParamTable().check() plus
   /// publish_max_misses <= max_misses).
@@ -62,7 +68,23 @@ struct Track
   int hits{ 0 };                 ///< total associated detections
   int misses{ 0 };               ///< consecutive frames without a detection
   bool confirmed{ false };
+  double still_time{ 0.0 };      ///< time the track has stayed still (still_speed, still_radius) [s]
+  bool is_static{ false };       ///< not person-like and still for longer than static_time
+  double position_covariance[4]{ 0.0, 0.0, 0.0, 0.0 };  ///< 2x2 row-major of the Kalman P [m^2]
+  double velocity_covariance[4]{ 0.0, 0.0, 0.0, 0.0 };  ///< 2x2 row-major of the Kalman P [m^2/s^2]
 };
+
+/// Obstacle class of a track (values of trolley_msgs/Obstacle CLASS_*).
+enum class TrackClass : std::uint8_t
+{
+  kUnknown = 0,
+  kPerson = 1,
+  kStatic = 2
+};
+/// Person-like tracks (person_score >= 0.5) stay kPerson even when standing still (a person
+/// standing in the aisle is the behaviour selector's business); other tracks still for longer than
+/// static_time are kStatic (the detector only tracks what is not in the map); else kUnknown.
+TrackClass classify(const Track& t);
 
 /// The tracker. update() once per LiDAR frame, in time order.
 class Tracker
@@ -88,6 +110,8 @@ private:
     Track t;
     Eigen::Vector4d s;
     Eigen::Matrix4d P;
+    double rest_x{ 0.0 }, rest_y{ 0.0 };  ///< where the track came to rest [m]
+    double still_since{ 0.0 };            ///< stamp since when it is still [s]
   };
   Track snapshot(const Filter& f) const;
 

@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 #include "trolley_obstacle_detect/tracker.h"
 
@@ -128,4 +130,69 @@ TEST(Tracker, ValidateNamesTheParameter)
   p = TrackerParams();
   p.gate = -1.0;
   EXPECT_THROW(Tracker{ p }, std::invalid_argument);
+}
+
+// Issue 19: a non-person object that stays put becomes static after static_time; a person standing
+// as long stays a person; an object that walks away is no longer still; P is reported.
+TEST(Tracker, StillObjectBecomesStaticAfterStaticTimePersonStaysPerson)
+{
+  using trolley_obstacle_detect::classify;
+  using trolley_obstacle_detect::TrackClass;
+  TrackerParams p;
+  p.static_time = 2.0;
+  Tracker tr(p);
+  double t = 0.0;
+  const auto track = [&tr](double x) {
+    for (const Track& k : tr.reported())
+      if (std::fabs(k.x - x) < 0.5)
+        return k;
+    return Track();
+  };
+  // Cart at x = 2 (jitter 3 cm), person at x = 6 standing, both for 1.5 s: nothing static yet.
+  for (int i = 0; i < 15; ++i, t += kDt)
+    tr.update(t, { det(2.0 + 0.03 * std::sin(i), 1.0, false), det(6.0, 1.0 + 0.02 * std::cos(i), true) });
+  ASSERT_EQ(tr.reported().size(), 2u);
+  EXPECT_EQ(classify(track(2.0)), TrackClass::kUnknown);
+  EXPECT_NEAR(track(2.0).still_time, 1.4, 0.11);
+  for (int i = 0; i < 10; ++i, t += kDt)
+    tr.update(t, { det(2.0 + 0.03 * std::sin(i), 1.0, false), det(6.0, 1.0, true) });
+  const Track cart = track(2.0);
+  EXPECT_GT(cart.still_time, 2.0);
+  EXPECT_TRUE(cart.is_static);
+  EXPECT_EQ(classify(cart), TrackClass::kStatic);
+  EXPECT_EQ(classify(track(6.0)), TrackClass::kPerson);
+  EXPECT_GT(track(6.0).still_time, 2.0);
+  // Covariance: the Kalman P, symmetric, positive, position variance below the measurement's.
+  EXPECT_GT(cart.position_covariance[0], 0.0);
+  EXPECT_LT(cart.position_covariance[0], p.sigma_meas * p.sigma_meas);
+  EXPECT_DOUBLE_EQ(cart.position_covariance[1], cart.position_covariance[2]);
+  EXPECT_GT(cart.velocity_covariance[3], 0.0);
+  // The cart is pushed away at 1 m/s: no longer still, no longer static.
+  double x = 2.0;
+  for (int i = 0; i < 10; ++i, t += kDt)
+  {
+    x += 1.0 * kDt;
+    tr.update(t, { det(x, 1.0, false), det(6.0, 1.0, true) });
+  }
+  const Track moved = track(x);
+  EXPECT_LT(moved.still_time, 0.5);
+  EXPECT_EQ(classify(moved), TrackClass::kUnknown);
+}
+
+TEST(Tracker, StaticParametersAreValidated)
+{
+  TrackerParams p;
+  p.static_time = 0.0;
+  try
+  {
+    p.validate();
+    FAIL() << "static_time 0 accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("static_time"), std::string::npos) << e.what();
+  }
+  p = TrackerParams();
+  p.still_radius = NAN;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
 }
