@@ -52,8 +52,8 @@ std::string ReplanSupervisor::describe(const Pose2& at, double along) const
   const LayerObstacle* o = layer_.nearest(at.x, at.y, &gap);
   const double reach = core_.checker() ? core_.checker()->footprint().circumscribedRadius() : 0.0;
   if (o && gap <= reach + 0.5)
-    return "static obstacle " + std::to_string(o->id) + fmt(" at (%.1f, %.1f), %.1f m ahead", o->x, o->y, along);
-  return fmt("an obstacle at (%.1f, %.1f), %.1f m ahead", at.x, at.y, along);
+    return "static obstacle " + std::to_string(o->id) + fmt(" at (%.1f, %.1f) (%.1f m ahead)", o->x, o->y, along);
+  return fmt("an obstacle near waypoint (%.1f, %.1f) (%.1f m ahead)", at.x, at.y, along);
 }
 
 bool ReplanSupervisor::replan(const Pose2& ref, double v_leader, double v_follower, double stop_speed,
