@@ -70,6 +70,9 @@ frame_id: map                # planning frame of goals, /map and /trolley/global
 # static) the transport continues; after `patience` the goal ends with result BLOCKED and a message
 # naming the object. People are never in the layer (the behaviour selector yields to them).
 # New goals are validated against /map + the layer (a goal on a parked cart: GOAL_IN_COLLISION).
+# The behaviour selector ignores CLASS_STATIC objects (config/fsa.yaml ignore_static: true) because
+# this planner routes around them: with enabled: false set ignore_static: false there, or nothing
+# stops for a parked cart.
 replanning:
   enabled: true              # subscribe /trolley/obstacles and use its CLASS_STATIC objects
   inflation: 0.15            # added to an object's radius (track noise; the footprint has its own

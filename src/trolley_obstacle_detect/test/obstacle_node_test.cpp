@@ -244,6 +244,54 @@ TEST_F(ObstacleNodeTest, TracksPersonWalkingPastWithStableId)
   EXPECT_EQ(points_per_frame_, std::set<std::string>{ std::to_string(2 * 1024 * 128) });
 }
 
+// Issue 19: an unmapped cart (not person-like: 1.4 x 0.8 m) placed after the map was made is
+// reported CLASS_STATIC once it has stood still for static_time (3 s), with its still time and the
+// track's covariance; the person walking past stays CLASS_PERSON.
+TEST_F(ObstacleNodeTest, UnmappedCartBecomesStaticAfterStaticTimePersonStaysPerson)
+{
+  syn::Box3 cart;
+  cart.x = 1.5;
+  cart.y = 2.2;
+  cart.half_length = 0.7;
+  cart.half_width = 0.4;
+  cart.z_max = 1.0;
+  scene_.boxes.push_back(cart);
+  double first_static = -1.0, still_at_first = 0.0, cov_at_first = 0.0;
+  int person_frames = 0;
+  for (int k = 0; k < 45; ++k)
+  {
+    const double px = scene_.people[0].x, py = scene_.people[0].y;
+    const trolley_msgs::ObstacleArray* out = frame();
+    if (k < 3 || !out)
+      continue;
+    for (const trolley_msgs::Obstacle& o : out->obstacles)
+    {
+      if (std::hypot(o.position.x - px, o.position.y - py) < 0.5)
+      {
+        EXPECT_EQ(o.classification, trolley_msgs::Obstacle::CLASS_PERSON) << "frame " << k;
+        EXPECT_GT(o.velocity_covariance[0], 0.0);
+        ++person_frames;
+      }
+      else if (std::hypot(o.position.x - cart.x, o.position.y - cart.y) < 0.6)
+      {
+        EXPECT_NE(o.classification, trolley_msgs::Obstacle::CLASS_PERSON) << "frame " << k;
+        if (o.classification == trolley_msgs::Obstacle::CLASS_STATIC && first_static < 0.0)
+        {
+          first_static = k * 0.1;
+          still_at_first = o.still_time;
+          cov_at_first = o.position_covariance[0];
+        }
+      }
+    }
+  }
+  EXPECT_GT(person_frames, 30);
+  ASSERT_GT(first_static, 0.0) << "the cart never became CLASS_STATIC";
+  EXPECT_GT(still_at_first, 3.0);
+  EXPECT_LT(still_at_first, 3.5) << "static as soon as static_time has passed";
+  EXPECT_GT(cov_at_first, 0.0);
+  EXPECT_LT(cov_at_first, 0.08 * 0.08);
+}
+
 /// Sets parameters through the detector's dynamic_reconfigure service; returns the config it reports.
 dynamic_reconfigure::Config reconfigure(const std::vector<std::pair<std::string, int>>& ints,
                                         const std::vector<std::pair<std::string, double>>& doubles)
