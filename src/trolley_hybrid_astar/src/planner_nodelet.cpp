@@ -158,8 +158,8 @@ private:
     std::vector<ObservedObstacle> obs;
     obs.reserve(msg->obstacles.size());
     for (const trolley_msgs::Obstacle& o : msg->obstacles)
-      obs.push_back({ o.id, o.classification == trolley_msgs::Obstacle::CLASS_STATIC, o.position.x, o.position.y,
-                      o.radius });
+      obs.push_back(
+          { o.id, o.classification == trolley_msgs::Obstacle::CLASS_STATIC, o.position.x, o.position.y, o.radius });
     replan_->observe(obs, (msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp).toSec());
   }
 
@@ -367,9 +367,9 @@ private:
     }
     const Pose2 ref{ state_.reference.x, state_.reference.y, state_.reference.theta };
     const double vl = state_.v_leader, vf = state_.v_follower, stop = config_.server.stop_speed;
-    const TransportMonitor::Check c = monitor_.check(ref, vl, vf, stop, [this](const std::vector<Pose2>& path, std::size_t from) {
-      return core_->firstBlocked(path, from);
-    });
+    const TransportMonitor::Check c = monitor_.check(
+        ref, vl, vf, stop,
+        [this](const std::vector<Pose2>& path, std::size_t from) { return core_->firstBlocked(path, from); });
     if (replan_->waiting() && c.verdict != TransportMonitor::Verdict::kReplanBlocked &&
         c.verdict != TransportMonitor::Verdict::kReached)
     {
@@ -438,7 +438,7 @@ private:
   ros::Time goal_start_;
   TransportMonitor monitor_;  ///< goal, active path, progress, replan triggers (transport_monitor.h)
   std::unique_ptr<ReplanSupervisor> replan_;  ///< static map + local layer, blocked-path replans, patience
-  std::string status_;        ///< feedback status of the last replan event (empty: none this goal)
+  std::string status_;                        ///< feedback status of the last replan event (empty: none this goal)
   double last_plan_ms_{ 0.0 };
   std::string last_message_;
   std::string map_error_;  ///< why the last /map was rejected (empty: accepted)

@@ -138,5 +138,4 @@ GoalRequest toRequest(const trolley_msgs::TransportGoal& g)
   return r;
 }
 
-
 }  // namespace trolley_hybrid_astar

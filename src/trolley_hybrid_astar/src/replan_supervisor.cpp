@@ -16,7 +16,10 @@ std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0)
 }  // namespace
 
 ReplanSupervisor::ReplanSupervisor(PlannerCore& core, TransportMonitor& monitor, const ReplanParams& params)
-  : core_(core), monitor_(monitor), params_(params), layer_(params)
+  : core_(core)
+  , monitor_(monitor)
+  , params_(params)
+  , layer_(params)
 {
   params_.validate();
 }
@@ -91,8 +94,8 @@ ReplanSupervisor::Result ReplanSupervisor::onBlocked(const TransportMonitor::Che
   {
     patience_.succeeded();
     r.outcome = Outcome::kReplanned;
-    r.status = "path blocked by " + blockage_ + "; replanned around it (" + fmt("%.1f m, %.0f ms)", r.plan.length_m,
-                                                                              r.plan.plan_ms);
+    r.status = "path blocked by " + blockage_ + "; replanned around it (" +
+               fmt("%.1f m, %.0f ms)", r.plan.length_m, r.plan.plan_ms);
     return r;
   }
   monitor_.setPath(truncateBefore(path, check.progress, blocked, params_.stop_distance));
@@ -112,14 +115,13 @@ ReplanSupervisor::Result ReplanSupervisor::whileWaiting(const Pose2& ref, double
   if (patience_.exhausted(now, params_))
   {
     r.outcome = Outcome::kBlocked;
-    r.status = "path blocked by " + blockage_ + fmt(" and no way around for %.1f s (patience %.1f s)",
-                                                   patience_.waited(now), params_.patience);
+    r.status = "path blocked by " + blockage_ +
+               fmt(" and no way around for %.1f s (patience %.1f s)", patience_.waited(now), params_.patience);
     return r;
   }
   // Still rolling towards the end of the truncated path: retry once there is a path to start on,
   // or once standing.
-  if (!patience_.retryDue(now, params_) ||
-      (monitor_.path().empty() && !standing(v_leader, v_follower, stop_speed)))
+  if (!patience_.retryDue(now, params_) || (monitor_.path().empty() && !standing(v_leader, v_follower, stop_speed)))
     return r;
   const double waited = patience_.waited(now);
   if (replan(ref, v_leader, v_follower, stop_speed, monitor_.path().size(), r.plan))

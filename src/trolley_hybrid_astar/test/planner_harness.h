@@ -25,7 +25,7 @@ namespace planner_test
 using Client = actionlib::SimpleActionClient<trolley_msgs::TransportAction>;
 using Result = trolley_msgs::TransportResult;
 
-constexpr double kStep = 0.02;          // sim time per pump step [s]
+constexpr double kStep = 0.02;  // sim time per pump step [s]
 
 class Harness
 {
@@ -46,9 +46,8 @@ public:
     });
     map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
     result_sub_ = nh_.subscribe<trolley_msgs::TransportActionResult>(
-        "trolley/transport/result", 20, [this](const trolley_msgs::TransportActionResult::ConstPtr& m) {
-          results_.push_back(*m);
-        });
+        "trolley/transport/result", 20,
+        [this](const trolley_msgs::TransportActionResult::ConstPtr& m) { results_.push_back(*m); });
     setState(x, y, 0.0, true);
     // The action client waits for valid ROS time: publish /clock until our own node has it.
     for (int i = 0; i < 5000 && ros::ok() && !ros::Time::isValid(); ++i)
@@ -110,7 +109,10 @@ public:
   actionlib::SimpleClientGoalState run(const trolley_msgs::TransportGoal& g, double sim_seconds = 20.0)
   {
     client->sendGoal(g, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                     [this](const trolley_msgs::TransportFeedbackConstPtr& f) { feedback_ = *f; ++feedbacks_; });
+                     [this](const trolley_msgs::TransportFeedbackConstPtr& f) {
+                       feedback_ = *f;
+                       ++feedbacks_;
+                     });
     waitFor([this] { return client->getState().isDone(); }, sim_seconds);
     return client->getState();
   }

@@ -130,13 +130,15 @@ TEST(PlannerReplan, StaticObjectOnThePathIsAvoidedWithinThreeSeconds)
   EXPECT_LT(wall_s, 3.0);
   EXPECT_GT(minDistance(h->path_, kCartX, kStartY), 0.4 + 0.15) << "the new path keeps clear of the inflated cart";
   EXPECT_NEAR(h->path_.poses.front().pose.position.x, kStartX, 0.3) << "starts where the assembly stands";
-  ASSERT_TRUE(waitPublishing(cart, [] { return h->feedback_.replans >= 1u; }, 2.0));
+  ASSERT_TRUE(waitPublishing(
+      cart, [] { return h->feedback_.replans >= 1u; }, 2.0));
   EXPECT_NE(h->feedback_.status.find("static obstacle 7"), std::string::npos) << h->feedback_.status;
   EXPECT_TRUE(phases.count(Feedback::REPLANNING));
   EXPECT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::ACTIVE);
   // Still reported: the path stays (no flapping replans).
   const int paths_after = h->paths_;
-  waitPublishing(cart, [] { return false; }, 1.5);
+  waitPublishing(
+      cart, [] { return false; }, 1.5);
   EXPECT_EQ(h->paths_, paths_after);
   cancelAndClear();
 }
@@ -145,7 +147,8 @@ TEST(PlannerReplan, NoWayAroundStopsBeforeItAndContinuesWhenItLeaves)
 {
   sendGoal();
   ASSERT_TRUE(h->waitFor(pathReachesGoal, 10.0));
-  ASSERT_TRUE(waitPublishing(wall(), [] { return h->feedback_.phase == Feedback::BLOCKED_WAITING; }, 3.0))
+  ASSERT_TRUE(waitPublishing(
+      wall(), [] { return h->feedback_.phase == Feedback::BLOCKED_WAITING; }, 3.0))
       << "phase " << int(h->feedback_.phase) << ": " << h->feedback_.status;
   EXPECT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::ACTIVE);
   ASSERT_FALSE(h->path_.poses.empty()) << "the truncated path (standing 11 m before the wall)";
@@ -164,7 +167,8 @@ TEST(PlannerReplan, NoWayAroundEndsBlockedAfterThePatience)
   sendGoal();
   ASSERT_TRUE(h->waitFor(pathReachesGoal, 10.0));
   const ros::Time t0 = h->now_;
-  ASSERT_TRUE(waitPublishing(wall(), [] { return h->client->getState().isDone(); }, 9.0));
+  ASSERT_TRUE(waitPublishing(
+      wall(), [] { return h->client->getState().isDone(); }, 9.0));
   const double waited = (h->now_ - t0).toSec();
   EXPECT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::ABORTED);
   ASSERT_TRUE(h->client->getResult());

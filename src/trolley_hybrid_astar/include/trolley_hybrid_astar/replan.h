@@ -27,15 +27,15 @@ namespace trolley_hybrid_astar
 /// SI units.
 struct ReplanParams
 {
-  bool enabled{ true };         ///< use /trolley/obstacles' static objects at all
-  double inflation{ 0.15 };     ///< added to an object's radius in the local layer [m]
-  double clear_time{ 1.5 };     ///< an object not reported as static for this long leaves the layer [s]
-  double move_tolerance{ 0.2 }; ///< a layer object that moved more than this is stamped anew [m]
-  int max_obstacles{ 50 };      ///< static objects in the layer at most (further new ones are ignored)
-  double lookahead_time{ 1.0 }; ///< the replan starts where the assembly is after this at its speed [s]
-  double stop_distance{ 0.5 };  ///< a truncated path ends this far (arc length) before the blockage [m]
-  double retry_period{ 1.0 };   ///< while blocked, replan this often [s]
-  double patience{ 30.0 };      ///< blocked for this long: the transport ends with BLOCKED [s]
+  bool enabled{ true };          ///< use /trolley/obstacles' static objects at all
+  double inflation{ 0.15 };      ///< added to an object's radius in the local layer [m]
+  double clear_time{ 1.5 };      ///< an object not reported as static for this long leaves the layer [s]
+  double move_tolerance{ 0.2 };  ///< a layer object that moved more than this is stamped anew [m]
+  int max_obstacles{ 50 };       ///< static objects in the layer at most (further new ones are ignored)
+  double lookahead_time{ 1.0 };  ///< the replan starts where the assembly is after this at its speed [s]
+  double stop_distance{ 0.5 };   ///< a truncated path ends this far (arc length) before the blockage [m]
+  double retry_period{ 1.0 };    ///< while blocked, replan this often [s]
+  double patience{ 30.0 };       ///< blocked for this long: the transport ends with BLOCKED [s]
 
   /// Throws std::invalid_argument (trolley::ParamError) naming the first bad parameter.
   void validate() const;
@@ -48,15 +48,15 @@ const trolley::ParamTable<ReplanParams>& replanParamTable();
 struct ObservedObstacle
 {
   std::uint32_t id{ 0 };
-  bool is_static{ false };  ///< CLASS_STATIC
+  bool is_static{ false };                   ///< CLASS_STATIC
   double x{ 0.0 }, y{ 0.0 }, radius{ 0.0 };  ///< map frame [m]
 };
 
 struct LayerObstacle
 {
   std::uint32_t id{ 0 };
-  double x{ 0.0 }, y{ 0.0 }, radius{ 0.0 };  ///< as stamped (radius without inflation) [m]
-  double first_seen{ 0.0 }, last_seen{ 0.0 }; ///< [s]
+  double x{ 0.0 }, y{ 0.0 }, radius{ 0.0 };    ///< as stamped (radius without inflation) [m]
+  double first_seen{ 0.0 }, last_seen{ 0.0 };  ///< [s]
 };
 
 class LocalLayer

@@ -35,8 +35,8 @@ public:
   struct Result
   {
     Outcome outcome{ Outcome::kNone };
-    std::string status;       ///< for feedback and the log
-    PlanResult plan;          ///< the planner's last answer (kReplanned, kWaiting, kBlocked)
+    std::string status;  ///< for feedback and the log
+    PlanResult plan;     ///< the planner's last answer (kReplanned, kWaiting, kBlocked)
   };
 
   ReplanSupervisor(PlannerCore& core, TransportMonitor& monitor, const ReplanParams& params);

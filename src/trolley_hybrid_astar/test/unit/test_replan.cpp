@@ -51,7 +51,9 @@ double minDistance(const std::vector<Pose2>& path, double x, double y)
 TEST(LocalLayer, OnlyStaticFiniteObjectsEnterAndMovesAreNoticed)
 {
   LocalLayer layer;
-  EXPECT_TRUE(layer.update({ staticAt(1, 5.0, 2.0, 0.3), { 2, false, 6.0, 2.0, 0.3 }, staticAt(3, NAN, 1.0, 0.3),
+  EXPECT_TRUE(layer.update({ staticAt(1, 5.0, 2.0, 0.3),
+                             { 2, false, 6.0, 2.0, 0.3 },
+                             staticAt(3, NAN, 1.0, 0.3),
                              staticAt(4, 1.0, 1.0, -1.0) },
                            10.0));
   ASSERT_EQ(layer.obstacles().size(), 1u);

@@ -68,8 +68,8 @@ struct Track
   int hits{ 0 };                 ///< total associated detections
   int misses{ 0 };               ///< consecutive frames without a detection
   bool confirmed{ false };
-  double still_time{ 0.0 };      ///< time the track has stayed still (still_speed, still_radius) [s]
-  bool is_static{ false };       ///< not person-like and still for longer than static_time
+  double still_time{ 0.0 };  ///< time the track has stayed still (still_speed, still_radius) [s]
+  bool is_static{ false };   ///< not person-like and still for longer than static_time
   double position_covariance[4]{ 0.0, 0.0, 0.0, 0.0 };  ///< 2x2 row-major of the Kalman P [m^2]
   double velocity_covariance[4]{ 0.0, 0.0, 0.0, 0.0 };  ///< 2x2 row-major of the Kalman P [m^2/s^2]
 };
