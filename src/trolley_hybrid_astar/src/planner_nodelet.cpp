@@ -334,6 +334,7 @@ private:
     if (active_)
       current_.setAborted(r, message);
     active_ = false;
+    replan_->reset();  // no longer waiting for a way around
   }
 
   bool stateFresh() const
