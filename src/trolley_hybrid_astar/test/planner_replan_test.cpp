@@ -108,8 +108,10 @@ void cancelAndClear()
 TEST(PlannerReplan, ServerComesUpWithTheMap)
 {
   h->map_pub_.publish(freeMap(30.0, 8.0));
-  ASSERT_TRUE(h->waitFor([] { return h->client->isServerConnected(); }, 30.0));
-  h->waitFor([] { return false; }, 0.5);
+  // The server, and the planner subscribed to the state (a goal before its first state is NO_STATE).
+  ASSERT_TRUE(h->waitFor(
+      [] { return h->client->isServerConnected() && h->state_pub_.getNumSubscribers() > 0; }, 30.0));
+  h->waitFor([] { return false; }, 1.0);
 }
 
 TEST(PlannerReplan, StaticObjectOnThePathIsAvoidedWithinThreeSeconds)
@@ -117,6 +119,8 @@ TEST(PlannerReplan, StaticObjectOnThePathIsAvoidedWithinThreeSeconds)
   sendGoal();
   ASSERT_TRUE(h->waitFor(pathReachesGoal, 10.0)) << h->client->getState().toString();
   ASSERT_LT(minDistance(h->path_, kCartX, kStartY), 0.3) << "the first path runs straight through the cart's place";
+  const nav_msgs::Path first = h->path_;
+  h->setState(kStartX, kStartY, 0.0, true, 0.5);  // moving at 0.5 m/s: the replan starts 0.5 m ahead
   const int paths_before = h->paths_;
   const ros::Time t0 = h->now_;
   const auto w0 = std::chrono::steady_clock::now();
@@ -129,7 +133,15 @@ TEST(PlannerReplan, StaticObjectOnThePathIsAvoidedWithinThreeSeconds)
   std::printf("[ replan ] new path %.2f s (sim) / %.2f s (wall) after the first CLASS_STATIC report\n", sim_s, wall_s);
   EXPECT_LT(wall_s, 3.0);
   EXPECT_GT(minDistance(h->path_, kCartX, kStartY), 0.4 + 0.15) << "the new path keeps clear of the inflated cart";
-  EXPECT_NEAR(h->path_.poses.front().pose.position.x, kStartX, 0.3) << "starts where the assembly stands";
+  // Planning while moving: the new path keeps the old one up to the predicted pose (lookahead 1 s x
+  // 0.5 m/s = 2 waypoints), so the reference under the assembly does not jump.
+  ASSERT_GT(h->path_.poses.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k)
+  {
+    EXPECT_DOUBLE_EQ(h->path_.poses[k].pose.position.x, first.poses[k].pose.position.x) << k;
+    EXPECT_DOUBLE_EQ(h->path_.poses[k].pose.position.y, first.poses[k].pose.position.y) << k;
+  }
+  h->setState(kStartX, kStartY, 0.0, true);
   ASSERT_TRUE(waitPublishing(
       cart, [] { return h->feedback_.replans >= 1u; }, 2.0));
   EXPECT_NE(h->feedback_.status.find("static obstacle 7"), std::string::npos) << h->feedback_.status;
