@@ -109,8 +109,7 @@ TEST(PlannerReplan, ServerComesUpWithTheMap)
 {
   h->map_pub_.publish(freeMap(30.0, 8.0));
   // The server, and the planner subscribed to the state (a goal before its first state is NO_STATE).
-  ASSERT_TRUE(h->waitFor(
-      [] { return h->client->isServerConnected() && h->state_pub_.getNumSubscribers() > 0; }, 30.0));
+  ASSERT_TRUE(h->waitFor([] { return h->client->isServerConnected() && h->state_pub_.getNumSubscribers() > 0; }, 30.0));
   h->waitFor([] { return false; }, 1.0);
 }
 
