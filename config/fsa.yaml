@@ -34,7 +34,10 @@ limited_speed_scale: 0.5    # Limited Navigation's lower speed limit, factor on 
 decel_ramp_time: 1.0        # Deceleration ramps speed_scale from the previous mode's value to 0 [s]
 stop_speed: 0.03            # both robots |v| below this = stopped -> Waiting [m/s]
 stop_omega: 0.05            # both robots |omega| below this = stopped [rad/s]
-ignore_static: true         # ignore CLASS_STATIC obstacles (static ones are the planner's)
+ignore_static: true         # ROI and fields ignore CLASS_STATIC obstacles: the planner plans around them (its
+                            # replanning/enabled must then be true) and passes them closer than protective_distance
+static_stop_distance: 0.1   # ...but a static object closer than this to a swept body still stops the assembly [m]
+                            # (a wrong plan or an overshoot at a cut path never drives into a parked cart)
 
 # Protective fields around the WHOLE assembly (ISO 3691-4 style warning/protective fields; not in the
 # paper, added on top of its ROI, which looks ahead of the leader only). The bodies are both chassis and

@@ -292,11 +292,21 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     std::map<int, Field> fields;
     for (const ObstacleInput& o : in.obstacles)
     {
-      if (!finite(o.x) || !finite(o.y) || (p.ignore_static && o.classification == 2))
+      if (!finite(o.x) || !finite(o.y))
         continue;
       const BodyDistance bd = distanceToSweep(geometry_, swept, o.x, o.y, o.radius);
       if (!bd.valid)
         continue;
+      if (p.ignore_static && o.classification == 2)
+      {
+        // The planner plans around static objects; only an imminent contact stops the assembly.
+        if (bd.distance < p.static_stop_distance && (!nearest_protective || bd.distance < bd_protective.distance))
+        {
+          nearest_protective = &o;
+          bd_protective = bd;
+        }
+        continue;
+      }
       nearest_body = std::min(nearest_body, bd.distance);
       if (p.ignore_behind_tail && behindTheTail(bd))
         continue;  // behind the tail and not approached: the assembly drives away from it

@@ -43,6 +43,9 @@ const trolley::ParamTable<SelectorParams>& selectorParamTable()
           .add("stop_speed", &P::stop_speed, "m/s", "|v| below this counts as stopped", pos)
           .add("stop_omega", &P::stop_omega, "rad/s", "|omega| below this counts as stopped", pos)
           .add("ignore_static", &P::ignore_static, "ignore CLASS_STATIC obstacles")
+          .add("static_stop_distance", &P::static_stop_distance, "m",
+               "an ignored CLASS_STATIC obstacle closer than this to a swept body still stops the assembly",
+               Bounds::between(0.0, 2.0))
           .add("protective_distance", &P::protective_distance, "m",
                "protective field: obstacle edge closer than this to a swept body -> stop", nonneg)
           .add("warning_distance", &P::warning_distance, "m",

@@ -87,7 +87,8 @@ struct SelectorParams
   double decel_ramp_time{ 1.0 };    ///< Deceleration ramps speed_scale to 0 over this time (0 = at once) [s]
   double stop_speed{ 0.03 };        ///< |v| of both robots below this counts as stopped [m/s]
   double stop_omega{ 0.05 };        ///< |omega| of both robots below this counts as stopped [rad/s]
-  bool ignore_static{ true };       ///< ignore obstacles classified CLASS_STATIC (the planner handles them)
+  bool ignore_static{ true };       ///< ROI and fields ignore CLASS_STATIC obstacles (the planner plans around them)
+  double static_stop_distance{ 0.1 };  ///< ...but one closer than this to a swept body still stops the assembly [m]
 
   // Protective fields around the whole assembly (protective_fields.h).
   double protective_distance{ 0.4 };     ///< protective field: an obstacle's edge closer to a swept body -> stop [m]
