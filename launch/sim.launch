@@ -35,6 +35,9 @@
   <arg name="output_dir" default=""/>
   <arg name="goal_tolerance" default="0.3" doc="[m] around the scenario's goal"/>
   <arg name="wall_time_limit" default="0" doc="[s] of wall time after which the recorder aborts the run (0: 3 x the scenario's duration / real_time_factor + 120 s)"/>
+  <arg name="pass_people" default="true" doc="true: people who can be passed at the social distance are passed (the behavior selector's /fsa/pass_people and the NMPC's people constraints /nmpc/people_avoidance, issue 19); false: the paper's yield and wait only"/>
+  <arg name="allow_reverse" default="" doc="true|false: the planner's reverse manoeuvres (/hybrid_astar/allow_reverse); empty: as config/planner.yaml"/>
+  <arg name="max_reverse_speed" default="" doc="[m/s] the NMPC's reverse speed limit (/nmpc/max_reverse_speed); empty: as config/nmpc.yaml"/>
   <arg name="clock_stall_timeout" default="20" doc="[s] of wall time without /clock advancing after which the recorder aborts the run (simulator dead)"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -141,6 +144,11 @@
   </include>
   <param name="/nmpc/v_max_leader" value="$(arg leader_v_max)"/>
   <param name="/nmpc/v_max_follower" value="$(arg follower_v_max)"/>
+  <!-- issue 19: pass people or yield to them (both layers together), reverse manoeuvres -->
+  <param name="/fsa/pass_people" value="$(arg pass_people)"/>
+  <param name="/nmpc/people_avoidance" value="$(arg pass_people)"/>
+  <param if="$(eval allow_reverse != '')" name="/hybrid_astar/allow_reverse" value="$(arg allow_reverse)"/>
+  <param if="$(eval max_reverse_speed != '')" name="/nmpc/max_reverse_speed" value="$(arg max_reverse_speed)"/>
 
   <include if="$(arg rviz)" file="$(dirname)/rviz.launch"/>
 

@@ -393,12 +393,45 @@ def airport_terminal():
     return c, rt
 
 
+def warehouse_aisles():
+    """A 24 x 10 m store room (issue 19's blocked aisle): a 14 m shelf row splits it into a south and
+    a north aisle, 4 m wide each, joined at both ends. The assembly drives the south aisle; a cart
+    the map does not know (config/scenarios/blocked_aisle*.yaml) is parked in it, leaving a way
+    around on its north side."""
+    c = Canvas(24.0, 10.0, 0.05, 0.0, 0.0)
+    c.border(0.2)
+    c.rect(5.0, 4.2, 19.0, 5.8)               # the shelf row
+    rt = route((2.5, 2.2, 0.0), [("L", 19.0)])  # east along the south aisle
+    return c, rt
+
+
+DEAD_END = dict(hall_x=9.0, corridor_y=(3.0, 5.0), length=24.0 - 10.0, height=8.0)
+
+
+def dead_end():
+    """A 14 x 8 m room (issue 19's reverse manoeuvre): an open hall (x < 9 m) and, on its east side, a
+    2 m wide, 4.8 m deep dead-end corridor, too narrow for the assembly to turn in. An assembly
+    standing in it facing the closed end leaves only in reverse (config/scenarios/dead_end.yaml)."""
+    p = DEAD_END
+    c = Canvas(p["length"], p["height"], 0.05, 0.0, 0.0)
+    c.border(0.2)
+    y0, y1 = p["corridor_y"]
+    c.rect(p["hall_x"], 0.2, p["length"] - 0.2, y0)   # south of the corridor
+    c.rect(p["hall_x"], y1, p["length"] - 0.2, p["height"] - 0.2)  # north of it
+    # reference route: the reverse manoeuvre's poses (checked as the same poses driven forward): from
+    # the hall at (5.5, 4.0) east into the corridor to the start pose (11.8, 4.0)
+    rt = route((5.5, 0.5 * (y0 + y1), 0.0), [("L", 6.3)])
+    return c, rt
+
+
 # ----------------------------------------------------------------------------------------------
 PURPOSE = {
     "tracking_area": "open motion-capture area of the paper's path-tracking experiment",
     "narrow_space": "cluttered passage with 6 static obstacles forcing a serpentine path",
     "populated_hall": "broad hall with pillars and furniture for the many-pedestrian experiment",
     "airport_terminal": "large terminal with check-in islands, security, concourse and gates",
+    "warehouse_aisles": "store room with two aisles split by a shelf row (the blocked-aisle scenarios)",
+    "dead_end": "hall with a 2 m wide dead-end corridor the assembly leaves in reverse",
 }
 
 
@@ -420,6 +453,12 @@ def main():
     c, rt = airport_terminal()
     maps["airport_terminal"] = c
     check_route("airport_terminal", c, asm, rt, problems, counts=(5, 8))
+    c, rt = warehouse_aisles()
+    maps["warehouse_aisles"] = c
+    check_route("warehouse_aisles", c, asm, rt, problems, counts=(5, 8))
+    c, rt = dead_end()
+    maps["dead_end"] = c
+    check_route("dead_end", c, asm, rt, problems, counts=(3, 5))
 
     stale = []
     for name, canvas in maps.items():

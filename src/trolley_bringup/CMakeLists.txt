@@ -64,6 +64,13 @@ if(CATKIN_ENABLE_TESTING)
   # a pedestrian who squeezed between the leader and a check-in island).
   add_rostest(test/airport.test)
   add_rostest(test/rviz_screenshot.test)
+  # Issue 19 (about 1 min of wall time each at 2x): 20 people passed, an unmapped cart replanned
+  # around (and removed again), a cart with no way around (BLOCKED), a dead end left in reverse.
+  add_rostest(test/populated_hall_crowd.test)
+  add_rostest(test/blocked_aisle.test)
+  add_rostest(test/blocked_aisle_removed.test)
+  add_rostest(test/blocked_narrow.test)
+  add_rostest(test/dead_end.test)
 endif()
 if(CATKIN_ENABLE_TESTING)
   # The soak (issue 17): its pure-Python parts without ROS, and a small fixed-seed campaign

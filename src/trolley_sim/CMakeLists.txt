@@ -32,7 +32,7 @@ set(TROLLEY_SIM_MAP_LOADER_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_map_se
 # include paths.
 add_library(trolley_sim_core
   src/core/world.cpp src/core/people.cpp src/core/lidar.cpp src/core/scenario.cpp src/core/simulator.cpp
-  src/core/setup.cpp src/core/pacing.cpp src/core/simulator_checks.cpp src/core/sim_params.cpp)
+  src/core/setup.cpp src/core/pacing.cpp src/core/simulator_checks.cpp src/core/sim_params.cpp src/core/objects.cpp)
 target_include_directories(trolley_sim_core PUBLIC include ${CMAKE_CURRENT_SOURCE_DIR}/../trolley_common/include)
 target_include_directories(trolley_sim_core PRIVATE ${TROLLEY_SIM_MAP_LOADER_INCLUDE})
 target_link_libraries(trolley_sim_core yaml-cpp ${TROLLEY_SIM_MAP_LOADER})
@@ -57,7 +57,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t test_kinematics test_lidar test_people test_events test_scenario test_faults test_watchdogs test_setup test_drive_lockstep test_pacing)
+  foreach(t test_kinematics test_lidar test_people test_events test_scenario test_faults test_watchdogs test_setup test_drive_lockstep test_pacing test_objects)
     catkin_add_gtest(sim_${t} test/unit/${t}.cpp)
     target_link_libraries(sim_${t} trolley_sim_core GTest::gtest_main)
   endforeach()

@@ -7,7 +7,13 @@ passes (in sim time). This node waits for that message (with a wall-clock guard 
 simulation stalls) and asserts the paper's figures.
 Thresholds are parameters, so one checker serves every experiment:
   ~max_track_err_mean_cm, ~max_track_err_max_cm, ~max_e_p_mean_cm, ~max_e_p_std_cm,
-  ~max_time_to_goal_s, ~min_yields, ~max_nmpc_p99_ms, ~bearing_limit_deg, ~wall_timeout_s.
+  ~max_time_to_goal_s, ~min_yields, ~max_nmpc_p99_ms, ~bearing_limit_deg, ~wall_timeout_s,
+and those of issue 19:
+  ~expect_goal (default true; false: the goal must NOT be reached),
+  ~expect_result (a Transport result name, e.g. BLOCKED: the action must end with it, the assembly
+    standing still afterwards: moved at most ~max_moved_after_result_m, default 0.05 m),
+  ~min_person_distance_m (clearance of any body to any person),
+  ~min_replans and ~max_replan_latency_s (static classification -> new path).
 """
 import json
 import math
@@ -42,6 +48,10 @@ class ExperimentTest(unittest.TestCase):
         return rospy.get_param("~" + name, None)
 
     def test_goal_reached(self):
+        if self.param("expect_goal") is False:
+            self.assertFalse(self.m.get("goal_reached"), "the goal was reached where no way exists: %s"
+                             % self.m.get("end_reason"))
+            return
         self.assertTrue(self.m.get("goal_reached"), "goal not reached: %s: %s (final distance %.2f m)"
                         % (self.m.get("outcome"), self.m.get("failure_reason") or self.m.get("end_reason"),
                            self.m.get("final_goal_distance_m", math.nan)))
@@ -84,6 +94,40 @@ class ExperimentTest(unittest.TestCase):
             self.assertLessEqual(abs(self.m["e_p_cm_mean"]), mean)
         if std is not None:
             self.assertLessEqual(self.m["e_p_cm_std"], std)
+
+    def test_transport_result(self):
+        name = self.param("expect_result")
+        if name is None:
+            self.skipTest("no particular Transport result expected")
+        self.assertEqual(self.m.get("transport_result_name"), name, "Transport result %s (%s), run ended: %s"
+                         % (self.m.get("transport_result_name"), self.m.get("transport_result"),
+                            self.m.get("end_reason")))
+        self.assertIn("moved_after_result_m", self.m, "no truth after the result")
+        self.assertLessEqual(self.m["moved_after_result_m"], float(self.param("max_moved_after_result_m") or 0.05),
+                             "the assembly moved after %s" % name)
+
+    def test_person_distance(self):
+        limit = self.param("min_person_distance_m")
+        if limit is None:
+            self.skipTest("no person distance threshold for this experiment")
+        d = self.m.get("min_person_distance_m")
+        self.assertIsNotNone(d, "no person near the assembly recorded")
+        self.assertGreaterEqual(d, float(limit), "a person came %.2f m close to the %s (person %s at t = %s s)"
+                                % (d, self.m.get("min_person_distance_body"), self.m.get("min_person_distance_person_id"),
+                                   self.m.get("min_person_distance_t_s")))
+
+    def test_replanning(self):
+        n, latency = self.param("min_replans"), self.param("max_replan_latency_s")
+        if n is None and latency is None:
+            self.skipTest("no replanning expected")
+        self.assertGreaterEqual(self.m.get("static_obstacles", 0), 1, "no obstacle was classified static")
+        if n is not None:
+            self.assertGreaterEqual(self.m.get("replans", 0), int(n), "replans counted by the Transport feedback: %s"
+                                    % self.m.get("feedback_statuses"))
+        if latency is not None:
+            self.assertIsNotNone(self.m.get("replan_latency_s"), "no new path after the static classification "
+                                 "(replans %s)" % self.m.get("replans"))
+            self.assertLessEqual(self.m["replan_latency_s"], float(latency))
 
     def test_yields(self):
         n = self.param("min_yields")

@@ -10,7 +10,11 @@ import math
 import numpy as np
 
 # trolley_msgs/Behavior modes
-NAVIGATION, LIMITED, DECELERATION, WAITING = 0, 1, 2, 3
+NAVIGATION, LIMITED, DECELERATION, WAITING, PASSING = 0, 1, 2, 3, 4
+# trolley_msgs/TransportResult codes (names for the reports) and TransportFeedback phases
+RESULT_NAMES = {0: "SUCCEEDED", 1: "GOAL_IN_COLLISION", 2: "GOAL_OUTSIDE_MAP", 3: "START_IN_COLLISION", 4: "NO_PATH",
+                5: "TIMEOUT", 6: "NO_MAP", 7: "NO_STATE", 8: "INVALID_GOAL", 9: "PREEMPTED", 10: "BLOCKED"}
+REPLANNING, BLOCKED_WAITING = 2, 3
 # trolley_msgs/SimEvent types
 COLLISION, DETACHED = 0, 1
 ASSEMBLY_BODIES = {"leader", "follower", "stack"}
@@ -136,6 +140,10 @@ class Run:
         self.people = []      # (t, [(id, x, y, radius)])
         self.events = []      # (t, type, description)
         self.loc = {"leader": [], "follower": []}  # (t, x, y, th): /<robot>/localization/pose
+        self.statics = []     # (t, obstacle id): an obstacle first reported CLASS_STATIC (/trolley/obstacles)
+        self.path_times = []  # t of every /trolley/global_path received (reception, sim time)
+        self.feedback = []    # (t, phase, replans, status): /trolley/transport feedback, on every change
+        self.result = None    # (t, result_code, message): the Transport action's result
 
     def add_people(self, t, people):
         self.people.append((t, people))
@@ -188,6 +196,69 @@ def yield_intervals(behavior):
             since = None
     if since is not None and behavior:
         out.append((since, behavior[-1][0]))
+    return out
+
+
+def passing_intervals(behavior):
+    """(start, end) of every stretch in PASSING mode (issue 19: a person passed at the social distance)."""
+    out, since = [], None
+    for b in behavior:
+        if b[1] == PASSING and since is None:
+            since = b[0]
+        elif b[1] != PASSING and since is not None:
+            out.append((since, b[0]))
+            since = None
+    if since is not None and behavior:
+        out.append((since, behavior[-1][0]))
+    return out
+
+
+def replanning_figures(run):
+    """Replanning around static obstacles (issue 19): the replans the Transport feedback counted, the
+    phases it went through, and the replan latency: from an obstacle's first CLASS_STATIC report to the
+    next global path published after it (only once the feedback has counted a replan, or the action
+    ended BLOCKED: a path published for another reason is no replan). Returns a dict."""
+    feedback = getattr(run, "feedback", []) or []
+    statics = getattr(run, "statics", []) or []
+    paths = sorted(getattr(run, "path_times", []) or [])
+    out = {"replans": max((f[2] for f in feedback), default=0),
+           "static_obstacles": len(statics),
+           "replanning_phases": sum(1 for i, f in enumerate(feedback)
+                                    if f[1] == REPLANNING and (i == 0 or feedback[i - 1][1] != REPLANNING)),
+           "blocked_waiting_phases": sum(1 for i, f in enumerate(feedback)
+                                         if f[1] == BLOCKED_WAITING and (i == 0 or feedback[i - 1][1] != BLOCKED_WAITING))}
+    if feedback:
+        out["feedback_statuses"] = list(dict.fromkeys(f[3] for f in feedback if f[3]))[:10]
+    latencies = []
+    if out["replans"] > 0:
+        for t_static, _ in statics:
+            after = [t for t in paths if t >= t_static]
+            if after:
+                latencies.append(after[0] - t_static)
+    out["replan_latency_s"] = min(latencies) if latencies else None
+    out["replan_latencies_s"] = [round(x, 3) for x in latencies]
+    if statics:
+        out["first_static_t_s"] = statics[0][0]
+    return out
+
+
+def result_figures(run, truth):
+    """The Transport action's result (code, name, message) and how far the reference point moved after
+    it and how fast ([m], [m/s]: an assembly that reported BLOCKED must stand still)."""
+    res = getattr(run, "result", None)
+    if res is None:
+        return {"transport_result_code": None}
+    t_res, code, message = res
+    out = {"transport_result_code": code, "transport_result_name": RESULT_NAMES.get(code, str(code)),
+           "transport_result": message, "transport_result_t_s": t_res}
+    if len(truth):
+        # one second after the result for the coordinated stop, then it must not move
+        after = truth[truth[:, 0] >= t_res + 1.0]
+        if len(after) > 1:
+            ref = 0.5 * (after[:, [1, 2]] + after[:, [4, 5]])
+            out["moved_after_result_m"] = float(np.linalg.norm(ref[-1] - ref[0]))
+            out["max_speed_after_result_mps"] = float(np.max(np.maximum(np.abs(after[:, 7]), np.abs(after[:, 8]))))
+            out["still_after_result_s"] = float(after[-1, 0] - after[0, 0])
     return out
 
 
@@ -244,6 +315,11 @@ def compute(run, goal_xy, goal_tolerance=0.3, t_start=None, t_goal=None, t_near=
     yields = [b - a for a, b in yield_intervals(run.behavior)]
     out["yields"] = len(yields)
     out["yield_durations_s"] = [round(y, 2) for y in yields]
+    passes = [b - a for a, b in passing_intervals(run.behavior)]
+    out["passings"] = len(passes)
+    out["passing_time_s"] = round(float(sum(passes)), 2)
+    out.update(replanning_figures(run))
+    out.update(result_figures(run, tr))
     # clearance of the people to ANY body of the assembly (leader, follower, stack), and per body
     near = person_distances(run)
     out["min_person_distance_m"] = near["any"][0] if near else None
@@ -255,6 +331,7 @@ def compute(run, goal_xy, goal_tolerance=0.3, t_start=None, t_goal=None, t_near=
     # collisions of the assembly (robots, stack); contacts among people and walls are counted apart
     mine = [e for e in run.events if e[1] == COLLISION and (len(e) < 5 or set(e[3:5]) & ASSEMBLY_BODIES)]
     out["collisions"] = len(mine)
+    out["object_collisions"] = sum(1 for e in mine if any(str(b).startswith("object_") for b in e[3:5]))
     out["other_contacts"] = sum(1 for e in run.events if e[1] == COLLISION) - len(mine)
     out["detachments"] = sum(1 for e in run.events if e[1] == DETACHED)
     out["events"] = [e[2] for e in run.events][:20]

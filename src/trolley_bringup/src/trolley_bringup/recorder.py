@@ -62,6 +62,10 @@ class Recorder(object):
         self.timeout = _number(rospy.get_param("~timeout", 2.0 * duration), "~timeout", positive=True)
         self.goal_from_path = bool(rospy.get_param("~goal_from_path", False))
         self.send_goal = bool(rospy.get_param("~send_goal", True))
+        # a transport that ends without success (BLOCKED, NO_PATH, ...) ends the run this much sim time
+        # later (the assembly must stand still meanwhile: metrics moved_after_result_m)
+        self.hold_after_result = _number(rospy.get_param("~hold_after_result", 5.0), "~hold_after_result",
+                                         non_negative=True)
         self.run = metrics.Run(assembly_from_params())
         self.warnings = []
         if scenario.get("trolley_count") is not None and scenario.get("trolley_count") != self.run.assembly["trolley_count"]:
@@ -107,7 +111,9 @@ class Recorder(object):
             rospy.Subscriber("/trolley/behavior", Behavior, self.on_behavior, queue_size=50),
             rospy.Subscriber("/sim/pedestrians", ObstacleArray, self.on_people, queue_size=10),
             rospy.Subscriber("/sim/events", SimEvent, self.on_event, queue_size=50),
+            rospy.Subscriber("/trolley/obstacles", ObstacleArray, self.on_obstacles, queue_size=10),
         ]
+        self.static_ids = set()
         for robot in ("leader", "follower"):  # localization error (metrics.localization_errors)
             self.subs.append(rospy.Subscriber("/%s/localization/pose" % robot, PoseWithCovarianceStamped,
                                               self.on_localization, callback_args=robot, queue_size=20))
@@ -142,14 +148,33 @@ class Recorder(object):
         g.goal.pose.orientation.z = math.sin(0.5 * self.goal[2])
         g.goal.pose.orientation.w = math.cos(0.5 * self.goal[2])
         g.position_tolerance = self.tolerance
-        self.client.send_goal(g, done_cb=self.on_action_done)
+        self.client.send_goal(g, done_cb=self.on_action_done, feedback_cb=self.on_feedback)
         self.goal_sent = (rospy.Time.now().to_sec(), time.monotonic())
         rospy.loginfo("metrics_recorder: goal (%.2f, %.2f, %.2f) sent to /trolley/transport", *self.goal)
         self.goal_timer.shutdown()
 
     def on_action_done(self, state, result):
         self.action_result = (state, result.result_code if result else None, result.message if result else "")
-        rospy.loginfo("metrics_recorder: transport ended: state %d, %s", state, self.action_result[2])
+        self.run.result = (rospy.Time.now().to_sec(), self.action_result[1], self.action_result[2])
+        rospy.loginfo("metrics_recorder: transport ended: state %d, result %s (%s): %s", state, self.action_result[1],
+                      metrics.RESULT_NAMES.get(self.action_result[1], "?"), self.action_result[2])
+
+    def on_feedback(self, fb):
+        entry = (rospy.Time.now().to_sec(), fb.phase, fb.replans, fb.status)
+        if not self.run.feedback or self.run.feedback[-1][1:] != entry[1:]:
+            self.run.feedback.append(entry)
+            if fb.phase in (metrics.REPLANNING, metrics.BLOCKED_WAITING):
+                rospy.loginfo("metrics_recorder: transport feedback: phase %d, %d replans: %s", fb.phase, fb.replans,
+                              fb.status)
+
+    def on_obstacles(self, m):
+        now = rospy.Time.now().to_sec()
+        for o in m.obstacles:
+            if o.classification == 2 and o.id not in self.static_ids:  # Obstacle.CLASS_STATIC
+                self.static_ids.add(o.id)
+                self.run.statics.append((now, o.id))
+                rospy.loginfo("metrics_recorder: obstacle %d at (%.2f, %.2f) classified static", o.id, o.position.x,
+                              o.position.y)
 
     def on_truth(self, m):
         t = m.header.stamp.to_sec()
@@ -174,6 +199,11 @@ class Recorder(object):
                 self.finish("goal reached", GOAL_REACHED)
         else:
             self.stopped_since = None
+        res = self.run.result
+        if res is not None and res[1] not in (None, 0) and t - res[0] >= self.hold_after_result:
+            self.finish("the transport ended with %s: %s" % (metrics.RESULT_NAMES.get(res[1], res[1]), res[2]),
+                        GOAL_NOT_REACHED)
+            return
         if t - self.t_first > self.timeout:
             self.finish("time limit of %.0f s reached" % self.timeout, GOAL_NOT_REACHED)
 
@@ -216,6 +246,7 @@ class Recorder(object):
 
     def on_path(self, m):
         if m.poses:
+            self.run.path_times.append(rospy.Time.now().to_sec())
             self.run.path = [(p.pose.position.x, p.pose.position.y, _yaw(p.pose.orientation)) for p in m.poses]
             if self.goal_from_path:
                 self.goal = self.run.path[-1]
@@ -288,7 +319,8 @@ class Recorder(object):
         series = {"truth": self.run.truth, "path": self.run.path, "nmpc": self.run.nmpc,
                   "behavior": self.run.behavior, "events": self.run.events,
                   "people": self.run.people[::5], "assembly": self.run.assembly, "goal": self.goal,
-                  "localization": self.run.loc}
+                  "localization": self.run.loc, "feedback": self.run.feedback, "statics": self.run.statics,
+                  "path_times": self.run.path_times, "result": self.run.result}
         with open(os.path.join(directory, "series.json"), "w") as f:
             json.dump(series, f)
         rospy.loginfo("metrics_recorder: wrote %s/metrics.json", directory)

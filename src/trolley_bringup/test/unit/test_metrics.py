@@ -89,3 +89,72 @@ def test_localization_error_against_interpolated_truth():
     assert abs(out["loc_leader_yaw_err_deg_rms"] - 1.0) < 1e-6
     assert out["loc_leader_samples"] == 64
     assert "loc_follower_pos_err_cm_rms" not in out
+
+
+def test_passing_counted_and_object_collisions_apart():
+    run = _straight_run(0.0)
+    run.behavior = [(0.0, metrics.NAVIGATION, "", -1), (2.0, metrics.PASSING, "passing person 4", 4),
+                    (4.5, metrics.NAVIGATION, "", -1), (6.0, metrics.PASSING, "passing person 5", 5),
+                    (7.0, metrics.LIMITED, "person 5 beside", 5)]
+    run.events = [(4.0, metrics.COLLISION, "leader collides with object_cart", "leader", "object_cart"),
+                  (5.0, metrics.COLLISION, "person_1 collides with object_cart", "person_1", "object_cart")]
+    out = metrics.compute(run, (9.95, 0.0), t_goal=19.9)
+    assert out["passings"] == 2 and abs(out["passing_time_s"] - 3.5) < 1e-9
+    assert out["yields"] == 0
+    assert out["collisions"] == 1 and out["object_collisions"] == 1 and out["other_contacts"] == 1
+
+
+def test_replan_latency_from_static_classification_to_the_next_path():
+    run = _straight_run(0.0)
+    run.path_times = [1.0, 9.0, 12.4]
+    run.statics = [(7.2, 11)]
+    run.feedback = [(1.0, 1, 0, "executing"), (7.5, metrics.REPLANNING, 0, "path blocked by static obstacle 11"),
+                    (9.0, 1, 1, "replanned"), (12.4, 1, 2, "replanned")]
+    out = metrics.compute(run, (9.95, 0.0), t_goal=19.9)
+    assert out["replans"] == 2 and out["replanning_phases"] == 1 and out["static_obstacles"] == 1
+    assert abs(out["replan_latency_s"] - 1.8) < 1e-9
+    # without a replan counted, a path after a static obstacle is no replan
+    run.feedback = [(1.0, 1, 0, "executing")]
+    out = metrics.compute(run, (9.95, 0.0), t_goal=19.9)
+    assert out["replans"] == 0 and out["replan_latency_s"] is None
+    # no feedback at all (a planner without replanning): still defined
+    run2 = _straight_run(0.0)
+    out = metrics.compute(run2, (9.95, 0.0), t_goal=19.9)
+    assert out["replans"] == 0 and out["replan_latency_s"] is None and out["transport_result_code"] is None
+
+
+def test_blocked_result_and_the_motion_after_it():
+    run = metrics.Run(ASSEMBLY)
+    l = ASSEMBLY["l"]
+    for k in range(200):  # drives 5 s at 0.5 m/s, then stands
+        t = 0.05 * k
+        x = 0.5 * min(t, 5.0)
+        v = 0.5 if t < 5.0 else 0.0
+        run.truth.append((t, x + l / 2, 0.0, 0.0, x - l / 2, 0.0, 0.0, v, v, 0.0, 0.0, 0.0))
+    run.result = (5.5, 10, "blocked: no path around static obstacle 3")
+    out = metrics.compute(run, (9.0, 0.0))
+    assert out["transport_result_code"] == 10 and out["transport_result_name"] == "BLOCKED"
+    assert out["moved_after_result_m"] < 1e-9 and out["max_speed_after_result_mps"] == 0.0
+    assert out["still_after_result_s"] > 3.0
+    assert not out["goal_reached"]
+    run.result = (2.0, 10, "blocked")  # moving 1 s after it: reported
+    out = metrics.compute(run, (9.0, 0.0))
+    assert abs(out["moved_after_result_m"] - 1.0) < 1e-6 and out["max_speed_after_result_mps"] == 0.5
+
+
+def test_compare_pass_yield_summary():
+    from trolley_bringup import compare_pass_yield as cpy
+    ok = {"goal_reached": True, "collisions": 0, "detachments": 0, "min_person_distance_m": 0.7, "passings": 3}
+    rows = [(11, True, dict(ok, time_to_goal_s=40.0)), (11, False, dict(ok, time_to_goal_s=60.0, passings=0)),
+            (12, True, dict(ok, time_to_goal_s=44.0, min_person_distance_m=0.55)),
+            (12, False, dict(ok, time_to_goal_s=50.0))]
+    out, code = cpy.summary(rows)
+    assert out["seeds"] == [11, 12] and out["pass"]["time_to_goal_s"] == [40.0, 44.0]
+    assert abs(out["ratio"] - 42.0 / 55.0) < 1e-12 and out["min_person_distance_m"] == 0.55
+    assert out["targets_met"] and code == 0
+    rows[2] = (12, True, dict(ok, time_to_goal_s=44.0, collisions=1))  # a contact fails the targets
+    out, code = cpy.summary(rows)
+    assert not out["targets_met"] and code == 1 and out["contacts"] == 1
+    rows[1] = (11, False, {"goal_reached": False, "outcome": "aborted"})  # a yield run failed: not judged
+    out, code = cpy.summary(rows)
+    assert out["ratio"] is None and code == 2

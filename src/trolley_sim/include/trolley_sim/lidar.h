@@ -30,7 +30,8 @@ enum class Material : uint8_t
   Person,
   Robot,
   Stack,
-  Marker
+  Marker,
+  Object  ///< a scenario's unmapped object (a cart); the walls' intensity
 };
 
 /// A vertical prism seen by the LiDAR: a circle (radius > 0) or an oriented box.

@@ -59,6 +59,34 @@ struct Fault
   double factor{ 5.0 };           ///< slip multiplier [-]
 };
 
+/// An unmapped object placed in the scene (a parked cart, a moved queue barrier): a box or a disc,
+/// not in the map, seen by the simulated LiDARs, colliding with the assembly (Collision events with
+/// body "object_<name>"), avoided by the people (a body standing still for them). It is there from
+/// appear_time until remove_time (sim time since the scenario start).
+struct SceneObject
+{
+  enum class Shape
+  {
+    Box,  ///< oriented rectangle length x width, yaw = heading of its length
+    Disc  ///< circle of radius
+  };
+  std::string name{ "object" };  ///< unique within the scenario; events name it "object_<name>"
+  Shape shape{ Shape::Box };
+  Pose2 pose;                    ///< centre and yaw in the map frame [m, m, rad]
+  double length{ 1.0 };          ///< box: extent along yaw [m]
+  double width{ 0.6 };           ///< box: extent across yaw [m]
+  double radius{ 0.4 };          ///< disc [m]
+  double height{ 1.0 };          ///< top seen by the LiDARs [m]
+  double appear_time{ 0.0 };     ///< [s]
+  double remove_time{ -1.0 };    ///< [s]; < 0: stays to the end
+
+  /// True while the object is in the scene at sim time t [s] (1 us tolerance as Simulator::reached).
+  bool presentAt(double t) const
+  {
+    return t >= appear_time - 1e-6 && (remove_time < 0.0 || t < remove_time - 1e-6);
+  }
+};
+
 /// The scenario name of a fault type ("localization_jump", ..., "marker_occlusion").
 const char* faultTypeName(Fault::Type type);
 
@@ -87,6 +115,7 @@ struct Scenario
   double duration{ 120.0 };       ///< suggested run length [s]
   std::vector<PersonGroup> people;
   std::vector<Fault> faults;
+  std::vector<SceneObject> objects;  ///< unmapped objects (key `objects`)
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;

@@ -109,6 +109,16 @@ struct Event
   std::string description;
 };
 
+/// The footprint of a scene object as a box (a disc: its bounding square; the people's forces and
+/// queueing take every body as a box).
+OrientedBox objectBox(const SceneObject& o);
+
+/// Distance from p to a scene object's outline (0 inside) [m].
+double distanceToObject(const SceneObject& o, const Vec2& p);
+
+/// True when a scene object overlaps the box (exact for both shapes).
+bool objectOverlapsBox(const SceneObject& o, const OrientedBox& b);
+
 class Simulator
 {
 public:
@@ -138,6 +148,8 @@ public:
   const RobotState& robot(RobotId id) const { return robots_[static_cast<std::size_t>(id)]; }
   const StackState& stack() const { return stack_; }
   const std::vector<Person>& people() const { return crowd_.people(); }
+  /// The scenario's objects in the scene now (appeared, not yet removed).
+  std::vector<SceneObject> presentObjects() const;
   /// Footprint of a robot's chassis (map).
   OrientedBox robotBody(RobotId id) const;
 
@@ -185,6 +197,8 @@ private:
   bool reached(double t) const { return time_ >= t - 1e-6; }
   bool faultActive(Fault::Type type, RobotId id, const Fault** which = nullptr) const;
   void announceFaults();
+  /// Updates which scene objects are present (an Info event when one appears or is removed).
+  void updateObjects();
   /// Wheel speed targets of driver mode, with the drives' own quick stop [rad/s].
   std::array<double, 2> driverTargets(std::size_t i);
   void checkRunaway();
@@ -209,6 +223,7 @@ private:
   std::vector<Event> events_;
   std::set<std::string> contacts_;
   std::vector<FaultPhase> fault_phase_;
+  std::vector<char> object_present_;  ///< per scenario object: in the scene now
 };
 
 }  // namespace trolley_sim

@@ -169,6 +169,7 @@ float LidarCaster::intensity(Material m) const
     case Material::Floor:
       return static_cast<float>(p_.intensity_floor);
     case Material::Wall:
+    case Material::Object:
       return static_cast<float>(p_.intensity_wall);
     case Material::Person:
       return static_cast<float>(p_.intensity_person);

@@ -62,6 +62,49 @@ std::string faultTypeList()
   return out;
 }
 
+/// Parses one entry of `objects`; unknown keys are errors (a typo would silently change the scene).
+SceneObject parseObject(const YAML::Node& o, const std::string& where)
+{
+  if (!o.IsMap())
+    throw ScenarioError(where + ": must be a map {name, shape, x, y, yaw, ...}");
+  static const char* const kKeys[] = { "name",   "shape",  "x",      "y",           "yaw",
+                                       "length", "width",  "radius", "height",      "appear_time",
+                                       "remove_time" };
+  for (const auto& kv : o)
+  {
+    const std::string key = kv.first.as<std::string>();
+    bool known = false;
+    for (const char* k : kKeys)
+      known = known || key == k;
+    if (!known)
+      throw ScenarioError(where + ": unknown field '" + key +
+                          "' (known: name, shape, x, y, yaw, length, width, radius, height, appear_time, remove_time)");
+  }
+  SceneObject out;
+  out.name = get<std::string>(o, "name", "", where);
+  if (out.name.empty())
+    throw ScenarioError(where + ": field 'name' is missing");
+  const std::string shape = get<std::string>(o, "shape", "box", where);
+  if (shape == "box")
+    out.shape = SceneObject::Shape::Box;
+  else if (shape == "disc")
+    out.shape = SceneObject::Shape::Disc;
+  else
+    throw ScenarioError(where + ": field 'shape' = '" + shape + "' is not one of box, disc");
+  if (!o["x"] || !o["y"])
+    throw ScenarioError(where + ": fields 'x' and 'y' (the centre in the map frame [m]) are missing");
+  out.pose.x = get<double>(o, "x", 0.0, where);
+  out.pose.y = get<double>(o, "y", 0.0, where);
+  out.pose.yaw = get<double>(o, "yaw", 0.0, where);
+  out.length = get<double>(o, "length", out.length, where);
+  out.width = get<double>(o, "width", out.width, where);
+  out.radius = get<double>(o, "radius", out.radius, where);
+  out.height = get<double>(o, "height", out.height, where);
+  out.appear_time = get<double>(o, "appear_time", out.appear_time, where);
+  out.remove_time = get<double>(o, "remove_time", out.remove_time, where);
+  return out;
+}
+
 Fault::Type faultType(const std::string& s, const std::string& where)
 {
   Fault::Type t;
@@ -134,6 +177,29 @@ void Scenario::validate() const
       throw std::invalid_argument(w + ".time/duration' must be >= 0");
     if (!finite(f.dx) || !finite(f.dy) || !finite(f.dyaw) || !finite(f.factor) || f.factor < 0.0)
       throw std::invalid_argument(w + "' has a non-finite offset or a negative factor");
+  }
+  for (std::size_t i = 0; i < objects.size(); ++i)
+  {
+    const SceneObject& o = objects[i];
+    const std::string w = "scenario field 'objects[" + std::to_string(i) + "]";
+    if (o.name.empty())
+      throw std::invalid_argument(w + ".name' must not be empty");
+    for (std::size_t j = 0; j < i; ++j)
+      if (objects[j].name == o.name)
+        throw std::invalid_argument(w + ".name' = '" + o.name + "' is used twice (objects[" + std::to_string(j) + "])");
+    if (!finite(o.pose.x) || !finite(o.pose.y) || !finite(o.pose.yaw))
+      throw std::invalid_argument(w + ".x/y/yaw' must be finite");
+    const bool box = o.shape == SceneObject::Shape::Box;
+    if (box && (!finite(o.length) || o.length <= 0.0 || !finite(o.width) || o.width <= 0.0))
+      throw std::invalid_argument(w + ".length/width' of a box must be > 0");
+    if (!box && (!finite(o.radius) || o.radius <= 0.0))
+      throw std::invalid_argument(w + ".radius' of a disc must be > 0");
+    if (!finite(o.height) || o.height <= 0.0)
+      throw std::invalid_argument(w + ".height' must be > 0");
+    if (!finite(o.appear_time) || o.appear_time < 0.0)
+      throw std::invalid_argument(w + ".appear_time' must be >= 0");
+    if (!finite(o.remove_time) || (o.remove_time >= 0.0 && o.remove_time <= o.appear_time))
+      throw std::invalid_argument(w + ".remove_time' must be after appear_time (or left out: the object stays)");
   }
 }
 
@@ -230,6 +296,13 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
       ft.factor = get<double>(f, "factor", ft.factor, wf);
       out.faults.push_back(ft);
     }
+  }
+  if (const YAML::Node objects = s["objects"])
+  {
+    if (!objects.IsSequence())
+      throw ScenarioError(w + ": field 'objects' must be a list");
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      out.objects.push_back(parseObject(objects[i], w + "/objects[" + std::to_string(i) + "]"));
   }
   try
   {

@@ -142,6 +142,7 @@ Simulator::Simulator(const SimParams& params, const trolley::AssemblyParams& ass
   placeAssembly(scenario_.start);
   crowd_.spawn(scenario_.people, rng_people_);
   fault_phase_.assign(scenario_.faults.size(), FaultPhase::Pending);
+  updateObjects();
 }
 
 void Simulator::placeAssembly(const Pose2& q)
@@ -245,6 +246,7 @@ void Simulator::step()
   std::normal_distribution<double> normal(0.0, 1.0);
 
   announceFaults();
+  updateObjects();
 
   // Wheels and ground velocities.
   std::array<double, 2> vg{}, wg{};
@@ -335,6 +337,11 @@ void Simulator::step()
   {
     bodies.push_back(stack_.body);
     velocities.push_back({ 0.5 * (velocities[0].x + velocities[1].x), 0.5 * (velocities[0].y + velocities[1].y) });
+  }
+  for (const SceneObject& o : presentObjects())  // bodies standing still: people walk around them
+  {
+    bodies.push_back(objectBox(o));
+    velocities.push_back(Vec2{});
   }
   crowd_.step(dt, world_, bodies, velocities);
 
@@ -456,6 +463,18 @@ bool Simulator::scan(RobotId id, std::vector<LidarPoint>& out)
     m.z_max = a_.marker_z_max;
     m.material = Material::Marker;
     objects.push_back(m);
+  }
+  for (const SceneObject& so : presentObjects())
+  {
+    LidarObject ob;
+    ob.is_circle = so.shape == SceneObject::Shape::Disc;
+    ob.centre = { so.pose.x, so.pose.y };
+    ob.radius = so.radius;
+    ob.box = objectBox(so);
+    ob.z_min = 0.0;
+    ob.z_max = so.height;
+    ob.material = Material::Object;
+    objects.push_back(ob);
   }
   for (const Person& p : crowd_.people())
   {

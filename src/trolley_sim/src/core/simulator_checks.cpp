@@ -189,6 +189,11 @@ void Simulator::checkCollisions()
     contact("leader", "follower", { 0.5 * (bodies[0].centre.x + bodies[1].centre.x),
                                     0.5 * (bodies[0].centre.y + bodies[1].centre.y) },
             now);
+  const std::vector<SceneObject> objects = presentObjects();
+  for (const SceneObject& o : objects)
+    for (int i = 0; i < nbodies; ++i)
+      if (objectOverlapsBox(o, bodies[i]))
+        contact(names[i], "object_" + o.name, { o.pose.x, o.pose.y }, now);
   const double R = p_.people.radius;
   const auto& people = crowd_.people();
   for (std::size_t k = 0; k < people.size(); ++k)
@@ -200,6 +205,9 @@ void Simulator::checkCollisions()
     for (int i = 0; i < nbodies; ++i)
       if (distanceToBox(bodies[i], pk.position) < R)
         contact(names[i], name, pk.position, now);
+    for (const SceneObject& o : objects)
+      if (distanceToObject(o, pk.position) < R)
+        contact(name, "object_" + o.name, pk.position, now);
     Vec2 where;
     if (world_.wallDistance(pk.position) <= R + res && world_.discHitsWall(pk.position, R, &where))
       contact(name, "wall", where, now);

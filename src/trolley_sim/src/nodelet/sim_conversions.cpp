@@ -195,6 +195,36 @@ visualization_msgs::MarkerArray toMarkers(const Simulator& sim, const ros::Time&
   box("stack", 0, st.body, a.trolley_height, st.attached ? 0.1f : 1.0f, st.attached ? 0.8f : 0.1f, 0.1f);
   box("robots", 0, sim.robotBody(RobotId::Leader), sim.params().robot.height, 0.1f, 0.3f, 1.0f);
   box("robots", 1, sim.robotBody(RobotId::Follower), sim.params().robot.height, 1.0f, 0.2f, 0.2f);
+  // the scenario's unmapped objects: present ones drawn, removed (or not yet placed) ones deleted
+  const std::vector<SceneObject> present = sim.presentObjects();
+  for (std::size_t i = 0; i < sim.scenario().objects.size(); ++i)
+  {
+    const SceneObject& o = sim.scenario().objects[i];
+    bool here = false;
+    for (const SceneObject& p : present)
+      here = here || p.name == o.name;
+    const std::size_t before = arr.markers.size();
+    if (o.shape == SceneObject::Shape::Box)
+    {
+      box("objects", static_cast<int>(i), objectBox(o), o.height, 0.9f, 0.6f, 0.1f);
+    }
+    else
+    {
+      auto c = base("objects", static_cast<int>(i), visualization_msgs::Marker::CYLINDER);
+      c.pose.position.x = o.pose.x;
+      c.pose.position.y = o.pose.y;
+      c.pose.position.z = 0.5 * o.height;
+      c.pose.orientation.w = 1.0;
+      c.scale.x = c.scale.y = 2.0 * o.radius;
+      c.scale.z = o.height;
+      c.color.r = 0.9f;
+      c.color.g = 0.6f;
+      c.color.b = 0.1f;
+      arr.markers.push_back(c);
+    }
+    if (!here && arr.markers.size() > before)
+      arr.markers.back().action = visualization_msgs::Marker::DELETE;
+  }
   auto mk = base("marker", 0, visualization_msgs::Marker::CYLINDER);
   mk.pose.position.x = sim.robot(RobotId::Leader).pose.x;
   mk.pose.position.y = sim.robot(RobotId::Leader).pose.y;
