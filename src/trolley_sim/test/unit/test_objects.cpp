@@ -142,7 +142,7 @@ TEST(Objects, LidarSeesADiscAtItsRange)
   double nearest = 1e9;
   for (const LidarPoint& p : pts)
     if (p.material == Material::Object)
-      nearest = std::min(nearest, std::hypot(p.x, p.y));
+      nearest = std::min(nearest, static_cast<double>(std::hypot(p.x, p.y)));
   // straight ahead, the disc's near side: 10 - 0.4 - the sensor's x
   EXPECT_NEAR(nearest, 10.0 - 0.4 - lp.x, 0.05);
 }

@@ -1,6 +1,8 @@
 // Scenario files: parsing, error messages naming the field, the repository's scenarios.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "trolley_map_server/map_loader.h"
 #include "trolley_sim/scenario.h"
 #include "trolley_sim/sim_params.h"
@@ -85,7 +87,9 @@ TEST(Scenario, RoutesLieInFreeSpaceOfTheirMaps)
 {
   const std::string dir = TROLLEY_SIM_SCENARIO_DIR;
   const double radius = trolley_sim::PeopleParams().radius;
-  for (const char* file : { "tracking.yaml", "narrow_space.yaml", "populated_hall.yaml", "airport.yaml" })
+  for (const char* file : { "tracking.yaml", "narrow_space.yaml", "populated_hall.yaml", "airport.yaml",
+                            "populated_hall_crowd.yaml", "blocked_aisle.yaml", "blocked_aisle_removed.yaml",
+                            "blocked_narrow.yaml", "dead_end.yaml" })
   {
     const Scenario s = loadScenario(dir + "/" + file);
     const trolley::Grid grid = trolley::loadMap(std::string(TROLLEY_SIM_MAPS_DIR) + "/" + s.map);
@@ -123,4 +127,47 @@ TEST(Scenario, RoutesLieInFreeSpaceOfTheirMaps)
     }
     EXPECT_TRUE(crosses);
   }
+}
+
+// Issue 19's scenarios: 20 people in the crowd; the carts stand on the assembly's straight way (start ->
+// goal at constant y) or fill narrow_space's first gap, on free ground at their centre, placed after the start and (removed variant)
+// taken away 20 s later; the dead end's start faces the closed end with no room to turn.
+TEST(Scenario, Issue19ScenariosAreWhatTheySay)
+{
+  const std::string dir = TROLLEY_SIM_SCENARIO_DIR;
+  int people = 0;
+  for (const PersonGroup& g : loadScenario(dir + "/populated_hall_crowd.yaml").people)
+    people += g.count;
+  EXPECT_EQ(people, 20);
+  for (const char* file : { "blocked_aisle.yaml", "blocked_aisle_removed.yaml", "blocked_narrow.yaml" })
+  {
+    const Scenario s = loadScenario(dir + "/" + file);
+    ASSERT_EQ(s.objects.size(), 1u) << file;
+    const SceneObject& o = s.objects[0];
+    const World world(trolley::loadMap(std::string(TROLLEY_SIM_MAPS_DIR) + "/" + s.map), 2.0);
+    EXPECT_FALSE(world.wallAt(o.pose.x, o.pose.y)) << file;
+    if (s.map == "narrow_space.yaml")
+    {
+      // fills the gap: the obstacle just below it, the north wall just above it
+      EXPECT_TRUE(world.wallAt(o.pose.x, o.pose.y - 0.5 * o.width - 0.1)) << file;
+      EXPECT_TRUE(world.wallAt(o.pose.x, o.pose.y + 0.5 * o.width + 0.1)) << file;
+    }
+    else
+    {
+      EXPECT_DOUBLE_EQ(s.start.y, s.goal.y) << file;
+      EXPECT_LE(std::fabs(o.pose.y - s.start.y), 0.5 * o.width) << file << ": the cart is not on the way";
+    }
+    EXPECT_GT(o.pose.x, s.start.x) << file;
+    EXPECT_LT(o.pose.x, s.goal.x) << file;
+    EXPECT_GT(o.appear_time, 2.0) << file << ": placed once the transport has started";
+  }
+  EXPECT_LT(loadScenario(dir + "/blocked_aisle.yaml").objects[0].remove_time, 0.0);
+  const SceneObject removed = loadScenario(dir + "/blocked_aisle_removed.yaml").objects[0];
+  EXPECT_NEAR(removed.remove_time - removed.appear_time, 20.0, 1e-9);
+  const Scenario d = loadScenario(dir + "/dead_end.yaml");
+  const World world(trolley::loadMap(std::string(TROLLEY_SIM_MAPS_DIR) + "/" + d.map), 2.0);
+  EXPECT_TRUE(world.wallAt(d.start.x + 2.0, d.start.y)) << "a wall 2 m ahead of the start";
+  EXPECT_TRUE(world.wallAt(d.start.x, d.start.y + 1.05)) << "corridor narrower than 2.1 m";
+  EXPECT_TRUE(world.wallAt(d.start.x, d.start.y - 1.05));
+  EXPECT_LT(d.goal.x, d.start.x - 5.0) << "the goal lies behind";
 }
