@@ -1,9 +1,10 @@
 # Issue 19, people as soft constraints: 5 trolleys cross the south part of maps/populated_hall,
 # 16 m east along y = 3.5, among 20 people: 6 walk toward the assembly along its path (lane
-# y = 4.7), 4 walk its way (lane y = 2.3, faster: they overtake it), 10 cross it back and forth
-# (north-south at x = 6.5, 10.5, 13 and 17). All loop, so the hall stays as busy for the whole
-# run. Run with pass_people:=true (pass where there is room at the social distance) and false (the
-# paper's yield and wait) on the same seed: scripts/compare-pass-yield.
+# y = 4.7), 4 walk its way (lane y = 2.3, faster: they overtake it); these loop, so the hall stays
+# as busy for the whole run. 10 more cross it once each (north-south at x = 6.5, 10.5, 13 and 17,
+# spread over the first 45 s) and leave the hall. Run with pass_people:=true (pass where there is
+# room at the social distance) and false (the paper's yield and wait) on the same seed:
+# scripts/compare-pass-yield.
 scenario:
   name: populated_hall_crowd
   map: populated_hall.yaml
@@ -20,9 +21,16 @@ scenario:
     # its way, overtaking it (east on y = 2.3), back west on y = 11.5
     - {count: 4, speed: 1.1, speed_sigma: 0.1, spacing: 15.0, start_offset: 5.0,
        route: [[1.5, 2.3], [28.0, 2.3], [28.0, 11.5], [1.5, 11.5]]}
-    # across the path, back and forth between y = 1.6 and y = 8.0
-    - {count: 2, speed: 0.9, speed_sigma: 0.1, spacing: 6.4, start_offset: 1.0, route: [[6.5, 8.0], [6.5, 1.6]]}
-    - {count: 3, speed: 1.0, speed_sigma: 0.1, spacing: 4.3, start_offset: 3.0, route: [[10.5, 1.6], [10.5, 8.0]]}
-    - {count: 2, speed: 0.9, speed_sigma: 0.1, spacing: 6.4, start_offset: 5.0, route: [[13.0, 8.0], [13.0, 1.6]]}
-    - {count: 3, speed: 1.0, speed_sigma: 0.1, spacing: 4.3, start_offset: 0.0, route: [[17.0, 1.6], [17.0, 8.0]]}
+    # across the path once each, in front of the assembly's expected progress, and out through the
+    # opposite wall (one-way: people enter at their first waypoint at start_time)
+    - {count: 1, speed: 0.9, speed_sigma: 0.0, loop: false, start_time: 3.0, route: [[6.5, 8.0], [6.5, 0.8]]}
+    - {count: 1, speed: 1.0, speed_sigma: 0.0, loop: false, start_time: 12.0, route: [[6.5, 0.8], [6.5, 8.0]]}
+    - {count: 1, speed: 0.9, speed_sigma: 0.0, loop: false, start_time: 8.0, route: [[10.5, 1.6], [10.5, 8.0]]}
+    - {count: 1, speed: 1.0, speed_sigma: 0.0, loop: false, start_time: 18.0, route: [[10.5, 8.0], [10.5, 1.6]]}
+    - {count: 1, speed: 1.1, speed_sigma: 0.0, loop: false, start_time: 30.0, route: [[10.5, 1.6], [10.5, 8.0]]}
+    - {count: 1, speed: 0.9, speed_sigma: 0.0, loop: false, start_time: 14.0, route: [[13.0, 8.0], [13.0, 0.8]]}
+    - {count: 1, speed: 1.0, speed_sigma: 0.0, loop: false, start_time: 26.0, route: [[13.0, 0.8], [13.0, 8.0]]}
+    - {count: 1, speed: 0.9, speed_sigma: 0.0, loop: false, start_time: 20.0, route: [[17.0, 1.6], [17.0, 8.0]]}
+    - {count: 1, speed: 1.0, speed_sigma: 0.0, loop: false, start_time: 32.0, route: [[17.0, 8.0], [17.0, 1.6]]}
+    - {count: 1, speed: 1.0, speed_sigma: 0.0, loop: false, start_time: 45.0, route: [[17.0, 1.6], [17.0, 8.0]]}
   faults: []

@@ -12,7 +12,8 @@ and those of issue 19:
   ~expect_goal (default true; false: the goal must NOT be reached),
   ~expect_result (a Transport result name, e.g. BLOCKED: the action must end with it, the assembly
     standing still afterwards: moved at most ~max_moved_after_result_m, default 0.05 m),
-  ~min_person_distance_m (clearance of any body to any person),
+  ~min_person_distance_m (clearance of any body to any person), ~min_person_distance_moving_m (the same
+    while a robot moves: a simulated person may walk up to an assembly standing still),
   ~min_replans and ~max_replan_latency_s (static classification -> new path).
 """
 import json
@@ -115,6 +116,16 @@ class ExperimentTest(unittest.TestCase):
         self.assertGreaterEqual(d, float(limit), "a person came %.2f m close to the %s (person %s at t = %s s)"
                                 % (d, self.m.get("min_person_distance_body"), self.m.get("min_person_distance_person_id"),
                                    self.m.get("min_person_distance_t_s")))
+
+    def test_person_distance_moving(self):
+        limit = self.param("min_person_distance_moving_m")
+        if limit is None:
+            self.skipTest("no threshold on the person distance while moving for this experiment")
+        d = self.m.get("min_person_distance_moving_m")
+        self.assertIsNotNone(d, "no person near the moving assembly recorded (did it move?)")
+        self.assertGreaterEqual(d, float(limit), "while moving, a person came %.2f m close to the %s at t = %s s"
+                                % (d, self.m.get("min_person_distance_moving_body"),
+                                   self.m.get("min_person_distance_moving_t_s")))
 
     def test_replanning(self):
         n, latency = self.param("min_replans"), self.param("max_replan_latency_s")

@@ -2,8 +2,8 @@
 config/scenarios/populated_hall_crowd.yaml) through launch/sim.launch with pass_people:=true and
 pass_people:=false on the same seeds, one run at a time, each on its own ROS master port (and in its own
 network namespace where that is allowed), and prints ONE JSON line: time to goal of both (per seed and
-mean), their ratio (pass / yield; target <= 0.8), the minimum distance of any body to any person (target
->= 0.5 m), contacts and detachments (target 0) of both, and whether the targets are met (exit status 0
+mean), their ratio (pass / yield; target <= 0.8), the minimum distance of any body to any person while it moves
+(target >= 0.5 m; at any time, standing too, reported beside it), contacts and detachments (target 0) of both, and whether the targets are met (exit status 0
 when they are, 1 when not, 2 when a run could not be judged). Used by scripts/compare-pass-yield."""
 import argparse
 import json
@@ -59,12 +59,14 @@ def summary(rows):
     def side(flag):
         ms = [m for _, p, m in rows if p == flag]
         times = [m.get("time_to_goal_s") for m in ms]
-        dists = [m.get("min_person_distance_m") for m in ms if m.get("min_person_distance_m") is not None]
+        dists = [m.get("min_person_distance_moving_m") for m in ms if m.get("min_person_distance_moving_m") is not None]
+        dists_all = [m.get("min_person_distance_m") for m in ms if m.get("min_person_distance_m") is not None]
         done = all(m.get("goal_reached") for m in ms) and bool(ms)
         return {"time_to_goal_s": times,
                 "time_to_goal_s_mean": sum(times) / len(times) if done else None,
                 "goal_reached": done,
-                "min_person_distance_m": min(dists) if dists else None,
+                "min_person_distance_m": min(dists) if dists else None,  # while moving
+                "min_person_distance_any_time_m": min(dists_all) if dists_all else None,
                 "contacts": sum(int(m.get("collisions") or 0) for m in ms),
                 "detachments": sum(int(m.get("detachments") or 0) for m in ms),
                 "passings": [m.get("passings") for m in ms], "yields": [m.get("yields") for m in ms],

@@ -78,7 +78,7 @@ def box_distances(px, py, cx, cy, yaw, half_len, half_wid):
     return np.hypot(np.maximum(np.abs(lx) - half_len, 0.0), np.maximum(np.abs(ly) - half_wid, 0.0))
 
 
-def person_distances(run, t_end=None, max_dt=0.1):
+def person_distances(run, t_end=None, max_dt=0.1, min_speed=None):
     """Clearance between every person and each body of the assembly, as the simulator models them
     (trolley_sim's robotBody / stack body: each robot's chassis box centred on its base_link and
     aligned with it; the stack box centred on the midpoint of the rotation centres, along the axis
@@ -86,7 +86,8 @@ def person_distances(run, t_end=None, max_dt=0.1):
     from the person's disc (radius) to the box, negative when they overlap.
 
     Each people sample is paired with the truth sample nearest in time (within max_dt [s]; others are
-    skipped), up to t_end. Returns {body: (distance [m], person id, t [s])} for the bodies that had
+    skipped), up to t_end; with min_speed [m/s], only the samples where a robot moves faster than that
+    (a person walking up to an assembly standing still is the person's doing, not the assembly's). Returns {body: (distance [m], person id, t [s])} for the bodies that had
     any person near in time, plus "any": the minimum over the bodies."""
     if not run.truth or not run.people:
         return {}
@@ -94,6 +95,7 @@ def person_distances(run, t_end=None, max_dt=0.1):
     order = np.argsort(tr[:, 0], kind="stable")
     tr = tr[order]
     t_truth = tr[:, 0]
+    tr_v = np.asarray([s[7:9] for s in run.truth], dtype=float)[order]
     rows = []  # (t, id, x, y, radius, truth index)
     for tp, people in run.people:
         if t_end is not None and tp > t_end:
@@ -104,6 +106,8 @@ def person_distances(run, t_end=None, max_dt=0.1):
             continue
         i = min(cand, key=lambda j: abs(t_truth[j] - tp))
         if abs(t_truth[i] - tp) > max_dt:
+            continue
+        if min_speed is not None and max(abs(tr_v[i, 0]), abs(tr_v[i, 1])) <= min_speed:
             continue
         for pid, x, y, rad in people:
             rows.append((tp, pid, x, y, rad, i))
@@ -324,6 +328,12 @@ def compute(run, goal_xy, goal_tolerance=0.3, t_start=None, t_goal=None, t_near=
     near = person_distances(run)
     out["min_person_distance_m"] = near["any"][0] if near else None
     out["min_person_distance_by_body_m"] = {b: near[b][0] for b in BODIES if b in near}
+    # ... while the assembly moves (a robot faster than 0.05 m/s): the issue 19 target (>= 0.5 m)
+    moving = person_distances(run, min_speed=0.05)
+    out["min_person_distance_moving_m"] = moving["any"][0] if moving else None
+    if moving:
+        out["min_person_distance_moving_body"] = next(b for b in BODIES if moving[b] == moving["any"])
+        out["min_person_distance_moving_t_s"] = moving["any"][2]
     if near:
         out["min_person_distance_body"] = next(b for b in BODIES if near[b] == near["any"])
         out["min_person_distance_person_id"] = near["any"][1]

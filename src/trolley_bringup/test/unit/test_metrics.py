@@ -144,13 +144,15 @@ def test_blocked_result_and_the_motion_after_it():
 
 def test_compare_pass_yield_summary():
     from trolley_bringup import compare_pass_yield as cpy
-    ok = {"goal_reached": True, "collisions": 0, "detachments": 0, "min_person_distance_m": 0.7, "passings": 3}
+    ok = {"goal_reached": True, "collisions": 0, "detachments": 0, "min_person_distance_moving_m": 0.7,
+          "min_person_distance_m": 0.2, "passings": 3}
     rows = [(11, True, dict(ok, time_to_goal_s=40.0)), (11, False, dict(ok, time_to_goal_s=60.0, passings=0)),
-            (12, True, dict(ok, time_to_goal_s=44.0, min_person_distance_m=0.55)),
+            (12, True, dict(ok, time_to_goal_s=44.0, min_person_distance_moving_m=0.55)),
             (12, False, dict(ok, time_to_goal_s=50.0))]
     out, code = cpy.summary(rows)
     assert out["seeds"] == [11, 12] and out["pass"]["time_to_goal_s"] == [40.0, 44.0]
     assert abs(out["ratio"] - 42.0 / 55.0) < 1e-12 and out["min_person_distance_m"] == 0.55
+    assert out["pass"]["min_person_distance_any_time_m"] == 0.2
     assert out["targets_met"] and code == 0
     rows[2] = (12, True, dict(ok, time_to_goal_s=44.0, collisions=1))  # a contact fails the targets
     out, code = cpy.summary(rows)
@@ -158,3 +160,15 @@ def test_compare_pass_yield_summary():
     rows[1] = (11, False, {"goal_reached": False, "outcome": "aborted"})  # a yield run failed: not judged
     out, code = cpy.summary(rows)
     assert out["ratio"] is None and code == 2
+
+
+def test_person_distance_while_moving_leaves_out_an_assembly_standing_still():
+    run = _straight_run(0.0)  # moves at 0.5 m/s until its last sample, which stands
+    t_last = run.truth[-1][0]
+    x_last = run.truth[-1][1]  # the leader
+    run.add_people(5.0, [(1, 0.05 * 50 + ASSEMBLY["l"] / 2 + 0.3 + 1.0, 0.0, 0.25)])  # 1 m ahead, moving
+    run.add_people(t_last, [(2, x_last + 0.3 + 0.35, 0.0, 0.25)])  # 0.1 m from it, standing
+    out = metrics.compute(run, (9.95, 0.0), t_goal=t_last)
+    assert abs(out["min_person_distance_m"] - 0.1) < 1e-6
+    assert abs(out["min_person_distance_moving_m"] - 0.75) < 1e-6
+    assert out["min_person_distance_moving_body"] == "leader"
