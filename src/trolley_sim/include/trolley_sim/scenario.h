@@ -72,19 +72,16 @@ struct SceneObject
   };
   std::string name{ "object" };  ///< unique within the scenario; events name it "object_<name>"
   Shape shape{ Shape::Box };
-  Pose2 pose;                    ///< centre and yaw in the map frame [m, m, rad]
-  double length{ 1.0 };          ///< box: extent along yaw [m]
-  double width{ 0.6 };           ///< box: extent across yaw [m]
-  double radius{ 0.4 };          ///< disc [m]
-  double height{ 1.0 };          ///< top seen by the LiDARs [m]
-  double appear_time{ 0.0 };     ///< [s]
-  double remove_time{ -1.0 };    ///< [s]; < 0: stays to the end
+  Pose2 pose;                  ///< centre and yaw in the map frame [m, m, rad]
+  double length{ 1.0 };        ///< box: extent along yaw [m]
+  double width{ 0.6 };         ///< box: extent across yaw [m]
+  double radius{ 0.4 };        ///< disc [m]
+  double height{ 1.0 };        ///< top seen by the LiDARs [m]
+  double appear_time{ 0.0 };   ///< [s]
+  double remove_time{ -1.0 };  ///< [s]; < 0: stays to the end
 
   /// True while the object is in the scene at sim time t [s] (1 us tolerance as Simulator::reached).
-  bool presentAt(double t) const
-  {
-    return t >= appear_time - 1e-6 && (remove_time < 0.0 || t < remove_time - 1e-6);
-  }
+  bool presentAt(double t) const { return t >= appear_time - 1e-6 && (remove_time < 0.0 || t < remove_time - 1e-6); }
 };
 
 /// The scenario name of a fault type ("localization_jump", ..., "marker_occlusion").

@@ -67,9 +67,8 @@ SceneObject parseObject(const YAML::Node& o, const std::string& where)
 {
   if (!o.IsMap())
     throw ScenarioError(where + ": must be a map {name, shape, x, y, yaw, ...}");
-  static const char* const kKeys[] = { "name",   "shape",  "x",      "y",           "yaw",
-                                       "length", "width",  "radius", "height",      "appear_time",
-                                       "remove_time" };
+  static const char* const kKeys[] = { "name",  "shape",  "x",      "y",           "yaw",        "length",
+                                       "width", "radius", "height", "appear_time", "remove_time" };
   for (const auto& kv : o)
   {
     const std::string key = kv.first.as<std::string>();

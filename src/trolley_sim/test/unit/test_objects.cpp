@@ -115,8 +115,7 @@ TEST(Objects, AppearAndVanishOnTimeWithEvents)
       continue;
     const int n = countObjectPoints(sim, RobotId::Leader);
     (sim.time() < 0.99 ? seen_before : sim.time() < 1.99 ? seen_during : seen_after) += n;
-    EXPECT_EQ(sim.presentObjects().size(), sim.time() >= 1.0 - 1e-6 && sim.time() < 2.0 - 1e-6 ? 1u : 0u)
-        << sim.time();
+    EXPECT_EQ(sim.presentObjects().size(), sim.time() >= 1.0 - 1e-6 && sim.time() < 2.0 - 1e-6 ? 1u : 0u) << sim.time();
   }
   EXPECT_EQ(seen_before, 0);
   EXPECT_GT(seen_during, 0);  // the LiDAR sees it while it is there

@@ -87,9 +87,9 @@ TEST(Scenario, RoutesLieInFreeSpaceOfTheirMaps)
 {
   const std::string dir = TROLLEY_SIM_SCENARIO_DIR;
   const double radius = trolley_sim::PeopleParams().radius;
-  for (const char* file : { "tracking.yaml", "narrow_space.yaml", "populated_hall.yaml", "airport.yaml",
-                            "populated_hall_crowd.yaml", "blocked_aisle.yaml", "blocked_aisle_removed.yaml",
-                            "blocked_narrow.yaml", "dead_end.yaml" })
+  for (const char* file :
+       { "tracking.yaml", "narrow_space.yaml", "populated_hall.yaml", "airport.yaml", "populated_hall_crowd.yaml",
+         "blocked_aisle.yaml", "blocked_aisle_removed.yaml", "blocked_narrow.yaml", "dead_end.yaml" })
   {
     const Scenario s = loadScenario(dir + "/" + file);
     const trolley::Grid grid = trolley::loadMap(std::string(TROLLEY_SIM_MAPS_DIR) + "/" + s.map);
