@@ -88,7 +88,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--root", required=True)
     ap.add_argument("--scenario", default="config/scenarios/populated_hall_crowd.yaml")
-    ap.add_argument("--seeds", default="", help="comma-separated (default: the scenario's seed)")
+    ap.add_argument("--seeds", default="", help="comma-separated (default: the scenario's seed and the next two: "
+                    "one seed is too noisy, two yield-only runs of seed 11 differed by 19 %% in time to goal)")
     ap.add_argument("--trolleys", type=int, default=0, help="default: the scenario's trolley_count")
     ap.add_argument("--real-time-factor", default="2.0")
     ap.add_argument("--out", default="/tmp/compare-pass-yield")
@@ -98,7 +99,7 @@ def main(argv=None):
     src = os.path.join(a.root, a.scenario) if not os.path.isabs(a.scenario) else a.scenario
     with open(src) as f:
         base = yaml.safe_load(f)["scenario"]
-    seeds = [int(s) for s in a.seeds.split(",") if s.strip()] or [int(base.get("seed", 1))]
+    seeds = [int(s) for s in a.seeds.split(",") if s.strip()] or [int(base.get("seed", 1)) + k for k in range(3)]
     trolleys = a.trolleys or int(base.get("trolley_count", 5))
     netns = netns_available()
     rows = []
