@@ -24,6 +24,7 @@ install(FILES bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The end-to-end rostests and their checkers, so that an install space can check itself
 # (`rostest trolley_bringup tracking.test`; scripts/test-install runs it in CI).
 install(FILES test/tracking.test test/narrow_space.test test/populated_hall.test test/airport.test
+  test/populated_hall_crowd.test test/blocked_aisle.test test/blocked_aisle_removed.test test/blocked_narrow.test test/dead_end.test
   test/rviz_screenshot.test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
 catkin_install_python(PROGRAMS test/experiment_test.py test/rviz_screenshot_test.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
