@@ -24,6 +24,7 @@ install(FILES bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The end-to-end rostests and their checkers, so that an install space can check itself
 # (`rostest trolley_bringup tracking.test`; scripts/test-install runs it in CI).
 install(FILES test/tracking.test test/narrow_space.test test/populated_hall.test test/airport.test
+  test/populated_hall_crowd.test test/blocked_aisle.test test/blocked_aisle_removed.test test/blocked_narrow.test test/dead_end.test
   test/rviz_screenshot.test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
 catkin_install_python(PROGRAMS test/experiment_test.py test/rviz_screenshot_test.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -64,6 +65,13 @@ if(CATKIN_ENABLE_TESTING)
   # a pedestrian who squeezed between the leader and a check-in island).
   add_rostest(test/airport.test)
   add_rostest(test/rviz_screenshot.test)
+  # Issue 19 (about 1 min of wall time each at 2x): 20 people passed, an unmapped cart replanned
+  # around (and removed again), a cart with no way around (BLOCKED), a dead end left in reverse.
+  add_rostest(test/populated_hall_crowd.test)
+  add_rostest(test/blocked_aisle.test)
+  add_rostest(test/blocked_aisle_removed.test)
+  add_rostest(test/blocked_narrow.test)
+  add_rostest(test/dead_end.test)
 endif()
 if(CATKIN_ENABLE_TESTING)
   # The soak (issue 17): its pure-Python parts without ROS, and a small fixed-seed campaign
