@@ -86,6 +86,27 @@ workspace_enabled: true    # false: no corridor even when /map is available
 corridor_search: 2.0       # how far the map is searched each side of the path [m]
 clearance_margin: 0.05     # added to the footprint half-widths (robot circumradius, stack half width) [m]
 
+# --- people (issue 19): the tracker's people as predicted soft distance constraints (README "People") ---
+# Each person of /trolley/obstacles (CLASS_PERSON, and CLASS_UNKNOWN tracks moving faster than
+# unknown_moving_speed) is predicted over the horizon at constant velocity; every body (leader disc, follower
+# disc, the stack as a chain of stack_discs discs) keeps |c_b - p_jk| >= r_b + r_j + social_distance +
+# inflation_k, softly: the slack is weighted by w_person squared. inflation_k = min(person_k_sigma
+# sqrt(lambda_max(P_k)), person_max_inflation), P_k = P0 + t_k^2 Pv + person_process_noise t_k^3 / 3 I.
+people_avoidance: true     # false: people are ignored by the NMPC (the behavior selector still yields / stops)
+social_distance: 0.8       # gap kept between every body disc and every person's circle [m]
+max_people: 10             # person slots per stage, the nearest people; fixed so the KKT structure never changes [-]
+w_person: 10000.0          # w_p on the people constraints' slack squared [1/m^2]
+person_k_sigma: 1.0        # the keep-out reach grows by k_sigma standard deviations of the predicted position [-]
+person_max_inflation: 0.5  # cap of that growth [m]
+person_position_sigma: 0.1 # position sigma of a track whose position_covariance is all zero (unknown) [m]
+person_velocity_sigma: 0.2 # velocity sigma of a track whose velocity_covariance is all zero (unknown) [m/s]
+person_process_noise: 0.05 # white-acceleration noise of the prediction [m^2/s^3]
+person_range: 8.0          # people farther than this from the assembly's midpoint are ignored [m]
+stack_discs: 3             # discs of the stack chain between the two robot discs [-]
+people_timeout: 0.5        # /trolley/obstacles older than this is ignored (throttled warning; the behavior selector
+                           # stops the robots on stale obstacle data) [s]
+unknown_moving_speed: 0.3  # a CLASS_UNKNOWN track faster than this is treated as a person [m/s]
+
 # --- failure handling ---
 max_consecutive_failures: 5  # failed solves in a row before a coordinated stop (dyn) [-]
 # Every stop (hold, goal, state invalid/stale/inconsistent/NaN, behavior stale, solver failures, path

@@ -71,7 +71,10 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& config, const State& init
     BehaviorRequest behavior;
     if (config.disturb)
       config.disturb(t, measured, behavior);
+    if (config.people)
+      controller.setPeople(config.people(t));
     CycleOutput out = controller.step(measured, behavior);
+    res.min_person_clearance = std::min(res.min_person_clearance, out.min_person_clearance);
     ++res.steps;
     if (out.solved)
     {

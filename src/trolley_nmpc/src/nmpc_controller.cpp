@@ -253,7 +253,10 @@ NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
   }
   p.weights = { prm.p_leader, prm.p_follower, prm.q_leader, prm.q_follower, prm.lambda_r,
                 prm.lambda_phi, prm.r_v, prm.r_w, prm.w_eps, prm.w_workspace, prm.w_bearing, prm.bearing_soft_limit,
-                prm.w_turn, prm.turn_rate_static, prm.turn_per_speed };
+                prm.w_turn, prm.turn_rate_static, prm.turn_per_speed, prm.w_person };
+  people_used_ = prm.people_avoidance ? fillPeople(p, people_, bodyDiscs(assembly_, prm.stack_discs),
+                                                   peopleSettings(prm), prm.latency_compensation) :
+                                        0;
 
   // Reference along the path.
   const double mx = 0.5 * (x[0] + x[3]), my = 0.5 * (x[1] + x[4]);
@@ -329,6 +332,8 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
     out.tracking_error = std::numeric_limits<double>::quiet_NaN();
   }
 
+  const double clearance = finite ? minPersonClearance(x, bodyDiscs(assembly_, params_.stack_discs), people_) :
+                                    std::numeric_limits<double>::infinity();
   std::string stop_reason;
   StopCause cause = StopCause::kNone;
   if (!finite)
@@ -367,6 +372,7 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
     out.speed_scale = scale;
     out.e_p = e_p;
     out.tracking_error = tracking_error;
+    out.min_person_clearance = clearance;
     return out;
   }
 
@@ -375,6 +381,8 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
   const State x0 = params_.latency_compensation > 0.0 ? predict(x, last_command_, params_.latency_compensation) : x;
   NmpcProblem problem = buildProblem(x0, scale);
   out.progress = progress_;
+  out.people = people_used_;
+  out.min_person_clearance = clearance;
   const SolveResult res = solver_->solve(problem, params_.control_period / params_.dt);
   out.ipopt_status = res.status;
   out.ipopt_status_text = res.status_text;

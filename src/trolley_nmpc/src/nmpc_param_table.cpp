@@ -68,6 +68,23 @@ const trolley::ParamTable<NmpcParams>& nmpcParamTable()
           .add("workspace_enabled", &P::workspace_enabled, "corridor constraints from /map")
           .add("corridor_search", &P::corridor_search, "m", "how far the map is searched each side of the path", pos)
           .add("clearance_margin", &P::clearance_margin, "m", "extra corridor clearance", nonneg)
+          // people (issue 19)
+          .add("people_avoidance", &P::people_avoidance, "people from /trolley/obstacles as soft distance constraints")
+          .add("social_distance", &P::social_distance, "m", "gap kept between every body and every person", nonneg)
+          .add("max_people", &P::max_people, "-", "person slots per stage (the nearest people)", Bounds::between(0, 50))
+          .add("w_person", &P::w_person, "1/m^2", "weight on the people constraints' slack squared", pos)
+          .add("person_k_sigma", &P::person_k_sigma, "-", "reach growth in standard deviations of the prediction",
+               nonneg)
+          .add("person_max_inflation", &P::person_max_inflation, "m", "cap of the reach growth", nonneg)
+          .add("person_position_sigma", &P::person_position_sigma, "m", "position sigma of a track without covariance",
+               nonneg)
+          .add("person_velocity_sigma", &P::person_velocity_sigma, "m/s", "velocity sigma of a track without covariance",
+               nonneg)
+          .add("person_process_noise", &P::person_process_noise, "m^2/s^3",
+               "white-acceleration noise of the constant-velocity prediction", nonneg)
+          .add("person_range", &P::person_range, "m", "people farther than this from the assembly are ignored", pos)
+          .add("stack_discs", &P::stack_discs, "-", "discs of the stack chain between the robot discs",
+               Bounds::between(0, 20))
           // failure handling
           .add("max_consecutive_failures", &P::max_consecutive_failures, "-", "failed solves before a coordinated stop",
                Bounds::atLeast(1))
@@ -118,6 +135,10 @@ const trolley::ParamTable<NodeSettings>& nodeSettingsTable()
           .add("frame_id", &S::frame_id, "frame of /trolley/state, /trolley/global_path and the plans", trolley::nonEmpty())
           .add("leader_driver", &S::leader_driver, "namespace of the leader base driver's parameters ('': none)")
           .add("follower_driver", &S::follower_driver, "namespace of the follower base driver's parameters ('': none)")
+          .add("people_timeout", &S::people_timeout, "s", "/trolley/obstacles older than this is ignored",
+               Bounds::positive())
+          .add("unknown_moving_speed", &S::unknown_moving_speed, "m/s", "CLASS_UNKNOWN tracks faster than this are people",
+               Bounds::nonNegative())
           .include("", &S::supervision, supervisorSettingsTable());
   return t;
 }

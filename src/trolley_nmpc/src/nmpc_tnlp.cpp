@@ -1,5 +1,7 @@
 #include "trolley_nmpc/nmpc_tnlp.h"
 
+#include "trolley_nmpc/people.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -154,6 +156,14 @@ bool NmpcProblem::consistent() const
         if (!finite(h.ax) || !finite(h.ay) || !finite(h.b))
           return false;
   }
+  if (person_slots < 0 || people.size() != t * static_cast<std::size_t>(person_slots) || !std::isfinite(weights.w_person))
+    return false;
+  for (const PersonStage& s : people)
+    if (!finite(s.x) || !finite(s.y) || !finite(s.reach))
+      return false;
+  for (const BodyDisc& b : bodies)
+    if (!(b.t >= 0.0 && b.t <= 1.0) || !(b.radius >= 0.0) || !finite(b.radius))
+      return false;
   return true;
 }
 
@@ -300,6 +310,7 @@ bool NmpcTnlp::eval_f(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
     f += w.lambda_r * g * g + w.lambda_phi * phi * phi + w.w_eps * eps * eps + w.w_bearing * (el * el + ef * ef);
     if (p.workspace)
       f += w.w_workspace * z[p.is(k)] * z[p.is(k)];
+    addPeopleTerms(p, k, xk, 1.0, &f, nullptr, nullptr);
   }
   obj_value = f;
   return std::isfinite(f);
@@ -346,6 +357,7 @@ bool NmpcTnlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* z, bool /*new_x*
     grad[p.ix(k, 3)] = 2.0 * wf * (xk[3] - ref.xF) - gdx;
     grad[p.ix(k, 4)] = 2.0 * wf * (xk[4] - ref.yF) - gdy;
     grad[p.ix(k, 5)] = cf;
+    addPeopleTerms(p, k, xk, 1.0, nullptr, grad + p.ix(k, 0), nullptr);
     // w eps^2 with eps = (a + b) / 2: d/da = d/db = w eps.
     grad[p.ie(k, 0)] = grad[p.ie(k, 1)] = w.w_eps * p.eps(z, k);
     if (p.workspace)
@@ -538,6 +550,7 @@ bool NmpcTnlp::eval_h(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
       h[2][2] += ph.ttl;
       const double wl = w.q_leader + (k == t ? w.p_leader : 0.0);
       const double wf = w.q_follower + (k == t ? w.p_follower : 0.0);
+      addPeopleTerms(p, k, xk, obj_factor, nullptr, nullptr, h);
       h[0][0] += 2.0 * obj_factor * wl;
       h[1][1] += 2.0 * obj_factor * wl;
       h[3][3] += 2.0 * obj_factor * wf;

@@ -9,6 +9,7 @@
 #include <trolley_common/assembly.h>
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,9 @@ struct ClosedLoopConfig
   double goal_radius{ 0.3 };     ///< the paper's "at goal" radius for time_to_goal [m]
   /// Called before each cycle with the time; may corrupt the measured state or the behavior.
   std::function<void(double, State&, BehaviorRequest&)> disturb;
+  /// People at time t (true positions and velocities, age 0), given to the controller before each
+  /// cycle (NmpcController::setPeople). Empty: none.
+  std::function<std::vector<PersonPrediction>(double)> people;
   /// Extra Ipopt options (name, value) applied to the controller's solver; the value is parsed as an
   /// integer, a number or a string, in that order.
   std::vector<std::pair<std::string, std::string>> ipopt_options;
@@ -57,6 +61,8 @@ struct ClosedLoopResult
   int failures{ 0 };             ///< cycles whose solve failed
   int fallbacks{ 0 };
   State final_state{};
+  /// Smallest gap between a body disc and a person over the run (people.h, minPersonClearance) [m]
+  double min_person_clearance{ std::numeric_limits<double>::infinity() };
 };
 
 /// Runs the loop from `initial` until the controller is at rest at the goal or max_time.

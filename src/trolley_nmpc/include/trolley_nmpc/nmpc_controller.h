@@ -28,6 +28,7 @@
 #include <trolley_common/assembly.h>
 #include <trolley_common/grid.h>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,6 +36,7 @@
 #include "trolley_nmpc/nmpc_params.h"
 #include "trolley_nmpc/nmpc_problem.h"
 #include "trolley_nmpc/nmpc_solver.h"
+#include "trolley_nmpc/people.h"
 #include "trolley_nmpc/reference_path.h"
 
 namespace trolley_nmpc
@@ -87,6 +89,9 @@ struct CycleOutput
   double e_p{ 0.0 };            ///< r - l [m]
   double speed_scale{ 1.0 };
   double progress{ 0.0 };       ///< arc length of the reference point's projection [m]
+  int people{ 0 };              ///< people in this cycle's problem (people.h) [-]
+  /// Smallest gap between a body disc and a person at the state of this cycle; +inf: no people [m]
+  double min_person_clearance{ std::numeric_limits<double>::infinity() };
   std::string message;          ///< reason when not a normal cycle
 };
 
@@ -114,6 +119,10 @@ public:
 
   /// Static map for the workspace corridor; an empty grid disables the corridor.
   void setMap(const trolley::Grid& grid);
+
+  /// The people to keep the social distance from (people.h; the nearest max_people are used, unusable
+  /// ones are skipped); an empty vector clears them. Used while params().people_avoidance.
+  void setPeople(std::vector<PersonPrediction> people) { people_ = std::move(people); }
 
   /// One cycle from the current state. A non-finite or inconsistent state, a hold request, the goal,
   /// repeated solver failures or no path lead to a coordinated stop.
@@ -154,6 +163,8 @@ private:
   std::unique_ptr<NmpcSolver> solver_;
   ReferencePath path_;
   trolley::Grid map_;
+  std::vector<PersonPrediction> people_;
+  int people_used_{ 0 };
   double progress_{ 0.0 };
   bool at_goal_{ false };
   Input last_command_{};

@@ -102,6 +102,20 @@ struct NmpcParams
   double corridor_search{ 2.0 };  ///< how far each side of the path the map is searched [m]
   double clearance_margin{ 0.05 };   ///< added to the footprint half-widths in the corridor [m]
 
+  // People (issue 19; people.h): the tracker's people as predicted soft distance constraints on every
+  // body (both robots and the stack as a chain of discs).
+  bool people_avoidance{ true };  ///< false: people given to the controller are ignored
+  double social_distance{ 0.8 };  ///< d_s: required gap between a body disc and a person's circle [m]
+  int max_people{ 10 };           ///< person slots per stage: the nearest ones are used [-]
+  double w_person{ 1.0e4 };       ///< w_p on the people constraints' slack squared [1/m^2]
+  double person_k_sigma{ 1.0 };   ///< the reach grows by k_sigma sqrt(lambda_max(P_k)) [-]
+  double person_max_inflation{ 0.5 };   ///< cap of that growth [m]
+  double person_position_sigma{ 0.1 };  ///< position sigma of a track with all-zero position covariance [m]
+  double person_velocity_sigma{ 0.2 };  ///< velocity sigma of a track with all-zero velocity covariance [m/s]
+  double person_process_noise{ 0.05 };  ///< q: white-acceleration noise of the prediction, P += q t^3 / 3 I [m^2/s^3]
+  double person_range{ 8.0 };     ///< people farther than this from the assembly's midpoint are ignored [m]
+  int stack_discs{ 3 };           ///< discs of the stack chain between the robots' discs [-]
+
   // Safety / failure handling.
   int max_consecutive_failures{ 5 };  ///< after this many failed solves in a row: coordinated stop [-]
   double max_stretch{ 0.5 };      ///< |r - l| beyond this: state inconsistent, coordinated stop [m]

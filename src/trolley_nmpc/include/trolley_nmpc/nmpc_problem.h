@@ -24,13 +24,16 @@
 /// Objective: sum_{k=0}^{T-1} |u_k|^2_R
 ///   + sum_{k=1}^{T} [ q^L |pL_k - pL_ref,k|^2 + q^F |pF_k - pF_ref,k|^2 + lambda_r (r_k^2 - l^2)^2
 ///                     + lambda_phi (phi^F_k)^2 + w eps_k^2 + w_s s_k^2
-///                     + w_b (d(phi^L_k)^2 + d(phi^F_k)^2) ]   (w eps_k^2 = w (a_k + b_k)^2 / 4)
+///                     + w_b (d(phi^L_k)^2 + d(phi^F_k)^2)
+///                     + w_p sum_{j,b} max(0, R_bjk - |c_b(x_k) - p_jk|)^2 ]   (w eps_k^2 = w (a_k + b_k)^2 / 4)
 ///   + P^L |pL_T - pL_ref,T|^2 + P^F |pF_T - pF_ref,T|^2                  (eq. 6, 8 + per-stage terms)
 /// The stage terms of the paper at k = 0 depend on x_0 only and are constant, so they are dropped.
 /// Bearing limit (not in the paper): d(phi) = phi - clamp(phi, -phi_s, phi_s) is the part of a bearing
 /// beyond the soft limit phi_s, so w_b d^2 is zero inside +-phi_s and a steep quadratic wall outside
 /// (C1, piecewise C2). It keeps both passive joints inside their range without rows that could make a
 /// solve infeasible when a bearing is already beyond phi_s.
+/// People (issue 19; people.h): soft distance constraints of every body disc b to every predicted person
+/// j, with their slack eliminated (w_p max(0, R - d)^2): terms of x_k's block only, no variable or row.
 
 #include <array>
 #include <vector>
@@ -64,6 +67,20 @@ struct Weights
   double w_turn{ 0.0 };
   double turn_rate_static{ 0.2 };  ///< omega_0 [rad/s]
   double turn_per_speed{ 1.5 };    ///< c [rad/m]
+  double w_person{ 0.0 };          ///< w_p on the people constraints' slack squared [1/m^2]
+};
+
+/// A body of the assembly as a disc centred at pF + t (pL - pF) (people.h) [-, m].
+struct BodyDisc
+{
+  double t{ 0.0 }, radius{ 0.0 };
+};
+
+/// One person slot at one stage: predicted centre and reach beyond a body disc's radius (person
+/// radius + social distance + uncertainty inflation); reach < 0: slot inactive [m].
+struct PersonStage
+{
+  double x{ 0.0 }, y{ 0.0 }, reach{ -1.0 };
 };
 
 /// Everything one solve needs. Sizes: refs, v_max_*, halfplanes have `horizon` entries (stage k at k-1
@@ -85,6 +102,9 @@ struct NmpcProblem
   std::vector<StageReference> refs;
   bool workspace{ false };                        ///< include the workspace constraints (structure)
   std::vector<std::array<HalfPlane, 6>> halfplanes;  ///< [k-1][point * 2 + side]
+  int person_slots{ 0 };                 ///< person slots per stage (cost terms only: no effect on the structure)
+  std::vector<PersonStage> people;       ///< [(k-1) * person_slots + j], k = 1..T
+  std::vector<BodyDisc> bodies;          ///< discs the people terms apply to
 
   // Layout (see file comment). k is the stage index of the paper.
   int numVariables() const { return (workspace ? 13 : 12) * horizon; }
@@ -100,7 +120,9 @@ struct NmpcProblem
   /// Distance slack eps_k = (a_k + b_k) / 2 of the variable vector z [m].
   double eps(const double* z, int k) const { return 0.5 * (z[ie(k, 0)] + z[ie(k, 1)]); }
 
-  /// True when sizes are consistent (refs, bounds, halfplanes) and every number is finite.
+  const PersonStage& person(int k, int j) const { return people[static_cast<std::size_t>((k - 1) * person_slots + j)]; }
+
+  /// True when sizes are consistent (refs, bounds, halfplanes, people) and every number is finite.
   bool consistent() const;
 };
 

@@ -10,11 +10,14 @@ using namespace trolley_nmpc;
 namespace
 {
 /// Runs one solve with the derivative checker and returns Ipopt's console output.
-std::string checkDerivatives(bool workspace)
+std::string checkDerivatives(bool workspace, bool people)
 {
   NmpcParams params;
   params.max_cpu_time = 5.0;
   params.horizon = 8;  // keeps the checker's n + n^2 evaluations quick
+  // Forward differences of f lose digits in proportion to f: a moderate people weight, people placed so
+  // that the violations are modest (< 0.3 m), keep f small enough for the checker's tolerance.
+  params.w_person = 50.0;
   trolley::AssemblyParams assembly;
   NmpcController controller(params, assembly);
   const std::vector<Pose2> wp = trackingPath();
@@ -35,7 +38,21 @@ std::string checkDerivatives(bool workspace)
   x[1] += 0.05;
   x[2] += 0.2;
   x[5] -= 0.15;
+  if (people)
+  {
+    // Two people inside the reach of several bodies (one walking across), so the people terms are active.
+    PersonPrediction a, b;
+    a.x = x[0] + 0.5;
+    a.y = x[1] + 1.3;
+    b.x = 0.5 * (x[0] + x[3]);
+    b.y = 0.5 * (x[1] + x[4]) - 1.7;
+    b.vy = 0.4;
+    controller.setPeople({ a, b });
+    EXPECT_LT(minPersonClearance(x, bodyDiscs(assembly, params.stack_discs), { a, b }), params.social_distance);
+  }
   NmpcProblem problem = controller.buildProblem(x, 1.0);
+  EXPECT_EQ(problem.person_slots, params.max_people);
+  EXPECT_EQ(problem.people.empty(), false);
   problem.u_prev = { 0.2, 0.1, 0.25, -0.1 };
   EXPECT_EQ(problem.workspace, workspace);
   NmpcSolver solver(params);
@@ -58,12 +75,13 @@ std::string checkDerivatives(bool workspace)
 TEST(IpoptDerivativeChecker, SecondOrderNoErrors)
 {
   for (bool workspace : { false, true })
-  {
-    const std::string out = checkDerivatives(workspace);
-    ASSERT_NE(out.find("Starting derivative checker for second derivatives"), std::string::npos)
-        << "derivative checker did not run:\n" << out.substr(0, 2000);
-    EXPECT_EQ(out.find("Derivative checker detected"), std::string::npos)
-        << "errors reported (workspace " << workspace << "):\n" << out.substr(0, 6000);
-    EXPECT_NE(out.find("No errors detected by derivative checker"), std::string::npos) << out.substr(0, 2000);
-  }
+    for (bool people : { false, true })
+    {
+      const std::string out = checkDerivatives(workspace, people);
+      ASSERT_NE(out.find("Starting derivative checker for second derivatives"), std::string::npos)
+          << "derivative checker did not run:\n" << out.substr(0, 2000);
+      EXPECT_EQ(out.find("Derivative checker detected"), std::string::npos)
+          << "errors reported (workspace " << workspace << ", people " << people << "):\n" << out.substr(0, 6000);
+      EXPECT_NE(out.find("No errors detected by derivative checker"), std::string::npos) << out.substr(0, 2000);
+    }
 }

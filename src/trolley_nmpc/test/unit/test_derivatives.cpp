@@ -5,10 +5,12 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "trolley_nmpc/nmpc_tnlp.h"
+#include "trolley_nmpc/people.h"
 
 using trolley_nmpc::NmpcProblem;
 using trolley_nmpc::NmpcTnlp;
@@ -19,7 +21,7 @@ constexpr double kStep = 1e-6;      // central-difference step
 constexpr double kRelTol = 1e-5;    // relative tolerance on each derivative entry
 constexpr double kAbsTol = 1e-5;    // absolute floor
 
-NmpcProblem randomProblem(std::mt19937& rng, int horizon, bool workspace)
+NmpcProblem randomProblem(std::mt19937& rng, int horizon, bool workspace, bool people)
 {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   NmpcProblem p;
@@ -56,6 +58,22 @@ NmpcProblem randomProblem(std::mt19937& rng, int horizon, bool workspace)
         h = { std::cos(a), std::sin(a), 1.0 + u(rng) };
       }
   }
+  if (people)
+  {
+    // 4 slots, the last inactive; people scattered over the random points' area with reaches that make
+    // part of the (body, person, stage) terms active and part inactive.
+    // A moderate weight: the objective stays small enough for the central differences of f (roundoff).
+    p.weights.w_person = 100.0 + 10.0 * u(rng);
+    p.bodies = trolley_nmpc::bodyDiscs(trolley::AssemblyParams{}, 3);
+    p.person_slots = 4;
+    p.people.resize(static_cast<std::size_t>(horizon * p.person_slots));
+    for (int k = 1; k <= horizon; ++k)
+      for (int j = 0; j < p.person_slots; ++j)
+      {
+        trolley_nmpc::PersonStage& s = p.people[static_cast<std::size_t>((k - 1) * p.person_slots + j)];
+        s = { 1.5 * u(rng), 1.5 * u(rng), j == 3 ? -1.0 : 0.8 + 0.4 * u(rng) };
+      }
+  }
   return p;
 }
 
@@ -90,9 +108,28 @@ void expectNear(double analytic, double numeric, const std::string& what)
   EXPECT_NEAR(analytic, numeric, kAbsTol + kRelTol * std::abs(numeric)) << what;
 }
 
-class Derivatives : public ::testing::TestWithParam<bool>
+/// (workspace constraints, people terms)
+class Derivatives : public ::testing::TestWithParam<std::tuple<bool, bool>>
 {
 };
+
+/// Number of active (body, person, stage) terms at z: a people test that checks no term is vacuous.
+int activePeopleTerms(const NmpcProblem& p, const std::vector<double>& z)
+{
+  int active = 0;
+  for (int k = 1; k <= p.horizon; ++k)
+  {
+    const double* x = z.data() + p.ix(k, 0);
+    for (int j = 0; j < p.person_slots; ++j)
+      for (const trolley_nmpc::BodyDisc& b : p.bodies)
+      {
+        const trolley_nmpc::PersonStage& s = p.person(k, j);
+        const double cx = x[3] + b.t * (x[0] - x[3]), cy = x[4] + b.t * (x[1] - x[4]);
+        active += s.reach >= 0.0 && std::hypot(cx - s.x, cy - s.y) < b.radius + s.reach ? 1 : 0;
+      }
+  }
+  return active;
+}
 }  // namespace
 
 TEST_P(Derivatives, MatchFiniteDifferences)
@@ -100,7 +137,9 @@ TEST_P(Derivatives, MatchFiniteDifferences)
   std::mt19937 rng(42);
   for (int trial = 0; trial < 5; ++trial)
   {
-    NmpcProblem p = randomProblem(rng, 6, GetParam());
+    const bool people = std::get<1>(GetParam());
+    NmpcProblem p = randomProblem(rng, 6, std::get<0>(GetParam()), people);
+    ASSERT_TRUE(p.consistent());
     Ipopt::SmartPtr<NmpcTnlp> tnlp = new NmpcTnlp(p);
     Ipopt::Index n = 0, m = 0, nj = 0, nh = 0;
     Ipopt::TNLP::IndexStyleEnum style;
@@ -108,6 +147,12 @@ TEST_P(Derivatives, MatchFiniteDifferences)
     ASSERT_EQ(n, p.numVariables());
     ASSERT_EQ(m, p.numConstraints());
     std::vector<double> z = randomPoint(rng, p);
+    if (people)
+    {
+      const int active = activePeopleTerms(p, z);
+      EXPECT_GT(active, 10) << "too few active people terms to test them";
+      EXPECT_LT(active, p.horizon * 3 * 5) << "every people term active: the inactive branch is not tested";
+    }
 
     // Gradient.
     std::vector<double> grad(n);
@@ -193,7 +238,7 @@ TEST_P(Derivatives, MatchFiniteDifferences)
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(WithAndWithoutWorkspace, Derivatives, ::testing::Values(false, true));
+INSTANTIATE_TEST_SUITE_P(WorkspaceAndPeople, Derivatives, ::testing::Combine(::testing::Bool(), ::testing::Bool()));
 
 TEST(LeaderBearing, MatchesDefinition)
 {
