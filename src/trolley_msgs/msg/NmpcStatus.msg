@@ -15,3 +15,7 @@ float64 tracking_error         # distance of the reference point to the path [m]
 float64 e_p                    # r - l at the current state [m]
 float64 speed_scale            # speed scale applied in this cycle [-]
 string message                 # reason when not a normal cycle
+uint32 people                  # people in this cycle's NMPC problem: the nearest max_people person tracks of
+                               # /trolley/obstacles (0: none, stale, or people_avoidance off)
+float64 min_person_clearance   # smallest gap between a body disc (robots, stack chain) and a person's circle at
+                               # the cycle's state, over every usable person track [m]; inf: no person

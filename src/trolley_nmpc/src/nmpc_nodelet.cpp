@@ -1,6 +1,6 @@
 /// NmpcNodelet: adapts the core NmpcController to ROS. Parameters (config/nmpc.yaml, private
 /// namespace) and dynamic_reconfigure -> NmpcParams; /trolley/state, /trolley/global_path,
-/// /trolley/behavior, /map -> controller inputs; a timer at `rate` on ROS time runs one cycle and
+/// /trolley/behavior, /map, /trolley/obstacles (people) -> controller inputs; a timer at `rate` on ROS time runs one cycle and
 /// publishes both robots' cmd_vel, the predicted plans, trolley_msgs/NmpcStatus and diagnostics.
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -15,9 +15,11 @@
 #include <trolley_msgs/AssemblyState.h>
 #include <trolley_msgs/Behavior.h>
 #include <trolley_msgs/NmpcStatus.h>
+#include <trolley_msgs/ObstacleArray.h>
 #include <trolley_nmpc/NmpcConfig.h>
 
 #include <boost/thread/recursive_mutex.hpp>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -52,6 +54,10 @@ private:
   void pathCallback(const nav_msgs::Path::ConstPtr& msg);
   void behaviorCallback(const trolley_msgs::Behavior::ConstPtr& msg);
   void mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg);
+  void obstaclesCallback(const trolley_msgs::ObstacleArray::ConstPtr& msg);
+  /// Gives the controller the people of the last /trolley/obstacles with their age at `now`, or none
+  /// when that message is older than people_timeout.
+  void updatePeople(double now);
   void onTimer(const ros::TimerEvent& event);
   /// Commands, plans and status; `stamp`: the state's time, `cycle_time`: when this cycle was due.
   void publish(const CycleOutput& out, const ros::Time& stamp, const ros::Time& cycle_time);
@@ -62,8 +68,10 @@ private:
   std::unique_ptr<NmpcController> controller_;
   std::unique_ptr<CycleSupervisor> supervisor_;
   CycleOutput last_;
+  std::vector<PersonPrediction> people_;  ///< person tracks of the last /trolley/obstacles (age 0)
+  double people_stamp_{ -1.0 };           ///< its stamp (ROS time) [s]; < 0: none received
 
-  ros::Subscriber state_sub_, path_sub_, behavior_sub_, map_sub_;
+  ros::Subscriber state_sub_, path_sub_, behavior_sub_, map_sub_, obstacles_sub_;
   ros::Publisher leader_cmd_pub_, follower_cmd_pub_, leader_plan_pub_, follower_plan_pub_, status_pub_;
   ros::Timer timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
@@ -134,6 +142,7 @@ void NmpcNodelet::onInit()
   path_sub_ = nh.subscribe("trolley/global_path", 1, &NmpcNodelet::pathCallback, this);
   behavior_sub_ = nh.subscribe("trolley/behavior", 5, &NmpcNodelet::behaviorCallback, this);
   map_sub_ = nh.subscribe("map", 1, &NmpcNodelet::mapCallback, this);
+  obstacles_sub_ = nh.subscribe("trolley/obstacles", 2, &NmpcNodelet::obstaclesCallback, this);
   timer_ = nh.createTimer(ros::Duration(1.0 / settings_.rate), &NmpcNodelet::onTimer, this);
 }
 
@@ -221,11 +230,66 @@ void NmpcNodelet::mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg)
   controller_->setMap(trolley::fromMsg(*msg));
 }
 
+void NmpcNodelet::obstaclesCallback(const trolley_msgs::ObstacleArray::ConstPtr& msg)
+{
+  if (!msg->header.frame_id.empty() && msg->header.frame_id != settings_.frame_id)
+  {
+    NODELET_ERROR_THROTTLE(5.0, "trolley_nmpc: /trolley/obstacles in frame '%s' ignored (expected '%s')",
+                           msg->header.frame_id.c_str(), settings_.frame_id.c_str());
+    return;
+  }
+  std::vector<PersonPrediction> people;
+  for (const trolley_msgs::Obstacle& o : msg->obstacles)
+  {
+    if (o.classification == trolley_msgs::Obstacle::CLASS_STATIC)
+      continue;  // the planner's and the corridor's
+    PersonPrediction p;
+    p.x = o.position.x;
+    p.y = o.position.y;
+    p.vx = o.velocity.x;
+    p.vy = o.velocity.y;
+    std::copy(o.position_covariance.begin(), o.position_covariance.end(), p.position_covariance.begin());
+    std::copy(o.velocity_covariance.begin(), o.velocity_covariance.end(), p.velocity_covariance.begin());
+    p.radius = o.radius;
+    const std::string problem = personProblem(p);
+    if (!problem.empty())
+    {
+      NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: track %u dropped from the people constraints: %s", o.id, problem.c_str());
+      continue;
+    }
+    if (!isPersonTrack(o.classification, p.vx, p.vy, settings_.unknown_moving_speed))
+      continue;
+    people.push_back(p);
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  people_ = std::move(people);
+  people_stamp_ = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
+}
+
+void NmpcNodelet::updatePeople(double now)
+{
+  if (people_stamp_ < 0.0)
+    return;  // never received: no people
+  const double age = now - people_stamp_;
+  if (age > settings_.people_timeout)
+  {
+    NODELET_WARN_THROTTLE(5.0, "trolley_nmpc: /trolley/obstacles is %.2f s old (> people_timeout %.2f s): people ignored",
+                          age, settings_.people_timeout);
+    controller_->setPeople({});
+    return;
+  }
+  std::vector<PersonPrediction> people = people_;
+  for (PersonPrediction& p : people)
+    p.age = std::max(0.0, age);  // from the scan to now (~ the state the cycle solves from)
+  controller_->setPeople(std::move(people));
+}
+
 void NmpcNodelet::onTimer(const ros::TimerEvent& event)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!supervisor_)
     return;
+  updatePeople(clocksNow().ros);
   const SupervisedCycle c = supervisor_->cycle(clocksNow());
   switch (cycleLog(c.out))
   {
@@ -281,6 +345,8 @@ void NmpcNodelet::publish(const CycleOutput& out, const ros::Time& stamp, const 
   st.e_p = std::isfinite(out.e_p) ? out.e_p : 0.0;
   st.speed_scale = out.speed_scale;
   st.message = out.message;
+  st.people = static_cast<uint32_t>(std::max(0, out.people));
+  st.min_person_clearance = out.min_person_clearance;
   status_pub_.publish(st);
   last_ = out;
   last_.plan.clear();
@@ -322,6 +388,8 @@ void NmpcNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("speed_scale", o.speed_scale);
   stat.add("stop_cause", stopCauseName(o.stop_cause));
   stat.add("stop_factor", o.stop_factor);
+  stat.add("people", o.people);
+  stat.add("min_person_clearance", o.min_person_clearance);
 }
 
 }  // namespace trolley_nmpc

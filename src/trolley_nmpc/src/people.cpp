@@ -25,6 +25,14 @@ double largestEigenvalue(double a, double b, double c, double d)
 }
 }  // namespace
 
+bool isPersonTrack(int classification, double vx, double vy, double unknown_moving_speed)
+{
+  if (classification == static_cast<int>(TrackClass::kPerson))
+    return true;
+  // NaN speed: not moving by this test; a NaN person track is dropped by personProblem().
+  return classification == static_cast<int>(TrackClass::kUnknown) && std::hypot(vx, vy) > unknown_moving_speed;
+}
+
 std::string personProblem(const PersonPrediction& p)
 {
   auto finite = [](double v) { return std::isfinite(v); };

@@ -6,9 +6,11 @@
 #include <rosgraph_msgs/Clock.h>
 #include <trolley_msgs/AssemblyState.h>
 #include <trolley_msgs/NmpcStatus.h>
+#include <trolley_msgs/ObstacleArray.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "trolley_nmpc/closed_loop.h"
@@ -26,6 +28,8 @@ constexpr double kRate = 30.0;             // [Hz]
 constexpr double kBoundTolerance = 1e-6;
 constexpr double kMaxTrackingError = 0.05; // [m]
 constexpr double kWallWait = 2.0;          // wall-clock timeout waiting for one cycle's output [s]
+constexpr double kPersonSide = 2.5;        // the test person's offset to the left of the midpoint [m]
+constexpr double kPeopleTimeout = 0.5;     // config/nmpc.yaml people_timeout [s]
 
 class Harness
 {
@@ -34,6 +38,7 @@ public:
   {
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     state_pub_ = nh_.advertise<trolley_msgs::AssemblyState>("/trolley/state", 10);
+    obstacles_pub_ = nh_.advertise<trolley_msgs::ObstacleArray>("/trolley/obstacles", 10);
     leader_sub_ = nh_.subscribe("/leader/cmd_vel", 10, &Harness::leader, this);
     follower_sub_ = nh_.subscribe("/follower/cmd_vel", 10, &Harness::follower, this);
     status_sub_ = nh_.subscribe("/trolley/nmpc/status", 10, &Harness::status, this);
@@ -122,6 +127,34 @@ public:
     state_pub_.publish(s);
   }
 
+  /// One track of each kind beside the assembly: a person 2.5 m to the left of the midpoint (counted),
+  /// a static object and a still unknown one (not people), a person with a NaN position (dropped).
+  void publishObstacles()
+  {
+    trolley_msgs::ObstacleArray a;
+    a.header.stamp = ros::Time(1.0 + t_);
+    a.header.frame_id = "map";
+    const double mx = 0.5 * (x_[0] + x_[3]), my = 0.5 * (x_[1] + x_[4]);
+    const double th = std::atan2(x_[1] - x_[4], x_[0] - x_[3]);
+    auto track = [&](uint32_t id, uint8_t cls, double side) {
+      trolley_msgs::Obstacle o;
+      o.id = id;
+      o.classification = cls;
+      o.position.x = mx - side * std::sin(th);
+      o.position.y = my + side * std::cos(th);
+      o.radius = 0.25;
+      o.confidence = 1.0;
+      return o;
+    };
+    a.obstacles.push_back(track(1, trolley_msgs::Obstacle::CLASS_PERSON, kPersonSide));
+    a.obstacles.push_back(track(2, trolley_msgs::Obstacle::CLASS_STATIC, -2.0));
+    a.obstacles.push_back(track(3, trolley_msgs::Obstacle::CLASS_UNKNOWN, -3.0));
+    trolley_msgs::Obstacle bad = track(4, trolley_msgs::Obstacle::CLASS_PERSON, 3.0);
+    bad.position.x = std::numeric_limits<double>::quiet_NaN();
+    a.obstacles.push_back(bad);
+    obstacles_pub_.publish(a);
+  }
+
   void leader(const geometry_msgs::Twist::ConstPtr& m)
   {
     checkCommand(m->linear.x, cmd_[0], kVMaxLeader);
@@ -159,7 +192,7 @@ public:
   }
 
   ros::NodeHandle nh_;
-  ros::Publisher clock_pub_, state_pub_;
+  ros::Publisher clock_pub_, state_pub_, obstacles_pub_;
   ros::Subscriber leader_sub_, follower_sub_, status_sub_, path_sub_;
   State x_{};
   Input cmd_{};
@@ -239,6 +272,32 @@ TEST(NmpcNodelet, TracksThePathAndStopsOnStaleState)
     h.tick(true);
   EXPECT_EQ(h.violations_, 0);
   EXPECT_GT(std::abs(h.cmd_[0]), 0.2);
+
+  // 4b) People from /trolley/obstacles: only the valid person track counts (not the static, the still
+  //     unknown or the NaN one), and the status reports its clearance: 2.5 m minus the leader/follower
+  //     disc (0.39 m) or a stack disc, minus its radius. Once the tracks stop, they are stale after
+  //     people_timeout and no longer used.
+  unsigned max_people_seen = 0;
+  double clearance = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 100; ++i)
+  {
+    h.publishObstacles();
+    h.tick(true);
+    if (i > 20)
+    {
+      max_people_seen = std::max(max_people_seen, h.last_status_.people);
+      clearance = std::min(clearance, h.last_status_.min_person_clearance);
+    }
+  }
+  EXPECT_EQ(h.last_status_.people, 1u) << h.last_status_.message;
+  EXPECT_EQ(max_people_seen, 1u);
+  EXPECT_GT(clearance, kPersonSide - 0.39 - 0.25 - 0.1);
+  EXPECT_LT(clearance, kPersonSide - 0.25);
+  EXPECT_EQ(h.violations_, 0);
+  for (int i = 0; i < static_cast<int>((kPeopleTimeout + 0.2) / kTick); ++i)
+    h.tick(true);
+  EXPECT_EQ(h.last_status_.people, 0u);
+  EXPECT_GT(std::abs(h.cmd_[0]), 0.2) << "stale people must not stop the NMPC (the behavior selector does)";
 
   // 5) The state stops: stale once it is older than state_timeout (0.2 s), then the same coordinated
   //    stop down to zero.

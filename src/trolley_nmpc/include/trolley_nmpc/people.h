@@ -50,6 +50,18 @@ struct PersonPrediction
   double age{ 0.0 };            ///< time from the observation to the state the controller solves from [s]
 };
 
+/// Track classes of trolley_msgs/Obstacle (CLASS_UNKNOWN, CLASS_PERSON, CLASS_STATIC).
+enum class TrackClass : int
+{
+  kUnknown = 0,
+  kPerson = 1,
+  kStatic = 2
+};
+
+/// A tracked obstacle the NMPC treats as a person: CLASS_PERSON, or CLASS_UNKNOWN moving faster than
+/// `unknown_moving_speed` [m/s] (static objects are the planner's and the corridor's).
+bool isPersonTrack(int classification, double vx, double vy, double unknown_moving_speed);
+
 /// Empty when p is usable; otherwise why not ("position not finite", "negative radius", ...).
 std::string personProblem(const PersonPrediction& p);
 
