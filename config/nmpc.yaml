@@ -95,7 +95,9 @@ clearance_margin: 0.05     # added to the footprint half-widths (robot circumrad
 people_avoidance: true     # false: people are ignored by the NMPC (the behavior selector still yields / stops)
 social_distance: 0.8       # gap kept between every body disc and every person's circle [m]
 max_people: 10             # person slots per stage, the nearest people; fixed so the KKT structure never changes [-]
-w_person: 10000.0          # w_p on the people constraints' slack squared [1/m^2]
+w_person: 1000.0           # w_p on the people constraints' slack squared [1/m^2]; 1e3 leaves ~2 cm of slack
+                           # against the tracking terms; 1e4 doubled the KKT factorisations per solve (inertia
+                           # corrections) in nmpc_bench --people 10 (README "People")
 person_k_sigma: 1.0        # the keep-out reach grows by k_sigma standard deviations of the predicted position [-]
 person_max_inflation: 0.5  # cap of that growth [m]
 person_position_sigma: 0.1 # position sigma of a track whose position_covariance is all zero (unknown) [m]

@@ -2,10 +2,12 @@
 /// Usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy adaptive|monotone] [--max-cpu-time s]
 ///        [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]
 ///        [--max-time s] [--no-warm-start] [--no-analysis-cache] [--no-share-pass] [--load [N]]
-///        [--ipopt name value]...
+///        [--people N] [--ipopt name value]...
 /// Runs the closed loop (1) as measured (no timer around the linear solver), (2) again with every
 /// MUMPS call timed, for the share of the solve time spent in MUMPS (skipped by --no-share-pass),
 /// (3) with --load, once more beside N busy child processes (default 1; each spins on a core).
+/// --people N: N people beside the path (2.0-2.2 m from it, --people-offset, alternately left and right, pacing +-0.5 m
+/// along it), predicted by the NMPC as soft constraints (people.h).
 /// Prints a summary and, as its last line, one JSON object.
 
 #include <signal.h>
@@ -18,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -132,6 +135,35 @@ void dumpProblem(std::FILE* f, const trolley_nmpc::NmpcProblem& p, const trolley
                r.warm_start ? "true" : "false", r.success ? "true" : "false", r.status_text.c_str(), r.iterations, r.solve_ms, r.cpu_ms, r.cost);
 }
 
+/// N people spread along the path, offset + 0-0.2 m to its side (alternately left and right), each pacing
+/// +-0.5 m along the path's tangent (velocity reported: the prediction is not trivial).
+std::function<std::vector<trolley_nmpc::PersonPrediction>(double)> benchPeople(const std::vector<trolley_nmpc::Pose2>& path,
+                                                                                 int n, double offset)
+{
+  const trolley_nmpc::ReferencePath rp(path);
+  std::vector<trolley_nmpc::PathSample> base;
+  for (int i = 0; i < n; ++i)
+    base.push_back(rp.sample((i + 0.5) / n * rp.length()));
+  return [base, offset](double t) {
+    std::vector<trolley_nmpc::PersonPrediction> people;
+    for (std::size_t i = 0; i < base.size(); ++i)
+    {
+      const trolley_nmpc::PathSample& q = base[i];
+      const double side = i % 2 == 0 ? 1.0 : -1.0, off = side * (offset + 0.1 * (i % 3));
+      const double c = std::cos(q.theta), s = std::sin(q.theta);
+      const double phase = 0.4 * t + static_cast<double>(i);
+      const double along = 0.5 * std::sin(phase), speed = 0.2 * std::cos(phase);
+      trolley_nmpc::PersonPrediction p;
+      p.x = q.x - off * s + along * c;
+      p.y = q.y + off * c + along * s;
+      p.vx = speed * c;
+      p.vy = speed * s;
+      people.push_back(p);
+    }
+    return people;
+  };
+}
+
 /// One closed-loop run and the linear solver's counters over it.
 struct Pass
 {
@@ -163,6 +195,8 @@ int main(int argc, char** argv)
   bool share_pass = true;
   int load = 0;
   std::string dump_path;
+  int people = 0;
+  double people_offset = 2.0;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -226,12 +260,18 @@ int main(int argc, char** argv)
       trolley_nmpc::setAnalysisCache(false);
     else if (a == "--no-warm-start")
       cfg.params.warm_start = false;
+    else if (a == "--people")
+      people = std::max(0, std::atoi(next().c_str()));
+    else if (a == "--people-offset")
+      people_offset = std::atof(next().c_str());
+    else if (a == "--w-person")
+      cfg.params.w_person = std::atof(next().c_str());
     else
     {
       std::fprintf(stderr, "usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy S] [--max-cpu-time s] [--no-warm-start]\n"
                            "       [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]\n"
                            "       [--max-time s] [--no-analysis-cache] [--no-share-pass] [--load [N]]\n"
-                           "       [--dump-problems file.jsonl]\n"
+                           "       [--dump-problems file.jsonl] [--people N]\n"
                            "       [--ipopt name value]...\n");
       return 2;
     }
@@ -247,6 +287,8 @@ int main(int argc, char** argv)
     return 2;
   }
   cfg.path = trolley_nmpc::trackingPath();
+  if (people > 0)
+    cfg.people = benchPeople(cfg.path, people, people_offset);
   const double l = cfg.assembly.stackLength();
   std::FILE* dump = nullptr;
   if (!dump_path.empty())
@@ -301,6 +343,8 @@ int main(int argc, char** argv)
               "%d bound violations %s\n",
               cfg.assembly.trolley_count, l, cfg.params.horizon, r.steps, r.solve_ms.size(), r.failures, r.fallbacks,
               r.bound_violations, r.first_violation.c_str());
+  std::printf("people %d (max_people %d): min clearance %.3f m (social distance %.2f m)\n", people, cfg.params.max_people,
+              r.min_person_clearance, cfg.params.social_distance);
   std::printf("reached %s, time within %.1f m of goal %.2f s, at rest %.2f s, final distance %.3f m\n",
               r.reached ? "yes" : "no", cfg.goal_radius, r.time_to_goal, r.time_to_rest, r.final_goal_distance);
   std::printf("MUMPS per solve: %.2f factorizations, %.2f back-solves, %.3f symbolic analyses (%.3f kept), "
@@ -318,7 +362,8 @@ int main(int argc, char** argv)
               "\"solve_ms_median\": %.4f, \"solve_ms_p99\": %.4f, \"solve_ms_max\": %.4f, \"cpu_ms_median\": %.4f, \"cpu_ms_p99\": %.4f, \"iters_median\": %.1f, "
               "\"steps\": %d, \"time_to_goal_s\": %.3f, \"time_to_rest_s\": %.3f, \"track_err_cm_mean\": %.3f, "
               "\"track_err_cm_std\": %.3f, \"track_err_cm_max\": %.3f, \"e_p_cm_mean\": %.3f, \"e_p_cm_std\": %.3f, "
-              "\"e_p_cm_absmax\": %.3f, \"failures\": %d, \"bound_violations\": %d, \"reached\": %s}\n",
+              "\"e_p_cm_absmax\": %.3f, \"failures\": %d, \"bound_violations\": %d, \"reached\": %s, "
+              "\"people\": %d, \"min_person_clearance_m\": %.3f}\n",
               percentile(r.solve_ms, 0.5), percentile(r.solve_ms, 0.99), share, measured.mumps.factorizations / solves,
               measured.mumps.analyses / solves, it_mean, load_count,
               load_count > 0 ? percentile(loaded.loop.solve_ms, 0.5) : -1.0,
@@ -328,6 +373,7 @@ int main(int argc, char** argv)
               r.solve_ms.empty() ? 0.0 : *std::max_element(r.solve_ms.begin(), r.solve_ms.end()),
               percentile(r.cpu_ms, 0.5), percentile(r.cpu_ms, 0.99), percentile(iters, 0.5), r.steps, r.time_to_goal, r.time_to_rest, 100.0 * te_mean, 100.0 * te_sd,
               100.0 * te_max, 100.0 * ep_mean, 100.0 * ep_sd, 100.0 * ep_max, r.failures, r.bound_violations,
-              r.reached ? "true" : "false");
+              r.reached ? "true" : "false", people,
+              std::isfinite(r.min_person_clearance) ? r.min_person_clearance : -1.0);
   return r.reached && r.bound_violations == 0 ? 0 : 1;
 }

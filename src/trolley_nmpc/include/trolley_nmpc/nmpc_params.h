@@ -107,7 +107,7 @@ struct NmpcParams
   bool people_avoidance{ true };  ///< false: people given to the controller are ignored
   double social_distance{ 0.8 };  ///< d_s: required gap between a body disc and a person's circle [m]
   int max_people{ 10 };           ///< person slots per stage: the nearest ones are used [-]
-  double w_person{ 1.0e4 };       ///< w_p on the people constraints' slack squared [1/m^2]
+  double w_person{ 1.0e3 };       ///< w_p on the people constraints' slack squared [1/m^2]
   double person_k_sigma{ 1.0 };   ///< the reach grows by k_sigma sqrt(lambda_max(P_k)) [-]
   double person_max_inflation{ 0.5 };   ///< cap of that growth [m]
   double person_position_sigma{ 0.1 };  ///< position sigma of a track with all-zero position covariance [m]

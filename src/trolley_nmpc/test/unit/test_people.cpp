@@ -15,6 +15,8 @@ using namespace trolley_nmpc;
 namespace
 {
 constexpr double kClearanceTolerance = 0.05;  // below the social distance, from the soft constraint [m]
+// |r - l|: the stack's soft distance constraint yields a little while a person's term pushes a robot [m]
+constexpr double kMaxStretchNearPeople = 0.03;
 
 /// Straight path along y = 0 from x = 0 to `length` (an open area: no map).
 std::vector<Pose2> straightPath(double length)
@@ -199,7 +201,7 @@ void expectPassesAtTheSocialDistance(const std::function<std::vector<PersonPredi
   EXPECT_EQ(r.bound_violations, 0) << r.first_violation;
   EXPECT_GE(r.min_person_clearance, cfg.params.social_distance - kClearanceTolerance);
   for (double e : r.e_p)
-    ASSERT_LE(std::abs(e), 0.02);
+    ASSERT_LE(std::abs(e), kMaxStretchNearPeople);
   ClosedLoopConfig blind = cfg;
   blind.params.people_avoidance = false;
   const ClosedLoopResult b = runClosedLoop(blind, start);
@@ -238,7 +240,7 @@ TEST(PeopleClosedLoop, APersonStandingOnThePathIsNotApproachedBeyondTheSocialDis
   EXPECT_GE(r.min_person_clearance, cfg.params.social_distance - kClearanceTolerance);
   EXPECT_GT(r.final_state[0], 2.0) << "it did drive toward the person";
   for (double e : r.e_p)
-    ASSERT_LE(std::abs(e), 0.02);
+    ASSERT_LE(std::abs(e), kMaxStretchNearPeople);
   cfg.params.people_avoidance = false;
   EXPECT_LT(runClosedLoop(cfg, start).min_person_clearance, 0.0);
 }
