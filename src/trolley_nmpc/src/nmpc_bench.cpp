@@ -135,7 +135,7 @@ void dumpProblem(std::FILE* f, const trolley_nmpc::NmpcProblem& p, const trolley
                r.warm_start ? "true" : "false", r.success ? "true" : "false", r.status_text.c_str(), r.iterations, r.solve_ms, r.cpu_ms, r.cost);
 }
 
-/// N people spread along the path, offset + 0-0.2 m to its side (alternately left and right), each pacing
+/// N people spread along the first 85 % of the path, offset + 0-0.2 m to its side (alternately left and right), each pacing
 /// +-0.5 m along the path's tangent (velocity reported: the prediction is not trivial).
 std::function<std::vector<trolley_nmpc::PersonPrediction>(double)> benchPeople(const std::vector<trolley_nmpc::Pose2>& path,
                                                                                  int n, double offset)
@@ -143,7 +143,7 @@ std::function<std::vector<trolley_nmpc::PersonPrediction>(double)> benchPeople(c
   const trolley_nmpc::ReferencePath rp(path);
   std::vector<trolley_nmpc::PathSample> base;
   for (int i = 0; i < n; ++i)
-    base.push_back(rp.sample((i + 0.5) / n * rp.length()));
+    base.push_back(rp.sample((i + 0.5) / n * 0.85 * rp.length()));  // none beside the goal (README)
   return [base, offset](double t) {
     std::vector<trolley_nmpc::PersonPrediction> people;
     for (std::size_t i = 0; i < base.size(); ++i)
