@@ -39,6 +39,7 @@ markers_rate: 10.0           # /sim/markers (only with subscribers)
 transform_tolerance: 0.1     # map->odom is stamped this far ahead, as AMCL does [s]
 publish_map_odom_tf: true    # tf map-><robot>/odom from the localization, as AMCL would
 check_map: true              # compare /map (the map server's) with the scenario's map: ERROR if they differ
+built_map: false             # true: /map was built from a drive (trolley_mapping), not the scenario's map: no error
 publish_goal: false          # publish the scenario's goal (latched) on /trolley/goal ...
 goal_delay: 2.0              # ... this long after the start [s] (sim.launch args of the same names)
 

@@ -10,10 +10,14 @@
   <arg name="lockstep" default="true"/>
   <arg name="actuation" default="driver"/>
   <arg name="lidar_rings" default="16"/>
+  <arg name="map_file" default="$(dirname)/../maps/populated_hall.yaml" doc="the map the stack runs on (maps/built/populated_hall_built.yaml with built_map:=true: a map built by trolley_mapping)"/>
+  <arg name="built_map" default="false" doc="true: map_file is a built map of this hall (launch/sim.launch)"/>
   <arg name="joint_states" default="true" doc="false: headless, no wheel/gripper joint states for rviz (launch/sim.launch)"/>
   <include file="$(dirname)/sim.launch">
     <arg name="scenario" value="populated_hall"/>
     <arg name="map" value="populated_hall"/>
+    <arg name="map_file" value="$(arg map_file)"/>
+    <arg name="built_map" value="$(arg built_map)"/>
     <arg name="trolleys" value="8"/>
     <arg name="planner" value="true"/>
     <arg name="tracking_path" value="false"/>

@@ -14,7 +14,8 @@
   <arg name="scenario" default="narrow_space" doc="config/scenarios/SCENARIO.yaml (and the run's name)"/>
   <arg name="scenario_file" default="$(dirname)/../config/scenarios/$(arg scenario).yaml" doc="any scenario YAML (e.g. a generated one); its map: must be the map below"/>
   <arg name="map" default="narrow_space" doc="maps/MAP.yaml (the scenario's map)"/>
-  <arg name="map_file" default="$(dirname)/../maps/$(arg map).yaml" doc="any map_server YAML served on /map (the recorder aborts the run when it is not the scenario's map)"/>
+  <arg name="map_file" default="$(dirname)/../maps/$(arg map).yaml" doc="any map_server YAML served on /map (the recorder aborts the run when it is not the scenario's map, unless built_map)"/>
+  <arg name="built_map" default="false" doc="true: map_file is a map built from a drive (scripts/map-from-sim, trolley_mapping build_map) of the scenario's world; the simulator keeps the true walls, the stack runs on the built map"/>
   <arg name="trolleys" default="5" doc="number of trolleys N (the scenario's trolley_count)"/>
   <arg name="assembly_file" default="$(dirname)/../config/assembly.yaml" doc="the assembly's dimensions (loaded under /trolley/assembly)"/>
   <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second (0 = as fast as possible)"/>
@@ -53,6 +54,7 @@
     <param name="scenario" value="$(arg scenario)"/>
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="map_file" value="$(arg map_file)"/>
+    <param name="built_map" value="$(arg built_map)"/>
     <param name="maps_dir" value="$(dirname)/../maps"/>
     <param name="scenario_file" value="$(arg scenario_file)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
@@ -80,6 +82,7 @@
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="lidar_rings" value="$(arg lidar_rings)"/>
     <arg name="localization" value="$(arg localization)"/>
+    <arg name="built_map" value="$(arg built_map)"/>
   </include>
   <group if="$(eval localization == 'lidar')">
     <include file="$(dirname)/include/localization.launch">

@@ -22,6 +22,7 @@
   <arg name="lockstep" default="false" doc="wait for each NMPC cycle (/trolley/nmpc/status) before sim time passes it"/>
   <arg name="lidar_rings" default="16"/>
   <arg name="publish_goal" default="false" doc="publish the scenario goal on /trolley/goal"/>
+  <arg name="built_map" default="false" doc="true: /map was built from a drive (trolley_mapping build_map), so it differs from the scenario's map by design"/>
   <arg name="goal_delay" default="2.0" doc="[s] sim time before the goal is published"/>
   <arg name="follower_points_topic" default="/follower/lidar/points" doc="where the follower's simulated cloud is published (launch/sim_world.launch: relayed by the follower's computer)"/>
   <arg name="follower_pose_topic" default="/follower/localization/pose" doc="where the follower's simulated localization is published (localization:=truth)"/>
@@ -37,6 +38,7 @@
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="lidar/rings" value="$(arg lidar_rings)"/>
     <param name="publish_goal" value="$(arg publish_goal)"/>
+    <param name="built_map" value="$(arg built_map)"/>
     <param name="goal_delay" value="$(arg goal_delay)"/>
     <remap from="/follower/lidar/points" to="$(arg follower_points_topic)"/>
     <param if="$(eval localization == 'lidar')" name="publish_map_odom_tf" value="false"/>

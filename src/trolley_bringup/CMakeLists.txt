@@ -25,7 +25,7 @@ install(FILES bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # (`rostest trolley_bringup tracking.test`; scripts/test-install runs it in CI).
 install(FILES test/tracking.test test/narrow_space.test test/populated_hall.test test/airport.test
   test/populated_hall_crowd.test test/blocked_aisle.test test/blocked_aisle_removed.test test/blocked_narrow.test test/dead_end.test
-  test/rviz_screenshot.test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
+  test/populated_hall_built_map.test test/rviz_screenshot.test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
 catkin_install_python(PROGRAMS test/experiment_test.py test/rviz_screenshot_test.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
@@ -72,6 +72,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/blocked_aisle_removed.test)
   add_rostest(test/blocked_narrow.test)
   add_rostest(test/dead_end.test)
+  # Issue 16: the populated hall on the map trolley_mapping built from a mapping drive (maps/built/).
+  add_rostest(test/populated_hall_built_map.test)
 endif()
 if(CATKIN_ENABLE_TESTING)
   # The soak (issue 17): its pure-Python parts without ROS, and a small fixed-seed campaign

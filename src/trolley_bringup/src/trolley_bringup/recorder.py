@@ -73,7 +73,10 @@ class Recorder(object):
                                  % (scenario.get("trolley_count"), self.run.assembly["trolley_count"]))
         mismatch = check_map(scenario.get("map", ""), self.map_file,
                              rospy.get_param("~maps_dir", os.path.dirname(self.map_file)))
-        if mismatch:
+        self.built_map = bool(rospy.get_param("~built_map", False))
+        if mismatch and self.built_map:
+            rospy.loginfo("metrics_recorder: a built map (built_map true): %s", mismatch)
+        elif mismatch:
             raise ConfigError(mismatch)
         for w in self.warnings:
             rospy.logwarn("metrics_recorder: %s", w)

@@ -39,6 +39,8 @@ const trolley::ParamTable<SimNodeParams>& nodeParamTable()
                Bounds::nonNegative())
           .add("publish_map_odom_tf", &N::publish_map_odom_tf, "publish map -> <robot>/odom")
           .add("publish_goal", &N::publish_goal, "send the scenario's goal on /trolley/goal")
+          .add("built_map", &N::built_map,
+               "/map was built from a drive (trolley_mapping): it differs from the scenario's map by design")
           .add("goal_delay", &N::goal_delay, "s", "sim time before the goal is sent", Bounds::nonNegative())
           .add("lockstep", &N::lockstep, "lock-step with the controller's cycles")
           .add("lockstep_topic", &N::lockstep_topic, "the controller's cycle messages (NmpcStatus)")
@@ -242,10 +244,17 @@ void SimNodelet::onMap(const nav_msgs::OccupancyGrid& m)
     std::lock_guard<std::mutex> lock(map_mutex_);
     map_status_ = c.matches() ? "matches " + map_path_ : "differs from " + map_path_ + ": " + c.message;
   }
-  map_mismatch_ = !c.matches();
+  map_mismatch_ = !c.matches() && !node_.built_map;
   if (c.matches())
   {
     NODELET_INFO("trolley_sim: /map matches the scenario's map %s", map_path_.c_str());
+    return;
+  }
+  if (node_.built_map)
+  {
+    // A map built from a drive: the simulator keeps the scenario's true walls, the stack runs on /map.
+    NODELET_INFO("trolley_sim: /map is a built map (built_map true); it differs from the scenario's map %s: %s",
+                 map_path_.c_str(), c.message.c_str());
     return;
   }
   NODELET_ERROR("trolley_sim: /map (from the map server) is not the scenario's map %s: %s. The simulated walls "

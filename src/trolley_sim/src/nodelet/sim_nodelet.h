@@ -71,6 +71,7 @@ struct SimNodeParams
   double transform_tolerance{ 0.1 };  ///< map -> odom stamped this far ahead [s]
   bool publish_map_odom_tf{ true };
   bool publish_goal{ false };         ///< send the scenario's goal on /trolley/goal
+  bool built_map{ false };            ///< /map is a map built from a drive (trolley_mapping): a mismatch is expected
   double goal_delay{ 2.0 };           ///< ... after this much sim time [s]
   bool lockstep{ false };             ///< lock-step with the controller's cycles
   std::string lockstep_topic{ "/trolley/nmpc/status" };
