@@ -8,15 +8,9 @@
 
 #include "trolley_fsa/behavior_selector.h"
 
-using trolley_fsa::BehaviorSelector;
-using trolley_fsa::Decision;
-using trolley_fsa::Mode;
-using trolley_fsa::ObstacleInput;
-using trolley_fsa::SelectorInput;
-using trolley_fsa::SelectorParams;
-using trolley_fsa::Zone;
-
 #include "selector_harness.h"
+
+using trolley_fsa::Zone;
 
 namespace
 {
