@@ -42,7 +42,7 @@ target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${OMPL_INCLUDE_DIR
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OMPL_LIBRARIES})
 
 # ---- nodelet: adapts only ----
-add_library(${PROJECT_NAME}_nodelet src/planner_nodelet.cpp src/planner_ros.cpp)
+add_library(${PROJECT_NAME}_nodelet src/planner_nodelet.cpp src/ros_planner.cpp)
 target_include_directories(${PROJECT_NAME}_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})

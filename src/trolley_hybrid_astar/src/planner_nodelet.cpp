@@ -41,7 +41,7 @@
 #include "trolley_msgs/ObstacleArray.h"
 #include "trolley_msgs/TransportAction.h"
 
-#include "planner_ros.h"
+#include "ros_planner.h"
 
 namespace trolley_hybrid_astar
 {

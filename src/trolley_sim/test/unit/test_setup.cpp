@@ -244,7 +244,7 @@ TEST(Setup, ConfigSimYamlHoldsEveryTableParameterAtItsDefault)
                                           "drive_lockstep_lag", "drive_lockstep_timeout", "odom_rate",
                                           "wheel_state_rate", "ground_truth_rate", "pedestrians_rate",
                                           "markers_rate", "transform_tolerance", "publish_map_odom_tf",
-                                          "publish_goal", "goal_delay", "check_map" };
+                                          "publish_goal", "goal_delay", "check_map", "built_map" };
   std::set<std::string> keys;
   leafKeys(root, "", keys);
   for (const std::string& k : keys)

@@ -1,5 +1,5 @@
-// Message and parameter conversions of PlannerNodelet (planner_ros.h). ROS types only, no algorithm.
-#include "planner_ros.h"
+// Message and parameter conversions of PlannerNodelet (ros_planner.h). ROS types only, no algorithm.
+#include "ros_planner.h"
 
 #include <set>
 #include <string>

@@ -1,7 +1,7 @@
-#ifndef TROLLEY_HYBRID_ASTAR_PLANNER_ROS_H
-#define TROLLEY_HYBRID_ASTAR_PLANNER_ROS_H
+#ifndef TROLLEY_HYBRID_ASTAR_ROS_PLANNER_H
+#define TROLLEY_HYBRID_ASTAR_ROS_PLANNER_H
 
-/// @file planner_ros.h
+/// @file ros_planner.h
 /// Conversions of PlannerNodelet (private to the nodelet library): the parameter table read from
 /// the private namespace, plan codes to action result codes, paths and goals to and from messages.
 
@@ -33,4 +33,4 @@ GoalRequest toRequest(const trolley_msgs::TransportGoal& g);
 
 }  // namespace trolley_hybrid_astar
 
-#endif  // TROLLEY_HYBRID_ASTAR_PLANNER_ROS_H
+#endif  // TROLLEY_HYBRID_ASTAR_ROS_PLANNER_H
