@@ -102,6 +102,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& config, const State& init
     const double mx = 0.5 * (x[0] + x[3]), my = 0.5 * (x[1] + x[4]);
     res.tracking_error.push_back(controller.path().distance(mx, my));
     res.e_p.push_back(std::hypot(x[0] - x[3], x[1] - x[4]) - controller.stackLength());
+    res.max_bearing = std::max({ res.max_bearing, std::abs(leaderBearing(x.data())), std::abs(followerBearing(x.data())) });
     if (res.time_to_goal < 0.0 && std::hypot(mx - goal.x, my - goal.y) <= config.goal_radius)
       res.time_to_goal = t;
     out.plan.clear();

@@ -265,7 +265,8 @@ NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
   }
   p.weights = { prm.p_leader, prm.p_follower, prm.q_leader, prm.q_follower, prm.lambda_r,
                 prm.lambda_phi, prm.r_v, prm.r_w, prm.w_eps, prm.w_workspace, prm.w_bearing, prm.bearing_soft_limit,
-                prm.w_turn, prm.turn_rate_static, prm.turn_per_speed, prm.w_person };
+                prm.w_turn, prm.turn_rate_static, prm.turn_per_speed, prm.w_person, prm.w_bearing_hard,
+                prm.bearing_hard_limit };
   people_used_ = prm.people_avoidance ? fillPeople(p, people_, bodyDiscs(assembly_, prm.stack_discs),
                                                    peopleSettings(prm), prm.latency_compensation) :
                                         0;

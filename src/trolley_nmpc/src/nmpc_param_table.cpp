@@ -45,6 +45,10 @@ const trolley::ParamTable<NmpcParams>& nmpcParamTable()
                "weight on both bearings' excess beyond bearing_soft_limit, squared (0: off)", nonneg)
           .add("bearing_soft_limit", &P::bearing_soft_limit, "rad", "bearing where the bearing penalty starts",
                Bounds{ 0.0, M_PI_2, true, true })
+          .add("w_bearing_hard", &P::w_bearing_hard, "1/rad^2",
+               "weight on both bearings' excess beyond bearing_hard_limit, squared (0: off)", nonneg)
+          .add("bearing_hard_limit", &P::bearing_hard_limit, "rad", "bearing where the stiff bearing wall starts",
+               Bounds{ 0.0, M_PI_2, true, true })
           .add("w_turn", &P::w_turn, "s^2/rad^2",
                "weight on turning faster than turn_rate_static + turn_per_speed v, squared (0: off)", nonneg)
           .add("turn_rate_static", &P::turn_rate_static, "rad/s", "turn rate free of the turning cost at rest", nonneg)

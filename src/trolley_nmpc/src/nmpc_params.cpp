@@ -39,6 +39,9 @@ void NmpcParams::validate() const
   trolley::requirePositive(control_period, "nmpc parameter 'control_period' (1 / rate)");
   if (control_period > dt + 1e-12)
     throw std::invalid_argument("nmpc parameter 'rate' must be >= 1 / dt (control_period <= dt)");
+  if (w_bearing_hard > 0.0 && w_bearing > 0.0 && bearing_hard_limit < bearing_soft_limit)
+    throw std::invalid_argument("nmpc parameter 'bearing_hard_limit' (" + std::to_string(bearing_hard_limit) +
+                                ") must be >= 'bearing_soft_limit' (" + std::to_string(bearing_soft_limit) + ")");
   driverLimits(leader_driver, a_max_leader, alpha_max_leader, "leader");
   driverLimits(follower_driver, a_max_follower, alpha_max_follower, "follower");
 }

@@ -63,15 +63,23 @@ double bearingExcess(double phi, double soft_limit)
   return phi - std::clamp(phi, -soft_limit, soft_limit);
 }
 
-/// First and second derivative of one stage's cost in a bearing: lambda phi^2 + w_b d(phi)^2.
+/// One stage's bearing limit in a bearing: w_b d(phi)^2 + w_h d_h(phi)^2 (soft and hard walls).
+double bearingLimitCost(const Weights& w, double phi)
+{
+  const double e = bearingExcess(phi, w.bearing_soft_limit), eh = bearingExcess(phi, w.bearing_hard_limit);
+  return w.w_bearing * e * e + w.w_bearing_hard * eh * eh;
+}
+
+/// First and second derivative of one stage's cost in a bearing: lambda phi^2 + the bearing limit.
 struct BearingCost
 {
   double d1{ 0.0 }, d2{ 0.0 };
 };
 BearingCost bearingCost(const Weights& w, double phi, double lambda)
 {
-  const double e = bearingExcess(phi, w.bearing_soft_limit);
-  return { 2.0 * lambda * phi + 2.0 * w.w_bearing * e, 2.0 * lambda + (e != 0.0 ? 2.0 * w.w_bearing : 0.0) };
+  const double e = bearingExcess(phi, w.bearing_soft_limit), eh = bearingExcess(phi, w.bearing_hard_limit);
+  return { 2.0 * lambda * phi + 2.0 * w.w_bearing * e + 2.0 * w.w_bearing_hard * eh,
+           2.0 * lambda + (e != 0.0 ? 2.0 * w.w_bearing : 0.0) + (eh != 0.0 ? 2.0 * w.w_bearing_hard : 0.0) };
 }
 
 /// Formation terms' Hessian: lambda_r (r^2-l^2)^2 + lambda_phi phi^2 + the bearing limit, scaled by
@@ -305,9 +313,8 @@ bool NmpcTnlp::eval_f(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
     const double g = dx * dx + dy * dy - p.l * p.l;
     const double phi = followerBearing(xk);
     const double eps = p.eps(z, k);
-    const double el = bearingExcess(leaderBearing(xk), w.bearing_soft_limit);
-    const double ef = bearingExcess(phi, w.bearing_soft_limit);
-    f += w.lambda_r * g * g + w.lambda_phi * phi * phi + w.w_eps * eps * eps + w.w_bearing * (el * el + ef * ef);
+    f += w.lambda_r * g * g + w.lambda_phi * phi * phi + w.w_eps * eps * eps + bearingLimitCost(w, leaderBearing(xk)) +
+         bearingLimitCost(w, phi);
     if (p.workspace)
       f += w.w_workspace * z[p.is(k)] * z[p.is(k)];
     addPeopleTerms(p, k, xk, 1.0, &f, nullptr, nullptr);

@@ -63,6 +63,7 @@ struct ClosedLoopResult
   State final_state{};
   /// Smallest gap between a body disc and a person over the run (people.h, minPersonClearance) [m]
   double min_person_clearance{ std::numeric_limits<double>::infinity() };
+  double max_bearing{ 0.0 };  ///< largest |bearing| of either robot over the run [rad]
 };
 
 /// Runs the loop from `initial` until the controller is at rest at the goal or max_time.

@@ -65,6 +65,11 @@ struct NmpcParams
   /// the tracking terms pull (e.g. a solve from rest that would turn one robot in place) [1/rad^2]
   double w_bearing{ 1000.0 };
   double bearing_soft_limit{ 0.61 };  ///< phi_s: where the bearing penalty starts, < the joint limit [rad]
+  /// Hard bearing wall (not in the paper, issue 19): the excess beyond bearing_hard_limit, squared, is
+  /// weighted by w_bearing_hard, stiff enough that the people terms (w_person) never push a bearing
+  /// to the joint limit: the plan slows or stops instead. 0 (default) disables it [1/rad^2]
+  double w_bearing_hard{ 0.0 };
+  double bearing_hard_limit{ 0.7 };  ///< phi_h: where the hard wall starts, in (phi_s, joint limit) [rad]
   /// Turning in place (not in the paper): w_turn e^2 per robot and step, e = max(0, |omega| -
   /// turn_rate_static - turn_per_speed v): turning faster than the robot's speed allows is what the
   /// stack cannot absorb. 0 (default) disables it [s^2/rad^2]

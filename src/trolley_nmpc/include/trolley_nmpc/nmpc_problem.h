@@ -24,14 +24,16 @@
 /// Objective: sum_{k=0}^{T-1} |u_k|^2_R
 ///   + sum_{k=1}^{T} [ q^L |pL_k - pL_ref,k|^2 + q^F |pF_k - pF_ref,k|^2 + lambda_r (r_k^2 - l^2)^2
 ///                     + lambda_phi (phi^F_k)^2 + w eps_k^2 + w_s s_k^2
-///                     + w_b (d(phi^L_k)^2 + d(phi^F_k)^2)
+///                     + w_b (d(phi^L_k)^2 + d(phi^F_k)^2) + w_h (d_h(phi^L_k)^2 + d_h(phi^F_k)^2)
 ///                     + w_p sum_{j,b} max(0, R_bjk - |c_b(x_k) - p_jk|)^2 ]   (w eps_k^2 = w (a_k + b_k)^2 / 4)
 ///   + P^L |pL_T - pL_ref,T|^2 + P^F |pF_T - pF_ref,T|^2                  (eq. 6, 8 + per-stage terms)
 /// The stage terms of the paper at k = 0 depend on x_0 only and are constant, so they are dropped.
 /// Bearing limit (not in the paper): d(phi) = phi - clamp(phi, -phi_s, phi_s) is the part of a bearing
 /// beyond the soft limit phi_s, so w_b d^2 is zero inside +-phi_s and a steep quadratic wall outside
 /// (C1, piecewise C2). It keeps both passive joints inside their range without rows that could make a
-/// solve infeasible when a bearing is already beyond phi_s.
+/// solve infeasible when a bearing is already beyond phi_s. A second, much stiffer wall w_h d_h(phi)^2
+/// beyond phi_h (bearing_hard_limit, between phi_s and the joint limit) makes the bearing win against
+/// every other soft term (people, tracking): the plan slows or stops rather than pass the joint limit.
 /// People (issue 19; people.h): soft distance constraints of every body disc b to every predicted person
 /// j, with their slack eliminated (w_p max(0, R - d)^2): terms of x_k's block only, no variable or row.
 
@@ -68,6 +70,8 @@ struct Weights
   double turn_rate_static{ 0.2 };  ///< omega_0 [rad/s]
   double turn_per_speed{ 1.5 };    ///< c [rad/m]
   double w_person{ 0.0 };          ///< w_p on the people constraints' slack squared [1/m^2]
+  double w_bearing_hard{ 0.0 };          ///< w_h on both bearings' excess beyond the hard limit [1/rad^2]
+  double bearing_hard_limit{ 1.0e3 };    ///< phi_h [rad]
 };
 
 /// A body of the assembly as a disc centred at pF + t (pL - pF) (people.h) [-, m].

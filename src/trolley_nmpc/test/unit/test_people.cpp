@@ -17,6 +17,7 @@ namespace
 constexpr double kClearanceTolerance = 0.05;  // below the social distance, from the soft constraint [m]
 // |r - l|: the stack's soft distance constraint yields a little while a person's term pushes a robot [m]
 constexpr double kMaxStretchNearPeople = 0.03;
+double kWBearingHard = 1.0e6;  // config/nmpc.yaml's
 constexpr double kMaxStretchHeldBack = 0.05;  // |r - l| while a person on the path holds the assembly back [m]
 
 /// Straight path along y = 0 from x = 0 to `length` (an open area: no map).
@@ -38,6 +39,8 @@ ClosedLoopConfig peopleConfig(double length)
   cfg.params.real_time_max_violation = 0.01;
   cfg.params.real_time_recovery = true;
   cfg.params.w_bearing = 3000.0;
+  cfg.params.w_bearing_hard = kWBearingHard;
+  cfg.params.bearing_hard_limit = 0.70;
   cfg.params.w_turn = 20.0;
   cfg.params.max_bearing_rate = 0.8;
   cfg.params.w_max_leader = cfg.params.w_max_follower = 1.0;
@@ -246,4 +249,40 @@ TEST(PeopleClosedLoop, APersonStandingOnThePathIsNotApproachedBeyondTheSocialDis
     ASSERT_LE(std::abs(e), kMaxStretchHeldBack);
   cfg.params.people_avoidance = false;
   EXPECT_LT(runClosedLoop(cfg, start).min_person_clearance, 0.0);
+}
+
+namespace
+{
+/// The closed loop past `people(t)` on a straight path of `length` [rad].
+ClosedLoopResult runPast(const std::function<std::vector<PersonPrediction>(double)>& people, double length,
+                         double max_time)
+{
+  ClosedLoopConfig cfg = peopleConfig(length);
+  cfg.max_time = max_time;
+  cfg.people = people;
+  return runClosedLoop(cfg, assemblyAt(cfg.path.front(), cfg.assembly.stackLength()));
+}
+}  // namespace
+
+TEST(PeopleClosedLoop, APersonWalkingIntoTheAssemblyNeverPushesABearingToTheJointLimit)
+{
+  // Head-on at 0.8 m/s, 0.6 m beside the path: the people terms push the leader aside. Without the stiff
+  // bearing wall (w_bearing_hard) they pushed a bearing to 0.787 rad, past the 45 deg joint limit (the
+  // follower's 45.2 deg and the detachment in populated_hall_crowd); with it the plan gives way instead.
+  // The gap to a person who walks into the assembly is the behavior selector's (it stops and yields).
+  constexpr double kJointLimit = 0.7854;
+  const auto walker = [](double t) { return std::vector<PersonPrediction>{ person(9.0 - 0.8 * t, 0.6, -0.8, 0.0) }; };
+  for (double y : { 0.3, 0.6 })
+  {
+    const auto at_y = [y](double t) { return std::vector<PersonPrediction>{ person(9.0 - 0.8 * t, y, -0.8, 0.0) }; };
+    const ClosedLoopResult r = runPast(at_y, 10.0, 15.0);
+    EXPECT_LT(r.max_bearing, kJointLimit - 0.06) << "person at y " << y;
+    EXPECT_EQ(r.bound_violations, 0) << r.first_violation;
+    EXPECT_GT(r.final_state[0], 5.0) << "it goes on once the person has passed";
+  }
+  const double deployed = kWBearingHard;
+  kWBearingHard = 0.0;
+  const ClosedLoopResult off = runPast(walker, 10.0, 15.0);
+  kWBearingHard = deployed;
+  EXPECT_GT(off.max_bearing, kJointLimit - 0.01) << "the scenario does not test the wall";
 }
