@@ -59,7 +59,7 @@ w_bearing: 3000.0          # w_b on d(phi)^2 for both bearings, d = the part bey
                            # that would turn one robot in place under the stack); 0 turns it off
 bearing_soft_limit: 0.61   # phi_s, where the bearing penalty starts (39 deg: above the planner's 35 deg steer limit,
                            # below the 45 deg joint limit) [rad]
-w_bearing_hard: 1.0e6       # w_h on d_h(phi)^2, d_h = the part beyond bearing_hard_limit [1/rad^2] (issue 19): a stiff wall the
+w_bearing_hard: 1000000.0   # w_h on d_h(phi)^2, d_h = the part beyond bearing_hard_limit [1/rad^2] (issue 19): a stiff wall the
                            # people terms (w_person) cannot push a bearing through; the plan slows or stops instead.
                            # 0 (off): passing a person in populated_hall_crowd turned the follower to 45.2 deg, detached
 bearing_hard_limit: 0.70   # phi_h, where the stiff wall starts (40 deg: 5 deg inside the 45 deg joint limit) [rad]

@@ -40,6 +40,8 @@ NmpcProblem randomProblem(std::mt19937& rng, int horizon, bool workspace, bool p
   // Soft limit inside the random points' bearing range (+-0.5 rad): stages on both sides of it.
   p.weights.w_bearing = 800.0 + 100.0 * u(rng);
   p.weights.bearing_soft_limit = 0.25;
+  p.weights.w_bearing_hard = 2000.0;  // the stiff wall, active on part of the stages too
+  p.weights.bearing_hard_limit = 0.35;
   // Turning-in-place term active on part of the random inputs (|omega| <= 0.5, v in +-0.5).
   p.weights.w_turn = 50.0;
   p.weights.turn_rate_static = 0.1;
