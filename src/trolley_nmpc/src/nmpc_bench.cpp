@@ -266,12 +266,14 @@ int main(int argc, char** argv)
       people_offset = std::atof(next().c_str());
     else if (a == "--w-person")
       cfg.params.w_person = std::atof(next().c_str());
+    else if (a == "--w-bearing-hard")
+      cfg.params.w_bearing_hard = std::atof(next().c_str());
     else
     {
       std::fprintf(stderr, "usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy S] [--max-cpu-time s] [--no-warm-start]\n"
                            "       [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]\n"
                            "       [--max-time s] [--no-analysis-cache] [--no-share-pass] [--load [N]]\n"
-                           "       [--dump-problems file.jsonl] [--people N]\n"
+                           "       [--dump-problems file.jsonl] [--people N] [--w-bearing-hard w]\n"
                            "       [--ipopt name value]...\n");
       return 2;
     }
