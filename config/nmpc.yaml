@@ -59,9 +59,10 @@ w_bearing: 3000.0          # w_b on d(phi)^2 for both bearings, d = the part bey
                            # that would turn one robot in place under the stack); 0 turns it off
 bearing_soft_limit: 0.61   # phi_s, where the bearing penalty starts (39 deg: above the planner's 35 deg steer limit,
                            # below the 45 deg joint limit) [rad]
-w_bearing_hard: 1000000.0   # w_h on d_h(phi)^2, d_h = the part beyond bearing_hard_limit [1/rad^2] (issue 19): a stiff wall the
-                           # people terms (w_person) cannot push a bearing through; the plan slows or stops instead.
-                           # 0 (off): passing a person in populated_hall_crowd turned the follower to 45.2 deg, detached
+w_bearing_hard: 1000000.0  # w_h on d_h(phi)^2, d_h = the part beyond bearing_hard_limit [1/rad^2] (issue 19): a stiff
+                           # wall the people terms (w_person) cannot push a bearing through; the plan slows or stops instead.
+                           # 0 (off): a person walking into the assembly pushed a bearing to 45.1 deg (test_people), and in
+                           # populated_hall_crowd under load the follower reached 45.2 deg while passing and detached
 bearing_hard_limit: 0.70   # phi_h, where the stiff wall starts (40 deg: 5 deg inside the 45 deg joint limit) [rad]
 w_turn: 20.0               # not in the paper: w_t e^2 per robot and step, e = max(0, |omega| - turn_rate_static -
                            # turn_per_speed v): turning faster than the speed allows (in place) costs [s^2/rad^2]; 0: off
