@@ -45,13 +45,19 @@ cell_size: 0.1              # [m]
 min_cell_points: 2          # cells with fewer points are noise [-]
 cluster_tolerance: 0.3      # [m]
 min_cluster_points: 10      # [-]
-max_obstacle_radius: 1.2    # bigger clusters (unmapped structure) are not reported [m]
+max_obstacle_radius: 1.2    # bigger clusters (unmapped structure) are not reported [m]: half the cluster's largest
+                            # extent is compared (a box seen as an L: its half diagonal), not the radius around
+                            # the centroid, which overstates an L (a 1.2 x 1.6 m cart: 1.2 m, its track flickered)
 
 # 3. classification: CLASS_PERSON when footprint radius and top height fit a person
 person_min_radius: 0.08     # [m]
 person_max_radius: 0.6      # [m]
 person_min_top: 0.9         # [m]
 person_max_top: 2.3         # [m]
+person_min_span: 0.2        # a person-like cluster spans at least this height (z_max - z_min) [m]: a thinner one is a
+                            # horizontal surface seen from above. The LiDAR (1.3 m) sees the top of a 1.0 m cart as
+                            # ring arcs 1-2 m apart that cluster apart from its faces; such an arc (radius 0.2-0.6 m,
+                            # top 1.0 m) was a "person" standing at the cart (the behaviour selector waited for it)
 
 # 4. tracking: constant-velocity Kalman filter per track, greedy nearest-neighbour association
 tracker:
@@ -73,3 +79,7 @@ tracker:
   still_speed: 0.5          # still: filtered speed at most this [m/s] (centroid jitter of 3 cm sigma gives
                             # Kalman speeds up to ~0.36 m/s on a parked object)
   still_radius: 0.25        # ... and within this of where it came to rest (centroid jitter ~0.05 m) [m]
+  inherit_time: 3.0         # a confirmed non-person track that was still and dies (missed frames) leaves its resting
+                            # place for this long; a track born there (within still_radius, a not person-like cluster
+                            # of a radius within still_radius of it) inherits its still time, so a parked cart whose
+                            # track is lost for a moment stays static. A person-like vote cancels it. 0: off [s]

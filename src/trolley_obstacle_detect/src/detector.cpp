@@ -142,6 +142,30 @@ void Detector::addCloud(const pcl::PointCloud<pcl::PointXYZI>& cloud, const Eige
   }
 }
 
+namespace
+{
+/// Half the largest distance between two of the cluster's cell centroids [m]; stops as soon as it
+/// exceeds `enough` (the caller only needs to know that).
+double halfExtent(const pcl::PointCloud<pcl::PointXYZ>& pts, const std::vector<int>& idx, double enough)
+{
+  double d2_max = 0.0;
+  const double stop = 4.0 * enough * enough;
+  for (std::size_t a = 0; a < idx.size(); ++a)
+  {
+    const pcl::PointXYZ& p = pts[static_cast<std::size_t>(idx[a])];
+    for (std::size_t b = a + 1; b < idx.size(); ++b)
+    {
+      const pcl::PointXYZ& q = pts[static_cast<std::size_t>(idx[b])];
+      const double dx = static_cast<double>(p.x) - q.x, dy = static_cast<double>(p.y) - q.y;
+      d2_max = std::max(d2_max, dx * dx + dy * dy);
+    }
+    if (d2_max > stop)
+      break;
+  }
+  return 0.5 * std::sqrt(d2_max);
+}
+}  // namespace
+
 void Detector::cluster()
 {
   const DetectorParams& p = params_;
@@ -202,13 +226,20 @@ void Detector::cluster()
       r = std::max(r, std::hypot(q.x - cl.detection.x, q.y - cl.detection.y));
     }
     cl.detection.radius = r + 0.5 * p.cell_size;
-    if (cl.detection.radius > p.max_obstacle_radius)
+    // Too large (unmapped structure)? Judged by half the cluster's largest extent, not by the radius
+    // around the centroid: a box seen as an L (two faces) has its centroid near the corner, and that
+    // radius overstates its size (a 1.2 m x 1.6 m cart: 1.2 m against a half diagonal of 1.0 m). At
+    // max_obstacle_radius, frames alternated between reported and dropped, and the cart's track died
+    // and was re-born (never still for static_time). Half the extent <= the centroid radius.
+    if (cl.detection.radius > p.max_obstacle_radius &&
+        halfExtent(*sorted, g.indices, p.max_obstacle_radius - 0.5 * p.cell_size) + 0.5 * p.cell_size > p.max_obstacle_radius)
     {
       ++stats_.large_clusters;
       continue;
     }
     cl.detection.person_like = cl.detection.radius >= p.person_min_radius && cl.detection.radius <= p.person_max_radius &&
-                               cl.z_max >= p.person_min_top && cl.z_max <= p.person_max_top;
+                               cl.z_max >= p.person_min_top && cl.z_max <= p.person_max_top &&
+                               cl.z_max - cl.z_min >= p.person_min_span;
     clusters_.push_back(cl);
   }
   stats_.clusters = clusters_.size();

@@ -44,14 +44,16 @@ const trolley::ParamTable<DetectorParams>& detectorParamTable()
           .add("person_min_radius", &P::person_min_radius, "m", "person footprint radius, lower bound", nonneg)
           .add("person_max_radius", &P::person_max_radius, "m", "person footprint radius, upper bound (> min)")
           .add("person_min_top", &P::person_min_top, "m", "person top height, lower bound")
-          .add("person_max_top", &P::person_max_top, "m", "person top height, upper bound (> min)");
+          .add("person_max_top", &P::person_max_top, "m", "person top height, upper bound (> min)")
+          .add("person_min_span", &P::person_min_span, "m",
+               "a person-like cluster spans at least this height; thinner: a surface seen from above", nonneg);
   return t;
 }
 
 const trolley::ParamTable<TrackerParams>& trackerParamTable()
 {
   using P = TrackerParams;
-  const Bounds pos = Bounds::positive();
+  const Bounds pos = Bounds::positive(), nonneg = Bounds::nonNegative();
   static const auto t =
       trolley::ParamTable<P>()
           .add("gate", &P::gate, "m", "association gate, detection to predicted position", pos)
@@ -68,7 +70,9 @@ const trolley::ParamTable<TrackerParams>& trackerParamTable()
                Bounds{ 0.0, 1.0, true, false })
           .add("static_time", &P::static_time, "s", "a non-person track still for longer is CLASS_STATIC", pos)
           .add("still_speed", &P::still_speed, "m/s", "still: filtered speed at most this", pos)
-          .add("still_radius", &P::still_radius, "m", "... and within this of where it came to rest", pos);
+          .add("still_radius", &P::still_radius, "m", "... and within this of where it came to rest", pos)
+          .add("inherit_time", &P::inherit_time, "s",
+               "a track born where a still object's track died this recently inherits its still time (0: off)", nonneg);
   return t;
 }
 

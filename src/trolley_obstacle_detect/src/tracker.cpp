@@ -25,6 +25,7 @@ void Tracker::setParams(const TrackerParams& params)
 void Tracker::reset()
 {
   filters_.clear();
+  ghosts_.clear();
   have_stamp_ = false;
 }
 
@@ -32,7 +33,10 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
 {
   const TrackerParams& p = params_;
   if (have_stamp_ && (stamp < last_stamp_ || stamp - last_stamp_ > p.max_dt))
+  {
     filters_.clear();  // time went back (simulation restart) or a long gap: start over
+    ghosts_.clear();
+  }
   const double dt = have_stamp_ && !filters_.empty() ? std::max(0.0, stamp - last_stamp_) : 0.0;
   last_stamp_ = stamp;
   have_stamp_ = true;
@@ -90,6 +94,11 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
     f.t.misses = 0;
     f.t.radius += p.class_smoothing * (z.radius - f.t.radius);
     f.t.person_score += p.class_smoothing * ((z.person_like ? 1.0 : 0.0) - f.t.person_score);
+    if (f.inherited && z.person_like)
+    {
+      f.inherited = false;  // maybe a person where the object was: its own still time only
+      f.still_since = stamp;
+    }
     if (f.t.hits >= p.confirm_hits)
       f.t.confirmed = true;
     const bool slow = std::hypot(f.s(2), f.s(3)) <= p.still_speed;
@@ -105,10 +114,16 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
   for (std::size_t i = 0; i < filters_.size(); ++i)
     if (!matched[i])
       filters_[i].t.misses += 1;
+  ghosts_.erase(std::remove_if(ghosts_.begin(), ghosts_.end(),
+                               [&](const Ghost& g) { return stamp - g.died > p.inherit_time; }),
+                ghosts_.end());
   filters_.erase(std::remove_if(filters_.begin(), filters_.end(),
                                 [&](const Filter& f) {
                                   // tentative tracks die at the first miss, confirmed ones after max_misses
-                                  return f.t.misses > 0 && (!f.t.confirmed || f.t.misses > p.max_misses);
+                                  const bool dies = f.t.misses > 0 && (!f.t.confirmed || f.t.misses > p.max_misses);
+                                  if (dies)
+                                    remember(f, stamp);
+                                  return dies;
                                 }),
                  filters_.end());
 
@@ -135,8 +150,42 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
     f.rest_x = z.x;
     f.rest_y = z.y;
     f.still_since = stamp;
+    inherit(f, z, stamp);
     filters_.push_back(f);
   }
+}
+
+void Tracker::remember(const Filter& f, double stamp)
+{
+  // A confirmed track of an object (not a person) that had come to rest; the place it rests at.
+  if (params_.inherit_time <= 0.0 || !f.t.confirmed || f.t.person_score >= 0.5)
+    return;
+  if (std::hypot(f.s(2), f.s(3)) > params_.still_speed || f.still_since >= last_stamp_)
+    return;
+  ghosts_.push_back({ f.rest_x, f.rest_y, f.t.radius, f.still_since, stamp });
+}
+
+void Tracker::inherit(Filter& f, const Detection& z, double stamp)
+{
+  if (z.person_like || ghosts_.empty())
+    return;
+  auto best = ghosts_.end();
+  double best_d = params_.still_radius;
+  for (auto g = ghosts_.begin(); g != ghosts_.end(); ++g)
+  {
+    const double d = std::hypot(z.x - g->x, z.y - g->y);
+    if (d <= best_d && std::fabs(z.radius - g->radius) <= params_.still_radius && stamp - g->died <= params_.inherit_time)
+    {
+      best_d = d;
+      best = g;
+    }
+  }
+  if (best == ghosts_.end())
+    return;
+  f.still_since = best->still_since;
+  f.rest_x = best->x;
+  f.rest_y = best->y;
+  f.inherited = true;  // the ghost stays until inherit_time: a tentative heir may die at its first miss
 }
 
 Track Tracker::snapshot(const Filter& f) const

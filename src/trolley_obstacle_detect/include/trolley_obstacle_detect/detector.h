@@ -46,11 +46,16 @@ struct DetectorParams
   int min_cell_points{ 2 };         ///< cells with fewer points are noise [-]
   double cluster_tolerance{ 0.3 };  ///< Euclidean clustering distance between cell centroids [m]
   int min_cluster_points{ 10 };     ///< clusters with fewer points are dropped [-]
-  double max_obstacle_radius{ 1.2 };///< larger clusters (unmapped structure) are not reported [m]
+  /// Clusters whose half largest extent (+ half a cell) is larger are not reported (unmapped
+  /// structure); the reported radius is the one around the centroid [m]
+  double max_obstacle_radius{ 1.2 };
   double person_min_radius{ 0.08 }; ///< person-like footprint radius range [m]
   double person_max_radius{ 0.6 };  ///< [m]
   double person_min_top{ 0.9 };     ///< a person-like cluster reaches at least this high [m]
   double person_max_top{ 2.3 };     ///< [m]
+  /// A person-like cluster spans at least this height (z_max - z_min); a thinner one is a horizontal
+  /// surface seen from above (a cart's top: its ring arcs make clusters of their own) [m]
+  double person_min_span{ 0.2 };
   /// A cloud with fewer valid returns is a blind LiDAR: its scan gives no ObstacleArray (the FSA
   /// stops on stale obstacles), never "0 obstacles" (min_valid_points, min_valid_fraction, min_return_range).
   trolley::CloudCoverageParams coverage;

@@ -12,6 +12,11 @@
 /// Still / static: a track is still while its filtered speed is <= still_speed and it stays within
 /// still_radius of where it came to rest; a non-person track still for longer than static_time is
 /// static (an unmapped object: the map background is removed before clustering).
+/// Inheritance: when a confirmed, non-person track that was still dies (missed frames), its resting
+/// place is remembered for inherit_time; a track born there (within still_radius) from a detection
+/// that is not person-like and of a similar radius (within still_radius) takes over its still time,
+/// so a parked object whose track is lost for a moment stays static. A person-like detection on such
+/// a track cancels what it inherited (its still time restarts): a person never becomes static by it.
 
 #include <Eigen/Core>
 
@@ -47,6 +52,7 @@ struct TrackerParams
   double static_time{ 3.0 };     ///< a non-person track still for longer than this is static [s]
   double still_speed{ 0.5 };     ///< "still": filtered speed at most this [m/s] ...
   double still_radius{ 0.25 };   ///< ... and within this of where it came to rest [m]
+  double inherit_time{ 3.0 };    ///< a still track's place is remembered this long after it died; 0: off [s]
 
   /// Throws std::invalid_argument naming the first bad parameter (trackerParamTable().check() plus
   /// publish_max_misses <= max_misses).
@@ -112,11 +118,22 @@ private:
     Eigen::Matrix4d P;
     double rest_x{ 0.0 }, rest_y{ 0.0 };  ///< where the track came to rest [m]
     double still_since{ 0.0 };            ///< stamp since when it is still [s]
+    bool inherited{ false };              ///< still_since taken over from a dead track
   };
+  /// The resting place of a dead, still, non-person track (inheritance).
+  struct Ghost
+  {
+    double x, y, radius, still_since, died;
+  };
+  /// Remembers f (dying at `stamp`) when it qualifies.
+  void remember(const Filter& f, double stamp);
+  /// A new track f born at `stamp` from z takes over a matching ghost's still time.
+  void inherit(Filter& f, const Detection& z, double stamp);
   Track snapshot(const Filter& f) const;
 
   TrackerParams params_;
   std::vector<Filter> filters_;
+  std::vector<Ghost> ghosts_;
   std::uint32_t next_id_{ 1 };
   double last_stamp_{ 0.0 };
   bool have_stamp_{ false };

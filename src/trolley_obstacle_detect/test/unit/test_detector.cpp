@@ -379,3 +379,53 @@ TEST(Detector, MalformedSerialisedCloudsAreRejectedBeforeConversion)
   bad.fields.erase(bad.fields.begin() + 2);  // no z
   EXPECT_NE(checkScan(bad).message.find("no field 'z'"), std::string::npos);
 }
+
+TEST(Detector, ParkedCartSeenAsAnLKeepsItsTracksAndBecomesStatic)
+{
+  // Issue 19's blocked aisle: a 1.2 m x 1.6 m cart, 1.0 m high, 2 m ahead of the standing assembly
+  // and offset to one side, so that both LiDARs see two faces (an L) and its top. The radius around
+  // the centroid of an L was ~1.2 m (= max_obstacle_radius): frames alternated between reported and
+  // dropped, the track died and was re-born every few seconds and never became static. The ring
+  // arcs on its top (1.0 m high, small) clustered apart and were person-like.
+  for (double dy : { 1.0, 1.4 })
+  {
+    SCOPED_TRACE(dy);
+    SceneRun run;
+    run.model.rings = 16;  // the simulator's LiDAR
+    run.model.range_sigma = 0.025;
+    syn::Scene s = syn::makeRoom(run.assembly, run.leader, run.follower, 0, 1);
+    syn::Box3 cart;
+    cart.x = 3.7;
+    cart.y = -dy;
+    cart.half_length = 0.6;
+    cart.half_width = 0.8;
+    cart.z_max = 1.0;
+    s.boxes.push_back(cart);
+    run.setScene(s);
+    std::set<std::uint32_t> ids;
+    int static_frames = 0, track_frames_after_static_time = 0;
+    std::size_t last = 0;
+    for (int k = 0; k < 100; ++k)  // 10 s
+    {
+      const auto tracks = run.frame(k * kDt);
+      if (k < 2)
+        continue;  // confirmation
+      ASSERT_GE(tracks.size(), 1u) << "frame " << k;
+      last = tracks.size();
+      for (const tod::Track& t : tracks)
+      {
+        ids.insert(t.id);
+        EXPECT_LT(std::hypot(t.x - cart.x, t.y - cart.y), 1.1) << "frame " << k;
+        EXPECT_LT(t.person_score, 0.5) << "frame " << k << " track " << t.id;
+        if (k * kDt > 3.5)  // past static_time (3 s)
+        {
+          ++track_frames_after_static_time;
+          static_frames += tod::classify(t) == tod::TrackClass::kStatic ? 1 : 0;
+        }
+      }
+    }
+    EXPECT_EQ(ids.size(), last) << "a track was lost and re-created";
+    EXPECT_EQ(static_frames, track_frames_after_static_time);
+    EXPECT_GT(track_frames_after_static_time, 50);
+  }
+}

@@ -196,3 +196,76 @@ TEST(Tracker, StaticParametersAreValidated)
   p.still_radius = NAN;
   EXPECT_THROW(p.validate(), std::invalid_argument);
 }
+
+// Issue 19 (blocked aisle): a parked cart whose track is lost for a moment (missed frames) and
+// re-born at the same place keeps its still time and stays static; a person there never inherits.
+TEST(Tracker, TrackReBornWhereAStaticObjectWasInheritsItsStillTimeButNoPerson)
+{
+  using trolley_obstacle_detect::classify;
+  using trolley_obstacle_detect::TrackClass;
+  const auto cart = [](int i, bool person = false) {
+    Detection d = det(2.0 + 0.03 * std::sin(i), 1.0 + 0.02 * std::cos(i), person);
+    d.radius = person ? 0.3 : 1.0;
+    return d;
+  };
+  // Runs 4 s of the cart (static), 8 frames without it (its track dies), then `after` frames of
+  // `back` (or nothing); returns the reported tracks of the last frame.
+  const auto run = [&](const TrackerParams& p, double gap, int after, bool person_back, std::uint32_t& first_id) {
+    Tracker tr(p);
+    double t = 0.0;
+    for (int i = 0; i < 40; ++i, t += kDt)
+      tr.update(t, { cart(i) });
+    EXPECT_EQ(classify(tr.reported().at(0)), TrackClass::kStatic);
+    first_id = tr.reported().at(0).id;
+    for (; t < 4.0 + gap - 1e-9; t += kDt)
+      tr.update(t, {});
+    EXPECT_TRUE(tr.all().empty()) << "the cart's track died";
+    for (int i = 0; i < after; ++i, t += kDt)
+      tr.update(t, { cart(i, person_back) });
+    return tr.reported();
+  };
+  TrackerParams p;  // static_time 3 s, inherit_time 3 s, max_misses 5
+  std::uint32_t id = 0;
+  auto rep = run(p, 0.8, 2, false, id);
+  ASSERT_EQ(rep.size(), 1u);
+  EXPECT_NE(rep[0].id, id) << "a new track";
+  EXPECT_GT(rep[0].still_time, 4.0);
+  EXPECT_EQ(classify(rep[0]), TrackClass::kStatic) << "static at once: it inherited the still time";
+
+  // A person at the cart's place (person-like from its first detection): no inheritance.
+  rep = run(p, 0.8, 2, true, id);
+  ASSERT_EQ(rep.size(), 1u);
+  EXPECT_LT(rep[0].still_time, 0.5);
+  EXPECT_EQ(classify(rep[0]), TrackClass::kPerson);
+
+  // Born not person-like (inherits), then person-like votes: the inheritance is cancelled.
+  {
+    Tracker tr(p);
+    double t = 0.0;
+    for (int i = 0; i < 40; ++i, t += kDt)
+      tr.update(t, { cart(i) });
+    for (int i = 0; i < 8; ++i, t += kDt)
+      tr.update(t, {});
+    tr.update(t, { cart(0) });
+    t += kDt;
+    Detection d = cart(1, true);
+    d.radius = 1.0;  // same size, but person-like (e.g. someone leaning over where the cart was)
+    for (int i = 0; i < 3; ++i, t += kDt)
+      tr.update(t, { d });
+    ASSERT_EQ(tr.reported().size(), 1u);
+    EXPECT_LT(tr.reported()[0].still_time, 0.5);
+    EXPECT_NE(classify(tr.reported()[0]), TrackClass::kStatic);
+  }
+
+  // Too late (after inherit_time) or inheritance off: the new track starts its own still time.
+  rep = run(p, 3.6, 2, false, id);
+  ASSERT_EQ(rep.size(), 1u);
+  EXPECT_LT(rep[0].still_time, 0.5);
+  EXPECT_EQ(classify(rep[0]), TrackClass::kUnknown);
+  p.inherit_time = 0.0;
+  rep = run(p, 0.8, 2, false, id);
+  ASSERT_EQ(rep.size(), 1u);
+  EXPECT_EQ(classify(rep[0]), TrackClass::kUnknown);
+  p.inherit_time = -1.0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+}
