@@ -76,9 +76,14 @@ tracker:
   # replans around it. Person-like tracks stay CLASS_PERSON however long they stand (the behaviour
   # selector yields to them). still_time in every Obstacle says how long the track has been still.
   static_time: 3.0          # [s]
-  still_speed: 0.5          # still: filtered speed at most this [m/s] (centroid jitter of 3 cm sigma gives
+  still_speed: 0.5          # person-like tracks still: filtered speed at most this [m/s] (centroid jitter of 3 cm sigma gives
                             # Kalman speeds up to ~0.36 m/s on a parked object)
   still_radius: 0.25        # ... and within this of where it came to rest (centroid jitter ~0.05 m) [m]
+  still_size_factor: 0.3    # a track that is not person-like is still while within still_radius + this x its radius of
+                            # where it came to rest, whatever its Kalman speed: the visible part of a large object
+                            # changes with the view (one LiDAR or both, a face, its top), a parked 1.2 x 1.6 m cart's
+                            # centroid jumped 0.35 m and its speed reached 1 m/s. Static after static_time in that
+                            # circle: mean speed below (0.25 + 0.3 x 1.0) / 3 = 0.18 m/s for the cart [-]
   inherit_time: 3.0         # a confirmed non-person track that was still and dies (missed frames) leaves its resting
                             # place for this long; a track born there (within still_radius, a not person-like cluster
                             # of a radius within still_radius of it) inherits its still time, so a parked cart whose

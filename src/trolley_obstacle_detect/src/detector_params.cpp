@@ -71,6 +71,8 @@ const trolley::ParamTable<TrackerParams>& trackerParamTable()
           .add("static_time", &P::static_time, "s", "a non-person track still for longer is CLASS_STATIC", pos)
           .add("still_speed", &P::still_speed, "m/s", "still: filtered speed at most this", pos)
           .add("still_radius", &P::still_radius, "m", "... and within this of where it came to rest", pos)
+          .add("still_size_factor", &P::still_size_factor, "-",
+               "non-person tracks: still within still_radius + this x their radius, at any speed", nonneg)
           .add("inherit_time", &P::inherit_time, "s",
                "a track born where a still object's track died this recently inherits its still time (0: off)", nonneg);
   return t;

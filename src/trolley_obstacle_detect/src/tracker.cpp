@@ -101,8 +101,15 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
     }
     if (f.t.hits >= p.confirm_hits)
       f.t.confirmed = true;
-    const bool slow = std::hypot(f.s(2), f.s(3)) <= p.still_speed;
-    if (!slow || std::hypot(f.s(0) - f.rest_x, f.s(1) - f.rest_y) > p.still_radius)
+    // Person-like: still while slow and within still_radius. An object: within still_radius grown by
+    // still_size_factor x its radius, whatever its instantaneous speed: the visible part of a large
+    // object, hence its centroid, jumps with the view (one LiDAR or both, a face, the top's ring arcs;
+    // a parked cart's Kalman speed reached 1 m/s). Static after static_time within that circle
+    // bounds its mean speed by the circle's radius / static_time.
+    const bool object = f.t.person_score < 0.5;
+    const bool slow = object || std::hypot(f.s(2), f.s(3)) <= p.still_speed;
+    const double still_r = p.still_radius + (object ? p.still_size_factor * f.t.radius : 0.0);
+    if (!slow || std::hypot(f.s(0) - f.rest_x, f.s(1) - f.rest_y) > still_r)
     {
       f.rest_x = slow ? f.s(0) : z.x;
       f.rest_y = slow ? f.s(1) : z.y;
@@ -160,7 +167,7 @@ void Tracker::remember(const Filter& f, double stamp)
   // A confirmed track of an object (not a person) that had come to rest; the place it rests at.
   if (params_.inherit_time <= 0.0 || !f.t.confirmed || f.t.person_score >= 0.5)
     return;
-  if (std::hypot(f.s(2), f.s(3)) > params_.still_speed || f.still_since >= last_stamp_)
+  if (f.still_since >= last_stamp_)
     return;
   ghosts_.push_back({ f.rest_x, f.rest_y, f.t.radius, f.still_since, stamp });
 }

@@ -9,8 +9,10 @@
 ///   s_{k+1} = F s_k + w,  F = [I dt*I; 0 I],  w ~ N(0, Q), Q = white-acceleration noise with
 ///   spectral density sigma_a^2 (Q = sigma_a^2 [dt^3/3 I, dt^2/2 I; dt^2/2 I, dt I]);
 ///   z_k = H s_k + v,  H = [I 0],  v ~ N(0, sigma_z^2 I).
-/// Still / static: a track is still while its filtered speed is <= still_speed and it stays within
-/// still_radius of where it came to rest; a non-person track still for longer than static_time is
+/// Still / static: a person-like track is still while its filtered speed is <= still_speed and it
+/// stays within still_radius of where it came to rest; any other track while it stays within
+/// still_radius + still_size_factor x its radius of that place (its centroid jumps with the view;
+/// its Kalman speed is no measure). A non-person track still for longer than static_time is
 /// static (an unmapped object: the map background is removed before clustering).
 /// Inheritance: when a confirmed, non-person track that was still dies (missed frames), its resting
 /// place is remembered for inherit_time; a track born there (within still_radius) from a detection
@@ -52,6 +54,7 @@ struct TrackerParams
   double static_time{ 3.0 };     ///< a non-person track still for longer than this is static [s]
   double still_speed{ 0.5 };     ///< "still": filtered speed at most this [m/s] ...
   double still_radius{ 0.25 };   ///< ... and within this of where it came to rest [m]
+  double still_size_factor{ 0.3 };  ///< non-person tracks: still within still_radius + this x radius, any speed [-]
   double inherit_time{ 3.0 };    ///< a still track's place is remembered this long after it died; 0: off [s]
 
   /// Throws std::invalid_argument naming the first bad parameter (trackerParamTable().check() plus

@@ -269,3 +269,30 @@ TEST(Tracker, TrackReBornWhereAStaticObjectWasInheritsItsStillTimeButNoPerson)
   p.inherit_time = -1.0;
   EXPECT_THROW(p.validate(), std::invalid_argument);
 }
+
+// Issue 19: the centroid of a parked cart jumps with the view (0.3 m between frames in the
+// simulator: one LiDAR or both, a face, its top); its Kalman speed is no measure of stillness.
+TEST(Tracker, LargeObjectWhoseCentroidJumpsWithTheViewStillBecomesStaticAMovingOneNot)
+{
+  using trolley_obstacle_detect::classify;
+  using trolley_obstacle_detect::TrackClass;
+  const auto object = [](double x, bool person = false) {
+    Detection d = det(x, 1.0, person);
+    d.radius = 1.0;
+    return d;
+  };
+  Tracker still, moving;
+  double t = 0.0;
+  for (int i = 0; i < 40; ++i, t += kDt)
+  {
+    still.update(t, { object((i % 3 == 0) ? 2.35 : 2.0) });  // jumps 0.35 m (Kalman speed ~1 m/s)
+    moving.update(t, { object(2.0 + 0.3 * t) });             // pushed at 0.3 m/s
+  }
+  ASSERT_EQ(still.reported().size(), 1u);
+  ASSERT_EQ(moving.reported().size(), 1u);
+  EXPECT_GT(std::hypot(still.reported()[0].vx, still.reported()[0].vy), 0.5) << "the test's jump is large";
+  EXPECT_GT(still.reported()[0].still_time, 3.5);
+  EXPECT_EQ(classify(still.reported()[0]), TrackClass::kStatic);
+  EXPECT_LT(moving.reported()[0].still_time, 3.0);
+  EXPECT_EQ(classify(moving.reported()[0]), TrackClass::kUnknown);
+}
