@@ -226,6 +226,16 @@ void Detector::cluster()
       r = std::max(r, std::hypot(q.x - cl.detection.x, q.y - cl.detection.y));
     }
     cl.detection.radius = r + 0.5 * p.cell_size;
+    cl.detection.min_x = cl.detection.min_y = 1e300;
+    cl.detection.max_x = cl.detection.max_y = -1e300;
+    for (int i : g.indices)
+    {
+      const pcl::PointXYZ& q = (*sorted)[static_cast<std::size_t>(i)];
+      cl.detection.min_x = std::min(cl.detection.min_x, q.x - 0.5 * p.cell_size);
+      cl.detection.min_y = std::min(cl.detection.min_y, q.y - 0.5 * p.cell_size);
+      cl.detection.max_x = std::max(cl.detection.max_x, q.x + 0.5 * p.cell_size);
+      cl.detection.max_y = std::max(cl.detection.max_y, q.y + 0.5 * p.cell_size);
+    }
     // Too large (unmapped structure)? Judged by half the cluster's largest extent, not by the radius
     // around the centroid: a box seen as an L (two faces) has its centroid near the corner, and that
     // radius overstates its size (a 1.2 m x 1.6 m cart: 1.2 m against a half diagonal of 1.0 m). At

@@ -10,6 +10,28 @@
 
 namespace trolley_obstacle_detect
 {
+namespace
+{
+/// box := the detection's extent (reset) or the union of both.
+void extend(double (&box)[4], const Detection& z, bool reset)
+{
+  const bool have = std::isfinite(z.min_x) && std::isfinite(z.min_y) && std::isfinite(z.max_x) && std::isfinite(z.max_y);
+  const double lo_x = have ? z.min_x : z.x, lo_y = have ? z.min_y : z.y;
+  const double hi_x = have ? z.max_x : z.x, hi_y = have ? z.max_y : z.y;
+  if (reset)
+  {
+    box[0] = lo_x;
+    box[1] = lo_y;
+    box[2] = hi_x;
+    box[3] = hi_y;
+    return;
+  }
+  box[0] = std::min(box[0], lo_x);
+  box[1] = std::min(box[1], lo_y);
+  box[2] = std::max(box[2], hi_x);
+  box[3] = std::max(box[3], hi_y);
+}
+}  // namespace
 
 Tracker::Tracker(const TrackerParams& params)
 {
@@ -98,6 +120,7 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
     {
       f.inherited = false;  // maybe a person where the object was: its own still time only
       f.still_since = stamp;
+      extend(f.box, z, true);
     }
     if (f.t.hits >= p.confirm_hits)
       f.t.confirmed = true;
@@ -114,7 +137,10 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
       f.rest_x = slow ? f.s(0) : z.x;
       f.rest_y = slow ? f.s(1) : z.y;
       f.still_since = stamp;
+      extend(f.box, z, true);
     }
+    else
+      extend(f.box, z, false);
   }
 
   // ---- misses and deaths ----
@@ -157,6 +183,7 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
     f.rest_x = z.x;
     f.rest_y = z.y;
     f.still_since = stamp;
+    extend(f.box, z, true);
     inherit(f, z, stamp);
     filters_.push_back(f);
   }
@@ -169,7 +196,7 @@ void Tracker::remember(const Filter& f, double stamp)
     return;
   if (f.still_since >= last_stamp_)
     return;
-  ghosts_.push_back({ f.rest_x, f.rest_y, f.t.radius, f.still_since, stamp });
+  ghosts_.push_back({ f.rest_x, f.rest_y, f.t.radius, f.still_since, stamp, { f.box[0], f.box[1], f.box[2], f.box[3] } });
 }
 
 void Tracker::inherit(Filter& f, const Detection& z, double stamp)
@@ -192,7 +219,12 @@ void Tracker::inherit(Filter& f, const Detection& z, double stamp)
   f.still_since = best->still_since;
   f.rest_x = best->x;
   f.rest_y = best->y;
-  f.inherited = true;  // the ghost stays until inherit_time: a tentative heir may die at its first miss
+  f.inherited = true;
+  for (int k = 0; k < 2; ++k)
+  {
+    f.box[k] = std::min(f.box[k], best->box[k]);
+    f.box[k + 2] = std::max(f.box[k + 2], best->box[k + 2]);
+  }  // the ghost stays until inherit_time: a tentative heir may die at its first miss
 }
 
 Track Tracker::snapshot(const Filter& f) const
@@ -206,6 +238,12 @@ Track Tracker::snapshot(const Filter& f) const
   t.confidence = maturity * (1.0 - static_cast<double>(t.misses) / (params_.max_misses + 1));
   t.still_time = std::max(0.0, last_stamp_ - f.still_since);
   t.is_static = t.person_score < 0.5 && t.still_time > params_.static_time;
+  if (t.is_static)  // the box of everything seen of it since it came to rest
+  {
+    t.x = 0.5 * (f.box[0] + f.box[2]);
+    t.y = 0.5 * (f.box[1] + f.box[3]);
+    t.radius = std::max(t.radius, 0.5 * std::hypot(f.box[2] - f.box[0], f.box[3] - f.box[1]));
+  }
   for (int r = 0; r < 2; ++r)
     for (int c = 0; c < 2; ++c)
     {

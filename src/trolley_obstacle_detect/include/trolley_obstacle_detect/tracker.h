@@ -19,9 +19,14 @@
 /// that is not person-like and of a similar radius (within still_radius) takes over its still time,
 /// so a parked object whose track is lost for a moment stays static. A person-like detection on such
 /// a track cancels what it inherited (its still time restarts): a person never becomes static by it.
+/// Extent: a static track is reported as the box enclosing every detection since it came to rest
+/// (centre, radius = the larger of its radius and the box's half diagonal): the visible faces of a
+/// parked cart change as the assembly drives past, and the disc of the face seen last stuck out of
+/// the cart into the passage (the planner found no way around).
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -37,6 +42,8 @@ struct Detection
   double y{ 0.0 };         ///< [m]
   double radius{ 0.0 };    ///< enclosing circle radius [m]
   bool person_like{ false };  ///< the cluster's size and height fit a person
+  /// Axis-aligned extent of the cluster's points in the map frame [m]; NaN: the centroid only.
+  double min_x{ NAN }, min_y{ NAN }, max_x{ NAN }, max_y{ NAN };
 };
 
 /// Tracker parameters (SI units).
@@ -122,11 +129,13 @@ private:
     double rest_x{ 0.0 }, rest_y{ 0.0 };  ///< where the track came to rest [m]
     double still_since{ 0.0 };            ///< stamp since when it is still [s]
     bool inherited{ false };              ///< still_since taken over from a dead track
+    double box[4]{ 0.0, 0.0, 0.0, 0.0 };  ///< extent of the detections since still_since (min x, y, max x, y) [m]
   };
   /// The resting place of a dead, still, non-person track (inheritance).
   struct Ghost
   {
     double x, y, radius, still_since, died;
+    double box[4];
   };
   /// Remembers f (dying at `stamp`) when it qualifies.
   void remember(const Filter& f, double stamp);

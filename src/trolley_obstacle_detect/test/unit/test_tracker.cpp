@@ -296,3 +296,36 @@ TEST(Tracker, LargeObjectWhoseCentroidJumpsWithTheViewStillBecomesStaticAMovingO
   EXPECT_LT(moving.reported()[0].still_time, 3.0);
   EXPECT_EQ(classify(moving.reported()[0]), TrackClass::kUnknown);
 }
+
+// Issue 19: a static object is reported as the box of everything seen of it since it came to rest,
+// not as the disc of the face seen last (which stuck out of the cart into the assembly's passage).
+TEST(Tracker, StaticObjectIsReportedAsTheBoxOfItsFacesSeenSinceItCameToRest)
+{
+  using trolley_obstacle_detect::classify;
+  using trolley_obstacle_detect::TrackClass;
+  // A 1.2 m x 1.6 m cart on [1.9, 3.1] x [0.2, 1.8]: its west face, then an L of the west face and
+  // the west half of its north face (centroid 0.32 m away).
+  const auto face = [](bool west) {
+    Detection d = west ? det(1.95, 1.0, false) : det(2.1, 1.25, false);
+    d.min_x = 1.9;
+    d.max_x = west ? 2.0 : 2.5;
+    d.min_y = 0.2;
+    d.max_y = 1.8;
+    d.radius = 0.85;
+    return d;
+  };
+  Tracker tr;
+  double t = 0.0;
+  for (int i = 0; i < 20; ++i, t += kDt)
+    tr.update(t, { face(true) });
+  ASSERT_EQ(classify(tr.reported().at(0)), TrackClass::kUnknown);
+  EXPECT_NEAR(tr.reported()[0].x, 1.95, 0.05) << "not static: the filtered centroid";
+  for (int i = 0; i < 20; ++i, t += kDt)
+    tr.update(t, { face(false) });
+  const Track k = tr.reported().at(0);
+  ASSERT_EQ(classify(k), TrackClass::kStatic);
+  EXPECT_NEAR(k.x, 2.2, 1e-9);
+  EXPECT_NEAR(k.y, 1.0, 1e-9);
+  EXPECT_NEAR(k.radius, 0.5 * std::hypot(0.6, 1.6), 1e-3);
+  EXPECT_LT(k.y + k.radius, 1.9) << "the disc of the L seen last reached y = 2.1 (the north face: 1.8)";
+}
