@@ -242,14 +242,15 @@ void Detector::cluster()
     // max_obstacle_radius, frames alternated between reported and dropped, and the cart's track died
     // and was re-born (never still for static_time). Half the extent <= the centroid radius.
     if (cl.detection.radius > p.max_obstacle_radius &&
-        halfExtent(*sorted, g.indices, p.max_obstacle_radius - 0.5 * p.cell_size) + 0.5 * p.cell_size > p.max_obstacle_radius)
+        halfExtent(*sorted, g.indices, p.max_obstacle_radius - 0.5 * p.cell_size) + 0.5 * p.cell_size >
+            p.max_obstacle_radius)
     {
       ++stats_.large_clusters;
       continue;
     }
-    cl.detection.person_like = cl.detection.radius >= p.person_min_radius && cl.detection.radius <= p.person_max_radius &&
-                               cl.z_max >= p.person_min_top && cl.z_max <= p.person_max_top &&
-                               cl.z_max - cl.z_min >= p.person_min_span;
+    cl.detection.person_like = cl.detection.radius >= p.person_min_radius &&
+                               cl.detection.radius <= p.person_max_radius && cl.z_max >= p.person_min_top &&
+                               cl.z_max <= p.person_max_top && cl.z_max - cl.z_min >= p.person_min_span;
     clusters_.push_back(cl);
   }
   stats_.clusters = clusters_.size();

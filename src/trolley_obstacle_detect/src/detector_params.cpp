@@ -31,8 +31,8 @@ const trolley::ParamTable<DetectorParams>& detectorParamTable()
           .add("unknown_is_background", &P::unknown_is_background,
                "unknown cells and points outside the map count as background")
           .add("assembly_margin", &P::assembly_margin, "m", "robot and stack boxes grown by this", nonneg)
-          .add("min_valid_points", &P::coverage, &C::min_valid_points, "-", "fewer valid returns: a blind LiDAR (0: no floor)",
-               Bounds::atLeast(0))
+          .add("min_valid_points", &P::coverage, &C::min_valid_points, "-",
+               "fewer valid returns: a blind LiDAR (0: no floor)", Bounds::atLeast(0))
           .add("min_valid_fraction", &P::coverage, &C::min_valid_fraction, "-",
                "... or fewer than this share of width x height", Bounds::between(0.0, 1.0))
           .add("min_return_range", &P::coverage, &C::min_return_range, "m", "closer points are no returns", nonneg)

@@ -15,7 +15,8 @@ namespace
 /// box := the detection's extent (reset) or the union of both.
 void extend(double (&box)[4], const Detection& z, bool reset)
 {
-  const bool have = std::isfinite(z.min_x) && std::isfinite(z.min_y) && std::isfinite(z.max_x) && std::isfinite(z.max_y);
+  const bool have = std::isfinite(z.min_x) && std::isfinite(z.min_y) && std::isfinite(z.max_x) &&
+                    std::isfinite(z.max_y);
   const double lo_x = have ? z.min_x : z.x, lo_y = have ? z.min_y : z.y;
   const double hi_x = have ? z.max_x : z.x, hi_y = have ? z.max_y : z.y;
   if (reset)
@@ -147,9 +148,9 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
   for (std::size_t i = 0; i < filters_.size(); ++i)
     if (!matched[i])
       filters_[i].t.misses += 1;
-  ghosts_.erase(std::remove_if(ghosts_.begin(), ghosts_.end(),
-                               [&](const Ghost& g) { return stamp - g.died > p.inherit_time; }),
-                ghosts_.end());
+  ghosts_.erase(
+      std::remove_if(ghosts_.begin(), ghosts_.end(), [&](const Ghost& g) { return stamp - g.died > p.inherit_time; }),
+      ghosts_.end());
   filters_.erase(std::remove_if(filters_.begin(), filters_.end(),
                                 [&](const Filter& f) {
                                   // tentative tracks die at the first miss, confirmed ones after max_misses
@@ -196,7 +197,8 @@ void Tracker::remember(const Filter& f, double stamp)
     return;
   if (f.still_since >= last_stamp_)
     return;
-  ghosts_.push_back({ f.rest_x, f.rest_y, f.t.radius, f.still_since, stamp, { f.box[0], f.box[1], f.box[2], f.box[3] } });
+  ghosts_.push_back(
+      { f.rest_x, f.rest_y, f.t.radius, f.still_since, stamp, { f.box[0], f.box[1], f.box[2], f.box[3] } });
 }
 
 void Tracker::inherit(Filter& f, const Detection& z, double stamp)
@@ -208,7 +210,8 @@ void Tracker::inherit(Filter& f, const Detection& z, double stamp)
   for (auto g = ghosts_.begin(); g != ghosts_.end(); ++g)
   {
     const double d = std::hypot(z.x - g->x, z.y - g->y);
-    if (d <= best_d && std::fabs(z.radius - g->radius) <= params_.still_radius && stamp - g->died <= params_.inherit_time)
+    if (d <= best_d && std::fabs(z.radius - g->radius) <= params_.still_radius &&
+        stamp - g->died <= params_.inherit_time)
     {
       best_d = d;
       best = g;

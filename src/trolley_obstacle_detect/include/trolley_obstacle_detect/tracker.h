@@ -62,7 +62,7 @@ struct TrackerParams
   double still_speed{ 0.5 };     ///< "still": filtered speed at most this [m/s] ...
   double still_radius{ 0.25 };   ///< ... and within this of where it came to rest [m]
   double still_size_factor{ 0.3 };  ///< non-person tracks: still within still_radius + this x radius, any speed [-]
-  double inherit_time{ 3.0 };    ///< a still track's place is remembered this long after it died; 0: off [s]
+  double inherit_time{ 3.0 };       ///< a still track's place is remembered this long after it died; 0: off [s]
 
   /// Throws std::invalid_argument naming the first bad parameter (trackerParamTable().check() plus
   /// publish_max_misses <= max_misses).
