@@ -31,8 +31,8 @@ const trolley::ParamTable<DetectorParams>& detectorParamTable()
           .add("unknown_is_background", &P::unknown_is_background,
                "unknown cells and points outside the map count as background")
           .add("assembly_margin", &P::assembly_margin, "m", "robot and stack boxes grown by this", nonneg)
-          .add("min_valid_points", &P::coverage, &C::min_valid_points, "-", "fewer valid returns: a blind LiDAR (0: no floor)",
-               Bounds::atLeast(0))
+          .add("min_valid_points", &P::coverage, &C::min_valid_points, "-",
+               "fewer valid returns: a blind LiDAR (0: no floor)", Bounds::atLeast(0))
           .add("min_valid_fraction", &P::coverage, &C::min_valid_fraction, "-",
                "... or fewer than this share of width x height", Bounds::between(0.0, 1.0))
           .add("min_return_range", &P::coverage, &C::min_return_range, "m", "closer points are no returns", nonneg)
@@ -44,14 +44,16 @@ const trolley::ParamTable<DetectorParams>& detectorParamTable()
           .add("person_min_radius", &P::person_min_radius, "m", "person footprint radius, lower bound", nonneg)
           .add("person_max_radius", &P::person_max_radius, "m", "person footprint radius, upper bound (> min)")
           .add("person_min_top", &P::person_min_top, "m", "person top height, lower bound")
-          .add("person_max_top", &P::person_max_top, "m", "person top height, upper bound (> min)");
+          .add("person_max_top", &P::person_max_top, "m", "person top height, upper bound (> min)")
+          .add("person_min_span", &P::person_min_span, "m",
+               "a person-like cluster spans at least this height; thinner: a surface seen from above", nonneg);
   return t;
 }
 
 const trolley::ParamTable<TrackerParams>& trackerParamTable()
 {
   using P = TrackerParams;
-  const Bounds pos = Bounds::positive();
+  const Bounds pos = Bounds::positive(), nonneg = Bounds::nonNegative();
   static const auto t =
       trolley::ParamTable<P>()
           .add("gate", &P::gate, "m", "association gate, detection to predicted position", pos)
@@ -68,7 +70,11 @@ const trolley::ParamTable<TrackerParams>& trackerParamTable()
                Bounds{ 0.0, 1.0, true, false })
           .add("static_time", &P::static_time, "s", "a non-person track still for longer is CLASS_STATIC", pos)
           .add("still_speed", &P::still_speed, "m/s", "still: filtered speed at most this", pos)
-          .add("still_radius", &P::still_radius, "m", "... and within this of where it came to rest", pos);
+          .add("still_radius", &P::still_radius, "m", "... and within this of where it came to rest", pos)
+          .add("still_size_factor", &P::still_size_factor, "-",
+               "non-person tracks: still within still_radius + this x their radius, at any speed", nonneg)
+          .add("inherit_time", &P::inherit_time, "s",
+               "a track born where a still object's track died this recently inherits its still time (0: off)", nonneg);
   return t;
 }
 

@@ -10,6 +10,29 @@
 
 namespace trolley_obstacle_detect
 {
+namespace
+{
+/// box := the detection's extent (reset) or the union of both.
+void extend(double (&box)[4], const Detection& z, bool reset)
+{
+  const bool have = std::isfinite(z.min_x) && std::isfinite(z.min_y) && std::isfinite(z.max_x) &&
+                    std::isfinite(z.max_y);
+  const double lo_x = have ? z.min_x : z.x, lo_y = have ? z.min_y : z.y;
+  const double hi_x = have ? z.max_x : z.x, hi_y = have ? z.max_y : z.y;
+  if (reset)
+  {
+    box[0] = lo_x;
+    box[1] = lo_y;
+    box[2] = hi_x;
+    box[3] = hi_y;
+    return;
+  }
+  box[0] = std::min(box[0], lo_x);
+  box[1] = std::min(box[1], lo_y);
+  box[2] = std::max(box[2], hi_x);
+  box[3] = std::max(box[3], hi_y);
+}
+}  // namespace
 
 Tracker::Tracker(const TrackerParams& params)
 {
@@ -25,6 +48,7 @@ void Tracker::setParams(const TrackerParams& params)
 void Tracker::reset()
 {
   filters_.clear();
+  ghosts_.clear();
   have_stamp_ = false;
 }
 
@@ -32,7 +56,10 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
 {
   const TrackerParams& p = params_;
   if (have_stamp_ && (stamp < last_stamp_ || stamp - last_stamp_ > p.max_dt))
+  {
     filters_.clear();  // time went back (simulation restart) or a long gap: start over
+    ghosts_.clear();
+  }
   const double dt = have_stamp_ && !filters_.empty() ? std::max(0.0, stamp - last_stamp_) : 0.0;
   last_stamp_ = stamp;
   have_stamp_ = true;
@@ -90,25 +117,47 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
     f.t.misses = 0;
     f.t.radius += p.class_smoothing * (z.radius - f.t.radius);
     f.t.person_score += p.class_smoothing * ((z.person_like ? 1.0 : 0.0) - f.t.person_score);
+    if (f.inherited && z.person_like)
+    {
+      f.inherited = false;  // maybe a person where the object was: its own still time only
+      f.still_since = stamp;
+      extend(f.box, z, true);
+    }
     if (f.t.hits >= p.confirm_hits)
       f.t.confirmed = true;
-    const bool slow = std::hypot(f.s(2), f.s(3)) <= p.still_speed;
-    if (!slow || std::hypot(f.s(0) - f.rest_x, f.s(1) - f.rest_y) > p.still_radius)
+    // Person-like: still while slow and within still_radius. An object: within still_radius grown by
+    // still_size_factor x its radius, whatever its instantaneous speed: the visible part of a large
+    // object, hence its centroid, jumps with the view (one LiDAR or both, a face, the top's ring arcs;
+    // a parked cart's Kalman speed reached 1 m/s). Static after static_time within that circle
+    // bounds its mean speed by the circle's radius / static_time.
+    const bool object = f.t.person_score < 0.5;
+    const bool slow = object || std::hypot(f.s(2), f.s(3)) <= p.still_speed;
+    const double still_r = p.still_radius + (object ? p.still_size_factor * f.t.radius : 0.0);
+    if (!slow || std::hypot(f.s(0) - f.rest_x, f.s(1) - f.rest_y) > still_r)
     {
       f.rest_x = slow ? f.s(0) : z.x;
       f.rest_y = slow ? f.s(1) : z.y;
       f.still_since = stamp;
+      extend(f.box, z, true);
     }
+    else
+      extend(f.box, z, false);
   }
 
   // ---- misses and deaths ----
   for (std::size_t i = 0; i < filters_.size(); ++i)
     if (!matched[i])
       filters_[i].t.misses += 1;
+  ghosts_.erase(
+      std::remove_if(ghosts_.begin(), ghosts_.end(), [&](const Ghost& g) { return stamp - g.died > p.inherit_time; }),
+      ghosts_.end());
   filters_.erase(std::remove_if(filters_.begin(), filters_.end(),
                                 [&](const Filter& f) {
                                   // tentative tracks die at the first miss, confirmed ones after max_misses
-                                  return f.t.misses > 0 && (!f.t.confirmed || f.t.misses > p.max_misses);
+                                  const bool dies = f.t.misses > 0 && (!f.t.confirmed || f.t.misses > p.max_misses);
+                                  if (dies)
+                                    remember(f, stamp);
+                                  return dies;
                                 }),
                  filters_.end());
 
@@ -135,8 +184,50 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
     f.rest_x = z.x;
     f.rest_y = z.y;
     f.still_since = stamp;
+    extend(f.box, z, true);
+    inherit(f, z, stamp);
     filters_.push_back(f);
   }
+}
+
+void Tracker::remember(const Filter& f, double stamp)
+{
+  // A confirmed track of an object (not a person) that had come to rest; the place it rests at.
+  if (params_.inherit_time <= 0.0 || !f.t.confirmed || f.t.person_score >= 0.5)
+    return;
+  if (f.still_since >= last_stamp_)
+    return;
+  ghosts_.push_back(
+      { f.rest_x, f.rest_y, f.t.radius, f.still_since, stamp, { f.box[0], f.box[1], f.box[2], f.box[3] } });
+}
+
+void Tracker::inherit(Filter& f, const Detection& z, double stamp)
+{
+  if (z.person_like || ghosts_.empty())
+    return;
+  auto best = ghosts_.end();
+  double best_d = params_.still_radius;
+  for (auto g = ghosts_.begin(); g != ghosts_.end(); ++g)
+  {
+    const double d = std::hypot(z.x - g->x, z.y - g->y);
+    if (d <= best_d && std::fabs(z.radius - g->radius) <= params_.still_radius &&
+        stamp - g->died <= params_.inherit_time)
+    {
+      best_d = d;
+      best = g;
+    }
+  }
+  if (best == ghosts_.end())
+    return;
+  f.still_since = best->still_since;
+  f.rest_x = best->x;
+  f.rest_y = best->y;
+  f.inherited = true;
+  for (int k = 0; k < 2; ++k)
+  {
+    f.box[k] = std::min(f.box[k], best->box[k]);
+    f.box[k + 2] = std::max(f.box[k + 2], best->box[k + 2]);
+  }  // the ghost stays until inherit_time: a tentative heir may die at its first miss
 }
 
 Track Tracker::snapshot(const Filter& f) const
@@ -150,6 +241,12 @@ Track Tracker::snapshot(const Filter& f) const
   t.confidence = maturity * (1.0 - static_cast<double>(t.misses) / (params_.max_misses + 1));
   t.still_time = std::max(0.0, last_stamp_ - f.still_since);
   t.is_static = t.person_score < 0.5 && t.still_time > params_.static_time;
+  if (t.is_static)  // the box of everything seen of it since it came to rest
+  {
+    t.x = 0.5 * (f.box[0] + f.box[2]);
+    t.y = 0.5 * (f.box[1] + f.box[3]);
+    t.radius = std::max(t.radius, 0.5 * std::hypot(f.box[2] - f.box[0], f.box[3] - f.box[1]));
+  }
   for (int r = 0; r < 2; ++r)
     for (int c = 0; c < 2; ++c)
     {

@@ -9,12 +9,24 @@
 ///   s_{k+1} = F s_k + w,  F = [I dt*I; 0 I],  w ~ N(0, Q), Q = white-acceleration noise with
 ///   spectral density sigma_a^2 (Q = sigma_a^2 [dt^3/3 I, dt^2/2 I; dt^2/2 I, dt I]);
 ///   z_k = H s_k + v,  H = [I 0],  v ~ N(0, sigma_z^2 I).
-/// Still / static: a track is still while its filtered speed is <= still_speed and it stays within
-/// still_radius of where it came to rest; a non-person track still for longer than static_time is
+/// Still / static: a person-like track is still while its filtered speed is <= still_speed and it
+/// stays within still_radius of where it came to rest; any other track while it stays within
+/// still_radius + still_size_factor x its radius of that place (its centroid jumps with the view;
+/// its Kalman speed is no measure). A non-person track still for longer than static_time is
 /// static (an unmapped object: the map background is removed before clustering).
+/// Inheritance: when a confirmed, non-person track that was still dies (missed frames), its resting
+/// place is remembered for inherit_time; a track born there (within still_radius) from a detection
+/// that is not person-like and of a similar radius (within still_radius) takes over its still time,
+/// so a parked object whose track is lost for a moment stays static. A person-like detection on such
+/// a track cancels what it inherited (its still time restarts): a person never becomes static by it.
+/// Extent: a static track is reported as the box enclosing every detection since it came to rest
+/// (centre, radius = the larger of its radius and the box's half diagonal): the visible faces of a
+/// parked cart change as the assembly drives past, and the disc of the face seen last stuck out of
+/// the cart into the passage (the planner found no way around).
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -30,6 +42,8 @@ struct Detection
   double y{ 0.0 };         ///< [m]
   double radius{ 0.0 };    ///< enclosing circle radius [m]
   bool person_like{ false };  ///< the cluster's size and height fit a person
+  /// Axis-aligned extent of the cluster's points in the map frame [m]; NaN: the centroid only.
+  double min_x{ NAN }, min_y{ NAN }, max_x{ NAN }, max_y{ NAN };
 };
 
 /// Tracker parameters (SI units).
@@ -47,6 +61,8 @@ struct TrackerParams
   double static_time{ 3.0 };     ///< a non-person track still for longer than this is static [s]
   double still_speed{ 0.5 };     ///< "still": filtered speed at most this [m/s] ...
   double still_radius{ 0.25 };   ///< ... and within this of where it came to rest [m]
+  double still_size_factor{ 0.3 };  ///< non-person tracks: still within still_radius + this x radius, any speed [-]
+  double inherit_time{ 3.0 };       ///< a still track's place is remembered this long after it died; 0: off [s]
 
   /// Throws std::invalid_argument naming the first bad parameter (trackerParamTable().check() plus
   /// publish_max_misses <= max_misses).
@@ -112,11 +128,24 @@ private:
     Eigen::Matrix4d P;
     double rest_x{ 0.0 }, rest_y{ 0.0 };  ///< where the track came to rest [m]
     double still_since{ 0.0 };            ///< stamp since when it is still [s]
+    bool inherited{ false };              ///< still_since taken over from a dead track
+    double box[4]{ 0.0, 0.0, 0.0, 0.0 };  ///< extent of the detections since still_since (min x, y, max x, y) [m]
   };
+  /// The resting place of a dead, still, non-person track (inheritance).
+  struct Ghost
+  {
+    double x, y, radius, still_since, died;
+    double box[4];
+  };
+  /// Remembers f (dying at `stamp`) when it qualifies.
+  void remember(const Filter& f, double stamp);
+  /// A new track f born at `stamp` from z takes over a matching ghost's still time.
+  void inherit(Filter& f, const Detection& z, double stamp);
   Track snapshot(const Filter& f) const;
 
   TrackerParams params_;
   std::vector<Filter> filters_;
+  std::vector<Ghost> ghosts_;
   std::uint32_t next_id_{ 1 };
   double last_stamp_{ 0.0 };
   bool have_stamp_{ false };

@@ -196,3 +196,136 @@ TEST(Tracker, StaticParametersAreValidated)
   p.still_radius = NAN;
   EXPECT_THROW(p.validate(), std::invalid_argument);
 }
+
+// Issue 19 (blocked aisle): a parked cart whose track is lost for a moment (missed frames) and
+// re-born at the same place keeps its still time and stays static; a person there never inherits.
+TEST(Tracker, TrackReBornWhereAStaticObjectWasInheritsItsStillTimeButNoPerson)
+{
+  using trolley_obstacle_detect::classify;
+  using trolley_obstacle_detect::TrackClass;
+  const auto cart = [](int i, bool person = false) {
+    Detection d = det(2.0 + 0.03 * std::sin(i), 1.0 + 0.02 * std::cos(i), person);
+    d.radius = person ? 0.3 : 1.0;
+    return d;
+  };
+  // Runs 4 s of the cart (static), 8 frames without it (its track dies), then `after` frames of
+  // `back` (or nothing); returns the reported tracks of the last frame.
+  const auto run = [&](const TrackerParams& p, double gap, int after, bool person_back, std::uint32_t& first_id) {
+    Tracker tr(p);
+    double t = 0.0;
+    for (int i = 0; i < 40; ++i, t += kDt)
+      tr.update(t, { cart(i) });
+    EXPECT_EQ(classify(tr.reported().at(0)), TrackClass::kStatic);
+    first_id = tr.reported().at(0).id;
+    for (; t < 4.0 + gap - 1e-9; t += kDt)
+      tr.update(t, {});
+    EXPECT_TRUE(tr.all().empty()) << "the cart's track died";
+    for (int i = 0; i < after; ++i, t += kDt)
+      tr.update(t, { cart(i, person_back) });
+    return tr.reported();
+  };
+  TrackerParams p;  // static_time 3 s, inherit_time 3 s, max_misses 5
+  std::uint32_t id = 0;
+  auto rep = run(p, 0.8, 2, false, id);
+  ASSERT_EQ(rep.size(), 1u);
+  EXPECT_NE(rep[0].id, id) << "a new track";
+  EXPECT_GT(rep[0].still_time, 4.0);
+  EXPECT_EQ(classify(rep[0]), TrackClass::kStatic) << "static at once: it inherited the still time";
+
+  // A person at the cart's place (person-like from its first detection): no inheritance.
+  rep = run(p, 0.8, 2, true, id);
+  ASSERT_EQ(rep.size(), 1u);
+  EXPECT_LT(rep[0].still_time, 0.5);
+  EXPECT_EQ(classify(rep[0]), TrackClass::kPerson);
+
+  // Born not person-like (inherits), then person-like votes: the inheritance is cancelled.
+  {
+    Tracker tr(p);
+    double t = 0.0;
+    for (int i = 0; i < 40; ++i, t += kDt)
+      tr.update(t, { cart(i) });
+    for (int i = 0; i < 8; ++i, t += kDt)
+      tr.update(t, {});
+    tr.update(t, { cart(0) });
+    t += kDt;
+    Detection d = cart(1, true);
+    d.radius = 1.0;  // same size, but person-like (e.g. someone leaning over where the cart was)
+    for (int i = 0; i < 3; ++i, t += kDt)
+      tr.update(t, { d });
+    ASSERT_EQ(tr.reported().size(), 1u);
+    EXPECT_LT(tr.reported()[0].still_time, 0.5);
+    EXPECT_NE(classify(tr.reported()[0]), TrackClass::kStatic);
+  }
+
+  // Too late (after inherit_time) or inheritance off: the new track starts its own still time.
+  rep = run(p, 3.6, 2, false, id);
+  ASSERT_EQ(rep.size(), 1u);
+  EXPECT_LT(rep[0].still_time, 0.5);
+  EXPECT_EQ(classify(rep[0]), TrackClass::kUnknown);
+  p.inherit_time = 0.0;
+  rep = run(p, 0.8, 2, false, id);
+  ASSERT_EQ(rep.size(), 1u);
+  EXPECT_EQ(classify(rep[0]), TrackClass::kUnknown);
+  p.inherit_time = -1.0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+}
+
+// Issue 19: the centroid of a parked cart jumps with the view (0.3 m between frames in the
+// simulator: one LiDAR or both, a face, its top); its Kalman speed is no measure of stillness.
+TEST(Tracker, LargeObjectWhoseCentroidJumpsWithTheViewStillBecomesStaticAMovingOneNot)
+{
+  using trolley_obstacle_detect::classify;
+  using trolley_obstacle_detect::TrackClass;
+  const auto object = [](double x, bool person = false) {
+    Detection d = det(x, 1.0, person);
+    d.radius = 1.0;
+    return d;
+  };
+  Tracker still, moving;
+  double t = 0.0;
+  for (int i = 0; i < 40; ++i, t += kDt)
+  {
+    still.update(t, { object((i % 3 == 0) ? 2.35 : 2.0) });  // jumps 0.35 m (Kalman speed ~1 m/s)
+    moving.update(t, { object(2.0 + 0.3 * t) });             // pushed at 0.3 m/s
+  }
+  ASSERT_EQ(still.reported().size(), 1u);
+  ASSERT_EQ(moving.reported().size(), 1u);
+  EXPECT_GT(std::hypot(still.reported()[0].vx, still.reported()[0].vy), 0.5) << "the test's jump is large";
+  EXPECT_GT(still.reported()[0].still_time, 3.5);
+  EXPECT_EQ(classify(still.reported()[0]), TrackClass::kStatic);
+  EXPECT_LT(moving.reported()[0].still_time, 3.0);
+  EXPECT_EQ(classify(moving.reported()[0]), TrackClass::kUnknown);
+}
+
+// Issue 19: a static object is reported as the box of everything seen of it since it came to rest,
+// not as the disc of the face seen last (which stuck out of the cart into the assembly's passage).
+TEST(Tracker, StaticObjectIsReportedAsTheBoxOfItsFacesSeenSinceItCameToRest)
+{
+  using trolley_obstacle_detect::classify;
+  using trolley_obstacle_detect::TrackClass;
+  // A 1.2 m x 1.6 m cart on [1.9, 3.1] x [0.2, 1.8]: its west face, then an L of the west face and
+  // the west half of its north face (centroid 0.32 m away).
+  const auto face = [](bool west) {
+    Detection d = west ? det(1.95, 1.0, false) : det(2.1, 1.25, false);
+    d.min_x = 1.9;
+    d.max_x = west ? 2.0 : 2.5;
+    d.min_y = 0.2;
+    d.max_y = 1.8;
+    d.radius = 0.85;
+    return d;
+  };
+  Tracker tr;
+  double t = 0.0;
+  for (int i = 0; i < 20; ++i, t += kDt)
+    tr.update(t, { face(true) });
+  ASSERT_EQ(classify(tr.reported().at(0)), TrackClass::kUnknown);
+  EXPECT_NEAR(tr.reported()[0].x, 1.95, 0.05) << "not static: the filtered centroid";
+  for (int i = 0; i < 20; ++i, t += kDt)
+    tr.update(t, { face(false) });
+  const Track k = tr.reported().at(0);
+  ASSERT_EQ(classify(k), TrackClass::kStatic);
+  EXPECT_NEAR(k.x, 2.2, 1e-9);
+  EXPECT_NEAR(k.y, 1.0, 1e-9);
+  EXPECT_NEAR(k.radius, 0.5 * std::hypot(0.6, 1.6), 1e-3);
+  EXPECT_LT(k.y + k.radius, 1.9) << "the disc of the L seen last reached y = 2.1 (the north face: 1.8)";
+}
