@@ -336,6 +336,12 @@ TEST_F(FsaNodeTest, PassesAPersonInAnOpenHall)
       if (x == 0 || y == 0 || x + 1 == m.info.width || y + 1 == m.info.height)
         m.data[y * m.info.width + x] = 100;
   map_pub.publish(m);
+  // The latched map reaches the nodelet once it has connected (a busy machine takes a while): wait for
+  // the connection, then run long enough for the delivery.
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (ros::ok() && map_pub.getNumSubscribers() == 0 && ros::WallTime::now() < deadline)
+    ros::WallDuration(0.01).sleep();
+  ASSERT_GT(map_pub.getNumSubscribers(), 0u) << "the FSA nodelet never subscribed /map";
   speed_ = 0.4;
   person_ = false;
   plan_ = false;
