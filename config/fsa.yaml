@@ -71,7 +71,9 @@ ignore_behind_tail: true    # fields ignore obstacles behind the follower's rear
 # meet the person t >= pass_min_time and shift (+ pass_hysteresis to start) <= pass_lateral_speed t.
 # Otherwise (the 1.8 m gaps of narrow_space, a head-on walker close ahead, no map, anything that is
 # not a person) the automaton yields exactly as before; the protective field still stops the assembly.
-pass_people: true           # false: the paper's automaton (yield to everything in front)
+pass_people: false          # false: the paper's automaton (yield to everything in front). Off by default: with
+                            # passing on, the airport run touched a wall twice while swerving (2026-12-25);
+                            # on in populated_hall_crowd.test and scripts/compare-pass-yield (sim.launch pass_people:=true)
 social_distance: 0.8        # person's edge to the assembly's edge while passing [m]; > protective_distance
                             # + field_hysteresis
 passing_speed_scale: 0.5    # speed scale while passing [-]

@@ -99,7 +99,8 @@ clearance_margin: 0.05     # added to the footprint half-widths (robot circumrad
 # disc, the stack as a chain of stack_discs discs) keeps |c_b - p_jk| >= r_b + r_j + social_distance +
 # inflation_k, softly: the slack is weighted by w_person squared. inflation_k = min(person_k_sigma
 # sqrt(lambda_max(P_k)), person_max_inflation), P_k = P0 + t_k^2 Pv + person_process_noise t_k^3 / 3 I.
-people_avoidance: true     # false: people are ignored by the NMPC (the behavior selector still yields / stops)
+people_avoidance: false    # false: people are ignored by the NMPC (the behavior selector still yields / stops); on with
+                           # the selector's pass_people (sim.launch pass_people:=true sets both; off by default, see fsa.yaml)
 social_distance: 0.8       # gap kept between every body disc and every person's circle [m]
 max_people: 10             # person slots per stage, the nearest people; fixed so the KKT structure never changes [-]
 w_person: 1000.0           # w_p on the people constraints' slack squared [1/m^2]; 1e3 leaves ~2 cm of slack

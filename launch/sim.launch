@@ -36,7 +36,7 @@
   <arg name="output_dir" default=""/>
   <arg name="goal_tolerance" default="0.3" doc="[m] around the scenario's goal"/>
   <arg name="wall_time_limit" default="0" doc="[s] of wall time after which the recorder aborts the run (0: 3 x the scenario's duration / real_time_factor + 120 s)"/>
-  <arg name="pass_people" default="true" doc="true: people who can be passed at the social distance are passed (the behavior selector's /fsa/pass_people and the NMPC's people constraints /nmpc/people_avoidance, issue 19); false: the paper's yield and wait only"/>
+  <arg name="pass_people" default="false" doc="true: people who can be passed at the social distance are passed (the behavior selector's /fsa/pass_people and the NMPC's people constraints /nmpc/people_avoidance, issue 19); false: the paper's yield and wait only"/>
   <arg name="allow_reverse" default="" doc="true|false: the planner's reverse manoeuvres (/hybrid_astar/allow_reverse); empty: as config/planner.yaml"/>
   <arg name="max_reverse_speed" default="" doc="[m/s] the NMPC's reverse speed limit (/nmpc/max_reverse_speed); empty: as config/nmpc.yaml"/>
   <arg name="clock_stall_timeout" default="20" doc="[s] of wall time without /clock advancing after which the recorder aborts the run (simulator dead)"/>

@@ -318,9 +318,18 @@ TEST_F(FsaNodeTest, PersonBesideTheFollowerIsNotNavigation)
 
 /// Issue 19: with the map (latched /map) a person standing ahead in an open hall is passed (PASSING,
 /// speed limited, no hold, the reason names the side); one walking head-on close ahead is yielded to;
-/// pass_people false (dynamic_reconfigure) yields to the standing one as before. Last: /map stays latched.
+/// pass_people (on by dynamic_reconfigure; off by default) false again yields to the standing one as before.
 TEST_F(FsaNodeTest, PassesAPersonInAnOpenHall)
 {
+  auto passPeople = [](bool on) {
+    dynamic_reconfigure::Reconfigure srv;
+    dynamic_reconfigure::BoolParameter b;
+    b.name = "pass_people";
+    b.value = on;
+    srv.request.config.bools.push_back(b);
+    return ros::service::call("/fsa/set_parameters", srv);
+  };
+  ASSERT_TRUE(passPeople(true));  // off by default (config/fsa.yaml)
   ros::Publisher map_pub = nh_.advertise<nav_msgs::OccupancyGrid>("/map", 1, true);
   nav_msgs::OccupancyGrid m;
   m.header.frame_id = "map";
@@ -375,21 +384,12 @@ TEST_F(FsaNodeTest, PassesAPersonInAnOpenHall)
 
   // pass_people false: the standing person is yielded to as before.
   ASSERT_TRUE(ros::service::waitForService("/fsa/set_parameters", ros::Duration(10.0)));
-  auto passPeople = [](bool on) {
-    dynamic_reconfigure::Reconfigure srv;
-    dynamic_reconfigure::BoolParameter b;
-    b.name = "pass_people";
-    b.value = on;
-    srv.request.config.bools.push_back(b);
-    return ros::service::call("/fsa/set_parameters", srv);
-  };
   ASSERT_TRUE(passPeople(false));
   person_ = true;
   px_ = 3.2;
   run(0.5);
   EXPECT_EQ(last_.mode, trolley_msgs::Behavior::DECELERATION) << last_.reason;
   EXPECT_TRUE(last_.hold);
-  EXPECT_TRUE(passPeople(true));
   person_ = false;
 }
 }  // namespace

@@ -278,6 +278,8 @@ int main(int argc, char** argv)
       return 2;
     }
   }
+  if (people > 0)
+    cfg.params.people_avoidance = true;  // off by default (config/nmpc.yaml); --people measures the constraints
   try
   {
     cfg.assembly.validate();

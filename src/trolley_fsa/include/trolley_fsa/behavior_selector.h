@@ -102,7 +102,7 @@ struct SelectorParams
   bool ignore_behind_tail{ true };       ///< fields ignore obstacles behind the follower the motion does not approach
 
   // Passing people where there is room (passing.h).
-  bool pass_people{ true };           ///< pass a passable person in front (false: yield as the paper's automaton)
+  bool pass_people{ false };           ///< pass a passable person in front (false: yield as the paper's automaton)
   double social_distance{ 0.8 };      ///< person's edge to the assembly's edge while passing [m]
   double passing_speed_scale{ 0.5 };  ///< speed scale while passing in (0, 1] [-]
   double pass_wall_margin{ 0.15 };    ///< room kept to the map's obstacles beside the passing assembly [m]

@@ -24,6 +24,14 @@ namespace
 {
 constexpr double kRadius = 0.25;  // a person [m]
 
+/// The selector's parameters with passing on (pass_people is off by default: config/fsa.yaml).
+SelectorParams passing()
+{
+  SelectorParams p;
+  p.pass_people = true;
+  return p;
+}
+
 /// A free rectangle [x0, x1] x [y0, y1] at `res`, walled by one row of occupied cells all round, with
 /// walls (occupied) where |y| >= half_width when half_width > 0: a corridor along x.
 std::shared_ptr<trolley::Grid> hall(double half_width = 0.0, double res = 0.02)
@@ -84,7 +92,7 @@ std::shared_ptr<trolley::Grid> loadPgm(const std::string& name, double res)
 /// The harness with a map.
 struct PassHarness : Harness
 {
-  explicit PassHarness(std::shared_ptr<const trolley::Grid> map, const SelectorParams& p = SelectorParams())
+  explicit PassHarness(std::shared_ptr<const trolley::Grid> map, const SelectorParams& p = passing())
     : Harness(p)
   {
     in.map = std::move(map);

@@ -109,7 +109,7 @@ struct NmpcParams
 
   // People (issue 19; people.h): the tracker's people as predicted soft distance constraints on every
   // body (both robots and the stack as a chain of discs).
-  bool people_avoidance{ true };  ///< false: people given to the controller are ignored
+  bool people_avoidance{ false };  ///< false: people given to the controller are ignored
   double social_distance{ 0.8 };  ///< d_s: required gap between a body disc and a person's circle [m]
   int max_people{ 10 };           ///< person slots per stage: the nearest ones are used [-]
   double w_person{ 1.0e3 };       ///< w_p on the people constraints' slack squared [1/m^2]

@@ -35,6 +35,7 @@ ClosedLoopConfig peopleConfig(double length)
   ClosedLoopConfig cfg;
   cfg.path = straightPath(length);
   cfg.params.max_cpu_time = 2.0;  // deterministic: never cut by wall time in the test
+  cfg.params.people_avoidance = true;  // off by default (config/nmpc.yaml): on with passing
   cfg.params.real_time_iterations = 1;
   cfg.params.real_time_max_violation = 0.01;
   cfg.params.real_time_recovery = true;
