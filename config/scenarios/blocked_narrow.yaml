@@ -15,4 +15,4 @@ scenario:
   faults: []
   objects:
     # fills the gap between the first obstacle's tip (y 2.4) and the north wall (y 4.2)
-    - {name: cart, shape: box, x: 6.0, y: 3.3, yaw: 0.0, length: 0.8, width: 1.8, height: 1.0, appear_time: 6.0}
+    - {name: cart, shape: box, x: 6.0, y: 3.3, yaw: 0.0, length: 0.8, width: 1.8, height: 1.0, appear_time: 3.0}

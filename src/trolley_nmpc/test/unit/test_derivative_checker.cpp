@@ -18,6 +18,7 @@ std::string checkDerivatives(bool workspace, bool people)
   // Forward differences of f lose digits in proportion to f: a moderate people weight, people placed so
   // that the violations are modest (< 0.3 m), keep f small enough for the checker's tolerance.
   params.w_person = 50.0;
+  params.people_avoidance = true;  // off by default (config/nmpc.yaml)
   trolley::AssemblyParams assembly;
   NmpcController controller(params, assembly);
   const std::vector<Pose2> wp = trackingPath();
