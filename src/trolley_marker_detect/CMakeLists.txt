@@ -29,7 +29,7 @@ add_library(trolley_marker_detect_synth src/cloud_view.cpp src/synthetic_os1.cpp
 target_include_directories(trolley_marker_detect_synth PUBLIC include ${trolley_common_INCLUDE_DIRS})
 
 # Core: the detector; PCL (and its headers) only here, in one translation unit.
-add_library(trolley_marker_detect_core src/marker_detector.cpp src/marker_params.cpp)
+add_library(trolley_marker_detect_core src/marker_detector.cpp src/circle_fit.cpp src/marker_params.cpp)
 target_include_directories(trolley_marker_detect_core PUBLIC include)
 target_include_directories(trolley_marker_detect_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS})
 target_include_directories(trolley_marker_detect_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
