@@ -136,6 +136,7 @@ void BehaviorSelector::reset()
   limited_scale_ = 1.0;
   passing_scale_ = 1.0;
   zones_.clear();
+  reversing_ = false;
   fields_.clear();
   passes_.clear();
 }
@@ -229,16 +230,24 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   std::string front_not_passed;  // why nearest_front is not passed (a person, passing on)
   const bool passing = p.pass_people && in.map && !in.map->empty();
   std::map<int, int> passes;
+  // The ROI looks where the assembly goes: ahead of the leader, or behind the follower when reversing
+  // (zones of the other direction are forgotten: their hysteresis refers to the other sector).
+  const bool reverse = reversing(in);
+  if (reverse != reversing_)
+    zones_.clear();
+  reversing_ = reverse;
+  const double ox = reverse ? in.xf : in.xl, oy = reverse ? in.yf : in.yl;  // ROI origin
+  const double tx = reverse ? in.xl : in.xf, ty = reverse ? in.yl : in.yf;  // delta = 0 toward it
   if (blocked.empty())
   {
-    const std::vector<PathPoint> path = passing ? pathAhead(in) : std::vector<PathPoint>();
+    const std::vector<PathPoint> path = passing && !reverse ? pathAhead(in) : std::vector<PathPoint>();
     std::map<int, Zone> zones;
     for (const ObstacleInput& o : in.obstacles)
     {
       if (!finite(o.x) || !finite(o.y) || (p.ignore_static && o.classification == 2))
         continue;
       double rho = 0.0, delta = 0.0;
-      polar(in.xl, in.yl, in.xf, in.yf, o.x, o.y, rho, delta);
+      polar(ox, oy, tx, ty, o.x, o.y, rho, delta);
       rho = std::max(0.0, rho - (finite(o.radius) ? std::max(0.0, o.radius) : 0.0));
       const auto prev = zones_.find(o.id);
       const Zone z = classify(rho, delta, prev == zones_.end() ? Zone::kOutside : prev->second);
@@ -490,7 +499,7 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     // Everything that asks for the stop: the ROI's front and the protective field.
     const ObstacleInput* first = nearest_front ? nearest_front : nearest_protective;
     d.obstacle_id = first->id;
-    std::string front = nearest_front ? roi_cause(*nearest_front, " in front at %.1f m", rho_front) : std::string();
+    std::string front = nearest_front ? roi_cause(*nearest_front, reversing_ ? " behind (reversing) at %.1f m" : " in front at %.1f m", rho_front) : std::string();
     if (!front_not_passed.empty())
       front += " (not passed: " + front_not_passed + ")";
     cause = join(front, nearest_protective ? field_cause(*nearest_protective, bd_protective, Field::kProtective)

@@ -277,7 +277,7 @@ private:
     updater_->update();
   }
 
-  /// Annulus sector [d0, d1] x [rho_min, rho_max] about the leader as a triangle list.
+  /// Annulus sector [d0, d1] x [rho_min, rho_max] about the leader (the follower when reversing) as a triangle list.
   visualization_msgs::Marker sector(const ros::Time& now, int id, double d0, double d1, double r, double g, double b,
                                     double a) const
   {
@@ -295,12 +295,15 @@ private:
     m.color.b = static_cast<float>(b);
     m.color.a = static_cast<float>(a);
     const SelectorParams& p = selector_.params();
-    const double back = std::atan2(input_.yf - input_.yl, input_.xf - input_.xl);
+    // About the leader, or mirrored onto the follower while reversing (as the selector looks).
+    const bool rev = selector_.lastReversing();
+    const double ox = rev ? input_.xf : input_.xl, oy = rev ? input_.yf : input_.yl;
+    const double back = std::atan2((rev ? input_.yl : input_.yf) - oy, (rev ? input_.xl : input_.xf) - ox);
     const int n = 24;
     auto pt = [&](double rho, double delta) {
       geometry_msgs::Point q;
-      q.x = input_.xl + rho * std::cos(back + delta);
-      q.y = input_.yl + rho * std::sin(back + delta);
+      q.x = ox + rho * std::cos(back + delta);
+      q.y = oy + rho * std::sin(back + delta);
       q.z = 0.02;
       return q;
     };

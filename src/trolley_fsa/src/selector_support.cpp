@@ -106,6 +106,29 @@ std::vector<AssemblySample> BehaviorSelector::sweep(const SelectorInput& in, boo
                            p.sweep_resolution, max_turn);
 }
 
+bool BehaviorSelector::reversing(const SelectorInput& in) const
+{
+  const SelectorParams& p = params_;
+  if (!finite(in.xl) || !finite(in.yl) || !finite(in.theta_leader))
+    return reversing_;
+  // The plan: where the leader goes along its own heading over the plan (the NMPC stops at a cusp and
+  // then plans backward, so the ROI turns before the robots do).
+  const double age = in.now - in.plan_stamp;
+  const std::size_t n = in.leader_plan.size();
+  if (in.have_plan && n >= 2 && finite(in.plan_stamp) && age <= p.plan_timeout && age >= -p.plan_timeout)
+  {
+    const Pose2& a = in.leader_plan.front();
+    const Pose2& b = in.leader_plan.back();
+    const double along = (b.x - a.x) * std::cos(in.theta_leader) + (b.y - a.y) * std::sin(in.theta_leader);
+    if (finite(along) && std::fabs(along) > p.stop_speed * p.sweep_horizon)
+      return along < 0.0;
+  }
+  const double v = 0.5 * (in.v_leader + in.v_follower);
+  if (finite(v) && std::fabs(v) > p.stop_speed)
+    return v < 0.0;
+  return reversing_;
+}
+
 std::vector<PathPoint> BehaviorSelector::pathAhead(const SelectorInput& in) const
 {
   const SelectorParams& p = params_;
@@ -139,7 +162,7 @@ PassAssessment BehaviorSelector::assessObstacle(const SelectorInput& in, const O
 {
   if (o.classification != 1)  // people only: an unknown object may be anything
     return PassAssessment();
-  if (in.v_leader < -params_.stop_speed)  // reversing (a cusp manoeuvre): the path ahead is not ahead
+  if (reversing_)  // reversing (a cusp manoeuvre): the ROI is behind the follower, no path ahead to pass on
   {
     PassAssessment a;
     a.why_not = "reversing";

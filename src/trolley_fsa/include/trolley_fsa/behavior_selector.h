@@ -9,6 +9,10 @@
 /// polar coordinates of an obstacle about the LEADER's rotation centre, delta measured from the
 /// direction pointing from the leader back along the stack (toward the follower), so delta = pi is
 /// straight ahead of the assembly. Front O1 = delta in [2pi/3, 4pi/3]; sides O2 = O \ O1.
+/// Reversing (issue 19's cusp manoeuvres; not in the paper, whose assembly never reverses): the ROI
+/// is mirrored onto the FOLLOWER, delta measured from the follower toward the leader, so O1 lies
+/// behind the follower's rear, where the assembly goes (reversing(): the NMPC's plan says so, else
+/// the velocities; it is sticky while the robots stand, e.g. at the cusp).
 ///
 /// Additions to the paper (all configurable): per-obstacle hysteresis on every ROI border, a
 /// minimum dwell time before any transition that raises the speed, a clear time before Waiting
@@ -245,6 +249,15 @@ public:
   /// Zone of an obstacle given its previous zone (hysteresis). rho is the edge distance [m].
   Zone classify(double rho, double delta, Zone previous) const;
 
+  /// The direction of travel for this input: true when the assembly goes backward (follower first).
+  /// From the NMPC's leader plan when usable and it moves (its displacement along the leader's
+  /// heading), else from the mean of both robots' speeds beyond stop_speed, else the previous answer
+  /// (standing: the way it went or is planned to go). Does not change the automaton's state.
+  bool reversing(const SelectorInput& in) const;
+
+  /// True when the last update() looked at the ROI mirrored onto the follower (reversing).
+  bool lastReversing() const { return reversing_; }
+
   /// The path ahead of the leader for the pass assessment: the NMPC's leader plan when usable,
   /// else the ray ahead (follower -> leader), extended straight beyond rho_max.
   std::vector<PathPoint> pathAhead(const SelectorInput& in) const;
@@ -281,6 +294,7 @@ private:
   double decel_start_scale_{ 1.0 };
   double limited_scale_{ 1.0 };  ///< last speed scale of Limited Navigation (held while it dwells)
   std::map<int, Zone> zones_;    ///< previous zone per obstacle id (hysteresis memory)
+  bool reversing_{ false };      ///< the ROI of the last step was mirrored onto the follower
   std::map<int, Field> fields_;  ///< previous field per obstacle id (hysteresis memory)
   std::map<int, int> passes_;    ///< side each person was passable on in the last step (hysteresis memory)
   double passing_scale_{ 1.0 };  ///< last speed scale of Passing

@@ -115,8 +115,9 @@ BodyDistance distanceToSweep(const BodyGeometry& geometry, const std::vector<Ass
 
 /// True when the disc is behind the assembly's tail (nearest to the follower's rear or the stack's
 /// follower end) and the sweep does not bring the assembly any nearer (the distance is smallest on
-/// the current footprint, t = 0). The assembly never reverses, so such an obstacle can only be hit by
-/// walking into it; counting it would let a person queueing behind a stopped assembly hold it forever.
+/// the current footprint, t = 0). Going forward, such an obstacle can only be hit by walking into it;
+/// counting it would let a person queueing behind a stopped assembly hold it forever. Reversing, the
+/// sweep moves the tail toward it (the distance is smallest later), so it counts.
 bool behindTheTail(const BodyDistance& d);
 
 /// Field occupancy of one obstacle.

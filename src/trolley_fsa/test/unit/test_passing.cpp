@@ -360,11 +360,18 @@ TEST(Passing, WaitingResumesByPassingAStandingPerson)
 
 TEST(Passing, OnlyPeopleArePassedAndNotWhileReversing)
 {
+  // Reversing, the ROI is behind the follower (at x = -1.6): a person there is yielded to, never passed,
+  // and the same person ahead of the leader is where the assembly is not going.
   PassHarness r(hall());
-  r.walker(7, 3.2, 0.3);
+  r.walker(7, -1.6 - 3.2, 0.3);
   r.in.v_leader = r.in.v_follower = -0.2;
   EXPECT_EQ(r.step().mode, Mode::kDeceleration);
-  EXPECT_NE(r.last.reason.find("not passed: reversing"), std::string::npos) << r.last.reason;
+  EXPECT_NE(r.last.reason.find("behind (reversing) at 3.0 m (not passed: reversing)"), std::string::npos)
+      << r.last.reason;
+  PassHarness a(hall());
+  a.walker(7, 3.2, 0.3);
+  a.in.v_leader = a.in.v_follower = -0.2;
+  EXPECT_EQ(a.step().mode, Mode::kNavigation) << a.last.reason;
 
   PassHarness h(hall());
   h.walker(7, 3.2, 0.3);
