@@ -45,8 +45,8 @@ colcon: deps
 clean:
 	rm -rf build devel install log $(COLCON_BUILD) $(COLCON_INSTALL)
 
-# make format-check: every C++ file under src/ against .clang-format (not in make test: most existing
-# files differ in whitespace); FORMAT_BASE=REV checks only the lines changed since REV (e.g. main).
+# make format-check: every C++ file under src/ against .clang-format (make test runs the same check, one
+# JUnit case per package); FORMAT_BASE=REV checks only the lines changed since REV (e.g. main).
 FORMAT_BASE ?=
 .PHONY: format-check
 format-check:

@@ -38,6 +38,9 @@ if(CATKIN_ENABLE_TESTING)
   # is declared in package.xml and exported by catkin_package(); one JUnit case per package and check.
   catkin_run_tests_target(check sources check_sources.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/../../scripts/check-sources --root ${PROJECT_SOURCE_DIR}/../.. --quiet --xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/check_sources.xml")
+  # C++ layout (scripts/check-format): every source under src/ follows .clang-format; one JUnit case per package.
+  catkin_run_tests_target(check format check_format.xml
+    COMMAND "${PROJECT_SOURCE_DIR}/../../scripts/check-format --xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/check_format.xml")
   # ... and its rules on a fake workspace (each fails on what it names)
   catkin_run_tests_target(pytest check_sources pytest-check_sources.xml
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/unit/test_check_sources.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-check_sources.xml")

@@ -93,8 +93,8 @@ int main()
     }
     udp_us = ok == n ? 1e6 * std::chrono::duration<double>(clock::now() - u0).count() / n : -1.0;
   }
-  std::printf("decoded %zu frames in %.3f s; %d driver cycles, %.2f us each; odom distance %.2f m\n", decoded,
-              decode_s, cycles, cycle_us, driver.odometry().distance());
+  std::printf("decoded %zu frames in %.3f s; %d driver cycles, %.2f us each; odom distance %.2f m\n", decoded, decode_s,
+              cycles, cycle_us, driver.odometry().distance());
   std::printf("{\"benchmark\": \"base_driver_bench\", \"gateway_decode_mframes_per_s\": %.2f, "
               "\"driver_cycle_us\": %.2f, \"driver_cycles\": %d, \"odom_distance_m\": %.2f, "
               "\"udp_roundtrip_us\": %.1f, \"motion_allowed\": %s}\n",

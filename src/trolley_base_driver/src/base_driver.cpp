@@ -42,7 +42,8 @@ const char* phaseText(DriveChannel::Phase p)
 
 // =============================================================================================
 BaseDriver::BaseDriver(const BaseDriverParams& params, std::shared_ptr<can::Transport> transport)
-  : p_(params), transport_(std::move(transport))
+  : p_(params)
+  , transport_(std::move(transport))
 {
   p_.validate();
   if (!transport_)
@@ -122,8 +123,8 @@ void BaseDriver::superviseFaults(double now)
   if (m > malformed_seen_)
   {
     emit(DriverStatus::kWarn, "malformed",
-         std::to_string(m - malformed_seen_) + " malformed datagram(s) from " + transport_->describe() +
-             " dropped (" + std::to_string(m) + " in total); last: " + transport_->lastMalformed(),
+         std::to_string(m - malformed_seen_) + " malformed datagram(s) from " + transport_->describe() + " dropped (" +
+             std::to_string(m) + " in total); last: " + transport_->lastMalformed(),
          now);
     malformed_seen_ = m;
   }
@@ -195,9 +196,9 @@ void BaseDriver::busFailure(const std::string& why, double now)
 {
   // the link has closed the transport and scheduled the reopen
   bus_error_ = transport_->describe() + ": " + why;
-  emit(DriverStatus::kError, "bus failure", "transport failed, both drives stop on their own (master silent): " +
-                                                bus_error_ + "; reopening in " + std::to_string(link_->retryDelay()) +
-                                                " s",
+  emit(DriverStatus::kError, "bus failure",
+       "transport failed, both drives stop on their own (master silent): " + bus_error_ + "; reopening in " +
+           std::to_string(link_->retryDelay()) + " s",
        now);
   for (auto& d : drives_)
     d->goOffline();
@@ -498,10 +499,10 @@ DriverStatus BaseDriver::status(double now) const
     if (d->state() == State::kFault || d->state() == State::kFaultReactionActive)
       raise(DriverStatus::kError, n + " fault: " + d->lastEmcy());
     if (d->faults_unreported > 0)
-      raise(DriverStatus::kError, n + " fault since the last report: " + d->unreported_faults.back() +
-                                      (d->faults_unreported > 1
-                                           ? " (and " + std::to_string(d->faults_unreported - 1) + " more)"
-                                           : std::string()));
+      raise(DriverStatus::kError,
+            n + " fault since the last report: " + d->unreported_faults.back() +
+                (d->faults_unreported > 1 ? " (and " + std::to_string(d->faults_unreported - 1) + " more)"
+                                          : std::string()));
     if (!d->hop_error.empty())
       raise(DriverStatus::kWarn, n + ": " + d->hop_error);
     s.values.emplace_back(pre + "node id", std::to_string(d->params().node_id));
@@ -528,9 +529,9 @@ DriverStatus BaseDriver::status(double now) const
     raise(DriverStatus::kError, drive_stop_reason_);
   const std::size_t malformed = transport_->malformedCount();
   if (malformed > malformed_reported_)
-    raise(DriverStatus::kWarn, std::to_string(malformed - malformed_reported_) +
-                                   " malformed datagram(s) dropped since the last report; last: " +
-                                   transport_->lastMalformed());
+    raise(DriverStatus::kWarn,
+          std::to_string(malformed - malformed_reported_) +
+              " malformed datagram(s) dropped since the last report; last: " + transport_->lastMalformed());
   if (estop_)
     raise(DriverStatus::kWarn, "e-stop engaged");
   if (s.message.empty())
@@ -544,10 +545,10 @@ DriverStatus BaseDriver::status(double now) const
     s.values.emplace_back("last malformed", transport_->lastMalformed());
   s.values.emplace_back("master node id", std::to_string(p_.master_node_id));
   s.values.emplace_back("master heartbeats sent", std::to_string(master_heartbeats_));
-  s.values.emplace_back("drive supervision", "consumer heartbeat " + std::to_string(std::lround(p_.master_heartbeat_timeout * 1000.0)) +
-                                                 " ms, RPDO deadline " + std::to_string(std::lround(p_.rpdo_deadline * 1000.0)) +
-                                                 " ms, abort connection option " +
-                                                 std::to_string(p_.abort_connection_option_code));
+  s.values.emplace_back("drive supervision",
+                        "consumer heartbeat " + std::to_string(std::lround(p_.master_heartbeat_timeout * 1000.0)) +
+                            " ms, RPDO deadline " + std::to_string(std::lround(p_.rpdo_deadline * 1000.0)) +
+                            " ms, abort connection option " + std::to_string(p_.abort_connection_option_code));
   if (!bus_error_.empty())
     s.values.emplace_back("last bus error", bus_error_);
   s.values.emplace_back("hold reason", hold_reason_.empty() ? "none" : hold_reason_);

@@ -70,7 +70,8 @@ void BaseDriverParams::validate() const
     throw std::invalid_argument("base_driver parameter 'master_heartbeat_period' must be >= 1 / control_rate "
                                 "(the heartbeat is sent from the control cycle)");
   if (master_heartbeat_timeout > 65.535)
-    throw std::invalid_argument("base_driver parameter 'master_heartbeat_timeout' must be <= 65.535 s (0x1016 is in ms)");
+    throw std::invalid_argument(
+        "base_driver parameter 'master_heartbeat_timeout' must be <= 65.535 s (0x1016 is in ms)");
   if (master_heartbeat_timeout < master_heartbeat_period + 2.0 * control_period)
     throw std::invalid_argument("base_driver parameter 'master_heartbeat_timeout' must be >= "
                                 "master_heartbeat_period + 2 control periods");
@@ -78,10 +79,12 @@ void BaseDriverParams::validate() const
     throw std::invalid_argument("base_driver parameter 'rpdo_deadline' must be <= 65.535 s (0x1400:5 is in ms)");
   if (rpdo_deadline < 3.0 * control_period)
     throw std::invalid_argument("base_driver parameter 'rpdo_deadline' must be >= 3 control periods");
-  if (abort_connection_option_code < cia402::kAbortFaultSignal || abort_connection_option_code > cia402::kAbortQuickStop)
+  if (abort_connection_option_code < cia402::kAbortFaultSignal ||
+      abort_connection_option_code > cia402::kAbortQuickStop)
     throw std::invalid_argument("base_driver parameter 'abort_connection_option_code' must be 1 (fault), "
                                 "2 (disable voltage) or 3 (quick stop); 0 would leave the wheels driving "
-                                "when the driver dies, got " + std::to_string(abort_connection_option_code));
+                                "when the driver dies, got " +
+                                std::to_string(abort_connection_option_code));
 }
 
 const trolley::ParamTable<BaseDriverParams>& baseDriverParamTable()
@@ -98,25 +101,31 @@ const trolley::ParamTable<BaseDriverParams>& baseDriverParamTable()
           .add("right/polarity", &P::right, &D::polarity, "-", "+1: positive counts roll forward, -1: mirrored")
           .add("counts_per_rev", &P::counts_per_rev, "-", "encoder increments per motor revolution", Bounds::positive())
           .add("gear_ratio", &P::gear_ratio, "-", "motor revolutions per wheel revolution", Bounds::positive())
-          .add("drive_acceleration", &P::drive_acceleration, "rad/s^2", "profile acceleration 0x6083", Bounds::positive())
-          .add("drive_deceleration", &P::drive_deceleration, "rad/s^2", "profile deceleration 0x6084", Bounds::positive())
+          .add("drive_acceleration", &P::drive_acceleration, "rad/s^2", "profile acceleration 0x6083",
+               Bounds::positive())
+          .add("drive_deceleration", &P::drive_deceleration, "rad/s^2", "profile deceleration 0x6084",
+               Bounds::positive())
           .add("quick_stop_deceleration", &P::quick_stop_deceleration, "rad/s^2", "quick stop deceleration 0x6085",
                Bounds::positive())
-          .add("quick_stop_option_code", &P::quick_stop_option_code, "-", "0x605A: 2 ramp then disabled, 6 ramp and stay")
+          .add("quick_stop_option_code", &P::quick_stop_option_code, "-",
+               "0x605A: 2 ramp then disabled, 6 ramp and stay")
           .add("linear/max_velocity", &P::max_linear_velocity, "m/s", "commands beyond are clamped", Bounds::positive())
           .add("linear/max_acceleration", &P::max_linear_acceleration, "m/s^2", "ramp up", Bounds::positive())
           .add("linear/max_deceleration", &P::max_linear_deceleration, "m/s^2", "ramp down, also the watchdog's",
                Bounds::positive())
           .add("linear/reject_velocity", &P::reject_linear_velocity, "m/s", "commands beyond are ignored",
                Bounds::positive())
-          .add("angular/max_velocity", &P::max_angular_velocity, "rad/s", "commands beyond are clamped", Bounds::positive())
+          .add("angular/max_velocity", &P::max_angular_velocity, "rad/s", "commands beyond are clamped",
+               Bounds::positive())
           .add("angular/max_acceleration", &P::max_angular_acceleration, "rad/s^2", "ramp up", Bounds::positive())
           .add("angular/max_deceleration", &P::max_angular_deceleration, "rad/s^2", "ramp down", Bounds::positive())
           .add("angular/reject_velocity", &P::reject_angular_velocity, "rad/s", "commands beyond are ignored",
                Bounds::positive())
-          .add("max_wheel_velocity", &P::max_wheel_velocity, "rad/s", "per-wheel bound, curvature kept", Bounds::positive())
+          .add("max_wheel_velocity", &P::max_wheel_velocity, "rad/s", "per-wheel bound, curvature kept",
+               Bounds::positive())
           .add("cmd_timeout", &P::cmd_timeout, "s", "watchdog: ramp to zero, then quick stop", Bounds::positive())
-          .add("heartbeat_period", &P::heartbeat_period, "s", "drive heartbeat producer time 0x1017", Bounds::positive())
+          .add("heartbeat_period", &P::heartbeat_period, "s", "drive heartbeat producer time 0x1017",
+               Bounds::positive())
           .add("heartbeat_timeout", &P::heartbeat_timeout, "s", "a drive is lost after this", Bounds::positive())
           .add("feedback_timeout", &P::feedback_timeout, "s", "TPDO silence tolerated", Bounds::positive())
           .add("sdo_timeout", &P::sdo_timeout, "s", "per expedited SDO transfer", Bounds::positive())
@@ -126,7 +135,8 @@ const trolley::ParamTable<BaseDriverParams>& baseDriverParamTable()
           .add("fault_reset_backoff", &P::fault_reset_backoff, "s", "first fault reset after this, doubling",
                Bounds::positive())
           .add("fault_reset_backoff_max", &P::fault_reset_backoff_max, "s", "bound of the doubling")
-          .add("reopen_backoff", &P::reopen_backoff, "s", "first transport reopen after this, doubling", Bounds::positive())
+          .add("reopen_backoff", &P::reopen_backoff, "s", "first transport reopen after this, doubling",
+               Bounds::positive())
           .add("reopen_backoff_max", &P::reopen_backoff_max, "s", "bound of the doubling")
           .add("config_retry_backoff", &P::config_retry_backoff, "s", "retry a failed SDO configuration after this",
                Bounds::positive())
@@ -134,8 +144,8 @@ const trolley::ParamTable<BaseDriverParams>& baseDriverParamTable()
           .add("tpdo_event_period_ms", &P::tpdo_event_period_ms, "ms", "TPDO event timer without SYNC")
           .add("master_node_id", &P::master_node_id, "-", "our node id: heartbeat 0x700 + id")
           .add("master_heartbeat_period", &P::master_heartbeat_period, "s", "heartbeat we produce", Bounds::positive())
-          .add("master_heartbeat_timeout", &P::master_heartbeat_timeout, "s", "drives' consumer heartbeat time 0x1016:1",
-               Bounds::positive())
+          .add("master_heartbeat_timeout", &P::master_heartbeat_timeout, "s",
+               "drives' consumer heartbeat time 0x1016:1", Bounds::positive())
           .add("rpdo_deadline", &P::rpdo_deadline, "s", "RPDO1 deadline 0x1400:5", Bounds::positive())
           .add("abort_connection_option_code", &P::abort_connection_option_code, "-",
                "0x6007: 1 fault, 2 disable voltage, 3 quick stop")
@@ -145,7 +155,10 @@ const trolley::ParamTable<BaseDriverParams>& baseDriverParamTable()
   return t;
 }
 
-double BaseDriverParams::countsPerRadian() const { return counts_per_rev * gear_ratio / (2.0 * M_PI); }
+double BaseDriverParams::countsPerRadian() const
+{
+  return counts_per_rev * gear_ratio / (2.0 * M_PI);
+}
 
 const char* toString(CommandResult r)
 {

@@ -43,9 +43,15 @@ const char* toString(NmtCommand c)
   return "?";
 }
 
-can::Frame makeNmt(NmtCommand cmd, uint8_t node) { return can::Frame(kCobNmt, { static_cast<uint8_t>(cmd), node }); }
+can::Frame makeNmt(NmtCommand cmd, uint8_t node)
+{
+  return can::Frame(kCobNmt, { static_cast<uint8_t>(cmd), node });
+}
 
-can::Frame makeSync() { return can::Frame(kCobSync, {}); }
+can::Frame makeSync()
+{
+  return can::Frame(kCobSync, {});
+}
 
 can::Frame makeHeartbeat(uint8_t node, NmtState state)
 {
@@ -304,8 +310,9 @@ bool SdoClient::handle(const can::Frame& f)
       failed_ = true;
       outstanding_ = false;
       char buf[160];
-      std::snprintf(buf, sizeof(buf), "SDO read 0x%04X:%02X (%s) from node %u returned 0x%08X, expected 0x%08X (mask 0x%08X)",
-                    r.index, r.subindex, r.label.c_str(), node_, static_cast<unsigned>(m.value),
+      std::snprintf(buf, sizeof(buf),
+                    "SDO read 0x%04X:%02X (%s) from node %u returned 0x%08X, expected 0x%08X (mask 0x%08X)", r.index,
+                    r.subindex, r.label.c_str(), node_, static_cast<unsigned>(m.value),
                     static_cast<unsigned>(r.expected), static_cast<unsigned>(r.expect_mask));
       error_ = buf;
       return true;

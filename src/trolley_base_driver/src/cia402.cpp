@@ -88,7 +88,7 @@ Command decodeControlword(uint16_t cw)
   if ((cw & 0x0007) == 0x0006)
     return Command::kShutdown;  // x 1 1 0
   if ((cw & 0x000F) == 0x0007)
-    return Command::kSwitchOn;  // 0 1 1 1
+    return Command::kSwitchOn;       // 0 1 1 1
   return Command::kEnableOperation;  // 1 1 1 1
 }
 

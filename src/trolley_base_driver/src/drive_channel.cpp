@@ -94,7 +94,8 @@ std::vector<SdoRequest> DriveChannel::configuration() const
   }
   const double cpr = bp_.countsPerRadian();
   auto accel = [cpr](double rad_s2) { return static_cast<uint32_t>(std::lround(rad_s2 * cpr)); };
-  w(cia402::kModesOfOperation, 0, 1, static_cast<uint8_t>(cia402::kModeProfileVelocity), "mode of operation = profile velocity");
+  w(cia402::kModesOfOperation, 0, 1, static_cast<uint8_t>(cia402::kModeProfileVelocity),
+    "mode of operation = profile velocity");
   w(cia402::kProfileAcceleration, 0, 4, accel(bp_.drive_acceleration), "profile acceleration");
   w(cia402::kProfileDeceleration, 0, 4, accel(bp_.drive_deceleration), "profile deceleration");
   w(cia402::kQuickStopDeceleration, 0, 4, accel(bp_.quick_stop_deceleration), "quick stop deceleration");
@@ -136,7 +137,10 @@ void DriveChannel::goOffline()
   enabled_by_us = false;
 }
 
-bool DriveChannel::heartbeatLost(double now) const { return phase_ != Phase::kOffline && hb_.lost(now); }
+bool DriveChannel::heartbeatLost(double now) const
+{
+  return phase_ != Phase::kOffline && hb_.lost(now);
+}
 
 bool DriveChannel::feedbackLost(double now) const
 {

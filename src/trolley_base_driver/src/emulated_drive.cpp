@@ -349,7 +349,7 @@ void EmulatedDrive::step(double now, double dt, std::vector<can::Frame>& tx)
   if (silent(now))
   {
     if (nmt_ == NmtState::kUnknown)
-      return;  // powered off
+      return;                      // powered off
     std::vector<can::Frame> lost;  // cable glitch: the drive runs on, nothing reaches the bus
     stepAlive(now, dt, lost);
     return;
@@ -422,11 +422,11 @@ void EmulatedDrive::stepAlive(double now, double dt, std::vector<can::Frame>& tx
       velocity_ = 0.0;  // power stage off
       break;
   }
-  setOd(cia402::kStatusword, 0, cia402::statusword(state_) |
-                                    (state_ == State::kOperationEnabled &&
-                                             std::fabs(velocity_ - targetVelocity()) < 1.0
-                                         ? cia402::kSwTargetReached
-                                         : 0));
+  setOd(cia402::kStatusword, 0,
+        cia402::statusword(state_) |
+            (state_ == State::kOperationEnabled && std::fabs(velocity_ - targetVelocity()) < 1.0
+                 ? cia402::kSwTargetReached
+                 : 0));
 
   // encoder: the simulator's wheel when fresh, else our own integration
   const double cpr = countsPerRadian(p_);
@@ -439,7 +439,8 @@ void EmulatedDrive::stepAlive(double now, double dt, std::vector<can::Frame>& tx
       ext_offset_set_ = true;
     }
     position_ = counts - ext_offset_;
-    setOd(cia402::kVelocityActual, 0, static_cast<uint32_t>(static_cast<int32_t>(std::lround(p_.polarity * ext_velocity_ * cpr))));
+    setOd(cia402::kVelocityActual, 0,
+          static_cast<uint32_t>(static_cast<int32_t>(std::lround(p_.polarity * ext_velocity_ * cpr))));
   }
   else
   {

@@ -17,10 +17,16 @@ namespace detail
 {
 constexpr uint32_t kPdoInvalid = 0x80000000u;
 
-inline double countsPerRadian(const EmulatedDriveParams& p) { return p.counts_per_rev * p.gear_ratio / (2.0 * M_PI); }
+inline double countsPerRadian(const EmulatedDriveParams& p)
+{
+  return p.counts_per_rev * p.gear_ratio / (2.0 * M_PI);
+}
 
 /// Bytes of a PDO mapping entry (its low byte is the length in bits).
-inline uint8_t sizeOfBits(uint32_t mapping) { return static_cast<uint8_t>((mapping & 0xFF) / 8); }
+inline uint8_t sizeOfBits(uint32_t mapping)
+{
+  return static_cast<uint8_t>((mapping & 0xFF) / 8);
+}
 
 /// `v` of `size` bytes as a signed value.
 inline int32_t asSigned(uint32_t v, uint8_t size)

@@ -29,7 +29,7 @@ void EmulatedDrive::defaults(bool communication_only)
   add(0x1400, 0, 1, 5, false, false);
   add(0x1400, 1, 4, 0x200u + node_, true, false);
   add(0x1400, 2, 1, 255, true, false);
-  add(0x1400, 5, 2, 0, true, false);             // RPDO deadline (event timer) [ms]; 0 = off
+  add(0x1400, 5, 2, 0, true, false);  // RPDO deadline (event timer) [ms]; 0 = off
   add(0x1600, 0, 1, 2, true, false);
   add(0x1600, 1, 4, 0x60400010u, true, false);
   add(0x1600, 2, 4, 0x60FF0020u, true, false);
@@ -91,7 +91,10 @@ bool EmulatedDrive::read(uint16_t index, uint8_t sub, uint32_t& value) const
   return true;
 }
 
-int32_t EmulatedDrive::targetVelocity() const { return static_cast<int32_t>(od(cia402::kTargetVelocity)); }
+int32_t EmulatedDrive::targetVelocity() const
+{
+  return static_cast<int32_t>(od(cia402::kTargetVelocity));
+}
 
 uint32_t EmulatedDrive::sdoWriteCheck(uint16_t index, uint8_t sub, uint8_t size, uint32_t value) const
 {

@@ -41,11 +41,15 @@ void LoopbackBus::deliver(const LoopbackEndpoint* from, const Frame& f)
 }
 
 LoopbackEndpoint::LoopbackEndpoint(std::shared_ptr<LoopbackBus> bus, std::string name)
-  : bus_(std::move(bus)), name_(std::move(name))
+  : bus_(std::move(bus))
+  , name_(std::move(name))
 {
 }
 
-LoopbackEndpoint::~LoopbackEndpoint() { close(); }
+LoopbackEndpoint::~LoopbackEndpoint()
+{
+  close();
+}
 
 bool LoopbackEndpoint::open(std::string& error)
 {

@@ -20,7 +20,10 @@ namespace can
 
 namespace
 {
-std::string errnoText(const std::string& what) { return what + ": " + std::strerror(errno); }
+std::string errnoText(const std::string& what)
+{
+  return what + ": " + std::strerror(errno);
+}
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------

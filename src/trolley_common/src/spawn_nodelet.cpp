@@ -55,7 +55,8 @@ class ManagerLog
 {
 public:
   ManagerLog(ros::NodeHandle& nh, const std::string& manager, const std::string& nodelet)
-    : manager_(ros::names::resolve(manager)), nodelet_(nodelet)
+    : manager_(ros::names::resolve(manager))
+    , nodelet_(nodelet)
   {
     // rosout's aggregate when the rosout node runs (roslaunch); rostest starts none, so then every
     // node's own /rosout (the manager's among them)
@@ -197,9 +198,9 @@ int fail(const std::string& name, const std::string& type, const std::string& re
   ros::param::set("/trolley/startup/failures" + name, entry);
   const bool signal_parent = end_launch && parent > 1 && isRoslaunch(parent);
   ROS_FATAL("spawn_nodelet: %s (%s) failed to start: %s; %s", name.c_str(), type.c_str(), reason.c_str(),
-            signal_parent ? "ending the launch" :
-                            (end_launch ? "not started by roslaunch, so the launch is left to its owner" :
-                                          "~end_launch_on_failure is false, so the launch goes on"));
+            signal_parent ? "ending the launch"
+                          : (end_launch ? "not started by roslaunch, so the launch is left to its owner"
+                                        : "~end_launch_on_failure is false, so the launch goes on"));
   if (signal_parent)
   {
     ros::WallDuration(0.2).sleep();  // let the FATAL line reach /rosout before the shutdown
@@ -215,17 +216,18 @@ int fail(const std::string& name, const std::string& type, const std::string& re
 /// The spawner's own private parameters.
 struct SpawnSettings
 {
-  double spawn_timeout{ 60.0 };       ///< wall time for the manager to come up [s]
+  double spawn_timeout{ 60.0 };        ///< wall time for the manager to come up [s]
   bool end_launch_on_failure{ true };  ///< SIGINT to a parent roslaunch when the load fails
 };
 
 const trolley::ParamTable<SpawnSettings>& spawnSettingsTable()
 {
   using S = SpawnSettings;
-  static const auto t =
-      trolley::ParamTable<S>()
-          .add("spawn_timeout", &S::spawn_timeout, "s", "wall time for the manager to come up", trolley::Bounds::positive())
-          .add("end_launch_on_failure", &S::end_launch_on_failure, "end a parent roslaunch when the load fails");
+  static const auto t = trolley::ParamTable<S>()
+                            .add("spawn_timeout", &S::spawn_timeout, "s", "wall time for the manager to come up",
+                                 trolley::Bounds::positive())
+                            .add("end_launch_on_failure", &S::end_launch_on_failure,
+                                 "end a parent roslaunch when the load fails");
   return t;
 }
 
@@ -281,9 +283,10 @@ int main(int argc, char** argv)
     // nodelet 1.10 answers a throwing onInit() with a failed call, newer versions with success=false
     std::string reason = log.reason(2.0);
     if (reason.empty())
-      reason = called ? "manager '" + manager + "' answered success=false (the reason is in the manager's log)" :
-                        "the call of " + manager + "/load_nodelet failed (the reason is in the manager's log; "
-                        "did the manager die?)";
+      reason = called ? "manager '" + manager + "' answered success=false (the reason is in the manager's log)"
+                      : "the call of " + manager +
+                            "/load_nodelet failed (the reason is in the manager's log; "
+                            "did the manager die?)";
     return fail(name, type, reason, end_launch);
   }
   if (ros::param::has("/trolley/startup/failures" + name))

@@ -25,7 +25,8 @@ class JointStateBridge
 {
 public:
   JointStateBridge(ros::NodeHandle& nh, ros::NodeHandle& pnh, const std::string& robot, double rate)
-    : robot_(robot), leader_(robot == "leader")
+    : robot_(robot)
+    , leader_(robot == "leader")
   {
     names_ = { robot + "/left_wheel_joint", robot + "/right_wheel_joint", robot + "/gripper_joint" };
     pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);

@@ -69,8 +69,8 @@ int main(int argc, char** argv)
 
   const double ups = events.size() / best;
   const double late_ups = events.size() / late_time;
-  std::printf("events %zu (%zu measurements) over %.0f s of drive, checksum %.6f\n", events.size(), measurements,
-              drive, checksum);
+  std::printf("events %zu (%zu measurements) over %.0f s of drive, checksum %.6f\n", events.size(), measurements, drive,
+              checksum);
   std::printf("in order: %.3f s -> %.0f updates/s (%.2f us each)\n", best, ups, 1e6 / ups);
   std::printf("late (%zu replays): %.3f s -> %.0f updates/s\n", replays, late_time, late_ups);
   std::printf("{\"bench\": \"ekf_bench\", \"updates_per_s\": %.0f, \"us_per_update\": %.3f, "

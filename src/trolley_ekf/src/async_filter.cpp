@@ -95,11 +95,20 @@ void AsyncFilter::reset()
   stats_ = {};
 }
 
-double AsyncFilter::time() const { return current().t; }
+double AsyncFilter::time() const
+{
+  return current().t;
+}
 
-int AsyncFilter::resetCount(Robot r) const { return current().resets[static_cast<int>(r)]; }
+int AsyncFilter::resetCount(Robot r) const
+{
+  return current().resets[static_cast<int>(r)];
+}
 
-const ResetRecord& AsyncFilter::lastReset() const { return current().last_reset; }
+const ResetRecord& AsyncFilter::lastReset() const
+{
+  return current().last_reset;
+}
 
 AddResult AsyncFilter::addOdometry(double stamp, Robot robot, double v, double omega, const ClockReading& arrival)
 {
@@ -248,9 +257,8 @@ AddResult AsyncFilter::add(const Event& e, const ClockReading& arrival)
 void AsyncFilter::prune()
 {
   const double newest = current().t;
-  while (!history_.empty() &&
-         (history_.front().event.stamp < newest - params_.history_length ||
-          history_.size() > static_cast<std::size_t>(params_.max_history_events)))
+  while (!history_.empty() && (history_.front().event.stamp < newest - params_.history_length ||
+                               history_.size() > static_cast<std::size_t>(params_.max_history_events)))
   {
     base_ = history_.front().after;
     history_.pop_front();
@@ -304,7 +312,8 @@ AddResult AsyncFilter::apply(State& s, const Event& e) const
         res.reason = "marker before both robot poses are initialised";
         return res;
       }
-      const UpdateOutcome u = updateMarker(s.x, s.P, e.z.head<2>(), e.R.topLeftCorner<2, 2>(), params_.marker_gate_chi2);
+      const UpdateOutcome u = updateMarker(s.x, s.P, e.z.head<2>(), e.R.topLeftCorner<2, 2>(),
+                                           params_.marker_gate_chi2);
       res.mahalanobis2 = u.mahalanobis2;
       if (u.status == UpdateStatus::kGated)
         ++s.marker_rejection_streak;
@@ -377,8 +386,7 @@ AddResult AsyncFilter::applyPose(State& s, const Event& e) const
   const int j = 1 - i;
   const bool corroborated = s.init[j] && s.rejection_streak[j] == 0 &&
                             e.stamp - s.pose_accept_stamp[j] <= params_.pose_timeout &&
-                            s.marker_rejection_streak == 0 &&
-                            e.stamp - s.marker_accept_stamp <= params_.marker_timeout;
+                            s.marker_rejection_streak == 0 && e.stamp - s.marker_accept_stamp <= params_.marker_timeout;
   if (!corroborated && ((jumped && s.rejection_streak[i] >= params_.jump_confirmations) ||
                         s.rejection_streak[i] >= params_.stuck_rejections))
   {
@@ -390,16 +398,17 @@ AddResult AsyncFilter::applyPose(State& s, const Event& e) const
     s.last_reset.yaw = nu(2);
     res.outcome = Outcome::kReset;
     res.reason = std::string(sensorName(e.sensor)) +
-                 format(jumped ? " jumped %.2f m / %.2f rad: re-initialised" :
-                                 " gated repeatedly (%.2f m / %.2f rad): re-initialised",
+                 format(jumped ? " jumped %.2f m / %.2f rad: re-initialised"
+                               : " gated repeatedly (%.2f m / %.2f rad): re-initialised",
                         dist, nu(2));
     return res;
   }
   res.outcome = Outcome::kRejectedGate;
   res.reason = std::string(sensorName(e.sensor)) +
                format(" gated: d2 %.1f > %.1f", u.mahalanobis2, params_.pose_gate_chi2) +
-               (corroborated ? std::string(" (contradicts the ") + (j == 0 ? "leader" : "follower") + " pose and the marker)" :
-                               std::string());
+               (corroborated
+                    ? std::string(" (contradicts the ") + (j == 0 ? "leader" : "follower") + " pose and the marker)"
+                    : std::string());
   return res;
 }
 

@@ -103,15 +103,19 @@ private:
     // computers, where a delayed ACK would hold a message up to 40 ms (README, two computers).
     const ros::TransportHints fast = ros::TransportHints().tcpNoDelay();
     subs_.push_back(nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
-        "leader/localization/pose", 20, [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { onPose(*m, Robot::kLeader); },
+        "leader/localization/pose", 20,
+        [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { onPose(*m, Robot::kLeader); },
         ros::VoidConstPtr(), fast));
     subs_.push_back(nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
-        "follower/localization/pose", 20, [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { onPose(*m, Robot::kFollower); },
+        "follower/localization/pose", 20,
+        [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { onPose(*m, Robot::kFollower); },
         ros::VoidConstPtr(), fast));
     subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
-        "leader/odom", 50, [this](const nav_msgs::Odometry::ConstPtr& m) { onOdom(*m, Robot::kLeader); }, ros::VoidConstPtr(), fast));
+        "leader/odom", 50, [this](const nav_msgs::Odometry::ConstPtr& m) { onOdom(*m, Robot::kLeader); },
+        ros::VoidConstPtr(), fast));
     subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
-        "follower/odom", 50, [this](const nav_msgs::Odometry::ConstPtr& m) { onOdom(*m, Robot::kFollower); }, ros::VoidConstPtr(), fast));
+        "follower/odom", 50, [this](const nav_msgs::Odometry::ConstPtr& m) { onOdom(*m, Robot::kFollower); },
+        ros::VoidConstPtr(), fast));
     subs_.push_back(nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
         "trolley/marker", 20, [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { onMarker(*m); },
         ros::VoidConstPtr(), fast));
@@ -198,8 +202,8 @@ private:
   {
     if (m.header.frame_id != settings_.follower_base_frame)
     {
-      NODELET_WARN_THROTTLE(2.0, "trolley_ekf: marker in frame '%s' dropped (expected '%s')",
-                            m.header.frame_id.c_str(), settings_.follower_base_frame.c_str());
+      NODELET_WARN_THROTTLE(2.0, "trolley_ekf: marker in frame '%s' dropped (expected '%s')", m.header.frame_id.c_str(),
+                            settings_.follower_base_frame.c_str());
       return;
     }
     if (!acceptStamp(m.header.stamp, "marker"))
@@ -274,7 +278,8 @@ private:
     const double now = ros::Time::now().toSec();
     const auto est = filter_->estimate(now);
     if (last_valid_)
-      stat.summary(last_status_.empty() ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN,
+      stat.summary(last_status_.empty() ? diagnostic_msgs::DiagnosticStatus::OK
+                                        : diagnostic_msgs::DiagnosticStatus::WARN,
                    last_status_.empty() ? "estimate valid" : last_status_);
     else
       stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, last_status_.empty() ? "not valid" : last_status_);

@@ -69,7 +69,8 @@ const trolley::ParamTable<EkfParams>& ekfParamTable()
 void EkfParams::validate() const
 {
   ekfParamTable().check(*this, "ekf parameter ");
-  trolley::requireAtLeast(stuck_rejections, jump_confirmations, "ekf parameter 'stuck_rejections' (>= jump_confirmations)");
+  trolley::requireAtLeast(stuck_rejections, jump_confirmations,
+                          "ekf parameter 'stuck_rejections' (>= jump_confirmations)");
 }
 
 }  // namespace trolley_ekf

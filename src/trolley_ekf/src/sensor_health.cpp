@@ -41,7 +41,8 @@ SensorHealth SensorHealthMonitor::report(const AsyncFilter& filter, Sensor s, co
   else if (h.rejected_since_last > 0)
   {
     h.level = HealthLevel::kWarn;
-    std::snprintf(buf, sizeof(buf), "%llu rejected since last report", static_cast<unsigned long long>(h.rejected_since_last));
+    std::snprintf(buf, sizeof(buf), "%llu rejected since last report",
+                  static_cast<unsigned long long>(h.rejected_since_last));
     h.message = buf;
   }
   else

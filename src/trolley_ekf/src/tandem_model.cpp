@@ -11,8 +11,7 @@ namespace
 
 template <int M>
 UpdateOutcome kalmanUpdate(Vector6d& x, Matrix6d& P, const Eigen::Matrix<double, M, 1>& nu,
-                           const Eigen::Matrix<double, M, 6>& H, const Eigen::Matrix<double, M, M>& R,
-                           double gate_chi2)
+                           const Eigen::Matrix<double, M, 6>& H, const Eigen::Matrix<double, M, M>& R, double gate_chi2)
 {
   UpdateOutcome out;
   out.innovation.head<M>() = nu;

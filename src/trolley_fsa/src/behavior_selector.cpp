@@ -38,8 +38,8 @@ enum class Guard
 
 struct Transition
 {
-  int number;      ///< row number, reported in Decision::transition
-  bool any_from;   ///< row applies in every mode except `to`
+  int number;     ///< row number, reported in Decision::transition
+  bool any_from;  ///< row applies in every mode except `to`
   Mode from;
   Condition when;
   Guard guard;
@@ -103,7 +103,10 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0)
   return buf;
 }
 
-bool finite(double v) { return std::isfinite(v); }
+bool finite(double v)
+{
+  return std::isfinite(v);
+}
 }  // namespace
 
 BehaviorSelector::BehaviorSelector(const SelectorParams& params, const BodyGeometry& geometry)
@@ -197,8 +200,8 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     state_kind = InputProblem::kStateUnusable;
     state_problem = "assembly state has no usable leader/follower positions";
   }
-  else if (!finite(in.theta_leader) || !finite(in.theta_follower) || !finite(in.v_leader) ||
-           !finite(in.omega_leader) || !finite(in.v_follower) || !finite(in.omega_follower))
+  else if (!finite(in.theta_leader) || !finite(in.theta_follower) || !finite(in.v_leader) || !finite(in.omega_leader) ||
+           !finite(in.v_follower) || !finite(in.omega_follower))
   {
     state_kind = InputProblem::kStateUnusable;
     state_problem = "assembly state has non-finite headings or velocities (the fields cannot be swept)";
@@ -363,8 +366,9 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   const double data_credit = now - last_blocked_ + p.clear_time - p.data_clear_time;
   ev.clear_for = std::min(now - last_any_, data_credit);
   ev.front_clear_for = std::min(now - last_front_, data_credit);
-  ev.stopped = state_problem.empty() && std::fabs(in.v_leader) < p.stop_speed && std::fabs(in.v_follower) < p.stop_speed &&
-               std::fabs(in.omega_leader) < p.stop_omega && std::fabs(in.omega_follower) < p.stop_omega;
+  ev.stopped = state_problem.empty() && std::fabs(in.v_leader) < p.stop_speed &&
+               std::fabs(in.v_follower) < p.stop_speed && std::fabs(in.omega_leader) < p.stop_omega &&
+               std::fabs(in.omega_follower) < p.stop_omega;
 
   // ---- the table ----------------------------------------------------------------------------
   auto holds = [&](Condition c) {
@@ -441,8 +445,9 @@ Decision BehaviorSelector::update(const SelectorInput& in)
       break;
     }
     case Mode::kDeceleration:
-      d.speed_scale =
-          p.decel_ramp_time > 0.0 ? decel_start_scale_ * std::max(0.0, 1.0 - (now - mode_since_) / p.decel_ramp_time) : 0.0;
+      d.speed_scale = p.decel_ramp_time > 0.0
+                          ? decel_start_scale_ * std::max(0.0, 1.0 - (now - mode_since_) / p.decel_ramp_time)
+                          : 0.0;
       d.hold = true;
       break;
     case Mode::kWaiting:
@@ -499,7 +504,10 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     // Everything that asks for the stop: the ROI's front and the protective field.
     const ObstacleInput* first = nearest_front ? nearest_front : nearest_protective;
     d.obstacle_id = first->id;
-    std::string front = nearest_front ? roi_cause(*nearest_front, reversing_ ? " behind (reversing) at %.1f m" : " in front at %.1f m", rho_front) : std::string();
+    std::string front = nearest_front
+                            ? roi_cause(*nearest_front,
+                                        reversing_ ? " behind (reversing) at %.1f m" : " in front at %.1f m", rho_front)
+                            : std::string();
     if (!front_not_passed.empty())
       front += " (not passed: " + front_not_passed + ")";
     cause = join(front, nearest_protective ? field_cause(*nearest_protective, bd_protective, Field::kProtective)

@@ -245,7 +245,7 @@ private:
     input_.leader_plan = leader_plan_.poses;
     input_.follower_plan = follower_plan_.poses;
     input_.plan_times = leader_plan_.times.size() == follower_plan_.times.size() ? leader_plan_.times
-                                                                                  : std::vector<double>();
+                                                                                 : std::vector<double>();
   }
 
   // ---- output ----------------------------------------------------------------------------------
@@ -338,8 +338,8 @@ private:
                                  front_active ? 0.45 : 0.15));
     arr.markers.push_back(
         sector(now, 1, p.roi_delta_min, p.front_delta_min, c[0], c[1], c[2], side_active ? 0.45 : 0.15));
-    arr.markers.push_back(sector(now, 2, 2.0 * M_PI - p.front_delta_min, 2.0 * M_PI - p.roi_delta_min, c[0], c[1],
-                                 c[2], side_active ? 0.45 : 0.15));
+    arr.markers.push_back(sector(now, 2, 2.0 * M_PI - p.front_delta_min, 2.0 * M_PI - p.roi_delta_min, c[0], c[1], c[2],
+                                 side_active ? 0.45 : 0.15));
     visualization_msgs::Marker text;
     text.header.frame_id = marker_frame_;
     text.header.stamp = now;

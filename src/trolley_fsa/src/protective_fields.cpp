@@ -9,11 +9,15 @@ namespace trolley_fsa
 {
 namespace
 {
-bool finitePose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta); }
+bool finitePose(const Pose2& p)
+{
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+}
 
 Pose2 lerp(const Pose2& a, const Pose2& b, double s)
 {
-  return { a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), trolley::wrapAngle(a.theta + s * trolley::wrapAngle(b.theta - a.theta)) };
+  return { a.x + s * (b.x - a.x), a.y + s * (b.y - a.y),
+           trolley::wrapAngle(a.theta + s * trolley::wrapAngle(b.theta - a.theta)) };
 }
 
 AssemblySample lerp(const AssemblySample& a, const AssemblySample& b, double s)
@@ -160,8 +164,8 @@ std::vector<AssemblySample> sweepFromPlan(const AssemblySample& current, const s
 }
 
 std::vector<AssemblySample> sweepFromVelocity(const AssemblySample& current, double v_leader, double omega_leader,
-                                              double v_follower, double omega_follower, double horizon,
-                                              double max_step, double max_turn)
+                                              double v_follower, double omega_follower, double horizon, double max_step,
+                                              double max_turn)
 {
   std::vector<AssemblySample> raw{ current };
   const bool finite_v = std::isfinite(v_leader) && std::isfinite(omega_leader) && std::isfinite(v_follower) &&

@@ -84,10 +84,10 @@ const trolley::ParamTable<SelectorParams>& selectorParamTable()
 const trolley::ParamTable<NodeSettings>& nodeSettingsTable()
 {
   using S = NodeSettings;
-  static const auto t =
-      trolley::ParamTable<S>()
-          .add("rate", &S::rate, "Hz", "/trolley/behavior publishing rate, ROS time", Bounds::positive())
-          .add("marker_frame", &S::marker_frame, "frame of /trolley/fsa/roi_markers");
+  static const auto t = trolley::ParamTable<S>()
+                            .add("rate", &S::rate, "Hz", "/trolley/behavior publishing rate, ROS time",
+                                 Bounds::positive())
+                            .add("marker_frame", &S::marker_frame, "frame of /trolley/fsa/roi_markers");
   return t;
 }
 
@@ -100,9 +100,9 @@ void SelectorParams::validate() const
     throw trolley::ParamError("fsa parameter 'front_delta_min'",
                               "must be in [roi_delta_min, pi), got " + trolley::formatNumber(front_delta_min));
   if (!(warning_distance > protective_distance))
-    throw trolley::ParamError("fsa parameter 'warning_distance'", "must exceed protective_distance (" +
-                                                                  trolley::formatNumber(protective_distance) + "), got " +
-                                                                  trolley::formatNumber(warning_distance));
+    throw trolley::ParamError("fsa parameter 'warning_distance'",
+                              "must exceed protective_distance (" + trolley::formatNumber(protective_distance) +
+                                  "), got " + trolley::formatNumber(warning_distance));
   if (!(protective_distance + field_hysteresis < warning_distance))
     throw trolley::ParamError("fsa parameter 'field_hysteresis'",
                               "must keep protective_distance + field_hysteresis below warning_distance, got " +

@@ -48,7 +48,11 @@ protected:
     ASSERT_GT(behavior_sub_.getNumPublishers(), 0u) << "nodelet did not come up";
   }
 
-  void behaviorCb(const trolley_msgs::Behavior::ConstPtr& msg) { last_ = *msg; ++count_; }
+  void behaviorCb(const trolley_msgs::Behavior::ConstPtr& msg)
+  {
+    last_ = *msg;
+    ++count_;
+  }
   void markerCb(const visualization_msgs::MarkerArray::ConstPtr& msg) { markers_ = *msg; }
 
   /// Advances sim time by `seconds`, publishing the inputs at 10 Hz (obstacles only if `obstacles`).

@@ -42,8 +42,7 @@ double AssemblyKinematics::minTurningRadius() const
   return l_ / (2.0 * std::tan(max_steer_));
 }
 
-Pose2 AssemblyKinematics::eulerStep(const Pose2& q, double phi_leader, double phi_follower, double v,
-                                    double dt) const
+Pose2 AssemblyKinematics::eulerStep(const Pose2& q, double phi_leader, double phi_follower, double v, double dt) const
 {
   const double beta = slipAngle(phi_leader, phi_follower);
   Pose2 r;
@@ -79,8 +78,8 @@ AssemblyStateSpace::AssemblyStateSpace(const AssemblyKinematics& kinematics) : k
   setName("Assembly" + getName());
 }
 
-void AssemblyStateSpace::propagate(const ompl::base::State* from, double phi_leader, double phi_follower,
-                                   double ds, ompl::base::State* to) const
+void AssemblyStateSpace::propagate(const ompl::base::State* from, double phi_leader, double phi_follower, double ds,
+                                   ompl::base::State* to) const
 {
   fromPose(kinematics_.propagate(toPose(from), phi_leader, phi_follower, ds), to);
 }

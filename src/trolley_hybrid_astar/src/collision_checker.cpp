@@ -106,8 +106,7 @@ GridCollisionChecker::GridCollisionChecker(const trolley::Grid& grid, const Asse
       f[x] = tmp[static_cast<std::size_t>(y) * width_ + x];
     edt1d(f, d, v, z, width_);
     for (int x = 0; x < width_; ++x)
-      dist_[static_cast<std::size_t>(y) * width_ + x] =
-          static_cast<float>(d[x] == inf ? 1e9 : std::sqrt(d[x]) * res_);
+      dist_[static_cast<std::size_t>(y) * width_ + x] = static_cast<float>(d[x] == inf ? 1e9 : std::sqrt(d[x]) * res_);
   }
 
   // Exact test pieces: the union of the parts as few rectangles. A robot box that reaches beyond
@@ -187,8 +186,7 @@ bool GridCollisionChecker::insideMap(double x, double y) const
 {
   double lx, ly, lth;
   toLocal(x, y, 0.0, lx, ly, lth);
-  return std::isfinite(lx) && std::isfinite(ly) && lx >= 0.0 && ly >= 0.0 && lx < width_ * res_ &&
-         ly < height_ * res_;
+  return std::isfinite(lx) && std::isfinite(ly) && lx >= 0.0 && ly >= 0.0 && lx < width_ * res_ && ly < height_ * res_;
 }
 
 bool GridCollisionChecker::cellOccupied(int cx, int cy) const

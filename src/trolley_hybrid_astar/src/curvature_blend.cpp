@@ -40,16 +40,16 @@ void blendRun(const std::vector<Pose2>& run, double window, double step, bool wi
   const int half = static_cast<int>(std::floor(0.5 * window / h));
   auto mirrored = [&](int i) -> Pose2 {
     const bool before = i < 0;
-    const int e = before ? 0 : n;               // the end mirrored at
+    const int e = before ? 0 : n;                                     // the end mirrored at
     const int j = before ? std::min(n, -i) : std::max(0, 2 * n - i);  // its image inside
     const Pose2& o = u[e];
     const Pose2& nb = u[before ? 1 : n - 1];
-    double tx = o.x - nb.x, ty = o.y - nb.y;    // direction through the end
+    double tx = o.x - nb.x, ty = o.y - nb.y;  // direction through the end
     const double tl = std::hypot(tx, ty);
     tx /= tl;
     ty /= tl;
     const double dx = u[j].x - o.x, dy = u[j].y - o.y;
-    const double along = dx * tx + dy * ty;     // flip the component along the direction
+    const double along = dx * tx + dy * ty;  // flip the component along the direction
     return { u[j].x - 2.0 * along * tx, u[j].y - 2.0 * along * ty, 2.0 * o.theta - u[j].theta };
   };
   auto at = [&](int i) { return (i < 0 || i > n) ? mirrored(i) : u[i]; };

@@ -8,7 +8,8 @@ namespace trolley_hybrid_astar
 {
 
 DijkstraHeuristic::DijkstraHeuristic(std::shared_ptr<const GridCollisionChecker> env, double cell_size)
-  : env_(std::move(env)), cell_(cell_size)
+  : env_(std::move(env))
+  , cell_(cell_size)
 {
   cw_ = static_cast<int>(std::ceil(env_->width() * env_->resolution() / cell_));
   ch_ = static_cast<int>(std::ceil(env_->height() * env_->resolution() / cell_));
@@ -23,8 +24,10 @@ DijkstraHeuristic::DijkstraHeuristic(std::shared_ptr<const GridCollisionChecker>
     {
       if (env_->cellDistance(mx, my) < threshold)
         continue;
-      const int cx0 = static_cast<int>(mx * res / cell_), cx1 = std::min(cw_ - 1, static_cast<int>((mx + 1) * res / cell_));
-      const int cy0 = static_cast<int>(my * res / cell_), cy1 = std::min(ch_ - 1, static_cast<int>((my + 1) * res / cell_));
+      const int cx0 = static_cast<int>(mx * res / cell_),
+                cx1 = std::min(cw_ - 1, static_cast<int>((mx + 1) * res / cell_));
+      const int cy0 = static_cast<int>(my * res / cell_),
+                cy1 = std::min(ch_ - 1, static_cast<int>((my + 1) * res / cell_));
       for (int cy = cy0; cy <= cy1; ++cy)
         for (int cx = cx0; cx <= cx1; ++cx)
           blocked_[static_cast<std::size_t>(cy) * cw_ + cx] = 0;

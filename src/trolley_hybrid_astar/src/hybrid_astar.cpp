@@ -49,7 +49,8 @@ Pose2 compose(const Pose2& p, const Pose2& local)
 // ---------------------------------------------------------------------------------------------
 AssemblyValidityChecker::AssemblyValidityChecker(const ob::SpaceInformationPtr& si,
                                                  std::shared_ptr<const GridCollisionChecker> checker)
-  : ob::StateValidityChecker(si), checker_(std::move(checker))
+  : ob::StateValidityChecker(si)
+  , checker_(std::move(checker))
 {
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::APPROXIMATE;
 }
@@ -69,7 +70,9 @@ double AssemblyValidityChecker::clearance(const ob::State* state) const
 // ---------------------------------------------------------------------------------------------
 HybridAStar::HybridAStar(const ob::SpaceInformationPtr& si, std::shared_ptr<const GridCollisionChecker> env,
                          const PlannerParams& params)
-  : ob::Planner(si, "HybridAStar"), env_(std::move(env)), params_(params)
+  : ob::Planner(si, "HybridAStar")
+  , env_(std::move(env))
+  , params_(params)
 {
   params_.validate();
   if (!env_)
@@ -145,8 +148,9 @@ void HybridAStar::buildPrimitives()
         p.reverse = dir == 1;
         p.length = length;
         const double beta = AssemblyKinematics::slipAngle(p.phi_leader, p.phi_follower);
-        p.cost = length * (1.0 + params_.steer_penalty * (std::fabs(p.phi_leader) + std::fabs(p.phi_follower)) / (2.0 * m) +
-                           params_.crab_penalty * std::fabs(beta) / m);
+        p.cost = length *
+                 (1.0 + params_.steer_penalty * (std::fabs(p.phi_leader) + std::fabs(p.phi_follower)) / (2.0 * m) +
+                  params_.crab_penalty * std::fabs(beta) / m);
         if (p.reverse)
           p.cost *= params_.reverse_penalty;
         const double ds = p.reverse ? -length : length;
@@ -358,8 +362,8 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
       break;
     }
     // Analytic expansion.
-    const double shot = curveSafe(cur.pose, goal_pose, min_radius_) ? curve_->distance(scratch, goal) :
-                                                                      std::numeric_limits<double>::infinity();
+    const double shot = curveSafe(cur.pose, goal_pose, min_radius_) ? curve_->distance(scratch, goal)
+                                                                    : std::numeric_limits<double>::infinity();
     if (shot <= params_.analytic_max_length)
     {
       const int interval = std::max(params_.allow_reverse ? kReverseShotEvery : 1, static_cast<int>(shot / 2.0));
@@ -413,7 +417,8 @@ ob::PlannerStatus HybridAStar::solve(const ob::PlannerTerminationCondition& ptc)
     switch (stats_.failure)
     {
       case SearchFailure::TIMEOUT:
-        stats_.message = "no path within the planning time budget (" + std::to_string(stats_.expansions) + " expansions)";
+        stats_.message = "no path within the planning time budget (" + std::to_string(stats_.expansions) +
+                         " expansions)";
         return ob::PlannerStatus::TIMEOUT;
       case SearchFailure::EXPANSION_LIMIT:
         stats_.message = "no path within max_expansions = " + std::to_string(params_.max_expansions);

@@ -164,8 +164,11 @@ ValidationReport validatePath(const trolley::Grid& grid, const trolley::Assembly
     }
   auto cellQuad = [&](int idx) {
     const int x = idx % grid.width, y = idx / grid.width;
-    auto t = [&](double lx, double ly) { return V{ grid.origin_x + cy * lx - sy * ly, grid.origin_y + sy * lx + cy * ly }; };
-    return Quad{ t(x * res, y * res), t((x + 1) * res, y * res), t((x + 1) * res, (y + 1) * res), t(x * res, (y + 1) * res) };
+    auto t = [&](double lx, double ly) {
+      return V{ grid.origin_x + cy * lx - sy * ly, grid.origin_y + sy * lx + cy * ly };
+    };
+    return Quad{ t(x * res, y * res), t((x + 1) * res, y * res), t((x + 1) * res, (y + 1) * res),
+                 t(x * res, (y + 1) * res) };
   };
   auto toLocal = [&](const V& p) {
     const double dx = p.x - grid.origin_x, dy = p.y - grid.origin_y;

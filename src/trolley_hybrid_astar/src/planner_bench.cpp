@@ -115,8 +115,8 @@ std::string num(double v, int prec = 3)
 
 /// Median time [ms] over the runs in which `planner` reached an exact path no longer than
 /// `length` (`reached` counts them); NaN when no run did.
-double timeToLength(const ompl::tools::Benchmark::CompleteExperiment& exp, const std::string& planner,
-                    double length, int& reached)
+double timeToLength(const ompl::tools::Benchmark::CompleteExperiment& exp, const std::string& planner, double length,
+                    int& reached)
 {
   std::vector<double> times;
   reached = 0;
@@ -303,8 +303,8 @@ int main(int argc, char** argv)
       dubins->setBounds(core.spaceInformation()->getStateSpace()->as<ob::SE2StateSpace>()->getBounds());
       og::SimpleSetup ss(dubins);
       ss.setStateValidityChecker(std::make_shared<AssemblyValidityChecker>(ss.getSpaceInformation(), core.checker()));
-      ss.getSpaceInformation()->setStateValidityCheckingResolution(
-          params.collision_step / (dubins->getMaximumExtent()));
+      ss.getSpaceInformation()->setStateValidityCheckingResolution(params.collision_step /
+                                                                   (dubins->getMaximumExtent()));
       ob::ScopedState<> s(dubins), g(dubins);
       AssemblyStateSpace::fromPose(c.start, s.get());
       AssemblyStateSpace::fromPose(c.goal, g.get());
@@ -320,9 +320,8 @@ int main(int argc, char** argv)
           bench.addPlanner(std::make_shared<og::RRTstar>(ss.getSpaceInformation()));
         else
           bench.addPlanner(std::make_shared<og::BITstar>(ss.getSpaceInformation()));
-        ompl::tools::Benchmark::Request req(opt.rrt_time, 4096.0,
-                                            std::string(name) == "RRTstar" ? opt.rrt_runs : 1, 0.5, false, false,
-                                            false);
+        ompl::tools::Benchmark::Request req(opt.rrt_time, 4096.0, std::string(name) == "RRTstar" ? opt.rrt_runs : 1,
+                                            0.5, false, false, false);
         bench.benchmark(req);
         if (std::string(name) == "RRTstar")
           rrt_ms = timeToLength(bench.getRecordedExperimentData(), name, result.length_m, rrt_reached);

@@ -72,9 +72,9 @@ PlannerCore::PlannerCore(const trolley::AssemblyParams& assembly, const PlannerP
 {
   params_.validate();
   if (params_.max_steer > assembly_.bearing_limit)
-    throw std::invalid_argument("planner parameter 'max_steer_deg' (" + std::to_string(params_.max_steer * 180.0 / M_PI) +
-                                ") exceeds the assembly's bearing_limit (" +
-                                std::to_string(assembly_.bearing_limit * 180.0 / M_PI) + " deg)");
+    throw std::invalid_argument(
+        "planner parameter 'max_steer_deg' (" + std::to_string(params_.max_steer * 180.0 / M_PI) +
+        ") exceeds the assembly's bearing_limit (" + std::to_string(assembly_.bearing_limit * 180.0 / M_PI) + " deg)");
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 }
 
@@ -167,8 +167,8 @@ PoseCheck PlannerCore::checkGoal(const Pose2& goal) const
   };
   const std::string bounds = boundsViolation(g);
   if (!checker_->insideMap(g.x, g.y))
-    return fail(PlanCode::GOAL_OUTSIDE_MAP, fmt("goal (%.2f, %.2f) is outside the map", g.x, g.y) +
-                                                (bounds.empty() ? "" : ": " + bounds));
+    return fail(PlanCode::GOAL_OUTSIDE_MAP,
+                fmt("goal (%.2f, %.2f) is outside the map", g.x, g.y) + (bounds.empty() ? "" : ": " + bounds));
   if (!bounds.empty())
     return fail(PlanCode::INVALID_INPUT, "goal " + bounds);
   if (!checker_->isFree(g.x, g.y, g.theta))

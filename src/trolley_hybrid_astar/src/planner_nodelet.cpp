@@ -113,7 +113,8 @@ private:
     try
     {
       if (!msg->header.frame_id.empty() && msg->header.frame_id != config_.server.frame_id)
-        throw std::invalid_argument("map frame '" + msg->header.frame_id + "' is not '" + config_.server.frame_id + "'");
+        throw std::invalid_argument("map frame '" + msg->header.frame_id + "' is not '" + config_.server.frame_id +
+                                    "'");
       replan_->setStaticMap(trolley::fromMsg(*msg));  // the planner's map: /map + the local layer
     }
     catch (const std::exception& e)
@@ -339,14 +340,10 @@ private:
 
   bool stateFresh() const
   {
-    return have_state_ && state_.valid &&
-           (ros::Time::now() - state_received_).toSec() <= config_.server.state_timeout;
+    return have_state_ && state_.valid && (ros::Time::now() - state_received_).toSec() <= config_.server.state_timeout;
   }
 
-  void publishPath()
-  {
-    path_pub_.publish(toPathMsg(monitor_.path(), config_.server.frame_id, ros::Time::now()));
-  }
+  void publishPath() { path_pub_.publish(toPathMsg(monitor_.path(), config_.server.frame_id, ros::Time::now())); }
 
   // ---- monitor ------------------------------------------------------------------------------
   void monitor(const ros::TimerEvent&)
@@ -427,7 +424,7 @@ private:
   ros::Subscriber map_sub_, state_sub_, goal_sub_, obstacles_sub_;
   ros::Timer timer_;
   std::unique_ptr<Server> server_;
-  GoalHandle current_;   ///< the accepted goal being executed (valid while active_)
+  GoalHandle current_;  ///< the accepted goal being executed (valid while active_)
   bool active_{ false };
   std::unique_ptr<Client> client_;
   std::unique_ptr<trolley_msgs::TransportGoal> pending_topic_goal_;
@@ -437,7 +434,7 @@ private:
   ros::Time state_received_;
   bool have_state_{ false };
   ros::Time goal_start_;
-  TransportMonitor monitor_;  ///< goal, active path, progress, replan triggers (transport_monitor.h)
+  TransportMonitor monitor_;                  ///< goal, active path, progress, replan triggers (transport_monitor.h)
   std::unique_ptr<ReplanSupervisor> replan_;  ///< static map + local layer, blocked-path replans, patience
   std::string status_;                        ///< feedback status of the last replan event (empty: none this goal)
   double last_plan_ms_{ 0.0 };

@@ -29,23 +29,24 @@ GoalVerdict validateGoal(const PlannerCore& core, const GoalRequest& request, co
     return reject(PlanCode::INVALID_INPUT,
                   "goal frame '" + request.frame_id + "' is not the planning frame '" + server.frame_id + "'");
 
-  const char* names[6] = { "position.x", "position.y", "orientation.x", "orientation.y", "orientation.z",
-                           "orientation.w" };
+  const char* names[6] = { "position.x",    "position.y",    "orientation.x",
+                           "orientation.y", "orientation.z", "orientation.w" };
   const double values[6] = { request.x, request.y, request.qx, request.qy, request.qz, request.qw };
   for (int i = 0; i < 6; ++i)
     if (!std::isfinite(values[i]))
       return reject(PlanCode::INVALID_INPUT, std::string("goal pose.") + names[i] + " is " +
-                                                 (std::isnan(values[i]) ? "NaN" : "infinite") + ", not a finite number");
+                                                 (std::isnan(values[i]) ? "NaN" : "infinite") +
+                                                 ", not a finite number");
   const double qn = std::sqrt(request.qx * request.qx + request.qy * request.qy + request.qz * request.qz +
                               request.qw * request.qw);
   if (!(qn > 1e-6))
     return reject(PlanCode::INVALID_INPUT, "goal pose.orientation is a zero quaternion (no heading)");
   if (!std::isfinite(request.position_tolerance) || request.position_tolerance < 0.0)
-    return reject(PlanCode::INVALID_INPUT,
-                  "goal position_tolerance must be >= 0 m (0 = default), got " + std::to_string(request.position_tolerance));
+    return reject(PlanCode::INVALID_INPUT, "goal position_tolerance must be >= 0 m (0 = default), got " +
+                                               std::to_string(request.position_tolerance));
 
-  const PoseCheck c =
-      core.checkGoal({ request.x, request.y, yawOfQuaternion(request.qx, request.qy, request.qz, request.qw) });
+  const PoseCheck c = core.checkGoal(
+      { request.x, request.y, yawOfQuaternion(request.qx, request.qy, request.qz, request.qw) });
   v.goal = c.pose;
   if (!c.ok())
     return reject(c.code, c.message);

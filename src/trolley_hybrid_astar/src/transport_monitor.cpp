@@ -30,8 +30,8 @@ void TransportMonitor::clearPath()
   progress_ = 0;
 }
 
-TransportMonitor::Check TransportMonitor::check(const Pose2& ref, double v_leader, double v_follower,
-                                                double stop_speed, const BlockedFn& blocked)
+TransportMonitor::Check TransportMonitor::check(const Pose2& ref, double v_leader, double v_follower, double stop_speed,
+                                                const BlockedFn& blocked)
 {
   Check c;
   if (path_.empty())

@@ -52,9 +52,8 @@ TEST(PlannerRos, PlansThroughTheActionAndSucceedsAtTheGoal)
                       });
   ASSERT_TRUE(h->waitFor(
       [] {
-        return !h->path_.poses.empty() &&
-               std::hypot(h->path_.poses.back().pose.position.x - kGoalX,
-                          h->path_.poses.back().pose.position.y - kGoalY) < 0.01;
+        return !h->path_.poses.empty() && std::hypot(h->path_.poses.back().pose.position.x - kGoalX,
+                                                     h->path_.poses.back().pose.position.y - kGoalY) < 0.01;
       },
       10.0))
       << "no path to the goal; action state " << h->client->getState().toString();
@@ -118,8 +117,7 @@ TEST(PlannerRos, GoalFacingWestPlans)
   g.goal.pose.orientation.w = 0.0;
   const int paths_before = h->paths_;
   h->client->sendGoal(g);
-  ASSERT_TRUE(h->waitFor(
-      [paths_before] { return h->paths_ > paths_before || h->client->getState().isDone(); }, 10.0));
+  ASSERT_TRUE(h->waitFor([paths_before] { return h->paths_ > paths_before || h->client->getState().isDone(); }, 10.0));
   ASSERT_EQ(h->client->getState(), actionlib::SimpleClientGoalState::ACTIVE)
       << (h->client->getResult() ? h->client->getResult()->message : "");
   ASSERT_FALSE(h->path_.poses.empty());
@@ -160,9 +158,7 @@ TEST(PlannerRos, GoalTopicIsForwardedToTheAction)
   geometry_msgs::PoseStamped g = h->goal(kGoalX, kGoalY, 0.0).goal;
   h->goal_pub_.publish(g);
   EXPECT_TRUE(h->waitFor(
-      [] {
-        return !h->path_.poses.empty() && std::fabs(h->path_.poses.back().pose.position.x - kGoalX) < 0.01;
-      },
+      [] { return !h->path_.poses.empty() && std::fabs(h->path_.poses.back().pose.position.x - kGoalX) < 0.01; },
       10.0));
 }
 

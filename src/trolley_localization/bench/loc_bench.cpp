@@ -130,7 +130,12 @@ struct RunConfig
 {
   int rings{ 16 };
   bool refine{ true };
-  enum Mode { kTrack, kGlobal, kKidnap } mode{ kTrack };
+  enum Mode
+  {
+    kTrack,
+    kGlobal,
+    kKidnap
+  } mode{ kTrack };
   double duration{ 60.0 };
 };
 
@@ -217,8 +222,9 @@ RunResult run(const trolley_sim::SimSetup& setup, const std::vector<Pose2>& path
     crowd.add(route[k % 2], route, 0.8 + 0.4 * u01(rng));
   }
   // robot state
-  Pose2 truth{ path[0].x, path[0].y, std::atan2(path[std::min<std::size_t>(5, path.size() - 1)].y - path[0].y,
-                                                path[std::min<std::size_t>(5, path.size() - 1)].x - path[0].x) };
+  Pose2 truth{ path[0].x, path[0].y,
+               std::atan2(path[std::min<std::size_t>(5, path.size() - 1)].y - path[0].y,
+                          path[std::min<std::size_t>(5, path.size() - 1)].x - path[0].x) };
   Pose2 odom;  // starts at the origin of the odometry frame
   if (cfg.mode == RunConfig::kGlobal)
     loc.startGlobal();
@@ -259,7 +265,8 @@ RunResult run(const trolley_sim::SimSetup& setup, const std::vector<Pose2>& path
     const double ax = path[target].x - truth.x, ay = path[target].y - truth.y;
     const double alpha = wrapAngle(std::atan2(ay, ax) - truth.yaw);
     const double v = std::fabs(alpha) > 1.0 ? 0.05 : 0.5;
-    const double w = std::clamp(2.0 * v * std::sin(alpha) / 0.8 + (std::fabs(alpha) > 1.0 ? 0.8 * alpha : 0.0), -0.8, 0.8);
+    const double w = std::clamp(2.0 * v * std::sin(alpha) / 0.8 + (std::fabs(alpha) > 1.0 ? 0.8 * alpha : 0.0), -0.8,
+                                0.8);
     slip_v += -slip_v * dt / 0.5 + 0.02 * std::sqrt(2.0 * dt / 0.5) * n01(rng);
     slip_w += -slip_w * dt / 0.5 + 0.03 * std::sqrt(2.0 * dt / 0.5) * n01(rng);
     for (int k = 0; k < 10; ++k)
@@ -311,18 +318,21 @@ RunResult run(const trolley_sim::SimSetup& setup, const std::vector<Pose2>& path
     const double ep = std::hypot(out.pose.x - truth.x, out.pose.y - truth.y);
     const double ey = std::fabs(wrapAngle(out.pose.yaw - truth.yaw));
     if (std::getenv("LOC_BENCH_TRACE"))
-      std::fprintf(stderr, "refine %d mode %d rings %d t %.1f out %s state %s has %d err %.3f %.2f n %d inj %d ess %.0f w %.3f %.3f %.3f ref %d inl %.2f ms %.1f\n",
-                   cfg.refine, cfg.mode, cfg.rings, t, toString(out.outcome), toString(out.state), out.has_pose, ep, ey * 57.3,
-                   out.particles, out.filter.injected, out.filter.ess, out.filter.w_avg, out.filter.w_slow,
+      std::fprintf(stderr,
+                   "refine %d mode %d rings %d t %.1f out %s state %s has %d err %.3f %.2f n %d inj %d ess %.0f w %.3f "
+                   "%.3f %.3f ref %d inl %.2f ms %.1f\n",
+                   cfg.refine, cfg.mode, cfg.rings, t, toString(out.outcome), toString(out.state), out.has_pose, ep,
+                   ey * 57.3, out.particles, out.filter.injected, out.filter.ess, out.filter.w_avg, out.filter.w_slow,
                    out.filter.w_fast, out.refined, out.match.inlier_ratio, res.update_ms.back()),
-      std::fprintf(stderr, "    lik truth %.4f est %.4f nearest %.3f\n", loc.filter().beamLikelihood(truth, scan.points),
-                   loc.filter().beamLikelihood(out.pose, scan.points), [&] {
-                     double m = 1e9;
-                     for (const Particle& q : loc.filter().particles())
-                       m = std::min(m, std::hypot(q.pose.x - truth.x, q.pose.y - truth.y) +
-                                           std::fabs(wrapAngle(q.pose.yaw - truth.yaw)));
-                     return m;
-                   }());
+          std::fprintf(stderr, "    lik truth %.4f est %.4f nearest %.3f\n",
+                       loc.filter().beamLikelihood(truth, scan.points),
+                       loc.filter().beamLikelihood(out.pose, scan.points), [&] {
+                         double m = 1e9;
+                         for (const Particle& q : loc.filter().particles())
+                           m = std::min(m, std::hypot(q.pose.x - truth.x, q.pose.y - truth.y) +
+                                               std::fabs(wrapAngle(q.pose.yaw - truth.yaw)));
+                         return m;
+                       }());
     const bool good = out.has_pose && out.state == LocalizerState::kTracking && ep < 0.1;
     bool good_image = good;
     for (const Pose2& sym : symmetries)
@@ -453,8 +463,9 @@ int main(int argc, char** argv)
       else
         path.insert(path.end(), leg.begin() + 1, leg.end());
     }
-    const std::string line = "{\"map\": \"" + sc.map + "\", \"map_symmetries\": " +
-                             std::to_string(mapSymmetries(setup.grid).size()) + ", \"refined\": " + variant(setup, path, true, dur) +
+    const std::string line = "{\"map\": \"" + sc.map +
+                             "\", \"map_symmetries\": " + std::to_string(mapSymmetries(setup.grid).size()) +
+                             ", \"refined\": " + variant(setup, path, true, dur) +
                              ", \"mcl_only\": " + variant(setup, path, false, dur) + "}";
     std::printf("%s\n", line.c_str());
     std::fflush(stdout);

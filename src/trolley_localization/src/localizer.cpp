@@ -77,7 +77,9 @@ void LocalizerParams::validate() const
 }
 
 Localizer::Localizer(const LocalizerParams& params)
-  : p_(params), filter_((params.validate(), params.filter)), matcher_(params.matcher)
+  : p_(params)
+  , filter_((params.validate(), params.filter))
+  , matcher_(params.matcher)
 {
 }
 

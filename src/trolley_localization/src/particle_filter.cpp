@@ -20,7 +20,10 @@ void require(bool ok, const std::string& key, const std::string& what)
   if (!ok)
     throw std::invalid_argument("particle filter parameter '" + key + "' " + what);
 }
-bool finitePositive(double v) { return std::isfinite(v) && v > 0.0; }
+bool finitePositive(double v)
+{
+  return std::isfinite(v) && v > 0.0;
+}
 
 uint64_t binKey(const Pose2& p, double bin_xy, double bin_yaw)
 {
@@ -44,8 +47,8 @@ void LikelihoodFieldParams::validate() const
 void ParticleFilterParams::validate() const
 {
   require(min_particles >= 1, "min_particles", "must be >= 1, got " + std::to_string(min_particles));
-  require(max_particles >= min_particles, "max_particles", "must be >= min_particles, got " +
-                                                                std::to_string(max_particles));
+  require(max_particles >= min_particles, "max_particles",
+          "must be >= min_particles, got " + std::to_string(max_particles));
   require(finitePositive(kld_err), "kld_err", "must be > 0");
   require(finitePositive(kld_z), "kld_z", "must be > 0");
   require(finitePositive(bin_xy), "bin_xy", "must be > 0");
@@ -94,7 +97,9 @@ int kldBound(int k, double err, double z)
   return static_cast<int>(std::ceil((k - 1) / (2.0 * err) * b * b * b));
 }
 
-ParticleFilter::ParticleFilter(const ParticleFilterParams& params) : p_(params), rng_(static_cast<uint64_t>(params.seed))
+ParticleFilter::ParticleFilter(const ParticleFilterParams& params)
+  : p_(params)
+  , rng_(static_cast<uint64_t>(params.seed))
 {
   p_.validate();
   ScanMatcherParams mp;
@@ -120,8 +125,8 @@ void ParticleFilter::setMap(const DistanceField* field)
     }
   // the global candidates' lattice: blocks of side h with h^2 = free area / positions
   const double area = static_cast<double>(free_.size()) * g.resolution * g.resolution;
-  const int positions =
-      std::clamp(static_cast<int>(std::ceil(area * p_.candidate_density)), p_.min_candidates, p_.max_candidates);
+  const int positions = std::clamp(static_cast<int>(std::ceil(area * p_.candidate_density)), p_.min_candidates,
+                                   p_.max_candidates);
   const int hc = std::max(1, static_cast<int>(std::lround(std::sqrt(area / positions) / g.resolution)));
   std::unordered_map<int64_t, std::size_t> block_of;
   blocks_.clear();

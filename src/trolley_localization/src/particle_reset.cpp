@@ -83,7 +83,8 @@ ParticleFilter::Candidates ParticleFilter::bestCandidates(const Scan2D& scan, co
   if (with_local)
   {
     const int n = static_cast<int>(std::floor(p_.local_radius / p_.local_step));
-    const int ky = std::min(p_.candidate_yaws / 2, static_cast<int>(std::floor(p_.local_yaw * p_.candidate_yaws / (2.0 * M_PI))));
+    const int ky = std::min(p_.candidate_yaws / 2,
+                            static_cast<int>(std::floor(p_.local_yaw * p_.candidate_yaws / (2.0 * M_PI))));
     for (int i = -n; i <= n; ++i)
       for (int j = -n; j <= n; ++j)
       {

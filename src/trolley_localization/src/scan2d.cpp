@@ -38,8 +38,8 @@ void ScanFilterParams::validate() const
   if (!mount.finite() || !std::isfinite(mount_z))
     fail("mount", "must be finite");
   if (!std::isfinite(z_min) || !std::isfinite(z_max) || z_max <= z_min)
-    fail("z_max", "must be finite and > z_min, got z_min " + std::to_string(z_min) + ", z_max " +
-                      std::to_string(z_max));
+    fail("z_max",
+         "must be finite and > z_min, got z_min " + std::to_string(z_min) + ", z_max " + std::to_string(z_max));
   for (int r : rings)
     if (r < 0 || r > 65535)
       fail("rings", "entries must be in [0, 65535], got " + std::to_string(r));
@@ -136,8 +136,7 @@ ScanBuildResult scanFromCloud(const CloudView& cloud, const ScanFilterParams& p,
 }
 
 ScanBuildResult scanFromRanges(const std::vector<float>& ranges, double angle_min, double angle_increment,
-                               double scan_range_min, double scan_range_max, const ScanFilterParams& p,
-                               Scan2D& out)
+                               double scan_range_min, double scan_range_max, const ScanFilterParams& p, Scan2D& out)
 {
   ScanBuildResult r;
   out.clear();

@@ -49,7 +49,10 @@ void ScanMatcherParams::validate() const
     throw std::invalid_argument("scan matcher parameter 'covariance_floor_yaw' must be >= 0");
 }
 
-ScanMatcher::ScanMatcher(const ScanMatcherParams& params) : params_(params) { params_.validate(); }
+ScanMatcher::ScanMatcher(const ScanMatcherParams& params) : params_(params)
+{
+  params_.validate();
+}
 
 void ScanMatcher::robust(double r, double& rho, double& w) const
 {
@@ -84,9 +87,9 @@ struct Linearisation
   Eigen::Matrix3d H{ Eigen::Matrix3d::Zero() };
   Eigen::Vector3d g{ Eigen::Vector3d::Zero() };
   double cost{ 0.0 };
-  double wrr{ 0.0 };     ///< sum w r^2
-  double wsum{ 0.0 };    ///< sum w over points with a gradient
-  int active{ 0 };       ///< points inside the field's range
+  double wrr{ 0.0 };   ///< sum w r^2
+  double wsum{ 0.0 };  ///< sum w over points with a gradient
+  int active{ 0 };     ///< points inside the field's range
 };
 
 Eigen::Vector3d poseDelta(const Pose2& a, const Pose2& b)

@@ -85,8 +85,8 @@ struct PnmCursor
       ++pos;
     }
     if (pos == start)
-      fail(std::string("expected ") + what + (pos >= data.size() ? ", got end of file" : ", got '" +
-                                                                          std::string(1, data[pos]) + "'"));
+      fail(std::string("expected ") + what +
+           (pos >= data.size() ? ", got end of file" : ", got '" + std::string(1, data[pos]) + "'"));
     return v;
   }
 
@@ -116,7 +116,10 @@ std::string readWholeFile(const std::string& path, const std::string& field)
 }  // namespace
 
 MapLoadError::MapLoadError(const std::string& file, const std::string& field, const std::string& reason)
-  : std::runtime_error(file + ": field '" + field + "': " + reason), file_(file), field_(field), reason_(reason)
+  : std::runtime_error(file + ": field '" + field + "': " + reason)
+  , file_(file)
+  , field_(field)
+  , reason_(reason)
 {
 }
 
@@ -147,8 +150,7 @@ void MapMetadata::validate(const std::string& file) const
     throw MapLoadError(file, "free_thresh", "must be in [0, 1], got " + num(free_thresh));
   if (!(free_thresh < occupied_thresh))
     throw MapLoadError(file, "free_thresh",
-                       "must be below occupied_thresh (" + num(free_thresh) +
-                           " >= " + num(occupied_thresh) + ")");
+                       "must be below occupied_thresh (" + num(free_thresh) + " >= " + num(occupied_thresh) + ")");
 }
 
 MapMetadata loadMapMetadata(const std::string& yaml_path)
@@ -161,8 +163,9 @@ MapMetadata loadMapMetadata(const std::string& yaml_path)
   }
   catch (const YAML::Exception& e)
   {
-    throw MapLoadError(yaml_path, "yaml", "malformed YAML at line " + std::to_string(e.mark.line + 1) +
-                                              ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+    throw MapLoadError(yaml_path, "yaml",
+                       "malformed YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
+                           std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!root.IsMap())
     throw MapLoadError(yaml_path, "yaml", "must be a mapping of map_server fields, got " + describe(root));
@@ -189,8 +192,8 @@ MapMetadata loadMapMetadata(const std::string& yaml_path)
   double o[3];
   for (std::size_t i = 0; i < 3; ++i)
     if (!origin[i].IsScalar() || !YAML::convert<double>::decode(origin[i], o[i]))
-      throw MapLoadError(yaml_path, "origin", "element " + std::to_string(i) + " is not a number: " +
-                                                  describe(origin[i]));
+      throw MapLoadError(yaml_path, "origin",
+                         "element " + std::to_string(i) + " is not a number: " + describe(origin[i]));
   m.origin_x = o[0];
   m.origin_y = o[1];
   m.origin_yaw = o[2];

@@ -10,8 +10,8 @@
 
 namespace trolley_marker_detect
 {
-bool MarkerDetector::fitCircle(const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& sensor,
-                               bool free_radius, CircleFit& fit) const
+bool MarkerDetector::fitCircle(const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& sensor, bool free_radius,
+                               CircleFit& fit) const
 {
   const std::size_t n = pts.size();
   if (n < 3)
@@ -45,7 +45,7 @@ bool MarkerDetector::fitCircle(const std::vector<Eigen::Vector2d>& pts, const Ei
     {
       const double h = std::sqrt(h2);
       J.head<2>() = -(u[i] + (d - a * u[i]) / h);  // d(rho_i - rho_hat)/dc
-      J(2) = R / h;                                 // d(rho_i - rho_hat)/dR
+      J(2) = R / h;                                // d(rho_i - rho_hat)/dR
       return rho[i] - (a - h);
     }
     // Grazing ray, or a ray that misses the current circle: the range model is ill-conditioned

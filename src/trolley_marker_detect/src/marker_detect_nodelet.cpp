@@ -134,8 +134,7 @@ void MarkerDetectNodelet::onInit()
   updater_->add("marker detection", this, &MarkerDetectNodelet::diagnose);
   diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
   reconf_server_ = std::make_shared<dynamic_reconfigure::Server<MarkerDetectConfig>>(reconf_mutex_, pnh);
-  reconf_server_->setCallback(
-      [this](MarkerDetectConfig& config, uint32_t level) { reconfigure(config, level); });
+  reconf_server_->setCallback([this](MarkerDetectConfig& config, uint32_t level) { reconfigure(config, level); });
   if (settings_.use_prediction)
     state_sub_ = nh.subscribe("state", 1, &MarkerDetectNodelet::stateCallback, this);
   cloud_sub_ = nh.subscribe("lidar_points", 1, &MarkerDetectNodelet::cloudCallback, this);
@@ -178,8 +177,8 @@ bool MarkerDetectNodelet::lidarToBase(const std::string& frame, const ros::Time&
     }
     if (frame != settings_.lidar_frame)
     {
-      NODELET_WARN_THROTTLE(5.0, "no transform %s -> %s (%s); dropping cloud", frame.c_str(), settings_.base_frame.c_str(),
-                            e.what());
+      NODELET_WARN_THROTTLE(5.0, "no transform %s -> %s (%s); dropping cloud", frame.c_str(),
+                            settings_.base_frame.c_str(), e.what());
       return false;
     }
     std::lock_guard<std::mutex> lock(mutex_);

@@ -35,9 +35,9 @@ struct CropBox
   float tan_bearing;  ///< |y| <= tan_bearing * x (ahead); < 0: bearing up to pi allowed
   float cos_bearing;  ///< used when the bearing exceeds pi/2
   float intensity_min;
-  float min_return2;        ///< squared coverage.min_return_range: closer points are no returns (Ouster's zeros)
-  float sx, sy;             ///< sensor xy in base_link
-  float inv_az_res;         ///< 1 / azimuth bin width [1/rad]
+  float min_return2;              ///< squared coverage.min_return_range: closer points are no returns (Ouster's zeros)
+  float sx, sy;                   ///< sensor xy in base_link
+  float inv_az_res;               ///< 1 / azimuth bin width [1/rad]
   std::vector<float>* min_range;  ///< per azimuth bin: closest return in the height band [m]
 };
 
@@ -171,7 +171,6 @@ void prefilterBlobs(pcl::PointCloud<pcl::PointXYZ>& pts, const Eigen::Vector2d& 
   pts.resize(j);
 }
 }  // namespace
-
 
 const char* toString(DetectStatus status)
 {
@@ -308,7 +307,7 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
     const uint8_t* p = cloud.data + ring.offset;
     for (uint32_t i = 0; i < cloud.layout.width; ++i, p += cloud.layout.point_step)
       max_ring = std::max(max_ring, ring.datatype == trolley::kUint16 ? static_cast<int>(readAs<uint16_t>(p))
-                                                                    : static_cast<int>(*p));
+                                                                      : static_cast<int>(*p));
     if (max_ring >= 1)
       rings = max_ring + 1;
   }
@@ -378,13 +377,12 @@ DetectResult MarkerDetector::detect(const CloudView& cloud, const std::optional<
       };
       const int b_lo = bin_of(a_ray + a_lo), b_hi = bin_of(a_ray + a_hi);
       for (int k : { b_lo - 1, b_lo - 2, b_hi + 1, b_hi + 2 })
-        if (min_range[static_cast<std::size_t>(((k % n_bins) + n_bins) % n_bins)] <
-            mean_range - P.occlusion_margin)
+        if (min_range[static_cast<std::size_t>(((k % n_bins) + n_bins) % n_bins)] < mean_range - P.occlusion_margin)
           cand.edge_occluded = true;
     }
 
-    cand.required_height = std::max(P.min_height_extent, (P.marker_z_max - P.marker_z_min) -
-                                                             2.0 * mean_range * d_el - P.height_slack);
+    cand.required_height = std::max(P.min_height_extent,
+                                    (P.marker_z_max - P.marker_z_min) - 2.0 * mean_range * d_el - P.height_slack);
     if (cand.height_extent < cand.required_height)
       cand.reject_reason = "height extent " + std::to_string(cand.height_extent) + " m < " +
                            std::to_string(cand.required_height) + " m";

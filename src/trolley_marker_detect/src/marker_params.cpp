@@ -31,16 +31,20 @@ const trolley::ParamTable<MarkerDetectorParams>& markerParamTable()
           .add("height_slack", &P::height_slack, "m", "allowed shortfall from the height the rings must see", nonneg)
           .add("vertical_fov", &P::vertical_fov, "rad", "LiDAR vertical field of view", Bounds{ 0.0, M_PI, true, true })
           .add("rings", &P::rings, "-", "beams when the cloud does not tell", Bounds::atLeast(2))
-          .add("height_tolerance", &P::height_tolerance, "m", "the cluster's z range may exceed the band by this", nonneg)
-          .add("min_width_ratio", &P::min_width_ratio, "-", "silhouette width >= ratio * 2 radius", Bounds::between(0.0, 1.0))
+          .add("height_tolerance", &P::height_tolerance, "m", "the cluster's z range may exceed the band by this",
+               nonneg)
+          .add("min_width_ratio", &P::min_width_ratio, "-", "silhouette width >= ratio * 2 radius",
+               Bounds::between(0.0, 1.0))
           .add("min_width_ratio_occluded", &P::min_width_ratio_occluded, "-",
                "the same with an occluded edge (<= min_width_ratio)", nonneg)
           .add("width_tolerance", &P::width_tolerance, "m", "silhouette width <= 2 radius + this", nonneg)
           .add("range_noise", &P::range_noise, "m", "LiDAR range standard deviation (Huber scale)", pos)
           .add("huber_k", &P::huber_k, "-", "Huber threshold in range_noise units", pos)
-          .add("max_residual_rms", &P::max_residual_rms, "m", "accepted RMS range residual of the fixed-radius fit", pos)
+          .add("max_residual_rms", &P::max_residual_rms, "m", "accepted RMS range residual of the fixed-radius fit",
+               pos)
           .add("radius_tolerance", &P::radius_tolerance, "m", "accepted |free-fit radius - radius|", pos)
-          .add("radius_sigmas", &P::radius_sigmas, "-", "... widened to this many std-devs of the fitted radius", nonneg)
+          .add("radius_sigmas", &P::radius_sigmas, "-", "... widened to this many std-devs of the fitted radius",
+               nonneg)
           .add("min_radius_test_points", &P::min_radius_test_points, "-", "fewer points: no radius test",
                Bounds::atLeast(3))
           .add("max_iterations", &P::max_iterations, "-", "Gauss-Newton iterations", Bounds::atLeast(1))
@@ -50,8 +54,8 @@ const trolley::ParamTable<MarkerDetectorParams>& markerParamTable()
                nonneg)
           .add("prediction_gate", &P::prediction_gate, "m", "max distance of the chosen candidate from the prediction",
                pos)
-          .add("min_valid_points", &P::coverage, &C::min_valid_points, "-", "fewer valid returns: a blind LiDAR (0: no floor)",
-               Bounds::atLeast(0))
+          .add("min_valid_points", &P::coverage, &C::min_valid_points, "-",
+               "fewer valid returns: a blind LiDAR (0: no floor)", Bounds::atLeast(0))
           .add("min_valid_fraction", &P::coverage, &C::min_valid_fraction, "-",
                "... or fewer than this share of width x height", Bounds::between(0.0, 1.0))
           .add("min_return_range", &P::coverage, &C::min_return_range, "m", "closer points are no returns", nonneg);
@@ -72,18 +76,18 @@ const trolley::ParamTable<MarkerDetectorParams>& markerGeometryTable()
 const trolley::ParamTable<NodeSettings>& nodeSettingsTable()
 {
   using S = NodeSettings;
-  static const auto t =
-      trolley::ParamTable<S>()
-          .add("base_frame", &S::base_frame, "frame of the published marker", trolley::nonEmpty())
-          .add("lidar_frame", &S::lidar_frame, "the LiDAR's frame", trolley::nonEmpty())
-          .add("use_prediction", &S::use_prediction, "gate candidates with the EKF's prediction")
-          .add("prediction_timeout", &S::prediction_timeout, "s", "a state further from the cloud's stamp is ignored",
-               Bounds::positive())
-          .add("miss_warn_frames", &S::miss_warn_frames, "-", "WARN after this many frames without the marker",
-               Bounds::atLeast(1))
-          .add("cloud_timeout", &S::cloud_timeout, "s", "ERROR when no cloud arrived for this long", Bounds::positive())
-          .add("bearing_margin", &S::bearing_margin, "rad", "accepted bearing = the assembly's bearing limit + this",
-               Bounds::nonNegative());
+  static const auto t = trolley::ParamTable<S>()
+                            .add("base_frame", &S::base_frame, "frame of the published marker", trolley::nonEmpty())
+                            .add("lidar_frame", &S::lidar_frame, "the LiDAR's frame", trolley::nonEmpty())
+                            .add("use_prediction", &S::use_prediction, "gate candidates with the EKF's prediction")
+                            .add("prediction_timeout", &S::prediction_timeout, "s",
+                                 "a state further from the cloud's stamp is ignored", Bounds::positive())
+                            .add("miss_warn_frames", &S::miss_warn_frames, "-",
+                                 "WARN after this many frames without the marker", Bounds::atLeast(1))
+                            .add("cloud_timeout", &S::cloud_timeout, "s", "ERROR when no cloud arrived for this long",
+                                 Bounds::positive())
+                            .add("bearing_margin", &S::bearing_margin, "rad",
+                                 "accepted bearing = the assembly's bearing limit + this", Bounds::nonNegative());
   return t;
 }
 

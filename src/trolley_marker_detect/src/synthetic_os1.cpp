@@ -156,8 +156,7 @@ SyntheticFrame renderOs1(const Scene& scene, const Os1Config& cfg, std::mt19937&
         writePoint(p, nan, nan, nan, 0.0f, static_cast<uint16_t>(r));
         continue;
       }
-      const float i_noisy =
-          static_cast<float>(std::max(0.0, inten * (1.0 + cfg.intensity_noise * noise(rng))));
+      const float i_noisy = static_cast<float>(std::max(0.0, inten * (1.0 + cfg.intensity_noise * noise(rng))));
       writePoint(p, static_cast<float>(range * cos_el[r] * dx), static_cast<float>(range * cos_el[r] * dy),
                  static_cast<float>(range * sin_el[r]), i_noisy, static_cast<uint16_t>(r));
     }
@@ -191,8 +190,7 @@ Scenario makeScenario(const ScenarioOptions& o, uint32_t seed)
   const double y_left = std::max(my, 0.0) + U(2.0, 5.0), y_right = std::min(my, 0.0) - U(2.0, 5.0);
   const double wx[4] = { x_fwd, x_back, x_back, x_fwd }, wy[4] = { y_left, y_left, y_right, y_right };
   for (int i = 0; i < 4; ++i)
-    s.plates.push_back({ wx[i], wy[i], wx[(i + 1) % 4], wy[(i + 1) % 4], 0.0, 3.0,
-                         static_cast<float>(U(15.0, 70.0)) });
+    s.plates.push_back({ wx[i], wy[i], wx[(i + 1) % 4], wy[(i + 1) % 4], 0.0, 3.0, static_cast<float>(U(15.0, 70.0)) });
 
   // The trolley stack between the rotation centres (box up to 1 m) and the leader's chassis.
   addBox(s, 0.5 * mx, 0.5 * my, b, 0.5 * d + 0.1, 0.5 * o.stack_width, 1.0, 35.0f);

@@ -92,8 +92,8 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& config, const State& init
       if (!std::isfinite(u) || std::abs(u) > vmax[j] + tol || std::abs(u - last[j]) > amax[j] * tc + tol)
       {
         if (res.bound_violations == 0)
-          res.first_violation = "t=" + std::to_string(t) + " " + names[j] + "=" + std::to_string(u) +
-                                " previous " + std::to_string(last[j]);
+          res.first_violation = "t=" + std::to_string(t) + " " + names[j] + "=" + std::to_string(u) + " previous " +
+                                std::to_string(last[j]);
         ++res.bound_violations;
       }
     }
@@ -102,12 +102,13 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& config, const State& init
     const double mx = 0.5 * (x[0] + x[3]), my = 0.5 * (x[1] + x[4]);
     res.tracking_error.push_back(controller.path().distance(mx, my));
     res.e_p.push_back(std::hypot(x[0] - x[3], x[1] - x[4]) - controller.stackLength());
-    res.max_bearing = std::max({ res.max_bearing, std::abs(leaderBearing(x.data())), std::abs(followerBearing(x.data())) });
+    res.max_bearing = std::max(
+        { res.max_bearing, std::abs(leaderBearing(x.data())), std::abs(followerBearing(x.data())) });
     if (res.time_to_goal < 0.0 && std::hypot(mx - goal.x, my - goal.y) <= config.goal_radius)
       res.time_to_goal = t;
     out.plan.clear();
-    const bool at_rest = out.at_goal && std::all_of(out.command.begin(), out.command.end(),
-                                                    [](double v) { return v == 0.0; });
+    const bool at_rest = out.at_goal &&
+                         std::all_of(out.command.begin(), out.command.end(), [](double v) { return v == 0.0; });
     res.outputs.push_back(std::move(out));
     if (at_rest)
     {

@@ -35,7 +35,10 @@ BehaviorRequest behaviorRequest(std::uint8_t mode, bool hold, double speed_scale
 namespace
 {
 /// A stop the behavior asked for or the goal: expected, not worth a warning.
-bool plannedStop(StopCause c) { return c == StopCause::kHold || c == StopCause::kAtGoal; }
+bool plannedStop(StopCause c)
+{
+  return c == StopCause::kHold || c == StopCause::kAtGoal;
+}
 }  // namespace
 
 CycleLog cycleLog(const CycleOutput& out)
@@ -82,7 +85,8 @@ const char* stateProblemName(StateProblem p)
 }
 
 CycleSupervisor::CycleSupervisor(const SupervisorSettings& settings, NmpcController& controller)
-  : settings_(settings), controller_(controller)
+  : settings_(settings)
+  , controller_(controller)
 {
   settings_.validate();
 }

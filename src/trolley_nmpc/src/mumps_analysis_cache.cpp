@@ -53,8 +53,7 @@ bool sameInput(const AnalysisKey& k, const DMUMPS_STRUC_C* id)
 /// step runs in it: centralized assembled matrix, no MC64 permutation, no analysis-time scaling.
 bool structureOnlyAnalysis(const DMUMPS_STRUC_C* id)
 {
-  const MUMPS_INT permuting = id->icntl[5], scaling = id->icntl[7], distributed = id->icntl[17],
-                  format = id->icntl[4];
+  const MUMPS_INT permuting = id->icntl[5], scaling = id->icntl[7], distributed = id->icntl[17], format = id->icntl[4];
   return id->par == 1 && format == 0 && distributed == 0 && permuting == 0 && (scaling == 0 || scaling == -1) &&
          id->irn != nullptr && id->jcn != nullptr && entries(id) > 0;
 }

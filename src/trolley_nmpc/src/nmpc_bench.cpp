@@ -110,13 +110,14 @@ void dumpProblem(std::FILE* f, const trolley_nmpc::NmpcProblem& p, const trolley
   writeArray(f, "u_prev", p.u_prev.data(), 4);
   writeArray(f, "v_max_leader", p.v_max_leader.data(), p.v_max_leader.size());
   writeArray(f, "v_max_follower", p.v_max_follower.data(), p.v_max_follower.size());
-  std::fprintf(f, "\"max_reverse_speed\": %.17g, \"w_max_leader\": %.17g, \"w_max_follower\": %.17g, ", p.max_reverse_speed,
-               p.w_max_leader, p.w_max_follower);
+  std::fprintf(f, "\"max_reverse_speed\": %.17g, \"w_max_leader\": %.17g, \"w_max_follower\": %.17g, ",
+               p.max_reverse_speed, p.w_max_leader, p.w_max_follower);
   writeArray(f, "du_first", p.du_first.data(), 4);
   writeArray(f, "du", p.du.data(), 4);
-  const double weights[] = { w.p_leader, w.p_follower, w.q_leader, w.q_follower, w.lambda_r, w.lambda_phi, w.r_v, w.r_w,
-                             w.w_eps, w.w_workspace, w.w_bearing, w.bearing_soft_limit, w.w_turn, w.turn_rate_static,
-                             w.turn_per_speed };
+  const double weights[] = { w.p_leader, w.p_follower,       w.q_leader,      w.q_follower,
+                             w.lambda_r, w.lambda_phi,       w.r_v,           w.r_w,
+                             w.w_eps,    w.w_workspace,      w.w_bearing,     w.bearing_soft_limit,
+                             w.w_turn,   w.turn_rate_static, w.turn_per_speed };
   std::fprintf(f, "\"weight_names\": \"p_leader p_follower q_leader q_follower lambda_r lambda_phi r_v r_w w_eps "
                   "w_workspace w_bearing bearing_soft_limit w_turn turn_rate_static turn_per_speed\", ");
   writeArray(f, "weights", weights, sizeof weights / sizeof weights[0]);
@@ -131,14 +132,17 @@ void dumpProblem(std::FILE* f, const trolley_nmpc::NmpcProblem& p, const trolley
         planes.insert(planes.end(), { h.ax, h.ay, h.b });
   std::fprintf(f, "\"workspace\": %s, ", p.workspace ? "true" : "false");
   writeArray(f, "halfplanes", planes.data(), planes.size());
-  std::fprintf(f, "\"warm_start\": %s, \"success\": %s, \"status\": \"%s\", \"iterations\": %d, \"solve_ms\": %.4f, \"cpu_ms\": %.4f, \"cost\": %.17g}\n",
-               r.warm_start ? "true" : "false", r.success ? "true" : "false", r.status_text.c_str(), r.iterations, r.solve_ms, r.cpu_ms, r.cost);
+  std::fprintf(f,
+               "\"warm_start\": %s, \"success\": %s, \"status\": \"%s\", \"iterations\": %d, \"solve_ms\": %.4f, "
+               "\"cpu_ms\": %.4f, \"cost\": %.17g}\n",
+               r.warm_start ? "true" : "false", r.success ? "true" : "false", r.status_text.c_str(), r.iterations,
+               r.solve_ms, r.cpu_ms, r.cost);
 }
 
 /// N people spread along the first 85 % of the path, offset + 0-0.2 m to its side (alternately left and right), each pacing
 /// +-0.5 m along the path's tangent (velocity reported: the prediction is not trivial).
-std::function<std::vector<trolley_nmpc::PersonPrediction>(double)> benchPeople(const std::vector<trolley_nmpc::Pose2>& path,
-                                                                                 int n, double offset)
+std::function<std::vector<trolley_nmpc::PersonPrediction>(double)> benchPeople(
+    const std::vector<trolley_nmpc::Pose2>& path, int n, double offset)
 {
   const trolley_nmpc::ReferencePath rp(path);
   std::vector<trolley_nmpc::PathSample> base;
@@ -270,11 +274,13 @@ int main(int argc, char** argv)
       cfg.params.w_bearing_hard = std::atof(next().c_str());
     else
     {
-      std::fprintf(stderr, "usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy S] [--max-cpu-time s] [--no-warm-start]\n"
-                           "       [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]\n"
-                           "       [--max-time s] [--no-analysis-cache] [--no-share-pass] [--load [N]]\n"
-                           "       [--dump-problems file.jsonl] [--people N] [--w-bearing-hard w]\n"
-                           "       [--ipopt name value]...\n");
+      std::fprintf(
+          stderr,
+          "usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy S] [--max-cpu-time s] [--no-warm-start]\n"
+          "       [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]\n"
+          "       [--max-time s] [--no-analysis-cache] [--no-share-pass] [--load [N]]\n"
+          "       [--dump-problems file.jsonl] [--people N] [--w-bearing-hard w]\n"
+          "       [--ipopt name value]...\n");
       return 2;
     }
   }
@@ -304,9 +310,10 @@ int main(int argc, char** argv)
       return 2;
     }
     const double shift = cfg.params.control_period / cfg.params.dt;
-    trolley_nmpc::setSolveObserver([dump, shift](const trolley_nmpc::NmpcProblem& p, const trolley_nmpc::SolveResult& r) {
-      dumpProblem(dump, p, r, shift);
-    });
+    trolley_nmpc::setSolveObserver(
+        [dump, shift](const trolley_nmpc::NmpcProblem& p, const trolley_nmpc::SolveResult& r) {
+          dumpProblem(dump, p, r, shift);
+        });
   }
   const Pass measured = runPass(cfg, false);
   if (dump != nullptr)
@@ -342,42 +349,45 @@ int main(int argc, char** argv)
   double ep_max = 0.0;
   for (double e : r.e_p)
     ep_max = std::max(ep_max, std::abs(e));
-  const double te_max = r.tracking_error.empty() ? 0.0 : *std::max_element(r.tracking_error.begin(), r.tracking_error.end());
+  const double te_max = r.tracking_error.empty() ? 0.0
+                                                 : *std::max_element(r.tracking_error.begin(), r.tracking_error.end());
   std::printf("trolleys %d (l = %.4f m), horizon %d, %d cycles, %zu solves, %d failures, %d fallbacks, "
               "%d bound violations %s\n",
               cfg.assembly.trolley_count, l, cfg.params.horizon, r.steps, r.solve_ms.size(), r.failures, r.fallbacks,
               r.bound_violations, r.first_violation.c_str());
-  std::printf("people %d (max_people %d): min clearance %.3f m (social distance %.2f m)\n", people, cfg.params.max_people,
-              r.min_person_clearance, cfg.params.social_distance);
+  std::printf("people %d (max_people %d): min clearance %.3f m (social distance %.2f m)\n", people,
+              cfg.params.max_people, r.min_person_clearance, cfg.params.social_distance);
   std::printf("reached %s, time within %.1f m of goal %.2f s, at rest %.2f s, final distance %.3f m\n",
               r.reached ? "yes" : "no", cfg.goal_radius, r.time_to_goal, r.time_to_rest, r.final_goal_distance);
   std::printf("MUMPS per solve: %.2f factorizations, %.2f back-solves, %.3f symbolic analyses (%.3f kept), "
               "%lld calls in all; time share %.3f (timed pass median %.4f ms)%s\n",
               measured.mumps.factorizations / solves, measured.mumps.solves / solves, measured.mumps.analyses / solves,
-              measured.mumps.analyses_reused / solves, static_cast<long long>(measured.mumps.calls), share, timed_median,
-              measured.mumps.calls == 0 ? " -- WARNING: dmumps_c not intercepted, counters empty" : "");
+              measured.mumps.analyses_reused / solves, static_cast<long long>(measured.mumps.calls), share,
+              timed_median, measured.mumps.calls == 0 ? " -- WARNING: dmumps_c not intercepted, counters empty" : "");
   if (load_count > 0)
     std::printf("under load (%d busy processes): median %.4f ms, p99 %.4f ms, CPU median %.4f ms, %d failures\n",
                 load_count, percentile(loaded.loop.solve_ms, 0.5), percentile(loaded.loop.solve_ms, 0.99),
                 percentile(loaded.loop.cpu_ms, 0.5), loaded.loop.failures);
-  std::printf("{\"median_ms\": %.4f, \"p99_ms\": %.4f, \"linear_solver_share\": %.3f, \"kkt_factorizations_per_solve\": %.3f, "
-              "\"symbolic_analyses_per_solve\": %.3f, \"iterations\": %.3f, "
-              "\"load_processes\": %d, \"load_median_ms\": %.4f, \"load_p99_ms\": %.4f, \"load_cpu_ms_median\": %.4f, \"load_failures\": %d, "
-              "\"solve_ms_median\": %.4f, \"solve_ms_p99\": %.4f, \"solve_ms_max\": %.4f, \"cpu_ms_median\": %.4f, \"cpu_ms_p99\": %.4f, \"iters_median\": %.1f, "
-              "\"steps\": %d, \"time_to_goal_s\": %.3f, \"time_to_rest_s\": %.3f, \"track_err_cm_mean\": %.3f, "
-              "\"track_err_cm_std\": %.3f, \"track_err_cm_max\": %.3f, \"e_p_cm_mean\": %.3f, \"e_p_cm_std\": %.3f, "
-              "\"e_p_cm_absmax\": %.3f, \"failures\": %d, \"bound_violations\": %d, \"reached\": %s, "
-              "\"people\": %d, \"min_person_clearance_m\": %.3f}\n",
-              percentile(r.solve_ms, 0.5), percentile(r.solve_ms, 0.99), share, measured.mumps.factorizations / solves,
-              measured.mumps.analyses / solves, it_mean, load_count,
-              load_count > 0 ? percentile(loaded.loop.solve_ms, 0.5) : -1.0,
-              load_count > 0 ? percentile(loaded.loop.solve_ms, 0.99) : -1.0,
-              load_count > 0 ? percentile(loaded.loop.cpu_ms, 0.5) : -1.0, load_count > 0 ? loaded.loop.failures : 0,
-              percentile(r.solve_ms, 0.5), percentile(r.solve_ms, 0.99),
-              r.solve_ms.empty() ? 0.0 : *std::max_element(r.solve_ms.begin(), r.solve_ms.end()),
-              percentile(r.cpu_ms, 0.5), percentile(r.cpu_ms, 0.99), percentile(iters, 0.5), r.steps, r.time_to_goal, r.time_to_rest, 100.0 * te_mean, 100.0 * te_sd,
-              100.0 * te_max, 100.0 * ep_mean, 100.0 * ep_sd, 100.0 * ep_max, r.failures, r.bound_violations,
-              r.reached ? "true" : "false", people,
-              std::isfinite(r.min_person_clearance) ? r.min_person_clearance : -1.0);
+  std::printf(
+      "{\"median_ms\": %.4f, \"p99_ms\": %.4f, \"linear_solver_share\": %.3f, \"kkt_factorizations_per_solve\": %.3f, "
+      "\"symbolic_analyses_per_solve\": %.3f, \"iterations\": %.3f, "
+      "\"load_processes\": %d, \"load_median_ms\": %.4f, \"load_p99_ms\": %.4f, \"load_cpu_ms_median\": %.4f, "
+      "\"load_failures\": %d, "
+      "\"solve_ms_median\": %.4f, \"solve_ms_p99\": %.4f, \"solve_ms_max\": %.4f, \"cpu_ms_median\": %.4f, "
+      "\"cpu_ms_p99\": %.4f, \"iters_median\": %.1f, "
+      "\"steps\": %d, \"time_to_goal_s\": %.3f, \"time_to_rest_s\": %.3f, \"track_err_cm_mean\": %.3f, "
+      "\"track_err_cm_std\": %.3f, \"track_err_cm_max\": %.3f, \"e_p_cm_mean\": %.3f, \"e_p_cm_std\": %.3f, "
+      "\"e_p_cm_absmax\": %.3f, \"failures\": %d, \"bound_violations\": %d, \"reached\": %s, "
+      "\"people\": %d, \"min_person_clearance_m\": %.3f}\n",
+      percentile(r.solve_ms, 0.5), percentile(r.solve_ms, 0.99), share, measured.mumps.factorizations / solves,
+      measured.mumps.analyses / solves, it_mean, load_count,
+      load_count > 0 ? percentile(loaded.loop.solve_ms, 0.5) : -1.0,
+      load_count > 0 ? percentile(loaded.loop.solve_ms, 0.99) : -1.0,
+      load_count > 0 ? percentile(loaded.loop.cpu_ms, 0.5) : -1.0, load_count > 0 ? loaded.loop.failures : 0,
+      percentile(r.solve_ms, 0.5), percentile(r.solve_ms, 0.99),
+      r.solve_ms.empty() ? 0.0 : *std::max_element(r.solve_ms.begin(), r.solve_ms.end()), percentile(r.cpu_ms, 0.5),
+      percentile(r.cpu_ms, 0.99), percentile(iters, 0.5), r.steps, r.time_to_goal, r.time_to_rest, 100.0 * te_mean,
+      100.0 * te_sd, 100.0 * te_max, 100.0 * ep_mean, 100.0 * ep_sd, 100.0 * ep_max, r.failures, r.bound_violations,
+      r.reached ? "true" : "false", people, std::isfinite(r.min_person_clearance) ? r.min_person_clearance : -1.0);
   return r.reached && r.bound_violations == 0 ? 0 : 1;
 }

@@ -49,7 +49,8 @@ const char* stopCauseName(StopCause c)
 }
 
 NmpcController::NmpcController(const NmpcParams& params, const trolley::AssemblyParams& assembly)
-  : params_(params), assembly_(assembly)
+  : params_(params)
+  , assembly_(assembly)
 {
   params_.validate();
   assembly_.validate();
@@ -249,7 +250,8 @@ NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
   p.u_prev[3] = std::clamp(p.u_prev[3], -prm.w_max_follower, prm.w_max_follower);
   p.w_max_leader = prm.w_max_leader;
   p.w_max_follower = prm.w_max_follower;
-  p.du_first = { prm.a_max_leader * tc, prm.alpha_max_leader * tc, prm.a_max_follower * tc, prm.alpha_max_follower * tc };
+  p.du_first = { prm.a_max_leader * tc, prm.alpha_max_leader * tc, prm.a_max_follower * tc,
+                 prm.alpha_max_follower * tc };
   p.du = { prm.a_max_leader * dt, prm.alpha_max_leader * dt, prm.a_max_follower * dt, prm.alpha_max_follower * dt };
   // Scaled speed limits; above the current speed they ramp down at the acceleration bound so the
   // problem stays feasible when the behavior lowers the scale.
@@ -258,18 +260,32 @@ NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
   for (int k = 0; k < t; ++k)
   {
     const double elapsed = tc + k * dt;
-    p.v_max_leader[k] = std::min(prm.v_max_leader, std::max(speed_scale * prm.v_max_leader,
-                                                            std::abs(p.u_prev[0]) - prm.a_max_leader * elapsed));
+    p.v_max_leader[k] = std::min(
+        prm.v_max_leader, std::max(speed_scale * prm.v_max_leader, std::abs(p.u_prev[0]) - prm.a_max_leader * elapsed));
     p.v_max_follower[k] = std::min(prm.v_max_follower, std::max(speed_scale * prm.v_max_follower,
                                                                 std::abs(p.u_prev[2]) - prm.a_max_follower * elapsed));
   }
-  p.weights = { prm.p_leader, prm.p_follower, prm.q_leader, prm.q_follower, prm.lambda_r,
-                prm.lambda_phi, prm.r_v, prm.r_w, prm.w_eps, prm.w_workspace, prm.w_bearing, prm.bearing_soft_limit,
-                prm.w_turn, prm.turn_rate_static, prm.turn_per_speed, prm.w_person, prm.w_bearing_hard,
+  p.weights = { prm.p_leader,
+                prm.p_follower,
+                prm.q_leader,
+                prm.q_follower,
+                prm.lambda_r,
+                prm.lambda_phi,
+                prm.r_v,
+                prm.r_w,
+                prm.w_eps,
+                prm.w_workspace,
+                prm.w_bearing,
+                prm.bearing_soft_limit,
+                prm.w_turn,
+                prm.turn_rate_static,
+                prm.turn_per_speed,
+                prm.w_person,
+                prm.w_bearing_hard,
                 prm.bearing_hard_limit };
   people_used_ = prm.people_avoidance ? fillPeople(p, people_, bodyDiscs(assembly_, prm.stack_discs),
-                                                   peopleSettings(prm), prm.latency_compensation) :
-                                        0;
+                                                   peopleSettings(prm), prm.latency_compensation)
+                                      : 0;
 
   // Reference along the path.
   const double mx = 0.5 * (x[0] + x[3]), my = 0.5 * (x[1] + x[4]);
@@ -302,7 +318,8 @@ NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
   if (p.workspace)
     p.halfplanes.resize(static_cast<std::size_t>(t));
   const double c_end = std::max(std::hypot(0.5 * assembly_.robot_length, 0.5 * assembly_.robot_width),
-                                0.5 * assembly_.trolley_width) + prm.clearance_margin;
+                                0.5 * assembly_.trolley_width) +
+                       prm.clearance_margin;
   const double c_mid = 0.5 * assembly_.trolley_width + prm.clearance_margin;
   for (int k = 1; k <= t; ++k)
   {
@@ -361,8 +378,8 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
     out.tracking_error = std::numeric_limits<double>::quiet_NaN();
   }
 
-  const double clearance = finite ? minPersonClearance(x, bodyDiscs(assembly_, params_.stack_discs), people_) :
-                                    std::numeric_limits<double>::infinity();
+  const double clearance = finite ? minPersonClearance(x, bodyDiscs(assembly_, params_.stack_discs), people_)
+                                  : std::numeric_limits<double>::infinity();
   std::string stop_reason;
   StopCause cause = StopCause::kNone;
   if (!finite)
@@ -436,7 +453,8 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
     out.message = "solver failed: " + res.status_text;
     // Next step of the previous plan: the stage that covers the time elapsed since it was computed.
     ++plan_age_;
-    const std::size_t stage = static_cast<std::size_t>(std::floor(plan_age_ * params_.control_period / params_.dt + 1e-9));
+    const std::size_t stage = static_cast<std::size_t>(
+        std::floor(plan_age_ * params_.control_period / params_.dt + 1e-9));
     if (failures_ >= params_.max_consecutive_failures || stopping_ || stage >= plan_inputs_.size())
     {
       beginStop();
@@ -444,9 +462,9 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
       out.stopping = true;
       out.stop_cause = StopCause::kSolverFailures;
       out.stop_factor = stop_factor_;
-      out.message += failures_ >= params_.max_consecutive_failures ? "; coordinated stop after " +
-                                                                         std::to_string(failures_) + " failures" :
-                                                                     "; coordinated stop (no plan left)";
+      out.message += failures_ >= params_.max_consecutive_failures
+                         ? "; coordinated stop after " + std::to_string(failures_) + " failures"
+                         : "; coordinated stop (no plan left)";
       out.plan = rollout(x0, std::vector<Input>(static_cast<std::size_t>(params_.horizon), out.command), 0);
     }
     else

@@ -135,8 +135,7 @@ void NmpcNodelet::onInit()
   updater_->add("NMPC", this, &NmpcNodelet::diagnose);
 
   reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<NmpcConfig>>(reconfigure_mutex_, pnh);
-  reconfigure_server_->setCallback(
-      [this](NmpcConfig& config, uint32_t level) { reconfigure(config, level); });
+  reconfigure_server_->setCallback([this](NmpcConfig& config, uint32_t level) { reconfigure(config, level); });
 
   state_sub_ = nh.subscribe("trolley/state", 5, &NmpcNodelet::stateCallback, this);
   path_sub_ = nh.subscribe("trolley/global_path", 1, &NmpcNodelet::pathCallback, this);
@@ -154,8 +153,8 @@ void NmpcNodelet::reconfigure(NmpcConfig& config, uint32_t /*level*/)
   if (!controller_)
     return;
   NmpcParams p = controller_->params();
-  const trolley::ReconfigureResult r =
-      trolley::reconfigure(nmpcParamTable(), config, p, [](const NmpcParams& q) { q.validate(); }, "trolley_nmpc");
+  const trolley::ReconfigureResult r = trolley::reconfigure(
+      nmpcParamTable(), config, p, [](const NmpcParams& q) { q.validate(); }, "trolley_nmpc");
   if (!r.applied.empty())
     controller_->setParams(p);  // validated above
 }
@@ -254,7 +253,8 @@ void NmpcNodelet::obstaclesCallback(const trolley_msgs::ObstacleArray::ConstPtr&
     const std::string problem = personProblem(p);
     if (!problem.empty())
     {
-      NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: track %u dropped from the people constraints: %s", o.id, problem.c_str());
+      NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: track %u dropped from the people constraints: %s", o.id,
+                            problem.c_str());
       continue;
     }
     if (!isPersonTrack(o.classification, p.vx, p.vy, settings_.unknown_moving_speed))
@@ -273,7 +273,8 @@ void NmpcNodelet::updatePeople(double now)
   const double age = now - people_stamp_;
   if (age > settings_.people_timeout)
   {
-    NODELET_WARN_THROTTLE(5.0, "trolley_nmpc: /trolley/obstacles is %.2f s old (> people_timeout %.2f s): people ignored",
+    NODELET_WARN_THROTTLE(5.0,
+                          "trolley_nmpc: /trolley/obstacles is %.2f s old (> people_timeout %.2f s): people ignored",
                           age, settings_.people_timeout);
     controller_->setPeople({});
     return;
@@ -320,12 +321,10 @@ void NmpcNodelet::publish(const CycleOutput& out, const ros::Time& stamp, const 
   header.stamp = stamp;
   header.frame_id = settings_.frame_id;
   const auto& plan = out.plan;
-  leader_plan_pub_.publish(trolley::toPathMsg(header, plan.size(), [&plan](std::size_t k) {
-    return trolley::toPoseMsg(plan[k][0], plan[k][1], plan[k][2]);
-  }));
-  follower_plan_pub_.publish(trolley::toPathMsg(header, plan.size(), [&plan](std::size_t k) {
-    return trolley::toPoseMsg(plan[k][3], plan[k][4], plan[k][5]);
-  }));
+  leader_plan_pub_.publish(trolley::toPathMsg(
+      header, plan.size(), [&plan](std::size_t k) { return trolley::toPoseMsg(plan[k][0], plan[k][1], plan[k][2]); }));
+  follower_plan_pub_.publish(trolley::toPathMsg(
+      header, plan.size(), [&plan](std::size_t k) { return trolley::toPoseMsg(plan[k][3], plan[k][4], plan[k][5]); }));
 
   trolley_msgs::NmpcStatus st;
   st.header.stamp = stamp;

@@ -55,11 +55,12 @@ const trolley::ParamTable<NmpcParams>& nmpcParamTable()
           .add("turn_per_speed", &P::turn_per_speed, "rad/m", "additional free turn rate per unit speed", nonneg)
           // reference generation
           .add("reference_accel", &P::reference_accel, "m/s^2", "reference speed profile acceleration", pos)
-          .add("speed_margin", &P::speed_margin, "-", "reference speed / kinematic limit", Bounds{ 0.0, 1.0, true, false })
+          .add("speed_margin", &P::speed_margin, "-", "reference speed / kinematic limit",
+               Bounds{ 0.0, 1.0, true, false })
           .add("max_bearing_rate", &P::max_bearing_rate, "rad/s",
                "bearing rate the reference speed keeps through curvature changes (0: off)", nonneg)
-          .add("curvature_window", &P::curvature_window, "m", "half-window of kappa and dkappa/ds for the reference speed",
-               pos)
+          .add("curvature_window", &P::curvature_window, "m",
+               "half-window of kappa and dkappa/ds for the reference speed", pos)
           .add("bearing_guard", &P::bearing_guard, "rad", "bearing beyond which a command's omega is reduced (0: off)",
                Bounds{ 0.0, M_PI_2, false, true })
           .add("latency_compensation", &P::latency_compensation, "s",
@@ -82,8 +83,8 @@ const trolley::ParamTable<NmpcParams>& nmpcParamTable()
           .add("person_max_inflation", &P::person_max_inflation, "m", "cap of the reach growth", nonneg)
           .add("person_position_sigma", &P::person_position_sigma, "m", "position sigma of a track without covariance",
                nonneg)
-          .add("person_velocity_sigma", &P::person_velocity_sigma, "m/s", "velocity sigma of a track without covariance",
-               nonneg)
+          .add("person_velocity_sigma", &P::person_velocity_sigma, "m/s",
+               "velocity sigma of a track without covariance", nonneg)
           .add("person_process_noise", &P::person_process_noise, "m^2/s^3",
                "white-acceleration noise of the constant-velocity prediction", nonneg)
           .add("person_range", &P::person_range, "m", "people farther than this from the assembly are ignored", pos)
@@ -104,7 +105,8 @@ const trolley::ParamTable<NmpcParams>& nmpcParamTable()
                "0: solve to tol; k > 0: warm-started solves stop after k iterations", Bounds::atLeast(0))
           .add("real_time_max_violation", &P::real_time_max_violation, "m, rad, m/s, rad/s",
                "largest violation of an applied real-time iterate", pos)
-          .add("real_time_recovery", &P::real_time_recovery, "iterate on an infeasible real-time iterate in the same cycle")
+          .add("real_time_recovery", &P::real_time_recovery,
+               "iterate on an infeasible real-time iterate in the same cycle")
           .add("max_cpu_time", &P::max_cpu_time, "s", "wall-clock budget of a warm-started solve", pos)
           .add("cold_start_time", &P::cold_start_time, "s", "budget of a cold-started solve", pos)
           .add("mu_strategy", &P::mu_strategy, "Ipopt mu_strategy", trolley::oneOf({ "monotone", "adaptive" }))
@@ -117,16 +119,15 @@ const trolley::ParamTable<DriveLimits>& driveLimitsTable()
 {
   using D = DriveLimits;
   // Read from a base driver's namespace (config/base_driver.yaml); inf (unset) = not known.
-  static const auto t =
-      trolley::ParamTable<D>()
-          .add("linear/max_acceleration", &D::max_acceleration, "m/s^2", "the driver's linear acceleration limit",
-               Bounds::positive())
-          .add("linear/max_deceleration", &D::max_deceleration, "m/s^2", "the driver's linear deceleration limit",
-               Bounds::positive())
-          .add("angular/max_acceleration", &D::max_angular_acceleration, "rad/s^2",
-               "the driver's angular acceleration limit", Bounds::positive())
-          .add("angular/max_deceleration", &D::max_angular_deceleration, "rad/s^2",
-               "the driver's angular deceleration limit", Bounds::positive());
+  static const auto t = trolley::ParamTable<D>()
+                            .add("linear/max_acceleration", &D::max_acceleration, "m/s^2",
+                                 "the driver's linear acceleration limit", Bounds::positive())
+                            .add("linear/max_deceleration", &D::max_deceleration, "m/s^2",
+                                 "the driver's linear deceleration limit", Bounds::positive())
+                            .add("angular/max_acceleration", &D::max_angular_acceleration, "rad/s^2",
+                                 "the driver's angular acceleration limit", Bounds::positive())
+                            .add("angular/max_deceleration", &D::max_angular_deceleration, "rad/s^2",
+                                 "the driver's angular deceleration limit", Bounds::positive());
   return t;
 }
 
@@ -136,13 +137,14 @@ const trolley::ParamTable<NodeSettings>& nodeSettingsTable()
   static const auto t =
       trolley::ParamTable<S>()
           .add("rate", &S::rate, "Hz", "control rate: one solve and one command per period", Bounds::positive())
-          .add("frame_id", &S::frame_id, "frame of /trolley/state, /trolley/global_path and the plans", trolley::nonEmpty())
+          .add("frame_id", &S::frame_id, "frame of /trolley/state, /trolley/global_path and the plans",
+               trolley::nonEmpty())
           .add("leader_driver", &S::leader_driver, "namespace of the leader base driver's parameters ('': none)")
           .add("follower_driver", &S::follower_driver, "namespace of the follower base driver's parameters ('': none)")
           .add("people_timeout", &S::people_timeout, "s", "/trolley/obstacles older than this is ignored",
                Bounds::positive())
-          .add("unknown_moving_speed", &S::unknown_moving_speed, "m/s", "CLASS_UNKNOWN tracks faster than this are people",
-               Bounds::nonNegative())
+          .add("unknown_moving_speed", &S::unknown_moving_speed, "m/s",
+               "CLASS_UNKNOWN tracks faster than this are people", Bounds::nonNegative())
           .include("", &S::supervision, supervisorSettingsTable());
   return t;
 }
@@ -150,15 +152,15 @@ const trolley::ParamTable<NodeSettings>& nodeSettingsTable()
 const trolley::ParamTable<SupervisorSettings>& supervisorSettingsTable()
 {
   using S = SupervisorSettings;
-  static const auto t =
-      trolley::ParamTable<S>()
-          .add("state_timeout", &S::state_timeout, "s", "/trolley/state older than this -> coordinated stop",
-               Bounds::positive())
-          .add("behavior_timeout", &S::behavior_timeout, "s", "/trolley/behavior older than this -> coordinated stop",
-               Bounds::positive())
-          .add("require_behavior", &S::require_behavior, "hold until the first /trolley/behavior arrives")
-          .add("stale_on_both_clocks", &S::stale_on_both_clocks,
-               "stale only when also older than the timeout on the wall clock");
+  static const auto t = trolley::ParamTable<S>()
+                            .add("state_timeout", &S::state_timeout, "s",
+                                 "/trolley/state older than this -> coordinated stop", Bounds::positive())
+                            .add("behavior_timeout", &S::behavior_timeout, "s",
+                                 "/trolley/behavior older than this -> coordinated stop", Bounds::positive())
+                            .add("require_behavior", &S::require_behavior,
+                                 "hold until the first /trolley/behavior arrives")
+                            .add("stale_on_both_clocks", &S::stale_on_both_clocks,
+                                 "stale only when also older than the timeout on the wall clock");
   return t;
 }
 

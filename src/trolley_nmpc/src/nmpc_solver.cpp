@@ -207,7 +207,10 @@ void NmpcSolver::warmStart(const NmpcProblem& p, double shift)
     {
       auto idx = [&p, j](int kk) { return p.iu(kk, j); };
       const int i = p.iu(k, j);
-      const double lim = j == 0 ? p.v_max_leader[k] : j == 1 ? p.w_max_leader : j == 2 ? p.v_max_follower[k] : p.w_max_follower;
+      const double lim = j == 0   ? p.v_max_leader[k]
+                         : j == 1 ? p.w_max_leader
+                         : j == 2 ? p.v_max_follower[k]
+                                  : p.w_max_follower;
       double lo = -lim, hi = lim;
       if (k == 0)  // the first step's box from the last applied command (merged into u_0's bounds)
       {
@@ -251,17 +254,21 @@ void NmpcSolver::warmStart(const NmpcProblem& p, double shift)
   for (int k = 0; k < t; ++k)
   {
     for (int j = 0; j < 6; ++j)
-      lam[p.cDyn(k, j)] = at(k, 0, t - 1, [&p, j](int kk) { return p.cDyn(kk, j); }, prev.lambda);
+      lam[p.cDyn(k, j)] = at(
+          k, 0, t - 1, [&p, j](int kk) { return p.cDyn(kk, j); }, prev.lambda);
     if (k >= 1)
       for (int j = 0; j < 4; ++j)
-        lam[p.cRate(k, j)] = at(k, 1, t - 1, [&p, j](int kk) { return p.cRate(kk, j); }, prev.lambda);
+        lam[p.cRate(k, j)] = at(
+            k, 1, t - 1, [&p, j](int kk) { return p.cRate(kk, j); }, prev.lambda);
   }
   for (int k = 1; k <= t; ++k)
   {
-    lam[p.cDist(k)] = at(k, 1, t, [&p](int kk) { return p.cDist(kk); }, prev.lambda);
+    lam[p.cDist(k)] = at(
+        k, 1, t, [&p](int kk) { return p.cDist(kk); }, prev.lambda);
     if (p.workspace)
       for (int j = 0; j < 6; ++j)
-        lam[p.cWork(k, j)] = at(k, 1, t, [&p, j](int kk) { return p.cWork(kk, j); }, prev.lambda);
+        lam[p.cWork(k, j)] = at(
+            k, 1, t, [&p, j](int kk) { return p.cWork(kk, j); }, prev.lambda);
   }
   tnlp_->setStart(std::move(z), std::move(zl), std::move(zu), std::move(lam), true);
 }

@@ -16,7 +16,9 @@ class TripletWriter
 {
 public:
   TripletWriter(Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values)
-    : rows_(rows), cols_(cols), values_(values)
+    : rows_(rows)
+    , cols_(cols)
+    , values_(values)
   {
   }
   void add(int row, int col, double value)
@@ -164,7 +166,8 @@ bool NmpcProblem::consistent() const
         if (!finite(h.ax) || !finite(h.ay) || !finite(h.b))
           return false;
   }
-  if (person_slots < 0 || people.size() != t * static_cast<std::size_t>(person_slots) || !std::isfinite(weights.w_person))
+  if (person_slots < 0 || people.size() != t * static_cast<std::size_t>(person_slots) ||
+      !std::isfinite(weights.w_person))
     return false;
   for (const PersonStage& s : people)
     if (!finite(s.x) || !finite(s.y) || !finite(s.reach))
@@ -373,8 +376,7 @@ bool NmpcTnlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* z, bool /*new_x*
   return true;
 }
 
-bool NmpcTnlp::eval_g(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/, Ipopt::Index /*m*/,
-                      Ipopt::Number* g)
+bool NmpcTnlp::eval_g(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/, Ipopt::Index /*m*/, Ipopt::Number* g)
 {
   const NmpcProblem& p = problem_;
   const int t = p.horizon;

@@ -55,8 +55,10 @@ std::string personProblem(const PersonPrediction& p)
 
 PeopleSettings peopleSettings(const NmpcParams& p)
 {
-  return { p.max_people,           p.social_distance,       p.person_k_sigma,        p.person_position_sigma,
-           p.person_velocity_sigma, p.person_process_noise, p.person_max_inflation, p.person_range };
+  return {
+    p.max_people,           p.social_distance,      p.person_k_sigma, p.person_position_sigma, p.person_velocity_sigma,
+    p.person_process_noise, p.person_max_inflation, p.person_range
+  };
 }
 
 std::vector<BodyDisc> bodyDiscs(const trolley::AssemblyParams& a, int stack_discs)
@@ -77,10 +79,10 @@ std::vector<BodyDisc> bodyDiscs(const trolley::AssemblyParams& a, int stack_disc
 double uncertaintyInflation(const PersonPrediction& p, const PeopleSettings& s, double t)
 {
   const double ps2 = s.position_sigma * s.position_sigma, vs2 = s.velocity_sigma * s.velocity_sigma;
-  const std::array<double, 4> p0 = allZero(p.position_covariance) ? std::array<double, 4>{ ps2, 0.0, 0.0, ps2 } :
-                                                                    p.position_covariance;
-  const std::array<double, 4> pv = allZero(p.velocity_covariance) ? std::array<double, 4>{ vs2, 0.0, 0.0, vs2 } :
-                                                                    p.velocity_covariance;
+  const std::array<double, 4> p0 = allZero(p.position_covariance) ? std::array<double, 4>{ ps2, 0.0, 0.0, ps2 }
+                                                                  : p.position_covariance;
+  const std::array<double, 4> pv = allZero(p.velocity_covariance) ? std::array<double, 4>{ vs2, 0.0, 0.0, vs2 }
+                                                                  : p.velocity_covariance;
   const double tt = std::max(0.0, t);
   const double growth = s.process_noise * tt * tt * tt / 3.0;
   const double lambda = largestEigenvalue(p0[0] + tt * tt * pv[0] + growth, p0[1] + tt * tt * pv[1],
@@ -124,7 +126,8 @@ int fillPeople(NmpcProblem& problem, const std::vector<PersonPrediction>& people
   return static_cast<int>(used);
 }
 
-double minPersonClearance(const State& x, const std::vector<BodyDisc>& bodies, const std::vector<PersonPrediction>& people)
+double minPersonClearance(const State& x, const std::vector<BodyDisc>& bodies,
+                          const std::vector<PersonPrediction>& people)
 {
   double best = std::numeric_limits<double>::infinity();
   for (const PersonPrediction& p : people)

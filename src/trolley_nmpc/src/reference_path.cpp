@@ -31,8 +31,7 @@ ReferencePath::ReferencePath(const std::vector<Pose2>& waypoints, double spacing
   for (const Pose2& w : waypoints)
   {
     if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.theta))
-      throw std::invalid_argument("ReferencePath: waypoint " + std::to_string(waypoints_.size()) +
-                                  " is not finite");
+      throw std::invalid_argument("ReferencePath: waypoint " + std::to_string(waypoints_.size()) + " is not finite");
     if (!waypoints_.empty() && std::hypot(w.x - waypoints_.back().x, w.y - waypoints_.back().y) < 1e-6)
       continue;
     waypoints_.push_back(w);

@@ -43,9 +43,8 @@ public:
     std_msgs::Header header;
     header.frame_id = cfg.frame_id;
     header.stamp = ros::Time::now();
-    const nav_msgs::Path path = trolley::toPathMsg(header, wp.size(), [&wp](std::size_t k) {
-      return trolley::toPoseMsg(wp[k].x, wp[k].y, wp[k].theta);
-    });
+    const nav_msgs::Path path = trolley::toPathMsg(
+        header, wp.size(), [&wp](std::size_t k) { return trolley::toPoseMsg(wp[k].x, wp[k].y, wp[k].theta); });
     pub_ = nh.advertise<nav_msgs::Path>("trolley/global_path", 1, true);
     pub_.publish(path);
     NODELET_INFO("tracking_path_publisher: %zu waypoints from (%.2f, %.2f) to (%.3f, %.3f) in '%s'", wp.size(),

@@ -20,16 +20,16 @@ using trolley_nmpc::State;
 
 namespace
 {
-constexpr double kTick = 0.01;             // sim-time step of the plant [s]
-constexpr double kVMaxLeader = 0.6;        // config/nmpc.yaml [m/s]
-constexpr double kVMaxFollower = 0.7;      // [m/s]
-constexpr double kAMax = 0.8;              // [m/s^2]
-constexpr double kRate = 30.0;             // [Hz]
+constexpr double kTick = 0.01;         // sim-time step of the plant [s]
+constexpr double kVMaxLeader = 0.6;    // config/nmpc.yaml [m/s]
+constexpr double kVMaxFollower = 0.7;  // [m/s]
+constexpr double kAMax = 0.8;          // [m/s^2]
+constexpr double kRate = 30.0;         // [Hz]
 constexpr double kBoundTolerance = 1e-6;
-constexpr double kMaxTrackingError = 0.05; // [m]
-constexpr double kWallWait = 2.0;          // wall-clock timeout waiting for one cycle's output [s]
-constexpr double kPersonSide = 2.5;        // the test person's offset to the left of the midpoint [m]
-constexpr double kPeopleTimeout = 0.5;     // config/nmpc.yaml people_timeout [s]
+constexpr double kMaxTrackingError = 0.05;  // [m]
+constexpr double kWallWait = 2.0;           // wall-clock timeout waiting for one cycle's output [s]
+constexpr double kPersonSide = 2.5;         // the test person's offset to the left of the midpoint [m]
+constexpr double kPeopleTimeout = 0.5;      // config/nmpc.yaml people_timeout [s]
 
 class Harness
 {
@@ -186,8 +186,8 @@ public:
     path_received_ = !m->poses.empty();
     std::vector<trolley_nmpc::Pose2> wp;
     for (const auto& p : m->poses)
-      wp.push_back({ p.pose.position.x, p.pose.position.y,
-                     2.0 * std::atan2(p.pose.orientation.z, p.pose.orientation.w) });
+      wp.push_back(
+          { p.pose.position.x, p.pose.position.y, 2.0 * std::atan2(p.pose.orientation.z, p.pose.orientation.w) });
     reference_ = trolley_nmpc::ReferencePath(wp);
   }
 

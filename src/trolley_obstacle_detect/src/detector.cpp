@@ -123,14 +123,16 @@ void Detector::addCloud(const pcl::PointCloud<pcl::PointXYZI>& cloud, const Eige
       ++stats_.map;
       continue;
     }
-    const int cx = static_cast<int>(std::floor((x - x0) * inv_cell)), cy = static_cast<int>(std::floor((y - y0) * inv_cell));
+    const int cx = static_cast<int>(std::floor((x - x0) * inv_cell)),
+              cy = static_cast<int>(std::floor((y - y0) * inv_cell));
     if (cx < 0 || cy < 0 || cx >= dim || cy >= dim)  // beyond every sensor's max_range: a wrong pose
     {
       ++stats_.invalid;
       continue;
     }
     ++stats_.foreground;
-    const std::uint32_t idx = static_cast<std::uint32_t>(cy) * static_cast<std::uint32_t>(dim) + static_cast<std::uint32_t>(cx);
+    const std::uint32_t idx = static_cast<std::uint32_t>(cy) * static_cast<std::uint32_t>(dim) +
+                              static_cast<std::uint32_t>(cx);
     Cell& c = cells_[idx];
     if (c.n == 0)
       touched_.push_back(idx);

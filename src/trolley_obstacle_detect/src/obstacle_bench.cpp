@@ -55,8 +55,8 @@ int main(int argc, char** argv)
   long eligible = 0, detected = 0, false_tracks = 0, scored = 0;
   for (int k = 0; k < frames; ++k)
   {
-    const auto sl = scene.scan(T_l.translation().x(), T_l.translation().y(), T_l.translation().z(), leader.theta,
-                               model, rng);
+    const auto sl = scene.scan(T_l.translation().x(), T_l.translation().y(), T_l.translation().z(), leader.theta, model,
+                               rng);
     const auto sf = scene.scan(T_f.translation().x(), T_f.translation().y(), T_f.translation().z(), follower.theta,
                                model, rng);
     std::vector<int> hits(scene.people.size(), 0);

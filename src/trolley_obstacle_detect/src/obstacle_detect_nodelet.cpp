@@ -187,8 +187,7 @@ private:
     const bool follower_alive = settings_.use_follower && !last_follower_.isZero() &&
                                 (msg->header.stamp - last_follower_).toSec() <= settings_.primary_timeout;
     auto recent = [&](const sensor_msgs::PointCloud2::ConstPtr& leader, double tolerance) {
-      return follower_cloud_ &&
-             std::fabs((leader->header.stamp - follower_cloud_->header.stamp).toSec()) <= tolerance;
+      return follower_cloud_ && std::fabs((leader->header.stamp - follower_cloud_->header.stamp).toSec()) <= tolerance;
     };
     if (pending_leader_)  // its follower cloud never came: run it with what there is
     {
@@ -244,8 +243,8 @@ private:
   /// returns: "0 obstacles" would read as a clear scene) is logged, counted and drops the frame.
   bool usableCloud(const sensor_msgs::PointCloud2& msg)
   {
-    const trolley::ScanCheck check =
-        trolley::checkScan(msg.data.data(), trolley::layoutOf(msg), detector_.params().coverage);
+    const trolley::ScanCheck check = trolley::checkScan(msg.data.data(), trolley::layoutOf(msg),
+                                                        detector_.params().coverage);
     last_returns_ = check.coverage.returns;
     if (check.ok())
       return true;
@@ -264,7 +263,8 @@ private:
       return false;
     bool has_float_intensity = false;
     for (const sensor_msgs::PointField& f : msg.fields)
-      has_float_intensity = has_float_intensity || (f.name == "intensity" && f.datatype == sensor_msgs::PointField::FLOAT32);
+      has_float_intensity = has_float_intensity ||
+                            (f.name == "intensity" && f.datatype == sensor_msgs::PointField::FLOAT32);
     if (has_float_intensity)
       pcl::fromROSMsg(msg, cloud_);
     else
@@ -299,7 +299,9 @@ private:
     if (!have_state_ || !state_.valid || std::fabs(state_age) > settings_.state_timeout || !finite_poses)
     {
       NODELET_WARN_THROTTLE(2.0, "trolley_obstacle_detect: no valid, recent /trolley/state (%s); not publishing",
-                            have_state_ ? (!state_.valid ? state_.status.c_str() : finite_poses ? "stale" : "non-finite pose")
+                            have_state_ ? (!state_.valid  ? state_.status.c_str()
+                                           : finite_poses ? "stale"
+                                                          : "non-finite pose")
                                         : "none yet");
       return;
     }
@@ -373,7 +375,7 @@ private:
   std::mutex mutex_;
   Detector detector_;
   std::string map_error_;
-  NodeSettings settings_;  ///< frames and timing (config/obstacles.yaml, cfg/Detector.cfg timing)
+  NodeSettings settings_;                ///< frames and timing (config/obstacles.yaml, cfg/Detector.cfg timing)
   std::atomic<double> tf_wait_{ 0.05 };  ///< settings_.tf_wait, read outside the lock (waitForPose)
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<DetectorConfig>> reconfigure_server_;
@@ -390,7 +392,7 @@ private:
   ros::Timer diag_timer_;
   double last_ms_{ 0.0 };
   std::size_t frames_{ 0 }, last_count_{ 0 };
-  std::size_t last_returns_{ 0 };                       ///< valid returns of the last cloud checked
+  std::size_t last_returns_{ 0 };                           ///< valid returns of the last cloud checked
   std::size_t malformed_clouds_{ 0 }, sparse_clouds_{ 0 };  ///< clouds that dropped their scan
   std::string last_cloud_fault_;  ///< why the last scan was dropped ("'<frame>': ..."); empty once one is used
 };

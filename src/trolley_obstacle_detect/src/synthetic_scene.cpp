@@ -44,7 +44,7 @@ double hitWall(const double o[3], const double d[3], const Wall& w, double h)
   if (std::fabs(den) < 1e-12)
     return kInf;
   const double wx = w.x0 - o[0], wy = w.y0 - o[1];
-  const double t = (wx * ey - wy * ex) / den;   // along the ray
+  const double t = (wx * ey - wy * ex) / den;      // along the ray
   const double s = (wx * d[1] - wy * d[0]) / den;  // along the segment
   if (t <= 1e-6 || s < 0.0 || s > 1.0)
     return kInf;
@@ -305,8 +305,8 @@ Scene makeRoom(const trolley::AssemblyParams& assembly, const Pose2& leader, con
 {
   Scene s;
   // Room [-5, 5] x [-4, 4] with two pillars (short wall pieces).
-  s.walls = { { -5, -4, 5, -4 }, { 5, -4, 5, 4 }, { 5, 4, -5, 4 }, { -5, 4, -5, -4 },
-              { 3.0, 2.5, 3.4, 2.5 }, { -3.5, -2.8, -3.5, -2.2 } };
+  s.walls = { { -5, -4, 5, -4 }, { 5, -4, 5, 4 },        { 5, 4, -5, 4 },
+              { -5, 4, -5, -4 }, { 3.0, 2.5, 3.4, 2.5 }, { -3.5, -2.8, -3.5, -2.2 } };
   s.setAssembly(assembly, leader, follower);
   s.bounce_x = 4.3;
   s.bounce_y = 3.3;

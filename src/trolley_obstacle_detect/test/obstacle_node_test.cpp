@@ -72,9 +72,9 @@ protected:
       ts.child_frame_id = frame;
       return ts;
     };
-    static_tf_.sendTransform({ tf(leader_, assembly_.leader_lidar_x, assembly_.leader_lidar_z, "leader/lidar"),
-                               tf(follower_, assembly_.follower_lidar_x, assembly_.follower_lidar_z,
-                                  "follower/lidar") });
+    static_tf_.sendTransform(
+        { tf(leader_, assembly_.leader_lidar_x, assembly_.leader_lidar_z, "leader/lidar"),
+          tf(follower_, assembly_.follower_lidar_x, assembly_.follower_lidar_z, "follower/lidar") });
 
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20.0);
     while (ros::ok() && ros::WallTime::now() < deadline &&
@@ -151,7 +151,8 @@ protected:
   /// One LiDAR period: clock, state, follower cloud, leader cloud; then waits (bounded) for the
   /// answer stamped with this scan's time. Returns it, or nullptr when none came. With a tamper
   /// function for one cloud the scan is published but not waited for.
-  const trolley_msgs::ObstacleArray* frame(const Tamper& leader_tamper = nullptr, const Tamper& follower_tamper = nullptr)
+  const trolley_msgs::ObstacleArray* frame(const Tamper& leader_tamper = nullptr,
+                                           const Tamper& follower_tamper = nullptr)
   {
     t_ += 0.1;
     publishClock();
@@ -163,7 +164,8 @@ protected:
     st.valid = true;
     state_pub_.publish(st);
     // Alternate which cloud of the scan comes first: both orders must give one frame with both.
-    sensor_msgs::PointCloud2 fc = cloud(follower_, assembly_.follower_lidar_x, assembly_.follower_lidar_z, "follower/lidar");
+    sensor_msgs::PointCloud2 fc = cloud(follower_, assembly_.follower_lidar_x, assembly_.follower_lidar_z,
+                                        "follower/lidar");
     sensor_msgs::PointCloud2 lc = cloud(leader_, assembly_.leader_lidar_x, assembly_.leader_lidar_z, "leader/lidar");
     if (leader_tamper)
       leader_tamper(lc);
@@ -365,7 +367,7 @@ std::vector<std::pair<std::string, Tamper>> malformedClouds()
     { "width x point_step wrapping 32 bits",
       [](C& c) {
         c.height = 1;
-        c.width = (1u << 27) + 1u;         // x 32 bytes = 2^32 + 32
+        c.width = (1u << 27) + 1u;            // x 32 bytes = 2^32 + 32
         c.row_step = c.width * c.point_step;  // wraps to 32
       } },
     { "width x height beyond 32 bits",

@@ -21,10 +21,10 @@
 
 namespace
 {
-constexpr double kDriveTime = 4.0;      // [s] sim time
-constexpr double kSpeed = 0.3;          // [m/s]
-constexpr double kDistanceTol = 0.15;   // [m]: ramp, lag and slip
-constexpr double kPoseTol = 0.15;       // [m]: localization noise and latency
+constexpr double kDriveTime = 4.0;     // [s] sim time
+constexpr double kSpeed = 0.3;         // [m/s]
+constexpr double kDistanceTol = 0.15;  // [m]: ramp, lag and slip
+constexpr double kPoseTol = 0.15;      // [m]: localization noise and latency
 
 struct Inbox
 {
@@ -83,13 +83,17 @@ TEST(SimNodelet, RunsTheScenarioOnSimTime)
   ros::Subscriber s2 = nh.subscribe<nav_msgs::Odometry>("/leader/odom", 10, keep(in.odom, in.odom_count));
   ros::Subscriber s3 = nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>("/leader/localization/pose", 10,
                                                                               keep(in.loc, in.loc_count));
-  ros::Subscriber s4 = nh.subscribe<sensor_msgs::PointCloud2>("/follower/lidar/points", 2, keep(in.cloud, in.cloud_count));
-  ros::Subscriber s5 = nh.subscribe<trolley_msgs::ObstacleArray>("/sim/pedestrians", 10, keep(in.people, in.people_count));
-  ros::Subscriber s6 = nh.subscribe<sensor_msgs::JointState>("/leader/wheels/state", 10, keep(in.wheels, in.wheels_count));
-  ros::Subscriber s7 = nh.subscribe<trolley_msgs::SimEvent>("/sim/events", 100, [&in](const trolley_msgs::SimEventConstPtr& e) {
-    std::lock_guard<std::mutex> l(in.m);
-    in.detached += e->type == trolley_msgs::SimEvent::DETACHED;
-  });
+  ros::Subscriber s4 = nh.subscribe<sensor_msgs::PointCloud2>("/follower/lidar/points", 2,
+                                                              keep(in.cloud, in.cloud_count));
+  ros::Subscriber s5 = nh.subscribe<trolley_msgs::ObstacleArray>("/sim/pedestrians", 10,
+                                                                 keep(in.people, in.people_count));
+  ros::Subscriber s6 = nh.subscribe<sensor_msgs::JointState>("/leader/wheels/state", 10,
+                                                             keep(in.wheels, in.wheels_count));
+  ros::Subscriber s7 = nh.subscribe<trolley_msgs::SimEvent>(
+      "/sim/events", 100, [&in](const trolley_msgs::SimEventConstPtr& e) {
+        std::lock_guard<std::mutex> l(in.m);
+        in.detached += e->type == trolley_msgs::SimEvent::DETACHED;
+      });
   ros::Subscriber s8 = nh.subscribe<geometry_msgs::PoseStamped>("/trolley/goal", 1, keep(in.goal, in.goal_count));
   ros::Publisher cmd[2], wheels[2];
   const char* names[2] = { "leader", "follower" };
@@ -104,7 +108,12 @@ TEST(SimNodelet, RunsTheScenarioOnSimTime)
   spinner.start();
 
   ASSERT_TRUE(ros::Time::waitForValid(ros::WallDuration(30.0))) << "no /clock";
-  ASSERT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(in.m); return in.truth_count > 0; }, 5.0))
+  ASSERT_TRUE(waitFor(
+      [&] {
+        std::lock_guard<std::mutex> l(in.m);
+        return in.truth_count > 0;
+      },
+      5.0))
       << "no /sim/ground_truth";
   // Wait until every stream is connected (the machine may be loaded; this is sim time).
   ASSERT_TRUE(waitFor(

@@ -55,9 +55,8 @@ protected:
 
   void SetUp() override
   {
-    clock_sub_ = nh_.subscribe<rosgraph_msgs::Clock>("/clock", 10, [this](const rosgraph_msgs::ClockConstPtr&) {
-      ++clocks_;
-    });
+    clock_sub_ = nh_.subscribe<rosgraph_msgs::Clock>("/clock", 10,
+                                                     [this](const rosgraph_msgs::ClockConstPtr&) { ++clocks_; });
     ASSERT_TRUE(ros::service::waitForService(std::string(kManager) + "/load_nodelet", ros::Duration(30.0)));
   }
 

@@ -58,17 +58,17 @@ struct DriveParams
 struct BaseDriverParams
 {
   // geometry: from /trolley/assembly (robot/wheel_radius, robot/wheel_separation)
-  double wheel_radius{ 0.085 };      ///< [m]
-  double wheel_separation{ 0.42 };   ///< [m]
+  double wheel_radius{ 0.085 };     ///< [m]
+  double wheel_separation{ 0.42 };  ///< [m]
   // drives
   DriveParams left{ "left", 1, 1, 0, 0, 0 };
   DriveParams right{ "right", 2, -1, 0, 0, 0 };
-  double counts_per_rev{ 4096.0 };   ///< encoder increments per motor revolution [-]
-  double gear_ratio{ 1.0 };          ///< motor revolutions per wheel revolution [-]
-  double drive_acceleration{ 30.0 }; ///< drive profile acceleration 0x6083 [rad/s^2 of the wheel]
-  double drive_deceleration{ 30.0 }; ///< drive profile deceleration 0x6084 [rad/s^2]
+  double counts_per_rev{ 4096.0 };         ///< encoder increments per motor revolution [-]
+  double gear_ratio{ 1.0 };                ///< motor revolutions per wheel revolution [-]
+  double drive_acceleration{ 30.0 };       ///< drive profile acceleration 0x6083 [rad/s^2 of the wheel]
+  double drive_deceleration{ 30.0 };       ///< drive profile deceleration 0x6084 [rad/s^2]
   double quick_stop_deceleration{ 60.0 };  ///< 0x6085 [rad/s^2]
-  int quick_stop_option_code{ 6 };   ///< 0x605A: 2 = ramp then switch on disabled, 6 = ramp then stay
+  int quick_stop_option_code{ 6 };         ///< 0x605A: 2 = ramp then switch on disabled, 6 = ramp then stay
   // command limits (diff_drive_controller style)
   double max_linear_velocity{ 1.0 };       ///< [m/s]
   double max_linear_acceleration{ 1.0 };   ///< [m/s^2]
@@ -80,30 +80,30 @@ struct BaseDriverParams
   double reject_linear_velocity{ 3.0 };    ///< |v| above this is rejected, not clamped [m/s]
   double reject_angular_velocity{ 6.0 };   ///< [rad/s]
   // timing [s]
-  double control_period{ 0.02 };           ///< update() period, used for ramps [s]
-  double cmd_timeout{ 0.25 };              ///< watchdog
-  double heartbeat_period{ 0.1 };          ///< drive heartbeat producer time written to 0x1017
-  double heartbeat_timeout{ 0.35 };        ///< consumer: lost after this long without one
-  double feedback_timeout{ 0.2 };          ///< TPDO silence tolerated while operational
+  double control_period{ 0.02 };     ///< update() period, used for ramps [s]
+  double cmd_timeout{ 0.25 };        ///< watchdog
+  double heartbeat_period{ 0.1 };    ///< drive heartbeat producer time written to 0x1017
+  double heartbeat_timeout{ 0.35 };  ///< consumer: lost after this long without one
+  double feedback_timeout{ 0.2 };    ///< TPDO silence tolerated while operational
   double sdo_timeout{ 0.1 };
   int sdo_retries{ 2 };
   double state_transition_timeout{ 0.5 };  ///< each CiA 402 hop must complete within this
   double fault_reset_backoff{ 0.5 };       ///< first fault reset after this, doubling
   double fault_reset_backoff_max{ 8.0 };
-  double reopen_backoff{ 0.5 };            ///< first transport reopen after this, doubling
+  double reopen_backoff{ 0.5 };  ///< first transport reopen after this, doubling
   double reopen_backoff_max{ 5.0 };
-  double config_retry_backoff{ 1.0 };      ///< retry a failed SDO configuration after this
-  bool use_sync{ true };                   ///< send SYNC each cycle; TPDOs synchronous (type 1)
-  int tpdo_event_period_ms{ 20 };          ///< TPDO event timer when use_sync is false [ms]
+  double config_retry_backoff{ 1.0 };  ///< retry a failed SDO configuration after this
+  bool use_sync{ true };               ///< send SYNC each cycle; TPDOs synchronous (type 1)
+  int tpdo_event_period_ms{ 20 };      ///< TPDO event timer when use_sync is false [ms]
   // the drives' supervision of this master (CiA 301 heartbeat consumer and RPDO deadline, CiA 402
   // abort connection option): the wheels stop by themselves when the driver goes silent
-  int master_node_id{ 127 };               ///< our node id: heartbeat COB-ID 0x700 + id, 1..127
-  double master_heartbeat_period{ 0.05 };  ///< heartbeat we produce [s] (>= control_period)
-  double master_heartbeat_timeout{ 0.25 }; ///< drives' consumer heartbeat time 0x1016:1 [s]
-  double rpdo_deadline{ 0.2 };             ///< RPDO1 deadline, event timer 0x1400:5 [s]
-  int abort_connection_option_code{ 3 };   ///< 0x6007: 1 fault, 2 disable voltage, 3 quick stop
-  double drive_stop_hold{ 0.5 };           ///< a drive stopped on its own: both held this long [s]
-  double log_throttle{ 1.0 };              ///< one event of a kind per this period at most [s]
+  int master_node_id{ 127 };                ///< our node id: heartbeat COB-ID 0x700 + id, 1..127
+  double master_heartbeat_period{ 0.05 };   ///< heartbeat we produce [s] (>= control_period)
+  double master_heartbeat_timeout{ 0.25 };  ///< drives' consumer heartbeat time 0x1016:1 [s]
+  double rpdo_deadline{ 0.2 };              ///< RPDO1 deadline, event timer 0x1400:5 [s]
+  int abort_connection_option_code{ 3 };    ///< 0x6007: 1 fault, 2 disable voltage, 3 quick stop
+  double drive_stop_hold{ 0.5 };            ///< a drive stopped on its own: both held this long [s]
+  double log_throttle{ 1.0 };               ///< one event of a kind per this period at most [s]
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
@@ -141,10 +141,10 @@ struct DriverEvent
 enum class CommandResult
 {
   kAccepted,
-  kClamped,          ///< beyond the velocity limits: clamped
+  kClamped,  ///< beyond the velocity limits: clamped
   kRejectedNonFinite,
-  kRejectedRange,    ///< beyond reject_* limits: ignored
-  kIgnoredEStop,     ///< e-stop engaged: ignored
+  kRejectedRange,  ///< beyond reject_* limits: ignored
+  kIgnoredEStop,   ///< e-stop engaged: ignored
 };
 const char* toString(CommandResult r);
 
@@ -154,10 +154,10 @@ class DriveChannel
 public:
   enum class Phase
   {
-    kOffline,      ///< transport closed
-    kConfiguring,  ///< NMT pre-operational + SDO configuration running
-    kConfigFailed, ///< waiting to retry the configuration
-    kRunning,      ///< NMT started, PDOs flowing
+    kOffline,       ///< transport closed
+    kConfiguring,   ///< NMT pre-operational + SDO configuration running
+    kConfigFailed,  ///< waiting to retry the configuration
+    kRunning,       ///< NMT started, PDOs flowing
   };
 
   DriveChannel(const DriveParams& p, const BaseDriverParams& bp);
@@ -297,12 +297,12 @@ private:
   std::array<std::unique_ptr<DriveChannel>, 2> drives_;
 
   // transport
-  std::unique_ptr<BusLink> link_;     ///< open / drain / send / reopen with back-off (bus_link.h)
+  std::unique_ptr<BusLink> link_;  ///< open / drain / send / reopen with back-off (bus_link.h)
   std::string bus_error_;
   double next_master_hb_{ 0.0 };
   std::size_t master_heartbeats_{ 0 };
-  std::size_t malformed_seen_{ 0 };     ///< transport's malformed count at the last update
-  std::size_t malformed_reported_{ 0 }; ///< ... at the last acknowledgeReport()
+  std::size_t malformed_seen_{ 0 };      ///< transport's malformed count at the last update
+  std::size_t malformed_reported_{ 0 };  ///< ... at the last acknowledgeReport()
 
   // events and their throttle (key -> last time queued, occurrences suppressed since)
   struct Throttle
@@ -312,8 +312,8 @@ private:
   };
   std::vector<DriverEvent> events_;
   std::map<std::string, Throttle> throttle_;
-  std::string last_hard_;             ///< hold reason of the previous cycle (error holds only)
-  double drive_stop_until_{ -1.0 };   ///< a drive stopped on its own: hold both until then
+  std::string last_hard_;            ///< hold reason of the previous cycle (error holds only)
+  double drive_stop_until_{ -1.0 };  ///< a drive stopped on its own: hold both until then
   std::string drive_stop_reason_;
 
   // command & safety

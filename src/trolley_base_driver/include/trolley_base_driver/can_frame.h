@@ -76,11 +76,13 @@ bool decodeGatewayFrame(const uint8_t* in, std::size_t size, Frame& out, std::st
 /// Decodes a UDP datagram holding one or more 13-byte frames (gateways pack several).
 /// Valid frames are appended to `out`; returns false when the datagram length is not a multiple
 /// of 13 or any frame is invalid (valid frames before it are still appended).
-bool decodeGatewayDatagram(const uint8_t* in, std::size_t size, std::vector<Frame>& out,
-                           std::string* error = nullptr);
+bool decodeGatewayDatagram(const uint8_t* in, std::size_t size, std::vector<Frame>& out, std::string* error = nullptr);
 
 /// Little-endian helpers for CANopen payloads.
-inline uint16_t getU16(const uint8_t* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
+inline uint16_t getU16(const uint8_t* p)
+{
+  return static_cast<uint16_t>(p[0] | (p[1] << 8));
+}
 inline uint32_t getU32(const uint8_t* p)
 {
   return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) | (static_cast<uint32_t>(p[2]) << 16) |

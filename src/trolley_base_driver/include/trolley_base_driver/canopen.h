@@ -60,7 +60,10 @@ can::Frame makeSync();
 can::Frame makeHeartbeat(uint8_t node, NmtState state);
 
 /// True if `node` is a valid CANopen node id (1..127).
-inline bool validNodeId(int node) { return node >= 1 && node <= 127; }
+inline bool validNodeId(int node)
+{
+  return node >= 1 && node <= 127;
+}
 
 /// SDO abort codes (CiA 301 7.2.4.3.17), the subset drives use.
 enum SdoAbort : uint32_t
@@ -91,9 +94,9 @@ struct SdoRequest
   bool write{ true };  ///< download (write) or upload (read)
   uint16_t index{ 0 };
   uint8_t subindex{ 0 };
-  uint8_t size{ 4 };    ///< bytes for a download (1, 2 or 4)
-  uint32_t value{ 0 };  ///< value to write
-  std::string label;    ///< what this configures, for diagnostics ("profile acceleration")
+  uint8_t size{ 4 };          ///< bytes for a download (1, 2 or 4)
+  uint32_t value{ 0 };        ///< value to write
+  std::string label;          ///< what this configures, for diagnostics ("profile acceleration")
   uint32_t expect_mask{ 0 };  ///< upload only: fail unless (read & mask) == (expected & mask)
   uint32_t expected{ 0 };
 };
@@ -134,13 +137,12 @@ class SdoClient
 public:
   enum class Status
   {
-    kIdle,     ///< queue empty, nothing failed
-    kBusy,     ///< a transfer is outstanding or queued
-    kFailed,   ///< a transfer aborted or timed out after retries; see error()
+    kIdle,    ///< queue empty, nothing failed
+    kBusy,    ///< a transfer is outstanding or queued
+    kFailed,  ///< a transfer aborted or timed out after retries; see error()
   };
 
-  SdoClient(uint8_t node = 1, double timeout = 0.1, int retries = 2)
-    : node_(node), timeout_(timeout), retries_(retries)
+  SdoClient(uint8_t node = 1, double timeout = 0.1, int retries = 2) : node_(node), timeout_(timeout), retries_(retries)
   {
   }
   void setNode(uint8_t node) { node_ = node; }
@@ -173,8 +175,8 @@ private:
 /// A decoded emergency message (CiA 301 7.2.7).
 struct Emcy
 {
-  uint16_t code{ 0 };       ///< emergency error code
-  uint8_t register_{ 0 };   ///< error register (0x1001)
+  uint16_t code{ 0 };      ///< emergency error code
+  uint8_t register_{ 0 };  ///< error register (0x1001)
   std::array<uint8_t, 5> manufacturer{};
   /// "0x2310 continuous over-current (output side); register 0x03"
   std::string describe() const;
@@ -188,9 +190,9 @@ can::Frame encodeEmcy(uint8_t node, const Emcy& e);
 std::string describeEmcyCode(uint16_t code);
 
 /// Emergency error codes the drives raise when they lose their master (CiA 301 table 21).
-constexpr uint16_t kEmcyHeartbeat = 0x8130;     ///< life guard or heartbeat error (consumer 0x1016 expired)
-constexpr uint16_t kEmcyRpdoTimeout = 0x8250;   ///< RPDO timeout (deadline 0x1400:5 expired)
-constexpr uint16_t kEmcyNoError = 0x0000;       ///< error reset / no error
+constexpr uint16_t kEmcyHeartbeat = 0x8130;    ///< life guard or heartbeat error (consumer 0x1016 expired)
+constexpr uint16_t kEmcyRpdoTimeout = 0x8250;  ///< RPDO timeout (deadline 0x1400:5 expired)
+constexpr uint16_t kEmcyNoError = 0x0000;      ///< error reset / no error
 
 /// Heartbeat consumer entry 0x1016:n (CiA 301 7.5.2.33): bits 16..23 node id, bits 0..15 time [ms].
 inline uint32_t heartbeatConsumerEntry(uint8_t node, uint16_t time_ms)

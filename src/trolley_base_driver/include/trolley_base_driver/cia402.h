@@ -81,7 +81,7 @@ uint16_t statusword(State s);
 /// One edge of the state machine.
 struct Transition
 {
-  int number;       ///< the standard's transition number (0 = power on, 1..16)
+  int number;  ///< the standard's transition number (0 = power on, 1..16)
   State from;
   State to;
   Command command;  ///< kNone for automatic transitions (0, 1, 13 on fault, 14, 12 after stop)

@@ -48,10 +48,10 @@ struct EmulatedDriveParams
 {
   std::string name{ "left" };
   int node_id{ 1 };
-  int polarity{ 1 };                ///< must match the mounting the driver is configured for
-  double counts_per_rev{ 4096.0 };  ///< [-]
-  double gear_ratio{ 1.0 };         ///< [-]
-  double wheel_state_timeout{ 0.5 };///< external wheel state older than this is ignored [s]
+  int polarity{ 1 };                  ///< must match the mounting the driver is configured for
+  double counts_per_rev{ 4096.0 };    ///< [-]
+  double gear_ratio{ 1.0 };           ///< [-]
+  double wheel_state_timeout{ 0.5 };  ///< external wheel state older than this is ignored [s]
 };
 
 class EmulatedDrive
@@ -136,9 +136,9 @@ private:
   cia402::State state_{ cia402::State::kNotReadyToSwitchOn };
   uint16_t last_cw_{ 0 };
   bool controlword_written_{ false };  ///< the SDO being handled wrote 0x6040
-  double velocity_{ 0.0 };   ///< motor velocity after ramps [increments/s]
-  double position_{ 0.0 };   ///< motor position [increments]
-  double ext_offset_{ 0.0 }; ///< increments at power-on (encoders count from 0 after boot)
+  double velocity_{ 0.0 };             ///< motor velocity after ramps [increments/s]
+  double position_{ 0.0 };             ///< motor position [increments]
+  double ext_offset_{ 0.0 };           ///< increments at power-on (encoders count from 0 after boot)
   bool ext_valid_{ false };
   bool ext_offset_set_{ false };
   double ext_position_{ 0.0 };
@@ -155,8 +155,8 @@ private:
   double last_rpdo_{ -1e9 };
   bool rpdo_deadline_armed_{ false };  ///< an RPDO arrived since 0x1400:5 was set / the last expiry
   double master_hb_last_{ -1e9 };
-  bool master_hb_armed_{ false };      ///< a heartbeat of the 0x1016:1 node arrived since set / expiry
-  uint8_t comm_errors_{ 0 };           ///< kCommHeartbeat | kCommRpdo
+  bool master_hb_armed_{ false };  ///< a heartbeat of the 0x1016:1 node arrived since set / expiry
+  uint8_t comm_errors_{ 0 };       ///< kCommHeartbeat | kCommRpdo
   double hb_mute_until_{ -1e9 };
   double unlatch_at_{ -1.0 };
   std::vector<uint16_t> emcy_log_;

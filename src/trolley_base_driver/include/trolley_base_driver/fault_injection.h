@@ -43,11 +43,11 @@ struct FaultRequest
     kPowerLoss,
   };
   Kind kind{ Kind::kCanLoss };
-  double fraction{ 0.0 };   ///< can_loss: probability of losing each frame [-]
-  double delay{ 0.0 };    ///< latency: extra delay [s]
-  double duration{ 0.0 }; ///< [s]; emcy: latch time (0 = not latched)
-  uint16_t code{ 0 };     ///< emcy: emergency error code
-  int drive{ 0 };         ///< 0 left, 1 right, -1 both
+  double fraction{ 0.0 };  ///< can_loss: probability of losing each frame [-]
+  double delay{ 0.0 };     ///< latency: extra delay [s]
+  double duration{ 0.0 };  ///< [s]; emcy: latch time (0 = not latched)
+  uint16_t code{ 0 };      ///< emcy: emergency error code
+  int drive{ 0 };          ///< 0 left, 1 right, -1 both
 };
 
 const char* toString(FaultRequest::Kind k);

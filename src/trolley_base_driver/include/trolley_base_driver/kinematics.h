@@ -26,7 +26,8 @@ class DiffDriveKinematics
 {
 public:
   DiffDriveKinematics(double wheel_radius = 0.085, double wheel_separation = 0.42)
-    : r_(wheel_radius), b_(wheel_separation)
+    : r_(wheel_radius)
+    , b_(wheel_separation)
   {
   }
   /// (v [m/s], omega [rad/s]) -> wheel speeds [rad/s]: wL = (v - omega b/2)/r, wR = (v + omega b/2)/r.
@@ -54,7 +55,9 @@ class SpeedLimiter
 {
 public:
   SpeedLimiter(double max_velocity = 1.0, double max_acceleration = 1.0, double max_deceleration = 1.0)
-    : max_v_(max_velocity), max_a_(max_acceleration), max_d_(max_deceleration)
+    : max_v_(max_velocity)
+    , max_a_(max_acceleration)
+    , max_d_(max_deceleration)
   {
   }
   /// Returns the limited value reached from `previous` toward `target` within `dt` [s].

@@ -79,10 +79,10 @@ const char* toString(PowerAction a);
 struct PowerOutcome
 {
   PowerEvent event{ PowerEvent::kHoldRequested };
-  const PowerRow* row{ nullptr };           ///< nullptr: no row (kQuickStop)
+  const PowerRow* row{ nullptr };  ///< nullptr: no row (kQuickStop)
   PowerAction action{ PowerAction::kQuickStop };
   uint16_t controlword{ 0 };
-  const cia402::Transition* hop{ nullptr }; ///< the planned hop (kStartHop, kContinueHop, kRestartHop)
+  const cia402::Transition* hop{ nullptr };  ///< the planned hop (kStartHop, kContinueHop, kRestartHop)
 };
 
 class PowerSupervisor

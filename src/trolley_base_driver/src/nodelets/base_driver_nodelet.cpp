@@ -118,11 +118,10 @@ private:
     if (r == CommandResult::kAccepted)
       return;
     if (r == CommandResult::kClamped)
-      NODELET_WARN_THROTTLE(2.0, "%s cmd_vel (%.3f m/s, %.3f rad/s) %s", robot_.c_str(), msg->linear.x,
-                            msg->angular.z, toString(r));
-    else
-      NODELET_WARN_THROTTLE(1.0, "%s cmd_vel (%f, %f) %s", robot_.c_str(), msg->linear.x, msg->angular.z,
+      NODELET_WARN_THROTTLE(2.0, "%s cmd_vel (%.3f m/s, %.3f rad/s) %s", robot_.c_str(), msg->linear.x, msg->angular.z,
                             toString(r));
+    else
+      NODELET_WARN_THROTTLE(1.0, "%s cmd_vel (%f, %f) %s", robot_.c_str(), msg->linear.x, msg->angular.z, toString(r));
   }
 
   void setEStop(bool engaged)
@@ -208,9 +207,9 @@ private:
     // called from updater_->update() inside onTimer (mutex held)
     const DriverStatus s = driver_->status(ros::Time::now().toSec());
     driver_->acknowledgeReport();  // every latched fault goes out once with this report
-    const uint8_t level = s.level == DriverStatus::kError ? diagnostic_msgs::DiagnosticStatus::ERROR :
-                          s.level == DriverStatus::kWarn  ? diagnostic_msgs::DiagnosticStatus::WARN :
-                                                            diagnostic_msgs::DiagnosticStatus::OK;
+    const uint8_t level = s.level == DriverStatus::kError  ? diagnostic_msgs::DiagnosticStatus::ERROR
+                          : s.level == DriverStatus::kWarn ? diagnostic_msgs::DiagnosticStatus::WARN
+                                                           : diagnostic_msgs::DiagnosticStatus::OK;
     stat.summary(level, s.message);
     for (const auto& kv : s.values)
       stat.add(kv.first, kv.second);

@@ -49,7 +49,8 @@ const trolley::ParamTable<EmulatorNodeParams>& emulatorNodeParamTable()
   using E = EmulatorNodeParams;
   static const auto t = trolley::ParamTable<E>()
                             .add("robot", &E::robot, "robot name (leader, follower)", trolley::nonEmpty())
-                            .add("update_rate", &E::update_rate, "Hz", "emulation step rate", trolley::Bounds::positive())
+                            .add("update_rate", &E::update_rate, "Hz", "emulation step rate",
+                                 trolley::Bounds::positive())
                             .add("drop_probability", &E::drop_probability, "-", "frames lost at random",
                                  trolley::Bounds{ 0.0, 1.0, false, true })
                             .add("seed", &E::seed, "-", "seed of the random loss");

@@ -118,10 +118,22 @@ bool readAs(const ros::NodeHandle& pnh, const std::string& key, T& out, Convert 
 }
 }  // namespace
 
-bool readNumber(const ros::NodeHandle& pnh, const std::string& key, double& out) { return readAs(pnh, key, out, toNumber); }
-bool readInteger(const ros::NodeHandle& pnh, const std::string& key, int& out) { return readAs(pnh, key, out, toInteger); }
-bool readBool(const ros::NodeHandle& pnh, const std::string& key, bool& out) { return readAs(pnh, key, out, toBool); }
-bool readText(const ros::NodeHandle& pnh, const std::string& key, std::string& out) { return readAs(pnh, key, out, toText); }
+bool readNumber(const ros::NodeHandle& pnh, const std::string& key, double& out)
+{
+  return readAs(pnh, key, out, toNumber);
+}
+bool readInteger(const ros::NodeHandle& pnh, const std::string& key, int& out)
+{
+  return readAs(pnh, key, out, toInteger);
+}
+bool readBool(const ros::NodeHandle& pnh, const std::string& key, bool& out)
+{
+  return readAs(pnh, key, out, toBool);
+}
+bool readText(const ros::NodeHandle& pnh, const std::string& key, std::string& out)
+{
+  return readAs(pnh, key, out, toText);
+}
 
 bool readDiagonal(const ros::NodeHandle& pnh, const std::string& key, std::array<double, 6>& out)
 {
@@ -148,8 +160,8 @@ namespace
 void loadCobIds(const ros::NodeHandle& pnh, const std::string& side, DriveParams& d)
 {
   const std::pair<const char*, uint32_t DriveParams::*> cobs[] = { { "/rpdo_cob_id", &DriveParams::rpdo_cob_id },
-                                                                     { "/tpdo1_cob_id", &DriveParams::tpdo1_cob_id },
-                                                                     { "/tpdo2_cob_id", &DriveParams::tpdo2_cob_id } };
+                                                                   { "/tpdo1_cob_id", &DriveParams::tpdo1_cob_id },
+                                                                   { "/tpdo2_cob_id", &DriveParams::tpdo2_cob_id } };
   for (const auto& c : cobs)
   {
     int id = static_cast<int>(d.*c.second);
@@ -218,7 +230,8 @@ std::shared_ptr<can::Transport> makeTransport(const ros::NodeHandle& pnh, int de
     readText(pnh, "udp/remote_host", remote_host);
     readInteger(pnh, "udp/local_port", local_port);
     readInteger(pnh, "udp/remote_port", remote_port);
-    for (const auto& port : { std::make_pair("udp/local_port", local_port), std::make_pair("udp/remote_port", remote_port) })
+    for (const auto& port :
+         { std::make_pair("udp/local_port", local_port), std::make_pair("udp/remote_port", remote_port) })
       if (port.second < 1 || port.second > 65535)
         throw std::invalid_argument("parameter '" + pnh.resolveName(port.first) + "' must be in 1..65535, got " +
                                     std::to_string(port.second));

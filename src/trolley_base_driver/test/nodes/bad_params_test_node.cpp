@@ -30,7 +30,10 @@ void onLog(const rosgraph_msgs::Log::ConstPtr& m)
   }
 }
 
-std::string manager() { return ros::param::param<std::string>("~manager", "/bad_params_manager"); }
+std::string manager()
+{
+  return ros::param::param<std::string>("~manager", "/bad_params_manager");
+}
 
 /// Loads a nodelet of `type` with the shipped config plus one override; returns success.
 bool start(const std::string& type, const std::string& key, const XmlRpc::XmlRpcValue& value, int port,

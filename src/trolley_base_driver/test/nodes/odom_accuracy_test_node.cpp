@@ -146,11 +146,14 @@ TEST(DriverEmulatorUdp, OdometryWithinOnePercentOver10mAndWatchdogStops)
   pnh.param("tolerance", tolerance, tolerance);
 
   // wait for the graph (wall-bounded)
-  ASSERT_TRUE(h.spinUntil([&] {
-    return h.clock_pub.getNumSubscribers() >= 1 && h.cmd_pub.getNumSubscribers() >= 1 &&
-           h.state_pub.getNumSubscribers() >= 1 && h.wheels_sub.getNumPublishers() >= 1 &&
-           h.odom_sub.getNumPublishers() >= 1;
-  }, 30.0)) << "driver/emulator nodelets did not come up";
+  ASSERT_TRUE(h.spinUntil(
+      [&] {
+        return h.clock_pub.getNumSubscribers() >= 1 && h.cmd_pub.getNumSubscribers() >= 1 &&
+               h.state_pub.getNumSubscribers() >= 1 && h.wheels_sub.getNumPublishers() >= 1 &&
+               h.odom_sub.getNumPublishers() >= 1;
+      },
+      30.0))
+      << "driver/emulator nodelets did not come up";
 
   // 1. start-up: configuration over UDP with no command
   for (int i = 0; i < 150; ++i)
@@ -192,12 +195,11 @@ TEST(DriverEmulatorUdp, OdometryWithinOnePercentOver10mAndWatchdogStops)
   EXPECT_EQ(h.odom.header.frame_id, h.robot + "/odom");
   EXPECT_EQ(h.odom.child_frame_id, h.robot + "/base_link");
   const double err = std::fabs(h.odom.pose.pose.position.x - h.distance());
-  EXPECT_LT(err, tolerance * h.distance()) << "odom x " << h.odom.pose.pose.position.x << " vs wheels "
-                                           << h.distance();
+  EXPECT_LT(err, tolerance * h.distance()) << "odom x " << h.odom.pose.pose.position.x << " vs wheels " << h.distance();
   const double pose_err = std::hypot(h.odom.pose.pose.position.x - h.x, h.odom.pose.pose.position.y - h.y);
-  EXPECT_LT(pose_err, tolerance * h.distance()) << "odom (" << h.odom.pose.pose.position.x << ", "
-                                                << h.odom.pose.pose.position.y << ") vs true (" << h.x << ", "
-                                                << h.y << ")";
+  EXPECT_LT(pose_err, tolerance * h.distance())
+      << "odom (" << h.odom.pose.pose.position.x << ", " << h.odom.pose.pose.position.y << ") vs true (" << h.x << ", "
+      << h.y << ")";
   EXPECT_NEAR(h.odom.pose.pose.position.y, 0.0, 0.01) << "straight command: small lateral drift only";
   EXPECT_LT(h.stalls, 100) << "lock-step waits timed out " << h.stalls << " times";
   EXPECT_EQ(h.diag_level, diagnostic_msgs::DiagnosticStatus::OK) << h.diag_message;
@@ -228,7 +230,8 @@ TEST(DriverEmulatorUdp, OdometryWithinOnePercentOver10mAndWatchdogStops)
   std::string emulator = "/" + h.robot + "_drive_emulator";
   pnh.param("emulator_nodelet", emulator, emulator);
   ros::Publisher inject = h.nh.advertise<std_msgs::String>(emulator + "/inject_fault", 5);
-  ASSERT_TRUE(h.spinUntil([&] { return inject.getNumSubscribers() >= 1; }, 10.0)) << "no " << emulator << "/inject_fault";
+  ASSERT_TRUE(h.spinUntil([&] { return inject.getNumSubscribers() >= 1; }, 10.0))
+      << "no " << emulator << "/inject_fault";
   std_msgs::String req;
   req.data = "emcy code=zz";
   inject.publish(req);

@@ -25,10 +25,10 @@ struct Rig
   BaseDriverParams params;
   std::unique_ptr<BaseDriver> driver;
   double t = 0.0;
-  std::vector<std::string> all;  // every frame sent, in order (master heartbeats apart)
+  std::vector<std::string> all;    // every frame sent, in order (master heartbeats apart)
   std::vector<double> heartbeats;  // times our own heartbeat (77F#05, master node 127) was sent
   std::map<int, uint16_t> statusword{ { 1, 0x0250 }, { 2, 0x0250 } };
-  bool feedback = false;         // inject heartbeat + TPDOs each cycle
+  bool feedback = false;  // inject heartbeat + TPDOs each cycle
 
   Rig() { driver = std::make_unique<BaseDriver>(params, bus); }
   Rig(const BaseDriverParams& p, std::shared_ptr<can::ScriptedBus> b) : bus(std::move(b)), params(p)
@@ -105,9 +105,7 @@ struct Rig
   void enable()
   {
     driver->setCommand(0.5, 0.0, t);
-    auto step = [&](uint16_t sw) {
-      statusword[1] = statusword[2] = sw;
-    };
+    auto step = [&](uint16_t sw) { statusword[1] = statusword[2] = sw; };
     ASSERT_TRUE(runUntil("201#060000000000", 3)) << "shutdown (transition 2)";
     step(0x0231);
     driver->setCommand(0.5, 0.0, t);

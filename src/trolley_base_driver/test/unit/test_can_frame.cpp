@@ -6,7 +6,8 @@ using trolley::can::Frame;
 
 TEST(CanFrame, CandumpRoundTrip)
 {
-  for (const char* s : { "601#2F60600003000000", "000#8001", "080#", "123#R", "123#R3", "18FF1234#DEADBEEF", "7FF#0102030405060708" })
+  for (const char* s :
+       { "601#2F60600003000000", "000#8001", "080#", "123#R", "123#R3", "18FF1234#DEADBEEF", "7FF#0102030405060708" })
   {
     Frame f;
     std::string err;
@@ -25,7 +26,8 @@ TEST(CanFrame, CandumpRejectsMalformed)
 {
   Frame f;
   std::string err;
-  for (const char* s : { "", "601", "6010#00", "60G#00", "800#00", "601#0", "601#0G", "601#000102030405060708", "123#R9", "123#Rx" })
+  for (const char* s :
+       { "", "601", "6010#00", "60G#00", "800#00", "601#0", "601#0G", "601#000102030405060708", "123#R9", "123#Rx" })
   {
     EXPECT_FALSE(trolley::can::parseCandump(s, f, &err)) << s;
     EXPECT_FALSE(err.empty());

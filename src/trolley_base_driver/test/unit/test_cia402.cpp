@@ -31,9 +31,9 @@ TEST(Cia402, ControlwordCommands)
   for (Command c : { Command::kShutdown, Command::kSwitchOn, Command::kEnableOperation, Command::kDisableVoltage,
                      Command::kQuickStop, Command::kFaultReset })
     EXPECT_EQ(decodeControlword(controlword(c)), c) << toString(c);
-  EXPECT_EQ(decodeControlword(0x000B), Command::kQuickStop);       // 1 0 1 1
-  EXPECT_EQ(decodeControlword(0x000D), Command::kDisableVoltage);  // bit 1 low
-  EXPECT_EQ(decodeControlword(0x010F), Command::kEnableOperation); // halt bit ignored here
+  EXPECT_EQ(decodeControlword(0x000B), Command::kQuickStop);        // 1 0 1 1
+  EXPECT_EQ(decodeControlword(0x000D), Command::kDisableVoltage);   // bit 1 low
+  EXPECT_EQ(decodeControlword(0x010F), Command::kEnableOperation);  // halt bit ignored here
 }
 
 // One test per (state, command): the table must give exactly the standard's transition.

@@ -8,13 +8,12 @@ using namespace trolley;
 using namespace trolley::base_driver;
 using scripted_rig::Rig;
 
-
 TEST(DriverScripted, StartUpSequence)
 {
   Rig r;
   const auto first = r.cycle();
   ASSERT_GE(first.size(), 4u);
-  EXPECT_EQ(first[0], "000#8001");  // NMT enter pre-operational, left
+  EXPECT_EQ(first[0], "000#8001");              // NMT enter pre-operational, left
   EXPECT_EQ(first[1], "601#4000100000000000");  // read device type
   EXPECT_EQ(first[2], "000#8002");
   EXPECT_EQ(first[3], "602#4000100000000000");

@@ -76,8 +76,7 @@ TEST(DriverScripted, MasterHeartbeatIsPeriodicFromTheFirstCycle)
   {
     const double dt = r.heartbeats[i] - r.heartbeats[i - 1];
     EXPECT_GE(dt, 0.04 - 1e-9);
-    EXPECT_LE(dt, r.params.master_heartbeat_period + r.params.control_period + 1e-9)
-        << "gap at " << r.heartbeats[i];
+    EXPECT_LE(dt, r.params.master_heartbeat_period + r.params.control_period + 1e-9) << "gap at " << r.heartbeats[i];
   }
   EXPECT_EQ(r.driver->masterHeartbeats(), r.heartbeats.size());
 }
@@ -89,8 +88,8 @@ TEST(DriverScripted, FaultWhileStandingStillIsLogged)
   r.cycle();
   r.driver->takeEvents();
   ASSERT_FALSE(r.driver->motionAllowed()) << "standing still, no command";
-  r.statusword[1] = 0x0218;             // fault
-  r.bus->inject("081#1023010000000000"); // EMCY 0x2310
+  r.statusword[1] = 0x0218;               // fault
+  r.bus->inject("081#1023010000000000");  // EMCY 0x2310
   r.cycle();
   const auto ev = r.driver->takeEvents();
   EXPECT_TRUE(hasEvent(ev, DriverStatus::kError, "left drive (node 1)", "0x2310 continuous over-current")) << dump(ev);

@@ -127,8 +127,8 @@ struct Sim
   std::vector<DriverEvent> events;
   double t = 1.0;
   long k = 0;
-  int hold_cycles = 0;        // driver cycles with motion not allowed while commanded
-  double first_hold = -1.0;   // first such time
+  int hold_cycles = 0;          // driver cycles with motion not allowed while commanded
+  double first_hold = -1.0;     // first such time
   double wheel_stopped = -1.0;  // first time both emulated wheels stood still
 
   explicit Sim(unsigned seed = 1)

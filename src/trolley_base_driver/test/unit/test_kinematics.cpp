@@ -26,9 +26,9 @@ TEST(SpeedLimiter, ClampsVelocityAndRates)
   SpeedLimiter lim(1.0, 0.5, 2.0);
   EXPECT_DOUBLE_EQ(lim.limit(5.0, 0.0, 0.1), 0.05);
   EXPECT_DOUBLE_EQ(lim.limit(5.0, 0.99, 0.1), 1.0);
-  EXPECT_DOUBLE_EQ(lim.limit(0.0, 1.0, 0.1), 0.8);     // deceleration limit
-  EXPECT_DOUBLE_EQ(lim.limit(-1.0, 0.1, 0.1), -0.1);   // through zero: decel first
-  EXPECT_DOUBLE_EQ(lim.limit(-1.0, -0.5, 0.1), -0.55); // speeding up backwards
+  EXPECT_DOUBLE_EQ(lim.limit(0.0, 1.0, 0.1), 0.8);      // deceleration limit
+  EXPECT_DOUBLE_EQ(lim.limit(-1.0, 0.1, 0.1), -0.1);    // through zero: decel first
+  EXPECT_DOUBLE_EQ(lim.limit(-1.0, -0.5, 0.1), -0.55);  // speeding up backwards
   EXPECT_DOUBLE_EQ(lim.limit(1.0, 0.3, 0.0), 0.3);
 }
 

@@ -95,7 +95,8 @@ struct ScriptedMaster
   /// Enables the drive at the driver's top speed (1 m/s on 0.085 m wheels: 11.8 rad/s).
   void enableAtTopSpeed()
   {
-    target = static_cast<int32_t>(std::lround(params.max_linear_velocity / params.wheel_radius * params.countsPerRadian()));
+    target = static_cast<int32_t>(
+        std::lround(params.max_linear_velocity / params.wheel_radius * params.countsPerRadian()));
     for (uint16_t c : { 0x06, 0x07, 0x0F })
     {
       cw = c;

@@ -15,7 +15,10 @@ namespace
 {
 constexpr double kBackoff = 0.5, kBackoffMax = 8.0, kHopTimeout = 0.5;
 
-PowerSupervisor::Timing timing() { return { kBackoff, kBackoffMax, kHopTimeout }; }
+PowerSupervisor::Timing timing()
+{
+  return { kBackoff, kBackoffMax, kHopTimeout };
+}
 
 /// A supervisor in `s`: idle fresh; fault back-off after a fault at t = 0; enabling after the
 /// first hop from Switch on disabled at t = 0.
@@ -30,12 +33,18 @@ PowerSupervisor in(PowerState s)
   return p;
 }
 
-uint16_t cw(Command c) { return trolley::cia402::controlword(c); }
-uint16_t hopCw(State s) { return cw(trolley::cia402::planNext(s, State::kOperationEnabled)->command); }
+uint16_t cw(Command c)
+{
+  return trolley::cia402::controlword(c);
+}
+uint16_t hopCw(State s)
+{
+  return cw(trolley::cia402::planNext(s, State::kOperationEnabled)->command);
+}
 
 /// Steps `p` (in `from`) with the inputs and checks the row (from, event) fired with its outcome.
-void expectRow(PowerSupervisor& p, PowerState from, State drive, bool want, double now, PowerEvent event,
-               PowerState to, PowerAction action, uint16_t controlword)
+void expectRow(PowerSupervisor& p, PowerState from, State drive, bool want, double now, PowerEvent event, PowerState to,
+               PowerAction action, uint16_t controlword)
 {
   ASSERT_EQ(p.state(), from);
   EXPECT_EQ(p.classify(drive, want, now), event);
@@ -117,8 +126,8 @@ TEST(PowerTable, IdleHold)
 TEST(PowerTable, HoppingHold)
 {
   auto p = in(PowerState::kHopping);
-  expectRow(p, PowerState::kHopping, State::kReadyToSwitchOn, false, 0.1, PowerEvent::kHoldRequested,
-            PowerState::kIdle, PowerAction::kQuickStop, cw(Command::kQuickStop));
+  expectRow(p, PowerState::kHopping, State::kReadyToSwitchOn, false, 0.1, PowerEvent::kHoldRequested, PowerState::kIdle,
+            PowerAction::kQuickStop, cw(Command::kQuickStop));
 }
 
 TEST(PowerTable, FaultBackoffHold)
@@ -146,8 +155,8 @@ TEST(PowerTable, HoppingEnabled)
 TEST(PowerTable, FaultBackoffEnabled)
 {
   auto p = in(PowerState::kFaultBackoff);
-  expectRow(p, PowerState::kFaultBackoff, State::kOperationEnabled, true, 1.0, PowerEvent::kEnabled,
-            PowerState::kIdle, PowerAction::kEnableOperation, cw(Command::kEnableOperation));
+  expectRow(p, PowerState::kFaultBackoff, State::kOperationEnabled, true, 1.0, PowerEvent::kEnabled, PowerState::kIdle,
+            PowerAction::kEnableOperation, cw(Command::kEnableOperation));
 }
 
 // ---- no path rows
@@ -170,8 +179,8 @@ TEST(PowerTable, HoppingNoPathKeepsTheDeadline)
 TEST(PowerTable, FaultBackoffNoPath)
 {
   auto p = in(PowerState::kFaultBackoff);
-  expectRow(p, PowerState::kFaultBackoff, State::kNotReadyToSwitchOn, true, 1.0, PowerEvent::kNoPath,
-            PowerState::kIdle, PowerAction::kWaitNotReady, cw(Command::kDisableVoltage));
+  expectRow(p, PowerState::kFaultBackoff, State::kNotReadyToSwitchOn, true, 1.0, PowerEvent::kNoPath, PowerState::kIdle,
+            PowerAction::kWaitNotReady, cw(Command::kDisableVoltage));
 }
 
 // ---- hop rows
@@ -185,8 +194,8 @@ TEST(PowerTable, IdleHopStart)
 TEST(PowerTable, HoppingHopStartWhenTheDriveMovedOn)
 {
   auto p = in(PowerState::kHopping);
-  expectRow(p, PowerState::kHopping, State::kReadyToSwitchOn, true, 0.4, PowerEvent::kHopStart,
-            PowerState::kHopping, PowerAction::kStartHop, hopCw(State::kReadyToSwitchOn));
+  expectRow(p, PowerState::kHopping, State::kReadyToSwitchOn, true, 0.4, PowerEvent::kHopStart, PowerState::kHopping,
+            PowerAction::kStartHop, hopCw(State::kReadyToSwitchOn));
   EXPECT_EQ(p.classify(State::kReadyToSwitchOn, true, 0.4 + kHopTimeout), PowerEvent::kHopRunning)
       << "the deadline restarted at the new hop";
 }
@@ -234,9 +243,15 @@ TEST(PowerTable, OneTestPerRowAndNoDuplicatePairs)
 
 TEST(PowerTable, EveryReachablePairHasARow)
 {
-  const State drives[] = { State::kNotReadyToSwitchOn, State::kSwitchOnDisabled, State::kReadyToSwitchOn,
-                           State::kSwitchedOn,         State::kOperationEnabled, State::kQuickStopActive,
-                           State::kFaultReactionActive, State::kFault,           State::kUnknown };
+  const State drives[] = { State::kNotReadyToSwitchOn,
+                           State::kSwitchOnDisabled,
+                           State::kReadyToSwitchOn,
+                           State::kSwitchedOn,
+                           State::kOperationEnabled,
+                           State::kQuickStopActive,
+                           State::kFaultReactionActive,
+                           State::kFault,
+                           State::kUnknown };
   for (PowerState from : { PowerState::kIdle, PowerState::kFaultBackoff, PowerState::kHopping })
     for (State d : drives)
       for (bool want : { false, true })

@@ -30,33 +30,31 @@ struct Box
 /// The assembly's dimensions. Defaults match config/assembly.yaml.
 struct AssemblyParams
 {
-  int trolley_count{ 3 };                   ///< number of nested trolleys N [-]
-  std::vector<double> stack_length_table{  ///< kappa(N) for N = 1.. [m]
-    1.2063, 1.3996, 1.5929, 1.7862, 1.9795, 2.1728, 2.3661, 2.5594, 2.7527, 2.9460, 3.1393, 3.3326
+  int trolley_count{ 3 };                 ///< number of nested trolleys N [-]
+  std::vector<double> stack_length_table{ ///< kappa(N) for N = 1.. [m]
+                                          1.2063, 1.3996, 1.5929, 1.7862, 1.9795, 2.1728,
+                                          2.3661, 2.5594, 2.7527, 2.9460, 3.1393, 3.3326
   };
-  double trolley_width{ 0.56 };             ///< [m]
-  double trolley_height{ 1.00 };            ///< [m]
-  double nesting_pitch{ 0.1933 };           ///< [m]
-  double stack_overhang{ 0.10 };            ///< stack extent beyond each rotation centre [m]
-  double robot_length{ 0.60 };              ///< chassis length, centred on base_link [m]
-  double robot_width{ 0.50 };               ///< [m]
-  double wheel_radius{ 0.085 };             ///< [m]
-  double wheel_separation{ 0.42 };          ///< [m]
-  double marker_radius{ 0.05 };             ///< [m]
-  double marker_z_min{ 1.10 };              ///< [m]
-  double marker_z_max{ 1.50 };              ///< [m]
-  double leader_lidar_x{ 0.20 };            ///< [m] in leader/base_link
-  double leader_lidar_z{ 1.30 };            ///< [m]
-  double follower_lidar_x{ 0.20 };          ///< [m] in follower/base_link
-  double follower_lidar_z{ 1.30 };          ///< [m]
-  double bearing_limit{ 0.7854 };           ///< passive joint limit [rad]
-  double safety_margin{ 0.10 };             ///< planning footprint margin [m]
+  double trolley_width{ 0.56 };     ///< [m]
+  double trolley_height{ 1.00 };    ///< [m]
+  double nesting_pitch{ 0.1933 };   ///< [m]
+  double stack_overhang{ 0.10 };    ///< stack extent beyond each rotation centre [m]
+  double robot_length{ 0.60 };      ///< chassis length, centred on base_link [m]
+  double robot_width{ 0.50 };       ///< [m]
+  double wheel_radius{ 0.085 };     ///< [m]
+  double wheel_separation{ 0.42 };  ///< [m]
+  double marker_radius{ 0.05 };     ///< [m]
+  double marker_z_min{ 1.10 };      ///< [m]
+  double marker_z_max{ 1.50 };      ///< [m]
+  double leader_lidar_x{ 0.20 };    ///< [m] in leader/base_link
+  double leader_lidar_z{ 1.30 };    ///< [m]
+  double follower_lidar_x{ 0.20 };  ///< [m] in follower/base_link
+  double follower_lidar_z{ 1.30 };  ///< [m]
+  double bearing_limit{ 0.7854 };   ///< passive joint limit [rad]
+  double safety_margin{ 0.10 };     ///< planning footprint margin [m]
 
   /// l = kappa(N): nominal distance between the rotation centres [m].
-  double stackLength() const
-  {
-    return stack_length_table.at(static_cast<std::size_t>(trolley_count - 1));
-  }
+  double stackLength() const { return stack_length_table.at(static_cast<std::size_t>(trolley_count - 1)); }
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const
@@ -66,8 +64,8 @@ struct AssemblyParams
     };
     if (trolley_count < 1 || static_cast<std::size_t>(trolley_count) > stack_length_table.size())
       throw std::invalid_argument("assembly parameter 'trolley_count' = " + std::to_string(trolley_count) +
-                                  " is outside stack_length_table (1.." +
-                                  std::to_string(stack_length_table.size()) + ")");
+                                  " is outside stack_length_table (1.." + std::to_string(stack_length_table.size()) +
+                                  ")");
     for (double l : stack_length_table)
       positive(l, "stack_length_table");
     positive(trolley_width, "trolley.width");
@@ -105,10 +103,7 @@ struct AssemblyParams
   }
 
   /// One robot's chassis in its own base_link frame [m].
-  Box robotBox() const
-  {
-    return { -0.5 * robot_length, 0.5 * robot_length, -0.5 * robot_width, 0.5 * robot_width };
-  }
+  Box robotBox() const { return { -0.5 * robot_length, 0.5 * robot_length, -0.5 * robot_width, 0.5 * robot_width }; }
 };
 
 }  // namespace trolley

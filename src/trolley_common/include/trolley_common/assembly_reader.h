@@ -26,9 +26,9 @@ inline AssemblyParams readAssembly(const ParamReader& r)
   p.trolley_count = r.integer("trolley_count", p.trolley_count, Bounds::atLeast(1));
   p.stack_length_table = r.numbers("stack_length_table", p.stack_length_table, Bounds::positive(), 1);
   if (static_cast<std::size_t>(p.trolley_count) > p.stack_length_table.size())
-    throw ParamError(r.fullName("trolley_count"),
-                     "is " + std::to_string(p.trolley_count) + " but " + r.fullName("stack_length_table") +
-                         " has lengths for 1.." + std::to_string(p.stack_length_table.size()) + " trolleys");
+    throw ParamError(r.fullName("trolley_count"), "is " + std::to_string(p.trolley_count) + " but " +
+                                                      r.fullName("stack_length_table") + " has lengths for 1.." +
+                                                      std::to_string(p.stack_length_table.size()) + " trolleys");
   p.trolley_width = r.number("trolley/width", p.trolley_width, Bounds::positive());
   p.trolley_height = r.number("trolley/height", p.trolley_height, Bounds::positive());
   p.nesting_pitch = r.number("trolley/nesting_pitch", p.nesting_pitch, Bounds::positive());

@@ -116,15 +116,15 @@ struct FieldSpec
 enum class CloudLayoutError
 {
   kNone,
-  kByteOrder,         ///< is_bigendian differs from the host
-  kUnknownDatatype,   ///< a field's datatype is not 1..8
-  kFieldOutside,      ///< a field reaches beyond point_step
-  kMissingField,      ///< a required field is absent
-  kDuplicateField,    ///< a field that is read is declared twice
-  kWrongDatatype,     ///< a field that is read has a datatype the consumer does not accept
-  kRowStepTooSmall,   ///< row_step < width * point_step
-  kDataTooShort,      ///< the last point ends beyond the data
-  kSizeOverflow       ///< the layout's sizes overflow 64 bits, or width * height 32 bits
+  kByteOrder,        ///< is_bigendian differs from the host
+  kUnknownDatatype,  ///< a field's datatype is not 1..8
+  kFieldOutside,     ///< a field reaches beyond point_step
+  kMissingField,     ///< a required field is absent
+  kDuplicateField,   ///< a field that is read is declared twice
+  kWrongDatatype,    ///< a field that is read has a datatype the consumer does not accept
+  kRowStepTooSmall,  ///< row_step < width * point_step
+  kDataTooShort,     ///< the last point ends beyond the data
+  kSizeOverflow      ///< the layout's sizes overflow 64 bits, or width * height 32 bits
 };
 
 /// Short name of an error ("data too short").
@@ -221,14 +221,13 @@ inline CloudLayoutCheck checkCloudLayout(const CloudLayout& layout, const std::v
   {
     const std::size_t size = pointFieldSize(f.datatype);
     if (size == 0)
-      return fail(CloudLayoutError::kUnknownDatatype, "field '" + f.name + "' has an unknown datatype " +
-                                                          std::to_string(f.datatype));
+      return fail(CloudLayoutError::kUnknownDatatype,
+                  "field '" + f.name + "' has an unknown datatype " + std::to_string(f.datatype));
     const uint64_t end = static_cast<uint64_t>(f.offset) + static_cast<uint64_t>(f.count == 0 ? 1 : f.count) * size;
     if (end > layout.point_step)
-      return fail(CloudLayoutError::kFieldOutside, "field '" + f.name + "' (offset " + std::to_string(f.offset) +
-                                                       ", " + std::to_string(end - f.offset) +
-                                                       " bytes) lies outside point_step " +
-                                                       std::to_string(layout.point_step));
+      return fail(CloudLayoutError::kFieldOutside,
+                  "field '" + f.name + "' (offset " + std::to_string(f.offset) + ", " + std::to_string(end - f.offset) +
+                      " bytes) lies outside point_step " + std::to_string(layout.point_step));
   }
   r.field_index.assign(specs.size(), -1);
   for (std::size_t s = 0; s < specs.size(); ++s)
@@ -264,8 +263,8 @@ inline CloudLayoutCheck checkCloudLayout(const CloudLayout& layout, const std::v
         wanted += (wanted.empty() ? "" : " or ") + pointFieldTypeName(t);
       }
       if (!accepted)
-        return fail(CloudLayoutError::kWrongDatatype, "field '" + f.name + "' is " + pointFieldTypeName(f.datatype) +
-                                                          ", needs " + wanted);
+        return fail(CloudLayoutError::kWrongDatatype,
+                    "field '" + f.name + "' is " + pointFieldTypeName(f.datatype) + ", needs " + wanted);
     }
   }
   const uint64_t points = layout.points();
@@ -285,11 +284,10 @@ inline CloudLayoutCheck checkCloudLayout(const CloudLayout& layout, const std::v
     return fail(CloudLayoutError::kSizeOverflow, "row_step " + std::to_string(layout.row_step) + " x height " +
                                                      std::to_string(layout.height) + " overflows");
   if (layout.data_size < needed)
-    return fail(CloudLayoutError::kDataTooShort, "data has " + std::to_string(layout.data_size) + " bytes, width " +
-                                                     std::to_string(layout.width) + " x height " +
-                                                     std::to_string(layout.height) + " x point_step " +
-                                                     std::to_string(layout.point_step) + " needs " +
-                                                     std::to_string(needed));
+    return fail(CloudLayoutError::kDataTooShort,
+                "data has " + std::to_string(layout.data_size) + " bytes, width " + std::to_string(layout.width) +
+                    " x height " + std::to_string(layout.height) + " x point_step " +
+                    std::to_string(layout.point_step) + " needs " + std::to_string(needed));
   return r;
 }
 
@@ -302,8 +300,8 @@ inline std::vector<FieldSpec> xyzFieldSpecs()
 /// Counts the valid returns of a cloud: points whose x, y, z (FLOAT32 at the given offsets) are
 /// finite and at least `min_range` [m] from the sensor. `layout` must have passed checkCloudLayout()
 /// with x, y, z FLOAT32, and `data` hold layout.data_size bytes.
-inline std::size_t countReturns(const uint8_t* data, const CloudLayout& layout, uint32_t x_offset,
-                                uint32_t y_offset, uint32_t z_offset, double min_range)
+inline std::size_t countReturns(const uint8_t* data, const CloudLayout& layout, uint32_t x_offset, uint32_t y_offset,
+                                uint32_t z_offset, double min_range)
 {
   if (data == nullptr)
     return 0;
@@ -399,9 +397,9 @@ enum class ScanStatus
 struct ScanCheck
 {
   ScanStatus status{ ScanStatus::kOk };
-  std::string message;       ///< empty when ok
-  CloudLayoutCheck layout;   ///< field_index: x, y, z, then the extra specs
-  CloudCoverage coverage;    ///< filled when the layout is ok
+  std::string message;      ///< empty when ok
+  CloudLayoutCheck layout;  ///< field_index: x, y, z, then the extra specs
+  CloudCoverage coverage;   ///< filled when the layout is ok
 
   bool ok() const { return status == ScanStatus::kOk; }
 };

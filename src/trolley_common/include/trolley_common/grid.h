@@ -14,13 +14,13 @@ namespace trolley
 
 struct Grid
 {
-  int width{ 0 };            ///< cells along x
-  int height{ 0 };           ///< cells along y
-  double resolution{ 0.05 }; ///< cell edge [m]
-  double origin_x{ 0.0 };    ///< map-frame position of cell (0, 0)'s lower-left corner [m]
-  double origin_y{ 0.0 };    ///< [m]
-  double origin_yaw{ 0.0 };  ///< rotation of the grid in the map frame [rad] (map_server: usually 0)
-  std::vector<int8_t> data;  ///< width * height values
+  int width{ 0 };             ///< cells along x
+  int height{ 0 };            ///< cells along y
+  double resolution{ 0.05 };  ///< cell edge [m]
+  double origin_x{ 0.0 };     ///< map-frame position of cell (0, 0)'s lower-left corner [m]
+  double origin_y{ 0.0 };     ///< [m]
+  double origin_yaw{ 0.0 };   ///< rotation of the grid in the map frame [rad] (map_server: usually 0)
+  std::vector<int8_t> data;   ///< width * height values
 
   bool empty() const { return width <= 0 || height <= 0 || data.empty(); }
   bool inside(int cx, int cy) const { return cx >= 0 && cy >= 0 && cx < width && cy < height; }

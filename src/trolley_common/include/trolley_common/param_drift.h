@@ -63,13 +63,15 @@ inline ParamValue yamlToParamValue(const YAML::Node& n)
 
 /// Every leaf of a YAML file (nested mappings joined with '/'), in file order, with its value.
 /// `under`: only the mapping at that key ("" = the whole file).
-inline std::vector<std::pair<std::string, ParamValue>> yamlValues(const std::string& file, const std::string& under = "")
+inline std::vector<std::pair<std::string, ParamValue>> yamlValues(const std::string& file,
+                                                                  const std::string& under = "")
 {
   std::vector<std::pair<std::string, ParamValue>> out;
   YAML::Node root = YAML::LoadFile(file);
   if (!under.empty())
     root = root[under];
-  const std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n, const std::string& prefix) {
+  const std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
+                                                                              const std::string& prefix) {
     for (const auto& kv : n)
     {
       const std::string key = prefix + kv.first.as<std::string>();

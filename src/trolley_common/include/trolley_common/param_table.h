@@ -134,8 +134,10 @@ inline std::string yamlValue(const ParamValue& v)
     {
       const std::string& s = std::get<std::string>(v);
       static const char* const kReserved[] = { "true", "false", "yes", "no", "on", "off", "null", "~", "y", "n" };
-      bool plain = !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_/.-") ==
-                                     std::string::npos && std::isalpha(static_cast<unsigned char>(s[0])) != 0;
+      bool plain = !s.empty() &&
+                   s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_/.-") ==
+                       std::string::npos &&
+                   std::isalpha(static_cast<unsigned char>(s[0])) != 0;
       for (const char* r : kReserved)
         plain = plain && s != r;
       if (plain || (!s.empty() && s[0] == '/' && s.find_first_of(" :#'\"") == std::string::npos))
@@ -169,7 +171,9 @@ struct ParamSpec
 /// and validator; throws ParamError(name, ...). The one check every read of a parameter goes through.
 inline ParamValue checkParamValue(const ParamSpec& e, const ParamValue& v, const std::string& name)
 {
-  const auto bad = [&](const std::string& wanted) { throw ParamError(name, "must be " + wanted + ", got " + describeValue(v)); };
+  const auto bad = [&](const std::string& wanted) {
+    throw ParamError(name, "must be " + wanted + ", got " + describeValue(v));
+  };
   const auto number = [&](double d, const std::string& what) {
     if (!std::isfinite(d))
       throw ParamError(name, "must be a finite number, got " + what);
@@ -238,12 +242,12 @@ public:
   /// One parameter.
   struct Entry : ParamSpec
   {
-    std::string name;  ///< key, relative to the node's private namespace, '/'-separated
-    std::string unit;  ///< "m/s", "Hz", "-" ("" for bools and strings)
-    std::string doc;   ///< one line
-    double scale{ 1.0 };  ///< doubles: member = YAML value * scale (e.g. deg -> rad)
-    bool required{ false };  ///< loadParams(): an unset key is an error (no default)
-    std::function<ParamValue(const S&)> get;       ///< the member's value, in the YAML unit
+    std::string name;                                ///< key, relative to the node's private namespace, '/'-separated
+    std::string unit;                                ///< "m/s", "Hz", "-" ("" for bools and strings)
+    std::string doc;                                 ///< one line
+    double scale{ 1.0 };                             ///< doubles: member = YAML value * scale (e.g. deg -> rad)
+    bool required{ false };                          ///< loadParams(): an unset key is an error (no default)
+    std::function<ParamValue(const S&)> get;         ///< the member's value, in the YAML unit
     std::function<void(S&, const ParamValue&)> put;  ///< stores a checked value (applies scale)
   };
 

@@ -112,8 +112,8 @@ public:
     for (int i = 0; i < v->size(); ++i)
       out.push_back(toNumber((*v)[i], name + "[" + std::to_string(i) + "]", bounds));
     if (out.size() < min_size)
-      throw ParamError(name, "expected at least " + std::to_string(min_size) + " numbers, got " +
-                                 std::to_string(out.size()));
+      throw ParamError(name,
+                       "expected at least " + std::to_string(min_size) + " numbers, got " + std::to_string(out.size()));
     return out;
   }
 
@@ -180,8 +180,7 @@ public:
     if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
       i = static_cast<int>(m);
     else if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble && std::isfinite(static_cast<double>(m)) &&
-             std::floor(static_cast<double>(m)) == static_cast<double>(m) &&
-             std::fabs(static_cast<double>(m)) < 2e9)
+             std::floor(static_cast<double>(m)) == static_cast<double>(m) && std::fabs(static_cast<double>(m)) < 2e9)
       i = static_cast<int>(static_cast<double>(m));
     else
       throw ParamError(name, "expected an integer, got " + describe(v));

@@ -38,7 +38,7 @@ struct ReconfigureRejection
 /// What applyReconfigure() did.
 struct ReconfigureResult
 {
-  std::vector<std::string> applied;             ///< keys whose new value is now in the struct
+  std::vector<std::string> applied;            ///< keys whose new value is now in the struct
   std::vector<ReconfigureRejection> rejected;  ///< keys refused (the struct keeps their old value)
 };
 
@@ -66,8 +66,9 @@ template <class Config, class Desc>
 void writeConfig(const Desc& d, Config& config, const ParamValue& v)
 {
   const auto num = [&v]() {
-    return std::holds_alternative<int>(v) ? static_cast<double>(std::get<int>(v))
-                                          : std::holds_alternative<double>(v) ? std::get<double>(v) : 0.0;
+    return std::holds_alternative<int>(v)      ? static_cast<double>(std::get<int>(v))
+           : std::holds_alternative<double>(v) ? std::get<double>(v)
+                                               : 0.0;
   };
   if (const auto* p = dynamic_cast<const typename Config::template ParamDescription<double>*>(&d))
     config.*(p->field) = num();

@@ -54,8 +54,7 @@ inline AssemblyParams loadAssembly(const std::string& ns = "/trolley/assembly")
 {
   const ParamReader r = paramReader(ns);
   if (!r.has("trolley_count"))
-    ROS_WARN("trolley_common: %s/trolley_count not set (is config/assembly.yaml loaded?); using defaults",
-             ns.c_str());
+    ROS_WARN("trolley_common: %s/trolley_count not set (is config/assembly.yaml loaded?); using defaults", ns.c_str());
   AssemblyParams p = readAssembly(r);
   for (const std::string& key : r.unreadKeys())
     ROS_WARN("trolley_common: %s is not an assembly parameter (a typo?); it is ignored", r.fullName(key).c_str());

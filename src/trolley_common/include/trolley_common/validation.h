@@ -29,7 +29,9 @@ class ParamError : public std::invalid_argument
 {
 public:
   ParamError(const std::string& key, const std::string& reason)
-    : std::invalid_argument(key + ": " + reason), key_(key), reason_(reason)
+    : std::invalid_argument(key + ": " + reason)
+    , key_(key)
+    , reason_(reason)
   {
   }
   const std::string& key() const { return key_; }        ///< the parameter's (full) name
@@ -150,8 +152,8 @@ inline double requireInRange(double v, double lo, double hi, const std::string& 
 inline int requireInRange(int v, int lo, int hi, const std::string& name)
 {
   if (v < lo || v > hi)
-    throw ParamError(name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                               std::to_string(v));
+    throw ParamError(name,
+                     "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
   return v;
 }
 

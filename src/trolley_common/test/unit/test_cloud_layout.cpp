@@ -215,13 +215,13 @@ TEST(CloudLayout, CountsFiniteReturnsBeyondTheMinimumRange)
   l.row_step = 4 * 18 + 6;  // padded rows
   l.data_size = 2 * l.row_step;
   ASSERT_TRUE(check(l).ok());
-  const auto data = buffer(l, { { { 3.0f, 0.0f, 0.0f } },    // valid
-                                { { 0.0f, 0.0f, 0.0f } },    // Ouster's "no return"
-                                { { nan, 1.0f, 1.0f } },     // NaN
-                                { { 0.05f, 0.05f, 0.0f } },  // 7 cm: a covered window
-                                { { inf, 0.0f, 0.0f } },     // infinite
-                                { { 0.0f, -20.0f, 1.0f } },  // valid
-                                { { 0.0f, 0.0f, 0.1f } },    // exactly min_range: valid
+  const auto data = buffer(l, { { { 3.0f, 0.0f, 0.0f } },       // valid
+                                { { 0.0f, 0.0f, 0.0f } },       // Ouster's "no return"
+                                { { nan, 1.0f, 1.0f } },        // NaN
+                                { { 0.05f, 0.05f, 0.0f } },     // 7 cm: a covered window
+                                { { inf, 0.0f, 0.0f } },        // infinite
+                                { { 0.0f, -20.0f, 1.0f } },     // valid
+                                { { 0.0f, 0.0f, 0.1f } },       // exactly min_range: valid
                                 { { 1e20f, 1e20f, 0.0f } } });  // r^2 overflows to infinity
   EXPECT_EQ(trolley::countReturns(data.data(), l, 0, 4, 8, 0.1), 3u);
   EXPECT_EQ(trolley::countReturns(data.data(), l, 0, 4, 8, 0.0), 5u);
@@ -303,7 +303,9 @@ TEST(CheckScan, LayoutThenCoverage)
   msg.height = 1;
   msg.point_step = 16;
   msg.row_step = 1500 * 16;
-  msg.fields = { { "x", 0, trolley::kFloat32, 1 }, { "y", 4, trolley::kFloat32, 1 }, { "z", 8, trolley::kFloat32, 1 },
+  msg.fields = { { "x", 0, trolley::kFloat32, 1 },
+                 { "y", 4, trolley::kFloat32, 1 },
+                 { "z", 8, trolley::kFloat32, 1 },
                  { "intensity", 12, trolley::kFloat32, 1 } };
   const CloudLayout l = trolley::layoutOf(msg);
   EXPECT_EQ(l.data_size, 0u);

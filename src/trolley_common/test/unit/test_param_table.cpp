@@ -42,9 +42,11 @@ const trolley::ParamTable<Params>& table()
                             .add("enabled", &P::enabled, "on or off")
                             .add("frame", &P::frame, "frame of the output", trolley::nonEmpty())
                             .add("mode", &P::mode, "barrier strategy", trolley::oneOf({ "monotone", "adaptive" }))
-                            .addScaled("steer_deg", &P::steer, M_PI / 180.0, "deg", "steer limit", Bounds::between(0, 90))
+                            .addScaled("steer_deg", &P::steer, M_PI / 180.0, "deg", "steer limit",
+                                       Bounds::between(0, 90))
                             .add("table", &P::table, "m", "lengths", Bounds::positive(), 1)
-                            .add("noise/yaw", &P::noise, &Noise::yaw, "rad^2/s", "yaw random walk", Bounds::nonNegative());
+                            .add("noise/yaw", &P::noise, &Noise::yaw, "rad^2/s", "yaw random walk",
+                                 Bounds::nonNegative());
   return t;
 }
 
@@ -94,7 +96,8 @@ TEST(ParamTable, WrongTypeOrNanThrowsNamingTheKey)
   Params p;
   EXPECT_EQ(errorOf([&] { table().set(p, "rate", std::string("abc"), "/ekf/rate"); }),
             "/ekf/rate: must be a number, got 'abc' (a string)");
-  EXPECT_EQ(errorOf([&] { table().set(p, "rate", std::nan("")); }), "rate: must be a finite number, got nan (a double)");
+  EXPECT_EQ(errorOf([&] { table().set(p, "rate", std::nan("")); }),
+            "rate: must be a finite number, got nan (a double)");
   EXPECT_EQ(errorOf([&] { table().set(p, "enabled", 1); }), "enabled: must be true or false, got 1 (an integer)");
   EXPECT_EQ(errorOf([&] { table().set(p, "frame", 3.0); }), "frame: must be a string, got 3 (a double)");
   EXPECT_EQ(errorOf([&] { table().set(p, "table", 3.0); }), "table: must be a list of numbers, got 3 (a double)");
@@ -109,7 +112,9 @@ TEST(ParamTable, BoundsViolationNamesKeyValueAndBounds)
   EXPECT_EQ(errorOf([&] { table().set(p, "rate", 0); }), "rate: must be > 0, got 0 (an integer)");
   EXPECT_EQ(errorOf([&] { table().set(p, "count", 11); }), "count: must be in [1, 10], got 11 (an integer)");
   EXPECT_EQ(errorOf([&] { table().set(p, "noise/yaw", -0.5); }), "noise/yaw: must be >= 0, got -0.5 (a double)");
-  EXPECT_EQ(errorOf([&] { table().set(p, "table", std::vector<double>{ 1.0, -2.0 }); }),
+  EXPECT_EQ(errorOf([&] {
+              table().set(p, "table", std::vector<double>{ 1.0, -2.0 });
+            }),
             "table: must be > 0, got -2 at [1]");
   EXPECT_EQ(errorOf([&] { table().set(p, "table", std::vector<double>{}); }),
             "table: must have at least 1 numbers, got 0");
@@ -132,7 +137,8 @@ TEST(ParamTable, CheckNamesTheFirstBadMember)
   Params p;
   EXPECT_NO_THROW(table().check(p));
   p.count = 0;
-  EXPECT_EQ(errorOf([&] { table().check(p, "ekf parameter "); }), "ekf parameter 'count': must be in [1, 10], got 0 (an integer)");
+  EXPECT_EQ(errorOf([&] { table().check(p, "ekf parameter "); }),
+            "ekf parameter 'count': must be in [1, 10], got 0 (an integer)");
 }
 
 TEST(ParamTable, IncludePrefixesAnotherTable)
@@ -305,7 +311,9 @@ TEST(Validation, OneHelperForEveryCheck)
   EXPECT_EQ(errorOf([] { trolley::requireNonNegative(-1.0, "margin"); }), "margin: must be >= 0, got -1");
   EXPECT_EQ(errorOf([] { trolley::requireInRange(1.5, 0.0, 1.0, "speed_margin"); }),
             "speed_margin: must be in [0, 1], got 1.5");
-  EXPECT_EQ(errorOf([] { trolley::requireInRange(0.0, trolley::Bounds{ 0.0, 1.0, true, false }, "x"); }),
+  EXPECT_EQ(errorOf([] {
+              trolley::requireInRange(0.0, trolley::Bounds{ 0.0, 1.0, true, false }, "x");
+            }),
             "x: must be in (0, 1], got 0");
   EXPECT_EQ(errorOf([] { trolley::requireInRange(1, 2, 200, "horizon"); }), "horizon: must be in [2, 200], got 1");
   EXPECT_EQ(errorOf([] { trolley::requireAtLeast(0, 1, "max_iter"); }), "max_iter: must be >= 1, got 0");

@@ -13,8 +13,8 @@ namespace trolley_description
 
 struct BridgeSettings
 {
-  std::string robot;   ///< "leader" or "follower" (required)
-  double rate{ 10.0 }; ///< joint_states rate, ROS time [Hz]
+  std::string robot;    ///< "leader" or "follower" (required)
+  double rate{ 10.0 };  ///< joint_states rate, ROS time [Hz]
 };
 
 inline const trolley::ParamTable<BridgeSettings>& bridgeSettingsTable()

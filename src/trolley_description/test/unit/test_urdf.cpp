@@ -58,8 +58,7 @@ void expectVec(const urdf::Vector3& v, double x, double y, double z, const std::
 }
 
 class RobotUrdf : public ::testing::TestWithParam<std::string>
-{
-};
+{};
 
 TEST_P(RobotUrdf, LinksCarryThePrefixAndTreeIsRooted)
 {

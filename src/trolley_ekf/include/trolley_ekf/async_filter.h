@@ -61,35 +61,35 @@ const char* sensorName(Sensor s);
 /// Filter parameters. Defaults match config/ekf.yaml.
 struct EkfParams
 {
-  ProcessNoise process;                  ///< process-noise densities
-  double max_prediction_step{ 0.02 };    ///< longest single prediction step [s]
-  double history_length{ 1.0 };          ///< how late a measurement may arrive and still be used [s]
-  int max_history_events{ 5000 };        ///< hard cap of stored events [-]
-  double pose_gate_chi2{ 16.27 };        ///< pose gate on d2 (3 dof; 16.27 = 99.9%) [-]
-  double marker_gate_chi2{ 13.82 };      ///< marker gate on d2 (2 dof; 13.82 = 99.9%) [-]
-  double jump_distance{ 0.3 };           ///< position innovation that counts as a localization jump [m]
-  double jump_yaw{ 0.5 };                ///< yaw innovation that counts as a jump [rad]
-  int jump_confirmations{ 3 };           ///< consecutive agreeing jumped poses before a reset [-]
-  int stuck_rejections{ 20 };            ///< consecutive gated poses of one robot before a reset [-]
-  int rejection_warning{ 5 };            ///< consecutive gated poses/markers reported in the health status [-]
+  ProcessNoise process;                ///< process-noise densities
+  double max_prediction_step{ 0.02 };  ///< longest single prediction step [s]
+  double history_length{ 1.0 };        ///< how late a measurement may arrive and still be used [s]
+  int max_history_events{ 5000 };      ///< hard cap of stored events [-]
+  double pose_gate_chi2{ 16.27 };      ///< pose gate on d2 (3 dof; 16.27 = 99.9%) [-]
+  double marker_gate_chi2{ 13.82 };    ///< marker gate on d2 (2 dof; 13.82 = 99.9%) [-]
+  double jump_distance{ 0.3 };         ///< position innovation that counts as a localization jump [m]
+  double jump_yaw{ 0.5 };              ///< yaw innovation that counts as a jump [rad]
+  int jump_confirmations{ 3 };         ///< consecutive agreeing jumped poses before a reset [-]
+  int stuck_rejections{ 20 };          ///< consecutive gated poses of one robot before a reset [-]
+  int rejection_warning{ 5 };          ///< consecutive gated poses/markers reported in the health status [-]
   /// A stream is stale (health(), diagnostics) when older than its timeout (staleness.h: ROS time,
   /// or with stale_on_both_clocks also the wall clock); the prediction drops odometry older than
   /// odom_timeout in stamp time.
-  double pose_timeout{ 0.5 };            ///< a pose stream older than this is stale [s]
-  double odom_timeout{ 0.2 };            ///< odometry older than this is stale (input dropped) [s]
-  double marker_timeout{ 0.5 };          ///< the marker older than this is stale [s]
-  bool stale_on_both_clocks{ false };    ///< staleness.h: also require the wall-clock age beyond the timeout
-  bool odom_required{ true };            ///< stale odometry makes the estimate invalid
-  bool marker_required{ false };         ///< stale marker makes the estimate invalid
-  double max_position_stddev{ 0.25 };    ///< larger position std-dev of either robot -> invalid [m]
-  double default_pose_stddev_xy{ 0.05 }; ///< used when a pose covariance is unusable [m]
+  double pose_timeout{ 0.5 };               ///< a pose stream older than this is stale [s]
+  double odom_timeout{ 0.2 };               ///< odometry older than this is stale (input dropped) [s]
+  double marker_timeout{ 0.5 };             ///< the marker older than this is stale [s]
+  bool stale_on_both_clocks{ false };       ///< staleness.h: also require the wall-clock age beyond the timeout
+  bool odom_required{ true };               ///< stale odometry makes the estimate invalid
+  bool marker_required{ false };            ///< stale marker makes the estimate invalid
+  double max_position_stddev{ 0.25 };       ///< larger position std-dev of either robot -> invalid [m]
+  double default_pose_stddev_xy{ 0.05 };    ///< used when a pose covariance is unusable [m]
   double default_pose_stddev_yaw{ 0.035 };  ///< [rad]
-  double default_marker_stddev{ 0.01 };  ///< used when a marker covariance is unusable [m]
-  double min_pose_stddev_xy{ 0.001 };    ///< floor added to tiny reported pose std-devs [m]
-  double min_pose_stddev_yaw{ 0.001 };   ///< [rad]
-  double min_marker_stddev{ 0.001 };     ///< [m]
-  double max_speed{ 3.0 };               ///< odometry |v| beyond this is rejected [m/s]
-  double max_yaw_rate{ 6.0 };            ///< odometry |w| beyond this is rejected [rad/s]
+  double default_marker_stddev{ 0.01 };     ///< used when a marker covariance is unusable [m]
+  double min_pose_stddev_xy{ 0.001 };       ///< floor added to tiny reported pose std-devs [m]
+  double min_pose_stddev_yaw{ 0.001 };      ///< [rad]
+  double min_marker_stddev{ 0.001 };        ///< [m]
+  double max_speed{ 3.0 };                  ///< odometry |v| beyond this is rejected [m/s]
+  double max_yaw_rate{ 6.0 };               ///< odometry |w| beyond this is rejected [rad/s]
 
   /// Throws std::invalid_argument (trolley::ParamError) naming the first bad parameter:
   /// ekfParamTable().check() plus the cross-field rules.
@@ -102,13 +102,13 @@ const trolley::ParamTable<EkfParams>& ekfParamTable();
 /// What happened to one event.
 enum class Outcome
 {
-  kAccepted,        ///< fused (or odometry input taken)
-  kInitialized,     ///< first pose of a robot: its block set from the measurement
-  kReset,           ///< jump or stuck filter: robot re-initialised from the measurement
-  kRejectedInvalid, ///< NaN/inf, out-of-range value or unusable numbers
-  kRejectedGate,    ///< Mahalanobis gate
-  kRejectedTooOld,  ///< older than the history
-  kNotReady         ///< marker before both robots are initialised (kept for replay)
+  kAccepted,         ///< fused (or odometry input taken)
+  kInitialized,      ///< first pose of a robot: its block set from the measurement
+  kReset,            ///< jump or stuck filter: robot re-initialised from the measurement
+  kRejectedInvalid,  ///< NaN/inf, out-of-range value or unusable numbers
+  kRejectedGate,     ///< Mahalanobis gate
+  kRejectedTooOld,   ///< older than the history
+  kNotReady          ///< marker before both robots are initialised (kept for replay)
 };
 
 const char* outcomeName(Outcome o);
@@ -140,11 +140,11 @@ struct SensorStats
 /// The estimate at one time.
 struct Estimate
 {
-  double stamp{ 0.0 };                   ///< [s]
-  Vector6d x{ Vector6d::Zero() };        ///< [xL yL thL xF yF thF]
-  Matrix6d P{ Matrix6d::Identity() };    ///< covariance
+  double stamp{ 0.0 };                           ///< [s]
+  Vector6d x{ Vector6d::Zero() };                ///< [xL yL thL xF yF thF]
+  Matrix6d P{ Matrix6d::Identity() };            ///< covariance
   Eigen::Vector4d u{ Eigen::Vector4d::Zero() };  ///< [vL wL vF wF] in use (zero when stale)
-  bool initialized{ false };             ///< both robots initialised
+  bool initialized{ false };                     ///< both robots initialised
 };
 
 /// Validity of the estimate at a time, with the reason when invalid.
@@ -157,10 +157,10 @@ struct Health
 /// A reset of one robot's block (jump or stuck filter).
 struct ResetRecord
 {
-  double stamp{ 0.0 };          ///< [s]
+  double stamp{ 0.0 };  ///< [s]
   Robot robot{ Robot::kLeader };
-  double distance{ 0.0 };       ///< position innovation at the reset [m]
-  double yaw{ 0.0 };            ///< yaw innovation [rad]
+  double distance{ 0.0 };  ///< position innovation at the reset [m]
+  double yaw{ 0.0 };       ///< yaw innovation [rad]
 };
 
 /// The asynchronous EKF with history and replay.

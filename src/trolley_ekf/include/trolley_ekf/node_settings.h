@@ -15,12 +15,12 @@ namespace trolley_ekf
 /// ROS-side settings of EkfNodelet (config/ekf.yaml, "ROS side").
 struct NodeSettings
 {
-  double rate{ 50.0 };                                       ///< output rate [Hz] (ROS time)
-  std::string map_frame{ "map" };                            ///< frame of the poses and the output
-  std::string assembly_frame{ "assembly" };                  ///< child frame of the published tf
+  double rate{ 50.0 };                                      ///< output rate [Hz] (ROS time)
+  std::string map_frame{ "map" };                           ///< frame of the poses and the output
+  std::string assembly_frame{ "assembly" };                 ///< child frame of the published tf
   std::string follower_base_frame{ "follower/base_link" };  ///< frame of the marker measurement
-  bool publish_tf{ true };                                   ///< publish map -> assembly
-  double future_tolerance{ 0.5 };  ///< measurements stamped further ahead are rejected [s]
+  bool publish_tf{ true };                                  ///< publish map -> assembly
+  double future_tolerance{ 0.5 };                           ///< measurements stamped further ahead are rejected [s]
 
   /// Throws trolley::ParamError naming the first bad setting.
   void validate() const;

@@ -28,11 +28,11 @@ enum class HealthLevel
 struct SensorHealth
 {
   HealthLevel level{ HealthLevel::kOk };
-  std::string message;  ///< "ok", "never received", "stale 0.62 s (wall 0.12 s)", "3 rejected since last report"
-  bool required{ false };  ///< poses always; odometry / marker as configured
-  double rate{ 0.0 };      ///< messages per second (ROS time) since the previous report [Hz]
-  double age{ -1.0 };      ///< ROS-time age of the newest message, -1 when never received [s]
-  double wall_age{ -1.0 }; ///< wall-clock age, -1 when never received [s]
+  std::string message;      ///< "ok", "never received", "stale 0.62 s (wall 0.12 s)", "3 rejected since last report"
+  bool required{ false };   ///< poses always; odometry / marker as configured
+  double rate{ 0.0 };       ///< messages per second (ROS time) since the previous report [Hz]
+  double age{ -1.0 };       ///< ROS-time age of the newest message, -1 when never received [s]
+  double wall_age{ -1.0 };  ///< wall-clock age, -1 when never received [s]
   std::uint64_t rejected_since_last{ 0 };  ///< rejections (gate, invalid, too old) since the previous report
 };
 

@@ -40,28 +40,31 @@ enum class Robot : int
 };
 
 /// Index of a robot's first state in x.
-inline int blockOffset(Robot r) { return 3 * static_cast<int>(r); }
+inline int blockOffset(Robot r)
+{
+  return 3 * static_cast<int>(r);
+}
 
 /// Process-noise densities (see the file comment for the model).
 struct ProcessNoise
 {
-  double position{ 1e-5 };          ///< q_p: x/y diffusion at rest [m^2/s]
-  double yaw{ 1e-5 };               ///< q_th: yaw diffusion at rest [rad^2/s]
-  double linear{ 1e-5 };            ///< q_v0: along-track density at rest [m^2/s]
-  double linear_per_speed2{ 4e-3 }; ///< k_vv: along-track density per (m/s)^2 [s]
-  double angular{ 1e-5 };           ///< q_w0: yaw-rate density at rest [rad^2/s]
-  double angular_per_rate2{ 1e-2 }; ///< k_ww: per (rad/s)^2 [s]
-  double angular_per_speed2{ 4e-3 };///< k_wv: per (m/s)^2 [rad^2 s/m^2]
-  double no_odometry{ 0.1 };        ///< added to x, y [m^2/s] and yaw [rad^2/s] while odometry is stale
+  double position{ 1e-5 };            ///< q_p: x/y diffusion at rest [m^2/s]
+  double yaw{ 1e-5 };                 ///< q_th: yaw diffusion at rest [rad^2/s]
+  double linear{ 1e-5 };              ///< q_v0: along-track density at rest [m^2/s]
+  double linear_per_speed2{ 4e-3 };   ///< k_vv: along-track density per (m/s)^2 [s]
+  double angular{ 1e-5 };             ///< q_w0: yaw-rate density at rest [rad^2/s]
+  double angular_per_rate2{ 1e-2 };   ///< k_ww: per (rad/s)^2 [s]
+  double angular_per_speed2{ 4e-3 };  ///< k_wv: per (m/s)^2 [rad^2 s/m^2]
+  double no_odometry{ 0.1 };          ///< added to x, y [m^2/s] and yaw [rad^2/s] while odometry is stale
 };
 
 /// Result of one Kalman update.
 enum class UpdateStatus
 {
-  kAccepted,       ///< applied
-  kGated,          ///< Mahalanobis distance beyond the gate: not applied
-  kSingular,       ///< innovation covariance not positive definite: not applied
-  kNonFinite       ///< the update would produce NaN/inf: not applied
+  kAccepted,  ///< applied
+  kGated,     ///< Mahalanobis distance beyond the gate: not applied
+  kSingular,  ///< innovation covariance not positive definite: not applied
+  kNonFinite  ///< the update would produce NaN/inf: not applied
 };
 
 /// A Kalman update's outcome and its Mahalanobis distance squared d2 = nu^T S^-1 nu [-].

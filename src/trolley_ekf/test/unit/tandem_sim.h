@@ -32,32 +32,32 @@ struct SimEvent
     Marker
   };
   Kind kind{ Odom };
-  double stamp{ 0.0 };      ///< [s]
+  double stamp{ 0.0 };  ///< [s]
   Robot robot{ Robot::kLeader };
   Eigen::Vector3d z{ Eigen::Vector3d::Zero() };  ///< odom (v, w, 0); pose (x, y, yaw); marker (x, y, 0)
   Eigen::Matrix3d R{ Eigen::Matrix3d::Zero() };  ///< covariance (marker: top-left 2x2)
-  bool outlier{ false };    ///< injected outlier
-  Vector6d truth{ Vector6d::Zero() };  ///< true state at `stamp`
+  bool outlier{ false };                         ///< injected outlier
+  Vector6d truth{ Vector6d::Zero() };            ///< true state at `stamp`
 };
 
 struct SimConfig
 {
-  double duration{ 20.0 };         ///< [s]
-  double dt{ 0.02 };               ///< odometry period [s]
-  double l{ 1.5929 };              ///< stack length [m]
-  double pose_sigma_xy{ 0.05 };    ///< [m]
-  double pose_sigma_yaw{ 0.03 };   ///< [rad]
-  double marker_sigma{ 0.01 };     ///< [m]
+  double duration{ 20.0 };        ///< [s]
+  double dt{ 0.02 };              ///< odometry period [s]
+  double l{ 1.5929 };             ///< stack length [m]
+  double pose_sigma_xy{ 0.05 };   ///< [m]
+  double pose_sigma_yaw{ 0.03 };  ///< [rad]
+  double marker_sigma{ 0.01 };    ///< [m]
   double outlier_probability{ 0.0 };
   double outlier_distance{ 1.0 };  ///< pose outlier offset [m] (marker: 0.3 of it)
   double marker_off_from{ 1e9 };   ///< marker not published in [from, to) [s]
   double marker_off_to{ 1e9 };
   Eigen::Vector2d jump{ 0.0, 0.0 };  ///< localization error in [jump_from, jump_to) [m]; 0 outside
-  double jump_from{ 0.0 };         ///< [s]
-  double jump_to{ -1.0 };          ///< [s]
-  bool jump_leader{ true };        ///< the leader's localization has the error
-  bool jump_follower{ true };      ///< the follower's localization has the error
-  ProcessNoise noise;              ///< truth process noise (same model as the filter)
+  double jump_from{ 0.0 };           ///< [s]
+  double jump_to{ -1.0 };            ///< [s]
+  bool jump_leader{ true };          ///< the leader's localization has the error
+  bool jump_follower{ true };        ///< the follower's localization has the error
+  ProcessNoise noise;                ///< truth process noise (same model as the filter)
 };
 
 inline Eigen::Vector3d sampleGaussian(const Eigen::Matrix3d& cov, std::mt19937& rng)
@@ -77,7 +77,8 @@ inline std::vector<SimEvent> simulate(const SimConfig& cfg, unsigned seed)
   x << cfg.l, 0.0, 0.0, 0.0, 0.0, 0.0;
   std::vector<SimEvent> events;
   const int steps = static_cast<int>(std::lround(cfg.duration / cfg.dt));
-  const Eigen::Matrix3d Rp = Eigen::Vector3d(cfg.pose_sigma_xy * cfg.pose_sigma_xy, cfg.pose_sigma_xy * cfg.pose_sigma_xy,
+  const Eigen::Matrix3d Rp = Eigen::Vector3d(cfg.pose_sigma_xy * cfg.pose_sigma_xy,
+                                             cfg.pose_sigma_xy * cfg.pose_sigma_xy,
                                              cfg.pose_sigma_yaw * cfg.pose_sigma_yaw)
                                  .asDiagonal();
   Eigen::Matrix3d Rm = Eigen::Matrix3d::Zero();

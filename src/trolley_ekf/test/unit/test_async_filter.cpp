@@ -23,7 +23,10 @@ namespace
 constexpr double kReplayTol = 1e-9;  ///< out-of-order vs in-order [same units as the state]
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-Eigen::Matrix3d poseCov() { return Eigen::Vector3d(0.0025, 0.0025, 0.001).asDiagonal(); }
+Eigen::Matrix3d poseCov()
+{
+  return Eigen::Vector3d(0.0025, 0.0025, 0.001).asDiagonal();
+}
 
 /// Both poses, both odometries, at t = 0.
 void initialise(AsyncFilter& f)
@@ -214,7 +217,10 @@ TEST(AsyncFilter, EstimateIsPredictedToTheQueryTime)
 namespace
 {
 /// Sim time [s] -> wall clock [s] of a simulation at `rtf` times real time.
-double wallAt(double t, double rtf) { return 1000.0 + t / rtf; }
+double wallAt(double t, double rtf)
+{
+  return 1000.0 + t / rtf;
+}
 
 /// Both robots' odometry at 50 Hz and poses at 10 Hz for the 20 ms steps k0..k1 of sim time, each
 /// arriving at its stamp (both clocks). `follower` false: the follower's streams are silent (its

@@ -22,10 +22,10 @@ namespace sim = trolley_ekf::test;
 namespace
 {
 constexpr int kMonteCarloRuns = 50;
-constexpr double kZ975 = 1.959964;         ///< standard-normal 97.5% quantile
-constexpr double kMinInsideFraction = 0.9; ///< of the time steps inside the 95% band (expect 0.95)
+constexpr double kZ975 = 1.959964;              ///< standard-normal 97.5% quantile
+constexpr double kMinInsideFraction = 0.9;      ///< of the time steps inside the 95% band (expect 0.95)
 constexpr double kTrackedPositionError = 0.08;  ///< max over a run after convergence (~4 sigma) [m]
-constexpr double kRecoveryTime = 1.0;      ///< after a jump [s]
+constexpr double kRecoveryTime = 1.0;           ///< after a jump [s]
 
 double positionError(const Vector6d& truth, const Vector6d& est)
 {
@@ -82,8 +82,10 @@ TEST(Scenarios, MonteCarloNeesWithinChiSquareBounds)
   RecordProperty("nees_mean", std::to_string(mean));
   RecordProperty("nees_inside_fraction", std::to_string(fraction));
   EXPECT_GE(fraction, kMinInsideFraction) << "band [" << lo << ", " << hi << "], mean " << mean;
-  EXPECT_GE(mean, mean_lo * 0.97) << "time-averaged NEES " << mean << " (95% band " << mean_lo << ".." << mean_hi << ")";
-  EXPECT_LE(mean, mean_hi * 1.03) << "time-averaged NEES " << mean << " (95% band " << mean_lo << ".." << mean_hi << ")";
+  EXPECT_GE(mean, mean_lo * 0.97) << "time-averaged NEES " << mean << " (95% band " << mean_lo << ".." << mean_hi
+                                  << ")";
+  EXPECT_LE(mean, mean_hi * 1.03) << "time-averaged NEES " << mean << " (95% band " << mean_lo << ".." << mean_hi
+                                  << ")";
 }
 
 TEST(Scenarios, GateRejectsOutliersAndKeepsTracking)

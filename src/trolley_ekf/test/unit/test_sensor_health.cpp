@@ -13,8 +13,14 @@ using trolley_ekf::SensorHealthMonitor;
 
 namespace
 {
-Eigen::Matrix3d poseCov() { return Eigen::Vector3d(0.0025, 0.0025, 0.001).asDiagonal(); }
-ClockReading at(double t) { return ClockReading{ t, t }; }
+Eigen::Matrix3d poseCov()
+{
+  return Eigen::Vector3d(0.0025, 0.0025, 0.001).asDiagonal();
+}
+ClockReading at(double t)
+{
+  return ClockReading{ t, t };
+}
 }  // namespace
 
 TEST(SensorHealth, NeverReceivedIsAnErrorForRequiredAndAWarningForOptionalStreams)

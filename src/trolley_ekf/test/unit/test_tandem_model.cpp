@@ -6,8 +6,8 @@
 
 #include "trolley_ekf/tandem_model.h"
 
-using trolley_ekf::Matrix6d;
 using trolley_ekf::MarkerJacobian;
+using trolley_ekf::Matrix6d;
 using trolley_ekf::Robot;
 using trolley_ekf::UpdateStatus;
 using trolley_ekf::Vector6d;
@@ -36,8 +36,8 @@ TEST(TandemModel, MarkerJacobianMatchesFiniteDifferences)
     Vector6d xp = x, xm = x;
     xp(j) += h;
     xm(j) -= h;
-    const Eigen::Vector2d d =
-        (trolley_ekf::markerModel(xp, nullptr) - trolley_ekf::markerModel(xm, nullptr)) / (2.0 * h);
+    const Eigen::Vector2d d = (trolley_ekf::markerModel(xp, nullptr) - trolley_ekf::markerModel(xm, nullptr)) /
+                              (2.0 * h);
     EXPECT_NEAR(d(0), H(0, j), kJacobianTol) << "column " << j;
     EXPECT_NEAR(d(1), H(1, j), kJacobianTol) << "column " << j;
   }
@@ -105,14 +105,13 @@ TEST(TandemModel, GateRejectsOutliersWithoutTouchingState)
   const Vector6d x0 = x;
   const Matrix6d P0 = P;
   const auto out = trolley_ekf::updatePose(x, P, Robot::kLeader, Eigen::Vector3d(2.6, -0.4, 0.7),
-                                            Eigen::Matrix3d::Identity() * 1e-4, 16.27);
+                                           Eigen::Matrix3d::Identity() * 1e-4, 16.27);
   EXPECT_EQ(out.status, UpdateStatus::kGated);
   EXPECT_NEAR(out.mahalanobis2, 0.25 / 2e-4, 1e-6);
   EXPECT_EQ(x, x0);
   EXPECT_EQ(P, P0);
 
-  const auto m = trolley_ekf::updateMarker(x, P, Eigen::Vector2d(10.0, 0.0), Eigen::Matrix2d::Identity() * 1e-4,
-                                            13.82);
+  const auto m = trolley_ekf::updateMarker(x, P, Eigen::Vector2d(10.0, 0.0), Eigen::Matrix2d::Identity() * 1e-4, 13.82);
   EXPECT_EQ(m.status, UpdateStatus::kGated);
   EXPECT_EQ(x, x0);
 }
@@ -136,7 +135,7 @@ TEST(TandemModel, SingularInnovationIsReported)
   Vector6d x = Vector6d::Zero();
   Matrix6d P = Matrix6d::Zero();
   const auto out = trolley_ekf::updatePose(x, P, Robot::kLeader, Eigen::Vector3d(0.1, 0.0, 0.0),
-                                            Eigen::Matrix3d::Zero(), 16.27);
+                                           Eigen::Matrix3d::Zero(), 16.27);
   EXPECT_EQ(out.status, UpdateStatus::kSingular);
 }
 

@@ -73,40 +73,40 @@ enum class Zone : std::uint8_t
 /// numbers (the angles) and are engineering choices otherwise.
 struct SelectorParams
 {
-  double rho_min{ 0.5 };            ///< inner ROI radius, measured to the obstacle's edge [m]
-  double rho_max{ 4.0 };            ///< outer ROI radius [m]
+  double rho_min{ 0.5 };                         ///< inner ROI radius, measured to the obstacle's edge [m]
+  double rho_max{ 4.0 };                         ///< outer ROI radius [m]
   double roi_delta_min{ 1.0471975511965976 };    ///< O spans [roi_delta_min, 2pi - roi_delta_min] (pi/3) [rad]
   double front_delta_min{ 2.0943951023931953 };  ///< O1 spans [front_delta_min, 2pi - front_delta_min] (2pi/3) [rad]
-  double hysteresis_rho{ 0.2 };     ///< an obstacle inside O leaves it only beyond the border + this [m]
-  double hysteresis_delta{ 0.0873 };///< same on the angular borders (5 deg) [rad]
-  double min_dwell{ 1.0 };          ///< minimum time in a mode before a transition that raises speed [s]
-  double clear_time{ 2.0 };         ///< Waiting resumes only after the area was clear this long [s]
+  double hysteresis_rho{ 0.2 };                  ///< an obstacle inside O leaves it only beyond the border + this [m]
+  double hysteresis_delta{ 0.0873 };             ///< same on the angular borders (5 deg) [rad]
+  double min_dwell{ 1.0 };                       ///< minimum time in a mode before a transition that raises speed [s]
+  double clear_time{ 2.0 };                      ///< Waiting resumes only after the area was clear this long [s]
   /// After the data were missing, stale or invalid (a blind LiDAR, a dropped link, an invalid state), Waiting
   /// resumes once fresh data have shown the area clear this long, and clear_time has passed since the
   /// last detection [s]
   double data_clear_time{ 0.5 };
-  double obstacle_timeout{ 0.5 };   ///< obstacle data older than this = blocked (Deceleration) [s]
-  double state_timeout{ 0.5 };      ///< assembly state older than this = blocked [s]
-  double limited_speed_scale{ 0.5 };///< speed scale of Limited Navigation in (0, 1] [-]
-  double decel_ramp_time{ 1.0 };    ///< Deceleration ramps speed_scale to 0 over this time (0 = at once) [s]
-  double stop_speed{ 0.03 };        ///< |v| of both robots below this counts as stopped [m/s]
-  double stop_omega{ 0.05 };        ///< |omega| of both robots below this counts as stopped [rad/s]
-  bool ignore_static{ true };       ///< ROI and fields ignore CLASS_STATIC obstacles (the planner plans around them)
+  double obstacle_timeout{ 0.5 };      ///< obstacle data older than this = blocked (Deceleration) [s]
+  double state_timeout{ 0.5 };         ///< assembly state older than this = blocked [s]
+  double limited_speed_scale{ 0.5 };   ///< speed scale of Limited Navigation in (0, 1] [-]
+  double decel_ramp_time{ 1.0 };       ///< Deceleration ramps speed_scale to 0 over this time (0 = at once) [s]
+  double stop_speed{ 0.03 };           ///< |v| of both robots below this counts as stopped [m/s]
+  double stop_omega{ 0.05 };           ///< |omega| of both robots below this counts as stopped [rad/s]
+  bool ignore_static{ true };          ///< ROI and fields ignore CLASS_STATIC obstacles (the planner plans around them)
   double static_stop_distance{ 0.1 };  ///< ...but one closer than this to a swept body still stops the assembly [m]
 
   // Protective fields around the whole assembly (protective_fields.h).
-  double protective_distance{ 0.4 };     ///< protective field: an obstacle's edge closer to a swept body -> stop [m]
-  double warning_distance{ 1.0 };        ///< warning field: closer than this -> Limited, speed scaled [m]
-  double field_hysteresis{ 0.1 };        ///< an obstacle in a field leaves it only this far beyond its border [m]
-  double warning_min_speed_scale{ 0.3 }; ///< speed scale at the protective border, rising to 1 at warning [-]
-  double sweep_horizon{ 1.0 };           ///< the fields grow along the motion of the next this many seconds [s]
-  double plan_timeout{ 0.3 };            ///< NMPC plans older than this are not used (velocities instead) [s]
-  double plan_dt{ 0.1 };                 ///< time between plan poses when they carry no stamps (NMPC dt) [s]
-  double sweep_resolution{ 0.05 };       ///< largest gap between sweep samples at a body's edge [m]
-  bool ignore_behind_tail{ true };       ///< fields ignore obstacles behind the follower the motion does not approach
+  double protective_distance{ 0.4 };      ///< protective field: an obstacle's edge closer to a swept body -> stop [m]
+  double warning_distance{ 1.0 };         ///< warning field: closer than this -> Limited, speed scaled [m]
+  double field_hysteresis{ 0.1 };         ///< an obstacle in a field leaves it only this far beyond its border [m]
+  double warning_min_speed_scale{ 0.3 };  ///< speed scale at the protective border, rising to 1 at warning [-]
+  double sweep_horizon{ 1.0 };            ///< the fields grow along the motion of the next this many seconds [s]
+  double plan_timeout{ 0.3 };             ///< NMPC plans older than this are not used (velocities instead) [s]
+  double plan_dt{ 0.1 };                  ///< time between plan poses when they carry no stamps (NMPC dt) [s]
+  double sweep_resolution{ 0.05 };        ///< largest gap between sweep samples at a body's edge [m]
+  bool ignore_behind_tail{ true };        ///< fields ignore obstacles behind the follower the motion does not approach
 
   // Passing people where there is room (passing.h).
-  bool pass_people{ false };           ///< pass a passable person in front (false: yield as the paper's automaton)
+  bool pass_people{ false };          ///< pass a passable person in front (false: yield as the paper's automaton)
   double social_distance{ 0.8 };      ///< person's edge to the assembly's edge while passing [m]
   double passing_speed_scale{ 0.5 };  ///< speed scale while passing in (0, 1] [-]
   double pass_wall_margin{ 0.15 };    ///< room kept to the map's obstacles beside the passing assembly [m]
@@ -147,39 +147,39 @@ const trolley::ParamTable<NodeSettings>& nodeSettingsTable();
 /// One obstacle in the map frame (from trolley_msgs/Obstacle).
 struct ObstacleInput
 {
-  int id{ -1 };                ///< track id
+  int id{ -1 };                      ///< track id
   std::uint8_t classification{ 0 };  ///< trolley_msgs/Obstacle CLASS_* (0 unknown, 1 person, 2 static)
-  double x{ 0.0 };             ///< centre [m]
-  double y{ 0.0 };             ///< [m]
-  double radius{ 0.0 };        ///< [m]
-  double vx{ 0.0 }, vy{ 0.0 };  ///< velocity [m/s]
+  double x{ 0.0 };                   ///< centre [m]
+  double y{ 0.0 };                   ///< [m]
+  double radius{ 0.0 };              ///< [m]
+  double vx{ 0.0 }, vy{ 0.0 };       ///< velocity [m/s]
 };
 
 /// Everything the automaton looks at in one step.
 struct SelectorInput
 {
-  double now{ 0.0 };                 ///< decision time [s] (ROS time)
-  bool have_obstacles{ false };      ///< an obstacle message has been received
-  double obstacles_stamp{ 0.0 };     ///< receive/stamp time of the latest obstacle message [s]
+  double now{ 0.0 };              ///< decision time [s] (ROS time)
+  bool have_obstacles{ false };   ///< an obstacle message has been received
+  double obstacles_stamp{ 0.0 };  ///< receive/stamp time of the latest obstacle message [s]
   std::vector<ObstacleInput> obstacles;
-  bool have_state{ false };          ///< an assembly state has been received
-  bool state_valid{ false };         ///< its `valid` flag
-  std::string state_status;          ///< its `status` when not valid
-  double state_stamp{ 0.0 };         ///< [s]
-  double xl{ 0.0 }, yl{ 0.0 };       ///< leader rotation centre [m]
-  double xf{ 0.0 }, yf{ 0.0 };       ///< follower rotation centre [m]
+  bool have_state{ false };                           ///< an assembly state has been received
+  bool state_valid{ false };                          ///< its `valid` flag
+  std::string state_status;                           ///< its `status` when not valid
+  double state_stamp{ 0.0 };                          ///< [s]
+  double xl{ 0.0 }, yl{ 0.0 };                        ///< leader rotation centre [m]
+  double xf{ 0.0 }, yf{ 0.0 };                        ///< follower rotation centre [m]
   double theta_leader{ 0.0 }, theta_follower{ 0.0 };  ///< chassis headings [rad]
-  double v_leader{ 0.0 }, omega_leader{ 0.0 };      ///< [m/s], [rad/s]
-  double v_follower{ 0.0 }, omega_follower{ 0.0 };  ///< [m/s], [rad/s]
-  bool at_goal{ false };             ///< the latest transport goal SUCCEEDED
+  double v_leader{ 0.0 }, omega_leader{ 0.0 };        ///< [m/s], [rad/s]
+  double v_follower{ 0.0 }, omega_follower{ 0.0 };    ///< [m/s], [rad/s]
+  bool at_goal{ false };                              ///< the latest transport goal SUCCEEDED
 
   /// The NMPC's predicted plans (/trolley/nmpc/leader_plan, follower_plan): pose k at
   /// plan_stamp + plan_times[k] (plan_times empty: k * plan_dt). Used when have_plan, both have the
   /// same length >= 2, every value is finite and the plan is at most plan_timeout old.
   bool have_plan{ false };
-  double plan_stamp{ 0.0 };          ///< [s]
+  double plan_stamp{ 0.0 };  ///< [s]
   std::vector<Pose2> leader_plan, follower_plan;
-  std::vector<double> plan_times;    ///< [s] after plan_stamp, increasing (optional)
+  std::vector<double> plan_times;  ///< [s] after plan_stamp, increasing (optional)
 
   /// The static map (/map) for the room beside the path when passing; null or empty: never pass.
   std::shared_ptr<const trolley::Grid> map;
@@ -204,15 +204,15 @@ struct Decision
   Mode mode{ Mode::kDeceleration };
   double speed_scale{ 0.0 };  ///< [0, 1]
   bool hold{ true };
-  int obstacle_id{ -1 };      ///< obstacle that caused the mode, -1 if none
+  int obstacle_id{ -1 };  ///< obstacle that caused the mode, -1 if none
   std::string reason;
   InputProblem input_problem{ InputProblem::kNone };  ///< the fail-safe cause of this decision, if any
-  int transition{ 0 };        ///< number of the table row that fired in this step, 0 if none
-  Field field{ Field::kNone }; ///< the most severe field occupied in this step
-  double body_distance{ -1.0 };  ///< nearest obstacle edge to any swept body [m], -1 if none
-  bool swept_plan{ false };   ///< the sweep came from the NMPC's plan (else from the velocities)
-  int pass_side{ 0 };         ///< Passing: +1 the assembly goes left of the person, -1 right, else 0
-  double pass_room{ 0.0 };    ///< Passing: spare room beside the person on that side [m]
+  int transition{ 0 };                                ///< number of the table row that fired in this step, 0 if none
+  Field field{ Field::kNone };                        ///< the most severe field occupied in this step
+  double body_distance{ -1.0 };                       ///< nearest obstacle edge to any swept body [m], -1 if none
+  bool swept_plan{ false };  ///< the sweep came from the NMPC's plan (else from the velocities)
+  int pass_side{ 0 };        ///< Passing: +1 the assembly goes left of the person, -1 right, else 0
+  double pass_room{ 0.0 };   ///< Passing: spare room beside the person on that side [m]
 };
 
 /// Polar coordinates (rho, delta) of a point about the leader; delta in [0, 2pi) measured from the
@@ -272,13 +272,13 @@ private:
   struct Events
   {
     bool at_goal{ false };
-    bool front{ false };      ///< something in O1, or data missing/stale (fail-safe)
-    bool side{ false };       ///< something in O2 and nothing in O1 nor in a protective field
-    bool protective{ false }; ///< something in a protective field (whatever the ROI says)
-    bool warning{ false };    ///< something in a warning field, nothing in O1 nor a protective field
-    bool pass{ false };       ///< a passable person in O1, nothing else in O1 nor in a protective field
-    bool clear{ false };      ///< nothing in O and nothing in any field
-    bool stopped{ false };    ///< both robots' speeds near 0
+    bool front{ false };            ///< something in O1, or data missing/stale (fail-safe)
+    bool side{ false };             ///< something in O2 and nothing in O1 nor in a protective field
+    bool protective{ false };       ///< something in a protective field (whatever the ROI says)
+    bool warning{ false };          ///< something in a warning field, nothing in O1 nor a protective field
+    bool pass{ false };             ///< a passable person in O1, nothing else in O1 nor in a protective field
+    bool clear{ false };            ///< nothing in O and nothing in any field
+    bool stopped{ false };          ///< both robots' speeds near 0
     double clear_for{ 0.0 };        ///< time O has been clear [s]
     double front_clear_for{ 0.0 };  ///< time O1 and the protective fields have been clear [s]
   };
@@ -288,8 +288,8 @@ private:
   Mode mode_{ Mode::kNavigation };
   double mode_since_{ 0.0 };
   bool started_{ false };
-  double last_front_{ 0.0 };  ///< last time something was in O1 or a protective field
-  double last_any_{ 0.0 };    ///< last time something was in O
+  double last_front_{ 0.0 };     ///< last time something was in O1 or a protective field
+  double last_any_{ 0.0 };       ///< last time something was in O
   double last_blocked_{ -1e9 };  ///< last time the data were missing, stale or invalid
   double decel_start_scale_{ 1.0 };
   double limited_scale_{ 1.0 };  ///< last speed scale of Limited Navigation (held while it dwells)

@@ -81,8 +81,8 @@ struct BodyDistance
   double distance{ 0.0 };  ///< edge-to-edge distance, 0 when touching or overlapping [m]
   Body body{ Body::kLeader };
   Part part{ Part::kSide };
-  double t{ 0.0 };         ///< time of the sweep sample where it is smallest (0 = current footprint) [s]
-  bool valid{ false };     ///< false when the sweep is empty or the disc is not finite
+  double t{ 0.0 };      ///< time of the sweep sample where it is smallest (0 = current footprint) [s]
+  bool valid{ false };  ///< false when the sweep is empty or the disc is not finite
 };
 
 /// Distance from the point (px, py) to the rectangle `box` placed at `pose` (box in the pose's frame),
@@ -105,8 +105,8 @@ std::vector<AssemblySample> sweepFromPlan(const AssemblySample& current, const s
 /// The sweep of the next `horizon` seconds extrapolated from the current velocities, each robot an
 /// exact unicycle (v [m/s], omega [rad/s]), densified.
 std::vector<AssemblySample> sweepFromVelocity(const AssemblySample& current, double v_leader, double omega_leader,
-                                              double v_follower, double omega_follower, double horizon,
-                                              double max_step, double max_turn);
+                                              double v_follower, double omega_follower, double horizon, double max_step,
+                                              double max_turn);
 
 /// Smallest distance of the disc (centre px, py [m], radius [m], negative taken as 0) to the three
 /// bodies over all samples of the sweep. Ties keep the earliest sample (the current footprint first).

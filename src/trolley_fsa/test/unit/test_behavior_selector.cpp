@@ -14,7 +14,10 @@ using trolley_fsa::Zone;
 
 namespace
 {
-bool has(const Decision& d, const std::string& what) { return d.reason.find(what) != std::string::npos; }
+bool has(const Decision& d, const std::string& what)
+{
+  return d.reason.find(what) != std::string::npos;
+}
 }  // namespace
 
 // ---- geometry --------------------------------------------------------------------------------
@@ -266,7 +269,7 @@ TEST(Goal, StaysWaitingAtGoalAndLeavesOnANewGoal)
   h.in.at_goal = true;
   h.run(5.0);
   EXPECT_EQ(h.fsa.mode(), Mode::kWaiting);  // a clear area does not resume at the goal
-  h.in.at_goal = false;                    // new ACTIVE goal
+  h.in.at_goal = false;                     // new ACTIVE goal
   h.step();
   EXPECT_EQ(h.fsa.mode(), Mode::kNavigation);  // the area has long been clear
 }

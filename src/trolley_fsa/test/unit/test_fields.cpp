@@ -44,7 +44,10 @@ Zone roiZone(const Harness& h, double x, double y, double radius)
   return h.fsa.classify(rho - radius, delta, Zone::kOutside);
 }
 
-bool has(const Decision& d, const std::string& what) { return d.reason.find(what) != std::string::npos; }
+bool has(const Decision& d, const std::string& what)
+{
+  return d.reason.find(what) != std::string::npos;
+}
 }  // namespace
 
 TEST(Fields, PersonBesideTheFollowerInABendStopsTheAssembly)
@@ -265,7 +268,7 @@ TEST(Fields, WaitingResumesInLimitedWhenOnlyTheWarningFieldIsOccupied)
   h.step();
   ASSERT_EQ(h.fsa.mode(), Mode::kWaiting);
   h.person(6, -0.8, -(0.28 + 0.8));  // steps back into the warning field
-  h.run(1.5);                          // < clear_time
+  h.run(1.5);                        // < clear_time
   EXPECT_EQ(h.fsa.mode(), Mode::kWaiting);
   h.run(0.7);
   EXPECT_EQ(h.fsa.mode(), Mode::kLimitedNavigation);

@@ -92,8 +92,7 @@ std::shared_ptr<trolley::Grid> loadPgm(const std::string& name, double res)
 /// The harness with a map.
 struct PassHarness : Harness
 {
-  explicit PassHarness(std::shared_ptr<const trolley::Grid> map, const SelectorParams& p = passing())
-    : Harness(p)
+  explicit PassHarness(std::shared_ptr<const trolley::Grid> map, const SelectorParams& p = passing()) : Harness(p)
   {
     in.map = std::move(map);
   }

@@ -125,8 +125,7 @@ TEST(DistanceToSweep, StackFollowsTheRotationCentresInABend)
 TEST(Sweep, FromVelocityIsAnExactUnicycleArcWithBoundedGaps)
 {
   const double v = 0.5, w = 0.5, horizon = 1.0;
-  const std::vector<AssemblySample> s =
-      trolley_fsa::sweepFromVelocity(straight(), v, w, v, w, horizon, 0.05, 0.1);
+  const std::vector<AssemblySample> s = trolley_fsa::sweepFromVelocity(straight(), v, w, v, w, horizon, 0.05, 0.1);
   ASSERT_GE(s.size(), 11u);
   EXPECT_DOUBLE_EQ(s.front().t, 0.0);
   EXPECT_NEAR(s.back().t, horizon, kTol);
@@ -157,7 +156,7 @@ TEST(Sweep, FromPlanTakesTheWindowAfterThePlansAge)
   const std::vector<AssemblySample> s = trolley_fsa::sweepFromPlan(current, lp, fp, times, 0.35, 1.0, 0.05, 0.1);
   ASSERT_GE(s.size(), 20u);
   EXPECT_DOUBLE_EQ(s.front().leader.x, 0.35);  // the current pose first
-  EXPECT_NEAR(s.back().t, 1.0, kTol);           // the horizon after now, interpolated
+  EXPECT_NEAR(s.back().t, 1.0, kTol);          // the horizon after now, interpolated
   EXPECT_NEAR(s.back().leader.x, 1.35, kTol);
   EXPECT_NEAR(s.back().follower.x, -0.25, kTol);
   double max_x = -1e9, min_x = 1e9;

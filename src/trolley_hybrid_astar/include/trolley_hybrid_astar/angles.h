@@ -15,7 +15,10 @@ namespace trolley_hybrid_astar
 
 /// `a` [rad] wrapped to [-pi, pi), the range of OMPL's SO2StateSpace, computed as its
 /// enforceBounds() does (same value, bit for bit): pi itself maps to -pi. Non-finite input gives NaN.
-inline double normalizeYaw(double a) { return trolley::wrapAngle(a); }
+inline double normalizeYaw(double a)
+{
+  return trolley::wrapAngle(a);
+}
 
 }  // namespace trolley_hybrid_astar
 

@@ -92,7 +92,7 @@ private:
   std::vector<int32_t> row_prefix_;  ///< per row: width + 1 cumulative obstacle counts
   std::vector<float> dist_;          ///< distance transform [m]
   int heading_bins_{ 24 };
-  std::vector<trolley::Box> exact_pieces_;     ///< union of the parts as (nearly) disjoint boxes
+  std::vector<trolley::Box> exact_pieces_;    ///< union of the parts as (nearly) disjoint boxes
   std::vector<std::vector<Span>> bin_spans_;  ///< conservative footprint per heading bin
   double free_radius_{ 0.0 };                 ///< stage-1 free threshold [m]
   double occupied_radius_{ 0.0 };             ///< stage-1 collision threshold [m]

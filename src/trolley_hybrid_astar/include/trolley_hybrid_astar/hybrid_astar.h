@@ -105,10 +105,10 @@ private:
   {
     double phi_leader, phi_follower;
     bool reverse;
-    double length;                ///< [m]
-    double cost;                  ///< base cost without steer change [-]
-    std::vector<Pose2> samples;   ///< local displacements along the arc, last = end
-    std::vector<Pose2> back;      ///< the same arc driven backwards in time (the predecessor's side)
+    double length;               ///< [m]
+    double cost;                 ///< base cost without steer change [-]
+    std::vector<Pose2> samples;  ///< local displacements along the arc, last = end
+    std::vector<Pose2> back;     ///< the same arc driven backwards in time (the predecessor's side)
   };
   struct Node
   {

@@ -32,9 +32,9 @@ struct ParamValue
     OTHER  ///< list, struct, ...: `text` names the type
   };
   Type type{ Type::OTHER };
-  double number{ 0.0 };  ///< INT and DOUBLE
-  bool boolean{ false }; ///< BOOL
-  std::string text;      ///< STRING: the value; OTHER: the type's name
+  double number{ 0.0 };   ///< INT and DOUBLE
+  bool boolean{ false };  ///< BOOL
+  std::string text;       ///< STRING: the value; OTHER: the type's name
 
   static ParamValue ofInt(int v);
   static ParamValue ofDouble(double v);

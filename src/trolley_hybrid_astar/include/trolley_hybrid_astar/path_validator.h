@@ -33,9 +33,9 @@ struct ValidationOptions
 struct ValidationReport
 {
   bool valid{ false };
-  std::string reason;            ///< why not valid (first violation)
-  double min_clearance_m{ 0.0 }; ///< smallest footprint-obstacle distance along the path [m]
-  double max_steer_rad{ 0.0 };   ///< largest recovered |phi| [rad]
+  std::string reason;             ///< why not valid (first violation)
+  double min_clearance_m{ 0.0 };  ///< smallest footprint-obstacle distance along the path [m]
+  double max_steer_rad{ 0.0 };    ///< largest recovered |phi| [rad]
   std::size_t poses_checked{ 0 };
 };
 

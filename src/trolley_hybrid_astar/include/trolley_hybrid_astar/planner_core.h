@@ -58,11 +58,11 @@ struct PlanResult
 {
   PlanCode code{ PlanCode::NO_MAP };
   PlanInput input{ PlanInput::NONE };  ///< which input a failure refers to (INVALID_INPUT: start or goal)
-  std::string message;        ///< human-readable explanation (always set)
-  std::vector<Pose2> path;    ///< waypoints every ~waypoint_spacing, last = goal (map frame)
-  double length_m{ 0.0 };     ///< path length of the reference point [m]
+  std::string message;                 ///< human-readable explanation (always set)
+  std::vector<Pose2> path;             ///< waypoints every ~waypoint_spacing, last = goal (map frame)
+  double length_m{ 0.0 };              ///< path length of the reference point [m]
   int expansions{ 0 };
-  double plan_ms{ 0.0 };      ///< wall time of the whole request [ms]
+  double plan_ms{ 0.0 };  ///< wall time of the whole request [ms]
 };
 
 /// Length of a polyline of poses [m].

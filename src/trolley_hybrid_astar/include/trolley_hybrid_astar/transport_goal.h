@@ -19,14 +19,14 @@ namespace trolley_hybrid_astar
 /// A transport goal as the action delivers it: a ROS-free copy of trolley_msgs/TransportGoal.
 struct GoalRequest
 {
-  std::string frame_id;             ///< goal.header.frame_id ("" = the planning frame; a leading '/' is ignored)
-  double x{ 0.0 };                  ///< goal.pose.position.x [m]
-  double y{ 0.0 };                  ///< goal.pose.position.y [m]
-  double qx{ 0.0 };                 ///< goal.pose.orientation (any non-zero norm) [-]
+  std::string frame_id;  ///< goal.header.frame_id ("" = the planning frame; a leading '/' is ignored)
+  double x{ 0.0 };       ///< goal.pose.position.x [m]
+  double y{ 0.0 };       ///< goal.pose.position.y [m]
+  double qx{ 0.0 };      ///< goal.pose.orientation (any non-zero norm) [-]
   double qy{ 0.0 };
   double qz{ 0.0 };
   double qw{ 1.0 };
-  double position_tolerance{ 0.0 }; ///< [m]; 0 = ServerParams::position_tolerance
+  double position_tolerance{ 0.0 };  ///< [m]; 0 = ServerParams::position_tolerance
 };
 
 /// Verdict on a GoalRequest. `code` SUCCEEDED: accept it; otherwise reject it with `code`
@@ -34,8 +34,8 @@ struct GoalRequest
 struct GoalVerdict
 {
   PlanCode code{ PlanCode::INVALID_INPUT };
-  std::string message;  ///< why it is rejected (empty when accepted)
-  Pose2 goal;           ///< the goal of the reference point, heading in [-pi, pi) (map frame)
+  std::string message;      ///< why it is rejected (empty when accepted)
+  Pose2 goal;               ///< the goal of the reference point, heading in [-pi, pi) (map frame)
   double tolerance{ 0.0 };  ///< position tolerance to use [m]
   bool accepted() const { return code == PlanCode::SUCCEEDED; }
 };

@@ -30,10 +30,10 @@ public:
   struct Check
   {
     Verdict verdict{ Verdict::kIdle };
-    std::size_t progress{ 0 };        ///< waypoint reached
-    double distance_remaining{ 0.0 }; ///< along the path from the reference point [m]
-    double to_goal{ 0.0 };            ///< reference point to goal [m]
-    int blocked{ -1 };                ///< first blocked waypoint (kReplanBlocked)
+    std::size_t progress{ 0 };         ///< waypoint reached
+    double distance_remaining{ 0.0 };  ///< along the path from the reference point [m]
+    double to_goal{ 0.0 };             ///< reference point to goal [m]
+    int blocked{ -1 };                 ///< first blocked waypoint (kReplanBlocked)
   };
   /// First waypoint at or after `from` that is blocked, -1 if none (PlannerCore::firstBlocked).
   using BlockedFn = std::function<int(const std::vector<Pose2>& path, std::size_t from)>;

@@ -31,7 +31,8 @@ double distanceToPolyline(const Pose2& q, const std::vector<Pose2>& line)
   for (std::size_t k = 1; k < line.size(); ++k)
   {
     const double ex = line[k].x - line[k - 1].x, ey = line[k].y - line[k - 1].y;
-    const double t = std::clamp(((q.x - line[k - 1].x) * ex + (q.y - line[k - 1].y) * ey) / (ex * ex + ey * ey), 0.0, 1.0);
+    const double t = std::clamp(((q.x - line[k - 1].x) * ex + (q.y - line[k - 1].y) * ey) / (ex * ex + ey * ey), 0.0,
+                                1.0);
     best = std::min(best, std::hypot(line[k - 1].x + t * ex - q.x, line[k - 1].y + t * ey - q.y));
   }
   return best;

@@ -141,8 +141,7 @@ TEST(ValidateGoal, NoMapAndEmptyMap)
 TEST(ValidateGoal, YawOfQuaternion)
 {
   for (double h : headings())
-    EXPECT_LT(std::fabs(normalizeYaw(yawOfQuaternion(0.0, 0.0, std::sin(0.5 * h), std::cos(0.5 * h)) - h)), 1e-12)
-        << h;
+    EXPECT_LT(std::fabs(normalizeYaw(yawOfQuaternion(0.0, 0.0, std::sin(0.5 * h), std::cos(0.5 * h)) - h)), 1e-12) << h;
   EXPECT_EQ(yawOfQuaternion(0.0, 0.0, 1.0, 0.0), -M_PI);
   EXPECT_NEAR(yawOfQuaternion(0.0, 0.0, 2.0 * std::sin(0.3), 2.0 * std::cos(0.3)), 0.6, 1e-12);
 }

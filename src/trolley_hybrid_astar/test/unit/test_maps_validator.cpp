@@ -41,8 +41,11 @@ std::vector<Case> loadCases()
   for (const auto& c : root["cases"])
   {
     const auto s = c["start"].as<std::vector<double>>(), g = c["goal"].as<std::vector<double>>();
-    out.push_back({ c["name"].as<std::string>(), c["map"].as<std::string>(), c["trolleys"].as<int>(),
-                    { s.at(0), s.at(1), s.at(2) }, { g.at(0), g.at(1), g.at(2) } });
+    out.push_back({ c["name"].as<std::string>(),
+                    c["map"].as<std::string>(),
+                    c["trolleys"].as<int>(),
+                    { s.at(0), s.at(1), s.at(2) },
+                    { g.at(0), g.at(1), g.at(2) } });
   }
   return out;
 }
@@ -92,9 +95,10 @@ TEST(MapsValidator, AirportStartPosesGiveSmoothedSparsePaths)
     PlannerCore core(a, p);
     core.setMap(grid);
     const ValidationOptions o = test_planning::validation(p, a);
-    for (const Pose2& start : { Pose2{ 60.0, 3.5, 0.0 }, Pose2{ 59.973902775513949, 3.4923884995155423, -0.012641659215723897 },
-                                Pose2{ 59.997749556966063, 3.4853494767699242, 0.011454828296823476 },
-                                Pose2{ 60.023564449386065, 3.481864309757555, 0.029168184885012979 } })
+    for (const Pose2& start :
+         { Pose2{ 60.0, 3.5, 0.0 }, Pose2{ 59.973902775513949, 3.4923884995155423, -0.012641659215723897 },
+           Pose2{ 59.997749556966063, 3.4853494767699242, 0.011454828296823476 },
+           Pose2{ 60.023564449386065, 3.481864309757555, 0.029168184885012979 } })
     {
       SCOPED_TRACE(testing::Message() << "start " << start.x << " " << start.y << " " << start.theta);
       const PlanResult r = core.plan(start, { 110.0, 54.0, 1.5708 });
@@ -104,8 +108,8 @@ TEST(MapsValidator, AirportStartPosesGiveSmoothedSparsePaths)
       const ValidationReport v = validatePath(grid, a, r.path, o);
       EXPECT_TRUE(v.valid) << v.reason;
       refined += core.planner()->lastStats().refined_segments;
-      std::printf("airport start (%.4f, %.4f, %.4f), crab_penalty %.2f: %s\n", start.x, start.y, start.theta, crab_penalty,
-                  r.message.c_str());
+      std::printf("airport start (%.4f, %.4f, %.4f), crab_penalty %.2f: %s\n", start.x, start.y, start.theta,
+                  crab_penalty, r.message.c_str());
     }
   }
   EXPECT_GT(refined, 0) << "the cases no longer exercise the refinement";

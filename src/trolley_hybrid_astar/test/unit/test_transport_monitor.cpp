@@ -20,7 +20,10 @@ std::vector<Pose2> straight(double length)
   return p;
 }
 
-int neverBlocked(const std::vector<Pose2>&, std::size_t) { return -1; }
+int neverBlocked(const std::vector<Pose2>&, std::size_t)
+{
+  return -1;
+}
 
 TransportMonitor monitorOn(double length)
 {

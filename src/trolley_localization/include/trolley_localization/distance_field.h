@@ -29,8 +29,8 @@ namespace localization
 
 struct DistanceFieldParams
 {
-  double max_distance{ 1.0 };     ///< clamp of |d| [m]; beyond it a point has no gradient
-  int occupied_threshold{ 65 };   ///< a cell value >= this is a wall [0..100]
+  double max_distance{ 1.0 };    ///< clamp of |d| [m]; beyond it a point has no gradient
+  int occupied_threshold{ 65 };  ///< a cell value >= this is a wall [0..100]
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;

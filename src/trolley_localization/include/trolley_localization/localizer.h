@@ -51,23 +51,25 @@ struct LocalizerParams
   DistanceFieldParams field;
   ParticleFilterParams filter;
   ScanMatcherParams matcher;
-  ScanFilterParams scan{ localizerScanDefaults() };  ///< how the nodelet / bench build the scan (not used by the core itself)
-  double update_min_d{ 0.05 };   ///< [m]
-  double update_min_a{ 0.05 };   ///< [rad]
-  double update_min_rate{ 2.0 }; ///< updates per second while still; 0: motion only [Hz]
+  ScanFilterParams scan{
+    localizerScanDefaults()
+  };                              ///< how the nodelet / bench build the scan (not used by the core itself)
+  double update_min_d{ 0.05 };    ///< [m]
+  double update_min_a{ 0.05 };    ///< [rad]
+  double update_min_rate{ 2.0 };  ///< updates per second while still; 0: motion only [Hz]
   bool refine{ true };
   bool refine_feedback{ true };
-  double refine_min_inlier_ratio{ 0.4 };  ///< [-]
-  double refine_max_correction{ 0.5 };    ///< [m]
+  double refine_min_inlier_ratio{ 0.4 };    ///< [-]
+  double refine_max_correction{ 0.5 };      ///< [m]
   double refine_max_correction_yaw{ 0.2 };  ///< [rad]
-  double prior_min_std_xy{ 0.02 };   ///< [m]
-  double prior_min_std_yaw{ 0.01 };  ///< [rad]
-  double odom_jump_distance{ 1.0 };  ///< per scan [m]
-  double odom_jump_angle{ 1.0 };     ///< per scan [rad]
-  double covariance_growth_xy{ 0.1 };   ///< std-dev growth without a good update [m/sqrt(s)]
-  double covariance_growth_yaw{ 0.05 }; ///< [rad/sqrt(s)]
-  double initial_std_xy{ 0.25 };     ///< spread of an initial pose without covariance [m]
-  double initial_std_yaw{ 0.1 };     ///< [rad]
+  double prior_min_std_xy{ 0.02 };          ///< [m]
+  double prior_min_std_yaw{ 0.01 };         ///< [rad]
+  double odom_jump_distance{ 1.0 };         ///< per scan [m]
+  double odom_jump_angle{ 1.0 };            ///< per scan [rad]
+  double covariance_growth_xy{ 0.1 };       ///< std-dev growth without a good update [m/sqrt(s)]
+  double covariance_growth_yaw{ 0.05 };     ///< [rad/sqrt(s)]
+  double initial_std_xy{ 0.25 };            ///< spread of an initial pose without covariance [m]
+  double initial_std_yaw{ 0.1 };            ///< [rad]
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
@@ -75,20 +77,20 @@ struct LocalizerParams
 
 enum class LocalizerState
 {
-  kNoMap,           ///< no map yet
-  kUninitialised,   ///< a map, no pose (no initial pose, no global localization)
-  kSearching,       ///< global localization or recovery: the particles have not converged
-  kTracking         ///< converged
+  kNoMap,          ///< no map yet
+  kUninitialised,  ///< a map, no pose (no initial pose, no global localization)
+  kSearching,      ///< global localization or recovery: the particles have not converged
+  kTracking        ///< converged
 };
 
 enum class UpdateOutcome
 {
-  kUpdated,         ///< the filter (and maybe the refinement) ran
-  kSkipped,         ///< no trigger: the pose was carried by odometry
+  kUpdated,  ///< the filter (and maybe the refinement) ran
+  kSkipped,  ///< no trigger: the pose was carried by odometry
   kNoMap,
   kNotInitialised,
-  kOdometryJump,    ///< the odometry step was rejected
-  kBadInput         ///< empty scan or non-finite odometry
+  kOdometryJump,  ///< the odometry step was rejected
+  kBadInput       ///< empty scan or non-finite odometry
 };
 
 const char* toString(LocalizerState s);
@@ -98,13 +100,13 @@ struct LocalizerOutput
 {
   UpdateOutcome outcome{ UpdateOutcome::kNotInitialised };
   LocalizerState state{ LocalizerState::kNoMap };
-  bool has_pose{ false };    ///< pose/covariance below are meaningful
-  Pose2 pose;                ///< base in the map frame [m, m, rad]
+  bool has_pose{ false };                                     ///< pose/covariance below are meaningful
+  Pose2 pose;                                                 ///< base in the map frame [m, m, rad]
   Eigen::Matrix3d covariance{ Eigen::Matrix3d::Identity() };  ///< [m^2, rad^2]
-  Pose2 map_to_odom;         ///< the odometry frame in the map frame
-  bool refined{ false };     ///< the pose is the refinement's
-  MatchResult match;         ///< the refinement of this update (status kInvalidInput when none ran)
-  ParticleUpdate filter;     ///< the particle update of this update
+  Pose2 map_to_odom;                                          ///< the odometry frame in the map frame
+  bool refined{ false };                                      ///< the pose is the refinement's
+  MatchResult match;      ///< the refinement of this update (status kInvalidInput when none ran)
+  ParticleUpdate filter;  ///< the particle update of this update
   int particles{ 0 };
   double since_good{ 0.0 };  ///< time since the last good update [s]
 };
@@ -148,17 +150,24 @@ private:
   ScanMatcher matcher_;
   LocalizerState state_{ LocalizerState::kNoMap };
   bool has_odom_{ false };
-  Pose2 last_odom_;          ///< odometry at the last processed scan
-  Pose2 update_odom_;        ///< odometry at the last update
+  Pose2 last_odom_;    ///< odometry at the last processed scan
+  Pose2 update_odom_;  ///< odometry at the last update
   double update_stamp_{ -1e300 };
   bool has_pose_{ false };
   bool use_reference_{ false };
-  bool recovering_{ false };     ///< a collapse was seen: refinement off until MCL re-converges  ///< the last good pose may pick among ambiguous clusters
-  Pose2 map_to_odom_;        ///< from the last good update
-  Pose2 good_odom_;          ///< odometry of the last good update
+  bool recovering_{
+    false
+  };  ///< a collapse was seen: refinement off until MCL re-converges  ///< the last good pose may pick among ambiguous clusters
+  Pose2 map_to_odom_;  ///< from the last good update
+  Pose2 good_odom_;    ///< odometry of the last good update
   Eigen::Matrix3d good_cov_{ Eigen::Matrix3d::Identity() };
   double good_stamp_{ 0.0 };
-  enum class Pending { kNone, kPose, kGlobal } pending_{ Pending::kNone };
+  enum class Pending
+  {
+    kNone,
+    kPose,
+    kGlobal
+  } pending_{ Pending::kNone };
   Pose2 pending_pose_;
   Eigen::Matrix3d pending_cov_{ Eigen::Matrix3d::Identity() };
 };

@@ -58,10 +58,10 @@ namespace localization
 
 struct LikelihoodFieldParams
 {
-  double z_hit{ 0.8 };          ///< weight of the Gaussian around the wall [-]
-  double z_rand{ 0.2 };         ///< weight of unexplained returns (people, the stack) [-]
-  double sigma_hit{ 0.08 };     ///< [m]
-  int max_beams{ 60 };          ///< beams evaluated per particle, evenly taken from the scan [-]
+  double z_hit{ 0.8 };               ///< weight of the Gaussian around the wall [-]
+  double z_rand{ 0.2 };              ///< weight of unexplained returns (people, the stack) [-]
+  double sigma_hit{ 0.08 };          ///< [m]
+  int max_beams{ 60 };               ///< beams evaluated per particle, evenly taken from the scan [-]
   double independent_beams{ 10.0 };  ///< the scan's log-likelihood counts as this many beams [-]
 
   void validate() const;
@@ -69,37 +69,41 @@ struct LikelihoodFieldParams
 
 struct ParticleFilterParams
 {
-  int min_particles{ 200 };     ///< [-]
-  int max_particles{ 3000 };    ///< [-]
-  double kld_err{ 0.01 };       ///< eps: bound on the KL divergence [-]
-  double kld_z{ 2.33 };         ///< upper standard normal quantile of 1 - delta (2.33: 99 %) [-]
-  double bin_xy{ 0.5 };         ///< KLD histogram bin [m]
-  double bin_yaw{ 0.1745 };     ///< [rad] (10 deg)
-  double resample_ess_ratio{ 0.5 };  ///< resample when ESS < this x particles [-]
-  double alpha_slow{ 0.001 };   ///< augmented MCL long-term average rate [-]
-  double alpha_fast{ 0.1 };     ///< short-term average rate [-]
-  double injection_threshold{ 0.1 };  ///< inject only when 1 - w_fast / w_slow exceeds this [-]
-  double candidate_density{ 4.0 };  ///< candidate positions per m^2 of free space [1/m^2]
-  int min_candidates{ 3000 };   ///< candidate positions at least (small maps) [-]
-  int max_candidates{ 40000 };  ///< cap on candidate positions [-]
-  int candidate_yaws{ 72 };     ///< headings tried per candidate position [-]
-  int candidate_beams{ 24 };    ///< beams per candidate score [-]
-  int polish{ 200 };            ///< best candidates refined by the scan matcher [-]
+  int min_particles{ 200 };            ///< [-]
+  int max_particles{ 3000 };           ///< [-]
+  double kld_err{ 0.01 };              ///< eps: bound on the KL divergence [-]
+  double kld_z{ 2.33 };                ///< upper standard normal quantile of 1 - delta (2.33: 99 %) [-]
+  double bin_xy{ 0.5 };                ///< KLD histogram bin [m]
+  double bin_yaw{ 0.1745 };            ///< [rad] (10 deg)
+  double resample_ess_ratio{ 0.5 };    ///< resample when ESS < this x particles [-]
+  double alpha_slow{ 0.001 };          ///< augmented MCL long-term average rate [-]
+  double alpha_fast{ 0.1 };            ///< short-term average rate [-]
+  double injection_threshold{ 0.1 };   ///< inject only when 1 - w_fast / w_slow exceeds this [-]
+  double candidate_density{ 4.0 };     ///< candidate positions per m^2 of free space [1/m^2]
+  int min_candidates{ 3000 };          ///< candidate positions at least (small maps) [-]
+  int max_candidates{ 40000 };         ///< cap on candidate positions [-]
+  int candidate_yaws{ 72 };            ///< headings tried per candidate position [-]
+  int candidate_beams{ 24 };           ///< beams per candidate score [-]
+  int polish{ 200 };                   ///< best candidates refined by the scan matcher [-]
   double candidate_truncation{ 0.4 };  ///< coarse score: per-beam distance truncated here [m]
-  int reset_modes{ 30 };        ///< distinct refined candidates the reset particles are drawn around [-]
-  double local_radius{ 4.0 };   ///< injection: also a dense lattice within this of the search centre (0: off) [m]
-  double local_step{ 0.2 };     ///< its spacing [m]
-  double local_yaw{ 0.6 };      ///< ... and headings within this of the centre's [rad]
-  double local_share{ 0.5 };    ///< share of the injected particles drawn around the local modes [-]
-  double injection_global_share{ 0.25 };  ///< an injection with a local search scores this share of the global lattice [-]
-  double free_clearance{ 0.2 }; ///< free-space poses keep this distance from walls [m]
-  double cluster_radius{ 1.0 }; ///< the estimate is the mean of the best bin's neighbourhood [m]
+  int reset_modes{ 30 };               ///< distinct refined candidates the reset particles are drawn around [-]
+  double local_radius{ 4.0 };  ///< injection: also a dense lattice within this of the search centre (0: off) [m]
+  double local_step{ 0.2 };    ///< its spacing [m]
+  double local_yaw{ 0.6 };     ///< ... and headings within this of the centre's [rad]
+  double local_share{ 0.5 };   ///< share of the injected particles drawn around the local modes [-]
+  double injection_global_share{
+    0.25
+  };                                 ///< an injection with a local search scores this share of the global lattice [-]
+  double free_clearance{ 0.2 };      ///< free-space poses keep this distance from walls [m]
+  double cluster_radius{ 1.0 };      ///< the estimate is the mean of the best bin's neighbourhood [m]
   double converged_std_xy{ 0.3 };    ///< converged: cluster std-dev below this ... [m]
   double converged_std_yaw{ 0.15 };  ///< ... and this [rad]
   double converged_weight{ 0.8 };    ///< ... holding this share of the weight [-]
-  double mode_weight{ 0.3 };    ///< with a reference pose: a tight cluster holding this share of the heaviest one's weight, nearest to it, is the estimate [-]
-  int max_modes{ 5 };           ///< clusters considered by estimate() [-]
-  int seed{ 1 };                ///< random generator seed (deterministic runs), >= 0 [-]
+  double mode_weight{
+    0.3
+  };  ///< with a reference pose: a tight cluster holding this share of the heaviest one's weight, nearest to it, is the estimate [-]
+  int max_modes{ 5 };  ///< clusters considered by estimate() [-]
+  int seed{ 1 };       ///< random generator seed (deterministic runs), >= 0 [-]
   MotionModelParams motion;
   LikelihoodFieldParams sensor;
 
@@ -117,8 +121,8 @@ struct ParticleEstimate
 {
   Pose2 pose;
   Eigen::Matrix3d covariance{ Eigen::Matrix3d::Identity() };  ///< of the cluster [m^2, rad^2]
-  double cluster_weight{ 0.0 };  ///< weight of the chosen cluster [-]
-  int modes{ 0 };                ///< clusters holding at least mode_weight [-]
+  double cluster_weight{ 0.0 };                               ///< weight of the chosen cluster [-]
+  int modes{ 0 };                                             ///< clusters holding at least mode_weight [-]
   bool converged{ false };
 };
 
@@ -126,13 +130,13 @@ struct ParticleEstimate
 struct ParticleUpdate
 {
   bool resampled{ false };
-  int injected{ 0 };          ///< particles replaced by free-space poses [-]
-  double ess{ 0.0 };          ///< effective sample size before resampling [-]
-  double w_avg{ 0.0 };        ///< mean per-beam likelihood (match quality) [-]
+  int injected{ 0 };    ///< particles replaced by free-space poses [-]
+  double ess{ 0.0 };    ///< effective sample size before resampling [-]
+  double w_avg{ 0.0 };  ///< mean per-beam likelihood (match quality) [-]
   double w_slow{ 0.0 };
   double w_fast{ 0.0 };
-  int beams{ 0 };             ///< beams evaluated [-]
-  bool recovering{ false };   ///< 1 - w_fast / w_slow above injection_threshold: the match collapsed
+  int beams{ 0 };            ///< beams evaluated [-]
+  bool recovering{ false };  ///< 1 - w_fast / w_slow above injection_threshold: the match collapsed
 };
 
 /// KLD-sampling's required sample count for k occupied bins.
@@ -206,7 +210,7 @@ private:
 
   ParticleFilterParams p_;
   const DistanceField* field_{ nullptr };
-  std::vector<int> free_;  ///< indices of free cells with clearance
+  std::vector<int> free_;                 ///< indices of free cells with clearance
   std::vector<std::vector<int>> blocks_;  ///< free_ grouped by the global candidates' lattice blocks
   bool has_centre_{ false };
   Pose2 centre_;  ///< the local search's centre (setSearchCentre)

@@ -38,7 +38,10 @@ inline Pose2 inverse(const Pose2& a)
 }
 
 /// a^-1 * b: b expressed in the frame of a.
-inline Pose2 between(const Pose2& a, const Pose2& b) { return compose(inverse(a), b); }
+inline Pose2 between(const Pose2& a, const Pose2& b)
+{
+  return compose(inverse(a), b);
+}
 
 /// Transforms a point (px, py) of frame B into frame A with the pose of B in A.
 inline void transformPoint(const Pose2& a, double px, double py, double& ox, double& oy)

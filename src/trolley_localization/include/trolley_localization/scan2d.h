@@ -34,8 +34,8 @@ struct Point2
 /// a return keeping its slot), and every consumer (decimate, the matcher, MCL) skips them.
 struct Scan2D
 {
-  std::vector<Point2> points;   ///< base frame [m]
-  std::vector<uint8_t> valid;   ///< 1: a usable return, 0: none (same size as points)
+  std::vector<Point2> points;  ///< base frame [m]
+  std::vector<uint8_t> valid;  ///< 1: a usable return, 0: none (same size as points)
 
   std::size_t size() const { return points.size(); }
   /// Number of valid points [-].
@@ -57,12 +57,12 @@ struct Scan2D
 /// PointCloud2 buffer with stride = point_step, or into separate arrays with stride = 4).
 struct CloudView
 {
-  std::size_t size{ 0 };               ///< points [-]
-  const float* x{ nullptr };           ///< [m], sensor frame
-  const float* y{ nullptr };           ///< [m]
-  const float* z{ nullptr };           ///< [m]
-  std::size_t stride{ sizeof(float) }; ///< bytes between consecutive x (also y, z) [bytes]
-  const uint16_t* ring{ nullptr };     ///< ring per point (0 = top beam); nullptr: no ring field
+  std::size_t size{ 0 };                        ///< points [-]
+  const float* x{ nullptr };                    ///< [m], sensor frame
+  const float* y{ nullptr };                    ///< [m]
+  const float* z{ nullptr };                    ///< [m]
+  std::size_t stride{ sizeof(float) };          ///< bytes between consecutive x (also y, z) [bytes]
+  const uint16_t* ring{ nullptr };              ///< ring per point (0 = top beam); nullptr: no ring field
   std::size_t ring_stride{ sizeof(uint16_t) };  ///< bytes between consecutive rings [bytes]
 
   float xAt(std::size_t i) const { return at(x, stride, i); }
@@ -77,15 +77,15 @@ private:
 /// How a cloud or a range scan becomes a 2D scan.
 struct ScanFilterParams
 {
-  Pose2 mount;                 ///< sensor pose in the base frame [m, m, rad]
-  double mount_z{ 0.0 };       ///< sensor height above the base frame's origin [m]
-  double z_min{ 0.3 };         ///< height band in the base frame, lower bound [m]
-  double z_max{ 1.8 };         ///< upper bound [m]
-  std::vector<int> rings;      ///< rings kept (empty: all); ignored without a ring field
-  double range_min{ 0.5 };     ///< closer returns are dropped (the robot's own body, the stack's handle) [m]
-  double range_max{ 40.0 };    ///< farther returns are dropped [m]
-  double voxel{ 0.05 };        ///< decimation: one point per voxel x voxel cell (0: none) [m]
-  int max_points{ 2000 };      ///< after decimation, keep at most this many, evenly subsampled (0: no limit) [-]
+  Pose2 mount;               ///< sensor pose in the base frame [m, m, rad]
+  double mount_z{ 0.0 };     ///< sensor height above the base frame's origin [m]
+  double z_min{ 0.3 };       ///< height band in the base frame, lower bound [m]
+  double z_max{ 1.8 };       ///< upper bound [m]
+  std::vector<int> rings;    ///< rings kept (empty: all); ignored without a ring field
+  double range_min{ 0.5 };   ///< closer returns are dropped (the robot's own body, the stack's handle) [m]
+  double range_max{ 40.0 };  ///< farther returns are dropped [m]
+  double voxel{ 0.05 };      ///< decimation: one point per voxel x voxel cell (0: none) [m]
+  int max_points{ 2000 };    ///< after decimation, keep at most this many, evenly subsampled (0: no limit) [-]
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
@@ -119,8 +119,7 @@ ScanBuildResult scanFromCloud(const CloudView& cloud, const ScanFilterParams& p,
 /// min(range_max, scan_range_max)] are dropped; the rest is transformed into the base frame and
 /// decimated. The height band and rings do not apply (a LaserScan is planar).
 ScanBuildResult scanFromRanges(const std::vector<float>& ranges, double angle_min, double angle_increment,
-                               double scan_range_min, double scan_range_max, const ScanFilterParams& p,
-                               Scan2D& out);
+                               double scan_range_min, double scan_range_max, const ScanFilterParams& p, Scan2D& out);
 
 /// Decimates `scan` in place: keeps the first valid point of each voxel x voxel cell (voxel > 0),
 /// then at most max_points points evenly spaced in the scan's order (max_points > 0). Invalid

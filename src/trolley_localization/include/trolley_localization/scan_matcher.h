@@ -43,14 +43,14 @@ enum class RobustLoss
 struct ScanMatcherParams
 {
   RobustLoss loss{ RobustLoss::kCauchy };
-  double loss_scale{ 0.05 };            ///< c: residual where the loss turns robust [m]
-  int max_iterations{ 30 };             ///< linearisations (LM retries included) [-]
-  double min_step_translation{ 1e-4 };  ///< convergence: step below this ... [m]
-  double min_step_rotation{ 1e-4 };     ///< ... and below this [rad]
-  double inlier_distance{ 0.1 };        ///< |r| below this counts as an inlier (inlier_ratio) [m]
-  int min_points{ 20 };                 ///< fewer valid points than this: kTooFewPoints [-]
-  double covariance_floor_xy{ 0.005 };  ///< standard deviation added to x and y [m]
-  double covariance_floor_yaw{ 0.002 }; ///< standard deviation added to yaw [rad]
+  double loss_scale{ 0.05 };             ///< c: residual where the loss turns robust [m]
+  int max_iterations{ 30 };              ///< linearisations (LM retries included) [-]
+  double min_step_translation{ 1e-4 };   ///< convergence: step below this ... [m]
+  double min_step_rotation{ 1e-4 };      ///< ... and below this [rad]
+  double inlier_distance{ 0.1 };         ///< |r| below this counts as an inlier (inlier_ratio) [m]
+  int min_points{ 20 };                  ///< fewer valid points than this: kTooFewPoints [-]
+  double covariance_floor_xy{ 0.005 };   ///< standard deviation added to x and y [m]
+  double covariance_floor_yaw{ 0.002 };  ///< standard deviation added to yaw [rad]
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
@@ -70,14 +70,14 @@ const char* toString(MatchStatus s);
 struct MatchResult
 {
   MatchStatus status{ MatchStatus::kInvalidInput };
-  Pose2 pose;                        ///< best pose (the initial pose unless a step was kept) [m, m, rad]
+  Pose2 pose;  ///< best pose (the initial pose unless a step was kept) [m, m, rad]
   Eigen::Matrix3d covariance{ Eigen::Matrix3d::Identity() };  ///< of (x, y, yaw) [m^2, rad^2]
   Eigen::Matrix3d hessian{ Eigen::Matrix3d::Zero() };         ///< H = sum w J^T J at the pose [-]
-  double inlier_ratio{ 0.0 };        ///< valid points with |r| < inlier_distance / valid points [-]
-  double score{ 0.0 };               ///< mean of exp(-r^2 / (2 c^2)) over valid points, in [0, 1] [-]
-  double residual_sigma{ 0.0 };      ///< sigma of the covariance above [m]
-  int iterations{ 0 };               ///< linearisations done [-]
-  int points{ 0 };                   ///< valid points used [-]
+  double inlier_ratio{ 0.0 };    ///< valid points with |r| < inlier_distance / valid points [-]
+  double score{ 0.0 };           ///< mean of exp(-r^2 / (2 c^2)) over valid points, in [0, 1] [-]
+  double residual_sigma{ 0.0 };  ///< sigma of the covariance above [m]
+  int iterations{ 0 };           ///< linearisations done [-]
+  int points{ 0 };               ///< valid points used [-]
 
   bool converged() const { return status == MatchStatus::kConverged; }
   /// A pose was computed (converged or stopped at max_iterations).

@@ -110,16 +110,16 @@ public:
     {
       cloud_sub_.subscribe(nh, s_.cloud_topic, 2);
       cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(cloud_sub_, *tf_buffer_,
-                                                                                          s_.odom_frame, 5, nh);
+                                                                                         s_.odom_frame, 5, nh);
       cloud_filter_->registerCallback(&LocalizationNodelet::onCloud, this);
-      cloud_filter_->registerFailureCallback(
-          [this](const sensor_msgs::PointCloud2::ConstPtr& m, tf2_ros::FilterFailureReason r) { onCloudDropped(m, r); });
+      cloud_filter_->registerFailureCallback([this](const sensor_msgs::PointCloud2::ConstPtr& m,
+                                                    tf2_ros::FilterFailureReason r) { onCloudDropped(m, r); });
     }
     else
     {
       laser_sub_.subscribe(nh, s_.scan_topic, 2);
       laser_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(laser_sub_, *tf_buffer_,
-                                                                                        s_.odom_frame, 5, nh);
+                                                                                       s_.odom_frame, 5, nh);
       laser_filter_->registerCallback(&LocalizationNodelet::onLaser, this);
     }
     watchdog_ = nh.createTimer(ros::Duration(1.0 / s_.publish_rate), &LocalizationNodelet::onWatchdog, this);
@@ -295,9 +295,10 @@ private:
     const auto t0 = std::chrono::steady_clock::now();
     const auto built = trolley::localization::scanFromCloud(v, scan_params_, scan_);
     if (!built.ok())
-      return badScan(msg->header.stamp, "no points left after the height band [" + std::to_string(scan_params_.z_min) +
-                                            ", " + std::to_string(scan_params_.z_max) + "] m, rings and range limits (" +
-                                            std::to_string(built.input) + " points in)",
+      return badScan(msg->header.stamp,
+                     "no points left after the height band [" + std::to_string(scan_params_.z_min) + ", " +
+                         std::to_string(scan_params_.z_max) + "] m, rings and range limits (" +
+                         std::to_string(built.input) + " points in)",
                      &odom);
     process(msg->header.stamp, odom, t0);
   }
@@ -345,7 +346,7 @@ private:
       return publish(loc_->carry(msg->header.stamp.toSec(), nullptr, UpdateOutcome::kBadInput), msg->header.stamp);
     const auto t0 = std::chrono::steady_clock::now();
     const auto built = trolley::localization::scanFromRanges(msg->ranges, msg->angle_min, msg->angle_increment,
-                                                              msg->range_min, msg->range_max, scan_params_, scan_);
+                                                             msg->range_min, msg->range_max, scan_params_, scan_);
     if (!built.ok())
       return badScan(msg->header.stamp, "LaserScan has no valid range", &odom);
     process(msg->header.stamp, odom, t0);
@@ -382,10 +383,12 @@ private:
       if ((stamp - window_start_).toSec() >= 30.0 && !window_ms_.empty())
       {  // the CPU cost in the log, one line per 30 s of ROS time
         std::sort(window_ms_.begin(), window_ms_.end());
-        NODELET_INFO("trolley_localization: %s: %zu updates in %.0f s, update median %.2f ms, p99 %.2f ms, max %.2f ms, "
-                     "%d particles, %s", s_.robot.c_str(), window_ms_.size(), (stamp - window_start_).toSec(),
-                     window_ms_[window_ms_.size() / 2], window_ms_[window_ms_.size() * 99 / 100], window_ms_.back(),
-                     out.particles, trolley::localization::toString(out.state));
+        NODELET_INFO(
+            "trolley_localization: %s: %zu updates in %.0f s, update median %.2f ms, p99 %.2f ms, max %.2f ms, "
+            "%d particles, %s",
+            s_.robot.c_str(), window_ms_.size(), (stamp - window_start_).toSec(), window_ms_[window_ms_.size() / 2],
+            window_ms_[window_ms_.size() * 99 / 100], window_ms_.back(), out.particles,
+            trolley::localization::toString(out.state));
         window_ms_.clear();
         window_start_ = stamp;
       }
@@ -393,8 +396,10 @@ private:
         score_ = out.match.score, inliers_ = out.match.inlier_ratio;
     }
     if (out.outcome == UpdateOutcome::kOdometryJump)
-      NODELET_WARN_THROTTLE(2.0, "trolley_localization: %s: odometry jumped (beyond odom_jump_distance/angle); "
-                                 "the step was not applied", s_.robot.c_str());
+      NODELET_WARN_THROTTLE(2.0,
+                            "trolley_localization: %s: odometry jumped (beyond odom_jump_distance/angle); "
+                            "the step was not applied",
+                            s_.robot.c_str());
     publish(out, stamp);
   }
 
@@ -483,7 +488,8 @@ private:
     else if (!loc_->hasMap())
       st.summary(DiagnosticStatus::ERROR, "no map on " + s_.map_topic);
     else if (scans_in_ == 0)
-      st.summary(DiagnosticStatus::ERROR, "no scan received on " + (s_.input == "cloud" ? s_.cloud_topic : s_.scan_topic));
+      st.summary(DiagnosticStatus::ERROR,
+                 "no scan received on " + (s_.input == "cloud" ? s_.cloud_topic : s_.scan_topic));
     else if (!odom_error_.empty())
       st.summary(DiagnosticStatus::ERROR, odom_error_);
     else if (!scan_error_.empty())

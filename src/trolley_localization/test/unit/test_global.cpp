@@ -85,8 +85,8 @@ TEST(Kidnap, RecoversToTheTruePoseNotItsMirrorAfterAWideInitialPose)
     d.step();
     good_for = d.good() ? good_for + 1 : 0;
   }
-  EXPECT_LT(k, 60) << "no recovery within 6 s; error " << d.error() << " (the mirror image is at "
-                   << 20.0 - d.truth.x << ", " << 10.0 - d.truth.y << ")";
+  EXPECT_LT(k, 60) << "no recovery within 6 s; error " << d.error() << " (the mirror image is at " << 20.0 - d.truth.x
+                   << ", " << 10.0 - d.truth.y << ")";
   EXPECT_LT(d.error(), 0.05);
 }
 

@@ -11,10 +11,10 @@
 #include "trolley_common/param_drift.h"
 #include "trolley_localization/localizer_params.h"
 
-using trolley::localization::localizerParamTable;
 using trolley::localization::LocalizerParams;
-using trolley_localization::nodeSettingsTable;
+using trolley::localization::localizerParamTable;
 using trolley_localization::NodeSettings;
+using trolley_localization::nodeSettingsTable;
 
 namespace
 {
@@ -35,7 +35,8 @@ std::string defaultDrift(const std::vector<std::pair<std::string, trolley::Param
     if (std::holds_alternative<int>(value) && std::holds_alternative<double>(defs.at(key)))
       want = static_cast<double>(std::get<int>(value));
     if (!(want == defs.at(key)))
-      out += key + ": struct default " + trolley::yamlValue(defs.at(key)) + ", YAML " + trolley::yamlValue(value) + "\n";
+      out += key + ": struct default " + trolley::yamlValue(defs.at(key)) + ", YAML " + trolley::yamlValue(value) +
+             "\n";
   }
   return out;
 }
@@ -53,8 +54,8 @@ TEST(ParamDrift, YamlValuesAreTheStructDefaults)
   EXPECT_EQ(defaultDrift(trolley::yamlValues(kYaml)), "");
   // the check itself
   EXPECT_EQ(defaultDrift({ { "filter/max_particles", 17 }, { "input", std::string("cloud") } }),
-            "filter/max_particles: struct default " +
-                trolley::yamlValue(LocalizerParams().filter.max_particles) + ", YAML 17\n");
+            "filter/max_particles: struct default " + trolley::yamlValue(LocalizerParams().filter.max_particles) +
+                ", YAML 17\n");
 }
 
 TEST(ParamDrift, EveryEntryIsDocumentedInTheYaml)

@@ -17,7 +17,7 @@ Grid testMap()
 {
   Grid g = test::room(16.0, 10.0, 0.05);
   test::box(g, 3.0, 2.0, 3.6, 2.5);
-  test::box(g, 8.0, 0.0, 8.2, 4.0);   // a wall with a door above y = 4
+  test::box(g, 8.0, 0.0, 8.2, 4.0);  // a wall with a door above y = 4
   test::box(g, 8.0, 6.0, 8.2, 10.0);
   test::box(g, 11.0, 7.0, 13.5, 7.4);
   test::box(g, 12.0, 2.0, 12.3, 2.3);

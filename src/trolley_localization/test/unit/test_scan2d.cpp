@@ -9,8 +9,7 @@ using namespace trolley::localization;
 TEST(Scan2D, CloudHeightBandRingsAndRange)
 {
   // four points: a wall return, a floor return, a too-close one, a NaN; rings 0..3
-  std::vector<float> x = { 5.0f, 3.0f, 0.2f, NAN }, y = { 0.0f, 0.0f, 0.0f, 0.0f },
-                     z = { 0.0f, -1.25f, 0.0f, 0.0f };
+  std::vector<float> x = { 5.0f, 3.0f, 0.2f, NAN }, y = { 0.0f, 0.0f, 0.0f, 0.0f }, z = { 0.0f, -1.25f, 0.0f, 0.0f };
   std::vector<uint16_t> ring = { 0, 1, 2, 3 };
   CloudView v;
   v.size = 4;

@@ -13,8 +13,8 @@ namespace trolley_map_server
 
 struct MapServerSettings
 {
-  std::string map_file;            ///< map_server YAML of the map (required)
-  std::string frame_id{ "map" };   ///< frame of /map
+  std::string map_file;           ///< map_server YAML of the map (required)
+  std::string frame_id{ "map" };  ///< frame of /map
 };
 
 inline const trolley::ParamTable<MapServerSettings>& mapServerSettingsTable()

@@ -15,9 +15,8 @@ namespace fs = std::filesystem;
 namespace
 {
 
-const char* const kGoodYaml =
-    "image: m.pgm\nresolution: 0.1\norigin: [1.5, -2.0, 0.25]\nnegate: 0\n"
-    "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+const char* const kGoodYaml = "image: m.pgm\nresolution: 0.1\norigin: [1.5, -2.0, 0.25]\nnegate: 0\n"
+                              "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
 
 class MapLoaderTest : public ::testing::Test
 {
@@ -107,7 +106,7 @@ TEST_F(MapLoaderTest, FirstImageRowIsTopOfMap)
   // 2 x 3 image: top row black, middle gray-unknown, bottom row white.
   writePgm("m.pgm", 2, 3, { 0, 0, 205, 205, 254, 254 });
   const trolley::Grid g = trolley::loadMap(write("m.yaml", kGoodYaml));
-  EXPECT_EQ(g.at(0, 0), 0);    // grid row 0 = bottom = last image row
+  EXPECT_EQ(g.at(0, 0), 0);  // grid row 0 = bottom = last image row
   EXPECT_EQ(g.at(1, 0), 0);
   EXPECT_EQ(g.at(0, 1), -1);
   EXPECT_EQ(g.at(0, 2), 100);  // top grid row = first image row
@@ -294,13 +293,13 @@ TEST_F(MapLoaderTest, UnreadableImage)
   expectError(yaml, "image");
   write("m.pgm", "P5\n4 4\n255\n\x01\x02");  // truncated raster
   expectError(yaml, "image", "truncated");
-  write("m.pgm", "P5\n4");                 // truncated header
+  write("m.pgm", "P5\n4");  // truncated header
   expectError(yaml, "image");
-  write("m.pgm", "P5\n0 4\n255\n");        // empty
+  write("m.pgm", "P5\n0 4\n255\n");  // empty
   expectError(yaml, "image", "empty");
   write("m.pgm", "P2\n2 1\n255\n0 300\n");  // value above maxval
   expectError(yaml, "image", "exceeds");
-  write("m.pgm", "P2\n2 1\n0\n0 0\n");      // maxval 0
+  write("m.pgm", "P2\n2 1\n0\n0 0\n");  // maxval 0
   expectError(yaml, "image");
   write("m.pgm", "");
   expectError(yaml, "image");
@@ -360,9 +359,9 @@ TEST(WorkspaceMaps, AllLoadWithExpectedSize)
     const char* name;
     double res, width_m, height_m;
   };
-  for (const Expect& e : { Expect{ "tracking_area", 0.05, 10.0, 10.0 }, Expect{ "narrow_space", 0.05, 28.0, 4.4 },
-                           Expect{ "populated_hall", 0.10, 30.0, 20.0 },
-                           Expect{ "airport_terminal", 0.10, 160.0, 64.0 } })
+  for (const Expect& e :
+       { Expect{ "tracking_area", 0.05, 10.0, 10.0 }, Expect{ "narrow_space", 0.05, 28.0, 4.4 },
+         Expect{ "populated_hall", 0.10, 30.0, 20.0 }, Expect{ "airport_terminal", 0.10, 160.0, 64.0 } })
   {
     const trolley::Grid g = trolley::loadMap(std::string(TROLLEY_MAPS_DIR) + "/" + e.name + ".yaml");
     EXPECT_DOUBLE_EQ(g.resolution, e.res) << e.name;

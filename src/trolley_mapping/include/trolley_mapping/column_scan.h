@@ -22,9 +22,9 @@ namespace trolley_mapping
 
 struct ColumnMergeParams
 {
-  bool enabled{ true };   ///< false: scanFromCloud's points as they are
-  int columns{ 1024 };    ///< azimuth bins per revolution (the LiDAR's columns; OS1: 512, 1024 or 2048) [-]
-  double gap{ 0.10 };     ///< returns of a bin farther apart in range than this are separate surfaces [m]
+  bool enabled{ true };  ///< false: scanFromCloud's points as they are
+  int columns{ 1024 };   ///< azimuth bins per revolution (the LiDAR's columns; OS1: 512, 1024 or 2048) [-]
+  double gap{ 0.10 };    ///< returns of a bin farther apart in range than this are separate surfaces [m]
 
   /// Throws std::invalid_argument naming the first bad parameter (scan/columns, scan/merge_gap).
   void validate() const;

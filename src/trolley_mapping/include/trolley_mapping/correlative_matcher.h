@@ -48,7 +48,8 @@ public:
   /// 0 outside the grid.
   float at(int cx, int cy) const
   {
-    return (cx < 0 || cy < 0 || cx >= width_ || cy >= height_) ? 0.0f : cells_[static_cast<std::size_t>(cy) * width_ + cx];
+    return (cx < 0 || cy < 0 || cx >= width_ || cy >= height_) ? 0.0f
+                                                               : cells_[static_cast<std::size_t>(cy) * width_ + cx];
   }
   float& cell(int cx, int cy) { return cells_[static_cast<std::size_t>(cy) * width_ + cx]; }
   /// Mean likelihood of points (grid frame) [-].
@@ -77,12 +78,12 @@ struct CorrelativeSearch
 /// The outcome of a search.
 struct CorrelativeResult
 {
-  bool found{ false };        ///< false: no candidate scored above 0 (no overlap)
-  Pose2 pose;                 ///< the best candidate: scan frame -> grid frame [m, m, rad]
-  double score{ 0.0 };        ///< its mean likelihood [0, 1]
-  double second_score{ 0.0 }; ///< best score outside the exclusion neighbourhood [0, 1]
-  long leaves{ 0 };           ///< candidates scored exactly (the search's cost) [-]
-  long candidates{ 0 };       ///< candidates in the window [-]
+  bool found{ false };         ///< false: no candidate scored above 0 (no overlap)
+  Pose2 pose;                  ///< the best candidate: scan frame -> grid frame [m, m, rad]
+  double score{ 0.0 };         ///< its mean likelihood [0, 1]
+  double second_score{ 0.0 };  ///< best score outside the exclusion neighbourhood [0, 1]
+  long leaves{ 0 };            ///< candidates scored exactly (the search's cost) [-]
+  long candidates{ 0 };        ///< candidates in the window [-]
 
   /// second_score / score (1: as good a match elsewhere, 0: unique) [-].
   double ambiguity() const { return score > 0.0 ? second_score / score : 1.0; }
@@ -103,10 +104,10 @@ public:
 private:
   struct Candidate
   {
-    int angle;     ///< index into the rotated scans
-    int dx, dy;    ///< translation offset [cells]
-    int level;     ///< pyramid level
-    float bound;   ///< score bound (exact at level 0)
+    int angle;    ///< index into the rotated scans
+    int dx, dy;   ///< translation offset [cells]
+    int level;    ///< pyramid level
+    float bound;  ///< score bound (exact at level 0)
   };
   struct Exclusion
   {

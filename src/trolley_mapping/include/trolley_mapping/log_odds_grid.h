@@ -46,8 +46,8 @@ public:
               const LogOddsParams& params = LogOddsParams());
 
   /// A grid covering [min, max] plus `margin` [m], its origin a multiple of the resolution.
-  static LogOddsGrid covering(const Eigen::Vector2d& min, const Eigen::Vector2d& max, double margin,
-                              double resolution, const LogOddsParams& params = LogOddsParams());
+  static LogOddsGrid covering(const Eigen::Vector2d& min, const Eigen::Vector2d& max, double margin, double resolution,
+                              const LogOddsParams& params = LogOddsParams());
 
   /// Integrates one scan: `sensor` is the sensor's position in the map frame [m], `points` the
   /// returns in the map frame [m]. Non-finite points are ignored. `clear_length` > 0 [m]: each beam

@@ -40,52 +40,52 @@ namespace trolley_mapping
 /// Parameters. Defaults match config/mapping.yaml, which explains each one.
 struct MapperParams
 {
-  double resolution{ 0.05 };          ///< output map cell [m] (0.05 .. 0.1)
-  Pose2 initial_pose;                 ///< pose of the first key scan in the map frame [m, m, rad]
+  double resolution{ 0.05 };  ///< output map cell [m] (0.05 .. 0.1)
+  Pose2 initial_pose;         ///< pose of the first key scan in the map frame [m, m, rad]
   // key scans
-  double key_distance{ 0.20 };        ///< odometry distance between key scans [m]
-  double key_angle{ 0.17 };           ///< odometry rotation between key scans [rad]
-  double scan_voxel{ 0.025 };         ///< key scans are thinned to one point per voxel [m]
-  double min_scan_points{ 30 };       ///< fewer points (after thinning): the scan is empty [-]
+  double key_distance{ 0.20 };   ///< odometry distance between key scans [m]
+  double key_angle{ 0.17 };      ///< odometry rotation between key scans [rad]
+  double scan_voxel{ 0.025 };    ///< key scans are thinned to one point per voxel [m]
+  double min_scan_points{ 30 };  ///< fewer points (after thinning): the scan is empty [-]
   // matching
-  double match_voxel{ 0.05 };         ///< the points searched are thinned to this voxel [m]
-  double match_max_range{ 20.0 };     ///< farther points are not searched [m]
-  double match_resolution{ 0.025 };   ///< likelihood grid of the submaps [m]
-  double match_sigma{ 0.05 };         ///< width of the likelihood of a submap point [m]
-  int submap_scans{ 15 };             ///< key scans in the front end's submap [-]
-  int submap_rebuild_every{ 3 };      ///< the submap is rebuilt every this many key scans (and after a loop closure) [-]
-  double front_linear_window{ 0.25 }; ///< front-end search window, half width [m]
-  double front_angular_window{ 0.12 };///< [rad]
-  double field_max_distance{ 0.5 };   ///< distance fields of the submaps are clamped here [m]
+  double match_voxel{ 0.05 };        ///< the points searched are thinned to this voxel [m]
+  double match_max_range{ 20.0 };    ///< farther points are not searched [m]
+  double match_resolution{ 0.025 };  ///< likelihood grid of the submaps [m]
+  double match_sigma{ 0.05 };        ///< width of the likelihood of a submap point [m]
+  int submap_scans{ 15 };            ///< key scans in the front end's submap [-]
+  int submap_rebuild_every{ 3 };     ///< the submap is rebuilt every this many key scans (and after a loop closure) [-]
+  double front_linear_window{ 0.25 };   ///< front-end search window, half width [m]
+  double front_angular_window{ 0.12 };  ///< [rad]
+  double field_max_distance{ 0.5 };     ///< distance fields of the submaps are clamped here [m]
   /// Std-dev of a point's distance to its wall [m]: the matcher's cost sums unscaled squared
   /// distances, so the odometry prior's information is multiplied by point_sigma^2 to weigh it
   /// against the points.
   double point_sigma{ 0.03 };
-  double front_min_inliers{ 0.5 };    ///< share of points within inlier_distance for a good match [0, 1]
-  double front_min_score{ 0.35 };     ///< the fallback search's result is used at or above [0, 1]
-  double match_sigma_xy{ 0.01 };      ///< added to the matcher's standard deviation of a match edge [m]
-  double match_sigma_yaw{ 0.002 };    ///< [rad]
-  double odom_sigma_xy_per_m{ 0.05 }; ///< std-dev of an odometry edge per metre driven [m/m]
-  double odom_sigma_yaw_per_rad{ 0.05 };///< per radian turned [rad/rad]
-  double odom_sigma_yaw_per_m{ 0.02 };///< per metre driven [rad/m]
+  double front_min_inliers{ 0.5 };        ///< share of points within inlier_distance for a good match [0, 1]
+  double front_min_score{ 0.35 };         ///< the fallback search's result is used at or above [0, 1]
+  double match_sigma_xy{ 0.01 };          ///< added to the matcher's standard deviation of a match edge [m]
+  double match_sigma_yaw{ 0.002 };        ///< [rad]
+  double odom_sigma_xy_per_m{ 0.05 };     ///< std-dev of an odometry edge per metre driven [m/m]
+  double odom_sigma_yaw_per_rad{ 0.05 };  ///< per radian turned [rad/rad]
+  double odom_sigma_yaw_per_m{ 0.02 };    ///< per metre driven [rad/m]
   // loop closure
-  int loop_every{ 3 };                ///< try a closure every this many key scans [-]
-  int loop_cooldown{ 10 };            ///< after an accepted closure, none for this many key scans [-]
-  int loop_min_gap{ 40 };             ///< nodes between the key scan and its candidate, at least [-]
-  double loop_min_travel{ 8.0 };      ///< driving between them, at least [m]
-  double loop_search_radius{ 4.0 };   ///< candidates within this distance (current estimates) [m]
-  int loop_submap_half{ 10 };         ///< the candidate's submap: nodes within this many of it [-]
-  double loop_linear_window{ 1.5 };   ///< search window, half width [m]
-  double loop_angular_window{ 0.35 }; ///< [rad]
-  int loop_depth{ 6 };                ///< branch-and-bound levels [-]
-  double loop_min_score{ 0.50 };      ///< accept at or above [0, 1]
-  double loop_max_ambiguity{ 0.85 };  ///< accept when second best / best is at most this [0, 1]
-  double loop_exclusion_radius{ 0.5 };///< the second best lies at least this far from the best [m]
-  double loop_min_inliers{ 0.6 };     ///< refined closure: share of points that fit, at least [0, 1]
-  double loop_max_sigma_xy{ 0.05 };   ///< refined closure: position std-dev (largest axis) at most [m]
-  double loop_max_sigma_yaw{ 0.02 };  ///< refined closure: heading std-dev at most [rad]
-  double loop_sigma_xy{ 0.02 };       ///< added to the matcher's standard deviation of a loop edge [m]
-  double loop_sigma_yaw{ 0.005 };     ///< [rad]
+  int loop_every{ 3 };                               ///< try a closure every this many key scans [-]
+  int loop_cooldown{ 10 };                           ///< after an accepted closure, none for this many key scans [-]
+  int loop_min_gap{ 40 };                            ///< nodes between the key scan and its candidate, at least [-]
+  double loop_min_travel{ 8.0 };                     ///< driving between them, at least [m]
+  double loop_search_radius{ 4.0 };                  ///< candidates within this distance (current estimates) [m]
+  int loop_submap_half{ 10 };                        ///< the candidate's submap: nodes within this many of it [-]
+  double loop_linear_window{ 1.5 };                  ///< search window, half width [m]
+  double loop_angular_window{ 0.35 };                ///< [rad]
+  int loop_depth{ 6 };                               ///< branch-and-bound levels [-]
+  double loop_min_score{ 0.50 };                     ///< accept at or above [0, 1]
+  double loop_max_ambiguity{ 0.85 };                 ///< accept when second best / best is at most this [0, 1]
+  double loop_exclusion_radius{ 0.5 };               ///< the second best lies at least this far from the best [m]
+  double loop_min_inliers{ 0.6 };                    ///< refined closure: share of points that fit, at least [0, 1]
+  double loop_max_sigma_xy{ 0.05 };                  ///< refined closure: position std-dev (largest axis) at most [m]
+  double loop_max_sigma_yaw{ 0.02 };                 ///< refined closure: heading std-dev at most [rad]
+  double loop_sigma_xy{ 0.02 };                      ///< added to the matcher's standard deviation of a loop edge [m]
+  double loop_sigma_yaw{ 0.005 };                    ///< [rad]
   trolley::localization::ScanMatcherParams matcher;  ///< the shared distance-field matcher
   PoseGraphParams graph;
   LogOddsParams grid;
@@ -97,12 +97,12 @@ struct MapperParams
 /// What addScan() did with a scan.
 enum class ScanOutcome
 {
-  kFirstKeyScan,    ///< the first key scan: the map frame's anchor
-  kKeyScanMatched,  ///< a key scan, placed by the front end's match
-  kKeyScanOdometry, ///< a key scan placed by odometry alone (the match failed)
-  kNotKey,          ///< the robot has not moved enough since the last key scan
-  kEmpty,           ///< too few points
-  kBadOdometry      ///< the odometry pose is not finite
+  kFirstKeyScan,     ///< the first key scan: the map frame's anchor
+  kKeyScanMatched,   ///< a key scan, placed by the front end's match
+  kKeyScanOdometry,  ///< a key scan placed by odometry alone (the match failed)
+  kNotKey,           ///< the robot has not moved enough since the last key scan
+  kEmpty,            ///< too few points
+  kBadOdometry       ///< the odometry pose is not finite
 };
 
 const char* toString(ScanOutcome o);
@@ -121,17 +121,17 @@ struct KeyScan
 /// Counters and the latest optimization.
 struct MapperStats
 {
-  long scans{ 0 };             ///< addScan() calls
+  long scans{ 0 };  ///< addScan() calls
   long key_scans{ 0 };
   long empty_scans{ 0 };
   long bad_odometry{ 0 };
-  long match_failures{ 0 };    ///< key scans placed by odometry
-  long front_fallbacks{ 0 };   ///< key scans that needed the correlative search
+  long match_failures{ 0 };   ///< key scans placed by odometry
+  long front_fallbacks{ 0 };  ///< key scans that needed the correlative search
   long loop_attempts{ 0 };
-  long loop_closures{ 0 };     ///< accepted
-  long loop_low_score{ 0 };    ///< rejected: score below loop_min_score
-  long loop_ambiguous{ 0 };    ///< rejected: second best too close to the best
-  long loop_uncertain{ 0 };    ///< rejected: the refined match fits badly or its covariance is too large
+  long loop_closures{ 0 };   ///< accepted
+  long loop_low_score{ 0 };  ///< rejected: score below loop_min_score
+  long loop_ambiguous{ 0 };  ///< rejected: second best too close to the best
+  long loop_uncertain{ 0 };  ///< rejected: the refined match fits badly or its covariance is too large
   long optimizations{ 0 };
   OptimizationSummary last_optimization;
 };
@@ -139,10 +139,10 @@ struct MapperStats
 /// A loop closure attempt, for logs and tests.
 struct LoopAttempt
 {
-  int from{ -1 };            ///< the older node
-  int to{ -1 };              ///< the new key scan
-  CorrelativeResult result;  ///< the search's best: `to` in `from`'s frame
-  Pose2 refined;             ///< after the distance-field matcher
+  int from{ -1 };                                             ///< the older node
+  int to{ -1 };                                               ///< the new key scan
+  CorrelativeResult result;                                   ///< the search's best: `to` in `from`'s frame
+  Pose2 refined;                                              ///< after the distance-field matcher
   Eigen::Matrix3d covariance{ Eigen::Matrix3d::Identity() };  ///< of `refined` [m^2, rad^2]
   double inlier_ratio{ 0.0 };
   bool accepted{ false };
@@ -189,14 +189,13 @@ private:
   bool matchToSubmap(const KeyScan& key, int prev, const Pose2& prior, const Eigen::Matrix3d& prior_info,
                      Pose2& estimate, Eigen::Matrix3d& covariance);
 
-
   MapperParams params_;
   PoseGraph graph_;
   trolley::localization::ScanMatcher matcher_;
-  Points2 front_points_;     ///< the front end's submap points (map frame)
-  Submap front_submap_;      ///< ... and their distance field
-  int front_built_at_{ -1 }; ///< node the submap was built after (-1: rebuild)
-  int last_closure_{ -1000000 }; ///< node of the last accepted loop closure
+  Points2 front_points_;          ///< the front end's submap points (map frame)
+  Submap front_submap_;           ///< ... and their distance field
+  int front_built_at_{ -1 };      ///< node the submap was built after (-1: rebuild)
+  int last_closure_{ -1000000 };  ///< node of the last accepted loop closure
   std::vector<KeyScan> keys_;
   std::vector<LoopAttempt> loops_;
   MapperStats stats_;

@@ -25,20 +25,20 @@ namespace trolley_mapping
 struct DriveParams
 {
   std::string robot{ "leader" };
-  std::vector<Eigen::Vector2d> route;  ///< waypoints [m], driven in order
-  double speed{ 0.6 };                 ///< [m/s]
-  double yaw_rate_max{ 0.8 };          ///< [rad/s]
-  double lookahead{ 0.6 };             ///< [m]
-  double stop_distance{ 0.9 };         ///< [m]
-  double odom_scale_error{ 0.01 };     ///< odometry's distance is (1 + this) x the true one [-]
-  double odom_yaw_scale_error{ 0.02 }; ///< odometry's rotation is (1 + this) x the true one [-]
-  double slip_sigma{ 0.02 };           ///< OU slip of the distance, std-dev [-]
-  double yaw_slip_sigma{ 0.03 };       ///< OU slip of the rotation [-]
-  double slip_time_constant{ 0.5 };    ///< [s]
-  double odom_rate{ 50.0 };            ///< [Hz]
-  double lidar_x{ 0.20 };              ///< LiDAR in the base frame [m]
-  double lidar_z{ 1.30 };              ///< [m]
-  double max_duration{ 900.0 };        ///< the drive is cut here [s]
+  std::vector<Eigen::Vector2d> route;   ///< waypoints [m], driven in order
+  double speed{ 0.6 };                  ///< [m/s]
+  double yaw_rate_max{ 0.8 };           ///< [rad/s]
+  double lookahead{ 0.6 };              ///< [m]
+  double stop_distance{ 0.9 };          ///< [m]
+  double odom_scale_error{ 0.01 };      ///< odometry's distance is (1 + this) x the true one [-]
+  double odom_yaw_scale_error{ 0.02 };  ///< odometry's rotation is (1 + this) x the true one [-]
+  double slip_sigma{ 0.02 };            ///< OU slip of the distance, std-dev [-]
+  double yaw_slip_sigma{ 0.03 };        ///< OU slip of the rotation [-]
+  double slip_time_constant{ 0.5 };     ///< [s]
+  double odom_rate{ 50.0 };             ///< [Hz]
+  double lidar_x{ 0.20 };               ///< LiDAR in the base frame [m]
+  double lidar_z{ 1.30 };               ///< [m]
+  double max_duration{ 900.0 };         ///< the drive is cut here [s]
   trolley_sim::LidarParams lidar;
 
   /// Throws std::invalid_argument naming the first bad parameter.
@@ -61,11 +61,11 @@ struct DriveSink
 
 struct DriveSummary
 {
-  double duration{ 0.0 };      ///< [s]
-  double distance{ 0.0 };      ///< driven [m]
+  double duration{ 0.0 };  ///< [s]
+  double distance{ 0.0 };  ///< driven [m]
   long scans{ 0 };
-  bool completed{ false };     ///< the route's end was reached
-  Pose2 odom_end_error;        ///< odometry vs truth at the end (map frame)
+  bool completed{ false };  ///< the route's end was reached
+  Pose2 odom_end_error;     ///< odometry vs truth at the end (map frame)
 };
 
 /// Runs the drive of scenario file `scenario_path` (maps from `maps_dir`).

@@ -15,19 +15,19 @@ namespace trolley_mapping
 /// How the LiDAR becomes a 2D scan (trolley_localization/scan2d.h) and where it sits on the robot.
 struct ScanInputParams
 {
-  double lidar_x{ 0.20 };    ///< LiDAR in the base frame when the input has no tf for it [m]
-  double lidar_y{ 0.0 };     ///< [m]
-  double lidar_z{ 1.30 };    ///< [m]
-  double lidar_yaw{ 0.0 };   ///< [rad]
-  double z_min{ 0.30 };      ///< height band in the base frame [m]
-  double z_max{ 1.80 };      ///< [m]
-  double range_min{ 0.50 };  ///< [m]
-  double range_max{ 30.0 };  ///< [m]
-  double voxel{ 0.025 };     ///< decimation of the 2D scan [m]
-  int max_points{ 4000 };    ///< [-]
-  bool column_merge{ true }; ///< merge each column's returns of one surface (column_scan.h)
-  int columns{ 1024 };       ///< the LiDAR's columns per revolution (azimuth bins of the merge) [-]
-  double merge_gap{ 0.10 };  ///< returns of a column farther apart in range are separate surfaces [m]
+  double lidar_x{ 0.20 };     ///< LiDAR in the base frame when the input has no tf for it [m]
+  double lidar_y{ 0.0 };      ///< [m]
+  double lidar_z{ 1.30 };     ///< [m]
+  double lidar_yaw{ 0.0 };    ///< [rad]
+  double z_min{ 0.30 };       ///< height band in the base frame [m]
+  double z_max{ 1.80 };       ///< [m]
+  double range_min{ 0.50 };   ///< [m]
+  double range_max{ 30.0 };   ///< [m]
+  double voxel{ 0.025 };      ///< decimation of the 2D scan [m]
+  int max_points{ 4000 };     ///< [-]
+  bool column_merge{ true };  ///< merge each column's returns of one surface (column_scan.h)
+  int columns{ 1024 };        ///< the LiDAR's columns per revolution (azimuth bins of the merge) [-]
+  double merge_gap{ 0.10 };   ///< returns of a column farther apart in range are separate surfaces [m]
 
   ColumnMergeParams merge() const { return { column_merge, columns, merge_gap }; }
 

@@ -19,17 +19,19 @@ namespace trolley_mapping
 enum class OdometrySample
 {
   kOk,
-  kDuplicate,     ///< same time as the previous sample: dropped
-  kBackwards,     ///< earlier than the previous sample: refused (the caller reports it)
-  kJump,          ///< implausible increment: re-anchored, counted
-  kNotFinite      ///< NaN or infinite pose or time: dropped
+  kDuplicate,  ///< same time as the previous sample: dropped
+  kBackwards,  ///< earlier than the previous sample: refused (the caller reports it)
+  kJump,       ///< implausible increment: re-anchored, counted
+  kNotFinite   ///< NaN or infinite pose or time: dropped
 };
 
 class OdometryBuffer
 {
 public:
   /// @param max_speed [m/s] @param max_yaw_rate [rad/s] beyond: a jump
-  OdometryBuffer(double max_speed = 3.0, double max_yaw_rate = 6.0) : max_speed_(max_speed), max_yaw_rate_(max_yaw_rate) {}
+  OdometryBuffer(double max_speed = 3.0, double max_yaw_rate = 6.0) : max_speed_(max_speed), max_yaw_rate_(max_yaw_rate)
+  {
+  }
 
   OdometrySample add(double t, const Pose2& pose);
 

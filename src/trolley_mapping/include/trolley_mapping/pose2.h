@@ -47,15 +47,22 @@ struct Pose2
 };
 
 /// a^-1 * b: the pose of b in a's frame.
-inline Pose2 between(const Pose2& a, const Pose2& b) { return a.inverse() * b; }
+inline Pose2 between(const Pose2& a, const Pose2& b)
+{
+  return a.inverse() * b;
+}
 
 /// Distance between the positions [m].
-inline double distance(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+inline double distance(const Pose2& a, const Pose2& b)
+{
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 /// Linear interpolation of position and shortest-way interpolation of heading, s in [0, 1].
 inline Pose2 interpolate(const Pose2& a, const Pose2& b, double s)
 {
-  return { a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), trolley::wrapAngle(a.yaw + s * trolley::wrapAngle(b.yaw - a.yaw)) };
+  return { a.x + s * (b.x - a.x), a.y + s * (b.y - a.y),
+           trolley::wrapAngle(a.yaw + s * trolley::wrapAngle(b.yaw - a.yaw)) };
 }
 
 /// Every point of `pts` transformed by `pose`.

@@ -38,16 +38,16 @@ struct PoseEdge
 {
   int from{ 0 };
   int to{ 0 };
-  Pose2 measurement;                                       ///< pose of `to` in `from`'s frame
+  Pose2 measurement;                                           ///< pose of `to` in `from`'s frame
   Eigen::Matrix3d information{ Eigen::Matrix3d::Identity() };  ///< [1/m^2, 1/(m rad), 1/rad^2]
   EdgeType type{ EdgeType::kMatch };
 };
 
 struct PoseGraphParams
 {
-  int max_iterations{ 50 };       ///< Levenberg-Marquardt iterations per optimization [-]
-  double loop_loss_scale{ 1.0 };  ///< Huber scale of loop edges on the whitened residual [-]
-  bool robust_loop_edges{ true }; ///< false: loop edges are plain least squares (for comparison)
+  int max_iterations{ 50 };        ///< Levenberg-Marquardt iterations per optimization [-]
+  double loop_loss_scale{ 1.0 };   ///< Huber scale of loop edges on the whitened residual [-]
+  bool robust_loop_edges{ true };  ///< false: loop edges are plain least squares (for comparison)
 
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
@@ -63,11 +63,11 @@ struct EdgeResiduals
 
 struct OptimizationSummary
 {
-  bool converged{ false };       ///< Ceres reported a usable solution
+  bool converged{ false };  ///< Ceres reported a usable solution
   int iterations{ 0 };
-  double initial_cost{ 0.0 };    ///< 0.5 sum of squared (robustified) residuals [-]
+  double initial_cost{ 0.0 };  ///< 0.5 sum of squared (robustified) residuals [-]
   double final_cost{ 0.0 };
-  std::string message;           ///< Ceres' brief report
+  std::string message;  ///< Ceres' brief report
   EdgeResiduals odometry, match, loop;
 };
 

@@ -20,8 +20,14 @@ namespace trolley_mapping
 
 namespace loc = trolley::localization;
 
-inline loc::Pose2 toLoc(const Pose2& p) { return { p.x, p.y, p.yaw }; }
-inline Pose2 fromLoc(const loc::Pose2& p) { return { p.x, p.y, p.yaw }; }
+inline loc::Pose2 toLoc(const Pose2& p)
+{
+  return { p.x, p.y, p.yaw };
+}
+inline Pose2 fromLoc(const loc::Pose2& p)
+{
+  return { p.x, p.y, p.yaw };
+}
 
 /// The points as a matcher scan (all valid).
 loc::Scan2D toScan2D(const Points2& points);

@@ -10,7 +10,11 @@ namespace trolley_mapping
 {
 
 LikelihoodGrid::LikelihoodGrid(double resolution, double origin_x, double origin_y, int width, int height)
-  : resolution_(resolution), origin_x_(origin_x), origin_y_(origin_y), width_(width), height_(height)
+  : resolution_(resolution)
+  , origin_x_(origin_x)
+  , origin_y_(origin_y)
+  , width_(width)
+  , height_(height)
 {
   if (!(resolution > 0.0) || width < 0 || height < 0 || static_cast<double>(width) * height > 2.0e8)
     throw std::invalid_argument("likelihood grid: resolution must be > 0 and size at most 2e8 cells, got " +
@@ -50,7 +54,8 @@ LikelihoodGrid LikelihoodGrid::fromPoints(const Points2& points, double resoluti
   std::vector<float> kernel(static_cast<std::size_t>(2 * r + 1) * (2 * r + 1));
   for (int j = -r; j <= r; ++j)
     for (int i = -r; i <= r; ++i)
-      kernel[static_cast<std::size_t>(j + r) * (2 * r + 1) + (i + r)] = static_cast<float>(std::exp(k * (i * i + j * j)));
+      kernel[static_cast<std::size_t>(j + r) * (2 * r + 1) + (i + r)] = static_cast<float>(
+          std::exp(k * (i * i + j * j)));
   for (const Eigen::Vector2i& c : cells)
     for (int j = std::max(0, c.y() - r); j <= std::min(h - 1, c.y() + r); ++j)
       for (int i = std::max(0, c.x() - r); i <= std::min(w - 1, c.x() + r); ++i)
@@ -72,7 +77,9 @@ double LikelihoodGrid::score(const Points2& points) const
   return s / static_cast<double>(points.size());
 }
 
-CorrelativeMatcher::CorrelativeMatcher(LikelihoodGrid grid, int depth) : grid_(std::move(grid)), depth_(std::max(1, depth))
+CorrelativeMatcher::CorrelativeMatcher(LikelihoodGrid grid, int depth)
+  : grid_(std::move(grid))
+  , depth_(std::max(1, depth))
 {
   if (depth_ > 12)
     throw std::invalid_argument("correlative matcher: depth must be in 1..12, got " + std::to_string(depth));
@@ -87,9 +94,9 @@ CorrelativeMatcher::CorrelativeMatcher(LikelihoodGrid grid, int depth) : grid_(s
     out.assign(static_cast<std::size_t>(level_width_) * level_height_, 0.0f);
     for (int cy = -pad_; cy < grid_.height(); ++cy)
       for (int cx = -pad_; cx < grid_.width(); ++cx)
-        out[static_cast<std::size_t>(cy + pad_) * level_width_ + (cx + pad_)] =
-            std::max(std::max(levelAt(h - 1, cx, cy), levelAt(h - 1, cx + s, cy)),
-                     std::max(levelAt(h - 1, cx, cy + s), levelAt(h - 1, cx + s, cy + s)));
+        out[static_cast<std::size_t>(cy + pad_) * level_width_ + (cx + pad_)] = std::max(
+            std::max(levelAt(h - 1, cx, cy), levelAt(h - 1, cx + s, cy)),
+            std::max(levelAt(h - 1, cx, cy + s), levelAt(h - 1, cx + s, cy + s)));
   }
 }
 
@@ -209,7 +216,8 @@ CorrelativeResult CorrelativeMatcher::match(const Points2& scan, const Pose2& in
     return r;
   r.found = true;
   r.score = best.bound;
-  r.pose = { initial.x + best.dx * res, initial.y + best.dy * res, trolley::wrapAngle(initial.yaw + (best.angle - k) * step) };
+  r.pose = { initial.x + best.dx * res, initial.y + best.dy * res,
+             trolley::wrapAngle(initial.yaw + (best.angle - k) * step) };
   if (search_params.find_second)
   {
     Exclusion ex;

@@ -9,8 +9,14 @@ namespace trolley_mapping
 {
 namespace
 {
-bool occ(const trolley::Grid& g, int cx, int cy) { return g.inside(cx, cy) && g.at(cx, cy) >= 65; }
-bool isFree(const trolley::Grid& g, int cx, int cy) { return g.inside(cx, cy) && g.at(cx, cy) >= 0 && g.at(cx, cy) < 20; }
+bool occ(const trolley::Grid& g, int cx, int cy)
+{
+  return g.inside(cx, cy) && g.at(cx, cy) >= 65;
+}
+bool isFree(const trolley::Grid& g, int cx, int cy)
+{
+  return g.inside(cx, cy) && g.at(cx, cy) >= 0 && g.at(cx, cy) < 20;
+}
 
 /// True when an occupied cell of g lies within r [m] of (x, y) (cell centres).
 bool occupiedNear(const trolley::Grid& g, double x, double y, double r)

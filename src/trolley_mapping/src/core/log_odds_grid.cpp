@@ -8,7 +8,10 @@ namespace trolley_mapping
 {
 namespace
 {
-double logit(double p) { return std::log(p / (1.0 - p)); }
+double logit(double p)
+{
+  return std::log(p / (1.0 - p));
+}
 void require(bool ok, const char* name, const std::string& what, double v)
 {
   if (!ok)
@@ -20,20 +23,25 @@ void LogOddsParams::validate() const
 {
   require(std::isfinite(hit_probability) && hit_probability > 0.5 && hit_probability < 1.0, "grid/hit_probability",
           "must be in (0.5, 1)", hit_probability);
-  require(std::isfinite(miss_probability) && miss_probability > 0.0 && miss_probability < 0.5,
-          "grid/miss_probability", "must be in (0, 0.5)", miss_probability);
+  require(std::isfinite(miss_probability) && miss_probability > 0.0 && miss_probability < 0.5, "grid/miss_probability",
+          "must be in (0, 0.5)", miss_probability);
   require(std::isfinite(min_log_odds) && min_log_odds < 0.0, "grid/min_log_odds", "must be < 0", min_log_odds);
   require(std::isfinite(max_log_odds) && max_log_odds > 0.0, "grid/max_log_odds", "must be > 0", max_log_odds);
   require(std::isfinite(occupied_probability) && occupied_probability > 0.5 && occupied_probability < 1.0,
           "grid/occupied_probability", "must be in (0.5, 1)", occupied_probability);
-  require(std::isfinite(free_probability) && free_probability > 0.0 && free_probability < 0.5,
-          "grid/free_probability", "must be in (0, 0.5)", free_probability);
+  require(std::isfinite(free_probability) && free_probability > 0.0 && free_probability < 0.5, "grid/free_probability",
+          "must be in (0, 0.5)", free_probability);
   require(std::isfinite(max_range) && max_range > 0.0, "grid/max_range", "must be > 0", max_range);
 }
 
 LogOddsGrid::LogOddsGrid(double resolution, double origin_x, double origin_y, int width, int height,
                          const LogOddsParams& params)
-  : params_(params), resolution_(resolution), origin_x_(origin_x), origin_y_(origin_y), width_(width), height_(height)
+  : params_(params)
+  , resolution_(resolution)
+  , origin_x_(origin_x)
+  , origin_y_(origin_y)
+  , width_(width)
+  , height_(height)
 {
   params_.validate();
   require(std::isfinite(resolution) && resolution > 0.0, "resolution", "must be > 0", resolution);

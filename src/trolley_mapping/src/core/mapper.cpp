@@ -266,7 +266,8 @@ bool Mapper::matchToSubmap(const KeyScan& key, int prev, const Pose2& prior, con
     // The odometry prior is too far off (slip, a bump): search a window for a new start.
     ++stats_.front_fallbacks;
     const CorrelativeMatcher csm(
-        LikelihoodGrid::fromPoints(submap, params_.resolution, params_.match_sigma, params_.front_linear_window + 0.5), 4);
+        LikelihoodGrid::fromPoints(submap, params_.resolution, params_.match_sigma, params_.front_linear_window + 0.5),
+        4);
     CorrelativeSearch search;
     search.linear_window = params_.front_linear_window;
     search.angular_window = params_.front_angular_window;
@@ -321,9 +322,9 @@ void Mapper::tryLoopClosure(int node)
   attempt.to = node;
   if (!submap.empty())
   {
-    const CorrelativeMatcher matcher(LikelihoodGrid::fromPoints(submap, params_.resolution, params_.match_sigma,
-                                                                params_.loop_linear_window + 1.0),
-                                     params_.loop_depth);
+    const CorrelativeMatcher matcher(
+        LikelihoodGrid::fromPoints(submap, params_.resolution, params_.match_sigma, params_.loop_linear_window + 1.0),
+        params_.loop_depth);
     CorrelativeSearch search;
     search.linear_window = params_.loop_linear_window;
     search.angular_window = params_.loop_angular_window;

@@ -7,7 +7,10 @@ namespace
 using B = trolley::Bounds;
 const B kUnit = B::between(0.0, 1.0);
 const B kPositive = B::positive();
-B open(double lo, double hi) { return { lo, hi, true, true }; }
+B open(double lo, double hi)
+{
+  return { lo, hi, true, true };
+}
 
 const trolley::ParamTable<Pose2>& poseTable()
 {
@@ -33,11 +36,13 @@ const trolley::ParamTable<loc::ScanMatcherParams>& matcherTable()
 const trolley::ParamTable<PoseGraphParams>& graphTable()
 {
   using P = PoseGraphParams;
-  static const auto t =
-      trolley::ParamTable<P>()
-          .add("max_iterations", &P::max_iterations, "-", "Levenberg-Marquardt iterations per optimization", B::atLeast(1))
-          .add("loop_loss_scale", &P::loop_loss_scale, "-", "Huber scale of loop edges (whitened residual)", kPositive)
-          .add("robust_loop_edges", &P::robust_loop_edges, "false: loop edges are plain least squares");
+  static const auto t = trolley::ParamTable<P>()
+                            .add("max_iterations", &P::max_iterations, "-",
+                                 "Levenberg-Marquardt iterations per optimization", B::atLeast(1))
+                            .add("loop_loss_scale", &P::loop_loss_scale, "-",
+                                 "Huber scale of loop edges (whitened residual)", kPositive)
+                            .add("robust_loop_edges", &P::robust_loop_edges,
+                                 "false: loop edges are plain least squares");
   return t;
 }
 
@@ -50,8 +55,8 @@ const trolley::ParamTable<LogOddsParams>& gridTable()
           .add("miss_probability", &P::miss_probability, "-", "p(occupied | a beam crossed the cell)", open(0.0, 0.5))
           .add("min_log_odds", &P::min_log_odds, "-", "log-odds clamp, lower", B{ -1e9, 0.0, false, true })
           .add("max_log_odds", &P::max_log_odds, "-", "log-odds clamp, upper", kPositive)
-          .add("occupied_probability", &P::occupied_probability, "-", "rendered occupied above (map_server's occupied_thresh)",
-               open(0.5, 1.0))
+          .add("occupied_probability", &P::occupied_probability, "-",
+               "rendered occupied above (map_server's occupied_thresh)", open(0.5, 1.0))
           .add("free_probability", &P::free_probability, "-", "rendered free below (map_server's free_thresh)",
                open(0.0, 0.5))
           .add("max_range", &P::max_range, "m", "returns beyond are not hits; their beams clear up to here", kPositive);
@@ -72,26 +77,32 @@ const trolley::ParamTable<MapperParams>& mapperTable()
           .add("match_voxel", &P::match_voxel, "m", "the points matched are thinned to this voxel", kPositive)
           .add("match_max_range", &P::match_max_range, "m", "farther points are not matched", kPositive)
           .add("match_resolution", &P::match_resolution, "m", "submap occupancy grid cell", kPositive)
-          .add("match_sigma", &P::match_sigma, "m", "likelihood width of a submap point in the window search", kPositive)
+          .add("match_sigma", &P::match_sigma, "m", "likelihood width of a submap point in the window search",
+               kPositive)
           .add("submap_scans", &P::submap_scans, "-", "key scans in the front end's submap", B::atLeast(1))
           .add("submap_rebuild_every", &P::submap_rebuild_every, "-", "submap rebuilt every this many key scans",
                B::atLeast(1))
           .add("field_max_distance", &P::field_max_distance, "m", "submap distance fields clamped here", kPositive)
-          .add("point_sigma", &P::point_sigma, "m", "a point's std-dev to its wall (weighs the odometry prior)", kPositive)
+          .add("point_sigma", &P::point_sigma, "m", "a point's std-dev to its wall (weighs the odometry prior)",
+               kPositive)
           .add("front_min_inliers", &P::front_min_inliers, "-", "share of inliers for a good front-end match", kUnit)
           .add("front_linear_window", &P::front_linear_window, "m", "front-end window search, half width", kPositive)
-          .add("front_angular_window", &P::front_angular_window, "rad", "front-end window search, half width", kPositive)
+          .add("front_angular_window", &P::front_angular_window, "rad", "front-end window search, half width",
+               kPositive)
           .add("front_min_score", &P::front_min_score, "-", "window search result accepted at or above", kUnit)
           .add("match_sigma_xy", &P::match_sigma_xy, "m", "floor added to a match edge's std-dev", kPositive)
           .add("match_sigma_yaw", &P::match_sigma_yaw, "rad", "floor added to a match edge's std-dev", kPositive)
-          .add("odom_sigma_xy_per_m", &P::odom_sigma_xy_per_m, "m/m", "odometry edge std-dev per metre driven", kPositive)
-          .add("odom_sigma_yaw_per_rad", &P::odom_sigma_yaw_per_rad, "rad/rad", "odometry edge std-dev per radian turned",
+          .add("odom_sigma_xy_per_m", &P::odom_sigma_xy_per_m, "m/m", "odometry edge std-dev per metre driven",
                kPositive)
-          .add("odom_sigma_yaw_per_m", &P::odom_sigma_yaw_per_m, "rad/m", "odometry edge yaw std-dev per metre", kPositive)
+          .add("odom_sigma_yaw_per_rad", &P::odom_sigma_yaw_per_rad, "rad/rad",
+               "odometry edge std-dev per radian turned", kPositive)
+          .add("odom_sigma_yaw_per_m", &P::odom_sigma_yaw_per_m, "rad/m", "odometry edge yaw std-dev per metre",
+               kPositive)
           .add("loop/every", &P::loop_every, "-", "try a loop closure every this many key scans", B::atLeast(1))
           .add("loop/cooldown", &P::loop_cooldown, "-", "none for this many key scans after an accepted one",
                B::nonNegative())
-          .add("loop/min_gap", &P::loop_min_gap, "-", "the candidate is at least this many key scans older", B::atLeast(1))
+          .add("loop/min_gap", &P::loop_min_gap, "-", "the candidate is at least this many key scans older",
+               B::atLeast(1))
           .add("loop/min_travel", &P::loop_min_travel, "m", "... and this much driving back", B::nonNegative())
           .add("loop/search_radius", &P::loop_search_radius, "m", "candidates within this distance", kPositive)
           .add("loop/submap_half", &P::loop_submap_half, "-", "candidate submap: key scans within this many",
@@ -101,7 +112,8 @@ const trolley::ParamTable<MapperParams>& mapperTable()
           .add("loop/depth", &P::loop_depth, "-", "branch-and-bound levels", B::between(1, 10))
           .add("loop/min_score", &P::loop_min_score, "-", "accepted at or above (mean likelihood)", kUnit)
           .add("loop/max_ambiguity", &P::loop_max_ambiguity, "-", "best score elsewhere at most this share", kUnit)
-          .add("loop/exclusion_radius", &P::loop_exclusion_radius, "m", "'elsewhere': this far from the best", kPositive)
+          .add("loop/exclusion_radius", &P::loop_exclusion_radius, "m", "'elsewhere': this far from the best",
+               kPositive)
           .add("loop/min_inliers", &P::loop_min_inliers, "-", "refined match: share of points that fit", kUnit)
           .add("loop/max_sigma_xy", &P::loop_max_sigma_xy, "m", "refined match: position std-dev at most", kPositive)
           .add("loop/max_sigma_yaw", &P::loop_max_sigma_yaw, "rad", "refined match: heading std-dev at most", kPositive)

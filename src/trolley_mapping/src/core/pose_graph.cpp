@@ -67,7 +67,10 @@ void PoseGraphParams::validate() const
                                 std::to_string(loop_loss_scale));
 }
 
-PoseGraph::PoseGraph(const PoseGraphParams& params) : params_(params) { params_.validate(); }
+PoseGraph::PoseGraph(const PoseGraphParams& params) : params_(params)
+{
+  params_.validate();
+}
 
 int PoseGraph::addNode(const Pose2& estimate)
 {
@@ -108,8 +111,11 @@ OptimizationSummary PoseGraph::optimize()
   {
     const Eigen::Matrix3d sqrt_info = Eigen::LLT<Eigen::Matrix3d>(e.information).matrixU();
     auto* cost = new ceres::AutoDiffCostFunction<EdgeCost, 3, 3, 3>(new EdgeCost(e.measurement, sqrt_info));
-    ceres::LossFunction* loss = e.type == EdgeType::kLoop && params_.robust_loop_edges ? new ceres::HuberLoss(params_.loop_loss_scale) : nullptr;
-    problem.AddResidualBlock(cost, loss, x[static_cast<std::size_t>(e.from)].data(), x[static_cast<std::size_t>(e.to)].data());
+    ceres::LossFunction* loss = e.type == EdgeType::kLoop && params_.robust_loop_edges
+                                    ? new ceres::HuberLoss(params_.loop_loss_scale)
+                                    : nullptr;
+    problem.AddResidualBlock(cost, loss, x[static_cast<std::size_t>(e.from)].data(),
+                             x[static_cast<std::size_t>(e.to)].data());
   }
   problem.SetParameterBlockConstant(x[0].data());
   ceres::Solver::Options options;

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <vector>
 
-
 namespace trolley_mapping
 {
 

@@ -24,7 +24,8 @@ int loadMappingYaml(const std::string& path, MapperParams& p, ScanInputParams& i
   for (const auto& [key, value] : values)
   {
     if (!table.find(key))
-      throw std::runtime_error(path + ": key '" + key + "' is not a mapping parameter (config/mapping.yaml lists them)");
+      throw std::runtime_error(path + ": key '" + key +
+                               "' is not a mapping parameter (config/mapping.yaml lists them)");
     try
     {
       table.set(cfg, key, value, "'" + key + "'");

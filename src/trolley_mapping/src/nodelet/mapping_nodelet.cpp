@@ -118,8 +118,8 @@ class MappingNodelet : public nodelet::Nodelet
     trolley::CloudCoverageParams cov;
     cov.min_valid_points = 50;
     cov.min_valid_fraction = 0.0;
-    const trolley::ScanCheck check =
-        trolley::checkScan(msg->data.data(), layout, cov, { { { "ring" }, { trolley::kUint16 }, false } });
+    const trolley::ScanCheck check = trolley::checkScan(msg->data.data(), layout, cov,
+                                                        { { { "ring" }, { trolley::kUint16 }, false } });
     if (!check.ok() || (msg->height > 1 && msg->row_step != msg->width * msg->point_step))
     {
       NODELET_WARN_THROTTLE(5.0, "trolley_mapping: cloud dropped: %s",

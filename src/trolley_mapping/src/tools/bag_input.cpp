@@ -21,7 +21,10 @@ double yawOf(const geometry_msgs::Quaternion& q)
 {
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
 }
-std::string strip(const std::string& f) { return !f.empty() && f[0] == '/' ? f.substr(1) : f; }
+std::string strip(const std::string& f)
+{
+  return !f.empty() && f[0] == '/' ? f.substr(1) : f;
+}
 bool hasTopic(rosbag::Bag& bag, const std::string& topic)
 {
   rosbag::View v(bag, rosbag::TopicQuery(topic));
@@ -236,7 +239,9 @@ ScanCounts readScans(rosbag::Bag& bag, const BagTopics& t, const ScanInputParams
           std::memcpy(packed.data() + r * row, data + static_cast<std::size_t>(r) * msg->row_step, row);
         data = packed.data();
       }
-      const auto off = [&](int i) { return layout.fields[static_cast<std::size_t>(check.layout.field_index[i])].offset; };
+      const auto off = [&](int i) {
+        return layout.fields[static_cast<std::size_t>(check.layout.field_index[i])].offset;
+      };
       loc::CloudView view;
       view.size = static_cast<std::size_t>(layout.points());
       view.x = reinterpret_cast<const float*>(data + off(0));

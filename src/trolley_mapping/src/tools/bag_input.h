@@ -25,13 +25,13 @@ public:
 struct BagTopics
 {
   std::string robot{ "leader" };
-  std::string cloud;        ///< PointCloud2 topic (default /<robot>/lidar/points)
-  std::string scan;         ///< LaserScan topic (default /<robot>/scan; used when no cloud topic is in the bag)
-  std::string odom;         ///< nav_msgs/Odometry topic (default /<robot>/odom; used when tf has no odometry)
+  std::string cloud;            ///< PointCloud2 topic (default /<robot>/lidar/points)
+  std::string scan;             ///< LaserScan topic (default /<robot>/scan; used when no cloud topic is in the bag)
+  std::string odom;             ///< nav_msgs/Odometry topic (default /<robot>/odom; used when tf has no odometry)
   bool odom_explicit{ false };  ///< --odom-topic given: that topic, not tf
-  std::string truth;        ///< nav_msgs/Odometry truth for evaluation (empty: none)
-  std::string odom_frame;   ///< default <robot>/odom
-  std::string base_frame;   ///< default <robot>/base_link
+  std::string truth;            ///< nav_msgs/Odometry truth for evaluation (empty: none)
+  std::string odom_frame;       ///< default <robot>/odom
+  std::string base_frame;       ///< default <robot>/base_link
   void fillDefaults();
 };
 

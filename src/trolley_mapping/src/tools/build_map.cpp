@@ -111,9 +111,9 @@ void bar(long done, long total, const MapperStats& s, bool tty)
   if (!tty && pct % 10 != 0)
     return;
   const int width = 30, fill = pct * width / 100;
-  std::fprintf(stderr, "%s[%.*s%*s] %3d%%  %ld/%ld scans, %ld key scans, %ld loop closures%s", tty ? "\r" : "",
-               fill, "##############################", width - fill, "", pct, done, total, s.key_scans,
-               s.loop_closures, tty ? "" : "\n");
+  std::fprintf(stderr, "%s[%.*s%*s] %3d%%  %ld/%ld scans, %ld key scans, %ld loop closures%s", tty ? "\r" : "", fill,
+               "##############################", width - fill, "", pct, done, total, s.key_scans, s.loop_closures,
+               tty ? "" : "\n");
   if (tty && done == total)
     std::fprintf(stderr, "\n");
 }
@@ -187,8 +187,8 @@ int main(int argc, char** argv)
         },
         lidar_topic, [&](double, const Pose2& o) { return mapper.wouldBeKey(o); });
     if (counts.used == 0)
-      throw InputError("no usable scan on " + lidar_topic + " (" + std::to_string(counts.messages) + " messages: " +
-                       std::to_string(counts.malformed) + " malformed" +
+      throw InputError("no usable scan on " + lidar_topic + " (" + std::to_string(counts.messages) +
+                       " messages: " + std::to_string(counts.malformed) + " malformed" +
                        (counts.first_error.empty() ? "" : " (" + counts.first_error + ")") + ", " +
                        std::to_string(counts.too_few) + " empty, " + std::to_string(counts.no_odometry) +
                        " without odometry); no map written");
@@ -206,7 +206,8 @@ int main(int argc, char** argv)
     const MapperStats& s = mapper.stats();
     std::printf("build_map: %s -> %s.yaml + %s.pgm (%d x %d cells, %.3f m)\n", args.bag.c_str(), args.out.c_str(),
                 args.out.c_str(), grid.width, grid.height, grid.resolution);
-    std::printf("  input      %s: %ld scans (%ld used, %ld not key scans, %ld malformed, %ld empty, %ld without odometry); odometry %s "
+    std::printf("  input      %s: %ld scans (%ld used, %ld not key scans, %ld malformed, %ld empty, %ld without "
+                "odometry); odometry %s "
                 "(%zu samples, %d jumps ignored); LiDAR mount from %s\n",
                 lidar_topic.c_str(), counts.messages, counts.used, counts.not_key, counts.malformed, counts.too_few,
                 counts.no_odometry, odom_source.c_str(), odom.size(), odom.jumps(), mount_source.c_str());
@@ -300,17 +301,19 @@ int main(int argc, char** argv)
           continue;
         const Pose2 rel_true = between(ga, gb);
         const Pose2 rel = between(mapper.graph().node(l.from), mapper.graph().node(l.to));
-        const Pose2 rel_odom = between(odom_traj[static_cast<std::size_t>(l.from)], odom_traj[static_cast<std::size_t>(l.to)]);
+        const Pose2 rel_odom = between(odom_traj[static_cast<std::size_t>(l.from)],
+                                       odom_traj[static_cast<std::size_t>(l.to)]);
         loop_max = std::max(loop_max, distance(rel, rel_true));
         loop_odom_max = std::max(loop_odom_max, distance(rel_odom, rel_true));
       }
       char buf[512];
-      std::snprintf(buf, sizeof buf,
-                    ", \"traj_rms_cm\": %.2f, \"traj_max_cm\": %.2f, \"yaw_rms_deg\": %.3f, \"odom_traj_rms_cm\": %.1f, "
-                    "\"odom_traj_max_cm\": %.1f, \"loop_error_max_cm\": %.2f, \"loop_error_odom_max_cm\": %.1f, "
-                    "\"wall_rms_true_poses_cm\": %.2f",
-                    100.0 * e.rms, 100.0 * e.max, e.yaw_rms * 180.0 / M_PI, 100.0 * eo.rms, 100.0 * eo.max,
-                    100.0 * loop_max, 100.0 * loop_odom_max, 100.0 * wt.rms);
+      std::snprintf(
+          buf, sizeof buf,
+          ", \"traj_rms_cm\": %.2f, \"traj_max_cm\": %.2f, \"yaw_rms_deg\": %.3f, \"odom_traj_rms_cm\": %.1f, "
+          "\"odom_traj_max_cm\": %.1f, \"loop_error_max_cm\": %.2f, \"loop_error_odom_max_cm\": %.1f, "
+          "\"wall_rms_true_poses_cm\": %.2f",
+          100.0 * e.rms, 100.0 * e.max, e.yaw_rms * 180.0 / M_PI, 100.0 * eo.rms, 100.0 * eo.max, 100.0 * loop_max,
+          100.0 * loop_odom_max, 100.0 * wt.rms);
       eval += buf;
       std::printf("  trajectory %.1f cm RMS, %.1f cm max (odometry alone %.1f cm RMS, %.1f cm max); at the loop "
                   "closures %.1f cm max (odometry alone %.1f cm)\n",

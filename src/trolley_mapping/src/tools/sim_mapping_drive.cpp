@@ -19,7 +19,10 @@ using namespace trolley_mapping;
 
 namespace
 {
-ros::Time stamp(double t) { return ros::Time(1.0 + t); }
+ros::Time stamp(double t)
+{
+  return ros::Time(1.0 + t);
+}
 
 geometry_msgs::Quaternion yawQuat(double yaw)
 {

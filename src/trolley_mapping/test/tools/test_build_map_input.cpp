@@ -11,7 +11,10 @@
 
 namespace
 {
-std::string dir() { return ::testing::TempDir(); }
+std::string dir()
+{
+  return ::testing::TempDir();
+}
 
 /// Runs build_map on `bag`; returns the exit status and its stderr in `err`.
 int run(const std::string& bag, const std::string& out, std::string& err)
@@ -26,7 +29,10 @@ int run(const std::string& bag, const std::string& out, std::string& err)
   err = ss.str();
   return rc;
 }
-bool exists(const std::string& p) { return std::ifstream(p).good(); }
+bool exists(const std::string& p)
+{
+  return std::ifstream(p).good();
+}
 
 geometry_msgs::TransformStamped odomTf(double t, double x)
 {

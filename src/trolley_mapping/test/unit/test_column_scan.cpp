@@ -33,12 +33,13 @@ std::vector<CloudPoint> wallCloud(int rings, double sigma, bool person, unsigned
     for (int k = 0; k < rings; ++k)
     {
       const double e = -0.15 + 0.3 * k / std::max(1, rings - 1);  // elevations within the band
-      double d = 5.0 / std::cos(a);                                 // planar distance to the wall
+      double d = 5.0 / std::cos(a);                               // planar distance to the wall
       if (person && c == 0 && k == 0)
         d = 4.0;
       const double r = d / std::cos(e) + noise(rng);
-      out.push_back({ static_cast<float>(r * std::cos(e) * std::cos(a)), static_cast<float>(r * std::cos(e) * std::sin(a)),
-                      static_cast<float>(r * std::sin(e)), static_cast<uint16_t>(k) });
+      out.push_back({ static_cast<float>(r * std::cos(e) * std::cos(a)),
+                      static_cast<float>(r * std::cos(e) * std::sin(a)), static_cast<float>(r * std::sin(e)),
+                      static_cast<uint16_t>(k) });
     }
   }
   return out;

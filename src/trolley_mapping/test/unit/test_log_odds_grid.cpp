@@ -31,7 +31,7 @@ TEST(LogOddsGrid, WallsOccupiedFreeSpaceFreeUnseenUnknown)
   EXPECT_EQ(cellValue(g, 5.0, 0.01), 100);   // south wall
   EXPECT_EQ(cellValue(g, 5.0, 3.0), 0);      // inside
   EXPECT_EQ(cellValue(g, 8.0, 5.0), 0);
-  EXPECT_EQ(cellValue(g, 10.5, 3.0), -1);    // behind the wall: never seen
+  EXPECT_EQ(cellValue(g, 10.5, 3.0), -1);  // behind the wall: never seen
 }
 
 TEST(LogOddsGrid, PersonWalkingThroughLeavesNoGhost)
@@ -90,9 +90,9 @@ TEST(MapWriter, RoundTripThroughTheMapServerLoader)
   g.origin_x = -1.25;
   g.origin_y = 2.5;
   g.data.assign(35, 0);
-  g.data[0] = 100;           // bottom-left
-  g.data[6] = -1;            // bottom-right
-  g.data[4 * 7 + 3] = 100;   // top row
+  g.data[0] = 100;          // bottom-left
+  g.data[6] = -1;           // bottom-right
+  g.data[4 * 7 + 3] = 100;  // top row
   g.data[2 * 7 + 1] = -1;
   const std::string base = ::testing::TempDir() + "mapping_round_trip";
   writeMap(g, base, "written by test_log_odds_grid");

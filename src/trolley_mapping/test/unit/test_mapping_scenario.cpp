@@ -70,6 +70,7 @@ TEST(MappingScenario, ShortPopulatedHallDriveMatchesTheTrueMap)
   const WallError we = wallError(wall, truth_map, 0.3);
   EXPECT_LT(we.rms, 0.03) << "wall error RMS [m]";
   std::printf("{\"test\": \"mapping_populated_hall_short\", \"iou\": %.3f, \"precision\": %.3f, \"recall\": %.3f, "
-              "\"traj_rms_cm\": %.2f, \"odom_rms_cm\": %.1f, \"loop_closures\": %ld, \"key_scans\": %ld, \"wall_rms_cm\": %.2f}\n",
+              "\"traj_rms_cm\": %.2f, \"odom_rms_cm\": %.1f, \"loop_closures\": %ld, \"key_scans\": %ld, "
+              "\"wall_rms_cm\": %.2f}\n",
               c.iou, c.precision, c.recall, 100 * e.rms, 100 * eo.rms, st.loop_closures, st.key_scans, 100 * we.rms);
 }

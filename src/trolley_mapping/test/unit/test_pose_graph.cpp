@@ -40,7 +40,8 @@ TEST(PoseGraph, LoopClosureRemovesTheDrift)
   // The end is back at the start: the loop edge measures the true relative pose.
   const int last = g.size() - 1;
   g.addEdge({ 0, last, between(truth[0], truth.back()), info(0.01, 0.005), EdgeType::kLoop });
-  g.addEdge({ 2, last - 2, between(truth[2], truth[static_cast<std::size_t>(last - 2)]), info(0.01, 0.005), EdgeType::kLoop });
+  g.addEdge({ 2, last - 2, between(truth[2], truth[static_cast<std::size_t>(last - 2)]), info(0.01, 0.005),
+              EdgeType::kLoop });
   const OptimizationSummary s = g.optimize();
   ASSERT_TRUE(s.converged) << s.message;
   EXPECT_LT(s.final_cost, s.initial_cost);

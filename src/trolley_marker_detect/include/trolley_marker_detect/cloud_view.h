@@ -37,7 +37,7 @@ struct FieldRef
 /// The fields the detector reads, resolved by checkCloudView().
 struct CloudFields
 {
-  FieldRef x, y, z;  ///< FLOAT32
+  FieldRef x, y, z;    ///< FLOAT32
   FieldRef intensity;  ///< "intensity", else "reflectivity", else "signal"; any numeric type
   FieldRef ring;       ///< optional, any type (used when UINT8 or UINT16)
 };

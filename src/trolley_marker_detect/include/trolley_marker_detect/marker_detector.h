@@ -54,43 +54,43 @@ namespace trolley_marker_detect
 struct MarkerDetectorParams
 {
   // marker (from /trolley/assembly marker/*)
-  double marker_radius{ 0.05 };       ///< cylinder radius [m]
-  double marker_z_min{ 1.10 };        ///< bottom above the floor (base_link z = 0) [m]
-  double marker_z_max{ 1.50 };        ///< top [m]
+  double marker_radius{ 0.05 };  ///< cylinder radius [m]
+  double marker_z_min{ 1.10 };   ///< bottom above the floor (base_link z = 0) [m]
+  double marker_z_max{ 1.50 };   ///< top [m]
   // crop
-  double expected_range{ 1.5929 };    ///< l = kappa(N), rotation-centre distance [m]
-  double range_margin{ 0.35 };        ///< accepted |rho - l| for points [m]
-  double max_bearing{ 0.96 };         ///< accepted |bearing| of points in base_link [rad]
-  double z_crop_margin{ 0.15 };       ///< height band widened by this for the crop [m]
-  double intensity_min{ 150.0 };      ///< retroreflective threshold (Ouster reflectivity > 100) [-]
+  double expected_range{ 1.5929 };  ///< l = kappa(N), rotation-centre distance [m]
+  double range_margin{ 0.35 };      ///< accepted |rho - l| for points [m]
+  double max_bearing{ 0.96 };       ///< accepted |bearing| of points in base_link [rad]
+  double z_crop_margin{ 0.15 };     ///< height band widened by this for the crop [m]
+  double intensity_min{ 150.0 };    ///< retroreflective threshold (Ouster reflectivity > 100) [-]
   // clustering
-  double cluster_tolerance{ 0.08 };   ///< Euclidean clustering distance [m]
-  int min_cluster_points{ 6 };        ///< [-] (a 16-beam LiDAR sees the marker at 3 m with ~10 points)
-  int max_cluster_points{ 20000 };    ///< [-]
+  double cluster_tolerance{ 0.08 };  ///< Euclidean clustering distance [m]
+  int min_cluster_points{ 6 };       ///< [-] (a 16-beam LiDAR sees the marker at 3 m with ~10 points)
+  int max_cluster_points{ 20000 };   ///< [-]
   // candidate tests
-  double min_height_extent{ 0.08 };   ///< cluster must span at least this much height (absolute floor) [m]
-  double height_slack{ 0.02 };        ///< and at least the height the rings must see, minus this [m]:
-                                      ///< (z_max - z_min) - 2 rho dEl, dEl = vertical_fov / (rings - 1)
-  double vertical_fov{ 0.785398 };    ///< LiDAR vertical field of view (OS1: 45 deg) [rad]
-  int rings{ 128 };                   ///< beams, when neither an organised cloud nor a ring field tells [-]
-  double height_tolerance{ 0.06 };    ///< cluster z range may exceed the band by this [m]
-  double min_width_ratio{ 0.6 };      ///< silhouette width >= ratio * 2 R (thin decoys, heavy occlusion) [-]
+  double min_height_extent{ 0.08 };        ///< cluster must span at least this much height (absolute floor) [m]
+  double height_slack{ 0.02 };             ///< and at least the height the rings must see, minus this [m]:
+                                           ///< (z_max - z_min) - 2 rho dEl, dEl = vertical_fov / (rings - 1)
+  double vertical_fov{ 0.785398 };         ///< LiDAR vertical field of view (OS1: 45 deg) [rad]
+  int rings{ 128 };                        ///< beams, when neither an organised cloud nor a ring field tells [-]
+  double height_tolerance{ 0.06 };         ///< cluster z range may exceed the band by this [m]
+  double min_width_ratio{ 0.6 };           ///< silhouette width >= ratio * 2 R (thin decoys, heavy occlusion) [-]
   double min_width_ratio_occluded{ 0.3 };  ///< the same for a cluster with an occluded edge [-]
-  double width_tolerance{ 0.04 };     ///< silhouette width <= 2 R + this [m]
-  double range_noise{ 0.025 };        ///< LiDAR range standard deviation [m] (Huber scale)
-  double huber_k{ 1.5 };              ///< Huber threshold in range_noise units [-]
-  double max_residual_rms{ 0.06 };    ///< accepted RMS of the fixed-radius fit [m]
-  double radius_tolerance{ 0.02 };    ///< accepted |R_fit - R| of the free-radius fit [m], widened up to 3x this to
-                                      ///< radius_sigmas * its standard deviation when larger
-  double radius_sigmas{ 3.0 };        ///< [-]
-  int min_radius_test_points{ 40 };   ///< below this many points the free radius is too noisy to test [-]
-  int max_iterations{ 50 };           ///< Gauss-Newton iterations [-]
-  double min_position_std{ 0.002 };   ///< covariance floor (model error) [m]
+  double width_tolerance{ 0.04 };          ///< silhouette width <= 2 R + this [m]
+  double range_noise{ 0.025 };             ///< LiDAR range standard deviation [m] (Huber scale)
+  double huber_k{ 1.5 };                   ///< Huber threshold in range_noise units [-]
+  double max_residual_rms{ 0.06 };         ///< accepted RMS of the fixed-radius fit [m]
+  double radius_tolerance{ 0.02 };   ///< accepted |R_fit - R| of the free-radius fit [m], widened up to 3x this to
+                                     ///< radius_sigmas * its standard deviation when larger
+  double radius_sigmas{ 3.0 };       ///< [-]
+  int min_radius_test_points{ 40 };  ///< below this many points the free radius is too noisy to test [-]
+  int max_iterations{ 50 };          ///< Gauss-Newton iterations [-]
+  double min_position_std{ 0.002 };  ///< covariance floor (model error) [m]
   // occlusion
   double azimuth_resolution{ 0.0061359 };  ///< LiDAR column spacing [rad] (2 pi / 1024)
-  double occlusion_margin{ 0.15 };    ///< a return this much closer beside a cluster's edge occludes it [m]
+  double occlusion_margin{ 0.15 };         ///< a return this much closer beside a cluster's edge occludes it [m]
   // selection
-  double prediction_gate{ 0.30 };     ///< max distance of the chosen candidate from the prediction [m]
+  double prediction_gate{ 0.30 };  ///< max distance of the chosen candidate from the prediction [m]
   // coverage: a frame with fewer valid returns is a blind LiDAR (kSparseCloud), not a frame without the marker
   trolley::CloudCoverageParams coverage;  ///< min_valid_points, min_valid_fraction, min_return_range
 
@@ -111,23 +111,23 @@ struct NodeSettings
 {
   std::string base_frame{ "follower/base_link" };  ///< frame of the published marker
   std::string lidar_frame{ "follower/lidar" };     ///< the LiDAR's frame (mount fallback)
-  bool use_prediction{ true };     ///< gate candidates with the EKF's prediction
-  double prediction_timeout{ 0.5 };  ///< a state further from the cloud's stamp is ignored [s]
-  int miss_warn_frames{ 3 };       ///< WARN after this many frames without the marker [-]
-  double cloud_timeout{ 1.0 };     ///< ERROR when no cloud arrived for this long [s]
-  double bearing_margin{ 0.17 };   ///< accepted bearing = the assembly's bearing limit + this [rad]
+  bool use_prediction{ true };                     ///< gate candidates with the EKF's prediction
+  double prediction_timeout{ 0.5 };                ///< a state further from the cloud's stamp is ignored [s]
+  int miss_warn_frames{ 3 };                       ///< WARN after this many frames without the marker [-]
+  double cloud_timeout{ 1.0 };                     ///< ERROR when no cloud arrived for this long [s]
+  double bearing_margin{ 0.17 };                   ///< accepted bearing = the assembly's bearing limit + this [rad]
 };
 const trolley::ParamTable<NodeSettings>& nodeSettingsTable();
 
 /// Why a frame gave no detection.
 enum class DetectStatus
 {
-  kDetected,      ///< detection filled in
-  kBadCloud,      ///< malformed cloud (message says why)
-  kSparseCloud,   ///< well formed, but too few valid returns: the LiDAR is blind (message: "LiDAR returned N of M points ...")
-  kNoPoints,      ///< no retroreflective point where the marker can be
-  kNoCandidate,   ///< clusters found, none shaped like the marker
-  kOutsideGate    ///< candidates found, none within prediction_gate of the prediction
+  kDetected,  ///< detection filled in
+  kBadCloud,  ///< malformed cloud (message says why)
+  kSparseCloud,  ///< well formed, but too few valid returns: the LiDAR is blind (message: "LiDAR returned N of M points ...")
+  kNoPoints,     ///< no retroreflective point where the marker can be
+  kNoCandidate,  ///< clusters found, none shaped like the marker
+  kOutsideGate   ///< candidates found, none within prediction_gate of the prediction
 };
 
 /// Human-readable name of a status.
@@ -147,32 +147,32 @@ struct CircleFit
 /// One cluster and what the shape tests said about it (base_link, [m]).
 struct Candidate
 {
-  Eigen::Vector2d centre{ Eigen::Vector2d::Zero() };  ///< fitted circle centre [m]
+  Eigen::Vector2d centre{ Eigen::Vector2d::Zero() };      ///< fitted circle centre [m]
   Eigen::Matrix2d covariance{ Eigen::Matrix2d::Zero() };  ///< [m^2]
   int points{ 0 };
-  double height_extent{ 0.0 };   ///< [m]
-  double required_height{ 0.0 }; ///< minimum extent at its range for this LiDAR [m]
-  double width{ 0.0 };           ///< silhouette width seen from the LiDAR [m]
-  double residual_rms{ 0.0 };    ///< [m]
-  double fitted_radius{ 0.0 };   ///< radius of the free-radius fit [m]
-  bool edge_occluded{ false };   ///< a closer return lies just beside its silhouette
+  double height_extent{ 0.0 };    ///< [m]
+  double required_height{ 0.0 };  ///< minimum extent at its range for this LiDAR [m]
+  double width{ 0.0 };            ///< silhouette width seen from the LiDAR [m]
+  double residual_rms{ 0.0 };     ///< [m]
+  double fitted_radius{ 0.0 };    ///< radius of the free-radius fit [m]
+  bool edge_occluded{ false };    ///< a closer return lies just beside its silhouette
   bool accepted{ false };
-  std::string reject_reason;     ///< empty when accepted
+  std::string reject_reason;  ///< empty when accepted
 };
 
 /// The result of one frame.
 struct DetectResult
 {
   DetectStatus status{ DetectStatus::kNoPoints };
-  std::string message;                       ///< why, when not detected
+  std::string message;                                    ///< why, when not detected
   Eigen::Vector2d position{ Eigen::Vector2d::Zero() };    ///< leader rotation centre in base_link [m]
   Eigen::Matrix2d covariance{ Eigen::Matrix2d::Zero() };  ///< of position [m^2]
-  double residual_rms{ 0.0 };                ///< of the chosen fit [m]
-  int marker_points{ 0 };                    ///< points of the chosen cluster
-  std::size_t input_points{ 0 };             ///< points in the frame (width * height)
-  std::size_t valid_returns{ 0 };            ///< finite returns beyond coverage.min_return_range (0 for a bad cloud)
-  std::size_t cropped_points{ 0 };           ///< retroreflective points in the crop
-  std::vector<Candidate> candidates;         ///< every cluster, accepted or not
+  double residual_rms{ 0.0 };                             ///< of the chosen fit [m]
+  int marker_points{ 0 };                                 ///< points of the chosen cluster
+  std::size_t input_points{ 0 };                          ///< points in the frame (width * height)
+  std::size_t valid_returns{ 0 };     ///< finite returns beyond coverage.min_return_range (0 for a bad cloud)
+  std::size_t cropped_points{ 0 };    ///< retroreflective points in the crop
+  std::vector<Candidate> candidates;  ///< every cluster, accepted or not
 
   bool detected() const { return status == DetectStatus::kDetected; }
 };

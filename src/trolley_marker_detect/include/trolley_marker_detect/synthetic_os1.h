@@ -21,17 +21,17 @@ namespace trolley_marker_detect
 /// Sensor model. Defaults: Ouster OS1-128 at 10 Hz, mounted like lidar/follower in assembly.yaml.
 struct Os1Config
 {
-  int columns{ 1024 };             ///< azimuth samples per revolution
-  int rings{ 128 };                ///< beams (rows of an organised frame)
-  double vertical_fov{ 0.785398 }; ///< total, symmetric about the horizon [rad] (45 deg)
-  double range_noise{ 0.025 };     ///< standard deviation along the ray [m]
-  double intensity_noise{ 0.05 };  ///< relative standard deviation of the intensity [-]
-  double min_range{ 0.3 };         ///< returns closer than this are dropped [m]
-  double max_range{ 100.0 };       ///< [m]
-  bool organised{ true };          ///< true: height = rings, misses are NaN; false: height 1, misses dropped
-  double lidar_x{ 0.20 };          ///< mount in base_link [m]
-  double lidar_y{ 0.0 };           ///< [m]
-  double lidar_z{ 1.30 };          ///< [m]
+  int columns{ 1024 };              ///< azimuth samples per revolution
+  int rings{ 128 };                 ///< beams (rows of an organised frame)
+  double vertical_fov{ 0.785398 };  ///< total, symmetric about the horizon [rad] (45 deg)
+  double range_noise{ 0.025 };      ///< standard deviation along the ray [m]
+  double intensity_noise{ 0.05 };   ///< relative standard deviation of the intensity [-]
+  double min_range{ 0.3 };          ///< returns closer than this are dropped [m]
+  double max_range{ 100.0 };        ///< [m]
+  bool organised{ true };           ///< true: height = rings, misses are NaN; false: height 1, misses dropped
+  double lidar_x{ 0.20 };           ///< mount in base_link [m]
+  double lidar_y{ 0.0 };            ///< [m]
+  double lidar_z{ 1.30 };           ///< [m]
 };
 
 /// Vertical cylinder (marker, person, pillar, reflector) in base_link [m].
@@ -94,10 +94,10 @@ struct ScenarioOptions
   double marker_z_min{ 1.10 };   ///< [m]
   double marker_z_max{ 1.50 };   ///< [m]
   float marker_intensity{ 230.0f };
-  int people{ 4 };               ///< pedestrians (half of them with a retroreflective vest)
-  int decoys{ 6 };               ///< retroreflective decoys of other sizes or places, some inside the crop
-  double occluded_fraction{ 0.0 };///< 0: none; (0, 1]: a person hides this fraction of the marker's width
-  double stack_width{ 0.56 };    ///< trolley stack between the robots (box up to 1 m) [m]
+  int people{ 4 };                  ///< pedestrians (half of them with a retroreflective vest)
+  int decoys{ 6 };                  ///< retroreflective decoys of other sizes or places, some inside the crop
+  double occluded_fraction{ 0.0 };  ///< 0: none; (0, 1]: a person hides this fraction of the marker's width
+  double stack_width{ 0.56 };       ///< trolley stack between the robots (box up to 1 m) [m]
 };
 
 /// A generated scene with its ground truth.

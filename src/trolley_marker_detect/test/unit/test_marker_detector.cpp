@@ -306,7 +306,9 @@ TEST(MarkerDetector, ReadsOtherIntensityTypes)
     const uint16_t u = static_cast<uint16_t>(std::min(65535.0f, std::max(0.0f, v)));
     std::memcpy(&frame.data[i + 24], &u, 2);
   }
-  frame.fields = { { "x", 0, trolley::kFloat32, 1 }, { "y", 4, trolley::kFloat32, 1 }, { "z", 8, trolley::kFloat32, 1 },
+  frame.fields = { { "x", 0, trolley::kFloat32, 1 },
+                   { "y", 4, trolley::kFloat32, 1 },
+                   { "z", 8, trolley::kFloat32, 1 },
                    { "reflectivity", 24, trolley::kUint16, 1 } };
   const auto res = makeDetector(o.marker_range).detect(frame.view());
   ASSERT_TRUE(res.detected()) << res.message;

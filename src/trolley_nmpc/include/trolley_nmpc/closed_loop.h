@@ -29,9 +29,9 @@ struct ClosedLoopConfig
 {
   NmpcParams params;
   trolley::AssemblyParams assembly;
-  std::vector<Pose2> path;       ///< reference-point waypoints
-  double max_time{ 30.0 };       ///< simulated time limit [s]
-  double goal_radius{ 0.3 };     ///< the paper's "at goal" radius for time_to_goal [m]
+  std::vector<Pose2> path;    ///< reference-point waypoints
+  double max_time{ 30.0 };    ///< simulated time limit [s]
+  double goal_radius{ 0.3 };  ///< the paper's "at goal" radius for time_to_goal [m]
   /// Called before each cycle with the time; may corrupt the measured state or the behavior.
   std::function<void(double, State&, BehaviorRequest&)> disturb;
   /// People at time t (true positions and velocities, age 0), given to the controller before each
@@ -52,13 +52,13 @@ struct ClosedLoopResult
   std::vector<double> e_p;             ///< per cycle [m]
   std::vector<Input> commands;         ///< per cycle
   std::vector<CycleOutput> outputs;    ///< per cycle (plans dropped)
-  double time_to_goal{ -1.0 };   ///< first time within goal_radius of the goal [s], -1 if never
-  double time_to_rest{ -1.0 };   ///< time the controller reported at goal with zero command [s]
-  double final_goal_distance{ 0.0 };  ///< [m]
-  bool reached{ false };         ///< at goal and at rest
-  int bound_violations{ 0 };     ///< commands beyond velocity or per-period acceleration bounds
+  double time_to_goal{ -1.0 };         ///< first time within goal_radius of the goal [s], -1 if never
+  double time_to_rest{ -1.0 };         ///< time the controller reported at goal with zero command [s]
+  double final_goal_distance{ 0.0 };   ///< [m]
+  bool reached{ false };               ///< at goal and at rest
+  int bound_violations{ 0 };           ///< commands beyond velocity or per-period acceleration bounds
   std::string first_violation;
-  int failures{ 0 };             ///< cycles whose solve failed
+  int failures{ 0 };  ///< cycles whose solve failed
   int fallbacks{ 0 };
   State final_state{};
   /// Smallest gap between a body disc and a person over the run (people.h, minPersonClearance) [m]

@@ -55,9 +55,9 @@ enum class StateProblem
 {
   kNone,
   kNeverReceived,
-  kInvalid,     ///< the estimator marks it invalid (its status says why)
-  kStale,       ///< older than state_timeout (staleness.h)
-  kFromFuture   ///< stamped more than state_timeout ahead of ROS time
+  kInvalid,    ///< the estimator marks it invalid (its status says why)
+  kStale,      ///< older than state_timeout (staleness.h)
+  kFromFuture  ///< stamped more than state_timeout ahead of ROS time
 };
 
 const char* stateProblemName(StateProblem p);
@@ -96,9 +96,9 @@ BehaviorRequest behaviorRequest(std::uint8_t mode, bool hold, double speed_scale
 /// How a cycle is logged by the nodelet (throttled WARN).
 enum class CycleLog
 {
-  kNone,          ///< a normal cycle, a hold or the goal: nothing to say
-  kStopWarning,   ///< the state is unavailable or the behavior stale: "<message> -> coordinated stop (factor f)"
-  kWarning,       ///< anything else with a message (fallback, solver failures, inconsistent state, ...)
+  kNone,         ///< a normal cycle, a hold or the goal: nothing to say
+  kStopWarning,  ///< the state is unavailable or the behavior stale: "<message> -> coordinated stop (factor f)"
+  kWarning,      ///< anything else with a message (fallback, solver failures, inconsistent state, ...)
 };
 CycleLog cycleLog(const CycleOutput& out);
 

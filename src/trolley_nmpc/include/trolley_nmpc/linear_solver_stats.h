@@ -24,12 +24,12 @@ namespace trolley_nmpc
 /// Process-wide counts since start (every MUMPS instance of the process).
 struct LinearSolverCounters
 {
-  std::int64_t calls{ 0 };              ///< every dmumps_c call that went through this library
-  std::int64_t analyses{ 0 };           ///< JOB = 1 performed by MUMPS
-  std::int64_t analyses_reused{ 0 };    ///< JOB = 1 skipped (identical input, analysis kept)
-  std::int64_t factorizations{ 0 };     ///< JOB = 2 (numerical LDL^T factorization of the KKT matrix)
-  std::int64_t solves{ 0 };             ///< JOB = 3 (back-solves)
-  double seconds{ 0.0 };                ///< wall time inside MUMPS, only while timing is on [s]
+  std::int64_t calls{ 0 };            ///< every dmumps_c call that went through this library
+  std::int64_t analyses{ 0 };         ///< JOB = 1 performed by MUMPS
+  std::int64_t analyses_reused{ 0 };  ///< JOB = 1 skipped (identical input, analysis kept)
+  std::int64_t factorizations{ 0 };   ///< JOB = 2 (numerical LDL^T factorization of the KKT matrix)
+  std::int64_t solves{ 0 };           ///< JOB = 3 (back-solves)
+  double seconds{ 0.0 };              ///< wall time inside MUMPS, only while timing is on [s]
 };
 
 /// Snapshot of the counters (thread-safe).

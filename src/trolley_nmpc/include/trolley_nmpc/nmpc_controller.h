@@ -69,30 +69,30 @@ const char* stopCauseName(StopCause c);
 /// Result of one cycle.
 struct CycleOutput
 {
-  Input command{};              ///< [vL wL vF wF] to apply now (finite, within bounds)
-  std::vector<State> plan;      ///< predicted x_0 .. x_T (empty when none)
-  bool solved{ false };         ///< this cycle ran Ipopt successfully
-  bool fallback{ false };       ///< applied the next step of the previous plan
-  bool stopping{ false };       ///< coordinated stop in progress (or at rest after it)
-  bool at_goal{ false };        ///< the reference point reached the goal; stopping there
+  Input command{};                           ///< [vL wL vF wF] to apply now (finite, within bounds)
+  std::vector<State> plan;                   ///< predicted x_0 .. x_T (empty when none)
+  bool solved{ false };                      ///< this cycle ran Ipopt successfully
+  bool fallback{ false };                    ///< applied the next step of the previous plan
+  bool stopping{ false };                    ///< coordinated stop in progress (or at rest after it)
+  bool at_goal{ false };                     ///< the reference point reached the goal; stopping there
   StopCause stop_cause{ StopCause::kNone };  ///< why this cycle stops (None: not stopping)
-  double stop_factor{ 1.0 };    ///< common factor on the command the stop started from (1: not stopping) [-]
+  double stop_factor{ 1.0 };  ///< common factor on the command the stop started from (1: not stopping) [-]
   int consecutive_failures{ 0 };
   int ipopt_status{ -100 };
   std::string ipopt_status_text;
   int iterations{ 0 };
-  double solve_ms{ 0.0 };       ///< wall-clock solve time [ms]
-  double cpu_ms{ 0.0 };         ///< CPU time of the solve [ms]
+  double solve_ms{ 0.0 };  ///< wall-clock solve time [ms]
+  double cpu_ms{ 0.0 };    ///< CPU time of the solve [ms]
   double cost{ 0.0 };
-  double max_slack{ 0.0 };      ///< [m]
-  double tracking_error{ 0.0 }; ///< distance of the reference point to the path [m]
-  double e_p{ 0.0 };            ///< r - l [m]
+  double max_slack{ 0.0 };       ///< [m]
+  double tracking_error{ 0.0 };  ///< distance of the reference point to the path [m]
+  double e_p{ 0.0 };             ///< r - l [m]
   double speed_scale{ 1.0 };
-  double progress{ 0.0 };       ///< arc length of the reference point's projection [m]
-  int people{ 0 };              ///< people in this cycle's problem (people.h) [-]
+  double progress{ 0.0 };  ///< arc length of the reference point's projection [m]
+  int people{ 0 };         ///< people in this cycle's problem (people.h) [-]
   /// Smallest gap between a body disc and a person at the state of this cycle; +inf: no people [m]
   double min_person_clearance{ std::numeric_limits<double>::infinity() };
-  std::string message;          ///< reason when not a normal cycle
+  std::string message;  ///< reason when not a normal cycle
 };
 
 /// The bearing guard (NmpcParams::bearing_guard): when command u applied for `period` from x would

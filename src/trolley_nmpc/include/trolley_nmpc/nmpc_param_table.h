@@ -18,13 +18,13 @@ namespace trolley_nmpc
 /// ROS-side settings of NmpcNodelet that are not part of the controller.
 struct NodeSettings
 {
-  double rate{ 30.0 };            ///< control rate [Hz]; NmpcParams::control_period = 1 / rate
-  std::string frame_id{ "map" };  ///< frame of the state, path and plans
+  double rate{ 30.0 };                                     ///< control rate [Hz]; NmpcParams::control_period = 1 / rate
+  std::string frame_id{ "map" };                           ///< frame of the state, path and plans
   std::string leader_driver{ "/leader_base_driver" };      ///< namespace of the leader driver's parameters
   std::string follower_driver{ "/follower_base_driver" };  ///< namespace of the follower driver's parameters
-  SupervisorSettings supervision;  ///< the cycle supervisor's timeouts (same namespace)
-  double people_timeout{ 0.5 };      ///< /trolley/obstacles older than this is ignored [s]
-  double unknown_moving_speed{ 0.3 };  ///< CLASS_UNKNOWN tracks faster than this are people [m/s]
+  SupervisorSettings supervision;                          ///< the cycle supervisor's timeouts (same namespace)
+  double people_timeout{ 0.5 };                            ///< /trolley/obstacles older than this is ignored [s]
+  double unknown_moving_speed{ 0.3 };                      ///< CLASS_UNKNOWN tracks faster than this are people [m/s]
 
   /// Throws trolley::ParamError naming the first bad setting (the supervisor's: its validate()).
   void validate() const;

@@ -29,37 +29,37 @@ struct DriveLimits
 struct NmpcParams
 {
   // Horizon (paper: T = 20, dt = 0.1 s).
-  int horizon{ 20 };              ///< T: number of control steps [-]
-  double dt{ 0.1 };               ///< sampling time of the prediction model [s]
+  int horizon{ 20 };                    ///< T: number of control steps [-]
+  double dt{ 0.1 };                     ///< sampling time of the prediction model [s]
   double control_period{ 1.0 / 30.0 };  ///< time between two solves / applied commands [s]
 
   // Admissible controls U.
-  double v_max_leader{ 0.6 };     ///< |v^L| <= v_max^L [m/s]
-  double v_max_follower{ 0.7 };   ///< |v^F| <= v_max^F [m/s]
+  double v_max_leader{ 0.6 };    ///< |v^L| <= v_max^L [m/s]
+  double v_max_follower{ 0.7 };  ///< |v^F| <= v_max^F [m/s]
   /// Lower bound of both robots' v is -max_reverse_speed [m/s]. 0 (default): forward only, as the
   /// planner's paths (reversing off); without it a solve from rest may pick a reversing,
   /// counter-rotating local minimum that swings the bearings toward the joint limits.
   double max_reverse_speed{ 0.0 };
-  double w_max_leader{ 1.5 };     ///< |omega^L| <= omega_max^L [rad/s]
-  double w_max_follower{ 1.5 };   ///< |omega^F| <= omega_max^F [rad/s]
-  double a_max_leader{ 0.8 };     ///< linear acceleration bound of the leader [m/s^2]
-  double a_max_follower{ 0.8 };   ///< linear acceleration bound of the follower [m/s^2]
-  double alpha_max_leader{ 2.0 }; ///< angular acceleration bound of the leader [rad/s^2]
+  double w_max_leader{ 1.5 };        ///< |omega^L| <= omega_max^L [rad/s]
+  double w_max_follower{ 1.5 };      ///< |omega^F| <= omega_max^F [rad/s]
+  double a_max_leader{ 0.8 };        ///< linear acceleration bound of the leader [m/s^2]
+  double a_max_follower{ 0.8 };      ///< linear acceleration bound of the follower [m/s^2]
+  double alpha_max_leader{ 2.0 };    ///< angular acceleration bound of the leader [rad/s^2]
   double alpha_max_follower{ 2.0 };  ///< angular acceleration bound of the follower [rad/s^2]
-  DriveLimits leader_driver;      ///< the leader's base driver (see DriveLimits)
-  DriveLimits follower_driver;    ///< the follower's base driver
+  DriveLimits leader_driver;         ///< the leader's base driver (see DriveLimits)
+  DriveLimits follower_driver;       ///< the follower's base driver
 
   // Cost weights.
-  double p_leader{ 20.0 };        ///< terminal weight P^L_T (times identity) [1/m^2]
-  double p_follower{ 20.0 };      ///< terminal weight P^F_T [1/m^2]
-  double q_leader{ 20.0 };        ///< per-stage tracking weight of the leader reference [1/m^2]
-  double q_follower{ 20.0 };      ///< per-stage tracking weight of the follower reference [1/m^2]
-  double lambda_r{ 20.0 };        ///< lambda^r on (r^2 - l^2)^2 [1/m^4]
-  double lambda_phi{ 1.0 };       ///< lambda^phi on (phi^F)^2 [1/rad^2]
-  double r_v{ 0.05 };             ///< R entry of both robots' v [s^2/m^2]
-  double r_w{ 0.3 };              ///< R entry of both robots' omega [s^2/rad^2]
-  double w_eps{ 1.0e4 };          ///< w on the distance slack eps^2 [1/m^2]
-  double w_workspace{ 1.0e4 };    ///< weight on the workspace slack squared [1/m^2]
+  double p_leader{ 20.0 };      ///< terminal weight P^L_T (times identity) [1/m^2]
+  double p_follower{ 20.0 };    ///< terminal weight P^F_T [1/m^2]
+  double q_leader{ 20.0 };      ///< per-stage tracking weight of the leader reference [1/m^2]
+  double q_follower{ 20.0 };    ///< per-stage tracking weight of the follower reference [1/m^2]
+  double lambda_r{ 20.0 };      ///< lambda^r on (r^2 - l^2)^2 [1/m^4]
+  double lambda_phi{ 1.0 };     ///< lambda^phi on (phi^F)^2 [1/rad^2]
+  double r_v{ 0.05 };           ///< R entry of both robots' v [s^2/m^2]
+  double r_w{ 0.3 };            ///< R entry of both robots' omega [s^2/rad^2]
+  double w_eps{ 1.0e4 };        ///< w on the distance slack eps^2 [1/m^2]
+  double w_workspace{ 1.0e4 };  ///< weight on the workspace slack squared [1/m^2]
   /// Bearing limit (not in the paper): both bearings' excess beyond bearing_soft_limit, squared, is
   /// weighted by w_bearing, so the plan keeps the passive joints inside their +-45 deg range even when
   /// the tracking terms pull (e.g. a solve from rest that would turn one robot in place) [1/rad^2]
@@ -99,34 +99,34 @@ struct NmpcParams
   /// plan assumes instant actuation and the passive joints overshoot in tight bends (the soak's
   /// soak_3_002 detached at 45 deg). 0: off, the right value for a perfect plant [s]
   double latency_compensation{ 0.0 };
-  double goal_tolerance{ 0.05 };  ///< reference point within this of the goal: stop and report at goal [m]
-  double projection_window{ 1.0 };   ///< how far ahead of the last progress the path is searched [m]
+  double goal_tolerance{ 0.05 };    ///< reference point within this of the goal: stop and report at goal [m]
+  double projection_window{ 1.0 };  ///< how far ahead of the last progress the path is searched [m]
 
   // Workspace constraints X (corridor from the map around the path).
-  bool workspace_enabled{ true }; ///< build the corridor when a map is available
-  double corridor_search{ 2.0 };  ///< how far each side of the path the map is searched [m]
-  double clearance_margin{ 0.05 };   ///< added to the footprint half-widths in the corridor [m]
+  bool workspace_enabled{ true };   ///< build the corridor when a map is available
+  double corridor_search{ 2.0 };    ///< how far each side of the path the map is searched [m]
+  double clearance_margin{ 0.05 };  ///< added to the footprint half-widths in the corridor [m]
 
   // People (issue 19; people.h): the tracker's people as predicted soft distance constraints on every
   // body (both robots and the stack as a chain of discs).
-  bool people_avoidance{ false };  ///< false: people given to the controller are ignored
-  double social_distance{ 0.8 };  ///< d_s: required gap between a body disc and a person's circle [m]
-  int max_people{ 10 };           ///< person slots per stage: the nearest ones are used [-]
-  double w_person{ 1.0e3 };       ///< w_p on the people constraints' slack squared [1/m^2]
-  double person_k_sigma{ 1.0 };   ///< the reach grows by k_sigma sqrt(lambda_max(P_k)) [-]
+  bool people_avoidance{ false };       ///< false: people given to the controller are ignored
+  double social_distance{ 0.8 };        ///< d_s: required gap between a body disc and a person's circle [m]
+  int max_people{ 10 };                 ///< person slots per stage: the nearest ones are used [-]
+  double w_person{ 1.0e3 };             ///< w_p on the people constraints' slack squared [1/m^2]
+  double person_k_sigma{ 1.0 };         ///< the reach grows by k_sigma sqrt(lambda_max(P_k)) [-]
   double person_max_inflation{ 0.5 };   ///< cap of that growth [m]
   double person_position_sigma{ 0.1 };  ///< position sigma of a track with all-zero position covariance [m]
   double person_velocity_sigma{ 0.2 };  ///< velocity sigma of a track with all-zero velocity covariance [m/s]
   double person_process_noise{ 0.05 };  ///< q: white-acceleration noise of the prediction, P += q t^3 / 3 I [m^2/s^3]
-  double person_range{ 8.0 };     ///< people farther than this from the assembly's midpoint are ignored [m]
-  int stack_discs{ 3 };           ///< discs of the stack chain between the robots' discs [-]
+  double person_range{ 8.0 };           ///< people farther than this from the assembly's midpoint are ignored [m]
+  int stack_discs{ 3 };                 ///< discs of the stack chain between the robots' discs [-]
 
   // Safety / failure handling.
   int max_consecutive_failures{ 5 };  ///< after this many failed solves in a row: coordinated stop [-]
-  double max_stretch{ 0.5 };      ///< |r - l| beyond this: state inconsistent, coordinated stop [m]
+  double max_stretch{ 0.5 };          ///< |r - l| beyond this: state inconsistent, coordinated stop [m]
 
   // Ipopt.
-  double tol{ 1.0e-4 };           ///< Ipopt tol [-]
+  double tol{ 1.0e-4 };  ///< Ipopt tol [-]
   /// Ipopt acceptable_tol: a solve also ends successfully ("Solved_To_Acceptable_Level") after
   /// `acceptable_iter` consecutive iterates whose scaled NLP error is below this [-]
   double acceptable_tol{ 1.0e-2 };
@@ -136,7 +136,7 @@ struct NmpcParams
   /// Ipopt acceptable_constr_viol_tol: an acceptable iterate satisfies every constraint (dynamics,
   /// distance, rate, workspace) to this absolute tolerance [m, rad, m/s, rad/s]
   double acceptable_constr_viol_tol{ 1.0e-4 };
-  int max_iter{ 50 };             ///< Ipopt max_iter [-]
+  int max_iter{ 50 };  ///< Ipopt max_iter [-]
   /// 0: solve every cycle to tol. k > 0: real-time iterations (as in RTI schemes): a warm-started
   /// solve stops after k interior-point iterations and its iterate is applied when it violates no
   /// bound or constraint by more than real_time_max_violation; the next cycle continues from it.
@@ -152,7 +152,7 @@ struct NmpcParams
   /// Ipopt mu_strategy of every solve, "monotone" or "adaptive" (Ipopt 3.11 fixes it at the first solve
   /// of the IpoptApplication: ReOptimizeTNLP keeps the barrier update it was built with)
   std::string mu_strategy{ "monotone" };
-  bool warm_start{ true };         ///< warm start from the shifted previous solution (primal + multipliers)
+  bool warm_start{ true };  ///< warm start from the shifted previous solution (primal + multipliers)
   /// Ipopt mu_init of warm-started solves (cold starts: 0.1); 3e-4 lets nearly every warm-started
   /// solve end after one iteration (see README, Benchmark) [-]
   double warm_start_mu_init{ 3.0e-4 };

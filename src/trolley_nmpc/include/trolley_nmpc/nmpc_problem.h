@@ -67,11 +67,11 @@ struct Weights
   double bearing_soft_limit{ 1.0e3 };  ///< phi_s [rad]
   /// Turning in place: w_t e^2 per robot and step, e = max(0, |omega| - omega_0 - c v) [s^2/rad^2]
   double w_turn{ 0.0 };
-  double turn_rate_static{ 0.2 };  ///< omega_0 [rad/s]
-  double turn_per_speed{ 1.5 };    ///< c [rad/m]
-  double w_person{ 0.0 };          ///< w_p on the people constraints' slack squared [1/m^2]
-  double w_bearing_hard{ 0.0 };          ///< w_h on both bearings' excess beyond the hard limit [1/rad^2]
-  double bearing_hard_limit{ 1.0e3 };    ///< phi_h [rad]
+  double turn_rate_static{ 0.2 };      ///< omega_0 [rad/s]
+  double turn_per_speed{ 1.5 };        ///< c [rad/m]
+  double w_person{ 0.0 };              ///< w_p on the people constraints' slack squared [1/m^2]
+  double w_bearing_hard{ 0.0 };        ///< w_h on both bearings' excess beyond the hard limit [1/rad^2]
+  double bearing_hard_limit{ 1.0e3 };  ///< phi_h [rad]
 };
 
 /// A body of the assembly as a disc centred at pF + t (pL - pF) (people.h) [-, m].
@@ -91,32 +91,32 @@ struct PersonStage
 /// for refs/halfplanes, at k for the input bounds).
 struct NmpcProblem
 {
-  int horizon{ 20 };     ///< T [-]
-  double dt{ 0.1 };      ///< [s]
-  double l{ 1.5929 };    ///< nominal rotation-centre distance [m]
-  State x0{};            ///< x_init
-  Input u_prev{};        ///< last applied command
-  std::vector<double> v_max_leader;    ///< per-stage |vL| bound [m/s]
-  std::vector<double> v_max_follower;  ///< per-stage |vF| bound [m/s]
-  double max_reverse_speed{ 1e9 };     ///< both robots' v >= -max_reverse_speed [m/s]
+  int horizon{ 20 };                                  ///< T [-]
+  double dt{ 0.1 };                                   ///< [s]
+  double l{ 1.5929 };                                 ///< nominal rotation-centre distance [m]
+  State x0{};                                         ///< x_init
+  Input u_prev{};                                     ///< last applied command
+  std::vector<double> v_max_leader;                   ///< per-stage |vL| bound [m/s]
+  std::vector<double> v_max_follower;                 ///< per-stage |vF| bound [m/s]
+  double max_reverse_speed{ 1e9 };                    ///< both robots' v >= -max_reverse_speed [m/s]
   double w_max_leader{ 1.0 }, w_max_follower{ 1.0 };  ///< [rad/s]
-  Input du_first{};      ///< bound on |u_0 - u_prev| [m/s, rad/s, m/s, rad/s]
-  Input du{};            ///< bound on |u_k - u_{k-1}|, k >= 1
+  Input du_first{};                                   ///< bound on |u_0 - u_prev| [m/s, rad/s, m/s, rad/s]
+  Input du{};                                         ///< bound on |u_k - u_{k-1}|, k >= 1
   Weights weights;
   std::vector<StageReference> refs;
-  bool workspace{ false };                        ///< include the workspace constraints (structure)
+  bool workspace{ false };                           ///< include the workspace constraints (structure)
   std::vector<std::array<HalfPlane, 6>> halfplanes;  ///< [k-1][point * 2 + side]
-  int person_slots{ 0 };                 ///< person slots per stage (cost terms only: no effect on the structure)
-  std::vector<PersonStage> people;       ///< [(k-1) * person_slots + j], k = 1..T
-  std::vector<BodyDisc> bodies;          ///< discs the people terms apply to
+  int person_slots{ 0 };            ///< person slots per stage (cost terms only: no effect on the structure)
+  std::vector<PersonStage> people;  ///< [(k-1) * person_slots + j], k = 1..T
+  std::vector<BodyDisc> bodies;     ///< discs the people terms apply to
 
   // Layout (see file comment). k is the stage index of the paper.
   int numVariables() const { return (workspace ? 13 : 12) * horizon; }
   int numConstraints() const { return (workspace ? 17 : 11) * horizon - 4; }
-  int ix(int k, int j) const { return (k - 1) * 6 + j; }          ///< x_k[j], k = 1..T
-  int iu(int k, int j) const { return 6 * horizon + 4 * k + j; }  ///< u_k[j], k = 0..T-1
+  int ix(int k, int j) const { return (k - 1) * 6 + j; }                       ///< x_k[j], k = 1..T
+  int iu(int k, int j) const { return 6 * horizon + 4 * k + j; }               ///< u_k[j], k = 0..T-1
   int ie(int k, int side) const { return 10 * horizon + 2 * (k - 1) + side; }  ///< a_k (side 0), b_k (side 1), k = 1..T
-  int is(int k) const { return 12 * horizon + k - 1; }            ///< s_k, k = 1..T
+  int is(int k) const { return 12 * horizon + k - 1; }                         ///< s_k, k = 1..T
   int cDyn(int k, int j) const { return 6 * k + j; }
   int cDist(int k) const { return 6 * horizon + k - 1; }
   int cRate(int k, int j) const { return 7 * horizon + 4 * (k - 1) + j; }  ///< k = 1..T-1

@@ -22,19 +22,19 @@ namespace trolley_nmpc
 /// Typed result of one solve.
 struct SolveResult
 {
-  bool success{ false };     ///< Solve_Succeeded or Solved_To_Acceptable_Level, finite solution
-  int status{ -100 };        ///< Ipopt::ApplicationReturnStatus
-  std::string status_text;   ///< readable status
-  int iterations{ 0 };       ///< Ipopt iterations
-  double solve_ms{ 0.0 };    ///< wall-clock time of the Ipopt call [ms]
-  double cpu_ms{ 0.0 };      ///< process CPU time of the Ipopt call [ms] (insensitive to other processes)
-  bool warm_start{ false };  ///< started from the shifted previous solution (else the feed-forward cold start)
+  bool success{ false };        ///< Solve_Succeeded or Solved_To_Acceptable_Level, finite solution
+  int status{ -100 };           ///< Ipopt::ApplicationReturnStatus
+  std::string status_text;      ///< readable status
+  int iterations{ 0 };          ///< Ipopt iterations
+  double solve_ms{ 0.0 };       ///< wall-clock time of the Ipopt call [ms]
+  double cpu_ms{ 0.0 };         ///< process CPU time of the Ipopt call [ms] (insensitive to other processes)
+  bool warm_start{ false };     ///< started from the shifted previous solution (else the feed-forward cold start)
   int kkt_factorizations{ 0 };  ///< MUMPS numerical factorizations of the KKT matrix in this solve
   int symbolic_analyses{ 0 };   ///< MUMPS symbolic analyses performed (0 when the previous one was kept)
-  double cost{ 0.0 };        ///< objective value
-  double max_slack{ 0.0 };   ///< max over stages of eps_k and s_k [m]
-  std::vector<Input> inputs;   ///< u_0 .. u_{T-1}
-  std::vector<State> states;   ///< x_0 .. x_T
+  double cost{ 0.0 };           ///< objective value
+  double max_slack{ 0.0 };      ///< max over stages of eps_k and s_k [m]
+  std::vector<Input> inputs;    ///< u_0 .. u_{T-1}
+  std::vector<State> states;    ///< x_0 .. x_T
 };
 
 /// Readable form of an Ipopt::ApplicationReturnStatus.

@@ -21,7 +21,7 @@ namespace trolley_nmpc
 struct TnlpSolution
 {
   bool available{ false };
-  int status{ -1 };            ///< Ipopt::SolverReturn
+  int status{ -1 };  ///< Ipopt::SolverReturn
   double objective{ 0.0 };
   std::vector<double> x, z_l, z_u, lambda;
 };
@@ -33,8 +33,8 @@ public:
   explicit NmpcTnlp(const NmpcProblem& problem) : problem_(problem) {}
 
   /// Starting point for the next solve (primal, and multipliers when `with_multipliers`).
-  void setStart(std::vector<double> x, std::vector<double> z_l, std::vector<double> z_u,
-                std::vector<double> lambda, bool with_multipliers);
+  void setStart(std::vector<double> x, std::vector<double> z_l, std::vector<double> z_u, std::vector<double> lambda,
+                bool with_multipliers);
   const TnlpSolution& solution() const { return solution_; }
   /// The starting point of the last solve (primal, bound and constraint multipliers).
   const std::vector<double>& startX() const { return start_x_; }
@@ -50,8 +50,8 @@ public:
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override;
-  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
-                       Ipopt::Number* g_l, Ipopt::Number* g_u) override;
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m, Ipopt::Number* g_l,
+                       Ipopt::Number* g_u) override;
   bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
                           Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) override;
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number& obj_value) override;
@@ -67,10 +67,10 @@ public:
                              Ipopt::Number regularization_size, Ipopt::Number alpha_du, Ipopt::Number alpha_pr,
                              Ipopt::Index ls_trials, const Ipopt::IpoptData* ip_data,
                              Ipopt::IpoptCalculatedQuantities* ip_cq) override;
-  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
-                         const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
-                         const Ipopt::Number* g, const Ipopt::Number* lambda, Ipopt::Number obj_value,
-                         const Ipopt::IpoptData* ip_data, Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* z_L,
+                         const Ipopt::Number* z_U, Ipopt::Index m, const Ipopt::Number* g, const Ipopt::Number* lambda,
+                         Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
+                         Ipopt::IpoptCalculatedQuantities* ip_cq) override;
 
   /// Number of nonzeros of the constraint Jacobian and of the lower-triangular Hessian.
   int jacobianNonzeros() const;

@@ -42,12 +42,12 @@ namespace trolley_nmpc
 /// One tracked person as the NMPC gets it (frame of the state: map) [m, m/s, m^2, m^2/s^2].
 struct PersonPrediction
 {
-  double x{ 0.0 }, y{ 0.0 };    ///< position at the observation [m]
-  double vx{ 0.0 }, vy{ 0.0 };  ///< velocity [m/s]
+  double x{ 0.0 }, y{ 0.0 };                    ///< position at the observation [m]
+  double vx{ 0.0 }, vy{ 0.0 };                  ///< velocity [m/s]
   std::array<double, 4> position_covariance{};  ///< row-major 2x2 [m^2]; all 0: unknown
   std::array<double, 4> velocity_covariance{};  ///< row-major 2x2 [m^2/s^2]; all 0: unknown
-  double radius{ 0.25 };        ///< radius of the person's enclosing circle [m]
-  double age{ 0.0 };            ///< time from the observation to the state the controller solves from [s]
+  double radius{ 0.25 };                        ///< radius of the person's enclosing circle [m]
+  double age{ 0.0 };  ///< time from the observation to the state the controller solves from [s]
 };
 
 /// Track classes of trolley_msgs/Obstacle (CLASS_UNKNOWN, CLASS_PERSON, CLASS_STATIC).
@@ -96,7 +96,8 @@ int fillPeople(NmpcProblem& problem, const std::vector<PersonPrediction>& people
 
 /// Smallest gap between a body disc and a person's circle at state x: min |c_b - p_j| - r_b - r_j over
 /// the usable people (current positions, no prediction); +inf without people [m].
-double minPersonClearance(const State& x, const std::vector<BodyDisc>& bodies, const std::vector<PersonPrediction>& people);
+double minPersonClearance(const State& x, const std::vector<BodyDisc>& bodies,
+                          const std::vector<PersonPrediction>& people);
 
 /// Adds the people terms of stage k (1..T) at x_k, times `scale`, to whichever outputs are non-null:
 /// the cost `f`, its gradient `g` over x_k (6 entries) and the lower triangle (h[a][b], b <= a) of its

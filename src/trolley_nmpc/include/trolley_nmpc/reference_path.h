@@ -82,9 +82,8 @@ private:
 /// curvature +kappa followed by one of -kappa, each sweeping `sweep` [rad], sampled as `count`
 /// waypoints equally spaced in arc length (first = start, last = end). Defaults: start (0, 0,
 /// 0.41 deg), kappa 0.44 1/m, sweep 85.24 deg, 30 waypoints: total 6.76 m, ends at (4.500, 4.198).
-std::vector<Pose2> trackingPath(Pose2 start = { 0.0, 0.0, 0.41 * 3.14159265358979323846 / 180.0 },
-                                double kappa = 0.44, double sweep = 85.24 * 3.14159265358979323846 / 180.0,
-                                int count = 30);
+std::vector<Pose2> trackingPath(Pose2 start = { 0.0, 0.0, 0.41 * 3.14159265358979323846 / 180.0 }, double kappa = 0.44,
+                                double sweep = 85.24 * 3.14159265358979323846 / 180.0, int count = 30);
 
 }  // namespace trolley_nmpc
 

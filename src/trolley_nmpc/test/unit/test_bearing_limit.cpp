@@ -28,9 +28,10 @@ NmpcProblem sidewaysFromRest(const NmpcParams& prm)
   p.w_max_follower = prm.w_max_follower;
   const double c = 1.0 / prm.control_period;
   p.du_first = { prm.a_max_leader / c, prm.alpha_max_leader / c, prm.a_max_follower / c, prm.alpha_max_follower / c };
-  p.du = { prm.a_max_leader * p.dt, prm.alpha_max_leader * p.dt, prm.a_max_follower * p.dt, prm.alpha_max_follower * p.dt };
-  p.weights = { prm.p_leader, prm.p_follower, prm.q_leader, prm.q_follower, prm.lambda_r, prm.lambda_phi,
-                prm.r_v, prm.r_w, prm.w_eps, prm.w_workspace, prm.w_bearing, prm.bearing_soft_limit };
+  p.du = { prm.a_max_leader * p.dt, prm.alpha_max_leader * p.dt, prm.a_max_follower * p.dt,
+           prm.alpha_max_follower * p.dt };
+  p.weights = { prm.p_leader, prm.p_follower, prm.q_leader, prm.q_follower,  prm.lambda_r,  prm.lambda_phi,
+                prm.r_v,      prm.r_w,        prm.w_eps,    prm.w_workspace, prm.w_bearing, prm.bearing_soft_limit };
   p.refs.resize(p.horizon);
   for (int k = 0; k < p.horizon; ++k)
   {

@@ -164,7 +164,9 @@ TEST(ClosedLoop, CorridorIsBuiltOnAFreeMapAndTrackingHolds)
   for (int k = 1; k <= p.horizon; ++k)
   {
     const StageReference& ref = p.refs[k - 1];
-    const double pts[3][2] = { { ref.xL, ref.yL }, { ref.xF, ref.yF }, { 0.5 * (ref.xL + ref.xF), 0.5 * (ref.yL + ref.yF) } };
+    const double pts[3][2] = { { ref.xL, ref.yL },
+                               { ref.xF, ref.yF },
+                               { 0.5 * (ref.xL + ref.xF), 0.5 * (ref.yL + ref.yF) } };
     for (int j = 0; j < 6; ++j)
     {
       const HalfPlane& h = p.halfplanes[k - 1][j];

@@ -80,9 +80,11 @@ TEST(IpoptDerivativeChecker, SecondOrderNoErrors)
     {
       const std::string out = checkDerivatives(workspace, people);
       ASSERT_NE(out.find("Starting derivative checker for second derivatives"), std::string::npos)
-          << "derivative checker did not run:\n" << out.substr(0, 2000);
+          << "derivative checker did not run:\n"
+          << out.substr(0, 2000);
       EXPECT_EQ(out.find("Derivative checker detected"), std::string::npos)
-          << "errors reported (workspace " << workspace << ", people " << people << "):\n" << out.substr(0, 6000);
+          << "errors reported (workspace " << workspace << ", people " << people << "):\n"
+          << out.substr(0, 6000);
       EXPECT_NE(out.find("No errors detected by derivative checker"), std::string::npos) << out.substr(0, 2000);
     }
 }

@@ -17,9 +17,9 @@ using trolley_nmpc::NmpcTnlp;
 
 namespace
 {
-constexpr double kStep = 1e-6;      // central-difference step
-constexpr double kRelTol = 1e-5;    // relative tolerance on each derivative entry
-constexpr double kAbsTol = 1e-5;    // absolute floor
+constexpr double kStep = 1e-6;    // central-difference step
+constexpr double kRelTol = 1e-5;  // relative tolerance on each derivative entry
+constexpr double kAbsTol = 1e-5;  // absolute floor
 
 NmpcProblem randomProblem(std::mt19937& rng, int horizon, bool workspace, bool people)
 {
@@ -29,8 +29,8 @@ NmpcProblem randomProblem(std::mt19937& rng, int horizon, bool workspace, bool p
   p.dt = 0.1;
   p.l = 1.5929;
   const double th = u(rng) * M_PI;
-  p.x0 = { 0.8 * std::cos(th), 0.8 * std::sin(th), th + 0.3 * u(rng), -0.8 * std::cos(th), -0.8 * std::sin(th),
-           th + 0.3 * u(rng) };
+  p.x0 = { 0.8 * std::cos(th),  0.8 * std::sin(th),  th + 0.3 * u(rng),
+           -0.8 * std::cos(th), -0.8 * std::sin(th), th + 0.3 * u(rng) };
   p.u_prev = { 0.3 * u(rng), 0.5 * u(rng), 0.3 * u(rng), 0.5 * u(rng) };
   p.v_max_leader.assign(horizon, 0.6);
   p.v_max_follower.assign(horizon, 0.7);
@@ -112,8 +112,7 @@ void expectNear(double analytic, double numeric, const std::string& what)
 
 /// (workspace constraints, people terms)
 class Derivatives : public ::testing::TestWithParam<std::tuple<bool, bool>>
-{
-};
+{};
 
 /// Number of active (body, person, stage) terms at z: a people test that checks no term is vacuous.
 int activePeopleTerms(const NmpcProblem& p, const std::vector<double>& z)

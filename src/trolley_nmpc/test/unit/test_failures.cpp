@@ -76,8 +76,7 @@ struct Fixture : public ::testing::Test
     }
     EXPECT_LT(cycles, 200);
     // Ramp time bounded by the tightest acceleration bound: v / a_max.
-    EXPECT_LE(cycles * controller.params().control_period,
-              std::abs(base[0]) / controller.params().a_max_leader + 0.1);
+    EXPECT_LE(cycles * controller.params().control_period, std::abs(base[0]) / controller.params().a_max_leader + 0.1);
   }
 
   NmpcController controller;

@@ -17,7 +17,7 @@ namespace
 constexpr double kClearanceTolerance = 0.05;  // below the social distance, from the soft constraint [m]
 // |r - l|: the stack's soft distance constraint yields a little while a person's term pushes a robot [m]
 constexpr double kMaxStretchNearPeople = 0.03;
-double kWBearingHard = 1.0e6;  // config/nmpc.yaml's
+double kWBearingHard = 1.0e6;                 // config/nmpc.yaml's
 constexpr double kMaxStretchHeldBack = 0.05;  // |r - l| while a person on the path holds the assembly back [m]
 
 /// Straight path along y = 0 from x = 0 to `length` (an open area: no map).
@@ -34,7 +34,7 @@ ClosedLoopConfig peopleConfig(double length)
 {
   ClosedLoopConfig cfg;
   cfg.path = straightPath(length);
-  cfg.params.max_cpu_time = 2.0;  // deterministic: never cut by wall time in the test
+  cfg.params.max_cpu_time = 2.0;       // deterministic: never cut by wall time in the test
   cfg.params.people_avoidance = true;  // off by default (config/nmpc.yaml): on with passing
   cfg.params.real_time_iterations = 1;
   cfg.params.real_time_max_violation = 0.01;
@@ -168,8 +168,8 @@ TEST(PeopleTerms, KeepTheKktStructureWhateverTheNumberOfPeople)
   {
     if (i == 1)
       after_first = linearSolverCounters();
-    controller.setPeople(i % 20 < 10 ? std::vector<PersonPrediction>{} :
-                                       std::vector<PersonPrediction>{ person(2.0, 1.5), person(3.0, -1.6, -0.3, 0.0) });
+    controller.setPeople(i % 20 < 10 ? std::vector<PersonPrediction>{}
+                                     : std::vector<PersonPrediction>{ person(2.0, 1.5), person(3.0, -1.6, -0.3, 0.0) });
     const CycleOutput out = controller.step(x, BehaviorRequest{});
     ASSERT_TRUE(out.solved) << out.message;
     EXPECT_EQ(out.people, i % 20 < 10 ? 0 : 2);
@@ -227,8 +227,8 @@ TEST(PeopleClosedLoop, PassesAStandingPersonBesideThePathAtTheSocialDistance)
 TEST(PeopleClosedLoop, PassesAPersonWalkingTowardItAtTheSocialDistance)
 {
   // Head-on along the path, 1.3 m to its side, 0.5 m/s.
-  expectPassesAtTheSocialDistance([](double t) { return std::vector<PersonPrediction>{ person(11.0 - 0.5 * t, -1.3, -0.5, 0.0) }; },
-                                  10.0);
+  expectPassesAtTheSocialDistance(
+      [](double t) { return std::vector<PersonPrediction>{ person(11.0 - 0.5 * t, -1.3, -0.5, 0.0) }; }, 10.0);
 }
 
 TEST(PeopleClosedLoop, APersonStandingOnThePathIsNotApproachedBeyondTheSocialDistance)

@@ -102,13 +102,14 @@ struct Loop : public ::testing::Test
     // A stop with a state ramps within a_max / alpha_max; a blind one (no state) at the drivers'
     // max_deceleration, the fastest neither driver clips.
     const bool blind = cause == StopCause::kStateUnavailable;
-    const double lim[4] = { blind ? p.leader_driver.max_deceleration : std::min(p.a_max_leader, p.leader_driver.max_deceleration),
-                            blind ? p.leader_driver.max_angular_deceleration :
-                                    std::min(p.alpha_max_leader, p.leader_driver.max_angular_deceleration),
-                            blind ? p.follower_driver.max_deceleration :
-                                    std::min(p.a_max_follower, p.follower_driver.max_deceleration),
-                            blind ? p.follower_driver.max_angular_deceleration :
-                                    std::min(p.alpha_max_follower, p.follower_driver.max_angular_deceleration) };
+    const double lim[4] = {
+      blind ? p.leader_driver.max_deceleration : std::min(p.a_max_leader, p.leader_driver.max_deceleration),
+      blind ? p.leader_driver.max_angular_deceleration
+            : std::min(p.alpha_max_leader, p.leader_driver.max_angular_deceleration),
+      blind ? p.follower_driver.max_deceleration : std::min(p.a_max_follower, p.follower_driver.max_deceleration),
+      blind ? p.follower_driver.max_angular_deceleration
+            : std::min(p.alpha_max_follower, p.follower_driver.max_angular_deceleration)
+    };
     double stop_time = 0.0;
     for (int j = 0; j < 4; ++j)
       stop_time = std::max(stop_time, std::abs(base[j]) / lim[j]);
@@ -175,7 +176,8 @@ TEST(Staleness, OnARobotTheRuleIsThePlainAgeCheck)
       const Age r = checkAge(a, now, timeout);
       EXPECT_NEAR(r.wall, r.ros, 1e-12);
       // The old rule: now - stamp > timeout, in ROS time; the two-clock rule gives the same.
-      EXPECT_EQ(r.freshness == Freshness::Stale, now.ros - a.stamp > timeout) << "age " << age << " latency " << latency;
+      EXPECT_EQ(r.freshness == Freshness::Stale, now.ros - a.stamp > timeout)
+          << "age " << age << " latency " << latency;
       EXPECT_EQ(checkAge(a, now, timeout, true).freshness, r.freshness) << "age " << age << " latency " << latency;
     }
 }
@@ -202,8 +204,7 @@ TEST(Staleness, SimFasterThanWall)
   a.at = { 10.15, 500.0 };
   EXPECT_EQ(checkAge(a, { 10.5, 500.06 }, timeout, true).freshness, Freshness::Stale);
   // No wall clock: ROS time only.
-  EXPECT_EQ(checkAge(a, { 10.5, std::numeric_limits<double>::quiet_NaN() }, timeout, true).freshness,
-            Freshness::Stale);
+  EXPECT_EQ(checkAge(a, { 10.5, std::numeric_limits<double>::quiet_NaN() }, timeout, true).freshness, Freshness::Stale);
   // From the future.
   EXPECT_EQ(checkAge(a, { 9.7, 500.0 }, timeout).freshness, Freshness::FromFuture);
 }
@@ -216,7 +217,8 @@ TEST_F(Loop, InvalidStateMidMotionGivesCoordinatedStopThenRampsUpFromRest)
   ASSERT_GT(std::abs(base[0]), 0.3);
   ASSERT_GT(std::abs(base[2]), 0.3);
   // The estimator marks the state invalid (e.g. "follower odom stale"): no state for the controller.
-  expectCoordinatedStop(base, StopCause::kStateUnavailable, [this] { publishState(false, "follower odom stale 0.62 s"); });
+  expectCoordinatedStop(base, StopCause::kStateUnavailable,
+                        [this] { publishState(false, "follower odom stale 0.62 s"); });
   // Stays at rest while the state is invalid.
   for (int i = 0; i < 10; ++i)
   {
@@ -357,7 +359,8 @@ TEST_F(Loop, StaleStateMidMotionGivesCoordinatedStop)
   // That cycle was the first step of the stop from the command before.
   for (int j = 0; j < 4; ++j)
     EXPECT_NEAR(c.out.command[j], c.out.stop_factor * base[j], 1e-9);
-  expectCoordinatedStop(base, StopCause::kStateUnavailable, [] {}, c.out.stop_factor, &c.out.command);
+  expectCoordinatedStop(
+      base, StopCause::kStateUnavailable, [] {}, c.out.stop_factor, &c.out.command);
 }
 
 TEST_F(Loop, NeverReceivedStateGivesZero)
@@ -394,7 +397,8 @@ TEST_F(Loop, StaleBehaviorGivesCoordinatedStop)
   ASSERT_GT(base[0], 0.1);
   for (int j = 0; j < 4; ++j)
     EXPECT_NEAR(c.out.command[j], c.out.stop_factor * base[j], 1e-9);
-  expectCoordinatedStop(base, StopCause::kBehaviorStale, [this] { publishState(); }, c.out.stop_factor, &c.out.command);
+  expectCoordinatedStop(
+      base, StopCause::kBehaviorStale, [this] { publishState(); }, c.out.stop_factor, &c.out.command);
 }
 
 TEST_F(Loop, PathWithdrawnMidMotionGivesCoordinatedStop)

@@ -25,8 +25,8 @@ public:
   /// @param tolerance           dilation radius of explained(x, y) [m]
   /// @param unknown_is_background  unknown cells (-1) and points outside the map count as background
   /// @param max_tolerance       largest tolerance explained(x, y, tolerance) honours (>= tolerance) [m]
-  void build(const trolley::Grid& grid, double tolerance, int occupied_threshold = 65, bool unknown_is_background = true,
-             double max_tolerance = 0.0);
+  void build(const trolley::Grid& grid, double tolerance, int occupied_threshold = 65,
+             bool unknown_is_background = true, double max_tolerance = 0.0);
 
   bool ready() const { return !dist_.empty(); }
 

@@ -32,27 +32,27 @@ namespace trolley_obstacle_detect
 /// Detector parameters (SI units). One validate() for start-up and reconfigure.
 struct DetectorParams
 {
-  double min_range{ 0.4 };          ///< drop returns closer to the sensor (own marker, mount) [m]
-  double max_range{ 12.0 };         ///< drop returns farther away [m]
-  double ground_z_max{ 0.15 };      ///< points below this height above the floor are ground [m]
-  double max_z{ 2.3 };              ///< points above this height are ignored (ceiling, signs) [m]
-  double map_tolerance{ 0.2 };      ///< points within this of an occupied map cell are background [m]
+  double min_range{ 0.4 };      ///< drop returns closer to the sensor (own marker, mount) [m]
+  double max_range{ 12.0 };     ///< drop returns farther away [m]
+  double ground_z_max{ 0.15 };  ///< points below this height above the floor are ground [m]
+  double max_z{ 2.3 };          ///< points above this height are ignored (ceiling, signs) [m]
+  double map_tolerance{ 0.2 };  ///< points within this of an occupied map cell are background [m]
   /// Growth of map_tolerance per metre of the point's range: a heading error of the localisation
   /// moves a wall at range r by r * error (1 deg: 0.017 m/m) [m/m]; 0: a constant tolerance
   double map_tolerance_per_m{ 0.0 };
   bool unknown_is_background{ true };  ///< unknown map cells / outside the map count as background
-  double assembly_margin{ 0.15 };   ///< growth of the robot and stack boxes [m]
-  double cell_size{ 0.1 };          ///< ground-plane bin of the foreground [m]
-  int min_cell_points{ 2 };         ///< cells with fewer points are noise [-]
-  double cluster_tolerance{ 0.3 };  ///< Euclidean clustering distance between cell centroids [m]
-  int min_cluster_points{ 10 };     ///< clusters with fewer points are dropped [-]
+  double assembly_margin{ 0.15 };      ///< growth of the robot and stack boxes [m]
+  double cell_size{ 0.1 };             ///< ground-plane bin of the foreground [m]
+  int min_cell_points{ 2 };            ///< cells with fewer points are noise [-]
+  double cluster_tolerance{ 0.3 };     ///< Euclidean clustering distance between cell centroids [m]
+  int min_cluster_points{ 10 };        ///< clusters with fewer points are dropped [-]
   /// Clusters whose half largest extent (+ half a cell) is larger are not reported (unmapped
   /// structure); the reported radius is the one around the centroid [m]
   double max_obstacle_radius{ 1.2 };
-  double person_min_radius{ 0.08 }; ///< person-like footprint radius range [m]
-  double person_max_radius{ 0.6 };  ///< [m]
-  double person_min_top{ 0.9 };     ///< a person-like cluster reaches at least this high [m]
-  double person_max_top{ 2.3 };     ///< [m]
+  double person_min_radius{ 0.08 };  ///< person-like footprint radius range [m]
+  double person_max_radius{ 0.6 };   ///< [m]
+  double person_min_top{ 0.9 };      ///< a person-like cluster reaches at least this high [m]
+  double person_max_top{ 2.3 };      ///< [m]
   /// A person-like cluster spans at least this height (z_max - z_min); a thinner one is a horizontal
   /// surface seen from above (a cart's top: its ring arcs make clusters of their own) [m]
   double person_min_span{ 0.2 };
@@ -72,14 +72,14 @@ const trolley::ParamTable<DetectorParams>& detectorParamTable();
 /// The nodelet's frame pairing, state and tf timing (config/obstacles.yaml; cfg/Detector.cfg's timing).
 struct NodeSettings
 {
-  std::string map_frame{ "map" };  ///< frame of /map, the obstacles and the tf lookups
-  bool use_follower{ true };       ///< also use /follower/lidar/points
-  double pair_tolerance{ 0.02 };   ///< leader and follower clouds this close in time are paired at once [s]
-  double follower_max_age{ 0.15 }; ///< a waiting leader cloud takes a follower cloud up to this far apart [s]
-  double primary_timeout{ 0.5 };   ///< no leader cloud for this long: follower clouds alone [s]
-  double state_timeout{ 0.3 };     ///< /trolley/state must be this close to the cloud's stamp [s]
-  double tf_wait{ 0.05 };          ///< wait this long (ROS time) for tf map->lidar at the cloud's stamp [s]
-  double tf_tolerance{ 0.1 };      ///< then accept the latest tf this close to the cloud's stamp [s]
+  std::string map_frame{ "map" };   ///< frame of /map, the obstacles and the tf lookups
+  bool use_follower{ true };        ///< also use /follower/lidar/points
+  double pair_tolerance{ 0.02 };    ///< leader and follower clouds this close in time are paired at once [s]
+  double follower_max_age{ 0.15 };  ///< a waiting leader cloud takes a follower cloud up to this far apart [s]
+  double primary_timeout{ 0.5 };    ///< no leader cloud for this long: follower clouds alone [s]
+  double state_timeout{ 0.3 };      ///< /trolley/state must be this close to the cloud's stamp [s]
+  double tf_wait{ 0.05 };           ///< wait this long (ROS time) for tf map->lidar at the cloud's stamp [s]
+  double tf_tolerance{ 0.1 };       ///< then accept the latest tf this close to the cloud's stamp [s]
 };
 const trolley::ParamTable<NodeSettings>& nodeSettingsTable();
 

@@ -29,10 +29,10 @@ struct Wall
 struct Person
 {
   int id{ 0 };
-  double x{ 0.0 }, y{ 0.0 };   ///< [m]
-  double vx{ 0.0 }, vy{ 0.0 }; ///< [m/s]
-  double radius{ 0.25 };       ///< [m]
-  double height{ 1.75 };       ///< [m]
+  double x{ 0.0 }, y{ 0.0 };    ///< [m]
+  double vx{ 0.0 }, vy{ 0.0 };  ///< [m/s]
+  double radius{ 0.25 };        ///< [m]
+  double height{ 1.75 };        ///< [m]
 };
 
 /// An upright box [m]: centre, heading, half sizes, height above the floor.
@@ -48,10 +48,10 @@ struct LidarModel
 {
   int columns{ 1024 };
   int rings{ 128 };
-  double fov_down{ -0.3927 };  ///< lowest ring elevation [rad] (-22.5 deg)
-  double fov_up{ 0.3927 };     ///< highest ring elevation [rad]
-  double max_range{ 60.0 };    ///< [m]
-  double range_sigma{ 0.015 }; ///< range noise [m]
+  double fov_down{ -0.3927 };   ///< lowest ring elevation [rad] (-22.5 deg)
+  double fov_up{ 0.3927 };      ///< highest ring elevation [rad]
+  double max_range{ 60.0 };     ///< [m]
+  double range_sigma{ 0.015 };  ///< range noise [m]
 };
 
 /// One return in the sensor frame. Rays without a return give NaN coordinates (organised cloud).
@@ -74,8 +74,8 @@ public:
     double x, y, radius, z_min, z_max;
   };
   std::vector<Cylinder> markers;  ///< reflective marker(s), labelled as assembly
-  double bounce_x{ 0.0 };  ///< if > 0, people bounce back at |x| = bounce_x [m]
-  double bounce_y{ 0.0 };  ///< if > 0, people bounce back at |y| = bounce_y [m]
+  double bounce_x{ 0.0 };         ///< if > 0, people bounce back at |x| = bounce_x [m]
+  double bounce_y{ 0.0 };         ///< if > 0, people bounce back at |y| = bounce_y [m]
 
   /// Places the assembly: robot chassis boxes (height 0.5 m), the stack body (trolley height) and
   /// the leader's marker cylinder, all from `assembly`.
@@ -95,9 +95,9 @@ public:
 /// Frame score of reported tracks against the true people.
 struct Score
 {
-  int eligible{ 0 };   ///< people within `radius` of the leader, visible (>= min_points returns) and clear
-                       ///< of walls and the assembly
-  int detected{ 0 };   ///< of those, with a reported track within `match` [m]
+  int eligible{ 0 };      ///< people within `radius` of the leader, visible (>= min_points returns) and clear
+                          ///< of walls and the assembly
+  int detected{ 0 };      ///< of those, with a reported track within `match` [m]
   int false_tracks{ 0 };  ///< reported tracks farther than `match` from every person
 };
 

@@ -38,9 +38,9 @@ namespace trolley_obstacle_detect
 /// One clustered detection on the ground plane (map frame).
 struct Detection
 {
-  double x{ 0.0 };         ///< centroid [m]
-  double y{ 0.0 };         ///< [m]
-  double radius{ 0.0 };    ///< enclosing circle radius [m]
+  double x{ 0.0 };            ///< centroid [m]
+  double y{ 0.0 };            ///< [m]
+  double radius{ 0.0 };       ///< enclosing circle radius [m]
   bool person_like{ false };  ///< the cluster's size and height fit a person
   /// Axis-aligned extent of the cluster's points in the map frame [m]; NaN: the centroid only.
   double min_x{ NAN }, min_y{ NAN }, max_x{ NAN }, max_y{ NAN };
@@ -49,20 +49,20 @@ struct Detection
 /// Tracker parameters (SI units).
 struct TrackerParams
 {
-  double gate{ 0.8 };            ///< max distance detection <-> predicted track for association [m]
-  double sigma_accel{ 1.5 };     ///< process noise: white acceleration [m/s^2]
-  double sigma_meas{ 0.08 };     ///< measurement noise of a cluster centroid [m]
+  double gate{ 0.8 };                 ///< max distance detection <-> predicted track for association [m]
+  double sigma_accel{ 1.5 };          ///< process noise: white acceleration [m/s^2]
+  double sigma_meas{ 0.08 };          ///< measurement noise of a cluster centroid [m]
   double initial_speed_sigma{ 1.0 };  ///< initial velocity uncertainty of a new track [m/s]
-  int confirm_hits{ 2 };         ///< hits before a tentative track is confirmed (and published) [-]
-  int max_misses{ 5 };           ///< a confirmed track dies after this many consecutive misses [-]
-  int publish_max_misses{ 2 };   ///< confirmed tracks are reported while missed at most this often [-]
-  double max_dt{ 1.0 };          ///< a gap longer than this between frames restarts tracking [s]
-  double class_smoothing{ 0.3 }; ///< EMA weight of the newest person-like vote [-]
-  double static_time{ 3.0 };     ///< a non-person track still for longer than this is static [s]
-  double still_speed{ 0.5 };     ///< "still": filtered speed at most this [m/s] ...
-  double still_radius{ 0.25 };   ///< ... and within this of where it came to rest [m]
-  double still_size_factor{ 0.3 };  ///< non-person tracks: still within still_radius + this x radius, any speed [-]
-  double inherit_time{ 3.0 };       ///< a still track's place is remembered this long after it died; 0: off [s]
+  int confirm_hits{ 2 };              ///< hits before a tentative track is confirmed (and published) [-]
+  int max_misses{ 5 };                ///< a confirmed track dies after this many consecutive misses [-]
+  int publish_max_misses{ 2 };        ///< confirmed tracks are reported while missed at most this often [-]
+  double max_dt{ 1.0 };               ///< a gap longer than this between frames restarts tracking [s]
+  double class_smoothing{ 0.3 };      ///< EMA weight of the newest person-like vote [-]
+  double static_time{ 3.0 };          ///< a non-person track still for longer than this is static [s]
+  double still_speed{ 0.5 };          ///< "still": filtered speed at most this [m/s] ...
+  double still_radius{ 0.25 };        ///< ... and within this of where it came to rest [m]
+  double still_size_factor{ 0.3 };    ///< non-person tracks: still within still_radius + this x radius, any speed [-]
+  double inherit_time{ 3.0 };         ///< a still track's place is remembered this long after it died; 0: off [s]
 
   /// Throws std::invalid_argument naming the first bad parameter (trackerParamTable().check() plus
   /// publish_max_misses <= max_misses).
@@ -76,13 +76,13 @@ const trolley::ParamTable<TrackerParams>& trackerParamTable();
 struct Track
 {
   std::uint32_t id{ 0 };
-  double x{ 0.0 }, y{ 0.0 };     ///< [m]
-  double vx{ 0.0 }, vy{ 0.0 };   ///< [m/s]
-  double radius{ 0.0 };          ///< smoothed radius [m]
-  double person_score{ 0.0 };    ///< EMA of person-like votes in [0, 1]
-  double confidence{ 0.0 };      ///< [0, 1]
-  int hits{ 0 };                 ///< total associated detections
-  int misses{ 0 };               ///< consecutive frames without a detection
+  double x{ 0.0 }, y{ 0.0 };    ///< [m]
+  double vx{ 0.0 }, vy{ 0.0 };  ///< [m/s]
+  double radius{ 0.0 };         ///< smoothed radius [m]
+  double person_score{ 0.0 };   ///< EMA of person-like votes in [0, 1]
+  double confidence{ 0.0 };     ///< [0, 1]
+  int hits{ 0 };                ///< total associated detections
+  int misses{ 0 };              ///< consecutive frames without a detection
   bool confirmed{ false };
   double still_time{ 0.0 };  ///< time the track has stayed still (still_speed, still_radius) [s]
   bool is_static{ false };   ///< not person-like and still for longer than static_time

@@ -30,10 +30,7 @@ struct SceneRun
   int eligible = 0, detected = 0, false_tracks = 0, frames = 0;
   double yaw_error = 0.0;  ///< heading error of the poses given to the detector (localisation) [rad]
 
-  SceneRun()
-  {
-    follower = { leader.x - assembly.stackLength(), 0.0, 0.0 };
-  }
+  SceneRun() { follower = { leader.x - assembly.stackLength(), 0.0, 0.0 }; }
   void setScene(const syn::Scene& s)
   {
     scene = s;
@@ -98,7 +95,7 @@ TEST(Background, MapMaskDilatesByTheTolerance)
   // Per-point tolerances up to the build's maximum (0.6 m).
   tod::StaticBackground wide;
   wide.build(g, 0.2, 65, true, 0.6);
-  EXPECT_FALSE(wide.explained(1.45, 1.05));       // the default tolerance stays 0.2 m
+  EXPECT_FALSE(wide.explained(1.45, 1.05));  // the default tolerance stays 0.2 m
   EXPECT_TRUE(wide.explained(1.45, 1.05, 0.4));
   EXPECT_FALSE(wide.explained(1.55, 1.05, 0.4));
   EXPECT_TRUE(wide.explained(1.55, 1.05, 10.0));  // capped at 0.6 m (+ half a cell)
@@ -113,7 +110,7 @@ TEST(Background, AssemblyFootprintCoversRobotsAndStack)
   const double l = a.stackLength();
   fp.setPose({ 0.0, 0.0, 0.3 }, { -l, 0.0, -0.2 });
   EXPECT_TRUE(fp.contains(0.0, 0.0));
-  EXPECT_TRUE(fp.contains(-0.5 * l, 0.3));   // stack, within width/2 + margin = 0.38
+  EXPECT_TRUE(fp.contains(-0.5 * l, 0.3));  // stack, within width/2 + margin = 0.38
   EXPECT_FALSE(fp.contains(-0.5 * l, 0.45));
   EXPECT_TRUE(fp.contains(-l, 0.0));
   EXPECT_FALSE(fp.contains(1.0, 0.0));

@@ -13,8 +13,8 @@ TEST(ParamDrift, CfgDefaultsAreTheStructDefaults)
 {
   const auto cfg = trolley::configDefaults<DetectorConfig>();
   ASSERT_GT(cfg.size(), 15u);
-  EXPECT_EQ(trolley::cfgDrift(cfg, { trolley::tableDefaults(detectorParamTable()),
-                                     trolley::tableDefaults(nodeSettingsTable()) }),
+  EXPECT_EQ(trolley::cfgDrift(
+                cfg, { trolley::tableDefaults(detectorParamTable()), trolley::tableDefaults(nodeSettingsTable()) }),
             "");
 }
 
@@ -26,8 +26,9 @@ TEST(ParamDrift, EveryYamlKeyIsATableEntryWithAValidValue)
   for (const auto& kv : yaml)
     (kv.first.rfind("tracker/", 0) == 0 ? tracker : top).push_back(kv);
   EXPECT_EQ(trolley::yamlDrift(top, detectorParamTable(), nodeSettingsTable()), "");
-  EXPECT_EQ(trolley::yamlDrift(trolley::yamlValues(TROLLEY_CONFIG_DIR "/obstacles.yaml", "tracker"), trackerParamTable()),
-            "");
+  EXPECT_EQ(
+      trolley::yamlDrift(trolley::yamlValues(TROLLEY_CONFIG_DIR "/obstacles.yaml", "tracker"), trackerParamTable()),
+      "");
   EXPECT_EQ(tracker.size(), trackerParamTable().entries().size());
 }
 

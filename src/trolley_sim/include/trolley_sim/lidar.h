@@ -38,11 +38,11 @@ enum class Material : uint8_t
 struct LidarObject
 {
   bool is_circle{ true };
-  Vec2 centre;            ///< circle centre [m] (map frame)
-  double radius{ 0.0 };   ///< circle radius [m]
-  OrientedBox box;        ///< used when !is_circle
-  double z_min{ 0.0 };    ///< [m]
-  double z_max{ 1.0 };    ///< [m]
+  Vec2 centre;           ///< circle centre [m] (map frame)
+  double radius{ 0.0 };  ///< circle radius [m]
+  OrientedBox box;       ///< used when !is_circle
+  double z_min{ 0.0 };   ///< [m]
+  double z_max{ 1.0 };   ///< [m]
   Material material{ Material::Person };
 };
 
@@ -51,8 +51,8 @@ struct LidarPoint
 {
   float x, y, z;
   float intensity;
-  uint16_t ring;     ///< 0 = top beam (highest elevation), as the Ouster driver numbers them
-  Material material; ///< truth, for tests
+  uint16_t ring;      ///< 0 = top beam (highest elevation), as the Ouster driver numbers them
+  Material material;  ///< truth, for tests
 };
 
 /// Sensor pose in the map frame: position [m] and yaw [rad] (the sensor is level).
@@ -74,8 +74,8 @@ public:
   double elevation(int ring) const { return elevation_[static_cast<std::size_t>(ring)]; }
 
   /// Casts one full revolution. `out` is cleared and filled with valid returns only.
-  void scan(const World& world, const LidarPose& pose, const std::vector<LidarObject>& objects,
-            std::mt19937_64& rng, std::vector<LidarPoint>& out);
+  void scan(const World& world, const LidarPose& pose, const std::vector<LidarObject>& objects, std::mt19937_64& rng,
+            std::vector<LidarPoint>& out);
 
 private:
   float intensity(Material m) const;

@@ -114,8 +114,8 @@ struct PendingLocalization
   double publish_at{ 0.0 };  ///< sim-relative [s]
   double stamp{ 0.0 };       ///< measurement time, sim-relative [s]
   std::size_t robot{ 0 };
-  Pose2 estimate;            ///< map -> base_link estimate [m, m, rad]
-  bool have_odom{ false };   ///< `odom` holds odom -> base_link at the measurement time (direct mode)
+  Pose2 estimate;           ///< map -> base_link estimate [m, m, rad]
+  bool have_odom{ false };  ///< `odom` holds odom -> base_link at the measurement time (direct mode)
   Pose2 odom;
 };
 

@@ -40,8 +40,8 @@ struct Person
   /// waypoint (they enter and leave through doors): while gone they are parked far outside the
   /// map, so that nothing (LiDAR, collisions, forces) sees them.
   bool gone{ false };
-  Vec2 home;                    ///< where they enter the scene [m]
-  double stuck_for{ 0.0 };      ///< how long they have queued behind a body standing still [s]
+  Vec2 home;                ///< where they enter the scene [m]
+  double stuck_for{ 0.0 };  ///< how long they have queued behind a body standing still [s]
 };
 
 class Crowd
@@ -61,8 +61,8 @@ public:
   /// Takes a person out of the scene (see Person::gone).
   static void park(Person& p);
 
-  void add(const Vec2& position, const std::vector<Vec2>& route, double speed, std::size_t next = 0,
-           bool loop = true, double start_time = 0.0);
+  void add(const Vec2& position, const std::vector<Vec2>& route, double speed, std::size_t next = 0, bool loop = true,
+           double start_time = 0.0);
 
   /// Advances every person by dt [s] among the walls and the given body boxes. `velocities` (empty, or
   /// one per body [m/s]) are the bodies' velocities: people evade a moving body at the predicted
@@ -94,7 +94,7 @@ private:
   /// one they were heading for (a one-way route then ends at their door, `home`, where they leave).
   static void turnRound(Person& me);
 
-  std::vector<char> queued_;  ///< per body: the person being stepped queues behind it
+  std::vector<char> queued_;       ///< per body: the person being stepped queues behind it
   bool queued_at_still_{ false };  ///< the person being stepped queues behind a body standing still
 };
 

@@ -26,14 +26,14 @@ struct Pose2
 /// (`loop: false`: they stay at the last waypoint). They stand still until `start_time`.
 struct PersonGroup
 {
-  int count{ 1 };                ///< people on this route
-  std::vector<Vec2> route;       ///< waypoints in the map frame [m] (>= 2)
-  double speed{ 1.0 };           ///< desired walking speed [m/s]
-  double speed_sigma{ 0.1 };     ///< per-person spread of the desired speed [m/s]
-  double spacing{ 2.0 };         ///< distance between consecutive people along the route [m]
-  double start_offset{ 0.0 };    ///< arc length along the route where the first person starts [m]
-  bool loop{ true };             ///< false: walk the route once and stay at its last waypoint
-  double start_time{ 0.0 };      ///< sim time when they start walking [s]
+  int count{ 1 };              ///< people on this route
+  std::vector<Vec2> route;     ///< waypoints in the map frame [m] (>= 2)
+  double speed{ 1.0 };         ///< desired walking speed [m/s]
+  double speed_sigma{ 0.1 };   ///< per-person spread of the desired speed [m/s]
+  double spacing{ 2.0 };       ///< distance between consecutive people along the route [m]
+  double start_offset{ 0.0 };  ///< arc length along the route where the first person starts [m]
+  bool loop{ true };           ///< false: walk the route once and stay at its last waypoint
+  double start_time{ 0.0 };    ///< sim time when they start walking [s]
 };
 
 /// A fault injected at a given sim time (the fault campaign of issue 17, see the README's table).
@@ -93,23 +93,23 @@ bool parseFaultType(const std::string& name, Fault::Type& type);
 /// Speed limits the scenario asks of the motion planner (the paper's per-experiment values).
 struct SpeedLimits
 {
-  double leader_v_max{ 0.6 };     ///< [m/s]
-  double follower_v_max{ 0.7 };   ///< [m/s]
-  double w_max{ 1.0 };            ///< [rad/s]
-  double a_max{ 0.5 };            ///< [m/s^2]
-  double alpha_max{ 1.0 };        ///< [rad/s^2]
+  double leader_v_max{ 0.6 };    ///< [m/s]
+  double follower_v_max{ 0.7 };  ///< [m/s]
+  double w_max{ 1.0 };           ///< [rad/s]
+  double a_max{ 0.5 };           ///< [m/s^2]
+  double alpha_max{ 1.0 };       ///< [rad/s^2]
 };
 
 struct Scenario
 {
   std::string name{ "unnamed" };
-  std::string map;                ///< map YAML, relative to the workspace's maps/ [-]
-  int trolley_count{ 3 };         ///< must match /trolley/assembly/trolley_count
-  Pose2 start;                    ///< assembly reference point at t = 0 [m, m, rad]
-  Pose2 goal;                     ///< goal of the reference point [m, m, rad]
+  std::string map;         ///< map YAML, relative to the workspace's maps/ [-]
+  int trolley_count{ 3 };  ///< must match /trolley/assembly/trolley_count
+  Pose2 start;             ///< assembly reference point at t = 0 [m, m, rad]
+  Pose2 goal;              ///< goal of the reference point [m, m, rad]
   SpeedLimits limits;
-  unsigned int seed{ 1 };         ///< seeds every random process of the run
-  double duration{ 120.0 };       ///< suggested run length [s]
+  unsigned int seed{ 1 };    ///< seeds every random process of the run
+  double duration{ 120.0 };  ///< suggested run length [s]
   std::vector<PersonGroup> people;
   std::vector<Fault> faults;
   std::vector<SceneObject> objects;  ///< unmapped objects (key `objects`)

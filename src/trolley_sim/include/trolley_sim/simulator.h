@@ -55,17 +55,17 @@ enum class ActuationMode
 /// State of one simulated robot.
 struct RobotState
 {
-  Pose2 pose;                          ///< true pose of the rotation centre (map) [m, m, rad]
-  double v{ 0.0 };                     ///< true forward ground speed [m/s]
-  double omega{ 0.0 };                 ///< true yaw rate [rad/s]
-  std::array<double, 2> wheel_pos{};   ///< [left, right] wheel angle [rad]
-  std::array<double, 2> wheel_vel{};   ///< [left, right] wheel speed [rad/s]
-  Pose2 odom;                          ///< wheel odometry from the start (odom frame)
-  double odom_v{ 0.0 };                ///< [m/s]
-  double odom_omega{ 0.0 };            ///< [rad/s]
-  bool quick_stop{ false };            ///< driver mode: the drives quick-stop by themselves (their wheel
-                                       ///< commands stopped; false before the first command)
-  bool runaway{ false };               ///< moving without a controller for longer than runaway/time
+  Pose2 pose;                         ///< true pose of the rotation centre (map) [m, m, rad]
+  double v{ 0.0 };                    ///< true forward ground speed [m/s]
+  double omega{ 0.0 };                ///< true yaw rate [rad/s]
+  std::array<double, 2> wheel_pos{};  ///< [left, right] wheel angle [rad]
+  std::array<double, 2> wheel_vel{};  ///< [left, right] wheel speed [rad/s]
+  Pose2 odom;                         ///< wheel odometry from the start (odom frame)
+  double odom_v{ 0.0 };               ///< [m/s]
+  double odom_omega{ 0.0 };           ///< [rad/s]
+  bool quick_stop{ false };           ///< driver mode: the drives quick-stop by themselves (their wheel
+                                      ///< commands stopped; false before the first command)
+  bool runaway{ false };              ///< moving without a controller for longer than runaway/time
 };
 
 /// What tells the simulator that a robot still has a controller (see RunawayParams).
@@ -79,13 +79,13 @@ enum class ControllerLink
 struct StackState
 {
   bool attached{ true };
-  double l{ 0.0 };            ///< nominal rotation-centre distance [m]
-  double r{ 0.0 };            ///< |pL - pF| [m]
-  double e_p{ 0.0 };          ///< r - l [m]
-  double phi_leader{ 0.0 };   ///< thL - atan2(yL - yF, xL - xF) [rad]
-  double phi_follower{ 0.0 }; ///< [rad]
-  double force{ 0.0 };        ///< axial force, > 0 stretched [N]
-  OrientedBox body;           ///< the stack's footprint (map)
+  double l{ 0.0 };             ///< nominal rotation-centre distance [m]
+  double r{ 0.0 };             ///< |pL - pF| [m]
+  double e_p{ 0.0 };           ///< r - l [m]
+  double phi_leader{ 0.0 };    ///< thL - atan2(yL - yF, xL - xF) [rad]
+  double phi_follower{ 0.0 };  ///< [rad]
+  double force{ 0.0 };         ///< axial force, > 0 stretched [N]
+  OrientedBox body;            ///< the stack's footprint (map)
 };
 
 /// A simulator event (collision, detachment, fault injection, drive stop, runaway).
@@ -180,10 +180,10 @@ private:
     std::array<double, 2> wheel_cmd{};
     double wheel_cmd_time{ -1e9 };
     double slip_v{ 0.0 }, slip_omega{ 0.0 };
-    bool stopping{ false };              ///< driver mode: no fresh wheel command, ramping to zero
-    std::array<double, 2> quick_stop_target{};  ///< wheel speeds ramping to zero [rad/s]
+    bool stopping{ false };                            ///< driver mode: no fresh wheel command, ramping to zero
+    std::array<double, 2> quick_stop_target{};         ///< wheel speeds ramping to zero [rad/s]
     double cmd_vel_heard{ -1e9 }, odom_heard{ -1e9 };  ///< controller links, sim time [s]
-    double uncontrolled_since{ -1.0 };   ///< start of moving without a controller; < 0: not
+    double uncontrolled_since{ -1.0 };                 ///< start of moving without a controller; < 0: not
   };
 
   enum class FaultPhase

@@ -44,8 +44,7 @@ class World
 public:
   World() = default;
   /// @param grid the static map; @param wall_height [m]
-  World(const trolley::Grid& grid, double wall_height, int occupied_threshold = 65,
-        bool unknown_is_obstacle = true);
+  World(const trolley::Grid& grid, double wall_height, int occupied_threshold = 65, bool unknown_is_obstacle = true);
 
   const trolley::Grid& grid() const { return grid_; }
   double wallHeight() const { return wall_height_; }
@@ -76,8 +75,7 @@ public:
 
 private:
   /// First wall cell within r of c (cells as boxes) for which `hits` is true; writes its centre.
-  bool firstWallCell(const Vec2& c, double r, const std::function<bool(const OrientedBox&)>& hits,
-                     Vec2* where) const;
+  bool firstWallCell(const Vec2& c, double r, const std::function<bool(const OrientedBox&)>& hits, Vec2* where) const;
 
   trolley::Grid grid_;
   double wall_height_{ 2.0 };

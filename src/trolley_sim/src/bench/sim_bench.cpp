@@ -82,7 +82,8 @@ double lidarMs(const Scenario& sc, const trolley::Grid& grid, int rings, int sca
 
 int main(int argc, char** argv)
 {
-  const std::string scenario_file = argc > 1 ? argv[1] : TROLLEY_SIM_SOURCE_DIR "/../../config/scenarios/populated_hall.yaml";
+  const std::string scenario_file = argc > 1 ? argv[1]
+                                             : TROLLEY_SIM_SOURCE_DIR "/../../config/scenarios/populated_hall.yaml";
   const std::string maps_dir = argc > 2 ? argv[2] : TROLLEY_SIM_SOURCE_DIR "/../../maps";
   try
   {
@@ -101,12 +102,13 @@ int main(int argc, char** argv)
     const double wall_128 = runScenario(sc, grid, 128, sim_s, &pts_128, &contacts_128);
     std::cerr << "scenario " << sc.name << ": " << sc.people.size() << " people groups, 60 s in " << wall_default
               << " s (" << default_rings << " rings), " << wall_128 << " s (128 rings)\n";
-    std::printf("{\"benchmark\": \"sim_bench\", \"scenario\": \"%s\", \"core_only\": true, "
-                "\"lidar_ms_per_scan\": {\"rings_%d\": %.3f, \"rings_128\": %.3f}, \"columns\": 1024, "
-                "\"sim_seconds\": %.0f, \"real_time_factor\": %.1f, \"real_time_factor_128_rings\": %.1f, "
-                "\"points_per_scan_default\": %zu, \"points_per_scan_128\": %zu, \"people\": %zu, \"people_contacts\": %d}\n",
-                sc.name.c_str(), default_rings, ms_default, ms_128, sim_s, sim_s / wall_default, sim_s / wall_128,
-                pts_default / 1200, pts_128 / 1200, people, contacts);
+    std::printf(
+        "{\"benchmark\": \"sim_bench\", \"scenario\": \"%s\", \"core_only\": true, "
+        "\"lidar_ms_per_scan\": {\"rings_%d\": %.3f, \"rings_128\": %.3f}, \"columns\": 1024, "
+        "\"sim_seconds\": %.0f, \"real_time_factor\": %.1f, \"real_time_factor_128_rings\": %.1f, "
+        "\"points_per_scan_default\": %zu, \"points_per_scan_128\": %zu, \"people\": %zu, \"people_contacts\": %d}\n",
+        sc.name.c_str(), default_rings, ms_default, ms_128, sim_s, sim_s / wall_default, sim_s / wall_128,
+        pts_default / 1200, pts_128 / 1200, people, contacts);
   }
   catch (const std::exception& e)
   {

@@ -262,8 +262,8 @@ void LidarCaster::scan(const World& world, const LidarPose& pose, const std::vec
     {
       const LidarObject& o = objects[static_cast<std::size_t>(oi)];
       double t_in, t_out;
-      const bool hit = o.is_circle ? rayCircle(pose.x, pose.y, dx, dy, o.centre, o.radius, t_in, t_out) :
-                                     rayBox(pose.x, pose.y, dx, dy, o.box, t_in, t_out);
+      const bool hit = o.is_circle ? rayCircle(pose.x, pose.y, dx, dy, o.centre, o.radius, t_in, t_out)
+                                   : rayBox(pose.x, pose.y, dx, dy, o.box, t_in, t_out);
       if (!hit)
         continue;
       for (int k = 0; k < rings; ++k)
@@ -352,8 +352,7 @@ void LidarCaster::scan(const World& world, const LidarPose& pose, const std::vec
       pt.x = static_cast<float>(rh * col_cos_[col]);
       pt.y = static_cast<float>(rh * col_sin_[col]);
       pt.z = static_cast<float>(r * sin_e_[k]);
-      pt.intensity =
-          static_cast<float>(std::max(0.0, intensity(best_mat_[k]) * (1.0 + p_.intensity_sigma * noise())));
+      pt.intensity = static_cast<float>(std::max(0.0, intensity(best_mat_[k]) * (1.0 + p_.intensity_sigma * noise())));
       pt.ring = static_cast<uint16_t>(k);
       pt.material = best_mat_[k];
       out.push_back(pt);

@@ -171,7 +171,8 @@ double Crowd::queueSpeed(const Person& me, const Vec2& heading, const World& wor
   return speed;
 }
 
-void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& bodies, const std::vector<Vec2>& velocities)
+void Crowd::step(double dt, const World& world, const std::vector<OrientedBox>& bodies,
+                 const std::vector<Vec2>& velocities)
 {
   if (!velocities.empty() && velocities.size() != bodies.size())
     throw std::invalid_argument("Crowd::step: " + std::to_string(velocities.size()) + " velocities for " +

@@ -47,10 +47,8 @@ struct FaultTypeName
   const char* name;
 };
 constexpr FaultTypeName kFaultTypes[] = {
-  { Fault::Type::LocalizationJump, "localization_jump" },
-  { Fault::Type::LocalizationDropout, "localization_dropout" },
-  { Fault::Type::LidarDropout, "lidar_dropout" },
-  { Fault::Type::SlipBurst, "slip_burst" },
+  { Fault::Type::LocalizationJump, "localization_jump" }, { Fault::Type::LocalizationDropout, "localization_dropout" },
+  { Fault::Type::LidarDropout, "lidar_dropout" },         { Fault::Type::SlipBurst, "slip_burst" },
   { Fault::Type::MarkerOcclusion, "marker_occlusion" },
 };
 
@@ -170,8 +168,10 @@ void Scenario::validate() const
     if (f.robot != "leader" && f.robot != "follower")
       throw std::invalid_argument(w + ".robot' must be leader or follower, got '" + f.robot + "'");
     if (f.type == Fault::Type::MarkerOcclusion && f.robot != "follower")
-      throw std::invalid_argument(w + ".robot' of a marker_occlusion must be follower (the robot whose LiDAR "
-                                  "loses the leader's marker), got '" + f.robot + "'");
+      throw std::invalid_argument(w +
+                                  ".robot' of a marker_occlusion must be follower (the robot whose LiDAR "
+                                  "loses the leader's marker), got '" +
+                                  f.robot + "'");
     if (!finite(f.time) || f.time < 0.0 || !finite(f.duration) || f.duration < 0.0)
       throw std::invalid_argument(w + ".time/duration' must be >= 0");
     if (!finite(f.dx) || !finite(f.dy) || !finite(f.dyaw) || !finite(f.factor) || f.factor < 0.0)

@@ -201,8 +201,9 @@ OrientedBox Simulator::robotBody(RobotId id) const
   const trolley::Box b = a_.robotBox();
   const double cx = 0.5 * (b.x_min + b.x_max), cy = 0.5 * (b.y_min + b.y_max);
   const double c = std::cos(p.yaw), s = std::sin(p.yaw);
-  return { { p.x + c * cx - s * cy, p.y + s * cx + c * cy }, p.yaw, 0.5 * (b.x_max - b.x_min),
-           0.5 * (b.y_max - b.y_min) };
+  return {
+    { p.x + c * cx - s * cy, p.y + s * cx + c * cy }, p.yaw, 0.5 * (b.x_max - b.x_min), 0.5 * (b.y_max - b.y_min)
+  };
 }
 
 void Simulator::updateStackGeometry()
@@ -217,8 +218,9 @@ void Simulator::updateStackGeometry()
   if (stack_.attached || !p_.stack.enabled)
   {
     const trolley::Box b = a_.stackBox();
-    stack_.body = { { 0.5 * (L.x + F.x), 0.5 * (L.y + F.y) }, axis, 0.5 * (b.x_max - b.x_min),
-                    0.5 * (b.y_max - b.y_min) };
+    stack_.body = {
+      { 0.5 * (L.x + F.x), 0.5 * (L.y + F.y) }, axis, 0.5 * (b.x_max - b.x_min), 0.5 * (b.y_max - b.y_min)
+    };
   }
 }
 

@@ -124,8 +124,8 @@ void Simulator::checkDetachment()
   if (std::fabs(stack_.e_p) > p_.stack.detach_distance)
   {
     value = stack_.e_p;
-    why = "|e_p| = " + std::to_string(std::fabs(stack_.e_p)) + " m exceeds " + std::to_string(p_.stack.detach_distance) +
-          " m";
+    why = "|e_p| = " + std::to_string(std::fabs(stack_.e_p)) + " m exceeds " +
+          std::to_string(p_.stack.detach_distance) + " m";
   }
   else
   {
@@ -133,8 +133,8 @@ void Simulator::checkDetachment()
       if (std::fabs(phis[i]) > p_.stack.detach_bearing)
       {
         value = phis[i];
-        why = std::string("bearing of the ") + robotName(static_cast<RobotId>(i)) + " " +
-              std::to_string(phis[i]) + " rad exceeds " + std::to_string(p_.stack.detach_bearing) + " rad";
+        why = std::string("bearing of the ") + robotName(static_cast<RobotId>(i)) + " " + std::to_string(phis[i]) +
+              " rad exceeds " + std::to_string(p_.stack.detach_bearing) + " rad";
         break;
       }
   }
@@ -145,7 +145,9 @@ void Simulator::checkDetachment()
   e.time = time_;
   e.type = Event::Type::Detached;
   e.body_a = "stack";
-  e.body_b = std::fabs(stack_.e_p) > p_.stack.detach_distance ? "" : (std::fabs(phis[0]) > p_.stack.detach_bearing ? "leader" : "follower");
+  e.body_b = std::fabs(stack_.e_p) > p_.stack.detach_distance
+                 ? ""
+                 : (std::fabs(phis[0]) > p_.stack.detach_bearing ? "leader" : "follower");
   e.where = stack_.body.centre;
   e.value = value;
   e.description = "stack detached: " + why;
@@ -186,9 +188,8 @@ void Simulator::checkCollisions()
     }
   }
   if (boxesOverlap(bodies[0], bodies[1]))
-    contact("leader", "follower", { 0.5 * (bodies[0].centre.x + bodies[1].centre.x),
-                                    0.5 * (bodies[0].centre.y + bodies[1].centre.y) },
-            now);
+    contact("leader", "follower",
+            { 0.5 * (bodies[0].centre.x + bodies[1].centre.x), 0.5 * (bodies[0].centre.y + bodies[1].centre.y) }, now);
   const std::vector<SceneObject> objects = presentObjects();
   for (const SceneObject& o : objects)
     for (int i = 0; i < nbodies; ++i)

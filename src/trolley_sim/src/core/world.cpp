@@ -83,7 +83,8 @@ bool boxesOverlap(const OrientedBox& a, const OrientedBox& b)
 }
 
 World::World(const trolley::Grid& grid, double wall_height, int occupied_threshold, bool unknown_is_obstacle)
-  : grid_(grid), wall_height_(wall_height)
+  : grid_(grid)
+  , wall_height_(wall_height)
 {
   walls_.assign(grid_.data.size(), 0);
   for (std::size_t i = 0; i < grid_.data.size(); ++i)
@@ -134,13 +135,15 @@ bool World::boxHitsWall(const OrientedBox& b, Vec2* where) const
 {
   // Every wall cell whose centre lies within the box's circumradius plus a cell, tested exactly.
   const double r = std::hypot(b.half_length, b.half_width) + grid_.resolution;
-  return firstWallCell(b.centre, r, [&b](const OrientedBox& cell) { return boxesOverlap(b, cell); }, where);
+  return firstWallCell(
+      b.centre, r, [&b](const OrientedBox& cell) { return boxesOverlap(b, cell); }, where);
 }
 
 bool World::discHitsWall(const Vec2& c, double radius, Vec2* where) const
 {
-  return firstWallCell(c, radius + grid_.resolution,
-                       [&c, radius](const OrientedBox& cell) { return distanceToBox(cell, c) < radius; }, where);
+  return firstWallCell(
+      c, radius + grid_.resolution, [&c, radius](const OrientedBox& cell) { return distanceToBox(cell, c) < radius; },
+      where);
 }
 
 void World::buildDistanceField(double max_range)

@@ -259,9 +259,9 @@ void toCloud(const std::vector<LidarPoint>& pts, const std::string& frame, const
   cloud.header.stamp = stamp;
   cloud.header.frame_id = frame;
   sensor_msgs::PointCloud2Modifier mod(cloud);
-  mod.setPointCloud2Fields(5, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1, sensor_msgs::PointField::FLOAT32,
-                           "z", 1, sensor_msgs::PointField::FLOAT32, "intensity", 1,
-                           sensor_msgs::PointField::FLOAT32, "ring", 1, sensor_msgs::PointField::UINT16);
+  mod.setPointCloud2Fields(5, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1, sensor_msgs::PointField::FLOAT32, "z",
+                           1, sensor_msgs::PointField::FLOAT32, "intensity", 1, sensor_msgs::PointField::FLOAT32,
+                           "ring", 1, sensor_msgs::PointField::UINT16);
   mod.resize(pts.size());
   cloud.height = 1;
   cloud.width = static_cast<uint32_t>(pts.size());

@@ -98,8 +98,7 @@ void SimNodelet::publishEvent(const Event& e)
   events_pub_.publish(toMsg(e, stamp(e.time)));
   if (e.type == Event::Type::Runaway)
     NODELET_ERROR("trolley_sim: t = %.2f s: %s", e.time, e.description.c_str());
-  else if (e.type == Event::Type::Collision || e.type == Event::Type::Detached ||
-           e.type == Event::Type::DriveStopped)
+  else if (e.type == Event::Type::Collision || e.type == Event::Type::Detached || e.type == Event::Type::DriveStopped)
     NODELET_WARN("trolley_sim: t = %.2f s: %s", e.time, e.description.c_str());
   else
     NODELET_INFO("trolley_sim: t = %.2f s: %s", e.time, e.description.c_str());

@@ -79,11 +79,10 @@ void SimNodelet::onInit()
     if (scenario_.trolley_count != assembly.trolley_count)
       NODELET_WARN("scenario '%s' asks for %d trolleys but /trolley/assembly/trolley_count is %d: simulating %d "
                    "(set the assembly from the scenario at launch)",
-                   scenario_.name.c_str(), scenario_.trolley_count, assembly.trolley_count,
-                   assembly.trolley_count);
-    sim = std::make_unique<Simulator>(params, assembly, scenario_, World(setup.grid, params.wall_height,
-                                                                          params.occupied_threshold,
-                                                                          params.unknown_is_obstacle));
+                   scenario_.name.c_str(), scenario_.trolley_count, assembly.trolley_count, assembly.trolley_count);
+    sim = std::make_unique<Simulator>(
+        params, assembly, scenario_,
+        World(setup.grid, params.wall_height, params.occupied_threshold, params.unknown_is_obstacle));
     sim->setActuation(node_.mode == "driver" ? ActuationMode::Driver : ActuationMode::Direct);
     drive_lockstep_ = DriveLockstep(node_.drive);
     controller_lockstep_ = ControllerLockstep(node_.lockstep_latency);
@@ -104,10 +103,8 @@ void SimNodelet::onInit()
   if (node_.publish_goal)
     goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("/trolley/goal", 1, true);
   if (node_.lockstep)
-    lockstep_sub_ = nh.subscribe<trolley_msgs::NmpcStatus>(node_.lockstep_topic, 10,
-                                                           [this](const trolley_msgs::NmpcStatusConstPtr& m) {
-                                                             onControllerCycle(*m);
-                                                           });
+    lockstep_sub_ = nh.subscribe<trolley_msgs::NmpcStatus>(
+        node_.lockstep_topic, 10, [this](const trolley_msgs::NmpcStatusConstPtr& m) { onControllerCycle(*m); });
   if (!direct_)
   {
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(10.0));
@@ -144,12 +141,12 @@ void SimNodelet::onInit()
     }
   }
   if (node_.check_map)
-    map_sub_ = nh.subscribe<nav_msgs::OccupancyGrid>("/map", 1, [this](const nav_msgs::OccupancyGridConstPtr& m) {
-      onMap(*m);
-    });
+    map_sub_ = nh.subscribe<nav_msgs::OccupancyGrid>("/map", 1,
+                                                     [this](const nav_msgs::OccupancyGridConstPtr& m) { onMap(*m); });
   diag_.setHardwareID("trolley_sim");
   diag_.add("simulator", this, &SimNodelet::diagnose);
-  diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diag_.force_update(); });
+  diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0),
+                                   [this](const ros::WallTimerEvent&) { diag_.force_update(); });
   NODELET_INFO("trolley_sim: scenario '%s', %s mode, real-time factor %g, dt %g s, %d LiDAR rings, %zu people%s",
                scenario_.name.c_str(), direct_ ? "direct" : "driver", node_.real_time_factor, sim_->params().dt,
                sim_->params().lidar.rings, sim_->people().size(),
@@ -216,8 +213,8 @@ void SimNodelet::waitForDrivers(double t)
   {
     if (!drive_lockstep_.mustWait(i, t))
       continue;
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(drive_lockstep_.params().timeout);
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration<double>(drive_lockstep_.params().timeout);
     while (drive_lockstep_.mustWait(i, t) && !stop_ && ros::ok())
       if (lockstep_cv_.wait_until(lock, deadline) == std::cv_status::timeout)
       {

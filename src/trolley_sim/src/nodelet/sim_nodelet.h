@@ -70,16 +70,16 @@ struct SimNodeParams
   double markers_rate{ 10.0 };        ///< [Hz]
   double transform_tolerance{ 0.1 };  ///< map -> odom stamped this far ahead [s]
   bool publish_map_odom_tf{ true };
-  bool publish_goal{ false };         ///< send the scenario's goal on /trolley/goal
-  bool built_map{ false };            ///< /map is a map built from a drive (trolley_mapping): a mismatch is expected
-  double goal_delay{ 2.0 };           ///< ... after this much sim time [s]
-  bool lockstep{ false };             ///< lock-step with the controller's cycles
+  bool publish_goal{ false };  ///< send the scenario's goal on /trolley/goal
+  bool built_map{ false };     ///< /map is a map built from a drive (trolley_mapping): a mismatch is expected
+  double goal_delay{ 2.0 };    ///< ... after this much sim time [s]
+  bool lockstep{ false };      ///< lock-step with the controller's cycles
   std::string lockstep_topic{ "/trolley/nmpc/status" };
-  double lockstep_timeout{ 1.0 };     ///< wall time without a cycle before running free [s]
-  double lockstep_latency{ 0.0 };     ///< sim time allowed past the controller's next cycle [s]
-  bool drive_lockstep{ true };        ///< driver mode with lockstep: also wait for the base drivers
-  DriveLockstep::Params drive;        ///< drive_lockstep_lag, drive_lockstep_timeout
-  bool check_map{ true };             ///< compare /map with the scenario's map
+  double lockstep_timeout{ 1.0 };  ///< wall time without a cycle before running free [s]
+  double lockstep_latency{ 0.0 };  ///< sim time allowed past the controller's next cycle [s]
+  bool drive_lockstep{ true };     ///< driver mode with lockstep: also wait for the base drivers
+  DriveLockstep::Params drive;     ///< drive_lockstep_lag, drive_lockstep_timeout
+  bool check_map{ true };          ///< compare /map with the scenario's map
 };
 
 class SimNodelet : public nodelet::Nodelet
@@ -176,8 +176,9 @@ private:
   ros::Subscriber lockstep_sub_;
   std::mutex lockstep_mutex_;
   std::condition_variable lockstep_cv_;
-  DriveLockstep drive_lockstep_;    ///< guarded by lockstep_mutex_
-  ControllerLockstep controller_lockstep_;  ///< the controller's cleared sim time (pacing.h); guarded by lockstep_mutex_
+  DriveLockstep drive_lockstep_;  ///< guarded by lockstep_mutex_
+  ControllerLockstep
+      controller_lockstep_;  ///< the controller's cleared sim time (pacing.h); guarded by lockstep_mutex_
   std::array<RobotIo, 2> io_;
   ros::Publisher clock_pub_, truth_pub_, people_pub_, events_pub_, markers_pub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
@@ -189,7 +190,7 @@ private:
   std::atomic<double> achieved_rtf_{ 0.0 }, sim_time_{ 0.0 }, lidar_ms_{ 0.0 }, controller_wait_share_{ 0.0 };
   ros::WallTime wall_start_;  ///< when the simulation thread started
   std::atomic<bool> detached_{ false };
-  std::string map_path_;            ///< the scenario's map YAML
+  std::string map_path_;  ///< the scenario's map YAML
   ros::Subscriber map_sub_;
   std::mutex map_mutex_;
   std::string map_status_{ "no /map received" };

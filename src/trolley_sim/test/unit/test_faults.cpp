@@ -127,8 +127,8 @@ TEST(Faults, MarkerOcclusionHidesTheLeadersMarkerFromTheFollowerFor3s)
   ASSERT_GT(markerReturns(pts), 20);
   runUntil(sim, 1.0, ev);
   ASSERT_TRUE(sim.scan(RobotId::Follower, pts));  // the LiDAR works ...
-  EXPECT_EQ(markerReturns(pts), 0);                // ... but no marker return
-  EXPECT_GT(pts.size(), visible_points / 2);       // the rest of the scene is still there
+  EXPECT_EQ(markerReturns(pts), 0);               // ... but no marker return
+  EXPECT_GT(pts.size(), visible_points / 2);      // the rest of the scene is still there
   for (const LidarPoint& p : pts)
     ASSERT_LT(p.intensity, 1000.0f);  // no retro-reflective intensity anywhere
   runUntil(sim, 3.99, ev);

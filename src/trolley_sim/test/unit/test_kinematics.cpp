@@ -57,7 +57,8 @@ TEST(Kinematics, FirstOrderLagMatchesExponential)
   }
   // Distance: integral of the step-wise velocity, close to vc (t - tau (1 - e^{-t/tau})).
   const double t = sim.time();
-  const double expected = 10.0 + 0.5 * trolley::AssemblyParams().stackLength() + vc * (t - 0.2 * (1.0 - std::exp(-t / 0.2)));
+  const double expected = 10.0 + 0.5 * trolley::AssemblyParams().stackLength() +
+                          vc * (t - 0.2 * (1.0 - std::exp(-t / 0.2)));
   EXPECT_NEAR(sim.robot(RobotId::Leader).pose.x, expected, 0.01);
 }
 
@@ -129,8 +130,8 @@ TEST(Kinematics, SlipMakesOdometryDriftButEncodersStayExact)
   }
   const RobotState& s = sim.robot(RobotId::Leader);
   const double drift = std::hypot(s.pose.x - start.x - s.odom.x, s.pose.y - start.y - s.odom.y);
-  EXPECT_GT(drift, 1e-3);   // slip is there
-  EXPECT_LT(drift, 0.5);    // and of the configured size
+  EXPECT_GT(drift, 1e-3);  // slip is there
+  EXPECT_LT(drift, 0.5);   // and of the configured size
 }
 
 TEST(Stack, EqualSpeedsKeepTheDistance)

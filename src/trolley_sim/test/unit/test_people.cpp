@@ -30,8 +30,8 @@ TEST(People, WalkTheirRouteAndKeepOffTheWalls)
     max_x = std::max(max_x, p.position.x);
     ASSERT_FALSE(world.discHitsWall(p.position, pp.radius)) << "step " << i;
   }
-  EXPECT_GT(max_x, 9.5);                  // walked the corridor
-  EXPECT_GT(min_wall, pp.radius);          // never touched a wall
+  EXPECT_GT(max_x, 9.5);           // walked the corridor
+  EXPECT_GT(min_wall, pp.radius);  // never touched a wall
 }
 
 TEST(People, PassEachOtherWithoutContact)
@@ -353,7 +353,8 @@ TEST(People, ACrowdDoesNotPressIntoABodyStandingStill)
   for (int k = 0; k < 16; ++k)
   {
     const double a = 2.0 * M_PI * k / 16.0, r0 = 4.5 + 0.3 * (k % 2);
-    const Vec2 from{ 6.0 + r0 * std::cos(a), 6.0 + r0 * std::sin(a) }, to{ 6.0 - 4.5 * std::cos(a), 6.0 - 4.5 * std::sin(a) };
+    const Vec2 from{ 6.0 + r0 * std::cos(a), 6.0 + r0 * std::sin(a) },
+        to{ 6.0 - 4.5 * std::cos(a), 6.0 - 4.5 * std::sin(a) };
     crowd.add(from, { to, from }, 1.3 + 0.1 * (k % 3));
   }
   double closest = 1e9;

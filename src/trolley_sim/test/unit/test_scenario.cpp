@@ -57,8 +57,7 @@ TEST(Scenario, ErrorsNameTheField)
   EXPECT_NE(message("scenario: {map: m, start: {x: a}, goal: {x: 0}}").find("'x'"), std::string::npos);
   EXPECT_NE(message("scenario: {map: m, start: {}, goal: {}, people: [{count: 1, route: [[0, 0]]}]}").find("route"),
             std::string::npos);
-  EXPECT_NE(message("scenario: {map: m, start: {}, goal: {}, faults: [{type: boom}]}").find("boom"),
-            std::string::npos);
+  EXPECT_NE(message("scenario: {map: m, start: {}, goal: {}, faults: [{type: boom}]}").find("boom"), std::string::npos);
   EXPECT_NE(message("nothing: 1").find("x.yaml"), std::string::npos);
   EXPECT_THROW(loadScenario("/nonexistent/file.yaml"), ScenarioError);
 }
@@ -70,8 +69,9 @@ TEST(Scenario, RepositoryScenariosLoad)
   {
     const char* file;
     int n;
-  } expected[] = { { "tracking.yaml", 3 }, { "narrow_space.yaml", 5 }, { "populated_hall.yaml", 8 },
-                   { "airport.yaml", 5 } };
+  } expected[] = {
+    { "tracking.yaml", 3 }, { "narrow_space.yaml", 5 }, { "populated_hall.yaml", 8 }, { "airport.yaml", 5 }
+  };
   for (const auto& e : expected)
   {
     const Scenario s = loadScenario(dir + "/" + e.file);

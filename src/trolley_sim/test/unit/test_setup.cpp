@@ -27,9 +27,8 @@ class SetupFiles : public ::testing::Test
 protected:
   void SetUp() override
   {
-    dir_ = fs::temp_directory_path() /
-           ("trolley_sim_setup_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("trolley_sim_setup_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
     write("map.yaml", "image: map.pgm\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\noccupied_thresh: 0.65\n"
                       "free_thresh: 0.196\nnegate: 0\n");
@@ -96,9 +95,9 @@ TEST_F(SetupFiles, ATruncatedMapImageIsAnErrorNamingTheImage)
   const std::string what = setupError(file);
   EXPECT_HAS(what, (dir_ / "map.pgm").string());
   EXPECT_HAS(what, "truncated");
-  EXPECT_HAS(what, file);              // which scenario asked for it
+  EXPECT_HAS(what, file);  // which scenario asked for it
   EXPECT_HAS(what, "field 'map'");
-  write("map.pgm", "P5\n20 10\n");     // header only
+  write("map.pgm", "P5\n20 10\n");  // header only
   EXPECT_HAS(setupError(file), "map.pgm");
 }
 
@@ -239,12 +238,28 @@ TEST(Setup, ConfigSimYamlHoldsEveryTableParameterAtItsDefault)
     EXPECT_EQ(n.as<T>(), value) << "config/sim.yaml '" << key << "' differs from the default of sim_params.h";
   });
   // The nodelet's own keys (run, rates, lock-step; read in sim_nodelet.cpp).
-  const std::set<std::string> nodelet = { "mode", "real_time_factor", "start_time", "clock_rate", "lockstep",
-                                          "lockstep_topic", "lockstep_timeout", "lockstep_latency", "drive_lockstep",
-                                          "drive_lockstep_lag", "drive_lockstep_timeout", "odom_rate",
-                                          "wheel_state_rate", "ground_truth_rate", "pedestrians_rate",
-                                          "markers_rate", "transform_tolerance", "publish_map_odom_tf",
-                                          "publish_goal", "goal_delay", "check_map", "built_map" };
+  const std::set<std::string> nodelet = { "mode",
+                                          "real_time_factor",
+                                          "start_time",
+                                          "clock_rate",
+                                          "lockstep",
+                                          "lockstep_topic",
+                                          "lockstep_timeout",
+                                          "lockstep_latency",
+                                          "drive_lockstep",
+                                          "drive_lockstep_lag",
+                                          "drive_lockstep_timeout",
+                                          "odom_rate",
+                                          "wheel_state_rate",
+                                          "ground_truth_rate",
+                                          "pedestrians_rate",
+                                          "markers_rate",
+                                          "transform_tolerance",
+                                          "publish_map_odom_tf",
+                                          "publish_goal",
+                                          "goal_delay",
+                                          "check_map",
+                                          "built_map" };
   std::set<std::string> keys;
   leafKeys(root, "", keys);
   for (const std::string& k : keys)
@@ -299,11 +314,11 @@ TEST(MapCheck, TheRepositorysMapsDifferFromEachOther)
 
 TEST(Setup, TheFaultTemplateScenarioLoadsWithEveryFaultType)
 {
-  const SimSetup s =
-      loadSetup(std::string(TROLLEY_SIM_SCENARIO_DIR) + "/faults/narrow_space_faults.yaml", TROLLEY_SIM_MAPS_DIR);
+  const SimSetup s = loadSetup(std::string(TROLLEY_SIM_SCENARIO_DIR) + "/faults/narrow_space_faults.yaml",
+                               TROLLEY_SIM_MAPS_DIR);
   std::set<std::string> types;
   for (const Fault& f : s.scenario.faults)
     types.insert(faultTypeName(f.type));
-  EXPECT_EQ(types, (std::set<std::string>{ "localization_jump", "localization_dropout", "lidar_dropout",
-                                           "slip_burst", "marker_occlusion" }));
+  EXPECT_EQ(types, (std::set<std::string>{ "localization_jump", "localization_dropout", "lidar_dropout", "slip_burst",
+                                           "marker_occlusion" }));
 }

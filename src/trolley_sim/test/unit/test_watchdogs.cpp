@@ -10,7 +10,7 @@ using namespace trolley_sim;
 
 namespace
 {
-constexpr double kDt = 0.01;                ///< idealParams' step [s]
+constexpr double kDt = 0.01;                  ///< idealParams' step [s]
 constexpr double kTimeTolerance = 1.5 * kDt;  ///< an event may fall on either neighbouring step [s]
 
 SimParams watchdogParams()
