@@ -44,6 +44,18 @@ loop:
   max_sigma_yaw: 0.02        # refined match: heading std-dev at most [rad]
   sigma_xy: 0.02             # floor added to a loop edge's std-dev [m]
   sigma_yaw: 0.005           # [rad]
+  # intermediate closures: long before a loop ends, a key scan is matched against an older submap seen
+  # from across the hall (the airport's 170 m loop otherwise bent smoothly by 6-10 cm before its end)
+  near_radius: 25.0          # candidates within this distance of the current estimate (0: none) [m]
+  near_min_travel: 30.0      # ... driven at least this long ago [m]
+  near_every: 15             # tried every this many key scans (when no revisit candidate) [-]
+  near_submap_half: 20       # the candidate's submap: key scans within this many of it [-]
+  near_drift_per_m: 0.001    # relative position std-dev per metre driven between them: window 3 sigma [m/m]
+  near_drift_yaw_per_m: 0.0002 # relative heading std-dev per metre [rad/m]
+  near_min_window: 0.15      # window half width at least [m] (at most linear_window)
+  near_min_angular_window: 0.03 # [rad] (at most angular_window)
+  near_min_overlap: 0.3      # share of the key scan's points within the window of the submap's, at least;
+                             # only those are searched and refined (score, ambiguity, inliers, covariance as above)
 matcher:                     # trolley_localization's scan matcher
   loss_scale: 0.05           # Cauchy scale [m]
   max_iterations: 30

@@ -80,7 +80,8 @@ install(FILES nodelet_plugins.xml README.md DESTINATION ${CATKIN_PACKAGE_SHARE_D
 install(DIRECTORY launch doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t test_log_odds_grid test_correlative_matcher test_pose_graph test_mapper test_column_scan)
+  foreach(t test_log_odds_grid test_correlative_matcher test_pose_graph test_mapper test_column_scan
+            test_intermediate_closure)
     catkin_add_gtest(mapping_${t} test/unit/${t}.cpp WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(mapping_${t} trolley_mapping_core ${MAPPING_MAP_LOADER} GTest::gtest_main)
     target_compile_definitions(mapping_${t} PRIVATE TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")

@@ -128,6 +128,10 @@ private:
   std::vector<std::vector<float>> levels_;  ///< levels_[h]: (width + pad) x (height + pad), h >= 1
 };
 
+/// The points of `scan` (scan frame [m]) that, placed at `pose`, lie within `max_distance` of a
+/// point of `submap` (the submap's frame [m]): what a scan shares with a submap seen from elsewhere.
+Points2 overlappingPoints(const Points2& scan, const Pose2& pose, const Points2& submap, double max_distance);
+
 }  // namespace trolley_mapping
 
 #endif  // TROLLEY_MAPPING_CORRELATIVE_MATCHER_H

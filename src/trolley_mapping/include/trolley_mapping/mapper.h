@@ -22,6 +22,12 @@
 ///    elsewhere in the window (outside loop_exclusion_radius) at most loop_max_ambiguity of it;
 ///    then the distance-field matcher refines it and it must fit (loop_min_inliers) with a
 ///    covariance within loop_max_sigma_xy / loop_max_sigma_yaw. An accepted closure adds a loop edge (Huber loss) and the graph is optimized with Ceres.
+///    Intermediate closures (loop_near_radius > 0): every loop_near_every key scans without such a
+///    revisit, the nearest node at least loop_near_min_travel of driving back within loop_near_radius
+///    (a place seen from across the hall, long before the loop ends) is tried the same way, with the
+///    key scan's points that overlap its submap and a window growing with the relative pose
+///    uncertainty (loop_near_drift_per_m * the driving between them, 3 sigma); the correction must
+///    stay within that window (consistency). Their edges bend the trajectory back while it drifts.
 /// 4. The map: every key scan ray-cast into a log-odds grid at its optimized pose (render()).
 
 #include <string>
@@ -86,6 +92,16 @@ struct MapperParams
   double loop_max_sigma_yaw{ 0.02 };  ///< refined closure: heading std-dev at most [rad]
   double loop_sigma_xy{ 0.02 };       ///< added to the matcher's standard deviation of a loop edge [m]
   double loop_sigma_yaw{ 0.005 };     ///< [rad]
+  // intermediate loop closures (against older submaps seen from afar, window from the uncertainty)
+  double loop_near_radius{ 25.0 };              ///< candidates within this distance (0: no intermediate closures) [m]
+  double loop_near_min_travel{ 30.0 };          ///< driving between the key scan and its candidate, at least [m]
+  int loop_near_every{ 15 };                    ///< tried every this many key scans [-]
+  int loop_near_submap_half{ 20 };              ///< the candidate's submap: nodes within this many of it [-]
+  double loop_near_drift_per_m{ 0.001 };        ///< relative position std-dev per metre driven between them [m/m]
+  double loop_near_drift_yaw_per_m{ 0.0002 };   ///< relative heading std-dev per metre [rad/m]
+  double loop_near_min_window{ 0.15 };          ///< linear window (3 sigma), at least [m] (at most loop_linear_window)
+  double loop_near_min_angular_window{ 0.03 };  ///< [rad] (at most loop_angular_window)
+  double loop_near_min_overlap{ 0.3 };  ///< share of the key scan's points near the candidate's submap, at least [0, 1]
   trolley::localization::ScanMatcherParams matcher;  ///< the shared distance-field matcher
   PoseGraphParams graph;
   LogOddsParams grid;
@@ -132,6 +148,9 @@ struct MapperStats
   long loop_low_score{ 0 };    ///< rejected: score below loop_min_score
   long loop_ambiguous{ 0 };    ///< rejected: second best too close to the best
   long loop_uncertain{ 0 };    ///< rejected: the refined match fits badly or its covariance is too large
+  long loop_near_attempts{ 0 };  ///< intermediate attempts (counted in loop_attempts too)
+  long loop_near_closures{ 0 };  ///< ... accepted (counted in loop_closures too)
+  long loop_low_overlap{ 0 };    ///< intermediate attempts skipped: too few points overlap the candidate's submap
   long optimizations{ 0 };
   OptimizationSummary last_optimization;
 };
@@ -146,6 +165,7 @@ struct LoopAttempt
   Eigen::Matrix3d covariance{ Eigen::Matrix3d::Identity() };  ///< of `refined` [m^2, rad^2]
   double inlier_ratio{ 0.0 };
   bool accepted{ false };
+  bool intermediate{ false };  ///< an intermediate closure (loop_near_*), not a revisit
 };
 
 class Mapper
@@ -184,6 +204,8 @@ public:
 private:
   Points2 thin(const Points2& points, double voxel, double max_range) const;
   void tryLoopClosure(int node);
+  /// Matches key scan `node` against the submap of node `best`; adds the loop edge when accepted.
+  void closeLoop(int node, int best, bool intermediate);
   Eigen::Matrix3d odometryInformation(const Pose2& delta) const;
   /// Front end: the key scan's pose from the prior, or false (match failed).
   bool matchToSubmap(const KeyScan& key, int prev, const Pose2& prior, const Eigen::Matrix3d& prior_info,
@@ -197,6 +219,7 @@ private:
   Submap front_submap_;      ///< ... and their distance field
   int front_built_at_{ -1 }; ///< node the submap was built after (-1: rebuild)
   int last_closure_{ -1000000 }; ///< node of the last accepted loop closure
+  int last_near_attempt_{ -1000000 };  ///< node of the last intermediate attempt
   std::vector<KeyScan> keys_;
   std::vector<LoopAttempt> loops_;
   MapperStats stats_;

@@ -5,6 +5,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace trolley_mapping
 {
@@ -229,6 +230,44 @@ CorrelativeResult CorrelativeMatcher::match(const Points2& scan, const Pose2& in
     r.second_score = second.angle < 0 ? 0.0 : second.bound;
   }
   return r;
+}
+
+Points2 overlappingPoints(const Points2& scan, const Pose2& pose, const Points2& submap, double max_distance)
+{
+  Points2 out;
+  if (!(max_distance > 0.0) || submap.empty())
+    return out;
+  // The submap's points hashed by cells of max_distance: a point's neighbours are in its 3 x 3 cells.
+  const auto key = [&](long long cx, long long cy) { return ((cx + (1LL << 30)) << 31) ^ (cy + (1LL << 30)); };
+  std::unordered_map<long long, std::vector<Eigen::Vector2d>> cells;
+  for (const Eigen::Vector2d& q : submap)
+    cells[key(static_cast<long long>(std::floor(q.x() / max_distance)),
+              static_cast<long long>(std::floor(q.y() / max_distance)))]
+        .push_back(q);
+  const double d2 = max_distance * max_distance;
+  for (const Eigen::Vector2d& p : scan)
+  {
+    const Eigen::Vector2d w = pose.apply(p);
+    const long long cx = static_cast<long long>(std::floor(w.x() / max_distance));
+    const long long cy = static_cast<long long>(std::floor(w.y() / max_distance));
+    bool near = false;
+    for (long long dx = -1; dx <= 1 && !near; ++dx)
+      for (long long dy = -1; dy <= 1 && !near; ++dy)
+      {
+        const auto it = cells.find(key(cx + dx, cy + dy));
+        if (it == cells.end())
+          continue;
+        for (const Eigen::Vector2d& q : it->second)
+          if ((q - w).squaredNorm() <= d2)
+          {
+            near = true;
+            break;
+          }
+      }
+    if (near)
+      out.push_back(p);
+  }
+  return out;
 }
 
 }  // namespace trolley_mapping

@@ -112,6 +112,17 @@ void MapperParams::validate() const
   positive(loop_max_sigma_yaw, "loop_max_sigma_yaw");
   positive(loop_sigma_xy, "loop_sigma_xy");
   positive(loop_sigma_yaw, "loop_sigma_yaw");
+  if (!std::isfinite(loop_near_radius) || loop_near_radius < 0.0)
+    throw std::invalid_argument("mapping parameter 'loop_near_radius' must be >= 0, got " +
+                                std::to_string(loop_near_radius));
+  positive(loop_near_min_travel, "loop_near_min_travel");
+  atLeast(loop_near_every, 1, "loop_near_every");
+  atLeast(loop_near_submap_half, 1, "loop_near_submap_half");
+  positive(loop_near_drift_per_m, "loop_near_drift_per_m");
+  positive(loop_near_drift_yaw_per_m, "loop_near_drift_yaw_per_m");
+  positive(loop_near_min_window, "loop_near_min_window");
+  positive(loop_near_min_angular_window, "loop_near_min_angular_window");
+  inUnit(loop_near_min_overlap, "loop_near_min_overlap");
   matcher.validate();
   graph.validate();
   grid.validate();
@@ -287,11 +298,14 @@ void Mapper::tryLoopClosure(int node)
 {
   const KeyScan& key = keys_[static_cast<std::size_t>(node)];
   const Pose2& here = graph_.node(node);
-  int best = -1;
-  double best_d = params_.loop_search_radius;
+  // A revisit: the nearest old node within loop_search_radius. Else, now and then, an intermediate
+  // closure: the nearest node driven loop_near_min_travel ago within loop_near_radius.
+  int best = -1, near = -1;
+  double best_d = params_.loop_search_radius, near_d = params_.loop_near_radius;
   for (int i = 0; i + params_.loop_min_gap <= node; ++i)
   {
-    if (key.travelled - keys_[static_cast<std::size_t>(i)].travelled < params_.loop_min_travel)
+    const double travel = key.travelled - keys_[static_cast<std::size_t>(i)].travelled;
+    if (travel < params_.loop_min_travel)
       continue;
     const double d = distance(graph_.node(i), here);
     if (d <= best_d)
@@ -299,38 +313,85 @@ void Mapper::tryLoopClosure(int node)
       best_d = d;
       best = i;
     }
+    if (travel >= params_.loop_near_min_travel && d <= near_d)
+    {
+      near_d = d;
+      near = i;
+    }
   }
-  if (best < 0)
-    return;
+  if (best >= 0)
+    closeLoop(node, best, false);
+  else if (near >= 0 && params_.loop_near_radius > 0.0 && node - last_near_attempt_ >= params_.loop_near_every)
+  {
+    last_near_attempt_ = node;
+    closeLoop(node, near, true);
+  }
+}
+
+void Mapper::closeLoop(int node, int best, bool intermediate)
+{
+  const KeyScan& key = keys_[static_cast<std::size_t>(node)];
+  const Pose2& here = graph_.node(node);
   ++stats_.loop_attempts;
-  // The candidate's submap, in its frame: its neighbours that are old enough.
+  const Pose2 prior = between(graph_.node(best), here);  // the key scan in the candidate's frame
+  double linear = params_.loop_linear_window, angular = params_.loop_angular_window;
+  int half = params_.loop_submap_half;
+  if (intermediate)
+  {
+    // The window: 3 sigma of the relative pose, which grows with the driving between the nodes.
+    ++stats_.loop_near_attempts;
+    const double travel = key.travelled - keys_[static_cast<std::size_t>(best)].travelled;
+    linear = std::min(linear, std::max(params_.loop_near_min_window, 3.0 * params_.loop_near_drift_per_m * travel));
+    angular = std::min(
+        angular, std::max(params_.loop_near_min_angular_window, 3.0 * params_.loop_near_drift_yaw_per_m * travel));
+    half = params_.loop_near_submap_half;
+  }
+  // The candidate's submap, in its frame: its neighbours that are old enough (an intermediate
+  // closure's: only their points the key scan can reach).
   const Pose2 anchor_inv = graph_.node(best).inverse();
+  const double reach = params_.match_max_range + linear + 1.0;
   Points2 submap;
   std::vector<SubmapScan> scans;
-  const int last = std::min(node - params_.loop_min_gap, best + params_.loop_submap_half);
-  for (int i = std::max(0, best - params_.loop_submap_half); i <= last; ++i)
+  const int last = std::min(node - params_.loop_min_gap, best + half);
+  for (int i = std::max(0, best - half); i <= last; ++i)
   {
     const KeyScan& k = keys_[static_cast<std::size_t>(i)];
     const Pose2 rel = anchor_inv * graph_.node(i);
     Points2 pts = transformPoints(rel, k.points);
+    if (intermediate)
+      pts.erase(std::remove_if(pts.begin(), pts.end(),
+                               [&](const Eigen::Vector2d& q) { return (q - prior.translation()).norm() > reach; }),
+                pts.end());
     submap.insert(submap.end(), pts.begin(), pts.end());
     scans.emplace_back(rel.apply(k.sensor), std::move(pts));
+  }
+  // The points searched: an intermediate closure's key scan sees much the candidate never saw.
+  Points2 searched = key.match_points;
+  if (intermediate)
+  {
+    searched = overlappingPoints(key.match_points, prior, submap, linear + 2.0 * params_.match_sigma);
+    if (static_cast<double>(searched.size()) < params_.loop_near_min_overlap * key.match_points.size() ||
+        static_cast<int>(searched.size()) < params_.matcher.min_points)
+    {
+      ++stats_.loop_low_overlap;
+      return;
+    }
   }
   LoopAttempt attempt;
   attempt.from = best;
   attempt.to = node;
+  attempt.intermediate = intermediate;
   if (!submap.empty())
   {
-    const CorrelativeMatcher matcher(LikelihoodGrid::fromPoints(submap, params_.resolution, params_.match_sigma,
-                                                                params_.loop_linear_window + 1.0),
-                                     params_.loop_depth);
+    const CorrelativeMatcher matcher(
+        LikelihoodGrid::fromPoints(submap, params_.resolution, params_.match_sigma, linear + 1.0), params_.loop_depth);
     CorrelativeSearch search;
-    search.linear_window = params_.loop_linear_window;
-    search.angular_window = params_.loop_angular_window;
-    search.exclusion_radius = params_.loop_exclusion_radius;
-    search.exclusion_angle = 0.5 * params_.loop_angular_window;
+    search.linear_window = linear;
+    search.angular_window = angular;
+    search.exclusion_radius = std::min(params_.loop_exclusion_radius, 0.5 * linear);
+    search.exclusion_angle = 0.5 * angular;
     search.find_second = true;
-    attempt.result = matcher.match(key.match_points, between(graph_.node(best), here), search);
+    attempt.result = matcher.match(searched, prior, search);
   }
   const CorrelativeResult& r = attempt.result;
   if (!r.found || r.score < params_.loop_min_score)
@@ -340,16 +401,21 @@ void Mapper::tryLoopClosure(int node)
   else
   {
     const Submap field = makeOccupancySubmap(scans, params_.match_resolution, params_.field_max_distance);
-    const loc::MatchResult m = matcher_.match(*field.field, toScan2D(key.match_points), toLoc(r.pose), nullptr);
+    const loc::MatchResult m = matcher_.match(*field.field, toScan2D(searched), toLoc(r.pose), nullptr);
     attempt.refined = fromLoc(m.pose);
     attempt.covariance = m.covariance;
     attempt.inlier_ratio = m.inlier_ratio;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(m.covariance.topLeftCorner<2, 2>());
     const double sigma_xy = std::sqrt(std::max(0.0, eig.eigenvalues().maxCoeff()));
     const double sigma_yaw = std::sqrt(std::max(0.0, m.covariance(2, 2)));
+    // Consistency: the refined match stays at the search's and, for an intermediate closure, within
+    // the uncertainty window of the current estimate.
+    const Pose2 correction = between(prior, attempt.refined);
+    const bool consistent = distance(attempt.refined, r.pose) <= 2.0 * params_.resolution &&
+                            (!intermediate || (std::hypot(correction.x, correction.y) <= linear * std::sqrt(2.0) &&
+                                               std::fabs(correction.yaw) <= angular));
     if (m.usable() && m.pose.finite() && m.inlier_ratio >= params_.loop_min_inliers &&
-        sigma_xy <= params_.loop_max_sigma_xy && sigma_yaw <= params_.loop_max_sigma_yaw &&
-        distance(attempt.refined, r.pose) <= 2.0 * params_.resolution)
+        sigma_xy <= params_.loop_max_sigma_xy && sigma_yaw <= params_.loop_max_sigma_yaw && consistent)
       attempt.accepted = true;
     else
       ++stats_.loop_uncertain;
@@ -365,6 +431,7 @@ void Mapper::tryLoopClosure(int node)
   edge.information = withFloor(attempt.covariance, params_.loop_sigma_xy, params_.loop_sigma_yaw);
   graph_.addEdge(edge);
   ++stats_.loop_closures;
+  stats_.loop_near_closures += intermediate ? 1 : 0;
   optimize();
   front_built_at_ = -1;  // the submap's poses moved
   last_closure_ = node;

@@ -72,26 +72,32 @@ const trolley::ParamTable<MapperParams>& mapperTable()
           .add("match_voxel", &P::match_voxel, "m", "the points matched are thinned to this voxel", kPositive)
           .add("match_max_range", &P::match_max_range, "m", "farther points are not matched", kPositive)
           .add("match_resolution", &P::match_resolution, "m", "submap occupancy grid cell", kPositive)
-          .add("match_sigma", &P::match_sigma, "m", "likelihood width of a submap point in the window search", kPositive)
+          .add("match_sigma", &P::match_sigma, "m", "likelihood width of a submap point in the window search",
+               kPositive)
           .add("submap_scans", &P::submap_scans, "-", "key scans in the front end's submap", B::atLeast(1))
           .add("submap_rebuild_every", &P::submap_rebuild_every, "-", "submap rebuilt every this many key scans",
                B::atLeast(1))
           .add("field_max_distance", &P::field_max_distance, "m", "submap distance fields clamped here", kPositive)
-          .add("point_sigma", &P::point_sigma, "m", "a point's std-dev to its wall (weighs the odometry prior)", kPositive)
+          .add("point_sigma", &P::point_sigma, "m", "a point's std-dev to its wall (weighs the odometry prior)",
+               kPositive)
           .add("front_min_inliers", &P::front_min_inliers, "-", "share of inliers for a good front-end match", kUnit)
           .add("front_linear_window", &P::front_linear_window, "m", "front-end window search, half width", kPositive)
-          .add("front_angular_window", &P::front_angular_window, "rad", "front-end window search, half width", kPositive)
+          .add("front_angular_window", &P::front_angular_window, "rad", "front-end window search, half width",
+               kPositive)
           .add("front_min_score", &P::front_min_score, "-", "window search result accepted at or above", kUnit)
           .add("match_sigma_xy", &P::match_sigma_xy, "m", "floor added to a match edge's std-dev", kPositive)
           .add("match_sigma_yaw", &P::match_sigma_yaw, "rad", "floor added to a match edge's std-dev", kPositive)
-          .add("odom_sigma_xy_per_m", &P::odom_sigma_xy_per_m, "m/m", "odometry edge std-dev per metre driven", kPositive)
-          .add("odom_sigma_yaw_per_rad", &P::odom_sigma_yaw_per_rad, "rad/rad", "odometry edge std-dev per radian turned",
+          .add("odom_sigma_xy_per_m", &P::odom_sigma_xy_per_m, "m/m", "odometry edge std-dev per metre driven",
                kPositive)
-          .add("odom_sigma_yaw_per_m", &P::odom_sigma_yaw_per_m, "rad/m", "odometry edge yaw std-dev per metre", kPositive)
+          .add("odom_sigma_yaw_per_rad", &P::odom_sigma_yaw_per_rad, "rad/rad",
+               "odometry edge std-dev per radian turned", kPositive)
+          .add("odom_sigma_yaw_per_m", &P::odom_sigma_yaw_per_m, "rad/m", "odometry edge yaw std-dev per metre",
+               kPositive)
           .add("loop/every", &P::loop_every, "-", "try a loop closure every this many key scans", B::atLeast(1))
           .add("loop/cooldown", &P::loop_cooldown, "-", "none for this many key scans after an accepted one",
                B::nonNegative())
-          .add("loop/min_gap", &P::loop_min_gap, "-", "the candidate is at least this many key scans older", B::atLeast(1))
+          .add("loop/min_gap", &P::loop_min_gap, "-", "the candidate is at least this many key scans older",
+               B::atLeast(1))
           .add("loop/min_travel", &P::loop_min_travel, "m", "... and this much driving back", B::nonNegative())
           .add("loop/search_radius", &P::loop_search_radius, "m", "candidates within this distance", kPositive)
           .add("loop/submap_half", &P::loop_submap_half, "-", "candidate submap: key scans within this many",
@@ -101,12 +107,30 @@ const trolley::ParamTable<MapperParams>& mapperTable()
           .add("loop/depth", &P::loop_depth, "-", "branch-and-bound levels", B::between(1, 10))
           .add("loop/min_score", &P::loop_min_score, "-", "accepted at or above (mean likelihood)", kUnit)
           .add("loop/max_ambiguity", &P::loop_max_ambiguity, "-", "best score elsewhere at most this share", kUnit)
-          .add("loop/exclusion_radius", &P::loop_exclusion_radius, "m", "'elsewhere': this far from the best", kPositive)
+          .add("loop/exclusion_radius", &P::loop_exclusion_radius, "m", "'elsewhere': this far from the best",
+               kPositive)
           .add("loop/min_inliers", &P::loop_min_inliers, "-", "refined match: share of points that fit", kUnit)
           .add("loop/max_sigma_xy", &P::loop_max_sigma_xy, "m", "refined match: position std-dev at most", kPositive)
           .add("loop/max_sigma_yaw", &P::loop_max_sigma_yaw, "rad", "refined match: heading std-dev at most", kPositive)
           .add("loop/sigma_xy", &P::loop_sigma_xy, "m", "floor added to a loop edge's std-dev", kPositive)
           .add("loop/sigma_yaw", &P::loop_sigma_yaw, "rad", "floor added to a loop edge's std-dev", kPositive)
+          .add("loop/near_radius", &P::loop_near_radius, "m",
+               "intermediate closures: candidates within this distance (0: none)", B::nonNegative())
+          .add("loop/near_min_travel", &P::loop_near_min_travel, "m", "... driven at least this long ago", kPositive)
+          .add("loop/near_every", &P::loop_near_every, "-", "intermediate closure tried every this many key scans",
+               B::atLeast(1))
+          .add("loop/near_submap_half", &P::loop_near_submap_half, "-",
+               "intermediate candidate's submap: key scans within this many", B::atLeast(1))
+          .add("loop/near_drift_per_m", &P::loop_near_drift_per_m, "m/m",
+               "relative position std-dev per metre driven (window: 3 sigma)", kPositive)
+          .add("loop/near_drift_yaw_per_m", &P::loop_near_drift_yaw_per_m, "rad/m",
+               "relative heading std-dev per metre driven", kPositive)
+          .add("loop/near_min_window", &P::loop_near_min_window, "m", "intermediate window, half width at least",
+               kPositive)
+          .add("loop/near_min_angular_window", &P::loop_near_min_angular_window, "rad",
+               "intermediate window, half angle at least", kPositive)
+          .add("loop/near_min_overlap", &P::loop_near_min_overlap, "-",
+               "share of the key scan's points near the candidate's submap, at least", kUnit)
           .include("matcher/", &P::matcher, matcherTable())
           .include("graph/", &P::graph, graphTable())
           .include("grid/", &P::grid, gridTable());
