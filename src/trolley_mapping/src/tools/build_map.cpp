@@ -214,8 +214,10 @@ int main(int argc, char** argv)
       std::printf("  first malformed scan: %s\n", counts.first_error.c_str());
     std::printf("  key scans  %ld (%ld by odometry alone, %ld needed the window search)\n", s.key_scans,
                 s.match_failures, s.front_fallbacks);
-    std::printf("  loops      %ld closures of %ld attempts (rejected: %ld low score, %ld ambiguous, %ld uncertain)\n",
-                s.loop_closures, s.loop_attempts, s.loop_low_score, s.loop_ambiguous, s.loop_uncertain);
+    std::printf("  loops      %ld closures of %ld attempts (rejected: %ld low score, %ld ambiguous, %ld uncertain); "
+                "intermediate %ld of %ld (%ld skipped: too little overlap)\n",
+                s.loop_closures, s.loop_attempts, s.loop_low_score, s.loop_ambiguous, s.loop_uncertain,
+                s.loop_near_closures, s.loop_near_attempts, s.loop_low_overlap);
     std::printf("  residuals  match %.4f m / %.5f rad RMS, loop %.4f m / %.5f rad RMS, odometry %.4f m (%d edges); "
                 "cost %.3g -> %.3g\n",
                 opt.match.translation_rms, opt.match.yaw_rms, opt.loop.translation_rms, opt.loop.yaw_rms,
@@ -289,7 +291,8 @@ int main(int argc, char** argv)
         wt = wallError(pts, truth_grid, 0.3);
       }
       // Loop closures at the revisits: error of the relative pose of each closure's two nodes.
-      double loop_max = 0.0, loop_odom_max = 0.0;
+      // (intermediate closures, between nodes up to loop/near_radius apart, reported apart as well)
+      double loop_max = 0.0, loop_odom_max = 0.0, revisit_max = 0.0, near_max = 0.0;
       for (const LoopAttempt& l : mapper.loopAttempts())
       {
         if (!l.accepted)
@@ -302,20 +305,24 @@ int main(int argc, char** argv)
         const Pose2 rel = between(mapper.graph().node(l.from), mapper.graph().node(l.to));
         const Pose2 rel_odom = between(odom_traj[static_cast<std::size_t>(l.from)], odom_traj[static_cast<std::size_t>(l.to)]);
         loop_max = std::max(loop_max, distance(rel, rel_true));
+        double& kind_max = l.intermediate ? near_max : revisit_max;
+        kind_max = std::max(kind_max, distance(rel, rel_true));
         loop_odom_max = std::max(loop_odom_max, distance(rel_odom, rel_true));
       }
       char buf[512];
-      std::snprintf(buf, sizeof buf,
-                    ", \"traj_rms_cm\": %.2f, \"traj_max_cm\": %.2f, \"yaw_rms_deg\": %.3f, \"odom_traj_rms_cm\": %.1f, "
-                    "\"odom_traj_max_cm\": %.1f, \"loop_error_max_cm\": %.2f, \"loop_error_odom_max_cm\": %.1f, "
-                    "\"wall_rms_true_poses_cm\": %.2f",
-                    100.0 * e.rms, 100.0 * e.max, e.yaw_rms * 180.0 / M_PI, 100.0 * eo.rms, 100.0 * eo.max,
-                    100.0 * loop_max, 100.0 * loop_odom_max, 100.0 * wt.rms);
+      std::snprintf(
+          buf, sizeof buf,
+          ", \"traj_rms_cm\": %.2f, \"traj_max_cm\": %.2f, \"yaw_rms_deg\": %.3f, \"odom_traj_rms_cm\": %.1f, "
+          "\"odom_traj_max_cm\": %.1f, \"loop_error_max_cm\": %.2f, \"loop_error_odom_max_cm\": %.1f, "
+          "\"loop_error_revisit_max_cm\": %.2f, \"loop_error_intermediate_max_cm\": %.2f, "
+          "\"wall_rms_true_poses_cm\": %.2f",
+          100.0 * e.rms, 100.0 * e.max, e.yaw_rms * 180.0 / M_PI, 100.0 * eo.rms, 100.0 * eo.max, 100.0 * loop_max,
+          100.0 * loop_odom_max, 100.0 * revisit_max, 100.0 * near_max, 100.0 * wt.rms);
       eval += buf;
       std::printf("  trajectory %.1f cm RMS, %.1f cm max (odometry alone %.1f cm RMS, %.1f cm max); at the loop "
-                  "closures %.1f cm max (odometry alone %.1f cm)\n",
-                  100.0 * e.rms, 100.0 * e.max, 100.0 * eo.rms, 100.0 * eo.max, 100.0 * loop_max,
-                  100.0 * loop_odom_max);
+                  "closures %.1f cm max (odometry alone %.1f cm; revisits %.1f, intermediate %.1f)\n",
+                  100.0 * e.rms, 100.0 * e.max, 100.0 * eo.rms, 100.0 * eo.max, 100.0 * loop_max, 100.0 * loop_odom_max,
+                  100.0 * revisit_max, 100.0 * near_max);
       if (wt.points > 0)
         std::printf("  wall error at the true poses %.1f cm RMS (the scans' own noise)\n", 100.0 * wt.rms);
     }
@@ -335,11 +342,12 @@ int main(int argc, char** argv)
       std::fclose(f);
     }
     std::printf("{\"map\": \"%s\", \"scans\": %ld, \"key_scans\": %ld, \"loop_closures\": %ld, \"loop_attempts\": %ld, "
-                "\"match_failures\": %ld, \"malformed\": %ld, \"odometry_jumps\": %d, \"recording_s\": %.1f, "
+                "\"intermediate_closures\": %ld, \"intermediate_attempts\": %ld, \"match_failures\": %ld, "
+                "\"malformed\": %ld, \"odometry_jumps\": %d, \"recording_s\": %.1f, "
                 "\"wall_s\": %.2f, \"speed_factor\": %.1f, \"cpu_s\": %.2f, \"cpu_speed_factor\": %.1f%s}\n",
-                args.out.c_str(), counts.messages, s.key_scans, s.loop_closures, s.loop_attempts, s.match_failures,
-                counts.malformed, odom.jumps(), duration, wall, duration / std::max(1e-6, wall), cpu,
-                duration / std::max(1e-6, cpu), eval.c_str());
+                args.out.c_str(), counts.messages, s.key_scans, s.loop_closures, s.loop_attempts, s.loop_near_closures,
+                s.loop_near_attempts, s.match_failures, counts.malformed, odom.jumps(), duration, wall,
+                duration / std::max(1e-6, wall), cpu, duration / std::max(1e-6, cpu), eval.c_str());
     return 0;
   }
   catch (const InputError& e)
