@@ -119,6 +119,23 @@ const trolley::ParamTable<MapperParams>& mapperTable()
           .add("loop/max_sigma_yaw", &P::loop_max_sigma_yaw, "rad", "refined match: heading std-dev at most", kPositive)
           .add("loop/sigma_xy", &P::loop_sigma_xy, "m", "floor added to a loop edge's std-dev", kPositive)
           .add("loop/sigma_yaw", &P::loop_sigma_yaw, "rad", "floor added to a loop edge's std-dev", kPositive)
+          .add("loop/near_radius", &P::loop_near_radius, "m",
+               "intermediate closures: candidates within this distance (0: none)", B::nonNegative())
+          .add("loop/near_min_travel", &P::loop_near_min_travel, "m", "... driven at least this long ago", kPositive)
+          .add("loop/near_every", &P::loop_near_every, "-", "intermediate closure tried every this many key scans",
+               B::atLeast(1))
+          .add("loop/near_submap_half", &P::loop_near_submap_half, "-",
+               "intermediate candidate's submap: key scans within this many", B::atLeast(1))
+          .add("loop/near_drift_per_m", &P::loop_near_drift_per_m, "m/m",
+               "relative position std-dev per metre driven (window: 3 sigma)", kPositive)
+          .add("loop/near_drift_yaw_per_m", &P::loop_near_drift_yaw_per_m, "rad/m",
+               "relative heading std-dev per metre driven", kPositive)
+          .add("loop/near_min_window", &P::loop_near_min_window, "m", "intermediate window, half width at least",
+               kPositive)
+          .add("loop/near_min_angular_window", &P::loop_near_min_angular_window, "rad",
+               "intermediate window, half angle at least", kPositive)
+          .add("loop/near_min_overlap", &P::loop_near_min_overlap, "-",
+               "share of the key scan's points near the candidate's submap, at least", kUnit)
           .include("matcher/", &P::matcher, matcherTable())
           .include("graph/", &P::graph, graphTable())
           .include("grid/", &P::grid, gridTable());
