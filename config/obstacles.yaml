@@ -88,3 +88,18 @@ tracker:
                             # place for this long; a track born there (within still_radius, a not person-like cluster
                             # of a radius within still_radius of it) inherits its still time, so a parked cart whose
                             # track is lost for a moment stays static. A person-like vote cancels it. 0: off [s]
+  # A static object is reported as the box of everything seen of it since it came to rest (centre,
+  # radius = half diagonal). The box grows only by what is plausibly the same object: a detection
+  # whose extent is within static_join of it, the union at most max_static_size on a side (else the
+  # still time restarts; something else merged). A static object whose centroid leaves its still
+  # circle because a new face came into view (points adjacent to the box) keeps its still time (the
+  # behaviour selector does not stop for an 'unknown' object while the assembly drives along it).
+  # Where the assembly is, the object is not: the reported disc keeps static_clearance off the
+  # assembly's footprint (grown by assembly_margin), down to the box's inscribed half side; the disc of
+  # a 1.2 x 1.6 m cart's full box (radius 1.0 m) reaches 0.2 m beyond its long sides, over an assembly
+  # passing close to them.
+  static_join: 0.3          # [m] (cluster_tolerance: faces of one object are clustered within it)
+  max_static_size: 2.5      # [m] (2 x max_obstacle_radius, a little more)
+  static_clearance: 0.25    # [m] the planner's layer disc (+ replanning/inflation 0.15) touches its footprint
+                            # (+ safety_margin 0.10) at 0.15 + 0.10 - assembly_margin 0.15 = 0.10; 0.15 more for
+                            # the replan's start 1 s ahead and the grid cells

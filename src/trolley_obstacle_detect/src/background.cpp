@@ -118,4 +118,18 @@ void AssemblyFootprint::setPose(const Pose2& leader, const Pose2& follower)
         std::atan2(leader.y - follower.y, leader.x - follower.x));
 }
 
+double AssemblyFootprint::distance(double x, double y) const
+{
+  double d = std::numeric_limits<double>::infinity();
+  for (const Posed& b : boxes_)
+  {
+    const double dx = x - b.x, dy = y - b.y;
+    const double lx = b.c * dx + b.s * dy, ly = -b.s * dx + b.c * dy;
+    const double ex = std::max({ 0.0, b.box.x_min - lx, lx - b.box.x_max });
+    const double ey = std::max({ 0.0, b.box.y_min - ly, ly - b.box.y_max });
+    d = std::min(d, std::hypot(ex, ey));
+  }
+  return d;
+}
+
 }  // namespace trolley_obstacle_detect

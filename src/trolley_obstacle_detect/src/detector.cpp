@@ -68,6 +68,7 @@ void Detector::sizeWindow()
 void Detector::setAssemblyPose(const Pose2& leader, const Pose2& follower)
 {
   footprint_.setPose(leader, follower);
+  tracker_.setClearance([this](double x, double y) { return footprint_.distance(x, y); });
   centre_x_ = 0.5 * (leader.x + follower.x);
   centre_y_ = 0.5 * (leader.y + follower.y);
 }

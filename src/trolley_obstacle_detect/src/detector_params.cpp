@@ -74,7 +74,12 @@ const trolley::ParamTable<TrackerParams>& trackerParamTable()
           .add("still_size_factor", &P::still_size_factor, "-",
                "non-person tracks: still within still_radius + this x their radius, at any speed", nonneg)
           .add("inherit_time", &P::inherit_time, "s",
-               "a track born where a still object's track died this recently inherits its still time (0: off)", nonneg);
+               "a track born where a still object's track died this recently inherits its still time (0: off)", nonneg)
+          .add("static_join", &P::static_join, "m", "a still object's box grows by detections within this of it", nonneg)
+          .add("max_static_size", &P::max_static_size, "m", "... up to this side length (else its still time restarts)",
+               pos)
+          .add("static_clearance", &P::static_clearance, "m", "a static object's disc stays this far off the assembly",
+               nonneg);
   return t;
 }
 

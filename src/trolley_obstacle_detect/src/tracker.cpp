@@ -12,25 +12,32 @@ namespace trolley_obstacle_detect
 {
 namespace
 {
-/// box := the detection's extent (reset) or the union of both.
-void extend(double (&box)[4], const Detection& z, bool reset)
+bool hasExtent(const Detection& z)
 {
-  const bool have = std::isfinite(z.min_x) && std::isfinite(z.min_y) && std::isfinite(z.max_x) &&
-                    std::isfinite(z.max_y);
-  const double lo_x = have ? z.min_x : z.x, lo_y = have ? z.min_y : z.y;
-  const double hi_x = have ? z.max_x : z.x, hi_y = have ? z.max_y : z.y;
-  if (reset)
+  return std::isfinite(z.min_x) && std::isfinite(z.min_y) && std::isfinite(z.max_x) && std::isfinite(z.max_y);
+}
+
+/// The detection's extent (its centroid when it has none): min x, y, max x, y [m].
+void extentOf(const Detection& z, double (&e)[4])
+{
+  const bool have = hasExtent(z);
+  e[0] = have ? z.min_x : z.x;
+  e[1] = have ? z.min_y : z.y;
+  e[2] = have ? z.max_x : z.x;
+  e[3] = have ? z.max_y : z.y;
+}
+
+/// box := the detection's extent (reset) or the union of both; with_extent: every detection had one.
+void extend(double (&box)[4], bool& with_extent, const Detection& z, bool reset)
+{
+  double e[4];
+  extentOf(z, e);
+  with_extent = hasExtent(z) && (reset || with_extent);
+  for (int k = 0; k < 2; ++k)
   {
-    box[0] = lo_x;
-    box[1] = lo_y;
-    box[2] = hi_x;
-    box[3] = hi_y;
-    return;
+    box[k] = reset ? e[k] : std::min(box[k], e[k]);
+    box[k + 2] = reset ? e[k + 2] : std::max(box[k + 2], e[k + 2]);
   }
-  box[0] = std::min(box[0], lo_x);
-  box[1] = std::min(box[1], lo_y);
-  box[2] = std::max(box[2], hi_x);
-  box[3] = std::max(box[3], hi_y);
 }
 }  // namespace
 
@@ -79,14 +86,21 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
   }
 
   // ---- associate: greedy global nearest neighbour inside the gate ----
+  // A static object does not move: a detection that does not join its box (farther than static_join,
+  // or the union too large) is something else, even inside the gate (a cluster beside it, the
+  // object merged with another one); it gets a track of its own and the static one coasts.
   std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;  // distance, track, detection
   for (std::size_t i = 0; i < filters_.size(); ++i)
+  {
+    const Filter& f = filters_[i];
+    const bool is_static = f.t.person_score < 0.5 && stamp - f.still_since > p.static_time;
     for (std::size_t j = 0; j < detections.size(); ++j)
     {
-      const double d = std::hypot(detections[j].x - filters_[i].s(0), detections[j].y - filters_[i].s(1));
-      if (d <= p.gate)
+      const double d = std::hypot(detections[j].x - f.s(0), detections[j].y - f.s(1));
+      if (d <= p.gate && (!is_static || joins(f, detections[j])))
         pairs.emplace_back(d, i, j);
     }
+  }
   std::sort(pairs.begin(), pairs.end());
   std::vector<int> track_of(detections.size(), -1);
   std::vector<bool> matched(filters_.size(), false);
@@ -121,7 +135,7 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
     {
       f.inherited = false;  // maybe a person where the object was: its own still time only
       f.still_since = stamp;
-      extend(f.box, z, true);
+      extend(f.box, f.box_extent, z, true);
     }
     if (f.t.hits >= p.confirm_hits)
       f.t.confirmed = true;
@@ -133,15 +147,37 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
     const bool object = f.t.person_score < 0.5;
     const bool slow = object || std::hypot(f.s(2), f.s(3)) <= p.still_speed;
     const double still_r = p.still_radius + (object ? p.still_size_factor * f.t.radius : 0.0);
-    if (!slow || std::hypot(f.s(0) - f.rest_x, f.s(1) - f.rest_y) > still_r)
+    const bool left = !slow || std::hypot(f.s(0) - f.rest_x, f.s(1) - f.rest_y) > still_r;
+    if (!object)
     {
-      f.rest_x = slow ? f.s(0) : z.x;
-      f.rest_y = slow ? f.s(1) : z.y;
-      f.still_since = stamp;
-      extend(f.box, z, true);
+      if (left)
+        restartStill(f, z, stamp, slow);
+      else
+        extend(f.box, f.box_extent, z, false);
+    }
+    else if (!joins(f, z))
+    {
+      // (Not static yet.) Not plausibly the same object (far from the box, or the union too large):
+      // the box does not take it; an object that also left its circle starts over.
+      if (left)
+        restartStill(f, z, stamp, slow);
     }
     else
-      extend(f.box, z, false);
+    {
+      // A new face of a static object moves its centroid out of the circle: its points adjacent to the
+      // box, it is the same object; the resting place moves with the centroid, the still time stays.
+      if (left && stamp - f.still_since > p.static_time)
+      {
+        f.rest_x = f.s(0);
+        f.rest_y = f.s(1);
+      }
+      else if (left)
+      {
+        restartStill(f, z, stamp, slow);
+        continue;
+      }
+      extend(f.box, f.box_extent, z, false);
+    }
   }
 
   // ---- misses and deaths ----
@@ -184,10 +220,38 @@ void Tracker::update(double stamp, const std::vector<Detection>& detections)
     f.rest_x = z.x;
     f.rest_y = z.y;
     f.still_since = stamp;
-    extend(f.box, z, true);
+    extend(f.box, f.box_extent, z, true);
     inherit(f, z, stamp);
     filters_.push_back(f);
   }
+}
+
+void Tracker::restartStill(Filter& f, const Detection& z, double stamp, bool slow)
+{
+  f.rest_x = slow ? f.s(0) : z.x;
+  f.rest_y = slow ? f.s(1) : z.y;
+  f.still_since = stamp;
+  extend(f.box, f.box_extent, z, true);
+}
+
+bool Tracker::joins(const Filter& f, const Detection& z) const
+{
+  double e[4];
+  extentOf(z, e);
+  if (!hasExtent(z) && std::isfinite(z.radius) && z.radius > 0.0)
+  {
+    // A centroid only (its box grows by the centroid): the cluster's disc says how far it reaches.
+    e[0] -= z.radius;
+    e[1] -= z.radius;
+    e[2] += z.radius;
+    e[3] += z.radius;
+  }
+  const double gap_x = std::max({ 0.0, e[0] - f.box[2], f.box[0] - e[2] });
+  const double gap_y = std::max({ 0.0, e[1] - f.box[3], f.box[1] - e[3] });
+  const double size_x = std::max(f.box[2], e[2]) - std::min(f.box[0], e[0]);
+  const double size_y = std::max(f.box[3], e[3]) - std::min(f.box[1], e[1]);
+  return std::hypot(gap_x, gap_y) <= params_.static_join && size_x <= params_.max_static_size &&
+         size_y <= params_.max_static_size;
 }
 
 void Tracker::remember(const Filter& f, double stamp)
@@ -197,8 +261,13 @@ void Tracker::remember(const Filter& f, double stamp)
     return;
   if (f.still_since >= last_stamp_)
     return;
-  ghosts_.push_back(
-      { f.rest_x, f.rest_y, f.t.radius, f.still_since, stamp, { f.box[0], f.box[1], f.box[2], f.box[3] } });
+  ghosts_.push_back({ f.rest_x,
+                      f.rest_y,
+                      f.t.radius,
+                      f.still_since,
+                      stamp,
+                      { f.box[0], f.box[1], f.box[2], f.box[3] },
+                      f.box_extent });
 }
 
 void Tracker::inherit(Filter& f, const Detection& z, double stamp)
@@ -223,6 +292,7 @@ void Tracker::inherit(Filter& f, const Detection& z, double stamp)
   f.rest_x = best->x;
   f.rest_y = best->y;
   f.inherited = true;
+  f.box_extent = f.box_extent && best->box_extent;
   for (int k = 0; k < 2; ++k)
   {
     f.box[k] = std::min(f.box[k], best->box[k]);
@@ -243,9 +313,18 @@ Track Tracker::snapshot(const Filter& f) const
   t.is_static = t.person_score < 0.5 && t.still_time > params_.static_time;
   if (t.is_static)  // the box of everything seen of it since it came to rest
   {
+    const double w = f.box[2] - f.box[0], h = f.box[3] - f.box[1];
     t.x = 0.5 * (f.box[0] + f.box[2]);
     t.y = 0.5 * (f.box[1] + f.box[3]);
-    t.radius = std::max(t.radius, 0.5 * std::hypot(f.box[2] - f.box[0], f.box[3] - f.box[1]));
+    // The cluster radius is about the centroid, not the box centre: with extents the box covers it.
+    const double half = 0.5 * std::hypot(w, h);
+    t.radius = f.box_extent ? half : std::max(t.radius, half);
+    if (clearance_)  // the object is not where the assembly is
+    {
+      const double room = clearance_(t.x, t.y) - params_.static_clearance;
+      if (std::isfinite(room) && room < t.radius)
+        t.radius = std::max({ 0.0, room, f.box_extent ? 0.5 * std::min(w, h) : 0.0 });
+    }
   }
   for (int r = 0; r < 2; ++r)
     for (int c = 0; c < 2; ++c)

@@ -91,6 +91,8 @@ public:
     }
     return false;
   }
+  /// Distance [m] from (x, y) to the nearest box (0 on the assembly).
+  double distance(double x, double y) const;
 
 private:
   struct Posed

@@ -20,14 +20,23 @@
 /// so a parked object whose track is lost for a moment stays static. A person-like detection on such
 /// a track cancels what it inherited (its still time restarts): a person never becomes static by it.
 /// Extent: a static track is reported as the box enclosing every detection since it came to rest
-/// (centre, radius = the larger of its radius and the box's half diagonal): the visible faces of a
-/// parked cart change as the assembly drives past, and the disc of the face seen last stuck out of
-/// the cart into the passage (the planner found no way around).
+/// (centre, radius = the box's half diagonal; the cluster radius only for detections without an
+/// extent): the visible faces of a parked cart change as the assembly drives past, and the disc of
+/// the face seen last stuck out of the cart into the passage (the planner found no way around).
+/// The box grows only by what is plausibly the same object: a detection whose extent is within
+/// static_join of it, the union no longer than max_static_size on either side; anything else
+/// restarts the still time. A new face of a still object (its centroid leaves the still circle, its
+/// extent adjacent to the box) moves the resting place and keeps the still time, so a cart stays
+/// static while the assembly drives along it. Where the assembly is (setClearance: distance to its
+/// footprint), the object is not: the reported disc is shrunk to stay static_clearance off it (down
+/// to the box's inscribed half side), so the disc of a large box never swallows the passing assembly.
 
 #include <Eigen/Core>
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <utility>
 #include <vector>
 
 #include "trolley_common/param_table.h"
@@ -63,6 +72,9 @@ struct TrackerParams
   double still_radius{ 0.25 };   ///< ... and within this of where it came to rest [m]
   double still_size_factor{ 0.3 };  ///< non-person tracks: still within still_radius + this x radius, any speed [-]
   double inherit_time{ 3.0 };       ///< a still track's place is remembered this long after it died; 0: off [s]
+  double static_join{ 0.3 };        ///< a still object's box grows by detections within this of it [m]
+  double max_static_size{ 2.5 };    ///< ... up to this side length (else its still time restarts) [m]
+  double static_clearance{ 0.25 };   ///< a static disc stays this far off the assembly (setClearance) [m]
 
   /// Throws std::invalid_argument naming the first bad parameter (trackerParamTable().check() plus
   /// publish_max_misses <= max_misses).
@@ -120,6 +132,11 @@ public:
   /// Every live track (tentative ones included).
   std::vector<Track> all() const;
 
+  /// Distance [m] from a map point to the assembly's footprint (<= 0 on it), used when reporting
+  /// static boxes; empty (the default): no assembly known, boxes unbounded by it.
+  using ClearanceFn = std::function<double(double x, double y)>;
+  void setClearance(ClearanceFn fn) { clearance_ = std::move(fn); }
+
 private:
   struct Filter
   {
@@ -130,22 +147,29 @@ private:
     double still_since{ 0.0 };            ///< stamp since when it is still [s]
     bool inherited{ false };              ///< still_since taken over from a dead track
     double box[4]{ 0.0, 0.0, 0.0, 0.0 };  ///< extent of the detections since still_since (min x, y, max x, y) [m]
+    bool box_extent{ false };             ///< every detection in the box came with its extent
   };
   /// The resting place of a dead, still, non-person track (inheritance).
   struct Ghost
   {
     double x, y, radius, still_since, died;
     double box[4];
+    bool box_extent;
   };
   /// Remembers f (dying at `stamp`) when it qualifies.
   void remember(const Filter& f, double stamp);
   /// A new track f born at `stamp` from z takes over a matching ghost's still time.
   void inherit(Filter& f, const Detection& z, double stamp);
+  /// Restarts f's still time at `stamp` at its current position (or z's when moving fast).
+  void restartStill(Filter& f, const Detection& z, double stamp, bool slow);
+  /// The box of a still object may take z: z's extent within static_join of it, the union within max_static_size.
+  bool joins(const Filter& f, const Detection& z) const;
   Track snapshot(const Filter& f) const;
 
   TrackerParams params_;
   std::vector<Filter> filters_;
   std::vector<Ghost> ghosts_;
+  ClearanceFn clearance_;
   std::uint32_t next_id_{ 1 };
   double last_stamp_{ 0.0 };
   bool have_stamp_{ false };

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <pcl/conversions.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -117,6 +118,27 @@ TEST(Background, AssemblyFootprintCoversRobotsAndStack)
   EXPECT_FALSE(fp.contains(-0.5 * l, 0.45));
   EXPECT_TRUE(fp.contains(-l, 0.0));
   EXPECT_FALSE(fp.contains(1.0, 0.0));
+}
+
+// Issue 19: the tracker keeps static discs off the assembly by this distance.
+TEST(Background, AssemblyFootprintDistance)
+{
+  trolley::AssemblyParams a;
+  tod::AssemblyFootprint fp;
+  fp.set(a, 0.1);
+  const double l = a.stackLength();
+  fp.setPose({ 0.0, 0.0, 0.0 }, { -l, 0.0, 0.0 });  // straight along +x
+  const double half_w = 0.5 * std::max(a.robotBox().y_max - a.robotBox().y_min, a.stackBox().y_max - a.stackBox().y_min);
+  EXPECT_DOUBLE_EQ(fp.distance(0.0, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(fp.distance(-0.5 * l, 0.0), 0.0);
+  EXPECT_NEAR(fp.distance(-0.5 * l, 2.0), 2.0 - half_w - 0.1, 1e-9);  // beside the stack
+  EXPECT_NEAR(fp.distance(a.robotBox().x_max + 0.1 + 1.5, 0.0), 1.5, 1e-9);  // ahead of the leader
+  const double cx = a.robotBox().x_max + 0.1, cy = a.robotBox().y_max + 0.1;  // the leader's front corner
+  EXPECT_NEAR(fp.distance(cx + 0.3, cy + 0.4), 0.5, 1e-9);
+  // Turned by 90 deg: what was beside is ahead.
+  fp.setPose({ 0.0, 0.0, M_PI / 2 }, { 0.0, -l, M_PI / 2 });
+  EXPECT_NEAR(fp.distance(0.0, a.robotBox().x_max + 0.1 + 1.5), 1.5, 1e-9);
+  EXPECT_DOUBLE_EQ(fp.distance(0.0, -0.5 * l), 0.0);
 }
 
 TEST(Detector, ValidateNamesTheParameter)

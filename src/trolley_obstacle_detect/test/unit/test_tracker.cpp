@@ -1,7 +1,9 @@
 // Unit tests of the constant-velocity multi-target tracker (Eigen only, no PCL, no ROS).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -328,4 +330,180 @@ TEST(Tracker, StaticObjectIsReportedAsTheBoxOfItsFacesSeenSinceItCameToRest)
   EXPECT_NEAR(k.y, 1.0, 1e-9);
   EXPECT_NEAR(k.radius, 0.5 * std::hypot(0.6, 1.6), 1e-3);
   EXPECT_LT(k.y + k.radius, 1.9) << "the disc of the L seen last reached y = 2.1 (the north face: 1.8)";
+}
+
+namespace
+{
+/// A cluster of the cart on [1.9, 3.1] x [0.2, 1.8] (or of anything else): centroid, extent, radius.
+Detection extentDet(double x, double y, double min_x, double min_y, double max_x, double max_y)
+{
+  Detection d = det(x, y, false);
+  d.min_x = min_x;
+  d.min_y = min_y;
+  d.max_x = max_x;
+  d.max_y = max_y;
+  d.radius = 0.5 * std::hypot(max_x - min_x, max_y - min_y);
+  return d;
+}
+Detection wholeCart()
+{
+  return extentDet(2.5, 1.0, 1.9, 0.2, 3.1, 1.8);
+}
+}  // namespace
+
+// Issue 19 (blocked_aisle, 1 run in 4): a cluster that is not the cart (here 0.35 m north of it,
+// within the gate of its track) was taken into the static box, which grew toward the passing
+// assembly. A static track takes only detections within static_join of its box; the cluster gets a
+// (tentative) track of its own, the cart's coasts through that frame and stays static.
+TEST(Tracker, StaticBoxDoesNotGrowByAFarDetection)
+{
+  using trolley_obstacle_detect::classify;
+  using trolley_obstacle_detect::TrackClass;
+  Tracker tr;  // defaults: static_time 3 s, static_join 0.3 m
+  double t = 0.0;
+  for (int i = 0; i < 40; ++i, t += kDt)
+    tr.update(t, { wholeCart() });
+  const Track before = tr.reported().at(0);
+  ASSERT_EQ(classify(before), TrackClass::kStatic);
+  EXPECT_NEAR(before.radius, 1.0, 1e-9);
+  // Every other frame the cart is missed and a blob at y 2.15 - 2.45 (0.35 m off the box; its
+  // centroid 0.6 m from the track, inside the gate) is the only detection.
+  const Detection blob = extentDet(2.5, 1.6, 2.2, 2.15, 2.8, 2.45);
+  ASSERT_LT(std::hypot(blob.x - before.x, blob.y - before.y), TrackerParams().gate);
+  for (int i = 0; i < 10; ++i, t += kDt)
+  {
+    tr.update(t, { (i % 2 == 0) ? blob : wholeCart() });
+    ASSERT_EQ(tr.reported().size(), 1u) << "frame " << i << ": the blob's track is never confirmed";
+    EXPECT_EQ(tr.reported()[0].id, before.id);
+    EXPECT_EQ(classify(tr.reported()[0]), TrackClass::kStatic) << "frame " << i;
+  }
+  EXPECT_EQ(tr.all().size(), 1u) << "the blob's tentative track died at its miss";
+  const Track k = tr.reported().at(0);
+  ASSERT_EQ(classify(k), TrackClass::kStatic) << "still the same still object";
+  EXPECT_GT(k.still_time, 4.5);
+  EXPECT_NEAR(k.x, 2.5, 1e-9);
+  EXPECT_NEAR(k.y, 1.0, 1e-9) << "the box grew toward the blob";
+  EXPECT_NEAR(k.radius, 1.0, 1e-9);
+  // A cluster 0.25 m off the box (within static_join, the cart's handle) is taken.
+  tr.update(t, { extentDet(2.5, 1.1, 1.9, 0.2, 3.1, 2.05) });
+  EXPECT_NEAR(tr.reported().at(0).y, 1.125, 1e-9);
+}
+
+// A union larger than max_static_size is something else merged with the object: the static track
+// does not take it (it coasts, then dies); the merged cluster's own track is not static.
+TEST(Tracker, StaticBoxUnionTooLargeRestartsTheStillTime)
+{
+  using trolley_obstacle_detect::classify;
+  using trolley_obstacle_detect::TrackClass;
+  TrackerParams p;
+  ASSERT_DOUBLE_EQ(p.max_static_size, 2.5);
+  Tracker tr(p), small(p);
+  double t = 0.0;
+  for (int i = 0; i < 40; ++i, t += kDt)
+  {
+    tr.update(t, { wholeCart() });
+    small.update(t, { wholeCart() });
+  }
+  ASSERT_EQ(classify(tr.reported().at(0)), TrackClass::kStatic);
+  // The cart and a 1.5 m object beside it in one cluster (2.7 m long, centroid 0.75 m east), and
+  // (control) the cart with a 1.0 m one (2.2 m: within max_static_size, the same jump).
+  for (int i = 0; i < 10; ++i, t += kDt)
+  {
+    tr.update(t, { extentDet(3.25, 1.0, 1.9, 0.2, 4.6, 1.8) });
+    small.update(t, { extentDet(3.25, 1.0, 1.9, 0.2, 4.1, 1.8) });
+  }
+  ASSERT_EQ(tr.reported().size(), 1u) << "the cart's track died";
+  const Track k = tr.reported()[0];
+  EXPECT_EQ(classify(k), TrackClass::kUnknown);
+  EXPECT_LT(k.still_time, 1.0);
+  EXPECT_NEAR(k.x, 3.25, 0.05) << "the merged cluster's track";
+  ASSERT_EQ(small.reported().size(), 1u);
+  const Track c = small.reported()[0];
+  EXPECT_EQ(classify(c), TrackClass::kStatic) << "a union within max_static_size: the same object";
+  EXPECT_NEAR(c.x, 3.0, 1e-9);
+  EXPECT_NEAR(c.radius, 0.5 * std::hypot(2.2, 1.6), 1e-9);
+}
+
+// Issue 19: the assembly drives along the cart's north side; the disc of the cart's box (radius
+// 1.0 m, reaching 0.2 m beyond the north face) must not reach it: the reported disc keeps
+// static_clearance off the assembly, down to the box's inscribed half side (0.6 m), never less.
+TEST(Tracker, StaticDiscIsShrunkToKeepClearOfTheAssembly)
+{
+  using trolley_obstacle_detect::classify;
+  using trolley_obstacle_detect::TrackClass;
+  TrackerParams p;
+  p.static_clearance = 0.2;
+  Tracker tr(p);
+  double t = 0.0;
+  for (int i = 0; i < 40; ++i, t += kDt)
+    tr.update(t, { wholeCart() });
+  ASSERT_EQ(classify(tr.reported().at(0)), TrackClass::kStatic);
+  EXPECT_NEAR(tr.reported()[0].radius, 1.0, 1e-9) << "no assembly known: the half diagonal";
+  double north = 2.1;  // the assembly's (grown) footprint is everything north of y = north
+  tr.setClearance([&north](double, double y) { return std::max(0.0, north - y); });
+  EXPECT_NEAR(tr.reported()[0].radius, 0.9, 1e-9) << "1.1 m to the assembly - 0.2 m clearance";
+  north = 3.0;
+  EXPECT_NEAR(tr.reported()[0].radius, 1.0, 1e-9) << "far enough: not shrunk";
+  north = 1.5;  // (the assembly cannot overlap the cart; a bad pose): the inscribed half side
+  EXPECT_NEAR(tr.reported()[0].radius, 0.6, 1e-9);
+  tr.setClearance([](double, double) { return std::numeric_limits<double>::infinity(); });
+  EXPECT_NEAR(tr.reported()[0].radius, 1.0, 1e-9);
+  tr.setClearance([](double, double) { return std::numeric_limits<double>::quiet_NaN(); });
+  EXPECT_NEAR(tr.reported()[0].radius, 1.0, 1e-9) << "an unknown distance leaves the disc alone";
+  EXPECT_NEAR(tr.reported()[0].x, 2.5, 1e-9) << "the centre stays the box's";
+
+  // A static object seen without extents (centroids only): no inscribed side known, down to 0.
+  Tracker points(p);
+  for (int i = 0; i < 40; ++i)
+    points.update(i * kDt, { det(2.5, 1.0, false) });
+  ASSERT_EQ(classify(points.reported().at(0)), TrackClass::kStatic);
+  points.setClearance([](double x, double y) { return std::hypot(x - 2.5, y - 1.1); });
+  EXPECT_DOUBLE_EQ(points.reported()[0].radius, 0.0);
+}
+
+// Issue 19: while the assembly drives along a parked cart, new faces come into view and the
+// centroid leaves the still circle; adjacent to the box, it is the same object: a static one keeps
+// its still time (it became 'unknown' and the behaviour selector stopped for it). Before it is
+// static, the same jump restarts the still time.
+TEST(Tracker, NewFaceOfAStaticObjectKeepsItStatic)
+{
+  using trolley_obstacle_detect::classify;
+  using trolley_obstacle_detect::TrackClass;
+  const Detection west = extentDet(1.95, 1.0, 1.9, 0.2, 2.0, 1.8);  // radius 0.8
+  const Detection west_north = extentDet(2.5, 1.4, 1.9, 0.2, 3.1, 1.8);  // 0.68 m away
+  Tracker tr, early;
+  double t = 0.0;
+  for (int i = 0; i < 40; ++i, t += kDt)
+  {
+    tr.update(t, { west });
+    early.update(t, { i < 20 ? west : west_north });
+  }
+  ASSERT_EQ(classify(tr.reported().at(0)), TrackClass::kStatic);
+  EXPECT_EQ(classify(early.reported().at(0)), TrackClass::kUnknown) << "the jump at 2 s restarted it";
+  EXPECT_LT(early.reported()[0].still_time, 3.0);
+  double min_still = 1e9;
+  for (int i = 0; i < 20; ++i, t += kDt)
+  {
+    tr.update(t, { west_north });
+    const Track k = tr.reported().at(0);
+    ASSERT_EQ(classify(k), TrackClass::kStatic) << "frame " << i;
+    min_still = std::min(min_still, k.still_time);
+  }
+  EXPECT_GT(min_still, 3.5);
+  const Track k = tr.reported().at(0);
+  EXPECT_NEAR(k.x, 2.5, 1e-9);
+  EXPECT_NEAR(k.radius, 1.0, 1e-9);
+  // Pushed east 0.2 m per frame, each cluster overlapping the box: the box follows it (it covers
+  // where the cart is) until the union would exceed max_static_size (2.5 m: after 1.3 m); once the
+  // centroid then leaves its circle, the still time restarts.
+  for (int i = 1; i <= 12; ++i, t += kDt)
+  {
+    tr.update(t, { extentDet(2.5 + 0.2 * i, 1.4, 1.9 + 0.2 * i, 0.2, 3.1 + 0.2 * i, 1.8) });
+    if (i <= 6)
+    {
+      EXPECT_EQ(classify(tr.reported().at(0)), TrackClass::kStatic) << "push " << i;
+    }
+  }
+  EXPECT_EQ(classify(tr.reported().at(0)), TrackClass::kUnknown);
+  EXPECT_LT(tr.reported()[0].still_time, 0.5);
 }
