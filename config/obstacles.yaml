@@ -90,8 +90,9 @@ tracker:
                             # track is lost for a moment stays static. A person-like vote cancels it. 0: off [s]
   # A static object is reported as the box of everything seen of it since it came to rest (centre,
   # radius = half diagonal). The box grows only by what is plausibly the same object: a detection
-  # whose extent is within static_join of it, the union at most max_static_size on a side (else the
-  # still time restarts; something else merged). A static object whose centroid leaves its still
+  # whose extent is within static_join of it, the union at most max_static_size on a side; a static
+  # track takes no other detection (a cluster beside it, or merged with it, gets its own track: the
+  # 0.8 m gate let such clusters grow the box). A static object whose centroid leaves its still
   # circle because a new face came into view (points adjacent to the box) keeps its still time (the
   # behaviour selector does not stop for an 'unknown' object while the assembly drives along it).
   # Where the assembly is, the object is not: the reported disc keeps static_clearance off the

@@ -23,9 +23,11 @@
 /// (centre, radius = the box's half diagonal; the cluster radius only for detections without an
 /// extent): the visible faces of a parked cart change as the assembly drives past, and the disc of
 /// the face seen last stuck out of the cart into the passage (the planner found no way around).
-/// The box grows only by what is plausibly the same object: a detection whose extent is within
-/// static_join of it, the union no longer than max_static_size on either side; anything else
-/// restarts the still time. A new face of a still object (its centroid leaves the still circle, its
+/// The box grows only by what is plausibly the same object: a detection whose extent (a centroid
+/// only: its disc) is within static_join of it, the union no longer than max_static_size on either
+/// side. A static track is not associated with anything else (it coasts; the other cluster gets a
+/// track of its own); a track not static yet ignores it for its box, or restarts its still time
+/// when its centroid also left the still circle. A new face of a still object (its centroid leaves the still circle, its
 /// extent adjacent to the box) moves the resting place and keeps the still time, so a cart stays
 /// static while the assembly drives along it. Where the assembly is (setClearance: distance to its
 /// footprint), the object is not: the reported disc is shrunk to stay static_clearance off it (down

@@ -451,3 +451,42 @@ TEST(Detector, ParkedCartSeenAsAnLKeepsItsTracksAndBecomesStatic)
     EXPECT_GT(track_frames_after_static_time, 50);
   }
 }
+
+TEST(Detector, StaticCartBesideTheAssemblyKeepsItsDiscOffIt)
+{
+  // Issue 19's blocked aisle, the assembly beside the cart: the disc of the cart's box (radius
+  // 1.0 m) reaches 0.2 m beyond its faces, over the assembly 0.35 m away. The detector gives the
+  // tracker the assembly's footprint: the reported disc keeps static_clearance off it.
+  SceneRun run;
+  run.model.rings = 16;
+  run.model.range_sigma = 0.025;
+  syn::Scene s = syn::makeRoom(run.assembly, run.leader, run.follower, 0, 1);
+  syn::Box3 cart;
+  cart.x = 0.5 * (run.leader.x + run.follower.x);
+  cart.y = -(0.5 * run.assembly.trolley_width + 0.35 + 0.8);
+  cart.half_length = 0.6;
+  cart.half_width = 0.8;
+  cart.z_max = 1.0;
+  s.boxes.push_back(cart);
+  run.setScene(s);
+  const tod::DetectorParams dp;
+  const tod::TrackerParams tp;
+  tod::AssemblyFootprint fp;
+  fp.set(run.assembly, dp.assembly_margin);
+  fp.setPose(run.leader, run.follower);
+  int static_frames = 0;
+  double max_radius = 0.0;
+  for (int k = 0; k < 80; ++k)
+    for (const tod::Track& t : run.frame(k * kDt))
+    {
+      if (tod::classify(t) != tod::TrackClass::kStatic)
+        continue;
+      ++static_frames;
+      max_radius = std::max(max_radius, t.radius);
+      EXPECT_LT(std::hypot(t.x - cart.x, t.y - cart.y), 0.3) << "frame " << k;
+      EXPECT_GE(fp.distance(t.x, t.y) - t.radius, tp.static_clearance - 1e-6) << "frame " << k << " r " << t.radius;
+      EXPECT_GE(t.radius, 0.5) << "frame " << k << ": still covers the cart's middle";
+    }
+  EXPECT_GT(static_frames, 30);
+  EXPECT_LT(max_radius, 0.95) << "shrunk: the box's half diagonal is about 1.0 m";
+}
