@@ -68,11 +68,7 @@ if(CATKIN_ENABLE_TESTING)
   # Issue 19 (about 1 min of wall time each at 2x): 20 people passed, an unmapped cart replanned
   # around (and removed again), a cart with no way around (BLOCKED), a dead end left in reverse.
   add_rostest(test/populated_hall_crowd.test)
-  # blocked_aisle.test is not in make test for now (run it by hand: rostest trolley_bringup blocked_aisle.test):
-  # it fails in about one run of four (CI 2026-12-25): while the assembly drives past the cart, the
-  # cart's static box grows over the assembly's own footprint, the replan from there is
-  # START_IN_COLLISION and the transport ends BLOCKED (standing still, safe, but the goal is not
-  # reached). blocked_aisle_removed.test covers the replan around the same cart.
+  add_rostest(test/blocked_aisle.test)
   add_rostest(test/blocked_aisle_removed.test)
   add_rostest(test/blocked_narrow.test)
   add_rostest(test/dead_end.test)
