@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <pcl/conversions.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -114,6 +115,28 @@ TEST(Background, AssemblyFootprintCoversRobotsAndStack)
   EXPECT_FALSE(fp.contains(-0.5 * l, 0.45));
   EXPECT_TRUE(fp.contains(-l, 0.0));
   EXPECT_FALSE(fp.contains(1.0, 0.0));
+}
+
+// Issue 19: the tracker keeps static discs off the assembly by this distance.
+TEST(Background, AssemblyFootprintDistance)
+{
+  trolley::AssemblyParams a;
+  tod::AssemblyFootprint fp;
+  fp.set(a, 0.1);
+  const double l = a.stackLength();
+  fp.setPose({ 0.0, 0.0, 0.0 }, { -l, 0.0, 0.0 });  // straight along +x
+  const double half_w = 0.5 *
+                        std::max(a.robotBox().y_max - a.robotBox().y_min, a.stackBox().y_max - a.stackBox().y_min);
+  EXPECT_DOUBLE_EQ(fp.distance(0.0, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(fp.distance(-0.5 * l, 0.0), 0.0);
+  EXPECT_NEAR(fp.distance(-0.5 * l, 2.0), 2.0 - half_w - 0.1, 1e-9);          // beside the stack
+  EXPECT_NEAR(fp.distance(a.robotBox().x_max + 0.1 + 1.5, 0.0), 1.5, 1e-9);   // ahead of the leader
+  const double cx = a.robotBox().x_max + 0.1, cy = a.robotBox().y_max + 0.1;  // the leader's front corner
+  EXPECT_NEAR(fp.distance(cx + 0.3, cy + 0.4), 0.5, 1e-9);
+  // Turned by 90 deg: what was beside is ahead.
+  fp.setPose({ 0.0, 0.0, M_PI / 2 }, { 0.0, -l, M_PI / 2 });
+  EXPECT_NEAR(fp.distance(0.0, a.robotBox().x_max + 0.1 + 1.5), 1.5, 1e-9);
+  EXPECT_DOUBLE_EQ(fp.distance(0.0, -0.5 * l), 0.0);
 }
 
 TEST(Detector, ValidateNamesTheParameter)
@@ -425,4 +448,43 @@ TEST(Detector, ParkedCartSeenAsAnLKeepsItsTracksAndBecomesStatic)
     EXPECT_EQ(static_frames, track_frames_after_static_time);
     EXPECT_GT(track_frames_after_static_time, 50);
   }
+}
+
+TEST(Detector, StaticCartBesideTheAssemblyKeepsItsDiscOffIt)
+{
+  // Issue 19's blocked aisle, the assembly beside the cart: the disc of the cart's box (radius
+  // 1.0 m) reaches 0.2 m beyond its faces, over the assembly 0.35 m away. The detector gives the
+  // tracker the assembly's footprint: the reported disc keeps static_clearance off it.
+  SceneRun run;
+  run.model.rings = 16;
+  run.model.range_sigma = 0.025;
+  syn::Scene s = syn::makeRoom(run.assembly, run.leader, run.follower, 0, 1);
+  syn::Box3 cart;
+  cart.x = 0.5 * (run.leader.x + run.follower.x);
+  cart.y = -(0.5 * run.assembly.trolley_width + 0.35 + 0.8);
+  cart.half_length = 0.6;
+  cart.half_width = 0.8;
+  cart.z_max = 1.0;
+  s.boxes.push_back(cart);
+  run.setScene(s);
+  const tod::DetectorParams dp;
+  const tod::TrackerParams tp;
+  tod::AssemblyFootprint fp;
+  fp.set(run.assembly, dp.assembly_margin);
+  fp.setPose(run.leader, run.follower);
+  int static_frames = 0;
+  double max_radius = 0.0;
+  for (int k = 0; k < 80; ++k)
+    for (const tod::Track& t : run.frame(k * kDt))
+    {
+      if (tod::classify(t) != tod::TrackClass::kStatic)
+        continue;
+      ++static_frames;
+      max_radius = std::max(max_radius, t.radius);
+      EXPECT_LT(std::hypot(t.x - cart.x, t.y - cart.y), 0.3) << "frame " << k;
+      EXPECT_GE(fp.distance(t.x, t.y) - t.radius, tp.static_clearance - 1e-6) << "frame " << k << " r " << t.radius;
+      EXPECT_GE(t.radius, 0.5) << "frame " << k << ": still covers the cart's middle";
+    }
+  EXPECT_GT(static_frames, 30);
+  EXPECT_LT(max_radius, 0.95) << "shrunk: the box's half diagonal is about 1.0 m";
 }
