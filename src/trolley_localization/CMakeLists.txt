@@ -40,7 +40,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t scan2d distance_field scan_matcher particle_filter global)
+  foreach(t scan2d distance_field scan_matcher particle_filter global search)
     catkin_add_gtest(loc_test_${t} test/unit/test_${t}.cpp)
     target_include_directories(loc_test_${t} PRIVATE test/unit)
     target_link_libraries(loc_test_${t} trolley_localization_core GTest::gtest_main)

@@ -8,7 +8,9 @@
 ///   pos_err_cm_rms/p99, yaw_err_deg_rms, update_ms_median/p99 with 16 and 128 rings (tracking
 ///   from the true start pose), global_converge_s (global localization from a uniform prior until
 ///   within 10 cm for 1 s), kidnap_recover_s (the robot moved 3 m along its path at t = 8 s
-///   without telling the localizer, until within 10 cm again for 1 s; null: not within 30 s).
+///   without telling the localizer, until within 10 cm again for 1 s; null: not within 30 s),
+///   global_update_ms_max / kidnap_update_ms_max (the longest scan of those runs: the candidate
+///   search's share per scan, filter/search_budget).
 /// Update time = cloud -> 2D scan -> Localizer::process, one core. One JSON line per map, then a
 /// last line with all of them. Usage: loc_bench [--quick] [scenario ...] (names of config/scenarios).
 
@@ -399,7 +401,8 @@ std::string variant(const trolley_sim::SimSetup& setup, const std::vector<Pose2>
   const RunResult rg = run(setup, path, g), rk = run(setup, path, k);
   o << "\"global_converge_s\": " << num(rg.recover_s, 1) << ", \"global_converge_sym_s\": " << num(rg.recover_sym_s, 1)
     << ", \"kidnap_recover_s\": " << num(rk.recover_s, 1) << ", \"kidnap_recover_sym_s\": " << num(rk.recover_sym_s, 1)
-    << "}";
+    << ", \"global_update_ms_max\": " << num(percentile(rg.update_ms, 1.0), 1)
+    << ", \"kidnap_update_ms_max\": " << num(percentile(rk.update_ms, 1.0), 1) << "}";
   return o.str();
 }
 }  // namespace

@@ -43,6 +43,8 @@ const char* toString(UpdateOutcome o)
       return "odometry jump";
     case UpdateOutcome::kBadInput:
       return "bad input";
+    case UpdateOutcome::kSearchInProgress:
+      return "global search in progress";
   }
   return "?";
 }
@@ -85,7 +87,10 @@ void Localizer::setMap(const Grid& grid)
 {
   auto f = std::make_unique<DistanceField>(grid, p_.field);  // throws: the old map stays
   field_ = std::move(f);
-  filter_.setMap(field_.get());
+  const bool global = filter_.searching() == SearchKind::kGlobal;
+  filter_.setMap(field_.get());  // drops a running search (its candidates are of the old map)
+  if (global && pending_ == Pending::kNone)
+    pending_ = Pending::kGlobal;  // restarted on the new map
   if (state_ == LocalizerState::kNoMap)
     state_ = LocalizerState::kUninitialised;
 }
@@ -143,6 +148,8 @@ LocalizerOutput Localizer::carried(double stamp, UpdateOutcome why) const
   o.covariance(0, 0) += p_.covariance_growth_xy * p_.covariance_growth_xy * o.since_good;
   o.covariance(1, 1) += p_.covariance_growth_xy * p_.covariance_growth_xy * o.since_good;
   o.covariance(2, 2) += p_.covariance_growth_yaw * p_.covariance_growth_yaw * o.since_good;
+  o.search = filter_.searching();
+  o.search_progress = filter_.searchProgress();
   return o;
 }
 
@@ -189,21 +196,33 @@ LocalizerOutput Localizer::process(double stamp, const Pose2& odom, const Scan2D
     {
       if (scan.validCount() < 3)
         return carried(stamp, UpdateOutcome::kBadInput);
-      filter_.initialiseGlobal(&scan);
+      if (!filter_.startGlobalSearch(scan))
+        filter_.initialiseGlobal(nullptr);  // too few beams for a search: uniform
       state_ = LocalizerState::kSearching;
     }
     applyPending(odom);
   }
+  // a bounded share of a running candidate search (all of it with search_budget 0)
+  const SearchStep search = filter_.advanceSearch(p_.filter.search_budget);
+  if (search.finished)
+    update_stamp_ = -1e300;  // weigh its particles on this scan
+  auto without = [&](UpdateOutcome why) {
+    LocalizerOutput c = carried(stamp, why);
+    c.search_work = search.work;
+    return c;
+  };
+  if (filter_.searching() == SearchKind::kGlobal)
+    return without(UpdateOutcome::kSearchInProgress);
   if (!filter_.initialised())
-    return carried(stamp, UpdateOutcome::kNotInitialised);
+    return without(UpdateOutcome::kNotInitialised);
   if (scan.validCount() < 3)
-    return carried(stamp, UpdateOutcome::kBadInput);
+    return without(UpdateOutcome::kBadInput);
   // 2. trigger
   const Pose2 moved = between(update_odom_, odom);
   const bool due = std::hypot(moved.x, moved.y) >= p_.update_min_d || std::fabs(moved.yaw) >= p_.update_min_a ||
                    (p_.update_min_rate > 0.0 && stamp - update_stamp_ >= 1.0 / p_.update_min_rate);
   if (!due)
-    return carried(stamp, UpdateOutcome::kSkipped);
+    return without(UpdateOutcome::kSkipped);
   // 3. update
   update_odom_ = odom;
   update_stamp_ = stamp;
@@ -211,6 +230,7 @@ LocalizerOutput Localizer::process(double stamp, const Pose2& odom, const Scan2D
   const Pose2 reference = compose(map_to_odom_, odom);  // the last good pose carried by odometry
   filter_.setSearchCentre(has_pose_ ? &reference : nullptr);
   o.filter = filter_.update(scan);
+  o.filter.injected += search.injected;
   // after a collapse (kidnap), no refinement until the filter has re-converged by itself: the
   // refinement's feedback would hold the particles on the old, locally fitting pose
   if (o.filter.recovering)
@@ -265,6 +285,9 @@ LocalizerOutput Localizer::process(double stamp, const Pose2& odom, const Scan2D
   o.refined = refined;
   o.particles = static_cast<int>(filter_.particles().size());
   o.since_good = c.since_good;
+  o.search = c.search;
+  o.search_progress = c.search_progress;
+  o.search_work = search.work;
   return o;
 }
 

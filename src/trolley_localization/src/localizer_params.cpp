@@ -100,6 +100,9 @@ const ParamTable<ParticleFilterParams>& filterTable()
       .add("filter/mode_weight", &S::mode_weight, "-", "after a good pose: the tight cluster nearest to it holding this share of the heaviest's weight",
            kUnitOpen)
       .add("filter/max_modes", &S::max_modes, "-", "clusters considered", Bounds::atLeast(1))
+      .add("filter/search_budget", &S::search_budget, "-",
+           "candidate search work per scan [distance-field lookups] (global localization, kidnap recovery); 0: a search at once",
+           Bounds::atLeast(0))
       .add("filter/seed", &S::seed, "-", "random generator seed", Bounds::atLeast(0))
       .include("motion/", &S::motion, motionTable())
       .include("sensor/", &S::sensor, sensorTable());

@@ -81,6 +81,7 @@ void ParticleFilterParams::validate() const
           "must be in (0, converged_weight]");
   require(max_modes >= 1, "max_modes", "must be >= 1");
   require(seed >= 0, "seed", "must be >= 0");
+  require(search_budget >= 0, "search_budget", "must be >= 0 (0: a search at once)");
   motion.validate();
   sensor.validate();
 }
@@ -106,6 +107,7 @@ ParticleFilter::ParticleFilter(const ParticleFilterParams& params) : p_(params),
 void ParticleFilter::setMap(const DistanceField* field)
 {
   field_ = field;
+  cancelSearch();  // its candidates are of the old map
   free_.clear();
   blocks_.clear();
   if (!field_ || field_->empty())
@@ -146,6 +148,7 @@ void ParticleFilter::initialise(const Pose2& pose, const Eigen::Matrix3d& cov)
   const Eigen::Matrix3d L = llt.info() == Eigen::Success ? Eigen::Matrix3d(llt.matrixL()) : Eigen::Matrix3d::Zero();
   std::normal_distribution<double> n01(0.0, 1.0);
   const int n = std::max(p_.min_particles, std::min(p_.max_particles, 500));
+  cancelSearch();  // a given pose overrides a search
   particles_.assign(static_cast<std::size_t>(n), Particle());
   for (Particle& q : particles_)
   {
@@ -208,7 +211,12 @@ bool ParticleFilter::initialiseGlobal(const Scan2D* scan)
 {
   if (!field_ || free_.empty())
     return false;
-  const std::vector<Pose2> poses = resetPoses(scan, p_.max_particles);
+  if (scan && startGlobalSearch(*scan))
+  {
+    advanceSearch(0);
+    return true;
+  }
+  const std::vector<Pose2> poses = uniformPoses(p_.max_particles);
   particles_.resize(poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i)
     particles_[i] = { poses[i], 1.0 / poses.size() };
@@ -218,6 +226,8 @@ bool ParticleFilter::initialiseGlobal(const Scan2D* scan)
 
 void ParticleFilter::predict(const Pose2& u0, const Pose2& u1)
 {
+  if (search_.kind != SearchKind::kNone)
+    search_.moved = compose(search_.moved, between(u0, u1));
   const OdometryStep st = decompose(u0, u1);
   if (st.trans == 0.0 && st.rot1 == 0.0 && st.rot2 == 0.0)
     return;
@@ -274,19 +284,33 @@ ParticleUpdate ParticleFilter::update(const Scan2D& scan)
   const double p_inject = std::max(0.0, 1.0 - w_fast_ / w_slow_);
   const bool inject = p_inject > p_.injection_threshold;
   u.recovering = inject;
-  if (u.ess < p_.resample_ess_ratio * particles_.size() || inject)
+  if (inject && search_.kind == SearchKind::kNone)
   {
-    const int n_inject = inject ? static_cast<int>(std::lround(p_inject * p_.max_particles)) : 0;
-    resample(n_inject, scan);
+    // the injected poses come from a candidate search over a few updates (advanceSearch())
+    const int n_inject = std::min(p_.max_particles, static_cast<int>(std::lround(p_inject * p_.max_particles)));
+    w_fast_ = w_slow_;  // the injected hypotheses get a fresh chance before the next injection
+    if (!startSearch(SearchKind::kInjection, scan, has_centre_ ? &centre_ : nullptr, n_inject))
+    {
+      resample(uniformPoses(n_inject));  // too few beams for a search
+      u.resampled = true;
+      u.injected = n_inject;
+    }
+    else if (p_.search_budget == 0)
+    {
+      const SearchStep st = advanceSearch(0);
+      u.resampled = true;
+      u.injected = st.injected;
+    }
+  }
+  if (!u.resampled && u.ess < p_.resample_ess_ratio * particles_.size())
+  {
+    resample({});
     u.resampled = true;
-    u.injected = n_inject;
-    if (inject)
-      w_fast_ = w_slow_;  // the injected hypotheses get a fresh chance before the next injection
   }
   return u;
 }
 
-void ParticleFilter::resample(int inject, const Scan2D& scan)
+void ParticleFilter::resample(const std::vector<Pose2>& injected)
 {
   const int nmax = p_.max_particles;
   // low-variance (systematic) draw of nmax samples, then shuffled: any prefix is unbiased
@@ -304,7 +328,6 @@ void ParticleFilter::resample(int inject, const Scan2D& scan)
     draw.push_back(particles_[i].pose);
   }
   std::shuffle(draw.begin(), draw.end(), rng_);
-  std::vector<Pose2> injected = resetPoses(&scan, std::min(inject, nmax), has_centre_ ? &centre_ : nullptr);
   std::vector<Particle> next;
   next.reserve(static_cast<std::size_t>(nmax));
   std::unordered_map<uint64_t, int> bins;

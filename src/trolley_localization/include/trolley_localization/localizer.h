@@ -23,6 +23,11 @@
 ///    the last good pose carried by odometry, its covariance grown by covariance_growth_xy^2 and
 ///    covariance_growth_yaw^2 per second since the last good update (the pose is never dropped,
 ///    its uncertainty honestly grows).
+/// 5. Candidate searches (global localization, kidnap recovery: particle_filter.h) run a bounded
+///    share per scan (filter.search_budget), so no scan waits for a whole search: while a global
+///    search runs, the particles and the last good pose are carried by odometry (outcome
+///    kSearchInProgress); an injection search runs beside the normal updates. The output names the
+///    running search and its progress.
 
 #include <Eigen/Core>
 #include <memory>
@@ -83,12 +88,13 @@ enum class LocalizerState
 
 enum class UpdateOutcome
 {
-  kUpdated,         ///< the filter (and maybe the refinement) ran
-  kSkipped,         ///< no trigger: the pose was carried by odometry
+  kUpdated,  ///< the filter (and maybe the refinement) ran
+  kSkipped,  ///< no trigger: the pose was carried by odometry
   kNoMap,
   kNotInitialised,
-  kOdometryJump,    ///< the odometry step was rejected
-  kBadInput         ///< empty scan or non-finite odometry
+  kOdometryJump,     ///< the odometry step was rejected
+  kBadInput,         ///< empty scan or non-finite odometry
+  kSearchInProgress  ///< a global search is running: the pose was carried by odometry
 };
 
 const char* toString(LocalizerState s);
@@ -107,6 +113,9 @@ struct LocalizerOutput
   ParticleUpdate filter;     ///< the particle update of this update
   int particles{ 0 };
   double since_good{ 0.0 };  ///< time since the last good update [s]
+  SearchKind search{ SearchKind::kNone };  ///< the candidate search still running after this scan
+  double search_progress{ 0.0 };           ///< its share done [0, 1]
+  long search_work{ 0 };                   ///< search work done during this scan [distance-field lookups]
 };
 
 class Localizer

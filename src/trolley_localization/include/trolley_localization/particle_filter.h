@@ -40,6 +40,14 @@
 /// The averages w_slow/w_fast restart when the filter first converges (resetAverages()): begun on
 /// a spread-out cloud they would sit below a tracked pose's likelihood for minutes and hide a kidnap.
 /// Global localization starts from the same draw.
+///
+/// The search is incremental (issue 15): it scores one candidate heading or refines one candidate
+/// per work item and stops when a call's budget (search_budget, in distance-field lookups) is spent,
+/// so a search of ~1 s never stalls the scan callback; the caller advances it once per scan
+/// (advanceSearch()) while the particles keep tracking by odometry. The odometry since the search's
+/// scan (accumulated by predict()) moves its candidate poses to the present when it ends; then a
+/// global search replaces the particles, an injection search resamples with its poses injected.
+/// search_budget 0 runs every search to its end at once (the former, blocking behaviour).
 
 #include <Eigen/Core>
 #include <random>
@@ -99,6 +107,8 @@ struct ParticleFilterParams
   double converged_weight{ 0.8 };    ///< ... holding this share of the weight [-]
   double mode_weight{ 0.3 };    ///< with a reference pose: a tight cluster holding this share of the heaviest one's weight, nearest to it, is the estimate [-]
   int max_modes{ 5 };           ///< clusters considered by estimate() [-]
+  /// candidate search work per advanceSearch() call; 0: the whole search at once [distance-field lookups]
+  int search_budget{ 1000000 };
   int seed{ 1 };                ///< random generator seed (deterministic runs), >= 0 [-]
   MotionModelParams motion;
   LikelihoodFieldParams sensor;
@@ -135,6 +145,25 @@ struct ParticleUpdate
   bool recovering{ false };   ///< 1 - w_fast / w_slow above injection_threshold: the match collapsed
 };
 
+/// The candidate search running in the filter.
+enum class SearchKind
+{
+  kNone,
+  kGlobal,    ///< global localization: replaces the particles when it ends
+  kInjection  ///< augmented MCL's sensor resetting (the match collapsed): injects its poses when it ends
+};
+const char* toString(SearchKind k);
+
+/// What one advanceSearch() call did.
+struct SearchStep
+{
+  SearchKind kind{ SearchKind::kNone };  ///< the search worked on (kNone: none was running)
+  bool finished{ false };                ///< it ended in this call and its result was applied
+  long work{ 0 };                        ///< work done [distance-field lookups]
+  double progress{ 0.0 };                ///< share of the search done after this call [0, 1]
+  int injected{ 0 };                     ///< kInjection ended: particles injected [-]
+};
+
 /// KLD-sampling's required sample count for k occupied bins.
 int kldBound(int k, double err, double z);
 
@@ -153,14 +182,27 @@ public:
 
   /// Gaussian cloud of max(min_particles, ...) particles around `pose` with covariance `cov`.
   void initialise(const Pose2& pose, const Eigen::Matrix3d& cov);
-  /// Global localization: max_particles poses uniform over the free space, or, with a scan, drawn
-  /// around the best candidate poses (sensor resetting). Returns false without a map or free space.
+  /// Global localization at once (blocking): max_particles poses uniform over the free space, or,
+  /// with a scan, drawn around the best candidate poses (sensor resetting). Returns false without a
+  /// map or free space.
   bool initialiseGlobal(const Scan2D* scan);
+  /// Starts an incremental global localization on `scan` (a running search is dropped); the
+  /// particles stay until it ends. Returns false without a map, free space or 3 usable beams.
+  bool startGlobalSearch(const Scan2D& scan);
+  /// Advances the running search by about `budget` work (it stops at the first item past it, see
+  /// searchItemCost()); budget <= 0: to its end. Applies the result when it ends.
+  SearchStep advanceSearch(long budget);
+  SearchKind searching() const { return search_.kind; }
+  double searchProgress() const;
+  /// The most work one item of the search costs: a call does at most budget + this [lookups].
+  long searchItemCost() const;
+  void cancelSearch();
 
-  /// Applies the odometry step u0 -> u1 (odometry frame) to every particle.
+  /// Applies the odometry step u0 -> u1 (odometry frame) to every particle (and to a running search's candidates).
   void predict(const Pose2& u0, const Pose2& u1);
-  /// Weights by the scan, updates w_slow/w_fast, resamples when the ESS drops (KLD-sampling and
-  /// injection). Without a map or usable beams, nothing changes.
+  /// Weights by the scan, updates w_slow/w_fast, resamples when the ESS drops (KLD-sampling). A
+  /// collapsed match starts an injection search (none running), finished at once with
+  /// search_budget 0. Without a map or usable beams, nothing changes.
   ParticleUpdate update(const Scan2D& scan);
   /// Where the injection's local lattice is centred (the last good pose carried by odometry);
   /// nullptr: no local search.
@@ -194,15 +236,38 @@ public:
 private:
   void selectBeams(const Scan2D& scan, int max_beams, std::vector<Point2>& out) const;
   Pose2 randomFreePose();
-  /// The candidate poses of the file comment, refined and sorted (best first); empty without a map.
-  struct Candidates
+  struct Cand
   {
-    std::vector<Pose2> global, local;  ///< distinct refined modes of each search, best first
+    double cost;
+    Pose2 pose;
+    bool operator<(const Cand& o) const { return cost < o.cost; }
   };
-  Candidates bestCandidates(const Scan2D& scan, const Pose2* around);
-  /// `count` poses drawn around the best candidates (or uniform when there are none).
-  std::vector<Pose2> resetPoses(const Scan2D* scan, int count, const Pose2* around = nullptr);
-  void resample(int inject, const Scan2D& scan);
+  /// The search of the file comment (particle_reset.cpp), one work item at a time.
+  struct Search
+  {
+    SearchKind kind{ SearchKind::kNone };
+    int count{ 0 };             ///< poses drawn at the end
+    std::vector<Point2> beams;  ///< of the coarse score
+    Scan2D sub;                 ///< of the refinement
+    bool with_local{ false };
+    Pose2 around;           ///< the local lattice's centre
+    double share{ 1.0 };    ///< of the global lattice's blocks scored
+    Pose2 moved;            ///< odometry since the search's scan (its base frame)
+    int phase{ 0 };         ///< 0 global lattice, 1 local lattice, 2 refinement, 3 done
+    std::size_t next{ 0 };  ///< next block / local lattice node / candidate to refine
+    bool open{ false };     ///< a position is being scored ...
+    double x{ 0.0 }, y{ 0.0 }, yaw0{ 0.0 };
+    int k{ 0 }, k1{ 0 };              ///< ... at headings yaw0 + k 2 pi / candidate_yaws, k up to k1
+    int n_local{ 0 }, ky{ 0 };        ///< local lattice half-width [nodes], heading half-width [-]
+    std::vector<Cand> global, local;  ///< max-heaps of the best `polish` of each lattice
+    std::vector<Cand> polished_global, polished_local;
+  };
+  bool startSearch(SearchKind kind, const Scan2D& scan, const Pose2* around, int count);
+  bool openPosition();
+  long scoreHeading();
+  void finishSearch(SearchStep& st);
+  std::vector<Pose2> uniformPoses(int count);
+  void resample(const std::vector<Pose2>& injected);
 
   ParticleFilterParams p_;
   const DistanceField* field_{ nullptr };
@@ -215,6 +280,7 @@ private:
   std::mt19937_64 rng_;
   ScanMatcher polisher_;
   std::vector<Point2> beams_;  ///< scratch
+  Search search_;
 };
 
 }  // namespace localization

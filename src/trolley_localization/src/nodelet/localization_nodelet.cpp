@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <memory>
@@ -478,6 +479,10 @@ private:
                             ? (update_times_.size() - 1) / std::max(1e-3, update_times_.back() - update_times_.front())
                             : 0.0;
     const LocalizerState state = loc_->state();
+    const trolley::localization::SearchKind search = loc_->filter().searching();
+    char search_text[96];
+    std::snprintf(search_text, sizeof search_text, "global search in progress (%s, %.0f %% done)",
+                  trolley::localization::toString(search), 100.0 * loc_->filter().searchProgress());
     if (!map_error_.empty() && !loc_->hasMap())
       st.summary(DiagnosticStatus::ERROR, map_error_);
     else if (!loc_->hasMap())
@@ -488,6 +493,8 @@ private:
       st.summary(DiagnosticStatus::ERROR, odom_error_);
     else if (!scan_error_.empty())
       st.summary(DiagnosticStatus::ERROR, scan_error_);
+    else if (search != trolley::localization::SearchKind::kNone)
+      st.summary(DiagnosticStatus::WARN, search_text);
     else if (state == LocalizerState::kUninitialised)
       st.summary(DiagnosticStatus::WARN, "no initial pose (initialpose, global_localization or set_initial_pose)");
     else if (state == LocalizerState::kSearching)
@@ -505,6 +512,7 @@ private:
     st.add("match score", score_);
     st.add("inlier ratio", inliers_);
     st.add("particles", static_cast<int>(loc_->filter().particles().size()));
+    st.add("global search", search == trolley::localization::SearchKind::kNone ? std::string("-") : search_text);
     st.add("scans received", scans_in_);
     st.add("initialised by", initialised_by_.empty() ? std::string("-") : initialised_by_);
     if (have_last_)
