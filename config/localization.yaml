@@ -83,9 +83,10 @@ filter:
   converged_weight: 0.8      # ... and it holds this share of the weight
   mode_weight: 0.3           # or, after a good pose, the tight cluster nearest to it holding this share of the heaviest's weight (symmetric maps)
   max_modes: 5               # clusters considered
-  search_budget: 1000000     # candidate search (global localization, kidnap recovery) work per scan [distance-field
-                             # lookups, 20-30 ns each here: ~25 ms]: a search (~0.7 s in a 100 x 50 m hall) runs
-                             # over several scans instead of stalling one (the pose and map->odom keep coming);
+  search_budget: 500000      # candidate search (global localization, kidnap recovery) work per scan [distance-field
+                             # lookups; 20-30 ns each on a quiet core in a 60 x 30 m map (~12 ms), up to ~10x that
+                             # on the airport map with the machine loaded]: a search (10-40 M lookups) runs over
+                             # several scans instead of stalling one (the pose and map->odom keep coming);
                              # 0: each search at once (blocking, the former behaviour)
   seed: 1                    # random generator seed (deterministic given the same inputs)
 motion:                      # odometry motion model [odom_alpha1..4], variances per unit^2

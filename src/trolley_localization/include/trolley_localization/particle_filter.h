@@ -108,7 +108,7 @@ struct ParticleFilterParams
   double mode_weight{ 0.3 };    ///< with a reference pose: a tight cluster holding this share of the heaviest one's weight, nearest to it, is the estimate [-]
   int max_modes{ 5 };           ///< clusters considered by estimate() [-]
   /// candidate search work per advanceSearch() call; 0: the whole search at once [distance-field lookups]
-  int search_budget{ 1000000 };
+  int search_budget{ 500000 };
   int seed{ 1 };                ///< random generator seed (deterministic runs), >= 0 [-]
   MotionModelParams motion;
   LikelihoodFieldParams sensor;
