@@ -113,6 +113,16 @@ person_velocity_sigma: 0.2 # velocity sigma of a track whose velocity_covariance
 person_process_noise: 0.05 # white-acceleration noise of the prediction [m^2/s^3]
 person_range: 8.0          # people farther than this from the assembly's midpoint are ignored [m]
 stack_discs: 3             # discs of the stack chain between the two robot discs [-]
+# Walls before people (issue 19): with people in the problem and a corridor from the map, (1) a side of the corridor
+# without an obstacle within corridor_search is bounded there (the map was not searched farther), (2) each person's
+# reach is capped to the room the corridor leaves beside it (the people terms never ask for more lateral deviation
+# than there is; the rest is slowing down or passing closer), floored at radius + person_min_gap, and (3) the corridor
+# slack costs w_workspace_linear s_k besides w_workspace s_k^2 (an exact penalty: the people terms' pull stays below
+# it, so the corridor acts as a hard constraint). Without them the airport run touched a wall twice while swerving:
+# w_workspace s^2 alone lets every person's pull buy some slack. With them: airport seeds 4 and 5 with passing, 0 wall
+# contacts (README, "Passing people"); test_people_walls keeps 3.4 cm of the 5 cm margin beside a person
+person_min_gap: 0.6        # floor of the capped reach beyond the person's radius [m]; >= the 0.5 m of issue 19's target
+w_workspace_linear: 100000.0  # w_l on the corridor slack while people are in the problem [1/m]; 0: off
 people_timeout: 0.5        # /trolley/obstacles older than this is ignored (throttled warning; the behavior selector
                            # stops the robots on stale obstacle data) [s]
 unknown_moving_speed: 0.3  # a CLASS_UNKNOWN track faster than this is treated as a person [m/s]

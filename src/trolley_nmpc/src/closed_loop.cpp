@@ -41,6 +41,8 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& config, const State& init
   ClosedLoopResult res;
   NmpcController controller(config.params, config.assembly);
   controller.setPath(config.path);
+  if (!config.map.empty())
+    controller.setMap(config.map);
   for (const auto& opt : config.ipopt_options)
   {
     char* end = nullptr;
@@ -99,6 +101,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& config, const State& init
     }
     last = out.command;
     res.commands.push_back(out.command);
+    res.states.push_back(x);
     const double mx = 0.5 * (x[0] + x[3]), my = 0.5 * (x[1] + x[4]);
     res.tracking_error.push_back(controller.path().distance(mx, my));
     res.e_p.push_back(std::hypot(x[0] - x[3], x[1] - x[4]) - controller.stackLength());

@@ -21,7 +21,7 @@ double freeDistance(const trolley::Grid& grid, double x, double y, double dir, d
 }
 
 void corridorHalfPlanes(const trolley::Grid& grid, double x_ref, double y_ref, double theta, double clearance,
-                        double max_range, HalfPlane out[2])
+                        double max_range, HalfPlane out[2], bool bound_at_range)
 {
   const double nx = -std::sin(theta), ny = std::cos(theta);  // left normal
   const double d_left = freeDistance(grid, x_ref, y_ref, theta + M_PI_2, max_range);
@@ -35,8 +35,8 @@ void corridorHalfPlanes(const trolley::Grid& grid, double x_ref, double y_ref, d
     down = -mid;
   }
   // No obstacle within max_range on a side: that half-plane is unbounded (no barrier term in Ipopt).
-  out[0] = { nx, ny, d_left >= max_range ? kUnbounded : n_ref + up };
-  out[1] = { -nx, -ny, d_right >= max_range ? kUnbounded : -n_ref + down };
+  out[0] = { nx, ny, d_left >= max_range && !bound_at_range ? kUnbounded : n_ref + up };
+  out[1] = { -nx, -ny, d_right >= max_range && !bound_at_range ? kUnbounded : -n_ref + down };
 }
 
 }  // namespace trolley_nmpc

@@ -299,6 +299,12 @@ NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
   const double s_stop = path_.nextStop(progress_ + 1e-6);
   p.refs.resize(static_cast<std::size_t>(t));
   p.workspace = prm.workspace_enabled && !map_.empty();
+  // People in the problem (issue 19): the corridor is bounded where the map was searched, the people's reach
+  // is capped to its room and its slack also costs w_l s_k, so that swerving never buys person clearance
+  // with wall clearance (people.h, capPeopleToCorridor; nmpc_problem.h).
+  const bool with_people = p.workspace && people_used_ > 0;
+  if (with_people)
+    p.weights.w_workspace_linear = prm.w_workspace_linear;
   if (p.workspace)
     p.halfplanes.resize(static_cast<std::size_t>(t));
   const double c_end = std::max(std::hypot(0.5 * assembly_.robot_length, 0.5 * assembly_.robot_width),
@@ -319,11 +325,13 @@ NmpcProblem NmpcController::buildProblem(const State& x, double speed_scale)
     if (p.workspace)
     {
       auto& hp = p.halfplanes[k - 1];
-      corridorHalfPlanes(map_, ref.xL, ref.yL, q.theta, c_end, prm.corridor_search, &hp[0]);
-      corridorHalfPlanes(map_, ref.xF, ref.yF, q.theta, c_end, prm.corridor_search, &hp[2]);
-      corridorHalfPlanes(map_, q.x, q.y, q.theta, c_mid, prm.corridor_search, &hp[4]);
+      corridorHalfPlanes(map_, ref.xL, ref.yL, q.theta, c_end, prm.corridor_search, &hp[0], with_people);
+      corridorHalfPlanes(map_, ref.xF, ref.yF, q.theta, c_end, prm.corridor_search, &hp[2], with_people);
+      corridorHalfPlanes(map_, q.x, q.y, q.theta, c_mid, prm.corridor_search, &hp[4], with_people);
     }
   }
+  if (with_people)
+    capPeopleToCorridor(p);
   return p;
 }
 

@@ -89,6 +89,10 @@ const trolley::ParamTable<NmpcParams>& nmpcParamTable()
           .add("person_range", &P::person_range, "m", "people farther than this from the assembly are ignored", pos)
           .add("stack_discs", &P::stack_discs, "-", "discs of the stack chain between the robot discs",
                Bounds::between(0, 20))
+          .add("person_min_gap", &P::person_min_gap, "m",
+               "floor of a person's reach beyond its radius when capped to the corridor's room", nonneg)
+          .add("w_workspace_linear", &P::w_workspace_linear, "1/m",
+               "exact penalty on the workspace slack while people are in the problem", nonneg)
           // failure handling
           .add("max_consecutive_failures", &P::max_consecutive_failures, "-", "failed solves before a coordinated stop",
                Bounds::atLeast(1))

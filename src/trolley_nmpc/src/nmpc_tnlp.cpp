@@ -1,5 +1,6 @@
 #include "trolley_nmpc/nmpc_tnlp.h"
 
+#include "nmpc_tnlp_terms.h"
 #include "trolley_nmpc/people.h"
 
 #include <algorithm>
@@ -11,119 +12,12 @@ namespace
 {
 constexpr double kInf = 2.0e19;  // beyond Ipopt's nlp_{lower,upper}_bound_inf (1e19)
 
-/// Writes (row, col, value) triplets in a fixed order; structure pass when values == nullptr.
-class TripletWriter
-{
-public:
-  TripletWriter(Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values)
-    : rows_(rows), cols_(cols), values_(values)
-  {
-  }
-  void add(int row, int col, double value)
-  {
-    if (values_ != nullptr)
-      values_[count_] = value;
-    else if (rows_ != nullptr)
-    {
-      rows_[count_] = row;
-      cols_[count_] = col;
-    }
-    ++count_;
-  }
-  int count() const { return count_; }
+using detail::bearingCost;
+using detail::bearingLimitCost;
+using detail::TripletWriter;
+using detail::TurnExcess;
+using detail::turnExcess;
 
-private:
-  Ipopt::Index* rows_;
-  Ipopt::Index* cols_;
-  Ipopt::Number* values_;
-  int count_{ 0 };
-};
-
-/// Second derivatives of the formation terms of one stage over (dx, dy, thL, thF), dx = xL - xF.
-struct PairHessian
-{
-  double xx{ 0.0 }, xy{ 0.0 }, yy{ 0.0 };     // d2/d(dx,dy)
-  double xt{ 0.0 }, yt{ 0.0 }, tt{ 0.0 };     // with thF
-  double xtl{ 0.0 }, ytl{ 0.0 }, ttl{ 0.0 };  // with thL
-};
-
-/// Turning-in-place excess of one robot's input: e = max(0, |omega| - omega_0 - c v), sign of omega.
-struct TurnExcess
-{
-  double e{ 0.0 }, sign{ 1.0 };
-};
-TurnExcess turnExcess(const Weights& w, double v, double omega)
-{
-  return { std::max(0.0, std::abs(omega) - w.turn_rate_static - w.turn_per_speed * v), omega < 0.0 ? -1.0 : 1.0 };
-}
-
-/// Part of a bearing beyond the soft limit: phi - clamp(phi, -phi_s, phi_s) [rad].
-double bearingExcess(double phi, double soft_limit)
-{
-  return phi - std::clamp(phi, -soft_limit, soft_limit);
-}
-
-/// One stage's bearing limit in a bearing: w_b d(phi)^2 + w_h d_h(phi)^2 (soft and hard walls).
-double bearingLimitCost(const Weights& w, double phi)
-{
-  const double e = bearingExcess(phi, w.bearing_soft_limit), eh = bearingExcess(phi, w.bearing_hard_limit);
-  return w.w_bearing * e * e + w.w_bearing_hard * eh * eh;
-}
-
-/// First and second derivative of one stage's cost in a bearing: lambda phi^2 + the bearing limit.
-struct BearingCost
-{
-  double d1{ 0.0 }, d2{ 0.0 };
-};
-BearingCost bearingCost(const Weights& w, double phi, double lambda)
-{
-  const double e = bearingExcess(phi, w.bearing_soft_limit), eh = bearingExcess(phi, w.bearing_hard_limit);
-  return { 2.0 * lambda * phi + 2.0 * w.w_bearing * e + 2.0 * w.w_bearing_hard * eh,
-           2.0 * lambda + (e != 0.0 ? 2.0 * w.w_bearing : 0.0) + (eh != 0.0 ? 2.0 * w.w_bearing_hard : 0.0) };
-}
-
-/// Formation terms' Hessian: lambda_r (r^2-l^2)^2 + lambda_phi phi^2 + the bearing limit, scaled by
-/// obj_factor, plus the distance constraint's multiplier times the Hessian of r.
-PairHessian pairHessian(const NmpcProblem& p, const double* xk, double obj_factor, double lambda_dist)
-{
-  const double dx = xk[0] - xk[3], dy = xk[1] - xk[4];
-  const double rho2 = std::max(dx * dx + dy * dy, 1e-12);
-  const double g = rho2 - p.l * p.l;
-  PairHessian h;
-  // lambda_r: 2 lr (grad g grad g^T + g hess g), grad g = 2 (dx, dy), hess g = 2 I.
-  const double lr = obj_factor * p.weights.lambda_r;
-  h.xx += 2.0 * lr * (4.0 * dx * dx + 2.0 * g);
-  h.xy += 2.0 * lr * (4.0 * dx * dy);
-  h.yy += 2.0 * lr * (4.0 * dy * dy + 2.0 * g);
-  // A cost c(phi) of a bearing phi = th - atan2(dy, dx): c'' grad phi grad phi^T + c' hess phi, with
-  // grad phi = (dy/rho2, -dx/rho2, 1) and hess phi = -hess atan2(dy, dx) = -[2 dx dy, dy^2 - dx^2; .,
-  // -2 dx dy] / rho2^2 (zero in th). Follower: lambda_phi phi^2 + bearing limit; leader: bearing limit.
-  const double px = dy / rho2, py = -dx / rho2;
-  const double rho4 = rho2 * rho2;
-  const BearingCost cf = bearingCost(p.weights, followerBearing(xk), p.weights.lambda_phi);
-  const BearingCost cl = bearingCost(p.weights, leaderBearing(xk), 0.0);
-  const double c1 = obj_factor * (cf.d1 + cl.d1), c2 = obj_factor * (cf.d2 + cl.d2);
-  h.xx += c2 * px * px - c1 * 2.0 * dx * dy / rho4;
-  h.xy += c2 * px * py - c1 * (dy * dy - dx * dx) / rho4;
-  h.yy += c2 * py * py + c1 * 2.0 * dx * dy / rho4;
-  h.xt += obj_factor * cf.d2 * px;
-  h.yt += obj_factor * cf.d2 * py;
-  h.tt += obj_factor * cf.d2;
-  h.xtl += obj_factor * cl.d2 * px;
-  h.ytl += obj_factor * cl.d2 * py;
-  h.ttl += obj_factor * cl.d2;
-  // Distance constraint: lambda hess r, hess r = (I - n n^T) / r.
-  const double r = std::sqrt(rho2);
-  const double nx = dx / r, ny = dy / r;
-  h.xx += lambda_dist * (1.0 - nx * nx) / r;
-  h.xy += lambda_dist * (-nx * ny) / r;
-  h.yy += lambda_dist * (1.0 - ny * ny) / r;
-  return h;
-}
-}  // namespace
-
-namespace
-{
 /// Bearing of a robot with heading x6[theta_index] to the stack axis (follower -> leader), as atan2 of
 /// the axis rotated into the robot frame: theta - atan2(dy, dx), smooth for |bearing| < pi [rad].
 double bearing(const double* x6, int theta_index)
@@ -316,7 +210,7 @@ bool NmpcTnlp::eval_f(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/
     f += w.lambda_r * g * g + w.lambda_phi * phi * phi + w.w_eps * eps * eps + bearingLimitCost(w, leaderBearing(xk)) +
          bearingLimitCost(w, phi);
     if (p.workspace)
-      f += w.w_workspace * z[p.is(k)] * z[p.is(k)];
+      f += (w.w_workspace * z[p.is(k)] + w.w_workspace_linear) * z[p.is(k)];
     addPeopleTerms(p, k, xk, 1.0, &f, nullptr, nullptr);
   }
   obj_value = f;
@@ -368,7 +262,7 @@ bool NmpcTnlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* z, bool /*new_x*
     // w eps^2 with eps = (a + b) / 2: d/da = d/db = w eps.
     grad[p.ie(k, 0)] = grad[p.ie(k, 1)] = w.w_eps * p.eps(z, k);
     if (p.workspace)
-      grad[p.is(k)] = 2.0 * w.w_workspace * z[p.is(k)];
+      grad[p.is(k)] = 2.0 * w.w_workspace * z[p.is(k)] + w.w_workspace_linear;
   }
   return true;
 }
@@ -515,109 +409,6 @@ bool NmpcTnlp::eval_jac_g(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new
   return jac.count() == nele_jac;
 }
 
-bool NmpcTnlp::eval_h(Ipopt::Index /*n*/, const Ipopt::Number* z, bool /*new_x*/, Ipopt::Number obj_factor,
-                      Ipopt::Index /*m*/, const Ipopt::Number* lambda, bool /*new_lambda*/, Ipopt::Index nele_hess,
-                      Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values)
-{
-  const NmpcProblem& p = problem_;
-  const Weights& w = p.weights;
-  const int t = p.horizon;
-  const bool vals = values != nullptr;
-  if (vals && (z == nullptr || lambda == nullptr))
-    return false;
-  TripletWriter hess(iRow, jCol, values);
-  const double dt = p.dt;
-  for (int k = 1; k <= t; ++k)
-  {
-    // Dense lower triangle of the 6x6 block of x_k, variable order xL yL thL xF yF thF.
-    double h[6][6] = {};
-    if (vals)
-    {
-      const double* xk = stateAt(z, k);
-      const PairHessian ph = pairHessian(p, xk, obj_factor, lambda[p.cDist(k)]);
-      // Map (dx, dy, thF) to (xL, yL, xF, yF, thF): dx = xL - xF, dy = yL - yF.
-      const int ix_[2] = { 0, 1 }, fx_[2] = { 3, 4 };
-      const double pxx[2][2] = { { ph.xx, ph.xy }, { ph.xy, ph.yy } };
-      const double pxt[2] = { ph.xt, ph.yt };
-      const double pxtl[2] = { ph.xtl, ph.ytl };
-      for (int a = 0; a < 2; ++a)
-      {
-        for (int b = 0; b < 2; ++b)
-        {
-          h[ix_[a]][ix_[b]] += pxx[a][b];
-          h[fx_[a]][fx_[b]] += pxx[a][b];
-          h[fx_[a]][ix_[b]] -= pxx[a][b];
-        }
-        h[5][ix_[a]] += pxt[a];
-        h[5][fx_[a]] -= pxt[a];
-        h[2][ix_[a]] += pxtl[a];
-        h[fx_[a]][2] -= pxtl[a];
-      }
-      h[5][5] += ph.tt;
-      h[2][2] += ph.ttl;
-      const double wl = w.q_leader + (k == t ? w.p_leader : 0.0);
-      const double wf = w.q_follower + (k == t ? w.p_follower : 0.0);
-      addPeopleTerms(p, k, xk, obj_factor, nullptr, nullptr, h);
-      h[0][0] += 2.0 * obj_factor * wl;
-      h[1][1] += 2.0 * obj_factor * wl;
-      h[3][3] += 2.0 * obj_factor * wf;
-      h[4][4] += 2.0 * obj_factor * wf;
-      if (k < t)
-      {
-        // Dynamics of step k (x_{k+1} - x_k - dt G(x_k) u_k): second derivatives in theta.
-        const double* u = z + p.iu(k, 0);
-        const double* lam = lambda + p.cDyn(k, 0);
-        h[2][2] += dt * u[0] * (lam[0] * std::cos(xk[2]) + lam[1] * std::sin(xk[2]));
-        h[5][5] += dt * u[2] * (lam[3] * std::cos(xk[5]) + lam[4] * std::sin(xk[5]));
-      }
-    }
-    for (int a = 0; a < 6; ++a)
-      for (int b = 0; b <= a; ++b)
-        hess.add(p.ix(k, a), p.ix(k, b), h[a][b]);
-    if (k < t)
-    {
-      double hvl = 0.0, hvf = 0.0;
-      if (vals)
-      {
-        const double* xk = stateAt(z, k);
-        const double* lam = lambda + p.cDyn(k, 0);
-        hvl = dt * (lam[0] * std::sin(xk[2]) - lam[1] * std::cos(xk[2]));
-        hvf = dt * (lam[3] * std::sin(xk[5]) - lam[4] * std::cos(xk[5]));
-      }
-      hess.add(p.iu(k, 0), p.ix(k, 2), hvl);
-      hess.add(p.iu(k, 2), p.ix(k, 5), hvf);
-    }
-  }
-  for (int k = 0; k < t; ++k)
-  {
-    // R, and the turning-in-place term where active: 2 w_t [c^2, -c s; -c s, 1] over (v, omega).
-    for (int r = 0; r < 2; ++r)
-    {
-      double act = 0.0, s = 1.0;
-      if (vals)
-      {
-        const TurnExcess te = turnExcess(w, z[p.iu(k, 2 * r)], z[p.iu(k, 2 * r + 1)]);
-        act = te.e > 0.0 ? 2.0 * obj_factor * w.w_turn : 0.0;
-        s = te.sign;
-      }
-      const double c = w.turn_per_speed;
-      hess.add(p.iu(k, 2 * r), p.iu(k, 2 * r), 2.0 * obj_factor * w.r_v + act * c * c);
-      hess.add(p.iu(k, 2 * r + 1), p.iu(k, 2 * r + 1), 2.0 * obj_factor * w.r_w + act);
-      hess.add(p.iu(k, 2 * r + 1), p.iu(k, 2 * r), -act * c * s);
-    }
-  }
-  // w (a + b)^2 / 4: every second derivative in (a_k, b_k) is w / 2.
-  for (int k = 1; k <= t; ++k)
-  {
-    hess.add(p.ie(k, 0), p.ie(k, 0), 0.5 * obj_factor * w.w_eps);
-    hess.add(p.ie(k, 1), p.ie(k, 0), 0.5 * obj_factor * w.w_eps);
-    hess.add(p.ie(k, 1), p.ie(k, 1), 0.5 * obj_factor * w.w_eps);
-  }
-  if (p.workspace)
-    for (int k = 1; k <= t; ++k)
-      hess.add(p.is(k), p.is(k), 2.0 * obj_factor * w.w_workspace);
-  return hess.count() == nele_hess;
-}
 
 void NmpcTnlp::startClock(double budget_s)
 {

@@ -56,7 +56,8 @@ std::string personProblem(const PersonPrediction& p)
 PeopleSettings peopleSettings(const NmpcParams& p)
 {
   return { p.max_people,           p.social_distance,       p.person_k_sigma,        p.person_position_sigma,
-           p.person_velocity_sigma, p.person_process_noise, p.person_max_inflation, p.person_range };
+           p.person_velocity_sigma, p.person_process_noise, p.person_max_inflation, p.person_range,
+           p.person_min_gap };
 }
 
 std::vector<BodyDisc> bodyDiscs(const trolley::AssemblyParams& a, int stack_discs)
@@ -119,9 +120,48 @@ int fillPeople(NmpcProblem& problem, const std::vector<PersonPrediction>& people
       st.x = p.x + tk * p.vx;
       st.y = p.y + tk * p.vy;
       st.reach = p.radius + s.social_distance + uncertaintyInflation(p, s, tk);
+      st.min_reach = std::min(st.reach, p.radius + s.min_gap);
     }
   }
   return static_cast<int>(used);
+}
+
+int capPeopleToCorridor(NmpcProblem& problem)
+{
+  if (!problem.workspace || problem.person_slots <= 0 || problem.halfplanes.size() != static_cast<std::size_t>(problem.horizon))
+    return 0;
+  double r_max = 0.0;
+  for (const BodyDisc& b : problem.bodies)
+    r_max = std::max(r_max, b.radius);
+  int capped = 0;
+  for (int k = 1; k <= problem.horizon; ++k)
+  {
+    const std::array<HalfPlane, 6>& hp = problem.halfplanes[static_cast<std::size_t>(k - 1)];
+    for (int j = 0; j < problem.person_slots; ++j)
+    {
+      PersonStage& ps = problem.people[static_cast<std::size_t>((k - 1) * problem.person_slots + j)];
+      if (ps.reach < 0.0)
+        continue;
+      // Left plane n.p <= b_l, right plane -n.p <= b_r (n: that point's left normal): beyond the person
+      // (q = n.p_person) a point may go b_l - q to the left and b_r + q to the right.
+      double left = std::numeric_limits<double>::infinity(), right = left;
+      for (int point = 0; point < 3; ++point)
+      {
+        const HalfPlane& l = hp[2 * point];
+        const HalfPlane& r = hp[2 * point + 1];
+        const double q = l.ax * ps.x + l.ay * ps.y;
+        left = std::min(left, l.b - q);
+        right = std::min(right, r.b + q);
+      }
+      const double cap = std::max(ps.min_reach, std::max(left, right) - r_max);
+      if (cap < ps.reach)
+      {
+        ps.reach = cap;
+        ++capped;
+      }
+    }
+  }
+  return capped;
 }
 
 double minPersonClearance(const State& x, const std::vector<BodyDisc>& bodies, const std::vector<PersonPrediction>& people)

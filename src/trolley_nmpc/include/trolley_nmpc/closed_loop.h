@@ -37,6 +37,8 @@ struct ClosedLoopConfig
   /// People at time t (true positions and velocities, age 0), given to the controller before each
   /// cycle (NmpcController::setPeople). Empty: none.
   std::function<std::vector<PersonPrediction>(double)> people;
+  /// Occupancy map given to the controller (NmpcController::setMap: the workspace corridor). Empty: none.
+  trolley::Grid map;
   /// Extra Ipopt options (name, value) applied to the controller's solver; the value is parsed as an
   /// integer, a number or a string, in that order.
   std::vector<std::pair<std::string, std::string>> ipopt_options;
@@ -52,6 +54,7 @@ struct ClosedLoopResult
   std::vector<double> e_p;             ///< per cycle [m]
   std::vector<Input> commands;         ///< per cycle
   std::vector<CycleOutput> outputs;    ///< per cycle (plans dropped)
+  std::vector<State> states;           ///< true state per cycle (before the cycle's command)
   double time_to_goal{ -1.0 };   ///< first time within goal_radius of the goal [s], -1 if never
   double time_to_rest{ -1.0 };   ///< time the controller reported at goal with zero command [s]
   double final_goal_distance{ 0.0 };  ///< [m]

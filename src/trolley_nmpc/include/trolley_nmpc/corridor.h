@@ -29,9 +29,11 @@ double freeDistance(const trolley::Grid& grid, double x, double y, double dir, d
 /// Left/right half-planes for one point with reference position (x_ref, y_ref), path heading `theta`
 /// and clearance `clearance` [m]. out[0] = left side, out[1] = right side. When the free width is
 /// below 2 clearance both planes meet at the middle of the gap (the slack then carries the rest).
-/// A side with no blocked cell within max_range gets b = kUnbounded.
+/// A side with no blocked cell within max_range gets b = kUnbounded, or with `bound_at_range` (people in
+/// the problem, issue 19) a wall at max_range: the map was not searched beyond it, so a swerve must not go
+/// there either.
 void corridorHalfPlanes(const trolley::Grid& grid, double x_ref, double y_ref, double theta, double clearance,
-                        double max_range, HalfPlane out[2]);
+                        double max_range, HalfPlane out[2], bool bound_at_range = false);
 
 }  // namespace trolley_nmpc
 

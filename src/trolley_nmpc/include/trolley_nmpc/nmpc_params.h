@@ -120,6 +120,13 @@ struct NmpcParams
   double person_process_noise{ 0.05 };  ///< q: white-acceleration noise of the prediction, P += q t^3 / 3 I [m^2/s^3]
   double person_range{ 8.0 };     ///< people farther than this from the assembly's midpoint are ignored [m]
   int stack_discs{ 3 };           ///< discs of the stack chain between the robots' discs [-]
+  /// With people in the problem and a corridor: a person's reach is capped to the lateral room the corridor
+  /// leaves beside it, but never below radius + person_min_gap (people.h, capPeopleToCorridor) [m]
+  double person_min_gap{ 0.6 };
+  /// With people in the problem: exact (L1) penalty w_l s_k on the workspace slack besides w_workspace s_k^2,
+  /// so that no people term (whose pull per stage stays below it) trades wall clearance for person clearance;
+  /// the sides without an obstacle within corridor_search then bound the assembly at that range [1/m]
+  double w_workspace_linear{ 1.0e5 };
 
   // Safety / failure handling.
   int max_consecutive_failures{ 5 };  ///< after this many failed solves in a row: coordinated stop [-]

@@ -23,7 +23,7 @@
 ///             midpoint; left and right side of the path corridor), k = 1..T  (eq. 5e)
 /// Objective: sum_{k=0}^{T-1} |u_k|^2_R
 ///   + sum_{k=1}^{T} [ q^L |pL_k - pL_ref,k|^2 + q^F |pF_k - pF_ref,k|^2 + lambda_r (r_k^2 - l^2)^2
-///                     + lambda_phi (phi^F_k)^2 + w eps_k^2 + w_s s_k^2
+///                     + lambda_phi (phi^F_k)^2 + w eps_k^2 + w_s s_k^2 + w_l s_k
 ///                     + w_b (d(phi^L_k)^2 + d(phi^F_k)^2) + w_h (d_h(phi^L_k)^2 + d_h(phi^F_k)^2)
 ///                     + w_p sum_{j,b} max(0, R_bjk - |c_b(x_k) - p_jk|)^2 ]   (w eps_k^2 = w (a_k + b_k)^2 / 4)
 ///   + P^L |pL_T - pL_ref,T|^2 + P^F |pF_T - pF_ref,T|^2                  (eq. 6, 8 + per-stage terms)
@@ -36,6 +36,9 @@
 /// every other soft term (people, tracking): the plan slows or stops rather than pass the joint limit.
 /// People (issue 19; people.h): soft distance constraints of every body disc b to every predicted person
 /// j, with their slack eliminated (w_p max(0, R - d)^2): terms of x_k's block only, no variable or row.
+/// With people in the problem the workspace slack also costs w_l s_k (exact penalty, issue 19): as long as
+/// the people terms pull a stage with less than w_l, the corridor acts as a hard constraint and the plan
+/// slows or passes closer instead of nearer the wall (with w_s s_k^2 alone every pull bought some slack).
 
 #include <array>
 #include <vector>
@@ -72,6 +75,8 @@ struct Weights
   double w_person{ 0.0 };          ///< w_p on the people constraints' slack squared [1/m^2]
   double w_bearing_hard{ 0.0 };          ///< w_h on both bearings' excess beyond the hard limit [1/rad^2]
   double bearing_hard_limit{ 1.0e3 };    ///< phi_h [rad]
+  /// w_l s_k on the workspace slack (exact penalty; only while people are in the problem, 0 otherwise) [1/m]
+  double w_workspace_linear{ 0.0 };
 };
 
 /// A body of the assembly as a disc centred at pF + t (pL - pF) (people.h) [-, m].
@@ -85,6 +90,7 @@ struct BodyDisc
 struct PersonStage
 {
   double x{ 0.0 }, y{ 0.0 }, reach{ -1.0 };
+  double min_reach{ 0.0 };  ///< floor of reach when it is capped to the corridor (person radius + person_min_gap)
 };
 
 /// Everything one solve needs. Sizes: refs, v_max_*, halfplanes have `horizon` entries (stage k at k-1

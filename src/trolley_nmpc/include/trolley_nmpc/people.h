@@ -76,6 +76,7 @@ struct PeopleSettings
   double process_noise{ 0.05 };
   double max_inflation{ 0.5 };
   double range{ 8.0 };
+  double min_gap{ 0.6 };  ///< floor of the reach beyond the radius when capped to the corridor (capPeopleToCorridor)
 };
 
 /// The people settings of `params`.
@@ -93,6 +94,16 @@ double uncertaintyInflation(const PersonPrediction& p, const PeopleSettings& s, 
 /// state people's ages refer to to problem.x0 (latency compensation) [s]. Returns the people used.
 int fillPeople(NmpcProblem& problem, const std::vector<PersonPrediction>& people, const std::vector<BodyDisc>& bodies,
                const PeopleSettings& s, double lead);
+
+/// Caps the people's reach to the corridor (issue 19: passing never trades wall clearance for person
+/// clearance). Per stage k and active slot j: the corridor's half-planes of stage k bound where each of the
+/// three points (leader, follower, stack midpoint) may be along the path normal n; on each side of the
+/// person the room is the smallest over the three points of how far beyond the person (along n) the point
+/// may go, and the reach becomes min(reach, max(min_reach, max(room_left, room_right) - r_max)), r_max the
+/// largest body radius: the people terms then ask for no more lateral deviation than the corridor has (the
+/// rest is slowing down, or passing closer, at least min_reach; the behavior selector yields where even
+/// that does not fit). No corridor (problem.workspace false): unchanged. Returns the slots-stages capped.
+int capPeopleToCorridor(NmpcProblem& problem);
 
 /// Smallest gap between a body disc and a person's circle at state x: min |c_b - p_j| - r_b - r_j over
 /// the usable people (current positions, no prediction); +inf without people [m].

@@ -56,6 +56,8 @@ std::string checkDerivatives(bool workspace, bool people)
   EXPECT_EQ(problem.people.empty(), false);
   problem.u_prev = { 0.2, 0.1, 0.25, -0.1 };
   EXPECT_EQ(problem.workspace, workspace);
+  // With people and a corridor the slack's exact penalty is on (issue 19), so the checker covers it too.
+  EXPECT_EQ(problem.weights.w_workspace_linear, workspace && people ? params.w_workspace_linear : 0.0);
   NmpcSolver solver(params);
   EXPECT_TRUE(solver.setOption("derivative_test", std::string("second-order")));
   EXPECT_TRUE(solver.setOption("derivative_test_tol", 1e-4));

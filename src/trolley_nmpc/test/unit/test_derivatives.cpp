@@ -52,6 +52,8 @@ NmpcProblem randomProblem(std::mt19937& rng, int horizon, bool workspace, bool p
   p.workspace = workspace;
   if (workspace)
   {
+    // The exact penalty w_l s_k on the slack (on while people are in the problem, issue 19): in f and grad f.
+    p.weights.w_workspace_linear = 300.0;
     p.halfplanes.resize(horizon);
     for (auto& hs : p.halfplanes)
       for (auto& h : hs)
