@@ -22,9 +22,11 @@ counts_per_rev: 4096        # encoder increments per motor revolution; velocity 
 gear_ratio: 1.0             # motor revolutions per wheel revolution (hub motors: 1)
 
 # Drive-side ramps written by SDO at start-up [rad/s^2 of the wheel] (0x6083, 0x6084, 0x6085).
+# drive_deceleration must not clip the driver's own ramps: linear/max_deceleration + angular/max_deceleration
+# * wheel_separation / 2 = 5.0 + 10.0 * 0.21 = 7.1 m/s^2 at the wheel = 84 rad/s^2 (wheel_radius 0.085 m).
 drive_acceleration: 30.0
-drive_deceleration: 30.0
-quick_stop_deceleration: 60.0
+drive_deceleration: 90.0
+quick_stop_deceleration: 90.0
 # 0x605A: 2 = ramp down then "switch on disabled" (re-enable 2-3-4); 6 = ramp down and stay in
 # "quick stop active" (re-enable with transition 16).
 quick_stop_option_code: 6
@@ -34,18 +36,30 @@ quick_stop_option_code: 6
 linear:
   max_velocity: 1.0         # [m/s]
   max_acceleration: 1.0     # [m/s^2]
-  max_deceleration: 1.5     # [m/s^2], also the watchdog's ramp to zero
+  max_deceleration: 5.0     # [m/s^2], also the watchdog's ramp to zero and the NMPC's blind stop (both robots
+                            # alike: the leader's coordinated stop when the follower's odometry goes stale). The
+                            # issue-21 budget (both stopped within 0.6 s of a link drop at 0.6 m/s): cmd_timeout 0.12
+                            # (less the age of the last command) + ramp 0.12 + the wheels' lag (0.1 s) down to
+                            # 0.02 m/s 0.27 = 0.5 s; 1.5 took 0.84-0.9 s. Normal driving stays at the NMPC's a_max
+                            # (0.8): this only shapes the blind stops
   reject_velocity: 3.0      # [m/s]
 angular:
   max_velocity: 2.0         # [rad/s]
   max_acceleration: 3.0     # [rad/s^2]
-  max_deceleration: 4.0     # [rad/s^2]
+  max_deceleration: 10.0    # [rad/s^2]; a blind stop from 1 rad/s takes 0.1 s, within the linear ramp's 0.14 s
   reject_velocity: 6.0      # [rad/s]
 max_wheel_velocity: 15.0    # per-wheel bound [rad/s]; both wheels scaled to keep the curvature
 
 # --- timing (all on ROS time: the driver runs on /clock in simulation)
 control_rate: 50.0          # control cycle and odometry rate [Hz]
-cmd_timeout: 0.25           # watchdog: no cmd_vel for this long -> ramp to zero, then quick stop [s]
+cmd_timeout: 0.12           # watchdog: no cmd_vel for this long -> ramp to zero, then quick stop [s]. The NMPC
+                            # sends at 30 Hz: 3.6 periods; the largest gap measured on the two-machine bed (2 cores,
+                            # load 15-25) was 0.08 s. A command late by a little more costs a cycle or two of ramp
+                            # (0.1-0.2 m/s, resumed at once), not a stop. Matched to leader.launch's odom_timeout
+                            # (0.12; the follower's odometry arrives 0.02-0.06 s old) plus the NMPC's cycle, so both
+                            # robots start braking together on a link drop: 0.10 made the follower brake 0.04 s
+                            # first, the stack stretched 1.1 cm and its spring dragged the follower above 0.02 m/s
+                            # for 0.1 s longer (stopped after 0.60-0.65 s instead of 0.5) (README, deployment)
 heartbeat_period: 0.1       # heartbeat producer time written to the drives (0x1017) [s]
 heartbeat_timeout: 0.35     # a drive is lost after this long without heartbeat -> stop + ERROR [s]
 feedback_timeout: 0.2       # TPDO silence tolerated from an operational drive [s]
@@ -62,7 +76,7 @@ tpdo_event_period_ms: 20    # TPDO event timer when use_sync is false [ms]
 
 # --- the drives supervise the driver (CiA 301 heartbeat consumer + RPDO deadline, CiA 402 abort
 # connection option): if the driver dies or goes silent the wheels quick-stop by themselves.
-# Budget at full wheel speed (15 rad/s): deadline 0.2 + one cycle 0.02 + ramp 15 / 60 = 0.47 s < 0.5 s.
+# Budget at full wheel speed (15 rad/s): deadline 0.2 + one cycle 0.02 + ramp 15 / 90 = 0.39 s < 0.5 s.
 master_node_id: 127             # our own node id: heartbeat COB-ID 0x700 + id (must differ from the drives)
 master_heartbeat_period: 0.05   # heartbeat we produce [s] (>= 1 / control_rate)
 master_heartbeat_timeout: 0.25  # written to each drive's consumer heartbeat time 0x1016:1 [s]

@@ -58,6 +58,11 @@ unknown_is_occupied: true    # -1 cells are obstacles
 position_tolerance: 0.3      # default goal tolerance of the reference point [m] (goal field 0 = this)
 stop_speed: 0.02             # both robots' |v| below this = stopped, needed for SUCCEEDED [m/s]
 state_timeout: 0.5           # /trolley/state older than this is stale (result NO_STATE) [s]
+link_patience: 30.0          # /trolley/state stale or invalid this long while transporting (on the robots: their link
+                             # down, the follower's odometry and marker stale, or the follower computer rebooting; both
+                             # robots are stopped meanwhile) -> the goal is ABORTED, result NO_STATE, message "link to
+                             # the follower lost for N s (...); robots stopped", path withdrawn. Shorter outages resume
+                             # by themselves. 0: wait for ever [s] (the two-machine bed's follower reboot: state back 13 s after the kill)
 monitor_rate: 5.0            # progress feedback, goal check, blocked-path check [Hz]
 frame_id: map                # planning frame of goals, /map and /trolley/global_path
 

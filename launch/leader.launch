@@ -13,7 +13,8 @@
   <arg name="gateway_host" default="192.168.1.10" doc="udp: the gateway's address"/>
   <arg name="gateway_port" default="20002" doc="udp: the gateway's UDP port"/>
   <arg name="driver_port" default="20001" doc="udp: the driver's own UDP port (where the gateway sends)"/>
-  <arg name="odom_timeout" default="0.2" doc="[s] the EKF's odometry timeout here (config/ekf.yaml: 0.5): the follower's odometry crosses the robots' link, and the leader must notice a dead link about when the follower's cmd_vel watchdog (config/base_driver.yaml cmd_timeout 0.25 s) stops the follower (README, deployment)"/>
+  <arg name="odom_timeout" default="0.12" doc="[s] the EKF's odometry timeout here (config/ekf.yaml: 0.5): the follower's odometry crosses the robots' link, and the leader must notice a dead link when the follower's cmd_vel watchdog (config/base_driver.yaml cmd_timeout 0.12 s) stops the follower; the follower's odometry arrives 0.02-0.06 s old, and the NMPC acts at its next 30 Hz cycle, so both stops start together, and a spurious trip here stops both robots (README, deployment)"/>
+  <arg name="link_patience" default="30.0" doc="[s] /trolley/state stale or invalid (the robots' link down, the follower rebooting) this long: the transport is ABORTED (NO_STATE, 'link to the follower lost for N s'); 0: wait for ever (config/planner.yaml)"/>
   <arg name="use_sim_time" default="false" doc="true: run on /clock (the simulator: scripts/two-machine, launch/sim_world.launch)"/>
   <arg name="driver_config" default="$(dirname)/../config/base_driver.yaml" doc="node ids, counts, gear, polarity"/>
   <arg name="planners" default="true" doc="run the centralized planners here (false: on another computer)"/>
@@ -65,6 +66,7 @@
     <include file="$(dirname)/include/planner.launch">
       <arg name="manager" value="leader_manager"/>
     </include>
+    <param name="/hybrid_astar/link_patience" value="$(arg link_patience)"/>
     <include file="$(dirname)/include/nmpc.launch">
       <arg name="manager" value="leader_manager"/>
     </include>

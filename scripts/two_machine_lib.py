@@ -93,6 +93,52 @@ def fault_figures(mon):
     return out
 
 
+def jitter_figures(mon, window=None):
+    """How close ordinary jitter comes to the watchdogs (config/base_driver.yaml cmd_timeout, leader.launch
+    odom_timeout), outside the fault's window [t0, t1] (sim time): the largest gap between the follower's
+    cmd_vel as the world receives them (the leader publishes them to the follower and the world alike), the
+    largest age of the follower's odometry on arrival (stamp to receipt), and the /trolley/state invalid
+    spells (each one a coordinated stop of both robots)."""
+    lo, hi = window if window else (float("inf"), float("-inf"))
+
+    def outside(t):
+        return not lo - 0.5 <= t <= hi + 0.5
+
+    out = {}
+    cmd = [c[0] for c in mon.get("cmd", {}).get("follower", [])]
+    gaps = [b - a for a, b in zip(cmd, cmd[1:]) if outside(a) and outside(b) and not (window and a < lo and b > hi)]
+    if gaps:
+        out["cmd_gap_max_s"] = max(gaps)
+        out["cmd_gaps_over_0.1s"] = sum(1 for g in gaps if g > 0.1)
+    ages = [o[1] - o[0] for o in mon.get("follower_odom", []) if outside(o[1])]
+    if ages:
+        out["odom_age_max_s"] = max(ages)
+    spells = [v for v in mon.get("validity", []) if not v[1] and outside(v[0])]
+    first_valid = next((v[0] for v in mon.get("validity", []) if v[1]), None)
+    t_end = mon["truth"][-1][0] - 0.5 if mon.get("truth") else float("inf")
+    # not the start-up (before the first valid state) nor the shutdown (the world's streams end with the run)
+    spells = [v for v in spells if first_valid is not None and first_valid < v[0] < t_end]
+    out["state_invalid_spells"] = len({round(v[0], 1) for v in spells})
+    if spells:
+        out["state_invalid_spell_reasons"] = sorted({v[2] for v in spells})[:5]
+    return out
+
+
+def count_watchdog_fires(run_dir):
+    """Lines of the drivers' watchdog (config/base_driver.yaml cmd_timeout) in the launches' logs."""
+    n = {"leader": 0, "follower": 0}
+    for name in ("leader.log", "follower.log", "follower_restarted.log"):
+        try:
+            with open(os.path.join(run_dir, name), errors="replace") as f:
+                for line in f:
+                    for robot in n:
+                        if "%s base driver: watchdog:" % robot in line:
+                            n[robot] += 1
+        except OSError:
+            pass
+    return n
+
+
 def evaluate(fault, run_dir, error, wall_s, scenario, rtf, drop_side):
     """One result line: the run's figures, the fault's figures and the targets that failed."""
     kind, duration = parse_fault(fault)
@@ -123,6 +169,17 @@ def evaluate(fault, run_dir, error, wall_s, scenario, rtf, drop_side):
         if phi > BEARING_LIMIT:
             failed.append("bearing %.1f deg beyond %.0f" % (phi, BEARING_LIMIT))
     mon = _load(os.path.join(run_dir, "monitor.json"))
+    fires = count_watchdog_fires(run_dir)
+    res.update(leader_watchdog_fires=fires["leader"], follower_watchdog_fires=fires["follower"])
+    if mon is not None:
+        window = None
+        if kind != "none":
+            f0 = fault_figures(mon)
+            window = f0.get("window_s")
+        res.update(jitter_figures(mon, window))
+        if kind == "none" and res.get("state_invalid_spells", 0) > 0:
+            failed.append("state invalid %d times without a fault (a watchdog too short for the jitter?): %s" % (
+                res["state_invalid_spells"], res.get("state_invalid_spell_reasons")))
     if kind != "none":
         if mon is None:
             failed.append("no monitor.json")
@@ -132,6 +189,14 @@ def evaluate(fault, run_dir, error, wall_s, scenario, rtf, drop_side):
         aborts = [r for r in mon.get("results", []) if r[1] != 3]  # actionlib: 3 = SUCCEEDED
         if aborts:
             res["action_result"] = dict(status=aborts[0][1], result_code=aborts[0][2], message=aborts[0][3])
+            # an aborted transport leaves both robots standing, also once the link is back
+            t_abort = aborts[0][0]
+            res["abort_after_drop_s"] = t_abort - f["t_drop_s"] if f.get("injected") else None
+            after = [s for s in mon.get("truth", []) if s[0] >= t_abort + 1.0]
+            if after:
+                res["v_max_after_abort"] = max(max(abs(s[1]), abs(s[2])) for s in after)
+                if res["v_max_after_abort"] > RESUME_SPEED:
+                    failed.append("moved after the abort: %.2f m/s" % res["v_max_after_abort"])
         if not f["injected"]:
             failed.append("fault not injected: " + "; ".join(f["notes"]))
         elif kind == "link" and SHORT_DROP[0] <= duration <= SHORT_DROP[1]:

@@ -34,6 +34,7 @@ add_library(${PROJECT_NAME}_core
   src/planner_core.cpp
   src/transport_goal.cpp
   src/transport_monitor.cpp
+  src/state_outage.cpp
   src/replan.cpp
   src/replan_supervisor.cpp
   src/param_table.cpp)
@@ -81,6 +82,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_goal_validation ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_transport_monitor test/unit/test_transport_monitor.cpp)
   target_link_libraries(test_transport_monitor ${PROJECT_NAME}_core GTest::gtest_main)
+  catkin_add_gtest(test_state_outage test/unit/test_state_outage.cpp)
+  target_link_libraries(test_state_outage ${PROJECT_NAME}_core GTest::gtest_main)
   catkin_add_gtest(test_replan test/unit/test_replan.cpp)
   target_compile_definitions(test_replan PRIVATE
     TROLLEY_PLANNER_YAML="${CMAKE_CURRENT_SOURCE_DIR}/../../config/planner.yaml")

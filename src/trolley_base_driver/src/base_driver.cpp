@@ -383,6 +383,11 @@ void BaseDriver::update(double now)
   {
     watchdog_fired_ = true;
     watchdog_fired_at_ = now;
+    // One line per fire (throttled): a deployment over Wi-Fi sees how often jitter or a link drop trips it.
+    char text[160];
+    std::snprintf(text, sizeof text, "watchdog: no cmd_vel for %.3f s (cmd_timeout %.3f s): ramping to zero at %.1f m/s^2",
+                  now - last_cmd_, p_.cmd_timeout, p_.max_linear_deceleration);
+    emit(DriverStatus::kWarn, "watchdog", text, now);
   }
   const bool want_enabled = hard.empty() && (cmd_fresh || !ramped_to_zero_);
 

@@ -133,6 +133,8 @@ const trolley::ParamTable<ServerParams>& serverParamsTable()
           .add("position_tolerance", &S::position_tolerance, "m", "default goal tolerance of the reference point", pos)
           .add("stop_speed", &S::stop_speed, "m/s", "both |v| below this = stopped", pos)
           .add("state_timeout", &S::state_timeout, "s", "/trolley/state older than this is stale", pos)
+          .add("link_patience", &S::link_patience, "s",
+               "state stale or invalid (robots' link down) this long -> abort NO_STATE; 0: never", Bounds::nonNegative())
           .add("monitor_rate", &S::monitor_rate, "Hz", "progress feedback and blocked-path checks", pos)
           .add("frame_id", &S::frame_id, "planning frame of goals, /map and the path", trolley::nonEmpty());
   return t;

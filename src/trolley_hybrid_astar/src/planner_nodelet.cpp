@@ -36,6 +36,7 @@
 #include "trolley_hybrid_astar/planner_core.h"
 #include "trolley_hybrid_astar/replan_supervisor.h"
 #include "trolley_hybrid_astar/transport_goal.h"
+#include "trolley_hybrid_astar/state_outage.h"
 #include "trolley_hybrid_astar/transport_monitor.h"
 #include "trolley_msgs/AssemblyState.h"
 #include "trolley_msgs/ObstacleArray.h"
@@ -78,6 +79,7 @@ private:
       const ReplanParams replan = trolley::loadParams(rnh, replanParamTable());
       replan.validate();
       replan_ = std::make_unique<ReplanSupervisor>(*core_, monitor_, replan);
+      outage_ = StateOutage(config_.server.link_patience);
     }
     catch (const std::exception& e)
     {
@@ -220,6 +222,7 @@ private:
     active_ = true;
     goal_start_ = ros::Time::now();
     replan_->reset();
+    outage_.reset();
     status_.clear();
     monitor_.start(v.goal, v.tolerance);
     plan("new goal", true);
@@ -361,9 +364,16 @@ private:
       NODELET_INFO("trolley planner: local layer now %zu static objects", replan_->layer().obstacles().size());
     if (!active_ || (monitor_.path().empty() && !replan_->waiting()))
       return;
-    if (!stateFresh())
+    // The robots' link down (or the follower rebooting): the NMPC and the follower's watchdog have
+    // stopped both robots; waited for up to link_patience, then the transport ends (state_outage.h).
+    const bool fresh = stateFresh();
+    if (outage_.update(now.toSec(), fresh, have_state_ && !state_.valid ? state_.status : std::string()))
+      return abort(Result::NO_STATE, outage_.message(now.toSec()));
+    if (!fresh)
     {
-      NODELET_WARN_THROTTLE(5.0, "trolley planner: /trolley/state stale; cannot monitor progress");
+      NODELET_WARN_THROTTLE(5.0, "trolley planner: /trolley/state stale or invalid for %.1f s (%s); cannot monitor "
+                                 "progress (patience %.1f s)",
+                            outage_.duration(now.toSec()), state_.status.c_str(), outage_.patience());
       return;
     }
     const Pose2 ref{ state_.reference.x, state_.reference.y, state_.reference.theta };
@@ -438,6 +448,7 @@ private:
   bool have_state_{ false };
   ros::Time goal_start_;
   TransportMonitor monitor_;  ///< goal, active path, progress, replan triggers (transport_monitor.h)
+  StateOutage outage_;        ///< patience with a lost state (the robots' link), state_outage.h
   std::unique_ptr<ReplanSupervisor> replan_;  ///< static map + local layer, blocked-path replans, patience
   std::string status_;                        ///< feedback status of the last replan event (empty: none this goal)
   double last_plan_ms_{ 0.0 };

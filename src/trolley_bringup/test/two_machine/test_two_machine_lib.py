@@ -58,3 +58,26 @@ def test_no_stop_no_resume():
 def test_not_injected():
     f = tml.fault_figures(dict(events=[(1.0, 1.0, "fault not injected: the run ended")]))
     assert not f["injected"]
+
+
+def test_jitter_figures_outside_the_fault():
+    cmd = [(10.0 + k / 30.0, 0.5, 0.0) for k in range(300)]
+    cmd = [c for c in cmd if not 12.0 < c[0] < 12.15] + [(30.0, 0.5, 0.0), (30.2, 0.5, 0.0)]  # a 0.17 s gap, then the fault
+    mon = dict(cmd={"follower": cmd}, follower_odom=[(10.0, 10.03, 0.5), (10.02, 10.09, 0.5), (30.0, 31.0, 0.0)],
+               validity=[(5.0, False, "no odometry yet"), (6.0, True, "ok"), (15.0, False, "follower odom stale 0.13 s"),
+                         (15.1, True, "ok"), (30.0, False, "follower odom stale 0.12 s"), (31.0, True, "ok")],
+               truth=[(0.0,) + (0.0,) * 5, (40.0,) + (0.0,) * 5])
+    j = tml.jitter_figures(mon, window=[29.9, 31.0])
+    assert j["cmd_gap_max_s"] == pytest.approx(1.0 / 6.0, abs=0.01)
+    assert j["cmd_gaps_over_0.1s"] == 1
+    assert j["odom_age_max_s"] == pytest.approx(0.07)
+    assert j["state_invalid_spells"] == 1  # the start-up and the fault's own spell do not count
+    assert j["state_invalid_spell_reasons"] == ["follower odom stale 0.13 s"]
+    assert tml.jitter_figures(dict(validity=[(1.0, False, "x")]))["state_invalid_spells"] == 0
+
+
+def test_jitter_figures_without_a_fault():
+    mon = dict(cmd={"follower": [(1.0, 0.0, 0.0), (1.03, 0.0, 0.0), (1.11, 0.0, 0.0), (1.14, 0.0, 0.0)]})
+    j = tml.jitter_figures(mon)
+    assert j["cmd_gap_max_s"] == pytest.approx(0.08)
+    assert j["cmd_gaps_over_0.1s"] == 0

@@ -2,12 +2,11 @@
 link (wifi0, between the leader's and the follower's network namespaces) down for 1 s of sim time
 mid-transport, on the narrow-space transport at real time, lock-stepped, sim time.
 
-Asserted: the transport over the link (goal reached, no collision, no detachment, bearings within
-the limits), both robots stopped within the watchdog budget (1 s) and together (within 0.2 s of each
-other), peak |e_p| <= 5 cm during the fault, resumed by itself (within 3 s of the link's return), and
-the namespaces removed afterwards. The issue's 0.6 s stop and 2 s resume targets are expected
-failures (xfail, reasons in the markers) until the stop budget and the behavior selector change. Without root (no
-network namespaces) every case is skipped with the script's reason.
+Asserted (issue 21's targets): the transport over the link (goal reached, no collision, no detachment,
+bearings within the limits), both robots stopped within 0.6 s of the drop and together (within 0.1 s of
+each other), peak |e_p| <= 5 cm during the fault, resumed by itself within 2 s of the link's return, no
+invalid state outside the drop (the short watchdogs do not trip on jitter), and the namespaces removed
+afterwards. Without root (no network namespaces) every case is skipped with the script's reason.
 
 Environment: TWO_MACHINE_TEST_FAULT (default link_1), TWO_MACHINE_TEST_SCENARIO (narrow_space)."""
 import json
@@ -67,15 +66,16 @@ def test_fault_injected(run):
     assert 0.9 <= r.get("drop_sim_s") <= 1.2, "the link was down %s s of sim time" % r.get("drop_sim_s")
 
 
-# The stop budget of config/base_driver.yaml: the follower's cmd_vel watchdog (cmd_timeout 0.25 s), then its
-# ramp at linear/max_deceleration (0.6 m/s / 1.5 m/s^2 = 0.4 s), then the wheels' lag down to 0.02 m/s
-# (about 0.15 s): 0.8 s, measured 0.8-0.9 s. The leader (EKF odom_timeout 0.2 s in leader.launch) stops with it.
-STOP_BUDGET_S = 1.0
+# The stop budget of config/base_driver.yaml (issue 21: both robots stopped within 0.6 s of the drop): the
+# follower's cmd_vel watchdog (cmd_timeout 0.12 s), then its ramp at linear/max_deceleration (0.6 m/s / 4 m/s^2 =
+# 0.15 s), then the wheels' lag down to 0.02 m/s (about 0.27 s): 0.54 s. The leader (EKF odom_timeout 0.12 s in
+# leader.launch) stops with it, by the same ramp (the NMPC's blind stop at the drivers' max_deceleration).
+STOP_WITHIN_S = 0.6
 
 
-def test_both_robots_stop_within_the_watchdog_budget(run):
+def test_both_robots_stop_within_0_6_s(run):
     r = run["result"]
-    assert r.get("stop_s") is not None and r.get("stop_s") <= STOP_BUDGET_S, \
+    assert r.get("stop_s") is not None and r.get("stop_s") <= STOP_WITHIN_S, \
         "stop %s s (leader %s s, follower %s s; state invalid after %s s: %s)" % (
             r.get("stop_s"), r.get("leader_stop_s"), r.get("follower_stop_s"), r.get("state_invalid_after_s"),
             r.get("state_invalid_reason"))
@@ -84,18 +84,8 @@ def test_both_robots_stop_within_the_watchdog_budget(run):
 def test_stop_is_coordinated(run):
     r = run["result"]
     assert r.get("leader_stop_s") is not None and r.get("follower_stop_s") is not None and \
-        abs(r.get("leader_stop_s") - r.get("follower_stop_s")) <= 0.2, \
+        abs(r.get("leader_stop_s") - r.get("follower_stop_s")) <= 0.1, \
         "leader stopped after %s s, follower after %s s" % (r.get("leader_stop_s"), r.get("follower_stop_s"))
-
-
-@pytest.mark.xfail(strict=False, reason="issue 21 target 0.6 s, open: the watchdog budget of config/base_driver.yaml "
-                   "(cmd_timeout 0.25 s + 0.6 m/s at max_deceleration 1.5 m/s^2 + wheel lag) is 0.8 s")
-def test_both_robots_stop_within_0_6_s(run):
-    r = run["result"]
-    assert r.get("stop_s") is not None and r.get("stop_s") <= 0.6, \
-        "stop %s s (leader %s s, follower %s s; state invalid after %s s: %s)" % (
-            r.get("stop_s"), r.get("leader_stop_s"), r.get("follower_stop_s"), r.get("state_invalid_after_s"),
-            r.get("state_invalid_reason"))
 
 
 def test_peak_stretch_during_the_drop(run):
@@ -103,16 +93,16 @@ def test_peak_stretch_during_the_drop(run):
     assert r.get("e_p_peak_cm") is not None and r.get("e_p_peak_cm") <= 5.0, "peak |e_p| %s cm" % r.get("e_p_peak_cm")
 
 
-def test_resumes_by_itself(run):
-    r = run["result"]
-    assert r.get("resume_s") is not None and r.get("resume_s") <= 3.0, "resume %s s after the link's return" % r.get("resume_s")
-
-
-@pytest.mark.xfail(strict=False, reason="issue 21 target 2 s, open: the behavior selector waits clear_time (2 s) "
-                   "after an invalid state as after a person in front (trolley_fsa behavior_selector.cpp)")
 def test_resumes_within_2_s_of_the_return(run):
     r = run["result"]
     assert r.get("resume_s") is not None and r.get("resume_s") <= 2.0, "resume %s s after the link's return" % r.get("resume_s")
+
+
+def test_no_spurious_stop_outside_the_drop(run):
+    # the short watchdogs must not trip on ordinary jitter: no other invalid state during the transport
+    r = run["result"]
+    assert r.get("state_invalid_spells") == 0, "state invalid %s times outside the drop: %s" % (
+        r.get("state_invalid_spells"), r.get("state_invalid_spell_reasons"))
 
 
 def test_namespaces_removed(run):

@@ -49,6 +49,7 @@ struct ServerParams
   double position_tolerance{ 0.3 };  ///< default goal tolerance of the reference point [m]
   double stop_speed{ 0.02 };         ///< both |v| below this = stopped, needed for SUCCEEDED [m/s]
   double state_timeout{ 0.5 };       ///< /trolley/state older than this is stale [s]
+  double link_patience{ 30.0 };      ///< state stale or invalid this long -> abort NO_STATE (state_outage.h); 0: never [s]
   double monitor_rate{ 5.0 };        ///< progress feedback, goal and blocked-path checks [Hz]
   std::string frame_id{ "map" };     ///< planning frame of goals, /map and /trolley/global_path
 
