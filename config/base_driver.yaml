@@ -38,9 +38,9 @@ linear:
   max_acceleration: 1.0     # [m/s^2]
   max_deceleration: 5.0     # [m/s^2], also the watchdog's ramp to zero and the NMPC's blind stop (both robots
                             # alike: the leader's coordinated stop when the follower's odometry goes stale). The
-                            # issue-21 budget (both stopped within 0.6 s of a link drop at 0.6 m/s): cmd_timeout 0.12
-                            # (less the age of the last command) + ramp 0.12 + the wheels' lag (0.1 s) down to
-                            # 0.02 m/s 0.27 = 0.5 s; 1.5 took 0.84-0.9 s. Normal driving stays at the NMPC's a_max
+                            # issue-21 budget (both stopped within 0.6 s of a link drop at 0.6 m/s): the trigger
+                            # (0.06-0.13 s) + ramp 0.12 + the wheels' lag (0.1 s) down to 0.02 m/s 0.27 + stack drag;
+                            # 1.5 took 0.84-0.9 s. Normal driving stays at the NMPC's a_max
                             # (0.8): this only shapes the blind stops
   reject_velocity: 3.0      # [m/s]
 angular:
@@ -52,14 +52,13 @@ max_wheel_velocity: 15.0    # per-wheel bound [rad/s]; both wheels scaled to kee
 
 # --- timing (all on ROS time: the driver runs on /clock in simulation)
 control_rate: 50.0          # control cycle and odometry rate [Hz]
-cmd_timeout: 0.12           # watchdog: no cmd_vel for this long -> ramp to zero, then quick stop [s]. The NMPC
-                            # sends at 30 Hz: 3.6 periods; the largest gap measured on the two-machine bed (2 cores,
-                            # load 15-25) was 0.08 s. A command late by a little more costs a cycle or two of ramp
-                            # (0.1-0.2 m/s, resumed at once), not a stop. Matched to leader.launch's odom_timeout
-                            # (0.12; the follower's odometry arrives 0.02-0.06 s old) plus the NMPC's cycle, so both
-                            # robots start braking together on a link drop: 0.10 made the follower brake 0.04 s
-                            # first, the stack stretched 1.1 cm and its spring dragged the follower above 0.02 m/s
-                            # for 0.1 s longer (stopped after 0.60-0.65 s instead of 0.5) (README, deployment)
+cmd_timeout: 0.15           # watchdog: no cmd_vel for this long -> ramp to zero, then quick stop [s]. The NMPC
+                            # sends at 30 Hz: 4.5 periods; the largest gap measured on the two-machine bed (2 cores,
+                            # load 15-25) was 0.08 s. Matched to the leader (leader.launch odom_timeout 0.12: the
+                            # follower's odometry arrives 0.02-0.06 s old, then the NMPC acts at its next 30 Hz cycle)
+                            # so both robots start braking together on a link drop: with 0.10-0.12 the follower braked
+                            # 0.03-0.06 s first in every drop, the stack stretched 1-1.7 cm and its spring dragged the
+                            # follower above 0.02 m/s up to 0.15 s longer (stopped after 0.55-0.68 s) (README, deployment)
 heartbeat_period: 0.1       # heartbeat producer time written to the drives (0x1017) [s]
 heartbeat_timeout: 0.35     # a drive is lost after this long without heartbeat -> stop + ERROR [s]
 feedback_timeout: 0.2       # TPDO silence tolerated from an operational drive [s]

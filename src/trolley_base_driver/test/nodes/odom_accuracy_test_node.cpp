@@ -144,6 +144,13 @@ TEST(DriverEmulatorUdp, OdometryWithinOnePercentOver10mAndWatchdogStops)
   pnh.param("speed", speed, speed);
   pnh.param("distance", target, target);
   pnh.param("tolerance", tolerance, tolerance);
+  // the driver's watchdog and its ramp (config/base_driver.yaml, loaded into the driver's namespace)
+  double cmd_timeout = 0.0, max_decel = 0.0;
+  ros::NodeHandle nh;
+  ASSERT_TRUE(nh.getParam("/" + h.robot + "_base_driver/cmd_timeout", cmd_timeout)) << "no driver cmd_timeout";
+  ASSERT_TRUE(nh.getParam("/" + h.robot + "_base_driver/linear/max_deceleration", max_decel)) << "no max_deceleration";
+  ASSERT_GT(cmd_timeout, 0.06) << "the test commands every 0.05 s";
+  ASSERT_GT(max_decel, 0.0);
 
   // wait for the graph (wall-bounded)
   ASSERT_TRUE(h.spinUntil([&] {
@@ -172,7 +179,7 @@ TEST(DriverEmulatorUdp, OdometryWithinOnePercentOver10mAndWatchdogStops)
   {
     h.advance(0.0, false);
     const double since = h.t - t_last_cmd;
-    if (since < 0.2)
+    if (since < cmd_timeout - 0.05)
     {
       EXPECT_NEAR(h.wheel_cmd[0] * h.wheel_radius, speed, 0.01 * speed) << "slowed before the watchdog timeout";
     }
@@ -184,8 +191,8 @@ TEST(DriverEmulatorUdp, OdometryWithinOnePercentOver10mAndWatchdogStops)
     }
   }
   ASSERT_GT(t_zero, 0.0) << "watchdog did not stop the wheels";
-  EXPECT_GE(t_zero - t_last_cmd, 0.25);
-  EXPECT_LE(t_zero - t_last_cmd, 0.25 + 0.02 + speed / 1.5 + 0.15);
+  EXPECT_GE(t_zero - t_last_cmd, cmd_timeout);
+  EXPECT_LE(t_zero - t_last_cmd, cmd_timeout + 0.02 + speed / max_decel + 0.15);
 
   // 4. odometry against the distance the wheels rolled
   ASSERT_GT(h.odom_count, 100);

@@ -67,8 +67,8 @@ def test_fault_injected(run):
 
 
 # The stop budget of config/base_driver.yaml (issue 21: both robots stopped within 0.6 s of the drop): the
-# follower's cmd_vel watchdog (cmd_timeout 0.12 s), then its ramp at linear/max_deceleration (0.6 m/s / 4 m/s^2 =
-# 0.15 s), then the wheels' lag down to 0.02 m/s (about 0.27 s): 0.54 s. The leader (EKF odom_timeout 0.12 s in
+# follower's cmd_vel watchdog (cmd_timeout 0.15 s), then its ramp at linear/max_deceleration (0.6 m/s / 5 m/s^2 =
+# 0.12 s), then the wheels' lag down to 0.02 m/s (about 0.27 s): 0.55 s. The leader (EKF odom_timeout 0.12 s in
 # leader.launch) stops with it, by the same ramp (the NMPC's blind stop at the drivers' max_deceleration).
 STOP_WITHIN_S = 0.6
 
