@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <limits>
 #include <cmath>
@@ -288,6 +289,28 @@ double NmpcSolver::constraintViolation(const std::vector<double>& z)
   return v;
 }
 
+std::string NmpcSolver::inconsistentBounds() const
+{
+  const int n = problem_.numVariables(), m = problem_.numConstraints();
+  std::vector<double> xl(n), xu(n), gl(m), gu(m);
+  if (!tnlp_->get_bounds_info(n, xl.data(), xu.data(), m, gl.data(), gu.data()))
+    return "sizes";
+  char buf[96];
+  for (int i = 0; i < n; ++i)
+    if (!(xl[i] <= xu[i]))
+    {
+      std::snprintf(buf, sizeof(buf), "variable %d: lower %g > upper %g", i, xl[i], xu[i]);
+      return buf;
+    }
+  for (int j = 0; j < m; ++j)
+    if (!(gl[j] <= gu[j]))
+    {
+      std::snprintf(buf, sizeof(buf), "constraint %d: lower %g > upper %g", j, gl[j], gu[j]);
+      return buf;
+    }
+  return std::string();
+}
+
 Ipopt::ApplicationReturnStatus NmpcSolver::runIpopt(double budget_s, bool reoptimize, SolveResult& result)
 {
   // Times, iterations and CPU accumulate over the calls of one solve (the recovery is a second call).
@@ -335,6 +358,14 @@ SolveResult NmpcSolver::solveOnce(const NmpcProblem& problem, double shift)
   }
   problem_ = problem;
   const int n = problem_.numVariables(), m = problem_.numConstraints();
+  const std::string bad_bounds = inconsistentBounds();
+  if (!bad_bounds.empty())
+  {
+    // Never handed to Ipopt: 3.11's TNLPAdapter throws on them and then crashes in FinalizeSolution.
+    result.status = Ipopt::Invalid_Problem_Definition;
+    result.status_text = "problem bounds inconsistent: " + bad_bounds;
+    return result;
+  }
   const bool same_structure = optimized_once_ && n == structure_n_ && m == structure_m_;
   // After a failed solve the last good solution is shifted further (by the cycles since it).
   pending_shift_ += shift;

@@ -48,6 +48,13 @@ bool NmpcProblem::consistent() const
   if (!std::all_of(x0.begin(), x0.end(), finite) || !std::all_of(u_prev.begin(), u_prev.end(), finite) ||
       !std::isfinite(dt) || !std::isfinite(l) || !(l > 0.0) || !(dt > 0.0))
     return false;
+  // Bounds that cannot be met (lower > upper in get_bounds_info) are inconsistent, not a hard problem.
+  auto nonneg = [](double v) { return v >= 0.0; };
+  if (!(w_max_leader >= 0.0) || !(w_max_follower >= 0.0) || !(max_reverse_speed >= 0.0) ||
+      !std::all_of(du_first.begin(), du_first.end(), nonneg) || !std::all_of(du.begin(), du.end(), nonneg) ||
+      !std::all_of(v_max_leader.begin(), v_max_leader.end(), nonneg) ||
+      !std::all_of(v_max_follower.begin(), v_max_follower.end(), nonneg))
+    return false;
   for (std::size_t k = 0; k < t; ++k)
   {
     if (!finite(refs[k].xL) || !finite(refs[k].yL) || !finite(refs[k].xF) || !finite(refs[k].yF) ||
@@ -120,13 +127,21 @@ bool NmpcTnlp::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number
     const double bounds[4] = { p.v_max_leader[k], p.w_max_leader, p.v_max_follower[k], p.w_max_follower };
     for (int j = 0; j < 4; ++j)
     {
-      x_l[p.iu(k, j)] = (j == 0 || j == 2) ? -std::min(bounds[j], p.max_reverse_speed) : -bounds[j];
-      x_u[p.iu(k, j)] = bounds[j];
+      const double lo = (j == 0 || j == 2) ? -std::min(bounds[j], p.max_reverse_speed) : -bounds[j];
+      const double hi = bounds[j];
+      x_l[p.iu(k, j)] = lo;
+      x_u[p.iu(k, j)] = hi;
       if (k == 0)
       {
         // First step from the last applied command (eq. 5f): a box on u_0, merged with the velocity bound.
-        x_l[p.iu(0, j)] = std::max(x_l[p.iu(0, j)], p.u_prev[j] - p.du_first[j]);
-        x_u[p.iu(0, j)] = std::min(x_u[p.iu(0, j)], p.u_prev[j] + p.du_first[j]);
+        x_l[p.iu(0, j)] = std::max(lo, p.u_prev[j] - p.du_first[j]);
+        x_u[p.iu(0, j)] = std::min(hi, p.u_prev[j] + p.du_first[j]);
+        // The two boxes may not meet: the limit dropped below the last command by more than one step
+        // (reverse no longer allowed at a cusp, a lower speed limit). The velocity limit wins: u_0 is its
+        // end nearest the last command (the rate bound is exceeded once). Ipopt 3.11 must never see
+        // lower > upper: its TNLPAdapter then crashes in FinalizeSolution (soak, 2026-12-25).
+        if (x_l[p.iu(0, j)] > x_u[p.iu(0, j)])
+          x_l[p.iu(0, j)] = x_u[p.iu(0, j)] = p.u_prev[j] < lo ? lo : hi;
       }
     }
   }

@@ -77,6 +77,8 @@ private:
   void warmStart(const NmpcProblem& problem, double shift);
   /// Largest violation of the variable and constraint bounds at z (problem_).
   double constraintViolation(const std::vector<double>& z);
+  /// The first bound of problem_ with lower > upper (or NaN), described; empty when all bounds can be met.
+  std::string inconsistentBounds() const;
   /// One Ipopt call from the start already set, stopped after budget_s; adds its wall and CPU time
   /// and iterations to `result` and sets its status and status text.
   Ipopt::ApplicationReturnStatus runIpopt(double budget_s, bool reoptimize, SolveResult& result);

@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "trolley_nmpc/closed_loop.h"
+#include "trolley_nmpc/nmpc_solver.h"
+#include "trolley_nmpc/nmpc_tnlp.h"
 
 using namespace trolley_nmpc;
 
@@ -194,4 +197,59 @@ TEST(Controller, NoPathGivesZeroCommands)
   const CycleOutput out = c.step(State{ 0.8, 0, 0, -0.8, 0, 0 }, BehaviorRequest{});
   EXPECT_EQ(out.command, Input{});
   EXPECT_EQ(out.message, "no path");
+}
+
+// The soak's crash (2026-12-25): the last command was reversing (-0.33 m/s) when reversing stopped being
+// allowed (max_reverse_speed 0, v_max 0): the first-step box [u_prev - du_first, u_prev + du_first] and
+// the velocity box [0, 0] did not meet, and Ipopt 3.11 crashed on lower > upper. The velocity limit wins.
+TEST(Bounds, FirstStepBoxThatMissesTheVelocityLimitTakesTheLimit)
+{
+  NmpcProblem p;
+  p.horizon = 5;
+  p.dt = 0.1;
+  p.l = 1.5929;
+  p.x0 = { 0.8, 0.0, 0.0, -0.8, 0.0, 0.0 };
+  p.refs.assign(5, { 0.8, 0.0, -0.8, 0.0 });
+  p.v_max_leader.assign(5, 0.0);
+  p.v_max_follower.assign(5, 0.4);
+  p.max_reverse_speed = 0.0;
+  p.u_prev = { -0.33, 0.0, 0.6, 0.0 };  // leader reversing; follower faster than its limit
+  p.du_first = { 0.1, 0.2, 0.1, 0.2 };
+  p.du = { 0.1, 0.2, 0.1, 0.2 };
+  ASSERT_TRUE(p.consistent());
+  Ipopt::SmartPtr<NmpcTnlp> tnlp = new NmpcTnlp(p);
+  const int n = p.numVariables(), m = p.numConstraints();
+  std::vector<double> xl(n), xu(n), gl(m), gu(m);
+  ASSERT_TRUE(tnlp->get_bounds_info(n, xl.data(), xu.data(), m, gl.data(), gu.data()));
+  for (int i = 0; i < n; ++i)
+    EXPECT_LE(xl[i], xu[i]) << "variable " << i;
+  EXPECT_EQ(xl[p.iu(0, 0)], 0.0);  // the leader's limit end nearest -0.33: 0
+  EXPECT_EQ(xu[p.iu(0, 0)], 0.0);
+  EXPECT_EQ(xl[p.iu(0, 2)], 0.4);  // the follower's: its limit 0.4
+  EXPECT_EQ(xu[p.iu(0, 2)], 0.4);
+  // The solver takes it (no crash) and keeps within the limits.
+  NmpcParams params;
+  NmpcSolver solver(params);
+  const SolveResult r = solver.solve(p, 0.0);
+  ASSERT_FALSE(r.inputs.empty()) << r.status_text;
+  EXPECT_NEAR(r.inputs[0][0], 0.0, 1e-6);
+  EXPECT_LE(r.inputs[0][2], 0.4 + 1e-6);
+}
+
+TEST(Bounds, NegativeLimitsAreInconsistentNotHandedToIpopt)
+{
+  NmpcProblem p;
+  p.horizon = 3;
+  p.dt = 0.1;
+  p.l = 1.5929;
+  p.x0 = { 0.8, 0.0, 0.0, -0.8, 0.0, 0.0 };
+  p.refs.assign(3, { 0.8, 0.0, -0.8, 0.0 });
+  p.v_max_leader.assign(3, -0.1);  // a limit below zero: x_l = 0.1 > x_u = -0.1
+  p.v_max_follower.assign(3, 0.4);
+  EXPECT_FALSE(p.consistent());
+  NmpcParams params;
+  NmpcSolver solver(params);
+  const SolveResult r = solver.solve(p, 0.0);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, static_cast<int>(Ipopt::Invalid_Problem_Definition));
 }
