@@ -141,9 +141,14 @@ class Monitor(object):
             if self.people.truth:
                 self.people.add_people(m.header.stamp.to_sec(),
                                        [(o.id, o.position.x, o.position.y, o.radius) for o in m.obstacles])
+                # The latest people sample against the latest truth sample (metrics.person_distances:
+                # person disc to every body); the running minimum is kept, the samples are not.
+                near = metrics.person_distances(self.people)
                 self.people.people = []
-                if self.people.min_person[0] != float("inf"):
-                    self.data["min_person_distance_m"] = round(self.people.min_person[0], 4)
+                if near:
+                    d = round(float(near["any"][0]), 4)
+                    best = self.data["min_person_distance_m"]
+                    self.data["min_person_distance_m"] = d if best is None else min(best, d)
 
     def on_result(self, m):
         with self.lock:
