@@ -199,19 +199,29 @@ TEST(Controller, NoPathGivesZeroCommands)
   EXPECT_EQ(out.message, "no path");
 }
 
+namespace
+{
+/// The assembly standing straight on x, references at its pose, the given speed limits on every stage.
+NmpcProblem standingProblem(int horizon, double v_max_leader, double v_max_follower)
+{
+  NmpcProblem p;
+  p.horizon = horizon;
+  p.dt = 0.1;
+  p.l = 1.5929;
+  p.x0 = { 0.8, 0.0, 0.0, -0.8, 0.0, 0.0 };
+  p.refs.assign(horizon, { 0.8, 0.0, -0.8, 0.0 });
+  p.v_max_leader.assign(horizon, v_max_leader);
+  p.v_max_follower.assign(horizon, v_max_follower);
+  return p;
+}
+}  // namespace
+
 // The soak's crash (2026-12-25): the last command was reversing (-0.33 m/s) when reversing stopped being
 // allowed (max_reverse_speed 0, v_max 0): the first-step box [u_prev - du_first, u_prev + du_first] and
 // the velocity box [0, 0] did not meet, and Ipopt 3.11 crashed on lower > upper. The velocity limit wins.
 TEST(Bounds, FirstStepBoxThatMissesTheVelocityLimitTakesTheLimit)
 {
-  NmpcProblem p;
-  p.horizon = 5;
-  p.dt = 0.1;
-  p.l = 1.5929;
-  p.x0 = { 0.8, 0.0, 0.0, -0.8, 0.0, 0.0 };
-  p.refs.assign(5, { 0.8, 0.0, -0.8, 0.0 });
-  p.v_max_leader.assign(5, 0.0);
-  p.v_max_follower.assign(5, 0.4);
+  NmpcProblem p = standingProblem(5, 0.0, 0.4);
   p.max_reverse_speed = 0.0;
   p.u_prev = { -0.33, 0.0, 0.6, 0.0 };  // leader reversing; follower faster than its limit
   p.du_first = { 0.1, 0.2, 0.1, 0.2 };
@@ -238,14 +248,7 @@ TEST(Bounds, FirstStepBoxThatMissesTheVelocityLimitTakesTheLimit)
 
 TEST(Bounds, NegativeLimitsAreInconsistentNotHandedToIpopt)
 {
-  NmpcProblem p;
-  p.horizon = 3;
-  p.dt = 0.1;
-  p.l = 1.5929;
-  p.x0 = { 0.8, 0.0, 0.0, -0.8, 0.0, 0.0 };
-  p.refs.assign(3, { 0.8, 0.0, -0.8, 0.0 });
-  p.v_max_leader.assign(3, -0.1);  // a limit below zero: x_l = 0.1 > x_u = -0.1
-  p.v_max_follower.assign(3, 0.4);
+  NmpcProblem p = standingProblem(3, -0.1, 0.4);  // a leader limit below zero: x_l = 0.1 > x_u = -0.1
   EXPECT_FALSE(p.consistent());
   NmpcParams params;
   NmpcSolver solver(params);
