@@ -54,33 +54,72 @@ void dt1d(const double* f, int n, double* d, int* v, double* z)
     d[q] = std::min(kInf, static_cast<double>(q - p) * (q - p) + f[p]);
   }
 }
+
+/// Distance [cells] along each column from every cell to the nearest site of its column,
+/// saturated at `cap` (cap = farther than cap - 1, or none). Two row-major sweeps (down, up).
+std::vector<uint16_t> columnDistances(const std::vector<uint8_t>& site, int width, int height, uint16_t cap)
+{
+  std::vector<uint16_t> g(static_cast<std::size_t>(width) * height);
+  std::vector<uint16_t> run(static_cast<std::size_t>(width), cap);
+  for (int y = 0; y < height; ++y)
+  {
+    const std::size_t row = static_cast<std::size_t>(y) * width;
+    for (int x = 0; x < width; ++x)
+    {
+      run[x] = site[row + x] ? 0 : static_cast<uint16_t>(std::min<int>(cap, run[x] + 1));
+      g[row + x] = run[x];
+    }
+  }
+  std::fill(run.begin(), run.end(), cap);
+  for (int y = height - 1; y >= 0; --y)
+  {
+    const std::size_t row = static_cast<std::size_t>(y) * width;
+    for (int x = 0; x < width; ++x)
+    {
+      run[x] = site[row + x] ? 0 : static_cast<uint16_t>(std::min<int>(cap, run[x] + 1));
+      g[row + x] = std::min(g[row + x], run[x]);
+    }
+  }
+  return g;
+}
+
+/// Largest useful truncation: every distance inside a width x height grid is below width + height.
+int fullRange(int width, int height)
+{
+  return std::min(width + height, 65534);
+}
 }  // namespace
 
-std::vector<double> squaredDistanceTransform(const std::vector<uint8_t>& site, int width, int height)
+std::vector<double> squaredDistanceTransform(const std::vector<uint8_t>& site, int width, int height, int max_cells)
 {
-  const std::size_t cells = static_cast<std::size_t>(width) * height;
+  const std::size_t cells = static_cast<std::size_t>(std::max(width, 0)) * std::max(height, 0);
   std::vector<double> out(cells, kInf);
   if (width <= 0 || height <= 0 || site.size() != cells)
     return out;
-  const int n = std::max(width, height);
-  std::vector<double> f(n), d(n), z(n + 1);
-  std::vector<int> v(n);
-  // columns
-  for (int x = 0; x < width; ++x)
-  {
-    for (int y = 0; y < height; ++y)
-      f[y] = site[static_cast<std::size_t>(y) * width + x] ? 0.0 : kInf;
-    dt1d(f.data(), height, d.data(), v.data(), z.data());
-    for (int y = 0; y < height; ++y)
-      out[static_cast<std::size_t>(y) * width + x] = d[y];
-  }
-  // rows
+  const int t = max_cells < 0 ? fullRange(width, height) : std::min(max_cells, fullRange(width, height));
+  const double t2 = static_cast<double>(t) * t;
+  // Columns: the distance to the nearest site of the column. A site farther than t along its
+  // column is farther than t from the cell, so the saturated sweeps lose nothing within t.
+  const std::vector<uint16_t> g = columnDistances(site, width, height, static_cast<uint16_t>(t + 1));
+  // Rows: the lower envelope of the parabolas (x - x')^2 + g(x')^2 (Felzenszwalb-Huttenlocher).
+  std::vector<double> f(static_cast<std::size_t>(width)), z(static_cast<std::size_t>(width) + 1);
+  std::vector<int> v(static_cast<std::size_t>(width));
   for (int y = 0; y < height; ++y)
   {
-    double* row = out.data() + static_cast<std::size_t>(y) * width;
-    std::copy(row, row + width, f.begin());
-    dt1d(f.data(), width, d.data(), v.data(), z.data());
-    std::copy(d.begin(), d.begin() + width, row);
+    const std::size_t row = static_cast<std::size_t>(y) * width;
+    bool any = false;
+    for (int x = 0; x < width; ++x)
+    {
+      const uint16_t gx = g[row + x];
+      any = any || gx <= t;
+      f[x] = gx <= t ? static_cast<double>(gx) * gx : kInf;
+    }
+    if (!any)
+      continue;  // no site within t of this row
+    dt1d(f.data(), width, out.data() + row, v.data(), z.data());
+    for (int x = 0; x < width; ++x)
+      if (out[row + x] > t2)
+        out[row + x] = kInf;
   }
   return out;
 }
@@ -108,25 +147,51 @@ DistanceField::DistanceField(const Grid& grid, const DistanceFieldParams& params
       !std::isfinite(grid.origin_y) || !std::isfinite(grid.origin_yaw))
     throw std::invalid_argument("map resolution must be > 0 and its origin finite");
   const std::size_t cells = grid.data.size();
+  const int w = grid.width, h = grid.height;
+  const double res = grid.resolution, maxd = params_.max_distance;
+  // Only distances below t cells survive the clamp: (D - 0.5) * res >= max_distance beyond.
+  const int t = static_cast<int>(std::min(std::ceil(maxd / res + 0.5), static_cast<double>(fullRange(w, h))));
   std::vector<uint8_t> occ(cells), fre(cells);
   for (std::size_t i = 0; i < cells; ++i)
   {
     occ[i] = grid.data[i] >= params_.occupied_threshold ? 1 : 0;
     fre[i] = 1 - occ[i];
   }
-  const std::vector<double> d_occ = squaredDistanceTransform(occ, grid.width, grid.height);
-  const std::vector<double> d_free = squaredDistanceTransform(fre, grid.width, grid.height);
-  const double res = grid.resolution, maxd = params_.max_distance;
+  // Free cells: the distance to the nearest occupied cell centre, truncated at t.
+  const std::vector<double> d_occ = squaredDistanceTransform(occ, w, h, t);
+  // Occupied cells (few, walls a few cells thick): the nearest free cell centre, searched along
+  // the row outwards from the cell over the column distances to free cells, until the row offset
+  // alone exceeds the best found (exact within t, like the transform).
+  const std::vector<uint16_t> g_free = columnDistances(fre, w, h, static_cast<uint16_t>(t + 1));
+  const auto squared_to_free = [&](int x, int y) {
+    const std::size_t row = static_cast<std::size_t>(y) * w;
+    double best = kInf;
+    for (int k = 0; k <= t && static_cast<double>(k) * k < best; ++k)
+      for (const int xx : { x - k, x + k })
+      {
+        if (xx < 0 || xx >= w || (k == 0 && xx != x))
+          continue;
+        const int gx = g_free[row + xx];
+        if (gx <= t)
+          best = std::min(best, static_cast<double>(k) * k + static_cast<double>(gx) * gx);
+      }
+    return best;
+  };
   field_.resize(cells);
-  for (std::size_t i = 0; i < cells; ++i)
-  {
-    double d;
-    if (occ[i])
-      d = d_free[i] >= kInf ? -maxd : -(std::sqrt(d_free[i]) - 0.5) * res;
-    else
-      d = d_occ[i] >= kInf ? maxd : (std::sqrt(d_occ[i]) - 0.5) * res;
-    field_[i] = static_cast<float>(std::clamp(d, -maxd, maxd));
-  }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+    {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      double d;
+      if (occ[i])
+      {
+        const double d2 = squared_to_free(x, y);
+        d = d2 >= kInf ? -maxd : -(std::sqrt(d2) - 0.5) * res;
+      }
+      else
+        d = d_occ[i] >= kInf ? maxd : (std::sqrt(d_occ[i]) - 0.5) * res;
+      field_[i] = static_cast<float>(std::clamp(d, -maxd, maxd));
+    }
   inv_res_ = 1.0 / res;
   cos_ = std::cos(grid.origin_yaw);
   sin_ = std::sin(grid.origin_yaw);

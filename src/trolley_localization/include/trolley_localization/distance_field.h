@@ -7,8 +7,10 @@
 ///
 /// Method: the exact squared Euclidean distance transform of Felzenszwalb and Huttenlocher
 /// ("Distance Transforms of Sampled Functions", Theory of Computing 8, 2012: the lower envelope
-/// of parabolas, one pass over columns, one over rows, O(cells)) is computed twice: from every
-/// cell to the nearest occupied cell centre, and to the nearest free cell centre. A LiDAR beam
+/// of parabolas, one pass over columns, one over rows, O(cells)) from every free cell to the
+/// nearest occupied cell centre, truncated where the clamp below makes farther distances equal;
+/// for the occupied cells (walls: few), the nearest free cell centre by a search along the row
+/// over the column distances to free cells. A LiDAR beam
 /// ends on the *surface* of an occupied cell, half a cell in front of its centre, so the field
 /// stored at a cell centre is
 ///   free cell:      d =  (D_occupied - 0.5) * resolution   (>= 0.5 resolution)
@@ -38,8 +40,13 @@ struct DistanceFieldParams
 
 /// Exact squared Euclidean distance transform (Felzenszwalb-Huttenlocher) of a width x height
 /// row-major grid: out[i] = squared distance [cells^2] from cell i's centre to the nearest cell
-/// with site[i] != 0, or a value >= 1e20 when there is no site. Exposed for tests.
-std::vector<double> squaredDistanceTransform(const std::vector<uint8_t>& site, int width, int height);
+/// with site[i] != 0, or a value >= 1e20 when there is no site. With max_cells >= 0 the
+/// transform is truncated: exact where the distance is at most max_cells, >= 1e20 beyond. A
+/// field clamped at a few cells (the mapper's submaps: 0.5 m at 2.5 cm) then costs two row-major
+/// sweeps per column and one envelope per row that has a site within max_cells, instead of an
+/// envelope per column and per row. Exposed for tests.
+std::vector<double> squaredDistanceTransform(const std::vector<uint8_t>& site, int width, int height,
+                                             int max_cells = -1);
 
 class DistanceField
 {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "synthetic.h"
@@ -35,6 +37,67 @@ TEST(DistanceTransform, MatchesBruteForceOnRandomGrids)
           EXPECT_GE(got, 1e20);
         else
           EXPECT_DOUBLE_EQ(got, best) << "trial " << trial << " cell " << x << "," << y;
+      }
+  }
+}
+
+TEST(DistanceTransform, TruncatedIsExactWithinItsRangeAndInfiniteBeyond)
+{
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 24; ++trial)
+  {
+    const int w = 5 + static_cast<int>(rng() % 40), h = 5 + static_cast<int>(rng() % 40);
+    const int t = 1 + trial % 6;
+    std::vector<uint8_t> site(static_cast<std::size_t>(w) * h, 0);
+    std::bernoulli_distribution b((trial % 3 + 1) * 0.01);
+    for (auto& s : site)
+      s = b(rng) ? 1 : 0;
+    const std::vector<double> d = squaredDistanceTransform(site, w, h, t);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+      {
+        double best = 1e20;
+        for (int yy = 0; yy < h; ++yy)
+          for (int xx = 0; xx < w; ++xx)
+            if (site[static_cast<std::size_t>(yy) * w + xx])
+              best = std::min(best, static_cast<double>((x - xx) * (x - xx) + (y - yy) * (y - yy)));
+        const double got = d[static_cast<std::size_t>(y) * w + x];
+        if (best > t * t)
+          EXPECT_GE(got, 1e20) << "trial " << trial << " cell " << x << "," << y << " true " << best;
+        else
+          EXPECT_DOUBLE_EQ(got, best) << "trial " << trial << " cell " << x << "," << y;
+      }
+  }
+}
+
+TEST(DistanceField, ClampedFieldMatchesBruteForceWithThickWalls)
+{
+  // Truncation (max_distance 3.5 cells) on both sides: free space far from walls and the inside of
+  // thick blocks, where the nearest free cell is farther than the clamp.
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 6; ++trial)
+  {
+    Grid g = test::room(4.0, 3.0, 0.1);
+    for (int b = 0; b < 4; ++b)
+    {
+      const double x0 = 0.3 + 0.1 * static_cast<double>(rng() % 25), y0 = 0.3 + 0.1 * static_cast<double>(rng() % 18);
+      const double size = 0.2 + 0.1 * static_cast<double>(rng() % 12);
+      test::box(g, x0, y0, std::min(3.9, x0 + size), std::min(2.9, y0 + 0.7 * size));
+    }
+    DistanceFieldParams p;
+    p.max_distance = 0.35;
+    const DistanceField f(g, p);
+    for (int y = 0; y < g.height; ++y)
+      for (int x = 0; x < g.width; ++x)
+      {
+        const bool occ = g.at(x, y) >= 65;
+        double best = 1e9;
+        for (int yy = 0; yy < g.height; ++yy)
+          for (int xx = 0; xx < g.width; ++xx)
+            if ((g.at(xx, yy) >= 65) != occ)
+              best = std::min(best, std::hypot(x - xx, y - yy));
+        const double want = std::clamp((occ ? -1.0 : 1.0) * (best - 0.5) * g.resolution, -0.35, 0.35);
+        EXPECT_NEAR(f.cell(x, y), want, 1e-6) << "trial " << trial << " cell " << x << "," << y;
       }
   }
 }
