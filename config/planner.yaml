@@ -87,7 +87,7 @@ replanning:
   inflation: 0.15            # added to an object's radius (track noise; the footprint has its own
                              # safety_margin) [m]
   clear_time: 1.5            # an object not reported as static for this long leaves the layer [s]
-  move_tolerance: 0.2        # a layer object that moved more than this is stamped anew (map rebuilt) [m]
+  move_tolerance: 0.2        # a layer object that moved, grew or shrank more than this is stamped anew (map rebuilt) [m]
   max_obstacles: 50          # static objects in the layer at most (further new ones are ignored) [-]
   lookahead_time: 1.0        # a replan while moving starts this far ahead on the current path [s]
   stop_distance: 0.5         # the truncated path ends this far (arc length) before the blockage [m]

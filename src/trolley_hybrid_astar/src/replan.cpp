@@ -17,7 +17,8 @@ const trolley::ParamTable<ReplanParams>& replanParamTable()
           .add("enabled", &P::enabled, "replan around the detector's CLASS_STATIC objects")
           .add("inflation", &P::inflation, "m", "added to an object's radius in the local layer", nonneg)
           .add("clear_time", &P::clear_time, "s", "not reported as static for this long: leaves the layer", pos)
-          .add("move_tolerance", &P::move_tolerance, "m", "a layer object that moved more is stamped anew", pos)
+          .add("move_tolerance", &P::move_tolerance, "m",
+               "a layer object that moved, grew or shrank more is stamped anew", pos)
           .add("max_obstacles", &P::max_obstacles, "-", "static objects in the layer at most", Bounds::atLeast(1))
           .add("lookahead_time", &P::lookahead_time, "s", "a replan while moving starts this far ahead on the path",
                nonneg)
@@ -51,7 +52,8 @@ bool LocalLayer::update(const std::vector<ObservedObstacle>& obstacles, double s
       continue;
     }
     it->last_seen = std::max(it->last_seen, stamp);
-    if (std::hypot(o.x - it->x, o.y - it->y) > params_.move_tolerance || o.radius > it->radius + params_.move_tolerance)
+    if (std::hypot(o.x - it->x, o.y - it->y) > params_.move_tolerance ||
+        std::fabs(o.radius - it->radius) > params_.move_tolerance)
     {
       it->x = o.x;
       it->y = o.y;

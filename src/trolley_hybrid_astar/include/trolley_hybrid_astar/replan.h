@@ -30,7 +30,7 @@ struct ReplanParams
   bool enabled{ true };          ///< use /trolley/obstacles' static objects at all
   double inflation{ 0.15 };      ///< added to an object's radius in the local layer [m]
   double clear_time{ 1.5 };      ///< an object not reported as static for this long leaves the layer [s]
-  double move_tolerance{ 0.2 };  ///< a layer object that moved more than this is stamped anew [m]
+  double move_tolerance{ 0.2 };  ///< a layer object that moved, grew or shrank more than this is stamped anew [m]
   int max_obstacles{ 50 };       ///< static objects in the layer at most (further new ones are ignored)
   double lookahead_time{ 1.0 };  ///< the replan starts where the assembly is after this at its speed [s]
   double stop_distance{ 0.5 };   ///< a truncated path ends this far (arc length) before the blockage [m]
@@ -67,7 +67,7 @@ public:
 
   /// One obstacle report at `stamp` [s]: static objects enter or refresh the layer (non-finite or
   /// negative values are ignored). True when the stamped geometry changed (a new object, or one
-  /// moved by more than move_tolerance or grew).
+  /// moved, grew or shrank by more than move_tolerance).
   bool update(const std::vector<ObservedObstacle>& obstacles, double stamp);
   /// Removes objects not reported as static since now - clear_time. True when any was removed.
   bool expire(double now);

@@ -62,6 +62,10 @@ TEST(LocalLayer, OnlyStaticFiniteObjectsEnterAndMovesAreNoticed)
   EXPECT_DOUBLE_EQ(layer.obstacles()[0].last_seen, 10.1);
   EXPECT_TRUE(layer.update({ staticAt(1, 5.5, 2.0, 0.3) }, 10.2)) << "moved by 0.5 m";
   EXPECT_DOUBLE_EQ(layer.obstacles()[0].x, 5.5);
+  EXPECT_TRUE(layer.update({ staticAt(1, 5.5, 2.0, 0.8) }, 10.3)) << "grew by 0.5 m";
+  EXPECT_TRUE(layer.update({ staticAt(1, 5.5, 2.0, 0.3) }, 10.4)) << "shrank in place by 0.5 m: stamped smaller";
+  EXPECT_FALSE(layer.update({ staticAt(1, 5.5, 2.0, 0.2) }, 10.5)) << "shrank by 0.1 m only";
+  EXPECT_DOUBLE_EQ(layer.obstacles()[0].radius, 0.3);
   double gap = 0.0;
   ASSERT_NE(layer.nearest(5.5, 3.0, &gap), nullptr);
   EXPECT_NEAR(gap, 1.0 - 0.3 - ReplanParams().inflation, 1e-12);
