@@ -10,6 +10,33 @@
 using namespace trolley;
 using namespace trolley::localization;
 
+namespace
+{
+/// Squared distance [cells^2] from cell (x, y) to the nearest site, by brute force (1e20: none).
+double bruteSquared(const std::vector<uint8_t>& site, int w, int h, int x, int y)
+{
+  double best = 1e20;
+  for (int yy = 0; yy < h; ++yy)
+    for (int xx = 0; xx < w; ++xx)
+      if (site[static_cast<std::size_t>(yy) * w + xx])
+        best = std::min(best, static_cast<double>((x - xx) * (x - xx) + (y - yy) * (y - yy)));
+  return best;
+}
+
+/// The field's definition at cell (x, y) by brute force: signed distance from the cell centre to the
+/// nearest cell of the other kind, less half a cell [m], clamped at max_distance.
+double bruteField(const Grid& g, int x, int y, double max_distance)
+{
+  const bool occ = g.at(x, y) >= 65;
+  double best = 1e9;
+  for (int yy = 0; yy < g.height; ++yy)
+    for (int xx = 0; xx < g.width; ++xx)
+      if ((g.at(xx, yy) >= 65) != occ)
+        best = std::min(best, std::hypot(x - xx, y - yy));
+  return std::clamp((occ ? -1.0 : 1.0) * (best - 0.5) * g.resolution, -max_distance, max_distance);
+}
+}  // namespace
+
 TEST(DistanceTransform, MatchesBruteForceOnRandomGrids)
 {
   std::mt19937_64 rng(3);
@@ -27,11 +54,7 @@ TEST(DistanceTransform, MatchesBruteForceOnRandomGrids)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
       {
-        double best = 1e20;
-        for (int yy = 0; yy < h; ++yy)
-          for (int xx = 0; xx < w; ++xx)
-            if (site[static_cast<std::size_t>(yy) * w + xx])
-              best = std::min(best, static_cast<double>((x - xx) * (x - xx) + (y - yy) * (y - yy)));
+        const double best = bruteSquared(site, w, h, x, y);
         const double got = d[static_cast<std::size_t>(y) * w + x];
         if (best >= 1e20)
           EXPECT_GE(got, 1e20);
@@ -56,11 +79,7 @@ TEST(DistanceTransform, TruncatedIsExactWithinItsRangeAndInfiniteBeyond)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
       {
-        double best = 1e20;
-        for (int yy = 0; yy < h; ++yy)
-          for (int xx = 0; xx < w; ++xx)
-            if (site[static_cast<std::size_t>(yy) * w + xx])
-              best = std::min(best, static_cast<double>((x - xx) * (x - xx) + (y - yy) * (y - yy)));
+        const double best = bruteSquared(site, w, h, x, y);
         const double got = d[static_cast<std::size_t>(y) * w + x];
         if (best > t * t)
           EXPECT_GE(got, 1e20) << "trial " << trial << " cell " << x << "," << y << " true " << best;
@@ -89,16 +108,8 @@ TEST(DistanceField, ClampedFieldMatchesBruteForceWithThickWalls)
     const DistanceField f(g, p);
     for (int y = 0; y < g.height; ++y)
       for (int x = 0; x < g.width; ++x)
-      {
-        const bool occ = g.at(x, y) >= 65;
-        double best = 1e9;
-        for (int yy = 0; yy < g.height; ++yy)
-          for (int xx = 0; xx < g.width; ++xx)
-            if ((g.at(xx, yy) >= 65) != occ)
-              best = std::min(best, std::hypot(x - xx, y - yy));
-        const double want = std::clamp((occ ? -1.0 : 1.0) * (best - 0.5) * g.resolution, -0.35, 0.35);
-        EXPECT_NEAR(f.cell(x, y), want, 1e-6) << "trial " << trial << " cell " << x << "," << y;
-      }
+        EXPECT_NEAR(f.cell(x, y), bruteField(g, x, y, p.max_distance), 1e-6)
+            << "trial " << trial << " cell " << x << "," << y;
   }
 }
 
@@ -169,16 +180,7 @@ TEST(DistanceField, SignedFieldMatchesBruteForceSurfaceDistanceAtCellCentres)
   DistanceField f(g, p);
   for (int y = 0; y < g.height; ++y)
     for (int x = 0; x < g.width; ++x)
-    {
-      const bool occ = g.at(x, y) >= 65;
-      double best = 1e9;
-      for (int yy = 0; yy < g.height; ++yy)
-        for (int xx = 0; xx < g.width; ++xx)
-          if ((g.at(xx, yy) >= 65) != occ)
-            best = std::min(best, std::hypot(x - xx, y - yy));
-      const double want = (occ ? -1.0 : 1.0) * (best - 0.5) * g.resolution;
-      EXPECT_NEAR(f.cell(x, y), want, 1e-5);
-    }
+      EXPECT_NEAR(f.cell(x, y), bruteField(g, x, y, p.max_distance), 1e-5);
 }
 
 TEST(DistanceField, RejectsBadMapsAndParameters)

@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "synthetic.h"
+#include "drive.h"
 #include "trolley_localization/localizer.h"
 
 using namespace trolley;
@@ -26,41 +26,20 @@ Grid symmetricRoom()
   return g;
 }
 
-/// A 100 x 40 m hall with 0.4 m pillars every 6 m (a periodic grid) and two desks.
+/// A 100 x 40 m hall with pillars (a periodic grid) and two desks.
 Grid pillarHall()
 {
-  Grid g = test::room(100.0, 40.0, 0.1);
-  for (double x = 6.0; x < 99.0; x += 6.0)
-    for (double y = 6.0; y < 39.0; y += 6.0)
-      test::box(g, x - 0.2, y - 0.2, x + 0.2, y + 0.2);
+  Grid g = test::pillarHall(100.0, 40.0);
   test::box(g, 44.0, 20.5, 47.0, 21.5);
   test::box(g, 14.0, 8.5, 14.8, 10.5);
   return g;
 }
 
-/// A robot driving straight at 0.4 m/s (odometry 1 % long), a 360-beam scan with 2.5 cm noise.
-struct Straight
+/// A robot driving straight.
+test::Drive straight(const Grid& g, Localizer& loc, const Pose2& start)
 {
-  Straight(const Grid& grid, Localizer& localizer, const Pose2& start) : g(grid), loc(localizer), truth(start) {}
-  const Grid& g;
-  Localizer& loc;
-  Pose2 truth;
-  std::mt19937_64 rng{ 5 };
-  Pose2 odom;
-  double t{ 0.0 };
-  LocalizerOutput out;
-
-  void step()
-  {
-    const double v = 0.4, dt = 0.1;
-    truth = compose(truth, { v * dt, 0.0, 0.0 });
-    odom = compose(odom, { 1.01 * v * dt, 0.0, 0.0 });
-    t += dt;
-    out = loc.process(t, odom, test::simulateScan(g, truth, 360, 20.0, 0.025, rng));
-  }
-  double error() const { return std::hypot(out.pose.x - truth.x, out.pose.y - truth.y); }
-  bool good() const { return out.has_pose && out.state == LocalizerState::kTracking && error() < 0.05; }
-};
+  return test::Drive(g, loc, start, 0.0, 5);
+}
 }  // namespace
 
 TEST(Kidnap, RecoversToTheTruePoseNotItsMirrorAfterAWideInitialPose)
@@ -68,7 +47,7 @@ TEST(Kidnap, RecoversToTheTruePoseNotItsMirrorAfterAWideInitialPose)
   const Grid g = symmetricRoom();
   Localizer loc;
   loc.setMap(g);
-  Straight d(g, loc, { 4.5, 5.3, 0.05 });
+  test::Drive d = straight(g, loc, { 4.5, 5.3, 0.05 });
   // a wide initial pose: the likelihood averages start far below a tracked pose's
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   cov.diagonal() << 0.3 * 0.3, 0.3 * 0.3, 0.1 * 0.1;
@@ -95,7 +74,7 @@ TEST(Global, ConvergesInALargeHallWithAPeriodicPillarGrid)
   const Grid g = pillarHall();
   Localizer loc;
   loc.setMap(g);
-  Straight d(g, loc, { 51.3, 14.2, 0.3 });
+  test::Drive d = straight(g, loc, { 51.3, 14.2, 0.3 });
   ASSERT_TRUE(loc.startGlobal());
   int k = 0, good_for = 0;
   for (; k < 100 && good_for < 10; ++k)
@@ -114,7 +93,7 @@ TEST(Global, DoesNotClaimAPoseInAnExactlySymmetricRoomWithoutContinuity)
   const Grid g = symmetricRoom();
   Localizer loc;
   loc.setMap(g);
-  Straight d(g, loc, { 4.5, 5.3, 0.05 });
+  test::Drive d = straight(g, loc, { 4.5, 5.3, 0.05 });
   ASSERT_TRUE(loc.startGlobal());
   for (int k = 0; k < 5; ++k)
   {

@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "synthetic.h"
+#include "drive.h"
 #include "trolley_localization/localizer.h"
 
 using namespace trolley;
@@ -13,14 +13,10 @@ using namespace trolley::localization;
 
 namespace
 {
-/// A 60 x 30 m hall with 0.4 m pillars every 6 m and a few desks (a large, repetitive map: a
-/// search over it costs many budgets).
+/// A 60 x 30 m hall with pillars and a few desks (a search over it costs many budgets).
 Grid hall()
 {
-  Grid g = test::room(60.0, 30.0, 0.1);
-  for (double x = 6.0; x < 59.0; x += 6.0)
-    for (double y = 6.0; y < 29.0; y += 6.0)
-      test::box(g, x - 0.2, y - 0.2, x + 0.2, y + 0.2);
+  Grid g = test::pillarHall(60.0, 30.0);
   test::box(g, 24.0, 14.5, 27.0, 15.5);
   test::box(g, 10.0, 8.5, 10.8, 10.5);
   test::box(g, 44.0, 21.0, 44.6, 24.0);
@@ -34,29 +30,11 @@ LocalizerParams withBudget(int budget)
   return p;
 }
 
-/// A robot driving in a square-ish loop at 0.4 m/s (odometry 1 % long), 360-beam scans at 10 Hz.
-struct Drive
+/// A robot driving in a square-ish loop (0.05 rad/s).
+test::Drive drive(const Grid& g, Localizer& loc, const Pose2& start)
 {
-  Drive(const Grid& grid, Localizer& localizer, const Pose2& start) : g(grid), loc(localizer), truth(start) {}
-  const Grid& g;
-  Localizer& loc;
-  Pose2 truth;
-  std::mt19937_64 rng{ 7 };
-  Pose2 odom;
-  double t{ 0.0 };
-  LocalizerOutput out;
-
-  void step()
-  {
-    const double v = 0.4, dt = 0.1, w = 0.05;
-    truth = compose(truth, { v * dt, 0.0, w * dt });
-    odom = compose(odom, { 1.01 * v * dt, 0.0, w * dt });
-    t += dt;
-    out = loc.process(t, odom, test::simulateScan(g, truth, 360, 20.0, 0.025, rng));
-  }
-  double error() const { return std::hypot(out.pose.x - truth.x, out.pose.y - truth.y); }
-  bool good() const { return out.has_pose && out.state == LocalizerState::kTracking && error() < 0.05; }
-};
+  return test::Drive(g, loc, start, 0.05, 7);
+}
 
 Scan2D scanAt(const Grid& g, const Pose2& p)
 {
@@ -133,7 +111,7 @@ TEST(Search, GlobalLocalizationNeverStallsAScanAndConverges)
   Localizer loc(p);
   loc.setMap(g);
   const long bound = p.filter.search_budget + loc.filter().searchItemCost();
-  Drive d(g, loc, { 31.3, 11.2, 0.4 });
+  test::Drive d = drive(g, loc, { 31.3, 11.2, 0.4 });
   // tracked first: the pose and map->odom must keep coming during the search
   loc.setPose(d.truth, Eigen::Matrix3d::Identity() * 1e-3);
   for (int k = 0; k < 10; ++k)
@@ -168,7 +146,7 @@ TEST(Search, KidnapRecoveryNeverStallsAScan)
   Localizer loc(p);
   loc.setMap(g);
   const long bound = p.filter.search_budget + loc.filter().searchItemCost();
-  Drive d(g, loc, { 31.3, 11.2, 0.4 });
+  test::Drive d = drive(g, loc, { 31.3, 11.2, 0.4 });
   loc.setPose(d.truth, Eigen::Matrix3d::Identity() * 1e-3);
   for (int k = 0; k < 30; ++k)
     d.step();
@@ -194,7 +172,7 @@ TEST(Search, ABudgetOfZeroSearchesAtOnce)
   const Grid g = hall();
   Localizer loc(withBudget(0));
   loc.setMap(g);
-  Drive d(g, loc, { 31.3, 11.2, 0.4 });
+  test::Drive d = drive(g, loc, { 31.3, 11.2, 0.4 });
   ASSERT_TRUE(loc.startGlobal());
   d.step();
   EXPECT_EQ(d.out.search, SearchKind::kNone);
