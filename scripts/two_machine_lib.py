@@ -124,6 +124,86 @@ def jitter_figures(mon, window=None):
     return out
 
 
+BRAKE_WHEEL_DECEL = 25.0  # [rad/s^2 of the wheel] a commanded wheel speed falling faster: braking (the NMPC's
+                          # a_max 0.8 m/s^2 is 9.4 rad/s^2 at the 0.085 m wheel, the blind stop's 5 m/s^2 59 rad/s^2)
+WHEEL_ZERO = 0.02 / 0.085  # [rad/s] commanded wheel speed at which a robot's drives command "stopped"
+
+
+def watchdog_fires(run_dir, robot):
+    """Sim times of the driver's watchdog lines ("[ WARN] [wall, sim]: <robot> base driver: watchdog: ...")."""
+    out = []
+    pat = re.compile(r"\[\s*WARN\]\s*\[\s*([0-9.]+),\s*([0-9.]+)\]:.*%s base driver: watchdog:" % robot)
+    for name in ("leader.log", "follower.log", "follower_restarted.log"):
+        try:
+            with open(os.path.join(run_dir, name), errors="replace") as f:
+                for line in f:
+                    m = pat.search(line)
+                    if m:
+                        out.append(float(m.group(2)))
+        except OSError:
+            pass
+    return sorted(out)
+
+
+def timeline(mon, run_dir):
+    """Where the stop time of a fault goes (issue 21), each instant in sim time after the drop [s]:
+    the follower's last odometry the world saw before the drop (its stamp; the leader's EKF got the same
+    message over the link), /trolley/state invalid, the NMPC's first stopping cycle (its stamp: the cycle's
+    ROS time) and the cycle it belongs to, the leader's first cmd_vel after it, the follower driver's watchdog
+    line, each robot's drives starting to brake (commanded wheel speed falling faster than BRAKE_WHEEL_DECEL)
+    and commanding zero (WHEEL_ZERO), and each robot's true speed below STOP_SPEED."""
+    events = mon.get("events", [])
+    drop = next((e for e in events if e[2].startswith("drop")), None)
+    if drop is None:
+        return {}
+    t0 = drop[0]
+    out = {}
+    if len(drop) > 4 and drop[4]:
+        out["drop_mark_sim_s"] = drop[0] - drop[4][0]  # sim time the ip call + mark took
+        out["drop_mark_wall_s"] = drop[1] - drop[4][1]
+    if len(drop) > 3 and drop[3] is not None:
+        out["clock_vs_truth_s"] = drop[0] - drop[3]  # the monitor's clock minus the newest truth stamp at the mark
+
+    def rel(t):
+        return None if t is None else round(t - t0, 3)
+
+    odom = [o for o in mon.get("follower_odom", []) if o[1] <= t0]
+    if odom:
+        out["last_odom_stamp"] = rel(odom[-1][0])
+        out["last_odom_received"] = rel(odom[-1][1])
+    inval = next((v[0] for v in mon.get("validity", []) if v[0] >= t0 and not v[1]), None)
+    out["state_invalid"] = rel(inval)
+    stop = next((n for n in mon.get("nmpc", []) if n[0] >= t0 and n[1].startswith("stopping")), None)
+    if stop is not None:
+        out["nmpc_stop"] = rel(stop[0])
+        if len(stop) > 2:
+            out["nmpc_stop_cycle"] = rel(stop[2])
+    cmds = mon.get("cmd", {}).get("leader", [])
+    if stop is not None:
+        out["leader_cmd_first_stop"] = rel(next((c[0] for c in cmds if c[0] >= stop[0]), None))
+    fires = [t for t in watchdog_fires(run_dir, "follower") if t >= t0 - 0.05]
+    out["follower_watchdog"] = rel(fires[0] if fires else None)
+    for robot in ("leader", "follower"):
+        rows = [w for w in mon.get("wheels", {}).get(robot, []) if w[0] >= t0 - 0.1]
+        brake = zero = None
+        for a, b in zip(rows, rows[1:]):
+            if b[0] < t0 or b[0] <= a[0]:
+                continue
+            if brake is None and (abs(a[2]) - abs(b[2])) / (b[0] - a[0]) > BRAKE_WHEEL_DECEL:
+                brake = a[0]
+            if brake is not None and abs(b[2]) < WHEEL_ZERO:
+                zero = b[0]
+                break
+        out["%s_brake" % robot] = rel(brake)
+        out["%s_wheels_zero" % robot] = rel(zero)
+    truth = [s for s in mon.get("truth", []) if s[0] >= t0]
+    for i, robot in ((1, "leader"), (2, "follower")):
+        out["%s_stopped" % robot] = rel(next((s[0] for s in truth if abs(s[i]) < STOP_SPEED), None))
+    if truth:
+        out["v_at_drop"] = [round(truth[0][1], 3), round(truth[0][2], 3)]
+    return out
+
+
 def count_watchdog_fires(run_dir):
     """Lines of the drivers' watchdog (config/base_driver.yaml cmd_timeout) in the launches' logs."""
     n = {"leader": 0, "follower": 0}
@@ -186,6 +266,8 @@ def evaluate(fault, run_dir, error, wall_s, scenario, rtf, drop_side):
             mon = {}
         f = fault_figures(mon)
         res.update(f)
+        if f.get("injected"):
+            res["timeline_s"] = timeline(mon, run_dir)
         aborts = [r for r in mon.get("results", []) if r[1] != 3]  # actionlib: 3 = SUCCEEDED
         if aborts:
             res["action_result"] = dict(status=aborts[0][1], result_code=aborts[0][2], message=aborts[0][3])

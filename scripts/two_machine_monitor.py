@@ -19,6 +19,7 @@ import rospy
 from std_msgs.msg import String
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
+from sensor_msgs.msg import JointState
 from trolley_msgs.msg import AssemblyState, NmpcStatus, TransportActionResult
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
@@ -51,6 +52,11 @@ class Monitor:
         for robot in ("leader", "follower"):
             rospy.Subscriber("/%s/cmd_vel" % robot, Twist, self.on_cmd, callback_args=robot, queue_size=50)
         rospy.Subscriber("/follower/odom", Odometry, self.on_odom, queue_size=100)
+        # what each robot's drives command to their wheels (the drive emulators, in the world): when the brake starts
+        self.wheels = {"leader": [], "follower": []}
+        for robot in ("leader", "follower"):
+            rospy.Subscriber("/%s/wheels/command" % robot, JointState, self.on_wheels, callback_args=robot,
+                             queue_size=100)
         rospy.Subscriber("/trolley/experiment/done", String, lambda m: self.done.set(), queue_size=1)
 
     def on_truth(self, m):
@@ -68,6 +74,11 @@ class Monitor:
         if len(rows) < 20000:
             rows.append((self.now(), m.linear.x, m.angular.z))
 
+    def on_wheels(self, m, robot):
+        rows = self.wheels[robot]
+        if len(rows) < 30000 and m.velocity:
+            rows.append((m.header.stamp.to_sec(), self.now(), sum(m.velocity) / len(m.velocity)))
+
     def on_odom(self, m):
         if len(self.odom) < 20000:
             self.odom.append((m.header.stamp.to_sec(), self.now(), m.twist.twist.linear.x))
@@ -80,8 +91,8 @@ class Monitor:
     def on_nmpc(self, m):
         what = "stopping: %s" % m.message if m.stopping else ("fallback" if m.fallback else "ok")
         if not self.nmpc or self.nmpc[-1][1] != what:
-            if len(self.nmpc) < 2000:
-                self.nmpc.append((m.header.stamp.to_sec(), what))
+            if len(self.nmpc) < 2000:  # (stamp, what, the cycle it belongs to, received)
+                self.nmpc.append((m.header.stamp.to_sec(), what, m.cycle_time.to_sec(), self.now()))
 
     def on_result(self, m):
         self.results.append((m.header.stamp.to_sec(), m.status.status, m.result.result_code, m.result.message))
@@ -89,8 +100,11 @@ class Monitor:
     def now(self):
         return rospy.get_rostime().to_sec()
 
-    def mark(self, what):
-        self.events.append((self.now(), time.monotonic(), what))
+    def mark(self, what, before=None):
+        """(sim time, wall time, what, sim time of the newest ground truth, (sim, wall) just before the action)"""
+        with self.lock:
+            newest = self.truth[-1][0] if self.truth else None
+        self.events.append((self.now(), time.monotonic(), what, newest, before))
         rospy.logwarn("two_machine_monitor: %s", what)
 
     def wait_sim(self, t_end):
@@ -147,8 +161,9 @@ class Monitor:
             return
         self.tcp["before"] = self.connections()
         if self.kind == "link":
+            before = (self.now(), time.monotonic())
             self.link("down")
-            self.mark("drop: wifi0 down (%s side) for %.2f s" % (self.cfg["drop_side"], self.duration))
+            self.mark(before=before, what="drop: wifi0 down (%s side) for %.2f s" % (self.cfg["drop_side"], self.duration))
             self.wait_sim(self.events[-1][0] + self.duration)
             self.link("up")
             self.mark("return: wifi0 up")
@@ -166,7 +181,7 @@ class Monitor:
         with self.lock:
             data = dict(fault=self.cfg["fault"], kind=self.kind, duration=self.duration, events=self.events,
                         truth=self.truth, validity=self.validity, nmpc=self.nmpc, results=self.results,
-                        tcp=self.tcp, cmd=self.cmd, follower_odom=self.odom)
+                        tcp=self.tcp, cmd=self.cmd, follower_odom=self.odom, wheels=self.wheels)
         tmp = self.cfg["out"] + ".tmp"
         with open(tmp, "w") as f:
             json.dump(data, f)
