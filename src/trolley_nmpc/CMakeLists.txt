@@ -57,7 +57,8 @@ install(FILES nodelet_plugins.xml bench.txt DESTINATION ${CATKIN_PACKAGE_SHARE_D
 
 if(CATKIN_ENABLE_TESTING)
   foreach(t test_latency_compensation test_reference_path test_derivatives test_derivative_checker test_closed_loop
-           test_failures test_people test_people_walls test_bearing_limit test_supervisor test_linear_solver test_cycle_report)
+           test_failures test_people test_people_walls test_bearing_limit test_supervisor test_linear_solver test_cycle_report
+           test_event_stop)
     catkin_add_gtest(${t} test/unit/${t}.cpp)
     target_link_libraries(${t} trolley_nmpc_core GTest::gtest_main)
   endforeach()

@@ -97,6 +97,16 @@ void CycleSupervisor::setState(const StateInput& state)
   have_state_ = true;
 }
 
+std::optional<SupervisedCycle> CycleSupervisor::onState(const StateInput& state, const ClockReading& now)
+{
+  setState(state);
+  if (state.valid || !controller_.hasPath() || last_stopped_unusable_ || !(now.ros >= last_cycle_ros_))
+    return std::nullopt;
+  SupervisedCycle c = cycle(now);
+  after_event_ = true;
+  return c;
+}
+
 void CycleSupervisor::setBehavior(const BehaviorInput& behavior)
 {
   behavior_ = behavior;
@@ -105,11 +115,17 @@ void CycleSupervisor::setBehavior(const BehaviorInput& behavior)
 
 SupervisedCycle CycleSupervisor::cycle(const ClockReading& now)
 {
+  // The first cycle after an event's stop cycle steps the ramp by the time since the event; every other
+  // cycle by one control period (the timer's).
+  const double elapsed = after_event_ ? now.ros - last_cycle_ros_ : -1.0;
+  after_event_ = false;
+  last_cycle_ros_ = now.ros;
+  last_stopped_unusable_ = false;
   SupervisedCycle c;
   c.state_stamp = now.ros;
   if (!controller_.hasPath())
   {
-    c.out = controller_.stop(StopCause::kNoPath, "no path");
+    c.out = controller_.stop(StopCause::kNoPath, "no path", elapsed);
     return c;
   }
 
@@ -140,7 +156,8 @@ SupervisedCycle CycleSupervisor::cycle(const ClockReading& now)
   }
   if (c.state_problem != StateProblem::kNone)
   {
-    c.out = controller_.stop(StopCause::kStateUnavailable, problem);
+    c.out = controller_.stop(StopCause::kStateUnavailable, problem, elapsed);
+    last_stopped_unusable_ = true;
     return c;
   }
   c.state_stamp = state_.arrival.stamp;

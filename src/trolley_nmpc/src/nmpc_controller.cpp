@@ -107,13 +107,14 @@ void NmpcController::beginStop()
   if (stopping_)
     return;
   stopping_ = true;
+  stop_started_ = true;
   blind_stop_ = false;
   stop_base_ = last_command_;
   stop_factor_ = 1.0;
   solver_->reset();
 }
 
-Input NmpcController::stopStep()
+Input NmpcController::stopStep(double elapsed)
 {
   // Per input: a stop with a state (hold, goal, failures, ...) ramps at the NMPC's a_max / alpha_max
   // (validate() keeps them within the drivers' limits; the min keeps the stop inside them anyway).
@@ -121,7 +122,13 @@ Input NmpcController::stopStep()
   // driver clips, and the very ramp a driver's own cmd_vel watchdog applies, so a follower whose
   // process falls behind (and whose watchdog fires) decelerates like the leader. Unknown driver
   // limits: a_max / alpha_max.
-  const double tc = params_.control_period;
+  // The command of a stop cycle is where the ramp will be one control period later (the drivers ramp to
+  // it within their limits meanwhile), so the first cycle of a stop always steps one period; a later
+  // cycle steps by the time since the previous one (a stop cycle run out of the timer, on an event,
+  // is followed by a shorter step), never more than one period.
+  const double tc = stop_started_ || !(elapsed >= 0.0) ? params_.control_period
+                                                       : std::min(elapsed, params_.control_period);
+  stop_started_ = false;
   const DriveLimits& dl = params_.leader_driver;
   const DriveLimits& df = params_.follower_driver;
   const double amax[4] = { params_.a_max_leader, params_.alpha_max_leader, params_.a_max_follower,
@@ -154,13 +161,13 @@ Input NmpcController::sanitizeStop(const Input& u) const
   return out;
 }
 
-CycleOutput NmpcController::stopCycle(StopCause cause, const std::string& reason, const State* x)
+CycleOutput NmpcController::stopCycle(StopCause cause, const std::string& reason, const State* x, double elapsed)
 {
   CycleOutput out;
   beginStop();
   if (cause == StopCause::kStateUnavailable)
     blind_stop_ = true;
-  out.command = sanitizeStop(stopStep());
+  out.command = sanitizeStop(stopStep(elapsed));
   last_command_ = out.command;
   out.stopping = true;
   out.stop_cause = cause;
@@ -174,9 +181,9 @@ CycleOutput NmpcController::stopCycle(StopCause cause, const std::string& reason
   return out;
 }
 
-CycleOutput NmpcController::stop(StopCause cause, const std::string& reason)
+CycleOutput NmpcController::stop(StopCause cause, const std::string& reason, double elapsed)
 {
-  return stopCycle(cause, reason, nullptr);
+  return stopCycle(cause, reason, nullptr, elapsed);
 }
 
 Input guardBearings(const State& x, Input u, double g, double tc)
@@ -369,7 +376,7 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
   {
     // Never had a path: the last command is zero and so is the stop. Path withdrawn while moving:
     // the same coordinated ramp as every other stop.
-    out = stopCycle(StopCause::kNoPath, "no path", nullptr);
+    out = stopCycle(StopCause::kNoPath, "no path", nullptr, params_.control_period);
     out.speed_scale = scale;
     return out;
   }
@@ -422,7 +429,7 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
     if (cause == StopCause::kStateNotFinite || cause == StopCause::kStateInconsistent)
       ++failures_;
     const double e_p = out.e_p, tracking_error = out.tracking_error;
-    out = stopCycle(cause, stop_reason, finite ? &x : nullptr);
+    out = stopCycle(cause, stop_reason, finite ? &x : nullptr, params_.control_period);
     out.speed_scale = scale;
     out.e_p = e_p;
     out.tracking_error = tracking_error;
@@ -466,7 +473,7 @@ CycleOutput NmpcController::step(const State& x, const BehaviorRequest& behavior
     if (failures_ >= params_.max_consecutive_failures || stopping_ || stage >= plan_inputs_.size())
     {
       beginStop();
-      out.command = sanitizeStop(stopStep());
+      out.command = sanitizeStop(stopStep(params_.control_period));
       out.stopping = true;
       out.stop_cause = StopCause::kSolverFailures;
       out.stop_factor = stop_factor_;

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -68,6 +69,7 @@ private:
   std::unique_ptr<NmpcController> controller_;
   std::unique_ptr<CycleSupervisor> supervisor_;
   CycleOutput last_;
+  ros::Time last_cycle_time_;  ///< the last timer cycle's expected time (NmpcStatus::cycle_time of event cycles)
   std::vector<PersonPrediction> people_;  ///< person tracks of the last /trolley/obstacles (age 0)
   double people_stamp_{ -1.0 };           ///< its stamp (ROS time) [s]; < 0: none received
 
@@ -168,8 +170,16 @@ void NmpcNodelet::stateCallback(const trolley_msgs::AssemblyState::ConstPtr& msg
   in.arrival.at = clocksNow();
   in.arrival.stamp = msg->header.stamp.isZero() ? in.arrival.at.ros : msg->header.stamp.toSec();
   std::lock_guard<std::mutex> lock(mutex_);
-  if (supervisor_)
-    supervisor_->setState(in);
+  if (!supervisor_)
+    return;
+  // An invalid state stops both robots at once, not at the next timer cycle (cycle_supervisor.h). Its
+  // status carries the last timer cycle's cycle_time: the simulator's lock-step counts timer cycles only.
+  const std::optional<SupervisedCycle> c = supervisor_->onState(in, clocksNow());
+  if (!c)
+    return;
+  NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s -> coordinated stop at once (factor %.2f)", c->out.message.c_str(),
+                        c->out.stop_factor);
+  publish(c->out, ros::Time(c->state_stamp), last_cycle_time_);
 }
 
 void NmpcNodelet::pathCallback(const nav_msgs::Path::ConstPtr& msg)
@@ -304,6 +314,7 @@ void NmpcNodelet::onTimer(const ros::TimerEvent& event)
     case CycleLog::kNone:
       break;
   }
+  last_cycle_time_ = event.current_expected;
   publish(c.out, ros::Time(c.state_stamp), event.current_expected);
 }
 

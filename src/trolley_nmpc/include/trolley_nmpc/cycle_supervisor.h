@@ -20,8 +20,15 @@
 /// | behavior stale (stamped, > behavior_timeout)| step() with hold -> BehaviorStale      |
 /// | no behavior yet and require_behavior        | step() with hold                       |
 /// | otherwise                                   | step() with the behavior's request     |
+///
+/// An invalid state need not wait for the next timer cycle: onState() runs the stop cycle at once
+/// when a state arrives marked invalid while the last cycle still ran on a usable one (the leader's
+/// EKF marks it invalid when the follower's odometry goes stale: the link dropped, and the follower's
+/// own watchdog is already counting). The timer cycle after it steps the ramp only by the time since
+/// the event (NmpcController::stop()), so the event does not steepen it.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "trolley_nmpc/nmpc_controller.h"
@@ -129,6 +136,10 @@ public:
   CycleSupervisor(const SupervisorSettings& settings, NmpcController& controller);
 
   void setState(const StateInput& state);
+  /// setState(), then the event rule above: the stop cycle to publish now when `state` is invalid, a
+  /// path is set and the last cycle (at or before `now`) was not already stopping for an unusable
+  /// state; none otherwise (the next timer cycle decides as usual).
+  std::optional<SupervisedCycle> onState(const StateInput& state, const ClockReading& now);
   void setBehavior(const BehaviorInput& behavior);
   /// One control cycle at `now`.
   SupervisedCycle cycle(const ClockReading& now);
@@ -142,6 +153,9 @@ private:
   StateInput state_;
   bool have_behavior_{ false };
   BehaviorInput behavior_;
+  double last_cycle_ros_{ -1.0 };        ///< ROS time of the last cycle (timer or event) [s]; < 0: none
+  bool last_stopped_unusable_{ false };  ///< the last cycle stopped for an unusable state
+  bool after_event_{ false };            ///< the last cycle was an event's (onState())
 };
 
 }  // namespace trolley_nmpc

@@ -132,7 +132,11 @@ public:
   /// unavailable, the path was withdrawn): needs no state, ramps the last applied command down with
   /// the common factor (zero once at rest). When the state returns, step() solves again from the
   /// last applied command (from rest once the stop is complete: a cold start).
-  CycleOutput stop(StopCause cause, const std::string& reason);
+  /// `elapsed`: time since the previous cycle [s]. The first cycle of a stop steps the ramp by one
+  /// control period (its command is the ramp one period ahead); later ones by min(elapsed, period),
+  /// so a stop cycle run at once on an event, between two timer cycles, does not make the ramp
+  /// steeper than the limits. Negative (or NaN): one period.
+  CycleOutput stop(StopCause cause, const std::string& reason, double elapsed = -1.0);
 
   /// Forgets the command history and the solver's warm start: the next command ramps up from zero.
   /// (An immediate zero: the robots are NOT ramped down; use stop() while they may be moving.)
@@ -147,9 +151,10 @@ public:
 
 private:
   void beginStop();
-  Input stopStep();
+  /// The ramp's next command; `elapsed` as in stop().
+  Input stopStep(double elapsed);
   /// One coordinated-stop cycle: the output for `cause`, with the plan rolled out from x when given.
-  CycleOutput stopCycle(StopCause cause, const std::string& reason, const State* x);
+  CycleOutput stopCycle(StopCause cause, const std::string& reason, const State* x, double elapsed);
   Input sanitize(const Input& u) const;
   /// Stop cycles: finite and within the velocity bounds (the ramp keeps its own rate limits).
   Input sanitizeStop(const Input& u) const;
@@ -173,7 +178,8 @@ private:
   int plan_age_{ 0 };
   int failures_{ 0 };
   bool stopping_{ false };
-  bool blind_stop_{ false };  ///< the stop runs without a state: at the drivers' decelerations
+  bool blind_stop_{ false };    ///< the stop runs without a state: at the drivers' decelerations
+  bool stop_started_{ false };  ///< beginStop() ran since the last ramp step: the next one is a full period
   Input stop_base_{};
   double stop_factor_{ 0.0 };
 };
