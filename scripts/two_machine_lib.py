@@ -126,6 +126,7 @@ def jitter_figures(mon, window=None):
 
 BRAKE_WHEEL_DECEL = 25.0  # [rad/s^2 of the wheel] a commanded wheel speed falling faster: braking (the NMPC's
                           # a_max 0.8 m/s^2 is 9.4 rad/s^2 at the 0.085 m wheel, the blind stop's 5 m/s^2 59 rad/s^2)
+BRAKE_WINDOW = 0.03       # [s] over which the commanded wheel speed must fall that fast
 WHEEL_ZERO = 0.02 / 0.085  # [rad/s] commanded wheel speed at which a robot's drives command "stopped"
 
 
@@ -186,13 +187,17 @@ def timeline(mon, run_dir):
     for robot in ("leader", "follower"):
         rows = [w for w in mon.get("wheels", {}).get(robot, []) if w[0] >= t0 - 0.1]
         brake = zero = None
-        for a, b in zip(rows, rows[1:]):
-            if b[0] < t0 or b[0] <= a[0]:
-                continue
-            if brake is None and (abs(a[2]) - abs(b[2])) / (b[0] - a[0]) > BRAKE_WHEEL_DECEL:
-                brake = a[0]
-            if brake is not None and abs(b[2]) < WHEEL_ZERO:
-                zero = b[0]
+        for i, a in enumerate(rows):
+            # falling faster than BRAKE_WHEEL_DECEL over BRAKE_WINDOW: one sample's step of the NMPC's own
+            # commands is no brake
+            b = next((r for r in rows[i + 1:] if r[0] >= a[0] + BRAKE_WINDOW - 1e-6), None)
+            if b is None:
+                break
+            if brake is None and a[0] >= t0 - 1e-6 and (abs(a[2]) - abs(b[2])) / (b[0] - a[0]) > BRAKE_WHEEL_DECEL:
+                # the first command visibly below the level the window starts at
+                brake = next(r[0] for r in rows[i + 1:] if abs(r[2]) < abs(a[2]) - 0.05)
+            if brake is not None and abs(a[2]) < WHEEL_ZERO:
+                zero = a[0]
                 break
         out["%s_brake" % robot] = rel(brake)
         out["%s_wheels_zero" % robot] = rel(zero)

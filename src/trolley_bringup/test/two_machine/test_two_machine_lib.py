@@ -81,3 +81,44 @@ def test_jitter_figures_without_a_fault():
     j = tml.jitter_figures(mon)
     assert j["cmd_gap_max_s"] == pytest.approx(0.08)
     assert j["cmd_gaps_over_0.1s"] == 0
+
+
+def test_timeline_of_a_stop(tmp_path):
+    # drop at 10.0 (the ip call took 0.01 s); the follower's last odometry stamped 9.96, received 9.99; state
+    # invalid 10.09; the NMPC's event stop at 10.1 (last timer cycle 10.083); the leader's drives brake from 10.12,
+    # the follower's (watchdog at 10.13) from 10.14, both at 5 m/s^2 from 0.5 m/s; true speeds below 0.02 later
+    r = 0.085
+
+    def wheels(t_brake):
+        rows, t = [], 9.9
+        while t < 10.6:
+            v = 0.5 if t <= t_brake else max(0.0, 0.5 - 5.0 * (t - t_brake))
+            rows.append((t, t, v / r))
+            t = round(t + 0.01, 2)
+        return rows
+
+    def v_true(t, t_brake):
+        return 0.5 if t <= t_brake + 0.05 else max(0.0, 0.5 - 1.5 * (t - t_brake - 0.05))
+
+    truth = [(round(9.9 + 0.02 * k, 2), v_true(9.9 + 0.02 * k, 10.12), v_true(9.9 + 0.02 * k, 10.14), 0.0, 0.0, 0.0)
+             for k in range(60)]
+    mon = dict(events=[(10.0, 100.0, "drop: wifi0 down", 9.99, (9.99, 99.99)), (11.0, 101.0, "return: wifi0 up")],
+               follower_odom=[(9.94, 9.97, 0.5), (9.96, 9.99, 0.5), (10.5, 11.01, 0.0)],
+               validity=[(9.0, True, "ok"), (10.09, False, "follower odom stale 0.13 s")],
+               nmpc=[(9.0, "ok", 9.0, 9.0), (10.1, "stopping: state invalid", 10.083, 10.1)],
+               cmd={"leader": [(10.07, 0.5, 0.0), (10.1, 0.36, 0.0), (10.12, 0.2, 0.0)]},
+               wheels={"leader": wheels(10.12), "follower": wheels(10.14)}, truth=truth)
+    (tmp_path / "follower.log").write_text(
+        "[ WARN] [1798178745.438549063, 10.130000000]: follower base driver: watchdog: no cmd_vel for 0.150 s\n")
+    tl = tml.timeline(mon, str(tmp_path))
+    assert tl["drop_mark_sim_s"] == pytest.approx(0.01)
+    assert tl["last_odom_stamp"] == pytest.approx(-0.04) and tl["last_odom_received"] == pytest.approx(-0.01)
+    assert tl["state_invalid"] == pytest.approx(0.09)
+    assert tl["nmpc_stop"] == pytest.approx(0.1) and tl["nmpc_stop_cycle"] == pytest.approx(0.083)
+    assert tl["leader_cmd_first_stop"] == pytest.approx(0.1)
+    assert tl["follower_watchdog"] == pytest.approx(0.13)
+    assert tl["leader_brake"] == pytest.approx(0.13) and tl["follower_brake"] == pytest.approx(0.15)  # first lower command
+    assert tl["leader_wheels_zero"] == pytest.approx(0.22, abs=0.011)
+    assert tl["follower_wheels_zero"] == pytest.approx(0.24, abs=0.011)
+    assert tl["leader_stopped"] < tl["follower_stopped"]
+    assert tml.timeline(dict(events=[]), str(tmp_path)) == {}
