@@ -11,7 +11,8 @@ dt: 0.1                    # prediction step [s]; must be >= 1 / rate
 # timeout in ROS time (sim time), the clock of the simulated robots and of every watchdog downstream; the
 # warning gives its wall-clock age too (much smaller: its producer was starved, not dead).
 state_timeout: 0.2         # /trolley/state invalid, or older than this -> coordinated stop without a state, at
-                           # the drivers' max_deceleration [s]
+                           # the drivers' max_deceleration [s]. An invalid state stops at once, on its arrival, not
+                           # at the next cycle (cycle_supervisor.h; a link drop: 0-33 ms sooner, README deployment)
 behavior_timeout: 1.0      # /trolley/behavior older than this (once received, stamped) -> coordinated stop [s]
 require_behavior: false    # true: hold until the first /trolley/behavior arrives
 stale_on_both_clocks: false  # true: stale only when also older than the timeout on the wall clock since it arrived
@@ -126,6 +127,11 @@ w_workspace_linear: 100000.0  # w_l on the corridor slack while people are in th
 people_timeout: 0.5        # /trolley/obstacles older than this is ignored (throttled warning; the behavior selector
                            # stops the robots on stale obstacle data) [s]
 unknown_moving_speed: 0.3  # a CLASS_UNKNOWN track faster than this is treated as a person [m/s]
+cmd_repeat_rate: 90.0      # the last cycle's cmd_vel re-published at this rate between the cycles (0: off) [Hz],
+                           # only while the cycles run (up to 1.5 periods after the last): the last command
+                           # before a link drop reaches the follower at most 11 ms before it (30 Hz: 33 ms), so
+                           # its cmd_vel watchdog fires a nearly fixed time after the drop, with the leader's
+                           # stop (README deployment, "the stop's timeline")
 
 # --- failure handling ---
 max_consecutive_failures: 5  # failed solves in a row before a coordinated stop (dyn) [-]

@@ -107,6 +107,13 @@ std::optional<SupervisedCycle> CycleSupervisor::onState(const StateInput& state,
   return c;
 }
 
+std::optional<Input> CycleSupervisor::repeatCommand(double now_ros, double max_age) const
+{
+  if (last_cycle_ros_ < 0.0 || !(now_ros >= last_cycle_ros_) || !(now_ros - last_cycle_ros_ <= max_age))
+    return std::nullopt;
+  return last_command_;
+}
+
 void CycleSupervisor::setBehavior(const BehaviorInput& behavior)
 {
   behavior_ = behavior;
@@ -114,6 +121,13 @@ void CycleSupervisor::setBehavior(const BehaviorInput& behavior)
 }
 
 SupervisedCycle CycleSupervisor::cycle(const ClockReading& now)
+{
+  SupervisedCycle c = runCycle(now);
+  last_command_ = c.out.command;
+  return c;
+}
+
+SupervisedCycle CycleSupervisor::runCycle(const ClockReading& now)
 {
   // The first cycle after an event's stop cycle steps the ramp by the time since the event; every other
   // cycle by one control period (the timer's).

@@ -1,7 +1,8 @@
 /// NmpcNodelet: adapts the core NmpcController to ROS. Parameters (config/nmpc.yaml, private
 /// namespace) and dynamic_reconfigure -> NmpcParams; /trolley/state, /trolley/global_path,
 /// /trolley/behavior, /map, /trolley/obstacles (people) -> controller inputs; a timer at `rate` on ROS time runs one cycle and
-/// publishes both robots' cmd_vel, the predicted plans, trolley_msgs/NmpcStatus and diagnostics.
+/// publishes both robots' cmd_vel, the predicted plans, trolley_msgs/NmpcStatus and diagnostics; an invalid state
+/// runs a stop cycle at once; a second timer at `cmd_repeat_rate` re-publishes the last cycle's cmd_vel.
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
@@ -60,6 +61,9 @@ private:
   /// when that message is older than people_timeout.
   void updatePeople(double now);
   void onTimer(const ros::TimerEvent& event);
+  /// Re-publishes the last cycle's cmd_vel (cmd_repeat_rate; CycleSupervisor::repeatCommand()).
+  void onRepeat(const ros::TimerEvent& event);
+  void publishCommand(const Input& u);
   /// Commands, plans and status; `stamp`: the state's time, `cycle_time`: when this cycle was due.
   void publish(const CycleOutput& out, const ros::Time& stamp, const ros::Time& cycle_time);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -75,7 +79,7 @@ private:
 
   ros::Subscriber state_sub_, path_sub_, behavior_sub_, map_sub_, obstacles_sub_;
   ros::Publisher leader_cmd_pub_, follower_cmd_pub_, leader_plan_pub_, follower_plan_pub_, status_pub_;
-  ros::Timer timer_;
+  ros::Timer timer_, repeat_timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<NmpcConfig>> reconfigure_server_;
@@ -145,6 +149,8 @@ void NmpcNodelet::onInit()
   map_sub_ = nh.subscribe("map", 1, &NmpcNodelet::mapCallback, this);
   obstacles_sub_ = nh.subscribe("trolley/obstacles", 2, &NmpcNodelet::obstaclesCallback, this);
   timer_ = nh.createTimer(ros::Duration(1.0 / settings_.rate), &NmpcNodelet::onTimer, this);
+  if (settings_.cmd_repeat_rate > settings_.rate)
+    repeat_timer_ = nh.createTimer(ros::Duration(1.0 / settings_.cmd_repeat_rate), &NmpcNodelet::onRepeat, this);
 }
 
 /// Every key of cfg/Nmpc.cfg is an entry of nmpcParamTable(): the changed ones are applied, each checked
@@ -318,15 +324,31 @@ void NmpcNodelet::onTimer(const ros::TimerEvent& event)
   publish(c.out, ros::Time(c.state_stamp), event.current_expected);
 }
 
-void NmpcNodelet::publish(const CycleOutput& out, const ros::Time& stamp, const ros::Time& cycle_time)
+void NmpcNodelet::onRepeat(const ros::TimerEvent&)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!supervisor_)
+    return;
+  // Only while the cycles run: 1.5 periods after the last one the drivers' watchdogs see the silence.
+  const std::optional<Input> u = supervisor_->repeatCommand(ros::Time::now().toSec(), 1.5 / settings_.rate);
+  if (u)
+    publishCommand(*u);
+}
+
+void NmpcNodelet::publishCommand(const Input& u)
 {
   geometry_msgs::Twist leader, follower;
-  leader.linear.x = out.command[0];
-  leader.angular.z = out.command[1];
-  follower.linear.x = out.command[2];
-  follower.angular.z = out.command[3];
+  leader.linear.x = u[0];
+  leader.angular.z = u[1];
+  follower.linear.x = u[2];
+  follower.angular.z = u[3];
   leader_cmd_pub_.publish(leader);
   follower_cmd_pub_.publish(follower);
+}
+
+void NmpcNodelet::publish(const CycleOutput& out, const ros::Time& stamp, const ros::Time& cycle_time)
+{
+  publishCommand(out.command);
 
   std_msgs::Header header;
   header.stamp = stamp;

@@ -149,6 +149,8 @@ const trolley::ParamTable<NodeSettings>& nodeSettingsTable()
                Bounds::positive())
           .add("unknown_moving_speed", &S::unknown_moving_speed, "m/s",
                "CLASS_UNKNOWN tracks faster than this are people", Bounds::nonNegative())
+          .add("cmd_repeat_rate", &S::cmd_repeat_rate, "Hz",
+               "the last cycle's cmd_vel re-published at this rate between cycles (0: off)", Bounds::nonNegative())
           .include("", &S::supervision, supervisorSettingsTable());
   return t;
 }

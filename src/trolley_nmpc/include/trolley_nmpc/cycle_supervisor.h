@@ -143,10 +143,18 @@ public:
   void setBehavior(const BehaviorInput& behavior);
   /// One control cycle at `now`.
   SupervisedCycle cycle(const ClockReading& now);
+  /// The command to publish again at `now_ros`, between two cycles: the last cycle's (timer or event),
+  /// while that cycle is at most `max_age` old [s]; none before the first cycle, once the cycles stopped
+  /// (a hung solve, a dead timer: the drivers' cmd_vel watchdogs must see it) or with ROS time gone back.
+  /// Repeating it keeps the last command's arrival at the follower within a fraction of a period of a
+  /// link drop, so its watchdog fires a fixed time after the drop (README deployment).
+  std::optional<Input> repeatCommand(double now_ros, double max_age) const;
 
   const SupervisorSettings& settings() const { return settings_; }
 
 private:
+  SupervisedCycle runCycle(const ClockReading& now);
+
   SupervisorSettings settings_;
   NmpcController& controller_;
   bool have_state_{ false };
@@ -156,6 +164,7 @@ private:
   double last_cycle_ros_{ -1.0 };        ///< ROS time of the last cycle (timer or event) [s]; < 0: none
   bool last_stopped_unusable_{ false };  ///< the last cycle stopped for an unusable state
   bool after_event_{ false };            ///< the last cycle was an event's (onState())
+  Input last_command_{};                 ///< the last cycle's command
 };
 
 }  // namespace trolley_nmpc

@@ -25,6 +25,9 @@ struct NodeSettings
   SupervisorSettings supervision;                          ///< the cycle supervisor's timeouts (same namespace)
   double people_timeout{ 0.5 };                            ///< /trolley/obstacles older than this is ignored [s]
   double unknown_moving_speed{ 0.3 };                      ///< CLASS_UNKNOWN tracks faster than this are people [m/s]
+  /// The last cycle's cmd_vel re-published at this rate between cycles (CycleSupervisor::repeatCommand()); 0:
+  /// only the cycles' own [Hz]
+  double cmd_repeat_rate{ 0.0 };
 
   /// Throws trolley::ParamError naming the first bad setting (the supervisor's: its validate()).
   void validate() const;

@@ -192,3 +192,33 @@ TEST_F(EventStop, ControllerStopStepsByTheElapsedTimeAfterItsFirstCycle)
   EXPECT_NEAR(controller.stop(StopCause::kStateUnavailable, "test", std::nan("")).stop_factor,
               std::max(0.0, 1.0 - 3.25 * T / D), 1e-9);
 }
+
+// ---- the last cycle's command re-published between cycles (NodeSettings::cmd_repeat_rate) ------------------
+
+TEST_F(EventStop, RepeatsTheLastCycleCommandOnlyWhileTheCyclesRun)
+{
+  const double max_age = 1.5 * period();
+  EXPECT_FALSE(supervisor.repeatCommand(now, max_age).has_value()) << "nothing to repeat before the first cycle";
+  const Input u = drive(1.0);
+  const double t_last = now - period();  // the last cycle's time
+  for (double dt : { 0.0, period() / 3.0, 2.0 * period() / 3.0, period(), max_age })
+  {
+    const std::optional<Input> r = supervisor.repeatCommand(t_last + dt, max_age);
+    ASSERT_TRUE(r.has_value()) << "dt " << dt;
+    for (int j = 0; j < 4; ++j)
+      EXPECT_EQ((*r)[j], u[j]) << "input " << j;
+  }
+  // The cycles stopped (a hung solve, a dead timer): silence, so the drivers' watchdogs fire.
+  EXPECT_FALSE(supervisor.repeatCommand(t_last + max_age + 1e-3, max_age).has_value());
+  EXPECT_FALSE(supervisor.repeatCommand(t_last - 0.5, max_age).has_value()) << "ROS time went back";
+  EXPECT_FALSE(supervisor.repeatCommand(std::nan(""), max_age).has_value());
+  // An event's stop cycle is the last cycle too: its (reduced) command is what is repeated.
+  const double t_event = t_last + 0.5 * period();
+  const std::optional<SupervisedCycle> e = supervisor.onState(state(false, t_event), { t_event, t_event });
+  ASSERT_TRUE(e.has_value());
+  const std::optional<Input> r = supervisor.repeatCommand(t_event + 0.01, max_age);
+  ASSERT_TRUE(r.has_value());
+  for (int j = 0; j < 4; ++j)
+    EXPECT_EQ((*r)[j], e->out.command[j]) << "input " << j;
+  EXPECT_LT(std::abs((*r)[0]), std::abs(u[0]));
+}
