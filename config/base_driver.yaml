@@ -52,13 +52,17 @@ max_wheel_velocity: 15.0    # per-wheel bound [rad/s]; both wheels scaled to kee
 
 # --- timing (all on ROS time: the driver runs on /clock in simulation)
 control_rate: 50.0          # control cycle and odometry rate [Hz]
-cmd_timeout: 0.15           # watchdog: no cmd_vel for this long -> ramp to zero, then quick stop [s]. The NMPC
-                            # sends at 30 Hz: 4.5 periods; the largest gap measured on the two-machine bed (2 cores,
-                            # load 15-25) was 0.08 s. Matched to the leader (leader.launch odom_timeout 0.12: the
-                            # follower's odometry arrives 0.02-0.06 s old, then the NMPC acts at its next 30 Hz cycle)
-                            # so both robots start braking together on a link drop: with 0.10-0.12 the follower braked
-                            # 0.03-0.06 s first in every drop, the stack stretched 1-1.7 cm and its spring dragged the
-                            # follower above 0.02 m/s up to 0.15 s longer (stopped after 0.55-0.68 s) (README, deployment)
+cmd_timeout: 0.12           # watchdog: no cmd_vel for this long -> ramp to zero, then quick stop [s]. The NMPC
+                            # sends at 30 Hz and repeats the command at 90 Hz between its cycles (config/nmpc.yaml
+                            # cmd_repeat_rate): 10.8 repeat periods, 3.6 cycles; the largest gap on the two-machine
+                            # bed (2 cores, load 15-25, 30 Hz) was 0.08 s. Matched to the leader (leader.launch
+                            # odom_timeout 0.12: the follower's odometry arrives 0.02-0.06 s old, then the NMPC stops
+                            # on the invalid state at once: its drives brake 0.10-0.14 s after a link drop), so both
+                            # robots start braking together: the follower's last command arrives 0-11 ms before the
+                            # drop, its drives brake 0.12-0.14 s after it. With 0.15 (and 30 Hz, no repeats) the
+                            # follower braked 0.11-0.16 s after the drop, up to 0.05 s after the leader, and the
+                            # stack's spring dragged whichever braked first above 0.02 m/s up to 0.1 s longer
+                            # (stopped after 0.58-0.62 s) (README, deployment: the stop's timeline)
 heartbeat_period: 0.1       # heartbeat producer time written to the drives (0x1017) [s]
 heartbeat_timeout: 0.35     # a drive is lost after this long without heartbeat -> stop + ERROR [s]
 feedback_timeout: 0.2       # TPDO silence tolerated from an operational drive [s]
