@@ -105,8 +105,11 @@ def jitter_figures(mon, window=None):
         return not lo - 0.5 <= t <= hi + 0.5
 
     out = {}
+    first_valid = next((v[0] for v in mon.get("validity", []) if v[1]), None)
     cmd = [c[0] for c in mon.get("cmd", {}).get("follower", [])]
-    gaps = [b - a for a, b in zip(cmd, cmd[1:]) if outside(a) and outside(b) and not (window and a < lo and b > hi)]
+    # not the start-up (before the first valid state: the NMPC's first commands come before the goal)
+    gaps = [b - a for a, b in zip(cmd, cmd[1:]) if outside(a) and outside(b) and not (window and a < lo and b > hi)
+            and (first_valid is None or a >= first_valid)]
     if gaps:
         out["cmd_gap_max_s"] = max(gaps)
         out["cmd_gaps_over_0.1s"] = sum(1 for g in gaps if g > 0.1)
@@ -114,7 +117,6 @@ def jitter_figures(mon, window=None):
     if ages:
         out["odom_age_max_s"] = max(ages)
     spells = [v for v in mon.get("validity", []) if not v[1] and outside(v[0])]
-    first_valid = next((v[0] for v in mon.get("validity", []) if v[1]), None)
     t_end = mon["truth"][-1][0] - 0.5 if mon.get("truth") else float("inf")
     # not the start-up (before the first valid state) nor the shutdown (the world's streams end with the run)
     spells = [v for v in spells if first_valid is not None and first_valid < v[0] < t_end]

@@ -63,6 +63,7 @@ def test_not_injected():
 def test_jitter_figures_outside_the_fault():
     cmd = [(10.0 + k / 30.0, 0.5, 0.0) for k in range(300)]
     cmd = [c for c in cmd if not 12.0 < c[0] < 12.15] + [(30.0, 0.5, 0.0), (30.2, 0.5, 0.0)]  # a 0.17 s gap, then the fault
+    cmd = [(1.0, 0.0, 0.0)] + cmd  # a start-up gap (before the first valid state at 6.0): not jitter
     mon = dict(cmd={"follower": cmd}, follower_odom=[(10.0, 10.03, 0.5), (10.02, 10.09, 0.5), (30.0, 31.0, 0.0)],
                validity=[(5.0, False, "no odometry yet"), (6.0, True, "ok"), (15.0, False, "follower odom stale 0.13 s"),
                          (15.1, True, "ok"), (30.0, False, "follower odom stale 0.12 s"), (31.0, True, "ok")],
