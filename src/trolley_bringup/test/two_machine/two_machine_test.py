@@ -66,10 +66,11 @@ def test_fault_injected(run):
     assert 0.9 <= r.get("drop_sim_s") <= 1.2, "the link was down %s s of sim time" % r.get("drop_sim_s")
 
 
-# The stop budget of config/base_driver.yaml (issue 21: both robots stopped within 0.6 s of the drop): the
-# follower's cmd_vel watchdog (cmd_timeout 0.15 s), then its ramp at linear/max_deceleration (0.6 m/s / 5 m/s^2 =
-# 0.12 s), then the wheels' lag down to 0.02 m/s (about 0.27 s): 0.55 s. The leader (EKF odom_timeout 0.12 s in
-# leader.launch) stops with it, by the same ramp (the NMPC's blind stop at the drivers' max_deceleration).
+# The stop budget (issue 21: both robots stopped within 0.6 s of the drop; README deployment, the stop's timeline):
+# the follower's drives brake on its cmd_vel watchdog (config/base_driver.yaml cmd_timeout 0.12 s after the last
+# command, which the NMPC repeats at 90 Hz), the leader's on the NMPC's stop at once on the invalid state (EKF
+# odom_timeout 0.12 s on the follower's odometry stamps): both 0.09-0.14 s after the drop, by the same 5 m/s^2 ramp
+# (0.12 s from 0.6 m/s), then the wheels' lag (0.1 s) down to 0.02 m/s (about 0.28 s): 0.5-0.55 s at 0.6 m/s.
 STOP_WITHIN_S = 0.6
 
 
@@ -96,6 +97,13 @@ def test_peak_stretch_during_the_drop(run):
 def test_resumes_within_2_s_of_the_return(run):
     r = run["result"]
     assert r.get("resume_s") is not None and r.get("resume_s") <= 2.0, "resume %s s after the link's return" % r.get("resume_s")
+
+
+def test_no_watchdog_fire_outside_the_drop(run):
+    # the 0.12 s cmd_vel watchdog fires once, in the drop, and never on the leader (its link is the LAN)
+    r = run["result"]
+    assert r.get("follower_watchdog_fires") == 1 and r.get("leader_watchdog_fires") == 0, \
+        "watchdog fires: follower %s, leader %s" % (r.get("follower_watchdog_fires"), r.get("leader_watchdog_fires"))
 
 
 def test_no_spurious_stop_outside_the_drop(run):
