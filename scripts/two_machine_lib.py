@@ -105,8 +105,11 @@ def jitter_figures(mon, window=None):
         return not lo - 0.5 <= t <= hi + 0.5
 
     out = {}
+    first_valid = next((v[0] for v in mon.get("validity", []) if v[1]), None)
     cmd = [c[0] for c in mon.get("cmd", {}).get("follower", [])]
-    gaps = [b - a for a, b in zip(cmd, cmd[1:]) if outside(a) and outside(b) and not (window and a < lo and b > hi)]
+    # not the start-up (before the first valid state: the NMPC's first commands come before the goal)
+    gaps = [b - a for a, b in zip(cmd, cmd[1:]) if outside(a) and outside(b) and not (window and a < lo and b > hi)
+            and (first_valid is None or a >= first_valid)]
     if gaps:
         out["cmd_gap_max_s"] = max(gaps)
         out["cmd_gaps_over_0.1s"] = sum(1 for g in gaps if g > 0.1)
@@ -114,13 +117,97 @@ def jitter_figures(mon, window=None):
     if ages:
         out["odom_age_max_s"] = max(ages)
     spells = [v for v in mon.get("validity", []) if not v[1] and outside(v[0])]
-    first_valid = next((v[0] for v in mon.get("validity", []) if v[1]), None)
     t_end = mon["truth"][-1][0] - 0.5 if mon.get("truth") else float("inf")
     # not the start-up (before the first valid state) nor the shutdown (the world's streams end with the run)
     spells = [v for v in spells if first_valid is not None and first_valid < v[0] < t_end]
     out["state_invalid_spells"] = len({round(v[0], 1) for v in spells})
     if spells:
         out["state_invalid_spell_reasons"] = sorted({v[2] for v in spells})[:5]
+    return out
+
+
+BRAKE_WHEEL_DECEL = 25.0  # [rad/s^2 of the wheel] a commanded wheel speed falling faster: braking (the NMPC's
+                          # a_max 0.8 m/s^2 is 9.4 rad/s^2 at the 0.085 m wheel, the blind stop's 5 m/s^2 59 rad/s^2)
+BRAKE_WINDOW = 0.03       # [s] over which the commanded wheel speed must fall that fast
+WHEEL_ZERO = 0.02 / 0.085  # [rad/s] commanded wheel speed at which a robot's drives command "stopped"
+
+
+def watchdog_fires(run_dir, robot):
+    """Sim times of the driver's watchdog lines ("[ WARN] [wall, sim]: <robot> base driver: watchdog: ...")."""
+    out = []
+    pat = re.compile(r"\[\s*WARN\]\s*\[\s*([0-9.]+),\s*([0-9.]+)\]:.*%s base driver: watchdog:" % robot)
+    for name in ("leader.log", "follower.log", "follower_restarted.log"):
+        try:
+            with open(os.path.join(run_dir, name), errors="replace") as f:
+                for line in f:
+                    m = pat.search(line)
+                    if m:
+                        out.append(float(m.group(2)))
+        except OSError:
+            pass
+    return sorted(out)
+
+
+def timeline(mon, run_dir):
+    """Where the stop time of a fault goes (issue 21), each instant in sim time after the drop [s]:
+    the follower's last odometry the world saw before the drop (its stamp; the leader's EKF got the same
+    message over the link), /trolley/state invalid, the NMPC's first stopping cycle (its stamp: the cycle's
+    ROS time) and the cycle it belongs to, the leader's first cmd_vel after it, the follower driver's watchdog
+    line, each robot's drives starting to brake (commanded wheel speed falling faster than BRAKE_WHEEL_DECEL)
+    and commanding zero (WHEEL_ZERO), and each robot's true speed below STOP_SPEED."""
+    events = mon.get("events", [])
+    drop = next((e for e in events if e[2].startswith("drop")), None)
+    if drop is None:
+        return {}
+    t0 = drop[0]
+    out = {}
+    if len(drop) > 4 and drop[4]:
+        out["drop_mark_sim_s"] = drop[0] - drop[4][0]  # sim time the ip call + mark took
+        out["drop_mark_wall_s"] = drop[1] - drop[4][1]
+    if len(drop) > 3 and drop[3] is not None:
+        out["clock_vs_truth_s"] = drop[0] - drop[3]  # the monitor's clock minus the newest truth stamp at the mark
+
+    def rel(t):
+        return None if t is None else round(t - t0, 3)
+
+    odom = [o for o in mon.get("follower_odom", []) if o[1] <= t0]
+    if odom:
+        out["last_odom_stamp"] = rel(odom[-1][0])
+        out["last_odom_received"] = rel(odom[-1][1])
+    inval = next((v[0] for v in mon.get("validity", []) if v[0] >= t0 and not v[1]), None)
+    out["state_invalid"] = rel(inval)
+    stop = next((n for n in mon.get("nmpc", []) if n[0] >= t0 and n[1].startswith("stopping")), None)
+    if stop is not None:
+        out["nmpc_stop"] = rel(stop[0])
+        if len(stop) > 2:
+            out["nmpc_stop_cycle"] = rel(stop[2])
+    cmds = mon.get("cmd", {}).get("leader", [])
+    if stop is not None:
+        out["leader_cmd_first_stop"] = rel(next((c[0] for c in cmds if c[0] >= stop[0]), None))
+    fires = [t for t in watchdog_fires(run_dir, "follower") if t >= t0 - 0.05]
+    out["follower_watchdog"] = rel(fires[0] if fires else None)
+    for robot in ("leader", "follower"):
+        rows = [w for w in mon.get("wheels", {}).get(robot, []) if w[0] >= t0 - 0.1]
+        brake = zero = None
+        for i, a in enumerate(rows):
+            # falling faster than BRAKE_WHEEL_DECEL over BRAKE_WINDOW: one sample's step of the NMPC's own
+            # commands is no brake
+            b = next((r for r in rows[i + 1:] if r[0] >= a[0] + BRAKE_WINDOW - 1e-6), None)
+            if b is None:
+                break
+            if brake is None and a[0] >= t0 - 1e-6 and (abs(a[2]) - abs(b[2])) / (b[0] - a[0]) > BRAKE_WHEEL_DECEL:
+                # the first command visibly below the level the window starts at
+                brake = next(r[0] for r in rows[i + 1:] if abs(r[2]) < abs(a[2]) - 0.05)
+            if brake is not None and abs(a[2]) < WHEEL_ZERO:
+                zero = a[0]
+                break
+        out["%s_brake" % robot] = rel(brake)
+        out["%s_wheels_zero" % robot] = rel(zero)
+    truth = [s for s in mon.get("truth", []) if s[0] >= t0]
+    for i, robot in ((1, "leader"), (2, "follower")):
+        out["%s_stopped" % robot] = rel(next((s[0] for s in truth if abs(s[i]) < STOP_SPEED), None))
+    if truth:
+        out["v_at_drop"] = [round(truth[0][1], 3), round(truth[0][2], 3)]
     return out
 
 
@@ -186,6 +273,8 @@ def evaluate(fault, run_dir, error, wall_s, scenario, rtf, drop_side):
             mon = {}
         f = fault_figures(mon)
         res.update(f)
+        if f.get("injected"):
+            res["timeline_s"] = timeline(mon, run_dir)
         aborts = [r for r in mon.get("results", []) if r[1] != 3]  # actionlib: 3 = SUCCEEDED
         if aborts:
             res["action_result"] = dict(status=aborts[0][1], result_code=aborts[0][2], message=aborts[0][3])

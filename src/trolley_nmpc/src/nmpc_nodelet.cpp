@@ -1,7 +1,8 @@
 /// NmpcNodelet: adapts the core NmpcController to ROS. Parameters (config/nmpc.yaml, private
 /// namespace) and dynamic_reconfigure -> NmpcParams; /trolley/state, /trolley/global_path,
 /// /trolley/behavior, /map, /trolley/obstacles (people) -> controller inputs; a timer at `rate` on ROS time runs one cycle and
-/// publishes both robots' cmd_vel, the predicted plans, trolley_msgs/NmpcStatus and diagnostics.
+/// publishes both robots' cmd_vel, the predicted plans, trolley_msgs/NmpcStatus and diagnostics; an invalid state
+/// runs a stop cycle at once; a second timer at `cmd_repeat_rate` re-publishes the last cycle's cmd_vel.
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
@@ -23,6 +24,7 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,6 +61,9 @@ private:
   /// when that message is older than people_timeout.
   void updatePeople(double now);
   void onTimer(const ros::TimerEvent& event);
+  /// Re-publishes the last cycle's cmd_vel (cmd_repeat_rate; CycleSupervisor::repeatCommand()).
+  void onRepeat(const ros::TimerEvent& event);
+  void publishCommand(const Input& u);
   /// Commands, plans and status; `stamp`: the state's time, `cycle_time`: when this cycle was due.
   void publish(const CycleOutput& out, const ros::Time& stamp, const ros::Time& cycle_time);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -68,12 +73,13 @@ private:
   std::unique_ptr<NmpcController> controller_;
   std::unique_ptr<CycleSupervisor> supervisor_;
   CycleOutput last_;
+  ros::Time last_cycle_time_;  ///< the last timer cycle's expected time (NmpcStatus::cycle_time of event cycles)
   std::vector<PersonPrediction> people_;  ///< person tracks of the last /trolley/obstacles (age 0)
   double people_stamp_{ -1.0 };           ///< its stamp (ROS time) [s]; < 0: none received
 
   ros::Subscriber state_sub_, path_sub_, behavior_sub_, map_sub_, obstacles_sub_;
   ros::Publisher leader_cmd_pub_, follower_cmd_pub_, leader_plan_pub_, follower_plan_pub_, status_pub_;
-  ros::Timer timer_;
+  ros::Timer timer_, repeat_timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<NmpcConfig>> reconfigure_server_;
@@ -143,6 +149,8 @@ void NmpcNodelet::onInit()
   map_sub_ = nh.subscribe("map", 1, &NmpcNodelet::mapCallback, this);
   obstacles_sub_ = nh.subscribe("trolley/obstacles", 2, &NmpcNodelet::obstaclesCallback, this);
   timer_ = nh.createTimer(ros::Duration(1.0 / settings_.rate), &NmpcNodelet::onTimer, this);
+  if (settings_.cmd_repeat_rate > settings_.rate)
+    repeat_timer_ = nh.createTimer(ros::Duration(1.0 / settings_.cmd_repeat_rate), &NmpcNodelet::onRepeat, this);
 }
 
 /// Every key of cfg/Nmpc.cfg is an entry of nmpcParamTable(): the changed ones are applied, each checked
@@ -168,8 +176,16 @@ void NmpcNodelet::stateCallback(const trolley_msgs::AssemblyState::ConstPtr& msg
   in.arrival.at = clocksNow();
   in.arrival.stamp = msg->header.stamp.isZero() ? in.arrival.at.ros : msg->header.stamp.toSec();
   std::lock_guard<std::mutex> lock(mutex_);
-  if (supervisor_)
-    supervisor_->setState(in);
+  if (!supervisor_)
+    return;
+  // An invalid state stops both robots at once, not at the next timer cycle (cycle_supervisor.h). Its
+  // status carries the last timer cycle's cycle_time: the simulator's lock-step counts timer cycles only.
+  const std::optional<SupervisedCycle> c = supervisor_->onState(in, clocksNow());
+  if (!c)
+    return;
+  NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s -> coordinated stop at once (factor %.2f)", c->out.message.c_str(),
+                        c->out.stop_factor);
+  publish(c->out, ros::Time(c->state_stamp), last_cycle_time_);
 }
 
 void NmpcNodelet::pathCallback(const nav_msgs::Path::ConstPtr& msg)
@@ -304,18 +320,35 @@ void NmpcNodelet::onTimer(const ros::TimerEvent& event)
     case CycleLog::kNone:
       break;
   }
+  last_cycle_time_ = event.current_expected;
   publish(c.out, ros::Time(c.state_stamp), event.current_expected);
+}
+
+void NmpcNodelet::onRepeat(const ros::TimerEvent&)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!supervisor_)
+    return;
+  // Only while the cycles run: 1.5 periods after the last one the drivers' watchdogs see the silence.
+  const std::optional<Input> u = supervisor_->repeatCommand(ros::Time::now().toSec(), 1.5 / settings_.rate);
+  if (u)
+    publishCommand(*u);
+}
+
+void NmpcNodelet::publishCommand(const Input& u)
+{
+  geometry_msgs::Twist leader, follower;
+  leader.linear.x = u[0];
+  leader.angular.z = u[1];
+  follower.linear.x = u[2];
+  follower.angular.z = u[3];
+  leader_cmd_pub_.publish(leader);
+  follower_cmd_pub_.publish(follower);
 }
 
 void NmpcNodelet::publish(const CycleOutput& out, const ros::Time& stamp, const ros::Time& cycle_time)
 {
-  geometry_msgs::Twist leader, follower;
-  leader.linear.x = out.command[0];
-  leader.angular.z = out.command[1];
-  follower.linear.x = out.command[2];
-  follower.angular.z = out.command[3];
-  leader_cmd_pub_.publish(leader);
-  follower_cmd_pub_.publish(follower);
+  publishCommand(out.command);
 
   std_msgs::Header header;
   header.stamp = stamp;
