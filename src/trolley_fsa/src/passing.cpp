@@ -45,12 +45,13 @@ double freeDistance(const trolley::Grid& grid, double x, double y, double ux, do
 }
 
 PassAssessment assessPass(const trolley::Grid& grid, const std::vector<PathPoint>& path, const PassPerson& person,
-                          double width, double gap, double speed, int previous_side, const PassLimits& lim)
+                          double width, double gap, double speed, int previous_side, const PassLimits& lim,
+                          double offset)
 {
   PassAssessment a;
   const bool finite = std::isfinite(person.x) && std::isfinite(person.y) && std::isfinite(person.vx) &&
                       std::isfinite(person.vy) && std::isfinite(person.radius) && std::isfinite(gap) &&
-                      std::isfinite(speed);
+                      std::isfinite(speed) && std::isfinite(offset);
   if (!finite)
   {
     a.why_not = "no usable position or velocity";
@@ -114,17 +115,29 @@ PassAssessment assessPass(const trolley::Grid& grid, const std::vector<PathPoint
       wall = std::min(wall, freeDistance(grid, qx, qy, sd.sigma * nx, sd.sigma * ny, wall));
     }
     sd.room = wall - needed;
-    // Centre of the assembly needed at sigma * (d + sigma (e + social + width / 2)) >= 0 from the path.
-    sd.shift = std::max(0.0, sd.sigma * a.lateral + e + lim.social_distance + 0.5 * width);
+    // Centre of the assembly needed at sigma * (d + sigma (e + social + width / 2)) >= 0 from the path;
+    // it is at `offset` now.
+    sd.shift = std::max(0.0, sd.sigma * (a.lateral - offset) + e + lim.social_distance + 0.5 * width);
     const double margin = keeping ? 0.0 : lim.hysteresis;
     if (sd.room < margin)
     {
       sd.why_not = format("no room beside (%.2f m short)", margin - sd.room);
       continue;
     }
+    if (keeping)
+    {
+      // Committed: on while the person can still be kept at min_distance in the time left.
+      const double keep = std::max(0.0, sd.shift - (lim.social_distance - lim.min_distance));
+      if (keep > 0.0 && std::isfinite(a.time_to_meet) && keep > lim.lateral_speed * a.time_to_meet)
+      {
+        sd.why_not = format("met in %.1f s, too soon to keep even the minimum distance (%.2f m aside)", a.time_to_meet,
+                            keep);
+        continue;
+      }
+    }
     // Still to move aside: there must be time to (head-on people, a fast approach).
-    if (sd.shift > 0.0 && std::isfinite(a.time_to_meet) &&
-        (a.time_to_meet < lim.min_time || sd.shift + margin > lim.lateral_speed * a.time_to_meet))
+    else if (sd.shift > 0.0 && std::isfinite(a.time_to_meet) &&
+             (a.time_to_meet < lim.min_time || sd.shift + margin > lim.lateral_speed * a.time_to_meet))
     {
       sd.why_not = format("met in %.1f s, too soon to move %.2f m aside", a.time_to_meet, sd.shift);
       continue;

@@ -77,7 +77,14 @@ const trolley::ParamTable<SelectorParams>& selectorParamTable()
                "a person met sooner than this while the path is not yet aside is not passed", nonneg)
           .add("pass_lateral_speed", &P::pass_lateral_speed, "m/s", "assumed speed of moving the assembly aside", pos)
           .add("pass_hysteresis", &P::pass_hysteresis, "m",
-               "starting to pass needs this much more room and shift margin", nonneg);
+               "starting to pass needs this much more room and shift margin", nonneg)
+          .add("pass_min_distance", &P::pass_min_distance, "m",
+               "a pass once started goes on while the person can be kept this far (> protective_distance + "
+               "field_hysteresis, <= social_distance)",
+               pos)
+          .add("pass_path_max_offset", &P::pass_path_max_offset, "m",
+               "the planner's path is the path ahead of the pass assessment while the leader is this close to it",
+               Bounds::between(0.0, 10.0));
   return t;
 }
 
@@ -107,6 +114,11 @@ void SelectorParams::validate() const
     throw trolley::ParamError("fsa parameter 'field_hysteresis'",
                               "must keep protective_distance + field_hysteresis below warning_distance, got " +
                                   trolley::formatNumber(field_hysteresis));
+  if (!(pass_min_distance > protective_distance + field_hysteresis) || !(pass_min_distance <= social_distance))
+    throw trolley::ParamError(
+        "fsa parameter 'pass_min_distance'",
+        "must exceed protective_distance + field_hysteresis and be at most social_distance, got " +
+            trolley::formatNumber(pass_min_distance));
   if (!(social_distance > protective_distance + field_hysteresis))
     throw trolley::ParamError("fsa parameter 'social_distance'",
                               "must exceed protective_distance + field_hysteresis (a passed person would stop the "

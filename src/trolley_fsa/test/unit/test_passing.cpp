@@ -18,6 +18,7 @@ using trolley_fsa::assessPass;
 using trolley_fsa::freeDistance;
 using trolley_fsa::PassAssessment;
 using trolley_fsa::PassLimits;
+using trolley_fsa::PassPerson;
 using trolley_fsa::PathPoint;
 
 namespace
@@ -392,4 +393,148 @@ TEST(Passing, SocialDistanceMustClearTheProtectiveField)
   {
     EXPECT_NE(std::string(e.what()).find("social_distance"), std::string::npos) << e.what();
   }
+}
+
+// ---- the committed pass and the path it is measured on (the crowd's pass/yield alternation) -------
+
+TEST(AssessPass, ShiftIsMeasuredFromWhereTheAssemblyIs)
+{
+  const std::vector<PathPoint> path{ { 0.0, 0.0 }, { 10.0, 0.0 } };
+  const PassLimits lim;
+  // Head-on walker on the next lane, 1.2 m left of the path: right of it the centre must be at
+  // 1.2 - (0.25 + 0.8 + 0.28) = -0.13 m.
+  PassAssessment a = assessPass(*hall(), path, { 3.5, 1.2, kRadius, -1.0, 0.0 }, 0.56, 2.9, 0.4, 0, lim);
+  ASSERT_TRUE(a.passable) << a.why_not;
+  EXPECT_EQ(a.side, -1);
+  EXPECT_NEAR(a.shift, 0.13, 1e-9);
+  // The leader is 0.3 m right of the path already: nothing left to move.
+  a = assessPass(*hall(), path, { 3.5, 1.2, kRadius, -1.0, 0.0 }, 0.56, 2.9, 0.4, 0, lim, -0.3);
+  ASSERT_TRUE(a.passable) << a.why_not;
+  EXPECT_DOUBLE_EQ(a.shift, 0.0);
+  // Non-finite offset: not passable.
+  EXPECT_FALSE(assessPass(*hall(), path, { 3.5, 1.2, kRadius, -1.0, 0.0 }, 0.56, 2.9, 0.4, 0, lim, NAN).passable);
+}
+
+TEST(AssessPass, AStartedPassIsACommitmentUntilEvenTheMinimumDistanceFails)
+{
+  const std::vector<PathPoint> path{ { 0.0, 0.0 }, { 10.0, 0.0 } };
+  const PassLimits lim;  // social 0.8, min_distance 0.6, min_time 1.5, lateral speed 0.3
+  // Met in 1.0 s with 0.13 m still to move: too soon to START passing...
+  const PassPerson walker{ 1.7, 1.2, kRadius, -1.0, 0.0 };
+  PassAssessment a = assessPass(*hall(), path, walker, 0.56, 1.4, 0.4, 0, lim);
+  EXPECT_FALSE(a.passable);
+  EXPECT_NE(a.why_not.find("too soon to move 0.13 m aside"), std::string::npos) << a.why_not;
+  // ...but a pass on that side goes on: the walker is kept at >= 0.6 m without moving further.
+  a = assessPass(*hall(), path, walker, 0.56, 1.4, 0.4, -1, lim);
+  EXPECT_TRUE(a.passable) << a.why_not;
+  EXPECT_EQ(a.side, -1);
+  // The walker steps toward the path (0.5 m left of it): 0.63 m to move for the social distance,
+  // 0.43 m for the minimum one, in 1.0 s at 0.3 m/s: it truly blocks the way, the pass ends.
+  a = assessPass(*hall(), path, { 1.7, 0.5, kRadius, -1.0, 0.0 }, 0.56, 1.4, 0.4, -1, lim);
+  EXPECT_FALSE(a.passable);
+  EXPECT_NE(a.why_not.find("too soon to keep even the minimum distance"), std::string::npos) << a.why_not;
+  // No room at the social distance beside the person: no commitment holds it.
+  a = assessPass(*hall(1.71), path, { 3.0, 0.0, kRadius, 0.0, 0.0 }, 0.56, 2.45, 0.4, 1, lim);
+  EXPECT_FALSE(a.passable);
+  EXPECT_NE(a.why_not.find("no room beside"), std::string::npos) << a.why_not;
+}
+
+TEST(Passing, AHeadOnWalkerOnTheNextLaneIsPassedThroughNotYieldedToHalfWay)
+{
+  // The crowd's walker: 1.2 m left of the path, 1 m/s head-on; the assembly does not get farther aside
+  // than the path (the NMPC's soft terms keep a little less than the social distance). Before: Passing
+  // from 4 m, then Deceleration once met in < pass_min_time (1.5 s) with 0.13 m still to move, then
+  // Waiting until it was beside, and Passing again into the next walker.
+  PassHarness h(hall());
+  int passing = 0;
+  for (int i = 0; i < 40; ++i)
+  {
+    h.walker(17, 3.6 - 0.1 * i, 1.2, -1.0, 0.0);
+    const Decision d = h.step();
+    ASSERT_TRUE(d.mode == Mode::kPassing || d.mode == Mode::kLimitedNavigation || d.mode == Mode::kNavigation)
+        << i << ": " << d.reason;
+    passing += d.mode == Mode::kPassing;
+    if (i == 25)  // 1.1 m ahead, met in 0.5 s: still passed on the right
+    {
+      EXPECT_EQ(d.mode, Mode::kPassing) << d.reason;
+      EXPECT_EQ(d.pass_side, -1);
+    }
+  }
+  EXPECT_GT(passing, 20);
+  EXPECT_NE(h.last.mode, Mode::kPassing) << h.last.reason;  // beside / behind now
+  // Same walk, but at 1.1 m ahead it turns onto the path: the way is truly blocked, Deceleration at once.
+  PassHarness b(hall());
+  for (int i = 0; i < 25; ++i)
+  {
+    b.walker(17, 3.6 - 0.1 * i, 1.2, -1.0, 0.0);
+    ASSERT_EQ(b.step().mode, Mode::kPassing) << i << ": " << b.last.reason;
+  }
+  b.walker(17, 1.1, 0.4, -1.0, -0.3);
+  EXPECT_EQ(b.step().mode, Mode::kDeceleration) << b.last.reason;
+  EXPECT_EQ(b.fired, 19);
+  EXPECT_TRUE(b.last.hold);
+}
+
+TEST(Passing, TheReferencePathKeepsAHeadOnWalkerHeadOnWhileTheNmpcSwerves)
+{
+  // The NMPC's plan swerves right (its last segment at -40 deg, as logged in the crowd while it avoided
+  // an overtaking walker). Extended straight, it turned the walker on the next lane (1.2 m left,
+  // head-on) into one crossing the path: its predicted reach covered the path, "no room" / "too soon to
+  // move 4.8 m aside", a yield. The planner's path ahead (straight on) keeps it head-on: passed. The
+  // hall's free width there: 2.2 m either side of the path (|y| < 2.2).
+  auto swerving = [](PassHarness& h) {
+    h.plan_fresh = true;
+    h.in.have_plan = true;
+    h.in.leader_plan.clear();
+    h.in.follower_plan.clear();
+    double x = 0.0, y = 0.0;
+    for (int k = 0; k < 20; ++k)
+    {
+      const double ang = -0.7 * k / 19.0;  // bending to -40 deg
+      h.in.leader_plan.push_back({ x, y, ang });
+      h.in.follower_plan.push_back({ -1.6 + 0.03 * k, 0.0, 0.0 });
+      x += 0.03 * std::cos(ang);
+      y += 0.03 * std::sin(ang);
+    }
+  };
+  PassHarness plan_only(hall(2.2));
+  swerving(plan_only);
+  plan_only.walker(17, 3.5, 1.2, -1.0, 0.0);
+  EXPECT_EQ(plan_only.step().mode, Mode::kDeceleration) << plan_only.last.reason;
+  PassHarness ref(hall(2.2));
+  swerving(ref);
+  ref.in.reference_path = { { -5.0, 0.0 }, { 0.0, 0.0 }, { 20.0, 0.0 } };
+  ref.walker(17, 3.5, 1.2, -1.0, 0.0);
+  EXPECT_EQ(ref.step().mode, Mode::kPassing) << ref.last.reason;
+  EXPECT_EQ(ref.last.pass_side, -1);
+}
+
+TEST(Passing, PathAheadFollowsTheReferenceUpToACuspAndFallsBackWhenFarFromIt)
+{
+  PassHarness h(hall());
+  h.in.yl = -0.3;  // the leader 0.3 m right of the reference, the stack along +x
+  h.in.yf = -0.3;
+  h.in.reference_path = { { -5.0, 0.0 }, { 1.0, 0.0 }, { 2.0, 0.0 }, { 1.5, 0.0 }, { -3.0, 0.0 } };
+  trolley_fsa::PathAhead p = h.fsa.pathAhead(h.in);
+  ASSERT_TRUE(p.reference);
+  EXPECT_NEAR(p.offset, -0.3, 1e-9);
+  ASSERT_EQ(p.points.size(), 4u);  // projection, (1, 0), (2, 0) = the cusp, then straight on
+  EXPECT_NEAR(p.points[0].x, 0.0, 1e-9);
+  EXPECT_NEAR(p.points[2].x, 2.0, 1e-9);
+  EXPECT_NEAR(p.points[3].x, 0.0 + 4.0 + 0.2 + 1.5 + 1.0, 1e-9);  // rho_max + hysteresis + check length + 1 m
+  EXPECT_NEAR(p.points[3].y, 0.0, 1e-9);
+  // Farther than pass_path_max_offset (1.5 m), or going against it: the ray ahead (no plan).
+  h.in.yl = h.in.yf = -2.0;
+  p = h.fsa.pathAhead(h.in);
+  EXPECT_FALSE(p.reference);
+  EXPECT_DOUBLE_EQ(p.offset, 0.0);
+  h.in.yl = h.in.yf = 0.0;
+  h.in.theta_leader = M_PI;
+  EXPECT_FALSE(h.fsa.pathAhead(h.in).reference);
+  // Bad values: min distance must lie in (protective + hysteresis, social].
+  SelectorParams bad = passing();
+  bad.pass_min_distance = 0.45;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad.pass_min_distance = 0.9;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
