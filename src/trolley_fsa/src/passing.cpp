@@ -105,7 +105,10 @@ PassAssessment assessPass(const trolley::Grid& grid, const std::vector<PathPoint
     Side& sd = sides[i];
     sd.sigma = i == 0 ? 1 : -1;
     const bool keeping = previous_side == sd.sigma;
-    const double e = r + std::max(0.0, sd.sigma * v_n * lim.time_horizon);
+    // A pass in progress does not end on the tracker's velocity noise: keep_speed_tolerance of the
+    // person's lateral speed toward that side is not extrapolated (hysteresis on the lateral motion).
+    const double v_toward = sd.sigma * v_n - (keeping ? lim.keep_speed_tolerance : 0.0);
+    const double e = r + std::max(0.0, v_toward * lim.time_horizon);
     const double needed = e + lim.social_distance + lim.wall_margin + width;
     const double limit = needed + lim.hysteresis + 0.5;
     double wall = limit;

@@ -82,6 +82,10 @@ const trolley::ParamTable<SelectorParams>& selectorParamTable()
                "a pass once started goes on while the person can be kept this far (> protective_distance + "
                "field_hysteresis, <= social_distance)",
                pos)
+          .add("pass_keep_speed_tolerance", &P::pass_keep_speed_tolerance, "m/s",
+               "a pass once started extrapolates the person's lateral speed toward the assembly only beyond this "
+               "(the tracker's noise)",
+               Bounds::between(0.0, 1.0))
           .add("pass_path_max_offset", &P::pass_path_max_offset, "m",
                "the planner's path is the path ahead of the pass assessment while the leader is this close to it",
                Bounds::between(0.0, 10.0));

@@ -106,17 +106,18 @@ struct SelectorParams
   bool ignore_behind_tail{ true };        ///< fields ignore obstacles behind the follower the motion does not approach
 
   // Passing people where there is room (passing.h).
-  bool pass_people{ false };           ///< pass a passable person in front (false: yield as the paper's automaton)
-  double social_distance{ 0.8 };       ///< person's edge to the assembly's edge while passing [m]
-  double passing_speed_scale{ 0.5 };   ///< speed scale while passing in (0, 1] [-]
-  double pass_wall_margin{ 0.15 };     ///< room kept to the map's obstacles beside the passing assembly [m]
-  double pass_check_length{ 1.5 };     ///< the room must exist this far before and after the person [m]
-  double pass_time_horizon{ 3.0 };     ///< the person's lateral motion is predicted over this time [s]
-  double pass_min_time{ 1.5 };         ///< met sooner than this with the path not yet aside: yield [s]
-  double pass_lateral_speed{ 0.3 };    ///< assumed speed of moving the assembly aside [m/s]
-  double pass_hysteresis{ 0.2 };       ///< starting to pass needs this much more room and shift margin [m]
-  double pass_min_distance{ 0.6 };     ///< a pass once started goes on while the person can be kept this far [m]
-  double pass_path_max_offset{ 1.5 };  ///< the planner's path is the path ahead while the leader is this close [m]
+  bool pass_people{ false };                ///< pass a passable person in front (false: yield as the paper's automaton)
+  double social_distance{ 0.8 };            ///< person's edge to the assembly's edge while passing [m]
+  double passing_speed_scale{ 0.5 };        ///< speed scale while passing in (0, 1] [-]
+  double pass_wall_margin{ 0.15 };          ///< room kept to the map's obstacles beside the passing assembly [m]
+  double pass_check_length{ 1.5 };          ///< the room must exist this far before and after the person [m]
+  double pass_time_horizon{ 3.0 };          ///< the person's lateral motion is predicted over this time [s]
+  double pass_min_time{ 1.5 };              ///< met sooner than this with the path not yet aside: yield [s]
+  double pass_lateral_speed{ 0.3 };         ///< assumed speed of moving the assembly aside [m/s]
+  double pass_hysteresis{ 0.2 };            ///< starting to pass needs this much more room and shift margin [m]
+  double pass_min_distance{ 0.6 };          ///< a pass once started goes on while the person can be kept this far [m]
+  double pass_keep_speed_tolerance{ 0.2 };  ///< ...its lateral speed toward the assembly counting beyond this [m/s]
+  double pass_path_max_offset{ 1.5 };       ///< the planner's path is the path ahead while the leader is this close [m]
 
   /// The field distances as the geometry core takes them.
   FieldLimits fieldLimits() const
@@ -126,8 +127,8 @@ struct SelectorParams
   /// The passing limits as passing.h takes them.
   PassLimits passLimits() const
   {
-    return { social_distance, pass_wall_margin,   pass_check_length, pass_time_horizon,
-             pass_min_time,   pass_lateral_speed, pass_hysteresis,   pass_min_distance };
+    return { social_distance,    pass_wall_margin, pass_check_length, pass_time_horizon,        pass_min_time,
+             pass_lateral_speed, pass_hysteresis,  pass_min_distance, pass_keep_speed_tolerance };
   }
 
   /// Throws std::invalid_argument naming the first bad parameter: selectorParamTable().check()

@@ -20,7 +20,9 @@
 /// To START passing (previous_side != sigma) a side is usable when room >= hysteresis and, while the
 /// path still has to move aside (shift > 0), the time to meet t = gap / (v_assembly - v_t) is at least
 /// min_time and shift + hysteresis <= lateral_speed t.
-/// A pass once started (previous_side == sigma) is a commitment: it holds while room >= 0 (the social
+/// A pass once started (previous_side == sigma) is a commitment, with e from the person's lateral speed
+/// toward that side less keep_speed_tolerance (the tracker's noise on a straight walker; a person who
+/// truly turns toward the assembly exceeds it): it holds while room >= 0 (the social
 /// distance still fits beside the person) and the person can still be kept at min_distance, i.e. the
 /// shift needed for min_distance (shift - (social_distance - min_distance)) is 0 or can be made in the
 /// time left (<= lateral_speed t; no min_time). Between min_distance and the social distance the NMPC's
@@ -57,6 +59,7 @@ struct PassLimits
   double lateral_speed{ 0.3 };    ///< assumed speed at which the NMPC moves the assembly aside [m/s]
   double hysteresis{ 0.2 };       ///< starting to pass needs this much more room and shift margin [m]
   double min_distance{ 0.6 };     ///< a pass once started goes on while the person can be kept this far (<= social) [m]
+  double keep_speed_tolerance{ 0.2 };  ///< ...and its lateral speed toward that side counts only beyond this [m/s]
 };
 
 /// The person as the assessment sees it (map frame).

@@ -433,6 +433,19 @@ TEST(AssessPass, AStartedPassIsACommitmentUntilEvenTheMinimumDistanceFails)
   a = assessPass(*hall(), path, { 1.7, 0.5, kRadius, -1.0, 0.0 }, 0.56, 1.4, 0.4, -1, lim);
   EXPECT_FALSE(a.passable);
   EXPECT_NE(a.why_not.find("too soon to keep even the minimum distance"), std::string::npos) << a.why_not;
+  // The tracker's noise on the walker's velocity: 0.15 m/s toward the assembly's side is 0.45 m of reach
+  // over pass_time_horizon, 0.38 m to move for the minimum distance in 1.0 s: that ended the pass a step
+  // after it began. Within keep_speed_tolerance (0.2 m/s) it is not extrapolated: the pass goes on...
+  const PassPerson noisy{ 1.7, 1.2, kRadius, -1.0, -0.15 };
+  PassLimits strict = lim;
+  strict.keep_speed_tolerance = 0.0;
+  EXPECT_FALSE(assessPass(*hall(), path, noisy, 0.56, 1.4, 0.4, -1, strict).passable);
+  a = assessPass(*hall(), path, noisy, 0.56, 1.4, 0.4, -1, lim);
+  EXPECT_TRUE(a.passable) << a.why_not;
+  // ...but not into one who truly turns toward it (0.5 m/s: 0.9 m of reach).
+  a = assessPass(*hall(), path, { 1.7, 1.2, kRadius, -1.0, -0.5 }, 0.56, 1.4, 0.4, -1, lim);
+  EXPECT_FALSE(a.passable);
+  EXPECT_NE(a.why_not.find("too soon to keep even the minimum distance"), std::string::npos) << a.why_not;
   // No room at the social distance beside the person: no commitment holds it.
   a = assessPass(*hall(1.71), path, { 3.0, 0.0, kRadius, 0.0, 0.0 }, 0.56, 2.45, 0.4, 1, lim);
   EXPECT_FALSE(a.passable);
