@@ -85,7 +85,7 @@ pass_lateral_speed: 0.3     # assumed speed at which the NMPC moves the assembly
 pass_hysteresis: 0.2        # starting to pass needs this much more room and shift margin than going on [m]
 pass_min_distance: 0.6      # a pass once started is a commitment: it goes on (no pass_min_time, no hysteresis) while
                             # the social distance still fits beside the person and the person can still be kept this
-                            # far from the assembly in the time left; only then is it a yield [m]; > protective_distance
+                            # far from the assembly in the time left; only then is it a yield [m]; >= protective_distance
                             # + field_hysteresis, <= social_distance (the NMPC's soft people terms close the rest)
 pass_keep_speed_tolerance: 0.2  # ...and, while it goes on, the person's lateral speed toward the assembly counts only
                             # beyond this (over pass_time_horizon): the tracker's noise on straight walkers is

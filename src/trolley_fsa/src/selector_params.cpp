@@ -79,7 +79,7 @@ const trolley::ParamTable<SelectorParams>& selectorParamTable()
           .add("pass_hysteresis", &P::pass_hysteresis, "m",
                "starting to pass needs this much more room and shift margin", nonneg)
           .add("pass_min_distance", &P::pass_min_distance, "m",
-               "a pass once started goes on while the person can be kept this far (> protective_distance + "
+               "a pass once started goes on while the person can be kept this far (>= protective_distance + "
                "field_hysteresis, <= social_distance)",
                pos)
           .add("pass_keep_speed_tolerance", &P::pass_keep_speed_tolerance, "m/s",
@@ -118,16 +118,16 @@ void SelectorParams::validate() const
     throw trolley::ParamError("fsa parameter 'field_hysteresis'",
                               "must keep protective_distance + field_hysteresis below warning_distance, got " +
                                   trolley::formatNumber(field_hysteresis));
-  if (!(pass_min_distance > protective_distance + field_hysteresis) || !(pass_min_distance <= social_distance))
-    throw trolley::ParamError(
-        "fsa parameter 'pass_min_distance'",
-        "must exceed protective_distance + field_hysteresis and be at most social_distance, got " +
-            trolley::formatNumber(pass_min_distance));
   if (!(social_distance > protective_distance + field_hysteresis))
     throw trolley::ParamError("fsa parameter 'social_distance'",
                               "must exceed protective_distance + field_hysteresis (a passed person would stop the "
                               "assembly), got " +
                                   trolley::formatNumber(social_distance));
+  if (!(pass_min_distance >= protective_distance + field_hysteresis) || !(pass_min_distance <= social_distance))
+    throw trolley::ParamError(
+        "fsa parameter 'pass_min_distance'",
+        "must be at least protective_distance + field_hysteresis and at most social_distance, got " +
+            trolley::formatNumber(pass_min_distance));
 }
 
 }  // namespace trolley_fsa
