@@ -83,14 +83,3 @@ pass_time_horizon: 3.0      # the person's lateral (crossing) motion is predicte
 pass_min_time: 1.5          # a person met sooner than this while the path is not yet aside: yield [s]
 pass_lateral_speed: 0.3     # assumed speed at which the NMPC moves the assembly aside [m/s]
 pass_hysteresis: 0.2        # starting to pass needs this much more room and shift margin than going on [m]
-pass_min_distance: 0.6      # a pass once started is a commitment: it goes on (no pass_min_time, no hysteresis) while
-                            # the social distance still fits beside the person and the person can still be kept this
-                            # far from the assembly in the time left; only then is it a yield [m]; >= protective_distance
-                            # + field_hysteresis, <= social_distance (the NMPC's soft people terms close the rest)
-pass_keep_speed_tolerance: 0.2  # ...and, while it goes on, the person's lateral speed toward the assembly counts only
-                            # beyond this (over pass_time_horizon): the tracker's noise on straight walkers is
-                            # +-0.2 m/s, 0.6 m of predicted reach, enough to end a pass one step after it began
-                            # (crowd seed 11: 'keep 0.68 m aside' a step after 'shift 0.46 m') [m/s]
-pass_path_max_offset: 1.5   # the pass assessment measures the people against the planner's path (/trolley/global_path)
-                            # while the leader is this close to it [m]; farther, or no path: the NMPC's plan (which
-                            # swerves: a head-on walker on the next lane then looked like one crossing)

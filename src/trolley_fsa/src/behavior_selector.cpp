@@ -243,7 +243,7 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   const double tx = reverse ? in.xl : in.xf, ty = reverse ? in.yl : in.yf;  // delta = 0 toward it
   if (blocked.empty())
   {
-    const PathAhead path = passing && !reverse ? pathAhead(in) : PathAhead();
+    const std::vector<PathPoint> path = passing && !reverse ? pathAhead(in) : std::vector<PathPoint>();
     std::map<int, Zone> zones;
     for (const ObstacleInput& o : in.obstacles)
     {

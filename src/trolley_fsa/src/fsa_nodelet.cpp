@@ -76,8 +76,7 @@ private:
     obstacles_sub_ = nh.subscribe("/trolley/obstacles", 5, &FsaNodelet::obstaclesCb, this);
     state_sub_ = nh.subscribe("/trolley/state", 5, &FsaNodelet::stateCb, this);
     status_sub_ = nh.subscribe("/trolley/transport/status", 5, &FsaNodelet::statusCb, this);
-    map_sub_ = nh.subscribe("/map", 1, &FsaNodelet::mapCb, this);                    // latched by the map server
-    path_sub_ = nh.subscribe("/trolley/global_path", 1, &FsaNodelet::pathCb, this);  // latched by the planner
+    map_sub_ = nh.subscribe("/map", 1, &FsaNodelet::mapCb, this);  // latched by the map server
     leader_plan_sub_ = nh.subscribe<nav_msgs::Path>(
         "/trolley/nmpc/leader_plan", 2, [this](const nav_msgs::Path::ConstPtr& m) { planCb(m, leader_plan_); });
     follower_plan_sub_ = nh.subscribe<nav_msgs::Path>(
@@ -159,22 +158,6 @@ private:
     input_.map = grid;
     NODELET_INFO("trolley_fsa: map %d x %d cells at %.3f m for passing people", grid->width, grid->height,
                  grid->resolution);
-  }
-
-  /// The planner's reference path: the path ahead of the pass assessment (empty: none, the NMPC's plan).
-  void pathCb(const nav_msgs::Path::ConstPtr& msg)
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    input_.reference_path.clear();
-    if (!msg->header.frame_id.empty() && msg->header.frame_id != "map")
-    {
-      NODELET_WARN_THROTTLE(5.0, "trolley_fsa: /trolley/global_path in frame '%s', expected 'map'; ignored",
-                            msg->header.frame_id.c_str());
-      return;
-    }
-    input_.reference_path.reserve(msg->poses.size());
-    for (const geometry_msgs::PoseStamped& q : msg->poses)
-      input_.reference_path.push_back({ q.pose.position.x, q.pose.position.y });
   }
 
   void stateCb(const trolley_msgs::AssemblyState::ConstPtr& msg)
@@ -412,7 +395,7 @@ private:
   Mode published_mode_{ static_cast<Mode>(255) };
   std::string marker_frame_;
   ros::Publisher behavior_pub_, marker_pub_;
-  ros::Subscriber obstacles_sub_, state_sub_, status_sub_, path_sub_, leader_plan_sub_, follower_plan_sub_, map_sub_;
+  ros::Subscriber obstacles_sub_, state_sub_, status_sub_, leader_plan_sub_, follower_plan_sub_, map_sub_;
   PlanMsg leader_plan_, follower_plan_;
   ros::Timer timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -45,13 +45,12 @@ double freeDistance(const trolley::Grid& grid, double x, double y, double ux, do
 }
 
 PassAssessment assessPass(const trolley::Grid& grid, const std::vector<PathPoint>& path, const PassPerson& person,
-                          double width, double gap, double speed, int previous_side, const PassLimits& lim,
-                          double offset)
+                          double width, double gap, double speed, int previous_side, const PassLimits& lim)
 {
   PassAssessment a;
   const bool finite = std::isfinite(person.x) && std::isfinite(person.y) && std::isfinite(person.vx) &&
                       std::isfinite(person.vy) && std::isfinite(person.radius) && std::isfinite(gap) &&
-                      std::isfinite(speed) && std::isfinite(offset);
+                      std::isfinite(speed);
   if (!finite)
   {
     a.why_not = "no usable position or velocity";
@@ -105,10 +104,7 @@ PassAssessment assessPass(const trolley::Grid& grid, const std::vector<PathPoint
     Side& sd = sides[i];
     sd.sigma = i == 0 ? 1 : -1;
     const bool keeping = previous_side == sd.sigma;
-    // A pass in progress does not end on the tracker's velocity noise: keep_speed_tolerance of the
-    // person's lateral speed toward that side is not extrapolated (hysteresis on the lateral motion).
-    const double v_toward = sd.sigma * v_n - (keeping ? lim.keep_speed_tolerance : 0.0);
-    const double e = r + std::max(0.0, v_toward * lim.time_horizon);
+    const double e = r + std::max(0.0, sd.sigma * v_n * lim.time_horizon);
     const double needed = e + lim.social_distance + lim.wall_margin + width;
     const double limit = needed + lim.hysteresis + 0.5;
     double wall = limit;
@@ -118,29 +114,17 @@ PassAssessment assessPass(const trolley::Grid& grid, const std::vector<PathPoint
       wall = std::min(wall, freeDistance(grid, qx, qy, sd.sigma * nx, sd.sigma * ny, wall));
     }
     sd.room = wall - needed;
-    // Centre of the assembly needed at sigma * (d + sigma (e + social + width / 2)) >= 0 from the path;
-    // it is at `offset` now.
-    sd.shift = std::max(0.0, sd.sigma * (a.lateral - offset) + e + lim.social_distance + 0.5 * width);
+    // Centre of the assembly needed at sigma * (d + sigma (e + social + width / 2)) >= 0 from the path.
+    sd.shift = std::max(0.0, sd.sigma * a.lateral + e + lim.social_distance + 0.5 * width);
     const double margin = keeping ? 0.0 : lim.hysteresis;
     if (sd.room < margin)
     {
       sd.why_not = format("no room beside (%.2f m short)", margin - sd.room);
       continue;
     }
-    if (keeping)
-    {
-      // Committed: on while the person can still be kept at min_distance in the time left.
-      const double keep = std::max(0.0, sd.shift - (lim.social_distance - lim.min_distance));
-      if (keep > 0.0 && std::isfinite(a.time_to_meet) && keep > lim.lateral_speed * a.time_to_meet)
-      {
-        sd.why_not = format("met in %.1f s, too soon to keep even the minimum distance (%.2f m aside)", a.time_to_meet,
-                            keep);
-        continue;
-      }
-    }
     // Still to move aside: there must be time to (head-on people, a fast approach).
-    else if (sd.shift > 0.0 && std::isfinite(a.time_to_meet) &&
-             (a.time_to_meet < lim.min_time || sd.shift + margin > lim.lateral_speed * a.time_to_meet))
+    if (sd.shift > 0.0 && std::isfinite(a.time_to_meet) &&
+        (a.time_to_meet < lim.min_time || sd.shift + margin > lim.lateral_speed * a.time_to_meet))
     {
       sd.why_not = format("met in %.1f s, too soon to move %.2f m aside", a.time_to_meet, sd.shift);
       continue;

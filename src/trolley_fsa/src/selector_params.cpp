@@ -77,18 +77,7 @@ const trolley::ParamTable<SelectorParams>& selectorParamTable()
                "a person met sooner than this while the path is not yet aside is not passed", nonneg)
           .add("pass_lateral_speed", &P::pass_lateral_speed, "m/s", "assumed speed of moving the assembly aside", pos)
           .add("pass_hysteresis", &P::pass_hysteresis, "m",
-               "starting to pass needs this much more room and shift margin", nonneg)
-          .add("pass_min_distance", &P::pass_min_distance, "m",
-               "a pass once started goes on while the person can be kept this far (>= protective_distance + "
-               "field_hysteresis, <= social_distance)",
-               pos)
-          .add("pass_keep_speed_tolerance", &P::pass_keep_speed_tolerance, "m/s",
-               "a pass once started extrapolates the person's lateral speed toward the assembly only beyond this "
-               "(the tracker's noise)",
-               Bounds::between(0.0, 1.0))
-          .add("pass_path_max_offset", &P::pass_path_max_offset, "m",
-               "the planner's path is the path ahead of the pass assessment while the leader is this close to it",
-               Bounds::between(0.0, 10.0));
+               "starting to pass needs this much more room and shift margin", nonneg);
   return t;
 }
 
@@ -123,11 +112,6 @@ void SelectorParams::validate() const
                               "must exceed protective_distance + field_hysteresis (a passed person would stop the "
                               "assembly), got " +
                                   trolley::formatNumber(social_distance));
-  if (!(pass_min_distance >= protective_distance + field_hysteresis) || !(pass_min_distance <= social_distance))
-    throw trolley::ParamError(
-        "fsa parameter 'pass_min_distance'",
-        "must be at least protective_distance + field_hysteresis and at most social_distance, got " +
-            trolley::formatNumber(pass_min_distance));
 }
 
 }  // namespace trolley_fsa

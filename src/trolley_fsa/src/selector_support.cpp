@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "trolley_fsa/behavior_selector.h"
 
@@ -130,68 +129,10 @@ bool BehaviorSelector::reversing(const SelectorInput& in) const
   return reversing_;
 }
 
-PathAhead BehaviorSelector::pathAhead(const SelectorInput& in) const
+std::vector<PathPoint> BehaviorSelector::pathAhead(const SelectorInput& in) const
 {
   const SelectorParams& p = params_;
-  const double reach = p.rho_max + p.hysteresis_rho + p.pass_check_length + 1.0;
-  PathAhead out;
-  // The planner's reference path: the segment nearest to the leader, then onward up to a cusp.
-  const std::vector<PathPoint>& ref = in.reference_path;
-  double best = std::numeric_limits<double>::infinity(), best_u = 0.0, offset = 0.0;
-  std::size_t best_i = 0;
-  for (std::size_t i = 0; i + 1 < ref.size(); ++i)
-  {
-    const double sx = ref[i + 1].x - ref[i].x, sy = ref[i + 1].y - ref[i].y;
-    const double len = std::hypot(sx, sy);
-    if (!(len > 1e-9) || !finite(len) || !finite(ref[i].x) || !finite(ref[i].y))
-      continue;
-    const double ux = sx / len, uy = sy / len, px = in.xl - ref[i].x, py = in.yl - ref[i].y;
-    const double u = std::clamp(px * ux + py * uy, 0.0, len);
-    const double dist = std::hypot(px - u * ux, py - u * uy);
-    if (dist < best)
-    {
-      best = dist;
-      best_i = i;
-      best_u = u;
-      offset = ux * py - uy * px;
-    }
-  }
-  if (best <= p.pass_path_max_offset)
-  {
-    const PathPoint& a = ref[best_i];
-    const PathPoint& b = ref[best_i + 1];
-    const double len = std::hypot(b.x - a.x, b.y - a.y);
-    double ux = (b.x - a.x) / len, uy = (b.y - a.y) / len;
-    // Forward along it: the leader's heading within 90 deg of the segment's direction.
-    if (ux * std::cos(in.theta_leader) + uy * std::sin(in.theta_leader) > 0.0)
-    {
-      out.points.push_back({ a.x + best_u * ux, a.y + best_u * uy });
-      double along = len - best_u;
-      out.points.push_back(b);
-      for (std::size_t j = best_i + 2; j < ref.size() && along < reach; ++j)
-      {
-        const double sx = ref[j].x - ref[j - 1].x, sy = ref[j].y - ref[j - 1].y;
-        const double l = std::hypot(sx, sy);
-        if (!finite(l) || !(l > 1e-9))
-          continue;
-        if (sx * ux + sy * uy < 0.0)
-          break;  // a cusp: the assembly stops there and reverses
-        ux = sx / l;
-        uy = sy / l;
-        out.points.push_back(ref[j]);
-        along += l;
-      }
-      if (along < reach)  // the goal (or the cusp) is near: straight on beyond it
-        out.points.push_back(
-            { out.points.back().x + (reach - along) * ux, out.points.back().y + (reach - along) * uy });
-      out.offset = offset;
-      out.reference = true;
-      return out;
-    }
-  }
-  // Else the NMPC's plan from the leader, or the ray ahead.
-  std::vector<PathPoint>& path = out.points;
-  path.push_back({ in.xl, in.yl });
+  std::vector<PathPoint> path{ { in.xl, in.yl } };
   const double age = in.now - in.plan_stamp;
   bool usable = in.have_plan && in.leader_plan.size() >= 2 && std::isfinite(in.plan_stamp) && age <= p.plan_timeout &&
                 age >= -p.plan_timeout;
@@ -211,12 +152,13 @@ PathAhead BehaviorSelector::pathAhead(const SelectorInput& in) const
   const double len = std::hypot(dx, dy);
   if (!(len > 1e-9))
     return {};
+  const double reach = p.rho_max + p.hysteresis_rho + p.pass_check_length + 1.0;
   path.push_back({ path.back().x + reach * dx / len, path.back().y + reach * dy / len });
-  return out;
+  return path;
 }
 
 PassAssessment BehaviorSelector::assessObstacle(const SelectorInput& in, const ObstacleInput& o, double rho,
-                                                const PathAhead& path) const
+                                                const std::vector<PathPoint>& path) const
 {
   if (o.classification != 1)  // people only: an unknown object may be anything
     return PassAssessment();
@@ -230,8 +172,8 @@ PassAssessment BehaviorSelector::assessObstacle(const SelectorInput& in, const O
   const double width = std::max(b.y_max - b.y_min, 2.0 * geometry_.stack_half_width);
   const double gap = rho - std::max(0.0, b.x_max);  // leader's front to the person's edge
   const auto prev = passes_.find(o.id);
-  return assessPass(*in.map, path.points, { o.x, o.y, o.radius, o.vx, o.vy }, width, gap, std::max(0.0, in.v_leader),
-                    prev == passes_.end() ? 0 : prev->second, params_.passLimits(), path.offset);
+  return assessPass(*in.map, path, { o.x, o.y, o.radius, o.vx, o.vy }, width, gap, std::max(0.0, in.v_leader),
+                    prev == passes_.end() ? 0 : prev->second, params_.passLimits());
 }
 
 }  // namespace trolley_fsa

@@ -103,10 +103,6 @@ TEST_F(FsaBadParamsTest, SocialDistanceInsideTheProtectiveFieldIsFatal)
   ros::param::set("/fsa_social/social_distance", 0.45);  // <= protective 0.4 + hysteresis 0.1
   EXPECT_FALSE(load("/fsa_social"));
   EXPECT_TRUE(fatalSays({ "'social_distance'", "must exceed protective_distance + field_hysteresis" }));
-  // A pass may go on down to pass_min_distance: inside the protective field it would end in a stop.
-  ros::param::set("/fsa_min/pass_min_distance", 0.3);
-  EXPECT_FALSE(load("/fsa_min"));
-  EXPECT_TRUE(fatalSays({ "'pass_min_distance'", "at least protective_distance + field_hysteresis" }));
   ros::param::set("/fsa_pass/pass_people", std::string("yes"));
   EXPECT_FALSE(load("/fsa_pass"));
   EXPECT_TRUE(fatalSays({ "'pass_people'" }));

@@ -18,23 +18,6 @@ import yaml
 from trolley_bringup.soak_runner import NETNS_PREFIX, kill_group, netns_available, read_json, tcp_port_free
 
 TARGET_RATIO, TARGET_DISTANCE = 0.8, 0.5
-REGION_RADIUS = 1.0  # [m] "near the goal": the midpoint this close (time_to_goal_region_s)
-
-
-def time_to_region(series, goal_xy, radius=REGION_RADIUS):
-    """Seconds from the start of motion (as metrics.compute: a robot faster than 0.01 m/s) until the
-    midpoint of the two robots first came within `radius` of the goal; None if it never did. With
-    passing, the NMPC's people terms can hold the assembly beside the goal until the 180 s limit (it
-    is forward-only and cannot back up), so this tells the approach apart from the final stop."""
-    truth = series.get("truth") or []
-    start = next((r[0] for r in truth if 0.5 * (abs(r[7]) + abs(r[8])) > 0.01), None)
-    if start is None or goal_xy is None:
-        return None
-    for r in truth:
-        if r[0] >= start and ((0.5 * (r[1] + r[4]) - goal_xy[0]) ** 2 + (0.5 * (r[2] + r[5]) - goal_xy[1]) ** 2
-                              <= radius * radius):
-            return round(r[0] - start, 2)
-    return None
 
 
 def scenario_with_seed(src, seed, dst):
@@ -68,10 +51,6 @@ def run_once(root, scenario_file, scen, trolleys, pass_people, out_dir, rtf, por
         kill_group(proc, 20.0)
     m = read_json(os.path.join(out_dir, "metrics.json")) or {"outcome": "no metrics.json (hung or crashed)"}
     m["wall_s"] = round(time.monotonic() - t0, 1)
-    series = read_json(os.path.join(out_dir, "series.json")) or {}
-    goal = scen.get("goal") or {}
-    m["time_to_goal_region_s"] = time_to_region(series, (goal["x"], goal["y"]) if "x" in goal and "y" in goal
-                                                else None)
     return m
 
 
@@ -91,7 +70,6 @@ def summary(rows):
                 "contacts": sum(int(m.get("collisions") or 0) for m in ms),
                 "detachments": sum(int(m.get("detachments") or 0) for m in ms),
                 "passings": [m.get("passings") for m in ms], "yields": [m.get("yields") for m in ms],
-                "time_to_goal_region_s": [m.get("time_to_goal_region_s") for m in ms],
                 "outcomes": [m.get("outcome") for m in ms]}
     p, y = side(True), side(False)
     ratio = (p["time_to_goal_s_mean"] / y["time_to_goal_s_mean"]

@@ -106,18 +106,15 @@ struct SelectorParams
   bool ignore_behind_tail{ true };        ///< fields ignore obstacles behind the follower the motion does not approach
 
   // Passing people where there is room (passing.h).
-  bool pass_people{ false };                ///< pass a passable person in front (false: yield as the paper's automaton)
-  double social_distance{ 0.8 };            ///< person's edge to the assembly's edge while passing [m]
-  double passing_speed_scale{ 0.5 };        ///< speed scale while passing in (0, 1] [-]
-  double pass_wall_margin{ 0.15 };          ///< room kept to the map's obstacles beside the passing assembly [m]
-  double pass_check_length{ 1.5 };          ///< the room must exist this far before and after the person [m]
-  double pass_time_horizon{ 3.0 };          ///< the person's lateral motion is predicted over this time [s]
-  double pass_min_time{ 1.5 };              ///< met sooner than this with the path not yet aside: yield [s]
-  double pass_lateral_speed{ 0.3 };         ///< assumed speed of moving the assembly aside [m/s]
-  double pass_hysteresis{ 0.2 };            ///< starting to pass needs this much more room and shift margin [m]
-  double pass_min_distance{ 0.6 };          ///< a pass once started goes on while the person can be kept this far [m]
-  double pass_keep_speed_tolerance{ 0.2 };  ///< ...its lateral speed toward the assembly counting beyond this [m/s]
-  double pass_path_max_offset{ 1.5 };       ///< the planner's path is the path ahead while the leader is this close [m]
+  bool pass_people{ false };          ///< pass a passable person in front (false: yield as the paper's automaton)
+  double social_distance{ 0.8 };      ///< person's edge to the assembly's edge while passing [m]
+  double passing_speed_scale{ 0.5 };  ///< speed scale while passing in (0, 1] [-]
+  double pass_wall_margin{ 0.15 };    ///< room kept to the map's obstacles beside the passing assembly [m]
+  double pass_check_length{ 1.5 };    ///< the room must exist this far before and after the person [m]
+  double pass_time_horizon{ 3.0 };    ///< the person's lateral motion is predicted over this time [s]
+  double pass_min_time{ 1.5 };        ///< met sooner than this with the path not yet aside: yield [s]
+  double pass_lateral_speed{ 0.3 };   ///< assumed speed of moving the assembly aside [m/s]
+  double pass_hysteresis{ 0.2 };      ///< starting to pass needs this much more room and shift margin [m]
 
   /// The field distances as the geometry core takes them.
   FieldLimits fieldLimits() const
@@ -127,8 +124,8 @@ struct SelectorParams
   /// The passing limits as passing.h takes them.
   PassLimits passLimits() const
   {
-    return { social_distance,    pass_wall_margin, pass_check_length, pass_time_horizon,        pass_min_time,
-             pass_lateral_speed, pass_hysteresis,  pass_min_distance, pass_keep_speed_tolerance };
+    return { social_distance, pass_wall_margin,   pass_check_length, pass_time_horizon,
+             pass_min_time,   pass_lateral_speed, pass_hysteresis };
   }
 
   /// Throws std::invalid_argument naming the first bad parameter: selectorParamTable().check()
@@ -186,18 +183,6 @@ struct SelectorInput
 
   /// The static map (/map) for the room beside the path when passing; null or empty: never pass.
   std::shared_ptr<const trolley::Grid> map;
-
-  /// The planner's reference path (/trolley/global_path, map frame; empty: none). The path ahead of the
-  /// pass assessment while the leader is within pass_path_max_offset of it (pathAhead()).
-  std::vector<PathPoint> reference_path;
-};
-
-/// The path ahead of the pass assessment and where the leader is with respect to it.
-struct PathAhead
-{
-  std::vector<PathPoint> points;  ///< >= 2 points, or empty: no direction of travel
-  double offset{ 0.0 };           ///< the leader's signed lateral offset from it, left positive [m]
-  bool reference{ false };        ///< from the planner's reference path (else the NMPC's plan or the ray)
 };
 
 /// The automaton's output (maps onto trolley_msgs/Behavior).
@@ -273,19 +258,15 @@ public:
   /// True when the last update() looked at the ROI mirrored onto the follower (reversing).
   bool lastReversing() const { return reversing_; }
 
-  /// The path ahead of the leader for the pass assessment: the planner's reference path from the
-  /// leader's projection onward (up to a cusp) while the leader is within pass_path_max_offset of it
-  /// and goes along it (forward); else the NMPC's leader plan when usable, else the ray ahead (follower
-  /// -> leader); extended straight beyond rho_max. The reference does not swerve with the NMPC: a head-on walker on the next lane
-  /// stays head-on (with the plan's swerving last segment extended, its velocity turned into a
-  /// crossing one and the pass flipped to a yield).
-  PathAhead pathAhead(const SelectorInput& in) const;
+  /// The path ahead of the leader for the pass assessment: the NMPC's leader plan when usable,
+  /// else the ray ahead (follower -> leader), extended straight beyond rho_max.
+  std::vector<PathPoint> pathAhead(const SelectorInput& in) const;
 
 private:
   /// The pass assessment of obstacle `o` in O1 at edge distance rho (passing.h); not passable
   /// with an empty why_not when `o` is no person.
   PassAssessment assessObstacle(const SelectorInput& in, const ObstacleInput& o, double rho,
-                                const PathAhead& path) const;
+                                const std::vector<PathPoint>& path) const;
 
   /// Conditions evaluated in one step (the table's events).
   struct Events

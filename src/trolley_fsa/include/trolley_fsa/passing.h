@@ -14,23 +14,12 @@
 ///                   max(resolution, 0.15 m) (the map)
 ///   room          = W - e - social_distance - wall_margin - width        (>= 0: the assembly fits)
 ///   shift         = how far the path must move aside so the assembly keeps social_distance from e
-///   shift is measured from where the assembly is: `offset` is its signed lateral offset from the path
-///   (0 when the path starts at the leader, e.g. the NMPC's plan; the leader's offset from the
-///   planner's reference path otherwise).
-/// To START passing (previous_side != sigma) a side is usable when room >= hysteresis and, while the
-/// path still has to move aside (shift > 0), the time to meet t = gap / (v_assembly - v_t) is at least
-/// min_time and shift + hysteresis <= lateral_speed t.
-/// A pass once started (previous_side == sigma) is a commitment, with e from the person's lateral speed
-/// toward that side less keep_speed_tolerance (the tracker's noise on a straight walker; a person who
-/// truly turns toward the assembly exceeds it): it holds while room >= 0 (the social
-/// distance still fits beside the person) and the person can still be kept at min_distance, i.e. the
-/// shift needed for min_distance (shift - (social_distance - min_distance)) is 0 or can be made in the
-/// time left (<= lateral_speed t; no min_time). Between min_distance and the social distance the NMPC's
-/// soft people terms close the gap; the pass ends only when the person truly blocks the way (the
-/// selector's protective field still stops the assembly whatever this says).
-/// The usable side with the smaller shift is taken; the side already being passed is kept while usable.
-/// No map (empty grid): never passable, the selector yields as the paper's automaton does.
-/// social_distance and min_distance are measured from the person's edge to the assembly's edge.
+/// A side is usable when room >= 0 (>= hysteresis to start passing) and, while the path still has to
+/// move aside (shift > 0), the time to meet t = gap / (v_assembly - v_t) is at least min_time and the
+/// shift can be made in it: shift (+ hysteresis to start) <= lateral_speed t. The usable side with
+/// the smaller shift is taken; the side already being passed is kept while usable. No map (empty
+/// grid): never passable, the selector yields as the paper's automaton does.
+/// social_distance is measured from the person's edge to the assembly's edge.
 
 #include <limits>
 #include <string>
@@ -58,8 +47,6 @@ struct PassLimits
   double min_time{ 1.5 };         ///< a person met sooner than this while the path is not yet aside: yield [s]
   double lateral_speed{ 0.3 };    ///< assumed speed at which the NMPC moves the assembly aside [m/s]
   double hysteresis{ 0.2 };       ///< starting to pass needs this much more room and shift margin [m]
-  double min_distance{ 0.6 };     ///< a pass once started goes on while the person can be kept this far (<= social) [m]
-  double keep_speed_tolerance{ 0.2 };  ///< ...and its lateral speed toward that side counts only beyond this [m/s]
 };
 
 /// The person as the assessment sees it (map frame).
@@ -92,11 +79,9 @@ double freeDistance(const trolley::Grid& grid, double x, double y, double ux, do
 /// Assesses passing one person. `path` has >= 2 points (fewer: not passable), `width` is the
 /// assembly's width [m], `gap` the distance from the assembly's front to the person's edge [m],
 /// `speed` the assembly's forward speed [m/s]; `previous_side` the side passed in the last step (0:
-/// the person was not being passed; the stricter entry margins apply), `offset` the assembly's signed
-/// lateral offset from the path (left positive) [m].
+/// the person was not being passed; the stricter entry margins apply).
 PassAssessment assessPass(const trolley::Grid& grid, const std::vector<PathPoint>& path, const PassPerson& person,
-                          double width, double gap, double speed, int previous_side, const PassLimits& limits,
-                          double offset = 0.0);
+                          double width, double gap, double speed, int previous_side, const PassLimits& limits);
 
 }  // namespace trolley_fsa
 
