@@ -8,8 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "trolley_nmpc/closed_loop.h"
-#include "trolley_nmpc/cycle_supervisor.h"
+#include "supervised_loop.h"
 
 using namespace trolley_nmpc;
 
@@ -17,34 +16,10 @@ namespace
 {
 constexpr double kTol = 1e-9;
 
-/// config/base_driver.yaml: linear max_acceleration 1.0, max_deceleration 5.0 [m/s^2], angular 3.0 / 10.0 [rad/s^2].
-DriveLimits baseDriverYaml()
+struct EventStop : public ::testing::Test, test::SupervisedLoop
 {
-  DriveLimits d;
-  d.max_acceleration = 1.0;
-  d.max_deceleration = 5.0;
-  d.max_angular_acceleration = 3.0;
-  d.max_angular_deceleration = 10.0;
-  return d;
-}
-
-struct EventStop : public ::testing::Test
-{
-  EventStop() : controller(params(), trolley::AssemblyParams{}), supervisor(SupervisorSettings{}, controller)
-  {
-    controller.setPath(trackingPath());
-    x = assemblyAt(trackingPath().front(), controller.stackLength());
-  }
-  static NmpcParams params()
-  {
-    NmpcParams p;
-    p.max_cpu_time = 2.0;  // a loaded machine must not change the result
-    p.cold_start_time = 2.0;
-    p.leader_driver = baseDriverYaml();
-    p.follower_driver = baseDriverYaml();
-    return p;
-  }
-  double period() const { return controller.params().control_period; }
+  // config/base_driver.yaml: max_deceleration 5.0 m/s^2, max_angular_deceleration 10.0 rad/s^2.
+  EventStop() : SupervisedLoop(test::driveLimits(5.0, 10.0)) {}
 
   StateInput state(bool valid, double t) const
   {
@@ -89,9 +64,6 @@ struct EventStop : public ::testing::Test
     return d;
   }
 
-  NmpcController controller;
-  CycleSupervisor supervisor;
-  State x{};
   double now{ 100.0 };  ///< the next timer cycle's time (ROS time = wall time: a robot) [s]
 };
 }  // namespace

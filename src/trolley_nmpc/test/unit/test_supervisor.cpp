@@ -8,8 +8,7 @@
 #include <functional>
 #include <limits>
 
-#include "trolley_nmpc/closed_loop.h"
-#include "trolley_nmpc/cycle_supervisor.h"
+#include "supervised_loop.h"
 #include "trolley_common/staleness.h"
 
 using namespace trolley_nmpc;
@@ -19,15 +18,11 @@ namespace
 constexpr double kTol = 1e-9;
 constexpr int kMaxStopCycles = 300;
 
-/// config/base_driver.yaml: linear max_acceleration 1.0, max_deceleration 1.5 [m/s^2], angular 3.0 / 4.0 [rad/s^2].
+/// Drivers with decelerations 1.5 m/s^2 and 4.0 rad/s^2 (config/base_driver.yaml before issue 21; the ramps
+/// below are checked against these limits, whatever the deployed ones are).
 DriveLimits baseDriverYaml()
 {
-  DriveLimits d;
-  d.max_acceleration = 1.0;
-  d.max_deceleration = 1.5;
-  d.max_angular_acceleration = 3.0;
-  d.max_angular_deceleration = 4.0;
-  return d;
+  return test::driveLimits(1.5, 4.0);
 }
 
 bool isZero(const Input& u)
@@ -37,23 +32,9 @@ bool isZero(const Input& u)
 
 /// Closed loop through the supervisor on simulated clocks: ROS time advances by one control period
 /// per cycle; the wall clock by `wall_per_cycle` (= the period on a robot, 1/5 of it at 5x).
-struct Loop : public ::testing::Test
+struct Loop : public ::testing::Test, test::SupervisedLoop
 {
-  Loop() : controller(params(), trolley::AssemblyParams{}), supervisor(SupervisorSettings{}, controller)
-  {
-    controller.setPath(trackingPath());
-    x = assemblyAt(trackingPath().front(), controller.stackLength());
-  }
-  static NmpcParams params()
-  {
-    NmpcParams p;
-    p.max_cpu_time = 2.0;  // a loaded machine must not change the result
-    p.cold_start_time = 2.0;
-    p.leader_driver = baseDriverYaml();
-    p.follower_driver = baseDriverYaml();
-    return p;
-  }
-  double period() const { return controller.params().control_period; }
+  Loop() : SupervisedLoop(baseDriverYaml()) {}
 
   /// The estimator publishes the true state now (valid or not).
   void publishState(bool valid = true, const std::string& status = "")
@@ -150,9 +131,6 @@ struct Loop : public ::testing::Test
     EXPECT_GE(cycles * period(), stop_time - period() - kTol);
   }
 
-  NmpcController controller;
-  CycleSupervisor supervisor;
-  State x{};
   ClockReading now{ 100.0, 5000.0 };
   double wall_per_cycle{ 1.0 / 30.0 };
 };
