@@ -107,8 +107,9 @@ std::optional<SupervisedCycle> CycleSupervisor::onState(const StateInput& state,
   return c;
 }
 
-std::optional<Input> CycleSupervisor::repeatCommand(double now_ros, double max_age) const
+std::optional<Input> CycleSupervisor::repeatCommand(double now_ros) const
 {
+  const double max_age = kRepeatPeriods * controller_.params().control_period;
   if (last_cycle_ros_ < 0.0 || !(now_ros >= last_cycle_ros_) || !(now_ros - last_cycle_ros_ <= max_age))
     return std::nullopt;
   return last_command_;

@@ -149,7 +149,7 @@ void NmpcNodelet::onInit()
   map_sub_ = nh.subscribe("map", 1, &NmpcNodelet::mapCallback, this);
   obstacles_sub_ = nh.subscribe("trolley/obstacles", 2, &NmpcNodelet::obstaclesCallback, this);
   timer_ = nh.createTimer(ros::Duration(1.0 / settings_.rate), &NmpcNodelet::onTimer, this);
-  if (settings_.cmd_repeat_rate > settings_.rate)
+  if (settings_.cmd_repeat_rate > 0.0)  // validate(): above rate
     repeat_timer_ = nh.createTimer(ros::Duration(1.0 / settings_.cmd_repeat_rate), &NmpcNodelet::onRepeat, this);
 }
 
@@ -180,7 +180,7 @@ void NmpcNodelet::stateCallback(const trolley_msgs::AssemblyState::ConstPtr& msg
     return;
   // An invalid state stops both robots at once, not at the next timer cycle (cycle_supervisor.h). Its
   // status carries the last timer cycle's cycle_time: the simulator's lock-step counts timer cycles only.
-  const std::optional<SupervisedCycle> c = supervisor_->onState(in, clocksNow());
+  const std::optional<SupervisedCycle> c = supervisor_->onState(in, in.arrival.at);
   if (!c)
     return;
   NODELET_WARN_THROTTLE(2.0, "trolley_nmpc: %s -> coordinated stop at once (factor %.2f)", c->out.message.c_str(),
@@ -329,8 +329,8 @@ void NmpcNodelet::onRepeat(const ros::TimerEvent&)
   std::lock_guard<std::mutex> lock(mutex_);
   if (!supervisor_)
     return;
-  // Only while the cycles run: 1.5 periods after the last one the drivers' watchdogs see the silence.
-  const std::optional<Input> u = supervisor_->repeatCommand(ros::Time::now().toSec(), 1.5 / settings_.rate);
+  // Only while the cycles run (CycleSupervisor::repeatCommand): then the drivers' watchdogs see the silence.
+  const std::optional<Input> u = supervisor_->repeatCommand(ros::Time::now().toSec());
   if (u)
     publishCommand(*u);
 }

@@ -187,6 +187,10 @@ const trolley::ParamTable<TrackingPathSettings>& trackingPathTable()
 void NodeSettings::validate() const
 {
   nodeSettingsTable().check(*this, "nmpc parameter ");
+  if (cmd_repeat_rate > 0.0 && cmd_repeat_rate <= rate)
+    throw trolley::ParamError("nmpc parameter 'cmd_repeat_rate'", "must be 0 (off) or above 'rate' (" +
+                                                                      trolley::formatNumber(rate) + " Hz), got " +
+                                                                      trolley::formatNumber(cmd_repeat_rate));
 }
 
 }  // namespace trolley_nmpc

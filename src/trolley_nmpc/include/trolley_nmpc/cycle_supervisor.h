@@ -144,11 +144,12 @@ public:
   /// One control cycle at `now`.
   SupervisedCycle cycle(const ClockReading& now);
   /// The command to publish again at `now_ros`, between two cycles: the last cycle's (timer or event),
-  /// while that cycle is at most `max_age` old [s]; none before the first cycle, once the cycles stopped
-  /// (a hung solve, a dead timer: the drivers' cmd_vel watchdogs must see it) or with ROS time gone back.
-  /// Repeating it keeps the last command's arrival at the follower within a fraction of a period of a
-  /// link drop, so its watchdog fires a fixed time after the drop (README deployment).
-  std::optional<Input> repeatCommand(double now_ros, double max_age) const;
+  /// while that cycle is at most kRepeatPeriods control periods old; none before the first cycle, once the
+  /// cycles stopped (a hung solve, a dead timer: the drivers' cmd_vel watchdogs must see it) or with ROS
+  /// time gone back. Repeating it keeps the last command's arrival at the follower within a fraction of a
+  /// period of a link drop, so its watchdog fires a fixed time after the drop (README deployment).
+  std::optional<Input> repeatCommand(double now_ros) const;
+  static constexpr double kRepeatPeriods = 1.5;
 
   const SupervisorSettings& settings() const { return settings_; }
 

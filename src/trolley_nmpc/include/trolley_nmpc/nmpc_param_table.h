@@ -26,7 +26,7 @@ struct NodeSettings
   double people_timeout{ 0.5 };                            ///< /trolley/obstacles older than this is ignored [s]
   double unknown_moving_speed{ 0.3 };                      ///< CLASS_UNKNOWN tracks faster than this are people [m/s]
   /// The last cycle's cmd_vel re-published at this rate between cycles (CycleSupervisor::repeatCommand()); 0:
-  /// only the cycles' own [Hz]
+  /// only the cycles' own; else above `rate` (validate()) [Hz]
   double cmd_repeat_rate{ 0.0 };
 
   /// Throws trolley::ParamError naming the first bad setting (the supervisor's: its validate()).

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "supervised_loop.h"
+#include "trolley_nmpc/nmpc_param_table.h"
 
 using namespace trolley_nmpc;
 
@@ -169,28 +170,50 @@ TEST_F(EventStop, ControllerStopStepsByTheElapsedTimeAfterItsFirstCycle)
 
 TEST_F(EventStop, RepeatsTheLastCycleCommandOnlyWhileTheCyclesRun)
 {
-  const double max_age = 1.5 * period();
-  EXPECT_FALSE(supervisor.repeatCommand(now, max_age).has_value()) << "nothing to repeat before the first cycle";
+  const double max_age = CycleSupervisor::kRepeatPeriods * period();
+  EXPECT_FALSE(supervisor.repeatCommand(now).has_value()) << "nothing to repeat before the first cycle";
   const Input u = drive(1.0);
   const double t_last = now - period();  // the last cycle's time
   for (double dt : { 0.0, period() / 3.0, 2.0 * period() / 3.0, period(), max_age })
   {
-    const std::optional<Input> r = supervisor.repeatCommand(t_last + dt, max_age);
+    const std::optional<Input> r = supervisor.repeatCommand(t_last + dt);
     ASSERT_TRUE(r.has_value()) << "dt " << dt;
     for (int j = 0; j < 4; ++j)
       EXPECT_EQ((*r)[j], u[j]) << "input " << j;
   }
   // The cycles stopped (a hung solve, a dead timer): silence, so the drivers' watchdogs fire.
-  EXPECT_FALSE(supervisor.repeatCommand(t_last + max_age + 1e-3, max_age).has_value());
-  EXPECT_FALSE(supervisor.repeatCommand(t_last - 0.5, max_age).has_value()) << "ROS time went back";
-  EXPECT_FALSE(supervisor.repeatCommand(std::nan(""), max_age).has_value());
+  EXPECT_FALSE(supervisor.repeatCommand(t_last + max_age + 1e-3).has_value());
+  EXPECT_FALSE(supervisor.repeatCommand(t_last - 0.5).has_value()) << "ROS time went back";
+  EXPECT_FALSE(supervisor.repeatCommand(std::nan("")).has_value());
   // An event's stop cycle is the last cycle too: its (reduced) command is what is repeated.
   const double t_event = t_last + 0.5 * period();
   const std::optional<SupervisedCycle> e = supervisor.onState(state(false, t_event), { t_event, t_event });
   ASSERT_TRUE(e.has_value());
-  const std::optional<Input> r = supervisor.repeatCommand(t_event + 0.01, max_age);
+  const std::optional<Input> r = supervisor.repeatCommand(t_event + 0.01);
   ASSERT_TRUE(r.has_value());
   for (int j = 0; j < 4; ++j)
     EXPECT_EQ((*r)[j], e->out.command[j]) << "input " << j;
   EXPECT_LT(std::abs((*r)[0]), std::abs(u[0]));
+}
+
+TEST(CmdRepeatRate, IsOffOrAboveTheControlRate)
+{
+  NodeSettings s;  // rate 30 Hz
+  s.cmd_repeat_rate = 0.0;
+  EXPECT_NO_THROW(s.validate());
+  s.cmd_repeat_rate = 90.0;
+  EXPECT_NO_THROW(s.validate());
+  for (double bad : { 30.0, 20.0 })  // would repeat nothing between cycles: said, not ignored
+  {
+    s.cmd_repeat_rate = bad;
+    try
+    {
+      s.validate();
+      ADD_FAILURE() << "cmd_repeat_rate " << bad << " accepted";
+    }
+    catch (const trolley::ParamError& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("cmd_repeat_rate"), std::string::npos) << e.what();
+    }
+  }
 }
