@@ -55,9 +55,11 @@ void dt1d(const double* f, int n, double* d, int* v, double* z)
   }
 }
 
-/// Distance [cells] along each column from every cell to the nearest site of its column,
-/// saturated at `cap` (cap = farther than cap - 1, or none). Two row-major sweeps (down, up).
-std::vector<uint16_t> columnDistances(const std::vector<uint8_t>& site, int width, int height, uint16_t cap)
+/// Distance [cells] along each column from every cell to the nearest site of its column (a nonzero cell,
+/// or with `zero_sites` a zero one), saturated at `cap` (cap = farther than cap - 1, or none). Two
+/// row-major sweeps (down, up).
+std::vector<uint16_t> columnDistances(const std::vector<uint8_t>& site, int width, int height, uint16_t cap,
+                                      bool zero_sites = false)
 {
   std::vector<uint16_t> g(static_cast<std::size_t>(width) * height);
   std::vector<uint16_t> run(static_cast<std::size_t>(width), cap);
@@ -66,7 +68,7 @@ std::vector<uint16_t> columnDistances(const std::vector<uint8_t>& site, int widt
     const std::size_t row = static_cast<std::size_t>(y) * width;
     for (int x = 0; x < width; ++x)
     {
-      run[x] = site[row + x] ? 0 : static_cast<uint16_t>(std::min<int>(cap, run[x] + 1));
+      run[x] = (site[row + x] == 0) == zero_sites ? 0 : static_cast<uint16_t>(std::min<int>(cap, run[x] + 1));
       g[row + x] = run[x];
     }
   }
@@ -76,7 +78,7 @@ std::vector<uint16_t> columnDistances(const std::vector<uint8_t>& site, int widt
     const std::size_t row = static_cast<std::size_t>(y) * width;
     for (int x = 0; x < width; ++x)
     {
-      run[x] = site[row + x] ? 0 : static_cast<uint16_t>(std::min<int>(cap, run[x] + 1));
+      run[x] = (site[row + x] == 0) == zero_sites ? 0 : static_cast<uint16_t>(std::min<int>(cap, run[x] + 1));
       g[row + x] = std::min(g[row + x], run[x]);
     }
   }
@@ -151,18 +153,15 @@ DistanceField::DistanceField(const Grid& grid, const DistanceFieldParams& params
   const double res = grid.resolution, maxd = params_.max_distance;
   // Only distances below t cells survive the clamp: (D - 0.5) * res >= max_distance beyond.
   const int t = static_cast<int>(std::min(std::ceil(maxd / res + 0.5), static_cast<double>(fullRange(w, h))));
-  std::vector<uint8_t> occ(cells), fre(cells);
+  std::vector<uint8_t> occ(cells);
   for (std::size_t i = 0; i < cells; ++i)
-  {
     occ[i] = grid.data[i] >= params_.occupied_threshold ? 1 : 0;
-    fre[i] = 1 - occ[i];
-  }
   // Free cells: the distance to the nearest occupied cell centre, truncated at t.
   const std::vector<double> d_occ = squaredDistanceTransform(occ, w, h, t);
   // Occupied cells (few, walls a few cells thick): the nearest free cell centre, searched along
   // the row outwards from the cell over the column distances to free cells, until the row offset
   // alone exceeds the best found (exact within t, like the transform).
-  const std::vector<uint16_t> g_free = columnDistances(fre, w, h, static_cast<uint16_t>(t + 1));
+  const std::vector<uint16_t> g_free = columnDistances(occ, w, h, static_cast<uint16_t>(t + 1), true);
   const auto squared_to_free = [&](int x, int y) {
     const std::size_t row = static_cast<std::size_t>(y) * w;
     double best = kInf;
