@@ -133,19 +133,21 @@ WHEEL_ZERO = 0.02 / 0.085  # [rad/s] commanded wheel speed at which a robot's dr
 
 
 def watchdog_fires(run_dir, robot):
-    """Sim times of the driver's watchdog lines ("[ WARN] [wall, sim]: <robot> base driver: watchdog: ...")."""
+    """The driver's watchdog lines ("<robot> base driver: watchdog: ...", config/base_driver.yaml cmd_timeout)
+    in the launches' logs: the sim time of each ("[ WARN] [wall, sim]: ..."), None where a line has none."""
     out = []
-    pat = re.compile(r"\[\s*WARN\]\s*\[\s*([0-9.]+),\s*([0-9.]+)\]:.*%s base driver: watchdog:" % robot)
+    marker = "%s base driver: watchdog:" % robot
+    stamp = re.compile(r"\[\s*WARN\]\s*\[\s*([0-9.]+),\s*([0-9.]+)\]")
     for name in ("leader.log", "follower.log", "follower_restarted.log"):
         try:
             with open(os.path.join(run_dir, name), errors="replace") as f:
                 for line in f:
-                    m = pat.search(line)
-                    if m:
-                        out.append(float(m.group(2)))
+                    if marker in line:
+                        m = stamp.search(line)
+                        out.append(float(m.group(2)) if m else None)
         except OSError:
             pass
-    return sorted(out)
+    return out
 
 
 def timeline(mon, run_dir):
@@ -184,7 +186,7 @@ def timeline(mon, run_dir):
     cmds = mon.get("cmd", {}).get("leader", [])
     if stop is not None:
         out["leader_cmd_first_stop"] = rel(next((c[0] for c in cmds if c[0] >= stop[0]), None))
-    fires = [t for t in watchdog_fires(run_dir, "follower") if t >= t0 - 0.05]
+    fires = sorted(t for t in watchdog_fires(run_dir, "follower") if t is not None and t >= t0 - 0.05)
     out["follower_watchdog"] = rel(fires[0] if fires else None)
     for robot in ("leader", "follower"):
         rows = [w for w in mon.get("wheels", {}).get(robot, []) if w[0] >= t0 - 0.1]
@@ -212,18 +214,8 @@ def timeline(mon, run_dir):
 
 
 def count_watchdog_fires(run_dir):
-    """Lines of the drivers' watchdog (config/base_driver.yaml cmd_timeout) in the launches' logs."""
-    n = {"leader": 0, "follower": 0}
-    for name in ("leader.log", "follower.log", "follower_restarted.log"):
-        try:
-            with open(os.path.join(run_dir, name), errors="replace") as f:
-                for line in f:
-                    for robot in n:
-                        if "%s base driver: watchdog:" % robot in line:
-                            n[robot] += 1
-        except OSError:
-            pass
-    return n
+    """How many watchdog lines each robot's driver logged."""
+    return {robot: len(watchdog_fires(run_dir, robot)) for robot in ("leader", "follower")}
 
 
 def evaluate(fault, run_dir, error, wall_s, scenario, rtf, drop_side):
