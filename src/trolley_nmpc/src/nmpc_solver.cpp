@@ -289,10 +289,14 @@ double NmpcSolver::constraintViolation(const std::vector<double>& z)
   return v;
 }
 
-std::string NmpcSolver::inconsistentBounds() const
+std::string NmpcSolver::inconsistentBounds()
 {
   const int n = problem_.numVariables(), m = problem_.numConstraints();
-  std::vector<double> xl(n), xu(n), gl(m), gu(m);
+  std::vector<double>&xl = bounds_x_l_, &xu = bounds_x_u_, &gl = bounds_g_l_, &gu = bounds_g_u_;
+  xl.resize(n);
+  xu.resize(n);
+  gl.resize(m);
+  gu.resize(m);
   if (!tnlp_->get_bounds_info(n, xl.data(), xu.data(), m, gl.data(), gu.data()))
     return "sizes";
   char buf[96];

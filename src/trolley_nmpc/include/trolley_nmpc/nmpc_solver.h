@@ -78,7 +78,8 @@ private:
   /// Largest violation of the variable and constraint bounds at z (problem_).
   double constraintViolation(const std::vector<double>& z);
   /// The first bound of problem_ with lower > upper (or NaN), described; empty when all bounds can be met.
-  std::string inconsistentBounds() const;
+  /// (Every solve, at the control rate: reads the bounds into bounds_, allocated once per problem size.)
+  std::string inconsistentBounds();
   /// One Ipopt call from the start already set, stopped after budget_s; adds its wall and CPU time
   /// and iterations to `result` and sets its status and status text.
   Ipopt::ApplicationReturnStatus runIpopt(double budget_s, bool reoptimize, SolveResult& result);
@@ -100,6 +101,7 @@ private:
   int rti_iterations_{ 0 };
   double rti_max_violation_{ 1e-3 };
   bool rti_recovery_{ false };
+  std::vector<double> bounds_x_l_, bounds_x_u_, bounds_g_l_, bounds_g_u_;  ///< inconsistentBounds()' scratch
 };
 
 /// Forward-Euler unicycle step of both robots (eq. 1): x + G(x) u dt.
