@@ -53,12 +53,14 @@ format-check:
 	@scripts/check-format $(if $(FORMAT_BASE),--base $(FORMAT_BASE),)
 
 # make soak: the randomized soak and fault campaign (scripts/soak, config/soak.yaml) -> results/soak/summary.json.
-# SOAK_RUNS (default 25: about 30 min here, 58 s per run measured; SOAK_RUNS=200 for the full campaign), SOAK_SEED (master seed).
+# SOAK_RUNS (default 25: about 30 min here, 58 s per run measured; SOAK_RUNS=200 for the full campaign), SOAK_SEED (master seed),
+# SOAK_PROFILE (named overrides in config/soak.yaml, e.g. campaign: lock-step at up to 4x).
 SOAK_RUNS ?= 25
 SOAK_SEED ?= 1
+SOAK_PROFILE ?=
 .PHONY: soak
 soak: build
-	@scripts/soak --runs $(SOAK_RUNS) --seed $(SOAK_SEED)
+	@scripts/soak --runs $(SOAK_RUNS) --seed $(SOAK_SEED) $(if $(SOAK_PROFILE),--profile $(SOAK_PROFILE),)
 
 # make two-machine: the two-machine test bed (scripts/two-machine, needs root): leader, follower and the simulated
 # world in network namespaces; the transport over the robots' link, then the link down 0.3 / 1 / 5 s and a follower
