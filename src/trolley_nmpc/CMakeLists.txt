@@ -32,6 +32,7 @@ add_library(trolley_nmpc_core
   src/nmpc_solver.cpp
   src/mumps_analysis_cache.cpp
   src/ipopt_process_clock.cpp
+  src/heap_retention.cpp
   src/corridor.cpp
   src/nmpc_controller.cpp
   src/cycle_supervisor.cpp

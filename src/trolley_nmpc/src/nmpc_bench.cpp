@@ -1,7 +1,7 @@
 /// nmpc_bench: the closed loop of the tracking experiment (perfect-unicycle plant, no ROS).
 /// Usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy adaptive|monotone] [--max-cpu-time s]
 ///        [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]
-///        [--max-time s] [--no-warm-start] [--no-analysis-cache] [--no-share-pass] [--load [N]]
+///        [--max-time s] [--no-warm-start] [--no-analysis-cache] [--no-heap-retention] [--no-share-pass] [--load [N]]
 ///        [--people N] [--ipopt name value]...
 /// Runs the closed loop (1) as measured (no timer around the linear solver), (2) again with every
 /// MUMPS call timed, for the share of the solve time spent in MUMPS (skipped by --no-share-pass),
@@ -262,6 +262,8 @@ int main(int argc, char** argv)
       trolley_nmpc::setBandOrdering(true);
     else if (a == "--no-analysis-cache")
       trolley_nmpc::setAnalysisCache(false);
+    else if (a == "--no-heap-retention")
+      trolley_nmpc::setHeapRetention(false);
     else if (a == "--no-warm-start")
       cfg.params.warm_start = false;
     else if (a == "--people")
@@ -278,7 +280,7 @@ int main(int argc, char** argv)
           stderr,
           "usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy S] [--max-cpu-time s] [--no-warm-start]\n"
           "       [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]\n"
-          "       [--max-time s] [--no-analysis-cache] [--no-share-pass] [--load [N]]\n"
+          "       [--max-time s] [--no-analysis-cache] [--no-heap-retention] [--no-share-pass] [--load [N]]\n"
           "       [--dump-problems file.jsonl] [--people N] [--w-bearing-hard w]\n"
           "       [--ipopt name value]...\n");
       return 2;

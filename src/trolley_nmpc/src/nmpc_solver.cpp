@@ -82,6 +82,7 @@ State predict(const State& x, const Input& u, double dt)
 
 NmpcSolver::NmpcSolver(const NmpcParams& params) : app_(IpoptApplicationFactory()), tnlp_(new NmpcTnlp(problem_))
 {
+  applyHeapRetention();
   app_->Options()->SetIntegerValue("print_level", 0);
   app_->Options()->SetStringValue("sb", "yes");
   app_->Options()->SetStringValue("print_user_options", "no");

@@ -59,6 +59,20 @@ void setLinearSolverTiming(bool enabled);
 /// libipopt's getrusage clocks (A/B comparison).
 void setIpoptCpuClock(bool enabled);
 
+/// MUMPS allocates its factorization workspace in every JOB = 2 and frees it at the end; with
+/// glibc's defaults the freed top of the heap is given back to the kernel (brk) and the next
+/// factorization faults the same pages in again: ~4 brk calls and ~17 page faults per warm-started
+/// solve (nmpc_bench: 7.5 k page faults per run against 1.7 k), ~8 % of its CPU time. With retention
+/// on (the default) the first NmpcSolver of the process sets glibc's trim threshold to 1 GiB, its
+/// top pad to 16 MiB and its mmap threshold to 32 MiB (mallopt), so freed memory stays with the
+/// process for the next cycle: a process-wide allocator policy, as real-time processes use (the
+/// memory kept is bounded by the largest heap the process ever had). False before the first solver
+/// is built: glibc's defaults stay (A/B comparison: nmpc_bench --no-heap-retention).
+void setHeapRetention(bool enabled);
+
+/// Applies the heap retention once per process if it is enabled (NmpcSolver's constructor).
+void applyHeapRetention();
+
 }  // namespace trolley_nmpc
 
 #endif  // TROLLEY_NMPC_LINEAR_SOLVER_STATS_H
