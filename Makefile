@@ -54,7 +54,7 @@ format-check:
 
 # make soak: the randomized soak and fault campaign (scripts/soak, config/soak.yaml) -> results/soak/summary.json.
 # SOAK_RUNS (default 25: about 30 min here, 58 s per run measured; SOAK_RUNS=200 for the full campaign), SOAK_SEED (master seed),
-# SOAK_PROFILE (named overrides in config/soak.yaml, e.g. campaign: lock-step at up to 4x).
+# SOAK_PROFILE (named overrides in config/soak.yaml, e.g. campaign: lock-step at up to 3x).
 SOAK_RUNS ?= 25
 SOAK_SEED ?= 1
 SOAK_PROFILE ?=

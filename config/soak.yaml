@@ -198,6 +198,7 @@ profiles:
                                # (the behaviour selector waits, nothing gives up), which is not what this checks
     faults_share: 0.5
     fault_types: [localization_dropout, slip_burst, localization_jump]
-  campaign:                    # the 200-run campaign within a session (SOAK_PROFILE=campaign): lock-step at up to
-    run:                       # 4x (the simulator waits for every NMPC cycle, so solve budgets and timeouts
-      real_time_factor: 4.0    # stay in sim time; the stack reaches 3.4-3.7x here, stack_bench)
+  campaign:                    # the long campaign within a session (SOAK_PROFILE=campaign): lock-step at up to
+    run:                       # 3x (the simulator waits for every NMPC cycle, so solve budgets and timeouts
+      real_time_factor: 3.0    # stay in sim time; 3x leaves headroom: at 4x (3.3-3.9 reached) a second busy process
+                               # starved the stack, the simulator ran free of the lock-step and runs failed)
