@@ -83,3 +83,16 @@ pass_time_horizon: 3.0      # the person's lateral (crossing) motion is predicte
 pass_min_time: 1.5          # a person met sooner than this while the path is not yet aside: yield [s]
 pass_lateral_speed: 0.3     # assumed speed at which the NMPC moves the assembly aside [m/s]
 pass_hysteresis: 0.2        # starting to pass needs this much more room and shift margin than going on [m]
+
+# The front against the planned route (not in the paper). The paper's O1 is a 120 deg sector up to rho_max: it holds
+# people walking 2-3 m beside the path, and in a busy hall the sector is never clear for clear_time (the soak's
+# populated runs waited until their time ran out). With the planner's route (/trolley/global_path), an obstacle in O1
+# is "in front" only when it, or its constant-velocity prediction over front_time_horizon, comes within front_corridor
+# (edge to edge) of the assembly moved along the route ahead; the others count as side obstacles (Limited
+# Navigation). The protective fields still stop for anything near a swept body.
+path_front: true            # false: O1 as the paper (every obstacle in the sector is in front)
+front_corridor: 0.8         # [m]; the social distance of passing (issue 19): a person beside the route at least this
+                            # far from the assembly's edge is passed without leaving the route
+front_time_horizon: 2.0     # [s]; a walker 2.8 m beside the route crossing it at 1.4 m/s counts at once
+route_max_offset: 1.5       # [m]; the stack's midpoint farther from the route (a new goal's route not yet
+                            # received, the NMPC far off): O1 as the paper

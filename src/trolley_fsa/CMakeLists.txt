@@ -16,7 +16,7 @@ catkin_package(
     visualization_msgs geometry_msgs nav_msgs trolley_msgs trolley_common)
 
 # Core: plain C++ plus trolley_common's header-only assembly geometry; no ROS include path, no catkin library.
-add_library(trolley_fsa_core src/behavior_selector.cpp src/passing.cpp src/protective_fields.cpp src/selector_params.cpp
+add_library(trolley_fsa_core src/behavior_selector.cpp src/passing.cpp src/path_front.cpp src/protective_fields.cpp src/selector_params.cpp
   src/selector_support.cpp)
 target_include_directories(trolley_fsa_core PUBLIC include ${trolley_common_INCLUDE_DIRS})
 
@@ -42,6 +42,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_protective_fields test/unit/test_protective_fields.cpp)
   target_link_libraries(test_protective_fields trolley_fsa_core GTest::gtest_main)
 
+  catkin_add_gtest(test_path_front test/unit/test_path_front.cpp)
+  target_link_libraries(test_path_front trolley_fsa_core GTest::gtest_main)
   catkin_add_gtest(test_passing test/unit/test_passing.cpp)
   target_compile_definitions(test_passing PRIVATE TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")
   target_link_libraries(test_passing trolley_fsa_core GTest::gtest_main)

@@ -61,7 +61,8 @@ def test_reachable_goals_reached(summary):
 
 
 def test_min_person_distance(summary):
-    d = summary["min_person_distance_m"]
+    # While the assembly moves (soak_summary.evaluate: a person walking up to it at rest is reported only).
+    d = summary["min_person_distance_moving_m"]
     assert d is None or d >= summary["targets"]["min_person_distance_m"], failures(summary, "person")
 
 

@@ -245,6 +245,26 @@ def test_safety_failures_take_the_worse_of_monitor_and_recorder(cfg):
         assert word in joined
 
 
+def test_the_person_distance_is_checked_while_the_assembly_moves(cfg):
+    clean = {"collisions": {}, "detachments": 0, "runaway": {}}
+    # A person walked up to the standing assembly (0.21 m) but kept 0.48 m while it moved: reported, passed.
+    m = {"goal_reached": True, "min_person_distance_m": 0.21, "min_person_distance_moving_m": 0.48}
+    v = sm.evaluate(_run(), m, dict(clean, min_person_distance_m=0.22), RUNNER, cfg)
+    assert v["ok"] and v["min_person_distance_m"] == 0.21 and v["min_person_distance_moving_m"] == 0.48
+    # Too close while moving: failed, and said so.
+    m["min_person_distance_moving_m"] = 0.25
+    v = sm.evaluate(_run(), m, clean, RUNNER, cfg)
+    assert not v["ok"] and "person within 0.25 m while moving" in " ".join(v["failures"])
+    # No moving figure (the recorder died): the distance at any time is checked.
+    v = sm.evaluate(_run(), {"goal_reached": True}, dict(clean, min_person_distance_m=0.21), RUNNER, cfg)
+    assert not v["ok"] and "person within 0.21 m (limit" in " ".join(v["failures"])
+    s = sm.summarize([sm.evaluate(_run(index=i), {"goal_reached": True, "min_person_distance_m": d,
+                                                  "min_person_distance_moving_m": dm}, clean, RUNNER, cfg)
+                      for i, (d, dm) in enumerate([(0.3, 0.9), (0.6, 0.5)])], 1, {}, 1.0, cfg)
+    assert s["min_person_distance_m"] == 0.3 and s["min_person_distance_moving_m"] == 0.5
+    assert s["min_person_distance_moving_run"] == 1
+
+
 def test_no_path_is_unreachable_not_a_failure(cfg):
     mon = {"transport": {"code": 4, "message": "search exhausted"}, "collisions": {}, "runaway": {}}
     v = sm.evaluate(_run(), {"goal_reached": False, "collisions": 0, "detachments": 0}, mon, RUNNER, cfg)

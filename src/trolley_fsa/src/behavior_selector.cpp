@@ -139,6 +139,7 @@ void BehaviorSelector::reset()
   limited_scale_ = 1.0;
   passing_scale_ = 1.0;
   zones_.clear();
+  route_progress_ = RouteProgress();
   reversing_ = false;
   fields_.clear();
   passes_.clear();
@@ -231,6 +232,7 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   double rho_front = std::numeric_limits<double>::infinity(), rho_side = rho_front, rho_pass = rho_front;
   PassAssessment pass;           // of nearest_pass
   std::string front_not_passed;  // why nearest_front is not passed (a person, passing on)
+  bool side_off_route = false;   // nearest_side is in O1 but off the route's corridor
   const bool passing = p.pass_people && in.map && !in.map->empty();
   std::map<int, int> passes;
   // The ROI looks where the assembly goes: ahead of the leader, or behind the follower when reversing
@@ -244,6 +246,9 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   if (blocked.empty())
   {
     const std::vector<PathPoint> path = passing && !reverse ? pathAhead(in) : std::vector<PathPoint>();
+    const std::vector<PathPoint> ahead = routeAhead(in);
+    const trolley::Box& box = geometry_.robot;
+    const double half_width = std::max(0.5 * (box.y_max - box.y_min), geometry_.stack_half_width);
     std::map<int, Zone> zones;
     for (const ObstacleInput& o : in.obstacles)
     {
@@ -253,7 +258,18 @@ Decision BehaviorSelector::update(const SelectorInput& in)
       polar(ox, oy, tx, ty, o.x, o.y, rho, delta);
       rho = std::max(0.0, rho - (finite(o.radius) ? std::max(0.0, o.radius) : 0.0));
       const auto prev = zones_.find(o.id);
-      const Zone z = classify(rho, delta, prev == zones_.end() ? Zone::kOutside : prev->second);
+      const Zone previous = prev == zones_.end() ? Zone::kOutside : prev->second;
+      Zone z = classify(rho, delta, previous);
+      bool off_route = false;
+      if (z == Zone::kFront && !ahead.empty())
+      {
+        // In the sector, but is it in the way? Its edge, now or over the horizon, against the corridor
+        // the assembly sweeps along the route (wider by the radial hysteresis while it was in front).
+        const double reach = half_width + p.front_corridor + (previous == Zone::kFront ? p.hysteresis_rho : 0.0);
+        off_route = predictedClearance(ahead, o.x, o.y, o.radius, o.vx, o.vy, p.front_time_horizon) > reach;
+        if (off_route)
+          z = Zone::kSide;
+      }
       zones[o.id] = z;
       PassAssessment pa;
       if (z == Zone::kFront && passing)
@@ -281,6 +297,7 @@ Decision BehaviorSelector::update(const SelectorInput& in)
       {
         rho_side = rho;
         nearest_side = &o;
+        side_off_route = off_route;
       }
     }
     zones_.swap(zones);  // forget ids no longer reported
@@ -492,6 +509,7 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   };
   auto join = [](const std::string& a, const std::string& b) { return a.empty() ? b : (b.empty() ? a : a + "; " + b); };
   std::string cause;
+  const char* side_where = side_off_route ? " beside the route at %.1f m" : " beside the stack at %.1f m";
   if (mode_ == Mode::kWaiting && ev.at_goal)
     cause = "at goal";
   else if (!blocked.empty())
@@ -522,14 +540,14 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     cause = mode_ == Mode::kPassing ? "passing " + roi_cause(*nearest_pass, "", 0.0) + " " + how
                                     : roi_cause(*nearest_pass, " in front, passable ", 0.0) + how;
     cause = join(cause,
-                 join(nearest_side ? roi_cause(*nearest_side, " beside the stack at %.1f m", rho_side) : std::string(),
+                 join(nearest_side ? roi_cause(*nearest_side, side_where, rho_side) : std::string(),
                       nearest_warning ? field_cause(*nearest_warning, bd_warning, Field::kWarning) : std::string()));
   }
   else if (nearest_side || nearest_warning)
   {
     const ObstacleInput* first = nearest_side ? nearest_side : nearest_warning;
     d.obstacle_id = first->id;
-    cause = join(nearest_side ? roi_cause(*nearest_side, " beside the stack at %.1f m", rho_side) : std::string(),
+    cause = join(nearest_side ? roi_cause(*nearest_side, side_where, rho_side) : std::string(),
                  nearest_warning ? field_cause(*nearest_warning, bd_warning, Field::kWarning) : std::string());
   }
   else if (mode_ == Mode::kWaiting || mode_ == Mode::kDeceleration)

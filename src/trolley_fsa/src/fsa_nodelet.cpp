@@ -81,6 +81,7 @@ private:
         "/trolley/nmpc/leader_plan", 2, [this](const nav_msgs::Path::ConstPtr& m) { planCb(m, leader_plan_); });
     follower_plan_sub_ = nh.subscribe<nav_msgs::Path>(
         "/trolley/nmpc/follower_plan", 2, [this](const nav_msgs::Path::ConstPtr& m) { planCb(m, follower_plan_); });
+    route_sub_ = nh.subscribe("/trolley/global_path", 1, &FsaNodelet::routeCb, this);  // latched by the planner
 
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
     updater_->setHardwareID("trolley_fsa");
@@ -232,6 +233,33 @@ private:
     }
     if (!stamped)
       plan.times.clear();  // all poses share the header's stamp: the selector spaces them by plan_dt
+  }
+
+  /// The planner's route for the front test (path_front.h); an empty path (withdrawn), another frame
+  /// or a non-finite point: no route (O1 as the paper).
+  void routeCb(const nav_msgs::Path::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    input_.route.reset();
+    if (!msg->header.frame_id.empty() && msg->header.frame_id != "map")
+    {
+      NODELET_WARN("trolley_fsa: route in frame '%s', expected 'map'; the front is the paper's sector",
+                   msg->header.frame_id.c_str());
+      return;
+    }
+    auto route = std::make_shared<std::vector<PathPoint>>();
+    route->reserve(msg->poses.size());
+    for (const geometry_msgs::PoseStamped& ps : msg->poses)
+    {
+      if (!std::isfinite(ps.pose.position.x) || !std::isfinite(ps.pose.position.y))
+      {
+        NODELET_WARN("trolley_fsa: route with a non-finite point; the front is the paper's sector");
+        return;
+      }
+      route->push_back({ ps.pose.position.x, ps.pose.position.y });
+    }
+    if (route->size() >= 2)
+      input_.route = route;
   }
 
   /// Hands the latest pair of plans (same stamp) to the selector.
@@ -395,7 +423,7 @@ private:
   Mode published_mode_{ static_cast<Mode>(255) };
   std::string marker_frame_;
   ros::Publisher behavior_pub_, marker_pub_;
-  ros::Subscriber obstacles_sub_, state_sub_, status_sub_, leader_plan_sub_, follower_plan_sub_, map_sub_;
+  ros::Subscriber obstacles_sub_, state_sub_, status_sub_, leader_plan_sub_, follower_plan_sub_, map_sub_, route_sub_;
   PlanMsg leader_plan_, follower_plan_;
   ros::Timer timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -77,7 +77,15 @@ const trolley::ParamTable<SelectorParams>& selectorParamTable()
                "a person met sooner than this while the path is not yet aside is not passed", nonneg)
           .add("pass_lateral_speed", &P::pass_lateral_speed, "m/s", "assumed speed of moving the assembly aside", pos)
           .add("pass_hysteresis", &P::pass_hysteresis, "m",
-               "starting to pass needs this much more room and shift margin", nonneg);
+               "starting to pass needs this much more room and shift margin", nonneg)
+          .add("path_front", &P::path_front,
+               "an obstacle in O1 off the route's corridor counts as a side obstacle (false: O1 as the paper)")
+          .add("front_corridor", &P::front_corridor, "m",
+               "in front: edge within this of the assembly moved along the route", Bounds::between(0.0, 10.0))
+          .add("front_time_horizon", &P::front_time_horizon, "s",
+               "obstacles are predicted at constant velocity over this time", Bounds::between(0.0, 20.0))
+          .add("route_max_offset", &P::route_max_offset, "m",
+               "the stack's midpoint farther than this from the route: O1 as the paper", pos);
   return t;
 }
 

@@ -157,6 +157,38 @@ std::vector<PathPoint> BehaviorSelector::pathAhead(const SelectorInput& in) cons
   return path;
 }
 
+std::vector<PathPoint> BehaviorSelector::routeAhead(const SelectorInput& in)
+{
+  const SelectorParams& p = params_;
+  if (in.route != route_)
+  {
+    route_ = in.route;
+    route_stations_ = route_ ? cumulativeLength(*route_) : std::vector<double>();
+    route_progress_ = RouteProgress();
+  }
+  if (!p.path_front || !route_ || route_->size() < 2)
+    return {};
+  for (const PathPoint& q : *route_)
+    if (!std::isfinite(q.x) || !std::isfinite(q.y))
+      return {};
+  // The stack's midpoint is the route's point; it moves a few centimetres per step, so its projection is
+  // searched within kWindow of the last one (a cusp's return leg passes the same place farther on).
+  constexpr double kWindow = 2.0;  // [m]
+  const double mx = 0.5 * (in.xl + in.xf), my = 0.5 * (in.yl + in.yf);
+  RouteProgress progress = projectOnRoute(*route_, route_stations_, mx, my, route_progress_, kWindow);
+  if (route_progress_.valid && (!progress.valid || progress.offset > p.route_max_offset))
+    progress = projectOnRoute(*route_, route_stations_, mx, my, RouteProgress(), kWindow);  // lost: search all
+  if (!progress.valid || progress.offset > p.route_max_offset)
+  {
+    route_progress_ = RouteProgress();
+    return {};
+  }
+  route_progress_ = progress;
+  const double half_length = 0.5 * std::hypot(in.xl - in.xf, in.yl - in.yf);
+  const double length = half_length + std::max(0.0, geometry_.robot.x_max) + p.rho_max + p.hysteresis_rho;
+  return trolley_fsa::routeAhead(*route_, route_stations_, progress, length);
+}
+
 PassAssessment BehaviorSelector::assessObstacle(const SelectorInput& in, const ObstacleInput& o, double rho,
                                                 const std::vector<PathPoint>& path) const
 {

@@ -119,8 +119,15 @@ def evaluate(run, metrics, monitor, runner, cfg):
     body = [_num(m.get(k)) for k in sorted(m) if re.match(r"min_.*(body|any).*distance", k)]
     body = [b for b in body if b is not None]
     v["min_body_distance_m"] = min(body) if body else None
-    if v["min_person_distance_m"] is not None and v["min_person_distance_m"] < float(checks["min_person_distance_m"]):
-        failures.append("person within %.2f m (limit %.2f m)" % (v["min_person_distance_m"], checks["min_person_distance_m"]))
+    # The check is the distance while the assembly moves (the recorder's min_person_distance_moving_m): a
+    # person walking up to an assembly standing still is reported (min_person_distance_m), not failed, as
+    # the assembly cannot step back; without the recorder's figure, the distance at any time is checked.
+    moving = _num(m.get("min_person_distance_moving_m"))
+    v["min_person_distance_moving_m"] = moving
+    checked = moving if moving is not None else v["min_person_distance_m"]
+    if checked is not None and checked < float(checks["min_person_distance_m"]):
+        failures.append("person within %.2f m%s (limit %.2f m)" % (
+            checked, " while moving" if moving is not None else "", checks["min_person_distance_m"]))
     run_s = monitor.get("runaway") or {}
     runaway = {r: round(s, 2) for r, s in run_s.items() if s > 0.2}
     if monitor.get("runaway_events"):
@@ -180,6 +187,8 @@ def summarize(verdicts, master_seed, generation, wall_s, cfg):
         for k, n in v["collisions"].items():
             coll[k] = coll.get(k, 0) + n
     dists = [(v["min_person_distance_m"], v["index"]) for v in verdicts if v["min_person_distance_m"] is not None]
+    moving = [(v["min_person_distance_moving_m"], v["index"]) for v in verdicts
+              if v.get("min_person_distance_moving_m") is not None]
     bodies = [(v["min_body_distance_m"], v["index"]) for v in verdicts if v.get("min_body_distance_m") is not None]
     faults = {}
     for v in verdicts:
@@ -214,6 +223,8 @@ def summarize(verdicts, master_seed, generation, wall_s, cfg):
         "hung": sum(1 for v in verdicts if v["end"] == "hung"),
         "min_person_distance_m": min(dists)[0] if dists else None,
         "min_person_distance_run": min(dists)[1] if dists else None,
+        "min_person_distance_moving_m": min(moving)[0] if moving else None,
+        "min_person_distance_moving_run": min(moving)[1] if moving else None,
         "min_body_distance_m": min(bodies)[0] if bodies else None,
         "faults_injected": sum(f["injected"] for f in faults.values()),
         "faults_as_expected": sum(f["as_expected"] for f in faults.values()),

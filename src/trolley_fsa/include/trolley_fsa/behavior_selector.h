@@ -33,6 +33,11 @@
 /// (speed limited, no hold; the NMPC keeps the social distance) instead of being waited for. Anything
 /// else in O1, a protective field, a person head-on with too little time, no map or stale data
 /// still decelerate and stop as before; pass_people false is exactly the paper's automaton.
+///
+/// The front against the route (not in the paper; path_front.h): with the planner's route known, an
+/// obstacle in O1 is "in front" only when it, or its prediction over front_time_horizon, comes within
+/// front_corridor of the assembly moved along the route ahead; the others in O1 are side obstacles
+/// (Limited Navigation). path_front false, no route, or the assembly off its route: O1 as the paper.
 
 #include <cstdint>
 #include <map>
@@ -43,6 +48,7 @@
 #include "trolley_common/grid.h"
 #include "trolley_common/param_table.h"
 #include "trolley_fsa/passing.h"
+#include "trolley_fsa/path_front.h"
 #include "trolley_fsa/protective_fields.h"
 
 namespace trolley_fsa
@@ -116,6 +122,12 @@ struct SelectorParams
   double pass_lateral_speed{ 0.3 };   ///< assumed speed of moving the assembly aside [m/s]
   double pass_hysteresis{ 0.2 };      ///< starting to pass needs this much more room and shift margin [m]
 
+  // The front against the planned route (path_front.h).
+  bool path_front{ true };           ///< an obstacle in O1 off the route's corridor counts as a side obstacle
+  double front_corridor{ 0.8 };      ///< "in front": edge within this of the assembly moved along the route [m]
+  double front_time_horizon{ 2.0 };  ///< obstacles are predicted at constant velocity over this time [s]
+  double route_max_offset{ 1.5 };    ///< the stack's midpoint farther than this from the route: O1 as the paper [m]
+
   /// The field distances as the geometry core takes them.
   FieldLimits fieldLimits() const
   {
@@ -183,6 +195,10 @@ struct SelectorInput
 
   /// The static map (/map) for the room beside the path when passing; null or empty: never pass.
   std::shared_ptr<const trolley::Grid> map;
+
+  /// The planner's route (/trolley/global_path: the stack's midpoint, in the order it is driven, cusps
+  /// included); null or fewer than 2 points: O1 as the paper. A new route is a new pointer.
+  std::shared_ptr<const std::vector<PathPoint>> route;
 };
 
 /// The automaton's output (maps onto trolley_msgs/Behavior).
@@ -262,6 +278,12 @@ public:
   /// else the ray ahead (follower -> leader), extended straight beyond rho_max.
   std::vector<PathPoint> pathAhead(const SelectorInput& in) const;
 
+  /// The route ahead of the assembly for the front test: from the projection of the stack's midpoint
+  /// on in.route, rho_max (+ hysteresis and the stack's half length) along it; empty when the route
+  /// is missing, path_front is off or the midpoint is farther than route_max_offset from the route.
+  /// Updates the progress memory (route_progress_).
+  std::vector<PathPoint> routeAhead(const SelectorInput& in);
+
 private:
   /// The pass assessment of obstacle `o` in O1 at edge distance rho (passing.h); not passable
   /// with an empty why_not when `o` is no person.
@@ -298,6 +320,9 @@ private:
   std::map<int, Field> fields_;  ///< previous field per obstacle id (hysteresis memory)
   std::map<int, int> passes_;    ///< side each person was passable on in the last step (hysteresis memory)
   double passing_scale_{ 1.0 };  ///< last speed scale of Passing
+  std::shared_ptr<const std::vector<PathPoint>> route_;  ///< the route of route_stations_ and route_progress_
+  std::vector<double> route_stations_;                   ///< arc length at every route point [m]
+  RouteProgress route_progress_;                         ///< where the stack's midpoint was on route_
 };
 
 }  // namespace trolley_fsa
