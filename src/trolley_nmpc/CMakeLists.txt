@@ -65,6 +65,14 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # Tables vs cfg/Nmpc.cfg (the generated NmpcConfig) and config/nmpc.yaml.
   find_package(yaml-cpp REQUIRED)
+  # Regression runs of the soak on the real maps with the deployed configuration.
+  find_package(trolley_map_server REQUIRED)
+  catkin_add_gtest(test_soak_regressions test/unit/test_soak_regressions.cpp)
+  target_include_directories(test_soak_regressions PRIVATE ${trolley_map_server_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+  target_compile_definitions(test_soak_regressions PRIVATE TROLLEY_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config"
+                             TROLLEY_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../maps")
+  target_link_libraries(test_soak_regressions trolley_nmpc_core ${trolley_map_server_LIBRARIES} ${YAML_CPP_LIBRARIES}
+                        GTest::gtest_main)
   catkin_add_gtest(test_nmpc_param_drift test/unit/test_param_drift.cpp)
   target_include_directories(test_nmpc_param_drift PRIVATE include ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include
                              ${YAML_CPP_INCLUDE_DIR})

@@ -26,6 +26,7 @@
   <test_depend>yaml-cpp</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>trolley_map_server</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>

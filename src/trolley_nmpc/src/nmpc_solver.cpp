@@ -2,6 +2,7 @@
 
 #include <IpSolveStatistics.hpp>
 
+#include "trolley_nmpc/corridor.h"
 #include "trolley_nmpc/linear_solver_stats.h"
 
 #include <algorithm>
@@ -149,6 +150,24 @@ void NmpcSolver::reset()
   tnlp_->clearSolution();
 }
 
+namespace
+{
+/// The workspace slack s_k that makes stage k's corridor rows hold at state x (their largest violation,
+/// 0 when none): the rows are a . p - s_k <= b for the leader, the follower and the stack midpoint.
+double corridorSlack(const NmpcProblem& p, int k, const State& x)
+{
+  const double pts[3][2] = { { x[0], x[1] }, { x[3], x[4] }, { 0.5 * (x[0] + x[3]), 0.5 * (x[1] + x[4]) } };
+  double s = 0.0;
+  for (int j = 0; j < 6; ++j)
+  {
+    const HalfPlane& h = p.halfplanes[k - 1][j];
+    if (h.b < kUnbounded)
+      s = std::max(s, h.ax * pts[j / 2][0] + h.ay * pts[j / 2][1] - h.b);
+  }
+  return s;
+}
+}  // namespace
+
 void NmpcSolver::coldStart(const NmpcProblem& p, std::vector<double>& z) const
 {
   z.assign(static_cast<std::size_t>(p.numVariables()), 0.0);
@@ -186,6 +205,12 @@ void NmpcSolver::coldStart(const NmpcProblem& p, std::vector<double>& z) const
     const double e = std::hypot(x[0] - x[3], x[1] - x[4]) - p.l;
     z[p.ie(k + 1, 0)] = std::abs(e) - e;
     z[p.ie(k + 1, 1)] = std::abs(e) + e;
+    // The corridor slack of the guess: its rows hold at the start. With 0 (as before), a guess that
+    // swings a body past a wall of the corridor started Ipopt 0.9 m infeasible, and from there it crept
+    // (step sizes 1e-2) to max_iter in every cycle: the soak's soak_1_002 (10 trolleys, narrow space, a
+    // 0.45 m forward nudge before a cusp) never moved.
+    if (p.workspace)
+      z[p.is(k + 1)] = corridorSlack(p, k + 1, x);
   }
 }
 
@@ -247,7 +272,7 @@ void NmpcSolver::warmStart(const NmpcProblem& p, double shift)
     if (p.workspace)
     {
       auto is = [&p](int kk) { return p.is(kk); };
-      z[p.is(k)] = at(k, 1, t, is, prev.x);
+      z[p.is(k)] = std::max(at(k, 1, t, is, prev.x), corridorSlack(p, k, x));  // rows hold at the start
       zl[p.is(k)] = at(k, 1, t, is, prev.z_l);
       zu[p.is(k)] = 0.0;
     }
