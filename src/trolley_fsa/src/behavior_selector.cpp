@@ -323,9 +323,13 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     {
       if (!finite(o.x) || !finite(o.y))
         continue;
-      const BodyDistance bd = distanceToSweep(geometry_, swept, o.x, o.y, o.radius);
-      if (!bd.valid)
+      // Where it stands, and (people and moving unknowns) where its velocity takes it over the sweep;
+      // whether it is behind the tail is judged where it stands.
+      const BodyDistance here = distanceToSweep(geometry_, swept, o.x, o.y, o.radius);
+      if (!here.valid)
         continue;
+      const BodyDistance bd = o.classification == 2 ? here
+                                                    : distanceToSweep(geometry_, swept, o.x, o.y, o.radius, o.vx, o.vy);
       if (p.ignore_static && o.classification == 2)
       {
         // The planner plans around static objects; only an imminent contact stops the assembly.
@@ -336,8 +340,8 @@ Decision BehaviorSelector::update(const SelectorInput& in)
         }
         continue;
       }
-      nearest_body = std::min(nearest_body, bd.distance);
-      if (p.ignore_behind_tail && behindTheTail(bd))
+      nearest_body = std::min(nearest_body, here.distance);  // reported: where it stands
+      if (p.ignore_behind_tail && behindTheTail(here))
         continue;  // behind the tail and not approached: the assembly drives away from it
       const auto prev = fields_.find(o.id);
       const Field f = classifyField(bd.distance, prev == fields_.end() ? Field::kNone : prev->second, limits);

@@ -185,31 +185,27 @@ std::vector<AssemblySample> sweepFromVelocity(const AssemblySample& current, dou
 }
 
 BodyDistance distanceToSweep(const BodyGeometry& g, const std::vector<AssemblySample>& sweep, double px, double py,
-                             double radius)
+                             double radius, double vx, double vy)
 {
   BodyDistance best;
   best.distance = std::numeric_limits<double>::infinity();
   if (!std::isfinite(px) || !std::isfinite(py))
     return best;
   const double r = std::isfinite(radius) ? std::max(0.0, radius) : 0.0;
+  if (!std::isfinite(vx) || !std::isfinite(vy))
+    vx = vy = 0.0;
+  constexpr double kMaxSpeed = 2.5;  // [m/s] faster is a tracker's spike, not a walker
+  const double speed = std::hypot(vx, vy);
+  if (speed > kMaxSpeed)
+  {
+    vx *= kMaxSpeed / speed;
+    vy *= kMaxSpeed / speed;
+  }
+  const bool moving = speed > 1e-9;
   for (const AssemblySample& s : sweep)
   {
     if (!finitePose(s.leader) || !finitePose(s.follower))
       continue;
-    Part part = Part::kSide;
-    auto consider = [&](double d, Body body) {
-      d = std::max(0.0, d - r);
-      if (d < best.distance)
-      {
-        best.distance = d;
-        best.body = body;
-        best.part = part;
-        best.t = s.t;
-        best.valid = true;
-      }
-    };
-    consider(boxDistance(g.robot, s.leader, px, py, part), Body::kLeader);
-    consider(boxDistance(g.robot, s.follower, px, py, part), Body::kFollower);
     // The stack: a rigid body between the two rotation centres, x toward the leader.
     const double dx = s.leader.x - s.follower.x, dy = s.leader.y - s.follower.y;
     const double len = std::hypot(dx, dy);
@@ -217,7 +213,26 @@ BodyDistance distanceToSweep(const BodyGeometry& g, const std::vector<AssemblySa
                      len > 1e-9 ? std::atan2(dy, dx) : s.leader.theta };
     const double half = 0.5 * len + g.stack_overhang;
     const trolley::Box stack{ -half, half, -g.stack_half_width, g.stack_half_width };
-    consider(boxDistance(stack, mid, px, py, part), Body::kStack);
+    // The disc where it is now, and where it will be at this sample's time.
+    for (int k = 0; k < (moving ? 2 : 1); ++k)
+    {
+      const double x = k == 0 ? px : px + vx * s.t, y = k == 0 ? py : py + vy * s.t;
+      Part part = Part::kSide;
+      auto consider = [&](double d, Body body) {
+        d = std::max(0.0, d - r);
+        if (d < best.distance)
+        {
+          best.distance = d;
+          best.body = body;
+          best.part = part;
+          best.t = s.t;
+          best.valid = true;
+        }
+      };
+      consider(boxDistance(g.robot, s.leader, x, y, part), Body::kLeader);
+      consider(boxDistance(g.robot, s.follower, x, y, part), Body::kFollower);
+      consider(boxDistance(stack, mid, x, y, part), Body::kStack);
+    }
   }
   return best;
 }

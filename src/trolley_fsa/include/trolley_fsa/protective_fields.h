@@ -110,8 +110,11 @@ std::vector<AssemblySample> sweepFromVelocity(const AssemblySample& current, dou
 
 /// Smallest distance of the disc (centre px, py [m], radius [m], negative taken as 0) to the three
 /// bodies over all samples of the sweep. Ties keep the earliest sample (the current footprint first).
+/// With a velocity (vx, vy) [m/s] the disc is also taken where it will be at each sample's time
+/// (p + v t, the speed capped at 2.5 m/s, non-finite as 0) and the smaller distance counts: a person
+/// walking into the assembly's side enters the field while still a step away.
 BodyDistance distanceToSweep(const BodyGeometry& geometry, const std::vector<AssemblySample>& sweep, double px,
-                             double py, double radius);
+                             double py, double radius, double vx = 0.0, double vy = 0.0);
 
 /// True when the disc is behind the assembly's tail (nearest to the follower's rear or the stack's
 /// follower end) and the sweep does not bring the assembly any nearer (the distance is smallest on

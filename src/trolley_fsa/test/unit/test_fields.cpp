@@ -404,3 +404,35 @@ TEST(Fields, TailSwingingTowardSomeoneBehindCounts)
     }
   }
 }
+
+TEST(Fields, APersonWalkingIntoTheStacksSideEntersTheProtectiveFieldAStepEarlier)
+{
+  // The soak's soak_1_010 (airport, 11 trolleys): a person crossing toward the stack's side at 1.3 m/s
+  // met the protective field (0.4 m) only 0.3 s before contact, and reached 0.17 m while the assembly
+  // still decelerated. Taken where the velocity carries it over the sweep, the same person 0.9 m from
+  // the stack's side stops the assembly at once; standing there, or walking away, it only slows it.
+  const double y = 0.28 + kPersonRadius + 0.9;  // 0.9 m from the stack's side (harness: stack along -x)
+  for (double vy : { 0.0, -1.3, 1.3 })
+  {
+    Harness h;
+    h.person(1, -0.8, y, kPersonRadius);
+    h.in.obstacles[0].vy = vy;
+    const Decision d = h.step();
+    if (vy < 0.0)
+      EXPECT_EQ(d.mode, Mode::kDeceleration) << d.reason;
+    else
+      EXPECT_EQ(d.mode, Mode::kLimitedNavigation) << vy << ": " << d.reason;
+    EXPECT_NEAR(d.body_distance, 0.9, 0.02);  // reported where it stands
+  }
+  // The core: the disc's own motion, capped at 2.5 m/s; a non-finite velocity counts as standing still.
+  Harness h;
+  bool plan = false;
+  const std::vector<trolley_fsa::AssemblySample> sweep = h.fsa.sweep(h.in, plan);
+  const double still = trolley_fsa::distanceToSweep(h.fsa.geometry(), sweep, -0.8, y, kPersonRadius).distance;
+  EXPECT_NEAR(still, 0.9, 0.02);
+  EXPECT_LT(trolley_fsa::distanceToSweep(h.fsa.geometry(), sweep, -0.8, y, kPersonRadius, 0.0, -1.3).distance, 0.1);
+  EXPECT_NEAR(trolley_fsa::distanceToSweep(h.fsa.geometry(), sweep, -0.8, y, kPersonRadius, 0.0, NAN).distance, still,
+              1e-12);
+  EXPECT_GT(trolley_fsa::distanceToSweep(h.fsa.geometry(), sweep, -0.8, y + 3.0, kPersonRadius, 0.0, -30.0).distance,
+            0.0);  // 3.9 m away at 2.5 m/s: 1.4 m left after the 1 s sweep
+}
