@@ -265,6 +265,18 @@ def test_the_person_distance_is_checked_while_the_assembly_moves(cfg):
     assert s["min_person_distance_moving_run"] == 1
 
 
+def test_missed_goals_are_classified_by_cause(cfg):
+    clean = {"collisions": {}, "detachments": 0, "runaway": {}}
+    waiting = {"goal_reached": False, "sim_duration_s": 174.0, "yield_durations_s": [25.2, 57.0, 12.5, 39.7, 36.9]}
+    failing = {"goal_reached": False, "sim_duration_s": 200.0, "yield_durations_s": [3.0], "nmpc_fallbacks": 19}
+    vs = [sm.evaluate(_run(index=i), m, clean, RUNNER, cfg) for i, m in
+          enumerate([waiting, failing, {"goal_reached": False}, {"goal_reached": True, "sim_duration_s": 50.0}])]
+    assert [v.get("miss_cause") for v in vs] == ["waiting", "controller", "other", None]
+    assert vs[0]["waiting_share"] == 0.984 and vs[3]["waiting_share"] == 0.0
+    s = sm.summarize(vs, 1, {}, 1.0, cfg)
+    assert s["goals_missed_by_cause"] == {"waiting": 1, "controller": 1, "hung": 0, "other": 1}
+
+
 def test_no_path_is_unreachable_not_a_failure(cfg):
     mon = {"transport": {"code": 4, "message": "search exhausted"}, "collisions": {}, "runaway": {}}
     v = sm.evaluate(_run(), {"goal_reached": False, "collisions": 0, "detachments": 0}, mon, RUNNER, cfg)

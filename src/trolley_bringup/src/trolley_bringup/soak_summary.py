@@ -77,6 +77,19 @@ def fault_checks(fault_spec, fault_rec, monitor, goal_reached, checks, log_exclu
     return out
 
 
+def miss_cause(v, m):
+    """Why a reachable goal was missed, for the summary: 'waiting' (yielding to people for at least half of
+    the run: the stop-and-wait behaviour in a crowd), 'controller' (NMPC fallbacks, i.e. failed solves),
+    'hung' (the run did not end), else 'other'."""
+    if v.get("end") == "hung":
+        return "hung"
+    if (v.get("waiting_share") or 0.0) >= 0.5:
+        return "waiting"
+    if (_num(m.get("nmpc_fallbacks")) or 0) > 0:
+        return "controller"
+    return "other"
+
+
 def evaluate(run, metrics, monitor, runner, cfg):
     """The verdict of one run (JSON-ready): ok, failures (list of reasons), and its figures."""
     soak = run["soak"]
@@ -148,9 +161,13 @@ def evaluate(run, metrics, monitor, runner, cfg):
     fault = soak.get("fault")
     expects_goal = fault is None or fault.get("expected") == "continue"
     v["reachable"] = not v["unreachable"]
+    # Time spent yielding (the recorder's yield phases) against the run's sim time: why a goal was missed.
+    waited = sum(_num(d) or 0.0 for d in (m.get("yield_durations_s") or []))
+    v["waiting_share"] = round(waited / _num(m["sim_duration_s"]), 3) if _num(m.get("sim_duration_s")) else None
     if v["reachable"] and expects_goal and not v["goal_reached"]:
         failures.append("goal not reached: %s%s" % (m.get("end_reason") or v["end"] or "no end reason",
                                                     ("; transport %s" % v["transport"]) if v["transport"] else ""))
+        v["miss_cause"] = miss_cause(v, m)
     # the fault's expected outcome (a run that ended before the fault's time did not test it: counted apart)
     v["fault_reached"] = fault is not None and monitor.get("fault") is not None
     if fault is not None and not v["fault_reached"]:
@@ -216,6 +233,8 @@ def summarize(verdicts, master_seed, generation, wall_s, cfg):
         "unreachable_by_planner": sum(1 for v in verdicts if v["unreachable"]),
         "goals_reachable": n_reach, "goals_reached": len(reached),
         "goal_rate": round(len(reached) / n_reach, 4) if n_reach else None,
+        "goals_missed_by_cause": {c: sum(1 for v in reachable if not v["goal_reached"] and v.get("miss_cause") == c)
+                                  for c in ("waiting", "controller", "hung", "other")},
         "collisions": coll, "collisions_total": sum(coll.values()),
         "person_contacts": coll.get("person", 0) + coll.get("person_into_stopped_assembly", 0),
         "detachments": sum(v["detachments"] for v in verdicts),
