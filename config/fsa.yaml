@@ -96,3 +96,8 @@ front_corridor: 0.8         # [m]; the social distance of passing (issue 19): a 
 front_time_horizon: 2.0     # [s]; a walker 2.8 m beside the route crossing it at 1.4 m/s counts at once
 route_max_offset: 1.5       # [m]; the stack's midpoint farther from the route (a new goal's route not yet
                             # received, the NMPC far off): O1 as the paper
+gap_margin: 1.0             # [s]; gap acceptance: a person crossing the corridor who will have left it this long
+                            # before the assembly gets there (its distance over the assembly's speed, at least
+                            # gap_min_speed) is not in front: the soak's crowded runs stopped for every crosser 3-4 m
+                            # ahead; 0: off (every person in the corridor within front_time_horizon is in front)
+gap_min_speed: 0.3          # [m/s]; standing in Waiting, a crosser 3 m ahead has 10 s to clear the corridor

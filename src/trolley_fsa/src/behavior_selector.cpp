@@ -249,6 +249,8 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     const std::vector<PathPoint> ahead = routeAhead(in);
     const trolley::Box& box = geometry_.robot;
     const double half_width = std::max(0.5 * (box.y_max - box.y_min), geometry_.stack_half_width);
+    const double travel_speed = 0.5 * (std::fabs(in.v_leader) + std::fabs(in.v_follower));
+    constexpr double kMaxArrival = 15.0;  // [s] the prediction's reach for gap acceptance
     std::map<int, Zone> zones;
     for (const ObstacleInput& o : in.obstacles)
     {
@@ -267,6 +269,16 @@ Decision BehaviorSelector::update(const SelectorInput& in)
         // the assembly sweeps along the route (wider by the radial hysteresis while it was in front).
         const double reach = half_width + p.front_corridor + (previous == Zone::kFront ? p.hysteresis_rho : 0.0);
         off_route = predictedClearance(ahead, o.x, o.y, o.radius, o.vx, o.vy, p.front_time_horizon) > reach;
+        if (!off_route && p.gap_margin > 0.0 && o.classification == 1)
+        {
+          // Gap acceptance: a person crossing the corridor who has left it gap_margin before the assembly
+          // gets to them is not in its way (a standing or along-walking person never leaves it).
+          // They close at the assembly's speed less the person's along the route (a walker coming head-on
+          // meets it sooner, one walking away later).
+          const double speed = std::max(travel_speed - velocityAlong(ahead, o.x, o.y, o.vx, o.vy), p.gap_min_speed);
+          const double arrival = std::min(std::max(0.0, rho - std::max(0.0, box.x_max)) / speed, kMaxArrival);
+          off_route = corridorExit(ahead, o.x, o.y, o.radius, o.vx, o.vy, reach, arrival) + p.gap_margin <= arrival;
+        }
         if (off_route)
           z = Zone::kSide;
       }

@@ -141,4 +141,54 @@ double predictedClearance(const std::vector<PathPoint>& line, double x, double y
   return best - r;
 }
 
+double velocityAlong(const std::vector<PathPoint>& line, double x, double y, double vx, double vy)
+{
+  double best = std::numeric_limits<double>::infinity(), along = 0.0;
+  for (std::size_t i = 0; i + 1 < line.size(); ++i)
+  {
+    double u = 0.0;
+    const double d = projectOnSegment(line[i], line[i + 1], x, y, u);
+    const double dx = line[i + 1].x - line[i].x, dy = line[i + 1].y - line[i].y, len = std::hypot(dx, dy);
+    if (d < best && len > 1e-9)
+    {
+      best = d;
+      along = (vx * dx + vy * dy) / len;
+    }
+  }
+  return std::isfinite(along) ? along : 0.0;
+}
+
+double corridorExit(const std::vector<PathPoint>& line, double x, double y, double radius, double vx, double vy,
+                    double reach, double horizon, double step)
+{
+  if (!std::isfinite(vx) || !std::isfinite(vy))
+    vx = vy = 0.0;
+  const double speed = std::hypot(vx, vy);
+  if (speed > kMaxSpeed)
+  {
+    vx *= kMaxSpeed / speed;
+    vy *= kMaxSpeed / speed;
+  }
+  const double r = std::isfinite(radius) ? std::max(0.0, radius) : 0.0;
+  horizon = std::isfinite(horizon) ? std::max(0.0, horizon) : 0.0;
+  step = std::isfinite(step) && step > 1e-3 ? step : 0.1;
+  bool was_inside = false;
+  double exit = 0.0;  // the time it was last seen leaving (valid while outside after having been inside)
+  for (int i = 0;; ++i)
+  {
+    const double t = std::min(i * step, horizon);
+    const bool inside = distanceToPolyline(line, x + vx * t, y + vy * t) - r <= reach;
+    if (inside)
+    {
+      was_inside = true;
+      exit = std::numeric_limits<double>::infinity();
+    }
+    else if (was_inside && std::isinf(exit))
+      exit = t;
+    if (t >= horizon)
+      break;
+  }
+  return was_inside ? exit : 0.0;
+}
+
 }  // namespace trolley_fsa

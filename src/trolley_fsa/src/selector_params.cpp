@@ -85,7 +85,13 @@ const trolley::ParamTable<SelectorParams>& selectorParamTable()
           .add("front_time_horizon", &P::front_time_horizon, "s",
                "obstacles are predicted at constant velocity over this time", Bounds::between(0.0, 20.0))
           .add("route_max_offset", &P::route_max_offset, "m",
-               "the stack's midpoint farther than this from the route: O1 as the paper", pos);
+               "the stack's midpoint farther than this from the route: O1 as the paper", pos)
+          .add("gap_margin", &P::gap_margin, "s",
+               "a person crossing the corridor who has left it this long before the assembly gets there is not in "
+               "front (0: off)",
+               Bounds::between(0.0, 10.0))
+          .add("gap_min_speed", &P::gap_min_speed, "m/s",
+               "the assembly's speed for that arrival time when slower or standing", Bounds::between(0.05, 2.0));
   return t;
 }
 

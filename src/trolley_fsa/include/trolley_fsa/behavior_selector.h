@@ -127,6 +127,10 @@ struct SelectorParams
   double front_corridor{ 0.8 };      ///< "in front": edge within this of the assembly moved along the route [m]
   double front_time_horizon{ 2.0 };  ///< obstacles are predicted at constant velocity over this time [s]
   double route_max_offset{ 1.5 };    ///< the stack's midpoint farther than this from the route: O1 as the paper [m]
+  /// Gap acceptance: a person crossing the corridor who will have left it this long before the assembly
+  /// gets there (at its speed, at least gap_min_speed) is not in front; 0: off [s]
+  double gap_margin{ 1.0 };
+  double gap_min_speed{ 0.3 };  ///< the assembly's speed for that arrival time when slower (or standing) [m/s]
 
   /// The field distances as the geometry core takes them.
   FieldLimits fieldLimits() const

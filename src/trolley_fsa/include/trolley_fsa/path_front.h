@@ -58,6 +58,18 @@ double distanceToPolyline(const std::vector<PathPoint>& line, double x, double y
 double predictedClearance(const std::vector<PathPoint>& line, double x, double y, double radius, double vx, double vy,
                           double horizon);
 
+/// The component of (vx, vy) along the polyline's direction at its segment nearest to (x, y) [m/s]
+/// (positive: the way the polyline runs); 0 for fewer than 2 points.
+double velocityAlong(const std::vector<PathPoint>& line, double x, double y, double vx, double vy);
+
+/// The time the disc (moving at constant velocity, as in predictedClearance) leaves the band of
+/// `reach` about the polyline for good: the first sample time t in (0, horizon] with the disc beyond
+/// reach and every later sample up to t + `step` too, after it was within reach at some earlier
+/// sample; 0 when it is never within reach, infinity when it is still within reach at the horizon.
+/// Sampled every `step` s (0.1 s: 0.3 m at the 3 m/s cap, less than any band this is used with).
+double corridorExit(const std::vector<PathPoint>& line, double x, double y, double radius, double vx, double vy,
+                    double reach, double horizon, double step = 0.1);
+
 }  // namespace trolley_fsa
 
 #endif  // TROLLEY_FSA_PATH_FRONT_H

@@ -102,10 +102,13 @@ TEST(PathFront, PersonOnTheRouteOrWalkingIntoItStops)
   on.person(1, 3.0, 0.6, 0.25);  // edge 0.35 m from the route's centre line: in the corridor
   EXPECT_EQ(on.step().mode, Mode::kDeceleration);
 
-  Harness crossing;
+  // Walking into the route within the 2 s horizon (gap acceptance off: it is in front).
+  SelectorParams no_gap;
+  no_gap.gap_margin = 0.0;
+  Harness crossing(no_gap);
   crossing.in.route = straightRoute();
   crossing.person(1, 3.0, 2.6, 0.25);
-  crossing.in.obstacles[0].vy = -1.2;  // reaches the route within the 2 s horizon
+  crossing.in.obstacles[0].vy = -1.2;
   EXPECT_EQ(crossing.step().mode, Mode::kDeceleration) << crossing.last.reason;
 
   Harness leaving;
@@ -179,4 +182,45 @@ TEST(PathFront, ReversingAlongTheRouteLooksBehindTheFollower)
     const Decision d = h.step();
     EXPECT_EQ(d.mode, y > 1.0 ? Mode::kLimitedNavigation : Mode::kDeceleration) << y << ": " << d.reason;
   }
+}
+
+TEST(PathFront, GapAcceptanceLetsACrosserPassWhoIsGoneBeforeTheAssemblyGetsThere)
+{
+  // The core: in the band from 1.04 s to 3.29 s (|y| <= 1.35 m at 1.2 m/s from 2.6 m), gone for good after.
+  const std::vector<PathPoint> line{ { -3.0, 0.0 }, { 10.0, 0.0 } };
+  EXPECT_NEAR(trolley_fsa::corridorExit(line, 3.0, 2.6, 0.25, 0.0, -1.2, 1.1, 10.0), 3.3, 1e-9);
+  EXPECT_TRUE(std::isinf(trolley_fsa::corridorExit(line, 3.0, 2.6, 0.25, 0.0, -1.2, 1.1, 2.0)));  // still in at 2 s
+  EXPECT_TRUE(std::isinf(trolley_fsa::corridorExit(line, 3.0, 0.3, 0.25, 0.0, 0.0, 1.1, 10.0)));  // standing on it
+  EXPECT_EQ(trolley_fsa::corridorExit(line, 3.0, 5.0, 0.25, 0.0, 1.0, 1.1, 10.0), 0.0);           // never in it
+  // Walking along it toward the assembly leaves the band only beyond the route's start (through the
+  // assembly, 7.4 s): the selector's arrival time (closing speed 1.4 m/s, 1.75 s) comes first.
+  EXPECT_NEAR(trolley_fsa::corridorExit(line, 3.0, 0.3, 0.25, -1.0, 0.0, 1.1, 10.0), 7.4, 1e-9);
+  EXPECT_NEAR(trolley_fsa::velocityAlong(line, 3.0, 0.3, -1.0, 0.5), -1.0, 1e-12);
+
+  // The selector (moving at 0.4 m/s): the crosser 3 m ahead has left the corridor at 3.3 s, the assembly gets
+  // there after 6.8 s: on in Limited Navigation. Standing on the route, walking along it toward the assembly,
+  // or crossing 1 m ahead (gone at 1.6 s, the assembly there at 1.2 s): in front.
+  struct Case
+  {
+    double x, y, vx, vy;
+    Mode mode;
+  };
+  for (const Case& c :
+       { Case{ 3.0, 2.6, 0.0, -1.2, Mode::kLimitedNavigation }, Case{ 3.0, 0.3, 0.0, 0.0, Mode::kDeceleration },
+         Case{ 3.0, 0.3, -1.0, 0.0, Mode::kDeceleration }, Case{ 1.0, 1.0, 0.0, -1.2, Mode::kDeceleration } })
+  {
+    Harness h;
+    h.in.route = straightRoute();
+    h.person(1, c.x, c.y, 0.25);
+    h.in.obstacles[0].vx = c.vx;
+    h.in.obstacles[0].vy = c.vy;
+    EXPECT_EQ(h.step().mode, c.mode) << c.x << " " << c.y << " " << c.vx << " " << c.vy << ": " << h.last.reason;
+  }
+  // Standing in Waiting for someone on the route: the next crosser 3 m ahead no longer holds it.
+  Harness w;
+  w.in.route = straightRoute();
+  w.enter(Mode::kWaiting);
+  w.person(2, 3.0, 2.6, 0.25);
+  w.in.obstacles[0].vy = -1.2;
+  EXPECT_EQ(w.run(3.5).mode, Mode::kLimitedNavigation) << w.last.reason;
 }
