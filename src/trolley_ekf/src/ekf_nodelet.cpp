@@ -19,6 +19,8 @@
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <cctype>
+#include <cmath>
 #include <string>
 
 #include "trolley_common/ros_conversions.h"
@@ -215,6 +217,25 @@ private:
     report(filter_->addMarker(m.header.stamp.toSec(), z, R, clocksNow()), "marker");
   }
 
+  /// What the filter reports (a sensor stale or never received, a gate streak) is logged when it changes,
+  /// numbers aside, at most once a second, and once when everything is fine again: the state's status
+  /// alone left a 3 s marker occlusion without a log line (the soak's marker_occlusion fault).
+  void logStatusChange(const std::string& status, bool valid, double wall_now)
+  {
+    std::string key;
+    for (char c : status)
+      if (!std::isdigit(static_cast<unsigned char>(c)) && c != '.')
+        key += c;
+    if (key == logged_status_key_ || (!status.empty() && wall_now - logged_status_wall_ < 1.0))
+      return;
+    if (!status.empty())
+      NODELET_WARN("trolley_ekf: %s%s", status.c_str(), valid ? "" : " (state invalid)");
+    else if (!logged_status_key_.empty())
+      NODELET_INFO("trolley_ekf: every input fresh again");
+    logged_status_key_ = key;
+    logged_status_wall_ = wall_now;
+  }
+
   void onTimer(const ros::TimerEvent&)
   {
     const ClockReading clocks = clocksNow();
@@ -256,6 +277,7 @@ private:
     state_pub_.publish(msg);
     last_valid_ = msg.valid;
     last_status_ = msg.status;
+    logStatusChange(msg.status, msg.valid, std::isfinite(clocks.wall) ? clocks.wall : clocks.ros);
 
     if (settings_.publish_tf && est.initialized && now > last_tf_stamp_)
     {
@@ -341,6 +363,8 @@ private:
   ros::Time last_tf_stamp_;
   bool last_valid_{ false };
   std::string last_status_;
+  std::string logged_status_key_;      ///< the status last logged, numbers removed
+  double logged_status_wall_{ -1e9 };  ///< when it was logged [s]
   trolley_ekf::SensorHealthMonitor health_monitor_;
 };
 

@@ -21,7 +21,7 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
-from rosgraph_msgs.msg import Clock
+from rosgraph_msgs.msg import Clock, Log
 from tf2_msgs.msg import TFMessage
 from trolley_msgs.msg import AssemblyState
 
@@ -71,6 +71,8 @@ class EkfNodeletTest(unittest.TestCase):
         self.state_sub = rospy.Subscriber("/trolley/state", AssemblyState, self.on_state, queue_size=50)
         rospy.Subscriber("/tf", TFMessage, self.on_tf, queue_size=50)
         rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diag, queue_size=50)
+        self.stale_log = None
+        rospy.Subscriber("/rosout", Log, self.on_log, queue_size=200)
         self.rng = random.Random(4)
 
     # ---- callbacks ----
@@ -83,6 +85,10 @@ class EkfNodeletTest(unittest.TestCase):
         for t in msg.transforms:
             if t.header.frame_id == "map" and t.child_frame_id == "assembly":
                 self.tf_seen = True
+
+    def on_log(self, msg):
+        if msg.level >= Log.WARN and "trolley_ekf" in msg.msg and "follower pose stale" in msg.msg:
+            self.stale_log = msg.msg
 
     def on_diag(self, msg):
         for s in msg.status:
@@ -191,7 +197,8 @@ class EkfNodeletTest(unittest.TestCase):
             # Until T_END, and on until the stale follower pose and its diagnostic have been seen
             # (with stale_on_both_clocks the EKF also waits for the wall clock, and this loop runs
             # faster than real time), bounded by STALE_WAIT_WALL.
-            if k > steps and ((stale_seen is not None and self.diag_follower_error is not None)
+            if k > steps and ((stale_seen is not None and self.diag_follower_error is not None
+                               and self.stale_log is not None)
                               or time.monotonic() - pose_stop_wall > STALE_WAIT_WALL or t > T_MAX):
                 break
             if t >= POSE_STOP and pose_stop_wall is None:
@@ -256,6 +263,7 @@ class EkfNodeletTest(unittest.TestCase):
         self.assertNotIn("leader pose", stale_seen)
         self.assertTrue(self.tf_seen, "no tf map -> assembly")
         self.assertIsNotNone(self.diag_follower_error, "no ERROR diagnostic for the stale follower pose")
+        self.assertIsNotNone(self.stale_log, "no WARN log line naming the stale follower pose")
 
 
 if __name__ == "__main__":
