@@ -324,6 +324,20 @@ void BaseDriver::update(double now)
     got_counts_ = { { false, false } };
   }
 
+  // Frames lost or late: no complete encoder sample of both wheels for longer than kLateSamplePeriods
+  // cycles while running (below the feedback timeout, which stops the robot). Odometry then integrates
+  // over the gap; the line says why (the soak's CAN frame-loss bursts left no trace in the log).
+  constexpr double kLateSamplePeriods = 2.5;
+  if (all_running && odom_ref_ && now - last_sample_time_ > kLateSamplePeriods * p_.control_period)
+  {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "wheel feedback late: no complete encoder sample of both wheels for %.0f ms (cycle %.0f ms): CAN "
+                  "frames lost or delayed",
+                  1e3 * (now - last_sample_time_), 1e3 * p_.control_period);
+    emit(DriverStatus::kWarn, "feedback_late", text, now);
+  }
+
   // 4. safety: why must the robot stand still? (`hard_error`: a failure, logged as ERROR)
   std::string hard;
   bool hard_error = false;

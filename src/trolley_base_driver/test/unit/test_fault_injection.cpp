@@ -212,6 +212,19 @@ TEST(FaultOutcome, ShortTotalCanLossRidesThrough)
   EXPECT_FALSE(s.logged(DriverStatus::kError, "")) << s.dump();
   EXPECT_GT(s.emu->framesDropped(), 10u);
   EXPECT_TRUE(s.moving());
+  EXPECT_TRUE(s.logged(DriverStatus::kWarn, "wheel feedback late", "lost or delayed")) << s.dump();
+}
+
+TEST(FaultOutcome, PartialCanLossIsLoggedAndRidesThrough)
+{
+  Sim s;
+  s.run(2.0, 0.5);
+  EXPECT_FALSE(s.logged(DriverStatus::kWarn, "wheel feedback late")) << "nothing lost yet\n" << s.dump();
+  s.inject("can_loss fraction=0.5 duration=2.0");
+  s.run(2.5, 0.5);
+  EXPECT_TRUE(s.logged(DriverStatus::kWarn, "wheel feedback late")) << s.dump();
+  EXPECT_GT(s.emu->framesDropped(), 10u);
+  EXPECT_TRUE(s.moving()) << s.driver->holdReason() << "\n" << s.dump();
 }
 
 TEST(FaultOutcome, LongTotalCanLossStopsEverythingThenRecovers)
