@@ -35,6 +35,19 @@ double segmentDistance(const PathPoint& p, const PathPoint& q, const PathPoint& 
 
 constexpr double kMaxSpeed = 3.0;      // [m/s] a tracker velocity beyond this is a spike, not a walker
 constexpr double kBackwardCost = 0.5;  // [m per m] of a projection behind the last one
+/// A velocity as the prediction takes it (non-finite: standing, capped at kMaxSpeed) and a horizon >= 0.
+void sanitizeMotion(double& vx, double& vy, double& horizon)
+{
+  if (!std::isfinite(vx) || !std::isfinite(vy))
+    vx = vy = 0.0;
+  const double speed = std::hypot(vx, vy);
+  if (speed > kMaxSpeed)
+  {
+    vx *= kMaxSpeed / speed;
+    vy *= kMaxSpeed / speed;
+  }
+  horizon = std::isfinite(horizon) ? std::max(0.0, horizon) : 0.0;
+}
 }  // namespace
 
 std::vector<double> cumulativeLength(const std::vector<PathPoint>& route)
@@ -117,16 +130,8 @@ double distanceToPolyline(const std::vector<PathPoint>& line, double x, double y
 double predictedClearance(const std::vector<PathPoint>& line, double x, double y, double radius, double vx, double vy,
                           double horizon)
 {
-  if (!std::isfinite(vx) || !std::isfinite(vy))
-    vx = vy = 0.0;
-  const double speed = std::hypot(vx, vy);
-  if (speed > kMaxSpeed)
-  {
-    vx *= kMaxSpeed / speed;
-    vy *= kMaxSpeed / speed;
-  }
+  sanitizeMotion(vx, vy, horizon);
   const double r = std::isfinite(radius) ? std::max(0.0, radius) : 0.0;
-  horizon = std::isfinite(horizon) ? std::max(0.0, horizon) : 0.0;
   // The centre moves along the segment a-b; its distance to the polyline is the segment-to-segment
   // distance (0 where they cross), exact however fast the obstacle is.
   const PathPoint a{ x, y }, b{ x + vx * horizon, y + vy * horizon };
@@ -161,16 +166,8 @@ double velocityAlong(const std::vector<PathPoint>& line, double x, double y, dou
 double corridorExit(const std::vector<PathPoint>& line, double x, double y, double radius, double vx, double vy,
                     double reach, double horizon, double step)
 {
-  if (!std::isfinite(vx) || !std::isfinite(vy))
-    vx = vy = 0.0;
-  const double speed = std::hypot(vx, vy);
-  if (speed > kMaxSpeed)
-  {
-    vx *= kMaxSpeed / speed;
-    vy *= kMaxSpeed / speed;
-  }
+  sanitizeMotion(vx, vy, horizon);
   const double r = std::isfinite(radius) ? std::max(0.0, radius) : 0.0;
-  horizon = std::isfinite(horizon) ? std::max(0.0, horizon) : 0.0;
   step = std::isfinite(step) && step > 1e-3 ? step : 0.1;
   bool was_inside = false;
   double exit = 0.0;  // the time it was last seen leaving (valid while outside after having been inside)
