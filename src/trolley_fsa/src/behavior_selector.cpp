@@ -340,8 +340,8 @@ Decision BehaviorSelector::update(const SelectorInput& in)
       const BodyDistance here = distanceToSweep(geometry_, swept, o.x, o.y, o.radius);
       if (!here.valid)
         continue;
-      const BodyDistance bd = o.classification == 2 ? here
-                                                    : distanceToSweep(geometry_, swept, o.x, o.y, o.radius, o.vx, o.vy);
+      const bool walks = o.classification != 2 && (o.vx != 0.0 || o.vy != 0.0);  // else the same sweep twice
+      const BodyDistance bd = walks ? distanceToSweep(geometry_, swept, o.x, o.y, o.radius, o.vx, o.vy) : here;
       if (p.ignore_static && o.classification == 2)
       {
         // The planner plans around static objects; only an imminent contact stops the assembly.

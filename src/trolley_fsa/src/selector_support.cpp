@@ -163,14 +163,15 @@ std::vector<PathPoint> BehaviorSelector::routeAhead(const SelectorInput& in)
   if (in.route != route_)
   {
     route_ = in.route;
-    route_stations_ = route_ ? cumulativeLength(*route_) : std::vector<double>();
     route_progress_ = RouteProgress();
+    // Checked once per route, not every step: a route with a non-finite point gets no stations (unusable).
+    const bool finite_route = route_ && std::all_of(route_->begin(), route_->end(), [](const PathPoint& q) {
+                                return std::isfinite(q.x) && std::isfinite(q.y);
+                              });
+    route_stations_ = finite_route ? cumulativeLength(*route_) : std::vector<double>();
   }
-  if (!p.path_front || !route_ || route_->size() < 2)
+  if (!p.path_front || !route_ || route_->size() < 2 || route_stations_.size() != route_->size())
     return {};
-  for (const PathPoint& q : *route_)
-    if (!std::isfinite(q.x) || !std::isfinite(q.y))
-      return {};
   // The stack's midpoint is the route's point; it moves a few centimetres per step, so its projection is
   // searched within kWindow of the last one (a cusp's return leg passes the same place farther on).
   constexpr double kWindow = 2.0;  // [m]
