@@ -101,3 +101,16 @@ gap_margin: 1.0             # [s]; gap acceptance: a person crossing the corrido
                             # gap_min_speed) is not in front: the soak's crowded runs stopped for every crosser 3-4 m
                             # ahead; 0: off (every person in the corridor within front_time_horizon is in front)
 gap_min_speed: 0.3          # [m/s]; standing in Waiting, a crosser 3 m ahead has 10 s to clear the corridor
+
+# Inching (not in the paper): people standing or milling about in the corridor ahead wait for a waiting
+# assembly as much as it waits for them (the soak's crowded narrow-space runs waited until their time ran
+# out). Held in Waiting for inch_after by people or unknown obstacles in front alone (no static object, no
+# protective field, no data problem), all at least inch_distance (+ hysteresis_rho to start) from the ROI
+# origin, also the nearest where its speed toward it takes it in inch_time_horizon: Limited Navigation at
+# inch_speed_scale, until something in front is nearer than inch_distance (Deceleration, Waiting) or the front
+# clears.
+inch_after: 4.0             # [s]; 0: off (wait as the paper's automaton)
+inch_distance: 1.5          # [m]; rho to the nearest front edge (from the leader's rotation centre, the
+                            # follower's when reversing): about 1.1 m from the chassis' edge
+inch_speed_scale: 0.25      # [-]; 0.125 m/s at the soak's 0.5 m/s
+inch_time_horizon: 1.0      # [s]; a walker heading for the assembly at 1.3 m/s is waited for from 3 m

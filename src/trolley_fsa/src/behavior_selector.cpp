@@ -27,6 +27,7 @@ enum class Condition
   kProtectiveClearLong,  ///< no gamma in O1 nor in a protective field for clear_time, something in a warning field
   kPass,                 ///< a passable person in O1, nothing else in O1 nor in a protective field
   kPassClearLong,        ///< kPass, and nothing else in O1 nor in a protective field for clear_time
+  kInch,                 ///< held for inch_after by O1 alone, everything in it at least inch_distance away
 };
 
 /// Guard on top of the condition.
@@ -80,6 +81,7 @@ const Transition kTable[] = {
   { 23, false, Mode::kPassing,             Condition::kWarning,          Guard::kDwell, Mode::kLimitedNavigation },  // pass: the person is in the warning field beside
   { 24, false, Mode::kDeceleration,        Condition::kPass,             Guard::kDwell, Mode::kPassing },            // pass: became passable before the stop
   { 25, false, Mode::kWaiting,             Condition::kPassClearLong,    Guard::kDwell, Mode::kPassing },            // pass: resume by passing a passable person
+  { 26, false, Mode::kWaiting,             Condition::kInch,             Guard::kDwell, Mode::kLimitedNavigation },  // inch: toward people who hold the assembly
 };
 // clang-format on
 
@@ -138,6 +140,9 @@ void BehaviorSelector::reset()
   decel_start_scale_ = 1.0;
   limited_scale_ = 1.0;
   passing_scale_ = 1.0;
+  front_since_ = -1.0;
+  front_last_ = -1e9;
+  inching_ = false;
   zones_.clear();
   route_progress_ = RouteProgress();
   reversing_ = false;
@@ -233,6 +238,8 @@ Decision BehaviorSelector::update(const SelectorInput& in)
   PassAssessment pass;           // of nearest_pass
   std::string front_not_passed;  // why nearest_front is not passed (a person, passing on)
   bool side_off_route = false;   // nearest_side is in O1 but off the route's corridor
+  bool front_static = false;     // a static object is in front (never inched toward)
+  double front_approach = 0.0;   // speed of nearest_front toward the ROI origin [m/s]
   const bool passing = p.pass_people && in.map && !in.map->empty();
   std::map<int, int> passes;
   // The ROI looks where the assembly goes: ahead of the leader, or behind the follower when reversing
@@ -299,8 +306,12 @@ Decision BehaviorSelector::update(const SelectorInput& in)
           continue;
         }
       }
+      front_static = front_static || (z == Zone::kFront && o.classification == 2);
       if (z == Zone::kFront && rho < rho_front)
       {
+        // Inching needs to know whether the nearest one comes toward the ROI origin (then it is waited for).
+        const double cx = o.x - ox, cy = o.y - oy, dist = std::hypot(cx, cy);
+        front_approach = dist > 1e-6 && finite(o.vx) && finite(o.vy) ? -(o.vx * cx + o.vy * cy) / dist : 0.0;
         rho_front = rho;
         nearest_front = &o;
         front_not_passed = pa.why_not;
@@ -376,11 +387,54 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     fields_.clear();
   }
 
+  // Inching (not in the paper): people who stand or mill about in the corridor ahead of a waiting
+  // assembly wait for it as much as it waits for them (the freezing-robot deadlock: in the soak's crowded
+  // narrow-space runs it waited until its time ran out). Held for inch_after by the front alone, with
+  // everything in it at least inch_distance away (+ hysteresis_rho to start), also the nearest's position
+  // predicted over inch_time_horizon, and no static object in it (walkers who come nearer stop it again),
+  // the assembly creeps on in Limited Navigation at inch_speed_scale, so that it shows where it goes; it
+  // stops again (Deceleration) once anything in front is nearer than inch_distance, and the protective
+  // field stops it for anyone near a swept body, as always.
+  // The hold is timed from the first obstacle in front; a front clear for less than clear_time (a track
+  // that flickers, one walker replacing another) does not restart it, as it does not resume Waiting either.
+  if (!blocked.empty() || (nearest_front == nullptr && now - front_last_ > p.clear_time))
+    front_since_ = -1.0;
+  else if (nearest_front != nullptr && front_since_ < 0.0)
+    front_since_ = now;
+  if (nearest_front != nullptr)
+    front_last_ = now;
+  const ObstacleInput* inch_toward = nullptr;
+  std::string not_inched;  // why a waiting assembly does not inch (yet), for the reason
+  if (p.inch_after > 0.0 && nearest_front && front_since_ >= 0.0 && blocked.empty() && !nearest_protective)
+  {
+    // Where the nearest will be: its speed toward the ROI origin over inch_time_horizon (a walker heading for
+    // the assembly is waited for, a standing person's noisy tracked velocity does not stop it every step).
+    const double rho_needed = p.inch_distance + (inching_ ? 0.0 : p.hysteresis_rho);
+    const double rho_predicted = rho_front - std::max(0.0, front_approach) * p.inch_time_horizon;
+    if (front_static)
+      not_inched = "not inched: a static object in front";
+    else if (rho_front < rho_needed)
+      not_inched = format("not inched: nearer than %.1f m", rho_needed);
+    else if (rho_predicted < rho_needed)
+      not_inched = format("not inched: coming closer at %.1f m/s", front_approach);
+    else if (now - front_since_ < p.inch_after)
+      not_inched = format("inching in %.1f s", p.inch_after - (now - front_since_));
+    else if (mode_ == Mode::kWaiting || mode_ == Mode::kLimitedNavigation)
+      inch_toward = nearest_front;  // (Limited: inching, or the front back within clear_time of a flicker)
+  }
+  if (inch_toward)
+  {
+    nearest_front = nullptr;  // held no longer: the front obstacle now limits the speed, as one beside
+    front_not_passed.clear();
+  }
+  inching_ = inch_toward != nullptr;
+
   ev.front = !blocked.empty() || nearest_front != nullptr;
   ev.protective = nearest_protective != nullptr;
   const bool stop = ev.front || ev.protective;
   ev.pass = !stop && nearest_pass != nullptr;
-  ev.side = !stop && !ev.pass && nearest_side != nullptr;
+  ev.inch = !stop && !ev.pass && inch_toward != nullptr;
+  ev.side = !stop && !ev.pass && (nearest_side != nullptr || ev.inch);
   ev.warning = !stop && !ev.pass && nearest_warning != nullptr;
   ev.clear = !stop && !ev.pass && !ev.side && !ev.warning;
   // Detections and data blocks are timed apart: a person must have been out of the region for
@@ -431,6 +485,8 @@ Decision BehaviorSelector::update(const SelectorInput& in)
         return ev.pass;
       case Condition::kPassClearLong:
         return ev.pass && ev.front_clear_for >= p.clear_time;
+      case Condition::kInch:
+        return ev.inch;
     }
     return false;
   };
@@ -471,6 +527,8 @@ Decision BehaviorSelector::update(const SelectorInput& in)
         scale = p.limited_speed_scale;
       if (nearest_warning && !stop)
         scale = std::min(scale, warningSpeedScale(bd_warning.distance, limits));
+      if (ev.inch)
+        scale = std::min(scale, p.inch_speed_scale);
       if (std::isfinite(scale))
         limited_scale_ = scale;
       d.speed_scale = limited_scale_;
@@ -544,6 +602,11 @@ Decision BehaviorSelector::update(const SelectorInput& in)
                             : std::string();
     if (!front_not_passed.empty())
       front += " (not passed: " + front_not_passed + ")";
+    // Why it does not inch: in Waiting, also when it will ("inching in 2.1 s"); decelerating, only why not.
+    const bool inch_later = not_inched.rfind("inching in", 0) == 0;
+    if (nearest_front && !not_inched.empty() &&
+        (mode_ == Mode::kWaiting || (mode_ == Mode::kDeceleration && !inch_later)))
+      front += " (" + not_inched + ")";
     cause = join(front, nearest_protective ? field_cause(*nearest_protective, bd_protective, Field::kProtective)
                                            : std::string());
   }
@@ -559,12 +622,21 @@ Decision BehaviorSelector::update(const SelectorInput& in)
                  join(nearest_side ? roi_cause(*nearest_side, side_where, rho_side) : std::string(),
                       nearest_warning ? field_cause(*nearest_warning, bd_warning, Field::kWarning) : std::string()));
   }
-  else if (nearest_side || nearest_warning)
+  else if (inch_toward || nearest_side || nearest_warning)
   {
-    const ObstacleInput* first = nearest_side ? nearest_side : nearest_warning;
+    const ObstacleInput* first = inch_toward ? inch_toward : (nearest_side ? nearest_side : nearest_warning);
     d.obstacle_id = first->id;
-    cause = join(nearest_side ? roi_cause(*nearest_side, side_where, rho_side) : std::string(),
-                 nearest_warning ? field_cause(*nearest_warning, bd_warning, Field::kWarning) : std::string());
+    // "inching toward person 2 behind (reversing) at 2.3 m (held 4.0 s)"
+    const std::string inch = inch_toward
+                                 ? "inching toward " +
+                                       roi_cause(*inch_toward,
+                                                 reversing_ ? " behind (reversing) at %.1f m" : " in front at %.1f m",
+                                                 rho_front) +
+                                       format(" (held %.1f s), speed %.2f", now - front_since_, p.inch_speed_scale)
+                                 : std::string();
+    cause = join(inch,
+                 join(nearest_side ? roi_cause(*nearest_side, side_where, rho_side) : std::string(),
+                      nearest_warning ? field_cause(*nearest_warning, bd_warning, Field::kWarning) : std::string()));
   }
   else if (mode_ == Mode::kWaiting || mode_ == Mode::kDeceleration)
     cause = format("region clear for %.1f s (resume after %.1f s)", ev.clear_for,

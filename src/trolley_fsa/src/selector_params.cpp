@@ -91,7 +91,19 @@ const trolley::ParamTable<SelectorParams>& selectorParamTable()
                "front (0: off)",
                Bounds::between(0.0, 10.0))
           .add("gap_min_speed", &P::gap_min_speed, "m/s",
-               "the assembly's speed for that arrival time when slower or standing", Bounds::between(0.05, 2.0));
+               "the assembly's speed for that arrival time when slower or standing", Bounds::between(0.05, 2.0))
+          .add("inch_after", &P::inch_after, "s",
+               "held in Waiting this long by people or unknown obstacles in front alone, all far enough: inch toward "
+               "them (0: off)",
+               Bounds::between(0.0, 600.0))
+          .add("inch_distance", &P::inch_distance, "m",
+               "inch only while the nearest front edge is at least this far (plus hysteresis_rho to start)",
+               Bounds::between(0.5, 10.0))
+          .add("inch_speed_scale", &P::inch_speed_scale, "-", "speed scale while inching", Bounds::between(0.01, 1.0))
+          .add("inch_time_horizon", &P::inch_time_horizon, "s",
+               "the nearest front obstacle must stay beyond inch_distance at its speed toward the assembly over this "
+               "time",
+               Bounds::between(0.0, 10.0));
   return t;
 }
 

@@ -252,6 +252,24 @@ TEST(FaultOutcome, LatencySpikeBelowTheTimeoutsRidesThrough)
   EXPECT_TRUE(s.moving());
 }
 
+TEST(FaultOutcome, LatencySpikeOfSeveralCyclesIsLoggedAndRidesThrough)
+{
+  // The soak's latency fault (20-80 ms each way): at its onset the samples stop for the round trip (the
+  // delayed SYNC, then the delayed TPDOs), longer than 2.5 control periods, so the driver says so; the
+  // robot keeps driving.
+  for (const char* fault :
+       { "latency delay=0.02 duration=2.0", "latency delay=0.05 duration=2.0", "latency delay=0.08 duration=2.0" })
+  {
+    Sim s;
+    s.run(1.0, 0.5);
+    s.inject(fault);
+    s.run(2.5, 0.5);
+    EXPECT_TRUE(s.logged(DriverStatus::kWarn, "wheel feedback late")) << fault << "\n" << s.dump();
+    EXPECT_EQ(s.hold_cycles, 0) << fault << "\n" << s.dump();
+    EXPECT_TRUE(s.moving()) << fault;
+  }
+}
+
 TEST(FaultOutcome, LatencySpikeBeyondTheTimeoutsStopsThenRecovers)
 {
   Sim s;

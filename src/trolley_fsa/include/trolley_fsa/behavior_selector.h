@@ -132,6 +132,15 @@ struct SelectorParams
   double gap_margin{ 1.0 };
   double gap_min_speed{ 0.3 };  ///< the assembly's speed for that arrival time when slower (or standing) [m/s]
 
+  // Inching toward people who hold the assembly (not in the paper; the freezing-robot deadlock).
+  /// Held in Waiting this long by people or unknown obstacles in front (nothing else), all at least
+  /// inch_distance away, also the nearest where its speed toward the assembly takes it in inch_time_horizon:
+  /// Limited Navigation at inch_speed_scale toward them until one is nearer than inch_distance; 0: off [s]
+  double inch_after{ 4.0 };
+  double inch_distance{ 1.5 };      ///< nearest front edge (rho) to inch toward; + hysteresis_rho to start [m]
+  double inch_speed_scale{ 0.25 };  ///< speed scale while inching, in (0, 1] [-]
+  double inch_time_horizon{ 1.0 };  ///< the nearest front obstacle is predicted this far at its approach speed [s]
+
   /// The field distances as the geometry core takes them.
   FieldLimits fieldLimits() const
   {
@@ -303,6 +312,7 @@ private:
     bool protective{ false };       ///< something in a protective field (whatever the ROI says)
     bool warning{ false };          ///< something in a warning field, nothing in O1 nor a protective field
     bool pass{ false };             ///< a passable person in O1, nothing else in O1 nor in a protective field
+    bool inch{ false };             ///< held long enough by what is in O1 alone, all of it far enough: inch toward it
     bool clear{ false };            ///< nothing in O and nothing in any field
     bool stopped{ false };          ///< both robots' speeds near 0
     double clear_for{ 0.0 };        ///< time O has been clear [s]
@@ -324,6 +334,9 @@ private:
   std::map<int, Field> fields_;  ///< previous field per obstacle id (hysteresis memory)
   std::map<int, int> passes_;    ///< side each person was passable on in the last step (hysteresis memory)
   double passing_scale_{ 1.0 };  ///< last speed scale of Passing
+  double front_since_{ -1.0 };   ///< since when O1 has held the assembly (breaks < clear_time ignored); < 0: not [s]
+  double front_last_{ -1e9 };    ///< last time something was in O1 (before inching) [s]
+  bool inching_{ false };        ///< the last step inched toward what is in O1
   std::shared_ptr<const std::vector<PathPoint>> route_;  ///< the route of route_stations_ and route_progress_
   std::vector<double> route_stations_;                   ///< arc length at every route point [m]
   RouteProgress route_progress_;                         ///< where the stack's midpoint was on route_

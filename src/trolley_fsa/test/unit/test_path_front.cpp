@@ -154,7 +154,9 @@ TEST(PathFront, WithoutAUsableRouteTheSectorDecides)
 
 TEST(PathFront, AWaitingAssemblyResumesWhenThePersonStepsOffTheRoute)
 {
-  Harness h;
+  SelectorParams p;
+  p.inch_after = 0.0;  // waits for the person on the route (no inching toward them)
+  Harness h(p);
   h.in.route = straightRoute();
   h.enter(Mode::kWaiting);  // person 1 on the route 2 m ahead
   h.person(1, 2.0, 0.0, 0.25);
