@@ -2,10 +2,15 @@
 /// Usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy adaptive|monotone] [--max-cpu-time s]
 ///        [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]
 ///        [--max-time s] [--no-warm-start] [--no-analysis-cache] [--no-heap-retention] [--no-share-pass] [--load [N]]
-///        [--people N] [--ipopt name value]...
-/// Runs the closed loop (1) as measured (no timer around the linear solver), (2) again with every
-/// MUMPS call timed, for the share of the solve time spent in MUMPS (skipped by --no-share-pass),
-/// (3) with --load, once more beside N busy child processes (default 1; each spins on a core).
+///        [--people N] [--repetitions N] [--ipopt name value]...
+/// Runs the closed loop (1) as measured (no timer around the linear solver), --repetitions times (default
+/// 5; the loop is deterministic, its solve times are pooled), (2) again with every MUMPS call timed, for
+/// the share of the solve time spent in MUMPS (skipped by --no-share-pass), (3) with --load, the
+/// repetitions once more beside N busy child processes (default 1; each spins on a core).
+/// Why repetitions: this machine's speed moves by up to 1.5x within a minute (the same binary gave a
+/// median of 1.30 and 0.87 ms in consecutive single runs); pooled over 5 runs a slow spell of a few
+/// seconds weighs a fifth, and the JSON names the slowest and fastest repetition's median. One more
+/// closed loop before them is not measured (warm-up).
 /// --people N: N people beside the path (2.0-2.2 m from it, --people-offset, alternately left and right, pacing +-0.5 m
 /// along it), predicted by the NMPC as soft constraints (people.h).
 /// Prints a summary and, as its last line, one JSON object.
@@ -168,6 +173,22 @@ std::function<std::vector<trolley_nmpc::PersonPrediction>(double)> benchPeople(
   };
 }
 
+/// Solve and CPU times pooled over repetitions of the closed loop, and each repetition's median.
+struct Timings
+{
+  std::vector<double> solve_ms, cpu_ms, medians;
+  int failures{ 0 };
+  void add(const trolley_nmpc::ClosedLoopResult& loop)
+  {
+    solve_ms.insert(solve_ms.end(), loop.solve_ms.begin(), loop.solve_ms.end());
+    cpu_ms.insert(cpu_ms.end(), loop.cpu_ms.begin(), loop.cpu_ms.end());
+    medians.push_back(percentile(loop.solve_ms, 0.5));
+    failures += loop.failures;
+  }
+  double minMedian() const { return medians.empty() ? -1.0 : *std::min_element(medians.begin(), medians.end()); }
+  double maxMedian() const { return medians.empty() ? -1.0 : *std::max_element(medians.begin(), medians.end()); }
+};
+
 /// One closed-loop run and the linear solver's counters over it.
 struct Pass
 {
@@ -201,6 +222,7 @@ int main(int argc, char** argv)
   std::string dump_path;
   int people = 0;
   double people_offset = 2.0;
+  int repetitions = 5;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -268,6 +290,8 @@ int main(int argc, char** argv)
       cfg.params.warm_start = false;
     else if (a == "--people")
       people = std::max(0, std::atoi(next().c_str()));
+    else if (a == "--repetitions")
+      repetitions = std::max(1, std::atoi(next().c_str()));
     else if (a == "--people-offset")
       people_offset = std::atof(next().c_str());
     else if (a == "--w-person")
@@ -281,7 +305,7 @@ int main(int argc, char** argv)
           "usage: nmpc_bench [--trolleys N] [--horizon T] [--mu-strategy S] [--max-cpu-time s] [--no-warm-start]\n"
           "       [--warm-mu-init m] [--real-time-iterations k] [--acceptable-iter k] [--acceptable-tol t]\n"
           "       [--max-time s] [--no-analysis-cache] [--no-heap-retention] [--no-share-pass] [--load [N]]\n"
-          "       [--dump-problems file.jsonl] [--people N] [--w-bearing-hard w]\n"
+          "       [--dump-problems file.jsonl] [--people N] [--w-bearing-hard w] [--repetitions N]\n"
           "       [--ipopt name value]...\n");
       return 2;
     }
@@ -317,6 +341,10 @@ int main(int argc, char** argv)
           dumpProblem(dump, p, r, shift);
         });
   }
+  // One closed loop first, not measured: the caches, the heap (heap_retention) and the CPU's clock warm up
+  // (the first run after a pause was the slow one of three, 1.3 ms against 0.85-0.9 ms).
+  if (dump == nullptr)
+    runPass(cfg, false);
   const Pass measured = runPass(cfg, false);
   if (dump != nullptr)
   {
@@ -325,6 +353,11 @@ int main(int argc, char** argv)
   }
   const trolley_nmpc::ClosedLoopResult& r = measured.loop;
   const double solves = std::max<double>(1.0, static_cast<double>(r.solve_ms.size()));
+  // The repetitions: the same closed loop (every figure but the times identical), times pooled.
+  Timings idle;
+  idle.add(r);
+  for (int k = 1; k < repetitions; ++k)
+    idle.add(runPass(cfg, false).loop);
   // Share of the solve time inside MUMPS: from a second, identical run with every MUMPS call timed.
   double share = -1.0, timed_median = -1.0;
   if (share_pass)
@@ -334,13 +367,14 @@ int main(int argc, char** argv)
     share = total_ms > 0.0 ? 1000.0 * timed.mumps.seconds / total_ms : 0.0;
     timed_median = percentile(timed.loop.solve_ms, 0.5);
   }
-  Pass loaded;
+  Timings loaded;
   int load_count = 0;
   if (load > 0)
   {
     BusyProcesses busy(load);
     load_count = busy.count();
-    loaded = runPass(cfg, false);
+    for (int k = 0; k < repetitions; ++k)
+      loaded.add(runPass(cfg, false).loop);
   }
 
   std::vector<double> iters(r.iterations.begin(), r.iterations.end());
@@ -368,8 +402,9 @@ int main(int argc, char** argv)
               timed_median, measured.mumps.calls == 0 ? " -- WARNING: dmumps_c not intercepted, counters empty" : "");
   if (load_count > 0)
     std::printf("under load (%d busy processes): median %.4f ms, p99 %.4f ms, CPU median %.4f ms, %d failures\n",
-                load_count, percentile(loaded.loop.solve_ms, 0.5), percentile(loaded.loop.solve_ms, 0.99),
-                percentile(loaded.loop.cpu_ms, 0.5), loaded.loop.failures);
+                load_count, percentile(loaded.solve_ms, 0.5), percentile(loaded.solve_ms, 0.99),
+                percentile(loaded.cpu_ms, 0.5), loaded.failures);
+  std::printf("%d repetitions: medians %.4f-%.4f ms\n", repetitions, idle.minMedian(), idle.maxMedian());
   std::printf(
       "{\"median_ms\": %.4f, \"p99_ms\": %.4f, \"linear_solver_share\": %.3f, \"kkt_factorizations_per_solve\": %.3f, "
       "\"symbolic_analyses_per_solve\": %.3f, \"iterations\": %.3f, "
@@ -380,16 +415,17 @@ int main(int argc, char** argv)
       "\"steps\": %d, \"time_to_goal_s\": %.3f, \"time_to_rest_s\": %.3f, \"track_err_cm_mean\": %.3f, "
       "\"track_err_cm_std\": %.3f, \"track_err_cm_max\": %.3f, \"e_p_cm_mean\": %.3f, \"e_p_cm_std\": %.3f, "
       "\"e_p_cm_absmax\": %.3f, \"failures\": %d, \"bound_violations\": %d, \"reached\": %s, "
-      "\"people\": %d, \"min_person_clearance_m\": %.3f}\n",
-      percentile(r.solve_ms, 0.5), percentile(r.solve_ms, 0.99), share, measured.mumps.factorizations / solves,
-      measured.mumps.analyses / solves, it_mean, load_count,
-      load_count > 0 ? percentile(loaded.loop.solve_ms, 0.5) : -1.0,
-      load_count > 0 ? percentile(loaded.loop.solve_ms, 0.99) : -1.0,
-      load_count > 0 ? percentile(loaded.loop.cpu_ms, 0.5) : -1.0, load_count > 0 ? loaded.loop.failures : 0,
-      percentile(r.solve_ms, 0.5), percentile(r.solve_ms, 0.99),
-      r.solve_ms.empty() ? 0.0 : *std::max_element(r.solve_ms.begin(), r.solve_ms.end()), percentile(r.cpu_ms, 0.5),
-      percentile(r.cpu_ms, 0.99), percentile(iters, 0.5), r.steps, r.time_to_goal, r.time_to_rest, 100.0 * te_mean,
+      "\"people\": %d, \"min_person_clearance_m\": %.3f, \"repetitions\": %d, \"rep_median_ms_min\": %.4f, "
+      "\"rep_median_ms_max\": %.4f}\n",
+      percentile(idle.solve_ms, 0.5), percentile(idle.solve_ms, 0.99), share, measured.mumps.factorizations / solves,
+      measured.mumps.analyses / solves, it_mean, load_count, load_count > 0 ? percentile(loaded.solve_ms, 0.5) : -1.0,
+      load_count > 0 ? percentile(loaded.solve_ms, 0.99) : -1.0,
+      load_count > 0 ? percentile(loaded.cpu_ms, 0.5) : -1.0, load_count > 0 ? loaded.failures : 0,
+      percentile(idle.solve_ms, 0.5), percentile(idle.solve_ms, 0.99),
+      idle.solve_ms.empty() ? 0.0 : *std::max_element(idle.solve_ms.begin(), idle.solve_ms.end()),
+      percentile(idle.cpu_ms, 0.5), percentile(idle.cpu_ms, 0.99), percentile(iters, 0.5), r.steps, r.time_to_goal, r.time_to_rest, 100.0 * te_mean,
       100.0 * te_sd, 100.0 * te_max, 100.0 * ep_mean, 100.0 * ep_sd, 100.0 * ep_max, r.failures, r.bound_violations,
-      r.reached ? "true" : "false", people, std::isfinite(r.min_person_clearance) ? r.min_person_clearance : -1.0);
+      r.reached ? "true" : "false", people, std::isfinite(r.min_person_clearance) ? r.min_person_clearance : -1.0,
+      repetitions, idle.minMedian(), idle.maxMedian());
   return r.reached && r.bound_violations == 0 ? 0 : 1;
 }
