@@ -419,13 +419,13 @@ int main(int argc, char** argv)
       "\"rep_median_ms_max\": %.4f}\n",
       percentile(idle.solve_ms, 0.5), percentile(idle.solve_ms, 0.99), share, measured.mumps.factorizations / solves,
       measured.mumps.analyses / solves, it_mean, load_count, load_count > 0 ? percentile(loaded.solve_ms, 0.5) : -1.0,
-      load_count > 0 ? percentile(loaded.solve_ms, 0.99) : -1.0,
-      load_count > 0 ? percentile(loaded.cpu_ms, 0.5) : -1.0, load_count > 0 ? loaded.failures : 0,
-      percentile(idle.solve_ms, 0.5), percentile(idle.solve_ms, 0.99),
+      load_count > 0 ? percentile(loaded.solve_ms, 0.99) : -1.0, load_count > 0 ? percentile(loaded.cpu_ms, 0.5) : -1.0,
+      load_count > 0 ? loaded.failures : 0, percentile(idle.solve_ms, 0.5), percentile(idle.solve_ms, 0.99),
       idle.solve_ms.empty() ? 0.0 : *std::max_element(idle.solve_ms.begin(), idle.solve_ms.end()),
-      percentile(idle.cpu_ms, 0.5), percentile(idle.cpu_ms, 0.99), percentile(iters, 0.5), r.steps, r.time_to_goal, r.time_to_rest, 100.0 * te_mean,
-      100.0 * te_sd, 100.0 * te_max, 100.0 * ep_mean, 100.0 * ep_sd, 100.0 * ep_max, r.failures, r.bound_violations,
-      r.reached ? "true" : "false", people, std::isfinite(r.min_person_clearance) ? r.min_person_clearance : -1.0,
-      repetitions, idle.minMedian(), idle.maxMedian());
+      percentile(idle.cpu_ms, 0.5), percentile(idle.cpu_ms, 0.99), percentile(iters, 0.5), r.steps, r.time_to_goal,
+      r.time_to_rest, 100.0 * te_mean, 100.0 * te_sd, 100.0 * te_max, 100.0 * ep_mean, 100.0 * ep_sd, 100.0 * ep_max,
+      r.failures, r.bound_violations, r.reached ? "true" : "false", people,
+      std::isfinite(r.min_person_clearance) ? r.min_person_clearance : -1.0, repetitions, idle.minMedian(),
+      idle.maxMedian());
   return r.reached && r.bound_violations == 0 ? 0 : 1;
 }
