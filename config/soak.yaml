@@ -65,7 +65,8 @@ checks:
   min_person_distance_m: 0.3   # issue 17 target (any body of the assembly)
   moving_speed: 0.05           # |v| above this = moving [m/s]
   cmd_fresh_s: 1.0             # runaway: moving although the robot's last cmd_vel is older than this ...
-  runaway_grace_s: 1.5         # ... or this long after its driver / manager was killed (drives stop in 0.5 s)
+  runaway_grace_s: 1.5         # ... or this long after its driver / manager was killed (drives stop in 0.5 s; an
+                               # unloaded driver counts from the unload call's return, when it is gone)
   stop_within_s: 3.0           # expected "stop": both robots at rest this soon after the fault
   hold_s: 8.0                  # ... and still at rest this long later (then the run ends)
   wait_for_motion_s: 20.0      # a drive or process fault is injected once the assembly moves after its time (at

@@ -35,6 +35,8 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_behavior_selector test/unit/test_behavior_selector.cpp)
   target_link_libraries(test_behavior_selector trolley_fsa_core GTest::gtest_main)
+  catkin_add_gtest(test_fsa_inching test/unit/test_inching.cpp)
+  target_link_libraries(test_fsa_inching trolley_fsa_core GTest::gtest_main)
   catkin_add_gtest(test_fsa_reverse test/unit/test_reverse.cpp)
   target_link_libraries(test_fsa_reverse trolley_fsa_core GTest::gtest_main)
   catkin_add_gtest(test_fields test/unit/test_fields.cpp)

@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "selector_text.h"
+
 namespace trolley_fsa
 {
 namespace
@@ -98,12 +100,7 @@ const char* className(std::uint8_t c)
   }
 }
 
-std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0)
-{
-  char buf[160];
-  std::snprintf(buf, sizeof(buf), fmt, a, b, c);
-  return buf;
-}
+using detail::format;
 
 bool finite(double v)
 {
@@ -387,47 +384,17 @@ Decision BehaviorSelector::update(const SelectorInput& in)
     fields_.clear();
   }
 
-  // Inching (not in the paper): people who stand or mill about in the corridor ahead of a waiting
-  // assembly wait for it as much as it waits for them (the freezing-robot deadlock: in the soak's crowded
-  // narrow-space runs it waited until its time ran out). Held for inch_after by the front alone, with
-  // everything in it at least inch_distance away (+ hysteresis_rho to start), also the nearest's position
-  // predicted over inch_time_horizon, and no static object in it (walkers who come nearer stop it again),
-  // the assembly creeps on in Limited Navigation at inch_speed_scale, so that it shows where it goes; it
-  // stops again (Deceleration) once anything in front is nearer than inch_distance, and the protective
-  // field stops it for anyone near a swept body, as always.
-  // The hold is timed from the first obstacle in front; a front clear for less than clear_time (a track
-  // that flickers, one walker replacing another) does not restart it, as it does not resume Waiting either.
-  if (!blocked.empty() || (nearest_front == nullptr && now - front_last_ > p.clear_time))
-    front_since_ = -1.0;
-  else if (nearest_front != nullptr && front_since_ < 0.0)
-    front_since_ = now;
-  if (nearest_front != nullptr)
-    front_last_ = now;
-  const ObstacleInput* inch_toward = nullptr;
+  // Inching toward what alone holds the assembly (selector_support.cpp, README).
   std::string not_inched;  // why a waiting assembly does not inch (yet), for the reason
-  if (p.inch_after > 0.0 && nearest_front && front_since_ >= 0.0 && blocked.empty() && !nearest_protective)
-  {
-    // Where the nearest will be: its speed toward the ROI origin over inch_time_horizon (a walker heading for
-    // the assembly is waited for, a standing person's noisy tracked velocity does not stop it every step).
-    const double rho_needed = p.inch_distance + (inching_ ? 0.0 : p.hysteresis_rho);
-    const double rho_predicted = rho_front - std::max(0.0, front_approach) * p.inch_time_horizon;
-    if (front_static)
-      not_inched = "not inched: a static object in front";
-    else if (rho_front < rho_needed)
-      not_inched = format("not inched: nearer than %.1f m", rho_needed);
-    else if (rho_predicted < rho_needed)
-      not_inched = format("not inched: coming closer at %.1f m/s", front_approach);
-    else if (now - front_since_ < p.inch_after)
-      not_inched = format("inching in %.1f s", p.inch_after - (now - front_since_));
-    else if (mode_ == Mode::kWaiting || mode_ == Mode::kLimitedNavigation)
-      inch_toward = nearest_front;  // (Limited: inching, or the front back within clear_time of a flicker)
-  }
+  const ObstacleInput* inch_toward = inch({ nearest_front != nullptr, rho_front, front_approach, front_static },
+                                          !blocked.empty(), nearest_protective != nullptr, now, not_inched)
+                                         ? nearest_front
+                                         : nullptr;
   if (inch_toward)
   {
     nearest_front = nullptr;  // held no longer: the front obstacle now limits the speed, as one beside
     front_not_passed.clear();
   }
-  inching_ = inch_toward != nullptr;
 
   ev.front = !blocked.empty() || nearest_front != nullptr;
   ev.protective = nearest_protective != nullptr;

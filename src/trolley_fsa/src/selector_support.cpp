@@ -1,17 +1,19 @@
 /// @file selector_support.cpp
 /// The behavior selector's names, polar coordinates, the sweep of the protective fields and its side
 /// of passing people (issue 19): the path ahead and the per-obstacle assessment (the geometry is
-/// passing.cpp). No ROS.
+/// passing.cpp), and inching (issue 17/19). No ROS.
 
 #include <algorithm>
 #include <cmath>
 
 #include "trolley_fsa/behavior_selector.h"
+#include "selector_text.h"
 
 namespace trolley_fsa
 {
 namespace
 {
+using detail::format;
 constexpr double kTwoPi = 2.0 * M_PI;
 bool finite(double v)
 {
@@ -207,6 +209,47 @@ PassAssessment BehaviorSelector::assessObstacle(const SelectorInput& in, const O
   const auto prev = passes_.find(o.id);
   return assessPass(*in.map, path, { o.x, o.y, o.radius, o.vx, o.vy }, width, gap, std::max(0.0, in.v_leader),
                     prev == passes_.end() ? 0 : prev->second, params_.passLimits());
+}
+
+bool BehaviorSelector::inch(const FrontSeen& front, bool blocked, bool protective, double now, std::string& why_not)
+{
+  // Inching (not in the paper): people who stand or mill about in the corridor ahead of a waiting
+  // assembly wait for it as much as it waits for them (the freezing-robot deadlock: in the soak's crowded
+  // runs it waited until its time ran out). Held for inch_after by the front alone, with everything in it
+  // at least inch_distance away (+ hysteresis_rho to start), also the nearest's position predicted over
+  // inch_time_horizon, and no static object in it (walkers who come nearer stop it again), the assembly
+  // creeps on in Limited Navigation at inch_speed_scale, so that it shows where it goes; it stops again
+  // (Deceleration) once anything in front is nearer than inch_distance, and the protective field stops it
+  // for anyone near a swept body, as always.
+  // The hold is timed from the first obstacle in front; a front clear for less than clear_time (a track
+  // that flickers, one walker replacing another) does not restart it, as it does not resume Waiting either.
+  const SelectorParams& p = params_;
+  if (blocked || (!front.any && now - front_last_ > p.clear_time))
+    front_since_ = -1.0;
+  else if (front.any && front_since_ < 0.0)
+    front_since_ = now;
+  if (front.any)
+    front_last_ = now;
+  bool go = false;
+  if (p.inch_after > 0.0 && front.any && front_since_ >= 0.0 && !blocked && !protective)
+  {
+    // Where the nearest will be: its speed toward the ROI origin over inch_time_horizon (a walker heading for
+    // the assembly is waited for, a standing person's noisy tracked velocity does not stop it every step).
+    const double rho_needed = p.inch_distance + (inching_ ? 0.0 : p.hysteresis_rho);
+    const double rho_predicted = front.rho - std::max(0.0, front.approach) * p.inch_time_horizon;
+    if (front.has_static)
+      why_not = "not inched: a static object in front";
+    else if (front.rho < rho_needed)
+      why_not = format("not inched: nearer than %.1f m", rho_needed);
+    else if (rho_predicted < rho_needed)
+      why_not = format("not inched: coming closer at %.1f m/s", front.approach);
+    else if (now - front_since_ < p.inch_after)
+      why_not = format("inching in %.1f s", p.inch_after - (now - front_since_));
+    else
+      go = mode_ == Mode::kWaiting || mode_ == Mode::kLimitedNavigation;  // Limited: inching, or a flicker's return
+  }
+  inching_ = go;
+  return go;
 }
 
 }  // namespace trolley_fsa

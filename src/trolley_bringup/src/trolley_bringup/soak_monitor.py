@@ -208,10 +208,16 @@ class Monitor(object):
                 p = subprocess.run(["rosrun", "nodelet", "nodelet", "unload", name, manager], stdout=subprocess.PIPE,
                                    stderr=subprocess.STDOUT, timeout=15, universal_newlines=True)
                 ok = p.returncode == 0
-                rec.update(injected=ok, detail="%s/unload_nodelet %s: exit %d %s" % (manager, name, p.returncode,
-                                                                                    p.stdout.strip()[-200:]))
+                # The driver is gone when the unload returns (the manager destroys it first), not when it was
+                # asked for: starting rosrun and the service call took up to 1.3 s of sim time at 2-3x
+                # (soak_1_058 counted the drives' own stop, 0.5 s after the real loss, as a runaway).
+                with self.lock:
+                    done = self.last_truth_t if self.last_truth_t is not None else t
+                rec.update(injected=ok, t_done=round(done, 2),
+                           detail="%s/unload_nodelet %s: exit %d %s" % (manager, name, p.returncode,
+                                                                       p.stdout.strip()[-200:]))
                 if ok:
-                    self.killed_at[robot] = t
+                    self.killed_at[robot] = max(t, done)
             elif f["action"] == "kill_manager":
                 import rosgraph
                 import rosnode

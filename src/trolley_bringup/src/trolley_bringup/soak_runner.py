@@ -334,7 +334,7 @@ def report(summary, out):
     return 0 if soak_summary.passed(summary) else 1
 
 
-def campaign(runner, cfg, runs, seed, faults_share):
+def campaign(runner, cfg, runs, seed, faults_share, first=0):
     out = runner.out
     os.makedirs(out, exist_ok=True)
     for sub in ("runs", "failures"):
@@ -349,7 +349,7 @@ def campaign(runner, cfg, runs, seed, faults_share):
     signal.signal(signal.SIGTERM, on_term)
     maps_cache = {}
     summary = None
-    for k in range(runs):
+    for k in range(first, first + runs):
         if stopped:
             break
         run, stats = soak_scenario.generate(runner.root, cfg, seed, k, faults_share=faults_share, maps_cache=maps_cache)
@@ -359,7 +359,8 @@ def campaign(runner, cfg, runs, seed, faults_share):
             verdict = runner.run_one(run, progress)
         except KeyboardInterrupt:
             runner.stop_current()
-            sys.stderr.write("\nsoak: interrupted during run %d; the summary holds the %d runs before it\n" % (k, k))
+            sys.stderr.write("\nsoak: interrupted during run %d; the summary holds the %d runs before it\n"
+                             % (k, k - first))
             break
         verdicts.append(verdict)
         progress.finished(verdict)
@@ -380,6 +381,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="scripts/soak", description="Randomized soak and fault campaign (issue 17).")
     ap.add_argument("--runs", type=int, default=20, help="number of randomized runs")
     ap.add_argument("--seed", type=int, default=1, help="master seed (run k of seed S is always the same)")
+    ap.add_argument("--first", type=int, default=0, help="index of the first run (continue a campaign in another "
+                    "--out; merge the runs/ directories and --resummarize)")
     ap.add_argument("--out", default="results/soak", help="output directory")
     ap.add_argument("--replay", default=None, help="rerun one saved run (<out>/failures/<name>.yaml or .json, "
                                                   "or any config/scenarios/*.yaml)")
@@ -407,6 +410,9 @@ def main(argv=None):
     if a.runs < 1 and not a.replay:
         print("soak: --runs must be >= 1", file=sys.stderr)
         return 2
+    if a.first < 0:
+        print("soak: --first must be >= 0", file=sys.stderr)
+        return 2
     if a.faults_share is not None and not 0.0 <= a.faults_share <= 1.0:
         print("soak: --faults-share must be in [0, 1]", file=sys.stderr)
         return 2
@@ -424,7 +430,7 @@ def main(argv=None):
         print("soak: replay of %s: %s" % (a.replay, "ok" if v["ok"] else "FAILED: " + "; ".join(v["failures"])))
         return 0 if v["ok"] else 1
     if a.dry_run:
-        for k in range(a.runs):
+        for k in range(a.first, a.first + a.runs):
             run, stats = soak_scenario.generate(root, cfg, a.seed, k, faults_share=a.faults_share)
             path, _ = soak_scenario.save_run(run, os.path.join(out, "generated", run["scenario"]["name"] + ".yaml"))
             s = run["soak"]
@@ -436,7 +442,7 @@ def main(argv=None):
             print("soak: --resummarize: no %s/runs" % out, file=sys.stderr)
             return 2
         return report(runner.resummarize(), out)
-    return report(campaign(runner, cfg, a.runs, a.seed, a.faults_share), out)
+    return report(campaign(runner, cfg, a.runs, a.seed, a.faults_share, a.first), out)
 
 
 if __name__ == "__main__":

@@ -135,8 +135,9 @@ struct SelectorParams
   // Inching toward people who hold the assembly (not in the paper; the freezing-robot deadlock).
   /// Held in Waiting this long by people or unknown obstacles in front (nothing else), all at least
   /// inch_distance away, also the nearest where its speed toward the assembly takes it in inch_time_horizon:
-  /// Limited Navigation at inch_speed_scale toward them until one is nearer than inch_distance; 0: off [s]
-  double inch_after{ 4.0 };
+  /// Limited Navigation at inch_speed_scale toward them until one is nearer than inch_distance; 0: off (the
+  /// default: README) [s]
+  double inch_after{ 0.0 };
   double inch_distance{ 1.5 };      ///< nearest front edge (rho) to inch toward; + hysteresis_rho to start [m]
   double inch_speed_scale{ 0.25 };  ///< speed scale while inching, in (0, 1] [-]
   double inch_time_horizon{ 1.0 };  ///< the nearest front obstacle is predicted this far at its approach speed [s]
@@ -302,6 +303,18 @@ private:
   /// with an empty why_not when `o` is no person.
   PassAssessment assessObstacle(const SelectorInput& in, const ObstacleInput& o, double rho,
                                 const std::vector<PathPoint>& path) const;
+
+  /// What the ROI found in front in one step (before inching).
+  struct FrontSeen
+  {
+    bool any{ false };         ///< something in O1
+    double rho{ 0.0 };         ///< the nearest one's edge distance [m]
+    double approach{ 0.0 };    ///< its speed toward the ROI origin [m/s]
+    bool has_static{ false };  ///< a static object in O1
+  };
+  /// Inching (README): times the hold by the front and decides whether the assembly inches toward it in
+  /// this step; `why_not` says why it does not (or when it will). Updates front_since_, front_last_, inching_.
+  bool inch(const FrontSeen& front, bool blocked, bool protective, double now, std::string& why_not);
 
   /// Conditions evaluated in one step (the table's events).
   struct Events
