@@ -111,8 +111,8 @@ gap_min_speed: 0.3          # [m/s]; standing in Waiting, a crosser 3 m ahead ha
 # clears.
 inch_after: 0.0             # [s]; 0: off (wait as the paper's automaton), the default: in the 63-run campaign on
                             # seed 1 with inch_after 4 (2026-12-25) it reached no more goals (42 of 61, as without)
-                            # and had 11 wall contacts against 5 (tracking in the narrow space's turns it drove
-                            # further into); 4.0 to try it
+                            # (wall contacts 11 against 5: the NMPC's tracking in narrow-space turns, 2 of its 4
+                            # new ones also with inching off); 4.0 to try it
 inch_distance: 1.5          # [m]; rho to the nearest front edge (from the leader's rotation centre, the
                             # follower's when reversing): about 1.1 m from the chassis' edge
 inch_speed_scale: 0.25      # [-]; 0.125 m/s at the soak's 0.5 m/s
