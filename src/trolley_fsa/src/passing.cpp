@@ -7,16 +7,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "selector_text.h"
+
 namespace trolley_fsa
 {
 namespace
 {
-std::string format(const char* fmt, double a, double b = 0.0)
-{
-  char buf[128];
-  std::snprintf(buf, sizeof(buf), fmt, a, b);
-  return buf;
-}
+using detail::format;
 
 /// One side's figures.
 struct Side

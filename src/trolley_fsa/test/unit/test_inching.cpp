@@ -18,14 +18,20 @@ SelectorParams inching(SelectorParams p = SelectorParams())
   p.inch_after = 4.0;
   return p;
 }
+
+/// Person 1 standing 3 m ahead (rho 2.75 m) of the assembly, which stops for them.
+void standingAhead(Harness& h)
+{
+  h.person(1, 3.0, 0.0, 0.25);
+  h.step();
+  h.stopped();
+}
 }  // namespace
 
 TEST(Inching, APersonStandingAheadIsInchedTowardAfterInchAfterThenWaitedForAtInchDistance)
 {
   Harness h(inching());
-  h.person(1, 3.0, 0.0, 0.25);  // rho 2.75 m
-  h.step();
-  h.stopped();
+  standingAhead(h);
   h.run(1.0);
   ASSERT_EQ(h.fsa.mode(), Mode::kWaiting);
   // Held 4 s (inch_after) by the person in front alone: creeps on in Limited Navigation at 0.25.
@@ -63,9 +69,7 @@ TEST(Inching, APersonStandingAheadIsInchedTowardAfterInchAfterThenWaitedForAtInc
 TEST(Inching, AFrontThatFlickersForLessThanClearTimeDoesNotRestartTheHold)
 {
   Harness h(inching());
-  h.person(1, 3.0, 0.0, 0.25);
-  h.step();
-  h.stopped();
+  standingAhead(h);
   h.run(2.0);
   // The track is lost for 1 s (< clear_time) and a new one takes its place.
   h.clearObstacles();
@@ -80,9 +84,7 @@ TEST(Inching, AFrontThatFlickersForLessThanClearTimeDoesNotRestartTheHold)
 TEST(Inching, ATrackFlickeringWhileInchingDoesNotStopTheAssembly)
 {
   Harness h(inching());
-  h.person(1, 3.0, 0.0, 0.25);
-  h.step();
-  h.stopped();
+  standingAhead(h);
   h.run(4.5);
   ASSERT_EQ(h.fsa.mode(), Mode::kLimitedNavigation) << h.last.reason;
   h.moving();
@@ -137,9 +139,7 @@ TEST(Inching, NeverTowardAStaticObjectNorWithAProtectiveFieldOrStaleData)
   }
   {
     Harness h(inching());
-    h.person(1, 3.0, 0.0, 0.25);
-    h.step();
-    h.stopped();
+    standingAhead(h);
     h.run(3.5);
     h.silent = true;  // the detector stops publishing: blocked, the hold starts over afterwards
     h.run(1.0);
